@@ -1,0 +1,35 @@
+#include <cstdio>
+
+#include "Cli.h"
+
+namespace penumbra::cli {
+
+namespace {
+const Subcommand kSubcommands[] = {
+    {"synth", "generate the synthetic survey (volume, SEG-Y, true horizons)", runSynth},
+};
+}  // namespace
+
+const Subcommand* findSubcommand(const QString& name) {
+    for (const auto& s : kSubcommands)
+        if (name == QLatin1String(s.name)) return &s;
+    return nullptr;
+}
+
+QString subcommandSummary() {
+    QString text = QStringLiteral("Commands (penumbra <command> --help for their options):\n");
+    for (const auto& s : kSubcommands) text += QStringLiteral("  %1  %2\n").arg(QLatin1String(s.name), -12).arg(QLatin1String(s.summary));
+    return text;
+}
+
+void printError(const QString& message) {
+    std::fprintf(stderr, "penumbra: %s\n", message.toLocal8Bit().constData());
+    std::fflush(stderr);
+}
+
+void printLine(const QString& line) {
+    std::fprintf(stdout, "%s\n", line.toLocal8Bit().constData());
+    std::fflush(stdout);
+}
+
+}  // namespace penumbra::cli

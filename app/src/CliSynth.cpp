@@ -1,0 +1,114 @@
+#include <QCommandLineParser>
+#include <QRegularExpression>
+
+#include <chrono>
+
+#include "Cli.h"
+#include "penumbra/core/Error.h"
+#include "penumbra/seismic/Segy.h"
+#include "penumbra/synthetic/Synthetic.h"
+#include "penumbra/volume/VolumeFile.h"
+
+namespace penumbra::cli {
+namespace {
+
+VolumeShape parseSize(const QString& text) {
+    const QStringList parts = text.split(QLatin1Char('x'));
+    if (parts.size() != 1 && parts.size() != 3) throw Error("--size takes N or NILxNXLxNZ, e.g. 128 or 200x180x256");
+    int64_t dims[3];
+    for (int i = 0; i < 3; ++i) {
+        bool ok = false;
+        dims[i] = parts[parts.size() == 1 ? 0 : i].toLongLong(&ok);
+        if (!ok || dims[i] <= 0) throw Error("--size: '" + text.toStdString() + "' is not a positive size");
+    }
+    return {dims[0], dims[1], dims[2]};
+}
+
+}  // namespace
+
+int runSynth(const QStringList& arguments) {
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "Generates the synthetic survey: layered reflectivity with gentle folds, two normal faults of known "
+        "throw, a channel, a Ricker wavelet and noise, georeferenced at F3 (EPSG:23031). Writes survey.json, "
+        "volume.pvol, horizon_<k>.txt (IL XL Z, Z in samples) and synthetic.json into DIR."));
+    parser.addHelpOption();
+    parser.addOptions({
+        {"size", "Cube edge N, or NILxNXLxNZ.", "N", "128"},
+        {"format", "Voxel format of the volume: uint8 or float32.", "format", "float32"},
+        {"seed", "Random seed (the survey is a deterministic function of it).", "N", "1"},
+        {"snr", "Signal-to-noise ratio (RMS); 0 for no noise.", "X", "8"},
+        {"frequency", "Ricker peak frequency in Hz (25–40).", "Hz", "30"},
+        {"out", "Output folder.", "DIR"},
+        {"segy", "Also write SEG-Y to FILE.", "FILE"},
+        {"segy-format", "SEG-Y sample format code: 1, 2, 3, 5 or 8.", "code", "5"},
+        {"segy-endian", "SEG-Y byte order: big or little.", "order", "big"},
+        {"segy-sorting", "SEG-Y trace order: inline or crossline.", "sorting", "inline"},
+    });
+    parser.process(arguments);
+    if (!parser.isSet("out")) {
+        printError(QStringLiteral("synth: --out DIR is required"));
+        return 2;
+    }
+    try {
+        SyntheticSpec spec;
+        spec.shape = parseSize(parser.value("size"));
+        bool ok = false;
+        spec.seed = parser.value("seed").toULongLong(&ok);
+        if (!ok) throw Error("--seed must be a non-negative integer");
+        spec.snr = parser.value("snr").toDouble(&ok);
+        if (!ok || spec.snr < 0) throw Error("--snr must be a number >= 0");
+        spec.peakFrequencyHz = parser.value("frequency").toDouble(&ok);
+        if (!ok || spec.peakFrequencyHz < 5 || spec.peakFrequencyHz > 120) throw Error("--frequency must be in 5–120 Hz");
+        SyntheticOutput output;
+        const QString format = parser.value("format");
+        if (format == "uint8")
+            output.format = VoxelType::UInt8;
+        else if (format != "float32")
+            throw Error("--format must be uint8 or float32");
+
+        const auto start = std::chrono::steady_clock::now();
+        const std::filesystem::path out = parser.value("out").toStdString();
+        SyntheticModel model(spec);
+        int lastPercent = -1;
+        writeSyntheticDataset(model, out, output, [&](double f) {
+            const int percent = static_cast<int>(f * 100);
+            if (percent / 10 != lastPercent / 10) std::fprintf(stderr, "synth: %3d %%\r", percent), std::fflush(stderr);
+            lastPercent = percent;
+            return true;
+        });
+        std::fprintf(stderr, "\n");
+        if (parser.isSet("segy")) {
+            SegyWriteOptions segy;
+            segy.format = sampleFormatFromCode(parser.value("segy-format").toInt(), "--segy-format");
+            const QString endian = parser.value("segy-endian");
+            if (endian != "big" && endian != "little") throw Error("--segy-endian must be big or little");
+            segy.endianness = endian == "big" ? SegyEndianness::Big : SegyEndianness::Little;
+            const QString sorting = parser.value("segy-sorting");
+            if (sorting != "inline" && sorting != "crossline") throw Error("--segy-sorting must be inline or crossline");
+            segy.sorting = sorting == "inline" ? SegySorting::Inline : SegySorting::Crossline;
+            // SEG-Y holds the float32 amplitudes (not the uint8 codes).
+            Volume amplitudes = Volume::allocate(spec.shape, VoxelType::Float32);
+            model.fill(amplitudes);
+            const double gain = writeSegy(parser.value("segy").toStdString(), amplitudes, model.survey(), segy);
+            printLine(QStringLiteral("wrote SEG-Y %1 (%2, %3-endian, %4-sorted, integer gain %5)")
+                          .arg(parser.value("segy"), QString::fromStdString(describe(segy.format)), endian, sorting)
+                          .arg(gain));
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        printLine(QStringLiteral("wrote %1: %2 x %3 x %4 %5 voxels, %6 true horizons, in %7 s")
+                      .arg(parser.value("out"))
+                      .arg(spec.shape.inlines)
+                      .arg(spec.shape.crosslines)
+                      .arg(spec.shape.samples)
+                      .arg(format)
+                      .arg(model.horizonCount())
+                      .arg(seconds, 0, 'f', 2));
+        return 0;
+    } catch (const Error& e) {
+        printError(QStringLiteral("synth: %1").arg(QString::fromStdString(e.what())));
+        return 1;
+    }
+}
+
+}  // namespace penumbra::cli

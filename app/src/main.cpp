@@ -1,0 +1,87 @@
+// penumbra: the desktop application and its command-line interface.
+//   penumbra                      opens the workspace on the built-in demo survey
+//   penumbra DATASET|PROJECT      opens a dataset folder, a .pvol volume or a .penumbra project
+//   penumbra <command> ...        headless commands (synth, ...), no display needed
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QCoreApplication>
+
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+
+#include "Cli.h"
+#include "penumbra/core/Error.h"
+#include "penumbra/ui/Application.h"
+
+namespace {
+
+void describeApplication(QCoreApplication& app) {
+    app.setApplicationName(QStringLiteral("penumbra"));
+    app.setOrganizationName(QStringLiteral("Penumbra"));
+    app.setApplicationVersion(QStringLiteral(PENUMBRA_VERSION));
+}
+
+void addGuiOptions(QCommandLineParser& parser) {
+    parser.setApplicationDescription(
+        QStringLiteral("Penumbra %1: seismic interpretation with directional-occlusion volume rendering.\n\n%2")
+            .arg(QStringLiteral(PENUMBRA_VERSION), penumbra::cli::subcommandSummary()));
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addPositionalArgument(QStringLiteral("path"),
+                                 QStringLiteral("Dataset folder, .pvol volume or .penumbra project to open "
+                                                "(default: the built-in demo survey)."),
+                                 QStringLiteral("[path]"));
+    penumbra::ui::addApplicationOptions(parser);
+}
+
+bool wantsOnlyHelpOrVersion(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h") || !std::strcmp(a, "--help-all") ||
+            !std::strcmp(a, "--version") || !std::strcmp(a, "-v"))
+            return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        if (argc > 1) {
+            if (const auto* command = penumbra::cli::findSubcommand(QString::fromLocal8Bit(argv[1]))) {
+                QCoreApplication app(argc, argv);
+                describeApplication(app);
+                QStringList arguments = app.arguments();
+                arguments[0] = arguments[0] + QStringLiteral(" ") + arguments[1];
+                arguments.removeAt(1);
+                return command->run(arguments);
+            }
+        }
+        if (wantsOnlyHelpOrVersion(argc, argv)) {
+            // Answered without a display: --help and --version must work on a headless machine.
+            QCoreApplication app(argc, argv);
+            describeApplication(app);
+            QCommandLineParser parser;
+            addGuiOptions(parser);
+            parser.process(app);  // prints and exits
+            return 0;
+        }
+        if (!penumbra::ui::displayAvailable()) {
+            penumbra::cli::printError(QStringLiteral(
+                "no display: set DISPLAY (or run under xvfb-run), or use a headless command such as "
+                "'penumbra synth' (see penumbra --help)"));
+            return 1;
+        }
+        QApplication app(argc, argv);
+        describeApplication(app);
+        QCommandLineParser parser;
+        addGuiOptions(parser);
+        parser.process(app);
+        return penumbra::ui::runApplication(app, parser);
+    } catch (const std::exception& e) {
+        penumbra::cli::printError(QString::fromLocal8Bit(e.what()));
+        return 1;
+    }
+}

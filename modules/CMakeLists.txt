@@ -1,0 +1,7 @@
+# One library target per domain; none of them links a widget toolkit.
+add_subdirectory(core)
+add_subdirectory(volume)
+add_subdirectory(survey)
+add_subdirectory(seismic)
+add_subdirectory(synthetic)
+add_subdirectory(tf)

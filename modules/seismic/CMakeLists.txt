@@ -1,0 +1,7 @@
+# penumbra_seismic: SEG-Y reading, writing and import through segyio 1.8.3, and dataset folders
+# (survey.json + volume.pvol).
+add_library(penumbra_seismic STATIC src/Segy.cpp src/Dataset.cpp src/Import.cpp)
+add_library(Penumbra::seismic ALIAS penumbra_seismic)
+target_include_directories(penumbra_seismic PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(penumbra_seismic PUBLIC Penumbra::survey Penumbra::volume PRIVATE Penumbra::segyio)
+penumbra_target_defaults(penumbra_seismic)

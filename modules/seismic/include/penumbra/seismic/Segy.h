@@ -1,0 +1,89 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "penumbra/core/Progress.h"
+#include "penumbra/survey/Survey.h"
+#include "penumbra/volume/Statistics.h"
+#include "penumbra/volume/Volume.h"
+
+namespace penumbra {
+
+// Every SEG-Y byte goes through segyio 1.8.3; nothing here parses SEG-Y by hand.
+
+enum class SegyEndianness { Big, Little };
+enum class SegySorting { Inline, Crossline };
+
+// The sample formats Penumbra reads and writes (SEG-Y binary header, bytes 3225–3226).
+enum class SegySampleFormat : int { IbmFloat = 1, Int32 = 2, Int16 = 3, IeeeFloat = 5, Int8 = 8 };
+
+const char* toString(SegyEndianness endianness);
+const char* toString(SegySorting sorting);
+std::string describe(SegySampleFormat format);
+// Throws penumbra::Error for any code not in the list above.
+SegySampleFormat sampleFormatFromCode(int code, const std::string& path = {});
+
+struct SegyReadOptions {
+    HeaderBytes headerBytes;                      // where inline, crossline, CDP X/Y, scalar live
+    std::optional<SegyEndianness> endianness;     // none: detect from the binary header
+    bool fillMissingTraces = false;               // irregular geometry: fill empty bins with zeros
+};
+
+// What a scan of a SEG-Y file finds: headers, geometry and (optionally) the amplitude range.
+struct SegyInfo {
+    std::string path;
+    std::string textHeader;          // 40 lines of 80 characters, as ASCII
+    bool textHeaderEbcdic = true;
+    std::vector<std::pair<std::string, int>> binaryHeader;  // standard fields that are set
+    SegySampleFormat format = SegySampleFormat::IbmFloat;
+    SegyEndianness endianness = SegyEndianness::Big;
+    int samples = 0;
+    int sampleIntervalUs = 0;
+    double firstSampleMs = 0.0;      // delay recording time of the first trace
+    int traceCount = 0;
+    SegySorting sorting = SegySorting::Inline;
+    bool inlinesDecreasing = false;  // line numbers decrease in file order
+    bool crosslinesDecreasing = false;
+    int missingTraces = 0;           // bins of the IL/XL grid without a trace
+    bool hasCoordinates = true;      // false when every CDP X/Y is zero
+    AffineFit fit;                   // least squares over every trace's CDP X/Y
+    Survey survey;                   // geometry ready for import (lines increasing)
+    std::optional<std::pair<float, float>> amplitudeRange;  // min, max (when samples were read)
+};
+
+// Reads the headers of every trace and works out the geometry. Throws penumbra::Error with the
+// path and the problem for anything Penumbra cannot import (prestack, 2D, irregular without
+// fillMissingTraces, bad format code, truncated file, ...). With readAmplitudes, also reads every
+// sample for the amplitude range.
+SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& options = {},
+                  bool readAmplitudes = false, const ProgressCallback& progress = {});
+
+// Reads all traces into a float32 volume in survey order (inline, crossline, sample; lines
+// increasing), using a scan's geometry.
+Volume readSegyVolume(const SegyInfo& info, const SegyReadOptions& options = {},
+                      const ProgressCallback& progress = {});
+
+struct SegyWriteOptions {
+    SegySampleFormat format = SegySampleFormat::IeeeFloat;
+    SegyEndianness endianness = SegyEndianness::Big;
+    SegySorting sorting = SegySorting::Inline;
+    bool decreasingInlines = false;    // write inline numbers from last to first
+    bool decreasingCrosslines = false;
+    HeaderBytes headerBytes;
+    int coordinateScalar = -100;       // CDP X/Y stored in centimetres
+    // Integer formats store round(amplitude · gain). 0 picks the gain that maps the largest
+    // |amplitude| to 90 % of the format's range; the gain used is returned by writeSegy.
+    double integerGain = 0.0;
+    std::string textHeader;            // ASCII; written as EBCDIC. Empty: a Penumbra header.
+};
+
+// Writes a post-stack 3D SEG-Y of the volume's amplitudes with the survey's geometry.
+// Returns the integer gain used (1 for float formats).
+double writeSegy(const std::filesystem::path& path, const Volume& volume, const Survey& survey,
+                 const SegyWriteOptions& options = {}, const ProgressCallback& progress = {});
+
+}  // namespace penumbra

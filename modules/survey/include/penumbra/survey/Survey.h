@@ -1,0 +1,140 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <span>
+#include <string>
+
+namespace penumbra {
+
+// A range of line numbers first, first + step, ..., last with step > 0. Volumes are always stored
+// with increasing line numbers; importers reorder files whose lines decrease.
+struct LineRange {
+    int first = 1;
+    int last = 1;
+    int step = 1;
+
+    int count() const { return (last - first) / step + 1; }
+    bool contains(int line) const {
+        return line >= first && line <= last && (line - first) % step == 0;
+    }
+    // 0-based index of a line number (fractional for positions between lines).
+    double indexOf(double line) const { return (line - first) / step; }
+    double lineAt(double index) const { return first + index * step; }
+    bool operator==(const LineRange&) const = default;
+};
+
+enum class ZDomain { Time, Depth };
+enum class ZUnit { Milliseconds, Metres, Feet };
+
+const char* toString(ZDomain domain);
+const char* toString(ZUnit unit);
+
+// The vertical axis: sample k sits at start + k · step, in `unit`.
+struct ZAxis {
+    ZDomain domain = ZDomain::Time;
+    ZUnit unit = ZUnit::Milliseconds;
+    double start = 0.0;
+    double step = 4.0;
+    int count = 1;
+
+    double valueAt(double sampleIndex) const { return start + sampleIndex * step; }
+    double indexOf(double z) const { return (z - start) / step; }
+    double last() const { return valueAt(count - 1); }
+    bool operator==(const ZAxis&) const = default;
+};
+
+struct XY {
+    double x = 0.0;
+    double y = 0.0;
+};
+
+// Fractional inline / crossline numbers.
+struct InlineCrossline {
+    double il = 0.0;
+    double xl = 0.0;
+};
+
+// One bin whose map position is known: inline, crossline (line numbers) and projected X/Y.
+struct ControlPoint {
+    double il = 0.0;
+    double xl = 0.0;
+    double x = 0.0;
+    double y = 0.0;
+};
+
+// x = x0 + xPerInline · il + xPerCrossline · xl, and likewise y, with il/xl as line numbers.
+struct AffineTransform {
+    double x0 = 0.0, xPerInline = 0.0, xPerCrossline = 1.0;
+    double y0 = 0.0, yPerInline = 1.0, yPerCrossline = 0.0;
+
+    // Exact fit through three bins, as in OpendTect's survey setup: two points on one inline and a
+    // third off it. Throws penumbra::Error if the points are collinear in IL/XL.
+    static AffineTransform fromThreePoints(const ControlPoint& a, const ControlPoint& b,
+                                           const ControlPoint& c);
+
+    XY toXY(double il, double xl) const;
+    XY toXY(InlineCrossline p) const { return toXY(p.il, p.xl); }
+    // The inverse: map X/Y to fractional inline/crossline numbers.
+    InlineCrossline toInlineCrossline(double x, double y) const;
+    double determinant() const { return xPerInline * yPerCrossline - xPerCrossline * yPerInline; }
+    bool operator==(const AffineTransform&) const = default;
+};
+
+struct AffineFit {
+    AffineTransform transform;
+    double rmsResidual = 0.0;  // in CRS units (metres for UTM), over all points
+    double maxResidual = 0.0;
+    std::size_t points = 0;
+};
+
+// Least-squares fit of the affine transform to many bins (e.g. every trace header). Needs at
+// least three points not all on one line.
+AffineFit fitAffine(std::span<const ControlPoint> points);
+
+// Root-mean-square distance between the transform's prediction and the points' X/Y.
+double rmsResidual(const AffineTransform& transform, std::span<const ControlPoint> points);
+
+// Trace-header byte positions (1-based, as in the SEG-Y standard).
+struct HeaderBytes {
+    int inlineNumber = 189;
+    int crosslineNumber = 193;
+    int cdpX = 181;
+    int cdpY = 185;
+    int coordinateScalar = 71;
+    bool operator==(const HeaderBytes&) const = default;
+};
+
+struct SurveyCorner {
+    int il = 0;
+    int xl = 0;
+    XY xy;
+};
+
+// The geometry of a 3D post-stack survey.
+struct Survey {
+    std::string name;
+    LineRange inlines;
+    LineRange crosslines;
+    ZAxis z;
+    AffineTransform transform;
+    double fitRms = 0.0;            // residual of the transform fit, in CRS units
+    std::optional<int> epsg;        // projected CRS of X/Y; none: X/Y only
+    HeaderBytes headerBytes;
+
+    // Azimuth, clockwise from grid north in [0, 360), of the direction along an inline
+    // (increasing crossline number); the same convention as segyio's segy_rotation_cw.
+    double rotationDegrees() const;
+    // Distance between adjacent inlines and between adjacent crosslines, in CRS units.
+    std::array<double, 2> binSize() const;
+    // (first IL, first XL), (first IL, last XL), (last IL, last XL), (last IL, first XL).
+    std::array<SurveyCorner, 4> corners() const;
+
+    // 0-based volume indices <-> line numbers.
+    InlineCrossline linesAt(double ilIndex, double xlIndex) const {
+        return {inlines.lineAt(ilIndex), crosslines.lineAt(xlIndex)};
+    }
+    bool operator==(const Survey&) const = default;
+};
+
+}  // namespace penumbra

@@ -1,0 +1,8 @@
+# penumbra_tf: transfer functions (colour points + opacity curve), presets and JSON files.
+add_library(penumbra_tf STATIC src/TransferFunction.cpp)
+add_library(Penumbra::tf ALIAS penumbra_tf)
+target_include_directories(penumbra_tf PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(penumbra_tf PUBLIC Penumbra::core nlohmann_json::nlohmann_json)
+penumbra_target_defaults(penumbra_tf)
+
+penumbra_add_unit_test(tf_tests tests/test_transfer_function.cpp LIBS Penumbra::tf)

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "penumbra/volume/Volume.h"
+
+namespace penumbra {
+
+// Amplitude statistics of a volume. Percentiles come from a fine histogram (default 4096 bins), so
+// their error is at most one bin width, (max − min) / bins; that keeps them exact enough for
+// display clipping while costing one pass over the data.
+struct VolumeStatistics {
+    double min = 0.0;
+    double max = 0.0;
+    double mean = 0.0;
+    double rms = 0.0;
+    uint64_t count = 0;
+    std::vector<uint64_t> histogram;  // equal bins over [min, max]
+
+    double binWidth() const;
+    // Percentile p in [0, 100], with the same convention as numpy's default ("linear"):
+    // rank p/100 · (count − 1) between sorted values.
+    double percentile(double p) const;
+    // Histogram over [lo, hi] re-binned to `bins` bins (for the TF editor's backdrop).
+    std::vector<double> rebinned(int bins, double lo, double hi) const;
+};
+
+VolumeStatistics computeStatistics(const Volume& volume, int bins = 4096);
+
+// Exact percentile of a small set of values (sorts a copy); the reference for tests.
+double exactPercentile(std::span<const float> values, double p);
+
+// How float32 amplitudes are clipped before quantisation to uint8.
+struct QuantizeOptions {
+    enum class Clip {
+        Percentile,           // [P(p), P(100 − p)]
+        SymmetricPercentile,  // ±max(|P(p)|, |P(100 − p)|): zero stays at the middle code
+        SymmetricValue,       // ±value
+    };
+    Clip clip = Clip::SymmetricPercentile;
+    double percentile = 0.5;  // for the percentile modes, in percent
+    double value = 1.0;       // for SymmetricValue
+};
+
+// The amplitude range [lo, hi] the options select on these statistics.
+std::pair<double, double> quantizeRange(const VolumeStatistics& stats, const QuantizeOptions& options);
+
+// float32 → uint8: code = round((v − lo) / (hi − lo) · 255), clipped to [0, 255]. The returned
+// volume's mapping() turns codes back into amplitudes (offset lo, scale (hi − lo)/255).
+Volume quantizeToUInt8(const Volume& volume, const VolumeStatistics& stats,
+                       const QuantizeOptions& options);
+Volume quantizeToUInt8(const Volume& volume, const QuantizeOptions& options);
+
+}  // namespace penumbra

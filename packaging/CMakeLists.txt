@@ -1,0 +1,23 @@
+# Desktop integration and the Debian package (cpack -G DEB in a build folder).
+install(FILES penumbra.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES ${PENUMBRA_ICON_SVG} DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+install(FILES penumbra-mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages RENAME penumbra.xml)
+install(FILES org.penumbra.Penumbra.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+
+set(CPACK_PACKAGE_NAME penumbra)
+set(CPACK_PACKAGE_VENDOR "The Penumbra developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Seismic interpretation with directional-occlusion volume rendering")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "penumbra@example.org")
+set(CPACK_PACKAGE_INSTALL_DIRECTORY penumbra)
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE ${PROJECT_HOMEPAGE_URL})
+# Refresh the MIME and desktop databases so that double-clicking a .penumbra file opens Penumbra.
+configure_file(postinst.in ${CMAKE_CURRENT_BINARY_DIR}/postinst @ONLY)
+configure_file(postinst.in ${CMAKE_CURRENT_BINARY_DIR}/postrm @ONLY)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${CMAKE_CURRENT_BINARY_DIR}/postinst;${CMAKE_CURRENT_BINARY_DIR}/postrm")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+include(CPack)

@@ -1,0 +1,1 @@
+# (tests of this kind are added with their features)

@@ -1,0 +1,38 @@
+#pragma once
+
+// Helpers for the Qt Test GUI tests: scratch folders and a small synthetic dataset.
+#include <QStandardPaths>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "penumbra/synthetic/Synthetic.h"
+
+namespace penumbra::test {
+
+inline std::filesystem::path qtScratchDir(const std::string& name) {
+    const char* base = std::getenv("PENUMBRA_TEST_SCRATCH");
+    std::filesystem::path dir = std::filesystem::path(base && *base ? base : "test-scratch") / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+inline std::filesystem::path qtDataDir() {
+    const char* base = std::getenv("PENUMBRA_TEST_DATA");
+    return base && *base ? std::filesystem::path(base) : std::filesystem::path("../shared/data");
+}
+
+// A small synthetic dataset folder (deterministic), generated once per call.
+inline std::filesystem::path makeSyntheticDataset(const std::filesystem::path& folder, int inlines = 48,
+                                                  int crosslines = 40, int samples = 64, uint64_t seed = 7) {
+    SyntheticSpec spec;
+    spec.shape = {inlines, crosslines, samples};
+    spec.seed = seed;
+    SyntheticModel model(spec);
+    writeSyntheticDataset(model, folder);
+    return folder;
+}
+
+}  // namespace penumbra::test

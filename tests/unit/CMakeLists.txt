@@ -1,0 +1,43 @@
+if(NOT PENUMBRA_BUILD_TESTS)
+  return()
+endif()
+
+# cmake --install produces a tree whose penumbra runs.
+add_test(NAME install_tree_runs_version
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${PENUMBRA_TEST_SCRATCH_DIR}/install-prefix
+          -DEXPECTED_VERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/InstallTreeRuns.cmake)
+set_tests_properties(install_tree_runs_version PROPERTIES LABELS unit TIMEOUT 120)
+
+# The desktop entry and AppStream metadata are valid (validators from desktop-file-utils and appstream).
+find_program(DESKTOP_FILE_VALIDATE desktop-file-validate)
+if(DESKTOP_FILE_VALIDATE)
+  add_test(NAME packaging_desktop_file_valid COMMAND ${DESKTOP_FILE_VALIDATE} ${PROJECT_SOURCE_DIR}/packaging/penumbra.desktop)
+  set_tests_properties(packaging_desktop_file_valid PROPERTIES LABELS unit)
+endif()
+find_program(APPSTREAMCLI appstreamcli)
+if(APPSTREAMCLI)
+  add_test(NAME packaging_metainfo_valid
+    COMMAND ${APPSTREAMCLI} validate --no-net --pedantic ${PROJECT_SOURCE_DIR}/packaging/org.penumbra.Penumbra.metainfo.xml)
+  set_tests_properties(packaging_metainfo_valid PROPERTIES LABELS unit)
+endif()
+
+# The command line: --version, --help and synth, run as a user would.
+add_test(NAME cli_version COMMAND penumbra --version)
+set_tests_properties(cli_version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "^penumbra ${PROJECT_VERSION}")
+add_test(NAME cli_help_lists_commands COMMAND penumbra --help)
+set_tests_properties(cli_help_lists_commands PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "synth")
+add_test(NAME cli_synth COMMAND penumbra synth --size 40x36x64 --format float32 --seed 3 --snr 4
+                                --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth)
+set_tests_properties(cli_synth PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "3 true horizons")
+
+# penumbra_expect_exit(<test name> <exit code> <stderr regex> <command...>): the command must exit
+# with exactly that code and print one matching line on stderr.
+function(penumbra_expect_exit name code pattern)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${ARGN}" -DEXPECTED=${code} "-DSTDERR_MATCHES=${pattern}" -DONE_LINE=ON
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/ExpectExit.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
+
+penumbra_expect_exit(cli_synth_bad_size 1 "^penumbra: synth: .*at least"
+  $<TARGET_FILE:penumbra> synth --size 4 --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth-bad)

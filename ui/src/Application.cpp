@@ -1,0 +1,97 @@
+#include "penumbra/ui/Application.h"
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QIcon>
+#include <QMessageBox>
+#include <QProgressDialog>
+#include <QStandardPaths>
+#include <QTimer>
+
+#include <cstdio>
+
+#include <cstdlib>
+
+#include "penumbra/core/Error.h"
+#include "penumbra/seismic/Dataset.h"
+#include "penumbra/synthetic/Synthetic.h"
+#include "penumbra/ui/MainWindow.h"
+
+namespace penumbra::ui {
+
+void addApplicationOptions(QCommandLineParser& parser) {
+    parser.addOption({QStringLiteral("demo-size"), QStringLiteral("Edge of the demo survey cube (default 256)."),
+                      QStringLiteral("N")});
+    parser.addOption({QStringLiteral("screenshot"),
+                      QStringLiteral("Save a PNG of the whole window once it is shown, then quit."),
+                      QStringLiteral("FILE")});
+}
+
+bool displayAvailable() {
+    const char* platform = std::getenv("QT_QPA_PLATFORM");
+    if (platform && *platform) return true;
+    const char* display = std::getenv("DISPLAY");
+    const char* wayland = std::getenv("WAYLAND_DISPLAY");
+    return (display && *display) || (wayland && *wayland);
+}
+
+std::filesystem::path ensureDemoSurvey(QWidget* progressParent, int edge) {
+    if (edge <= 0) {
+        const char* env = std::getenv("PENUMBRA_DEMO_SIZE");
+        edge = env ? std::atoi(env) : 0;
+        if (edge <= 0) edge = 256;
+    }
+    const QString base = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
+    const std::filesystem::path folder =
+        std::filesystem::path(base.toStdString()) / ("demo-v1-" + std::to_string(edge));
+    try {
+        openDataset(folder);
+        return folder;  // already generated: reuse it
+    } catch (const Error&) {
+        // Missing or damaged: (re)generate below.
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(folder, ec);
+    SyntheticSpec spec;
+    spec.shape = {edge, edge, edge};
+    spec.seed = 1;
+    SyntheticModel model(spec);
+    QProgressDialog progress(QObject::tr("Generating the demo survey (%1 × %1 × %1, once)…").arg(edge), QString(), 0, 100,
+                             progressParent);
+    progress.setWindowModality(Qt::ApplicationModal);
+    progress.setMinimumDuration(300);
+    writeSyntheticDataset(model, folder, {}, [&](double f) {
+        progress.setValue(static_cast<int>(f * 100));
+        return true;
+    });
+    return folder;
+}
+
+int runApplication(QApplication& app, const QCommandLineParser& parser) {
+    app.setWindowIcon(QIcon(QStringLiteral(":/penumbra/penumbra.svg")));
+    MainWindow window;
+    try {
+        std::filesystem::path path;
+        if (!parser.positionalArguments().isEmpty())
+            path = parser.positionalArguments().first().toStdString();
+        else
+            path = ensureDemoSurvey(&window, parser.value(QStringLiteral("demo-size")).toInt());
+        window.openSession(std::make_unique<SurveySession>(openDataset(path)));
+    } catch (const Error& e) {
+        QMessageBox::critical(nullptr, QObject::tr("Penumbra"), QString::fromStdString(e.what()));
+        return 1;
+    }
+    window.show();
+    if (parser.isSet(QStringLiteral("screenshot"))) {
+        const QString file = parser.value(QStringLiteral("screenshot"));
+        QTimer::singleShot(1500, &window, [&window, file] {
+            const bool saved = window.grab().save(file);
+            if (!saved) std::fprintf(stderr, "penumbra: %s: cannot save screenshot\n", file.toLocal8Bit().constData());
+            QApplication::exit(saved ? 0 : 1);
+        });
+    }
+    return app.exec();
+}
+
+}  // namespace penumbra::ui
