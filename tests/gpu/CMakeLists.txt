@@ -1,1 +1,41 @@
-# (tests of this kind are added with their features)
+# GPU tests (label gpu) and the GPU benchmark (labels gpu;bench). They need a CUDA device, so CI
+# builds them (nvcc is present) but never runs them; tests/gpu/run-on-device.sh builds and runs
+# them on the GPU machine from renderer/ alone (cmake -S renderer), with carried GLM and EGL/GL.
+if(NOT PENUMBRA_HAVE_CUDA)
+  return()
+endif()
+
+add_executable(gpu_parity gpu_parity.cpp)
+target_link_libraries(gpu_parity PRIVATE Penumbra::renderer_cpu Penumbra::renderer_cuda)
+penumbra_target_defaults(gpu_parity)
+add_test(NAME gpu_parity COMMAND gpu_parity)
+set_tests_properties(gpu_parity PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+add_executable(gpu_bench gpu_bench.cu)
+target_link_libraries(gpu_bench PRIVATE Penumbra::renderer_cpu Penumbra::renderer_cuda CUDA::cudart_static)
+set_target_properties(gpu_bench PROPERTIES CUDA_RUNTIME_LIBRARY Static CUDA_STANDARD 17 CUDA_STANDARD_REQUIRED ON)
+penumbra_target_defaults(gpu_bench)
+add_test(NAME gpu_bench COMMAND gpu_bench)
+set_tests_properties(gpu_bench PROPERTIES LABELS "gpu;bench" SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Interop needs EGL and the GL dispatch library (from libglvnd); on the GPU machine they come
+# from the carried .deb files, which hold only the versioned runtime names.
+find_path(PENUMBRA_EGL_INCLUDE_DIR EGL/egl.h)
+find_library(PENUMBRA_EGL_LIBRARY NAMES EGL libEGL.so.1)
+find_library(PENUMBRA_OPENGL_LIBRARY NAMES OpenGL libOpenGL.so.0)
+if(TARGET Penumbra::renderer_interop AND PENUMBRA_EGL_INCLUDE_DIR AND PENUMBRA_EGL_LIBRARY AND PENUMBRA_OPENGL_LIBRARY)
+  add_executable(gpu_interop gpu_interop.cpp)
+  target_include_directories(gpu_interop PRIVATE ${PENUMBRA_EGL_INCLUDE_DIR})
+  target_link_libraries(gpu_interop PRIVATE Penumbra::renderer_interop ${PENUMBRA_EGL_LIBRARY} ${PENUMBRA_OPENGL_LIBRARY})
+  penumbra_target_defaults(gpu_interop)
+  add_test(NAME gpu_interop COMMAND gpu_interop)
+  set_tests_properties(gpu_interop PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 300)
+else()
+  message(STATUS "gpu_interop: not built (needs the interop target, EGL and libOpenGL)")
+endif()
+
+add_executable(gpu_errors gpu_errors.cpp)
+target_link_libraries(gpu_errors PRIVATE Penumbra::renderer_cuda)
+penumbra_target_defaults(gpu_errors)
+add_test(NAME gpu_errors COMMAND gpu_errors)
+set_tests_properties(gpu_errors PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 300)

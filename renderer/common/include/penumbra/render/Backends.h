@@ -1,0 +1,24 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "penumbra/render/Renderer.h"
+
+namespace penumbra::render {
+
+enum class Backend { Cpu, Cuda, Auto };
+
+// "cpu", "cuda" or "auto"; throws RenderError otherwise.
+Backend parseBackend(const std::string& name);
+
+// Whether the CUDA backend was built and a CUDA device is usable now. `detail` receives the
+// device's name or why none is usable ("built without CUDA", "no CUDA device", the driver's
+// message...). A missing device is not an error.
+bool cudaBackendAvailable(std::string* detail = nullptr);
+
+// Auto picks CUDA when a device is present, else the CPU. Asking for CUDA explicitly where there
+// is none throws RenderError with the reason. `chosen` (if given) says which and why.
+std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen = nullptr, int cpuThreads = 0);
+
+}  // namespace penumbra::render

@@ -1,0 +1,52 @@
+#pragma once
+
+// Everything one frame needs, as plain data shared by the CPU backend and the CUDA kernels.
+#include <vector>
+
+#include "penumbra/render/Scene.h"
+#include "penumbra/render/Vec.h"
+
+namespace penumbra::render {
+
+inline constexpr int kOcclusionTaps = 8;
+inline constexpr float kTerminationAlpha = 0.99f;
+
+// Trivial (no member initialisers), so that it can live in CUDA __constant__ memory.
+struct FrameConstants {
+    int width, height;
+    // World-space near- and far-plane points of pixel (px, py)'s centre are
+    // origin + px · perPixelX + py · perPixelY (both planes are affine in pixel coordinates).
+    Float3 nearOrigin, nearPerPixelX, nearPerPixelY;
+    Float3 farOrigin, farPerPixelX, farPerPixelY;
+    float worldToVoxel[12];  // row-major 3×4: voxel coordinates (voxel centres at integers)
+    Float3 boxMin, boxMax;   // the volume in voxel coordinates: [−0.5, dims − 0.5]
+    int dims[3];
+    float step;              // Δt, world units
+    float viewZ[4];          // eye-space z of a world point: dot(viewZ, (w, 1)); negative in front
+    float projRow0[4], projRow1[4], projRow3[4];  // rows 0, 1 and 3 of the projection matrix P
+    float tapX[kOcclusionTaps], tapY[kOcclusionTaps];  // eye-space disk offsets of the 8 taps
+    float halfWidth, halfHeight;  // NDC → pixel scale
+    int occlusionInterval;        // Δb
+    int directionalOcclusion;     // 0: emission-absorption (V ≡ 1)
+    int earlyTermination;
+    float ambient;
+    int tfCount;                  // entries in the (opacity-corrected) transfer table
+    float tfScale, tfOffset;      // table coordinate x = sample · tfScale + tfOffset
+    int kFirst, kLast;            // global step range any ray samples (kLast < kFirst: empty)
+    int intervals;                // ⌈(kLast − kFirst + 1) / Δb⌉
+};
+
+// Host-side preparation: frame constants, the transfer table with absorption and the step's
+// opacity correction applied to every entry, and the global step range.
+struct PreparedFrame {
+    FrameConstants constants{};
+    std::vector<Float4> table;
+};
+
+PreparedFrame prepareFrame(const Scene& scene, int width, int height);
+
+// Eye-space offsets of the occlusion taps for a disk of radius r: 8 taps at angles k·45°, on the
+// ring of radius r/√2 that halves the disk's area (each tap stands for an equal share of it).
+void occlusionTapOffsets(float radius, float* tapX, float* tapY);
+
+}  // namespace penumbra::render

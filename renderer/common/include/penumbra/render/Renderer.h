@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "penumbra/render/Image.h"
+#include "penumbra/render/Scene.h"
+
+namespace penumbra::render {
+
+struct RenderStats {
+    std::string backend;
+    uint64_t samples = 0;        // volume samples taken (trilinear fetches)
+    int intervals = 0;           // occlusion-buffer updates (barriers)
+    double milliseconds = 0.0;   // wall time of the render call
+    int width = 0, height = 0;
+};
+
+// Renders a scene into an image of the image's current size (resize it first).
+class Renderer {
+public:
+    virtual ~Renderer() = default;
+    virtual std::string name() const = 0;
+    virtual RenderStats render(const Scene& scene, Image& image) = 0;
+};
+
+// Thrown for anything that prevents a render (bad scene, device failure), with a readable message.
+class RenderError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+}  // namespace penumbra::render

@@ -1,0 +1,79 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "penumbra/render/Camera.h"
+
+namespace penumbra::render {
+
+enum class VoxelFormat { UInt8, Float32 };
+
+// A view of the voxels the renderer samples: not owned. Axis 0 varies fastest in memory.
+// voxelToWorld places voxel centres in world space (object space of the ray caster).
+struct VolumeView {
+    const void* voxels = nullptr;
+    VoxelFormat format = VoxelFormat::UInt8;
+    glm::ivec3 dims{0, 0, 0};
+    glm::mat4 voxelToWorld{1.0f};
+    // Bump when the voxels behind `voxels` change, so that a backend holding a device copy
+    // uploads them again.
+    uint64_t revision = 0;
+
+    std::size_t voxelCount() const {
+        return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) * static_cast<std::size_t>(dims.z);
+    }
+    std::size_t byteSize() const { return voxelCount() * (format == VoxelFormat::UInt8 ? 1 : 4); }
+};
+
+// Voxel → world for a volume of `dims`, centred on the origin, with `spacing` world units
+// between voxel centres along each storage axis, and the axes permuted/flipped by `axes`
+// (columns: the world direction of storage axes 0, 1, 2).
+glm::mat4 centredVoxelToWorld(glm::ivec3 dims, glm::vec3 spacing, glm::mat3 axes = glm::mat3(1.0f));
+
+// The transfer function as the renderer consumes it: `entries` RGBA values (colour not
+// premultiplied, alpha in [0, 1]) interpolated linearly. For uint8 volumes there are 256 entries,
+// one per code. For float32 volumes the value range [valueMin, valueMax] maps onto the entries at
+// float precision (no 8-bit quantisation of the data).
+struct TransferTable {
+    std::vector<std::array<float, 4>> entries;
+    float valueMin = 0.0f;  // float32 volumes only
+    float valueMax = 1.0f;
+};
+
+enum class Shading { EmissionAbsorption, DirectionalOcclusion };
+const char* toString(Shading shading);
+
+// Interactive: half resolution, twice the step and twice the occlusion interval (so the cone
+// footprint per unit depth, tan θ, is unchanged). Final: as set.
+enum class Quality { Interactive, Final };
+
+struct RenderParams {
+    Shading shading = Shading::DirectionalOcclusion;
+    float step = 1.0f;               // Δt, world units (1 = one voxel of unit spacing)
+    float referenceStep = 1.0f;      // Δt₀ of the opacity correction α' = 1 − (1 − α)^(Δt/Δt₀)
+    int occlusionInterval = 1;       // Δb, samples between occlusion-buffer updates
+    float coneAngleDegrees = 30.0f;  // θ of the cone phase function
+    float absorption = 1.0f;         // scales the transfer function's opacity
+    float ambient = 1.0f;            // L_ambient
+    bool earlyTermination = true;    // stop compositing at accumulated α ≥ 0.99
+    Quality quality = Quality::Final;
+    glm::vec3 background{0.0f, 0.0f, 0.0f};
+
+    // The parameters actually used at a quality level, and the image scale (1 or 1/2).
+    RenderParams atQuality(Quality q) const;
+    float resolutionScale() const { return quality == Quality::Interactive ? 0.5f : 1.0f; }
+};
+
+struct Scene {
+    VolumeView volume;
+    TransferTable transfer;
+    Camera camera;
+    RenderParams params;
+};
+
+}  // namespace penumbra::render

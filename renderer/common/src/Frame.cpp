@@ -1,0 +1,157 @@
+#include "penumbra/render/Frame.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "penumbra/render/Renderer.h"
+
+namespace penumbra::render {
+namespace {
+
+Float3 toFloat3(glm::vec3 v) { return {v.x, v.y, v.z}; }
+
+glm::vec3 unproject(const glm::mat4& inverseViewProjection, float x, float y, float z) {
+    const glm::vec4 p = inverseViewProjection * glm::vec4(x, y, z, 1.0f);
+    return glm::vec3(p) / p.w;
+}
+
+}  // namespace
+
+void occlusionTapOffsets(float radius, float* tapX, float* tapY) {
+    const float ring = radius * static_cast<float>(std::numbers::sqrt2 / 2.0);
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const double angle = j * std::numbers::pi / 4.0;
+        tapX[j] = ring * static_cast<float>(std::cos(angle));
+        tapY[j] = ring * static_cast<float>(std::sin(angle));
+    }
+}
+
+PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
+    const VolumeView& volume = scene.volume;
+    if (!volume.voxels || volume.dims.x <= 0 || volume.dims.y <= 0 || volume.dims.z <= 0)
+        throw RenderError("render: the scene has no volume");
+    if (width <= 0 || height <= 0) throw RenderError("render: image size must be positive");
+    const RenderParams p = scene.params.atQuality(scene.params.quality);
+    if (!(p.step > 0.0f) || !(p.referenceStep > 0.0f)) throw RenderError("render: the step Δt must be positive");
+    if (p.occlusionInterval < 1) throw RenderError("render: the occlusion interval Δb must be at least 1");
+    if (!(p.coneAngleDegrees >= 0.0f && p.coneAngleDegrees < 89.0f))
+        throw RenderError("render: the cone angle θ must be in [0°, 89°)");
+    const auto& entries = scene.transfer.entries;
+    if (entries.size() < 2) throw RenderError("render: the transfer function needs at least two entries");
+    if (volume.format == VoxelFormat::UInt8 && entries.size() != 256)
+        throw RenderError("render: uint8 volumes need a 256-entry transfer table");
+    if (volume.format == VoxelFormat::Float32 && !(scene.transfer.valueMax > scene.transfer.valueMin))
+        throw RenderError("render: the transfer function's value range is empty");
+
+    PreparedFrame out;
+    FrameConstants& f = out.constants;
+    f.width = width;
+    f.height = height;
+    const glm::mat4 view = scene.camera.view();
+    const glm::mat4 projection = scene.camera.projection(static_cast<float>(width) / static_cast<float>(height));
+    const glm::mat4 inverseVP = glm::inverse(projection * view);
+    auto ndcX = [&](float px) { return (px + 0.5f) * 2.0f / static_cast<float>(width) - 1.0f; };
+    auto ndcY = [&](float py) { return 1.0f - (py + 0.5f) * 2.0f / static_cast<float>(height); };
+    // Both planes are affine in pixel coordinates; take the deltas over the whole image.
+    const float lastX = static_cast<float>(std::max(width - 1, 1)), lastY = static_cast<float>(std::max(height - 1, 1));
+    for (int plane = 0; plane < 2; ++plane) {
+        const float z = plane == 0 ? -1.0f : 1.0f;
+        const glm::vec3 o = unproject(inverseVP, ndcX(0), ndcY(0), z);
+        const glm::vec3 ox = (unproject(inverseVP, ndcX(lastX), ndcY(0), z) - o) / lastX;
+        const glm::vec3 oy = (unproject(inverseVP, ndcX(0), ndcY(lastY), z) - o) / lastY;
+        (plane == 0 ? f.nearOrigin : f.farOrigin) = toFloat3(o);
+        (plane == 0 ? f.nearPerPixelX : f.farPerPixelX) = toFloat3(ox);
+        (plane == 0 ? f.nearPerPixelY : f.farPerPixelY) = toFloat3(oy);
+    }
+    const glm::mat4 worldToVoxel = glm::inverse(volume.voxelToWorld);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) f.worldToVoxel[r * 4 + c] = worldToVoxel[c][r];
+    f.dims[0] = volume.dims.x;
+    f.dims[1] = volume.dims.y;
+    f.dims[2] = volume.dims.z;
+    f.boxMin = {-0.5f, -0.5f, -0.5f};
+    f.boxMax = {volume.dims.x - 0.5f, volume.dims.y - 0.5f, volume.dims.z - 0.5f};
+    f.step = p.step;
+    for (int c = 0; c < 4; ++c) {
+        f.viewZ[c] = view[c][2];
+        f.projRow0[c] = projection[c][0];
+        f.projRow1[c] = projection[c][1];
+        f.projRow3[c] = projection[c][3];
+    }
+    const float radius = static_cast<float>(p.occlusionInterval) * p.step *
+                         std::tan(p.coneAngleDegrees * static_cast<float>(std::numbers::pi) / 180.0f);
+    occlusionTapOffsets(radius, f.tapX, f.tapY);
+    f.halfWidth = 0.5f * static_cast<float>(width);
+    f.halfHeight = 0.5f * static_cast<float>(height);
+    f.occlusionInterval = p.occlusionInterval;
+    f.directionalOcclusion = p.shading == Shading::DirectionalOcclusion ? 1 : 0;
+    f.earlyTermination = p.earlyTermination ? 1 : 0;
+    f.ambient = p.ambient;
+
+    // Transfer table with absorption and the opacity correction for this step applied per entry.
+    const double exponent = static_cast<double>(p.step) / p.referenceStep;
+    out.table.resize(entries.size());
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        const auto& e = entries[i];
+        const double alpha = std::clamp(static_cast<double>(e[3]) * p.absorption, 0.0, 1.0);
+        const double corrected = 1.0 - std::pow(1.0 - alpha, exponent);
+        out.table[i] = {e[0], e[1], e[2], static_cast<float>(corrected)};
+    }
+    f.tfCount = static_cast<int>(entries.size());
+    if (volume.format == VoxelFormat::UInt8) {
+        f.tfScale = 255.0f;  // samples are normalised codes in [0, 1]
+        f.tfOffset = 0.0f;
+    } else {
+        f.tfScale = static_cast<float>(f.tfCount - 1) / (scene.transfer.valueMax - scene.transfer.valueMin);
+        f.tfOffset = -scene.transfer.valueMin * f.tfScale;
+    }
+
+    // A conservative global step range, computed here once so that every backend anchors its
+    // occlusion intervals at the same step. t along a ray through box point q is
+    // |q − eye| − near / cos(angle of the ray to the view axis) (perspective), or the depth of q
+    // in front of the near plane (orthographic).
+    const glm::vec3 eye = scene.camera.eye();
+    const glm::vec3 forward = scene.camera.forward();
+    float tMin = std::numeric_limits<float>::max(), tMax = 0.0f;
+    glm::vec3 centre(0.0f);
+    glm::vec3 corners[8];
+    for (int c = 0; c < 8; ++c) {
+        const glm::vec3 v((c & 1) ? f.boxMax.x : f.boxMin.x, (c & 2) ? f.boxMax.y : f.boxMin.y,
+                          (c & 4) ? f.boxMax.z : f.boxMin.z);
+        corners[c] = glm::vec3(volume.voxelToWorld * glm::vec4(v, 1.0f));
+        centre += corners[c] / 8.0f;
+    }
+    if (scene.camera.orthographic) {
+        for (const auto& q : corners) {
+            const float depth = glm::dot(q - eye, forward) - scene.camera.nearPlane;
+            tMin = std::min(tMin, depth);
+            tMax = std::max(tMax, depth);
+        }
+    } else {
+        float radius2 = 0.0f;
+        for (const auto& q : corners) {
+            radius2 = std::max(radius2, glm::length(q - centre));
+            tMax = std::max(tMax, glm::length(q - eye) - scene.camera.nearPlane);
+        }
+        // The most oblique ray is through a corner pixel.
+        float minCos = 1.0f;
+        for (int c = 0; c < 4; ++c) {
+            const glm::vec3 n = unproject(inverseVP, (c & 1) ? 1.0f : -1.0f, (c & 2) ? 1.0f : -1.0f, -1.0f);
+            minCos = std::min(minCos, glm::dot(glm::normalize(n - eye), forward));
+        }
+        const float closest = std::max(0.0f, glm::length(centre - eye) - radius2);
+        tMin = closest - scene.camera.nearPlane / std::max(minCos, 1e-3f);
+    }
+    tMin = std::max(tMin, 0.0f);
+    tMax = std::max(tMax, 0.0f) + p.step;
+    f.kFirst = static_cast<int>(std::floor(tMin / p.step));
+    f.kLast = static_cast<int>(std::ceil(tMax / p.step));
+    const int64_t stepCount = int64_t(f.kLast) - f.kFirst + 1;
+    if (stepCount > 1 << 24) throw RenderError("render: more than 16 million steps per ray; increase the step Δt");
+    f.intervals = static_cast<int>((stepCount + p.occlusionInterval - 1) / p.occlusionInterval);
+    return out;
+}
+
+}  // namespace penumbra::render

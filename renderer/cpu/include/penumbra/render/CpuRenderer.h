@@ -1,0 +1,36 @@
+#pragma once
+
+#include <vector>
+
+#include "penumbra/render/Renderer.h"
+
+namespace penumbra::render {
+
+// The CPU backend: the definition of the algorithm, the fallback without CUDA and the oracle the
+// CUDA backend is tested against. All rays advance in lockstep, one occlusion interval at a time,
+// on a pool of threads; a barrier separates the intervals, so each update reads a complete
+// previous buffer. Results do not depend on the number of threads.
+class CpuRenderer final : public Renderer {
+public:
+    // How trilinear weights are computed. Exact: float. The emulations quantise each weight to
+    // 8 fractional bits as CUDA's texture units do (CUDA C++ Programming Guide, "Linear
+    // Filtering"), rounding down or to nearest; they exist to explain the CPU–GPU difference.
+    enum class Weights { Exact, Fixed8Truncate, Fixed8Round };
+
+    explicit CpuRenderer(int threads = 0, Weights weights = Weights::Exact);  // 0: all hardware threads
+
+    std::string name() const override { return "cpu"; }
+    RenderStats render(const Scene& scene, Image& image) override;
+
+    // The occlusion buffer after the last interval of the last DO render (row-major, W×H).
+    const std::vector<float>& lastOcclusionBuffer() const { return *current_; }
+    int threads() const { return threads_; }
+
+private:
+    int threads_;
+    Weights weights_;
+    std::vector<float> bufferA_, bufferB_;
+    std::vector<float>* current_ = &bufferA_;
+};
+
+}  // namespace penumbra::render

@@ -1,0 +1,120 @@
+// Properties that hold for any scene.
+#include <gtest/gtest.h>
+
+#include "SceneBuilders.h"
+#include "penumbra/render/CpuRenderer.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::test;
+
+namespace {
+
+struct Fixture {
+    glm::ivec3 dims{48, 40, 36};
+    std::vector<uint8_t> voxels = layeredVolume(dims, 11);
+    Scene scene;
+    Fixture() {
+        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims, centredVoxelToWorld(dims, glm::vec3(1.0f))};
+        scene.transfer = seismicLikeTable();
+        scene.camera.frame(glm::vec3(0.0f), 0.5f * glm::length(glm::vec3(dims)));
+    }
+    void view(float azimuth, float elevation, bool ortho) {
+        scene.camera.azimuthDegrees = azimuth;
+        scene.camera.elevationDegrees = elevation;
+        scene.camera.orthographic = ortho;
+        scene.camera.fitClipPlanes(glm::vec3(0.0f), 0.5f * glm::length(glm::vec3(dims)));
+    }
+};
+
+}  // namespace
+
+TEST(Properties, DirectionalOcclusionNeverBrightensEmissionAbsorption) {
+    Fixture fx;
+    CpuRenderer renderer(2);
+    int cases = 0;
+    for (auto [az, el, ortho] : {std::tuple{30.f, 20.f, false}, {200.f, -35.f, false}, {90.f, 60.f, true}}) {
+        for (int interval : {1, 2, 4}) {
+            fx.view(az, el, ortho);
+            Image ea, dOcc;
+            ea.resize(40, 32);
+            dOcc.resize(40, 32);
+            fx.scene.params.occlusionInterval = interval;
+            fx.scene.params.shading = Shading::EmissionAbsorption;
+            renderer.render(fx.scene, ea);
+            fx.scene.params.shading = Shading::DirectionalOcclusion;
+            renderer.render(fx.scene, dOcc);
+            double darker = 0.0;
+            for (std::size_t i = 0; i < ea.pixels.size(); ++i) {
+                // Colour shrinks (V ≤ 1), accumulated opacity is the same model in both.
+                ASSERT_LE(dOcc.pixels[i].r, ea.pixels[i].r + 1e-6f);
+                ASSERT_LE(dOcc.pixels[i].g, ea.pixels[i].g + 1e-6f);
+                ASSERT_LE(dOcc.pixels[i].b, ea.pixels[i].b + 1e-6f);
+                ASSERT_NEAR(dOcc.pixels[i].a, ea.pixels[i].a, 1e-6f);
+                darker += ea.pixels[i].g - dOcc.pixels[i].g;
+            }
+            EXPECT_GT(darker, 1.0) << "DO must visibly darken (az " << az << ", Δb " << interval << ")";
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 9);
+}
+
+TEST(Properties, DeterministicAcrossThreadCounts) {
+    Fixture fx;
+    fx.view(40.0f, 25.0f, false);
+    for (Shading shading : {Shading::DirectionalOcclusion, Shading::EmissionAbsorption}) {
+        fx.scene.params.shading = shading;
+        Image reference;
+        reference.resize(37, 29);
+        CpuRenderer(1).render(fx.scene, reference);
+        for (int threads : {2, 3, 7}) {
+            Image image;
+            image.resize(37, 29);
+            CpuRenderer(threads).render(fx.scene, image);
+            ASSERT_EQ(image.pixels, reference.pixels) << threads << " threads, " << toString(shading);
+        }
+    }
+}
+
+TEST(Properties, EarlyTerminationKeepsTheOcclusionBufferExact) {
+    Fixture fx;
+    fx.view(10.0f, 15.0f, false);
+    // Opaque enough that many rays terminate.
+    for (auto& e : fx.scene.transfer.entries) e[3] = std::min(1.0f, e[3] * 6.0f);
+    fx.scene.params.shading = Shading::DirectionalOcclusion;
+    CpuRenderer renderer(2);
+    Image terminated, full;
+    terminated.resize(40, 32);
+    full.resize(40, 32);
+    fx.scene.params.earlyTermination = true;
+    const RenderStats stats = renderer.render(fx.scene, terminated);
+    const std::vector<float> bufferTerminated = renderer.lastOcclusionBuffer();
+    fx.scene.params.earlyTermination = false;
+    renderer.render(fx.scene, full);
+    EXPECT_EQ(renderer.lastOcclusionBuffer(), bufferTerminated);  // bit for bit
+    int stopped = 0;
+    for (std::size_t i = 0; i < full.pixels.size(); ++i) {
+        // What a terminated ray leaves out is at most the 1 % of light it still let through.
+        ASSERT_NEAR(terminated.pixels[i].g, full.pixels[i].g, 0.0101f);
+        stopped += terminated.pixels[i].a >= 0.99f;
+    }
+    EXPECT_GT(stopped, 100);
+    EXPECT_GT(stats.samples, 0u);
+}
+
+TEST(Properties, ConeAngleAndIntervalChangeTheImage) {
+    Fixture fx;
+    fx.view(30.0f, 20.0f, false);
+    CpuRenderer renderer(2);
+    auto render = [&](float theta, int interval) {
+        fx.scene.params.coneAngleDegrees = theta;
+        fx.scene.params.occlusionInterval = interval;
+        Image image;
+        image.resize(40, 32);
+        renderer.render(fx.scene, image);
+        return image.pixels;
+    };
+    const auto base = render(30.0f, 1);
+    EXPECT_NE(base, render(50.0f, 1));
+    EXPECT_NE(base, render(30.0f, 4));
+}

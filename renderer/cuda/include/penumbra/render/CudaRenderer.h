@@ -1,0 +1,74 @@
+#pragma once
+
+// The CUDA backend. Its header exposes no CUDA type, so that the app and the UI include it
+// without the CUDA toolkit's headers.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "penumbra/render/Renderer.h"
+
+namespace penumbra::render {
+
+// Whether a CUDA device can be used; `detail` gets its name and memory, or the reason not.
+// Never throws: a machine without a driver or a device simply answers false.
+bool cudaDeviceUsable(std::string* detail = nullptr);
+
+// The volume does not fit in device memory. suggestedDownsample is the smallest integer factor
+// per axis whose downsampled copy would fit.
+class VolumeTooLargeError : public RenderError {
+public:
+    VolumeTooLargeError(const std::string& message, int suggestedDownsample)
+        : RenderError(message), suggestedDownsample(suggestedDownsample) {}
+    int suggestedDownsample;
+};
+
+class CudaRenderer final : public Renderer {
+public:
+    // How the barrier between occlusion intervals is realised.
+    enum class Scheme {
+        Graph,  // one launch per interval, captured in a CUDA graph (default)
+        Plain,  // one launch per interval, launched one by one
+        Naive,  // one launch per sample step, ray setup recomputed each time, no graph: the peer
+    };
+
+    explicit CudaRenderer(Scheme scheme = Scheme::Graph, int device = 0);
+    ~CudaRenderer() override;
+    CudaRenderer(const CudaRenderer&) = delete;
+    CudaRenderer& operator=(const CudaRenderer&) = delete;
+
+    std::string name() const override { return "cuda"; }
+    std::string deviceName() const;
+    void setScheme(Scheme scheme) { scheme_ = scheme; }
+    Scheme scheme() const { return scheme_; }
+
+    // Renders and copies the float image back to the host.
+    RenderStats render(const Scene& scene, Image& image) override;
+    // Renders into device memory holding width × height RGBA8 pixels (row pitch in bytes), e.g. a
+    // GL pixel buffer mapped through interop; nothing crosses to the host.
+    RenderStats renderToDevice(const Scene& scene, void* deviceRgba8, int width, int height, std::size_t pitch);
+    // Renders and copies the RGBA8 image (over params.background) to the host.
+    RenderStats renderRgba8(const Scene& scene, int width, int height, std::vector<uint8_t>& rgba);
+
+    // Caps the device memory the volume may take (0: the device's free memory). For tests of the
+    // "does not fit" path without a huge volume.
+    void setDeviceMemoryLimit(std::size_t bytes) { memoryLimit_ = bytes; }
+
+    // GPU time of the last frame's kernels (CUDA events), milliseconds.
+    double lastGpuMilliseconds() const { return lastGpuMs_; }
+    // The occlusion buffer after the last interval of the last DO render (host copy, for tests).
+    std::vector<float> lastOcclusionBuffer() const;
+
+private:
+    struct Impl;
+    RenderStats renderInternal(const Scene& scene, int width, int height, void* rgba8, std::size_t pitch, Image* image);
+
+    std::unique_ptr<Impl> impl_;
+    Scheme scheme_;
+    double lastGpuMs_ = 0.0;
+    std::size_t memoryLimit_ = 0;
+};
+
+std::unique_ptr<Renderer> createCudaRenderer();
+
+}  // namespace penumbra::render

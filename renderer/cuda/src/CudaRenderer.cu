@@ -1,0 +1,532 @@
+// The CUDA backend of the directional-occlusion ray caster. The per-ray arithmetic is the shared
+// code of RayMath.h (the CPU backend runs the same functions); what differs is where the data
+// lives: the volume in a 3D texture with hardware trilinear filtering, the transfer table in a 1D
+// texture, the ray state and the ping-pong occlusion buffers in device memory.
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <string>
+
+#include "penumbra/render/CudaRenderer.h"
+#include "penumbra/render/RayMath.h"
+
+namespace penumbra::render {
+namespace {
+
+void check(cudaError_t status, const char* what) {
+    if (status != cudaSuccess)
+        throw RenderError(std::string("CUDA error ") + cudaGetErrorName(status) + " (" + cudaGetErrorString(status) +
+                          ") in " + what);
+}
+
+#define PENUMBRA_CUDA(call) check((call), #call)
+
+constexpr int kBlockX = 16, kBlockY = 8;
+// Graphs are captured for a number of intervals rounded up to this, so that small changes of the
+// camera distance reuse the graph; the extra nodes return at once.
+constexpr int kIntervalPadding = 32;
+
+struct DeviceFrame {
+    FrameConstants f;
+    cudaTextureObject_t volume;
+    cudaTextureObject_t table;
+};
+
+// One frame's constants, read by every thread (constant-cache broadcast). Frames of different
+// renderer instances are serialised by a mutex (see renderInternal).
+__constant__ DeviceFrame c_frame;
+std::mutex g_frameMutex;
+
+struct TextureTable {
+    cudaTextureObject_t texture;
+    __device__ Float4 operator[](int i) const {
+        const float4 v = tex1Dfetch<float4>(texture, i);
+        return {v.x, v.y, v.z, v.w};
+    }
+};
+
+// Hardware trilinear filtering; voxel centres are at integer voxel coordinates, texel centres at
+// +0.5 in unnormalised texture coordinates. Weights are 8-bit fixed point (CUDA Programming
+// Guide, "Linear Filtering"), the source of the difference from the CPU oracle.
+__device__ __forceinline__ float sampleVolume(Float3 u) {
+    return tex3D<float>(c_frame.volume, u.x + 0.5f, u.y + 0.5f, u.z + 0.5f);
+}
+
+__device__ __forceinline__ Float4 classifySample(float value) {
+    const FrameConstants& f = c_frame.f;
+    return classify(TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset);
+}
+
+struct RayBuffers {
+    float4* setupA;  // origin (voxel) xyz, eye z at step 0
+    float4* setupB;  // step (voxel) xyz, eye z per step
+    int2* range;     // kBegin, kEnd
+    float4* accum;   // premultiplied colour, alpha
+    float* transmittance;  // naive scheme: Π(1 − α) so far in the current interval
+};
+
+__device__ __forceinline__ RaySetup loadRay(const RayBuffers& rays, int i) {
+    const float4 a = rays.setupA[i], b = rays.setupB[i];
+    const int2 r = rays.range[i];
+    RaySetup s;
+    s.originVoxel = {a.x, a.y, a.z};
+    s.zEye0 = a.w;
+    s.stepVoxel = {b.x, b.y, b.z};
+    s.zEyeStep = b.w;
+    s.kBegin = r.x;
+    s.kEnd = r.y;
+    return s;
+}
+
+__device__ __forceinline__ RayAccumulator loadAccumulator(const float4* accum, int i) {
+    const float4 v = accum[i];
+    RayAccumulator acc;
+    acc.r = v.x;
+    acc.g = v.y;
+    acc.b = v.z;
+    acc.a = v.w;
+    // The CPU keeps a flag; it is set exactly when this holds after a composite.
+    acc.terminated = c_frame.f.earlyTermination && v.w >= kTerminationAlpha;
+    return acc;
+}
+
+__device__ __forceinline__ unsigned long long warpSum(unsigned long long v) {
+    for (int offset = 16; offset > 0; offset >>= 1) v += __shfl_down_sync(0xffffffffu, v, offset);
+    return v;
+}
+
+__device__ __forceinline__ void countSamples(unsigned long long* counter, unsigned long long samples) {
+    samples = warpSum(samples);
+    if ((threadIdx.x + threadIdx.y * blockDim.x) % 32 == 0 && samples) atomicAdd(counter, samples);
+}
+
+// Ray setup for every pixel; resets accumulation and the first occlusion buffer (V ≡ 1).
+__global__ void setupKernel(RayBuffers rays, float* firstBuffer, unsigned long long* samples) {
+    const FrameConstants& f = c_frame.f;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    unsigned long long count = 0;
+    if (x < f.width && y < f.height) {
+        const int i = y * f.width + x;
+        const RaySetup r = setupRay(f, x, y);
+        rays.setupA[i] = make_float4(r.originVoxel.x, r.originVoxel.y, r.originVoxel.z, r.zEye0);
+        rays.setupB[i] = make_float4(r.stepVoxel.x, r.stepVoxel.y, r.stepVoxel.z, r.zEyeStep);
+        rays.range[i] = make_int2(r.kBegin, r.kEnd);
+        rays.accum[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
+        firstBuffer[i] = 1.0f;
+        const int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
+        if (first <= last) count = static_cast<unsigned long long>(last - first + 1);
+    }
+    countSamples(samples, count);
+}
+
+// One occlusion interval m for every pixel: march the interval's samples with V = current[pixel],
+// then next[pixel] = mean of the 8 taps of current · Π(1 − α). The kernel boundary is the barrier.
+__global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current, float* __restrict__ next) {
+    const FrameConstants& f = c_frame.f;
+    if (m >= f.intervals) return;  // padding node of a reused graph
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    const int i = y * f.width + x;
+    const RaySetup ray = loadRay(rays, i);
+    const int kA = f.kFirst + m * f.occlusionInterval;
+    const int kLastOfInterval = intervalLastStep(f, m);
+    const int first = max(kA, ray.kBegin), last = min(min(kLastOfInterval, f.kLast), ray.kEnd);
+    float transmittance = 1.0f;
+    if (first <= last) {
+        RayAccumulator acc = loadAccumulator(rays.accum, i);
+        const float visibility = current[i];
+        for (int k = first; k <= last; ++k) {
+            const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
+            composite(acc, s, f.ambient, visibility, f.earlyTermination);
+            transmittance *= 1.0f - s.w;
+        }
+        rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
+    }
+    const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
+    next[i] = occlusionUpdate(f, current, x, y, zEye, transmittance);
+}
+
+// Emission-absorption: no barrier is needed, each ray marches to its end (or termination).
+__global__ void emissionAbsorptionKernel(float4* accum, unsigned long long* samples) {
+    const FrameConstants& f = c_frame.f;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    unsigned long long count = 0;
+    if (x < f.width && y < f.height) {
+        const RaySetup ray = setupRay(f, x, y);
+        RayAccumulator acc;
+        for (int k = ray.kBegin; k <= ray.kEnd && !acc.terminated; ++k) {
+            const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
+            composite(acc, s, f.ambient, 1.0f, f.earlyTermination);
+            ++count;
+        }
+        accum[y * f.width + x] = make_float4(acc.r, acc.g, acc.b, acc.a);
+    }
+    countSamples(samples, count);
+}
+
+// The naive scheme (benchmark peer): one launch per sample step, the ray set up again from the
+// pixel in every launch, the interval's transmittance kept in memory, no graph.
+__global__ void naiveStepKernel(int m, int k, RayBuffers rays, const float* __restrict__ current,
+                                float* __restrict__ next, bool lastOfInterval) {
+    const FrameConstants& f = c_frame.f;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    const int i = y * f.width + x;
+    const RaySetup ray = setupRay(f, x, y);
+    const int kA = f.kFirst + m * f.occlusionInterval;
+    float transmittance = k == kA ? 1.0f : rays.transmittance[i];
+    if (k >= ray.kBegin && k <= ray.kEnd) {
+        RayAccumulator acc = loadAccumulator(rays.accum, i);
+        const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
+        composite(acc, s, f.ambient, current[i], f.earlyTermination);
+        rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
+        transmittance *= 1.0f - s.w;
+    }
+    if (lastOfInterval) {
+        const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(intervalLastStep(f, m));
+        next[i] = occlusionUpdate(f, current, x, y, zEye, transmittance);
+    } else {
+        rays.transmittance[i] = transmittance;
+    }
+}
+
+__device__ __forceinline__ unsigned char toByteDevice(float v) {
+    return static_cast<unsigned char>(clampf(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+}
+
+// Final image: the float accumulation and/or 8-bit RGBA composited over the background.
+__global__ void resolveKernel(const float4* accum, float4* image, uchar4* rgba, size_t pitch, float3 background) {
+    const FrameConstants& f = c_frame.f;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    const float4 p = accum[y * f.width + x];
+    if (image) image[y * f.width + x] = p;
+    if (rgba) {
+        const float rest = 1.0f - p.w;
+        uchar4* row = reinterpret_cast<uchar4*>(reinterpret_cast<char*>(rgba) + y * pitch);
+        row[x] = make_uchar4(toByteDevice(p.x + rest * background.x), toByteDevice(p.y + rest * background.y),
+                             toByteDevice(p.z + rest * background.z), 255);
+    }
+}
+
+template <typename T>
+struct DeviceArray {
+    T* data = nullptr;
+    std::size_t count = 0;
+    ~DeviceArray() { release(); }
+    void release() {
+        if (data) cudaFree(data);
+        data = nullptr;
+        count = 0;
+    }
+    void ensure(std::size_t n, const char* what) {
+        if (count >= n) return;
+        release();
+        check(cudaMalloc(&data, n * sizeof(T)), what);
+        count = n;
+    }
+};
+
+}  // namespace
+
+bool cudaDeviceUsable(std::string* detail) {
+    int count = 0;
+    const cudaError_t status = cudaGetDeviceCount(&count);
+    if (status != cudaSuccess || count == 0) {
+        if (detail) *detail = status == cudaSuccess ? "no CUDA device" : std::string("no CUDA device (") + cudaGetErrorString(status) + ")";
+        cudaGetLastError();  // clear the sticky-free error
+        return false;
+    }
+    cudaDeviceProp props{};
+    if (cudaGetDeviceProperties(&props, 0) != cudaSuccess) {
+        if (detail) *detail = "CUDA device 0 cannot be queried";
+        return false;
+    }
+    if (detail)
+        *detail = std::string(props.name) + ", " + std::to_string(props.totalGlobalMem >> 20) + " MiB, compute capability " +
+                  std::to_string(props.major) + "." + std::to_string(props.minor);
+    return true;
+}
+
+struct CudaRenderer::Impl {
+    int device = 0;
+    std::string deviceName;
+    cudaStream_t stream = nullptr;
+    cudaEvent_t start = nullptr, stop = nullptr;
+
+    // Volume texture, cached by identity of the voxels.
+    cudaArray_t volumeArray = nullptr;
+    cudaTextureObject_t volumeTexture = 0;
+    const void* volumeVoxels = nullptr;
+    glm::ivec3 volumeDims{0};
+    VoxelFormat volumeFormat = VoxelFormat::UInt8;
+    uint64_t volumeRevision = ~0ull;
+
+    DeviceArray<float4> table;
+    cudaTextureObject_t tableTexture = 0;
+    int tableCapacity = 0;
+
+    DeviceArray<float4> setupA, setupB, accum, image;
+    DeviceArray<int2> range;
+    DeviceArray<float> transmittance, bufferA, bufferB;
+    DeviceArray<uchar4> rgba;
+    DeviceArray<unsigned long long> sampleCounter;
+    int lastIntervals = 0;
+    int lastWidth = 0, lastHeight = 0;
+
+    cudaGraphExec_t graph = nullptr;
+    int graphWidth = 0, graphHeight = 0, graphIntervals = 0;
+
+    ~Impl() {
+        if (graph) cudaGraphExecDestroy(graph);
+        if (tableTexture) cudaDestroyTextureObject(tableTexture);
+        releaseVolume();
+        if (start) cudaEventDestroy(start);
+        if (stop) cudaEventDestroy(stop);
+        if (stream) cudaStreamDestroy(stream);
+    }
+
+    void releaseVolume() {
+        if (volumeTexture) cudaDestroyTextureObject(volumeTexture);
+        if (volumeArray) cudaFreeArray(volumeArray);
+        volumeTexture = 0;
+        volumeArray = nullptr;
+        volumeVoxels = nullptr;
+    }
+
+    void ensureVolume(const VolumeView& v, std::size_t memoryLimit) {
+        if (volumeArray && v.voxels == volumeVoxels && v.dims == volumeDims && v.format == volumeFormat &&
+            v.revision == volumeRevision)
+            return;
+        releaseVolume();
+        const std::size_t bytes = v.byteSize();
+        std::size_t freeBytes = 0, totalBytes = 0;
+        PENUMBRA_CUDA(cudaMemGetInfo(&freeBytes, &totalBytes));
+        if (memoryLimit > 0) freeBytes = std::min(freeBytes, memoryLimit);
+        // Leave room for the image-sized buffers and the driver.
+        const double usable = static_cast<double>(freeBytes) * 0.85;
+        auto tooLarge = [&](const std::string& why) {
+            const int factor = std::max(2, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(bytes) / usable))));
+            return VolumeTooLargeError("the volume (" + std::to_string(bytes >> 20) + " MiB) does not fit in the " +
+                                           std::to_string(freeBytes >> 20) + " MiB free on " + deviceName + " (" + why +
+                                           "); render a copy downsampled " + std::to_string(factor) + "× per axis instead",
+                                       factor);
+        };
+        if (static_cast<double>(bytes) > usable) throw tooLarge("not enough free memory");
+        const cudaChannelFormatDesc desc =
+            v.format == VoxelFormat::UInt8 ? cudaCreateChannelDesc<unsigned char>() : cudaCreateChannelDesc<float>();
+        const cudaExtent extent = make_cudaExtent(v.dims.x, v.dims.y, v.dims.z);
+        const cudaError_t status = cudaMalloc3DArray(&volumeArray, &desc, extent);
+        if (status == cudaErrorMemoryAllocation) {
+            cudaGetLastError();
+            volumeArray = nullptr;
+            throw tooLarge("allocation failed");
+        }
+        check(status, "cudaMalloc3DArray (volume)");
+        const std::size_t elementBytes = v.format == VoxelFormat::UInt8 ? 1 : 4;
+        cudaMemcpy3DParms copy{};
+        copy.srcPtr = make_cudaPitchedPtr(const_cast<void*>(v.voxels), v.dims.x * elementBytes, v.dims.x, v.dims.y);
+        copy.dstArray = volumeArray;
+        copy.extent = extent;
+        copy.kind = cudaMemcpyHostToDevice;
+        PENUMBRA_CUDA(cudaMemcpy3D(&copy));
+        cudaResourceDesc resource{};
+        resource.resType = cudaResourceTypeArray;
+        resource.res.array.array = volumeArray;
+        cudaTextureDesc texture{};
+        texture.addressMode[0] = texture.addressMode[1] = texture.addressMode[2] = cudaAddressModeClamp;
+        texture.filterMode = cudaFilterModeLinear;
+        texture.readMode = v.format == VoxelFormat::UInt8 ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
+        texture.normalizedCoords = 0;
+        PENUMBRA_CUDA(cudaCreateTextureObject(&volumeTexture, &resource, &texture, nullptr));
+        volumeVoxels = v.voxels;
+        volumeDims = v.dims;
+        volumeFormat = v.format;
+        volumeRevision = v.revision;
+    }
+
+    void uploadTable(const std::vector<Float4>& entries) {
+        const int count = static_cast<int>(entries.size());
+        if (count > tableCapacity) {
+            if (tableTexture) cudaDestroyTextureObject(tableTexture);
+            tableTexture = 0;
+            table.release();
+            table.ensure(static_cast<std::size_t>(count), "cudaMalloc (transfer table)");
+            cudaResourceDesc resource{};
+            resource.resType = cudaResourceTypeLinear;
+            resource.res.linear.devPtr = table.data;
+            resource.res.linear.desc = cudaCreateChannelDesc<float4>();
+            resource.res.linear.sizeInBytes = static_cast<std::size_t>(count) * sizeof(float4);
+            cudaTextureDesc texture{};
+            texture.readMode = cudaReadModeElementType;
+            texture.filterMode = cudaFilterModePoint;
+            PENUMBRA_CUDA(cudaCreateTextureObject(&tableTexture, &resource, &texture, nullptr));
+            tableCapacity = count;
+        }
+        PENUMBRA_CUDA(cudaMemcpyAsync(table.data, entries.data(), entries.size() * sizeof(float4), cudaMemcpyHostToDevice, stream));
+    }
+
+    void ensureImage(int width, int height) {
+        const std::size_t n = static_cast<std::size_t>(width) * height;
+        setupA.ensure(n, "cudaMalloc (ray state)");
+        setupB.ensure(n, "cudaMalloc (ray state)");
+        range.ensure(n, "cudaMalloc (ray state)");
+        accum.ensure(n, "cudaMalloc (ray state)");
+        transmittance.ensure(n, "cudaMalloc (ray state)");
+        bufferA.ensure(n, "cudaMalloc (occlusion buffer)");
+        bufferB.ensure(n, "cudaMalloc (occlusion buffer)");
+        sampleCounter.ensure(1, "cudaMalloc (counter)");
+    }
+
+    RayBuffers rayBuffers() const { return {setupA.data, setupB.data, range.data, accum.data, transmittance.data}; }
+
+    void launchIntervals(int first, int count, dim3 grid, dim3 block) {
+        const RayBuffers rays = rayBuffers();
+        for (int m = first; m < first + count; ++m) {
+            const float* current = (m % 2 == 0) ? bufferA.data : bufferB.data;
+            float* next = (m % 2 == 0) ? bufferB.data : bufferA.data;
+            intervalKernel<<<grid, block, 0, stream>>>(m, rays, current, next);
+        }
+    }
+
+    void runGraph(int width, int height, int intervals, dim3 grid, dim3 block) {
+        const int padded = (intervals + kIntervalPadding - 1) / kIntervalPadding * kIntervalPadding;
+        if (!graph || graphWidth != width || graphHeight != height || graphIntervals != padded) {
+            if (graph) cudaGraphExecDestroy(graph);
+            graph = nullptr;
+            cudaGraph_t captured = nullptr;
+            PENUMBRA_CUDA(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal));
+            launchIntervals(0, padded, grid, block);
+            PENUMBRA_CUDA(cudaStreamEndCapture(stream, &captured));
+            const cudaError_t status = cudaGraphInstantiate(&graph, captured, 0);
+            cudaGraphDestroy(captured);
+            check(status, "cudaGraphInstantiate");
+            graphWidth = width;
+            graphHeight = height;
+            graphIntervals = padded;
+        }
+        PENUMBRA_CUDA(cudaGraphLaunch(graph, stream));
+    }
+};
+
+CudaRenderer::CudaRenderer(Scheme scheme, int device) : impl_(std::make_unique<Impl>()), scheme_(scheme) {
+    std::string detail;
+    if (!cudaDeviceUsable(&detail)) throw RenderError("the CUDA backend is not available: " + detail);
+    impl_->device = device;
+    PENUMBRA_CUDA(cudaSetDevice(device));
+    cudaDeviceProp props{};
+    PENUMBRA_CUDA(cudaGetDeviceProperties(&props, device));
+    impl_->deviceName = props.name;
+    PENUMBRA_CUDA(cudaStreamCreateWithFlags(&impl_->stream, cudaStreamNonBlocking));
+    PENUMBRA_CUDA(cudaEventCreate(&impl_->start));
+    PENUMBRA_CUDA(cudaEventCreate(&impl_->stop));
+}
+
+CudaRenderer::~CudaRenderer() = default;
+
+std::string CudaRenderer::deviceName() const { return impl_->deviceName; }
+
+RenderStats CudaRenderer::render(const Scene& scene, Image& image) {
+    if (image.width <= 0 || image.height <= 0) throw RenderError("render: resize the image before rendering");
+    return renderInternal(scene, image.width, image.height, nullptr, 0, &image);
+}
+
+RenderStats CudaRenderer::renderToDevice(const Scene& scene, void* deviceRgba8, int width, int height, std::size_t pitch) {
+    if (!deviceRgba8) throw RenderError("render: no device image to render into");
+    return renderInternal(scene, width, height, deviceRgba8, pitch, nullptr);
+}
+
+RenderStats CudaRenderer::renderRgba8(const Scene& scene, int width, int height, std::vector<uint8_t>& out) {
+    impl_->rgba.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (RGBA image)");
+    RenderStats stats = renderInternal(scene, width, height, impl_->rgba.data, static_cast<std::size_t>(width) * 4, nullptr);
+    out.resize(static_cast<std::size_t>(width) * height * 4);
+    PENUMBRA_CUDA(cudaMemcpy(out.data(), impl_->rgba.data, out.size(), cudaMemcpyDeviceToHost));
+    return stats;
+}
+
+std::vector<float> CudaRenderer::lastOcclusionBuffer() const {
+    std::vector<float> out(static_cast<std::size_t>(impl_->lastWidth) * impl_->lastHeight);
+    const int intervals = impl_->lastIntervals;
+    // Interval m writes buffer B when m is even, so the last (m = intervals − 1) decides.
+    const float* source = intervals == 0 ? impl_->bufferA.data : ((intervals - 1) % 2 == 0 ? impl_->bufferB.data : impl_->bufferA.data);
+    if (source) check(cudaMemcpy(out.data(), source, out.size() * sizeof(float), cudaMemcpyDeviceToHost), "copying the occlusion buffer");
+    return out;
+}
+
+RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int height, void* rgba8, std::size_t pitch,
+                                         Image* image) {
+    const auto wallStart = std::chrono::steady_clock::now();
+    std::lock_guard lock(g_frameMutex);
+    Impl& d = *impl_;
+    PENUMBRA_CUDA(cudaSetDevice(d.device));
+    const PreparedFrame prepared = prepareFrame(scene, width, height);
+    d.ensureVolume(scene.volume, memoryLimit_);
+    d.ensureImage(width, height);
+    if (image) d.image.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (float image)");
+    d.uploadTable(prepared.table);
+    DeviceFrame frame{prepared.constants, d.volumeTexture, d.tableTexture};
+    const FrameConstants& f = prepared.constants;
+    const dim3 block(kBlockX, kBlockY);
+    const dim3 grid((width + kBlockX - 1) / kBlockX, (height + kBlockY - 1) / kBlockY);
+
+    PENUMBRA_CUDA(cudaEventRecord(d.start, d.stream));
+    PENUMBRA_CUDA(cudaMemcpyToSymbolAsync(c_frame, &frame, sizeof frame, 0, cudaMemcpyHostToDevice, d.stream));
+    PENUMBRA_CUDA(cudaMemsetAsync(d.sampleCounter.data, 0, sizeof(unsigned long long), d.stream));
+    RenderStats stats;
+    stats.backend = name();
+    stats.width = width;
+    stats.height = height;
+    const RayBuffers rays = d.rayBuffers();
+    if (!f.directionalOcclusion) {
+        emissionAbsorptionKernel<<<grid, block, 0, d.stream>>>(d.accum.data, d.sampleCounter.data);
+        PENUMBRA_CUDA(cudaGetLastError());
+        d.lastIntervals = 0;
+    } else {
+        setupKernel<<<grid, block, 0, d.stream>>>(rays, d.bufferA.data, d.sampleCounter.data);
+        PENUMBRA_CUDA(cudaGetLastError());
+        switch (scheme_) {
+            case Scheme::Graph: d.runGraph(width, height, f.intervals, grid, block); break;
+            case Scheme::Plain: d.launchIntervals(0, f.intervals, grid, block); break;
+            case Scheme::Naive:
+                for (int m = 0; m < f.intervals; ++m) {
+                    const float* current = (m % 2 == 0) ? d.bufferA.data : d.bufferB.data;
+                    float* next = (m % 2 == 0) ? d.bufferB.data : d.bufferA.data;
+                    const int kA = f.kFirst + m * f.occlusionInterval;
+                    const int kB = intervalLastStep(f, m);
+                    for (int k = kA; k <= kB; ++k)
+                        naiveStepKernel<<<grid, block, 0, d.stream>>>(m, k, rays, current, next, k == kB);
+                }
+                break;
+        }
+        PENUMBRA_CUDA(cudaGetLastError());
+        d.lastIntervals = f.intervals;
+        d.lastWidth = width;
+        d.lastHeight = height;
+        stats.intervals = f.intervals;
+    }
+    const glm::vec3 bg = scene.params.background;
+    resolveKernel<<<grid, block, 0, d.stream>>>(d.accum.data, image ? d.image.data : nullptr,
+                                                 static_cast<uchar4*>(rgba8), pitch, make_float3(bg.r, bg.g, bg.b));
+    PENUMBRA_CUDA(cudaGetLastError());
+    PENUMBRA_CUDA(cudaEventRecord(d.stop, d.stream));
+    unsigned long long samples = 0;
+    PENUMBRA_CUDA(cudaMemcpyAsync(&samples, d.sampleCounter.data, sizeof samples, cudaMemcpyDeviceToHost, d.stream));
+    if (image)
+        PENUMBRA_CUDA(cudaMemcpyAsync(image->pixels.data(), d.image.data, static_cast<std::size_t>(width) * height * sizeof(float4),
+                                      cudaMemcpyDeviceToHost, d.stream));
+    PENUMBRA_CUDA(cudaStreamSynchronize(d.stream));
+    float gpuMs = 0.0f;
+    PENUMBRA_CUDA(cudaEventElapsedTime(&gpuMs, d.start, d.stop));
+    lastGpuMs_ = gpuMs;
+    stats.samples = samples;
+    stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart).count();
+    return stats;
+}
+
+std::unique_ptr<Renderer> createCudaRenderer() { return std::make_unique<CudaRenderer>(); }
+
+}  // namespace penumbra::render

@@ -1,0 +1,245 @@
+// GPU benchmark (label bench; run on the device machine). At 1920×1080, Δt = 1 voxel, a camera
+// that sees the whole volume, on 512³ and 1024³ uint8 and 512³ float32 volumes:
+//   - the ceiling: hardware trilinear fetches per second along exactly the renderer's rays (one
+//     fetch per step, nothing else), and device-to-device copy bandwidth;
+//   - the renderer: EA, and DO with Δb ∈ {1, 2, 4} (one launch per interval in a CUDA graph);
+//   - peers from the same run: the same DO launched plainly, the naive scheme (one launch per
+//     sample step, no graph, ray setup recomputed each launch) and the CPU renderer.
+// Prints a Markdown table; the figures go to docs/performance.md with the card's name.
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "GpuScenes.h"
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/render/CudaRenderer.h"
+#include "penumbra/render/RayMath.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::gpu;
+
+namespace {
+
+void check(cudaError_t status, const char* what) {
+    if (status != cudaSuccess) {
+        std::printf("CUDA error %s in %s\n", cudaGetErrorString(status), what);
+        std::exit(1);
+    }
+}
+
+__constant__ FrameConstants c_ceilingFrame;
+
+// The renderer's rays with only the fetch: the fetch-rate ceiling at its access pattern.
+__global__ void fetchOnlyKernel(cudaTextureObject_t volume, float* out, unsigned long long* fetches) {
+    const FrameConstants& f = c_ceilingFrame;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    const RaySetup ray = setupRay(f, x, y);
+    float sum = 0.0f;
+    for (int k = ray.kBegin; k <= ray.kEnd; ++k) {
+        const Float3 u = samplePosition(ray, k);
+        sum += tex3D<float>(volume, u.x + 0.5f, u.y + 0.5f, u.z + 0.5f);
+    }
+    out[y * f.width + x] = sum;
+    if (x == 0 && y == 0) *fetches = 0;  // counted on the host
+}
+
+struct Texture {
+    cudaArray_t array = nullptr;
+    cudaTextureObject_t texture = 0;
+    ~Texture() {
+        if (texture) cudaDestroyTextureObject(texture);
+        if (array) cudaFreeArray(array);
+    }
+};
+
+void makeTexture(Texture& t, const void* voxels, glm::ivec3 dims, bool u8) {
+    const cudaChannelFormatDesc desc = u8 ? cudaCreateChannelDesc<unsigned char>() : cudaCreateChannelDesc<float>();
+    const cudaExtent extent = make_cudaExtent(dims.x, dims.y, dims.z);
+    check(cudaMalloc3DArray(&t.array, &desc, extent), "cudaMalloc3DArray");
+    cudaMemcpy3DParms copy{};
+    copy.srcPtr = make_cudaPitchedPtr(const_cast<void*>(voxels), dims.x * (u8 ? 1 : 4), dims.x, dims.y);
+    copy.dstArray = t.array;
+    copy.extent = extent;
+    copy.kind = cudaMemcpyHostToDevice;
+    check(cudaMemcpy3D(&copy), "cudaMemcpy3D");
+    cudaResourceDesc resource{};
+    resource.resType = cudaResourceTypeArray;
+    resource.res.array.array = t.array;
+    cudaTextureDesc texture{};
+    texture.addressMode[0] = texture.addressMode[1] = texture.addressMode[2] = cudaAddressModeClamp;
+    texture.filterMode = cudaFilterModeLinear;
+    texture.readMode = u8 ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
+    check(cudaCreateTextureObject(&t.texture, &resource, &texture, nullptr), "cudaCreateTextureObject");
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+double copyBandwidthGBs() {
+    const std::size_t bytes = std::size_t{2} << 30;
+    void *a = nullptr, *b = nullptr;
+    check(cudaMalloc(&a, bytes), "cudaMalloc");
+    check(cudaMalloc(&b, bytes), "cudaMalloc");
+    check(cudaMemset(a, 1, bytes), "cudaMemset");
+    check(cudaMemcpy(b, a, bytes, cudaMemcpyDeviceToDevice), "warm-up copy");
+    cudaEvent_t e0, e1;
+    cudaEventCreate(&e0);
+    cudaEventCreate(&e1);
+    std::vector<double> ms;
+    for (int i = 0; i < 5; ++i) {
+        cudaEventRecord(e0);
+        cudaMemcpy(b, a, bytes, cudaMemcpyDeviceToDevice);
+        cudaEventRecord(e1);
+        cudaEventSynchronize(e1);
+        float t = 0;
+        cudaEventElapsedTime(&t, e0, e1);
+        ms.push_back(t);
+    }
+    cudaFree(a);
+    cudaFree(b);
+    return 2.0 * bytes / (median(ms) / 1e3) / 1e9;  // read + write
+}
+
+struct Row {
+    std::string volume, variant;
+    double ms, samplesPerSecond, fractionOfCeiling;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string device;
+    if (!cudaDeviceUsable(&device)) {
+        std::printf("SKIP: %s\n", device.c_str());
+        return 77;
+    }
+    const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+    std::printf("device: %s\n", device.c_str());
+    const double bandwidth = copyBandwidthGBs();
+    std::printf("device-to-device copy: %.0f GB/s (read + write)\n", bandwidth);
+    const int width = 1920, height = 1080;
+    struct VolumeCase {
+        const char* name;
+        glm::ivec3 dims;
+        bool u8;
+    };
+    std::vector<VolumeCase> cases = {{"512^3 uint8", {512, 512, 512}, true},
+                                     {"1024^3 uint8", {1024, 1024, 1024}, true},
+                                     {"512^3 float32", {512, 512, 512}, false}};
+    if (quick) cases = {{"256^3 uint8", {256, 256, 256}, true}};
+    std::vector<Row> rows;
+    CudaRenderer cuda;
+    for (const VolumeCase& vc : cases) {
+        std::vector<uint8_t> u8;
+        std::vector<float> f32;
+        const auto t0 = std::chrono::steady_clock::now();
+        if (vc.u8)
+            u8 = volumeU8(vc.dims);
+        else
+            f32 = volumeF32(vc.dims);
+        std::printf("\n%s: generated in %.1f s\n", vc.name,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        Scene scene;
+        scene.volume.dims = vc.dims;
+        scene.volume.format = vc.u8 ? VoxelFormat::UInt8 : VoxelFormat::Float32;
+        scene.volume.voxels = vc.u8 ? static_cast<const void*>(u8.data()) : static_cast<const void*>(f32.data());
+        scene.volume.voxelToWorld = seismicPlacement(vc.dims);
+        scene.transfer = vc.u8 ? tableU8() : tableF32();
+        scene.camera = viewing(vc.dims, 30.0f, 20.0f, false);
+        scene.params.step = 1.0f;
+
+        // Ceiling at the renderer's access pattern.
+        const PreparedFrame prepared = prepareFrame(scene, width, height);
+        Texture texture;
+        makeTexture(texture, scene.volume.voxels, vc.dims, vc.u8);
+        check(cudaMemcpyToSymbol(c_ceilingFrame, &prepared.constants, sizeof(FrameConstants)), "constants");
+        float* out = nullptr;
+        unsigned long long* counter = nullptr;
+        check(cudaMalloc(&out, sizeof(float) * width * height), "cudaMalloc");
+        check(cudaMalloc(&counter, sizeof(unsigned long long)), "cudaMalloc");
+        const dim3 block(16, 8), grid((width + 15) / 16, (height + 7) / 8);
+        cudaEvent_t e0, e1;
+        cudaEventCreate(&e0);
+        cudaEventCreate(&e1);
+        std::vector<double> ceilingMs;
+        for (int i = 0; i < 7; ++i) {
+            cudaEventRecord(e0);
+            fetchOnlyKernel<<<grid, block>>>(texture.texture, out, counter);
+            cudaEventRecord(e1);
+            check(cudaEventSynchronize(e1), "fetch-only kernel");
+            float t = 0;
+            cudaEventElapsedTime(&t, e0, e1);
+            if (i >= 2) ceilingMs.push_back(t);
+        }
+        cudaFree(out);
+        cudaFree(counter);
+        // Fetches: every in-box step of every ray (the renderer's DO sample count).
+        scene.params.shading = Shading::DirectionalOcclusion;
+        Image probeImage;
+        probeImage.resize(width, height);
+        const RenderStats probe = cuda.render(scene, probeImage);
+        const double fetchRate = probe.samples / (median(ceilingMs) / 1e3);
+        std::printf("ceiling: %.3f ms per frame of %llu fetches along the renderer's rays = %.1f G fetches/s\n",
+                    median(ceilingMs), static_cast<unsigned long long>(probe.samples), fetchRate / 1e9);
+        rows.push_back({vc.name, "ceiling: fetch only", median(ceilingMs), fetchRate, 1.0});
+
+        auto timeCuda = [&](const char* variant, Shading shading, int interval, CudaRenderer::Scheme scheme, int repeats) {
+            scene.params.shading = shading;
+            scene.params.occlusionInterval = interval;
+            cuda.setScheme(scheme);
+            std::vector<uint8_t> rgba;
+            std::vector<double> ms;
+            RenderStats stats;
+            for (int i = 0; i < repeats + 2; ++i) {
+                stats = cuda.renderRgba8(scene, width, height, rgba);
+                if (i >= 2) ms.push_back(cuda.lastGpuMilliseconds());
+            }
+            const double t = median(ms);
+            const double rate = stats.samples / (t / 1e3);
+            rows.push_back({vc.name, variant, t, rate, rate / fetchRate});
+            std::printf("%-34s %8.3f ms  %6.1f fps  %7.1f G samples/s  %5.1f %% of ceiling  (%d intervals)\n", variant, t,
+                        1e3 / t, rate / 1e9, 100.0 * rate / fetchRate, stats.intervals);
+        };
+        timeCuda("EA", Shading::EmissionAbsorption, 1, CudaRenderer::Scheme::Graph, 7);
+        for (int interval : {1, 2, 4}) {
+            const std::string name = "DO db=" + std::to_string(interval) + " (graph)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval, CudaRenderer::Scheme::Graph, 7);
+        }
+        timeCuda("DO db=1 (plain launches)", Shading::DirectionalOcclusion, 1, CudaRenderer::Scheme::Plain, 5);
+        for (int interval : {1, 2, 4}) {
+            const std::string name = "DO db=" + std::to_string(interval) + " (naive: launch per step)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval, CudaRenderer::Scheme::Naive, 3);
+        }
+        cuda.setScheme(CudaRenderer::Scheme::Graph);
+
+        // The CPU renderer on the same scene (all cores of this machine), one frame each.
+        {
+            CpuRenderer cpu(0);
+            Image image;
+            image.resize(width, height);
+            for (Shading shading : {Shading::EmissionAbsorption, Shading::DirectionalOcclusion}) {
+                scene.params.shading = shading;
+                scene.params.occlusionInterval = 1;
+                const RenderStats stats = cpu.render(scene, image);
+                const double rate = stats.samples / (stats.milliseconds / 1e3);
+                const std::string name = std::string("CPU ") + (shading == Shading::EmissionAbsorption ? "EA" : "DO db=1") +
+                                         " (" + std::to_string(cpu.threads()) + " threads)";
+                rows.push_back({vc.name, name, stats.milliseconds, rate, rate / fetchRate});
+                std::printf("%-34s %8.1f ms  %7.3f G samples/s\n", name.c_str(), stats.milliseconds, rate / 1e9);
+            }
+        }
+    }
+    std::printf("\n| volume | variant | ms/frame | fps | G samples/s | fraction of fetch ceiling |\n|---|---|---|---|---|---|\n");
+    for (const Row& r : rows)
+        std::printf("| %s | %s | %.3f | %.1f | %.2f | %.2f |\n", r.volume.c_str(), r.variant.c_str(), r.ms, 1e3 / r.ms,
+                    r.samplesPerSecond / 1e9, r.fractionOfCeiling);
+    std::printf("\ncopy bandwidth: %.0f GB/s; device: %s\n", bandwidth, device.c_str());
+    return 0;
+}

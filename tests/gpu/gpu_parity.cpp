@@ -1,0 +1,99 @@
+// GPU parity: the CUDA backend against the CPU oracle on the same scenes (EA and DO, uint8 and
+// float32, several cameras and occlusion intervals). Prints max and mean absolute difference per
+// channel and fails outside the tolerance.
+//
+// Where the difference comes from: CUDA's texture units compute trilinear weights in 9-bit fixed
+// point with 8 fractional bits (CUDA C++ Programming Guide, "Texture Fetching: Linear Filtering"),
+// the CPU in float. A weight is then off by up to 1/512, so an interpolated sample moves by at
+// most 3 · (1/512) of the largest step between neighbouring voxels along the three axes — here
+// up to ~0.6 % of the amplitude range (1.5 uint8 codes). Through the transfer function's steepest
+// slope (opacity 0.25 over 0.7 of the half-range, colour 0.8 over the half-range) that is at most
+// 0.004 of opacity and 0.01 of colour per sample. A pixel is a convex combination of its
+// samples' colours (weights sum to its α ≤ 1), so its colour moves by about the per-sample bound,
+// plus what the changed opacities do to the weights and, for DO, to V. Hence the tolerance: max
+// 0.03 per channel and mean 0.002. The same CPU renderer with weights quantised the way the
+// hardware does (Fixed8Round / Fixed8Truncate) is reported alongside, to show that the
+// remaining difference is those weights.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "GpuScenes.h"
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/render/CudaRenderer.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::gpu;
+
+int main() {
+    std::string device;
+    if (!cudaDeviceUsable(&device)) {
+        std::printf("SKIP: %s\n", device.c_str());
+        return 77;
+    }
+    std::printf("device: %s\n", device.c_str());
+    const glm::ivec3 dims{96, 80, 72};
+    const auto u8 = volumeU8(dims);
+    const auto f32 = volumeF32(dims);
+    CudaRenderer cuda;
+    CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round), truncated(0, CpuRenderer::Weights::Fixed8Truncate);
+    const double maxTolerance = 0.03, meanTolerance = 0.002;
+    int failures = 0, cases = 0;
+    double worstMax = 0.0, worstMean = 0.0;
+    std::printf("%-7s %-3s %-2s %-22s | %-36s | %-10s %-10s | %s\n", "volume", "sh", "db", "camera",
+                "max |cuda-cpu| r g b a", "mean(rgb)", "buffer max", "vs fixed8 round/trunc (max rgb)");
+    struct View {
+        const char* name;
+        float az, el;
+        bool ortho;
+    };
+    const View views[] = {{"persp az30 el20", 30, 20, false}, {"persp az200 el-30", 200, -30, false}, {"ortho az90 el60", 90, 60, true}};
+    for (int format = 0; format < 2; ++format) {
+        Scene scene;
+        scene.volume.dims = dims;
+        scene.volume.voxelToWorld = seismicPlacement(dims);
+        scene.volume.format = format == 0 ? VoxelFormat::UInt8 : VoxelFormat::Float32;
+        scene.volume.voxels = format == 0 ? static_cast<const void*>(u8.data()) : static_cast<const void*>(f32.data());
+        scene.transfer = format == 0 ? tableU8() : tableF32();
+        for (const View& v : views) {
+            scene.camera = viewing(dims, v.az, v.el, v.ortho);
+            for (Shading shading : {Shading::EmissionAbsorption, Shading::DirectionalOcclusion}) {
+                for (int interval : {1, 2, 4}) {
+                    if (shading == Shading::EmissionAbsorption && interval > 1) continue;
+                    scene.params.shading = shading;
+                    scene.params.occlusionInterval = interval;
+                    Image gpu, cpu, cpuRound, cpuTrunc;
+                    for (Image* im : {&gpu, &cpu, &cpuRound, &cpuTrunc}) im->resize(192, 144);
+                    cuda.render(scene, gpu);
+                    exact.render(scene, cpu);
+                    rounded.render(scene, cpuRound);
+                    truncated.render(scene, cpuTrunc);
+                    const ChannelDifference d = compareImages(gpu.pixels, cpu.pixels);
+                    const ChannelDifference dr = compareImages(gpu.pixels, cpuRound.pixels);
+                    const ChannelDifference dt = compareImages(gpu.pixels, cpuTrunc.pixels);
+                    double bufferMax = 0.0;
+                    if (shading == Shading::DirectionalOcclusion) {
+                        const auto a = cuda.lastOcclusionBuffer();
+                        const auto& b = exact.lastOcclusionBuffer();
+                        for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+                            bufferMax = std::max(bufferMax, static_cast<double>(std::fabs(a[i] - b[i])));
+                    }
+                    const double maxRgb = std::max({d.max[0], d.max[1], d.max[2], d.max[3]});
+                    const double meanRgb = (d.mean[0] + d.mean[1] + d.mean[2]) / 3.0;
+                    const bool ok = maxRgb <= maxTolerance && meanRgb <= meanTolerance;
+                    failures += !ok;
+                    ++cases;
+                    worstMax = std::max(worstMax, maxRgb);
+                    worstMean = std::max(worstMean, meanRgb);
+                    std::printf("%-7s %-3s %-2d %-22s | %.5f %.5f %.5f %.5f | %.6f   %.5f    | %.5f / %.5f %s\n",
+                                format == 0 ? "uint8" : "float32", toString(shading), interval, v.name, d.max[0], d.max[1],
+                                d.max[2], d.max[3], meanRgb, bufferMax, std::max({dr.max[0], dr.max[1], dr.max[2]}),
+                                std::max({dt.max[0], dt.max[1], dt.max[2]}), ok ? "" : "  <-- FAIL");
+                }
+            }
+        }
+    }
+    std::printf("%d cases, %d outside tolerance (max %.3f, mean %.4f); worst max %.5f, worst mean %.6f\n", cases, failures,
+                maxTolerance, meanTolerance, worstMax, worstMean);
+    return failures == 0 ? 0 : 1;
+}

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Builds renderer/ on its own (no Qt, no VTK: cmake -S renderer) on the GPU machine and runs the
+# gpu-labelled tests and the GPU benchmark. Only nvcc, cmake and ninja are needed there, plus
+# what travels with the working tree:
+#   .gl/*.deb       glvnd runtime (libEGL, libOpenGL, ...), unpacked with dpkg -x
+#   .gpu-include/   copies of /usr/include/{glm,EGL,KHR,GL} (scripts/prepare-gpu-carry makes both)
+# Usage, from the repository root: tests/gpu/run-on-device.sh [--quick-bench|--no-bench]
+# Logs go to $OUT (or /tmp/penumbra-gpu).
+set -u
+root=$(cd "$(dirname "$0")/../.." && pwd)
+out=${OUT:-/tmp/penumbra-gpu}
+mkdir -p "$out"
+cd "$root" || exit 1
+for f in .gl/*.deb; do dpkg -x "$f" /; done
+ldconfig
+export __EGL_VENDOR_LIBRARY_FILENAMES=${__EGL_VENDOR_LIBRARY_FILENAMES:-/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json}
+[ -f "$__EGL_VENDOR_LIBRARY_FILENAMES" ] || unset __EGL_VENDOR_LIBRARY_FILENAMES
+nvidia-smi --query-gpu=name,memory.total,driver_version,compute_cap,clocks.max.sm --format=csv,noheader | tee "$out/device.txt"
+build=/tmp/penumbra-renderer-build
+cmake -S renderer -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90-real \
+  -DGLM_INCLUDE_DIR="$root/.gpu-include" -DPENUMBRA_GL_INCLUDE_DIR="$root/.gpu-include" \
+  -DPENUMBRA_EGL_INCLUDE_DIR="$root/.gpu-include" > "$out/configure.log" 2>&1 || { tail -30 "$out/configure.log"; exit 1; }
+cmake --build "$build" -j "$(nproc)" > "$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
+status=0
+ctest --test-dir "$build" -L gpu -LE bench --output-on-failure -V > "$out/gpu-tests.log" 2>&1 || status=1
+grep -E "^[0-9]+: (device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|SKIP|FAIL)|Test +#|tests passed|tests failed" "$out/gpu-tests.log"
+case "${1:-}" in
+  --no-bench) ;;
+  --quick-bench) "$build/bin/gpu_bench" --quick > "$out/gpu-bench.log" 2>&1 || status=1 ;;
+  *) "$build/bin/gpu_bench" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
+esac
+[ -f "$out/gpu-bench.log" ] && sed -n '/^| volume/,$p' "$out/gpu-bench.log"
+exit $status
