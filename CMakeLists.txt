@@ -30,7 +30,6 @@ find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(PROJ CONFIG REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
-find_package(OpenImageIO CONFIG REQUIRED)
 # Non-Qt VTK modules only: Debian's VTK-Qt is built on Qt 5 and must never be linked.
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel FiltersCore FiltersPoints IOXML
@@ -44,7 +43,6 @@ set_package_properties(glm PROPERTIES TYPE REQUIRED PURPOSE "Vector math of the 
 set_package_properties(nlohmann_json PROPERTIES TYPE REQUIRED PURPOSE "JSON files and CLI output")
 set_package_properties(PROJ PROPERTIES TYPE REQUIRED PURPOSE "CRS and datum transformations")
 set_package_properties(GeographicLib PROPERTIES TYPE REQUIRED PURPOSE "UTM/UPS, MGRS, geodesics")
-set_package_properties(OpenImageIO PROPERTIES TYPE REQUIRED PURPOSE "PNG/TIFF/EXR images")
 set_package_properties(VTK PROPERTIES TYPE REQUIRED PURPOSE "Horizon gridding and .vtp, benchmark peer")
 set_package_properties(Qt6 PROPERTIES TYPE REQUIRED PURPOSE "The desktop application")
 
@@ -55,6 +53,18 @@ find_library(SEGYIO_LIBRARY segyio REQUIRED)
 add_library(Penumbra::segyio UNKNOWN IMPORTED)
 set_target_properties(Penumbra::segyio PROPERTIES
   IMPORTED_LOCATION "${SEGYIO_LIBRARY}" INTERFACE_INCLUDE_DIRECTORIES "${SEGYIO_INCLUDE_DIR}")
+
+# Debian's OpenImageIO target lists OpenCV's include folder, which only exists with libopencv-dev
+# installed; Penumbra needs just the image I/O library.
+find_path(OIIO_INCLUDE_DIR OpenImageIO/imageio.h REQUIRED)
+find_library(OIIO_LIBRARY OpenImageIO REQUIRED)
+find_library(OIIO_UTIL_LIBRARY OpenImageIO_Util REQUIRED)
+file(STRINGS "${OIIO_INCLUDE_DIR}/OpenImageIO/oiioversion.h" _oiio_version REGEX "define OIIO_VERSION_(MAJOR|MINOR|PATCH) ")
+string(REGEX REPLACE "[^0-9;]" "" _oiio_version "${_oiio_version}")
+list(JOIN _oiio_version "." OpenImageIO_VERSION)
+add_library(Penumbra::OpenImageIO INTERFACE IMPORTED)
+target_include_directories(Penumbra::OpenImageIO INTERFACE ${OIIO_INCLUDE_DIR})
+target_link_libraries(Penumbra::OpenImageIO INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY})
 
 if(NOT TARGET Penumbra::GeographicLib)
   add_library(Penumbra::GeographicLib INTERFACE IMPORTED)

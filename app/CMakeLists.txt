@@ -3,10 +3,15 @@ add_executable(penumbra
   src/main.cpp
   src/CliCommon.cpp
   src/CliSynth.cpp
+  src/CliRender.cpp
   ${PENUMBRA_RESOURCES_QRC})
 target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra PRIVATE
-  Penumbra::ui Penumbra::synthetic Penumbra::seismic Penumbra::tf Qt6::Core Qt6::Widgets)
+  Penumbra::ui Penumbra::synthetic Penumbra::seismic Penumbra::tf Penumbra::renderer Qt6::Core Qt6::Widgets)
+if(PENUMBRA_HAVE_CUDA)
+  target_compile_definitions(penumbra PRIVATE PENUMBRA_HAVE_CUDA=1)
+  target_link_libraries(penumbra PRIVATE Penumbra::renderer_cuda)
+endif()
 set_target_properties(penumbra PROPERTIES AUTOMOC OFF AUTORCC ON)
 penumbra_target_defaults(penumbra)
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -38,11 +38,19 @@ target_link_libraries(penumbra_renderer_common PUBLIC glm::glm)
 target_compile_definitions(penumbra_renderer_common PUBLIC GLM_ENABLE_EXPERIMENTAL)
 penumbra_target_defaults(penumbra_renderer_common)
 
-add_library(penumbra_renderer_cpu STATIC cpu/src/CpuRenderer.cpp)
+add_library(penumbra_renderer_cpu STATIC
+  cpu/src/CpuRenderer.cpp
+  cpu/src/OcclusionKernels.cpp
+  cpu/src/OcclusionKernelsAvx2.cpp)
+# AVX2 for the vectorised occlusion update only, chosen at run time; no FMA (it would change the
+# rounding, and the CPU result must not depend on the machine's instruction set).
+set_source_files_properties(cpu/src/OcclusionKernelsAvx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
 add_library(Penumbra::renderer_cpu ALIAS penumbra_renderer_cpu)
 target_include_directories(penumbra_renderer_cpu PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpu/include>)
 target_link_libraries(penumbra_renderer_cpu PUBLIC Penumbra::renderer_common Threads::Threads)
 penumbra_target_defaults(penumbra_renderer_cpu)
+# The hot loops benefit from -O3 (vectorisation) in every build type but Debug.
+target_compile_options(penumbra_renderer_cpu PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 
 if(PENUMBRA_HAVE_CUDA)
   add_subdirectory(cuda)

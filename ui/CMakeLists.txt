@@ -3,7 +3,13 @@ add_library(penumbra_ui STATIC
   include/penumbra/ui/Application.h
   include/penumbra/ui/MainWindow.h
   include/penumbra/ui/SurveySession.h
+  include/penumbra/ui/DemoSurvey.h
+  include/penumbra/ui/ImageFiles.h
+  include/penumbra/ui/RenderScene.h
   src/Application.cpp
+  src/DemoSurvey.cpp
+  src/ImageFiles.cpp
+  src/RenderScene.cpp
   src/MainWindow.cpp
   src/SurveySession.cpp
   src/SliceView.h
@@ -16,6 +22,6 @@ target_include_directories(penumbra_ui
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(penumbra_ui
-  PUBLIC Penumbra::seismic Qt6::Widgets
-  PRIVATE Penumbra::synthetic Penumbra::tf Qt6::OpenGLWidgets)
+  PUBLIC Penumbra::seismic Penumbra::tf Penumbra::renderer Qt6::Widgets
+  PRIVATE Penumbra::synthetic Qt6::OpenGLWidgets Penumbra::OpenImageIO)
 penumbra_target_defaults(penumbra_ui)

@@ -7,6 +7,7 @@ namespace penumbra::cli {
 // Each subcommand parses its own arguments (argv[0] is "penumbra <name>") and returns the exit
 // code: 0 on success, 1 on bad input with one readable line on stderr, 2 on bad usage.
 int runSynth(const QStringList& arguments);
+int runRender(const QStringList& arguments);
 
 struct Subcommand {
     const char* name;

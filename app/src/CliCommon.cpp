@@ -7,6 +7,7 @@ namespace penumbra::cli {
 namespace {
 const Subcommand kSubcommands[] = {
     {"synth", "generate the synthetic survey (volume, SEG-Y, true horizons)", runSynth},
+    {"render", "render a volume headlessly (directional occlusion or emission-absorption)", runRender},
 };
 }  // namespace
 

@@ -16,6 +16,7 @@
 #include "penumbra/core/Error.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/synthetic/Synthetic.h"
+#include "penumbra/ui/DemoSurvey.h"
 #include "penumbra/ui/MainWindow.h"
 
 namespace penumbra::ui {
@@ -36,36 +37,17 @@ bool displayAvailable() {
     return (display && *display) || (wayland && *wayland);
 }
 
-std::filesystem::path ensureDemoSurvey(QWidget* progressParent, int edge) {
-    if (edge <= 0) {
-        const char* env = std::getenv("PENUMBRA_DEMO_SIZE");
-        edge = env ? std::atoi(env) : 0;
-        if (edge <= 0) edge = 256;
-    }
-    const QString base = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
-    const std::filesystem::path folder =
-        std::filesystem::path(base.toStdString()) / ("demo-v1-" + std::to_string(edge));
-    try {
-        openDataset(folder);
-        return folder;  // already generated: reuse it
-    } catch (const Error&) {
-        // Missing or damaged: (re)generate below.
-    }
-    std::error_code ec;
-    std::filesystem::remove_all(folder, ec);
-    SyntheticSpec spec;
-    spec.shape = {edge, edge, edge};
-    spec.seed = 1;
-    SyntheticModel model(spec);
+std::filesystem::path ensureDemoSurveyWithDialog(QWidget* progressParent, int edge) {
+    edge = demoEdge(edge);
+    if (std::filesystem::exists(demoSurveyFolder(edge) / kVolumeFileName)) return ensureDemoSurvey(edge);
     QProgressDialog progress(QObject::tr("Generating the demo survey (%1 × %1 × %1, once)…").arg(edge), QString(), 0, 100,
                              progressParent);
     progress.setWindowModality(Qt::ApplicationModal);
     progress.setMinimumDuration(300);
-    writeSyntheticDataset(model, folder, {}, [&](double f) {
+    return ensureDemoSurvey(edge, [&](double f) {
         progress.setValue(static_cast<int>(f * 100));
         return true;
     });
-    return folder;
 }
 
 int runApplication(QApplication& app, const QCommandLineParser& parser) {
@@ -76,7 +58,7 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
         if (!parser.positionalArguments().isEmpty())
             path = parser.positionalArguments().first().toStdString();
         else
-            path = ensureDemoSurvey(&window, parser.value(QStringLiteral("demo-size")).toInt());
+            path = ensureDemoSurveyWithDialog(&window, parser.value(QStringLiteral("demo-size")).toInt());
         window.openSession(std::make_unique<SurveySession>(openDataset(path)));
     } catch (const Error& e) {
         QMessageBox::critical(nullptr, QObject::tr("Penumbra"), QString::fromStdString(e.what()));

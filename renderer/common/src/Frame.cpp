@@ -20,11 +20,15 @@ glm::vec3 unproject(const glm::mat4& inverseViewProjection, float x, float y, fl
 }  // namespace
 
 void occlusionTapOffsets(float radius, float* tapX, float* tapY) {
+    // Exact zeros on the axes (cos 90° is not 0 in floating point), so that axis taps need only
+    // linear interpolation; diagonals exactly symmetric.
     const float ring = radius * static_cast<float>(std::numbers::sqrt2 / 2.0);
+    const float diagonal = ring * static_cast<float>(std::numbers::sqrt2 / 2.0);
+    const float x[kOcclusionTaps] = {ring, diagonal, 0.0f, -diagonal, -ring, -diagonal, 0.0f, diagonal};
+    const float y[kOcclusionTaps] = {0.0f, diagonal, ring, diagonal, 0.0f, -diagonal, -ring, -diagonal};
     for (int j = 0; j < kOcclusionTaps; ++j) {
-        const double angle = j * std::numbers::pi / 4.0;
-        tapX[j] = ring * static_cast<float>(std::cos(angle));
-        tapY[j] = ring * static_cast<float>(std::sin(angle));
+        tapX[j] = x[j];
+        tapY[j] = y[j];
     }
 }
 

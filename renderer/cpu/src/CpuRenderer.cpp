@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <thread>
 
+#include "OcclusionKernels.h"
 #include "penumbra/render/RayMath.h"
 
 namespace penumbra::render {
@@ -54,24 +56,31 @@ struct VolumeSampler {
     }
 };
 
-struct Ray {
-    RaySetup setup;
-    RayAccumulator acc;
-};
-
 template <typename Voxel, CpuRenderer::Weights Mode>
 class FrameRenderer {
 public:
-    FrameRenderer(const PreparedFrame& prepared, const VolumeView& volume, int threads, Image& image,
+    FrameRenderer(const PreparedFrame& prepared, const VolumeView& volume, int threads, bool vectorised, Image& image,
                   std::vector<float>& a, std::vector<float>& b)
-        : f_(prepared.constants), table_(prepared.table), image_(image), threads_(threads), current_(&a), next_(&b) {
+        : f_(prepared.constants),
+          table_(prepared.table),
+          image_(image),
+          threads_(threads),
+          vectorised_(vectorised && cpu::haveAvx2()),
+          current_(&a),
+          next_(&b) {
         sampler_ = {static_cast<const Voxel*>(volume.voxels), volume.dims.x, volume.dims.y, volume.dims.z,
                     volume.dims.x, static_cast<std::ptrdiff_t>(volume.dims.x) * volume.dims.y};
+        // The vector march indexes voxels in 32 bits and computes exact trilinear weights.
+        vectorMarch_ = vectorised_ && Mode == CpuRenderer::Weights::Exact && volume.voxelCount() < (std::size_t{1} << 31);
+#if PENUMBRA_SANITIZED
+        vectorMarch_ = false;  // its aligned-word reads of uint8 voxels look out of bounds to ASan
+#endif
+        volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y, volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
+        tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale, f_.tfOffset};
     }
 
     uint64_t run() {
-        const int w = f_.width, h = f_.height;
-        rays_.resize(static_cast<std::size_t>(w) * h);
+        rays_.resize(static_cast<std::size_t>(f_.width) * f_.height);
         samples_.assign(static_cast<std::size_t>(threads_), 0);
         if (f_.directionalOcclusion)
             runDirectionalOcclusion();
@@ -101,22 +110,39 @@ private:
         for (auto& t : pool) t.join();
     }
 
+    // Scalar march of one ray over steps [first, last]: returns its transmittance.
+    float marchScalar(std::size_t i, int first, int last, float visibility, bool stopWhenTerminated, uint64_t& samples) {
+        const RaySetup ray = rays_.setup(i);
+        RayAccumulator acc = rays_.accumulator(i);
+        float transmittance = 1.0f;
+        for (int k = first; k <= last; ++k) {
+            if (stopWhenTerminated && acc.terminated) break;
+            const Float4 s = classify(table_.data(), f_.tfCount, tableCoordinate(sampler_(samplePosition(ray, k))));
+            composite(acc, s, f_.ambient, visibility, f_.earlyTermination);
+            transmittance *= 1.0f - s.w;
+            ++samples;
+        }
+        rays_.setAccumulator(i, acc);
+        return transmittance;
+    }
+
     // Emission-absorption: every ray is independent, so each marches to its end in one go.
     void runEmissionAbsorption() {
         std::atomic<int> nextRow{0};
         onWorkers([&](int worker) {
             uint64_t samples = 0;
             for (int y; (y = nextRow.fetch_add(1)) < f_.height;) {
-                for (int x = 0; x < f_.width; ++x) {
-                    const RaySetup ray = setupRay(f_, x, y);
-                    RayAccumulator acc;
-                    for (int k = ray.kBegin; k <= ray.kEnd && !acc.terminated; ++k) {
-                        const Float4 s = classify(table_.data(), f_.tfCount, tableCoordinate(sampler_(samplePosition(ray, k))));
-                        composite(acc, s, f_.ambient, 1.0f, f_.earlyTermination);
-                        ++samples;
-                    }
-                    writePixel(x, y, acc);
+                const std::size_t rowStart = static_cast<std::size_t>(y) * f_.width;
+                for (int x = 0; x < f_.width; ++x) rays_.set(rowStart + x, setupRay(f_, x, y));
+                if (vectorMarch_) {
+                    samples += cpu::marchRangeAvx2<Voxel>(volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, true,
+                                                          rays_, rowStart, f_.width, std::numeric_limits<int>::min(),
+                                                          std::numeric_limits<int>::max(), nullptr, nullptr);
+                } else {
+                    for (int x = 0; x < f_.width; ++x)
+                        marchScalar(rowStart + x, rays_.kBegin[rowStart + x], rays_.kEnd[rowStart + x], 1.0f, true, samples);
                 }
+                for (int x = 0; x < f_.width; ++x) writePixel(x, y, rays_.accumulator(rowStart + x));
             }
             samples_[static_cast<std::size_t>(worker)] = samples;
         });
@@ -128,29 +154,15 @@ private:
     // A barrier between intervals makes B_m complete before anyone reads it.
     void runDirectionalOcclusion() {
         const int w = f_.width, h = f_.height;
-        current_->assign(static_cast<std::size_t>(w) * h, 1.0f);
-        next_->assign(static_cast<std::size_t>(w) * h, 1.0f);
-        // Rows of the current buffer that are exactly 1 everywhere: a pixel with nothing in the
-        // volume this interval whose taps only touch such rows stays exactly 1 (lerp(1, 1, t) = 1
-        // and 8 · 1 / 8 = 1), so it can be written without reading the taps.
-        rowAllOnes_.assign(static_cast<std::size_t>(h), 1);
-        nextRowAllOnes_.assign(static_cast<std::size_t>(h), 1);
-        // Smallest cosine between a ray and the view axis: bounds how near the taps' depth gets.
-        float minStepZ = 0.0f;
-        for (int i = 0; i < 4; ++i) {
-            const RaySetup corner = setupRay(f_, (i & 1) ? w - 1 : 0, (i & 2) ? h - 1 : 0);
-            minStepZ = i == 0 ? corner.zEyeStep : maxf(minStepZ, corner.zEyeStep);
-        }
-        zNear_ = setupRay(f_, 0, 0).zEye0;
-        minStepZ_ = minStepZ;
-
+        // Padded by 8: vector loads of a row's last pixels may read past the end (never used).
+        current_->assign(static_cast<std::size_t>(w) * h + 8, 1.0f);
+        next_->assign(static_cast<std::size_t>(w) * h + 8, 1.0f);
+        scratch_.resize(static_cast<std::size_t>(threads_));
         std::atomic<int> nextRow{0};
-        int interval = -1;  // -1: the ray-setup pass before the first interval
+        int interval = -2;  // −2: ray setup, −1: the buffer-window pass, then the intervals
         std::barrier sync(threads_, [&]() noexcept {
-            if (interval >= 0) {
-                std::swap(current_, next_);
-                std::swap(rowAllOnes_, nextRowAllOnes_);
-            }
+            if (interval == -2) computeWindows();  // serial: two raster sweeps
+            if (interval >= 0) std::swap(current_, next_);
             nextRow.store(0);
             ++interval;
         });
@@ -158,89 +170,243 @@ private:
             constexpr int kRowsPerClaim = 2;
             for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
                 for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y)
-                    for (int x = 0; x < w; ++x) rays_[static_cast<std::size_t>(y) * w + x] = {setupRay(f_, x, y), {}};
+                    for (int x = 0; x < w; ++x) rays_.set(static_cast<std::size_t>(y) * w + x, setupRay(f_, x, y));
+            sync.arrive_and_wait();  // → computeWindows()
             sync.arrive_and_wait();
             uint64_t samples = 0;
             while (interval < f_.intervals) {
                 const int m = interval;
-                const int reach = tapReachRows(m);
                 for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
-                    for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y) samples += processRow(m, y, reach);
+                    for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y) samples += processRow(m, y, worker);
                 sync.arrive_and_wait();
             }
             samples_[static_cast<std::size_t>(worker)] = samples;
         });
         intervalsRun_ = f_.intervals;
+        current_->resize(static_cast<std::size_t>(w) * h);
         for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) writePixel(x, y, rays_[static_cast<std::size_t>(y) * w + x].acc);
+            for (int x = 0; x < w; ++x) writePixel(x, y, rays_.accumulator(static_cast<std::size_t>(y) * w + x));
     }
 
-    // Upper bound, in rows, of how far interval m's taps reach (bilinear footprint included).
-    int tapReachRows(int m) const {
-        const int kA = f_.kFirst + m * f_.occlusionInterval;
-        // Eye-space z of the nearest sample any ray takes in this interval.
-        const float z = minf(zNear_ + minStepZ_ * static_cast<float>(kA), -1e-6f);
+    // Upper bound, in pixels (Chebyshev), of how far one interval's taps reach, bilinear
+    // footprint included: a tap at offset o reads pixels up to ⌊|o|⌋ + 1 away. The nearest
+    // samples (at kFirst, on the most oblique ray) have the largest footprint on screen.
+    int tapReachPixels() const {
+        float zNearest = 0.0f;
+        for (int i = 0; i < 4; ++i) {
+            const RaySetup corner = setupRay(f_, (i & 1) ? f_.width - 1 : 0, (i & 2) ? f_.height - 1 : 0);
+            const float z = corner.zEye0 + corner.zEyeStep * static_cast<float>(f_.kFirst);
+            zNearest = i == 0 ? z : maxf(zNearest, z);  // eye z is negative: the largest is nearest
+        }
+        zNearest = minf(zNearest, -1e-6f);
         float sx, sy;
-        tapScale(f_, z, sx, sy);
+        tapScale(f_, zNearest, sx, sy);
         float reach = 0.0f;
-        for (int j = 0; j < kOcclusionTaps; ++j) reach = maxf(reach, std::fabs(sy * f_.tapY[j]));
-        return static_cast<int>(std::ceil(reach)) + 1;
+        for (int j = 0; j < kOcclusionTaps; ++j)
+            reach = maxf(reach, maxf(std::fabs(sx * f_.tapX[j]), std::fabs(sy * f_.tapY[j])));
+        return static_cast<int>(std::floor(reach)) + 1;
     }
 
-    bool neighbourhoodAllOnes(int y, int reach) const {
-        const int lo = std::max(0, y - reach), hi = std::min(f_.height - 1, y + reach);
-        for (int r = lo; r <= hi; ++r)
-            if (!rowAllOnes_[static_cast<std::size_t>(r)]) return false;
-        return true;
+    // Which buffer entries can differ from 1, and which are still needed, per pixel, so that
+    // the update skips the rest without changing any result:
+    //  - B_j(p) is exactly 1 while no pixel within j·D of p (D: the per-interval reach) has had a
+    //    sample: first(p) = min over q of (firstActive(q) + ⌈|p − q|∞ / D⌉), conservatively
+    //    ⌊min(firstActive(q)·D + |p − q|∞) / D⌋;
+    //  - B_j(p) is read again only if some pixel within (j' − j)·D is active in an interval
+    //    j' ≥ j: needed(p) = max over q of (lastActive(q) − ⌈|p − q|∞ / D⌉), conservatively
+    //    ⌈max(lastActive(q)·D − |p − q|∞) / D⌉.
+    // Both are chessboard distance transforms: two raster sweeps over the 8-neighbourhood.
+    void computeWindows() {
+        const int w = f_.width, h = f_.height;
+        const int reach = tapReachPixels();
+        reach_ = reach;
+        constexpr int64_t kNone = int64_t{1} << 40;
+        std::vector<int64_t> first(static_cast<std::size_t>(w) * h), last(first.size());
+        for (std::size_t i = 0; i < first.size(); ++i) {
+            const int begin = std::max(rays_.kBegin[i], f_.kFirst), end = std::min(rays_.kEnd[i], f_.kLast);
+            if (begin <= end) {
+                first[i] = int64_t((begin - f_.kFirst) / f_.occlusionInterval) * reach;
+                last[i] = int64_t((end - f_.kFirst) / f_.occlusionInterval) * reach;
+            } else {
+                first[i] = kNone;
+                last[i] = -kNone;
+            }
+        }
+        auto sweep = [&](std::vector<int64_t>& v, bool minimum) {
+            auto relax = [&](int64_t& value, int64_t neighbour) {
+                value = minimum ? std::min(value, neighbour + 1) : std::max(value, neighbour - 1);
+            };
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    int64_t& value = v[static_cast<std::size_t>(y) * w + x];
+                    if (x > 0) relax(value, v[static_cast<std::size_t>(y) * w + x - 1]);
+                    if (y > 0) {
+                        const std::size_t up = static_cast<std::size_t>(y - 1) * w + x;
+                        relax(value, v[up]);
+                        if (x > 0) relax(value, v[up - 1]);
+                        if (x + 1 < w) relax(value, v[up + 1]);
+                    }
+                }
+            for (int y = h - 1; y >= 0; --y)
+                for (int x = w - 1; x >= 0; --x) {
+                    int64_t& value = v[static_cast<std::size_t>(y) * w + x];
+                    if (x + 1 < w) relax(value, v[static_cast<std::size_t>(y) * w + x + 1]);
+                    if (y + 1 < h) {
+                        const std::size_t down = static_cast<std::size_t>(y + 1) * w + x;
+                        relax(value, v[down]);
+                        if (x + 1 < w) relax(value, v[down + 1]);
+                        if (x > 0) relax(value, v[down - 1]);
+                    }
+                }
+        };
+        sweep(first, true);
+        sweep(last, false);
+        windows_.resize(first.size());
+        for (std::size_t i = 0; i < first.size(); ++i) {
+            const int64_t lo = first[i] >= kNone / 2 ? std::numeric_limits<int>::max() : first[i] / reach;
+            const int64_t hi = last[i] <= -kNone / 2 ? std::numeric_limits<int>::min() : (last[i] + reach - 1) / reach;
+            windows_[i] = {static_cast<int>(std::min<int64_t>(lo, std::numeric_limits<int>::max())),
+                           static_cast<int>(std::max<int64_t>(hi, std::numeric_limits<int>::min()))};
+        }
+        rowSpans_.assign(static_cast<std::size_t>(h), {std::numeric_limits<int>::max(), std::numeric_limits<int>::min(), w, -1});
+        for (int y = 0; y < h; ++y) {
+            RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
+            for (int x = 0; x < w; ++x) {
+                const Window& wdw = windows_[static_cast<std::size_t>(y) * w + x];
+                if (wdw.first > wdw.needed) continue;
+                span.first = std::min(span.first, wdw.first - 1);
+                span.last = std::max(span.last, wdw.needed);
+                span.xFrom = std::min(span.xFrom, x);
+                span.xTo = std::max(span.xTo, x);
+            }
+        }
     }
 
-    uint64_t processRow(int m, int y, int reach) {
+    // occlusionUpdate() of RayMath.h for a pixel whose taps all land strictly inside the buffer:
+    // the same arithmetic without the edge clamps, and without the second row (column) of an axis
+    // tap, whose interpolation weight is exactly 0 — bit for bit the same result.
+    float interiorOcclusionUpdate(const float* current, int x, int y, float zEye, float transmittance) const {
+        const int w = f_.width;
+        float sx, sy;
+        tapScale(f_, zEye, sx, sy);
+        const float px = static_cast<float>(x), py = static_cast<float>(y);
+        float sum = 0.0f;
+        for (int j = 0; j < kOcclusionTaps; ++j) {
+            const float bx = px + sx * f_.tapX[j], by = py + sy * f_.tapY[j];
+            const int x0 = static_cast<int>(bx), y0 = static_cast<int>(by);
+            const float fx = bx - static_cast<float>(x0), fy = by - static_cast<float>(y0);
+            const float* row = current + static_cast<std::ptrdiff_t>(y0) * w + x0;
+            float value;
+            if (f_.tapY[j] == 0.0f)
+                value = lerp(row[0], row[1], fx);
+            else if (f_.tapX[j] == 0.0f)
+                value = lerp(row[0], row[w], fy);
+            else
+                value = lerp(lerp(row[0], row[1], fx), lerp(row[w], row[w + 1], fx), fy);
+            sum += value;
+        }
+        return sum * (1.0f / kOcclusionTaps) * transmittance;
+    }
+
+    // One row for interval m, in two passes: march the rays in the row's span, then update the
+    // row's occlusion entries (8 pixels at a time with AVX2 where the CPU has it).
+    uint64_t processRow(int m, int y, int worker) {
+        const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
+        if (m < span.first || m > span.last) return 0;
         const int w = f_.width;
         const int kA = f_.kFirst + m * f_.occlusionInterval;
         const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
         const float* current = current_->data();
         float* next = next_->data() + static_cast<std::size_t>(y) * w;
-        const bool quiet = neighbourhoodAllOnes(y, reach);
+        const float zStep = static_cast<float>(intervalLastStep(f_, m));
+        RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
+        scratch.transmittance.assign(static_cast<std::size_t>(w) + 8, 1.0f);
+        scratch.zEye.resize(static_cast<std::size_t>(w) + 8);
+        const std::size_t rowStart = static_cast<std::size_t>(y) * w;
+        // Pass 1: the rays with steps in this interval composite them with V = B_m(pixel). (Any
+        // ray with steps here lies in the span; rays without steps keep transmittance 1.)
         uint64_t samples = 0;
-        bool allOnes = true;
-        for (int x = 0; x < w; ++x) {
-            Ray& ray = rays_[static_cast<std::size_t>(y) * w + x];
-            const int first = std::max(kA, ray.setup.kBegin), last = std::min(kB, ray.setup.kEnd);
-            float transmittance = 1.0f;
-            if (first <= last) {
-                const float visibility = current[static_cast<std::size_t>(y) * w + x];
-                for (int k = first; k <= last; ++k) {
-                    const Float4 s = classify(table_.data(), f_.tfCount, tableCoordinate(sampler_(samplePosition(ray.setup, k))));
-                    composite(ray.acc, s, f_.ambient, visibility, f_.earlyTermination);
-                    transmittance *= 1.0f - s.w;
-                }
-                samples += static_cast<uint64_t>(last - first + 1);
+        const int spanLength = span.xTo - span.xFrom + 1;
+        if (vectorMarch_) {
+            samples += cpu::marchRangeAvx2<Voxel>(volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, false, rays_,
+                                                  rowStart + span.xFrom, spanLength, kA, kB, current + rowStart + span.xFrom,
+                                                  scratch.transmittance.data() + span.xFrom);
+        } else {
+            for (int x = span.xFrom; x <= span.xTo; ++x) {
+                const std::size_t i = rowStart + x;
+                const int first = std::max(kA, rays_.kBegin[i]), last = std::min(kB, rays_.kEnd[i]);
+                if (first <= last) scratch.transmittance[static_cast<std::size_t>(x)] = marchScalar(i, first, last, current[i], false, samples);
             }
-            float value;
-            if (quiet && first > last) {
-                value = 1.0f;
-            } else {
-                const float zEye = ray.setup.zEye0 + ray.setup.zEyeStep * static_cast<float>(intervalLastStep(f_, m));
-                value = occlusionUpdate(f_, current, x, y, zEye, transmittance);
-            }
-            next[x] = value;
-            allOnes = allOnes && value == 1.0f;
         }
-        nextRowAllOnes_[static_cast<std::size_t>(y)] = allOnes ? 1 : 0;
+        // Pass 2: B_{m+1}(p) while it may differ from 1 and is still needed (computeWindows).
+        int updateFrom = w, updateTo = -1;
+        for (int x = span.xFrom; x <= span.xTo; ++x) {
+            const Window window = windows_[rowStart + x];
+            if (m + 1 >= window.first && m + 1 <= window.needed) {
+                updateFrom = std::min(updateFrom, x);
+                updateTo = x;
+            }
+        }
+        if (updateTo < updateFrom) return samples;
+        for (int x = updateFrom; x <= updateTo; ++x)
+            scratch.zEye[static_cast<std::size_t>(x)] = rays_.z0[rowStart + x] + rays_.zs[rowStart + x] * zStep;
+        const bool interiorRow = y >= reach_ && y < f_.height - 1 - reach_;
+        const int interiorFrom = reach_, interiorTo = w - 1 - reach_;  // [from, to)
+        auto scalarUpdate = [&](int px) {
+            const Window window = windows_[rowStart + px];
+            if (m + 1 < window.first || m + 1 > window.needed) return;
+            const float zEye = scratch.zEye[static_cast<std::size_t>(px)];
+            const float t = scratch.transmittance[static_cast<std::size_t>(px)];
+            next[px] = interiorRow && px >= interiorFrom && px < interiorTo ? interiorOcclusionUpdate(current, px, y, zEye, t)
+                                                                              : occlusionUpdate(f_, current, px, y, zEye, t);
+        };
+        int x = updateFrom;
+        if (interiorRow && vectorised_) {
+            for (; x <= updateTo && x < interiorFrom; ++x) scalarUpdate(x);
+            // Whole groups of 8 inside the interior. A pixel of a group that does not need its
+            // entry gets either exactly 1 (its occlusion front has not arrived: every tap reads 1
+            // and its transmittance is 1) or a value nobody reads again, so the whole group can
+            // be computed.
+            const int groupsEnd = x + std::max(0, std::min(updateTo + 1, interiorTo) - x) / 8 * 8;
+            if (groupsEnd > x) {
+                cpu::interiorOcclusionRowAvx2(f_, current, next, y, x, groupsEnd - x, scratch.zEye.data() + x,
+                                              scratch.transmittance.data() + x);
+                x = groupsEnd;
+            }
+        }
+        for (; x <= updateTo; ++x) scalarUpdate(x);
         return samples;
     }
+
+    struct Window {
+        int first;   // B_j(p) may differ from 1 only for j ≥ first
+        int needed;  // B_j(p) is read only for j ≤ needed
+    };
+    struct RowSpan {
+        int first, last;  // intervals in which anything happens in a row
+        int xFrom, xTo;   // the pixels of the row to which anything ever happens
+    };
+    struct RowScratch {
+        std::vector<float> transmittance, zEye;
+    };
 
     const FrameConstants& f_;
     const std::vector<Float4>& table_;
     Image& image_;
     int threads_;
+    bool vectorised_;
+    bool vectorMarch_ = false;
+    cpu::VolumeAccess volumeAccess_{};
+    cpu::TableAccess tableAccess_{};
     VolumeSampler<Voxel, Mode> sampler_{};
-    std::vector<Ray> rays_;
+    cpu::RayStates rays_;
     std::vector<uint64_t> samples_;
     std::vector<float>* current_;
     std::vector<float>* next_;
-    std::vector<uint8_t> rowAllOnes_, nextRowAllOnes_;
-    float zNear_ = -1.0f, minStepZ_ = -1.0f;
+    std::vector<Window> windows_;
+    std::vector<RowSpan> rowSpans_;
+    std::vector<RowScratch> scratch_;
+    int reach_ = 1;
     int intervalsRun_ = 0;
 };
 
@@ -252,9 +418,9 @@ CpuRenderer::CpuRenderer(int threads, Weights weights)
 namespace {
 
 template <typename Voxel, CpuRenderer::Weights Mode>
-std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene, int threads, Image& image,
+std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene, int threads, bool vectorised, Image& image,
                                std::vector<float>& a, std::vector<float>& b, RenderStats& stats) {
-    FrameRenderer<Voxel, Mode> frame(prepared, scene.volume, threads, image, a, b);
+    FrameRenderer<Voxel, Mode> frame(prepared, scene.volume, threads, vectorised, image, a, b);
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
     return frame.finalBuffer();
@@ -262,14 +428,14 @@ std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene
 
 template <typename Voxel>
 std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const PreparedFrame& prepared, const Scene& scene,
-                                      int threads, Image& image, std::vector<float>& a, std::vector<float>& b,
-                                      RenderStats& stats) {
+                                      int threads, bool vectorised, Image& image, std::vector<float>& a,
+                                      std::vector<float>& b, RenderStats& stats) {
     switch (weights) {
         case CpuRenderer::Weights::Fixed8Truncate:
-            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(prepared, scene, threads, image, a, b, stats);
+            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(prepared, scene, threads, vectorised, image, a, b, stats);
         case CpuRenderer::Weights::Fixed8Round:
-            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(prepared, scene, threads, image, a, b, stats);
-        default: return renderWith<Voxel, CpuRenderer::Weights::Exact>(prepared, scene, threads, image, a, b, stats);
+            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(prepared, scene, threads, vectorised, image, a, b, stats);
+        default: return renderWith<Voxel, CpuRenderer::Weights::Exact>(prepared, scene, threads, vectorised, image, a, b, stats);
     }
 }
 
@@ -284,9 +450,9 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     stats.width = image.width;
     stats.height = image.height;
     if (scene.volume.format == VoxelFormat::UInt8)
-        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, threads_, image, bufferA_, bufferB_, stats);
+        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats);
     else
-        current_ = renderWithWeights<float>(weights_, prepared, scene, threads_, image, bufferA_, bufferB_, stats);
+        current_ = renderWithWeights<float>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats);
     stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return stats;
 }

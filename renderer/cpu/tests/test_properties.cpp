@@ -118,3 +118,23 @@ TEST(Properties, ConeAngleAndIntervalChangeTheImage) {
     EXPECT_NE(base, render(50.0f, 1));
     EXPECT_NE(base, render(30.0f, 4));
 }
+
+TEST(Properties, VectorisedOcclusionUpdateIsBitIdenticalToScalar) {
+    Fixture fx;
+    CpuRenderer renderer(2);
+    for (auto [az, el, ortho, interval] : {std::tuple{30.f, 20.f, false, 1}, {140.f, -30.f, false, 3}, {60.f, 50.f, true, 2}}) {
+        fx.view(az, el, ortho);
+        fx.scene.params.occlusionInterval = interval;
+        fx.scene.params.coneAngleDegrees = interval == 3 ? 55.0f : 30.0f;  // also taps beyond one pixel
+        Image vector, scalar;
+        vector.resize(61, 47);
+        scalar.resize(61, 47);
+        renderer.setVectorised(true);
+        renderer.render(fx.scene, vector);
+        const std::vector<float> vectorBuffer = renderer.lastOcclusionBuffer();
+        renderer.setVectorised(false);
+        renderer.render(fx.scene, scalar);
+        EXPECT_EQ(vector.pixels, scalar.pixels) << "az " << az;
+        EXPECT_EQ(vectorBuffer, renderer.lastOcclusionBuffer()) << "az " << az;
+    }
+}

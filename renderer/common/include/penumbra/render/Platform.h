@@ -5,6 +5,9 @@
 #if defined(__CUDACC__)
 #define PENUMBRA_HD __host__ __device__
 #define PENUMBRA_FORCEINLINE __forceinline__
+#elif defined(__GNUC__)
+#define PENUMBRA_HD
+#define PENUMBRA_FORCEINLINE inline __attribute__((always_inline))
 #else
 #define PENUMBRA_HD
 #define PENUMBRA_FORCEINLINE inline

@@ -25,10 +25,14 @@ public:
     // The occlusion buffer after the last interval of the last DO render (row-major, W×H).
     const std::vector<float>& lastOcclusionBuffer() const { return *current_; }
     int threads() const { return threads_; }
+    // The occlusion update runs 8 pixels at a time with AVX2 where the CPU has it, bit for bit
+    // like the scalar code; off forces the scalar path (for tests that prove that).
+    void setVectorised(bool on) { vectorised_ = on; }
 
 private:
     int threads_;
     Weights weights_;
+    bool vectorised_ = true;
     std::vector<float> bufferA_, bufferB_;
     std::vector<float>* current_ = &bufferA_;
 };

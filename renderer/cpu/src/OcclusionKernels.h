@@ -1,0 +1,87 @@
+#pragma once
+
+// Vectorised inner loops of the CPU backend (AVX2, chosen at run time). Each computes exactly
+// what the scalar code of RayMath.h computes, operation for operation, so the results are bit for
+// bit the same (the tests check it); there is no FMA, which would round differently.
+#include <cstdint>
+#include <vector>
+
+#include "penumbra/render/Frame.h"
+#include "penumbra/render/RayMath.h"
+
+namespace penumbra::render::cpu {
+
+// Whether the running CPU has AVX2 (checked once).
+bool haveAvx2();
+
+// Every pixel's ray, structure of arrays (so that 8 neighbouring pixels load as one vector).
+// Arrays are padded by 8 entries.
+struct RayStates {
+    std::vector<float> ox, oy, oz, sx, sy, sz;  // voxel-space origin and step
+    std::vector<float> z0, zs;                  // eye z at step 0 and per step
+    std::vector<int> kBegin, kEnd;
+    std::vector<float> r, g, b, a;
+    std::vector<int> terminated;
+
+    void resize(std::size_t pixels);
+    void set(std::size_t i, const RaySetup& s) {
+        ox[i] = s.originVoxel.x, oy[i] = s.originVoxel.y, oz[i] = s.originVoxel.z;
+        sx[i] = s.stepVoxel.x, sy[i] = s.stepVoxel.y, sz[i] = s.stepVoxel.z;
+        z0[i] = s.zEye0, zs[i] = s.zEyeStep;
+        kBegin[i] = s.kBegin, kEnd[i] = s.kEnd;
+        r[i] = g[i] = b[i] = a[i] = 0.0f;
+        terminated[i] = 0;
+    }
+    RaySetup setup(std::size_t i) const {
+        RaySetup s;
+        s.originVoxel = {ox[i], oy[i], oz[i]};
+        s.stepVoxel = {sx[i], sy[i], sz[i]};
+        s.zEye0 = z0[i];
+        s.zEyeStep = zs[i];
+        s.kBegin = kBegin[i];
+        s.kEnd = kEnd[i];
+        return s;
+    }
+    RayAccumulator accumulator(std::size_t i) const {
+        RayAccumulator acc;
+        acc.r = r[i], acc.g = g[i], acc.b = b[i], acc.a = a[i];
+        acc.terminated = terminated[i] != 0;
+        return acc;
+    }
+    void setAccumulator(std::size_t i, const RayAccumulator& acc) {
+        r[i] = acc.r, g[i] = acc.g, b[i] = acc.b, a[i] = acc.a;
+        terminated[i] = acc.terminated ? 1 : 0;
+    }
+};
+
+struct VolumeAccess {
+    const void* voxels;
+    int nx, ny, nz;
+    int strideY, strideZ;  // in voxels; the whole volume must index in 32 bits
+};
+
+struct TableAccess {
+    const float* entries;  // RGBA floats, count entries
+    int count;
+    float scale, offset;   // table coordinate = sample · scale + offset
+};
+
+// Marches pixels [begin, begin + count) over their steps within [kA, kB] (clipped to each ray's
+// [kBegin, kEnd]) as the scalar loop over classify(sampler(samplePosition(…))) and composite()
+// does, with V = visibility[i − begin] (1 when null). Multiplies each pixel's Π(1 − α) into
+// transmittance[i − begin] (if not null, which must hold 1 initially). With stopWhenTerminated
+// (emission-absorption) a ray stops at termination; otherwise (DO) terminated rays keep sampling
+// for their transmittance. Returns the samples taken. uint8 voxels are read as aligned 32-bit
+// words (never across a page).
+template <typename Voxel>
+uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient, int earlyTermination,
+                        bool stopWhenTerminated, RayStates& rays, std::size_t begin, int count, int kA, int kB,
+                        const float* visibility, float* transmittance);
+
+// next[x] for x in [x0, x0 + count), count a multiple of 8, row y: RayMath's occlusionUpdate()
+// for pixels whose taps lie strictly inside the buffer, at depth zEye[x − x0], times
+// transmittance[x − x0].
+void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y, int x0, int count,
+                              const float* zEye, const float* transmittance);
+
+}  // namespace penumbra::render::cpu

@@ -1,0 +1,203 @@
+// CPU renderer benchmark (label bench): samples per second and ms per frame at 512² and 1024², on
+// 256³ and 512³ synthetic volumes in uint8 and float32, for EA and DO with Δb ∈ {1, 2, 4}; with,
+// side by side in the same run, VTK's vtkFixedPointVolumeRayCastMapper (multi-threaded CPU
+// ray casting, no occlusion) rendering the same volume offscreen at the same size, sample
+// distance, transfer function and opacity unit distance, on the same number of threads.
+//
+//   bench_render [--threads N] [--sizes 512,1024] [--volumes 256,512] [--quick]
+//
+// Prints a Markdown table (for docs/performance.md).
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkFixedPointVolumeRayCastMapper.h>
+#include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkMultiThreader.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkFloatArray.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/synthetic/Synthetic.h"
+#include "penumbra/ui/RenderScene.h"
+#include "penumbra/volume/Statistics.h"
+
+using namespace penumbra;
+
+namespace {
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+struct Options {
+    int threads = 2;
+    std::vector<int> sizes{512, 1024};
+    std::vector<int> volumes{256, 512};
+    int repeats = 3;
+};
+
+std::vector<int> parseList(const char* text) {
+    std::vector<int> out;
+    for (const char* p = text; *p;) {
+        out.push_back(std::atoi(p));
+        while (*p && *p != ',') ++p;
+        if (*p == ',') ++p;
+    }
+    return out;
+}
+
+// VTK: the same volume, TF, camera and sample distance; the time of one Render() of the window
+// (ray casting on `threads` threads plus drawing the image).
+double vtkMilliseconds(const Volume& volume, const TransferFunction& tf, const render::Scene& scene, int size, int threads,
+                       int repeats) {
+    const VolumeShape s = volume.shape();
+    vtkNew<vtkImageData> image;
+    // VTK's x varies fastest: samples, then crosslines, then inlines, as in Penumbra's storage.
+    image->SetDimensions(static_cast<int>(s.samples), static_cast<int>(s.crosslines), static_cast<int>(s.inlines));
+    image->SetSpacing(1, 1, 1);
+    image->SetOrigin(0, 0, 0);
+    const vtkIdType n = static_cast<vtkIdType>(s.voxelCount());
+    if (volume.type() == VoxelType::UInt8) {
+        vtkNew<vtkUnsignedCharArray> scalars;
+        scalars->SetArray(const_cast<uint8_t*>(volume.u8()), n, 1);
+        image->GetPointData()->SetScalars(scalars);
+    } else {
+        vtkNew<vtkFloatArray> scalars;
+        scalars->SetArray(const_cast<float*>(volume.f32()), n, 1);
+        image->GetPointData()->SetScalars(scalars);
+    }
+    // Transfer function in the scalars' own units: codes for uint8, amplitudes for float32.
+    vtkNew<vtkColorTransferFunction> colour;
+    vtkNew<vtkPiecewiseFunction> opacity;
+    const int entries = 256;
+    for (int i = 0; i < entries; ++i) {
+        const double scalar = volume.type() == VoxelType::UInt8 ? i : tf.valueMin + (tf.valueMax - tf.valueMin) * i / (entries - 1);
+        const double amplitude = volume.type() == VoxelType::UInt8 ? volume.mapping().offset + volume.mapping().scale * i : scalar;
+        const Rgba c = tf.evaluate(amplitude);
+        colour->AddRGBPoint(scalar, c[0], c[1], c[2]);
+        opacity->AddPoint(scalar, c[3]);
+    }
+    vtkNew<vtkVolumeProperty> property;
+    property->SetColor(colour);
+    property->SetScalarOpacity(opacity);
+    property->SetInterpolationTypeToLinear();
+    property->ShadeOff();
+    property->SetScalarOpacityUnitDistance(scene.params.referenceStep);  // same α correction
+    vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
+    mapper->SetInputData(image);
+    mapper->SetNumberOfThreads(threads);
+    mapper->SetSampleDistance(scene.params.step);
+    mapper->SetInteractiveSampleDistance(scene.params.step);
+    mapper->AutoAdjustSampleDistancesOff();
+    mapper->SetImageSampleDistance(1.0);
+    mapper->SetMinimumImageSampleDistance(1.0);
+    mapper->SetMaximumImageSampleDistance(1.0);
+    mapper->LockSampleDistanceToInputSpacingOff();
+    vtkNew<vtkVolume> actor;
+    actor->SetMapper(mapper);
+    actor->SetProperty(property);
+    // Place VTK's volume where Penumbra's is: apply the same voxel → world matrix.
+    vtkNew<vtkMatrix4x4> matrix;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) matrix->SetElement(r, c, scene.volume.voxelToWorld[c][r]);
+    actor->SetUserMatrix(matrix);
+    vtkNew<vtkRenderer> renderer;
+    renderer->AddVolume(actor);
+    renderer->SetBackground(0, 0, 0);
+    vtkNew<vtkRenderWindow> window;
+    window->SetOffScreenRendering(1);
+    window->SetSize(size, size);
+    window->AddRenderer(renderer);
+    vtkCamera* camera = renderer->GetActiveCamera();
+    const glm::vec3 eye = scene.camera.eye(), target = scene.camera.target, up = scene.camera.up();
+    camera->SetPosition(eye.x, eye.y, eye.z);
+    camera->SetFocalPoint(target.x, target.y, target.z);
+    camera->SetViewUp(up.x, up.y, up.z);
+    camera->SetViewAngle(scene.camera.fieldOfViewDegrees);
+    camera->SetClippingRange(scene.camera.nearPlane, scene.camera.farPlane);
+    window->Render();  // warm-up: builds the min/max volume for space leaping
+    std::vector<double> ms;
+    for (int i = 0; i < repeats; ++i) {
+        camera->Modified();
+        const auto t0 = std::chrono::steady_clock::now();
+        window->Render();
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return median(ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options options;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) options.threads = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) options.sizes = parseList(argv[++i]);
+        else if (!std::strcmp(argv[i], "--volumes") && i + 1 < argc) options.volumes = parseList(argv[++i]);
+        else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) options.repeats = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--quick")) options.sizes = {256}, options.volumes = {128}, options.repeats = 1;
+    }
+    vtkMultiThreader::SetGlobalMaximumNumberOfThreads(options.threads);
+    std::printf("| volume | format | image | Penumbra EA ms | DO Δb=1 ms | DO Δb=2 ms | DO Δb=4 ms | DO Δb=1 Msamples/s | VTK EA ms | VTK EA / Penumbra DO Δb=1 |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    render::CpuRenderer cpu(options.threads);
+    for (int edge : options.volumes) {
+        SyntheticSpec spec;
+        spec.shape = {edge, edge, edge};
+        spec.seed = 1;
+        SyntheticModel model(spec);
+        Volume f32 = Volume::allocate(spec.shape, VoxelType::Float32);
+        model.fill(f32);
+        const VolumeStatistics stats = computeStatistics(f32);
+        const Volume u8 = quantizeToUInt8(f32, stats, QuantizeOptions{});
+        for (const Volume* volume : {static_cast<const Volume*>(&u8), static_cast<const Volume*>(&f32)}) {
+            const TransferFunction tf = ui::defaultTransferFunction(stats);
+            render::Scene scene;
+            scene.volume = ui::volumeView(*volume);
+            scene.transfer = ui::transferTable(tf, *volume);
+            scene.camera = ui::framingCamera(scene.volume, 35.0f, 25.0f);
+            scene.params.step = 1.0f;
+            for (int size : options.sizes) {
+                render::Image image;
+                image.resize(size, size);
+                auto time = [&](render::Shading shading, int interval, uint64_t* samples) {
+                    scene.params.shading = shading;
+                    scene.params.occlusionInterval = interval;
+                    std::vector<double> ms;
+                    render::RenderStats st;
+                    for (int r = 0; r < options.repeats; ++r) {
+                        st = cpu.render(scene, image);
+                        ms.push_back(st.milliseconds);
+                    }
+                    if (samples) *samples = st.samples;
+                    return median(ms);
+                };
+                const double ea = time(render::Shading::EmissionAbsorption, 1, nullptr);
+                uint64_t samples = 0;
+                const double do1 = time(render::Shading::DirectionalOcclusion, 1, &samples);
+                const double do2 = time(render::Shading::DirectionalOcclusion, 2, nullptr);
+                const double do4 = time(render::Shading::DirectionalOcclusion, 4, nullptr);
+                const double vtk = vtkMilliseconds(*volume, tf, scene, size, options.threads, options.repeats);
+                std::printf("| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f |\n", edge,
+                            toString(volume->type()), size, ea, do1, do2, do4, samples / do1 / 1e3, vtk, vtk / do1);
+                std::fflush(stdout);
+            }
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,49 @@
+#include "penumbra/ui/ImageFiles.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include "penumbra/core/Error.h"
+
+namespace penumbra::ui {
+namespace {
+
+void writeImage(const std::filesystem::path& path, int width, int height, OIIO::TypeDesc type, const void* data) {
+    const std::string name = path.string();
+    auto out = OIIO::ImageOutput::create(name);
+    if (!out) throw Error(name, "cannot write this image format: " + OIIO::geterror());
+    OIIO::ImageSpec spec(width, height, 4, type);
+    spec.attribute("Software", "Penumbra");
+    if (!out->open(name, spec)) throw Error(name, "cannot create image: " + out->geterror());
+    const bool ok = out->write_image(type, data);
+    const bool closed = out->close();
+    if (!ok || !closed) throw Error(name, "cannot write image: " + out->geterror());
+}
+
+}  // namespace
+
+void writeImageRgba8(const std::filesystem::path& path, int width, int height, const std::vector<uint8_t>& rgba) {
+    if (rgba.size() != static_cast<std::size_t>(width) * height * 4) throw Error(path.string(), "image size mismatch");
+    writeImage(path, width, height, OIIO::TypeDesc::UINT8, rgba.data());
+}
+
+void writeImageFloat(const std::filesystem::path& path, int width, int height, const std::vector<glm::vec4>& rgba) {
+    if (rgba.size() != static_cast<std::size_t>(width) * height) throw Error(path.string(), "image size mismatch");
+    writeImage(path, width, height, OIIO::TypeDesc::FLOAT, rgba.data());
+}
+
+std::vector<uint8_t> readImageRgba8(const std::filesystem::path& path, int& width, int& height) {
+    const std::string name = path.string();
+    auto in = OIIO::ImageInput::open(name);
+    if (!in) throw Error(name, "cannot read image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    width = spec.width;
+    height = spec.height;
+    std::vector<uint8_t> rgba(static_cast<std::size_t>(width) * height * 4, 255);
+    const int channels = std::min(spec.nchannels, 4);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, rgba.data(), 4))
+        throw Error(name, "cannot read image: " + in->geterror());
+    in->close();
+    return rgba;
+}
+
+}  // namespace penumbra::ui
