@@ -8,6 +8,8 @@ namespace penumbra::cli {
 // code: 0 on success, 1 on bad input with one readable line on stderr, 2 on bad usage.
 int runSynth(const QStringList& arguments);
 int runRender(const QStringList& arguments);
+int runSurveyInfo(const QStringList& arguments);
+int runImport(const QStringList& arguments);
 
 struct Subcommand {
     const char* name;

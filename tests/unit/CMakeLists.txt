@@ -35,9 +35,33 @@ set_tests_properties(cli_synth PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "3
 function(penumbra_expect_exit name code pattern)
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${ARGN}" -DEXPECTED=${code} "-DSTDERR_MATCHES=${pattern}" -DONE_LINE=ON
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/ExpectExit.cmake)
+            "-DGARBAGE=${PENUMBRA_TEST_SCRATCH_DIR}/garbage.sgy" -P ${CMAKE_CURRENT_SOURCE_DIR}/ExpectExit.cmake)
   set_tests_properties(${name} PROPERTIES LABELS unit)
 endfunction()
+set(GARBAGE ${PENUMBRA_TEST_SCRATCH_DIR}/garbage.sgy)
 
 penumbra_expect_exit(cli_synth_bad_size 1 "^penumbra: synth: .*at least"
   $<TARGET_FILE:penumbra> synth --size 4 --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth-bad)
+
+# SEG-Y commands on bad input: exit 1 with one line naming the file and the problem.
+penumbra_expect_exit(cli_survey_info_missing_file 1 "^penumbra: survey-info: .*nope.sgy: file not found"
+  $<TARGET_FILE:penumbra> survey-info ${PENUMBRA_TEST_SCRATCH_DIR}/nope.sgy --json)
+penumbra_expect_exit(cli_survey_info_garbage 1 "^penumbra: survey-info: .*garbage.sgy: "
+  $<TARGET_FILE:penumbra> survey-info ${GARBAGE})
+penumbra_expect_exit(cli_import_garbage 1 "^penumbra: import: .*garbage.sgy: "
+  $<TARGET_FILE:penumbra> import ${GARBAGE} --out ${PENUMBRA_TEST_SCRATCH_DIR}/garbage-import --quiet)
+penumbra_expect_exit(cli_survey_info_bad_crs 1 "EPSG:999999"
+  $<TARGET_FILE:penumbra> survey-info ${GARBAGE} --crs EPSG:999999)
+
+# synth → SEG-Y → survey-info → import, as a user would.
+add_test(NAME cli_synth_segy_import
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/cli-roundtrip
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/SynthImportRoundTrip.cmake)
+set_tests_properties(cli_synth_segy_import PROPERTIES LABELS unit TIMEOUT 300)
+
+if(EXISTS "${PENUMBRA_TEST_DATA_DIR}/f3.sgy")
+  add_test(NAME cli_survey_info_f3
+    COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DFILE=${PENUMBRA_TEST_DATA_DIR}/f3.sgy
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSurveyInfo.cmake)
+  set_tests_properties(cli_survey_info_f3 PROPERTIES LABELS unit)
+endif()

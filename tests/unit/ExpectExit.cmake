@@ -2,6 +2,11 @@
 # never pass as "an error was reported") and, optionally, that its stderr matches a pattern and
 # holds exactly one line.
 # Usage: cmake -DCOMMAND="a;b;c" -DEXPECTED=1 [-DSTDERR_MATCHES=regex] [-DONE_LINE=ON] -P ExpectExit.cmake
+if(DEFINED GARBAGE AND NOT EXISTS "${GARBAGE}")
+  # 10 KB of bytes that are not SEG-Y (written once; deterministic).
+  string(REPEAT "garbage-not-segy-" 600 text)
+  file(WRITE "${GARBAGE}" "${text}")
+endif()
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT "${rc}" STREQUAL "${EXPECTED}")
   message(FATAL_ERROR "exit status '${rc}', expected ${EXPECTED}\nstdout: ${out}\nstderr: ${err}")

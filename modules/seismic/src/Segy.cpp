@@ -265,13 +265,15 @@ private:
         const int formatCode = segy_format(binary);
         layout_.format = sampleFormatFromCode(formatCode, path);
         layout_.endianness = endianness;
-        const int lsbFlag = endianness == SegyEndianness::Little ? SEGY_LSB : 0;
+        const int lsbFlag = endianness == SegyEndianness::Little ? SEGY_LSB : SEGY_MSB;  // MSB must be explicit: it clears an earlier LSB
         segy_.check(segy_set_format(segy_.get(), formatCode | lsbFlag), "setting the sample format");
 
         layout_.trace0 = segy_trace0(binary);
-        if (layout_.trace0 < kHeadersBytes || static_cast<std::uintmax_t>(layout_.trace0) >= fileBytes_)
-            throw Error(path, "the extended textual headers (" + std::to_string((layout_.trace0 - kHeadersBytes) / kTextHeaderBytes) +
-                                  ") leave no room for traces");
+        if (layout_.trace0 < kHeadersBytes || static_cast<std::uintmax_t>(layout_.trace0) > fileBytes_)
+            throw Error(path, "the binary header announces " + std::to_string((layout_.trace0 - kHeadersBytes) / kTextHeaderBytes) +
+                                  " extended textual headers, more than the file holds");
+        if (static_cast<std::uintmax_t>(layout_.trace0) == fileBytes_)
+            throw Error(path, "no traces after the headers (the file is truncated)");
         int samples = segy_samples(binary);
         if (samples <= 0) {
             // Fall back on the first trace header's sample count (bytes 115–116).
@@ -531,7 +533,7 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
     }
 
     SegyHandle segy(path, "w+b");
-    const int lsbFlag = options.endianness == SegyEndianness::Little ? SEGY_LSB : 0;
+    const int lsbFlag = options.endianness == SegyEndianness::Little ? SEGY_LSB : SEGY_MSB;  // MSB must be explicit: it clears an earlier LSB
     segy.check(segy_set_format(segy.get(), formatCode | lsbFlag), "setting the sample format");
 
     std::string text = options.textHeader;

@@ -41,8 +41,9 @@ GeoReference::GeoReference(int epsg) : impl_(std::make_unique<Impl>()), epsg_(ep
     impl_->toGeographic = proj_normalize_for_visualization(impl_->context, operation);
     proj_destroy(operation);
     if (!impl_->toGeographic) throw Error("PROJ could not normalise the transformation of " + code);
+    const PJ_PROJ_INFO info = proj_pj_info(impl_->toGeographic);
     const char* opName = proj_get_name(impl_->toGeographic);
-    operation_ = opName ? opName : "";
+    operation_ = opName && *opName ? opName : (info.description ? info.description : "");
 }
 
 GeoReference::~GeoReference() = default;
