@@ -87,6 +87,9 @@ add_subdirectory(packaging)
 if(PENUMBRA_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+if(PENUMBRA_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # --- Configure summary: every option and dependency -------------------------------------------------
 message(STATUS "")

@@ -12,3 +12,17 @@ vtk_module_autoinit(TARGETS bench_render MODULES VTK::RenderingOpenGL2 VTK::Rend
 penumbra_target_defaults(bench_render)
 add_test(NAME bench_render COMMAND bench_render)
 set_tests_properties(bench_render PROPERTIES LABELS bench TIMEOUT 3600)
+
+add_executable(bench_segy_read bench_segy_read.cpp)
+target_link_libraries(bench_segy_read PRIVATE Penumbra::seismic)
+penumbra_target_defaults(bench_segy_read)
+
+add_executable(bench_volume bench_volume.cpp)
+target_link_libraries(bench_volume PRIVATE Penumbra::synthetic Penumbra::volume)
+penumbra_target_defaults(bench_volume)
+add_test(NAME bench_volume COMMAND bench_volume ${PENUMBRA_TEST_SCRATCH_DIR}/bench-volume)
+set_tests_properties(bench_volume PROPERTIES LABELS bench TIMEOUT 1800)
+
+add_test(NAME bench_import COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_import.sh $<TARGET_FILE:penumbra>
+                                    $<TARGET_FILE:bench_segy_read> ${PENUMBRA_TEST_SCRATCH_DIR}/bench-import)
+set_tests_properties(bench_import PROPERTIES LABELS bench TIMEOUT 3600)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -310,10 +311,13 @@ private:
     bool mapped_ = false;
 };
 
-int lineStep(const std::vector<int>& sortedUnique) {
-    int step = 0;
-    for (std::size_t i = 1; i < sortedUnique.size(); ++i) step = std::gcd(step, sortedUnique[i] - sortedUnique[i - 1]);
-    return std::max(step, 1);
+// Greatest common step between sorted, distinct line numbers, in 64 bits (header values are
+// arbitrary 32-bit integers, whose differences overflow int).
+int64_t lineStep(const std::vector<int>& sortedUnique) {
+    int64_t step = 0;
+    for (std::size_t i = 1; i < sortedUnique.size(); ++i)
+        step = std::gcd(step, int64_t(sortedUnique[i]) - int64_t(sortedUnique[i - 1]));
+    return std::max<int64_t>(step, 1);
 }
 
 }  // namespace
@@ -397,32 +401,53 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
                               ": this is a 2D line (or wrong inline/crossline header bytes " +
                               std::to_string(options.headerBytes.inlineNumber) + "/" +
                               std::to_string(options.headerBytes.crosslineNumber) + "); Penumbra imports post-stack 3D only");
-    const LineRange ilRange{inlines.front(), inlines.back(), lineStep(inlines)};
-    const LineRange xlRange{crosslines.front(), crosslines.back(), lineStep(crosslines)};
-    const int64_t bins = static_cast<int64_t>(ilRange.count()) * xlRange.count();
+    const int64_t ilStep = lineStep(inlines), xlStep = lineStep(crosslines);
+    const int64_t ilCount = (int64_t(inlines.back()) - inlines.front()) / ilStep + 1;
+    const int64_t xlCount = (int64_t(crosslines.back()) - crosslines.front()) / xlStep + 1;
+    constexpr int64_t kMaxBins = int64_t{1} << 31;
+    if (ilCount > kMaxBins || xlCount > kMaxBins || ilCount * xlCount > kMaxBins ||
+        ilStep > std::numeric_limits<int>::max() || xlStep > std::numeric_limits<int>::max())
+        throw Error(name, "inline/crossline numbers span " + std::to_string(inlines.front()) + "–" + std::to_string(inlines.back()) +
+                              " × " + std::to_string(crosslines.front()) + "–" + std::to_string(crosslines.back()) +
+                              ": wrong inline/crossline header bytes?");
+    const LineRange ilRange{inlines.front(), inlines.back(), static_cast<int>(ilStep)};
+    const LineRange xlRange{crosslines.front(), crosslines.back(), static_cast<int>(xlStep)};
+    const int64_t bins = ilCount * xlCount;
     if (bins > int64_t{1} << 31)
         throw Error(name, "inline/crossline numbers span " + std::to_string(bins) +
                               " bins: wrong inline/crossline header bytes?");
-    std::vector<int> tracesInBin(static_cast<std::size_t>(bins), 0);
-    for (const auto& h : headers) {
-        const auto bin = static_cast<std::size_t>(int64_t(ilRange.indexOf(h.il)) * xlRange.count() + int64_t(xlRange.indexOf(h.xl)));
-        if (++tracesInBin[bin] == 2) {
-            int sameBin = 0;
-            for (const auto& other : headers) sameBin += other.il == h.il && other.xl == h.xl;
-            throw Error(name, "inline " + std::to_string(h.il) + " crossline " + std::to_string(h.xl) + " holds " +
-                                  std::to_string(sameBin) + " traces: prestack data (or wrong header bytes); "
-                                  "Penumbra imports post-stack 3D only");
-        }
+    // Duplicates and holes from the traces' bins, sorted: memory in proportion to the traces,
+    // not to the grid (a damaged header can claim billions of bins).
+    std::vector<int64_t> binOf(headers.size());
+    for (std::size_t t = 0; t < headers.size(); ++t)
+        binOf[t] = int64_t(ilRange.indexOf(headers[t].il)) * xlRange.count() + int64_t(xlRange.indexOf(headers[t].xl));
+    std::vector<int64_t> sortedBins = binOf;
+    std::sort(sortedBins.begin(), sortedBins.end());
+    for (std::size_t k = 1; k < sortedBins.size(); ++k) {
+        if (sortedBins[k] != sortedBins[k - 1]) continue;
+        const int64_t bin = sortedBins[k];
+        const int il = static_cast<int>(ilRange.lineAt(double(bin / xlRange.count())));
+        const int xl = static_cast<int>(xlRange.lineAt(double(bin % xlRange.count())));
+        const auto sameBin = std::count(sortedBins.begin(), sortedBins.end(), bin);
+        throw Error(name, "inline " + std::to_string(il) + " crossline " + std::to_string(xl) + " holds " +
+                              std::to_string(sameBin) + " traces: prestack data (or wrong header bytes); "
+                              "Penumbra imports post-stack 3D only");
     }
     info.missingTraces = static_cast<int>(bins - layout.traces);
-    if (info.missingTraces > 0 && !options.fillMissingTraces) {
+    if (info.missingTraces > 0) {
         int64_t firstMissing = 0;
-        while (tracesInBin[static_cast<std::size_t>(firstMissing)] != 0) ++firstMissing;
-        throw Error(name, "irregular geometry: " + std::to_string(info.missingTraces) + " of " + std::to_string(bins) +
-                              " inline/crossline bins have no trace (first: inline " +
-                              std::to_string(int(ilRange.lineAt(double(firstMissing / xlRange.count())))) + " crossline " +
-                              std::to_string(int(xlRange.lineAt(double(firstMissing % xlRange.count())))) +
-                              "); import with the fill-missing option to fill them with zeros");
+        while (firstMissing < static_cast<int64_t>(sortedBins.size()) && sortedBins[static_cast<std::size_t>(firstMissing)] == firstMissing)
+            ++firstMissing;
+        const std::string where = " (first: inline " +
+                                  std::to_string(int(ilRange.lineAt(double(firstMissing / xlRange.count())))) + " crossline " +
+                                  std::to_string(int(xlRange.lineAt(double(firstMissing % xlRange.count())))) + ")";
+        if (!options.fillMissingTraces)
+            throw Error(name, "irregular geometry: " + std::to_string(info.missingTraces) + " of " + std::to_string(bins) +
+                                  " inline/crossline bins have no trace" + where +
+                                  "; import with the fill-missing option to fill them with zeros");
+        if (bins > 4 * int64_t(layout.traces))
+            throw Error(name, "only " + std::to_string(layout.traces) + " traces for " + std::to_string(bins) +
+                                  " inline/crossline bins: too sparse to fill (wrong inline/crossline header bytes?)");
     }
     if (layout.traces >= 2) {
         const auto& a = headers[0];

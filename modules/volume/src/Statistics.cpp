@@ -177,7 +177,8 @@ std::pair<double, double> quantizeRange(const VolumeStatistics& stats, const Qua
 Volume quantizeToUInt8(const Volume& volume, const VolumeStatistics& stats,
                        const QuantizeOptions& options) {
     if (volume.type() != VoxelType::Float32) throw Error("only float32 volumes can be quantised");
-    const auto [lo, hi] = quantizeRange(stats, options);
+    const auto range = quantizeRange(stats, options);
+    const double lo = range.first, hi = range.second;  // (named: lambdas below capture them)
     Volume out = Volume::allocate(volume.shape(), VoxelType::UInt8, ValueMapping{lo, (hi - lo) / 255.0});
     const float* in = volume.f32();
     uint8_t* codes = out.mutableU8();

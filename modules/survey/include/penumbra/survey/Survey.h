@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -14,9 +15,10 @@ struct LineRange {
     int last = 1;
     int step = 1;
 
-    int count() const { return (last - first) / step + 1; }
+    // 64-bit arithmetic: line numbers come from file headers and may be anything.
+    int count() const { return static_cast<int>((int64_t(last) - first) / step + 1); }
     bool contains(int line) const {
-        return line >= first && line <= last && (line - first) % step == 0;
+        return line >= first && line <= last && (int64_t(line) - first) % step == 0;
     }
     // 0-based index of a line number (fractional for positions between lines).
     double indexOf(double line) const { return (line - first) / step; }
