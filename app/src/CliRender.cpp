@@ -54,7 +54,7 @@ int runRender(const QStringList& arguments) {
         {"absorption", "Absorption: scales the transfer function's opacity.", "x", "1"},
         {"ambient", "Ambient light intensity.", "x", "1"},
         {"camera", "azimuth,elevation,distance: degrees, degrees, and a multiple of the distance that frames the "
-                   "whole volume.", "az,el,d", "35,25,1"},
+                   "whole volume.", "az,el,d", "120,40,1"},
         {"ortho", "Orthographic instead of perspective camera."},
         {"quality", "final, or interactive (half resolution, doubled Δt and Δb).", "level", "final"},
         {"vertical-scale", "World units per sample (1 = one trace spacing).", "x", "1"},

@@ -98,9 +98,9 @@ TransferFunction TransferFunction::seismicHideZero(double clip) {
     tf.valueMin = -clip;
     tf.valueMax = clip;
     tf.colors = redWhiteBlue();
-    // Transparent within ±30 % of the clip, ramping to strong opacity at the extremes: only the
-    // strong reflections remain, so the structure shows through the volume.
-    tf.opacity = {{0.0, 0.9f}, {0.2, 0.35f}, {0.35, 0.0f}, {0.65, 0.0f}, {0.8, 0.35f}, {1.0, 0.9f}};
+    // Transparent within ±16 % of the clip, ramping to strong opacity at the extremes: the noise
+    // and the weakest layering vanish, the reflections remain and the structure shows through.
+    tf.opacity = {{0.0, 0.9f}, {0.25, 0.3f}, {0.42, 0.0f}, {0.58, 0.0f}, {0.75, 0.3f}, {1.0, 0.9f}};
     return tf;
 }
 

@@ -36,7 +36,8 @@ TEST(TransferFunction, TablesSampleTheRangeAndTheCodes) {
 TEST(TransferFunction, HideZeroPresetIsTransparentNearZero) {
     const TransferFunction tf = TransferFunction::seismicHideZero(100.0);
     EXPECT_FLOAT_EQ(tf.evaluate(0.0)[3], 0.0f);
-    EXPECT_FLOAT_EQ(tf.evaluate(25.0)[3], 0.0f);
+    EXPECT_FLOAT_EQ(tf.evaluate(15.0)[3], 0.0f);
+    EXPECT_GT(tf.evaluate(30.0)[3], 0.0f);
     EXPECT_GT(tf.evaluate(100.0)[3], 0.8f);
     EXPECT_GT(tf.evaluate(-100.0)[3], 0.8f);
     // Red for positive, blue for negative.

@@ -93,6 +93,15 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     f.directionalOcclusion = p.shading == Shading::DirectionalOcclusion ? 1 : 0;
     f.earlyTermination = p.earlyTermination ? 1 : 0;
     f.ambient = p.ambient;
+    if (scene.planes.size() > static_cast<std::size_t>(kMaxSlicePlanes))
+        throw RenderError("render: at most " + std::to_string(kMaxSlicePlanes) + " slice planes");
+    f.planeCount = static_cast<int>(scene.planes.size());
+    for (int i = 0; i < f.planeCount; ++i) {
+        const SlicePlane& plane = scene.planes[static_cast<std::size_t>(i)];
+        if (plane.axis < 0 || plane.axis > 2) throw RenderError("render: a slice plane's axis must be 0, 1 or 2");
+        f.planeAxis[i] = plane.axis;
+        f.planePosition[i] = plane.position;
+    }
 
     // Transfer table with absorption and the opacity correction for this step applied per entry.
     const double exponent = static_cast<double>(p.step) / p.referenceStep;

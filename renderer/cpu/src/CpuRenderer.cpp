@@ -110,6 +110,17 @@ private:
         for (auto& t : pool) t.join();
     }
 
+    // The slice plane of ray i (at its step slot kHit): an opaque sample with V = visibility.
+    // Returns the factor it applies to the ray's transmittance (0).
+    float compositePlaneOf(std::size_t i, float visibility) {
+        const RaySetup ray = rays_.setup(i);
+        RayAccumulator acc = rays_.accumulator(i);
+        const float value = sampler_(positionAtStep(ray, ray.hitStep));
+        const float factor = compositePlane(acc, table_.data(), f_.tfCount, tableCoordinate(value), f_.ambient, visibility);
+        rays_.setAccumulator(i, acc);
+        return factor;
+    }
+
     // Scalar march of one ray over steps [first, last]: returns its transmittance.
     float marchScalar(std::size_t i, int first, int last, float visibility, bool stopWhenTerminated, uint64_t& samples) {
         const RaySetup ray = rays_.setup(i);
@@ -142,7 +153,10 @@ private:
                     for (int x = 0; x < f_.width; ++x)
                         marchScalar(rowStart + x, rays_.kBegin[rowStart + x], rays_.kEnd[rowStart + x], 1.0f, true, samples);
                 }
-                for (int x = 0; x < f_.width; ++x) writePixel(x, y, rays_.accumulator(rowStart + x));
+                for (int x = 0; x < f_.width; ++x) {
+                    if (rays_.kHit[rowStart + x] != kNoHit) compositePlaneOf(rowStart + x, 1.0f);
+                    writePixel(x, y, rays_.accumulator(rowStart + x));
+                }
             }
             samples_[static_cast<std::size_t>(worker)] = samples;
         });
@@ -223,7 +237,12 @@ private:
         constexpr int64_t kNone = int64_t{1} << 40;
         std::vector<int64_t> first(static_cast<std::size_t>(w) * h), last(first.size());
         for (std::size_t i = 0; i < first.size(); ++i) {
-            const int begin = std::max(rays_.kBegin[i], f_.kFirst), end = std::min(rays_.kEnd[i], f_.kLast);
+            int begin = std::max(rays_.kBegin[i], f_.kFirst), end = std::min(rays_.kEnd[i], f_.kLast);
+            if (rays_.kHit[i] != kNoHit) {  // the plane's step slot is activity too
+                if (begin > end) begin = end = rays_.kHit[i];
+                begin = std::min(begin, rays_.kHit[i]);
+                end = std::max(end, rays_.kHit[i]);
+            }
             if (begin <= end) {
                 first[i] = int64_t((begin - f_.kFirst) / f_.occlusionInterval) * reach;
                 last[i] = int64_t((end - f_.kFirst) / f_.occlusionInterval) * reach;
@@ -338,6 +357,14 @@ private:
                 if (first <= last) scratch.transmittance[static_cast<std::size_t>(x)] = marchScalar(i, first, last, current[i], false, samples);
             }
         }
+        // Slice planes whose step slot falls in this interval: after the interval's samples.
+        if (f_.planeCount > 0)
+            for (int x = span.xFrom; x <= span.xTo; ++x) {
+                const std::size_t i = rowStart + x;
+                const int kHit = rays_.kHit[i];
+                if (kHit >= kA && kHit <= kB)
+                    scratch.transmittance[static_cast<std::size_t>(x)] *= compositePlaneOf(i, current[i]);
+            }
         // Pass 2: B_{m+1}(p) while it may differ from 1 and is still needed (computeWindows).
         int updateFrom = w, updateTo = -1;
         for (int x = span.xFrom; x <= span.xTo; ++x) {

@@ -203,3 +203,31 @@ TEST(Analytic, OpaquePlateShadowsOnlyWithinTheConeFootprint) {
     const Image wideWithout = render(plain, 60.0f), wideWith = render(plated, 60.0f);
     EXPECT_LT(wideWith.at(hi + reach + 4, 64).r, wideWithout.at(hi + reach + 4, 64).r - 1e-6f);
 }
+
+TEST(Analytic, SlicePlaneStopsRaysWithTheVolumesColour) {
+    // The uniform slab of UniformSlab... with a plane across it at voxel z = 9.3 (world z −0.2):
+    // samples before it (t = 5 … 14, 10 of them) composite, then the plane, opaque.
+    std::vector<uint8_t> voxels;
+    const float alpha = 0.05f;
+    Scene scene = uniformSlab(voxels, alpha, 1.0f);
+    scene.params.shading = Shading::EmissionAbsorption;
+    scene.planes = {SlicePlane{2, 9.3f}};
+    CpuRenderer renderer(2);
+    Image image;
+    image.resize(16, 16);
+    renderer.render(scene, image);
+    // Near plane at world z 14.75; plane at world z = 9.3 − 9.5 = −0.2 → t = 14.95: steps 5…14.
+    const double before = 1.0 - std::pow(1.0 - alpha, 10);
+    const glm::vec4 p = image.at(8, 8);
+    EXPECT_NEAR(p.a, 1.0, 1e-6);
+    EXPECT_NEAR(p.r, 0.8 * before + (1.0 - before) * 0.8, 1e-5);  // the plane shows code 200's colour
+    // A plane outside the box changes nothing.
+    scene.planes = {SlicePlane{2, 50.0f}};
+    Image unchanged, reference;
+    unchanged.resize(16, 16);
+    reference.resize(16, 16);
+    renderer.render(scene, unchanged);
+    scene.planes.clear();
+    renderer.render(scene, reference);
+    EXPECT_EQ(unchanged.pixels, reference.pixels);
+}

@@ -64,14 +64,14 @@ __device__ __forceinline__ Float4 classifySample(float value) {
 struct RayBuffers {
     float4* setupA;  // origin (voxel) xyz, eye z at step 0
     float4* setupB;  // step (voxel) xyz, eye z per step
-    int2* range;     // kBegin, kEnd
+    int4* range;     // kBegin, kEnd, kHit, hitStep (float bits)
     float4* accum;   // premultiplied colour, alpha
     float* transmittance;  // naive scheme: Π(1 − α) so far in the current interval
 };
 
 __device__ __forceinline__ RaySetup loadRay(const RayBuffers& rays, int i) {
     const float4 a = rays.setupA[i], b = rays.setupB[i];
-    const int2 r = rays.range[i];
+    const int4 r = rays.range[i];
     RaySetup s;
     s.originVoxel = {a.x, a.y, a.z};
     s.zEye0 = a.w;
@@ -79,6 +79,8 @@ __device__ __forceinline__ RaySetup loadRay(const RayBuffers& rays, int i) {
     s.zEyeStep = b.w;
     s.kBegin = r.x;
     s.kEnd = r.y;
+    s.kHit = r.z;
+    s.hitStep = __int_as_float(r.w);
     return s;
 }
 
@@ -114,7 +116,7 @@ __global__ void setupKernel(RayBuffers rays, float* firstBuffer, unsigned long l
         const RaySetup r = setupRay(f, x, y);
         rays.setupA[i] = make_float4(r.originVoxel.x, r.originVoxel.y, r.originVoxel.z, r.zEye0);
         rays.setupB[i] = make_float4(r.stepVoxel.x, r.stepVoxel.y, r.stepVoxel.z, r.zEyeStep);
-        rays.range[i] = make_int2(r.kBegin, r.kEnd);
+        rays.range[i] = make_int4(r.kBegin, r.kEnd, r.kHit, __float_as_int(r.hitStep));
         rays.accum[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
         firstBuffer[i] = 1.0f;
         const int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
@@ -136,13 +138,19 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
     const int kLastOfInterval = intervalLastStep(f, m);
     const int first = max(kA, ray.kBegin), last = min(min(kLastOfInterval, f.kLast), ray.kEnd);
     float transmittance = 1.0f;
-    if (first <= last) {
+    const bool plane = ray.kHit >= kA && ray.kHit <= min(kLastOfInterval, f.kLast);
+    if (first <= last || plane) {
         RayAccumulator acc = loadAccumulator(rays.accum, i);
         const float visibility = current[i];
         for (int k = first; k <= last; ++k) {
             const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
             composite(acc, s, f.ambient, visibility, f.earlyTermination);
             transmittance *= 1.0f - s.w;
+        }
+        if (plane) {
+            const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
+            transmittance *= compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset,
+                                            f.ambient, visibility);
         }
         rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
@@ -162,6 +170,10 @@ __global__ void emissionAbsorptionKernel(float4* accum, unsigned long long* samp
             const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
             composite(acc, s, f.ambient, 1.0f, f.earlyTermination);
             ++count;
+        }
+        if (ray.kHit != kNoHit) {
+            const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
+            compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset, f.ambient, 1.0f);
         }
         accum[y * f.width + x] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
@@ -185,6 +197,12 @@ __global__ void naiveStepKernel(int m, int k, RayBuffers rays, const float* __re
         composite(acc, s, f.ambient, current[i], f.earlyTermination);
         rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
         transmittance *= 1.0f - s.w;
+    } else if (k == ray.kHit) {
+        RayAccumulator acc = loadAccumulator(rays.accum, i);
+        const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
+        transmittance *= compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset,
+                                        f.ambient, current[i]);
+        rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
     if (lastOfInterval) {
         const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(intervalLastStep(f, m));
@@ -271,7 +289,7 @@ struct CudaRenderer::Impl {
     int tableCapacity = 0;
 
     DeviceArray<float4> setupA, setupB, accum, image;
-    DeviceArray<int2> range;
+    DeviceArray<int4> range;
     DeviceArray<float> transmittance, bufferA, bufferB;
     DeviceArray<uchar4> rgba;
     DeviceArray<unsigned long long> sampleCounter;

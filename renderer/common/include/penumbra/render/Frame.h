@@ -10,6 +10,7 @@ namespace penumbra::render {
 
 inline constexpr int kOcclusionTaps = 8;
 inline constexpr float kTerminationAlpha = 0.99f;
+inline constexpr int kMaxSlicePlanes = 3;
 
 // Trivial (no member initialisers), so that it can live in CUDA __constant__ memory.
 struct FrameConstants {
@@ -32,6 +33,9 @@ struct FrameConstants {
     float ambient;
     int tfCount;                  // entries in the (opacity-corrected) transfer table
     float tfScale, tfOffset;      // table coordinate x = sample · tfScale + tfOffset
+    int planeCount;               // opaque slice planes the rays stop at
+    int planeAxis[kMaxSlicePlanes];       // voxel axis the plane is perpendicular to
+    float planePosition[kMaxSlicePlanes]; // its voxel coordinate along that axis
     int kFirst, kLast;            // global step range any ray samples (kLast < kFirst: empty)
     int intervals;                // ⌈(kLast − kFirst + 1) / Δb⌉
 };

@@ -10,9 +10,14 @@ namespace penumbra::render {
 struct RaySetup {
     Float3 originVoxel;  // voxel coordinates of the ray's near-plane point (step 0)
     Float3 stepVoxel;    // voxel-space displacement of one step Δt
-    int kBegin, kEnd;    // the steps inside the volume box (kBegin > kEnd: the ray misses it)
+    int kBegin, kEnd;    // the steps inside the volume box and before any slice plane
+                         // (kBegin > kEnd: no volume sample)
     float zEye0, zEyeStep;  // eye-space z at step 0 and its change per step
+    int kHit;            // the step slot of the first slice plane hit (kNoHit: none)
+    float hitStep;       // where exactly, in steps (t / Δt)
 };
+
+inline constexpr int kNoHit = 0x7fffffff;
 
 PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 affinePoint(const float* m, Float3 p) {
     return {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
@@ -60,12 +65,28 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE RaySetup setupRay(const FrameConstants& f, int 
         t0 = maxf(t0, ta);
         t1 = minf(t1, tb);
     }
+    r.kHit = kNoHit;
+    r.hitStep = 0.0f;
     if (t1 < t0) {
         r.kBegin = 1;
         r.kEnd = 0;
-    } else {
-        r.kBegin = static_cast<int>(ceilf(t0 / f.step));
-        r.kEnd = static_cast<int>(floorf(t1 / f.step));
+        return r;
+    }
+    // The first slice plane inside [t0, t1]: the ray composites it as an opaque sample at step
+    // slot ⌈t/Δt⌉ and stops there.
+    float tHit = t1 + 1.0f;
+    for (int i = 0; i < f.planeCount; ++i) {
+        const int a = f.planeAxis[i];
+        if (dir[a] == 0.0f) continue;
+        const float t = (f.planePosition[i] - o[a]) / dir[a];
+        if (t >= t0 && t <= t1 && t < tHit) tHit = t;
+    }
+    r.kBegin = static_cast<int>(ceilf(t0 / f.step));
+    r.kEnd = static_cast<int>(floorf(t1 / f.step));
+    if (tHit <= t1) {
+        r.hitStep = tHit / f.step;
+        r.kHit = static_cast<int>(ceilf(r.hitStep));
+        if (r.kEnd > r.kHit - 1) r.kEnd = r.kHit - 1;
     }
     return r;
 }
@@ -107,6 +128,24 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void composite(RayAccumulator& acc, Float4 s, f
     acc.b += s.z * light;
     acc.a += w;
     if (earlyTermination && acc.a >= kTerminationAlpha) acc.terminated = true;
+}
+
+// The slice plane a ray stops at, composited as one fully opaque sample with the colour the
+// transfer function gives the volume's value there. Returns the factor (0) it applies to the
+// ray's transmittance. `value` is the volume sampled at samplePosition(ray, hitStep).
+template <typename Table>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float compositePlane(RayAccumulator& acc, const Table& table, int count, float tableX,
+                                                      float ambient, float visibility) {
+    Float4 s = classify(table, count, tableX);
+    s.w = 1.0f;
+    composite(acc, s, ambient, visibility, 0);
+    acc.terminated = true;
+    return 0.0f;
+}
+
+PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 positionAtStep(const RaySetup& r, float step) {
+    return {r.originVoxel.x + r.stepVoxel.x * step, r.originVoxel.y + r.stepVoxel.y * step,
+            r.originVoxel.z + r.stepVoxel.z * step};
 }
 
 // Bilinear lookup in a W×H float buffer at continuous pixel coordinates (pixel centres at

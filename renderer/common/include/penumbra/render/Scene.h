@@ -69,8 +69,18 @@ struct RenderParams {
     float resolutionScale() const { return quality == Quality::Interactive ? 0.5f : 1.0f; }
 };
 
+// An opaque plane through the volume, perpendicular to a storage axis (0, 1, 2) at a voxel
+// coordinate: the current inline, crossline and time slice of the 3D view. Rays stop at the
+// first plane they meet; it shows the volume's value there through the transfer function's
+// colour, shaded by the occlusion like any sample, and occludes what lies behind it.
+struct SlicePlane {
+    int axis = 0;
+    float position = 0.0f;
+};
+
 struct Scene {
     VolumeView volume;
+    std::vector<SlicePlane> planes;  // at most 3
     TransferTable transfer;
     Camera camera;
     RenderParams params;
