@@ -7,6 +7,8 @@
 #include <QMessageBox>
 #include <QProgressDialog>
 #include <QStandardPaths>
+#include <QPixmap>
+#include <QScreen>
 #include <QTimer>
 
 #include <cstdio>
@@ -24,6 +26,8 @@ namespace penumbra::ui {
 void addApplicationOptions(QCommandLineParser& parser) {
     parser.addOption({QStringLiteral("demo-size"), QStringLiteral("Edge of the demo survey cube (default 256)."),
                       QStringLiteral("N")});
+    parser.addOption({QStringLiteral("backend"), QStringLiteral("3D renderer: cpu, cuda or auto (CUDA when a device is present)."),
+                      QStringLiteral("name"), QStringLiteral("auto")});
     parser.addOption({QStringLiteral("screenshot"),
                       QStringLiteral("Save a PNG of the whole window once it is shown, then quit."),
                       QStringLiteral("FILE")});
@@ -52,7 +56,14 @@ std::filesystem::path ensureDemoSurveyWithDialog(QWidget* progressParent, int ed
 
 int runApplication(QApplication& app, const QCommandLineParser& parser) {
     app.setWindowIcon(QIcon(QStringLiteral(":/penumbra/penumbra.svg")));
-    MainWindow window;
+    render::Backend backend = render::Backend::Auto;
+    try {
+        backend = render::parseBackend(parser.value(QStringLiteral("backend")).toStdString());
+    } catch (const std::exception& e) {
+        QMessageBox::critical(nullptr, QObject::tr("Penumbra"), QString::fromLocal8Bit(e.what()));
+        return 1;
+    }
+    MainWindow window(backend);
     try {
         std::filesystem::path path;
         if (!parser.positionalArguments().isEmpty())
@@ -68,7 +79,10 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
     if (parser.isSet(QStringLiteral("screenshot"))) {
         const QString file = parser.value(QStringLiteral("screenshot"));
         QTimer::singleShot(1500, &window, [&window, file] {
-            const bool saved = window.grab().save(file);
+            // What is on screen (GL content included), not a re-render of the widgets.
+            QPixmap shot = window.screen()->grabWindow(window.winId());
+            if (shot.isNull()) shot = window.grab();
+            const bool saved = shot.save(file);
             if (!saved) std::fprintf(stderr, "penumbra: %s: cannot save screenshot\n", file.toLocal8Bit().constData());
             QApplication::exit(saved ? 0 : 1);
         });

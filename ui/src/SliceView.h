@@ -9,11 +9,17 @@
 
 namespace penumbra::ui {
 
-// One slice of the volume (inline, crossline or time), painted with the seismic red-white-blue
-// colormap at 0.5 % percentile clipping, with crosshairs at the other two slices' positions.
+// One slice of the volume (inline, crossline or time), painted with a colormap (seismic
+// red-white-blue or gray) at a percentile clip (0.5 % by default), with crosshairs at the other
+// two slices' positions and a marker at the point under the mouse in any other view.
+//
+// Mouse: the wheel zooms about the cursor, a left or middle drag pans, a double-click resets the
+// view. Keys: arrows or +/− step the slice by 1, PageUp/PageDown by 10, Home/End to the ends.
 class SliceView : public QWidget {
     Q_OBJECT
 public:
+    enum class Colormap { Seismic, Gray };
+
     SliceView(SurveySession* session, SliceAxis axis, QWidget* parent = nullptr);
 
     SliceAxis axis() const { return axis_; }
@@ -21,20 +27,54 @@ public:
     const QImage& image() const { return image_; }
     QSize sizeHint() const override { return {420, 320}; }
 
+    Colormap colormap() const { return colormap_; }
+    void setColormap(Colormap colormap);
+    double clipPercentile() const { return clipPercentile_; }
+    void setClipPercentile(double percentile);
+
+    double zoom() const { return zoom_; }
+    // Where the crosshairs of the other two slices are drawn, in widget coordinates.
+    QPointF crosshair() const;
+    // The survey point at a widget position (fractional indices).
+    SurveyPoint pointAt(QPointF position) const;
+    QPointF positionOf(double column, double row) const;
+    // Milliseconds the last slice extraction and colouring took.
+    double lastUpdateMilliseconds() const { return lastUpdateMs_; }
+
+signals:
+    void stepRequested(int delta);  // keys: the dock turns it into an undoable slice move
+
 protected:
     void paintEvent(QPaintEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+    void leaveEvent(QEvent* event) override;
 
 private:
     void rebuildImage();
+    void rebuildColormap();
     void onPositionChanged(SliceAxis axis, int index);
     // Which session axes run along this view's horizontal and vertical directions.
     SliceAxis horizontalAxis() const;
     SliceAxis verticalAxis() const;
+    QRectF imageRect() const;
 
     SurveySession* session_;
     SliceAxis axis_;
     QImage image_;
-    std::array<QRgb, 256> colormap_{};
+    std::array<QRgb, 256> lut_{};
+    Colormap colormap_ = Colormap::Seismic;
+    double clipPercentile_ = 0.5;
+    double clip_ = 1.0;
+    double zoom_ = 1.0;
+    QPointF pan_{0.0, 0.0};  // offset of the image in widget pixels
+    QPoint lastMouse_;
+    bool panning_ = false;
+    double lastUpdateMs_ = 0.0;
 };
 
 }  // namespace penumbra::ui

@@ -23,6 +23,14 @@ bool cudaBackendAvailable(std::string* detail) {
 #endif
 }
 
+std::string cudaVersions() {
+#if PENUMBRA_HAVE_CUDA
+    return cudaRuntimeDescription();
+#else
+    return "built without CUDA";
+#endif
+}
+
 std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen, int cpuThreads) {
     std::string detail;
     const bool cuda = backend != Backend::Cpu && cudaBackendAvailable(&detail);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <thread>
 
@@ -60,8 +61,9 @@ template <typename Voxel, CpuRenderer::Weights Mode>
 class FrameRenderer {
 public:
     FrameRenderer(const PreparedFrame& prepared, const VolumeView& volume, int threads, bool vectorised, Image& image,
-                  std::vector<float>& a, std::vector<float>& b)
-        : f_(prepared.constants),
+                  std::vector<float>& a, std::vector<float>& b, std::function<bool()> cancelled)
+        : cancelled_(std::move(cancelled)),
+          f_(prepared.constants),
           table_(prepared.table),
           image_(image),
           threads_(threads),
@@ -93,8 +95,11 @@ public:
 
     std::vector<float>* finalBuffer() const { return current_; }
     int intervalsRun() const { return intervalsRun_; }
+    bool wasCancelled() const { return wasCancelled_; }
 
 private:
+    std::function<bool()> cancelled_;
+
     float tableCoordinate(float sample) const { return sample * f_.tfScale + f_.tfOffset; }
 
     void writePixel(int px, int py, const RayAccumulator& acc) {
@@ -143,6 +148,10 @@ private:
         onWorkers([&](int worker) {
             uint64_t samples = 0;
             for (int y; (y = nextRow.fetch_add(1)) < f_.height;) {
+                if (cancelled_ && cancelled_()) {
+                    wasCancelled_ = true;
+                    break;
+                }
                 const std::size_t rowStart = static_cast<std::size_t>(y) * f_.width;
                 for (int x = 0; x < f_.width; ++x) rays_.set(rowStart + x, setupRay(f_, x, y));
                 if (vectorMarch_) {
@@ -179,6 +188,10 @@ private:
             if (interval >= 0) std::swap(current_, next_);
             nextRow.store(0);
             ++interval;
+            if (interval >= 0 && interval < f_.intervals && cancelled_ && cancelled_()) {
+                wasCancelled_ = true;  // a newer frame is wanted: stop at this barrier
+                interval = f_.intervals;
+            }
         });
         onWorkers([&](int worker) {
             constexpr int kRowsPerClaim = 2;
@@ -196,7 +209,7 @@ private:
             }
             samples_[static_cast<std::size_t>(worker)] = samples;
         });
-        intervalsRun_ = f_.intervals;
+        intervalsRun_ = wasCancelled_ ? 0 : f_.intervals;
         current_->resize(static_cast<std::size_t>(w) * h);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) writePixel(x, y, rays_.accumulator(static_cast<std::size_t>(y) * w + x));
@@ -435,6 +448,7 @@ private:
     std::vector<RowScratch> scratch_;
     int reach_ = 1;
     int intervalsRun_ = 0;
+    std::atomic<bool> wasCancelled_{false};
 };
 
 }  // namespace
@@ -446,23 +460,25 @@ namespace {
 
 template <typename Voxel, CpuRenderer::Weights Mode>
 std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene, int threads, bool vectorised, Image& image,
-                               std::vector<float>& a, std::vector<float>& b, RenderStats& stats) {
-    FrameRenderer<Voxel, Mode> frame(prepared, scene.volume, threads, vectorised, image, a, b);
+                               std::vector<float>& a, std::vector<float>& b, RenderStats& stats,
+                               const std::function<bool()>& cancelled) {
+    FrameRenderer<Voxel, Mode> frame(prepared, scene.volume, threads, vectorised, image, a, b, cancelled);
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
+    stats.cancelled = frame.wasCancelled();
     return frame.finalBuffer();
 }
 
 template <typename Voxel>
 std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const PreparedFrame& prepared, const Scene& scene,
                                       int threads, bool vectorised, Image& image, std::vector<float>& a,
-                                      std::vector<float>& b, RenderStats& stats) {
+                                      std::vector<float>& b, RenderStats& stats, const std::function<bool()>& cancelled) {
     switch (weights) {
         case CpuRenderer::Weights::Fixed8Truncate:
-            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(prepared, scene, threads, vectorised, image, a, b, stats);
+            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
         case CpuRenderer::Weights::Fixed8Round:
-            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(prepared, scene, threads, vectorised, image, a, b, stats);
-        default: return renderWith<Voxel, CpuRenderer::Weights::Exact>(prepared, scene, threads, vectorised, image, a, b, stats);
+            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
+        default: return renderWith<Voxel, CpuRenderer::Weights::Exact>(prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
     }
 }
 
@@ -476,12 +492,48 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     stats.backend = name();
     stats.width = image.width;
     stats.height = image.height;
+    const std::function<bool()> cancelled = [this] { return cancelRequested(); };
     if (scene.volume.format == VoxelFormat::UInt8)
-        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats);
+        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats,
+                                              cancelled);
     else
-        current_ = renderWithWeights<float>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats);
+        current_ = renderWithWeights<float>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats,
+                                            cancelled);
     stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return stats;
+}
+
+namespace {
+
+template <typename Voxel>
+std::optional<glm::vec3> pickWith(const PreparedFrame& prepared, const Scene& scene, int px, int py, float alpha) {
+    const FrameConstants& f = prepared.constants;
+    const VolumeView& v = scene.volume;
+    const VolumeSampler<Voxel, CpuRenderer::Weights::Exact> sampler{static_cast<const Voxel*>(v.voxels), v.dims.x, v.dims.y,
+                                                                    v.dims.z, v.dims.x,
+                                                                    static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y};
+    const RaySetup ray = setupRay(f, px, py);
+    auto toWorld = [&](Float3 u) { return glm::vec3(v.voxelToWorld * glm::vec4(u.x, u.y, u.z, 1.0f)); };
+    RayAccumulator acc;
+    for (int k = ray.kBegin; k <= ray.kEnd; ++k) {
+        const Float3 u = samplePosition(ray, k);
+        const Float4 s = classify(prepared.table.data(), f.tfCount, sampler(u) * f.tfScale + f.tfOffset);
+        composite(acc, s, 1.0f, 1.0f, 0);
+        if (acc.a >= alpha) return toWorld(u);
+    }
+    if (ray.kHit != kNoHit) return toWorld(positionAtStep(ray, ray.hitStep));
+    return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<glm::vec3> pickSurface(const Scene& scene, int width, int height, int px, int py, float alpha) {
+    Scene s = scene;
+    s.params.quality = Quality::Final;
+    const PreparedFrame prepared = prepareFrame(s, width, height);
+    if (px < 0 || py < 0 || px >= width || py >= height) return std::nullopt;
+    return scene.volume.format == VoxelFormat::UInt8 ? pickWith<uint8_t>(prepared, s, px, py, alpha)
+                                                     : pickWith<float>(prepared, s, px, py, alpha);
 }
 
 }  // namespace penumbra::render

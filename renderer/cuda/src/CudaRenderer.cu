@@ -270,6 +270,15 @@ bool cudaDeviceUsable(std::string* detail) {
     return true;
 }
 
+std::string cudaRuntimeDescription() {
+    int runtime = 0, driver = 0;
+    cudaRuntimeGetVersion(&runtime);
+    const bool hasDriver = cudaDriverGetVersion(&driver) == cudaSuccess && driver > 0;
+    cudaGetLastError();
+    auto version = [](int v) { return std::to_string(v / 1000) + "." + std::to_string(v % 1000 / 10); };
+    return "CUDA runtime " + version(runtime) + ", driver " + (hasDriver ? version(driver) : std::string("none"));
+}
+
 struct CudaRenderer::Impl {
     int device = 0;
     std::string deviceName;

@@ -2,24 +2,51 @@
 
 #include <QObject>
 
+#include <memory>
+#include <optional>
+
+#include "penumbra/render/Camera.h"
+#include "penumbra/render/Scene.h"
 #include "penumbra/seismic/Dataset.h"
+#include "penumbra/survey/Geodesy.h"
+#include "penumbra/tf/TransferFunction.h"
 
 namespace penumbra::ui {
 
 enum class SliceAxis { Inline = 0, Crossline = 1, Time = 2 };
 const char* axisName(SliceAxis axis);
 
-// The open survey and the interpreter's current position in it (0-based inline, crossline and
-// sample indices). Every view observes this one object, so that they stay in step.
+// A position in the survey in 0-based fractional indices (inline, crossline, sample).
+struct SurveyPoint {
+    double il = 0.0, xl = 0.0, z = 0.0;
+};
+
+// What the readout shows for a point: line numbers, Z, amplitude, map and geographic position.
+struct PointReadout {
+    double inlineNumber = 0, crosslineNumber = 0, z = 0;
+    std::optional<float> amplitude;  // at the nearest sample, when inside the volume
+    XY xy;
+    std::optional<LatLon> latLon;    // when the survey has a CRS
+    std::string mgrs;
+};
+
+// The open survey and everything the views share: the current slice positions (0-based inline,
+// crossline and sample indices), the point under the mouse in any view (OpendTect's mouse-cursor
+// exchange), the transfer function and the render parameters. Every view observes this one object,
+// so that they stay in step; every change goes through a setter that emits a signal.
 class SurveySession : public QObject {
     Q_OBJECT
 public:
     explicit SurveySession(Dataset dataset, QObject* parent = nullptr);
+    ~SurveySession() override;
 
     const Dataset& dataset() const { return dataset_; }
     const Survey& survey() const { return dataset_.survey; }
     const Volume& volume() const { return dataset_.volume; }
     const VolumeStatistics& statistics() const { return dataset_.info.statistics; }
+    // The survey's CRS conversion, or null when it has none (X/Y only).
+    const GeoReference* geoReference() const { return geo_.get(); }
+    const std::string& crsProblem() const { return crsProblem_; }
 
     int index(SliceAxis axis) const { return position_[static_cast<int>(axis)]; }
     int count(SliceAxis axis) const;
@@ -27,14 +54,49 @@ public:
 
     // Symmetric amplitude clip for display: max(|P0.5|, |P99.5|), i.e. 0.5 % percentile clipping.
     double displayClip() const { return displayClip_; }
+    double clipAtPercentile(double percentile) const;
+
+    // The point under the mouse, in whichever view it is; none when the mouse is elsewhere.
+    const std::optional<SurveyPoint>& cursor() const { return cursor_; }
+    void setCursor(std::optional<SurveyPoint> point, QObject* source);
+    PointReadout readout(const SurveyPoint& point) const;
+
+    const TransferFunction& transferFunction() const { return transfer_; }
+    void setTransferFunction(const TransferFunction& tf);
+
+    const render::RenderParams& renderParams() const { return params_; }
+    void setRenderParams(const render::RenderParams& params);
+
+    const render::Camera& camera() const { return camera_; }
+    void setCamera(const render::Camera& camera);
+
+    // The scene the 3D view renders: volume, transfer table, camera, parameters and (when
+    // shown) the three slice planes at the current positions.
+    render::Scene scene() const;
+    bool slicePlanesShown() const { return slicePlanesShown_; }
+    void setSlicePlanesShown(bool shown);
+    const render::VolumeView& volumeView() const { return view_; }
 
 signals:
     void positionChanged(penumbra::ui::SliceAxis axis, int index);
+    void cursorChanged(QObject* source);
+    void transferFunctionChanged();
+    void renderParamsChanged();
+    void cameraChanged();
+    void slicePlanesShownChanged(bool shown);
 
 private:
     Dataset dataset_;
+    std::unique_ptr<GeoReference> geo_;
+    std::string crsProblem_;
     int position_[3] = {0, 0, 0};
     double displayClip_ = 1.0;
+    std::optional<SurveyPoint> cursor_;
+    TransferFunction transfer_;
+    render::RenderParams params_;
+    render::Camera camera_;
+    render::VolumeView view_;
+    bool slicePlanesShown_ = true;
 };
 
 }  // namespace penumbra::ui

@@ -17,6 +17,9 @@ Backend parseBackend(const std::string& name);
 // message...). A missing device is not an error.
 bool cudaBackendAvailable(std::string* detail = nullptr);
 
+// "CUDA runtime 13.0, driver 13.0" or why there is none (for About boxes and logs).
+std::string cudaVersions();
+
 // Auto picks CUDA when a device is present, else the CPU. Asking for CUDA explicitly where there
 // is none throws RenderError with the reason. `chosen` (if given) says which and why.
 std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen = nullptr, int cpuThreads = 0);

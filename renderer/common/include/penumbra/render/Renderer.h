@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -16,6 +17,7 @@ struct RenderStats {
     int intervals = 0;           // occlusion-buffer updates (barriers)
     double milliseconds = 0.0;   // wall time of the render call
     int width = 0, height = 0;
+    bool cancelled = false;      // stopped early through the cancel flag: the image is partial
 };
 
 // Renders a scene into an image of the image's current size (resize it first).
@@ -24,6 +26,16 @@ public:
     virtual ~Renderer() = default;
     virtual std::string name() const = 0;
     virtual RenderStats render(const Scene& scene, Image& image) = 0;
+
+    // A flag the caller may raise to abandon the frame in progress (checked between occlusion
+    // intervals); the render then returns with stats.cancelled set.
+    void setCancelFlag(const std::atomic<bool>* flag) { cancel_ = flag; }
+
+protected:
+    bool cancelRequested() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
+
+private:
+    const std::atomic<bool>* cancel_ = nullptr;
 };
 
 // Thrown for anything that prevents a render (bad scene, device failure), with a readable message.

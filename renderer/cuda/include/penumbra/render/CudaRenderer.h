@@ -13,6 +13,8 @@ namespace penumbra::render {
 // Whether a CUDA device can be used; `detail` gets its name and memory, or the reason not.
 // Never throws: a machine without a driver or a device simply answers false.
 bool cudaDeviceUsable(std::string* detail = nullptr);
+// "CUDA runtime 13.0, driver 13.0" (driver "none" where there is no driver).
+std::string cudaRuntimeDescription();
 
 // The volume does not fit in device memory. suggestedDownsample is the smallest integer factor
 // per axis whose downsampled copy would fit.

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <QWizard>
+
+#include <filesystem>
+#include <optional>
+
+#include "penumbra/seismic/Import.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QPlainTextEdit;
+class QSpinBox;
+class QTableWidget;
+
+namespace penumbra::ui {
+
+// SEG-Y import in three pages: the file with its textual and binary headers; the header bytes of
+// inline, crossline, CDP X/Y and scalar with a live geometry preview; the CRS (checked, with the
+// corners' latitude/longitude) and where to write the dataset. Finishing runs the import with a
+// cancellable progress dialog; a cancelled or failed import leaves nothing behind.
+class ImportWizard : public QWizard {
+    Q_OBJECT
+public:
+    explicit ImportWizard(QWidget* parent = nullptr, const QString& segyPath = {});
+
+    // The controls, for tests and for the main window.
+    QLineEdit* fileEdit() const { return file_; }
+    QPlainTextEdit* textHeader() const { return textHeader_; }
+    QSpinBox* inlineByte() const { return inlineByte_; }
+    QSpinBox* crosslineByte() const { return crosslineByte_; }
+    QLabel* geometryPreview() const { return preview_; }
+    QLineEdit* crsEdit() const { return crs_; }
+    QLabel* crsPreview() const { return crsPreview_; }
+    QLineEdit* outputEdit() const { return output_; }
+    QComboBox* formatBox() const { return format_; }
+
+    // The scan of the current file with the current header bytes, if it succeeded.
+    const std::optional<SegyInfo>& scan() const { return scan_; }
+    // Where the dataset went, after a successful import.
+    const std::optional<std::filesystem::path>& imported() const { return imported_; }
+    // Runs the import now (what Finish does); returns false (with a message shown) on failure.
+    bool runImport();
+
+    void accept() override;
+
+private:
+    void loadFile();
+    void rescan();
+    void checkCrs();
+    SegyReadOptions readOptions() const;
+
+    QLineEdit* file_;
+    QPlainTextEdit* textHeader_;
+    QTableWidget* binaryHeader_;
+    QSpinBox* inlineByte_;
+    QSpinBox* crosslineByte_;
+    QSpinBox* cdpXByte_;
+    QSpinBox* cdpYByte_;
+    QSpinBox* scalarByte_;
+    QComboBox* endian_;
+    QCheckBox* fillMissing_;
+    QLabel* preview_;
+    QLineEdit* crs_;
+    QLabel* crsPreview_;
+    QLineEdit* output_;
+    QComboBox* format_;
+    std::optional<SegyInfo> scan_;
+    std::optional<int> epsg_;
+    std::optional<std::filesystem::path> imported_;
+};
+
+}  // namespace penumbra::ui

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <QImage>
+#include <QObject>
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "penumbra/render/Renderer.h"
+
+namespace penumbra::ui {
+
+// Renders the 3D view off the GUI thread. request() replaces any pending request and cancels the
+// frame in progress (a CPU frame stops at its next occlusion interval), so a drag never queues up
+// stale frames. Finished frames arrive through frameReady on the GUI thread.
+class RenderService : public QObject {
+    Q_OBJECT
+public:
+    explicit RenderService(std::unique_ptr<render::Renderer> renderer, std::string backendDescription,
+                           QObject* parent = nullptr);
+    ~RenderService() override;
+
+    const std::string& backendDescription() const { return backend_; }
+    render::Renderer& renderer() { return *renderer_; }
+
+    // Asks for a frame of `width` × `height` (already scaled for the quality level).
+    void request(const render::Scene& scene, int width, int height);
+    // Renders synchronously on the calling thread (waits for the worker first), e.g. for an export.
+    render::RenderStats renderNow(const render::Scene& scene, render::Image& image);
+    // Drops any pending request, cancels the frame in progress and waits until the renderer no
+    // longer touches the scene's voxels (call before the volume goes away).
+    void cancelAndWait();
+    // Frames requested so far (tests wait on it).
+    uint64_t requestsMade() const { return requests_; }
+    uint64_t framesDelivered() const { return delivered_; }
+
+signals:
+    // The composited 8-bit image, its stats and the quality it was rendered at.
+    void frameReady(const QImage& image, const penumbra::render::RenderStats& stats, penumbra::render::Quality quality);
+    void renderFailed(const QString& message);
+
+private:
+    void run();
+
+    std::unique_ptr<render::Renderer> renderer_;
+    std::string backend_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    struct Request {
+        render::Scene scene;
+        int width, height;
+    };
+    std::optional<Request> pending_;
+    std::atomic<bool> cancel_{false};
+    bool stopping_ = false;
+    std::atomic<uint64_t> requests_{0}, delivered_{0};
+    std::mutex renderMutex_;  // one frame at a time on the renderer
+    std::thread worker_;
+};
+
+}  // namespace penumbra::ui
