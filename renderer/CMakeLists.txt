@@ -73,5 +73,6 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_camera.cpp
     cpu/tests/test_analytic.cpp
     cpu/tests/test_properties.cpp
+    cpu/tests/test_windows.cpp
     LABEL render LIBS Penumbra::renderer_cpu)
 endif()

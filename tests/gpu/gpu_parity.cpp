@@ -40,8 +40,8 @@ int main() {
     const double maxTolerance = 0.03, meanTolerance = 0.002;
     int failures = 0, cases = 0;
     double worstMax = 0.0, worstMean = 0.0;
-    std::printf("%-7s %-3s %-2s %-22s | %-36s | %-10s %-10s | %s\n", "volume", "sh", "db", "camera",
-                "max |cuda-cpu| r g b a", "mean(rgb)", "buffer max", "vs fixed8 round/trunc (max rgb)");
+    std::printf("%-7s %-3s %-2s %-22s | %-36s | %-10s | %s\n", "volume", "sh", "db", "camera",
+                "max |cuda-cpu| r g b a", "mean(rgb)", "vs fixed8 round/trunc (max rgb)");
     struct View {
         const char* name;
         float az, el;
@@ -57,6 +57,9 @@ int main() {
         scene.transfer = format == 0 ? tableU8() : tableF32();
         for (const View& v : views) {
             scene.camera = viewing(dims, v.az, v.el, v.ortho);
+            // The orthographic view also has the 3D view's three slice planes (rays stop there).
+            scene.planes.clear();
+            if (v.ortho) scene.planes = {{0, 40.5f}, {1, 33.0f}, {2, 30.25f}};
             for (Shading shading : {Shading::EmissionAbsorption, Shading::DirectionalOcclusion}) {
                 for (int interval : {1, 2, 4}) {
                     if (shading == Shading::EmissionAbsorption && interval > 1) continue;
@@ -71,13 +74,8 @@ int main() {
                     const ChannelDifference d = compareImages(gpu.pixels, cpu.pixels);
                     const ChannelDifference dr = compareImages(gpu.pixels, cpuRound.pixels);
                     const ChannelDifference dt = compareImages(gpu.pixels, cpuTrunc.pixels);
-                    double bufferMax = 0.0;
-                    if (shading == Shading::DirectionalOcclusion) {
-                        const auto a = cuda.lastOcclusionBuffer();
-                        const auto& b = exact.lastOcclusionBuffer();
-                        for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
-                            bufferMax = std::max(bufferMax, static_cast<double>(std::fabs(a[i] - b[i])));
-                    }
+                    // (The final occlusion buffers are not compared: both backends leave entries
+                    // that nobody reads again stale, in different places.)
                     const double maxRgb = std::max({d.max[0], d.max[1], d.max[2], d.max[3]});
                     const double meanRgb = (d.mean[0] + d.mean[1] + d.mean[2]) / 3.0;
                     const bool ok = maxRgb <= maxTolerance && meanRgb <= meanTolerance;
@@ -85,9 +83,9 @@ int main() {
                     ++cases;
                     worstMax = std::max(worstMax, maxRgb);
                     worstMean = std::max(worstMean, meanRgb);
-                    std::printf("%-7s %-3s %-2d %-22s | %.5f %.5f %.5f %.5f | %.6f   %.5f    | %.5f / %.5f %s\n",
+                    std::printf("%-7s %-3s %-2d %-22s | %.5f %.5f %.5f %.5f | %.6f   | %.5f / %.5f %s\n",
                                 format == 0 ? "uint8" : "float32", toString(shading), interval, v.name, d.max[0], d.max[1],
-                                d.max[2], d.max[3], meanRgb, bufferMax, std::max({dr.max[0], dr.max[1], dr.max[2]}),
+                                d.max[2], d.max[3], meanRgb, std::max({dr.max[0], dr.max[1], dr.max[2]}),
                                 std::max({dt.max[0], dt.max[1], dt.max[2]}), ok ? "" : "  <-- FAIL");
                 }
             }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "penumbra/render/RayMath.h"
 #include "penumbra/render/Renderer.h"
 
 namespace penumbra::render {
@@ -30,6 +31,80 @@ void occlusionTapOffsets(float radius, float* tapX, float* tapY) {
         tapX[j] = x[j];
         tapY[j] = y[j];
     }
+}
+
+int tapReachPixels(const FrameConstants& f) {
+    float zNearest = 0.0f;
+    for (int i = 0; i < 4; ++i) {
+        const RaySetup corner = setupRay(f, (i & 1) ? f.width - 1 : 0, (i & 2) ? f.height - 1 : 0);
+        const float z = corner.zEye0 + corner.zEyeStep * static_cast<float>(f.kFirst);
+        zNearest = i == 0 ? z : std::max(zNearest, z);  // eye z is negative: the largest is nearest
+    }
+    zNearest = std::min(zNearest, -1e-6f);
+    float sx, sy;
+    tapScale(f, zNearest, sx, sy);
+    float reach = 0.0f;
+    for (int j = 0; j < kOcclusionTaps; ++j) reach = std::max({reach, std::fabs(sx * f.tapX[j]), std::fabs(sy * f.tapY[j])});
+    return static_cast<int>(std::floor(reach)) + 1;
+}
+
+std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity, int tilesX, int tilesY, int tileWidth,
+                                               int tileHeight, int reach) {
+    // The pixel distance between two different tiles c tiles apart (Chebyshev, in tiles) is at
+    // least (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance
+    // transform of step cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8
+    // neighbours of H, so G = min(f, 1 + min_neighbours H) is a conservative bound per tile.
+    const int step = std::min(tileWidth, tileHeight);
+    const std::size_t n = static_cast<std::size_t>(tilesX) * tilesY;
+    constexpr int64_t kNone = int64_t{1} << 40;
+    auto transform = [&](std::vector<int64_t> f, bool minimum) {
+        auto better = [&](int64_t a, int64_t b) { return minimum ? std::min(a, b) : std::max(a, b); };
+        const int64_t cost = minimum ? step : -step;
+        std::vector<int64_t> h = f;
+        for (int y = 0; y < tilesY; ++y)
+            for (int x = 0; x < tilesX; ++x) {
+                int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
+                if (x > 0) v = better(v, h[static_cast<std::size_t>(y) * tilesX + x - 1] + cost);
+                if (y > 0)
+                    for (int dx = -1; dx <= 1; ++dx)
+                        if (x + dx >= 0 && x + dx < tilesX) v = better(v, h[static_cast<std::size_t>(y - 1) * tilesX + x + dx] + cost);
+            }
+        for (int y = tilesY - 1; y >= 0; --y)
+            for (int x = tilesX - 1; x >= 0; --x) {
+                int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
+                if (x + 1 < tilesX) v = better(v, h[static_cast<std::size_t>(y) * tilesX + x + 1] + cost);
+                if (y + 1 < tilesY)
+                    for (int dx = -1; dx <= 1; ++dx)
+                        if (x + dx >= 0 && x + dx < tilesX) v = better(v, h[static_cast<std::size_t>(y + 1) * tilesX + x + dx] + cost);
+            }
+        std::vector<int64_t> g(n);
+        for (int y = 0; y < tilesY; ++y)
+            for (int x = 0; x < tilesX; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * tilesX + x;
+                int64_t neighbours = minimum ? kNone : -kNone;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        if ((dx == 0 && dy == 0) || x + dx < 0 || y + dy < 0 || x + dx >= tilesX || y + dy >= tilesY) continue;
+                        neighbours = better(neighbours, h[static_cast<std::size_t>(y + dy) * tilesX + x + dx]);
+                    }
+                g[i] = better(f[i], neighbours + (minimum ? 1 : -1));
+            }
+        return g;
+    };
+    std::vector<int64_t> first(n), last(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool active = activity[i].first <= activity[i].last;
+        first[i] = active ? int64_t(activity[i].first) * reach : kNone;
+        last[i] = active ? int64_t(activity[i].last) * reach : -kNone;
+    }
+    const std::vector<int64_t> g = transform(first, true), h = transform(last, false);
+    std::vector<IntervalRange> windows(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const int64_t lo = g[i] >= kNone / 2 ? int64_t{1} << 30 : (g[i] < 0 ? -1 : g[i] / reach);
+        const int64_t hi = h[i] <= -kNone / 2 ? -(int64_t{1} << 30) : (h[i] + reach - 1) / reach;
+        windows[i] = {static_cast<int>(lo), static_cast<int>(hi)};
+    }
+    return windows;
 }
 
 PreparedFrame prepareFrame(const Scene& scene, int width, int height) {

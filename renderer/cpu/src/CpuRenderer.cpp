@@ -215,25 +215,6 @@ private:
             for (int x = 0; x < w; ++x) writePixel(x, y, rays_.accumulator(static_cast<std::size_t>(y) * w + x));
     }
 
-    // Upper bound, in pixels (Chebyshev), of how far one interval's taps reach, bilinear
-    // footprint included: a tap at offset o reads pixels up to ⌊|o|⌋ + 1 away. The nearest
-    // samples (at kFirst, on the most oblique ray) have the largest footprint on screen.
-    int tapReachPixels() const {
-        float zNearest = 0.0f;
-        for (int i = 0; i < 4; ++i) {
-            const RaySetup corner = setupRay(f_, (i & 1) ? f_.width - 1 : 0, (i & 2) ? f_.height - 1 : 0);
-            const float z = corner.zEye0 + corner.zEyeStep * static_cast<float>(f_.kFirst);
-            zNearest = i == 0 ? z : maxf(zNearest, z);  // eye z is negative: the largest is nearest
-        }
-        zNearest = minf(zNearest, -1e-6f);
-        float sx, sy;
-        tapScale(f_, zNearest, sx, sy);
-        float reach = 0.0f;
-        for (int j = 0; j < kOcclusionTaps; ++j)
-            reach = maxf(reach, maxf(std::fabs(sx * f_.tapX[j]), std::fabs(sy * f_.tapY[j])));
-        return static_cast<int>(std::floor(reach)) + 1;
-    }
-
     // Which buffer entries can differ from 1, and which are still needed, per pixel, so that
     // the update skips the rest without changing any result:
     //  - B_j(p) is exactly 1 while no pixel within j·D of p (D: the per-interval reach) has had a
@@ -245,7 +226,7 @@ private:
     // Both are chessboard distance transforms: two raster sweeps over the 8-neighbourhood.
     void computeWindows() {
         const int w = f_.width, h = f_.height;
-        const int reach = tapReachPixels();
+        const int reach = render::tapReachPixels(f_);
         reach_ = reach;
         constexpr int64_t kNone = int64_t{1} << 40;
         std::vector<int64_t> first(static_cast<std::size_t>(w) * h), last(first.size());

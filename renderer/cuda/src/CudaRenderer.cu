@@ -106,11 +106,13 @@ __device__ __forceinline__ void countSamples(unsigned long long* counter, unsign
     if ((threadIdx.x + threadIdx.y * blockDim.x) % 32 == 0 && samples) atomicAdd(counter, samples);
 }
 
-// Ray setup for every pixel; resets accumulation and the first occlusion buffer (V ≡ 1).
-__global__ void setupKernel(RayBuffers rays, float* firstBuffer, unsigned long long* samples) {
+// Ray setup for every pixel; resets accumulation and both occlusion buffers (V ≡ 1), and records
+// each tile's (thread block's) first and last active interval for the occlusion windows.
+__global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB, unsigned long long* samples, int2* tileActivity) {
     const FrameConstants& f = c_frame.f;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     unsigned long long count = 0;
+    int firstActive = 0x7fffffff, lastActive = -0x7fffffff;
     if (x < f.width && y < f.height) {
         const int i = y * f.width + x;
         const RaySetup r = setupRay(f, x, y);
@@ -118,22 +120,54 @@ __global__ void setupKernel(RayBuffers rays, float* firstBuffer, unsigned long l
         rays.setupB[i] = make_float4(r.stepVoxel.x, r.stepVoxel.y, r.stepVoxel.z, r.zEyeStep);
         rays.range[i] = make_int4(r.kBegin, r.kEnd, r.kHit, __float_as_int(r.hitStep));
         rays.accum[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
-        firstBuffer[i] = 1.0f;
-        const int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
+        bufferA[i] = 1.0f;
+        bufferB[i] = 1.0f;  // entries outside the windows are never written: both must start at 1
+        int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
         if (first <= last) count = static_cast<unsigned long long>(last - first + 1);
+        if (r.kHit != kNoHit) {  // the plane's step slot is activity too
+            if (first > last) first = last = r.kHit;
+            first = min(first, r.kHit);
+            last = max(last, r.kHit);
+        }
+        if (first <= last) {
+            firstActive = (first - f.kFirst) / f.occlusionInterval;
+            lastActive = (last - f.kFirst) / f.occlusionInterval;
+        }
     }
     countSamples(samples, count);
+    // Block-wide min/max through the warps, then shared memory.
+    for (int offset = 16; offset > 0; offset >>= 1) {
+        firstActive = min(firstActive, __shfl_down_sync(0xffffffffu, firstActive, offset));
+        lastActive = max(lastActive, __shfl_down_sync(0xffffffffu, lastActive, offset));
+    }
+    __shared__ int warpFirst[32], warpLast[32];
+    const int thread = threadIdx.y * blockDim.x + threadIdx.x, warp = thread / 32, lane = thread % 32;
+    if (lane == 0) warpFirst[warp] = firstActive, warpLast[warp] = lastActive;
+    __syncthreads();
+    if (thread == 0) {
+        const int warps = (blockDim.x * blockDim.y + 31) / 32;
+        int a = 0x7fffffff, b = -0x7fffffff;
+        for (int w = 0; w < warps; ++w) a = min(a, warpFirst[w]), b = max(b, warpLast[w]);
+        tileActivity[blockIdx.y * gridDim.x + blockIdx.x] = make_int2(a, b);
+    }
 }
 
 // One occlusion interval m for every pixel: march the interval's samples with V = current[pixel],
 // then next[pixel] = mean of the 8 taps of current · Π(1 − α). The kernel boundary is the barrier.
-__global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current, float* __restrict__ next) {
+__global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current, float* __restrict__ next,
+                               const int2* __restrict__ tileWindows) {
     const FrameConstants& f = c_frame.f;
     if (m >= f.intervals) return;  // padding node of a reused graph
+    // The whole tile skips the interval when its buffer entries are still exactly 1 (the
+    // occlusion front has not reached it) or no longer read (docs/renderer.md): same result.
+    const int2 window = tileWindows[blockIdx.y * gridDim.x + blockIdx.x];
+    if (m + 1 < window.x || m > window.y) return;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x >= f.width || y >= f.height) return;
     const int i = y * f.width + x;
-    const RaySetup ray = loadRay(rays, i);
+    // Recomputing the ray (≈ 60 flops) is cheaper than loading its 48 bytes of set-up again, and
+    // gives bit for bit the set-up kernel's values (same function, same inputs).
+    const RaySetup ray = setupRay(f, x, y);
     const int kA = f.kFirst + m * f.occlusionInterval;
     const int kLastOfInterval = intervalLastStep(f, m);
     const int first = max(kA, ray.kBegin), last = min(min(kLastOfInterval, f.kLast), ray.kEnd);
@@ -302,6 +336,8 @@ struct CudaRenderer::Impl {
     DeviceArray<float> transmittance, bufferA, bufferB;
     DeviceArray<uchar4> rgba;
     DeviceArray<unsigned long long> sampleCounter;
+    DeviceArray<int2> tileActivity, tileWindows;
+    std::vector<IntervalRange> hostActivity;
     int lastIntervals = 0;
     int lastWidth = 0, lastHeight = 0;
 
@@ -407,6 +443,23 @@ struct CudaRenderer::Impl {
         bufferA.ensure(n, "cudaMalloc (occlusion buffer)");
         bufferB.ensure(n, "cudaMalloc (occlusion buffer)");
         sampleCounter.ensure(1, "cudaMalloc (counter)");
+        const std::size_t tiles = static_cast<std::size_t>((width + kBlockX - 1) / kBlockX) * ((height + kBlockY - 1) / kBlockY);
+        tileActivity.ensure(tiles, "cudaMalloc (tile activity)");
+        tileWindows.ensure(tiles, "cudaMalloc (tile windows)");
+    }
+
+    // From the tiles' activity (after the set-up kernel) to their occlusion windows, on the host.
+    void computeTileWindows(const FrameConstants& f, dim3 grid) {
+        const std::size_t tiles = static_cast<std::size_t>(grid.x) * grid.y;
+        hostActivity.resize(tiles);
+        static_assert(sizeof(IntervalRange) == sizeof(int2));
+        PENUMBRA_CUDA(cudaMemcpyAsync(hostActivity.data(), tileActivity.data, tiles * sizeof(int2), cudaMemcpyDeviceToHost, stream));
+        PENUMBRA_CUDA(cudaStreamSynchronize(stream));
+        const auto windows = tileOcclusionWindows(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y), kBlockX, kBlockY,
+                                                  tapReachPixels(f));
+        PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows.data, windows.data(), tiles * sizeof(int2), cudaMemcpyHostToDevice, stream));
+        // The host vector must outlive the copy: wait for it (the frame's kernels follow anyway).
+        PENUMBRA_CUDA(cudaStreamSynchronize(stream));
     }
 
     RayBuffers rayBuffers() const { return {setupA.data, setupB.data, range.data, accum.data, transmittance.data}; }
@@ -416,7 +469,7 @@ struct CudaRenderer::Impl {
         for (int m = first; m < first + count; ++m) {
             const float* current = (m % 2 == 0) ? bufferA.data : bufferB.data;
             float* next = (m % 2 == 0) ? bufferB.data : bufferA.data;
-            intervalKernel<<<grid, block, 0, stream>>>(m, rays, current, next);
+            intervalKernel<<<grid, block, 0, stream>>>(m, rays, current, next, tileWindows.data);
         }
     }
 
@@ -513,8 +566,9 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
         PENUMBRA_CUDA(cudaGetLastError());
         d.lastIntervals = 0;
     } else {
-        setupKernel<<<grid, block, 0, d.stream>>>(rays, d.bufferA.data, d.sampleCounter.data);
+        setupKernel<<<grid, block, 0, d.stream>>>(rays, d.bufferA.data, d.bufferB.data, d.sampleCounter.data, d.tileActivity.data);
         PENUMBRA_CUDA(cudaGetLastError());
+        if (scheme_ != Scheme::Naive) d.computeTileWindows(f, grid);
         switch (scheme_) {
             case Scheme::Graph: d.runGraph(width, height, f.intervals, grid, block); break;
             case Scheme::Plain: d.launchIntervals(0, f.intervals, grid, block); break;

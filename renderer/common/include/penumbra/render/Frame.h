@@ -49,6 +49,22 @@ struct PreparedFrame {
 
 PreparedFrame prepareFrame(const Scene& scene, int width, int height);
 
+// Upper bound, in pixels (Chebyshev), of how far one interval's occlusion taps reach, bilinear
+// footprint included (a tap at offset o reads pixels up to ⌊|o|⌋ + 1 away). The nearest samples
+// (at kFirst, on the most oblique ray) have the largest footprint on screen.
+int tapReachPixels(const FrameConstants& f);
+
+// Occlusion windows per tile of tileWidth × tileHeight pixels (the CUDA backend's thread blocks):
+// from each tile's first and last active interval (first > last: never active), the first
+// interval whose buffer entries in the tile may differ from 1 and the last in which they are still
+// read, conservatively, as the CPU backend computes per pixel (see docs/renderer.md). Both vectors
+// are tilesX × tilesY, row-major; activity holds {first, last}, the result {first, needed}.
+struct IntervalRange {
+    int first, last;
+};
+std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity, int tilesX, int tilesY, int tileWidth,
+                                               int tileHeight, int reachPixels);
+
 // Eye-space offsets of the occlusion taps for a disk of radius r: 8 taps at angles k·45°, on the
 // ring of radius r/√2 that halves the disk's area (each tap stands for an equal share of it).
 void occlusionTapOffsets(float radius, float* tapX, float* tapY);
