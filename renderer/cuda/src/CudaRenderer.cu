@@ -69,21 +69,6 @@ struct RayBuffers {
     float* transmittance;  // naive scheme: Π(1 − α) so far in the current interval
 };
 
-__device__ __forceinline__ RaySetup loadRay(const RayBuffers& rays, int i) {
-    const float4 a = rays.setupA[i], b = rays.setupB[i];
-    const int4 r = rays.range[i];
-    RaySetup s;
-    s.originVoxel = {a.x, a.y, a.z};
-    s.zEye0 = a.w;
-    s.stepVoxel = {b.x, b.y, b.z};
-    s.zEyeStep = b.w;
-    s.kBegin = r.x;
-    s.kEnd = r.y;
-    s.kHit = r.z;
-    s.hitStep = __int_as_float(r.w);
-    return s;
-}
-
 __device__ __forceinline__ RayAccumulator loadAccumulator(const float4* accum, int i) {
     const float4 v = accum[i];
     RayAccumulator acc;
