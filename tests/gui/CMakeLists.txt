@@ -1,2 +1,11 @@
+# Qt Test GUI tests (label gui). Widget tests use the offscreen platform; the GL test needs a
+# display (scripts/test runs ctest under xvfb-run).
 penumbra_add_qt_test(gui_main_window test_main_window.cpp LIBS Penumbra::ui Penumbra::synthetic)
 target_include_directories(gui_main_window PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+
+penumbra_add_qt_test(gui_workspace test_workspace.cpp TIMEOUT 600
+  LIBS Penumbra::ui Penumbra::synthetic Penumbra::survey Penumbra::GeographicLib)
+target_include_directories(gui_workspace PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+
+penumbra_add_qt_test(gui_view3d_gl test_view3d_gl.cpp GL LIBS Penumbra::ui Penumbra::synthetic)
+target_include_directories(gui_view3d_gl PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)

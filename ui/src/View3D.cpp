@@ -1,5 +1,6 @@
 #include "View3D.h"
 
+#include <QGuiApplication>
 #include <QLoggingCategory>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
@@ -88,6 +89,9 @@ private:
 
 bool View3D::openGlAvailable() {
     static const bool available = [] {
+        // Qt 6.4's offscreen platform can create a GL context (through GLX when a display is
+        // there) but crashes flushing a QOpenGLWidget's backing store: paint with QPainter there.
+        if (QGuiApplication::platformName() == QLatin1String("offscreen")) return false;
         QOpenGLContext context;
         QOffscreenSurface surface;
         surface.create();

@@ -1,0 +1,287 @@
+// The interpretation workspace driven through real mouse and key events on the real widgets.
+#include <GeographicLib/Geocentric.hpp>
+#include <GeographicLib/TransverseMercator.hpp>
+#include <QAbstractItemModelTester>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
+#include <QPlainTextEdit>
+#include <QSettings>
+#include <QSlider>
+#include <QSpinBox>
+#include <QToolBar>
+#include <QUndoStack>
+#include <QtTest>
+
+#include "Docks.h"
+#include "ImportWizard.h"
+#include "QtTestSupport.h"
+#include "RenderService.h"
+#include "SliceDock.h"
+#include "TransferFunctionEditor.h"
+#include "View3D.h"
+#include "penumbra/survey/Geodesy.h"
+#include "penumbra/ui/MainWindow.h"
+
+using namespace penumbra;
+using namespace penumbra::ui;
+
+namespace {
+
+// Waits until the 3D view shows a final-quality frame newer than `after`.
+bool waitForFinalFrame(View3D* view, uint64_t after, int timeoutMs = 60000) {
+    QElapsedTimer timer;
+    timer.start();
+    while (timer.elapsed() < timeoutMs) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+        if (view->framesShown() > after && view->frameQuality() == render::Quality::Final) return true;
+        QTest::qWait(10);
+    }
+    return false;
+}
+
+// The F3 corner IL100/XL300 through an independent route: GeographicLib's transverse Mercator on
+// ED50's ellipsoid, then the EPSG:1133 shift to WGS 84 (as in survey_tests).
+LatLon independentWgs84(XY xy) {
+    const GeographicLib::TransverseMercator tm(6378388.0, 1.0 / 297.0, 0.9996);
+    double lat = 0, lon = 0;
+    tm.Reverse(3.0, xy.x - 500000.0, xy.y, lat, lon);
+    const GeographicLib::Geocentric ed50(6378388.0, 1.0 / 297.0);
+    double X, Y, Z, h;
+    ed50.Forward(lat, lon, 0.0, X, Y, Z);
+    GeographicLib::Geocentric::WGS84().Reverse(X - 87.0, Y - 98.0, Z - 121.0, lat, lon, h);
+    return {lat, lon};
+}
+
+}  // namespace
+
+class WorkspaceTest : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
+        QCoreApplication::setApplicationName(QStringLiteral("workspace"));
+        QSettings().clear();
+        dataset_ = test::makeSyntheticDataset(test::qtScratchDir("workspace") / "synth", 40, 36, 48);
+    }
+
+    void init() {
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        window_->resize(1100, 760);
+        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        QVERIFY(waitForFinalFrame(window_->view3D(), 0));
+    }
+
+    void cleanup() {
+        window_->close();
+        window_.reset();
+        QSettings().clear();
+    }
+
+    void actionsAreSharedByMenuAndToolbar() {
+        auto* toolbar = window_->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
+        QVERIFY(toolbar);
+        for (const char* name : {"open", "import", "undo", "redo", "directional-occlusion"}) {
+            QAction* action = window_->action(QString::fromLatin1(name));
+            QVERIFY2(action, name);
+            QVERIFY2(toolbar->actions().contains(action), name);  // the same object, not a copy
+            QVERIFY2(!action->associatedObjects().isEmpty(), name);
+        }
+        // The View menu toggles every dock.
+        for (QDockWidget* dock : window_->findChildren<QDockWidget*>()) {
+            QAction* toggle = dock->toggleViewAction();
+            bool inMenu = false;
+            for (QAction* a : window_->menuBar()->actions())
+                if (a->menu() && a->menu()->actions().contains(toggle)) inMenu = true;
+            QVERIFY2(inMenu, qPrintable(dock->objectName()));
+        }
+    }
+
+    void movingASliceUpdatesTheOtherViewsAndThe3DPlane() {
+        SliceView* inlineView = window_->sliceDock(SliceAxis::Inline)->view();
+        SliceView* crosslineView = window_->sliceDock(SliceAxis::Crossline)->view();
+        SliceView* timeView = window_->sliceDock(SliceAxis::Time)->view();
+        const QPointF crosslineBefore = crosslineView->crosshair(), timeBefore = timeView->crosshair();
+        const int before = window_->session()->index(SliceAxis::Inline);
+        const uint64_t frames = window_->view3D()->framesShown();
+        inlineView->setFocus();
+        QTest::keyClick(inlineView, Qt::Key_PageUp);  // 10 inlines
+        QCOMPARE(window_->session()->index(SliceAxis::Inline), before + 10);
+        // Inlines run across the crossline view and down the time slice: their crosshairs move.
+        QVERIFY(crosslineView->crosshair().x() > crosslineBefore.x());
+        QCOMPARE(crosslineView->crosshair().y(), crosslineBefore.y());
+        QVERIFY(timeView->crosshair().y() > timeBefore.y());
+        // The 3D view's inline plane (storage axis 2) is at the new inline, and it re-rendered.
+        const render::Scene scene = window_->session()->scene();
+        QCOMPARE(scene.planes.size(), std::size_t{3});
+        QCOMPARE(scene.planes[0].axis, 2);
+        QCOMPARE(scene.planes[0].position, static_cast<float>(before + 10));
+        QVERIFY(waitForFinalFrame(window_->view3D(), frames));
+        // One undo step per key press; undo moves the slice back.
+        window_->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(window_->session()->index(SliceAxis::Inline), before);
+        QTest::keyClick(inlineView, Qt::Key_Up);
+        QCOMPARE(window_->session()->index(SliceAxis::Inline), before + 1);
+    }
+
+    void draggingATransferFunctionPointChangesTheModelAndRerendersAndUndoRestoresIt() {
+        TransferFunctionDock* dock = window_->transferFunctionDock();
+        TransferFunctionEditor* editor = dock->editor();
+        QAbstractItemModelTester tester(dock->model(), QAbstractItemModelTester::FailureReportingMode::QtTest);
+        const TransferFunction original = window_->session()->transferFunction();
+        const uint64_t requests = window_->renderService()->requestsMade();
+        const uint64_t frames = window_->view3D()->framesShown();
+        // Drag the second opacity point up and to the right.
+        const QPoint from = editor->opacityPointPosition(1).toPoint();
+        QTest::mousePress(editor, Qt::LeftButton, Qt::NoModifier, from);
+        QTest::mouseMove(editor, from + QPoint(6, -25));
+        QTest::mouseMove(editor, from + QPoint(12, -40));
+        QTest::mouseRelease(editor, Qt::LeftButton, Qt::NoModifier, from + QPoint(12, -40));
+        const TransferFunction edited = window_->session()->transferFunction();
+        QVERIFY(edited != original);
+        QCOMPARE(edited.opacity.size(), original.opacity.size());
+        QVERIFY(edited.opacity[1].opacity > original.opacity[1].opacity + 0.1f);
+        QVERIFY(edited.opacity[1].position > original.opacity[1].position);
+        QVERIFY(window_->renderService()->requestsMade() > requests);  // re-rendered at once
+        QVERIFY(waitForFinalFrame(window_->view3D(), frames));
+        // The whole drag is one undo step.
+        QCOMPARE(window_->undoStack()->count(), 1);
+        window_->action(QStringLiteral("undo"))->trigger();
+        QVERIFY(window_->session()->transferFunction() == original);
+        window_->action(QStringLiteral("redo"))->trigger();
+        QVERIFY(window_->session()->transferFunction() == edited);
+        // A click on an empty spot adds a point; a right click on it removes it.
+        const QPoint empty(editor->width() / 2 + 3, 20);
+        QTest::mouseClick(editor, Qt::LeftButton, Qt::NoModifier, empty);
+        QCOMPARE(window_->session()->transferFunction().opacity.size(), original.opacity.size() + 1);
+        QTest::mouseClick(editor, Qt::RightButton, Qt::NoModifier, empty);
+        QCOMPARE(window_->session()->transferFunction().opacity.size(), original.opacity.size());
+    }
+
+    void changingIntervalOrConeAngleChangesTheImage() {
+        RenderParamsDock* params = window_->renderParamsDock();
+        View3D* view = window_->view3D();
+        const QImage before = view->frame();
+        uint64_t frames = view->framesShown();
+        params->coneAngle()->setFocus();
+        params->coneAngle()->selectAll();
+        QTest::keyClicks(params->coneAngle(), QStringLiteral("60"));
+        QTest::keyClick(params->coneAngle(), Qt::Key_Return);
+        QCOMPARE(window_->session()->renderParams().coneAngleDegrees, 60.0f);
+        QVERIFY(waitForFinalFrame(view, frames));
+        const QImage wider = view->frame();
+        QVERIFY(wider != before);
+        frames = view->framesShown();
+        params->interval()->setFocus();
+        params->interval()->selectAll();
+        QTest::keyClicks(params->interval(), QStringLiteral("4"));
+        QTest::keyClick(params->interval(), Qt::Key_Return);
+        QCOMPARE(window_->session()->renderParams().occlusionInterval, 4);
+        QVERIFY(waitForFinalFrame(view, frames));
+        QVERIFY(view->frame() != wider);
+        // Both are undoable.
+        window_->action(QStringLiteral("undo"))->trigger();
+        QCOMPARE(window_->session()->renderParams().occlusionInterval, 1);
+    }
+
+    void cursorReadoutOverAKnownBin() {
+        // The synthetic survey's IL 100 / XL 300 is the F3 corner (605835.47, 6073556.40).
+        SliceView* inlineView = window_->sliceDock(SliceAxis::Inline)->view();
+        window_->session()->setIndex(SliceAxis::Inline, 0);
+        const QPoint at = inlineView->positionOf(0, 10).toPoint();  // crossline index 0, sample 10
+        QTest::mouseMove(inlineView, at);
+        const SurveyInfoDock* info = window_->surveyInfoDock();
+        QTRY_COMPARE(info->field(QStringLiteral("IL")), QStringLiteral("100.00"));
+        QVERIFY2(std::abs(info->field(QStringLiteral("XL")).toDouble() - 300.0) < 0.51, qPrintable(info->field(QStringLiteral("XL"))));
+        QVERIFY2(std::abs(info->field(QStringLiteral("Z")).split(' ').first().toDouble() - 40.0) < 2.1,
+                 qPrintable(info->field(QStringLiteral("Z"))));
+        const double xl = info->field(QStringLiteral("XL")).toDouble();
+        // X/Y of that crossline from the F3 transform (25 m bins along a 88.4° azimuth).
+        const double x = info->field(QStringLiteral("X")).toDouble(), y = info->field(QStringLiteral("Y")).toDouble();
+        QVERIFY2(std::abs(x - (605835.47 + (xl - 300.0) * 24.990579)) < 0.05, qPrintable(info->field(QStringLiteral("X"))));
+        QVERIFY2(std::abs(y - (6073556.40 + (xl - 300.0) * 0.698432)) < 0.05, qPrintable(info->field(QStringLiteral("Y"))));
+        const LatLon expected = independentWgs84({x, y});
+        const double lat = info->field(QStringLiteral("Latitude")).toDouble(), lon = info->field(QStringLiteral("Longitude")).toDouble();
+        // Within 10 m: 1e-4° of latitude is 11 m.
+        QVERIFY2(geodesicInverse({lat, lon}, expected).distance < 10.0, qPrintable(info->field(QStringLiteral("Latitude"))));
+        QVERIFY(info->field(QStringLiteral("MGRS")).startsWith(QStringLiteral("31U")));
+        QVERIFY(window_->cursorReadout()->text().contains(QStringLiteral("IL 100.0")));
+    }
+
+    void importWizardOnF3YieldsTheRightGeometry() {
+        const auto f3 = test::qtDataDir() / "f3.sgy";
+        if (!std::filesystem::exists(f3)) QSKIP("shared test data missing: f3.sgy");
+        const auto out = test::qtScratchDir("workspace-import") / "f3-dataset";
+        ImportWizard wizard(window_.get(), QString::fromStdString(f3.string()));
+        wizard.show();
+        QVERIFY(wizard.textHeader()->toPlainText().size() > 1000);  // 40 lines of 80 characters
+        wizard.next();
+        QVERIFY2(wizard.geometryPreview()->text().contains(QStringLiteral("IL 111–133 (23)")), qPrintable(wizard.geometryPreview()->text()));
+        QVERIFY(wizard.geometryPreview()->text().contains(QStringLiteral("XL 875–892 (18)")));
+        QVERIFY(wizard.geometryPreview()->text().contains(QStringLiteral("75 samples at 4000")));
+        // A wrong inline byte shows the problem live, the right one brings the geometry back.
+        wizard.inlineByte()->setValue(115);  // the sample count: one value for every trace
+        QVERIFY(wizard.geometryPreview()->text().contains(QStringLiteral("Cannot use")));
+        wizard.inlineByte()->setValue(189);
+        QVERIFY(wizard.scan().has_value());
+        wizard.next();
+        QTest::keyClicks(wizard.crsEdit(), QStringLiteral("EPSG:23031"));
+        QVERIFY2(wizard.crsPreview()->text().contains(QStringLiteral("ED50")), qPrintable(wizard.crsPreview()->text()));
+        wizard.outputEdit()->setText(QString::fromStdString(out.string()));
+        QVERIFY(wizard.runImport());
+        const Dataset d = openDataset(out);
+        QCOMPARE(d.survey.inlines.first, 111);
+        QCOMPARE(d.survey.inlines.last, 133);
+        QCOMPARE(d.survey.crosslines.first, 875);
+        QCOMPARE(d.survey.crosslines.last, 892);
+        QCOMPARE(d.survey.z.count, 75);
+        QCOMPARE(d.survey.epsg, std::optional<int>(23031));
+        QCOMPARE(d.volume.amplitude(0, 5, 32), 6922.0f);
+        // And it opens in the workspace.
+        QVERIFY(window_->openPath(QString::fromStdString(out.string())));
+        QCOMPARE(window_->session()->survey().inlines.first, 111);
+    }
+
+    void dockStatePersistsAcrossARestart() {
+        QDockWidget* baseMap = window_->findChild<QDockWidget*>(QStringLiteral("baseMapDock"));
+        QVERIFY(baseMap && baseMap->isVisible());
+        baseMap->toggleViewAction()->trigger();
+        QVERIFY(!baseMap->isVisible());
+        window_->close();  // saves geometry and dock state
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        QDockWidget* again = window_->findChild<QDockWidget*>(QStringLiteral("baseMapDock"));
+        QVERIFY(again);
+        QVERIFY(!again->isVisible());
+        QVERIFY(window_->findChild<QDockWidget*>(QStringLiteral("inlineDock"))->isVisible());
+        // Recent files remember the dataset.
+        QVERIFY(window_->recentFiles().contains(QFileInfo(QString::fromStdString(dataset_.string())).absoluteFilePath()));
+    }
+
+    void exportsImagesOfTheViews() {
+        const auto dir = test::qtScratchDir("workspace-export");
+        const QString png = QString::fromStdString((dir / "view3d.png").string());
+        QVERIFY(window_->exportView(QStringLiteral("3d"), png, 320, 200));
+        QImage image(png);
+        QCOMPARE(image.size(), QSize(320, 200));
+        QVERIFY(window_->exportView(QStringLiteral("inline"), QString::fromStdString((dir / "inline.tif").string())));
+        QVERIFY(std::filesystem::file_size(dir / "inline.tif") > 1000);
+        QVERIFY(window_->exportView(QStringLiteral("3d"), QString::fromStdString((dir / "view3d.exr").string()), 64, 48));
+        QVERIFY(std::filesystem::exists(dir / "view3d.exr"));
+    }
+
+private:
+    std::filesystem::path dataset_;
+    std::unique_ptr<MainWindow> window_;
+};
+
+QTEST_MAIN(WorkspaceTest)
+#include "test_workspace.moc"
