@@ -26,3 +26,10 @@ set_tests_properties(bench_volume PROPERTIES LABELS bench TIMEOUT 1800)
 add_test(NAME bench_import COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_import.sh $<TARGET_FILE:penumbra>
                                     $<TARGET_FILE:bench_segy_read> ${PENUMBRA_TEST_SCRATCH_DIR}/bench-import)
 set_tests_properties(bench_import PROPERTIES LABELS bench TIMEOUT 3600)
+
+add_executable(bench_ui bench_ui.cpp)
+target_link_libraries(bench_ui PRIVATE Penumbra::ui Penumbra::synthetic)
+target_include_directories(bench_ui PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+penumbra_target_defaults(bench_ui)
+add_test(NAME bench_ui COMMAND bench_ui)
+set_tests_properties(bench_ui PROPERTIES LABELS bench TIMEOUT 1200)

@@ -1,0 +1,94 @@
+// Workspace benchmark (label bench), offscreen: time from start to the first interactive and the
+// first final 3D frame on the demo survey; the slice dock's update time for a 1024 × 1024 slice
+// (extraction + colouring); the CPU 3D frame times at both quality levels at the window's size.
+//   bench_ui [demo edge]
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QSlider>
+#include <QTimer>
+
+#include <cstdio>
+
+#include "SliceDock.h"
+#include "View3D.h"
+#include "penumbra/synthetic/Synthetic.h"
+#include "penumbra/ui/DemoSurvey.h"
+#include "penumbra/ui/MainWindow.h"
+
+using namespace penumbra;
+using namespace penumbra::ui;
+
+int main(int argc, char** argv) {
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    QApplication app(argc, argv);
+    QCoreApplication::setOrganizationName(QStringLiteral("PenumbraBench"));
+    const int edge = argc > 1 ? std::atoi(argv[1]) : 256;
+    const auto demo = ensureDemoSurvey(edge);  // generated once, not timed
+
+    QElapsedTimer clock;
+    clock.start();
+    MainWindow window(render::Backend::Cpu);
+    window.resize(1440, 900);
+    window.openPath(QString::fromStdString(demo.string()));
+    window.show();
+    double firstInteractive = -1, firstFinal = -1, interactiveMs = -1, finalMs = -1;
+    QObject::connect(window.view3D(), &View3D::frameShown, [&](render::Quality q, double ms, const QString&) {
+        if (q == render::Quality::Interactive && firstInteractive < 0) firstInteractive = clock.elapsed(), interactiveMs = ms;
+        if (q == render::Quality::Final && firstFinal < 0) firstFinal = clock.elapsed(), finalMs = ms;
+    });
+    while (firstFinal < 0 && clock.elapsed() < 120000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    const QSize viewSize = window.view3D()->size();
+    // Median frame times over a few orbit steps (interactive) and their final frames.
+    std::vector<double> interactive, final;
+    QObject::disconnect(window.view3D(), &View3D::frameShown, nullptr, nullptr);
+    QObject::connect(window.view3D(), &View3D::frameShown, [&](render::Quality q, double ms, const QString&) {
+        (q == render::Quality::Interactive ? interactive : final).push_back(ms);
+    });
+    for (int i = 0; i < 5; ++i) {
+        render::Camera camera = window.session()->camera();
+        camera.orbit(8.0f, 0.0f);
+        window.session()->setCamera(camera);
+        QElapsedTimer wait;
+        wait.start();
+        const std::size_t finals = final.size();
+        while (final.size() == finals && wait.elapsed() < 60000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    }
+    auto median = [](std::vector<double> v) {
+        if (v.empty()) return -1.0;
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    std::printf("| demo | window | 3D view | first interactive frame (ms from start) | first final frame (ms from start) | interactive frame (ms) | final frame (ms) |\n");
+    std::printf("|---|---|---|---|---|---|---|\n");
+    std::printf("| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %.0f |\n", edge, viewSize.width(), viewSize.height(),
+                firstInteractive, firstFinal, median(interactive), median(final));
+    window.close();
+
+    // Slice dock on a 1024 × 1024 slice: 8 inlines of 1024 crosslines × 1024 samples.
+    std::fflush(stdout);
+    SyntheticSpec spec;
+    spec.shape = {8, 1024, 1024};
+    spec.seed = 2;
+    SyntheticModel model(spec);
+    const auto folder = std::filesystem::temp_directory_path() / "penumbra-bench-1024-slice";
+    if (!std::filesystem::exists(folder / "volume.pvol")) writeSyntheticDataset(model, folder);
+    MainWindow sliceWindow(render::Backend::Cpu);
+    sliceWindow.resize(1440, 1100);
+    sliceWindow.openPath(QString::fromStdString(folder.string()));
+    sliceWindow.show();
+    QCoreApplication::processEvents();
+    SliceDock* dock = sliceWindow.sliceDock(SliceAxis::Inline);
+    std::vector<double> update, paint;
+    for (int i = 0; i < 12; ++i) {
+        dock->slider()->setValue(i % 4);
+        update.push_back(dock->view()->lastUpdateMilliseconds());
+        QElapsedTimer p;
+        p.start();
+        dock->view()->repaint();
+        paint.push_back(static_cast<double>(p.nsecsElapsed()) / 1e6);
+    }
+    std::printf("\n| slice | dock view | update: extract + colour (ms, median) | repaint (ms, median) |\n|---|---|---|---|\n");
+    std::printf("| 1024 × 1024 inline (float32) | %d×%d | %.2f | %.2f |\n", dock->view()->width(), dock->view()->height(),
+                median(update), median(paint));
+    return 0;
+}
