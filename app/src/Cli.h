@@ -10,6 +10,7 @@ int runSynth(const QStringList& arguments);
 int runRender(const QStringList& arguments);
 int runSurveyInfo(const QStringList& arguments);
 int runImport(const QStringList& arguments);
+int runTrack(const QStringList& arguments);
 
 struct Subcommand {
     const char* name;

@@ -10,6 +10,7 @@ const Subcommand kSubcommands[] = {
     {"survey-info", "print the geometry of a SEG-Y file (JSON with --json)", runSurveyInfo},
     {"import", "import a SEG-Y file into a dataset folder", runImport},
     {"render", "render a volume headlessly (directional occlusion or emission-absorption)", runRender},
+    {"track", "auto-track a horizon from seeds and write it as ASCII (IL XL Z)", runTrack},
 };
 }  // namespace
 

@@ -11,7 +11,7 @@ if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q segyio numpy
 fi
-"$venv/bin/python" -c "import segyio; print('python segyio', segyio.__version__)"
+"$venv/bin/python" -c "import importlib.metadata as m; print('python segyio', m.version('segyio'))"
 echo "| format | file MB | Penumbra scan+read (MB/s) | Penumbra import to .pvol (MB/s) | segyio.tools.cube (MB/s) | ratio read/cube |"
 echo "|---|---|---|---|---|---|"
 for format in 1 5; do

@@ -65,3 +65,17 @@ if(EXISTS "${PENUMBRA_TEST_DATA_DIR}/f3.sgy")
             -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSurveyInfo.cmake)
   set_tests_properties(cli_survey_info_f3 PROPERTIES LABELS unit)
 endif()
+
+# synth → track → compare with the true horizon.
+add_test(NAME cli_track_matches_truth
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/cli-track
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/TrackCli.cmake)
+set_tests_properties(cli_track_matches_truth PROPERTIES LABELS unit TIMEOUT 300)
+penumbra_expect_exit(cli_track_missing_volume 1 "^penumbra: track: .*nowhere"
+  $<TARGET_FILE:penumbra> track --volume ${PENUMBRA_TEST_SCRATCH_DIR}/nowhere --seed 1,1,10 --out ${PENUMBRA_TEST_SCRATCH_DIR}/t.txt)
+penumbra_expect_exit(cli_track_bad_seed 1 "^penumbra: track: --seed takes IL,XL,Z"
+  $<TARGET_FILE:penumbra> track --volume ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --seed 1,1 --out ${PENUMBRA_TEST_SCRATCH_DIR}/t.txt)
+penumbra_expect_exit(cli_track_bad_event 1 "^penumbra: track: unknown horizon event"
+  $<TARGET_FILE:penumbra> track --volume ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --seed 1,1,3 --event wiggle --out ${PENUMBRA_TEST_SCRATCH_DIR}/t.txt)
+set_tests_properties(cli_synth PROPERTIES FIXTURES_SETUP small_synth_dataset)
+set_tests_properties(cli_track_bad_seed cli_track_bad_event PROPERTIES FIXTURES_REQUIRED small_synth_dataset)

@@ -13,6 +13,7 @@
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/core/Parallel.h"
+#include "penumbra/horizons/HorizonIO.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/survey/SurveyJson.h"
 #include "penumbra/volume/VolumeFile.h"
@@ -21,7 +22,8 @@ namespace penumbra {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kAmplitudeScale = 1000.0;  // reflection coefficients → amplitudes of real-data size
+constexpr double kAmplitudeScale =
+    1000.0;  // reflection coefficients → amplitudes of real-data size
 constexpr int kWaveletSubsamples = 64;
 
 // SplitMix64: a tiny, portable generator, so that the survey is bit-identical everywhere for a
@@ -82,11 +84,14 @@ SyntheticModel::SyntheticModel(const SyntheticSpec& spec) : spec_(spec) {
         f.throwSamples = throwSamples;
         return f;
     };
-    faults_.push_back(makeFault(6.0 + rng.uniform(-1.0, 1.0), 0.34 * ni, std::max(4.0, std::round(0.055 * nz))));
-    faults_.push_back(makeFault(-4.0 + rng.uniform(-1.0, 1.0), 0.68 * ni, std::max(6.0, std::round(0.085 * nz))));
+    faults_.push_back(
+        makeFault(6.0 + rng.uniform(-1.0, 1.0), 0.34 * ni, std::max(4.0, std::round(0.055 * nz))));
+    faults_.push_back(
+        makeFault(-4.0 + rng.uniform(-1.0, 1.0), 0.68 * ni, std::max(6.0, std::round(0.085 * nz))));
 
     // Major reflectors (the true horizons): strong positive contrasts, isolated from the rest.
-    majorLevels_ = {std::floor(0.25 * nz) + 0.37, std::floor(0.5 * nz) + 0.61, std::floor(0.75 * nz) + 0.13};
+    majorLevels_ = {std::floor(0.25 * nz) + 0.37, std::floor(0.5 * nz) + 0.61,
+                    std::floor(0.75 * nz) + 0.13};
     const double majorCoefficients[] = {0.30, 0.26, 0.32};
     for (std::size_t k = 0; k < majorLevels_.size(); ++k)
         interfaces_.push_back({majorLevels_[k], majorCoefficients[k] * kAmplitudeScale});
@@ -102,7 +107,8 @@ SyntheticModel::SyntheticModel(const SyntheticSpec& spec) : spec_(spec) {
     while (level < nz - 3.0) {
         bool clear = true;
         for (double m : majorLevels_) clear = clear && std::abs(level - m) > guard;
-        clear = clear && (level < channelLevel_ - guard || level > channelLevel_ + channelMaxThickness_ + guard);
+        clear = clear && (level < channelLevel_ - guard ||
+                          level > channelLevel_ + channelMaxThickness_ + guard);
         const double magnitude = rng.uniform(0.03, 0.12) * kAmplitudeScale;
         const double sign = rng.uniform() < 0.5 ? -1.0 : 1.0;
         if (clear) interfaces_.push_back({level, sign * magnitude});
@@ -122,9 +128,12 @@ SyntheticModel::SyntheticModel(const SyntheticSpec& spec) : spec_(spec) {
 Survey SyntheticModel::survey() const {
     Survey s;
     s.name = "Penumbra synthetic (seed " + std::to_string(spec_.seed) + ")";
-    s.inlines = {spec_.firstInline, spec_.firstInline + static_cast<int>(spec_.shape.inlines) - 1, 1};
-    s.crosslines = {spec_.firstCrossline, spec_.firstCrossline + static_cast<int>(spec_.shape.crosslines) - 1, 1};
-    s.z = {ZDomain::Time, ZUnit::Milliseconds, 0.0, spec_.sampleIntervalMs, static_cast<int>(spec_.shape.samples)};
+    s.inlines = {spec_.firstInline, spec_.firstInline + static_cast<int>(spec_.shape.inlines) - 1,
+                 1};
+    s.crosslines = {spec_.firstCrossline,
+                    spec_.firstCrossline + static_cast<int>(spec_.shape.crosslines) - 1, 1};
+    s.z = {ZDomain::Time, ZUnit::Milliseconds, 0.0, spec_.sampleIntervalMs,
+           static_cast<int>(spec_.shape.samples)};
     s.transform = AffineTransform::fromThreePoints(kF3IL100XL300, kF3IL100XL1250, kF3IL750XL1250);
     s.epsg = 23031;
     return s;
@@ -138,7 +147,8 @@ double SyntheticModel::fold(double il, double xl, double level) const {
     const double amplitude = 0.03 * nz * (0.4 + 0.6 * depthFraction);  // folds grow with depth
     const double waves = 0.6 * std::sin(2.0 * kPi * (0.8 * u + 0.3 * v) + foldPhase1_) +
                          0.4 * std::cos(2.0 * kPi * (0.5 * v - 0.4 * u) + foldPhase2_);
-    const double dome = 0.04 * nz * depthFraction * std::exp(-((u - 0.6) * (u - 0.6) + (v - 0.4) * (v - 0.4)) / 0.05);
+    const double dome = 0.04 * nz * depthFraction *
+                        std::exp(-((u - 0.6) * (u - 0.6) + (v - 0.4) * (v - 0.4)) / 0.05);
     return amplitude * waves - dome;
 }
 
@@ -165,8 +175,11 @@ double SyntheticModel::depthOf(double level, double il, double xl) const {
 }
 
 double SyntheticModel::channelThickness(int64_t il, int64_t xl) const {
-    const double ni = static_cast<double>(spec_.shape.inlines), nx = static_cast<double>(spec_.shape.crosslines);
-    const double centre = nx * (0.5 + 0.22 * std::sin(2.0 * kPi * 1.3 * static_cast<double>(il) / ni + channelPhase_));
+    const double ni = static_cast<double>(spec_.shape.inlines),
+                 nx = static_cast<double>(spec_.shape.crosslines);
+    const double centre =
+        nx *
+        (0.5 + 0.22 * std::sin(2.0 * kPi * 1.3 * static_cast<double>(il) / ni + channelPhase_));
     const double r = std::abs(static_cast<double>(xl) - centre) / channelHalfWidth_;
     return r < 1.0 ? channelMaxThickness_ * std::sqrt(1.0 - r * r) : 0.0;
 }
@@ -180,7 +193,8 @@ bool SyntheticModel::channelAt(int64_t il, int64_t xl, double& top, double& base
 }
 
 double SyntheticModel::horizonDepth(int k, int64_t il, int64_t xl) const {
-    return depthOf(majorLevels_.at(static_cast<std::size_t>(k)), static_cast<double>(il), static_cast<double>(xl));
+    return depthOf(majorLevels_.at(static_cast<std::size_t>(k)), static_cast<double>(il),
+                   static_cast<double>(xl));
 }
 
 void SyntheticModel::cleanTrace(int64_t il, int64_t xl, float* out) const {
@@ -190,10 +204,13 @@ void SyntheticModel::cleanTrace(int64_t il, int64_t xl, float* out) const {
     const double v = static_cast<double>(xl) / static_cast<double>(spec_.shape.crosslines);
     auto addSpike = [&](double z, double coefficient) {
         if (!std::isfinite(z)) return;
-        const int64_t first = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(z - waveletRadius_)));
-        const int64_t last = std::min<int64_t>(n - 1, static_cast<int64_t>(std::floor(z + waveletRadius_)));
+        const int64_t first =
+            std::max<int64_t>(0, static_cast<int64_t>(std::ceil(z - waveletRadius_)));
+        const int64_t last =
+            std::min<int64_t>(n - 1, static_cast<int64_t>(std::floor(z + waveletRadius_)));
         for (int64_t k = first; k <= last; ++k) {
-            const double position = (static_cast<double>(k) - z + waveletRadius_) * kWaveletSubsamples;
+            const double position =
+                (static_cast<double>(k) - z + waveletRadius_) * kWaveletSubsamples;
             const auto index = static_cast<std::size_t>(position);
             const double t = position - static_cast<double>(index);
             const double w = wavelet_[index] * (1.0 - t) + wavelet_[index + 1] * t;
@@ -203,13 +220,15 @@ void SyntheticModel::cleanTrace(int64_t il, int64_t xl, float* out) const {
     for (std::size_t k = 0; k < interfaces_.size(); ++k) {
         const Interface& f = interfaces_[k];
         // Gentle lateral amplitude variation, different for every reflector.
-        const double modulation = 1.0 + 0.15 * std::sin(2.0 * kPi * (1.1 * u + 0.7 * v) + 0.9 * static_cast<double>(k));
-        addSpike(depthOf(f.level, static_cast<double>(il), static_cast<double>(xl)), f.coefficient * modulation);
+        const double modulation =
+            1.0 + 0.15 * std::sin(2.0 * kPi * (1.1 * u + 0.7 * v) + 0.9 * static_cast<double>(k));
+        addSpike(depthOf(f.level, static_cast<double>(il), static_cast<double>(xl)),
+                 f.coefficient * modulation);
     }
     double top, base;
     if (channelAt(il, xl, top, base)) {
-        addSpike(top, -0.14 * kAmplitudeScale);   // low-impedance fill: a trough on top
-        addSpike(base, 0.11 * kAmplitudeScale);   // and a peak at its base
+        addSpike(top, -0.14 * kAmplitudeScale);  // low-impedance fill: a trough on top
+        addSpike(base, 0.11 * kAmplitudeScale);  // and a peak at its base
     }
 }
 
@@ -234,7 +253,9 @@ void SyntheticModel::fill(Volume& volume, const ProgressCallback& progress) cons
             }
             sumSquares[static_cast<std::size_t>(c)] = sum;
         });
-        if (!reportProgress(progress, 0.8 * double(std::min(chunks, first + batch)) / double(chunks))) throw Cancelled();
+        if (!reportProgress(progress,
+                            0.8 * double(std::min(chunks, first + batch)) / double(chunks)))
+            throw Cancelled();
     }
     if (spec_.snr > 0.0) {
         double total = 0.0;
@@ -242,9 +263,11 @@ void SyntheticModel::fill(Volume& volume, const ProgressCallback& progress) cons
         const double signalRms = std::sqrt(total / static_cast<double>(s.voxelCount()));
         const double sigma = signalRms / spec_.snr;
         parallelFor(0, traces, [&](int64_t t) {
-            SplitMix64 rng{(spec_.seed + 0x51ED27u) * 0x9E3779B97F4A7C15ull ^ static_cast<uint64_t>(t + 1) * 0xD1B54A32D192ED03ull};
+            SplitMix64 rng{(spec_.seed + 0x51ED27u) * 0x9E3779B97F4A7C15ull ^
+                           static_cast<uint64_t>(t + 1) * 0xD1B54A32D192ED03ull};
             float* trace = voxels + t * s.samples;
-            for (int64_t k = 0; k < s.samples; ++k) trace[k] += static_cast<float>(sigma * rng.gaussian());
+            for (int64_t k = 0; k < s.samples; ++k)
+                trace[k] += static_cast<float>(sigma * rng.gaussian());
         });
     }
     reportProgress(progress, 0.9);
@@ -265,7 +288,9 @@ std::vector<TrueHorizon> SyntheticModel::trueHorizons() const {
                 if (std::isfinite(z) && (z < 0.0 || z > static_cast<double>(s.samples - 1)))
                     z = std::numeric_limits<double>::quiet_NaN();
                 h.depth[t] = static_cast<float>(z);
-                h.block[t] = std::isfinite(z) ? faultBlock(static_cast<double>(il), static_cast<double>(xl), z) : 0;
+                h.block[t] = std::isfinite(z)
+                                 ? faultBlock(static_cast<double>(il), static_cast<double>(xl), z)
+                                 : 0;
             }
         });
         horizons.push_back(std::move(h));
@@ -273,19 +298,15 @@ std::vector<TrueHorizon> SyntheticModel::trueHorizons() const {
     return horizons;
 }
 
-void writeHorizonText(const std::filesystem::path& path, const Survey& survey, const std::vector<float>& depth) {
-    const int64_t nx = survey.crosslines.count();
-    std::string text;
-    text.reserve(depth.size() * 20);
-    char line[64];
-    for (std::size_t t = 0; t < depth.size(); ++t) {
-        if (!std::isfinite(depth[t])) continue;
-        const int il = static_cast<int>(survey.inlines.lineAt(double(int64_t(t) / nx)));
-        const int xl = static_cast<int>(survey.crosslines.lineAt(double(int64_t(t) % nx)));
-        const int n = std::snprintf(line, sizeof line, "%d %d %.3f\n", il, xl, depth[t]);
-        text.append(line, static_cast<std::size_t>(n));
-    }
-    writeFileAtomically(path, text);
+Horizon toHorizon(const TrueHorizon& truth, const Survey& survey) {
+    Horizon h = makeHorizon(survey, truth.name, HorizonEvent::Peak);
+    checkGridMatchesSurvey(h.grid, survey, truth.name);
+    for (std::size_t t = 0; t < truth.depth.size() && t < h.grid.z.size(); ++t)
+        if (std::isfinite(truth.depth[t])) {
+            h.grid.z[t] = static_cast<float>(survey.z.valueAt(truth.depth[t]));
+            h.grid.cells[t] = HorizonCell::Tracked;
+        }
+    return h;
 }
 
 void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& folder,
@@ -309,7 +330,8 @@ void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::p
         model.fill(staging.volume(), scaled(0.0, 0.75));
         const VolumeStatistics stats = computeStatistics(staging.volume());
         const auto [lo, hi] = quantizeRange(stats, output.quantize);
-        VolumeFileWriter writer(volumePath, spec.shape, VoxelType::UInt8, ValueMapping{lo, (hi - lo) / 255.0});
+        VolumeFileWriter writer(volumePath, spec.shape, VoxelType::UInt8,
+                                ValueMapping{lo, (hi - lo) / 255.0});
         const Volume quantised = quantizeToUInt8(staging.volume(), stats, output.quantize);
         std::memcpy(writer.volume().mutableData(), quantised.data(), quantised.byteSize());
         writer.commit(scaled(0.85, 0.95));
@@ -325,11 +347,19 @@ void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::p
     meta["sample_interval_ms"] = spec.sampleIntervalMs;
     meta["format"] = toString(output.format);
     for (const auto& f : model.faults())
-        meta["faults"].push_back({{"normal_il", f.normalIl}, {"normal_xl", f.normalXl}, {"offset_traces", f.offset},
-                                  {"dip_traces_per_sample", f.dipTracesPerSample}, {"throw_samples", f.throwSamples}});
+        meta["faults"].push_back({{"normal_il", f.normalIl},
+                                  {"normal_xl", f.normalXl},
+                                  {"offset_traces", f.offset},
+                                  {"dip_traces_per_sample", f.dipTracesPerSample},
+                                  {"throw_samples", f.throwSamples}});
     for (const auto& h : model.trueHorizons()) {
-        writeHorizonText(folder / (h.name + ".txt"), survey, h.depth);
-        meta["horizons"].push_back({{"name", h.name}, {"file", h.name + ".txt"}, {"event", "peak"}, {"z_unit", "samples"}});
+        HorizonTextOptions text;
+        text.zAs = HorizonZ::Samples;
+        writeHorizonText(folder / (h.name + ".txt"), toHorizon(h, survey), survey, text);
+        meta["horizons"].push_back({{"name", h.name},
+                                    {"file", h.name + ".txt"},
+                                    {"event", "peak"},
+                                    {"z_unit", "samples"}});
     }
     writeFileAtomically(folder / "synthetic.json", meta.dump(2) + "\n");
     reportProgress(progress, 1.0);

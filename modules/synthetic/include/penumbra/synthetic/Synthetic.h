@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "penumbra/core/Progress.h"
+#include "penumbra/horizons/Horizon.h"
 #include "penumbra/survey/Survey.h"
 #include "penumbra/volume/Statistics.h"
 #include "penumbra/volume/Volume.h"
@@ -93,7 +94,8 @@ private:
 };
 
 // Generates the survey into a dataset folder: survey.json, volume.pvol (float32, or uint8
-// quantised with the given options), horizon_<k>.txt (one "IL XL Z" line per trace, Z in samples)
+// quantised with the given options), horizon_<k>.txt (the format of `penumbra track`: a # header,
+// then one "IL XL Z" line per defined trace, Z in samples)
 // and synthetic.json (the model: faults, throws, seed, SNR).
 struct SyntheticOutput {
     VoxelType format = VoxelType::Float32;
@@ -102,7 +104,7 @@ struct SyntheticOutput {
 void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& folder,
                            const SyntheticOutput& output = {}, const ProgressCallback& progress = {});
 
-// Writes "IL XL Z" lines (Z in samples, 3 decimals) for every defined trace.
-void writeHorizonText(const std::filesystem::path& path, const Survey& survey, const std::vector<float>& depth);
+// A true horizon as a Horizon of the survey (Z in the survey's unit, every defined trace tracked).
+Horizon toHorizon(const TrueHorizon& truth, const Survey& survey);
 
 }  // namespace penumbra
