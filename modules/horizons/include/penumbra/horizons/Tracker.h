@@ -32,6 +32,7 @@ struct TrackerParams {
     bool diagonalNeighbours = false;  // 8- instead of 4-connected growth
 
     std::vector<TrackerStage> stageList() const;
+    bool operator==(const TrackerParams&) const = default;
 };
 
 // A seed in volume indices: 0-based inline and crossline, Z as a (fractional) sample index.

@@ -1,0 +1,144 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "penumbra/horizons/Horizon.h"
+#include "penumbra/horizons/Tracker.h"
+#include "penumbra/survey/Survey.h"
+#include "penumbra/tf/TransferFunction.h"
+
+namespace penumbra {
+
+// The manifest's schema. Version 1 is the first project format (one volume, one transfer
+// function, no horizons, no layout); loading migrates it step by step to the current version.
+inline constexpr int kProjectSchemaVersion = 2;
+inline constexpr const char* kProjectExtension = ".penumbra";
+
+// A volume of the project. The path is stored relative to the project folder when the file lies
+// inside it (so that the folder can be moved or copied), absolute otherwise.
+struct ProjectVolume {
+    std::string name;
+    std::filesystem::path path;  // as written in the manifest
+    std::string sourceSegy;      // the SEG-Y it was imported from, for the record
+    bool operator==(const ProjectVolume&) const = default;
+};
+
+struct ProjectHorizon {
+    Horizon horizon;
+    bool visible = true;
+    TrackerParams tracker;  // what it was last tracked with
+    bool operator==(const ProjectHorizon&) const = default;
+};
+
+// The 3D view's camera and the directional-occlusion parameters, in the renderer's terms but
+// without depending on it (modules do not see the renderer).
+struct ProjectCamera {
+    std::array<double, 3> target{0.0, 0.0, 0.0};
+    double azimuthDegrees = 30.0, elevationDegrees = 25.0, distance = 3.0,
+           fieldOfViewDegrees = 35.0;
+    bool orthographic = false;
+    double orthographicHeight = 2.0;
+    bool operator==(const ProjectCamera&) const = default;
+};
+
+struct ProjectRender {
+    std::string shading = "do";  // "do" (directional occlusion) or "ea" (emission-absorption)
+    double step = 1.0;
+    int occlusionInterval = 1;
+    double coneAngleDegrees = 30.0, absorption = 1.0, ambient = 1.0;
+    bool earlyTermination = true;
+    bool operator==(const ProjectRender&) const = default;
+};
+
+// Everything about how the survey is looked at.
+struct ProjectView {
+    std::array<int, 3> slices{0, 0, 0};  // 0-based inline, crossline and sample indices
+    bool slicePlanesShown = true;
+    ProjectCamera camera;
+    ProjectRender render;
+    int activeTransferFunction = 0;
+    int activeHorizon = -1;
+    std::string windowGeometry;  // QMainWindow::saveGeometry, base64
+    std::string dockState;       // QMainWindow::saveState, base64
+    bool operator==(const ProjectView&) const = default;
+};
+
+struct ProjectState {
+    std::string name;
+    Survey survey;
+    std::vector<ProjectVolume> volumes;
+    int activeVolume = 0;
+    std::vector<TransferFunction> transferFunctions;
+    std::vector<ProjectHorizon> horizons;
+    ProjectView view;
+    // Horizon entries that could not be loaded (damaged or mismatched grid files), kept verbatim
+    // and written back on save so that their files are never deleted.
+    std::vector<std::string> unloadedHorizons;
+    bool operator==(const ProjectState&) const = default;
+};
+
+// Where the files of a project live: <folder>/<name>.penumbra with volumes/ and horizons/ beside.
+std::filesystem::path projectFolder(const std::filesystem::path& manifest);
+std::filesystem::path recoveryPath(
+    const std::filesystem::path& manifest);  // <folder>/.<name>.penumbra.recovery
+std::filesystem::path lockPath(
+    const std::filesystem::path& manifest);  // <folder>/.<name>.penumbra.lock
+
+// The absolute location of a project volume.
+std::filesystem::path resolveVolumePath(const std::filesystem::path& manifest,
+                                        const ProjectVolume& volume);
+// The manifest form of a path: relative to the project folder when inside it.
+std::filesystem::path manifestVolumePath(const std::filesystem::path& manifest,
+                                         const std::filesystem::path& file);
+
+// Steps of a save, reported to an optional observer (the crash-safety test kills saves at each).
+enum class SavePhase { HorizonData, Manifest, Cleanup, Done };
+using SaveObserver = std::function<void(SavePhase)>;
+
+// Saves atomically: new horizon grids go to content-addressed files first (fsynced), then the
+// manifest is replaced in one rename, then files no longer referenced (by the manifest or a
+// recovery file) are removed. A save interrupted anywhere leaves the old project or the new one.
+// Throws penumbra::Error naming the file (e.g. "No space left on device"); the old project is
+// then intact.
+void saveProject(const std::filesystem::path& manifest, const ProjectState& state,
+                 const SaveObserver& observer = {});
+
+// Writes the recovery file (same format as the manifest, horizon data beside it).
+void saveRecovery(const std::filesystem::path& manifest, const ProjectState& state);
+void removeRecovery(const std::filesystem::path& manifest);
+// A recovery file newer than the manifest: the work of a session that did not end cleanly.
+bool hasRecovery(const std::filesystem::path& manifest);
+
+// Problems that do not stop a project from loading.
+struct ProjectWarning {
+    enum class Kind { MissingVolume, BadHorizon, BadTransferFunction, Other };
+    Kind kind = Kind::Other;
+    std::string message;  // names the file and the problem
+    int index = -1;       // the volume, horizon or TF concerned
+};
+
+struct LoadedProject {
+    ProjectState state;
+    std::vector<ProjectWarning> warnings;
+    int migratedFrom = kProjectSchemaVersion;  // the schema version found on disk
+    std::vector<bool> volumeMissing;           // per volume
+};
+
+// Loads a manifest (or a recovery file: `from`, with paths resolved against `manifest`). Throws
+// penumbra::Error naming the file for a missing, corrupt or truncated manifest, or one of a newer
+// schema. A missing volume, a damaged horizon grid or one that does not match the survey is a
+// warning: the rest loads.
+LoadedProject loadProject(const std::filesystem::path& manifest);
+LoadedProject loadRecovery(const std::filesystem::path& manifest);
+
+// Parses manifest text (for tests and the fuzzer); files it references are looked up beside
+// `manifest`.
+LoadedProject parseProject(const std::string& text, const std::filesystem::path& manifest);
+
+}  // namespace penumbra

@@ -1,0 +1,297 @@
+// Projects: a round trip of every piece of state, moving the folder, atomic-save bookkeeping,
+// bad input (corrupt, truncated, newer, missing volume, damaged or mismatched horizon grids),
+// schema migration, recovery files and a full disk.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "ProjectTestSupport.h"
+#include "TestSupport.h"
+#include "penumbra/core/AtomicFile.h"
+#include "penumbra/core/Error.h"
+
+namespace penumbra {
+namespace {
+namespace fs = std::filesystem;
+
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Project, RoundTripsEveryPieceOfState) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "survey" / "f3.penumbra";
+    const ProjectState state = test::richProjectState(manifest, 1);
+    saveProject(manifest, state);
+    const LoadedProject loaded = loadProject(manifest);
+    EXPECT_TRUE(loaded.warnings.empty()) << loaded.warnings.front().message;
+    EXPECT_EQ(loaded.migratedFrom, kProjectSchemaVersion);
+    EXPECT_EQ(loaded.state, state);
+    // Field by field for the parts a defaulted == could hide behind a mistake in the test data.
+    ASSERT_EQ(loaded.state.horizons.size(), 2u);
+    EXPECT_EQ(loaded.state.horizons[0].horizon.grid, state.horizons[0].horizon.grid);
+    EXPECT_EQ(loaded.state.horizons[1].horizon.grid.count(HorizonCell::Interpolated),
+              state.horizons[1].horizon.grid.count(HorizonCell::Interpolated));
+    EXPECT_EQ(loaded.state.view.dockState, state.view.dockState);
+    EXPECT_EQ(loaded.state.view.camera, state.view.camera);
+    EXPECT_EQ(loaded.state.transferFunctions, state.transferFunctions);
+    // The manifest is human-readable JSON with the schema version.
+    const auto j = nlohmann::json::parse(readTextFile(manifest));
+    EXPECT_EQ(j["schema_version"], kProjectSchemaVersion);
+    EXPECT_EQ(j["volumes"][0]["path"], "volumes/seismic.pvol");  // relative inside the folder
+}
+
+TEST(Project, OpensUnchangedAfterTheFolderMoves) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "a" / "f3.penumbra";
+    const ProjectState state = test::richProjectState(manifest, 2);
+    saveProject(manifest, state);
+    fs::create_directories(dir / "elsewhere");
+    fs::copy(dir / "a", dir / "elsewhere" / "b", fs::copy_options::recursive);
+    fs::remove_all(dir / "a");
+    const LoadedProject moved = loadProject(dir / "elsewhere" / "b" / "f3.penumbra");
+    EXPECT_EQ(moved.state, state);
+    ASSERT_EQ(moved.volumeMissing.size(), 2u);
+    EXPECT_FALSE(moved.volumeMissing[0]);  // inside the folder: found at the new place
+    EXPECT_FALSE(moved.volumeMissing[1]);  // outside (absolute): still where it was
+}
+
+TEST(Project, SavesOnlyChangedGridsAndRemovesSupersededOnes) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    ProjectState state = test::richProjectState(manifest, 3);
+    saveProject(manifest, state);
+    auto grids = [&] {
+        std::set<std::string> names;
+        for (const auto& e : fs::directory_iterator(dir / "horizons"))
+            names.insert(e.path().filename().string());
+        return names;
+    };
+    const auto before = grids();
+    EXPECT_EQ(before.size(), 2u);
+    state.horizons[0].horizon.grid.set(0, 0, 123.0f, HorizonCell::Tracked);
+    saveProject(manifest, state);
+    const auto after = grids();
+    EXPECT_EQ(after.size(), 2u);  // one new, one unchanged, the superseded one removed
+    std::vector<std::string> common;
+    std::set_intersection(before.begin(), before.end(), after.begin(), after.end(),
+                          std::back_inserter(common));
+    EXPECT_EQ(common.size(), 1u);
+    EXPECT_EQ(loadProject(manifest).state, state);
+    // Unrelated files in the folder are never touched.
+    std::ofstream(dir / "horizons" / "notes.txt") << "mine";
+    saveProject(manifest, state);
+    EXPECT_TRUE(fs::exists(dir / "horizons" / "notes.txt"));
+}
+
+TEST(Project, CorruptOrTruncatedManifestsGetAClearMessage) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    saveProject(manifest, test::richProjectState(manifest, 4));
+    const std::string good = readTextFile(manifest);
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {good.substr(0, good.size() / 2), "not valid JSON"},
+        {"", "empty"},
+        {"\x89PNG garbage", "not valid JSON"},
+        {"[1, 2, 3]", "not a JSON object"},
+        {R"({"schema_version": 2})", "'survey' is missing"},
+        {R"({"schema_version": "two"})", "'schema_version' is not a number"},
+        {R"({"schema_version": 0, "survey": {}})", "does not exist"},
+    };
+    for (const auto& [text, expected] : cases) {
+        writeFileAtomically(manifest, text);
+        const std::string message = errorOf([&] { loadProject(manifest); });
+        EXPECT_NE(message.find(manifest.string()), std::string::npos) << message;
+        EXPECT_NE(message.find(expected), std::string::npos) << message;
+    }
+    EXPECT_NE(errorOf([&] { loadProject(dir / "absent.penumbra"); }).find("project file not found"),
+              std::string::npos);
+}
+
+TEST(Project, NewerSchemaIsRefusedWithTheVersions) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    saveProject(manifest, test::richProjectState(manifest, 5));
+    auto j = nlohmann::json::parse(readTextFile(manifest));
+    j["schema_version"] = kProjectSchemaVersion + 1;
+    writeFileAtomically(manifest, j.dump());
+    const std::string message = errorOf([&] { loadProject(manifest); });
+    EXPECT_NE(message.find("newer Penumbra"), std::string::npos) << message;
+    EXPECT_NE(message.find(std::to_string(kProjectSchemaVersion + 1)), std::string::npos)
+        << message;
+}
+
+TEST(Project, MissingVolumeIsAWarningAndTheRestLoads) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    const ProjectState state = test::richProjectState(manifest, 6);
+    saveProject(manifest, state);
+    fs::remove(dir / "volumes" / "seismic.pvol");
+    const LoadedProject loaded = loadProject(manifest);
+    EXPECT_EQ(loaded.state, state);
+    ASSERT_EQ(loaded.warnings.size(), 1u);
+    EXPECT_EQ(loaded.warnings[0].kind, ProjectWarning::Kind::MissingVolume);
+    EXPECT_EQ(loaded.warnings[0].index, 0);
+    EXPECT_NE(loaded.warnings[0].message.find("seismic.pvol"), std::string::npos);
+    EXPECT_TRUE(loaded.volumeMissing[0]);
+}
+
+TEST(Project, DamagedOrMismatchedHorizonGridIsKeptAsideNotLost) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    const ProjectState state = test::richProjectState(manifest, 7);
+    saveProject(manifest, state);
+    const auto j = nlohmann::json::parse(readTextFile(manifest));
+    const fs::path damaged = dir / j["horizons"][0]["grid"]["file"].get<std::string>();
+    {
+        std::fstream f(damaged, std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(100);
+        f.put('\x7f');
+    }
+    LoadedProject loaded = loadProject(manifest);
+    ASSERT_EQ(loaded.warnings.size(), 1u);
+    EXPECT_EQ(loaded.warnings[0].kind, ProjectWarning::Kind::BadHorizon);
+    EXPECT_NE(loaded.warnings[0].message.find("checksum"), std::string::npos)
+        << loaded.warnings[0].message;
+    EXPECT_EQ(loaded.state.horizons.size(), 1u);
+    EXPECT_EQ(loaded.state.horizons[0], state.horizons[1]);
+    EXPECT_EQ(loaded.state.unloadedHorizons.size(), 1u);
+    // Saving keeps the entry and its file: a damaged grid may still be recovered by hand.
+    saveProject(manifest, loaded.state);
+    EXPECT_TRUE(fs::exists(damaged));
+    EXPECT_EQ(nlohmann::json::parse(readTextFile(manifest))["horizons"].size(), 2u);
+
+    // A grid that does not match the survey (another survey's horizon copied in).
+    auto changed = nlohmann::json::parse(readTextFile(manifest));
+    changed["survey"]["inlines"]["last"] = changed["survey"]["inlines"]["last"].get<int>() + 5;
+    writeFileAtomically(manifest, changed.dump(2));
+    loaded = loadProject(manifest);
+    EXPECT_TRUE(loaded.state.horizons.empty());
+    ASSERT_EQ(loaded.warnings.size(), 2u);
+    const bool mismatchNamed =
+        std::any_of(loaded.warnings.begin(), loaded.warnings.end(), [](const ProjectWarning& w) {
+            return w.kind == ProjectWarning::Kind::BadHorizon &&
+                   w.message.find("survey has") != std::string::npos;
+        });
+    EXPECT_TRUE(mismatchNamed) << loaded.warnings[0].message << " / " << loaded.warnings[1].message;
+}
+
+TEST(Project, MigratesSchema1) {
+    const fs::path dir = test::scratchDir();
+    fs::copy_file(fs::path(PENUMBRA_PROJECT_FIXTURES) / "schema1.penumbra", dir / "old.penumbra");
+    const LoadedProject loaded = loadProject(dir / "old.penumbra");
+    EXPECT_EQ(loaded.migratedFrom, 1);
+    const ProjectState& s = loaded.state;
+    EXPECT_EQ(s.name, "F3 block (schema 1)");
+    EXPECT_EQ(s.survey.inlines, (LineRange{111, 133, 1}));
+    EXPECT_EQ(s.survey.epsg, 23031);
+    ASSERT_EQ(s.volumes.size(), 1u);
+    EXPECT_EQ(s.volumes[0].path, fs::path("volumes/f3.pvol"));
+    EXPECT_EQ(s.volumes[0].sourceSegy, "/data/f3.sgy");
+    ASSERT_EQ(loaded.warnings.size(), 1u);  // the volume is not there
+    ASSERT_EQ(s.transferFunctions.size(), 1u);
+    EXPECT_EQ(s.transferFunctions[0].name, "gray");
+    EXPECT_DOUBLE_EQ(s.transferFunctions[0].valueMax, 5000.0);
+    EXPECT_TRUE(s.horizons.empty());
+    EXPECT_EQ(s.view.slices, (std::array<int, 3>{11, 9, 40}));
+    EXPECT_DOUBLE_EQ(s.view.camera.azimuthDegrees, 45.0);
+    EXPECT_DOUBLE_EQ(s.view.camera.target[2], 0.3);
+    EXPECT_EQ(s.view.render.shading, "ea");
+    EXPECT_EQ(s.view.render.occlusionInterval, 2);
+    // Saved again, it is schema 2 and loads to the same state.
+    saveProject(dir / "old.penumbra", s);
+    const LoadedProject again = loadProject(dir / "old.penumbra");
+    EXPECT_EQ(again.migratedFrom, kProjectSchemaVersion);
+    EXPECT_EQ(again.state, s);
+}
+
+TEST(Project, RecoveryFileHoldsUnsavedWork) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    const ProjectState saved = test::richProjectState(manifest, 8);
+    saveProject(manifest, saved);
+    EXPECT_FALSE(hasRecovery(manifest));
+    ProjectState unsaved = saved;
+    unsaved.horizons[0].horizon.grid.set(1, 1, 77.0f, HorizonCell::Seed);
+    unsaved.view.slices[0] = 3;
+    saveRecovery(manifest, unsaved);
+    EXPECT_TRUE(hasRecovery(manifest));
+    // Saving the project meanwhile must not delete the grid the recovery file needs.
+    saveProject(manifest, saved);
+    EXPECT_EQ(loadRecovery(manifest).state, unsaved);
+    EXPECT_EQ(loadProject(manifest).state, saved);
+    removeRecovery(manifest);
+    EXPECT_FALSE(hasRecovery(manifest));
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir / "horizons"), fs::directory_iterator()), 2);
+}
+
+TEST(Project, StaleTemporariesOfKilledSavesAreCleanedUp) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    const ProjectState state = test::richProjectState(manifest, 9);
+    saveProject(manifest, state);
+    // A dead process's half-written file (PIDs are below 2^22 on Linux) and a live one's.
+    std::ofstream(dir / ".p.penumbra.tmp-99999999-abc") << "half";
+    const std::string live = ".p.penumbra.tmp-" + std::to_string(::getpid()) + "-def";
+    std::ofstream(dir / live) << "in progress";
+    saveProject(manifest, state);
+    EXPECT_FALSE(fs::exists(dir / ".p.penumbra.tmp-99999999-abc"));
+    EXPECT_TRUE(fs::exists(dir / live));
+}
+
+TEST(Project, FullDiskGivesAClearErrorAndKeepsTheOldProject) {
+    // A size-limited file system, as a process limit: writes past RLIMIT_FSIZE fail with EFBIG
+    // exactly as a full disk fails with ENOSPC, at whatever point of the save they happen.
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    const ProjectState old = test::richProjectState(manifest, 10);
+    saveProject(manifest, old);
+    ProjectState bigger =
+        test::richProjectState(manifest, 11, 400);  // 400 × 400 grids: 800 kB each
+    int pipeFds[2];
+    ASSERT_EQ(::pipe(pipeFds), 0);
+    const pid_t child = ::fork();
+    if (child == 0) {
+        ::close(pipeFds[0]);
+        ::signal(SIGXFSZ, SIG_IGN);
+        rlimit limit{256 * 1024, 256 * 1024};
+        ::setrlimit(RLIMIT_FSIZE, &limit);
+        std::string message = "no error";
+        try {
+            saveProject(manifest, bigger);
+        } catch (const Error& e) {
+            message = e.what();
+        }
+        (void)!::write(pipeFds[1], message.data(), message.size());
+        ::_exit(0);
+    }
+    ::close(pipeFds[1]);
+    std::string message;
+    char buffer[512];
+    for (ssize_t n; (n = ::read(pipeFds[0], buffer, sizeof buffer)) > 0;)
+        message.append(buffer, static_cast<std::size_t>(n));
+    ::close(pipeFds[0]);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+    EXPECT_NE(message.find(dir.string()), std::string::npos) << message;  // names the file
+    const LoadedProject loaded = loadProject(manifest);
+    EXPECT_TRUE(loaded.warnings.empty());
+    EXPECT_EQ(loaded.state, old);
+}
+
+}  // namespace
+}  // namespace penumbra
