@@ -72,6 +72,7 @@ elseif(PENUMBRA_BUILD_TESTS)
   penumbra_add_unit_test(renderer_tests
     cpu/tests/test_camera.cpp
     cpu/tests/test_analytic.cpp
+    cpu/tests/test_surfaces.cpp
     cpu/tests/test_properties.cpp
     cpu/tests/test_windows.cpp
     LABEL render LIBS Penumbra::renderer_cpu)

@@ -19,10 +19,12 @@ namespace penumbra::render::gpu {
 // Amplitude in [−1, 1] at voxel (x = sample, y = crossline, z = inline) of a dims volume.
 inline float amplitudeAt(int x, int y, int z, glm::ivec3 dims) {
     const float u = static_cast<float>(y) / dims.y, w = static_cast<float>(z) / dims.z;
-    float depth = static_cast<float>(x) + 0.06f * dims.x * std::sin(6.0f * u + 2.0f * w) + 0.04f * dims.x * std::cos(4.0f * w);
+    float depth = static_cast<float>(x) + 0.06f * dims.x * std::sin(6.0f * u + 2.0f * w) +
+                  0.04f * dims.x * std::cos(4.0f * w);
     if (u + 0.3f * w > 0.55f) depth -= 0.05f * dims.x;  // a fault
     const float layers = std::sin(depth * 0.55f) * (0.6f + 0.4f * std::sin(depth * 0.037f));
-    uint32_t h = static_cast<uint32_t>(x) * 73856093u ^ static_cast<uint32_t>(y) * 19349663u ^ static_cast<uint32_t>(z) * 83492791u;
+    uint32_t h = static_cast<uint32_t>(x) * 73856093u ^ static_cast<uint32_t>(y) * 19349663u ^
+                 static_cast<uint32_t>(z) * 83492791u;
     h = (h ^ (h >> 13)) * 0x5bd1e995u;
     const float noise = static_cast<float>((h >> 8) & 0xffff) / 65535.0f - 0.5f;
     return std::clamp(0.85f * layers + 0.3f * noise, -1.0f, 1.0f);
@@ -55,7 +57,8 @@ inline std::vector<float> volumeF32(glm::ivec3 dims) {
     parallelSlices(dims.z, [&](int z) {
         for (int y = 0; y < dims.y; ++y)
             for (int x = 0; x < dims.x; ++x)
-                v[(static_cast<std::size_t>(z) * dims.y + y) * dims.x + x] = amplitudeAt(x, y, z, dims);
+                v[(static_cast<std::size_t>(z) * dims.y + y) * dims.x + x] =
+                    amplitudeAt(x, y, z, dims);
     });
     return v;
 }
@@ -63,13 +66,15 @@ inline std::vector<float> volumeF32(glm::ivec3 dims) {
 // Red-white-blue with near-zero amplitudes transparent, as a function of amplitude s ∈ [−1, 1].
 inline std::array<float, 4> seismicColour(float s, float opacity) {
     const float a = std::fabs(s) < 0.3f ? 0.0f : opacity * (std::fabs(s) - 0.3f) / 0.7f;
-    return {s > 0 ? 0.55f + 0.45f * s : 1.0f + 0.8f * s, 1.0f - 0.8f * std::fabs(s), s < 0 ? 0.55f - 0.45f * s : 1.0f - 0.8f * s, a};
+    return {s > 0 ? 0.55f + 0.45f * s : 1.0f + 0.8f * s, 1.0f - 0.8f * std::fabs(s),
+            s < 0 ? 0.55f - 0.45f * s : 1.0f - 0.8f * s, a};
 }
 
 inline TransferTable tableU8(float opacity = 0.25f) {
     TransferTable t;
     t.entries.resize(256);
-    for (int c = 0; c < 256; ++c) t.entries[static_cast<std::size_t>(c)] = seismicColour((c - 127.5f) / 127.5f, opacity);
+    for (int c = 0; c < 256; ++c)
+        t.entries[static_cast<std::size_t>(c)] = seismicColour((c - 127.5f) / 127.5f, opacity);
     return t;
 }
 
@@ -77,7 +82,8 @@ inline TransferTable tableF32(int entries = 1024, float opacity = 0.25f) {
     TransferTable t;
     t.entries.resize(static_cast<std::size_t>(entries));
     for (int i = 0; i < entries; ++i)
-        t.entries[static_cast<std::size_t>(i)] = seismicColour(-1.0f + 2.0f * i / (entries - 1), opacity);
+        t.entries[static_cast<std::size_t>(i)] =
+            seismicColour(-1.0f + 2.0f * i / (entries - 1), opacity);
     t.valueMin = -1.0f;
     t.valueMax = 1.0f;
     return t;
@@ -102,9 +108,36 @@ inline glm::mat4 seismicPlacement(glm::ivec3 dims) {
 struct ChannelDifference {
     double max[4] = {0, 0, 0, 0};
     double mean[4] = {0, 0, 0, 0};
+    double outlierFraction = 0.0;  // pixels with any channel off by more than 0.03
 };
 
-inline ChannelDifference compareImages(const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) {
+// A horizon-like surface over axes 1 and 2: a gentle dome with a hole (heights along axis 0).
+struct TestSurface {
+    std::vector<float> heights;
+    std::vector<uint8_t> colours;
+    HeightFieldSurface view() const { return {heights.data(), colours.data(), 20.0f, 60.0f, 1}; }
+};
+
+inline TestSurface testSurface(glm::ivec3 dims) {
+    TestSurface s;
+    const std::size_t cells = static_cast<std::size_t>(dims.y) * dims.z;
+    s.heights.resize(cells);
+    s.colours.resize(3 * cells);
+    for (int v = 0; v < dims.z; ++v)
+        for (int u = 0; u < dims.y; ++u) {
+            const std::size_t i = static_cast<std::size_t>(v) * dims.y + u;
+            const float du = (u - 0.6f * dims.y) / dims.y, dv = (v - 0.4f * dims.z) / dims.z;
+            const bool hole = (u - 20) * (u - 20) + (v - 50) * (v - 50) < 64;
+            s.heights[i] = hole ? NAN : 20.0f + 40.0f * (du * du + dv * dv);
+            s.colours[3 * i] = static_cast<uint8_t>(40 + 3 * u % 200);
+            s.colours[3 * i + 1] = static_cast<uint8_t>(200 - v);
+            s.colours[3 * i + 2] = 90;
+        }
+    return s;
+}
+
+inline ChannelDifference compareImages(const std::vector<glm::vec4>& a,
+                                       const std::vector<glm::vec4>& b) {
     ChannelDifference d;
     for (std::size_t i = 0; i < a.size(); ++i)
         for (int c = 0; c < 4; ++c) {
@@ -112,6 +145,14 @@ inline ChannelDifference compareImages(const std::vector<glm::vec4>& a, const st
             d.max[c] = std::max(d.max[c], e);
             d.mean[c] += e;
         }
+    std::size_t outliers = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        bool off = false;
+        for (int c = 0; c < 4; ++c)
+            off = off || std::fabs(static_cast<double>(a[i][c]) - b[i][c]) > 0.03;
+        outliers += off;
+    }
+    d.outlierFraction = static_cast<double>(outliers) / static_cast<double>(a.size());
     for (double& m : d.mean) m /= static_cast<double>(a.size());
     return d;
 }

@@ -14,6 +14,11 @@
 // 0.03 per channel and mean 0.002. The same CPU renderer with weights quantised the way the
 // hardware does (Fixed8Round / Fixed8Truncate) is reported alongside, to show that the
 // remaining difference is those weights.
+//
+// The view with a horizon surface is judged differently: where a ray grazes the surface or the
+// rim of a hole in it, nvcc's fused multiply-adds can move the crossing by a rounding error and
+// flip a pixel between "hits the surface" and "passes", a difference of a whole colour in that
+// pixel. There the mean tolerance holds and at most 0.2 % of the pixels may exceed 0.03.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -36,7 +41,8 @@ int main() {
     const auto u8 = volumeU8(dims);
     const auto f32 = volumeF32(dims);
     CudaRenderer cuda;
-    CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round), truncated(0, CpuRenderer::Weights::Fixed8Truncate);
+    CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
+        truncated(0, CpuRenderer::Weights::Fixed8Truncate);
     const double maxTolerance = 0.03, meanTolerance = 0.002;
     int failures = 0, cases = 0;
     double worstMax = 0.0, worstMean = 0.0;
@@ -47,19 +53,27 @@ int main() {
         float az, el;
         bool ortho;
     };
-    const View views[] = {{"persp az30 el20", 30, 20, false}, {"persp az200 el-30", 200, -30, false}, {"ortho az90 el60", 90, 60, true}};
+    const View views[] = {{"persp az30 el20", 30, 20, false},
+                          {"persp az200 el-30", 200, -30, false},
+                          {"ortho az90 el60", 90, 60, true},
+                          {"persp az60 el35 horizon", 60, 35, false}};
+    const TestSurface surface = testSurface(dims);
     for (int format = 0; format < 2; ++format) {
         Scene scene;
         scene.volume.dims = dims;
         scene.volume.voxelToWorld = seismicPlacement(dims);
         scene.volume.format = format == 0 ? VoxelFormat::UInt8 : VoxelFormat::Float32;
-        scene.volume.voxels = format == 0 ? static_cast<const void*>(u8.data()) : static_cast<const void*>(f32.data());
+        scene.volume.voxels = format == 0 ? static_cast<const void*>(u8.data())
+                                          : static_cast<const void*>(f32.data());
         scene.transfer = format == 0 ? tableU8() : tableF32();
         for (const View& v : views) {
             scene.camera = viewing(dims, v.az, v.el, v.ortho);
             // The orthographic view also has the 3D view's three slice planes (rays stop there).
             scene.planes.clear();
             if (v.ortho) scene.planes = {{0, 40.5f}, {1, 33.0f}, {2, 30.25f}};
+            const bool withSurface = std::string(v.name).find("horizon") != std::string::npos;
+            scene.surfaces.clear();
+            if (withSurface) scene.surfaces = {surface.view()};
             for (Shading shading : {Shading::EmissionAbsorption, Shading::DirectionalOcclusion}) {
                 for (int interval : {1, 2, 4}) {
                     if (shading == Shading::EmissionAbsorption && interval > 1) continue;
@@ -78,20 +92,28 @@ int main() {
                     // that nobody reads again stale, in different places.)
                     const double maxRgb = std::max({d.max[0], d.max[1], d.max[2], d.max[3]});
                     const double meanRgb = (d.mean[0] + d.mean[1] + d.mean[2]) / 3.0;
-                    const bool ok = maxRgb <= maxTolerance && meanRgb <= meanTolerance;
+                    const bool ok =
+                        meanRgb <= meanTolerance &&
+                        (withSurface ? d.outlierFraction <= 0.002 : maxRgb <= maxTolerance);
                     failures += !ok;
                     ++cases;
-                    worstMax = std::max(worstMax, maxRgb);
+                    if (!withSurface) worstMax = std::max(worstMax, maxRgb);
                     worstMean = std::max(worstMean, meanRgb);
-                    std::printf("%-7s %-3s %-2d %-22s | %.5f %.5f %.5f %.5f | %.6f   | %.5f / %.5f %s\n",
-                                format == 0 ? "uint8" : "float32", toString(shading), interval, v.name, d.max[0], d.max[1],
-                                d.max[2], d.max[3], meanRgb, std::max({dr.max[0], dr.max[1], dr.max[2]}),
-                                std::max({dt.max[0], dt.max[1], dt.max[2]}), ok ? "" : "  <-- FAIL");
+                    std::printf(
+                        "%-7s %-3s %-2d %-22s | %.5f %.5f %.5f %.5f | %.6f   | %.5f / %.5f %s\n",
+                        format == 0 ? "uint8" : "float32", toString(shading), interval, v.name,
+                        d.max[0], d.max[1], d.max[2], d.max[3], meanRgb,
+                        std::max({dr.max[0], dr.max[1], dr.max[2]}),
+                        std::max({dt.max[0], dt.max[1], dt.max[2]}), ok ? "" : "  <-- FAIL");
+                    if (withSurface)
+                        std::printf("        pixels off by > 0.03: %.4f %%\n",
+                                    100.0 * d.outlierFraction);
                 }
             }
         }
     }
-    std::printf("%d cases, %d outside tolerance (max %.3f, mean %.4f); worst max %.5f, worst mean %.6f\n", cases, failures,
-                maxTolerance, meanTolerance, worstMax, worstMean);
+    std::printf(
+        "%d cases, %d outside tolerance (max %.3f, mean %.4f); worst max %.5f, worst mean %.6f\n",
+        cases, failures, maxTolerance, meanTolerance, worstMax, worstMean);
     return failures == 0 ? 0 : 1;
 }

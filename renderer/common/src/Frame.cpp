@@ -177,6 +177,11 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
         f.planeAxis[i] = plane.axis;
         f.planePosition[i] = plane.position;
     }
+    if (scene.surfaces.size() > static_cast<std::size_t>(kMaxSurfaces))
+        throw RenderError("render: at most " + std::to_string(kMaxSurfaces) + " horizon surfaces");
+    for (const HeightFieldSurface& s : scene.surfaces)
+        if (!s.heights || !s.colours) throw RenderError("render: a horizon surface has no data");
+    f.surfaceCount = static_cast<int>(scene.surfaces.size());
 
     // Transfer table with absorption and the opacity correction for this step applied per entry.
     const double exponent = static_cast<double>(p.step) / p.referenceStep;

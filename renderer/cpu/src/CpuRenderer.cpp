@@ -33,8 +33,10 @@ struct VolumeSampler {
     }
 
     static float weight(float f) {
-        if constexpr (Mode == CpuRenderer::Weights::Fixed8Truncate) return std::floor(f * 256.0f) / 256.0f;
-        if constexpr (Mode == CpuRenderer::Weights::Fixed8Round) return std::round(f * 256.0f) / 256.0f;
+        if constexpr (Mode == CpuRenderer::Weights::Fixed8Truncate)
+            return std::floor(f * 256.0f) / 256.0f;
+        if constexpr (Mode == CpuRenderer::Weights::Fixed8Round)
+            return std::round(f * 256.0f) / 256.0f;
         return f;
     }
 
@@ -46,7 +48,8 @@ struct VolumeSampler {
         const std::ptrdiff_t dx = x0 + 1 < nx ? 1 : 0;
         const std::ptrdiff_t dy = y0 + 1 < ny ? strideY : 0;
         const std::ptrdiff_t dz = z0 + 1 < nz ? strideZ : 0;
-        const float fx = weight(x - static_cast<float>(x0)), fy = weight(y - static_cast<float>(y0)),
+        const float fx = weight(x - static_cast<float>(x0)),
+                    fy = weight(y - static_cast<float>(y0)),
                     fz = weight(z - static_cast<float>(z0));
         const Voxel* p = voxels + x0 + y0 * strideY + z0 * strideZ;
         const float c00 = lerp(load(p), load(p + dx), fx);
@@ -57,11 +60,24 @@ struct VolumeSampler {
     }
 };
 
+// The scene's horizon surfaces as the shared ray code reads them.
+SurfaceSet surfaceSet(const Scene& scene) {
+    SurfaceSet set{};
+    set.count = static_cast<int>(std::min<std::size_t>(scene.surfaces.size(), kMaxSurfaces));
+    for (int i = 0; i < set.count; ++i) {
+        const HeightFieldSurface& s = scene.surfaces[static_cast<std::size_t>(i)];
+        set.surface[i] = {s.heights,           s.colours,   scene.volume.dims.y,
+                          scene.volume.dims.z, s.minHeight, s.maxHeight};
+    }
+    return set;
+}
+
 template <typename Voxel, CpuRenderer::Weights Mode>
 class FrameRenderer {
-public:
-    FrameRenderer(const PreparedFrame& prepared, const VolumeView& volume, int threads, bool vectorised, Image& image,
-                  std::vector<float>& a, std::vector<float>& b, std::function<bool()> cancelled)
+  public:
+    FrameRenderer(const PreparedFrame& prepared, const Scene& scene, int threads, bool vectorised,
+                  Image& image, std::vector<float>& a, std::vector<float>& b,
+                  std::function<bool()> cancelled)
         : cancelled_(std::move(cancelled)),
           f_(prepared.constants),
           table_(prepared.table),
@@ -70,15 +86,24 @@ public:
           vectorised_(vectorised && cpu::haveAvx2()),
           current_(&a),
           next_(&b) {
-        sampler_ = {static_cast<const Voxel*>(volume.voxels), volume.dims.x, volume.dims.y, volume.dims.z,
-                    volume.dims.x, static_cast<std::ptrdiff_t>(volume.dims.x) * volume.dims.y};
+        const VolumeView& volume = scene.volume;
+        surfaces_ = surfaceSet(scene);
+        sampler_ = {static_cast<const Voxel*>(volume.voxels),
+                    volume.dims.x,
+                    volume.dims.y,
+                    volume.dims.z,
+                    volume.dims.x,
+                    static_cast<std::ptrdiff_t>(volume.dims.x) * volume.dims.y};
         // The vector march indexes voxels in 32 bits and computes exact trilinear weights.
-        vectorMarch_ = vectorised_ && Mode == CpuRenderer::Weights::Exact && volume.voxelCount() < (std::size_t{1} << 31);
+        vectorMarch_ = vectorised_ && Mode == CpuRenderer::Weights::Exact &&
+                       volume.voxelCount() < (std::size_t{1} << 31);
 #if PENUMBRA_SANITIZED
         vectorMarch_ = false;  // its aligned-word reads of uint8 voxels look out of bounds to ASan
 #endif
-        volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y, volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
-        tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale, f_.tfOffset};
+        volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y,
+                         volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
+        tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale,
+                        f_.tfOffset};
     }
 
     uint64_t run() {
@@ -93,14 +118,22 @@ public:
         return total;
     }
 
-    std::vector<float>* finalBuffer() const { return current_; }
-    int intervalsRun() const { return intervalsRun_; }
-    bool wasCancelled() const { return wasCancelled_; }
+    std::vector<float>* finalBuffer() const {
+        return current_;
+    }
+    int intervalsRun() const {
+        return intervalsRun_;
+    }
+    bool wasCancelled() const {
+        return wasCancelled_;
+    }
 
-private:
+  private:
     std::function<bool()> cancelled_;
 
-    float tableCoordinate(float sample) const { return sample * f_.tfScale + f_.tfOffset; }
+    float tableCoordinate(float sample) const {
+        return sample * f_.tfScale + f_.tfOffset;
+    }
 
     void writePixel(int px, int py, const RayAccumulator& acc) {
         image_.at(px, py) = glm::vec4(acc.r, acc.g, acc.b, acc.a);
@@ -115,25 +148,53 @@ private:
         for (auto& t : pool) t.join();
     }
 
-    // The slice plane of ray i (at its step slot kHit): an opaque sample with V = visibility.
-    // Returns the factor it applies to the ray's transmittance (0).
+    // The ray of pixel (x, y), stopped at the nearest horizon surface, if any (its shaded colour
+    // is kept for compositing).
+    void setUpRay(int x, int y) {
+        const std::size_t i = static_cast<std::size_t>(y) * f_.width + x;
+        if (surfaces_.count == 0) {
+            rays_.set(i, setupRay(f_, x, y));
+            return;
+        }
+        const SurfaceHit hit = intersectSurfaces(f_, surfaces_, x, y);
+        const RaySetup ray = setupRay(f_, x, y, hit.t);
+        rays_.set(i, ray);
+        if (ray.hitSurface) {
+            rays_.surfaceR[i] = hit.colour.x;
+            rays_.surfaceG[i] = hit.colour.y;
+            rays_.surfaceB[i] = hit.colour.z;
+        }
+    }
+
+    // The slice plane or surface of ray i (at its step slot kHit): an opaque sample with
+    // V = visibility. Returns the factor it applies to the ray's transmittance (0).
     float compositePlaneOf(std::size_t i, float visibility) {
         const RaySetup ray = rays_.setup(i);
         RayAccumulator acc = rays_.accumulator(i);
-        const float value = sampler_(positionAtStep(ray, ray.hitStep));
-        const float factor = compositePlane(acc, table_.data(), f_.tfCount, tableCoordinate(value), f_.ambient, visibility);
+        float factor;
+        if (ray.hitSurface) {
+            factor =
+                compositeSurface(acc, {rays_.surfaceR[i], rays_.surfaceG[i], rays_.surfaceB[i]},
+                                 f_.ambient, visibility);
+        } else {
+            const float value = sampler_(positionAtStep(ray, ray.hitStep));
+            factor = compositePlane(acc, table_.data(), f_.tfCount, tableCoordinate(value),
+                                    f_.ambient, visibility);
+        }
         rays_.setAccumulator(i, acc);
         return factor;
     }
 
     // Scalar march of one ray over steps [first, last]: returns its transmittance.
-    float marchScalar(std::size_t i, int first, int last, float visibility, bool stopWhenTerminated, uint64_t& samples) {
+    float marchScalar(std::size_t i, int first, int last, float visibility, bool stopWhenTerminated,
+                      uint64_t& samples) {
         const RaySetup ray = rays_.setup(i);
         RayAccumulator acc = rays_.accumulator(i);
         float transmittance = 1.0f;
         for (int k = first; k <= last; ++k) {
             if (stopWhenTerminated && acc.terminated) break;
-            const Float4 s = classify(table_.data(), f_.tfCount, tableCoordinate(sampler_(samplePosition(ray, k))));
+            const Float4 s = classify(table_.data(), f_.tfCount,
+                                      tableCoordinate(sampler_(samplePosition(ray, k))));
             composite(acc, s, f_.ambient, visibility, f_.earlyTermination);
             transmittance *= 1.0f - s.w;
             ++samples;
@@ -153,14 +214,16 @@ private:
                     break;
                 }
                 const std::size_t rowStart = static_cast<std::size_t>(y) * f_.width;
-                for (int x = 0; x < f_.width; ++x) rays_.set(rowStart + x, setupRay(f_, x, y));
+                for (int x = 0; x < f_.width; ++x) setUpRay(x, y);
                 if (vectorMarch_) {
-                    samples += cpu::marchRangeAvx2<Voxel>(volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, true,
-                                                          rays_, rowStart, f_.width, std::numeric_limits<int>::min(),
-                                                          std::numeric_limits<int>::max(), nullptr, nullptr);
+                    samples += cpu::marchRangeAvx2<Voxel>(
+                        volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, true, rays_,
+                        rowStart, f_.width, std::numeric_limits<int>::min(),
+                        std::numeric_limits<int>::max(), nullptr, nullptr);
                 } else {
                     for (int x = 0; x < f_.width; ++x)
-                        marchScalar(rowStart + x, rays_.kBegin[rowStart + x], rays_.kEnd[rowStart + x], 1.0f, true, samples);
+                        marchScalar(rowStart + x, rays_.kBegin[rowStart + x],
+                                    rays_.kEnd[rowStart + x], 1.0f, true, samples);
                 }
                 for (int x = 0; x < f_.width; ++x) {
                     if (rays_.kHit[rowStart + x] != kNoHit) compositePlaneOf(rowStart + x, 1.0f);
@@ -197,14 +260,15 @@ private:
             constexpr int kRowsPerClaim = 2;
             for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
                 for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y)
-                    for (int x = 0; x < w; ++x) rays_.set(static_cast<std::size_t>(y) * w + x, setupRay(f_, x, y));
+                    for (int x = 0; x < w; ++x) setUpRay(x, y);
             sync.arrive_and_wait();  // → computeWindows()
             sync.arrive_and_wait();
             uint64_t samples = 0;
             while (interval < f_.intervals) {
                 const int m = interval;
                 for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
-                    for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y) samples += processRow(m, y, worker);
+                    for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y)
+                        samples += processRow(m, y, worker);
                 sync.arrive_and_wait();
             }
             samples_[static_cast<std::size_t>(worker)] = samples;
@@ -212,7 +276,8 @@ private:
         intervalsRun_ = wasCancelled_ ? 0 : f_.intervals;
         current_->resize(static_cast<std::size_t>(w) * h);
         for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) writePixel(x, y, rays_.accumulator(static_cast<std::size_t>(y) * w + x));
+            for (int x = 0; x < w; ++x)
+                writePixel(x, y, rays_.accumulator(static_cast<std::size_t>(y) * w + x));
     }
 
     // Which buffer entries can differ from 1, and which are still needed, per pixel, so that
@@ -231,7 +296,8 @@ private:
         constexpr int64_t kNone = int64_t{1} << 40;
         std::vector<int64_t> first(static_cast<std::size_t>(w) * h), last(first.size());
         for (std::size_t i = 0; i < first.size(); ++i) {
-            int begin = std::max(rays_.kBegin[i], f_.kFirst), end = std::min(rays_.kEnd[i], f_.kLast);
+            int begin = std::max(rays_.kBegin[i], f_.kFirst),
+                end = std::min(rays_.kEnd[i], f_.kLast);
             if (rays_.kHit[i] != kNoHit) {  // the plane's step slot is activity too
                 if (begin > end) begin = end = rays_.kHit[i];
                 begin = std::min(begin, rays_.kHit[i]);
@@ -276,12 +342,16 @@ private:
         sweep(last, false);
         windows_.resize(first.size());
         for (std::size_t i = 0; i < first.size(); ++i) {
-            const int64_t lo = first[i] >= kNone / 2 ? std::numeric_limits<int>::max() : first[i] / reach;
-            const int64_t hi = last[i] <= -kNone / 2 ? std::numeric_limits<int>::min() : (last[i] + reach - 1) / reach;
-            windows_[i] = {static_cast<int>(std::min<int64_t>(lo, std::numeric_limits<int>::max())),
-                           static_cast<int>(std::max<int64_t>(hi, std::numeric_limits<int>::min()))};
+            const int64_t lo =
+                first[i] >= kNone / 2 ? std::numeric_limits<int>::max() : first[i] / reach;
+            const int64_t hi = last[i] <= -kNone / 2 ? std::numeric_limits<int>::min()
+                                                     : (last[i] + reach - 1) / reach;
+            windows_[i] = {
+                static_cast<int>(std::min<int64_t>(lo, std::numeric_limits<int>::max())),
+                static_cast<int>(std::max<int64_t>(hi, std::numeric_limits<int>::min()))};
         }
-        rowSpans_.assign(static_cast<std::size_t>(h), {std::numeric_limits<int>::max(), std::numeric_limits<int>::min(), w, -1});
+        rowSpans_.assign(static_cast<std::size_t>(h),
+                         {std::numeric_limits<int>::max(), std::numeric_limits<int>::min(), w, -1});
         for (int y = 0; y < h; ++y) {
             RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
             for (int x = 0; x < w; ++x) {
@@ -298,7 +368,8 @@ private:
     // occlusionUpdate() of RayMath.h for a pixel whose taps all land strictly inside the buffer:
     // the same arithmetic without the edge clamps, and without the second row (column) of an axis
     // tap, whose interpolation weight is exactly 0 — bit for bit the same result.
-    float interiorOcclusionUpdate(const float* current, int x, int y, float zEye, float transmittance) const {
+    float interiorOcclusionUpdate(const float* current, int x, int y, float zEye,
+                                  float transmittance) const {
         const int w = f_.width;
         float sx, sy;
         tapScale(f_, zEye, sx, sy);
@@ -341,23 +412,27 @@ private:
         uint64_t samples = 0;
         const int spanLength = span.xTo - span.xFrom + 1;
         if (vectorMarch_) {
-            samples += cpu::marchRangeAvx2<Voxel>(volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, false, rays_,
-                                                  rowStart + span.xFrom, spanLength, kA, kB, current + rowStart + span.xFrom,
-                                                  scratch.transmittance.data() + span.xFrom);
+            samples += cpu::marchRangeAvx2<Voxel>(
+                volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, false, rays_,
+                rowStart + span.xFrom, spanLength, kA, kB, current + rowStart + span.xFrom,
+                scratch.transmittance.data() + span.xFrom);
         } else {
             for (int x = span.xFrom; x <= span.xTo; ++x) {
                 const std::size_t i = rowStart + x;
                 const int first = std::max(kA, rays_.kBegin[i]), last = std::min(kB, rays_.kEnd[i]);
-                if (first <= last) scratch.transmittance[static_cast<std::size_t>(x)] = marchScalar(i, first, last, current[i], false, samples);
+                if (first <= last)
+                    scratch.transmittance[static_cast<std::size_t>(x)] =
+                        marchScalar(i, first, last, current[i], false, samples);
             }
         }
-        // Slice planes whose step slot falls in this interval: after the interval's samples.
-        if (f_.planeCount > 0)
+        // Slice planes and surfaces whose step slot falls in this interval: after its samples.
+        if (f_.planeCount > 0 || f_.surfaceCount > 0)
             for (int x = span.xFrom; x <= span.xTo; ++x) {
                 const std::size_t i = rowStart + x;
                 const int kHit = rays_.kHit[i];
                 if (kHit >= kA && kHit <= kB)
-                    scratch.transmittance[static_cast<std::size_t>(x)] *= compositePlaneOf(i, current[i]);
+                    scratch.transmittance[static_cast<std::size_t>(x)] *=
+                        compositePlaneOf(i, current[i]);
             }
         // Pass 2: B_{m+1}(p) while it may differ from 1 and is still needed (computeWindows).
         int updateFrom = w, updateTo = -1;
@@ -370,7 +445,8 @@ private:
         }
         if (updateTo < updateFrom) return samples;
         for (int x = updateFrom; x <= updateTo; ++x)
-            scratch.zEye[static_cast<std::size_t>(x)] = rays_.z0[rowStart + x] + rays_.zs[rowStart + x] * zStep;
+            scratch.zEye[static_cast<std::size_t>(x)] =
+                rays_.z0[rowStart + x] + rays_.zs[rowStart + x] * zStep;
         const bool interiorRow = y >= reach_ && y < f_.height - 1 - reach_;
         const int interiorFrom = reach_, interiorTo = w - 1 - reach_;  // [from, to)
         auto scalarUpdate = [&](int px) {
@@ -378,8 +454,9 @@ private:
             if (m + 1 < window.first || m + 1 > window.needed) return;
             const float zEye = scratch.zEye[static_cast<std::size_t>(px)];
             const float t = scratch.transmittance[static_cast<std::size_t>(px)];
-            next[px] = interiorRow && px >= interiorFrom && px < interiorTo ? interiorOcclusionUpdate(current, px, y, zEye, t)
-                                                                              : occlusionUpdate(f_, current, px, y, zEye, t);
+            next[px] = interiorRow && px >= interiorFrom && px < interiorTo
+                           ? interiorOcclusionUpdate(current, px, y, zEye, t)
+                           : occlusionUpdate(f_, current, px, y, zEye, t);
         };
         int x = updateFrom;
         if (interiorRow && vectorised_) {
@@ -390,7 +467,8 @@ private:
             // be computed.
             const int groupsEnd = x + std::max(0, std::min(updateTo + 1, interiorTo) - x) / 8 * 8;
             if (groupsEnd > x) {
-                cpu::interiorOcclusionRowAvx2(f_, current, next, y, x, groupsEnd - x, scratch.zEye.data() + x,
+                cpu::interiorOcclusionRowAvx2(f_, current, next, y, x, groupsEnd - x,
+                                              scratch.zEye.data() + x,
                                               scratch.transmittance.data() + x);
                 x = groupsEnd;
             }
@@ -420,6 +498,7 @@ private:
     cpu::VolumeAccess volumeAccess_{};
     cpu::TableAccess tableAccess_{};
     VolumeSampler<Voxel, Mode> sampler_{};
+    SurfaceSet surfaces_{};
     cpu::RayStates rays_;
     std::vector<uint64_t> samples_;
     std::vector<float>* current_;
@@ -435,15 +514,17 @@ private:
 }  // namespace
 
 CpuRenderer::CpuRenderer(int threads, Weights weights)
-    : threads_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())), weights_(weights) {}
+    : threads_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())),
+      weights_(weights) {}
 
 namespace {
 
 template <typename Voxel, CpuRenderer::Weights Mode>
-std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene, int threads, bool vectorised, Image& image,
-                               std::vector<float>& a, std::vector<float>& b, RenderStats& stats,
+std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene, int threads,
+                               bool vectorised, Image& image, std::vector<float>& a,
+                               std::vector<float>& b, RenderStats& stats,
                                const std::function<bool()>& cancelled) {
-    FrameRenderer<Voxel, Mode> frame(prepared, scene.volume, threads, vectorised, image, a, b, cancelled);
+    FrameRenderer<Voxel, Mode> frame(prepared, scene, threads, vectorised, image, a, b, cancelled);
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
     stats.cancelled = frame.wasCancelled();
@@ -451,15 +532,20 @@ std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene
 }
 
 template <typename Voxel>
-std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const PreparedFrame& prepared, const Scene& scene,
-                                      int threads, bool vectorised, Image& image, std::vector<float>& a,
-                                      std::vector<float>& b, RenderStats& stats, const std::function<bool()>& cancelled) {
+std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const PreparedFrame& prepared,
+                                      const Scene& scene, int threads, bool vectorised,
+                                      Image& image, std::vector<float>& a, std::vector<float>& b,
+                                      RenderStats& stats, const std::function<bool()>& cancelled) {
     switch (weights) {
         case CpuRenderer::Weights::Fixed8Truncate:
-            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
+            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(
+                prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
         case CpuRenderer::Weights::Fixed8Round:
-            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
-        default: return renderWith<Voxel, CpuRenderer::Weights::Exact>(prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
+            return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(
+                prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
+        default:
+            return renderWith<Voxel, CpuRenderer::Weights::Exact>(
+                prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
     }
 }
 
@@ -467,7 +553,8 @@ std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const Prepar
 
 RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     const auto start = std::chrono::steady_clock::now();
-    if (image.width <= 0 || image.height <= 0) throw RenderError("render: resize the image before rendering");
+    if (image.width <= 0 || image.height <= 0)
+        throw RenderError("render: resize the image before rendering");
     const PreparedFrame prepared = prepareFrame(scene, image.width, image.height);
     RenderStats stats;
     stats.backend = name();
@@ -475,30 +562,41 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     stats.height = image.height;
     const std::function<bool()> cancelled = [this] { return cancelRequested(); };
     if (scene.volume.format == VoxelFormat::UInt8)
-        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats,
-                                              cancelled);
+        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, threads_, vectorised_,
+                                              image, bufferA_, bufferB_, stats, cancelled);
     else
-        current_ = renderWithWeights<float>(weights_, prepared, scene, threads_, vectorised_, image, bufferA_, bufferB_, stats,
-                                            cancelled);
-    stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        current_ = renderWithWeights<float>(weights_, prepared, scene, threads_, vectorised_, image,
+                                            bufferA_, bufferB_, stats, cancelled);
+    stats.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return stats;
 }
 
 namespace {
 
 template <typename Voxel>
-std::optional<glm::vec3> pickWith(const PreparedFrame& prepared, const Scene& scene, int px, int py, float alpha) {
+std::optional<glm::vec3> pickWith(const PreparedFrame& prepared, const Scene& scene, int px, int py,
+                                  float alpha) {
     const FrameConstants& f = prepared.constants;
     const VolumeView& v = scene.volume;
-    const VolumeSampler<Voxel, CpuRenderer::Weights::Exact> sampler{static_cast<const Voxel*>(v.voxels), v.dims.x, v.dims.y,
-                                                                    v.dims.z, v.dims.x,
-                                                                    static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y};
-    const RaySetup ray = setupRay(f, px, py);
-    auto toWorld = [&](Float3 u) { return glm::vec3(v.voxelToWorld * glm::vec4(u.x, u.y, u.z, 1.0f)); };
+    const VolumeSampler<Voxel, CpuRenderer::Weights::Exact> sampler{
+        static_cast<const Voxel*>(v.voxels),
+        v.dims.x,
+        v.dims.y,
+        v.dims.z,
+        v.dims.x,
+        static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y};
+    const SurfaceSet surfaces = surfaceSet(scene);
+    const RaySetup ray =
+        setupRay(f, px, py, surfaces.count ? intersectSurfaces(f, surfaces, px, py).t : kNoSurface);
+    auto toWorld = [&](Float3 u) {
+        return glm::vec3(v.voxelToWorld * glm::vec4(u.x, u.y, u.z, 1.0f));
+    };
     RayAccumulator acc;
     for (int k = ray.kBegin; k <= ray.kEnd; ++k) {
         const Float3 u = samplePosition(ray, k);
-        const Float4 s = classify(prepared.table.data(), f.tfCount, sampler(u) * f.tfScale + f.tfOffset);
+        const Float4 s =
+            classify(prepared.table.data(), f.tfCount, sampler(u) * f.tfScale + f.tfOffset);
         composite(acc, s, 1.0f, 1.0f, 0);
         if (acc.a >= alpha) return toWorld(u);
     }
@@ -508,7 +606,8 @@ std::optional<glm::vec3> pickWith(const PreparedFrame& prepared, const Scene& sc
 
 }  // namespace
 
-std::optional<glm::vec3> pickSurface(const Scene& scene, int width, int height, int px, int py, float alpha) {
+std::optional<glm::vec3> pickSurface(const Scene& scene, int width, int height, int px, int py,
+                                     float alpha) {
     Scene s = scene;
     s.params.quality = Quality::Final;
     const PreparedFrame prepared = prepareFrame(s, width, height);

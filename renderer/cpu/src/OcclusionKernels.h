@@ -19,8 +19,9 @@ bool haveAvx2();
 struct RayStates {
     std::vector<float> ox, oy, oz, sx, sy, sz;  // voxel-space origin and step
     std::vector<float> z0, zs;                  // eye z at step 0 and per step
-    std::vector<int> kBegin, kEnd, kHit;
+    std::vector<int> kBegin, kEnd, kHit, hitSurface;
     std::vector<float> hitStep;
+    std::vector<float> surfaceR, surfaceG, surfaceB;  // the shaded colour of the surface hit
     std::vector<float> r, g, b, a;
     std::vector<int> terminated;
 
@@ -30,7 +31,7 @@ struct RayStates {
         sx[i] = s.stepVoxel.x, sy[i] = s.stepVoxel.y, sz[i] = s.stepVoxel.z;
         z0[i] = s.zEye0, zs[i] = s.zEyeStep;
         kBegin[i] = s.kBegin, kEnd[i] = s.kEnd;
-        kHit[i] = s.kHit, hitStep[i] = s.hitStep;
+        kHit[i] = s.kHit, hitStep[i] = s.hitStep, hitSurface[i] = s.hitSurface;
         r[i] = g[i] = b[i] = a[i] = 0.0f;
         terminated[i] = 0;
     }
@@ -44,6 +45,7 @@ struct RayStates {
         s.kEnd = kEnd[i];
         s.kHit = kHit[i];
         s.hitStep = hitStep[i];
+        s.hitSurface = hitSurface[i];
         return s;
     }
     RayAccumulator accumulator(std::size_t i) const {

@@ -67,7 +67,40 @@ struct RayBuffers {
     int4* range;     // kBegin, kEnd, kHit, hitStep (float bits)
     float4* accum;   // premultiplied colour, alpha
     float* transmittance;  // naive scheme: Π(1 − α) so far in the current interval
+    float* surfaceT;       // ray parameter of the nearest horizon surface (kNoSurface: none)
+    float4* surfaceColour; // its shaded colour
 };
+
+// The pixel's ray, stopped at its horizon surface (from surfaceKernel) when the scene has any.
+__device__ __forceinline__ RaySetup pixelRay(const RayBuffers& rays, int x, int y, int i) {
+    const FrameConstants& f = c_frame.f;
+    return setupRay(f, x, y, f.surfaceCount ? rays.surfaceT[i] : kNoSurface);
+}
+
+// The opaque sample a ray stops at: a horizon surface's colour, or a slice plane's volume value
+// through the transfer table. Returns the factor (0) for the ray's transmittance.
+__device__ __forceinline__ float compositeHit(RayAccumulator& acc, const RaySetup& ray, const RayBuffers& rays, int i,
+                                              float visibility) {
+    const FrameConstants& f = c_frame.f;
+    if (ray.hitSurface) {
+        const float4 c = rays.surfaceColour[i];
+        return compositeSurface(acc, {c.x, c.y, c.z}, f.ambient, visibility);
+    }
+    const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
+    return compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset, f.ambient, visibility);
+}
+
+// The nearest horizon surface per pixel, once per frame (the interval kernels re-derive the ray
+// from it, like the set-up kernel does).
+__global__ void surfaceKernel(SurfaceSet set, RayBuffers rays) {
+    const FrameConstants& f = c_frame.f;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    const int i = y * f.width + x;
+    const SurfaceHit hit = intersectSurfaces(f, set, x, y);
+    rays.surfaceT[i] = hit.t;
+    rays.surfaceColour[i] = make_float4(hit.colour.x, hit.colour.y, hit.colour.z, 0.0f);
+}
 
 __device__ __forceinline__ RayAccumulator loadAccumulator(const float4* accum, int i) {
     const float4 v = accum[i];
@@ -100,7 +133,7 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB, uns
     int firstActive = 0x7fffffff, lastActive = -0x7fffffff;
     if (x < f.width && y < f.height) {
         const int i = y * f.width + x;
-        const RaySetup r = setupRay(f, x, y);
+        const RaySetup r = pixelRay(rays, x, y, i);
         rays.setupA[i] = make_float4(r.originVoxel.x, r.originVoxel.y, r.originVoxel.z, r.zEye0);
         rays.setupB[i] = make_float4(r.stepVoxel.x, r.stepVoxel.y, r.stepVoxel.z, r.zEyeStep);
         rays.range[i] = make_int4(r.kBegin, r.kEnd, r.kHit, __float_as_int(r.hitStep));
@@ -152,7 +185,7 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
     const int i = y * f.width + x;
     // Recomputing the ray (≈ 60 flops) is cheaper than loading its 48 bytes of set-up again, and
     // gives bit for bit the set-up kernel's values (same function, same inputs).
-    const RaySetup ray = setupRay(f, x, y);
+    const RaySetup ray = pixelRay(rays, x, y, i);
     const int kA = f.kFirst + m * f.occlusionInterval;
     const int kLastOfInterval = intervalLastStep(f, m);
     const int first = max(kA, ray.kBegin), last = min(min(kLastOfInterval, f.kLast), ray.kEnd);
@@ -166,11 +199,7 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
             composite(acc, s, f.ambient, visibility, f.earlyTermination);
             transmittance *= 1.0f - s.w;
         }
-        if (plane) {
-            const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
-            transmittance *= compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset,
-                                            f.ambient, visibility);
-        }
+        if (plane) transmittance *= compositeHit(acc, ray, rays, i, visibility);
         rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
     const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
@@ -178,23 +207,21 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
 }
 
 // Emission-absorption: no barrier is needed, each ray marches to its end (or termination).
-__global__ void emissionAbsorptionKernel(float4* accum, unsigned long long* samples) {
+__global__ void emissionAbsorptionKernel(RayBuffers rays, unsigned long long* samples) {
     const FrameConstants& f = c_frame.f;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     unsigned long long count = 0;
     if (x < f.width && y < f.height) {
-        const RaySetup ray = setupRay(f, x, y);
+        const int i = y * f.width + x;
+        const RaySetup ray = pixelRay(rays, x, y, i);
         RayAccumulator acc;
         for (int k = ray.kBegin; k <= ray.kEnd && !acc.terminated; ++k) {
             const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
             composite(acc, s, f.ambient, 1.0f, f.earlyTermination);
             ++count;
         }
-        if (ray.kHit != kNoHit) {
-            const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
-            compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset, f.ambient, 1.0f);
-        }
-        accum[y * f.width + x] = make_float4(acc.r, acc.g, acc.b, acc.a);
+        if (ray.kHit != kNoHit) compositeHit(acc, ray, rays, i, 1.0f);
+        rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
     countSamples(samples, count);
 }
@@ -207,7 +234,7 @@ __global__ void naiveStepKernel(int m, int k, RayBuffers rays, const float* __re
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x >= f.width || y >= f.height) return;
     const int i = y * f.width + x;
-    const RaySetup ray = setupRay(f, x, y);
+    const RaySetup ray = pixelRay(rays, x, y, i);
     const int kA = f.kFirst + m * f.occlusionInterval;
     float transmittance = k == kA ? 1.0f : rays.transmittance[i];
     if (k >= ray.kBegin && k <= ray.kEnd) {
@@ -218,9 +245,7 @@ __global__ void naiveStepKernel(int m, int k, RayBuffers rays, const float* __re
         transmittance *= 1.0f - s.w;
     } else if (k == ray.kHit) {
         RayAccumulator acc = loadAccumulator(rays.accum, i);
-        const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
-        transmittance *= compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset,
-                                        f.ambient, current[i]);
+        transmittance *= compositeHit(acc, ray, rays, i, current[i]);
         rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
     if (lastOfInterval) {
@@ -316,9 +341,19 @@ struct CudaRenderer::Impl {
     cudaTextureObject_t tableTexture = 0;
     int tableCapacity = 0;
 
-    DeviceArray<float4> setupA, setupB, accum, image;
+    DeviceArray<float4> setupA, setupB, accum, image, surfaceColour;
     DeviceArray<int4> range;
-    DeviceArray<float> transmittance, bufferA, bufferB;
+    DeviceArray<float> transmittance, bufferA, bufferB, surfaceT;
+
+    // Horizon surfaces, cached by the host data's identity and revision.
+    struct SurfaceCopy {
+        DeviceArray<float> heights;
+        DeviceArray<unsigned char> colours;
+        const float* source = nullptr;
+        uint64_t revision = ~0ull;
+        std::size_t cells = 0;
+    };
+    SurfaceCopy surfaces[kMaxSurfaces];
     DeviceArray<uchar4> rgba;
     DeviceArray<unsigned long long> sampleCounter;
     DeviceArray<int2> tileActivity, tileWindows;
@@ -425,6 +460,8 @@ struct CudaRenderer::Impl {
         range.ensure(n, "cudaMalloc (ray state)");
         accum.ensure(n, "cudaMalloc (ray state)");
         transmittance.ensure(n, "cudaMalloc (ray state)");
+        surfaceT.ensure(n, "cudaMalloc (surface hits)");
+        surfaceColour.ensure(n, "cudaMalloc (surface hits)");
         bufferA.ensure(n, "cudaMalloc (occlusion buffer)");
         bufferB.ensure(n, "cudaMalloc (occlusion buffer)");
         sampleCounter.ensure(1, "cudaMalloc (counter)");
@@ -447,7 +484,31 @@ struct CudaRenderer::Impl {
         PENUMBRA_CUDA(cudaStreamSynchronize(stream));
     }
 
-    RayBuffers rayBuffers() const { return {setupA.data, setupB.data, range.data, accum.data, transmittance.data}; }
+    RayBuffers rayBuffers() const {
+        return {setupA.data, setupB.data, range.data, accum.data, transmittance.data, surfaceT.data, surfaceColour.data};
+    }
+
+    SurfaceSet uploadSurfaces(const Scene& scene) {
+        SurfaceSet set{};
+        set.count = static_cast<int>(std::min<std::size_t>(scene.surfaces.size(), kMaxSurfaces));
+        const int width = scene.volume.dims.y, height = scene.volume.dims.z;
+        const std::size_t cells = static_cast<std::size_t>(width) * height;
+        for (int k = 0; k < set.count; ++k) {
+            const HeightFieldSurface& s = scene.surfaces[static_cast<std::size_t>(k)];
+            SurfaceCopy& copy = surfaces[k];
+            if (copy.source != s.heights || copy.revision != s.revision || copy.cells != cells) {
+                copy.heights.ensure(cells, "cudaMalloc (horizon surface)");
+                copy.colours.ensure(3 * cells, "cudaMalloc (horizon surface)");
+                PENUMBRA_CUDA(cudaMemcpyAsync(copy.heights.data, s.heights, cells * sizeof(float), cudaMemcpyHostToDevice, stream));
+                PENUMBRA_CUDA(cudaMemcpyAsync(copy.colours.data, s.colours, 3 * cells, cudaMemcpyHostToDevice, stream));
+                copy.source = s.heights;
+                copy.revision = s.revision;
+                copy.cells = cells;
+            }
+            set.surface[k] = {copy.heights.data, copy.colours.data, width, height, s.minHeight, s.maxHeight};
+        }
+        return set;
+    }
 
     void launchIntervals(int first, int count, dim3 grid, dim3 block) {
         const RayBuffers rays = rayBuffers();
@@ -546,8 +607,12 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
     stats.width = width;
     stats.height = height;
     const RayBuffers rays = d.rayBuffers();
+    if (f.surfaceCount > 0) {
+        surfaceKernel<<<grid, block, 0, d.stream>>>(d.uploadSurfaces(scene), rays);
+        PENUMBRA_CUDA(cudaGetLastError());
+    }
     if (!f.directionalOcclusion) {
-        emissionAbsorptionKernel<<<grid, block, 0, d.stream>>>(d.accum.data, d.sampleCounter.data);
+        emissionAbsorptionKernel<<<grid, block, 0, d.stream>>>(rays, d.sampleCounter.data);
         PENUMBRA_CUDA(cudaGetLastError());
         d.lastIntervals = 0;
     } else {

@@ -11,6 +11,7 @@ namespace penumbra::render {
 inline constexpr int kOcclusionTaps = 8;
 inline constexpr float kTerminationAlpha = 0.99f;
 inline constexpr int kMaxSlicePlanes = 3;
+inline constexpr int kMaxSurfaces = 4;
 
 // Trivial (no member initialisers), so that it can live in CUDA __constant__ memory.
 struct FrameConstants {
@@ -36,6 +37,7 @@ struct FrameConstants {
     int planeCount;               // opaque slice planes the rays stop at
     int planeAxis[kMaxSlicePlanes];       // voxel axis the plane is perpendicular to
     float planePosition[kMaxSlicePlanes]; // its voxel coordinate along that axis
+    int surfaceCount;             // height-field surfaces (their data is passed separately)
     int kFirst, kLast;            // global step range any ray samples (kLast < kFirst: empty)
     int intervals;                // ⌈(kLast − kFirst + 1) / Δb⌉
 };

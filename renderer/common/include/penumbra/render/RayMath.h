@@ -8,19 +8,22 @@
 namespace penumbra::render {
 
 struct RaySetup {
-    Float3 originVoxel;  // voxel coordinates of the ray's near-plane point (step 0)
-    Float3 stepVoxel;    // voxel-space displacement of one step Δt
-    int kBegin, kEnd;    // the steps inside the volume box and before any slice plane
-                         // (kBegin > kEnd: no volume sample)
+    Float3 originVoxel;     // voxel coordinates of the ray's near-plane point (step 0)
+    Float3 stepVoxel;       // voxel-space displacement of one step Δt
+    int kBegin, kEnd;       // the steps inside the volume box and before any slice plane
+                            // (kBegin > kEnd: no volume sample)
     float zEye0, zEyeStep;  // eye-space z at step 0 and its change per step
-    int kHit;            // the step slot of the first slice plane hit (kNoHit: none)
-    float hitStep;       // where exactly, in steps (t / Δt)
+    int kHit;               // the step slot of the first slice plane or surface hit (kNoHit: none)
+    float hitStep;          // where exactly, in steps (t / Δt)
+    int hitSurface;  // 1: the hit is a horizon surface (its colour comes from the surface pass)
 };
 
 inline constexpr int kNoHit = 0x7fffffff;
+inline constexpr float kNoSurface = 3.0e38f;  // "no surface on this ray" as a ray parameter
 
 PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 affinePoint(const float* m, Float3 p) {
-    return {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+    return {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3],
+            m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
             m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]};
 }
 
@@ -29,24 +32,31 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 affineVector(const float* m, Float3 v) {
             m[8] * v.x + m[9] * v.y + m[10] * v.z};
 }
 
-// The ray of pixel (px, py): r(t) = n + t·d, d = (f − n)/|f − n|, sampled at t = k·Δt and
-// clipped to the volume's box.
-PENUMBRA_HD PENUMBRA_FORCEINLINE RaySetup setupRay(const FrameConstants& f, int px, int py) {
+// The ray of pixel (px, py) in world space: r(t) = n + t·d, d = (f − n)/|f − n|, and its part
+// inside the volume's box, [t0, t1] (t1 < t0: it misses), with the nearest slice plane in it.
+struct RayGeometry {
+    Float3 near, direction;  // world space
+    Float3 originVoxel, directionVoxel;
+    float t0, t1;
+    float tPlane;  // > t1: no plane
+};
+
+PENUMBRA_HD PENUMBRA_FORCEINLINE RayGeometry rayGeometry(const FrameConstants& f, int px, int py) {
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     const Float3 n = f.nearOrigin + f.nearPerPixelX * x + f.nearPerPixelY * y;
     const Float3 far = f.farOrigin + f.farPerPixelX * x + f.farPerPixelY * y;
     Float3 d = far - n;
     const float length = sqrtf(dot(d, d));
     d = d * (1.0f / length);
-    RaySetup r;
-    r.originVoxel = affinePoint(f.worldToVoxel, n);
+    RayGeometry g;
+    g.near = n;
+    g.direction = d;
+    g.originVoxel = affinePoint(f.worldToVoxel, n);
     const Float3 dv = affineVector(f.worldToVoxel, d);
-    r.stepVoxel = dv * f.step;
-    r.zEye0 = f.viewZ[0] * n.x + f.viewZ[1] * n.y + f.viewZ[2] * n.z + f.viewZ[3];
-    r.zEyeStep = (f.viewZ[0] * d.x + f.viewZ[1] * d.y + f.viewZ[2] * d.z) * f.step;
+    g.directionVoxel = dv;
     // Slab test in voxel space; t is world distance along d (the affine map keeps it).
     float t0 = 0.0f, t1 = length;
-    const float o[3] = {r.originVoxel.x, r.originVoxel.y, r.originVoxel.z};
+    const float o[3] = {g.originVoxel.x, g.originVoxel.y, g.originVoxel.z};
     const float dir[3] = {dv.x, dv.y, dv.z};
     const float lo[3] = {f.boxMin.x, f.boxMin.y, f.boxMin.z};
     const float hi[3] = {f.boxMax.x, f.boxMax.y, f.boxMax.z};
@@ -65,21 +75,46 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE RaySetup setupRay(const FrameConstants& f, int 
         t0 = maxf(t0, ta);
         t1 = minf(t1, tb);
     }
+    g.t0 = t0;
+    g.t1 = t1;
+    float tHit = t1 + 1.0f;
+    if (t1 >= t0)
+        for (int i = 0; i < f.planeCount; ++i) {
+            const int a = f.planeAxis[i];
+            if (dir[a] == 0.0f) continue;
+            const float t = (f.planePosition[i] - o[a]) / dir[a];
+            if (t >= t0 && t <= t1 && t < tHit) tHit = t;
+        }
+    g.tPlane = tHit;
+    return g;
+}
+
+// The ray of pixel (px, py), sampled at t = k·Δt over its part inside the box and before the
+// first slice plane or horizon surface it meets (surfaceT: the ray parameter of the nearest
+// surface hit from intersectSurfaces, kNoSurface for none). The ray composites that plane or
+// surface as an opaque sample at step slot ⌈t/Δt⌉ and stops there.
+PENUMBRA_HD PENUMBRA_FORCEINLINE RaySetup setupRay(const FrameConstants& f, int px, int py,
+                                                   float surfaceT = kNoSurface) {
+    const RayGeometry g = rayGeometry(f, px, py);
+    const Float3 n = g.near, d = g.direction;
+    RaySetup r;
+    r.originVoxel = g.originVoxel;
+    r.stepVoxel = g.directionVoxel * f.step;
+    r.zEye0 = f.viewZ[0] * n.x + f.viewZ[1] * n.y + f.viewZ[2] * n.z + f.viewZ[3];
+    r.zEyeStep = (f.viewZ[0] * d.x + f.viewZ[1] * d.y + f.viewZ[2] * d.z) * f.step;
     r.kHit = kNoHit;
     r.hitStep = 0.0f;
+    r.hitSurface = 0;
+    const float t0 = g.t0, t1 = g.t1;
     if (t1 < t0) {
         r.kBegin = 1;
         r.kEnd = 0;
         return r;
     }
-    // The first slice plane inside [t0, t1]: the ray composites it as an opaque sample at step
-    // slot ⌈t/Δt⌉ and stops there.
-    float tHit = t1 + 1.0f;
-    for (int i = 0; i < f.planeCount; ++i) {
-        const int a = f.planeAxis[i];
-        if (dir[a] == 0.0f) continue;
-        const float t = (f.planePosition[i] - o[a]) / dir[a];
-        if (t >= t0 && t <= t1 && t < tHit) tHit = t;
+    float tHit = g.tPlane;
+    if (surfaceT >= t0 && surfaceT <= t1 && surfaceT < tHit) {
+        tHit = surfaceT;
+        r.hitSurface = 1;
     }
     r.kBegin = static_cast<int>(ceilf(t0 / f.step));
     r.kEnd = static_cast<int>(floorf(t1 / f.step));
@@ -89,6 +124,132 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE RaySetup setupRay(const FrameConstants& f, int 
         if (r.kEnd > r.kHit - 1) r.kEnd = r.kHit - 1;
     }
     return r;
+}
+
+// --- Horizon surfaces (height fields over storage axes 1 and 2, heights along axis 0) -----------
+
+struct SurfaceView {
+    const float* heights;          // width × height cells, axis 1 fastest; NaN: undefined
+    const unsigned char* colours;  // RGB per cell
+    int width, height;             // dims[1], dims[2]
+    float minHeight, maxHeight;
+};
+
+struct SurfaceSet {
+    int count;
+    SurfaceView surface[kMaxSurfaces];
+};
+
+// Bilinear height at (u, v) in cell coordinates (cell centres at integers); NaN outside the grid
+// or where a corner is undefined (holes are not bridged).
+PENUMBRA_HD PENUMBRA_FORCEINLINE float surfaceHeight(const SurfaceView& s, float u, float v) {
+    if (!(u >= 0.0f && v >= 0.0f && u <= static_cast<float>(s.width - 1) &&
+          v <= static_cast<float>(s.height - 1)))
+        return NAN;
+    int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+    if (u0 > s.width - 2) u0 = s.width - 2 < 0 ? 0 : s.width - 2;
+    if (v0 > s.height - 2) v0 = s.height - 2 < 0 ? 0 : s.height - 2;
+    const int u1 = u0 + 1 < s.width ? u0 + 1 : u0, v1 = v0 + 1 < s.height ? v0 + 1 : v0;
+    const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
+    const float* row0 = s.heights + static_cast<long long>(v0) * s.width;
+    const float* row1 = s.heights + static_cast<long long>(v1) * s.width;
+    const float a = row0[u0], b = row0[u1], c = row1[u0], e = row1[u1];
+    return lerp(lerp(a, b, fu), lerp(c, e, fu), fv);  // NaN if any corner is NaN
+}
+
+// Height-field crossing of one surface over ray parameters [ta, tb]: the ray is sampled every
+// half step for a sign change of (axis-0 coordinate − height), then bisected to 1/256 of that.
+PENUMBRA_HD PENUMBRA_FORCEINLINE float crossSurface(const SurfaceView& s, Float3 o, Float3 dv,
+                                                    float ta, float tb, float delta) {
+    // Only where the ray is within the surface's height range (plus a margin) can it cross it.
+    const float lo = s.minHeight - 0.01f, hi = s.maxHeight + 0.01f;
+    if (dv.x == 0.0f) {
+        if (o.x < lo || o.x > hi) return kNoSurface;
+    } else {
+        float sa = (lo - o.x) / dv.x, sb = (hi - o.x) / dv.x;
+        if (sa > sb) {
+            const float t = sa;
+            sa = sb;
+            sb = t;
+        }
+        ta = maxf(ta, sa);
+        tb = minf(tb, sb);
+    }
+    if (tb < ta) return kNoSurface;
+    auto g = [&](float t) {
+        return o.x + dv.x * t - surfaceHeight(s, o.y + dv.y * t, o.z + dv.z * t);
+    };
+    float tPrev = ta, gPrev = g(ta);
+    const int steps = static_cast<int>(ceilf((tb - ta) / delta));
+    for (int i = 1; i <= steps && i <= (1 << 20); ++i) {
+        const float t = i == steps ? tb : ta + delta * static_cast<float>(i);
+        const float gt = g(t);
+        if (gPrev == gPrev && gt == gt &&
+            (gPrev <= 0.0f) != (gt <= 0.0f)) {  // both defined, sign change
+            float a = tPrev, b = t, ga = gPrev;
+            for (int j = 0; j < 8; ++j) {
+                const float m = 0.5f * (a + b);
+                const float gm = g(m);
+                if (gm != gm) break;  // a hole inside the step: keep the bracket found so far
+                if ((gm <= 0.0f) == (ga <= 0.0f)) {
+                    a = m;
+                    ga = gm;
+                } else {
+                    b = m;
+                }
+            }
+            return 0.5f * (a + b);
+        }
+        tPrev = t;
+        gPrev = gt;
+    }
+    return kNoSurface;
+}
+
+struct SurfaceHit {
+    float t;        // kNoSurface: none
+    Float3 colour;  // the cell's colour, shaded by a headlight (the light comes from the viewer)
+};
+
+// The nearest horizon surface on pixel (px, py)'s ray, inside the box and before any slice plane.
+PENUMBRA_HD PENUMBRA_FORCEINLINE SurfaceHit intersectSurfaces(const FrameConstants& f,
+                                                              const SurfaceSet& set, int px,
+                                                              int py) {
+    SurfaceHit hit{kNoSurface, {0.0f, 0.0f, 0.0f}};
+    const RayGeometry g = rayGeometry(f, px, py);
+    if (g.t1 < g.t0) return hit;
+    const float tb = minf(g.t1, g.tPlane);
+    int which = -1;
+    for (int i = 0; i < set.count; ++i) {
+        const float t = crossSurface(set.surface[i], g.originVoxel, g.directionVoxel, g.t0,
+                                     minf(tb, hit.t), 0.5f * f.step);
+        if (t < hit.t) {
+            hit.t = t;
+            which = i;
+        }
+    }
+    if (which < 0) return hit;
+    const SurfaceView& s = set.surface[which];
+    const Float3 p = g.originVoxel + g.directionVoxel * hit.t;
+    // Nearest cell's colour (clamped: the hit lies within the grid).
+    int cu = static_cast<int>(p.y + 0.5f), cv = static_cast<int>(p.z + 0.5f);
+    cu = cu < 0 ? 0 : (cu > s.width - 1 ? s.width - 1 : cu);
+    cv = cv < 0 ? 0 : (cv > s.height - 1 ? s.height - 1 : cv);
+    const unsigned char* c = s.colours + 3 * (static_cast<long long>(cv) * s.width + cu);
+    // Normal of x = h(u, v) in voxel space, (1, −∂h/∂u, −∂h/∂v), to world space by the transpose
+    // of worldToVoxel's linear part; a headlight term |n·d| shows the relief.
+    float hu = surfaceHeight(s, p.y + 0.5f, p.z) - surfaceHeight(s, p.y - 0.5f, p.z);
+    float hv = surfaceHeight(s, p.y, p.z + 0.5f) - surfaceHeight(s, p.y, p.z - 0.5f);
+    if (hu != hu) hu = 0.0f;
+    if (hv != hv) hv = 0.0f;
+    const float* w = f.worldToVoxel;
+    const Float3 nw = {w[0] - w[4] * hu - w[8] * hv, w[1] - w[5] * hu - w[9] * hv,
+                       w[2] - w[6] * hu - w[10] * hv};
+    const float nl = sqrtf(dot(nw, nw));
+    const float facing = nl > 0.0f ? fabsf(dot(nw, g.direction)) / nl : 1.0f;
+    const float shade = 0.35f + 0.65f * facing;
+    hit.colour = {c[0] * (shade / 255.0f), c[1] * (shade / 255.0f), c[2] * (shade / 255.0f)};
+    return hit;
 }
 
 PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 samplePosition(const RaySetup& r, int k) {
@@ -118,8 +279,8 @@ struct RayAccumulator {
 // Front-to-back "over" with the sample's colour · α · L_ambient · V. A terminated ray stops
 // compositing but its caller keeps attenuating the occlusion buffer with the sample's α, so that
 // neighbouring rays see the same occlusion as without early termination.
-PENUMBRA_HD PENUMBRA_FORCEINLINE void composite(RayAccumulator& acc, Float4 s, float ambient, float visibility,
-                                                int earlyTermination) {
+PENUMBRA_HD PENUMBRA_FORCEINLINE void composite(RayAccumulator& acc, Float4 s, float ambient,
+                                                float visibility, int earlyTermination) {
     if (acc.terminated) return;
     const float w = (1.0f - acc.a) * s.w;
     const float light = w * ambient * visibility;
@@ -134,11 +295,21 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void composite(RayAccumulator& acc, Float4 s, f
 // transfer function gives the volume's value there. Returns the factor (0) it applies to the
 // ray's transmittance. `value` is the volume sampled at samplePosition(ray, hitStep).
 template <typename Table>
-PENUMBRA_HD PENUMBRA_FORCEINLINE float compositePlane(RayAccumulator& acc, const Table& table, int count, float tableX,
-                                                      float ambient, float visibility) {
+PENUMBRA_HD PENUMBRA_FORCEINLINE float compositePlane(RayAccumulator& acc, const Table& table,
+                                                      int count, float tableX, float ambient,
+                                                      float visibility) {
     Float4 s = classify(table, count, tableX);
     s.w = 1.0f;
     composite(acc, s, ambient, visibility, 0);
+    acc.terminated = true;
+    return 0.0f;
+}
+
+// The surface a ray stops at, composited as one fully opaque sample of its (shaded) colour.
+// Returns the factor (0) it applies to the ray's transmittance.
+PENUMBRA_HD PENUMBRA_FORCEINLINE float compositeSurface(RayAccumulator& acc, Float3 colour,
+                                                        float ambient, float visibility) {
+    composite(acc, {colour.x, colour.y, colour.z, 1.0f}, ambient, visibility, 0);
     acc.terminated = true;
     return 0.0f;
 }
@@ -150,7 +321,8 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 positionAtStep(const RaySetup& r, float 
 
 // Bilinear lookup in a W×H float buffer at continuous pixel coordinates (pixel centres at
 // integers), clamped to the edge.
-PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const float* buffer, int w, int h, float x, float y) {
+PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const float* buffer, int w, int h, float x,
+                                                    float y) {
     x = clampf(x, 0.0f, static_cast<float>(w - 1));
     y = clampf(y, 0.0f, static_cast<float>(h - 1));
     const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
@@ -163,7 +335,8 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const float* buffer, int w, 
 
 // Perspective correction c = (x_d / w_d, y_d / w_d), (x_d, y_d, z_d, w_d) = P · (1, 1, z, 1),
 // then the tap positions p_d = xy_d + c ⊗ p in pixels around pixel (px, py).
-PENUMBRA_HD PENUMBRA_FORCEINLINE void tapScale(const FrameConstants& f, float zEye, float& sx, float& sy) {
+PENUMBRA_HD PENUMBRA_FORCEINLINE void tapScale(const FrameConstants& f, float zEye, float& sx,
+                                               float& sy) {
     const float xd = f.projRow0[0] + f.projRow0[1] + f.projRow0[2] * zEye + f.projRow0[3];
     const float yd = f.projRow1[0] + f.projRow1[1] + f.projRow1[2] * zEye + f.projRow1[3];
     const float wd = f.projRow3[0] + f.projRow3[1] + f.projRow3[2] * zEye + f.projRow3[3];
@@ -173,8 +346,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void tapScale(const FrameConstants& f, float zE
 
 // The new occlusion value of pixel (px, py): the mean of the 8 taps of the current buffer around
 // it, times the transmittance of the pixel's own samples over the interval.
-PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f, const float* current, int px,
-                                                       int py, float zEye, float transmittance) {
+PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
+                                                       const float* current, int px, int py,
+                                                       float zEye, float transmittance) {
     float sx, sy;
     tapScale(f, zEye, sx, sy);
     const float x = static_cast<float>(px), y = static_cast<float>(py);

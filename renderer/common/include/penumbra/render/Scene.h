@@ -78,9 +78,23 @@ struct SlicePlane {
     float position = 0.0f;
 };
 
+// An opaque interpreted surface (a horizon) as a height field over the volume's storage axes 1
+// and 2: cell (u, v) = (axis-1 index, axis-2 index) at heights[v · dims.y + u] holds the surface's
+// voxel coordinate along axis 0 (NaN: no surface there), and colours[3 · (v · dims.y + u)] its RGB.
+// Between cell centres the height is bilinear; cells with an undefined corner are holes. Rays stop
+// at the first surface they meet, like at a slice plane: it is composited with V like any sample
+// (so the volume in front shades it) and occludes what lies behind it. Not owned.
+struct HeightFieldSurface {
+    const float* heights = nullptr;
+    const uint8_t* colours = nullptr;
+    float minHeight = 0.0f, maxHeight = 0.0f;  // range of the defined heights
+    uint64_t revision = 0;  // bump when the data behind the pointers changes (device copies)
+};
+
 struct Scene {
     VolumeView volume;
     std::vector<SlicePlane> planes;  // at most 3
+    std::vector<HeightFieldSurface> surfaces;  // at most 4
     TransferTable transfer;
     Camera camera;
     RenderParams params;
