@@ -14,6 +14,10 @@ add_library(penumbra_ui STATIC
   src/Docks.h
   src/Docks.cpp
   src/ImageFiles.cpp
+  src/HorizonsDock.h
+  src/HorizonsDock.cpp
+  src/ProjectBridge.h
+  src/ProjectBridge.cpp
   src/ImportWizard.h
   src/ImportWizard.cpp
   src/MainWindow.cpp
@@ -35,7 +39,7 @@ target_include_directories(penumbra_ui
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(penumbra_ui
-  PUBLIC Penumbra::seismic Penumbra::tf Penumbra::renderer Qt6::Widgets Qt6::OpenGLWidgets
+  PUBLIC Penumbra::seismic Penumbra::tf Penumbra::horizons Penumbra::project Penumbra::renderer Qt6::Widgets Qt6::OpenGLWidgets
   PRIVATE Penumbra::synthetic Penumbra::survey Penumbra::OpenImageIO Penumbra::GeographicLib PROJ::proj
           Qt6::OpenGL VTK::CommonCore)
 if(TARGET Penumbra::renderer_interop)

@@ -71,6 +71,8 @@ private slots:
 
     void init() {
         window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        // Closing with changes would ask: these tests discard them.
+        window_->setPromptHandler([](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
         window_->resize(1100, 760);
         QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
         window_->show();
@@ -87,7 +89,7 @@ private slots:
     void actionsAreSharedByMenuAndToolbar() {
         auto* toolbar = window_->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
         QVERIFY(toolbar);
-        for (const char* name : {"open", "import", "undo", "redo", "directional-occlusion"}) {
+        for (const char* name : {"open-project", "save", "undo", "redo", "directional-occlusion", "pick-mode", "track"}) {
             QAction* action = window_->action(QString::fromLatin1(name));
             QVERIFY2(action, name);
             QVERIFY2(toolbar->actions().contains(action), name);  // the same object, not a copy

@@ -65,12 +65,16 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
     }
     MainWindow window(backend);
     try {
-        std::filesystem::path path;
-        if (!parser.positionalArguments().isEmpty())
-            path = parser.positionalArguments().first().toStdString();
-        else
-            path = ensureDemoSurveyWithDialog(&window, parser.value(QStringLiteral("demo-size")).toInt());
-        window.openSession(std::make_unique<SurveySession>(openDataset(path)));
+        const QString given = parser.positionalArguments().isEmpty() ? QString() : parser.positionalArguments().first();
+        if (given.endsWith(QLatin1String(".penumbra"))) {
+            // A project (from the command line or a double-click in the file manager).
+            if (!window.openProject(given)) return 1;
+        } else if (!given.isEmpty()) {
+            if (!window.openPath(given)) return 1;
+        } else if (!window.offerUntitledRecovery()) {
+            const std::filesystem::path demo = ensureDemoSurveyWithDialog(&window, parser.value(QStringLiteral("demo-size")).toInt());
+            if (!window.openPath(QString::fromStdString(demo.string()))) return 1;
+        }
     } catch (const Error& e) {
         QMessageBox::critical(nullptr, QObject::tr("Penumbra"), QString::fromStdString(e.what()));
         return 1;

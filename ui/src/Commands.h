@@ -12,6 +12,42 @@ namespace penumbra::ui {
 
 enum CommandId { kSliceMove = 1, kTransferFunctionEdit = 2, kRenderParamsEdit = 3 };
 
+// A change of one horizon (picks, a track, hole filling, clearing, renaming): the whole horizon
+// before and after, so that undo restores it exactly.
+class EditHorizonCommand : public QUndoCommand {
+public:
+    EditHorizonCommand(SurveySession* session, int index, Horizon before, Horizon after, QString text)
+        : session_(session), index_(index), before_(std::move(before)), after_(std::move(after)) {
+        setText(text);
+    }
+    void undo() override { session_->setHorizon(index_, before_); }
+    void redo() override { session_->setHorizon(index_, after_); }
+
+private:
+    SurveySession* session_;
+    int index_;
+    Horizon before_, after_;
+};
+
+// A horizon added to or removed from the survey's list.
+class AddHorizonCommand : public QUndoCommand {
+public:
+    AddHorizonCommand(SurveySession* session, SurveySession::HorizonEntry entry, int index, QString text, bool remove = false)
+        : session_(session), entry_(std::move(entry)), index_(index), remove_(remove) {
+        setText(text);
+    }
+    void undo() override { remove_ ? restore() : take(); }
+    void redo() override { remove_ ? take() : restore(); }
+
+private:
+    void restore() { index_ = session_->insertHorizon(entry_, index_); }
+    void take() { entry_ = session_->takeHorizon(index_); }
+    SurveySession* session_;
+    SurveySession::HorizonEntry entry_;
+    int index_;
+    bool remove_;
+};
+
 class MoveSliceCommand : public QUndoCommand {
 public:
     MoveSliceCommand(SurveySession* session, SliceAxis axis, int from, int to, bool merge);

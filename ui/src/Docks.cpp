@@ -1,5 +1,7 @@
 #include "Docks.h"
 
+#include "penumbra/ui/RenderScene.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -12,6 +14,7 @@
 #include <QVBoxLayout>
 
 #include <cmath>
+#include <limits>
 
 #include "Commands.h"
 
@@ -136,6 +139,35 @@ BaseMapView::BaseMapView(SurveySession* session, QWidget* parent) : QWidget(pare
     connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
         if (source != this) update();
     });
+    connect(session_, &SurveySession::horizonsChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::horizonChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::activeHorizonChanged, this, qOverload<>(&QWidget::update));
+}
+
+const QImage& BaseMapView::horizonImage() const {
+    const int index = session_->activeHorizon();
+    const uint64_t key = index < 0 ? 0 : session_->horizonEntry(index).revision * 2 + 1;
+    if (key == horizonImageKey_) return horizonImage_;
+    horizonImageKey_ = key;
+    horizonImage_ = QImage();
+    if (index < 0) return horizonImage_;
+    const HorizonGrid& g = session_->horizon(index).grid;
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (std::size_t t = 0; t < g.z.size(); ++t)
+        if (g.cells[t] != HorizonCell::Undefined) lo = std::min(lo, g.z[t]), hi = std::max(hi, g.z[t]);
+    if (!(lo <= hi)) return horizonImage_;
+    horizonImage_ = QImage(static_cast<int>(g.crosslines), static_cast<int>(g.inlines), QImage::Format_ARGB32);
+    horizonImage_.fill(Qt::transparent);
+    for (int64_t il = 0; il < g.inlines; ++il) {
+        auto* line = reinterpret_cast<QRgb*>(horizonImage_.scanLine(static_cast<int>(il)));
+        for (int64_t xl = 0; xl < g.crosslines; ++xl) {
+            if (!g.defined(il, xl)) continue;
+            const auto c = depthColour(hi > lo ? (g.at(il, xl) - lo) / (hi - lo) : 0.5);
+            line[xl] = qRgba(c[0], c[1], c[2], g.cells[g.index(il, xl)] == HorizonCell::Interpolated ? 150 : 230);
+        }
+    }
+    horizonImage_.setText(QStringLiteral("range"), QStringLiteral("%1 %2").arg(lo).arg(hi));
+    return horizonImage_;
 }
 
 BaseMapView::Frame BaseMapView::frame() const {
@@ -196,6 +228,26 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     painter.setPen(QPen(QColor(40, 60, 110), 2.0));
     painter.setBrush(QColor(200, 210, 235, 120));
     painter.drawPolygon(outline);
+    // The active horizon's depth map: image pixel (xl, il) onto its bin, through the survey's
+    // affine transform.
+    if (const QImage& map = horizonImage(); !map.isNull()) {
+        auto at = [&](double il, double xl) { return toWidget(s.transform.toXY(s.inlines.lineAt(il), s.crosslines.lineAt(xl))); };
+        const QPointF a = at(-0.5, -0.5), u = at(-0.5, 0.5) - a, v = at(0.5, -0.5) - a;
+        painter.save();
+        painter.setTransform(QTransform(u.x(), u.y(), v.x(), v.y(), a.x(), a.y()), true);
+        painter.drawImage(QPointF(0, 0), map);
+        painter.restore();
+        const QStringList range = map.text(QStringLiteral("range")).split(QLatin1Char(' '));
+        const Horizon& h = session_->horizon(session_->activeHorizon());
+        const double coverage = 100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
+        painter.setPen(QColor(30, 30, 40));
+        painter.drawText(QPointF(12, 16), tr("%1: %2–%3 %4, %5 % covered")
+                                              .arg(QString::fromStdString(h.name))
+                                              .arg(range.value(0).toDouble(), 0, 'f', 0)
+                                              .arg(range.value(1).toDouble(), 0, 'f', 0)
+                                              .arg(QString::fromLatin1(toString(s.z.unit)))
+                                              .arg(coverage, 0, 'f', 1));
+    }
     painter.setPen(QColor(30, 30, 40));
     for (const auto& c : corners)
         painter.drawText(toWidget(c.xy) + QPointF(4, -4), QStringLiteral("%1/%2").arg(c.il).arg(c.xl));

@@ -2,6 +2,7 @@
 
 // The smaller docks: render parameters, base map and survey information.
 #include <QDockWidget>
+#include <QImage>
 #include <QWidget>
 
 #include <functional>
@@ -57,7 +58,8 @@ private:
 };
 
 // Map view of the survey in X/Y: the outline with inline and crossline numbers at the corners,
-// the current inline and crossline, a coordinate grid, a north arrow, a scale bar and the cursor.
+// the current inline and crossline, a coordinate grid, a north arrow, a scale bar and the cursor;
+// the active horizon as a depth map (its coverage: uncoloured where undefined) with its range.
 class BaseMapView : public QWidget {
     Q_OBJECT
 public:
@@ -76,7 +78,10 @@ private:
         double scale, offsetX, offsetY;
     };
     Frame frame() const;
+    const QImage& horizonImage() const;
     SurveySession* session_;
+    mutable QImage horizonImage_;
+    mutable uint64_t horizonImageKey_ = 0;
 };
 
 class BaseMapDock : public QDockWidget {

@@ -63,6 +63,9 @@ SliceDock::SliceDock(SurveySession* session, SliceAxis axis, QUndoStack* undo, Q
         if (value != session_->index(axis_)) moveTo(value, slider_->isSliderDown());
     });
     connect(view_, &SliceView::stepRequested, this, [this](int delta) { moveTo(session_->index(axis_) + delta, false); });
+    connect(view_, &SliceView::horizonEdited, this, [this](int index, const Horizon& before, const QString& text) {
+        undo_->push(new EditHorizonCommand(session_, index, before, session_->horizon(index), text));
+    });
     connect(colormap_, &QComboBox::currentIndexChanged, this, [this](int index) {
         view_->setColormap(index == 0 ? SliceView::Colormap::Seismic : SliceView::Colormap::Gray);
     });

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "penumbra/horizons/Tracker.h"
 #include "penumbra/tf/TransferFunction.h"
 
 namespace penumbra::ui {
@@ -24,6 +25,13 @@ SliceView::SliceView(SurveySession* session, SliceAxis axis, QWidget* parent)
     connect(session_, &SurveySession::positionChanged, this, &SliceView::onPositionChanged);
     connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
         if (source != this) update();
+    });
+    for (auto signal : {&SurveySession::horizonsChanged, &SurveySession::horizonDisplayChanged})
+        connect(session_, signal, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::horizonChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::activeHorizonChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::pickingEnabledChanged, this, [this](bool on) {
+        setCursor(on && axis_ != SliceAxis::Time ? Qt::CrossCursor : Qt::ArrowCursor);
     });
     rebuildImage();
 }
@@ -140,6 +148,118 @@ void SliceView::paintEvent(QPaintEvent*) {
         painter.setPen(QPen(QColor(255, 200, 0), 1.5));
         painter.drawEllipse(q, 4.0, 4.0);
     }
+    paintHorizons(painter);
+}
+
+void SliceView::paintHorizons(QPainter& painter) const {
+    painter.setRenderHint(QPainter::Antialiasing);
+    const int here = session_->index(axis_);
+    for (int h = 0; h < session_->horizonCount(); ++h) {
+        const auto& entry = session_->horizonEntry(h);
+        if (!entry.visible) continue;
+        const Horizon& horizon = entry.horizon;
+        const bool active = h == session_->activeHorizon();
+        const QColor colour(horizon.colour.r, horizon.colour.g, horizon.colour.b);
+        if (axis_ == SliceAxis::Time) {
+            // Where the horizon crosses this time slice: the cells within half a sample of it.
+            painter.setPen(Qt::NoPen);
+            painter.setBrush(colour);
+            const QRectF r = imageRect();
+            const double cw = r.width() / std::max(1, image_.width()), ch = r.height() / std::max(1, image_.height());
+            for (int64_t il = 0; il < horizon.grid.inlines; ++il)
+                for (int64_t xl = 0; xl < horizon.grid.crosslines; ++xl) {
+                    const double z = session_->horizonSample(h, il, xl);
+                    if (std::isfinite(z) && std::abs(z - here) <= 0.5)
+                        painter.drawRect(QRectF(positionOf(double(xl), double(il)) - QPointF(cw / 2, ch / 2), QSizeF(cw, ch)));
+                }
+            continue;
+        }
+        // A polyline along the slice, broken where the horizon is undefined; interpolated cells
+        // dashed.
+        const int64_t columns = axis_ == SliceAxis::Inline ? horizon.grid.crosslines : horizon.grid.inlines;
+        auto sampleAt = [&](int64_t c) {
+            return axis_ == SliceAxis::Inline ? session_->horizonSample(h, here, c) : session_->horizonSample(h, c, here);
+        };
+        auto cellAt = [&](int64_t c) {
+            return axis_ == SliceAxis::Inline ? horizon.grid.cells[horizon.grid.index(here, c)]
+                                              : horizon.grid.cells[horizon.grid.index(c, here)];
+        };
+        const double width = active ? 2.5 : 1.5;
+        for (int64_t c = 0; c + 1 < columns; ++c) {
+            const double a = sampleAt(c), b = sampleAt(c + 1);
+            if (!std::isfinite(a) || !std::isfinite(b)) continue;
+            const bool interpolated = cellAt(c) == HorizonCell::Interpolated || cellAt(c + 1) == HorizonCell::Interpolated;
+            painter.setPen(QPen(colour, width, interpolated ? Qt::DashLine : Qt::SolidLine, Qt::RoundCap));
+            painter.drawLine(positionOf(double(c), a), positionOf(double(c + 1), b));
+        }
+        if (columns == 1 && std::isfinite(sampleAt(0))) {
+            painter.setPen(QPen(colour, width));
+            painter.drawPoint(positionOf(0, sampleAt(0)));
+        }
+        if (!active) continue;
+        // The active horizon's seeds on this slice.
+        painter.setPen(QPen(Qt::black, 1.0));
+        painter.setBrush(colour);
+        const Survey& s = session_->survey();
+        for (const HorizonPick& p : horizon.seeds) {
+            const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl), z = s.z.indexOf(p.z);
+            const double slicePosition = axis_ == SliceAxis::Inline ? il : xl;
+            if (std::abs(slicePosition - here) > 0.5) continue;
+            painter.drawEllipse(positionOf(axis_ == SliceAxis::Inline ? xl : il, z), 3.5, 3.5);
+        }
+    }
+    painter.setBrush(Qt::NoBrush);
+}
+
+bool SliceView::canPick() const {
+    return session_->pickingEnabled() && axis_ != SliceAxis::Time && session_->activeHorizon() >= 0;
+}
+
+bool SliceView::pickAt(QPointF position, Horizon& horizon, bool quiet) {
+    const SurveyPoint p = pointAt(position);
+    const auto il = static_cast<int64_t>(std::lround(p.il)), xl = static_cast<int64_t>(std::lround(p.xl));
+    if (!horizon.grid.contains(il, xl) || p.z < 0 || p.z > session_->count(SliceAxis::Time) - 1) return false;
+    const int window = session_->horizonEntry(session_->activeHorizon()).tracker.searchWindow;
+    const auto event = snapToEvent(session_->volume(), il, xl, p.z, horizon.event, window);
+    if (!event) {
+        if (!quiet) emit message(tr("No %1 within ±%2 samples here: no pick").arg(QString::fromLatin1(toString(horizon.event))).arg(window));
+        return false;
+    }
+    const Survey& s = session_->survey();
+    const double z = s.z.valueAt(event->z);
+    const InlineCrossline lines = s.linesAt(double(il), double(xl));
+    // One seed per trace: a new pick on a trace replaces the old one.
+    std::erase_if(horizon.seeds, [&](const HorizonPick& q) {
+        return std::lround(s.inlines.indexOf(q.il)) == il && std::lround(s.crosslines.indexOf(q.xl)) == xl;
+    });
+    horizon.seeds.push_back({lines.il, lines.xl, z});
+    horizon.grid.set(il, xl, static_cast<float>(z), HorizonCell::Seed);
+    return true;
+}
+
+bool SliceView::removePickNear(QPointF position, Horizon& horizon) const {
+    const Survey& s = session_->survey();
+    const int here = session_->index(axis_);
+    int best = -1;
+    double bestDistance = 8.0;  // pixels
+    for (std::size_t i = 0; i < horizon.seeds.size(); ++i) {
+        const HorizonPick& p = horizon.seeds[i];
+        const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl), z = s.z.indexOf(p.z);
+        if (std::abs((axis_ == SliceAxis::Inline ? il : xl) - here) > 0.5) continue;
+        const QPointF q = positionOf(axis_ == SliceAxis::Inline ? xl : il, z);
+        const double d = std::hypot(q.x() - position.x(), q.y() - position.y());
+        if (d < bestDistance) {
+            bestDistance = d;
+            best = static_cast<int>(i);
+        }
+    }
+    if (best < 0) return false;
+    const HorizonPick p = horizon.seeds[static_cast<std::size_t>(best)];
+    horizon.seeds.erase(horizon.seeds.begin() + best);
+    const auto il = std::lround(s.inlines.indexOf(p.il)), xl = std::lround(s.crosslines.indexOf(p.xl));
+    if (horizon.grid.contains(il, xl) && horizon.grid.cells[horizon.grid.index(il, xl)] == HorizonCell::Seed)
+        horizon.grid.clear(il, xl);
+    return true;
 }
 
 void SliceView::wheelEvent(QWheelEvent* event) {
@@ -156,6 +276,26 @@ void SliceView::wheelEvent(QWheelEvent* event) {
 
 void SliceView::mousePressEvent(QMouseEvent* event) {
     setFocus();
+    if (event->button() == Qt::LeftButton && canPick()) {
+        const int index = session_->activeHorizon();
+        Horizon horizon = session_->horizon(index);
+        const Horizon before = horizon;
+        if (event->modifiers() & Qt::ControlModifier) {
+            if (removePickNear(event->position(), horizon)) {
+                session_->setHorizon(index, horizon);
+                emit horizonEdited(index, before, tr("Remove pick"));
+            } else {
+                emit message(tr("No pick of this horizon near the mouse"));
+            }
+            return;
+        }
+        paintBefore_ = before;
+        painting_ = true;
+        lastPaint_ = event->position();
+        paintPicks_ = pickAt(event->position(), horizon, false) ? 1 : 0;
+        if (paintPicks_) session_->setHorizon(index, horizon);
+        return;
+    }
     if (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton) {
         panning_ = true;
         lastMouse_ = event->pos();
@@ -163,6 +303,26 @@ void SliceView::mousePressEvent(QMouseEvent* event) {
 }
 
 void SliceView::mouseMoveEvent(QMouseEvent* event) {
+    if (painting_ && canPick()) {
+        // One pick per trace crossed since the last position, along the drawn line.
+        const QPointF from = lastPaint_, to = event->position();
+        const double c0 = axis_ == SliceAxis::Inline ? pointAt(from).xl : pointAt(from).il;
+        const double c1 = axis_ == SliceAxis::Inline ? pointAt(to).xl : pointAt(to).il;
+        const auto first = std::lround(c0), last = std::lround(c1);
+        const int index = session_->activeHorizon();
+        Horizon horizon = session_->horizon(index);
+        int added = 0;
+        const long step = last >= first ? 1 : -1;
+        for (long c = first + step; step > 0 ? c <= last : c >= last; c += step) {
+            const double f = c1 == c0 ? 1.0 : (static_cast<double>(c) - c0) / (c1 - c0);
+            added += pickAt(from + (to - from) * std::clamp(f, 0.0, 1.0), horizon, true) ? 1 : 0;
+        }
+        if (added) {
+            paintPicks_ += added;
+            session_->setHorizon(index, horizon);
+        }
+        lastPaint_ = to;
+    }
     if (panning_ && zoom_ > 1.0) {
         pan_ += event->pos() - lastMouse_;
         lastMouse_ = event->pos();
@@ -174,7 +334,15 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
     session_->setCursor(inside ? std::optional<SurveyPoint>(p) : std::nullopt, this);
 }
 
-void SliceView::mouseReleaseEvent(QMouseEvent*) { panning_ = false; }
+void SliceView::mouseReleaseEvent(QMouseEvent*) {
+    panning_ = false;
+    if (!painting_) return;
+    painting_ = false;
+    const int index = session_->activeHorizon();
+    if (paintPicks_ > 0 && index >= 0)
+        emit horizonEdited(index, paintBefore_, paintPicks_ == 1 ? tr("Pick") : tr("Paint %1 picks").arg(paintPicks_));
+    paintPicks_ = 0;
+}
 
 void SliceView::mouseDoubleClickEvent(QMouseEvent*) {
     zoom_ = 1.0;

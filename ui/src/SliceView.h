@@ -15,6 +15,12 @@ namespace penumbra::ui {
 //
 // Mouse: the wheel zooms about the cursor, a left or middle drag pans, a double-click resets the
 // view. Keys: arrows or +/− step the slice by 1, PageUp/PageDown by 10, Home/End to the ends.
+//
+// Horizons are drawn over the slice (lines on inlines and crosslines, their intersection on time
+// slices; the active one thicker, its seeds as circles). With picking on (inline and crossline
+// views), a click adds a seed to the active horizon, snapped to its event within the tracker's
+// search window; Ctrl+click removes the nearest seed; a drag paints a line of picks, one per
+// trace; the middle button still pans. Each click or drag is one undoable edit.
 class SliceView : public QWidget {
     Q_OBJECT
 public:
@@ -43,6 +49,9 @@ public:
 
 signals:
     void stepRequested(int delta);  // keys: the dock turns it into an undoable slice move
+    // A pick edit of horizon `index` is complete (already applied): the dock makes it undoable.
+    void horizonEdited(int index, const penumbra::Horizon& before, const QString& text);
+    void message(const QString& text);  // e.g. "no peak within ±3 samples" for the status bar
 
 protected:
     void paintEvent(QPaintEvent* event) override;
@@ -62,6 +71,11 @@ private:
     SliceAxis horizontalAxis() const;
     SliceAxis verticalAxis() const;
     QRectF imageRect() const;
+    void paintHorizons(QPainter& painter) const;
+    bool canPick() const;
+    // Adds a pick at a widget position (snapped); returns false when no event is near.
+    bool pickAt(QPointF position, Horizon& horizon, bool quiet);
+    bool removePickNear(QPointF position, Horizon& horizon) const;
 
     SurveySession* session_;
     SliceAxis axis_;
@@ -75,6 +89,10 @@ private:
     QPoint lastMouse_;
     bool panning_ = false;
     double lastUpdateMs_ = 0.0;
+    bool painting_ = false;
+    int paintPicks_ = 0;
+    QPointF lastPaint_;
+    Horizon paintBefore_;
 };
 
 }  // namespace penumbra::ui

@@ -121,6 +121,10 @@ View3D::View3D(SurveySession* session, RenderService* service, QWidget* parent)
     connect(session_, &SurveySession::cameraChanged, this, changed);
     connect(session_, &SurveySession::positionChanged, this, changed);
     connect(session_, &SurveySession::slicePlanesShownChanged, this, changed);
+    connect(session_, &SurveySession::horizonsChanged, this, changed);
+    connect(session_, &SurveySession::horizonChanged, this, changed);
+    connect(session_, &SurveySession::activeHorizonChanged, this, changed);
+    connect(session_, &SurveySession::horizonDisplayChanged, this, changed);
     connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
         if (source != this) refresh();  // the cursor marker moved
     });

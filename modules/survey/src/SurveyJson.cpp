@@ -1,5 +1,10 @@
 #include "penumbra/survey/SurveyJson.h"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
 
@@ -18,13 +23,22 @@ template <typename T>
 T number(const json& object, const char* key, const std::string& source) {
     const json& value = field(object, key, source);
     if (!value.is_number()) throw Error(source, std::string("field '") + key + "' must be a number");
-    return value.get<T>();
+    if constexpr (std::is_integral_v<T>) {
+        // Checked before converting: a float out of T's range converts with undefined behaviour.
+        const double d = value.get<double>();
+        if (!(d == std::floor(d) && d >= static_cast<double>(std::numeric_limits<T>::min()) &&
+              d <= static_cast<double>(std::numeric_limits<T>::max())))
+            throw Error(source, std::string("field '") + key + "' must be an integer in range");
+        return static_cast<T>(d);
+    } else {
+        return value.get<T>();
+    }
 }
 
 LineRange lineRange(const json& j, const char* key, const std::string& source) {
     const json& r = field(j, key, source);
     LineRange range{number<int>(r, "first", source), number<int>(r, "last", source), number<int>(r, "step", source)};
-    if (range.step <= 0 || range.last < range.first || (range.last - range.first) % range.step != 0)
+    if (range.step <= 0 || range.last < range.first || (int64_t(range.last) - range.first) % range.step != 0)
         throw Error(source, std::string("invalid line range '") + key + "'");
     return range;
 }

@@ -1,11 +1,17 @@
 #pragma once
 
 #include <QMainWindow>
+#include <QMessageBox>
 #include <QStringList>
+#include <QTimer>
 
+#include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 
+#include "penumbra/project/Project.h"
+#include "penumbra/project/ProjectLock.h"
 #include "penumbra/render/Backends.h"
 #include "penumbra/ui/SurveySession.h"
 
@@ -17,6 +23,7 @@ class QUndoStack;
 namespace penumbra::ui {
 
 class BaseMapDock;
+class HorizonsDock;
 class RenderParamsDock;
 class RenderService;
 class SliceDock;
@@ -25,10 +32,15 @@ class TransferFunctionDock;
 class View3D;
 
 // The interpretation workspace: the 3D view in the centre, the inline, crossline and time-slice
-// docks, the transfer-function editor, render parameters, base map and survey readout around it.
-// Actions are created once and shared by menus and the toolbar; the View menu toggles every
-// dock; an undo stack covers slice moves, transfer-function edits and parameter changes; the
-// window geometry, dock layout and recent files persist in QSettings.
+// docks, the transfer-function editor, render parameters, horizons, base map and survey readout
+// around it. Actions are created once and shared by menus and the toolbar; the View menu toggles
+// every dock; an undo stack covers slice moves, transfer-function and parameter edits and every
+// horizon edit; recent files persist in QSettings.
+//
+// Projects (docs/projects.md): one per survey, opened, saved (atomically) and saved as; the
+// project holds the horizons, TF, render parameters, camera, slice positions and dock layout.
+// Unsaved work is autosaved to a recovery file every few minutes and offered back after a crash;
+// a project open elsewhere is offered read-only; closing with unsaved changes asks first.
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
@@ -55,6 +67,33 @@ public:
     QLabel* cursorReadout() const { return cursorLabel_; }
     QStringList recentFiles() const;
 
+    // --- Projects ----------------------------------------------------------------------------
+    enum class Prompt { Recover, LockedElsewhere, UnsavedChanges, MissingVolume, Warnings };
+    // Answers questions the window would ask with a message box (tests install their own).
+    using PromptHandler = std::function<QMessageBox::StandardButton(Prompt prompt, const QString& text)>;
+    void setPromptHandler(PromptHandler handler) { prompt_ = std::move(handler); }
+    // Picks the volume file to use when a project's is missing (tests install their own).
+    void setLocateVolumeHandler(std::function<QString(const QString& missing)> handler) { locate_ = std::move(handler); }
+
+    bool openProject(const QString& manifest);
+    // New project at `manifest` from a SEG-Y file: imported into <folder>/volumes/<name>, then
+    // saved. With `interactive`, the import wizard is shown; otherwise it runs with its defaults.
+    bool newProjectFromSegy(const QString& segy, const QString& manifest, bool interactive = true);
+    // Saves the current workspace as a project at `manifest` (also for a dataset or the demo).
+    bool saveProjectAs(const QString& manifest);
+    bool saveProject();  // Save As when there is no project yet (or it is read-only)
+    // Asks about unsaved changes; false when the user cancels.
+    bool maybeSave();
+    // Writes the recovery file now if anything changed since the last save (the timer calls it).
+    void autosaveNow();
+    // Offers the autosaved work of an untitled session that did not end cleanly.
+    bool offerUntitledRecovery();
+    bool isProjectModified() const;
+    QString projectPath() const { return QString::fromStdString(projectPath_.string()); }
+    bool isReadOnly() const { return readOnly_; }
+    HorizonsDock* horizonsDock() const { return horizonsDock_; }
+    static std::filesystem::path untitledRecoveryManifest();
+
     // Writes a view as an image through OpenImageIO (.png, .tif, .exr): `view` is one of
     // "3d", "inline", "crossline", "time", "basemap". The 3D view may be rendered at any size
     // (final quality); 0 keeps its on-screen size.
@@ -67,6 +106,14 @@ protected:
 
 private:
     void createActions();
+    QMessageBox::StandardButton ask(Prompt prompt, const QString& text, QMessageBox::StandardButtons buttons,
+                                    QMessageBox::StandardButton fallback);
+    ProjectState captureState() const;
+    // Opens the workspace on a loaded state whose paths resolve against `pathsFrom`.
+    bool openLoadedState(const LoadedProject& loaded, const std::filesystem::path& pathsFrom);
+    void updateTitle();
+    void releaseProject();
+    std::filesystem::path recoveryManifest() const;
     void updateRecentMenu();
     void rememberRecent(const QString& path);
     void showAbout();
@@ -88,6 +135,15 @@ private:
     QToolBar* toolBar_ = nullptr;
     QLabel* cursorLabel_ = nullptr;
     QLabel* frameLabel_ = nullptr;
+    HorizonsDock* horizonsDock_ = nullptr;
+
+    std::filesystem::path projectPath_;  // empty: an untitled workspace (a dataset or the demo)
+    ProjectLock lock_;
+    bool readOnly_ = false;
+    ProjectState project_;  // as last loaded or saved: the baseline for "modified"
+    QTimer autosave_;
+    PromptHandler prompt_;
+    std::function<QString(const QString&)> locate_;
 };
 
 }  // namespace penumbra::ui

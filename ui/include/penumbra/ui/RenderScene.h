@@ -2,6 +2,9 @@
 
 // The bridge from the interpretation model (modules) to the renderer (renderer/): a volume view
 // placed in the 3D view's world, and the transfer table for a volume's voxel type.
+#include <array>
+#include <cstdint>
+
 #include "penumbra/render/Scene.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/tf/TransferFunction.h"
@@ -27,6 +30,10 @@ double symmetricClip(const VolumeStatistics& stats, double percentile = 0.5);
 
 // A camera that frames the whole volume from (azimuth, elevation), `distanceFactor` times the
 // framing distance.
+// The colour of a relative depth t ∈ [0, 1] on horizon maps and surfaces (Turbo, shallow red,
+// deep blue).
+std::array<uint8_t, 3> depthColour(double t);
+
 render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation, float distanceFactor = 1.0f);
 
 }  // namespace penumbra::ui

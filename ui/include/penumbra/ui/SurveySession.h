@@ -2,9 +2,12 @@
 
 #include <QObject>
 
+#include <map>
 #include <memory>
 #include <optional>
 
+#include "penumbra/horizons/Horizon.h"
+#include "penumbra/horizons/Tracker.h"
 #include "penumbra/render/Camera.h"
 #include "penumbra/render/Scene.h"
 #include "penumbra/seismic/Dataset.h"
@@ -77,7 +80,45 @@ public:
     void setSlicePlanesShown(bool shown);
     const render::VolumeView& volumeView() const { return view_; }
 
+    // --- Horizons -----------------------------------------------------------------------------
+    // Every horizon of the survey with how it is shown and tracked. Index order is the list order
+    // of the horizons dock.
+    struct HorizonEntry {
+        Horizon horizon;
+        bool visible = true;
+        TrackerParams tracker;
+        uint64_t id = 0;        // stable identity across insertions and removals
+        uint64_t revision = 0;  // bumped on every change of the horizon's grid or colour
+    };
+    enum class HorizonColouring { Depth, Amplitude };
+
+    int horizonCount() const { return static_cast<int>(horizons_.size()); }
+    const HorizonEntry& horizonEntry(int index) const { return horizons_.at(static_cast<std::size_t>(index)); }
+    const Horizon& horizon(int index) const { return horizonEntry(index).horizon; }
+    // Inserts at `index` (−1: at the end) and returns where it went; it becomes the active one.
+    int insertHorizon(HorizonEntry entry, int index = -1);
+    HorizonEntry takeHorizon(int index);
+    void setHorizon(int index, Horizon horizon);  // grid, seeds, name, colour, event
+    void setHorizonVisible(int index, bool visible);
+    void setHorizonTracker(int index, const TrackerParams& params);
+    int activeHorizon() const { return activeHorizon_; }
+    void setActiveHorizon(int index);
+    // A new, empty horizon named and coloured as the next in the list.
+    HorizonEntry newHorizonEntry(const QString& name = {}) const;
+
+    bool pickingEnabled() const { return picking_; }
+    void setPickingEnabled(bool enabled);
+    HorizonColouring horizonColouring() const { return colouring_; }
+    void setHorizonColouring(HorizonColouring colouring);
+    // Z of a horizon cell in samples (NaN where undefined).
+    double horizonSample(int index, int64_t il, int64_t xl) const;
+
 signals:
+    void horizonsChanged();             // added, removed, renamed, recoloured or shown/hidden
+    void horizonChanged(int index);     // its grid or seeds changed
+    void activeHorizonChanged(int index);
+    void pickingEnabledChanged(bool enabled);
+    void horizonDisplayChanged();
     void positionChanged(penumbra::ui::SliceAxis axis, int index);
     void cursorChanged(QObject* source);
     void transferFunctionChanged();
@@ -97,6 +138,26 @@ private:
     render::Camera camera_;
     render::VolumeView view_;
     bool slicePlanesShown_ = true;
+
+    // What the renderer needs of one horizon: heights in samples and a colour per cell.
+    struct SurfaceData {
+        std::vector<float> heights;
+        std::vector<uint8_t> colours;
+        float minHeight = 0.0f, maxHeight = 0.0f;
+        bool empty = true;
+        uint64_t key = 0;
+    };
+    std::shared_ptr<const SurfaceData> surfaceData(const HorizonEntry& entry) const;
+    uint64_t nextRevision() { return ++revisionCounter_; }
+
+    std::vector<HorizonEntry> horizons_;
+    int activeHorizon_ = -1;
+    bool picking_ = false;
+    HorizonColouring colouring_ = HorizonColouring::Depth;
+    uint64_t revisionCounter_ = 0;
+    uint64_t nextId_ = 1;
+    uint64_t transferRevision_ = 1;
+    mutable std::map<uint64_t, std::shared_ptr<const SurfaceData>> surfaceCache_;
 };
 
 }  // namespace penumbra::ui

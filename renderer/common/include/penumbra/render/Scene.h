@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,9 @@ struct Scene {
     TransferTable transfer;
     Camera camera;
     RenderParams params;
+    // Owners of data the views above point to, so that a copy of the scene (a frame rendering in
+    // the background) keeps them alive while the caller moves on.
+    std::vector<std::shared_ptr<const void>> keepAlive;
 };
 
 }  // namespace penumbra::render
