@@ -9,3 +9,7 @@ target_include_directories(gui_workspace PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
 
 penumbra_add_qt_test(gui_view3d_gl test_view3d_gl.cpp GL LIBS Penumbra::ui Penumbra::synthetic)
 target_include_directories(gui_view3d_gl PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+
+penumbra_add_qt_test(gui_interpretation test_interpretation.cpp TIMEOUT 600
+  LIBS Penumbra::ui Penumbra::synthetic Penumbra::project nlohmann_json::nlohmann_json)
+target_include_directories(gui_interpretation PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)

@@ -68,28 +68,35 @@ RenderParamsDock::RenderParamsDock(SurveySession* session, QUndoStack* undo, QWi
     form->addRow(planes_);
     form->addRow(tr("Frame time"), timing_);
     setWidget(body);
-    for (QAbstractSpinBox* box : std::initializer_list<QAbstractSpinBox*>{step_, interval_, cone_, absorption_, ambient_})
+    for (QAbstractSpinBox* box :
+         std::initializer_list<QAbstractSpinBox*>{step_, interval_, cone_, absorption_, ambient_})
         box->setKeyboardTracking(false);
 
     connect(shading_, &QComboBox::currentIndexChanged, this, [this](int index) {
         change(tr("Change shading"), 1, [index](render::RenderParams& p) {
-            p.shading = index == 0 ? render::Shading::DirectionalOcclusion : render::Shading::EmissionAbsorption;
+            p.shading = index == 0 ? render::Shading::DirectionalOcclusion
+                                   : render::Shading::EmissionAbsorption;
         });
     });
     connect(step_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
-        change(tr("Change step Δt"), 2, [v](render::RenderParams& p) { p.step = static_cast<float>(v); });
+        change(tr("Change step Δt"), 2,
+               [v](render::RenderParams& p) { p.step = static_cast<float>(v); });
     });
     connect(interval_, &QSpinBox::valueChanged, this, [this](int v) {
-        change(tr("Change occlusion interval Δb"), 3, [v](render::RenderParams& p) { p.occlusionInterval = v; });
+        change(tr("Change occlusion interval Δb"), 3,
+               [v](render::RenderParams& p) { p.occlusionInterval = v; });
     });
     connect(cone_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
-        change(tr("Change cone angle θ"), 4, [v](render::RenderParams& p) { p.coneAngleDegrees = static_cast<float>(v); });
+        change(tr("Change cone angle θ"), 4,
+               [v](render::RenderParams& p) { p.coneAngleDegrees = static_cast<float>(v); });
     });
     connect(absorption_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
-        change(tr("Change absorption"), 5, [v](render::RenderParams& p) { p.absorption = static_cast<float>(v); });
+        change(tr("Change absorption"), 5,
+               [v](render::RenderParams& p) { p.absorption = static_cast<float>(v); });
     });
     connect(ambient_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
-        change(tr("Change ambient light"), 6, [v](render::RenderParams& p) { p.ambient = static_cast<float>(v); });
+        change(tr("Change ambient light"), 6,
+               [v](render::RenderParams& p) { p.ambient = static_cast<float>(v); });
     });
     connect(planes_, &QCheckBox::toggled, session_, &SurveySession::setSlicePlanesShown);
     connect(session_, &SurveySession::slicePlanesShownChanged, planes_, &QCheckBox::setChecked);
@@ -97,11 +104,13 @@ RenderParamsDock::RenderParamsDock(SurveySession* session, QUndoStack* undo, QWi
     sync();
 }
 
-void RenderParamsDock::change(const QString& text, int field, const std::function<void(render::RenderParams&)>& apply) {
+void RenderParamsDock::change(const QString& text, int field,
+                              const std::function<void(render::RenderParams&)>& apply) {
     if (syncing_) return;
     render::RenderParams after = session_->renderParams();
     apply(after);
-    undo_->push(new EditRenderParamsCommand(session_, session_->renderParams(), after, text, field));
+    undo_->push(
+        new EditRenderParamsCommand(session_, session_->renderParams(), after, text, field));
 }
 
 void RenderParamsDock::sync() {
@@ -121,7 +130,8 @@ void RenderParamsDock::sync() {
     syncing_ = false;
 }
 
-void RenderParamsDock::showFrameTime(render::Quality quality, double milliseconds, const QString& backend) {
+void RenderParamsDock::showFrameTime(render::Quality quality, double milliseconds,
+                                     const QString& backend) {
     (quality == render::Quality::Interactive ? interactiveMs_ : finalMs_) = milliseconds;
     timing_->setText(tr("%1 ms final, %2 ms interactive (%3)")
                          .arg(finalMs_, 0, 'f', 0)
@@ -131,7 +141,8 @@ void RenderParamsDock::showFrameTime(render::Quality quality, double millisecond
 
 // --- Base map ---------------------------------------------------------------------------------
 
-BaseMapView::BaseMapView(SurveySession* session, QWidget* parent) : QWidget(parent), session_(session) {
+BaseMapView::BaseMapView(SurveySession* session, QWidget* parent)
+    : QWidget(parent), session_(session) {
     setObjectName(QStringLiteral("baseMapView"));
     setMinimumSize(160, 140);
     setMouseTracking(true);
@@ -154,16 +165,19 @@ const QImage& BaseMapView::horizonImage() const {
     const HorizonGrid& g = session_->horizon(index).grid;
     float lo = std::numeric_limits<float>::infinity(), hi = -lo;
     for (std::size_t t = 0; t < g.z.size(); ++t)
-        if (g.cells[t] != HorizonCell::Undefined) lo = std::min(lo, g.z[t]), hi = std::max(hi, g.z[t]);
+        if (g.cells[t] != HorizonCell::Undefined)
+            lo = std::min(lo, g.z[t]), hi = std::max(hi, g.z[t]);
     if (!(lo <= hi)) return horizonImage_;
-    horizonImage_ = QImage(static_cast<int>(g.crosslines), static_cast<int>(g.inlines), QImage::Format_ARGB32);
+    horizonImage_ =
+        QImage(static_cast<int>(g.crosslines), static_cast<int>(g.inlines), QImage::Format_ARGB32);
     horizonImage_.fill(Qt::transparent);
     for (int64_t il = 0; il < g.inlines; ++il) {
         auto* line = reinterpret_cast<QRgb*>(horizonImage_.scanLine(static_cast<int>(il)));
         for (int64_t xl = 0; xl < g.crosslines; ++xl) {
             if (!g.defined(il, xl)) continue;
             const auto c = depthColour(hi > lo ? (g.at(il, xl) - lo) / (hi - lo) : 0.5);
-            line[xl] = qRgba(c[0], c[1], c[2], g.cells[g.index(il, xl)] == HorizonCell::Interpolated ? 150 : 230);
+            line[xl] = qRgba(c[0], c[1], c[2],
+                             g.cells[g.index(il, xl)] == HorizonCell::Interpolated ? 150 : 230);
         }
     }
     horizonImage_.setText(QStringLiteral("range"), QStringLiteral("%1 %2").arg(lo).arg(hi));
@@ -178,7 +192,8 @@ BaseMapView::Frame BaseMapView::frame() const {
         minY = std::min(minY, c.xy.y), maxY = std::max(maxY, c.xy.y);
     }
     const double margin = 36.0;
-    const double scale = std::min((width() - 2 * margin) / std::max(maxX - minX, 1e-9), (height() - 2 * margin) / std::max(maxY - minY, 1e-9));
+    const double scale = std::min((width() - 2 * margin) / std::max(maxX - minX, 1e-9),
+                                  (height() - 2 * margin) / std::max(maxY - minY, 1e-9));
     // Centre the outline; Y grows upwards on the map.
     const double offsetX = width() / 2.0 - scale * (minX + maxX) / 2.0;
     const double offsetY = height() / 2.0 + scale * (minY + maxY) / 2.0;
@@ -200,7 +215,9 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     const double spanMetres = (width() - 72.0) / f.scale;
     const double rawStep = spanMetres / 4.0;
     const double magnitude = std::pow(10.0, std::floor(std::log10(std::max(rawStep, 1e-9))));
-    const double gridStep = rawStep / magnitude >= 5 ? 5 * magnitude : rawStep / magnitude >= 2 ? 2 * magnitude : magnitude;
+    const double gridStep = rawStep / magnitude >= 5   ? 5 * magnitude
+                            : rawStep / magnitude >= 2 ? 2 * magnitude
+                                                       : magnitude;
     painter.setPen(QPen(QColor(220, 220, 215), 1.0));
     const double x0 = (0 - f.offsetX) / f.scale, x1 = (width() - f.offsetX) / f.scale;
     const double y0 = (f.offsetY - height()) / f.scale, y1 = f.offsetY / f.scale;
@@ -231,7 +248,9 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     // The active horizon's depth map: image pixel (xl, il) onto its bin, through the survey's
     // affine transform.
     if (const QImage& map = horizonImage(); !map.isNull()) {
-        auto at = [&](double il, double xl) { return toWidget(s.transform.toXY(s.inlines.lineAt(il), s.crosslines.lineAt(xl))); };
+        auto at = [&](double il, double xl) {
+            return toWidget(s.transform.toXY(s.inlines.lineAt(il), s.crosslines.lineAt(xl)));
+        };
         const QPointF a = at(-0.5, -0.5), u = at(-0.5, 0.5) - a, v = at(0.5, -0.5) - a;
         painter.save();
         painter.setTransform(QTransform(u.x(), u.y(), v.x(), v.y(), a.x(), a.y()), true);
@@ -239,7 +258,8 @@ void BaseMapView::paintEvent(QPaintEvent*) {
         painter.restore();
         const QStringList range = map.text(QStringLiteral("range")).split(QLatin1Char(' '));
         const Horizon& h = session_->horizon(session_->activeHorizon());
-        const double coverage = 100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
+        const double coverage =
+            100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
         painter.setPen(QColor(30, 30, 40));
         painter.drawText(QPointF(12, 16), tr("%1: %2–%3 %4, %5 % covered")
                                               .arg(QString::fromStdString(h.name))
@@ -250,17 +270,21 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     }
     painter.setPen(QColor(30, 30, 40));
     for (const auto& c : corners)
-        painter.drawText(toWidget(c.xy) + QPointF(4, -4), QStringLiteral("%1/%2").arg(c.il).arg(c.xl));
+        painter.drawText(toWidget(c.xy) + QPointF(4, -4),
+                         QStringLiteral("%1/%2").arg(c.il).arg(c.xl));
     // The current inline and crossline.
     const int il = static_cast<int>(s.inlines.lineAt(session_->index(SliceAxis::Inline)));
     const int xl = static_cast<int>(s.crosslines.lineAt(session_->index(SliceAxis::Crossline)));
     painter.setPen(QPen(QColor(200, 40, 30), 1.5));
-    painter.drawLine(toWidget(s.transform.toXY(il, s.crosslines.first)), toWidget(s.transform.toXY(il, s.crosslines.last)));
+    painter.drawLine(toWidget(s.transform.toXY(il, s.crosslines.first)),
+                     toWidget(s.transform.toXY(il, s.crosslines.last)));
     painter.setPen(QPen(QColor(30, 120, 40), 1.5));
-    painter.drawLine(toWidget(s.transform.toXY(s.inlines.first, xl)), toWidget(s.transform.toXY(s.inlines.last, xl)));
+    painter.drawLine(toWidget(s.transform.toXY(s.inlines.first, xl)),
+                     toWidget(s.transform.toXY(s.inlines.last, xl)));
     // Cursor.
     if (const auto& cursor = session_->cursor()) {
-        const QPointF q = toWidget(s.transform.toXY(s.inlines.lineAt(cursor->il), s.crosslines.lineAt(cursor->xl)));
+        const QPointF q = toWidget(
+            s.transform.toXY(s.inlines.lineAt(cursor->il), s.crosslines.lineAt(cursor->xl)));
         painter.setPen(QPen(QColor(230, 160, 0), 1.5));
         painter.setBrush(Qt::NoBrush);
         painter.drawEllipse(q, 4, 4);
@@ -278,12 +302,15 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     painter.drawLine(barStart, barStart + QPointF(barPixels, 0));
     painter.drawLine(barStart + QPointF(0, -4), barStart + QPointF(0, 4));
     painter.drawLine(barStart + QPointF(barPixels, -4), barStart + QPointF(barPixels, 4));
-    painter.drawText(barStart + QPointF(0, -6), barMetres >= 1000 ? QStringLiteral("%1 km").arg(barMetres / 1000.0) : QStringLiteral("%1 m").arg(barMetres));
+    painter.drawText(barStart + QPointF(0, -6),
+                     barMetres >= 1000 ? QStringLiteral("%1 km").arg(barMetres / 1000.0)
+                                       : QStringLiteral("%1 m").arg(barMetres));
 }
 
 void BaseMapView::mouseMoveEvent(QMouseEvent* event) {
     const Frame f = frame();
-    const XY xy{(event->position().x() - f.offsetX) / f.scale, (f.offsetY - event->position().y()) / f.scale};
+    const XY xy{(event->position().x() - f.offsetX) / f.scale,
+                (f.offsetY - event->position().y()) / f.scale};
     const Survey& s = session_->survey();
     const InlineCrossline lines = s.transform.toInlineCrossline(xy.x, xy.y);
     const double il = s.inlines.indexOf(lines.il), xl = s.crosslines.indexOf(lines.xl);
@@ -291,12 +318,16 @@ void BaseMapView::mouseMoveEvent(QMouseEvent* event) {
         session_->setCursor(std::nullopt, this);
         return;
     }
-    session_->setCursor(SurveyPoint{il, xl, static_cast<double>(session_->index(SliceAxis::Time))}, this);
+    session_->setCursor(SurveyPoint{il, xl, static_cast<double>(session_->index(SliceAxis::Time))},
+                        this);
 }
 
-void BaseMapView::leaveEvent(QEvent*) { session_->setCursor(std::nullopt, this); }
+void BaseMapView::leaveEvent(QEvent*) {
+    session_->setCursor(std::nullopt, this);
+}
 
-BaseMapDock::BaseMapDock(SurveySession* session, QWidget* parent) : QDockWidget(tr("Base map"), parent) {
+BaseMapDock::BaseMapDock(SurveySession* session, QWidget* parent)
+    : QDockWidget(tr("Base map"), parent) {
     setObjectName(QStringLiteral("baseMapDock"));
     view_ = new BaseMapView(session, this);
     setWidget(view_);
@@ -306,16 +337,23 @@ BaseMapDock::BaseMapDock(SurveySession* session, QWidget* parent) : QDockWidget(
 
 QString readoutLine(const SurveySession& session, const SurveyPoint& point) {
     const PointReadout r = session.readout(point);
-    QString line = QStringLiteral("IL %1  XL %2  Z %3 %4").arg(r.inlineNumber, 0, 'f', 1).arg(r.crosslineNumber, 0, 'f', 1)
-                       .arg(r.z, 0, 'f', 1).arg(QString::fromLatin1(toString(session.survey().z.unit)));
+    QString line = QStringLiteral("IL %1  XL %2  Z %3 %4")
+                       .arg(r.inlineNumber, 0, 'f', 1)
+                       .arg(r.crosslineNumber, 0, 'f', 1)
+                       .arg(r.z, 0, 'f', 1)
+                       .arg(QString::fromLatin1(toString(session.survey().z.unit)));
     if (r.amplitude) line += QStringLiteral("  amp %1").arg(*r.amplitude, 0, 'g', 5);
     line += QStringLiteral("  X %1  Y %2").arg(r.xy.x, 0, 'f', 1).arg(r.xy.y, 0, 'f', 1);
     if (r.latLon)
-        line += QStringLiteral("  %1° %2°  %3").arg(r.latLon->lat, 0, 'f', 6).arg(r.latLon->lon, 0, 'f', 6).arg(QString::fromStdString(r.mgrs));
+        line += QStringLiteral("  %1° %2°  %3")
+                    .arg(r.latLon->lat, 0, 'f', 6)
+                    .arg(r.latLon->lon, 0, 'f', 6)
+                    .arg(QString::fromStdString(r.mgrs));
     return line;
 }
 
-SurveyInfoDock::SurveyInfoDock(SurveySession* session, QWidget* parent) : QDockWidget(tr("Survey"), parent), session_(session) {
+SurveyInfoDock::SurveyInfoDock(SurveySession* session, QWidget* parent)
+    : QDockWidget(tr("Survey"), parent), session_(session) {
     setObjectName(QStringLiteral("surveyInfoDock"));
     auto* body = new QWidget(this);
     auto* form = new QFormLayout(body);
@@ -328,17 +366,31 @@ SurveyInfoDock::SurveyInfoDock(SurveySession* session, QWidget* parent) : QDockW
     };
     fact(tr("Survey"), QString::fromStdString(s.name));
     if (session->geoReference())
-        fact(tr("CRS"), QStringLiteral("EPSG:%1 %2").arg(*s.epsg).arg(QString::fromStdString(session->geoReference()->crsName())));
+        fact(tr("CRS"), QStringLiteral("EPSG:%1 %2")
+                            .arg(*s.epsg)
+                            .arg(QString::fromStdString(session->geoReference()->crsName())));
     else if (!session->crsProblem().empty())
         fact(tr("CRS"), QString::fromStdString(session->crsProblem()));
     else
         fact(tr("CRS"), tr("none: X/Y only"));
-    fact(tr("Inlines"), QStringLiteral("%1–%2 step %3").arg(s.inlines.first).arg(s.inlines.last).arg(s.inlines.step));
-    fact(tr("Crosslines"), QStringLiteral("%1–%2 step %3").arg(s.crosslines.first).arg(s.crosslines.last).arg(s.crosslines.step));
-    fact(tr("Z"), QStringLiteral("%1–%2 %3, step %4").arg(s.z.start).arg(s.z.last()).arg(QString::fromLatin1(toString(s.z.unit))).arg(s.z.step));
-    fact(tr("Bin size"), QStringLiteral("%1 × %2").arg(s.binSize()[0], 0, 'f', 2).arg(s.binSize()[1], 0, 'f', 2));
+    fact(tr("Inlines"), QStringLiteral("%1–%2 step %3")
+                            .arg(s.inlines.first)
+                            .arg(s.inlines.last)
+                            .arg(s.inlines.step));
+    fact(tr("Crosslines"), QStringLiteral("%1–%2 step %3")
+                               .arg(s.crosslines.first)
+                               .arg(s.crosslines.last)
+                               .arg(s.crosslines.step));
+    fact(tr("Z"), QStringLiteral("%1–%2 %3, step %4")
+                      .arg(s.z.start)
+                      .arg(s.z.last())
+                      .arg(QString::fromLatin1(toString(s.z.unit)))
+                      .arg(s.z.step));
+    fact(tr("Bin size"),
+         QStringLiteral("%1 × %2").arg(s.binSize()[0], 0, 'f', 2).arg(s.binSize()[1], 0, 'f', 2));
     fact(tr("Rotation"), QStringLiteral("%1°").arg(s.rotationDegrees(), 0, 'f', 3));
-    for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"), tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
+    for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"),
+                                tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
         fact(name, QStringLiteral("–"));
     setWidget(body);
     connect(session_, &SurveySession::cursorChanged, this, &SurveyInfoDock::updateCursor);
@@ -353,14 +405,17 @@ void SurveyInfoDock::updateCursor() {
     const auto& cursor = session_->cursor();
     auto set = [&](const QString& name, const QString& value) { fields_[name]->setText(value); };
     if (!cursor) {
-        for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"), tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
+        for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"),
+                                    tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
             set(name, QStringLiteral("–"));
         return;
     }
     const PointReadout r = session_->readout(*cursor);
     set(tr("IL"), QString::number(r.inlineNumber, 'f', 2));
     set(tr("XL"), QString::number(r.crosslineNumber, 'f', 2));
-    set(tr("Z value"), QStringLiteral("%1 %2").arg(r.z, 0, 'f', 2).arg(QString::fromLatin1(toString(session_->survey().z.unit))));
+    set(tr("Z value"), QStringLiteral("%1 %2")
+                           .arg(r.z, 0, 'f', 2)
+                           .arg(QString::fromLatin1(toString(session_->survey().z.unit))));
     set(tr("Amplitude"), r.amplitude ? QString::number(*r.amplitude, 'g', 6) : QStringLiteral("–"));
     set(tr("X"), QString::number(r.xy.x, 'f', 2));
     set(tr("Y"), QString::number(r.xy.y, 'f', 2));

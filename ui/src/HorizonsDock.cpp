@@ -33,7 +33,8 @@ namespace penumbra::ui {
 
 // --- Model ---------------------------------------------------------------------------------------
 
-HorizonListModel::HorizonListModel(SurveySession* session, QObject* parent) : QAbstractListModel(parent), session_(session) {
+HorizonListModel::HorizonListModel(SurveySession* session, QObject* parent)
+    : QAbstractListModel(parent), session_(session) {
     // The session is the source of truth; the list is rebuilt when horizons come and go.
     connect(session_, &SurveySession::horizonsChanged, this, [this] {
         beginResetModel();
@@ -44,7 +45,9 @@ HorizonListModel::HorizonListModel(SurveySession* session, QObject* parent) : QA
     });
 }
 
-int HorizonListModel::rowCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : session_->horizonCount(); }
+int HorizonListModel::rowCount(const QModelIndex& parent) const {
+    return parent.isValid() ? 0 : session_->horizonCount();
+}
 
 QVariant HorizonListModel::data(const QModelIndex& index, int role) const {
     if (!index.isValid() || index.row() < 0 || index.row() >= rowCount()) return {};
@@ -52,11 +55,15 @@ QVariant HorizonListModel::data(const QModelIndex& index, int role) const {
     const Horizon& h = entry.horizon;
     switch (role) {
         case Qt::DisplayRole:
-        case Qt::EditRole: return QString::fromStdString(h.name);
-        case Qt::DecorationRole: return QColor(h.colour.r, h.colour.g, h.colour.b);
-        case Qt::CheckStateRole: return entry.visible ? Qt::Checked : Qt::Unchecked;
+        case Qt::EditRole:
+            return QString::fromStdString(h.name);
+        case Qt::DecorationRole:
+            return QColor(h.colour.r, h.colour.g, h.colour.b);
+        case Qt::CheckStateRole:
+            return entry.visible ? Qt::Checked : Qt::Unchecked;
         case Qt::ToolTipRole: {
-            const int64_t defined = h.grid.definedCount(), total = std::max<int64_t>(1, h.grid.size());
+            const int64_t defined = h.grid.definedCount(),
+                          total = std::max<int64_t>(1, h.grid.size());
             return tr("%1 (%2): %3 of %4 traces (%5 %), %6 interpolated, %7 seeds")
                 .arg(QString::fromStdString(h.name), QString::fromLatin1(toString(h.event)))
                 .arg(defined)
@@ -65,7 +72,8 @@ QVariant HorizonListModel::data(const QModelIndex& index, int role) const {
                 .arg(h.grid.count(HorizonCell::Interpolated))
                 .arg(h.seeds.size());
         }
-        default: return {};
+        default:
+            return {};
     }
 }
 
@@ -89,7 +97,8 @@ Qt::ItemFlags HorizonListModel::flags(const QModelIndex& index) const {
     return Qt::ItemIsSelectable | Qt::ItemIsEnabled | Qt::ItemIsEditable | Qt::ItemIsUserCheckable;
 }
 
-// --- Tracking job ----------------------------------------------------------------------------------
+// --- Tracking job
+// ----------------------------------------------------------------------------------
 
 TrackJob::~TrackJob() {
     cancel_ = true;
@@ -100,49 +109,67 @@ void TrackJob::start(Horizon horizon, Volume volume, Survey survey, TrackerParam
     if (thread_.joinable()) thread_.join();
     cancel_ = false;
     running_ = true;
-    thread_ = std::thread([this, horizon = std::move(horizon), volume = std::move(volume), survey = std::move(survey), params]() mutable {
+    thread_ = std::thread([this, horizon = std::move(horizon), volume = std::move(volume),
+                           survey = std::move(survey), params]() mutable {
         const auto start = std::chrono::steady_clock::now();
         try {
             double reported = -1.0;
             const TrackResult r = trackHorizon(horizon, volume, survey, params, [&](double f) {
                 if (f - reported >= 0.01) {
                     reported = f;
-                    QMetaObject::invokeMethod(this, [this, f] { emit progress(f); }, Qt::QueuedConnection);
+                    QMetaObject::invokeMethod(
+                        this, [this, f] { emit progress(f); }, Qt::QueuedConnection);
                 }
                 return !cancel_.load();
             });
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             const int64_t defined = horizon.grid.definedCount();
             QString summary = tr("Tracked %1 of %2 traces (%3 %) from %4 seed(s) in %5 s")
                                   .arg(defined)
                                   .arg(horizon.grid.size())
-                                  .arg(100.0 * double(defined) / double(std::max<int64_t>(1, horizon.grid.size())), 0, 'f', 1)
+                                  .arg(100.0 * double(defined) /
+                                           double(std::max<int64_t>(1, horizon.grid.size())),
+                                       0, 'f', 1)
                                   .arg(r.seedsUsed)
                                   .arg(seconds, 0, 'f', 2);
             if (!r.rejectedSeeds.empty())
-                summary += tr("; %1 seed(s) had no %2 within ±%3 samples").arg(r.rejectedSeeds.size()).arg(toString(params.event)).arg(params.searchWindow);
-            QMetaObject::invokeMethod(this, [this, horizon, summary] {
-                running_ = false;
-                emit finished(horizon, summary);
-            }, Qt::QueuedConnection);
+                summary += tr("; %1 seed(s) had no %2 within ±%3 samples")
+                               .arg(r.rejectedSeeds.size())
+                               .arg(toString(params.event))
+                               .arg(params.searchWindow);
+            QMetaObject::invokeMethod(
+                this,
+                [this, horizon, summary] {
+                    running_ = false;
+                    emit finished(horizon, summary);
+                },
+                Qt::QueuedConnection);
         } catch (const Cancelled&) {
-            QMetaObject::invokeMethod(this, [this] {
-                running_ = false;
-                emit failed(tr("cancelled"));
-            }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this] {
+                    running_ = false;
+                    emit failed(tr("cancelled"));
+                },
+                Qt::QueuedConnection);
         } catch (const std::exception& e) {
             const QString message = QString::fromLocal8Bit(e.what());
-            QMetaObject::invokeMethod(this, [this, message] {
-                running_ = false;
-                emit failed(message);
-            }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this, message] {
+                    running_ = false;
+                    emit failed(message);
+                },
+                Qt::QueuedConnection);
         }
     });
 }
 
 // --- Dock ----------------------------------------------------------------------------------------
 
-HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction, QWidget* parent)
+HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction,
+                           QWidget* parent)
     : QDockWidget(tr("Horizons"), parent), session_(session), undo_(undo) {
     setObjectName(QStringLiteral("horizonsDock"));
     auto* body = new QWidget(this);
@@ -172,18 +199,23 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
         return b;
     };
     button("newHorizon", tr("New"), tr("A new, empty horizon"), [this] { newHorizon(); });
-    button("deleteHorizon", tr("Delete"), tr("Delete the selected horizon (undoable)"), [this] { deleteHorizon(); });
+    button("deleteHorizon", tr("Delete"), tr("Delete the selected horizon (undoable)"),
+           [this] { deleteHorizon(); });
     button("horizonColour", tr("Colour…"), tr("The horizon's colour in the slices"), [this] {
         const int index = session_->activeHorizon();
         if (index < 0) return;
         Horizon h = session_->horizon(index);
-        const QColor chosen = QColorDialog::getColor(QColor(h.colour.r, h.colour.g, h.colour.b), this, tr("Horizon Colour"));
+        const QColor chosen = QColorDialog::getColor(QColor(h.colour.r, h.colour.g, h.colour.b),
+                                                     this, tr("Horizon Colour"));
         if (!chosen.isValid()) return;
-        h.colour = {static_cast<uint8_t>(chosen.red()), static_cast<uint8_t>(chosen.green()), static_cast<uint8_t>(chosen.blue())};
+        h.colour = {static_cast<uint8_t>(chosen.red()), static_cast<uint8_t>(chosen.green()),
+                    static_cast<uint8_t>(chosen.blue())};
         edit(index, h, tr("Recolour horizon"));
     });
-    button("importHorizon", tr("Import…"), tr("Read a horizon from an ASCII file"), [this] { importDialog(); });
-    button("exportHorizon", tr("Export…"), tr("Write the horizon as ASCII or as a VTK .vtp surface"), [this] { exportDialog(); });
+    button("importHorizon", tr("Import…"), tr("Read a horizon from an ASCII file"),
+           [this] { importDialog(); });
+    button("exportHorizon", tr("Export…"),
+           tr("Write the horizon as ASCII or as a VTK .vtp surface"), [this] { exportDialog(); });
     layout->addLayout(buttons);
 
     // Picking.
@@ -195,7 +227,8 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
     pick->setToolButtonStyle(Qt::ToolButtonTextOnly);
     event_ = new QComboBox(picking);
     event_->setObjectName(QStringLiteral("horizonEvent"));
-    event_->addItems({tr("Peak"), tr("Trough"), tr("Zero crossing − → +"), tr("Zero crossing + → −")});
+    event_->addItems(
+        {tr("Peak"), tr("Trough"), tr("Zero crossing − → +"), tr("Zero crossing + → −")});
     pickForm->addRow(pick, new QLabel(tr("click: seed, Ctrl+click: remove, drag: paint"), picking));
     pickForm->addRow(tr("Event"), event_);
     layout->addWidget(picking);
@@ -220,11 +253,16 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
         s->setToolTip(tip);
         return s;
     };
-    searchWindow_ = spin("searchWindow", 1, 64, tr(" samples"), tr("The event is searched ±N samples around the neighbour's time"));
-    correlationWindow_ = spin("correlationWindow", 1, 64, tr(" samples"), tr("Waveforms are compared over ±W samples"));
-    minCorrelation_ = dspin("minCorrelation", -1.0, 1.0, 0.01, tr("A neighbour is accepted only above this waveform correlation"));
-    maxAmplitudeChange_ = dspin("maxAmplitudeChange", 0.0, 10.0, 0.05, tr("…and within this relative change of the seed's amplitude"));
-    stages_ = spin("trackStages", 1, 10, QString(), tr("Grow where confident first: stages from strict to the thresholds above"));
+    searchWindow_ = spin("searchWindow", 1, 64, tr(" samples"),
+                         tr("The event is searched ±N samples around the neighbour's time"));
+    correlationWindow_ = spin("correlationWindow", 1, 64, tr(" samples"),
+                              tr("Waveforms are compared over ±W samples"));
+    minCorrelation_ = dspin("minCorrelation", -1.0, 1.0, 0.01,
+                            tr("A neighbour is accepted only above this waveform correlation"));
+    maxAmplitudeChange_ = dspin("maxAmplitudeChange", 0.0, 10.0, 0.05,
+                                tr("…and within this relative change of the seed's amplitude"));
+    stages_ = spin("trackStages", 1, 10, QString(),
+                   tr("Grow where confident first: stages from strict to the thresholds above"));
     diagonal_ = new QCheckBox(tr("Diagonal neighbours"), tracking);
     diagonal_->setObjectName(QStringLiteral("diagonalNeighbours"));
     form->addRow(tr("Search window ±"), searchWindow_);
@@ -284,7 +322,8 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
     connect(fill, &QPushButton::clicked, this, &HorizonsDock::fillHoles);
     connect(clear, &QPushButton::clicked, this, &HorizonsDock::clearTracked);
     connect(colouring_, &QComboBox::currentIndexChanged, this, [this](int i) {
-        session_->setHorizonColouring(i == 0 ? SurveySession::HorizonColouring::Depth : SurveySession::HorizonColouring::Amplitude);
+        session_->setHorizonColouring(i == 0 ? SurveySession::HorizonColouring::Depth
+                                             : SurveySession::HorizonColouring::Amplitude);
     });
     connect(event_, &QComboBox::currentIndexChanged, this, [this](int i) {
         const int index = session_->activeHorizon();
@@ -300,12 +339,14 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
     for (QDoubleSpinBox* s : {minCorrelation_, maxAmplitudeChange_})
         connect(s, &QDoubleSpinBox::valueChanged, this, &HorizonsDock::storeTrackerParams);
     connect(diagonal_, &QCheckBox::toggled, this, &HorizonsDock::storeTrackerParams);
-    connect(list_->selectionModel(), &QItemSelectionModel::currentChanged, this, [this](const QModelIndex& current) {
-        if (current.isValid()) session_->setActiveHorizon(current.row());
-    });
+    connect(list_->selectionModel(), &QItemSelectionModel::currentChanged, this,
+            [this](const QModelIndex& current) {
+                if (current.isValid()) session_->setActiveHorizon(current.row());
+            });
     auto selectActive = [this] {
         const int index = session_->activeHorizon();
-        if (index >= 0 && list_->currentIndex().row() != index) list_->setCurrentIndex(model_->index(index));
+        if (index >= 0 && list_->currentIndex().row() != index)
+            list_->setCurrentIndex(model_->index(index));
         syncFromActive();
     };
     connect(session_, &SurveySession::activeHorizonChanged, this, selectActive);
@@ -313,20 +354,23 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
     connect(session_, &SurveySession::horizonChanged, this, [this](int index) {
         if (index == session_->activeHorizon()) syncFromActive();
     });
-    connect(&job_, &TrackJob::progress, this, [this](double f) { progress_->setValue(static_cast<int>(f * 100)); });
-    connect(&job_, &TrackJob::finished, this, [this](const Horizon& tracked, const QString& summary) {
-        track_->setEnabled(true);
-        cancel_->setEnabled(false);
-        progress_->setValue(100);
-        status_->setText(summary);
-        emit message(summary);
-        if (trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
-            Horizon after = session_->horizon(trackedIndex_);
-            after.grid = tracked.grid;
-            undo_->push(new EditHorizonCommand(session_, trackedIndex_, beforeTrack_, after, tr("Track horizon")));
-        }
-        emit trackingFinished(true);
-    });
+    connect(&job_, &TrackJob::progress, this,
+            [this](double f) { progress_->setValue(static_cast<int>(f * 100)); });
+    connect(&job_, &TrackJob::finished, this,
+            [this](const Horizon& tracked, const QString& summary) {
+                track_->setEnabled(true);
+                cancel_->setEnabled(false);
+                progress_->setValue(100);
+                status_->setText(summary);
+                emit message(summary);
+                if (trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
+                    Horizon after = session_->horizon(trackedIndex_);
+                    after.grid = tracked.grid;
+                    undo_->push(new EditHorizonCommand(session_, trackedIndex_, beforeTrack_, after,
+                                                       tr("Track horizon")));
+                }
+                emit trackingFinished(true);
+            });
     connect(&job_, &TrackJob::failed, this, [this](const QString& why) {
         track_->setEnabled(true);
         cancel_->setEnabled(false);
@@ -344,8 +388,9 @@ void HorizonsDock::syncFromActive() {
     syncing_ = true;
     const int index = session_->activeHorizon();
     const bool any = index >= 0;
-    for (QWidget* w : std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
-                                                      maxAmplitudeChange_, stages_, diagonal_, track_})
+    for (QWidget* w :
+         std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
+                                         maxAmplitudeChange_, stages_, diagonal_, track_})
         w->setEnabled(any && !job_.running());
     const TrackerParams p = any ? session_->horizonEntry(index).tracker : TrackerParams{};
     searchWindow_->setValue(p.searchWindow);
@@ -372,7 +417,8 @@ void HorizonsDock::storeTrackerParams() {
 }
 
 void HorizonsDock::edit(int index, Horizon after, const QString& text) {
-    undo_->push(new EditHorizonCommand(session_, index, session_->horizon(index), std::move(after), text));
+    undo_->push(
+        new EditHorizonCommand(session_, index, session_->horizon(index), std::move(after), text));
 }
 
 void HorizonsDock::newHorizon() {
@@ -383,7 +429,8 @@ void HorizonsDock::newHorizon() {
 void HorizonsDock::deleteHorizon() {
     const int index = session_->activeHorizon();
     if (index < 0 || job_.running()) return;
-    undo_->push(new AddHorizonCommand(session_, session_->horizonEntry(index), index, tr("Delete horizon"), true));
+    undo_->push(new AddHorizonCommand(session_, session_->horizonEntry(index), index,
+                                      tr("Delete horizon"), true));
 }
 
 void HorizonsDock::track() {
@@ -391,7 +438,8 @@ void HorizonsDock::track() {
     if (index < 0 || job_.running()) return;
     const Horizon& h = session_->horizon(index);
     if (h.seeds.empty()) {
-        status_->setText(tr("Pick at least one seed on an inline or crossline first (turn on picking)."));
+        status_->setText(
+            tr("Pick at least one seed on an inline or crossline first (turn on picking)."));
         emit message(status_->text());
         return;
     }
@@ -405,7 +453,9 @@ void HorizonsDock::track() {
     job_.start(h, session_->volume(), session_->survey(), session_->horizonEntry(index).tracker);
 }
 
-void HorizonsDock::cancelTracking() { job_.cancel(); }
+void HorizonsDock::cancelTracking() {
+    job_.cancel();
+}
 
 void HorizonsDock::fillHoles() {
     const int index = session_->activeHorizon();
@@ -425,7 +475,8 @@ void HorizonsDock::clearTracked() {
     if (index < 0) return;
     Horizon h = session_->horizon(index);
     for (std::size_t t = 0; t < h.grid.cells.size(); ++t)
-        if (h.grid.cells[t] == HorizonCell::Tracked || h.grid.cells[t] == HorizonCell::Interpolated) {
+        if (h.grid.cells[t] == HorizonCell::Tracked ||
+            h.grid.cells[t] == HorizonCell::Interpolated) {
             h.grid.cells[t] = HorizonCell::Undefined;
             h.grid.z[t] = std::numeric_limits<float>::quiet_NaN();
         }
@@ -436,7 +487,8 @@ bool HorizonsDock::importText(const QString& path) {
     try {
         HorizonImportReport report;
         Horizon h = readHorizonText(path.toStdString(), session_->survey(), {}, &report);
-        SurveySession::HorizonEntry entry = session_->newHorizonEntry(QString::fromStdString(h.name));
+        SurveySession::HorizonEntry entry =
+            session_->newHorizonEntry(QString::fromStdString(h.name));
         entry.horizon.grid = std::move(h.grid);
         entry.horizon.event = h.event;
         undo_->push(new AddHorizonCommand(session_, std::move(entry), -1, tr("Import horizon")));
@@ -458,7 +510,8 @@ bool HorizonsDock::exportFile(const QString& path, int index, const HorizonTextO
         if (QFileInfo(path).suffix().toLower() == QLatin1String("vtp"))
             writeHorizonVtp(path.toStdString(), session_->horizon(index), session_->survey());
         else
-            writeHorizonText(path.toStdString(), session_->horizon(index), session_->survey(), options);
+            writeHorizonText(path.toStdString(), session_->horizon(index), session_->survey(),
+                             options);
         emit message(tr("Wrote %1").arg(path));
         return true;
     } catch (const Error& e) {
@@ -468,7 +521,9 @@ bool HorizonsDock::exportFile(const QString& path, int index, const HorizonTextO
 }
 
 void HorizonsDock::importDialog() {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Import Horizon"), QString(), tr("Horizon ASCII (*.txt *.dat *.xyz);;All files (*)"));
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Import Horizon"), QString(),
+                                     tr("Horizon ASCII (*.txt *.dat *.xyz);;All files (*)"));
     if (!path.isEmpty()) importText(path);
 }
 
@@ -477,8 +532,9 @@ void HorizonsDock::exportDialog() {
     if (index < 0) return;
     const QString name = QString::fromStdString(session_->horizon(index).name);
     QString filter;
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export Horizon"), name + QStringLiteral(".txt"),
-                                                      tr("ASCII (*.txt *.dat);;VTK surface for ParaView (*.vtp)"), &filter);
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export Horizon"), name + QStringLiteral(".txt"),
+        tr("ASCII (*.txt *.dat);;VTK surface for ParaView (*.vtp)"), &filter);
     if (path.isEmpty()) return;
     HorizonTextOptions options;
     if (QFileInfo(path).suffix().toLower() != QLatin1String("vtp")) {
@@ -507,7 +563,8 @@ void HorizonsDock::exportDialog() {
         form->addRow(ok);
         if (dialog.exec() != QDialog::Accepted) return;
         options.columns.clear();
-        const HorizonColumn kinds[5] = {HorizonColumn::Inline, HorizonColumn::Crossline, HorizonColumn::X, HorizonColumn::Y, HorizonColumn::Z};
+        const HorizonColumn kinds[5] = {HorizonColumn::Inline, HorizonColumn::Crossline,
+                                        HorizonColumn::X, HorizonColumn::Y, HorizonColumn::Z};
         for (int c = 0; c < 5; ++c)
             if (boxes[c]->isChecked()) options.columns.push_back(kinds[c]);
         options.zAs = zUnit->currentIndex() == 0 ? HorizonZ::SurveyUnit : HorizonZ::Samples;

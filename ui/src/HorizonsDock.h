@@ -30,7 +30,7 @@ namespace penumbra::ui {
 // state whether it is shown, tooltip its coverage. Renaming goes through `rename` (undoable).
 class HorizonListModel : public QAbstractListModel {
     Q_OBJECT
-public:
+  public:
     explicit HorizonListModel(SurveySession* session, QObject* parent = nullptr);
     int rowCount(const QModelIndex& parent = {}) const override;
     QVariant data(const QModelIndex& index, int role) const override;
@@ -39,25 +39,25 @@ public:
 
     std::function<void(int row, const QString& name)> rename;
 
-private:
+  private:
     SurveySession* session_;
 };
 
 // Runs the tracker on a worker thread; reports progress and the result on the GUI thread.
 class TrackJob : public QObject {
     Q_OBJECT
-public:
+  public:
     ~TrackJob() override;
     void start(Horizon horizon, Volume volume, Survey survey, TrackerParams params);
     void cancel() { cancel_ = true; }
     bool running() const { return running_; }
 
-signals:
+  signals:
     void progress(double fraction);
     void finished(const penumbra::Horizon& tracked, const QString& summary);
     void failed(const QString& message);  // "cancelled" when cancelled
 
-private:
+  private:
     std::thread thread_;
     std::atomic<bool> cancel_{false};
     bool running_ = false;
@@ -65,8 +65,9 @@ private:
 
 class HorizonsDock : public QDockWidget {
     Q_OBJECT
-public:
-    HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction, QWidget* parent = nullptr);
+  public:
+    HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction,
+                 QWidget* parent = nullptr);
     ~HorizonsDock() override;
 
     HorizonListModel* model() const { return model_; }
@@ -83,11 +84,11 @@ public:
     bool importText(const QString& path);
     bool exportFile(const QString& path, int index, const HorizonTextOptions& options = {});
 
-signals:
+  signals:
     void message(const QString& text);
     void trackingFinished(bool ok);
 
-private:
+  private:
     void syncFromActive();
     void storeTrackerParams();
     void edit(int index, Horizon after, const QString& text);

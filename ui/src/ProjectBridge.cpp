@@ -4,7 +4,8 @@ namespace penumbra::ui {
 
 render::Camera toCamera(const ProjectCamera& c, const render::Camera& base) {
     render::Camera camera = base;
-    camera.target = glm::vec3(static_cast<float>(c.target[0]), static_cast<float>(c.target[1]), static_cast<float>(c.target[2]));
+    camera.target = glm::vec3(static_cast<float>(c.target[0]), static_cast<float>(c.target[1]),
+                              static_cast<float>(c.target[2]));
     camera.azimuthDegrees = static_cast<float>(c.azimuthDegrees);
     camera.elevationDegrees = static_cast<float>(c.elevationDegrees);
     camera.distance = static_cast<float>(c.distance);
@@ -15,13 +16,19 @@ render::Camera toCamera(const ProjectCamera& c, const render::Camera& base) {
 }
 
 ProjectCamera fromCamera(const render::Camera& c) {
-    return {{c.target.x, c.target.y, c.target.z}, c.azimuthDegrees, c.elevationDegrees, c.distance, c.fieldOfViewDegrees,
-            c.orthographic, c.orthographicHeight};
+    return {{c.target.x, c.target.y, c.target.z},
+            c.azimuthDegrees,
+            c.elevationDegrees,
+            c.distance,
+            c.fieldOfViewDegrees,
+            c.orthographic,
+            c.orthographicHeight};
 }
 
 render::RenderParams toRenderParams(const ProjectRender& p, const render::RenderParams& base) {
     render::RenderParams r = base;
-    r.shading = p.shading == "ea" ? render::Shading::EmissionAbsorption : render::Shading::DirectionalOcclusion;
+    r.shading = p.shading == "ea" ? render::Shading::EmissionAbsorption
+                                  : render::Shading::DirectionalOcclusion;
     r.step = static_cast<float>(p.step);
     r.occlusionInterval = p.occlusionInterval;
     r.coneAngleDegrees = static_cast<float>(p.coneAngleDegrees);
@@ -32,29 +39,40 @@ render::RenderParams toRenderParams(const ProjectRender& p, const render::Render
 }
 
 ProjectRender fromRenderParams(const render::RenderParams& p) {
-    return {p.shading == render::Shading::EmissionAbsorption ? "ea" : "do", p.step, p.occlusionInterval, p.coneAngleDegrees,
-            p.absorption, p.ambient, p.earlyTermination};
+    return {p.shading == render::Shading::EmissionAbsorption ? "ea" : "do",
+            p.step,
+            p.occlusionInterval,
+            p.coneAngleDegrees,
+            p.absorption,
+            p.ambient,
+            p.earlyTermination};
 }
 
-ProjectState captureProject(const ProjectState& base, const std::filesystem::path& manifest, const SurveySession& session,
-                            const QByteArray& geometry, const QByteArray& dockState) {
+ProjectState captureProject(const ProjectState& base, const std::filesystem::path& manifest,
+                            const SurveySession& session, const QByteArray& geometry,
+                            const QByteArray& dockState) {
     ProjectState s = base;
-    if (s.name.empty()) s.name = manifest.empty() ? session.survey().name : manifest.stem().string();
+    if (s.name.empty())
+        s.name = manifest.empty() ? session.survey().name : manifest.stem().string();
     s.survey = session.survey();
     const std::filesystem::path volume = session.dataset().volumePath;
-    const std::filesystem::path stored = manifest.empty() ? std::filesystem::absolute(volume) : manifestVolumePath(manifest, volume);
+    const std::filesystem::path stored =
+        manifest.empty() ? std::filesystem::absolute(volume) : manifestVolumePath(manifest, volume);
     if (s.volumes.empty()) s.volumes.push_back({"seismic", stored, ""});
     s.activeVolume = std::clamp(s.activeVolume, 0, static_cast<int>(s.volumes.size()) - 1);
     s.volumes[static_cast<std::size_t>(s.activeVolume)].path = stored;
     if (s.transferFunctions.empty()) s.transferFunctions.push_back(session.transferFunction());
-    s.view.activeTransferFunction = std::clamp(s.view.activeTransferFunction, 0, static_cast<int>(s.transferFunctions.size()) - 1);
-    s.transferFunctions[static_cast<std::size_t>(s.view.activeTransferFunction)] = session.transferFunction();
+    s.view.activeTransferFunction = std::clamp(s.view.activeTransferFunction, 0,
+                                               static_cast<int>(s.transferFunctions.size()) - 1);
+    s.transferFunctions[static_cast<std::size_t>(s.view.activeTransferFunction)] =
+        session.transferFunction();
     s.horizons.clear();
     for (int i = 0; i < session.horizonCount(); ++i) {
         const auto& e = session.horizonEntry(i);
         s.horizons.push_back({e.horizon, e.visible, e.tracker});
     }
-    s.view.slices = {session.index(SliceAxis::Inline), session.index(SliceAxis::Crossline), session.index(SliceAxis::Time)};
+    s.view.slices = {session.index(SliceAxis::Inline), session.index(SliceAxis::Crossline),
+                     session.index(SliceAxis::Time)};
     s.view.slicePlanesShown = session.slicePlanesShown();
     s.view.camera = fromCamera(session.camera());
     s.view.render = fromRenderParams(session.renderParams());
@@ -66,7 +84,9 @@ ProjectState captureProject(const ProjectState& base, const std::filesystem::pat
 
 void applyProject(const ProjectState& state, SurveySession& session) {
     if (!state.transferFunctions.empty()) {
-        const auto i = static_cast<std::size_t>(std::clamp(state.view.activeTransferFunction, 0, static_cast<int>(state.transferFunctions.size()) - 1));
+        const auto i = static_cast<std::size_t>(
+            std::clamp(state.view.activeTransferFunction, 0,
+                       static_cast<int>(state.transferFunctions.size()) - 1));
         session.setTransferFunction(state.transferFunctions[i]);
     }
     session.setRenderParams(toRenderParams(state.view.render, session.renderParams()));

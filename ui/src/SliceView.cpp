@@ -40,7 +40,9 @@ SliceAxis SliceView::horizontalAxis() const {
     return axis_ == SliceAxis::Crossline ? SliceAxis::Inline : SliceAxis::Crossline;
 }
 
-SliceAxis SliceView::verticalAxis() const { return axis_ == SliceAxis::Time ? SliceAxis::Inline : SliceAxis::Time; }
+SliceAxis SliceView::verticalAxis() const {
+    return axis_ == SliceAxis::Time ? SliceAxis::Inline : SliceAxis::Time;
+}
 
 void SliceView::setColormap(Colormap colormap) {
     if (colormap == colormap_) return;
@@ -58,7 +60,8 @@ void SliceView::setClipPercentile(double percentile) {
 }
 
 void SliceView::rebuildColormap() {
-    const TransferFunction colors = colormap_ == Colormap::Seismic ? TransferFunction::seismic(1.0) : TransferFunction::gray(1.0);
+    const TransferFunction colors = colormap_ == Colormap::Seismic ? TransferFunction::seismic(1.0)
+                                                                   : TransferFunction::gray(1.0);
     for (int i = 0; i < 256; ++i) {
         const auto c = colors.color8(-1.0 + 2.0 * i / 255.0);
         lut_[static_cast<std::size_t>(i)] = qRgb(c[0], c[1], c[2]);
@@ -74,7 +77,8 @@ void SliceView::rebuildImage() {
                           : axis_ == SliceAxis::Crossline ? volume.crosslineSlice(index)
                                                           : volume.timeSlice(index);
     if (image_.width() != slice.width || image_.height() != slice.height)
-        image_ = QImage(static_cast<int>(slice.width), static_cast<int>(slice.height), QImage::Format_RGB32);
+        image_ = QImage(static_cast<int>(slice.width), static_cast<int>(slice.height),
+                        QImage::Format_RGB32);
     const float clip = static_cast<float>(std::max(clip_, 1e-12));
     const float toIndex = 127.5f / clip;
     for (int64_t row = 0; row < slice.height; ++row) {
@@ -82,7 +86,9 @@ void SliceView::rebuildImage() {
         const float* values = slice.values.data() + row * slice.width;
         for (int64_t col = 0; col < slice.width; ++col) {
             const float v = values[col];
-            const int i = std::isfinite(v) ? static_cast<int>(std::clamp(v * toIndex + 127.5f, 0.0f, 255.0f)) : 127;
+            const int i = std::isfinite(v)
+                              ? static_cast<int>(std::clamp(v * toIndex + 127.5f, 0.0f, 255.0f))
+                              : 127;
             line[col] = lut_[static_cast<std::size_t>(i)];
         }
     }
@@ -120,9 +126,15 @@ SurveyPoint SliceView::pointAt(QPointF position) const {
     SurveyPoint p;
     const double here = session_->index(axis_);
     switch (axis_) {
-        case SliceAxis::Inline: p = {here, column, row}; break;
-        case SliceAxis::Crossline: p = {column, here, row}; break;
-        case SliceAxis::Time: p = {row, column, here}; break;
+        case SliceAxis::Inline:
+            p = {here, column, row};
+            break;
+        case SliceAxis::Crossline:
+            p = {column, here, row};
+            break;
+        case SliceAxis::Time:
+            p = {row, column, here};
+            break;
     }
     return p;
 }
@@ -140,9 +152,15 @@ void SliceView::paintEvent(QPaintEvent*) {
     if (const auto& cursor = session_->cursor()) {
         double column = 0, row = 0;
         switch (axis_) {
-            case SliceAxis::Inline: column = cursor->xl, row = cursor->z; break;
-            case SliceAxis::Crossline: column = cursor->il, row = cursor->z; break;
-            case SliceAxis::Time: column = cursor->xl, row = cursor->il; break;
+            case SliceAxis::Inline:
+                column = cursor->xl, row = cursor->z;
+                break;
+            case SliceAxis::Crossline:
+                column = cursor->il, row = cursor->z;
+                break;
+            case SliceAxis::Time:
+                column = cursor->xl, row = cursor->il;
+                break;
         }
         const QPointF q = positionOf(column, row);
         painter.setPen(QPen(QColor(255, 200, 0), 1.5));
@@ -165,20 +183,25 @@ void SliceView::paintHorizons(QPainter& painter) const {
             painter.setPen(Qt::NoPen);
             painter.setBrush(colour);
             const QRectF r = imageRect();
-            const double cw = r.width() / std::max(1, image_.width()), ch = r.height() / std::max(1, image_.height());
+            const double cw = r.width() / std::max(1, image_.width()),
+                         ch = r.height() / std::max(1, image_.height());
             for (int64_t il = 0; il < horizon.grid.inlines; ++il)
                 for (int64_t xl = 0; xl < horizon.grid.crosslines; ++xl) {
                     const double z = session_->horizonSample(h, il, xl);
                     if (std::isfinite(z) && std::abs(z - here) <= 0.5)
-                        painter.drawRect(QRectF(positionOf(double(xl), double(il)) - QPointF(cw / 2, ch / 2), QSizeF(cw, ch)));
+                        painter.drawRect(
+                            QRectF(positionOf(double(xl), double(il)) - QPointF(cw / 2, ch / 2),
+                                   QSizeF(cw, ch)));
                 }
             continue;
         }
         // A polyline along the slice, broken where the horizon is undefined; interpolated cells
         // dashed.
-        const int64_t columns = axis_ == SliceAxis::Inline ? horizon.grid.crosslines : horizon.grid.inlines;
+        const int64_t columns =
+            axis_ == SliceAxis::Inline ? horizon.grid.crosslines : horizon.grid.inlines;
         auto sampleAt = [&](int64_t c) {
-            return axis_ == SliceAxis::Inline ? session_->horizonSample(h, here, c) : session_->horizonSample(h, c, here);
+            return axis_ == SliceAxis::Inline ? session_->horizonSample(h, here, c)
+                                              : session_->horizonSample(h, c, here);
         };
         auto cellAt = [&](int64_t c) {
             return axis_ == SliceAxis::Inline ? horizon.grid.cells[horizon.grid.index(here, c)]
@@ -188,8 +211,10 @@ void SliceView::paintHorizons(QPainter& painter) const {
         for (int64_t c = 0; c + 1 < columns; ++c) {
             const double a = sampleAt(c), b = sampleAt(c + 1);
             if (!std::isfinite(a) || !std::isfinite(b)) continue;
-            const bool interpolated = cellAt(c) == HorizonCell::Interpolated || cellAt(c + 1) == HorizonCell::Interpolated;
-            painter.setPen(QPen(colour, width, interpolated ? Qt::DashLine : Qt::SolidLine, Qt::RoundCap));
+            const bool interpolated = cellAt(c) == HorizonCell::Interpolated ||
+                                      cellAt(c + 1) == HorizonCell::Interpolated;
+            painter.setPen(
+                QPen(colour, width, interpolated ? Qt::DashLine : Qt::SolidLine, Qt::RoundCap));
             painter.drawLine(positionOf(double(c), a), positionOf(double(c + 1), b));
         }
         if (columns == 1 && std::isfinite(sampleAt(0))) {
@@ -202,7 +227,8 @@ void SliceView::paintHorizons(QPainter& painter) const {
         painter.setBrush(colour);
         const Survey& s = session_->survey();
         for (const HorizonPick& p : horizon.seeds) {
-            const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl), z = s.z.indexOf(p.z);
+            const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl),
+                         z = s.z.indexOf(p.z);
             const double slicePosition = axis_ == SliceAxis::Inline ? il : xl;
             if (std::abs(slicePosition - here) > 0.5) continue;
             painter.drawEllipse(positionOf(axis_ == SliceAxis::Inline ? xl : il, z), 3.5, 3.5);
@@ -217,12 +243,17 @@ bool SliceView::canPick() const {
 
 bool SliceView::pickAt(QPointF position, Horizon& horizon, bool quiet) {
     const SurveyPoint p = pointAt(position);
-    const auto il = static_cast<int64_t>(std::lround(p.il)), xl = static_cast<int64_t>(std::lround(p.xl));
-    if (!horizon.grid.contains(il, xl) || p.z < 0 || p.z > session_->count(SliceAxis::Time) - 1) return false;
+    const auto il = static_cast<int64_t>(std::lround(p.il)),
+               xl = static_cast<int64_t>(std::lround(p.xl));
+    if (!horizon.grid.contains(il, xl) || p.z < 0 || p.z > session_->count(SliceAxis::Time) - 1)
+        return false;
     const int window = session_->horizonEntry(session_->activeHorizon()).tracker.searchWindow;
     const auto event = snapToEvent(session_->volume(), il, xl, p.z, horizon.event, window);
     if (!event) {
-        if (!quiet) emit message(tr("No %1 within ±%2 samples here: no pick").arg(QString::fromLatin1(toString(horizon.event))).arg(window));
+        if (!quiet)
+            emit message(tr("No %1 within ±%2 samples here: no pick")
+                             .arg(QString::fromLatin1(toString(horizon.event)))
+                             .arg(window));
         return false;
     }
     const Survey& s = session_->survey();
@@ -230,7 +261,8 @@ bool SliceView::pickAt(QPointF position, Horizon& horizon, bool quiet) {
     const InlineCrossline lines = s.linesAt(double(il), double(xl));
     // One seed per trace: a new pick on a trace replaces the old one.
     std::erase_if(horizon.seeds, [&](const HorizonPick& q) {
-        return std::lround(s.inlines.indexOf(q.il)) == il && std::lround(s.crosslines.indexOf(q.xl)) == xl;
+        return std::lround(s.inlines.indexOf(q.il)) == il &&
+               std::lround(s.crosslines.indexOf(q.xl)) == xl;
     });
     horizon.seeds.push_back({lines.il, lines.xl, z});
     horizon.grid.set(il, xl, static_cast<float>(z), HorizonCell::Seed);
@@ -244,7 +276,8 @@ bool SliceView::removePickNear(QPointF position, Horizon& horizon) const {
     double bestDistance = 8.0;  // pixels
     for (std::size_t i = 0; i < horizon.seeds.size(); ++i) {
         const HorizonPick& p = horizon.seeds[i];
-        const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl), z = s.z.indexOf(p.z);
+        const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl),
+                     z = s.z.indexOf(p.z);
         if (std::abs((axis_ == SliceAxis::Inline ? il : xl) - here) > 0.5) continue;
         const QPointF q = positionOf(axis_ == SliceAxis::Inline ? xl : il, z);
         const double d = std::hypot(q.x() - position.x(), q.y() - position.y());
@@ -256,8 +289,10 @@ bool SliceView::removePickNear(QPointF position, Horizon& horizon) const {
     if (best < 0) return false;
     const HorizonPick p = horizon.seeds[static_cast<std::size_t>(best)];
     horizon.seeds.erase(horizon.seeds.begin() + best);
-    const auto il = std::lround(s.inlines.indexOf(p.il)), xl = std::lround(s.crosslines.indexOf(p.xl));
-    if (horizon.grid.contains(il, xl) && horizon.grid.cells[horizon.grid.index(il, xl)] == HorizonCell::Seed)
+    const auto il = std::lround(s.inlines.indexOf(p.il)),
+               xl = std::lround(s.crosslines.indexOf(p.xl));
+    if (horizon.grid.contains(il, xl) &&
+        horizon.grid.cells[horizon.grid.index(il, xl)] == HorizonCell::Seed)
         horizon.grid.clear(il, xl);
     return true;
 }
@@ -329,8 +364,10 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
         update();
     }
     const SurveyPoint p = pointAt(event->position());
-    const bool inside = p.il >= -0.5 && p.xl >= -0.5 && p.z >= -0.5 && p.il <= session_->count(SliceAxis::Inline) - 0.5 &&
-                        p.xl <= session_->count(SliceAxis::Crossline) - 0.5 && p.z <= session_->count(SliceAxis::Time) - 0.5;
+    const bool inside = p.il >= -0.5 && p.xl >= -0.5 && p.z >= -0.5 &&
+                        p.il <= session_->count(SliceAxis::Inline) - 0.5 &&
+                        p.xl <= session_->count(SliceAxis::Crossline) - 0.5 &&
+                        p.z <= session_->count(SliceAxis::Time) - 0.5;
     session_->setCursor(inside ? std::optional<SurveyPoint>(p) : std::nullopt, this);
 }
 
@@ -340,7 +377,8 @@ void SliceView::mouseReleaseEvent(QMouseEvent*) {
     painting_ = false;
     const int index = session_->activeHorizon();
     if (paintPicks_ > 0 && index >= 0)
-        emit horizonEdited(index, paintBefore_, paintPicks_ == 1 ? tr("Pick") : tr("Paint %1 picks").arg(paintPicks_));
+        emit horizonEdited(index, paintBefore_,
+                           paintPicks_ == 1 ? tr("Pick") : tr("Paint %1 picks").arg(paintPicks_));
     paintPicks_ = 0;
 }
 
@@ -355,20 +393,36 @@ void SliceView::keyPressEvent(QKeyEvent* event) {
     switch (event->key()) {
         case Qt::Key_Right:
         case Qt::Key_Up:
-        case Qt::Key_Plus: delta = 1; break;
+        case Qt::Key_Plus:
+            delta = 1;
+            break;
         case Qt::Key_Left:
         case Qt::Key_Down:
-        case Qt::Key_Minus: delta = -1; break;
-        case Qt::Key_PageUp: delta = 10; break;
-        case Qt::Key_PageDown: delta = -10; break;
-        case Qt::Key_Home: delta = -session_->count(axis_); break;
-        case Qt::Key_End: delta = session_->count(axis_); break;
-        default: QWidget::keyPressEvent(event); return;
+        case Qt::Key_Minus:
+            delta = -1;
+            break;
+        case Qt::Key_PageUp:
+            delta = 10;
+            break;
+        case Qt::Key_PageDown:
+            delta = -10;
+            break;
+        case Qt::Key_Home:
+            delta = -session_->count(axis_);
+            break;
+        case Qt::Key_End:
+            delta = session_->count(axis_);
+            break;
+        default:
+            QWidget::keyPressEvent(event);
+            return;
     }
     emit stepRequested(delta);
     event->accept();
 }
 
-void SliceView::leaveEvent(QEvent*) { session_->setCursor(std::nullopt, this); }
+void SliceView::leaveEvent(QEvent*) {
+    session_->setCursor(std::nullopt, this);
+}
 
 }  // namespace penumbra::ui

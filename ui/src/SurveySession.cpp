@@ -13,14 +13,18 @@ namespace penumbra::ui {
 
 const char* axisName(SliceAxis axis) {
     switch (axis) {
-        case SliceAxis::Inline: return "inline";
-        case SliceAxis::Crossline: return "crossline";
-        case SliceAxis::Time: return "time";
+        case SliceAxis::Inline:
+            return "inline";
+        case SliceAxis::Crossline:
+            return "crossline";
+        case SliceAxis::Time:
+            return "time";
     }
     return "";
 }
 
-SurveySession::SurveySession(Dataset dataset, QObject* parent) : QObject(parent), dataset_(std::move(dataset)) {
+SurveySession::SurveySession(Dataset dataset, QObject* parent)
+    : QObject(parent), dataset_(std::move(dataset)) {
     const VolumeShape s = dataset_.volume.shape();
     position_[0] = static_cast<int>(s.inlines / 2);
     position_[1] = static_cast<int>(s.crosslines / 2);
@@ -43,9 +47,12 @@ SurveySession::~SurveySession() = default;
 int SurveySession::count(SliceAxis axis) const {
     const VolumeShape s = dataset_.volume.shape();
     switch (axis) {
-        case SliceAxis::Inline: return static_cast<int>(s.inlines);
-        case SliceAxis::Crossline: return static_cast<int>(s.crosslines);
-        case SliceAxis::Time: return static_cast<int>(s.samples);
+        case SliceAxis::Inline:
+            return static_cast<int>(s.inlines);
+        case SliceAxis::Crossline:
+            return static_cast<int>(s.crosslines);
+        case SliceAxis::Time:
+            return static_cast<int>(s.samples);
     }
     return 0;
 }
@@ -113,8 +120,8 @@ render::Scene SurveySession::scene() const {
     // Storage axis 0 is the sample, 1 the crossline, 2 the inline.
     if (slicePlanesShown_)
         scene.planes = {render::SlicePlane{2, static_cast<float>(position_[0])},
-                    render::SlicePlane{1, static_cast<float>(position_[1])},
-                    render::SlicePlane{0, static_cast<float>(position_[2])}};
+                        render::SlicePlane{1, static_cast<float>(position_[1])},
+                        render::SlicePlane{0, static_cast<float>(position_[2])}};
     // Visible horizons as surfaces, the active one first (the renderer takes at most four).
     std::vector<int> order;
     if (activeHorizon_ >= 0 && activeHorizon_ < horizonCount()) order.push_back(activeHorizon_);
@@ -122,10 +129,13 @@ render::Scene SurveySession::scene() const {
         if (i != activeHorizon_) order.push_back(i);
     for (int i : order) {
         const HorizonEntry& entry = horizons_[static_cast<std::size_t>(i)];
-        if (!entry.visible || scene.surfaces.size() >= static_cast<std::size_t>(render::kMaxSurfaces)) continue;
+        if (!entry.visible ||
+            scene.surfaces.size() >= static_cast<std::size_t>(render::kMaxSurfaces))
+            continue;
         const auto data = surfaceData(entry);
         if (data->empty) continue;
-        scene.surfaces.push_back({data->heights.data(), data->colours.data(), data->minHeight, data->maxHeight, data->key});
+        scene.surfaces.push_back({data->heights.data(), data->colours.data(), data->minHeight,
+                                  data->maxHeight, data->key});
         scene.keepAlive.push_back(data);
     }
     return scene;
@@ -136,16 +146,28 @@ render::Scene SurveySession::scene() const {
 std::array<uint8_t, 3> depthColour(double t) {
     // Google's Turbo colormap (polynomial fit), reversed: shallow red, deep blue.
     const double x = std::clamp(1.0 - t, 0.0, 1.0);
-    const double r = 0.13572138 + x * (4.61539260 + x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
-    const double g = 0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 + x * (4.27729857 + x * 2.82956604))));
-    const double b = 0.10667330 + x * (12.64194608 + x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
-    auto byte = [](double v) { return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); };
+    const double r =
+        0.13572138 +
+        x * (4.61539260 +
+             x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
+    const double g =
+        0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 +
+                                                              x * (4.27729857 + x * 2.82956604))));
+    const double b =
+        0.10667330 +
+        x * (12.64194608 +
+             x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
+    auto byte = [](double v) {
+        return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+    };
     return {byte(r), byte(g), byte(b)};
 }
 
-std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(const HorizonEntry& entry) const {
-    const uint64_t key = entry.revision * 4 + (colouring_ == HorizonColouring::Amplitude ? 1 : 0) +
-                         (colouring_ == HorizonColouring::Amplitude ? transferRevision_ * 1000003ull : 0);
+std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
+    const HorizonEntry& entry) const {
+    const uint64_t key =
+        entry.revision * 4 + (colouring_ == HorizonColouring::Amplitude ? 1 : 0) +
+        (colouring_ == HorizonColouring::Amplitude ? transferRevision_ * 1000003ull : 0);
     const auto it = surfaceCache_.find(entry.id);
     if (it != surfaceCache_.end() && it->second->key == key) return it->second;
     auto data = std::make_shared<SurfaceData>();
@@ -154,7 +176,8 @@ std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(con
     const Volume& volume = dataset_.volume;
     const VolumeShape shape = volume.shape();
     if (g.inlines == shape.inlines && g.crosslines == shape.crosslines) {
-        data->heights.assign(static_cast<std::size_t>(g.size()), std::numeric_limits<float>::quiet_NaN());
+        data->heights.assign(static_cast<std::size_t>(g.size()),
+                             std::numeric_limits<float>::quiet_NaN());
         data->colours.assign(static_cast<std::size_t>(g.size()) * 3, 0);
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (std::size_t t = 0; t < data->heights.size(); ++t) {
@@ -176,14 +199,19 @@ std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(con
                 c = depthColour(hi > lo ? (z - lo) / (hi - lo) : 0.5);
             } else {
                 // The amplitude along the horizon, interpolated between the two nearest samples.
-                const int64_t il = static_cast<int64_t>(t) / shape.crosslines, xl = static_cast<int64_t>(t) % shape.crosslines;
-                const int64_t k = std::clamp<int64_t>(static_cast<int64_t>(std::floor(z)), 0, shape.samples - 1);
+                const int64_t il = static_cast<int64_t>(t) / shape.crosslines,
+                              xl = static_cast<int64_t>(t) % shape.crosslines;
+                const int64_t k =
+                    std::clamp<int64_t>(static_cast<int64_t>(std::floor(z)), 0, shape.samples - 1);
                 const int64_t k1 = std::min(k + 1, shape.samples - 1);
-                const double f = std::clamp(static_cast<double>(z) - static_cast<double>(k), 0.0, 1.0);
-                const double a = volume.amplitude(il, xl, k) * (1.0 - f) + volume.amplitude(il, xl, k1) * f;
+                const double f =
+                    std::clamp(static_cast<double>(z) - static_cast<double>(k), 0.0, 1.0);
+                const double a =
+                    volume.amplitude(il, xl, k) * (1.0 - f) + volume.amplitude(il, xl, k1) * f;
                 c = transfer_.color8(a);
             }
-            std::copy(c.begin(), c.end(), data->colours.begin() + static_cast<std::ptrdiff_t>(3 * t));
+            std::copy(c.begin(), c.end(),
+                      data->colours.begin() + static_cast<std::ptrdiff_t>(3 * t));
         }
     }
     surfaceCache_[entry.id] = data;
@@ -197,7 +225,8 @@ SurveySession::HorizonEntry SurveySession::newHorizonEntry(const QString& name) 
     for (int k = n + 1; chosen.isEmpty(); ++k) {
         const QString candidate = QStringLiteral("Horizon %1").arg(k);
         bool taken = false;
-        for (const auto& h : horizons_) taken = taken || QString::fromStdString(h.horizon.name) == candidate;
+        for (const auto& h : horizons_)
+            taken = taken || QString::fromStdString(h.horizon.name) == candidate;
         if (!taken) chosen = candidate;
     }
     entry.horizon = makeHorizon(dataset_.survey, chosen.toStdString());
@@ -206,7 +235,8 @@ SurveySession::HorizonEntry SurveySession::newHorizonEntry(const QString& name) 
 }
 
 int SurveySession::insertHorizon(HorizonEntry entry, int index) {
-    checkGridMatchesSurvey(entry.horizon.grid, dataset_.survey, "horizon '" + entry.horizon.name + "'");
+    checkGridMatchesSurvey(entry.horizon.grid, dataset_.survey,
+                           "horizon '" + entry.horizon.name + "'");
     if (index < 0 || index > horizonCount()) index = horizonCount();
     if (entry.id == 0) entry.id = nextId_++;
     entry.revision = nextRevision();
@@ -229,7 +259,8 @@ SurveySession::HorizonEntry SurveySession::takeHorizon(int index) {
 void SurveySession::setHorizon(int index, Horizon horizon) {
     HorizonEntry& entry = horizons_.at(static_cast<std::size_t>(index));
     checkGridMatchesSurvey(horizon.grid, dataset_.survey, "horizon '" + horizon.name + "'");
-    const bool listChanged = horizon.name != entry.horizon.name || horizon.colour != entry.horizon.colour;
+    const bool listChanged =
+        horizon.name != entry.horizon.name || horizon.colour != entry.horizon.colour;
     entry.horizon = std::move(horizon);
     entry.revision = nextRevision();
     if (listChanged) emit horizonsChanged();

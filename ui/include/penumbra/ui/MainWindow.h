@@ -68,7 +68,7 @@ public:
     QStringList recentFiles() const;
 
     // --- Projects ----------------------------------------------------------------------------
-    enum class Prompt { Recover, LockedElsewhere, UnsavedChanges, MissingVolume, Warnings };
+    enum class Prompt { Recover, LockedElsewhere, UnsavedChanges, MissingVolume, Warnings, Error };
     // Answers questions the window would ask with a message box (tests install their own).
     using PromptHandler = std::function<QMessageBox::StandardButton(Prompt prompt, const QString& text)>;
     void setPromptHandler(PromptHandler handler) { prompt_ = std::move(handler); }
@@ -109,6 +109,7 @@ private:
     QMessageBox::StandardButton ask(Prompt prompt, const QString& text, QMessageBox::StandardButtons buttons,
                                     QMessageBox::StandardButton fallback);
     ProjectState captureState() const;
+    void showError(const QString& title, const QString& text);
     // Opens the workspace on a loaded state whose paths resolve against `pathsFrom`.
     bool openLoadedState(const LoadedProject& loaded, const std::filesystem::path& pathsFrom);
     void updateTitle();
