@@ -40,6 +40,8 @@ LineRange lineRange(const json& j, const char* key, const std::string& source) {
     LineRange range{number<int>(r, "first", source), number<int>(r, "last", source), number<int>(r, "step", source)};
     if (range.step <= 0 || range.last < range.first || (int64_t(range.last) - range.first) % range.step != 0)
         throw Error(source, std::string("invalid line range '") + key + "'");
+    if ((int64_t(range.last) - range.first) / range.step + 1 > 10'000'000)
+        throw Error(source, std::string("line range '") + key + "' has more than 10 million lines");
     return range;
 }
 

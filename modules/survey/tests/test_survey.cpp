@@ -129,3 +129,26 @@ TEST(SurveyJson, BadDefinitionsNameTheFileAndProblem) {
     writeFileAtomically(path, "{\"name\": ");
     EXPECT_THROW(loadSurvey(path), Error);
 }
+
+TEST(SurveyJson, OutOfRangeIntegersAreErrorsNotUndefinedBehaviour) {
+    // Found by fuzzing the project loader: 1e53 as a line number was converted to int unchecked.
+    for (const nlohmann::json bad : {nlohmann::json(1e53), nlohmann::json(2.5), nlohmann::json(-3e9)}) {
+        nlohmann::json j = toJson(f3Survey());
+        j["inlines"]["last"] = bad;
+        try {
+            surveyFromJson(j, "s.json");
+            FAIL() << bad.dump();
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("must be an integer in range"), std::string::npos) << e.what();
+        }
+    }
+    // The widest range of ints: its span is computed in 64 bits, and 2^32 lines are refused.
+    nlohmann::json j = toJson(f3Survey());
+    j["inlines"] = {{"first", -2147483647 - 1}, {"last", 2147483647}, {"step", 1}};
+    try {
+        surveyFromJson(j, "s.json");
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("more than 10 million lines"), std::string::npos) << e.what();
+    }
+}
