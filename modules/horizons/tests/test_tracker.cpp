@@ -214,13 +214,16 @@ TEST_P(TrackerAccuracy, OneSeedPerFaultBlock) {
     }
 }
 
-// The demo survey (SNR 8) must be tracked almost completely; the noisy one (SNR 2) may stop
-// earlier, but must not jump.
+// The demo survey (SNR 8) must be tracked almost completely, the noisy one (SNR 2) nearly so; at
+// SNR 1 the tracker may stop wherever it is unsure (no coverage bound), but must not jump.
 INSTANTIATE_TEST_SUITE_P(Synthetic, TrackerAccuracy,
                          ::testing::Values(SurveyCase{"demo (SNR 8)", 8.0, 0.98},
-                                           SurveyCase{"noisy (SNR 2)", 2.0, 0.97}),
+                                           SurveyCase{"noisy (SNR 2)", 2.0, 0.97},
+                                           SurveyCase{"very noisy (SNR 1)", 1.0, 0.0}),
                          [](const auto& info) {
-                             return info.param.snr > 4 ? std::string("Demo") : std::string("Noisy");
+                             return info.param.snr > 4   ? std::string("Demo")
+                                    : info.param.snr > 1.5 ? std::string("Noisy")
+                                                           : std::string("VeryNoisy");
                          });
 
 TEST(Tracker, ResultDoesNotDependOnTheThreadCount) {
