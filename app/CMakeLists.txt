@@ -6,10 +6,11 @@ add_executable(penumbra
   src/CliRender.cpp
   src/CliSegy.cpp
   src/CliTrack.cpp
+  src/CliProject.cpp
   ${PENUMBRA_RESOURCES_QRC})
 target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra PRIVATE
-  Penumbra::ui Penumbra::horizons Penumbra::synthetic Penumbra::seismic Penumbra::tf Penumbra::renderer Penumbra::survey nlohmann_json::nlohmann_json Qt6::Core Qt6::Widgets)
+  Penumbra::ui Penumbra::project Penumbra::horizons Penumbra::synthetic Penumbra::seismic Penumbra::tf Penumbra::renderer Penumbra::survey nlohmann_json::nlohmann_json Qt6::Core Qt6::Widgets)
 if(PENUMBRA_HAVE_CUDA)
   target_compile_definitions(penumbra PRIVATE PENUMBRA_HAVE_CUDA=1)
   target_link_libraries(penumbra PRIVATE Penumbra::renderer_cuda)

@@ -5,6 +5,7 @@ add_library(penumbra_ui STATIC
   include/penumbra/ui/DemoSurvey.h
   include/penumbra/ui/ImageFiles.h
   include/penumbra/ui/MainWindow.h
+  include/penumbra/ui/ProjectBridge.h
   include/penumbra/ui/RenderScene.h
   include/penumbra/ui/SurveySession.h
   src/Application.cpp
@@ -16,7 +17,6 @@ add_library(penumbra_ui STATIC
   src/ImageFiles.cpp
   src/HorizonsDock.h
   src/HorizonsDock.cpp
-  src/ProjectBridge.h
   src/ProjectBridge.cpp
   src/ImportWizard.h
   src/ImportWizard.cpp

@@ -11,6 +11,7 @@ int runRender(const QStringList& arguments);
 int runSurveyInfo(const QStringList& arguments);
 int runImport(const QStringList& arguments);
 int runTrack(const QStringList& arguments);
+int runNewProject(const QStringList& arguments);
 
 struct Subcommand {
     const char* name;

@@ -11,6 +11,7 @@ const Subcommand kSubcommands[] = {
     {"import", "import a SEG-Y file into a dataset folder", runImport},
     {"render", "render a volume headlessly (directional occlusion or emission-absorption)", runRender},
     {"track", "auto-track a horizon from seeds and write it as ASCII (IL XL Z)", runTrack},
+    {"new-project", "create a project for a dataset, with horizons from ASCII files", runNewProject},
 };
 }  // namespace
 

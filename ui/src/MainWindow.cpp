@@ -32,7 +32,7 @@
 #include "Docks.h"
 #include "HorizonsDock.h"
 #include "ImportWizard.h"
-#include "ProjectBridge.h"
+#include "penumbra/ui/ProjectBridge.h"
 #include "RenderService.h"
 #include "SliceDock.h"
 #include "TransferFunctionEditor.h"

@@ -1,4 +1,4 @@
-#include "ProjectBridge.h"
+#include "penumbra/ui/ProjectBridge.h"
 
 namespace penumbra::ui {
 

@@ -1,0 +1,102 @@
+#include <QCommandLineParser>
+
+#include <cmath>
+
+#include "Cli.h"
+#include "penumbra/core/Error.h"
+#include "penumbra/horizons/HorizonIO.h"
+#include "penumbra/project/Project.h"
+#include "penumbra/seismic/Dataset.h"
+#include "penumbra/ui/ProjectBridge.h"
+#include "penumbra/ui/RenderScene.h"
+
+namespace penumbra::cli {
+
+int runNewProject(const QStringList& arguments) {
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Creates a project (FILE.penumbra) for a dataset, with horizons read from "
+                       "ASCII files (as written by "
+                       "'penumbra track' or 'penumbra synth'). The project then opens with "
+                       "'penumbra FILE.penumbra'."));
+    parser.addHelpOption();
+    parser.addOptions({
+        {"volume", "Dataset folder or .pvol file.", "DIR"},
+        {"horizon", "Horizon ASCII file; repeat for more.", "FILE"},
+        {"out", "The project manifest to write (…/name.penumbra).", "FILE"},
+        {"absorption", "Opacity scale of the 3D view (1: as the transfer function says).", "X",
+         "1"},
+        {"slices",
+         "Where the inline, crossline and time slices open: IL,XL,Z (line numbers, Z in the "
+         "survey's unit).",
+         "IL,XL,Z"},
+    });
+    parser.process(arguments);
+    if (!parser.isSet("volume") || !parser.isSet("out")) {
+        printError(
+            QStringLiteral("new-project: --volume DIR and --out FILE.penumbra are required"));
+        return 2;
+    }
+    try {
+        std::filesystem::path manifest =
+            std::filesystem::absolute(parser.value("out").toStdString());
+        if (manifest.extension() != kProjectExtension)
+            throw Error(manifest.string(), "a project file must end in .penumbra");
+        if (std::filesystem::exists(manifest))
+            throw Error(manifest.string(), "already exists; not overwritten");
+        const Dataset dataset = openDataset(parser.value("volume").toStdString());
+        std::filesystem::create_directories(projectFolder(manifest));
+        ProjectState state;
+        state.name = manifest.stem().string();
+        state.survey = dataset.survey;
+        state.volumes = {{"seismic", manifestVolumePath(manifest, dataset.volumePath), ""}};
+        state.transferFunctions = {ui::defaultTransferFunction(dataset.info.statistics)};
+        int n = 0;
+        for (const QString& file : parser.values("horizon")) {
+            ProjectHorizon h;
+            h.horizon = readHorizonText(file.toStdString(), dataset.survey);
+            h.horizon.colour = horizonPalette(n++);
+            state.horizons.push_back(std::move(h));
+        }
+        const VolumeShape shape = dataset.volume.shape();
+        state.view.slices = {static_cast<int>(shape.inlines / 2),
+                             static_cast<int>(shape.crosslines / 2),
+                             static_cast<int>(shape.samples / 2)};
+        if (parser.isSet("slices")) {
+            const QStringList parts = parser.value("slices").split(QLatin1Char(','));
+            bool ok[3] = {false, false, false};
+            const double v[3] = {parts.value(0).toDouble(&ok[0]), parts.value(1).toDouble(&ok[1]),
+                                 parts.value(2).toDouble(&ok[2])};
+            if (parts.size() != 3 || !ok[0] || !ok[1] || !ok[2])
+                throw Error("--slices takes IL,XL,Z");
+            const Survey& s = dataset.survey;
+            const long index[3] = {std::lround(s.inlines.indexOf(v[0])),
+                                   std::lround(s.crosslines.indexOf(v[1])),
+                                   std::lround(s.z.indexOf(v[2]))};
+            const long count[3] = {s.inlines.count(), s.crosslines.count(), s.z.count};
+            for (int a = 0; a < 3; ++a) {
+                if (index[a] < 0 || index[a] >= count[a])
+                    throw Error("--slices: " + parts[a].toStdString() + " lies outside the survey");
+                state.view.slices[static_cast<std::size_t>(a)] = static_cast<int>(index[a]);
+            }
+        }
+        state.view.camera =
+            ui::fromCamera(ui::framingCamera(ui::volumeView(dataset.volume), 120.0f, 40.0f));
+        state.view.activeHorizon = state.horizons.empty() ? -1 : 0;
+        bool absorptionOk = false;
+        state.view.render.absorption = parser.value("absorption").toDouble(&absorptionOk);
+        if (!absorptionOk ||
+            !(state.view.render.absorption > 0.0 && state.view.render.absorption <= 100.0))
+            throw Error("--absorption must be a number in (0, 100]");
+        saveProject(manifest, state);
+        printLine(QStringLiteral("wrote %1: %2 horizon(s)")
+                      .arg(QString::fromStdString(manifest.string()))
+                      .arg(state.horizons.size()));
+        return 0;
+    } catch (const Error& e) {
+        printError(QStringLiteral("new-project: %1").arg(QString::fromStdString(e.what())));
+        return 1;
+    }
+}
+
+}  // namespace penumbra::cli
