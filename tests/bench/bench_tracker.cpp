@@ -25,35 +25,6 @@ double seconds(const std::function<void()>& f) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::vector<TrackSeed> seedsPerBlock(const TrueHorizon& truth, int64_t nx) {
-    std::map<int, std::array<double, 3>> sums;
-    for (std::size_t t = 0; t < truth.depth.size(); ++t)
-        if (std::isfinite(truth.depth[t])) {
-            auto& s = sums[truth.block[t]];
-            s[0] += double(int64_t(t) / nx);
-            s[1] += double(int64_t(t) % nx);
-            s[2] += 1.0;
-        }
-    std::vector<TrackSeed> seeds;
-    for (const auto& [block, s] : sums) {
-        if (s[2] < 100) continue;
-        const auto il = static_cast<int64_t>(s[0] / s[2]), xl = static_cast<int64_t>(s[1] / s[2]);
-        // The nearest block trace to the centroid along its crossline.
-        for (int64_t d = 0; d < nx; ++d) {
-            for (int64_t x : {xl - d, xl + d}) {
-                if (x < 0 || x >= nx) continue;
-                const auto t = static_cast<std::size_t>(il * nx + x);
-                if (std::isfinite(truth.depth[t]) && truth.block[t] == block) {
-                    seeds.push_back({il, x, std::round(truth.depth[t])});
-                    d = nx;
-                    break;
-                }
-            }
-        }
-    }
-    return seeds;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,7 +43,7 @@ int main(int argc, char** argv) {
                 (long long)samples);
     model.fill(volume);
     const TrueHorizon truth = model.trueHorizons()[1];
-    const auto seeds = seedsPerBlock(truth, traces);
+    const auto seeds = seedsPerFaultBlock(truth, traces);
 
     std::printf(
         "| traces | seeds | threads | tracked | best of %d (s) | traces/s "

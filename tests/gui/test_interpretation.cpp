@@ -30,17 +30,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool waitForFinalFrame(View3D* view, uint64_t after, int timeoutMs = 60000) {
-    QElapsedTimer timer;
-    timer.start();
-    while (timer.elapsed() < timeoutMs) {
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
-        if (view->framesShown() > after && view->frameQuality() == render::Quality::Final)
-            return true;
-        QTest::qWait(10);
-    }
-    return false;
-}
 
 bool waitForTracking(HorizonsDock* dock, int timeoutMs = 60000) {
     QSignalSpy done(dock, &HorizonsDock::trackingFinished);
@@ -122,7 +111,7 @@ class InterpretationTest : public QObject {
         QVERIFY(onTruth >= defined * 98 / 100);
         // The 3D view now has the horizon as a surface, and re-rendered.
         QCOMPARE(session->scene().surfaces.size(), std::size_t{1});
-        QVERIFY(waitForFinalFrame(window.view3D(), 0));
+        QVERIFY(test::waitForFinalFrame(window.view3D(), 0));
 
         // Undo the track: only the seed is left; undo the pick: nothing; undo: no horizon.
         window.action(QStringLiteral("undo"))->trigger();

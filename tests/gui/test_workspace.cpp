@@ -31,17 +31,6 @@ using namespace penumbra::ui;
 
 namespace {
 
-// Waits until the 3D view shows a final-quality frame newer than `after`.
-bool waitForFinalFrame(View3D* view, uint64_t after, int timeoutMs = 60000) {
-    QElapsedTimer timer;
-    timer.start();
-    while (timer.elapsed() < timeoutMs) {
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
-        if (view->framesShown() > after && view->frameQuality() == render::Quality::Final) return true;
-        QTest::qWait(10);
-    }
-    return false;
-}
 
 // The F3 corner IL100/XL300 through an independent route: GeographicLib's transverse Mercator on
 // ED50's ellipsoid, then the EPSG:1133 shift to WGS 84 (as in survey_tests).
@@ -77,7 +66,7 @@ private slots:
         QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
         window_->show();
         QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-        QVERIFY(waitForFinalFrame(window_->view3D(), 0));
+        QVERIFY(test::waitForFinalFrame(window_->view3D(), 0));
     }
 
     void cleanup() {
@@ -124,7 +113,7 @@ private slots:
         QCOMPARE(scene.planes.size(), std::size_t{3});
         QCOMPARE(scene.planes[0].axis, 2);
         QCOMPARE(scene.planes[0].position, static_cast<float>(before + 10));
-        QVERIFY(waitForFinalFrame(window_->view3D(), frames));
+        QVERIFY(test::waitForFinalFrame(window_->view3D(), frames));
         // One undo step per key press; undo moves the slice back.
         window_->action(QStringLiteral("undo"))->trigger();
         QCOMPARE(window_->session()->index(SliceAxis::Inline), before);
@@ -151,7 +140,7 @@ private slots:
         QVERIFY(edited.opacity[1].opacity > original.opacity[1].opacity + 0.1f);
         QVERIFY(edited.opacity[1].position > original.opacity[1].position);
         QVERIFY(window_->renderService()->requestsMade() > requests);  // re-rendered at once
-        QVERIFY(waitForFinalFrame(window_->view3D(), frames));
+        QVERIFY(test::waitForFinalFrame(window_->view3D(), frames));
         // The whole drag is one undo step.
         QCOMPARE(window_->undoStack()->count(), 1);
         window_->action(QStringLiteral("undo"))->trigger();
@@ -176,7 +165,7 @@ private slots:
         QTest::keyClicks(params->coneAngle(), QStringLiteral("60"));
         QTest::keyClick(params->coneAngle(), Qt::Key_Return);
         QCOMPARE(window_->session()->renderParams().coneAngleDegrees, 60.0f);
-        QVERIFY(waitForFinalFrame(view, frames));
+        QVERIFY(test::waitForFinalFrame(view, frames));
         const QImage wider = view->frame();
         QVERIFY(wider != before);
         frames = view->framesShown();
@@ -185,7 +174,7 @@ private slots:
         QTest::keyClicks(params->interval(), QStringLiteral("4"));
         QTest::keyClick(params->interval(), Qt::Key_Return);
         QCOMPARE(window_->session()->renderParams().occlusionInterval, 4);
-        QVERIFY(waitForFinalFrame(view, frames));
+        QVERIFY(test::waitForFinalFrame(view, frames));
         QVERIFY(view->frame() != wider);
         // Both are undoable.
         window_->action(QStringLiteral("undo"))->trigger();

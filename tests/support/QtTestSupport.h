@@ -1,7 +1,10 @@
 #pragma once
 
 // Helpers for the Qt Test GUI tests: scratch folders and a small synthetic dataset.
+#include <QCoreApplication>
+#include <QElapsedTimer>
 #include <QStandardPaths>
+#include <QTest>
 
 #include <cstdlib>
 #include <filesystem>
@@ -25,14 +28,30 @@ inline std::filesystem::path qtDataDir() {
 }
 
 // A small synthetic dataset folder (deterministic), generated once per call.
-inline std::filesystem::path makeSyntheticDataset(const std::filesystem::path& folder, int inlines = 48,
-                                                  int crosslines = 40, int samples = 64, uint64_t seed = 7) {
+inline std::filesystem::path makeSyntheticDataset(const std::filesystem::path& folder,
+                                                  int inlines = 48, int crosslines = 40,
+                                                  int samples = 64, uint64_t seed = 7) {
     SyntheticSpec spec;
     spec.shape = {inlines, crosslines, samples};
     spec.seed = seed;
     SyntheticModel model(spec);
     writeSyntheticDataset(model, folder);
     return folder;
+}
+
+// Waits until a 3D view (View3D) shows a final-quality frame newer than frame number `after`.
+template <typename View>
+bool waitForFinalFrame(View* view, uint64_t after, int timeoutMs = 60000) {
+    QElapsedTimer timer;
+    timer.start();
+    while (timer.elapsed() < timeoutMs) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+        if (view->framesShown() > after &&
+            view->frameQuality() == decltype(view->frameQuality())::Final)
+            return true;
+        QTest::qWait(10);
+    }
+    return false;
 }
 
 }  // namespace penumbra::test

@@ -113,37 +113,6 @@ struct Accuracy {
     double rms = 0.0;
 };
 
-// One seed per fault block, at the block trace nearest to the block's centroid, placed two
-// samples off the truth so that snapping is exercised.
-std::vector<TrackSeed> seedsPerBlock(const TrueHorizon& truth, int64_t nx) {
-    std::map<int, std::array<double, 3>> sums;
-    for (std::size_t t = 0; t < truth.depth.size(); ++t)
-        if (std::isfinite(truth.depth[t])) {
-            auto& s = sums[truth.block[t]];
-            s[0] += double(int64_t(t) / nx);
-            s[1] += double(int64_t(t) % nx);
-            s[2] += 1.0;
-        }
-    std::vector<TrackSeed> seeds;
-    for (const auto& [block, s] : sums) {
-        if (s[2] < 100) continue;  // slivers at the survey edge are not blocks of interest
-        const double ci = s[0] / s[2], cx = s[1] / s[2];
-        double best = 1e30;
-        TrackSeed seed;
-        for (std::size_t t = 0; t < truth.depth.size(); ++t) {
-            if (!std::isfinite(truth.depth[t]) || truth.block[t] != block) continue;
-            const double il = double(int64_t(t) / nx), xl = double(int64_t(t) % nx);
-            const double d = (il - ci) * (il - ci) + (xl - cx) * (xl - cx);
-            if (d < best) {
-                best = d;
-                seed = {int64_t(il), int64_t(xl), std::round(truth.depth[t]) + 2.0};
-            }
-        }
-        seeds.push_back(seed);
-    }
-    return seeds;
-}
-
 Accuracy score(const TrueHorizon& truth, const TrackResult& r) {
     Accuracy a;
     double sumSquares = 0.0;
@@ -190,7 +159,7 @@ TEST_P(TrackerAccuracy, OneSeedPerFaultBlock) {
     std::printf(
         "| survey | horizon | block | traces | tracked within ±1 | jumps | RMS (samples) |\n");
     for (const TrueHorizon& truth : truths) {
-        const auto seeds = seedsPerBlock(truth, spec.shape.crosslines);
+        const auto seeds = seedsPerFaultBlock(truth, spec.shape.crosslines, 2.0);
         ASSERT_GE(seeds.size(), 3u) << truth.name;
         const TrackResult r = trackHorizon(volume, seeds, params);
         EXPECT_EQ(r.seedsUsed, static_cast<int64_t>(seeds.size()));
@@ -221,7 +190,7 @@ INSTANTIATE_TEST_SUITE_P(Synthetic, TrackerAccuracy,
                                            SurveyCase{"noisy (SNR 2)", 2.0, 0.97},
                                            SurveyCase{"very noisy (SNR 1)", 1.0, 0.0}),
                          [](const auto& info) {
-                             return info.param.snr > 4   ? std::string("Demo")
+                             return info.param.snr > 4     ? std::string("Demo")
                                     : info.param.snr > 1.5 ? std::string("Noisy")
                                                            : std::string("VeryNoisy");
                          });
@@ -233,7 +202,7 @@ TEST(Tracker, ResultDoesNotDependOnTheThreadCount) {
     const SyntheticModel model(spec);
     Volume volume = Volume::allocate(spec.shape, VoxelType::Float32);
     model.fill(volume);
-    const auto seeds = seedsPerBlock(model.trueHorizons()[1], spec.shape.crosslines);
+    const auto seeds = seedsPerFaultBlock(model.trueHorizons()[1], spec.shape.crosslines, 2.0);
     const TrackResult one = trackHorizon(volume, seeds, TrackerParams{}, {}, 1);
     const TrackResult two = trackHorizon(volume, seeds, TrackerParams{}, {}, 2);
     const TrackResult four = trackHorizon(volume, seeds, TrackerParams{}, {}, 4);
@@ -249,7 +218,7 @@ TEST(Tracker, CancelsThroughProgress) {
     const SyntheticModel model(spec);
     Volume volume = Volume::allocate(spec.shape, VoxelType::Float32);
     model.fill(volume);
-    const auto seeds = seedsPerBlock(model.trueHorizons()[0], spec.shape.crosslines);
+    const auto seeds = seedsPerFaultBlock(model.trueHorizons()[0], spec.shape.crosslines, 2.0);
     int calls = 0;
     EXPECT_THROW(trackHorizon(volume, seeds, TrackerParams{}, [&](double) { return ++calls < 5; }),
                  Cancelled);
@@ -267,7 +236,7 @@ TEST(Tracker, UInt8VolumeTracksLikeFloat) {
     const VolumeStatistics stats = computeStatistics(f);
     const Volume q = quantizeToUInt8(f, stats, QuantizeOptions{});
     const auto truth = model.trueHorizons()[1];
-    const auto seeds = seedsPerBlock(truth, spec.shape.crosslines);
+    const auto seeds = seedsPerFaultBlock(truth, spec.shape.crosslines, 2.0);
     const TrackResult fromFloat = trackHorizon(f, seeds, TrackerParams{});
     const TrackResult fromCodes = trackHorizon(q, seeds, TrackerParams{});
     int64_t both = 0, close = 0, onlyFloat = 0;

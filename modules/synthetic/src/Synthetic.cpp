@@ -1,10 +1,12 @@
 #include "penumbra/synthetic/Synthetic.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -296,6 +298,36 @@ std::vector<TrueHorizon> SyntheticModel::trueHorizons() const {
         horizons.push_back(std::move(h));
     }
     return horizons;
+}
+
+std::vector<TrackSeed> seedsPerFaultBlock(const TrueHorizon& truth, int64_t crosslines,
+                                          double offset) {
+    std::map<int, std::array<double, 3>> sums;  // block → Σ il, Σ xl, count
+    for (std::size_t t = 0; t < truth.depth.size(); ++t)
+        if (std::isfinite(truth.depth[t])) {
+            auto& s = sums[truth.block[t]];
+            s[0] += double(int64_t(t) / crosslines);
+            s[1] += double(int64_t(t) % crosslines);
+            s[2] += 1.0;
+        }
+    std::vector<TrackSeed> seeds;
+    for (const auto& [block, s] : sums) {
+        if (s[2] < 100) continue;
+        const double ci = s[0] / s[2], cx = s[1] / s[2];
+        double best = std::numeric_limits<double>::infinity();
+        TrackSeed seed;
+        for (std::size_t t = 0; t < truth.depth.size(); ++t) {
+            if (!std::isfinite(truth.depth[t]) || truth.block[t] != block) continue;
+            const double il = double(int64_t(t) / crosslines), xl = double(int64_t(t) % crosslines);
+            const double d = (il - ci) * (il - ci) + (xl - cx) * (xl - cx);
+            if (d < best) {
+                best = d;
+                seed = {int64_t(il), int64_t(xl), std::round(truth.depth[t]) + offset};
+            }
+        }
+        seeds.push_back(seed);
+    }
+    return seeds;
 }
 
 Horizon toHorizon(const TrueHorizon& truth, const Survey& survey) {

@@ -7,6 +7,7 @@
 
 #include "penumbra/core/Progress.h"
 #include "penumbra/horizons/Horizon.h"
+#include "penumbra/horizons/Tracker.h"
 #include "penumbra/survey/Survey.h"
 #include "penumbra/volume/Statistics.h"
 #include "penumbra/volume/Volume.h"
@@ -103,6 +104,11 @@ struct SyntheticOutput {
 };
 void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& folder,
                            const SyntheticOutput& output = {}, const ProgressCallback& progress = {});
+
+// One tracker seed per fault block of a true horizon (blocks of fewer than 100 traces, slivers at
+// the survey edge, are skipped): at the block's trace nearest the block's centroid, `offset`
+// samples off the truth (rounded), so that a tracker has to snap it.
+std::vector<TrackSeed> seedsPerFaultBlock(const TrueHorizon& truth, int64_t crosslines, double offset = 0.0);
 
 // A true horizon as a Horizon of the survey (Z in the survey's unit, every defined trace tracked).
 Horizon toHorizon(const TrueHorizon& truth, const Survey& survey);
