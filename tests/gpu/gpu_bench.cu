@@ -212,6 +212,10 @@ int main(int argc, char** argv) {
             const std::string name = "DO db=" + std::to_string(interval) + " (graph)";
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval, CudaRenderer::Scheme::Graph, 7);
         }
+        for (int interval : {1, 2, 4}) {
+            const std::string name = "DO db=" + std::to_string(interval) + " (persistent)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval, CudaRenderer::Scheme::Persistent, 7);
+        }
         timeCuda("DO db=1 (plain launches)", Shading::DirectionalOcclusion, 1, CudaRenderer::Scheme::Plain, 5);
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (naive: launch per step)";

@@ -41,6 +41,8 @@ int main() {
     const auto u8 = volumeU8(dims);
     const auto f32 = volumeF32(dims);
     CudaRenderer cuda;
+    CudaRenderer persistent(CudaRenderer::Scheme::Persistent);
+    int schemeMismatches = 0;
     CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
         truncated(0, CpuRenderer::Weights::Fixed8Truncate);
     const double maxTolerance = 0.03, meanTolerance = 0.002;
@@ -82,6 +84,17 @@ int main() {
                     Image gpu, cpu, cpuRound, cpuTrunc;
                     for (Image* im : {&gpu, &cpu, &cpuRound, &cpuTrunc}) im->resize(192, 144);
                     cuda.render(scene, gpu);
+                    if (shading == Shading::DirectionalOcclusion) {
+                        // The persistent scheme must give the graph scheme's image bit for bit.
+                        Image other;
+                        other.resize(192, 144);
+                        persistent.render(scene, other);
+                        if (other.pixels != gpu.pixels) {
+                            ++schemeMismatches;
+                            std::printf("persistent scheme differs from graph: %s db=%d %s\n",
+                                        format == 0 ? "uint8" : "float32", interval, v.name);
+                        }
+                    }
                     exact.render(scene, cpu);
                     rounded.render(scene, cpuRound);
                     truncated.render(scene, cpuTrunc);
@@ -115,5 +128,6 @@ int main() {
     std::printf(
         "%d cases, %d outside tolerance (max %.3f, mean %.4f); worst max %.5f, worst mean %.6f\n",
         cases, failures, maxTolerance, meanTolerance, worstMax, worstMean);
-    return failures == 0 ? 0 : 1;
+    std::printf("persistent vs graph scheme: %d of the DO cases differ\n", schemeMismatches);
+    return failures == 0 && schemeMismatches == 0 ? 0 : 1;
 }

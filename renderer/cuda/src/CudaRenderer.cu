@@ -2,6 +2,7 @@
 // code of RayMath.h (the CPU backend runs the same functions); what differs is where the data
 // lives: the volume in a 3D texture with hardware trilinear filtering, the transfer table in a 1D
 // texture, the ray state and the ping-pong occlusion buffers in device memory.
+#include <cooperative_groups.h>
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -16,6 +17,8 @@
 
 namespace penumbra::render {
 namespace {
+
+namespace cg = cooperative_groups;
 
 void check(cudaError_t status, const char* what) {
     if (status != cudaSuccess)
@@ -170,18 +173,11 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB, uns
     }
 }
 
-// One occlusion interval m for every pixel: march the interval's samples with V = current[pixel],
-// then next[pixel] = mean of the 8 taps of current · Π(1 − α). The kernel boundary is the barrier.
-__global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current, float* __restrict__ next,
-                               const int2* __restrict__ tileWindows) {
+// One occlusion interval m for pixel (x, y): march the interval's samples with V = current[pixel],
+// then next[pixel] = mean of the 8 taps of current · Π(1 − α).
+__device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuffers& rays, const float* __restrict__ current,
+                                              float* __restrict__ next) {
     const FrameConstants& f = c_frame.f;
-    if (m >= f.intervals) return;  // padding node of a reused graph
-    // The whole tile skips the interval when its buffer entries are still exactly 1 (the
-    // occlusion front has not reached it) or no longer read (docs/renderer.md): same result.
-    const int2 window = tileWindows[blockIdx.y * gridDim.x + blockIdx.x];
-    if (m + 1 < window.x || m > window.y) return;
-    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
-    if (x >= f.width || y >= f.height) return;
     const int i = y * f.width + x;
     // Recomputing the ray (≈ 60 flops) is cheaper than loading its 48 bytes of set-up again, and
     // gives bit for bit the set-up kernel's values (same function, same inputs).
@@ -204,6 +200,44 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
     }
     const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
     next[i] = occlusionUpdate(f, current, x, y, zEye, transmittance);
+}
+
+// Interval m for every pixel, one thread per pixel, one block per tile. The kernel boundary is the
+// barrier.
+__global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current, float* __restrict__ next,
+                               const int2* __restrict__ tileWindows) {
+    const FrameConstants& f = c_frame.f;
+    if (m >= f.intervals) return;  // padding node of a reused graph
+    // The whole tile skips the interval when its buffer entries are still exactly 1 (the
+    // occlusion front has not reached it) or no longer read (docs/renderer.md): same result.
+    const int2 window = tileWindows[blockIdx.y * gridDim.x + blockIdx.x];
+    if (m + 1 < window.x || m > window.y) return;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    intervalPixel(m, x, y, rays, current, next);
+}
+
+// Every interval in one cooperative launch: each block walks tiles (as intervalKernel's blocks
+// would) and grid.sync() stands where the kernel boundary stood. grid.sync() orders the global
+// memory writes of all threads before it against the reads after it, which is what the boundary
+// guaranteed; the per-pixel work is intervalPixel in both, so the result is the same bit for bit.
+__global__ void persistentKernel(RayBuffers rays, float* bufferA, float* bufferB, const int2* __restrict__ tileWindows,
+                                 int tilesX, int tilesY) {
+    const FrameConstants& f = c_frame.f;
+    cg::grid_group grid = cg::this_grid();
+    const int tiles = tilesX * tilesY;
+    const int tx = threadIdx.x % kBlockX, ty = threadIdx.x / kBlockX;
+    for (int m = 0; m < f.intervals; ++m) {
+        const float* current = (m % 2 == 0) ? bufferA : bufferB;
+        float* next = (m % 2 == 0) ? bufferB : bufferA;
+        for (int tile = blockIdx.x; tile < tiles; tile += gridDim.x) {
+            const int2 window = tileWindows[tile];
+            if (m + 1 < window.x || m > window.y) continue;
+            const int x = (tile % tilesX) * kBlockX + tx, y = (tile / tilesX) * kBlockY + ty;
+            if (x < f.width && y < f.height) intervalPixel(m, x, y, rays, current, next);
+        }
+        grid.sync();
+    }
 }
 
 // Emission-absorption: no barrier is needed, each ray marches to its end (or termination).
@@ -363,6 +397,7 @@ struct CudaRenderer::Impl {
 
     cudaGraphExec_t graph = nullptr;
     int graphWidth = 0, graphHeight = 0, graphIntervals = 0;
+    int persistentBlocks = 0;
 
     ~Impl() {
         if (graph) cudaGraphExecDestroy(graph);
@@ -519,6 +554,30 @@ struct CudaRenderer::Impl {
         }
     }
 
+    // The persistent scheme: as many blocks as can be resident at once (a cooperative launch
+    // needs them all resident for grid.sync). Returns false where cooperative launch is missing.
+    bool runPersistent(dim3 tileGrid) {
+        int supported = 0;
+        cudaDeviceGetAttribute(&supported, cudaDevAttrCooperativeLaunch, device);
+        if (!supported) return false;
+        if (persistentBlocks == 0) {
+            int perSm = 0, sms = 0;
+            PENUMBRA_CUDA(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentKernel, kBlockX * kBlockY, 0));
+            PENUMBRA_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
+            persistentBlocks = std::max(1, perSm * sms);
+        }
+        const int tiles = static_cast<int>(tileGrid.x * tileGrid.y);
+        const dim3 grid(static_cast<unsigned>(std::min(persistentBlocks, tiles))), block(kBlockX * kBlockY);
+        RayBuffers rays = rayBuffers();
+        float* a = bufferA.data;
+        float* b = bufferB.data;
+        const int2* windows = tileWindows.data;
+        int tilesX = static_cast<int>(tileGrid.x), tilesY = static_cast<int>(tileGrid.y);
+        void* args[] = {&rays, &a, &b, &windows, &tilesX, &tilesY};
+        PENUMBRA_CUDA(cudaLaunchCooperativeKernel(reinterpret_cast<void*>(persistentKernel), grid, block, args, 0, stream));
+        return true;
+    }
+
     void runGraph(int width, int height, int intervals, dim3 grid, dim3 block) {
         const int padded = (intervals + kIntervalPadding - 1) / kIntervalPadding * kIntervalPadding;
         if (!graph || graphWidth != width || graphHeight != height || graphIntervals != padded) {
@@ -621,6 +680,9 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
         if (scheme_ != Scheme::Naive) d.computeTileWindows(f, grid);
         switch (scheme_) {
             case Scheme::Graph: d.runGraph(width, height, f.intervals, grid, block); break;
+            case Scheme::Persistent:
+                if (!d.runPersistent(grid)) d.runGraph(width, height, f.intervals, grid, block);
+                break;
             case Scheme::Plain: d.launchIntervals(0, f.intervals, grid, block); break;
             case Scheme::Naive:
                 for (int m = 0; m < f.intervals; ++m) {

@@ -32,6 +32,10 @@ public:
         Graph,  // one launch per interval, captured in a CUDA graph (default)
         Plain,  // one launch per interval, launched one by one
         Naive,  // one launch per sample step, ray setup recomputed each time, no graph: the peer
+        // One cooperative launch for all intervals; grid.sync() is the barrier between them.
+        // Every pixel runs the same per-interval code as Graph, so the image is bit for bit the
+        // same (gpu_parity checks it); falls back to Graph where cooperative launch is missing.
+        Persistent,
     };
 
     explicit CudaRenderer(Scheme scheme = Scheme::Graph, int device = 0);
