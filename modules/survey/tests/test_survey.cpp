@@ -132,7 +132,7 @@ TEST(SurveyJson, BadDefinitionsNameTheFileAndProblem) {
 
 TEST(SurveyJson, OutOfRangeIntegersAreErrorsNotUndefinedBehaviour) {
     // Found by fuzzing the project loader: 1e53 as a line number was converted to int unchecked.
-    for (const nlohmann::json bad : {nlohmann::json(1e53), nlohmann::json(2.5), nlohmann::json(-3e9)}) {
+    for (const nlohmann::json& bad : {nlohmann::json(1e53), nlohmann::json(2.5), nlohmann::json(-3e9)}) {
         nlohmann::json j = toJson(f3Survey());
         j["inlines"]["last"] = bad;
         try {
