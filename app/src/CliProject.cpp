@@ -23,6 +23,10 @@ int runNewProject(const QStringList& arguments) {
     parser.addOptions({
         {"volume", "Dataset folder or .pvol file.", "DIR"},
         {"horizon", "Horizon ASCII file; repeat for more.", "FILE"},
+        {"horizon-z",
+         "Z of horizon files without a header: samples (as track and synth write) or survey "
+         "(ms/m).",
+         "unit", "samples"},
         {"out", "The project manifest to write (…/name.penumbra).", "FILE"},
         {"absorption", "Opacity scale of the 3D view (1: as the transfer function says).", "X",
          "1"},
@@ -51,10 +55,15 @@ int runNewProject(const QStringList& arguments) {
         state.survey = dataset.survey;
         state.volumes = {{"seismic", manifestVolumePath(manifest, dataset.volumePath), ""}};
         state.transferFunctions = {ui::defaultTransferFunction(dataset.info.statistics)};
+        HorizonTextOptions text;
+        const QString zUnit = parser.value("horizon-z");
+        if (zUnit != "samples" && zUnit != "survey")
+            throw Error("--horizon-z must be samples or survey");
+        text.zAs = zUnit == "samples" ? HorizonZ::Samples : HorizonZ::SurveyUnit;
         int n = 0;
         for (const QString& file : parser.values("horizon")) {
             ProjectHorizon h;
-            h.horizon = readHorizonText(file.toStdString(), dataset.survey);
+            h.horizon = readHorizonText(file.toStdString(), dataset.survey, text);
             h.horizon.colour = horizonPalette(n++);
             state.horizons.push_back(std::move(h));
         }

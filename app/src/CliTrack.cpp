@@ -46,7 +46,7 @@ int runTrack(const QStringList& arguments) {
         QStringLiteral("Tracks a horizon through a dataset from one or more seeds (breadth-first "
                        "growth with sub-sample "
                        "refinement, amplitude and waveform-correlation checks) and writes it as "
-                       "ASCII: a # header, then "
+                       "ASCII: "
                        "IL XL Z per line, Z in samples of the volume, undefined traces omitted."));
     parser.addHelpOption();
     parser.addOptions({
@@ -106,8 +106,10 @@ int runTrack(const QStringList& arguments) {
             g.binSize = dataset.survey.binSize();
             filled = fillHoles(horizon.grid, g);
         }
+        // Plain "IL XL Z" lines, Z in samples, as `penumbra synth` writes its true horizons.
         HorizonTextOptions text;
         text.zAs = HorizonZ::Samples;
+        text.header = false;
         writeHorizonText(out, horizon, dataset.survey, text);
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

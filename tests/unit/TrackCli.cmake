@@ -7,7 +7,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "synth failed: ${rc}")
 endif()
 
-# The truth: "IL XL Z" lines after a # header; Z in samples.
+# The truth: one "IL XL Z" line per trace; Z in samples.
 file(STRINGS "${WORK}/synth/horizon_2.txt" truth REGEX "^[0-9]")
 foreach(line IN LISTS truth)
   string(REPLACE " " ";" f "${line}")
@@ -41,9 +41,11 @@ if(NOT used EQUAL 3)
 endif()
 
 file(STRINGS "${WORK}/tracked.txt" tracked REGEX "^[0-9]")
-file(STRINGS "${WORK}/tracked.txt" header REGEX "^# columns: IL XL Z$")
-if(NOT header)
-  message(FATAL_ERROR "tracked.txt lacks its '# columns: IL XL Z' header")
+file(STRINGS "${WORK}/tracked.txt" everything)
+list(LENGTH everything lineCount)
+list(LENGTH tracked dataCount)
+if(NOT lineCount EQUAL dataCount)
+  message(FATAL_ERROR "tracked.txt has lines other than 'IL XL Z' (${lineCount} lines, ${dataCount} of them data)")
 endif()
 list(LENGTH truth truthCount)
 set(within 0)

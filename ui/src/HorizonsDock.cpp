@@ -7,11 +7,13 @@
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListView>
@@ -483,10 +485,12 @@ void HorizonsDock::clearTracked() {
     edit(index, h, tr("Clear tracked traces"));
 }
 
-bool HorizonsDock::importText(const QString& path) {
+bool HorizonsDock::importText(const QString& path, HorizonZ zOfHeaderless) {
     try {
         HorizonImportReport report;
-        Horizon h = readHorizonText(path.toStdString(), session_->survey(), {}, &report);
+        HorizonTextOptions options;
+        options.zAs = zOfHeaderless;
+        Horizon h = readHorizonText(path.toStdString(), session_->survey(), options, &report);
         SurveySession::HorizonEntry entry =
             session_->newHorizonEntry(QString::fromStdString(h.name));
         entry.horizon.grid = std::move(h.grid);
@@ -524,7 +528,31 @@ void HorizonsDock::importDialog() {
     const QString path =
         QFileDialog::getOpenFileName(this, tr("Import Horizon"), QString(),
                                      tr("Horizon ASCII (*.txt *.dat *.xyz);;All files (*)"));
-    if (!path.isEmpty()) importText(path);
+    if (path.isEmpty()) return;
+    // Files written by Penumbra say their Z unit in a "# z:" line; plain "IL XL Z" files (as
+    // `penumbra track` and `penumbra synth` write, or another tool's export) do not, so ask.
+    bool saysZ = false;
+    QFile file(path);
+    if (file.open(QIODevice::ReadOnly | QIODevice::Text)) {
+        for (int n = 0; n < 64 && !file.atEnd(); ++n) {
+            const QByteArray line = file.readLine().trimmed();
+            if (!line.startsWith('#')) break;
+            if (line.mid(1).trimmed().toLower().startsWith("z:")) saysZ = true;
+        }
+    }
+    HorizonZ z = HorizonZ::Samples;
+    if (!saysZ) {
+        const QString unit = QString::fromLatin1(toString(session_->survey().z.unit));
+        const QStringList choices{tr("Samples of the volume"), tr("Survey units (%1)").arg(unit)};
+        bool ok = false;
+        const QString choice = QInputDialog::getItem(
+            this, tr("Import Horizon"),
+            tr("%1 has no header. Its Z column is in:").arg(QFileInfo(path).fileName()), choices, 0,
+            false, &ok);
+        if (!ok) return;
+        z = choice == choices[0] ? HorizonZ::Samples : HorizonZ::SurveyUnit;
+    }
+    importText(path, z);
 }
 
 void HorizonsDock::exportDialog() {

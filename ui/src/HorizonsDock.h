@@ -81,7 +81,8 @@ class HorizonsDock : public QDockWidget {
     void newHorizon();
     void deleteHorizon();
     // Import / export without dialogs (the menu actions ask for the file).
-    bool importText(const QString& path);
+    // Z of a file without a "# z:" header line is read as zOfHeaderless.
+    bool importText(const QString& path, HorizonZ zOfHeaderless = HorizonZ::Samples);
     bool exportFile(const QString& path, int index, const HorizonTextOptions& options = {});
 
   signals:

@@ -387,6 +387,7 @@ void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::p
     for (const auto& h : model.trueHorizons()) {
         HorizonTextOptions text;
         text.zAs = HorizonZ::Samples;
+        text.header = false;  // plain "IL XL Z" lines
         writeHorizonText(folder / (h.name + ".txt"), toHorizon(h, survey), survey, text);
         meta["horizons"].push_back({{"name", h.name},
                                     {"file", h.name + ".txt"},

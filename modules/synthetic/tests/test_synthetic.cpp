@@ -179,9 +179,6 @@ TEST(Synthetic, DatasetFolderHoldsVolumeSurveyAndHorizonFiles) {
     int il, xl;
     double z;
     int64_t lines = 0, defined = 0;
-    std::string header;
-    while (in.peek() == '#') std::getline(in, header);  // "# columns: IL XL Z" and friends
-    EXPECT_EQ(header, "# columns: IL XL Z");
     while (in >> il >> xl >> z) {
         const auto t = static_cast<std::size_t>((il - 100) * spec.shape.crosslines + (xl - 300));
         ASSERT_NEAR(z, truth.depth[t], 0.0005);

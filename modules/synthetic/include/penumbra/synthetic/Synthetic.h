@@ -95,8 +95,8 @@ private:
 };
 
 // Generates the survey into a dataset folder: survey.json, volume.pvol (float32, or uint8
-// quantised with the given options), horizon_<k>.txt (the format of `penumbra track`: a # header,
-// then one "IL XL Z" line per defined trace, Z in samples)
+// quantised with the given options), horizon_<k>.txt (the format of `penumbra track`: one
+// "IL XL Z" line per defined trace, Z in samples, fractional)
 // and synthetic.json (the model: faults, throws, seed, SNR).
 struct SyntheticOutput {
     VoxelType format = VoxelType::Float32;
