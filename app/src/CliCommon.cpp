@@ -9,9 +9,11 @@ const Subcommand kSubcommands[] = {
     {"synth", "generate the synthetic survey (volume, SEG-Y, true horizons)", runSynth},
     {"survey-info", "print the geometry of a SEG-Y file (JSON with --json)", runSurveyInfo},
     {"import", "import a SEG-Y file into a dataset folder", runImport},
-    {"render", "render a volume headlessly (directional occlusion or emission-absorption)", runRender},
+    {"render", "render a volume headlessly (directional occlusion or emission-absorption)",
+     runRender},
     {"track", "auto-track a horizon from seeds and write it as ASCII (IL XL Z)", runTrack},
-    {"new-project", "create a project for a dataset, with horizons from ASCII files", runNewProject},
+    {"new-project", "create a project for a dataset, with horizons from ASCII files",
+     runNewProject},
 };
 }  // namespace
 
@@ -23,7 +25,10 @@ const Subcommand* findSubcommand(const QString& name) {
 
 QString subcommandSummary() {
     QString text = QStringLiteral("Commands (penumbra <command> --help for their options):\n");
-    for (const auto& s : kSubcommands) text += QStringLiteral("  %1  %2\n").arg(QLatin1String(s.name), -13).arg(QLatin1String(s.summary));
+    for (const auto& s : kSubcommands)
+        text += QStringLiteral("  %1  %2\n")
+                    .arg(QLatin1String(s.name), -13)
+                    .arg(QLatin1String(s.summary));
     return text;
 }
 

@@ -26,7 +26,8 @@ double number(const QCommandLineParser& parser, const char* option, double lo, d
     bool ok = false;
     const double v = parser.value(option).toDouble(&ok);
     if (!ok || v < lo || v > hi)
-        throw Error(std::string("--") + option + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        throw Error(std::string("--") + option + " must be a number in [" + std::to_string(lo) +
+                    ", " + std::to_string(hi) + "]");
     return v;
 }
 
@@ -34,9 +35,10 @@ double number(const QCommandLineParser& parser, const char* option, double lo, d
 
 int runRender(const QStringList& arguments) {
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Renders a volume headlessly with directional occlusion (do) or emission-absorption (ea) and writes the "
-        "image (PNG, TIFF or EXR, from the extension) through OpenImageIO."));
+    parser.setApplicationDescription(
+        QStringLiteral("Renders a volume headlessly with directional occlusion (do) or "
+                       "emission-absorption (ea) and writes the "
+                       "image (PNG, TIFF or EXR, from the extension) through OpenImageIO."));
     parser.addHelpOption();
     parser.addOptions({
         {"volume", "Dataset folder or .pvol volume to render.", "DIR|FILE"},
@@ -45,71 +47,90 @@ int runRender(const QStringList& arguments) {
         {"out", "Output image (.png, .tif, .exr).", "FILE"},
         {"width", "Image width.", "N", "800"},
         {"height", "Image height.", "N", "600"},
-        {"tf", "Transfer function: gray, seismic, seismic-hide-zero (opacity ramp hiding near-zero "
-               "amplitudes), or a JSON file saved by the editor.", "PRESET|FILE", "seismic-hide-zero"},
+        {"tf",
+         "Transfer function: gray, seismic, seismic-hide-zero (opacity ramp hiding near-zero "
+         "amplitudes), or a JSON file saved by the editor.",
+         "PRESET|FILE", "seismic-hide-zero"},
         {"shading", "do (directional occlusion) or ea (emission-absorption).", "do|ea", "do"},
         {"step", "Sampling step Δt in voxels.", "dt", "1"},
         {"occlusion-interval", "Occlusion interval Δb in samples.", "N", "1"},
         {"cone-angle", "Cone angle θ of the phase function, degrees.", "deg", "30"},
         {"absorption", "Absorption: scales the transfer function's opacity.", "x", "1"},
         {"ambient", "Ambient light intensity.", "x", "1"},
-        {"camera", "azimuth,elevation,distance: degrees, degrees, and a multiple of the distance that frames the "
-                   "whole volume.", "az,el,d", "120,40,1"},
+        {"camera",
+         "azimuth,elevation,distance: degrees, degrees, and a multiple of the distance that frames "
+         "the "
+         "whole volume.",
+         "az,el,d", "120,40,1"},
         {"ortho", "Orthographic instead of perspective camera."},
-        {"quality", "final, or interactive (half resolution, doubled Δt and Δb).", "level", "final"},
+        {"quality", "final, or interactive (half resolution, doubled Δt and Δb).", "level",
+         "final"},
         {"vertical-scale", "World units per sample (1 = one trace spacing).", "x", "1"},
         {"backend", "cpu, cuda or auto (CUDA when a device is present).", "name", "auto"},
-        {"downsample", "Render a copy reduced by N per axis (also offered automatically when the volume does not "
-                       "fit in GPU memory).", "N", "1"},
+        {"downsample",
+         "Render a copy reduced by N per axis (also offered automatically when the volume does not "
+         "fit in GPU memory).",
+         "N", "1"},
         {"repeat", "Render N times and report the median time.", "N", "1"},
         {"stats", "Print JSON with samples taken, ms per frame and the backend."},
     });
     parser.process(arguments);
     try {
         if (!parser.isSet("out")) throw Error("--out FILE is required");
-        if (parser.isSet("volume") == parser.isSet("demo")) throw Error("give exactly one of --volume DIR|FILE and --demo");
+        if (parser.isSet("volume") == parser.isSet("demo"))
+            throw Error("give exactly one of --volume DIR|FILE and --demo");
         const int width = static_cast<int>(number(parser, "width", 1, 16384));
         const int height = static_cast<int>(number(parser, "height", 1, 16384));
         const std::filesystem::path source =
-            parser.isSet("demo") ? ui::ensureDemoSurvey(parser.value("demo-size").toInt()) : std::filesystem::path(parser.value("volume").toStdString());
+            parser.isSet("demo") ? ui::ensureDemoSurvey(parser.value("demo-size").toInt())
+                                 : std::filesystem::path(parser.value("volume").toStdString());
         const Dataset dataset = openDataset(source);
 
         const std::string tfName = parser.value("tf").toStdString();
         const double clip = ui::symmetricClip(dataset.info.statistics);
         TransferFunction tf;
         const auto presets = TransferFunction::presetNames();
-        if (std::find(presets.begin(), presets.end(), tfName) != presets.end() || tfName == "opacity-ramp")
+        if (std::find(presets.begin(), presets.end(), tfName) != presets.end() ||
+            tfName == "opacity-ramp")
             tf = TransferFunction::preset(tfName, clip);
         else
             tf = loadTransferFunction(tfName);
 
         render::Scene scene;
-        scene.volume = ui::volumeView(dataset.volume, static_cast<float>(number(parser, "vertical-scale", 0.01, 100)));
+        scene.volume = ui::volumeView(
+            dataset.volume, static_cast<float>(number(parser, "vertical-scale", 0.01, 100)));
         scene.transfer = ui::transferTable(tf, dataset.volume);
         const QStringList camera = parser.value("camera").split(',');
         if (camera.size() != 3) throw Error("--camera takes azimuth,elevation,distance");
         bool okA = false, okE = false, okD = false;
-        const float az = camera[0].toFloat(&okA), el = camera[1].toFloat(&okE), distance = camera[2].toFloat(&okD);
-        if (!okA || !okE || !okD || distance <= 0) throw Error("--camera takes three numbers, the distance > 0");
+        const float az = camera[0].toFloat(&okA), el = camera[1].toFloat(&okE),
+                    distance = camera[2].toFloat(&okD);
+        if (!okA || !okE || !okD || distance <= 0)
+            throw Error("--camera takes three numbers, the distance > 0");
         scene.camera = ui::framingCamera(scene.volume, az, std::clamp(el, -89.0f, 89.0f), distance);
         scene.camera.orthographic = parser.isSet("ortho");
         const QString shading = parser.value("shading");
         if (shading != "do" && shading != "ea") throw Error("--shading must be do or ea");
-        scene.params.shading = shading == "do" ? render::Shading::DirectionalOcclusion : render::Shading::EmissionAbsorption;
+        scene.params.shading = shading == "do" ? render::Shading::DirectionalOcclusion
+                                               : render::Shading::EmissionAbsorption;
         scene.params.step = static_cast<float>(number(parser, "step", 0.01, 100));
-        scene.params.occlusionInterval = static_cast<int>(number(parser, "occlusion-interval", 1, 100000));
+        scene.params.occlusionInterval =
+            static_cast<int>(number(parser, "occlusion-interval", 1, 100000));
         scene.params.coneAngleDegrees = static_cast<float>(number(parser, "cone-angle", 0, 88.9));
         scene.params.absorption = static_cast<float>(number(parser, "absorption", 0, 1000));
         scene.params.ambient = static_cast<float>(number(parser, "ambient", 0, 100));
         const QString quality = parser.value("quality");
-        if (quality != "final" && quality != "interactive") throw Error("--quality must be final or interactive");
-        scene.params.quality = quality == "final" ? render::Quality::Final : render::Quality::Interactive;
+        if (quality != "final" && quality != "interactive")
+            throw Error("--quality must be final or interactive");
+        scene.params.quality =
+            quality == "final" ? render::Quality::Final : render::Quality::Interactive;
         scene.params.background = {0.08f, 0.09f, 0.11f};
         const int w = std::max(1, static_cast<int>(width * scene.params.resolutionScale()));
         const int h = std::max(1, static_cast<int>(height * scene.params.resolutionScale()));
 
         std::string chosen;
-        auto renderer = render::createRenderer(render::parseBackend(parser.value("backend").toStdString()), &chosen);
+        auto renderer = render::createRenderer(
+            render::parseBackend(parser.value("backend").toStdString()), &chosen);
         int factor = static_cast<int>(number(parser, "downsample", 1, 64));
         render::DownsampledVolume reduced;
         if (factor > 1) {
@@ -146,7 +167,8 @@ int runRender(const QStringList& arguments) {
 
         const std::filesystem::path out = parser.value("out").toStdString();
         std::string extension = out.extension().string();
-        std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+        std::transform(extension.begin(), extension.end(), extension.begin(),
+                       [](unsigned char c) { return std::tolower(c); });
         if (extension == ".exr")
             ui::writeImageFloat(out, w, h, image.pixels);
         else
@@ -160,7 +182,8 @@ int runRender(const QStringList& arguments) {
             j["height"] = h;
             j["samples"] = stats.samples;
             j["ms_per_frame"] = stats.milliseconds;
-            j["samples_per_second"] = stats.milliseconds > 0 ? stats.samples / (stats.milliseconds / 1000.0) : 0.0;
+            j["samples_per_second"] =
+                stats.milliseconds > 0 ? stats.samples / (stats.milliseconds / 1000.0) : 0.0;
             j["occlusion_intervals"] = stats.intervals;
             j["frames"] = repeat;
             j["downsample"] = factor;

@@ -23,7 +23,8 @@ void addSegyOptions(QCommandLineParser& parser) {
         {"cdpy-byte", "Trace-header byte of CDP Y.", "N", "185"},
         {"scalar-byte", "Trace-header byte of the coordinate scalar.", "N", "71"},
         {"endian", "Byte order: auto, big or little.", "order", "auto"},
-        {"fill-missing", "Fill bins without a trace with zeros instead of refusing an irregular geometry."},
+        {"fill-missing",
+         "Fill bins without a trace with zeros instead of refusing an irregular geometry."},
     });
 }
 
@@ -37,8 +38,9 @@ int byteOption(const QCommandLineParser& parser, const char* name) {
 
 SegyReadOptions readOptions(const QCommandLineParser& parser) {
     SegyReadOptions options;
-    options.headerBytes = {byteOption(parser, "iline-byte"), byteOption(parser, "xline-byte"), byteOption(parser, "cdpx-byte"),
-                           byteOption(parser, "cdpy-byte"), byteOption(parser, "scalar-byte")};
+    options.headerBytes = {byteOption(parser, "iline-byte"), byteOption(parser, "xline-byte"),
+                           byteOption(parser, "cdpx-byte"), byteOption(parser, "cdpy-byte"),
+                           byteOption(parser, "scalar-byte")};
     const QString endian = parser.value("endian");
     if (endian == "big")
         options.endianness = SegyEndianness::Big;
@@ -59,7 +61,8 @@ std::optional<int> crsOption(const QCommandLineParser& parser) {
 }
 
 std::string singleArgument(const QCommandLineParser& parser, const char* command) {
-    if (parser.positionalArguments().size() != 1) throw Error(std::string(command) + ": give exactly one SEG-Y file");
+    if (parser.positionalArguments().size() != 1)
+        throw Error(std::string(command) + ": give exactly one SEG-Y file");
     return parser.positionalArguments().first().toStdString();
 }
 
@@ -105,9 +108,13 @@ nlohmann::json geometryJson(const SegyInfo& info, const std::optional<int>& epsg
     j["bin_size_m"] = {bins[0], bins[1]};
     j["fit_rms_m"] = info.fit.rmsResidual;
     j["fit_max_m"] = info.fit.maxResidual;
-    if (info.amplitudeRange) j["amplitude"] = {{"min", info.amplitudeRange->first}, {"max", info.amplitudeRange->second}};
-    j["header_bytes"] = {{"inline", s.headerBytes.inlineNumber}, {"crossline", s.headerBytes.crosslineNumber},
-                         {"cdp_x", s.headerBytes.cdpX}, {"cdp_y", s.headerBytes.cdpY},
+    if (info.amplitudeRange)
+        j["amplitude"] = {{"min", info.amplitudeRange->first},
+                          {"max", info.amplitudeRange->second}};
+    j["header_bytes"] = {{"inline", s.headerBytes.inlineNumber},
+                         {"crossline", s.headerBytes.crosslineNumber},
+                         {"cdp_x", s.headerBytes.cdpX},
+                         {"cdp_y", s.headerBytes.cdpY},
                          {"coordinate_scalar", s.headerBytes.coordinateScalar}};
     return j;
 }
@@ -116,14 +123,17 @@ nlohmann::json geometryJson(const SegyInfo& info, const std::optional<int>& epsg
 
 int runSurveyInfo(const QStringList& arguments) {
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Prints the geometry of a post-stack 3D SEG-Y file: line ranges, samples, format, sorting, byte order, "
-        "corners (with latitude/longitude and MGRS when a CRS is given), rotation, bin size, fit residual and "
-        "amplitude range; with --headers also the textual and binary headers."));
+    parser.setApplicationDescription(
+        QStringLiteral("Prints the geometry of a post-stack 3D SEG-Y file: line ranges, samples, "
+                       "format, sorting, byte order, "
+                       "corners (with latitude/longitude and MGRS when a CRS is given), rotation, "
+                       "bin size, fit residual and "
+                       "amplitude range; with --headers also the textual and binary headers."));
     parser.addHelpOption();
     parser.addPositionalArgument("file", "The SEG-Y file.");
     addSegyOptions(parser);
-    parser.addOptions({{"json", "Print JSON."}, {"headers", "Include the textual and binary headers."}});
+    parser.addOptions(
+        {{"json", "Print JSON."}, {"headers", "Include the textual and binary headers."}});
     parser.process(arguments);
     try {
         const std::string file = singleArgument(parser, "survey-info");
@@ -141,28 +151,53 @@ int runSurveyInfo(const QStringList& arguments) {
         }
         const Survey& s = info.survey;
         printLine(QStringLiteral("%1").arg(QString::fromStdString(file)));
-        printLine(QStringLiteral("  inlines     %1–%2 step %3 (%4)").arg(s.inlines.first).arg(s.inlines.last).arg(s.inlines.step).arg(s.inlines.count()));
-        printLine(QStringLiteral("  crosslines  %1–%2 step %3 (%4)").arg(s.crosslines.first).arg(s.crosslines.last).arg(s.crosslines.step).arg(s.crosslines.count()));
-        printLine(QStringLiteral("  samples     %1 at %2 µs from %3 ms").arg(info.samples).arg(info.sampleIntervalUs).arg(info.firstSampleMs));
+        printLine(QStringLiteral("  inlines     %1–%2 step %3 (%4)")
+                      .arg(s.inlines.first)
+                      .arg(s.inlines.last)
+                      .arg(s.inlines.step)
+                      .arg(s.inlines.count()));
+        printLine(QStringLiteral("  crosslines  %1–%2 step %3 (%4)")
+                      .arg(s.crosslines.first)
+                      .arg(s.crosslines.last)
+                      .arg(s.crosslines.step)
+                      .arg(s.crosslines.count()));
+        printLine(QStringLiteral("  samples     %1 at %2 µs from %3 ms")
+                      .arg(info.samples)
+                      .arg(info.sampleIntervalUs)
+                      .arg(info.firstSampleMs));
         printLine(QStringLiteral("  format      %1, %2-endian, %3-sorted, %4 traces")
-                      .arg(QString::fromStdString(describe(info.format)), toString(info.endianness), toString(info.sorting))
+                      .arg(QString::fromStdString(describe(info.format)), toString(info.endianness),
+                           toString(info.sorting))
                       .arg(info.traceCount));
         for (const auto& c : j["corners"]) {
             QString line = QStringLiteral("  corner      IL %1 XL %2: X %3 Y %4")
-                               .arg(c["il"].get<int>()).arg(c["xl"].get<int>())
-                               .arg(c["x"].get<double>(), 0, 'f', 2).arg(c["y"].get<double>(), 0, 'f', 2);
+                               .arg(c["il"].get<int>())
+                               .arg(c["xl"].get<int>())
+                               .arg(c["x"].get<double>(), 0, 'f', 2)
+                               .arg(c["y"].get<double>(), 0, 'f', 2);
             if (c.contains("lat"))
-                line += QStringLiteral("  lat %1 lon %2  %3").arg(c["lat"].get<double>(), 0, 'f', 6).arg(c["lon"].get<double>(), 0, 'f', 6)
+                line += QStringLiteral("  lat %1 lon %2  %3")
+                            .arg(c["lat"].get<double>(), 0, 'f', 6)
+                            .arg(c["lon"].get<double>(), 0, 'f', 6)
                             .arg(QString::fromStdString(c["mgrs"].get<std::string>()));
             printLine(line);
         }
-        printLine(QStringLiteral("  rotation    %1° (inline direction, clockwise from grid north)").arg(s.rotationDegrees(), 0, 'f', 3));
+        printLine(QStringLiteral("  rotation    %1° (inline direction, clockwise from grid north)")
+                      .arg(s.rotationDegrees(), 0, 'f', 3));
         printLine(QStringLiteral("  bin size    %1 × %2 (inline × crossline spacing), fit RMS %3")
-                      .arg(s.binSize()[0], 0, 'f', 3).arg(s.binSize()[1], 0, 'f', 3).arg(info.fit.rmsResidual, 0, 'f', 3));
-        if (info.amplitudeRange) printLine(QStringLiteral("  amplitude   %1 … %2").arg(info.amplitudeRange->first).arg(info.amplitudeRange->second));
+                      .arg(s.binSize()[0], 0, 'f', 3)
+                      .arg(s.binSize()[1], 0, 'f', 3)
+                      .arg(info.fit.rmsResidual, 0, 'f', 3));
+        if (info.amplitudeRange)
+            printLine(QStringLiteral("  amplitude   %1 … %2")
+                          .arg(info.amplitudeRange->first)
+                          .arg(info.amplitudeRange->second));
         if (!info.hasCoordinates)
-            printLine(QStringLiteral("  coordinates none in the trace headers: X/Y above are crossline/inline numbers"));
-        if (!epsg) printLine(QStringLiteral("  CRS         none given: X/Y only (use --crs EPSG:N for latitude/longitude)"));
+            printLine(QStringLiteral(
+                "  coordinates none in the trace headers: X/Y above are crossline/inline numbers"));
+        if (!epsg)
+            printLine(QStringLiteral(
+                "  CRS         none given: X/Y only (use --crs EPSG:N for latitude/longitude)"));
         return 0;
     } catch (const std::exception& e) {
         printError(QStringLiteral("survey-info: %1").arg(QString::fromStdString(e.what())));
@@ -172,9 +207,10 @@ int runSurveyInfo(const QStringList& arguments) {
 
 int runImport(const QStringList& arguments) {
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Imports a post-stack 3D SEG-Y file into a dataset folder (volume.pvol + survey.json), float32 as stored "
-        "or quantised to uint8."));
+    parser.setApplicationDescription(
+        QStringLiteral("Imports a post-stack 3D SEG-Y file into a dataset folder (volume.pvol + "
+                       "survey.json), float32 as stored "
+                       "or quantised to uint8."));
     parser.addHelpOption();
     parser.addPositionalArgument("file", "The SEG-Y file.");
     addSegyOptions(parser);
@@ -202,21 +238,28 @@ int runImport(const QStringList& arguments) {
             throw Error("--clip-percentile must be in [0, 50)");
         const bool quiet = parser.isSet("quiet");
         int lastPercent = -1;
-        const ImportResult result = importSegy(file, parser.value("out").toStdString(), options, [&](double f) {
-            const int percent = static_cast<int>(f * 100);
-            if (!quiet && percent != lastPercent) std::fprintf(stderr, "\rimport: %3d %%", percent), std::fflush(stderr);
-            lastPercent = percent;
-            return true;
-        });
+        const ImportResult result =
+            importSegy(file, parser.value("out").toStdString(), options, [&](double f) {
+                const int percent = static_cast<int>(f * 100);
+                if (!quiet && percent != lastPercent)
+                    std::fprintf(stderr, "\rimport: %3d %%", percent), std::fflush(stderr);
+                lastPercent = percent;
+                return true;
+            });
         if (!quiet) std::fprintf(stderr, "\n");
         const Survey& s = result.info.survey;
         printLine(QStringLiteral("imported %1: IL %2–%3, XL %4–%5, %6 samples, %7 → %8 (%9)")
                       .arg(QString::fromStdString(file))
-                      .arg(s.inlines.first).arg(s.inlines.last).arg(s.crosslines.first).arg(s.crosslines.last)
+                      .arg(s.inlines.first)
+                      .arg(s.inlines.last)
+                      .arg(s.crosslines.first)
+                      .arg(s.crosslines.last)
                       .arg(s.z.count)
-                      .arg(QString::fromStdString(describe(result.info.format)), parser.value("out"), format));
+                      .arg(QString::fromStdString(describe(result.info.format)),
+                           parser.value("out"), format));
         if (result.info.missingTraces > 0)
-            printLine(QStringLiteral("filled %1 missing traces with zeros").arg(result.info.missingTraces));
+            printLine(QStringLiteral("filled %1 missing traces with zeros")
+                          .arg(result.info.missingTraces));
         return 0;
     } catch (const std::exception& e) {
         printError(QStringLiteral("import: %1").arg(QString::fromStdString(e.what())));

@@ -14,12 +14,14 @@ namespace {
 
 VolumeShape parseSize(const QString& text) {
     const QStringList parts = text.split(QLatin1Char('x'));
-    if (parts.size() != 1 && parts.size() != 3) throw Error("--size takes N or NILxNXLxNZ, e.g. 128 or 200x180x256");
+    if (parts.size() != 1 && parts.size() != 3)
+        throw Error("--size takes N or NILxNXLxNZ, e.g. 128 or 200x180x256");
     int64_t dims[3];
     for (int i = 0; i < 3; ++i) {
         bool ok = false;
         dims[i] = parts[parts.size() == 1 ? 0 : i].toLongLong(&ok);
-        if (!ok || dims[i] <= 0) throw Error("--size: '" + text.toStdString() + "' is not a positive size");
+        if (!ok || dims[i] <= 0)
+            throw Error("--size: '" + text.toStdString() + "' is not a positive size");
     }
     return {dims[0], dims[1], dims[2]};
 }
@@ -29,8 +31,10 @@ VolumeShape parseSize(const QString& text) {
 int runSynth(const QStringList& arguments) {
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
-        "Generates the synthetic survey: layered reflectivity with gentle folds, two normal faults of known "
-        "throw, a channel, a Ricker wavelet and noise, georeferenced at F3 (EPSG:23031). Writes survey.json, "
+        "Generates the synthetic survey: layered reflectivity with gentle folds, two normal faults "
+        "of known "
+        "throw, a channel, a Ricker wavelet and noise, georeferenced at F3 (EPSG:23031). Writes "
+        "survey.json, "
         "volume.pvol, horizon_<k>.txt (IL XL Z, Z in samples) and synthetic.json into DIR."));
     parser.addHelpOption();
     parser.addOptions({
@@ -59,7 +63,8 @@ int runSynth(const QStringList& arguments) {
         spec.snr = parser.value("snr").toDouble(&ok);
         if (!ok || spec.snr < 0) throw Error("--snr must be a number >= 0");
         spec.peakFrequencyHz = parser.value("frequency").toDouble(&ok);
-        if (!ok || spec.peakFrequencyHz < 5 || spec.peakFrequencyHz > 120) throw Error("--frequency must be in 5–120 Hz");
+        if (!ok || spec.peakFrequencyHz < 5 || spec.peakFrequencyHz > 120)
+            throw Error("--frequency must be in 5–120 Hz");
         SyntheticOutput output;
         const QString format = parser.value("format");
         if (format == "uint8")
@@ -73,29 +78,36 @@ int runSynth(const QStringList& arguments) {
         int lastPercent = -1;
         writeSyntheticDataset(model, out, output, [&](double f) {
             const int percent = static_cast<int>(f * 100);
-            if (percent / 10 != lastPercent / 10) std::fprintf(stderr, "synth: %3d %%\r", percent), std::fflush(stderr);
+            if (percent / 10 != lastPercent / 10)
+                std::fprintf(stderr, "synth: %3d %%\r", percent), std::fflush(stderr);
             lastPercent = percent;
             return true;
         });
         std::fprintf(stderr, "\n");
         if (parser.isSet("segy")) {
             SegyWriteOptions segy;
-            segy.format = sampleFormatFromCode(parser.value("segy-format").toInt(), "--segy-format");
+            segy.format =
+                sampleFormatFromCode(parser.value("segy-format").toInt(), "--segy-format");
             const QString endian = parser.value("segy-endian");
-            if (endian != "big" && endian != "little") throw Error("--segy-endian must be big or little");
+            if (endian != "big" && endian != "little")
+                throw Error("--segy-endian must be big or little");
             segy.endianness = endian == "big" ? SegyEndianness::Big : SegyEndianness::Little;
             const QString sorting = parser.value("segy-sorting");
-            if (sorting != "inline" && sorting != "crossline") throw Error("--segy-sorting must be inline or crossline");
+            if (sorting != "inline" && sorting != "crossline")
+                throw Error("--segy-sorting must be inline or crossline");
             segy.sorting = sorting == "inline" ? SegySorting::Inline : SegySorting::Crossline;
             // SEG-Y holds the float32 amplitudes (not the uint8 codes).
             Volume amplitudes = Volume::allocate(spec.shape, VoxelType::Float32);
             model.fill(amplitudes);
-            const double gain = writeSegy(parser.value("segy").toStdString(), amplitudes, model.survey(), segy);
+            const double gain =
+                writeSegy(parser.value("segy").toStdString(), amplitudes, model.survey(), segy);
             printLine(QStringLiteral("wrote SEG-Y %1 (%2, %3-endian, %4-sorted, integer gain %5)")
-                          .arg(parser.value("segy"), QString::fromStdString(describe(segy.format)), endian, sorting)
+                          .arg(parser.value("segy"), QString::fromStdString(describe(segy.format)),
+                               endian, sorting)
                           .arg(gain));
         }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         printLine(QStringLiteral("wrote %1: %2 x %3 x %4 %5 voxels, %6 true horizons, in %7 s")
                       .arg(parser.value("out"))
                       .arg(spec.shape.inlines)

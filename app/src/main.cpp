@@ -24,14 +24,16 @@ void describeApplication(QCoreApplication& app) {
 
 void addGuiOptions(QCommandLineParser& parser) {
     parser.setApplicationDescription(
-        QStringLiteral("Penumbra %1: seismic interpretation with directional-occlusion volume rendering.\n\n%2")
+        QStringLiteral("Penumbra %1: seismic interpretation with directional-occlusion volume "
+                       "rendering.\n\n%2")
             .arg(QStringLiteral(PENUMBRA_VERSION), penumbra::cli::subcommandSummary()));
     parser.addHelpOption();
     parser.addVersionOption();
-    parser.addPositionalArgument(QStringLiteral("path"),
-                                 QStringLiteral("Dataset folder, .pvol volume or .penumbra project to open "
-                                                "(default: the built-in demo survey)."),
-                                 QStringLiteral("[path]"));
+    parser.addPositionalArgument(
+        QStringLiteral("path"),
+        QStringLiteral("Dataset folder, .pvol volume or .penumbra project to open "
+                       "(default: the built-in demo survey)."),
+        QStringLiteral("[path]"));
     penumbra::ui::addApplicationOptions(parser);
 }
 
@@ -50,7 +52,8 @@ bool wantsOnlyHelpOrVersion(int argc, char** argv) {
 int main(int argc, char** argv) {
     try {
         if (argc > 1) {
-            if (const auto* command = penumbra::cli::findSubcommand(QString::fromLocal8Bit(argv[1]))) {
+            if (const auto* command =
+                    penumbra::cli::findSubcommand(QString::fromLocal8Bit(argv[1]))) {
                 QCoreApplication app(argc, argv);
                 describeApplication(app);
                 QStringList arguments = app.arguments();
@@ -69,9 +72,10 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (!penumbra::ui::displayAvailable()) {
-            penumbra::cli::printError(QStringLiteral(
-                "no display: set DISPLAY (or run under xvfb-run), or use a headless command such as "
-                "'penumbra synth' (see penumbra --help)"));
+            penumbra::cli::printError(
+                QStringLiteral("no display: set DISPLAY (or run under xvfb-run), or use a headless "
+                               "command such as "
+                               "'penumbra synth' (see penumbra --help)"));
             return 1;
         }
         QApplication app(argc, argv);

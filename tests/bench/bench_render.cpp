@@ -10,6 +10,7 @@
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkFixedPointVolumeRayCastMapper.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkMultiThreader.h>
@@ -19,7 +20,6 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkFloatArray.h>
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 
@@ -63,12 +63,13 @@ std::vector<int> parseList(const char* text) {
 
 // VTK: the same volume, TF, camera and sample distance; the time of one Render() of the window
 // (ray casting on `threads` threads plus drawing the image).
-double vtkMilliseconds(const Volume& volume, const TransferFunction& tf, const render::Scene& scene, int size, int threads,
-                       int repeats) {
+double vtkMilliseconds(const Volume& volume, const TransferFunction& tf, const render::Scene& scene,
+                       int size, int threads, int repeats) {
     const VolumeShape s = volume.shape();
     vtkNew<vtkImageData> image;
     // VTK's x varies fastest: samples, then crosslines, then inlines, as in Penumbra's storage.
-    image->SetDimensions(static_cast<int>(s.samples), static_cast<int>(s.crosslines), static_cast<int>(s.inlines));
+    image->SetDimensions(static_cast<int>(s.samples), static_cast<int>(s.crosslines),
+                         static_cast<int>(s.inlines));
     image->SetSpacing(1, 1, 1);
     image->SetOrigin(0, 0, 0);
     const vtkIdType n = static_cast<vtkIdType>(s.voxelCount());
@@ -86,8 +87,12 @@ double vtkMilliseconds(const Volume& volume, const TransferFunction& tf, const r
     vtkNew<vtkPiecewiseFunction> opacity;
     const int entries = 256;
     for (int i = 0; i < entries; ++i) {
-        const double scalar = volume.type() == VoxelType::UInt8 ? i : tf.valueMin + (tf.valueMax - tf.valueMin) * i / (entries - 1);
-        const double amplitude = volume.type() == VoxelType::UInt8 ? volume.mapping().offset + volume.mapping().scale * i : scalar;
+        const double scalar = volume.type() == VoxelType::UInt8
+                                  ? i
+                                  : tf.valueMin + (tf.valueMax - tf.valueMin) * i / (entries - 1);
+        const double amplitude = volume.type() == VoxelType::UInt8
+                                     ? volume.mapping().offset + volume.mapping().scale * i
+                                     : scalar;
         const Rgba c = tf.evaluate(amplitude);
         colour->AddRGBPoint(scalar, c[0], c[1], c[2]);
         opacity->AddPoint(scalar, c[3]);
@@ -136,7 +141,9 @@ double vtkMilliseconds(const Volume& volume, const TransferFunction& tf, const r
         camera->Modified();
         const auto t0 = std::chrono::steady_clock::now();
         window->Render();
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
     }
     return median(ms);
 }
@@ -146,14 +153,21 @@ double vtkMilliseconds(const Volume& volume, const TransferFunction& tf, const r
 int main(int argc, char** argv) {
     Options options;
     for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) options.threads = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) options.sizes = parseList(argv[++i]);
-        else if (!std::strcmp(argv[i], "--volumes") && i + 1 < argc) options.volumes = parseList(argv[++i]);
-        else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) options.repeats = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--quick")) options.sizes = {256}, options.volumes = {128}, options.repeats = 1;
+        if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
+            options.threads = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc)
+            options.sizes = parseList(argv[++i]);
+        else if (!std::strcmp(argv[i], "--volumes") && i + 1 < argc)
+            options.volumes = parseList(argv[++i]);
+        else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc)
+            options.repeats = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--quick"))
+            options.sizes = {256}, options.volumes = {128}, options.repeats = 1;
     }
     vtkMultiThreader::SetGlobalMaximumNumberOfThreads(options.threads);
-    std::printf("| volume | format | image | Penumbra EA ms | DO Δb=1 ms | DO Δb=2 ms | DO Δb=4 ms | DO Δb=1 Msamples/s | VTK EA ms | VTK EA / Penumbra DO Δb=1 |\n");
+    std::printf(
+        "| volume | format | image | Penumbra EA ms | DO Δb=1 ms | DO Δb=2 ms | DO Δb=4 ms | DO "
+        "Δb=1 Msamples/s | VTK EA ms | VTK EA / Penumbra DO Δb=1 |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
     render::CpuRenderer cpu(options.threads);
     for (int edge : options.volumes) {
@@ -165,7 +179,8 @@ int main(int argc, char** argv) {
         model.fill(f32);
         const VolumeStatistics stats = computeStatistics(f32);
         const Volume u8 = quantizeToUInt8(f32, stats, QuantizeOptions{});
-        for (const Volume* volume : {static_cast<const Volume*>(&u8), static_cast<const Volume*>(&f32)}) {
+        for (const Volume* volume :
+             {static_cast<const Volume*>(&u8), static_cast<const Volume*>(&f32)}) {
             const TransferFunction tf = ui::defaultTransferFunction(stats);
             render::Scene scene;
             scene.volume = ui::volumeView(*volume);
@@ -192,9 +207,11 @@ int main(int argc, char** argv) {
                 const double do1 = time(render::Shading::DirectionalOcclusion, 1, &samples);
                 const double do2 = time(render::Shading::DirectionalOcclusion, 2, nullptr);
                 const double do4 = time(render::Shading::DirectionalOcclusion, 4, nullptr);
-                const double vtk = vtkMilliseconds(*volume, tf, scene, size, options.threads, options.repeats);
-                std::printf("| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f |\n", edge,
-                            toString(volume->type()), size, ea, do1, do2, do4, samples / do1 / 1e3, vtk, vtk / do1);
+                const double vtk =
+                    vtkMilliseconds(*volume, tf, scene, size, options.threads, options.repeats);
+                std::printf("| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f |\n",
+                            edge, toString(volume->type()), size, ea, do1, do2, do4,
+                            samples / do1 / 1e3, vtk, vtk / do1);
                 std::fflush(stdout);
             }
         }

@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
             const auto t0 = std::chrono::steady_clock::now();
             const penumbra::SegyInfo info = penumbra::scanSegy(argv[1]);
             const penumbra::Volume volume = penumbra::readSegyVolume(info);
-            const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double s =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             best = std::min(best, s);
             std::printf("run %d: %.3f s, %.0f MB/s (%lld samples)\n", r + 1, s, megabytes / s,
                         static_cast<long long>(volume.shape().voxelCount()));

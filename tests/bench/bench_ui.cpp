@@ -32,18 +32,23 @@ int main(int argc, char** argv) {
     window.openPath(QString::fromStdString(demo.string()));
     window.show();
     double firstInteractive = -1, firstFinal = -1, interactiveMs = -1, finalMs = -1;
-    QObject::connect(window.view3D(), &View3D::frameShown, [&](render::Quality q, double ms, const QString&) {
-        if (q == render::Quality::Interactive && firstInteractive < 0) firstInteractive = clock.elapsed(), interactiveMs = ms;
-        if (q == render::Quality::Final && firstFinal < 0) firstFinal = clock.elapsed(), finalMs = ms;
-    });
-    while (firstFinal < 0 && clock.elapsed() < 120000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    QObject::connect(window.view3D(), &View3D::frameShown,
+                     [&](render::Quality q, double ms, const QString&) {
+                         if (q == render::Quality::Interactive && firstInteractive < 0)
+                             firstInteractive = clock.elapsed(), interactiveMs = ms;
+                         if (q == render::Quality::Final && firstFinal < 0)
+                             firstFinal = clock.elapsed(), finalMs = ms;
+                     });
+    while (firstFinal < 0 && clock.elapsed() < 120000)
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
     const QSize viewSize = window.view3D()->size();
     // Median frame times over a few orbit steps (interactive) and their final frames.
     std::vector<double> interactive, final;
     QObject::disconnect(window.view3D(), &View3D::frameShown, nullptr, nullptr);
-    QObject::connect(window.view3D(), &View3D::frameShown, [&](render::Quality q, double ms, const QString&) {
-        (q == render::Quality::Interactive ? interactive : final).push_back(ms);
-    });
+    QObject::connect(window.view3D(), &View3D::frameShown,
+                     [&](render::Quality q, double ms, const QString&) {
+                         (q == render::Quality::Interactive ? interactive : final).push_back(ms);
+                     });
     for (int i = 0; i < 5; ++i) {
         render::Camera camera = window.session()->camera();
         camera.orbit(8.0f, 0.0f);
@@ -51,17 +56,21 @@ int main(int argc, char** argv) {
         QElapsedTimer wait;
         wait.start();
         const std::size_t finals = final.size();
-        while (final.size() == finals && wait.elapsed() < 60000) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+        while (final.size() == finals && wait.elapsed() < 60000)
+            QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
     }
     auto median = [](std::vector<double> v) {
         if (v.empty()) return -1.0;
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
     };
-    std::printf("| demo | window | 3D view | first interactive frame (ms from start) | first final frame (ms from start) | interactive frame (ms) | final frame (ms) |\n");
+    std::printf(
+        "| demo | window | 3D view | first interactive frame (ms from start) | first final frame "
+        "(ms from start) | interactive frame (ms) | final frame (ms) |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
-    std::printf("| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %.0f |\n", edge, viewSize.width(), viewSize.height(),
-                firstInteractive, firstFinal, median(interactive), median(final));
+    std::printf("| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %.0f |\n", edge,
+                viewSize.width(), viewSize.height(), firstInteractive, firstFinal,
+                median(interactive), median(final));
     window.close();
 
     // Slice dock on a 1024 × 1024 slice: 8 inlines of 1024 crosslines × 1024 samples.
@@ -87,8 +96,10 @@ int main(int argc, char** argv) {
         dock->view()->repaint();
         paint.push_back(static_cast<double>(p.nsecsElapsed()) / 1e6);
     }
-    std::printf("\n| slice | dock view | update: extract + colour (ms, median) | repaint (ms, median) |\n|---|---|---|---|\n");
-    std::printf("| 1024 × 1024 inline (float32) | %d×%d | %.2f | %.2f |\n", dock->view()->width(), dock->view()->height(),
-                median(update), median(paint));
+    std::printf(
+        "\n| slice | dock view | update: extract + colour (ms, median) | repaint (ms, median) "
+        "|\n|---|---|---|---|\n");
+    std::printf("| 1024 × 1024 inline (float32) | %d×%d | %.2f | %.2f |\n", dock->view()->width(),
+                dock->view()->height(), median(update), median(paint));
     return 0;
 }

@@ -40,11 +40,13 @@ void makeVolume(const std::filesystem::path& path, VolumeShape shape, VoxelType 
     parallelFor(0, shape.inlines, [&](int64_t il) {
         for (int64_t xl = 0; xl < shape.crosslines; ++xl)
             for (int64_t z = 0; z < shape.samples; ++z) {
-                const float value = static_cast<float>(((il * 7 + xl * 13 + z * 3) % 255) / 127.0 - 1.0);
+                const float value =
+                    static_cast<float>(((il * 7 + xl * 13 + z * 3) % 255) / 127.0 - 1.0);
                 if (type == VoxelType::Float32)
                     v.mutableF32()[v.index(il, xl, z)] = value;
                 else
-                    v.mutableU8()[v.index(il, xl, z)] = static_cast<uint8_t>((il * 7 + xl * 13 + z * 3) % 255);
+                    v.mutableU8()[v.index(il, xl, z)] =
+                        static_cast<uint8_t>((il * 7 + xl * 13 + z * 3) % 255);
             }
     });
     writer.commit();
@@ -61,15 +63,20 @@ int main(int argc, char** argv) {
     makeVolume(big, {1024, 1024, 1024}, VoxelType::UInt8);
     makeVolume(cube, {512, 512, 512}, VoxelType::Float32);
 
-    std::printf("\n| volume | file | open (ms) | first inline slice (ms) | time to first slice (ms) |\n|---|---|---|---|---|\n");
+    std::printf(
+        "\n| volume | file | open (ms) | first inline slice (ms) | time to first slice (ms) "
+        "|\n|---|---|---|---|---|\n");
     for (bool cold : {true, false}) {
         if (cold) dropFromPageCache(big);
         Volume v;
         const double open = ms([&] { v = openVolume(big); });
         const double slice = ms([&] { v.inlineSlice(512); });
-        std::printf("| 1024³ uint8 (1 GiB) | %s | %.3f | %.2f | %.2f |\n", cold ? "cold" : "warm", open, slice, open + slice);
+        std::printf("| 1024³ uint8 (1 GiB) | %s | %.3f | %.2f | %.2f |\n", cold ? "cold" : "warm",
+                    open, slice, open + slice);
     }
-    std::printf("\n| 512³ float32 | file | inline (ms) | crossline (ms) | time slice (ms) |\n|---|---|---|---|---|\n");
+    std::printf(
+        "\n| 512³ float32 | file | inline (ms) | crossline (ms) | time slice (ms) "
+        "|\n|---|---|---|---|---|\n");
     for (bool cold : {true, false}) {
         double inl = 0, xl = 0, ts = 0;
         const int repeats = 5;
@@ -88,7 +95,8 @@ int main(int argc, char** argv) {
         std::sort(b.begin(), b.end());
         std::sort(c.begin(), c.end());
         inl = a[repeats / 2], xl = b[repeats / 2], ts = c[repeats / 2];
-        std::printf("| 512³ float32 (512 MiB) | %s | %.2f | %.2f | %.2f |\n", cold ? "cold" : "warm", inl, xl, ts);
+        std::printf("| 512³ float32 (512 MiB) | %s | %.2f | %.2f | %.2f |\n",
+                    cold ? "cold" : "warm", inl, xl, ts);
     }
     return 0;
 }

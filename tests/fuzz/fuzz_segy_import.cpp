@@ -15,7 +15,8 @@ namespace {
 
 std::filesystem::path scratchFile() {
     const char* shm = "/dev/shm";
-    const std::filesystem::path dir = std::filesystem::exists(shm) ? shm : std::filesystem::temp_directory_path();
+    const std::filesystem::path dir =
+        std::filesystem::exists(shm) ? shm : std::filesystem::temp_directory_path();
     return dir / ("penumbra-fuzz-" + std::to_string(::getpid()) + ".sgy");
 }
 
@@ -38,7 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         const penumbra::SegyInfo info = penumbra::scanSegy(path, options, (selector & 8) != 0);
         // Keep the read bounded: a tiny file may claim a huge geometry only with fill-missing.
-        const int64_t voxels = int64_t(info.survey.inlines.count()) * info.survey.crosslines.count() * info.survey.z.count;
+        const int64_t voxels = int64_t(info.survey.inlines.count()) *
+                               info.survey.crosslines.count() * info.survey.z.count;
         if (voxels <= (int64_t{1} << 22)) penumbra::readSegyVolume(info, options);
     } catch (const penumbra::Error&) {
         // A readable refusal: what bad input must get.

@@ -34,7 +34,8 @@ void check(cudaError_t status, const char* what) {
 __constant__ FrameConstants c_ceilingFrame;
 
 // The renderer's rays with only the fetch: the fetch-rate ceiling at its access pattern.
-__global__ void fetchOnlyKernel(cudaTextureObject_t volume, float* out, unsigned long long* fetches) {
+__global__ void fetchOnlyKernel(cudaTextureObject_t volume, float* out,
+                                unsigned long long* fetches) {
     const FrameConstants& f = c_ceilingFrame;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x >= f.width || y >= f.height) return;
@@ -58,11 +59,13 @@ struct Texture {
 };
 
 void makeTexture(Texture& t, const void* voxels, glm::ivec3 dims, bool u8) {
-    const cudaChannelFormatDesc desc = u8 ? cudaCreateChannelDesc<unsigned char>() : cudaCreateChannelDesc<float>();
+    const cudaChannelFormatDesc desc =
+        u8 ? cudaCreateChannelDesc<unsigned char>() : cudaCreateChannelDesc<float>();
     const cudaExtent extent = make_cudaExtent(dims.x, dims.y, dims.z);
     check(cudaMalloc3DArray(&t.array, &desc, extent), "cudaMalloc3DArray");
     cudaMemcpy3DParms copy{};
-    copy.srcPtr = make_cudaPitchedPtr(const_cast<void*>(voxels), dims.x * (u8 ? 1 : 4), dims.x, dims.y);
+    copy.srcPtr =
+        make_cudaPitchedPtr(const_cast<void*>(voxels), dims.x * (u8 ? 1 : 4), dims.x, dims.y);
     copy.dstArray = t.array;
     copy.extent = extent;
     copy.kind = cudaMemcpyHostToDevice;
@@ -74,7 +77,8 @@ void makeTexture(Texture& t, const void* voxels, glm::ivec3 dims, bool u8) {
     texture.addressMode[0] = texture.addressMode[1] = texture.addressMode[2] = cudaAddressModeClamp;
     texture.filterMode = cudaFilterModeLinear;
     texture.readMode = u8 ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
-    check(cudaCreateTextureObject(&t.texture, &resource, &texture, nullptr), "cudaCreateTextureObject");
+    check(cudaCreateTextureObject(&t.texture, &resource, &texture, nullptr),
+          "cudaCreateTextureObject");
 }
 
 double median(std::vector<double> v) {
@@ -149,7 +153,8 @@ int main(int argc, char** argv) {
         Scene scene;
         scene.volume.dims = vc.dims;
         scene.volume.format = vc.u8 ? VoxelFormat::UInt8 : VoxelFormat::Float32;
-        scene.volume.voxels = vc.u8 ? static_cast<const void*>(u8.data()) : static_cast<const void*>(f32.data());
+        scene.volume.voxels =
+            vc.u8 ? static_cast<const void*>(u8.data()) : static_cast<const void*>(f32.data());
         scene.volume.voxelToWorld = seismicPlacement(vc.dims);
         scene.transfer = vc.u8 ? tableU8() : tableF32();
         scene.camera = viewing(vc.dims, 30.0f, 20.0f, false);
@@ -159,7 +164,8 @@ int main(int argc, char** argv) {
         const PreparedFrame prepared = prepareFrame(scene, width, height);
         Texture texture;
         makeTexture(texture, scene.volume.voxels, vc.dims, vc.u8);
-        check(cudaMemcpyToSymbol(c_ceilingFrame, &prepared.constants, sizeof(FrameConstants)), "constants");
+        check(cudaMemcpyToSymbol(c_ceilingFrame, &prepared.constants, sizeof(FrameConstants)),
+              "constants");
         float* out = nullptr;
         unsigned long long* counter = nullptr;
         check(cudaMalloc(&out, sizeof(float) * width * height), "cudaMalloc");
@@ -186,11 +192,14 @@ int main(int argc, char** argv) {
         probeImage.resize(width, height);
         const RenderStats probe = cuda.render(scene, probeImage);
         const double fetchRate = probe.samples / (median(ceilingMs) / 1e3);
-        std::printf("ceiling: %.3f ms per frame of %llu fetches along the renderer's rays = %.1f G fetches/s\n",
-                    median(ceilingMs), static_cast<unsigned long long>(probe.samples), fetchRate / 1e9);
+        std::printf(
+            "ceiling: %.3f ms per frame of %llu fetches along the renderer's rays = %.1f G "
+            "fetches/s\n",
+            median(ceilingMs), static_cast<unsigned long long>(probe.samples), fetchRate / 1e9);
         rows.push_back({vc.name, "ceiling: fetch only", median(ceilingMs), fetchRate, 1.0});
 
-        auto timeCuda = [&](const char* variant, Shading shading, int interval, CudaRenderer::Scheme scheme, int repeats) {
+        auto timeCuda = [&](const char* variant, Shading shading, int interval,
+                            CudaRenderer::Scheme scheme, int repeats) {
             scene.params.shading = shading;
             scene.params.occlusionInterval = interval;
             cuda.setScheme(scheme);
@@ -204,22 +213,29 @@ int main(int argc, char** argv) {
             const double t = median(ms);
             const double rate = stats.samples / (t / 1e3);
             rows.push_back({vc.name, variant, t, rate, rate / fetchRate});
-            std::printf("%-34s %8.3f ms  %6.1f fps  %7.1f G samples/s  %5.1f %% of ceiling  (%d intervals)\n", variant, t,
-                        1e3 / t, rate / 1e9, 100.0 * rate / fetchRate, stats.intervals);
+            std::printf(
+                "%-34s %8.3f ms  %6.1f fps  %7.1f G samples/s  %5.1f %% of ceiling  (%d "
+                "intervals)\n",
+                variant, t, 1e3 / t, rate / 1e9, 100.0 * rate / fetchRate, stats.intervals);
         };
         timeCuda("EA", Shading::EmissionAbsorption, 1, CudaRenderer::Scheme::Graph, 7);
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (graph)";
-            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval, CudaRenderer::Scheme::Graph, 7);
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
+                     CudaRenderer::Scheme::Graph, 7);
         }
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (persistent)";
-            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval, CudaRenderer::Scheme::Persistent, 7);
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
+                     CudaRenderer::Scheme::Persistent, 7);
         }
-        timeCuda("DO db=1 (plain launches)", Shading::DirectionalOcclusion, 1, CudaRenderer::Scheme::Plain, 5);
+        timeCuda("DO db=1 (plain launches)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Plain, 5);
         for (int interval : {1, 2, 4}) {
-            const std::string name = "DO db=" + std::to_string(interval) + " (naive: launch per step)";
-            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval, CudaRenderer::Scheme::Naive, 3);
+            const std::string name =
+                "DO db=" + std::to_string(interval) + " (naive: launch per step)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
+                     CudaRenderer::Scheme::Naive, 3);
         }
         cuda.setScheme(CudaRenderer::Scheme::Graph);
 
@@ -233,17 +249,23 @@ int main(int argc, char** argv) {
                 scene.params.occlusionInterval = 1;
                 const RenderStats stats = cpu.render(scene, image);
                 const double rate = stats.samples / (stats.milliseconds / 1e3);
-                const std::string name = std::string("CPU ") + (shading == Shading::EmissionAbsorption ? "EA" : "DO db=1") +
-                                         " (" + std::to_string(cpu.threads()) + " threads)";
+                const std::string name =
+                    std::string("CPU ") +
+                    (shading == Shading::EmissionAbsorption ? "EA" : "DO db=1") + " (" +
+                    std::to_string(cpu.threads()) + " threads)";
                 rows.push_back({vc.name, name, stats.milliseconds, rate, rate / fetchRate});
-                std::printf("%-34s %8.1f ms  %7.3f G samples/s\n", name.c_str(), stats.milliseconds, rate / 1e9);
+                std::printf("%-34s %8.1f ms  %7.3f G samples/s\n", name.c_str(), stats.milliseconds,
+                            rate / 1e9);
             }
         }
     }
-    std::printf("\n| volume | variant | ms/frame | fps | G samples/s | fraction of fetch ceiling |\n|---|---|---|---|---|---|\n");
+    std::printf(
+        "\n| volume | variant | ms/frame | fps | G samples/s | fraction of fetch ceiling "
+        "|\n|---|---|---|---|---|---|\n");
     for (const Row& r : rows)
-        std::printf("| %s | %s | %.3f | %.1f | %.2f | %.2f |\n", r.volume.c_str(), r.variant.c_str(), r.ms, 1e3 / r.ms,
-                    r.samplesPerSecond / 1e9, r.fractionOfCeiling);
+        std::printf("| %s | %s | %.3f | %.1f | %.2f | %.2f |\n", r.volume.c_str(),
+                    r.variant.c_str(), r.ms, 1e3 / r.ms, r.samplesPerSecond / 1e9,
+                    r.fractionOfCeiling);
     std::printf("\ncopy bandwidth: %.0f GB/s; device: %s\n", bandwidth, device.c_str());
     return 0;
 }

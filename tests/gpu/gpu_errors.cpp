@@ -34,7 +34,9 @@ int main() {
     } catch (const VolumeTooLargeError& e) {
         std::printf("too large: %s (suggested factor %d)\n", e.what(), e.suggestedDownsample);
         if (e.suggestedDownsample != 2) {
-            std::printf("FAIL: expected a suggested factor of 2 (16 MiB / 8 = 2 MiB fits in 0.85 · 6 MiB)\n");
+            std::printf(
+                "FAIL: expected a suggested factor of 2 (16 MiB / 8 = 2 MiB fits in 0.85 · 6 "
+                "MiB)\n");
             ++failures;
         }
         const DownsampledVolume smaller = downsampleVolume(scene.volume, e.suggestedDownsample);
@@ -42,8 +44,9 @@ int main() {
         reduced.volume = smaller.view;
         try {
             const RenderStats stats = cuda.render(reduced, image);
-            std::printf("downsampled %dx%dx%d rendered: %llu samples\n", smaller.view.dims.x, smaller.view.dims.y,
-                        smaller.view.dims.z, static_cast<unsigned long long>(stats.samples));
+            std::printf("downsampled %dx%dx%d rendered: %llu samples\n", smaller.view.dims.x,
+                        smaller.view.dims.y, smaller.view.dims.z,
+                        static_cast<unsigned long long>(stats.samples));
             float lit = 0;
             for (const auto& p : image.pixels) lit += p.a;
             if (lit <= 0.0f) {

@@ -23,8 +23,10 @@ using namespace penumbra::render::gpu;
 namespace {
 
 bool makeHeadlessContext() {
-    auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-    auto platformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    auto queryDevices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    auto platformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (!queryDevices || !platformDisplay) {
         std::printf("EGL device extensions missing\n");
         return false;
@@ -41,7 +43,8 @@ bool makeHeadlessContext() {
         std::printf("eglInitialize failed: 0x%x\n", eglGetError());
         return false;
     }
-    const EGLint configAttributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint configAttributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
+                                       EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config;
     EGLint configs = 0;
     eglChooseConfig(display, configAttributes, &config, 1, &configs);
@@ -53,14 +56,15 @@ bool makeHeadlessContext() {
         std::printf("eglMakeCurrent failed: 0x%x\n", eglGetError());
         return false;
     }
-    std::printf("EGL %d.%d (%s), GL %s | %s\n", major, minor, eglQueryString(display, EGL_VENDOR), glGetString(GL_RENDERER),
-                glGetString(GL_VERSION));
+    std::printf("EGL %d.%d (%s), GL %s | %s\n", major, minor, eglQueryString(display, EGL_VENDOR),
+                glGetString(GL_RENDERER), glGetString(GL_VERSION));
     return true;
 }
 
 int countDifferent(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
     int different = 0;
-    for (std::size_t i = 0; i + 3 < a.size(); i += 4) different += std::memcmp(&a[i], &b[i], 4) != 0;
+    for (std::size_t i = 0; i + 3 < a.size(); i += 4)
+        different += std::memcmp(&a[i], &b[i], 4) != 0;
     return different;
 }
 
@@ -89,28 +93,37 @@ int main() {
     GLuint pbo = 0;
     glGenBuffers(1, &pbo);
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo);
-    glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4, nullptr, GL_STREAM_DRAW);
+    glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4, nullptr,
+                 GL_STREAM_DRAW);
     int failures = 0;
     try {
         GlPixelBufferTarget target(pbo, width, height);
-        std::printf("interop path: CUDA writes into GL pixel buffer %u (cudaGraphicsGLRegisterBuffer)\n", pbo);
+        std::printf(
+            "interop path: CUDA writes into GL pixel buffer %u (cudaGraphicsGLRegisterBuffer)\n",
+            pbo);
         target.render(cuda, scene);
         std::vector<uint8_t> fromBuffer(reference.size());
-        glGetBufferSubData(GL_PIXEL_UNPACK_BUFFER, 0, static_cast<GLsizeiptr>(fromBuffer.size()), fromBuffer.data());
+        glGetBufferSubData(GL_PIXEL_UNPACK_BUFFER, 0, static_cast<GLsizeiptr>(fromBuffer.size()),
+                           fromBuffer.data());
         const int bufferDifferences = countDifferent(reference, fromBuffer);
-        std::printf("pixel buffer vs CUDA-only image: %d of %d pixels differ\n", bufferDifferences, width * height);
+        std::printf("pixel buffer vs CUDA-only image: %d of %d pixels differ\n", bufferDifferences,
+                    width * height);
         failures += bufferDifferences != 0;
 
         GLuint texture = 0;
         glGenTextures(1, &texture);
         glBindTexture(GL_TEXTURE_2D, texture);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);  // from the PBO
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                     nullptr);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE,
+                        nullptr);  // from the PBO
         glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
         std::vector<uint8_t> fromTexture(reference.size());
         glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_UNSIGNED_BYTE, fromTexture.data());
         const int textureDifferences = countDifferent(reference, fromTexture);
-        std::printf("texture (uploaded from the pixel buffer) vs CUDA-only image: %d pixels differ\n", textureDifferences);
+        std::printf(
+            "texture (uploaded from the pixel buffer) vs CUDA-only image: %d pixels differ\n",
+            textureDifferences);
         failures += textureDifferences != 0;
         const GLenum error = glGetError();
         if (error != GL_NO_ERROR) {
@@ -126,8 +139,8 @@ int main() {
         const auto t1 = std::chrono::steady_clock::now();
         for (int i = 0; i < 10; ++i) cuda.renderRgba8(scene, width, height, reference);
         const auto t2 = std::chrono::steady_clock::now();
-        std::printf("%dx%d DO frame: interop %.2f ms, CUDA render + copy to host %.2f ms\n", width, height,
-                    std::chrono::duration<double, std::milli>(t1 - t0).count() / 10,
+        std::printf("%dx%d DO frame: interop %.2f ms, CUDA render + copy to host %.2f ms\n", width,
+                    height, std::chrono::duration<double, std::milli>(t1 - t0).count() / 10,
                     std::chrono::duration<double, std::milli>(t2 - t1).count() / 10);
     } catch (const RenderError& e) {
         std::printf("interop failed: %s\n", e.what());

@@ -30,7 +30,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 bool waitForTracking(HorizonsDock* dock, int timeoutMs = 60000) {
     QSignalSpy done(dock, &HorizonsDock::trackingFinished);
     if (!done.wait(timeoutMs)) return false;

@@ -13,7 +13,7 @@ using namespace penumbra::ui;
 
 class MainWindowTest : public QObject {
     Q_OBJECT
-private slots:
+  private slots:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
         dataset_ = test::makeSyntheticDataset(test::qtScratchDir("main_window") / "synth");
@@ -69,7 +69,7 @@ private slots:
         QCOMPARE(window.session()->index(SliceAxis::Inline), 0);
     }
 
-private:
+  private:
     std::filesystem::path dataset_;
 };
 

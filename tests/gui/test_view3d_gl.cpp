@@ -11,12 +11,13 @@ using namespace penumbra::ui;
 
 class View3DGlTest : public QObject {
     Q_OBJECT
-private slots:
+  private slots:
     void showsTheFrameThroughOpenGl() {
         if (QGuiApplication::platformName() == QLatin1String("offscreen"))
             QSKIP("needs a display with OpenGL (run under xvfb-run)");
         QStandardPaths::setTestModeEnabled(true);
-        const auto dataset = test::makeSyntheticDataset(test::qtScratchDir("view3d-gl") / "synth", 32, 32, 40);
+        const auto dataset =
+            test::makeSyntheticDataset(test::qtScratchDir("view3d-gl") / "synth", 32, 32, 40);
         MainWindow window(render::Backend::Cpu);
         window.resize(900, 640);
         QVERIFY(window.openPath(QString::fromStdString(dataset.string())));
@@ -24,8 +25,10 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         View3D* view = window.view3D();
         QVERIFY(view->usesOpenGl());
-        QTRY_VERIFY_WITH_TIMEOUT(view->framesShown() > 0 && view->frameQuality() == render::Quality::Final, 60000);
-        QVERIFY2(view->pathDescription().startsWith(QStringLiteral("copy from host memory")), qPrintable(view->pathDescription()));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            view->framesShown() > 0 && view->frameQuality() == render::Quality::Final, 60000);
+        QVERIFY2(view->pathDescription().startsWith(QStringLiteral("copy from host memory")),
+                 qPrintable(view->pathDescription()));
         // The frame holds the volume: many distinct colours, not a blank background.
         const QImage& frame = view->frame();
         QCOMPARE(frame.size(), view->size() * view->devicePixelRatioF());

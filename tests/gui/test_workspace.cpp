@@ -31,7 +31,6 @@ using namespace penumbra::ui;
 
 namespace {
 
-
 // The F3 corner IL100/XL300 through an independent route: GeographicLib's transverse Mercator on
 // ED50's ellipsoid, then the EPSG:1133 shift to WGS 84 (as in survey_tests).
 LatLon independentWgs84(XY xy) {
@@ -49,19 +48,21 @@ LatLon independentWgs84(XY xy) {
 
 class WorkspaceTest : public QObject {
     Q_OBJECT
-private slots:
+  private slots:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
         QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
         QCoreApplication::setApplicationName(QStringLiteral("workspace"));
         QSettings().clear();
-        dataset_ = test::makeSyntheticDataset(test::qtScratchDir("workspace") / "synth", 40, 36, 48);
+        dataset_ =
+            test::makeSyntheticDataset(test::qtScratchDir("workspace") / "synth", 40, 36, 48);
     }
 
     void init() {
         window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
         // Closing with changes would ask: these tests discard them.
-        window_->setPromptHandler([](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
+        window_->setPromptHandler(
+            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
         window_->resize(1100, 760);
         QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
         window_->show();
@@ -78,7 +79,8 @@ private slots:
     void actionsAreSharedByMenuAndToolbar() {
         auto* toolbar = window_->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
         QVERIFY(toolbar);
-        for (const char* name : {"open-project", "save", "undo", "redo", "directional-occlusion", "pick-mode", "track"}) {
+        for (const char* name : {"open-project", "save", "undo", "redo", "directional-occlusion",
+                                 "pick-mode", "track"}) {
             QAction* action = window_->action(QString::fromLatin1(name));
             QVERIFY2(action, name);
             QVERIFY2(toolbar->actions().contains(action), name);  // the same object, not a copy
@@ -98,7 +100,8 @@ private slots:
         SliceView* inlineView = window_->sliceDock(SliceAxis::Inline)->view();
         SliceView* crosslineView = window_->sliceDock(SliceAxis::Crossline)->view();
         SliceView* timeView = window_->sliceDock(SliceAxis::Time)->view();
-        const QPointF crosslineBefore = crosslineView->crosshair(), timeBefore = timeView->crosshair();
+        const QPointF crosslineBefore = crosslineView->crosshair(),
+                      timeBefore = timeView->crosshair();
         const int before = window_->session()->index(SliceAxis::Inline);
         const uint64_t frames = window_->view3D()->framesShown();
         inlineView->setFocus();
@@ -124,7 +127,8 @@ private slots:
     void draggingATransferFunctionPointChangesTheModelAndRerendersAndUndoRestoresIt() {
         TransferFunctionDock* dock = window_->transferFunctionDock();
         TransferFunctionEditor* editor = dock->editor();
-        QAbstractItemModelTester tester(dock->model(), QAbstractItemModelTester::FailureReportingMode::QtTest);
+        QAbstractItemModelTester tester(dock->model(),
+                                        QAbstractItemModelTester::FailureReportingMode::QtTest);
         const TransferFunction original = window_->session()->transferFunction();
         const uint64_t requests = window_->renderService()->requestsMade();
         const uint64_t frames = window_->view3D()->framesShown();
@@ -150,7 +154,8 @@ private slots:
         // A click on an empty spot adds a point; a right click on it removes it.
         const QPoint empty(editor->width() / 2 + 3, 20);
         QTest::mouseClick(editor, Qt::LeftButton, Qt::NoModifier, empty);
-        QCOMPARE(window_->session()->transferFunction().opacity.size(), original.opacity.size() + 1);
+        QCOMPARE(window_->session()->transferFunction().opacity.size(),
+                 original.opacity.size() + 1);
         QTest::mouseClick(editor, Qt::RightButton, Qt::NoModifier, empty);
         QCOMPARE(window_->session()->transferFunction().opacity.size(), original.opacity.size());
     }
@@ -189,18 +194,25 @@ private slots:
         QTest::mouseMove(inlineView, at);
         const SurveyInfoDock* info = window_->surveyInfoDock();
         QTRY_COMPARE(info->field(QStringLiteral("IL")), QStringLiteral("100.00"));
-        QVERIFY2(std::abs(info->field(QStringLiteral("XL")).toDouble() - 300.0) < 0.51, qPrintable(info->field(QStringLiteral("XL"))));
-        QVERIFY2(std::abs(info->field(QStringLiteral("Z")).split(' ').first().toDouble() - 40.0) < 2.1,
-                 qPrintable(info->field(QStringLiteral("Z"))));
+        QVERIFY2(std::abs(info->field(QStringLiteral("XL")).toDouble() - 300.0) < 0.51,
+                 qPrintable(info->field(QStringLiteral("XL"))));
+        QVERIFY2(
+            std::abs(info->field(QStringLiteral("Z")).split(' ').first().toDouble() - 40.0) < 2.1,
+            qPrintable(info->field(QStringLiteral("Z"))));
         const double xl = info->field(QStringLiteral("XL")).toDouble();
         // X/Y of that crossline from the F3 transform (25 m bins along a 88.4° azimuth).
-        const double x = info->field(QStringLiteral("X")).toDouble(), y = info->field(QStringLiteral("Y")).toDouble();
-        QVERIFY2(std::abs(x - (605835.47 + (xl - 300.0) * 24.990579)) < 0.05, qPrintable(info->field(QStringLiteral("X"))));
-        QVERIFY2(std::abs(y - (6073556.40 + (xl - 300.0) * 0.698432)) < 0.05, qPrintable(info->field(QStringLiteral("Y"))));
+        const double x = info->field(QStringLiteral("X")).toDouble(),
+                     y = info->field(QStringLiteral("Y")).toDouble();
+        QVERIFY2(std::abs(x - (605835.47 + (xl - 300.0) * 24.990579)) < 0.05,
+                 qPrintable(info->field(QStringLiteral("X"))));
+        QVERIFY2(std::abs(y - (6073556.40 + (xl - 300.0) * 0.698432)) < 0.05,
+                 qPrintable(info->field(QStringLiteral("Y"))));
         const LatLon expected = independentWgs84({x, y});
-        const double lat = info->field(QStringLiteral("Latitude")).toDouble(), lon = info->field(QStringLiteral("Longitude")).toDouble();
+        const double lat = info->field(QStringLiteral("Latitude")).toDouble(),
+                     lon = info->field(QStringLiteral("Longitude")).toDouble();
         // Within 10 m: 1e-4° of latitude is 11 m.
-        QVERIFY2(geodesicInverse({lat, lon}, expected).distance < 10.0, qPrintable(info->field(QStringLiteral("Latitude"))));
+        QVERIFY2(geodesicInverse({lat, lon}, expected).distance < 10.0,
+                 qPrintable(info->field(QStringLiteral("Latitude"))));
         QVERIFY(info->field(QStringLiteral("MGRS")).startsWith(QStringLiteral("31U")));
         QVERIFY(window_->cursorReadout()->text().contains(QStringLiteral("IL 100.0")));
     }
@@ -213,7 +225,8 @@ private slots:
         wizard.show();
         QVERIFY(wizard.textHeader()->toPlainText().size() > 1000);  // 40 lines of 80 characters
         wizard.next();
-        QVERIFY2(wizard.geometryPreview()->text().contains(QStringLiteral("IL 111–133 (23)")), qPrintable(wizard.geometryPreview()->text()));
+        QVERIFY2(wizard.geometryPreview()->text().contains(QStringLiteral("IL 111–133 (23)")),
+                 qPrintable(wizard.geometryPreview()->text()));
         QVERIFY(wizard.geometryPreview()->text().contains(QStringLiteral("XL 875–892 (18)")));
         QVERIFY(wizard.geometryPreview()->text().contains(QStringLiteral("75 samples at 4000")));
         // A wrong inline byte shows the problem live, the right one brings the geometry back.
@@ -223,7 +236,8 @@ private slots:
         QVERIFY(wizard.scan().has_value());
         wizard.next();
         QTest::keyClicks(wizard.crsEdit(), QStringLiteral("EPSG:23031"));
-        QVERIFY2(wizard.crsPreview()->text().contains(QStringLiteral("ED50")), qPrintable(wizard.crsPreview()->text()));
+        QVERIFY2(wizard.crsPreview()->text().contains(QStringLiteral("ED50")),
+                 qPrintable(wizard.crsPreview()->text()));
         wizard.outputEdit()->setText(QString::fromStdString(out.string()));
         QVERIFY(wizard.runImport());
         const Dataset d = openDataset(out);
@@ -254,7 +268,8 @@ private slots:
         QVERIFY(!again->isVisible());
         QVERIFY(window_->findChild<QDockWidget*>(QStringLiteral("inlineDock"))->isVisible());
         // Recent files remember the dataset.
-        QVERIFY(window_->recentFiles().contains(QFileInfo(QString::fromStdString(dataset_.string())).absoluteFilePath()));
+        QVERIFY(window_->recentFiles().contains(
+            QFileInfo(QString::fromStdString(dataset_.string())).absoluteFilePath()));
     }
 
     void exportsImagesOfTheViews() {
@@ -263,13 +278,15 @@ private slots:
         QVERIFY(window_->exportView(QStringLiteral("3d"), png, 320, 200));
         QImage image(png);
         QCOMPARE(image.size(), QSize(320, 200));
-        QVERIFY(window_->exportView(QStringLiteral("inline"), QString::fromStdString((dir / "inline.tif").string())));
+        QVERIFY(window_->exportView(QStringLiteral("inline"),
+                                    QString::fromStdString((dir / "inline.tif").string())));
         QVERIFY(std::filesystem::file_size(dir / "inline.tif") > 1000);
-        QVERIFY(window_->exportView(QStringLiteral("3d"), QString::fromStdString((dir / "view3d.exr").string()), 64, 48));
+        QVERIFY(window_->exportView(QStringLiteral("3d"),
+                                    QString::fromStdString((dir / "view3d.exr").string()), 64, 48));
         QVERIFY(std::filesystem::exists(dir / "view3d.exr"));
     }
 
-private:
+  private:
     std::filesystem::path dataset_;
     std::unique_ptr<MainWindow> window_;
 };

@@ -15,10 +15,16 @@ inline std::filesystem::path envPath(const char* name, const char* fallback) {
 }
 
 // Folder with small.sgy and f3.sgy (../shared/data beside the checkout).
-inline std::filesystem::path dataDir() { return envPath("PENUMBRA_TEST_DATA", "../shared/data"); }
+inline std::filesystem::path dataDir() {
+    return envPath("PENUMBRA_TEST_DATA", "../shared/data");
+}
 
-inline std::filesystem::path sourceDir() { return envPath("PENUMBRA_SOURCE_DIR", "."); }
-inline std::filesystem::path binaryDir() { return envPath("PENUMBRA_BINARY_DIR", "."); }
+inline std::filesystem::path sourceDir() {
+    return envPath("PENUMBRA_SOURCE_DIR", ".");
+}
+inline std::filesystem::path binaryDir() {
+    return envPath("PENUMBRA_BINARY_DIR", ".");
+}
 
 // A scratch folder unique to the running test case, emptied first.
 inline std::filesystem::path scratchDir() {
@@ -33,8 +39,8 @@ inline std::filesystem::path scratchDir() {
 }  // namespace penumbra::test
 
 // Skips (visibly) when one of the shared SEG-Y crops is absent, e.g. in a clone outside /work.
-#define PENUMBRA_REQUIRE_DATA(file)                                                        \
-    do {                                                                                   \
-        if (!std::filesystem::exists(penumbra::test::dataDir() / (file)))               \
+#define PENUMBRA_REQUIRE_DATA(file)                                                               \
+    do {                                                                                          \
+        if (!std::filesystem::exists(penumbra::test::dataDir() / (file)))                         \
             GTEST_SKIP() << "shared test data missing: " << (penumbra::test::dataDir() / (file)); \
     } while (0)

@@ -2,7 +2,8 @@
 
 namespace penumbra::ui {
 
-MoveSliceCommand::MoveSliceCommand(SurveySession* session, SliceAxis axis, int from, int to, bool merge)
+MoveSliceCommand::MoveSliceCommand(SurveySession* session, SliceAxis axis, int from, int to,
+                                   bool merge)
     : session_(session), axis_(axis), from_(from), to_(to), merge_(merge) {
     setText(QObject::tr("Move %1 slice").arg(QString::fromLatin1(axisName(axis))));
 }
@@ -14,8 +15,10 @@ bool MoveSliceCommand::mergeWith(const QUndoCommand* other) {
     return true;
 }
 
-EditTransferFunctionCommand::EditTransferFunctionCommand(SurveySession* session, TransferFunction before,
-                                                         TransferFunction after, QString text, int gesture)
+EditTransferFunctionCommand::EditTransferFunctionCommand(SurveySession* session,
+                                                         TransferFunction before,
+                                                         TransferFunction after, QString text,
+                                                         int gesture)
     : session_(session), before_(std::move(before)), after_(std::move(after)), gesture_(gesture) {
     setText(text);
 }
@@ -27,8 +30,10 @@ bool EditTransferFunctionCommand::mergeWith(const QUndoCommand* other) {
     return true;
 }
 
-EditRenderParamsCommand::EditRenderParamsCommand(SurveySession* session, render::RenderParams before,
-                                                 render::RenderParams after, QString text, int field)
+EditRenderParamsCommand::EditRenderParamsCommand(SurveySession* session,
+                                                 render::RenderParams before,
+                                                 render::RenderParams after, QString text,
+                                                 int field)
     : session_(session), before_(before), after_(after), field_(field) {
     setText(text);
     since_.start();

@@ -15,15 +15,16 @@ enum CommandId { kSliceMove = 1, kTransferFunctionEdit = 2, kRenderParamsEdit = 
 // A change of one horizon (picks, a track, hole filling, clearing, renaming): the whole horizon
 // before and after, so that undo restores it exactly.
 class EditHorizonCommand : public QUndoCommand {
-public:
-    EditHorizonCommand(SurveySession* session, int index, Horizon before, Horizon after, QString text)
+  public:
+    EditHorizonCommand(SurveySession* session, int index, Horizon before, Horizon after,
+                       QString text)
         : session_(session), index_(index), before_(std::move(before)), after_(std::move(after)) {
         setText(text);
     }
     void undo() override { session_->setHorizon(index_, before_); }
     void redo() override { session_->setHorizon(index_, after_); }
 
-private:
+  private:
     SurveySession* session_;
     int index_;
     Horizon before_, after_;
@@ -31,15 +32,16 @@ private:
 
 // A horizon added to or removed from the survey's list.
 class AddHorizonCommand : public QUndoCommand {
-public:
-    AddHorizonCommand(SurveySession* session, SurveySession::HorizonEntry entry, int index, QString text, bool remove = false)
+  public:
+    AddHorizonCommand(SurveySession* session, SurveySession::HorizonEntry entry, int index,
+                      QString text, bool remove = false)
         : session_(session), entry_(std::move(entry)), index_(index), remove_(remove) {
         setText(text);
     }
     void undo() override { remove_ ? restore() : take(); }
     void redo() override { remove_ ? take() : restore(); }
 
-private:
+  private:
     void restore() { index_ = session_->insertHorizon(entry_, index_); }
     void take() { entry_ = session_->takeHorizon(index_); }
     SurveySession* session_;
@@ -49,14 +51,14 @@ private:
 };
 
 class MoveSliceCommand : public QUndoCommand {
-public:
+  public:
     MoveSliceCommand(SurveySession* session, SliceAxis axis, int from, int to, bool merge);
     void undo() override { session_->setIndex(axis_, from_); }
     void redo() override { session_->setIndex(axis_, to_); }
     int id() const override { return kSliceMove; }
     bool mergeWith(const QUndoCommand* other) override;
 
-private:
+  private:
     SurveySession* session_;
     SliceAxis axis_;
     int from_, to_;
@@ -64,30 +66,30 @@ private:
 };
 
 class EditTransferFunctionCommand : public QUndoCommand {
-public:
-    EditTransferFunctionCommand(SurveySession* session, TransferFunction before, TransferFunction after, QString text,
-                                int gesture);
+  public:
+    EditTransferFunctionCommand(SurveySession* session, TransferFunction before,
+                                TransferFunction after, QString text, int gesture);
     void undo() override { session_->setTransferFunction(before_); }
     void redo() override { session_->setTransferFunction(after_); }
     int id() const override { return kTransferFunctionEdit; }
     bool mergeWith(const QUndoCommand* other) override;
 
-private:
+  private:
     SurveySession* session_;
     TransferFunction before_, after_;
     int gesture_;  // edits of one drag share it (0: never merges)
 };
 
 class EditRenderParamsCommand : public QUndoCommand {
-public:
-    EditRenderParamsCommand(SurveySession* session, render::RenderParams before, render::RenderParams after, QString text,
-                            int field);
+  public:
+    EditRenderParamsCommand(SurveySession* session, render::RenderParams before,
+                            render::RenderParams after, QString text, int field);
     void undo() override { session_->setRenderParams(before_); }
     void redo() override { session_->setRenderParams(after_); }
     int id() const override { return kRenderParamsEdit; }
     bool mergeWith(const QUndoCommand* other) override;
 
-private:
+  private:
     SurveySession* session_;
     render::RenderParams before_, after_;
     int field_;  // changes of the same parameter within a second (one gesture) merge

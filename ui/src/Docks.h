@@ -26,7 +26,7 @@ namespace penumbra::ui {
 // each change's cost.
 class RenderParamsDock : public QDockWidget {
     Q_OBJECT
-public:
+  public:
     RenderParamsDock(SurveySession* session, QUndoStack* undo, QWidget* parent = nullptr);
 
     QComboBox* shading() const { return shading_; }
@@ -38,9 +38,10 @@ public:
 
     void showFrameTime(render::Quality quality, double milliseconds, const QString& backend);
 
-private:
+  private:
     void sync();
-    void change(const QString& text, int field, const std::function<void(render::RenderParams&)>& apply);
+    void change(const QString& text, int field,
+                const std::function<void(render::RenderParams&)>& apply);
 
     SurveySession* session_;
     QUndoStack* undo_;
@@ -62,18 +63,18 @@ private:
 // the active horizon as a depth map (its coverage: uncoloured where undefined) with its range.
 class BaseMapView : public QWidget {
     Q_OBJECT
-public:
+  public:
     explicit BaseMapView(SurveySession* session, QWidget* parent = nullptr);
     QSize sizeHint() const override { return {320, 260}; }
     // Widget position of a map point (for tests).
     QPointF toWidget(XY xy) const;
 
-protected:
+  protected:
     void paintEvent(QPaintEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void leaveEvent(QEvent* event) override;
 
-private:
+  private:
     struct Frame {
         double scale, offsetX, offsetY;
     };
@@ -86,11 +87,11 @@ private:
 
 class BaseMapDock : public QDockWidget {
     Q_OBJECT
-public:
+  public:
     BaseMapDock(SurveySession* session, QWidget* parent = nullptr);
     BaseMapView* view() const { return view_; }
 
-private:
+  private:
     BaseMapView* view_;
 };
 
@@ -98,13 +99,13 @@ private:
 // the mouse in any view: IL, XL, Z, amplitude, X/Y, latitude/longitude and MGRS.
 class SurveyInfoDock : public QDockWidget {
     Q_OBJECT
-public:
+  public:
     SurveyInfoDock(SurveySession* session, QWidget* parent = nullptr);
     // The readout's text, field by field (for tests): "IL", "XL", "Z", "Amplitude", "X", "Y",
     // "Latitude", "Longitude", "MGRS".
     QString field(const QString& name) const;
 
-private:
+  private:
     void updateCursor();
     SurveySession* session_;
     std::map<QString, QLabel*> fields_;

@@ -7,7 +7,8 @@
 namespace penumbra::ui {
 namespace {
 
-void writeImage(const std::filesystem::path& path, int width, int height, OIIO::TypeDesc type, const void* data) {
+void writeImage(const std::filesystem::path& path, int width, int height, OIIO::TypeDesc type,
+                const void* data) {
     const std::string name = path.string();
     auto out = OIIO::ImageOutput::create(name);
     if (!out) throw Error(name, "cannot write this image format: " + OIIO::geterror());
@@ -21,13 +22,17 @@ void writeImage(const std::filesystem::path& path, int width, int height, OIIO::
 
 }  // namespace
 
-void writeImageRgba8(const std::filesystem::path& path, int width, int height, const std::vector<uint8_t>& rgba) {
-    if (rgba.size() != static_cast<std::size_t>(width) * height * 4) throw Error(path.string(), "image size mismatch");
+void writeImageRgba8(const std::filesystem::path& path, int width, int height,
+                     const std::vector<uint8_t>& rgba) {
+    if (rgba.size() != static_cast<std::size_t>(width) * height * 4)
+        throw Error(path.string(), "image size mismatch");
     writeImage(path, width, height, OIIO::TypeDesc::UINT8, rgba.data());
 }
 
-void writeImageFloat(const std::filesystem::path& path, int width, int height, const std::vector<glm::vec4>& rgba) {
-    if (rgba.size() != static_cast<std::size_t>(width) * height) throw Error(path.string(), "image size mismatch");
+void writeImageFloat(const std::filesystem::path& path, int width, int height,
+                     const std::vector<glm::vec4>& rgba) {
+    if (rgba.size() != static_cast<std::size_t>(width) * height)
+        throw Error(path.string(), "image size mismatch");
     writeImage(path, width, height, OIIO::TypeDesc::FLOAT, rgba.data());
 }
 

@@ -70,7 +70,8 @@ ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath) : QWizard(p
     fileLayout->addWidget(binaryHeader_, 2);
     addPage(filePage);
     connect(browse, &QPushButton::clicked, this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("SEG-Y file"), {}, tr("SEG-Y (*.sgy *.segy *.SGY *.SEGY);;All files (*)"));
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("SEG-Y file"), {}, tr("SEG-Y (*.sgy *.segy *.SGY *.SEGY);;All files (*)"));
         if (!path.isEmpty()) file_->setText(path);
     });
     connect(file_, &QLineEdit::textChanged, this, [this] { loadFile(); });
@@ -78,7 +79,8 @@ ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath) : QWizard(p
     // Page 2: header bytes and the geometry they give.
     auto* geometryPage = new QWizardPage(this);
     geometryPage->setTitle(tr("Geometry"));
-    geometryPage->setSubTitle(tr("Where the trace headers keep the line numbers and coordinates (1-based byte positions)."));
+    geometryPage->setSubTitle(tr(
+        "Where the trace headers keep the line numbers and coordinates (1-based byte positions)."));
     auto* form = new QFormLayout(geometryPage);
     inlineByte_ = byteBox(geometryPage, 189, "inlineByte");
     crosslineByte_ = byteBox(geometryPage, 193, "crosslineByte");
@@ -110,7 +112,9 @@ ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath) : QWizard(p
     // Page 3: CRS and output.
     auto* outputPage = new QWizardPage(this);
     outputPage->setTitle(tr("Coordinates and output"));
-    outputPage->setSubTitle(tr("The projected CRS of the CDP coordinates (leave empty for X/Y only), and the dataset folder."));
+    outputPage->setSubTitle(
+        tr("The projected CRS of the CDP coordinates (leave empty for X/Y only), and the dataset "
+           "folder."));
     auto* outForm = new QFormLayout(outputPage);
     crs_ = new QLineEdit(outputPage);
     crs_->setObjectName(QStringLiteral("crs"));
@@ -134,7 +138,8 @@ ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath) : QWizard(p
 
 SegyReadOptions ImportWizard::readOptions() const {
     SegyReadOptions options;
-    options.headerBytes = {inlineByte_->value(), crosslineByte_->value(), cdpXByte_->value(), cdpYByte_->value(), scalarByte_->value()};
+    options.headerBytes = {inlineByte_->value(), crosslineByte_->value(), cdpXByte_->value(),
+                           cdpYByte_->value(), scalarByte_->value()};
     if (endian_->currentIndex() == 1) options.endianness = SegyEndianness::Big;
     if (endian_->currentIndex() == 2) options.endianness = SegyEndianness::Little;
     options.fillMissingTraces = fillMissing_->isChecked();
@@ -155,7 +160,8 @@ void ImportWizard::loadFile() {
     }
     const QFileInfo info(file_->text());
     if (output_->text().isEmpty() && info.exists())
-        output_->setText(info.absolutePath() + QStringLiteral("/") + info.completeBaseName() + QStringLiteral("-dataset"));
+        output_->setText(info.absolutePath() + QStringLiteral("/") + info.completeBaseName() +
+                         QStringLiteral("-dataset"));
 }
 
 void ImportWizard::rescan() {
@@ -167,18 +173,30 @@ void ImportWizard::rescan() {
     try {
         scan_ = scanSegy(file_->text().toStdString(), readOptions());
         const Survey& s = scan_->survey;
-        preview_->setText(tr("IL %1–%2 (%3)\nXL %4–%5 (%6)\n%7 samples at %8 µs\n%9, %10-endian, %11-sorted, %12 traces%13\n"
+        preview_->setText(tr("IL %1–%2 (%3)\nXL %4–%5 (%6)\n%7 samples at %8 µs\n%9, %10-endian, "
+                             "%11-sorted, %12 traces%13\n"
                              "bin %14 × %15, rotation %16°, fit RMS %17")
-                              .arg(s.inlines.first).arg(s.inlines.last).arg(s.inlines.count())
-                              .arg(s.crosslines.first).arg(s.crosslines.last).arg(s.crosslines.count())
-                              .arg(scan_->samples).arg(scan_->sampleIntervalUs)
-                              .arg(QString::fromStdString(describe(scan_->format)), toString(scan_->endianness), toString(scan_->sorting))
+                              .arg(s.inlines.first)
+                              .arg(s.inlines.last)
+                              .arg(s.inlines.count())
+                              .arg(s.crosslines.first)
+                              .arg(s.crosslines.last)
+                              .arg(s.crosslines.count())
+                              .arg(scan_->samples)
+                              .arg(scan_->sampleIntervalUs)
+                              .arg(QString::fromStdString(describe(scan_->format)),
+                                   toString(scan_->endianness), toString(scan_->sorting))
                               .arg(scan_->traceCount)
-                              .arg(scan_->missingTraces > 0 ? tr(", %1 missing (filled)").arg(scan_->missingTraces) : QString())
-                              .arg(s.binSize()[0], 0, 'f', 2).arg(s.binSize()[1], 0, 'f', 2)
-                              .arg(s.rotationDegrees(), 0, 'f', 2).arg(scan_->fit.rmsResidual, 0, 'f', 3));
+                              .arg(scan_->missingTraces > 0
+                                       ? tr(", %1 missing (filled)").arg(scan_->missingTraces)
+                                       : QString())
+                              .arg(s.binSize()[0], 0, 'f', 2)
+                              .arg(s.binSize()[1], 0, 'f', 2)
+                              .arg(s.rotationDegrees(), 0, 'f', 2)
+                              .arg(scan_->fit.rmsResidual, 0, 'f', 3));
     } catch (const Error& e) {
-        preview_->setText(tr("Cannot use these settings:\n%1").arg(QString::fromStdString(e.what())));
+        preview_->setText(
+            tr("Cannot use these settings:\n%1").arg(QString::fromStdString(e.what())));
     }
     checkCrs();
 }
@@ -198,8 +216,12 @@ void ImportWizard::checkCrs() {
         if (scan_) {
             const auto corner = scan_->survey.corners()[0];
             const LatLon ll = geo.toWgs84(corner.xy);
-            preview += tr("\nIL %1 / XL %2: %3°, %4° (%5)").arg(corner.il).arg(corner.xl).arg(ll.lat, 0, 'f', 6)
-                           .arg(ll.lon, 0, 'f', 6).arg(QString::fromStdString(toMgrs(ll)));
+            preview += tr("\nIL %1 / XL %2: %3°, %4° (%5)")
+                           .arg(corner.il)
+                           .arg(corner.xl)
+                           .arg(ll.lat, 0, 'f', 6)
+                           .arg(ll.lon, 0, 'f', 6)
+                           .arg(QString::fromStdString(toMgrs(ll)));
         }
         crsPreview_->setText(preview);
     } catch (const Error& e) {
@@ -224,7 +246,8 @@ bool ImportWizard::runImport() {
     options.read = readOptions();
     options.epsg = epsg_;
     options.output = format_->currentIndex() == 1 ? VoxelType::UInt8 : VoxelType::Float32;
-    const std::filesystem::path source = file_->text().toStdString(), target = output_->text().toStdString();
+    const std::filesystem::path source = file_->text().toStdString(),
+                                target = output_->text().toStdString();
     std::atomic<double> progress{0.0};
     std::atomic<bool> cancel{false}, done{false};
     std::string failure;

@@ -23,7 +23,7 @@ namespace penumbra::ui {
 // cancellable progress dialog; a cancelled or failed import leaves nothing behind.
 class ImportWizard : public QWizard {
     Q_OBJECT
-public:
+  public:
     explicit ImportWizard(QWidget* parent = nullptr, const QString& segyPath = {});
 
     // The controls, for tests and for the main window.
@@ -46,7 +46,7 @@ public:
 
     void accept() override;
 
-private:
+  private:
     void loadFile();
     void rescan();
     void checkCrs();

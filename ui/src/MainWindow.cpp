@@ -32,13 +32,13 @@
 #include "Docks.h"
 #include "HorizonsDock.h"
 #include "ImportWizard.h"
-#include "penumbra/ui/ProjectBridge.h"
 #include "RenderService.h"
 #include "SliceDock.h"
 #include "TransferFunctionEditor.h"
 #include "View3D.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/ui/ImageFiles.h"
+#include "penumbra/ui/ProjectBridge.h"
 #include "penumbra/ui/RenderScene.h"
 
 namespace penumbra::ui {

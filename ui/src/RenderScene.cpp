@@ -6,7 +6,8 @@
 namespace penumbra::ui {
 
 glm::mat4 surveyVoxelToWorld(const VolumeShape& shape, float verticalScale) {
-    const glm::ivec3 dims(static_cast<int>(shape.samples), static_cast<int>(shape.crosslines), static_cast<int>(shape.inlines));
+    const glm::ivec3 dims(static_cast<int>(shape.samples), static_cast<int>(shape.crosslines),
+                          static_cast<int>(shape.inlines));
     const glm::mat3 axes(glm::vec3(0, -1, 0), glm::vec3(1, 0, 0), glm::vec3(0, 0, -1));
     return render::centredVoxelToWorld(dims, glm::vec3(verticalScale, 1.0f, 1.0f), axes);
 }
@@ -14,9 +15,11 @@ glm::mat4 surveyVoxelToWorld(const VolumeShape& shape, float verticalScale) {
 render::VolumeView volumeView(const Volume& volume, float verticalScale) {
     render::VolumeView v;
     v.voxels = volume.data();
-    v.format = volume.type() == VoxelType::UInt8 ? render::VoxelFormat::UInt8 : render::VoxelFormat::Float32;
+    v.format = volume.type() == VoxelType::UInt8 ? render::VoxelFormat::UInt8
+                                                 : render::VoxelFormat::Float32;
     const VolumeShape s = volume.shape();
-    v.dims = {static_cast<int>(s.samples), static_cast<int>(s.crosslines), static_cast<int>(s.inlines)};
+    v.dims = {static_cast<int>(s.samples), static_cast<int>(s.crosslines),
+              static_cast<int>(s.inlines)};
     v.voxelToWorld = surveyVoxelToWorld(s, verticalScale);
     return v;
 }
@@ -37,7 +40,8 @@ render::TransferTable transferTable(const TransferFunction& tf, const Volume& vo
 }
 
 double symmetricClip(const VolumeStatistics& stats, double percentile) {
-    const double clip = std::max(std::abs(stats.percentile(percentile)), std::abs(stats.percentile(100.0 - percentile)));
+    const double clip = std::max(std::abs(stats.percentile(percentile)),
+                                 std::abs(stats.percentile(100.0 - percentile)));
     return clip > 0.0 ? clip : std::max({std::abs(stats.min), std::abs(stats.max), 1e-6});
 }
 
@@ -45,10 +49,12 @@ TransferFunction defaultTransferFunction(const VolumeStatistics& stats) {
     return TransferFunction::seismicHideZero(symmetricClip(stats));
 }
 
-render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation, float distanceFactor) {
+render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation,
+                             float distanceFactor) {
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (int c = 0; c < 8; ++c) {
-        const glm::vec3 v((c & 1) ? view.dims.x - 0.5f : -0.5f, (c & 2) ? view.dims.y - 0.5f : -0.5f,
+        const glm::vec3 v((c & 1) ? view.dims.x - 0.5f : -0.5f,
+                          (c & 2) ? view.dims.y - 0.5f : -0.5f,
                           (c & 4) ? view.dims.z - 0.5f : -0.5f);
         const glm::vec3 w(view.voxelToWorld * glm::vec4(v, 1.0f));
         lo = glm::min(lo, w);

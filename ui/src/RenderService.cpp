@@ -4,7 +4,8 @@
 
 namespace penumbra::ui {
 
-RenderService::RenderService(std::unique_ptr<render::Renderer> renderer, std::string backendDescription, QObject* parent)
+RenderService::RenderService(std::unique_ptr<render::Renderer> renderer,
+                             std::string backendDescription, QObject* parent)
     : QObject(parent), renderer_(std::move(renderer)), backend_(std::move(backendDescription)) {
     qRegisterMetaType<penumbra::render::RenderStats>("penumbra::render::RenderStats");
     qRegisterMetaType<penumbra::render::Quality>("penumbra::render::Quality");
@@ -71,19 +72,22 @@ void RenderService::run() {
         } catch (const std::exception& e) {
             rendering.unlock();
             const QString message = QString::fromStdString(e.what());
-            QMetaObject::invokeMethod(this, [this, message] { emit renderFailed(message); }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this, [this, message] { emit renderFailed(message); }, Qt::QueuedConnection);
             continue;
         }
         if (stats.cancelled) continue;  // a newer request is waiting (or the volume is going away)
         const auto rgba = image.toRgba8(request.scene.params.background);
         QImage frame(request.width, request.height, QImage::Format_RGBA8888);
         for (int y = 0; y < request.height; ++y)
-            std::memcpy(frame.scanLine(y), rgba.data() + static_cast<std::size_t>(y) * request.width * 4,
+            std::memcpy(frame.scanLine(y),
+                        rgba.data() + static_cast<std::size_t>(y) * request.width * 4,
                         static_cast<std::size_t>(request.width) * 4);
         const render::Quality quality = request.scene.params.quality;
         ++delivered_;
         QMetaObject::invokeMethod(
-            this, [this, frame, stats, quality] { emit frameReady(frame, stats, quality); }, Qt::QueuedConnection);
+            this, [this, frame, stats, quality] { emit frameReady(frame, stats, quality); },
+            Qt::QueuedConnection);
     }
 }
 

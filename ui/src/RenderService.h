@@ -20,9 +20,9 @@ namespace penumbra::ui {
 // stale frames. Finished frames arrive through frameReady on the GUI thread.
 class RenderService : public QObject {
     Q_OBJECT
-public:
-    explicit RenderService(std::unique_ptr<render::Renderer> renderer, std::string backendDescription,
-                           QObject* parent = nullptr);
+  public:
+    explicit RenderService(std::unique_ptr<render::Renderer> renderer,
+                           std::string backendDescription, QObject* parent = nullptr);
     ~RenderService() override;
 
     const std::string& backendDescription() const { return backend_; }
@@ -39,12 +39,13 @@ public:
     uint64_t requestsMade() const { return requests_; }
     uint64_t framesDelivered() const { return delivered_; }
 
-signals:
+  signals:
     // The composited 8-bit image, its stats and the quality it was rendered at.
-    void frameReady(const QImage& image, const penumbra::render::RenderStats& stats, penumbra::render::Quality quality);
+    void frameReady(const QImage& image, const penumbra::render::RenderStats& stats,
+                    penumbra::render::Quality quality);
     void renderFailed(const QString& message);
 
-private:
+  private:
     void run();
 
     std::unique_ptr<render::Renderer> renderer_;

@@ -15,9 +15,12 @@ namespace {
 
 QString dockTitle(SliceAxis axis) {
     switch (axis) {
-        case SliceAxis::Inline: return QObject::tr("Inline");
-        case SliceAxis::Crossline: return QObject::tr("Crossline");
-        case SliceAxis::Time: return QObject::tr("Time slice");
+        case SliceAxis::Inline:
+            return QObject::tr("Inline");
+        case SliceAxis::Crossline:
+            return QObject::tr("Crossline");
+        case SliceAxis::Time:
+            return QObject::tr("Time slice");
     }
     return {};
 }
@@ -62,10 +65,13 @@ SliceDock::SliceDock(SurveySession* session, SliceAxis axis, QUndoStack* undo, Q
     connect(slider_, &QSlider::valueChanged, this, [this](int value) {
         if (value != session_->index(axis_)) moveTo(value, slider_->isSliderDown());
     });
-    connect(view_, &SliceView::stepRequested, this, [this](int delta) { moveTo(session_->index(axis_) + delta, false); });
-    connect(view_, &SliceView::horizonEdited, this, [this](int index, const Horizon& before, const QString& text) {
-        undo_->push(new EditHorizonCommand(session_, index, before, session_->horizon(index), text));
-    });
+    connect(view_, &SliceView::stepRequested, this,
+            [this](int delta) { moveTo(session_->index(axis_) + delta, false); });
+    connect(view_, &SliceView::horizonEdited, this,
+            [this](int index, const Horizon& before, const QString& text) {
+                undo_->push(new EditHorizonCommand(session_, index, before,
+                                                   session_->horizon(index), text));
+            });
     connect(colormap_, &QComboBox::currentIndexChanged, this, [this](int index) {
         view_->setColormap(index == 0 ? SliceView::Colormap::Seismic : SliceView::Colormap::Gray);
     });
@@ -89,10 +95,15 @@ void SliceDock::updateLabel() {
     const Survey& s = session_->survey();
     const int index = session_->index(axis_);
     switch (axis_) {
-        case SliceAxis::Inline: label_->setText(tr("IL %1").arg(s.inlines.lineAt(index))); break;
-        case SliceAxis::Crossline: label_->setText(tr("XL %1").arg(s.crosslines.lineAt(index))); break;
+        case SliceAxis::Inline:
+            label_->setText(tr("IL %1").arg(s.inlines.lineAt(index)));
+            break;
+        case SliceAxis::Crossline:
+            label_->setText(tr("XL %1").arg(s.crosslines.lineAt(index)));
+            break;
         case SliceAxis::Time:
-            label_->setText(tr("%1 %2").arg(s.z.valueAt(index)).arg(QString::fromLatin1(toString(s.z.unit))));
+            label_->setText(
+                tr("%1 %2").arg(s.z.valueAt(index)).arg(QString::fromLatin1(toString(s.z.unit))));
             break;
     }
 }

@@ -16,7 +16,7 @@ namespace penumbra::ui {
 // Every slice move (slider or keys) is an undoable command; a slider drag is one undo step.
 class SliceDock : public QDockWidget {
     Q_OBJECT
-public:
+  public:
     SliceDock(SurveySession* session, SliceAxis axis, QUndoStack* undo, QWidget* parent = nullptr);
 
     SliceView* view() const { return view_; }
@@ -24,7 +24,7 @@ public:
     QComboBox* colormapBox() const { return colormap_; }
     QDoubleSpinBox* clipBox() const { return clip_; }
 
-private:
+  private:
     void moveTo(int index, bool merge);
     void updateLabel();
 

@@ -23,7 +23,7 @@ namespace penumbra::ui {
 // trace; the middle button still pans. Each click or drag is one undoable edit.
 class SliceView : public QWidget {
     Q_OBJECT
-public:
+  public:
     enum class Colormap { Seismic, Gray };
 
     SliceView(SurveySession* session, SliceAxis axis, QWidget* parent = nullptr);
@@ -47,13 +47,13 @@ public:
     // Milliseconds the last slice extraction and colouring took.
     double lastUpdateMilliseconds() const { return lastUpdateMs_; }
 
-signals:
+  signals:
     void stepRequested(int delta);  // keys: the dock turns it into an undoable slice move
     // A pick edit of horizon `index` is complete (already applied): the dock makes it undoable.
     void horizonEdited(int index, const penumbra::Horizon& before, const QString& text);
     void message(const QString& text);  // e.g. "no peak within ±3 samples" for the status bar
 
-protected:
+  protected:
     void paintEvent(QPaintEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
@@ -63,7 +63,7 @@ protected:
     void keyPressEvent(QKeyEvent* event) override;
     void leaveEvent(QEvent* event) override;
 
-private:
+  private:
     void rebuildImage();
     void rebuildColormap();
     void onPositionChanged(SliceAxis axis, int index);

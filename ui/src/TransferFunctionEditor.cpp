@@ -28,7 +28,8 @@ namespace penumbra::ui {
 
 // --- OpacityPointsModel ------------------------------------------------------------------------
 
-OpacityPointsModel::OpacityPointsModel(SurveySession* session, QObject* parent) : QAbstractTableModel(parent), session_(session) {
+OpacityPointsModel::OpacityPointsModel(SurveySession* session, QObject* parent)
+    : QAbstractTableModel(parent), session_(session) {
     rows_ = static_cast<int>(session_->transferFunction().opacity.size());
     connect(session_, &SurveySession::transferFunctionChanged, this, &OpacityPointsModel::reset);
 }
@@ -44,11 +45,17 @@ void OpacityPointsModel::reset() {
     endResetModel();
 }
 
-int OpacityPointsModel::rowCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : rows_; }
-int OpacityPointsModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : 2; }
+int OpacityPointsModel::rowCount(const QModelIndex& parent) const {
+    return parent.isValid() ? 0 : rows_;
+}
+int OpacityPointsModel::columnCount(const QModelIndex& parent) const {
+    return parent.isValid() ? 0 : 2;
+}
 
 QVariant OpacityPointsModel::data(const QModelIndex& index, int role) const {
-    if (!index.isValid() || index.row() >= rows_ || (role != Qt::DisplayRole && role != Qt::EditRole)) return {};
+    if (!index.isValid() || index.row() >= rows_ ||
+        (role != Qt::DisplayRole && role != Qt::EditRole))
+        return {};
     const TransferFunction& tf = session_->transferFunction();
     const OpacityPoint& p = tf.opacity[static_cast<std::size_t>(index.row())];
     if (index.column() == 0) return tf.valueMin + p.position * (tf.valueMax - tf.valueMin);
@@ -84,15 +91,20 @@ bool OpacityPointsModel::setData(const QModelIndex& index, const QVariant& value
 
 // --- TransferFunctionEditor ---------------------------------------------------------------------
 
-TransferFunctionEditor::TransferFunctionEditor(SurveySession* session, QWidget* parent) : QWidget(parent), session_(session) {
+TransferFunctionEditor::TransferFunctionEditor(SurveySession* session, QWidget* parent)
+    : QWidget(parent), session_(session) {
     setObjectName(QStringLiteral("transferFunctionEditor"));
     setMinimumSize(240, 140);
     setMouseTracking(true);
     connect(session_, &SurveySession::transferFunctionChanged, this, qOverload<>(&QWidget::update));
 }
 
-QRectF TransferFunctionEditor::curveArea() const { return QRectF(8, 6, width() - 16, height() - 40); }
-QRectF TransferFunctionEditor::stripArea() const { return QRectF(8, height() - 28, width() - 16, 20); }
+QRectF TransferFunctionEditor::curveArea() const {
+    return QRectF(8, 6, width() - 16, height() - 40);
+}
+QRectF TransferFunctionEditor::stripArea() const {
+    return QRectF(8, height() - 28, width() - 16, 20);
+}
 
 double TransferFunctionEditor::positionAt(double x) const {
     const QRectF a = curveArea();
@@ -106,7 +118,8 @@ double TransferFunctionEditor::opacityAt(double y) const {
 
 QPointF TransferFunctionEditor::opacityPointPosition(int index) const {
     const QRectF a = curveArea();
-    const OpacityPoint& p = session_->transferFunction().opacity.at(static_cast<std::size_t>(index));
+    const OpacityPoint& p =
+        session_->transferFunction().opacity.at(static_cast<std::size_t>(index));
     return {a.left() + p.position * a.width(), a.bottom() - p.opacity * a.height()};
 }
 
@@ -126,7 +139,9 @@ std::optional<int> TransferFunctionEditor::opacityPointNear(QPointF p) const {
 std::optional<int> TransferFunctionEditor::colorPointNear(QPointF p) const {
     const auto& points = session_->transferFunction().colors;
     for (int i = 0; i < static_cast<int>(points.size()); ++i)
-        if (std::abs(colorPointPosition(i).x() - p.x()) <= 6.0 && stripArea().adjusted(0, -4, 0, 4).contains(p)) return i;
+        if (std::abs(colorPointPosition(i).x() - p.x()) <= 6.0 &&
+            stripArea().adjusted(0, -4, 0, 4).contains(p))
+            return i;
     return std::nullopt;
 }
 
@@ -144,27 +159,35 @@ void TransferFunctionEditor::paintEvent(QPaintEvent*) {
     const QRectF a = curveArea();
     // Histogram of the amplitudes over the TF's range, log scale.
     const int bins = std::max(8, static_cast<int>(a.width() / 2));
-    const std::vector<double> counts = session_->statistics().rebinned(bins, tf.valueMin, tf.valueMax);
+    const std::vector<double> counts =
+        session_->statistics().rebinned(bins, tf.valueMin, tf.valueMax);
     const double peak = std::log1p(*std::max_element(counts.begin(), counts.end()));
     painter.setPen(Qt::NoPen);
     painter.setBrush(QColor(90, 95, 110));
     for (int b = 0; b < bins; ++b) {
-        const double h = peak > 0 ? std::log1p(counts[static_cast<std::size_t>(b)]) / peak * a.height() : 0.0;
-        painter.drawRect(QRectF(a.left() + a.width() * b / bins, a.bottom() - h, a.width() / bins, h));
+        const double h =
+            peak > 0 ? std::log1p(counts[static_cast<std::size_t>(b)]) / peak * a.height() : 0.0;
+        painter.drawRect(
+            QRectF(a.left() + a.width() * b / bins, a.bottom() - h, a.width() / bins, h));
     }
     // Opacity curve.
     QPainterPath curve;
     for (int i = 0; i < static_cast<int>(tf.opacity.size()); ++i) {
         const QPointF p = opacityPointPosition(i);
-        if (i == 0) curve.moveTo(QPointF(a.left(), p.y())), curve.lineTo(p);
-        else curve.lineTo(p);
+        if (i == 0)
+            curve.moveTo(QPointF(a.left(), p.y())), curve.lineTo(p);
+        else
+            curve.lineTo(p);
     }
-    if (!tf.opacity.empty()) curve.lineTo(QPointF(a.right(), opacityPointPosition(static_cast<int>(tf.opacity.size()) - 1).y()));
+    if (!tf.opacity.empty())
+        curve.lineTo(
+            QPointF(a.right(), opacityPointPosition(static_cast<int>(tf.opacity.size()) - 1).y()));
     painter.setPen(QPen(QColor(240, 240, 245), 1.5));
     painter.setBrush(Qt::NoBrush);
     painter.drawPath(curve);
     painter.setBrush(QColor(240, 240, 245));
-    for (int i = 0; i < static_cast<int>(tf.opacity.size()); ++i) painter.drawEllipse(opacityPointPosition(i), 4, 4);
+    for (int i = 0; i < static_cast<int>(tf.opacity.size()); ++i)
+        painter.drawEllipse(opacityPointPosition(i), 4, 4);
     // Colour strip and its points.
     const QRectF s = stripArea();
     QLinearGradient gradient(s.topLeft(), s.topRight());
@@ -178,11 +201,14 @@ void TransferFunctionEditor::paintEvent(QPaintEvent*) {
         const ColorPoint& c = tf.colors[static_cast<std::size_t>(i)];
         painter.setPen(QPen(Qt::black, 1));
         painter.setBrush(QColor::fromRgbF(c.r, c.g, c.b));
-        painter.drawPolygon(QPolygonF({QPointF(p.x(), s.top() - 2), QPointF(p.x() - 5, s.top() - 9), QPointF(p.x() + 5, s.top() - 9)}));
+        painter.drawPolygon(QPolygonF({QPointF(p.x(), s.top() - 2), QPointF(p.x() - 5, s.top() - 9),
+                                       QPointF(p.x() + 5, s.top() - 9)}));
     }
     painter.setPen(QColor(200, 200, 210));
-    painter.drawText(QRectF(a.left(), a.top(), a.width(), 14), Qt::AlignLeft, QString::number(tf.valueMin, 'g', 4));
-    painter.drawText(QRectF(a.left(), a.top(), a.width(), 14), Qt::AlignRight, QString::number(tf.valueMax, 'g', 4));
+    painter.drawText(QRectF(a.left(), a.top(), a.width(), 14), Qt::AlignLeft,
+                     QString::number(tf.valueMin, 'g', 4));
+    painter.drawText(QRectF(a.left(), a.top(), a.width(), 14), Qt::AlignRight,
+                     QString::number(tf.valueMax, 'g', 4));
 }
 
 void TransferFunctionEditor::mousePressEvent(QMouseEvent* event) {
@@ -212,17 +238,21 @@ void TransferFunctionEditor::mousePressEvent(QMouseEvent* event) {
         tf.colors.push_back({position, colour[0], colour[1], colour[2]});
         commit(tf, tr("Add colour point"));
         drag_ = Drag::Color;
-        dragIndex_ = static_cast<int>(std::find_if(session_->transferFunction().colors.begin(), session_->transferFunction().colors.end(),
-                                                   [&](const ColorPoint& c) { return c.position == position; }) -
-                                      session_->transferFunction().colors.begin());
+        dragIndex_ = static_cast<int>(
+            std::find_if(session_->transferFunction().colors.begin(),
+                         session_->transferFunction().colors.end(),
+                         [&](const ColorPoint& c) { return c.position == position; }) -
+            session_->transferFunction().colors.begin());
     } else if (curveArea().contains(p)) {
         const double position = positionAt(p.x());
         tf.opacity.push_back({position, static_cast<float>(opacityAt(p.y()))});
         commit(tf, tr("Add opacity point"));
         drag_ = Drag::Opacity;
-        dragIndex_ = static_cast<int>(std::find_if(session_->transferFunction().opacity.begin(), session_->transferFunction().opacity.end(),
-                                                   [&](const OpacityPoint& o) { return o.position == position; }) -
-                                      session_->transferFunction().opacity.begin());
+        dragIndex_ = static_cast<int>(
+            std::find_if(session_->transferFunction().opacity.begin(),
+                         session_->transferFunction().opacity.end(),
+                         [&](const OpacityPoint& o) { return o.position == position; }) -
+            session_->transferFunction().opacity.begin());
     }
 }
 
@@ -230,23 +260,29 @@ void TransferFunctionEditor::mouseMoveEvent(QMouseEvent* event) {
     if (drag_ == Drag::None) return;
     TransferFunction tf = session_->transferFunction();
     const QPointF p = event->position();
-    if (drag_ == Drag::Opacity && dragIndex_ >= 0 && dragIndex_ < static_cast<int>(tf.opacity.size())) {
+    if (drag_ == Drag::Opacity && dragIndex_ >= 0 &&
+        dragIndex_ < static_cast<int>(tf.opacity.size())) {
         OpacityPoint& o = tf.opacity[static_cast<std::size_t>(dragIndex_)];
         o.position = positionAt(p.x());
         o.opacity = static_cast<float>(opacityAt(p.y()));
         const double moved = o.position;
         commit(tf, tr("Move opacity point"));
         const auto& after = session_->transferFunction().opacity;
-        dragIndex_ = static_cast<int>(std::find_if(after.begin(), after.end(), [&](const OpacityPoint& q) { return q.position == moved; }) -
-                                      after.begin());
-    } else if (drag_ == Drag::Color && dragIndex_ >= 0 && dragIndex_ < static_cast<int>(tf.colors.size())) {
+        dragIndex_ = static_cast<int>(
+            std::find_if(after.begin(), after.end(),
+                         [&](const OpacityPoint& q) { return q.position == moved; }) -
+            after.begin());
+    } else if (drag_ == Drag::Color && dragIndex_ >= 0 &&
+               dragIndex_ < static_cast<int>(tf.colors.size())) {
         ColorPoint& c = tf.colors[static_cast<std::size_t>(dragIndex_)];
         c.position = positionAt(p.x());
         const double moved = c.position;
         commit(tf, tr("Move colour point"));
         const auto& after = session_->transferFunction().colors;
-        dragIndex_ = static_cast<int>(std::find_if(after.begin(), after.end(), [&](const ColorPoint& q) { return q.position == moved; }) -
-                                      after.begin());
+        dragIndex_ = static_cast<int>(
+            std::find_if(after.begin(), after.end(),
+                         [&](const ColorPoint& q) { return q.position == moved; }) -
+            after.begin());
     }
 }
 
@@ -260,7 +296,8 @@ void TransferFunctionEditor::mouseDoubleClickEvent(QMouseEvent* event) {
     if (!c) return;
     TransferFunction tf = session_->transferFunction();
     ColorPoint& point = tf.colors[static_cast<std::size_t>(*c)];
-    const QColor chosen = QColorDialog::getColor(QColor::fromRgbF(point.r, point.g, point.b), this, tr("Colour point"));
+    const QColor chosen = QColorDialog::getColor(QColor::fromRgbF(point.r, point.g, point.b), this,
+                                                 tr("Colour point"));
     if (!chosen.isValid()) return;
     ++gesture_;
     point.r = static_cast<float>(chosen.redF());
@@ -271,35 +308,42 @@ void TransferFunctionEditor::mouseDoubleClickEvent(QMouseEvent* event) {
 
 // --- TransferFunctionDock -----------------------------------------------------------------------
 
-TransferFunctionDock::TransferFunctionDock(SurveySession* session, QUndoStack* undo, QWidget* parent)
+TransferFunctionDock::TransferFunctionDock(SurveySession* session, QUndoStack* undo,
+                                           QWidget* parent)
     : QDockWidget(tr("Transfer function"), parent), session_(session), undo_(undo) {
     setObjectName(QStringLiteral("transferFunctionDock"));
     auto* body = new QWidget(this);
     auto* layout = new QVBoxLayout(body);
     layout->setContentsMargins(4, 4, 4, 4);
     editor_ = new TransferFunctionEditor(session, body);
-    editor_->edit = [this](const TransferFunction& tf, const QString& text, int gesture) { push(tf, text, gesture); };
+    editor_->edit = [this](const TransferFunction& tf, const QString& text, int gesture) {
+        push(tf, text, gesture);
+    };
     layout->addWidget(editor_, 1);
 
     auto* row = new QHBoxLayout;
     presets_ = new QComboBox(body);
     presets_->setObjectName(QStringLiteral("transferFunctionPresets"));
     presets_->addItem(tr("Preset…"));
-    for (const auto& name : TransferFunction::presetNames()) presets_->addItem(QString::fromStdString(name));
+    for (const auto& name : TransferFunction::presetNames())
+        presets_->addItem(QString::fromStdString(name));
     connect(presets_, &QComboBox::activated, this, [this](int index) {
         if (index <= 0) return;
         const double clip = session_->displayClip();
-        push(TransferFunction::preset(presets_->itemText(index).toStdString(), clip), tr("Apply preset %1").arg(presets_->itemText(index)), 0);
+        push(TransferFunction::preset(presets_->itemText(index).toStdString(), clip),
+             tr("Apply preset %1").arg(presets_->itemText(index)), 0);
         presets_->setCurrentIndex(0);
     });
     auto* save = new QPushButton(tr("Save…"), body);
     auto* load = new QPushButton(tr("Load…"), body);
     connect(save, &QPushButton::clicked, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Save Transfer Function"), {}, tr("Transfer functions (*.json)"));
+        const QString path = QFileDialog::getSaveFileName(this, tr("Save Transfer Function"), {},
+                                                          tr("Transfer functions (*.json)"));
         if (!path.isEmpty()) saveTo(path);
     });
     connect(load, &QPushButton::clicked, this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Load Transfer Function"), {}, tr("Transfer functions (*.json)"));
+        const QString path = QFileDialog::getOpenFileName(this, tr("Load Transfer Function"), {},
+                                                          tr("Transfer functions (*.json)"));
         if (!path.isEmpty()) loadFrom(path);
     });
     row->addWidget(presets_, 1);
@@ -311,7 +355,10 @@ TransferFunctionDock::TransferFunctionDock(SurveySession* session, QUndoStack* u
     rangeMin_ = new QDoubleSpinBox(body);
     rangeMax_ = new QDoubleSpinBox(body);
     for (QDoubleSpinBox* box : {rangeMin_, rangeMax_}) {
-        const double span = std::max(std::abs(session->statistics().min), std::abs(session->statistics().max)) * 4.0 + 1.0;
+        const double span =
+            std::max(std::abs(session->statistics().min), std::abs(session->statistics().max)) *
+                4.0 +
+            1.0;
         box->setRange(-span, span);
         box->setDecimals(6);
         box->setKeyboardTracking(false);
@@ -348,7 +395,8 @@ TransferFunctionDock::TransferFunctionDock(SurveySession* session, QUndoStack* u
     table->setMaximumHeight(110);
     layout->addWidget(table);
     setWidget(body);
-    connect(session_, &SurveySession::transferFunctionChanged, this, &TransferFunctionDock::syncRange);
+    connect(session_, &SurveySession::transferFunctionChanged, this,
+            &TransferFunctionDock::syncRange);
     syncRange();
 }
 
@@ -361,14 +409,16 @@ void TransferFunctionDock::syncRange() {
 
 void TransferFunctionDock::push(const TransferFunction& tf, const QString& text, int gesture) {
     if (tf == session_->transferFunction()) return;
-    undo_->push(new EditTransferFunctionCommand(session_, session_->transferFunction(), tf, text, gesture));
+    undo_->push(
+        new EditTransferFunctionCommand(session_, session_->transferFunction(), tf, text, gesture));
 }
 
 void TransferFunctionDock::saveTo(const QString& path) {
     try {
         saveTransferFunction(path.toStdString(), session_->transferFunction());
     } catch (const Error& e) {
-        QMessageBox::warning(this, tr("Cannot save transfer function"), QString::fromStdString(e.what()));
+        QMessageBox::warning(this, tr("Cannot save transfer function"),
+                             QString::fromStdString(e.what()));
     }
 }
 
@@ -376,7 +426,8 @@ void TransferFunctionDock::loadFrom(const QString& path) {
     try {
         push(loadTransferFunction(path.toStdString()), tr("Load transfer function"), 0);
     } catch (const Error& e) {
-        QMessageBox::warning(this, tr("Cannot load transfer function"), QString::fromStdString(e.what()));
+        QMessageBox::warning(this, tr("Cannot load transfer function"),
+                             QString::fromStdString(e.what()));
     }
 }
 

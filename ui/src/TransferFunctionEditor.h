@@ -21,7 +21,7 @@ namespace penumbra::ui {
 // opacity), editable; rows follow the curve editor.
 class OpacityPointsModel : public QAbstractTableModel {
     Q_OBJECT
-public:
+  public:
     explicit OpacityPointsModel(SurveySession* session, QObject* parent = nullptr);
     int rowCount(const QModelIndex& parent = {}) const override;
     int columnCount(const QModelIndex& parent = {}) const override;
@@ -33,7 +33,7 @@ public:
     // Where edits go (the dock turns them into undoable commands).
     std::function<void(const TransferFunction&, const QString&)> edit;
 
-private:
+  private:
     void reset();
     SurveySession* session_;
     int rows_ = 0;
@@ -45,7 +45,7 @@ private:
 // double-click a colour point to pick its colour.
 class TransferFunctionEditor : public QWidget {
     Q_OBJECT
-public:
+  public:
     explicit TransferFunctionEditor(SurveySession* session, QWidget* parent = nullptr);
 
     // Widget position of an opacity point / colour point (for tests).
@@ -56,14 +56,14 @@ public:
     // Called with the new TF and a description on every change; `gesture` groups one drag's edits.
     std::function<void(const TransferFunction&, const QString&, int gesture)> edit;
 
-protected:
+  protected:
     void paintEvent(QPaintEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
     void mouseDoubleClickEvent(QMouseEvent* event) override;
 
-private:
+  private:
     QRectF curveArea() const;
     QRectF stripArea() const;
     double positionAt(double x) const;
@@ -81,7 +81,7 @@ private:
 // The transfer-function dock: editor, presets, value range, save/load and the points table.
 class TransferFunctionDock : public QDockWidget {
     Q_OBJECT
-public:
+  public:
     TransferFunctionDock(SurveySession* session, QUndoStack* undo, QWidget* parent = nullptr);
 
     TransferFunctionEditor* editor() const { return editor_; }
@@ -90,7 +90,7 @@ public:
     void saveTo(const QString& path);
     void loadFrom(const QString& path);
 
-private:
+  private:
     void push(const TransferFunction& tf, const QString& text, int gesture);
     void syncRange();
 

@@ -24,7 +24,7 @@ namespace penumbra::ui {
 
 // CUDA → GL pixel buffer → texture, all on the GPU (see View3D's comment).
 class CudaInteropPath {
-public:
+  public:
 #if PENUMBRA_HAVE_INTEROP
     CudaInteropPath(QOpenGLFunctions* gl) : gl_(gl) {}
     ~CudaInteropPath() {
@@ -32,24 +32,27 @@ public:
         if (buffer_) gl_->glDeleteBuffers(1, &buffer_);
     }
     // Renders into the pixel buffer and uploads it into the bound texture; throws RenderError.
-    render::RenderStats render(const render::Scene& scene, int width, int height, QOpenGLTexture& texture) {
+    render::RenderStats render(const render::Scene& scene, int width, int height,
+                               QOpenGLTexture& texture) {
         if (!target_ || target_->width() != width || target_->height() != height) {
             target_.reset();
             if (!buffer_) gl_->glGenBuffers(1, &buffer_);
             gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer_);
-            gl_->glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4, nullptr, GL_STREAM_DRAW);
+            gl_->glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4,
+                              nullptr, GL_STREAM_DRAW);
             gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
             target_ = std::make_unique<render::GlPixelBufferTarget>(buffer_, width, height);
         }
         const render::RenderStats stats = target_->render(renderer_, scene);
         gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer_);
         texture.bind();
-        gl_->glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        gl_->glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE,
+                             nullptr);
         gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
         return stats;
     }
 
-private:
+  private:
     QOpenGLFunctions* gl_;
     GLuint buffer_ = 0;
     render::CudaRenderer renderer_;
@@ -60,8 +63,10 @@ private:
 // The OpenGL surface inside the view: draws the frame's texture and the overlay; the view keeps
 // the state and gets the mouse.
 class GlCanvas : public QOpenGLWidget, protected QOpenGLFunctions {
-public:
-    explicit GlCanvas(View3D* view) : QOpenGLWidget(view), view_(view) { setAttribute(Qt::WA_TransparentForMouseEvents); }
+  public:
+    explicit GlCanvas(View3D* view) : QOpenGLWidget(view), view_(view) {
+        setAttribute(Qt::WA_TransparentForMouseEvents);
+    }
     ~GlCanvas() override {
         if (!context()) return;
         makeCurrent();
@@ -72,10 +77,11 @@ public:
         doneCurrent();
     }
 
-protected:
+  protected:
     void initializeGL() override {
         initializeOpenGLFunctions();
-        view_->initializeGl(this, QString::fromLatin1(reinterpret_cast<const char*>(glGetString(GL_RENDERER))));
+        view_->initializeGl(
+            this, QString::fromLatin1(reinterpret_cast<const char*>(glGetString(GL_RENDERER))));
     }
     void paintGL() override {
         view_->paintGl(this);  // the interop frame's texture, if any
@@ -83,7 +89,7 @@ protected:
         view_->paintFrame(painter);  // the copied frame and the overlay
     }
 
-private:
+  private:
     View3D* view_;
 };
 
@@ -142,7 +148,9 @@ void View3D::refresh() {
     if (glCanvas_) glCanvas_->update();
 }
 
-View3D::~View3D() { delete glCanvas_; }
+View3D::~View3D() {
+    delete glCanvas_;
+}
 
 void View3D::initializeGl(QOpenGLFunctions* gl, const QString& renderer) {
     glReady_ = true;
@@ -156,20 +164,26 @@ void View3D::initializeGl(QOpenGLFunctions* gl, const QString& renderer) {
     if (!softwareGl && render::cudaDeviceUsable(&device)) {
         try {
             interop_ = std::make_unique<CudaInteropPath>(gl);
-            path_ = QStringLiteral("CUDA-GL interop on %1 (GL: %2)").arg(QString::fromStdString(device), renderer);
+            path_ = QStringLiteral("CUDA-GL interop on %1 (GL: %2)")
+                        .arg(QString::fromStdString(device), renderer);
         } catch (const std::exception& e) {
             interop_.reset();
-            path_ = QStringLiteral("copy from host memory (interop unavailable: %1)").arg(QString::fromLocal8Bit(e.what()));
+            path_ = QStringLiteral("copy from host memory (interop unavailable: %1)")
+                        .arg(QString::fromLocal8Bit(e.what()));
         }
     } else {
-        path_ = QStringLiteral("copy from host memory (%1; GL: %2)")
-                    .arg(softwareGl ? QStringLiteral("software GL") : QString::fromStdString(device), renderer);
+        path_ =
+            QStringLiteral("copy from host memory (%1; GL: %2)")
+                .arg(softwareGl ? QStringLiteral("software GL") : QString::fromStdString(device),
+                     renderer);
     }
 #else
-    path_ = QStringLiteral("copy from host memory (%1 GL: %2; built without CUDA-GL interop)")
-                .arg(softwareGl ? QStringLiteral("software") : QStringLiteral("hardware"), renderer);
+    path_ =
+        QStringLiteral("copy from host memory (%1 GL: %2; built without CUDA-GL interop)")
+            .arg(softwareGl ? QStringLiteral("software") : QStringLiteral("hardware"), renderer);
 #endif
-    qCInfo(lcView3D).noquote() << "3D view image path:" << path_ << "| renderer:" << QString::fromStdString(service_->backendDescription());
+    qCInfo(lcView3D).noquote() << "3D view image path:" << path_ << "| renderer:"
+                               << QString::fromStdString(service_->backendDescription());
     (void)gl;
     requestRender();
 }
@@ -182,9 +196,12 @@ void View3D::resizeEvent(QResizeEvent*) {
 render::Scene View3D::sceneAt(render::Quality quality) const {
     render::Scene scene = session_->scene();
     scene.params.quality = quality;
-    // The volume is centred on the world origin (centredVoxelToWorld): keep near/far tight around it.
+    // The volume is centred on the world origin (centredVoxelToWorld): keep near/far tight around
+    // it.
     glm::vec3 extent(0.0f);
-    for (int a = 0; a < 3; ++a) extent += glm::abs(glm::vec3(scene.volume.voxelToWorld[a])) * static_cast<float>(scene.volume.dims[a]);
+    for (int a = 0; a < 3; ++a)
+        extent += glm::abs(glm::vec3(scene.volume.voxelToWorld[a])) *
+                  static_cast<float>(scene.volume.dims[a]);
     scene.camera.fitClipPlanes(glm::vec3(0.0f), 0.5f * glm::length(extent));
     return scene;
 }
@@ -222,9 +239,11 @@ void View3D::requestQuality(render::Quality quality) {
             glCanvas_->update();
             return;
         } catch (const std::exception& e) {
-            qCWarning(lcView3D) << "interop render failed, copying from host from now on:" << e.what();
+            qCWarning(lcView3D) << "interop render failed, copying from host from now on:"
+                                << e.what();
             interop_.reset();
-            path_ = QStringLiteral("copy from host memory (interop failed: %1)").arg(QString::fromLocal8Bit(e.what()));
+            path_ = QStringLiteral("copy from host memory (interop failed: %1)")
+                        .arg(QString::fromLocal8Bit(e.what()));
             glCanvas_->doneCurrent();
         }
     }
@@ -232,7 +251,8 @@ void View3D::requestQuality(render::Quality quality) {
     service_->request(scene, w, h);
 }
 
-void View3D::onFrame(const QImage& image, const render::RenderStats& stats, render::Quality quality) {
+void View3D::onFrame(const QImage& image, const render::RenderStats& stats,
+                     render::Quality quality) {
     frame_ = image;
     stats_ = stats;
     quality_ = quality;
@@ -256,8 +276,9 @@ void View3D::paintGl(QOpenGLFunctions* gl) {
     // image to QPainter (paintFrame), which uploads it.
     if (!interop_ || !texture_ || !blitter_) return;
     blitter_->bind();
-    const QMatrix4x4 target = QOpenGLTextureBlitter::targetTransform(QRectF(QPointF(0, 0), QSizeF(size()) * devicePixelRatioF()),
-                                                                    QRect(QPoint(0, 0), size() * devicePixelRatioF()));
+    const QMatrix4x4 target = QOpenGLTextureBlitter::targetTransform(
+        QRectF(QPointF(0, 0), QSizeF(size()) * devicePixelRatioF()),
+        QRect(QPoint(0, 0), size() * devicePixelRatioF()));
     // CUDA wrote rows top-down into the pixel buffer, as a QImage: GL sees them upside down.
     blitter_->blit(texture_->textureId(), target, QOpenGLTextureBlitter::OriginTopLeft);
     blitter_->release();
@@ -271,13 +292,16 @@ void View3D::paintFrame(QPainter& painter) {
 
 void View3D::drawOverlay(QPainter& painter) {
     const render::Scene scene = session_->scene();
-    const glm::mat4 vp = scene.camera.projection(static_cast<float>(width()) / std::max(1, height())) * scene.camera.view();
+    const glm::mat4 vp =
+        scene.camera.projection(static_cast<float>(width()) / std::max(1, height())) *
+        scene.camera.view();
     const glm::ivec3 dims = scene.volume.dims;
     auto project = [&](glm::vec3 voxel, QPointF& out) {
         const glm::vec4 w = scene.volume.voxelToWorld * glm::vec4(voxel, 1.0f);
         const glm::vec4 clip = vp * w;
         if (clip.w <= 1e-6f) return false;
-        out = QPointF((clip.x / clip.w * 0.5f + 0.5f) * width(), (0.5f - clip.y / clip.w * 0.5f) * height());
+        out = QPointF((clip.x / clip.w * 0.5f + 0.5f) * width(),
+                      (0.5f - clip.y / clip.w * 0.5f) * height());
         return true;
     };
     // The survey box: 12 edges.
@@ -309,9 +333,12 @@ void View3D::drawOverlay(QPainter& painter) {
         QString start, end, name;
     };
     const Label labels[] = {
-        {0, QString::number(s.z.start), QString::number(s.z.last()), QStringLiteral("Z (%1)").arg(QString::fromLatin1(toString(s.z.unit)))},
-        {1, QString::number(s.crosslines.first), QString::number(s.crosslines.last), QStringLiteral("XL")},
-        {2, QString::number(s.inlines.first), QString::number(s.inlines.last), QStringLiteral("IL")},
+        {0, QString::number(s.z.start), QString::number(s.z.last()),
+         QStringLiteral("Z (%1)").arg(QString::fromLatin1(toString(s.z.unit)))},
+        {1, QString::number(s.crosslines.first), QString::number(s.crosslines.last),
+         QStringLiteral("XL")},
+        {2, QString::number(s.inlines.first), QString::number(s.inlines.last),
+         QStringLiteral("IL")},
     };
     for (const Label& l : labels) {
         glm::vec3 a = lo, b = lo;
@@ -340,7 +367,8 @@ void View3D::drawOverlay(QPainter& painter) {
     if (det != 0.0) {
         // (dil, dxl) per unit of Y at constant X: the inverse Jacobian's second column.
         const double dil = -t.xPerCrossline / det, dxl = t.xPerInline / det;
-        const glm::vec3 northVoxel(0.0f, static_cast<float>(dxl / s.crosslines.step), static_cast<float>(dil / s.inlines.step));
+        const glm::vec3 northVoxel(0.0f, static_cast<float>(dxl / s.crosslines.step),
+                                   static_cast<float>(dil / s.inlines.step));
         const glm::vec3 northWorld = glm::mat3(scene.volume.voxelToWorld) * northVoxel;
         const glm::vec3 onScreen = glm::mat3(scene.camera.view()) * glm::normalize(northWorld);
         const QPointF base(42, height() - 42);
@@ -354,7 +382,8 @@ void View3D::drawOverlay(QPainter& painter) {
             painter.drawLine(base, tip);
             const QPointF side(-dir.y() / length * 5.0, dir.x() / length * 5.0);
             painter.setBrush(QColor(235, 235, 240));
-            painter.drawPolygon(QPolygonF({tip, tip - dir / length * 9.0 + side, tip - dir / length * 9.0 - side}));
+            painter.drawPolygon(
+                QPolygonF({tip, tip - dir / length * 9.0 + side, tip - dir / length * 9.0 - side}));
             painter.drawText(tip + dir / length * 10.0 + QPointF(-4, 5), QStringLiteral("N"));
         }
     }
@@ -375,7 +404,8 @@ void View3D::mouseMoveEvent(QMouseEvent* event) {
     if (!dragging_) {
         // The cursor exchange: what lies under the mouse here is shown in every other view.
         if (const auto hit = pick(event->position())) {
-            const glm::vec4 voxel = glm::inverse(session_->volumeView().voxelToWorld) * glm::vec4(*hit, 1.0f);
+            const glm::vec4 voxel =
+                glm::inverse(session_->volumeView().voxelToWorld) * glm::vec4(*hit, 1.0f);
             session_->setCursor(SurveyPoint{voxel.z, voxel.y, voxel.x}, this);
         } else {
             session_->setCursor(std::nullopt, this);
@@ -388,7 +418,8 @@ void View3D::mouseMoveEvent(QMouseEvent* event) {
     const bool pan = dragButton_ == Qt::RightButton || dragButton_ == Qt::MiddleButton ||
                      (event->modifiers() & Qt::ShiftModifier);
     if (pan)
-        camera.pan(static_cast<float>(delta.x()) / std::max(1, height()), static_cast<float>(delta.y()) / std::max(1, height()));
+        camera.pan(static_cast<float>(delta.x()) / std::max(1, height()),
+                   static_cast<float>(delta.y()) / std::max(1, height()));
     else
         camera.orbit(-0.4f * delta.x(), 0.4f * delta.y());
     session_->setCamera(camera);
@@ -416,13 +447,16 @@ void View3D::wheelEvent(QWheelEvent* event) {
     event->accept();
 }
 
-void View3D::leaveEvent(QEvent*) { session_->setCursor(std::nullopt, this); }
+void View3D::leaveEvent(QEvent*) {
+    session_->setCursor(std::nullopt, this);
+}
 
 std::optional<glm::vec3> View3D::pick(QPointF position) const {
     // At a quarter of the resolution: picking needs one ray, but a small frame set-up.
     const int w = std::max(1, width() / 4), h = std::max(1, height() / 4);
     try {
-        return render::pickSurface(sceneAt(render::Quality::Final), w, h, static_cast<int>(position.x() / 4),
+        return render::pickSurface(sceneAt(render::Quality::Final), w, h,
+                                   static_cast<int>(position.x() / 4),
                                    static_cast<int>(position.y() / 4));
     } catch (const std::exception&) {
         return std::nullopt;

@@ -4,8 +4,8 @@
 #include <QImage>
 #include <QOpenGLFunctions>
 #include <QOpenGLWidget>
-#include <QWidget>
 #include <QTimer>
+#include <QWidget>
 
 #include <memory>
 
@@ -35,7 +35,7 @@ class GlCanvas;
 
 class View3D : public QWidget {
     Q_OBJECT
-public:
+  public:
     View3D(SurveySession* session, RenderService* service, QWidget* parent = nullptr);
     ~View3D() override;
 
@@ -56,11 +56,11 @@ public:
     static bool openGlAvailable();
     bool usesOpenGl() const { return glCanvas_ != nullptr; }
 
-signals:
+  signals:
     // One frame on screen: its quality and how long it took to render.
     void frameShown(penumbra::render::Quality quality, double milliseconds, const QString& backend);
 
-protected:
+  protected:
     void resizeEvent(QResizeEvent* event) override;
     void paintEvent(QPaintEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
@@ -70,7 +70,7 @@ protected:
     void wheelEvent(QWheelEvent* event) override;
     void leaveEvent(QEvent* event) override;
 
-private:
+  private:
     friend class GlCanvas;
     void initializeGl(QOpenGLFunctions* gl, const QString& glRenderer);
     void paintGl(QOpenGLFunctions* gl);

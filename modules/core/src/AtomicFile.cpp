@@ -14,7 +14,9 @@
 namespace penumbra {
 namespace {
 
-std::string errnoText() { return std::strerror(errno); }
+std::string errnoText() {
+    return std::strerror(errno);
+}
 
 std::filesystem::path uniqueTemporaryFor(const std::filesystem::path& target) {
     std::random_device entropy;
@@ -95,7 +97,8 @@ std::string readTextFile(const std::filesystem::path& path) {
 }
 
 void syncDirectory(const std::filesystem::path& folder) {
-    const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    const int fd =
+        ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) return;  // best effort: the rename itself already happened
     ::fsync(fd);
     ::close(fd);

@@ -75,7 +75,8 @@ std::optional<LockOwner> decode(const std::string& text) {
         o.user = j.value("user", std::string());
         if (!j.at("pid").is_number_integer()) return std::nullopt;
         o.pid = j.at("pid").get<int64_t>();
-        if (j.contains("process_start") && j["process_start"].is_number_integer()) o.processStart = j["process_start"].get<int64_t>();
+        if (j.contains("process_start") && j["process_start"].is_number_integer())
+            o.processStart = j["process_start"].get<int64_t>();
         o.since = j.value("since", std::string());
         return o;
     } catch (...) {

@@ -18,12 +18,14 @@ Survey defaultSurveyFor(const VolumeShape& shape) {
 Dataset openDataset(const std::filesystem::path& folderOrVolume) {
     Dataset d;
     std::error_code ec;
-    if (!std::filesystem::exists(folderOrVolume, ec)) throw Error(folderOrVolume.string(), "file not found");
+    if (!std::filesystem::exists(folderOrVolume, ec))
+        throw Error(folderOrVolume.string(), "file not found");
     if (std::filesystem::is_directory(folderOrVolume, ec)) {
         d.folder = folderOrVolume;
         d.volumePath = folderOrVolume / kVolumeFileName;
         if (!std::filesystem::exists(d.volumePath, ec))
-            throw Error(folderOrVolume.string(), std::string("not a Penumbra dataset folder: no ") + kVolumeFileName);
+            throw Error(folderOrVolume.string(),
+                        std::string("not a Penumbra dataset folder: no ") + kVolumeFileName);
     } else {
         d.volumePath = folderOrVolume;
         d.folder = folderOrVolume.parent_path();
@@ -33,13 +35,15 @@ Dataset openDataset(const std::filesystem::path& folderOrVolume) {
     if (std::filesystem::exists(surveyPath, ec)) {
         d.survey = loadSurvey(surveyPath);
         const VolumeShape shape = d.volume.shape();
-        if (d.survey.inlines.count() != shape.inlines || d.survey.crosslines.count() != shape.crosslines ||
-            d.survey.z.count != shape.samples)
-            throw Error(surveyPath.string(), "survey geometry (" + std::to_string(d.survey.inlines.count()) + " × " +
-                                                 std::to_string(d.survey.crosslines.count()) + " × " +
-                                                 std::to_string(d.survey.z.count) + ") does not match the volume (" +
-                                                 std::to_string(shape.inlines) + " × " + std::to_string(shape.crosslines) +
-                                                 " × " + std::to_string(shape.samples) + ")");
+        if (d.survey.inlines.count() != shape.inlines ||
+            d.survey.crosslines.count() != shape.crosslines || d.survey.z.count != shape.samples)
+            throw Error(surveyPath.string(),
+                        "survey geometry (" + std::to_string(d.survey.inlines.count()) + " × " +
+                            std::to_string(d.survey.crosslines.count()) + " × " +
+                            std::to_string(d.survey.z.count) + ") does not match the volume (" +
+                            std::to_string(shape.inlines) + " × " +
+                            std::to_string(shape.crosslines) + " × " +
+                            std::to_string(shape.samples) + ")");
     } else {
         d.survey = defaultSurveyFor(d.volume.shape());
         d.survey.name = d.volumePath.stem().string();

@@ -6,7 +6,8 @@
 
 namespace penumbra {
 namespace detail {
-void readSegyInto(const SegyInfo& info, const SegyReadOptions& options, Volume& volume, const ProgressCallback& progress);
+void readSegyInto(const SegyInfo& info, const SegyReadOptions& options, Volume& volume,
+                  const ProgressCallback& progress);
 }
 
 namespace {
@@ -19,8 +20,9 @@ ProgressCallback subRange(const ProgressCallback& progress, double from, double 
 
 }  // namespace
 
-ImportResult importSegy(const std::filesystem::path& segyPath, const std::filesystem::path& outputFolder,
-                        const ImportOptions& options, const ProgressCallback& progress) {
+ImportResult importSegy(const std::filesystem::path& segyPath,
+                        const std::filesystem::path& outputFolder, const ImportOptions& options,
+                        const ProgressCallback& progress) {
     if (options.epsg) GeoReference check(*options.epsg);  // fail early on an unknown CRS
     ImportResult result;
     result.info = scanSegy(segyPath, options.read, false, subRange(progress, 0.0, 0.1));
@@ -43,19 +45,24 @@ ImportResult importSegy(const std::filesystem::path& segyPath, const std::filesy
     try {
         if (options.output == VoxelType::Float32) {
             VolumeFileWriter writer(result.volumePath, shape, VoxelType::Float32);
-            detail::readSegyInto(result.info, options.read, writer.volume(), subRange(progress, 0.1, 0.9));
+            detail::readSegyInto(result.info, options.read, writer.volume(),
+                                 subRange(progress, 0.1, 0.9));
             writer.commit(subRange(progress, 0.9, 0.99));
             result.statistics = readVolumeInfo(result.volumePath).statistics;
         } else {
             // Quantisation needs the amplitude distribution first: read into a hidden float32
             // file (never committed), then quantise into the real one.
-            VolumeFileWriter staging(outputFolder / ".staging-float32.pvol", shape, VoxelType::Float32);
-            detail::readSegyInto(result.info, options.read, staging.volume(), subRange(progress, 0.1, 0.7));
+            VolumeFileWriter staging(outputFolder / ".staging-float32.pvol", shape,
+                                     VoxelType::Float32);
+            detail::readSegyInto(result.info, options.read, staging.volume(),
+                                 subRange(progress, 0.1, 0.7));
             const VolumeStatistics floatStats = computeStatistics(staging.volume());
             if (!reportProgress(progress, 0.75)) throw Cancelled();
             const auto [lo, hi] = quantizeRange(floatStats, options.quantize);
-            VolumeFileWriter writer(result.volumePath, shape, VoxelType::UInt8, ValueMapping{lo, (hi - lo) / 255.0});
-            const Volume quantised = quantizeToUInt8(staging.volume(), floatStats, options.quantize);
+            VolumeFileWriter writer(result.volumePath, shape, VoxelType::UInt8,
+                                    ValueMapping{lo, (hi - lo) / 255.0});
+            const Volume quantised =
+                quantizeToUInt8(staging.volume(), floatStats, options.quantize);
             std::memcpy(writer.volume().mutableData(), quantised.data(), quantised.byteSize());
             writer.commit(subRange(progress, 0.9, 0.99));
             result.statistics = readVolumeInfo(result.volumePath).statistics;

@@ -23,34 +23,52 @@ constexpr int kHeadersBytes = SEGY_TEXT_HEADER_SIZE + SEGY_BINARY_HEADER_SIZE;
 
 std::string segyErrorText(int code) {
     switch (code) {
-        case SEGY_OK: return "no error";
-        case SEGY_FOPEN_ERROR: return "cannot open file";
-        case SEGY_FSEEK_ERROR: return "seek failed (file truncated?)";
-        case SEGY_FREAD_ERROR: return "read failed (file truncated?)";
-        case SEGY_FWRITE_ERROR: return "write failed (disk full?)";
-        case SEGY_INVALID_FIELD: return "invalid header field";
-        case SEGY_INVALID_SORTING: return "invalid sorting";
-        case SEGY_MISSING_LINE_INDEX: return "missing line index";
-        case SEGY_INVALID_OFFSETS: return "invalid offsets";
-        case SEGY_TRACE_SIZE_MISMATCH: return "file size does not match the trace size";
-        case SEGY_INVALID_ARGS: return "invalid arguments";
-        case SEGY_MMAP_ERROR: return "memory mapping failed";
-        case SEGY_MMAP_INVALID: return "memory mapping unavailable";
-        case SEGY_READONLY: return "file is read-only";
-        case SEGY_NOTFOUND: return "not found";
-        default: return "segyio error " + std::to_string(code);
+        case SEGY_OK:
+            return "no error";
+        case SEGY_FOPEN_ERROR:
+            return "cannot open file";
+        case SEGY_FSEEK_ERROR:
+            return "seek failed (file truncated?)";
+        case SEGY_FREAD_ERROR:
+            return "read failed (file truncated?)";
+        case SEGY_FWRITE_ERROR:
+            return "write failed (disk full?)";
+        case SEGY_INVALID_FIELD:
+            return "invalid header field";
+        case SEGY_INVALID_SORTING:
+            return "invalid sorting";
+        case SEGY_MISSING_LINE_INDEX:
+            return "missing line index";
+        case SEGY_INVALID_OFFSETS:
+            return "invalid offsets";
+        case SEGY_TRACE_SIZE_MISMATCH:
+            return "file size does not match the trace size";
+        case SEGY_INVALID_ARGS:
+            return "invalid arguments";
+        case SEGY_MMAP_ERROR:
+            return "memory mapping failed";
+        case SEGY_MMAP_INVALID:
+            return "memory mapping unavailable";
+        case SEGY_READONLY:
+            return "file is read-only";
+        case SEGY_NOTFOUND:
+            return "not found";
+        default:
+            return "segyio error " + std::to_string(code);
     }
 }
 
 // Owns a segyio handle.
 class SegyHandle {
-public:
+  public:
     SegyHandle(const std::filesystem::path& path, const char* mode) : path_(path.string()) {
         fp_ = segy_open(path_.c_str(), mode);
         if (!fp_) {
             std::error_code ec;
-            if (mode[0] == 'r' && !std::filesystem::exists(path, ec)) throw Error(path_, "file not found");
-            throw Error(path_, std::string("cannot open for ") + (mode[0] == 'r' ? "reading" : "writing"));
+            if (mode[0] == 'r' && !std::filesystem::exists(path, ec))
+                throw Error(path_, "file not found");
+            throw Error(path_,
+                        std::string("cannot open for ") + (mode[0] == 'r' ? "reading" : "writing"));
         }
     }
     ~SegyHandle() {
@@ -71,18 +89,23 @@ public:
         check(rc, "closing");
     }
 
-private:
+  private:
     std::string path_;
     segy_file* fp_ = nullptr;
 };
 
-bool isSupportedFormat(int code) { return code == 1 || code == 2 || code == 3 || code == 5 || code == 8; }
+bool isSupportedFormat(int code) {
+    return code == 1 || code == 2 || code == 3 || code == 5 || code == 8;
+}
 
 int bytesPerSample(SegySampleFormat format) {
     switch (format) {
-        case SegySampleFormat::Int16: return 2;
-        case SegySampleFormat::Int8: return 1;
-        default: return 4;
+        case SegySampleFormat::Int16:
+            return 2;
+        case SegySampleFormat::Int8:
+            return 1;
+        default:
+            return 4;
     }
 }
 
@@ -114,7 +137,8 @@ constexpr BinaryFieldName kBinaryFields[] = {
 
 // Reads the 3200 raw bytes of the textual header to tell ASCII from EBCDIC; segyio converts the
 // EBCDIC case. ('C' is 0x43 in ASCII and 0xC3 in EBCDIC.)
-std::pair<std::string, bool> readTextHeader(const SegyHandle& segy, const std::filesystem::path& path) {
+std::pair<std::string, bool> readTextHeader(const SegyHandle& segy,
+                                            const std::filesystem::path& path) {
     std::string raw(kTextHeaderBytes, '\0');
     {
         std::ifstream in(path, std::ios::binary);
@@ -129,8 +153,10 @@ std::pair<std::string, bool> readTextHeader(const SegyHandle& segy, const std::f
     std::string text;
     if (ebcdic) {
         std::vector<char> converted(static_cast<std::size_t>(segy_textheader_size()) + 1, '\0');
-        segy.check(segy_read_textheader(segy.get(), converted.data()), "reading the textual header");
-        text.assign(converted.data(), std::min<std::size_t>(std::strlen(converted.data()), kTextHeaderBytes));
+        segy.check(segy_read_textheader(segy.get(), converted.data()),
+                   "reading the textual header");
+        text.assign(converted.data(),
+                    std::min<std::size_t>(std::strlen(converted.data()), kTextHeaderBytes));
     } else {
         text = raw;
     }
@@ -152,8 +178,8 @@ int headerField(const SegyHandle& segy, const char* header, int byte, const char
     int value = 0;
     const int rc = segy_get_field(header, byte, &value);
     if (rc != SEGY_OK)
-        throw Error(segy.path(), std::string("trace-header byte ") + std::to_string(byte) + " (" + what +
-                                     ") is not the start of a standard trace-header field");
+        throw Error(segy.path(), std::string("trace-header byte ") + std::to_string(byte) + " (" +
+                                     what + ") is not the start of a standard trace-header field");
     return value;
 }
 
@@ -174,7 +200,7 @@ struct Layout {
 };
 
 class SegyReader {
-public:
+  public:
     SegyReader(const std::filesystem::path& path, std::optional<SegyEndianness> endianness)
         : path_(path), segy_(path, "rb") {
         std::error_code ec;
@@ -182,8 +208,9 @@ public:
         if (ec) throw Error(path.string(), "cannot read file size");
         fileBytes_ = size;
         if (size < static_cast<std::uintmax_t>(kHeadersBytes))
-            throw Error(path.string(), "too small to be SEG-Y: " + std::to_string(size) +
-                                           " bytes, the textual and binary headers alone take 3600");
+            throw Error(path.string(),
+                        "too small to be SEG-Y: " + std::to_string(size) +
+                            " bytes, the textual and binary headers alone take 3600");
         detectLayout(endianness);
     }
 
@@ -193,8 +220,9 @@ public:
 
     TraceHeaderValues traceHeader(int trace, const HeaderBytes& bytes) {
         char header[SEGY_TRACE_HEADER_SIZE];
-        segy_.check(segy_traceheader(segy_.get(), trace, header, layout_.trace0, layout_.traceBytes),
-                    "reading trace header " + std::to_string(trace));
+        segy_.check(
+            segy_traceheader(segy_.get(), trace, header, layout_.trace0, layout_.traceBytes),
+            "reading trace header " + std::to_string(trace));
         TraceHeaderValues v{};
         v.il = headerField(segy_, header, bytes.inlineNumber, "inline");
         v.xl = headerField(segy_, header, bytes.crosslineNumber, "crossline");
@@ -206,8 +234,9 @@ public:
 
     int traceField(int trace, int byte) {
         char header[SEGY_TRACE_HEADER_SIZE];
-        segy_.check(segy_traceheader(segy_.get(), trace, header, layout_.trace0, layout_.traceBytes),
-                    "reading trace header " + std::to_string(trace));
+        segy_.check(
+            segy_traceheader(segy_.get(), trace, header, layout_.trace0, layout_.traceBytes),
+            "reading trace header " + std::to_string(trace));
         int value = 0;
         segy_get_field(header, byte, &value);
         return value;
@@ -216,8 +245,9 @@ public:
     // Reads one trace as float amplitudes.
     void readTrace(int trace, float* out) {
         buffer_.resize(static_cast<std::size_t>(layout_.traceBytes));
-        segy_.check(segy_readtrace(segy_.get(), trace, buffer_.data(), layout_.trace0, layout_.traceBytes),
-                    "reading trace " + std::to_string(trace));
+        segy_.check(
+            segy_readtrace(segy_.get(), trace, buffer_.data(), layout_.trace0, layout_.traceBytes),
+            "reading trace " + std::to_string(trace));
         const int code = static_cast<int>(layout_.format);
         segy_.check(segy_to_native(code, layout_.samples, buffer_.data()), "converting samples");
         const int n = layout_.samples;
@@ -225,7 +255,9 @@ public:
         // byte-swapped to native order but still in their own type.
         switch (layout_.format) {
             case SegySampleFormat::IbmFloat:
-            case SegySampleFormat::IeeeFloat: std::memcpy(out, buffer_.data(), sizeof(float) * n); break;
+            case SegySampleFormat::IeeeFloat:
+                std::memcpy(out, buffer_.data(), sizeof(float) * n);
+                break;
             case SegySampleFormat::Int32: {
                 const auto* s = reinterpret_cast<const int32_t*>(buffer_.data());
                 for (int i = 0; i < n; ++i) out[i] = static_cast<float>(s[i]);
@@ -246,7 +278,7 @@ public:
 
     void enableMapping() { mapped_ = segy_mmap(segy_.get()) == SEGY_OK; }
 
-private:
+  private:
     void detectLayout(std::optional<SegyEndianness> requested) {
         const std::string path = path_.string();
         char big[SEGY_BINARY_HEADER_SIZE], little[SEGY_BINARY_HEADER_SIZE];
@@ -266,39 +298,54 @@ private:
         const int formatCode = segy_format(binary);
         layout_.format = sampleFormatFromCode(formatCode, path);
         layout_.endianness = endianness;
-        const int lsbFlag = endianness == SegyEndianness::Little ? SEGY_LSB : SEGY_MSB;  // MSB must be explicit: it clears an earlier LSB
-        segy_.check(segy_set_format(segy_.get(), formatCode | lsbFlag), "setting the sample format");
+        const int lsbFlag = endianness == SegyEndianness::Little
+                                ? SEGY_LSB
+                                : SEGY_MSB;  // MSB must be explicit: it clears an earlier LSB
+        segy_.check(segy_set_format(segy_.get(), formatCode | lsbFlag),
+                    "setting the sample format");
 
         layout_.trace0 = segy_trace0(binary);
-        if (layout_.trace0 < kHeadersBytes || static_cast<std::uintmax_t>(layout_.trace0) > fileBytes_)
-            throw Error(path, "the binary header announces " + std::to_string((layout_.trace0 - kHeadersBytes) / kTextHeaderBytes) +
-                                  " extended textual headers, more than the file holds");
+        if (layout_.trace0 < kHeadersBytes ||
+            static_cast<std::uintmax_t>(layout_.trace0) > fileBytes_)
+            throw Error(path,
+                        "the binary header announces " +
+                            std::to_string((layout_.trace0 - kHeadersBytes) / kTextHeaderBytes) +
+                            " extended textual headers, more than the file holds");
         if (static_cast<std::uintmax_t>(layout_.trace0) == fileBytes_)
             throw Error(path, "no traces after the headers (the file is truncated)");
         int samples = segy_samples(binary);
         if (samples <= 0) {
             // Fall back on the first trace header's sample count (bytes 115–116).
             char header[SEGY_TRACE_HEADER_SIZE];
-            if (fileBytes_ >= static_cast<std::uintmax_t>(layout_.trace0 + SEGY_TRACE_HEADER_SIZE) &&
+            if (fileBytes_ >=
+                    static_cast<std::uintmax_t>(layout_.trace0 + SEGY_TRACE_HEADER_SIZE) &&
                 segy_traceheader(segy_.get(), 0, header, layout_.trace0, 0) == SEGY_OK)
                 segy_get_field(header, SEGY_TR_SAMPLE_COUNT, &samples);
         }
         if (samples <= 0)
-            throw Error(path, "zero samples per trace in the binary header (bytes 3221–3222) and the first trace header");
+            throw Error(path,
+                        "zero samples per trace in the binary header (bytes 3221–3222) and the "
+                        "first trace header");
         layout_.samples = samples;
         layout_.traceBytes = segy_trsize(formatCode, samples);
-        const auto perTrace = static_cast<std::uintmax_t>(layout_.traceBytes) + SEGY_TRACE_HEADER_SIZE;
+        const auto perTrace =
+            static_cast<std::uintmax_t>(layout_.traceBytes) + SEGY_TRACE_HEADER_SIZE;
         const auto traceArea = fileBytes_ - static_cast<std::uintmax_t>(layout_.trace0);
         if (perTrace > traceArea)
-            throw Error(path, std::to_string(samples) + " samples per trace in " + describe(layout_.format) +
-                                  " need " + std::to_string(perTrace) + " bytes per trace, more than the file holds: " +
+            throw Error(path, std::to_string(samples) + " samples per trace in " +
+                                  describe(layout_.format) + " need " + std::to_string(perTrace) +
+                                  " bytes per trace, more than the file holds: " +
                                   "wrong sample count or format, or the file is truncated");
         if (traceArea % perTrace != 0)
-            throw Error(path, "file size " + std::to_string(fileBytes_) + " is not the headers plus a whole number of " +
-                                  std::to_string(perTrace) + "-byte traces (" + std::to_string(samples) + " samples of " +
-                                  describe(layout_.format) + "): the file is truncated, or its sample count or format is wrong");
+            throw Error(
+                path, "file size " + std::to_string(fileBytes_) +
+                          " is not the headers plus a whole number of " + std::to_string(perTrace) +
+                          "-byte traces (" + std::to_string(samples) + " samples of " +
+                          describe(layout_.format) +
+                          "): the file is truncated, or its sample count or format is wrong");
         int traces = 0;
-        segy_.check(segy_traces(segy_.get(), &traces, layout_.trace0, layout_.traceBytes), "counting traces");
+        segy_.check(segy_traces(segy_.get(), &traces, layout_.trace0, layout_.traceBytes),
+                    "counting traces");
         layout_.traces = traces;
     }
 
@@ -322,16 +369,25 @@ int64_t lineStep(const std::vector<int>& sortedUnique) {
 
 }  // namespace
 
-const char* toString(SegyEndianness e) { return e == SegyEndianness::Big ? "big" : "little"; }
-const char* toString(SegySorting s) { return s == SegySorting::Inline ? "inline" : "crossline"; }
+const char* toString(SegyEndianness e) {
+    return e == SegyEndianness::Big ? "big" : "little";
+}
+const char* toString(SegySorting s) {
+    return s == SegySorting::Inline ? "inline" : "crossline";
+}
 
 std::string describe(SegySampleFormat format) {
     switch (format) {
-        case SegySampleFormat::IbmFloat: return "format 1 (4-byte IBM float)";
-        case SegySampleFormat::Int32: return "format 2 (4-byte integer)";
-        case SegySampleFormat::Int16: return "format 3 (2-byte integer)";
-        case SegySampleFormat::IeeeFloat: return "format 5 (4-byte IEEE float)";
-        case SegySampleFormat::Int8: return "format 8 (1-byte integer)";
+        case SegySampleFormat::IbmFloat:
+            return "format 1 (4-byte IBM float)";
+        case SegySampleFormat::Int32:
+            return "format 2 (4-byte integer)";
+        case SegySampleFormat::Int16:
+            return "format 3 (2-byte integer)";
+        case SegySampleFormat::IeeeFloat:
+            return "format 5 (4-byte IEEE float)";
+        case SegySampleFormat::Int8:
+            return "format 8 (1-byte integer)";
     }
     return "unknown format";
 }
@@ -340,19 +396,34 @@ SegySampleFormat sampleFormatFromCode(int code, const std::string& path) {
     if (isSupportedFormat(code)) return static_cast<SegySampleFormat>(code);
     std::string known;
     switch (code) {
-        case 4: known = " (4-byte fixed point with gain)"; break;
-        case 6: known = " (8-byte IEEE float)"; break;
-        case 9: known = " (8-byte integer)"; break;
-        case 10: case 11: case 12: case 15: case 16: known = " (unsigned integer)"; break;
-        default: break;
+        case 4:
+            known = " (4-byte fixed point with gain)";
+            break;
+        case 6:
+            known = " (8-byte IEEE float)";
+            break;
+        case 9:
+            known = " (8-byte integer)";
+            break;
+        case 10:
+        case 11:
+        case 12:
+        case 15:
+        case 16:
+            known = " (unsigned integer)";
+            break;
+        default:
+            break;
     }
-    throw Error(path, "unsupported sample format code " + std::to_string(code) + known +
-                          " in the binary header (bytes 3225–3226); Penumbra reads 1 (IBM float), 2 (int32), "
-                          "3 (int16), 5 (IEEE float) and 8 (int8), big- or little-endian");
+    throw Error(
+        path,
+        "unsupported sample format code " + std::to_string(code) + known +
+            " in the binary header (bytes 3225–3226); Penumbra reads 1 (IBM float), 2 (int32), "
+            "3 (int16), 5 (IEEE float) and 8 (int8), big- or little-endian");
 }
 
-SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& options, bool readAmplitudes,
-                  const ProgressCallback& progress) {
+SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& options,
+                  bool readAmplitudes, const ProgressCallback& progress) {
     SegyReader reader(path, options.endianness);
     reader.enableMapping();
     const Layout& layout = reader.layout();
@@ -372,7 +443,9 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
     float interval = 0.0f;
     segy_sample_interval(reader.handle().get(), 0.0f, &interval);
     if (!(interval > 0.0f))
-        throw Error(name, "zero sample interval in the binary header (bytes 3217–3218) and the first trace header");
+        throw Error(name,
+                    "zero sample interval in the binary header (bytes 3217–3218) and the first "
+                    "trace header");
     info.sampleIntervalUs = static_cast<int>(std::lround(interval));
     info.firstSampleMs = reader.traceField(0, SEGY_TR_DELAY_REC_TIME);
 
@@ -381,7 +454,8 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
     const double headerShare = readAmplitudes ? 0.3 : 1.0;
     for (int t = 0; t < layout.traces; ++t) {
         headers[static_cast<std::size_t>(t)] = reader.traceHeader(t, options.headerBytes);
-        if (t % 4096 == 0 && !reportProgress(progress, headerShare * t / layout.traces)) throw Cancelled();
+        if (t % 4096 == 0 && !reportProgress(progress, headerShare * t / layout.traces))
+            throw Cancelled();
     }
     std::vector<int> inlines, crosslines;
     inlines.reserve(headers.size());
@@ -400,15 +474,18 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
                                                    : "crossline " + std::to_string(crosslines[0])) +
                               ": this is a 2D line (or wrong inline/crossline header bytes " +
                               std::to_string(options.headerBytes.inlineNumber) + "/" +
-                              std::to_string(options.headerBytes.crosslineNumber) + "); Penumbra imports post-stack 3D only");
+                              std::to_string(options.headerBytes.crosslineNumber) +
+                              "); Penumbra imports post-stack 3D only");
     const int64_t ilStep = lineStep(inlines), xlStep = lineStep(crosslines);
     const int64_t ilCount = (int64_t(inlines.back()) - inlines.front()) / ilStep + 1;
     const int64_t xlCount = (int64_t(crosslines.back()) - crosslines.front()) / xlStep + 1;
     constexpr int64_t kMaxBins = int64_t{1} << 31;
     if (ilCount > kMaxBins || xlCount > kMaxBins || ilCount * xlCount > kMaxBins ||
         ilStep > std::numeric_limits<int>::max() || xlStep > std::numeric_limits<int>::max())
-        throw Error(name, "inline/crossline numbers span " + std::to_string(inlines.front()) + "–" + std::to_string(inlines.back()) +
-                              " × " + std::to_string(crosslines.front()) + "–" + std::to_string(crosslines.back()) +
+        throw Error(name, "inline/crossline numbers span " + std::to_string(inlines.front()) + "–" +
+                              std::to_string(inlines.back()) + " × " +
+                              std::to_string(crosslines.front()) + "–" +
+                              std::to_string(crosslines.back()) +
                               ": wrong inline/crossline header bytes?");
     const LineRange ilRange{inlines.front(), inlines.back(), static_cast<int>(ilStep)};
     const LineRange xlRange{crosslines.front(), crosslines.back(), static_cast<int>(xlStep)};
@@ -420,7 +497,8 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
     // not to the grid (a damaged header can claim billions of bins).
     std::vector<int64_t> binOf(headers.size());
     for (std::size_t t = 0; t < headers.size(); ++t)
-        binOf[t] = int64_t(ilRange.indexOf(headers[t].il)) * xlRange.count() + int64_t(xlRange.indexOf(headers[t].xl));
+        binOf[t] = int64_t(ilRange.indexOf(headers[t].il)) * xlRange.count() +
+                   int64_t(xlRange.indexOf(headers[t].xl));
     std::vector<int64_t> sortedBins = binOf;
     std::sort(sortedBins.begin(), sortedBins.end());
     for (std::size_t k = 1; k < sortedBins.size(); ++k) {
@@ -429,25 +507,32 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
         const int il = static_cast<int>(ilRange.lineAt(double(bin / xlRange.count())));
         const int xl = static_cast<int>(xlRange.lineAt(double(bin % xlRange.count())));
         const auto sameBin = std::count(sortedBins.begin(), sortedBins.end(), bin);
-        throw Error(name, "inline " + std::to_string(il) + " crossline " + std::to_string(xl) + " holds " +
-                              std::to_string(sameBin) + " traces: prestack data (or wrong header bytes); "
+        throw Error(name, "inline " + std::to_string(il) + " crossline " + std::to_string(xl) +
+                              " holds " + std::to_string(sameBin) +
+                              " traces: prestack data (or wrong header bytes); "
                               "Penumbra imports post-stack 3D only");
     }
     info.missingTraces = static_cast<int>(bins - layout.traces);
     if (info.missingTraces > 0) {
         int64_t firstMissing = 0;
-        while (firstMissing < static_cast<int64_t>(sortedBins.size()) && sortedBins[static_cast<std::size_t>(firstMissing)] == firstMissing)
+        while (firstMissing < static_cast<int64_t>(sortedBins.size()) &&
+               sortedBins[static_cast<std::size_t>(firstMissing)] == firstMissing)
             ++firstMissing;
-        const std::string where = " (first: inline " +
-                                  std::to_string(int(ilRange.lineAt(double(firstMissing / xlRange.count())))) + " crossline " +
-                                  std::to_string(int(xlRange.lineAt(double(firstMissing % xlRange.count())))) + ")";
+        const std::string where =
+            " (first: inline " +
+            std::to_string(int(ilRange.lineAt(double(firstMissing / xlRange.count())))) +
+            " crossline " +
+            std::to_string(int(xlRange.lineAt(double(firstMissing % xlRange.count())))) + ")";
         if (!options.fillMissingTraces)
-            throw Error(name, "irregular geometry: " + std::to_string(info.missingTraces) + " of " + std::to_string(bins) +
-                                  " inline/crossline bins have no trace" + where +
+            throw Error(name, "irregular geometry: " + std::to_string(info.missingTraces) + " of " +
+                                  std::to_string(bins) + " inline/crossline bins have no trace" +
+                                  where +
                                   "; import with the fill-missing option to fill them with zeros");
         if (bins > 4 * int64_t(layout.traces))
-            throw Error(name, "only " + std::to_string(layout.traces) + " traces for " + std::to_string(bins) +
-                                  " inline/crossline bins: too sparse to fill (wrong inline/crossline header bytes?)");
+            throw Error(name, "only " + std::to_string(layout.traces) + " traces for " +
+                                  std::to_string(bins) +
+                                  " inline/crossline bins: too sparse to fill (wrong "
+                                  "inline/crossline header bytes?)");
     }
     if (layout.traces >= 2) {
         const auto& a = headers[0];
@@ -462,19 +547,22 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
     info.hasCoordinates = false;
     for (const auto& h : headers) {
         if (h.x != 0 || h.y != 0) info.hasCoordinates = true;
-        points.push_back({double(h.il), double(h.xl), applyScalar(h.x, h.scalar), applyScalar(h.y, h.scalar)});
+        points.push_back(
+            {double(h.il), double(h.xl), applyScalar(h.x, h.scalar), applyScalar(h.y, h.scalar)});
     }
     Survey& survey = info.survey;
     survey.name = path.stem().string();
     survey.inlines = ilRange;
     survey.crosslines = xlRange;
-    survey.z = {ZDomain::Time, ZUnit::Milliseconds, info.firstSampleMs, info.sampleIntervalUs / 1000.0, layout.samples};
+    survey.z = {ZDomain::Time, ZUnit::Milliseconds, info.firstSampleMs,
+                info.sampleIntervalUs / 1000.0, layout.samples};
     survey.headerBytes = options.headerBytes;
     if (info.hasCoordinates) {
         try {
             info.fit = fitAffine(points);
         } catch (const Error& e) {
-            throw Error(name, std::string("CDP coordinates cannot georeference the survey: ") + e.what());
+            throw Error(name,
+                        std::string("CDP coordinates cannot georeference the survey: ") + e.what());
         }
     } else {
         // No coordinates in the headers: X = crossline, Y = inline number (unit bins).
@@ -491,7 +579,8 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
             reader.readTrace(t, trace.data());
             for (float v : trace)
                 if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-            if (t % 1024 == 0 && !reportProgress(progress, 0.3 + 0.7 * t / layout.traces)) throw Cancelled();
+            if (t % 1024 == 0 && !reportProgress(progress, 0.3 + 0.7 * t / layout.traces))
+                throw Cancelled();
         }
         if (info.missingTraces > 0) lo = std::min(lo, 0.0f), hi = std::max(hi, 0.0f);
         if (std::isfinite(lo)) info.amplitudeRange = std::make_pair(lo, hi);
@@ -502,7 +591,8 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
 
 namespace detail {
 
-void readSegyInto(const SegyInfo& info, const SegyReadOptions& options, Volume& volume, const ProgressCallback& progress) {
+void readSegyInto(const SegyInfo& info, const SegyReadOptions& options, Volume& volume,
+                  const ProgressCallback& progress) {
     SegyReadOptions readOptions = options;
     readOptions.endianness = info.endianness;
     SegyReader reader(info.path, readOptions.endianness);
@@ -515,20 +605,24 @@ void readSegyInto(const SegyInfo& info, const SegyReadOptions& options, Volume& 
     for (int t = 0; t < layout.traces; ++t) {
         const TraceHeaderValues h = reader.traceHeader(t, options.headerBytes);
         if (!s.inlines.contains(h.il) || !s.crosslines.contains(h.xl))
-            throw Error(info.path, "trace " + std::to_string(t) + " has inline/crossline outside the scanned geometry");
+            throw Error(info.path, "trace " + std::to_string(t) +
+                                       " has inline/crossline outside the scanned geometry");
         const auto il = static_cast<int64_t>(s.inlines.indexOf(h.il));
         const auto xl = static_cast<int64_t>(s.crosslines.indexOf(h.xl));
         reader.readTrace(t, voxels + volume.index(il, xl, 0));
-        if (t % 1024 == 0 && !reportProgress(progress, double(t) / layout.traces)) throw Cancelled();
+        if (t % 1024 == 0 && !reportProgress(progress, double(t) / layout.traces))
+            throw Cancelled();
     }
     reportProgress(progress, 1.0);
 }
 
 }  // namespace detail
 
-Volume readSegyVolume(const SegyInfo& info, const SegyReadOptions& options, const ProgressCallback& progress) {
+Volume readSegyVolume(const SegyInfo& info, const SegyReadOptions& options,
+                      const ProgressCallback& progress) {
     const Survey& s = info.survey;
-    Volume volume = Volume::allocate({s.inlines.count(), s.crosslines.count(), s.z.count}, VoxelType::Float32);
+    Volume volume =
+        Volume::allocate({s.inlines.count(), s.crosslines.count(), s.z.count}, VoxelType::Float32);
     detail::readSegyInto(info, options, volume, progress);
     return volume;
 }
@@ -543,14 +637,15 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
     if (shape.samples > 65535) throw Error(name, "SEG-Y traces hold at most 65535 samples");
     const int formatCode = static_cast<int>(options.format);
     double gain = 1.0;
-    const bool integer = options.format == SegySampleFormat::Int16 || options.format == SegySampleFormat::Int32 ||
+    const bool integer = options.format == SegySampleFormat::Int16 ||
+                         options.format == SegySampleFormat::Int32 ||
                          options.format == SegySampleFormat::Int8;
     if (integer) {
         gain = options.integerGain;
         if (gain <= 0.0) {
             const VolumeStatistics stats = computeStatistics(volume, 16);
             const double peak = std::max(std::abs(stats.min), std::abs(stats.max));
-            const double range = options.format == SegySampleFormat::Int16 ? 32767.0
+            const double range = options.format == SegySampleFormat::Int16  ? 32767.0
                                  : options.format == SegySampleFormat::Int8 ? 127.0
                                                                             : 2147483647.0;
             gain = peak > 0.0 ? 0.9 * range / peak : 1.0;
@@ -558,7 +653,9 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
     }
 
     SegyHandle segy(path, "w+b");
-    const int lsbFlag = options.endianness == SegyEndianness::Little ? SEGY_LSB : SEGY_MSB;  // MSB must be explicit: it clears an earlier LSB
+    const int lsbFlag = options.endianness == SegyEndianness::Little
+                            ? SEGY_LSB
+                            : SEGY_MSB;  // MSB must be explicit: it clears an earlier LSB
     segy.check(segy_set_format(segy.get(), formatCode | lsbFlag), "setting the sample format");
 
     std::string text = options.textHeader;
@@ -567,35 +664,44 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
         lines << "C 1 SYNTHETIC POST-STACK 3D SURVEY WRITTEN BY PENUMBRA";
         text = lines.str();
         auto line = [&](int n, const std::string& content) {
-            std::string l = "C" + std::string(n < 10 ? " " : "") + std::to_string(n) + " " + content;
+            std::string l =
+                "C" + std::string(n < 10 ? " " : "") + std::to_string(n) + " " + content;
             l.resize(80, ' ');
             return l;
         };
         text = line(1, "SYNTHETIC POST-STACK 3D SURVEY WRITTEN BY PENUMBRA");
-        text += line(2, "INLINES " + std::to_string(survey.inlines.first) + "-" + std::to_string(survey.inlines.last) +
-                            " CROSSLINES " + std::to_string(survey.crosslines.first) + "-" + std::to_string(survey.crosslines.last));
-        text += line(3, "SAMPLES " + std::to_string(shape.samples) + " INTERVAL " + std::to_string(survey.z.step) + " MS");
-        text += line(4, "CRS " + (survey.epsg ? "EPSG:" + std::to_string(*survey.epsg) : std::string("NONE")));
-        text += line(5, "INLINE BYTE " + std::to_string(options.headerBytes.inlineNumber) + " CROSSLINE BYTE " +
-                            std::to_string(options.headerBytes.crosslineNumber));
+        text += line(2, "INLINES " + std::to_string(survey.inlines.first) + "-" +
+                            std::to_string(survey.inlines.last) + " CROSSLINES " +
+                            std::to_string(survey.crosslines.first) + "-" +
+                            std::to_string(survey.crosslines.last));
+        text += line(3, "SAMPLES " + std::to_string(shape.samples) + " INTERVAL " +
+                            std::to_string(survey.z.step) + " MS");
+        text += line(4, "CRS " + (survey.epsg ? "EPSG:" + std::to_string(*survey.epsg)
+                                              : std::string("NONE")));
+        text +=
+            line(5, "INLINE BYTE " + std::to_string(options.headerBytes.inlineNumber) +
+                        " CROSSLINE BYTE " + std::to_string(options.headerBytes.crosslineNumber));
         for (int n = 6; n <= 39; ++n) text += line(n, "");
         text += line(40, "END TEXTUAL HEADER");
     }
     text.resize(kTextHeaderBytes, ' ');
     std::vector<char> textBuffer(text.begin(), text.end());
     textBuffer.push_back('\0');
-    segy.check(segy_write_textheader(segy.get(), 0, textBuffer.data()), "writing the textual header");
+    segy.check(segy_write_textheader(segy.get(), 0, textBuffer.data()),
+               "writing the textual header");
 
     char binary[SEGY_BINARY_HEADER_SIZE] = {};
     const int intervalUs = static_cast<int>(std::lround(survey.z.step * 1000.0));
-    segy_set_bfield(binary, SEGY_BIN_TRACES, static_cast<int>(options.sorting == SegySorting::Inline ? shape.crosslines : shape.inlines));
+    segy_set_bfield(binary, SEGY_BIN_TRACES,
+                    static_cast<int>(options.sorting == SegySorting::Inline ? shape.crosslines
+                                                                            : shape.inlines));
     segy_set_bfield(binary, SEGY_BIN_INTERVAL, intervalUs);
     segy_set_bfield(binary, SEGY_BIN_SAMPLES, static_cast<int>(shape.samples));
     segy_set_bfield(binary, SEGY_BIN_FORMAT, formatCode);
-    segy_set_bfield(binary, SEGY_BIN_SORTING_CODE, 4);          // post-stack, CDP ensembles
-    segy_set_bfield(binary, SEGY_BIN_MEASUREMENT_SYSTEM, 1);    // metres
-    segy_set_bfield(binary, SEGY_BIN_SEGY_REVISION, 0x0100);    // rev 1
-    segy_set_bfield(binary, SEGY_BIN_TRACE_FLAG, 1);            // fixed-length traces
+    segy_set_bfield(binary, SEGY_BIN_SORTING_CODE, 4);        // post-stack, CDP ensembles
+    segy_set_bfield(binary, SEGY_BIN_MEASUREMENT_SYSTEM, 1);  // metres
+    segy_set_bfield(binary, SEGY_BIN_SEGY_REVISION, 0x0100);  // rev 1
+    segy_set_bfield(binary, SEGY_BIN_TRACE_FLAG, 1);          // fixed-length traces
     segy.check(segy_write_binheader(segy.get(), binary), "writing the binary header");
 
     const long trace0 = kHeadersBytes;
@@ -603,7 +709,9 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
     const int bytes = bytesPerSample(options.format);
     std::vector<char> buffer(static_cast<std::size_t>(traceBytes));
     std::vector<float> amplitudes(static_cast<std::size_t>(shape.samples));
-    const double scalarDivisor = options.coordinateScalar < 0 ? -options.coordinateScalar : 1.0 / std::max(options.coordinateScalar, 1);
+    const double scalarDivisor = options.coordinateScalar < 0
+                                     ? -options.coordinateScalar
+                                     : 1.0 / std::max(options.coordinateScalar, 1);
     const int64_t outer = options.sorting == SegySorting::Inline ? shape.inlines : shape.crosslines;
     const int64_t inner = options.sorting == SegySorting::Inline ? shape.crosslines : shape.inlines;
     int traceNumber = 0;
@@ -619,7 +727,8 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
             char header[SEGY_TRACE_HEADER_SIZE] = {};
             auto set = [&](int byte, int64_t value, const char* what) {
                 if (segy_set_field(header, byte, static_cast<int>(value)) != SEGY_OK)
-                    throw Error(name, std::string("cannot write ") + what + " at trace-header byte " + std::to_string(byte));
+                    throw Error(name, std::string("cannot write ") + what +
+                                          " at trace-header byte " + std::to_string(byte));
             };
             set(SEGY_TR_SEQ_LINE, traceNumber + 1, "trace sequence number");
             set(SEGY_TR_SEQ_FILE, traceNumber + 1, "trace sequence number");
@@ -627,12 +736,14 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
             set(SEGY_TR_SAMPLE_COUNT, shape.samples, "sample count");
             set(SEGY_TR_SAMPLE_INTER, intervalUs, "sample interval");
             set(SEGY_TR_DELAY_REC_TIME, std::lround(survey.z.start), "delay recording time");
-            set(options.headerBytes.coordinateScalar, options.coordinateScalar, "coordinate scalar");
+            set(options.headerBytes.coordinateScalar, options.coordinateScalar,
+                "coordinate scalar");
             set(options.headerBytes.cdpX, std::llround(xy.x * scalarDivisor), "CDP X");
             set(options.headerBytes.cdpY, std::llround(xy.y * scalarDivisor), "CDP Y");
             set(options.headerBytes.inlineNumber, ilNumber, "inline number");
             set(options.headerBytes.crosslineNumber, xlNumber, "crossline number");
-            segy.check(segy_write_traceheader(segy.get(), traceNumber, header, trace0, traceBytes), "writing a trace header");
+            segy.check(segy_write_traceheader(segy.get(), traceNumber, header, trace0, traceBytes),
+                       "writing a trace header");
 
             volume.readTrace(il, xl, amplitudes.data());
             for (int64_t k = 0; k < shape.samples; ++k) {
@@ -646,24 +757,30 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
                         break;
                     }
                     case SegySampleFormat::Int32: {
-                        const auto q = static_cast<int32_t>(std::clamp(std::llround(v * gain), -2147483647ll, 2147483647ll));
+                        const auto q = static_cast<int32_t>(
+                            std::clamp(std::llround(v * gain), -2147483647ll, 2147483647ll));
                         std::memcpy(slot, &q, 4);
                         break;
                     }
                     case SegySampleFormat::Int16: {
-                        const auto q = static_cast<int16_t>(std::clamp<long long>(std::llround(v * gain), -32767, 32767));
+                        const auto q = static_cast<int16_t>(
+                            std::clamp<long long>(std::llround(v * gain), -32767, 32767));
                         std::memcpy(slot, &q, 2);
                         break;
                     }
                     case SegySampleFormat::Int8: {
-                        const auto q = static_cast<int8_t>(std::clamp<long long>(std::llround(v * gain), -127, 127));
+                        const auto q = static_cast<int8_t>(
+                            std::clamp<long long>(std::llround(v * gain), -127, 127));
                         std::memcpy(slot, &q, 1);
                         break;
                     }
                 }
             }
-            segy.check(segy_from_native(formatCode, static_cast<long long>(shape.samples), buffer.data()), "converting samples");
-            segy.check(segy_writetrace(segy.get(), traceNumber, buffer.data(), trace0, traceBytes), "writing a trace");
+            segy.check(
+                segy_from_native(formatCode, static_cast<long long>(shape.samples), buffer.data()),
+                "converting samples");
+            segy.check(segy_writetrace(segy.get(), traceNumber, buffer.data(), trace0, traceBytes),
+                       "writing a trace");
             ++traceNumber;
         }
         if (!reportProgress(progress, double(o + 1) / outer)) {

@@ -22,7 +22,8 @@ struct SmallSurvey {
 // A small synthetic survey (noisy, so that every sample differs) at the F3 location.
 inline SmallSurvey smallSurvey(VolumeShape shape = {9, 7, 40}, uint64_t seed = 5) {
     SyntheticSpec spec;
-    spec.shape = {std::max<int64_t>(shape.inlines, 8), std::max<int64_t>(shape.crosslines, 8), std::max<int64_t>(shape.samples, 32)};
+    spec.shape = {std::max<int64_t>(shape.inlines, 8), std::max<int64_t>(shape.crosslines, 8),
+                  std::max<int64_t>(shape.samples, 32)};
     spec.seed = seed;
     spec.snr = 3.0;
     SyntheticModel model(spec);

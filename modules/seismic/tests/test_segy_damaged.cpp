@@ -20,14 +20,16 @@ std::filesystem::path goodFile(const std::filesystem::path& dir) {
     return file;
 }
 
-void expectError(const std::filesystem::path& file, const std::string& fragment, const SegyReadOptions& options = {}) {
+void expectError(const std::filesystem::path& file, const std::string& fragment,
+                 const SegyReadOptions& options = {}) {
     try {
         const SegyInfo info = scanSegy(file, options, true);
         readSegyVolume(info, options);
         FAIL() << file << ": expected an error mentioning '" << fragment << "'";
     } catch (const Error& e) {
         const std::string message = e.what();
-        EXPECT_EQ(message.rfind(file.string(), 0), 0u) << "message must start with the file name: " << message;
+        EXPECT_EQ(message.rfind(file.string(), 0), 0u)
+            << "message must start with the file name: " << message;
         EXPECT_NE(message.find(fragment), std::string::npos) << message;
         EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
     }
@@ -44,9 +46,9 @@ TEST(DamagedSegy, TruncatedAtSeveralOffsets) {
         std::uintmax_t keep;
         const char* fragment;
     };
-    for (const Cut cut : {Cut{0, "too small"}, Cut{100, "too small"}, Cut{3599, "too small"}, Cut{3600, "no traces"},
-                          Cut{3600 + 240 + 17, "more than the file holds"}, Cut{size - 1, "truncated"},
-                          Cut{size - traceBytes / 2, "truncated"}}) {
+    for (const Cut cut : {Cut{0, "too small"}, Cut{100, "too small"}, Cut{3599, "too small"},
+                          Cut{3600, "no traces"}, Cut{3600 + 240 + 17, "more than the file holds"},
+                          Cut{size - 1, "truncated"}, Cut{size - traceBytes / 2, "truncated"}}) {
         const auto file = dir / ("cut" + std::to_string(cut.keep) + ".sgy");
         std::filesystem::copy_file(good, file);
         std::filesystem::resize_file(file, cut.keep);
@@ -82,7 +84,8 @@ TEST(DamagedSegy, ZeroAndAbsurdSampleCounts) {
     const auto zero = dir / "zero.sgy";
     std::filesystem::copy_file(good, zero);
     test::patchBinaryField(zero, SEGY_BIN_SAMPLES, 0);
-    test::patchTraceHeaders(zero, SegyEndianness::Big, [](int, char* h) { segy_set_field(h, SEGY_TR_SAMPLE_COUNT, 0); });
+    test::patchTraceHeaders(zero, SegyEndianness::Big,
+                            [](int, char* h) { segy_set_field(h, SEGY_TR_SAMPLE_COUNT, 0); });
     expectError(zero, "zero samples per trace");
     for (int samples : {41, 39, 30000}) {
         const auto file = dir / ("samples" + std::to_string(samples) + ".sgy");
@@ -130,6 +133,7 @@ TEST(DamagedSegy, PrestackAndTwoDimensionalAreRefused) {
     expectError(prestack, "prestack");
     const auto line = dir / "line.sgy";
     std::filesystem::copy_file(good, line);
-    test::patchTraceHeaders(line, SegyEndianness::Big, [](int, char* h) { segy_set_field(h, SEGY_TR_INLINE, 7); });
+    test::patchTraceHeaders(line, SegyEndianness::Big,
+                            [](int, char* h) { segy_set_field(h, SEGY_TR_INLINE, 7); });
     expectError(line, "2D line");
 }

@@ -25,7 +25,8 @@ TEST(RealSegy, SmallGeometryAndAmplitudes) {
     for (int il : {1, 3, 5})
         for (int xl : {20, 22, 24})
             for (int k : {0, 7, 49})
-                EXPECT_NEAR(v.amplitude(il - 1, xl - 20, k), il + xl / 100.0 + k / 1e5, 1e-5) << il << " " << xl << " " << k;
+                EXPECT_NEAR(v.amplitude(il - 1, xl - 20, k), il + xl / 100.0 + k / 1e5, 1e-5)
+                    << il << " " << xl << " " << k;
     ASSERT_TRUE(info.amplitudeRange);
     EXPECT_NEAR(info.amplitudeRange->first, 1.2, 1e-5);
     EXPECT_NEAR(info.amplitudeRange->second, 5.24049, 1e-5);

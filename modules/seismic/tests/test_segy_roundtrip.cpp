@@ -18,23 +18,27 @@ namespace {
 // mantissa: up to 3 leading zero bits), half a quantum for the integers.
 double tolerance(SegySampleFormat format, double value, double gain) {
     switch (format) {
-        case SegySampleFormat::IeeeFloat: return 0.0;
-        case SegySampleFormat::IbmFloat: return std::abs(value) * std::ldexp(1.0, -20) + 1e-30;
+        case SegySampleFormat::IeeeFloat:
+            return 0.0;
+        case SegySampleFormat::IbmFloat:
+            return std::abs(value) * std::ldexp(1.0, -20) + 1e-30;
         // Half a quantum, plus float32's own rounding of the stored integer and of the division
         // by the gain (int32 codes near 2³¹ keep only 24 bits in a float).
-        default: return 0.5 / gain + std::abs(value) * std::ldexp(1.0, -22) + 1e-12;
+        default:
+            return 0.5 / gain + std::abs(value) * std::ldexp(1.0, -22) + 1e-12;
     }
 }
 
-void expectSameVolume(const Volume& original, const Volume& imported, SegySampleFormat format, double gain,
-                      const std::string& label) {
+void expectSameVolume(const Volume& original, const Volume& imported, SegySampleFormat format,
+                      double gain, const std::string& label) {
     ASSERT_EQ(imported.shape(), original.shape()) << label;
     double worst = 0.0;
     for (int64_t il = 0; il < original.shape().inlines; ++il)
         for (int64_t xl = 0; xl < original.shape().crosslines; ++xl)
             for (int64_t z = 0; z < original.shape().samples; ++z) {
                 const double a = original.amplitude(il, xl, z), b = imported.amplitude(il, xl, z);
-                ASSERT_LE(std::abs(a - b), tolerance(format, a, gain)) << label << " at " << il << "," << xl << "," << z;
+                ASSERT_LE(std::abs(a - b), tolerance(format, a, gain))
+                    << label << " at " << il << "," << xl << "," << z;
                 worst = std::max(worst, std::abs(a - b));
             }
     if (format == SegySampleFormat::IeeeFloat) {
@@ -44,7 +48,8 @@ void expectSameVolume(const Volume& original, const Volume& imported, SegySample
 
 }  // namespace
 
-class SegyRoundTrip : public ::testing::TestWithParam<std::tuple<SegySampleFormat, SegyEndianness, SegySorting>> {};
+class SegyRoundTrip
+    : public ::testing::TestWithParam<std::tuple<SegySampleFormat, SegyEndianness, SegySorting>> {};
 
 TEST_P(SegyRoundTrip, ImportEqualsGenerated) {
     const auto [format, endianness, sorting] = GetParam();
@@ -56,7 +61,8 @@ TEST_P(SegyRoundTrip, ImportEqualsGenerated) {
     write.endianness = endianness;
     write.sorting = sorting;
     const double gain = writeSegy(file, survey.volume, survey.survey, write);
-    const std::string label = describe(format) + " " + toString(endianness) + " " + toString(sorting);
+    const std::string label =
+        describe(format) + " " + toString(endianness) + " " + toString(sorting);
 
     const SegyInfo info = scanSegy(file);
     EXPECT_EQ(info.format, format) << label;
@@ -75,19 +81,21 @@ TEST_P(SegyRoundTrip, ImportEqualsGenerated) {
     // Integers come back as stored codes: divide by the gain used.
     Volume imported = readSegyVolume(info);
     if (gain != 1.0)
-        for (int64_t i = 0; i < imported.shape().voxelCount(); ++i) imported.mutableF32()[i] = static_cast<float>(imported.f32()[i] / gain);
+        for (int64_t i = 0; i < imported.shape().voxelCount(); ++i)
+            imported.mutableF32()[i] = static_cast<float>(imported.f32()[i] / gain);
     expectSameVolume(survey.volume, imported, format, gain, label);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     EveryFormat, SegyRoundTrip,
-    ::testing::Combine(::testing::Values(SegySampleFormat::IbmFloat, SegySampleFormat::Int32, SegySampleFormat::Int16,
-                                         SegySampleFormat::IeeeFloat, SegySampleFormat::Int8),
+    ::testing::Combine(::testing::Values(SegySampleFormat::IbmFloat, SegySampleFormat::Int32,
+                                         SegySampleFormat::Int16, SegySampleFormat::IeeeFloat,
+                                         SegySampleFormat::Int8),
                        ::testing::Values(SegyEndianness::Big, SegyEndianness::Little),
                        ::testing::Values(SegySorting::Inline, SegySorting::Crossline)),
     [](const auto& info) {
-        return "format" + std::to_string(static_cast<int>(std::get<0>(info.param))) + "_" + toString(std::get<1>(info.param)) +
-               "_" + toString(std::get<2>(info.param));
+        return "format" + std::to_string(static_cast<int>(std::get<0>(info.param))) + "_" +
+               toString(std::get<1>(info.param)) + "_" + toString(std::get<2>(info.param));
     });
 
 TEST(Segy, DecreasingLineNumbersImportInIncreasingOrder) {
@@ -102,14 +110,16 @@ TEST(Segy, DecreasingLineNumbersImportInIncreasingOrder) {
     EXPECT_TRUE(info.inlinesDecreasing);
     EXPECT_TRUE(info.crosslinesDecreasing);
     EXPECT_EQ(info.survey.inlines, survey.survey.inlines);
-    expectSameVolume(survey.volume, readSegyVolume(info), SegySampleFormat::IeeeFloat, 1.0, "decreasing");
+    expectSameVolume(survey.volume, readSegyVolume(info), SegySampleFormat::IeeeFloat, 1.0,
+                     "decreasing");
 }
 
 TEST(Segy, NonStandardHeaderBytesAreConfigurable) {
     const auto survey = test::smallSurvey();
     const auto file = test::scratchDir() / "bytes.sgy";
     SegyWriteOptions write;
-    write.headerBytes = {9, 21, 73, 77, 69};  // field record, CDP ensemble, source X/Y, elevation scalar
+    write.headerBytes = {9, 21, 73, 77,
+                         69};  // field record, CDP ensemble, source X/Y, elevation scalar
     writeSegy(file, survey.volume, survey.survey, write);
     // With the defaults, inline/crossline (189/193) are all zero: one "line", refused as 2D.
     try {
@@ -124,7 +134,8 @@ TEST(Segy, NonStandardHeaderBytesAreConfigurable) {
     EXPECT_EQ(info.survey.inlines, survey.survey.inlines);
     EXPECT_EQ(info.survey.headerBytes, write.headerBytes);
     EXPECT_LT(info.fit.rmsResidual, 0.01);
-    expectSameVolume(survey.volume, readSegyVolume(info, read), SegySampleFormat::IeeeFloat, 1.0, "bytes");
+    expectSameVolume(survey.volume, readSegyVolume(info, read), SegySampleFormat::IeeeFloat, 1.0,
+                     "bytes");
     EXPECT_THROW(({
                      SegyReadOptions bad;
                      bad.headerBytes.inlineNumber = 190;  // not the start of a field
@@ -178,11 +189,15 @@ TEST(Segy, CancelledImportLeavesNothingBehind) {
     const auto dir = test::scratchDir();
     writeSegy(dir / "in.sgy", survey.volume, survey.survey);
     for (double stopAt : {0.05, 0.5, 0.85}) {
-        EXPECT_THROW(importSegy(dir / "in.sgy", dir / "out", {}, [&](double f) { return f < stopAt; }), Cancelled);
+        EXPECT_THROW(
+            importSegy(dir / "in.sgy", dir / "out", {}, [&](double f) { return f < stopAt; }),
+            Cancelled);
         EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "stopped at " << stopAt;
     }
     // An existing folder survives a cancelled import, without any volume in it.
     std::filesystem::create_directories(dir / "existing");
-    EXPECT_THROW(importSegy(dir / "in.sgy", dir / "existing", {}, [&](double f) { return f < 0.5; }), Cancelled);
+    EXPECT_THROW(
+        importSegy(dir / "in.sgy", dir / "existing", {}, [&](double f) { return f < 0.5; }),
+        Cancelled);
     EXPECT_TRUE(std::filesystem::is_empty(dir / "existing"));
 }

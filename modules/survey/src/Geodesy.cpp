@@ -1,9 +1,9 @@
 #include "penumbra/survey/Geodesy.h"
 
+#include <proj.h>
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/MGRS.hpp>
 #include <GeographicLib/UTMUPS.hpp>
-#include <proj.h>
 
 #include <cctype>
 #include <cmath>
@@ -52,7 +52,8 @@ LatLon GeoReference::toWgs84(XY xy) const {
     std::lock_guard lock(impl_->mutex);
     const PJ_COORD out = proj_trans(impl_->toGeographic, PJ_FWD, proj_coord(xy.x, xy.y, 0, 0));
     if (!std::isfinite(out.xy.x) || !std::isfinite(out.xy.y) || out.xy.x == HUGE_VAL)
-        throw Error("X/Y (" + std::to_string(xy.x) + ", " + std::to_string(xy.y) + ") cannot be converted to latitude/longitude");
+        throw Error("X/Y (" + std::to_string(xy.x) + ", " + std::to_string(xy.y) +
+                    ") cannot be converted to latitude/longitude");
     return {out.xy.y, out.xy.x};
 }
 
@@ -126,7 +127,8 @@ std::string utmZoneName(LatLon ll) {
 
 Geodesic geodesicInverse(LatLon a, LatLon b) {
     Geodesic g;
-    GeographicLib::Geodesic::WGS84().Inverse(a.lat, a.lon, b.lat, b.lon, g.distance, g.azimuth1, g.azimuth2);
+    GeographicLib::Geodesic::WGS84().Inverse(a.lat, a.lon, b.lat, b.lon, g.distance, g.azimuth1,
+                                             g.azimuth2);
     return g;
 }
 

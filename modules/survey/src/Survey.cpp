@@ -8,13 +8,18 @@
 
 namespace penumbra {
 
-const char* toString(ZDomain domain) { return domain == ZDomain::Time ? "time" : "depth"; }
+const char* toString(ZDomain domain) {
+    return domain == ZDomain::Time ? "time" : "depth";
+}
 
 const char* toString(ZUnit unit) {
     switch (unit) {
-        case ZUnit::Milliseconds: return "ms";
-        case ZUnit::Metres: return "m";
-        case ZUnit::Feet: return "ft";
+        case ZUnit::Milliseconds:
+            return "ms";
+        case ZUnit::Metres:
+            return "m";
+        case ZUnit::Feet:
+            return "ft";
     }
     return "?";
 }
@@ -25,9 +30,12 @@ AffineTransform AffineTransform::fromThreePoints(const ControlPoint& a, const Co
     const double dil1 = b.il - a.il, dxl1 = b.xl - a.xl;
     const double dil2 = c.il - a.il, dxl2 = c.xl - a.xl;
     const double det = dil1 * dxl2 - dxl1 * dil2;
-    const double scale = std::max({std::abs(dil1), std::abs(dxl1), std::abs(dil2), std::abs(dxl2), 1.0});
+    const double scale =
+        std::max({std::abs(dil1), std::abs(dxl1), std::abs(dil2), std::abs(dxl2), 1.0});
     if (std::abs(det) < 1e-9 * scale * scale)
-        throw Error("the three survey points lie on one line in inline/crossline; pick a third point off the line");
+        throw Error(
+            "the three survey points lie on one line in inline/crossline; pick a third point off "
+            "the line");
     auto solve = [&](double d1, double d2, double& perIl, double& perXl) {
         perIl = (d1 * dxl2 - dxl1 * d2) / det;
         perXl = (dil1 * d2 - d1 * dil2) / det;
@@ -48,7 +56,8 @@ InlineCrossline AffineTransform::toInlineCrossline(double x, double y) const {
     const double det = determinant();
     if (det == 0.0) throw Error("survey transform is degenerate and cannot be inverted");
     const double dx = x - x0, dy = y - y0;
-    return {(yPerCrossline * dx - xPerCrossline * dy) / det, (xPerInline * dy - yPerInline * dx) / det};
+    return {(yPerCrossline * dx - xPerCrossline * dy) / det,
+            (xPerInline * dy - yPerInline * dx) / det};
 }
 
 double rmsResidual(const AffineTransform& transform, std::span<const ControlPoint> points) {
@@ -62,7 +71,8 @@ double rmsResidual(const AffineTransform& transform, std::span<const ControlPoin
 }
 
 AffineFit fitAffine(std::span<const ControlPoint> points) {
-    if (points.size() < 3) throw Error("at least three traces are needed to fit the survey transform");
+    if (points.size() < 3)
+        throw Error("at least three traces are needed to fit the survey transform");
     // Centre everything first: survey coordinates are ~1e6 and line numbers ~1e3, and the normal
     // equations would otherwise lose most of their digits.
     double mil = 0, mxl = 0, mx = 0, my = 0;
@@ -82,7 +92,9 @@ AffineFit fitAffine(std::span<const ControlPoint> points) {
     }
     const double det = sii * sjj - sij * sij;
     if (!(det > 1e-9 * std::max(sii * sjj, 1.0)))
-        throw Error("all traces lie on one line: the survey transform cannot be fitted (is this a 2D line?)");
+        throw Error(
+            "all traces lie on one line: the survey transform cannot be fitted (is this a 2D "
+            "line?)");
     AffineFit fit;
     AffineTransform& t = fit.transform;
     t.xPerInline = (six * sjj - sjx * sij) / det;
@@ -113,7 +125,8 @@ double Survey::rotationDegrees() const {
 
 std::array<double, 2> Survey::binSize() const {
     const double il = std::hypot(transform.xPerInline, transform.yPerInline) * inlines.step;
-    const double xl = std::hypot(transform.xPerCrossline, transform.yPerCrossline) * crosslines.step;
+    const double xl =
+        std::hypot(transform.xPerCrossline, transform.yPerCrossline) * crosslines.step;
     return {il, xl};
 }
 

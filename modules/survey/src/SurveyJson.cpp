@@ -22,7 +22,8 @@ const json& field(const json& object, const char* key, const std::string& source
 template <typename T>
 T number(const json& object, const char* key, const std::string& source) {
     const json& value = field(object, key, source);
-    if (!value.is_number()) throw Error(source, std::string("field '") + key + "' must be a number");
+    if (!value.is_number())
+        throw Error(source, std::string("field '") + key + "' must be a number");
     if constexpr (std::is_integral_v<T>) {
         // Checked before converting: a float out of T's range converts with undefined behaviour.
         const double d = value.get<double>();
@@ -37,15 +38,19 @@ T number(const json& object, const char* key, const std::string& source) {
 
 LineRange lineRange(const json& j, const char* key, const std::string& source) {
     const json& r = field(j, key, source);
-    LineRange range{number<int>(r, "first", source), number<int>(r, "last", source), number<int>(r, "step", source)};
-    if (range.step <= 0 || range.last < range.first || (int64_t(range.last) - range.first) % range.step != 0)
+    LineRange range{number<int>(r, "first", source), number<int>(r, "last", source),
+                    number<int>(r, "step", source)};
+    if (range.step <= 0 || range.last < range.first ||
+        (int64_t(range.last) - range.first) % range.step != 0)
         throw Error(source, std::string("invalid line range '") + key + "'");
     if ((int64_t(range.last) - range.first) / range.step + 1 > 10'000'000)
         throw Error(source, std::string("line range '") + key + "' has more than 10 million lines");
     return range;
 }
 
-json lineRangeJson(const LineRange& r) { return {{"first", r.first}, {"last", r.last}, {"step", r.step}}; }
+json lineRangeJson(const LineRange& r) {
+    return {{"first", r.first}, {"last", r.last}, {"step", r.step}};
+}
 
 ZUnit unitFromString(const std::string& s, const std::string& source) {
     if (s == "ms") return ZUnit::Milliseconds;
@@ -62,15 +67,27 @@ nlohmann::json toJson(const Survey& s) {
         {"name", s.name},
         {"inlines", lineRangeJson(s.inlines)},
         {"crosslines", lineRangeJson(s.crosslines)},
-        {"z", {{"domain", toString(s.z.domain)}, {"unit", toString(s.z.unit)}, {"start", s.z.start},
-               {"step", s.z.step}, {"count", s.z.count}}},
-        {"transform", {{"x0", t.x0}, {"x_per_inline", t.xPerInline}, {"x_per_crossline", t.xPerCrossline},
-                       {"y0", t.y0}, {"y_per_inline", t.yPerInline}, {"y_per_crossline", t.yPerCrossline}}},
+        {"z",
+         {{"domain", toString(s.z.domain)},
+          {"unit", toString(s.z.unit)},
+          {"start", s.z.start},
+          {"step", s.z.step},
+          {"count", s.z.count}}},
+        {"transform",
+         {{"x0", t.x0},
+          {"x_per_inline", t.xPerInline},
+          {"x_per_crossline", t.xPerCrossline},
+          {"y0", t.y0},
+          {"y_per_inline", t.yPerInline},
+          {"y_per_crossline", t.yPerCrossline}}},
         {"fit_rms", s.fitRms},
         {"crs", s.epsg ? json("EPSG:" + std::to_string(*s.epsg)) : json(nullptr)},
-        {"header_bytes", {{"inline", s.headerBytes.inlineNumber}, {"crossline", s.headerBytes.crosslineNumber},
-                          {"cdp_x", s.headerBytes.cdpX}, {"cdp_y", s.headerBytes.cdpY},
-                          {"coordinate_scalar", s.headerBytes.coordinateScalar}}},
+        {"header_bytes",
+         {{"inline", s.headerBytes.inlineNumber},
+          {"crossline", s.headerBytes.crosslineNumber},
+          {"cdp_x", s.headerBytes.cdpX},
+          {"cdp_y", s.headerBytes.cdpY},
+          {"coordinate_scalar", s.headerBytes.coordinateScalar}}},
     };
     return j;
 }
@@ -82,23 +99,30 @@ Survey surveyFromJson(const nlohmann::json& j, const std::string& source) {
     s.inlines = lineRange(j, "inlines", source);
     s.crosslines = lineRange(j, "crosslines", source);
     const json& z = field(j, "z", source);
-    const std::string domain = field(z, "domain", source).is_string() ? z["domain"].get<std::string>() : "";
-    if (domain != "time" && domain != "depth") throw Error(source, "z domain must be 'time' or 'depth'");
+    const std::string domain =
+        field(z, "domain", source).is_string() ? z["domain"].get<std::string>() : "";
+    if (domain != "time" && domain != "depth")
+        throw Error(source, "z domain must be 'time' or 'depth'");
     s.z.domain = domain == "time" ? ZDomain::Time : ZDomain::Depth;
     if (!field(z, "unit", source).is_string()) throw Error(source, "z unit must be a string");
     s.z.unit = unitFromString(z["unit"].get<std::string>(), source);
     s.z.start = number<double>(z, "start", source);
     s.z.step = number<double>(z, "step", source);
     s.z.count = number<int>(z, "count", source);
-    if (!(s.z.step > 0.0) || s.z.count <= 0) throw Error(source, "z axis needs a positive step and sample count");
+    if (!(s.z.step > 0.0) || s.z.count <= 0)
+        throw Error(source, "z axis needs a positive step and sample count");
     const json& t = field(j, "transform", source);
-    s.transform = {number<double>(t, "x0", source), number<double>(t, "x_per_inline", source),
-                   number<double>(t, "x_per_crossline", source), number<double>(t, "y0", source),
-                   number<double>(t, "y_per_inline", source), number<double>(t, "y_per_crossline", source)};
+    s.transform = {number<double>(t, "x0", source),
+                   number<double>(t, "x_per_inline", source),
+                   number<double>(t, "x_per_crossline", source),
+                   number<double>(t, "y0", source),
+                   number<double>(t, "y_per_inline", source),
+                   number<double>(t, "y_per_crossline", source)};
     if (s.transform.determinant() == 0.0) throw Error(source, "survey transform is degenerate");
     if (j.contains("fit_rms") && j["fit_rms"].is_number()) s.fitRms = j["fit_rms"].get<double>();
     if (j.contains("crs") && !j["crs"].is_null()) {
-        if (!j["crs"].is_string()) throw Error(source, "crs must be a string like \"EPSG:23031\" or null");
+        if (!j["crs"].is_string())
+            throw Error(source, "crs must be a string like \"EPSG:23031\" or null");
         const std::string crs = j["crs"].get<std::string>();
         if (crs.rfind("EPSG:", 0) != 0) throw Error(source, "crs must look like \"EPSG:23031\"");
         try {

@@ -30,7 +30,9 @@ LatLon referenceEd50Utm31ToWgs84(XY xy, bool applyDatumShift) {
     return {lat, lon};
 }
 
-double metresBetween(LatLon a, LatLon b) { return geodesicInverse(a, b).distance; }
+double metresBetween(LatLon a, LatLon b) {
+    return geodesicInverse(a, b).distance;
+}
 
 }  // namespace
 

@@ -4,8 +4,8 @@
 #include <random>
 
 #include "TestSupport.h"
-#include "penumbra/core/Error.h"
 #include "penumbra/core/AtomicFile.h"
+#include "penumbra/core/Error.h"
 #include "penumbra/survey/SurveyJson.h"
 
 using namespace penumbra;
@@ -132,14 +132,16 @@ TEST(SurveyJson, BadDefinitionsNameTheFileAndProblem) {
 
 TEST(SurveyJson, OutOfRangeIntegersAreErrorsNotUndefinedBehaviour) {
     // Found by fuzzing the project loader: 1e53 as a line number was converted to int unchecked.
-    for (const nlohmann::json& bad : {nlohmann::json(1e53), nlohmann::json(2.5), nlohmann::json(-3e9)}) {
+    for (const nlohmann::json& bad :
+         {nlohmann::json(1e53), nlohmann::json(2.5), nlohmann::json(-3e9)}) {
         nlohmann::json j = toJson(f3Survey());
         j["inlines"]["last"] = bad;
         try {
             surveyFromJson(j, "s.json");
             FAIL() << bad.dump();
         } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find("must be an integer in range"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("must be an integer in range"), std::string::npos)
+                << e.what();
         }
     }
     // The widest range of ints: its span is computed in 64 bits, and 2^32 lines are refused.
@@ -149,6 +151,7 @@ TEST(SurveyJson, OutOfRangeIntegersAreErrorsNotUndefinedBehaviour) {
         surveyFromJson(j, "s.json");
         FAIL();
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("more than 10 million lines"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("more than 10 million lines"), std::string::npos)
+            << e.what();
     }
 }

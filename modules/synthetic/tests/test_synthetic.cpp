@@ -43,7 +43,8 @@ double fractionOnPeak(const Volume& v, const TrueHorizon& h, int64_t& defined) {
         v.readTrace(t / s.crosslines, t % s.crosslines, trace.data());
         const int64_t centre = std::lround(z);
         int64_t best = centre;
-        for (int64_t k = std::max<int64_t>(1, centre - 3); k <= std::min<int64_t>(s.samples - 2, centre + 3); ++k)
+        for (int64_t k = std::max<int64_t>(1, centre - 3);
+             k <= std::min<int64_t>(s.samples - 2, centre + 3); ++k)
             if (trace[k] > trace[best]) best = k;
         if (std::abs(static_cast<double>(best) - z) <= 1.0) ++ok;
     }
@@ -93,11 +94,13 @@ TEST(Synthetic, FaultsDisplaceHorizonsByTheirThrow) {
             for (int64_t il = 2; il + 2 < s.inlines; ++il) {
                 const auto before = static_cast<std::size_t>((il - 2) * s.crosslines + xl);
                 const auto after = static_cast<std::size_t>((il + 2) * s.crosslines + xl);
-                if (!std::isfinite(horizon.depth[before]) || !std::isfinite(horizon.depth[after])) continue;
+                if (!std::isfinite(horizon.depth[before]) || !std::isfinite(horizon.depth[after]))
+                    continue;
                 const uint8_t bit = static_cast<uint8_t>(1u << f);
                 if ((horizon.block[before] & bit) || !(horizon.block[after] & bit)) continue;
                 if ((horizon.block[before] ^ horizon.block[after]) != bit) continue;
-                EXPECT_NEAR(horizon.depth[after] - horizon.depth[before], model.faults()[f].throwSamples, 1.0)
+                EXPECT_NEAR(horizon.depth[after] - horizon.depth[before],
+                            model.faults()[f].throwSamples, 1.0)
                     << "fault " << f << " at xl index " << xl;
                 ++crossings;
                 break;
@@ -141,7 +144,8 @@ TEST(Synthetic, WaveletPeakFrequencyIsInTheSeismicBand) {
     for (int f = 1; f < padded / 2; ++f) {
         std::complex<double> sum = 0.0;
         for (int64_t k = centre - 6; k <= centre + 6; ++k)
-            sum += double(trace[static_cast<std::size_t>(k)]) * std::polar(1.0, -2.0 * M_PI * f * (k - centre) / padded);
+            sum += double(trace[static_cast<std::size_t>(k)]) *
+                   std::polar(1.0, -2.0 * M_PI * f * (k - centre) / padded);
         if (std::norm(sum) > bestPower) bestPower = std::norm(sum), bestHz = f / (padded * dt);
     }
     EXPECT_GE(bestHz, 25.0);

@@ -22,18 +22,29 @@ Value piecewise(const std::vector<Point>& points, double t, Value (*get)(const P
     return span > 0.0 ? mix(get(a), get(b), (t - a.position) / span) : get(b);
 }
 
-std::array<float, 3> rgbOf(const ColorPoint& p) { return {p.r, p.g, p.b}; }
-std::array<float, 3> mixRgb(const std::array<float, 3>& a, const std::array<float, 3>& b, double t) {
-    return {static_cast<float>(a[0] + (b[0] - a[0]) * t), static_cast<float>(a[1] + (b[1] - a[1]) * t),
+std::array<float, 3> rgbOf(const ColorPoint& p) {
+    return {p.r, p.g, p.b};
+}
+std::array<float, 3> mixRgb(const std::array<float, 3>& a, const std::array<float, 3>& b,
+                            double t) {
+    return {static_cast<float>(a[0] + (b[0] - a[0]) * t),
+            static_cast<float>(a[1] + (b[1] - a[1]) * t),
             static_cast<float>(a[2] + (b[2] - a[2]) * t)};
 }
-float opacityOf(const OpacityPoint& p) { return p.opacity; }
-float mixOpacity(const float& a, const float& b, double t) { return static_cast<float>(a + (b - a) * t); }
+float opacityOf(const OpacityPoint& p) {
+    return p.opacity;
+}
+float mixOpacity(const float& a, const float& b, double t) {
+    return static_cast<float>(a + (b - a) * t);
+}
 
 std::vector<ColorPoint> redWhiteBlue() {
     // Negative amplitudes blue, zero white, positive red (the usual seismic convention).
-    return {{0.0, 0.05f, 0.10f, 0.55f}, {0.25, 0.25f, 0.45f, 0.90f}, {0.5, 1.0f, 1.0f, 1.0f},
-            {0.75, 0.90f, 0.30f, 0.20f}, {1.0, 0.55f, 0.0f, 0.0f}};
+    return {{0.0, 0.05f, 0.10f, 0.55f},
+            {0.25, 0.25f, 0.45f, 0.90f},
+            {0.5, 1.0f, 1.0f, 1.0f},
+            {0.75, 0.90f, 0.30f, 0.20f},
+            {1.0, 0.55f, 0.0f, 0.0f}};
 }
 
 }  // namespace
@@ -49,7 +60,9 @@ Rgba TransferFunction::evaluate(double value) const {
 
 std::array<uint8_t, 3> TransferFunction::color8(double value) const {
     const Rgba c = evaluate(value);
-    auto to8 = [](float v) { return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+    auto to8 = [](float v) {
+        return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+    };
     return {to8(c[0]), to8(c[1]), to8(c[2])};
 }
 
@@ -57,7 +70,8 @@ std::vector<Rgba> TransferFunction::table(int entries) const {
     entries = std::max(entries, 2);
     std::vector<Rgba> out(static_cast<std::size_t>(entries));
     for (int i = 0; i < entries; ++i)
-        out[static_cast<std::size_t>(i)] = evaluate(valueMin + (valueMax - valueMin) * i / (entries - 1));
+        out[static_cast<std::size_t>(i)] =
+            evaluate(valueMin + (valueMax - valueMin) * i / (entries - 1));
     return out;
 }
 
@@ -68,8 +82,10 @@ std::vector<Rgba> TransferFunction::tableForCodes(double offset, double scale) c
 }
 
 void TransferFunction::sortPoints() {
-    std::stable_sort(colors.begin(), colors.end(), [](auto& a, auto& b) { return a.position < b.position; });
-    std::stable_sort(opacity.begin(), opacity.end(), [](auto& a, auto& b) { return a.position < b.position; });
+    std::stable_sort(colors.begin(), colors.end(),
+                     [](auto& a, auto& b) { return a.position < b.position; });
+    std::stable_sort(opacity.begin(), opacity.end(),
+                     [](auto& a, auto& b) { return a.position < b.position; });
 }
 
 TransferFunction TransferFunction::gray(double clip) {
@@ -104,13 +120,16 @@ TransferFunction TransferFunction::seismicHideZero(double clip) {
     return tf;
 }
 
-std::vector<std::string> TransferFunction::presetNames() { return {"gray", "seismic", "seismic-hide-zero"}; }
+std::vector<std::string> TransferFunction::presetNames() {
+    return {"gray", "seismic", "seismic-hide-zero"};
+}
 
 TransferFunction TransferFunction::preset(const std::string& name, double clip) {
     if (name == "gray") return gray(clip);
     if (name == "seismic") return seismic(clip);
     if (name == "seismic-hide-zero" || name == "opacity-ramp") return seismicHideZero(clip);
-    throw Error("unknown transfer-function preset '" + name + "' (presets: gray, seismic, seismic-hide-zero)");
+    throw Error("unknown transfer-function preset '" + name +
+                "' (presets: gray, seismic, seismic-hide-zero)");
 }
 
 nlohmann::json toJson(const TransferFunction& tf) {
@@ -125,12 +144,16 @@ nlohmann::json toJson(const TransferFunction& tf) {
 }
 
 TransferFunction transferFunctionFromJson(const nlohmann::json& j, const std::string& source) {
-    auto fail = [&](const std::string& problem) -> TransferFunction { throw Error(source, problem); };
+    auto fail = [&](const std::string& problem) -> TransferFunction {
+        throw Error(source, problem);
+    };
     if (!j.is_object()) return fail("transfer function must be a JSON object");
-    if (j.value("format", "") != "penumbra-transfer-function") return fail("not a Penumbra transfer function");
+    if (j.value("format", "") != "penumbra-transfer-function")
+        return fail("not a Penumbra transfer function");
     if (!j.contains("version") || !j["version"].is_number_integer()) return fail("missing version");
     if (j["version"].get<int>() > 1)
-        return fail("transfer function version " + std::to_string(j["version"].get<int>()) + " is newer than this Penumbra reads (1)");
+        return fail("transfer function version " + std::to_string(j["version"].get<int>()) +
+                    " is newer than this Penumbra reads (1)");
     TransferFunction tf;
     tf.name = j.value("name", "custom");
     const auto& range = j.value("value_range", nlohmann::json());
@@ -143,21 +166,26 @@ TransferFunction transferFunctionFromJson(const nlohmann::json& j, const std::st
         if (!v.is_number()) fail("control point values must be numbers");
         return v.get<double>();
     };
-    if (!j.contains("colors") || !j["colors"].is_array() || j["colors"].empty()) return fail("needs at least one colour point");
+    if (!j.contains("colors") || !j["colors"].is_array() || j["colors"].empty())
+        return fail("needs at least one colour point");
     for (const auto& c : j["colors"]) {
         if (!c.is_array() || c.size() != 4) return fail("colour points are [position, r, g, b]");
-        tf.colors.push_back({number(c[0]), float(number(c[1])), float(number(c[2])), float(number(c[3]))});
+        tf.colors.push_back(
+            {number(c[0]), float(number(c[1])), float(number(c[2])), float(number(c[3]))});
     }
-    if (!j.contains("opacity") || !j["opacity"].is_array() || j["opacity"].empty()) return fail("needs at least one opacity point");
+    if (!j.contains("opacity") || !j["opacity"].is_array() || j["opacity"].empty())
+        return fail("needs at least one opacity point");
     for (const auto& o : j["opacity"]) {
         if (!o.is_array() || o.size() != 2) return fail("opacity points are [position, opacity]");
         tf.opacity.push_back({number(o[0]), float(number(o[1]))});
     }
     for (const auto& c : tf.colors)
-        if (c.position < 0 || c.position > 1 || c.r < 0 || c.r > 1 || c.g < 0 || c.g > 1 || c.b < 0 || c.b > 1)
+        if (c.position < 0 || c.position > 1 || c.r < 0 || c.r > 1 || c.g < 0 || c.g > 1 ||
+            c.b < 0 || c.b > 1)
             return fail("colour points must lie in [0, 1]");
     for (const auto& o : tf.opacity)
-        if (o.position < 0 || o.position > 1 || o.opacity < 0 || o.opacity > 1) return fail("opacity points must lie in [0, 1]");
+        if (o.position < 0 || o.position > 1 || o.opacity < 0 || o.opacity > 1)
+            return fail("opacity points must lie in [0, 1]");
     tf.sortPoints();
     return tf;
 }

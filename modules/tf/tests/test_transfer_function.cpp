@@ -16,9 +16,9 @@ TEST(TransferFunction, PiecewiseLinearColourAndOpacity) {
     EXPECT_FLOAT_EQ(mid[0], 0.5f);
     EXPECT_FLOAT_EQ(mid[2], 0.5f);
     EXPECT_FLOAT_EQ(mid[3], 1.0f);
-    EXPECT_FLOAT_EQ(tf.evaluate(1.0)[3], 0.6f);     // halfway from 1.0 to 0.2
-    EXPECT_FLOAT_EQ(tf.evaluate(-5.0)[3], 0.0f);    // clamped below
-    EXPECT_FLOAT_EQ(tf.evaluate(9.0)[0], 1.0f);     // clamped above
+    EXPECT_FLOAT_EQ(tf.evaluate(1.0)[3], 0.6f);   // halfway from 1.0 to 0.2
+    EXPECT_FLOAT_EQ(tf.evaluate(-5.0)[3], 0.0f);  // clamped below
+    EXPECT_FLOAT_EQ(tf.evaluate(9.0)[0], 1.0f);   // clamped above
 }
 
 TEST(TransferFunction, TablesSampleTheRangeAndTheCodes) {

@@ -44,7 +44,8 @@ std::vector<double> VolumeStatistics::rebinned(int bins, double lo, double hi) c
         const double centre = min + width * (static_cast<double>(b) + 0.5);
         const double t = (centre - lo) / (hi - lo);
         if (t < 0.0 || t >= 1.0) continue;
-        out[static_cast<std::size_t>(t * static_cast<double>(out.size()))] += static_cast<double>(histogram[b]);
+        out[static_cast<std::size_t>(t * static_cast<double>(out.size()))] +=
+            static_cast<double>(histogram[b]);
     }
     return out;
 }
@@ -96,9 +97,11 @@ VolumeStatistics computeStatistics(const Volume& volume, int bins) {
         const int64_t begin = chunkBegin(c), end = chunkBegin(c + 1);
         Partial& p = partial[static_cast<std::size_t>(c)];
         if (volume.type() == VoxelType::Float32)
-            rangeAndMoments(volume.f32() + begin, end - begin, &table, p.lo, p.hi, p.sum, p.sumSquares);
+            rangeAndMoments(volume.f32() + begin, end - begin, &table, p.lo, p.hi, p.sum,
+                            p.sumSquares);
         else
-            rangeAndMoments(volume.u8() + begin, end - begin, &table, p.lo, p.hi, p.sum, p.sumSquares);
+            rangeAndMoments(volume.u8() + begin, end - begin, &table, p.lo, p.hi, p.sum,
+                            p.sumSquares);
     });
     double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0.0, sumSquares = 0.0;
     for (const Partial& p : partial) {
@@ -111,14 +114,16 @@ VolumeStatistics computeStatistics(const Volume& volume, int bins) {
     stats.min = lo;
     stats.max = hi;
 
-    std::vector<std::vector<uint64_t>> partialHistograms(static_cast<std::size_t>(chunkCount),
-                                                         std::vector<uint64_t>(static_cast<std::size_t>(bins), 0));
+    std::vector<std::vector<uint64_t>> partialHistograms(
+        static_cast<std::size_t>(chunkCount),
+        std::vector<uint64_t>(static_cast<std::size_t>(bins), 0));
     const double scale = hi > lo ? static_cast<double>(bins) / (hi - lo) : 0.0;
     parallelFor(0, chunkCount, [&](int64_t c) {
         auto& h = partialHistograms[static_cast<std::size_t>(c)];
         const int64_t begin = chunkBegin(c), end = chunkBegin(c + 1);
         for (int64_t i = begin; i < end; ++i) {
-            const double v = volume.type() == VoxelType::Float32 ? volume.f32()[i] : table[volume.u8()[i]];
+            const double v =
+                volume.type() == VoxelType::Float32 ? volume.f32()[i] : table[volume.u8()[i]];
             if (!std::isfinite(v)) continue;
             const auto b = std::min<int64_t>(static_cast<int64_t>((v - lo) * scale), bins - 1);
             ++h[static_cast<std::size_t>(b)];
@@ -147,7 +152,8 @@ double exactPercentile(std::span<const float> values, double p) {
     return sorted[below] + t * (static_cast<double>(sorted[above]) - sorted[below]);
 }
 
-std::pair<double, double> quantizeRange(const VolumeStatistics& stats, const QuantizeOptions& options) {
+std::pair<double, double> quantizeRange(const VolumeStatistics& stats,
+                                        const QuantizeOptions& options) {
     double lo = 0.0, hi = 0.0;
     switch (options.clip) {
         case QuantizeOptions::Clip::Percentile:
@@ -179,7 +185,8 @@ Volume quantizeToUInt8(const Volume& volume, const VolumeStatistics& stats,
     if (volume.type() != VoxelType::Float32) throw Error("only float32 volumes can be quantised");
     const auto range = quantizeRange(stats, options);
     const double lo = range.first, hi = range.second;  // (named: lambdas below capture them)
-    Volume out = Volume::allocate(volume.shape(), VoxelType::UInt8, ValueMapping{lo, (hi - lo) / 255.0});
+    Volume out =
+        Volume::allocate(volume.shape(), VoxelType::UInt8, ValueMapping{lo, (hi - lo) / 255.0});
     const float* in = volume.f32();
     uint8_t* codes = out.mutableU8();
     const double toCode = 255.0 / (hi - lo);

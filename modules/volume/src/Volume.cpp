@@ -8,22 +8,26 @@ namespace penumbra {
 namespace {
 
 class HeapStorage final : public VoxelStorage {
-public:
+  public:
     explicit HeapStorage(std::size_t bytes) : bytes_(bytes), data_(new std::byte[bytes]()) {}
     const std::byte* data() const override { return data_.get(); }
     std::byte* mutableData() override { return data_.get(); }
     std::size_t size() const override { return bytes_; }
 
-private:
+  private:
     std::size_t bytes_;
     std::unique_ptr<std::byte[]> data_;
 };
 
 }  // namespace
 
-std::size_t voxelBytes(VoxelType type) { return type == VoxelType::UInt8 ? 1 : 4; }
+std::size_t voxelBytes(VoxelType type) {
+    return type == VoxelType::UInt8 ? 1 : 4;
+}
 
-const char* toString(VoxelType type) { return type == VoxelType::UInt8 ? "uint8" : "float32"; }
+const char* toString(VoxelType type) {
+    return type == VoxelType::UInt8 ? "uint8" : "float32";
+}
 
 Volume::Volume(VolumeShape shape, VoxelType type, std::shared_ptr<VoxelStorage> storage,
                ValueMapping mapping)

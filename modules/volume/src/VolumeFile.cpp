@@ -58,8 +58,8 @@ uint64_t fnv1a(const unsigned char* bytes, std::size_t n) {
     return hash;
 }
 
-std::vector<unsigned char> encodeHeader(const VolumeShape& shape, VoxelType type, ValueMapping mapping,
-                                        const VolumeStatistics& stats) {
+std::vector<unsigned char> encodeHeader(const VolumeShape& shape, VoxelType type,
+                                        ValueMapping mapping, const VolumeStatistics& stats) {
     std::vector<unsigned char> block(kHeaderBytes, 0);
     FileHeader h{};
     std::memcpy(h.magic, kMagic, sizeof kMagic);
@@ -87,10 +87,12 @@ std::vector<unsigned char> encodeHeader(const VolumeShape& shape, VoxelType type
     return block;
 }
 
-std::string errnoText() { return std::strerror(errno); }
+std::string errnoText() {
+    return std::strerror(errno);
+}
 
 class FileDescriptor {
-public:
+  public:
     explicit FileDescriptor(int fd) : fd_(fd) {}
     ~FileDescriptor() {
         if (fd_ >= 0) ::close(fd_);
@@ -99,7 +101,7 @@ public:
     FileDescriptor& operator=(const FileDescriptor&) = delete;
     int get() const { return fd_; }
 
-private:
+  private:
     int fd_;
 };
 
@@ -129,7 +131,8 @@ VolumeFileInfo decodeHeader(const std::string& path, int fd) {
                               " (this Penumbra reads version " + std::to_string(kVersion) + ")");
     const uint64_t stored = h.checksum;
     std::memset(block.data() + offsetof(FileHeader, checksum), 0, sizeof(uint64_t));
-    if (fnv1a(block.data(), block.size()) != stored) throw Error(path, "corrupt volume header (checksum mismatch)");
+    if (fnv1a(block.data(), block.size()) != stored)
+        throw Error(path, "corrupt volume header (checksum mismatch)");
     if (h.voxelType != static_cast<uint32_t>(VoxelType::UInt8) &&
         h.voxelType != static_cast<uint32_t>(VoxelType::Float32))
         throw Error(path, "unknown voxel type " + std::to_string(h.voxelType));
@@ -140,12 +143,13 @@ VolumeFileInfo decodeHeader(const std::string& path, int fd) {
     VolumeFileInfo info;
     info.shape = {h.inlines, h.crosslines, h.samples};
     info.type = static_cast<VoxelType>(h.voxelType);
-    const uint64_t expected = static_cast<uint64_t>(info.shape.voxelCount()) * voxelBytes(info.type);
+    const uint64_t expected =
+        static_cast<uint64_t>(info.shape.voxelCount()) * voxelBytes(info.type);
     if (h.dataBytes != expected || h.dataOffset != kHeaderBytes || h.histogramBins > kMaxBins)
         throw Error(path, "inconsistent volume header");
     if (fileBytes < h.dataOffset + h.dataBytes)
-        throw Error(path, "truncated volume file: " + std::to_string(fileBytes) + " bytes, expected " +
-                              std::to_string(h.dataOffset + h.dataBytes));
+        throw Error(path, "truncated volume file: " + std::to_string(fileBytes) +
+                              " bytes, expected " + std::to_string(h.dataOffset + h.dataBytes));
     info.mapping = {h.mapOffset, h.mapScale};
     info.dataOffset = h.dataOffset;
     info.statistics.min = h.min;
@@ -154,23 +158,26 @@ VolumeFileInfo decodeHeader(const std::string& path, int fd) {
     info.statistics.rms = h.rms;
     info.statistics.count = h.count;
     info.statistics.histogram.resize(h.histogramBins);
-    std::memcpy(info.statistics.histogram.data(), block.data() + kHistogramOffset, h.histogramBins * sizeof(uint64_t));
+    std::memcpy(info.statistics.histogram.data(), block.data() + kHistogramOffset,
+                h.histogramBins * sizeof(uint64_t));
     return info;
 }
 
 class MappedStorage final : public VoxelStorage {
-public:
+  public:
     MappedStorage(void* base, std::size_t mappedBytes, std::size_t offset, bool writable)
         : base_(base), mappedBytes_(mappedBytes), offset_(offset), writable_(writable) {}
     ~MappedStorage() override { ::munmap(base_, mappedBytes_); }
-    const std::byte* data() const override { return static_cast<const std::byte*>(base_) + offset_; }
+    const std::byte* data() const override {
+        return static_cast<const std::byte*>(base_) + offset_;
+    }
     std::byte* mutableData() override {
         return writable_ ? static_cast<std::byte*>(base_) + offset_ : nullptr;
     }
     std::size_t size() const override { return mappedBytes_ - offset_; }
     void sync() const { ::msync(base_, mappedBytes_, MS_SYNC); }
 
-private:
+  private:
     void* base_;
     std::size_t mappedBytes_;
     std::size_t offset_;
@@ -204,7 +211,8 @@ Volume openVolume(const std::filesystem::path& path, VolumeFileInfo* infoOut) {
     return volume;
 }
 
-void writeVolume(const std::filesystem::path& path, const Volume& volume, const VolumeStatistics* statistics) {
+void writeVolume(const std::filesystem::path& path, const Volume& volume,
+                 const VolumeStatistics* statistics) {
     if (volume.empty()) throw Error(path.string(), "cannot write an empty volume");
     const VolumeStatistics computed = statistics ? VolumeStatistics{} : computeStatistics(volume);
     const VolumeStatistics& stats = statistics ? *statistics : computed;
@@ -232,17 +240,22 @@ VolumeFileWriter::VolumeFileWriter(std::filesystem::path path, VolumeShape shape
     impl_->target = path;
     std::random_device entropy;
     std::ostringstream name;
-    name << "." << path.filename().string() << ".partial-" << ::getpid() << "-" << std::hex << entropy();
-    impl_->temporary = (path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path()) / name.str();
+    name << "." << path.filename().string() << ".partial-" << ::getpid() << "-" << std::hex
+         << entropy();
+    impl_->temporary =
+        (path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path()) / name.str();
     impl_->fd = ::open(impl_->temporary.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (impl_->fd < 0) throw Error(path.string(), "cannot create file: " + errnoText());
-    const std::size_t bytes = kHeaderBytes + static_cast<std::size_t>(shape.voxelCount()) * voxelBytes(type);
+    const std::size_t bytes =
+        kHeaderBytes + static_cast<std::size_t>(shape.voxelCount()) * voxelBytes(type);
     int rc = ::posix_fallocate(impl_->fd, 0, static_cast<off_t>(bytes));
-    if (rc == EOPNOTSUPP || rc == EINVAL) rc = ::ftruncate(impl_->fd, static_cast<off_t>(bytes)) == 0 ? 0 : errno;
+    if (rc == EOPNOTSUPP || rc == EINVAL)
+        rc = ::ftruncate(impl_->fd, static_cast<off_t>(bytes)) == 0 ? 0 : errno;
     if (rc != 0) {
         ::close(impl_->fd);
         ::unlink(impl_->temporary.c_str());
-        throw Error(path.string(), "cannot reserve " + std::to_string(bytes) + " bytes: " + std::strerror(rc));
+        throw Error(path.string(),
+                    "cannot reserve " + std::to_string(bytes) + " bytes: " + std::strerror(rc));
     }
     void* base = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, impl_->fd, 0);
     if (base == MAP_FAILED) {
@@ -275,7 +288,8 @@ void VolumeFileWriter::commit(const ProgressCallback& progress) {
     if (::rename(impl_->temporary.c_str(), impl_->target.c_str()) != 0)
         throw Error(path, "cannot move volume into place: " + errnoText());
     impl_->committed = true;
-    syncDirectory(impl_->target.parent_path().empty() ? std::filesystem::path(".") : impl_->target.parent_path());
+    syncDirectory(impl_->target.parent_path().empty() ? std::filesystem::path(".")
+                                                      : impl_->target.parent_path());
     reportProgress(progress, 1.0);
 }
 

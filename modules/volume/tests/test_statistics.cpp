@@ -64,7 +64,7 @@ TEST(Quantize, SymmetricValueMapsZeroToMiddleAndClips) {
     options.value = 1.0;
     Volume q = quantizeToUInt8(v, options);
     ASSERT_EQ(q.type(), VoxelType::UInt8);
-    EXPECT_EQ(q.u8()[0], 0);    // clipped
+    EXPECT_EQ(q.u8()[0], 0);  // clipped
     EXPECT_EQ(q.u8()[1], 0);
     EXPECT_EQ(q.u8()[2], 128);  // round(127.5)
     EXPECT_EQ(q.u8()[3], 255);

@@ -34,7 +34,8 @@ std::string cudaVersions() {
 std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen, int cpuThreads) {
     std::string detail;
     const bool cuda = backend != Backend::Cpu && cudaBackendAvailable(&detail);
-    if (backend == Backend::Cuda && !cuda) throw RenderError("the CUDA backend is not available: " + detail);
+    if (backend == Backend::Cuda && !cuda)
+        throw RenderError("the CUDA backend is not available: " + detail);
 #if PENUMBRA_HAVE_CUDA
     if (cuda) {
         if (chosen) *chosen = "cuda (" + detail + ")";

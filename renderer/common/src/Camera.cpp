@@ -13,13 +13,21 @@ glm::vec3 Camera::forward() const {
     return -glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
 }
 
-glm::vec3 Camera::eye() const { return target - forward() * distance; }
+glm::vec3 Camera::eye() const {
+    return target - forward() * distance;
+}
 
-glm::vec3 Camera::right() const { return glm::normalize(glm::cross(forward(), glm::vec3(0.0f, 1.0f, 0.0f))); }
+glm::vec3 Camera::right() const {
+    return glm::normalize(glm::cross(forward(), glm::vec3(0.0f, 1.0f, 0.0f)));
+}
 
-glm::vec3 Camera::up() const { return glm::cross(right(), forward()); }
+glm::vec3 Camera::up() const {
+    return glm::cross(right(), forward());
+}
 
-glm::mat4 Camera::view() const { return glm::lookAt(eye(), target, up()); }
+glm::mat4 Camera::view() const {
+    return glm::lookAt(eye(), target, up());
+}
 
 glm::mat4 Camera::projection(float aspect) const {
     if (orthographic) {
@@ -36,7 +44,8 @@ void Camera::orbit(float deltaAzimuth, float deltaElevation) {
 
 void Camera::pan(float dxFraction, float dyFraction) {
     const float visibleHeight =
-        orthographic ? orthographicHeight : 2.0f * distance * std::tan(0.5f * glm::radians(fieldOfViewDegrees));
+        orthographic ? orthographicHeight
+                     : 2.0f * distance * std::tan(0.5f * glm::radians(fieldOfViewDegrees));
     target += (-dxFraction * right() + dyFraction * up()) * visibleHeight;
 }
 

@@ -23,13 +23,16 @@ void reduce(const Voxel* in, glm::ivec3 dims, int factor, Voxel* out, glm::ivec3
                         for (int dz = 0; dz < factor && z * factor + dz < dims.z; ++dz)
                             for (int dy = 0; dy < factor && y * factor + dy < dims.y; ++dy)
                                 for (int dx = 0; dx < factor && x * factor + dx < dims.x; ++dx) {
-                                    sum += in[(static_cast<std::size_t>(z * factor + dz) * dims.y + (y * factor + dy)) * dims.x +
+                                    sum += in[(static_cast<std::size_t>(z * factor + dz) * dims.y +
+                                               (y * factor + dy)) *
+                                                  dims.x +
                                               (x * factor + dx)];
                                     ++count;
                                 }
                         const double mean = sum / count;
                         out[(static_cast<std::size_t>(z) * outDims.y + y) * outDims.x + x] =
-                            std::is_same_v<Voxel, uint8_t> ? static_cast<Voxel>(std::lround(mean)) : static_cast<Voxel>(mean);
+                            std::is_same_v<Voxel, uint8_t> ? static_cast<Voxel>(std::lround(mean))
+                                                           : static_cast<Voxel>(mean);
                     }
         });
     for (auto& t : pool) t.join();
@@ -47,11 +50,13 @@ DownsampledVolume downsampleVolume(const VolumeView& volume, int factor) {
     const std::size_t n = static_cast<std::size_t>(outDims.x) * outDims.y * outDims.z;
     if (volume.format == VoxelFormat::UInt8) {
         d.u8.resize(n);
-        reduce(static_cast<const uint8_t*>(volume.voxels), volume.dims, factor, d.u8.data(), outDims);
+        reduce(static_cast<const uint8_t*>(volume.voxels), volume.dims, factor, d.u8.data(),
+               outDims);
         d.view.voxels = d.u8.data();
     } else {
         d.f32.resize(n);
-        reduce(static_cast<const float*>(volume.voxels), volume.dims, factor, d.f32.data(), outDims);
+        reduce(static_cast<const float*>(volume.voxels), volume.dims, factor, d.f32.data(),
+               outDims);
         d.view.voxels = d.f32.data();
     }
     // Keep the world box: the new voxel i covers old voxels [i·f, (i+1)·f), centred at

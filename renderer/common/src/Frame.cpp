@@ -11,7 +11,9 @@
 namespace penumbra::render {
 namespace {
 
-Float3 toFloat3(glm::vec3 v) { return {v.x, v.y, v.z}; }
+Float3 toFloat3(glm::vec3 v) {
+    return {v.x, v.y, v.z};
+}
 
 glm::vec3 unproject(const glm::mat4& inverseViewProjection, float x, float y, float z) {
     const glm::vec4 p = inverseViewProjection * glm::vec4(x, y, z, 1.0f);
@@ -25,8 +27,10 @@ void occlusionTapOffsets(float radius, float* tapX, float* tapY) {
     // linear interpolation; diagonals exactly symmetric.
     const float ring = radius * static_cast<float>(std::numbers::sqrt2 / 2.0);
     const float diagonal = ring * static_cast<float>(std::numbers::sqrt2 / 2.0);
-    const float x[kOcclusionTaps] = {ring, diagonal, 0.0f, -diagonal, -ring, -diagonal, 0.0f, diagonal};
-    const float y[kOcclusionTaps] = {0.0f, diagonal, ring, diagonal, 0.0f, -diagonal, -ring, -diagonal};
+    const float x[kOcclusionTaps] = {ring,  diagonal,  0.0f, -diagonal,
+                                     -ring, -diagonal, 0.0f, diagonal};
+    const float y[kOcclusionTaps] = {0.0f, diagonal,  ring,  diagonal,
+                                     0.0f, -diagonal, -ring, -diagonal};
     for (int j = 0; j < kOcclusionTaps; ++j) {
         tapX[j] = x[j];
         tapY[j] = y[j];
@@ -44,12 +48,14 @@ int tapReachPixels(const FrameConstants& f) {
     float sx, sy;
     tapScale(f, zNearest, sx, sy);
     float reach = 0.0f;
-    for (int j = 0; j < kOcclusionTaps; ++j) reach = std::max({reach, std::fabs(sx * f.tapX[j]), std::fabs(sy * f.tapY[j])});
+    for (int j = 0; j < kOcclusionTaps; ++j)
+        reach = std::max({reach, std::fabs(sx * f.tapX[j]), std::fabs(sy * f.tapY[j])});
     return static_cast<int>(std::floor(reach)) + 1;
 }
 
-std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity, int tilesX, int tilesY, int tileWidth,
-                                               int tileHeight, int reach) {
+std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity,
+                                                int tilesX, int tilesY, int tileWidth,
+                                                int tileHeight, int reach) {
     // The pixel distance between two different tiles c tiles apart (Chebyshev, in tiles) is at
     // least (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance
     // transform of step cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8
@@ -58,7 +64,9 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
     const std::size_t n = static_cast<std::size_t>(tilesX) * tilesY;
     constexpr int64_t kNone = int64_t{1} << 40;
     auto transform = [&](std::vector<int64_t> f, bool minimum) {
-        auto better = [&](int64_t a, int64_t b) { return minimum ? std::min(a, b) : std::max(a, b); };
+        auto better = [&](int64_t a, int64_t b) {
+            return minimum ? std::min(a, b) : std::max(a, b);
+        };
         const int64_t cost = minimum ? step : -step;
         std::vector<int64_t> h = f;
         for (int y = 0; y < tilesY; ++y)
@@ -67,15 +75,20 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
                 if (x > 0) v = better(v, h[static_cast<std::size_t>(y) * tilesX + x - 1] + cost);
                 if (y > 0)
                     for (int dx = -1; dx <= 1; ++dx)
-                        if (x + dx >= 0 && x + dx < tilesX) v = better(v, h[static_cast<std::size_t>(y - 1) * tilesX + x + dx] + cost);
+                        if (x + dx >= 0 && x + dx < tilesX)
+                            v = better(v,
+                                       h[static_cast<std::size_t>(y - 1) * tilesX + x + dx] + cost);
             }
         for (int y = tilesY - 1; y >= 0; --y)
             for (int x = tilesX - 1; x >= 0; --x) {
                 int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
-                if (x + 1 < tilesX) v = better(v, h[static_cast<std::size_t>(y) * tilesX + x + 1] + cost);
+                if (x + 1 < tilesX)
+                    v = better(v, h[static_cast<std::size_t>(y) * tilesX + x + 1] + cost);
                 if (y + 1 < tilesY)
                     for (int dx = -1; dx <= 1; ++dx)
-                        if (x + dx >= 0 && x + dx < tilesX) v = better(v, h[static_cast<std::size_t>(y + 1) * tilesX + x + dx] + cost);
+                        if (x + dx >= 0 && x + dx < tilesX)
+                            v = better(v,
+                                       h[static_cast<std::size_t>(y + 1) * tilesX + x + dx] + cost);
             }
         std::vector<int64_t> g(n);
         for (int y = 0; y < tilesY; ++y)
@@ -84,8 +97,11 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
                 int64_t neighbours = minimum ? kNone : -kNone;
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dx = -1; dx <= 1; ++dx) {
-                        if ((dx == 0 && dy == 0) || x + dx < 0 || y + dy < 0 || x + dx >= tilesX || y + dy >= tilesY) continue;
-                        neighbours = better(neighbours, h[static_cast<std::size_t>(y + dy) * tilesX + x + dx]);
+                        if ((dx == 0 && dy == 0) || x + dx < 0 || y + dy < 0 || x + dx >= tilesX ||
+                            y + dy >= tilesY)
+                            continue;
+                        neighbours = better(neighbours,
+                                            h[static_cast<std::size_t>(y + dy) * tilesX + x + dx]);
                     }
                 g[i] = better(f[i], neighbours + (minimum ? 1 : -1));
             }
@@ -113,15 +129,19 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
         throw RenderError("render: the scene has no volume");
     if (width <= 0 || height <= 0) throw RenderError("render: image size must be positive");
     const RenderParams p = scene.params.atQuality(scene.params.quality);
-    if (!(p.step > 0.0f) || !(p.referenceStep > 0.0f)) throw RenderError("render: the step Δt must be positive");
-    if (p.occlusionInterval < 1) throw RenderError("render: the occlusion interval Δb must be at least 1");
+    if (!(p.step > 0.0f) || !(p.referenceStep > 0.0f))
+        throw RenderError("render: the step Δt must be positive");
+    if (p.occlusionInterval < 1)
+        throw RenderError("render: the occlusion interval Δb must be at least 1");
     if (!(p.coneAngleDegrees >= 0.0f && p.coneAngleDegrees < 89.0f))
         throw RenderError("render: the cone angle θ must be in [0°, 89°)");
     const auto& entries = scene.transfer.entries;
-    if (entries.size() < 2) throw RenderError("render: the transfer function needs at least two entries");
+    if (entries.size() < 2)
+        throw RenderError("render: the transfer function needs at least two entries");
     if (volume.format == VoxelFormat::UInt8 && entries.size() != 256)
         throw RenderError("render: uint8 volumes need a 256-entry transfer table");
-    if (volume.format == VoxelFormat::Float32 && !(scene.transfer.valueMax > scene.transfer.valueMin))
+    if (volume.format == VoxelFormat::Float32 &&
+        !(scene.transfer.valueMax > scene.transfer.valueMin))
         throw RenderError("render: the transfer function's value range is empty");
 
     PreparedFrame out;
@@ -129,12 +149,14 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     f.width = width;
     f.height = height;
     const glm::mat4 view = scene.camera.view();
-    const glm::mat4 projection = scene.camera.projection(static_cast<float>(width) / static_cast<float>(height));
+    const glm::mat4 projection =
+        scene.camera.projection(static_cast<float>(width) / static_cast<float>(height));
     const glm::mat4 inverseVP = glm::inverse(projection * view);
     auto ndcX = [&](float px) { return (px + 0.5f) * 2.0f / static_cast<float>(width) - 1.0f; };
     auto ndcY = [&](float py) { return 1.0f - (py + 0.5f) * 2.0f / static_cast<float>(height); };
     // Both planes are affine in pixel coordinates; take the deltas over the whole image.
-    const float lastX = static_cast<float>(std::max(width - 1, 1)), lastY = static_cast<float>(std::max(height - 1, 1));
+    const float lastX = static_cast<float>(std::max(width - 1, 1)),
+                lastY = static_cast<float>(std::max(height - 1, 1));
     for (int plane = 0; plane < 2; ++plane) {
         const float z = plane == 0 ? -1.0f : 1.0f;
         const glm::vec3 o = unproject(inverseVP, ndcX(0), ndcY(0), z);
@@ -159,8 +181,9 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
         f.projRow1[c] = projection[c][1];
         f.projRow3[c] = projection[c][3];
     }
-    const float radius = static_cast<float>(p.occlusionInterval) * p.step *
-                         std::tan(p.coneAngleDegrees * static_cast<float>(std::numbers::pi) / 180.0f);
+    const float radius =
+        static_cast<float>(p.occlusionInterval) * p.step *
+        std::tan(p.coneAngleDegrees * static_cast<float>(std::numbers::pi) / 180.0f);
     occlusionTapOffsets(radius, f.tapX, f.tapY);
     f.halfWidth = 0.5f * static_cast<float>(width);
     f.halfHeight = 0.5f * static_cast<float>(height);
@@ -173,7 +196,8 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     f.planeCount = static_cast<int>(scene.planes.size());
     for (int i = 0; i < f.planeCount; ++i) {
         const SlicePlane& plane = scene.planes[static_cast<std::size_t>(i)];
-        if (plane.axis < 0 || plane.axis > 2) throw RenderError("render: a slice plane's axis must be 0, 1 or 2");
+        if (plane.axis < 0 || plane.axis > 2)
+            throw RenderError("render: a slice plane's axis must be 0, 1 or 2");
         f.planeAxis[i] = plane.axis;
         f.planePosition[i] = plane.position;
     }
@@ -197,7 +221,8 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
         f.tfScale = 255.0f;  // samples are normalised codes in [0, 1]
         f.tfOffset = 0.0f;
     } else {
-        f.tfScale = static_cast<float>(f.tfCount - 1) / (scene.transfer.valueMax - scene.transfer.valueMin);
+        f.tfScale =
+            static_cast<float>(f.tfCount - 1) / (scene.transfer.valueMax - scene.transfer.valueMin);
         f.tfOffset = -scene.transfer.valueMin * f.tfScale;
     }
 
@@ -231,7 +256,8 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
         // The most oblique ray is through a corner pixel.
         float minCos = 1.0f;
         for (int c = 0; c < 4; ++c) {
-            const glm::vec3 n = unproject(inverseVP, (c & 1) ? 1.0f : -1.0f, (c & 2) ? 1.0f : -1.0f, -1.0f);
+            const glm::vec3 n =
+                unproject(inverseVP, (c & 1) ? 1.0f : -1.0f, (c & 2) ? 1.0f : -1.0f, -1.0f);
             minCos = std::min(minCos, glm::dot(glm::normalize(n - eye), forward));
         }
         const float closest = std::max(0.0f, glm::length(centre - eye) - radius2);
@@ -242,7 +268,8 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     f.kFirst = static_cast<int>(std::floor(tMin / p.step));
     f.kLast = static_cast<int>(std::ceil(tMax / p.step));
     const int64_t stepCount = int64_t(f.kLast) - f.kFirst + 1;
-    if (stepCount > 1 << 24) throw RenderError("render: more than 16 million steps per ray; increase the step Δt");
+    if (stepCount > 1 << 24)
+        throw RenderError("render: more than 16 million steps per ray; increase the step Δt");
     f.intervals = static_cast<int>((stepCount + p.occlusionInterval - 1) / p.occlusionInterval);
     return out;
 }

@@ -5,7 +5,9 @@
 
 namespace penumbra::render {
 
-uint8_t toByte(float v) { return static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); }
+uint8_t toByte(float v) {
+    return static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+}
 
 std::vector<uint8_t> Image::toRgba8(glm::vec3 background) const {
     std::vector<uint8_t> out(pixels.size() * 4);

@@ -4,7 +4,9 @@
 
 namespace penumbra::render {
 
-const char* toString(Shading shading) { return shading == Shading::DirectionalOcclusion ? "do" : "ea"; }
+const char* toString(Shading shading) {
+    return shading == Shading::DirectionalOcclusion ? "do" : "ea";
+}
 
 glm::mat4 centredVoxelToWorld(glm::ivec3 dims, glm::vec3 spacing, glm::mat3 axes) {
     // world = axes · (spacing ⊙ (i − (dims − 1)/2)): voxel centres symmetric about the origin.

@@ -9,7 +9,8 @@ bool haveAvx2() {
 
 void RayStates::resize(std::size_t pixels) {
     const std::size_t padded = pixels + 8;
-    for (auto* v : {&ox, &oy, &oz, &sx, &sy, &sz, &z0, &zs, &hitStep, &r, &g, &b, &a, &surfaceR, &surfaceG, &surfaceB})
+    for (auto* v : {&ox, &oy, &oz, &sx, &sy, &sz, &z0, &zs, &hitStep, &r, &g, &b, &a, &surfaceR,
+                    &surfaceG, &surfaceB})
         v->assign(padded, 0.0f);
     for (auto* v : {&kBegin, &kEnd, &terminated, &hitSurface}) v->assign(padded, 0);
     kHit.assign(padded, kNoHit);

@@ -69,7 +69,7 @@ struct VolumeAccess {
 struct TableAccess {
     const float* entries;  // RGBA floats, count entries
     int count;
-    float scale, offset;   // table coordinate = sample · scale + offset
+    float scale, offset;  // table coordinate = sample · scale + offset
 };
 
 // Marches pixels [begin, begin + count) over their steps within [kA, kB] (clipped to each ray's
@@ -80,14 +80,15 @@ struct TableAccess {
 // for their transmittance. Returns the samples taken. uint8 voxels are read as aligned 32-bit
 // words (never across a page).
 template <typename Voxel>
-uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient, int earlyTermination,
-                        bool stopWhenTerminated, RayStates& rays, std::size_t begin, int count, int kA, int kB,
-                        const float* visibility, float* transmittance);
+uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,
+                        int earlyTermination, bool stopWhenTerminated, RayStates& rays,
+                        std::size_t begin, int count, int kA, int kB, const float* visibility,
+                        float* transmittance);
 
 // next[x] for x in [x0, x0 + count), count a multiple of 8, row y: RayMath's occlusionUpdate()
 // for pixels whose taps lie strictly inside the buffer, at depth zEye[x − x0], times
 // transmittance[x − x0].
-void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y, int x0, int count,
-                              const float* zEye, const float* transmittance);
+void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
+                              int x0, int count, const float* zEye, const float* transmittance);
 
 }  // namespace penumbra::render::cpu

@@ -42,7 +42,8 @@ inline std::vector<uint8_t> layeredVolume(glm::ivec3 dims, uint32_t seed = 1) {
         for (int y = 0; y < dims.y; ++y)
             for (int x = 0; x < dims.x; ++x) {
                 state = state * 1664525u + 1013904223u;
-                const float layer = std::sin(0.45f * x + 0.08f * y + 0.05f * z * std::sin(0.1f * y));
+                const float layer =
+                    std::sin(0.45f * x + 0.08f * y + 0.05f * z * std::sin(0.1f * y));
                 const float noise = static_cast<float>(state >> 24) / 255.0f - 0.5f;
                 const float value = 127.5f + 110.0f * layer + 30.0f * noise;
                 v[(static_cast<std::size_t>(z) * dims.y + y) * dims.x + x] =
@@ -58,7 +59,8 @@ inline TransferTable seismicLikeTable() {
     for (int c = 0; c < 256; ++c) {
         const float s = (c - 127.5f) / 127.5f;
         const float a = std::fabs(s) < 0.3f ? 0.0f : 0.25f * (std::fabs(s) - 0.3f) / 0.7f;
-        t.entries[static_cast<std::size_t>(c)] = {s > 0 ? 0.9f : 0.2f, 0.5f + 0.4f * (1 - std::fabs(s)), s < 0 ? 0.9f : 0.2f, a};
+        t.entries[static_cast<std::size_t>(c)] = {
+            s > 0 ? 0.9f : 0.2f, 0.5f + 0.4f * (1 - std::fabs(s)), s < 0 ? 0.9f : 0.2f, a};
     }
     return t;
 }

@@ -19,7 +19,8 @@ Scene uniformSlab(std::vector<uint8_t>& voxels, float alpha, float step) {
     const glm::ivec3 dims{8, 8, 20};
     voxels.assign(static_cast<std::size_t>(dims.x) * dims.y * dims.z, 200);
     Scene scene;
-    scene.volume = {voxels.data(), VoxelFormat::UInt8, dims, centredVoxelToWorld(dims, glm::vec3(1.0f))};
+    scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
+                    centredVoxelToWorld(dims, glm::vec3(1.0f))};
     scene.transfer = codeTable([&](int c) { return c == 200 ? alpha : 0.0f; }, 0.8f, 0.6f, 0.4f);
     scene.camera = axisCamera(30.0f, 15.25f, 4.0f);
     scene.params.step = step;
@@ -56,7 +57,8 @@ TEST(Analytic, DirectionalOcclusionWithIntervalBeyondDepthIsEmissionAbsorption) 
     const glm::ivec3 dims{40, 36, 32};
     auto voxels = layeredVolume(dims, 3);
     Scene scene;
-    scene.volume = {voxels.data(), VoxelFormat::UInt8, dims, centredVoxelToWorld(dims, glm::vec3(1.0f))};
+    scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
+                    centredVoxelToWorld(dims, glm::vec3(1.0f))};
     scene.transfer = seismicLikeTable();
     scene.camera.frame(glm::vec3(0.0f), 32.0f);
     scene.camera.azimuthDegrees = 35.0f;
@@ -69,7 +71,8 @@ TEST(Analytic, DirectionalOcclusionWithIntervalBeyondDepthIsEmissionAbsorption) 
     scene.params.shading = Shading::EmissionAbsorption;
     renderer.render(scene, ea);
     scene.params.shading = Shading::DirectionalOcclusion;
-    scene.params.occlusionInterval = 100000;  // one interval: the buffer is never updated in the volume
+    scene.params.occlusionInterval =
+        100000;  // one interval: the buffer is never updated in the volume
     renderer.render(scene, doImage);
     ASSERT_EQ(ea.pixels.size(), doImage.pixels.size());
     int lit = 0;
@@ -96,7 +99,8 @@ TEST(Analytic, ZeroConeAngleAttenuatesByOwnTransmittanceAtIntervalStarts) {
         image.resize(16, 16);
         renderer.render(scene, image);
         const int kFirst = frame.constants.kFirst;
-        double accumulated = 0.0, colour = 0.0, transmittanceAtIntervalStart = 1.0, transmittance = 1.0;
+        double accumulated = 0.0, colour = 0.0, transmittanceAtIntervalStart = 1.0,
+               transmittance = 1.0;
         int currentInterval = -1;
         for (int k = 5; k <= 24; ++k) {
             const int m = (k - kFirst) / interval;
@@ -133,14 +137,16 @@ TEST(Analytic, OpaquePlateShadowsOnlyWithinTheConeFootprint) {
             for (int y = 0; y < dims.y; ++y)
                 for (int x = 0; x < dims.x; ++x) {
                     float value = z <= 30 ? 0.5f : 0.0f;
-                    if (withPlate && z >= 36 && z <= 37 && x >= lo && x < hi && y >= lo && y < hi) value = 1.0f;
+                    if (withPlate && z >= 36 && z <= 37 && x >= lo && x < hi && y >= lo && y < hi)
+                        value = 1.0f;
                     v[(static_cast<std::size_t>(z) * dims.y + y) * dims.x + x] = value;
                 }
         return v;
     };
     const auto plain = build(false), plated = build(true);
     Scene scene;
-    scene.volume = {plain.data(), VoxelFormat::Float32, dims, centredVoxelToWorld(dims, glm::vec3(1.0f))};
+    scene.volume = {plain.data(), VoxelFormat::Float32, dims,
+                    centredVoxelToWorld(dims, glm::vec3(1.0f))};
     scene.transfer.entries = {{1, 1, 1, 0.0f}, {1, 1, 1, 0.04f}, {1, 1, 1, 1.0f}};
     scene.transfer.valueMin = 0.0f;
     scene.transfer.valueMax = 1.0f;
@@ -220,7 +226,8 @@ TEST(Analytic, SlicePlaneStopsRaysWithTheVolumesColour) {
     const double before = 1.0 - std::pow(1.0 - alpha, 10);
     const glm::vec4 p = image.at(8, 8);
     EXPECT_NEAR(p.a, 1.0, 1e-6);
-    EXPECT_NEAR(p.r, 0.8 * before + (1.0 - before) * 0.8, 1e-5);  // the plane shows code 200's colour
+    EXPECT_NEAR(p.r, 0.8 * before + (1.0 - before) * 0.8,
+                1e-5);  // the plane shows code 200's colour
     // A plane outside the box changes nothing.
     scene.planes = {SlicePlane{2, 50.0f}};
     Image unchanged, reference;

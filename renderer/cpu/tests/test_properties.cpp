@@ -14,7 +14,8 @@ struct Fixture {
     std::vector<uint8_t> voxels = layeredVolume(dims, 11);
     Scene scene;
     Fixture() {
-        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims, centredVoxelToWorld(dims, glm::vec3(1.0f))};
+        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
+                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
         scene.transfer = seismicLikeTable();
         scene.camera.frame(glm::vec3(0.0f), 0.5f * glm::length(glm::vec3(dims)));
     }
@@ -32,7 +33,8 @@ TEST(Properties, DirectionalOcclusionNeverBrightensEmissionAbsorption) {
     Fixture fx;
     CpuRenderer renderer(2);
     int cases = 0;
-    for (auto [az, el, ortho] : {std::tuple{30.f, 20.f, false}, {200.f, -35.f, false}, {90.f, 60.f, true}}) {
+    for (auto [az, el, ortho] :
+         {std::tuple{30.f, 20.f, false}, {200.f, -35.f, false}, {90.f, 60.f, true}}) {
         // Slice planes for the orthographic view: they shade and are shaded like samples.
         fx.scene.planes.clear();
         if (ortho) fx.scene.planes = {{1, 20.0f}, {2, 9.5f}};
@@ -55,7 +57,8 @@ TEST(Properties, DirectionalOcclusionNeverBrightensEmissionAbsorption) {
                 ASSERT_NEAR(dOcc.pixels[i].a, ea.pixels[i].a, 1e-6f);
                 darker += ea.pixels[i].g - dOcc.pixels[i].g;
             }
-            EXPECT_GT(darker, 1.0) << "DO must visibly darken (az " << az << ", Δb " << interval << ")";
+            EXPECT_GT(darker, 1.0)
+                << "DO must visibly darken (az " << az << ", Δb " << interval << ")";
             ++cases;
         }
     }
@@ -74,7 +77,8 @@ TEST(Properties, DeterministicAcrossThreadCounts) {
             Image image;
             image.resize(37, 29);
             CpuRenderer(threads).render(fx.scene, image);
-            ASSERT_EQ(image.pixels, reference.pixels) << threads << " threads, " << toString(shading);
+            ASSERT_EQ(image.pixels, reference.pixels)
+                << threads << " threads, " << toString(shading);
         }
     }
 }
@@ -125,14 +129,17 @@ TEST(Properties, ConeAngleAndIntervalChangeTheImage) {
 TEST(Properties, VectorisedOcclusionUpdateIsBitIdenticalToScalar) {
     Fixture fx;
     CpuRenderer renderer(2);
-    for (auto [az, el, ortho, interval] : {std::tuple{30.f, 20.f, false, 1}, {140.f, -30.f, false, 3}, {60.f, 50.f, true, 2},
+    for (auto [az, el, ortho, interval] : {std::tuple{30.f, 20.f, false, 1},
+                                           {140.f, -30.f, false, 3},
+                                           {60.f, 50.f, true, 2},
                                            {200.f, 35.f, false, 1}}) {
         // The last view also has the three slice planes of the 3D view.
         fx.scene.planes.clear();
         if (az == 200.f) fx.scene.planes = {{0, 20.5f}, {1, 17.0f}, {2, 11.25f}};
         fx.view(az, el, ortho);
         fx.scene.params.occlusionInterval = interval;
-        fx.scene.params.coneAngleDegrees = interval == 3 ? 55.0f : 30.0f;  // also taps beyond one pixel
+        fx.scene.params.coneAngleDegrees =
+            interval == 3 ? 55.0f : 30.0f;  // also taps beyond one pixel
         Image vector, scalar;
         vector.resize(61, 47);
         scalar.resize(61, 47);

@@ -11,7 +11,8 @@ using namespace penumbra::render;
 TEST(TileWindows, ConservativeAgainstBruteForce) {
     std::mt19937 rng(5);
     for (int trial = 0; trial < 20; ++trial) {
-        const int tilesX = 3 + static_cast<int>(rng() % 9), tilesY = 2 + static_cast<int>(rng() % 7);
+        const int tilesX = 3 + static_cast<int>(rng() % 9),
+                  tilesY = 2 + static_cast<int>(rng() % 7);
         const int tileW = 16, tileH = 8, reach = 1 + static_cast<int>(rng() % 3);
         std::vector<IntervalRange> activity(static_cast<std::size_t>(tilesX) * tilesY);
         for (auto& a : activity) {
@@ -29,7 +30,8 @@ TEST(TileWindows, ConservativeAgainstBruteForce) {
                 double earliest = 1e18, latest = -1e18;
                 for (int uy = 0; uy < tilesY; ++uy)
                     for (int ux = 0; ux < tilesX; ++ux) {
-                        const IntervalRange& a = activity[static_cast<std::size_t>(uy) * tilesX + ux];
+                        const IntervalRange& a =
+                            activity[static_cast<std::size_t>(uy) * tilesX + ux];
                         if (a.first > a.last) continue;
                         const int dx = ux == tx ? 0 : (std::abs(ux - tx) - 1) * tileW + 1;
                         const int dy = uy == ty ? 0 : (std::abs(uy - ty) - 1) * tileH + 1;

@@ -22,8 +22,8 @@ namespace cg = cooperative_groups;
 
 void check(cudaError_t status, const char* what) {
     if (status != cudaSuccess)
-        throw RenderError(std::string("CUDA error ") + cudaGetErrorName(status) + " (" + cudaGetErrorString(status) +
-                          ") in " + what);
+        throw RenderError(std::string("CUDA error ") + cudaGetErrorName(status) + " (" +
+                          cudaGetErrorString(status) + ") in " + what);
 }
 
 #define PENUMBRA_CUDA(call) check((call), #call)
@@ -65,13 +65,13 @@ __device__ __forceinline__ Float4 classifySample(float value) {
 }
 
 struct RayBuffers {
-    float4* setupA;  // origin (voxel) xyz, eye z at step 0
-    float4* setupB;  // step (voxel) xyz, eye z per step
-    int4* range;     // kBegin, kEnd, kHit, hitStep (float bits)
-    float4* accum;   // premultiplied colour, alpha
-    float* transmittance;  // naive scheme: Π(1 − α) so far in the current interval
-    float* surfaceT;       // ray parameter of the nearest horizon surface (kNoSurface: none)
-    float4* surfaceColour; // its shaded colour
+    float4* setupA;         // origin (voxel) xyz, eye z at step 0
+    float4* setupB;         // step (voxel) xyz, eye z per step
+    int4* range;            // kBegin, kEnd, kHit, hitStep (float bits)
+    float4* accum;          // premultiplied colour, alpha
+    float* transmittance;   // naive scheme: Π(1 − α) so far in the current interval
+    float* surfaceT;        // ray parameter of the nearest horizon surface (kNoSurface: none)
+    float4* surfaceColour;  // its shaded colour
 };
 
 // The pixel's ray, stopped at its horizon surface (from surfaceKernel) when the scene has any.
@@ -82,15 +82,16 @@ __device__ __forceinline__ RaySetup pixelRay(const RayBuffers& rays, int x, int 
 
 // The opaque sample a ray stops at: a horizon surface's colour, or a slice plane's volume value
 // through the transfer table. Returns the factor (0) for the ray's transmittance.
-__device__ __forceinline__ float compositeHit(RayAccumulator& acc, const RaySetup& ray, const RayBuffers& rays, int i,
-                                              float visibility) {
+__device__ __forceinline__ float compositeHit(RayAccumulator& acc, const RaySetup& ray,
+                                              const RayBuffers& rays, int i, float visibility) {
     const FrameConstants& f = c_frame.f;
     if (ray.hitSurface) {
         const float4 c = rays.surfaceColour[i];
         return compositeSurface(acc, {c.x, c.y, c.z}, f.ambient, visibility);
     }
     const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
-    return compositePlane(acc, TextureTable{c_frame.table}, f.tfCount, value * f.tfScale + f.tfOffset, f.ambient, visibility);
+    return compositePlane(acc, TextureTable{c_frame.table}, f.tfCount,
+                          value * f.tfScale + f.tfOffset, f.ambient, visibility);
 }
 
 // The nearest horizon surface per pixel, once per frame (the interval kernels re-derive the ray
@@ -122,14 +123,16 @@ __device__ __forceinline__ unsigned long long warpSum(unsigned long long v) {
     return v;
 }
 
-__device__ __forceinline__ void countSamples(unsigned long long* counter, unsigned long long samples) {
+__device__ __forceinline__ void countSamples(unsigned long long* counter,
+                                             unsigned long long samples) {
     samples = warpSum(samples);
     if ((threadIdx.x + threadIdx.y * blockDim.x) % 32 == 0 && samples) atomicAdd(counter, samples);
 }
 
 // Ray setup for every pixel; resets accumulation and both occlusion buffers (V ≡ 1), and records
 // each tile's (thread block's) first and last active interval for the occlusion windows.
-__global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB, unsigned long long* samples, int2* tileActivity) {
+__global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB,
+                            unsigned long long* samples, int2* tileActivity) {
     const FrameConstants& f = c_frame.f;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     unsigned long long count = 0;
@@ -162,7 +165,8 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB, uns
         lastActive = max(lastActive, __shfl_down_sync(0xffffffffu, lastActive, offset));
     }
     __shared__ int warpFirst[32], warpLast[32];
-    const int thread = threadIdx.y * blockDim.x + threadIdx.x, warp = thread / 32, lane = thread % 32;
+    const int thread = threadIdx.y * blockDim.x + threadIdx.x, warp = thread / 32,
+              lane = thread % 32;
     if (lane == 0) warpFirst[warp] = firstActive, warpLast[warp] = lastActive;
     __syncthreads();
     if (thread == 0) {
@@ -175,7 +179,8 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB, uns
 
 // One occlusion interval m for pixel (x, y): march the interval's samples with V = current[pixel],
 // then next[pixel] = mean of the 8 taps of current · Π(1 − α).
-__device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuffers& rays, const float* __restrict__ current,
+__device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuffers& rays,
+                                              const float* __restrict__ current,
                                               float* __restrict__ next) {
     const FrameConstants& f = c_frame.f;
     const int i = y * f.width + x;
@@ -204,8 +209,8 @@ __device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuff
 
 // Interval m for every pixel, one thread per pixel, one block per tile. The kernel boundary is the
 // barrier.
-__global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current, float* __restrict__ next,
-                               const int2* __restrict__ tileWindows) {
+__global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current,
+                               float* __restrict__ next, const int2* __restrict__ tileWindows) {
     const FrameConstants& f = c_frame.f;
     if (m >= f.intervals) return;  // padding node of a reused graph
     // The whole tile skips the interval when its buffer entries are still exactly 1 (the
@@ -221,8 +226,8 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
 // would) and grid.sync() stands where the kernel boundary stood. grid.sync() orders the global
 // memory writes of all threads before it against the reads after it, which is what the boundary
 // guaranteed; the per-pixel work is intervalPixel in both, so the result is the same bit for bit.
-__global__ void persistentKernel(RayBuffers rays, float* bufferA, float* bufferB, const int2* __restrict__ tileWindows,
-                                 int tilesX, int tilesY) {
+__global__ void persistentKernel(RayBuffers rays, float* bufferA, float* bufferB,
+                                 const int2* __restrict__ tileWindows, int tilesX, int tilesY) {
     const FrameConstants& f = c_frame.f;
     cg::grid_group grid = cg::this_grid();
     const int tiles = tilesX * tilesY;
@@ -295,7 +300,8 @@ __device__ __forceinline__ unsigned char toByteDevice(float v) {
 }
 
 // Final image: the float accumulation and/or 8-bit RGBA composited over the background.
-__global__ void resolveKernel(const float4* accum, float4* image, uchar4* rgba, size_t pitch, float3 background) {
+__global__ void resolveKernel(const float4* accum, float4* image, uchar4* rgba, size_t pitch,
+                              float3 background) {
     const FrameConstants& f = c_frame.f;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x >= f.width || y >= f.height) return;
@@ -304,7 +310,8 @@ __global__ void resolveKernel(const float4* accum, float4* image, uchar4* rgba, 
     if (rgba) {
         const float rest = 1.0f - p.w;
         uchar4* row = reinterpret_cast<uchar4*>(reinterpret_cast<char*>(rgba) + y * pitch);
-        row[x] = make_uchar4(toByteDevice(p.x + rest * background.x), toByteDevice(p.y + rest * background.y),
+        row[x] = make_uchar4(toByteDevice(p.x + rest * background.x),
+                             toByteDevice(p.y + rest * background.y),
                              toByteDevice(p.z + rest * background.z), 255);
     }
 }
@@ -333,7 +340,10 @@ bool cudaDeviceUsable(std::string* detail) {
     int count = 0;
     const cudaError_t status = cudaGetDeviceCount(&count);
     if (status != cudaSuccess || count == 0) {
-        if (detail) *detail = status == cudaSuccess ? "no CUDA device" : std::string("no CUDA device (") + cudaGetErrorString(status) + ")";
+        if (detail)
+            *detail = status == cudaSuccess
+                          ? "no CUDA device"
+                          : std::string("no CUDA device (") + cudaGetErrorString(status) + ")";
         cudaGetLastError();  // clear the sticky-free error
         return false;
     }
@@ -343,8 +353,9 @@ bool cudaDeviceUsable(std::string* detail) {
         return false;
     }
     if (detail)
-        *detail = std::string(props.name) + ", " + std::to_string(props.totalGlobalMem >> 20) + " MiB, compute capability " +
-                  std::to_string(props.major) + "." + std::to_string(props.minor);
+        *detail = std::string(props.name) + ", " + std::to_string(props.totalGlobalMem >> 20) +
+                  " MiB, compute capability " + std::to_string(props.major) + "." +
+                  std::to_string(props.minor);
     return true;
 }
 
@@ -353,8 +364,11 @@ std::string cudaRuntimeDescription() {
     cudaRuntimeGetVersion(&runtime);
     const bool hasDriver = cudaDriverGetVersion(&driver) == cudaSuccess && driver > 0;
     cudaGetLastError();
-    auto version = [](int v) { return std::to_string(v / 1000) + "." + std::to_string(v % 1000 / 10); };
-    return "CUDA runtime " + version(runtime) + ", driver " + (hasDriver ? version(driver) : std::string("none"));
+    auto version = [](int v) {
+        return std::to_string(v / 1000) + "." + std::to_string(v % 1000 / 10);
+    };
+    return "CUDA runtime " + version(runtime) + ", driver " +
+           (hasDriver ? version(driver) : std::string("none"));
 }
 
 struct CudaRenderer::Impl {
@@ -417,8 +431,8 @@ struct CudaRenderer::Impl {
     }
 
     void ensureVolume(const VolumeView& v, std::size_t memoryLimit) {
-        if (volumeArray && v.voxels == volumeVoxels && v.dims == volumeDims && v.format == volumeFormat &&
-            v.revision == volumeRevision)
+        if (volumeArray && v.voxels == volumeVoxels && v.dims == volumeDims &&
+            v.format == volumeFormat && v.revision == volumeRevision)
             return;
         releaseVolume();
         const std::size_t bytes = v.byteSize();
@@ -428,15 +442,18 @@ struct CudaRenderer::Impl {
         // Leave room for the image-sized buffers and the driver.
         const double usable = static_cast<double>(freeBytes) * 0.85;
         auto tooLarge = [&](const std::string& why) {
-            const int factor = std::max(2, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(bytes) / usable))));
-            return VolumeTooLargeError("the volume (" + std::to_string(bytes >> 20) + " MiB) does not fit in the " +
-                                           std::to_string(freeBytes >> 20) + " MiB free on " + deviceName + " (" + why +
-                                           "); render a copy downsampled " + std::to_string(factor) + "× per axis instead",
-                                       factor);
+            const int factor = std::max(
+                2, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(bytes) / usable))));
+            return VolumeTooLargeError(
+                "the volume (" + std::to_string(bytes >> 20) + " MiB) does not fit in the " +
+                    std::to_string(freeBytes >> 20) + " MiB free on " + deviceName + " (" + why +
+                    "); render a copy downsampled " + std::to_string(factor) + "× per axis instead",
+                factor);
         };
         if (static_cast<double>(bytes) > usable) throw tooLarge("not enough free memory");
-        const cudaChannelFormatDesc desc =
-            v.format == VoxelFormat::UInt8 ? cudaCreateChannelDesc<unsigned char>() : cudaCreateChannelDesc<float>();
+        const cudaChannelFormatDesc desc = v.format == VoxelFormat::UInt8
+                                               ? cudaCreateChannelDesc<unsigned char>()
+                                               : cudaCreateChannelDesc<float>();
         const cudaExtent extent = make_cudaExtent(v.dims.x, v.dims.y, v.dims.z);
         const cudaError_t status = cudaMalloc3DArray(&volumeArray, &desc, extent);
         if (status == cudaErrorMemoryAllocation) {
@@ -447,7 +464,8 @@ struct CudaRenderer::Impl {
         check(status, "cudaMalloc3DArray (volume)");
         const std::size_t elementBytes = v.format == VoxelFormat::UInt8 ? 1 : 4;
         cudaMemcpy3DParms copy{};
-        copy.srcPtr = make_cudaPitchedPtr(const_cast<void*>(v.voxels), v.dims.x * elementBytes, v.dims.x, v.dims.y);
+        copy.srcPtr = make_cudaPitchedPtr(const_cast<void*>(v.voxels), v.dims.x * elementBytes,
+                                          v.dims.x, v.dims.y);
         copy.dstArray = volumeArray;
         copy.extent = extent;
         copy.kind = cudaMemcpyHostToDevice;
@@ -456,9 +474,11 @@ struct CudaRenderer::Impl {
         resource.resType = cudaResourceTypeArray;
         resource.res.array.array = volumeArray;
         cudaTextureDesc texture{};
-        texture.addressMode[0] = texture.addressMode[1] = texture.addressMode[2] = cudaAddressModeClamp;
+        texture.addressMode[0] = texture.addressMode[1] = texture.addressMode[2] =
+            cudaAddressModeClamp;
         texture.filterMode = cudaFilterModeLinear;
-        texture.readMode = v.format == VoxelFormat::UInt8 ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
+        texture.readMode =
+            v.format == VoxelFormat::UInt8 ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
         texture.normalizedCoords = 0;
         PENUMBRA_CUDA(cudaCreateTextureObject(&volumeTexture, &resource, &texture, nullptr));
         volumeVoxels = v.voxels;
@@ -485,7 +505,8 @@ struct CudaRenderer::Impl {
             PENUMBRA_CUDA(cudaCreateTextureObject(&tableTexture, &resource, &texture, nullptr));
             tableCapacity = count;
         }
-        PENUMBRA_CUDA(cudaMemcpyAsync(table.data, entries.data(), entries.size() * sizeof(float4), cudaMemcpyHostToDevice, stream));
+        PENUMBRA_CUDA(cudaMemcpyAsync(table.data, entries.data(), entries.size() * sizeof(float4),
+                                      cudaMemcpyHostToDevice, stream));
     }
 
     void ensureImage(int width, int height) {
@@ -500,7 +521,8 @@ struct CudaRenderer::Impl {
         bufferA.ensure(n, "cudaMalloc (occlusion buffer)");
         bufferB.ensure(n, "cudaMalloc (occlusion buffer)");
         sampleCounter.ensure(1, "cudaMalloc (counter)");
-        const std::size_t tiles = static_cast<std::size_t>((width + kBlockX - 1) / kBlockX) * ((height + kBlockY - 1) / kBlockY);
+        const std::size_t tiles = static_cast<std::size_t>((width + kBlockX - 1) / kBlockX) *
+                                  ((height + kBlockY - 1) / kBlockY);
         tileActivity.ensure(tiles, "cudaMalloc (tile activity)");
         tileWindows.ensure(tiles, "cudaMalloc (tile windows)");
     }
@@ -510,17 +532,21 @@ struct CudaRenderer::Impl {
         const std::size_t tiles = static_cast<std::size_t>(grid.x) * grid.y;
         hostActivity.resize(tiles);
         static_assert(sizeof(IntervalRange) == sizeof(int2));
-        PENUMBRA_CUDA(cudaMemcpyAsync(hostActivity.data(), tileActivity.data, tiles * sizeof(int2), cudaMemcpyDeviceToHost, stream));
+        PENUMBRA_CUDA(cudaMemcpyAsync(hostActivity.data(), tileActivity.data, tiles * sizeof(int2),
+                                      cudaMemcpyDeviceToHost, stream));
         PENUMBRA_CUDA(cudaStreamSynchronize(stream));
-        const auto windows = tileOcclusionWindows(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y), kBlockX, kBlockY,
-                                                  tapReachPixels(f));
-        PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows.data, windows.data(), tiles * sizeof(int2), cudaMemcpyHostToDevice, stream));
+        const auto windows =
+            tileOcclusionWindows(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y),
+                                 kBlockX, kBlockY, tapReachPixels(f));
+        PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows.data, windows.data(), tiles * sizeof(int2),
+                                      cudaMemcpyHostToDevice, stream));
         // The host vector must outlive the copy: wait for it (the frame's kernels follow anyway).
         PENUMBRA_CUDA(cudaStreamSynchronize(stream));
     }
 
     RayBuffers rayBuffers() const {
-        return {setupA.data, setupB.data, range.data, accum.data, transmittance.data, surfaceT.data, surfaceColour.data};
+        return {setupA.data,        setupB.data,   range.data,        accum.data,
+                transmittance.data, surfaceT.data, surfaceColour.data};
     }
 
     SurfaceSet uploadSurfaces(const Scene& scene) {
@@ -534,13 +560,16 @@ struct CudaRenderer::Impl {
             if (copy.source != s.heights || copy.revision != s.revision || copy.cells != cells) {
                 copy.heights.ensure(cells, "cudaMalloc (horizon surface)");
                 copy.colours.ensure(3 * cells, "cudaMalloc (horizon surface)");
-                PENUMBRA_CUDA(cudaMemcpyAsync(copy.heights.data, s.heights, cells * sizeof(float), cudaMemcpyHostToDevice, stream));
-                PENUMBRA_CUDA(cudaMemcpyAsync(copy.colours.data, s.colours, 3 * cells, cudaMemcpyHostToDevice, stream));
+                PENUMBRA_CUDA(cudaMemcpyAsync(copy.heights.data, s.heights, cells * sizeof(float),
+                                              cudaMemcpyHostToDevice, stream));
+                PENUMBRA_CUDA(cudaMemcpyAsync(copy.colours.data, s.colours, 3 * cells,
+                                              cudaMemcpyHostToDevice, stream));
                 copy.source = s.heights;
                 copy.revision = s.revision;
                 copy.cells = cells;
             }
-            set.surface[k] = {copy.heights.data, copy.colours.data, width, height, s.minHeight, s.maxHeight};
+            set.surface[k] = {copy.heights.data, copy.colours.data, width, height,
+                              s.minHeight,       s.maxHeight};
         }
         return set;
     }
@@ -562,19 +591,22 @@ struct CudaRenderer::Impl {
         if (!supported) return false;
         if (persistentBlocks == 0) {
             int perSm = 0, sms = 0;
-            PENUMBRA_CUDA(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentKernel, kBlockX * kBlockY, 0));
+            PENUMBRA_CUDA(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentKernel,
+                                                                        kBlockX * kBlockY, 0));
             PENUMBRA_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
             persistentBlocks = std::max(1, perSm * sms);
         }
         const int tiles = static_cast<int>(tileGrid.x * tileGrid.y);
-        const dim3 grid(static_cast<unsigned>(std::min(persistentBlocks, tiles))), block(kBlockX * kBlockY);
+        const dim3 grid(static_cast<unsigned>(std::min(persistentBlocks, tiles))),
+            block(kBlockX * kBlockY);
         RayBuffers rays = rayBuffers();
         float* a = bufferA.data;
         float* b = bufferB.data;
         const int2* windows = tileWindows.data;
         int tilesX = static_cast<int>(tileGrid.x), tilesY = static_cast<int>(tileGrid.y);
         void* args[] = {&rays, &a, &b, &windows, &tilesX, &tilesY};
-        PENUMBRA_CUDA(cudaLaunchCooperativeKernel(reinterpret_cast<void*>(persistentKernel), grid, block, args, 0, stream));
+        PENUMBRA_CUDA(cudaLaunchCooperativeKernel(reinterpret_cast<void*>(persistentKernel), grid,
+                                                  block, args, 0, stream));
         return true;
     }
 
@@ -598,9 +630,11 @@ struct CudaRenderer::Impl {
     }
 };
 
-CudaRenderer::CudaRenderer(Scheme scheme, int device) : impl_(std::make_unique<Impl>()), scheme_(scheme) {
+CudaRenderer::CudaRenderer(Scheme scheme, int device)
+    : impl_(std::make_unique<Impl>()), scheme_(scheme) {
     std::string detail;
-    if (!cudaDeviceUsable(&detail)) throw RenderError("the CUDA backend is not available: " + detail);
+    if (!cudaDeviceUsable(&detail))
+        throw RenderError("the CUDA backend is not available: " + detail);
     impl_->device = device;
     PENUMBRA_CUDA(cudaSetDevice(device));
     cudaDeviceProp props{};
@@ -613,21 +647,27 @@ CudaRenderer::CudaRenderer(Scheme scheme, int device) : impl_(std::make_unique<I
 
 CudaRenderer::~CudaRenderer() = default;
 
-std::string CudaRenderer::deviceName() const { return impl_->deviceName; }
+std::string CudaRenderer::deviceName() const {
+    return impl_->deviceName;
+}
 
 RenderStats CudaRenderer::render(const Scene& scene, Image& image) {
-    if (image.width <= 0 || image.height <= 0) throw RenderError("render: resize the image before rendering");
+    if (image.width <= 0 || image.height <= 0)
+        throw RenderError("render: resize the image before rendering");
     return renderInternal(scene, image.width, image.height, nullptr, 0, &image);
 }
 
-RenderStats CudaRenderer::renderToDevice(const Scene& scene, void* deviceRgba8, int width, int height, std::size_t pitch) {
+RenderStats CudaRenderer::renderToDevice(const Scene& scene, void* deviceRgba8, int width,
+                                         int height, std::size_t pitch) {
     if (!deviceRgba8) throw RenderError("render: no device image to render into");
     return renderInternal(scene, width, height, deviceRgba8, pitch, nullptr);
 }
 
-RenderStats CudaRenderer::renderRgba8(const Scene& scene, int width, int height, std::vector<uint8_t>& out) {
+RenderStats CudaRenderer::renderRgba8(const Scene& scene, int width, int height,
+                                      std::vector<uint8_t>& out) {
     impl_->rgba.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (RGBA image)");
-    RenderStats stats = renderInternal(scene, width, height, impl_->rgba.data, static_cast<std::size_t>(width) * 4, nullptr);
+    RenderStats stats = renderInternal(scene, width, height, impl_->rgba.data,
+                                       static_cast<std::size_t>(width) * 4, nullptr);
     out.resize(static_cast<std::size_t>(width) * height * 4);
     PENUMBRA_CUDA(cudaMemcpy(out.data(), impl_->rgba.data, out.size(), cudaMemcpyDeviceToHost));
     return stats;
@@ -637,13 +677,17 @@ std::vector<float> CudaRenderer::lastOcclusionBuffer() const {
     std::vector<float> out(static_cast<std::size_t>(impl_->lastWidth) * impl_->lastHeight);
     const int intervals = impl_->lastIntervals;
     // Interval m writes buffer B when m is even, so the last (m = intervals − 1) decides.
-    const float* source = intervals == 0 ? impl_->bufferA.data : ((intervals - 1) % 2 == 0 ? impl_->bufferB.data : impl_->bufferA.data);
-    if (source) check(cudaMemcpy(out.data(), source, out.size() * sizeof(float), cudaMemcpyDeviceToHost), "copying the occlusion buffer");
+    const float* source =
+        intervals == 0 ? impl_->bufferA.data
+                       : ((intervals - 1) % 2 == 0 ? impl_->bufferB.data : impl_->bufferA.data);
+    if (source)
+        check(cudaMemcpy(out.data(), source, out.size() * sizeof(float), cudaMemcpyDeviceToHost),
+              "copying the occlusion buffer");
     return out;
 }
 
-RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int height, void* rgba8, std::size_t pitch,
-                                         Image* image) {
+RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int height, void* rgba8,
+                                         std::size_t pitch, Image* image) {
     const auto wallStart = std::chrono::steady_clock::now();
     std::lock_guard lock(g_frameMutex);
     Impl& d = *impl_;
@@ -659,7 +703,8 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
     const dim3 grid((width + kBlockX - 1) / kBlockX, (height + kBlockY - 1) / kBlockY);
 
     PENUMBRA_CUDA(cudaEventRecord(d.start, d.stream));
-    PENUMBRA_CUDA(cudaMemcpyToSymbolAsync(c_frame, &frame, sizeof frame, 0, cudaMemcpyHostToDevice, d.stream));
+    PENUMBRA_CUDA(cudaMemcpyToSymbolAsync(c_frame, &frame, sizeof frame, 0, cudaMemcpyHostToDevice,
+                                          d.stream));
     PENUMBRA_CUDA(cudaMemsetAsync(d.sampleCounter.data, 0, sizeof(unsigned long long), d.stream));
     RenderStats stats;
     stats.backend = name();
@@ -675,15 +720,20 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
         PENUMBRA_CUDA(cudaGetLastError());
         d.lastIntervals = 0;
     } else {
-        setupKernel<<<grid, block, 0, d.stream>>>(rays, d.bufferA.data, d.bufferB.data, d.sampleCounter.data, d.tileActivity.data);
+        setupKernel<<<grid, block, 0, d.stream>>>(rays, d.bufferA.data, d.bufferB.data,
+                                                  d.sampleCounter.data, d.tileActivity.data);
         PENUMBRA_CUDA(cudaGetLastError());
         if (scheme_ != Scheme::Naive) d.computeTileWindows(f, grid);
         switch (scheme_) {
-            case Scheme::Graph: d.runGraph(width, height, f.intervals, grid, block); break;
+            case Scheme::Graph:
+                d.runGraph(width, height, f.intervals, grid, block);
+                break;
             case Scheme::Persistent:
                 if (!d.runPersistent(grid)) d.runGraph(width, height, f.intervals, grid, block);
                 break;
-            case Scheme::Plain: d.launchIntervals(0, f.intervals, grid, block); break;
+            case Scheme::Plain:
+                d.launchIntervals(0, f.intervals, grid, block);
+                break;
             case Scheme::Naive:
                 for (int m = 0; m < f.intervals; ++m) {
                     const float* current = (m % 2 == 0) ? d.bufferA.data : d.bufferB.data;
@@ -691,7 +741,8 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
                     const int kA = f.kFirst + m * f.occlusionInterval;
                     const int kB = intervalLastStep(f, m);
                     for (int k = kA; k <= kB; ++k)
-                        naiveStepKernel<<<grid, block, 0, d.stream>>>(m, k, rays, current, next, k == kB);
+                        naiveStepKernel<<<grid, block, 0, d.stream>>>(m, k, rays, current, next,
+                                                                      k == kB);
                 }
                 break;
         }
@@ -703,23 +754,30 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
     }
     const glm::vec3 bg = scene.params.background;
     resolveKernel<<<grid, block, 0, d.stream>>>(d.accum.data, image ? d.image.data : nullptr,
-                                                 static_cast<uchar4*>(rgba8), pitch, make_float3(bg.r, bg.g, bg.b));
+                                                static_cast<uchar4*>(rgba8), pitch,
+                                                make_float3(bg.r, bg.g, bg.b));
     PENUMBRA_CUDA(cudaGetLastError());
     PENUMBRA_CUDA(cudaEventRecord(d.stop, d.stream));
     unsigned long long samples = 0;
-    PENUMBRA_CUDA(cudaMemcpyAsync(&samples, d.sampleCounter.data, sizeof samples, cudaMemcpyDeviceToHost, d.stream));
+    PENUMBRA_CUDA(cudaMemcpyAsync(&samples, d.sampleCounter.data, sizeof samples,
+                                  cudaMemcpyDeviceToHost, d.stream));
     if (image)
-        PENUMBRA_CUDA(cudaMemcpyAsync(image->pixels.data(), d.image.data, static_cast<std::size_t>(width) * height * sizeof(float4),
+        PENUMBRA_CUDA(cudaMemcpyAsync(image->pixels.data(), d.image.data,
+                                      static_cast<std::size_t>(width) * height * sizeof(float4),
                                       cudaMemcpyDeviceToHost, d.stream));
     PENUMBRA_CUDA(cudaStreamSynchronize(d.stream));
     float gpuMs = 0.0f;
     PENUMBRA_CUDA(cudaEventElapsedTime(&gpuMs, d.start, d.stop));
     lastGpuMs_ = gpuMs;
     stats.samples = samples;
-    stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart).count();
+    stats.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart)
+            .count();
     return stats;
 }
 
-std::unique_ptr<Renderer> createCudaRenderer() { return std::make_unique<CudaRenderer>(); }
+std::unique_ptr<Renderer> createCudaRenderer() {
+    return std::make_unique<CudaRenderer>();
+}
 
 }  // namespace penumbra::render

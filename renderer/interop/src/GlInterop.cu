@@ -12,13 +12,14 @@ namespace {
 
 void check(cudaError_t status, const char* what) {
     if (status != cudaSuccess)
-        throw RenderError(std::string("CUDA-GL interop: ") + what + ": " + cudaGetErrorName(status) + " (" +
-                          cudaGetErrorString(status) + ")");
+        throw RenderError(std::string("CUDA-GL interop: ") + what + ": " +
+                          cudaGetErrorName(status) + " (" + cudaGetErrorString(status) + ")");
 }
 
 }  // namespace
 
-GlPixelBufferTarget::GlPixelBufferTarget(unsigned int glBuffer, int width, int height) : width_(width), height_(height) {
+GlPixelBufferTarget::GlPixelBufferTarget(unsigned int glBuffer, int width, int height)
+    : width_(width), height_(height) {
     std::string detail;
     if (!cudaDeviceUsable(&detail)) throw RenderError("CUDA-GL interop: " + detail);
     cudaGraphicsResource* resource = nullptr;
@@ -38,10 +39,12 @@ RenderStats GlPixelBufferTarget::render(CudaRenderer& renderer, const Scene& sce
     std::size_t bytes = 0;
     RenderStats stats;
     try {
-        check(cudaGraphicsResourceGetMappedPointer(&pointer, &bytes, resource), "getting the mapped pointer");
+        check(cudaGraphicsResourceGetMappedPointer(&pointer, &bytes, resource),
+              "getting the mapped pointer");
         if (bytes < static_cast<std::size_t>(width_) * height_ * 4)
             throw RenderError("CUDA-GL interop: the GL pixel buffer is smaller than the image");
-        stats = renderer.renderToDevice(scene, pointer, width_, height_, static_cast<std::size_t>(width_) * 4);
+        stats = renderer.renderToDevice(scene, pointer, width_, height_,
+                                        static_cast<std::size_t>(width_) * 4);
     } catch (...) {
         cudaGraphicsUnmapResources(1, &resource);
         throw;

@@ -43,7 +43,7 @@ class View3D;
 // a project open elsewhere is offered read-only; closing with unsaved changes asks first.
 class MainWindow : public QMainWindow {
     Q_OBJECT
-public:
+  public:
     explicit MainWindow(render::Backend backend = render::Backend::Auto, QWidget* parent = nullptr);
     ~MainWindow() override;
 
@@ -70,10 +70,13 @@ public:
     // --- Projects ----------------------------------------------------------------------------
     enum class Prompt { Recover, LockedElsewhere, UnsavedChanges, MissingVolume, Warnings, Error };
     // Answers questions the window would ask with a message box (tests install their own).
-    using PromptHandler = std::function<QMessageBox::StandardButton(Prompt prompt, const QString& text)>;
+    using PromptHandler =
+        std::function<QMessageBox::StandardButton(Prompt prompt, const QString& text)>;
     void setPromptHandler(PromptHandler handler) { prompt_ = std::move(handler); }
     // Picks the volume file to use when a project's is missing (tests install their own).
-    void setLocateVolumeHandler(std::function<QString(const QString& missing)> handler) { locate_ = std::move(handler); }
+    void setLocateVolumeHandler(std::function<QString(const QString& missing)> handler) {
+        locate_ = std::move(handler);
+    }
 
     bool openProject(const QString& manifest);
     // New project at `manifest` from a SEG-Y file: imported into <folder>/volumes/<name>, then
@@ -99,14 +102,15 @@ public:
     // (final quality); 0 keeps its on-screen size.
     bool exportView(const QString& view, const QString& path, int width = 0, int height = 0);
 
-protected:
+  protected:
     void closeEvent(QCloseEvent* event) override;
     void dragEnterEvent(QDragEnterEvent* event) override;
     void dropEvent(QDropEvent* event) override;
 
-private:
+  private:
     void createActions();
-    QMessageBox::StandardButton ask(Prompt prompt, const QString& text, QMessageBox::StandardButtons buttons,
+    QMessageBox::StandardButton ask(Prompt prompt, const QString& text,
+                                    QMessageBox::StandardButtons buttons,
                                     QMessageBox::StandardButton fallback);
     ProjectState captureState() const;
     void showError(const QString& title, const QString& text);

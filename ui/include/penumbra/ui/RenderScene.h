@@ -34,6 +34,7 @@ double symmetricClip(const VolumeStatistics& stats, double percentile = 0.5);
 // deep blue).
 std::array<uint8_t, 3> depthColour(double t);
 
-render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation, float distanceFactor = 1.0f);
+render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation,
+                             float distanceFactor = 1.0f);
 
 }  // namespace penumbra::ui

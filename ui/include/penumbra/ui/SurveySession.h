@@ -29,7 +29,7 @@ struct PointReadout {
     double inlineNumber = 0, crosslineNumber = 0, z = 0;
     std::optional<float> amplitude;  // at the nearest sample, when inside the volume
     XY xy;
-    std::optional<LatLon> latLon;    // when the survey has a CRS
+    std::optional<LatLon> latLon;  // when the survey has a CRS
     std::string mgrs;
 };
 
@@ -39,7 +39,7 @@ struct PointReadout {
 // so that they stay in step; every change goes through a setter that emits a signal.
 class SurveySession : public QObject {
     Q_OBJECT
-public:
+  public:
     explicit SurveySession(Dataset dataset, QObject* parent = nullptr);
     ~SurveySession() override;
 
@@ -93,7 +93,9 @@ public:
     enum class HorizonColouring { Depth, Amplitude };
 
     int horizonCount() const { return static_cast<int>(horizons_.size()); }
-    const HorizonEntry& horizonEntry(int index) const { return horizons_.at(static_cast<std::size_t>(index)); }
+    const HorizonEntry& horizonEntry(int index) const {
+        return horizons_.at(static_cast<std::size_t>(index));
+    }
     const Horizon& horizon(int index) const { return horizonEntry(index).horizon; }
     // Inserts at `index` (−1: at the end) and returns where it went; it becomes the active one.
     int insertHorizon(HorizonEntry entry, int index = -1);
@@ -113,9 +115,9 @@ public:
     // Z of a horizon cell in samples (NaN where undefined).
     double horizonSample(int index, int64_t il, int64_t xl) const;
 
-signals:
-    void horizonsChanged();             // added, removed, renamed, recoloured or shown/hidden
-    void horizonChanged(int index);     // its grid or seeds changed
+  signals:
+    void horizonsChanged();          // added, removed, renamed, recoloured or shown/hidden
+    void horizonChanged(int index);  // its grid or seeds changed
     void activeHorizonChanged(int index);
     void pickingEnabledChanged(bool enabled);
     void horizonDisplayChanged();
@@ -126,7 +128,7 @@ signals:
     void cameraChanged();
     void slicePlanesShownChanged(bool shown);
 
-private:
+  private:
     Dataset dataset_;
     std::unique_ptr<GeoReference> geo_;
     std::string crsProblem_;

@@ -13,7 +13,7 @@ namespace penumbra {
 // fsync, renamed over the target, and the folder itself is fsynced. Throws penumbra::Error naming
 // the file and the problem (e.g. "No space left on device"); the old file is then untouched.
 class AtomicFileWriter {
-public:
+  public:
     explicit AtomicFileWriter(std::filesystem::path target);
     ~AtomicFileWriter();  // removes the temporary file unless commit() succeeded
     AtomicFileWriter(const AtomicFileWriter&) = delete;
@@ -27,7 +27,7 @@ public:
 
     const std::filesystem::path& temporaryPath() const { return temporary_; }
 
-private:
+  private:
     std::filesystem::path target_;
     std::filesystem::path temporary_;
     int fd_ = -1;

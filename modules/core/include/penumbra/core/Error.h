@@ -8,7 +8,7 @@ namespace penumbra {
 // An error a user can act on. When a file is involved the message names it first:
 // "<path>: <problem>", so that CLI and UI can show one readable line.
 class Error : public std::runtime_error {
-public:
+  public:
     explicit Error(const std::string& problem) : std::runtime_error(problem), problem_(problem) {}
     Error(const std::string& path, const std::string& problem)
         : std::runtime_error(path.empty() ? problem : path + ": " + problem),
@@ -18,14 +18,14 @@ public:
     const std::string& path() const { return path_; }
     const std::string& problem() const { return problem_; }
 
-private:
+  private:
     std::string path_;
     std::string problem_;
 };
 
 // Thrown when a long operation was cancelled through its progress callback.
 class Cancelled : public Error {
-public:
+  public:
     Cancelled() : Error("cancelled") {}
 };
 

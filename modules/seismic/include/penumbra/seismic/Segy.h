@@ -28,30 +28,30 @@ std::string describe(SegySampleFormat format);
 SegySampleFormat sampleFormatFromCode(int code, const std::string& path = {});
 
 struct SegyReadOptions {
-    HeaderBytes headerBytes;                      // where inline, crossline, CDP X/Y, scalar live
-    std::optional<SegyEndianness> endianness;     // none: detect from the binary header
-    bool fillMissingTraces = false;               // irregular geometry: fill empty bins with zeros
+    HeaderBytes headerBytes;                   // where inline, crossline, CDP X/Y, scalar live
+    std::optional<SegyEndianness> endianness;  // none: detect from the binary header
+    bool fillMissingTraces = false;            // irregular geometry: fill empty bins with zeros
 };
 
 // What a scan of a SEG-Y file finds: headers, geometry and (optionally) the amplitude range.
 struct SegyInfo {
     std::string path;
-    std::string textHeader;          // 40 lines of 80 characters, as ASCII
+    std::string textHeader;  // 40 lines of 80 characters, as ASCII
     bool textHeaderEbcdic = true;
     std::vector<std::pair<std::string, int>> binaryHeader;  // standard fields that are set
     SegySampleFormat format = SegySampleFormat::IbmFloat;
     SegyEndianness endianness = SegyEndianness::Big;
     int samples = 0;
     int sampleIntervalUs = 0;
-    double firstSampleMs = 0.0;      // delay recording time of the first trace
+    double firstSampleMs = 0.0;  // delay recording time of the first trace
     int traceCount = 0;
     SegySorting sorting = SegySorting::Inline;
     bool inlinesDecreasing = false;  // line numbers decrease in file order
     bool crosslinesDecreasing = false;
-    int missingTraces = 0;           // bins of the IL/XL grid without a trace
-    bool hasCoordinates = true;      // false when every CDP X/Y is zero
-    AffineFit fit;                   // least squares over every trace's CDP X/Y
-    Survey survey;                   // geometry ready for import (lines increasing)
+    int missingTraces = 0;       // bins of the IL/XL grid without a trace
+    bool hasCoordinates = true;  // false when every CDP X/Y is zero
+    AffineFit fit;               // least squares over every trace's CDP X/Y
+    Survey survey;               // geometry ready for import (lines increasing)
     std::optional<std::pair<float, float>> amplitudeRange;  // min, max (when samples were read)
 };
 
@@ -71,14 +71,14 @@ struct SegyWriteOptions {
     SegySampleFormat format = SegySampleFormat::IeeeFloat;
     SegyEndianness endianness = SegyEndianness::Big;
     SegySorting sorting = SegySorting::Inline;
-    bool decreasingInlines = false;    // write inline numbers from last to first
+    bool decreasingInlines = false;  // write inline numbers from last to first
     bool decreasingCrosslines = false;
     HeaderBytes headerBytes;
-    int coordinateScalar = -100;       // CDP X/Y stored in centimetres
+    int coordinateScalar = -100;  // CDP X/Y stored in centimetres
     // Integer formats store round(amplitude · gain). 0 picks the gain that maps the largest
     // |amplitude| to 90 % of the format's range; the gain used is returned by writeSegy.
     double integerGain = 0.0;
-    std::string textHeader;            // ASCII; written as EBCDIC. Empty: a Penumbra header.
+    std::string textHeader;  // ASCII; written as EBCDIC. Empty: a Penumbra header.
 };
 
 // Writes a post-stack 3D SEG-Y of the volume's amplitudes with the survey's geometry.

@@ -16,7 +16,7 @@ struct LatLon {
 // including the datum shift (GeographicLib does no datum shifts): e.g. ED50 / UTM 31N
 // (EPSG:23031) lands 118–231 m off in the North Sea when the shift is left out.
 class GeoReference {
-public:
+  public:
     // Throws penumbra::Error when the code is unknown to PROJ or not a projected CRS.
     explicit GeoReference(int epsg);
     ~GeoReference();
@@ -31,7 +31,7 @@ public:
     LatLon toWgs84(XY xy) const;
     XY fromWgs84(LatLon ll) const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     int epsg_;
@@ -50,8 +50,8 @@ std::string utmZoneName(LatLon ll);
 
 // GeographicLib: WGS84 geodesic between two points.
 struct Geodesic {
-    double distance = 0.0;   // metres
-    double azimuth1 = 0.0;   // degrees clockwise from north at the first point
+    double distance = 0.0;  // metres
+    double azimuth1 = 0.0;  // degrees clockwise from north at the first point
     double azimuth2 = 0.0;
 };
 Geodesic geodesicInverse(LatLon a, LatLon b);

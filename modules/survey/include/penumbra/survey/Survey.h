@@ -120,8 +120,8 @@ struct Survey {
     LineRange crosslines;
     ZAxis z;
     AffineTransform transform;
-    double fitRms = 0.0;            // residual of the transform fit, in CRS units
-    std::optional<int> epsg;        // projected CRS of X/Y; none: X/Y only
+    double fitRms = 0.0;      // residual of the transform fit, in CRS units
+    std::optional<int> epsg;  // projected CRS of X/Y; none: X/Y only
     HeaderBytes headerBytes;
 
     // Azimuth, clockwise from grid north in [0, 360), of the direction along an inline

@@ -21,7 +21,7 @@ struct SyntheticSpec {
     double snr = 8.0;               // RMS signal / RMS noise; <= 0 means no noise
     double peakFrequencyHz = 30.0;  // Ricker wavelet
     double sampleIntervalMs = 4.0;
-    int firstInline = 100;          // F3 numbering: IL100 / XL300 is the survey's first corner
+    int firstInline = 100;  // F3 numbering: IL100 / XL300 is the survey's first corner
     int firstCrossline = 300;
 };
 
@@ -47,7 +47,7 @@ struct TrueHorizon {
 };
 
 class SyntheticModel {
-public:
+  public:
     explicit SyntheticModel(const SyntheticSpec& spec);
 
     const SyntheticSpec& spec() const { return spec_; }
@@ -69,7 +69,7 @@ public:
     void fill(Volume& volume, const ProgressCallback& progress = {}) const;
     std::vector<TrueHorizon> trueHorizons() const;
 
-private:
+  private:
     struct Interface {
         double level;        // stratigraphic level: depth in samples before folding and faulting
         double coefficient;  // reflection coefficient (scaled amplitude)
@@ -103,12 +103,14 @@ struct SyntheticOutput {
     QuantizeOptions quantize;
 };
 void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& folder,
-                           const SyntheticOutput& output = {}, const ProgressCallback& progress = {});
+                           const SyntheticOutput& output = {},
+                           const ProgressCallback& progress = {});
 
 // One tracker seed per fault block of a true horizon (blocks of fewer than 100 traces, slivers at
 // the survey edge, are skipped): at the block's trace nearest the block's centroid, `offset`
 // samples off the truth (rounded), so that a tracker has to snap it.
-std::vector<TrackSeed> seedsPerFaultBlock(const TrueHorizon& truth, int64_t crosslines, double offset = 0.0);
+std::vector<TrackSeed> seedsPerFaultBlock(const TrueHorizon& truth, int64_t crosslines,
+                                          double offset = 0.0);
 
 // A true horizon as a Horizon of the survey (Z in the survey's unit, every defined trace tracked).
 Horizon toHorizon(const TrueHorizon& truth, const Survey& survey);

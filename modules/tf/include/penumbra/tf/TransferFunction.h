@@ -28,7 +28,7 @@ struct OpacityPoint {
 // For uint8 volumes it is baked into the renderer's 256 RGBA entries (one per code); for float32
 // volumes into a finer table over the same range, interpolated at float precision.
 class TransferFunction {
-public:
+  public:
     std::string name = "custom";
     double valueMin = -1.0;
     double valueMax = 1.0;
@@ -56,7 +56,8 @@ public:
 
 nlohmann::json toJson(const TransferFunction& tf);
 // Throws penumbra::Error naming `source` on malformed input.
-TransferFunction transferFunctionFromJson(const nlohmann::json& json, const std::string& source = "transfer function");
+TransferFunction transferFunctionFromJson(const nlohmann::json& json,
+                                          const std::string& source = "transfer function");
 void saveTransferFunction(const std::filesystem::path& path, const TransferFunction& tf);
 TransferFunction loadTransferFunction(const std::filesystem::path& path);
 

@@ -45,7 +45,8 @@ struct QuantizeOptions {
 };
 
 // The amplitude range [lo, hi] the options select on these statistics.
-std::pair<double, double> quantizeRange(const VolumeStatistics& stats, const QuantizeOptions& options);
+std::pair<double, double> quantizeRange(const VolumeStatistics& stats,
+                                        const QuantizeOptions& options);
 
 // float32 → uint8: code = round((v − lo) / (hi − lo) · 255), clipped to [0, 255]. The returned
 // volume's mapping() turns codes back into amplitudes (offset lo, scale (hi − lo)/255).

@@ -45,7 +45,7 @@ struct Slice2D {
 
 // Backing store of a volume's voxels: heap memory or a read-only file mapping.
 class VoxelStorage {
-public:
+  public:
     virtual ~VoxelStorage() = default;
     virtual const std::byte* data() const = 0;
     virtual std::byte* mutableData() { return nullptr; }  // null for read-only mappings
@@ -54,7 +54,7 @@ public:
 
 // A regular-grid seismic volume of uint8 or float32 voxels. Copies share the voxels.
 class Volume {
-public:
+  public:
     Volume() = default;
     Volume(VolumeShape shape, VoxelType type, std::shared_ptr<VoxelStorage> storage,
            ValueMapping mapping = {});
@@ -67,7 +67,9 @@ public:
     VoxelType type() const { return type_; }
     ValueMapping mapping() const { return mapping_; }
     void setMapping(ValueMapping mapping) { mapping_ = mapping; }
-    std::size_t byteSize() const { return static_cast<std::size_t>(shape_.voxelCount()) * voxelBytes(type_); }
+    std::size_t byteSize() const {
+        return static_cast<std::size_t>(shape_.voxelCount()) * voxelBytes(type_);
+    }
 
     const std::byte* data() const { return storage_ ? storage_->data() : nullptr; }
     std::byte* mutableData();  // throws for read-only (mapped) volumes
@@ -91,12 +93,13 @@ public:
     void readTrace(int64_t il, int64_t xl, float* out) const;
 
     // Slices by index (0-based). Inline: width = crosslines, height = samples.
-    // Crossline: width = inlines, height = samples. Time slice: width = crosslines, height = inlines.
+    // Crossline: width = inlines, height = samples. Time slice: width = crosslines, height =
+    // inlines.
     Slice2D inlineSlice(int64_t il) const;
     Slice2D crosslineSlice(int64_t xl) const;
     Slice2D timeSlice(int64_t z) const;
 
-private:
+  private:
     void checkIndex(int64_t value, int64_t limit, const char* axis) const;
 
     VolumeShape shape_;

@@ -40,7 +40,7 @@ void writeVolume(const std::filesystem::path& path, const Volume& volume,
 // Nothing appears at `path` until commit(); destroying the writer before that removes the
 // temporary file, so a cancelled or failed import leaves no half-written volume behind.
 class VolumeFileWriter {
-public:
+  public:
     VolumeFileWriter(std::filesystem::path path, VolumeShape shape, VoxelType type,
                      ValueMapping mapping = {});
     ~VolumeFileWriter();
@@ -54,7 +54,7 @@ public:
     // Computes statistics, writes the header, flushes and renames into place.
     void commit(const ProgressCallback& progress = {});
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     Volume volume_;

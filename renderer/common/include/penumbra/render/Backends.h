@@ -22,6 +22,7 @@ std::string cudaVersions();
 
 // Auto picks CUDA when a device is present, else the CPU. Asking for CUDA explicitly where there
 // is none throws RenderError with the reason. `chosen` (if given) says which and why.
-std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen = nullptr, int cpuThreads = 0);
+std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen = nullptr,
+                                         int cpuThreads = 0);
 
 }  // namespace penumbra::render

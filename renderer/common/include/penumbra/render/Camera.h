@@ -7,7 +7,7 @@ namespace penumbra::render {
 // An orbit camera around a target: azimuth and elevation in degrees, distance in world units,
 // perspective (vertical field of view) or orthographic (visible height). World +Y is up.
 class Camera {
-public:
+  public:
     glm::vec3 target{0.0f};
     float azimuthDegrees = 30.0f;
     float elevationDegrees = 25.0f;

@@ -23,23 +23,23 @@ struct FrameConstants {
     float worldToVoxel[12];  // row-major 3×4: voxel coordinates (voxel centres at integers)
     Float3 boxMin, boxMax;   // the volume in voxel coordinates: [−0.5, dims − 0.5]
     int dims[3];
-    float step;              // Δt, world units
-    float viewZ[4];          // eye-space z of a world point: dot(viewZ, (w, 1)); negative in front
-    float projRow0[4], projRow1[4], projRow3[4];  // rows 0, 1 and 3 of the projection matrix P
+    float step;      // Δt, world units
+    float viewZ[4];  // eye-space z of a world point: dot(viewZ, (w, 1)); negative in front
+    float projRow0[4], projRow1[4], projRow3[4];       // rows 0, 1 and 3 of the projection matrix P
     float tapX[kOcclusionTaps], tapY[kOcclusionTaps];  // eye-space disk offsets of the 8 taps
-    float halfWidth, halfHeight;  // NDC → pixel scale
-    int occlusionInterval;        // Δb
-    int directionalOcclusion;     // 0: emission-absorption (V ≡ 1)
+    float halfWidth, halfHeight;                       // NDC → pixel scale
+    int occlusionInterval;                             // Δb
+    int directionalOcclusion;                          // 0: emission-absorption (V ≡ 1)
     int earlyTermination;
     float ambient;
-    int tfCount;                  // entries in the (opacity-corrected) transfer table
-    float tfScale, tfOffset;      // table coordinate x = sample · tfScale + tfOffset
-    int planeCount;               // opaque slice planes the rays stop at
-    int planeAxis[kMaxSlicePlanes];       // voxel axis the plane is perpendicular to
-    float planePosition[kMaxSlicePlanes]; // its voxel coordinate along that axis
-    int surfaceCount;             // height-field surfaces (their data is passed separately)
-    int kFirst, kLast;            // global step range any ray samples (kLast < kFirst: empty)
-    int intervals;                // ⌈(kLast − kFirst + 1) / Δb⌉
+    int tfCount;                           // entries in the (opacity-corrected) transfer table
+    float tfScale, tfOffset;               // table coordinate x = sample · tfScale + tfOffset
+    int planeCount;                        // opaque slice planes the rays stop at
+    int planeAxis[kMaxSlicePlanes];        // voxel axis the plane is perpendicular to
+    float planePosition[kMaxSlicePlanes];  // its voxel coordinate along that axis
+    int surfaceCount;   // height-field surfaces (their data is passed separately)
+    int kFirst, kLast;  // global step range any ray samples (kLast < kFirst: empty)
+    int intervals;      // ⌈(kLast − kFirst + 1) / Δb⌉
 };
 
 // Host-side preparation: frame constants, the transfer table with absorption and the step's
@@ -64,8 +64,9 @@ int tapReachPixels(const FrameConstants& f);
 struct IntervalRange {
     int first, last;
 };
-std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity, int tilesX, int tilesY, int tileWidth,
-                                               int tileHeight, int reachPixels);
+std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity,
+                                                int tilesX, int tilesY, int tileWidth,
+                                                int tileHeight, int reachPixels);
 
 // Eye-space offsets of the occlusion taps for a disk of radius r: 8 taps at angles k·45°, on the
 // ring of radius r/√2 that halves the disk's area (each tap stands for an equal share of it).

@@ -20,7 +20,9 @@ struct Image {
         pixels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), glm::vec4(0.0f));
     }
     glm::vec4& at(int x, int y) { return pixels[static_cast<std::size_t>(y) * width + x]; }
-    const glm::vec4& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
+    const glm::vec4& at(int x, int y) const {
+        return pixels[static_cast<std::size_t>(y) * width + x];
+    }
 
     // 8-bit RGBA, colour over `background`, alpha 255.
     std::vector<uint8_t> toRgba8(glm::vec3 background) const;

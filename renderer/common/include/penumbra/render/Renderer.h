@@ -13,16 +13,16 @@ namespace penumbra::render {
 
 struct RenderStats {
     std::string backend;
-    uint64_t samples = 0;        // volume samples taken (trilinear fetches)
-    int intervals = 0;           // occlusion-buffer updates (barriers)
-    double milliseconds = 0.0;   // wall time of the render call
+    uint64_t samples = 0;       // volume samples taken (trilinear fetches)
+    int intervals = 0;          // occlusion-buffer updates (barriers)
+    double milliseconds = 0.0;  // wall time of the render call
     int width = 0, height = 0;
-    bool cancelled = false;      // stopped early through the cancel flag: the image is partial
+    bool cancelled = false;  // stopped early through the cancel flag: the image is partial
 };
 
 // Renders a scene into an image of the image's current size (resize it first).
 class Renderer {
-public:
+  public:
     virtual ~Renderer() = default;
     virtual std::string name() const = 0;
     virtual RenderStats render(const Scene& scene, Image& image) = 0;
@@ -31,16 +31,16 @@ public:
     // intervals); the render then returns with stats.cancelled set.
     void setCancelFlag(const std::atomic<bool>* flag) { cancel_ = flag; }
 
-protected:
+  protected:
     bool cancelRequested() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
 
-private:
+  private:
     const std::atomic<bool>* cancel_ = nullptr;
 };
 
 // Thrown for anything that prevents a render (bad scene, device failure), with a readable message.
 class RenderError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 

@@ -26,7 +26,8 @@ struct VolumeView {
     uint64_t revision = 0;
 
     std::size_t voxelCount() const {
-        return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) * static_cast<std::size_t>(dims.z);
+        return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) *
+               static_cast<std::size_t>(dims.z);
     }
     std::size_t byteSize() const { return voxelCount() * (format == VoxelFormat::UInt8 ? 1 : 4); }
 };
@@ -55,8 +56,8 @@ enum class Quality { Interactive, Final };
 
 struct RenderParams {
     Shading shading = Shading::DirectionalOcclusion;
-    float step = 1.0f;               // Δt, world units (1 = one voxel of unit spacing)
-    float referenceStep = 1.0f;      // Δt₀ of the opacity correction α' = 1 − (1 − α)^(Δt/Δt₀)
+    float step = 1.0f;           // Δt, world units (1 = one voxel of unit spacing)
+    float referenceStep = 1.0f;  // Δt₀ of the opacity correction α' = 1 − (1 − α)^(Δt/Δt₀)
     int occlusionInterval = 1;       // Δb, samples between occlusion-buffer updates
     float coneAngleDegrees = 30.0f;  // θ of the cone phase function
     float absorption = 1.0f;         // scales the transfer function's opacity
@@ -94,7 +95,7 @@ struct HeightFieldSurface {
 
 struct Scene {
     VolumeView volume;
-    std::vector<SlicePlane> planes;  // at most 3
+    std::vector<SlicePlane> planes;            // at most 3
     std::vector<HeightFieldSurface> surfaces;  // at most 4
     TransferTable transfer;
     Camera camera;

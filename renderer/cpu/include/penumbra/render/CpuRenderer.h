@@ -11,13 +11,14 @@ namespace penumbra::render {
 // on a pool of threads; a barrier separates the intervals, so each update reads a complete
 // previous buffer. Results do not depend on the number of threads.
 class CpuRenderer final : public Renderer {
-public:
+  public:
     // How trilinear weights are computed. Exact: float. The emulations quantise each weight to
     // 8 fractional bits as CUDA's texture units do (CUDA C++ Programming Guide, "Linear
     // Filtering"), rounding down or to nearest; they exist to explain the CPU–GPU difference.
     enum class Weights { Exact, Fixed8Truncate, Fixed8Round };
 
-    explicit CpuRenderer(int threads = 0, Weights weights = Weights::Exact);  // 0: all hardware threads
+    explicit CpuRenderer(int threads = 0,
+                         Weights weights = Weights::Exact);  // 0: all hardware threads
 
     std::string name() const override { return "cpu"; }
     RenderStats render(const Scene& scene, Image& image) override;
@@ -29,7 +30,7 @@ public:
     // like the scalar code; off forces the scalar path (for tests that prove that).
     void setVectorised(bool on) { vectorised_ = on; }
 
-private:
+  private:
     int threads_;
     Weights weights_;
     bool vectorised_ = true;
@@ -46,6 +47,7 @@ namespace penumbra::render {
 // Where the ray through pixel (px, py) of a width × height view first becomes opaque: the first
 // slice plane it meets, or the first point where its accumulated α (emission-absorption, exact
 // trilinear sampling) reaches `alpha`. World coordinates; none if it never does.
-std::optional<glm::vec3> pickSurface(const Scene& scene, int width, int height, int px, int py, float alpha = 0.5f);
+std::optional<glm::vec3> pickSurface(const Scene& scene, int width, int height, int px, int py,
+                                     float alpha = 0.5f);
 
 }  // namespace penumbra::render

@@ -19,14 +19,14 @@ std::string cudaRuntimeDescription();
 // The volume does not fit in device memory. suggestedDownsample is the smallest integer factor
 // per axis whose downsampled copy would fit.
 class VolumeTooLargeError : public RenderError {
-public:
+  public:
     VolumeTooLargeError(const std::string& message, int suggestedDownsample)
         : RenderError(message), suggestedDownsample(suggestedDownsample) {}
     int suggestedDownsample;
 };
 
 class CudaRenderer final : public Renderer {
-public:
+  public:
     // How the barrier between occlusion intervals is realised.
     enum class Scheme {
         Graph,  // one launch per interval, captured in a CUDA graph (default)
@@ -52,7 +52,8 @@ public:
     RenderStats render(const Scene& scene, Image& image) override;
     // Renders into device memory holding width × height RGBA8 pixels (row pitch in bytes), e.g. a
     // GL pixel buffer mapped through interop; nothing crosses to the host.
-    RenderStats renderToDevice(const Scene& scene, void* deviceRgba8, int width, int height, std::size_t pitch);
+    RenderStats renderToDevice(const Scene& scene, void* deviceRgba8, int width, int height,
+                               std::size_t pitch);
     // Renders and copies the RGBA8 image (over params.background) to the host.
     RenderStats renderRgba8(const Scene& scene, int width, int height, std::vector<uint8_t>& rgba);
 
@@ -65,9 +66,10 @@ public:
     // The occlusion buffer after the last interval of the last DO render (host copy, for tests).
     std::vector<float> lastOcclusionBuffer() const;
 
-private:
+  private:
     struct Impl;
-    RenderStats renderInternal(const Scene& scene, int width, int height, void* rgba8, std::size_t pitch, Image* image);
+    RenderStats renderInternal(const Scene& scene, int width, int height, void* rgba8,
+                               std::size_t pitch, Image* image);
 
     std::unique_ptr<Impl> impl_;
     Scheme scheme_;

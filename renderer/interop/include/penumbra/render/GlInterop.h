@@ -12,7 +12,7 @@
 namespace penumbra::render {
 
 class GlPixelBufferTarget {
-public:
+  public:
     // Registers an existing GL buffer object of at least width × height × 4 bytes; the GL context
     // that owns it must be current. Throws RenderError when CUDA refuses (e.g. a software GL
     // context such as llvmpipe, or no CUDA device): callers then fall back to copying.
@@ -26,7 +26,7 @@ public:
     // Maps the buffer, renders into it, unmaps it (GL may use it once this returns).
     RenderStats render(CudaRenderer& renderer, const Scene& scene);
 
-private:
+  private:
     void* resource_ = nullptr;  // cudaGraphicsResource*
     int width_, height_;
 };
