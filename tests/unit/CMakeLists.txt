@@ -21,6 +21,15 @@ if(APPSTREAMCLI)
   set_tests_properties(packaging_metainfo_valid PROPERTIES LABELS unit)
 endif()
 
+# The sources follow .clang-format. Only the pinned version judges: others format differently.
+find_program(CLANG_FORMAT_14 clang-format-14)
+if(CLANG_FORMAT_14)
+  add_test(NAME source_format
+    COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT_14} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckFormat.cmake)
+  set_tests_properties(source_format PROPERTIES LABELS unit)
+endif()
+
 # The command line: --version, --help and synth, run as a user would.
 add_test(NAME cli_version COMMAND penumbra --version)
 set_tests_properties(cli_version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "^penumbra ${PROJECT_VERSION}")
