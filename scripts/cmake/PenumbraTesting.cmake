@@ -60,6 +60,12 @@ function(penumbra_add_qt_test name)
     "PENUMBRA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   if(NOT ARG_GL)
     list(APPEND _env "QT_QPA_PLATFORM=offscreen")
+  elseif(PENUMBRA_SANITIZE MATCHES "address")
+    # Under Xvfb the xcb platform talks to a session bus whose libdbus leaks a buffer at exit, and
+    # Mesa's swrast_dri.so is unloaded with 2 × 56 bytes still allocated, which LeakSanitizer can
+    # then no longer attribute or suppress. Both are outside Penumbra: no session bus, and leak
+    # checking off for GL tests only (address and UB checks stay on). See docs/reliability.md.
+    list(APPEND _env "DBUS_SESSION_BUS_ADDRESS=disabled:" "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(${name} PROPERTIES LABELS gui ENVIRONMENT "${_env}" TIMEOUT ${ARG_TIMEOUT})
 endfunction()
