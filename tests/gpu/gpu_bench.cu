@@ -229,6 +229,16 @@ int main(int argc, char** argv) {
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
                      CudaRenderer::Scheme::Persistent, 7);
         }
+        for (int interval : {1, 2, 4}) {
+            const std::string name = "DO db=" + std::to_string(interval) + " (resident)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
+                     CudaRenderer::Scheme::Resident, 7);
+        }
+        // Less shared memory for accumulators leaves more L1 for the texture and tap reads.
+        cuda.setResidentSharedLimit(96 * 1024);
+        timeCuda("DO db=1 (resident, 96 KiB shared)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Resident, 7);
+        cuda.setResidentSharedLimit(0);
         timeCuda("DO db=1 (plain launches)", Shading::DirectionalOcclusion, 1,
                  CudaRenderer::Scheme::Plain, 5);
         for (int interval : {1, 2, 4}) {

@@ -42,7 +42,13 @@ int main() {
     const auto f32 = volumeF32(dims);
     CudaRenderer cuda;
     CudaRenderer persistent(CudaRenderer::Scheme::Persistent);
-    int schemeMismatches = 0;
+    CudaRenderer resident(CudaRenderer::Scheme::Resident);
+    struct OtherScheme {
+        const char* name;
+        CudaRenderer* renderer;
+    };
+    const OtherScheme otherSchemes[] = {{"persistent", &persistent}, {"resident", &resident}};
+    int schemeMismatches = 0, schemeChecks = 0;
     CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
         truncated(0, CpuRenderer::Weights::Fixed8Truncate);
     const double maxTolerance = 0.03, meanTolerance = 0.002;
@@ -85,14 +91,18 @@ int main() {
                     for (Image* im : {&gpu, &cpu, &cpuRound, &cpuTrunc}) im->resize(192, 144);
                     cuda.render(scene, gpu);
                     if (shading == Shading::DirectionalOcclusion) {
-                        // The persistent scheme must give the graph scheme's image bit for bit.
-                        Image other;
-                        other.resize(192, 144);
-                        persistent.render(scene, other);
-                        if (other.pixels != gpu.pixels) {
-                            ++schemeMismatches;
-                            std::printf("persistent scheme differs from graph: %s db=%d %s\n",
-                                        format == 0 ? "uint8" : "float32", interval, v.name);
+                        // The other barrier schemes must give the graph scheme's image bit for
+                        // bit: the per-pixel code is the same.
+                        for (const OtherScheme& o : otherSchemes) {
+                            Image other;
+                            other.resize(192, 144);
+                            o.renderer->render(scene, other);
+                            ++schemeChecks;
+                            if (other.pixels != gpu.pixels) {
+                                ++schemeMismatches;
+                                std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name,
+                                            format == 0 ? "uint8" : "float32", interval, v.name);
+                            }
                         }
                     }
                     exact.render(scene, cpu);
@@ -128,6 +138,30 @@ int main() {
     std::printf(
         "%d cases, %d outside tolerance (max %.3f, mean %.4f); worst max %.5f, worst mean %.6f\n",
         cases, failures, maxTolerance, meanTolerance, worstMax, worstMean);
-    std::printf("persistent vs graph scheme: %d of the DO cases differ\n", schemeMismatches);
+    // At 1920×1080 a resident block owns more pixels than its shared memory holds, so the
+    // accumulators that spill to global memory are exercised too.
+    {
+        Scene scene;
+        scene.volume.dims = dims;
+        scene.volume.voxelToWorld = seismicPlacement(dims);
+        scene.volume.format = VoxelFormat::UInt8;
+        scene.volume.voxels = u8.data();
+        scene.transfer = tableU8();
+        scene.camera = viewing(dims, 30, 20, false);
+        scene.params.shading = Shading::DirectionalOcclusion;
+        scene.params.occlusionInterval = 1;
+        Image graphImage, residentImage;
+        graphImage.resize(1920, 1080);
+        residentImage.resize(1920, 1080);
+        cuda.render(scene, graphImage);
+        resident.render(scene, residentImage);
+        ++schemeChecks;
+        if (residentImage.pixels != graphImage.pixels) {
+            ++schemeMismatches;
+            std::printf("resident scheme differs from graph at 1920x1080\n");
+        }
+    }
+    std::printf("persistent and resident vs graph scheme: %d of %d images differ\n",
+                schemeMismatches, schemeChecks);
     return failures == 0 && schemeMismatches == 0 ? 0 : 1;
 }

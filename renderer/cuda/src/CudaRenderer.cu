@@ -106,8 +106,7 @@ __global__ void surfaceKernel(SurfaceSet set, RayBuffers rays) {
     rays.surfaceColour[i] = make_float4(hit.colour.x, hit.colour.y, hit.colour.z, 0.0f);
 }
 
-__device__ __forceinline__ RayAccumulator loadAccumulator(const float4* accum, int i) {
-    const float4 v = accum[i];
+__device__ __forceinline__ RayAccumulator toAccumulator(float4 v) {
     RayAccumulator acc;
     acc.r = v.x;
     acc.g = v.y;
@@ -116,6 +115,10 @@ __device__ __forceinline__ RayAccumulator loadAccumulator(const float4* accum, i
     // The CPU keeps a flag; it is set exactly when this holds after a composite.
     acc.terminated = c_frame.f.earlyTermination && v.w >= kTerminationAlpha;
     return acc;
+}
+
+__device__ __forceinline__ RayAccumulator loadAccumulator(const float4* accum, int i) {
+    return toAccumulator(accum[i]);
 }
 
 __device__ __forceinline__ unsigned long long warpSum(unsigned long long v) {
@@ -179,9 +182,11 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB,
 
 // One occlusion interval m for pixel (x, y): march the interval's samples with V = current[pixel],
 // then next[pixel] = mean of the 8 taps of current · Π(1 − α).
+// The ray's accumulator lives at `accumSlot`: rays.accum in global memory, or (Resident scheme)
+// shared memory; the arithmetic is the same either way.
 __device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuffers& rays,
                                               const float* __restrict__ current,
-                                              float* __restrict__ next) {
+                                              float* __restrict__ next, float4* accumSlot) {
     const FrameConstants& f = c_frame.f;
     const int i = y * f.width + x;
     // Recomputing the ray (≈ 60 flops) is cheaper than loading its 48 bytes of set-up again, and
@@ -193,7 +198,7 @@ __device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuff
     float transmittance = 1.0f;
     const bool plane = ray.kHit >= kA && ray.kHit <= min(kLastOfInterval, f.kLast);
     if (first <= last || plane) {
-        RayAccumulator acc = loadAccumulator(rays.accum, i);
+        RayAccumulator acc = toAccumulator(*accumSlot);
         const float visibility = current[i];
         for (int k = first; k <= last; ++k) {
             const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
@@ -201,7 +206,7 @@ __device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuff
             transmittance *= 1.0f - s.w;
         }
         if (plane) transmittance *= compositeHit(acc, ray, rays, i, visibility);
-        rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
+        *accumSlot = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
     const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
     next[i] = occlusionUpdate(f, current, x, y, zEye, transmittance);
@@ -219,7 +224,7 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
     if (m + 1 < window.x || m > window.y) return;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x >= f.width || y >= f.height) return;
-    intervalPixel(m, x, y, rays, current, next);
+    intervalPixel(m, x, y, rays, current, next, &rays.accum[y * f.width + x]);
 }
 
 // Every interval in one cooperative launch: each block walks tiles (as intervalKernel's blocks
@@ -239,9 +244,59 @@ __global__ void persistentKernel(RayBuffers rays, float* bufferA, float* bufferB
             const int2 window = tileWindows[tile];
             if (m + 1 < window.x || m > window.y) continue;
             const int x = (tile % tilesX) * kBlockX + tx, y = (tile / tilesX) * kBlockY + ty;
-            if (x < f.width && y < f.height) intervalPixel(m, x, y, rays, current, next);
+            if (x < f.width && y < f.height)
+                intervalPixel(m, x, y, rays, current, next, &rays.accum[y * f.width + x]);
         }
         grid.sync();
+    }
+}
+
+// The persistent scheme with the rays' accumulators on chip. The interval loop, the barrier and
+// the per-pixel code are persistentKernel's; what changes is only where a ray's colour and alpha
+// wait between intervals: in the block's shared memory instead of global memory, which the graph
+// and persistent schemes read and write once per pixel per interval (32 bytes of the ~70 a pixel
+// moves in an interval). Block b owns tiles b, b + gridDim.x, …; its slot s is pixel s % 128 of its
+// tile s / 128. Slots past the shared capacity keep their accumulator in global memory.
+__global__ void residentKernel(RayBuffers rays, float* bufferA, float* bufferB,
+                               const int2* __restrict__ tileWindows, int tilesX, int tilesY,
+                               int sharedSlots) {
+    extern __shared__ float4 s_accum[];
+    const FrameConstants& f = c_frame.f;
+    cg::grid_group grid = cg::this_grid();
+    constexpr int kTilePixels = kBlockX * kBlockY;
+    const int tiles = tilesX * tilesY;
+    const int ownedTiles = (tiles - static_cast<int>(blockIdx.x) + gridDim.x - 1) / gridDim.x;
+    const int slots = ownedTiles * kTilePixels;
+    auto pixelOf = [&](int slot, int& tile, int& x, int& y) {
+        tile = blockIdx.x + (slot / kTilePixels) * gridDim.x;
+        const int p = slot % kTilePixels;
+        x = (tile % tilesX) * kBlockX + p % kBlockX;
+        y = (tile / tilesX) * kBlockY + p / kBlockX;
+    };
+    // Each thread loads, updates and stores only its own slots: no block barrier is needed.
+    for (int slot = threadIdx.x; slot < min(slots, sharedSlots); slot += blockDim.x) {
+        int tile, x, y;
+        pixelOf(slot, tile, x, y);
+        if (x < f.width && y < f.height) s_accum[slot] = rays.accum[y * f.width + x];
+    }
+    for (int m = 0; m < f.intervals; ++m) {
+        const float* current = (m % 2 == 0) ? bufferA : bufferB;
+        float* next = (m % 2 == 0) ? bufferB : bufferA;
+        for (int slot = threadIdx.x; slot < slots; slot += blockDim.x) {
+            int tile, x, y;
+            pixelOf(slot, tile, x, y);
+            const int2 window = tileWindows[tile];
+            if (m + 1 < window.x || m > window.y) continue;
+            if (x >= f.width || y >= f.height) continue;
+            float4* accumSlot = slot < sharedSlots ? &s_accum[slot] : &rays.accum[y * f.width + x];
+            intervalPixel(m, x, y, rays, current, next, accumSlot);
+        }
+        grid.sync();
+    }
+    for (int slot = threadIdx.x; slot < min(slots, sharedSlots); slot += blockDim.x) {
+        int tile, x, y;
+        pixelOf(slot, tile, x, y);
+        if (x < f.width && y < f.height) rays.accum[y * f.width + x] = s_accum[slot];
     }
 }
 
@@ -412,6 +467,8 @@ struct CudaRenderer::Impl {
     cudaGraphExec_t graph = nullptr;
     int graphWidth = 0, graphHeight = 0, graphIntervals = 0;
     int persistentBlocks = 0;
+    int residentThreads = 0, residentSharedBytes = 0, residentBlocks = 0;
+    std::size_t residentSharedLimit = 0;
 
     ~Impl() {
         if (graph) cudaGraphExecDestroy(graph);
@@ -610,6 +667,50 @@ struct CudaRenderer::Impl {
         return true;
     }
 
+    // The resident scheme: one block per multiprocessor, as many threads as the kernel's registers
+    // allow (up to 1024), and all the shared memory a block may opt in to for the accumulators.
+    bool runResident(dim3 tileGrid) {
+        int supported = 0;
+        cudaDeviceGetAttribute(&supported, cudaDevAttrCooperativeLaunch, device);
+        if (!supported) return false;
+        if (residentBlocks == 0) {
+            cudaFuncAttributes attributes{};
+            PENUMBRA_CUDA(cudaFuncGetAttributes(&attributes, residentKernel));
+            int optIn = 0, sms = 0;
+            PENUMBRA_CUDA(
+                cudaDeviceGetAttribute(&optIn, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
+            PENUMBRA_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
+            const int threads = std::min(1024, attributes.maxThreadsPerBlock) / 128 * 128;
+            int shared = optIn - static_cast<int>(attributes.sharedSizeBytes);
+            if (residentSharedLimit > 0)
+                shared = std::min(shared, static_cast<int>(residentSharedLimit));
+            shared = shared / 16 * 16;
+            PENUMBRA_CUDA(cudaFuncSetAttribute(
+                residentKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, shared));
+            int perSm = 0;
+            PENUMBRA_CUDA(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, residentKernel,
+                                                                        threads, shared));
+            if (perSm < 1 || threads < 128) return false;
+            residentThreads = threads;
+            residentSharedBytes = shared;
+            residentBlocks = sms;
+        }
+        const int tiles = static_cast<int>(tileGrid.x * tileGrid.y);
+        const dim3 grid(static_cast<unsigned>(std::min(residentBlocks, tiles))),
+            block(static_cast<unsigned>(residentThreads));
+        RayBuffers rays = rayBuffers();
+        float* a = bufferA.data;
+        float* b = bufferB.data;
+        const int2* windows = tileWindows.data;
+        int tilesX = static_cast<int>(tileGrid.x), tilesY = static_cast<int>(tileGrid.y);
+        int sharedSlots = residentSharedBytes / 16;
+        void* args[] = {&rays, &a, &b, &windows, &tilesX, &tilesY, &sharedSlots};
+        PENUMBRA_CUDA(
+            cudaLaunchCooperativeKernel(reinterpret_cast<void*>(residentKernel), grid, block, args,
+                                        static_cast<std::size_t>(residentSharedBytes), stream));
+        return true;
+    }
+
     void runGraph(int width, int height, int intervals, dim3 grid, dim3 block) {
         const int padded = (intervals + kIntervalPadding - 1) / kIntervalPadding * kIntervalPadding;
         if (!graph || graphWidth != width || graphHeight != height || graphIntervals != padded) {
@@ -646,6 +747,11 @@ CudaRenderer::CudaRenderer(Scheme scheme, int device)
 }
 
 CudaRenderer::~CudaRenderer() = default;
+
+void CudaRenderer::setResidentSharedLimit(std::size_t bytes) {
+    impl_->residentSharedLimit = bytes;
+    impl_->residentBlocks = 0;  // sized again at the next Resident frame
+}
 
 std::string CudaRenderer::deviceName() const {
     return impl_->deviceName;
@@ -730,6 +836,9 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
                 break;
             case Scheme::Persistent:
                 if (!d.runPersistent(grid)) d.runGraph(width, height, f.intervals, grid, block);
+                break;
+            case Scheme::Resident:
+                if (!d.runResident(grid)) d.runGraph(width, height, f.intervals, grid, block);
                 break;
             case Scheme::Plain:
                 d.launchIntervals(0, f.intervals, grid, block);

@@ -36,6 +36,9 @@ class CudaRenderer final : public Renderer {
         // Every pixel runs the same per-interval code as Graph, so the image is bit for bit the
         // same (gpu_parity checks it); falls back to Graph where cooperative launch is missing.
         Persistent,
+        // Persistent, with each ray's colour and alpha kept in shared memory between intervals
+        // instead of global memory; same per-pixel code, so again bit for bit the Graph image.
+        Resident,
     };
 
     explicit CudaRenderer(Scheme scheme = Scheme::Graph, int device = 0);
@@ -60,6 +63,11 @@ class CudaRenderer final : public Renderer {
     // Caps the device memory the volume may take (0: the device's free memory). For tests of the
     // "does not fit" path without a huge volume.
     void setDeviceMemoryLimit(std::size_t bytes) { memoryLimit_ = bytes; }
+
+    // Caps the shared memory a Resident block takes for accumulators (0: all it may opt in to).
+    // Shared memory and L1 share one array per multiprocessor, so more of one is less of the
+    // other; the benchmark measures both ends.
+    void setResidentSharedLimit(std::size_t bytes);
 
     // GPU time of the last frame's kernels (CUDA events), milliseconds.
     double lastGpuMilliseconds() const { return lastGpuMs_; }
