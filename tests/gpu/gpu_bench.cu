@@ -138,6 +138,9 @@ int main(int argc, char** argv) {
                                      {"1024^3 uint8", {1024, 1024, 1024}, true},
                                      {"512^3 float32", {512, 512, 512}, false}};
     if (quick) cases = {{"256^3 uint8", {256, 256, 256}, true}};
+    // --case NAME: only the volume case of that name (e.g. "1024^3 uint8"), for short runs.
+    if (argc > 2 && std::string(argv[1]) == "--case")
+        std::erase_if(cases, [&](const VolumeCase& c) { return c.name != std::string(argv[2]); });
     std::vector<Row> rows;
     CudaRenderer cuda;
     for (const VolumeCase& vc : cases) {

@@ -4,7 +4,8 @@
 # what travels with the working tree:
 #   .gl/*.deb       glvnd runtime (libEGL, libOpenGL, ...), unpacked with dpkg -x
 #   .gpu-include/   copies of /usr/include/{glm,EGL,KHR,GL} (scripts/prepare-gpu-carry makes both)
-# Usage, from the repository root: tests/gpu/run-on-device.sh [--quick-bench|--no-bench]
+# Usage, from the repository root: tests/gpu/run-on-device.sh [--quick-bench|--goal-bench|--no-bench]
+# (--goal-bench: only the 1 GiB uint8 case of the issue's 60 fps goal)
 # Logs go to $OUT (or /tmp/penumbra-gpu).
 set -u
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -27,6 +28,7 @@ grep -E "^[0-9]+: (device|EGL|interop|pixel|texture|too large|downsampled|bad sc
 case "${1:-}" in
   --no-bench) ;;
   --quick-bench) "$build/bin/gpu_bench" --quick > "$out/gpu-bench.log" 2>&1 || status=1 ;;
+  --goal-bench) "$build/bin/gpu_bench" --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
   *) "$build/bin/gpu_bench" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
 esac
 [ -f "$out/gpu-bench.log" ] && sed -n '/^| volume/,$p' "$out/gpu-bench.log"
