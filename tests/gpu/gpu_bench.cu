@@ -140,7 +140,10 @@ int main(int argc, char** argv) {
     if (quick) cases = {{"256^3 uint8", {256, 256, 256}, true}};
     // --case NAME: only the volume case of that name (e.g. "1024^3 uint8"), for short runs.
     if (argc > 2 && std::string(argv[1]) == "--case")
-        std::erase_if(cases, [&](const VolumeCase& c) { return c.name != std::string(argv[2]); });
+        cases.erase(
+            std::remove_if(cases.begin(), cases.end(),
+                           [&](const VolumeCase& c) { return c.name != std::string(argv[2]); }),
+            cases.end());
     std::vector<Row> rows;
     CudaRenderer cuda;
     for (const VolumeCase& vc : cases) {
