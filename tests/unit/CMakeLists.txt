@@ -86,5 +86,15 @@ penumbra_expect_exit(cli_track_bad_seed 1 "^penumbra: track: --seed takes IL,XL,
   $<TARGET_FILE:penumbra> track --volume ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --seed 1,1 --out ${PENUMBRA_TEST_SCRATCH_DIR}/t.txt)
 penumbra_expect_exit(cli_track_bad_event 1 "^penumbra: track: unknown horizon event"
   $<TARGET_FILE:penumbra> track --volume ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --seed 1,1,3 --event wiggle --out ${PENUMBRA_TEST_SCRATCH_DIR}/t.txt)
+# dataset + horizon file → project.
+add_test(NAME cli_new_project
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DDATASET=${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth
+          -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/cli-new-project -P ${CMAKE_CURRENT_SOURCE_DIR}/NewProjectCli.cmake)
+set_tests_properties(cli_new_project PROPERTIES LABELS unit)
+penumbra_expect_exit(cli_new_project_bad_z_unit 1 "^penumbra: new-project: --horizon-z must be samples or survey"
+  $<TARGET_FILE:penumbra> new-project --volume ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth
+  --horizon ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth/horizon_1.txt --horizon-z feet
+  --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-new-project-bad/p.penumbra)
 set_tests_properties(cli_synth PROPERTIES FIXTURES_SETUP small_synth_dataset)
-set_tests_properties(cli_track_bad_seed cli_track_bad_event PROPERTIES FIXTURES_REQUIRED small_synth_dataset)
+set_tests_properties(cli_track_bad_seed cli_track_bad_event cli_new_project cli_new_project_bad_z_unit
+  PROPERTIES FIXTURES_REQUIRED small_synth_dataset)
