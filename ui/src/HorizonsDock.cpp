@@ -7,7 +7,6 @@
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
-#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
@@ -531,17 +530,15 @@ void HorizonsDock::importDialog() {
     if (path.isEmpty()) return;
     // Files written by Penumbra say their Z unit in a "# z:" line; plain "IL XL Z" files (as
     // `penumbra track` and `penumbra synth` write, or another tool's export) do not, so ask.
-    bool saysZ = false;
-    QFile file(path);
-    if (file.open(QIODevice::ReadOnly | QIODevice::Text)) {
-        for (int n = 0; n < 64 && !file.atEnd(); ++n) {
-            const QByteArray line = file.readLine().trimmed();
-            if (!line.startsWith('#')) break;
-            if (line.mid(1).trimmed().toLower().startsWith("z:")) saysZ = true;
-        }
+    std::optional<HorizonZ> stated;
+    try {
+        stated = horizonTextZUnit(path.toStdString());
+    } catch (const Error& e) {
+        QMessageBox::warning(this, tr("Cannot import horizon"), QString::fromStdString(e.what()));
+        return;
     }
-    HorizonZ z = HorizonZ::Samples;
-    if (!saysZ) {
+    HorizonZ z = stated.value_or(HorizonZ::Samples);
+    if (!stated) {
         const QString unit = QString::fromLatin1(toString(session_->survey().z.unit));
         const QStringList choices{tr("Samples of the volume"), tr("Survey units (%1)").arg(unit)};
         bool ok = false;

@@ -126,6 +126,33 @@ void writeHorizonText(const std::filesystem::path& path, const Horizon& horizon,
     writeFileAtomically(path, text);
 }
 
+namespace {
+// A "# key: value" header line (t trimmed, starting with '#'): its lower-case key and its value.
+bool headerEntry(const std::string& t, std::string& key, std::string& value) {
+    const auto colon = t.find(':');
+    if (colon == std::string::npos) return false;
+    key = lower(trim(t.substr(1, colon - 1)));
+    value = trim(t.substr(colon + 1));
+    return true;
+}
+
+HorizonZ parseZUnit(const std::string& value) {
+    return lower(value) == "samples" ? HorizonZ::Samples : HorizonZ::SurveyUnit;
+}
+}  // namespace
+
+std::optional<HorizonZ> horizonTextZUnit(const std::filesystem::path& path) {
+    std::istringstream lines(readTextFile(path));
+    std::string line, key, value;
+    while (std::getline(lines, line)) {
+        const std::string t = trim(line);
+        if (t.empty()) continue;
+        if (t[0] != '#') break;  // the header ends at the first data line
+        if (headerEntry(t, key, value) && key == "z") return parseZUnit(value);
+    }
+    return std::nullopt;
+}
+
 Horizon readHorizonText(const std::filesystem::path& path, const Survey& survey,
                         const HorizonTextOptions& options, HorizonImportReport* report) {
     const std::string file = path.string();
@@ -146,16 +173,14 @@ Horizon readHorizonText(const std::filesystem::path& path, const Survey& survey,
         const std::string t = trim(line);
         if (t.empty()) continue;
         if (t[0] == '#') {
-            const auto colon = t.find(':');
-            if (colon == std::string::npos || sawData) continue;
-            const std::string key = lower(trim(t.substr(1, colon - 1)));
-            const std::string value = trim(t.substr(colon + 1));
+            std::string key, value;
+            if (sawData || !headerEntry(t, key, value)) continue;
             if (key == "name" && !value.empty())
                 horizon.name = value;
             else if (key == "event")
                 horizon.event = parseHorizonEvent(value);
             else if (key == "z")
-                zAs = lower(value) == "samples" ? HorizonZ::Samples : HorizonZ::SurveyUnit;
+                zAs = parseZUnit(value);
             else if (key == "undefined")
                 undefined = std::strtod(value.c_str(), nullptr);
             else if (key == "columns") {

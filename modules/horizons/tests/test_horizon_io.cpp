@@ -161,5 +161,19 @@ TEST(HorizonVtp, VtkReadsTheSurfaceBack) {
     EXPECT_EQ(reader->GetOutput()->GetNumberOfPolys(), 2 * (12 - 1) * (9 - 1));
 }
 
+TEST(HorizonText, ZUnitComesFromTheHeaderOnly) {
+    const auto dir = test::scratchDir();
+    std::ofstream(dir / "samples.txt") << "# name: a\n# z: samples\n100 300 5\n";
+    std::ofstream(dir / "ms.txt") << "# z: ms\n100 300 20\n";
+    std::ofstream(dir / "plain.txt") << "100 300 5\n100 301 5\n";
+    // A "# z:" comment after the data is not a header.
+    std::ofstream(dir / "late.txt") << "100 300 5\n# z: samples\n";
+    EXPECT_EQ(horizonTextZUnit(dir / "samples.txt"), HorizonZ::Samples);
+    EXPECT_EQ(horizonTextZUnit(dir / "ms.txt"), HorizonZ::SurveyUnit);
+    EXPECT_EQ(horizonTextZUnit(dir / "plain.txt"), std::nullopt);
+    EXPECT_EQ(horizonTextZUnit(dir / "late.txt"), std::nullopt);
+    EXPECT_THROW(horizonTextZUnit(dir / "missing.txt"), Error);
+}
+
 }  // namespace
 }  // namespace penumbra

@@ -42,6 +42,9 @@ struct HorizonImportReport {
 Horizon readHorizonText(const std::filesystem::path& path, const Survey& survey,
                         const HorizonTextOptions& options = {},
                         HorizonImportReport* report = nullptr);
+// The Z unit a horizon ASCII file states in its "# z:" header line; none for a file without one
+// (plain "IL XL Z" lines, as `penumbra track` writes), whose unit the caller must supply.
+std::optional<HorizonZ> horizonTextZUnit(const std::filesystem::path& path);
 
 // A VTK XML PolyData surface (.vtp, opens in ParaView): a point per defined trace at (X, Y, −Z)
 // so that time or depth points down, triangles over defined cells, and point arrays "IL", "XL",
