@@ -75,5 +75,8 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_surfaces.cpp
     cpu/tests/test_properties.cpp
     cpu/tests/test_windows.cpp
+    cpu/tests/test_batch.cpp
     LABEL render LIBS Penumbra::renderer_cpu)
+  # The host replay of the CUDA schedule samples the volume as the CPU backend does.
+  target_include_directories(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src)
 endif()

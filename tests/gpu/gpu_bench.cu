@@ -240,6 +240,13 @@ int main(int argc, char** argv) {
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
                      CudaRenderer::Scheme::Resident, 7);
         }
+        for (int interval : {1, 2, 4}) {
+            const std::string name = "DO db=" + std::to_string(interval) + " (batched)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
+                     CudaRenderer::Scheme::Batched, 7);
+            if (cuda.lastScheme() != CudaRenderer::Scheme::Batched)
+                std::printf("  (fell back to graph: the taps reach too far)\n");
+        }
         // Less shared memory for accumulators leaves more L1 for the texture and tap reads.
         cuda.setResidentSharedLimit(96 * 1024);
         timeCuda("DO db=1 (resident, 96 KiB shared)", Shading::DirectionalOcclusion, 1,

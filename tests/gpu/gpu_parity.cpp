@@ -43,11 +43,14 @@ int main() {
     CudaRenderer cuda;
     CudaRenderer persistent(CudaRenderer::Scheme::Persistent);
     CudaRenderer resident(CudaRenderer::Scheme::Resident);
+    CudaRenderer batched(CudaRenderer::Scheme::Batched);
     struct OtherScheme {
         const char* name;
         CudaRenderer* renderer;
     };
-    const OtherScheme otherSchemes[] = {{"persistent", &persistent}, {"resident", &resident}};
+    const OtherScheme otherSchemes[] = {
+        {"persistent", &persistent}, {"resident", &resident}, {"batched", &batched}};
+    int batchedRuns = 0;
     int schemeMismatches = 0, schemeChecks = 0;
     CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
         truncated(0, CpuRenderer::Weights::Fixed8Truncate);
@@ -98,6 +101,8 @@ int main() {
                             other.resize(192, 144);
                             o.renderer->render(scene, other);
                             ++schemeChecks;
+                            batchedRuns += o.renderer == &batched &&
+                                           batched.lastScheme() == CudaRenderer::Scheme::Batched;
                             if (other.pixels != gpu.pixels) {
                                 ++schemeMismatches;
                                 std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name,
@@ -150,18 +155,25 @@ int main() {
         scene.camera = viewing(dims, 30, 20, false);
         scene.params.shading = Shading::DirectionalOcclusion;
         scene.params.occlusionInterval = 1;
-        Image graphImage, residentImage;
-        graphImage.resize(1920, 1080);
-        residentImage.resize(1920, 1080);
+        Image graphImage, residentImage, batchedImage;
+        for (Image* im : {&graphImage, &residentImage, &batchedImage}) im->resize(1920, 1080);
         cuda.render(scene, graphImage);
         resident.render(scene, residentImage);
-        ++schemeChecks;
+        batched.render(scene, batchedImage);
+        batchedRuns += batched.lastScheme() == CudaRenderer::Scheme::Batched;
+        schemeChecks += 2;
         if (residentImage.pixels != graphImage.pixels) {
             ++schemeMismatches;
             std::printf("resident scheme differs from graph at 1920x1080\n");
         }
+        if (batchedImage.pixels != graphImage.pixels) {
+            ++schemeMismatches;
+            std::printf("batched scheme differs from graph at 1920x1080\n");
+        }
     }
-    std::printf("persistent and resident vs graph scheme: %d of %d images differ\n",
+    // Where the batched scheme fell back to graph (taps reaching too far), it proved nothing.
+    std::printf("batched scheme ran batched in %d of its renders\n", batchedRuns);
+    std::printf("persistent, resident and batched vs graph scheme: %d of %d images differ\n",
                 schemeMismatches, schemeChecks);
-    return failures == 0 && schemeMismatches == 0 ? 0 : 1;
+    return failures == 0 && schemeMismatches == 0 && batchedRuns > 0 ? 0 : 1;
 }

@@ -24,7 +24,7 @@ cmake -S renderer -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_A
 cmake --build "$build" -j "$(nproc)" > "$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
 status=0
 ctest --test-dir "$build" -L gpu -LE bench --output-on-failure -V > "$out/gpu-tests.log" 2>&1 || status=1
-grep -E "^[0-9]+: (device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|SKIP|FAIL)|Test +#|tests passed|tests failed" "$out/gpu-tests.log"
+grep -E "^[0-9]+: (device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)|Test +#|tests passed|tests failed" "$out/gpu-tests.log"
 case "${1:-}" in
   --no-bench) ;;
   --quick-bench) "$build/bin/gpu_bench" --quick > "$out/gpu-bench.log" 2>&1 || status=1 ;;

@@ -123,6 +123,25 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
     return windows;
 }
 
+std::vector<IntervalRange> coarsenActivity(const std::vector<IntervalRange>& activity, int tilesX,
+                                           int tilesY, int factorX, int factorY, int& coarseX,
+                                           int& coarseY) {
+    coarseX = (tilesX + factorX - 1) / factorX;
+    coarseY = (tilesY + factorY - 1) / factorY;
+    std::vector<IntervalRange> coarse(static_cast<std::size_t>(coarseX) * coarseY,
+                                      IntervalRange{0x7fffffff, -0x7fffffff});
+    for (int y = 0; y < tilesY; ++y)
+        for (int x = 0; x < tilesX; ++x) {
+            const IntervalRange& a = activity[static_cast<std::size_t>(y) * tilesX + x];
+            if (a.first > a.last) continue;
+            IntervalRange& c =
+                coarse[static_cast<std::size_t>(y / factorY) * coarseX + x / factorX];
+            c.first = std::min(c.first, a.first);
+            c.last = std::max(c.last, a.last);
+        }
+    return coarse;
+}
+
 PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     const VolumeView& volume = scene.volume;
     if (!volume.voxels || volume.dims.x <= 0 || volume.dims.y <= 0 || volume.dims.z <= 0)

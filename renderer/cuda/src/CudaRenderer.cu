@@ -13,6 +13,7 @@
 #include <string>
 
 #include "penumbra/render/CudaRenderer.h"
+#include "penumbra/render/OcclusionBatch.h"
 #include "penumbra/render/RayMath.h"
 
 namespace penumbra::render {
@@ -107,14 +108,7 @@ __global__ void surfaceKernel(SurfaceSet set, RayBuffers rays) {
 }
 
 __device__ __forceinline__ RayAccumulator toAccumulator(float4 v) {
-    RayAccumulator acc;
-    acc.r = v.x;
-    acc.g = v.y;
-    acc.b = v.z;
-    acc.a = v.w;
-    // The CPU keeps a flag; it is set exactly when this holds after a composite.
-    acc.terminated = c_frame.f.earlyTermination && v.w >= kTerminationAlpha;
-    return acc;
+    return accumulatorFrom({v.x, v.y, v.z, v.w}, c_frame.f.earlyTermination);
 }
 
 __device__ __forceinline__ RayAccumulator loadAccumulator(const float4* accum, int i) {
@@ -149,17 +143,11 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB,
         rays.accum[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
         bufferA[i] = 1.0f;
         bufferB[i] = 1.0f;  // entries outside the windows are never written: both must start at 1
-        int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
+        const int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
         if (first <= last) count = static_cast<unsigned long long>(last - first + 1);
-        if (r.kHit != kNoHit) {  // the plane's step slot is activity too
-            if (first > last) first = last = r.kHit;
-            first = min(first, r.kHit);
-            last = max(last, r.kHit);
-        }
-        if (first <= last) {
-            firstActive = (first - f.kFirst) / f.occlusionInterval;
-            lastActive = (last - f.kFirst) / f.occlusionInterval;
-        }
+        const IntervalRange activity = rayActivity(f, r);
+        firstActive = activity.first;
+        lastActive = activity.last;
     }
     countSamples(samples, count);
     // Block-wide min/max through the warps, then shared memory.
@@ -180,6 +168,24 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB,
     }
 }
 
+// What the shared per-pixel code (OcclusionBatch.h) needs from the device: the pixel's ray,
+// classified volume samples through the textures, and the opaque plane or surface hit.
+struct DeviceRayOps {
+    RayBuffers rays;
+    __device__ __forceinline__ RaySetup ray(int x, int y) const {
+        // Recomputing the ray (≈ 60 flops) is cheaper than loading its 48 bytes of set-up again,
+        // and gives bit for bit the set-up kernel's values (same function, same inputs).
+        return pixelRay(rays, x, y, y * c_frame.f.width + x);
+    }
+    __device__ __forceinline__ Float4 sample(const RaySetup& ray, int k) const {
+        return classifySample(sampleVolume(samplePosition(ray, k)));
+    }
+    __device__ __forceinline__ float hit(RayAccumulator& acc, const RaySetup& ray, int x, int y,
+                                         float visibility) const {
+        return compositeHit(acc, ray, rays, y * c_frame.f.width + x, visibility);
+    }
+};
+
 // One occlusion interval m for pixel (x, y): march the interval's samples with V = current[pixel],
 // then next[pixel] = mean of the 8 taps of current · Π(1 − α).
 // The ray's accumulator lives at `accumSlot`: rays.accum in global memory, or (Resident scheme)
@@ -188,28 +194,8 @@ __device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuff
                                               const float* __restrict__ current,
                                               float* __restrict__ next, float4* accumSlot) {
     const FrameConstants& f = c_frame.f;
-    const int i = y * f.width + x;
-    // Recomputing the ray (≈ 60 flops) is cheaper than loading its 48 bytes of set-up again, and
-    // gives bit for bit the set-up kernel's values (same function, same inputs).
-    const RaySetup ray = pixelRay(rays, x, y, i);
-    const int kA = f.kFirst + m * f.occlusionInterval;
-    const int kLastOfInterval = intervalLastStep(f, m);
-    const int first = max(kA, ray.kBegin), last = min(min(kLastOfInterval, f.kLast), ray.kEnd);
-    float transmittance = 1.0f;
-    const bool plane = ray.kHit >= kA && ray.kHit <= min(kLastOfInterval, f.kLast);
-    if (first <= last || plane) {
-        RayAccumulator acc = toAccumulator(*accumSlot);
-        const float visibility = current[i];
-        for (int k = first; k <= last; ++k) {
-            const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
-            composite(acc, s, f.ambient, visibility, f.earlyTermination);
-            transmittance *= 1.0f - s.w;
-        }
-        if (plane) transmittance *= compositeHit(acc, ray, rays, i, visibility);
-        *accumSlot = make_float4(acc.r, acc.g, acc.b, acc.a);
-    }
-    const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
-    next[i] = occlusionUpdate(f, current, x, y, zEye, transmittance);
+    next[y * f.width + x] = occlusionIntervalPixel(f, DeviceRayOps{rays}, m, x, y,
+                                                   ImageBuffer{current, f.width}, accumSlot);
 }
 
 // Interval m for every pixel, one thread per pixel, one block per tile. The kernel boundary is the
@@ -298,6 +284,55 @@ __global__ void residentKernel(RayBuffers rays, float* bufferA, float* bufferB,
         pixelOf(slot, tile, x, y);
         if (x < f.width && y < f.height) rays.accum[y * f.width + x] = s_accum[slot];
     }
+}
+
+// The batched scheme (OcclusionBatch.h): each block runs `levels` intervals of its tile with the
+// occlusion buffer of the tile and its margin in shared memory, and the kernel boundary is the
+// barrier only between batches. Tiles of kBatchTileX × kBatchTileY pixels; the margin is at most
+// kBatchMaxMargin pixels, which bounds the shared memory a block takes.
+constexpr int kBatchTileX = 64, kBatchTileY = 32, kBatchThreads = 512;
+constexpr int kBatchMaxMargin = 8, kBatchMaxLevels = 8;
+constexpr int kBatchWindowPixels =
+    (kBatchTileX + 2 * kBatchMaxMargin) * (kBatchTileY + 2 * kBatchMaxMargin);
+constexpr std::size_t kBatchSharedBytes =
+    sizeof(float4) * kBatchTileX * kBatchTileY + 2 * sizeof(float) * kBatchWindowPixels;
+
+struct BlockTeam {
+    template <typename Body>
+    __device__ __forceinline__ void forEach(int n, const Body& body) const {
+        for (int i = threadIdx.x; i < n; i += blockDim.x) body(i);
+    }
+    __device__ __forceinline__ void sync() const { __syncthreads(); }
+};
+
+__global__ void __launch_bounds__(kBatchThreads, 2)
+    batchKernel(int batch, int levels, int reach, RayBuffers rays, const float* __restrict__ from,
+                float* __restrict__ to, const int2* __restrict__ batchWindows) {
+    extern __shared__ float4 s_batch[];
+    const FrameConstants& f = c_frame.f;
+    const int m0 = batch * levels;
+    if (m0 >= f.intervals) return;  // padding node of a reused graph
+    const int count = min(levels, f.intervals - m0);
+    const int2 window = batchWindows[blockIdx.y * gridDim.x + blockIdx.x];
+    if (batchSkips({window.x, window.y}, m0, count)) return;
+    const int x0 = blockIdx.x * kBatchTileX, y0 = blockIdx.y * kBatchTileY;
+    const PixelRect tile{x0, y0, min(x0 + kBatchTileX, f.width), min(y0 + kBatchTileY, f.height)};
+    const int tileWidth = rectWidth(tile);
+    float4* accumulators = s_batch;
+    float* window0 = reinterpret_cast<float*>(s_batch + kBatchTileX * kBatchTileY);
+    float* window1 = window0 + kBatchWindowPixels;
+    const BlockTeam team;
+    // The accumulators of the tile's rays stay in shared memory for the batch (occlusionBatch's
+    // first barrier orders these loads before their use).
+    team.forEach(rectArea(tile), [&](int i) {
+        accumulators[i] = rays.accum[(tile.y0 + i / tileWidth) * f.width + tile.x0 + i % tileWidth];
+    });
+    occlusionBatch(f, team, DeviceRayOps{rays}, tile, m0, count, reach, from, to, window0, window1,
+                   accumulators);
+    // Same thread ↔ pixel mapping as the batch's last level: no barrier needed.
+    team.forEach(rectArea(tile), [&](int i) {
+        rays.accum[(tile.y0 + i / tileWidth) * f.width + tile.x0 + i % tileWidth] = accumulators[i];
+    });
 }
 
 // Emission-absorption: no barrier is needed, each ray marches to its end (or termination).
@@ -459,19 +494,25 @@ struct CudaRenderer::Impl {
     SurfaceCopy surfaces[kMaxSurfaces];
     DeviceArray<uchar4> rgba;
     DeviceArray<unsigned long long> sampleCounter;
-    DeviceArray<int2> tileActivity, tileWindows;
-    std::vector<IntervalRange> hostActivity;
+    DeviceArray<int2> tileActivity, tileWindows, batchWindows;
+    std::vector<IntervalRange> hostActivity, batchWindowsHost;
     int lastIntervals = 0;
+    const float* lastBuffer = nullptr;  // where the last DO frame's final occlusion buffer is
     int lastWidth = 0, lastHeight = 0;
 
     cudaGraphExec_t graph = nullptr;
     int graphWidth = 0, graphHeight = 0, graphIntervals = 0;
+    cudaGraphExec_t batchGraph = nullptr;
+    int batchGraphWidth = 0, batchGraphHeight = 0, batchGraphBatches = 0, batchGraphLevels = 0,
+        batchGraphReach = 0;
+    bool batchSharedSet = false;
     int persistentBlocks = 0;
     int residentThreads = 0, residentSharedBytes = 0, residentBlocks = 0;
     std::size_t residentSharedLimit = 0;
 
     ~Impl() {
         if (graph) cudaGraphExecDestroy(graph);
+        if (batchGraph) cudaGraphExecDestroy(batchGraph);
         if (tableTexture) cudaDestroyTextureObject(tableTexture);
         releaseVolume();
         if (start) cudaEventDestroy(start);
@@ -592,10 +633,23 @@ struct CudaRenderer::Impl {
         PENUMBRA_CUDA(cudaMemcpyAsync(hostActivity.data(), tileActivity.data, tiles * sizeof(int2),
                                       cudaMemcpyDeviceToHost, stream));
         PENUMBRA_CUDA(cudaStreamSynchronize(stream));
+        const int reach = tapReachPixels(f);
         const auto windows =
             tileOcclusionWindows(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y),
-                                 kBlockX, kBlockY, tapReachPixels(f));
+                                 kBlockX, kBlockY, reach);
         PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows.data, windows.data(), tiles * sizeof(int2),
+                                      cudaMemcpyHostToDevice, stream));
+        // The batched scheme's tiles are 4 × 4 of these.
+        static_assert(kBatchTileX % kBlockX == 0 && kBatchTileY % kBlockY == 0);
+        int coarseX = 0, coarseY = 0;
+        const auto coarse =
+            coarsenActivity(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y),
+                            kBatchTileX / kBlockX, kBatchTileY / kBlockY, coarseX, coarseY);
+        batchWindowsHost =
+            tileOcclusionWindows(coarse, coarseX, coarseY, kBatchTileX, kBatchTileY, reach);
+        batchWindows.ensure(batchWindowsHost.size(), "cudaMalloc (batch windows)");
+        PENUMBRA_CUDA(cudaMemcpyAsync(batchWindows.data, batchWindowsHost.data(),
+                                      batchWindowsHost.size() * sizeof(int2),
                                       cudaMemcpyHostToDevice, stream));
         // The host vector must outlive the copy: wait for it (the frame's kernels follow anyway).
         PENUMBRA_CUDA(cudaStreamSynchronize(stream));
@@ -711,6 +765,52 @@ struct CudaRenderer::Impl {
         return true;
     }
 
+    // The batched scheme: ⌈intervals / L⌉ launches of batchKernel in a CUDA graph (padded like
+    // the interval graph). Returns false where the taps reach too far for the shared window.
+    bool runBatched(const FrameConstants& f) {
+        const int reach = tapReachPixels(f);
+        if (reach > kBatchMaxMargin) return false;
+        const int levels = batchLevels(reach, kBatchMaxMargin, kBatchMaxLevels);
+        const int batches = (f.intervals + levels - 1) / levels;
+        const int padded = (batches + 7) / 8 * 8;
+        if (!batchSharedSet) {
+            PENUMBRA_CUDA(cudaFuncSetAttribute(batchKernel,
+                                               cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                               static_cast<int>(kBatchSharedBytes)));
+            batchSharedSet = true;
+        }
+        if (!batchGraph || batchGraphWidth != f.width || batchGraphHeight != f.height ||
+            batchGraphBatches != padded || batchGraphLevels != levels || batchGraphReach != reach) {
+            if (batchGraph) cudaGraphExecDestroy(batchGraph);
+            batchGraph = nullptr;
+            const dim3 grid((f.width + kBatchTileX - 1) / kBatchTileX,
+                            (f.height + kBatchTileY - 1) / kBatchTileY);
+            const RayBuffers rays = rayBuffers();
+            cudaGraph_t captured = nullptr;
+            PENUMBRA_CUDA(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal));
+            for (int b = 0; b < padded; ++b) {
+                const float* from = b % 2 == 0 ? bufferA.data : bufferB.data;
+                float* to = b % 2 == 0 ? bufferB.data : bufferA.data;
+                batchKernel<<<grid, kBatchThreads, kBatchSharedBytes, stream>>>(
+                    b, levels, reach, rays, from, to, batchWindows.data);
+            }
+            PENUMBRA_CUDA(cudaStreamEndCapture(stream, &captured));
+            const cudaError_t status = cudaGraphInstantiate(&batchGraph, captured, 0);
+            cudaGraphDestroy(captured);
+            check(status, "cudaGraphInstantiate (batches)");
+            batchGraphWidth = f.width;
+            batchGraphHeight = f.height;
+            batchGraphBatches = padded;
+            batchGraphLevels = levels;
+            batchGraphReach = reach;
+        }
+        PENUMBRA_CUDA(cudaGraphLaunch(batchGraph, stream));
+        // Batch b writes B when b is even, so the last one decides.
+        lastBuffer =
+            batches == 0 ? bufferA.data : ((batches - 1) % 2 == 0 ? bufferB.data : bufferA.data);
+        return true;
+    }
+
     void runGraph(int width, int height, int intervals, dim3 grid, dim3 block) {
         const int padded = (intervals + kIntervalPadding - 1) / kIntervalPadding * kIntervalPadding;
         if (!graph || graphWidth != width || graphHeight != height || graphIntervals != padded) {
@@ -781,13 +881,9 @@ RenderStats CudaRenderer::renderRgba8(const Scene& scene, int width, int height,
 
 std::vector<float> CudaRenderer::lastOcclusionBuffer() const {
     std::vector<float> out(static_cast<std::size_t>(impl_->lastWidth) * impl_->lastHeight);
-    const int intervals = impl_->lastIntervals;
-    // Interval m writes buffer B when m is even, so the last (m = intervals − 1) decides.
-    const float* source =
-        intervals == 0 ? impl_->bufferA.data
-                       : ((intervals - 1) % 2 == 0 ? impl_->bufferB.data : impl_->bufferA.data);
-    if (source)
-        check(cudaMemcpy(out.data(), source, out.size() * sizeof(float), cudaMemcpyDeviceToHost),
+    if (impl_->lastBuffer)
+        check(cudaMemcpy(out.data(), impl_->lastBuffer, out.size() * sizeof(float),
+                         cudaMemcpyDeviceToHost),
               "copying the occlusion buffer");
     return out;
 }
@@ -825,20 +921,34 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
         emissionAbsorptionKernel<<<grid, block, 0, d.stream>>>(rays, d.sampleCounter.data);
         PENUMBRA_CUDA(cudaGetLastError());
         d.lastIntervals = 0;
+        d.lastBuffer = d.bufferA.data;
     } else {
         setupKernel<<<grid, block, 0, d.stream>>>(rays, d.bufferA.data, d.bufferB.data,
                                                   d.sampleCounter.data, d.tileActivity.data);
         PENUMBRA_CUDA(cudaGetLastError());
         if (scheme_ != Scheme::Naive) d.computeTileWindows(f, grid);
+        // Interval m writes B when m is even, so the last (m = intervals − 1) decides (the
+        // batched scheme sets its own).
+        d.lastBuffer = f.intervals == 0
+                           ? d.bufferA.data
+                           : ((f.intervals - 1) % 2 == 0 ? d.bufferB.data : d.bufferA.data);
+        lastScheme_ = scheme_;
+        auto fallBack = [&] {
+            d.runGraph(width, height, f.intervals, grid, block);
+            lastScheme_ = Scheme::Graph;
+        };
         switch (scheme_) {
             case Scheme::Graph:
                 d.runGraph(width, height, f.intervals, grid, block);
                 break;
             case Scheme::Persistent:
-                if (!d.runPersistent(grid)) d.runGraph(width, height, f.intervals, grid, block);
+                if (!d.runPersistent(grid)) fallBack();
                 break;
             case Scheme::Resident:
-                if (!d.runResident(grid)) d.runGraph(width, height, f.intervals, grid, block);
+                if (!d.runResident(grid)) fallBack();
+                break;
+            case Scheme::Batched:
+                if (!d.runBatched(f)) fallBack();
                 break;
             case Scheme::Plain:
                 d.launchIntervals(0, f.intervals, grid, block);

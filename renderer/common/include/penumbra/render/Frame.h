@@ -68,6 +68,12 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
                                                 int tilesX, int tilesY, int tileWidth,
                                                 int tileHeight, int reachPixels);
 
+// Activity per tile of factorX × factorY fine tiles (first = min, last = max over them), for the
+// batched schedule's larger tiles; coarseX and coarseY receive the coarse grid's size.
+std::vector<IntervalRange> coarsenActivity(const std::vector<IntervalRange>& activity, int tilesX,
+                                           int tilesY, int factorX, int factorY, int& coarseX,
+                                           int& coarseY);
+
 // Eye-space offsets of the occlusion taps for a disk of radius r: 8 taps at angles k·45°, on the
 // ring of radius r/√2 that halves the disk's area (each tap stands for an equal share of it).
 void occlusionTapOffsets(float radius, float* tapX, float* tapY);

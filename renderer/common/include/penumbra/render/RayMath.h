@@ -319,18 +319,34 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 positionAtStep(const RaySetup& r, float 
             r.originVoxel.z + r.stepVoxel.z * step};
 }
 
+// A W×H float buffer read at integer pixel (x, y): the whole image, or (OcclusionBatch.h) a
+// window of it in on-chip memory, addressed in image coordinates either way.
+struct ImageBuffer {
+    const float* data;
+    int width;
+    PENUMBRA_HD PENUMBRA_FORCEINLINE float operator()(int x, int y) const {
+        return data[y * width + x];
+    }
+};
+
 // Bilinear lookup in a W×H float buffer at continuous pixel coordinates (pixel centres at
 // integers), clamped to the edge.
-PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const float* buffer, int w, int h, float x,
+template <typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const Buffer& buffer, int w, int h, float x,
                                                     float y) {
     x = clampf(x, 0.0f, static_cast<float>(w - 1));
     y = clampf(y, 0.0f, static_cast<float>(h - 1));
     const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
     const int x1 = x0 + 1 < w ? x0 + 1 : x0, y1 = y0 + 1 < h ? y0 + 1 : y0;
     const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
-    const float top = lerp(buffer[y0 * w + x0], buffer[y0 * w + x1], fx);
-    const float bottom = lerp(buffer[y1 * w + x0], buffer[y1 * w + x1], fx);
+    const float top = lerp(buffer(x0, y0), buffer(x1, y0), fx);
+    const float bottom = lerp(buffer(x0, y1), buffer(x1, y1), fx);
     return lerp(top, bottom, fy);
+}
+
+PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const float* buffer, int w, int h, float x,
+                                                    float y) {
+    return sampleBuffer(ImageBuffer{buffer, w}, w, h, x, y);
 }
 
 // Perspective correction c = (x_d / w_d, y_d / w_d), (x_d, y_d, z_d, w_d) = P · (1, 1, z, 1),
@@ -346,8 +362,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void tapScale(const FrameConstants& f, float zE
 
 // The new occlusion value of pixel (px, py): the mean of the 8 taps of the current buffer around
 // it, times the transmittance of the pixel's own samples over the interval.
+template <typename Buffer>
 PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
-                                                       const float* current, int px, int py,
+                                                       const Buffer& current, int px, int py,
                                                        float zEye, float transmittance) {
     float sx, sy;
     tapScale(f, zEye, sx, sy);
@@ -356,6 +373,12 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
     for (int j = 0; j < kOcclusionTaps; ++j)
         sum += sampleBuffer(current, f.width, f.height, x + sx * f.tapX[j], y + sy * f.tapY[j]);
     return sum * (1.0f / kOcclusionTaps) * transmittance;
+}
+
+PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
+                                                       const float* current, int px, int py,
+                                                       float zEye, float transmittance) {
+    return occlusionUpdate(f, ImageBuffer{current, f.width}, px, py, zEye, transmittance);
 }
 
 // The last step of occlusion interval m (the point whose depth sets the tap footprint).

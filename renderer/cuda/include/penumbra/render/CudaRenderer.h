@@ -39,6 +39,12 @@ class CudaRenderer final : public Renderer {
         // Persistent, with each ray's colour and alpha kept in shared memory between intervals
         // instead of global memory; same per-pixel code, so again bit for bit the Graph image.
         Resident,
+        // L intervals per launch (L = 8 where one interval's taps reach 1 pixel): each block
+        // keeps its tile's occlusion buffer, grown by the L intervals' reach, and its rays'
+        // accumulators in shared memory, and recomputes the margin rather than waiting for its
+        // neighbours (OcclusionBatch.h). Same per-pixel code, so the Graph image bit for bit;
+        // falls back to Graph where the taps reach more than 8 pixels.
+        Batched,
     };
 
     explicit CudaRenderer(Scheme scheme = Scheme::Graph, int device = 0);
@@ -50,6 +56,9 @@ class CudaRenderer final : public Renderer {
     std::string deviceName() const;
     void setScheme(Scheme scheme) { scheme_ = scheme; }
     Scheme scheme() const { return scheme_; }
+    // The scheme the last DO frame actually used (a scheme falls back to Graph where it can't
+    // run; EA frames use none and leave it unchanged).
+    Scheme lastScheme() const { return lastScheme_; }
 
     // Renders and copies the float image back to the host.
     RenderStats render(const Scene& scene, Image& image) override;
@@ -81,6 +90,7 @@ class CudaRenderer final : public Renderer {
 
     std::unique_ptr<Impl> impl_;
     Scheme scheme_;
+    Scheme lastScheme_ = Scheme::Graph;
     double lastGpuMs_ = 0.0;
     std::size_t memoryLimit_ = 0;
 };

@@ -1,0 +1,198 @@
+#pragma once
+
+// Occlusion intervals per pixel, and batches of them per tile with the occlusion buffer on chip:
+// the schedule shared by the CUDA kernels and the host tests that check it against the CPU
+// renderer.
+//
+// A batch runs L consecutive intervals m0 … m0 + L − 1 of one tile T without any barrier between
+// tiles. B_{m+1}(p) reads B_m only within R pixels of p (R = tapReachPixels, Chebyshev, bilinear
+// footprint and edge clamping included), so B_{m0+L} on T follows from B_{m0} on T grown by L·R:
+// the tile loads that window, computes level h + 1 on T grown by (L − 1 − h)·R from level h, and
+// writes back only T. Every value is computed by the same per-pixel code as in the one-interval-
+// per-launch schedule, so the image is the same bit for bit; the pixels of the margin only march
+// their rays for their transmittance (their colour belongs to the tile that owns them).
+#include "penumbra/render/RayMath.h"
+
+namespace penumbra::render {
+
+PENUMBRA_HD PENUMBRA_FORCEINLINE int mini(int a, int b) {
+    return a < b ? a : b;
+}
+PENUMBRA_HD PENUMBRA_FORCEINLINE int maxi(int a, int b) {
+    return a > b ? a : b;
+}
+
+// The accumulator of a ray stored as (r, g, b, α): the CPU keeps a "terminated" flag, which is
+// set exactly when this holds after a composite.
+PENUMBRA_HD PENUMBRA_FORCEINLINE RayAccumulator accumulatorFrom(Float4 v, int earlyTermination) {
+    RayAccumulator acc;
+    acc.r = v.x;
+    acc.g = v.y;
+    acc.b = v.z;
+    acc.a = v.w;
+    acc.terminated = earlyTermination && v.w >= kTerminationAlpha;
+    return acc;
+}
+
+// The first and last occlusion interval in which the ray has a sample or its plane/surface hit
+// (first > last: none).
+PENUMBRA_HD PENUMBRA_FORCEINLINE IntervalRange rayActivity(const FrameConstants& f,
+                                                           const RaySetup& r) {
+    int first = maxi(r.kBegin, f.kFirst), last = mini(r.kEnd, f.kLast);
+    if (r.kHit != kNoHit) {  // the plane's step slot is activity too
+        if (first > last) first = last = r.kHit;
+        first = mini(first, r.kHit);
+        last = maxi(last, r.kHit);
+    }
+    if (first > last) return {0x7fffffff, -0x7fffffff};
+    return {(first - f.kFirst) / f.occlusionInterval, (last - f.kFirst) / f.occlusionInterval};
+}
+
+// Occlusion interval m for pixel (x, y): with an accumulator, march the interval's samples with
+// V = current(x, y) and composite them; without one (a batch's margin pixel), march them for the
+// transmittance only. Returns B_{m+1}(x, y) = mean of the 8 taps of current · Π(1 − α).
+// Ops supplies the ray of a pixel, classified samples and the plane/surface hit (see the CUDA
+// backend and tests/gpu for the two implementations).
+// Slot: Float4 or CUDA's float4 (aligned, so that it moves as one 16-byte access).
+template <typename Ops, typename Buffer, typename Slot>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionIntervalPixel(const FrameConstants& f,
+                                                              const Ops& ops, int m, int x, int y,
+                                                              const Buffer& current,
+                                                              Slot* accumulator) {
+    const RaySetup ray = ops.ray(x, y);
+    const int kA = f.kFirst + m * f.occlusionInterval;
+    const int kLastOfInterval = intervalLastStep(f, m);
+    const int first = maxi(kA, ray.kBegin), last = mini(mini(kLastOfInterval, f.kLast), ray.kEnd);
+    float transmittance = 1.0f;
+    const bool plane = ray.kHit >= kA && ray.kHit <= mini(kLastOfInterval, f.kLast);
+    if (first <= last || plane) {
+        if (accumulator) {
+            const Slot stored = *accumulator;
+            RayAccumulator acc =
+                accumulatorFrom({stored.x, stored.y, stored.z, stored.w}, f.earlyTermination);
+            const float visibility = current(x, y);
+            for (int k = first; k <= last; ++k) {
+                const Float4 s = ops.sample(ray, k);
+                composite(acc, s, f.ambient, visibility, f.earlyTermination);
+                transmittance *= 1.0f - s.w;
+            }
+            if (plane) transmittance *= ops.hit(acc, ray, x, y, visibility);
+            *accumulator = Slot{acc.r, acc.g, acc.b, acc.a};
+        } else {
+            for (int k = first; k <= last; ++k) transmittance *= 1.0f - ops.sample(ray, k).w;
+            if (plane) transmittance *= 0.0f;  // what compositing the opaque hit returns
+        }
+    }
+    const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
+    return occlusionUpdate(f, current, x, y, zEye, transmittance);
+}
+
+// Pixels [x0, x1) × [y0, y1).
+struct PixelRect {
+    int x0, y0, x1, y1;
+};
+
+PENUMBRA_HD PENUMBRA_FORCEINLINE int rectWidth(PixelRect r) {
+    return r.x1 - r.x0;
+}
+PENUMBRA_HD PENUMBRA_FORCEINLINE int rectArea(PixelRect r) {
+    return (r.x1 - r.x0) * (r.y1 - r.y0);
+}
+// r grown by `by` pixels on every side, clipped to the w × h image.
+PENUMBRA_HD PENUMBRA_FORCEINLINE PixelRect growClipped(PixelRect r, int by, int w, int h) {
+    return {maxi(r.x0 - by, 0), maxi(r.y0 - by, 0), mini(r.x1 + by, w), mini(r.y1 + by, h)};
+}
+
+// Pixel i of `outer` minus `inner` (inner ⊆ outer, both non-empty): the rows above inner, the
+// rows below it, then the left and right parts of the rows beside it.
+PENUMBRA_HD PENUMBRA_FORCEINLINE void marginPixel(PixelRect outer, PixelRect inner, int i, int& x,
+                                                  int& y) {
+    const int width = rectWidth(outer);
+    const int above = (inner.y0 - outer.y0) * width;
+    if (i < above) {
+        x = outer.x0 + i % width;
+        y = outer.y0 + i / width;
+        return;
+    }
+    i -= above;
+    const int below = (outer.y1 - inner.y1) * width;
+    if (i < below) {
+        x = outer.x0 + i % width;
+        y = inner.y1 + i / width;
+        return;
+    }
+    i -= below;
+    const int left = inner.x0 - outer.x0, beside = left + (outer.x1 - inner.x1);
+    const int row = i / beside, column = i % beside;
+    y = inner.y0 + row;
+    x = column < left ? outer.x0 + column : inner.x1 + (column - left);
+}
+
+// A window of the occlusion buffer, read in image coordinates.
+struct WindowBuffer {
+    const float* data;
+    int x0, y0, stride;
+    PENUMBRA_HD PENUMBRA_FORCEINLINE float operator()(int x, int y) const {
+        return data[(y - y0) * stride + (x - x0)];
+    }
+};
+
+// How many intervals one batch may run, and the margin that takes: L = ⌊maxMargin / R⌋, at least 1.
+PENUMBRA_HD PENUMBRA_FORCEINLINE int batchLevels(int reach, int maxMargin, int maxLevels) {
+    return maxi(1, mini(maxLevels, maxMargin / maxi(reach, 1)));
+}
+
+// Whether a tile may skip the batch [m0, m0 + levels) altogether, from its occlusion window
+// (tileOcclusionWindows: B_j on the tile is exactly 1 for j < window.first, and no B_j with
+// j > window.last is read for any sample). Before the window, its entries stay 1 and it has no
+// sample; after it, what it would write is never used.
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool batchSkips(IntervalRange window, int m0, int levels) {
+    return m0 + levels < window.first || m0 > window.last;
+}
+
+// One batch of `levels` intervals from m0 for tile `tile` (clipped to the image), run by the
+// threads of `team` (forEach(n, body) spreads body(0 … n − 1) over them, sync() waits for all).
+// `from` holds B_{m0} and `to` receives B_{m0+levels} on the tile (w × h images); window0 and
+// window1 are scratch for the grown tile, (tile grown by levels · reach) pixels each. The tile's
+// accumulators are accumulators[(y − tile.y0) · width + (x − tile.x0)].
+template <typename Team, typename Ops, typename Slot>
+PENUMBRA_HD void occlusionBatch(const FrameConstants& f, const Team& team, const Ops& ops,
+                                PixelRect tile, int m0, int levels, int reach, const float* from,
+                                float* to, float* window0, float* window1, Slot* accumulators) {
+    const int w = f.width, h = f.height;
+    const PixelRect window = growClipped(tile, levels * reach, w, h);
+    const int stride = rectWidth(window), tileWidth = rectWidth(tile);
+    team.forEach(rectArea(window), [&](int i) {
+        window0[i] = from[(window.y0 + i / stride) * w + window.x0 + i % stride];
+    });
+    team.sync();
+    const int tilePixels = rectArea(tile);
+    for (int level = 0; level < levels; ++level) {
+        const float* current = level % 2 == 0 ? window0 : window1;
+        float* next = level % 2 == 0 ? window1 : window0;
+        const WindowBuffer buffer{current, window.x0, window.y0, stride};
+        const PixelRect outer = growClipped(tile, (levels - 1 - level) * reach, w, h);
+        const int m = m0 + level;
+        team.forEach(rectArea(outer), [&](int i) {
+            int x, y;
+            Slot* accumulator = nullptr;
+            if (i < tilePixels) {
+                x = tile.x0 + i % tileWidth;
+                y = tile.y0 + i / tileWidth;
+                accumulator = &accumulators[i];
+            } else {
+                marginPixel(outer, tile, i - tilePixels, x, y);
+            }
+            next[(y - window.y0) * stride + (x - window.x0)] =
+                occlusionIntervalPixel(f, ops, m, x, y, buffer, accumulator);
+        });
+        team.sync();
+    }
+    const float* last = levels % 2 == 0 ? window0 : window1;
+    team.forEach(tilePixels, [&](int i) {
+        const int x = tile.x0 + i % tileWidth, y = tile.y0 + i / tileWidth;
+        to[y * w + x] = last[(y - window.y0) * stride + (x - window.x0)];
+    });
+}
+
+}  // namespace penumbra::render

@@ -1,0 +1,254 @@
+// The CUDA backend's batched schedule (OcclusionBatch.h), replayed on the host with the CPU
+// renderer's sampling: tiles run several occlusion intervals each from a window of the buffer
+// grown by their reach, skip the batches their occlusion windows allow, and must still give the
+// CPU renderer's image bit for bit. On the GPU, gpu_parity checks the same against the graph
+// scheme; here the schedule itself (margins, clipping at the image edge, skipping) is checked
+// without a GPU.
+#include <gtest/gtest.h>
+
+#include "SceneBuilders.h"
+#include "VolumeSampler.h"
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/render/OcclusionBatch.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::test;
+
+namespace {
+
+struct SerialTeam {
+    template <typename Body>
+    void forEach(int n, const Body& body) const {
+        for (int i = 0; i < n; ++i) body(i);
+    }
+    void sync() const {}
+};
+
+struct HostRayOps {
+    const FrameConstants& f;
+    const std::vector<Float4>& table;
+    VolumeSampler<uint8_t, CpuRenderer::Weights::Exact> sampler;
+
+    RaySetup ray(int x, int y) const { return setupRay(f, x, y); }
+    Float4 sample(const RaySetup& r, int k) const {
+        return classify(table.data(), f.tfCount,
+                        sampler(samplePosition(r, k)) * f.tfScale + f.tfOffset);
+    }
+    float hit(RayAccumulator& acc, const RaySetup& r, int, int, float visibility) const {
+        const float value = sampler(positionAtStep(r, r.hitStep));
+        return compositePlane(acc, table.data(), f.tfCount, value * f.tfScale + f.tfOffset,
+                              f.ambient, visibility);
+    }
+};
+
+struct BatchPlan {
+    int fineX = 8, fineY = 8;  // the set-up kernel's tiles, whose activity is coarsened
+    int factorX = 3, factorY = 2;
+    int maxMargin = 8, maxLevels = 8;
+    bool skipping = true;
+    bool forgetBetweenBatches = false;  // a deliberate bug: every batch starts from B ≡ 1
+};
+
+struct Replay {
+    Image image;
+    int batchesRun = 0, batchesSkipped = 0, levels = 0;
+};
+
+// The device pipeline, serially: activity per fine tile, coarsened to the batch tiles, their
+// occlusion windows, then the batches in order with ping-pong buffers.
+Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan& plan) {
+    const PreparedFrame prepared = prepareFrame(scene, width, height);
+    const FrameConstants& f = prepared.constants;
+    const VolumeView& v = scene.volume;
+    const HostRayOps ops{f,
+                         prepared.table,
+                         {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
+                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y}};
+    const int fineTilesX = (width + plan.fineX - 1) / plan.fineX,
+              fineTilesY = (height + plan.fineY - 1) / plan.fineY;
+    std::vector<IntervalRange> activity(static_cast<std::size_t>(fineTilesX) * fineTilesY,
+                                        IntervalRange{0x7fffffff, -0x7fffffff});
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const IntervalRange a = rayActivity(f, setupRay(f, x, y));
+            IntervalRange& t =
+                activity[static_cast<std::size_t>(y / plan.fineY) * fineTilesX + x / plan.fineX];
+            t.first = std::min(t.first, a.first);
+            t.last = std::max(t.last, a.last);
+        }
+    int tilesX = 0, tilesY = 0;
+    const auto coarse = coarsenActivity(activity, fineTilesX, fineTilesY, plan.factorX,
+                                        plan.factorY, tilesX, tilesY);
+    const int tileWidth = plan.fineX * plan.factorX, tileHeight = plan.fineY * plan.factorY;
+    const int reach = tapReachPixels(f);
+    const auto windows = tileOcclusionWindows(coarse, tilesX, tilesY, tileWidth, tileHeight, reach);
+
+    Replay out;
+    out.levels = batchLevels(reach, plan.maxMargin, plan.maxLevels);
+    const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    std::vector<float> a(pixels, 1.0f), b(pixels, 1.0f);
+    std::vector<Float4> accumulators(pixels, Float4{0.0f, 0.0f, 0.0f, 0.0f});
+    const int margin = out.levels * reach;
+    std::vector<float> window0(static_cast<std::size_t>(std::min(tileWidth + 2 * margin, width)) *
+                               std::min(tileHeight + 2 * margin, height)),
+        window1(window0.size());
+    const std::vector<float> ones(pixels, 1.0f);
+    std::vector<Float4> tileAccumulators(static_cast<std::size_t>(tileWidth) * tileHeight);
+    for (int batch = 0, m0 = 0; m0 < f.intervals; ++batch, m0 += out.levels) {
+        const int count = std::min(out.levels, f.intervals - m0);
+        const std::vector<float>& from =
+            plan.forgetBetweenBatches ? ones : (batch % 2 == 0 ? a : b);
+        std::vector<float>& to = batch % 2 == 0 ? b : a;
+        for (int ty = 0; ty < tilesY; ++ty)
+            for (int tx = 0; tx < tilesX; ++tx) {
+                if (plan.skipping &&
+                    batchSkips(windows[static_cast<std::size_t>(ty) * tilesX + tx], m0, count)) {
+                    ++out.batchesSkipped;
+                    continue;
+                }
+                ++out.batchesRun;
+                const PixelRect tile{tx * tileWidth, ty * tileHeight,
+                                     std::min((tx + 1) * tileWidth, width),
+                                     std::min((ty + 1) * tileHeight, height)};
+                const int w = rectWidth(tile);
+                for (int i = 0; i < rectArea(tile); ++i)
+                    tileAccumulators[static_cast<std::size_t>(i)] =
+                        accumulators[static_cast<std::size_t>(tile.y0 + i / w) * width + tile.x0 +
+                                     i % w];
+                occlusionBatch(f, SerialTeam{}, ops, tile, m0, count, reach, from.data(), to.data(),
+                               window0.data(), window1.data(), tileAccumulators.data());
+                for (int i = 0; i < rectArea(tile); ++i)
+                    accumulators[static_cast<std::size_t>(tile.y0 + i / w) * width + tile.x0 +
+                                 i % w] = tileAccumulators[static_cast<std::size_t>(i)];
+            }
+    }
+    out.image.resize(width, height);
+    for (std::size_t i = 0; i < pixels; ++i) {
+        const Float4 p = accumulators[i];
+        out.image.pixels[i] = glm::vec4(p.x, p.y, p.z, p.w);
+    }
+    return out;
+}
+
+struct Fixture {
+    glm::ivec3 dims{48, 40, 36};
+    std::vector<uint8_t> voxels = layeredVolume(dims, 7);
+    Scene scene;
+    Fixture() {
+        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
+                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
+        scene.transfer = seismicLikeTable();
+        scene.params.shading = Shading::DirectionalOcclusion;
+    }
+    void view(float azimuth, float elevation, bool ortho, float distanceScale = 1.0f) {
+        const float radius = 0.5f * glm::length(glm::vec3(dims));
+        scene.camera.frame(glm::vec3(0.0f), radius);
+        scene.camera.distance *= distanceScale;
+        scene.camera.azimuthDegrees = azimuth;
+        scene.camera.elevationDegrees = elevation;
+        scene.camera.orthographic = ortho;
+        scene.camera.fitClipPlanes(glm::vec3(0.0f), radius);
+    }
+};
+
+std::size_t differingPixels(const Image& a, const Image& b) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
+    return n;
+}
+
+}  // namespace
+
+TEST(BatchedSchedule, MarginPixelsCoverOuterMinusInnerOnce) {
+    const PixelRect outer{3, 2, 20, 15}, inner{6, 4, 18, 9};
+    std::vector<int> hits(static_cast<std::size_t>(rectArea(outer)), 0);
+    const int margin = rectArea(outer) - rectArea(inner);
+    for (int i = 0; i < margin; ++i) {
+        int x, y;
+        marginPixel(outer, inner, i, x, y);
+        ASSERT_TRUE(x >= outer.x0 && x < outer.x1 && y >= outer.y0 && y < outer.y1);
+        ASSERT_FALSE(x >= inner.x0 && x < inner.x1 && y >= inner.y0 && y < inner.y1);
+        ++hits[static_cast<std::size_t>((y - outer.y0) * rectWidth(outer) + x - outer.x0)];
+    }
+    int covered = 0;
+    for (int h : hits) {
+        ASSERT_LE(h, 1);
+        covered += h;
+    }
+    EXPECT_EQ(covered, margin);
+}
+
+TEST(BatchedSchedule, LevelsKeepTheMarginWithinItsBound) {
+    EXPECT_EQ(batchLevels(1, 8, 8), 8);
+    EXPECT_EQ(batchLevels(3, 8, 8), 2);  // 2 · 3 = 6 ≤ 8 < 3 · 3
+    EXPECT_EQ(batchLevels(8, 8, 8), 1);
+    EXPECT_EQ(batchLevels(1, 8, 4), 4);
+}
+
+TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
+    Fixture fx;
+    CpuRenderer cpu(1);
+    struct Case {
+        float azimuth, elevation;
+        bool ortho;
+        float distanceScale;
+        int interval;
+        bool planes;
+    };
+    // Oblique and steep views, orthographic with slice planes, close enough that the taps reach
+    // more than one pixel, and Δb > 1.
+    const Case cases[] = {{30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
+                          {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
+                          {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
+    int reachAboveOne = 0, skippedSomewhere = 0;
+    for (const Case& c : cases) {
+        fx.view(c.azimuth, c.elevation, c.ortho, c.distanceScale);
+        fx.scene.params.occlusionInterval = c.interval;
+        fx.scene.planes.clear();
+        if (c.planes) fx.scene.planes = {{0, 20.5f}, {2, 11.0f}};
+        const int width = 131, height = 97;  // not multiples of the tiles: clipped edge tiles
+        Image reference;
+        reference.resize(width, height);
+        cpu.render(fx.scene, reference);
+        const FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+        reachAboveOne += tapReachPixels(f) > 1;
+        for (const BatchPlan plan :
+             {BatchPlan{}, BatchPlan{8, 8, 1, 1, 3, 8, true}, BatchPlan{8, 4, 2, 3, 8, 2, true},
+              BatchPlan{8, 8, 3, 2, 8, 8, false}}) {
+            const Replay replay = replayBatched(fx.scene, width, height, plan);
+            EXPECT_EQ(differingPixels(replay.image, reference), 0u)
+                << "view az " << c.azimuth << " el " << c.elevation << " db " << c.interval
+                << ", levels " << replay.levels << ", tiles " << plan.fineX * plan.factorX << "x"
+                << plan.fineY * plan.factorY << (plan.skipping ? "" : ", no skipping");
+            ASSERT_GT(replay.batchesRun, 0);
+            skippedSomewhere += replay.batchesSkipped > 0;
+        }
+    }
+    // The cases exercise what they are meant to: wide taps and skipped batches.
+    EXPECT_GT(reachAboveOne, 0);
+    EXPECT_GT(skippedSomewhere, 0);
+}
+
+TEST(BatchedSchedule, ReplayComparisonIsSharp) {
+    Fixture fx;
+    fx.view(30, 20, false);
+    fx.scene.params.occlusionInterval = 1;
+    const int width = 64, height = 48;
+    Image reference;
+    reference.resize(width, height);
+    CpuRenderer(1).render(fx.scene, reference);
+    // One batch for all intervals, its margin the whole image: exact, as it must be.
+    BatchPlan whole;
+    whole.maxLevels = whole.maxMargin = 1 << 16;
+    const Replay oneBatch = replayBatched(fx.scene, width, height, whole);
+    EXPECT_EQ(oneBatch.levels, 1 << 16);
+    EXPECT_EQ(differingPixels(oneBatch.image, reference), 0u);
+    // A schedule that loses the occlusion carried between batches is caught in most pixels
+    // the volume covers.
+    BatchPlan forgetful;
+    forgetful.forgetBetweenBatches = true;
+    const Replay broken = replayBatched(fx.scene, width, height, forgetful);
+    std::size_t covered = 0;
+    for (const glm::vec4& p : reference.pixels) covered += p.a > 0.0f;
+    EXPECT_GT(differingPixels(broken.image, reference), covered / 2);
+}
