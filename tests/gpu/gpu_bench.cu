@@ -125,10 +125,37 @@ int main(int argc, char** argv) {
         return 77;
     }
     const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+    // --profile: one DO Δb = 1 frame of the 512³ uint8 case with the graph scheme, then one with
+    // the batched scheme, and nothing else: a short program for Nsight Compute to profile one
+    // kernel of each (run-on-device.sh --profile).
+    if (argc > 1 && std::string(argv[1]) == "--profile") {
+        const glm::ivec3 dims{512, 512, 512};
+        const std::vector<uint8_t> voxels = volumeU8(dims);
+        Scene scene;
+        scene.volume.dims = dims;
+        scene.volume.format = VoxelFormat::UInt8;
+        scene.volume.voxels = voxels.data();
+        scene.volume.voxelToWorld = seismicPlacement(dims);
+        scene.transfer = tableU8();
+        scene.camera = viewing(dims, 30.0f, 20.0f, false);
+        scene.params.step = 1.0f;
+        scene.params.shading = Shading::DirectionalOcclusion;
+        std::vector<uint8_t> rgba;
+        for (CudaRenderer::Scheme scheme :
+             {CudaRenderer::Scheme::Graph, CudaRenderer::Scheme::Batched}) {
+            CudaRenderer cuda(scheme);
+            const RenderStats stats = cuda.renderRgba8(scene, 1920, 1080, rgba);
+            std::printf("%s: %.3f ms, %d intervals\n",
+                        scheme == CudaRenderer::Scheme::Graph ? "graph" : "batched",
+                        cuda.lastGpuMilliseconds(), stats.intervals);
+        }
+        return 0;
+    }
     std::printf("device: %s\n", device.c_str());
     const double bandwidth = copyBandwidthGBs();
     std::printf("device-to-device copy: %.0f GB/s (read + write)\n", bandwidth);
     const int width = 1920, height = 1080;
+    int failedVariants = 0;
     struct VolumeCase {
         const char* name;
         glm::ivec3 dims;
@@ -212,9 +239,16 @@ int main(int argc, char** argv) {
             std::vector<uint8_t> rgba;
             std::vector<double> ms;
             RenderStats stats;
-            for (int i = 0; i < repeats + 2; ++i) {
-                stats = cuda.renderRgba8(scene, width, height, rgba);
-                if (i >= 2) ms.push_back(cuda.lastGpuMilliseconds());
+            try {
+                for (int i = 0; i < repeats + 2; ++i) {
+                    stats = cuda.renderRgba8(scene, width, height, rgba);
+                    if (i >= 2) ms.push_back(cuda.lastGpuMilliseconds());
+                }
+            } catch (const RenderError& e) {
+                // One scheme failing must not cost the run its other rows and peers.
+                std::printf("%-34s FAILED: %s\n", variant, e.what());
+                failedVariants += 1;
+                return;
             }
             const double t = median(ms);
             const double rate = stats.samples / (t / 1e3);
@@ -290,5 +324,5 @@ int main(int argc, char** argv) {
                     r.variant.c_str(), r.ms, 1e3 / r.ms, r.samplesPerSecond / 1e9,
                     r.fractionOfCeiling);
     std::printf("\ncopy bandwidth: %.0f GB/s; device: %s\n", bandwidth, device.c_str());
-    return 0;
+    return failedVariants == 0 ? 0 : 1;
 }

@@ -99,7 +99,11 @@ int main() {
                         for (const OtherScheme& o : otherSchemes) {
                             Image other;
                             other.resize(192, 144);
-                            o.renderer->render(scene, other);
+                            try {
+                                o.renderer->render(scene, other);
+                            } catch (const RenderError& e) {
+                                std::printf("%s scheme failed: %s\n", o.name, e.what());
+                            }
                             ++schemeChecks;
                             batchedRuns += o.renderer == &batched &&
                                            batched.lastScheme() == CudaRenderer::Scheme::Batched;

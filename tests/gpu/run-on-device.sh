@@ -4,7 +4,8 @@
 # what travels with the working tree:
 #   .gl/*.deb       glvnd runtime (libEGL, libOpenGL, ...), unpacked with dpkg -x
 #   .gpu-include/   copies of /usr/include/{glm,EGL,KHR,GL} (scripts/prepare-gpu-carry makes both)
-# Usage, from the repository root: tests/gpu/run-on-device.sh [--quick-bench|--goal-bench|--no-bench]
+# Usage, from the repository root:
+#   tests/gpu/run-on-device.sh [--quick-bench|--goal-bench|--no-bench|--profile] [--profile]
 # (--goal-bench: only the 1 GiB uint8 case of the 60 fps goal)
 # Logs go to $OUT (or /tmp/penumbra-gpu).
 set -u
@@ -29,7 +30,25 @@ case "${1:-}" in
   --no-bench) ;;
   --quick-bench) "$build/bin/gpu_bench" --quick > "$out/gpu-bench.log" 2>&1 || status=1 ;;
   --goal-bench) "$build/bin/gpu_bench" --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
+  --profile) ;;
   *) "$build/bin/gpu_bench" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
 esac
 [ -f "$out/gpu-bench.log" ] && sed -n '/^| volume/,$p' "$out/gpu-bench.log"
+# --profile (after any of the above as a second argument, or alone): Nsight Compute on one
+# interval kernel of the graph scheme and one batch kernel, mid-frame, where the toolkit has it.
+if [ "${1:-}" = --profile ] || [ "${2:-}" = --profile ]; then
+  ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu 2>/dev/null || true)
+  if [ -z "$ncu" ]; then
+    echo "profile: no ncu on this machine"
+  else
+    for k in "intervalKernel 400" "batchKernel 50"; do
+      set -- $k
+      timeout 150 "$ncu" -k "regex:$1" --launch-skip "$2" --launch-count 1 --section SpeedOfLight \
+        --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis --section Occupancy \
+        --section WarpStateStats --section LaunchStats "$build/bin/gpu_bench" --profile \
+        > "$out/ncu-$1.txt" 2>&1 || echo "profile: ncu on $1 failed (see ncu-$1.txt)"
+      grep -E "Duration|Throughput|Pipe|Registers|Achieved Occupancy|Stall|Warp Cycles|Issued|Busy|Hit Rate|ERR" "$out/ncu-$1.txt" | head -40
+    done
+  fi
+fi
 exit $status
