@@ -252,3 +252,38 @@ TEST(BatchedSchedule, ReplayComparisonIsSharp) {
     for (const glm::vec4& p : reference.pixels) covered += p.a > 0.0f;
     EXPECT_GT(differingPixels(broken.image, reference), covered / 2);
 }
+
+TEST(OcclusionUpdate, AxisTapShortcutIsTheBilinearValue) {
+    // occlusionUpdate reads the axis taps with one-dimensional lookups; they must give exactly
+    // what the full bilinear lookup gives (every backend and schedule relies on one value).
+    Fixture fx;
+    fx.view(40, 25, false, 0.6f);
+    const int width = 37, height = 29;
+    FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+    std::vector<float> buffer(static_cast<std::size_t>(width) * height);
+    uint32_t state = 12345u;
+    for (float& v : buffer) {
+        state = state * 1664525u + 1013904223u;
+        v = static_cast<float>(state >> 8) / static_cast<float>(1u << 24);
+    }
+    int compared = 0;
+    for (float radius : {0.0f, 0.3f, 1.7f, 4.9f}) {
+        occlusionTapOffsets(radius, f.tapX, f.tapY);
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x)
+                for (float zEye : {-3.0f, -40.0f}) {
+                    float sx, sy;
+                    tapScale(f, zEye, sx, sy);
+                    float sum = 0.0f;
+                    for (int j = 0; j < kOcclusionTaps; ++j)
+                        sum += sampleBuffer(buffer.data(), width, height,
+                                            static_cast<float>(x) + sx * f.tapX[j],
+                                            static_cast<float>(y) + sy * f.tapY[j]);
+                    const float expected = sum * (1.0f / kOcclusionTaps) * 0.75f;
+                    ASSERT_EQ(occlusionUpdate(f, buffer.data(), x, y, zEye, 0.75f), expected)
+                        << "radius " << radius << " pixel " << x << "," << y;
+                    ++compared;
+                }
+    }
+    EXPECT_EQ(compared, 4 * width * height * 2);
+}

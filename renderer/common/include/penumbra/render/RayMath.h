@@ -3,6 +3,8 @@
 // Per-ray arithmetic of the directional-occlusion ray caster, shared verbatim by the CPU
 // backend and the CUDA kernels (PENUMBRA_HD). The CPU output is the oracle for the CUDA one, so
 // any change here changes both.
+#include <type_traits>
+
 #include "penumbra/render/Frame.h"
 
 namespace penumbra::render {
@@ -331,7 +333,8 @@ struct ImageBuffer {
 
 // Bilinear lookup in a W×H float buffer at continuous pixel coordinates (pixel centres at
 // integers), clamped to the edge.
-template <typename Buffer>
+// (Buffer: an accessor like ImageBuffer; plain pointers take the overloads below.)
+template <typename Buffer, typename = std::enable_if_t<!std::is_pointer_v<Buffer>>>
 PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const Buffer& buffer, int w, int h, float x,
                                                     float y) {
     x = clampf(x, 0.0f, static_cast<float>(w - 1));
@@ -349,6 +352,24 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBuffer(const float* buffer, int w, 
     return sampleBuffer(ImageBuffer{buffer, w}, w, h, x, y);
 }
 
+// sampleBuffer at (x, row) for an integer row inside the buffer, and at (column, y).
+template <typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBufferRow(const Buffer& buffer, int w, float x,
+                                                       int row) {
+    x = clampf(x, 0.0f, static_cast<float>(w - 1));
+    const int x0 = static_cast<int>(x);
+    const int x1 = x0 + 1 < w ? x0 + 1 : x0;
+    return lerp(buffer(x0, row), buffer(x1, row), x - static_cast<float>(x0));
+}
+template <typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float sampleBufferColumn(const Buffer& buffer, int h, int column,
+                                                          float y) {
+    y = clampf(y, 0.0f, static_cast<float>(h - 1));
+    const int y0 = static_cast<int>(y);
+    const int y1 = y0 + 1 < h ? y0 + 1 : y0;
+    return lerp(buffer(column, y0), buffer(column, y1), y - static_cast<float>(y0));
+}
+
 // Perspective correction c = (x_d / w_d, y_d / w_d), (x_d, y_d, z_d, w_d) = P · (1, 1, z, 1),
 // then the tap positions p_d = xy_d + c ⊗ p in pixels around pixel (px, py).
 PENUMBRA_HD PENUMBRA_FORCEINLINE void tapScale(const FrameConstants& f, float zEye, float& sx,
@@ -362,7 +383,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void tapScale(const FrameConstants& f, float zE
 
 // The new occlusion value of pixel (px, py): the mean of the 8 taps of the current buffer around
 // it, times the transmittance of the pixel's own samples over the interval.
-template <typename Buffer>
+template <typename Buffer, typename = std::enable_if_t<!std::is_pointer_v<Buffer>>>
 PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
                                                        const Buffer& current, int px, int py,
                                                        float zEye, float transmittance) {
@@ -370,8 +391,17 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
     tapScale(f, zEye, sx, sy);
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     float sum = 0.0f;
-    for (int j = 0; j < kOcclusionTaps; ++j)
-        sum += sampleBuffer(current, f.width, f.height, x + sx * f.tapX[j], y + sy * f.tapY[j]);
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        // The axis taps (an exact zero component) lie on the pixel's own row or column, where
+        // the bilinear lookup's other weight is exactly 0 and lerp(a, b, 0) is exactly a: the
+        // one-dimensional lookup is the same value with half the reads.
+        if (f.tapY[j] == 0.0f)
+            sum += sampleBufferRow(current, f.width, x + sx * f.tapX[j], py);
+        else if (f.tapX[j] == 0.0f)
+            sum += sampleBufferColumn(current, f.height, px, y + sy * f.tapY[j]);
+        else
+            sum += sampleBuffer(current, f.width, f.height, x + sx * f.tapX[j], y + sy * f.tapY[j]);
+    }
     return sum * (1.0f / kOcclusionTaps) * transmittance;
 }
 
