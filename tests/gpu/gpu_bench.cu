@@ -111,6 +111,8 @@ double copyBandwidthGBs() {
     return 2.0 * bytes / (median(ms) / 1e3) / 1e9;  // read + write
 }
 
+constexpr int width = 1920, height = 1080;
+
 struct Row {
     std::string volume, variant;
     double ms, samplesPerSecond, fractionOfCeiling;
@@ -154,7 +156,6 @@ int main(int argc, char** argv) {
     std::printf("device: %s\n", device.c_str());
     const double bandwidth = copyBandwidthGBs();
     std::printf("device-to-device copy: %.0f GB/s (read + write)\n", bandwidth);
-    const int width = 1920, height = 1080;
     int failedVariants = 0;
     struct VolumeCase {
         const char* name;
@@ -232,7 +233,12 @@ int main(int argc, char** argv) {
         rows.push_back({vc.name, "ceiling: fetch only", median(ceilingMs), fetchRate, 1.0});
 
         auto timeCuda = [&](const char* variant, Shading shading, int interval,
-                            CudaRenderer::Scheme scheme, int repeats) {
+                            CudaRenderer::Scheme scheme, int repeats,
+                            Quality quality = Quality::Final) {
+            scene.params.quality = quality;
+            // The 3D view renders at resolutionScale() of its size while the user drags.
+            const int width = static_cast<int>(::width * scene.params.resolutionScale()),
+                      height = static_cast<int>(::height * scene.params.resolutionScale());
             scene.params.shading = shading;
             scene.params.occlusionInterval = interval;
             cuda.setScheme(scheme);
@@ -253,6 +259,7 @@ int main(int argc, char** argv) {
             const double t = median(ms);
             const double rate = stats.samples / (t / 1e3);
             rows.push_back({vc.name, variant, t, rate, rate / fetchRate});
+            scene.params.quality = Quality::Final;
             std::printf(
                 "%-34s %8.3f ms  %6.1f fps  %7.1f G samples/s  %5.1f %% of ceiling  (%d "
                 "intervals)\n",
@@ -281,6 +288,11 @@ int main(int argc, char** argv) {
             if (cuda.lastScheme() != CudaRenderer::Scheme::Batched)
                 std::printf("  (fell back to graph: the taps reach too far)\n");
         }
+        // What the view shows while the user drags: half the size, 2Δt, 2Δb.
+        timeCuda("DO dragging: 960x540, 2dt, db=2 (graph)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Graph, 7, Quality::Interactive);
+        timeCuda("DO dragging: 960x540, 2dt, db=2 (batched)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Batched, 7, Quality::Interactive);
         // Less shared memory for accumulators leaves more L1 for the texture and tap reads.
         cuda.setResidentSharedLimit(96 * 1024);
         timeCuda("DO db=1 (resident, 96 KiB shared)", Shading::DirectionalOcclusion, 1,
