@@ -17,6 +17,7 @@
 #include "GpuScenes.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/CudaRenderer.h"
+#include "penumbra/render/OcclusionBatch.h"
 #include "penumbra/render/RayMath.h"
 
 using namespace penumbra::render;
@@ -109,6 +110,130 @@ double copyBandwidthGBs() {
     cudaFree(a);
     cudaFree(b);
     return 2.0 * bytes / (median(ms) / 1e3) / 1e9;  // read + write
+}
+
+// The floor that the definition itself sets for DO: the occlusion update of every pixel in every
+// interval (8 taps), with no ray marching at all (every ray empty, its eye depth that of the
+// image centre's ray). Once with one launch per interval from global memory (the Graph scheme's
+// structure), once batched in shared memory (the Batched scheme's, same tiles).
+struct OcclusionOnlyOps {
+    float zEye0, zEyeStep;
+    __device__ RaySetup ray(int, int) const {
+        RaySetup r{};
+        r.kBegin = 1;
+        r.kEnd = 0;
+        r.kHit = kNoHit;
+        r.zEye0 = zEye0;
+        r.zEyeStep = zEyeStep;
+        return r;
+    }
+    __device__ Float4 sample(const RaySetup&, int) const { return {0.0f, 0.0f, 0.0f, 0.0f}; }
+    __device__ float hit(RayAccumulator&, const RaySetup&, int, int, float) const { return 0.0f; }
+};
+
+__global__ void occlusionOnlyIntervalKernel(int m, OcclusionOnlyOps ops,
+                                            const float* __restrict__ current,
+                                            float* __restrict__ next) {
+    const FrameConstants& f = c_ceilingFrame;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    next[y * f.width + x] = occlusionIntervalPixel(f, ops, m, x, y, ImageBuffer{current, f.width},
+                                                   static_cast<Float4*>(nullptr));
+}
+
+struct BlockTeam {
+    template <typename Body>
+    __device__ __forceinline__ void forEach(int n, const Body& body) const {
+        for (int i = threadIdx.x; i < n; i += blockDim.x) body(i);
+    }
+    __device__ __forceinline__ void sync() const { __syncthreads(); }
+};
+
+__global__ void __launch_bounds__(BatchTiling::threads, 2)
+    occlusionOnlyBatchKernel(int batch, int levels, int reach, OcclusionOnlyOps ops,
+                             const float* __restrict__ from, float* __restrict__ to,
+                             Float4* unusedAccumulators) {
+    extern __shared__ float s_window[];
+    const FrameConstants& f = c_ceilingFrame;
+    const int m0 = batch * levels;
+    if (m0 >= f.intervals) return;
+    const int x0 = blockIdx.x * BatchTiling::tileX, y0 = blockIdx.y * BatchTiling::tileY;
+    const PixelRect tile{x0, y0, min(x0 + BatchTiling::tileX, f.width),
+                         min(y0 + BatchTiling::tileY, f.height)};
+    occlusionBatch(f, BlockTeam{}, ops, tile, m0, min(levels, f.intervals - m0), reach, from, to,
+                   s_window, s_window + BatchTiling::windowPixels, unusedAccumulators);
+}
+
+// ms per frame of the occlusion updates alone, for the frame `f` (copied to c_ceilingFrame).
+struct OcclusionFloor {
+    double perIntervalMs, batchedMs;
+};
+
+OcclusionFloor occlusionFloor(const FrameConstants& f) {
+    check(cudaMemcpyToSymbol(c_ceilingFrame, &f, sizeof(FrameConstants)), "constants");
+    const RaySetup centre = setupRay(f, f.width / 2, f.height / 2);
+    const OcclusionOnlyOps ops{centre.zEye0, centre.zEyeStep};
+    const std::size_t pixels = static_cast<std::size_t>(f.width) * f.height;
+    float *a = nullptr, *b = nullptr;
+    Float4* unused = nullptr;
+    check(cudaMalloc(&a, pixels * sizeof(float)), "cudaMalloc");
+    check(cudaMalloc(&b, pixels * sizeof(float)), "cudaMalloc");
+    check(cudaMalloc(&unused, BatchTiling::tileX * BatchTiling::tileY * sizeof(Float4)),
+          "cudaMalloc");
+    check(cudaMemset(a, 0, pixels * sizeof(float)), "cudaMemset");
+    cudaStream_t stream;
+    check(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking), "stream");
+    const std::size_t shared = 2 * sizeof(float) * BatchTiling::windowPixels;
+    check(
+        cudaFuncSetAttribute(occlusionOnlyBatchKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                             static_cast<int>(shared)),
+        "shared memory");
+    auto timeGraph = [&](auto launchAll) {
+        cudaGraph_t graph;
+        cudaGraphExec_t exec;
+        check(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal), "capture");
+        launchAll();
+        check(cudaStreamEndCapture(stream, &graph), "capture");
+        check(cudaGraphInstantiate(&exec, graph, 0), "instantiate");
+        cudaEvent_t e0, e1;
+        cudaEventCreate(&e0);
+        cudaEventCreate(&e1);
+        std::vector<double> ms;
+        for (int i = 0; i < 7; ++i) {
+            cudaEventRecord(e0, stream);
+            cudaGraphLaunch(exec, stream);
+            cudaEventRecord(e1, stream);
+            check(cudaEventSynchronize(e1), "occlusion floor");
+            float t = 0;
+            cudaEventElapsedTime(&t, e0, e1);
+            if (i >= 2) ms.push_back(t);
+        }
+        cudaGraphExecDestroy(exec);
+        cudaGraphDestroy(graph);
+        return median(ms);
+    };
+    OcclusionFloor out{};
+    const dim3 block(16, 8), grid((f.width + 15) / 16, (f.height + 7) / 8);
+    out.perIntervalMs = timeGraph([&] {
+        for (int m = 0; m < f.intervals; ++m)
+            occlusionOnlyIntervalKernel<<<grid, block, 0, stream>>>(m, ops, m % 2 ? b : a,
+                                                                    m % 2 ? a : b);
+    });
+    const int reach = tapReachPixels(f);
+    const int levels = batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
+    const dim3 tiles((f.width + BatchTiling::tileX - 1) / BatchTiling::tileX,
+                     (f.height + BatchTiling::tileY - 1) / BatchTiling::tileY);
+    out.batchedMs = reach > BatchTiling::maxMargin ? -1.0 : timeGraph([&] {
+        const int batches = (f.intervals + levels - 1) / levels;
+        for (int batch = 0; batch < batches; ++batch)
+            occlusionOnlyBatchKernel<<<tiles, BatchTiling::threads, shared, stream>>>(
+                batch, levels, reach, ops, batch % 2 ? b : a, batch % 2 ? a : b, unused);
+    });
+    cudaStreamDestroy(stream);
+    cudaFree(a);
+    cudaFree(b);
+    cudaFree(unused);
+    return out;
 }
 
 constexpr int width = 1920, height = 1080;
@@ -232,6 +357,22 @@ int main(int argc, char** argv) {
             median(ceilingMs), static_cast<unsigned long long>(probe.samples), fetchRate / 1e9);
         rows.push_back({vc.name, "ceiling: fetch only", median(ceilingMs), fetchRate, 1.0});
 
+        // The occlusion updates alone for DO Δb = 1 on this frame: the definition's own floor.
+        {
+            Scene doScene = scene;
+            doScene.params.shading = Shading::DirectionalOcclusion;
+            doScene.params.occlusionInterval = 1;
+            const FrameConstants f = prepareFrame(doScene, width, height).constants;
+            const OcclusionFloor floor = occlusionFloor(f);
+            std::printf(
+                "floor, occlusion updates only (DO db=1, %d intervals, reach %d px): %.3f ms "
+                "with a launch per interval, %.3f ms batched\n",
+                f.intervals, tapReachPixels(f), floor.perIntervalMs, floor.batchedMs);
+            rows.push_back({vc.name, "floor: occlusion updates only, launch per interval",
+                            floor.perIntervalMs, 0.0, 0.0});
+            rows.push_back(
+                {vc.name, "floor: occlusion updates only, batched", floor.batchedMs, 0.0, 0.0});
+        }
         auto timeCuda = [&](const char* variant, Shading shading, int interval,
                             CudaRenderer::Scheme scheme, int repeats,
                             Quality quality = Quality::Final) {

@@ -290,10 +290,10 @@ __global__ void residentKernel(RayBuffers rays, float* bufferA, float* bufferB,
 // occlusion buffer of the tile and its margin in shared memory, and the kernel boundary is the
 // barrier only between batches. Tiles of kBatchTileX × kBatchTileY pixels; the margin is at most
 // kBatchMaxMargin pixels, which bounds the shared memory a block takes.
-constexpr int kBatchTileX = 64, kBatchTileY = 32, kBatchThreads = 512;
-constexpr int kBatchMaxMargin = 8, kBatchMaxLevels = 8;
-constexpr int kBatchWindowPixels =
-    (kBatchTileX + 2 * kBatchMaxMargin) * (kBatchTileY + 2 * kBatchMaxMargin);
+constexpr int kBatchTileX = BatchTiling::tileX, kBatchTileY = BatchTiling::tileY,
+              kBatchThreads = BatchTiling::threads;
+constexpr int kBatchMaxMargin = BatchTiling::maxMargin, kBatchMaxLevels = BatchTiling::maxLevels;
+constexpr int kBatchWindowPixels = BatchTiling::windowPixels;
 constexpr std::size_t kBatchSharedBytes =
     sizeof(float4) * kBatchTileX * kBatchTileY + 2 * sizeof(float) * kBatchWindowPixels;
 

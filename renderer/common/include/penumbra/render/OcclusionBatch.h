@@ -137,6 +137,14 @@ struct WindowBuffer {
     }
 };
 
+// The CUDA backend's batch tiles: 64×32 pixels, 512 threads, a margin of at most 8 pixels and
+// at most 8 intervals per batch (what a block's 62 KiB of shared memory is sized for).
+struct BatchTiling {
+    static constexpr int tileX = 64, tileY = 32, threads = 512;
+    static constexpr int maxMargin = 8, maxLevels = 8;
+    static constexpr int windowPixels = (tileX + 2 * maxMargin) * (tileY + 2 * maxMargin);
+};
+
 // How many intervals one batch may run, and the margin that takes: L = ⌊maxMargin / R⌋, at least 1.
 PENUMBRA_HD PENUMBRA_FORCEINLINE int batchLevels(int reach, int maxMargin, int maxLevels) {
     return maxi(1, mini(maxLevels, maxMargin / maxi(reach, 1)));
