@@ -141,14 +141,6 @@ __global__ void occlusionOnlyIntervalKernel(int m, OcclusionOnlyOps ops,
                                                    static_cast<Float4*>(nullptr));
 }
 
-struct BlockTeam {
-    template <typename Body>
-    __device__ __forceinline__ void forEach(int n, const Body& body) const {
-        for (int i = threadIdx.x; i < n; i += blockDim.x) body(i);
-    }
-    __device__ __forceinline__ void sync() const { __syncthreads(); }
-};
-
 __global__ void __launch_bounds__(BatchTiling::threads, 2)
     occlusionOnlyBatchKernel(int batch, int levels, int reach, OcclusionOnlyOps ops,
                              const float* __restrict__ from, float* __restrict__ to,

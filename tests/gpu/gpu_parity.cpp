@@ -40,7 +40,7 @@ int main() {
     const glm::ivec3 dims{96, 80, 72};
     const auto u8 = volumeU8(dims);
     const auto f32 = volumeF32(dims);
-    CudaRenderer cuda;
+    CudaRenderer cuda(CudaRenderer::Scheme::Graph);  // the reference for the other schemes
     CudaRenderer persistent(CudaRenderer::Scheme::Persistent);
     CudaRenderer resident(CudaRenderer::Scheme::Resident);
     CudaRenderer batched(CudaRenderer::Scheme::Batched);

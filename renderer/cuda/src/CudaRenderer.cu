@@ -297,14 +297,6 @@ constexpr int kBatchWindowPixels = BatchTiling::windowPixels;
 constexpr std::size_t kBatchSharedBytes =
     sizeof(float4) * kBatchTileX * kBatchTileY + 2 * sizeof(float) * kBatchWindowPixels;
 
-struct BlockTeam {
-    template <typename Body>
-    __device__ __forceinline__ void forEach(int n, const Body& body) const {
-        for (int i = threadIdx.x; i < n; i += blockDim.x) body(i);
-    }
-    __device__ __forceinline__ void sync() const { __syncthreads(); }
-};
-
 __global__ void __launch_bounds__(kBatchThreads, 2)
     batchKernel(int batch, int levels, int reach, RayBuffers rays, const float* __restrict__ from,
                 float* __restrict__ to, const int2* __restrict__ batchWindows) {

@@ -203,4 +203,15 @@ PENUMBRA_HD void occlusionBatch(const FrameConstants& f, const Team& team, const
     });
 }
 
+#if defined(__CUDACC__)
+// The team of occlusionBatch on the GPU: the threads of one block.
+struct BlockTeam {
+    template <typename Body>
+    __device__ __forceinline__ void forEach(int n, const Body& body) const {
+        for (int i = threadIdx.x; i < n; i += blockDim.x) body(i);
+    }
+    __device__ __forceinline__ void sync() const { __syncthreads(); }
+};
+#endif
+
 }  // namespace penumbra::render
