@@ -322,33 +322,6 @@ class FrameRenderer {
         }
     }
 
-    // occlusionUpdate() of RayMath.h for a pixel whose taps all land strictly inside the buffer:
-    // the same arithmetic without the edge clamps, and without the second row (column) of an axis
-    // tap, whose interpolation weight is exactly 0 — bit for bit the same result.
-    float interiorOcclusionUpdate(const float* current, int x, int y, float zEye,
-                                  float transmittance) const {
-        const int w = f_.width;
-        float sx, sy;
-        tapScale(f_, zEye, sx, sy);
-        const float px = static_cast<float>(x), py = static_cast<float>(y);
-        float sum = 0.0f;
-        for (int j = 0; j < kOcclusionTaps; ++j) {
-            const float bx = px + sx * f_.tapX[j], by = py + sy * f_.tapY[j];
-            const int x0 = static_cast<int>(bx), y0 = static_cast<int>(by);
-            const float fx = bx - static_cast<float>(x0), fy = by - static_cast<float>(y0);
-            const float* row = current + static_cast<std::ptrdiff_t>(y0) * w + x0;
-            float value;
-            if (f_.tapY[j] == 0.0f)
-                value = lerp(row[0], row[1], fx);
-            else if (f_.tapX[j] == 0.0f)
-                value = lerp(row[0], row[w], fy);
-            else
-                value = lerp(lerp(row[0], row[1], fx), lerp(row[w], row[w + 1], fx), fy);
-            sum += value;
-        }
-        return sum * (1.0f / kOcclusionTaps) * transmittance;
-    }
-
     // One row for interval m, in two passes: march the rays in the row's span, then update the
     // row's occlusion entries (8 pixels at a time with AVX2 where the CPU has it).
     uint64_t processRow(int m, int y, int worker) {
@@ -412,7 +385,7 @@ class FrameRenderer {
             const float zEye = scratch.zEye[static_cast<std::size_t>(px)];
             const float t = scratch.transmittance[static_cast<std::size_t>(px)];
             next[px] = interiorRow && px >= interiorFrom && px < interiorTo
-                           ? interiorOcclusionUpdate(current, px, y, zEye, t)
+                           ? interiorOcclusionUpdate(f_, ImageBuffer{current, w}, px, y, zEye, t)
                            : occlusionUpdate(f_, current, px, y, zEye, t);
         };
         int x = updateFrom;

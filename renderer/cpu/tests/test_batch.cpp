@@ -253,9 +253,10 @@ TEST(BatchedSchedule, ReplayComparisonIsSharp) {
     EXPECT_GT(differingPixels(broken.image, reference), covered / 2);
 }
 
-TEST(OcclusionUpdate, AxisTapShortcutIsTheBilinearValue) {
-    // occlusionUpdate reads the axis taps with one-dimensional lookups; they must give exactly
-    // what the full bilinear lookup gives (every backend and schedule relies on one value).
+TEST(OcclusionUpdate, ShortcutsGiveTheBilinearValue) {
+    // occlusionUpdate reads the axis taps with one-dimensional lookups, and
+    // interiorOcclusionUpdate also drops the edge clamps; both must give exactly what the full
+    // bilinear lookups give (every backend and schedule relies on one value).
     Fixture fx;
     fx.view(40, 25, false, 0.6f);
     const int width = 37, height = 29;
@@ -266,7 +267,7 @@ TEST(OcclusionUpdate, AxisTapShortcutIsTheBilinearValue) {
         state = state * 1664525u + 1013904223u;
         v = static_cast<float>(state >> 8) / static_cast<float>(1u << 24);
     }
-    int compared = 0;
+    int compared = 0, interior = 0;
     for (float radius : {0.0f, 0.3f, 1.7f, 4.9f}) {
         occlusionTapOffsets(radius, f.tapX, f.tapY);
         for (int y = 0; y < height; ++y)
@@ -283,7 +284,19 @@ TEST(OcclusionUpdate, AxisTapShortcutIsTheBilinearValue) {
                     ASSERT_EQ(occlusionUpdate(f, buffer.data(), x, y, zEye, 0.75f), expected)
                         << "radius " << radius << " pixel " << x << "," << y;
                     ++compared;
+                    // The clamp-free update wherever its reach condition holds.
+                    const int reach = static_cast<int>(std::floor(std::max(
+                                          std::fabs(sx) * radius, std::fabs(sy) * radius))) +
+                                      1;
+                    if (interiorPixel(f, reach, x, y)) {
+                        ASSERT_EQ(interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x,
+                                                          y, zEye, 0.75f),
+                                  expected)
+                            << "interior, radius " << radius << " pixel " << x << "," << y;
+                        ++interior;
+                    }
                 }
     }
     EXPECT_EQ(compared, 4 * width * height * 2);
+    EXPECT_GT(interior, compared / 4);
 }

@@ -53,12 +53,15 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE IntervalRange rayActivity(const FrameConstants&
 // transmittance only. Returns B_{m+1}(x, y) = mean of the 8 taps of current · Π(1 − α).
 // Ops supplies the ray of a pixel, classified samples and the plane/surface hit (see the CUDA
 // backend and tests/gpu for the two implementations).
-// Slot: Float4 or CUDA's float4 (aligned, so that it moves as one 16-byte access).
+// Slot: Float4 or CUDA's float4 (aligned, so that it moves as one 16-byte access). With
+// interiorReach > 0 (tapReachPixels), pixels whose taps land strictly inside the image take the
+// clamp-free update, which gives the same value.
 template <typename Ops, typename Buffer, typename Slot>
 PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionIntervalPixel(const FrameConstants& f,
                                                               const Ops& ops, int m, int x, int y,
                                                               const Buffer& current,
-                                                              Slot* accumulator) {
+                                                              Slot* accumulator,
+                                                              int interiorReach = 0) {
     const RaySetup ray = ops.ray(x, y);
     const int kA = f.kFirst + m * f.occlusionInterval;
     const int kLastOfInterval = intervalLastStep(f, m);
@@ -84,6 +87,8 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionIntervalPixel(const FrameConstan
         }
     }
     const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
+    if (interiorReach > 0 && interiorPixel(f, interiorReach, x, y))
+        return interiorOcclusionUpdate(f, current, x, y, zEye, transmittance);
     return occlusionUpdate(f, current, x, y, zEye, transmittance);
 }
 
@@ -192,7 +197,7 @@ PENUMBRA_HD void occlusionBatch(const FrameConstants& f, const Team& team, const
                 marginPixel(outer, tile, i - tilePixels, x, y);
             }
             next[(y - window.y0) * stride + (x - window.x0)] =
-                occlusionIntervalPixel(f, ops, m, x, y, buffer, accumulator);
+                occlusionIntervalPixel(f, ops, m, x, y, buffer, accumulator, reach);
         });
         team.sync();
     }

@@ -411,6 +411,42 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
     return occlusionUpdate(f, ImageBuffer{current, f.width}, px, py, zEye, transmittance);
 }
 
+// occlusionUpdate for a pixel whose taps all land strictly inside the buffer (at least `reach`
+// pixels from every edge, see interiorPixel): the same arithmetic without the edge clamps and
+// the neighbour selection, which change nothing there — bit for bit the same result.
+template <typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float interiorOcclusionUpdate(const FrameConstants& f,
+                                                               const Buffer& current, int px,
+                                                               int py, float zEye,
+                                                               float transmittance) {
+    float sx, sy;
+    tapScale(f, zEye, sx, sy);
+    const float x = static_cast<float>(px), y = static_cast<float>(py);
+    float sum = 0.0f;
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const float bx = x + sx * f.tapX[j], by = y + sy * f.tapY[j];
+        const int x0 = static_cast<int>(bx), y0 = static_cast<int>(by);
+        const float fx = bx - static_cast<float>(x0), fy = by - static_cast<float>(y0);
+        float value;
+        if (f.tapY[j] == 0.0f)
+            value = lerp(current(x0, y0), current(x0 + 1, y0), fx);
+        else if (f.tapX[j] == 0.0f)
+            value = lerp(current(x0, y0), current(x0, y0 + 1), fy);
+        else
+            value = lerp(lerp(current(x0, y0), current(x0 + 1, y0), fx),
+                         lerp(current(x0, y0 + 1), current(x0 + 1, y0 + 1), fx), fy);
+        sum += value;
+    }
+    return sum * (1.0f / kOcclusionTaps) * transmittance;
+}
+
+// Whether every tap of pixel (x, y), reaching at most `reach` pixels (tapReachPixels), lands
+// strictly inside the image, so that interiorOcclusionUpdate applies.
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool interiorPixel(const FrameConstants& f, int reach, int x,
+                                                    int y) {
+    return x >= reach && x < f.width - 1 - reach && y >= reach && y < f.height - 1 - reach;
+}
+
 // The last step of occlusion interval m (the point whose depth sets the tap footprint).
 PENUMBRA_HD PENUMBRA_FORCEINLINE int intervalLastStep(const FrameConstants& f, int m) {
     return f.kFirst + (m + 1) * f.occlusionInterval - 1;
