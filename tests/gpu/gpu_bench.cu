@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -365,6 +366,7 @@ int main(int argc, char** argv) {
             rows.push_back(
                 {vc.name, "floor: occlusion updates only, batched", floor.batchedMs, 0.0, 0.0});
         }
+        std::map<std::string, std::vector<uint8_t>> lastImages;  // variant → its last frame
         auto timeCuda = [&](const char* variant, Shading shading, int interval,
                             CudaRenderer::Scheme scheme, int repeats,
                             Quality quality = Quality::Final) {
@@ -389,6 +391,7 @@ int main(int argc, char** argv) {
                 failedVariants += 1;
                 return;
             }
+            lastImages[variant] = rgba;
             const double t = median(ms);
             const double rate = stats.samples / (t / 1e3);
             rows.push_back({vc.name, variant, t, rate, rate / fetchRate});
@@ -420,6 +423,20 @@ int main(int argc, char** argv) {
                      CudaRenderer::Scheme::Batched, 7);
             if (cuda.lastScheme() != CudaRenderer::Scheme::Batched)
                 std::printf("  (fell back to graph: the taps reach too far)\n");
+        }
+        // Every scheme must give the graph scheme's image: compare the frames just timed.
+        for (int interval : {1, 2, 4}) {
+            const std::string suffix = "DO db=" + std::to_string(interval);
+            const auto& reference = lastImages[suffix + " (graph)"];
+            for (const char* scheme : {"persistent", "resident", "batched"}) {
+                const auto& other = lastImages[suffix + " (" + scheme + ")"];
+                std::size_t differing = other.size() == reference.size() ? 0 : reference.size();
+                for (std::size_t i = 0; i < std::min(other.size(), reference.size()); ++i)
+                    differing += other[i] != reference[i];
+                std::printf("%s (%s) vs graph: %zu of %zu bytes differ\n", suffix.c_str(), scheme,
+                            differing, reference.size());
+                failedVariants += differing != 0;
+            }
         }
         // What the view shows while the user drags: half the size, 2Δt, 2Δb.
         timeCuda("DO dragging: 960x540, 2dt, db=2 (graph)", Shading::DirectionalOcclusion, 1,

@@ -5,7 +5,8 @@
 #   .gl/*.deb       glvnd runtime (libEGL, libOpenGL, ...), unpacked with dpkg -x
 #   .gpu-include/   copies of /usr/include/{glm,EGL,KHR,GL} (scripts/prepare-gpu-carry makes both)
 # Usage, from the repository root:
-#   tests/gpu/run-on-device.sh [--quick-bench|--goal-bench|--no-bench|--profile] [--profile]
+#   tests/gpu/run-on-device.sh [--bench-first] [--quick-bench|--goal-bench|--no-bench|--profile]
+#                              [--profile]
 # (--goal-bench: only the 1 GiB uint8 case of the 60 fps goal)
 # Logs go to $OUT (or /tmp/penumbra-gpu).
 set -u
@@ -24,6 +25,13 @@ cmake -S renderer -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_A
   -DPENUMBRA_EGL_INCLUDE_DIR="$root/.gpu-include" > "$out/configure.log" 2>&1 || { tail -30 "$out/configure.log"; exit 1; }
 cmake --build "$build" -j "$(nproc)" > "$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
 status=0
+# --bench-first (before the other arguments): the benchmark before the tests, for runs that may
+# be cut short (the benchmark compares every scheme's frame with the graph scheme's too).
+if [ "${1:-}" = --bench-first ]; then
+  shift
+  "$build/bin/gpu_bench" --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1
+  sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
+fi
 ctest --test-dir "$build" -L gpu -LE bench --output-on-failure -V > "$out/gpu-tests.log" 2>&1 || status=1
 grep -E "^[0-9]+: (device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)|Test +#|tests passed|tests failed" "$out/gpu-tests.log"
 case "${1:-}" in
