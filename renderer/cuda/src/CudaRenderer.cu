@@ -288,16 +288,12 @@ __global__ void residentKernel(RayBuffers rays, float* bufferA, float* bufferB,
 
 // The batched scheme (OcclusionBatch.h): each block runs `levels` intervals of its tile with the
 // occlusion buffer of the tile and its margin in shared memory, and the kernel boundary is the
-// barrier only between batches. Tiles of kBatchTileX × kBatchTileY pixels; the margin is at most
-// kBatchMaxMargin pixels, which bounds the shared memory a block takes.
-constexpr int kBatchTileX = BatchTiling::tileX, kBatchTileY = BatchTiling::tileY,
-              kBatchThreads = BatchTiling::threads;
-constexpr int kBatchMaxMargin = BatchTiling::maxMargin, kBatchMaxLevels = BatchTiling::maxLevels;
-constexpr int kBatchWindowPixels = BatchTiling::windowPixels;
-constexpr std::size_t kBatchSharedBytes =
-    sizeof(float4) * kBatchTileX * kBatchTileY + 2 * sizeof(float) * kBatchWindowPixels;
+// barrier only between batches. Tiles, threads and the largest margin are BatchTiling's; the
+// margin bounds the shared memory a block takes.
+constexpr std::size_t kBatchSharedBytes = sizeof(float4) * BatchTiling::tileX * BatchTiling::tileY +
+                                          2 * sizeof(float) * BatchTiling::windowPixels;
 
-__global__ void __launch_bounds__(kBatchThreads, 2)
+__global__ void __launch_bounds__(BatchTiling::threads, 2)
     batchKernel(int batch, int levels, int reach, RayBuffers rays, const float* __restrict__ from,
                 float* __restrict__ to, const int2* __restrict__ batchWindows) {
     extern __shared__ float4 s_batch[];
@@ -307,12 +303,13 @@ __global__ void __launch_bounds__(kBatchThreads, 2)
     const int count = min(levels, f.intervals - m0);
     const int2 window = batchWindows[blockIdx.y * gridDim.x + blockIdx.x];
     if (batchSkips({window.x, window.y}, m0, count)) return;
-    const int x0 = blockIdx.x * kBatchTileX, y0 = blockIdx.y * kBatchTileY;
-    const PixelRect tile{x0, y0, min(x0 + kBatchTileX, f.width), min(y0 + kBatchTileY, f.height)};
+    const int x0 = blockIdx.x * BatchTiling::tileX, y0 = blockIdx.y * BatchTiling::tileY;
+    const PixelRect tile{x0, y0, min(x0 + BatchTiling::tileX, f.width),
+                         min(y0 + BatchTiling::tileY, f.height)};
     const int tileWidth = rectWidth(tile);
     float4* accumulators = s_batch;
-    float* window0 = reinterpret_cast<float*>(s_batch + kBatchTileX * kBatchTileY);
-    float* window1 = window0 + kBatchWindowPixels;
+    float* window0 = reinterpret_cast<float*>(s_batch + BatchTiling::tileX * BatchTiling::tileY);
+    float* window1 = window0 + BatchTiling::windowPixels;
     const BlockTeam team;
     // The accumulators of the tile's rays stay in shared memory for the batch (occlusionBatch's
     // first barrier orders these loads before their use).
@@ -632,13 +629,13 @@ struct CudaRenderer::Impl {
         PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows.data, windows.data(), tiles * sizeof(int2),
                                       cudaMemcpyHostToDevice, stream));
         // The batched scheme's tiles are 4 × 4 of these.
-        static_assert(kBatchTileX % kBlockX == 0 && kBatchTileY % kBlockY == 0);
+        static_assert(BatchTiling::tileX % kBlockX == 0 && BatchTiling::tileY % kBlockY == 0);
         int coarseX = 0, coarseY = 0;
-        const auto coarse =
-            coarsenActivity(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y),
-                            kBatchTileX / kBlockX, kBatchTileY / kBlockY, coarseX, coarseY);
-        batchWindowsHost =
-            tileOcclusionWindows(coarse, coarseX, coarseY, kBatchTileX, kBatchTileY, reach);
+        const auto coarse = coarsenActivity(hostActivity, static_cast<int>(grid.x),
+                                            static_cast<int>(grid.y), BatchTiling::tileX / kBlockX,
+                                            BatchTiling::tileY / kBlockY, coarseX, coarseY);
+        batchWindowsHost = tileOcclusionWindows(coarse, coarseX, coarseY, BatchTiling::tileX,
+                                                BatchTiling::tileY, reach);
         batchWindows.ensure(batchWindowsHost.size(), "cudaMalloc (batch windows)");
         PENUMBRA_CUDA(cudaMemcpyAsync(batchWindows.data, batchWindowsHost.data(),
                                       batchWindowsHost.size() * sizeof(int2),
@@ -761,8 +758,8 @@ struct CudaRenderer::Impl {
     // the interval graph). Returns false where the taps reach too far for the shared window.
     bool runBatched(const FrameConstants& f) {
         const int reach = tapReachPixels(f);
-        if (reach > kBatchMaxMargin) return false;
-        const int levels = batchLevels(reach, kBatchMaxMargin, kBatchMaxLevels);
+        if (reach > BatchTiling::maxMargin) return false;
+        const int levels = batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
         const int batches = (f.intervals + levels - 1) / levels;
         const int padded = (batches + 7) / 8 * 8;
         if (!batchSharedSet) {
@@ -775,15 +772,15 @@ struct CudaRenderer::Impl {
             batchGraphBatches != padded || batchGraphLevels != levels || batchGraphReach != reach) {
             if (batchGraph) cudaGraphExecDestroy(batchGraph);
             batchGraph = nullptr;
-            const dim3 grid((f.width + kBatchTileX - 1) / kBatchTileX,
-                            (f.height + kBatchTileY - 1) / kBatchTileY);
+            const dim3 grid((f.width + BatchTiling::tileX - 1) / BatchTiling::tileX,
+                            (f.height + BatchTiling::tileY - 1) / BatchTiling::tileY);
             const RayBuffers rays = rayBuffers();
             cudaGraph_t captured = nullptr;
             PENUMBRA_CUDA(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal));
             for (int b = 0; b < padded; ++b) {
                 const float* from = b % 2 == 0 ? bufferA.data : bufferB.data;
                 float* to = b % 2 == 0 ? bufferB.data : bufferA.data;
-                batchKernel<<<grid, kBatchThreads, kBatchSharedBytes, stream>>>(
+                batchKernel<<<grid, BatchTiling::threads, kBatchSharedBytes, stream>>>(
                     b, levels, reach, rays, from, to, batchWindows.data);
             }
             PENUMBRA_CUDA(cudaStreamEndCapture(stream, &captured));
