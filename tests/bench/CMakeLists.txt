@@ -39,3 +39,11 @@ target_link_libraries(bench_tracker PRIVATE Penumbra::horizons Penumbra::synthet
 penumbra_target_defaults(bench_tracker)
 add_test(NAME bench_tracker COMMAND bench_tracker)
 set_tests_properties(bench_tracker PROPERTIES LABELS bench TIMEOUT 1200)
+
+# A count, not a timing: the occlusion work of the GPU benchmark's views (needs no GPU).
+add_executable(bench_occlusion_work bench_occlusion_work.cpp)
+target_link_libraries(bench_occlusion_work PRIVATE Penumbra::renderer_common)
+target_include_directories(bench_occlusion_work PRIVATE ${PROJECT_SOURCE_DIR}/tests/gpu)
+penumbra_target_defaults(bench_occlusion_work)
+add_test(NAME bench_occlusion_work COMMAND bench_occlusion_work)
+set_tests_properties(bench_occlusion_work PROPERTIES LABELS bench TIMEOUT 600)

@@ -1,0 +1,109 @@
+// How much occlusion work the definition asks for on the GPU benchmark's views (a count, not a
+// timing: it needs no GPU). For each view: the occlusion intervals, the taps' reach, and the
+// pixel-intervals (one pixel's occlusion update in one interval) that
+//   - exist at all (every pixel in every interval),
+//   - have a sample of their own ray,
+//   - lie in the per-tile occlusion windows of the Graph, Persistent and Resident schemes (16×8
+//     tiles), which skip the rest without changing the image,
+//   - the Batched scheme computes (its 64×32 tiles' windows, margins included).
+// Pixel-intervals × the instructions one costs is the floor under the DO frame time; see
+// docs/performance.md.
+#include <cstdio>
+#include <vector>
+
+#include "GpuScenes.h"
+#include "penumbra/render/OcclusionBatch.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::gpu;
+
+namespace {
+
+struct View {
+    const char* name;
+    int size, interval, width, height;
+    float step;
+};
+
+void count(const View& v) {
+    const glm::ivec3 dims{v.size, v.size, v.size};
+    static const uint8_t unused = 0;  // the counts need the geometry only
+    Scene scene;
+    scene.volume.dims = dims;
+    scene.volume.format = VoxelFormat::UInt8;
+    scene.volume.voxels = &unused;
+    scene.volume.voxelToWorld = seismicPlacement(dims);
+    scene.transfer = tableU8();
+    scene.camera = viewing(dims, 30.0f, 20.0f, false);  // gpu_bench's camera
+    scene.params.step = v.step;
+    scene.params.shading = Shading::DirectionalOcclusion;
+    scene.params.occlusionInterval = v.interval;
+    const FrameConstants f = prepareFrame(scene, v.width, v.height).constants;
+    const int reach = tapReachPixels(f), w = v.width, h = v.height;
+    // Activity per 16×8 tile, as the CUDA set-up kernel records it.
+    const int tilesX = (w + 15) / 16, tilesY = (h + 7) / 8;
+    std::vector<IntervalRange> activity(static_cast<std::size_t>(tilesX) * tilesY,
+                                        IntervalRange{0x7fffffff, -0x7fffffff});
+    double withSample = 0.0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const IntervalRange a = rayActivity(f, setupRay(f, x, y));
+            if (a.first <= a.last) withSample += a.last - a.first + 1;
+            IntervalRange& t = activity[static_cast<std::size_t>(y / 8) * tilesX + x / 16];
+            t.first = std::min(t.first, a.first);
+            t.last = std::max(t.last, a.last);
+        }
+    const auto windows = tileOcclusionWindows(activity, tilesX, tilesY, 16, 8, reach);
+    double windowed = 0.0;
+    for (int ty = 0; ty < tilesY; ++ty)
+        for (int tx = 0; tx < tilesX; ++tx) {
+            // intervalKernel runs interval m where window.first − 1 ≤ m ≤ window.last.
+            const IntervalRange win = windows[static_cast<std::size_t>(ty) * tilesX + tx];
+            const int first = std::max(0, win.first - 1),
+                      last = std::min(f.intervals - 1, win.last);
+            if (first <= last)
+                windowed +=
+                    double(last - first + 1) * std::min(16, w - tx * 16) * std::min(8, h - ty * 8);
+        }
+    int coarseX = 0, coarseY = 0;
+    const auto coarse = coarsenActivity(activity, tilesX, tilesY, BatchTiling::tileX / 16,
+                                        BatchTiling::tileY / 8, coarseX, coarseY);
+    const auto batchWindows = tileOcclusionWindows(coarse, coarseX, coarseY, BatchTiling::tileX,
+                                                   BatchTiling::tileY, reach);
+    const int levels = batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
+    double batched = 0.0;
+    if (reach <= BatchTiling::maxMargin)
+        for (int m0 = 0; m0 < f.intervals; m0 += levels) {
+            const int n = std::min(levels, f.intervals - m0);
+            for (int ty = 0; ty < coarseY; ++ty)
+                for (int tx = 0; tx < coarseX; ++tx) {
+                    if (batchSkips(batchWindows[static_cast<std::size_t>(ty) * coarseX + tx], m0,
+                                   n))
+                        continue;
+                    const PixelRect tile{tx * BatchTiling::tileX, ty * BatchTiling::tileY,
+                                         std::min((tx + 1) * BatchTiling::tileX, w),
+                                         std::min((ty + 1) * BatchTiling::tileY, h)};
+                    for (int level = 0; level < n; ++level)
+                        batched += rectArea(growClipped(tile, (n - 1 - level) * reach, w, h));
+                }
+        }
+    const double all = double(w) * h * f.intervals;
+    std::printf("| %s | %d | %d | %.3g | %.3g (%.1f %%) | %.3g (%.1f %%) | %.3g (%.1f %%) |\n",
+                v.name, f.intervals, reach, all, withSample, 100.0 * withSample / all, windowed,
+                100.0 * windowed / all, batched, 100.0 * batched / all);
+}
+
+}  // namespace
+
+int main() {
+    std::printf(
+        "| view | intervals | reach (px) | all pixel-intervals | with a sample | in 16×8 windows "
+        "| batched (margins included) |\n|---|---|---|---|---|---|---|\n");
+    const View views[] = {{"1024³, 1920×1080, Δb=1", 1024, 1, 1920, 1080, 1.0f},
+                          {"1024³, 1920×1080, Δb=2", 1024, 2, 1920, 1080, 1.0f},
+                          {"1024³, 1920×1080, Δb=4", 1024, 4, 1920, 1080, 1.0f},
+                          {"512³, 1920×1080, Δb=1", 512, 1, 1920, 1080, 1.0f},
+                          {"1024³, dragging: 960×540, 2Δt, Δb=2", 1024, 2, 960, 540, 2.0f}};
+    for (const View& v : views) count(v);
+    return 0;
+}
