@@ -153,8 +153,9 @@ __global__ void __launch_bounds__(BatchTiling::threads, 2)
     const int x0 = blockIdx.x * BatchTiling::tileX, y0 = blockIdx.y * BatchTiling::tileY;
     const PixelRect tile{x0, y0, min(x0 + BatchTiling::tileX, f.width),
                          min(y0 + BatchTiling::tileY, f.height)};
-    occlusionBatch(f, BlockTeam{}, ops, tile, m0, min(levels, f.intervals - m0), reach, from, to,
-                   s_window, s_window + BatchTiling::windowPixels, unusedAccumulators);
+    // Never "quiet": the floor is the work of every pixel in every interval.
+    occlusionBatch(f, BlockTeam{}, ops, tile, m0, min(levels, f.intervals - m0), reach, false, from,
+                   to, s_window, s_window + BatchTiling::windowPixels, unusedAccumulators);
 }
 
 // ms per frame of the occlusion updates alone, for the frame `f` (copied to c_ceilingFrame).

@@ -142,6 +142,33 @@ std::vector<IntervalRange> coarsenActivity(const std::vector<IntervalRange>& act
     return coarse;
 }
 
+std::vector<IntervalRange> grownTileActivity(const std::vector<IntervalRange>& fine, int fineTilesX,
+                                             int fineTilesY, int fineWidth, int fineHeight,
+                                             int tileWidth, int tileHeight, int margin, int width,
+                                             int height) {
+    const int tilesX = (width + tileWidth - 1) / tileWidth,
+              tilesY = (height + tileHeight - 1) / tileHeight;
+    std::vector<IntervalRange> grown(static_cast<std::size_t>(tilesX) * tilesY,
+                                     IntervalRange{0x7fffffff, -0x7fffffff});
+    for (int ty = 0; ty < tilesY; ++ty)
+        for (int tx = 0; tx < tilesX; ++tx) {
+            const int x0 = std::max(tx * tileWidth - margin, 0),
+                      y0 = std::max(ty * tileHeight - margin, 0);
+            const int x1 = std::min((tx + 1) * tileWidth + margin, width) - 1,
+                      y1 = std::min((ty + 1) * tileHeight + margin, height) - 1;
+            IntervalRange& g = grown[static_cast<std::size_t>(ty) * tilesX + tx];
+            for (int fy = y0 / fineHeight; fy <= std::min(y1 / fineHeight, fineTilesY - 1); ++fy)
+                for (int fx = x0 / fineWidth; fx <= std::min(x1 / fineWidth, fineTilesX - 1);
+                     ++fx) {
+                    const IntervalRange& a = fine[static_cast<std::size_t>(fy) * fineTilesX + fx];
+                    if (a.first > a.last) continue;
+                    g.first = std::min(g.first, a.first);
+                    g.last = std::max(g.last, a.last);
+                }
+        }
+    return grown;
+}
+
 PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     const VolumeView& volume = scene.volume;
     if (!volume.voxels || volume.dims.x <= 0 || volume.dims.y <= 0 || volume.dims.z <= 0)

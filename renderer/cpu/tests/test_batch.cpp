@@ -22,6 +22,7 @@ struct SerialTeam {
         for (int i = 0; i < n; ++i) body(i);
     }
     void sync() const {}
+    bool all(bool value) const { return value; }  // one thread: its value is everybody's
 };
 
 struct HostRayOps {
@@ -46,12 +47,13 @@ struct BatchPlan {
     int factorX = 3, factorY = 2;
     int maxMargin = 8, maxLevels = 8;
     bool skipping = true;
+    bool quietBatches = true;  // batches with no sample in the grown tile may find all ones
     bool forgetBetweenBatches = false;  // a deliberate bug: every batch starts from B ≡ 1
 };
 
 struct Replay {
     Image image;
-    int batchesRun = 0, batchesSkipped = 0, levels = 0;
+    int batchesRun = 0, batchesSkipped = 0, batchesAllOnes = 0, levels = 0;
 };
 
 // The device pipeline, serially: activity per fine tile, coarsened to the batch tiles, their
@@ -89,6 +91,9 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
     std::vector<float> a(pixels, 1.0f), b(pixels, 1.0f);
     std::vector<Float4> accumulators(pixels, Float4{0.0f, 0.0f, 0.0f, 0.0f});
     const int margin = out.levels * reach;
+    const auto regionActivity =
+        grownTileActivity(activity, fineTilesX, fineTilesY, plan.fineX, plan.fineY, tileWidth,
+                          tileHeight, margin, width, height);
     std::vector<float> window0(static_cast<std::size_t>(std::min(tileWidth + 2 * margin, width)) *
                                std::min(tileHeight + 2 * margin, height)),
         window1(window0.size());
@@ -115,8 +120,13 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
                     tileAccumulators[static_cast<std::size_t>(i)] =
                         accumulators[static_cast<std::size_t>(tile.y0 + i / w) * width + tile.x0 +
                                      i % w];
-                occlusionBatch(f, SerialTeam{}, ops, tile, m0, count, reach, from.data(), to.data(),
-                               window0.data(), window1.data(), tileAccumulators.data());
+                const bool quiet =
+                    plan.quietBatches &&
+                    batchQuiet(regionActivity[static_cast<std::size_t>(ty) * tilesX + tx], m0,
+                               count);
+                out.batchesAllOnes += !occlusionBatch(f, SerialTeam{}, ops, tile, m0, count, reach,
+                                                      quiet, from.data(), to.data(), window0.data(),
+                                                      window1.data(), tileAccumulators.data());
                 for (int i = 0; i < rectArea(tile); ++i)
                     accumulators[static_cast<std::size_t>(tile.y0 + i / w) * width + tile.x0 +
                                  i % w] = tileAccumulators[static_cast<std::size_t>(i)];
@@ -200,7 +210,7 @@ TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
     const Case cases[] = {{30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
                           {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
                           {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
-    int reachAboveOne = 0, skippedSomewhere = 0;
+    int reachAboveOne = 0, skippedSomewhere = 0, allOnesSomewhere = 0;
     for (const Case& c : cases) {
         fx.view(c.azimuth, c.elevation, c.ortho, c.distanceScale);
         fx.scene.params.occlusionInterval = c.interval;
@@ -214,19 +224,22 @@ TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
         reachAboveOne += tapReachPixels(f) > 1;
         for (const BatchPlan plan :
              {BatchPlan{}, BatchPlan{8, 8, 1, 1, 3, 8, true}, BatchPlan{8, 4, 2, 3, 8, 2, true},
-              BatchPlan{8, 8, 3, 2, 8, 8, false}}) {
+              BatchPlan{8, 8, 3, 2, 8, 8, false, false}}) {
             const Replay replay = replayBatched(fx.scene, width, height, plan);
             EXPECT_EQ(differingPixels(replay.image, reference), 0u)
                 << "view az " << c.azimuth << " el " << c.elevation << " db " << c.interval
                 << ", levels " << replay.levels << ", tiles " << plan.fineX * plan.factorX << "x"
-                << plan.fineY * plan.factorY << (plan.skipping ? "" : ", no skipping");
+                << plan.fineY * plan.factorY << (plan.skipping ? "" : ", no skipping")
+                << (plan.quietBatches ? "" : ", no all-ones batches");
             ASSERT_GT(replay.batchesRun, 0);
             skippedSomewhere += replay.batchesSkipped > 0;
+            allOnesSomewhere += replay.batchesAllOnes > 0;
         }
     }
     // The cases exercise what they are meant to: wide taps and skipped batches.
     EXPECT_GT(reachAboveOne, 0);
     EXPECT_GT(skippedSomewhere, 0);
+    EXPECT_GT(allOnesSomewhere, 0);
 }
 
 TEST(BatchedSchedule, ReplayComparisonIsSharp) {

@@ -295,7 +295,8 @@ constexpr std::size_t kBatchSharedBytes = sizeof(float4) * BatchTiling::tileX * 
 
 __global__ void __launch_bounds__(BatchTiling::threads, 2)
     batchKernel(int batch, int levels, int reach, RayBuffers rays, const float* __restrict__ from,
-                float* __restrict__ to, const int2* __restrict__ batchWindows) {
+                float* __restrict__ to, const int2* __restrict__ batchWindows,
+                const int2* __restrict__ batchRegionActivity) {
     extern __shared__ float4 s_batch[];
     const FrameConstants& f = c_frame.f;
     const int m0 = batch * levels;
@@ -316,8 +317,11 @@ __global__ void __launch_bounds__(BatchTiling::threads, 2)
     team.forEach(rectArea(tile), [&](int i) {
         accumulators[i] = rays.accum[(tile.y0 + i / tileWidth) * f.width + tile.x0 + i % tileWidth];
     });
-    occlusionBatch(f, team, DeviceRayOps{rays}, tile, m0, count, reach, from, to, window0, window1,
-                   accumulators);
+    const int2 region = batchRegionActivity[blockIdx.y * gridDim.x + blockIdx.x];
+    const bool quiet = batchQuiet({region.x, region.y}, m0, count);
+    if (!occlusionBatch(f, team, DeviceRayOps{rays}, tile, m0, count, reach, quiet, from, to,
+                        window0, window1, accumulators))
+        return;  // all ones, nothing sampled: the accumulators are unchanged
     // Same thread ↔ pixel mapping as the batch's last level: no barrier needed.
     team.forEach(rectArea(tile), [&](int i) {
         rays.accum[(tile.y0 + i / tileWidth) * f.width + tile.x0 + i % tileWidth] = accumulators[i];
@@ -483,8 +487,8 @@ struct CudaRenderer::Impl {
     SurfaceCopy surfaces[kMaxSurfaces];
     DeviceArray<uchar4> rgba;
     DeviceArray<unsigned long long> sampleCounter;
-    DeviceArray<int2> tileActivity, tileWindows, batchWindows;
-    std::vector<IntervalRange> hostActivity, batchWindowsHost;
+    DeviceArray<int2> tileActivity, tileWindows, batchWindows, batchRegionActivity;
+    std::vector<IntervalRange> hostActivity, batchWindowsHost, batchRegionHost;
     int lastIntervals = 0;
     const float* lastBuffer = nullptr;  // where the last DO frame's final occlusion buffer is
     int lastWidth = 0, lastHeight = 0;
@@ -640,6 +644,16 @@ struct CudaRenderer::Impl {
         PENUMBRA_CUDA(cudaMemcpyAsync(batchWindows.data, batchWindowsHost.data(),
                                       batchWindowsHost.size() * sizeof(int2),
                                       cudaMemcpyHostToDevice, stream));
+        // And the activity of each batch tile's window (the tile grown by the batch's margin).
+        const int margin =
+            reach * batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
+        batchRegionHost = grownTileActivity(
+            hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y), kBlockX, kBlockY,
+            BatchTiling::tileX, BatchTiling::tileY, margin, f.width, f.height);
+        batchRegionActivity.ensure(batchRegionHost.size(), "cudaMalloc (batch windows)");
+        PENUMBRA_CUDA(cudaMemcpyAsync(batchRegionActivity.data, batchRegionHost.data(),
+                                      batchRegionHost.size() * sizeof(int2), cudaMemcpyHostToDevice,
+                                      stream));
         // The host vector must outlive the copy: wait for it (the frame's kernels follow anyway).
         PENUMBRA_CUDA(cudaStreamSynchronize(stream));
     }
@@ -781,7 +795,7 @@ struct CudaRenderer::Impl {
                 const float* from = b % 2 == 0 ? bufferA.data : bufferB.data;
                 float* to = b % 2 == 0 ? bufferB.data : bufferA.data;
                 batchKernel<<<grid, BatchTiling::threads, kBatchSharedBytes, stream>>>(
-                    b, levels, reach, rays, from, to, batchWindows.data);
+                    b, levels, reach, rays, from, to, batchWindows.data, batchRegionActivity.data);
             }
             PENUMBRA_CUDA(cudaStreamEndCapture(stream, &captured));
             const cudaError_t status = cudaGraphInstantiate(&batchGraph, captured, 0);

@@ -74,6 +74,14 @@ std::vector<IntervalRange> coarsenActivity(const std::vector<IntervalRange>& act
                                            int tilesY, int factorX, int factorY, int& coarseX,
                                            int& coarseY);
 
+// Activity of each tileWidth × tileHeight tile grown by `margin` pixels (clipped to the
+// width × height image), from the activity of the fineWidth × fineHeight tiles it overlaps: the
+// batched schedule's test for a batch in which no ray of a tile's window has a sample.
+std::vector<IntervalRange> grownTileActivity(const std::vector<IntervalRange>& fine, int fineTilesX,
+                                             int fineTilesY, int fineWidth, int fineHeight,
+                                             int tileWidth, int tileHeight, int margin, int width,
+                                             int height);
+
 // Eye-space offsets of the occlusion taps for a disk of radius r: 8 taps at angles k·45°, on the
 // ring of radius r/√2 that halves the disk's area (each tap stands for an equal share of it).
 void occlusionTapOffsets(float radius, float* tapX, float* tapY);

@@ -164,22 +164,35 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE bool batchSkips(IntervalRange window, int m0, i
 }
 
 // One batch of `levels` intervals from m0 for tile `tile` (clipped to the image), run by the
-// threads of `team` (forEach(n, body) spreads body(0 … n − 1) over them, sync() waits for all).
+// threads of `team` (forEach(n, body) spreads body(0 … n − 1) over them, sync() waits for all,
+// all(v) waits for all and tells whether v held on every one).
 // `from` holds B_{m0} and `to` receives B_{m0+levels} on the tile (w × h images); window0 and
 // window1 are scratch for the grown tile, (tile grown by levels · reach) pixels each. The tile's
 // accumulators are accumulators[(y − tile.y0) · width + (x − tile.x0)].
+// `quiet`: no ray of the grown tile has a sample or a plane hit in the batch (batchQuiet). Then,
+// if B_{m0} is exactly 1 all over the grown tile, so is every level (the mean of eight ones is
+// exactly one), and the batch only writes ones: returns false. Otherwise it runs: returns true.
 template <typename Team, typename Ops, typename Slot>
-PENUMBRA_HD void occlusionBatch(const FrameConstants& f, const Team& team, const Ops& ops,
-                                PixelRect tile, int m0, int levels, int reach, const float* from,
-                                float* to, float* window0, float* window1, Slot* accumulators) {
+PENUMBRA_HD bool occlusionBatch(const FrameConstants& f, const Team& team, const Ops& ops,
+                                PixelRect tile, int m0, int levels, int reach, bool quiet,
+                                const float* from, float* to, float* window0, float* window1,
+                                Slot* accumulators) {
     const int w = f.width, h = f.height;
     const PixelRect window = growClipped(tile, levels * reach, w, h);
     const int stride = rectWidth(window), tileWidth = rectWidth(tile);
-    team.forEach(rectArea(window), [&](int i) {
-        window0[i] = from[(window.y0 + i / stride) * w + window.x0 + i % stride];
-    });
-    team.sync();
     const int tilePixels = rectArea(tile);
+    bool ones = true;  // this thread's share of the window
+    team.forEach(rectArea(window), [&](int i) {
+        const float value = from[(window.y0 + i / stride) * w + window.x0 + i % stride];
+        window0[i] = value;
+        ones = ones && value == 1.0f;
+    });
+    if (team.all(quiet && ones)) {
+        team.forEach(tilePixels, [&](int i) {
+            to[(tile.y0 + i / tileWidth) * w + tile.x0 + i % tileWidth] = 1.0f;
+        });
+        return false;
+    }
     for (int level = 0; level < levels; ++level) {
         const float* current = level % 2 == 0 ? window0 : window1;
         float* next = level % 2 == 0 ? window1 : window0;
@@ -206,6 +219,13 @@ PENUMBRA_HD void occlusionBatch(const FrameConstants& f, const Team& team, const
         const int x = tile.x0 + i % tileWidth, y = tile.y0 + i / tileWidth;
         to[y * w + x] = last[(y - window.y0) * stride + (x - window.x0)];
     });
+    return true;
+}
+
+// Whether the batch [m0, m0 + levels) has no sample or plane hit in a region, from the region's
+// activity (first and last active interval; first > last: never active).
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool batchQuiet(IntervalRange regionActivity, int m0, int levels) {
+    return regionActivity.last < m0 || regionActivity.first >= m0 + levels;
 }
 
 #if defined(__CUDACC__)
@@ -216,6 +236,7 @@ struct BlockTeam {
         for (int i = threadIdx.x; i < n; i += blockDim.x) body(i);
     }
     __device__ __forceinline__ void sync() const { __syncthreads(); }
+    __device__ __forceinline__ bool all(bool value) const { return __syncthreads_and(value); }
 };
 #endif
 
