@@ -78,5 +78,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_batch.cpp
     LABEL render LIBS Penumbra::renderer_cpu)
   # The host replay of the CUDA schedule samples the volume as the CPU backend does.
-  target_include_directories(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src)
+  # ... and renders gpu_bench's scene (tests/gpu/GpuScenes.h), scaled down.
+  target_include_directories(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src
+                                                    ${CMAKE_CURRENT_SOURCE_DIR}/../tests/gpu)
 endif()

@@ -6,6 +6,10 @@
 // without a GPU.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
+
+#include "GpuScenes.h"
 #include "SceneBuilders.h"
 #include "VolumeSampler.h"
 #include "penumbra/render/CpuRenderer.h"
@@ -312,4 +316,39 @@ TEST(OcclusionUpdate, ShortcutsGiveTheBilinearValue) {
     }
     EXPECT_EQ(compared, 4 * width * height * 2);
     EXPECT_GT(interior, compared / 4);
+}
+
+TEST(BatchedSchedule, AllOnesExitOnTheBenchmarkView) {
+    // gpu_bench's view, scaled down with its voxel-to-pixel ratio kept (n³ at 1920·n/1024 ×
+    // 1080·n/1024; n = 128, or PENUMBRA_REPLAY_SIZE): the exact exit for batches that find all
+    // ones must leave the image unchanged, and it ends a good share of the batches the windows
+    // leave (a count of this deterministic scene: 162 of 470 at n = 128, Δb = 1).
+    const char* size = std::getenv("PENUMBRA_REPLAY_SIZE");
+    const int n = size ? std::atoi(size) : 128;
+    const glm::ivec3 dims{n, n, n};
+    const auto voxels = gpu::volumeU8(dims);
+    Scene scene;
+    scene.volume.dims = dims;
+    scene.volume.format = VoxelFormat::UInt8;
+    scene.volume.voxels = voxels.data();
+    scene.volume.voxelToWorld = gpu::seismicPlacement(dims);
+    scene.transfer = gpu::tableU8();
+    scene.camera = gpu::viewing(dims, 30.0f, 20.0f, false);
+    scene.params.shading = Shading::DirectionalOcclusion;
+    const int width = 1920 * n / 1024, height = 1080 * n / 1024;
+    for (int interval : {1, 2}) {
+        scene.params.occlusionInterval = interval;
+        BatchPlan plan;  // the CUDA backend's tiles: 16×8 activity, 64×32 batches
+        plan.fineX = 16;
+        plan.factorX = 4;
+        plan.factorY = 4;
+        const Replay withExit = replayBatched(scene, width, height, plan);
+        plan.quietBatches = false;
+        const Replay without = replayBatched(scene, width, height, plan);
+        std::printf("n = %d, %dx%d, db = %d: %d batches after the windows, %d end all ones\n", n,
+                    width, height, interval, withExit.batchesRun, withExit.batchesAllOnes);
+        EXPECT_EQ(differingPixels(withExit.image, without.image), 0u);
+        EXPECT_EQ(withExit.batchesRun, without.batchesRun);
+        EXPECT_GE(4 * withExit.batchesAllOnes, withExit.batchesRun) << "db " << interval;
+    }
 }
