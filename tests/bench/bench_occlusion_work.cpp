@@ -42,17 +42,8 @@ void count(const View& v) {
     const int reach = tapReachPixels(f), w = v.width, h = v.height;
     // Activity per 16×8 tile, as the CUDA set-up kernel records it.
     const int tilesX = (w + 15) / 16, tilesY = (h + 7) / 8;
-    std::vector<IntervalRange> activity(static_cast<std::size_t>(tilesX) * tilesY,
-                                        IntervalRange{0x7fffffff, -0x7fffffff});
     double withSample = 0.0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const IntervalRange a = rayActivity(f, setupRay(f, x, y));
-            if (a.first <= a.last) withSample += a.last - a.first + 1;
-            IntervalRange& t = activity[static_cast<std::size_t>(y / 8) * tilesX + x / 16];
-            t.first = std::min(t.first, a.first);
-            t.last = std::max(t.last, a.last);
-        }
+    const auto activity = tileActivityOnHost(f, 16, 8, &withSample);
     const auto windows = tileOcclusionWindows(activity, tilesX, tilesY, 16, 8, reach);
     double windowed = 0.0;
     for (int ty = 0; ty < tilesY; ++ty)

@@ -72,16 +72,7 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
                           v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y}};
     const int fineTilesX = (width + plan.fineX - 1) / plan.fineX,
               fineTilesY = (height + plan.fineY - 1) / plan.fineY;
-    std::vector<IntervalRange> activity(static_cast<std::size_t>(fineTilesX) * fineTilesY,
-                                        IntervalRange{0x7fffffff, -0x7fffffff});
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const IntervalRange a = rayActivity(f, setupRay(f, x, y));
-            IntervalRange& t =
-                activity[static_cast<std::size_t>(y / plan.fineY) * fineTilesX + x / plan.fineX];
-            t.first = std::min(t.first, a.first);
-            t.last = std::max(t.last, a.last);
-        }
+    const auto activity = tileActivityOnHost(f, plan.fineX, plan.fineY);
     int tilesX = 0, tilesY = 0;
     const auto coarse = coarsenActivity(activity, fineTilesX, fineTilesY, plan.factorX,
                                         plan.factorY, tilesX, tilesY);

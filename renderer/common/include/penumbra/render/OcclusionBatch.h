@@ -11,6 +11,8 @@
 // writes back only T. Every value is computed by the same per-pixel code as in the one-interval-
 // per-launch schedule, so the image is the same bit for bit; the pixels of the margin only march
 // their rays for their transmittance (their colour belongs to the tile that owns them).
+#include <vector>
+
 #include "penumbra/render/RayMath.h"
 
 namespace penumbra::render {
@@ -226,6 +228,30 @@ PENUMBRA_HD bool occlusionBatch(const FrameConstants& f, const Team& team, const
 // activity (first and last active interval; first > last: never active).
 PENUMBRA_HD PENUMBRA_FORCEINLINE bool batchQuiet(IntervalRange regionActivity, int m0, int levels) {
     return regionActivity.last < m0 || regionActivity.first >= m0 + levels;
+}
+
+// On the host (tests and counts): what the CUDA set-up kernel records, each tileWidth ×
+// tileHeight tile's first and last active interval, for rays without horizon surfaces.
+// activeIntervals, if given, receives the sum over pixels of the intervals with a sample.
+inline std::vector<IntervalRange> tileActivityOnHost(const FrameConstants& f, int tileWidth,
+                                                     int tileHeight,
+                                                     double* activeIntervals = nullptr) {
+    const int tilesX = (f.width + tileWidth - 1) / tileWidth,
+              tilesY = (f.height + tileHeight - 1) / tileHeight;
+    std::vector<IntervalRange> activity(static_cast<std::size_t>(tilesX) * tilesY,
+                                        IntervalRange{0x7fffffff, -0x7fffffff});
+    double active = 0.0;
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            const IntervalRange a = rayActivity(f, setupRay(f, x, y));
+            if (a.first <= a.last) active += a.last - a.first + 1;
+            IntervalRange& t =
+                activity[static_cast<std::size_t>(y / tileHeight) * tilesX + x / tileWidth];
+            t.first = mini(t.first, a.first);
+            t.last = maxi(t.last, a.last);
+        }
+    if (activeIntervals) *activeIntervals = active;
+    return activity;
 }
 
 #if defined(__CUDACC__)
