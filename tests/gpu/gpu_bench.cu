@@ -128,6 +128,8 @@ struct OcclusionOnlyOps {
         r.zEyeStep = zEyeStep;
         return r;
     }
+    // No summary: the floor is the update itself, with the ray's depth already at hand.
+    __device__ bool summary(int, int, RaySummary&) const { return false; }
     __device__ Float4 sample(const RaySetup&, int) const { return {0.0f, 0.0f, 0.0f, 0.0f}; }
     __device__ float hit(RayAccumulator&, const RaySetup&, int, int, float) const { return 0.0f; }
 };
@@ -425,17 +427,28 @@ int main(int argc, char** argv) {
             if (cuda.lastScheme() != CudaRenderer::Scheme::Batched)
                 std::printf("  (fell back to graph: the taps reach too far)\n");
         }
+        // What the rays' summaries save: the set-up of every ray in every interval instead.
+        cuda.setRaySummaries(false);
+        timeCuda("DO db=1 (graph, no ray summaries)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Graph, 7);
+        timeCuda("DO db=1 (batched, no ray summaries)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Batched, 7);
+        cuda.setRaySummaries(true);
         // Every scheme must give the graph scheme's image: compare the frames just timed.
         for (int interval : {1, 2, 4}) {
             const std::string suffix = "DO db=" + std::to_string(interval);
             const auto& reference = lastImages[suffix + " (graph)"];
-            for (const char* scheme : {"persistent", "resident", "batched"}) {
+            std::vector<std::string> schemes = {"persistent", "resident", "batched"};
+            if (interval == 1)
+                schemes.insert(schemes.end(),
+                               {"graph, no ray summaries", "batched, no ray summaries"});
+            for (const std::string& scheme : schemes) {
                 const auto& other = lastImages[suffix + " (" + scheme + ")"];
                 std::size_t differing = other.size() == reference.size() ? 0 : reference.size();
                 for (std::size_t i = 0; i < std::min(other.size(), reference.size()); ++i)
                     differing += other[i] != reference[i];
-                std::printf("%s (%s) vs graph: %zu of %zu bytes differ\n", suffix.c_str(), scheme,
-                            differing, reference.size());
+                std::printf("%s (%s) vs graph: %zu of %zu bytes differ\n", suffix.c_str(),
+                            scheme.c_str(), differing, reference.size());
                 failedVariants += differing != 0;
             }
         }

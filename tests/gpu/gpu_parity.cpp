@@ -44,12 +44,17 @@ int main() {
     CudaRenderer persistent(CudaRenderer::Scheme::Persistent);
     CudaRenderer resident(CudaRenderer::Scheme::Resident);
     CudaRenderer batched(CudaRenderer::Scheme::Batched);
+    // Graph with every ray set up again in every interval: the rays' summaries change no bit.
+    CudaRenderer unsummarised(CudaRenderer::Scheme::Graph);
+    unsummarised.setRaySummaries(false);
     struct OtherScheme {
         const char* name;
         CudaRenderer* renderer;
     };
-    const OtherScheme otherSchemes[] = {
-        {"persistent", &persistent}, {"resident", &resident}, {"batched", &batched}};
+    const OtherScheme otherSchemes[] = {{"persistent", &persistent},
+                                        {"resident", &resident},
+                                        {"batched", &batched},
+                                        {"graph without ray summaries", &unsummarised}};
     int batchedRuns = 0;
     int schemeMismatches = 0, schemeChecks = 0;
     CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
@@ -177,7 +182,9 @@ int main() {
     }
     // Where the batched scheme fell back to graph (taps reaching too far), it proved nothing.
     std::printf("batched scheme ran batched in %d of its renders\n", batchedRuns);
-    std::printf("persistent, resident and batched vs graph scheme: %d of %d images differ\n",
-                schemeMismatches, schemeChecks);
+    std::printf(
+        "persistent, resident, batched and unsummarised graph vs graph scheme: %d of %d "
+        "images differ\n",
+        schemeMismatches, schemeChecks);
     return failures == 0 && schemeMismatches == 0 && batchedRuns > 0 ? 0 : 1;
 }

@@ -45,6 +45,9 @@ esac
 # --profile (after any of the above as a second argument, or alone): Nsight Compute on one
 # interval kernel of the graph scheme and one batch kernel, mid-frame, where the toolkit has it.
 if [ "${1:-}" = --profile ] || [ "${2:-}" = --profile ]; then
+  # The machine code of every kernel, for instruction counts per pixel-interval.
+  cuobjdump=$(command -v cuobjdump || ls /usr/local/cuda/bin/cuobjdump 2>/dev/null || true)
+  [ -n "$cuobjdump" ] && "$cuobjdump" -sass "$build/bin/gpu_bench" 2>&1 | gzip > "$out/gpu_bench.sass.gz"
   ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu 2>/dev/null || true)
   if [ -z "$ncu" ]; then
     echo "profile: no ncu on this machine"

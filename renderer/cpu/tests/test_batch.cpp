@@ -34,7 +34,13 @@ struct HostRayOps {
     const std::vector<Float4>& table;
     VolumeSampler<uint8_t, CpuRenderer::Weights::Exact> sampler;
 
+    bool summaries = true;  // as the CUDA set-up kernel stores them, or none
+
     RaySetup ray(int x, int y) const { return setupRay(f, x, y); }
+    bool summary(int x, int y, RaySummary& s) const {
+        if (summaries) s = summariseRay(f, setupRay(f, x, y));
+        return summaries;
+    }
     Float4 sample(const RaySetup& r, int k) const {
         return classify(table.data(), f.tfCount,
                         sampler(samplePosition(r, k)) * f.tfScale + f.tfOffset);
@@ -53,6 +59,7 @@ struct BatchPlan {
     bool skipping = true;
     bool quietBatches = true;  // batches with no sample in the grown tile may find all ones
     bool forgetBetweenBatches = false;  // a deliberate bug: every batch starts from B ≡ 1
+    bool raySummaries = true;  // pixel-intervals outside the ray's activity skip its set-up
 };
 
 struct Replay {
@@ -69,7 +76,8 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
     const HostRayOps ops{f,
                          prepared.table,
                          {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
-                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y}};
+                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
+                         plan.raySummaries};
     const int fineTilesX = (width + plan.fineX - 1) / plan.fineX,
               fineTilesY = (height + plan.fineY - 1) / plan.fineY;
     const auto activity = tileActivityOnHost(f, plan.fineX, plan.fineY);
@@ -201,7 +209,7 @@ TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
         bool planes;
     };
     // Oblique and steep views, orthographic with slice planes, close enough that the taps reach
-    // more than one pixel, and Δb > 1.
+    // more than one pixel, and Δb > 1; with and without the rays' summaries.
     const Case cases[] = {{30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
                           {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
                           {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
@@ -219,13 +227,15 @@ TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
         reachAboveOne += tapReachPixels(f) > 1;
         for (const BatchPlan plan :
              {BatchPlan{}, BatchPlan{8, 8, 1, 1, 3, 8, true}, BatchPlan{8, 4, 2, 3, 8, 2, true},
-              BatchPlan{8, 8, 3, 2, 8, 8, false, false}}) {
+              BatchPlan{8, 8, 3, 2, 8, 8, false, false},
+              BatchPlan{8, 8, 3, 2, 8, 8, true, true, false, false}}) {
             const Replay replay = replayBatched(fx.scene, width, height, plan);
             EXPECT_EQ(differingPixels(replay.image, reference), 0u)
                 << "view az " << c.azimuth << " el " << c.elevation << " db " << c.interval
                 << ", levels " << replay.levels << ", tiles " << plan.fineX * plan.factorX << "x"
                 << plan.fineY * plan.factorY << (plan.skipping ? "" : ", no skipping")
-                << (plan.quietBatches ? "" : ", no all-ones batches");
+                << (plan.quietBatches ? "" : ", no all-ones batches")
+                << (plan.raySummaries ? "" : ", no ray summaries");
             ASSERT_GT(replay.batchesRun, 0);
             skippedSomewhere += replay.batchesSkipped > 0;
             allOnesSomewhere += replay.batchesAllOnes > 0;

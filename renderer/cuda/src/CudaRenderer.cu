@@ -38,6 +38,7 @@ struct DeviceFrame {
     FrameConstants f;
     cudaTextureObject_t volume;
     cudaTextureObject_t table;
+    int raySummaries;  // the interval kernels read the rays' summaries (else: set-up every time)
 };
 
 // One frame's constants, read by every thread (constant-cache broadcast). Frames of different
@@ -66,9 +67,7 @@ __device__ __forceinline__ Float4 classifySample(float value) {
 }
 
 struct RayBuffers {
-    float4* setupA;         // origin (voxel) xyz, eye z at step 0
-    float4* setupB;         // step (voxel) xyz, eye z per step
-    int4* range;            // kBegin, kEnd, kHit, hitStep (float bits)
+    int4* summary;          // RaySummary: first and last active interval, eye z (float bits)
     float4* accum;          // premultiplied colour, alpha
     float* transmittance;   // naive scheme: Π(1 − α) so far in the current interval
     float* surfaceT;        // ray parameter of the nearest horizon surface (kNoSurface: none)
@@ -137,17 +136,16 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB,
     if (x < f.width && y < f.height) {
         const int i = y * f.width + x;
         const RaySetup r = pixelRay(rays, x, y, i);
-        rays.setupA[i] = make_float4(r.originVoxel.x, r.originVoxel.y, r.originVoxel.z, r.zEye0);
-        rays.setupB[i] = make_float4(r.stepVoxel.x, r.stepVoxel.y, r.stepVoxel.z, r.zEyeStep);
-        rays.range[i] = make_int4(r.kBegin, r.kEnd, r.kHit, __float_as_int(r.hitStep));
+        const RaySummary s = summariseRay(f, r);
+        rays.summary[i] =
+            make_int4(s.first, s.last, __float_as_int(s.zEye0), __float_as_int(s.zEyeStep));
         rays.accum[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
         bufferA[i] = 1.0f;
         bufferB[i] = 1.0f;  // entries outside the windows are never written: both must start at 1
         const int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
         if (first <= last) count = static_cast<unsigned long long>(last - first + 1);
-        const IntervalRange activity = rayActivity(f, r);
-        firstActive = activity.first;
-        lastActive = activity.last;
+        firstActive = s.first;
+        lastActive = s.last;
     }
     countSamples(samples, count);
     // Block-wide min/max through the warps, then shared memory.
@@ -173,9 +171,17 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB,
 struct DeviceRayOps {
     RayBuffers rays;
     __device__ __forceinline__ RaySetup ray(int x, int y) const {
-        // Recomputing the ray (≈ 60 flops) is cheaper than loading its 48 bytes of set-up again,
-        // and gives bit for bit the set-up kernel's values (same function, same inputs).
+        // Where the ray has a sample in the interval: recomputing it (≈ 100 instructions) rather
+        // than loading 48 bytes of set-up, bit for bit the set-up kernel's values (same function,
+        // same inputs).
         return pixelRay(rays, x, y, y * c_frame.f.width + x);
+    }
+    // Elsewhere (most pixel-intervals) the 16-byte summary the set-up kernel stored is enough.
+    __device__ __forceinline__ bool summary(int x, int y, RaySummary& s) const {
+        if (!c_frame.raySummaries) return false;
+        const int4 v = __ldg(&rays.summary[y * c_frame.f.width + x]);
+        s = {v.x, v.y, __int_as_float(v.z), __int_as_float(v.w)};
+        return true;
     }
     __device__ __forceinline__ Float4 sample(const RaySetup& ray, int k) const {
         return classifySample(sampleVolume(samplePosition(ray, k)));
@@ -371,7 +377,7 @@ __global__ void naiveStepKernel(int m, int k, RayBuffers rays, const float* __re
         rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
     if (lastOfInterval) {
-        const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(intervalLastStep(f, m));
+        const float zEye = eyeDepthAtStep(ray.zEye0, ray.zEyeStep, intervalLastStep(f, m));
         next[i] = occlusionUpdate(f, current, x, y, zEye, transmittance);
     } else {
         rays.transmittance[i] = transmittance;
@@ -472,8 +478,8 @@ struct CudaRenderer::Impl {
     cudaTextureObject_t tableTexture = 0;
     int tableCapacity = 0;
 
-    DeviceArray<float4> setupA, setupB, accum, image, surfaceColour;
-    DeviceArray<int4> range;
+    DeviceArray<float4> accum, image, surfaceColour;
+    DeviceArray<int4> summary;
     DeviceArray<float> transmittance, bufferA, bufferB, surfaceT;
 
     // Horizon surfaces, cached by the host data's identity and revision.
@@ -602,9 +608,7 @@ struct CudaRenderer::Impl {
 
     void ensureImage(int width, int height) {
         const std::size_t n = static_cast<std::size_t>(width) * height;
-        setupA.ensure(n, "cudaMalloc (ray state)");
-        setupB.ensure(n, "cudaMalloc (ray state)");
-        range.ensure(n, "cudaMalloc (ray state)");
+        summary.ensure(n, "cudaMalloc (ray state)");
         accum.ensure(n, "cudaMalloc (ray state)");
         transmittance.ensure(n, "cudaMalloc (ray state)");
         surfaceT.ensure(n, "cudaMalloc (surface hits)");
@@ -659,8 +663,7 @@ struct CudaRenderer::Impl {
     }
 
     RayBuffers rayBuffers() const {
-        return {setupA.data,        setupB.data,   range.data,        accum.data,
-                transmittance.data, surfaceT.data, surfaceColour.data};
+        return {summary.data, accum.data, transmittance.data, surfaceT.data, surfaceColour.data};
     }
 
     SurfaceSet uploadSurfaces(const Scene& scene) {
@@ -902,7 +905,7 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
     d.ensureImage(width, height);
     if (image) d.image.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (float image)");
     d.uploadTable(prepared.table);
-    DeviceFrame frame{prepared.constants, d.volumeTexture, d.tableTexture};
+    DeviceFrame frame{prepared.constants, d.volumeTexture, d.tableTexture, raySummaries_ ? 1 : 0};
     const FrameConstants& f = prepared.constants;
     const dim3 block(kBlockX, kBlockY);
     const dim3 grid((width + kBlockX - 1) / kBlockX, (height + kBlockY - 1) / kBlockY);

@@ -50,11 +50,43 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE IntervalRange rayActivity(const FrameConstants&
     return {(first - f.kFirst) / f.occlusionInterval, (last - f.kFirst) / f.occlusionInterval};
 }
 
+// What an interval without a sample needs from a pixel's ray: its activity (rayActivity) and its
+// eye depth. The CUDA set-up kernel stores it per pixel (16 bytes, one load), so that the pixel-
+// intervals without a sample (about 90 % of them on a whole-volume view) skip the ray set-up.
+struct RaySummary {
+    int first, last;  // rayActivity: no sample or plane hit in intervals outside [first, last]
+    float zEye0, zEyeStep;
+};
+
+PENUMBRA_HD PENUMBRA_FORCEINLINE RaySummary summariseRay(const FrameConstants& f,
+                                                         const RaySetup& r) {
+    const IntervalRange activity = rayActivity(f, r);
+    return {activity.first, activity.last, r.zEye0, r.zEyeStep};
+}
+
+// Eye-space z of the ray at step k (one expression for both paths of occlusionIntervalPixel, so
+// that they give the same bits).
+PENUMBRA_HD PENUMBRA_FORCEINLINE float eyeDepthAtStep(float zEye0, float zEyeStep, int k) {
+    return zEye0 + zEyeStep * static_cast<float>(k);
+}
+
+// B_{m+1}(x, y) from B_m and the interval's transmittance.
+template <typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float nextOcclusion(const FrameConstants& f, const Buffer& current,
+                                                     int x, int y, float zEye, float transmittance,
+                                                     int interiorReach) {
+    if (interiorReach > 0 && interiorPixel(f, interiorReach, x, y))
+        return interiorOcclusionUpdate(f, current, x, y, zEye, transmittance);
+    return occlusionUpdate(f, current, x, y, zEye, transmittance);
+}
+
 // Occlusion interval m for pixel (x, y): with an accumulator, march the interval's samples with
 // V = current(x, y) and composite them; without one (a batch's margin pixel), march them for the
 // transmittance only. Returns B_{m+1}(x, y) = mean of the 8 taps of current · Π(1 − α).
 // Ops supplies the ray of a pixel, classified samples and the plane/surface hit (see the CUDA
-// backend and tests/gpu for the two implementations).
+// backend and tests/gpu for the two implementations), and may supply the ray's summary
+// (summary(x, y, s) returns true): outside the ray's activity the interval only updates the
+// buffer, with transmittance 1, exactly as the full path would.
 // Slot: Float4 or CUDA's float4 (aligned, so that it moves as one 16-byte access). With
 // interiorReach > 0 (tapReachPixels), pixels whose taps land strictly inside the image take the
 // clamp-free update, which gives the same value.
@@ -64,9 +96,14 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionIntervalPixel(const FrameConstan
                                                               const Buffer& current,
                                                               Slot* accumulator,
                                                               int interiorReach = 0) {
+    const int kLastOfInterval = intervalLastStep(f, m);
+    RaySummary summary;
+    if (ops.summary(x, y, summary) && (m < summary.first || m > summary.last))
+        return nextOcclusion(f, current, x, y,
+                             eyeDepthAtStep(summary.zEye0, summary.zEyeStep, kLastOfInterval), 1.0f,
+                             interiorReach);
     const RaySetup ray = ops.ray(x, y);
     const int kA = f.kFirst + m * f.occlusionInterval;
-    const int kLastOfInterval = intervalLastStep(f, m);
     const int first = maxi(kA, ray.kBegin), last = mini(mini(kLastOfInterval, f.kLast), ray.kEnd);
     float transmittance = 1.0f;
     const bool plane = ray.kHit >= kA && ray.kHit <= mini(kLastOfInterval, f.kLast);
@@ -88,10 +125,8 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionIntervalPixel(const FrameConstan
             if (plane) transmittance *= 0.0f;  // what compositing the opaque hit returns
         }
     }
-    const float zEye = ray.zEye0 + ray.zEyeStep * static_cast<float>(kLastOfInterval);
-    if (interiorReach > 0 && interiorPixel(f, interiorReach, x, y))
-        return interiorOcclusionUpdate(f, current, x, y, zEye, transmittance);
-    return occlusionUpdate(f, current, x, y, zEye, transmittance);
+    return nextOcclusion(f, current, x, y, eyeDepthAtStep(ray.zEye0, ray.zEyeStep, kLastOfInterval),
+                         transmittance, interiorReach);
 }
 
 // Pixels [x0, x1) × [y0, y1).

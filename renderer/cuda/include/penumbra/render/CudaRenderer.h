@@ -69,6 +69,12 @@ class CudaRenderer final : public Renderer {
     // Renders and copies the RGBA8 image (over params.background) to the host.
     RenderStats renderRgba8(const Scene& scene, int width, int height, std::vector<uint8_t>& rgba);
 
+    // Whether the occlusion intervals read each ray's 16-byte summary (its active intervals and
+    // eye depth, stored by the set-up kernel) and skip the ray set-up where it has no sample (on
+    // by default; the image is the same bit for bit either way). The benchmark measures both.
+    void setRaySummaries(bool on) { raySummaries_ = on; }
+    bool raySummaries() const { return raySummaries_; }
+
     // Caps the device memory the volume may take (0: the device's free memory). For tests of the
     // "does not fit" path without a huge volume.
     void setDeviceMemoryLimit(std::size_t bytes) { memoryLimit_ = bytes; }
@@ -93,6 +99,7 @@ class CudaRenderer final : public Renderer {
     Scheme lastScheme_ = Scheme::Graph;
     double lastGpuMs_ = 0.0;
     std::size_t memoryLimit_ = 0;
+    bool raySummaries_ = true;
 };
 
 std::unique_ptr<Renderer> createCudaRenderer();
