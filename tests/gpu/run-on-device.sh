@@ -7,6 +7,7 @@
 # Usage, from the repository root:
 #   tests/gpu/run-on-device.sh [--bench-first] [--quick-bench|--goal-bench|--no-bench|--profile]
 #                              [--profile]
+#   tests/gpu/run-on-device.sh --bench-only
 # (--goal-bench: only the 1 GiB uint8 case of the 60 fps goal)
 # Logs go to $OUT (or /tmp/penumbra-gpu).
 set -u
@@ -23,6 +24,15 @@ build=/tmp/penumbra-renderer-build
 cmake -S renderer -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90-real \
   -DGLM_INCLUDE_DIR="$root/.gpu-include" -DPENUMBRA_GL_INCLUDE_DIR="$root/.gpu-include" \
   -DPENUMBRA_EGL_INCLUDE_DIR="$root/.gpu-include" > "$out/configure.log" 2>&1 || { tail -30 "$out/configure.log"; exit 1; }
+# --bench-only: build and run only the benchmark's 1 GiB uint8 case (the least device time that
+# still times every scheme and compares their frames with the graph scheme's).
+if [ "${1:-}" = --bench-only ]; then
+  cmake --build "$build" -j "$(nproc)" --target gpu_bench > "$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
+  "$build/bin/gpu_bench" --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1
+  status=$?
+  sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
+  exit $status
+fi
 cmake --build "$build" -j "$(nproc)" > "$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
 status=0
 # --bench-first (before the other arguments): the benchmark before the tests, for runs that may
