@@ -242,6 +242,8 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Line by line into the log, so that a run cut short still leaves the rows it timed.
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
     std::string device;
     if (!cudaDeviceUsable(&device)) {
         std::printf("SKIP: %s\n", device.c_str());
