@@ -76,6 +76,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_properties.cpp
     cpu/tests/test_windows.cpp
     cpu/tests/test_batch.cpp
+    cpu/tests/test_stencil.cpp
     LABEL render LIBS Penumbra::renderer_cpu)
   # The host replay of the CUDA schedule samples the volume as the CPU backend does.
   # ... and renders gpu_bench's scene (tests/gpu/GpuScenes.h), scaled down.

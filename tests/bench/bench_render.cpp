@@ -1,5 +1,6 @@
 // CPU renderer benchmark (label bench): samples per second and ms per frame at 512² and 1024², on
-// 256³ and 512³ synthetic volumes in uint8 and float32, for EA and DO with Δb ∈ {1, 2, 4}; with,
+// 256³ and 512³ synthetic volumes in uint8 and float32, for EA and DO with Δb ∈ {1, 2, 4} (and DO
+// Δb = 1 with the occlusion taps read one by one instead of as a 3×3 stencil); with,
 // side by side in the same run, VTK's vtkFixedPointVolumeRayCastMapper (multi-threaded CPU
 // ray casting, no occlusion) rendering the same volume offscreen at the same size, sample
 // distance, transfer function and opacity unit distance, on the same number of threads.
@@ -167,8 +168,8 @@ int main(int argc, char** argv) {
     vtkMultiThreader::SetGlobalMaximumNumberOfThreads(options.threads);
     std::printf(
         "| volume | format | image | Penumbra EA ms | DO Δb=1 ms | DO Δb=2 ms | DO Δb=4 ms | DO "
-        "Δb=1 Msamples/s | VTK EA ms | VTK EA / Penumbra DO Δb=1 |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+        "Δb=1, 8 taps ms | DO Δb=1 Msamples/s | VTK EA ms | VTK EA / Penumbra DO Δb=1 |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     render::CpuRenderer cpu(options.threads);
     for (int edge : options.volumes) {
         SyntheticSpec spec;
@@ -207,11 +208,16 @@ int main(int argc, char** argv) {
                 const double do1 = time(render::Shading::DirectionalOcclusion, 1, &samples);
                 const double do2 = time(render::Shading::DirectionalOcclusion, 2, nullptr);
                 const double do4 = time(render::Shading::DirectionalOcclusion, 4, nullptr);
+                // The peer of the 3×3 occlusion stencil: the 8 bilinear taps it replaces.
+                cpu.setOcclusionStencil(false);
+                const double do1Taps = time(render::Shading::DirectionalOcclusion, 1, nullptr);
+                cpu.setOcclusionStencil(true);
                 const double vtk =
                     vtkMilliseconds(*volume, tf, scene, size, options.threads, options.repeats);
-                std::printf("| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f |\n",
-                            edge, toString(volume->type()), size, ea, do1, do2, do4,
-                            samples / do1 / 1e3, vtk, vtk / do1);
+                std::printf(
+                    "| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f |\n",
+                    edge, toString(volume->type()), size, ea, do1, do2, do4, do1Taps,
+                    samples / do1 / 1e3, vtk, vtk / do1);
                 std::fflush(stdout);
             }
         }

@@ -360,16 +360,23 @@ int main(int argc, char** argv) {
             Scene doScene = scene;
             doScene.params.shading = Shading::DirectionalOcclusion;
             doScene.params.occlusionInterval = 1;
-            const FrameConstants f = prepareFrame(doScene, width, height).constants;
-            const OcclusionFloor floor = occlusionFloor(f);
-            std::printf(
-                "floor, occlusion updates only (DO db=1, %d intervals, reach %d px): %.3f ms "
-                "with a launch per interval, %.3f ms batched\n",
-                f.intervals, tapReachPixels(f), floor.perIntervalMs, floor.batchedMs);
-            rows.push_back({vc.name, "floor: occlusion updates only, launch per interval",
-                            floor.perIntervalMs, 0.0, 0.0});
-            rows.push_back(
-                {vc.name, "floor: occlusion updates only, batched", floor.batchedMs, 0.0, 0.0});
+            FrameConstants f = prepareFrame(doScene, width, height).constants;
+            // With the 3×3 stencil (the default) and with the 8 bilinear taps it replaces.
+            for (int stencil : {1, 0}) {
+                f.occlusionStencil = stencil;
+                const OcclusionFloor floor = occlusionFloor(f);
+                const std::string taps = stencil ? "" : ", 8 taps";
+                std::printf(
+                    "floor, occlusion updates only (DO db=1, %d intervals, reach %d px%s): %.3f "
+                    "ms with a launch per interval, %.3f ms batched\n",
+                    f.intervals, tapReachPixels(f), taps.c_str(), floor.perIntervalMs,
+                    floor.batchedMs);
+                rows.push_back({vc.name,
+                                "floor: occlusion updates only, launch per interval" + taps,
+                                floor.perIntervalMs, 0.0, 0.0});
+                rows.push_back({vc.name, "floor: occlusion updates only, batched" + taps,
+                                floor.batchedMs, 0.0, 0.0});
+            }
         }
         std::map<std::string, std::vector<uint8_t>> lastImages;  // variant → its last frame
         auto timeCuda = [&](const char* variant, Shading shading, int interval,
@@ -436,6 +443,28 @@ int main(int argc, char** argv) {
         timeCuda("DO db=1 (batched, no ray summaries)", Shading::DirectionalOcclusion, 1,
                  CudaRenderer::Scheme::Batched, 7);
         cuda.setRaySummaries(true);
+        // What the 3×3 stencil saves: the 8 bilinear taps it replaces (the same value up to float
+        // rounding, so the 8-bit image may differ by one step in a few bytes).
+        cuda.setOcclusionStencil(false);
+        timeCuda("DO db=1 (graph, 8 taps)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Graph, 7);
+        timeCuda("DO db=1 (batched, 8 taps)", Shading::DirectionalOcclusion, 1,
+                 CudaRenderer::Scheme::Batched, 7);
+        cuda.setOcclusionStencil(true);
+        for (const char* scheme : {"graph", "batched"}) {
+            const auto& reference = lastImages[std::string("DO db=1 (") + scheme + ")"];
+            const auto& taps = lastImages[std::string("DO db=1 (") + scheme + ", 8 taps)"];
+            int largest = taps.size() == reference.size() ? 0 : 256;
+            std::size_t differing = 0;
+            for (std::size_t i = 0; i < std::min(taps.size(), reference.size()); ++i) {
+                const int d = std::abs(int(taps[i]) - int(reference[i]));
+                differing += d != 0;
+                largest = std::max(largest, d);
+            }
+            std::printf("DO db=1 (%s, 8 taps) vs stencil: %zu of %zu bytes differ, by at most %d\n",
+                        scheme, differing, reference.size(), largest);
+            failedVariants += largest > 1;
+        }
         // Every scheme must give the graph scheme's image: compare the frames just timed.
         for (int interval : {1, 2, 4}) {
             const std::string suffix = "DO db=" + std::to_string(interval);

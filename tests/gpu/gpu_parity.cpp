@@ -19,6 +19,8 @@
 // rim of a hole in it, nvcc's fused multiply-adds can move the crossing by a rounding error and
 // flip a pixel between "hits the surface" and "passes", a difference of a whole colour in that
 // pixel. There the mean tolerance holds and at most 0.2 % of the pixels may exceed 0.03.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -55,6 +57,14 @@ int main() {
                                         {"resident", &resident},
                                         {"batched", &batched},
                                         {"graph without ray summaries", &unsummarised}};
+    // Graph with the occlusion taps read one by one instead of as the 3×3 stencil (RayMath.h):
+    // the same values up to rounding, 1.5e-6 per update at most (renderer/cpu/tests/
+    // test_stencil.cpp), which a mean times a transmittance ≤ 1 carries on undiminished at worst
+    // and the intervals add up.
+    CudaRenderer eightTaps(CudaRenderer::Scheme::Graph);
+    eightTaps.setOcclusionStencil(false);
+    int stencilMismatches = 0, stencilChecks = 0;
+    double worstStencil = 0.0;
     int batchedRuns = 0;
     int schemeMismatches = 0, schemeChecks = 0;
     CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
@@ -97,8 +107,24 @@ int main() {
                     scene.params.occlusionInterval = interval;
                     Image gpu, cpu, cpuRound, cpuTrunc;
                     for (Image* im : {&gpu, &cpu, &cpuRound, &cpuTrunc}) im->resize(192, 144);
-                    cuda.render(scene, gpu);
+                    const RenderStats graphStats = cuda.render(scene, gpu);
                     if (shading == Shading::DirectionalOcclusion) {
+                        Image taps;
+                        taps.resize(192, 144);
+                        eightTaps.render(scene, taps);
+                        double largest = 0.0;
+                        for (std::size_t i = 0; i < taps.pixels.size(); ++i)
+                            for (int c = 0; c < 4; ++c)
+                                largest = std::max<double>(
+                                    largest, std::fabs(taps.pixels[i][c] - gpu.pixels[i][c]));
+                        worstStencil = std::max(worstStencil, largest);
+                        ++stencilChecks;
+                        if (largest > 1.5e-6 * graphStats.intervals) {
+                            ++stencilMismatches;
+                            std::printf("8 taps differ from the stencil by %.3g: %s db=%d %s\n",
+                                        largest, format == 0 ? "uint8" : "float32", interval,
+                                        v.name);
+                        }
                         // The other barrier schemes must give the graph scheme's image bit for
                         // bit: the per-pixel code is the same.
                         for (const OtherScheme& o : otherSchemes) {
@@ -186,5 +212,10 @@ int main() {
         "persistent, resident, batched and unsummarised graph vs graph scheme: %d of %d "
         "images differ\n",
         schemeMismatches, schemeChecks);
-    return failures == 0 && schemeMismatches == 0 && batchedRuns > 0 ? 0 : 1;
+    std::printf(
+        "8 taps against the stencil: %d of %d DO cases beyond the rounding bound; largest "
+        "difference %.3g\n",
+        stencilMismatches, stencilChecks, worstStencil);
+    return failures == 0 && schemeMismatches == 0 && stencilMismatches == 0 && batchedRuns > 0 ? 0
+                                                                                               : 1;
 }

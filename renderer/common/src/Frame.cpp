@@ -233,6 +233,7 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     occlusionTapOffsets(radius, f.tapX, f.tapY);
     f.halfWidth = 0.5f * static_cast<float>(width);
     f.halfHeight = 0.5f * static_cast<float>(height);
+    f.occlusionStencil = 1;
     f.occlusionInterval = p.occlusionInterval;
     f.directionalOcclusion = p.shading == Shading::DirectionalOcclusion ? 1 : 0;
     f.earlyTermination = p.earlyTermination ? 1 : 0;

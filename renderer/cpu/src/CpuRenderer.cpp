@@ -485,7 +485,8 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     const auto start = std::chrono::steady_clock::now();
     if (image.width <= 0 || image.height <= 0)
         throw RenderError("render: resize the image before rendering");
-    const PreparedFrame prepared = prepareFrame(scene, image.width, image.height);
+    PreparedFrame prepared = prepareFrame(scene, image.width, image.height);
+    prepared.constants.occlusionStencil = occlusionStencil_ ? 1 : 0;
     RenderStats stats;
     stats.backend = name();
     stats.width = image.width;

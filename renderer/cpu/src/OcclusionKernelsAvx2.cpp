@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -13,7 +14,8 @@ namespace penumbra::render::cpu {
 
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
                               int x0, int count, const float* zEye, const float* transmittance) {
-    // The same operations, in the same order, as tapScale() and occlusionUpdate().
+    // The same operations, in the same order, as tapScale() and occlusionUpdate() (stencil
+    // included).
     const __m256 row0Constant = _mm256_set1_ps(f.projRow0[0] + f.projRow0[1]);
     const __m256 row1Constant = _mm256_set1_ps(f.projRow1[0] + f.projRow1[1]);
     const __m256 row3Constant = _mm256_set1_ps(f.projRow3[0] + f.projRow3[1]);
@@ -24,6 +26,9 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
     const __m256 halfWidth = _mm256_set1_ps(f.halfWidth), halfHeight = _mm256_set1_ps(f.halfHeight);
     const __m256 signFlip = _mm256_set1_ps(-0.0f);
     const __m256 eighth = _mm256_set1_ps(1.0f / kOcclusionTaps);
+    const __m256 one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f);
+    const __m256 tapAxisX = _mm256_set1_ps(f.tapX[0]), tapAxisY = _mm256_set1_ps(f.tapY[2]);
+    const __m256 tapDiagonalX = _mm256_set1_ps(f.tapX[1]), tapDiagonalY = _mm256_set1_ps(f.tapY[1]);
     const __m256 py = _mm256_set1_ps(static_cast<float>(y));
     const __m256i width = _mm256_set1_epi32(f.width);
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -41,6 +46,52 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
             _mm256_add_ps(_mm256_add_ps(row3Constant, _mm256_mul_ps(row3z, z)), row3w);
         const __m256 sx = _mm256_mul_ps(_mm256_div_ps(xd, wd), halfWidth);
         const __m256 sy = _mm256_mul_ps(_mm256_xor_ps(_mm256_div_ps(yd, wd), signFlip), halfHeight);
+        const __m256 t = _mm256_loadu_ps(transmittance + group);
+        // occlusionStencil() and applyOcclusionStencil(), lane by lane; the 8 taps below for the
+        // lanes (if any) whose taps reach a pixel or more.
+        int stencilLanes = 0;
+        __m256 stencilValue = _mm256_setzero_ps();
+        if (f.occlusionStencil) {
+            const __m256 a = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sx, tapAxisX));
+            const __m256 b = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sy, tapAxisY));
+            const __m256 c = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sx, tapDiagonalX));
+            const __m256 d = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sy, tapDiagonalY));
+            const __m256 within = _mm256_and_ps(
+                _mm256_and_ps(_mm256_cmp_ps(a, one, _CMP_LT_OQ), _mm256_cmp_ps(b, one, _CMP_LT_OQ)),
+                _mm256_and_ps(_mm256_cmp_ps(c, one, _CMP_LT_OQ),
+                              _mm256_cmp_ps(d, one, _CMP_LT_OQ)));
+            stencilLanes = _mm256_movemask_ps(within);
+            if (stencilLanes) {
+                const __m256 horizontal = _mm256_mul_ps(
+                    _mm256_add_ps(a, _mm256_mul_ps(_mm256_mul_ps(c, _mm256_sub_ps(one, d)), two)),
+                    eighth);
+                const __m256 vertical = _mm256_mul_ps(
+                    _mm256_add_ps(b, _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(one, c), d), two)),
+                    eighth);
+                const __m256 corner = _mm256_mul_ps(_mm256_mul_ps(c, d), eighth);
+                const float* above = current + static_cast<std::ptrdiff_t>(y - 1) * f.width + x;
+                const float* here = above + f.width;
+                const float* below = here + f.width;
+                const __m256 centre = _mm256_loadu_ps(here);
+                auto from = [&](const float* p) {
+                    return _mm256_sub_ps(_mm256_loadu_ps(p), centre);
+                };
+                const __m256 sides = _mm256_add_ps(from(here - 1), from(here + 1));
+                const __m256 ends = _mm256_add_ps(from(above), from(below));
+                const __m256 corners =
+                    _mm256_add_ps(_mm256_add_ps(from(above - 1), from(above + 1)),
+                                  _mm256_add_ps(from(below - 1), from(below + 1)));
+                const __m256 sum = _mm256_add_ps(
+                    centre, _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(horizontal, sides),
+                                                        _mm256_mul_ps(vertical, ends)),
+                                          _mm256_mul_ps(corner, corners)));
+                stencilValue = _mm256_mul_ps(sum, t);
+                if (stencilLanes == 0xff) {
+                    _mm256_storeu_ps(next + x, stencilValue);
+                    continue;
+                }
+            }
+        }
         const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), lane);
         const __m256 px = _mm256_cvtepi32_ps(xs);
         __m256 sum = _mm256_setzero_ps();
@@ -66,8 +117,13 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
             }
             sum = _mm256_add_ps(sum, value);
         }
-        const __m256 result =
-            _mm256_mul_ps(_mm256_mul_ps(sum, eighth), _mm256_loadu_ps(transmittance + group));
+        __m256 result = _mm256_mul_ps(_mm256_mul_ps(sum, eighth), t);
+        if (stencilLanes) {
+            const __m256i laneBit = _mm256_sllv_epi32(_mm256_set1_epi32(1), lane);
+            const __m256i chosen = _mm256_cmpeq_epi32(
+                _mm256_and_si256(_mm256_set1_epi32(stencilLanes), laneBit), laneBit);
+            result = _mm256_blendv_ps(result, stencilValue, _mm256_castsi256_ps(chosen));
+        }
         _mm256_storeu_ps(next + x, result);
     }
 }

@@ -279,6 +279,7 @@ TEST(OcclusionUpdate, ShortcutsGiveTheBilinearValue) {
     fx.view(40, 25, false, 0.6f);
     const int width = 37, height = 29;
     FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+    f.occlusionStencil = 0;  // the 8 lookups themselves (test_stencil.cpp checks the stencil)
     std::vector<float> buffer(static_cast<std::size_t>(width) * height);
     uint32_t state = 12345u;
     for (float& v : buffer) {

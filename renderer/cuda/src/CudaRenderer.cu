@@ -900,7 +900,8 @@ RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int heig
     std::lock_guard lock(g_frameMutex);
     Impl& d = *impl_;
     PENUMBRA_CUDA(cudaSetDevice(d.device));
-    const PreparedFrame prepared = prepareFrame(scene, width, height);
+    PreparedFrame prepared = prepareFrame(scene, width, height);
+    prepared.constants.occlusionStencil = occlusionStencil_ ? 1 : 0;
     d.ensureVolume(scene.volume, memoryLimit_);
     d.ensureImage(width, height);
     if (image) d.image.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (float image)");

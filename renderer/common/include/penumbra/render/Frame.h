@@ -28,8 +28,9 @@ struct FrameConstants {
     float projRow0[4], projRow1[4], projRow3[4];       // rows 0, 1 and 3 of the projection matrix P
     float tapX[kOcclusionTaps], tapY[kOcclusionTaps];  // eye-space disk offsets of the 8 taps
     float halfWidth, halfHeight;                       // NDC → pixel scale
-    int occlusionInterval;                             // Δb
-    int directionalOcclusion;                          // 0: emission-absorption (V ≡ 1)
+    int occlusionStencil;   // taps within one pixel read as a 3×3 stencil (RayMath.h); 0: 8 taps
+    int occlusionInterval;  // Δb
+    int directionalOcclusion;  // 0: emission-absorption (V ≡ 1)
     int earlyTermination;
     float ambient;
     int tfCount;                           // entries in the (opacity-corrected) transfer table

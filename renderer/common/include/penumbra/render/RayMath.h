@@ -381,6 +381,53 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void tapScale(const FrameConstants& f, float zE
     sy = -(yd / wd) * f.halfHeight;  // image rows grow downwards
 }
 
+// The mean of the 8 bilinear taps as a 3×3 stencil, where every tap lies less than one pixel
+// from the pixel's centre on both axes (the usual case: Δb = 1 and 2 on the benchmark view).
+// With the axis taps at (±a, 0), (0, ±b) and the diagonal ones at (±c, ±d) pixels, each bilinear
+// lookup spreads its tap over the pixel and the neighbours on its side, so the mean weighs
+//   left and right      (a + 2c(1 − d)) / 8 each,
+//   above and below     (b + 2(1 − c)d) / 8 each,
+//   the four corners    c·d / 8 each,
+// and the pixel itself what is left of 1. It is applied as the centre plus the weighted
+// differences of the neighbours from it, so that a buffer that is exactly 1 around the pixel
+// stays exactly 1, as with the taps (the occlusion windows and the batched schedule's all-ones
+// exit rely on it). Otherwise it is the same value up to rounding, from 9 reads and ~30
+// operations instead of 24 reads and ~200. Clamping the neighbours' indices at the image edge is
+// clamping the taps' coordinates (an offset below one pixel cannot skip past the edge pixel).
+struct OcclusionStencil {
+    float horizontal, vertical, corner;
+};
+
+// The stencil for tap scale (sx, sy) (tapScale), or false where a tap reaches one pixel or more.
+// The tap offsets are occlusionTapOffsets' layout: tap 0 on +x, tap 1 on the diagonal, tap 2 on
+// +y, the others their mirror images.
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool occlusionStencil(const FrameConstants& f, float sx, float sy,
+                                                       OcclusionStencil& s) {
+    const float a = fabsf(sx * f.tapX[0]), b = fabsf(sy * f.tapY[2]);
+    const float c = fabsf(sx * f.tapX[1]), d = fabsf(sy * f.tapY[1]);
+    if (!(a < 1.0f && b < 1.0f && c < 1.0f && d < 1.0f)) return false;  // NaN: not within
+    s.horizontal = (a + c * (1.0f - d) * 2.0f) * 0.125f;
+    s.vertical = (b + (1.0f - c) * d * 2.0f) * 0.125f;
+    s.corner = c * d * 0.125f;
+    return true;
+}
+
+// The stencil applied around (x, y), whose neighbours are the columns xl, xr and the rows yu, yd
+// (edge-clamped or not by the caller). One order of operations for every backend.
+template <typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float applyOcclusionStencil(const OcclusionStencil& s,
+                                                             const Buffer& b, int xl, int x, int xr,
+                                                             int yu, int y, int yd,
+                                                             float transmittance) {
+    const float centre = b(x, y);
+    const float sides = (b(xl, y) - centre) + (b(xr, y) - centre);
+    const float ends = (b(x, yu) - centre) + (b(x, yd) - centre);
+    const float corners = ((b(xl, yu) - centre) + (b(xr, yu) - centre)) +
+                          ((b(xl, yd) - centre) + (b(xr, yd) - centre));
+    const float sum = centre + ((s.horizontal * sides + s.vertical * ends) + s.corner * corners);
+    return sum * transmittance;
+}
+
 // The new occlusion value of pixel (px, py): the mean of the 8 taps of the current buffer around
 // it, times the transmittance of the pixel's own samples over the interval.
 template <typename Buffer, typename = std::enable_if_t<!std::is_pointer_v<Buffer>>>
@@ -389,6 +436,11 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
                                                        float zEye, float transmittance) {
     float sx, sy;
     tapScale(f, zEye, sx, sy);
+    OcclusionStencil stencil;
+    if (f.occlusionStencil && occlusionStencil(f, sx, sy, stencil))
+        return applyOcclusionStencil(stencil, current, px > 0 ? px - 1 : 0, px,
+                                     px + 1 < f.width ? px + 1 : px, py > 0 ? py - 1 : 0, py,
+                                     py + 1 < f.height ? py + 1 : py, transmittance);
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     float sum = 0.0f;
     for (int j = 0; j < kOcclusionTaps; ++j) {
@@ -413,7 +465,8 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
 
 // occlusionUpdate for a pixel whose taps all land strictly inside the buffer (at least `reach`
 // pixels from every edge, see interiorPixel): the same arithmetic without the edge clamps and
-// the neighbour selection, which change nothing there — bit for bit the same result.
+// the neighbour selection, which change nothing there — bit for bit the same result (the stencil
+// included: its neighbours are inside).
 template <typename Buffer>
 PENUMBRA_HD PENUMBRA_FORCEINLINE float interiorOcclusionUpdate(const FrameConstants& f,
                                                                const Buffer& current, int px,
@@ -421,6 +474,10 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float interiorOcclusionUpdate(const FrameConsta
                                                                float transmittance) {
     float sx, sy;
     tapScale(f, zEye, sx, sy);
+    OcclusionStencil stencil;
+    if (f.occlusionStencil && occlusionStencil(f, sx, sy, stencil))
+        return applyOcclusionStencil(stencil, current, px - 1, px, px + 1, py - 1, py, py + 1,
+                                     transmittance);
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     float sum = 0.0f;
     for (int j = 0; j < kOcclusionTaps; ++j) {

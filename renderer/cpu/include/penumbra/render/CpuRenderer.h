@@ -29,11 +29,15 @@ class CpuRenderer final : public Renderer {
     // The occlusion update runs 8 pixels at a time with AVX2 where the CPU has it, bit for bit
     // like the scalar code; off forces the scalar path (for tests that prove that).
     void setVectorised(bool on) { vectorised_ = on; }
+    // Occlusion updates whose taps lie within one pixel read them as a 3×3 stencil (RayMath.h;
+    // on by default) or, off, as 8 bilinear lookups: the same value up to float rounding.
+    void setOcclusionStencil(bool on) { occlusionStencil_ = on; }
 
   private:
     int threads_;
     Weights weights_;
     bool vectorised_ = true;
+    bool occlusionStencil_ = true;
     std::vector<float> bufferA_, bufferB_;
     std::vector<float>* current_ = &bufferA_;
 };

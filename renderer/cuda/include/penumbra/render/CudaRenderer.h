@@ -75,6 +75,12 @@ class CudaRenderer final : public Renderer {
     void setRaySummaries(bool on) { raySummaries_ = on; }
     bool raySummaries() const { return raySummaries_; }
 
+    // Whether occlusion updates whose taps all lie within one pixel read them as the 3×3 stencil
+    // (RayMath.h's occlusionStencil; on by default) or as 8 bilinear lookups. The two agree up to
+    // float rounding; the benchmark measures both.
+    void setOcclusionStencil(bool on) { occlusionStencil_ = on; }
+    bool occlusionStencil() const { return occlusionStencil_; }
+
     // Caps the device memory the volume may take (0: the device's free memory). For tests of the
     // "does not fit" path without a huge volume.
     void setDeviceMemoryLimit(std::size_t bytes) { memoryLimit_ = bytes; }
@@ -100,6 +106,7 @@ class CudaRenderer final : public Renderer {
     double lastGpuMs_ = 0.0;
     std::size_t memoryLimit_ = 0;
     bool raySummaries_ = true;
+    bool occlusionStencil_ = true;
 };
 
 std::unique_ptr<Renderer> createCudaRenderer();

@@ -1,0 +1,205 @@
+// The occlusion update's 3×3 stencil (RayMath.h, occlusionStencil): where every tap lies within
+// one pixel it replaces the 8 bilinear lookups by one weighted sum of the pixel and its 8
+// neighbours. It must give the mean of the taps up to float rounding, the clamp-free and the AVX2
+// versions must give its bits exactly, and whole renders must stay within the bound that
+// rounding allows.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <tuple>
+#include <vector>
+
+#include "OcclusionKernels.h"
+#include "SceneBuilders.h"
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/render/RayMath.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::test;
+
+namespace {
+
+struct Fixture {
+    glm::ivec3 dims{48, 40, 36};
+    std::vector<uint8_t> voxels = layeredVolume(dims, 7);
+    Scene scene;
+    Fixture() {
+        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
+                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
+        scene.transfer = seismicLikeTable();
+        scene.params.shading = Shading::DirectionalOcclusion;
+    }
+    void view(float azimuth, float elevation, bool ortho, float distanceScale = 1.0f) {
+        const float radius = 0.5f * glm::length(glm::vec3(dims));
+        scene.camera.frame(glm::vec3(0.0f), radius);
+        scene.camera.distance *= distanceScale;
+        scene.camera.azimuthDegrees = azimuth;
+        scene.camera.elevationDegrees = elevation;
+        scene.camera.orthographic = ortho;
+        scene.camera.fitClipPlanes(glm::vec3(0.0f), radius);
+    }
+};
+
+std::vector<float> randomBuffer(int width, int height) {
+    std::vector<float> buffer(static_cast<std::size_t>(width) * height);
+    uint32_t state = 2024u;
+    for (float& v : buffer) {
+        state = state * 1664525u + 1013904223u;
+        v = static_cast<float>(state >> 8) / static_cast<float>(1u << 24);
+    }
+    return buffer;
+}
+
+// The mean of the 8 taps, each an edge-clamped bilinear lookup, in double precision: the
+// definition, computed independently of RayMath's float code.
+double meanOfTaps(const std::vector<float>& buffer, int width, int height, const FrameConstants& f,
+                  int x, int y, float sx, float sy) {
+    auto at = [&](int px, int py) {
+        return static_cast<double>(buffer[static_cast<std::size_t>(py) * width + px]);
+    };
+    double sum = 0.0;
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const double bx = std::clamp(x + double(sx) * f.tapX[j], 0.0, double(width - 1));
+        const double by = std::clamp(y + double(sy) * f.tapY[j], 0.0, double(height - 1));
+        const int x0 = static_cast<int>(bx), y0 = static_cast<int>(by);
+        const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
+        const double fx = bx - x0, fy = by - y0;
+        sum += (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) +
+               fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+    }
+    return sum / kOcclusionTaps;
+}
+
+}  // namespace
+
+TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
+    Fixture fx;
+    fx.view(40, 25, false, 0.6f);
+    const int width = 37, height = 29;
+    FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+    ASSERT_EQ(f.occlusionStencil, 1);  // the default
+    const std::vector<float> buffer = randomBuffer(width, height);
+    const std::vector<float> ones(buffer.size(), 1.0f);
+    // The stencil sums 9 products of values ≤ 1 with weights that sum to 1, and its weights take
+    // ~10 operations: ~20 roundings of at most 2^-24 relative each, hence 1.5e-6. (A wrong weight
+    // is off by ~1e-2.)
+    const double tolerance = 1.5e-6;
+    int stencilPixels = 0, tapPixels = 0;
+    double worst = 0.0;
+    for (float radius : {0.0f, 0.3f, 0.9f, 2.5f}) {
+        occlusionTapOffsets(radius, f.tapX, f.tapY);
+        for (float zEye : {-2.0f, -6.0f, -20.0f, -60.0f})
+            for (int y = 0; y < height; ++y)
+                for (int x = 0; x < width; ++x) {
+                    float sx, sy;
+                    tapScale(f, zEye, sx, sy);
+                    OcclusionStencil s;
+                    const bool stencil = occlusionStencil(f, sx, sy, s);
+                    stencilPixels += stencil;
+                    tapPixels += !stencil;
+                    const float value = occlusionUpdate(f, buffer.data(), x, y, zEye, 1.0f);
+                    const double error =
+                        std::fabs(value - meanOfTaps(buffer, width, height, f, x, y, sx, sy));
+                    worst = std::max(worst, error);
+                    ASSERT_LE(error, tolerance)
+                        << "radius " << radius << " z " << zEye << " pixel " << x << "," << y;
+                    // The clamp-free version, where its neighbours are inside: the same bits.
+                    if (stencil && interiorPixel(f, 1, x, y)) {
+                        ASSERT_EQ(interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x,
+                                                          y, zEye, 0.75f),
+                                  occlusionUpdate(f, buffer.data(), x, y, zEye, 0.75f))
+                            << "interior, radius " << radius << " pixel " << x << "," << y;
+                    }
+                    // Ones stay exactly one (the occlusion windows rely on it).
+                    ASSERT_EQ(occlusionUpdate(f, ones.data(), x, y, zEye, 1.0f), 1.0f);
+                }
+    }
+    // Both paths were exercised, and the taps beyond a pixel still go through the 8 lookups.
+    EXPECT_GT(stencilPixels, width * height * 4);
+    EXPECT_GT(tapPixels, width * height * 4);
+    std::printf("stencil pixels %d, tap pixels %d, worst |stencil - mean of taps| %.3g\n",
+                stencilPixels, tapPixels, worst);
+}
+
+TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
+    if (!cpu::haveAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+    Fixture fx;
+    fx.view(40, 25, false, 0.6f);
+    const int x0 = 8, count = 80, y = 8;
+    const int width = x0 + count + 8, height = 17;
+    FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+    occlusionTapOffsets(0.3f, f.tapX, f.tapY);
+    const std::vector<float> buffer = randomBuffer(width, height);
+    // Depths that sweep the axis taps' offset from about 3 pixels down to 0.3 (it scales as
+    // 1/|z|), lane by lane, so that groups of 8 mix stencil lanes and 8-tap lanes; every tap stays
+    // inside the buffer, as interiorOcclusionRowAvx2 requires.
+    float sx1, sy1;
+    tapScale(f, -1.0f, sx1, sy1);
+    const float offsetAtOne = std::fabs(sx1 * f.tapX[0]);
+    std::vector<float> zEye(count), transmittance(count), next(width, -1.0f);
+    int stencilLanes = 0, mixedGroups = 0;
+    for (int i = 0; i < count; ++i) {
+        zEye[i] = -offsetAtOne / 3.0f * std::pow(10.0f, static_cast<float>(i) / (count - 1));
+        transmittance[i] = 1.0f - 0.01f * static_cast<float>(i % 7);
+        float sx, sy;
+        tapScale(f, zEye[i], sx, sy);
+        ASSERT_LT(std::max(std::fabs(sx * f.tapX[0]), std::fabs(sy * f.tapY[2])), 7.0f);
+    }
+    for (int g = 0; g < count; g += 8) {
+        int inGroup = 0;
+        for (int i = g; i < g + 8; ++i) {
+            float sx, sy;
+            tapScale(f, zEye[i], sx, sy);
+            OcclusionStencil s;
+            inGroup += occlusionStencil(f, sx, sy, s);
+        }
+        stencilLanes += inGroup;
+        mixedGroups += inGroup > 0 && inGroup < 8;
+    }
+    ASSERT_GT(stencilLanes, 8);
+    ASSERT_LT(stencilLanes, count - 8);
+    ASSERT_GE(mixedGroups, 1);
+    for (int stencil : {1, 0}) {
+        f.occlusionStencil = stencil;
+        cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, zEye.data(),
+                                      transmittance.data());
+        for (int i = 0; i < count; ++i)
+            ASSERT_EQ(next[x0 + i], interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width},
+                                                            x0 + i, y, zEye[i], transmittance[i]))
+                << "lane " << i << ", stencil " << stencil;
+    }
+}
+
+TEST(OcclusionStencil, RendersAsTheEightTapsUpToRounding) {
+    Fixture fx;
+    CpuRenderer renderer(2);
+    int stencilViews = 0;
+    for (auto [az, el, ortho, interval] :
+         {std::tuple{30.f, 20.f, false, 1}, {140.f, -30.f, false, 2}, {60.f, 50.f, true, 1}}) {
+        fx.view(az, el, ortho);
+        fx.scene.params.occlusionInterval = interval;
+        Image withStencil, withTaps;
+        withStencil.resize(61, 47);
+        withTaps.resize(61, 47);
+        renderer.setOcclusionStencil(true);
+        const RenderStats stats = renderer.render(fx.scene, withStencil);
+        renderer.setOcclusionStencil(false);
+        renderer.render(fx.scene, withTaps);
+        // Each update differs by at most 1.5e-6 (above); the update is a mean times a
+        // transmittance ≤ 1, so a difference carries on undiminished at worst and adds up over
+        // the intervals; a pixel's colour is a convex combination of V-weighted samples.
+        const double bound = 1.5e-6 * stats.intervals;
+        double largest = 0.0;
+        for (std::size_t i = 0; i < withStencil.pixels.size(); ++i)
+            for (int c = 0; c < 4; ++c)
+                largest = std::max<double>(
+                    largest, std::fabs(withStencil.pixels[i][c] - withTaps.pixels[i][c]));
+        EXPECT_LE(largest, bound) << "az " << az;
+        stencilViews += largest > 0.0;  // the stencil did run (rounding differs somewhere)
+    }
+    EXPECT_GE(stencilViews, 1);
+    renderer.setOcclusionStencil(true);
+}
