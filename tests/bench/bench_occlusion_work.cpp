@@ -5,7 +5,8 @@
 //   - have a sample of their own ray,
 //   - lie in the per-tile occlusion windows of the Graph, Persistent and Resident schemes (16×8
 //     tiles), which skip the rest without changing the image,
-//   - the Batched scheme computes (its 64×32 tiles' windows, margins included).
+//   - the Batched scheme computes (its 64×32 tiles' windows, margins included),
+// and the share of pixel-intervals whose update is the 3×3 stencil (all taps within one pixel).
 // Pixel-intervals × the instructions one costs is the floor under the DO frame time; see
 // docs/performance.md.
 #include <cstdio>
@@ -78,10 +79,25 @@ void count(const View& v) {
                         batched += rectArea(growClipped(tile, (n - 1 - level) * reach, w, h));
                 }
         }
+    // The share of pixel-intervals whose taps all lie within one pixel, where the update is the
+    // 3×3 stencil (RayMath.h): every 4th pixel of every 4th row, every interval.
+    double stencil = 0.0, probed = 0.0;
+    for (int y = 0; y < h; y += 4)
+        for (int x = 0; x < w; x += 4) {
+            const RaySetup r = setupRay(f, x, y);
+            for (int m = 0; m < f.intervals; ++m) {
+                float sx, sy;
+                tapScale(f, eyeDepthAtStep(r.zEye0, r.zEyeStep, intervalLastStep(f, m)), sx, sy);
+                OcclusionStencil unused;
+                stencil += occlusionStencil(f, sx, sy, unused);
+                probed += 1.0;
+            }
+        }
     const double all = double(w) * h * f.intervals;
-    std::printf("| %s | %d | %d | %.3g | %.3g (%.1f %%) | %.3g (%.1f %%) | %.3g (%.1f %%) |\n",
-                v.name, f.intervals, reach, all, withSample, 100.0 * withSample / all, windowed,
-                100.0 * windowed / all, batched, 100.0 * batched / all);
+    std::printf(
+        "| %s | %d | %d | %.3g | %.3g (%.1f %%) | %.3g (%.1f %%) | %.3g (%.1f %%) | %.1f %% |\n",
+        v.name, f.intervals, reach, all, withSample, 100.0 * withSample / all, windowed,
+        100.0 * windowed / all, batched, 100.0 * batched / all, 100.0 * stencil / probed);
 }
 
 }  // namespace
@@ -89,7 +105,8 @@ void count(const View& v) {
 int main() {
     std::printf(
         "| view | intervals | reach (px) | all pixel-intervals | with a sample | in 16×8 windows "
-        "| batched (margins included) |\n|---|---|---|---|---|---|---|\n");
+        "| batched (margins included) | taps within one pixel (stencil) |\n"
+        "|---|---|---|---|---|---|---|---|\n");
     const View views[] = {{"1024³, 1920×1080, Δb=1", 1024, 1, 1920, 1080, 1.0f},
                           {"1024³, 1920×1080, Δb=2", 1024, 2, 1920, 1080, 1.0f},
                           {"1024³, 1920×1080, Δb=4", 1024, 4, 1920, 1080, 1.0f},
