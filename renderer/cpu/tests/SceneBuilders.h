@@ -65,4 +65,28 @@ inline TransferTable seismicLikeTable() {
     return t;
 }
 
+// A 48×40×36 layered volume for directional occlusion, viewed from any direction with the
+// whole volume in frame (distanceScale < 1 comes closer, so that the occlusion taps reach further
+// on screen).
+struct OcclusionFixture {
+    glm::ivec3 dims{48, 40, 36};
+    std::vector<uint8_t> voxels = layeredVolume(dims, 7);
+    Scene scene;
+    OcclusionFixture() {
+        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
+                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
+        scene.transfer = seismicLikeTable();
+        scene.params.shading = Shading::DirectionalOcclusion;
+    }
+    void view(float azimuth, float elevation, bool ortho, float distanceScale = 1.0f) {
+        const float radius = 0.5f * glm::length(glm::vec3(dims));
+        scene.camera.frame(glm::vec3(0.0f), radius);
+        scene.camera.distance *= distanceScale;
+        scene.camera.azimuthDegrees = azimuth;
+        scene.camera.elevationDegrees = elevation;
+        scene.camera.orthographic = ortho;
+        scene.camera.fitClipPlanes(glm::vec3(0.0f), radius);
+    }
+};
+
 }  // namespace penumbra::render::test

@@ -143,26 +143,7 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
     return out;
 }
 
-struct Fixture {
-    glm::ivec3 dims{48, 40, 36};
-    std::vector<uint8_t> voxels = layeredVolume(dims, 7);
-    Scene scene;
-    Fixture() {
-        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
-                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
-        scene.transfer = seismicLikeTable();
-        scene.params.shading = Shading::DirectionalOcclusion;
-    }
-    void view(float azimuth, float elevation, bool ortho, float distanceScale = 1.0f) {
-        const float radius = 0.5f * glm::length(glm::vec3(dims));
-        scene.camera.frame(glm::vec3(0.0f), radius);
-        scene.camera.distance *= distanceScale;
-        scene.camera.azimuthDegrees = azimuth;
-        scene.camera.elevationDegrees = elevation;
-        scene.camera.orthographic = ortho;
-        scene.camera.fitClipPlanes(glm::vec3(0.0f), radius);
-    }
-};
+using Fixture = OcclusionFixture;
 
 std::size_t differingPixels(const Image& a, const Image& b) {
     std::size_t n = 0;

@@ -22,26 +22,7 @@ using namespace penumbra::render::test;
 
 namespace {
 
-struct Fixture {
-    glm::ivec3 dims{48, 40, 36};
-    std::vector<uint8_t> voxels = layeredVolume(dims, 7);
-    Scene scene;
-    Fixture() {
-        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
-                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
-        scene.transfer = seismicLikeTable();
-        scene.params.shading = Shading::DirectionalOcclusion;
-    }
-    void view(float azimuth, float elevation, bool ortho, float distanceScale = 1.0f) {
-        const float radius = 0.5f * glm::length(glm::vec3(dims));
-        scene.camera.frame(glm::vec3(0.0f), radius);
-        scene.camera.distance *= distanceScale;
-        scene.camera.azimuthDegrees = azimuth;
-        scene.camera.elevationDegrees = elevation;
-        scene.camera.orthographic = ortho;
-        scene.camera.fitClipPlanes(glm::vec3(0.0f), radius);
-    }
-};
+using Fixture = OcclusionFixture;
 
 std::vector<float> randomBuffer(int width, int height) {
     std::vector<float> buffer(static_cast<std::size_t>(width) * height);
