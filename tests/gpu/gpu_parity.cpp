@@ -58,9 +58,9 @@ int main() {
                                         {"batched", &batched},
                                         {"graph without ray summaries", &unsummarised}};
     // Graph with the occlusion taps read one by one instead of as the 3×3 stencil (RayMath.h):
-    // the same values up to rounding, 1.5e-6 per update at most (renderer/cpu/tests/
-    // test_stencil.cpp), which a mean times a transmittance ≤ 1 carries on undiminished at worst
-    // and the intervals add up.
+    // the same values up to rounding. Each is within 1.5e-6 of the exact mean
+    // (renderer/cpu/tests/test_stencil.cpp), so they differ by at most 3e-6 per update, which a
+    // mean times a transmittance ≤ 1 carries on undiminished at worst and the intervals add up.
     CudaRenderer eightTaps(CudaRenderer::Scheme::Graph);
     eightTaps.setOcclusionStencil(false);
     int stencilMismatches = 0, stencilChecks = 0;
@@ -119,7 +119,7 @@ int main() {
                                     largest, std::fabs(taps.pixels[i][c] - gpu.pixels[i][c]));
                         worstStencil = std::max(worstStencil, largest);
                         ++stencilChecks;
-                        if (largest > 1.5e-6 * graphStats.intervals) {
+                        if (largest > 3e-6 * graphStats.intervals) {
                             ++stencilMismatches;
                             std::printf("8 taps differ from the stencil by %.3g: %s db=%d %s\n",
                                         largest, format == 0 ? "uint8" : "float32", interval,

@@ -87,6 +87,15 @@ TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
                     worst = std::max(worst, error);
                     ASSERT_LE(error, tolerance)
                         << "radius " << radius << " z " << zEye << " pixel " << x << "," << y;
+                    // The 8 lookups are within the same bound (so the two differ by at most
+                    // twice it).
+                    f.occlusionStencil = 0;
+                    const double tapError =
+                        std::fabs(occlusionUpdate(f, buffer.data(), x, y, zEye, 1.0f) -
+                                  meanOfTaps(buffer, width, height, f, x, y, sx, sy));
+                    f.occlusionStencil = 1;
+                    ASSERT_LE(tapError, tolerance) << "8 taps, radius " << radius << " z " << zEye
+                                                   << " pixel " << x << "," << y;
                     // The clamp-free version, where its neighbours are inside: the same bits.
                     if (stencil && interiorPixel(f, 1, x, y)) {
                         ASSERT_EQ(interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x,
@@ -169,10 +178,11 @@ TEST(OcclusionStencil, RendersAsTheEightTapsUpToRounding) {
         const RenderStats stats = renderer.render(fx.scene, withStencil);
         renderer.setOcclusionStencil(false);
         renderer.render(fx.scene, withTaps);
-        // Each update differs by at most 1.5e-6 (above); the update is a mean times a
-        // transmittance ≤ 1, so a difference carries on undiminished at worst and adds up over
-        // the intervals; a pixel's colour is a convex combination of V-weighted samples.
-        const double bound = 1.5e-6 * stats.intervals;
+        // Each update differs by at most 2 · 1.5e-6 (both are within 1.5e-6 of the exact mean,
+        // above); the update is a mean times a transmittance ≤ 1, so a difference carries on
+        // undiminished at worst and adds up over the intervals; a pixel's colour is a convex
+        // combination of V-weighted samples.
+        const double bound = 3e-6 * stats.intervals;
         double largest = 0.0;
         for (std::size_t i = 0; i < withStencil.pixels.size(); ++i)
             for (int c = 0; c < 4; ++c)
