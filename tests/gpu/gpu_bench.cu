@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "GpuScenes.h"
@@ -436,20 +437,22 @@ int main(int argc, char** argv) {
             if (cuda.lastScheme() != CudaRenderer::Scheme::Batched)
                 std::printf("  (fell back to graph: the taps reach too far)\n");
         }
+        // DO Δb = 1 with Graph and with Batched, rows "DO db=1 (graph, <what>)" and "(batched, …)".
+        auto timeGraphAndBatched = [&](const std::string& what) {
+            for (auto [name, scheme] : {std::pair{"graph", CudaRenderer::Scheme::Graph},
+                                        std::pair{"batched", CudaRenderer::Scheme::Batched}}) {
+                const std::string variant = std::string("DO db=1 (") + name + ", " + what + ")";
+                timeCuda(variant.c_str(), Shading::DirectionalOcclusion, 1, scheme, 7);
+            }
+        };
         // What the rays' summaries save: the set-up of every ray in every interval instead.
         cuda.setRaySummaries(false);
-        timeCuda("DO db=1 (graph, no ray summaries)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Graph, 7);
-        timeCuda("DO db=1 (batched, no ray summaries)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Batched, 7);
+        timeGraphAndBatched("no ray summaries");
         cuda.setRaySummaries(true);
         // What the 3×3 stencil saves: the 8 bilinear taps it replaces (the same value up to float
         // rounding, so the 8-bit image may differ by one step in a few bytes).
         cuda.setOcclusionStencil(false);
-        timeCuda("DO db=1 (graph, 8 taps)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Graph, 7);
-        timeCuda("DO db=1 (batched, 8 taps)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Batched, 7);
+        timeGraphAndBatched("8 taps");
         cuda.setOcclusionStencil(true);
         for (const char* scheme : {"graph", "batched"}) {
             const auto& reference = lastImages[std::string("DO db=1 (") + scheme + ")"];
