@@ -8,6 +8,7 @@
 #   tests/gpu/run-on-device.sh [--bench-first] [--quick-bench|--goal-bench|--no-bench|--profile]
 #                              [--profile]
 #   tests/gpu/run-on-device.sh --bench-only
+#   tests/gpu/run-on-device.sh --prebuilt   (carry .gpu-prebuilt: scripts/prepare-gpu-carry --prebuilt)
 # (--goal-bench: only the 1 GiB uint8 case of the 60 fps goal)
 # Logs go to $OUT (or /tmp/penumbra-gpu).
 set -u
@@ -15,6 +16,21 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${OUT:-/tmp/penumbra-gpu}
 mkdir -p "$out"
 cd "$root" || exit 1
+# --prebuilt: no build at all. The benchmark's 1 GiB uint8 case, then gpu_parity and gpu_errors,
+# from binaries compiled on the development machine (.gpu-prebuilt/commit names their commit):
+# the least device time that still checks the schemes against Graph and the CPU oracle.
+if [ "${1:-}" = --prebuilt ]; then
+  nvidia-smi --query-gpu=name,memory.total,driver_version,compute_cap,clocks.max.sm --format=csv,noheader | tee "$out/device.txt"
+  echo "prebuilt from $(cat .gpu-prebuilt/commit)$( [ -s .gpu-prebuilt/uncommitted ] && echo ' plus uncommitted changes')"
+  status=0
+  .gpu-prebuilt/gpu_bench --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1
+  sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
+  for t in gpu_parity gpu_errors; do
+    .gpu-prebuilt/$t > "$out/$t.log" 2>&1 || { status=1; echo "$t FAILED"; }
+    grep -E "^(device|pixel|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)" "$out/$t.log" | tail -30
+  done
+  exit $status
+fi
 for f in .gl/*.deb; do dpkg -x "$f" /; done
 ldconfig
 export __EGL_VENDOR_LIBRARY_FILENAMES=${__EGL_VENDOR_LIBRARY_FILENAMES:-/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json}
