@@ -16,18 +16,27 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${OUT:-/tmp/penumbra-gpu}
 mkdir -p "$out"
 cd "$root" || exit 1
-# --prebuilt: no build at all. The benchmark's 1 GiB uint8 case, then gpu_parity and gpu_errors,
-# from binaries compiled on the development machine (.gpu-prebuilt/commit names their commit):
-# the least device time that still checks the schemes against Graph and the CPU oracle.
+# --prebuilt: no build at all. The benchmark's 1 GiB uint8 case, then gpu_parity, gpu_errors and
+# (where .gl is carried) gpu_interop, from binaries compiled on the development machine
+# (.gpu-prebuilt/commit names their commit): the least device time that still checks the schemes
+# against Graph and the CPU oracle.
 if [ "${1:-}" = --prebuilt ]; then
+  tests="gpu_parity gpu_errors"
+  if ls .gl/*.deb > /dev/null 2>&1; then
+    for f in .gl/*.deb; do dpkg -x "$f" /; done
+    ldconfig
+    export __EGL_VENDOR_LIBRARY_FILENAMES=${__EGL_VENDOR_LIBRARY_FILENAMES:-/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json}
+    [ -f "$__EGL_VENDOR_LIBRARY_FILENAMES" ] || unset __EGL_VENDOR_LIBRARY_FILENAMES
+    tests="$tests gpu_interop"
+  fi
   nvidia-smi --query-gpu=name,memory.total,driver_version,compute_cap,clocks.max.sm --format=csv,noheader | tee "$out/device.txt"
   echo "prebuilt from $(cat .gpu-prebuilt/commit)$( [ -s .gpu-prebuilt/uncommitted ] && echo ' plus uncommitted changes')"
   status=0
   .gpu-prebuilt/gpu_bench --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1
   sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
-  for t in gpu_parity gpu_errors; do
+  for t in $tests; do
     .gpu-prebuilt/$t > "$out/$t.log" 2>&1 || { status=1; echo "$t FAILED"; }
-    grep -E "^(device|pixel|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)" "$out/$t.log" | tail -30
+    grep -E "^(device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)" "$out/$t.log" | tail -30
   done
   exit $status
 fi
