@@ -8,7 +8,7 @@
 #   tests/gpu/run-on-device.sh [--bench-first] [--quick-bench|--goal-bench|--no-bench|--profile]
 #                              [--profile]
 #   tests/gpu/run-on-device.sh --bench-only
-#   tests/gpu/run-on-device.sh --prebuilt   (carry .gpu-prebuilt: scripts/prepare-gpu-carry --prebuilt)
+#   tests/gpu/run-on-device.sh --prebuilt   (carry .gpu-prebuilt and .gl: scripts/prepare-gpu-carry --prebuilt)
 # (--goal-bench: only the 1 GiB uint8 case of the 60 fps goal)
 # Logs go to $OUT (or /tmp/penumbra-gpu).
 set -u
@@ -16,6 +16,16 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${OUT:-/tmp/penumbra-gpu}
 mkdir -p "$out"
 cd "$root" || exit 1
+# The carried glvnd runtime (EGL and GL dispatch), pointed at the NVIDIA driver's EGL vendor.
+unpack_glvnd() {
+  for f in .gl/*.deb; do dpkg -x "$f" /; done
+  ldconfig
+  export __EGL_VENDOR_LIBRARY_FILENAMES=${__EGL_VENDOR_LIBRARY_FILENAMES:-/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json}
+  [ -f "$__EGL_VENDOR_LIBRARY_FILENAMES" ] || unset __EGL_VENDOR_LIBRARY_FILENAMES
+}
+nvidia-smi --query-gpu=name,memory.total,driver_version,compute_cap,clocks.max.sm --format=csv,noheader | tee "$out/device.txt"
+# The lines of the test logs that summarise them.
+results='(device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)'
 # --prebuilt: no build at all. The benchmark's 1 GiB uint8 case, then gpu_parity, gpu_errors and
 # (where .gl is carried) gpu_interop, from binaries compiled on the development machine
 # (.gpu-prebuilt/commit names their commit): the least device time that still checks the schemes
@@ -23,28 +33,20 @@ cd "$root" || exit 1
 if [ "${1:-}" = --prebuilt ]; then
   tests="gpu_parity gpu_errors"
   if ls .gl/*.deb > /dev/null 2>&1; then
-    for f in .gl/*.deb; do dpkg -x "$f" /; done
-    ldconfig
-    export __EGL_VENDOR_LIBRARY_FILENAMES=${__EGL_VENDOR_LIBRARY_FILENAMES:-/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json}
-    [ -f "$__EGL_VENDOR_LIBRARY_FILENAMES" ] || unset __EGL_VENDOR_LIBRARY_FILENAMES
+    unpack_glvnd
     tests="$tests gpu_interop"
   fi
-  nvidia-smi --query-gpu=name,memory.total,driver_version,compute_cap,clocks.max.sm --format=csv,noheader | tee "$out/device.txt"
   echo "prebuilt from $(cat .gpu-prebuilt/commit)$( [ -s .gpu-prebuilt/uncommitted ] && echo ' plus uncommitted changes')"
   status=0
   .gpu-prebuilt/gpu_bench --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1
   sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
   for t in $tests; do
     .gpu-prebuilt/$t > "$out/$t.log" 2>&1 || { status=1; echo "$t FAILED"; }
-    grep -E "^(device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)" "$out/$t.log" | tail -30
+    grep -E "^$results" "$out/$t.log" | tail -30
   done
   exit $status
 fi
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
-export __EGL_VENDOR_LIBRARY_FILENAMES=${__EGL_VENDOR_LIBRARY_FILENAMES:-/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json}
-[ -f "$__EGL_VENDOR_LIBRARY_FILENAMES" ] || unset __EGL_VENDOR_LIBRARY_FILENAMES
-nvidia-smi --query-gpu=name,memory.total,driver_version,compute_cap,clocks.max.sm --format=csv,noheader | tee "$out/device.txt"
+unpack_glvnd
 build=/tmp/penumbra-renderer-build
 cmake -S renderer -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90-real \
   -DGLM_INCLUDE_DIR="$root/.gpu-include" -DPENUMBRA_GL_INCLUDE_DIR="$root/.gpu-include" \
@@ -68,7 +70,7 @@ if [ "${1:-}" = --bench-first ]; then
   sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
 fi
 ctest --test-dir "$build" -L gpu -LE bench --output-on-failure -V > "$out/gpu-tests.log" 2>&1 || status=1
-grep -E "^[0-9]+: (device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)|Test +#|tests passed|tests failed" "$out/gpu-tests.log"
+grep -E "^[0-9]+: $results|Test +#|tests passed|tests failed" "$out/gpu-tests.log"
 case "${1:-}" in
   --no-bench) ;;
   --quick-bench) "$build/bin/gpu_bench" --quick > "$out/gpu-bench.log" 2>&1 || status=1 ;;
