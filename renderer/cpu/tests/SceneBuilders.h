@@ -65,14 +65,14 @@ inline TransferTable seismicLikeTable() {
     return t;
 }
 
-// A 48×40×36 layered volume for directional occlusion, viewed from any direction with the
-// whole volume in frame (distanceScale < 1 comes closer, so that the occlusion taps reach further
-// on screen).
+// A 48×40×36 layered volume (layers drawn from `seed`) for directional occlusion, viewed from any
+// direction with the whole volume in frame (distanceScale < 1 comes closer, so that the occlusion
+// taps reach further on screen).
 struct OcclusionFixture {
     glm::ivec3 dims{48, 40, 36};
-    std::vector<uint8_t> voxels = layeredVolume(dims, 7);
+    std::vector<uint8_t> voxels;
     Scene scene;
-    OcclusionFixture() {
+    explicit OcclusionFixture(uint32_t seed = 7) : voxels(layeredVolume(dims, seed)) {
         scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
                         centredVoxelToWorld(dims, glm::vec3(1.0f))};
         scene.transfer = seismicLikeTable();

@@ -9,22 +9,9 @@ using namespace penumbra::render::test;
 
 namespace {
 
-struct Fixture {
-    glm::ivec3 dims{48, 40, 36};
-    std::vector<uint8_t> voxels = layeredVolume(dims, 11);
-    Scene scene;
-    Fixture() {
-        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
-                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
-        scene.transfer = seismicLikeTable();
-        scene.camera.frame(glm::vec3(0.0f), 0.5f * glm::length(glm::vec3(dims)));
-    }
-    void view(float azimuth, float elevation, bool ortho) {
-        scene.camera.azimuthDegrees = azimuth;
-        scene.camera.elevationDegrees = elevation;
-        scene.camera.orthographic = ortho;
-        scene.camera.fitClipPlanes(glm::vec3(0.0f), 0.5f * glm::length(glm::vec3(dims)));
-    }
+// The shared layered scene, with layers of its own.
+struct Fixture : OcclusionFixture {
+    Fixture() : OcclusionFixture(11) {}
 };
 
 }  // namespace
