@@ -8,7 +8,8 @@
 #   tests/gpu/run-on-device.sh [--bench-first] [--quick-bench|--goal-bench|--no-bench|--profile]
 #                              [--profile]
 #   tests/gpu/run-on-device.sh --bench-only
-#   tests/gpu/run-on-device.sh --prebuilt   (carry .gpu-prebuilt and .gl: scripts/prepare-gpu-carry --prebuilt)
+#   tests/gpu/run-on-device.sh --prebuilt [--profile]
+#                              (carry .gpu-prebuilt and .gl: scripts/prepare-gpu-carry --prebuilt)
 # (--goal-bench: only the 1 GiB uint8 case of the 60 fps goal)
 # Logs go to $OUT (or /tmp/penumbra-gpu).
 set -u
@@ -24,6 +25,27 @@ unpack_glvnd() {
   [ -f "$__EGL_VENDOR_LIBRARY_FILENAMES" ] || unset __EGL_VENDOR_LIBRARY_FILENAMES
 }
 nvidia-smi --query-gpu=name,memory.total,driver_version,compute_cap,clocks.max.sm --format=csv,noheader | tee "$out/device.txt"
+# Nsight Compute on one interval kernel of the graph scheme and one batch kernel, mid-frame, where
+# the toolkit has it, and the machine code of every kernel (for instruction counts per
+# pixel-interval). $1: the gpu_bench binary.
+profile_bench() {
+  local bench=$1 cuobjdump ncu k
+  cuobjdump=$(command -v cuobjdump || ls /usr/local/cuda/bin/cuobjdump 2>/dev/null || true)
+  [ -n "$cuobjdump" ] && "$cuobjdump" -sass "$bench" 2>&1 | gzip > "$out/gpu_bench.sass.gz"
+  ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu 2>/dev/null || true)
+  if [ -z "$ncu" ]; then
+    echo "profile: no ncu on this machine"
+    return
+  fi
+  for k in "intervalKernel 400" "batchKernel 50"; do
+    set -- $k
+    timeout 150 "$ncu" -k "regex:$1" --launch-skip "$2" --launch-count 1 --section SpeedOfLight \
+      --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis --section Occupancy \
+      --section WarpStateStats --section LaunchStats "$bench" --profile \
+      > "$out/ncu-$1.txt" 2>&1 || echo "profile: ncu on $1 failed (see ncu-$1.txt)"
+    grep -E "Duration|Throughput|Pipe|Registers|Achieved Occupancy|Stall|Warp Cycles|Issued|Busy|Hit Rate|ERR" "$out/ncu-$1.txt" | head -40
+  done
+}
 # The lines of the test logs that summarise them.
 results='(device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)'
 # --prebuilt: no build at all. The benchmark's 1 GiB uint8 case, then gpu_parity, gpu_errors and
@@ -44,6 +66,7 @@ if [ "${1:-}" = --prebuilt ]; then
     .gpu-prebuilt/$t > "$out/$t.log" 2>&1 || { status=1; echo "$t FAILED"; }
     grep -E "^$results" "$out/$t.log" | tail -30
   done
+  [ "${2:-}" = --profile ] && profile_bench .gpu-prebuilt/gpu_bench
   exit $status
 fi
 unpack_glvnd
@@ -79,24 +102,8 @@ case "${1:-}" in
   *) "$build/bin/gpu_bench" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
 esac
 [ -f "$out/gpu-bench.log" ] && sed -n '/^| volume/,$p' "$out/gpu-bench.log"
-# --profile (after any of the above as a second argument, or alone): Nsight Compute on one
-# interval kernel of the graph scheme and one batch kernel, mid-frame, where the toolkit has it.
+# --profile (after any of the above as a second argument, or alone).
 if [ "${1:-}" = --profile ] || [ "${2:-}" = --profile ]; then
-  # The machine code of every kernel, for instruction counts per pixel-interval.
-  cuobjdump=$(command -v cuobjdump || ls /usr/local/cuda/bin/cuobjdump 2>/dev/null || true)
-  [ -n "$cuobjdump" ] && "$cuobjdump" -sass "$build/bin/gpu_bench" 2>&1 | gzip > "$out/gpu_bench.sass.gz"
-  ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu 2>/dev/null || true)
-  if [ -z "$ncu" ]; then
-    echo "profile: no ncu on this machine"
-  else
-    for k in "intervalKernel 400" "batchKernel 50"; do
-      set -- $k
-      timeout 150 "$ncu" -k "regex:$1" --launch-skip "$2" --launch-count 1 --section SpeedOfLight \
-        --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis --section Occupancy \
-        --section WarpStateStats --section LaunchStats "$build/bin/gpu_bench" --profile \
-        > "$out/ncu-$1.txt" 2>&1 || echo "profile: ncu on $1 failed (see ncu-$1.txt)"
-      grep -E "Duration|Throughput|Pipe|Registers|Achieved Occupancy|Stall|Warp Cycles|Issued|Busy|Hit Rate|ERR" "$out/ncu-$1.txt" | head -40
-    done
-  fi
+  profile_bench "$build/bin/gpu_bench"
 fi
 exit $status
