@@ -9,6 +9,8 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QPlainTextEdit>
+#include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSlider>
 #include <QSpinBox>
@@ -74,6 +76,29 @@ class WorkspaceTest : public QObject {
         window_->close();
         window_.reset();
         QSettings().clear();
+    }
+
+    // A 1366×768 laptop screen holds the whole workspace, with slice and 3D views still usable:
+    // the form-like docks scroll instead of adding their heights up (1199 px before, 2026-12-16).
+    // 700 px leaves 68 for a taskbar and a title bar.
+    void workspaceFitsALaptopScreen() {
+        QVERIFY2(window_->minimumSizeHint().height() <= 700,
+                 qPrintable(QString::number(window_->minimumSizeHint().height())));
+        QVERIFY(window_->minimumSizeHint().width() <= 1366);
+        window_->resize(1366, 700);
+        QTRY_COMPARE(window_->size(), QSize(1366, 700));
+        QVERIFY2(window_->view3D()->height() >= 300,
+                 qPrintable(QString::number(window_->view3D()->height())));
+        for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline, SliceAxis::Time}) {
+            const SliceView* view = window_->sliceDock(axis)->view();
+            QVERIFY2(view->isVisible() && view->height() >= 150,
+                     qPrintable(QString::number(view->height())));
+        }
+        // What does not fit scrolls: every control of the horizons dock can still be reached.
+        auto* horizons = window_->findChild<QDockWidget*>(QStringLiteral("horizonsDock"));
+        auto* scroll = qobject_cast<QScrollArea*>(horizons->widget());
+        QVERIFY(scroll);
+        QVERIFY(scroll->widget()->findChild<QPushButton*>() != nullptr);
     }
 
     void actionsAreSharedByMenuAndToolbar() {

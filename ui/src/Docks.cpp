@@ -17,6 +17,7 @@
 #include <limits>
 
 #include "Commands.h"
+#include "DockBody.h"
 
 namespace penumbra::ui {
 
@@ -67,7 +68,7 @@ RenderParamsDock::RenderParamsDock(SurveySession* session, QUndoStack* undo, QWi
     form->addRow(tr("Ambient light"), ambient_);
     form->addRow(planes_);
     form->addRow(tr("Frame time"), timing_);
-    setWidget(body);
+    setScrollingBody(this, body);
     for (QAbstractSpinBox* box :
          std::initializer_list<QAbstractSpinBox*>{step_, interval_, cone_, absorption_, ambient_})
         box->setKeyboardTracking(false);
@@ -392,7 +393,7 @@ SurveyInfoDock::SurveyInfoDock(SurveySession* session, QWidget* parent)
     for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"),
                                 tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
         fact(name, QStringLiteral("–"));
-    setWidget(body);
+    setScrollingBody(this, body);
     connect(session_, &SurveySession::cursorChanged, this, &SurveyInfoDock::updateCursor);
 }
 

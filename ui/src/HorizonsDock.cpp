@@ -27,6 +27,7 @@
 #include <chrono>
 
 #include "Commands.h"
+#include "DockBody.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/horizons/Gridding.h"
 
@@ -316,7 +317,7 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
     displayForm->addRow(tr("Colour by"), colouring_);
     layout->addWidget(display);
     layout->addStretch();
-    setWidget(body);
+    setScrollingBody(this, body);
 
     connect(track_, &QPushButton::clicked, this, &HorizonsDock::track);
     connect(cancel_, &QPushButton::clicked, this, &HorizonsDock::cancelTracking);

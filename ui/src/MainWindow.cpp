@@ -324,7 +324,25 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
                              8000);
     QSettings settings;
     restoreGeometry(settings.value(QStringLiteral("mainWindow/geometry")).toByteArray());
-    restoreState(settings.value(QStringLiteral("mainWindow/state")).toByteArray());
+    // Without a saved layout, the docks get their first-run sizes once the window is laid out
+    // (QMainWindow::resizeDocks has no effect before that); a project's layout replaces both.
+    defaultDockSizesPending_ =
+        !restoreState(settings.value(QStringLiteral("mainWindow/state")).toByteArray());
+    if (defaultDockSizesPending_)
+        QTimer::singleShot(0, this, [this] {
+            if (defaultDockSizesPending_) applyDefaultDockSizes();
+        });
+}
+
+void MainWindow::applyDefaultDockSizes() {
+    defaultDockSizesPending_ = false;
+    // The slice views a third of the height (the dock layout would otherwise leave them their
+    // minimum and give the rest to the 3D view), the transfer-function curve half of the
+    // right-hand column, the base map half of the left-hand one.
+    const int h = height();
+    resizeDocks({sliceDocks_[0]}, {h / 3}, Qt::Vertical);
+    resizeDocks({tfDock_, paramsDock_}, {h / 3, h / 3}, Qt::Vertical);
+    resizeDocks({baseMapDock_, infoDock_}, {h / 3, h / 3}, Qt::Vertical);
 }
 
 bool MainWindow::openPath(const QString& path) {
@@ -473,7 +491,8 @@ bool MainWindow::openLoadedState(const LoadedProject& loaded,
     }
     openSession(std::move(session));
     restoreGeometry(QByteArray::fromBase64(QByteArray::fromStdString(state.view.windowGeometry)));
-    restoreState(QByteArray::fromBase64(QByteArray::fromStdString(state.view.dockState)));
+    if (restoreState(QByteArray::fromBase64(QByteArray::fromStdString(state.view.dockState))))
+        defaultDockSizesPending_ = false;
     QStringList problems;
     for (const ProjectWarning& w : loaded.warnings)
         if (w.kind != ProjectWarning::Kind::MissingVolume)

@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "Commands.h"
+#include "DockBody.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/ui/RenderScene.h"
 
@@ -394,7 +395,7 @@ TransferFunctionDock::TransferFunctionDock(SurveySession* session, QUndoStack* u
     table->verticalHeader()->setDefaultSectionSize(20);
     table->setMaximumHeight(110);
     layout->addWidget(table);
-    setWidget(body);
+    setScrollingBody(this, body);
     connect(session_, &SurveySession::transferFunctionChanged, this,
             &TransferFunctionDock::syncRange);
     syncRange();

@@ -123,6 +123,7 @@ class MainWindow : public QMainWindow {
     void rememberRecent(const QString& path);
     void showAbout();
     void exportDialog(const QString& view);
+    void applyDefaultDockSizes();
 
     render::Backend backend_;
     std::unique_ptr<RenderService> service_;
@@ -138,6 +139,7 @@ class MainWindow : public QMainWindow {
     QMenu* viewMenu_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QToolBar* toolBar_ = nullptr;
+    bool defaultDockSizesPending_ = false;
     QLabel* cursorLabel_ = nullptr;
     QLabel* frameLabel_ = nullptr;
     HorizonsDock* horizonsDock_ = nullptr;
