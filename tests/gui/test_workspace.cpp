@@ -1,4 +1,6 @@
 // The interpretation workspace driven through real mouse and key events on the real widgets.
+#include <cmath>
+
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/TransverseMercator.hpp>
 #include <QAbstractItemModelTester>
@@ -99,6 +101,30 @@ class WorkspaceTest : public QObject {
         auto* scroll = qobject_cast<QScrollArea*>(horizons->widget());
         QVERIFY(scroll);
         QVERIFY(scroll->widget()->findChild<QPushButton*>() != nullptr);
+    }
+
+    // The base map's grid labels (seven-digit northings, six-digit eastings) do not run into one
+    // another at the dock's laptop-screen width (they touched here and overlapped on the demo
+    // survey, 2026-12-16).
+    void baseMapGridLabelsDoNotOverlap() {
+        window_->resize(1366, 700);
+        QTRY_COMPARE(window_->size(), QSize(1366, 700));
+        const BaseMapView* map = window_->findChild<BaseMapDock*>()->view();
+        const double step = map->gridStep();
+        const double magnitude = std::pow(10.0, std::floor(std::log10(step)));
+        const double mantissa = step / magnitude;
+        QVERIFY2(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 ||
+                     std::abs(mantissa - 5) < 1e-9,
+                 qPrintable(QString::number(step)));
+        const double spacing = map->toWidget({step, 0}).x() - map->toWidget({0, 0}).x();
+        QFont labels = map->font();
+        labels.setPointSizeF(labels.pointSizeF() * 0.8);
+        const double widest = QFontMetricsF(labels).horizontalAdvance(QStringLiteral("6080000"));
+        // Each label starts 2 px right of its line: 6 px leave a gap of at least 4 px.
+        QVERIFY2(spacing >= widest + 6,
+                 qPrintable(
+                     QStringLiteral("%1 px between lines, labels %2 px").arg(spacing).arg(widest)));
+        QVERIFY(map->width() / spacing >= 1.0);  // at least one grid line across
     }
 
     void actionsAreSharedByMenuAndToolbar() {

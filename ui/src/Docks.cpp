@@ -5,6 +5,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFontMetricsF>
 #include <QFormLayout>
 #include <QLabel>
 #include <QMouseEvent>
@@ -13,6 +14,7 @@
 #include <QUndoStack>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -206,6 +208,26 @@ QPointF BaseMapView::toWidget(XY xy) const {
     return {f.offsetX + f.scale * xy.x, f.offsetY - f.scale * xy.y};
 }
 
+QFont BaseMapView::labelFont() const {
+    QFont small = font();
+    small.setPointSizeF(small.pointSizeF() * 0.8);
+    return small;
+}
+
+double BaseMapView::gridStep() const {
+    const Frame f = frame();
+    // The widest label the grid can have (eastings and northings of the view), with a gap.
+    const double extent =
+        std::max({std::abs(-f.offsetX / f.scale), std::abs((width() - f.offsetX) / f.scale),
+                  std::abs(f.offsetY / f.scale), std::abs((f.offsetY - height()) / f.scale)});
+    const double labelPixels =
+        QFontMetricsF(labelFont()).horizontalAdvance(QString::number(extent, 'f', 0)) + 8.0;
+    const double least = std::max((width() - 72.0) / f.scale / 5.0, labelPixels / f.scale);
+    const double magnitude = std::pow(10.0, std::floor(std::log10(std::max(least, 1e-9))));
+    const double ratio = least / magnitude;  // in [1, 10)
+    return (ratio <= 1 ? 1 : ratio <= 2 ? 2 : ratio <= 5 ? 5 : 10) * magnitude;
+}
+
 void BaseMapView::paintEvent(QPaintEvent*) {
     QPainter painter(this);
     painter.setRenderHint(QPainter::Antialiasing);
@@ -213,18 +235,11 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     const Survey& s = session_->survey();
     const Frame f = frame();
     // Coordinate grid at round numbers.
-    const double spanMetres = (width() - 72.0) / f.scale;
-    const double rawStep = spanMetres / 4.0;
-    const double magnitude = std::pow(10.0, std::floor(std::log10(std::max(rawStep, 1e-9))));
-    const double gridStep = rawStep / magnitude >= 5   ? 5 * magnitude
-                            : rawStep / magnitude >= 2 ? 2 * magnitude
-                                                       : magnitude;
+    const double gridStep = this->gridStep();
     painter.setPen(QPen(QColor(220, 220, 215), 1.0));
     const double x0 = (0 - f.offsetX) / f.scale, x1 = (width() - f.offsetX) / f.scale;
     const double y0 = (f.offsetY - height()) / f.scale, y1 = f.offsetY / f.scale;
-    QFont small = painter.font();
-    small.setPointSizeF(small.pointSizeF() * 0.8);
-    painter.setFont(small);
+    painter.setFont(labelFont());
     for (double gx = std::ceil(x0 / gridStep) * gridStep; gx <= x1; gx += gridStep) {
         const QPointF a = toWidget({gx, y0}), b = toWidget({gx, y1});
         painter.setPen(QPen(QColor(220, 220, 215), 1.0));

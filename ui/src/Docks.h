@@ -68,6 +68,9 @@ class BaseMapView : public QWidget {
     QSize sizeHint() const override { return {320, 260}; }
     // Widget position of a map point (for tests).
     QPointF toWidget(XY xy) const;
+    // The coordinate grid's spacing in map units: a round number (1, 2 or 5 × 10^k) that gives
+    // at most five grid lines across, and never so small that the grid's labels overlap.
+    double gridStep() const;
 
   protected:
     void paintEvent(QPaintEvent* event) override;
@@ -80,6 +83,7 @@ class BaseMapView : public QWidget {
     };
     Frame frame() const;
     const QImage& horizonImage() const;
+    QFont labelFont() const;
     SurveySession* session_;
     mutable QImage horizonImage_;
     mutable uint64_t horizonImageKey_ = 0;

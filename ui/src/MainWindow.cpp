@@ -17,6 +17,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QScreen>
 #include <QSettings>
 #include <QSpinBox>
 #include <QStandardPaths>
@@ -66,7 +67,8 @@ MainWindow::MainWindow(render::Backend backend, QWidget* parent)
     setWindowTitle(QStringLiteral("Penumbra"));
     setDockNestingEnabled(true);
     setAcceptDrops(true);
-    resize(1440, 900);
+    // The first-run size, within the screen (a saved geometry replaces it).
+    resize(QSize(1440, 900).boundedTo(screen()->availableGeometry().size()));
     undo_ = new QUndoStack(this);
     std::string chosen;
     service_ = std::make_unique<RenderService>(render::createRenderer(backend_, &chosen), chosen);
