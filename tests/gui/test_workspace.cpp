@@ -87,8 +87,7 @@ class WorkspaceTest : public QObject {
         QVERIFY2(window_->minimumSizeHint().height() <= 700,
                  qPrintable(QString::number(window_->minimumSizeHint().height())));
         QVERIFY(window_->minimumSizeHint().width() <= 1366);
-        window_->resize(1366, 700);
-        QTRY_COMPARE(window_->size(), QSize(1366, 700));
+        QVERIFY(resizeToLaptopScreen());
         QVERIFY2(window_->view3D()->height() >= 300,
                  qPrintable(QString::number(window_->view3D()->height())));
         for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline, SliceAxis::Time}) {
@@ -107,8 +106,7 @@ class WorkspaceTest : public QObject {
     // another at the dock's laptop-screen width (they touched here and overlapped on the demo
     // survey, 2026-12-16).
     void baseMapGridLabelsDoNotOverlap() {
-        window_->resize(1366, 700);
-        QTRY_COMPARE(window_->size(), QSize(1366, 700));
+        QVERIFY(resizeToLaptopScreen());
         const BaseMapView* map = window_->findChild<BaseMapDock*>()->view();
         const double step = map->gridStep();
         const double magnitude = std::pow(10.0, std::floor(std::log10(step)));
@@ -117,9 +115,8 @@ class WorkspaceTest : public QObject {
                      std::abs(mantissa - 5) < 1e-9,
                  qPrintable(QString::number(step)));
         const double spacing = map->toWidget({step, 0}).x() - map->toWidget({0, 0}).x();
-        QFont labels = map->font();
-        labels.setPointSizeF(labels.pointSizeF() * 0.8);
-        const double widest = QFontMetricsF(labels).horizontalAdvance(QStringLiteral("6080000"));
+        const double widest =
+            QFontMetricsF(map->labelFont()).horizontalAdvance(QStringLiteral("6080000"));
         // Each label starts 2 px right of its line: 6 px leave a gap of at least 4 px.
         QVERIFY2(spacing >= widest + 6,
                  qPrintable(
@@ -338,6 +335,12 @@ class WorkspaceTest : public QObject {
     }
 
   private:
+    // 1366×768 less a taskbar and a title bar.
+    bool resizeToLaptopScreen() {
+        window_->resize(1366, 700);
+        return QTest::qWaitFor([this] { return window_->size() == QSize(1366, 700); });
+    }
+
     std::filesystem::path dataset_;
     std::unique_ptr<MainWindow> window_;
 };

@@ -214,12 +214,18 @@ QFont BaseMapView::labelFont() const {
     return small;
 }
 
+BaseMapView::MapRect BaseMapView::visibleMap() const {
+    const Frame f = frame();
+    return {(0 - f.offsetX) / f.scale, (width() - f.offsetX) / f.scale,
+            (f.offsetY - height()) / f.scale, f.offsetY / f.scale};
+}
+
 double BaseMapView::gridStep() const {
     const Frame f = frame();
+    const MapRect m = visibleMap();
     // The widest label the grid can have (eastings and northings of the view), with a gap.
     const double extent =
-        std::max({std::abs(-f.offsetX / f.scale), std::abs((width() - f.offsetX) / f.scale),
-                  std::abs(f.offsetY / f.scale), std::abs((f.offsetY - height()) / f.scale)});
+        std::max({std::abs(m.x0), std::abs(m.x1), std::abs(m.y0), std::abs(m.y1)});
     const double labelPixels =
         QFontMetricsF(labelFont()).horizontalAdvance(QString::number(extent, 'f', 0)) + 8.0;
     const double least = std::max((width() - 72.0) / f.scale / 5.0, labelPixels / f.scale);
@@ -237,8 +243,7 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     // Coordinate grid at round numbers.
     const double gridStep = this->gridStep();
     painter.setPen(QPen(QColor(220, 220, 215), 1.0));
-    const double x0 = (0 - f.offsetX) / f.scale, x1 = (width() - f.offsetX) / f.scale;
-    const double y0 = (f.offsetY - height()) / f.scale, y1 = f.offsetY / f.scale;
+    const auto [x0, x1, y0, y1] = visibleMap();
     painter.setFont(labelFont());
     for (double gx = std::ceil(x0 / gridStep) * gridStep; gx <= x1; gx += gridStep) {
         const QPointF a = toWidget({gx, y0}), b = toWidget({gx, y1});

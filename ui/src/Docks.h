@@ -71,6 +71,8 @@ class BaseMapView : public QWidget {
     // The coordinate grid's spacing in map units: a round number (1, 2 or 5 × 10^k) that gives
     // at most five grid lines across, and never so small that the grid's labels overlap.
     double gridStep() const;
+    // The font of the grid's labels (for tests).
+    QFont labelFont() const;
 
   protected:
     void paintEvent(QPaintEvent* event) override;
@@ -83,7 +85,11 @@ class BaseMapView : public QWidget {
     };
     Frame frame() const;
     const QImage& horizonImage() const;
-    QFont labelFont() const;
+    // The map coordinates at the widget's edges.
+    struct MapRect {
+        double x0, x1, y0, y1;
+    };
+    MapRect visibleMap() const;
     SurveySession* session_;
     mutable QImage horizonImage_;
     mutable uint64_t horizonImageKey_ = 0;
