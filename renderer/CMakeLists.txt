@@ -30,6 +30,7 @@ add_library(penumbra_renderer_common STATIC
   common/src/Downsample.cpp
   common/src/Frame.cpp
   common/src/Image.cpp
+  common/src/ImageDifference.cpp
   common/src/Scene.cpp)
 add_library(Penumbra::renderer_common ALIAS penumbra_renderer_common)
 target_include_directories(penumbra_renderer_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>)
@@ -57,7 +58,7 @@ if(PENUMBRA_HAVE_CUDA)
 endif()
 
 # penumbra_renderer: backend selection (cpu | cuda | auto) over whatever was built.
-add_library(penumbra_renderer STATIC common/src/Backends.cpp)
+add_library(penumbra_renderer STATIC common/src/Backends.cpp common/src/SelfCheck.cpp)
 add_library(Penumbra::renderer ALIAS penumbra_renderer)
 target_link_libraries(penumbra_renderer PUBLIC Penumbra::renderer_cpu)
 if(PENUMBRA_HAVE_CUDA)
@@ -77,7 +78,8 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_windows.cpp
     cpu/tests/test_batch.cpp
     cpu/tests/test_stencil.cpp
-    LABEL render LIBS Penumbra::renderer_cpu)
+    common/tests/test_selfcheck.cpp
+    LABEL render LIBS Penumbra::renderer)
   # The host replay of the CUDA schedule samples the volume as the CPU backend does.
   # ... and renders gpu_bench's scene (tests/gpu/GpuScenes.h), scaled down.
   target_include_directories(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src

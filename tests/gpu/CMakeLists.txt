@@ -6,7 +6,7 @@ if(NOT PENUMBRA_HAVE_CUDA)
 endif()
 
 add_executable(gpu_parity gpu_parity.cpp)
-target_link_libraries(gpu_parity PRIVATE Penumbra::renderer_cpu Penumbra::renderer_cuda)
+target_link_libraries(gpu_parity PRIVATE Penumbra::renderer)
 penumbra_target_defaults(gpu_parity)
 add_test(NAME gpu_parity COMMAND gpu_parity)
 set_tests_properties(gpu_parity PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "penumbra/render/ImageDifference.h"
 #include "penumbra/render/Scene.h"
 
 namespace penumbra::render::gpu {
@@ -105,12 +106,6 @@ inline glm::mat4 seismicPlacement(glm::ivec3 dims) {
     return centredVoxelToWorld(dims, glm::vec3(1.0f), axes);
 }
 
-struct ChannelDifference {
-    double max[4] = {0, 0, 0, 0};
-    double mean[4] = {0, 0, 0, 0};
-    double outlierFraction = 0.0;  // pixels with any channel off by more than 0.03
-};
-
 // A horizon-like surface over axes 1 and 2: a gentle dome with a hole (heights along axis 0).
 struct TestSurface {
     std::vector<float> heights;
@@ -134,27 +129,6 @@ inline TestSurface testSurface(glm::ivec3 dims) {
             s.colours[3 * i + 2] = 90;
         }
     return s;
-}
-
-inline ChannelDifference compareImages(const std::vector<glm::vec4>& a,
-                                       const std::vector<glm::vec4>& b) {
-    ChannelDifference d;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        for (int c = 0; c < 4; ++c) {
-            const double e = std::fabs(static_cast<double>(a[i][c]) - b[i][c]);
-            d.max[c] = std::max(d.max[c], e);
-            d.mean[c] += e;
-        }
-    std::size_t outliers = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        bool off = false;
-        for (int c = 0; c < 4; ++c)
-            off = off || std::fabs(static_cast<double>(a[i][c]) - b[i][c]) > 0.03;
-        outliers += off;
-    }
-    d.outlierFraction = static_cast<double>(outliers) / static_cast<double>(a.size());
-    for (double& m : d.mean) m /= static_cast<double>(a.size());
-    return d;
 }
 
 }  // namespace penumbra::render::gpu

@@ -19,6 +19,9 @@
 // rim of a hole in it, nvcc's fused multiply-adds can move the crossing by a rounding error and
 // flip a pixel between "hits the surface" and "passes", a difference of a whole colour in that
 // pixel. There the mean tolerance holds and at most 0.2 % of the pixels may exceed 0.03.
+//
+// At the end, the self-check the application runs before it uses a CUDA renderer (SelfCheck.h)
+// must pass with every scheme, and --backend auto must choose CUDA.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,8 +29,10 @@
 #include <vector>
 
 #include "GpuScenes.h"
+#include "penumbra/render/Backends.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/CudaRenderer.h"
+#include "penumbra/render/SelfCheck.h"
 
 using namespace penumbra::render;
 using namespace penumbra::render::gpu;
@@ -69,7 +74,7 @@ int main() {
     int schemeMismatches = 0, schemeChecks = 0;
     CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
         truncated(0, CpuRenderer::Weights::Fixed8Truncate);
-    const double maxTolerance = 0.03, meanTolerance = 0.002;
+    const double maxTolerance = kParityMaxDifference, meanTolerance = kParityMeanDifference;
     int failures = 0, cases = 0;
     double worstMax = 0.0, worstMean = 0.0;
     std::printf("%-7s %-3s %-2s %-22s | %-36s | %-10s | %s\n", "volume", "sh", "db", "camera",
@@ -155,9 +160,9 @@ int main() {
                     // that nobody reads again stale, in different places.)
                     const double maxRgb = std::max({d.max[0], d.max[1], d.max[2], d.max[3]});
                     const double meanRgb = (d.mean[0] + d.mean[1] + d.mean[2]) / 3.0;
-                    const bool ok =
-                        meanRgb <= meanTolerance &&
-                        (withSurface ? d.outlierFraction <= 0.002 : maxRgb <= maxTolerance);
+                    const bool ok = withSurface
+                                        ? meanRgb <= meanTolerance && d.outlierFraction <= 0.002
+                                        : withinParityTolerance(d);
                     failures += !ok;
                     ++cases;
                     if (!withSurface) worstMax = std::max(worstMax, maxRgb);
@@ -216,6 +221,24 @@ int main() {
         "8 taps against the stencil: %d of %d DO cases beyond the rounding bound; largest "
         "difference %.3g\n",
         stencilMismatches, stencilChecks, worstStencil);
-    return failures == 0 && schemeMismatches == 0 && stencilMismatches == 0 && batchedRuns > 0 ? 0
-                                                                                               : 1;
+    // The self-check the application runs before it takes a CUDA renderer into use must pass
+    // with every scheme, and --backend auto must then choose CUDA.
+    int selfCheckFailures = 0;
+    const OtherScheme checked[] = {{"graph", &cuda},
+                                   {"persistent", &persistent},
+                                   {"resident", &resident},
+                                   {"batched", &batched}};
+    for (const OtherScheme& o : checked) {
+        const SelfCheckResult check = checkAgainstCpu(*o.renderer);
+        selfCheckFailures += !check.passed;
+        std::printf("self-check, %s: %s%s\n", o.name,
+                    check.passed ? "" : "FAILED: ", check.summary.c_str());
+    }
+    std::string chosen;
+    const bool autoChoseCuda = createRenderer(Backend::Auto, &chosen)->name() == "cuda";
+    std::printf("--backend auto: %s\n", chosen.c_str());
+    return failures == 0 && schemeMismatches == 0 && stencilMismatches == 0 && batchedRuns > 0 &&
+                   selfCheckFailures == 0 && autoChoseCuda
+               ? 0
+               : 1;
 }
