@@ -1,8 +1,6 @@
 #include "penumbra/render/SelfCheck.h"
 
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -11,6 +9,7 @@
 
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/ImageDifference.h"
+#include "penumbra/render/SeismicScene.h"
 
 namespace penumbra::render {
 
@@ -21,53 +20,16 @@ constexpr glm::ivec3 kDims{40, 36, 32};
 // check's volume from ever being taken for a later one allocated at the same address.
 constexpr uint64_t kSelfCheckRevision = 0x5e1fc8ec4ull;
 
-// Amplitude in [−1, 1]: dipping layers with a fault and hashed noise, so that occlusion, the
-// transfer function's slopes and trilinear filtering all matter.
-float amplitudeAt(int x, int y, int z) {
-    float depth = static_cast<float>(x) + 3.0f * std::sin(0.2f * y + 0.15f * z);
-    if (y + z > 34) depth -= 4.0f;
-    uint32_t h = static_cast<uint32_t>(x) * 73856093u ^ static_cast<uint32_t>(y) * 19349663u ^
-                 static_cast<uint32_t>(z) * 83492791u;
-    h = (h ^ (h >> 13)) * 0x5bd1e995u;
-    const float noise = static_cast<float>((h >> 8) & 0xffff) / 65535.0f - 0.5f;
-    return std::clamp(0.8f * std::sin(0.7f * depth) + 0.4f * noise, -1.0f, 1.0f);
-}
-
-std::array<float, 4> colourOf(float s) {
-    const float a = std::fabs(s) < 0.25f ? 0.0f : 0.35f * (std::fabs(s) - 0.25f) / 0.75f;
-    return {s > 0 ? 0.55f + 0.45f * s : 1.0f + 0.8f * s, 1.0f - 0.8f * std::fabs(s),
-            s < 0 ? 0.55f - 0.45f * s : 1.0f - 0.8f * s, a};
-}
-
-Camera framing(float azimuth, float elevation, bool orthographic) {
-    Camera c;
-    c.azimuthDegrees = azimuth;
-    c.elevationDegrees = elevation;
-    c.orthographic = orthographic;
-    c.frame(glm::vec3(0.0f), 0.5f * glm::length(glm::vec3(kDims)));
-    return c;
-}
-
 const char* const kChannelNames[4] = {"red", "green", "blue", "alpha"};
 
 }  // namespace
 
 SelfCheckResult checkAgainstCpu(Renderer& candidate) {
-    std::vector<float> amplitudes(static_cast<std::size_t>(kDims.x) * kDims.y * kDims.z);
-    std::vector<uint8_t> codes(amplitudes.size());
-    for (int z = 0, i = 0; z < kDims.z; ++z)
-        for (int y = 0; y < kDims.y; ++y)
-            for (int x = 0; x < kDims.x; ++x, ++i) {
-                amplitudes[i] = amplitudeAt(x, y, z);
-                codes[i] = static_cast<uint8_t>(std::lround(127.5f + 127.5f * amplitudes[i]));
-            }
-    TransferTable codeTable, floatTable;
-    codeTable.entries.resize(256);
-    for (int c = 0; c < 256; ++c) codeTable.entries[c] = colourOf((c - 127.5f) / 127.5f);
-    floatTable.entries.resize(512);
-    for (int i = 0; i < 512; ++i) floatTable.entries[i] = colourOf(-1.0f + 2.0f * i / 511.0f);
-    floatTable.valueMin = -1.0f;
-    floatTable.valueMax = 1.0f;
+    const std::vector<uint8_t> codes = scenes::volumeU8(kDims);
+    const std::vector<float> amplitudes = scenes::volumeF32(kDims);
+    // More opaque than the benchmark's 0.25, so that the occlusion darkens the image visibly.
+    const TransferTable codeTable = scenes::tableU8(0.35f),
+                        floatTable = scenes::tableF32(512, 0.35f);
 
     struct Case {
         const char* name;
@@ -79,13 +41,13 @@ SelfCheckResult checkAgainstCpu(Renderer& candidate) {
     };
     const Case cases[] = {
         {"emission-absorption, uint8", VoxelFormat::UInt8, Shading::EmissionAbsorption, 1,
-         framing(30, 20, false), false},
+         scenes::viewing(kDims, 30, 20, false), false},
         {"directional occlusion, uint8, Δb = 1, slice planes", VoxelFormat::UInt8,
-         Shading::DirectionalOcclusion, 1, framing(-50, 35, false), true},
+         Shading::DirectionalOcclusion, 1, scenes::viewing(kDims, -50, 35, false), true},
         {"directional occlusion, uint8, Δb = 2, orthographic", VoxelFormat::UInt8,
-         Shading::DirectionalOcclusion, 2, framing(120, 10, true), false},
+         Shading::DirectionalOcclusion, 2, scenes::viewing(kDims, 120, 10, true), false},
         {"directional occlusion, float32, Δb = 1", VoxelFormat::Float32,
-         Shading::DirectionalOcclusion, 1, framing(200, -25, false), false},
+         Shading::DirectionalOcclusion, 1, scenes::viewing(kDims, 200, -25, false), false},
     };
     CpuRenderer oracle(0);
     double largest = 0.0;
@@ -93,7 +55,7 @@ SelfCheckResult checkAgainstCpu(Renderer& candidate) {
         Scene scene;
         const bool u8 = c.format == VoxelFormat::UInt8;
         scene.volume = {u8 ? static_cast<const void*>(codes.data()) : amplitudes.data(), c.format,
-                        kDims, centredVoxelToWorld(kDims, glm::vec3(1.0f)), kSelfCheckRevision};
+                        kDims, scenes::seismicPlacement(kDims), kSelfCheckRevision};
         scene.transfer = u8 ? codeTable : floatTable;
         scene.camera = c.camera;
         scene.params.shading = c.shading;

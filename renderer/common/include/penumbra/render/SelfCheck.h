@@ -7,10 +7,13 @@
 namespace penumbra::render {
 
 // A backend's check against the CPU oracle before its images are trusted. Four small built-in
-// scenes (64×48 pixels; a noisy layered 40×36×32 volume): emission-absorption; directional
-// occlusion at Δb = 1, perspective, with three slice planes; at Δb = 2, orthographic; and at
-// Δb = 1 on the same volume in float32. Each is compared per channel with the CPU renderer's image
-// within the parity tolerance (ImageDifference.h). A few milliseconds on either backend.
+// scenes, 64×48 pixels of the procedural seismic volume of SeismicScene.h at 40×36×32:
+// - emission-absorption;
+// - directional occlusion at Δb = 1, perspective, with three slice planes;
+// - at Δb = 2, orthographic;
+// - at Δb = 1 on the same volume in float32.
+// Each is compared per channel with the CPU renderer's image within the parity tolerance
+// (ImageDifference.h). A few milliseconds on either backend.
 struct SelfCheckResult {
     bool passed = false;
     // What was compared and the largest difference, or the first scene outside the tolerance
