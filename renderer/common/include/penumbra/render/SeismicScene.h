@@ -42,26 +42,26 @@ void parallelSlices(int slices, Fill&& fill) {
     for (auto& t : pool) t.join();
 }
 
-inline std::vector<uint8_t> volumeU8(glm::ivec3 dims) {
-    std::vector<uint8_t> v(static_cast<std::size_t>(dims.x) * dims.y * dims.z);
+// The amplitudes of a dims volume, each stored as encode(amplitude).
+template <typename Voxel, typename Encode>
+std::vector<Voxel> volumeOf(glm::ivec3 dims, Encode encode) {
+    std::vector<Voxel> v(static_cast<std::size_t>(dims.x) * dims.y * dims.z);
     parallelSlices(dims.z, [&](int z) {
         for (int y = 0; y < dims.y; ++y)
             for (int x = 0; x < dims.x; ++x)
                 v[(static_cast<std::size_t>(z) * dims.y + y) * dims.x + x] =
-                    static_cast<uint8_t>(std::lround(127.5f + 127.5f * amplitudeAt(x, y, z, dims)));
+                    encode(amplitudeAt(x, y, z, dims));
     });
     return v;
 }
 
+inline std::vector<uint8_t> volumeU8(glm::ivec3 dims) {
+    return volumeOf<uint8_t>(
+        dims, [](float a) { return static_cast<uint8_t>(std::lround(127.5f + 127.5f * a)); });
+}
+
 inline std::vector<float> volumeF32(glm::ivec3 dims) {
-    std::vector<float> v(static_cast<std::size_t>(dims.x) * dims.y * dims.z);
-    parallelSlices(dims.z, [&](int z) {
-        for (int y = 0; y < dims.y; ++y)
-            for (int x = 0; x < dims.x; ++x)
-                v[(static_cast<std::size_t>(z) * dims.y + y) * dims.x + x] =
-                    amplitudeAt(x, y, z, dims);
-    });
-    return v;
+    return volumeOf<float>(dims, [](float a) { return a; });
 }
 
 // Red-white-blue with near-zero amplitudes transparent, as a function of amplitude s ∈ [−1, 1].
