@@ -80,8 +80,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_stencil.cpp
     common/tests/test_selfcheck.cpp
     LABEL render LIBS Penumbra::renderer)
-  # The host replay of the CUDA schedule samples the volume as the CPU backend does.
-  # ... and renders gpu_bench's scene (tests/gpu/GpuScenes.h), scaled down.
-  target_include_directories(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src
-                                                    ${CMAKE_CURRENT_SOURCE_DIR}/../tests/gpu)
+  # The host replay of the CUDA schedule samples the volume as the CPU backend does (and renders
+  # gpu_bench's scene, SeismicScene.h, scaled down).
+  target_include_directories(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src)
 endif()

@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "GpuScenes.h"
 #include "SceneBuilders.h"
 #include "VolumeSampler.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/OcclusionBatch.h"
+#include "penumbra/render/SeismicScene.h"
 
 using namespace penumbra::render;
 using namespace penumbra::render::test;
@@ -309,14 +309,14 @@ TEST(BatchedSchedule, AllOnesExitOnTheBenchmarkView) {
     const char* size = std::getenv("PENUMBRA_REPLAY_SIZE");
     const int n = size ? std::atoi(size) : 128;
     const glm::ivec3 dims{n, n, n};
-    const auto voxels = gpu::volumeU8(dims);
+    const auto voxels = scenes::volumeU8(dims);
     Scene scene;
     scene.volume.dims = dims;
     scene.volume.format = VoxelFormat::UInt8;
     scene.volume.voxels = voxels.data();
-    scene.volume.voxelToWorld = gpu::seismicPlacement(dims);
-    scene.transfer = gpu::tableU8();
-    scene.camera = gpu::viewing(dims, 30.0f, 20.0f, false);
+    scene.volume.voxelToWorld = scenes::seismicPlacement(dims);
+    scene.transfer = scenes::tableU8();
+    scene.camera = scenes::viewing(dims, 30.0f, 20.0f, false);
     scene.params.shading = Shading::DirectionalOcclusion;
     const int width = 1920 * n / 1024, height = 1080 * n / 1024;
     for (int interval : {1, 2}) {
