@@ -2,10 +2,16 @@
 
 #include <QStringList>
 
+#include <string>
+#include <vector>
+
+class QCommandLineParser;
+
 namespace penumbra::cli {
 
 // Each subcommand parses its own arguments (argv[0] is "penumbra <name>") and returns the exit
-// code: 0 on success, 1 on bad input with one readable line on stderr, 2 on bad usage.
+// code: 0 on success, 1 on any error (bad usage, bad input, a failed write) with one readable line
+// on stderr. QCommandLineParser answers unknown options with 1 too.
 int runSynth(const QStringList& arguments);
 int runRender(const QStringList& arguments);
 int runSurveyInfo(const QStringList& arguments);
@@ -21,6 +27,13 @@ struct Subcommand {
 
 const Subcommand* findSubcommand(const QString& name);
 QString subcommandSummary();
+
+// Numeric option values. Each accepts only a finite number (NaN and infinity are refused) in
+// [lo, hi]; integerOption only a whole number. Throws penumbra::Error("--name must be ...").
+double numberOption(const QCommandLineParser& parser, const char* name, double lo, double hi);
+int integerOption(const QCommandLineParser& parser, const char* name, int lo, int hi);
+// "a,b,c": exactly `count` finite numbers, or none when the text is not that.
+std::vector<double> finiteNumbers(const QString& text, int count);
 
 // Prints "penumbra: <message>" on stderr.
 void printError(const QString& message);

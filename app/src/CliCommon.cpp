@@ -1,6 +1,10 @@
+#include <QCommandLineParser>
+
+#include <cmath>
 #include <cstdio>
 
 #include "Cli.h"
+#include "penumbra/core/Error.h"
 
 namespace penumbra::cli {
 
@@ -30,6 +34,44 @@ QString subcommandSummary() {
                     .arg(QLatin1String(s.name), -13)
                     .arg(QLatin1String(s.summary));
     return text;
+}
+
+namespace {
+std::string rangeText(double lo, double hi) {
+    return "[" + QString::number(lo, 'g', 10).toStdString() + ", " +
+           QString::number(hi, 'g', 10).toStdString() + "]";
+}
+}  // namespace
+
+double numberOption(const QCommandLineParser& parser, const char* name, double lo, double hi) {
+    bool ok = false;
+    const double value = parser.value(name).trimmed().toDouble(&ok);
+    if (!ok || !std::isfinite(value) || value < lo || value > hi)
+        throw Error(std::string("--") + name + " must be a number in " + rangeText(lo, hi) +
+                    ", not '" + parser.value(name).toStdString() + "'");
+    return value;
+}
+
+int integerOption(const QCommandLineParser& parser, const char* name, int lo, int hi) {
+    bool ok = false;
+    const qlonglong value = parser.value(name).trimmed().toLongLong(&ok);
+    if (!ok || value < lo || value > hi)
+        throw Error(std::string("--") + name + " must be a whole number in " + rangeText(lo, hi) +
+                    ", not '" + parser.value(name).toStdString() + "'");
+    return static_cast<int>(value);
+}
+
+std::vector<double> finiteNumbers(const QString& text, int count) {
+    const QStringList parts = text.split(QLatin1Char(','));
+    if (parts.size() != count) return {};
+    std::vector<double> values;
+    for (const QString& part : parts) {
+        bool ok = false;
+        const double v = part.trimmed().toDouble(&ok);
+        if (!ok || !std::isfinite(v)) return {};
+        values.push_back(v);
+    }
+    return values;
 }
 
 void printError(const QString& message) {

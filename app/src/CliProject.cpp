@@ -6,6 +6,7 @@
 #include "penumbra/core/Error.h"
 #include "penumbra/horizons/HorizonIO.h"
 #include "penumbra/project/Project.h"
+#include "penumbra/project/ProjectLock.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/ui/ProjectBridge.h"
 #include "penumbra/ui/RenderScene.h"
@@ -39,17 +40,27 @@ int runNewProject(const QStringList& arguments) {
     if (!parser.isSet("volume") || !parser.isSet("out")) {
         printError(
             QStringLiteral("new-project: --volume DIR and --out FILE.penumbra are required"));
-        return 2;
+        return 1;
     }
     try {
         std::filesystem::path manifest =
             std::filesystem::absolute(parser.value("out").toStdString());
         if (manifest.extension() != kProjectExtension)
             throw Error(manifest.string(), "a project file must end in .penumbra");
+        const double absorption = numberOption(parser, "absorption", 0.001, 100);
+        const Dataset dataset = openDataset(parser.value("volume").toStdString());
+        std::error_code folderError;
+        std::filesystem::create_directories(projectFolder(manifest), folderError);
+        if (folderError)
+            throw Error(projectFolder(manifest).string(),
+                        "cannot create the project folder: " + folderError.message());
+        // Every writer of a project holds its lock; the "already exists" check is made under it,
+        // so that of two runs to the same file exactly one writes it.
+        ProjectLock lock;
+        if (const auto holder = ProjectLock::acquire(manifest, lock))
+            throw Error(manifest.string(), "is open in " + holder->describe());
         if (std::filesystem::exists(manifest))
             throw Error(manifest.string(), "already exists; not overwritten");
-        const Dataset dataset = openDataset(parser.value("volume").toStdString());
-        std::filesystem::create_directories(projectFolder(manifest));
         ProjectState state;
         state.name = manifest.stem().string();
         state.survey = dataset.survey;
@@ -73,11 +84,8 @@ int runNewProject(const QStringList& arguments) {
                              static_cast<int>(shape.samples / 2)};
         if (parser.isSet("slices")) {
             const QStringList parts = parser.value("slices").split(QLatin1Char(','));
-            bool ok[3] = {false, false, false};
-            const double v[3] = {parts.value(0).toDouble(&ok[0]), parts.value(1).toDouble(&ok[1]),
-                                 parts.value(2).toDouble(&ok[2])};
-            if (parts.size() != 3 || !ok[0] || !ok[1] || !ok[2])
-                throw Error("--slices takes IL,XL,Z");
+            const std::vector<double> v = finiteNumbers(parser.value("slices"), 3);
+            if (v.empty()) throw Error("--slices takes IL,XL,Z: three numbers");
             const Survey& s = dataset.survey;
             const long index[3] = {std::lround(s.inlines.indexOf(v[0])),
                                    std::lround(s.crosslines.indexOf(v[1])),
@@ -92,11 +100,7 @@ int runNewProject(const QStringList& arguments) {
         state.view.camera =
             ui::fromCamera(ui::framingCamera(ui::volumeView(dataset.volume), 120.0f, 40.0f));
         state.view.activeHorizon = state.horizons.empty() ? -1 : 0;
-        bool absorptionOk = false;
-        state.view.render.absorption = parser.value("absorption").toDouble(&absorptionOk);
-        if (!absorptionOk ||
-            !(state.view.render.absorption > 0.0 && state.view.render.absorption <= 100.0))
-            throw Error("--absorption must be a number in (0, 100]");
+        state.view.render.absorption = absorption;
         saveProject(manifest, state);
         printLine(QStringLiteral("wrote %1: %2 horizon(s)")
                       .arg(QString::fromStdString(manifest.string()))

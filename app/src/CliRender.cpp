@@ -20,18 +20,6 @@
 #endif
 
 namespace penumbra::cli {
-namespace {
-
-double number(const QCommandLineParser& parser, const char* option, double lo, double hi) {
-    bool ok = false;
-    const double v = parser.value(option).toDouble(&ok);
-    if (!ok || v < lo || v > hi)
-        throw Error(std::string("--") + option + " must be a number in [" + std::to_string(lo) +
-                    ", " + std::to_string(hi) + "]");
-    return v;
-}
-
-}  // namespace
 
 int runRender(const QStringList& arguments) {
     QCommandLineParser parser;
@@ -43,7 +31,7 @@ int runRender(const QStringList& arguments) {
     parser.addOptions({
         {"volume", "Dataset folder or .pvol volume to render.", "DIR|FILE"},
         {"demo", "Render the built-in demo survey."},
-        {"demo-size", "Edge of the demo survey cube (default 256).", "N", "0"},
+        {"demo-size", "Edge of the demo survey cube, 32–2048 (0: the default, 256).", "N", "0"},
         {"out", "Output image (.png, .tif, .exr).", "FILE"},
         {"width", "Image width.", "N", "800"},
         {"height", "Image height.", "N", "600"},
@@ -79,10 +67,40 @@ int runRender(const QStringList& arguments) {
         if (!parser.isSet("out")) throw Error("--out FILE is required");
         if (parser.isSet("volume") == parser.isSet("demo"))
             throw Error("give exactly one of --volume DIR|FILE and --demo");
-        const int width = static_cast<int>(number(parser, "width", 1, 16384));
-        const int height = static_cast<int>(number(parser, "height", 1, 16384));
+        // Every option is checked before any work (a demo survey may take seconds to generate).
+        const int width = integerOption(parser, "width", 1, 16384);
+        const int height = integerOption(parser, "height", 1, 16384);
+        const int demoSize = integerOption(parser, "demo-size", 0, 2048);
+        if (demoSize != 0 && demoSize < 32)
+            throw Error("--demo-size must be 0 (the default size) or in [32, 2048]");
+        const double verticalScale = numberOption(parser, "vertical-scale", 0.01, 100);
+        const std::vector<double> camera = finiteNumbers(parser.value("camera"), 3);
+        if (camera.empty() || !(camera[2] > 0 && camera[2] <= 1000))
+            throw Error(
+                "--camera takes azimuth,elevation,distance: three numbers, the distance in "
+                "(0, 1000], not '" +
+                parser.value("camera").toStdString() + "'");
+        render::RenderParams params;
+        const QString shading = parser.value("shading");
+        if (shading != "do" && shading != "ea") throw Error("--shading must be do or ea");
+        params.shading = shading == "do" ? render::Shading::DirectionalOcclusion
+                                         : render::Shading::EmissionAbsorption;
+        params.step = static_cast<float>(numberOption(parser, "step", 0.01, 100));
+        params.occlusionInterval = integerOption(parser, "occlusion-interval", 1, 100000);
+        params.coneAngleDegrees = static_cast<float>(numberOption(parser, "cone-angle", 0, 88.9));
+        params.absorption = static_cast<float>(numberOption(parser, "absorption", 0, 1000));
+        params.ambient = static_cast<float>(numberOption(parser, "ambient", 0, 100));
+        const QString quality = parser.value("quality");
+        if (quality != "final" && quality != "interactive")
+            throw Error("--quality must be final or interactive");
+        params.quality = quality == "final" ? render::Quality::Final : render::Quality::Interactive;
+        params.background = {0.08f, 0.09f, 0.11f};
+        int factor = integerOption(parser, "downsample", 1, 64);
+        const int repeat = integerOption(parser, "repeat", 1, 1000);
+        const render::Backend backend = render::parseBackend(parser.value("backend").toStdString());
+
         const std::filesystem::path source =
-            parser.isSet("demo") ? ui::ensureDemoSurvey(parser.value("demo-size").toInt())
+            parser.isSet("demo") ? ui::ensureDemoSurvey(demoSize)
                                  : std::filesystem::path(parser.value("volume").toStdString());
         const Dataset dataset = openDataset(source);
 
@@ -97,47 +115,23 @@ int runRender(const QStringList& arguments) {
             tf = loadTransferFunction(tfName);
 
         render::Scene scene;
-        scene.volume = ui::volumeView(
-            dataset.volume, static_cast<float>(number(parser, "vertical-scale", 0.01, 100)));
+        scene.volume = ui::volumeView(dataset.volume, static_cast<float>(verticalScale));
         scene.transfer = ui::transferTable(tf, dataset.volume);
-        const QStringList camera = parser.value("camera").split(',');
-        if (camera.size() != 3) throw Error("--camera takes azimuth,elevation,distance");
-        bool okA = false, okE = false, okD = false;
-        const float az = camera[0].toFloat(&okA), el = camera[1].toFloat(&okE),
-                    distance = camera[2].toFloat(&okD);
-        if (!okA || !okE || !okD || distance <= 0)
-            throw Error("--camera takes three numbers, the distance > 0");
-        scene.camera = ui::framingCamera(scene.volume, az, std::clamp(el, -89.0f, 89.0f), distance);
+        scene.camera = ui::framingCamera(scene.volume, static_cast<float>(camera[0]),
+                                         static_cast<float>(std::clamp(camera[1], -89.0, 89.0)),
+                                         static_cast<float>(camera[2]));
         scene.camera.orthographic = parser.isSet("ortho");
-        const QString shading = parser.value("shading");
-        if (shading != "do" && shading != "ea") throw Error("--shading must be do or ea");
-        scene.params.shading = shading == "do" ? render::Shading::DirectionalOcclusion
-                                               : render::Shading::EmissionAbsorption;
-        scene.params.step = static_cast<float>(number(parser, "step", 0.01, 100));
-        scene.params.occlusionInterval =
-            static_cast<int>(number(parser, "occlusion-interval", 1, 100000));
-        scene.params.coneAngleDegrees = static_cast<float>(number(parser, "cone-angle", 0, 88.9));
-        scene.params.absorption = static_cast<float>(number(parser, "absorption", 0, 1000));
-        scene.params.ambient = static_cast<float>(number(parser, "ambient", 0, 100));
-        const QString quality = parser.value("quality");
-        if (quality != "final" && quality != "interactive")
-            throw Error("--quality must be final or interactive");
-        scene.params.quality =
-            quality == "final" ? render::Quality::Final : render::Quality::Interactive;
-        scene.params.background = {0.08f, 0.09f, 0.11f};
+        scene.params = params;
         const int w = std::max(1, static_cast<int>(width * scene.params.resolutionScale()));
         const int h = std::max(1, static_cast<int>(height * scene.params.resolutionScale()));
 
         std::string chosen;
-        auto renderer = render::createRenderer(
-            render::parseBackend(parser.value("backend").toStdString()), &chosen);
-        int factor = static_cast<int>(number(parser, "downsample", 1, 64));
+        auto renderer = render::createRenderer(backend, &chosen);
         render::DownsampledVolume reduced;
         if (factor > 1) {
             reduced = render::downsampleVolume(scene.volume, factor);
             scene.volume = reduced.view;
         }
-        const int repeat = static_cast<int>(number(parser, "repeat", 1, 1000));
         render::Image image;
         image.resize(w, h);
         std::vector<double> times;

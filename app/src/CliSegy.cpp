@@ -86,6 +86,7 @@ nlohmann::json geometryJson(const SegyInfo& info, const std::optional<int>& epsg
     j["inlines_decreasing"] = info.inlinesDecreasing;
     j["crosslines_decreasing"] = info.crosslinesDecreasing;
     j["has_coordinates"] = info.hasCoordinates;
+    if (!info.coordinateProblem.empty()) j["coordinate_problem"] = info.coordinateProblem;
     std::unique_ptr<GeoReference> geo;
     if (epsg) {
         geo = std::make_unique<GeoReference>(*epsg);
@@ -193,8 +194,9 @@ int runSurveyInfo(const QStringList& arguments) {
                           .arg(info.amplitudeRange->first)
                           .arg(info.amplitudeRange->second));
         if (!info.hasCoordinates)
-            printLine(QStringLiteral(
-                "  coordinates none in the trace headers: X/Y above are crossline/inline numbers"));
+            printLine(QStringLiteral("  coordinates unusable (%1): X/Y above are crossline/inline "
+                                     "numbers")
+                          .arg(QString::fromStdString(info.coordinateProblem)));
         if (!epsg)
             printLine(QStringLiteral(
                 "  CRS         none given: X/Y only (use --crs EPSG:N for latitude/longitude)"));
@@ -216,11 +218,13 @@ int runImport(const QStringList& arguments) {
     addSegyOptions(parser);
     parser.addOptions({
         {"out", "Output dataset folder.", "DIR"},
+        {"force", "Replace the dataset that DIR already holds."},
         {"format", "float32 (as stored) or uint8 (quantised).", "format", "float32"},
         {"clip-percentile", "uint8: symmetric clip at this percentile (and 100 − it).", "P", "0.5"},
         {"quiet", "No progress output."},
     });
     parser.process(arguments);
+    bool progressShown = false;
     try {
         const std::string file = singleArgument(parser, "import");
         if (!parser.isSet("out")) throw Error("--out DIR is required");
@@ -232,17 +236,18 @@ int runImport(const QStringList& arguments) {
             options.output = VoxelType::UInt8;
         else if (format != "float32")
             throw Error("--format must be uint8 or float32");
-        bool ok = false;
-        options.quantize.percentile = parser.value("clip-percentile").toDouble(&ok);
-        if (!ok || options.quantize.percentile < 0 || options.quantize.percentile >= 50)
-            throw Error("--clip-percentile must be in [0, 50)");
+        options.quantize.percentile = numberOption(parser, "clip-percentile", 0, 49.99);
+        options.existing =
+            parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
         const bool quiet = parser.isSet("quiet");
         int lastPercent = -1;
         const ImportResult result =
             importSegy(file, parser.value("out").toStdString(), options, [&](double f) {
                 const int percent = static_cast<int>(f * 100);
-                if (!quiet && percent != lastPercent)
+                if (!quiet && percent != lastPercent) {
                     std::fprintf(stderr, "\rimport: %3d %%", percent), std::fflush(stderr);
+                    progressShown = true;
+                }
                 lastPercent = percent;
                 return true;
             });
@@ -260,8 +265,20 @@ int runImport(const QStringList& arguments) {
         if (result.info.missingTraces > 0)
             printLine(QStringLiteral("filled %1 missing traces with zeros")
                           .arg(result.info.missingTraces));
+        if (!result.info.hasCoordinates)
+            printLine(QStringLiteral("note: %1: %2; imported with line-number geometry (X = "
+                                     "crossline, Y = inline), not georeferenced%3")
+                          .arg(QString::fromStdString(file),
+                               QString::fromStdString(result.info.coordinateProblem),
+                               result.crsDropped ? QStringLiteral(", so --crs was not applied")
+                                                 : QString()));
         return 0;
+    } catch (const DatasetExistsError& e) {
+        printError(QStringLiteral("import: %1 (use --force to replace it)")
+                       .arg(QString::fromStdString(e.what())));
+        return 1;
     } catch (const std::exception& e) {
+        if (progressShown) std::fprintf(stderr, "\n");  // end the progress line first
         printError(QStringLiteral("import: %1").arg(QString::fromStdString(e.what())));
         return 1;
     }

@@ -44,6 +44,7 @@ int runSynth(const QStringList& arguments) {
         {"snr", "Signal-to-noise ratio (RMS); 0 for no noise.", "X", "8"},
         {"frequency", "Ricker peak frequency in Hz (25–40).", "Hz", "30"},
         {"out", "Output folder.", "DIR"},
+        {"force", "Replace the dataset that DIR already holds."},
         {"segy", "Also write SEG-Y to FILE.", "FILE"},
         {"segy-format", "SEG-Y sample format code: 1, 2, 3, 5 or 8.", "code", "5"},
         {"segy-endian", "SEG-Y byte order: big or little.", "order", "big"},
@@ -52,7 +53,7 @@ int runSynth(const QStringList& arguments) {
     parser.process(arguments);
     if (!parser.isSet("out")) {
         printError(QStringLiteral("synth: --out DIR is required"));
-        return 2;
+        return 1;
     }
     try {
         SyntheticSpec spec;
@@ -60,17 +61,28 @@ int runSynth(const QStringList& arguments) {
         bool ok = false;
         spec.seed = parser.value("seed").toULongLong(&ok);
         if (!ok) throw Error("--seed must be a non-negative integer");
-        spec.snr = parser.value("snr").toDouble(&ok);
-        if (!ok || spec.snr < 0) throw Error("--snr must be a number >= 0");
-        spec.peakFrequencyHz = parser.value("frequency").toDouble(&ok);
-        if (!ok || spec.peakFrequencyHz < 5 || spec.peakFrequencyHz > 120)
-            throw Error("--frequency must be in 5–120 Hz");
+        spec.snr = numberOption(parser, "snr", 0, 1e6);
+        spec.peakFrequencyHz = numberOption(parser, "frequency", 5, 120);
         SyntheticOutput output;
         const QString format = parser.value("format");
         if (format == "uint8")
             output.format = VoxelType::UInt8;
         else if (format != "float32")
             throw Error("--format must be uint8 or float32");
+        output.existing =
+            parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
+        // The SEG-Y options too are checked before any work.
+        SegyWriteOptions segy;
+        segy.format =
+            sampleFormatFromCode(integerOption(parser, "segy-format", 1, 16), "--segy-format");
+        const QString endian = parser.value("segy-endian");
+        if (endian != "big" && endian != "little")
+            throw Error("--segy-endian must be big or little");
+        segy.endianness = endian == "big" ? SegyEndianness::Big : SegyEndianness::Little;
+        const QString sorting = parser.value("segy-sorting");
+        if (sorting != "inline" && sorting != "crossline")
+            throw Error("--segy-sorting must be inline or crossline");
+        segy.sorting = sorting == "inline" ? SegySorting::Inline : SegySorting::Crossline;
 
         const auto start = std::chrono::steady_clock::now();
         const std::filesystem::path out = parser.value("out").toStdString();
@@ -85,17 +97,6 @@ int runSynth(const QStringList& arguments) {
         });
         std::fprintf(stderr, "\n");
         if (parser.isSet("segy")) {
-            SegyWriteOptions segy;
-            segy.format =
-                sampleFormatFromCode(parser.value("segy-format").toInt(), "--segy-format");
-            const QString endian = parser.value("segy-endian");
-            if (endian != "big" && endian != "little")
-                throw Error("--segy-endian must be big or little");
-            segy.endianness = endian == "big" ? SegyEndianness::Big : SegyEndianness::Little;
-            const QString sorting = parser.value("segy-sorting");
-            if (sorting != "inline" && sorting != "crossline")
-                throw Error("--segy-sorting must be inline or crossline");
-            segy.sorting = sorting == "inline" ? SegySorting::Inline : SegySorting::Crossline;
             // SEG-Y holds the float32 amplitudes (not the uint8 codes).
             Volume amplitudes = Volume::allocate(spec.shape, VoxelType::Float32);
             model.fill(amplitudes);
@@ -117,6 +118,10 @@ int runSynth(const QStringList& arguments) {
                       .arg(model.horizonCount())
                       .arg(seconds, 0, 'f', 2));
         return 0;
+    } catch (const DatasetExistsError& e) {
+        printError(QStringLiteral("synth: %1 (use --force to replace it)")
+                       .arg(QString::fromStdString(e.what())));
+        return 1;
     } catch (const Error& e) {
         printError(QStringLiteral("synth: %1").arg(QString::fromStdString(e.what())));
         return 1;

@@ -18,24 +18,9 @@ namespace {
 // "IL,XL,Z": line numbers and Z in samples of the volume (the unit of the output file, so a line
 // of a horizon file can be fed back as a seed).
 HorizonPick parseSeed(const QString& text, const Survey& survey) {
-    const QStringList parts = text.split(QLatin1Char(','));
-    bool ok[3] = {false, false, false};
-    if (parts.size() == 3) {
-        const double il = parts[0].toDouble(&ok[0]), xl = parts[1].toDouble(&ok[1]),
-                     z = parts[2].toDouble(&ok[2]);
-        if (ok[0] && ok[1] && ok[2]) return {il, xl, survey.z.valueAt(z)};
-    }
+    const std::vector<double> v = finiteNumbers(text, 3);
+    if (!v.empty()) return {v[0], v[1], survey.z.valueAt(v[2])};
     throw Error("--seed takes IL,XL,Z (Z in samples), not '" + text.toStdString() + "'");
-}
-
-double parseNumber(const QCommandLineParser& parser, const char* name, double lo, double hi) {
-    bool ok = false;
-    const double value = parser.value(name).toDouble(&ok);
-    if (!ok || !(value >= lo && value <= hi))
-        throw Error(std::string("--") + name + " must be a number in [" +
-                    QString::number(lo).toStdString() + ", " + QString::number(hi).toStdString() +
-                    "]");
-    return value;
 }
 
 }  // namespace
@@ -67,20 +52,19 @@ int runTrack(const QStringList& arguments) {
     if (!parser.isSet("volume") || !parser.isSet("seed") || !parser.isSet("out")) {
         printError(QStringLiteral(
             "track: --volume DIR, at least one --seed IL,XL,Z and --out FILE are required"));
-        return 2;
+        return 1;
     }
     try {
         const auto start = std::chrono::steady_clock::now();
-        const Dataset dataset = openDataset(parser.value("volume").toStdString());
         TrackerParams params;
         params.event = parseHorizonEvent(parser.value("event").toStdString());
-        params.searchWindow = static_cast<int>(parseNumber(parser, "window", 1, 64));
-        params.minCorrelation = parseNumber(parser, "threshold", -1, 1);
-        params.maxAmplitudeChange = parseNumber(parser, "amplitude", 0, 100);
-        params.correlationWindow =
-            static_cast<int>(parseNumber(parser, "correlation-window", 1, 64));
-        params.stages = static_cast<int>(parseNumber(parser, "stages", 1, 10));
-        const double fill = parseNumber(parser, "fill", 0, 1e6);
+        params.searchWindow = integerOption(parser, "window", 1, 64);
+        params.minCorrelation = numberOption(parser, "threshold", -1, 1);
+        params.maxAmplitudeChange = numberOption(parser, "amplitude", 0, 100);
+        params.correlationWindow = integerOption(parser, "correlation-window", 1, 64);
+        params.stages = integerOption(parser, "stages", 1, 10);
+        const double fill = numberOption(parser, "fill", 0, 1e6);
+        const Dataset dataset = openDataset(parser.value("volume").toStdString());
 
         const std::filesystem::path out = parser.value("out").toStdString();
         Horizon horizon = makeHorizon(dataset.survey, out.stem().string(), params.event);

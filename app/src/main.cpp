@@ -6,6 +6,7 @@
 #include <QCommandLineParser>
 #include <QCoreApplication>
 
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -50,6 +51,9 @@ bool wantsOnlyHelpOrVersion(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A write past a file-size limit (ulimit -f) then fails with EFBIG and is reported like a
+    // full disk, instead of killing the process half-way through a file.
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         if (argc > 1) {
             if (const auto* command =

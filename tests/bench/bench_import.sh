@@ -16,7 +16,7 @@ echo "| format | file MB | Penumbra scan+read (MB/s) | Penumbra import to .pvol 
 echo "|---|---|---|---|---|---|"
 for format in 1 5; do
   sgy="$work/synth-f$format.sgy"
-  [ -f "$sgy" ] || "$penumbra" synth --size 640 --seed 3 --out "$work/synth-dataset" --segy "$sgy" --segy-format $format > /dev/null
+  [ -f "$sgy" ] || "$penumbra" synth --size 640 --seed 3 --out "$work/synth-dataset" --force --segy "$sgy" --segy-format $format > /dev/null
   mb=$(python3 -c "import os; print(f'{os.path.getsize(\"$sgy\")/1e6:.0f}')")
   cat "$sgy" > /dev/null  # warm the page cache
   read=$("$reader" "$sgy" 3 | awk '/^best/ {print $4}')
@@ -24,7 +24,7 @@ for format in 1 5; do
   for r in 1 2 3; do
     rm -rf "$work/imported"
     t0=$(date +%s.%N)
-    "$penumbra" import "$sgy" --out "$work/imported" --quiet > /dev/null
+    "$penumbra" import "$sgy" --out "$work/imported" --force --quiet > /dev/null
     t1=$(date +%s.%N)
     best_import=$(python3 -c "print(min($best_import, $t1 - $t0))")
   done

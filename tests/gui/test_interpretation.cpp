@@ -9,6 +9,9 @@
 #include <QUndoStack>
 #include <QtTest>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -305,14 +308,21 @@ class InterpretationTest : public QObject {
                 [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
             QVERIFY(first.close());
         }
-        // Held by a live process on this machine (PID 1 is always running).
-        LockOwner other = currentProcessOwner();
-        writeFileAtomically(lockPath(manifest), nlohmann::json{{"host", other.host},
-                                                               {"user", "colleague"},
-                                                               {"pid", 1},
-                                                               {"process_start", 0},
-                                                               {"since", "2026-12-14T08:00:00Z"}}
-                                                    .dump());
+        // Held by another process: a child that takes the lock and waits until told to go.
+        int ready[2], go[2];
+        QVERIFY(::pipe(ready) == 0 && ::pipe(go) == 0);
+        const pid_t other = ::fork();
+        if (other == 0) {
+            ProjectLock lock;
+            const char took = ProjectLock::acquire(manifest, lock) ? 'n' : 'y';
+            ::write(ready[1], &took, 1);
+            char c;
+            ::read(go[0], &c, 1);
+            ::_exit(0);
+        }
+        char took = 'n';
+        QCOMPARE(::read(ready[0], &took, 1), ssize_t{1});
+        QCOMPARE(took, 'y');
         MainWindow window(render::Backend::Cpu);
         QStringList asked;
         window.setPromptHandler([&](MainWindow::Prompt prompt, const QString& text) {
@@ -322,14 +332,18 @@ class InterpretationTest : public QObject {
         });
         QVERIFY(window.openProject(QString::fromStdString(manifest.string())));
         QCOMPARE(asked.size(), 1);
-        QVERIFY2(asked[0].contains(QStringLiteral("colleague@")), qPrintable(asked[0]));
+        QVERIFY2(asked[0].contains(QStringLiteral("(process %1)").arg(other)),
+                 qPrintable(asked[0]));
         QVERIFY(window.isReadOnly());
         QVERIFY(!window.action(QStringLiteral("save"))->isEnabled());
         QVERIFY(window.windowTitle().contains(QStringLiteral("read-only")));
-        QCOMPARE(readProjectLock(manifest)->pid, int64_t{1});  // the colleague's lock is untouched
+        QCOMPARE(readProjectLock(manifest)->pid, int64_t{other});  // the other's lock is untouched
         QVERIFY(window.close());
-        QCOMPARE(readProjectLock(manifest)->pid, int64_t{1});
-        std::filesystem::remove(lockPath(manifest));
+        QCOMPARE(readProjectLock(manifest)->pid, int64_t{other});
+        QVERIFY(!readProjectLock(manifest)->stale);
+        ::write(go[1], "x", 1);
+        ::waitpid(other, nullptr, 0);
+        for (int fd : {ready[0], ready[1], go[0], go[1]}) ::close(fd);
     }
 
     void missingVolumeCanBeLocated() {
@@ -358,7 +372,8 @@ class InterpretationTest : public QObject {
         });
         QVERIFY(window.openProject(QString::fromStdString(manifest.string())));
         QVERIFY2(missing.endsWith(QStringLiteral("synth/volume.pvol")), qPrintable(missing));
-        QVERIFY(asked.size() == 1 && asked[0].contains(QStringLiteral("missing")));
+        QVERIFY2(asked.size() == 1 && asked[0].contains(QStringLiteral("volume file not found")),
+                 qPrintable(asked.join(QStringLiteral(" | "))));
         QVERIFY(window.isProjectModified());  // the new location is a change to save
         QVERIFY(window.saveProject());
         QVERIFY(window.close());

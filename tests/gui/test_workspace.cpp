@@ -27,6 +27,7 @@
 #include "SliceDock.h"
 #include "TransferFunctionEditor.h"
 #include "View3D.h"
+#include "penumbra/seismic/Segy.h"
 #include "penumbra/survey/Geodesy.h"
 #include "penumbra/ui/MainWindow.h"
 
@@ -299,6 +300,37 @@ class WorkspaceTest : public QObject {
         // And it opens in the workspace.
         QVERIFY(window_->openPath(QString::fromStdString(out.string())));
         QCOMPARE(window_->session()->survey().inlines.first, 111);
+    }
+
+    // Importing over a dataset asks first; declining (or cancelling) keeps the old dataset whole.
+    void importWizardAsksBeforeReplacingADataset() {
+        const auto dir = test::qtScratchDir("workspace-replace");
+        const auto old = test::makeSyntheticDataset(dir / "dataset", 24, 20, 48);
+        SyntheticSpec spec;
+        spec.shape = {30, 26, 40};
+        spec.seed = 9;
+        SyntheticModel model(spec);
+        Volume amplitudes = Volume::allocate(spec.shape, VoxelType::Float32);
+        model.fill(amplitudes);
+        writeSegy(dir / "new.sgy", amplitudes, model.survey());
+        ImportWizard wizard(window_.get(), QString::fromStdString((dir / "new.sgy").string()));
+        wizard.outputEdit()->setText(QString::fromStdString(old.string()));
+        QStringList asked;
+        wizard.setReplaceHandler([&](const QString& question) {
+            asked << question;
+            return QMessageBox::Cancel;
+        });
+        QVERIFY(wizard.scan().has_value());
+        QVERIFY(!wizard.runImport());
+        QCOMPARE(asked.size(), 1);
+        QVERIFY2(asked[0].contains(QStringLiteral("already holds a dataset")),
+                 qPrintable(asked[0]));
+        QCOMPARE(openDataset(old).volume.shape().inlines, int64_t{24});
+        QVERIFY(std::filesystem::exists(old / "horizon_1.txt"));
+        wizard.setReplaceHandler([](const QString&) { return QMessageBox::Yes; });
+        QVERIFY(wizard.runImport());
+        QCOMPARE(openDataset(old).volume.shape().inlines, int64_t{30});
+        QVERIFY(!std::filesystem::exists(old / "horizon_1.txt"));  // nothing of the old one
     }
 
     void dockStatePersistsAcrossARestart() {

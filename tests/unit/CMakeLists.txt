@@ -36,7 +36,7 @@ set_tests_properties(cli_version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION 
 add_test(NAME cli_help_lists_commands COMMAND penumbra --help)
 set_tests_properties(cli_help_lists_commands PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "synth")
 add_test(NAME cli_synth COMMAND penumbra synth --size 40x36x64 --format float32 --seed 3 --snr 4
-                                --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth)
+                                --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --force)
 set_tests_properties(cli_synth PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "3 true horizons")
 
 # penumbra_expect_exit(<test name> <exit code> <stderr regex> <command...>): the command must exit
@@ -95,6 +95,17 @@ penumbra_expect_exit(cli_new_project_bad_z_unit 1 "^penumbra: new-project: --hor
   $<TARGET_FILE:penumbra> new-project --volume ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth
   --horizon ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth/horizon_1.txt --horizon-z feet
   --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-new-project-bad/p.penumbra)
+# Hostile input, one case a line in the script: FIFOs, 2³¹ traces, long traces, file-size limits,
+# existing datasets, screenshot mode, racing writers.
+add_test(NAME cli_hostile_input
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DDATASET=${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth
+          -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/cli-hostile -P ${CMAKE_CURRENT_SOURCE_DIR}/HostileInput.cmake)
+set_tests_properties(cli_hostile_input PROPERTIES LABELS unit TIMEOUT 600)
+# NaN, infinities and garbage in every numeric option of every command (the table covers them all).
+add_test(NAME cli_numeric_options_refuse_nan
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DDATASET=${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth
+          -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/cli-numeric -P ${CMAKE_CURRENT_SOURCE_DIR}/NumericOptions.cmake)
+set_tests_properties(cli_numeric_options_refuse_nan PROPERTIES LABELS unit TIMEOUT 600)
 set_tests_properties(cli_synth PROPERTIES FIXTURES_SETUP small_synth_dataset)
 set_tests_properties(cli_track_bad_seed cli_track_bad_event cli_new_project cli_new_project_bad_z_unit
-  PROPERTIES FIXTURES_REQUIRED small_synth_dataset)
+  cli_hostile_input cli_numeric_options_refuse_nan PROPERTIES FIXTURES_REQUIRED small_synth_dataset)

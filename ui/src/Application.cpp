@@ -48,8 +48,12 @@ bool displayAvailable() {
 
 std::filesystem::path ensureDemoSurveyWithDialog(QWidget* progressParent, int edge) {
     edge = demoEdge(edge);
-    if (std::filesystem::exists(demoSurveyFolder(edge) / kVolumeFileName))
-        return ensureDemoSurvey(edge);
+    try {
+        openDataset(demoSurveyFolder(edge));
+        return demoSurveyFolder(edge);  // generated on an earlier start
+    } catch (const Error&) {
+        // missing or damaged: generate it below, with a progress dialog
+    }
     QProgressDialog progress(
         QObject::tr("Generating the demo survey (%1 × %1 × %1, once)…").arg(edge), QString(), 0,
         100, progressParent);
@@ -63,14 +67,45 @@ std::filesystem::path ensureDemoSurveyWithDialog(QWidget* progressParent, int ed
 
 int runApplication(QApplication& app, const QCommandLineParser& parser) {
     app.setWindowIcon(QIcon(QStringLiteral(":/penumbra/penumbra.svg")));
+    // A screenshot run is unattended: every question and error goes to stderr, never to a modal
+    // dialog that nobody will close.
+    const bool unattended = parser.isSet(QStringLiteral("screenshot"));
+    auto fail = [&](const QString& message) {
+        if (unattended)
+            std::fprintf(stderr, "penumbra: %s\n", message.toLocal8Bit().constData());
+        else
+            QMessageBox::critical(nullptr, QObject::tr("Penumbra"), message);
+        return 1;
+    };
     render::Backend backend = render::Backend::Auto;
     try {
         backend = render::parseBackend(parser.value(QStringLiteral("backend")).toStdString());
     } catch (const std::exception& e) {
-        QMessageBox::critical(nullptr, QObject::tr("Penumbra"), QString::fromLocal8Bit(e.what()));
-        return 1;
+        return fail(QString::fromLocal8Bit(e.what()));
+    }
+    int demoSize = 0;
+    if (parser.isSet(QStringLiteral("demo-size"))) {
+        bool ok = false;
+        demoSize = parser.value(QStringLiteral("demo-size")).toInt(&ok);
+        if (!ok || demoSize < 32 || demoSize > 2048)
+            return fail(QObject::tr("--demo-size must be a whole number in [32, 2048], not '%1'")
+                            .arg(parser.value(QStringLiteral("demo-size"))));
     }
     MainWindow window(backend);
+    if (unattended)
+        window.setPromptHandler([](MainWindow::Prompt prompt, const QString& text) {
+            std::fprintf(stderr, "penumbra: %s\n", text.toLocal8Bit().constData());
+            switch (prompt) {
+                case MainWindow::Prompt::LockedElsewhere:
+                    return QMessageBox::Open;  // read-only: a screenshot changes nothing
+                case MainWindow::Prompt::Recover:
+                    return QMessageBox::No;  // keep the recovery file for the user
+                case MainWindow::Prompt::Warnings:
+                    return QMessageBox::Ok;
+                default:
+                    return QMessageBox::Cancel;
+            }
+        });
     try {
         const QString given = parser.positionalArguments().isEmpty()
                                   ? QString()
@@ -80,14 +115,12 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
             if (!window.openProject(given)) return 1;
         } else if (!given.isEmpty()) {
             if (!window.openPath(given)) return 1;
-        } else if (!window.offerUntitledRecovery()) {
-            const std::filesystem::path demo = ensureDemoSurveyWithDialog(
-                &window, parser.value(QStringLiteral("demo-size")).toInt());
+        } else if (unattended || !window.offerUntitledRecovery()) {
+            const std::filesystem::path demo = ensureDemoSurveyWithDialog(&window, demoSize);
             if (!window.openPath(QString::fromStdString(demo.string()))) return 1;
         }
     } catch (const Error& e) {
-        QMessageBox::critical(nullptr, QObject::tr("Penumbra"), QString::fromStdString(e.what()));
-        return 1;
+        return fail(QString::fromStdString(e.what()));
     }
     window.show();
     if (parser.isSet(QStringLiteral("screenshot"))) {

@@ -31,12 +31,12 @@ std::filesystem::path ensureDemoSurvey(int edge, const ProgressCallback& progres
     } catch (const Error&) {
         // missing or damaged: generate it below
     }
-    std::error_code ec;
-    std::filesystem::remove_all(folder, ec);
     SyntheticSpec spec;
     spec.shape = {edge, edge, edge};
     spec.seed = 1;
-    writeSyntheticDataset(SyntheticModel(spec), folder, {}, progress);
+    SyntheticOutput output;
+    output.existing = ExistingDataset::Replace;  // a damaged or incomplete earlier one
+    writeSyntheticDataset(SyntheticModel(spec), folder, output, progress);
     return folder;
 }
 

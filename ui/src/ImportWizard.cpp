@@ -247,7 +247,25 @@ bool ImportWizard::runImport() {
     options.epsg = epsg_;
     options.output = format_->currentIndex() == 1 ? VoxelType::UInt8 : VoxelType::Float32;
     const std::filesystem::path source = file_->text().toStdString(),
-                                target = output_->text().toStdString();
+                                target = output_->text().trimmed().toStdString();
+    try {
+        checkDatasetTarget(target, ExistingDataset::Refuse);
+    } catch (const DatasetExistsError&) {
+        const QString question =
+            tr("%1 already holds a dataset.\n\nReplace it with the import of %2? The old "
+               "dataset stays as it is until the import has finished.")
+                .arg(QString::fromStdString(target.string()), QFileInfo(file_->text()).fileName());
+        const auto answer = askReplace_
+                                ? askReplace_(question)
+                                : QMessageBox::question(this, tr("Import SEG-Y"), question,
+                                                        QMessageBox::Yes | QMessageBox::Cancel,
+                                                        QMessageBox::Cancel);
+        if (answer != QMessageBox::Yes) return false;
+        options.existing = ExistingDataset::Replace;
+    } catch (const Error& e) {
+        QMessageBox::warning(this, tr("Import SEG-Y"), QString::fromStdString(e.what()));
+        return false;
+    }
     std::atomic<double> progress{0.0};
     std::atomic<bool> cancel{false}, done{false};
     std::string failure;

@@ -1,8 +1,10 @@
 #pragma once
 
+#include <QMessageBox>
 #include <QWizard>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "penumbra/seismic/Import.h"
@@ -20,7 +22,8 @@ namespace penumbra::ui {
 // SEG-Y import in three pages: the file with its textual and binary headers; the header bytes of
 // inline, crossline, CDP X/Y and scalar with a live geometry preview; the CRS (checked, with the
 // corners' latitude/longitude) and where to write the dataset. Finishing runs the import with a
-// cancellable progress dialog; a cancelled or failed import leaves nothing behind.
+// cancellable progress dialog; a folder that holds a dataset is replaced only after asking, and a
+// cancelled or failed import leaves the folder as it was.
 class ImportWizard : public QWizard {
     Q_OBJECT
   public:
@@ -43,6 +46,11 @@ class ImportWizard : public QWizard {
     const std::optional<std::filesystem::path>& imported() const { return imported_; }
     // Runs the import now (what Finish does); returns false (with a message shown) on failure.
     bool runImport();
+
+    // Asks whether to replace the dataset that the output folder already holds (a message box
+    // unless a test sets another handler). Yes replaces it; anything else keeps it.
+    using ReplaceHandler = std::function<QMessageBox::StandardButton(const QString& question)>;
+    void setReplaceHandler(ReplaceHandler handler) { askReplace_ = std::move(handler); }
 
     void accept() override;
 
@@ -70,6 +78,7 @@ class ImportWizard : public QWizard {
     std::optional<SegyInfo> scan_;
     std::optional<int> epsg_;
     std::optional<std::filesystem::path> imported_;
+    ReplaceHandler askReplace_;
 };
 
 }  // namespace penumbra::ui

@@ -382,8 +382,6 @@ QMessageBox::StandardButton MainWindow::ask(Prompt prompt, const QString& text,
     box.setDefaultButton(fallback);
     if (prompt == Prompt::LockedElsewhere)
         box.button(QMessageBox::Open)->setText(tr("Open Read-Only"));
-    if (prompt == Prompt::LockedElsewhere && (buttons & QMessageBox::Ignore))
-        box.button(QMessageBox::Ignore)->setText(tr("Take Over"));
     if (prompt == Prompt::Recover) {
         box.button(QMessageBox::Yes)->setText(tr("Recover"));
         box.button(QMessageBox::No)->setText(tr("Discard"));
@@ -448,8 +446,12 @@ bool MainWindow::openLoadedState(const LoadedProject& loaded,
     std::filesystem::path volume = resolveVolumePath(pathsFrom, state.volumes[active]);
     if (active < loaded.volumeMissing.size() && loaded.volumeMissing[active]) {
         const QString missing = QString::fromStdString(volume.string());
+        QString reason = missing;
+        for (const ProjectWarning& w : loaded.warnings)
+            if (w.kind == ProjectWarning::Kind::MissingVolume && w.index == int(active))
+                reason = QString::fromStdString(w.message);
         if (ask(Prompt::MissingVolume,
-                tr("The project's volume is missing:\n%1\n\nLocate it?").arg(missing),
+                tr("The project's volume cannot be opened:\n%1\n\nLocate it?").arg(reason),
                 QMessageBox::Yes | QMessageBox::Cancel, QMessageBox::Yes) != QMessageBox::Yes)
             return false;
         const QString chosen = locate_
@@ -516,31 +518,19 @@ bool MainWindow::openProject(const QString& path) {
         showError(tr("Cannot open project"), QString::fromStdString(e.what()));
         return false;
     }
-    // The lock: a live holder elsewhere gets a read-only offer; a dead one's lock is taken over.
+    // The lock: a holder elsewhere gets a read-only offer. The OS releases the lock of a process
+    // that died, so a crashed session's project opens normally.
     ProjectLock lock;
     bool readOnly = false;
     try {
         if (const auto holder = ProjectLock::acquire(manifest, lock)) {
-            const bool otherHost = holder->host != currentProcessOwner().host;
-            const auto answer =
-                ask(Prompt::LockedElsewhere,
-                    tr("%1 is open in %2.\n\nOpen it read-only?%3")
-                        .arg(QString::fromStdString(manifest.filename().string()),
-                             QString::fromStdString(holder->describe()),
-                             otherHost ? tr("\n(The other machine cannot be checked; take over "
-                                            "only if Penumbra is not running there.)")
-                                       : QString()),
-                    QMessageBox::Open | QMessageBox::Cancel |
-                        (otherHost ? QMessageBox::Ignore : QMessageBox::NoButton),
-                    QMessageBox::Open);
+            const auto answer = ask(Prompt::LockedElsewhere,
+                                    tr("%1 is open in %2.\n\nOpen it read-only?")
+                                        .arg(QString::fromStdString(manifest.filename().string()),
+                                             QString::fromStdString(holder->describe())),
+                                    QMessageBox::Open | QMessageBox::Cancel, QMessageBox::Open);
             if (answer == QMessageBox::Cancel) return false;
-            if (answer == QMessageBox::Ignore) {
-                std::error_code ec;
-                std::filesystem::remove(lockPath(manifest), ec);
-                readOnly = ProjectLock::acquire(manifest, lock).has_value();
-            } else {
-                readOnly = true;
-            }
+            readOnly = true;
         }
     } catch (const Error& e) {
         readOnly = true;  // a folder we cannot write to: read-only, said in the status bar

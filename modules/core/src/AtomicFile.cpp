@@ -5,11 +5,12 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "penumbra/core/Error.h"
+#include "penumbra/core/FileChecks.h"
 
 namespace penumbra {
 namespace {
@@ -18,19 +19,48 @@ std::string errnoText() {
     return std::strerror(errno);
 }
 
-std::filesystem::path uniqueTemporaryFor(const std::filesystem::path& target) {
-    std::random_device entropy;
-    std::ostringstream name;
-    name << "." << target.filename().string() << ".tmp-" << ::getpid() << "-" << std::hex
-         << entropy();
-    return target.parent_path() / name.str();
+// The PID in ".<name>.<tag>-<pid>-<random>" for the tags temporaryPathFor() writes, or 0.
+int64_t temporaryFileOwner(const std::string& name) {
+    if (name.size() < 2 || name[0] != '.') return 0;
+    for (const char* tag : {".tmp-", ".partial-"}) {
+        const auto at = name.rfind(tag);
+        if (at == std::string::npos || at == 0) continue;
+        const std::string rest = name.substr(at + std::strlen(tag));
+        const auto dash = rest.find('-');
+        if (dash == std::string::npos || dash == 0 || dash > 10) continue;
+        if (rest.find_first_not_of("0123456789") != dash) continue;
+        return std::stoll(rest.substr(0, dash));
+    }
+    return 0;
 }
 
 }  // namespace
 
+std::filesystem::path temporaryPathFor(const std::filesystem::path& target, std::string_view tag) {
+    std::random_device entropy;
+    std::ostringstream name;
+    name << "." << target.filename().string() << "." << tag << "-" << ::getpid() << "-" << std::hex
+         << entropy();
+    return (target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path()) /
+           name.str();
+}
+
+void removeStaleTemporaryFiles(const std::filesystem::path& folder) {
+    std::vector<std::filesystem::path> stale;
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end;
+         it.increment(ec)) {
+        const int64_t pid = temporaryFileOwner(it->path().filename().string());
+        if (pid > 0 && !processRunning(pid)) stale.push_back(it->path());
+    }
+    for (const auto& file : stale) {
+        std::error_code ignored;
+        std::filesystem::remove(file, ignored);
+    }
+}
+
 AtomicFileWriter::AtomicFileWriter(std::filesystem::path target) : target_(std::move(target)) {
-    if (target_.parent_path().empty()) target_ = std::filesystem::path(".") / target_;
-    temporary_ = uniqueTemporaryFor(target_);
+    temporary_ = temporaryPathFor(target_, "tmp");
     fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd_ < 0) throw Error(target_.string(), "cannot create file: " + errnoText());
 }
@@ -77,6 +107,23 @@ void AtomicFileWriter::commit() {
     syncDirectory(target_.parent_path());
 }
 
+void replaceFileWith(const std::filesystem::path& temporary, const std::filesystem::path& target) {
+    auto fail = [&](const std::string& problem) {
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        throw Error(target.string(), problem);
+    };
+    const int fd = ::open(temporary.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) fail("cannot reopen the new file: " + errnoText());
+    const bool synced = ::fsync(fd) == 0;
+    const std::string syncError = synced ? std::string() : errnoText();
+    ::close(fd);
+    if (!synced) fail("cannot flush to disk: " + syncError);
+    if (::rename(temporary.c_str(), target.c_str()) != 0)
+        fail("cannot replace file: " + errnoText());
+    syncDirectory(target.parent_path());
+}
+
 void writeFileAtomically(const std::filesystem::path& target, std::string_view contents) {
     AtomicFileWriter writer(target);
     writer.write(contents);
@@ -84,16 +131,23 @@ void writeFileAtomically(const std::filesystem::path& target, std::string_view c
 }
 
 std::string readTextFile(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        std::error_code ec;
-        if (!std::filesystem::exists(path, ec)) throw Error(path.string(), "file not found");
-        throw Error(path.string(), "cannot open file for reading");
+    // Never blocks: a FIFO or a folder is refused before anything is read.
+    const int fd = openRegularFileForReading(path);
+    std::string contents;
+    char buffer[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buffer, sizeof buffer);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const std::string problem = "read error: " + errnoText();
+            ::close(fd);
+            throw Error(path.string(), problem);
+        }
+        if (n == 0) break;
+        contents.append(buffer, static_cast<std::size_t>(n));
     }
-    std::ostringstream contents;
-    contents << in.rdbuf();
-    if (in.bad()) throw Error(path.string(), "read error");
-    return contents.str();
+    ::close(fd);
+    return contents;
 }
 
 void syncDirectory(const std::filesystem::path& folder) {

@@ -15,6 +15,7 @@
 
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/core/FileChecks.h"
 #include "penumbra/survey/SurveyJson.h"
 
 namespace penumbra {
@@ -425,13 +426,14 @@ LoadedProject parseWithReader(const std::string& text, const fs::path& manifest,
                              r.text(v, "source_segy", "")};
             if (pv.path.empty()) r.fail("a volume has an empty path");
             s.volumes.push_back(pv);
-            std::error_code ec;
-            const bool missing = !fs::is_regular_file(resolveVolumePath(manifest, pv), ec);
-            loaded.volumeMissing.push_back(missing);
-            if (missing)
+            const fs::path volume = resolveVolumePath(manifest, pv);
+            const auto problem = notARegularFile(volume);  // never opens it: a FIFO would block
+            loaded.volumeMissing.push_back(problem.has_value());
+            if (problem)
                 loaded.warnings.push_back(
                     {ProjectWarning::Kind::MissingVolume,
-                     resolveVolumePath(manifest, pv).string() + ": volume file not found",
+                     volume.string() + ": " +
+                         (*problem == "file not found" ? "volume file not found" : *problem),
                      static_cast<int>(s.volumes.size()) - 1});
         }
         s.activeVolume = r.integer(j, "active_volume", 0);

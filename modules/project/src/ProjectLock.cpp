@@ -2,31 +2,42 @@
 
 #include <fcntl.h>
 #include <pwd.h>
-#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/core/FileChecks.h"
 #include "penumbra/project/Project.h"
 
 namespace penumbra {
 namespace fs = std::filesystem;
 
-namespace {
+struct ProjectLock::Handle {
+    fs::path path;
+    int fd = -1;
+    ~Handle() {
+        // Remove the file while still holding the lock, and only if it is still ours; a process
+        // that opened it meanwhile sees it unlinked after locking and opens afresh.
+        struct stat held {
+        }, named{};
+        if (::fstat(fd, &held) == 0 && ::stat(path.c_str(), &named) == 0 &&
+            held.st_ino == named.st_ino && held.st_dev == named.st_dev)
+            ::unlink(path.c_str());
+        ::close(fd);  // releases the lock
+    }
+};
 
-std::string hostName() {
-    char name[256] = {};
-    if (::gethostname(name, sizeof name - 1) != 0) return "unknown-host";
-    return name;
-}
+namespace {
 
 std::string userName() {
     if (const passwd* pw = ::getpwuid(::geteuid())) return pw->pw_name;
@@ -45,16 +56,6 @@ int64_t processStartTime(int64_t pid) {
     for (int i = 3; i <= 22 && fields >> field; ++i)
         if (i == 22) return std::atoll(field.c_str());
     return 0;
-}
-
-bool processAlive(int64_t pid, int64_t start) {
-    if (pid <= 0) return false;
-    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return false;
-    if (start != 0) {
-        const int64_t now = processStartTime(pid);
-        if (now != 0 && now != start) return false;  // the PID was reused
-    }
-    return true;
 }
 
 std::string encode(const LockOwner& o) {
@@ -84,6 +85,45 @@ std::optional<LockOwner> decode(const std::string& text) {
     }
 }
 
+std::string readAll(int fd) {
+    std::string text;
+    char buffer[4096];
+    for (off_t at = 0;;) {
+        const ssize_t n = ::pread(fd, buffer, sizeof buffer, at);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0 || text.size() > 65536) break;
+        text.append(buffer, static_cast<std::size_t>(n));
+        at += n;
+    }
+    return text;
+}
+
+// Who the lock file says holds it. A holder that has locked but not yet written its name (or a
+// damaged file) is still a holder: only the OS lock decides.
+LockOwner ownerIn(int fd) {
+    if (auto owner = decode(readAll(fd))) return *owner;
+    LockOwner unknown;
+    unknown.host = "another process";
+    return unknown;
+}
+
+struct flock wholeFile(short type) {
+    struct flock lock {};
+    lock.l_type = type;
+    lock.l_whence = SEEK_SET;
+    lock.l_start = 0;
+    lock.l_len = 0;  // to the end, whatever it grows to
+    lock.l_pid = 0;  // must be 0 for open-file-description locks
+    return lock;
+}
+
+// The locks this process holds, by lock-file path: a second acquire() shares the first's.
+std::mutex registryMutex;
+std::map<fs::path, std::weak_ptr<ProjectLock::Handle>>& registry() {
+    static std::map<fs::path, std::weak_ptr<ProjectLock::Handle>> locks;
+    return locks;
+}
+
 }  // namespace
 
 std::string LockOwner::describe() const {
@@ -108,96 +148,63 @@ LockOwner currentProcessOwner() {
 
 std::optional<LockOwner> readProjectLock(const fs::path& manifest) {
     const fs::path path = lockPath(manifest);
-    std::error_code ec;
-    if (!fs::exists(path, ec)) return std::nullopt;
-    std::string text;
-    try {
-        text = readTextFile(path);
-    } catch (const Error&) {
-        return std::nullopt;  // vanished meanwhile
-    }
-    auto owner = decode(text);
-    if (!owner) {
-        // A lock file that cannot be read was left by a crash while it was written: stale.
-        LockOwner unknown;
-        unknown.host = "unknown";
-        unknown.stale = true;
-        return unknown;
-    }
-    owner->stale = owner->host == hostName() && !processAlive(owner->pid, owner->processStart);
+    if (notARegularFile(path)) return std::nullopt;
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOFOLLOW);
+    if (fd < 0) return std::nullopt;  // removed meanwhile
+    LockOwner owner = ownerIn(fd);
+    struct flock probe = wholeFile(F_WRLCK);
+    // F_OFD_GETLK reports a conflicting lock of any open file description, this process's too.
+    owner.stale = ::fcntl(fd, F_OFD_GETLK, &probe) == 0 && probe.l_type == F_UNLCK;
+    ::close(fd);
     return owner;
-}
-
-ProjectLock::~ProjectLock() {
-    release();
-}
-
-ProjectLock::ProjectLock(ProjectLock&& other) noexcept : path_(std::move(other.path_)) {
-    other.path_.clear();
-}
-
-ProjectLock& ProjectLock::operator=(ProjectLock&& other) noexcept {
-    if (this != &other) {
-        release();
-        path_ = std::move(other.path_);
-        other.path_.clear();
-    }
-    return *this;
-}
-
-void ProjectLock::release() {
-    if (path_.empty()) return;
-    // Only remove the file if it is still ours (a colleague may have broken a lock they thought
-    // stale; then it is theirs now).
-    const auto owner = decode([&] {
-        try {
-            return readTextFile(path_);
-        } catch (const Error&) {
-            return std::string();
-        }
-    }());
-    if (owner && owner->pid == ::getpid() && owner->host == hostName()) {
-        std::error_code ec;
-        fs::remove(path_, ec);
-    }
-    path_.clear();
 }
 
 std::optional<LockOwner> ProjectLock::acquire(const fs::path& manifest, ProjectLock& lock) {
     lock.release();
     const fs::path path = lockPath(manifest);
-    const LockOwner me = currentProcessOwner();
-    const std::string content = encode(me);
-    for (int attempt = 0; attempt < 3; ++attempt) {
-        // Write the content aside, then link it into place: the lock appears complete or not at
-        // all.
-        const fs::path aside = path.string() + "." + std::to_string(me.pid) + ".tmp";
-        writeFileAtomically(aside, content);
-        const int linked = ::link(aside.c_str(), path.c_str());
-        const int linkError = errno;
-        std::error_code ec;
-        fs::remove(aside, ec);
-        if (linked == 0) {
-            lock.path_ = path;
-            return std::nullopt;
-        }
-        if (linkError != EEXIST)
-            throw Error(path.string(),
-                        std::string("cannot create the lock file: ") + std::strerror(linkError));
-        const auto owner = readProjectLock(manifest);
-        if (!owner) continue;  // released meanwhile: try again
-        if (owner->host == me.host && owner->pid == me.pid) {
-            lock.path_ = path;  // this process holds it already
-            return std::nullopt;
-        }
-        if (!owner->stale) return owner;
-        // Stale: remove it and try again. Two instances racing here both remove and re-link; the
-        // link is exclusive, so only one wins.
-        fs::remove(path, ec);
+    std::lock_guard<std::mutex> guard(registryMutex);
+    if (auto shared = registry()[path].lock()) {
+        lock.handle_ = std::move(shared);
+        return std::nullopt;
     }
-    auto owner = readProjectLock(manifest);
-    if (!owner) throw Error(path.string(), "cannot take the lock file");
-    return owner;
+    const std::string content = encode(currentProcessOwner());
+    for (int attempt = 0; attempt < 16; ++attempt) {
+        const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+        if (fd < 0)
+            throw Error(path.string(),
+                        std::string("cannot create the lock file: ") + std::strerror(errno));
+        struct flock request = wholeFile(F_WRLCK);
+        if (::fcntl(fd, F_OFD_SETLK, &request) != 0) {
+            const int error = errno;
+            if (error == EAGAIN || error == EACCES) {
+                LockOwner owner = ownerIn(fd);
+                ::close(fd);
+                return owner;
+            }
+            ::close(fd);
+            throw Error(path.string(), std::string("cannot lock: ") + std::strerror(error));
+        }
+        // Locked, but the file may have been unlinked by a holder releasing it just before: then
+        // this lock guards nothing, and the path must be opened again.
+        struct stat held {
+        }, named{};
+        if (::fstat(fd, &held) != 0 || ::stat(path.c_str(), &named) != 0 ||
+            held.st_ino != named.st_ino || held.st_dev != named.st_dev) {
+            ::close(fd);
+            continue;
+        }
+        auto handle = std::make_shared<Handle>();
+        handle->path = path;
+        handle->fd = fd;
+        if (::ftruncate(fd, 0) != 0 ||
+            ::pwrite(fd, content.data(), content.size(), 0) != static_cast<ssize_t>(content.size()))
+            throw Error(path.string(),
+                        std::string("cannot write the lock file: ") + std::strerror(errno));
+        registry()[path] = handle;
+        lock.handle_ = std::move(handle);
+        return std::nullopt;
+    }
+    throw Error(path.string(), "cannot take the lock: the lock file keeps being replaced");
 }
 
 }  // namespace penumbra

@@ -1,9 +1,78 @@
 #include "penumbra/seismic/Dataset.h"
 
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/core/FileChecks.h"
 #include "penumbra/survey/SurveyJson.h"
 
 namespace penumbra {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kManifestFormat = "penumbra-dataset";
+constexpr int kManifestVersion = 1;
+
+// The files a dataset folder may hold: those Penumbra writes into it, and the hidden temporary
+// files of interrupted writes. Anything else belongs to the user.
+bool isDatasetFile(const std::string& name) {
+    if (name == kVolumeFileName || name == kSurveyFileName || name == kDatasetManifestName ||
+        name == "synthetic.json")
+        return true;
+    if (name.rfind("horizon_", 0) == 0 && name.size() > 12 &&
+        name.compare(name.size() - 4, 4, ".txt") == 0)
+        return true;
+    return name.size() > 1 && name[0] == '.' &&
+           (name.find(".tmp-") != std::string::npos || name.find(".partial-") != std::string::npos);
+}
+
+// Checks the manifest of a dataset folder: present, readable, and every file it lists present
+// with the size it lists.
+void checkManifest(const fs::path& folder) {
+    const fs::path manifest = folder / kDatasetManifestName;
+    if (notARegularFile(manifest))
+        throw Error(folder.string(),
+                    std::string("not a complete Penumbra dataset: no ") + kDatasetManifestName +
+                        " (the write that made it was interrupted, or it predates dataset "
+                        "manifests); import or generate it again");
+    const std::string text = readTextFile(manifest);
+    const auto j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || j.value("format", "") != kManifestFormat ||
+        !j.contains("files") || !j["files"].is_array())
+        throw Error(manifest.string(), "not a Penumbra dataset manifest");
+    if (!j.contains("version") || !j["version"].is_number_integer() ||
+        j["version"].get<int64_t>() > kManifestVersion)
+        throw Error(manifest.string(), "unsupported dataset manifest version");
+    bool hasVolume = false, hasSurvey = false;
+    for (const auto& f : j["files"]) {
+        if (!f.is_object() || !f.contains("name") || !f["name"].is_string() ||
+            !f.contains("bytes") || !f["bytes"].is_number_unsigned())
+            throw Error(manifest.string(), "damaged file list");
+        const std::string name = f["name"].get<std::string>();
+        if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+            throw Error(manifest.string(), "damaged file list");
+        const fs::path file = folder / name;
+        if (const auto problem = notARegularFile(file)) throw Error(file.string(), *problem);
+        std::error_code ec;
+        const auto bytes = fs::file_size(file, ec);
+        if (ec || bytes != f["bytes"].get<uint64_t>())
+            throw Error(file.string(), "has " + std::to_string(ec ? 0 : bytes) +
+                                           " bytes where the dataset manifest lists " +
+                                           std::to_string(f["bytes"].get<uint64_t>()) +
+                                           ": the dataset was changed or damaged");
+        hasVolume |= name == kVolumeFileName;
+        hasSurvey |= name == kSurveyFileName;
+    }
+    if (!hasVolume || !hasSurvey)
+        throw Error(manifest.string(),
+                    std::string("lists no ") + (hasVolume ? kSurveyFileName : kVolumeFileName));
+}
+
+}  // namespace
 
 Survey defaultSurveyFor(const VolumeShape& shape) {
     Survey s;
@@ -15,24 +84,32 @@ Survey defaultSurveyFor(const VolumeShape& shape) {
     return s;
 }
 
-Dataset openDataset(const std::filesystem::path& folderOrVolume) {
+Dataset openDataset(const fs::path& folderOrVolume) {
     Dataset d;
     std::error_code ec;
-    if (!std::filesystem::exists(folderOrVolume, ec))
-        throw Error(folderOrVolume.string(), "file not found");
-    if (std::filesystem::is_directory(folderOrVolume, ec)) {
-        d.folder = folderOrVolume;
-        d.volumePath = folderOrVolume / kVolumeFileName;
-        if (!std::filesystem::exists(d.volumePath, ec))
-            throw Error(folderOrVolume.string(),
+    // Interrupted writes may have left a folder aside (put back) or staging folders (removed).
+    cleanUpStagedFolders(folderOrVolume);
+    if (folderOrVolume.extension() == kVolumeFileExtension)
+        cleanUpStagedFolders(folderOrVolume.parent_path());
+    if (!fs::exists(folderOrVolume, ec)) throw Error(folderOrVolume.string(), "file not found");
+    const bool isFolder = fs::is_directory(folderOrVolume, ec);
+    d.folder = isFolder ? folderOrVolume : folderOrVolume.parent_path();
+    if (d.folder.empty()) d.folder = ".";
+    d.volumePath = isFolder ? folderOrVolume / kVolumeFileName : folderOrVolume;
+    // A volume beside a survey definition belongs to a dataset, which must then be complete.
+    const bool inDataset = isFolder || !notARegularFile(d.folder / kDatasetManifestName) ||
+                           !notARegularFile(d.folder / kSurveyFileName);
+    if (inDataset) {
+        removeStaleTemporaryFiles(d.folder);
+        if (isFolder && notARegularFile(d.folder / kDatasetManifestName) &&
+            notARegularFile(d.volumePath) && notARegularFile(d.folder / kSurveyFileName))
+            throw Error(d.folder.string(),
                         std::string("not a Penumbra dataset folder: no ") + kVolumeFileName);
-    } else {
-        d.volumePath = folderOrVolume;
-        d.folder = folderOrVolume.parent_path();
+        checkManifest(d.folder);
     }
     d.volume = openVolume(d.volumePath, &d.info);
     const auto surveyPath = d.folder / kSurveyFileName;
-    if (std::filesystem::exists(surveyPath, ec)) {
+    if (inDataset) {
         d.survey = loadSurvey(surveyPath);
         const VolumeShape shape = d.volume.shape();
         if (d.survey.inlines.count() != shape.inlines ||
@@ -49,6 +126,55 @@ Dataset openDataset(const std::filesystem::path& folderOrVolume) {
         d.survey.name = d.volumePath.stem().string();
     }
     return d;
+}
+
+void checkDatasetTarget(const fs::path& target, ExistingDataset existing) {
+    std::error_code ec;
+    const auto status = fs::status(target, ec);
+    if (!fs::exists(status)) return;
+    if (!fs::is_directory(status))
+        throw Error(target.string(), "exists and is not a folder; choose a folder for the dataset");
+    bool empty = true;
+    for (fs::directory_iterator it(target, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (!isDatasetFile(name))
+            throw Error(target.string(),
+                        "holds files that are not part of a Penumbra dataset (" + name +
+                            "), which replacing it would delete; choose a new or empty folder");
+        empty = false;
+    }
+    if (ec) throw Error(target.string(), "cannot read the folder: " + ec.message());
+    if (!empty && existing == ExistingDataset::Refuse)
+        throw DatasetExistsError(target.string(), "already holds a dataset; not replaced");
+}
+
+DatasetWriter::DatasetWriter(const fs::path& target, ExistingDataset existing)
+    : staging_((checkDatasetTarget(target, existing), target)) {}
+
+Error DatasetWriter::errorForTarget(const Error& error) const {
+    const std::string staging = folder().string(), path = error.path();
+    if (path.rfind(staging, 0) != 0) return error;
+    return Error(target().string() + path.substr(staging.size()), error.problem());
+}
+
+void DatasetWriter::commit(const std::string& writtenBy, const StagedFolder::Observer& observer) {
+    nlohmann::json files = nlohmann::json::array();
+    std::error_code ec;
+    for (fs::directory_iterator it(folder(), ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.empty() || name[0] == '.' || !it->is_regular_file()) continue;
+        files.push_back({{"name", name}, {"bytes", fs::file_size(it->path())}});
+    }
+    if (ec) throw Error(folder().string(), "cannot list the new dataset: " + ec.message());
+    std::sort(files.begin(), files.end(),
+              [](const auto& a, const auto& b) { return a["name"] < b["name"]; });
+    const nlohmann::json manifest{{"format", kManifestFormat},
+                                  {"version", kManifestVersion},
+                                  {"written_by", writtenBy},
+                                  {"files", files}};
+    writeFileAtomically(folder() / kDatasetManifestName, manifest.dump(2) + "\n");
+    checkManifest(folder());  // what the swap puts in place must open
+    staging_.commit(observer);
 }
 
 }  // namespace penumbra

@@ -13,7 +13,9 @@
 #include <numeric>
 #include <sstream>
 
+#include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/core/FileChecks.h"
 
 namespace penumbra {
 namespace {
@@ -61,8 +63,11 @@ std::string segyErrorText(int code) {
 // Owns a segyio handle.
 class SegyHandle {
   public:
-    SegyHandle(const std::filesystem::path& path, const char* mode) : path_(path.string()) {
-        fp_ = segy_open(path_.c_str(), mode);
+    // Messages name `shownAs` when given (the target of a file written aside first).
+    SegyHandle(const std::filesystem::path& path, const char* mode,
+               const std::filesystem::path& shownAs = {})
+        : path_((shownAs.empty() ? path : shownAs).string()) {
+        fp_ = segy_open(path.c_str(), mode);
         if (!fp_) {
             std::error_code ec;
             if (mode[0] == 'r' && !std::filesystem::exists(path, ec))
@@ -183,6 +188,29 @@ int headerField(const SegyHandle& segy, const char* header, int byte, const char
     return value;
 }
 
+// segyio opens with fopen, which blocks forever on a FIFO: anything but a regular file is refused
+// before it gets there.
+const std::filesystem::path& regularFile(const std::filesystem::path& path) {
+    requireRegularFile(path);
+    return path;
+}
+
+// SEG-Y's sample counts are unsigned 16-bit fields; segyio 1.8.3 returns them sign-extended.
+int unsignedSampleCount(int value) {
+    return value < 0 ? value & 0xFFFF : value;
+}
+
+// Rev 2's extended sample count (binary header bytes 3269–3272, unsigned 32-bit), which
+// overrides bytes 3221–3222 when non-zero. segyio 1.8.3 has no field for it and leaves those
+// bytes in the file's byte order, so they are decoded here from segyio's header buffer.
+int64_t extendedSampleCount(const char* binary, SegyEndianness endianness) {
+    constexpr int kOffset = 3269 - SEGY_TEXT_HEADER_SIZE - 1;
+    const auto* b = reinterpret_cast<const unsigned char*>(binary + kOffset);
+    return endianness == SegyEndianness::Big
+               ? (int64_t(b[0]) << 24) | (b[1] << 16) | (b[2] << 8) | b[3]
+               : (int64_t(b[3]) << 24) | (b[2] << 16) | (b[1] << 8) | b[0];
+}
+
 struct TraceHeaderValues {
     int il, xl;
     int32_t x, y;
@@ -202,10 +230,10 @@ struct Layout {
 class SegyReader {
   public:
     SegyReader(const std::filesystem::path& path, std::optional<SegyEndianness> endianness)
-        : path_(path), segy_(path, "rb") {
+        : path_(path), segy_(regularFile(path), "rb") {
         std::error_code ec;
         const auto size = std::filesystem::file_size(path, ec);
-        if (ec) throw Error(path.string(), "cannot read file size");
+        if (ec) throw Error(path.string(), "cannot read the file size: " + ec.message());
         fileBytes_ = size;
         if (size < static_cast<std::uintmax_t>(kHeadersBytes))
             throw Error(path.string(),
@@ -313,26 +341,40 @@ class SegyReader {
                             " extended textual headers, more than the file holds");
         if (static_cast<std::uintmax_t>(layout_.trace0) == fileBytes_)
             throw Error(path, "no traces after the headers (the file is truncated)");
-        int samples = segy_samples(binary);
+        int64_t samples = unsignedSampleCount(segy_samples(binary));
+        int revision = 0;
+        segy_get_bfield(binary, SEGY_BIN_SEGY_REVISION, &revision);
+        if ((revision & 0xFFFF) >> 8 >= 2) {
+            const int64_t extended = extendedSampleCount(binary, endianness);
+            if (extended > 0) samples = extended;
+        }
         if (samples <= 0) {
             // Fall back on the first trace header's sample count (bytes 115–116).
             char header[SEGY_TRACE_HEADER_SIZE];
+            int fromTrace = 0;
             if (fileBytes_ >=
                     static_cast<std::uintmax_t>(layout_.trace0 + SEGY_TRACE_HEADER_SIZE) &&
                 segy_traceheader(segy_.get(), 0, header, layout_.trace0, 0) == SEGY_OK)
-                segy_get_field(header, SEGY_TR_SAMPLE_COUNT, &samples);
+                segy_get_field(header, SEGY_TR_SAMPLE_COUNT, &fromTrace);
+            samples = unsignedSampleCount(fromTrace);
         }
         if (samples <= 0)
             throw Error(path,
-                        "zero samples per trace in the binary header (bytes 3221–3222) and the "
-                        "first trace header");
-        layout_.samples = samples;
-        layout_.traceBytes = segy_trsize(formatCode, samples);
+                        "zero samples per trace in the binary header (bytes 3221–3222, and "
+                        "3269–3272 in rev 2) and the first trace header");
+        const int sampleBytes = bytesPerSample(layout_.format);
+        // segyio sizes traces in int; a count beyond that is a damaged header, not a trace.
+        if (samples > (std::numeric_limits<int>::max() - SEGY_TRACE_HEADER_SIZE) / sampleBytes)
+            throw Error(path, std::to_string(samples) +
+                                  " samples per trace in the binary header: more than any "
+                                  "file can hold (damaged header?)");
+        layout_.samples = static_cast<int>(samples);
+        layout_.traceBytes = segy_trsize(formatCode, layout_.samples);
         const auto perTrace =
             static_cast<std::uintmax_t>(layout_.traceBytes) + SEGY_TRACE_HEADER_SIZE;
         const auto traceArea = fileBytes_ - static_cast<std::uintmax_t>(layout_.trace0);
         if (perTrace > traceArea)
-            throw Error(path, std::to_string(samples) + " samples per trace in " +
+            throw Error(path, std::to_string(layout_.samples) + " samples per trace in " +
                                   describe(layout_.format) + " need " + std::to_string(perTrace) +
                                   " bytes per trace, more than the file holds: " +
                                   "wrong sample count or format, or the file is truncated");
@@ -340,9 +382,15 @@ class SegyReader {
             throw Error(
                 path, "file size " + std::to_string(fileBytes_) +
                           " is not the headers plus a whole number of " + std::to_string(perTrace) +
-                          "-byte traces (" + std::to_string(samples) + " samples of " +
+                          "-byte traces (" + std::to_string(layout_.samples) + " samples of " +
                           describe(layout_.format) +
                           "): the file is truncated, or its sample count or format is wrong");
+        // segyio asserts (and aborts) on a count beyond int: refuse it here first.
+        if (traceArea / perTrace > static_cast<std::uintmax_t>(std::numeric_limits<int>::max()))
+            throw Error(path, "the file size (" + std::to_string(fileBytes_) + " bytes) means " +
+                                  std::to_string(traceArea / perTrace) +
+                                  " traces, more than the 2147483647 Penumbra and segyio read: "
+                                  "a damaged sample count, or a file too large to import");
         int traces = 0;
         segy_.check(segy_traces(segy_.get(), &traces, layout_.trace0, layout_.traceBytes),
                     "counting traces");
@@ -357,6 +405,28 @@ class SegyReader {
     std::vector<char> buffer_;
     bool mapped_ = false;
 };
+
+// Why the traces' CDP X/Y cannot georeference the survey, or "" when they can: all the same point,
+// or all on one line (an affine map of rank 1, which nothing can invert).
+std::string degenerateCoordinates(const std::vector<ControlPoint>& points,
+                                  const AffineTransform& t) {
+    const ControlPoint& first = points.front();
+    const bool samePoint = std::all_of(points.begin(), points.end(), [&](const ControlPoint& p) {
+        return p.x == first.x && p.y == first.y;
+    });
+    if (samePoint) {
+        std::ostringstream text;
+        text << "every trace has the same CDP X/Y (" << first.x << ", " << first.y << ")";
+        return text.str();
+    }
+    // |det| = |u||v|·sin(angle between the inline and crossline directions): below 0.06° apart,
+    // the grid has collapsed onto a line.
+    const double u = std::hypot(t.xPerInline, t.yPerInline);
+    const double v = std::hypot(t.xPerCrossline, t.yPerCrossline);
+    if (!(std::abs(t.determinant()) > 1e-3 * u * v))
+        return "the CDP X/Y of all traces lie on one line";
+    return {};
+}
 
 // Greatest common step between sorted, distinct line numbers, in 64 bits (header values are
 // arbitrary 32-bit integers, whose differences overflow int).
@@ -564,8 +634,14 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
             throw Error(name,
                         std::string("CDP coordinates cannot georeference the survey: ") + e.what());
         }
+        info.coordinateProblem = degenerateCoordinates(points, info.fit.transform);
+        info.hasCoordinates = info.coordinateProblem.empty();
     } else {
-        // No coordinates in the headers: X = crossline, Y = inline number (unit bins).
+        info.coordinateProblem = "every trace's CDP X/Y is zero";
+    }
+    if (!info.hasCoordinates) {
+        // No usable coordinates: X = crossline, Y = inline number (unit bins).
+        info.fit = AffineFit{};
         info.fit.transform = {0.0, 0.0, 1.0, 0.0, 1.0, 0.0};
         info.fit.points = points.size();
     }
@@ -652,7 +728,18 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
         }
     }
 
-    SegyHandle segy(path, "w+b");
+    // segyio writes a temporary file beside the target, which replaces it only when complete: a
+    // full disk, a cancel or a kill leaves the old file (if any) as it was.
+    const std::filesystem::path temporary = temporaryPathFor(path, "tmp");
+    struct RemoveUnlessKept {
+        const std::filesystem::path& file;
+        bool keep = false;
+        ~RemoveUnlessKept() {
+            std::error_code ignored;
+            if (!keep) std::filesystem::remove(file, ignored);
+        }
+    } removeTemporary{temporary};
+    SegyHandle segy(temporary, "w+b", path);
     const int lsbFlag = options.endianness == SegyEndianness::Little
                             ? SEGY_LSB
                             : SEGY_MSB;  // MSB must be explicit: it clears an earlier LSB
@@ -783,14 +870,11 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
                        "writing a trace");
             ++traceNumber;
         }
-        if (!reportProgress(progress, double(o + 1) / outer)) {
-            segy.close();
-            std::error_code ignored;
-            std::filesystem::remove(path, ignored);
-            throw Cancelled();
-        }
+        if (!reportProgress(progress, double(o + 1) / outer)) throw Cancelled();
     }
     segy.close();
+    replaceFileWith(temporary, path);
+    removeTemporary.keep = true;
     return gain;
 }
 

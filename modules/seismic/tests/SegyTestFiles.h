@@ -40,7 +40,7 @@ inline void patchTraceHeaders(const std::filesystem::path& path, SegyEndianness 
     segy_set_format(fp, endianness == SegyEndianness::Little ? SEGY_LSB : SEGY_MSB);
     char binary[SEGY_BINARY_HEADER_SIZE];
     segy_binheader(fp, binary);
-    const int format = segy_format(binary), samples = segy_samples(binary);
+    const int format = segy_format(binary), samples = segy_samples(binary) & 0xFFFF;
     segy_set_format(fp, format | (endianness == SegyEndianness::Little ? SEGY_LSB : SEGY_MSB));
     const int traceBytes = segy_trsize(format, samples);
     const long trace0 = segy_trace0(binary);

@@ -2,12 +2,16 @@
 // crash (the asan preset runs these too).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <random>
 
 #include "SegyTestFiles.h"
 #include "TestSupport.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/seismic/Import.h"
 
 using namespace penumbra;
 
@@ -93,12 +97,12 @@ TEST(DamagedSegy, ZeroAndAbsurdSampleCounts) {
         test::patchBinaryField(file, SEGY_BIN_SAMPLES, samples);
         expectError(file, samples > 1000 ? "more than the file holds" : "whole number of");
     }
-    // 65535 reads back as −1 from the 2-byte field: unusable, so the first trace header's count
-    // (bytes 115–116) is taken instead, and the file imports correctly.
+    // The field is unsigned: 65535 means 65535 samples (segyio returns −1), which this file
+    // cannot hold.
     const auto file = dir / "samples65535.sgy";
     std::filesystem::copy_file(good, file);
     test::patchBinaryField(file, SEGY_BIN_SAMPLES, 65535);
-    EXPECT_EQ(scanSegy(file).samples, 40);
+    expectError(file, "65535 samples per trace");
 }
 
 TEST(DamagedSegy, GarbageBytes) {
@@ -136,4 +140,157 @@ TEST(DamagedSegy, PrestackAndTwoDimensionalAreRefused) {
     test::patchTraceHeaders(line, SegyEndianness::Big,
                             [](int, char* h) { segy_set_field(h, SEGY_TR_INLINE, 7); });
     expectError(line, "2D line");
+}
+
+namespace {
+
+// A 3 × 3 survey with `samples` samples per trace, amplitude = sample index + trace number / 10,
+// so that every value says where it came from.
+std::filesystem::path longTraceFile(const std::filesystem::path& dir, int samples,
+                                    SegyEndianness endianness = SegyEndianness::Big) {
+    Survey survey = test::smallSurvey().survey;
+    survey.inlines = {10, 12, 1};
+    survey.crosslines = {20, 22, 1};
+    survey.z.count = samples;
+    Volume volume = Volume::allocate({3, 3, samples}, VoxelType::Float32);
+    for (int64_t il = 0; il < 3; ++il)
+        for (int64_t xl = 0; xl < 3; ++xl)
+            for (int64_t k = 0; k < samples; ++k)
+                volume.mutableF32()[volume.index(il, xl, k)] = float(k) + float(il * 3 + xl) / 10;
+    const auto file = dir / ("samples" + std::to_string(samples) + ".sgy");
+    SegyWriteOptions options;
+    options.endianness = endianness;
+    writeSegy(file, volume, survey, options);
+    return file;
+}
+
+// Writes 4 raw bytes at a 1-based SEG-Y byte position: rev 2's extended sample count has no
+// segyio field, so a test sets it the way a rev 2 writer would.
+void patchRawWord(const std::filesystem::path& file, int byte, uint32_t value,
+                  SegyEndianness endianness) {
+    unsigned char word[4];
+    for (int i = 0; i < 4; ++i) {
+        const int shift = endianness == SegyEndianness::Big ? 24 - 8 * i : 8 * i;
+        word[i] = static_cast<unsigned char>(value >> shift);
+    }
+    std::fstream out(file, std::ios::in | std::ios::out | std::ios::binary);
+    out.seekp(byte - 1);
+    out.write(reinterpret_cast<const char*>(word), 4);
+}
+
+}  // namespace
+
+// Sample counts of 32768–65535 are valid: the 2-byte field is unsigned (they were refused as
+// "zero samples per trace").
+TEST(DamagedSegy, SampleCountsAbove32767AreUnsigned) {
+    const auto dir = test::scratchDir();
+    for (int samples : {40000, 60000}) {
+        const auto file = longTraceFile(dir, samples);
+        const SegyInfo info = scanSegy(file);
+        EXPECT_EQ(info.samples, samples);
+        const Volume v = readSegyVolume(info);
+        EXPECT_FLOAT_EQ(v.amplitude(2, 1, samples - 1), float(samples - 1) + 0.7f);
+    }
+}
+
+// Rev 2: a non-zero extended count (bytes 3269–3272) overrides bytes 3221–3222, in either byte
+// order; in a rev 1 file those bytes are unassigned and ignored.
+TEST(DamagedSegy, RevisionTwoExtendedSampleCount) {
+    const auto dir = test::scratchDir();
+    for (const auto endianness : {SegyEndianness::Big, SegyEndianness::Little}) {
+        const auto file = longTraceFile(dir, 100, endianness);
+        const auto rev2 = dir / (std::string("rev2-") + toString(endianness) + ".sgy");
+        std::filesystem::copy_file(file, rev2);
+        test::patchTraceHeaders(rev2, endianness,
+                                [](int, char* h) { segy_set_field(h, SEGY_TR_SAMPLE_COUNT, 0); });
+        segy_file* fp = segy_open(rev2.c_str(), "r+b");
+        ASSERT_TRUE(fp);
+        segy_set_format(fp, endianness == SegyEndianness::Little ? SEGY_LSB : SEGY_MSB);
+        char binary[SEGY_BINARY_HEADER_SIZE];
+        segy_binheader(fp, binary);
+        segy_set_bfield(binary, SEGY_BIN_SAMPLES, 0);
+        segy_set_bfield(binary, SEGY_BIN_SEGY_REVISION, 0x0200);
+        segy_write_binheader(fp, binary);
+        segy_close(fp);
+        patchRawWord(rev2, 3269, 100, endianness);
+        EXPECT_EQ(scanSegy(rev2).samples, 100) << rev2;
+
+        const auto rev1 = dir / (std::string("rev1-") + toString(endianness) + ".sgy");
+        std::filesystem::copy_file(file, rev1);
+        patchRawWord(rev1, 3269, 12345, endianness);
+        EXPECT_EQ(scanSegy(rev1).samples, 100) << rev1;
+    }
+}
+
+// More traces than an int counts: segyio's segy_traces asserts (SIGABRT in Debian's build), so the
+// size is checked first. The file is sparse: 1.2 TB of holes.
+TEST(DamagedSegy, MoreTracesThanSegyioCountsIsAnError) {
+    const auto dir = test::scratchDir();
+    const auto file = dir / "huge.sgy";
+    std::filesystem::copy_file(goodFile(dir), file);
+    const std::uintmax_t traceBytes = 240 + 4 * 40;
+    std::filesystem::resize_file(file, 3600 + traceBytes * 3'000'000'000ull);
+    expectError(file, "more than the 2147483647");
+}
+
+// A FIFO would block open() forever; a folder is no file. Both are refused before segyio opens
+// them. (alarm: a hang fails the test instead of stalling the suite.)
+TEST(DamagedSegy, FifosAndFoldersAreRefusedWithoutBlocking) {
+    const auto dir = test::scratchDir();
+    const auto fifo = dir / "pipe.sgy";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    ::alarm(20);
+    expectError(fifo, "is a FIFO (named pipe), not a regular file");
+    expectError(dir, "is a folder, not a file");
+    ::alarm(0);
+}
+
+// CDP X/Y that are all the same point, or all on one line, cannot georeference the survey: the
+// scan says why and falls back on line-number geometry, so that the import opens.
+TEST(DamagedSegy, DegenerateCoordinatesGiveLineNumberGeometry) {
+    const auto dir = test::scratchDir();
+    const auto good = goodFile(dir);
+    struct Case {
+        const char* name;
+        std::function<std::pair<int, int>(int il, int xl)> xy;
+        const char* problem;
+    };
+    for (const Case& c : {Case{"same",
+                               [](int, int) {
+                                   return std::pair{61000000, 69300000};
+                               },
+                               "every trace has the same CDP X/Y"},
+                          Case{"line",
+                               [](int il, int xl) {
+                                   return std::pair{1000 * (il + xl), 500 * (il + xl)};
+                               },
+                               "lie on one line"}}) {
+        const auto file = dir / (std::string(c.name) + ".sgy");
+        std::filesystem::copy_file(good, file);
+        test::patchTraceHeaders(file, SegyEndianness::Big, [&](int, char* h) {
+            int il = 0, xl = 0;
+            segy_get_field(h, SEGY_TR_INLINE, &il);
+            segy_get_field(h, SEGY_TR_CROSSLINE, &xl);
+            const auto [x, y] = c.xy(il, xl);
+            segy_set_field(h, SEGY_TR_CDP_X, x);
+            segy_set_field(h, SEGY_TR_CDP_Y, y);
+        });
+        const SegyInfo info = scanSegy(file);
+        EXPECT_FALSE(info.hasCoordinates) << c.name;
+        EXPECT_NE(info.coordinateProblem.find(c.problem), std::string::npos)
+            << info.coordinateProblem;
+        // Line-number geometry: X = crossline, Y = inline.
+        const XY corner =
+            info.survey.transform.toXY(info.survey.inlines.first, info.survey.crosslines.first);
+        EXPECT_DOUBLE_EQ(corner.x, info.survey.crosslines.first);
+        EXPECT_DOUBLE_EQ(corner.y, info.survey.inlines.first);
+        ImportOptions options;
+        options.epsg = 23031;
+        const ImportResult imported =
+            importSegy(file, dir / (std::string(c.name) + "-ds"), options);
+        EXPECT_TRUE(imported.crsDropped);
+        const Dataset d = openDataset(dir / (std::string(c.name) + "-ds"));
+        EXPECT_FALSE(d.survey.epsg.has_value());
+        EXPECT_EQ(d.volume.shape().inlines, info.survey.inlines.count());
+    }
 }

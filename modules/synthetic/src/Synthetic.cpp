@@ -341,60 +341,62 @@ Horizon toHorizon(const TrueHorizon& truth, const Survey& survey) {
     return h;
 }
 
-void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& folder,
+void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& target,
                            const SyntheticOutput& output, const ProgressCallback& progress) {
-    std::error_code ec;
-    std::filesystem::create_directories(folder, ec);
-    if (ec) throw Error(folder.string(), "cannot create folder: " + ec.message());
-    const SyntheticSpec& spec = model.spec();
-    const Survey survey = model.survey();
-    auto scaled = [&](double from, double to) -> ProgressCallback {
-        if (!progress) return {};
-        return [=](double f) { return progress(from + (to - from) * f); };
-    };
-    const auto volumePath = folder / kVolumeFileName;
-    if (output.format == VoxelType::Float32) {
-        VolumeFileWriter writer(volumePath, spec.shape, VoxelType::Float32);
-        model.fill(writer.volume(), scaled(0.0, 0.85));
-        writer.commit(scaled(0.85, 0.95));
-    } else {
-        VolumeFileWriter staging(folder / ".staging-float32.pvol", spec.shape, VoxelType::Float32);
-        model.fill(staging.volume(), scaled(0.0, 0.75));
-        const VolumeStatistics stats = computeStatistics(staging.volume());
-        const auto [lo, hi] = quantizeRange(stats, output.quantize);
-        VolumeFileWriter writer(volumePath, spec.shape, VoxelType::UInt8,
-                                ValueMapping{lo, (hi - lo) / 255.0});
-        const Volume quantised = quantizeToUInt8(staging.volume(), stats, output.quantize);
-        std::memcpy(writer.volume().mutableData(), quantised.data(), quantised.byteSize());
-        writer.commit(scaled(0.85, 0.95));
-    }
-    saveSurvey(folder / kSurveyFileName, survey);
+    DatasetWriter dataset(target, output.existing);
+    dataset.write([&] {
+        const std::filesystem::path& folder = dataset.folder();
+        const SyntheticSpec& spec = model.spec();
+        const Survey survey = model.survey();
+        auto scaled = [&](double from, double to) -> ProgressCallback {
+            if (!progress) return {};
+            return [=](double f) { return progress(from + (to - from) * f); };
+        };
+        if (output.format == VoxelType::Float32) {
+            VolumeFileWriter writer(dataset.volumePath(), spec.shape, VoxelType::Float32);
+            model.fill(writer.volume(), scaled(0.0, 0.85));
+            writer.commit(scaled(0.85, 0.95));
+        } else {
+            VolumeFileWriter staging(folder / ".staging-float32.pvol", spec.shape,
+                                     VoxelType::Float32);
+            model.fill(staging.volume(), scaled(0.0, 0.75));
+            const VolumeStatistics stats = computeStatistics(staging.volume());
+            const auto [lo, hi] = quantizeRange(stats, output.quantize);
+            VolumeFileWriter writer(dataset.volumePath(), spec.shape, VoxelType::UInt8,
+                                    ValueMapping{lo, (hi - lo) / 255.0});
+            const Volume quantised = quantizeToUInt8(staging.volume(), stats, output.quantize);
+            std::memcpy(writer.volume().mutableData(), quantised.data(), quantised.byteSize());
+            writer.commit(scaled(0.85, 0.95));
+        }
+        saveSurvey(dataset.surveyPath(), survey);
 
-    nlohmann::json meta;
-    meta["generator"] = "penumbra synth";
-    meta["seed"] = spec.seed;
-    meta["snr"] = spec.snr;
-    meta["shape"] = {spec.shape.inlines, spec.shape.crosslines, spec.shape.samples};
-    meta["peak_frequency_hz"] = spec.peakFrequencyHz;
-    meta["sample_interval_ms"] = spec.sampleIntervalMs;
-    meta["format"] = toString(output.format);
-    for (const auto& f : model.faults())
-        meta["faults"].push_back({{"normal_il", f.normalIl},
-                                  {"normal_xl", f.normalXl},
-                                  {"offset_traces", f.offset},
-                                  {"dip_traces_per_sample", f.dipTracesPerSample},
-                                  {"throw_samples", f.throwSamples}});
-    for (const auto& h : model.trueHorizons()) {
-        HorizonTextOptions text;
-        text.zAs = HorizonZ::Samples;
-        text.header = false;  // plain "IL XL Z" lines
-        writeHorizonText(folder / (h.name + ".txt"), toHorizon(h, survey), survey, text);
-        meta["horizons"].push_back({{"name", h.name},
-                                    {"file", h.name + ".txt"},
-                                    {"event", "peak"},
-                                    {"z_unit", "samples"}});
-    }
-    writeFileAtomically(folder / "synthetic.json", meta.dump(2) + "\n");
+        nlohmann::json meta;
+        meta["generator"] = "penumbra synth";
+        meta["seed"] = spec.seed;
+        meta["snr"] = spec.snr;
+        meta["shape"] = {spec.shape.inlines, spec.shape.crosslines, spec.shape.samples};
+        meta["peak_frequency_hz"] = spec.peakFrequencyHz;
+        meta["sample_interval_ms"] = spec.sampleIntervalMs;
+        meta["format"] = toString(output.format);
+        for (const auto& f : model.faults())
+            meta["faults"].push_back({{"normal_il", f.normalIl},
+                                      {"normal_xl", f.normalXl},
+                                      {"offset_traces", f.offset},
+                                      {"dip_traces_per_sample", f.dipTracesPerSample},
+                                      {"throw_samples", f.throwSamples}});
+        for (const auto& h : model.trueHorizons()) {
+            HorizonTextOptions text;
+            text.zAs = HorizonZ::Samples;
+            text.header = false;  // plain "IL XL Z" lines
+            writeHorizonText(folder / (h.name + ".txt"), toHorizon(h, survey), survey, text);
+            meta["horizons"].push_back({{"name", h.name},
+                                        {"file", h.name + ".txt"},
+                                        {"event", "peak"},
+                                        {"z_unit", "samples"}});
+        }
+        writeFileAtomically(folder / "synthetic.json", meta.dump(2) + "\n");
+        dataset.commit("penumbra synth --seed " + std::to_string(spec.seed));
+    });
     reportProgress(progress, 1.0);
 }
 

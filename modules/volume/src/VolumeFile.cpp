@@ -10,11 +10,10 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
-#include <random>
-#include <sstream>
 
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/core/FileChecks.h"
 
 namespace penumbra {
 namespace {
@@ -187,20 +186,12 @@ class MappedStorage final : public VoxelStorage {
 }  // namespace
 
 VolumeFileInfo readVolumeInfo(const std::filesystem::path& path) {
-    FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-    if (fd.get() < 0) {
-        if (errno == ENOENT) throw Error(path.string(), "file not found");
-        throw Error(path.string(), "cannot open: " + errnoText());
-    }
+    FileDescriptor fd(openRegularFileForReading(path));
     return decodeHeader(path.string(), fd.get());
 }
 
 Volume openVolume(const std::filesystem::path& path, VolumeFileInfo* infoOut) {
-    FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-    if (fd.get() < 0) {
-        if (errno == ENOENT) throw Error(path.string(), "file not found");
-        throw Error(path.string(), "cannot open: " + errnoText());
-    }
+    FileDescriptor fd(openRegularFileForReading(path));
     VolumeFileInfo info = decodeHeader(path.string(), fd.get());
     const std::size_t mapped = info.dataOffset + info.shape.voxelCount() * voxelBytes(info.type);
     void* base = ::mmap(nullptr, mapped, PROT_READ, MAP_SHARED, fd.get(), 0);
@@ -238,12 +229,7 @@ VolumeFileWriter::VolumeFileWriter(std::filesystem::path path, VolumeShape shape
     if (shape.inlines <= 0 || shape.crosslines <= 0 || shape.samples <= 0)
         throw Error(path.string(), "volume shape must be positive in every axis");
     impl_->target = path;
-    std::random_device entropy;
-    std::ostringstream name;
-    name << "." << path.filename().string() << ".partial-" << ::getpid() << "-" << std::hex
-         << entropy();
-    impl_->temporary =
-        (path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path()) / name.str();
+    impl_->temporary = temporaryPathFor(path, "partial");
     impl_->fd = ::open(impl_->temporary.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (impl_->fd < 0) throw Error(path.string(), "cannot create file: " + errnoText());
     const std::size_t bytes =

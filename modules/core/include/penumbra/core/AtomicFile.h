@@ -43,4 +43,16 @@ std::string readTextFile(const std::filesystem::path& path);
 // fsyncs a folder so that a rename inside it is durable.
 void syncDirectory(const std::filesystem::path& folder);
 
+// For files that a library writes by name (images, SEG-Y): flushes `temporary` to disk, renames it
+// over `target` and syncs the folder, so that `target` is the old file or the whole new one.
+// Throws penumbra::Error naming the target; `temporary` is then removed.
+void replaceFileWith(const std::filesystem::path& temporary, const std::filesystem::path& target);
+
+// A unique hidden name beside `target` for a file being written: .<name>.<tag>-<pid>-<random>.
+std::filesystem::path temporaryPathFor(const std::filesystem::path& target, std::string_view tag);
+
+// Removes the temporary files (tags "tmp" and "partial") that processes no longer running left
+// in `folder`, e.g. after a kill mid-write. Best effort: errors are ignored.
+void removeStaleTemporaryFiles(const std::filesystem::path& folder);
+
 }  // namespace penumbra

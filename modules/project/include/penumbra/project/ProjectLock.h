@@ -2,49 +2,56 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
 namespace penumbra {
 
-// Who holds a project's lock file.
+// Who holds a project's lock, as the holder wrote it into the lock file.
 struct LockOwner {
     std::string host;
     std::string user;
     int64_t pid = 0;
-    int64_t processStart =
-        0;              // the process's start time (clock ticks since boot), against PID reuse
-    std::string since;  // ISO 8601, UTC
-    // The holder is gone: same host, and no such process (or a different one under that PID).
+    int64_t processStart = 0;  // clock ticks since boot, for the record
+    std::string since;         // ISO 8601, UTC
+    // The lock file is there but no process holds the lock: its holder ended (or died) without
+    // removing it. The next acquire() takes it.
     bool stale = false;
     std::string describe() const;  // "user@host (process 1234) since ..."
 };
 
-// Reads the lock file of a project; none when it is not locked.
+// Reads the lock of a project; none when there is no lock file.
 std::optional<LockOwner> readProjectLock(const std::filesystem::path& manifest);
 
-// Holds a project's lock file (<folder>/.<name>.penumbra.lock) while alive. Taking it is atomic
-// (the file is written aside and hard-linked into place), a stale lock from a dead process is
-// taken over, and the file is removed on destruction.
+// Holds a project's lock while alive. The lock is the operating system's: an open-file-description
+// lock (fcntl F_OFD_SETLK) on <folder>/.<name>.penumbra.lock, into which the holder writes who it
+// is. The OS releases it when the holder exits, is killed, or becomes a zombie, so there is no
+// stale lock to break and no race in taking one over. Locks of one process are shared: a second
+// acquire() of a project this process holds succeeds and keeps the lock until both are released.
+// The lock file is removed with the last release.
 class ProjectLock {
   public:
     ProjectLock() = default;
-    ~ProjectLock();
-    ProjectLock(ProjectLock&& other) noexcept;
-    ProjectLock& operator=(ProjectLock&& other) noexcept;
+    ~ProjectLock() = default;
+    ProjectLock(ProjectLock&& other) noexcept = default;
+    ProjectLock& operator=(ProjectLock&& other) noexcept = default;
     ProjectLock(const ProjectLock&) = delete;
     ProjectLock& operator=(const ProjectLock&) = delete;
 
-    // Takes the lock, or returns the live owner that holds it. Throws penumbra::Error when the
-    // folder is not writable.
+    // Takes the lock, or returns the owner of the process that holds it. Throws penumbra::Error
+    // when the lock file cannot be created or locked (a read-only folder, a file system without
+    // locks).
     static std::optional<LockOwner> acquire(const std::filesystem::path& manifest,
                                             ProjectLock& lock);
 
-    bool held() const { return !path_.empty(); }
-    void release();
+    bool held() const { return handle_ != nullptr; }
+    void release() { handle_.reset(); }
+
+    struct Handle;  // the open, locked file; shared by the locks of one process on one project
 
   private:
-    std::filesystem::path path_;
+    std::shared_ptr<Handle> handle_;
 };
 
 // This process as a lock owner.

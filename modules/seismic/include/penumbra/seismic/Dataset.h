@@ -1,16 +1,22 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
+#include "penumbra/core/Error.h"
+#include "penumbra/core/StagedFolder.h"
 #include "penumbra/survey/Survey.h"
 #include "penumbra/volume/VolumeFile.h"
 
 namespace penumbra {
 
 // A dataset folder is what `penumbra import` and `penumbra synth` write: the survey definition
-// (survey.json) beside the native volume (volume.pvol), plus any horizon files.
+// (survey.json) beside the native volume (volume.pvol), plus any horizon files, and last the
+// manifest (dataset.json) that lists every file with its size. A folder without a complete
+// manifest is never opened as a dataset.
 inline constexpr const char* kSurveyFileName = "survey.json";
 inline constexpr const char* kVolumeFileName = "volume.pvol";
+inline constexpr const char* kDatasetManifestName = "dataset.json";
 
 struct Dataset {
     std::filesystem::path folder;
@@ -20,13 +26,62 @@ struct Dataset {
     VolumeFileInfo info;  // shape, type, mapping and statistics from the header
 };
 
-// Opens a dataset folder, or a .pvol file (its survey.json is looked for beside it; without one,
-// a survey of unit bins numbered from 1 is assumed). Checks that survey and volume agree.
-// Throws penumbra::Error naming the file and the problem.
+// Opens a dataset folder, or a .pvol file. A .pvol inside a dataset folder (one with a manifest or
+// a survey.json) opens that dataset; a lone .pvol gets a survey of unit bins numbered from 1.
+// Checks that survey and volume agree, and first removes what interrupted writes of this
+// folder left behind. Throws penumbra::Error naming the file and the problem.
 Dataset openDataset(const std::filesystem::path& folderOrVolume);
 
 // A survey for a volume that has no definition of its own: lines numbered from 1, unit bins,
 // 4 ms samples, no CRS.
 Survey defaultSurveyFor(const VolumeShape& shape);
+
+// What to do when the output folder of a write already holds a dataset.
+enum class ExistingDataset { Refuse, Replace };
+
+// The output folder holds a dataset and replacing it was not asked for.
+class DatasetExistsError : public Error {
+  public:
+    using Error::Error;
+};
+
+// Checks an output folder before any work: it may be new, empty, or hold a dataset (replaced
+// only with ExistingDataset::Replace). A folder holding anything else is refused, since replacing
+// it would delete those files. Throws DatasetExistsError or penumbra::Error naming the folder.
+void checkDatasetTarget(const std::filesystem::path& target, ExistingDataset existing);
+
+// Writes a dataset folder as a whole or not at all: the files go into a hidden sibling folder
+// (folder()), and commit() writes the manifest there, then swaps the folder in for the target
+// in one rename (StagedFolder). Destroying the writer before commit() removes everything it
+// wrote; the old dataset, if any, is untouched until the swap and complete after it.
+class DatasetWriter {
+  public:
+    DatasetWriter(const std::filesystem::path& target, ExistingDataset existing);
+
+    const std::filesystem::path& folder() const { return staging_.path(); }
+    const std::filesystem::path& target() const { return staging_.target(); }
+    std::filesystem::path volumePath() const { return folder() / kVolumeFileName; }
+    std::filesystem::path surveyPath() const { return folder() / kSurveyFileName; }
+
+    // `writtenBy` names the command, for the record ("penumbra import f3.sgy").
+    void commit(const std::string& writtenBy, const StagedFolder::Observer& observer = {});
+
+    // Runs `write` (which fills folder() and commits), reporting any error about a file in it
+    // as the user knows that file: under the target folder, not the hidden staging folder.
+    template <typename Write>
+    void write(Write&& write) {
+        try {
+            write();
+        } catch (const Cancelled&) {
+            throw;
+        } catch (const Error& e) {
+            throw errorForTarget(e);
+        }
+    }
+    Error errorForTarget(const Error& error) const;
+
+  private:
+    StagedFolder staging_;
+};
 
 }  // namespace penumbra

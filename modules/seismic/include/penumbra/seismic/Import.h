@@ -10,9 +10,11 @@ namespace penumbra {
 
 struct ImportOptions {
     SegyReadOptions read;
-    VoxelType output = VoxelType::Float32;  // float32 as stored, or quantised to uint8
-    QuantizeOptions quantize;               // for uint8 output
-    std::optional<int> epsg;                // CRS of the CDP coordinates
+    VoxelType output = VoxelType::Float32;               // float32 as stored, or quantised to uint8
+    QuantizeOptions quantize;                            // for uint8 output
+    std::optional<int> epsg;                             // CRS of the CDP coordinates
+    ExistingDataset existing = ExistingDataset::Refuse;  // an output folder holding a dataset
+    StagedFolder::Observer commitObserver;               // the folder swap's steps (kill tests)
 };
 
 struct ImportResult {
@@ -20,11 +22,14 @@ struct ImportResult {
     std::filesystem::path volumePath;
     std::filesystem::path surveyPath;
     VolumeStatistics statistics;
+    bool crsDropped = false;  // a CRS was given, but the file has no usable coordinates
 };
 
-// Imports a SEG-Y file into a dataset folder (created if needed). Progress runs 0 → 1 over the
-// header scan, the trace read and the statistics; returning false cancels, and a cancelled or
-// failed import leaves no volume or survey file behind.
+// Imports a SEG-Y file into a dataset folder, written whole beside it and swapped in at the end
+// (DatasetWriter): a cancelled, failed or killed import leaves the folder as it was, and an old
+// dataset there is replaced only with ExistingDataset::Replace. Progress runs 0 → 1 over the
+// header scan, the trace read and the statistics; returning false cancels. A file whose CDP X/Y
+// cannot georeference the survey is imported with line-number geometry (SegyInfo says why).
 ImportResult importSegy(const std::filesystem::path& segyPath,
                         const std::filesystem::path& outputFolder,
                         const ImportOptions& options = {}, const ProgressCallback& progress = {});

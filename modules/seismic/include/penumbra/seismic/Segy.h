@@ -48,10 +48,13 @@ struct SegyInfo {
     SegySorting sorting = SegySorting::Inline;
     bool inlinesDecreasing = false;  // line numbers decrease in file order
     bool crosslinesDecreasing = false;
-    int missingTraces = 0;       // bins of the IL/XL grid without a trace
-    bool hasCoordinates = true;  // false when every CDP X/Y is zero
-    AffineFit fit;               // least squares over every trace's CDP X/Y
-    Survey survey;               // geometry ready for import (lines increasing)
+    int missingTraces = 0;  // bins of the IL/XL grid without a trace
+    // False when the CDP X/Y cannot georeference the survey: all zero, all the same point, or all
+    // on one line. The survey then has line-number geometry (X = crossline, Y = inline).
+    bool hasCoordinates = true;
+    std::string coordinateProblem;  // why not, for the user
+    AffineFit fit;                  // least squares over every trace's CDP X/Y
+    Survey survey;                  // geometry ready for import (lines increasing)
     std::optional<std::pair<float, float>> amplitudeRange;  // min, max (when samples were read)
 };
 

@@ -8,6 +8,7 @@
 #include "penumbra/core/Progress.h"
 #include "penumbra/horizons/Horizon.h"
 #include "penumbra/horizons/Tracker.h"
+#include "penumbra/seismic/Dataset.h"
 #include "penumbra/survey/Survey.h"
 #include "penumbra/volume/Statistics.h"
 #include "penumbra/volume/Volume.h"
@@ -97,10 +98,12 @@ class SyntheticModel {
 // Generates the survey into a dataset folder: survey.json, volume.pvol (float32, or uint8
 // quantised with the given options), horizon_<k>.txt (the format of `penumbra track`: one
 // "IL XL Z" line per defined trace, Z in samples, fractional)
-// and synthetic.json (the model: faults, throws, seed, SNR).
+// and synthetic.json (the model: faults, throws, seed, SNR). The folder is written whole or not
+// at all (DatasetWriter); one that holds a dataset is replaced only with ExistingDataset::Replace.
 struct SyntheticOutput {
     VoxelType format = VoxelType::Float32;
     QuantizeOptions quantize;
+    ExistingDataset existing = ExistingDataset::Refuse;
 };
 void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& folder,
                            const SyntheticOutput& output = {},

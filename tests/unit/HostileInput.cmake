@@ -1,0 +1,100 @@
+# The command line against hostile input, one case a line: FIFOs, folders, a file of more than 2³¹
+# traces, long traces, a file-size limit (as a full disk), an existing dataset, a corrupt project
+# in screenshot mode, and two new-project runs racing for one file. Every case ends within its
+# time limit (a hang fails it) with exactly the expected exit status (a crash ends by a signal and
+# never passes) and the expected message.
+# Usage: cmake -DPENUMBRA=... -DDATASET=<a synth dataset> -DWORK=dir -P HostileInput.cmake
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+set(failures "")
+
+# expect(<name> <exit code> <regex on stdout+stderr> <command...>)
+function(expect name code pattern)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  TIMEOUT 60)
+  if(NOT "${rc}" STREQUAL "${code}")
+    set(problem "exit status '${rc}', expected ${code}")
+  elseif(NOT "${out}${err}" MATCHES "${pattern}")
+    set(problem "output does not match '${pattern}'")
+  endif()
+  if(problem)
+    message(SEND_ERROR "${name}: ${problem}\n  command: ${ARGN}\n  stdout: ${out}\n  stderr: ${err}")
+  else()
+    message(STATUS "ok  ${name}")
+  endif()
+endfunction()
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "set-up step failed (${rc}): ${ARGN}\n${out}${err}")
+  endif()
+endfunction()
+
+# Set-up: a FIFO, datasets whose volume.pvol or survey.json is a FIFO, a sparse SEG-Y claiming
+# 3·10⁹ traces, a SEG-Y of 40000-sample traces, a corrupt project.
+run(mkfifo "${WORK}/pipe.sgy")
+foreach(part volume.pvol survey.json)
+  file(COPY "${DATASET}/" DESTINATION "${WORK}/fifo-${part}")
+  file(REMOVE "${WORK}/fifo-${part}/${part}")
+  run(mkfifo "${WORK}/fifo-${part}/${part}")
+endforeach()
+run("${PENUMBRA}" synth --size 8x8x40000 --out "${WORK}/long" --segy "${WORK}/long.sgy")
+run("${PENUMBRA}" synth --size 12x10x40 --out "${WORK}/small" --segy "${WORK}/small.sgy")
+file(COPY_FILE "${WORK}/small.sgy" "${WORK}/huge.sgy")
+math(EXPR hugeBytes "3600 + (240 + 4 * 40) * 3000000000")
+run(truncate -s ${hugeBytes} "${WORK}/huge.sgy")
+file(WRITE "${WORK}/corrupt.penumbra" "{\"schema_version\": 2, \"survey\": ")
+
+set(P "${PENUMBRA}")
+expect(survey-info-fifo 1 "pipe.sgy: is a FIFO \\(named pipe\\), not a regular file" ${P} survey-info "${WORK}/pipe.sgy")
+expect(import-fifo 1 "pipe.sgy: is a FIFO" ${P} import "${WORK}/pipe.sgy" --out "${WORK}/from-fifo" --quiet)
+expect(survey-info-folder 1 "${WORK}: is a folder, not a file" ${P} survey-info "${WORK}")
+expect(render-fifo-volume 1 "volume.pvol: is a FIFO" ${P} render --volume "${WORK}/fifo-volume.pvol" --out "${WORK}/x.png")
+expect(render-fifo-survey 1 "survey.json: is a FIFO" ${P} render --volume "${WORK}/fifo-survey.json" --out "${WORK}/x.png")
+expect(track-fifo-volume 1 "volume.pvol: is a FIFO" ${P} track --volume "${WORK}/fifo-volume.pvol" --seed 1,1,3 --out "${WORK}/t.txt")
+expect(survey-info-2g-traces 1 "huge.sgy: .*more than the 2147483647" ${P} survey-info "${WORK}/huge.sgy")
+expect(survey-info-40000-samples 0 "samples +40000 at" ${P} survey-info "${WORK}/long.sgy")
+expect(import-40000-samples 0 "imported .*40000 samples" ${P} import "${WORK}/long.sgy" --out "${WORK}/long-imported" --quiet)
+expect(missing-arguments 1 "track: --volume DIR" ${P} track)
+
+# An existing dataset is replaced only with --force; a folder of other files never.
+expect(synth-over-dataset 1 "already holds a dataset; not replaced \\(use --force" ${P} synth --size 12x10x40 --out "${WORK}/small")
+expect(import-over-dataset 1 "already holds a dataset; not replaced \\(use --force" ${P} import "${WORK}/long.sgy" --out "${WORK}/small" --quiet)
+file(WRITE "${WORK}/notes/notes.txt" "mine")
+expect(import-into-other-files 1 "notes: holds files that are not part of a Penumbra dataset \\(notes.txt\\)" ${P} import "${WORK}/small.sgy" --out "${WORK}/notes" --force --quiet)
+
+# A file-size limit (ulimit -f, in 512-byte blocks) fails like a full disk: the old image and the
+# old dataset stay as they were.
+run(${P} render --volume "${WORK}/small" --out "${WORK}/good.png" --width 320 --height 240)
+file(COPY_FILE "${WORK}/good.png" "${WORK}/good-before.png")
+expect(render-file-size-limit 1 "good.png: .*File too large" sh -c "ulimit -f 4 && exec \"$0\" render --volume \"$1\" --out \"$2\" --width 1200 --height 900" ${P} "${WORK}/small" "${WORK}/good.png")
+expect(render-old-image-kept 0 "" ${CMAKE_COMMAND} -E compare_files "${WORK}/good.png" "${WORK}/good-before.png")
+expect(import-file-size-limit 1 "File too large" sh -c "ulimit -f 200 && exec \"$0\" import \"$1\" --out \"$2\" --force --quiet" ${P} "${WORK}/long.sgy" "${WORK}/small")
+expect(import-old-dataset-kept 0 "\"volume\":\\[12,10,40\\]" ${P} render --volume "${WORK}/small" --out "${WORK}/again.png" --width 64 --height 48 --stats)
+
+# Screenshot mode is unattended: a corrupt project is an error on stderr and exit 1, not a dialog
+# that nobody closes. It needs a display (ctest runs under xvfb-run in scripts/test).
+if(DEFINED ENV{DISPLAY})
+  expect(screenshot-corrupt-project 1 "corrupt.penumbra" ${P} "${WORK}/corrupt.penumbra" --screenshot "${WORK}/shot.png")
+else()
+  message(WARNING "no DISPLAY: the screenshot case did not run")
+endif()
+
+# Two new-project runs to one file, 30 times: each time exactly one writes it, and its manifest
+# names only files that exist.
+foreach(round RANGE 1 30)
+  set(out "${WORK}/race-${round}/p.penumbra")
+  execute_process(
+    COMMAND ${P} new-project --volume "${DATASET}" --horizon "${DATASET}/horizon_1.txt" --out "${out}"
+    COMMAND ${P} new-project --volume "${DATASET}" --horizon "${DATASET}/horizon_2.txt" --out "${out}"
+    RESULTS_VARIABLE codes OUTPUT_QUIET ERROR_VARIABLE err TIMEOUT 60)
+  list(FILTER codes INCLUDE REGEX "^0$")
+  list(LENGTH codes winners)
+  file(READ "${out}" json)
+  string(JSON gridFile GET "${json}" horizons 0 grid file)
+  if(NOT winners EQUAL 1 OR NOT EXISTS "${WORK}/race-${round}/${gridFile}")
+    message(SEND_ERROR "new-project race ${round}: ${winners} runs succeeded (expected 1); grid ${gridFile}\n${err}")
+  endif()
+endforeach()
+message(STATUS "ok  new-project-race (30 rounds)")
