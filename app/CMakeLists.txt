@@ -11,10 +11,6 @@ add_executable(penumbra
 target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra PRIVATE
   Penumbra::ui Penumbra::project Penumbra::horizons Penumbra::synthetic Penumbra::seismic Penumbra::tf Penumbra::renderer Penumbra::survey nlohmann_json::nlohmann_json Qt6::Core Qt6::Widgets)
-if(PENUMBRA_HAVE_CUDA)
-  target_compile_definitions(penumbra PRIVATE PENUMBRA_HAVE_CUDA=1)
-  target_link_libraries(penumbra PRIVATE Penumbra::renderer_cuda)
-endif()
 set_target_properties(penumbra PROPERTIES AUTOMOC OFF AUTORCC ON)
 penumbra_target_defaults(penumbra)
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -42,10 +42,6 @@ target_link_libraries(penumbra_ui
   PUBLIC Penumbra::seismic Penumbra::tf Penumbra::horizons Penumbra::project Penumbra::renderer Qt6::Widgets Qt6::OpenGLWidgets
   PRIVATE Penumbra::synthetic Penumbra::survey Penumbra::OpenImageIO Penumbra::GeographicLib PROJ::proj
           Qt6::OpenGL VTK::CommonCore)
-if(TARGET Penumbra::renderer_interop)
-  target_link_libraries(penumbra_ui PRIVATE Penumbra::renderer_interop)
-  target_compile_definitions(penumbra_ui PRIVATE PENUMBRA_HAVE_INTEROP=1)
-endif()
 # The About box names segyio's version, which its headers do not carry: ask the package.
 execute_process(COMMAND dpkg-query -W -f=${Version} libsegyio-dev OUTPUT_VARIABLE PENUMBRA_SEGYIO_VERSION
                 ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)

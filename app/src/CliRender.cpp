@@ -15,9 +15,6 @@
 #include "penumbra/ui/DemoSurvey.h"
 #include "penumbra/ui/ImageFiles.h"
 #include "penumbra/ui/RenderScene.h"
-#if PENUMBRA_HAVE_CUDA
-#include "penumbra/render/CudaRenderer.h"
-#endif
 
 namespace penumbra::cli {
 
@@ -139,9 +136,7 @@ int runRender(const QStringList& arguments) {
         for (int i = 0; i < repeat; ++i) {
             try {
                 stats = renderer->render(scene, image);
-            }
-#if PENUMBRA_HAVE_CUDA
-            catch (const render::VolumeTooLargeError& e) {
+            } catch (const render::VolumeTooLargeError& e) {
                 // Offer (and take) the downsampled copy rather than failing.
                 std::fprintf(stderr, "penumbra: render: %s\n", e.what());
                 factor *= e.suggestedDownsample;
@@ -149,11 +144,6 @@ int runRender(const QStringList& arguments) {
                 scene.volume = reduced.view;
                 stats = renderer->render(scene, image);
             }
-#else
-            catch (...) {
-                throw;
-            }
-#endif
             times.push_back(stats.milliseconds);
         }
         std::sort(times.begin(), times.end());

@@ -2,9 +2,11 @@
 // that sees the whole volume, on 512³ and 1024³ uint8 and 512³ float32 volumes:
 //   - the ceiling: hardware trilinear fetches per second along exactly the renderer's rays (one
 //     fetch per step, nothing else), and device-to-device copy bandwidth;
-//   - the renderer: EA, and DO with Δb ∈ {1, 2, 4} (one launch per interval in a CUDA graph);
-//   - peers from the same run: the same DO launched plainly, the naive scheme (one launch per
-//     sample step, no graph, ray setup recomputed each launch) and the CPU renderer.
+//   - the product renderer (CudaRenderer): EA, and DO with Δb ∈ {1, 2, 4} (one launch per
+//     interval in a CUDA graph): the rows marked (graph);
+//   - peers from the same run (SchedulePeers.h): persistent, resident and batched schedules, the
+//     same DO launched plainly, the naive scheme (one launch per sample step, no graph, ray setup
+//     recomputed each launch), graph without ray summaries or the stencil, and the CPU renderer.
 // Prints a Markdown table; the figures go to docs/performance.md with the card's name.
 #include <cuda_runtime.h>
 
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "GpuScenes.h"
+#include "SchedulePeers.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/CudaRenderer.h"
 #include "penumbra/render/OcclusionBatch.h"
@@ -267,14 +270,14 @@ int main(int argc, char** argv) {
         scene.params.step = 1.0f;
         scene.params.shading = Shading::DirectionalOcclusion;
         std::vector<uint8_t> rgba;
-        for (CudaRenderer::Scheme scheme :
-             {CudaRenderer::Scheme::Graph, CudaRenderer::Scheme::Batched}) {
-            CudaRenderer cuda(scheme);
-            const RenderStats stats = cuda.renderRgba8(scene, 1920, 1080, rgba);
-            std::printf("%s: %.3f ms, %d intervals\n",
-                        scheme == CudaRenderer::Scheme::Graph ? "graph" : "batched",
-                        cuda.lastGpuMilliseconds(), stats.intervals);
-        }
+        CudaRenderer product;
+        RenderStats stats = product.renderRgba8(scene, 1920, 1080, rgba);
+        std::printf("graph (product): %.3f ms, %d intervals\n", product.lastGpuMilliseconds(),
+                    stats.intervals);
+        PeerRenderer batched(PeerRenderer::Scheme::Batched);
+        stats = batched.renderRgba8(scene, 1920, 1080, rgba);
+        std::printf("batched: %.3f ms, %d intervals\n", batched.lastGpuMilliseconds(),
+                    stats.intervals);
         return 0;
     }
     std::printf("device: %s\n", device.c_str());
@@ -297,7 +300,8 @@ int main(int argc, char** argv) {
                            [&](const VolumeCase& c) { return c.name != std::string(argv[2]); }),
             cases.end());
     std::vector<Row> rows;
-    CudaRenderer cuda;
+    CudaRenderer cuda;   // the product: graph rows with the product's settings
+    PeerRenderer peers;  // every other row (SchedulePeers.h)
     for (const VolumeCase& vc : cases) {
         std::vector<uint8_t> u8;
         std::vector<float> f32;
@@ -380,8 +384,9 @@ int main(int argc, char** argv) {
             }
         }
         std::map<std::string, std::vector<uint8_t>> lastImages;  // variant → its last frame
+        bool peerSwitchesOff = false;  // ray summaries or the stencil off (peers only)
         auto timeCuda = [&](const char* variant, Shading shading, int interval,
-                            CudaRenderer::Scheme scheme, int repeats,
+                            PeerRenderer::Scheme scheme, int repeats,
                             Quality quality = Quality::Final) {
             scene.params.quality = quality;
             // The 3D view renders at resolutionScale() of its size while the user drags.
@@ -389,14 +394,20 @@ int main(int argc, char** argv) {
                       height = static_cast<int>(::height * scene.params.resolutionScale());
             scene.params.shading = shading;
             scene.params.occlusionInterval = interval;
-            cuda.setScheme(scheme);
+            // The product renderer has the graph schedule with ray summaries and the stencil on;
+            // anything else is a peer.
+            const bool product = scheme == PeerRenderer::Scheme::Graph && !peerSwitchesOff;
+            peers.setScheme(scheme);
             std::vector<uint8_t> rgba;
             std::vector<double> ms;
             RenderStats stats;
             try {
                 for (int i = 0; i < repeats + 2; ++i) {
-                    stats = cuda.renderRgba8(scene, width, height, rgba);
-                    if (i >= 2) ms.push_back(cuda.lastGpuMilliseconds());
+                    stats = product ? cuda.renderRgba8(scene, width, height, rgba)
+                                    : peers.renderRgba8(scene, width, height, rgba);
+                    if (i >= 2)
+                        ms.push_back(product ? cuda.lastGpuMilliseconds()
+                                             : peers.lastGpuMilliseconds());
                 }
             } catch (const RenderError& e) {
                 // One scheme failing must not cost the run its other rows and peers.
@@ -414,46 +425,48 @@ int main(int argc, char** argv) {
                 "intervals)\n",
                 variant, t, 1e3 / t, rate / 1e9, 100.0 * rate / fetchRate, stats.intervals);
         };
-        timeCuda("EA", Shading::EmissionAbsorption, 1, CudaRenderer::Scheme::Graph, 7);
+        timeCuda("EA", Shading::EmissionAbsorption, 1, PeerRenderer::Scheme::Graph, 7);
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (graph)";
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
-                     CudaRenderer::Scheme::Graph, 7);
+                     PeerRenderer::Scheme::Graph, 7);
         }
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (persistent)";
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
-                     CudaRenderer::Scheme::Persistent, 7);
+                     PeerRenderer::Scheme::Persistent, 7);
         }
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (resident)";
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
-                     CudaRenderer::Scheme::Resident, 7);
+                     PeerRenderer::Scheme::Resident, 7);
         }
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (batched)";
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
-                     CudaRenderer::Scheme::Batched, 7);
-            if (cuda.lastScheme() != CudaRenderer::Scheme::Batched)
+                     PeerRenderer::Scheme::Batched, 7);
+            if (peers.lastScheme() != PeerRenderer::Scheme::Batched)
                 std::printf("  (fell back to graph: the taps reach too far)\n");
         }
         // DO Δb = 1 with Graph and with Batched, rows "DO db=1 (graph, <what>)" and "(batched, …)".
         auto timeGraphAndBatched = [&](const std::string& what) {
-            for (auto [name, scheme] : {std::pair{"graph", CudaRenderer::Scheme::Graph},
-                                        std::pair{"batched", CudaRenderer::Scheme::Batched}}) {
+            for (auto [name, scheme] : {std::pair{"graph", PeerRenderer::Scheme::Graph},
+                                        std::pair{"batched", PeerRenderer::Scheme::Batched}}) {
                 const std::string variant = std::string("DO db=1 (") + name + ", " + what + ")";
                 timeCuda(variant.c_str(), Shading::DirectionalOcclusion, 1, scheme, 7);
             }
         };
         // What the rays' summaries save: the set-up of every ray in every interval instead.
-        cuda.setRaySummaries(false);
+        peers.setRaySummaries(false);
+        peerSwitchesOff = true;
         timeGraphAndBatched("no ray summaries");
-        cuda.setRaySummaries(true);
+        peers.setRaySummaries(true);
         // What the 3×3 stencil saves: the 8 bilinear taps it replaces (the same value up to float
         // rounding, so the 8-bit image may differ by one step in a few bytes).
-        cuda.setOcclusionStencil(false);
+        peers.setOcclusionStencil(false);
         timeGraphAndBatched("8 taps");
-        cuda.setOcclusionStencil(true);
+        peers.setOcclusionStencil(true);
+        peerSwitchesOff = false;
         for (const char* scheme : {"graph", "batched"}) {
             const auto& reference = lastImages[std::string("DO db=1 (") + scheme + ")"];
             const auto& taps = lastImages[std::string("DO db=1 (") + scheme + ", 8 taps)"];
@@ -488,23 +501,23 @@ int main(int argc, char** argv) {
         }
         // What the view shows while the user drags: half the size, 2Δt, 2Δb.
         timeCuda("DO dragging: 960x540, 2dt, db=2 (graph)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Graph, 7, Quality::Interactive);
+                 PeerRenderer::Scheme::Graph, 7, Quality::Interactive);
         timeCuda("DO dragging: 960x540, 2dt, db=2 (batched)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Batched, 7, Quality::Interactive);
+                 PeerRenderer::Scheme::Batched, 7, Quality::Interactive);
         // Less shared memory for accumulators leaves more L1 for the texture and tap reads.
-        cuda.setResidentSharedLimit(96 * 1024);
+        peers.setResidentSharedLimit(96 * 1024);
         timeCuda("DO db=1 (resident, 96 KiB shared)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Resident, 7);
-        cuda.setResidentSharedLimit(0);
+                 PeerRenderer::Scheme::Resident, 7);
+        peers.setResidentSharedLimit(0);
         timeCuda("DO db=1 (plain launches)", Shading::DirectionalOcclusion, 1,
-                 CudaRenderer::Scheme::Plain, 5);
+                 PeerRenderer::Scheme::Plain, 5);
         for (int interval : {1, 2, 4}) {
             const std::string name =
                 "DO db=" + std::to_string(interval) + " (naive: launch per step)";
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
-                     CudaRenderer::Scheme::Naive, 3);
+                     PeerRenderer::Scheme::Naive, 3);
         }
-        cuda.setScheme(CudaRenderer::Scheme::Graph);
+        peers.setScheme(PeerRenderer::Scheme::Graph);
 
         // The CPU renderer on the same scene (all cores of this machine), one frame each.
         {

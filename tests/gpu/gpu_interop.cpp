@@ -1,6 +1,7 @@
-// Interop, headless, through EGL on the NVIDIA driver: the CUDA renderer writes its 8-bit image
-// straight into a registered GL pixel buffer; GL then reads it back (glGetBufferSubData) and also
-// uploads it into a texture the way the 3D view does (glTexSubImage2D from the bound unpack
+// Interop, headless, through EGL on the NVIDIA driver, the way the 3D view uses it: the CUDA
+// renderer keeps a frame in device memory (renderDeviceImage), copies it into a registered GL
+// pixel buffer (copyToPixelBuffer, with the GL context current); GL then reads the buffer back
+// (glGetBufferSubData) and also uploads it into a texture (glTexSubImage2D from the bound unpack
 // buffer, read back with glGetTexImage). Both must equal the CUDA-only image byte for byte.
 #define GL_GLEXT_PROTOTYPES 1
 #include <EGL/egl.h>
@@ -15,7 +16,6 @@
 
 #include "GpuScenes.h"
 #include "penumbra/render/CudaRenderer.h"
-#include "penumbra/render/GlInterop.h"
 
 using namespace penumbra::render;
 using namespace penumbra::render::gpu;
@@ -97,11 +97,14 @@ int main() {
                  GL_STREAM_DRAW);
     int failures = 0;
     try {
-        GlPixelBufferTarget target(pbo, width, height);
+        const auto target = cuda.registerPixelBuffer(pbo, width, height);
         std::printf(
-            "interop path: CUDA writes into GL pixel buffer %u (cudaGraphicsGLRegisterBuffer)\n",
+            "interop path: device frame copied into GL pixel buffer %u "
+            "(cudaGraphicsGLRegisterBuffer)\n",
             pbo);
-        target.render(cuda, scene);
+        RenderStats stats;
+        auto frame = cuda.renderDeviceImage(scene, width, height, stats);
+        cuda.copyToPixelBuffer(*frame, *target);
         std::vector<uint8_t> fromBuffer(reference.size());
         glGetBufferSubData(GL_PIXEL_UNPACK_BUFFER, 0, static_cast<GLsizeiptr>(fromBuffer.size()),
                            fromBuffer.data());
@@ -134,14 +137,19 @@ int main() {
         // Cost of the interop frame (map, render, unmap) against the CUDA-only render + download.
         glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo);
         const auto t0 = std::chrono::steady_clock::now();
-        for (int i = 0; i < 10; ++i) target.render(cuda, scene);
+        for (int i = 0; i < 10; ++i) {
+            frame = cuda.renderDeviceImage(scene, width, height, stats);
+            cuda.copyToPixelBuffer(*frame, *target);
+        }
         glFinish();
         const auto t1 = std::chrono::steady_clock::now();
         for (int i = 0; i < 10; ++i) cuda.renderRgba8(scene, width, height, reference);
         const auto t2 = std::chrono::steady_clock::now();
-        std::printf("%dx%d DO frame: interop %.2f ms, CUDA render + copy to host %.2f ms\n", width,
-                    height, std::chrono::duration<double, std::milli>(t1 - t0).count() / 10,
-                    std::chrono::duration<double, std::milli>(t2 - t1).count() / 10);
+        std::printf(
+            "%dx%d DO frame: device frame + copy into GL %.2f ms, CUDA render + copy to "
+            "host %.2f ms\n",
+            width, height, std::chrono::duration<double, std::milli>(t1 - t0).count() / 10,
+            std::chrono::duration<double, std::milli>(t2 - t1).count() / 10);
     } catch (const RenderError& e) {
         std::printf("interop failed: %s\n", e.what());
         return 1;

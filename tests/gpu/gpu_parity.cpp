@@ -20,8 +20,10 @@
 // flip a pixel between "hits the surface" and "passes", a difference of a whole colour in that
 // pixel. There the mean tolerance holds and at most 0.2 % of the pixels may exceed 0.03.
 //
-// At the end, the self-check the application runs before it uses a CUDA renderer (SelfCheck.h)
-// must pass with every scheme, and --backend auto must choose CUDA.
+// The product renderer (CudaRenderer, graph schedule) is the reference for the schedule peers of
+// SchedulePeers.h, which must give its image bit for bit. At the end, the self-check the
+// application runs before it uses a CUDA renderer (SelfCheck.h) must pass with the product and
+// every peer, and --backend auto must choose CUDA.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "GpuScenes.h"
+#include "SchedulePeers.h"
 #include "penumbra/render/Backends.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/CudaRenderer.h"
@@ -47,16 +50,16 @@ int main() {
     const glm::ivec3 dims{96, 80, 72};
     const auto u8 = volumeU8(dims);
     const auto f32 = volumeF32(dims);
-    CudaRenderer cuda(CudaRenderer::Scheme::Graph);  // the reference for the other schemes
-    CudaRenderer persistent(CudaRenderer::Scheme::Persistent);
-    CudaRenderer resident(CudaRenderer::Scheme::Resident);
-    CudaRenderer batched(CudaRenderer::Scheme::Batched);
+    CudaRenderer cuda;  // the product (graph schedule): the reference for the peers
+    PeerRenderer persistent(PeerRenderer::Scheme::Persistent);
+    PeerRenderer resident(PeerRenderer::Scheme::Resident);
+    PeerRenderer batched(PeerRenderer::Scheme::Batched);
     // Graph with every ray set up again in every interval: the rays' summaries change no bit.
-    CudaRenderer unsummarised(CudaRenderer::Scheme::Graph);
+    PeerRenderer unsummarised(PeerRenderer::Scheme::Graph);
     unsummarised.setRaySummaries(false);
     struct OtherScheme {
         const char* name;
-        CudaRenderer* renderer;
+        Renderer* renderer;
     };
     const OtherScheme otherSchemes[] = {{"persistent", &persistent},
                                         {"resident", &resident},
@@ -66,7 +69,7 @@ int main() {
     // the same values up to rounding. Each is within 1.5e-6 of the exact mean
     // (renderer/cpu/tests/test_stencil.cpp), so they differ by at most 3e-6 per update, which a
     // mean times a transmittance ≤ 1 carries on undiminished at worst and the intervals add up.
-    CudaRenderer eightTaps(CudaRenderer::Scheme::Graph);
+    PeerRenderer eightTaps(PeerRenderer::Scheme::Graph);
     eightTaps.setOcclusionStencil(false);
     int stencilMismatches = 0, stencilChecks = 0;
     double worstStencil = 0.0;
@@ -142,7 +145,7 @@ int main() {
                             }
                             ++schemeChecks;
                             batchedRuns += o.renderer == &batched &&
-                                           batched.lastScheme() == CudaRenderer::Scheme::Batched;
+                                           batched.lastScheme() == PeerRenderer::Scheme::Batched;
                             if (other.pixels != gpu.pixels) {
                                 ++schemeMismatches;
                                 std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name,
@@ -200,7 +203,7 @@ int main() {
         cuda.render(scene, graphImage);
         resident.render(scene, residentImage);
         batched.render(scene, batchedImage);
-        batchedRuns += batched.lastScheme() == CudaRenderer::Scheme::Batched;
+        batchedRuns += batched.lastScheme() == PeerRenderer::Scheme::Batched;
         schemeChecks += 2;
         if (residentImage.pixels != graphImage.pixels) {
             ++schemeMismatches;

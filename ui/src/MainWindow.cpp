@@ -62,6 +62,10 @@ std::vector<uint8_t> rgbaOf(const QImage& image) {
 }  // namespace
 
 MainWindow::MainWindow(render::Backend backend, QWidget* parent)
+    : MainWindow(backend, render::cudaDeviceBackend(), parent) {}
+
+MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& device,
+                       QWidget* parent)
     : QMainWindow(parent), backend_(backend) {
     setObjectName(QStringLiteral("penumbraMainWindow"));
     setWindowTitle(QStringLiteral("Penumbra"));
@@ -71,7 +75,8 @@ MainWindow::MainWindow(render::Backend backend, QWidget* parent)
     resize(QSize(1440, 900).boundedTo(screen()->availableGeometry().size()));
     undo_ = new QUndoStack(this);
     std::string chosen;
-    service_ = std::make_unique<RenderService>(render::createRenderer(backend_, &chosen), chosen);
+    service_ = std::make_unique<RenderService>(render::createRenderer(backend_, &chosen, 0, device),
+                                               chosen);
     cursorLabel_ = new QLabel(this);
     cursorLabel_->setObjectName(QStringLiteral("cursorReadout"));
     frameLabel_ = new QLabel(this);
@@ -299,11 +304,14 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     connect(
         view3D_, &View3D::frameShown, this,
         [this](render::Quality quality, double ms, const QString& backend) {
+            // Which renderer, and which image path: device frames through GL, or a host copy.
             frameLabel_->setText(
-                tr("%1 frame %2 ms (%3)")
+                tr("%1 frame %2 ms (%3, %4)")
                     .arg(quality == render::Quality::Interactive ? tr("interactive") : tr("final"))
                     .arg(ms, 0, 'f', 0)
-                    .arg(backend));
+                    .arg(backend,
+                         view3D_->usesDeviceFrames() ? tr("device frames") : tr("host copy")));
+            frameLabel_->setToolTip(view3D_->pathDescription());
             paramsDock_->showFrameTime(quality, ms, backend);
         });
     connect(session_.get(), &SurveySession::cursorChanged, this, [this] {

@@ -23,10 +23,11 @@ RenderService::~RenderService() {
     worker_.join();
 }
 
-void RenderService::request(const render::Scene& scene, int width, int height) {
+void RenderService::request(const render::Scene& scene, int width, int height,
+                            FrameDestination destination) {
     {
         std::lock_guard lock(mutex_);
-        pending_ = Request{scene, std::max(width, 1), std::max(height, 1)};
+        pending_ = Request{scene, std::max(width, 1), std::max(height, 1), destination};
         cancel_ = true;  // the frame in progress is stale
     }
     ++requests_;
@@ -63,6 +64,30 @@ void RenderService::run() {
             pending_.reset();
             cancel_ = false;
         }
+        const render::Quality quality = request.scene.params.quality;
+        render::DeviceImageRendering* device = renderer_->deviceImages();
+        if (request.destination == FrameDestination::Device && device) {
+            render::RenderStats stats;
+            DeviceFrame frame;
+            try {
+                frame =
+                    device->renderDeviceImage(request.scene, request.width, request.height, stats);
+                rendering.unlock();
+            } catch (const std::exception& e) {
+                rendering.unlock();
+                const QString message = QString::fromStdString(e.what());
+                QMetaObject::invokeMethod(
+                    this, [this, message] { emit renderFailed(message); }, Qt::QueuedConnection);
+                continue;
+            }
+            if (stats.cancelled || !frame) continue;
+            ++delivered_;
+            QMetaObject::invokeMethod(
+                this,
+                [this, frame, stats, quality] { emit deviceFrameReady(frame, stats, quality); },
+                Qt::QueuedConnection);
+            continue;
+        }
         render::Image image;
         image.resize(request.width, request.height);
         render::RenderStats stats;
@@ -83,7 +108,6 @@ void RenderService::run() {
             std::memcpy(frame.scanLine(y),
                         rgba.data() + static_cast<std::size_t>(y) * request.width * 4,
                         static_cast<std::size_t>(request.width) * 4);
-        const render::Quality quality = request.scene.params.quality;
         ++delivered_;
         QMetaObject::invokeMethod(
             this, [this, frame, stats, quality] { emit frameReady(frame, stats, quality); },

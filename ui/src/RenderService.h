@@ -11,13 +11,22 @@
 #include <string>
 #include <thread>
 
+#include "penumbra/render/DeviceImages.h"
 #include "penumbra/render/Renderer.h"
 
 namespace penumbra::ui {
 
-// Renders the 3D view off the GUI thread. request() replaces any pending request and cancels the
-// frame in progress (a CPU frame stops at its next occlusion interval), so a drag never queues up
-// stale frames. Finished frames arrive through frameReady on the GUI thread.
+// A frame that stayed in device memory (the renderer's DeviceImages capability).
+using DeviceFrame = std::shared_ptr<const render::DeviceImage>;
+
+// Where a requested frame goes: to host memory as an image, or kept on the device for the view
+// to copy into its GL pixel buffer (only for a renderer with the DeviceImages capability).
+enum class FrameDestination { Host, Device };
+
+// Renders the 3D view off the GUI thread, with the one renderer the application chose and
+// checked. request() replaces any pending request and cancels the frame in progress (a CPU frame
+// stops at its next occlusion interval), so a drag never queues up stale frames. Finished frames
+// arrive on the GUI thread: frameReady for host frames, deviceFrameReady for device frames.
 class RenderService : public QObject {
     Q_OBJECT
   public:
@@ -28,8 +37,10 @@ class RenderService : public QObject {
     const std::string& backendDescription() const { return backend_; }
     render::Renderer& renderer() { return *renderer_; }
 
-    // Asks for a frame of `width` × `height` (already scaled for the quality level).
-    void request(const render::Scene& scene, int width, int height);
+    // Asks for a frame of `width` × `height` (already scaled for the quality level). A Device
+    // frame from a renderer without the capability is rendered to the host instead.
+    void request(const render::Scene& scene, int width, int height,
+                 FrameDestination destination = FrameDestination::Host);
     // Renders synchronously on the calling thread (waits for the worker first), e.g. for an export.
     render::RenderStats renderNow(const render::Scene& scene, render::Image& image);
     // Drops any pending request, cancels the frame in progress and waits until the renderer no
@@ -43,6 +54,9 @@ class RenderService : public QObject {
     // The composited 8-bit image, its stats and the quality it was rendered at.
     void frameReady(const QImage& image, const penumbra::render::RenderStats& stats,
                     penumbra::render::Quality quality);
+    void deviceFrameReady(const penumbra::ui::DeviceFrame& frame,
+                          const penumbra::render::RenderStats& stats,
+                          penumbra::render::Quality quality);
     void renderFailed(const QString& message);
 
   private:
@@ -55,6 +69,7 @@ class RenderService : public QObject {
     struct Request {
         render::Scene scene;
         int width, height;
+        FrameDestination destination;
     };
     std::optional<Request> pending_;
     std::atomic<bool> cancel_{false};

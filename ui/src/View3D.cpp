@@ -13,51 +13,35 @@
 #include <cmath>
 
 #include "penumbra/render/CpuRenderer.h"
-#if PENUMBRA_HAVE_INTEROP
-#include "penumbra/render/CudaRenderer.h"
-#include "penumbra/render/GlInterop.h"
-#endif
+#include "penumbra/render/DeviceImages.h"
 
 Q_LOGGING_CATEGORY(lcView3D, "penumbra.view3d")
 
 namespace penumbra::ui {
 
-// CUDA → GL pixel buffer → texture, all on the GPU (see View3D's comment).
-class CudaInteropPath {
-  public:
-#if PENUMBRA_HAVE_INTEROP
-    CudaInteropPath(QOpenGLFunctions* gl) : gl_(gl) {}
-    ~CudaInteropPath() {
-        target_.reset();
-        if (buffer_) gl_->glDeleteBuffers(1, &buffer_);
-    }
-    // Renders into the pixel buffer and uploads it into the bound texture; throws RenderError.
-    render::RenderStats render(const render::Scene& scene, int width, int height,
-                               QOpenGLTexture& texture) {
-        if (!target_ || target_->width() != width || target_->height() != height) {
-            target_.reset();
-            if (!buffer_) gl_->glGenBuffers(1, &buffer_);
-            gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer_);
-            gl_->glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4,
-                              nullptr, GL_STREAM_DRAW);
-            gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
-            target_ = std::make_unique<render::GlPixelBufferTarget>(buffer_, width, height);
-        }
-        const render::RenderStats stats = target_->render(renderer_, scene);
-        gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer_);
-        texture.bind();
-        gl_->glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE,
-                             nullptr);
-        gl_->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
-        return stats;
-    }
+// The device-frame path (see View3D's comment): a GL pixel buffer registered with the renderer,
+// resized (and registered again) when the frame size changes.
+struct DeviceFramePath {
+    render::DeviceImageRendering* renderer = nullptr;
+    GLuint buffer = 0;
+    std::unique_ptr<render::PixelBufferTarget> target;
 
-  private:
-    QOpenGLFunctions* gl_;
-    GLuint buffer_ = 0;
-    render::CudaRenderer renderer_;
-    std::unique_ptr<render::GlPixelBufferTarget> target_;
-#endif
+    // With the buffer's GL context current. Throws render::RenderError.
+    void ensureSize(QOpenGLFunctions* gl, int width, int height) {
+        if (target && target->width() == width && target->height() == height) return;
+        target.reset();  // registered storage is about to be replaced
+        if (!buffer) gl->glGenBuffers(1, &buffer);
+        gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer);
+        gl->glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4,
+                         nullptr, GL_STREAM_DRAW);
+        gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+        target = renderer->registerPixelBuffer(buffer, width, height);
+    }
+    void release(QOpenGLFunctions* gl) {
+        target.reset();
+        if (buffer) gl->glDeleteBuffers(1, &buffer);
+        buffer = 0;
+    }
 };
 
 // The OpenGL surface inside the view: draws the frame's texture and the overlay; the view keeps
@@ -70,7 +54,8 @@ class GlCanvas : public QOpenGLWidget, protected QOpenGLFunctions {
     ~GlCanvas() override {
         if (!context()) return;
         makeCurrent();
-        view_->interop_.reset();
+        if (view_->deviceFrames_) view_->deviceFrames_->release(this);
+        view_->deviceFrames_.reset();
         view_->texture_.reset();
         if (view_->blitter_) view_->blitter_->destroy();
         view_->blitter_.reset();
@@ -116,6 +101,7 @@ View3D::View3D(SurveySession* session, RenderService* service, QWidget* parent)
     idle_.setInterval(250);
     connect(&idle_, &QTimer::timeout, this, [this] { requestQuality(render::Quality::Final); });
     connect(service_, &RenderService::frameReady, this, &View3D::onFrame);
+    connect(service_, &RenderService::deviceFrameReady, this, &View3D::onDeviceFrame);
     connect(service_, &RenderService::renderFailed, this, [this](const QString& message) {
         qCWarning(lcView3D) << "render failed:" << message;
         path_ = QStringLiteral("render failed: %1").arg(message);
@@ -152,39 +138,30 @@ View3D::~View3D() {
     delete glCanvas_;
 }
 
-void View3D::initializeGl(QOpenGLFunctions* gl, const QString& renderer) {
+void View3D::initializeGl(QOpenGLFunctions* gl, const QString& glRenderer) {
     glReady_ = true;
     blitter_ = std::make_unique<QOpenGLTextureBlitter>();
     blitter_->create();
-    const bool softwareGl = renderer.contains(QLatin1String("llvmpipe"), Qt::CaseInsensitive) ||
-                            renderer.contains(QLatin1String("softpipe"), Qt::CaseInsensitive) ||
-                            renderer.contains(QLatin1String("software"), Qt::CaseInsensitive);
-#if PENUMBRA_HAVE_INTEROP
-    std::string device;
-    if (!softwareGl && render::cudaDeviceUsable(&device)) {
+    // Frames stay on the device when the service's renderer can keep them there and register
+    // this context's pixel buffer (a CUDA device driving this GL); otherwise they come through
+    // host memory. Only the renderer the application chose and checked is asked.
+    if (render::DeviceImageRendering* device = service_->renderer().deviceImages()) {
+        auto path = std::make_unique<DeviceFramePath>();
+        path->renderer = device;
         try {
-            interop_ = std::make_unique<CudaInteropPath>(gl);
-            path_ = QStringLiteral("CUDA-GL interop on %1 (GL: %2)")
-                        .arg(QString::fromStdString(device), renderer);
+            path->ensureSize(gl, std::max(1, width()), std::max(1, height()));
+            deviceFrames_ = std::move(path);
+            path_ = QStringLiteral("device frames into a GL pixel buffer (GL: %1)").arg(glRenderer);
         } catch (const std::exception& e) {
-            interop_.reset();
-            path_ = QStringLiteral("copy from host memory (interop unavailable: %1)")
-                        .arg(QString::fromLocal8Bit(e.what()));
+            path->release(gl);
+            path_ = QStringLiteral("copy from host memory (GL: %1; device frames unavailable: %2)")
+                        .arg(glRenderer, QString::fromLocal8Bit(e.what()));
         }
     } else {
-        path_ =
-            QStringLiteral("copy from host memory (%1; GL: %2)")
-                .arg(softwareGl ? QStringLiteral("software GL") : QString::fromStdString(device),
-                     renderer);
+        path_ = QStringLiteral("copy from host memory (GL: %1)").arg(glRenderer);
     }
-#else
-    path_ =
-        QStringLiteral("copy from host memory (%1 GL: %2; built without CUDA-GL interop)")
-            .arg(softwareGl ? QStringLiteral("software") : QStringLiteral("hardware"), renderer);
-#endif
     qCInfo(lcView3D).noquote() << "3D view image path:" << path_ << "| renderer:"
                                << QString::fromStdString(service_->backendDescription());
-    (void)gl;
     requestRender();
 }
 
@@ -218,37 +195,8 @@ void View3D::requestQuality(render::Quality quality) {
     const float scale = scene.params.resolutionScale();
     const int w = std::max(1, static_cast<int>(width() * ratio * scale));
     const int h = std::max(1, static_cast<int>(height() * ratio * scale));
-#if PENUMBRA_HAVE_INTEROP
-    if (interop_ && glCanvas_) {
-        glCanvas_->makeCurrent();
-        try {
-            if (!texture_ || texture_->width() != w || texture_->height() != h) {
-                texture_ = std::make_unique<QOpenGLTexture>(QOpenGLTexture::Target2D);
-                texture_->setSize(w, h);
-                texture_->setFormat(QOpenGLTexture::RGBA8_UNorm);
-                texture_->allocateStorage(QOpenGLTexture::RGBA, QOpenGLTexture::UInt8);
-                texture_->setMinificationFilter(QOpenGLTexture::Linear);
-                texture_->setMagnificationFilter(QOpenGLTexture::Linear);
-            }
-            stats_ = interop_->render(scene, w, h, *texture_);
-            quality_ = quality;
-            textureStale_ = false;
-            ++framesShown_;
-            glCanvas_->doneCurrent();
-            emit frameShown(quality, stats_.milliseconds, QStringLiteral("cuda (interop)"));
-            glCanvas_->update();
-            return;
-        } catch (const std::exception& e) {
-            qCWarning(lcView3D) << "interop render failed, copying from host from now on:"
-                                << e.what();
-            interop_.reset();
-            path_ = QStringLiteral("copy from host memory (interop failed: %1)")
-                        .arg(QString::fromLocal8Bit(e.what()));
-            glCanvas_->doneCurrent();
-        }
-    }
-#endif
-    service_->request(scene, w, h);
+    service_->request(scene, w, h,
+                      deviceFrames_ ? FrameDestination::Device : FrameDestination::Host);
 }
 
 void View3D::onFrame(const QImage& image, const render::RenderStats& stats,
@@ -257,6 +205,48 @@ void View3D::onFrame(const QImage& image, const render::RenderStats& stats,
     stats_ = stats;
     quality_ = quality;
     textureStale_ = true;
+    ++framesShown_;
+    emit frameShown(quality, stats.milliseconds, QString::fromStdString(stats.backend));
+    refresh();
+}
+
+void View3D::onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& stats,
+                           render::Quality quality) {
+    if (!deviceFrames_ || !glCanvas_ || !frame) return;
+    glCanvas_->makeCurrent();
+    QOpenGLFunctions* gl = glCanvas_->context()->functions();
+    const int w = frame->width(), h = frame->height();
+    try {
+        deviceFrames_->ensureSize(gl, w, h);
+        deviceFrames_->renderer->copyToPixelBuffer(*frame, *deviceFrames_->target);
+    } catch (const std::exception& e) {
+        // From now on through host memory; this frame is asked for again that way.
+        qCWarning(lcView3D) << "device frame failed, copying from host from now on:" << e.what();
+        deviceFrames_->release(gl);
+        deviceFrames_.reset();
+        path_ = QStringLiteral("copy from host memory (device frames failed: %1)")
+                    .arg(QString::fromLocal8Bit(e.what()));
+        glCanvas_->doneCurrent();
+        requestQuality(quality);
+        return;
+    }
+    if (!texture_ || texture_->width() != w || texture_->height() != h) {
+        texture_ = std::make_unique<QOpenGLTexture>(QOpenGLTexture::Target2D);
+        texture_->setSize(w, h);
+        texture_->setFormat(QOpenGLTexture::RGBA8_UNorm);
+        texture_->allocateStorage(QOpenGLTexture::RGBA, QOpenGLTexture::UInt8);
+        texture_->setMinificationFilter(QOpenGLTexture::Linear);
+        texture_->setMagnificationFilter(QOpenGLTexture::Linear);
+    }
+    gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, deviceFrames_->buffer);
+    texture_->bind();
+    gl->glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+    glCanvas_->doneCurrent();
+    frame_ = QImage();  // the frame is in the texture, not in host memory
+    stats_ = stats;
+    quality_ = quality;
+    textureStale_ = false;
     ++framesShown_;
     emit frameShown(quality, stats.milliseconds, QString::fromStdString(stats.backend));
     refresh();
@@ -272,20 +262,20 @@ void View3D::paintEvent(QPaintEvent*) {
 void View3D::paintGl(QOpenGLFunctions* gl) {
     gl->glClearColor(0.08f, 0.09f, 0.11f, 1.0f);
     gl->glClear(GL_COLOR_BUFFER_BIT);
-    // Only the interop path has its frame in a GL texture already; the copy path hands the host
-    // image to QPainter (paintFrame), which uploads it.
-    if (!interop_ || !texture_ || !blitter_) return;
+    // Only device frames are in a GL texture already; the copy path hands the host image to
+    // QPainter (paintFrame), which uploads it.
+    if (!deviceFrames_ || !texture_ || !blitter_) return;
     blitter_->bind();
     const QMatrix4x4 target = QOpenGLTextureBlitter::targetTransform(
         QRectF(QPointF(0, 0), QSizeF(size()) * devicePixelRatioF()),
         QRect(QPoint(0, 0), size() * devicePixelRatioF()));
-    // CUDA wrote rows top-down into the pixel buffer, as a QImage: GL sees them upside down.
+    // The device frame's rows are top-down, as a QImage's: GL sees them upside down.
     blitter_->blit(texture_->textureId(), target, QOpenGLTextureBlitter::OriginTopLeft);
     blitter_->release();
 }
 
 void View3D::paintFrame(QPainter& painter) {
-    if (!interop_ && !frame_.isNull()) painter.drawImage(QRectF(rect()), frame_);
+    if (!deviceFrames_ && !frame_.isNull()) painter.drawImage(QRectF(rect()), frame_);
     painter.setRenderHint(QPainter::Antialiasing);
     drawOverlay(painter);
 }

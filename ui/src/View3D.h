@@ -17,17 +17,19 @@ class QOpenGLTextureBlitter;
 
 namespace penumbra::ui {
 
-class CudaInteropPath;
+struct DeviceFramePath;
 
 // The central 3D view: shows the directional-occlusion renderer's image. Rendering runs off the
 // GUI thread (RenderService); while the mouse drags, frames are requested at interactive quality
 // (half resolution, doubled Δt and Δb) and a final-quality frame follows once the view has been
 // idle for a moment. A new request cancels a stale frame.
 //
-// Where a CUDA device drives the same GPU as the GL context, the CUDA renderer writes into a GL
-// pixel buffer that is uploaded into the texture on the GPU (interop); otherwise (no device, or a
-// software GL such as llvmpipe under Xvfb) the image is copied from host memory. The path taken
-// is logged and shown by pathDescription().
+// Every frame comes from the render service's renderer, the one the application chose and
+// checked. Where that renderer keeps frames on the device (DeviceImages.h) and can register this
+// view's GL pixel buffer (a CUDA device driving this GL), frames are copied into the buffer and
+// uploaded into the texture on the GPU; otherwise (the CPU renderer, or a software GL such as
+// llvmpipe under Xvfb) the image comes through host memory. The path taken is logged and shown
+// by pathDescription().
 //
 // Mouse: left drag orbits, right or middle drag (or Shift + left) pans, the wheel zooms, a
 // double-click centres the view on the surface under the cursor.
@@ -39,7 +41,8 @@ class View3D : public QWidget {
     View3D(SurveySession* session, RenderService* service, QWidget* parent = nullptr);
     ~View3D() override;
 
-    // The image on screen (for tests and screenshots) and the stats it was rendered with.
+    // The image on screen when it came through host memory (null for device frames, which go
+    // straight into the GL texture) and the stats it was rendered with.
     const QImage& frame() const { return frame_; }
     const render::RenderStats& frameStats() const { return stats_; }
     render::Quality frameQuality() const { return quality_; }
@@ -55,6 +58,8 @@ class View3D : public QWidget {
     // image with QPainter instead (slower, but never fails).
     static bool openGlAvailable();
     bool usesOpenGl() const { return glCanvas_ != nullptr; }
+    // Whether frames stay on the device and reach the screen through the GL pixel buffer.
+    bool usesDeviceFrames() const { return deviceFrames_ != nullptr; }
 
   signals:
     // One frame on screen: its quality and how long it took to render.
@@ -78,6 +83,8 @@ class View3D : public QWidget {
     void requestQuality(render::Quality quality);
     void refresh();
     void onFrame(const QImage& image, const render::RenderStats& stats, render::Quality quality);
+    void onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& stats,
+                       render::Quality quality);
     void drawOverlay(QPainter& painter);
     render::Scene sceneAt(render::Quality quality) const;
     std::optional<glm::vec3> pick(QPointF position) const;
@@ -98,7 +105,7 @@ class View3D : public QWidget {
     std::unique_ptr<QOpenGLTexture> texture_;
     std::unique_ptr<QOpenGLTextureBlitter> blitter_;
     bool textureStale_ = true;
-    std::unique_ptr<CudaInteropPath> interop_;
+    std::unique_ptr<DeviceFramePath> deviceFrames_;
 };
 
 }  // namespace penumbra::ui

@@ -61,25 +61,35 @@ std::unique_ptr<Renderer> adoptCheckedRenderer(Backend requested, std::unique_pt
                        chosen);
 }
 
-std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen, int cpuThreads) {
-    std::string detail;
-    const bool cuda = backend != Backend::Cpu && cudaBackendAvailable(&detail);
-    if (backend == Backend::Cuda && !cuda)
-        throw RenderError("the CUDA backend is not available: " + detail);
+const DeviceBackend& cudaDeviceBackend() {
+    static const DeviceBackend cuda{
+        [](std::string* detail) { return cudaBackendAvailable(detail); },
+        []() -> std::unique_ptr<Renderer> {
 #if PENUMBRA_HAVE_CUDA
-    if (cuda) {
-        std::unique_ptr<Renderer> device;
-        try {
-            device = createCudaRenderer();
-        } catch (const RenderError& e) {
-            if (backend == Backend::Cuda) throw;
-            return cpuRenderer(cpuThreads, "CUDA on " + detail + ": " + e.what(), chosen);
-        }
-        return adoptCheckedRenderer(backend, std::move(device), detail, chosen, cpuThreads);
-    }
+            return createCudaRenderer();
+#else
+            throw RenderError("built without CUDA");
 #endif
-    return cpuRenderer(cpuThreads, backend == Backend::Auto ? "CUDA: " + detail : std::string(),
-                       chosen);
+        }};
+    return cuda;
+}
+
+std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen, int cpuThreads,
+                                         const DeviceBackend& device) {
+    if (backend == Backend::Cpu) return cpuRenderer(cpuThreads, {}, chosen);
+    std::string detail;
+    const bool usable = device.usable(&detail);
+    if (backend == Backend::Cuda && !usable)
+        throw RenderError("the CUDA backend is not available: " + detail);
+    if (!usable) return cpuRenderer(cpuThreads, "CUDA: " + detail, chosen);
+    std::unique_ptr<Renderer> renderer;
+    try {
+        renderer = device.create();
+    } catch (const RenderError& e) {
+        if (backend == Backend::Cuda) throw;
+        return cpuRenderer(cpuThreads, "CUDA on " + detail + ": " + e.what(), chosen);
+    }
+    return adoptCheckedRenderer(backend, std::move(renderer), detail, chosen, cpuThreads);
 }
 
 }  // namespace penumbra::render

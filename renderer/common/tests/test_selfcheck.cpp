@@ -149,3 +149,59 @@ TEST(BackendChoice, AutoKeepsADeviceThatPasses) {
               std::string::npos)
         << chosen;
 }
+
+namespace {
+
+// A device backend that counts what createRenderer asks of it.
+struct CountingBackend {
+    int usableCalls = 0, createCalls = 0;
+    bool deviceUsable = true;
+    std::function<std::unique_ptr<Renderer>()> make = [] {
+        return std::make_unique<CpuRenderer>(1);
+    };
+    DeviceBackend backend() {
+        return {[this](std::string* detail) {
+                    ++usableCalls;
+                    if (detail) *detail = deviceUsable ? "test device" : "no test device";
+                    return deviceUsable;
+                },
+                [this] {
+                    ++createCalls;
+                    return make();
+                }};
+    }
+};
+
+}  // namespace
+
+// --backend cpu never touches the device backend: no query, no renderer, so no device context.
+TEST(BackendChoice, CpuNeverAsksTheDeviceBackend) {
+    CountingBackend counting;
+    std::string chosen;
+    const auto renderer = createRenderer(Backend::Cpu, &chosen, 1, counting.backend());
+    EXPECT_EQ(renderer->name(), "cpu");
+    EXPECT_EQ(counting.usableCalls, 0);
+    EXPECT_EQ(counting.createCalls, 0);
+    EXPECT_EQ(chosen.find("CUDA"), std::string::npos) << chosen;
+}
+
+// Auto takes the device backend's renderer once it passes the self-check, and the CPU's when the
+// device is absent (then no renderer is made) or fails the check.
+TEST(BackendChoice, AutoUsesTheDeviceBackendThroughTheSelfCheck) {
+    CountingBackend counting;
+    counting.make = [] { return std::make_unique<AlteredRenderer>(std::function<void(Scene&)>{}); };
+    std::string chosen;
+    EXPECT_EQ(createRenderer(Backend::Auto, &chosen, 1, counting.backend())->name(), "altered");
+    EXPECT_EQ(counting.createCalls, 1);
+    EXPECT_NE(chosen.find("self-check passed"), std::string::npos) << chosen;
+    counting.deviceUsable = false;
+    EXPECT_EQ(createRenderer(Backend::Auto, &chosen, 1, counting.backend())->name(), "cpu");
+    EXPECT_EQ(counting.createCalls, 1);
+    EXPECT_THROW(createRenderer(Backend::Cuda, &chosen, 1, counting.backend()), RenderError);
+    counting.deviceUsable = true;
+    counting.make = [] {
+        return std::make_unique<AlteredRenderer>([](Scene& s) { s.params.occlusionInterval *= 2; });
+    };
+    EXPECT_EQ(createRenderer(Backend::Auto, &chosen, 1, counting.backend())->name(), "cpu");
+    EXPECT_NE(chosen.find("failed its self-check"), std::string::npos) << chosen;
+}

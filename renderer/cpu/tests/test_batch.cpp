@@ -10,6 +10,7 @@
 #include <cstdlib>
 
 #include "SceneBuilders.h"
+#include "ScheduleReplay.h"
 #include "VolumeSampler.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/OcclusionBatch.h"
@@ -19,38 +20,6 @@ using namespace penumbra::render;
 using namespace penumbra::render::test;
 
 namespace {
-
-struct SerialTeam {
-    template <typename Body>
-    void forEach(int n, const Body& body) const {
-        for (int i = 0; i < n; ++i) body(i);
-    }
-    void sync() const {}
-    bool all(bool value) const { return value; }  // one thread: its value is everybody's
-};
-
-struct HostRayOps {
-    const FrameConstants& f;
-    const std::vector<Float4>& table;
-    VolumeSampler<uint8_t, CpuRenderer::Weights::Exact> sampler;
-
-    bool summaries = true;  // as the CUDA set-up kernel stores them, or none
-
-    RaySetup ray(int x, int y) const { return setupRay(f, x, y); }
-    bool summary(int x, int y, RaySummary& s) const {
-        if (summaries) s = summariseRay(f, setupRay(f, x, y));
-        return summaries;
-    }
-    Float4 sample(const RaySetup& r, int k) const {
-        return classify(table.data(), f.tfCount,
-                        sampler(samplePosition(r, k)) * f.tfScale + f.tfOffset);
-    }
-    float hit(RayAccumulator& acc, const RaySetup& r, int, int, float visibility) const {
-        const float value = sampler(positionAtStep(r, r.hitStep));
-        return compositePlane(acc, table.data(), f.tfCount, value * f.tfScale + f.tfOffset,
-                              f.ambient, visibility);
-    }
-};
 
 struct BatchPlan {
     int fineX = 8, fineY = 8;  // the set-up kernel's tiles, whose activity is coarsened

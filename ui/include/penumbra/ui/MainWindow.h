@@ -45,6 +45,10 @@ class MainWindow : public QMainWindow {
     Q_OBJECT
   public:
     explicit MainWindow(render::Backend backend = render::Backend::Auto, QWidget* parent = nullptr);
+    // With the device backend that the renderer choice may use (the built-in CUDA one above;
+    // tests pass their own).
+    MainWindow(render::Backend backend, const render::DeviceBackend& device,
+               QWidget* parent = nullptr);
     ~MainWindow() override;
 
     // Takes ownership of the session and builds the views for it.

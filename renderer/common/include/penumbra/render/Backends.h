@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -20,11 +21,22 @@ bool cudaBackendAvailable(std::string* detail = nullptr);
 // "CUDA runtime 13.0, driver 13.0" or why there is none (for About boxes and logs).
 std::string cudaVersions();
 
-// Auto picks CUDA when a device is present and its renderer passes the self-check against the
-// CPU renderer (SelfCheck.h), else the CPU. Asking for CUDA explicitly where there is none throws
-// RenderError with the reason. `chosen` (if given) says which and why.
+// A device backend that createRenderer may use: whether it is usable now, and how to make its
+// renderer. The built-in one is CUDA's (or says "built without CUDA"); tests pass their own,
+// which count their calls or make deliberately wrong renderers.
+struct DeviceBackend {
+    std::function<bool(std::string* detail)> usable;
+    std::function<std::unique_ptr<Renderer>()> create;
+};
+const DeviceBackend& cudaDeviceBackend();
+
+// Auto picks the device backend when it is usable and its renderer passes the self-check against
+// the CPU renderer (SelfCheck.h), else the CPU. Asking for CUDA explicitly where there is none
+// throws RenderError with the reason. Cpu never asks the device backend anything, so no device
+// context is created. `chosen` (if given) says which and why.
 std::unique_ptr<Renderer> createRenderer(Backend backend, std::string* chosen = nullptr,
-                                         int cpuThreads = 0);
+                                         int cpuThreads = 0,
+                                         const DeviceBackend& device = cudaDeviceBackend());
 
 // Takes a device renderer into use only after checkAgainstCpu. Auto keeps it if it passes and
 // otherwise falls back to the CPU renderer, saying why in `chosen`; Cuda, asked for by name, keeps

@@ -179,6 +179,20 @@ struct WindowBuffer {
     }
 };
 
+// The CUDA renderer's schedule (the graph of interval kernels): one thread per pixel, one block
+// per 16×8 tile, and a whole tile skips interval m when its occlusion window allows
+// (intervalSkips). The host replay (renderer/cpu/tests/test_graph_schedule.cpp) runs the same.
+struct IntervalTiling {
+    static constexpr int tileX = 16, tileY = 8;
+};
+
+// Whether a tile may skip occlusion interval m, from its occlusion window (tileOcclusionWindows):
+// before it, the entries it would write stay exactly 1 and it has no sample; after it, what it
+// would write is never read.
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool intervalSkips(IntervalRange window, int m) {
+    return m + 1 < window.first || m > window.last;
+}
+
 // The CUDA backend's batch tiles: 64×32 pixels, 512 threads, a margin of at most 8 pixels and
 // at most 8 intervals per batch (what a block's 62 KiB of shared memory is sized for).
 struct BatchTiling {

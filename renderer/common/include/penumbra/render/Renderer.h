@@ -20,6 +20,8 @@ struct RenderStats {
     bool cancelled = false;  // stopped early through the cancel flag: the image is partial
 };
 
+class DeviceImageRendering;
+
 // Renders a scene into an image of the image's current size (resize it first).
 class Renderer {
   public:
@@ -27,12 +29,17 @@ class Renderer {
     virtual std::string name() const = 0;
     virtual RenderStats render(const Scene& scene, Image& image) = 0;
 
+    // The optional capability of keeping frames in device memory and handing them to GL without
+    // a copy through the host (DeviceImages.h); null for renderers without it (the CPU's).
+    virtual DeviceImageRendering* deviceImages() { return nullptr; }
+
     // A flag the caller may raise to abandon the frame in progress (checked between occlusion
     // intervals); the render then returns with stats.cancelled set.
     void setCancelFlag(const std::atomic<bool>* flag) { cancel_ = flag; }
 
   protected:
     bool cancelRequested() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
+    const std::atomic<bool>* cancelFlag() const { return cancel_; }
 
   private:
     const std::atomic<bool>* cancel_ = nullptr;
@@ -42,6 +49,16 @@ class Renderer {
 class RenderError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
+};
+
+// The volume does not fit in a device renderer's memory. suggestedDownsample is the smallest
+// integer factor per axis whose downsampled copy would fit. (Declared here, with no device type,
+// so that callers catch it whatever backends were built.)
+class VolumeTooLargeError : public RenderError {
+  public:
+    VolumeTooLargeError(const std::string& message, int suggestedDownsample)
+        : RenderError(message), suggestedDownsample(suggestedDownsample) {}
+    int suggestedDownsample;
 };
 
 }  // namespace penumbra::render

@@ -1,0 +1,132 @@
+// The CUDA renderer's product schedule, the graph of interval kernels, replayed on the host with
+// the CPU renderer's sampling: the set-up's tile activity, the tiles' occlusion windows, then each
+// interval over 16×8 tiles with ping-pong buffers, a whole tile skipping the intervals its window
+// allows (and so leaving its buffer entries unwritten, as on the device). It must give the CPU
+// renderer's image bit for bit; on the GPU, gpu_parity checks the device against the CPU within
+// the hardware's trilinear-weight tolerance. A replay with its windows narrowed, the kind of
+// off-by-one a schedule can have, must not.
+#include <gtest/gtest.h>
+
+#include "SceneBuilders.h"
+#include "ScheduleReplay.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::test;
+
+namespace {
+
+struct GraphReplay {
+    Image image;
+    int tileIntervalsRun = 0, tileIntervalsSkipped = 0;
+};
+
+// `narrowBy` > 0 shrinks every occlusion window by that many intervals at both ends: a deliberate
+// bug, for the sharpness test.
+GraphReplay replayGraph(const Scene& scene, int width, int height, bool raySummaries,
+                        int narrowBy = 0) {
+    const PreparedFrame prepared = prepareFrame(scene, width, height);
+    const FrameConstants& f = prepared.constants;
+    const VolumeView& v = scene.volume;
+    const HostRayOps ops{f,
+                         prepared.table,
+                         {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
+                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
+                         raySummaries};
+    constexpr int tileX = IntervalTiling::tileX, tileY = IntervalTiling::tileY;
+    const int tilesX = (width + tileX - 1) / tileX, tilesY = (height + tileY - 1) / tileY;
+    auto windows = tileOcclusionWindows(tileActivityOnHost(f, tileX, tileY), tilesX, tilesY, tileX,
+                                        tileY, tapReachPixels(f));
+    for (IntervalRange& w : windows) w.first += narrowBy, w.last -= narrowBy;
+    const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    std::vector<float> a(pixels, 1.0f), b(pixels, 1.0f);  // the set-up kernel fills both with 1
+    std::vector<Float4> accumulators(pixels, Float4{0.0f, 0.0f, 0.0f, 0.0f});
+    GraphReplay out;
+    for (int m = 0; m < f.intervals; ++m) {
+        const std::vector<float>& current = m % 2 == 0 ? a : b;
+        std::vector<float>& next = m % 2 == 0 ? b : a;
+        for (int ty = 0; ty < tilesY; ++ty)
+            for (int tx = 0; tx < tilesX; ++tx) {
+                if (intervalSkips(windows[static_cast<std::size_t>(ty) * tilesX + tx], m)) {
+                    ++out.tileIntervalsSkipped;
+                    continue;
+                }
+                ++out.tileIntervalsRun;
+                for (int y = ty * tileY; y < std::min((ty + 1) * tileY, height); ++y)
+                    for (int x = tx * tileX; x < std::min((tx + 1) * tileX, width); ++x) {
+                        const std::size_t i = static_cast<std::size_t>(y) * width + x;
+                        next[i] = occlusionIntervalPixel(
+                            f, ops, m, x, y, ImageBuffer{current.data(), width}, &accumulators[i]);
+                    }
+            }
+    }
+    out.image.resize(width, height);
+    for (std::size_t i = 0; i < pixels; ++i) {
+        const Float4 p = accumulators[i];
+        out.image.pixels[i] = glm::vec4(p.x, p.y, p.z, p.w);
+    }
+    return out;
+}
+
+std::size_t differingPixels(const Image& a, const Image& b) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
+    return n;
+}
+
+}  // namespace
+
+TEST(GraphSchedule, ReplayGivesTheCpuImageBitForBit) {
+    OcclusionFixture fx;
+    CpuRenderer cpu(1);
+    struct Case {
+        float azimuth, elevation;
+        bool ortho;
+        float distanceScale;
+        int interval;
+        bool planes;
+    };
+    // Oblique and steep views, orthographic with slice planes, a close view whose taps reach more
+    // than one pixel, and Δb = 1, 2, 3 and 4.
+    const Case cases[] = {{30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
+                          {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
+                          {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
+    int skippedSomewhere = 0, reachAboveOne = 0;
+    for (const Case& c : cases) {
+        fx.view(c.azimuth, c.elevation, c.ortho, c.distanceScale);
+        fx.scene.params.occlusionInterval = c.interval;
+        fx.scene.planes.clear();
+        if (c.planes) fx.scene.planes = {{0, 20.5f}, {2, 11.0f}};
+        const int width = 131, height = 97;  // not multiples of 16 × 8: clipped edge tiles
+        Image reference;
+        reference.resize(width, height);
+        cpu.render(fx.scene, reference);
+        reachAboveOne += tapReachPixels(prepareFrame(fx.scene, width, height).constants) > 1;
+        for (bool summaries : {true, false}) {
+            const GraphReplay replay = replayGraph(fx.scene, width, height, summaries);
+            EXPECT_EQ(differingPixels(replay.image, reference), 0u)
+                << "view az " << c.azimuth << " el " << c.elevation << " db " << c.interval
+                << (summaries ? "" : ", no ray summaries");
+            ASSERT_GT(replay.tileIntervalsRun, 0);
+            skippedSomewhere += replay.tileIntervalsSkipped > 0;
+        }
+    }
+    // The cases exercise what they are meant to: skipped tiles and taps wider than a pixel.
+    EXPECT_GT(skippedSomewhere, 0);
+    EXPECT_GT(reachAboveOne, 0);
+}
+
+TEST(GraphSchedule, ReplayComparisonIsSharp) {
+    OcclusionFixture fx;
+    fx.view(30, 20, false);
+    fx.scene.params.occlusionInterval = 1;
+    const int width = 96, height = 72;
+    Image reference;
+    reference.resize(width, height);
+    CpuRenderer(1).render(fx.scene, reference);
+    EXPECT_EQ(differingPixels(replayGraph(fx.scene, width, height, true).image, reference), 0u);
+    // Windows two intervals too narrow at both ends (the windows are conservative by about one
+    // interval, so one is absorbed) skip updates that tiles needed: about 400 of the 6912 pixels
+    // differ here.
+    const GraphReplay narrow = replayGraph(fx.scene, width, height, true, 2);
+    EXPECT_GT(differingPixels(narrow.image, reference), 100u);
+}

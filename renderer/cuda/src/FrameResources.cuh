@@ -1,0 +1,357 @@
+#pragma once
+
+// What a frame needs on the device besides its kernels (DeviceStages.cuh): the volume texture
+// (uploaded once per volume), the transfer table, the per-pixel ray state and occlusion buffers,
+// the tiles' occlusion windows, the horizon surfaces, and the frame's sequence from set-up to
+// resolve, with the occlusion intervals left to a schedule. The product renderer's schedule is
+// the graph of interval kernels (runGraph); the benchmark's peers (tests/gpu) bring their own.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "DeviceStages.cuh"
+
+namespace penumbra::render {
+namespace {
+
+struct FrameResources {
+    int device = 0;
+    std::string deviceName;
+    cudaStream_t stream = nullptr;
+    cudaEvent_t start = nullptr, stop = nullptr;
+
+    // Volume texture, cached by identity of the voxels.
+    cudaArray_t volumeArray = nullptr;
+    cudaTextureObject_t volumeTexture = 0;
+    const void* volumeVoxels = nullptr;
+    glm::ivec3 volumeDims{0};
+    VoxelFormat volumeFormat = VoxelFormat::UInt8;
+    uint64_t volumeRevision = ~0ull;
+
+    DeviceArray<float4> table;
+    cudaTextureObject_t tableTexture = 0;
+    int tableCapacity = 0;
+
+    DeviceArray<float4> accum, image, surfaceColour;
+    DeviceArray<int4> summary;
+    DeviceArray<float> transmittance, bufferA, bufferB, surfaceT;
+
+    // Horizon surfaces, cached by the host data's identity and revision.
+    struct SurfaceCopy {
+        DeviceArray<float> heights;
+        DeviceArray<unsigned char> colours;
+        const float* source = nullptr;
+        uint64_t revision = ~0ull;
+        std::size_t cells = 0;
+    };
+    SurfaceCopy surfaces[kMaxSurfaces];
+    DeviceArray<uchar4> rgba;
+    DeviceArray<unsigned long long> sampleCounter;
+    DeviceArray<int2> tileActivity, tileWindows;
+    std::vector<IntervalRange> hostActivity;
+    int lastIntervals = 0;
+    const float* lastBuffer = nullptr;  // where the last DO frame's final occlusion buffer is
+    int lastWidth = 0, lastHeight = 0;
+
+    cudaGraphExec_t graph = nullptr;
+    int graphWidth = 0, graphHeight = 0, graphIntervals = 0;
+
+    ~FrameResources() {
+        if (graph) cudaGraphExecDestroy(graph);
+        if (tableTexture) cudaDestroyTextureObject(tableTexture);
+        releaseVolume();
+        if (start) cudaEventDestroy(start);
+        if (stop) cudaEventDestroy(stop);
+        if (stream) cudaStreamDestroy(stream);
+    }
+
+    void releaseVolume() {
+        if (volumeTexture) cudaDestroyTextureObject(volumeTexture);
+        if (volumeArray) cudaFreeArray(volumeArray);
+        volumeTexture = 0;
+        volumeArray = nullptr;
+        volumeVoxels = nullptr;
+    }
+
+    void ensureVolume(const VolumeView& v, std::size_t memoryLimit) {
+        if (volumeArray && v.voxels == volumeVoxels && v.dims == volumeDims &&
+            v.format == volumeFormat && v.revision == volumeRevision)
+            return;
+        releaseVolume();
+        const std::size_t bytes = v.byteSize();
+        std::size_t freeBytes = 0, totalBytes = 0;
+        PENUMBRA_CUDA(cudaMemGetInfo(&freeBytes, &totalBytes));
+        if (memoryLimit > 0) freeBytes = std::min(freeBytes, memoryLimit);
+        // Leave room for the image-sized buffers and the driver.
+        const double usable = static_cast<double>(freeBytes) * 0.85;
+        auto tooLarge = [&](const std::string& why) {
+            const int factor = std::max(
+                2, static_cast<int>(std::ceil(std::cbrt(static_cast<double>(bytes) / usable))));
+            return VolumeTooLargeError(
+                "the volume (" + std::to_string(bytes >> 20) + " MiB) does not fit in the " +
+                    std::to_string(freeBytes >> 20) + " MiB free on " + deviceName + " (" + why +
+                    "); render a copy downsampled " + std::to_string(factor) + "× per axis instead",
+                factor);
+        };
+        if (static_cast<double>(bytes) > usable) throw tooLarge("not enough free memory");
+        const cudaChannelFormatDesc desc = v.format == VoxelFormat::UInt8
+                                               ? cudaCreateChannelDesc<unsigned char>()
+                                               : cudaCreateChannelDesc<float>();
+        const cudaExtent extent = make_cudaExtent(v.dims.x, v.dims.y, v.dims.z);
+        const cudaError_t status = cudaMalloc3DArray(&volumeArray, &desc, extent);
+        if (status == cudaErrorMemoryAllocation) {
+            cudaGetLastError();
+            volumeArray = nullptr;
+            throw tooLarge("allocation failed");
+        }
+        check(status, "cudaMalloc3DArray (volume)");
+        const std::size_t elementBytes = v.format == VoxelFormat::UInt8 ? 1 : 4;
+        cudaMemcpy3DParms copy{};
+        copy.srcPtr = make_cudaPitchedPtr(const_cast<void*>(v.voxels), v.dims.x * elementBytes,
+                                          v.dims.x, v.dims.y);
+        copy.dstArray = volumeArray;
+        copy.extent = extent;
+        copy.kind = cudaMemcpyHostToDevice;
+        PENUMBRA_CUDA(cudaMemcpy3D(&copy));
+        cudaResourceDesc resource{};
+        resource.resType = cudaResourceTypeArray;
+        resource.res.array.array = volumeArray;
+        cudaTextureDesc texture{};
+        texture.addressMode[0] = texture.addressMode[1] = texture.addressMode[2] =
+            cudaAddressModeClamp;
+        texture.filterMode = cudaFilterModeLinear;
+        texture.readMode =
+            v.format == VoxelFormat::UInt8 ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
+        texture.normalizedCoords = 0;
+        PENUMBRA_CUDA(cudaCreateTextureObject(&volumeTexture, &resource, &texture, nullptr));
+        volumeVoxels = v.voxels;
+        volumeDims = v.dims;
+        volumeFormat = v.format;
+        volumeRevision = v.revision;
+    }
+
+    void uploadTable(const std::vector<Float4>& entries) {
+        const int count = static_cast<int>(entries.size());
+        if (count > tableCapacity) {
+            if (tableTexture) cudaDestroyTextureObject(tableTexture);
+            tableTexture = 0;
+            table.release();
+            table.ensure(static_cast<std::size_t>(count), "cudaMalloc (transfer table)");
+            cudaResourceDesc resource{};
+            resource.resType = cudaResourceTypeLinear;
+            resource.res.linear.devPtr = table.data;
+            resource.res.linear.desc = cudaCreateChannelDesc<float4>();
+            resource.res.linear.sizeInBytes = static_cast<std::size_t>(count) * sizeof(float4);
+            cudaTextureDesc texture{};
+            texture.readMode = cudaReadModeElementType;
+            texture.filterMode = cudaFilterModePoint;
+            PENUMBRA_CUDA(cudaCreateTextureObject(&tableTexture, &resource, &texture, nullptr));
+            tableCapacity = count;
+        }
+        PENUMBRA_CUDA(cudaMemcpyAsync(table.data, entries.data(), entries.size() * sizeof(float4),
+                                      cudaMemcpyHostToDevice, stream));
+    }
+
+    void ensureImage(int width, int height) {
+        const std::size_t n = static_cast<std::size_t>(width) * height;
+        summary.ensure(n, "cudaMalloc (ray state)");
+        accum.ensure(n, "cudaMalloc (ray state)");
+        transmittance.ensure(n, "cudaMalloc (ray state)");
+        surfaceT.ensure(n, "cudaMalloc (surface hits)");
+        surfaceColour.ensure(n, "cudaMalloc (surface hits)");
+        bufferA.ensure(n, "cudaMalloc (occlusion buffer)");
+        bufferB.ensure(n, "cudaMalloc (occlusion buffer)");
+        sampleCounter.ensure(1, "cudaMalloc (counter)");
+        const std::size_t tiles = static_cast<std::size_t>((width + kBlockX - 1) / kBlockX) *
+                                  ((height + kBlockY - 1) / kBlockY);
+        tileActivity.ensure(tiles, "cudaMalloc (tile activity)");
+        tileWindows.ensure(tiles, "cudaMalloc (tile windows)");
+    }
+
+    // From the tiles' activity (after the set-up kernel) to their occlusion windows, on the host.
+    void computeTileWindows(const FrameConstants& f, dim3 grid) {
+        const std::size_t tiles = static_cast<std::size_t>(grid.x) * grid.y;
+        hostActivity.resize(tiles);
+        static_assert(sizeof(IntervalRange) == sizeof(int2));
+        PENUMBRA_CUDA(cudaMemcpyAsync(hostActivity.data(), tileActivity.data, tiles * sizeof(int2),
+                                      cudaMemcpyDeviceToHost, stream));
+        PENUMBRA_CUDA(cudaStreamSynchronize(stream));
+        const int reach = tapReachPixels(f);
+        const auto windows =
+            tileOcclusionWindows(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y),
+                                 kBlockX, kBlockY, reach);
+        PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows.data, windows.data(), tiles * sizeof(int2),
+                                      cudaMemcpyHostToDevice, stream));
+        // The host vector must outlive the copy: wait for it (the frame's kernels follow anyway).
+        PENUMBRA_CUDA(cudaStreamSynchronize(stream));
+    }
+
+    RayBuffers rayBuffers() const {
+        return {summary.data, accum.data, transmittance.data, surfaceT.data, surfaceColour.data};
+    }
+
+    SurfaceSet uploadSurfaces(const Scene& scene) {
+        SurfaceSet set{};
+        set.count = static_cast<int>(std::min<std::size_t>(scene.surfaces.size(), kMaxSurfaces));
+        const int width = scene.volume.dims.y, height = scene.volume.dims.z;
+        const std::size_t cells = static_cast<std::size_t>(width) * height;
+        for (int k = 0; k < set.count; ++k) {
+            const HeightFieldSurface& s = scene.surfaces[static_cast<std::size_t>(k)];
+            SurfaceCopy& copy = surfaces[k];
+            if (copy.source != s.heights || copy.revision != s.revision || copy.cells != cells) {
+                copy.heights.ensure(cells, "cudaMalloc (horizon surface)");
+                copy.colours.ensure(3 * cells, "cudaMalloc (horizon surface)");
+                PENUMBRA_CUDA(cudaMemcpyAsync(copy.heights.data, s.heights, cells * sizeof(float),
+                                              cudaMemcpyHostToDevice, stream));
+                PENUMBRA_CUDA(cudaMemcpyAsync(copy.colours.data, s.colours, 3 * cells,
+                                              cudaMemcpyHostToDevice, stream));
+                copy.source = s.heights;
+                copy.revision = s.revision;
+                copy.cells = cells;
+            }
+            set.surface[k] = {copy.heights.data, copy.colours.data, width, height,
+                              s.minHeight,       s.maxHeight};
+        }
+        return set;
+    }
+
+    void launchIntervals(int first, int count, dim3 grid, dim3 block) {
+        const RayBuffers rays = rayBuffers();
+        for (int m = first; m < first + count; ++m) {
+            const float* current = (m % 2 == 0) ? bufferA.data : bufferB.data;
+            float* next = (m % 2 == 0) ? bufferB.data : bufferA.data;
+            intervalKernel<<<grid, block, 0, stream>>>(m, rays, current, next, tileWindows.data);
+        }
+    }
+
+    void runGraph(int width, int height, int intervals, dim3 grid, dim3 block) {
+        const int padded = (intervals + kIntervalPadding - 1) / kIntervalPadding * kIntervalPadding;
+        if (!graph || graphWidth != width || graphHeight != height || graphIntervals != padded) {
+            if (graph) cudaGraphExecDestroy(graph);
+            graph = nullptr;
+            cudaGraph_t captured = nullptr;
+            PENUMBRA_CUDA(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal));
+            launchIntervals(0, padded, grid, block);
+            PENUMBRA_CUDA(cudaStreamEndCapture(stream, &captured));
+            const cudaError_t status = cudaGraphInstantiate(&graph, captured, 0);
+            cudaGraphDestroy(captured);
+            check(status, "cudaGraphInstantiate");
+            graphWidth = width;
+            graphHeight = height;
+            graphIntervals = padded;
+        }
+        PENUMBRA_CUDA(cudaGraphLaunch(graph, stream));
+    }
+
+    // Whether the interval kernels read the rays' summaries and use the 3×3 occlusion stencil
+    // (both on in the product; the benchmark's peers turn them off to measure them).
+    bool raySummaries = true, occlusionStencil = true;
+    double lastGpuMs = 0.0;
+
+    // One frame: constants, volume, table, set-up, the occlusion intervals through `intervals`
+    // (called with the frame's constants and launch grid; it returns the buffer the last interval
+    // wrote), then the resolve into the float image and/or RGBA8 at `rgba8`. Frames of all
+    // instances in this translation unit share c_frame and are serialised.
+    template <typename Intervals>
+    RenderStats renderFrame(const Scene& scene, int width, int height, void* rgba8,
+                            std::size_t pitch, Image* hostImage, std::size_t memoryLimit,
+                            const std::atomic<bool>* cancel, Intervals&& intervals) {
+        const auto wallStart = std::chrono::steady_clock::now();
+        std::lock_guard lock(g_frameMutex);
+        PENUMBRA_CUDA(cudaSetDevice(device));
+        PreparedFrame prepared = prepareFrame(scene, width, height);
+        prepared.constants.occlusionStencil = occlusionStencil ? 1 : 0;
+        ensureVolume(scene.volume, memoryLimit);
+        ensureImage(width, height);
+        if (hostImage)
+            image.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (float image)");
+        uploadTable(prepared.table);
+        FrameOnDevice frame{prepared.constants, volumeTexture, tableTexture, raySummaries ? 1 : 0};
+        const FrameConstants& f = prepared.constants;
+        const dim3 block(kBlockX, kBlockY);
+        const dim3 grid((width + kBlockX - 1) / kBlockX, (height + kBlockY - 1) / kBlockY);
+        RenderStats stats;
+        stats.backend = "cuda";
+        stats.width = width;
+        stats.height = height;
+        // A frame already stale when it starts is not begun (the graph itself runs to its end).
+        if (cancel && cancel->load(std::memory_order_relaxed)) {
+            stats.cancelled = true;
+            return stats;
+        }
+        PENUMBRA_CUDA(cudaEventRecord(start, stream));
+        PENUMBRA_CUDA(cudaMemcpyToSymbolAsync(c_frame, &frame, sizeof frame, 0,
+                                              cudaMemcpyHostToDevice, stream));
+        PENUMBRA_CUDA(cudaMemsetAsync(sampleCounter.data, 0, sizeof(unsigned long long), stream));
+        const RayBuffers rays = rayBuffers();
+        if (f.surfaceCount > 0) {
+            surfaceKernel<<<grid, block, 0, stream>>>(uploadSurfaces(scene), rays);
+            PENUMBRA_CUDA(cudaGetLastError());
+        }
+        if (!f.directionalOcclusion) {
+            emissionAbsorptionKernel<<<grid, block, 0, stream>>>(rays, sampleCounter.data);
+            PENUMBRA_CUDA(cudaGetLastError());
+            lastIntervals = 0;
+            lastBuffer = bufferA.data;
+        } else {
+            setupKernel<<<grid, block, 0, stream>>>(rays, bufferA.data, bufferB.data,
+                                                    sampleCounter.data, tileActivity.data);
+            PENUMBRA_CUDA(cudaGetLastError());
+            lastBuffer = intervals(f, grid, block);
+            PENUMBRA_CUDA(cudaGetLastError());
+            lastIntervals = f.intervals;
+            lastWidth = width;
+            lastHeight = height;
+            stats.intervals = f.intervals;
+        }
+        const glm::vec3 bg = scene.params.background;
+        resolveKernel<<<grid, block, 0, stream>>>(accum.data, hostImage ? image.data : nullptr,
+                                                  static_cast<uchar4*>(rgba8), pitch,
+                                                  make_float3(bg.r, bg.g, bg.b));
+        PENUMBRA_CUDA(cudaGetLastError());
+        PENUMBRA_CUDA(cudaEventRecord(stop, stream));
+        unsigned long long samples = 0;
+        PENUMBRA_CUDA(cudaMemcpyAsync(&samples, sampleCounter.data, sizeof samples,
+                                      cudaMemcpyDeviceToHost, stream));
+        if (hostImage)
+            PENUMBRA_CUDA(cudaMemcpyAsync(hostImage->pixels.data(), image.data,
+                                          static_cast<std::size_t>(width) * height * sizeof(float4),
+                                          cudaMemcpyDeviceToHost, stream));
+        PENUMBRA_CUDA(cudaStreamSynchronize(stream));
+        float gpuMs = 0.0f;
+        PENUMBRA_CUDA(cudaEventElapsedTime(&gpuMs, start, stop));
+        lastGpuMs = gpuMs;
+        stats.samples = samples;
+        stats.milliseconds =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart)
+                .count();
+        return stats;
+    }
+
+    // The buffer interval m writes: B when m is even, so the last interval decides.
+    const float* bufferAfter(int intervals) const {
+        return intervals == 0 ? bufferA.data
+                              : ((intervals - 1) % 2 == 0 ? bufferB.data : bufferA.data);
+    }
+
+    // The product's schedule: one launch per interval, captured once in a CUDA graph.
+    const float* runGraphSchedule(const FrameConstants& f, dim3 grid, dim3 block) {
+        computeTileWindows(f, grid);
+        runGraph(f.width, f.height, f.intervals, grid, block);
+        return bufferAfter(f.intervals);
+    }
+
+    std::vector<float> occlusionBufferCopy() const {
+        std::vector<float> out(static_cast<std::size_t>(lastWidth) * lastHeight);
+        if (lastBuffer)
+            check(cudaMemcpy(out.data(), lastBuffer, out.size() * sizeof(float),
+                             cudaMemcpyDeviceToHost),
+                  "copying the occlusion buffer");
+        return out;
+    }
+};
+
+}  // namespace
+}  // namespace penumbra::render
