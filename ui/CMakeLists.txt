@@ -1,47 +1,62 @@
-# penumbra_ui: the Qt Widgets workspace (main window, 3D view, slice docks, transfer-function
-# editor, render parameters, base map, survey readout, SEG-Y import wizard).
+# The Qt workspace, in two libraries:
+#   penumbra_ui_models: the session (what the workspace shows and edits), the project controller
+#     (open, save, recover, lock, autosave), the item models and the undo commands. Qt Core and Gui
+#     only, no widgets: tested headless.
+#   penumbra_ui: the widgets: main window, 3D and slice views, docks, dialogs, the render service.
+# src/ is split by role: models/, commands/, views/, docks/, dialogs/, workspace/.
+add_library(penumbra_ui_models STATIC
+  include/penumbra/ui/ProjectBridge.h
+  include/penumbra/ui/SurveySession.h
+  src/models/SurveySession.cpp
+  src/models/ProjectBridge.cpp
+  src/models/HorizonListModel.h
+  src/models/HorizonListModel.cpp
+  src/models/OpacityPointsModel.h
+  src/models/OpacityPointsModel.cpp
+  src/commands/Commands.h
+  src/commands/Commands.cpp)
+add_library(Penumbra::ui_models ALIAS penumbra_ui_models)
+set_target_properties(penumbra_ui_models PROPERTIES AUTOMOC ON)
+target_include_directories(penumbra_ui_models
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(penumbra_ui_models
+  PUBLIC Penumbra::scene Penumbra::seismic Penumbra::tf Penumbra::horizons Penumbra::project
+         Penumbra::renderer Qt6::Gui
+  PRIVATE Penumbra::survey)
+penumbra_target_defaults(penumbra_ui_models)
+
 add_library(penumbra_ui STATIC
   include/penumbra/ui/Application.h
-  include/penumbra/ui/DemoSurvey.h
-  include/penumbra/ui/ImageFiles.h
   include/penumbra/ui/MainWindow.h
-  include/penumbra/ui/ProjectBridge.h
-  include/penumbra/ui/RenderScene.h
-  include/penumbra/ui/SurveySession.h
-  src/Application.cpp
-  src/Commands.h
-  src/Commands.cpp
-  src/DemoSurvey.cpp
-  src/Docks.h
-  src/Docks.cpp
-  src/ImageFiles.cpp
-  src/HorizonsDock.h
-  src/HorizonsDock.cpp
-  src/ProjectBridge.cpp
-  src/ImportWizard.h
-  src/ImportWizard.cpp
-  src/MainWindow.cpp
-  src/RenderScene.cpp
-  src/RenderService.h
-  src/RenderService.cpp
-  src/SliceDock.h
-  src/SliceDock.cpp
-  src/SliceView.h
-  src/SliceView.cpp
-  src/SurveySession.cpp
-  src/TransferFunctionEditor.h
-  src/TransferFunctionEditor.cpp
-  src/View3D.h
-  src/View3D.cpp)
+  src/workspace/Application.cpp
+  src/workspace/MainWindow.cpp
+  src/workspace/RenderService.h
+  src/workspace/RenderService.cpp
+  src/views/View3D.h
+  src/views/View3D.cpp
+  src/views/SliceView.h
+  src/views/SliceView.cpp
+  src/docks/DockBody.h
+  src/docks/Docks.h
+  src/docks/Docks.cpp
+  src/docks/HorizonsDock.h
+  src/docks/HorizonsDock.cpp
+  src/docks/SliceDock.h
+  src/docks/SliceDock.cpp
+  src/docks/TransferFunctionEditor.h
+  src/docks/TransferFunctionEditor.cpp
+  src/dialogs/ImportWizard.h
+  src/dialogs/ImportWizard.cpp)
 add_library(Penumbra::ui ALIAS penumbra_ui)
 set_target_properties(penumbra_ui PROPERTIES AUTOMOC ON)
 target_include_directories(penumbra_ui
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(penumbra_ui
-  PUBLIC Penumbra::seismic Penumbra::tf Penumbra::horizons Penumbra::project Penumbra::renderer Qt6::Widgets Qt6::OpenGLWidgets
-  PRIVATE Penumbra::synthetic Penumbra::survey Penumbra::OpenImageIO Penumbra::GeographicLib PROJ::proj
-          Qt6::OpenGL VTK::CommonCore)
+  PUBLIC Penumbra::ui_models Qt6::Widgets Qt6::OpenGLWidgets
+  PRIVATE Penumbra::synthetic Penumbra::survey Penumbra::GeographicLib PROJ::proj Qt6::OpenGL
+          VTK::CommonCore)
 # The About box names segyio's version, which its headers do not carry: ask the package.
 execute_process(COMMAND dpkg-query -W -f=${Version} libsegyio-dev OUTPUT_VARIABLE PENUMBRA_SEGYIO_VERSION
                 ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
@@ -50,3 +65,6 @@ if(NOT PENUMBRA_SEGYIO_VERSION)
 endif()
 target_compile_definitions(penumbra_ui PRIVATE PENUMBRA_SEGYIO_VERSION="${PENUMBRA_SEGYIO_VERSION}")
 penumbra_target_defaults(penumbra_ui)
+
+# The models alone, without a window (QAbstractItemModelTester).
+penumbra_add_qt_test(ui_models tests/test_models.cpp LIBS Penumbra::ui_models Penumbra::synthetic)

@@ -11,17 +11,11 @@
 #include <cstring>
 #include <exception>
 
-#include "Cli.h"
+#include "cli/Cli.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/ui/Application.h"
 
 namespace {
-
-void describeApplication(QCoreApplication& app) {
-    app.setApplicationName(QStringLiteral("penumbra"));
-    app.setOrganizationName(QStringLiteral("Penumbra"));
-    app.setApplicationVersion(QStringLiteral(PENUMBRA_VERSION));
-}
 
 void addGuiOptions(QCommandLineParser& parser) {
     parser.setApplicationDescription(
@@ -59,7 +53,7 @@ int main(int argc, char** argv) {
             if (const auto* command =
                     penumbra::cli::findSubcommand(QString::fromLocal8Bit(argv[1]))) {
                 QCoreApplication app(argc, argv);
-                describeApplication(app);
+                penumbra::cli::describeApplication(app);
                 QStringList arguments = app.arguments();
                 arguments[0] = arguments[0] + QStringLiteral(" ") + arguments[1];
                 arguments.removeAt(1);
@@ -69,7 +63,7 @@ int main(int argc, char** argv) {
         if (wantsOnlyHelpOrVersion(argc, argv)) {
             // Answered without a display: --help and --version must work on a headless machine.
             QCoreApplication app(argc, argv);
-            describeApplication(app);
+            penumbra::cli::describeApplication(app);
             QCommandLineParser parser;
             addGuiOptions(parser);
             parser.process(app);  // prints and exits
@@ -83,7 +77,7 @@ int main(int argc, char** argv) {
             return 1;
         }
         QApplication app(argc, argv);
-        describeApplication(app);
+        penumbra::cli::describeApplication(app);
         QCommandLineParser parser;
         addGuiOptions(parser);
         parser.process(app);

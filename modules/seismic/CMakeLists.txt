@@ -9,4 +9,4 @@ penumbra_target_defaults(penumbra_seismic)
 penumbra_add_unit_test(seismic_tests
   tests/test_segy_real.cpp tests/test_segy_roundtrip.cpp tests/test_segy_damaged.cpp
   tests/test_dataset.cpp
-  LIBS Penumbra::seismic Penumbra::synthetic Penumbra::segyio)
+  LIBS Penumbra::seismic Penumbra::synthetic Penumbra::segyio Penumbra::GeographicLib)

@@ -32,8 +32,8 @@
 #include <vector>
 
 #include "penumbra/render/CpuRenderer.h"
+#include "penumbra/scene/RenderScene.h"
 #include "penumbra/synthetic/Synthetic.h"
-#include "penumbra/ui/RenderScene.h"
 #include "penumbra/volume/Statistics.h"
 
 using namespace penumbra;
@@ -182,11 +182,11 @@ int main(int argc, char** argv) {
         const Volume u8 = quantizeToUInt8(f32, stats, QuantizeOptions{});
         for (const Volume* volume :
              {static_cast<const Volume*>(&u8), static_cast<const Volume*>(&f32)}) {
-            const TransferFunction tf = ui::defaultTransferFunction(stats);
+            const TransferFunction tf = defaultTransferFunction(stats);
             render::Scene scene;
-            scene.volume = ui::volumeView(*volume);
-            scene.transfer = ui::transferTable(tf, *volume);
-            scene.camera = ui::framingCamera(scene.volume, 35.0f, 25.0f);
+            scene.volume = volumeView(*volume);
+            scene.transfer = transferTable(tf, *volume);
+            scene.camera = framingCamera(scene.volume, 35.0f, 25.0f);
             scene.params.step = 1.0f;
             for (int size : options.sizes) {
                 render::Image image;

@@ -9,12 +9,12 @@
 
 #include <cstdio>
 
-#include "SliceDock.h"
-#include "View3D.h"
+#include "docks/SliceDock.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/scene/DemoSurvey.h"
 #include "penumbra/synthetic/Synthetic.h"
-#include "penumbra/ui/DemoSurvey.h"
 #include "penumbra/ui/MainWindow.h"
+#include "views/View3D.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

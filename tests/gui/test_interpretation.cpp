@@ -16,16 +16,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "Docks.h"
-#include "HorizonsDock.h"
 #include "QtTestSupport.h"
-#include "SliceDock.h"
-#include "SliceView.h"
-#include "View3D.h"
+#include "docks/Docks.h"
+#include "docks/HorizonsDock.h"
+#include "docks/SliceDock.h"
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/project/Project.h"
 #include "penumbra/project/ProjectLock.h"
 #include "penumbra/ui/MainWindow.h"
+#include "views/SliceView.h"
+#include "views/View3D.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;
@@ -156,7 +156,7 @@ class InterpretationTest : public QObject {
 
     void newProjectEditSaveReopenShowsTheSameState() {
         const fs::path segy = test::qtDataDir() / "f3.sgy";
-        if (!fs::exists(segy)) QSKIP("shared test data missing: f3.sgy");
+        PENUMBRA_QT_REQUIRE_DATA(segy);
         const fs::path manifest = scratch_ / "f3-project" / "f3.penumbra";
         Horizon savedHorizon;
         std::array<int, 3> savedSlices{};

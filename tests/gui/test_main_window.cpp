@@ -5,7 +5,7 @@
 #include <QtTest>
 
 #include "QtTestSupport.h"
-#include "SliceDock.h"
+#include "docks/SliceDock.h"
 #include "penumbra/ui/MainWindow.h"
 
 using namespace penumbra;

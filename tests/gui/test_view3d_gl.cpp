@@ -13,11 +13,11 @@
 #include <mutex>
 
 #include "QtTestSupport.h"
-#include "View3D.h"
 #include "penumbra/render/Backends.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/DeviceImages.h"
 #include "penumbra/ui/MainWindow.h"
+#include "views/View3D.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -20,16 +20,16 @@
 #include <QUndoStack>
 #include <QtTest>
 
-#include "Docks.h"
-#include "ImportWizard.h"
 #include "QtTestSupport.h"
-#include "RenderService.h"
-#include "SliceDock.h"
-#include "TransferFunctionEditor.h"
-#include "View3D.h"
+#include "dialogs/ImportWizard.h"
+#include "docks/Docks.h"
+#include "docks/SliceDock.h"
+#include "docks/TransferFunctionEditor.h"
 #include "penumbra/seismic/Segy.h"
 #include "penumbra/survey/Geodesy.h"
 #include "penumbra/ui/MainWindow.h"
+#include "views/View3D.h"
+#include "workspace/RenderService.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;
@@ -268,7 +268,7 @@ class WorkspaceTest : public QObject {
 
     void importWizardOnF3YieldsTheRightGeometry() {
         const auto f3 = test::qtDataDir() / "f3.sgy";
-        if (!std::filesystem::exists(f3)) QSKIP("shared test data missing: f3.sgy");
+        PENUMBRA_QT_REQUIRE_DATA(f3);
         const auto out = test::qtScratchDir("workspace-import") / "f3-dataset";
         ImportWizard wizard(window_.get(), QString::fromStdString(f3.string()));
         wizard.show();

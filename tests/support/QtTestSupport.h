@@ -6,6 +6,7 @@
 #include <QStandardPaths>
 #include <QTest>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -26,6 +27,19 @@ inline std::filesystem::path qtDataDir() {
     const char* base = std::getenv("PENUMBRA_TEST_DATA");
     return base && *base ? std::filesystem::path(base) : std::filesystem::path("../shared/data");
 }
+
+// A shared SEG-Y crop, or a loud skip (a failure where PENUMBRA_REQUIRE_TEST_DATA=1, as in CI).
+#define PENUMBRA_QT_REQUIRE_DATA(path)                                                       \
+    do {                                                                                     \
+        if (!std::filesystem::exists(path)) {                                                \
+            const char* required_ = std::getenv("PENUMBRA_REQUIRE_TEST_DATA");               \
+            if (required_ && std::string(required_) == "1")                                  \
+                QFAIL(qPrintable(QStringLiteral("shared test data missing: %1")              \
+                                     .arg(QString::fromStdString((path).string()))));        \
+            std::fprintf(stderr, "SKIPPED: shared test data missing: %s\n", (path).c_str()); \
+            QSKIP("shared test data missing");                                               \
+        }                                                                                    \
+    } while (0)
 
 // A small synthetic dataset folder (deterministic), generated once per call.
 inline std::filesystem::path makeSyntheticDataset(const std::filesystem::path& folder,

@@ -3,6 +3,7 @@
 // Helpers shared by the C++ tests: where the shared SEG-Y crops are, and a fresh scratch folder.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -38,9 +39,23 @@ inline std::filesystem::path scratchDir() {
 
 }  // namespace penumbra::test
 
-// Skips (visibly) when one of the shared SEG-Y crops is absent, e.g. in a clone outside /work.
-#define PENUMBRA_REQUIRE_DATA(file)                                                               \
-    do {                                                                                          \
-        if (!std::filesystem::exists(penumbra::test::dataDir() / (file)))                         \
-            GTEST_SKIP() << "shared test data missing: " << (penumbra::test::dataDir() / (file)); \
+namespace penumbra::test {
+// CI sets PENUMBRA_REQUIRE_TEST_DATA=1 (.ci/run), where ../shared/data always exists: there a
+// missing crop is a failure. A fresh clone without it skips, loudly.
+inline bool testDataRequired() {
+    const char* value = std::getenv("PENUMBRA_REQUIRE_TEST_DATA");
+    return value && std::string(value) == "1";
+}
+}  // namespace penumbra::test
+
+#define PENUMBRA_REQUIRE_DATA(file)                                                             \
+    do {                                                                                        \
+        const auto required_ = penumbra::test::dataDir() / (file);                              \
+        if (!std::filesystem::exists(required_)) {                                              \
+            if (penumbra::test::testDataRequired())                                             \
+                FAIL() << "shared test data missing: " << required_                             \
+                       << " (PENUMBRA_REQUIRE_TEST_DATA=1)";                                    \
+            std::fprintf(stderr, "SKIPPED: shared test data missing: %s\n", required_.c_str()); \
+            GTEST_SKIP() << "shared test data missing: " << required_;                          \
+        }                                                                                       \
     } while (0)

@@ -30,11 +30,23 @@ if(CLANG_FORMAT_14)
   set_tests_properties(source_format PROPERTIES LABELS unit)
 endif()
 
+# docs/architecture.md keeps up with the module folders.
+add_test(NAME docs_architecture_lists_modules
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/ArchitectureListsModules.cmake)
+set_tests_properties(docs_architecture_lists_modules PROPERTIES LABELS unit)
+
+# The headless command line links no widget toolkit (and penumbra-cli runs its commands).
+add_test(NAME cli_headless_links_no_qt_widgets
+  COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:penumbra-cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/HeadlessLinks.cmake)
+set_tests_properties(cli_headless_links_no_qt_widgets PROPERTIES LABELS unit)
+
 # The command line: --version, --help and synth, run as a user would.
 add_test(NAME cli_version COMMAND penumbra --version)
 set_tests_properties(cli_version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "^penumbra ${PROJECT_VERSION}")
-add_test(NAME cli_help_lists_commands COMMAND penumbra --help)
-set_tests_properties(cli_help_lists_commands PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "synth")
+add_test(NAME cli_help_lists_readme_commands
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/ReadmeCommands.cmake)
+set_tests_properties(cli_help_lists_readme_commands PROPERTIES LABELS unit)
 add_test(NAME cli_synth COMMAND penumbra synth --size 40x36x64 --format float32 --seed 3 --snr 4
                                 --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --force)
 set_tests_properties(cli_synth PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "3 true horizons")
@@ -68,12 +80,11 @@ add_test(NAME cli_synth_segy_import
           -P ${CMAKE_CURRENT_SOURCE_DIR}/SynthImportRoundTrip.cmake)
 set_tests_properties(cli_synth_segy_import PROPERTIES LABELS unit TIMEOUT 300)
 
-if(EXISTS "${PENUMBRA_TEST_DATA_DIR}/f3.sgy")
-  add_test(NAME cli_survey_info_f3
-    COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DFILE=${PENUMBRA_TEST_DATA_DIR}/f3.sgy
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSurveyInfo.cmake)
-  set_tests_properties(cli_survey_info_f3 PROPERTIES LABELS unit)
-endif()
+# Always declared: without ../shared/data it skips loudly, and fails where the data is required.
+add_test(NAME cli_survey_info_f3
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DFILE=${PENUMBRA_TEST_DATA_DIR}/f3.sgy
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckSurveyInfo.cmake)
+set_tests_properties(cli_survey_info_f3 PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED: shared test data missing")
 
 # synth → track → compare with the true horizon.
 add_test(NAME cli_track_matches_truth

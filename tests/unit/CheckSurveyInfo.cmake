@@ -2,6 +2,13 @@
 # IL 111–133 (23), XL 875–892 (18), 75 samples at 4000 µs, format 3, and corner lat/lon present.
 # The corner lat/lon accuracy itself (within 10 m of an independent datum shift) is a unit test
 # (survey_tests GeoReference.F3CornerWithin10mOfIndependentDatumShift).
+if(NOT EXISTS "${FILE}")
+  if("$ENV{PENUMBRA_REQUIRE_TEST_DATA}" STREQUAL "1")
+    message(FATAL_ERROR "shared test data missing: ${FILE} (PENUMBRA_REQUIRE_TEST_DATA=1)")
+  endif()
+  message("SKIPPED: shared test data missing: ${FILE}")
+  return()
+endif()
 execute_process(COMMAND "${PENUMBRA}" survey-info "${FILE}" --crs EPSG:23031 --json
                 RESULT_VARIABLE rc OUTPUT_VARIABLE json ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

@@ -1,6 +1,7 @@
 // The real SEG-Y crops from segyio's test data (../shared/data): exact geometry and amplitudes.
 #include <gtest/gtest.h>
 
+#include "GeodesyReference.h"
 #include "TestSupport.h"
 #include "penumbra/seismic/Import.h"
 #include "penumbra/survey/Geodesy.h"
@@ -63,7 +64,12 @@ TEST(RealSegy, F3GeometryCoordinatesAndAmplitudes) {
     ASSERT_TRUE(info.amplitudeRange);
     EXPECT_FLOAT_EQ(info.amplitudeRange->first, -10239.0f);
     EXPECT_FLOAT_EQ(info.amplitudeRange->second, 10827.0f);
-    EXPECT_NE(info.textHeader.find("C"), std::string::npos);
+    // The textual header (EBCDIC in this file) as segyio decodes it: its first line and the line
+    // ranges it states.
+    EXPECT_TRUE(info.textHeaderEbcdic);
+    EXPECT_EQ(info.textHeader.substr(0, 38), "C 1 Cropped F3 2-byte integer data set");
+    EXPECT_NE(info.textHeader.find("inlines:    111 .. 133"), std::string::npos) << info.textHeader;
+    EXPECT_NE(info.textHeader.find("crosslines: 875 .. 892"), std::string::npos);
 }
 
 TEST(RealSegy, F3ImportWithCrsHasLatLon) {
@@ -76,9 +82,13 @@ TEST(RealSegy, F3ImportWithCrsHasLatLon) {
     EXPECT_EQ(d.survey.epsg, 23031);
     EXPECT_EQ(d.volume.shape(), (VolumeShape{23, 18, 75}));
     EXPECT_FLOAT_EQ(d.volume.amplitude(0, 5, 32), 6922.0f);
+    // The corner IL 111 / XL 875 from the fitted transform of the traces' CDP X/Y, to WGS 84
+    // through PROJ, against the independent route of GeodesyReference.h: within 10 m (their datum
+    // shifts differ by a few metres). Leaving the datum shift out would be 100–250 m off.
     GeoReference geo(23031);
-    const LatLon ll = geo.toWgs84(d.survey.transform.toXY(111, 875));
-    EXPECT_NEAR(ll.lat, 54.79896, 1e-4);
-    EXPECT_NEAR(ll.lon, 4.86835, 1e-4);
+    const XY corner = d.survey.transform.toXY(111, 875);
+    const LatLon ll = geo.toWgs84(corner);
+    EXPECT_LT(geodesicInverse(ll, test::referenceEd50Utm31ToWgs84(corner)).distance, 10.0);
+    EXPECT_GT(geodesicInverse(ll, test::referenceEd50Utm31ToWgs84(corner, false)).distance, 100.0);
     EXPECT_EQ(toMgrs(ll).substr(0, 5), "31UFA");
 }

@@ -5,6 +5,7 @@
 #include <GeographicLib/TransverseMercator.hpp>
 #include <GeographicLib/UTMUPS.hpp>
 
+#include "GeodesyReference.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/survey/Geodesy.h"
 
@@ -13,22 +14,6 @@ using namespace penumbra;
 namespace {
 
 const XY kF3Corner{605835.47, 6073556.40};  // IL100 / XL300
-
-// An independent route to WGS84: GeographicLib's transverse Mercator on the International 1924
-// ellipsoid (ED50's) gives ED50 lat/lon; the EPSG:1133 three-parameter shift ED50 → WGS 84
-// (dX −87, dY −98, dZ −121 m) is then applied through geocentric coordinates.
-LatLon referenceEd50Utm31ToWgs84(XY xy, bool applyDatumShift) {
-    const GeographicLib::TransverseMercator tm(6378388.0, 1.0 / 297.0, 0.9996);
-    double lat = 0, lon = 0;
-    tm.Reverse(3.0, xy.x - 500000.0, xy.y, lat, lon);
-    if (!applyDatumShift) return {lat, lon};
-    const GeographicLib::Geocentric ed50(6378388.0, 1.0 / 297.0);
-    double X, Y, Z;
-    ed50.Forward(lat, lon, 0.0, X, Y, Z);
-    double h;
-    GeographicLib::Geocentric::WGS84().Reverse(X - 87.0, Y - 98.0, Z - 121.0, lat, lon, h);
-    return {lat, lon};
-}
 
 double metresBetween(LatLon a, LatLon b) {
     return geodesicInverse(a, b).distance;
@@ -40,8 +25,8 @@ TEST(GeoReference, F3CornerWithin10mOfIndependentDatumShift) {
     GeoReference geo(23031);
     EXPECT_NE(geo.crsName().find("ED50"), std::string::npos) << geo.crsName();
     const LatLon ours = geo.toWgs84(kF3Corner);
-    const LatLon shifted = referenceEd50Utm31ToWgs84(kF3Corner, true);
-    const LatLon unshifted = referenceEd50Utm31ToWgs84(kF3Corner, false);
+    const LatLon shifted = test::referenceEd50Utm31ToWgs84(kF3Corner, true);
+    const LatLon unshifted = test::referenceEd50Utm31ToWgs84(kF3Corner, false);
     EXPECT_LT(metresBetween(ours, shifted), 10.0);
     // Leaving the datum shift out lands 118–231 m off (the figure); ours must not.
     const double withoutShift = metresBetween(ours, unshifted);

@@ -297,8 +297,6 @@ TEST(BatchedSchedule, AllOnesExitOnTheBenchmarkView) {
         const Replay withExit = replayBatched(scene, width, height, plan);
         plan.quietBatches = false;
         const Replay without = replayBatched(scene, width, height, plan);
-        std::printf("n = %d, %dx%d, db = %d: %d batches after the windows, %d end all ones\n", n,
-                    width, height, interval, withExit.batchesRun, withExit.batchesAllOnes);
         EXPECT_EQ(differingPixels(withExit.image, without.image), 0u);
         EXPECT_EQ(withExit.batchesRun, without.batchesRun);
         EXPECT_GE(4 * withExit.batchesAllOnes, withExit.batchesRun) << "db " << interval;

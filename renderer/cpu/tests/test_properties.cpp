@@ -1,6 +1,8 @@
 // Properties that hold for any scene.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "SceneBuilders.h"
 #include "penumbra/render/CpuRenderer.h"
 
@@ -19,7 +21,6 @@ struct Fixture : OcclusionFixture {
 TEST(Properties, DirectionalOcclusionNeverBrightensEmissionAbsorption) {
     Fixture fx;
     CpuRenderer renderer(2);
-    int cases = 0;
     for (auto [az, el, ortho] :
          {std::tuple{30.f, 20.f, false}, {200.f, -35.f, false}, {90.f, 60.f, true}}) {
         // Slice planes for the orthographic view: they shade and are shaded like samples.
@@ -46,10 +47,8 @@ TEST(Properties, DirectionalOcclusionNeverBrightensEmissionAbsorption) {
             }
             EXPECT_GT(darker, 1.0)
                 << "DO must visibly darken (az " << az << ", Δb " << interval << ")";
-            ++cases;
         }
     }
-    EXPECT_EQ(cases, 9);
 }
 
 TEST(Properties, DeterministicAcrossThreadCounts) {
@@ -96,21 +95,53 @@ TEST(Properties, EarlyTerminationKeepsTheOcclusionBufferExact) {
     EXPECT_GT(stats.samples, 0u);
 }
 
-TEST(Properties, ConeAngleAndIntervalChangeTheImage) {
+// What θ and Δb are for. A wider cone averages the occlusion over a wider disk, so the buffer is
+// smoother (its total variation falls) and every pixel gathers occluders from more directions (the
+// image darkens). A longer interval lets its samples see only the occlusion of the interval's
+// start, so less self-shadowing reaches them: the image brightens towards EA, its limit. The
+// renderer is deterministic, so strict monotonicity over these steps is a sharp check (the
+// smallest step between neighbours here is 1.3 % of the quantity).
+TEST(Properties, WiderConesSmoothAndDarkenLongerIntervalsBrighten) {
     Fixture fx;
     fx.view(30.0f, 20.0f, false);
     CpuRenderer renderer(2);
-    auto render = [&](float theta, int interval) {
+    const int width = 80, height = 64;
+    auto render = [&](float theta, int interval, double& green) {
         fx.scene.params.coneAngleDegrees = theta;
         fx.scene.params.occlusionInterval = interval;
         Image image;
-        image.resize(40, 32);
+        image.resize(width, height);
         renderer.render(fx.scene, image);
-        return image.pixels;
+        green = 0.0;
+        for (const auto& p : image.pixels) green += p.g;
+        const std::vector<float> b = renderer.lastOcclusionBuffer();
+        double variation = 0.0;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x + 1 < width; ++x)
+                variation += std::abs(b[static_cast<std::size_t>(y) * width + x + 1] -
+                                      b[static_cast<std::size_t>(y) * width + x]);
+        return variation;
     };
-    const auto base = render(30.0f, 1);
-    EXPECT_NE(base, render(50.0f, 1));
-    EXPECT_NE(base, render(30.0f, 4));
+    double lastVariation = 1e30, lastGreen = 1e30;
+    for (float theta : {5.0f, 15.0f, 30.0f, 50.0f, 70.0f}) {
+        double green = 0.0;
+        const double variation = render(theta, 1, green);
+        EXPECT_LT(variation, lastVariation) << "θ " << theta;
+        EXPECT_LT(green, lastGreen) << "θ " << theta;
+        lastVariation = variation, lastGreen = green;
+    }
+    fx.scene.params.shading = Shading::EmissionAbsorption;
+    double ea = 0.0;
+    render(30.0f, 1, ea);
+    fx.scene.params.shading = Shading::DirectionalOcclusion;
+    lastGreen = 0.0;
+    for (int interval : {1, 2, 4, 8}) {
+        double green = 0.0;
+        render(30.0f, interval, green);
+        EXPECT_GT(green, lastGreen) << "Δb " << interval;
+        EXPECT_LT(green, ea) << "Δb " << interval;
+        lastGreen = green;
+    }
 }
 
 TEST(Properties, VectorisedOcclusionUpdateIsBitIdenticalToScalar) {

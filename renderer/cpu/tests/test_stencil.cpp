@@ -69,7 +69,6 @@ TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
     // is off by ~1e-2.)
     const double tolerance = 1.5e-6;
     int stencilPixels = 0, tapPixels = 0;
-    double worst = 0.0;
     for (float radius : {0.0f, 0.3f, 0.9f, 2.5f}) {
         occlusionTapOffsets(radius, f.tapX, f.tapY);
         for (float zEye : {-2.0f, -6.0f, -20.0f, -60.0f})
@@ -84,7 +83,6 @@ TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
                     const float value = occlusionUpdate(f, buffer.data(), x, y, zEye, 1.0f);
                     const double error =
                         std::fabs(value - meanOfTaps(buffer, width, height, f, x, y, sx, sy));
-                    worst = std::max(worst, error);
                     ASSERT_LE(error, tolerance)
                         << "radius " << radius << " z " << zEye << " pixel " << x << "," << y;
                     // The 8 lookups are within the same bound (so the two differ by at most
@@ -110,8 +108,6 @@ TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
     // Both paths were exercised, and the taps beyond a pixel still go through the 8 lookups.
     EXPECT_GT(stencilPixels, width * height * 4);
     EXPECT_GT(tapPixels, width * height * 4);
-    std::printf("stencil pixels %d, tap pixels %d, worst |stencil - mean of taps| %.3g\n",
-                stencilPixels, tapPixels, worst);
 }
 
 TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {

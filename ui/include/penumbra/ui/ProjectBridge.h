@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "penumbra/project/Project.h"
+#include "penumbra/scene/ProjectScene.h"
 #include "penumbra/ui/SurveySession.h"
 
 namespace penumbra::ui {
@@ -21,13 +22,5 @@ ProjectState captureProject(const ProjectState& base, const std::filesystem::pat
 // Puts a loaded project's horizons, transfer function, render parameters, camera and slice
 // positions into a fresh session (the volume is already the project's).
 void applyProject(const ProjectState& state, SurveySession& session);
-
-render::Camera toCamera(const ProjectCamera& c, const render::Camera& base);
-ProjectCamera fromCamera(const render::Camera& c);
-render::RenderParams toRenderParams(const ProjectRender& p, const render::RenderParams& base);
-ProjectRender fromRenderParams(const render::RenderParams& p);
-
-// Whether two states differ in interpretation (everything but the view), or in the view only.
-bool interpretationDiffers(const ProjectState& a, const ProjectState& b);
 
 }  // namespace penumbra::ui

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <QStringList>
+
+#include <string>
+#include <vector>
+
+class QCommandLineParser;
+class QCoreApplication;
+
+namespace penumbra::cli {
+
+// Each subcommand parses its own arguments (argv[0] is "penumbra <name>") and returns the exit
+// code: 0 on success, 1 on any error (bad usage, bad input, a failed write) with one readable line
+// on stderr. QCommandLineParser answers unknown options with 1 too.
+int runSynth(const QStringList& arguments);
+int runRender(const QStringList& arguments);
+int runSurveyInfo(const QStringList& arguments);
+int runImport(const QStringList& arguments);
+int runTrack(const QStringList& arguments);
+int runNewProject(const QStringList& arguments);
+
+struct Subcommand {
+    const char* name;
+    const char* summary;
+    int (*run)(const QStringList& arguments);
+};
+
+const Subcommand* findSubcommand(const QString& name);
+// Name, organisation (for the data folders) and version of the application.
+void describeApplication(QCoreApplication& app);
+QString subcommandSummary();
+
+// Numeric option values. Each accepts only a finite number (NaN and infinity are refused) in
+// [lo, hi]; integerOption only a whole number. Throws penumbra::Error("--name must be ...").
+double numberOption(const QCommandLineParser& parser, const char* name, double lo, double hi);
+int integerOption(const QCommandLineParser& parser, const char* name, int lo, int hi);
+// "a,b,c": exactly `count` finite numbers, or none when the text is not that.
+std::vector<double> finiteNumbers(const QString& text, int count);
+
+// Prints "penumbra: <message>" on stderr.
+void printError(const QString& message);
+void printLine(const QString& line);  // stdout
+
+}  // namespace penumbra::cli

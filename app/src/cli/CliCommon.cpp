@@ -1,0 +1,94 @@
+#include <QCommandLineParser>
+#include <QCoreApplication>
+
+#include <cmath>
+#include <cstdio>
+
+#include "Cli.h"
+#include "penumbra/core/Error.h"
+
+namespace penumbra::cli {
+
+namespace {
+const Subcommand kSubcommands[] = {
+    {"synth", "generate the synthetic survey (volume, SEG-Y, true horizons)", runSynth},
+    {"survey-info", "print the geometry of a SEG-Y file (JSON with --json)", runSurveyInfo},
+    {"import", "import a SEG-Y file into a dataset folder", runImport},
+    {"render", "render a volume headlessly (directional occlusion or emission-absorption)",
+     runRender},
+    {"track", "auto-track a horizon from seeds and write it as ASCII (IL XL Z)", runTrack},
+    {"new-project", "create a project for a dataset, with horizons from ASCII files",
+     runNewProject},
+};
+}  // namespace
+
+const Subcommand* findSubcommand(const QString& name) {
+    for (const auto& s : kSubcommands)
+        if (name == QLatin1String(s.name)) return &s;
+    return nullptr;
+}
+
+void describeApplication(QCoreApplication& app) {
+    app.setApplicationName(QStringLiteral("penumbra"));
+    app.setOrganizationName(QStringLiteral("Penumbra"));
+    app.setApplicationVersion(QStringLiteral(PENUMBRA_VERSION));
+}
+
+QString subcommandSummary() {
+    QString text = QStringLiteral("Commands (penumbra <command> --help for their options):\n");
+    for (const auto& s : kSubcommands)
+        text += QStringLiteral("  %1  %2\n")
+                    .arg(QLatin1String(s.name), -13)
+                    .arg(QLatin1String(s.summary));
+    return text;
+}
+
+namespace {
+std::string rangeText(double lo, double hi) {
+    return "[" + QString::number(lo, 'g', 10).toStdString() + ", " +
+           QString::number(hi, 'g', 10).toStdString() + "]";
+}
+}  // namespace
+
+double numberOption(const QCommandLineParser& parser, const char* name, double lo, double hi) {
+    bool ok = false;
+    const double value = parser.value(name).trimmed().toDouble(&ok);
+    if (!ok || !std::isfinite(value) || value < lo || value > hi)
+        throw Error(std::string("--") + name + " must be a number in " + rangeText(lo, hi) +
+                    ", not '" + parser.value(name).toStdString() + "'");
+    return value;
+}
+
+int integerOption(const QCommandLineParser& parser, const char* name, int lo, int hi) {
+    bool ok = false;
+    const qlonglong value = parser.value(name).trimmed().toLongLong(&ok);
+    if (!ok || value < lo || value > hi)
+        throw Error(std::string("--") + name + " must be a whole number in " + rangeText(lo, hi) +
+                    ", not '" + parser.value(name).toStdString() + "'");
+    return static_cast<int>(value);
+}
+
+std::vector<double> finiteNumbers(const QString& text, int count) {
+    const QStringList parts = text.split(QLatin1Char(','));
+    if (parts.size() != count) return {};
+    std::vector<double> values;
+    for (const QString& part : parts) {
+        bool ok = false;
+        const double v = part.trimmed().toDouble(&ok);
+        if (!ok || !std::isfinite(v)) return {};
+        values.push_back(v);
+    }
+    return values;
+}
+
+void printError(const QString& message) {
+    std::fprintf(stderr, "penumbra: %s\n", message.toLocal8Bit().constData());
+    std::fflush(stderr);
+}
+
+void printLine(const QString& line) {
+    std::fprintf(stdout, "%s\n", line.toLocal8Bit().constData());
+    std::fflush(stdout);
+}
+
+}  // namespace penumbra::cli

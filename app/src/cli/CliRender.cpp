@@ -1,0 +1,184 @@
+#include <QCommandLineParser>
+#include <QStringList>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "Cli.h"
+#include "penumbra/core/Error.h"
+#include "penumbra/render/Backends.h"
+#include "penumbra/render/Downsample.h"
+#include "penumbra/scene/DemoSurvey.h"
+#include "penumbra/scene/ImageFiles.h"
+#include "penumbra/scene/RenderScene.h"
+#include "penumbra/seismic/Dataset.h"
+
+namespace penumbra::cli {
+
+int runRender(const QStringList& arguments) {
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Renders a volume headlessly with directional occlusion (do) or "
+                       "emission-absorption (ea) and writes the "
+                       "image (PNG, TIFF or EXR, from the extension) through OpenImageIO."));
+    parser.addHelpOption();
+    parser.addOptions({
+        {"volume", "Dataset folder or .pvol volume to render.", "DIR|FILE"},
+        {"demo", "Render the built-in demo survey."},
+        {"demo-size", "Edge of the demo survey cube, 32–2048 (0: the default, 256).", "N", "0"},
+        {"out", "Output image (.png, .tif, .exr).", "FILE"},
+        {"width", "Image width.", "N", "800"},
+        {"height", "Image height.", "N", "600"},
+        {"tf",
+         "Transfer function: gray, seismic, seismic-hide-zero (opacity ramp hiding near-zero "
+         "amplitudes), or a JSON file saved by the editor.",
+         "PRESET|FILE", "seismic-hide-zero"},
+        {"shading", "do (directional occlusion) or ea (emission-absorption).", "do|ea", "do"},
+        {"step", "Sampling step Δt in voxels.", "dt", "1"},
+        {"occlusion-interval", "Occlusion interval Δb in samples.", "N", "1"},
+        {"cone-angle", "Cone angle θ of the phase function, degrees.", "deg", "30"},
+        {"absorption", "Absorption: scales the transfer function's opacity.", "x", "1"},
+        {"ambient", "Ambient light intensity.", "x", "1"},
+        {"camera",
+         "azimuth,elevation,distance: degrees, degrees, and a multiple of the distance that frames "
+         "the "
+         "whole volume.",
+         "az,el,d", "120,40,1"},
+        {"ortho", "Orthographic instead of perspective camera."},
+        {"quality", "final, or interactive (half resolution, doubled Δt and Δb).", "level",
+         "final"},
+        {"vertical-scale", "World units per sample (1 = one trace spacing).", "x", "1"},
+        {"backend", "cpu, cuda or auto (CUDA when a device is present).", "name", "auto"},
+        {"downsample",
+         "Render a copy reduced by N per axis (also offered automatically when the volume does not "
+         "fit in GPU memory).",
+         "N", "1"},
+        {"repeat", "Render N times and report the median time.", "N", "1"},
+        {"stats", "Print JSON with samples taken, ms per frame and the backend."},
+    });
+    parser.process(arguments);
+    try {
+        if (!parser.isSet("out")) throw Error("--out FILE is required");
+        if (parser.isSet("volume") == parser.isSet("demo"))
+            throw Error("give exactly one of --volume DIR|FILE and --demo");
+        // Every option is checked before any work (a demo survey may take seconds to generate).
+        const int width = integerOption(parser, "width", 1, 16384);
+        const int height = integerOption(parser, "height", 1, 16384);
+        const int demoSize = integerOption(parser, "demo-size", 0, 2048);
+        if (demoSize != 0 && demoSize < 32)
+            throw Error("--demo-size must be 0 (the default size) or in [32, 2048]");
+        const double verticalScale = numberOption(parser, "vertical-scale", 0.01, 100);
+        const std::vector<double> camera = finiteNumbers(parser.value("camera"), 3);
+        if (camera.empty() || !(camera[2] > 0 && camera[2] <= 1000))
+            throw Error(
+                "--camera takes azimuth,elevation,distance: three numbers, the distance in "
+                "(0, 1000], not '" +
+                parser.value("camera").toStdString() + "'");
+        render::RenderParams params;
+        const QString shading = parser.value("shading");
+        if (shading != "do" && shading != "ea") throw Error("--shading must be do or ea");
+        params.shading = shading == "do" ? render::Shading::DirectionalOcclusion
+                                         : render::Shading::EmissionAbsorption;
+        params.step = static_cast<float>(numberOption(parser, "step", 0.01, 100));
+        params.occlusionInterval = integerOption(parser, "occlusion-interval", 1, 100000);
+        params.coneAngleDegrees = static_cast<float>(numberOption(parser, "cone-angle", 0, 88.9));
+        params.absorption = static_cast<float>(numberOption(parser, "absorption", 0, 1000));
+        params.ambient = static_cast<float>(numberOption(parser, "ambient", 0, 100));
+        const QString quality = parser.value("quality");
+        if (quality != "final" && quality != "interactive")
+            throw Error("--quality must be final or interactive");
+        params.quality = quality == "final" ? render::Quality::Final : render::Quality::Interactive;
+        params.background = {0.08f, 0.09f, 0.11f};
+        int factor = integerOption(parser, "downsample", 1, 64);
+        const int repeat = integerOption(parser, "repeat", 1, 1000);
+        const render::Backend backend = render::parseBackend(parser.value("backend").toStdString());
+
+        const std::filesystem::path source =
+            parser.isSet("demo") ? ensureDemoSurvey(demoSize)
+                                 : std::filesystem::path(parser.value("volume").toStdString());
+        const Dataset dataset = openDataset(source);
+
+        const std::string tfName = parser.value("tf").toStdString();
+        const double clip = symmetricClip(dataset.info.statistics);
+        TransferFunction tf;
+        const auto presets = TransferFunction::presetNames();
+        if (std::find(presets.begin(), presets.end(), tfName) != presets.end() ||
+            tfName == "opacity-ramp")
+            tf = TransferFunction::preset(tfName, clip);
+        else
+            tf = loadTransferFunction(tfName);
+
+        render::Scene scene;
+        scene.volume = volumeView(dataset.volume, static_cast<float>(verticalScale));
+        scene.transfer = transferTable(tf, dataset.volume);
+        scene.camera = framingCamera(scene.volume, static_cast<float>(camera[0]),
+                                     static_cast<float>(std::clamp(camera[1], -89.0, 89.0)),
+                                     static_cast<float>(camera[2]));
+        scene.camera.orthographic = parser.isSet("ortho");
+        scene.params = params;
+        const int w = std::max(1, static_cast<int>(width * scene.params.resolutionScale()));
+        const int h = std::max(1, static_cast<int>(height * scene.params.resolutionScale()));
+
+        std::string chosen;
+        auto renderer = render::createRenderer(backend, &chosen);
+        render::DownsampledVolume reduced;
+        if (factor > 1) {
+            reduced = render::downsampleVolume(scene.volume, factor);
+            scene.volume = reduced.view;
+        }
+        render::Image image;
+        image.resize(w, h);
+        std::vector<double> times;
+        render::RenderStats stats;
+        for (int i = 0; i < repeat; ++i) {
+            try {
+                stats = renderer->render(scene, image);
+            } catch (const render::VolumeTooLargeError& e) {
+                // Offer (and take) the downsampled copy rather than failing.
+                std::fprintf(stderr, "penumbra: render: %s\n", e.what());
+                factor *= e.suggestedDownsample;
+                reduced = render::downsampleVolume(volumeView(dataset.volume, 1.0f), factor);
+                scene.volume = reduced.view;
+                stats = renderer->render(scene, image);
+            }
+            times.push_back(stats.milliseconds);
+        }
+        std::sort(times.begin(), times.end());
+        stats.milliseconds = times[times.size() / 2];
+
+        const std::filesystem::path out = parser.value("out").toStdString();
+        std::string extension = out.extension().string();
+        std::transform(extension.begin(), extension.end(), extension.begin(),
+                       [](unsigned char c) { return std::tolower(c); });
+        if (extension == ".exr")
+            writeImageFloat(out, w, h, image.pixels);
+        else
+            writeImageRgba8(out, w, h, image.toRgba8(scene.params.background));
+        if (parser.isSet("stats")) {
+            nlohmann::json j;
+            j["backend"] = stats.backend;
+            j["backend_detail"] = chosen;
+            j["shading"] = toString(scene.params.shading);
+            j["width"] = w;
+            j["height"] = h;
+            j["samples"] = stats.samples;
+            j["ms_per_frame"] = stats.milliseconds;
+            j["samples_per_second"] =
+                stats.milliseconds > 0 ? stats.samples / (stats.milliseconds / 1000.0) : 0.0;
+            j["occlusion_intervals"] = stats.intervals;
+            j["frames"] = repeat;
+            j["downsample"] = factor;
+            j["volume"] = {scene.volume.dims.z, scene.volume.dims.y, scene.volume.dims.x};
+            printLine(QString::fromStdString(j.dump()));
+        }
+        return 0;
+    } catch (const std::exception& e) {
+        printError(QStringLiteral("render: %1").arg(QString::fromStdString(e.what())));
+        return 1;
+    }
+}
+
+}  // namespace penumbra::cli

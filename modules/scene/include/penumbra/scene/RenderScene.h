@@ -1,0 +1,40 @@
+#pragma once
+
+// The bridge from the interpretation model (modules) to the renderer (renderer/): a volume view
+// placed in the 3D view's world, and the transfer table for a volume's voxel type.
+#include <array>
+#include <cstdint>
+
+#include "penumbra/render/Scene.h"
+#include "penumbra/seismic/Dataset.h"
+#include "penumbra/tf/TransferFunction.h"
+
+namespace penumbra {
+
+// World placement of a survey volume: samples run down (−Y), crosslines along +X, inlines along
+// −Z (so that a top view shows crosslines to the right and inlines upward, like the base map of
+// a survey whose inlines run north). One world unit per trace; `verticalScale` world units per
+// sample.
+glm::mat4 surveyVoxelToWorld(const VolumeShape& shape, float verticalScale = 1.0f);
+
+render::VolumeView volumeView(const Volume& volume, float verticalScale = 1.0f);
+
+// uint8: the 256 entries are the TF at each code's amplitude; float32: 1024 entries across the
+// TF's value range (interpolated at float precision by the renderer).
+render::TransferTable transferTable(const TransferFunction& tf, const Volume& volume);
+
+// The TF a survey opens with: red-white-blue, near-zero amplitudes hidden, clipped at the 0.5 %
+// percentiles.
+TransferFunction defaultTransferFunction(const VolumeStatistics& stats);
+double symmetricClip(const VolumeStatistics& stats, double percentile = 0.5);
+
+// A camera that frames the whole volume from (azimuth, elevation), `distanceFactor` times the
+// framing distance.
+// The colour of a relative depth t ∈ [0, 1] on horizon maps and surfaces (Turbo, shallow red,
+// deep blue).
+std::array<uint8_t, 3> depthColour(double t);
+
+render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation,
+                             float distanceFactor = 1.0f);
+
+}  // namespace penumbra

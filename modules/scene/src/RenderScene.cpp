@@ -1,0 +1,95 @@
+#include "penumbra/scene/RenderScene.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace penumbra {
+
+glm::mat4 surveyVoxelToWorld(const VolumeShape& shape, float verticalScale) {
+    const glm::ivec3 dims(static_cast<int>(shape.samples), static_cast<int>(shape.crosslines),
+                          static_cast<int>(shape.inlines));
+    const glm::mat3 axes(glm::vec3(0, -1, 0), glm::vec3(1, 0, 0), glm::vec3(0, 0, -1));
+    return render::centredVoxelToWorld(dims, glm::vec3(verticalScale, 1.0f, 1.0f), axes);
+}
+
+render::VolumeView volumeView(const Volume& volume, float verticalScale) {
+    render::VolumeView v;
+    v.voxels = volume.data();
+    v.format = volume.type() == VoxelType::UInt8 ? render::VoxelFormat::UInt8
+                                                 : render::VoxelFormat::Float32;
+    const VolumeShape s = volume.shape();
+    v.dims = {static_cast<int>(s.samples), static_cast<int>(s.crosslines),
+              static_cast<int>(s.inlines)};
+    v.voxelToWorld = surveyVoxelToWorld(s, verticalScale);
+    return v;
+}
+
+render::TransferTable transferTable(const TransferFunction& tf, const Volume& volume) {
+    render::TransferTable t;
+    const auto fill = [&](const std::vector<Rgba>& entries) {
+        t.entries.assign(entries.begin(), entries.end());
+    };
+    if (volume.type() == VoxelType::UInt8) {
+        fill(tf.tableForCodes(volume.mapping().offset, volume.mapping().scale));
+    } else {
+        fill(tf.table(1024));
+        t.valueMin = static_cast<float>(tf.valueMin);
+        t.valueMax = static_cast<float>(tf.valueMax);
+    }
+    return t;
+}
+
+double symmetricClip(const VolumeStatistics& stats, double percentile) {
+    const double clip = std::max(std::abs(stats.percentile(percentile)),
+                                 std::abs(stats.percentile(100.0 - percentile)));
+    return clip > 0.0 ? clip : std::max({std::abs(stats.min), std::abs(stats.max), 1e-6});
+}
+
+TransferFunction defaultTransferFunction(const VolumeStatistics& stats) {
+    return TransferFunction::seismicHideZero(symmetricClip(stats));
+}
+
+render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation,
+                             float distanceFactor) {
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (int c = 0; c < 8; ++c) {
+        const glm::vec3 v((c & 1) ? view.dims.x - 0.5f : -0.5f,
+                          (c & 2) ? view.dims.y - 0.5f : -0.5f,
+                          (c & 4) ? view.dims.z - 0.5f : -0.5f);
+        const glm::vec3 w(view.voxelToWorld * glm::vec4(v, 1.0f));
+        lo = glm::min(lo, w);
+        hi = glm::max(hi, w);
+    }
+    const glm::vec3 centre = 0.5f * (lo + hi);
+    const float radius = 0.5f * glm::length(hi - lo);
+    render::Camera camera;
+    camera.azimuthDegrees = azimuth;
+    camera.elevationDegrees = elevation;
+    camera.frame(centre, radius);
+    camera.distance *= std::max(distanceFactor, 0.05f);
+    camera.orthographicHeight *= std::max(distanceFactor, 0.05f);
+    camera.fitClipPlanes(centre, radius);
+    return camera;
+}
+
+std::array<uint8_t, 3> depthColour(double t) {
+    // Google's Turbo colormap (polynomial fit), reversed: shallow red, deep blue.
+    const double x = std::clamp(1.0 - t, 0.0, 1.0);
+    const double r =
+        0.13572138 +
+        x * (4.61539260 +
+             x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
+    const double g =
+        0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 +
+                                                              x * (4.27729857 + x * 2.82956604))));
+    const double b =
+        0.10667330 +
+        x * (12.64194608 +
+             x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
+    auto byte = [](double v) {
+        return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+    };
+    return {byte(r), byte(g), byte(b)};
+}
+
+}  // namespace penumbra

@@ -1,0 +1,22 @@
+# docs/architecture.md names every folder under modules/ (in its tree and its targets table), so
+# that the page cannot fall behind the tree.
+# Usage: cmake -DSOURCE_DIR=... -P ArchitectureListsModules.cmake
+file(READ "${SOURCE_DIR}/docs/architecture.md" page)
+file(GLOB entries LIST_DIRECTORIES true "${SOURCE_DIR}/modules/*")
+set(modules 0)
+foreach(entry IN LISTS entries)
+  if(NOT IS_DIRECTORY "${entry}")
+    continue()
+  endif()
+  get_filename_component(name "${entry}" NAME)
+  math(EXPR modules "${modules} + 1")
+  if(NOT page MATCHES "\n  ${name}/ ")
+    message(SEND_ERROR "docs/architecture.md: modules/${name}/ is missing from the tree")
+  endif()
+  if(NOT page MATCHES "`penumbra_${name}`")
+    message(SEND_ERROR "docs/architecture.md: target penumbra_${name} is missing from the table")
+  endif()
+endforeach()
+if(modules LESS 5)
+  message(FATAL_ERROR "found only ${modules} folders under ${SOURCE_DIR}/modules")
+endif()

@@ -1,0 +1,310 @@
+#include "dialogs/ImportWizard.h"
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFontDatabase>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QProgressDialog>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <QWizardPage>
+
+#include <atomic>
+#include <thread>
+
+#include "penumbra/core/Error.h"
+#include "penumbra/survey/Geodesy.h"
+
+namespace penumbra::ui {
+namespace {
+
+QSpinBox* byteBox(QWidget* parent, int value, const char* name) {
+    auto* box = new QSpinBox(parent);
+    box->setObjectName(QString::fromLatin1(name));
+    box->setRange(1, 237);
+    box->setValue(value);
+    return box;
+}
+
+}  // namespace
+
+ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath) : QWizard(parent) {
+    setObjectName(QStringLiteral("importWizard"));
+    setWindowTitle(tr("Import SEG-Y"));
+    setOption(QWizard::NoBackButtonOnStartPage);
+    resize(820, 620);
+
+    // Page 1: the file and its headers.
+    auto* filePage = new QWizardPage(this);
+    filePage->setTitle(tr("SEG-Y file"));
+    filePage->setSubTitle(tr("The textual and binary headers of the file."));
+    auto* fileLayout = new QVBoxLayout(filePage);
+    auto* fileRow = new QHBoxLayout;
+    file_ = new QLineEdit(segyPath, filePage);
+    file_->setObjectName(QStringLiteral("segyFile"));
+    auto* browse = new QPushButton(tr("Browse…"), filePage);
+    fileRow->addWidget(file_, 1);
+    fileRow->addWidget(browse);
+    fileLayout->addLayout(fileRow);
+    textHeader_ = new QPlainTextEdit(filePage);
+    textHeader_->setObjectName(QStringLiteral("textHeader"));
+    textHeader_->setReadOnly(true);
+    textHeader_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+    textHeader_->setLineWrapMode(QPlainTextEdit::NoWrap);
+    fileLayout->addWidget(textHeader_, 3);
+    binaryHeader_ = new QTableWidget(0, 2, filePage);
+    binaryHeader_->setHorizontalHeaderLabels({tr("Binary header field"), tr("Value")});
+    binaryHeader_->horizontalHeader()->setStretchLastSection(true);
+    fileLayout->addWidget(binaryHeader_, 2);
+    addPage(filePage);
+    connect(browse, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("SEG-Y file"), {}, tr("SEG-Y (*.sgy *.segy *.SGY *.SEGY);;All files (*)"));
+        if (!path.isEmpty()) file_->setText(path);
+    });
+    connect(file_, &QLineEdit::textChanged, this, [this] { loadFile(); });
+
+    // Page 2: header bytes and the geometry they give.
+    auto* geometryPage = new QWizardPage(this);
+    geometryPage->setTitle(tr("Geometry"));
+    geometryPage->setSubTitle(tr(
+        "Where the trace headers keep the line numbers and coordinates (1-based byte positions)."));
+    auto* form = new QFormLayout(geometryPage);
+    inlineByte_ = byteBox(geometryPage, 189, "inlineByte");
+    crosslineByte_ = byteBox(geometryPage, 193, "crosslineByte");
+    cdpXByte_ = byteBox(geometryPage, 181, "cdpXByte");
+    cdpYByte_ = byteBox(geometryPage, 185, "cdpYByte");
+    scalarByte_ = byteBox(geometryPage, 71, "scalarByte");
+    endian_ = new QComboBox(geometryPage);
+    endian_->addItems({tr("Detect"), tr("Big-endian"), tr("Little-endian")});
+    fillMissing_ = new QCheckBox(tr("Fill bins without a trace with zeros"), geometryPage);
+    preview_ = new QLabel(geometryPage);
+    preview_->setObjectName(QStringLiteral("geometryPreview"));
+    preview_->setWordWrap(true);
+    preview_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    preview_->setMinimumHeight(140);
+    form->addRow(tr("Inline"), inlineByte_);
+    form->addRow(tr("Crossline"), crosslineByte_);
+    form->addRow(tr("CDP X"), cdpXByte_);
+    form->addRow(tr("CDP Y"), cdpYByte_);
+    form->addRow(tr("Coordinate scalar"), scalarByte_);
+    form->addRow(tr("Byte order"), endian_);
+    form->addRow(fillMissing_);
+    form->addRow(tr("Geometry"), preview_);
+    addPage(geometryPage);
+    for (QSpinBox* box : {inlineByte_, crosslineByte_, cdpXByte_, cdpYByte_, scalarByte_})
+        connect(box, &QSpinBox::valueChanged, this, [this] { rescan(); });
+    connect(endian_, &QComboBox::currentIndexChanged, this, [this] { rescan(); });
+    connect(fillMissing_, &QCheckBox::toggled, this, [this] { rescan(); });
+
+    // Page 3: CRS and output.
+    auto* outputPage = new QWizardPage(this);
+    outputPage->setTitle(tr("Coordinates and output"));
+    outputPage->setSubTitle(
+        tr("The projected CRS of the CDP coordinates (leave empty for X/Y only), and the dataset "
+           "folder."));
+    auto* outForm = new QFormLayout(outputPage);
+    crs_ = new QLineEdit(outputPage);
+    crs_->setObjectName(QStringLiteral("crs"));
+    crs_->setPlaceholderText(QStringLiteral("EPSG:23031"));
+    crsPreview_ = new QLabel(outputPage);
+    crsPreview_->setObjectName(QStringLiteral("crsPreview"));
+    crsPreview_->setWordWrap(true);
+    output_ = new QLineEdit(outputPage);
+    output_->setObjectName(QStringLiteral("outputFolder"));
+    format_ = new QComboBox(outputPage);
+    format_->setObjectName(QStringLiteral("outputFormat"));
+    format_->addItems({QStringLiteral("float32"), QStringLiteral("uint8")});
+    outForm->addRow(tr("CRS"), crs_);
+    outForm->addRow(QString(), crsPreview_);
+    outForm->addRow(tr("Dataset folder"), output_);
+    outForm->addRow(tr("Voxel format"), format_);
+    addPage(outputPage);
+    connect(crs_, &QLineEdit::textChanged, this, [this] { checkCrs(); });
+    if (!segyPath.isEmpty()) loadFile();
+}
+
+SegyReadOptions ImportWizard::readOptions() const {
+    SegyReadOptions options;
+    options.headerBytes = {inlineByte_->value(), crosslineByte_->value(), cdpXByte_->value(),
+                           cdpYByte_->value(), scalarByte_->value()};
+    if (endian_->currentIndex() == 1) options.endianness = SegyEndianness::Big;
+    if (endian_->currentIndex() == 2) options.endianness = SegyEndianness::Little;
+    options.fillMissingTraces = fillMissing_->isChecked();
+    return options;
+}
+
+void ImportWizard::loadFile() {
+    rescan();
+    textHeader_->setPlainText(scan_ ? QString::fromStdString(scan_->textHeader) : QString());
+    binaryHeader_->setRowCount(0);
+    if (scan_) {
+        for (const auto& [name, value] : scan_->binaryHeader) {
+            const int row = binaryHeader_->rowCount();
+            binaryHeader_->insertRow(row);
+            binaryHeader_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(name)));
+            binaryHeader_->setItem(row, 1, new QTableWidgetItem(QString::number(value)));
+        }
+    }
+    const QFileInfo info(file_->text());
+    if (output_->text().isEmpty() && info.exists())
+        output_->setText(info.absolutePath() + QStringLiteral("/") + info.completeBaseName() +
+                         QStringLiteral("-dataset"));
+}
+
+void ImportWizard::rescan() {
+    scan_.reset();
+    if (file_->text().isEmpty()) {
+        preview_->setText(tr("No file."));
+        return;
+    }
+    try {
+        scan_ = scanSegy(file_->text().toStdString(), readOptions());
+        const Survey& s = scan_->survey;
+        preview_->setText(tr("IL %1–%2 (%3)\nXL %4–%5 (%6)\n%7 samples at %8 µs\n%9, %10-endian, "
+                             "%11-sorted, %12 traces%13\n"
+                             "bin %14 × %15, rotation %16°, fit RMS %17")
+                              .arg(s.inlines.first)
+                              .arg(s.inlines.last)
+                              .arg(s.inlines.count())
+                              .arg(s.crosslines.first)
+                              .arg(s.crosslines.last)
+                              .arg(s.crosslines.count())
+                              .arg(scan_->samples)
+                              .arg(scan_->sampleIntervalUs)
+                              .arg(QString::fromStdString(describe(scan_->format)),
+                                   toString(scan_->endianness), toString(scan_->sorting))
+                              .arg(scan_->traceCount)
+                              .arg(scan_->missingTraces > 0
+                                       ? tr(", %1 missing (filled)").arg(scan_->missingTraces)
+                                       : QString())
+                              .arg(s.binSize()[0], 0, 'f', 2)
+                              .arg(s.binSize()[1], 0, 'f', 2)
+                              .arg(s.rotationDegrees(), 0, 'f', 2)
+                              .arg(scan_->fit.rmsResidual, 0, 'f', 3));
+    } catch (const Error& e) {
+        preview_->setText(
+            tr("Cannot use these settings:\n%1").arg(QString::fromStdString(e.what())));
+    }
+    checkCrs();
+}
+
+void ImportWizard::checkCrs() {
+    epsg_.reset();
+    const QString text = crs_->text().trimmed();
+    if (text.isEmpty()) {
+        crsPreview_->setText(tr("No CRS: the survey works in X/Y only."));
+        return;
+    }
+    try {
+        const int epsg = parseEpsg(text.toStdString());
+        GeoReference geo(epsg);
+        epsg_ = epsg;
+        QString preview = QString::fromStdString(geo.crsName());
+        if (scan_) {
+            const auto corner = scan_->survey.corners()[0];
+            const LatLon ll = geo.toWgs84(corner.xy);
+            preview += tr("\nIL %1 / XL %2: %3°, %4° (%5)")
+                           .arg(corner.il)
+                           .arg(corner.xl)
+                           .arg(ll.lat, 0, 'f', 6)
+                           .arg(ll.lon, 0, 'f', 6)
+                           .arg(QString::fromStdString(toMgrs(ll)));
+        }
+        crsPreview_->setText(preview);
+    } catch (const Error& e) {
+        crsPreview_->setText(QString::fromStdString(e.what()));
+    }
+}
+
+bool ImportWizard::runImport() {
+    if (!scan_) {
+        QMessageBox::warning(this, tr("Import SEG-Y"), preview_->text());
+        return false;
+    }
+    if (!crs_->text().trimmed().isEmpty() && !epsg_) {
+        QMessageBox::warning(this, tr("Import SEG-Y"), crsPreview_->text());
+        return false;
+    }
+    if (output_->text().trimmed().isEmpty()) {
+        QMessageBox::warning(this, tr("Import SEG-Y"), tr("Choose a dataset folder."));
+        return false;
+    }
+    ImportOptions options;
+    options.read = readOptions();
+    options.epsg = epsg_;
+    options.output = format_->currentIndex() == 1 ? VoxelType::UInt8 : VoxelType::Float32;
+    const std::filesystem::path source = file_->text().toStdString(),
+                                target = output_->text().trimmed().toStdString();
+    try {
+        checkDatasetTarget(target, ExistingDataset::Refuse);
+    } catch (const DatasetExistsError&) {
+        const QString question =
+            tr("%1 already holds a dataset.\n\nReplace it with the import of %2? The old "
+               "dataset stays as it is until the import has finished.")
+                .arg(QString::fromStdString(target.string()), QFileInfo(file_->text()).fileName());
+        const auto answer = askReplace_
+                                ? askReplace_(question)
+                                : QMessageBox::question(this, tr("Import SEG-Y"), question,
+                                                        QMessageBox::Yes | QMessageBox::Cancel,
+                                                        QMessageBox::Cancel);
+        if (answer != QMessageBox::Yes) return false;
+        options.existing = ExistingDataset::Replace;
+    } catch (const Error& e) {
+        QMessageBox::warning(this, tr("Import SEG-Y"), QString::fromStdString(e.what()));
+        return false;
+    }
+    std::atomic<double> progress{0.0};
+    std::atomic<bool> cancel{false}, done{false};
+    std::string failure;
+    bool cancelled = false;
+    std::thread worker([&] {
+        try {
+            importSegy(source, target, options, [&](double f) {
+                progress = f;
+                return !cancel.load();
+            });
+        } catch (const Cancelled&) {
+            cancelled = true;
+        } catch (const std::exception& e) {
+            failure = e.what();
+        }
+        done = true;
+    });
+    QProgressDialog dialog(tr("Importing %1…").arg(file_->text()), tr("Cancel"), 0, 1000, this);
+    dialog.setWindowModality(Qt::WindowModal);
+    dialog.setMinimumDuration(200);
+    while (!done) {
+        dialog.setValue(static_cast<int>(progress * 1000));
+        if (dialog.wasCanceled()) cancel = true;
+        QApplication::processEvents(QEventLoop::AllEvents, 20);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    worker.join();
+    dialog.reset();
+    if (cancelled) return false;
+    if (!failure.empty()) {
+        QMessageBox::critical(this, tr("Import SEG-Y"), QString::fromStdString(failure));
+        return false;
+    }
+    imported_ = target;
+    return true;
+}
+
+void ImportWizard::accept() {
+    if (runImport()) QWizard::accept();
+}
+
+}  // namespace penumbra::ui

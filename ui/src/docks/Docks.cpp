@@ -1,0 +1,453 @@
+#include "docks/Docks.h"
+
+#include "penumbra/scene/RenderScene.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFontMetricsF>
+#include <QFormLayout>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QSpinBox>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "commands/Commands.h"
+#include "docks/DockBody.h"
+
+namespace penumbra::ui {
+
+// --- Render parameters ------------------------------------------------------------------------
+
+RenderParamsDock::RenderParamsDock(SurveySession* session, QUndoStack* undo, QWidget* parent)
+    : QDockWidget(tr("Render parameters"), parent), session_(session), undo_(undo) {
+    setObjectName(QStringLiteral("renderParamsDock"));
+    auto* body = new QWidget(this);
+    auto* form = new QFormLayout(body);
+    shading_ = new QComboBox(body);
+    shading_->setObjectName(QStringLiteral("shading"));
+    shading_->addItems({tr("Directional occlusion"), tr("Emission-absorption")});
+    step_ = new QDoubleSpinBox(body);
+    step_->setObjectName(QStringLiteral("step"));
+    step_->setRange(0.1, 8.0);
+    step_->setSingleStep(0.1);
+    step_->setDecimals(2);
+    step_->setSuffix(tr(" voxel"));
+    samples_ = new QLabel(body);
+    interval_ = new QSpinBox(body);
+    interval_->setObjectName(QStringLiteral("occlusionInterval"));
+    interval_->setRange(1, 64);
+    cone_ = new QDoubleSpinBox(body);
+    cone_->setObjectName(QStringLiteral("coneAngle"));
+    cone_->setRange(0.0, 80.0);
+    cone_->setSingleStep(2.5);
+    cone_->setSuffix(QStringLiteral("°"));
+    absorption_ = new QDoubleSpinBox(body);
+    absorption_->setObjectName(QStringLiteral("absorption"));
+    absorption_->setRange(0.0, 20.0);
+    absorption_->setSingleStep(0.1);
+    ambient_ = new QDoubleSpinBox(body);
+    ambient_->setObjectName(QStringLiteral("ambient"));
+    ambient_->setRange(0.0, 8.0);
+    ambient_->setSingleStep(0.1);
+    planes_ = new QCheckBox(tr("Slice planes in the volume"), body);
+    planes_->setObjectName(QStringLiteral("slicePlanes"));
+    timing_ = new QLabel(body);
+    timing_->setObjectName(QStringLiteral("frameTimes"));
+    timing_->setWordWrap(true);
+    form->addRow(tr("Shading"), shading_);
+    form->addRow(tr("Step Δt"), step_);
+    form->addRow(tr("Samples per ray"), samples_);
+    form->addRow(tr("Occlusion interval Δb"), interval_);
+    form->addRow(tr("Cone angle θ"), cone_);
+    form->addRow(tr("Absorption"), absorption_);
+    form->addRow(tr("Ambient light"), ambient_);
+    form->addRow(planes_);
+    form->addRow(tr("Frame time"), timing_);
+    setScrollingBody(this, body);
+    for (QAbstractSpinBox* box :
+         std::initializer_list<QAbstractSpinBox*>{step_, interval_, cone_, absorption_, ambient_}) {
+        box->setKeyboardTracking(false);
+        connect(box, &QAbstractSpinBox::editingFinished, this, [this] { gestureField_ = 0; });
+    }
+
+    connect(shading_, &QComboBox::currentIndexChanged, this, [this](int index) {
+        change(tr("Change shading"), 1, [index](render::RenderParams& p) {
+            p.shading = index == 0 ? render::Shading::DirectionalOcclusion
+                                   : render::Shading::EmissionAbsorption;
+        });
+    });
+    connect(step_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        change(tr("Change step Δt"), 2,
+               [v](render::RenderParams& p) { p.step = static_cast<float>(v); });
+    });
+    connect(interval_, &QSpinBox::valueChanged, this, [this](int v) {
+        change(tr("Change occlusion interval Δb"), 3,
+               [v](render::RenderParams& p) { p.occlusionInterval = v; });
+    });
+    connect(cone_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        change(tr("Change cone angle θ"), 4,
+               [v](render::RenderParams& p) { p.coneAngleDegrees = static_cast<float>(v); });
+    });
+    connect(absorption_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        change(tr("Change absorption"), 5,
+               [v](render::RenderParams& p) { p.absorption = static_cast<float>(v); });
+    });
+    connect(ambient_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        change(tr("Change ambient light"), 6,
+               [v](render::RenderParams& p) { p.ambient = static_cast<float>(v); });
+    });
+    connect(planes_, &QCheckBox::toggled, session_, &SurveySession::setSlicePlanesShown);
+    connect(session_, &SurveySession::slicePlanesShownChanged, planes_, &QCheckBox::setChecked);
+    connect(session_, &SurveySession::renderParamsChanged, this, &RenderParamsDock::sync);
+    sync();
+}
+
+void RenderParamsDock::change(const QString& text, int field,
+                              const std::function<void(render::RenderParams&)>& apply) {
+    if (syncing_) return;
+    render::RenderParams after = session_->renderParams();
+    apply(after);
+    // One gesture: steps of one control (arrow clicks, the wheel, typing) until it finishes
+    // editing (Enter, or the focus goes elsewhere) or another control changes.
+    if (field != gestureField_) ++gesture_, gestureField_ = field;
+    undo_->push(new EditRenderParamsCommand(session_, session_->renderParams(), after, text, field,
+                                            field == 1 ? 0 : gesture_));
+}
+
+void RenderParamsDock::sync() {
+    syncing_ = true;
+    const render::RenderParams& p = session_->renderParams();
+    shading_->setCurrentIndex(p.shading == render::Shading::DirectionalOcclusion ? 0 : 1);
+    step_->setValue(p.step);
+    interval_->setValue(p.occlusionInterval);
+    cone_->setValue(p.coneAngleDegrees);
+    absorption_->setValue(p.absorption);
+    ambient_->setValue(p.ambient);
+    planes_->setChecked(session_->slicePlanesShown());
+    // Samples along the volume's diagonal, the longest ray.
+    const glm::ivec3 d = session_->volumeView().dims;
+    const double diagonal = std::sqrt(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
+    samples_->setText(tr("up to %1").arg(static_cast<int>(std::ceil(diagonal / p.step))));
+    syncing_ = false;
+}
+
+void RenderParamsDock::showFrameTime(render::Quality quality, double milliseconds,
+                                     const QString& backend) {
+    (quality == render::Quality::Interactive ? interactiveMs_ : finalMs_) = milliseconds;
+    timing_->setText(tr("%1 ms final, %2 ms interactive (%3)")
+                         .arg(finalMs_, 0, 'f', 0)
+                         .arg(interactiveMs_, 0, 'f', 0)
+                         .arg(backend));
+}
+
+// --- Base map ---------------------------------------------------------------------------------
+
+BaseMapView::BaseMapView(SurveySession* session, QWidget* parent)
+    : QWidget(parent), session_(session) {
+    setObjectName(QStringLiteral("baseMapView"));
+    setMinimumSize(160, 140);
+    setMouseTracking(true);
+    connect(session_, &SurveySession::positionChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
+        if (source != this) update();
+    });
+    connect(session_, &SurveySession::horizonsChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::horizonChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::activeHorizonChanged, this, qOverload<>(&QWidget::update));
+}
+
+const QImage& BaseMapView::horizonImage() const {
+    const int index = session_->activeHorizon();
+    const uint64_t key = index < 0 ? 0 : session_->horizonEntry(index).revision * 2 + 1;
+    if (key == horizonImageKey_) return horizonImage_;
+    horizonImageKey_ = key;
+    horizonImage_ = QImage();
+    if (index < 0) return horizonImage_;
+    const HorizonGrid& g = session_->horizon(index).grid;
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (std::size_t t = 0; t < g.z.size(); ++t)
+        if (g.cells[t] != HorizonCell::Undefined)
+            lo = std::min(lo, g.z[t]), hi = std::max(hi, g.z[t]);
+    if (!(lo <= hi)) return horizonImage_;
+    horizonImage_ =
+        QImage(static_cast<int>(g.crosslines), static_cast<int>(g.inlines), QImage::Format_ARGB32);
+    horizonImage_.fill(Qt::transparent);
+    for (int64_t il = 0; il < g.inlines; ++il) {
+        auto* line = reinterpret_cast<QRgb*>(horizonImage_.scanLine(static_cast<int>(il)));
+        for (int64_t xl = 0; xl < g.crosslines; ++xl) {
+            if (!g.defined(il, xl)) continue;
+            const auto c = depthColour(hi > lo ? (g.at(il, xl) - lo) / (hi - lo) : 0.5);
+            line[xl] = qRgba(c[0], c[1], c[2],
+                             g.cells[g.index(il, xl)] == HorizonCell::Interpolated ? 150 : 230);
+        }
+    }
+    horizonImage_.setText(QStringLiteral("range"), QStringLiteral("%1 %2").arg(lo).arg(hi));
+    return horizonImage_;
+}
+
+BaseMapView::Frame BaseMapView::frame() const {
+    const auto corners = session_->survey().corners();
+    double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
+    for (const auto& c : corners) {
+        minX = std::min(minX, c.xy.x), maxX = std::max(maxX, c.xy.x);
+        minY = std::min(minY, c.xy.y), maxY = std::max(maxY, c.xy.y);
+    }
+    const double margin = 36.0;
+    const double scale = std::min((width() - 2 * margin) / std::max(maxX - minX, 1e-9),
+                                  (height() - 2 * margin) / std::max(maxY - minY, 1e-9));
+    // Centre the outline; Y grows upwards on the map.
+    const double offsetX = width() / 2.0 - scale * (minX + maxX) / 2.0;
+    const double offsetY = height() / 2.0 + scale * (minY + maxY) / 2.0;
+    return {scale, offsetX, offsetY};
+}
+
+QPointF BaseMapView::toWidget(XY xy) const {
+    const Frame f = frame();
+    return {f.offsetX + f.scale * xy.x, f.offsetY - f.scale * xy.y};
+}
+
+QFont BaseMapView::labelFont() const {
+    QFont small = font();
+    small.setPointSizeF(small.pointSizeF() * 0.8);
+    return small;
+}
+
+BaseMapView::MapRect BaseMapView::visibleMap() const {
+    const Frame f = frame();
+    return {(0 - f.offsetX) / f.scale, (width() - f.offsetX) / f.scale,
+            (f.offsetY - height()) / f.scale, f.offsetY / f.scale};
+}
+
+double BaseMapView::gridStep() const {
+    const Frame f = frame();
+    const MapRect m = visibleMap();
+    // The widest label the grid can have (eastings and northings of the view), with a gap.
+    const double extent =
+        std::max({std::abs(m.x0), std::abs(m.x1), std::abs(m.y0), std::abs(m.y1)});
+    const double labelPixels =
+        QFontMetricsF(labelFont()).horizontalAdvance(QString::number(extent, 'f', 0)) + 8.0;
+    const double least = std::max((width() - 72.0) / f.scale / 5.0, labelPixels / f.scale);
+    const double magnitude = std::pow(10.0, std::floor(std::log10(std::max(least, 1e-9))));
+    const double ratio = least / magnitude;  // in [1, 10)
+    return (ratio <= 1 ? 1 : ratio <= 2 ? 2 : ratio <= 5 ? 5 : 10) * magnitude;
+}
+
+void BaseMapView::paintEvent(QPaintEvent*) {
+    QPainter painter(this);
+    painter.setRenderHint(QPainter::Antialiasing);
+    painter.fillRect(rect(), QColor(250, 250, 248));
+    const Survey& s = session_->survey();
+    const Frame f = frame();
+    // Coordinate grid at round numbers.
+    const double gridStep = this->gridStep();
+    painter.setPen(QPen(QColor(220, 220, 215), 1.0));
+    const auto [x0, x1, y0, y1] = visibleMap();
+    painter.setFont(labelFont());
+    for (double gx = std::ceil(x0 / gridStep) * gridStep; gx <= x1; gx += gridStep) {
+        const QPointF a = toWidget({gx, y0}), b = toWidget({gx, y1});
+        painter.setPen(QPen(QColor(220, 220, 215), 1.0));
+        painter.drawLine(a, b);
+        painter.setPen(QColor(150, 150, 145));
+        painter.drawText(QPointF(a.x() + 2, height() - 3), QString::number(gx, 'f', 0));
+    }
+    for (double gy = std::ceil(y0 / gridStep) * gridStep; gy <= y1; gy += gridStep) {
+        const QPointF a = toWidget({x0, gy}), b = toWidget({x1, gy});
+        painter.setPen(QPen(QColor(220, 220, 215), 1.0));
+        painter.drawLine(a, b);
+        painter.setPen(QColor(150, 150, 145));
+        painter.drawText(QPointF(2, a.y() - 2), QString::number(gy, 'f', 0));
+    }
+    // Survey outline and corner annotations.
+    const auto corners = s.corners();
+    QPolygonF outline;
+    for (const auto& c : corners) outline << toWidget(c.xy);
+    painter.setPen(QPen(QColor(40, 60, 110), 2.0));
+    painter.setBrush(QColor(200, 210, 235, 120));
+    painter.drawPolygon(outline);
+    // The active horizon's depth map: image pixel (xl, il) onto its bin, through the survey's
+    // affine transform.
+    if (const QImage& map = horizonImage(); !map.isNull()) {
+        auto at = [&](double il, double xl) {
+            return toWidget(s.transform.toXY(s.inlines.lineAt(il), s.crosslines.lineAt(xl)));
+        };
+        const QPointF a = at(-0.5, -0.5), u = at(-0.5, 0.5) - a, v = at(0.5, -0.5) - a;
+        painter.save();
+        painter.setTransform(QTransform(u.x(), u.y(), v.x(), v.y(), a.x(), a.y()), true);
+        painter.drawImage(QPointF(0, 0), map);
+        painter.restore();
+        const QStringList range = map.text(QStringLiteral("range")).split(QLatin1Char(' '));
+        const Horizon& h = session_->horizon(session_->activeHorizon());
+        const double coverage =
+            100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
+        painter.setPen(QColor(30, 30, 40));
+        painter.drawText(QPointF(12, 16), tr("%1: %2–%3 %4, %5 % covered")
+                                              .arg(QString::fromStdString(h.name))
+                                              .arg(range.value(0).toDouble(), 0, 'f', 0)
+                                              .arg(range.value(1).toDouble(), 0, 'f', 0)
+                                              .arg(QString::fromLatin1(toString(s.z.unit)))
+                                              .arg(coverage, 0, 'f', 1));
+    }
+    painter.setPen(QColor(30, 30, 40));
+    for (const auto& c : corners)
+        painter.drawText(toWidget(c.xy) + QPointF(4, -4),
+                         QStringLiteral("%1/%2").arg(c.il).arg(c.xl));
+    // The current inline and crossline.
+    const int il = static_cast<int>(s.inlines.lineAt(session_->index(SliceAxis::Inline)));
+    const int xl = static_cast<int>(s.crosslines.lineAt(session_->index(SliceAxis::Crossline)));
+    painter.setPen(QPen(QColor(200, 40, 30), 1.5));
+    painter.drawLine(toWidget(s.transform.toXY(il, s.crosslines.first)),
+                     toWidget(s.transform.toXY(il, s.crosslines.last)));
+    painter.setPen(QPen(QColor(30, 120, 40), 1.5));
+    painter.drawLine(toWidget(s.transform.toXY(s.inlines.first, xl)),
+                     toWidget(s.transform.toXY(s.inlines.last, xl)));
+    // Cursor.
+    if (const auto& cursor = session_->cursor()) {
+        const QPointF q = toWidget(
+            s.transform.toXY(s.inlines.lineAt(cursor->il), s.crosslines.lineAt(cursor->xl)));
+        painter.setPen(QPen(QColor(230, 160, 0), 1.5));
+        painter.setBrush(Qt::NoBrush);
+        painter.drawEllipse(q, 4, 4);
+    }
+    // North arrow (grid north is up) and scale bar.
+    painter.setPen(QPen(QColor(30, 30, 40), 1.5));
+    painter.setBrush(QColor(30, 30, 40));
+    const QPointF top(width() - 22, 14), bottom(width() - 22, 40);
+    painter.drawLine(bottom, top);
+    painter.drawPolygon(QPolygonF({top, top + QPointF(-5, 9), top + QPointF(5, 9)}));
+    painter.drawText(QPointF(width() - 26, 54), QStringLiteral("N"));
+    const double barMetres = gridStep;
+    const double barPixels = barMetres * f.scale;
+    const QPointF barStart(12, height() - 18);
+    painter.drawLine(barStart, barStart + QPointF(barPixels, 0));
+    painter.drawLine(barStart + QPointF(0, -4), barStart + QPointF(0, 4));
+    painter.drawLine(barStart + QPointF(barPixels, -4), barStart + QPointF(barPixels, 4));
+    painter.drawText(barStart + QPointF(0, -6),
+                     barMetres >= 1000 ? QStringLiteral("%1 km").arg(barMetres / 1000.0)
+                                       : QStringLiteral("%1 m").arg(barMetres));
+}
+
+void BaseMapView::mouseMoveEvent(QMouseEvent* event) {
+    const Frame f = frame();
+    const XY xy{(event->position().x() - f.offsetX) / f.scale,
+                (f.offsetY - event->position().y()) / f.scale};
+    const Survey& s = session_->survey();
+    const InlineCrossline lines = s.transform.toInlineCrossline(xy.x, xy.y);
+    const double il = s.inlines.indexOf(lines.il), xl = s.crosslines.indexOf(lines.xl);
+    if (il < -0.5 || xl < -0.5 || il > s.inlines.count() - 0.5 || xl > s.crosslines.count() - 0.5) {
+        session_->setCursor(std::nullopt, this);
+        return;
+    }
+    session_->setCursor(SurveyPoint{il, xl, static_cast<double>(session_->index(SliceAxis::Time))},
+                        this);
+}
+
+void BaseMapView::leaveEvent(QEvent*) {
+    session_->setCursor(std::nullopt, this);
+}
+
+BaseMapDock::BaseMapDock(SurveySession* session, QWidget* parent)
+    : QDockWidget(tr("Base map"), parent) {
+    setObjectName(QStringLiteral("baseMapDock"));
+    view_ = new BaseMapView(session, this);
+    setWidget(view_);
+}
+
+// --- Survey information and readout -----------------------------------------------------------
+
+QString readoutLine(const SurveySession& session, const SurveyPoint& point) {
+    const PointReadout r = session.readout(point);
+    QString line = QStringLiteral("IL %1  XL %2  Z %3 %4")
+                       .arg(r.inlineNumber, 0, 'f', 1)
+                       .arg(r.crosslineNumber, 0, 'f', 1)
+                       .arg(r.z, 0, 'f', 1)
+                       .arg(QString::fromLatin1(toString(session.survey().z.unit)));
+    if (r.amplitude) line += QStringLiteral("  amp %1").arg(*r.amplitude, 0, 'g', 5);
+    line += QStringLiteral("  X %1  Y %2").arg(r.xy.x, 0, 'f', 1).arg(r.xy.y, 0, 'f', 1);
+    if (r.latLon)
+        line += QStringLiteral("  %1° %2°  %3")
+                    .arg(r.latLon->lat, 0, 'f', 6)
+                    .arg(r.latLon->lon, 0, 'f', 6)
+                    .arg(QString::fromStdString(r.mgrs));
+    return line;
+}
+
+SurveyInfoDock::SurveyInfoDock(SurveySession* session, QWidget* parent)
+    : QDockWidget(tr("Survey"), parent), session_(session) {
+    setObjectName(QStringLiteral("surveyInfoDock"));
+    auto* body = new QWidget(this);
+    auto* form = new QFormLayout(body);
+    const Survey& s = session->survey();
+    auto fact = [&](const QString& name, const QString& value) {
+        auto* label = new QLabel(value, body);
+        label->setTextInteractionFlags(Qt::TextSelectableByMouse);
+        form->addRow(name, label);
+        fields_[name] = label;
+    };
+    fact(tr("Survey"), QString::fromStdString(s.name));
+    if (session->geoReference())
+        fact(tr("CRS"), QStringLiteral("EPSG:%1 %2")
+                            .arg(*s.epsg)
+                            .arg(QString::fromStdString(session->geoReference()->crsName())));
+    else if (!session->crsProblem().empty())
+        fact(tr("CRS"), QString::fromStdString(session->crsProblem()));
+    else
+        fact(tr("CRS"), tr("none: X/Y only"));
+    fact(tr("Inlines"), QStringLiteral("%1–%2 step %3")
+                            .arg(s.inlines.first)
+                            .arg(s.inlines.last)
+                            .arg(s.inlines.step));
+    fact(tr("Crosslines"), QStringLiteral("%1–%2 step %3")
+                               .arg(s.crosslines.first)
+                               .arg(s.crosslines.last)
+                               .arg(s.crosslines.step));
+    fact(tr("Z"), QStringLiteral("%1–%2 %3, step %4")
+                      .arg(s.z.start)
+                      .arg(s.z.last())
+                      .arg(QString::fromLatin1(toString(s.z.unit)))
+                      .arg(s.z.step));
+    fact(tr("Bin size"),
+         QStringLiteral("%1 × %2").arg(s.binSize()[0], 0, 'f', 2).arg(s.binSize()[1], 0, 'f', 2));
+    fact(tr("Rotation"), QStringLiteral("%1°").arg(s.rotationDegrees(), 0, 'f', 3));
+    for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"),
+                                tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
+        fact(name, QStringLiteral("–"));
+    setScrollingBody(this, body);
+    connect(session_, &SurveySession::cursorChanged, this, &SurveyInfoDock::updateCursor);
+}
+
+QString SurveyInfoDock::field(const QString& name) const {
+    const auto it = fields_.find(name == QLatin1String("Z") ? tr("Z value") : name);
+    return it == fields_.end() ? QString() : it->second->text();
+}
+
+void SurveyInfoDock::updateCursor() {
+    const auto& cursor = session_->cursor();
+    auto set = [&](const QString& name, const QString& value) { fields_[name]->setText(value); };
+    if (!cursor) {
+        for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"),
+                                    tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
+            set(name, QStringLiteral("–"));
+        return;
+    }
+    const PointReadout r = session_->readout(*cursor);
+    set(tr("IL"), QString::number(r.inlineNumber, 'f', 2));
+    set(tr("XL"), QString::number(r.crosslineNumber, 'f', 2));
+    set(tr("Z value"), QStringLiteral("%1 %2")
+                           .arg(r.z, 0, 'f', 2)
+                           .arg(QString::fromLatin1(toString(session_->survey().z.unit))));
+    set(tr("Amplitude"), r.amplitude ? QString::number(*r.amplitude, 'g', 6) : QStringLiteral("–"));
+    set(tr("X"), QString::number(r.xy.x, 'f', 2));
+    set(tr("Y"), QString::number(r.xy.y, 'f', 2));
+    set(tr("Latitude"), r.latLon ? QString::number(r.latLon->lat, 'f', 7) : tr("no CRS"));
+    set(tr("Longitude"), r.latLon ? QString::number(r.latLon->lon, 'f', 7) : tr("no CRS"));
+    set(tr("MGRS"), r.latLon ? QString::fromStdString(r.mgrs) : QStringLiteral("–"));
+}
+
+}  // namespace penumbra::ui

@@ -1,0 +1,128 @@
+#pragma once
+
+// The smaller docks: render parameters, base map and survey information.
+#include <QDockWidget>
+#include <QImage>
+#include <QWidget>
+
+#include <functional>
+#include <map>
+
+#include "penumbra/render/Renderer.h"
+#include "penumbra/ui/SurveySession.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QSpinBox;
+class QUndoStack;
+
+namespace penumbra::ui {
+
+// Shading (DO or EA), step Δt (and the samples per ray it gives), occlusion interval Δb, cone
+// angle θ, absorption and ambient intensity; every change is an undoable command and re-renders
+// at interactive quality at once. The frame times of the last interactive and final frames show
+// each change's cost.
+class RenderParamsDock : public QDockWidget {
+    Q_OBJECT
+  public:
+    RenderParamsDock(SurveySession* session, QUndoStack* undo, QWidget* parent = nullptr);
+
+    QComboBox* shading() const { return shading_; }
+    QDoubleSpinBox* step() const { return step_; }
+    QSpinBox* interval() const { return interval_; }
+    QDoubleSpinBox* coneAngle() const { return cone_; }
+    QDoubleSpinBox* absorption() const { return absorption_; }
+    QDoubleSpinBox* ambient() const { return ambient_; }
+
+    void showFrameTime(render::Quality quality, double milliseconds, const QString& backend);
+
+  private:
+    void sync();
+    void change(const QString& text, int field,
+                const std::function<void(render::RenderParams&)>& apply);
+
+    SurveySession* session_;
+    QUndoStack* undo_;
+    QComboBox* shading_;
+    QDoubleSpinBox* step_;
+    QLabel* samples_;
+    QSpinBox* interval_;
+    QDoubleSpinBox* cone_;
+    QDoubleSpinBox* absorption_;
+    QDoubleSpinBox* ambient_;
+    QCheckBox* planes_;
+    QLabel* timing_;
+    double interactiveMs_ = 0, finalMs_ = 0;
+    bool syncing_ = false;
+    int gesture_ = 0, gestureField_ = 0;  // the render-parameter edit in progress
+};
+
+// Map view of the survey in X/Y: the outline with inline and crossline numbers at the corners,
+// the current inline and crossline, a coordinate grid, a north arrow, a scale bar and the cursor;
+// the active horizon as a depth map (its coverage: uncoloured where undefined) with its range.
+class BaseMapView : public QWidget {
+    Q_OBJECT
+  public:
+    explicit BaseMapView(SurveySession* session, QWidget* parent = nullptr);
+    QSize sizeHint() const override { return {320, 260}; }
+    // Widget position of a map point (for tests).
+    QPointF toWidget(XY xy) const;
+    // The coordinate grid's spacing in map units: a round number (1, 2 or 5 × 10^k) that gives
+    // at most five grid lines across, and never so small that the grid's labels overlap.
+    double gridStep() const;
+    // The font of the grid's labels (for tests).
+    QFont labelFont() const;
+
+  protected:
+    void paintEvent(QPaintEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void leaveEvent(QEvent* event) override;
+
+  private:
+    struct Frame {
+        double scale, offsetX, offsetY;
+    };
+    Frame frame() const;
+    const QImage& horizonImage() const;
+    // The map coordinates at the widget's edges.
+    struct MapRect {
+        double x0, x1, y0, y1;
+    };
+    MapRect visibleMap() const;
+    SurveySession* session_;
+    mutable QImage horizonImage_;
+    mutable uint64_t horizonImageKey_ = 0;
+};
+
+class BaseMapDock : public QDockWidget {
+    Q_OBJECT
+  public:
+    BaseMapDock(SurveySession* session, QWidget* parent = nullptr);
+    BaseMapView* view() const { return view_; }
+
+  private:
+    BaseMapView* view_;
+};
+
+// The survey's facts (name, CRS, ranges, bin size, rotation) and the readout of the point under
+// the mouse in any view: IL, XL, Z, amplitude, X/Y, latitude/longitude and MGRS.
+class SurveyInfoDock : public QDockWidget {
+    Q_OBJECT
+  public:
+    SurveyInfoDock(SurveySession* session, QWidget* parent = nullptr);
+    // The readout's text, field by field (for tests): "IL", "XL", "Z", "Amplitude", "X", "Y",
+    // "Latitude", "Longitude", "MGRS".
+    QString field(const QString& name) const;
+
+  private:
+    void updateCursor();
+    SurveySession* session_;
+    std::map<QString, QLabel*> fields_;
+};
+
+// One line for the status bar: the cursor readout.
+QString readoutLine(const SurveySession& session, const SurveyPoint& point);
+
+}  // namespace penumbra::ui

@@ -1,0 +1,538 @@
+#include "docks/HorizonsDock.h"
+
+#include <QAction>
+#include <QCheckBox>
+#include <QColorDialog>
+#include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QInputDialog>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListView>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+#include <chrono>
+
+#include "commands/Commands.h"
+#include "docks/DockBody.h"
+#include "penumbra/core/Error.h"
+#include "penumbra/horizons/Gridding.h"
+
+namespace penumbra::ui {
+
+// --- Tracking job
+// ----------------------------------------------------------------------------------
+
+TrackJob::~TrackJob() {
+    cancel_ = true;
+    if (thread_.joinable()) thread_.join();
+}
+
+void TrackJob::start(Horizon horizon, Volume volume, Survey survey, TrackerParams params) {
+    if (thread_.joinable()) thread_.join();
+    cancel_ = false;
+    running_ = true;
+    thread_ = std::thread([this, horizon = std::move(horizon), volume = std::move(volume),
+                           survey = std::move(survey), params]() mutable {
+        const auto start = std::chrono::steady_clock::now();
+        try {
+            double reported = -1.0;
+            const TrackResult r = trackHorizon(horizon, volume, survey, params, [&](double f) {
+                if (f - reported >= 0.01) {
+                    reported = f;
+                    QMetaObject::invokeMethod(
+                        this, [this, f] { emit progress(f); }, Qt::QueuedConnection);
+                }
+                return !cancel_.load();
+            });
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const int64_t defined = horizon.grid.definedCount();
+            QString summary = tr("Tracked %1 of %2 traces (%3 %) from %4 seed(s) in %5 s")
+                                  .arg(defined)
+                                  .arg(horizon.grid.size())
+                                  .arg(100.0 * double(defined) /
+                                           double(std::max<int64_t>(1, horizon.grid.size())),
+                                       0, 'f', 1)
+                                  .arg(r.seedsUsed)
+                                  .arg(seconds, 0, 'f', 2);
+            if (!r.rejectedSeeds.empty())
+                summary += tr("; %1 seed(s) had no %2 within ±%3 samples")
+                               .arg(r.rejectedSeeds.size())
+                               .arg(toString(params.event))
+                               .arg(params.searchWindow);
+            QMetaObject::invokeMethod(
+                this,
+                [this, horizon, summary] {
+                    running_ = false;
+                    emit finished(horizon, summary);
+                },
+                Qt::QueuedConnection);
+        } catch (const Cancelled&) {
+            QMetaObject::invokeMethod(
+                this,
+                [this] {
+                    running_ = false;
+                    emit failed(tr("cancelled"));
+                },
+                Qt::QueuedConnection);
+        } catch (const std::exception& e) {
+            const QString message = QString::fromLocal8Bit(e.what());
+            QMetaObject::invokeMethod(
+                this,
+                [this, message] {
+                    running_ = false;
+                    emit failed(message);
+                },
+                Qt::QueuedConnection);
+        }
+    });
+}
+
+// --- Dock ----------------------------------------------------------------------------------------
+
+HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction,
+                           QWidget* parent)
+    : QDockWidget(tr("Horizons"), parent), session_(session), undo_(undo) {
+    setObjectName(QStringLiteral("horizonsDock"));
+    auto* body = new QWidget(this);
+    auto* layout = new QVBoxLayout(body);
+    layout->setContentsMargins(4, 4, 4, 4);
+
+    model_ = new HorizonListModel(session, this);
+    model_->rename = [this](int row, const QString& name) {
+        Horizon h = session_->horizon(row);
+        h.name = name.toStdString();
+        edit(row, h, tr("Rename horizon"));
+    };
+    list_ = new QListView(body);
+    list_->setObjectName(QStringLiteral("horizonList"));
+    list_->setModel(model_);
+    list_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
+    list_->setMinimumHeight(90);
+    layout->addWidget(list_, 1);
+
+    auto* buttons = new QHBoxLayout;
+    auto button = [&](const char* name, const QString& text, const QString& tip, auto&& slot) {
+        auto* b = new QPushButton(text, body);
+        b->setObjectName(QString::fromLatin1(name));
+        b->setToolTip(tip);
+        connect(b, &QPushButton::clicked, this, slot);
+        buttons->addWidget(b);
+        return b;
+    };
+    button("newHorizon", tr("New"), tr("A new, empty horizon"), [this] { newHorizon(); });
+    button("deleteHorizon", tr("Delete"), tr("Delete the selected horizon (undoable)"),
+           [this] { deleteHorizon(); });
+    button("horizonColour", tr("Colour…"), tr("The horizon's colour in the slices"), [this] {
+        const int index = session_->activeHorizon();
+        if (index < 0) return;
+        Horizon h = session_->horizon(index);
+        const QColor chosen = QColorDialog::getColor(QColor(h.colour.r, h.colour.g, h.colour.b),
+                                                     this, tr("Horizon Colour"));
+        if (!chosen.isValid()) return;
+        h.colour = {static_cast<uint8_t>(chosen.red()), static_cast<uint8_t>(chosen.green()),
+                    static_cast<uint8_t>(chosen.blue())};
+        edit(index, h, tr("Recolour horizon"));
+    });
+    button("importHorizon", tr("Import…"), tr("Read a horizon from an ASCII file"),
+           [this] { importDialog(); });
+    button("exportHorizon", tr("Export…"),
+           tr("Write the horizon as ASCII or as a VTK .vtp surface"), [this] { exportDialog(); });
+    layout->addLayout(buttons);
+
+    // Picking.
+    auto* picking = new QGroupBox(tr("Picking"), body);
+    auto* pickForm = new QFormLayout(picking);
+    auto* pick = new QToolButton(picking);
+    pick->setObjectName(QStringLiteral("pickButton"));
+    pick->setDefaultAction(pickAction);
+    pick->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    event_ = new QComboBox(picking);
+    event_->setObjectName(QStringLiteral("horizonEvent"));
+    event_->addItems(
+        {tr("Peak"), tr("Trough"), tr("Zero crossing − → +"), tr("Zero crossing + → −")});
+    pickForm->addRow(pick, new QLabel(tr("click: seed, Ctrl+click: remove, drag: paint"), picking));
+    pickForm->addRow(tr("Event"), event_);
+    layout->addWidget(picking);
+
+    // Tracking.
+    auto* tracking = new QGroupBox(tr("Auto-tracking"), body);
+    auto* form = new QFormLayout(tracking);
+    auto spin = [&](const char* name, int lo, int hi, const QString& suffix, const QString& tip) {
+        auto* s = new QSpinBox(tracking);
+        s->setObjectName(QString::fromLatin1(name));
+        s->setRange(lo, hi);
+        s->setSuffix(suffix);
+        s->setToolTip(tip);
+        return s;
+    };
+    auto dspin = [&](const char* name, double lo, double hi, double step, const QString& tip) {
+        auto* s = new QDoubleSpinBox(tracking);
+        s->setObjectName(QString::fromLatin1(name));
+        s->setRange(lo, hi);
+        s->setSingleStep(step);
+        s->setDecimals(2);
+        s->setToolTip(tip);
+        return s;
+    };
+    searchWindow_ = spin("searchWindow", 1, 64, tr(" samples"),
+                         tr("The event is searched ±N samples around the neighbour's time"));
+    correlationWindow_ = spin("correlationWindow", 1, 64, tr(" samples"),
+                              tr("Waveforms are compared over ±W samples"));
+    minCorrelation_ = dspin("minCorrelation", -1.0, 1.0, 0.01,
+                            tr("A neighbour is accepted only above this waveform correlation"));
+    maxAmplitudeChange_ = dspin("maxAmplitudeChange", 0.0, 10.0, 0.05,
+                                tr("…and within this relative change of the seed's amplitude"));
+    stages_ = spin("trackStages", 1, 10, QString(),
+                   tr("Grow where confident first: stages from strict to the thresholds above"));
+    diagonal_ = new QCheckBox(tr("Diagonal neighbours"), tracking);
+    diagonal_->setObjectName(QStringLiteral("diagonalNeighbours"));
+    form->addRow(tr("Search window ±"), searchWindow_);
+    form->addRow(tr("Correlation window ±"), correlationWindow_);
+    form->addRow(tr("Min. correlation"), minCorrelation_);
+    form->addRow(tr("Max. amplitude change"), maxAmplitudeChange_);
+    form->addRow(tr("Stages"), stages_);
+    form->addRow(diagonal_);
+    auto* trackRow = new QHBoxLayout;
+    track_ = new QPushButton(tr("Track"), tracking);
+    track_->setObjectName(QStringLiteral("trackButton"));
+    cancel_ = new QPushButton(tr("Cancel"), tracking);
+    cancel_->setObjectName(QStringLiteral("cancelTrack"));
+    cancel_->setEnabled(false);
+    progress_ = new QProgressBar(tracking);
+    progress_->setObjectName(QStringLiteral("trackProgress"));
+    progress_->setRange(0, 100);
+    progress_->setValue(0);
+    trackRow->addWidget(track_);
+    trackRow->addWidget(cancel_);
+    trackRow->addWidget(progress_, 1);
+    form->addRow(trackRow);
+    status_ = new QLabel(tracking);
+    status_->setObjectName(QStringLiteral("trackStatus"));
+    status_->setWordWrap(true);
+    form->addRow(status_);
+    auto* fillRow = new QHBoxLayout;
+    fillDistance_ = new QDoubleSpinBox(tracking);
+    fillDistance_->setObjectName(QStringLiteral("fillDistance"));
+    fillDistance_->setRange(1.0, 100000.0);
+    fillDistance_->setValue(100.0);
+    fillDistance_->setSuffix(tr(" m"));
+    fillDistance_->setToolTip(tr("Holes are filled only within this distance of tracked traces"));
+    auto* fill = new QPushButton(tr("Fill holes"), tracking);
+    fill->setObjectName(QStringLiteral("fillHoles"));
+    auto* clear = new QPushButton(tr("Clear tracked"), tracking);
+    clear->setObjectName(QStringLiteral("clearTracked"));
+    clear->setToolTip(tr("Remove tracked and interpolated traces, keep the seeds"));
+    fillRow->addWidget(fillDistance_);
+    fillRow->addWidget(fill);
+    fillRow->addWidget(clear);
+    form->addRow(fillRow);
+    layout->addWidget(tracking);
+
+    auto* display = new QGroupBox(tr("3D display"), body);
+    auto* displayForm = new QFormLayout(display);
+    colouring_ = new QComboBox(display);
+    colouring_->setObjectName(QStringLiteral("horizonColouring"));
+    colouring_->addItems({tr("Depth"), tr("Amplitude along it")});
+    displayForm->addRow(tr("Colour by"), colouring_);
+    layout->addWidget(display);
+    layout->addStretch();
+    setScrollingBody(this, body);
+
+    connect(track_, &QPushButton::clicked, this, &HorizonsDock::track);
+    connect(cancel_, &QPushButton::clicked, this, &HorizonsDock::cancelTracking);
+    connect(fill, &QPushButton::clicked, this, &HorizonsDock::fillHoles);
+    connect(clear, &QPushButton::clicked, this, &HorizonsDock::clearTracked);
+    connect(colouring_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        session_->setHorizonColouring(i == 0 ? SurveySession::HorizonColouring::Depth
+                                             : SurveySession::HorizonColouring::Amplitude);
+    });
+    connect(event_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        const int index = session_->activeHorizon();
+        if (syncing_ || index < 0) return;
+        Horizon h = session_->horizon(index);
+        const HorizonEvent chosen = static_cast<HorizonEvent>(i);
+        if (h.event == chosen) return;
+        h.event = chosen;
+        edit(index, h, tr("Change horizon event"));
+    });
+    for (QSpinBox* s : {searchWindow_, correlationWindow_, stages_})
+        connect(s, &QSpinBox::valueChanged, this, &HorizonsDock::storeTrackerParams);
+    for (QDoubleSpinBox* s : {minCorrelation_, maxAmplitudeChange_})
+        connect(s, &QDoubleSpinBox::valueChanged, this, &HorizonsDock::storeTrackerParams);
+    connect(diagonal_, &QCheckBox::toggled, this, &HorizonsDock::storeTrackerParams);
+    connect(list_->selectionModel(), &QItemSelectionModel::currentChanged, this,
+            [this](const QModelIndex& current) {
+                if (current.isValid()) session_->setActiveHorizon(current.row());
+            });
+    auto selectActive = [this] {
+        const int index = session_->activeHorizon();
+        if (index >= 0 && list_->currentIndex().row() != index)
+            list_->setCurrentIndex(model_->index(index));
+        syncFromActive();
+    };
+    connect(session_, &SurveySession::activeHorizonChanged, this, selectActive);
+    connect(session_, &SurveySession::horizonsChanged, this, selectActive);
+    connect(session_, &SurveySession::horizonChanged, this, [this](int index) {
+        if (index == session_->activeHorizon()) syncFromActive();
+    });
+    connect(&job_, &TrackJob::progress, this,
+            [this](double f) { progress_->setValue(static_cast<int>(f * 100)); });
+    connect(&job_, &TrackJob::finished, this,
+            [this](const Horizon& tracked, const QString& summary) {
+                track_->setEnabled(true);
+                cancel_->setEnabled(false);
+                progress_->setValue(100);
+                status_->setText(summary);
+                emit message(summary);
+                if (trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
+                    Horizon after = session_->horizon(trackedIndex_);
+                    after.grid = tracked.grid;
+                    undo_->push(new EditHorizonCommand(session_, trackedIndex_, beforeTrack_, after,
+                                                       tr("Track horizon")));
+                }
+                emit trackingFinished(true);
+            });
+    connect(&job_, &TrackJob::failed, this, [this](const QString& why) {
+        track_->setEnabled(true);
+        cancel_->setEnabled(false);
+        progress_->setValue(0);
+        status_->setText(tr("Tracking stopped: %1").arg(why));
+        emit message(status_->text());
+        emit trackingFinished(false);
+    });
+    selectActive();
+}
+
+HorizonsDock::~HorizonsDock() = default;
+
+void HorizonsDock::syncFromActive() {
+    syncing_ = true;
+    const int index = session_->activeHorizon();
+    const bool any = index >= 0;
+    for (QWidget* w :
+         std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
+                                         maxAmplitudeChange_, stages_, diagonal_, track_})
+        w->setEnabled(any && !job_.running());
+    const TrackerParams p = any ? session_->horizonEntry(index).tracker : TrackerParams{};
+    searchWindow_->setValue(p.searchWindow);
+    correlationWindow_->setValue(p.correlationWindow);
+    minCorrelation_->setValue(p.minCorrelation);
+    maxAmplitudeChange_->setValue(p.maxAmplitudeChange);
+    stages_->setValue(p.stages);
+    diagonal_->setChecked(p.diagonalNeighbours);
+    if (any) event_->setCurrentIndex(static_cast<int>(session_->horizon(index).event));
+    syncing_ = false;
+}
+
+void HorizonsDock::storeTrackerParams() {
+    const int index = session_->activeHorizon();
+    if (syncing_ || index < 0) return;
+    TrackerParams p = session_->horizonEntry(index).tracker;
+    p.searchWindow = searchWindow_->value();
+    p.correlationWindow = correlationWindow_->value();
+    p.minCorrelation = minCorrelation_->value();
+    p.maxAmplitudeChange = maxAmplitudeChange_->value();
+    p.stages = stages_->value();
+    p.diagonalNeighbours = diagonal_->isChecked();
+    session_->setHorizonTracker(index, p);
+}
+
+void HorizonsDock::edit(int index, Horizon after, const QString& text) {
+    undo_->push(
+        new EditHorizonCommand(session_, index, session_->horizon(index), std::move(after), text));
+}
+
+void HorizonsDock::newHorizon() {
+    auto entry = session_->newHorizonEntry();
+    undo_->push(new AddHorizonCommand(session_, std::move(entry), -1, tr("New horizon")));
+}
+
+void HorizonsDock::deleteHorizon() {
+    const int index = session_->activeHorizon();
+    if (index < 0 || job_.running()) return;
+    undo_->push(new AddHorizonCommand(session_, session_->horizonEntry(index), index,
+                                      tr("Delete horizon"), true));
+}
+
+void HorizonsDock::track() {
+    const int index = session_->activeHorizon();
+    if (index < 0 || job_.running()) return;
+    const Horizon& h = session_->horizon(index);
+    if (h.seeds.empty()) {
+        status_->setText(
+            tr("Pick at least one seed on an inline or crossline first (turn on picking)."));
+        emit message(status_->text());
+        return;
+    }
+    storeTrackerParams();
+    trackedIndex_ = index;
+    beforeTrack_ = h;
+    track_->setEnabled(false);
+    cancel_->setEnabled(true);
+    progress_->setValue(0);
+    status_->setText(tr("Tracking %1…").arg(QString::fromStdString(h.name)));
+    job_.start(h, session_->volume(), session_->survey(), session_->horizonEntry(index).tracker);
+}
+
+void HorizonsDock::cancelTracking() {
+    job_.cancel();
+}
+
+void HorizonsDock::fillHoles() {
+    const int index = session_->activeHorizon();
+    if (index < 0) return;
+    Horizon h = session_->horizon(index);
+    GriddingParams g;
+    g.maxDistance = fillDistance_->value();
+    g.binSize = session_->survey().binSize();
+    const int64_t filled = penumbra::fillHoles(h.grid, g);
+    status_->setText(tr("Filled %1 traces within %2 m").arg(filled).arg(g.maxDistance));
+    emit message(status_->text());
+    edit(index, h, tr("Fill horizon holes"));
+}
+
+void HorizonsDock::clearTracked() {
+    const int index = session_->activeHorizon();
+    if (index < 0) return;
+    Horizon h = session_->horizon(index);
+    for (std::size_t t = 0; t < h.grid.cells.size(); ++t)
+        if (h.grid.cells[t] == HorizonCell::Tracked ||
+            h.grid.cells[t] == HorizonCell::Interpolated) {
+            h.grid.cells[t] = HorizonCell::Undefined;
+            h.grid.z[t] = std::numeric_limits<float>::quiet_NaN();
+        }
+    edit(index, h, tr("Clear tracked traces"));
+}
+
+bool HorizonsDock::importText(const QString& path, HorizonZ zOfHeaderless) {
+    try {
+        HorizonImportReport report;
+        HorizonTextOptions options;
+        options.zAs = zOfHeaderless;
+        Horizon h = readHorizonText(path.toStdString(), session_->survey(), options, &report);
+        SurveySession::HorizonEntry entry =
+            session_->newHorizonEntry(QString::fromStdString(h.name));
+        entry.horizon.grid = std::move(h.grid);
+        entry.horizon.event = h.event;
+        undo_->push(new AddHorizonCommand(session_, std::move(entry), -1, tr("Import horizon")));
+        emit message(tr("Imported %1: %2 points, %3 outside the survey, %4 undefined")
+                         .arg(QFileInfo(path).fileName())
+                         .arg(report.points)
+                         .arg(report.outsideSurvey)
+                         .arg(report.undefined));
+        return true;
+    } catch (const Error& e) {
+        QMessageBox::warning(this, tr("Cannot import horizon"), QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+bool HorizonsDock::exportFile(const QString& path, int index, const HorizonTextOptions& options) {
+    if (index < 0 || index >= session_->horizonCount()) return false;
+    try {
+        if (QFileInfo(path).suffix().toLower() == QLatin1String("vtp"))
+            writeHorizonVtp(path.toStdString(), session_->horizon(index), session_->survey());
+        else
+            writeHorizonText(path.toStdString(), session_->horizon(index), session_->survey(),
+                             options);
+        emit message(tr("Wrote %1").arg(path));
+        return true;
+    } catch (const Error& e) {
+        QMessageBox::warning(this, tr("Cannot export horizon"), QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void HorizonsDock::importDialog() {
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Import Horizon"), QString(),
+                                     tr("Horizon ASCII (*.txt *.dat *.xyz);;All files (*)"));
+    if (path.isEmpty()) return;
+    // Files written by Penumbra say their Z unit in a "# z:" line; plain "IL XL Z" files (as
+    // `penumbra track` and `penumbra synth` write, or another tool's export) do not, so ask.
+    std::optional<HorizonZ> stated;
+    try {
+        stated = horizonTextZUnit(path.toStdString());
+    } catch (const Error& e) {
+        QMessageBox::warning(this, tr("Cannot import horizon"), QString::fromStdString(e.what()));
+        return;
+    }
+    HorizonZ z = stated.value_or(HorizonZ::Samples);
+    if (!stated) {
+        const QString unit = QString::fromLatin1(toString(session_->survey().z.unit));
+        const QStringList choices{tr("Samples of the volume"), tr("Survey units (%1)").arg(unit)};
+        bool ok = false;
+        const QString choice = QInputDialog::getItem(
+            this, tr("Import Horizon"),
+            tr("%1 has no header. Its Z column is in:").arg(QFileInfo(path).fileName()), choices, 0,
+            false, &ok);
+        if (!ok) return;
+        z = choice == choices[0] ? HorizonZ::Samples : HorizonZ::SurveyUnit;
+    }
+    importText(path, z);
+}
+
+void HorizonsDock::exportDialog() {
+    const int index = session_->activeHorizon();
+    if (index < 0) return;
+    const QString name = QString::fromStdString(session_->horizon(index).name);
+    QString filter;
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export Horizon"), name + QStringLiteral(".txt"),
+        tr("ASCII (*.txt *.dat);;VTK surface for ParaView (*.vtp)"), &filter);
+    if (path.isEmpty()) return;
+    HorizonTextOptions options;
+    if (QFileInfo(path).suffix().toLower() != QLatin1String("vtp")) {
+        // Columns and the undefined value.
+        QDialog dialog(this);
+        dialog.setWindowTitle(tr("ASCII Columns"));
+        auto* form = new QFormLayout(&dialog);
+        QCheckBox* boxes[5];
+        const char* names[5] = {"IL", "XL", "X", "Y", "Z"};
+        auto* row = new QHBoxLayout;
+        for (int c = 0; c < 5; ++c) {
+            boxes[c] = new QCheckBox(QString::fromLatin1(names[c]), &dialog);
+            boxes[c]->setChecked(c != 2 && c != 3);
+            row->addWidget(boxes[c]);
+        }
+        form->addRow(tr("Columns"), row);
+        auto* zUnit = new QComboBox(&dialog);
+        zUnit->addItems({QString::fromLatin1(toString(session_->survey().z.unit)), tr("samples")});
+        form->addRow(tr("Z in"), zUnit);
+        auto* undefined = new QLineEdit(&dialog);
+        undefined->setPlaceholderText(tr("leave empty to omit undefined traces"));
+        form->addRow(tr("Undefined value"), undefined);
+        auto* ok = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+        connect(ok, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+        connect(ok, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+        form->addRow(ok);
+        if (dialog.exec() != QDialog::Accepted) return;
+        options.columns.clear();
+        const HorizonColumn kinds[5] = {HorizonColumn::Inline, HorizonColumn::Crossline,
+                                        HorizonColumn::X, HorizonColumn::Y, HorizonColumn::Z};
+        for (int c = 0; c < 5; ++c)
+            if (boxes[c]->isChecked()) options.columns.push_back(kinds[c]);
+        options.zAs = zUnit->currentIndex() == 0 ? HorizonZ::SurveyUnit : HorizonZ::Samples;
+        bool number = false;
+        const double value = undefined->text().toDouble(&number);
+        if (number) options.undefinedValue = value;
+    }
+    exportFile(path, index, options);
+}
+
+}  // namespace penumbra::ui

@@ -1,0 +1,105 @@
+#pragma once
+
+// The horizons of the survey: the list (name, colour, shown in the views, coverage), picking, the
+// auto-tracker's parameters and its background run, hole filling, ASCII/.vtp import and export,
+// and how surfaces are coloured in the 3D view.
+#include <QDockWidget>
+
+#include <atomic>
+#include <functional>
+#include <thread>
+
+#include "models/HorizonListModel.h"
+#include "penumbra/horizons/HorizonIO.h"
+#include "penumbra/ui/SurveySession.h"
+
+class QAction;
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QListView;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QUndoStack;
+
+namespace penumbra::ui {
+
+// Runs the tracker on a worker thread; reports progress and the result on the GUI thread.
+class TrackJob : public QObject {
+    Q_OBJECT
+  public:
+    ~TrackJob() override;
+    void start(Horizon horizon, Volume volume, Survey survey, TrackerParams params);
+    void cancel() { cancel_ = true; }
+    bool running() const { return running_; }
+
+  signals:
+    void progress(double fraction);
+    void finished(const penumbra::Horizon& tracked, const QString& summary);
+    void failed(const QString& message);  // "cancelled" when cancelled
+
+  private:
+    std::thread thread_;
+    std::atomic<bool> cancel_{false};
+    bool running_ = false;
+};
+
+class HorizonsDock : public QDockWidget {
+    Q_OBJECT
+  public:
+    HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction,
+                 QWidget* parent = nullptr);
+    ~HorizonsDock() override;
+
+    HorizonListModel* model() const { return model_; }
+    QListView* list() const { return list_; }
+    // Starts tracking the active horizon from its seeds (in the background).
+    void track();
+    bool tracking() const { return job_.running(); }
+    void cancelTracking();
+    void fillHoles();
+    void clearTracked();
+    void newHorizon();
+    void deleteHorizon();
+    // Import / export without dialogs (the menu actions ask for the file).
+    // Z of a file without a "# z:" header line is read as zOfHeaderless.
+    bool importText(const QString& path, HorizonZ zOfHeaderless = HorizonZ::Samples);
+    bool exportFile(const QString& path, int index, const HorizonTextOptions& options = {});
+
+  signals:
+    void message(const QString& text);
+    void trackingFinished(bool ok);
+
+  private:
+    void syncFromActive();
+    void storeTrackerParams();
+    void edit(int index, Horizon after, const QString& text);
+    void exportDialog();
+    void importDialog();
+
+    SurveySession* session_;
+    QUndoStack* undo_;
+    HorizonListModel* model_;
+    QListView* list_;
+    QComboBox* event_;
+    QSpinBox* searchWindow_;
+    QSpinBox* correlationWindow_;
+    QDoubleSpinBox* minCorrelation_;
+    QDoubleSpinBox* maxAmplitudeChange_;
+    QSpinBox* stages_;
+    QCheckBox* diagonal_;
+    QPushButton* track_;
+    QPushButton* cancel_;
+    QProgressBar* progress_;
+    QLabel* status_;
+    QDoubleSpinBox* fillDistance_;
+    QComboBox* colouring_;
+    TrackJob job_;
+    int trackedIndex_ = -1;
+    Horizon beforeTrack_;
+    bool syncing_ = false;
+};
+
+}  // namespace penumbra::ui

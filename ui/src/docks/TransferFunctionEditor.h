@@ -1,0 +1,86 @@
+#pragma once
+
+#include <QDockWidget>
+#include <QWidget>
+
+#include <functional>
+#include <optional>
+
+#include "models/OpacityPointsModel.h"
+#include "penumbra/ui/SurveySession.h"
+
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QTableView;
+class QUndoStack;
+
+namespace penumbra::ui {
+
+// The curve editor: the data's histogram (log scale) behind an opacity curve, and a colour strip
+// beneath it. Left press on a point and drag to move it; press on an empty spot to add a point
+// there (opacity above, colour in the strip); right-click (or Delete over it) removes a point;
+// double-click a colour point to pick its colour.
+class TransferFunctionEditor : public QWidget {
+    Q_OBJECT
+  public:
+    explicit TransferFunctionEditor(SurveySession* session, QWidget* parent = nullptr);
+
+    // Widget position of an opacity point / colour point (for tests).
+    QPointF opacityPointPosition(int index) const;
+    QPointF colorPointPosition(int index) const;
+    QSize sizeHint() const override { return {360, 180}; }
+
+    // Called with the new TF and a description on every change; `gesture` groups one drag's edits.
+    std::function<void(const TransferFunction&, const QString&, int gesture)> edit;
+
+  protected:
+    void paintEvent(QPaintEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+
+  private:
+    QRectF curveArea() const;
+    QRectF stripArea() const;
+    double positionAt(double x) const;
+    double opacityAt(double y) const;
+    std::optional<int> opacityPointNear(QPointF p) const;
+    std::optional<int> colorPointNear(QPointF p) const;
+    void commit(TransferFunction tf, const QString& text);
+
+    SurveySession* session_;
+    enum class Drag { None, Opacity, Color } drag_ = Drag::None;
+    int dragIndex_ = -1;
+    int gesture_ = 0;
+};
+
+// The transfer-function dock: editor, presets, value range, save/load and the points table.
+class TransferFunctionDock : public QDockWidget {
+    Q_OBJECT
+  public:
+    TransferFunctionDock(SurveySession* session, QUndoStack* undo, QWidget* parent = nullptr);
+
+    TransferFunctionEditor* editor() const { return editor_; }
+    OpacityPointsModel* model() const { return model_; }
+    QComboBox* presets() const { return presets_; }
+    void saveTo(const QString& path);
+    void loadFrom(const QString& path);
+
+  private:
+    void push(const TransferFunction& tf, const QString& text, int gesture);
+    void syncRange();
+
+    SurveySession* session_;
+    QUndoStack* undo_;
+    TransferFunctionEditor* editor_;
+    OpacityPointsModel* model_;
+    QComboBox* presets_;
+    QDoubleSpinBox* rangeMin_;
+    QDoubleSpinBox* rangeMax_;
+    QLabel* kind_;
+    bool syncing_ = false;
+};
+
+}  // namespace penumbra::ui

@@ -1,0 +1,292 @@
+#include "penumbra/ui/SurveySession.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "penumbra/core/Error.h"
+#include "penumbra/render/Frame.h"
+#include "penumbra/scene/RenderScene.h"
+
+namespace penumbra::ui {
+
+const char* axisName(SliceAxis axis) {
+    switch (axis) {
+        case SliceAxis::Inline:
+            return "inline";
+        case SliceAxis::Crossline:
+            return "crossline";
+        case SliceAxis::Time:
+            return "time";
+    }
+    return "";
+}
+
+SurveySession::SurveySession(Dataset dataset, QObject* parent)
+    : QObject(parent), dataset_(std::move(dataset)) {
+    const VolumeShape s = dataset_.volume.shape();
+    position_[0] = static_cast<int>(s.inlines / 2);
+    position_[1] = static_cast<int>(s.crosslines / 2);
+    position_[2] = static_cast<int>(s.samples / 2);
+    displayClip_ = symmetricClip(dataset_.info.statistics);
+    if (dataset_.survey.epsg) {
+        try {
+            geo_ = std::make_unique<GeoReference>(*dataset_.survey.epsg);
+        } catch (const Error& e) {
+            crsProblem_ = e.what();  // shown in the readout; X/Y still work
+        }
+    }
+    transfer_ = defaultTransferFunction(dataset_.info.statistics);
+    view_ = penumbra::volumeView(dataset_.volume);
+    camera_ = framingCamera(view_, 120.0f, 40.0f);
+}
+
+SurveySession::~SurveySession() = default;
+
+int SurveySession::count(SliceAxis axis) const {
+    const VolumeShape s = dataset_.volume.shape();
+    switch (axis) {
+        case SliceAxis::Inline:
+            return static_cast<int>(s.inlines);
+        case SliceAxis::Crossline:
+            return static_cast<int>(s.crosslines);
+        case SliceAxis::Time:
+            return static_cast<int>(s.samples);
+    }
+    return 0;
+}
+
+void SurveySession::setIndex(SliceAxis axis, int index) {
+    index = std::clamp(index, 0, count(axis) - 1);
+    int& slot = position_[static_cast<int>(axis)];
+    if (slot == index) return;
+    slot = index;
+    emit positionChanged(axis, index);
+}
+
+double SurveySession::clipAtPercentile(double percentile) const {
+    return symmetricClip(dataset_.info.statistics, percentile);
+}
+
+void SurveySession::setCursor(std::optional<SurveyPoint> point, QObject* source) {
+    cursor_ = point;
+    emit cursorChanged(source);
+}
+
+PointReadout SurveySession::readout(const SurveyPoint& p) const {
+    PointReadout r;
+    const Survey& s = dataset_.survey;
+    r.inlineNumber = s.inlines.lineAt(p.il);
+    r.crosslineNumber = s.crosslines.lineAt(p.xl);
+    r.z = s.z.valueAt(p.z);
+    const int64_t il = std::lround(p.il), xl = std::lround(p.xl), z = std::lround(p.z);
+    if (dataset_.volume.contains(il, xl, z)) r.amplitude = dataset_.volume.amplitude(il, xl, z);
+    r.xy = s.transform.toXY(r.inlineNumber, r.crosslineNumber);
+    if (geo_) {
+        try {
+            r.latLon = geo_->toWgs84(r.xy);
+            r.mgrs = toMgrs(*r.latLon);
+        } catch (const Error&) {
+            r.latLon.reset();
+        }
+    }
+    return r;
+}
+
+void SurveySession::setTransferFunction(const TransferFunction& tf) {
+    if (tf == transfer_) return;
+    transfer_ = tf;
+    ++transferRevision_;  // amplitude-coloured horizons follow the TF's colours
+    emit transferFunctionChanged();
+}
+
+void SurveySession::setRenderParams(const render::RenderParams& params) {
+    params_ = params;
+    emit renderParamsChanged();
+}
+
+void SurveySession::setCamera(const render::Camera& camera) {
+    camera_ = camera;
+    emit cameraChanged();
+}
+
+render::Scene SurveySession::scene() const {
+    render::Scene scene;
+    scene.volume = view_;
+    scene.transfer = transferTable(transfer_, dataset_.volume);
+    scene.camera = camera_;
+    scene.params = params_;
+    // Storage axis 0 is the sample, 1 the crossline, 2 the inline.
+    if (slicePlanesShown_)
+        scene.planes = {render::SlicePlane{2, static_cast<float>(position_[0])},
+                        render::SlicePlane{1, static_cast<float>(position_[1])},
+                        render::SlicePlane{0, static_cast<float>(position_[2])}};
+    // Visible horizons as surfaces, the active one first (the renderer takes at most four).
+    std::vector<int> order;
+    if (activeHorizon_ >= 0 && activeHorizon_ < horizonCount()) order.push_back(activeHorizon_);
+    for (int i = 0; i < horizonCount(); ++i)
+        if (i != activeHorizon_) order.push_back(i);
+    for (int i : order) {
+        const HorizonEntry& entry = horizons_[static_cast<std::size_t>(i)];
+        if (!entry.visible ||
+            scene.surfaces.size() >= static_cast<std::size_t>(render::kMaxSurfaces))
+            continue;
+        const auto data = surfaceData(entry);
+        if (data->empty) continue;
+        scene.surfaces.push_back({data->heights.data(), data->colours.data(), data->minHeight,
+                                  data->maxHeight, data->key});
+        scene.keepAlive.push_back(data);
+    }
+    return scene;
+}
+
+// --- Horizons ------------------------------------------------------------------------------------
+
+std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
+    const HorizonEntry& entry) const {
+    const uint64_t key =
+        entry.revision * 4 + (colouring_ == HorizonColouring::Amplitude ? 1 : 0) +
+        (colouring_ == HorizonColouring::Amplitude ? transferRevision_ * 1000003ull : 0);
+    const auto it = surfaceCache_.find(entry.id);
+    if (it != surfaceCache_.end() && it->second->key == key) return it->second;
+    auto data = std::make_shared<SurfaceData>();
+    data->key = key;
+    const HorizonGrid& g = entry.horizon.grid;
+    const Volume& volume = dataset_.volume;
+    const VolumeShape shape = volume.shape();
+    if (g.inlines == shape.inlines && g.crosslines == shape.crosslines) {
+        data->heights.assign(static_cast<std::size_t>(g.size()),
+                             std::numeric_limits<float>::quiet_NaN());
+        data->colours.assign(static_cast<std::size_t>(g.size()) * 3, 0);
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (std::size_t t = 0; t < data->heights.size(); ++t) {
+            if (g.cells[t] == HorizonCell::Undefined) continue;
+            const auto z = static_cast<float>(dataset_.survey.z.indexOf(g.z[t]));
+            data->heights[t] = z;
+            lo = std::min(lo, z);
+            hi = std::max(hi, z);
+        }
+        data->empty = !(lo <= hi);
+        data->minHeight = data->empty ? 0.0f : lo;
+        data->maxHeight = data->empty ? 0.0f : hi;
+        std::vector<float> trace(static_cast<std::size_t>(shape.samples));
+        for (std::size_t t = 0; t < data->heights.size(); ++t) {
+            const float z = data->heights[t];
+            if (std::isnan(z)) continue;
+            std::array<uint8_t, 3> c;
+            if (colouring_ == HorizonColouring::Depth) {
+                c = depthColour(hi > lo ? (z - lo) / (hi - lo) : 0.5);
+            } else {
+                // The amplitude along the horizon, interpolated between the two nearest samples.
+                const int64_t il = static_cast<int64_t>(t) / shape.crosslines,
+                              xl = static_cast<int64_t>(t) % shape.crosslines;
+                const int64_t k =
+                    std::clamp<int64_t>(static_cast<int64_t>(std::floor(z)), 0, shape.samples - 1);
+                const int64_t k1 = std::min(k + 1, shape.samples - 1);
+                const double f =
+                    std::clamp(static_cast<double>(z) - static_cast<double>(k), 0.0, 1.0);
+                const double a =
+                    volume.amplitude(il, xl, k) * (1.0 - f) + volume.amplitude(il, xl, k1) * f;
+                c = transfer_.color8(a);
+            }
+            std::copy(c.begin(), c.end(),
+                      data->colours.begin() + static_cast<std::ptrdiff_t>(3 * t));
+        }
+    }
+    surfaceCache_[entry.id] = data;
+    return data;
+}
+
+SurveySession::HorizonEntry SurveySession::newHorizonEntry(const QString& name) const {
+    HorizonEntry entry;
+    const int n = horizonCount();
+    QString chosen = name;
+    for (int k = n + 1; chosen.isEmpty(); ++k) {
+        const QString candidate = QStringLiteral("Horizon %1").arg(k);
+        bool taken = false;
+        for (const auto& h : horizons_)
+            taken = taken || QString::fromStdString(h.horizon.name) == candidate;
+        if (!taken) chosen = candidate;
+    }
+    entry.horizon = makeHorizon(dataset_.survey, chosen.toStdString());
+    entry.horizon.colour = horizonPalette(n);
+    return entry;
+}
+
+int SurveySession::insertHorizon(HorizonEntry entry, int index) {
+    checkGridMatchesSurvey(entry.horizon.grid, dataset_.survey,
+                           "horizon '" + entry.horizon.name + "'");
+    if (index < 0 || index > horizonCount()) index = horizonCount();
+    if (entry.id == 0) entry.id = nextId_++;
+    entry.revision = nextRevision();
+    horizons_.insert(horizons_.begin() + index, std::move(entry));
+    emit horizonsChanged();
+    setActiveHorizon(index);
+    return index;
+}
+
+SurveySession::HorizonEntry SurveySession::takeHorizon(int index) {
+    HorizonEntry entry = horizons_.at(static_cast<std::size_t>(index));
+    horizons_.erase(horizons_.begin() + index);
+    surfaceCache_.erase(entry.id);
+    if (activeHorizon_ >= horizonCount()) activeHorizon_ = horizonCount() - 1;
+    emit horizonsChanged();
+    emit activeHorizonChanged(activeHorizon_);
+    return entry;
+}
+
+void SurveySession::setHorizon(int index, Horizon horizon) {
+    HorizonEntry& entry = horizons_.at(static_cast<std::size_t>(index));
+    checkGridMatchesSurvey(horizon.grid, dataset_.survey, "horizon '" + horizon.name + "'");
+    const bool listChanged =
+        horizon.name != entry.horizon.name || horizon.colour != entry.horizon.colour;
+    entry.horizon = std::move(horizon);
+    entry.revision = nextRevision();
+    if (listChanged) emit horizonsChanged();
+    emit horizonChanged(index);
+}
+
+void SurveySession::setHorizonVisible(int index, bool visible) {
+    HorizonEntry& entry = horizons_.at(static_cast<std::size_t>(index));
+    if (entry.visible == visible) return;
+    entry.visible = visible;
+    emit horizonsChanged();
+}
+
+void SurveySession::setHorizonTracker(int index, const TrackerParams& params) {
+    horizons_.at(static_cast<std::size_t>(index)).tracker = params;
+}
+
+void SurveySession::setActiveHorizon(int index) {
+    if (index < -1 || index >= horizonCount()) index = -1;
+    if (index == activeHorizon_) return;
+    activeHorizon_ = index;
+    emit activeHorizonChanged(index);
+}
+
+void SurveySession::setPickingEnabled(bool enabled) {
+    if (picking_ == enabled) return;
+    picking_ = enabled;
+    emit pickingEnabledChanged(enabled);
+}
+
+void SurveySession::setHorizonColouring(HorizonColouring colouring) {
+    if (colouring_ == colouring) return;
+    colouring_ = colouring;
+    emit horizonDisplayChanged();
+}
+
+double SurveySession::horizonSample(int index, int64_t il, int64_t xl) const {
+    const HorizonGrid& g = horizon(index).grid;
+    if (!g.contains(il, xl) || !g.defined(il, xl)) return std::numeric_limits<double>::quiet_NaN();
+    return dataset_.survey.z.indexOf(g.at(il, xl));
+}
+
+void SurveySession::setSlicePlanesShown(bool shown) {
+    if (shown == slicePlanesShown_) return;
+    slicePlanesShown_ = shown;
+    emit slicePlanesShownChanged(shown);
+}
+
+}  // namespace penumbra::ui

@@ -1,0 +1,456 @@
+#include "views/View3D.h"
+
+#include <QGuiApplication>
+#include <QLoggingCategory>
+#include <QMouseEvent>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLTexture>
+#include <QOpenGLTextureBlitter>
+#include <QPainter>
+#include <QWheelEvent>
+
+#include <cmath>
+
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/render/DeviceImages.h"
+
+Q_LOGGING_CATEGORY(lcView3D, "penumbra.view3d")
+
+namespace penumbra::ui {
+
+// The device-frame path (see View3D's comment): a GL pixel buffer registered with the renderer,
+// resized (and registered again) when the frame size changes.
+struct DeviceFramePath {
+    render::DeviceImageRendering* renderer = nullptr;
+    GLuint buffer = 0;
+    std::unique_ptr<render::PixelBufferTarget> target;
+
+    // With the buffer's GL context current. Throws render::RenderError.
+    void ensureSize(QOpenGLFunctions* gl, int width, int height) {
+        if (target && target->width() == width && target->height() == height) return;
+        target.reset();  // registered storage is about to be replaced
+        if (!buffer) gl->glGenBuffers(1, &buffer);
+        gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer);
+        gl->glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(width) * height * 4,
+                         nullptr, GL_STREAM_DRAW);
+        gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+        target = renderer->registerPixelBuffer(buffer, width, height);
+    }
+    void release(QOpenGLFunctions* gl) {
+        target.reset();
+        if (buffer) gl->glDeleteBuffers(1, &buffer);
+        buffer = 0;
+    }
+};
+
+// The OpenGL surface inside the view: draws the frame's texture and the overlay; the view keeps
+// the state and gets the mouse.
+class GlCanvas : public QOpenGLWidget, protected QOpenGLFunctions {
+  public:
+    explicit GlCanvas(View3D* view) : QOpenGLWidget(view), view_(view) {
+        setAttribute(Qt::WA_TransparentForMouseEvents);
+    }
+    ~GlCanvas() override {
+        if (!context()) return;
+        makeCurrent();
+        if (view_->deviceFrames_) view_->deviceFrames_->release(this);
+        view_->deviceFrames_.reset();
+        view_->texture_.reset();
+        if (view_->blitter_) view_->blitter_->destroy();
+        view_->blitter_.reset();
+        doneCurrent();
+    }
+
+  protected:
+    void initializeGL() override {
+        initializeOpenGLFunctions();
+        view_->initializeGl(
+            this, QString::fromLatin1(reinterpret_cast<const char*>(glGetString(GL_RENDERER))));
+    }
+    void paintGL() override {
+        view_->paintGl(this);  // the interop frame's texture, if any
+        QPainter painter(this);
+        view_->paintFrame(painter);  // the copied frame and the overlay
+    }
+
+  private:
+    View3D* view_;
+};
+
+bool View3D::openGlAvailable() {
+    static const bool available = [] {
+        // Qt 6.4's offscreen platform can create a GL context (through GLX when a display is
+        // there) but crashes flushing a QOpenGLWidget's backing store: paint with QPainter there.
+        if (QGuiApplication::platformName() == QLatin1String("offscreen")) return false;
+        QOpenGLContext context;
+        QOffscreenSurface surface;
+        surface.create();
+        return context.create() && context.makeCurrent(&surface);
+    }();
+    return available;
+}
+
+View3D::View3D(SurveySession* session, RenderService* service, QWidget* parent)
+    : QWidget(parent), session_(session), service_(service) {
+    setObjectName(QStringLiteral("view3D"));
+    setMouseTracking(true);
+    setFocusPolicy(Qt::StrongFocus);
+    setMinimumSize(200, 150);
+    idle_.setSingleShot(true);
+    idle_.setInterval(250);
+    connect(&idle_, &QTimer::timeout, this, [this] { requestQuality(render::Quality::Final); });
+    connect(service_, &RenderService::frameReady, this, &View3D::onFrame);
+    connect(service_, &RenderService::deviceFrameReady, this, &View3D::onDeviceFrame);
+    connect(service_, &RenderService::renderFailed, this, [this](const QString& message) {
+        qCWarning(lcView3D) << "render failed:" << message;
+        path_ = QStringLiteral("render failed: %1").arg(message);
+        refresh();
+    });
+    auto changed = [this] { requestRender(); };
+    connect(session_, &SurveySession::transferFunctionChanged, this, changed);
+    connect(session_, &SurveySession::renderParamsChanged, this, changed);
+    connect(session_, &SurveySession::cameraChanged, this, changed);
+    connect(session_, &SurveySession::positionChanged, this, changed);
+    connect(session_, &SurveySession::slicePlanesShownChanged, this, changed);
+    connect(session_, &SurveySession::horizonsChanged, this, changed);
+    connect(session_, &SurveySession::horizonChanged, this, changed);
+    connect(session_, &SurveySession::activeHorizonChanged, this, changed);
+    connect(session_, &SurveySession::horizonDisplayChanged, this, changed);
+    connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
+        if (source != this) refresh();  // the cursor marker moved
+    });
+    if (openGlAvailable()) {
+        glCanvas_ = new GlCanvas(this);
+        glCanvas_->setGeometry(rect());
+    } else {
+        path_ = QStringLiteral("QPainter (no OpenGL on this display)");
+        qCInfo(lcView3D).noquote() << "3D view image path:" << path_;
+    }
+}
+
+void View3D::refresh() {
+    update();
+    if (glCanvas_) glCanvas_->update();
+}
+
+View3D::~View3D() {
+    delete glCanvas_;
+}
+
+void View3D::initializeGl(QOpenGLFunctions* gl, const QString& glRenderer) {
+    glReady_ = true;
+    blitter_ = std::make_unique<QOpenGLTextureBlitter>();
+    blitter_->create();
+    // Frames stay on the device when the service's renderer can keep them there and register
+    // this context's pixel buffer (a CUDA device driving this GL); otherwise they come through
+    // host memory. Only the renderer the application chose and checked is asked.
+    if (render::DeviceImageRendering* device = service_->renderer().deviceImages()) {
+        auto path = std::make_unique<DeviceFramePath>();
+        path->renderer = device;
+        try {
+            path->ensureSize(gl, std::max(1, width()), std::max(1, height()));
+            deviceFrames_ = std::move(path);
+            path_ = QStringLiteral("device frames into a GL pixel buffer (GL: %1)").arg(glRenderer);
+        } catch (const std::exception& e) {
+            path->release(gl);
+            path_ = QStringLiteral("copy from host memory (GL: %1; device frames unavailable: %2)")
+                        .arg(glRenderer, QString::fromLocal8Bit(e.what()));
+        }
+    } else {
+        path_ = QStringLiteral("copy from host memory (GL: %1)").arg(glRenderer);
+    }
+    qCInfo(lcView3D).noquote() << "3D view image path:" << path_ << "| renderer:"
+                               << QString::fromStdString(service_->backendDescription());
+    requestRender();
+}
+
+void View3D::resizeEvent(QResizeEvent*) {
+    if (glCanvas_) glCanvas_->setGeometry(rect());
+    requestRender();
+}
+
+render::Scene View3D::sceneAt(render::Quality quality) const {
+    render::Scene scene = session_->scene();
+    scene.params.quality = quality;
+    // The volume is centred on the world origin (centredVoxelToWorld): keep near/far tight around
+    // it.
+    glm::vec3 extent(0.0f);
+    for (int a = 0; a < 3; ++a)
+        extent += glm::abs(glm::vec3(scene.volume.voxelToWorld[a])) *
+                  static_cast<float>(scene.volume.dims[a]);
+    scene.camera.fitClipPlanes(glm::vec3(0.0f), 0.5f * glm::length(extent));
+    return scene;
+}
+
+void View3D::requestRender() {
+    requestQuality(render::Quality::Interactive);
+    idle_.start();
+}
+
+void View3D::requestQuality(render::Quality quality) {
+    if ((glCanvas_ && !glReady_) || width() <= 0 || height() <= 0) return;
+    const render::Scene scene = sceneAt(quality);
+    const qreal ratio = devicePixelRatioF();
+    const float scale = scene.params.resolutionScale();
+    const int w = std::max(1, static_cast<int>(width() * ratio * scale));
+    const int h = std::max(1, static_cast<int>(height() * ratio * scale));
+    service_->request(scene, w, h,
+                      deviceFrames_ ? FrameDestination::Device : FrameDestination::Host);
+}
+
+void View3D::onFrame(const QImage& image, const render::RenderStats& stats,
+                     render::Quality quality) {
+    frame_ = image;
+    stats_ = stats;
+    quality_ = quality;
+    textureStale_ = true;
+    ++framesShown_;
+    emit frameShown(quality, stats.milliseconds, QString::fromStdString(stats.backend));
+    refresh();
+}
+
+void View3D::onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& stats,
+                           render::Quality quality) {
+    if (!deviceFrames_ || !glCanvas_ || !frame) return;
+    glCanvas_->makeCurrent();
+    QOpenGLFunctions* gl = glCanvas_->context()->functions();
+    const int w = frame->width(), h = frame->height();
+    try {
+        deviceFrames_->ensureSize(gl, w, h);
+        deviceFrames_->renderer->copyToPixelBuffer(*frame, *deviceFrames_->target);
+    } catch (const std::exception& e) {
+        // From now on through host memory; this frame is asked for again that way.
+        qCWarning(lcView3D) << "device frame failed, copying from host from now on:" << e.what();
+        deviceFrames_->release(gl);
+        deviceFrames_.reset();
+        path_ = QStringLiteral("copy from host memory (device frames failed: %1)")
+                    .arg(QString::fromLocal8Bit(e.what()));
+        glCanvas_->doneCurrent();
+        requestQuality(quality);
+        return;
+    }
+    if (!texture_ || texture_->width() != w || texture_->height() != h) {
+        texture_ = std::make_unique<QOpenGLTexture>(QOpenGLTexture::Target2D);
+        texture_->setSize(w, h);
+        texture_->setFormat(QOpenGLTexture::RGBA8_UNorm);
+        texture_->allocateStorage(QOpenGLTexture::RGBA, QOpenGLTexture::UInt8);
+        texture_->setMinificationFilter(QOpenGLTexture::Linear);
+        texture_->setMagnificationFilter(QOpenGLTexture::Linear);
+    }
+    gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, deviceFrames_->buffer);
+    texture_->bind();
+    gl->glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+    glCanvas_->doneCurrent();
+    frame_ = QImage();  // the frame is in the texture, not in host memory
+    stats_ = stats;
+    quality_ = quality;
+    textureStale_ = false;
+    ++framesShown_;
+    emit frameShown(quality, stats.milliseconds, QString::fromStdString(stats.backend));
+    refresh();
+}
+
+void View3D::paintEvent(QPaintEvent*) {
+    if (glCanvas_) return;  // the GL canvas covers the view
+    QPainter painter(this);
+    painter.fillRect(rect(), QColor(20, 23, 28));
+    paintFrame(painter);
+}
+
+void View3D::paintGl(QOpenGLFunctions* gl) {
+    gl->glClearColor(0.08f, 0.09f, 0.11f, 1.0f);
+    gl->glClear(GL_COLOR_BUFFER_BIT);
+    // Only device frames are in a GL texture already; the copy path hands the host image to
+    // QPainter (paintFrame), which uploads it.
+    if (!deviceFrames_ || !texture_ || !blitter_) return;
+    blitter_->bind();
+    const QMatrix4x4 target = QOpenGLTextureBlitter::targetTransform(
+        QRectF(QPointF(0, 0), QSizeF(size()) * devicePixelRatioF()),
+        QRect(QPoint(0, 0), size() * devicePixelRatioF()));
+    // The device frame's rows are top-down, as a QImage's: GL sees them upside down.
+    blitter_->blit(texture_->textureId(), target, QOpenGLTextureBlitter::OriginTopLeft);
+    blitter_->release();
+}
+
+void View3D::paintFrame(QPainter& painter) {
+    if (!deviceFrames_ && !frame_.isNull()) painter.drawImage(QRectF(rect()), frame_);
+    painter.setRenderHint(QPainter::Antialiasing);
+    drawOverlay(painter);
+}
+
+void View3D::drawOverlay(QPainter& painter) {
+    const render::Scene scene = session_->scene();
+    const glm::mat4 vp =
+        scene.camera.projection(static_cast<float>(width()) / std::max(1, height())) *
+        scene.camera.view();
+    const glm::ivec3 dims = scene.volume.dims;
+    auto project = [&](glm::vec3 voxel, QPointF& out) {
+        const glm::vec4 w = scene.volume.voxelToWorld * glm::vec4(voxel, 1.0f);
+        const glm::vec4 clip = vp * w;
+        if (clip.w <= 1e-6f) return false;
+        out = QPointF((clip.x / clip.w * 0.5f + 0.5f) * width(),
+                      (0.5f - clip.y / clip.w * 0.5f) * height());
+        return true;
+    };
+    // The survey box: 12 edges.
+    const glm::vec3 lo(-0.5f), hi = glm::vec3(dims) - 0.5f;
+    painter.setPen(QPen(QColor(200, 205, 215, 150), 1.0));
+    for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 4; ++c) {
+            glm::vec3 p0, p1;
+            for (int axis = 0, bit = 0; axis < 3; ++axis) {
+                if (axis == a) {
+                    p0[axis] = lo[axis];
+                    p1[axis] = hi[axis];
+                } else {
+                    const float v = (c >> bit++) & 1 ? hi[axis] : lo[axis];
+                    p0[axis] = p1[axis] = v;
+                }
+            }
+            QPointF q0, q1;
+            if (project(p0, q0) && project(p1, q1)) painter.drawLine(q0, q1);
+        }
+    // Axis labels along the three edges from the first corner (storage axes: Z, XL, IL).
+    const Survey& s = session_->survey();
+    painter.setPen(QColor(235, 235, 240));
+    QFont font = painter.font();
+    font.setPointSizeF(font.pointSizeF() * 0.9);
+    painter.setFont(font);
+    struct Label {
+        int axis;
+        QString start, end, name;
+    };
+    const Label labels[] = {
+        {0, QString::number(s.z.start), QString::number(s.z.last()),
+         QStringLiteral("Z (%1)").arg(QString::fromLatin1(toString(s.z.unit)))},
+        {1, QString::number(s.crosslines.first), QString::number(s.crosslines.last),
+         QStringLiteral("XL")},
+        {2, QString::number(s.inlines.first), QString::number(s.inlines.last),
+         QStringLiteral("IL")},
+    };
+    for (const Label& l : labels) {
+        glm::vec3 a = lo, b = lo;
+        b[l.axis] = hi[l.axis];
+        glm::vec3 m = 0.5f * (a + b);
+        QPointF qa, qb, qm;
+        if (project(a, qa) && project(b, qb) && project(m, qm)) {
+            painter.drawText(qm + QPointF(4, -4), l.name);
+            painter.drawText(qb + QPointF(3, 12), l.end);
+            if (l.axis == 0) painter.drawText(qa + QPointF(3, -3), l.start);
+        }
+    }
+    // The slice planes' current positions, as lines on the box (so they show even when hidden).
+    // The cursor from another view: a small cross.
+    if (const auto& cursor = session_->cursor()) {
+        QPointF q;
+        if (project(glm::vec3(cursor->z, cursor->xl, cursor->il), q)) {
+            painter.setPen(QPen(QColor(255, 220, 0), 1.5));
+            painter.drawLine(q + QPointF(-6, 0), q + QPointF(6, 0));
+            painter.drawLine(q + QPointF(0, -6), q + QPointF(0, 6));
+        }
+    }
+    // North arrow: grid north (increasing Y) in the survey's IL/XL frame, seen from the camera.
+    const AffineTransform& t = s.transform;
+    const double det = t.determinant();
+    if (det != 0.0) {
+        // (dil, dxl) per unit of Y at constant X: the inverse Jacobian's second column.
+        const double dil = -t.xPerCrossline / det, dxl = t.xPerInline / det;
+        const glm::vec3 northVoxel(0.0f, static_cast<float>(dxl / s.crosslines.step),
+                                   static_cast<float>(dil / s.inlines.step));
+        const glm::vec3 northWorld = glm::mat3(scene.volume.voxelToWorld) * northVoxel;
+        const glm::vec3 onScreen = glm::mat3(scene.camera.view()) * glm::normalize(northWorld);
+        const QPointF base(42, height() - 42);
+        const QPointF dir(onScreen.x, -onScreen.y);
+        const double length = std::hypot(dir.x(), dir.y());
+        painter.setPen(QPen(QColor(235, 235, 240), 2.0));
+        painter.setBrush(Qt::NoBrush);
+        painter.drawEllipse(base, 26, 26);
+        if (length > 1e-3) {
+            const QPointF tip = base + dir / length * 22.0;
+            painter.drawLine(base, tip);
+            const QPointF side(-dir.y() / length * 5.0, dir.x() / length * 5.0);
+            painter.setBrush(QColor(235, 235, 240));
+            painter.drawPolygon(
+                QPolygonF({tip, tip - dir / length * 9.0 + side, tip - dir / length * 9.0 - side}));
+            painter.drawText(tip + dir / length * 10.0 + QPointF(-4, 5), QStringLiteral("N"));
+        }
+    }
+    if (quality_ == render::Quality::Interactive) {
+        painter.setPen(QColor(180, 180, 190));
+        painter.drawText(QPointF(8, 16), tr("interactive"));
+    }
+}
+
+void View3D::mousePressEvent(QMouseEvent* event) {
+    lastMouse_ = event->pos();
+    dragButton_ = event->button();
+    dragging_ = true;
+    event->accept();
+}
+
+void View3D::mouseMoveEvent(QMouseEvent* event) {
+    if (!dragging_) {
+        // The cursor exchange: what lies under the mouse here is shown in every other view.
+        if (const auto hit = pick(event->position())) {
+            const glm::vec4 voxel =
+                glm::inverse(session_->volumeView().voxelToWorld) * glm::vec4(*hit, 1.0f);
+            session_->setCursor(SurveyPoint{voxel.z, voxel.y, voxel.x}, this);
+        } else {
+            session_->setCursor(std::nullopt, this);
+        }
+        return;
+    }
+    const QPoint delta = event->pos() - lastMouse_;
+    lastMouse_ = event->pos();
+    render::Camera camera = session_->camera();
+    const bool pan = dragButton_ == Qt::RightButton || dragButton_ == Qt::MiddleButton ||
+                     (event->modifiers() & Qt::ShiftModifier);
+    if (pan)
+        camera.pan(static_cast<float>(delta.x()) / std::max(1, height()),
+                   static_cast<float>(delta.y()) / std::max(1, height()));
+    else
+        camera.orbit(-0.4f * delta.x(), 0.4f * delta.y());
+    session_->setCamera(camera);
+}
+
+void View3D::mouseReleaseEvent(QMouseEvent* event) {
+    dragging_ = false;
+    dragButton_ = Qt::NoButton;
+    event->accept();
+    idle_.start();
+}
+
+void View3D::mouseDoubleClickEvent(QMouseEvent* event) {
+    if (const auto hit = pick(event->position())) {
+        render::Camera camera = session_->camera();
+        camera.target = *hit;
+        session_->setCamera(camera);
+    }
+}
+
+void View3D::wheelEvent(QWheelEvent* event) {
+    render::Camera camera = session_->camera();
+    camera.zoom(std::pow(1.0015f, static_cast<float>(event->angleDelta().y())));
+    session_->setCamera(camera);
+    event->accept();
+}
+
+void View3D::leaveEvent(QEvent*) {
+    session_->setCursor(std::nullopt, this);
+}
+
+std::optional<glm::vec3> View3D::pick(QPointF position) const {
+    // At a quarter of the resolution: picking needs one ray, but a small frame set-up.
+    const int w = std::max(1, width() / 4), h = std::max(1, height() / 4);
+    try {
+        return render::pickSurface(sceneAt(render::Quality::Final), w, h,
+                                   static_cast<int>(position.x() / 4),
+                                   static_cast<int>(position.y() / 4));
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
+
+}  // namespace penumbra::ui

@@ -1,0 +1,111 @@
+#pragma once
+
+#include <QElapsedTimer>
+#include <QImage>
+#include <QOpenGLFunctions>
+#include <QOpenGLWidget>
+#include <QTimer>
+#include <QWidget>
+
+#include <memory>
+
+#include "penumbra/ui/SurveySession.h"
+#include "workspace/RenderService.h"
+
+class QOpenGLTexture;
+class QOpenGLTextureBlitter;
+
+namespace penumbra::ui {
+
+struct DeviceFramePath;
+
+// The central 3D view: shows the directional-occlusion renderer's image. Rendering runs off the
+// GUI thread (RenderService); while the mouse drags, frames are requested at interactive quality
+// (half resolution, doubled Δt and Δb) and a final-quality frame follows once the view has been
+// idle for a moment. A new request cancels a stale frame.
+//
+// Every frame comes from the render service's renderer, the one the application chose and
+// checked. Where that renderer keeps frames on the device (DeviceImages.h) and can register this
+// view's GL pixel buffer (a CUDA device driving this GL), frames are copied into the buffer and
+// uploaded into the texture on the GPU; otherwise (the CPU renderer, or a software GL such as
+// llvmpipe under Xvfb) the image comes through host memory. The path taken is logged and shown
+// by pathDescription().
+//
+// Mouse: left drag orbits, right or middle drag (or Shift + left) pans, the wheel zooms, a
+// double-click centres the view on the surface under the cursor.
+class GlCanvas;
+
+class View3D : public QWidget {
+    Q_OBJECT
+  public:
+    View3D(SurveySession* session, RenderService* service, QWidget* parent = nullptr);
+    ~View3D() override;
+
+    // The image on screen when it came through host memory (null for device frames, which go
+    // straight into the GL texture) and the stats it was rendered with.
+    const QImage& frame() const { return frame_; }
+    const render::RenderStats& frameStats() const { return stats_; }
+    render::Quality frameQuality() const { return quality_; }
+    QString pathDescription() const { return path_; }
+    // Frames shown so far.
+    uint64_t framesShown() const { return framesShown_; }
+
+    // Asks for a new frame: interactive now, final when idle.
+    void requestRender();
+    QSize sizeHint() const override { return {800, 600}; }
+
+    // Whether the display gives an OpenGL context (checked once); without one the view paints its
+    // image with QPainter instead (slower, but never fails).
+    static bool openGlAvailable();
+    bool usesOpenGl() const { return glCanvas_ != nullptr; }
+    // Whether frames stay on the device and reach the screen through the GL pixel buffer.
+    bool usesDeviceFrames() const { return deviceFrames_ != nullptr; }
+
+  signals:
+    // One frame on screen: its quality and how long it took to render.
+    void frameShown(penumbra::render::Quality quality, double milliseconds, const QString& backend);
+
+  protected:
+    void resizeEvent(QResizeEvent* event) override;
+    void paintEvent(QPaintEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+    void leaveEvent(QEvent* event) override;
+
+  private:
+    friend class GlCanvas;
+    void initializeGl(QOpenGLFunctions* gl, const QString& glRenderer);
+    void paintGl(QOpenGLFunctions* gl);
+    void paintFrame(QPainter& painter);
+    void requestQuality(render::Quality quality);
+    void refresh();
+    void onFrame(const QImage& image, const render::RenderStats& stats, render::Quality quality);
+    void onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& stats,
+                       render::Quality quality);
+    void drawOverlay(QPainter& painter);
+    render::Scene sceneAt(render::Quality quality) const;
+    std::optional<glm::vec3> pick(QPointF position) const;
+
+    SurveySession* session_;
+    RenderService* service_;
+    QImage frame_;
+    render::RenderStats stats_;
+    render::Quality quality_ = render::Quality::Final;
+    uint64_t framesShown_ = 0;
+    QString path_ = QStringLiteral("copy from host memory");
+    QTimer idle_;
+    QPoint lastMouse_;
+    Qt::MouseButton dragButton_ = Qt::NoButton;
+    bool dragging_ = false;
+    class GlCanvas* glCanvas_ = nullptr;
+    bool glReady_ = false;
+    std::unique_ptr<QOpenGLTexture> texture_;
+    std::unique_ptr<QOpenGLTextureBlitter> blitter_;
+    bool textureStale_ = true;
+    std::unique_ptr<DeviceFramePath> deviceFrames_;
+};
+
+}  // namespace penumbra::ui

@@ -1,0 +1,151 @@
+#include "penumbra/ui/Application.h"
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QIcon>
+#include <QMessageBox>
+#include <QPixmap>
+#include <QProgressDialog>
+#include <QScreen>
+#include <QStandardPaths>
+#include <QTimer>
+
+#include <cstdio>
+#include <memory>
+
+#include <cstdlib>
+
+#include "penumbra/core/Error.h"
+#include "penumbra/scene/DemoSurvey.h"
+#include "penumbra/seismic/Dataset.h"
+#include "penumbra/synthetic/Synthetic.h"
+#include "penumbra/ui/MainWindow.h"
+#include "views/View3D.h"
+
+namespace penumbra::ui {
+
+void addApplicationOptions(QCommandLineParser& parser) {
+    parser.addOption({QStringLiteral("demo-size"),
+                      QStringLiteral("Edge of the demo survey cube (default 256)."),
+                      QStringLiteral("N")});
+    parser.addOption(
+        {QStringLiteral("backend"),
+         QStringLiteral("3D renderer: cpu, cuda or auto (CUDA when a device is present)."),
+         QStringLiteral("name"), QStringLiteral("auto")});
+    parser.addOption({QStringLiteral("screenshot"),
+                      QStringLiteral("Save a PNG of the whole window once it is shown, then quit."),
+                      QStringLiteral("FILE")});
+}
+
+bool displayAvailable() {
+    const char* platform = std::getenv("QT_QPA_PLATFORM");
+    if (platform && *platform) return true;
+    const char* display = std::getenv("DISPLAY");
+    const char* wayland = std::getenv("WAYLAND_DISPLAY");
+    return (display && *display) || (wayland && *wayland);
+}
+
+std::filesystem::path ensureDemoSurveyWithDialog(QWidget* progressParent, int edge) {
+    edge = demoEdge(edge);
+    try {
+        openDataset(demoSurveyFolder(edge));
+        return demoSurveyFolder(edge);  // generated on an earlier start
+    } catch (const Error&) {
+        // missing or damaged: generate it below, with a progress dialog
+    }
+    QProgressDialog progress(
+        QObject::tr("Generating the demo survey (%1 × %1 × %1, once)…").arg(edge), QString(), 0,
+        100, progressParent);
+    progress.setWindowModality(Qt::ApplicationModal);
+    progress.setMinimumDuration(300);
+    return ensureDemoSurvey(edge, [&](double f) {
+        progress.setValue(static_cast<int>(f * 100));
+        return true;
+    });
+}
+
+int runApplication(QApplication& app, const QCommandLineParser& parser) {
+    app.setWindowIcon(QIcon(QStringLiteral(":/penumbra/penumbra.svg")));
+    // A screenshot run is unattended: every question and error goes to stderr, never to a modal
+    // dialog that nobody will close.
+    const bool unattended = parser.isSet(QStringLiteral("screenshot"));
+    auto fail = [&](const QString& message) {
+        if (unattended)
+            std::fprintf(stderr, "penumbra: %s\n", message.toLocal8Bit().constData());
+        else
+            QMessageBox::critical(nullptr, QObject::tr("Penumbra"), message);
+        return 1;
+    };
+    render::Backend backend = render::Backend::Auto;
+    try {
+        backend = render::parseBackend(parser.value(QStringLiteral("backend")).toStdString());
+    } catch (const std::exception& e) {
+        return fail(QString::fromLocal8Bit(e.what()));
+    }
+    int demoSize = 0;
+    if (parser.isSet(QStringLiteral("demo-size"))) {
+        bool ok = false;
+        demoSize = parser.value(QStringLiteral("demo-size")).toInt(&ok);
+        if (!ok || demoSize < 32 || demoSize > 2048)
+            return fail(QObject::tr("--demo-size must be a whole number in [32, 2048], not '%1'")
+                            .arg(parser.value(QStringLiteral("demo-size"))));
+    }
+    MainWindow window(backend);
+    if (unattended)
+        window.setPromptHandler([](MainWindow::Prompt prompt, const QString& text) {
+            std::fprintf(stderr, "penumbra: %s\n", text.toLocal8Bit().constData());
+            switch (prompt) {
+                case MainWindow::Prompt::LockedElsewhere:
+                    return QMessageBox::Open;  // read-only: a screenshot changes nothing
+                case MainWindow::Prompt::Recover:
+                    return QMessageBox::No;  // keep the recovery file for the user
+                case MainWindow::Prompt::Warnings:
+                    return QMessageBox::Ok;
+                default:
+                    return QMessageBox::Cancel;
+            }
+        });
+    try {
+        const QString given = parser.positionalArguments().isEmpty()
+                                  ? QString()
+                                  : parser.positionalArguments().first();
+        if (given.endsWith(QLatin1String(".penumbra"))) {
+            // A project (from the command line or a double-click in the file manager).
+            if (!window.openProject(given)) return 1;
+        } else if (!given.isEmpty()) {
+            if (!window.openPath(given)) return 1;
+        } else if (unattended || !window.offerUntitledRecovery()) {
+            const std::filesystem::path demo = ensureDemoSurveyWithDialog(&window, demoSize);
+            if (!window.openPath(QString::fromStdString(demo.string()))) return 1;
+        }
+    } catch (const Error& e) {
+        return fail(QString::fromStdString(e.what()));
+    }
+    window.show();
+    if (parser.isSet(QStringLiteral("screenshot"))) {
+        const QString file = parser.value(QStringLiteral("screenshot"));
+        // Once the 3D view shows its first final-quality frame (or after a minute at most).
+        auto shoot = std::make_shared<bool>(false);
+        auto take = [&window, file, shoot] {
+            if (*shoot) return;
+            *shoot = true;
+            // What is on screen (GL content included), not a re-render of the widgets.
+            QPixmap shot = window.screen()->grabWindow(window.winId());
+            if (shot.isNull()) shot = window.grab();
+            const bool saved = shot.save(file);
+            if (!saved)
+                std::fprintf(stderr, "penumbra: %s: cannot save screenshot\n",
+                             file.toLocal8Bit().constData());
+            QApplication::exit(saved ? 0 : 1);
+        };
+        QObject::connect(window.view3D(), &View3D::frameShown, &window,
+                         [take](render::Quality quality, double, const QString&) {
+                             if (quality == render::Quality::Final) QTimer::singleShot(300, take);
+                         });
+        QTimer::singleShot(60000, &window, take);
+    }
+    return app.exec();
+}
+
+}  // namespace penumbra::ui

@@ -1,0 +1,120 @@
+// The workspace's models on their own, without a window: the horizon list and the transfer
+// function's opacity points, each watched by QAbstractItemModelTester (which fails the test on any
+// broken model invariant) while the session they show changes under them; and the undo commands.
+#include <QAbstractItemModelTester>
+#include <QColor>
+#include <QUndoStack>
+#include <QtTest>
+
+#include "QtTestSupport.h"
+#include "commands/Commands.h"
+#include "models/HorizonListModel.h"
+#include "models/OpacityPointsModel.h"
+#include "penumbra/seismic/Dataset.h"
+
+using namespace penumbra;
+using namespace penumbra::ui;
+
+class ModelsTest : public QObject {
+    Q_OBJECT
+  private slots:
+    void initTestCase() {
+        dataset_ = test::makeSyntheticDataset(test::qtScratchDir("models") / "synth", 24, 20, 40);
+    }
+
+    void horizonListFollowsTheSession() {
+        SurveySession session(openDataset(dataset_));
+        HorizonListModel model(&session);
+        QAbstractItemModelTester tester(&model,
+                                        QAbstractItemModelTester::FailureReportingMode::QtTest);
+        QCOMPARE(model.rowCount(), 0);
+        for (int k = 0; k < 3; ++k) {
+            SurveySession::HorizonEntry entry;
+            entry.horizon =
+                makeHorizon(session.survey(), "H" + std::to_string(k), HorizonEvent::Peak);
+            entry.horizon.colour = {10, 20, static_cast<uint8_t>(30 + k)};
+            session.insertHorizon(std::move(entry));
+        }
+        QCOMPARE(model.rowCount(), 3);
+        QCOMPARE(model.data(model.index(1), Qt::DisplayRole).toString(), QStringLiteral("H1"));
+        QCOMPARE(model.data(model.index(2), Qt::DecorationRole).value<QColor>(),
+                 QColor(10, 20, 32));
+        // Unchecking hides it in the session; renaming goes to the rename hook (an undo command in
+        // the workspace), and an empty name is refused.
+        QVERIFY(model.setData(model.index(0), Qt::Unchecked, Qt::CheckStateRole));
+        QVERIFY(!session.horizonEntry(0).visible);
+        QCOMPARE(model.data(model.index(0), Qt::CheckStateRole).toInt(), int(Qt::Unchecked));
+        QString renamed;
+        int renamedRow = -1;
+        model.rename = [&](int row, const QString& name) { renamedRow = row, renamed = name; };
+        QVERIFY(model.setData(model.index(2), QStringLiteral("  Top chalk "), Qt::EditRole));
+        QCOMPARE(renamedRow, 2);
+        QCOMPARE(renamed, QStringLiteral("Top chalk"));
+        QVERIFY(!model.setData(model.index(2), QStringLiteral("   "), Qt::EditRole));
+        // The tooltip names the coverage.
+        QVERIFY(model.data(model.index(1), Qt::ToolTipRole)
+                    .toString()
+                    .contains(QStringLiteral("of 480 traces")));
+        session.takeHorizon(1);
+        QCOMPARE(model.rowCount(), 2);
+        QCOMPARE(model.data(model.index(1), Qt::DisplayRole).toString(), QStringLiteral("H2"));
+    }
+
+    void opacityPointsFollowTheTransferFunction() {
+        SurveySession session(openDataset(dataset_));
+        OpacityPointsModel model(&session);
+        QAbstractItemModelTester tester(&model,
+                                        QAbstractItemModelTester::FailureReportingMode::QtTest);
+        const TransferFunction& tf = session.transferFunction();
+        QCOMPARE(model.rowCount(), static_cast<int>(tf.opacity.size()));
+        QCOMPARE(model.columnCount(), 2);
+        const double lo = tf.valueMin, hi = tf.valueMax;
+        QCOMPARE(model.data(model.index(0, 0), Qt::DisplayRole).toDouble(),
+                 lo + tf.opacity[0].position * (hi - lo));
+        // An edit goes to the edit hook as a whole new transfer function, clamped and sorted.
+        TransferFunction edited;
+        model.edit = [&](const TransferFunction& t, const QString&) { edited = t; };
+        QVERIFY(model.setData(model.index(0, 1), 7.0, Qt::EditRole));  // opacity above 1
+        QCOMPARE(edited.opacity[0].opacity, 1.0f);
+        QVERIFY(!model.setData(model.index(0, 1), QStringLiteral("abc"), Qt::EditRole));
+        // A transfer function with another number of points resets the rows.
+        TransferFunction more = tf;
+        more.opacity.push_back({0.99, 0.5f});
+        more.sortPoints();
+        session.setTransferFunction(more);
+        QCOMPARE(model.rowCount(), static_cast<int>(more.opacity.size()));
+    }
+
+    // Render-parameter edits merge by gesture alone: the same control in one gesture is one undo
+    // step however long it takes; another gesture, or another parameter, is a step of its own.
+    void renderParamEditsMergeByGestureOnly() {
+        SurveySession session(openDataset(dataset_));
+        QUndoStack stack;
+        auto edit = [&](float cone, int field, int gesture) {
+            render::RenderParams after = session.renderParams();
+            after.coneAngleDegrees = cone;
+            stack.push(new EditRenderParamsCommand(&session, session.renderParams(), after,
+                                                   QStringLiteral("cone"), field, gesture));
+        };
+        const float start = session.renderParams().coneAngleDegrees;
+        edit(31.0f, 4, 7);
+        edit(32.0f, 4, 7);
+        edit(33.0f, 4, 7);
+        QCOMPARE(stack.count(), 1);
+        edit(34.0f, 4, 8);  // a new gesture of the same control
+        edit(35.0f, 5, 8);  // another parameter in it
+        edit(36.0f, 4, 0);  // no gesture: never merges
+        edit(37.0f, 4, 0);
+        QCOMPARE(stack.count(), 5);
+        stack.undo(), stack.undo(), stack.undo(), stack.undo();
+        QCOMPARE(session.renderParams().coneAngleDegrees, 33.0f);
+        stack.undo();
+        QCOMPARE(session.renderParams().coneAngleDegrees, start);
+    }
+
+  private:
+    std::filesystem::path dataset_;
+};
+
+QTEST_GUILESS_MAIN(ModelsTest)
+#include "test_models.moc"
