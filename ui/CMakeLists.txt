@@ -13,6 +13,8 @@ add_library(penumbra_ui_models STATIC
   src/models/HorizonListModel.cpp
   src/models/OpacityPointsModel.h
   src/models/OpacityPointsModel.cpp
+  src/models/ProjectController.h
+  src/models/ProjectController.cpp
   src/commands/Commands.h
   src/commands/Commands.cpp)
 add_library(Penumbra::ui_models ALIAS penumbra_ui_models)
@@ -68,3 +70,5 @@ penumbra_target_defaults(penumbra_ui)
 
 # The models alone, without a window (QAbstractItemModelTester).
 penumbra_add_qt_test(ui_models tests/test_models.cpp LIBS Penumbra::ui_models Penumbra::synthetic)
+# The project lifecycle without a window (a fake workspace, a fake clock).
+penumbra_add_qt_test(ui_project_controller tests/test_project_controller.cpp LIBS Penumbra::ui_models Penumbra::synthetic)

@@ -75,7 +75,7 @@ class InterpretationTest : public QObject {
         SliceView* inlineView = window.sliceDock(SliceAxis::Inline)->view();
 
         // Picking on: a first horizon appears (one undoable step) and is active.
-        window.action(QStringLiteral("pick-mode"))->trigger();
+        window.actions().pickMode->trigger();
         QVERIFY(session->pickingEnabled());
         QCOMPARE(session->horizonCount(), 1);
         QCOMPARE(session->activeHorizon(), 0);
@@ -116,21 +116,21 @@ class InterpretationTest : public QObject {
         QVERIFY(test::waitForFinalFrame(window.view3D(), 0));
 
         // Undo the track: only the seed is left; undo the pick: nothing; undo: no horizon.
-        window.action(QStringLiteral("undo"))->trigger();
+        window.actions().undo->trigger();
         QCOMPARE(session->horizon(0).grid.definedCount(), int64_t{1});
-        window.action(QStringLiteral("undo"))->trigger();
+        window.actions().undo->trigger();
         QCOMPARE(session->horizon(0).grid.definedCount(), int64_t{0});
         QVERIFY(session->horizon(0).seeds.empty());
-        window.action(QStringLiteral("undo"))->trigger();
+        window.actions().undo->trigger();
         QCOMPARE(session->horizonCount(), 0);
         QCOMPARE(dock->model()->rowCount(), 0);
         // Redo all three: the tracked horizon is back exactly.
-        for (int i = 0; i < 3; ++i) window.action(QStringLiteral("redo"))->trigger();
+        for (int i = 0; i < 3; ++i) window.actions().redo->trigger();
         QCOMPARE(session->horizon(0).grid.definedCount(), defined);
 
         // A drag paints a line of picks (one per trace crossed), as one undo step; Ctrl+click
         // removes the nearest pick.
-        window.action(QStringLiteral("new-horizon"))->trigger();
+        window.actions().newHorizon->trigger();
         QCOMPARE(session->activeHorizon(), 1);
         const int steps = window.undoStack()->count();
         const double z5 = truth.depth[static_cast<std::size_t>(il * 40 + 5)];
@@ -180,7 +180,7 @@ class InterpretationTest : public QObject {
             QCOMPARE(session->survey().inlines.first, 111);
 
             // Pick a peak on the inline view and track it.
-            window.action(QStringLiteral("pick-mode"))->trigger();
+            window.actions().pickMode->trigger();
             SliceView* inlineView = window.sliceDock(SliceAxis::Inline)->view();
             const int il = session->index(SliceAxis::Inline),
                       xl = session->index(SliceAxis::Crossline);
@@ -335,7 +335,7 @@ class InterpretationTest : public QObject {
         QVERIFY2(asked[0].contains(QStringLiteral("(process %1)").arg(other)),
                  qPrintable(asked[0]));
         QVERIFY(window.isReadOnly());
-        QVERIFY(!window.action(QStringLiteral("save"))->isEnabled());
+        QVERIFY(!window.actions().save->isEnabled());
         QVERIFY(window.windowTitle().contains(QStringLiteral("read-only")));
         QCOMPARE(readProjectLock(manifest)->pid, int64_t{other});  // the other's lock is untouched
         QVERIFY(window.close());

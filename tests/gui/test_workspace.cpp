@@ -128,12 +128,17 @@ class WorkspaceTest : public QObject {
     void actionsAreSharedByMenuAndToolbar() {
         auto* toolbar = window_->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
         QVERIFY(toolbar);
-        for (const char* name : {"open-project", "save", "undo", "redo", "directional-occlusion",
-                                 "pick-mode", "track"}) {
-            QAction* action = window_->action(QString::fromLatin1(name));
-            QVERIFY2(action, name);
+        const auto& a = window_->actions();
+        for (QAction* action : {a.openProject, a.save, a.undo, a.redo, a.directionalOcclusion,
+                                a.pickMode, a.track, a.export3d}) {
+            QVERIFY(action);
+            const QByteArray name = action->objectName().toUtf8();
             QVERIFY2(toolbar->actions().contains(action), name);  // the same object, not a copy
-            QVERIFY2(!action->associatedObjects().isEmpty(), name);
+            // And in a menu (or a submenu) too: the one object serves both.
+            bool inMenu = false;
+            for (QMenu* menu : window_->menuBar()->findChildren<QMenu*>())
+                if (menu->actions().contains(action)) inMenu = true;
+            QVERIFY2(inMenu, name);
         }
         // The View menu toggles every dock.
         for (QDockWidget* dock : window_->findChildren<QDockWidget*>()) {
@@ -167,7 +172,7 @@ class WorkspaceTest : public QObject {
         QCOMPARE(scene.planes[0].position, static_cast<float>(before + 10));
         QVERIFY(test::waitForFinalFrame(window_->view3D(), frames));
         // One undo step per key press; undo moves the slice back.
-        window_->action(QStringLiteral("undo"))->trigger();
+        window_->actions().undo->trigger();
         QCOMPARE(window_->session()->index(SliceAxis::Inline), before);
         QTest::keyClick(inlineView, Qt::Key_Up);
         QCOMPARE(window_->session()->index(SliceAxis::Inline), before + 1);
@@ -196,9 +201,9 @@ class WorkspaceTest : public QObject {
         QVERIFY(test::waitForFinalFrame(window_->view3D(), frames));
         // The whole drag is one undo step.
         QCOMPARE(window_->undoStack()->count(), 1);
-        window_->action(QStringLiteral("undo"))->trigger();
+        window_->actions().undo->trigger();
         QVERIFY(window_->session()->transferFunction() == original);
-        window_->action(QStringLiteral("redo"))->trigger();
+        window_->actions().redo->trigger();
         QVERIFY(window_->session()->transferFunction() == edited);
         // A click on an empty spot adds a point; a right click on it removes it.
         const QPoint empty(editor->width() / 2 + 3, 20);
@@ -231,7 +236,7 @@ class WorkspaceTest : public QObject {
         QVERIFY(test::waitForFinalFrame(view, frames));
         QVERIFY(view->frame() != wider);
         // Both are undoable.
-        window_->action(QStringLiteral("undo"))->trigger();
+        window_->actions().undo->trigger();
         QCOMPARE(window_->session()->renderParams().occlusionInterval, 1);
     }
 

@@ -35,6 +35,7 @@
 #include "docks/HorizonsDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionEditor.h"
+#include "models/ProjectController.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/scene/ImageFiles.h"
 #include "penumbra/scene/RenderScene.h"
@@ -74,6 +75,7 @@ MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& dev
     // The first-run size, within the screen (a saved geometry replaces it).
     resize(QSize(1440, 900).boundedTo(screen()->availableGeometry().size()));
     undo_ = new QUndoStack(this);
+    controller_ = new ProjectController(*this, this);
     std::string chosen;
     service_ = std::make_unique<RenderService>(render::createRenderer(backend_, &chosen, 0, device),
                                                chosen);
@@ -86,8 +88,13 @@ MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& dev
     createActions();
     const int minutes =
         std::max(1, QSettings().value(QStringLiteral("autosaveMinutes"), 5).toInt());
-    autosave_.setInterval(minutes * 60 * 1000);
-    connect(&autosave_, &QTimer::timeout, this, &MainWindow::autosaveNow);
+    controller_->setAutosaveInterval(std::chrono::minutes(minutes));
+    // The controller decides when an autosave is due; the timer only gives it the chance.
+    autosave_.setInterval(10 * 1000);
+    connect(&autosave_, &QTimer::timeout, controller_, &ProjectController::tick);
+    autosave_.start();
+    connect(controller_, &ProjectController::projectChanged, this, &MainWindow::updateTitle);
+    connect(controller_, &ProjectController::fileUsed, this, &MainWindow::rememberRecent);
     connect(undo_, &QUndoStack::indexChanged, this, &MainWindow::updateTitle);
 }
 
@@ -102,23 +109,18 @@ MainWindow::~MainWindow() {
     service_.reset();
 }
 
-QAction* MainWindow::action(const QString& name) const {
-    const auto it = actions_.find(name);
-    return it == actions_.end() ? nullptr : it->second;
-}
-
 void MainWindow::createActions() {
+    // Each action is made once, kept by member, and shared by the menus and the toolbar.
     auto make = [this](const QString& name, const QString& text, const QKeySequence& shortcut,
                        auto&& slot) {
         auto* a = new QAction(text, this);
         a->setObjectName(name);
         if (!shortcut.isEmpty()) a->setShortcut(shortcut);
         connect(a, &QAction::triggered, this, slot);
-        actions_[name] = a;
         return a;
     };
-    QMenu* file = menuBar()->addMenu(tr("&File"));
-    file->addAction(make(
+    Actions& a = actions_;
+    a.newProject = make(
         QStringLiteral("new-project"), tr("&New Project from SEG-Y…"), QKeySequence::New, [this] {
             const QString segy = QFileDialog::getOpenFileName(
                 this, tr("SEG-Y File for the New Project"), QString(),
@@ -130,119 +132,124 @@ void MainWindow::createActions() {
                     QFileInfo(segy).completeBaseName() + QStringLiteral(".penumbra"),
                 tr("Penumbra projects (*.penumbra)"));
             if (!manifest.isEmpty()) newProjectFromSegy(segy, manifest);
-        }));
-    file->addAction(
+        });
+    a.openProject =
         make(QStringLiteral("open-project"), tr("&Open Project…"), QKeySequence::Open, [this] {
             const QString manifest = QFileDialog::getOpenFileName(
                 this, tr("Open Project"), QString(), tr("Penumbra projects (*.penumbra)"));
             if (!manifest.isEmpty()) openProject(manifest);
-        }));
-    file->addAction(make(QStringLiteral("open"), tr("Open &Dataset…"),
+        });
+    a.openDataset = make(QStringLiteral("open"), tr("Open &Dataset…"),
                          QKeySequence(tr("Ctrl+Shift+O")), [this] {
                              const QString folder =
                                  QFileDialog::getExistingDirectory(this, tr("Open Dataset Folder"));
                              if (!folder.isEmpty()) openPath(folder);
-                         }));
-    recentMenu_ = file->addMenu(tr("Open &Recent"));
-    file->addAction(make(QStringLiteral("save"), tr("&Save Project"), QKeySequence::Save,
-                         [this] { saveProject(); }));
-    file->addAction(
+                         });
+    a.save = make(QStringLiteral("save"), tr("&Save Project"), QKeySequence::Save,
+                  [this] { saveProject(); });
+    a.saveAs =
         make(QStringLiteral("save-as"), tr("Save Project &As…"), QKeySequence::SaveAs, [this] {
             const QString manifest = QFileDialog::getSaveFileName(
                 this, tr("Save Project As"), QString(), tr("Penumbra projects (*.penumbra)"));
             if (!manifest.isEmpty()) saveProjectAs(manifest);
-        }));
-    file->addSeparator();
-    file->addAction(make(QStringLiteral("import"), tr("&Import SEG-Y as Dataset…"),
-                         QKeySequence(tr("Ctrl+I")), [this] { importSegy(); }));
-    file->addSeparator();
-    QMenu* exportMenu = file->addMenu(tr("&Export Image"));
+        });
+    a.importSegy = make(QStringLiteral("import"), tr("&Import SEG-Y as Dataset…"),
+                        QKeySequence(tr("Ctrl+I")), [this] { importSegy(); });
     const std::pair<const char*, QString> views[] = {{"3d", tr("3D View…")},
                                                      {"inline", tr("Inline…")},
                                                      {"crossline", tr("Crossline…")},
                                                      {"time", tr("Time Slice…")},
                                                      {"basemap", tr("Base Map…")}};
     for (const auto& [view, text] : views) {
-        const QString name = QStringLiteral("export-%1").arg(QLatin1String(view));
-        exportMenu->addAction(make(
-            name, text, view == std::string("3d") ? QKeySequence(tr("Ctrl+E")) : QKeySequence(),
-            [this, v = QString::fromLatin1(view)] { exportDialog(v); }));
+        QAction* exportAction =
+            make(QStringLiteral("export-%1").arg(QLatin1String(view)), text,
+                 view == std::string("3d") ? QKeySequence(tr("Ctrl+E")) : QKeySequence(),
+                 [this, v = QString::fromLatin1(view)] { exportDialog(v); });
+        a.exportViews.push_back(exportAction);
+        if (view == std::string("3d")) a.export3d = exportAction;
     }
-    file->addSeparator();
-    file->addAction(make(
+    a.autosaveInterval = make(
         QStringLiteral("autosave-interval"), tr("Autosave &Interval…"), QKeySequence(), [this] {
             bool ok = false;
             const int minutes = QInputDialog::getInt(
                 this, tr("Autosave"), tr("Write a recovery file of unsaved work every (minutes):"),
-                autosave_.interval() / 60000, 1, 120, 1, &ok);
+                static_cast<int>(std::chrono::duration_cast<std::chrono::minutes>(
+                                     controller_->autosaveInterval())
+                                     .count()),
+                1, 120, 1, &ok);
             if (!ok) return;
             QSettings().setValue(QStringLiteral("autosaveMinutes"), minutes);
-            autosave_.setInterval(minutes * 60000);
-        }));
-    file->addSeparator();
-    file->addAction(
-        make(QStringLiteral("quit"), tr("&Quit"), QKeySequence::Quit, [this] { close(); }));
-
-    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-    QAction* undo = undo_->createUndoAction(this, tr("&Undo"));
-    undo->setShortcut(QKeySequence::Undo);
-    undo->setObjectName(QStringLiteral("undo"));
-    QAction* redo = undo_->createRedoAction(this, tr("&Redo"));
-    redo->setShortcut(QKeySequence::Redo);
-    redo->setObjectName(QStringLiteral("redo"));
-    actions_[QStringLiteral("undo")] = undo;
-    actions_[QStringLiteral("redo")] = redo;
-    edit->addAction(undo);
-    edit->addAction(redo);
-
-    viewMenu_ = menuBar()->addMenu(tr("&View"));
-    QAction* shading = make(QStringLiteral("directional-occlusion"), tr("&Directional Occlusion"),
-                            QKeySequence(tr("Ctrl+D")), [this](bool on) {
-                                if (!paramsDock_) return;
-                                paramsDock_->shading()->setCurrentIndex(on ? 0 : 1);
-                            });
-    shading->setCheckable(true);
-    shading->setChecked(true);
-    QAction* reset = make(
+            controller_->setAutosaveInterval(std::chrono::minutes(minutes));
+        });
+    a.quit = make(QStringLiteral("quit"), tr("&Quit"), QKeySequence::Quit, [this] { close(); });
+    a.undo = undo_->createUndoAction(this, tr("&Undo"));
+    a.undo->setShortcut(QKeySequence::Undo);
+    a.undo->setObjectName(QStringLiteral("undo"));
+    a.redo = undo_->createRedoAction(this, tr("&Redo"));
+    a.redo->setShortcut(QKeySequence::Redo);
+    a.redo->setObjectName(QStringLiteral("redo"));
+    a.directionalOcclusion =
+        make(QStringLiteral("directional-occlusion"), tr("&Directional Occlusion"),
+             QKeySequence(tr("Ctrl+D")), [this](bool on) {
+                 if (!paramsDock_) return;
+                 paramsDock_->shading()->setCurrentIndex(on ? 0 : 1);
+             });
+    a.directionalOcclusion->setCheckable(true);
+    a.directionalOcclusion->setChecked(true);
+    a.resetCamera = make(
         QStringLiteral("reset-camera"), tr("Reset &Camera"), QKeySequence(tr("Ctrl+0")), [this] {
             if (session_) session_->setCamera(framingCamera(session_->volumeView(), 120.0f, 40.0f));
         });
-    viewMenu_->addAction(shading);
-    viewMenu_->addAction(reset);
-    viewMenu_->addSeparator();
-
-    QMenu* horizons = menuBar()->addMenu(tr("&Horizons"));
-    horizons->addAction(make(QStringLiteral("new-horizon"), tr("&New Horizon"),
-                             QKeySequence(tr("Ctrl+Shift+N")), [this] {
-                                 if (horizonsDock_) horizonsDock_->newHorizon();
-                             }));
-    QAction* pick = make(QStringLiteral("pick-mode"), tr("&Pick Seeds"), QKeySequence(tr("Ctrl+K")),
-                         [this](bool on) {
-                             if (session_) session_->setPickingEnabled(on);
-                             if (on && session_ && session_->activeHorizon() < 0 && horizonsDock_)
-                                 horizonsDock_->newHorizon();
-                         });
-    pick->setCheckable(true);
-    pick->setToolTip(tr("Pick seeds of the active horizon on the inline and crossline views"));
-    horizons->addAction(pick);
-    horizons->addAction(
+    a.newHorizon = make(QStringLiteral("new-horizon"), tr("&New Horizon"),
+                        QKeySequence(tr("Ctrl+Shift+N")), [this] {
+                            if (horizonsDock_) horizonsDock_->newHorizon();
+                        });
+    a.pickMode = make(QStringLiteral("pick-mode"), tr("&Pick Seeds"), QKeySequence(tr("Ctrl+K")),
+                      [this](bool on) {
+                          if (session_) session_->setPickingEnabled(on);
+                          if (on && session_ && session_->activeHorizon() < 0 && horizonsDock_)
+                              horizonsDock_->newHorizon();
+                      });
+    a.pickMode->setCheckable(true);
+    a.pickMode->setToolTip(
+        tr("Pick seeds of the active horizon on the inline and crossline views"));
+    a.track =
         make(QStringLiteral("track"), tr("&Track Horizon"), QKeySequence(tr("Ctrl+T")), [this] {
             if (horizonsDock_) horizonsDock_->track();
-        }));
-    horizons->addAction(
-        make(QStringLiteral("fill-holes"), tr("&Fill Holes"), QKeySequence(), [this] {
-            if (horizonsDock_) horizonsDock_->fillHoles();
-        }));
+        });
+    a.fillHoles = make(QStringLiteral("fill-holes"), tr("&Fill Holes"), QKeySequence(), [this] {
+        if (horizonsDock_) horizonsDock_->fillHoles();
+    });
+    a.about = make(QStringLiteral("about"), tr("&About Penumbra"), QKeySequence(),
+                   [this] { showAbout(); });
 
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addActions({a.newProject, a.openProject, a.openDataset});
+    recentMenu_ = file->addMenu(tr("Open &Recent"));
+    file->addActions({a.save, a.saveAs});
+    file->addSeparator();
+    file->addAction(a.importSegy);
+    file->addSeparator();
+    QMenu* exportMenu = file->addMenu(tr("&Export Image"));
+    for (QAction* exportAction : a.exportViews) exportMenu->addAction(exportAction);
+    file->addSeparator();
+    file->addAction(a.autosaveInterval);
+    file->addSeparator();
+    file->addAction(a.quit);
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    edit->addActions({a.undo, a.redo});
+    viewMenu_ = menuBar()->addMenu(tr("&View"));
+    viewMenu_->addActions({a.directionalOcclusion, a.resetCamera});
+    viewMenu_->addSeparator();
+    QMenu* horizons = menuBar()->addMenu(tr("&Horizons"));
+    horizons->addActions({a.newHorizon, a.pickMode, a.track, a.fillHoles});
     QMenu* help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(make(QStringLiteral("about"), tr("&About Penumbra"), QKeySequence(),
-                         [this] { showAbout(); }));
+    help->addAction(a.about);
 
     toolBar_ = addToolBar(tr("Main"));
     toolBar_->setObjectName(QStringLiteral("mainToolBar"));
-    for (const char* name : {"open-project", "save", "undo", "redo", "directional-occlusion",
-                             "reset-camera", "pick-mode", "track", "export-3d"})
-        toolBar_->addAction(action(QString::fromLatin1(name)));
+    toolBar_->addActions({a.openProject, a.save, a.undo, a.redo, a.directionalOcclusion,
+                          a.resetCamera, a.pickMode, a.track, a.export3d});
     viewMenu_->addAction(toolBar_->toggleViewAction());
     updateRecentMenu();
 }
@@ -278,8 +285,7 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     paramsDock_ = new RenderParamsDock(session_.get(), undo_, this);
     baseMapDock_ = new BaseMapDock(session_.get(), this);
     infoDock_ = new SurveyInfoDock(session_.get(), this);
-    horizonsDock_ =
-        new HorizonsDock(session_.get(), undo_, action(QStringLiteral("pick-mode")), this);
+    horizonsDock_ = new HorizonsDock(session_.get(), undo_, actions_.pickMode, this);
     addDockWidget(Qt::BottomDockWidgetArea, sliceDocks_[0]);
     splitDockWidget(sliceDocks_[0], sliceDocks_[1], Qt::Horizontal);
     splitDockWidget(sliceDocks_[1], sliceDocks_[2], Qt::Horizontal);
@@ -297,9 +303,9 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     connect(horizonsDock_, &HorizonsDock::message, this, showMessage);
     for (SliceDock* dock : sliceDocks_)
         connect(dock->view(), &SliceView::message, this, showMessage);
-    action(QStringLiteral("pick-mode"))->setChecked(false);
-    connect(session_.get(), &SurveySession::pickingEnabledChanged,
-            action(QStringLiteral("pick-mode")), &QAction::setChecked);
+    actions_.pickMode->setChecked(false);
+    connect(session_.get(), &SurveySession::pickingEnabledChanged, actions_.pickMode,
+            &QAction::setChecked);
 
     connect(
         view3D_, &View3D::frameShown, this,
@@ -319,8 +325,8 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
         cursorLabel_->setText(cursor ? readoutLine(*session_, *cursor) : QString());
     });
     connect(session_.get(), &SurveySession::renderParamsChanged, this, [this] {
-        action(QStringLiteral("directional-occlusion"))
-            ->setChecked(session_->renderParams().shading == render::Shading::DirectionalOcclusion);
+        actions_.directionalOcclusion->setChecked(session_->renderParams().shading ==
+                                                  render::Shading::DirectionalOcclusion);
     });
     statusBar()->showMessage(tr("%1: IL %2–%3, XL %4–%5, %6 samples (%7); renderer %8")
                                  .arg(QString::fromStdString(s.name))
@@ -357,20 +363,7 @@ void MainWindow::applyDefaultDockSizes() {
 
 bool MainWindow::openPath(const QString& path) {
     if (QFileInfo(path).suffix() == QLatin1String("penumbra")) return openProject(path);
-    if (!maybeSave()) return false;
-    try {
-        auto session = std::make_unique<SurveySession>(openDataset(path.toStdString()));
-        releaseProject();
-        openSession(std::move(session));
-        project_ = captureState();  // an untitled workspace starts unmodified
-        updateTitle();
-        autosave_.start();
-        rememberRecent(QFileInfo(path).absoluteFilePath());
-        return true;
-    } catch (const Error& e) {
-        showError(tr("Cannot open"), QString::fromStdString(e.what()));
-        return false;
-    }
+    return controller_->openDataset(path.toStdString());
 }
 
 void MainWindow::importSegy(const QString& path) {
@@ -406,214 +399,38 @@ void MainWindow::showError(const QString& title, const QString& text) {
 }
 
 std::filesystem::path MainWindow::untitledRecoveryManifest() {
-    const QString base = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
-    return std::filesystem::path(base.toStdString()) / "recovery" / "untitled.penumbra";
-}
-
-std::filesystem::path MainWindow::recoveryManifest() const {
-    return projectPath_.empty() ? untitledRecoveryManifest() : projectPath_;
-}
-
-ProjectState MainWindow::captureState() const {
-    if (!session_) return {};
-    return captureProject(project_, projectPath_, *session_, saveGeometry(), saveState());
+    return ProjectController::untitledRecoveryManifest();
 }
 
 bool MainWindow::isProjectModified() const {
-    return session_ && interpretationDiffers(captureState(), project_);
+    return controller_->modified();
+}
+
+QString MainWindow::projectPath() const {
+    return QString::fromStdString(controller_->manifest().string());
+}
+
+bool MainWindow::isReadOnly() const {
+    return controller_->readOnly();
 }
 
 void MainWindow::updateTitle() {
     if (!session_) return;
-    const QString name = projectPath_.empty()
-                             ? QString::fromStdString(session_->survey().name)
-                             : QString::fromStdString(projectPath_.stem().string());
-    setWindowTitle(
-        QStringLiteral("%1[*]%2 — Penumbra").arg(name, readOnly_ ? tr(" (read-only)") : QString()));
+    const std::filesystem::path& manifest = controller_->manifest();
+    const QString name = manifest.empty() ? QString::fromStdString(session_->survey().name)
+                                          : QString::fromStdString(manifest.stem().string());
+    setWindowTitle(QStringLiteral("%1[*]%2 — Penumbra")
+                       .arg(name, controller_->readOnly() ? tr(" (read-only)") : QString()));
     setWindowModified(isProjectModified());
-    if (QAction* save = action(QStringLiteral("save"))) save->setEnabled(!readOnly_);
-}
-
-void MainWindow::releaseProject() {
-    lock_.release();
-    projectPath_.clear();
-    readOnly_ = false;
-    project_ = {};
-}
-
-bool MainWindow::openLoadedState(const LoadedProject& loaded,
-                                 const std::filesystem::path& pathsFrom) {
-    ProjectState state = loaded.state;
-    if (state.volumes.empty()) {
-        showError(
-            tr("Cannot open project"),
-            tr("%1: the project has no volume").arg(QString::fromStdString(pathsFrom.string())));
-        return false;
-    }
-    const auto active = static_cast<std::size_t>(state.activeVolume);
-    std::filesystem::path volume = resolveVolumePath(pathsFrom, state.volumes[active]);
-    if (active < loaded.volumeMissing.size() && loaded.volumeMissing[active]) {
-        const QString missing = QString::fromStdString(volume.string());
-        QString reason = missing;
-        for (const ProjectWarning& w : loaded.warnings)
-            if (w.kind == ProjectWarning::Kind::MissingVolume && w.index == int(active))
-                reason = QString::fromStdString(w.message);
-        if (ask(Prompt::MissingVolume,
-                tr("The project's volume cannot be opened:\n%1\n\nLocate it?").arg(reason),
-                QMessageBox::Yes | QMessageBox::Cancel, QMessageBox::Yes) != QMessageBox::Yes)
-            return false;
-        const QString chosen = locate_
-                                   ? locate_(missing)
-                                   : QFileDialog::getOpenFileName(
-                                         this, tr("Locate %1").arg(QFileInfo(missing).fileName()),
-                                         QString(), tr("Penumbra volumes (*.pvol)"));
-        if (chosen.isEmpty()) return false;
-        volume = chosen.toStdString();
-    }
-    Dataset dataset;
-    try {
-        dataset = openDataset(volume);
-    } catch (const Error& e) {
-        showError(tr("Cannot open project"), QString::fromStdString(e.what()));
-        return false;
-    }
-    const VolumeShape shape = dataset.volume.shape();
-    if (shape.inlines != state.survey.inlines.count() ||
-        shape.crosslines != state.survey.crosslines.count() ||
-        shape.samples != state.survey.z.count) {
-        showError(
-            tr("Cannot open project"),
-            tr("%1: the volume (%2 × %3 × %4) does not match the project's survey (%5 × %6 × %7)")
-                .arg(QString::fromStdString(volume.string()))
-                .arg(shape.inlines)
-                .arg(shape.crosslines)
-                .arg(shape.samples)
-                .arg(state.survey.inlines.count())
-                .arg(state.survey.crosslines.count())
-                .arg(state.survey.z.count));
-        return false;
-    }
-    dataset.survey = state.survey;  // the project's definition is authoritative
-    auto session = std::make_unique<SurveySession>(std::move(dataset));
-    try {
-        applyProject(state, *session);
-    } catch (const Error& e) {
-        showError(tr("Cannot open project"), QString::fromStdString(e.what()));
-        return false;
-    }
-    openSession(std::move(session));
-    restoreGeometry(QByteArray::fromBase64(QByteArray::fromStdString(state.view.windowGeometry)));
-    if (restoreState(QByteArray::fromBase64(QByteArray::fromStdString(state.view.dockState))))
-        defaultDockSizesPending_ = false;
-    QStringList problems;
-    for (const ProjectWarning& w : loaded.warnings)
-        if (w.kind != ProjectWarning::Kind::MissingVolume)
-            problems << QString::fromStdString(w.message);
-    if (!problems.isEmpty())
-        ask(Prompt::Warnings,
-            tr("The project opened, but:\n\n%1").arg(problems.join(QStringLiteral("\n"))),
-            QMessageBox::Ok, QMessageBox::Ok);
-    return true;
+    actions_.save->setEnabled(!controller_->readOnly());
 }
 
 bool MainWindow::openProject(const QString& path) {
-    if (!maybeSave()) return false;
-    const std::filesystem::path manifest = std::filesystem::absolute(path.toStdString());
-    LoadedProject loaded;
-    try {
-        loaded = loadProject(manifest);
-    } catch (const Error& e) {
-        showError(tr("Cannot open project"), QString::fromStdString(e.what()));
-        return false;
-    }
-    // The lock: a holder elsewhere gets a read-only offer. The OS releases the lock of a process
-    // that died, so a crashed session's project opens normally.
-    ProjectLock lock;
-    bool readOnly = false;
-    try {
-        if (const auto holder = ProjectLock::acquire(manifest, lock)) {
-            const auto answer = ask(Prompt::LockedElsewhere,
-                                    tr("%1 is open in %2.\n\nOpen it read-only?")
-                                        .arg(QString::fromStdString(manifest.filename().string()),
-                                             QString::fromStdString(holder->describe())),
-                                    QMessageBox::Open | QMessageBox::Cancel, QMessageBox::Open);
-            if (answer == QMessageBox::Cancel) return false;
-            readOnly = true;
-        }
-    } catch (const Error& e) {
-        readOnly = true;  // a folder we cannot write to: read-only, said in the status bar
-        statusBar()->showMessage(QString::fromStdString(e.what()), 8000);
-    }
-    // Unsaved work of a session that ended without saving (ours only when we hold the lock).
-    bool recovered = false;
-    LoadedProject toOpen = loaded;
-    if (!readOnly && hasRecovery(manifest)) {
-        const QDateTime when =
-            QFileInfo(QString::fromStdString(recoveryPath(manifest).string())).lastModified();
-        const auto answer =
-            ask(Prompt::Recover,
-                tr("Penumbra did not close %1 cleanly. Recover the unsaved work autosaved at %2?")
-                    .arg(QString::fromStdString(manifest.filename().string()),
-                         when.toString(Qt::ISODate)),
-                QMessageBox::Yes | QMessageBox::No | QMessageBox::Cancel, QMessageBox::Yes);
-        if (answer == QMessageBox::Cancel) return false;
-        if (answer == QMessageBox::Yes) {
-            try {
-                toOpen = loadRecovery(manifest);
-                recovered = true;
-            } catch (const Error& e) {
-                showError(tr("Cannot recover"), QString::fromStdString(e.what()));
-            }
-        } else {
-            removeRecovery(manifest);
-        }
-    }
-    if (!openLoadedState(toOpen, manifest)) return false;
-    lock_ = std::move(lock);
-    projectPath_ = manifest;
-    readOnly_ = readOnly;
-    project_ = loaded.state;  // recovered work and a relocated volume count as unsaved changes
-    if (!recovered && toOpen.state.volumes != loaded.state.volumes)
-        project_.volumes = toOpen.state.volumes;
-    updateTitle();
-    if (!readOnly_) autosave_.start();
-    rememberRecent(QString::fromStdString(manifest.string()));
-    statusBar()->showMessage(
-        tr("Opened %1%2%3")
-            .arg(QString::fromStdString(manifest.string()),
-                 readOnly_ ? tr(" read-only") : QString(),
-                 recovered ? tr(" with recovered work (not saved yet)") : QString()),
-        8000);
-    return true;
+    return controller_->openProject(path.toStdString());
 }
 
 bool MainWindow::offerUntitledRecovery() {
-    const std::filesystem::path manifest = untitledRecoveryManifest();
-    if (!hasRecovery(manifest)) return false;
-    const QDateTime when =
-        QFileInfo(QString::fromStdString(recoveryPath(manifest).string())).lastModified();
-    const auto answer =
-        ask(Prompt::Recover,
-            tr("Penumbra did not close cleanly. Recover the unsaved work autosaved at %1?")
-                .arg(when.toString(Qt::ISODate)),
-            QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
-    if (answer != QMessageBox::Yes) {
-        removeRecovery(manifest);
-        return false;
-    }
-    try {
-        const LoadedProject loaded = loadRecovery(manifest);
-        if (!openLoadedState(loaded, manifest)) return false;
-        releaseProject();
-        project_ = {};  // nothing of it is saved anywhere yet
-        project_.volumes = loaded.state.volumes;
-        updateTitle();
-        autosave_.start();
-        return true;
-    } catch (const Error& e) {
-        showError(tr("Cannot recover"), QString::fromStdString(e.what()));
-        return false;
-    }
+    return controller_->offerUntitledRecovery();
 }
 
 bool MainWindow::newProjectFromSegy(const QString& segy, const QString& manifestPath,
@@ -628,139 +445,90 @@ bool MainWindow::newProjectFromSegy(const QString& segy, const QString& manifest
                               ? wizard.exec() == QDialog::Accepted && wizard.imported().has_value()
                               : wizard.runImport();
     if (!imported || !wizard.imported()) return false;
+    std::unique_ptr<SurveySession> session;
     try {
-        auto session = std::make_unique<SurveySession>(openDataset(*wizard.imported()));
-        releaseProject();
-        openSession(std::move(session));
-        project_ = {};
-        project_.name = manifest.stem().string();
-        project_.volumes = {{"seismic",
-                             manifestVolumePath(manifest, session_->dataset().volumePath),
-                             segy.toStdString()}};
+        session = std::make_unique<SurveySession>(openDataset(*wizard.imported()));
     } catch (const Error& e) {
         showError(tr("Cannot open"), QString::fromStdString(e.what()));
         return false;
     }
-    return saveProjectAs(QString::fromStdString(manifest.string()));
+    return controller_->startNewProject(std::move(session), manifest, segy.toStdString());
 }
 
 bool MainWindow::saveProjectAs(const QString& manifestPath) {
-    if (!session_) return false;
-    std::filesystem::path manifest = std::filesystem::absolute(manifestPath.toStdString());
-    if (manifest.extension() != kProjectExtension) manifest += kProjectExtension;
-    std::error_code folderError;
-    std::filesystem::create_directories(projectFolder(manifest), folderError);
-    if (folderError) {
-        showError(tr("Cannot save project"),
-                  tr("%1: cannot create the project folder: %2")
-                      .arg(QString::fromStdString(projectFolder(manifest).string()),
-                           QString::fromStdString(folderError.message())));
-        return false;
-    }
-    ProjectLock lock;
-    if (manifest != projectPath_ || readOnly_) {
-        try {
-            if (const auto holder = ProjectLock::acquire(manifest, lock)) {
-                showError(tr("Cannot save project"),
-                          tr("%1 is open in %2.")
-                              .arg(QString::fromStdString(manifest.string()),
-                                   QString::fromStdString(holder->describe())));
-                return false;
-            }
-        } catch (const Error& e) {
-            showError(tr("Cannot save project"), QString::fromStdString(e.what()));
-            return false;
-        }
-    }
-    ProjectState base = project_;
-    if (base.name.empty() || manifest != projectPath_) base.name = manifest.stem().string();
-    ProjectState state = captureProject(base, manifest, *session_, saveGeometry(), saveState());
-    try {
-        penumbra::saveProject(manifest, state);
-    } catch (const Error& e) {
-        showError(tr("Cannot save project"), QString::fromStdString(e.what()));
-        return false;
-    }
-    removeRecovery(recoveryManifest());  // the untitled or the old project's recovery file
-    if (lock.held()) {
-        lock_ = std::move(lock);
-        readOnly_ = false;
-    }
-    projectPath_ = manifest;
-    project_ = state;
-    updateTitle();
-    autosave_.start();
-    rememberRecent(QString::fromStdString(manifest.string()));
-    statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(manifest.string())), 5000);
-    return true;
+    return controller_->saveAs(manifestPath.toStdString());
 }
 
 bool MainWindow::saveProject() {
-    if (!session_) return false;
-    if (projectPath_.empty() || readOnly_) {
-        const QString manifest = QFileDialog::getSaveFileName(
-            this, tr("Save Project As"), QString(), tr("Penumbra projects (*.penumbra)"));
-        return !manifest.isEmpty() && saveProjectAs(manifest);
-    }
-    const ProjectState state = captureState();
-    try {
-        penumbra::saveProject(projectPath_, state);
-    } catch (const Error& e) {
-        showError(
-            tr("Cannot save project"),
-            tr("%1\n\nThe project on disk is unchanged.").arg(QString::fromStdString(e.what())));
-        return false;
-    }
-    project_ = state;
-    removeRecovery(projectPath_);
-    updateTitle();
-    statusBar()->showMessage(tr("Saved %1").arg(QString::fromStdString(projectPath_.string())),
-                             5000);
-    return true;
+    return controller_->save();
 }
 
 void MainWindow::autosaveNow() {
-    if (!session_ || readOnly_) return;
-    const ProjectState state = captureState();
-    if (!interpretationDiffers(state, project_) && state.view == project_.view) return;
-    try {
-        const std::filesystem::path manifest = recoveryManifest();
-        std::filesystem::create_directories(projectFolder(manifest));
-        // Untitled work refers to its volume by absolute path (the recovery folder is elsewhere).
-        ProjectState toWrite = projectPath_.empty() ? captureProject(project_, {}, *session_,
-                                                                     saveGeometry(), saveState())
-                                                    : state;
-        saveRecovery(manifest, toWrite);
-        statusBar()->showMessage(tr("Autosaved unsaved work"), 3000);
-    } catch (const std::exception& e) {
-        statusBar()->showMessage(tr("Autosave failed: %1").arg(QString::fromLocal8Bit(e.what())),
-                                 8000);
-    }
+    controller_->autosaveNow();
 }
 
 bool MainWindow::maybeSave() {
-    if (!session_) return true;
-    if (isProjectModified()) {
-        const QString name = projectPath_.empty()
-                                 ? tr("this survey")
-                                 : QString::fromStdString(projectPath_.filename().string());
-        const auto answer =
-            ask(Prompt::UnsavedChanges, tr("Save the changes to %1?").arg(name),
-                QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-        if (answer == QMessageBox::Cancel) return false;
-        if (answer == QMessageBox::Save && !saveProject()) return false;
-    } else if (!projectPath_.empty() && !readOnly_ && !(captureState().view == project_.view)) {
-        // Only the view changed (camera, slices, layout): kept without asking.
-        try {
-            const ProjectState state = captureState();
-            penumbra::saveProject(projectPath_, state);
-            project_ = state;
-        } catch (const Error&) {
-            // the interpretation is saved; a lost camera position is not worth a dialog here
-        }
-    }
-    if (!readOnly_) removeRecovery(recoveryManifest());
-    return true;
+    return controller_->maybeSave();
+}
+
+// --- What the project controller asks of the window (ProjectWorkspace) ---------------------------
+
+SurveySession* MainWindow::session() const {
+    return session_.get();
+}
+
+QByteArray MainWindow::layoutGeometry() const {
+    return saveGeometry();
+}
+
+QByteArray MainWindow::layoutState() const {
+    return saveState();
+}
+
+void MainWindow::restoreLayout(const QByteArray& geometry, const QByteArray& state) {
+    restoreGeometry(geometry);
+    if (restoreState(state)) defaultDockSizesPending_ = false;
+}
+
+ProjectAnswer MainWindow::ask(ProjectPrompt prompt, const QString& text,
+                              const std::vector<ProjectAnswer>& answers) {
+    static const std::pair<ProjectAnswer, QMessageBox::StandardButton> kButtons[] = {
+        {ProjectAnswer::Yes, QMessageBox::Yes},
+        {ProjectAnswer::No, QMessageBox::No},
+        {ProjectAnswer::Cancel, QMessageBox::Cancel},
+        {ProjectAnswer::Save, QMessageBox::Save},
+        {ProjectAnswer::Discard, QMessageBox::Discard},
+        {ProjectAnswer::Open, QMessageBox::Open},
+        {ProjectAnswer::Ok, QMessageBox::Ok}};
+    auto buttonOf = [](ProjectAnswer a) {
+        for (const auto& [answer, button] : kButtons)
+            if (answer == a) return button;
+        return QMessageBox::Cancel;
+    };
+    QMessageBox::StandardButtons buttons;
+    for (ProjectAnswer a : answers) buttons |= buttonOf(a);
+    const Prompt windowPrompt = static_cast<Prompt>(static_cast<int>(prompt));
+    const QMessageBox::StandardButton answer =
+        ask(windowPrompt, text, buttons, buttonOf(answers.front()));
+    for (const auto& [a, button] : kButtons)
+        if (button == answer) return a;
+    return ProjectAnswer::Cancel;
+}
+
+QString MainWindow::locateVolume(const QString& missing) {
+    return locate_ ? locate_(missing)
+                   : QFileDialog::getOpenFileName(
+                         this, tr("Locate %1").arg(QFileInfo(missing).fileName()), QString(),
+                         tr("Penumbra volumes (*.pvol)"));
+}
+
+QString MainWindow::chooseProjectFile() {
+    return QFileDialog::getSaveFileName(this, tr("Save Project As"), QString(),
+                                        tr("Penumbra projects (*.penumbra)"));
+}
+
+void MainWindow::showStatus(const QString& text, int milliseconds) {
+    statusBar()->showMessage(text, milliseconds);
 }
 
 QStringList MainWindow::recentFiles() const {
@@ -882,7 +650,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     settings.setValue(QStringLiteral("mainWindow/geometry"), saveGeometry());
     settings.setValue(QStringLiteral("mainWindow/state"), saveState());
     autosave_.stop();
-    lock_.release();
+    controller_->close();
     event->accept();
 }
 

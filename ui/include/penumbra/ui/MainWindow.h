@@ -10,8 +10,10 @@
 #include <map>
 #include <memory>
 
+#include <vector>
+
+#include "models/ProjectController.h"
 #include "penumbra/project/Project.h"
-#include "penumbra/project/ProjectLock.h"
 #include "penumbra/render/Backends.h"
 #include "penumbra/ui/SurveySession.h"
 
@@ -37,11 +39,9 @@ class View3D;
 // every dock; an undo stack covers slice moves, transfer-function and parameter edits and every
 // horizon edit; recent files persist in QSettings.
 //
-// Projects (docs/projects.md): one per survey, opened, saved (atomically) and saved as; the
-// project holds the horizons, TF, render parameters, camera, slice positions and dock layout.
-// Unsaved work is autosaved to a recovery file every few minutes and offered back after a crash;
-// a project open elsewhere is offered read-only; closing with unsaved changes asks first.
-class MainWindow : public QMainWindow {
+// Projects (docs/projects.md): the lifecycle (open, save, recover, lock, autosave) is the
+// ProjectController's, which asks the window only for what it shows (ProjectWorkspace).
+class MainWindow : public QMainWindow, private ProjectWorkspace {
     Q_OBJECT
   public:
     explicit MainWindow(render::Backend backend = render::Backend::Auto, QWidget* parent = nullptr);
@@ -52,13 +52,13 @@ class MainWindow : public QMainWindow {
     ~MainWindow() override;
 
     // Takes ownership of the session and builds the views for it.
-    void openSession(std::unique_ptr<SurveySession> session);
+    void openSession(std::unique_ptr<SurveySession> session) override;
     // Opens a dataset folder or .pvol file; shows a message and returns false if it cannot.
     bool openPath(const QString& path);
     // Starts the SEG-Y import wizard (optionally on a file) and opens what it imports.
     void importSegy(const QString& path = {});
 
-    SurveySession* session() const { return session_.get(); }
+    SurveySession* session() const override;
     SliceDock* sliceDock(SliceAxis axis) const;
     View3D* view3D() const { return view3D_; }
     TransferFunctionDock* transferFunctionDock() const { return tfDock_; }
@@ -67,7 +67,17 @@ class MainWindow : public QMainWindow {
     SurveyInfoDock* surveyInfoDock() const { return infoDock_; }
     QUndoStack* undoStack() const { return undo_; }
     RenderService* renderService() const { return service_.get(); }
-    QAction* action(const QString& name) const;
+    // Every action, made once and shared by menus and toolbar.
+    struct Actions {
+        QAction *newProject = nullptr, *openProject = nullptr, *openDataset = nullptr,
+                *save = nullptr, *saveAs = nullptr, *importSegy = nullptr, *export3d = nullptr,
+                *autosaveInterval = nullptr, *quit = nullptr, *undo = nullptr, *redo = nullptr,
+                *directionalOcclusion = nullptr, *resetCamera = nullptr, *newHorizon = nullptr,
+                *pickMode = nullptr, *track = nullptr, *fillHoles = nullptr, *about = nullptr;
+        std::vector<QAction*> exportViews;  // 3D, inline, crossline, time slice, base map
+    };
+    const Actions& actions() const { return actions_; }
+    ProjectController* projectController() const { return controller_; }
     QLabel* cursorReadout() const { return cursorLabel_; }
     QStringList recentFiles() const;
 
@@ -96,8 +106,8 @@ class MainWindow : public QMainWindow {
     // Offers the autosaved work of an untitled session that did not end cleanly.
     bool offerUntitledRecovery();
     bool isProjectModified() const;
-    QString projectPath() const { return QString::fromStdString(projectPath_.string()); }
-    bool isReadOnly() const { return readOnly_; }
+    QString projectPath() const;
+    bool isReadOnly() const;
     HorizonsDock* horizonsDock() const { return horizonsDock_; }
     static std::filesystem::path untitledRecoveryManifest();
 
@@ -116,14 +126,18 @@ class MainWindow : public QMainWindow {
     QMessageBox::StandardButton ask(Prompt prompt, const QString& text,
                                     QMessageBox::StandardButtons buttons,
                                     QMessageBox::StandardButton fallback);
-    ProjectState captureState() const;
-    void showError(const QString& title, const QString& text);
-    // Opens the workspace on a loaded state whose paths resolve against `pathsFrom`.
-    bool openLoadedState(const LoadedProject& loaded, const std::filesystem::path& pathsFrom);
+    void showError(const QString& title, const QString& text) override;
     void updateTitle();
-    void releaseProject();
-    std::filesystem::path recoveryManifest() const;
     void updateRecentMenu();
+    // ProjectWorkspace: what the project controller asks of the window.
+    QByteArray layoutGeometry() const override;
+    QByteArray layoutState() const override;
+    void restoreLayout(const QByteArray& geometry, const QByteArray& state) override;
+    ProjectAnswer ask(ProjectPrompt prompt, const QString& text,
+                      const std::vector<ProjectAnswer>& answers) override;
+    QString locateVolume(const QString& missing) override;
+    QString chooseProjectFile() override;
+    void showStatus(const QString& text, int milliseconds) override;
     void rememberRecent(const QString& path);
     void showAbout();
     void exportDialog(const QString& view);
@@ -139,7 +153,7 @@ class MainWindow : public QMainWindow {
     RenderParamsDock* paramsDock_ = nullptr;
     BaseMapDock* baseMapDock_ = nullptr;
     SurveyInfoDock* infoDock_ = nullptr;
-    std::map<QString, QAction*> actions_;
+    Actions actions_;
     QMenu* viewMenu_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QToolBar* toolBar_ = nullptr;
@@ -148,10 +162,7 @@ class MainWindow : public QMainWindow {
     QLabel* frameLabel_ = nullptr;
     HorizonsDock* horizonsDock_ = nullptr;
 
-    std::filesystem::path projectPath_;  // empty: an untitled workspace (a dataset or the demo)
-    ProjectLock lock_;
-    bool readOnly_ = false;
-    ProjectState project_;  // as last loaded or saved: the baseline for "modified"
+    ProjectController* controller_ = nullptr;
     QTimer autosave_;
     PromptHandler prompt_;
     std::function<QString(const QString&)> locate_;
