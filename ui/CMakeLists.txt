@@ -1,9 +1,9 @@
 # The Qt workspace, in two libraries:
 #   penumbra_ui_models: the session (what the workspace shows and edits), the project controller
-#     (open, save, recover, lock, autosave), the item models and the undo commands. Qt Core and Gui
-#     only, no widgets: tested headless.
+#     (open, save, recover, lock, autosave), the item models, the undo commands and the job runner
+#     (background work). Qt Core and Gui only, no widgets: tested headless.
 #   penumbra_ui: the widgets: main window, 3D and slice views, docks, dialogs, the render service.
-# src/ is split by role: models/, commands/, views/, docks/, dialogs/, workspace/.
+# src/ is split by role: models/, commands/, jobs/, views/, docks/, dialogs/, workspace/.
 add_library(penumbra_ui_models STATIC
   include/penumbra/ui/ProjectBridge.h
   include/penumbra/ui/SurveySession.h
@@ -16,7 +16,9 @@ add_library(penumbra_ui_models STATIC
   src/models/ProjectController.h
   src/models/ProjectController.cpp
   src/commands/Commands.h
-  src/commands/Commands.cpp)
+  src/commands/Commands.cpp
+  src/jobs/JobRunner.h
+  src/jobs/JobRunner.cpp)
 add_library(Penumbra::ui_models ALIAS penumbra_ui_models)
 set_target_properties(penumbra_ui_models PROPERTIES AUTOMOC ON)
 target_include_directories(penumbra_ui_models
@@ -72,3 +74,5 @@ penumbra_target_defaults(penumbra_ui)
 penumbra_add_qt_test(ui_models tests/test_models.cpp LIBS Penumbra::ui_models Penumbra::synthetic)
 # The project lifecycle without a window (a fake workspace, a fake clock).
 penumbra_add_qt_test(ui_project_controller tests/test_project_controller.cpp LIBS Penumbra::ui_models Penumbra::synthetic)
+# The job runner: delivery on the GUI thread, errors, cancel, replace, quitting mid-job.
+penumbra_add_qt_test(ui_jobs tests/test_jobs.cpp LIBS Penumbra::ui_models)

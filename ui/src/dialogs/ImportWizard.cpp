@@ -3,6 +3,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontDatabase>
@@ -21,9 +22,7 @@
 #include <QVBoxLayout>
 #include <QWizardPage>
 
-#include <atomic>
-#include <thread>
-
+#include "jobs/JobRunner.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/survey/Geodesy.h"
 
@@ -266,39 +265,33 @@ bool ImportWizard::runImport() {
         QMessageBox::warning(this, tr("Import SEG-Y"), QString::fromStdString(e.what()));
         return false;
     }
-    std::atomic<double> progress{0.0};
-    std::atomic<bool> cancel{false}, done{false};
-    std::string failure;
-    bool cancelled = false;
-    std::thread worker([&] {
-        try {
-            importSegy(source, target, options, [&](double f) {
-                progress = f;
-                return !cancel.load();
-            });
-        } catch (const Cancelled&) {
-            cancelled = true;
-        } catch (const std::exception& e) {
-            failure = e.what();
-        }
-        done = true;
-    });
+    // The import runs on a job runner's thread; this waits in an event loop (the window stays
+    // painted and Cancel works), not in a polling loop.
+    JobRunner jobs;
     QProgressDialog dialog(tr("Importing %1…").arg(file_->text()), tr("Cancel"), 0, 1000, this);
     dialog.setWindowModality(Qt::WindowModal);
     dialog.setMinimumDuration(200);
-    while (!done) {
-        dialog.setValue(static_cast<int>(progress * 1000));
-        if (dialog.wasCanceled()) cancel = true;
-        QApplication::processEvents(QEventLoop::AllEvents, 20);
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    worker.join();
+    QEventLoop loop;
+    bool succeeded = false, cancelled = false;
+    QString failure;
+    connect(&jobs, &JobRunner::progress, &dialog,
+            [&dialog](double f) { dialog.setValue(static_cast<int>(f * 1000)); });
+    connect(&dialog, &QProgressDialog::canceled, &jobs, &JobRunner::cancel);
+    connect(&jobs, &JobRunner::failed, this, [&failure](const QString& m) { failure = m; });
+    connect(&jobs, &JobRunner::cancelled, this, [&cancelled] { cancelled = true; });
+    connect(&jobs, &JobRunner::idle, &loop, &QEventLoop::quit);
+    jobs.start([&, source, target, options](const ProgressCallback& progress) {
+        importSegy(source, target, options, progress);
+        return std::function<void()>([&succeeded] { succeeded = true; });
+    });
+    loop.exec();
     dialog.reset();
     if (cancelled) return false;
-    if (!failure.empty()) {
-        QMessageBox::critical(this, tr("Import SEG-Y"), QString::fromStdString(failure));
+    if (!failure.isEmpty()) {
+        QMessageBox::critical(this, tr("Import SEG-Y"), failure);
         return false;
     }
+    if (!succeeded) return false;
     imported_ = target;
     return true;
 }

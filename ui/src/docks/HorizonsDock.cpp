@@ -33,75 +33,6 @@
 
 namespace penumbra::ui {
 
-// --- Tracking job
-// ----------------------------------------------------------------------------------
-
-TrackJob::~TrackJob() {
-    cancel_ = true;
-    if (thread_.joinable()) thread_.join();
-}
-
-void TrackJob::start(Horizon horizon, Volume volume, Survey survey, TrackerParams params) {
-    if (thread_.joinable()) thread_.join();
-    cancel_ = false;
-    running_ = true;
-    thread_ = std::thread([this, horizon = std::move(horizon), volume = std::move(volume),
-                           survey = std::move(survey), params]() mutable {
-        const auto start = std::chrono::steady_clock::now();
-        try {
-            double reported = -1.0;
-            const TrackResult r = trackHorizon(horizon, volume, survey, params, [&](double f) {
-                if (f - reported >= 0.01) {
-                    reported = f;
-                    QMetaObject::invokeMethod(
-                        this, [this, f] { emit progress(f); }, Qt::QueuedConnection);
-                }
-                return !cancel_.load();
-            });
-            const double seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            const int64_t defined = horizon.grid.definedCount();
-            QString summary = tr("Tracked %1 of %2 traces (%3 %) from %4 seed(s) in %5 s")
-                                  .arg(defined)
-                                  .arg(horizon.grid.size())
-                                  .arg(100.0 * double(defined) /
-                                           double(std::max<int64_t>(1, horizon.grid.size())),
-                                       0, 'f', 1)
-                                  .arg(r.seedsUsed)
-                                  .arg(seconds, 0, 'f', 2);
-            if (!r.rejectedSeeds.empty())
-                summary += tr("; %1 seed(s) had no %2 within ±%3 samples")
-                               .arg(r.rejectedSeeds.size())
-                               .arg(toString(params.event))
-                               .arg(params.searchWindow);
-            QMetaObject::invokeMethod(
-                this,
-                [this, horizon, summary] {
-                    running_ = false;
-                    emit finished(horizon, summary);
-                },
-                Qt::QueuedConnection);
-        } catch (const Cancelled&) {
-            QMetaObject::invokeMethod(
-                this,
-                [this] {
-                    running_ = false;
-                    emit failed(tr("cancelled"));
-                },
-                Qt::QueuedConnection);
-        } catch (const std::exception& e) {
-            const QString message = QString::fromLocal8Bit(e.what());
-            QMetaObject::invokeMethod(
-                this,
-                [this, message] {
-                    running_ = false;
-                    emit failed(message);
-                },
-                Qt::QueuedConnection);
-        }
-    });
-}
-
 // --- Dock ----------------------------------------------------------------------------------------
 
 HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction,
@@ -290,31 +221,18 @@ HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pi
     connect(session_, &SurveySession::horizonChanged, this, [this](int index) {
         if (index == session_->activeHorizon()) syncFromActive();
     });
-    connect(&job_, &TrackJob::progress, this,
+    connect(&job_, &JobRunner::progress, this,
             [this](double f) { progress_->setValue(static_cast<int>(f * 100)); });
-    connect(&job_, &TrackJob::finished, this,
-            [this](const Horizon& tracked, const QString& summary) {
-                track_->setEnabled(true);
-                cancel_->setEnabled(false);
-                progress_->setValue(100);
-                status_->setText(summary);
-                emit message(summary);
-                if (trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
-                    Horizon after = session_->horizon(trackedIndex_);
-                    after.grid = tracked.grid;
-                    undo_->push(new EditHorizonCommand(session_, trackedIndex_, beforeTrack_, after,
-                                                       tr("Track horizon")));
-                }
-                emit trackingFinished(true);
-            });
-    connect(&job_, &TrackJob::failed, this, [this](const QString& why) {
+    auto stopped = [this](const QString& why) {
         track_->setEnabled(true);
         cancel_->setEnabled(false);
         progress_->setValue(0);
         status_->setText(tr("Tracking stopped: %1").arg(why));
         emit message(status_->text());
         emit trackingFinished(false);
-    });
+    };
+    connect(&job_, &JobRunner::failed, this, stopped);
+    connect(&job_, &JobRunner::cancelled, this, [stopped, this] { stopped(tr("cancelled")); });
     selectActive();
 }
 
@@ -327,7 +245,7 @@ void HorizonsDock::syncFromActive() {
     for (QWidget* w :
          std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
                                          maxAmplitudeChange_, stages_, diagonal_, track_})
-        w->setEnabled(any && !job_.running());
+        w->setEnabled(any && !job_.busy());
     const TrackerParams p = any ? session_->horizonEntry(index).tracker : TrackerParams{};
     searchWindow_->setValue(p.searchWindow);
     correlationWindow_->setValue(p.correlationWindow);
@@ -364,14 +282,14 @@ void HorizonsDock::newHorizon() {
 
 void HorizonsDock::deleteHorizon() {
     const int index = session_->activeHorizon();
-    if (index < 0 || job_.running()) return;
+    if (index < 0 || job_.busy()) return;
     undo_->push(new AddHorizonCommand(session_, session_->horizonEntry(index), index,
                                       tr("Delete horizon"), true));
 }
 
 void HorizonsDock::track() {
     const int index = session_->activeHorizon();
-    if (index < 0 || job_.running()) return;
+    if (index < 0 || job_.busy()) return;
     const Horizon& h = session_->horizon(index);
     if (h.seeds.empty()) {
         status_->setText(
@@ -386,11 +304,48 @@ void HorizonsDock::track() {
     cancel_->setEnabled(true);
     progress_->setValue(0);
     status_->setText(tr("Tracking %1…").arg(QString::fromStdString(h.name)));
-    job_.start(h, session_->volume(), session_->survey(), session_->horizonEntry(index).tracker);
+    const TrackerParams params = session_->horizonEntry(index).tracker;
+    job_.start([this, horizon = h, volume = session_->volume(), survey = session_->survey(),
+                params](const ProgressCallback& progress) mutable -> std::function<void()> {
+        const auto start = std::chrono::steady_clock::now();
+        const TrackResult r = trackHorizon(horizon, volume, survey, params, progress);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const int64_t defined = horizon.grid.definedCount();
+        QString summary =
+            tr("Tracked %1 of %2 traces (%3 %) from %4 seed(s) in %5 s")
+                .arg(defined)
+                .arg(horizon.grid.size())
+                .arg(100.0 * double(defined) / double(std::max<int64_t>(1, horizon.grid.size())), 0,
+                     'f', 1)
+                .arg(r.seedsUsed)
+                .arg(seconds, 0, 'f', 2);
+        if (!r.rejectedSeeds.empty())
+            summary += tr("; %1 seed(s) had no %2 within ±%3 samples")
+                           .arg(r.rejectedSeeds.size())
+                           .arg(toString(params.event))
+                           .arg(params.searchWindow);
+        return [this, grid = horizon.grid, summary] { trackingDone(grid, summary); };
+    });
 }
 
 void HorizonsDock::cancelTracking() {
     job_.cancel();
+}
+
+void HorizonsDock::trackingDone(const HorizonGrid& tracked, const QString& summary) {
+    track_->setEnabled(true);
+    cancel_->setEnabled(false);
+    progress_->setValue(100);
+    status_->setText(summary);
+    emit message(summary);
+    if (trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
+        Horizon after = session_->horizon(trackedIndex_);
+        after.grid = tracked;
+        undo_->push(new EditHorizonCommand(session_, trackedIndex_, beforeTrack_, after,
+                                           tr("Track horizon")));
+    }
+    emit trackingFinished(true);
 }
 
 void HorizonsDock::fillHoles() {

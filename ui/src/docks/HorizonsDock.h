@@ -5,10 +5,9 @@
 // and how surfaces are coloured in the 3D view.
 #include <QDockWidget>
 
-#include <atomic>
 #include <functional>
-#include <thread>
 
+#include "jobs/JobRunner.h"
 #include "models/HorizonListModel.h"
 #include "penumbra/horizons/HorizonIO.h"
 #include "penumbra/ui/SurveySession.h"
@@ -26,26 +25,6 @@ class QUndoStack;
 
 namespace penumbra::ui {
 
-// Runs the tracker on a worker thread; reports progress and the result on the GUI thread.
-class TrackJob : public QObject {
-    Q_OBJECT
-  public:
-    ~TrackJob() override;
-    void start(Horizon horizon, Volume volume, Survey survey, TrackerParams params);
-    void cancel() { cancel_ = true; }
-    bool running() const { return running_; }
-
-  signals:
-    void progress(double fraction);
-    void finished(const penumbra::Horizon& tracked, const QString& summary);
-    void failed(const QString& message);  // "cancelled" when cancelled
-
-  private:
-    std::thread thread_;
-    std::atomic<bool> cancel_{false};
-    bool running_ = false;
-};
-
 class HorizonsDock : public QDockWidget {
     Q_OBJECT
   public:
@@ -57,7 +36,7 @@ class HorizonsDock : public QDockWidget {
     QListView* list() const { return list_; }
     // Starts tracking the active horizon from its seeds (in the background).
     void track();
-    bool tracking() const { return job_.running(); }
+    bool tracking() const { return job_.busy(); }
     void cancelTracking();
     void fillHoles();
     void clearTracked();
@@ -73,6 +52,7 @@ class HorizonsDock : public QDockWidget {
     void trackingFinished(bool ok);
 
   private:
+    void trackingDone(const HorizonGrid& tracked, const QString& summary);
     void syncFromActive();
     void storeTrackerParams();
     void edit(int index, Horizon after, const QString& text);
@@ -96,7 +76,7 @@ class HorizonsDock : public QDockWidget {
     QLabel* status_;
     QDoubleSpinBox* fillDistance_;
     QComboBox* colouring_;
-    TrackJob job_;
+    JobRunner job_;  // the tracker runs here
     int trackedIndex_ = -1;
     Horizon beforeTrack_;
     bool syncing_ = false;

@@ -1,6 +1,6 @@
 #include "workspace/RenderService.h"
 
-#include <QMetaObject>
+#include <cstring>
 
 namespace penumbra::ui {
 
@@ -9,110 +9,66 @@ RenderService::RenderService(std::unique_ptr<render::Renderer> renderer,
     : QObject(parent), renderer_(std::move(renderer)), backend_(std::move(backendDescription)) {
     qRegisterMetaType<penumbra::render::RenderStats>("penumbra::render::RenderStats");
     qRegisterMetaType<penumbra::render::Quality>("penumbra::render::Quality");
-    renderer_->setCancelFlag(&cancel_);
-    worker_ = std::thread([this] { run(); });
+    jobs_ = new JobRunner(this);
+    renderer_->setCancelFlag(jobs_->cancelFlag());
+    connect(jobs_, &JobRunner::failed, this, &RenderService::renderFailed);
 }
 
 RenderService::~RenderService() {
-    {
-        std::lock_guard lock(mutex_);
-        stopping_ = true;
-        cancel_ = true;
-    }
-    wake_.notify_all();
-    worker_.join();
+    delete jobs_;  // stops the frame in progress before the renderer goes
+    jobs_ = nullptr;
 }
 
 void RenderService::request(const render::Scene& scene, int width, int height,
                             FrameDestination destination) {
-    {
-        std::lock_guard lock(mutex_);
-        pending_ = Request{scene, std::max(width, 1), std::max(height, 1), destination};
-        cancel_ = true;  // the frame in progress is stale
-    }
     ++requests_;
-    wake_.notify_all();
+    width = std::max(width, 1);
+    height = std::max(height, 1);
+    jobs_->replace([this, scene, width, height,
+                    destination](const ProgressCallback&) -> std::function<void()> {
+        const render::Quality quality = scene.params.quality;
+        render::DeviceImageRendering* device = renderer_->deviceImages();
+        render::RenderStats stats;
+        if (destination == FrameDestination::Device && device) {
+            DeviceFrame frame = device->renderDeviceImage(scene, width, height, stats);
+            if (stats.cancelled || !frame) return {};  // a newer request is waiting
+            ++delivered_;
+            return [this, frame, stats, quality] { emit deviceFrameReady(frame, stats, quality); };
+        }
+        render::Image image;
+        image.resize(width, height);
+        stats = renderer_->render(scene, image);
+        if (stats.cancelled) return {};  // a newer request is waiting, or the volume is going
+        const auto rgba = image.toRgba8(scene.params.background);
+        QImage frame(width, height, QImage::Format_RGBA8888);
+        for (int y = 0; y < height; ++y)
+            std::memcpy(frame.scanLine(y), rgba.data() + static_cast<std::size_t>(y) * width * 4,
+                        static_cast<std::size_t>(width) * 4);
+        ++delivered_;
+        return [this, frame, stats, quality] { emit frameReady(frame, stats, quality); };
+    });
 }
 
 void RenderService::cancelAndWait() {
-    {
-        std::lock_guard lock(mutex_);
-        pending_.reset();
-        cancel_ = true;
-    }
-    std::lock_guard wait(renderMutex_);  // the worker holds it while it renders
+    jobs_->cancel();
+    jobs_->wait();
 }
 
 render::RenderStats RenderService::renderNow(const render::Scene& scene, render::Image& image) {
-    std::lock_guard lock(renderMutex_);
-    cancel_ = false;
-    return renderer_->render(scene, image);
-}
-
-void RenderService::run() {
-    for (;;) {
-        Request request;
-        std::unique_lock rendering(renderMutex_, std::defer_lock);
-        {
-            std::unique_lock lock(mutex_);
-            wake_.wait(lock, [this] { return stopping_ || pending_.has_value(); });
-            if (stopping_) return;
-            // Held from taking the request to the end of the frame, so that cancelAndWait()
-            // cannot return while this request's voxels are in use.
-            rendering.lock();
-            request = std::move(*pending_);
-            pending_.reset();
-            cancel_ = false;
-        }
-        const render::Quality quality = request.scene.params.quality;
-        render::DeviceImageRendering* device = renderer_->deviceImages();
-        if (request.destination == FrameDestination::Device && device) {
-            render::RenderStats stats;
-            DeviceFrame frame;
-            try {
-                frame =
-                    device->renderDeviceImage(request.scene, request.width, request.height, stats);
-                rendering.unlock();
-            } catch (const std::exception& e) {
-                rendering.unlock();
-                const QString message = QString::fromStdString(e.what());
-                QMetaObject::invokeMethod(
-                    this, [this, message] { emit renderFailed(message); }, Qt::QueuedConnection);
-                continue;
-            }
-            if (stats.cancelled || !frame) continue;
-            ++delivered_;
-            QMetaObject::invokeMethod(
-                this,
-                [this, frame, stats, quality] { emit deviceFrameReady(frame, stats, quality); },
-                Qt::QueuedConnection);
-            continue;
-        }
-        render::Image image;
-        image.resize(request.width, request.height);
-        render::RenderStats stats;
+    cancelAndWait();
+    render::RenderStats stats;
+    std::exception_ptr failure;
+    jobs_->start([&](const ProgressCallback&) -> std::function<void()> {
         try {
-            stats = renderer_->render(request.scene, image);
-            rendering.unlock();
-        } catch (const std::exception& e) {
-            rendering.unlock();
-            const QString message = QString::fromStdString(e.what());
-            QMetaObject::invokeMethod(
-                this, [this, message] { emit renderFailed(message); }, Qt::QueuedConnection);
-            continue;
+            stats = renderer_->render(scene, image);
+        } catch (...) {
+            failure = std::current_exception();
         }
-        if (stats.cancelled) continue;  // a newer request is waiting (or the volume is going away)
-        const auto rgba = image.toRgba8(request.scene.params.background);
-        QImage frame(request.width, request.height, QImage::Format_RGBA8888);
-        for (int y = 0; y < request.height; ++y)
-            std::memcpy(frame.scanLine(y),
-                        rgba.data() + static_cast<std::size_t>(y) * request.width * 4,
-                        static_cast<std::size_t>(request.width) * 4);
-        ++delivered_;
-        QMetaObject::invokeMethod(
-            this, [this, frame, stats, quality] { emit frameReady(frame, stats, quality); },
-            Qt::QueuedConnection);
-    }
+        return {};
+    });
+    jobs_->wait();
+    if (failure) std::rethrow_exception(failure);
+    return stats;
 }
 
 }  // namespace penumbra::ui

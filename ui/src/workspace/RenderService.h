@@ -4,13 +4,10 @@
 #include <QObject>
 
 #include <atomic>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
-#include <thread>
 
+#include "jobs/JobRunner.h"
 #include "penumbra/render/DeviceImages.h"
 #include "penumbra/render/Renderer.h"
 
@@ -23,10 +20,11 @@ using DeviceFrame = std::shared_ptr<const render::DeviceImage>;
 // to copy into its GL pixel buffer (only for a renderer with the DeviceImages capability).
 enum class FrameDestination { Host, Device };
 
-// Renders the 3D view off the GUI thread, with the one renderer the application chose and
-// checked. request() replaces any pending request and cancels the frame in progress (a CPU frame
-// stops at its next occlusion interval), so a drag never queues up stale frames. Finished frames
-// arrive on the GUI thread: frameReady for host frames, deviceFrameReady for device frames.
+// Renders the 3D view off the GUI thread (JobRunner), with the one renderer the application
+// chose and checked. request() replaces any pending request and cancels the frame in progress (a
+// CPU frame stops at its next occlusion interval), so a drag never queues up stale frames.
+// Finished frames arrive on the GUI thread: frameReady for host frames, deviceFrameReady for
+// device frames.
 class RenderService : public QObject {
     Q_OBJECT
   public:
@@ -41,7 +39,7 @@ class RenderService : public QObject {
     // frame from a renderer without the capability is rendered to the host instead.
     void request(const render::Scene& scene, int width, int height,
                  FrameDestination destination = FrameDestination::Host);
-    // Renders synchronously on the calling thread (waits for the worker first), e.g. for an export.
+    // Renders on the render thread and waits for it (e.g. for an export).
     render::RenderStats renderNow(const render::Scene& scene, render::Image& image);
     // Drops any pending request, cancels the frame in progress and waits until the renderer no
     // longer touches the scene's voxels (call before the volume goes away).
@@ -60,23 +58,10 @@ class RenderService : public QObject {
     void renderFailed(const QString& message);
 
   private:
-    void run();
-
     std::unique_ptr<render::Renderer> renderer_;
     std::string backend_;
-    std::mutex mutex_;
-    std::condition_variable wake_;
-    struct Request {
-        render::Scene scene;
-        int width, height;
-        FrameDestination destination;
-    };
-    std::optional<Request> pending_;
-    std::atomic<bool> cancel_{false};
-    bool stopping_ = false;
     std::atomic<uint64_t> requests_{0}, delivered_{0};
-    std::mutex renderMutex_;  // one frame at a time on the renderer
-    std::thread worker_;
+    JobRunner* jobs_;  // a child: destroyed (and its work stopped) before renderer_
 };
 
 }  // namespace penumbra::ui
