@@ -1,5 +1,9 @@
-// The main window on a synthetic survey: the slice docks show data, and moving the inline
-// slider with real key events changes the inline view's image and the session's position.
+// The main window on a synthetic survey: the slice docks show data, moving the inline slider with
+// real key events changes the inline view's image and the session's position, and a second survey
+// goes to the same docks.
+#include <QDockWidget>
+#include <QMenu>
+#include <QMenuBar>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QtTest>
@@ -67,6 +71,27 @@ class MainWindowTest : public QObject {
         QCOMPARE(window.session()->index(SliceAxis::Crossline), 20);
         QTest::keyClick(slider, Qt::Key_Home);
         QCOMPARE(window.session()->index(SliceAxis::Inline), 0);
+    }
+
+    // The docks are made once and handed each new survey: the same objects, each toggle once in
+    // the View menu, showing the new survey; nothing of the old one stays reachable.
+    void docksAreMadeOnceAndHandedTheNewSession() {
+        const auto other = test::makeSyntheticDataset(
+            test::qtScratchDir("main_window_other") / "synth", 30, 26, 48, 3);
+        MainWindow window;
+        const QList<QDockWidget*> before = window.findChildren<QDockWidget*>();
+        QCOMPARE(before.size(), 8);
+        QVERIFY(window.openPath(QString::fromStdString(dataset_.string())));
+        QVERIFY(window.openPath(QString::fromStdString(other.string())));
+        QCOMPARE(window.findChildren<QDockWidget*>(), before);
+        QCOMPARE(window.sliceDock(SliceAxis::Inline)->slider()->maximum(), 29);
+        QCOMPARE(window.sliceDock(SliceAxis::Inline)->view()->image().width(), 26);
+        for (QDockWidget* dock : before) {
+            int inMenus = 0;
+            for (QMenu* menu : window.menuBar()->findChildren<QMenu*>())
+                inMenus += static_cast<int>(menu->actions().count(dock->toggleViewAction()));
+            QVERIFY2(inMenus == 1, qPrintable(dock->objectName()));
+        }
     }
 
   private:

@@ -23,4 +23,17 @@ inline void setScrollingBody(QDockWidget* dock, QWidget* body) {
     dock->setWidget(scroll);
 }
 
+// What every dock's setSession() does first: forget the old session (no connection from it to
+// the dock survives) and delete the body made for it. The dock itself, its place in the window
+// and its View-menu action stay; the caller then builds a body for `next`, or shows `empty`.
+template <typename Session>
+void clearSessionBody(QDockWidget* dock, Session*& current, Session* next) {
+    if (current) QObject::disconnect(current, nullptr, dock, nullptr);
+    if (QWidget* old = dock->widget()) {
+        dock->setWidget(nullptr);
+        delete old;
+    }
+    current = next;
+}
+
 }  // namespace penumbra::ui

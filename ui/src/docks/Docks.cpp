@@ -25,9 +25,16 @@ namespace penumbra::ui {
 
 // --- Render parameters ------------------------------------------------------------------------
 
-RenderParamsDock::RenderParamsDock(SurveySession* session, QUndoStack* undo, QWidget* parent)
-    : QDockWidget(tr("Render parameters"), parent), session_(session), undo_(undo) {
+RenderParamsDock::RenderParamsDock(QUndoStack* undo, QWidget* parent)
+    : QDockWidget(tr("Render parameters"), parent), undo_(undo) {
     setObjectName(QStringLiteral("renderParamsDock"));
+}
+
+void RenderParamsDock::setSession(SurveySession* session) {
+    clearSessionBody(this, session_, session);
+    shading_ = nullptr;
+    if (!session_) return;
+    gestureField_ = 0;
     auto* body = new QWidget(this);
     auto* form = new QFormLayout(body);
     shading_ = new QComboBox(body);
@@ -140,6 +147,7 @@ void RenderParamsDock::sync() {
 
 void RenderParamsDock::showFrameTime(render::Quality quality, double milliseconds,
                                      const QString& backend) {
+    if (!timing_ || !session_) return;
     (quality == render::Quality::Interactive ? interactiveMs_ : finalMs_) = milliseconds;
     timing_->setText(tr("%1 ms final, %2 ms interactive (%3)")
                          .arg(finalMs_, 0, 'f', 0)
@@ -352,10 +360,15 @@ void BaseMapView::leaveEvent(QEvent*) {
     session_->setCursor(std::nullopt, this);
 }
 
-BaseMapDock::BaseMapDock(SurveySession* session, QWidget* parent)
-    : QDockWidget(tr("Base map"), parent) {
+BaseMapDock::BaseMapDock(QWidget* parent) : QDockWidget(tr("Base map"), parent) {
     setObjectName(QStringLiteral("baseMapDock"));
-    view_ = new BaseMapView(session, this);
+}
+
+void BaseMapDock::setSession(SurveySession* session) {
+    clearSessionBody(this, session_, session);
+    view_ = nullptr;
+    if (!session_) return;
+    view_ = new BaseMapView(session_, this);
     setWidget(view_);
 }
 
@@ -378,12 +391,17 @@ QString readoutLine(const SurveySession& session, const SurveyPoint& point) {
     return line;
 }
 
-SurveyInfoDock::SurveyInfoDock(SurveySession* session, QWidget* parent)
-    : QDockWidget(tr("Survey"), parent), session_(session) {
+SurveyInfoDock::SurveyInfoDock(QWidget* parent) : QDockWidget(tr("Survey"), parent) {
     setObjectName(QStringLiteral("surveyInfoDock"));
+}
+
+void SurveyInfoDock::setSession(SurveySession* session) {
+    clearSessionBody(this, session_, session);
+    fields_.clear();
+    if (!session_) return;
     auto* body = new QWidget(this);
     auto* form = new QFormLayout(body);
-    const Survey& s = session->survey();
+    const Survey& s = session_->survey();
     auto fact = [&](const QString& name, const QString& value) {
         auto* label = new QLabel(value, body);
         label->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -391,12 +409,12 @@ SurveyInfoDock::SurveyInfoDock(SurveySession* session, QWidget* parent)
         fields_[name] = label;
     };
     fact(tr("Survey"), QString::fromStdString(s.name));
-    if (session->geoReference())
+    if (session_->geoReference())
         fact(tr("CRS"), QStringLiteral("EPSG:%1 %2")
                             .arg(*s.epsg)
-                            .arg(QString::fromStdString(session->geoReference()->crsName())));
-    else if (!session->crsProblem().empty())
-        fact(tr("CRS"), QString::fromStdString(session->crsProblem()));
+                            .arg(QString::fromStdString(session_->geoReference()->crsName())));
+    else if (!session_->crsProblem().empty())
+        fact(tr("CRS"), QString::fromStdString(session_->crsProblem()));
     else
         fact(tr("CRS"), tr("none: X/Y only"));
     fact(tr("Inlines"), QStringLiteral("%1–%2 step %3")

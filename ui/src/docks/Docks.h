@@ -27,7 +27,9 @@ namespace penumbra::ui {
 class RenderParamsDock : public QDockWidget {
     Q_OBJECT
   public:
-    RenderParamsDock(SurveySession* session, QUndoStack* undo, QWidget* parent = nullptr);
+    // Made once; its body is made for each session (setSession; none: empty).
+    RenderParamsDock(QUndoStack* undo, QWidget* parent = nullptr);
+    void setSession(SurveySession* session);
 
     QComboBox* shading() const { return shading_; }
     QDoubleSpinBox* step() const { return step_; }
@@ -43,9 +45,9 @@ class RenderParamsDock : public QDockWidget {
     void change(const QString& text, int field,
                 const std::function<void(render::RenderParams&)>& apply);
 
-    SurveySession* session_;
+    SurveySession* session_ = nullptr;
     QUndoStack* undo_;
-    QComboBox* shading_;
+    QComboBox* shading_ = nullptr;
     QDoubleSpinBox* step_;
     QLabel* samples_;
     QSpinBox* interval_;
@@ -53,7 +55,7 @@ class RenderParamsDock : public QDockWidget {
     QDoubleSpinBox* absorption_;
     QDoubleSpinBox* ambient_;
     QCheckBox* planes_;
-    QLabel* timing_;
+    QLabel* timing_ = nullptr;
     double interactiveMs_ = 0, finalMs_ = 0;
     bool syncing_ = false;
     int gesture_ = 0, gestureField_ = 0;  // the render-parameter edit in progress
@@ -99,11 +101,13 @@ class BaseMapView : public QWidget {
 class BaseMapDock : public QDockWidget {
     Q_OBJECT
   public:
-    BaseMapDock(SurveySession* session, QWidget* parent = nullptr);
+    explicit BaseMapDock(QWidget* parent = nullptr);
+    void setSession(SurveySession* session);
     BaseMapView* view() const { return view_; }
 
   private:
-    BaseMapView* view_;
+    SurveySession* session_ = nullptr;
+    BaseMapView* view_ = nullptr;
 };
 
 // The survey's facts (name, CRS, ranges, bin size, rotation) and the readout of the point under
@@ -111,14 +115,15 @@ class BaseMapDock : public QDockWidget {
 class SurveyInfoDock : public QDockWidget {
     Q_OBJECT
   public:
-    SurveyInfoDock(SurveySession* session, QWidget* parent = nullptr);
+    explicit SurveyInfoDock(QWidget* parent = nullptr);
+    void setSession(SurveySession* session);
     // The readout's text, field by field (for tests): "IL", "XL", "Z", "Amplitude", "X", "Y",
     // "Latitude", "Longitude", "MGRS".
     QString field(const QString& name) const;
 
   private:
     void updateCursor();
-    SurveySession* session_;
+    SurveySession* session_ = nullptr;
     std::map<QString, QLabel*> fields_;
 };
 

@@ -35,15 +35,28 @@ namespace penumbra::ui {
 
 // --- Dock ----------------------------------------------------------------------------------------
 
-HorizonsDock::HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction,
-                           QWidget* parent)
-    : QDockWidget(tr("Horizons"), parent), session_(session), undo_(undo) {
+HorizonsDock::HorizonsDock(QUndoStack* undo, QAction* pickAction, QWidget* parent)
+    : QDockWidget(tr("Horizons"), parent), undo_(undo), pickAction_(pickAction) {
     setObjectName(QStringLiteral("horizonsDock"));
+}
+
+void HorizonsDock::setSession(SurveySession* session) {
+    // A track of the old session's horizon must neither finish into the new one nor outlive it.
+    job_.cancel();
+    job_.wait();
+    trackedIndex_ = -1;
+    if (session_) QObject::disconnect(&job_, nullptr, this, nullptr);
+    clearSessionBody(this, session_, session);
+    delete model_;  // the model is the dock's, not the body's
+    model_ = nullptr;
+    list_ = nullptr;
+    if (!session_) return;
+    QAction* pickAction = pickAction_;
     auto* body = new QWidget(this);
     auto* layout = new QVBoxLayout(body);
     layout->setContentsMargins(4, 4, 4, 4);
 
-    model_ = new HorizonListModel(session, this);
+    model_ = new HorizonListModel(session_, this);
     model_->rename = [this](int row, const QString& name) {
         Horizon h = session_->horizon(row);
         h.name = name.toStdString();
@@ -339,7 +352,7 @@ void HorizonsDock::trackingDone(const HorizonGrid& tracked, const QString& summa
     progress_->setValue(100);
     status_->setText(summary);
     emit message(summary);
-    if (trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
+    if (session_ && trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
         Horizon after = session_->horizon(trackedIndex_);
         after.grid = tracked;
         undo_->push(new EditHorizonCommand(session_, trackedIndex_, beforeTrack_, after,

@@ -28,8 +28,9 @@ namespace penumbra::ui {
 class HorizonsDock : public QDockWidget {
     Q_OBJECT
   public:
-    HorizonsDock(SurveySession* session, QUndoStack* undo, QAction* pickAction,
-                 QWidget* parent = nullptr);
+    // Made once; its body is made for each session (setSession; none: empty).
+    HorizonsDock(QUndoStack* undo, QAction* pickAction, QWidget* parent = nullptr);
+    void setSession(SurveySession* session);
     ~HorizonsDock() override;
 
     HorizonListModel* model() const { return model_; }
@@ -59,10 +60,11 @@ class HorizonsDock : public QDockWidget {
     void exportDialog();
     void importDialog();
 
-    SurveySession* session_;
+    SurveySession* session_ = nullptr;
     QUndoStack* undo_;
-    HorizonListModel* model_;
-    QListView* list_;
+    QAction* pickAction_;
+    HorizonListModel* model_ = nullptr;
+    QListView* list_ = nullptr;
     QComboBox* event_;
     QSpinBox* searchWindow_;
     QSpinBox* correlationWindow_;

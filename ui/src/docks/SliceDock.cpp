@@ -9,6 +9,7 @@
 #include <QVBoxLayout>
 
 #include "commands/Commands.h"
+#include "docks/DockBody.h"
 
 namespace penumbra::ui {
 namespace {
@@ -27,21 +28,28 @@ QString dockTitle(SliceAxis axis) {
 
 }  // namespace
 
-SliceDock::SliceDock(SurveySession* session, SliceAxis axis, QUndoStack* undo, QWidget* parent)
-    : QDockWidget(dockTitle(axis), parent), session_(session), axis_(axis), undo_(undo) {
+SliceDock::SliceDock(SliceAxis axis, QUndoStack* undo, QWidget* parent)
+    : QDockWidget(dockTitle(axis), parent), axis_(axis), undo_(undo) {
     setObjectName(QStringLiteral("%1Dock").arg(axisName(axis)));
+}
+
+void SliceDock::setSession(SurveySession* session) {
+    clearSessionBody(this, session_, session);
+    view_ = nullptr;
+    if (!session_) return;
+    const SliceAxis axis = axis_;
     auto* body = new QWidget(this);
     auto* layout = new QVBoxLayout(body);
     layout->setContentsMargins(2, 2, 2, 2);
-    view_ = new SliceView(session, axis, body);
+    view_ = new SliceView(session_, axis, body);
     layout->addWidget(view_, 1);
     auto* row = new QHBoxLayout;
     label_ = new QLabel(body);
     label_->setMinimumWidth(96);
     slider_ = new QSlider(Qt::Horizontal, body);
     slider_->setObjectName(QStringLiteral("%1Slider").arg(axisName(axis)));
-    slider_->setRange(0, session->count(axis) - 1);
-    slider_->setValue(session->index(axis));
+    slider_->setRange(0, session_->count(axis) - 1);
+    slider_->setValue(session_->index(axis));
     slider_->setPageStep(10);
     colormap_ = new QComboBox(body);
     colormap_->setObjectName(QStringLiteral("%1Colormap").arg(axisName(axis)));

@@ -17,7 +17,9 @@ namespace penumbra::ui {
 class SliceDock : public QDockWidget {
     Q_OBJECT
   public:
-    SliceDock(SurveySession* session, SliceAxis axis, QUndoStack* undo, QWidget* parent = nullptr);
+    // Made once; its body is made for each session (setSession; none: empty).
+    SliceDock(SliceAxis axis, QUndoStack* undo, QWidget* parent = nullptr);
+    void setSession(SurveySession* session);
 
     SliceView* view() const { return view_; }
     QSlider* slider() const { return slider_; }
@@ -28,14 +30,14 @@ class SliceDock : public QDockWidget {
     void moveTo(int index, bool merge);
     void updateLabel();
 
-    SurveySession* session_;
+    SurveySession* session_ = nullptr;
     SliceAxis axis_;
     QUndoStack* undo_;
-    SliceView* view_;
-    QSlider* slider_;
-    QLabel* label_;
-    QComboBox* colormap_;
-    QDoubleSpinBox* clip_;
+    SliceView* view_ = nullptr;
+    QSlider* slider_ = nullptr;
+    QLabel* label_ = nullptr;
+    QComboBox* colormap_ = nullptr;
+    QDoubleSpinBox* clip_ = nullptr;
 };
 
 }  // namespace penumbra::ui

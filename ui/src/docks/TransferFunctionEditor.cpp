@@ -246,14 +246,22 @@ void TransferFunctionEditor::mouseDoubleClickEvent(QMouseEvent* event) {
 
 // --- TransferFunctionDock -----------------------------------------------------------------------
 
-TransferFunctionDock::TransferFunctionDock(SurveySession* session, QUndoStack* undo,
-                                           QWidget* parent)
-    : QDockWidget(tr("Transfer function"), parent), session_(session), undo_(undo) {
+TransferFunctionDock::TransferFunctionDock(QUndoStack* undo, QWidget* parent)
+    : QDockWidget(tr("Transfer function"), parent), undo_(undo) {
     setObjectName(QStringLiteral("transferFunctionDock"));
+}
+
+void TransferFunctionDock::setSession(SurveySession* session) {
+    clearSessionBody(this, session_, session);
+    delete model_;  // the model is the dock's, not the body's
+    model_ = nullptr;
+    editor_ = nullptr;
+    if (!session_) return;
+    SurveySession* const session_in = session_;
     auto* body = new QWidget(this);
     auto* layout = new QVBoxLayout(body);
     layout->setContentsMargins(4, 4, 4, 4);
-    editor_ = new TransferFunctionEditor(session, body);
+    editor_ = new TransferFunctionEditor(session_in, body);
     editor_->edit = [this](const TransferFunction& tf, const QString& text, int gesture) {
         push(tf, text, gesture);
     };
@@ -323,7 +331,7 @@ TransferFunctionDock::TransferFunctionDock(SurveySession* session, QUndoStack* u
     connect(rangeMin_, &QDoubleSpinBox::valueChanged, this, onRange);
     connect(rangeMax_, &QDoubleSpinBox::valueChanged, this, onRange);
 
-    model_ = new OpacityPointsModel(session, this);
+    model_ = new OpacityPointsModel(session_in, this);
     model_->edit = [this](const TransferFunction& tf, const QString& text) { push(tf, text, 0); };
     auto* table = new QTableView(body);
     table->setObjectName(QStringLiteral("opacityPointsTable"));

@@ -60,7 +60,9 @@ class TransferFunctionEditor : public QWidget {
 class TransferFunctionDock : public QDockWidget {
     Q_OBJECT
   public:
-    TransferFunctionDock(SurveySession* session, QUndoStack* undo, QWidget* parent = nullptr);
+    // Made once; its body is made for each session (setSession; none: empty).
+    TransferFunctionDock(QUndoStack* undo, QWidget* parent = nullptr);
+    void setSession(SurveySession* session);
 
     TransferFunctionEditor* editor() const { return editor_; }
     OpacityPointsModel* model() const { return model_; }
@@ -72,10 +74,10 @@ class TransferFunctionDock : public QDockWidget {
     void push(const TransferFunction& tf, const QString& text, int gesture);
     void syncRange();
 
-    SurveySession* session_;
+    SurveySession* session_ = nullptr;
     QUndoStack* undo_;
-    TransferFunctionEditor* editor_;
-    OpacityPointsModel* model_;
+    TransferFunctionEditor* editor_ = nullptr;
+    OpacityPointsModel* model_ = nullptr;
     QComboBox* presets_;
     QDoubleSpinBox* rangeMin_;
     QDoubleSpinBox* rangeMax_;

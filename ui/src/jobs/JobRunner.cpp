@@ -92,7 +92,6 @@ void JobRunner::run() {
             std::lock_guard lock(mutex_);
             working_ = false;
             last = queue_.empty();
-            if (last) busy_ = false;
         }
         done_.notify_all();
         // Queued to this object: dropped by Qt if the runner is destroyed before they run.
@@ -105,7 +104,14 @@ void JobRunner::run() {
                     emit cancelled();
                 else if (deliver)
                     deliver();
-                if (last) emit idle();
+                if (!last) return;
+                {
+                    // Busy until the last result is delivered, unless a job came meanwhile.
+                    std::lock_guard lock(mutex_);
+                    if (!queue_.empty() || working_) return;
+                    busy_ = false;
+                }
+                emit idle();
             },
             Qt::QueuedConnection);
     }

@@ -37,6 +37,7 @@ class JobRunner : public QObject {
     void cancel();
     // Waits until no job runs or is queued (GUI thread: results then arrive with the next events).
     void wait();
+    // From start() until the last result (or error) has been delivered on the GUI thread.
     bool busy() const { return busy_.load(); }
     // The flag cancel() raises for the running job, for work that polls a flag (Renderer).
     const std::atomic<bool>* cancelFlag() const { return &cancel_; }
@@ -45,7 +46,7 @@ class JobRunner : public QObject {
     void progress(double fraction);  // throttled to steps of 1 %
     void failed(const QString& message);
     void cancelled();
-    void idle();  // the last queued job is done, whichever way
+    void idle();  // the last queued job is done and delivered, whichever way
 
   private:
     void run();

@@ -91,8 +91,7 @@ bool View3D::openGlAvailable() {
     return available;
 }
 
-View3D::View3D(SurveySession* session, RenderService* service, QWidget* parent)
-    : QWidget(parent), session_(session), service_(service) {
+View3D::View3D(RenderService* service, QWidget* parent) : QWidget(parent), service_(service) {
     setObjectName(QStringLiteral("view3D"));
     setMouseTracking(true);
     setFocusPolicy(Qt::StrongFocus);
@@ -107,6 +106,26 @@ View3D::View3D(SurveySession* session, RenderService* service, QWidget* parent)
         path_ = QStringLiteral("render failed: %1").arg(message);
         refresh();
     });
+    if (openGlAvailable()) {
+        glCanvas_ = new GlCanvas(this);
+        glCanvas_->setGeometry(rect());
+    } else {
+        path_ = QStringLiteral("QPainter (no OpenGL on this display)");
+        qCInfo(lcView3D).noquote() << "3D view image path:" << path_;
+    }
+}
+
+void View3D::setSession(SurveySession* session) {
+    if (session_) disconnect(session_, nullptr, this, nullptr);
+    idle_.stop();
+    session_ = session;
+    // Nothing of the old survey stays on screen; frames of it still on their way are dropped.
+    frame_ = QImage();
+    textureStale_ = true;
+    if (!session_) {
+        refresh();
+        return;
+    }
     auto changed = [this] { requestRender(); };
     connect(session_, &SurveySession::transferFunctionChanged, this, changed);
     connect(session_, &SurveySession::renderParamsChanged, this, changed);
@@ -120,13 +139,7 @@ View3D::View3D(SurveySession* session, RenderService* service, QWidget* parent)
     connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
         if (source != this) refresh();  // the cursor marker moved
     });
-    if (openGlAvailable()) {
-        glCanvas_ = new GlCanvas(this);
-        glCanvas_->setGeometry(rect());
-    } else {
-        path_ = QStringLiteral("QPainter (no OpenGL on this display)");
-        qCInfo(lcView3D).noquote() << "3D view image path:" << path_;
-    }
+    requestRender();
 }
 
 void View3D::refresh() {
@@ -189,7 +202,7 @@ void View3D::requestRender() {
 }
 
 void View3D::requestQuality(render::Quality quality) {
-    if ((glCanvas_ && !glReady_) || width() <= 0 || height() <= 0) return;
+    if (!session_ || (glCanvas_ && !glReady_) || width() <= 0 || height() <= 0) return;
     const render::Scene scene = sceneAt(quality);
     const qreal ratio = devicePixelRatioF();
     const float scale = scene.params.resolutionScale();
@@ -281,6 +294,7 @@ void View3D::paintFrame(QPainter& painter) {
 }
 
 void View3D::drawOverlay(QPainter& painter) {
+    if (!session_) return;
     const render::Scene scene = session_->scene();
     const glm::mat4 vp =
         scene.camera.projection(static_cast<float>(width()) / std::max(1, height())) *
@@ -391,6 +405,7 @@ void View3D::mousePressEvent(QMouseEvent* event) {
 }
 
 void View3D::mouseMoveEvent(QMouseEvent* event) {
+    if (!session_) return;
     if (!dragging_) {
         // The cursor exchange: what lies under the mouse here is shown in every other view.
         if (const auto hit = pick(event->position())) {
@@ -423,6 +438,7 @@ void View3D::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void View3D::mouseDoubleClickEvent(QMouseEvent* event) {
+    if (!session_) return;
     if (const auto hit = pick(event->position())) {
         render::Camera camera = session_->camera();
         camera.target = *hit;
@@ -431,6 +447,7 @@ void View3D::mouseDoubleClickEvent(QMouseEvent* event) {
 }
 
 void View3D::wheelEvent(QWheelEvent* event) {
+    if (!session_) return;
     render::Camera camera = session_->camera();
     camera.zoom(std::pow(1.0015f, static_cast<float>(event->angleDelta().y())));
     session_->setCamera(camera);
@@ -438,6 +455,7 @@ void View3D::wheelEvent(QWheelEvent* event) {
 }
 
 void View3D::leaveEvent(QEvent*) {
+    if (!session_) return;
     session_->setCursor(std::nullopt, this);
 }
 

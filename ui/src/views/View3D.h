@@ -38,7 +38,9 @@ class GlCanvas;
 class View3D : public QWidget {
     Q_OBJECT
   public:
-    View3D(SurveySession* session, RenderService* service, QWidget* parent = nullptr);
+    // Made once; shows the session it is given (none: nothing).
+    View3D(RenderService* service, QWidget* parent = nullptr);
+    void setSession(SurveySession* session);
     ~View3D() override;
 
     // The image on screen when it came through host memory (null for device frames, which go
@@ -89,7 +91,7 @@ class View3D : public QWidget {
     render::Scene sceneAt(render::Quality quality) const;
     std::optional<glm::vec3> pick(QPointF position) const;
 
-    SurveySession* session_;
+    SurveySession* session_ = nullptr;
     RenderService* service_;
     QImage frame_;
     render::RenderStats stats_;

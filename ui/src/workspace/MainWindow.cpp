@@ -86,6 +86,7 @@ MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& dev
     statusBar()->addWidget(cursorLabel_, 1);
     statusBar()->addPermanentWidget(frameLabel_);
     createActions();
+    createDocks();
     const int minutes =
         std::max(1, QSettings().value(QStringLiteral("autosaveMinutes"), 5).toInt());
     controller_->setAutosaveInterval(std::chrono::minutes(minutes));
@@ -102,11 +103,9 @@ MainWindow::~MainWindow() {
     autosave_.stop();
     disconnect(undo_, nullptr, this,
                nullptr);  // its destruction clears the stack: no title updates
-    // Views first (they hold the session and the render service), then the renderer, which may
-    // still be reading the session's voxels, then (as members) the session.
-    delete view3D_;
-    view3D_ = nullptr;
-    service_.reset();
+    // The views let go of the session and the render service stops before either goes.
+    handViewsTo(nullptr);
+    service_->cancelAndWait();
 }
 
 void MainWindow::createActions() {
@@ -258,34 +257,19 @@ SliceDock* MainWindow::sliceDock(SliceAxis axis) const {
     return sliceDocks_[static_cast<int>(axis)];
 }
 
-void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
-    // Tear down the previous survey's views.
-    QList<QDockWidget*> docks = {sliceDocks_[0], sliceDocks_[1], sliceDocks_[2], tfDock_,
-                                 paramsDock_,    baseMapDock_,   infoDock_,      horizonsDock_};
-    for (QDockWidget* dock : docks) {
-        if (!dock) continue;
-        viewMenu_->removeAction(dock->toggleViewAction());
-        removeDockWidget(dock);
-        delete dock;
-    }
-    delete view3D_;
-    view3D_ = nullptr;
-    undo_->clear();
-    service_->cancelAndWait();  // no frame may still read the old volume
-    session_ = std::move(session);
-    const Survey& s = session_->survey();
-    setWindowTitle(QStringLiteral("%1 — Penumbra").arg(QString::fromStdString(s.name)));
-
-    view3D_ = new View3D(session_.get(), service_.get(), this);
+void MainWindow::createDocks() {
+    // Made once for the window's lifetime; each survey's session is handed to them
+    // (openSession), so that their places, their View-menu actions and the layout stay.
+    view3D_ = new View3D(service_.get(), this);
     setCentralWidget(view3D_);
-    sliceDocks_[0] = new SliceDock(session_.get(), SliceAxis::Inline, undo_, this);
-    sliceDocks_[1] = new SliceDock(session_.get(), SliceAxis::Crossline, undo_, this);
-    sliceDocks_[2] = new SliceDock(session_.get(), SliceAxis::Time, undo_, this);
-    tfDock_ = new TransferFunctionDock(session_.get(), undo_, this);
-    paramsDock_ = new RenderParamsDock(session_.get(), undo_, this);
-    baseMapDock_ = new BaseMapDock(session_.get(), this);
-    infoDock_ = new SurveyInfoDock(session_.get(), this);
-    horizonsDock_ = new HorizonsDock(session_.get(), undo_, actions_.pickMode, this);
+    sliceDocks_[0] = new SliceDock(SliceAxis::Inline, undo_, this);
+    sliceDocks_[1] = new SliceDock(SliceAxis::Crossline, undo_, this);
+    sliceDocks_[2] = new SliceDock(SliceAxis::Time, undo_, this);
+    tfDock_ = new TransferFunctionDock(undo_, this);
+    paramsDock_ = new RenderParamsDock(undo_, this);
+    baseMapDock_ = new BaseMapDock(this);
+    infoDock_ = new SurveyInfoDock(this);
+    horizonsDock_ = new HorizonsDock(undo_, actions_.pickMode, this);
     addDockWidget(Qt::BottomDockWidgetArea, sliceDocks_[0]);
     splitDockWidget(sliceDocks_[0], sliceDocks_[1], Qt::Horizontal);
     splitDockWidget(sliceDocks_[1], sliceDocks_[2], Qt::Horizontal);
@@ -295,18 +279,12 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     addDockWidget(Qt::LeftDockWidgetArea, infoDock_);
     addDockWidget(Qt::RightDockWidgetArea, horizonsDock_);
     tabifyDockWidget(paramsDock_, horizonsDock_);
-    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{
-             sliceDocks_[0], sliceDocks_[1], sliceDocks_[2], tfDock_, paramsDock_, horizonsDock_,
-             baseMapDock_, infoDock_})
-        viewMenu_->addAction(dock->toggleViewAction());
+    // The dock toggles go above the toolbar's, after the view actions.
+    QAction* toolbarToggle = toolBar_->toggleViewAction();
+    for (QDockWidget* dock : docks())
+        viewMenu_->insertAction(toolbarToggle, dock->toggleViewAction());
     auto showMessage = [this](const QString& text) { statusBar()->showMessage(text, 6000); };
     connect(horizonsDock_, &HorizonsDock::message, this, showMessage);
-    for (SliceDock* dock : sliceDocks_)
-        connect(dock->view(), &SliceView::message, this, showMessage);
-    actions_.pickMode->setChecked(false);
-    connect(session_.get(), &SurveySession::pickingEnabledChanged, actions_.pickMode,
-            &QAction::setChecked);
-
     connect(
         view3D_, &View3D::frameShown, this,
         [this](render::Quality quality, double ms, const QString& backend) {
@@ -320,6 +298,50 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
             frameLabel_->setToolTip(view3D_->pathDescription());
             paramsDock_->showFrameTime(quality, ms, backend);
         });
+    QSettings settings;
+    restoreGeometry(settings.value(QStringLiteral("mainWindow/geometry")).toByteArray());
+    // Without a saved layout, the docks get their first-run sizes once the window is laid out
+    // (QMainWindow::resizeDocks has no effect before that); a project's layout replaces both.
+    defaultDockSizesPending_ =
+        !restoreState(settings.value(QStringLiteral("mainWindow/state")).toByteArray());
+    if (defaultDockSizesPending_)
+        QTimer::singleShot(0, this, [this] {
+            if (defaultDockSizesPending_) applyDefaultDockSizes();
+        });
+}
+
+std::vector<QDockWidget*> MainWindow::docks() const {
+    return {sliceDocks_[0], sliceDocks_[1], sliceDocks_[2], tfDock_,
+            paramsDock_,    horizonsDock_,  baseMapDock_,   infoDock_};
+}
+
+void MainWindow::handViewsTo(SurveySession* session) {
+    view3D_->setSession(session);
+    for (SliceDock* dock : sliceDocks_) dock->setSession(session);
+    tfDock_->setSession(session);
+    paramsDock_->setSession(session);
+    baseMapDock_->setSession(session);
+    infoDock_->setSession(session);
+    horizonsDock_->setSession(session);
+}
+
+void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
+    // Nothing may still point into the old session when it goes: the views let go of it first,
+    // and no frame may still read its volume.
+    handViewsTo(nullptr);
+    undo_->clear();
+    service_->cancelAndWait();
+    session_ = std::move(session);
+    const Survey& s = session_->survey();
+    setWindowTitle(QStringLiteral("%1 — Penumbra").arg(QString::fromStdString(s.name)));
+    handViewsTo(session_.get());
+    for (SliceDock* dock : sliceDocks_) {
+        auto showMessage = [this](const QString& text) { statusBar()->showMessage(text, 6000); };
+        connect(dock->view(), &SliceView::message, this, showMessage);
+    }
+    actions_.pickMode->setChecked(false);
+    connect(session_.get(), &SurveySession::pickingEnabledChanged, actions_.pickMode,
+            &QAction::setChecked);
     connect(session_.get(), &SurveySession::cursorChanged, this, [this] {
         const auto& cursor = session_->cursor();
         cursorLabel_->setText(cursor ? readoutLine(*session_, *cursor) : QString());
@@ -338,16 +360,6 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
                                  .arg(QString::fromLatin1(toString(session_->volume().type())))
                                  .arg(QString::fromStdString(service_->backendDescription())),
                              8000);
-    QSettings settings;
-    restoreGeometry(settings.value(QStringLiteral("mainWindow/geometry")).toByteArray());
-    // Without a saved layout, the docks get their first-run sizes once the window is laid out
-    // (QMainWindow::resizeDocks has no effect before that); a project's layout replaces both.
-    defaultDockSizesPending_ =
-        !restoreState(settings.value(QStringLiteral("mainWindow/state")).toByteArray());
-    if (defaultDockSizesPending_)
-        QTimer::singleShot(0, this, [this] {
-            if (defaultDockSizesPending_) applyDefaultDockSizes();
-        });
 }
 
 void MainWindow::applyDefaultDockSizes() {

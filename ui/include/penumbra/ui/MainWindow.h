@@ -17,6 +17,7 @@
 #include "penumbra/render/Backends.h"
 #include "penumbra/ui/SurveySession.h"
 
+class QDockWidget;
 class QLabel;
 class QMenu;
 class QToolBar;
@@ -123,6 +124,10 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
 
   private:
     void createActions();
+    void createDocks();
+    std::vector<QDockWidget*> docks() const;
+    // Gives every view and dock `session` (null: none, before a session goes).
+    void handViewsTo(SurveySession* session);
     QMessageBox::StandardButton ask(Prompt prompt, const QString& text,
                                     QMessageBox::StandardButtons buttons,
                                     QMessageBox::StandardButton fallback);
