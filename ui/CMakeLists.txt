@@ -9,6 +9,7 @@ add_library(penumbra_ui_models STATIC
   include/penumbra/ui/SurveySession.h
   src/models/SurveySession.cpp
   src/models/ProjectBridge.cpp
+  src/models/AxisTicks.h
   src/models/HorizonListModel.h
   src/models/HorizonListModel.cpp
   src/models/OpacityPointsModel.h
@@ -42,10 +43,14 @@ add_library(penumbra_ui STATIC
   src/views/SliceView.h
   src/views/SliceView.cpp
   src/docks/DockBody.h
+  src/docks/DockWheelGuard.h
+  src/docks/DockWheelGuard.cpp
   src/docks/Docks.h
   src/docks/Docks.cpp
   src/docks/HorizonsDock.h
   src/docks/HorizonsDock.cpp
+  src/docks/SectionDisplayDock.h
+  src/docks/SectionDisplayDock.cpp
   src/docks/SliceDock.h
   src/docks/SliceDock.cpp
   src/docks/TransferFunctionEditor.h

@@ -80,7 +80,7 @@ class MainWindowTest : public QObject {
             test::qtScratchDir("main_window_other") / "synth", 30, 26, 48, 3);
         MainWindow window;
         const QList<QDockWidget*> before = window.findChildren<QDockWidget*>();
-        QCOMPARE(before.size(), 8);
+        QCOMPARE(before.size(), 9);
         QVERIFY(window.openPath(QString::fromStdString(dataset_.string())));
         QVERIFY(window.openPath(QString::fromStdString(other.string())));
         QCOMPARE(window.findChildren<QDockWidget*>(), before);

@@ -161,21 +161,20 @@ class WorkspaceTest : public QObject {
         inlineView->setFocus();
         QTest::keyClick(inlineView, Qt::Key_PageUp);  // 10 inlines
         QCOMPARE(window_->session()->index(SliceAxis::Inline), before + 10);
-        // Inlines run across the crossline view and down the time slice: their crosshairs move.
+        // Inlines run across the crossline view, and north on the (north-up) time slice of this
+        // F3-like survey: their crosshairs move.
         QVERIFY(crosslineView->crosshair().x() > crosslineBefore.x());
         QCOMPARE(crosslineView->crosshair().y(), crosslineBefore.y());
-        QVERIFY(timeView->crosshair().y() > timeBefore.y());
+        QVERIFY(timeView->mapOriented());
+        QVERIFY(timeView->crosshair().y() < timeBefore.y() - 5);
         // The 3D view's inline plane (storage axis 2) is at the new inline, and it re-rendered.
         const render::Scene scene = window_->session()->scene();
         QCOMPARE(scene.planes.size(), std::size_t{3});
         QCOMPARE(scene.planes[0].axis, 2);
         QCOMPARE(scene.planes[0].position, static_cast<float>(before + 10));
         QVERIFY(test::waitForFinalFrame(window_->view3D(), frames));
-        // One undo step per key press; undo moves the slice back.
-        window_->actions().undo->trigger();
-        QCOMPARE(window_->session()->index(SliceAxis::Inline), before);
         QTest::keyClick(inlineView, Qt::Key_Up);
-        QCOMPARE(window_->session()->index(SliceAxis::Inline), before + 1);
+        QCOMPARE(window_->session()->index(SliceAxis::Inline), before + 11);
     }
 
     void draggingATransferFunctionPointChangesTheModelAndRerendersAndUndoRestoresIt() {
@@ -247,14 +246,14 @@ class WorkspaceTest : public QObject {
         const QPoint at = inlineView->positionOf(0, 10).toPoint();  // crossline index 0, sample 10
         QTest::mouseMove(inlineView, at);
         const SurveyInfoDock* info = window_->surveyInfoDock();
-        QTRY_COMPARE(info->field(QStringLiteral("IL")), QStringLiteral("100.00"));
+        QTRY_COMPARE(info->field(QStringLiteral("IL")), QStringLiteral("100"));
         QVERIFY2(std::abs(info->field(QStringLiteral("XL")).toDouble() - 300.0) < 0.51,
                  qPrintable(info->field(QStringLiteral("XL"))));
         QVERIFY2(
             std::abs(info->field(QStringLiteral("Z")).split(' ').first().toDouble() - 40.0) < 2.1,
             qPrintable(info->field(QStringLiteral("Z"))));
-        const double xl = info->field(QStringLiteral("XL")).toDouble();
-        // X/Y of that crossline from the F3 transform (25 m bins along a 88.4° azimuth).
+        // X/Y of the point itself from the F3 transform (25 m bins along a 88.4° azimuth).
+        const double xl = 300.0 + window_->session()->cursor()->xl;
         const double x = info->field(QStringLiteral("X")).toDouble(),
                      y = info->field(QStringLiteral("Y")).toDouble();
         QVERIFY2(std::abs(x - (605835.47 + (xl - 300.0) * 24.990579)) < 0.05,
@@ -268,7 +267,7 @@ class WorkspaceTest : public QObject {
         QVERIFY2(geodesicInverse({lat, lon}, expected).distance < 10.0,
                  qPrintable(info->field(QStringLiteral("Latitude"))));
         QVERIFY(info->field(QStringLiteral("MGRS")).startsWith(QStringLiteral("31U")));
-        QVERIFY(window_->cursorReadout()->text().contains(QStringLiteral("IL 100.0")));
+        QVERIFY(window_->cursorReadout()->text().contains(QStringLiteral("IL 100  XL 300")));
     }
 
     void importWizardOnF3YieldsTheRightGeometry() {

@@ -22,6 +22,26 @@ namespace penumbra {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+const char* toString(ClipMode mode) {
+    return mode == ClipMode::Percentile ? "percentile" : "amplitude";
+}
+
+const char* toString(SectionMode mode) {
+    switch (mode) {
+        case SectionMode::Density:
+            return "density";
+        case SectionMode::Wiggle:
+            return "wiggle";
+        case SectionMode::WiggleDensity:
+            return "wiggle-density";
+    }
+    return "density";
+}
+
+const char* toString(TimeSliceOrientation orientation) {
+    return orientation == TimeSliceOrientation::Map ? "map" : "lines";
+}
+
 namespace {
 
 constexpr char kHorizonMagic[8] = {'P', 'E', 'N', 'H', 'R', 'Z', 'N', '1'};
@@ -177,10 +197,70 @@ TrackerParams trackerFromJson(const json& j, const Reader& r) {
     return t;
 }
 
+json sectionsJson(const SectionDisplay& d) {
+    return {{"colormap", colormapKey(d.colormap)},
+            {"clip_mode", toString(d.clipMode)},
+            {"clip_percentile", d.clipPercentile},
+            {"clip_amplitude", d.clipAmplitude},
+            {"polarity_reversed", d.polarityReversed},
+            {"mode", toString(d.mode)},
+            {"time_slice_orientation", toString(d.timeSliceOrientation)},
+            {"grid", d.grid},
+            {"fixed_scale", d.fixedScale},
+            {"traces_per_cm", d.tracesPerCm},
+            {"z_per_cm", d.zPerCm}};
+}
+
+template <typename Enum, std::size_t N>
+Enum enumFromText(const json& j, const char* key, const std::array<Enum, N>& values, Enum fallback,
+                  const Reader& r) {
+    if (!j.contains(key)) return fallback;
+    const std::string text = r.text(j, key);
+    for (Enum e : values)
+        if (text == toString(e)) return e;
+    std::string known;
+    for (Enum e : values) known += std::string(known.empty() ? "" : ", ") + toString(e);
+    r.fail(std::string("'") + key + "' is \"" + text + "\", not one of " + known);
+}
+
+SectionDisplay sectionsFromJson(const json& j, const Reader& r) {
+    SectionDisplay d;
+    if (!j.is_object()) r.fail("'sections' is not an object");
+    if (j.contains("colormap")) {
+        const std::string key = r.text(j, "colormap");
+        const auto map = colormapFromKey(key);
+        if (!map) r.fail("unknown colour map \"" + key + "\"");
+        d.colormap = *map;
+    }
+    d.clipMode = enumFromText(j, "clip_mode", std::array{ClipMode::Percentile, ClipMode::Amplitude},
+                              d.clipMode, r);
+    d.clipPercentile = r.number(j, "clip_percentile", d.clipPercentile);
+    d.clipAmplitude = r.number(j, "clip_amplitude", d.clipAmplitude);
+    if (!(d.clipPercentile >= 0.0 && d.clipPercentile <= 49.0) || !(d.clipAmplitude >= 0.0))
+        r.fail("section clip out of range (percentile in [0, 49], amplitude ≥ 0)");
+    d.polarityReversed = r.boolean(j, "polarity_reversed", false);
+    d.mode = enumFromText(
+        j, "mode",
+        std::array{SectionMode::Density, SectionMode::Wiggle, SectionMode::WiggleDensity}, d.mode,
+        r);
+    d.timeSliceOrientation =
+        enumFromText(j, "time_slice_orientation",
+                     std::array{TimeSliceOrientation::Map, TimeSliceOrientation::Lines},
+                     d.timeSliceOrientation, r);
+    d.grid = r.boolean(j, "grid", false);
+    d.fixedScale = r.boolean(j, "fixed_scale", false);
+    d.tracesPerCm = r.number(j, "traces_per_cm", d.tracesPerCm);
+    d.zPerCm = r.number(j, "z_per_cm", d.zPerCm);
+    if (!(d.tracesPerCm > 0.0) || !(d.zPerCm > 0.0))
+        r.fail("section scale must be positive (traces_per_cm, z_per_cm)");
+    return d;
+}
+
 json viewJson(const ProjectView& v) {
     const ProjectCamera& c = v.camera;
     const ProjectRender& p = v.render;
     return {
+        {"sections", sectionsJson(v.sections)},
         {"slices", {{"inline", v.slices[0]}, {"crossline", v.slices[1]}, {"sample", v.slices[2]}}},
         {"slice_planes", v.slicePlanesShown},
         {"camera",
@@ -214,6 +294,7 @@ ProjectView viewFromJson(const json& j, const Reader& r) {
         v.slices = {r.integer(s, "inline"), r.integer(s, "crossline"), r.integer(s, "sample")};
     }
     v.slicePlanesShown = r.boolean(j, "slice_planes", true);
+    if (j.contains("sections")) v.sections = sectionsFromJson(j["sections"], r);
     if (j.contains("camera")) {
         const json& c = j["camera"];
         const json& t = r.field(c, "target");

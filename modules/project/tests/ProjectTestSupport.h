@@ -65,6 +65,17 @@ inline ProjectState richProjectState(const std::filesystem::path& manifest, int 
     ProjectView& view = s.view;
     view.slices = {static_cast<int>(edge / 2), 5 + variant % 3, 31};
     view.slicePlanesShown = false;
+    view.sections = {SeismicColormap::CoolWarm,
+                     ClipMode::Amplitude,
+                     1.25 + 0.25 * variant,
+                     4321.5 + v,
+                     true,
+                     SectionMode::WiggleDensity,
+                     TimeSliceOrientation::Lines,
+                     true,
+                     true,
+                     12.5,
+                     250.0 + v};
     view.camera = {{0.125, -0.25, 0.5 + 0.001 * v}, 12.5 + v, -33.0, 4.75, 41.0, true, 1.75};
     view.render = {"ea", 0.75, 4, 22.5 + v, 1.8, 0.65, false};
     view.activeTransferFunction = 1;

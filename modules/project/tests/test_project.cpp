@@ -102,7 +102,7 @@ TEST(Project, CorruptOrTruncatedManifestsGetAClearMessage) {
     const fs::path manifest = dir / "p.penumbra";
     saveProject(manifest, test::richProjectState(manifest, 4));
     const std::string good = readTextFile(manifest);
-    const std::vector<std::pair<std::string, std::string>> cases = {
+    std::vector<std::pair<std::string, std::string>> cases = {
         {good.substr(0, good.size() / 2), "not valid JSON"},
         {"", "empty"},
         {"\x89PNG garbage", "not valid JSON"},
@@ -111,6 +111,16 @@ TEST(Project, CorruptOrTruncatedManifestsGetAClearMessage) {
         {R"({"schema_version": "two"})", "'schema_version' is not a number"},
         {R"({"schema_version": 0, "survey": {}})", "does not exist"},
     };
+    // A display setting the reader does not know is named, with the values it does.
+    auto edited = [&](const std::string& from, const std::string& to) {
+        std::string text = good;
+        const auto at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return at == std::string::npos ? text : text.replace(at, from.size(), to);
+    };
+    cases.push_back({edited("\"cool-warm\"", "\"jet\""), "unknown colour map \"jet\""});
+    cases.push_back({edited("\"wiggle-density\"", "\"squiggle\""),
+                     "'mode' is \"squiggle\", not one of density, wiggle, wiggle-density"});
     for (const auto& [text, expected] : cases) {
         writeFileAtomically(manifest, text);
         const std::string message = errorOf([&] { loadProject(manifest); });

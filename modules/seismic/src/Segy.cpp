@@ -492,6 +492,32 @@ SegySampleFormat sampleFormatFromCode(int code, const std::string& path) {
             "3 (int16), 5 (IEEE float) and 8 (int8), big- or little-endian");
 }
 
+SegyHeaders readSegyHeaders(const std::filesystem::path& path) {
+    SegyHandle segy(regularFile(path), "rb");
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec) throw Error(path.string(), "cannot read the file size: " + ec.message());
+    if (size < static_cast<std::uintmax_t>(kHeadersBytes))
+        throw Error(path.string(), "too small to be SEG-Y: " + std::to_string(size) +
+                                       " bytes, the textual and binary headers alone take 3600");
+    SegyHeaders h;
+    std::tie(h.textHeader, h.textHeaderEbcdic) = readTextHeader(segy, path);
+    char big[SEGY_BINARY_HEADER_SIZE], little[SEGY_BINARY_HEADER_SIZE];
+    segy.check(segy_binheader(segy.get(), big), "reading the binary header");
+    segy.check(segy_set_format(segy.get(), SEGY_LSB), "setting byte order");
+    segy.check(segy_binheader(segy.get(), little), "reading the binary header");
+    const bool littleEndian =
+        !isSupportedFormat(segy_format(big)) && isSupportedFormat(segy_format(little));
+    h.endianness = littleEndian ? SegyEndianness::Little : SegyEndianness::Big;
+    const char* binary = littleEndian ? little : big;
+    for (const auto& f : kBinaryFields) {
+        int value = 0;
+        if (segy_get_bfield(binary, f.field, &value) == SEGY_OK && value != 0)
+            h.binaryHeader.emplace_back(f.name, value);
+    }
+    return h;
+}
+
 SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& options,
                   bool readAmplitudes, const ProgressCallback& progress) {
     SegyReader reader(path, options.endianness);

@@ -294,3 +294,30 @@ TEST(DamagedSegy, DegenerateCoordinatesGiveLineNumberGeometry) {
         EXPECT_EQ(d.volume.shape().inlines, info.survey.inlines.count());
     }
 }
+
+// A file whose traces are truncated still shows its headers (an import dialog shows them with
+// the scan's error); one too small for them, or not a file, gets the scan's own messages.
+TEST(DamagedSegy, HeadersReadWhereTheTracesAreDamaged) {
+    const auto dir = test::scratchDir();
+    const auto good = goodFile(dir);
+    const auto file = dir / "cut.sgy";
+    std::filesystem::copy_file(good, file);
+    std::filesystem::resize_file(file, std::filesystem::file_size(good) - 37);
+    expectError(file, "truncated");
+    const SegyHeaders headers = readSegyHeaders(file);
+    EXPECT_EQ(headers.textHeader, scanSegy(good).textHeader);
+    EXPECT_EQ(headers.binaryHeader, scanSegy(good).binaryHeader);
+    EXPECT_EQ(headers.endianness, SegyEndianness::Big);
+    std::filesystem::resize_file(file, 3599);
+    for (const auto& [bad, fragment] :
+         {std::pair{file, "too small to be SEG-Y"}, std::pair{dir, "is a folder, not a file"},
+          std::pair{dir / "absent.sgy", "not found"}}) {
+        try {
+            readSegyHeaders(bad);
+            ADD_FAILURE() << bad;
+        } catch (const Error& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(bad.string(), 0), 0u) << e.what();
+            EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+        }
+    }
+}

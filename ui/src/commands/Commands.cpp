@@ -2,19 +2,6 @@
 
 namespace penumbra::ui {
 
-MoveSliceCommand::MoveSliceCommand(SurveySession* session, SliceAxis axis, int from, int to,
-                                   bool merge)
-    : session_(session), axis_(axis), from_(from), to_(to), merge_(merge) {
-    setText(QObject::tr("Move %1 slice").arg(QString::fromLatin1(axisName(axis))));
-}
-
-bool MoveSliceCommand::mergeWith(const QUndoCommand* other) {
-    const auto* o = static_cast<const MoveSliceCommand*>(other);
-    if (!merge_ || !o->merge_ || o->axis_ != axis_) return false;
-    to_ = o->to_;
-    return true;
-}
-
 EditTransferFunctionCommand::EditTransferFunctionCommand(SurveySession* session,
                                                          TransferFunction before,
                                                          TransferFunction after, QString text,

@@ -1,15 +1,15 @@
 #pragma once
 
-// Undoable edits: slice moves, transfer-function edits and render-parameter changes. Consecutive
-// edits of one kind from one continuous gesture (dragging a slider or a control point) merge into
-// a single undo step.
+// Undoable edits: horizons, transfer functions and render parameters. Consecutive edits of one
+// kind from one continuous gesture (dragging a slider or a control point) merge into a single
+// undo step. Moving a slice is navigation, not an edit: it is never on the undo stack.
 #include <QUndoCommand>
 
 #include "penumbra/ui/SurveySession.h"
 
 namespace penumbra::ui {
 
-enum CommandId { kSliceMove = 1, kTransferFunctionEdit = 2, kRenderParamsEdit = 3 };
+enum CommandId { kTransferFunctionEdit = 2, kRenderParamsEdit = 3 };
 
 // A change of one horizon (picks, a track, hole filling, clearing, renaming): the whole horizon
 // before and after, so that undo restores it exactly.
@@ -47,21 +47,6 @@ class AddHorizonCommand : public QUndoCommand {
     SurveySession::HorizonEntry entry_;
     int index_;
     bool remove_;
-};
-
-class MoveSliceCommand : public QUndoCommand {
-  public:
-    MoveSliceCommand(SurveySession* session, SliceAxis axis, int from, int to, bool merge);
-    void undo() override { session_->setIndex(axis_, from_); }
-    void redo() override { session_->setIndex(axis_, to_); }
-    int id() const override { return kSliceMove; }
-    bool mergeWith(const QUndoCommand* other) override;
-
-  private:
-    SurveySession* session_;
-    SliceAxis axis_;
-    int from_, to_;
-    bool merge_;
 };
 
 class EditTransferFunctionCommand : public QUndoCommand {

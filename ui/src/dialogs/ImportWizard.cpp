@@ -10,6 +10,7 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
@@ -17,6 +18,7 @@
 #include <QProgressDialog>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QStandardPaths>
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -27,6 +29,19 @@
 #include "penumbra/survey/Geodesy.h"
 
 namespace penumbra::ui {
+
+// A page whose Next (or Finish) waits on a condition of the wizard.
+class CheckedPage : public QWizardPage {
+  public:
+    CheckedPage(QWidget* parent, std::function<bool()> complete)
+        : QWizardPage(parent), complete_(std::move(complete)) {}
+    bool isComplete() const override { return complete_(); }
+    void recheck() { emit completeChanged(); }
+
+  private:
+    std::function<bool()> complete_;
+};
+
 namespace {
 
 QSpinBox* byteBox(QWidget* parent, int value, const char* name) {
@@ -39,57 +54,82 @@ QSpinBox* byteBox(QWidget* parent, int value, const char* name) {
 
 }  // namespace
 
-ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath) : QWizard(parent) {
+QString ImportWizard::defaultProjectsFolder() {
+    return QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation) +
+           QStringLiteral("/Penumbra Projects");
+}
+
+ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath, Purpose purpose)
+    : QWizard(parent), purpose_(purpose) {
     setObjectName(QStringLiteral("importWizard"));
-    setWindowTitle(tr("Import SEG-Y"));
+    setWindowTitle(purpose == Purpose::NewProject ? tr("New Project from SEG-Y")
+                                                  : tr("Import SEG-Y"));
     setOption(QWizard::NoBackButtonOnStartPage);
     resize(820, 620);
 
-    // Page 1: the file and its headers.
-    auto* filePage = new QWizardPage(this);
-    filePage->setTitle(tr("SEG-Y file"));
-    filePage->setSubTitle(tr("The textual and binary headers of the file."));
-    auto* fileLayout = new QVBoxLayout(filePage);
+    // Page 1: the file and its headers; Next once the headers could be read.
+    filePage_ = new CheckedPage(this, [this] { return headersRead_; });
+    filePage_->setTitle(tr("SEG-Y file"));
+    filePage_->setSubTitle(tr("The textual and binary headers of the file."));
+    auto* fileLayout = new QVBoxLayout(filePage_);
     auto* fileRow = new QHBoxLayout;
-    file_ = new QLineEdit(segyPath, filePage);
+    file_ = new QLineEdit(segyPath, filePage_);
     file_->setObjectName(QStringLiteral("segyFile"));
-    auto* browse = new QPushButton(tr("Browse…"), filePage);
+    file_->setPlaceholderText(tr("Path of a SEG-Y file (Browse… or type it and press Return)"));
+    // Return loads the file typed: it must not also press Next and skip this page.
+    file_->installEventFilter(this);
+    auto* browse = new QPushButton(tr("Browse…"), filePage_);
     fileRow->addWidget(file_, 1);
     fileRow->addWidget(browse);
     fileLayout->addLayout(fileRow);
-    textHeader_ = new QPlainTextEdit(filePage);
+    fileProblem_ = new QLabel(filePage_);
+    fileProblem_->setObjectName(QStringLiteral("fileProblem"));
+    fileProblem_->setWordWrap(true);
+    fileProblem_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    fileProblem_->setStyleSheet(QStringLiteral("color: #a01010;"));
+    fileProblem_->hide();
+    fileLayout->addWidget(fileProblem_);
+    textHeader_ = new QPlainTextEdit(filePage_);
     textHeader_->setObjectName(QStringLiteral("textHeader"));
     textHeader_->setReadOnly(true);
     textHeader_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
     textHeader_->setLineWrapMode(QPlainTextEdit::NoWrap);
     fileLayout->addWidget(textHeader_, 3);
-    binaryHeader_ = new QTableWidget(0, 2, filePage);
+    binaryHeader_ = new QTableWidget(0, 2, filePage_);
+    binaryHeader_->setObjectName(QStringLiteral("binaryHeader"));
     binaryHeader_->setHorizontalHeaderLabels({tr("Binary header field"), tr("Value")});
+    // The field column as wide as its title and its longest name, the values taking the rest.
+    binaryHeader_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
     binaryHeader_->horizontalHeader()->setStretchLastSection(true);
+    binaryHeader_->verticalHeader()->hide();
     fileLayout->addWidget(binaryHeader_, 2);
-    addPage(filePage);
+    addPage(filePage_);
     connect(browse, &QPushButton::clicked, this, [this] {
         const QString path = QFileDialog::getOpenFileName(
             this, tr("SEG-Y file"), {}, tr("SEG-Y (*.sgy *.segy *.SGY *.SEGY);;All files (*)"));
-        if (!path.isEmpty()) file_->setText(path);
+        if (path.isEmpty()) return;
+        file_->setText(path);
+        loadFile();
     });
-    connect(file_, &QLineEdit::textChanged, this, [this] { loadFile(); });
+    // Loaded when typing ends (Return or leaving the field), not on every keystroke: a partial
+    // path such as "/" is not a file to scan or to name a dataset after.
+    connect(file_, &QLineEdit::editingFinished, this, [this] { loadFile(); });
 
-    // Page 2: header bytes and the geometry they give.
-    auto* geometryPage = new QWizardPage(this);
-    geometryPage->setTitle(tr("Geometry"));
-    geometryPage->setSubTitle(tr(
+    // Page 2: header bytes and the geometry they give; Next only once they give one.
+    geometryPage_ = new CheckedPage(this, [this] { return scan_.has_value(); });
+    geometryPage_->setTitle(tr("Geometry"));
+    geometryPage_->setSubTitle(tr(
         "Where the trace headers keep the line numbers and coordinates (1-based byte positions)."));
-    auto* form = new QFormLayout(geometryPage);
-    inlineByte_ = byteBox(geometryPage, 189, "inlineByte");
-    crosslineByte_ = byteBox(geometryPage, 193, "crosslineByte");
-    cdpXByte_ = byteBox(geometryPage, 181, "cdpXByte");
-    cdpYByte_ = byteBox(geometryPage, 185, "cdpYByte");
-    scalarByte_ = byteBox(geometryPage, 71, "scalarByte");
-    endian_ = new QComboBox(geometryPage);
+    auto* form = new QFormLayout(geometryPage_);
+    inlineByte_ = byteBox(geometryPage_, 189, "inlineByte");
+    crosslineByte_ = byteBox(geometryPage_, 193, "crosslineByte");
+    cdpXByte_ = byteBox(geometryPage_, 181, "cdpXByte");
+    cdpYByte_ = byteBox(geometryPage_, 185, "cdpYByte");
+    scalarByte_ = byteBox(geometryPage_, 71, "scalarByte");
+    endian_ = new QComboBox(geometryPage_);
     endian_->addItems({tr("Detect"), tr("Big-endian"), tr("Little-endian")});
-    fillMissing_ = new QCheckBox(tr("Fill bins without a trace with zeros"), geometryPage);
-    preview_ = new QLabel(geometryPage);
+    fillMissing_ = new QCheckBox(tr("Fill bins without a trace with zeros"), geometryPage_);
+    preview_ = new QLabel(geometryPage_);
     preview_->setObjectName(QStringLiteral("geometryPreview"));
     preview_->setWordWrap(true);
     preview_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -102,37 +142,86 @@ ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath) : QWizard(p
     form->addRow(tr("Byte order"), endian_);
     form->addRow(fillMissing_);
     form->addRow(tr("Geometry"), preview_);
-    addPage(geometryPage);
+    addPage(geometryPage_);
     for (QSpinBox* box : {inlineByte_, crosslineByte_, cdpXByte_, cdpYByte_, scalarByte_})
         connect(box, &QSpinBox::valueChanged, this, [this] { rescan(); });
     connect(endian_, &QComboBox::currentIndexChanged, this, [this] { rescan(); });
     connect(fillMissing_, &QCheckBox::toggled, this, [this] { rescan(); });
 
-    // Page 3: CRS and output.
+    // Page 3: CRS and where it goes.
     auto* outputPage = new QWizardPage(this);
     outputPage->setTitle(tr("Coordinates and output"));
     outputPage->setSubTitle(
-        tr("The projected CRS of the CDP coordinates (leave empty for X/Y only), and the dataset "
-           "folder."));
+        purpose == Purpose::NewProject
+            ? tr("The projected CRS of the CDP coordinates (leave empty for X/Y only), and where "
+                 "to save the project (its volume goes into the project's folder).")
+            : tr("The projected CRS of the CDP coordinates (leave empty for X/Y only), and the "
+                 "dataset folder."));
     auto* outForm = new QFormLayout(outputPage);
     crs_ = new QLineEdit(outputPage);
     crs_->setObjectName(QStringLiteral("crs"));
-    crs_->setPlaceholderText(QStringLiteral("EPSG:23031"));
+    // Says what to type without looking like a value already typed.
+    crs_->setPlaceholderText(tr("none (X/Y only); for example EPSG:23031"));
     crsPreview_ = new QLabel(outputPage);
     crsPreview_->setObjectName(QStringLiteral("crsPreview"));
     crsPreview_->setWordWrap(true);
     output_ = new QLineEdit(outputPage);
     output_->setObjectName(QStringLiteral("outputFolder"));
+    connect(output_, &QLineEdit::textEdited, this, [this] { outputEdited_ = true; });
     format_ = new QComboBox(outputPage);
     format_->setObjectName(QStringLiteral("outputFormat"));
     format_->addItems({QStringLiteral("float32"), QStringLiteral("uint8")});
     outForm->addRow(tr("CRS"), crs_);
     outForm->addRow(QString(), crsPreview_);
-    outForm->addRow(tr("Dataset folder"), output_);
+    if (purpose == Purpose::NewProject) {
+        auto* row = new QHBoxLayout;
+        project_ = new QLineEdit(outputPage);
+        project_->setObjectName(QStringLiteral("projectFile"));
+        auto* choose = new QPushButton(tr("Browse…"), outputPage);
+        row->addWidget(project_, 1);
+        row->addWidget(choose);
+        outForm->addRow(tr("Project file"), row);
+        output_->setReadOnly(true);  // follows the project: <folder>/volumes/<name>
+        outForm->addRow(tr("Volume folder"), output_);
+        connect(choose, &QPushButton::clicked, this, [this] {
+            const QString path =
+                QFileDialog::getSaveFileName(this, tr("Save the New Project As"), project_->text(),
+                                             tr("Penumbra projects (*.penumbra)"));
+            if (!path.isEmpty()) project_->setText(path);
+        });
+        connect(project_, &QLineEdit::textChanged, this, [this] {
+            const QFileInfo manifest(projectManifest());
+            output_->setText(manifest.fileName().isEmpty()
+                                 ? QString()
+                                 : manifest.absolutePath() + QStringLiteral("/volumes/") +
+                                       manifest.completeBaseName());
+        });
+    } else {
+        outForm->addRow(tr("Dataset folder"), output_);
+    }
     outForm->addRow(tr("Voxel format"), format_);
     addPage(outputPage);
     connect(crs_, &QLineEdit::textChanged, this, [this] { checkCrs(); });
     if (!segyPath.isEmpty()) loadFile();
+}
+
+QString ImportWizard::projectManifest() const {
+    if (!project_) return {};
+    QString path = project_->text().trimmed();
+    if (!path.isEmpty() && !path.endsWith(QLatin1String(".penumbra")))
+        path += QStringLiteral(".penumbra");
+    return path;
+}
+
+bool ImportWizard::eventFilter(QObject* watched, QEvent* event) {
+    if (watched == file_ && event->type() == QEvent::KeyPress) {
+        const int key = static_cast<QKeyEvent*>(event)->key();
+        if (key == Qt::Key_Return || key == Qt::Key_Enter) {
+            loadFile();
+            return true;
+        }
+    }
+    return QWizard::eventFilter(watched, event);
 }
 
 SegyReadOptions ImportWizard::readOptions() const {
@@ -146,31 +235,67 @@ SegyReadOptions ImportWizard::readOptions() const {
 }
 
 void ImportWizard::loadFile() {
-    rescan();
-    textHeader_->setPlainText(scan_ ? QString::fromStdString(scan_->textHeader) : QString());
+    const QString path = file_->text().trimmed();
+    if (path == loadedFile_ && (headersRead_ || path.isEmpty())) return;  // Return, then focus-out
+    loadedFile_ = path;
+    textHeader_->clear();
     binaryHeader_->setRowCount(0);
-    if (scan_) {
-        for (const auto& [name, value] : scan_->binaryHeader) {
-            const int row = binaryHeader_->rowCount();
-            binaryHeader_->insertRow(row);
-            binaryHeader_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(name)));
-            binaryHeader_->setItem(row, 1, new QTableWidgetItem(QString::number(value)));
+    headersRead_ = false;
+    QString problem;
+    if (!path.isEmpty()) {
+        try {
+            const SegyHeaders headers = readSegyHeaders(path.toStdString());
+            headersRead_ = true;
+            textHeader_->setPlainText(QString::fromStdString(headers.textHeader));
+            for (const auto& [name, value] : headers.binaryHeader) {
+                const int row = binaryHeader_->rowCount();
+                binaryHeader_->insertRow(row);
+                binaryHeader_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(name)));
+                binaryHeader_->setItem(row, 1, new QTableWidgetItem(QString::number(value)));
+            }
+        } catch (const Error& e) {
+            problem = QString::fromStdString(e.what());
         }
     }
-    const QFileInfo info(file_->text());
-    if (output_->text().isEmpty() && info.exists())
-        output_->setText(info.absolutePath() + QStringLiteral("/") + info.completeBaseName() +
-                         QStringLiteral("-dataset"));
+    rescan();
+    // Headers that read but traces that do not (truncated, not SEG-Y, prestack): said here, on
+    // the page the user is looking at, not only on the next one.
+    if (problem.isEmpty() && headersRead_ && !scan_)
+        problem = preview_->text().section(QLatin1Char('\n'), 1);
+    fileProblem_->setText(problem.isEmpty() ? QString() : tr("Cannot import: %1").arg(problem));
+    fileProblem_->setVisible(!problem.isEmpty());
+    filePage_->recheck();
+    proposeOutput();
+}
+
+void ImportWizard::proposeOutput() {
+    // A dataset folder named after the file, beside it when that folder can be written, in the
+    // projects folder otherwise; a new project in the projects folder. Only for a real file, and
+    // never over what the user typed.
+    const QFileInfo info(file_->text().trimmed());
+    if (!info.isFile() || info.completeBaseName().isEmpty()) return;
+    const QString name = info.completeBaseName();
+    if (purpose_ == Purpose::NewProject) {
+        if (project_->text().isEmpty())
+            project_->setText(defaultProjectsFolder() + QLatin1Char('/') + name + QLatin1Char('/') +
+                              name + QStringLiteral(".penumbra"));
+        return;
+    }
+    if (outputEdited_) return;
+    const QString beside =
+        QFileInfo(info.absolutePath()).isWritable() ? info.absolutePath() : defaultProjectsFolder();
+    output_->setText(beside + QLatin1Char('/') + name + QStringLiteral("-dataset"));
 }
 
 void ImportWizard::rescan() {
     scan_.reset();
-    if (file_->text().isEmpty()) {
+    if (file_->text().trimmed().isEmpty()) {
         preview_->setText(tr("No file."));
+        geometryPage_->recheck();
         return;
     }
     try {
-        scan_ = scanSegy(file_->text().toStdString(), readOptions());
+        scan_ = scanSegy(file_->text().trimmed().toStdString(), readOptions());
         const Survey& s = scan_->survey;
         preview_->setText(tr("IL %1–%2 (%3)\nXL %4–%5 (%6)\n%7 samples at %8 µs\n%9, %10-endian, "
                              "%11-sorted, %12 traces%13\n"
@@ -197,6 +322,7 @@ void ImportWizard::rescan() {
         preview_->setText(
             tr("Cannot use these settings:\n%1").arg(QString::fromStdString(e.what())));
     }
+    geometryPage_->recheck();
     checkCrs();
 }
 
@@ -245,7 +371,11 @@ bool ImportWizard::runImport() {
     options.read = readOptions();
     options.epsg = epsg_;
     options.output = format_->currentIndex() == 1 ? VoxelType::UInt8 : VoxelType::Float32;
-    const std::filesystem::path source = file_->text().toStdString(),
+    if (purpose_ == Purpose::NewProject && QFileInfo(projectManifest()).fileName().isEmpty()) {
+        QMessageBox::warning(this, windowTitle(), tr("Choose where to save the project."));
+        return false;
+    }
+    const std::filesystem::path source = file_->text().trimmed().toStdString(),
                                 target = output_->text().trimmed().toStdString();
     try {
         checkDatasetTarget(target, ExistingDataset::Refuse);

@@ -19,15 +19,24 @@ class QTableWidget;
 
 namespace penumbra::ui {
 
-// SEG-Y import in three pages: the file with its textual and binary headers; the header bytes of
-// inline, crossline, CDP X/Y and scalar with a live geometry preview; the CRS (checked, with the
-// corners' latitude/longitude) and where to write the dataset. Finishing runs the import with a
+class CheckedPage;
+
+// SEG-Y import in three pages: the file with its textual and binary headers (and why it cannot
+// be imported, when it cannot); the header bytes of inline, crossline, CDP X/Y and scalar with a
+// live geometry preview (Next only once they give a geometry); the CRS (checked, with a corner's
+// latitude/longitude) and where to write: a dataset folder, or for a new project the project
+// file (its dataset goes to the project's volumes/ folder). Finishing runs the import with a
 // cancellable progress dialog; a folder that holds a dataset is replaced only after asking, and a
 // cancelled or failed import leaves the folder as it was.
 class ImportWizard : public QWizard {
     Q_OBJECT
   public:
-    explicit ImportWizard(QWidget* parent = nullptr, const QString& segyPath = {});
+    enum class Purpose { Dataset, NewProject };
+    explicit ImportWizard(QWidget* parent = nullptr, const QString& segyPath = {},
+                          Purpose purpose = Purpose::Dataset);
+
+    // Where projects go unless the user says otherwise: <Documents>/Penumbra Projects.
+    static QString defaultProjectsFolder();
 
     // The controls, for tests and for the main window.
     QLineEdit* fileEdit() const { return file_; }
@@ -39,6 +48,11 @@ class ImportWizard : public QWizard {
     QLabel* crsPreview() const { return crsPreview_; }
     QLineEdit* outputEdit() const { return output_; }
     QComboBox* formatBox() const { return format_; }
+    QLabel* fileProblem() const { return fileProblem_; }
+    QTableWidget* binaryHeaderTable() const { return binaryHeader_; }
+    QLineEdit* projectEdit() const { return project_; }  // NewProject only (else null)
+    // The project file chosen on the last page (NewProject).
+    QString projectManifest() const;
 
     // The scan of the current file with the current header bytes, if it succeeded.
     const std::optional<SegyInfo>& scan() const { return scan_; }
@@ -54,11 +68,24 @@ class ImportWizard : public QWizard {
 
     void accept() override;
 
+  protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
   private:
     void loadFile();
     void rescan();
     void checkCrs();
+    void proposeOutput();
     SegyReadOptions readOptions() const;
+
+    Purpose purpose_;
+    CheckedPage* filePage_ = nullptr;
+    CheckedPage* geometryPage_ = nullptr;
+    QLabel* fileProblem_ = nullptr;
+    QLineEdit* project_ = nullptr;
+    bool headersRead_ = false;
+    bool outputEdited_ = false;  // the user typed a folder: no more proposals
+    QString loadedFile_;
 
     QLineEdit* file_;
     QPlainTextEdit* textHeader_;

@@ -200,6 +200,11 @@ const QImage& BaseMapView::horizonImage() const {
     return horizonImage_;
 }
 
+QString BaseMapView::cornerText(int corner) const {
+    const auto c = session_->survey().corners()[static_cast<std::size_t>(corner)];
+    return QStringLiteral("%1/%2").arg(c.il).arg(c.xl);
+}
+
 BaseMapView::Frame BaseMapView::frame() const {
     const auto corners = session_->survey().corners();
     double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
@@ -207,13 +212,32 @@ BaseMapView::Frame BaseMapView::frame() const {
         minX = std::min(minX, c.xy.x), maxX = std::max(maxX, c.xy.x);
         minY = std::min(minY, c.xy.y), maxY = std::max(maxY, c.xy.y);
     }
-    const double margin = 36.0;
-    const double scale = std::min((width() - 2 * margin) / std::max(maxX - minX, 1e-9),
-                                  (height() - 2 * margin) / std::max(maxY - minY, 1e-9));
+    // Margins for the grid's labels: northings left (as wide as the widest the survey can show),
+    // eastings below.
+    const QFontMetricsF grid(labelFont());
+    const QString widestNorthing =
+        QString::number(std::max(std::abs(minY), std::abs(maxY)), 'f', 0) +
+        (minY < 0 ? QStringLiteral("-0") : QStringLiteral("0"));  // a digit to spare
+    const double northingWidth = grid.horizontalAdvance(widestNorthing) + 6.0;
+    const QRectF plot(northingWidth, 4.0, std::max(1.0, width() - northingWidth - 4.0),
+                      std::max(1.0, height() - 4.0 - (grid.height() + 4.0)));
+    // Inside the plot, room around the outline for the corner labels (placed outwards), the north
+    // arrow (top right), the scale bar (bottom left) and, with a horizon map, its legend (top).
+    const QFontMetricsF text(font());
+    double cornerWidth = 0;
+    for (int i = 0; i < 4; ++i)
+        cornerWidth = std::max(cornerWidth, text.horizontalAdvance(cornerText(i)));
+    const double side = cornerWidth + 6.0;
+    const double top = text.height() + 4.0 + (horizonImage().isNull() ? 0.0 : legendHeight(text));
+    const double bottom = text.height() + 4.0 + grid.height() + 12.0;  // corner label, scale bar
+    QRectF fit = plot.adjusted(side, top, -(side + 26.0), -bottom);    // right: label, arrow
+    if (fit.width() < 20 || fit.height() < 20) fit = plot.adjusted(4, 4, -4, -4);
+    const double scale = std::min(fit.width() / std::max(maxX - minX, 1e-9),
+                                  fit.height() / std::max(maxY - minY, 1e-9));
     // Centre the outline; Y grows upwards on the map.
-    const double offsetX = width() / 2.0 - scale * (minX + maxX) / 2.0;
-    const double offsetY = height() / 2.0 + scale * (minY + maxY) / 2.0;
-    return {scale, offsetX, offsetY};
+    const double offsetX = fit.center().x() - scale * (minX + maxX) / 2.0;
+    const double offsetY = fit.center().y() + scale * (minY + maxY) / 2.0;
+    return {scale, offsetX, offsetY, plot};
 }
 
 QPointF BaseMapView::toWidget(XY xy) const {
@@ -229,8 +253,8 @@ QFont BaseMapView::labelFont() const {
 
 BaseMapView::MapRect BaseMapView::visibleMap() const {
     const Frame f = frame();
-    return {(0 - f.offsetX) / f.scale, (width() - f.offsetX) / f.scale,
-            (f.offsetY - height()) / f.scale, f.offsetY / f.scale};
+    return {(f.plot.left() - f.offsetX) / f.scale, (f.plot.right() - f.offsetX) / f.scale,
+            (f.offsetY - f.plot.bottom()) / f.scale, (f.offsetY - f.plot.top()) / f.scale};
 }
 
 double BaseMapView::gridStep() const {
@@ -241,10 +265,60 @@ double BaseMapView::gridStep() const {
         std::max({std::abs(m.x0), std::abs(m.x1), std::abs(m.y0), std::abs(m.y1)});
     const double labelPixels =
         QFontMetricsF(labelFont()).horizontalAdvance(QString::number(extent, 'f', 0)) + 8.0;
-    const double least = std::max((width() - 72.0) / f.scale / 5.0, labelPixels / f.scale);
+    const double least = std::max(f.plot.width() / f.scale / 5.0, labelPixels / f.scale);
     const double magnitude = std::pow(10.0, std::floor(std::log10(std::max(least, 1e-9))));
     const double ratio = least / magnitude;  // in [1, 10)
     return (ratio <= 1 ? 1 : ratio <= 2 ? 2 : ratio <= 5 ? 5 : 10) * magnitude;
+}
+
+BaseMapView::Layout BaseMapView::layout() const {
+    Layout out;
+    const Frame f = frame();
+    out.plot = f.plot;
+    const QFontMetricsF grid(labelFont()), text(font());
+    const double step = gridStep();
+    const auto [x0, x1, y0, y1] = visibleMap();
+    // Eastings centred under their lines, northings right-aligned beside theirs; a label that
+    // would leave the widget or run into the previous one is left out.
+    for (double gx = std::ceil(x0 / step) * step; gx <= x1; gx += step) {
+        const QString label = QString::number(gx, 'f', 0);
+        const double w = grid.horizontalAdvance(label), x = toWidget({gx, y0}).x();
+        const QRectF r(x - w / 2, f.plot.bottom() + 2, w, grid.height());
+        if (r.left() < f.plot.left() - 2 || r.right() > width()) continue;
+        if (!out.eastings.empty() && out.eastings.back().rect.right() + 4 > r.left()) continue;
+        out.eastings.push_back({label, r});
+    }
+    for (double gy = std::ceil(y0 / step) * step; gy <= y1; gy += step) {
+        const QString label = QString::number(gy, 'f', 0);
+        const double w = grid.horizontalAdvance(label), y = toWidget({x0, gy}).y();
+        const QRectF r(f.plot.left() - 3 - w, y - grid.height() / 2, w, grid.height());
+        if (r.top() < 0 || r.bottom() > f.plot.bottom()) continue;
+        out.northings.push_back({label, r});
+    }
+    // Corner labels outwards from the outline's centre, kept inside the plot.
+    const auto corners = session_->survey().corners();
+    QPointF centre(0, 0);
+    for (const auto& c : corners) centre += toWidget(c.xy) / 4.0;
+    for (int i = 0; i < 4; ++i) {
+        const QPointF p = toWidget(corners[static_cast<std::size_t>(i)].xy);
+        const QString label = cornerText(i);
+        const QSizeF size(text.horizontalAdvance(label), text.height());
+        QPointF topLeft(p.x() >= centre.x() ? p.x() + 4 : p.x() - 4 - size.width(),
+                        p.y() < centre.y() ? p.y() - 2 - size.height() : p.y() + 2);
+        topLeft.setX(std::clamp(topLeft.x(), f.plot.left() + 1,
+                                std::max(f.plot.left() + 1, f.plot.right() - 1 - size.width())));
+        topLeft.setY(std::clamp(topLeft.y(), f.plot.top() + 1,
+                                std::max(f.plot.top() + 1, f.plot.bottom() - 1 - size.height())));
+        out.corners.push_back({label, QRectF(topLeft, size)});
+    }
+    out.northArrow = QRectF(f.plot.right() - 24, f.plot.top() + 2, 20, 44);
+    // The scale bar: one grid step, bottom left of the plot, its label above it.
+    out.scaleBar = QRectF(f.plot.left() + 8, f.plot.bottom() - 10 - grid.height(),
+                          std::min(step * f.scale, f.plot.width() - 40), grid.height() + 6);
+    if (!horizonImage().isNull())
+        out.legend = QRectF(f.plot.left() + 6, f.plot.top() + 2,
+                            std::min(200.0, f.plot.width() - 40), legendHeight(text));
+    return out;
 }
 
 void BaseMapView::paintEvent(QPaintEvent*) {
@@ -252,35 +326,36 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     painter.setRenderHint(QPainter::Antialiasing);
     painter.fillRect(rect(), QColor(250, 250, 248));
     const Survey& s = session_->survey();
-    const Frame f = frame();
-    // Coordinate grid at round numbers.
+    const Layout l = layout();
     const double gridStep = this->gridStep();
-    painter.setPen(QPen(QColor(220, 220, 215), 1.0));
     const auto [x0, x1, y0, y1] = visibleMap();
+    // Coordinate grid at round numbers, inside the plot; labels in the margins.
+    painter.save();
+    painter.setClipRect(l.plot);
+    painter.setPen(QPen(QColor(220, 220, 215), 1.0));
+    for (double gx = std::ceil(x0 / gridStep) * gridStep; gx <= x1; gx += gridStep)
+        painter.drawLine(toWidget({gx, y0}), toWidget({gx, y1}));
+    for (double gy = std::ceil(y0 / gridStep) * gridStep; gy <= y1; gy += gridStep)
+        painter.drawLine(toWidget({x0, gy}), toWidget({x1, gy}));
+    painter.restore();
+    painter.setPen(QPen(QColor(190, 190, 185), 1.0));
+    painter.drawRect(l.plot);
     painter.setFont(labelFont());
-    for (double gx = std::ceil(x0 / gridStep) * gridStep; gx <= x1; gx += gridStep) {
-        const QPointF a = toWidget({gx, y0}), b = toWidget({gx, y1});
-        painter.setPen(QPen(QColor(220, 220, 215), 1.0));
-        painter.drawLine(a, b);
-        painter.setPen(QColor(150, 150, 145));
-        painter.drawText(QPointF(a.x() + 2, height() - 3), QString::number(gx, 'f', 0));
-    }
-    for (double gy = std::ceil(y0 / gridStep) * gridStep; gy <= y1; gy += gridStep) {
-        const QPointF a = toWidget({x0, gy}), b = toWidget({x1, gy});
-        painter.setPen(QPen(QColor(220, 220, 215), 1.0));
-        painter.drawLine(a, b);
-        painter.setPen(QColor(150, 150, 145));
-        painter.drawText(QPointF(2, a.y() - 2), QString::number(gy, 'f', 0));
-    }
-    // Survey outline and corner annotations.
+    painter.setPen(QColor(120, 120, 115));
+    for (const Text& t : l.eastings) painter.drawText(t.rect, Qt::AlignCenter, t.text);
+    for (const Text& t : l.northings)
+        painter.drawText(t.rect, Qt::AlignRight | Qt::AlignVCenter, t.text);
+    painter.setFont(font());
+    painter.setClipRect(l.plot);
+    // Survey outline.
     const auto corners = s.corners();
     QPolygonF outline;
     for (const auto& c : corners) outline << toWidget(c.xy);
     painter.setPen(QPen(QColor(40, 60, 110), 2.0));
     painter.setBrush(QColor(200, 210, 235, 120));
     painter.drawPolygon(outline);
-    // The active horizon's depth map: image pixel (xl, il) onto its bin, through the survey's
-    // affine transform.
+    // The active horizon's map: image pixel (xl, il) onto its bin, through the survey's affine
+    // transform; its legend (name, coverage, colour scale) at the top.
     if (const QImage& map = horizonImage(); !map.isNull()) {
         auto at = [&](double il, double xl) {
             return toWidget(s.transform.toXY(s.inlines.lineAt(il), s.crosslines.lineAt(xl)));
@@ -290,22 +365,10 @@ void BaseMapView::paintEvent(QPaintEvent*) {
         painter.setTransform(QTransform(u.x(), u.y(), v.x(), v.y(), a.x(), a.y()), true);
         painter.drawImage(QPointF(0, 0), map);
         painter.restore();
-        const QStringList range = map.text(QStringLiteral("range")).split(QLatin1Char(' '));
-        const Horizon& h = session_->horizon(session_->activeHorizon());
-        const double coverage =
-            100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
-        painter.setPen(QColor(30, 30, 40));
-        painter.drawText(QPointF(12, 16), tr("%1: %2–%3 %4, %5 % covered")
-                                              .arg(QString::fromStdString(h.name))
-                                              .arg(range.value(0).toDouble(), 0, 'f', 0)
-                                              .arg(range.value(1).toDouble(), 0, 'f', 0)
-                                              .arg(QString::fromLatin1(toString(s.z.unit)))
-                                              .arg(coverage, 0, 'f', 1));
+        paintLegend(painter, l.legend);
     }
     painter.setPen(QColor(30, 30, 40));
-    for (const auto& c : corners)
-        painter.drawText(toWidget(c.xy) + QPointF(4, -4),
-                         QStringLiteral("%1/%2").arg(c.il).arg(c.xl));
+    for (const Text& t : l.corners) painter.drawText(t.rect, Qt::AlignCenter, t.text);
     // The current inline and crossline.
     const int il = static_cast<int>(s.inlines.lineAt(session_->index(SliceAxis::Inline)));
     const int xl = static_cast<int>(s.crosslines.lineAt(session_->index(SliceAxis::Crossline)));
@@ -326,19 +389,65 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     // North arrow (grid north is up) and scale bar.
     painter.setPen(QPen(QColor(30, 30, 40), 1.5));
     painter.setBrush(QColor(30, 30, 40));
-    const QPointF top(width() - 22, 14), bottom(width() - 22, 40);
+    const QRectF n = l.northArrow;
+    const QPointF top(n.center().x(), n.top() + 2), bottom(n.center().x(), n.top() + 28);
     painter.drawLine(bottom, top);
     painter.drawPolygon(QPolygonF({top, top + QPointF(-5, 9), top + QPointF(5, 9)}));
-    painter.drawText(QPointF(width() - 26, 54), QStringLiteral("N"));
+    painter.drawText(QRectF(n.left(), n.top() + 28, n.width(), n.height() - 28), Qt::AlignCenter,
+                     QStringLiteral("N"));
+    const QRectF b = l.scaleBar;
+    const double barY = b.bottom() - 3;
+    painter.drawLine(QPointF(b.left(), barY), QPointF(b.right(), barY));
+    painter.drawLine(QPointF(b.left(), barY - 4), QPointF(b.left(), barY + 3));
+    painter.drawLine(QPointF(b.right(), barY - 4), QPointF(b.right(), barY + 3));
+    painter.setFont(labelFont());
     const double barMetres = gridStep;
-    const double barPixels = barMetres * f.scale;
-    const QPointF barStart(12, height() - 18);
-    painter.drawLine(barStart, barStart + QPointF(barPixels, 0));
-    painter.drawLine(barStart + QPointF(0, -4), barStart + QPointF(0, 4));
-    painter.drawLine(barStart + QPointF(barPixels, -4), barStart + QPointF(barPixels, 4));
-    painter.drawText(barStart + QPointF(0, -6),
+    painter.drawText(QRectF(b.left() + 3, b.top() - 3, 200, b.height() - 3),
+                     Qt::AlignLeft | Qt::AlignTop,
                      barMetres >= 1000 ? QStringLiteral("%1 km").arg(barMetres / 1000.0)
                                        : QStringLiteral("%1 m").arg(barMetres));
+}
+
+double BaseMapView::legendHeight(const QFontMetricsF& text) const {
+    return text.height() + 10.0 + QFontMetricsF(labelFont()).height();
+}
+
+void BaseMapView::paintLegend(QPainter& painter, const QRectF& r) const {
+    const Survey& s = session_->survey();
+    const QStringList range = horizonImage().text(QStringLiteral("range")).split(QLatin1Char(' '));
+    const Horizon& h = session_->horizon(session_->activeHorizon());
+    const double coverage =
+        100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
+    const QFontMetricsF text(font());
+    painter.save();
+    painter.setPen(Qt::NoPen);
+    painter.setBrush(QColor(250, 250, 248, 220));
+    painter.drawRect(r.adjusted(-3, -1, 3, 1));
+    painter.setPen(QColor(30, 30, 40));
+    painter.drawText(
+        QRectF(r.left(), r.top(), r.width(), text.height()), Qt::AlignLeft | Qt::AlignVCenter,
+        text.elidedText(
+            tr("%1, %2 % covered").arg(QString::fromStdString(h.name)).arg(coverage, 0, 'f', 1),
+            Qt::ElideRight, r.width()));
+    // The colour scale: shallow to deep, the range's ends under it.
+    const QRectF bar(r.left(), r.top() + text.height() + 2, r.width(), 6);
+    QLinearGradient gradient(bar.topLeft(), bar.topRight());
+    for (int i = 0; i <= 8; ++i) {
+        const auto c = depthColour(i / 8.0);
+        gradient.setColorAt(i / 8.0, QColor(c[0], c[1], c[2]));
+    }
+    painter.setPen(Qt::NoPen);
+    painter.setBrush(gradient);
+    painter.drawRect(bar);
+    painter.setPen(QColor(30, 30, 40));
+    painter.setFont(labelFont());
+    const QRectF under(r.left(), bar.bottom() + 1, r.width(), r.bottom() - bar.bottom() - 1);
+    const QString unit = QString::fromLatin1(toString(s.z.unit));
+    painter.drawText(under, Qt::AlignLeft | Qt::AlignVCenter,
+                     QStringLiteral("%1 %2").arg(range.value(0).toDouble(), 0, 'f', 0).arg(unit));
+    painter.drawText(under, Qt::AlignRight | Qt::AlignVCenter,
+                     QStringLiteral("%1 %2").arg(range.value(1).toDouble(), 0, 'f', 0).arg(unit));
+    painter.restore();
 }
 
 void BaseMapView::mouseMoveEvent(QMouseEvent* event) {
@@ -377,9 +486,9 @@ void BaseMapDock::setSession(SurveySession* session) {
 QString readoutLine(const SurveySession& session, const SurveyPoint& point) {
     const PointReadout r = session.readout(point);
     QString line = QStringLiteral("IL %1  XL %2  Z %3 %4")
-                       .arg(r.inlineNumber, 0, 'f', 1)
-                       .arg(r.crosslineNumber, 0, 'f', 1)
-                       .arg(r.z, 0, 'f', 1)
+                       .arg(r.inlineNumber)
+                       .arg(r.crosslineNumber)
+                       .arg(r.z, 0, 'g', 10)
                        .arg(QString::fromLatin1(toString(session.survey().z.unit)));
     if (r.amplitude) line += QStringLiteral("  amp %1").arg(*r.amplitude, 0, 'g', 5);
     line += QStringLiteral("  X %1  Y %2").arg(r.xy.x, 0, 'f', 1).arg(r.xy.y, 0, 'f', 1);
@@ -433,9 +542,22 @@ void SurveyInfoDock::setSession(SurveySession* session) {
     fact(tr("Bin size"),
          QStringLiteral("%1 × %2").arg(s.binSize()[0], 0, 'f', 2).arg(s.binSize()[1], 0, 'f', 2));
     fact(tr("Rotation"), QStringLiteral("%1°").arg(s.rotationDegrees(), 0, 'f', 3));
-    for (const QString& name : {tr("IL"), tr("XL"), tr("Z value"), tr("Amplitude"), tr("X"),
-                                tr("Y"), tr("Latitude"), tr("Longitude"), tr("MGRS")})
-        fact(name, QStringLiteral("–"));
+    // The readout's fields are as wide as their widest value from the start, so that the dock
+    // is made wide enough for them and a longitude or MGRS reference never needs a scroll bar.
+    const std::pair<const char*, QString> readout[] = {
+        {"IL", QStringLiteral("-000000")},           {"XL", QStringLiteral("-000000")},
+        {"Z value", QStringLiteral("-00000.00 ms")}, {"Amplitude", QStringLiteral("-0.00000e+00")},
+        {"X", QStringLiteral("-0000000.00")},        {"Y", QStringLiteral("-0000000.00")},
+        {"Latitude", QStringLiteral("-00.0000000")}, {"Longitude", QStringLiteral("-000.0000000")},
+        {"MGRS", QStringLiteral("00WWW0000000000")}};
+    for (const auto& [name, widest] : readout) {
+        const QString title = tr(name);
+        fact(title, QStringLiteral("–"));
+        QLabel* value = fields_[title];
+        value->setObjectName(
+            QStringLiteral("readout%1").arg(QString::fromLatin1(name).remove(QLatin1Char(' '))));
+        value->setMinimumWidth(value->fontMetrics().horizontalAdvance(widest) + 2);
+    }
     setScrollingBody(this, body);
     connect(session_, &SurveySession::cursorChanged, this, &SurveyInfoDock::updateCursor);
 }
@@ -455,10 +577,10 @@ void SurveyInfoDock::updateCursor() {
         return;
     }
     const PointReadout r = session_->readout(*cursor);
-    set(tr("IL"), QString::number(r.inlineNumber, 'f', 2));
-    set(tr("XL"), QString::number(r.crosslineNumber, 'f', 2));
+    set(tr("IL"), QString::number(r.inlineNumber));
+    set(tr("XL"), QString::number(r.crosslineNumber));
     set(tr("Z value"), QStringLiteral("%1 %2")
-                           .arg(r.z, 0, 'f', 2)
+                           .arg(r.z, 0, 'g', 10)
                            .arg(QString::fromLatin1(toString(session_->survey().z.unit))));
     set(tr("Amplitude"), r.amplitude ? QString::number(*r.amplitude, 'g', 6) : QStringLiteral("–"));
     set(tr("X"), QString::number(r.xy.x, 'f', 2));

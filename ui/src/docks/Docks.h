@@ -18,6 +18,9 @@ class QLabel;
 class QSpinBox;
 class QUndoStack;
 
+class QFontMetricsF;
+class QPainter;
+
 namespace penumbra::ui {
 
 // Shading (DO or EA), step Δt (and the samples per ray it gives), occlusion interval Δb, cone
@@ -61,9 +64,10 @@ class RenderParamsDock : public QDockWidget {
     int gesture_ = 0, gestureField_ = 0;  // the render-parameter edit in progress
 };
 
-// Map view of the survey in X/Y: the outline with inline and crossline numbers at the corners,
-// the current inline and crossline, a coordinate grid, a north arrow, a scale bar and the cursor;
-// the active horizon as a depth map (its coverage: uncoloured where undefined) with its range.
+// Map view of the survey in X/Y, north up and east right: the outline with inline and
+// crossline numbers at the corners, the current inline and crossline, a coordinate grid labelled
+// in the margins, a north arrow, a scale bar and the cursor; the active horizon as a time or
+// depth map (uncoloured where undefined) with its colour scale and coverage.
 class BaseMapView : public QWidget {
     Q_OBJECT
   public:
@@ -77,6 +81,20 @@ class BaseMapView : public QWidget {
     // The font of the grid's labels (for tests).
     QFont labelFont() const;
 
+    // Where each piece of text and furniture goes; painting draws exactly this. The grid's
+    // eastings label the bottom margin, its northings the left one; the map (outline, corner
+    // labels, scale bar, north arrow, legend) stays inside `plot`.
+    struct Text {
+        QString text;
+        QRectF rect;
+    };
+    struct Layout {
+        QRectF plot;
+        std::vector<Text> eastings, northings, corners;
+        QRectF scaleBar, northArrow, legend;  // legend: empty without a horizon map
+    };
+    Layout layout() const;
+
   protected:
     void paintEvent(QPaintEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
@@ -85,14 +103,18 @@ class BaseMapView : public QWidget {
   private:
     struct Frame {
         double scale, offsetX, offsetY;
+        QRectF plot;
     };
     Frame frame() const;
     const QImage& horizonImage() const;
-    // The map coordinates at the widget's edges.
+    // The map coordinates at the plot's edges.
     struct MapRect {
         double x0, x1, y0, y1;
     };
     MapRect visibleMap() const;
+    QString cornerText(int corner) const;
+    double legendHeight(const QFontMetricsF& text) const;
+    void paintLegend(QPainter& painter, const QRectF& rect) const;
     SurveySession* session_;
     mutable QImage horizonImage_;
     mutable uint64_t horizonImageKey_ = 0;

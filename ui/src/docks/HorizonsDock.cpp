@@ -191,7 +191,9 @@ void HorizonsDock::setSession(SurveySession* session) {
     auto* displayForm = new QFormLayout(display);
     colouring_ = new QComboBox(display);
     colouring_->setObjectName(QStringLiteral("horizonColouring"));
-    colouring_->addItems({tr("Depth"), tr("Amplitude along it")});
+    // Its Z: "Time" on a time survey, "Depth" on a depth one.
+    colouring_->addItems({session_->survey().z.domain == ZDomain::Time ? tr("Time") : tr("Depth"),
+                          tr("Amplitude along it")});
     displayForm->addRow(tr("Colour by"), colouring_);
     layout->addWidget(display);
     layout->addStretch();
@@ -202,7 +204,7 @@ void HorizonsDock::setSession(SurveySession* session) {
     connect(fill, &QPushButton::clicked, this, &HorizonsDock::fillHoles);
     connect(clear, &QPushButton::clicked, this, &HorizonsDock::clearTracked);
     connect(colouring_, &QComboBox::currentIndexChanged, this, [this](int i) {
-        session_->setHorizonColouring(i == 0 ? SurveySession::HorizonColouring::Depth
+        session_->setHorizonColouring(i == 0 ? SurveySession::HorizonColouring::ZValue
                                              : SurveySession::HorizonColouring::Amplitude);
     });
     connect(event_, &QComboBox::currentIndexChanged, this, [this](int i) {

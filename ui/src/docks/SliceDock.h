@@ -4,16 +4,21 @@
 
 #include "views/SliceView.h"
 
-class QComboBox;
-class QDoubleSpinBox;
 class QLabel;
 class QSlider;
+class QSpinBox;
 class QUndoStack;
 
 namespace penumbra::ui {
 
-// A dock holding one slice view, the slider that moves its slice, and its colormap and clip.
-// Every slice move (slider or keys) is an undoable command; a slider drag is one undo step.
+// A dock holding one slice view and what moves through it: the slider, a go-to box (a line
+// number, or a time or depth), the step of the arrow keys (PageUp/PageDown go 10 steps), the
+// zoom level and a Fit button. How amplitudes are shown is the section display's (one setting
+// for all three views, SectionDisplayDock).
+//
+// Moving the slice is navigation: it changes the session's position and never the undo history,
+// which holds edits only (4 steps of browsing once took 5 Ctrl+Z to reach a transfer-function
+// edit). Positions are still saved with the project's view.
 class SliceDock : public QDockWidget {
     Q_OBJECT
   public:
@@ -23,11 +28,11 @@ class SliceDock : public QDockWidget {
 
     SliceView* view() const { return view_; }
     QSlider* slider() const { return slider_; }
-    QComboBox* colormapBox() const { return colormap_; }
-    QDoubleSpinBox* clipBox() const { return clip_; }
+    QSpinBox* goToBox() const { return goTo_; }  // in line numbers (or samples' Z)
+    QSpinBox* stepBox() const { return step_; }  // in slices
 
   private:
-    void moveTo(int index, bool merge);
+    void moveTo(int index);
     void updateLabel();
 
     SurveySession* session_ = nullptr;
@@ -36,8 +41,9 @@ class SliceDock : public QDockWidget {
     SliceView* view_ = nullptr;
     QSlider* slider_ = nullptr;
     QLabel* label_ = nullptr;
-    QComboBox* colormap_ = nullptr;
-    QDoubleSpinBox* clip_ = nullptr;
+    QSpinBox* goTo_ = nullptr;
+    QSpinBox* step_ = nullptr;
+    QLabel* zoom_ = nullptr;
 };
 
 }  // namespace penumbra::ui

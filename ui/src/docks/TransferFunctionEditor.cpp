@@ -32,16 +32,42 @@ namespace penumbra::ui {
 TransferFunctionEditor::TransferFunctionEditor(SurveySession* session, QWidget* parent)
     : QWidget(parent), session_(session) {
     setObjectName(QStringLiteral("transferFunctionEditor"));
-    setMinimumSize(240, 140);
+    setMinimumSize(240, 150);
     setMouseTracking(true);
     connect(session_, &SurveySession::transferFunctionChanged, this, qOverload<>(&QWidget::update));
 }
 
+// From the top: the curve, the colour strip (its markers sit just above it), the value scale.
 QRectF TransferFunctionEditor::curveArea() const {
-    return QRectF(8, 6, width() - 16, height() - 40);
+    return QRectF(8, 6, width() - 16, height() - 56);
 }
 QRectF TransferFunctionEditor::stripArea() const {
-    return QRectF(8, height() - 28, width() - 16, 20);
+    return QRectF(8, height() - 42, width() - 16, 18);
+}
+
+std::vector<TransferFunctionEditor::ValueLabel> TransferFunctionEditor::valueLabels() const {
+    const TransferFunction& tf = session_->transferFunction();
+    const QRectF s = stripArea();
+    const QFontMetricsF metrics(font());
+    const double top = s.bottom() + 2, height = metrics.height();
+    auto text = [](double v) {
+        return QString::number(v, 'g', 4).replace(QLatin1Char('-'), QChar(0x2212));
+    };
+    std::vector<ValueLabel> labels;
+    const QString low = text(tf.valueMin), high = text(tf.valueMax);
+    labels.push_back({low, QRectF(s.left(), top, metrics.horizontalAdvance(low), height)});
+    const double highWidth = metrics.horizontalAdvance(high);
+    labels.push_back({high, QRectF(s.right() - highWidth, top, highWidth, height)});
+    if (tf.valueMin < 0 && tf.valueMax > 0) {
+        const double x = s.left() + s.width() * (-tf.valueMin) / (tf.valueMax - tf.valueMin);
+        const double w = metrics.horizontalAdvance(QStringLiteral("0"));
+        const QRectF zero(x - w / 2, top, w, height);
+        // Only where it does not run into an end's label.
+        if (!zero.adjusted(-6, 0, 6, 0).intersects(labels[0].rect) &&
+            !zero.adjusted(-6, 0, 6, 0).intersects(labels[1].rect))
+            labels.push_back({QStringLiteral("0"), zero});
+    }
+    return labels;
 }
 
 double TransferFunctionEditor::positionAt(double x) const {
@@ -143,10 +169,8 @@ void TransferFunctionEditor::paintEvent(QPaintEvent*) {
                                        QPointF(p.x() + 5, s.top() - 9)}));
     }
     painter.setPen(QColor(200, 200, 210));
-    painter.drawText(QRectF(a.left(), a.top(), a.width(), 14), Qt::AlignLeft,
-                     QString::number(tf.valueMin, 'g', 4));
-    painter.drawText(QRectF(a.left(), a.top(), a.width(), 14), Qt::AlignRight,
-                     QString::number(tf.valueMax, 'g', 4));
+    for (const ValueLabel& label : valueLabels())
+        painter.drawText(label.rect, Qt::AlignCenter, label.text);
 }
 
 void TransferFunctionEditor::mousePressEvent(QMouseEvent* event) {

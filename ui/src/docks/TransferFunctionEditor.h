@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "models/OpacityPointsModel.h"
 #include "penumbra/ui/SurveySession.h"
@@ -29,7 +30,15 @@ class TransferFunctionEditor : public QWidget {
     // Widget position of an opacity point / colour point (for tests).
     QPointF opacityPointPosition(int index) const;
     QPointF colorPointPosition(int index) const;
-    QSize sizeHint() const override { return {360, 180}; }
+    QSize sizeHint() const override { return {360, 190}; }
+
+    // The amplitude scale under the colour strip: the range's ends (and zero when inside it),
+    // with a true minus sign, where no control point can cover them.
+    struct ValueLabel {
+        QString text;
+        QRectF rect;
+    };
+    std::vector<ValueLabel> valueLabels() const;
 
     // Called with the new TF and a description on every change; `gesture` groups one drag's edits.
     std::function<void(const TransferFunction&, const QString&, int gesture)> edit;

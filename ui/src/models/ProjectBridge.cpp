@@ -28,6 +28,7 @@ ProjectState captureProject(const ProjectState& base, const std::filesystem::pat
     s.view.slices = {session.index(SliceAxis::Inline), session.index(SliceAxis::Crossline),
                      session.index(SliceAxis::Time)};
     s.view.slicePlanesShown = session.slicePlanesShown();
+    s.view.sections = session.sectionDisplay();
     s.view.camera = fromCamera(session.camera());
     s.view.render = fromRenderParams(session.renderParams());
     s.view.activeHorizon = session.activeHorizon();
@@ -49,6 +50,7 @@ void applyProject(const ProjectState& state, SurveySession& session) {
     session.setIndex(SliceAxis::Crossline, state.view.slices[1]);
     session.setIndex(SliceAxis::Time, state.view.slices[2]);
     session.setSlicePlanesShown(state.view.slicePlanesShown);
+    session.setSectionDisplay(state.view.sections);
     for (const ProjectHorizon& h : state.horizons) {
         SurveySession::HorizonEntry entry;
         entry.horizon = h.horizon;

@@ -69,6 +69,23 @@ double SurveySession::clipAtPercentile(double percentile) const {
     return symmetricClip(dataset_.info.statistics, percentile);
 }
 
+void SurveySession::setSectionDisplay(const SectionDisplay& display) {
+    SectionDisplay d = display;
+    d.clipPercentile = std::isfinite(d.clipPercentile) ? std::clamp(d.clipPercentile, 0.0, 49.0)
+                                                       : sections_.clipPercentile;
+    if (!(d.clipAmplitude >= 0.0) || !std::isfinite(d.clipAmplitude))
+        d.clipAmplitude = sections_.clipAmplitude;
+    if (d == sections_) return;
+    sections_ = d;
+    emit sectionDisplayChanged();
+}
+
+double SurveySession::sectionClip() const {
+    if (sections_.clipMode == ClipMode::Amplitude && sections_.clipAmplitude > 0.0)
+        return sections_.clipAmplitude;
+    return std::max(clipAtPercentile(sections_.clipPercentile), 1e-12);
+}
+
 void SurveySession::setCursor(std::optional<SurveyPoint> point, QObject* source) {
     cursor_ = point;
     emit cursorChanged(source);
@@ -77,12 +94,12 @@ void SurveySession::setCursor(std::optional<SurveyPoint> point, QObject* source)
 PointReadout SurveySession::readout(const SurveyPoint& p) const {
     PointReadout r;
     const Survey& s = dataset_.survey;
-    r.inlineNumber = s.inlines.lineAt(p.il);
-    r.crosslineNumber = s.crosslines.lineAt(p.xl);
-    r.z = s.z.valueAt(p.z);
     const int64_t il = std::lround(p.il), xl = std::lround(p.xl), z = std::lround(p.z);
+    r.inlineNumber = std::llround(s.inlines.lineAt(static_cast<double>(il)));
+    r.crosslineNumber = std::llround(s.crosslines.lineAt(static_cast<double>(xl)));
+    r.z = s.z.valueAt(static_cast<double>(z));
     if (dataset_.volume.contains(il, xl, z)) r.amplitude = dataset_.volume.amplitude(il, xl, z);
-    r.xy = s.transform.toXY(r.inlineNumber, r.crosslineNumber);
+    r.xy = s.transform.toXY(s.inlines.lineAt(p.il), s.crosslines.lineAt(p.xl));
     if (geo_) {
         try {
             r.latLon = geo_->toWgs84(r.xy);
@@ -175,7 +192,7 @@ std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
             const float z = data->heights[t];
             if (std::isnan(z)) continue;
             std::array<uint8_t, 3> c;
-            if (colouring_ == HorizonColouring::Depth) {
+            if (colouring_ == HorizonColouring::ZValue) {
                 c = depthColour(hi > lo ? (z - lo) / (hi - lo) : 0.5);
             } else {
                 // The amplitude along the horizon, interpolated between the two nearest samples.

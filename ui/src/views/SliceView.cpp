@@ -4,25 +4,105 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPainterPath>
+#include <QScrollBar>
 #include <QWheelEvent>
 
 #include <algorithm>
 #include <cmath>
 
+#include "models/AxisTicks.h"
 #include "penumbra/horizons/Tracker.h"
-#include "penumbra/tf/TransferFunction.h"
+#include "penumbra/tf/Colormaps.h"
 
 namespace penumbra::ui {
+namespace {
+
+constexpr double kBarExtent = 12.0;    // scroll bars and the colour bar, pixels
+constexpr double kWiggleClip = 1.5;    // a wiggle swings at most this many trace spacings
+constexpr double kMinWiggleGap = 3.0;  // pixels between drawn wiggles (others are skipped)
+
+QString amplitudeText(double v) {
+    return QString::number(v, 'g', 4).replace(QLatin1Char('-'), QChar(0x2212));
+}
+
+QString numberText(double v) {
+    return QString::number(v, 'f', std::abs(v - std::round(v)) < 1e-6 ? 0 : 2)
+        .replace(QLatin1Char('-'), QChar(0x2212));
+}
+
+// A line axis (first, step, count) of the survey.
+struct AxisValues {
+    double first, step;
+    int count;
+};
+
+AxisValues axisValues(const Survey& s, SliceAxis axis) {
+    switch (axis) {
+        case SliceAxis::Inline:
+            return {double(s.inlines.first), double(s.inlines.step), s.inlines.count()};
+        case SliceAxis::Crossline:
+            return {double(s.crosslines.first), double(s.crosslines.step), s.crosslines.count()};
+        case SliceAxis::Time:
+            break;
+    }
+    return {s.z.start, s.z.step, s.z.count};
+}
+
+// The time slice's cells in map X/Y: X = x0 + col·xPerCol + row·xPerRow (likewise Y), where the
+// column is the crossline index and the row the inline index.
+struct MapAffine {
+    double x0, xPerCol, xPerRow, y0, yPerCol, yPerRow;
+    double minX, maxX, minY, maxY;  // the outline of the cells' outer edges
+};
+
+MapAffine mapAffine(const Survey& s) {
+    MapAffine m{};
+    const XY origin = s.transform.toXY(s.inlines.lineAt(0), s.crosslines.lineAt(0));
+    const XY alongXl = s.transform.toXY(s.inlines.lineAt(0), s.crosslines.lineAt(1));
+    const XY alongIl = s.transform.toXY(s.inlines.lineAt(1), s.crosslines.lineAt(0));
+    m.x0 = origin.x, m.y0 = origin.y;
+    m.xPerCol = alongXl.x - origin.x, m.yPerCol = alongXl.y - origin.y;
+    m.xPerRow = alongIl.x - origin.x, m.yPerRow = alongIl.y - origin.y;
+    m.minX = m.minY = 1e300, m.maxX = m.maxY = -1e300;
+    const double cols = s.crosslines.count(), rows = s.inlines.count();
+    for (const auto& [c, r] : {std::pair{-0.5, -0.5}, std::pair{cols - 0.5, -0.5},
+                               std::pair{cols - 0.5, rows - 0.5}, std::pair{-0.5, rows - 0.5}}) {
+        const double x = m.x0 + c * m.xPerCol + r * m.xPerRow;
+        const double y = m.y0 + c * m.yPerCol + r * m.yPerRow;
+        m.minX = std::min(m.minX, x), m.maxX = std::max(m.maxX, x);
+        m.minY = std::min(m.minY, y), m.maxY = std::max(m.maxY, y);
+    }
+    return m;
+}
+
+}  // namespace
 
 SliceView::SliceView(SurveySession* session, SliceAxis axis, QWidget* parent)
     : QWidget(parent), session_(session), axis_(axis) {
     setObjectName(QStringLiteral("%1SliceView").arg(axisName(axis)));
-    setMinimumSize(160, 120);
+    setMinimumSize(200, 140);
     setMouseTracking(true);
     setFocusPolicy(Qt::StrongFocus);
-    clip_ = session_->clipAtPercentile(clipPercentile_);
+    horizontalBar_ = new QScrollBar(Qt::Horizontal, this);
+    verticalBar_ = new QScrollBar(Qt::Vertical, this);
+    for (QScrollBar* bar : {horizontalBar_, verticalBar_}) {
+        bar->hide();
+        connect(bar, &QScrollBar::valueChanged, this, [this] {
+            if (syncingBars_) return;
+            pan_ = {-double(horizontalBar_->value()), -double(verticalBar_->value())};
+            clampPan();
+            update();
+        });
+    }
     rebuildColormap();
     connect(session_, &SurveySession::positionChanged, this, &SliceView::onPositionChanged);
+    connect(session_, &SurveySession::sectionDisplayChanged, this, [this] {
+        rebuildColormap();
+        rebuildImage();
+        clampPan();
+        syncScrollBars();
+    });
     connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
         if (source != this) update();
     });
@@ -44,26 +124,18 @@ SliceAxis SliceView::verticalAxis() const {
     return axis_ == SliceAxis::Time ? SliceAxis::Inline : SliceAxis::Time;
 }
 
-void SliceView::setColormap(Colormap colormap) {
-    if (colormap == colormap_) return;
-    colormap_ = colormap;
-    rebuildColormap();
-    rebuildImage();
-}
-
-void SliceView::setClipPercentile(double percentile) {
-    percentile = std::clamp(percentile, 0.0, 49.0);
-    if (percentile == clipPercentile_) return;
-    clipPercentile_ = percentile;
-    clip_ = session_->clipAtPercentile(percentile);
-    rebuildImage();
+bool SliceView::mapOriented() const {
+    return axis_ == SliceAxis::Time &&
+           session_->sectionDisplay().timeSliceOrientation == TimeSliceOrientation::Map;
 }
 
 void SliceView::rebuildColormap() {
-    const TransferFunction colors = colormap_ == Colormap::Seismic ? TransferFunction::seismic(1.0)
-                                                                   : TransferFunction::gray(1.0);
+    // Entry 0 is the most negative displayed amplitude (the most positive with polarity
+    // reversed), 255 the most positive.
+    const SectionDisplay& d = session_->sectionDisplay();
     for (int i = 0; i < 256; ++i) {
-        const auto c = colors.color8(-1.0 + 2.0 * i / 255.0);
+        const double t = i / 255.0;
+        const auto c = colormapColour(d.colormap, d.polarityReversed ? 1.0 - t : t);
         lut_[static_cast<std::size_t>(i)] = qRgb(c[0], c[1], c[2]);
     }
 }
@@ -73,13 +145,13 @@ void SliceView::rebuildImage() {
     timer.start();
     const Volume& volume = session_->volume();
     const int index = session_->index(axis_);
-    const Slice2D slice = axis_ == SliceAxis::Inline      ? volume.inlineSlice(index)
-                          : axis_ == SliceAxis::Crossline ? volume.crosslineSlice(index)
-                                                          : volume.timeSlice(index);
+    Slice2D slice = axis_ == SliceAxis::Inline      ? volume.inlineSlice(index)
+                    : axis_ == SliceAxis::Crossline ? volume.crosslineSlice(index)
+                                                    : volume.timeSlice(index);
     if (image_.width() != slice.width || image_.height() != slice.height)
         image_ = QImage(static_cast<int>(slice.width), static_cast<int>(slice.height),
                         QImage::Format_RGB32);
-    const float clip = static_cast<float>(std::max(clip_, 1e-12));
+    const float clip = static_cast<float>(session_->sectionClip());
     const float toIndex = 127.5f / clip;
     for (int64_t row = 0; row < slice.height; ++row) {
         auto* line = reinterpret_cast<QRgb*>(image_.scanLine(static_cast<int>(row)));
@@ -92,27 +164,111 @@ void SliceView::rebuildImage() {
             line[col] = lut_[static_cast<std::size_t>(i)];
         }
     }
+    values_ = std::move(slice.values);
     lastUpdateMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
     update();
 }
 
 void SliceView::onPositionChanged(SliceAxis axis, int) {
     if (axis == axis_)
-        rebuildImage();
+        rebuildImage();  // the zoom and pan stay: the interpreter keeps the part looked at
     else
         update();  // only a crosshair moved
 }
 
-QRectF SliceView::imageRect() const {
-    // At zoom 1 the slice fills the widget (seismic views stretch); zoom scales about the pan.
-    const QSizeF size(width() * zoom_, height() * zoom_);
-    return QRectF(pan_, size);
+// --- Geometry -------------------------------------------------------------------------------
+
+QRectF SliceView::plotRect() const {
+    const QFontMetricsF fm(font());
+    // Side labels: as wide as the widest the axis can show, with its title along the edge.
+    double sideLabel = 0;
+    if (mapOriented()) {
+        const MapAffine m = mapAffine(session_->survey());
+        sideLabel = fm.horizontalAdvance(numberText(std::max(std::abs(m.minY), std::abs(m.maxY))) +
+                                         QStringLiteral("0"));
+    } else {
+        const AxisValues v = axisValues(session_->survey(), verticalAxis());
+        for (double end : {v.first, v.first + v.step * (v.count - 1)})
+            sideLabel = std::max(sideLabel, fm.horizontalAdvance(numberText(end)));
+    }
+    const double left = fm.height() + 4 + sideLabel + 6;
+    const double top = fm.height() + 6;
+    const double clip = session_->sectionClip();
+    const double barLabel = std::max(fm.horizontalAdvance(amplitudeText(-clip)),
+                                     fm.horizontalAdvance(amplitudeText(clip)));
+    const double right = kBarExtent + 6 + kBarExtent + 4 + barLabel + 2;
+    const double bottom = kBarExtent + 2;
+    return QRectF(left, top, std::max(1.0, width() - left - right),
+                  std::max(1.0, height() - top - bottom));
+}
+
+QTransform SliceView::indexToContent() const {
+    const QRectF plot = plotRect();
+    const SectionDisplay& d = session_->sectionDisplay();
+    if (mapOriented()) {
+        const MapAffine m = mapAffine(session_->survey());
+        const double k = std::min(plot.width() / std::max(m.maxX - m.minX, 1e-9),
+                                  plot.height() / std::max(m.maxY - m.minY, 1e-9));
+        return QTransform(k * m.xPerCol, -k * m.yPerCol, k * m.xPerRow, -k * m.yPerRow,
+                          k * (m.x0 - m.minX), k * (m.maxY - m.y0));
+    }
+    double cellWidth = plot.width() / std::max(1, columns());
+    double cellHeight = plot.height() / std::max(1, rows());
+    if (d.fixedScale) {
+        const double pixelsPerCm = logicalDpiX() / 2.54;
+        cellWidth = pixelsPerCm / d.tracesPerCm;
+        cellHeight = axis_ == SliceAxis::Time
+                         ? cellWidth
+                         : pixelsPerCm * std::abs(session_->survey().z.step) / d.zPerCm;
+    }
+    return QTransform(cellWidth, 0, 0, cellHeight, cellWidth / 2, cellHeight / 2);
+}
+
+QSizeF SliceView::contentSize() const {
+    const QRectF box =
+        indexToContent().mapRect(QRectF(-0.5, -0.5, std::max(1, columns()), std::max(1, rows())));
+    return box.size();
+}
+
+QTransform SliceView::indexToWidget() const {
+    const QRectF plot = plotRect();
+    return indexToContent() * QTransform::fromScale(zoom_, zoom_) *
+           QTransform::fromTranslate(plot.left() + pan_.x(), plot.top() + pan_.y());
+}
+
+void SliceView::clampPan() {
+    const QRectF plot = plotRect();
+    const QSizeF content = contentSize() * zoom_;
+    auto clamp = [](double pan, double view, double extent) {
+        return extent <= view ? (view - extent) / 2 : std::clamp(pan, view - extent, 0.0);
+    };
+    pan_ = {clamp(pan_.x(), plot.width(), content.width()),
+            clamp(pan_.y(), plot.height(), content.height())};
+}
+
+void SliceView::syncScrollBars() {
+    const QRectF plot = plotRect();
+    const QSizeF content = contentSize() * zoom_;
+    syncingBars_ = true;
+    horizontalBar_->setGeometry(
+        QRectF(plot.left(), plot.bottom() + 2, plot.width(), kBarExtent).toAlignedRect());
+    verticalBar_->setGeometry(
+        QRectF(plot.right() + 2, plot.top(), kBarExtent, plot.height()).toAlignedRect());
+    const int overX = static_cast<int>(std::ceil(content.width() - plot.width()));
+    const int overY = static_cast<int>(std::ceil(content.height() - plot.height()));
+    horizontalBar_->setVisible(overX > 0);
+    verticalBar_->setVisible(overY > 0);
+    horizontalBar_->setRange(0, std::max(0, overX));
+    verticalBar_->setRange(0, std::max(0, overY));
+    horizontalBar_->setPageStep(static_cast<int>(plot.width()));
+    verticalBar_->setPageStep(static_cast<int>(plot.height()));
+    horizontalBar_->setValue(static_cast<int>(std::lround(-pan_.x())));
+    verticalBar_->setValue(static_cast<int>(std::lround(-pan_.y())));
+    syncingBars_ = false;
 }
 
 QPointF SliceView::positionOf(double column, double row) const {
-    const QRectF r = imageRect();
-    return {r.left() + (column + 0.5) * r.width() / std::max(1, image_.width()),
-            r.top() + (row + 0.5) * r.height() / std::max(1, image_.height())};
+    return indexToWidget().map(QPointF(column, row));
 }
 
 QPointF SliceView::crosshair() const {
@@ -120,53 +276,290 @@ QPointF SliceView::crosshair() const {
 }
 
 SurveyPoint SliceView::pointAt(QPointF position) const {
-    const QRectF r = imageRect();
-    const double column = (position.x() - r.left()) / r.width() * image_.width() - 0.5;
-    const double row = (position.y() - r.top()) / r.height() * image_.height() - 0.5;
-    SurveyPoint p;
+    bool invertible = false;
+    const QPointF index = indexToWidget().inverted(&invertible).map(position);
+    const double column = index.x(), row = index.y();
     const double here = session_->index(axis_);
     switch (axis_) {
         case SliceAxis::Inline:
-            p = {here, column, row};
-            break;
+            return {here, column, row};
         case SliceAxis::Crossline:
-            p = {column, here, row};
-            break;
+            return {column, here, row};
         case SliceAxis::Time:
-            p = {row, column, here};
-            break;
+            return {row, column, here};
     }
-    return p;
+    return {};
+}
+
+// --- Axes and colour bar ----------------------------------------------------------------------
+
+QString SliceView::topTitle() const {
+    if (mapOriented()) return tr("Easting (m)");
+    return horizontalAxis() == SliceAxis::Inline ? tr("IL") : tr("XL");
+}
+
+QString SliceView::sideTitle() const {
+    if (mapOriented()) return tr("Northing (m)");
+    if (verticalAxis() == SliceAxis::Inline) return tr("IL");
+    const Survey& s = session_->survey();
+    return tr("%1 (%2)")
+        .arg(s.z.domain == ZDomain::Time ? tr("Time") : tr("Depth"))
+        .arg(QString::fromLatin1(toString(s.z.unit)));
+}
+
+std::vector<SliceView::Tick> SliceView::topTicks() const {
+    std::vector<Tick> ticks;
+    const QRectF plot = plotRect();
+    const QFontMetricsF fm(font());
+    if (mapOriented()) {
+        const MapAffine m = mapAffine(session_->survey());
+        const double k = zoom_ * std::min(plot.width() / std::max(m.maxX - m.minX, 1e-9),
+                                          plot.height() / std::max(m.maxY - m.minY, 1e-9));
+        const double x0 = m.minX - pan_.x() / k;  // the eastings at the plot's edges
+        const double x1 = x0 + plot.width() / k;
+        const double step = niceStep(
+            (fm.horizontalAdvance(numberText(std::abs(m.maxX)) + QStringLiteral("00"))) / k);
+        for (double x = std::ceil(x0 / step) * step; x <= x1; x += step) {
+            const double position = plot.left() + pan_.x() + (x - m.minX) * k;
+            ticks.push_back({x, position, numberText(x)});
+        }
+        return ticks;
+    }
+    const AxisValues v = axisValues(session_->survey(), horizontalAxis());
+    const double widest =
+        std::max(fm.horizontalAdvance(numberText(v.first)),
+                 fm.horizontalAdvance(numberText(v.first + v.step * (v.count - 1))));
+    const QTransform t = indexToWidget();
+    const double content = contentSize().width() * zoom_;
+    for (double value : axisTicks(v.first, v.step, v.count, content, widest + 14)) {
+        const double position = t.map(QPointF((value - v.first) / v.step, 0)).x();
+        if (position < plot.left() - 0.5 || position > plot.right() + 0.5) continue;
+        ticks.push_back({value, position, numberText(value)});
+    }
+    return ticks;
+}
+
+std::vector<SliceView::Tick> SliceView::sideTicks() const {
+    std::vector<Tick> ticks;
+    const QRectF plot = plotRect();
+    const QFontMetricsF fm(font());
+    if (mapOriented()) {
+        const MapAffine m = mapAffine(session_->survey());
+        const double k = zoom_ * std::min(plot.width() / std::max(m.maxX - m.minX, 1e-9),
+                                          plot.height() / std::max(m.maxY - m.minY, 1e-9));
+        const double yTop = m.maxY + pan_.y() / k;  // the northings at the plot's edges
+        const double yBottom = yTop - plot.height() / k;
+        const double step = niceStep(2.5 * fm.height() / k);
+        for (double y = std::ceil(yBottom / step) * step; y <= yTop; y += step) {
+            const double position = plot.top() + pan_.y() + (m.maxY - y) * k;
+            ticks.push_back({y, position, numberText(y)});
+        }
+        return ticks;
+    }
+    const AxisValues v = axisValues(session_->survey(), verticalAxis());
+    const QTransform t = indexToWidget();
+    const double content = contentSize().height() * zoom_;
+    for (double value : axisTicks(v.first, v.step, v.count, content, 2.5 * fm.height())) {
+        const double position = t.map(QPointF(0, (value - v.first) / v.step)).y();
+        if (position < plot.top() - 0.5 || position > plot.bottom() + 0.5) continue;
+        ticks.push_back({value, position, numberText(value)});
+    }
+    return ticks;
+}
+
+SliceView::ColourBar SliceView::colourBar() const {
+    const QRectF plot = plotRect();
+    ColourBar bar;
+    bar.bar = QRectF(plot.right() + 2 + kBarExtent + 6, plot.top(), kBarExtent, plot.height());
+    const double clip = session_->sectionClip();
+    bar.top = clip;
+    bar.bottom = -clip;
+    bar.labels = {{clip, bar.bar.top(), amplitudeText(clip)},
+                  {0.0, bar.bar.center().y(), QStringLiteral("0")},
+                  {-clip, bar.bar.bottom(), amplitudeText(-clip)}};
+    return bar;
+}
+
+// --- Painting ---------------------------------------------------------------------------------
+
+void SliceView::resizeEvent(QResizeEvent*) {
+    clampPan();
+    syncScrollBars();
 }
 
 void SliceView::paintEvent(QPaintEvent*) {
     QPainter painter(this);
     painter.fillRect(rect(), palette().window());
     if (image_.isNull()) return;
-    painter.drawImage(imageRect(), image_);
-    const QPointF c = crosshair();
+    const QRectF plot = plotRect();
+    const SectionDisplay& d = session_->sectionDisplay();
+    const bool sections = axis_ != SliceAxis::Time;
+    const bool density = !sections || d.mode != SectionMode::Wiggle;
+    painter.save();
+    painter.setClipRect(plot);
+    painter.fillRect(plot, density ? QColor(70, 70, 74) : QColor(Qt::white));
+    if (density) {
+        painter.save();
+        painter.setTransform(QTransform::fromTranslate(-0.5, -0.5) * indexToWidget(), true);
+        painter.drawImage(QPointF(0, 0), image_);
+        painter.restore();
+    }
+    if (sections && d.mode != SectionMode::Density) paintWiggles(painter);
+    if (d.grid) {
+        painter.setPen(QPen(QColor(0, 0, 0, 90), 1.0, Qt::DotLine));
+        for (const Tick& t : topTicks())
+            painter.drawLine(QPointF(t.position, plot.top()), QPointF(t.position, plot.bottom()));
+        for (const Tick& t : sideTicks())
+            painter.drawLine(QPointF(plot.left(), t.position), QPointF(plot.right(), t.position));
+    }
+    // The other two slices: a line along each, over the whole slice.
+    const double column = session_->index(horizontalAxis()), row = session_->index(verticalAxis());
     painter.setPen(QPen(QColor(20, 20, 20, 200), 1.0, Qt::DashLine));
-    painter.drawLine(QPointF(c.x(), 0), QPointF(c.x(), height()));
-    painter.drawLine(QPointF(0, c.y()), QPointF(width(), c.y()));
+    painter.drawLine(positionOf(column, -0.5), positionOf(column, rows() - 0.5));
+    painter.drawLine(positionOf(-0.5, row), positionOf(columns() - 0.5, row));
     // The point under the mouse in another view, projected into this slice.
     if (const auto& cursor = session_->cursor()) {
-        double column = 0, row = 0;
+        double c = 0, r = 0;
         switch (axis_) {
             case SliceAxis::Inline:
-                column = cursor->xl, row = cursor->z;
+                c = cursor->xl, r = cursor->z;
                 break;
             case SliceAxis::Crossline:
-                column = cursor->il, row = cursor->z;
+                c = cursor->il, r = cursor->z;
                 break;
             case SliceAxis::Time:
-                column = cursor->xl, row = cursor->il;
+                c = cursor->xl, r = cursor->il;
                 break;
         }
-        const QPointF q = positionOf(column, row);
         painter.setPen(QPen(QColor(255, 200, 0), 1.5));
-        painter.drawEllipse(q, 4.0, 4.0);
+        painter.setBrush(Qt::NoBrush);
+        painter.drawEllipse(positionOf(c, r), 4.0, 4.0);
     }
     paintHorizons(painter);
+    if (mapOriented()) {
+        // The corners' line numbers, as on the base map.
+        const Survey& s = session_->survey();
+        const QFontMetricsF fm(font());
+        painter.setPen(QColor(20, 20, 30));
+        const double cols = columns() - 1.0, rws = rows() - 1.0;
+        for (const auto& [c, r] : {std::pair{0.0, 0.0}, std::pair{cols, 0.0}, std::pair{cols, rws},
+                                   std::pair{0.0, rws}}) {
+            const QString text =
+                QStringLiteral("%1/%2").arg(s.inlines.lineAt(r)).arg(s.crosslines.lineAt(c));
+            const QPointF p = positionOf(c, r);
+            QRectF box(p + QPointF(3, -fm.height() - 1),
+                       QSizeF(fm.horizontalAdvance(text), fm.height()));
+            box.moveLeft(std::clamp(box.left(), plot.left() + 1,
+                                    std::max(plot.left() + 1, plot.right() - box.width() - 1)));
+            box.moveTop(std::clamp(box.top(), plot.top() + 1,
+                                   std::max(plot.top() + 1, plot.bottom() - box.height() - 1)));
+            painter.fillRect(box, QColor(255, 255, 255, 170));
+            painter.drawText(box, Qt::AlignCenter, text);
+        }
+    }
+    painter.restore();
+    painter.setPen(QColor(120, 120, 125));
+    painter.drawRect(plot);
+    paintAxes(painter);
+    paintColourBar(painter);
+}
+
+void SliceView::paintAxes(QPainter& painter) const {
+    const QRectF plot = plotRect();
+    const QFontMetricsF fm(font());
+    painter.setPen(palette().color(QPalette::WindowText));
+    for (const Tick& t : topTicks()) {
+        painter.drawLine(QPointF(t.position, plot.top() - 4), QPointF(t.position, plot.top()));
+        const double w = fm.horizontalAdvance(t.text);
+        const double left = std::clamp(t.position - w / 2, plot.left() - w / 2, width() - w);
+        painter.drawText(QRectF(left, 1, w, fm.height()), Qt::AlignCenter, t.text);
+    }
+    for (const Tick& t : sideTicks()) {
+        painter.drawLine(QPointF(plot.left() - 4, t.position), QPointF(plot.left(), t.position));
+        const double w = plot.left() - 6 - (fm.height() + 4);
+        painter.drawText(QRectF(fm.height() + 4, t.position - fm.height() / 2, w, fm.height()),
+                         Qt::AlignRight | Qt::AlignVCenter, t.text);
+    }
+    // The axes' names: the top one in the corner, the side one along the left edge.
+    QFont bold = font();
+    bold.setBold(true);
+    painter.setFont(bold);
+    painter.drawText(QRectF(0, 1, plot.left() - 6, fm.height()), Qt::AlignRight | Qt::AlignVCenter,
+                     topTitle());
+    painter.save();
+    painter.translate(1, plot.center().y());
+    painter.rotate(-90);
+    painter.drawText(QRectF(-plot.height() / 2, 0, plot.height(), fm.height()), Qt::AlignCenter,
+                     sideTitle());
+    painter.restore();
+    painter.setFont(font());
+}
+
+void SliceView::paintColourBar(QPainter& painter) const {
+    const ColourBar bar = colourBar();
+    QLinearGradient gradient(bar.bar.topLeft(), bar.bar.bottomLeft());
+    for (int i = 0; i <= 16; ++i)
+        gradient.setColorAt(i / 16.0, QColor(lut_[static_cast<std::size_t>(255 - i * 255 / 16)]));
+    painter.setPen(QColor(120, 120, 125));
+    painter.setBrush(gradient);
+    painter.drawRect(bar.bar);
+    painter.setBrush(Qt::NoBrush);
+    const QFontMetricsF fm(font());
+    painter.setPen(palette().color(QPalette::WindowText));
+    for (const Tick& t : bar.labels) {
+        const double top = std::clamp(t.position - fm.height() / 2, 0.0, height() - fm.height());
+        painter.drawText(
+            QRectF(bar.bar.right() + 4, top, width() - bar.bar.right() - 4, fm.height()),
+            Qt::AlignLeft | Qt::AlignVCenter, t.text);
+    }
+}
+
+void SliceView::paintWiggles(QPainter& painter) const {
+    // Each shown trace: its amplitude as a line about the trace's centre (one clip swings one
+    // trace spacing, limited to kWiggleClip), the positive lobes filled (negative with reversed
+    // polarity). Traces closer than kMinWiggleGap pixels are thinned to every k-th.
+    const QTransform t = indexToWidget();
+    const double spacing = std::abs(t.map(QPointF(1, 0)).x() - t.map(QPointF(0, 0)).x());
+    if (!(spacing > 0)) return;
+    const int every = std::max(1, static_cast<int>(std::ceil(kMinWiggleGap / spacing)));
+    const double swing = spacing * every / session_->sectionClip();
+    const double sign = session_->sectionDisplay().polarityReversed ? -1.0 : 1.0;
+    const QRectF plot = plotRect();
+    bool invertible = false;
+    const QTransform back = t.inverted(&invertible);
+    const int firstRow = std::max(0, static_cast<int>(std::floor(back.map(plot.topLeft()).y())));
+    const int lastRow =
+        std::min(rows() - 1, static_cast<int>(std::ceil(back.map(plot.bottomLeft()).y())));
+    const int firstColumn =
+        std::max(0, static_cast<int>(std::floor(back.map(plot.topLeft()).x())) - 1);
+    const int lastColumn =
+        std::min(columns() - 1, static_cast<int>(std::ceil(back.map(plot.topRight()).x())) + 1);
+    if (lastRow <= firstRow) return;
+    painter.save();
+    painter.setRenderHint(QPainter::Antialiasing);
+    const QColor ink(10, 10, 10);
+    for (int c = firstColumn - firstColumn % every; c <= lastColumn; c += every) {
+        if (c < 0) continue;
+        const double x0 = t.map(QPointF(c, 0)).x();
+        QPolygonF line;
+        QPainterPath fill;
+        fill.moveTo(x0, t.map(QPointF(c, firstRow)).y());
+        for (int r = firstRow; r <= lastRow; ++r) {
+            const float v = values_[static_cast<std::size_t>(r) * columns() + c];
+            const double a = std::isfinite(v) ? sign * v : 0.0;
+            const double dx = std::clamp(a * swing, -kWiggleClip * spacing * every,
+                                         kWiggleClip * spacing * every);
+            const double y = t.map(QPointF(c, r)).y();
+            line << QPointF(x0 + dx, y);
+            fill.lineTo(x0 + std::max(dx, 0.0), y);
+        }
+        fill.lineTo(x0, t.map(QPointF(c, lastRow)).y());
+        fill.closeSubpath();
+        painter.fillPath(fill, ink);
+        painter.setPen(QPen(ink, 0.8));
+        painter.drawPolyline(line);
+    }
+    painter.restore();
 }
 
 void SliceView::paintHorizons(QPainter& painter) const {
@@ -179,20 +572,20 @@ void SliceView::paintHorizons(QPainter& painter) const {
         const bool active = h == session_->activeHorizon();
         const QColor colour(horizon.colour.r, horizon.colour.g, horizon.colour.b);
         if (axis_ == SliceAxis::Time) {
-            // Where the horizon crosses this time slice: the cells within half a sample of it.
+            // Where the horizon crosses this time slice: the cells within half a sample of it,
+            // drawn in index space (the view may be rotated north up).
+            painter.save();
+            painter.setRenderHint(QPainter::Antialiasing, false);
+            painter.setTransform(indexToWidget(), true);
             painter.setPen(Qt::NoPen);
             painter.setBrush(colour);
-            const QRectF r = imageRect();
-            const double cw = r.width() / std::max(1, image_.width()),
-                         ch = r.height() / std::max(1, image_.height());
             for (int64_t il = 0; il < horizon.grid.inlines; ++il)
                 for (int64_t xl = 0; xl < horizon.grid.crosslines; ++xl) {
                     const double z = session_->horizonSample(h, il, xl);
                     if (std::isfinite(z) && std::abs(z - here) <= 0.5)
-                        painter.drawRect(
-                            QRectF(positionOf(double(xl), double(il)) - QPointF(cw / 2, ch / 2),
-                                   QSizeF(cw, ch)));
+                        painter.drawRect(QRectF(double(xl) - 0.5, double(il) - 0.5, 1.0, 1.0));
                 }
+            painter.restore();
             continue;
         }
         // A polyline along the slice, broken where the horizon is undefined; interpolated cells
@@ -299,14 +692,26 @@ bool SliceView::removePickNear(QPointF position, Horizon& horizon) const {
 
 void SliceView::wheelEvent(QWheelEvent* event) {
     const double factor = std::pow(1.0015, event->angleDelta().y());
-    const double newZoom = std::clamp(zoom_ * factor, 1.0, 64.0);
-    const QPointF at = event->position();
+    const double least = session_->sectionDisplay().fixedScale ? 0.25 : 1.0;
+    const double newZoom = std::clamp(zoom_ * factor, least, 64.0);
     // Keep the point under the mouse fixed.
+    const QPointF at = event->position() - plotRect().topLeft();
     pan_ = at - (at - pan_) * (newZoom / zoom_);
     zoom_ = newZoom;
-    if (zoom_ == 1.0) pan_ = {0, 0};
+    clampPan();
+    syncScrollBars();
     update();
+    emit zoomChanged(zoom_);
     event->accept();
+}
+
+void SliceView::fit() {
+    zoom_ = 1.0;
+    pan_ = {0, 0};
+    clampPan();
+    syncScrollBars();
+    update();
+    emit zoomChanged(zoom_);
 }
 
 void SliceView::mousePressEvent(QMouseEvent* event) {
@@ -358,14 +763,16 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
         }
         lastPaint_ = to;
     }
-    if (panning_ && zoom_ > 1.0) {
+    if (panning_) {
         pan_ += event->pos() - lastMouse_;
         lastMouse_ = event->pos();
+        clampPan();
+        syncScrollBars();
         update();
     }
     const SurveyPoint p = pointAt(event->position());
-    const bool inside = p.il >= -0.5 && p.xl >= -0.5 && p.z >= -0.5 &&
-                        p.il <= session_->count(SliceAxis::Inline) - 0.5 &&
+    const bool inside = plotRect().contains(event->position()) && p.il >= -0.5 && p.xl >= -0.5 &&
+                        p.z >= -0.5 && p.il <= session_->count(SliceAxis::Inline) - 0.5 &&
                         p.xl <= session_->count(SliceAxis::Crossline) - 0.5 &&
                         p.z <= session_->count(SliceAxis::Time) - 0.5;
     session_->setCursor(inside ? std::optional<SurveyPoint>(p) : std::nullopt, this);
@@ -383,9 +790,7 @@ void SliceView::mouseReleaseEvent(QMouseEvent*) {
 }
 
 void SliceView::mouseDoubleClickEvent(QMouseEvent*) {
-    zoom_ = 1.0;
-    pan_ = {0, 0};
-    update();
+    fit();
 }
 
 void SliceView::keyPressEvent(QKeyEvent* event) {

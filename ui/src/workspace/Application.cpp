@@ -9,6 +9,7 @@
 #include <QProgressDialog>
 #include <QScreen>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTimer>
 
 #include <cstdio>
@@ -65,6 +66,24 @@ std::filesystem::path ensureDemoSurveyWithDialog(QWidget* progressParent, int ed
     });
 }
 
+bool openAtStart(MainWindow& window, const QString& given, bool offerRecovery,
+                 const std::function<std::filesystem::path()>& demo) {
+    if (!given.isEmpty()) {
+        // A project (from the command line or a double-click in the file manager) or a dataset.
+        const bool opened = given.endsWith(QLatin1String(".penumbra")) ? window.openProject(given)
+                                                                       : window.openPath(given);
+        if (opened) return true;
+    } else if (offerRecovery && window.offerUntitledRecovery()) {
+        return true;
+    }
+    if (!window.openPath(QString::fromStdString(demo().string()))) return false;
+    if (!given.isEmpty())
+        window.statusBar()->showMessage(
+            QObject::tr("%1 was not opened (see its message): showing the demo survey instead")
+                .arg(given));
+    return true;
+}
+
 int runApplication(QApplication& app, const QCommandLineParser& parser) {
     app.setWindowIcon(QIcon(QStringLiteral(":/penumbra/penumbra.svg")));
     // A screenshot run is unattended: every question and error goes to stderr, never to a modal
@@ -106,18 +125,24 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
                     return QMessageBox::Cancel;
             }
         });
+    const QString given =
+        parser.positionalArguments().isEmpty() ? QString() : parser.positionalArguments().first();
     try {
-        const QString given = parser.positionalArguments().isEmpty()
-                                  ? QString()
-                                  : parser.positionalArguments().first();
-        if (given.endsWith(QLatin1String(".penumbra"))) {
-            // A project (from the command line or a double-click in the file manager).
-            if (!window.openProject(given)) return 1;
-        } else if (!given.isEmpty()) {
-            if (!window.openPath(given)) return 1;
-        } else if (unattended || !window.offerUntitledRecovery()) {
-            const std::filesystem::path demo = ensureDemoSurveyWithDialog(&window, demoSize);
-            if (!window.openPath(QString::fromStdString(demo.string()))) return 1;
+        if (unattended) {
+            // A screenshot of something else than what was asked for would mislead a script:
+            // the file given opens, or the run fails (its error is on stderr).
+            if (!given.isEmpty()) {
+                const bool opened = given.endsWith(QLatin1String(".penumbra"))
+                                        ? window.openProject(given)
+                                        : window.openPath(given);
+                if (!opened) return 1;
+            } else if (!window.openPath(QString::fromStdString(
+                           ensureDemoSurveyWithDialog(&window, demoSize).string()))) {
+                return 1;
+            }
+        } else if (!openAtStart(window, given, true,
+                                [&] { return ensureDemoSurveyWithDialog(&window, demoSize); })) {
+            return 1;
         }
     } catch (const Error& e) {
         return fail(QString::fromStdString(e.what()));

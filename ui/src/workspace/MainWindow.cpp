@@ -24,6 +24,7 @@
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoStack>
+#include <QVBoxLayout>
 
 #include <GeographicLib/Config.h>
 #include <OpenImageIO/oiioversion.h>
@@ -31,8 +32,10 @@
 #include <vtkVersionMacros.h>
 
 #include "dialogs/ImportWizard.h"
+#include "docks/DockWheelGuard.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
+#include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionEditor.h"
 #include "models/ProjectController.h"
@@ -87,6 +90,7 @@ MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& dev
     statusBar()->addPermanentWidget(frameLabel_);
     createActions();
     createDocks();
+    new DockWheelGuard(this);
     const int minutes =
         std::max(1, QSettings().value(QStringLiteral("autosaveMinutes"), 5).toInt());
     controller_->setAutosaveInterval(std::chrono::minutes(minutes));
@@ -119,19 +123,16 @@ void MainWindow::createActions() {
         return a;
     };
     Actions& a = actions_;
-    a.newProject = make(
-        QStringLiteral("new-project"), tr("&New Project from SEG-Y…"), QKeySequence::New, [this] {
-            const QString segy = QFileDialog::getOpenFileName(
-                this, tr("SEG-Y File for the New Project"), QString(),
-                tr("SEG-Y (*.sgy *.segy *.SGY *.SEGY);;All files (*)"));
-            if (segy.isEmpty()) return;
-            const QString manifest = QFileDialog::getSaveFileName(
-                this, tr("Save the New Project As"),
-                QFileInfo(segy).absolutePath() + QLatin1Char('/') +
-                    QFileInfo(segy).completeBaseName() + QStringLiteral(".penumbra"),
-                tr("Penumbra projects (*.penumbra)"));
-            if (!manifest.isEmpty()) newProjectFromSegy(segy, manifest);
-        });
+    a.newProject = make(QStringLiteral("new-project"), tr("&New Project from SEG-Y…"),
+                        QKeySequence::New, [this] {
+                            const QString segy = QFileDialog::getOpenFileName(
+                                this, tr("SEG-Y File for the New Project"), QString(),
+                                tr("SEG-Y (*.sgy *.segy *.SGY *.SEGY);;All files (*)"));
+                            // Where the project goes is asked on the wizard's last page, once the
+                            // import is set up, in the projects folder (the SEG-Y's own folder may
+                            // be read-only).
+                            if (!segy.isEmpty()) newProjectFromSegy(segy);
+                        });
     a.openProject =
         make(QStringLiteral("open-project"), tr("&Open Project…"), QKeySequence::Open, [this] {
             const QString manifest = QFileDialog::getOpenFileName(
@@ -165,7 +166,12 @@ void MainWindow::createActions() {
                  view == std::string("3d") ? QKeySequence(tr("Ctrl+E")) : QKeySequence(),
                  [this, v = QString::fromLatin1(view)] { exportDialog(v); });
         a.exportViews.push_back(exportAction);
-        if (view == std::string("3d")) a.export3d = exportAction;
+        if (view == std::string("3d")) {
+            // On the toolbar it stands alone: it says that it exports, and what.
+            exportAction->setIconText(tr("Export 3D Image…"));
+            exportAction->setToolTip(tr("Export the 3D view as an image (PNG, TIFF or EXR)"));
+            a.export3d = exportAction;
+        }
     }
     a.autosaveInterval = make(
         QStringLiteral("autosave-interval"), tr("Autosave &Interval…"), QKeySequence(), [this] {
@@ -181,12 +187,27 @@ void MainWindow::createActions() {
             controller_->setAutosaveInterval(std::chrono::minutes(minutes));
         });
     a.quit = make(QStringLiteral("quit"), tr("&Quit"), QKeySequence::Quit, [this] { close(); });
+    // The menu says what Undo and Redo would do ("Undo Paint 412 picks"); the toolbar's labels
+    // stay "Undo" and "Redo" (an explicit icon text) so that no button moves as the text
+    // changes, and their tooltips say it instead.
     a.undo = undo_->createUndoAction(this, tr("&Undo"));
     a.undo->setShortcut(QKeySequence::Undo);
     a.undo->setObjectName(QStringLiteral("undo"));
+    a.undo->setIconText(tr("Undo"));
     a.redo = undo_->createRedoAction(this, tr("&Redo"));
     a.redo->setShortcut(QKeySequence::Redo);
     a.redo->setObjectName(QStringLiteral("redo"));
+    a.redo->setIconText(tr("Redo"));
+    auto describe = [](QAction* action) {
+        const QString tip =
+            QStringLiteral("%1 (%2)").arg(action->text().remove(QLatin1Char('&')),
+                                          action->shortcut().toString(QKeySequence::NativeText));
+        if (action->toolTip() != tip) action->setToolTip(tip);  // emits changed() once more
+    };
+    for (QAction* action : {a.undo, a.redo}) {
+        connect(action, &QAction::changed, this, [action, describe] { describe(action); });
+        describe(action);
+    }
     a.directionalOcclusion =
         make(QStringLiteral("directional-occlusion"), tr("&Directional Occlusion"),
              QKeySequence(tr("Ctrl+D")), [this](bool on) {
@@ -219,6 +240,9 @@ void MainWindow::createActions() {
     a.fillHoles = make(QStringLiteral("fill-holes"), tr("&Fill Holes"), QKeySequence(), [this] {
         if (horizonsDock_) horizonsDock_->fillHoles();
     });
+    a.keyboardShortcuts =
+        make(QStringLiteral("keyboard-shortcuts"), tr("&Keyboard and Mouse Shortcuts"),
+             QKeySequence(QKeySequence::HelpContents), [this] { showKeyboardShortcuts(); });
     a.about = make(QStringLiteral("about"), tr("&About Penumbra"), QKeySequence(),
                    [this] { showAbout(); });
 
@@ -243,7 +267,7 @@ void MainWindow::createActions() {
     QMenu* horizons = menuBar()->addMenu(tr("&Horizons"));
     horizons->addActions({a.newHorizon, a.pickMode, a.track, a.fillHoles});
     QMenu* help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(a.about);
+    help->addActions({a.keyboardShortcuts, a.about});
 
     toolBar_ = addToolBar(tr("Main"));
     toolBar_->setObjectName(QStringLiteral("mainToolBar"));
@@ -270,6 +294,7 @@ void MainWindow::createDocks() {
     baseMapDock_ = new BaseMapDock(this);
     infoDock_ = new SurveyInfoDock(this);
     horizonsDock_ = new HorizonsDock(undo_, actions_.pickMode, this);
+    sectionDock_ = new SectionDisplayDock(this);
     addDockWidget(Qt::BottomDockWidgetArea, sliceDocks_[0]);
     splitDockWidget(sliceDocks_[0], sliceDocks_[1], Qt::Horizontal);
     splitDockWidget(sliceDocks_[1], sliceDocks_[2], Qt::Horizontal);
@@ -278,7 +303,10 @@ void MainWindow::createDocks() {
     addDockWidget(Qt::LeftDockWidgetArea, baseMapDock_);
     addDockWidget(Qt::LeftDockWidgetArea, infoDock_);
     addDockWidget(Qt::RightDockWidgetArea, horizonsDock_);
+    addDockWidget(Qt::RightDockWidgetArea, sectionDock_);
     tabifyDockWidget(paramsDock_, horizonsDock_);
+    tabifyDockWidget(horizonsDock_, sectionDock_);
+    paramsDock_->raise();
     // The dock toggles go above the toolbar's, after the view actions.
     QAction* toolbarToggle = toolBar_->toggleViewAction();
     for (QDockWidget* dock : docks())
@@ -311,8 +339,8 @@ void MainWindow::createDocks() {
 }
 
 std::vector<QDockWidget*> MainWindow::docks() const {
-    return {sliceDocks_[0], sliceDocks_[1], sliceDocks_[2], tfDock_,
-            paramsDock_,    horizonsDock_,  baseMapDock_,   infoDock_};
+    return {sliceDocks_[0], sliceDocks_[1], sliceDocks_[2], tfDock_,  paramsDock_,
+            horizonsDock_,  sectionDock_,   baseMapDock_,   infoDock_};
 }
 
 void MainWindow::handViewsTo(SurveySession* session) {
@@ -323,6 +351,7 @@ void MainWindow::handViewsTo(SurveySession* session) {
     baseMapDock_->setSession(session);
     infoDock_->setSession(session);
     horizonsDock_->setSession(session);
+    sectionDock_->setSession(session);
 }
 
 void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
@@ -448,15 +477,14 @@ bool MainWindow::offerUntitledRecovery() {
 bool MainWindow::newProjectFromSegy(const QString& segy, const QString& manifestPath,
                                     bool interactive) {
     if (!maybeSave()) return false;
-    const std::filesystem::path manifest = std::filesystem::absolute(manifestPath.toStdString());
-    const std::filesystem::path folder = projectFolder(manifest);
-    ImportWizard wizard(this, segy);
-    wizard.outputEdit()->setText(
-        QString::fromStdString((folder / "volumes" / manifest.stem()).string()));
+    ImportWizard wizard(this, segy, ImportWizard::Purpose::NewProject);
+    if (!manifestPath.isEmpty()) wizard.projectEdit()->setText(manifestPath);
     const bool imported = interactive
                               ? wizard.exec() == QDialog::Accepted && wizard.imported().has_value()
                               : wizard.runImport();
     if (!imported || !wizard.imported()) return false;
+    const std::filesystem::path manifest =
+        std::filesystem::absolute(wizard.projectManifest().toStdString());
     std::unique_ptr<SurveySession> session;
     try {
         session = std::make_unique<SurveySession>(openDataset(*wizard.imported()));
@@ -628,6 +656,66 @@ void MainWindow::exportDialog(const QString& view) {
         QFileDialog::getSaveFileName(this, tr("Export Image"), QStringLiteral("%1.png").arg(view),
                                      tr("Images (*.png *.tif *.tiff *.exr)"));
     if (!path.isEmpty()) exportView(view, path, width, height);
+}
+
+void MainWindow::showKeyboardShortcuts() {
+    if (!shortcutsDialog_) {
+        auto keys = [](const QKeySequence& k) {
+            return k.toString(QKeySequence::NativeText).toHtmlEscaped();
+        };
+        auto key = [&](int k) { return keys(QKeySequence(k)); };
+        QString html = QStringLiteral("<table cellspacing=\"6\">");
+        auto section = [&](const QString& title) {
+            html += QStringLiteral("<tr><td colspan=\"2\"><b>%1</b></td></tr>").arg(title);
+        };
+        auto row = [&](const QString& what, const QString& how) {
+            html +=
+                QStringLiteral("<tr><td>%1</td><td>%2</td></tr>").arg(how, what.toHtmlEscaped());
+        };
+        // Every action with a shortcut, in menu order, so that the list cannot fall behind.
+        section(tr("Menus"));
+        std::function<void(const QMenu*)> list = [&](const QMenu* menu) {
+            for (QAction* a : menu->actions()) {
+                if (a->menu()) list(a->menu());
+                if (!a->shortcut().isEmpty())
+                    row(a->text().remove(QLatin1Char('&')).remove(QStringLiteral("…")),
+                        keys(a->shortcut()));
+            }
+        };
+        for (QAction* menu : menuBar()->actions())
+            if (menu->menu()) list(menu->menu());
+        section(tr("Inline, crossline and time-slice views (click one first)"));
+        row(tr("Next / previous slice"),
+            key(Qt::Key_Up) + QStringLiteral(" ") + key(Qt::Key_Down) + QStringLiteral(", + −"));
+        row(tr("10 slices on / back"),
+            key(Qt::Key_PageUp) + QStringLiteral(" ") + key(Qt::Key_PageDown));
+        row(tr("First / last slice"), key(Qt::Key_Home) + QStringLiteral(" ") + key(Qt::Key_End));
+        row(tr("Zoom about the mouse"), tr("Wheel"));
+        row(tr("Pan (when zoomed)"), tr("Left or middle drag"));
+        row(tr("Show the whole slice (zoom reset)"), tr("Double-click, or Fit"));
+        row(tr("Seed a pick (picking on)"), tr("Click"));
+        row(tr("Remove the nearest seed"), tr("Ctrl+click"));
+        row(tr("Paint a line of picks"), tr("Drag"));
+        section(tr("3D view"));
+        row(tr("Orbit"), tr("Left drag"));
+        row(tr("Pan"), tr("Right or middle drag, Shift+left drag"));
+        row(tr("Zoom"), tr("Wheel"));
+        section(tr("Docks"));
+        row(tr("Change a combo box or spin box"), tr("Click it, then Wheel or arrow keys"));
+        html += QStringLiteral("</table>");
+        shortcutsDialog_ = new QDialog(this);
+        shortcutsDialog_->setObjectName(QStringLiteral("keyboardShortcuts"));
+        shortcutsDialog_->setWindowTitle(tr("Keyboard and Mouse Shortcuts"));
+        auto* layout = new QVBoxLayout(shortcutsDialog_);
+        auto* text = new QLabel(html, shortcutsDialog_);
+        text->setTextFormat(Qt::RichText);
+        layout->addWidget(text);
+        auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, shortcutsDialog_);
+        connect(buttons, &QDialogButtonBox::rejected, shortcutsDialog_, &QDialog::close);
+        layout->addWidget(buttons);
+    }
+    shortcutsDialog_->show();  // modeless: it can stay open beside the workspace
+    shortcutsDialog_->raise();
 }
 
 void MainWindow::showAbout() {

@@ -17,6 +17,7 @@
 #include "penumbra/render/Backends.h"
 #include "penumbra/ui/SurveySession.h"
 
+class QDialog;
 class QDockWidget;
 class QLabel;
 class QMenu;
@@ -29,6 +30,7 @@ class BaseMapDock;
 class HorizonsDock;
 class RenderParamsDock;
 class RenderService;
+class SectionDisplayDock;
 class SliceDock;
 class SurveyInfoDock;
 class TransferFunctionDock;
@@ -37,7 +39,7 @@ class View3D;
 // The interpretation workspace: the 3D view in the centre, the inline, crossline and time-slice
 // docks, the transfer-function editor, render parameters, horizons, base map and survey readout
 // around it. Actions are created once and shared by menus and the toolbar; the View menu toggles
-// every dock; an undo stack covers slice moves, transfer-function and parameter edits and every
+// every dock; an undo stack covers transfer-function and parameter edits and every
 // horizon edit; recent files persist in QSettings.
 //
 // Projects (docs/projects.md): the lifecycle (open, save, recover, lock, autosave) is the
@@ -74,7 +76,8 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
                 *save = nullptr, *saveAs = nullptr, *importSegy = nullptr, *export3d = nullptr,
                 *autosaveInterval = nullptr, *quit = nullptr, *undo = nullptr, *redo = nullptr,
                 *directionalOcclusion = nullptr, *resetCamera = nullptr, *newHorizon = nullptr,
-                *pickMode = nullptr, *track = nullptr, *fillHoles = nullptr, *about = nullptr;
+                *pickMode = nullptr, *track = nullptr, *fillHoles = nullptr,
+                *keyboardShortcuts = nullptr, *about = nullptr;
         std::vector<QAction*> exportViews;  // 3D, inline, crossline, time slice, base map
     };
     const Actions& actions() const { return actions_; }
@@ -94,9 +97,12 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     }
 
     bool openProject(const QString& manifest);
-    // New project at `manifest` from a SEG-Y file: imported into <folder>/volumes/<name>, then
-    // saved. With `interactive`, the import wizard is shown; otherwise it runs with its defaults.
-    bool newProjectFromSegy(const QString& segy, const QString& manifest, bool interactive = true);
+    // New project from a SEG-Y file: imported into <folder>/volumes/<name>, then saved at the
+    // project file chosen on the wizard's last page (`manifest` fills it in; the default is in
+    // the projects folder). With `interactive`, the wizard is shown; otherwise it runs with its
+    // defaults.
+    bool newProjectFromSegy(const QString& segy, const QString& manifest = {},
+                            bool interactive = true);
     // Saves the current workspace as a project at `manifest` (also for a dataset or the demo).
     bool saveProjectAs(const QString& manifest);
     bool saveProject();  // Save As when there is no project yet (or it is read-only)
@@ -110,6 +116,7 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     QString projectPath() const;
     bool isReadOnly() const;
     HorizonsDock* horizonsDock() const { return horizonsDock_; }
+    SectionDisplayDock* sectionDisplayDock() const { return sectionDock_; }
     static std::filesystem::path untitledRecoveryManifest();
 
     // Writes a view as an image through OpenImageIO (.png, .tif, .exr): `view` is one of
@@ -145,6 +152,7 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     void showStatus(const QString& text, int milliseconds) override;
     void rememberRecent(const QString& path);
     void showAbout();
+    void showKeyboardShortcuts();
     void exportDialog(const QString& view);
     void applyDefaultDockSizes();
 
@@ -163,9 +171,11 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     QMenu* recentMenu_ = nullptr;
     QToolBar* toolBar_ = nullptr;
     bool defaultDockSizesPending_ = false;
+    QDialog* shortcutsDialog_ = nullptr;  // made on first use, then shown again
     QLabel* cursorLabel_ = nullptr;
     QLabel* frameLabel_ = nullptr;
     HorizonsDock* horizonsDock_ = nullptr;
+    SectionDisplayDock* sectionDock_ = nullptr;
 
     ProjectController* controller_ = nullptr;
     QTimer autosave_;

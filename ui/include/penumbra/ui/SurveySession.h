@@ -8,6 +8,7 @@
 
 #include "penumbra/horizons/Horizon.h"
 #include "penumbra/horizons/Tracker.h"
+#include "penumbra/project/Project.h"
 #include "penumbra/render/Camera.h"
 #include "penumbra/render/Scene.h"
 #include "penumbra/seismic/Dataset.h"
@@ -24,10 +25,13 @@ struct SurveyPoint {
     double il = 0.0, xl = 0.0, z = 0.0;
 };
 
-// What the readout shows for a point: line numbers, Z, amplitude, map and geographic position.
+// What the readout shows for a point: the nearest trace's line numbers and the nearest sample's
+// Z and amplitude (the values of the data there), and the point's own map and geographic
+// position (exact, between traces too).
 struct PointReadout {
-    double inlineNumber = 0, crosslineNumber = 0, z = 0;
-    std::optional<float> amplitude;  // at the nearest sample, when inside the volume
+    int64_t inlineNumber = 0, crosslineNumber = 0;
+    double z = 0;
+    std::optional<float> amplitude;  // when the nearest sample is inside the volume
     XY xy;
     std::optional<LatLon> latLon;  // when the survey has a CRS
     std::string mgrs;
@@ -58,6 +62,13 @@ class SurveySession : public QObject {
     // Symmetric amplitude clip for display: max(|P0.5|, |P99.5|), i.e. 0.5 % percentile clipping.
     double displayClip() const { return displayClip_; }
     double clipAtPercentile(double percentile) const;
+
+    // How the 2D views and the 3D slice planes show amplitudes (kept with the project's view).
+    const SectionDisplay& sectionDisplay() const { return sections_; }
+    void setSectionDisplay(const SectionDisplay& display);
+    // The ±amplitude that the colour map spans: the clip percentile's amplitude, or the amplitude
+    // chosen in Amplitude mode.
+    double sectionClip() const;
 
     // The point under the mouse, in whichever view it is; none when the mouse is elsewhere.
     const std::optional<SurveyPoint>& cursor() const { return cursor_; }
@@ -90,7 +101,7 @@ class SurveySession : public QObject {
         uint64_t id = 0;        // stable identity across insertions and removals
         uint64_t revision = 0;  // bumped on every change of the horizon's grid or colour
     };
-    enum class HorizonColouring { Depth, Amplitude };
+    enum class HorizonColouring { ZValue, Amplitude };  // ZValue: time or depth, by the survey
 
     int horizonCount() const { return static_cast<int>(horizons_.size()); }
     const HorizonEntry& horizonEntry(int index) const {
@@ -127,6 +138,7 @@ class SurveySession : public QObject {
     void renderParamsChanged();
     void cameraChanged();
     void slicePlanesShownChanged(bool shown);
+    void sectionDisplayChanged();
 
   private:
     Dataset dataset_;
@@ -140,6 +152,7 @@ class SurveySession : public QObject {
     render::Camera camera_;
     render::VolumeView view_;
     bool slicePlanesShown_ = true;
+    SectionDisplay sections_;
 
     // What the renderer needs of one horizon: heights in samples and a colour per cell.
     struct SurfaceData {
@@ -155,7 +168,7 @@ class SurveySession : public QObject {
     std::vector<HorizonEntry> horizons_;
     int activeHorizon_ = -1;
     bool picking_ = false;
-    HorizonColouring colouring_ = HorizonColouring::Depth;
+    HorizonColouring colouring_ = HorizonColouring::ZValue;
     uint64_t revisionCounter_ = 0;
     uint64_t nextId_ = 1;
     uint64_t transferRevision_ = 1;

@@ -11,6 +11,7 @@
 #include "penumbra/horizons/Horizon.h"
 #include "penumbra/horizons/Tracker.h"
 #include "penumbra/survey/Survey.h"
+#include "penumbra/tf/Colormaps.h"
 #include "penumbra/tf/TransferFunction.h"
 
 namespace penumbra {
@@ -56,8 +57,36 @@ struct ProjectRender {
     bool operator==(const ProjectRender&) const = default;
 };
 
+// How the inline, crossline and time-slice views, and the 3D view's slice planes, show the
+// amplitudes: one setting for the volume (a colour table belongs to the volume, as in Petrel
+// and OpendTect), so that the same plane looks the same in 2D and in 3D.
+enum class ClipMode { Percentile, Amplitude };
+enum class SectionMode { Density, Wiggle, WiggleDensity };  // inline and crossline views
+enum class TimeSliceOrientation { Map, Lines };  // north up like the base map, or IL down
+const char* toString(ClipMode mode);
+const char* toString(SectionMode mode);
+const char* toString(TimeSliceOrientation orientation);
+
+struct SectionDisplay {
+    SeismicColormap colormap = SeismicColormap::RedWhiteBlue;
+    ClipMode clipMode = ClipMode::Percentile;
+    double clipPercentile = 0.5;  // symmetric clip at this percentile (and 100 − it), in [0, 49]
+    double clipAmplitude = 0.0;   // ±this amplitude in Amplitude mode (> 0 once chosen)
+    bool polarityReversed = false;
+    SectionMode mode = SectionMode::Density;
+    TimeSliceOrientation timeSliceOrientation = TimeSliceOrientation::Map;
+    bool grid = false;  // line-number and Z grid over the views
+    // Sections at a fixed scale (traces per cm across, Z units per cm down, at the screen's
+    // resolution) instead of stretched to fill the view; the zoom multiplies either.
+    bool fixedScale = false;
+    double tracesPerCm = 10.0;
+    double zPerCm = 100.0;
+    bool operator==(const SectionDisplay&) const = default;
+};
+
 // Everything about how the survey is looked at.
 struct ProjectView {
+    SectionDisplay sections;
     std::array<int, 3> slices{0, 0, 0};  // 0-based inline, crossline and sample indices
     bool slicePlanesShown = true;
     ProjectCamera camera;

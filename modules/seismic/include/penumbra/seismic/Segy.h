@@ -58,6 +58,17 @@ struct SegyInfo {
     std::optional<std::pair<float, float>> amplitudeRange;  // min, max (when samples were read)
 };
 
+// The file's textual and binary headers alone, which a file whose traces are damaged or
+// truncated still shows: what an import dialog displays before (and whatever) the scan finds.
+// Throws penumbra::Error naming the file when it is not a regular file or too small for them.
+struct SegyHeaders {
+    std::string textHeader;
+    bool textHeaderEbcdic = true;
+    std::vector<std::pair<std::string, int>> binaryHeader;  // standard fields that are set
+    SegyEndianness endianness = SegyEndianness::Big;  // the byte order its format code reads in
+};
+SegyHeaders readSegyHeaders(const std::filesystem::path& path);
+
 // Reads the headers of every trace and works out the geometry. Throws penumbra::Error with the
 // path and the problem for anything Penumbra cannot import (prestack, 2D, irregular without
 // fillMissingTraces, bad format code, truncated file, ...). With readAmplitudes, also reads every

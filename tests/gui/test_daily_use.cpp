@@ -1,0 +1,606 @@
+// What kept an interpreter from using the workspace daily (issue "Interpretation-grade 2D views",
+// part 2): each defect found driving the real app, as a test through the real widgets.
+#include <fstream>
+
+#include <QAbstractSpinBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QScrollArea>
+#include <QScrollBar>
+#include <QSettings>
+#include <QSpontaneKeyEvent>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QToolBar>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QWheelEvent>
+#include <QtTest>
+
+#include "QtTestSupport.h"
+#include "dialogs/ImportWizard.h"
+#include "docks/Docks.h"
+#include "docks/HorizonsDock.h"
+#include "docks/SectionDisplayDock.h"
+#include "docks/SliceDock.h"
+#include "docks/TransferFunctionEditor.h"
+#include "penumbra/seismic/Import.h"
+#include "penumbra/seismic/Segy.h"
+#include "penumbra/ui/Application.h"
+#include "penumbra/ui/MainWindow.h"
+#include "views/View3D.h"
+
+using namespace penumbra;
+using namespace penumbra::ui;
+
+namespace {
+
+// A wheel turn as the window system delivers it: spontaneous, so that QApplication gives focus
+// by the widget's policy and passes an ignored event on to the parent, as for a real mouse.
+void turnWheel(QWidget* widget, int clicks) {
+    const QPointF at(widget->width() / 2.0, widget->height() / 2.0);
+    QWheelEvent wheel(at, widget->mapToGlobal(at), QPoint(), QPoint(0, 120 * clicks), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QSpontaneKeyEvent::setSpontaneous(&wheel);
+    qApp->notify(widget, &wheel);
+}
+
+// The mouse moving over a widget with no button down. QTest::mouseMove moves the platform
+// cursor instead, which reaches a widget only where the window lies on the (offscreen) screen.
+void hover(QWidget* widget, QPointF at) {
+    QMouseEvent move(QEvent::MouseMove, at, widget->mapToGlobal(at), Qt::NoButton, Qt::NoButton,
+                     Qt::NoModifier);
+    QSpontaneKeyEvent::setSpontaneous(&move);
+    qApp->notify(widget, &move);
+}
+
+QString valueOf(QWidget* control) {
+    if (auto* combo = qobject_cast<QComboBox*>(control)) return combo->currentText();
+    return qobject_cast<QAbstractSpinBox*>(control)->text();
+}
+
+// A command with a name as long as the workspace's longest, to change the Undo label.
+class NamedEdit : public QUndoCommand {
+  public:
+    explicit NamedEdit(const QString& text) : QUndoCommand(text) {}
+};
+
+}  // namespace
+
+class DailyUseTest : public QObject {
+    Q_OBJECT
+  private slots:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
+        QCoreApplication::setApplicationName(QStringLiteral("daily-use"));
+        QSettings().clear();
+        dataset_ =
+            test::makeSyntheticDataset(test::qtScratchDir("daily-use") / "synth", 40, 36, 48);
+    }
+
+    void init() {
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        window_->setPromptHandler(
+            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
+        window_->resize(1366, 700);  // a laptop screen less a taskbar and a title bar
+        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    }
+
+    void cleanup() {
+        window_->close();
+        window_.reset();
+        QSettings().clear();
+    }
+
+    // Defect 1: the wheel over the horizons dock changed its Event combo (Peak → "Zero crossing
+    // + → −") without a word. No combo or spin box of any dock takes the wheel without focus;
+    // with focus (clicked or tabbed into) it still does.
+    void wheelLeavesUnfocusedDockControlsAlone() {
+        int checked = 0;
+        for (QDockWidget* dock : window_->findChildren<QDockWidget*>()) {
+            dock->raise();  // tabbed docks: the wheel reaches what is on screen
+            QTRY_VERIFY(dock->widget() && dock->widget()->isVisible());
+            QList<QWidget*> controls;
+            for (QComboBox* c : dock->findChildren<QComboBox*>()) controls << c;
+            for (QAbstractSpinBox* s : dock->findChildren<QAbstractSpinBox*>()) controls << s;
+            for (QWidget* control : controls) {
+                if (!control->isEnabled() || !control->isVisible()) continue;
+                control->clearFocus();
+                const QString before = valueOf(control);
+                turnWheel(control, -1);
+                turnWheel(control, 1);
+                turnWheel(control, 1);
+                QVERIFY2(valueOf(control) == before,
+                         qPrintable(control->objectName() + QStringLiteral(": ") + before +
+                                    QStringLiteral(" → ") + valueOf(control)));
+                QVERIFY2(!control->hasFocus(), qPrintable(control->objectName()));
+                ++checked;
+            }
+        }
+        QVERIFY2(checked >= 12, qPrintable(QString::number(checked)));
+        // The event combo the interpreter hit (with a horizon, as then), once it has focus.
+        window_->actions().newHorizon->trigger();
+        auto* event =
+            window_->horizonsDock()->findChild<QComboBox*>(QStringLiteral("horizonEvent"));
+        QVERIFY(event);
+        window_->horizonsDock()->raise();
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+        QTRY_VERIFY(event->isVisible());
+        event->setFocus(Qt::MouseFocusReason);
+        QTRY_VERIFY(event->hasFocus());
+        const int index = event->currentIndex();
+        turnWheel(event, index == 0 ? -1 : 1);  // Qt: wheel down is the next item
+        QVERIFY(event->currentIndex() != index);
+    }
+
+    // Defect 2: every slice step was an undo entry (4 steps of browsing took 5 Ctrl+Z to reach a
+    // transfer-function edit). Browsing is navigation: one Ctrl+Z undoes the last edit.
+    void sliceBrowsingLeavesTheUndoHistoryAlone() {
+        SurveySession* session = window_->session();
+        const render::RenderParams original = session->renderParams();
+        QDoubleSpinBox* cone = window_->renderParamsDock()->coneAngle();
+        cone->setFocus();
+        cone->selectAll();
+        QTest::keyClicks(cone, QStringLiteral("45"));
+        QTest::keyClick(cone, Qt::Key_Return);
+        QCOMPARE(session->renderParams().coneAngleDegrees, 45.0f);
+        const int edits = window_->undoStack()->count();
+        QCOMPARE(edits, 1);
+        SliceView* inlineView = window_->sliceDock(SliceAxis::Inline)->view();
+        inlineView->setFocus();
+        const int start = session->index(SliceAxis::Inline);
+        for (int step = 0; step < 4; ++step) QTest::keyClick(inlineView, Qt::Key_Up);
+        QTest::keyClick(inlineView, Qt::Key_PageDown);
+        window_->sliceDock(SliceAxis::Crossline)->slider()->setValue(3);
+        QCOMPARE(session->index(SliceAxis::Inline), start + 4 - 10);
+        QCOMPARE(session->index(SliceAxis::Crossline), 3);
+        QCOMPARE(window_->undoStack()->count(), edits);
+        window_->actions().undo->trigger();
+        QCOMPARE(session->renderParams().coneAngleDegrees, original.coneAngleDegrees);
+        // Undo did not move the slices back: they are where the user left them.
+        QCOMPARE(session->index(SliceAxis::Inline), start - 6);
+        QCOMPARE(session->index(SliceAxis::Crossline), 3);
+    }
+
+    // Defect 3: the toolbar's buttons moved sideways as the Undo label changed length, so that a
+    // user clicked the wrong one. The labels are fixed; the full text is in the tooltip.
+    void toolbarButtonsStayPutAsTheUndoTextChanges() {
+        auto* toolbar = window_->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
+        QVERIFY(toolbar);
+        auto places = [toolbar] {
+            QList<QRect> out;
+            for (QAction* a : toolbar->actions())
+                if (QWidget* w = toolbar->widgetForAction(a)) out << w->geometry();
+            return out;
+        };
+        QTRY_VERIFY(!places().isEmpty());
+        const QList<QRect> empty = places();
+        window_->undoStack()->push(new NamedEdit(QStringLiteral("Change horizon event")));
+        QCoreApplication::processEvents();
+        QCOMPARE(places(), empty);
+        window_->undoStack()->push(new NamedEdit(QStringLiteral("Paint 412 picks")));
+        window_->actions().undo->trigger();
+        QCoreApplication::processEvents();
+        QCOMPARE(places(), empty);
+        QVERIFY2(
+            window_->actions().undo->toolTip().contains(QStringLiteral("Change horizon event")),
+            qPrintable(window_->actions().undo->toolTip()));
+        QVERIFY2(window_->actions().redo->toolTip().contains(QStringLiteral("Paint 412 picks")),
+                 qPrintable(window_->actions().redo->toolTip()));
+    }
+
+    // Defect 4: the toolbar's "3D View…" button only exported an image; it says so now.
+    void theExportButtonSaysItExports() {
+        auto* toolbar = window_->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
+        auto* button =
+            qobject_cast<QToolButton*>(toolbar->widgetForAction(window_->actions().export3d));
+        QVERIFY(button);
+        QVERIFY2(button->text().contains(QStringLiteral("Export")), qPrintable(button->text()));
+        QVERIFY2(button->text().contains(QStringLiteral("3D")), qPrintable(button->text()));
+    }
+
+    // Defect 5: after importing F3 the crossline dock was so narrow that its slider collapsed to
+    // a bare handle. Every slice dock keeps a usable slider and its go-to box.
+    void sliceDocksKeepTheirSlidersAfterImportingF3() {
+        const auto f3 = test::qtDataDir() / "f3.sgy";
+        PENUMBRA_QT_REQUIRE_DATA(f3);
+        const auto out = test::qtScratchDir("daily-use-f3") / "f3-dataset";
+        ImportOptions options;
+        options.epsg = 23031;
+        importSegy(f3, out, options);
+        QVERIFY(window_->openPath(QString::fromStdString(out.string())));
+        QCoreApplication::processEvents();
+        for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline, SliceAxis::Time}) {
+            SliceDock* dock = window_->sliceDock(axis);
+            QTRY_VERIFY(dock->slider()->isVisible());
+            QVERIFY2(dock->slider()->width() >= 100,
+                     qPrintable(QStringLiteral("%1: slider %2 px in a %3 px dock")
+                                    .arg(QString::fromLatin1(axisName(axis)))
+                                    .arg(dock->slider()->width())
+                                    .arg(dock->width())));
+            QVERIFY(dock->goToBox()->isVisible());
+            QVERIFY(dock->goToBox()->width() >= dock->goToBox()->minimumSizeHint().width());
+        }
+        QCOMPARE(window_->sliceDock(SliceAxis::Crossline)->goToBox()->value(), 875 + 9);
+    }
+
+    // Defect 6: the curve editor's minimum label hid its minus sign under the first control
+    // point (both ends read "6049"). The scale sits under the colour strip, clear of every point.
+    void transferFunctionScaleShowsItsSignClearOfThePoints() {
+        TransferFunctionEditor* editor = window_->transferFunctionDock()->editor();
+        const TransferFunction& tf = window_->session()->transferFunction();
+        QVERIFY(tf.valueMin < 0 && tf.valueMax > 0);
+        const auto labels = editor->valueLabels();
+        QVERIFY(labels.size() >= 2);
+        QCOMPARE(labels[0].text,
+                 QString::number(tf.valueMin, 'g', 4).replace(QLatin1Char('-'), QChar(0x2212)));
+        QVERIFY(labels[0].text.startsWith(QChar(0x2212)));
+        QCOMPARE(labels[1].text, QString::number(tf.valueMax, 'g', 4));
+        for (const auto& label : labels) {
+            QVERIFY2(editor->rect().contains(label.rect.toAlignedRect()), qPrintable(label.text));
+            // Points are drawn 4 px round; colour markers 5 px either side and 9 px up.
+            for (int i = 0; i < static_cast<int>(tf.opacity.size()); ++i) {
+                const QPointF p = editor->opacityPointPosition(i);
+                QVERIFY2(!label.rect.intersects(QRectF(p - QPointF(5, 5), QSizeF(10, 10))),
+                         qPrintable(label.text));
+            }
+            for (int i = 0; i < static_cast<int>(tf.colors.size()); ++i) {
+                const QPointF p = editor->colorPointPosition(i);
+                QVERIFY2(!label.rect.intersects(QRectF(p.x() - 6, p.y() - 20, 12, 20)),
+                         qPrintable(label.text));
+            }
+        }
+    }
+
+    // Defect 10: on the base map the scale bar ran over the northing labels and the corner
+    // labels were cut off at the right edge. Every text lies inside the map, none on another.
+    void baseMapTextStaysInsideAndApart() {
+        BaseMapView* map = window_->baseMapDock()->view();
+        for (const QSize size : {QSize(300, 220), QSize(220, 180), QSize(480, 300)}) {
+            map->resize(size);  // the dock's widget: sizes a user can drag the dock to
+            const BaseMapView::Layout l = map->layout();
+            QVERIFY(l.northings.size() >= 1 && l.eastings.size() >= 1);
+            std::vector<std::pair<QString, QRectF>> texts;
+            for (const auto& t : l.northings) texts.push_back({t.text, t.rect});
+            for (const auto& t : l.eastings) texts.push_back({t.text, t.rect});
+            for (const auto& t : l.corners) {
+                QVERIFY2(l.plot.contains(t.rect), qPrintable(t.text));
+                texts.push_back({t.text, t.rect});
+            }
+            texts.push_back({QStringLiteral("scale bar"), l.scaleBar});
+            texts.push_back({QStringLiteral("north arrow"), l.northArrow});
+            for (std::size_t i = 0; i < texts.size(); ++i) {
+                QVERIFY2(QRectF(map->rect()).contains(texts[i].second),
+                         qPrintable(texts[i].first + QStringLiteral(" leaves the map")));
+                for (std::size_t j = i + 1; j < texts.size(); ++j)
+                    QVERIFY2(!texts[i].second.intersects(texts[j].second),
+                             qPrintable(texts[i].first + QStringLiteral(" on ") + texts[j].first));
+            }
+        }
+    }
+
+    // Defect 9: "Colour by: Depth" was offered on a time survey.
+    void horizonColouringNamesTheSurveysZ() {
+        auto* colouring =
+            window_->horizonsDock()->findChild<QComboBox*>(QStringLiteral("horizonColouring"));
+        QVERIFY(colouring);
+        QCOMPARE(window_->session()->survey().z.domain, ZDomain::Time);
+        QCOMPARE(colouring->itemText(0), QStringLiteral("Time"));
+        for (int i = 0; i < colouring->count(); ++i)
+            QVERIFY2(!colouring->itemText(i).contains(QStringLiteral("Depth")),
+                     qPrintable(colouring->itemText(i)));
+    }
+
+    // Defect 13: the readout showed fractional crosslines (884.37). It shows the nearest trace's
+    // line numbers, and the X/Y of the point itself.
+    void readoutShowsTheNearestTraceAndTheExactPosition() {
+        SliceView* inlineView = window_->sliceDock(SliceAxis::Inline)->view();
+        window_->session()->setIndex(SliceAxis::Inline, 2);
+        // 30 % of the way from crossline index 3 to 4, i.e. XL 303.3 (the synthetic XLs start at
+        // 300, step 1); the nearest trace is XL 303.
+        hover(inlineView, inlineView->positionOf(3.3, 10.0));
+        const SurveyInfoDock* info = window_->surveyInfoDock();
+        QTRY_VERIFY(info->field(QStringLiteral("XL")) != QStringLiteral("–"));
+        QCOMPARE(info->field(QStringLiteral("IL")), QStringLiteral("102"));
+        QCOMPARE(info->field(QStringLiteral("XL")), QStringLiteral("303"));
+        const SurveyPoint cursor = *window_->session()->cursor();
+        const Survey& s = window_->session()->survey();
+        const XY exact =
+            s.transform.toXY(s.inlines.lineAt(cursor.il), s.crosslines.lineAt(cursor.xl));
+        QVERIFY(std::abs(cursor.xl - 3.0) > 0.1);  // the mouse is between traces
+        // Two decimals: the readout is exact to 0.005 m.
+        QVERIFY2(std::abs(info->field(QStringLiteral("X")).toDouble() - exact.x) <= 0.005,
+                 qPrintable(info->field(QStringLiteral("X"))));
+        QVERIFY2(std::abs(info->field(QStringLiteral("Y")).toDouble() - exact.y) <= 0.005,
+                 qPrintable(info->field(QStringLiteral("Y"))));
+        const QString line = window_->cursorReadout()->text();
+        QVERIFY2(line.contains(QStringLiteral("IL 102  XL 303")), qPrintable(line));
+    }
+
+    // Defect 14: longitude and MGRS needed horizontal scrolling in the readout: the dock could be
+    // made narrower than its values. At its narrowest they still fit.
+    void readoutFitsItsDockWithoutScrolling() {
+        SurveyInfoDock* dock = window_->surveyInfoDock();
+        window_->resizeDocks({dock}, {1}, Qt::Horizontal);
+        QTRY_VERIFY(dock->width() < 400);
+        SliceView* inlineView = window_->sliceDock(SliceAxis::Inline)->view();
+        hover(inlineView, inlineView->positionOf(20.0, 10.0));
+        const SurveyInfoDock* info = window_->surveyInfoDock();
+        QTRY_VERIFY(info->field(QStringLiteral("MGRS")).startsWith(QStringLiteral("31U")));
+        QCoreApplication::processEvents();
+        auto* scroll = qobject_cast<QScrollArea*>(info->widget());
+        QVERIFY(scroll);
+        QTRY_COMPARE(scroll->horizontalScrollBar()->maximum(), 0);
+        for (const char* name : {"Longitude", "Latitude", "MGRS", "X", "Y"}) {
+            auto* label = scroll->widget()->findChild<QLabel*>(
+                QStringLiteral("readout%1").arg(QString::fromLatin1(name)));
+            QVERIFY2(label, name);
+            const QRect inScroll(label->mapTo(scroll, QPoint(0, 0)), label->size());
+            const int needed = label->fontMetrics().horizontalAdvance(label->text());
+            QVERIFY2(
+                label->width() >= needed && inScroll.left() + needed <= scroll->viewport()->width(),
+                qPrintable(QStringLiteral("%1 needs %2 px, has %3 (ends at %4 of %5)")
+                               .arg(QString::fromLatin1(name))
+                               .arg(needed)
+                               .arg(label->width())
+                               .arg(inScroll.left() + needed)
+                               .arg(scroll->viewport()->width())));
+        }
+    }
+
+    // Defect 15: Help had only About. It lists every shortcut (the actions' and the views' own
+    // keys and mouse gestures, slice zoom reset among them).
+    void helpListsTheKeyboardShortcuts() {
+        auto* shortcuts = window_->findChild<QAction*>(QStringLiteral("keyboard-shortcuts"));
+        QVERIFY(shortcuts);
+        QMenu* help = nullptr;
+        for (QAction* a : window_->menuBar()->actions())
+            if (a->menu() && a->menu()->actions().contains(shortcuts)) help = a->menu();
+        QVERIFY(help);
+        QVERIFY(help->title().contains(QStringLiteral("Help")));
+        shortcuts->trigger();
+        QWidget* dialog = window_->findChild<QWidget*>(QStringLiteral("keyboardShortcuts"));
+        QVERIFY(dialog);
+        QTRY_VERIFY(dialog->isVisible());
+        QString text;
+        for (QLabel* label : dialog->findChildren<QLabel*>()) text += label->text() + u'\n';
+        for (QAction* a : window_->findChildren<QAction*>()) {
+            if (a->shortcut().isEmpty()) continue;
+            QVERIFY2(
+                text.contains(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped()),
+                qPrintable(a->objectName() + QStringLiteral(" ") + a->shortcut().toString()));
+        }
+        for (const char* gesture : {"PgUp", "Double-click", "Wheel"})
+            QVERIFY2(text.contains(QLatin1String(gesture)), gesture);
+        shortcuts->trigger();  // the same dialog again, not a second one
+        QCOMPARE(window_->findChildren<QWidget*>(QStringLiteral("keyboardShortcuts")).size(), 1);
+        // Each slice dock shows its zoom and has a Fit button that says the double-click does it.
+        SliceDock* dock = window_->sliceDock(SliceAxis::Inline);
+        auto* fit = dock->findChild<QToolButton*>(QStringLiteral("inlineFit"));
+        QVERIFY(fit);
+        QVERIFY2(fit->toolTip().contains(QStringLiteral("Double-click")),
+                 qPrintable(fit->toolTip()));
+        auto* zoom = dock->findChild<QLabel*>(QStringLiteral("inlineZoom"));
+        QVERIFY(zoom);
+        QCOMPARE(zoom->text(), QStringLiteral("100 %"));
+        SliceView* view = dock->view();
+        turnWheel(view, 3);
+        QVERIFY(view->zoom() > 1.5);
+        QCOMPARE(zoom->text(), QStringLiteral("%1 %").arg(std::lround(view->zoom() * 100)));
+        QTest::mouseClick(fit, Qt::LeftButton);
+        QCOMPARE(view->zoom(), 1.0);
+        QCOMPARE(zoom->text(), QStringLiteral("100 %"));
+    }
+
+    // Defect 12: the slice colour map and clip were not saved in the project. They are, with
+    // the rest of the section display, and every slice view shows them again on reopening.
+    void sliceColourMapAndClipSurviveSaveAndReopen() {
+        const auto manifest = test::qtScratchDir("daily-use-display") / "display.penumbra";
+        SectionDisplayDock* dock = window_->sectionDisplayDock();
+        dock->colormapBox()->setCurrentIndex(dock->colormapBox()->findText(QStringLiteral("Grey")));
+        dock->clipBox()->setValue(2.5);
+        QCOMPARE(window_->session()->sectionDisplay().colormap, SeismicColormap::Grey);
+        QVERIFY(window_->saveProjectAs(QString::fromStdString(manifest.string())));
+        window_->close();
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        QVERIFY(window_->openProject(QString::fromStdString(manifest.string())));
+        QCOMPARE(window_->session()->sectionDisplay().colormap, SeismicColormap::Grey);
+        QCOMPARE(window_->session()->sectionDisplay().clipPercentile, 2.5);
+        QCOMPARE(window_->sectionDisplayDock()->colormapBox()->currentText(),
+                 QStringLiteral("Grey"));
+        QCOMPARE(window_->sectionDisplayDock()->clipBox()->value(), 2.5);
+        for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline, SliceAxis::Time}) {
+            const QImage& image = window_->sliceDock(axis)->view()->image();
+            for (const QPoint p : {QPoint(0, 0), QPoint(image.width() / 2, image.height() / 3)}) {
+                const QRgb c = image.pixel(p);
+                QVERIFY2(qRed(c) == qGreen(c) && qGreen(c) == qBlue(c), axisName(axis));
+            }
+        }
+    }
+
+    // Defect 11: a corrupt project or a missing dataset on the command line showed an error and
+    // then the app exited; cancelling "Locate volume" exited silently. The error is shown, and
+    // the demo survey opens in its place with a line that says so.
+    void aFileThatDoesNotOpenAtStartLeavesTheDemoOpen() {
+        namespace fs = std::filesystem;
+        const fs::path dir = test::qtScratchDir("daily-use-start");
+        const fs::path demo = test::makeSyntheticDataset(dir / "demo", 20, 18, 32, 11);
+        { std::ofstream(dir / "corrupt.penumbra") << "{ \"format\": \"penumbra-project\", "; }
+        fs::copy(dataset_, dir / "volume", fs::copy_options::recursive);
+        {
+            MainWindow saving(render::Backend::Cpu);
+            QVERIFY(saving.openPath(QString::fromStdString((dir / "volume").string())));
+            QVERIFY(
+                saving.saveProjectAs(QString::fromStdString((dir / "moved.penumbra").string())));
+            saving.projectController()->close();
+        }
+        fs::remove_all(dir / "volume");
+        const std::pair<fs::path, const char*> cases[] = {
+            {dir / "corrupt.penumbra", "corrupt.penumbra"},
+            {dir / "moved.penumbra", "volume"},  // its volume is gone; Locate is cancelled
+            {dir / "no-such-dataset", "no-such-dataset"}};
+        for (const auto& [given, named] : cases) {
+            MainWindow window(render::Backend::Cpu);
+            QStringList said;
+            window.setPromptHandler([&](MainWindow::Prompt prompt, const QString& text) {
+                said << text;
+                return prompt == MainWindow::Prompt::MissingVolume ? QMessageBox::Yes
+                                                                   : QMessageBox::Cancel;
+            });
+            window.setLocateVolumeHandler([](const QString&) { return QString(); });
+            const QString path = QString::fromStdString(given.string());
+            QVERIFY2(openAtStart(window, path, false, [&] { return demo; }), qPrintable(path));
+            QVERIFY(window.session());
+            QCOMPARE(window.session()->volume().shape().inlines, int64_t{20});  // the demo
+            QVERIFY2(said.join(u'\n').contains(QLatin1String(named)), qPrintable(said.join(u'\n')));
+            const QString line = window.statusBar()->currentMessage();
+            QVERIFY2(line.contains(path) && line.contains(QStringLiteral("demo")),
+                     qPrintable(line));
+        }
+    }
+
+    // Defect 7: the import wizard. A non-SEG-Y file, or a truncated one whose headers are
+    // intact, showed blank headers and no message on page 1.
+    void importWizardSaysWhyAFileCannotBeImported() {
+        const auto dir = test::qtScratchDir("daily-use-wizard-bad");
+        const auto segy = writeSmallSegy(dir / "small.sgy");
+        const auto truncated = dir / "truncated.sgy";
+        std::filesystem::copy_file(segy, truncated);
+        std::filesystem::resize_file(truncated, std::filesystem::file_size(segy) - 100);
+        {
+            ImportWizard wizard(window_.get(), QString::fromStdString(truncated.string()));
+            wizard.show();
+            QVERIFY2(wizard.textHeader()->toPlainText().size() > 1000, "headers shown");
+            QVERIFY(wizard.binaryHeaderTable()->rowCount() > 3);
+            QVERIFY(wizard.fileProblem()->isVisible());
+            QVERIFY2(wizard.fileProblem()->text().contains(QStringLiteral("truncated")) &&
+                         wizard.fileProblem()->text().contains(
+                             QString::fromStdString(truncated.string())),
+                     qPrintable(wizard.fileProblem()->text()));
+        }
+        const auto notSegy = dir / "notes.txt";
+        std::ofstream(notSegy) << "Well tops for F3, by hand.\n";
+        ImportWizard wizard(window_.get(), QString::fromStdString(notSegy.string()));
+        wizard.show();
+        QVERIFY2(wizard.fileProblem()->isVisible() &&
+                     wizard.fileProblem()->text().contains(QStringLiteral("too small to be SEG-Y")),
+                 qPrintable(wizard.fileProblem()->text()));
+        QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());
+        // A good file clears the message and opens the way on.
+        wizard.fileEdit()->setText(QString::fromStdString(segy.string()));
+        QTest::keyClick(wizard.fileEdit(), Qt::Key_Return);
+        QVERIFY(!wizard.fileProblem()->isVisible());
+        QVERIFY(wizard.button(QWizard::NextButton)->isEnabled());
+    }
+
+    // Defect 7: Return in the path field skipped page 1; "Cannot use these settings" left Next
+    // enabled on the geometry page.
+    void importWizardPagesWaitForTheirInput() {
+        const auto dir = test::qtScratchDir("daily-use-wizard-pages");
+        const auto segy = writeSmallSegy(dir / "small.sgy");
+        ImportWizard wizard(window_.get());
+        wizard.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&wizard));
+        QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());  // no file yet
+        wizard.fileEdit()->setFocus();
+        QTest::keyClicks(wizard.fileEdit(), QString::fromStdString(segy.string()));
+        QTest::keyClick(wizard.fileEdit(), Qt::Key_Return);
+        QCOMPARE(wizard.currentId(), wizard.pageIds().first());     // still on page 1
+        QVERIFY(wizard.textHeader()->toPlainText().size() > 1000);  // and the file is loaded
+        wizard.next();
+        QVERIFY(wizard.button(QWizard::NextButton)->isEnabled());
+        wizard.inlineByte()->setValue(115);  // the sample count: one value for every trace
+        QVERIFY(wizard.geometryPreview()->text().contains(QStringLiteral("Cannot use")));
+        QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());
+        wizard.inlineByte()->setValue(189);
+        QVERIFY(wizard.button(QWizard::NextButton)->isEnabled());
+    }
+
+    // Defect 7: Ctrl+I proposed the output folder "//-dataset"; the CRS placeholder looked like
+    // a value; the binary header's column title was cut to "inary header fiel".
+    void importWizardProposesOnlySensibleText() {
+        const auto dir = std::filesystem::absolute(test::qtScratchDir("daily-use-wizard-text"));
+        const auto segy = writeSmallSegy(dir / "small.sgy");
+        ImportWizard wizard(window_.get());
+        wizard.show();
+        for (const QString& partial : {QStringLiteral("/"), QString::fromStdString(dir.string())}) {
+            wizard.fileEdit()->setText(partial);
+            QTest::keyClick(wizard.fileEdit(), Qt::Key_Return);
+            QVERIFY2(wizard.outputEdit()->text().isEmpty(),
+                     qPrintable(wizard.outputEdit()->text()));
+        }
+        wizard.fileEdit()->setText(QString::fromStdString(segy.string()));
+        QTest::keyClick(wizard.fileEdit(), Qt::Key_Return);
+        QCOMPARE(wizard.outputEdit()->text(),
+                 QString::fromStdString((dir / "small-dataset").string()));
+        const QString placeholder = wizard.crsEdit()->placeholderText();
+        QVERIFY2(!QRegularExpression(QStringLiteral("^EPSG:\\d+$")).match(placeholder).hasMatch() &&
+                     placeholder.contains(QStringLiteral("none")),
+                 qPrintable(placeholder));
+        QHeaderView* header = wizard.binaryHeaderTable()->horizontalHeader();
+        const QString title = wizard.binaryHeaderTable()->horizontalHeaderItem(0)->text();
+        QCOMPARE(title, QStringLiteral("Binary header field"));
+        const int needed = header->fontMetrics().horizontalAdvance(title) + 8;
+        QVERIFY2(
+            header->sectionSize(0) >= needed,
+            qPrintable(QStringLiteral("%1 px for %2").arg(header->sectionSize(0)).arg(needed)));
+        QCOMPARE(header->sectionPosition(0) - header->offset(), 0);  // not scrolled aside
+    }
+
+    // Defect 8: New Project from SEG-Y asked where to save before the wizard, in the SEG-Y's own
+    // (perhaps read-only) folder. The wizard asks on its last page, in the projects folder.
+    void newProjectAsksWhereToSaveAtTheEnd() {
+        const auto dir = std::filesystem::absolute(test::qtScratchDir("daily-use-new-project"));
+        const auto segy = writeSmallSegy(dir / "small.sgy");
+        ImportWizard wizard(window_.get(), QString::fromStdString(segy.string()),
+                            ImportWizard::Purpose::NewProject);
+        QVERIFY(wizard.projectEdit());
+        const QString proposed = wizard.projectManifest();
+        QVERIFY2(proposed.startsWith(ImportWizard::defaultProjectsFolder() + u'/') &&
+                     proposed.endsWith(QStringLiteral("/small/small.penumbra")),
+                 qPrintable(proposed));
+        QVERIFY(!proposed.startsWith(QString::fromStdString(dir.string())));
+        // The volume follows the project's folder.
+        const QString manifest = QString::fromStdString((dir / "elsewhere" / "mine").string());
+        wizard.projectEdit()->setText(manifest);
+        QCOMPARE(wizard.projectManifest(), manifest + QStringLiteral(".penumbra"));
+        QCOMPARE(wizard.outputEdit()->text(),
+                 QString::fromStdString((dir / "elsewhere" / "volumes" / "mine").string()));
+        // The window's New Project runs that wizard and saves where it says.
+        QVERIFY(
+            window_->newProjectFromSegy(QString::fromStdString(segy.string()), manifest, false));
+        QCOMPARE(window_->projectPath(), manifest + QStringLiteral(".penumbra"));
+        QVERIFY(std::filesystem::exists(dir / "elsewhere" / "volumes" / "mine" / "dataset.json"));
+    }
+
+  private:
+    static std::filesystem::path writeSmallSegy(const std::filesystem::path& file) {
+        SyntheticSpec spec;
+        spec.shape = {12, 10, 40};
+        spec.seed = 5;
+        SyntheticModel model(spec);
+        Volume amplitudes = Volume::allocate(spec.shape, VoxelType::Float32);
+        model.fill(amplitudes);
+        writeSegy(file, amplitudes, model.survey());
+        return file;
+    }
+
+    std::filesystem::path dataset_;
+    std::unique_ptr<MainWindow> window_;
+};
+
+QTEST_MAIN(DailyUseTest)
+#include "test_daily_use.moc"
