@@ -20,3 +20,7 @@ target_include_directories(gui_daily_use PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
 penumbra_add_qt_test(gui_section_views test_section_views.cpp TIMEOUT 300
   LIBS Penumbra::ui Penumbra::synthetic)
 target_include_directories(gui_section_views PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+
+penumbra_add_qt_test(gui_view_controls test_view_controls.cpp TIMEOUT 300
+  LIBS Penumbra::ui Penumbra::synthetic)
+target_include_directories(gui_view_controls PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)

@@ -96,10 +96,15 @@ double correlation(const float* a, const float* b, int n) {
     return aa > 0.0 && bb > 0.0 ? ab / std::sqrt(aa * bb) : 0.0;
 }
 
+// Why a neighbour was not accepted, the furthest test it reached (larger: closer to accepted).
+enum class Rejection : uint8_t { None, NoEvent, Amplitude, Correlation };
+
 struct Candidate {
     bool accepted = false;
     float z = kNaN;
     int32_t origin = -1;
+    Rejection rejection = Rejection::None;
+    double bestRejectedCorrelation = -2.0;
 };
 
 // What one round needs to evaluate a neighbour.
@@ -139,7 +144,10 @@ void evaluate(const TrackerState& s, const TrackerStage& stage, std::size_t sour
         const int j = static_cast<int>(k - first);
         TraceEvent event;
         if (!eventAt(target, j, s.params.event, static_cast<double>(k), event)) continue;
-        if (std::abs(event.strength - seed) > stage.maxAmplitudeChange * std::abs(seed)) continue;
+        if (std::abs(event.strength - seed) > stage.maxAmplitudeChange * std::abs(seed)) {
+            best.rejection = std::max(best.rejection, Rejection::Amplitude);
+            continue;
+        }
         // Compare the waveforms aligned on the events: the target is resampled (linearly) at the
         // reference's samples shifted by the event's time difference. Rounding both to whole
         // samples instead would misalign them by up to a sample where the event crosses a
@@ -160,7 +168,11 @@ void evaluate(const TrackerState& s, const TrackerStage& stage, std::size_t sour
         }
         if (!inside) continue;
         const double r = correlation(reference, aligned, referenceCount);
-        if (r < stage.minCorrelation) continue;
+        if (r < stage.minCorrelation) {
+            best.rejection = Rejection::Correlation;
+            best.bestRejectedCorrelation = std::max(best.bestRejectedCorrelation, r);
+            continue;
+        }
         const double shift = std::abs(event.z - sourceZ);
         if (r > bestCorrelation || (r == bestCorrelation && shift < bestShift)) {
             bestCorrelation = r;
@@ -269,6 +281,9 @@ TrackResult trackHorizon(const Volume& volume, std::span<const TrackSeed> seeds,
                                            {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
     const int neighbourCount = params.diagonalNeighbours ? 8 : 4;
     std::vector<uint32_t> mark(static_cast<std::size_t>(traces), 0);
+    // Why each neighbour of the tracked traces was turned down in the last stage (TrackStop).
+    std::vector<Rejection> rejection(static_cast<std::size_t>(traces), Rejection::None);
+    std::vector<double> rejectedCorrelation(static_cast<std::size_t>(traces), -2.0);
     uint32_t round = 0;
     std::vector<std::size_t> candidates;
     std::vector<Candidate> outcome;
@@ -319,6 +334,8 @@ TrackResult trackHorizon(const Volume& volume, std::span<const TrackSeed> seeds,
                     if (result.cells[source] == HorizonCell::Undefined) continue;
                     evaluate(state, stage, source, il, xl, best, bestCorrelation, bestShift);
                 }
+                if (!best.accepted && best.rejection == Rejection::None)
+                    best.rejection = Rejection::NoEvent;
             };
             const int64_t count = static_cast<int64_t>(candidates.size());
             constexpr int64_t kSerialBelow = 256;
@@ -336,7 +353,13 @@ TrackResult trackHorizon(const Volume& volume, std::span<const TrackSeed> seeds,
                     threads);
             }
             frontier.clear();
+            const bool lastStage = stageIndex + 1 == stages.size();
             for (std::size_t c = 0; c < candidates.size(); ++c) {
+                if (lastStage && !outcome[c].accepted) {
+                    // A later round may still reach it from another neighbour: counted at the end.
+                    rejection[candidates[c]] = outcome[c].rejection;
+                    rejectedCorrelation[candidates[c]] = outcome[c].bestRejectedCorrelation;
+                }
                 if (!outcome[c].accepted) continue;
                 const std::size_t t = candidates[c];
                 result.z[t] = outcome[c].z;
@@ -352,6 +375,25 @@ TrackResult trackHorizon(const Volume& volume, std::span<const TrackSeed> seeds,
             if (!reportProgress(progress, std::min(1.0, fraction))) throw Cancelled();
         }
         result.acceptedPerStage.push_back(accepted);
+    }
+    for (std::size_t t = 0; t < rejection.size(); ++t) {
+        if (result.cells[t] != HorizonCell::Undefined) continue;
+        TrackStop& stop = result.stop;
+        switch (rejection[t]) {
+            case Rejection::None:
+                break;
+            case Rejection::NoEvent:
+                ++stop.noEvent;
+                break;
+            case Rejection::Amplitude:
+                ++stop.amplitudeChange;
+                break;
+            case Rejection::Correlation:
+                ++stop.lowCorrelation;
+                stop.bestRejectedCorrelation =
+                    std::max(stop.bestRejectedCorrelation, rejectedCorrelation[t]);
+                break;
+        }
     }
     reportProgress(progress, 1.0);
     return result;

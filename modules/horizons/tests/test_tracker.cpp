@@ -2,6 +2,7 @@
 // survey's true horizons: coverage per fault block, jumps across faults and RMS error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -98,6 +99,50 @@ TEST(Tracker, RejectsSeedsWithoutEventsAndBadParameters) {
     TrackerParams bad;
     bad.searchWindow = 0;
     EXPECT_THROW(trackHorizon(flat, std::span(&seed, 1), bad), Error);
+}
+
+// One inline of 10 crosslines: the pulse of the plane test on crosslines 0–4, and on 5–9 either
+// nothing, the same pulse 3× stronger, or a much narrower pulse of the same height.
+Volume halfAndHalf(int variant) {
+    const int64_t nx = 10, ns = 64;
+    Volume v = Volume::allocate({1, nx, ns}, VoxelType::Float32);
+    for (int64_t xl = 0; xl < nx; ++xl) {
+        const bool right = xl >= 5;
+        if (right && variant == 0) continue;
+        const double width = right && variant == 2 ? 0.9 : 2.5;
+        const double gain = right && variant == 1 ? 3.0 : 1.0;
+        for (int64_t k = 0; k < ns; ++k) {
+            const double a = (k - 20.0) / width;
+            v.mutableF32()[v.index(0, xl, k)] =
+                static_cast<float>(gain * (1.0 - 2.0 * a * a) * std::exp(-a * a));
+        }
+    }
+    return v;
+}
+
+TEST(Tracker, SaysWhyTheGrowthStopped) {
+    const TrackSeed seed{0, 2, 20.0};
+    const TrackerParams params;  // minimum correlation 0.85, amplitude change 50 %
+    // Only crossline 5 borders the tracked traces 0–4; it is turned down for a different reason
+    // in each variant.
+    const TrackResult none = trackHorizon(halfAndHalf(0), std::span(&seed, 1), params);
+    EXPECT_EQ(std::count_if(none.z.begin(), none.z.end(), [](float z) { return !std::isnan(z); }),
+              5);
+    EXPECT_EQ(none.stop.noEvent, 1);
+    EXPECT_EQ(none.stop.total(), 1);
+    const TrackResult stronger = trackHorizon(halfAndHalf(1), std::span(&seed, 1), params);
+    EXPECT_EQ(stronger.stop.amplitudeChange, 1);
+    EXPECT_EQ(stronger.stop.total(), 1);
+    const TrackResult narrow = trackHorizon(halfAndHalf(2), std::span(&seed, 1), params);
+    EXPECT_EQ(narrow.stop.lowCorrelation, 1);
+    EXPECT_EQ(narrow.stop.total(), 1);
+    EXPECT_LT(narrow.stop.bestRejectedCorrelation, params.minCorrelation);
+    EXPECT_GT(narrow.stop.bestRejectedCorrelation, -1.0);
+    // A horizon that covers the survey has no reason to give.
+    TrackerParams loose = params;
+    loose.minCorrelation = -1.0;
+    loose.maxAmplitudeChange = 10.0;
+    EXPECT_EQ(trackHorizon(halfAndHalf(2), std::span(&seed, 1), loose).stop.total(), 0);
 }
 
 // --- Against the synthetic survey's truth --------------------------------------------------------

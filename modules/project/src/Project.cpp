@@ -42,6 +42,18 @@ const char* toString(TimeSliceOrientation orientation) {
     return orientation == TimeSliceOrientation::Map ? "map" : "lines";
 }
 
+const char* toString(LineStyle style) {
+    switch (style) {
+        case LineStyle::Solid:
+            return "solid";
+        case LineStyle::Dashed:
+            return "dashed";
+        case LineStyle::Dotted:
+            return "dotted";
+    }
+    return "solid";
+}
+
 namespace {
 
 constexpr char kHorizonMagic[8] = {'P', 'E', 'N', 'H', 'R', 'Z', 'N', '1'};
@@ -263,6 +275,7 @@ json viewJson(const ProjectView& v) {
         {"sections", sectionsJson(v.sections)},
         {"slices", {{"inline", v.slices[0]}, {"crossline", v.slices[1]}, {"sample", v.slices[2]}}},
         {"slice_planes", v.slicePlanesShown},
+        {"vertical_scale", v.verticalScale},
         {"camera",
          {{"target", c.target},
           {"azimuth_deg", c.azimuthDegrees},
@@ -278,7 +291,8 @@ json viewJson(const ProjectView& v) {
           {"cone_angle_deg", p.coneAngleDegrees},
           {"absorption", p.absorption},
           {"ambient", p.ambient},
-          {"early_termination", p.earlyTermination}}},
+          {"early_termination", p.earlyTermination},
+          {"horizon_reveal", p.horizonReveal}}},
         {"active_transfer_function", v.activeTransferFunction},
         {"active_horizon", v.activeHorizon},
         {"window_geometry", v.windowGeometry},
@@ -294,6 +308,9 @@ ProjectView viewFromJson(const json& j, const Reader& r) {
         v.slices = {r.integer(s, "inline"), r.integer(s, "crossline"), r.integer(s, "sample")};
     }
     v.slicePlanesShown = r.boolean(j, "slice_planes", true);
+    v.verticalScale = r.number(j, "vertical_scale", 0.0);
+    if (!(v.verticalScale == 0.0 || (v.verticalScale >= 0.01 && v.verticalScale <= 100.0)))
+        r.fail("view vertical_scale must be 0 (the survey's default) or in [0.01, 100]");
     if (j.contains("sections")) v.sections = sectionsFromJson(j["sections"], r);
     if (j.contains("camera")) {
         const json& c = j["camera"];
@@ -325,6 +342,9 @@ ProjectView viewFromJson(const json& j, const Reader& r) {
         v.render.absorption = r.number(p, "absorption", 1.0);
         v.render.ambient = r.number(p, "ambient", 1.0);
         v.render.earlyTermination = r.boolean(p, "early_termination", true);
+        v.render.horizonReveal = r.number(p, "horizon_reveal", 0.5);
+        if (!(v.render.horizonReveal >= 0.0 && v.render.horizonReveal <= 1.0))
+            r.fail("render horizon_reveal must be in [0, 1]");
         if (!(v.render.step > 0.0) || v.render.occlusionInterval < 1 ||
             !(v.render.coneAngleDegrees >= 0.0 && v.render.coneAngleDegrees < 90.0))
             r.fail("render parameters out of range");
@@ -414,6 +434,8 @@ json serialise(const fs::path& manifest, const ProjectState& state, const SaveOb
                                  {"colour", colourText(h.colour)},
                                  {"event", toString(h.event)},
                                  {"visible", ph.visible},
+                                 {"line_width", ph.line.width},
+                                 {"line_style", toString(ph.line.style)},
                                  {"seeds", seeds},
                                  {"grid",
                                   {{"file", relative.generic_string()},
@@ -549,6 +571,13 @@ LoadedProject parseWithReader(const std::string& text, const fs::path& manifest,
                     r.fail("horizon '" + h.name + "': " + e.problem());
                 }
                 ph.visible = r.boolean(hj, "visible", true);
+                ph.line.width = r.number(hj, "line_width", ph.line.width);
+                if (!(ph.line.width >= 0.5 && ph.line.width <= 8.0))
+                    r.fail("horizon '" + h.name + "': line_width must be in [0.5, 8] pixels");
+                ph.line.style =
+                    enumFromText(hj, "line_style",
+                                 std::array{LineStyle::Solid, LineStyle::Dashed, LineStyle::Dotted},
+                                 ph.line.style, r);
                 if (hj.contains("seeds"))
                     for (const json& p : r.array(hj, "seeds")) {
                         if (!p.is_array() || p.size() != 3 || !p[0].is_number() ||

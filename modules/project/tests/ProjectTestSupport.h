@@ -56,6 +56,7 @@ inline ProjectState richProjectState(const std::filesystem::path& manifest, int 
         h.seeds = {{s.survey.inlines.first + 3.0, s.survey.crosslines.first + 4.0, 123.25},
                    {s.survey.inlines.first + 10.0, s.survey.crosslines.first + 1.0, 140.5 + v}};
         ph.visible = k == 0;
+        ph.line = {1.5 + k, k == 0 ? LineStyle::Dotted : LineStyle::Dashed};
         ph.tracker.searchWindow = 4 + k;
         ph.tracker.minCorrelation = 0.7 + 0.01 * v;
         ph.tracker.stages = 3;
@@ -77,7 +78,8 @@ inline ProjectState richProjectState(const std::filesystem::path& manifest, int 
                      12.5,
                      250.0 + v};
     view.camera = {{0.125, -0.25, 0.5 + 0.001 * v}, 12.5 + v, -33.0, 4.75, 41.0, true, 1.75};
-    view.render = {"ea", 0.75, 4, 22.5 + v, 1.8, 0.65, false};
+    view.render = {"ea", 0.75, 4, 22.5 + v, 1.8, 0.65, false, 0.375};
+    view.verticalScale = 0.25 + 0.125 * variant;
     view.activeTransferFunction = 1;
     view.activeHorizon = 1;
     view.windowGeometry = "AdnQywADAAAAAAAAAAAAAAAAB38AAAQ3AAAAAAAAAAA=" + std::to_string(variant);

@@ -121,6 +121,12 @@ TEST(Project, CorruptOrTruncatedManifestsGetAClearMessage) {
     cases.push_back({edited("\"cool-warm\"", "\"jet\""), "unknown colour map \"jet\""});
     cases.push_back({edited("\"wiggle-density\"", "\"squiggle\""),
                      "'mode' is \"squiggle\", not one of density, wiggle, wiggle-density"});
+    cases.push_back({edited("\"horizon_reveal\": 0.375", "\"horizon_reveal\": 1.5"),
+                     "horizon_reveal must be in [0, 1]"});
+    cases.push_back(
+        {edited("\"vertical_scale\": 0.75", "\"vertical_scale\": -2"), "vertical_scale must be 0"});
+    cases.push_back({edited("\"dotted\"", "\"wavy\""),
+                     "'line_style' is \"wavy\", not one of solid, dashed, dotted"});
     for (const auto& [text, expected] : cases) {
         writeFileAtomically(manifest, text);
         const std::string message = errorOf([&] { loadProject(manifest); });

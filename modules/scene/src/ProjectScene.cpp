@@ -35,6 +35,7 @@ render::RenderParams toRenderParams(const ProjectRender& p, const render::Render
     r.absorption = static_cast<float>(p.absorption);
     r.ambient = static_cast<float>(p.ambient);
     r.earlyTermination = p.earlyTermination;
+    r.surfaceReveal = static_cast<float>(p.horizonReveal);
     return r;
 }
 
@@ -45,7 +46,8 @@ ProjectRender fromRenderParams(const render::RenderParams& p) {
             p.coneAngleDegrees,
             p.absorption,
             p.ambient,
-            p.earlyTermination};
+            p.earlyTermination,
+            p.surfaceReveal};
 }
 
 bool interpretationDiffers(const ProjectState& a, const ProjectState& b) {

@@ -39,6 +39,33 @@ render::TransferTable transferTable(const TransferFunction& tf, const Volume& vo
     return t;
 }
 
+std::vector<std::array<float, 3>> planeColourTable(const render::TransferTable& table,
+                                                   const Volume& volume, SeismicColormap map,
+                                                   double clip, bool reversed) {
+    const std::size_t n = table.entries.size();
+    std::vector<std::array<float, 3>> colours(n);
+    const std::array<float, 256> codes =
+        volume.type() == VoxelType::UInt8 ? volume.codeAmplitudes() : std::array<float, 256>{};
+    const double span = clip > 0.0 ? clip : 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double amplitude =
+            volume.type() == VoxelType::UInt8 && n == 256
+                ? codes[i]
+                : table.valueMin + (table.valueMax - table.valueMin) * static_cast<double>(i) /
+                                       static_cast<double>(std::max<std::size_t>(n - 1, 1));
+        const double t = std::clamp(0.5 + 0.5 * amplitude / span, 0.0, 1.0);
+        const auto c = colormapColour(map, reversed ? 1.0 - t : t);
+        colours[i] = {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f};
+    }
+    return colours;
+}
+
+double defaultVerticalScale(const VolumeShape& shape) {
+    const double across = static_cast<double>(std::max(shape.inlines, shape.crosslines));
+    if (shape.samples <= 0) return 1.0;
+    return std::clamp(across / static_cast<double>(shape.samples), 0.01, 1.0);
+}
+
 double symmetricClip(const VolumeStatistics& stats, double percentile) {
     const double clip = std::max(std::abs(stats.percentile(percentile)),
                                  std::abs(stats.percentile(100.0 - percentile)));

@@ -238,6 +238,9 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     f.directionalOcclusion = p.shading == Shading::DirectionalOcclusion ? 1 : 0;
     f.earlyTermination = p.earlyTermination ? 1 : 0;
     f.ambient = p.ambient;
+    if (!(p.surfaceReveal >= 0.0f && p.surfaceReveal <= 1.0f))
+        throw RenderError("render: the horizon reveal must be in [0, 1]");
+    f.surfaceReveal = p.surfaceReveal;
     if (scene.planes.size() > static_cast<std::size_t>(kMaxSlicePlanes))
         throw RenderError("render: at most " + std::to_string(kMaxSlicePlanes) + " slice planes");
     f.planeCount = static_cast<int>(scene.planes.size());
@@ -264,6 +267,15 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
         out.table[i] = {e[0], e[1], e[2], static_cast<float>(corrected)};
     }
     f.tfCount = static_cast<int>(entries.size());
+    // Plane colours follow the transfer entries in the same table (one upload, one texture).
+    f.planeTableOffset = 0;
+    if (!scene.planeColours.empty()) {
+        if (scene.planeColours.size() != entries.size())
+            throw RenderError("render: the slice planes' colour table needs " +
+                              std::to_string(entries.size()) + " entries, like the transfer table");
+        f.planeTableOffset = f.tfCount;
+        for (const auto& c : scene.planeColours) out.table.push_back({c[0], c[1], c[2], 1.0f});
+    }
     if (volume.format == VoxelFormat::UInt8) {
         f.tfScale = 255.0f;  // samples are normalised codes in [0, 1]
         f.tfOffset = 0.0f;

@@ -132,11 +132,11 @@ class FrameRenderer {
         if (ray.hitSurface) {
             factor =
                 compositeSurface(acc, {rays_.surfaceR[i], rays_.surfaceG[i], rays_.surfaceB[i]},
-                                 f_.ambient, visibility);
+                                 f_.ambient, visibility, f_.surfaceReveal);
         } else {
             const float value = sampler_(positionAtStep(ray, ray.hitStep));
-            factor = compositePlane(acc, table_.data(), f_.tfCount, tableCoordinate(value),
-                                    f_.ambient, visibility);
+            factor = compositePlane(acc, table_.data() + f_.planeTableOffset, f_.tfCount,
+                                    tableCoordinate(value), f_.ambient, visibility);
         }
         rays_.setAccumulator(i, acc);
         return factor;

@@ -38,8 +38,8 @@ struct HostRayOps {
     }
     float hit(RayAccumulator& acc, const RaySetup& r, int, int, float visibility) const {
         const float value = sampler(positionAtStep(r, r.hitStep));
-        return compositePlane(acc, table.data(), f.tfCount, value * f.tfScale + f.tfOffset,
-                              f.ambient, visibility);
+        return compositePlane(acc, table.data() + f.planeTableOffset, f.tfCount,
+                              value * f.tfScale + f.tfOffset, f.ambient, visibility);
     }
 };
 

@@ -238,3 +238,27 @@ TEST(Analytic, SlicePlaneStopsRaysWithTheVolumesColour) {
     renderer.render(scene, reference);
     EXPECT_EQ(unchanged.pixels, reference.pixels);
 }
+
+TEST(Analytic, SlicePlaneShowsItsOwnColourTable) {
+    // The slab and plane above, with the planes' colours from their own table (the 2D views'
+    // colour map): the samples in front keep the transfer function's colour, the plane's share
+    // (1 − before) takes the plane table's colour.
+    std::vector<uint8_t> voxels;
+    const float alpha = 0.05f;
+    Scene scene = uniformSlab(voxels, alpha, 1.0f);
+    scene.params.shading = Shading::EmissionAbsorption;
+    scene.planes = {SlicePlane{2, 9.3f}};
+    scene.planeColours.assign(scene.transfer.entries.size(), {0.1f, 0.6f, 0.3f});
+    CpuRenderer renderer(2);
+    Image image;
+    image.resize(16, 16);
+    renderer.render(scene, image);
+    const double before = 1.0 - std::pow(1.0 - alpha, 10);
+    const glm::vec4 p = image.at(8, 8);
+    EXPECT_NEAR(p.a, 1.0, 1e-6);
+    EXPECT_NEAR(p.r, 0.8 * before + (1.0 - before) * 0.1, 1e-5);
+    EXPECT_NEAR(p.g, scene.transfer.entries[200][1] * before + (1.0 - before) * 0.6, 1e-5);
+    // A plane table that does not match the transfer table is an error, not a misread.
+    scene.planeColours.resize(10);
+    EXPECT_THROW(renderer.render(scene, image), RenderError);
+}

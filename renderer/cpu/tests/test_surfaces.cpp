@@ -2,6 +2,7 @@
 // holes, and their part in directional occlusion (shaded by the volume, shading the volume).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "SceneBuilders.h"
@@ -92,6 +93,38 @@ TEST(Surfaces, VolumeInFrontCompositesOverIt) {
     const glm::vec4 p = image.at(16, 16);
     EXPECT_NEAR(p.a, 1.0, 1e-6);
     EXPECT_NEAR(p.r, 0.8 * (1.0 - t) + t * 200.0 / 255.0, 1e-5);
+}
+
+TEST(Surfaces, RevealShowsThemThroughADenseVolume) {
+    // A dense medium (α = 0.3 per sample, early termination on) hides the surface entirely; with
+    // reveal r its pixels are (1 − r) · the plain composite + r · its colour under L_ambient.
+    SurfaceScene s(0.3f);
+    s.scene.params.earlyTermination = true;
+    s.scene.params.ambient = 0.9f;
+    const Image hidden = s.render();
+    EXPECT_NEAR(hidden.at(16, 16).r, 0.8 * 0.9, 0.01);  // the medium's colour: no surface
+    for (float reveal : {0.25f, 0.6f, 1.0f}) {
+        s.scene.params.surfaceReveal = reveal;
+        const Image shown = s.render();
+        for (int c = 0; c < 3; ++c) {
+            const double surface = std::array{200.0, 100.0, 50.0}[c] / 255.0 * 0.9;
+            EXPECT_NEAR(shown.at(16, 16)[c],
+                        (1.0 - reveal) * hidden.at(16, 16)[c] + reveal * surface, 1e-6)
+                << "reveal " << reveal << " channel " << c;
+        }
+        // The ray terminated at α ≥ 0.99 in front of the surface; the reveal mixes in full α.
+        EXPECT_NEAR(shown.at(16, 16).a, (1.0 - reveal) * hidden.at(16, 16).a + reveal, 1e-6);
+    }
+    // Rays that meet no surface are untouched.
+    s.heights.assign(s.heights.size(), std::nanf(""));
+    s.heights[0] = 12.3f;  // one defined cell keeps the surface in the scene
+    s.update();
+    s.scene.params.surfaceReveal = 0.0f;
+    const Image without = s.render();
+    s.scene.params.surfaceReveal = 0.6f;
+    EXPECT_EQ(s.render().at(16, 16), without.at(16, 16));
+    s.scene.params.surfaceReveal = std::nanf("");
+    EXPECT_THROW(s.render(), RenderError);
 }
 
 TEST(Surfaces, TiltedSurfaceIsShadedByTheHeadlight) {

@@ -45,8 +45,9 @@ std::mutex g_frameMutex;
 
 struct TextureTable {
     cudaTextureObject_t texture;
+    int base = 0;  // first entry (the slice planes' colours follow the transfer entries)
     __device__ Float4 operator[](int i) const {
-        const float4 v = tex1Dfetch<float4>(texture, i);
+        const float4 v = tex1Dfetch<float4>(texture, base + i);
         return {v.x, v.y, v.z, v.w};
     }
 };
@@ -84,10 +85,10 @@ __device__ __forceinline__ float compositeHit(RayAccumulator& acc, const RaySetu
     const FrameConstants& f = c_frame.f;
     if (ray.hitSurface) {
         const float4 c = rays.surfaceColour[i];
-        return compositeSurface(acc, {c.x, c.y, c.z}, f.ambient, visibility);
+        return compositeSurface(acc, {c.x, c.y, c.z}, f.ambient, visibility, f.surfaceReveal);
     }
     const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
-    return compositePlane(acc, TextureTable{c_frame.table}, f.tfCount,
+    return compositePlane(acc, TextureTable{c_frame.table, f.planeTableOffset}, f.tfCount,
                           value * f.tfScale + f.tfOffset, f.ambient, visibility);
 }
 

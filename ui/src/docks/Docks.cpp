@@ -63,6 +63,23 @@ void RenderParamsDock::setSession(SurveySession* session) {
     ambient_->setObjectName(QStringLiteral("ambient"));
     ambient_->setRange(0.0, 8.0);
     ambient_->setSingleStep(0.1);
+    reveal_ = new QDoubleSpinBox(body);
+    reveal_->setObjectName(QStringLiteral("horizonReveal"));
+    reveal_->setRange(0.0, 100.0);
+    reveal_->setSingleStep(10.0);
+    reveal_->setDecimals(0);
+    reveal_->setSuffix(QStringLiteral(" %"));
+    reveal_->setToolTip(
+        tr("How much of a horizon shows through the volume in front of it (0 %: hidden by it)"));
+    zScale_ = new QDoubleSpinBox(body);
+    zScale_->setObjectName(QStringLiteral("verticalScale"));
+    zScale_->setRange(0.01, 100.0);
+    zScale_->setDecimals(2);
+    zScale_->setSingleStep(0.1);
+    zScale_->setSuffix(QStringLiteral(" ×"));
+    zScale_->setToolTip(tr("Vertical exaggeration of the 3D view: the height of one sample "
+                           "against the spacing of one trace (default %1)")
+                            .arg(session_->defaultVerticalScale(), 0, 'f', 2));
     planes_ = new QCheckBox(tr("Slice planes in the volume"), body);
     planes_->setObjectName(QStringLiteral("slicePlanes"));
     timing_ = new QLabel(body);
@@ -75,11 +92,13 @@ void RenderParamsDock::setSession(SurveySession* session) {
     form->addRow(tr("Cone angle θ"), cone_);
     form->addRow(tr("Absorption"), absorption_);
     form->addRow(tr("Ambient light"), ambient_);
+    form->addRow(tr("Horizons through volume"), reveal_);
+    form->addRow(tr("Z scale"), zScale_);
     form->addRow(planes_);
     form->addRow(tr("Frame time"), timing_);
     setScrollingBody(this, body);
-    for (QAbstractSpinBox* box :
-         std::initializer_list<QAbstractSpinBox*>{step_, interval_, cone_, absorption_, ambient_}) {
+    for (QAbstractSpinBox* box : std::initializer_list<QAbstractSpinBox*>{
+             step_, interval_, cone_, absorption_, ambient_, reveal_, zScale_}) {
         box->setKeyboardTracking(false);
         connect(box, &QAbstractSpinBox::editingFinished, this, [this] { gestureField_ = 0; });
     }
@@ -110,6 +129,15 @@ void RenderParamsDock::setSession(SurveySession* session) {
         change(tr("Change ambient light"), 6,
                [v](render::RenderParams& p) { p.ambient = static_cast<float>(v); });
     });
+    connect(reveal_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        change(tr("Change horizon reveal"), 7,
+               [v](render::RenderParams& p) { p.surfaceReveal = static_cast<float>(v / 100.0); });
+    });
+    // The Z scale is how the survey is looked at, like the camera: not an undoable edit.
+    connect(zScale_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        if (!syncing_) session_->setVerticalScale(v);
+    });
+    connect(session_, &SurveySession::verticalScaleChanged, this, &RenderParamsDock::sync);
     connect(planes_, &QCheckBox::toggled, session_, &SurveySession::setSlicePlanesShown);
     connect(session_, &SurveySession::slicePlanesShownChanged, planes_, &QCheckBox::setChecked);
     connect(session_, &SurveySession::renderParamsChanged, this, &RenderParamsDock::sync);
@@ -137,11 +165,15 @@ void RenderParamsDock::sync() {
     cone_->setValue(p.coneAngleDegrees);
     absorption_->setValue(p.absorption);
     ambient_->setValue(p.ambient);
+    reveal_->setValue(100.0 * p.surfaceReveal);
+    zScale_->setValue(session_->verticalScale());
     planes_->setChecked(session_->slicePlanesShown());
-    // Samples along the volume's diagonal, the longest ray.
+    // Samples along the volume's diagonal (in world units: Z scaled), the longest ray.
     const glm::ivec3 d = session_->volumeView().dims;
-    const double diagonal = std::sqrt(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
-    samples_->setText(tr("up to %1").arg(static_cast<int>(std::ceil(diagonal / p.step))));
+    const double z = d.x * session_->verticalScale();
+    const double diagonal = std::sqrt(z * z + double(d.y) * d.y + double(d.z) * d.z);
+    const double worldStep = p.step * std::min(1.0, session_->verticalScale());
+    samples_->setText(tr("up to %1").arg(static_cast<int>(std::ceil(diagonal / worldStep))));
     syncing_ = false;
 }
 

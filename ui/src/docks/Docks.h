@@ -40,6 +40,8 @@ class RenderParamsDock : public QDockWidget {
     QDoubleSpinBox* coneAngle() const { return cone_; }
     QDoubleSpinBox* absorption() const { return absorption_; }
     QDoubleSpinBox* ambient() const { return ambient_; }
+    QDoubleSpinBox* horizonReveal() const { return reveal_; }
+    QDoubleSpinBox* verticalScale() const { return zScale_; }
 
     void showFrameTime(render::Quality quality, double milliseconds, const QString& backend);
 
@@ -57,6 +59,8 @@ class RenderParamsDock : public QDockWidget {
     QDoubleSpinBox* cone_;
     QDoubleSpinBox* absorption_;
     QDoubleSpinBox* ambient_;
+    QDoubleSpinBox* reveal_;
+    QDoubleSpinBox* zScale_;
     QCheckBox* planes_;
     QLabel* timing_ = nullptr;
     double interactiveMs_ = 0, finalMs_ = 0;

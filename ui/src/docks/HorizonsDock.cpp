@@ -24,6 +24,7 @@
 #include <QUndoStack>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <chrono>
 
 #include "commands/Commands.h"
@@ -32,6 +33,24 @@
 #include "penumbra/horizons/Gridding.h"
 
 namespace penumbra::ui {
+
+namespace {
+
+QString eventTitle(HorizonEvent event) {
+    switch (event) {
+        case HorizonEvent::Peak:
+            return HorizonsDock::tr("Peak");
+        case HorizonEvent::Trough:
+            return HorizonsDock::tr("Trough");
+        case HorizonEvent::ZeroCrossingUp:
+            return HorizonsDock::tr("Zero crossing − → +");
+        case HorizonEvent::ZeroCrossingDown:
+            return HorizonsDock::tr("Zero crossing + → −");
+    }
+    return {};
+}
+
+}  // namespace
 
 // --- Dock ----------------------------------------------------------------------------------------
 
@@ -107,8 +126,9 @@ void HorizonsDock::setSession(SurveySession* session) {
     pick->setToolButtonStyle(Qt::ToolButtonTextOnly);
     event_ = new QComboBox(picking);
     event_->setObjectName(QStringLiteral("horizonEvent"));
-    event_->addItems(
-        {tr("Peak"), tr("Trough"), tr("Zero crossing − → +"), tr("Zero crossing + → −")});
+    event_->addItems({eventTitle(HorizonEvent::Peak), eventTitle(HorizonEvent::Trough),
+                      eventTitle(HorizonEvent::ZeroCrossingUp),
+                      eventTitle(HorizonEvent::ZeroCrossingDown)});
     pickForm->addRow(pick, new QLabel(tr("click: seed, Ctrl+click: remove, drag: paint"), picking));
     pickForm->addRow(tr("Event"), event_);
     layout->addWidget(picking);
@@ -187,14 +207,28 @@ void HorizonsDock::setSession(SurveySession* session) {
     form->addRow(fillRow);
     layout->addWidget(tracking);
 
-    auto* display = new QGroupBox(tr("3D display"), body);
+    auto* display = new QGroupBox(tr("Display"), body);
     auto* displayForm = new QFormLayout(display);
     colouring_ = new QComboBox(display);
     colouring_->setObjectName(QStringLiteral("horizonColouring"));
     // Its Z: "Time" on a time survey, "Depth" on a depth one.
     colouring_->addItems({session_->survey().z.domain == ZDomain::Time ? tr("Time") : tr("Depth"),
                           tr("Amplitude along it")});
-    displayForm->addRow(tr("Colour by"), colouring_);
+    displayForm->addRow(tr("3D and map colour by"), colouring_);
+    // The active horizon's line on the inline and crossline views.
+    lineWidth_ = new QDoubleSpinBox(display);
+    lineWidth_->setObjectName(QStringLiteral("horizonLineWidth"));
+    lineWidth_->setRange(0.5, 8.0);
+    lineWidth_->setSingleStep(0.5);
+    lineWidth_->setDecimals(1);
+    lineWidth_->setSuffix(tr(" px"));
+    lineStyle_ = new QComboBox(display);
+    lineStyle_->setObjectName(QStringLiteral("horizonLineStyle"));
+    lineStyle_->addItems({tr("Solid"), tr("Dashed"), tr("Dotted")});
+    auto* lineRow = new QHBoxLayout;
+    lineRow->addWidget(lineWidth_);
+    lineRow->addWidget(lineStyle_, 1);
+    displayForm->addRow(tr("Line on sections"), lineRow);
     layout->addWidget(display);
     layout->addStretch();
     setScrollingBody(this, body);
@@ -207,6 +241,14 @@ void HorizonsDock::setSession(SurveySession* session) {
         session_->setHorizonColouring(i == 0 ? SurveySession::HorizonColouring::ZValue
                                              : SurveySession::HorizonColouring::Amplitude);
     });
+    auto storeLine = [this] {
+        const int index = session_->activeHorizon();
+        if (syncing_ || index < 0) return;
+        session_->setHorizonLine(
+            index, {lineWidth_->value(), static_cast<LineStyle>(lineStyle_->currentIndex())});
+    };
+    connect(lineWidth_, &QDoubleSpinBox::valueChanged, this, storeLine);
+    connect(lineStyle_, &QComboBox::currentIndexChanged, this, storeLine);
     connect(event_, &QComboBox::currentIndexChanged, this, [this](int i) {
         const int index = session_->activeHorizon();
         if (syncing_ || index < 0) return;
@@ -261,6 +303,11 @@ void HorizonsDock::syncFromActive() {
          std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
                                          maxAmplitudeChange_, stages_, diagonal_, track_})
         w->setEnabled(any && !job_.busy());
+    lineWidth_->setEnabled(any);
+    lineStyle_->setEnabled(any);
+    const HorizonLine line = any ? session_->horizonEntry(index).line : HorizonLine{};
+    lineWidth_->setValue(line.width);
+    lineStyle_->setCurrentIndex(static_cast<int>(line.style));
     const TrackerParams p = any ? session_->horizonEntry(index).tracker : TrackerParams{};
     searchWindow_->setValue(p.searchWindow);
     correlationWindow_->setValue(p.correlationWindow);
@@ -302,6 +349,35 @@ void HorizonsDock::deleteHorizon() {
                                       tr("Delete horizon"), true));
 }
 
+QString HorizonsDock::trackStopReason(const TrackStop& stop, const TrackerParams& params) {
+    if (stop.total() == 0) return {};
+    QStringList parts;
+    if (stop.lowCorrelation > 0)
+        parts << tr("%1 with neighbour correlation below %2 (best %3)")
+                     .arg(stop.lowCorrelation)
+                     .arg(params.minCorrelation, 0, 'f', 2)
+                     .arg(stop.bestRejectedCorrelation, 0, 'f', 2);
+    if (stop.amplitudeChange > 0)
+        parts << tr("%1 with an amplitude change above %2 %")
+                     .arg(stop.amplitudeChange)
+                     .arg(100.0 * params.maxAmplitudeChange, 0, 'f', 0);
+    if (stop.noEvent > 0)
+        parts << tr("%1 without a %2 within ±%3 samples")
+                     .arg(stop.noEvent)
+                     .arg(eventTitle(params.event).toLower())
+                     .arg(params.searchWindow);
+    // The advice follows the most common reason.
+    const int64_t most = std::max({stop.lowCorrelation, stop.amplitudeChange, stop.noEvent});
+    const QString advice = most == stop.lowCorrelation ? tr("try a lower minimum correlation")
+                           : most == stop.amplitudeChange
+                               ? tr("try a larger maximum amplitude change")
+                               : tr("try a wider search window");
+    return tr(". Stopped at %1 neighbouring trace(s): %2; %3")
+        .arg(stop.total())
+        .arg(parts.join(QStringLiteral(", ")))
+        .arg(advice);
+}
+
 void HorizonsDock::track() {
     const int index = session_->activeHorizon();
     if (index < 0 || job_.busy()) return;
@@ -340,6 +416,7 @@ void HorizonsDock::track() {
                            .arg(r.rejectedSeeds.size())
                            .arg(toString(params.event))
                            .arg(params.searchWindow);
+        summary += trackStopReason(r.stop, params);
         return [this, grid = horizon.grid, summary] { trackingDone(grid, summary); };
     });
 }

@@ -48,6 +48,10 @@ class HorizonsDock : public QDockWidget {
     bool importText(const QString& path, HorizonZ zOfHeaderless = HorizonZ::Samples);
     bool exportFile(const QString& path, int index, const HorizonTextOptions& options = {});
 
+    // Why tracking stopped short ("" when the horizon covers the survey), with advice: appended
+    // to the summary shown after tracking.
+    static QString trackStopReason(const TrackStop& stop, const TrackerParams& params);
+
   signals:
     void message(const QString& text);
     void trackingFinished(bool ok);
@@ -78,6 +82,8 @@ class HorizonsDock : public QDockWidget {
     QLabel* status_;
     QDoubleSpinBox* fillDistance_;
     QComboBox* colouring_;
+    QDoubleSpinBox* lineWidth_;
+    QComboBox* lineStyle_;
     JobRunner job_;  // the tracker runs here
     int trackedIndex_ = -1;
     Horizon beforeTrack_;

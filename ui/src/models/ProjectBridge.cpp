@@ -23,11 +23,12 @@ ProjectState captureProject(const ProjectState& base, const std::filesystem::pat
     s.horizons.clear();
     for (int i = 0; i < session.horizonCount(); ++i) {
         const auto& e = session.horizonEntry(i);
-        s.horizons.push_back({e.horizon, e.visible, e.tracker});
+        s.horizons.push_back({e.horizon, e.visible, e.tracker, e.line});
     }
     s.view.slices = {session.index(SliceAxis::Inline), session.index(SliceAxis::Crossline),
                      session.index(SliceAxis::Time)};
     s.view.slicePlanesShown = session.slicePlanesShown();
+    s.view.verticalScale = session.verticalScale();
     s.view.sections = session.sectionDisplay();
     s.view.camera = fromCamera(session.camera());
     s.view.render = fromRenderParams(session.renderParams());
@@ -45,6 +46,7 @@ void applyProject(const ProjectState& state, SurveySession& session) {
         session.setTransferFunction(state.transferFunctions[i]);
     }
     session.setRenderParams(toRenderParams(state.view.render, session.renderParams()));
+    session.setVerticalScale(state.view.verticalScale);  // before the camera, which it moves
     session.setCamera(toCamera(state.view.camera, session.camera()));
     session.setIndex(SliceAxis::Inline, state.view.slices[0]);
     session.setIndex(SliceAxis::Crossline, state.view.slices[1]);
@@ -56,6 +58,7 @@ void applyProject(const ProjectState& state, SurveySession& session) {
         entry.horizon = h.horizon;
         entry.visible = h.visible;
         entry.tracker = h.tracker;
+        entry.line = h.line;
         session.insertHorizon(std::move(entry));
     }
     session.setActiveHorizon(state.view.activeHorizon);

@@ -38,8 +38,10 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
         }
     }
     transfer_ = defaultTransferFunction(dataset_.info.statistics);
-    view_ = penumbra::volumeView(dataset_.volume);
+    verticalScale_ = defaultVerticalScale();
+    view_ = penumbra::volumeView(dataset_.volume, static_cast<float>(verticalScale_));
     camera_ = framingCamera(view_, 120.0f, 40.0f);
+    params_.surfaceReveal = 0.5f;  // horizons show through the default (dense) volume
 }
 
 SurveySession::~SurveySession() = default;
@@ -84,6 +86,22 @@ double SurveySession::sectionClip() const {
     if (sections_.clipMode == ClipMode::Amplitude && sections_.clipAmplitude > 0.0)
         return sections_.clipAmplitude;
     return std::max(clipAtPercentile(sections_.clipPercentile), 1e-12);
+}
+
+double SurveySession::defaultVerticalScale() const {
+    return penumbra::defaultVerticalScale(dataset_.volume.shape());
+}
+
+void SurveySession::setVerticalScale(double scale) {
+    if (!std::isfinite(scale) || scale <= 0.0) scale = defaultVerticalScale();
+    scale = std::clamp(scale, 0.01, 100.0);
+    if (scale == verticalScale_) return;
+    // The camera keeps looking at the same sample: its target's height scales with the box.
+    camera_.target.y *= static_cast<float>(scale / verticalScale_);
+    verticalScale_ = scale;
+    view_ = penumbra::volumeView(dataset_.volume, static_cast<float>(scale));
+    emit verticalScaleChanged();
+    emit cameraChanged();
 }
 
 void SurveySession::setCursor(std::optional<SurveyPoint> point, QObject* source) {
@@ -134,11 +152,18 @@ render::Scene SurveySession::scene() const {
     scene.transfer = transferTable(transfer_, dataset_.volume);
     scene.camera = camera_;
     scene.params = params_;
+    // One step per sample at most, wherever the Z scale squeezes the samples below a world unit.
+    const auto stepScale = static_cast<float>(std::min(1.0, verticalScale_));
+    scene.params.step *= stepScale;
+    scene.params.referenceStep *= stepScale;
     // Storage axis 0 is the sample, 1 the crossline, 2 the inline.
     if (slicePlanesShown_)
         scene.planes = {render::SlicePlane{2, static_cast<float>(position_[0])},
                         render::SlicePlane{1, static_cast<float>(position_[1])},
                         render::SlicePlane{0, static_cast<float>(position_[2])}};
+    if (slicePlanesShown_)
+        scene.planeColours = planeColourTable(scene.transfer, dataset_.volume, sections_.colormap,
+                                              sectionClip(), sections_.polarityReversed);
     // Visible horizons as surfaces, the active one first (the renderer takes at most four).
     std::vector<int> order;
     if (activeHorizon_ >= 0 && activeHorizon_ < horizonCount()) order.push_back(activeHorizon_);
@@ -273,6 +298,15 @@ void SurveySession::setHorizonVisible(int index, bool visible) {
 
 void SurveySession::setHorizonTracker(int index, const TrackerParams& params) {
     horizons_.at(static_cast<std::size_t>(index)).tracker = params;
+}
+
+void SurveySession::setHorizonLine(int index, const HorizonLine& line) {
+    HorizonEntry& entry = horizons_.at(static_cast<std::size_t>(index));
+    HorizonLine l = line;
+    l.width = std::isfinite(l.width) ? std::clamp(l.width, 0.5, 8.0) : entry.line.width;
+    if (l == entry.line) return;
+    entry.line = l;
+    emit horizonDisplayChanged();
 }
 
 void SurveySession::setActiveHorizon(int index) {

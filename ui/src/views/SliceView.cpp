@@ -471,7 +471,8 @@ void SliceView::paintAxes(QPainter& painter) const {
     for (const Tick& t : topTicks()) {
         painter.drawLine(QPointF(t.position, plot.top() - 4), QPointF(t.position, plot.top()));
         const double w = fm.horizontalAdvance(t.text);
-        const double left = std::clamp(t.position - w / 2, plot.left() - w / 2, width() - w);
+        // Never left of the plot, where the axis title sits.
+        const double left = std::clamp(t.position - w / 2, plot.left() - 2, width() - w);
         painter.drawText(QRectF(left, 1, w, fm.height()), Qt::AlignCenter, t.text);
     }
     for (const Tick& t : sideTicks()) {
@@ -588,8 +589,8 @@ void SliceView::paintHorizons(QPainter& painter) const {
             painter.restore();
             continue;
         }
-        // A polyline along the slice, broken where the horizon is undefined; interpolated cells
-        // dashed.
+        // A polyline along the slice in the horizon's width and style, broken where it is
+        // undefined; segments to interpolated cells fainter.
         const int64_t columns =
             axis_ == SliceAxis::Inline ? horizon.grid.crosslines : horizon.grid.inlines;
         auto sampleAt = [&](int64_t c) {
@@ -600,16 +601,29 @@ void SliceView::paintHorizons(QPainter& painter) const {
             return axis_ == SliceAxis::Inline ? horizon.grid.cells[horizon.grid.index(here, c)]
                                               : horizon.grid.cells[horizon.grid.index(c, here)];
         };
-        const double width = active ? 2.5 : 1.5;
+        const double width = entry.line.width + (active ? 1.0 : 0.0);
+        const Qt::PenStyle style = entry.line.style == LineStyle::Dashed   ? Qt::DashLine
+                                   : entry.line.style == LineStyle::Dotted ? Qt::DotLine
+                                                                           : Qt::SolidLine;
+        QColor faint = colour;
+        faint.setAlpha(110);
+        // Consecutive segments go into one path per shade, so that dashes run on across traces.
+        QPainterPath solidPath, faintPath;
         for (int64_t c = 0; c + 1 < columns; ++c) {
             const double a = sampleAt(c), b = sampleAt(c + 1);
             if (!std::isfinite(a) || !std::isfinite(b)) continue;
             const bool interpolated = cellAt(c) == HorizonCell::Interpolated ||
                                       cellAt(c + 1) == HorizonCell::Interpolated;
-            painter.setPen(
-                QPen(colour, width, interpolated ? Qt::DashLine : Qt::SolidLine, Qt::RoundCap));
-            painter.drawLine(positionOf(double(c), a), positionOf(double(c + 1), b));
+            QPainterPath& path = interpolated ? faintPath : solidPath;
+            const QPointF from = positionOf(double(c), a), to = positionOf(double(c + 1), b);
+            if (path.elementCount() == 0 || path.currentPosition() != from) path.moveTo(from);
+            path.lineTo(to);
         }
+        painter.setBrush(Qt::NoBrush);
+        painter.setPen(QPen(faint, width, style, Qt::RoundCap, Qt::RoundJoin));
+        painter.drawPath(faintPath);
+        painter.setPen(QPen(colour, width, style, Qt::RoundCap, Qt::RoundJoin));
+        painter.drawPath(solidPath);
         if (columns == 1 && std::isfinite(sampleAt(0))) {
             painter.setPen(QPen(colour, width));
             painter.drawPoint(positionOf(0, sampleAt(0)));

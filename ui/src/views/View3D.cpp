@@ -12,6 +12,7 @@
 
 #include <cmath>
 
+#include "models/AxisTicks.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/DeviceImages.h"
 
@@ -136,6 +137,8 @@ void View3D::setSession(SurveySession* session) {
     connect(session_, &SurveySession::horizonChanged, this, changed);
     connect(session_, &SurveySession::activeHorizonChanged, this, changed);
     connect(session_, &SurveySession::horizonDisplayChanged, this, changed);
+    connect(session_, &SurveySession::sectionDisplayChanged, this, changed);  // plane colours
+    connect(session_, &SurveySession::verticalScaleChanged, this, changed);
     connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
         if (source != this) refresh();  // the cursor marker moved
     });
@@ -293,6 +296,90 @@ void View3D::paintFrame(QPainter& painter) {
     drawOverlay(painter);
 }
 
+std::vector<View3D::BoxTick> View3D::boxTicks() const {
+    std::vector<BoxTick> ticks;
+    if (!session_ || width() <= 0 || height() <= 0) return ticks;
+    const render::VolumeView& volume = session_->volumeView();
+    const render::Camera& camera = session_->camera();
+    const glm::mat4 vp =
+        camera.projection(static_cast<float>(width()) / std::max(1, height())) * camera.view();
+    auto project = [&](glm::vec3 voxel, QPointF& out) {
+        const glm::vec4 clip = vp * (volume.voxelToWorld * glm::vec4(voxel, 1.0f));
+        if (clip.w <= 1e-6f) return false;
+        out = QPointF((clip.x / clip.w * 0.5f + 0.5f) * width(),
+                      (0.5f - clip.y / clip.w * 0.5f) * height());
+        return true;
+    };
+    const glm::ivec3 dims = volume.dims;
+    const glm::vec3 lo(-0.5f), hi = glm::vec3(dims) - 0.5f;
+    QPointF centre;
+    if (!project(0.5f * (lo + hi), centre)) return ticks;
+    const Survey& s = session_->survey();
+    struct Axis {
+        double first, step;
+        int count;
+        QString title;
+    };
+    const Axis axes[3] = {
+        {s.z.start, s.z.step, s.z.count,
+         QStringLiteral("%1 (%2)")
+             .arg(s.z.domain == ZDomain::Time ? tr("Time") : tr("Depth"))
+             .arg(QString::fromLatin1(toString(s.z.unit)))},
+        {double(s.crosslines.first), double(s.crosslines.step), s.crosslines.count(),
+         tr("Crossline")},
+        {double(s.inlines.first), double(s.inlines.step), s.inlines.count(), tr("Inline")},
+    };
+    const QFontMetricsF fm(font());
+    for (int a = 0; a < 3; ++a) {
+        const Axis& axis = axes[a];
+        // Of the axis's four parallel edges, the one on the box's outline towards the side
+        // labels are read on: Z on the left, the line numbers below (and left, seen from above).
+        const QPointF preferred = a == 0 ? QPointF(-1.0, 0.0) : QPointF(-0.3, 1.0);
+        glm::vec3 start = lo;
+        QPointF q0, q1;
+        double best = -1e300;
+        for (int corner = 0; corner < 4; ++corner) {
+            glm::vec3 p0 = lo;
+            for (int other = 0, bit = 0; other < 3; ++other)
+                if (other != a) p0[other] = (corner >> bit++) & 1 ? hi[other] : lo[other];
+            glm::vec3 p1 = p0;
+            p1[a] = hi[a];
+            QPointF e0, e1;
+            if (!project(p0, e0) || !project(p1, e1)) continue;
+            const double score = QPointF::dotProduct(0.5 * (e0 + e1) - centre, preferred);
+            if (score > best) best = score, start = p0, q0 = e0, q1 = e1;
+        }
+        if (best == -1e300) continue;
+        const QPointF along = q1 - q0;
+        const double pixels = std::hypot(along.x(), along.y());
+        if (pixels < 20.0) continue;  // seen end-on: no room for labels
+        // Outward: across the edge, away from the box's centre on screen.
+        QPointF outward(-along.y() / pixels, along.x() / pixels);
+        const QPointF mid = 0.5 * (q0 + q1);
+        if (QPointF::dotProduct(outward, mid - centre) < 0) outward = -outward;
+        const double spacing = fm.horizontalAdvance(QStringLiteral("00000")) + 12.0;
+        const std::size_t first = ticks.size();
+        for (double value : axisTicks(axis.first, axis.step, axis.count, pixels, spacing)) {
+            glm::vec3 voxel = start;
+            voxel[a] = static_cast<float>((value - axis.first) / axis.step);
+            QPointF at;
+            if (!project(voxel, at)) continue;
+            ticks.push_back({a, value, at, outward, QString::number(value, 'g', 10), false});
+        }
+        // The title beside the edge's middle, outside the tick labels.
+        double widest = 0.0;
+        for (std::size_t t = first; t < ticks.size(); ++t)
+            widest = std::max(widest, fm.horizontalAdvance(ticks[t].text));
+        const auto extent = [&](double w) {
+            return std::abs(outward.x()) * w + std::abs(outward.y()) * fm.height();
+        };
+        const double reach =
+            8.0 + extent(widest) + 6.0 + 0.5 * extent(fm.horizontalAdvance(axis.title));
+        ticks.push_back({a, 0.0, mid + outward * reach, outward, axis.title, true});
+    }
+    return ticks;
+}
+
 void View3D::drawOverlay(QPainter& painter) {
     if (!session_) return;
     const render::Scene scene = session_->scene();
@@ -326,34 +413,31 @@ void View3D::drawOverlay(QPainter& painter) {
             QPointF q0, q1;
             if (project(p0, q0) && project(p1, q1)) painter.drawLine(q0, q1);
         }
-    // Axis labels along the three edges from the first corner (storage axes: Z, XL, IL).
+    // Tick labels along the three edges from the first corner (storage axes: Z, XL, IL).
     const Survey& s = session_->survey();
-    painter.setPen(QColor(235, 235, 240));
     QFont font = painter.font();
     font.setPointSizeF(font.pointSizeF() * 0.9);
     painter.setFont(font);
-    struct Label {
-        int axis;
-        QString start, end, name;
-    };
-    const Label labels[] = {
-        {0, QString::number(s.z.start), QString::number(s.z.last()),
-         QStringLiteral("Z (%1)").arg(QString::fromLatin1(toString(s.z.unit)))},
-        {1, QString::number(s.crosslines.first), QString::number(s.crosslines.last),
-         QStringLiteral("XL")},
-        {2, QString::number(s.inlines.first), QString::number(s.inlines.last),
-         QStringLiteral("IL")},
-    };
-    for (const Label& l : labels) {
-        glm::vec3 a = lo, b = lo;
-        b[l.axis] = hi[l.axis];
-        glm::vec3 m = 0.5f * (a + b);
-        QPointF qa, qb, qm;
-        if (project(a, qa) && project(b, qb) && project(m, qm)) {
-            painter.drawText(qm + QPointF(4, -4), l.name);
-            painter.drawText(qb + QPointF(3, 12), l.end);
-            if (l.axis == 0) painter.drawText(qa + QPointF(3, -3), l.start);
+    const QFontMetricsF fm(font);
+    for (const BoxTick& tick : boxTicks()) {
+        if (!tick.title) {
+            painter.setPen(QPen(QColor(200, 205, 215, 200), 1.0));
+            painter.drawLine(tick.at, tick.at + tick.outward * 4.0);
         }
+        if (tick.title) {
+            const QSizeF size(fm.horizontalAdvance(tick.text), fm.height());
+            painter.setPen(QColor(255, 255, 255));
+            painter.drawText(QRectF(tick.at - QPointF(size.width(), size.height()) / 2, size),
+                             Qt::AlignCenter, tick.text);
+            continue;
+        }
+        const QPointF anchor = tick.at + tick.outward * 8.0;
+        // Placed on the side the outward direction points to, centred across it.
+        const QSizeF size(fm.horizontalAdvance(tick.text), fm.height());
+        const QPointF topLeft(anchor.x() - size.width() * (0.5 - 0.5 * tick.outward.x()),
+                              anchor.y() - size.height() * (0.5 - 0.5 * tick.outward.y()));
+        painter.setPen(QColor(235, 235, 240));
+        painter.drawText(QRectF(topLeft, size), Qt::AlignCenter, tick.text);
     }
     // The slice planes' current positions, as lines on the box (so they show even when hidden).
     // The cursor from another view: a small cross.

@@ -52,6 +52,19 @@ class View3D : public QWidget {
     // Frames shown so far.
     uint64_t framesShown() const { return framesShown_; }
 
+    // The labels along one edge per axis, on the box's outline (Z on the left, line numbers
+    // below): line numbers and Z at round values, and each axis's title past the edge's end
+    // (the view draws them over the frame).
+    struct BoxTick {
+        int axis;         // storage axis: 0 samples (Z), 1 crosslines, 2 inlines
+        double value;     // the line number or Z (titles: 0)
+        QPointF at;       // on the edge, widget pixels
+        QPointF outward;  // unit direction from the edge to the label, away from the box
+        QString text;
+        bool title;
+    };
+    std::vector<BoxTick> boxTicks() const;
+
     // Asks for a new frame: interactive now, final when idle.
     void requestRender();
     QSize sizeHint() const override { return {800, 600}; }

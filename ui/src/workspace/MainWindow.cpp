@@ -220,6 +220,19 @@ void MainWindow::createActions() {
         QStringLiteral("reset-camera"), tr("Reset &Camera"), QKeySequence(tr("Ctrl+0")), [this] {
             if (session_) session_->setCamera(framingCamera(session_->volumeView(), 120.0f, 40.0f));
         });
+    // View presets (world: crosslines along +X, inlines along −Z, samples down): face-on to the
+    // inlines (crosslines to the right), face-on to the crosslines (inlines to the right), and
+    // from above with inlines upward, like the base map of a survey whose inlines run north.
+    auto preset = [this](float azimuth, float elevation) {
+        if (session_)
+            session_->setCamera(framingCamera(session_->volumeView(), azimuth, elevation));
+    };
+    a.viewInline = make(QStringLiteral("view-inline"), tr("View &Inline Face-On"),
+                        QKeySequence(tr("Ctrl+1")), [preset] { preset(0.0f, 0.0f); });
+    a.viewCrossline = make(QStringLiteral("view-crossline"), tr("View C&rossline Face-On"),
+                           QKeySequence(tr("Ctrl+2")), [preset] { preset(90.0f, 0.0f); });
+    a.viewTop = make(QStringLiteral("view-top"), tr("View from &Top"), QKeySequence(tr("Ctrl+3")),
+                     [preset] { preset(0.0f, 89.0f); });
     a.newHorizon = make(QStringLiteral("new-horizon"), tr("&New Horizon"),
                         QKeySequence(tr("Ctrl+Shift+N")), [this] {
                             if (horizonsDock_) horizonsDock_->newHorizon();
@@ -262,7 +275,8 @@ void MainWindow::createActions() {
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
     edit->addActions({a.undo, a.redo});
     viewMenu_ = menuBar()->addMenu(tr("&View"));
-    viewMenu_->addActions({a.directionalOcclusion, a.resetCamera});
+    viewMenu_->addActions(
+        {a.directionalOcclusion, a.resetCamera, a.viewInline, a.viewCrossline, a.viewTop});
     viewMenu_->addSeparator();
     QMenu* horizons = menuBar()->addMenu(tr("&Horizons"));
     horizons->addActions({a.newHorizon, a.pickMode, a.track, a.fillHoles});

@@ -75,7 +75,8 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
         QAction *newProject = nullptr, *openProject = nullptr, *openDataset = nullptr,
                 *save = nullptr, *saveAs = nullptr, *importSegy = nullptr, *export3d = nullptr,
                 *autosaveInterval = nullptr, *quit = nullptr, *undo = nullptr, *redo = nullptr,
-                *directionalOcclusion = nullptr, *resetCamera = nullptr, *newHorizon = nullptr,
+                *directionalOcclusion = nullptr, *resetCamera = nullptr, *viewInline = nullptr,
+                *viewCrossline = nullptr, *viewTop = nullptr, *newHorizon = nullptr,
                 *pickMode = nullptr, *track = nullptr, *fillHoles = nullptr,
                 *keyboardShortcuts = nullptr, *about = nullptr;
         std::vector<QAction*> exportViews;  // 3D, inline, crossline, time slice, base map

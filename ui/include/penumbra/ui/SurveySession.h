@@ -90,6 +90,11 @@ class SurveySession : public QObject {
     bool slicePlanesShown() const { return slicePlanesShown_; }
     void setSlicePlanesShown(bool shown);
     const render::VolumeView& volumeView() const { return view_; }
+    // The 3D view's Z scale (vertical exaggeration): world units per sample, one per trace across.
+    // The render step shrinks with it below 1, so that a squeezed volume is not undersampled.
+    double verticalScale() const { return verticalScale_; }
+    double defaultVerticalScale() const;
+    void setVerticalScale(double scale);  // not finite or ≤ 0: the default; else [0.01, 100]
 
     // --- Horizons -----------------------------------------------------------------------------
     // Every horizon of the survey with how it is shown and tracked. Index order is the list order
@@ -98,6 +103,7 @@ class SurveySession : public QObject {
         Horizon horizon;
         bool visible = true;
         TrackerParams tracker;
+        HorizonLine line;       // on the inline and crossline views
         uint64_t id = 0;        // stable identity across insertions and removals
         uint64_t revision = 0;  // bumped on every change of the horizon's grid or colour
     };
@@ -114,6 +120,7 @@ class SurveySession : public QObject {
     void setHorizon(int index, Horizon horizon);  // grid, seeds, name, colour, event
     void setHorizonVisible(int index, bool visible);
     void setHorizonTracker(int index, const TrackerParams& params);
+    void setHorizonLine(int index, const HorizonLine& line);  // emits horizonDisplayChanged
     int activeHorizon() const { return activeHorizon_; }
     void setActiveHorizon(int index);
     // A new, empty horizon named and coloured as the next in the list.
@@ -139,6 +146,7 @@ class SurveySession : public QObject {
     void cameraChanged();
     void slicePlanesShownChanged(bool shown);
     void sectionDisplayChanged();
+    void verticalScaleChanged();
 
   private:
     Dataset dataset_;
@@ -151,6 +159,7 @@ class SurveySession : public QObject {
     render::RenderParams params_;
     render::Camera camera_;
     render::VolumeView view_;
+    double verticalScale_ = 1.0;
     bool slicePlanesShown_ = true;
     SectionDisplay sections_;
 

@@ -55,12 +55,23 @@ struct TraceEvent {
 std::optional<TraceEvent> snapToEvent(const Volume& volume, int64_t il, int64_t xl, double z,
                                       HorizonEvent event, int window);
 
+// Why the growth stopped: the untracked neighbours of the tracked traces in the last round, by
+// the furthest test each reached (all zero when the horizon covers the whole survey).
+struct TrackStop {
+    int64_t noEvent = 0;          // no event of the kind within the search window
+    int64_t amplitudeChange = 0;  // events, but their amplitude differs too much from the seed's
+    int64_t lowCorrelation = 0;   // amplitude ok, waveform correlation below the minimum
+    double bestRejectedCorrelation = -2.0;  // the highest correlation among those
+    int64_t total() const { return noEvent + amplitudeChange + lowCorrelation; }
+};
+
 struct TrackResult {
     std::vector<float> z;  // per trace, sample index; NaN where not tracked
     std::vector<HorizonCell> cells;
     std::vector<int64_t> acceptedPerStage;
     int64_t seedsUsed = 0;
     std::vector<std::size_t> rejectedSeeds;  // indices of seeds with no event in their window
+    TrackStop stop;
 };
 
 // Breadth-first growth from the seeds over the volume's IL/XL grid (level-synchronous: every

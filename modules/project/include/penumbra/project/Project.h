@@ -30,10 +30,20 @@ struct ProjectVolume {
     bool operator==(const ProjectVolume&) const = default;
 };
 
+// How a horizon's line is drawn on the inline and crossline views.
+enum class LineStyle { Solid, Dashed, Dotted };
+const char* toString(LineStyle style);
+struct HorizonLine {
+    double width = 2.0;  // pixels, [0.5, 8]; the active horizon's is 1 pixel wider
+    LineStyle style = LineStyle::Solid;
+    bool operator==(const HorizonLine&) const = default;
+};
+
 struct ProjectHorizon {
     Horizon horizon;
     bool visible = true;
     TrackerParams tracker;  // what it was last tracked with
+    HorizonLine line;
     bool operator==(const ProjectHorizon&) const = default;
 };
 
@@ -54,6 +64,7 @@ struct ProjectRender {
     int occlusionInterval = 1;
     double coneAngleDegrees = 30.0, absorption = 1.0, ambient = 1.0;
     bool earlyTermination = true;
+    double horizonReveal = 0.5;  // how much of a horizon shows through the volume, [0, 1]
     bool operator==(const ProjectRender&) const = default;
 };
 
@@ -89,6 +100,8 @@ struct ProjectView {
     SectionDisplay sections;
     std::array<int, 3> slices{0, 0, 0};  // 0-based inline, crossline and sample indices
     bool slicePlanesShown = true;
+    double verticalScale =
+        0.0;  // 3D view Z scale (world units per sample); 0: the survey's default
     ProjectCamera camera;
     ProjectRender render;
     int activeTransferFunction = 0;

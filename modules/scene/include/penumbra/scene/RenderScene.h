@@ -7,6 +7,7 @@
 
 #include "penumbra/render/Scene.h"
 #include "penumbra/seismic/Dataset.h"
+#include "penumbra/tf/Colormaps.h"
 #include "penumbra/tf/TransferFunction.h"
 
 namespace penumbra {
@@ -22,6 +23,17 @@ render::VolumeView volumeView(const Volume& volume, float verticalScale = 1.0f);
 // uint8: the 256 entries are the TF at each code's amplitude; float32: 1024 entries across the
 // TF's value range (interpolated at float precision by the renderer).
 render::TransferTable transferTable(const TransferFunction& tf, const Volume& volume);
+
+// The 3D slice planes' colours on `table`'s value axis (Scene::planeColours): the 2D views'
+// colour map from −clip to +clip (reversed: +clip to −clip), so that a plane in the 3D view looks
+// like the same slice in its 2D view.
+std::vector<std::array<float, 3>> planeColourTable(const render::TransferTable& table,
+                                                   const Volume& volume, SeismicColormap map,
+                                                   double clip, bool reversed);
+
+// The default 3D Z scale (world units per sample; one per trace across): 1, or less for a survey
+// with more samples than traces along its longer side, so that its box is no taller than wide.
+double defaultVerticalScale(const VolumeShape& shape);
 
 // The TF a survey opens with: red-white-blue, near-zero amplitudes hidden, clipped at the 0.5 %
 // percentiles.

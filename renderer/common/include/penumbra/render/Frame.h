@@ -33,7 +33,9 @@ struct FrameConstants {
     int directionalOcclusion;  // 0: emission-absorption (V ≡ 1)
     int earlyTermination;
     float ambient;
+    float surfaceReveal;                   // RenderParams::surfaceReveal
     int tfCount;                           // entries in the (opacity-corrected) transfer table
+    int planeTableOffset;                  // where the slice planes' colours start in the table
     float tfScale, tfOffset;               // table coordinate x = sample · tfScale + tfOffset
     int planeCount;                        // opaque slice planes the rays stop at
     int planeAxis[kMaxSlicePlanes];        // voxel axis the plane is perpendicular to

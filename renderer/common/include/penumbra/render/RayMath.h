@@ -307,11 +307,21 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float compositePlane(RayAccumulator& acc, const
     return 0.0f;
 }
 
-// The surface a ray stops at, composited as one fully opaque sample of its (shaded) colour.
-// Returns the factor (0) it applies to the ray's transmittance.
+// The surface a ray stops at, composited as one fully opaque sample of its (shaded) colour, then
+// mixed with that colour under L_ambient alone by `reveal` (RenderParams::surfaceReveal; a ray
+// that terminated in the volume in front still shows the surface by that share). Returns the
+// factor (0) it applies to the ray's transmittance.
 PENUMBRA_HD PENUMBRA_FORCEINLINE float compositeSurface(RayAccumulator& acc, Float3 colour,
-                                                        float ambient, float visibility) {
+                                                        float ambient, float visibility,
+                                                        float reveal) {
     composite(acc, {colour.x, colour.y, colour.z, 1.0f}, ambient, visibility, 0);
+    if (reveal > 0.0f) {
+        const float keep = 1.0f - reveal;
+        acc.r = acc.r * keep + reveal * colour.x * ambient;
+        acc.g = acc.g * keep + reveal * colour.y * ambient;
+        acc.b = acc.b * keep + reveal * colour.z * ambient;
+        acc.a = acc.a * keep + reveal;
+    }
     acc.terminated = true;
     return 0.0f;
 }

@@ -62,7 +62,11 @@ struct RenderParams {
     float coneAngleDegrees = 30.0f;  // θ of the cone phase function
     float absorption = 1.0f;         // scales the transfer function's opacity
     float ambient = 1.0f;            // L_ambient
-    bool earlyTermination = true;    // stop compositing at accumulated α ≥ 0.99
+    // How much of a horizon surface shows through the volume in front of it, in [0, 1]: its
+    // pixels are (1 − r) · (volume over surface) + r · (surface lit by L_ambient alone). 0: the
+    // plain composite. A display aid for interpretation, not part of the light transport.
+    float surfaceReveal = 0.0f;
+    bool earlyTermination = true;  // stop compositing at accumulated α ≥ 0.99
     Quality quality = Quality::Final;
     glm::vec3 background{0.0f, 0.0f, 0.0f};
 
@@ -95,7 +99,11 @@ struct HeightFieldSurface {
 
 struct Scene {
     VolumeView volume;
-    std::vector<SlicePlane> planes;            // at most 3
+    std::vector<SlicePlane> planes;  // at most 3
+    // The slice planes' colours on the transfer table's value axis (as many entries as
+    // transfer.entries), so that the 3D planes can use the 2D views' colour map and clip; empty:
+    // the planes show the transfer function's colour.
+    std::vector<std::array<float, 3>> planeColours;
     std::vector<HeightFieldSurface> surfaces;  // at most 4
     TransferTable transfer;
     Camera camera;

@@ -1,0 +1,277 @@
+// The 3D view and horizon controls an interpreter needs next to the 2D views: a Z scale, view
+// presets, tick labels on the box, slice planes in the 2D views' colours, horizons that show
+// through the volume, horizon line styles on the sections, and tracking that says why it stopped.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QUndoStack>
+#include <QtTest>
+
+#include "QtTestSupport.h"
+#include "docks/Docks.h"
+#include "docks/HorizonsDock.h"
+#include "docks/SectionDisplayDock.h"
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/scene/RenderScene.h"
+#include "penumbra/tf/Colormaps.h"
+#include "penumbra/ui/MainWindow.h"
+#include "views/View3D.h"
+
+using namespace penumbra;
+using namespace penumbra::ui;
+
+namespace {
+
+QAction* action(MainWindow* window, const char* name) {
+    return window->findChild<QAction*>(QString::fromLatin1(name));
+}
+
+// The ticks of one box axis, in the order of their values.
+std::vector<View3D::BoxTick> ticksOf(const View3D* view, int axis) {
+    std::vector<View3D::BoxTick> ticks;
+    for (const auto& t : view->boxTicks())
+        if (t.axis == axis && !t.title) ticks.push_back(t);
+    std::sort(ticks.begin(), ticks.end(), [](auto& a, auto& b) { return a.value < b.value; });
+    return ticks;
+}
+
+// +1 when the ticks' screen coordinate (x or y) grows with their value, −1 when it shrinks, 0
+// when it does neither throughout.
+int direction(const std::vector<View3D::BoxTick>& ticks, bool vertical) {
+    int sign = 0;
+    for (std::size_t i = 1; i < ticks.size(); ++i) {
+        const double d = vertical ? ticks[i].at.y() - ticks[i - 1].at.y()
+                                  : ticks[i].at.x() - ticks[i - 1].at.x();
+        const int s = d > 0.5 ? 1 : d < -0.5 ? -1 : 0;
+        if (s == 0 || (sign != 0 && s != sign)) return 0;
+        sign = s;
+    }
+    return sign;
+}
+
+render::Image renderScene(const render::Scene& scene) {
+    render::CpuRenderer renderer(2);
+    render::Image image;
+    image.resize(96, 96);
+    renderer.render(scene, image);
+    return image;
+}
+
+}  // namespace
+
+class ViewControlsTest : public QObject {
+    Q_OBJECT
+  private slots:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
+        QCoreApplication::setApplicationName(QStringLiteral("view-controls"));
+        QSettings().clear();
+        // More samples than traces: a tall column at Z scale 1.
+        dataset_ =
+            test::makeSyntheticDataset(test::qtScratchDir("view-controls") / "synth", 30, 24, 90);
+    }
+
+    void init() {
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        window_->setPromptHandler(
+            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
+        window_->resize(1400, 900);
+        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+    }
+
+    void cleanup() {
+        window_->close();
+        window_.reset();
+        QSettings().clear();
+    }
+
+    // The survey opens with its box no taller than wide; the dock's Z scale changes the box, the
+    // render step follows it below 1, and it survives save and reopen.
+    void zScaleShapesTheBoxAndIsSaved() {
+        SurveySession* session = window_->session();
+        QCOMPARE(session->verticalScale(), 30.0 / 90.0);
+        auto boxHeight = [&] {
+            return glm::length(glm::vec3(session->volumeView().voxelToWorld[0])) *
+                   session->volumeView().dims.x;
+        };
+        QVERIFY(std::abs(boxHeight() - 30.0) < 1e-3);
+        QDoubleSpinBox* box = window_->renderParamsDock()->verticalScale();
+        QCOMPARE(box->value(), std::round(100.0 * 30.0 / 90.0) / 100.0);
+        box->setValue(2.0);
+        QCOMPARE(session->verticalScale(), 2.0);
+        QVERIFY(std::abs(boxHeight() - 180.0) < 1e-3);
+        QCOMPARE(session->scene().params.step, session->renderParams().step);
+        box->setValue(0.5);
+        QCOMPARE(session->scene().params.step, 0.5f * session->renderParams().step);
+        QVERIFY(!window_->undoStack()->canUndo());  // a way of looking, like the camera
+        const auto manifest = test::qtScratchDir("view-controls-save") / "z.penumbra";
+        QVERIFY(window_->saveProjectAs(QString::fromStdString(manifest.string())));
+        window_->close();
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        QVERIFY(window_->openProject(QString::fromStdString(manifest.string())));
+        QCOMPARE(window_->session()->verticalScale(), 0.5);
+        QCOMPARE(window_->renderParamsDock()->verticalScale()->value(), 0.5);
+    }
+
+    // Inline, crossline and top presets look along the survey's axes: the box's tick labels run
+    // the way an interpreter reads them (line numbers to the right, Z down, inlines up on top).
+    void viewPresetsAndBoxTicksFollowTheSurveyAxes() {
+        View3D* view = window_->view3D();
+        const Survey& s = window_->session()->survey();
+        action(window_.get(), "view-inline")->trigger();
+        QCOMPARE(direction(ticksOf(view, 1), false), 1);  // crosslines to the right
+        QCOMPARE(direction(ticksOf(view, 0), true), 1);   // time down
+        action(window_.get(), "view-crossline")->trigger();
+        QCOMPARE(direction(ticksOf(view, 2), false), 1);  // inlines to the right
+        QCOMPARE(direction(ticksOf(view, 0), true), 1);
+        action(window_.get(), "view-top")->trigger();
+        QCOMPARE(direction(ticksOf(view, 1), false), 1);
+        QCOMPARE(direction(ticksOf(view, 2), true), -1);  // inlines up, like the base map
+        // Every label is a line number (or Z) that exists, written as it is.
+        for (int axis = 0; axis < 3; ++axis) {
+            action(window_.get(), axis == 2 ? "view-crossline" : "view-inline")->trigger();
+            const auto ticks = ticksOf(view, axis);
+            QVERIFY2(ticks.size() >= 2, qPrintable(QString::number(axis)));
+            for (const auto& t : ticks) {
+                const double index = axis == 0   ? s.z.indexOf(t.value)
+                                     : axis == 1 ? s.crosslines.indexOf(t.value)
+                                                 : s.inlines.indexOf(t.value);
+                QVERIFY(std::abs(index - std::round(index)) < 1e-9);
+                QVERIFY(QRectF(view->rect()).contains(t.at));
+                QCOMPARE(t.text, QString::number(t.value, 'g', 10));
+            }
+        }
+        // Reset goes back to the opening view.
+        const render::Camera opening =
+            framingCamera(window_->session()->volumeView(), 120.0f, 40.0f);
+        action(window_.get(), "reset-camera")->trigger();
+        QCOMPARE(window_->session()->camera().azimuthDegrees, opening.azimuthDegrees);
+    }
+
+    // The 3D planes take the 2D views' colour map, clip and polarity.
+    void slicePlanesUseTheSectionColours() {
+        SurveySession* session = window_->session();
+        auto check = [&] {
+            const render::Scene scene = session->scene();
+            const std::size_t n = scene.transfer.entries.size();
+            QCOMPARE(scene.planeColours.size(), n);
+            const SectionDisplay& d = session->sectionDisplay();
+            const double clip = session->sectionClip();
+            for (std::size_t i = 0; i < n; i += n / 16) {
+                const double amplitude =
+                    scene.transfer.valueMin +
+                    (scene.transfer.valueMax - scene.transfer.valueMin) * double(i) / double(n - 1);
+                double t = std::clamp(0.5 + 0.5 * amplitude / clip, 0.0, 1.0);
+                if (d.polarityReversed) t = 1.0 - t;
+                const auto c = colormapColour(d.colormap, t);
+                for (int k = 0; k < 3; ++k)
+                    QVERIFY(std::abs(scene.planeColours[i][k] - c[k] / 255.0f) < 1e-6f);
+            }
+        };
+        check();
+        SectionDisplayDock* dock = window_->sectionDisplayDock();
+        dock->colormapBox()->setCurrentIndex(
+            dock->colormapBox()->findData(static_cast<int>(SeismicColormap::Grey)));
+        dock->polarityBox()->setChecked(true);
+        dock->clipModeBox()->setCurrentIndex(1);
+        dock->clipBox()->setValue(0.25 * session->displayClip());
+        QCOMPARE(session->sectionDisplay().colormap, SeismicColormap::Grey);
+        check();
+        // Amplitudes beyond the clip saturate: the first entry is the reversed map's positive end.
+        QVERIFY(std::abs(session->scene().planeColours.front()[0] -
+                         colormapColour(SeismicColormap::Grey, 1.0)[0] / 255.0f) < 1e-6f);
+    }
+
+    // A horizon inside the dense default volume shows in the 3D view at the default absorption.
+    void horizonShowsThroughTheDefaultVolume() {
+        SurveySession* session = window_->session();
+        QCOMPARE(session->renderParams().absorption, 1.0f);
+        QVERIFY(session->renderParams().surfaceReveal > 0.0f);
+        session->setSlicePlanesShown(false);
+        action(window_.get(), "view-top")->trigger();
+        auto entry = session->newHorizonEntry();
+        for (std::size_t t = 0; t < entry.horizon.grid.z.size(); ++t) {
+            entry.horizon.grid.z[t] = static_cast<float>(session->survey().z.valueAt(60));
+            entry.horizon.grid.cells[t] = HorizonCell::Tracked;
+        }
+        const int index = session->insertHorizon(std::move(entry));
+        auto centre = [&] {
+            const render::Image image = renderScene(session->scene());
+            return image.at(48, 48);
+        };
+        const glm::vec4 shown = centre();
+        session->setHorizonVisible(index, false);
+        const glm::vec4 without = centre();
+        session->setHorizonVisible(index, true);
+        render::RenderParams plain = session->renderParams();
+        plain.surfaceReveal = 0.0f;
+        session->setRenderParams(plain);
+        const glm::vec4 hidden = centre();
+        const auto difference = [](glm::vec4 a, glm::vec4 b) {
+            return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b);
+        };
+        // The plain composite barely shows it, 60 samples down; the reveal does.
+        QVERIFY2(difference(shown, without) > 0.2f,
+                 qPrintable(QString::number(difference(shown, without))));
+        QVERIFY(difference(shown, without) > 4.0f * difference(hidden, without));
+    }
+
+    // The line width and style of a horizon on the sections are set in the dock and saved.
+    void horizonLineStyleIsSetAndSaved() {
+        SurveySession* session = window_->session();
+        session->insertHorizon(session->newHorizonEntry(QStringLiteral("Top reservoir")));
+        HorizonsDock* dock = window_->horizonsDock();
+        auto* width = dock->findChild<QDoubleSpinBox*>(QStringLiteral("horizonLineWidth"));
+        auto* style = dock->findChild<QComboBox*>(QStringLiteral("horizonLineStyle"));
+        QVERIFY(width && style);
+        width->setValue(4.5);
+        style->setCurrentIndex(2);
+        QCOMPARE(session->horizonEntry(0).line.width, 4.5);
+        QCOMPARE(session->horizonEntry(0).line.style, LineStyle::Dotted);
+        const auto manifest = test::qtScratchDir("view-controls-line") / "line.penumbra";
+        QVERIFY(window_->saveProjectAs(QString::fromStdString(manifest.string())));
+        window_->close();
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        QVERIFY(window_->openProject(QString::fromStdString(manifest.string())));
+        QCOMPARE(window_->session()->horizonEntry(0).line.width, 4.5);
+        QCOMPARE(window_->session()->horizonEntry(0).line.style, LineStyle::Dotted);
+        dock = window_->horizonsDock();
+        QCOMPARE(dock->findChild<QComboBox*>(QStringLiteral("horizonLineStyle"))->currentIndex(),
+                 2);
+    }
+
+    // Tracking that stops early says why, and what to loosen.
+    void trackingSaysWhyItStopped() {
+        SurveySession* session = window_->session();
+        const Survey& s = session->survey();
+        auto entry = session->newHorizonEntry();
+        entry.horizon.seeds = {{s.inlines.lineAt(15), s.crosslines.lineAt(12), s.z.valueAt(45)}};
+        entry.tracker.minCorrelation = 0.99;
+        entry.tracker.stages = 1;
+        session->insertHorizon(std::move(entry));
+        HorizonsDock* dock = window_->horizonsDock();
+        QSignalSpy messages(dock, &HorizonsDock::message);
+        QSignalSpy done(dock, &HorizonsDock::trackingFinished);
+        dock->track();
+        QVERIFY(done.wait(60000));
+        const QString summary = messages.last().first().toString();
+        QVERIFY2(summary.contains(QStringLiteral("Stopped at")), qPrintable(summary));
+        QVERIFY2(summary.contains(QStringLiteral("; try a")), qPrintable(summary));
+        QVERIFY2(summary.contains(QStringLiteral("below 0.99")) ||
+                     summary.contains(QStringLiteral("amplitude change above")) ||
+                     summary.contains(QStringLiteral("within ±")),
+                 qPrintable(summary));
+    }
+
+  private:
+    std::filesystem::path dataset_;
+    std::unique_ptr<MainWindow> window_;
+};
+
+QTEST_MAIN(ViewControlsTest)
+#include "test_view_controls.moc"
