@@ -4,8 +4,10 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QUndoStack>
 #include <QtTest>
 
@@ -266,6 +268,10 @@ class ViewControlsTest : public QObject {
                      summary.contains(QStringLiteral("amplitude change above")) ||
                      summary.contains(QStringLiteral("within ±")),
                  qPrintable(summary));
+        // Its controls are back for the next try (they stayed greyed out after a track once).
+        QVERIFY(dock->findChild<QPushButton*>(QStringLiteral("trackButton"))->isEnabled());
+        for (QSpinBox* box : dock->findChildren<QSpinBox*>())
+            QVERIFY2(box->isEnabled(), qPrintable(box->objectName()));
     }
 
   private:

@@ -281,6 +281,8 @@ void HorizonsDock::setSession(SurveySession* session) {
     connect(&job_, &JobRunner::progress, this,
             [this](double f) { progress_->setValue(static_cast<int>(f * 100)); });
     auto stopped = [this](const QString& why) {
+        trackingNow_ = false;
+        syncFromActive();
         track_->setEnabled(true);
         cancel_->setEnabled(false);
         progress_->setValue(0);
@@ -302,7 +304,7 @@ void HorizonsDock::syncFromActive() {
     for (QWidget* w :
          std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
                                          maxAmplitudeChange_, stages_, diagonal_, track_})
-        w->setEnabled(any && !job_.busy());
+        w->setEnabled(any && !trackingNow_);
     lineWidth_->setEnabled(any);
     lineStyle_->setEnabled(any);
     const HorizonLine line = any ? session_->horizonEntry(index).line : HorizonLine{};
@@ -390,6 +392,10 @@ void HorizonsDock::track() {
     }
     storeTrackerParams();
     trackedIndex_ = index;
+    // The runner stays busy until its result is delivered, so the dock keeps its own state:
+    // the parameters are locked while tracking and free again the moment it ends.
+    trackingNow_ = true;
+    syncFromActive();
     beforeTrack_ = h;
     track_->setEnabled(false);
     cancel_->setEnabled(true);
@@ -426,6 +432,8 @@ void HorizonsDock::cancelTracking() {
 }
 
 void HorizonsDock::trackingDone(const HorizonGrid& tracked, const QString& summary) {
+    trackingNow_ = false;
+    syncFromActive();
     track_->setEnabled(true);
     cancel_->setEnabled(false);
     progress_->setValue(100);

@@ -82,6 +82,7 @@ class HorizonsDock : public QDockWidget {
     QLabel* status_;
     QDoubleSpinBox* fillDistance_;
     QComboBox* colouring_;
+    bool trackingNow_ = false;
     QDoubleSpinBox* lineWidth_;
     QComboBox* lineStyle_;
     JobRunner job_;  // the tracker runs here

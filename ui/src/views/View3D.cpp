@@ -352,7 +352,7 @@ std::vector<View3D::BoxTick> View3D::boxTicks() const {
         if (best == -1e300) continue;
         const QPointF along = q1 - q0;
         const double pixels = std::hypot(along.x(), along.y());
-        if (pixels < 20.0) continue;  // seen end-on: no room for labels
+        if (pixels < 60.0) continue;  // seen (nearly) end-on: no room for labels
         // Outward: across the edge, away from the box's centre on screen.
         QPointF outward(-along.y() / pixels, along.x() / pixels);
         const QPointF mid = 0.5 * (q0 + q1);
