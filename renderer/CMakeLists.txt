@@ -78,10 +78,12 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_windows.cpp
     cpu/tests/test_batch.cpp
     cpu/tests/test_graph_schedule.cpp
+    cpu/tests/test_persistent_tiles.cpp
     cpu/tests/test_stencil.cpp
     common/tests/test_selfcheck.cpp
     LABEL render LIBS Penumbra::renderer)
-  # The host replays of the CUDA schedules (the product's graph, the batched peer) sample the
-  # volume as the CPU backend does (and render gpu_bench's scene, SeismicScene.h, scaled down).
+  # The host replays of the CUDA schedules (the product's graph, the batched peer, the
+  # persistent-tile design) sample the volume as the CPU backend does (and render gpu_bench's
+  # scene, SeismicScene.h, scaled down).
   target_include_directories(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src)
 endif()
