@@ -79,6 +79,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_batch.cpp
     cpu/tests/test_graph_schedule.cpp
     cpu/tests/test_persistent_tiles.cpp
+    cpu/tests/test_cpu_schedule.cpp
     cpu/tests/test_stencil.cpp
     common/tests/test_selfcheck.cpp
     LABEL render LIBS Penumbra::renderer)

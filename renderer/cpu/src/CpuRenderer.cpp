@@ -191,46 +191,90 @@ class FrameRenderer {
         });
     }
 
-    // Directional occlusion: all rays advance one occlusion interval (Δb steps) at a time. In
-    // interval m a ray composites its samples with V = B_m(pixel); then
-    // B_{m+1}(pixel) = mean of 8 taps of B_m · Π(1 − α) over the interval's samples.
-    // A barrier between intervals makes B_m complete before anyone reads it.
+    // Directional occlusion. In interval m a ray composites its samples with V = B_m(pixel);
+    // then B_{m+1}(pixel) = mean of 8 taps of B_m · Π(1 − α) over the interval's samples, and
+    // B_{m+1} of a row reads B_m only within R = tapReachPixels rows of it.
+    //
+    // The rows are swept in skewed strips (time skewing), so that a strip's rays and buffer rows
+    // stay in the core's cache for H/R intervals and no barrier spans the image: strip s runs
+    // interval m on rows [s·H − m·R, (s+1)·H − m·R) (clipped to the image), moving up R rows per
+    // interval. Its rows read B_m of their own rows and the R rows on either side: from its own
+    // previous interval, and, for the rows above its top edge, from strip s − 1's previous
+    // interval (which covers them as H ≥ 2R). So strip s starts interval m once strip s − 1 has
+    // finished interval m − 1: one wait per strip and interval. With two
+    // buffers by parity that wait also keeps every write clear of rows still to be read (strip
+    // s − 1 may run ahead; strip s + 1 trails). Every row-interval runs the same code as in the
+    // interval-major order, so the image is the same bit for bit, whatever the thread count.
     void runDirectionalOcclusion() {
         const int w = f_.width, h = f_.height;
         // Padded by 8: vector loads of a row's last pixels may read past the end (never used).
         current_->assign(static_cast<std::size_t>(w) * h + 8, 1.0f);
         next_->assign(static_cast<std::size_t>(w) * h + 8, 1.0f);
+        std::vector<float>* buffers[2] = {current_, next_};  // B_m is buffers[m % 2]
         scratch_.resize(static_cast<std::size_t>(threads_));
         std::atomic<int> nextRow{0};
-        int interval = -2;  // −2: ray setup, −1: the buffer-window pass, then the intervals
         std::barrier sync(threads_, [&]() noexcept {
-            if (interval == -2) computeWindows();  // serial: two raster sweeps
-            if (interval >= 0) std::swap(current_, next_);
-            nextRow.store(0);
-            ++interval;
-            if (interval >= 0 && interval < f_.intervals && cancelled_ && cancelled_()) {
-                wasCancelled_ = true;  // a newer frame is wanted: stop at this barrier
-                interval = f_.intervals;
-            }
+            computeWindows();  // serial: two raster sweeps
         });
+        const int intervals = f_.intervals, reach = std::max(1, render::tapReachPixels(f_));
+        // Strips of about 4 MiB of ray state and buffers (~96 bytes a pixel), 2R rows at least:
+        // at 1024² that is 40 rows, reused for 40 intervals. Measured (docs/performance.md):
+        // 256 KiB strips (2 rows at 1024²) gained nothing over the interval-major order, 1.5 MiB
+        // and 4 MiB about 1.5× at 1024².
+        const int rowBytes = w * 96;
+        const int height =
+            std::max(2 * reach, std::clamp((4096 << 10) / std::max(rowBytes, 1), 2, 64));
+        const int64_t strips =
+            (int64_t(h) + int64_t(std::max(intervals - 1, 0)) * reach) / height + 1;
+        auto firstInterval = [&](int64_t strip) {  // the first m at which its rows enter the image
+            const int64_t below = strip * height - h + 1;
+            return int(std::max<int64_t>(0, below <= 0 ? 0 : (below + reach - 1) / reach));
+        };
+        auto lastInterval = [&](int64_t strip) {  // the last m at which it still has rows
+            return int(std::min<int64_t>(intervals - 1, ((strip + 1) * height - 1) / reach));
+        };
+        std::vector<std::atomic<int>> finished(static_cast<std::size_t>(strips));
+        for (int64_t s = 0; s < strips; ++s)
+            finished[static_cast<std::size_t>(s)].store(firstInterval(s));
+        std::atomic<int64_t> nextStrip{0};
         onWorkers([&](int worker) {
             constexpr int kRowsPerClaim = 2;
             for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
                 for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y)
                     for (int x = 0; x < w; ++x) setUpRay(x, y);
             sync.arrive_and_wait();  // → computeWindows()
-            sync.arrive_and_wait();
             uint64_t samples = 0;
-            while (interval < f_.intervals) {
-                const int m = interval;
-                for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
-                    for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y)
-                        samples += processRow(m, y, worker);
-                sync.arrive_and_wait();
+            for (int64_t s; (s = nextStrip.fetch_add(1)) < strips;) {
+                if (wasCancelled_) break;
+                if (cancelled_ && cancelled_()) {
+                    wasCancelled_ = true;  // a newer frame is wanted
+                    break;
+                }
+                std::atomic<int>& mine = finished[static_cast<std::size_t>(s)];
+                const std::atomic<int>* above =
+                    s > 0 ? &finished[static_cast<std::size_t>(s - 1)] : nullptr;
+                for (int m = firstInterval(s), last = lastInterval(s); m <= last; ++m) {
+                    while (above && above->load(std::memory_order_acquire) < m)
+                        if (wasCancelled_)
+                            return;
+                        else
+                            std::this_thread::yield();
+                    const int64_t top = s * height - int64_t(m) * reach;
+                    const int yFrom = int(std::max<int64_t>(0, top));
+                    const int yTo = int(std::min<int64_t>(h, top + height));
+                    const float* current = buffers[m % 2]->data();
+                    float* next = buffers[(m + 1) % 2]->data();
+                    for (int y = yFrom; y < yTo; ++y)
+                        samples += processRow(m, y, worker, current, next);
+                    mine.store(m + 1, std::memory_order_release);
+                }
+                mine.store(intervals, std::memory_order_release);
             }
             samples_[static_cast<std::size_t>(worker)] = samples;
         });
-        intervalsRun_ = wasCancelled_ ? 0 : f_.intervals;
+        intervalsRun_ = wasCancelled_ ? 0 : intervals;
+        current_ = buffers[intervals % 2];
+        next_ = buffers[(intervals + 1) % 2];
         current_->resize(static_cast<std::size_t>(w) * h);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
@@ -324,14 +368,13 @@ class FrameRenderer {
 
     // One row for interval m, in two passes: march the rays in the row's span, then update the
     // row's occlusion entries (8 pixels at a time with AVX2 where the CPU has it).
-    uint64_t processRow(int m, int y, int worker) {
+    uint64_t processRow(int m, int y, int worker, const float* current, float* nextImage) {
         const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
         if (m < span.first || m > span.last) return 0;
         const int w = f_.width;
         const int kA = f_.kFirst + m * f_.occlusionInterval;
         const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
-        const float* current = current_->data();
-        float* next = next_->data() + static_cast<std::size_t>(y) * w;
+        float* next = nextImage + static_cast<std::size_t>(y) * w;
         const float zStep = static_cast<float>(intervalLastStep(f_, m));
         RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
         scratch.transmittance.assign(static_cast<std::size_t>(w) + 8, 1.0f);

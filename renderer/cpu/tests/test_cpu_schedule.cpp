@@ -1,0 +1,88 @@
+// The CPU renderer's schedule (skewed row strips, CpuRenderer.cpp) against the definition's
+// order: every pixel's occlusion interval m after all of interval m − 1, one interval at a time
+// over the whole image (here replayed serially with the shared per-pixel code). The image must be
+// the same bit for bit for every view, Δb and thread count.
+#include <gtest/gtest.h>
+
+#include "SceneBuilders.h"
+#include "ScheduleReplay.h"
+#include "penumbra/render/CpuRenderer.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::test;
+
+namespace {
+
+Image intervalMajor(const Scene& scene, int width, int height) {
+    const PreparedFrame prepared = prepareFrame(scene, width, height);
+    const FrameConstants& f = prepared.constants;
+    const VolumeView& v = scene.volume;
+    const HostRayOps ops{f,
+                         prepared.table,
+                         {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
+                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
+                         false};
+    const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    std::vector<float> current(pixels, 1.0f), next(pixels, 1.0f);
+    std::vector<Float4> accumulators(pixels, Float4{0, 0, 0, 0});
+    for (int m = 0; m < f.intervals; ++m) {
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * width + x;
+                next[i] = occlusionIntervalPixel(
+                    f, ops, m, x, y, ImageBuffer{current.data(), width}, &accumulators[i]);
+            }
+        std::swap(current, next);
+    }
+    Image image;
+    image.resize(width, height);
+    for (std::size_t i = 0; i < pixels; ++i) {
+        const Float4 p = accumulators[i];
+        image.pixels[i] = glm::vec4(p.x, p.y, p.z, p.w);
+    }
+    return image;
+}
+
+std::size_t differingPixels(const Image& a, const Image& b) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
+    return n;
+}
+
+}  // namespace
+
+TEST(CpuSchedule, SkewedStripsGiveTheIntervalMajorImageBitForBit) {
+    OcclusionFixture fx;
+    struct Case {
+        const char* name;
+        float azimuth, elevation;
+        bool ortho;
+        float distanceScale;
+        bool planes;
+    };
+    const Case cases[] = {{"oblique", 30, 20, false, 1.0f, false},
+                          {"steep", 150, 75, false, 1.0f, false},
+                          {"orthographic with planes", 90, 60, true, 1.0f, true},
+                          {"close", 60, 35, false, 0.45f, false}};
+    // A tall image makes many strips, and the skew carries them across each other's rows; a
+    // wide one few.
+    const int sizes[][2] = {{96, 401}, {131, 97}};
+    for (const Case& c : cases)
+        for (int interval : {1, 2, 4})
+            for (const auto& size : sizes) {
+                fx.view(c.azimuth, c.elevation, c.ortho, c.distanceScale);
+                fx.scene.params.occlusionInterval = interval;
+                fx.scene.planes.clear();
+                if (c.planes) fx.scene.planes = {{0, 20.5f}, {2, 11.0f}};
+                const Image reference = intervalMajor(fx.scene, size[0], size[1]);
+                for (int threads : {1, 2, 3, 7}) {
+                    CpuRenderer renderer(threads);
+                    Image image;
+                    image.resize(size[0], size[1]);
+                    renderer.render(fx.scene, image);
+                    EXPECT_EQ(differingPixels(image, reference), 0u)
+                        << c.name << ", Δb " << interval << ", " << size[0] << "×" << size[1]
+                        << ", " << threads << " threads";
+                }
+            }
+}
