@@ -1,10 +1,13 @@
 #pragma once
 
-// What the host replays of the CUDA renderer's schedules share: a one-thread team, and the
-// device's ray operations done with the CPU renderer's sampling (exact trilinear weights), so that
-// a replay that follows the schedule must give the CPU renderer's image bit for bit.
+// What the host replays of the schedules share: a one-thread team, the device's ray operations
+// done with the CPU renderer's sampling (exact trilinear weights), so that a replay that follows
+// the schedule must give the CPU renderer's image bit for bit, the views they are checked on and
+// the comparison.
+#include <cstddef>
 #include <vector>
 
+#include "SceneBuilders.h"
 #include "VolumeSampler.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/OcclusionBatch.h"
@@ -42,5 +45,45 @@ struct HostRayOps {
                               value * f.tfScale + f.tfOffset, f.ambient, visibility);
     }
 };
+
+// The views every schedule is checked on: oblique and steep, orthographic with slice planes,
+// close enough that the taps reach more than one pixel, and Δb = 1 to 4.
+struct ReplayView {
+    float azimuth, elevation;
+    bool ortho;
+    float distanceScale;
+    int interval;
+    bool planes;
+};
+inline constexpr ReplayView kReplayViews[] = {
+    {30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
+    {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
+    {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
+
+// Sets the fixture's camera, Δb and slice planes to a view.
+inline void applyView(OcclusionFixture& fx, const ReplayView& v) {
+    fx.view(v.azimuth, v.elevation, v.ortho, v.distanceScale);
+    fx.scene.params.occlusionInterval = v.interval;
+    fx.scene.planes.clear();
+    if (v.planes) fx.scene.planes = {{0, 20.5f}, {2, 11.0f}};
+}
+
+// A replay's accumulators (row-major over the image) as the image.
+inline Image imageOf(const std::vector<Float4>& accumulators, int width, int height) {
+    Image image;
+    image.resize(width, height);
+    for (std::size_t i = 0; i < accumulators.size(); ++i) {
+        const Float4 p = accumulators[i];
+        image.pixels[i] = glm::vec4(p.x, p.y, p.z, p.w);
+    }
+    return image;
+}
+
+// Pixels that differ in any channel (a replay of a schedule must give none).
+inline std::size_t differingPixels(const Image& a, const Image& b) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
+    return n;
+}
 
 }  // namespace penumbra::render::test

@@ -104,21 +104,11 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
                                  i % w] = tileAccumulators[static_cast<std::size_t>(i)];
             }
     }
-    out.image.resize(width, height);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        const Float4 p = accumulators[i];
-        out.image.pixels[i] = glm::vec4(p.x, p.y, p.z, p.w);
-    }
+    out.image = imageOf(accumulators, width, height);
     return out;
 }
 
 using Fixture = OcclusionFixture;
-
-std::size_t differingPixels(const Image& a, const Image& b) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
-    return n;
-}
 
 }  // namespace
 
@@ -151,24 +141,10 @@ TEST(BatchedSchedule, LevelsKeepTheMarginWithinItsBound) {
 TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
     Fixture fx;
     CpuRenderer cpu(1);
-    struct Case {
-        float azimuth, elevation;
-        bool ortho;
-        float distanceScale;
-        int interval;
-        bool planes;
-    };
-    // Oblique and steep views, orthographic with slice planes, close enough that the taps reach
-    // more than one pixel, and Δb > 1; with and without the rays' summaries.
-    const Case cases[] = {{30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
-                          {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
-                          {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
+    // With and without the rays' summaries.
     int reachAboveOne = 0, skippedSomewhere = 0, allOnesSomewhere = 0;
-    for (const Case& c : cases) {
-        fx.view(c.azimuth, c.elevation, c.ortho, c.distanceScale);
-        fx.scene.params.occlusionInterval = c.interval;
-        fx.scene.planes.clear();
-        if (c.planes) fx.scene.planes = {{0, 20.5f}, {2, 11.0f}};
+    for (const ReplayView& c : kReplayViews) {
+        applyView(fx, c);
         const int width = 131, height = 97;  // not multiples of the tiles: clipped edge tiles
         Image reference;
         reference.resize(width, height);

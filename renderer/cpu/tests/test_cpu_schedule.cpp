@@ -34,19 +34,7 @@ Image intervalMajor(const Scene& scene, int width, int height) {
             }
         std::swap(current, next);
     }
-    Image image;
-    image.resize(width, height);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        const Float4 p = accumulators[i];
-        image.pixels[i] = glm::vec4(p.x, p.y, p.z, p.w);
-    }
-    return image;
-}
-
-std::size_t differingPixels(const Image& a, const Image& b) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
-    return n;
+    return imageOf(accumulators, width, height);
 }
 
 }  // namespace

@@ -59,18 +59,8 @@ GraphReplay replayGraph(const Scene& scene, int width, int height, bool raySumma
                     }
             }
     }
-    out.image.resize(width, height);
-    for (std::size_t i = 0; i < pixels; ++i) {
-        const Float4 p = accumulators[i];
-        out.image.pixels[i] = glm::vec4(p.x, p.y, p.z, p.w);
-    }
+    out.image = imageOf(accumulators, width, height);
     return out;
-}
-
-std::size_t differingPixels(const Image& a, const Image& b) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
-    return n;
 }
 
 }  // namespace
@@ -78,24 +68,9 @@ std::size_t differingPixels(const Image& a, const Image& b) {
 TEST(GraphSchedule, ReplayGivesTheCpuImageBitForBit) {
     OcclusionFixture fx;
     CpuRenderer cpu(1);
-    struct Case {
-        float azimuth, elevation;
-        bool ortho;
-        float distanceScale;
-        int interval;
-        bool planes;
-    };
-    // Oblique and steep views, orthographic with slice planes, a close view whose taps reach more
-    // than one pixel, and Δb = 1, 2, 3 and 4.
-    const Case cases[] = {{30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
-                          {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
-                          {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
     int skippedSomewhere = 0, reachAboveOne = 0;
-    for (const Case& c : cases) {
-        fx.view(c.azimuth, c.elevation, c.ortho, c.distanceScale);
-        fx.scene.params.occlusionInterval = c.interval;
-        fx.scene.planes.clear();
-        if (c.planes) fx.scene.planes = {{0, 20.5f}, {2, 11.0f}};
+    for (const ReplayView& c : kReplayViews) {
+        applyView(fx, c);
         const int width = 131, height = 97;  // not multiples of 16 × 8: clipped edge tiles
         Image reference;
         reference.resize(width, height);
