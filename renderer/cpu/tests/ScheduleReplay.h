@@ -79,6 +79,14 @@ inline Image imageOf(const std::vector<Float4>& accumulators, int width, int hei
     return image;
 }
 
+// The CPU renderer's image of a scene (one thread), what every replay is compared with.
+inline Image cpuImage(const Scene& scene, int width, int height) {
+    Image image;
+    image.resize(width, height);
+    CpuRenderer(1).render(scene, image);
+    return image;
+}
+
 // Pixels that differ in any channel (a replay of a schedule must give none).
 inline std::size_t differingPixels(const Image& a, const Image& b) {
     std::size_t n = 0;

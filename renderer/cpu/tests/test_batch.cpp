@@ -140,15 +140,12 @@ TEST(BatchedSchedule, LevelsKeepTheMarginWithinItsBound) {
 
 TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
     Fixture fx;
-    CpuRenderer cpu(1);
     // With and without the rays' summaries.
     int reachAboveOne = 0, skippedSomewhere = 0, allOnesSomewhere = 0;
     for (const ReplayView& c : kReplayViews) {
         applyView(fx, c);
         const int width = 131, height = 97;  // not multiples of the tiles: clipped edge tiles
-        Image reference;
-        reference.resize(width, height);
-        cpu.render(fx.scene, reference);
+        const Image reference = cpuImage(fx.scene, width, height);
         const FrameConstants f = prepareFrame(fx.scene, width, height).constants;
         reachAboveOne += tapReachPixels(f) > 1;
         for (const BatchPlan plan :
@@ -178,9 +175,7 @@ TEST(BatchedSchedule, ReplayComparisonIsSharp) {
     fx.view(30, 20, false);
     fx.scene.params.occlusionInterval = 1;
     const int width = 64, height = 48;
-    Image reference;
-    reference.resize(width, height);
-    CpuRenderer(1).render(fx.scene, reference);
+    const Image reference = cpuImage(fx.scene, width, height);
     // One batch for all intervals, its margin the whole image: exact, as it must be.
     BatchPlan whole;
     whole.maxLevels = whole.maxMargin = 1 << 16;

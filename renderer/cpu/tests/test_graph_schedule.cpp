@@ -67,14 +67,11 @@ GraphReplay replayGraph(const Scene& scene, int width, int height, bool raySumma
 
 TEST(GraphSchedule, ReplayGivesTheCpuImageBitForBit) {
     OcclusionFixture fx;
-    CpuRenderer cpu(1);
     int skippedSomewhere = 0, reachAboveOne = 0;
     for (const ReplayView& c : kReplayViews) {
         applyView(fx, c);
         const int width = 131, height = 97;  // not multiples of 16 × 8: clipped edge tiles
-        Image reference;
-        reference.resize(width, height);
-        cpu.render(fx.scene, reference);
+        const Image reference = cpuImage(fx.scene, width, height);
         reachAboveOne += tapReachPixels(prepareFrame(fx.scene, width, height).constants) > 1;
         for (bool summaries : {true, false}) {
             const GraphReplay replay = replayGraph(fx.scene, width, height, summaries);
@@ -95,9 +92,7 @@ TEST(GraphSchedule, ReplayComparisonIsSharp) {
     fx.view(30, 20, false);
     fx.scene.params.occlusionInterval = 1;
     const int width = 96, height = 72;
-    Image reference;
-    reference.resize(width, height);
-    CpuRenderer(1).render(fx.scene, reference);
+    const Image reference = cpuImage(fx.scene, width, height);
     EXPECT_EQ(differingPixels(replayGraph(fx.scene, width, height, true).image, reference), 0u);
     // Windows two intervals too narrow at both ends (the windows are conservative by about one
     // interval, so one is absorbed) skip updates that tiles needed: about 400 of the 6912 pixels

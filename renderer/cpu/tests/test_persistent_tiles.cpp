@@ -131,14 +131,11 @@ TEST(PersistentTiles, TouchingTilesAreTheEightNeighboursOrMoreAtNarrowEdges) {
 
 TEST(PersistentTiles, ReplayGivesTheCpuImageBitForBit) {
     OcclusionFixture fx;
-    CpuRenderer cpu(1);
     int reachAboveOne = 0;
     for (const ReplayView& c : kReplayViews) {
         applyView(fx, c);
         const int width = 131, height = 97;  // not multiples of the tiles: clipped edge tiles
-        Image reference;
-        reference.resize(width, height);
-        cpu.render(fx.scene, reference);
+        const Image reference = cpuImage(fx.scene, width, height);
         reachAboveOne += tapReachPixels(prepareFrame(fx.scene, width, height).constants) > 1;
         for (const TilePlan plan :
              {TilePlan{64, 32, 1}, TilePlan{64, 32, 2}, TilePlan{16, 8, 3}, TilePlan{5, 3, 7}}) {
@@ -160,9 +157,7 @@ TEST(PersistentTiles, ReplayComparisonIsSharp) {
     fx.view(30, 20, false);
     fx.scene.params.occlusionInterval = 1;
     const int width = 64, height = 48;
-    Image reference;
-    reference.resize(width, height);
-    CpuRenderer(1).render(fx.scene, reference);
+    const Image reference = cpuImage(fx.scene, width, height);
     TilePlan isolated{8, 8, 2};
     isolated.exchangeHalos = false;
     const TileReplay broken = replayPersistent(fx.scene, width, height, isolated);

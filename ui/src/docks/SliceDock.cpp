@@ -13,6 +13,7 @@
 
 #include "commands/Commands.h"
 #include "docks/DockBody.h"
+#include "models/AxisTicks.h"
 
 namespace penumbra::ui {
 namespace {
@@ -27,26 +28,6 @@ QString dockTitle(SliceAxis axis) {
             return QObject::tr("Time slice");
     }
     return {};
-}
-
-// The numbers the go-to box shows for a slice index: line numbers, or Z in the survey's unit.
-struct SliceNumbers {
-    double first, step;
-    int count;
-    int numberAt(int index) const { return static_cast<int>(std::lround(first + index * step)); }
-    int indexOf(int number) const { return static_cast<int>(std::lround((number - first) / step)); }
-};
-
-SliceNumbers numbersOf(const Survey& s, SliceAxis axis) {
-    switch (axis) {
-        case SliceAxis::Inline:
-            return {double(s.inlines.first), double(s.inlines.step), s.inlines.count()};
-        case SliceAxis::Crossline:
-            return {double(s.crosslines.first), double(s.crosslines.step), s.crosslines.count()};
-        case SliceAxis::Time:
-            break;
-    }
-    return {s.z.start, s.z.step, s.z.count};
 }
 
 }  // namespace
@@ -77,7 +58,7 @@ void SliceDock::setSession(SurveySession* session) {
     slider_->setValue(session_->index(axis));
     slider_->setPageStep(10);
     slider_->setMinimumWidth(100);  // never a bare handle, however narrow the dock
-    const SliceNumbers numbers = numbersOf(session_->survey(), axis);
+    const AxisValues numbers = axisValues(session_->survey(), axis);
     goTo_ = new QSpinBox(body);
     goTo_->setObjectName(name + QStringLiteral("GoTo"));
     goTo_->setRange(std::min(numbers.numberAt(0), numbers.numberAt(numbers.count - 1)),
@@ -115,7 +96,7 @@ void SliceDock::setSession(SurveySession* session) {
         if (value != session_->index(axis_)) moveTo(value);
     });
     connect(goTo_, &QSpinBox::valueChanged, this,
-            [this](int number) { moveTo(numbersOf(session_->survey(), axis_).indexOf(number)); });
+            [this](int number) { moveTo(axisValues(session_->survey(), axis_).indexOf(number)); });
     connect(view_, &SliceView::stepRequested, this, [this](int delta) {
         // ±1 and ±10 steps of the chosen size; Home and End go to the ends whatever the step.
         const int steps =
@@ -145,7 +126,7 @@ void SliceDock::moveTo(int index) {
 void SliceDock::updateLabel() {
     const Survey& s = session_->survey();
     const int index = session_->index(axis_);
-    const SliceNumbers numbers = numbersOf(s, axis_);
+    const AxisValues numbers = axisValues(s, axis_);
     {
         const QSignalBlocker quiet(goTo_);
         goTo_->setValue(numbers.numberAt(index));

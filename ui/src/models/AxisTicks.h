@@ -3,7 +3,31 @@
 #include <cmath>
 #include <vector>
 
+#include "penumbra/ui/SurveySession.h"
+
 namespace penumbra::ui {
+
+// The values along a slice axis of the survey: line numbers (inline, crossline) or the samples'
+// Z, first + index · step for count indices.
+struct AxisValues {
+    double first, step;
+    int count;
+    // As whole numbers, for the go-to boxes.
+    int numberAt(int index) const { return static_cast<int>(std::lround(first + index * step)); }
+    int indexOf(int number) const { return static_cast<int>(std::lround((number - first) / step)); }
+};
+
+inline AxisValues axisValues(const Survey& s, SliceAxis axis) {
+    switch (axis) {
+        case SliceAxis::Inline:
+            return {double(s.inlines.first), double(s.inlines.step), s.inlines.count()};
+        case SliceAxis::Crossline:
+            return {double(s.crosslines.first), double(s.crosslines.step), s.crosslines.count()};
+        case SliceAxis::Time:
+            break;
+    }
+    return {s.z.start, s.z.step, s.z.count};
+}
 
 // The step of an axis's labels: the smallest 1, 2 or 5 × 10^k of at least `least`.
 inline double niceStep(double least) {

@@ -31,24 +31,6 @@ QString numberText(double v) {
         .replace(QLatin1Char('-'), QChar(0x2212));
 }
 
-// A line axis (first, step, count) of the survey.
-struct AxisValues {
-    double first, step;
-    int count;
-};
-
-AxisValues axisValues(const Survey& s, SliceAxis axis) {
-    switch (axis) {
-        case SliceAxis::Inline:
-            return {double(s.inlines.first), double(s.inlines.step), s.inlines.count()};
-        case SliceAxis::Crossline:
-            return {double(s.crosslines.first), double(s.crosslines.step), s.crosslines.count()};
-        case SliceAxis::Time:
-            break;
-    }
-    return {s.z.start, s.z.step, s.z.count};
-}
-
 // The time slice's cells in map X/Y: X = x0 + col·xPerCol + row·xPerRow (likewise Y), where the
 // column is the crossline index and the row the inline index.
 struct MapAffine {
