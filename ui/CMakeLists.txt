@@ -31,15 +31,26 @@ target_link_libraries(penumbra_ui_models
   PRIVATE Penumbra::survey)
 penumbra_target_defaults(penumbra_ui_models)
 
+# The 3D view and its render service alone: Qt Widgets and OpenGL, the models and the renderer,
+# no VTK, GeographicLib or PROJ of its own, so that a small program can run the real View3D on
+# the GPU machine with only Qt's xcb runtime carried (tests/gpu/gpu_view3d.cpp).
+add_library(penumbra_ui_view3d STATIC
+  src/workspace/RenderService.h
+  src/workspace/RenderService.cpp
+  src/views/View3D.h
+  src/views/View3D.cpp)
+add_library(Penumbra::ui_view3d ALIAS penumbra_ui_view3d)
+set_target_properties(penumbra_ui_view3d PROPERTIES AUTOMOC ON)
+target_include_directories(penumbra_ui_view3d PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(penumbra_ui_view3d
+  PUBLIC Penumbra::ui_models Qt6::Widgets Qt6::OpenGLWidgets PRIVATE Qt6::OpenGL)
+penumbra_target_defaults(penumbra_ui_view3d)
+
 add_library(penumbra_ui STATIC
   include/penumbra/ui/Application.h
   include/penumbra/ui/MainWindow.h
   src/workspace/Application.cpp
   src/workspace/MainWindow.cpp
-  src/workspace/RenderService.h
-  src/workspace/RenderService.cpp
-  src/views/View3D.h
-  src/views/View3D.cpp
   src/views/SliceView.h
   src/views/SliceView.cpp
   src/docks/DockBody.h
@@ -63,8 +74,8 @@ target_include_directories(penumbra_ui
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(penumbra_ui
-  PUBLIC Penumbra::ui_models Qt6::Widgets Qt6::OpenGLWidgets
-  PRIVATE Penumbra::synthetic Penumbra::survey Penumbra::GeographicLib PROJ::proj Qt6::OpenGL
+  PUBLIC Penumbra::ui_models Penumbra::ui_view3d Qt6::Widgets Qt6::OpenGLWidgets
+  PRIVATE Penumbra::horizons_vtp Penumbra::synthetic Penumbra::survey Penumbra::GeographicLib PROJ::proj Qt6::OpenGL
           VTK::CommonCore)
 # The About box names segyio's version, which its headers do not carry: ask the package.
 execute_process(COMMAND dpkg-query -W -f=${Version} libsegyio-dev OUTPUT_VARIABLE PENUMBRA_SEGYIO_VERSION

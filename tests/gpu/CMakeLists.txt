@@ -47,3 +47,20 @@ target_link_libraries(gpu_errors PRIVATE Penumbra::renderer_cuda)
 penumbra_target_defaults(gpu_errors)
 add_test(NAME gpu_errors COMMAND gpu_errors)
 set_tests_properties(gpu_errors PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The real View3D on the GPU machine's X display (tests/gpu/run-view3d.sh carries it with Qt's
+# xcb runtime): only in the full build, which has Qt. Linked --as-needed and without the
+# workspace library, so that it needs Qt Widgets, OpenGL and xcb but not VTK.
+if(TARGET Penumbra::ui_view3d)
+  add_executable(gpu_view3d gpu_view3d.cpp)
+  target_link_libraries(gpu_view3d PRIVATE Penumbra::ui_view3d Penumbra::scene Penumbra::renderer)
+  target_link_options(gpu_view3d PRIVATE LINKER:--as-needed)
+  penumbra_target_defaults(gpu_view3d)
+  add_test(NAME gpu_view3d COMMAND gpu_view3d)
+  set_tests_properties(gpu_view3d PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+if(TARGET gpu_view3d)
+  add_test(NAME gpu_view3d_links_no_vtk
+    COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:gpu_view3d> -P ${CMAKE_CURRENT_SOURCE_DIR}/View3dLinks.cmake)
+  set_tests_properties(gpu_view3d_links_no_vtk PROPERTIES LABELS unit)
+endif()

@@ -5,12 +5,14 @@
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLExtraFunctions>
 #include <QOpenGLTexture>
 #include <QOpenGLTextureBlitter>
 #include <QPainter>
 #include <QWheelEvent>
 
 #include <cmath>
+#include <cstring>
 
 #include "models/AxisTicks.h"
 #include "penumbra/render/CpuRenderer.h"
@@ -266,6 +268,26 @@ void View3D::onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& 
     ++framesShown_;
     emit frameShown(quality, stats.milliseconds, QString::fromStdString(stats.backend));
     refresh();
+}
+
+QImage View3D::shownFrame() {
+    if (!deviceFrames_ || !glCanvas_ || !deviceFrames_->target || framesShown_ == 0) return frame_;
+    const int w = deviceFrames_->target->width(), h = deviceFrames_->target->height();
+    glCanvas_->makeCurrent();
+    QOpenGLExtraFunctions* gl = glCanvas_->context()->extraFunctions();
+    QImage image(w, h, QImage::Format_RGBA8888);
+    gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, deviceFrames_->buffer);
+    const auto bytes = static_cast<GLsizeiptr>(w) * h * 4;
+    if (const void* mapped =
+            gl->glMapBufferRange(GL_PIXEL_UNPACK_BUFFER, 0, bytes, GL_MAP_READ_BIT)) {
+        std::memcpy(image.bits(), mapped, static_cast<std::size_t>(bytes));
+        gl->glUnmapBuffer(GL_PIXEL_UNPACK_BUFFER);
+    } else {
+        image = QImage();
+    }
+    gl->glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+    glCanvas_->doneCurrent();
+    return image;
 }
 
 void View3D::paintEvent(QPaintEvent*) {

@@ -49,6 +49,12 @@ class View3D : public QWidget {
     const render::RenderStats& frameStats() const { return stats_; }
     render::Quality frameQuality() const { return quality_; }
     QString pathDescription() const { return path_; }
+    // The last frame as it reached the GL texture or the painter, without the overlay: for device
+    // frames it is read back from the pixel buffer the renderer copied into (slow: for checks
+    // such as tests/gpu/gpu_view3d, not for display). Null before the first frame.
+    QImage shownFrame();
+    // The scene a frame of that quality renders (the session's, with clip planes fitted).
+    render::Scene sceneAt(render::Quality quality) const;
     // Frames shown so far.
     uint64_t framesShown() const { return framesShown_; }
 
@@ -101,7 +107,6 @@ class View3D : public QWidget {
     void onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& stats,
                        render::Quality quality);
     void drawOverlay(QPainter& painter);
-    render::Scene sceneAt(render::Quality quality) const;
     std::optional<glm::vec3> pick(QPointF position) const;
 
     SurveySession* session_ = nullptr;
