@@ -146,6 +146,8 @@ int main(int argc, char** argv) {
     }
 
     const auto folder = ensureDemoSurvey(options.edge);
+    std::printf("survey: demo %d³ float32, window %d×%d\n", options.edge, options.width,
+                options.height);
     SurveySession session(openDataset(folder));
     RenderService service(std::move(renderer), chosen);
     View3D view(&service);
@@ -194,9 +196,10 @@ int main(int argc, char** argv) {
     const bool parity = render::withinParityTolerance(d);
     std::printf(
         "parity %s: frame %d×%d against the CPU oracle: max |Δ| r %.4f g %.4f b %.4f a %.4f, mean "
-        "%.5f %.5f %.5f, %.3f %% of pixels over 0.03 (tolerance max %.3f, mean %.4f)\n",
+        "%.5f %.5f %.5f, %.0f of %d pixels over 0.03 (tolerance max %.3f, mean %.4f)\n",
         parity ? "ok" : "FAIL", shown.width(), shown.height(), d.max[0], d.max[1], d.max[2],
-        d.max[3], d.mean[0], d.mean[1], d.mean[2], 100.0 * d.outlierFraction,
+        d.max[3], d.mean[0], d.mean[1], d.mean[2],
+        d.outlierFraction * shown.width() * shown.height(), shown.width() * shown.height(),
         render::kParityMaxDifference, render::kParityMeanDifference);
     if (!parity) status = 1;
 

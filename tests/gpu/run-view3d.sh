@@ -6,9 +6,12 @@
 # scripted orbit (60 interactive frames, then the final frame).
 # What travels: over the 64 MiB one device call carries, hence two calls on the same warm machine
 # (scripts/prepare-gpu-carry --view3d makes both archives):
-#   1. carry .gpu-mesa:          tests/gpu/run-view3d.sh --unpack-only
-#      (Mesa's swrast and LLVM, unpacked into .gpu-view3d-root, which stays between calls)
-#   2. carry .gpu-view3d and .gl: tests/gpu/run-view3d.sh [gpu_view3d arguments]
+#   1. carry .gpu-mesa (with .gpu-prebuilt and .gl, the same call may run the prebuilt tests):
+#      tests/gpu/run-view3d.sh --unpack-only
+#      (Mesa's swrast and LLVM, unpacked into /tmp/penumbra-view3d: /tmp stays while the machine
+#      is held, the working tree's ignored folders do not)
+#   2. at once (the machine is given back after 30 s idle), carry .gpu-view3d and .gl:
+#      tests/gpu/run-view3d.sh [gpu_view3d arguments]
 #      (gpu_view3d, Qt's xcb runtime, Xvfb; .gl: the glvnd runtime, scripts/prepare-gpu-carry)
 # Here, without a GPU, try it with --allow-cpu: the same run through the host-copy path.
 # If GLX gives no device frames, the run is repeated with Qt's EGL-on-X11 integration.
@@ -18,7 +21,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${OUT:-/tmp/penumbra-gpu}
 mkdir -p "$out"
 cd "$root" || exit 1
-carry=${PENUMBRA_VIEW3D_DIR:-$root/.gpu-view3d-root}
+carry=${PENUMBRA_VIEW3D_DIR:-/tmp/penumbra-view3d}
 mkdir -p "$carry"
 for archive in .gpu-mesa/mesa.tar.xz .gpu-view3d/view3d.tar.xz; do
   [ -f "$archive" ] || continue
@@ -58,7 +61,7 @@ done
 echo "Xvfb libraries from outside the carry: $(grep -o '/[^ ]*\.so[^ ]*' /proc/$xvfb/maps | grep -v "^$carry" | sort -u | tr '\n' ' ')"
 export DISPLAY=:$display
 command -v nvidia-smi > /dev/null && export __GLX_VENDOR_LIBRARY_NAME=${__GLX_VENDOR_LIBRARY_NAME:-nvidia}
-summary='^(display|renderer|image path|parity|orbit|final frame|libraries|SKIP|FAIL|gpu_view3d)'
+summary='^(display|survey|renderer|image path|parity|orbit|final frame|libraries|SKIP|FAIL|gpu_view3d)'
 timeout 400 "$carry/bin/gpu_view3d" "$@" > "$out/gpu_view3d.log" 2>&1
 status=$?
 grep -E "$summary" "$out/gpu_view3d.log"
@@ -68,5 +71,12 @@ if [ $status -ne 0 ] && [ $status -ne 77 ] && ! grep -q '^image path: device fra
   QT_XCB_GL_INTEGRATION=xcb_egl timeout 400 "$carry/bin/gpu_view3d" "$@" > "$out/gpu_view3d-egl.log" 2>&1
   status=$?
   grep -E "$summary" "$out/gpu_view3d-egl.log"
+fi
+# The NVIDIA GL waits for a 60 Hz vertical blank at every swap (the default on a desktop too);
+# once more without it, for the frame times of the view's own pipeline.
+if [ $status -eq 0 ] && [ -n "${__GLX_VENDOR_LIBRARY_NAME:-}" ]; then
+  echo "--- again without waiting for the vertical blank (__GL_SYNC_TO_VBLANK=0):"
+  __GL_SYNC_TO_VBLANK=0 timeout 400 "$carry/bin/gpu_view3d" "$@" > "$out/gpu_view3d-novsync.log" 2>&1
+  grep -E '^(orbit|final frame|FAIL|gpu_view3d)' "$out/gpu_view3d-novsync.log"
 fi
 exit $status

@@ -158,6 +158,56 @@ inline __m256 loadVoxels(const Voxel* base, __m256i index) {
     }
 }
 
+// The x-neighbour pairs of float voxels: for each lane, the corner at index q and the one dx
+// further on (dx = 1, or 0 at the volume's last x), as two 64-bit gathers of four lanes instead of
+// two 32-bit gathers of eight. A pair is read at q + dx − 1, so that it never leaves the volume
+// (nx ≥ 2): (q, q + 1) where dx = 1, (q − 1, q) where dx = 0, whose high half is then both
+// corners. Same values as loadVoxels at q and q + dx.
+inline void loadFloatPairs(const float* base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
+    const __m256i at = _mm256_sub_epi32(_mm256_add_epi32(q, dx), _mm256_set1_epi32(1));
+    const auto* pairs = reinterpret_cast<const double*>(base);
+    // (The masked form, with a defined source: GCC warns about the plain one's undefined source.)
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi32(-1)), none = _mm256_setzero_pd();
+    const __m256 low =
+        _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(at), all, 4));
+    const __m256 high = _mm256_castpd_ps(
+        _mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(at, 1), all, 4));
+    // low = (p0, p1 | p2, p3), high = (p4, p5 | p6, p7), each pair (first, second).
+    const __m256 firsts = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+    c1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+    c0 = _mm256_blendv_ps(c1, firsts,
+                          _mm256_castsi256_ps(_mm256_cmpeq_epi32(dx, _mm256_set1_epi32(1))));
+}
+
+// Entries ti and ti + 1 of the RGBA table for each lane (8 consecutive floats from 4·ti), with 8
+// loads and an 8 × 8 transpose instead of 8 gathers: out[c] holds channel c of entry ti (c < 4)
+// and of entry ti + 1 (c ≥ 4). The same values the gathers would read.
+inline void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
+    alignas(32) int index[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(index), base);
+    __m256 row[8];
+    for (int l = 0; l < 8; ++l) row[l] = _mm256_loadu_ps(entries + index[l]);
+    __m256 t[8], u[8];
+    for (int l = 0; l < 8; l += 2) {
+        t[l] = _mm256_unpacklo_ps(row[l], row[l + 1]);
+        t[l + 1] = _mm256_unpackhi_ps(row[l], row[l + 1]);
+    }
+    for (int l = 0; l < 8; l += 4) {
+        u[l] = _mm256_shuffle_ps(t[l], t[l + 2], _MM_SHUFFLE(1, 0, 1, 0));
+        u[l + 1] = _mm256_shuffle_ps(t[l], t[l + 2], _MM_SHUFFLE(3, 2, 3, 2));
+        u[l + 2] = _mm256_shuffle_ps(t[l + 1], t[l + 3], _MM_SHUFFLE(1, 0, 1, 0));
+        u[l + 3] = _mm256_shuffle_ps(t[l + 1], t[l + 3], _MM_SHUFFLE(3, 2, 3, 2));
+    }
+    for (int c = 0; c < 4; ++c) {
+        out[c] = _mm256_permute2f128_ps(u[c], u[c + 4], 0x20);
+        out[c + 4] = _mm256_permute2f128_ps(u[c], u[c + 4], 0x31);
+    }
+}
+
 }  // namespace
 
 template <typename Voxel>
@@ -182,15 +232,32 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
     const __m256 terminationAlpha = _mm256_set1_ps(kTerminationAlpha);
     const __m256i laneIndex = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i kAv = _mm256_set1_epi32(kA), kBv = _mm256_set1_epi32(kB);
+    // The ray arrays, loaded once: through `rays` the compiler would reload every vector's data
+    // pointer around each store.
+    const int* __restrict kBeginOf = rays.kBegin.data();
+    const int* __restrict kEndOf = rays.kEnd.data();
+    const float* __restrict oxOf = rays.ox.data();
+    const float* __restrict oyOf = rays.oy.data();
+    const float* __restrict ozOf = rays.oz.data();
+    const float* __restrict sxOf = rays.sx.data();
+    const float* __restrict syOf = rays.sy.data();
+    const float* __restrict szOf = rays.sz.data();
+    float* __restrict rOf = rays.r.data();
+    float* __restrict gOf = rays.g.data();
+    float* __restrict bOf = rays.b.data();
+    float* __restrict aOf = rays.a.data();
+    int* __restrict terminatedOf = rays.terminated.data();
+    // Float voxels are read in x-pairs (loadFloatPairs), which needs a second x column.
+    const bool pairedX = std::is_same_v<Voxel, float> && volume.nx >= 2;
     uint64_t samples = 0;
     for (int group = 0; group < count; group += 8) {
         const std::size_t i = begin + static_cast<std::size_t>(group);
         // Lanes beyond the range belong to someone else: masked out of every step and store.
         const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - group), laneIndex);
         const __m256i first = _mm256_max_epi32(
-            kAv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&rays.kBegin[i])));
-        const __m256i last = _mm256_min_epi32(
-            kBv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&rays.kEnd[i])));
+            kAv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kBeginOf + i)));
+        const __m256i last =
+            _mm256_min_epi32(kBv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kEndOf + i)));
         const __m256i hasSteps = _mm256_and_si256(
             valid, _mm256_andnot_si256(_mm256_cmpgt_epi32(first, last), _mm256_set1_epi32(-1)));
         const int stepping = _mm256_movemask_ps(_mm256_castsi256_ps(hasSteps));
@@ -202,15 +269,15 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
         for (int l = 0; l < 8; ++l)
             if (stepping & (1 << l))
                 kMin = std::min(kMin, firsts[l]), kMax = std::max(kMax, lasts[l]);
-        const __m256 ox = _mm256_loadu_ps(&rays.ox[i]), oy = _mm256_loadu_ps(&rays.oy[i]),
-                     oz = _mm256_loadu_ps(&rays.oz[i]);
-        const __m256 sx = _mm256_loadu_ps(&rays.sx[i]), sy = _mm256_loadu_ps(&rays.sy[i]),
-                     sz = _mm256_loadu_ps(&rays.sz[i]);
-        __m256 r = _mm256_loadu_ps(&rays.r[i]), g = _mm256_loadu_ps(&rays.g[i]),
-               b = _mm256_loadu_ps(&rays.b[i]);
-        __m256 a = _mm256_loadu_ps(&rays.a[i]);
+        const __m256 ox = _mm256_loadu_ps(oxOf + i), oy = _mm256_loadu_ps(oyOf + i),
+                     oz = _mm256_loadu_ps(ozOf + i);
+        const __m256 sx = _mm256_loadu_ps(sxOf + i), sy = _mm256_loadu_ps(syOf + i),
+                     sz = _mm256_loadu_ps(szOf + i);
+        __m256 r = _mm256_loadu_ps(rOf + i), g = _mm256_loadu_ps(gOf + i),
+               b = _mm256_loadu_ps(bOf + i);
+        __m256 a = _mm256_loadu_ps(aOf + i);
         __m256i terminated = _mm256_cmpgt_epi32(
-            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&rays.terminated[i])),
+            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(terminatedOf + i)),
             _mm256_setzero_si256());
         const __m256 visibility = visibilityIn ? _mm256_loadu_ps(visibilityIn + group) : one;
         __m256 transmittance = one;
@@ -243,29 +310,41 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
                                  _mm256_mullo_epi32(z0, strideZ));
             const __m256i pdy = _mm256_add_epi32(p, dy), pdz = _mm256_add_epi32(p, dz),
                           pdzy = _mm256_add_epi32(pdz, dy);
-            const __m256 c00 =
-                lerp8(loadVoxels(voxels, p), loadVoxels(voxels, _mm256_add_epi32(p, dx)), fx);
-            const __m256 c10 =
-                lerp8(loadVoxels(voxels, pdy), loadVoxels(voxels, _mm256_add_epi32(pdy, dx)), fx);
-            const __m256 c01 =
-                lerp8(loadVoxels(voxels, pdz), loadVoxels(voxels, _mm256_add_epi32(pdz, dx)), fx);
-            const __m256 c11 =
-                lerp8(loadVoxels(voxels, pdzy), loadVoxels(voxels, _mm256_add_epi32(pdzy, dx)), fx);
+            __m256 c00 = zero, c10 = zero, c01 = zero, c11 = zero;
+            if constexpr (std::is_same_v<Voxel, float>) {
+                if (pairedX) {
+                    __m256 a0, a1;
+                    loadFloatPairs(voxels, p, dx, a0, a1);
+                    c00 = lerp8(a0, a1, fx);
+                    loadFloatPairs(voxels, pdy, dx, a0, a1);
+                    c10 = lerp8(a0, a1, fx);
+                    loadFloatPairs(voxels, pdz, dx, a0, a1);
+                    c01 = lerp8(a0, a1, fx);
+                    loadFloatPairs(voxels, pdzy, dx, a0, a1);
+                    c11 = lerp8(a0, a1, fx);
+                }
+            }
+            if (!pairedX) {
+                c00 = lerp8(loadVoxels(voxels, p), loadVoxels(voxels, _mm256_add_epi32(p, dx)), fx);
+                c10 = lerp8(loadVoxels(voxels, pdy), loadVoxels(voxels, _mm256_add_epi32(pdy, dx)),
+                            fx);
+                c01 = lerp8(loadVoxels(voxels, pdz), loadVoxels(voxels, _mm256_add_epi32(pdz, dx)),
+                            fx);
+                c11 = lerp8(loadVoxels(voxels, pdzy),
+                            loadVoxels(voxels, _mm256_add_epi32(pdzy, dx)), fx);
+            }
             const __m256 sample = lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
             // classify()
             __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample, tfScale), tfOffset);
             tx = _mm256_min_ps(_mm256_max_ps(tx, zero), tfMax);
             const __m256i ti = _mm256_min_epi32(_mm256_cvttps_epi32(tx), tfLastPair);
             const __m256 t = _mm256_sub_ps(tx, _mm256_cvtepi32_ps(ti));
-            const __m256i base = _mm256_slli_epi32(ti, 2);
-            const __m256 sr = lerp8(_mm256_i32gather_ps(table.entries, base, 4),
-                                    _mm256_i32gather_ps(table.entries + 4, base, 4), t);
-            const __m256 sg = lerp8(_mm256_i32gather_ps(table.entries + 1, base, 4),
-                                    _mm256_i32gather_ps(table.entries + 5, base, 4), t);
-            const __m256 sb = lerp8(_mm256_i32gather_ps(table.entries + 2, base, 4),
-                                    _mm256_i32gather_ps(table.entries + 6, base, 4), t);
-            const __m256 sa = lerp8(_mm256_i32gather_ps(table.entries + 3, base, 4),
-                                    _mm256_i32gather_ps(table.entries + 7, base, 4), t);
+            __m256 entry[8];
+            loadTablePairs(table.entries, _mm256_slli_epi32(ti, 2), entry);
+            const __m256 sr = lerp8(entry[0], entry[4], t);
+            const __m256 sg = lerp8(entry[1], entry[5], t);
+            const __m256 sb = lerp8(entry[2], entry[6], t);
+            const __m256 sa = lerp8(entry[3], entry[7], t);
             // composite() for active lanes that have not terminated.
             const __m256 compositing = _mm256_castsi256_ps(_mm256_andnot_si256(terminated, active));
             samples +=
@@ -293,11 +372,11 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
                 if (_mm256_testz_si256(pending, pending)) break;
             }
         }
-        _mm256_maskstore_ps(&rays.r[i], valid, r);
-        _mm256_maskstore_ps(&rays.g[i], valid, g);
-        _mm256_maskstore_ps(&rays.b[i], valid, b);
-        _mm256_maskstore_ps(&rays.a[i], valid, a);
-        _mm256_maskstore_epi32(&rays.terminated[i], valid, _mm256_and_si256(terminated, oneI));
+        _mm256_maskstore_ps(rOf + i, valid, r);
+        _mm256_maskstore_ps(gOf + i, valid, g);
+        _mm256_maskstore_ps(bOf + i, valid, b);
+        _mm256_maskstore_ps(aOf + i, valid, a);
+        _mm256_maskstore_epi32(terminatedOf + i, valid, _mm256_and_si256(terminated, oneI));
         if (transmittanceOut) _mm256_maskstore_ps(transmittanceOut + group, valid, transmittance);
     }
     return samples;

@@ -144,8 +144,20 @@ TEST(Properties, WiderConesSmoothAndDarkenLongerIntervalsBrighten) {
     }
 }
 
-TEST(Properties, VectorisedOcclusionUpdateIsBitIdenticalToScalar) {
+// The AVX2 march and occlusion update against the scalar code, on uint8 voxels (read as aligned
+// words) and on float32 voxels (read in x-pairs, the volume's last x column included).
+class VectorisedRenderer : public testing::TestWithParam<VoxelFormat> {};
+
+TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
     Fixture fx;
+    std::vector<float> floats(fx.voxels.begin(), fx.voxels.end());
+    for (float& v : floats) v = v / 255.0f * 2.0f - 1.0f;
+    if (GetParam() == VoxelFormat::Float32) {
+        fx.scene.volume.voxels = floats.data();
+        fx.scene.volume.format = VoxelFormat::Float32;
+        fx.scene.transfer.valueMin = -1.0f;
+        fx.scene.transfer.valueMax = 1.0f;
+    }
     CpuRenderer renderer(2);
     for (auto [az, el, ortho, interval] : {std::tuple{30.f, 20.f, false, 1},
                                            {140.f, -30.f, false, 3},
@@ -170,3 +182,5 @@ TEST(Properties, VectorisedOcclusionUpdateIsBitIdenticalToScalar) {
         EXPECT_EQ(vector.pixels, scalar.pixels) << "az " << az;
     }
 }
+INSTANTIATE_TEST_SUITE_P(Properties, VectorisedRenderer,
+                         testing::Values(VoxelFormat::UInt8, VoxelFormat::Float32));

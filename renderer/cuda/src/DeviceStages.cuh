@@ -34,6 +34,7 @@ constexpr int kIntervalPadding = 32;
 struct FrameOnDevice {
     FrameConstants f;
     cudaTextureObject_t volume;
+    cudaTextureObject_t volumePoint;  // unfiltered, for sampleVolumeExact
     cudaTextureObject_t table;
     int raySummaries;  // the interval kernels read the rays' summaries (else: set-up every time)
 };
@@ -57,6 +58,29 @@ struct TextureTable {
 // Guide, "Linear Filtering"), the source of the difference from the CPU oracle.
 __device__ __forceinline__ float sampleVolume(Float3 u) {
     return tex3D<float>(c_frame.volume, u.x + 0.5f, u.y + 0.5f, u.z + 0.5f);
+}
+
+// Trilinear interpolation with full-precision weights from the 8 unfiltered corners, in the CPU
+// oracle's order (VolumeSampler): for the slice planes, whose colour map spans only the display
+// clip, so that the 8-bit weights of sampleVolume would show (up to 0.07 of a channel on a GPU).
+__device__ __forceinline__ float sampleVolumeExact(Float3 u) {
+    const FrameConstants& f = c_frame.f;
+    const float x = clampf(u.x, 0.0f, static_cast<float>(f.dims[0] - 1));
+    const float y = clampf(u.y, 0.0f, static_cast<float>(f.dims[1] - 1));
+    const float z = clampf(u.z, 0.0f, static_cast<float>(f.dims[2] - 1));
+    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y), z0 = static_cast<int>(z);
+    const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0),
+                fz = z - static_cast<float>(z0);
+    // Point fetches at texel centres; clamp addressing repeats the last voxel, like the CPU's dx =
+    // 0.
+    auto at = [](int i, int j, int k) {
+        return tex3D<float>(c_frame.volumePoint, i + 0.5f, j + 0.5f, k + 0.5f);
+    };
+    const float c00 = lerp(at(x0, y0, z0), at(x0 + 1, y0, z0), fx);
+    const float c10 = lerp(at(x0, y0 + 1, z0), at(x0 + 1, y0 + 1, z0), fx);
+    const float c01 = lerp(at(x0, y0, z0 + 1), at(x0 + 1, y0, z0 + 1), fx);
+    const float c11 = lerp(at(x0, y0 + 1, z0 + 1), at(x0 + 1, y0 + 1, z0 + 1), fx);
+    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
 }
 
 __device__ __forceinline__ Float4 classifySample(float value) {
@@ -87,7 +111,7 @@ __device__ __forceinline__ float compositeHit(RayAccumulator& acc, const RaySetu
         const float4 c = rays.surfaceColour[i];
         return compositeSurface(acc, {c.x, c.y, c.z}, f.ambient, visibility, f.surfaceReveal);
     }
-    const float value = sampleVolume(positionAtStep(ray, ray.hitStep));
+    const float value = sampleVolumeExact(positionAtStep(ray, ray.hitStep));
     return compositePlane(acc, TextureTable{c_frame.table, f.planeTableOffset}, f.tfCount,
                           value * f.tfScale + f.tfOffset, f.ambient, visibility);
 }

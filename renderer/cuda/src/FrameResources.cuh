@@ -25,6 +25,7 @@ struct FrameResources {
     // Volume texture, cached by identity of the voxels.
     cudaArray_t volumeArray = nullptr;
     cudaTextureObject_t volumeTexture = 0;
+    cudaTextureObject_t volumePointTexture = 0;  // the same array, unfiltered (slice planes)
     const void* volumeVoxels = nullptr;
     glm::ivec3 volumeDims{0};
     VoxelFormat volumeFormat = VoxelFormat::UInt8;
@@ -69,8 +70,10 @@ struct FrameResources {
 
     void releaseVolume() {
         if (volumeTexture) cudaDestroyTextureObject(volumeTexture);
+        if (volumePointTexture) cudaDestroyTextureObject(volumePointTexture);
         if (volumeArray) cudaFreeArray(volumeArray);
         volumeTexture = 0;
+        volumePointTexture = 0;
         volumeArray = nullptr;
         volumeVoxels = nullptr;
     }
@@ -126,6 +129,8 @@ struct FrameResources {
             v.format == VoxelFormat::UInt8 ? cudaReadModeNormalizedFloat : cudaReadModeElementType;
         texture.normalizedCoords = 0;
         PENUMBRA_CUDA(cudaCreateTextureObject(&volumeTexture, &resource, &texture, nullptr));
+        texture.filterMode = cudaFilterModePoint;
+        PENUMBRA_CUDA(cudaCreateTextureObject(&volumePointTexture, &resource, &texture, nullptr));
         volumeVoxels = v.voxels;
         volumeDims = v.dims;
         volumeFormat = v.format;
@@ -268,7 +273,8 @@ struct FrameResources {
         if (hostImage)
             image.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (float image)");
         uploadTable(prepared.table);
-        FrameOnDevice frame{prepared.constants, volumeTexture, tableTexture, raySummaries ? 1 : 0};
+        FrameOnDevice frame{prepared.constants, volumeTexture, volumePointTexture, tableTexture,
+                            raySummaries ? 1 : 0};
         const FrameConstants& f = prepared.constants;
         const dim3 block(kBlockX, kBlockY);
         const dim3 grid((width + kBlockX - 1) / kBlockX, (height + kBlockY - 1) / kBlockY);
