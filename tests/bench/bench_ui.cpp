@@ -43,14 +43,18 @@ int main(int argc, char** argv) {
     while (firstFinal < 0 && clock.elapsed() < 120000)
         QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
     const QSize viewSize = window.view3D()->size();
-    // Median frame times over a few orbit steps (interactive) and their final frames.
+    // Median frame times over 8 orbit steps (interactive, adapting to its budget from the second
+    // on) and their final frames.
     std::vector<double> interactive, final;
+    QSize interactiveSize;
     QObject::disconnect(window.view3D(), &View3D::frameShown, nullptr, nullptr);
     QObject::connect(window.view3D(), &View3D::frameShown,
                      [&](render::Quality q, double ms, const QString&) {
                          (q == render::Quality::Interactive ? interactive : final).push_back(ms);
+                         if (q == render::Quality::Interactive)
+                             interactiveSize = window.view3D()->frame().size();
                      });
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < 8; ++i) {
         render::Camera camera = window.session()->camera();
         camera.orbit(8.0f, 0.0f);
         window.session()->setCamera(camera);
@@ -67,11 +71,12 @@ int main(int argc, char** argv) {
     };
     std::printf(
         "| demo | window | 3D view | first interactive frame (ms from start) | first final frame "
-        "(ms from start) | interactive frame (ms) | final frame (ms) |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
-    std::printf("| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %.0f |\n", edge,
+        "(ms from start) | interactive frame (ms) | its size (last) | final frame (ms) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    std::printf("| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %d×%d | %.0f |\n", edge,
                 viewSize.width(), viewSize.height(), firstInteractive, firstFinal,
-                median(interactive), median(final));
+                median(interactive), interactiveSize.width(), interactiveSize.height(),
+                median(final));
     window.close();
 
     // Slice dock on a 1024 × 1024 slice: 8 inlines of 1024 crosslines × 1024 samples.

@@ -61,6 +61,31 @@ render::Image renderScene(const render::Scene& scene) {
     return image;
 }
 
+// The CPU renderer, reporting a render time proportional to the frame's pixels (no clock: the
+// time is what the view adapts to, so the test decides it).
+class TimedTestRenderer final : public render::Renderer {
+  public:
+    explicit TimedTestRenderer(double pixelsPerMs) : pixelsPerMs_(pixelsPerMs) {}
+    std::string name() const override { return "timed-test"; }
+    render::RenderStats render(const render::Scene& scene, render::Image& image) override {
+        render::RenderStats stats = cpu_.render(scene, image);
+        stats.milliseconds = double(image.width) * image.height / pixelsPerMs_;
+        stats.backend = name();
+        return stats;
+    }
+
+  private:
+    render::CpuRenderer cpu_{1};
+    double pixelsPerMs_;
+};
+
+render::DeviceBackend timedBackend(double pixelsPerMs) {
+    return {[](std::string* detail) { return *detail = "timed test renderer", true; },
+            [pixelsPerMs]() -> std::unique_ptr<render::Renderer> {
+                return std::make_unique<TimedTestRenderer>(pixelsPerMs);
+            }};
+}
+
 }  // namespace
 
 class ViewControlsTest : public QObject {
@@ -272,6 +297,63 @@ class ViewControlsTest : public QObject {
         QVERIFY(dock->findChild<QPushButton*>(QStringLiteral("trackButton"))->isEnabled());
         for (QSpinBox* box : dock->findChildren<QSpinBox*>())
             QVERIFY2(box->isEnabled(), qPrintable(box->objectName()));
+    }
+
+    // Dragging stays at 30 frames a second where the renderer is slow: the interactive frames
+    // shrink until they fit the budget (never below a quarter of the view), a fast renderer keeps
+    // them at half size, and the final frame is always full size.
+    void interactiveFramesKeepToTheirBudget() {
+        struct Drag {
+            QSize view, interactive, final;
+            double interactiveMs = 0;
+        };
+        auto drag = [&](double pixelsPerMs, int moves, Drag& out) {
+            MainWindow window(render::Backend::Auto, timedBackend(pixelsPerMs));
+            window.resize(1400, 900);
+            QVERIFY(window.openPath(QString::fromStdString(dataset_.string())));
+            window.show();
+            View3D* view = window.view3D();
+            int shown = 0;
+            connect(view, &View3D::frameShown, this,
+                    [&](render::Quality q, double ms, const QString&) {
+                        if (q != render::Quality::Interactive) return;
+                        ++shown, out.interactive = view->frame().size(), out.interactiveMs = ms;
+                    });
+            for (int i = 0; i < moves; ++i) {
+                const int before = shown;
+                render::Camera camera = window.session()->camera();
+                camera.orbit(5.0f, 0.0f);
+                window.session()->setCamera(camera);
+                QTRY_VERIFY_WITH_TIMEOUT(shown > before, 30000);
+            }
+            out.view = view->size() * view->devicePixelRatioF();
+            QTRY_VERIFY_WITH_TIMEOUT(
+                view->frameQuality() == render::Quality::Final && view->frame().size() == out.view,
+                30000);
+            out.final = view->frame().size();
+        };
+        // 1000 pixels a millisecond: a half-size frame (about 100 K pixels here) would take
+        // 100 ms, three times the budget.
+        Drag slow;
+        drag(1000.0, 6, slow);
+        if (QTest::currentTestFailed()) return;
+        QVERIFY2(slow.interactiveMs <= View3D::kInteractiveBudgetMs * 1.15,
+                 qPrintable(QString::number(slow.interactiveMs)));
+        QVERIFY2(
+            slow.interactive.width() < slow.view.width() / 2 &&
+                slow.interactive.width() >= slow.view.width() / 4 - 1,
+            qPrintable(
+                QStringLiteral("%1 of %2").arg(slow.interactive.width()).arg(slow.view.width())));
+        QCOMPARE(slow.final, slow.view);
+        // Far inside the budget: half size, as before.
+        Drag fast;
+        drag(1e9, 4, fast);
+        if (QTest::currentTestFailed()) return;
+        QVERIFY2(
+            std::abs(fast.interactive.width() - fast.view.width() / 2) <= 1,
+            qPrintable(
+                QStringLiteral("%1 of %2").arg(fast.interactive.width()).arg(fast.view.width())));
+        QCOMPARE(fast.final, fast.view);
     }
 
   private:

@@ -377,8 +377,12 @@ class FrameRenderer {
         float* next = nextImage + static_cast<std::size_t>(y) * w;
         const float zStep = static_cast<float>(intervalLastStep(f_, m));
         RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
-        scratch.transmittance.assign(static_cast<std::size_t>(w) + 8, 1.0f);
+        scratch.transmittance.resize(static_cast<std::size_t>(w) + 8);
         scratch.zEye.resize(static_cast<std::size_t>(w) + 8);
+        // Only the span is marched and updated (and a vector group may reach 7 past its end):
+        // resetting the whole row cost a 4 KiB fill per row and interval at 1024 pixels.
+        std::fill(scratch.transmittance.begin() + span.xFrom,
+                  scratch.transmittance.begin() + std::min(span.xTo + 9, w + 8), 1.0f);
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
         // Pass 1: the rays with steps in this interval composite them with V = B_m(pixel). (Any
         // ray with steps here lies in the span; rays without steps keep transmittance 1.)

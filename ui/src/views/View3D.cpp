@@ -11,6 +11,7 @@
 #include <QPainter>
 #include <QWheelEvent>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -122,6 +123,7 @@ void View3D::setSession(SurveySession* session) {
     if (session_) disconnect(session_, nullptr, this, nullptr);
     idle_.stop();
     session_ = session;
+    interactiveScale_ = kMaxInteractiveScale;  // another survey, another cost
     // Nothing of the old survey stays on screen; frames of it still on their way are dropped.
     frame_ = QImage();
     textureStale_ = true;
@@ -210,15 +212,29 @@ void View3D::requestQuality(render::Quality quality) {
     if (!session_ || (glCanvas_ && !glReady_) || width() <= 0 || height() <= 0) return;
     const render::Scene scene = sceneAt(quality);
     const qreal ratio = devicePixelRatioF();
-    const float scale = scene.params.resolutionScale();
+    const float scale = quality == render::Quality::Interactive ? interactiveScale_ : 1.0f;
     const int w = std::max(1, static_cast<int>(width() * ratio * scale));
     const int h = std::max(1, static_cast<int>(height() * ratio * scale));
     service_->request(scene, w, h,
                       deviceFrames_ ? FrameDestination::Device : FrameDestination::Host);
 }
 
+void View3D::adaptInteractiveScale(render::Quality quality, double milliseconds) {
+    if (quality != render::Quality::Interactive || milliseconds <= 0.0) return;
+    // The cost of a frame goes with its pixels, i.e. with the scale squared. Only well outside
+    // the budget does the scale move, and then to a little under it, so that it settles.
+    if (milliseconds > kInteractiveBudgetMs * 1.15 ||
+        (milliseconds < kInteractiveBudgetMs * 0.6 && interactiveScale_ < kMaxInteractiveScale)) {
+        const double wanted =
+            interactiveScale_ * std::sqrt(kInteractiveBudgetMs * 0.85 / milliseconds);
+        interactiveScale_ = static_cast<float>(
+            std::clamp(wanted, double(kMinInteractiveScale), double(kMaxInteractiveScale)));
+    }
+}
+
 void View3D::onFrame(const QImage& image, const render::RenderStats& stats,
                      render::Quality quality) {
+    adaptInteractiveScale(quality, stats.milliseconds);
     frame_ = image;
     stats_ = stats;
     quality_ = quality;
@@ -231,6 +247,7 @@ void View3D::onFrame(const QImage& image, const render::RenderStats& stats,
 void View3D::onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& stats,
                            render::Quality quality) {
     if (!deviceFrames_ || !glCanvas_ || !frame) return;
+    adaptInteractiveScale(quality, stats.milliseconds);
     glCanvas_->makeCurrent();
     QOpenGLFunctions* gl = glCanvas_->context()->functions();
     const int w = frame->width(), h = frame->height();
@@ -313,6 +330,9 @@ void View3D::paintGl(QOpenGLFunctions* gl) {
 }
 
 void View3D::paintFrame(QPainter& painter) {
+    // Interactive frames are smaller than the view: filtered, a soft preview rather than blocks
+    // (as the GL texture of device frames is).
+    painter.setRenderHint(QPainter::SmoothPixmapTransform);
     if (!deviceFrames_ && !frame_.isNull()) painter.drawImage(QRectF(rect()), frame_);
     painter.setRenderHint(QPainter::Antialiasing);
     drawOverlay(painter);

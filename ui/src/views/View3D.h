@@ -21,8 +21,11 @@ struct DeviceFramePath;
 
 // The central 3D view: shows the directional-occlusion renderer's image. Rendering runs off the
 // GUI thread (RenderService); while the mouse drags, frames are requested at interactive quality
-// (half resolution, doubled Δt and Δb) and a final-quality frame follows once the view has been
-// idle for a moment. A new request cancels a stale frame.
+// (doubled Δt and Δb, half resolution or less) and a final-quality frame follows once the view has
+// been idle for a moment. A new request cancels a stale frame. The interactive frames keep to a
+// budget of kInteractiveBudgetMs: where the renderer needs longer (the CPU on a laptop), the
+// next ones are smaller, down to a quarter of the view's size; the final frame is always full
+// size.
 //
 // Every frame comes from the render service's renderer, the one the application chose and
 // checked. Where that renderer keeps frames on the device (DeviceImages.h) and can register this
@@ -57,6 +60,11 @@ class View3D : public QWidget {
     render::Scene sceneAt(render::Quality quality) const;
     // Frames shown so far.
     uint64_t framesShown() const { return framesShown_; }
+    // The interactive frames' size as a fraction of the view's, in [kMinInteractiveScale,
+    // kMaxInteractiveScale]: adapted to the render times of the last ones.
+    static constexpr double kInteractiveBudgetMs = 1000.0 / 30.0;
+    static constexpr float kMinInteractiveScale = 0.25f, kMaxInteractiveScale = 0.5f;
+    float interactiveScale() const { return interactiveScale_; }
 
     // The labels along one edge per axis, on the box's outline (Z on the left, line numbers
     // below): line numbers and Z at round values, and each axis's title past the edge's end
@@ -102,6 +110,7 @@ class View3D : public QWidget {
     void paintGl(QOpenGLFunctions* gl);
     void paintFrame(QPainter& painter);
     void requestQuality(render::Quality quality);
+    void adaptInteractiveScale(render::Quality quality, double milliseconds);
     void refresh();
     void onFrame(const QImage& image, const render::RenderStats& stats, render::Quality quality);
     void onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& stats,
@@ -115,6 +124,7 @@ class View3D : public QWidget {
     render::RenderStats stats_;
     render::Quality quality_ = render::Quality::Final;
     uint64_t framesShown_ = 0;
+    float interactiveScale_ = kMaxInteractiveScale;
     QString path_ = QStringLiteral("copy from host memory");
     QTimer idle_;
     QPoint lastMouse_;
