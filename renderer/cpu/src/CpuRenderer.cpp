@@ -221,9 +221,14 @@ class FrameRenderer {
         // at 1024² that is 40 rows, reused for 40 intervals. Measured (docs/performance.md):
         // 256 KiB strips (2 rows at 1024²) gained nothing over the interval-major order, 1.5 MiB
         // and 4 MiB about 1.5× at 1024².
+        // A small image fits the cache whole: there the strips are cut so that every thread has
+        // about four in the pipeline (a 131-row frame once had 3, and the threads waited on each
+        // other a quarter of the time).
         const int rowBytes = w * 96;
-        const int height =
-            std::max(2 * reach, std::clamp((4096 << 10) / std::max(rowBytes, 1), 2, 64));
+        const int forThreads = (h + 4 * threads_ - 1) / (4 * threads_);
+        const int height = std::max(
+            2 * reach,
+            std::min(std::clamp((4096 << 10) / std::max(rowBytes, 1), 2, 64), forThreads));
         const int64_t strips =
             (int64_t(h) + int64_t(std::max(intervals - 1, 0)) * reach) / height + 1;
         auto firstInterval = [&](int64_t strip) {  // the first m at which its rows enter the image
