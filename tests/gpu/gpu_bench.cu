@@ -448,6 +448,14 @@ int main(int argc, char** argv) {
             if (peers.lastScheme() != PeerRenderer::Scheme::Batched)
                 std::printf("  (fell back to graph: the taps reach too far)\n");
         }
+        for (int interval : {1, 2, 4}) {
+            const std::string name = "DO db=" + std::to_string(interval) + " (tiles)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
+                     PeerRenderer::Scheme::Tiles, 7);
+            if (peers.lastScheme() != PeerRenderer::Scheme::Tiles)
+                std::printf(
+                    "  (fell back to graph: the taps reach too far or the tiles do not fit)\n");
+        }
         // DO Δb = 1 with Graph and with Batched, rows "DO db=1 (graph, <what>)" and "(batched, …)".
         auto timeGraphAndBatched = [&](const std::string& what) {
             for (auto [name, scheme] : {std::pair{"graph", PeerRenderer::Scheme::Graph},

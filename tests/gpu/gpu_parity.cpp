@@ -54,6 +54,7 @@ int main() {
     PeerRenderer persistent(PeerRenderer::Scheme::Persistent);
     PeerRenderer resident(PeerRenderer::Scheme::Resident);
     PeerRenderer batched(PeerRenderer::Scheme::Batched);
+    PeerRenderer tiles(PeerRenderer::Scheme::Tiles);
     // Graph with every ray set up again in every interval: the rays' summaries change no bit.
     PeerRenderer unsummarised(PeerRenderer::Scheme::Graph);
     unsummarised.setRaySummaries(false);
@@ -64,6 +65,7 @@ int main() {
     const OtherScheme otherSchemes[] = {{"persistent", &persistent},
                                         {"resident", &resident},
                                         {"batched", &batched},
+                                        {"tiles", &tiles},
                                         {"graph without ray summaries", &unsummarised}};
     // Graph with the occlusion taps read one by one instead of as the 3×3 stencil (RayMath.h):
     // the same values up to rounding. Each is within 1.5e-6 of the exact mean
@@ -73,7 +75,7 @@ int main() {
     eightTaps.setOcclusionStencil(false);
     int stencilMismatches = 0, stencilChecks = 0;
     double worstStencil = 0.0;
-    int batchedRuns = 0;
+    int batchedRuns = 0, tilesRuns = 0;
     int schemeMismatches = 0, schemeChecks = 0;
     CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
         truncated(0, CpuRenderer::Weights::Fixed8Truncate);
@@ -146,6 +148,8 @@ int main() {
                             ++schemeChecks;
                             batchedRuns += o.renderer == &batched &&
                                            batched.lastScheme() == PeerRenderer::Scheme::Batched;
+                            tilesRuns += o.renderer == &tiles &&
+                                         tiles.lastScheme() == PeerRenderer::Scheme::Tiles;
                             if (other.pixels != gpu.pixels) {
                                 ++schemeMismatches;
                                 std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name,
@@ -198,13 +202,24 @@ int main() {
         scene.camera = viewing(dims, 30, 20, false);
         scene.params.shading = Shading::DirectionalOcclusion;
         scene.params.occlusionInterval = 1;
-        Image graphImage, residentImage, batchedImage;
-        for (Image* im : {&graphImage, &residentImage, &batchedImage}) im->resize(1920, 1080);
+        Image graphImage, residentImage, batchedImage, tilesImage;
+        for (Image* im : {&graphImage, &residentImage, &batchedImage, &tilesImage})
+            im->resize(1920, 1080);
         cuda.render(scene, graphImage);
         resident.render(scene, residentImage);
         batched.render(scene, batchedImage);
         batchedRuns += batched.lastScheme() == PeerRenderer::Scheme::Batched;
-        schemeChecks += 2;
+        try {
+            tiles.render(scene, tilesImage);
+        } catch (const RenderError& e) {
+            std::printf("tiles scheme failed at 1920x1080: %s\n", e.what());
+        }
+        tilesRuns += tiles.lastScheme() == PeerRenderer::Scheme::Tiles;
+        if (tilesImage.pixels != graphImage.pixels) {
+            ++schemeMismatches;
+            std::printf("tiles scheme differs from graph at 1920x1080\n");
+        }
+        schemeChecks += 3;
         if (residentImage.pixels != graphImage.pixels) {
             ++schemeMismatches;
             std::printf("resident scheme differs from graph at 1920x1080\n");
@@ -216,8 +231,9 @@ int main() {
     }
     // Where the batched scheme fell back to graph (taps reaching too far), it proved nothing.
     std::printf("batched scheme ran batched in %d of its renders\n", batchedRuns);
+    std::printf("tiles scheme ran as tiles in %d of its renders\n", tilesRuns);
     std::printf(
-        "persistent, resident, batched and unsummarised graph vs graph scheme: %d of %d "
+        "persistent, resident, batched, tiles and unsummarised graph vs graph scheme: %d of %d "
         "images differ\n",
         schemeMismatches, schemeChecks);
     std::printf(
@@ -230,7 +246,8 @@ int main() {
     const OtherScheme checked[] = {{"graph", &cuda},
                                    {"persistent", &persistent},
                                    {"resident", &resident},
-                                   {"batched", &batched}};
+                                   {"batched", &batched},
+                                   {"tiles", &tiles}};
     for (const OtherScheme& o : checked) {
         const SelfCheckResult check = checkAgainstCpu(*o.renderer);
         selfCheckFailures += !check.passed;
@@ -241,7 +258,7 @@ int main() {
     const bool autoChoseCuda = createRenderer(Backend::Auto, &chosen)->name() == "cuda";
     std::printf("--backend auto: %s\n", chosen.c_str());
     return failures == 0 && schemeMismatches == 0 && stencilMismatches == 0 && batchedRuns > 0 &&
-                   selfCheckFailures == 0 && autoChoseCuda
+                   tilesRuns > 0 && selfCheckFailures == 0 && autoChoseCuda
                ? 0
                : 1;
 }

@@ -226,9 +226,9 @@ class FrameRenderer {
         // other a quarter of the time).
         const int rowBytes = w * 96;
         const int forThreads = (h + 4 * threads_ - 1) / (4 * threads_);
-        const int height = std::max(
-            2 * reach,
-            std::min(std::clamp((4096 << 10) / std::max(rowBytes, 1), 2, 64), forThreads));
+        const int height =
+            std::max(2 * reach,
+                     std::min(std::clamp((4096 << 10) / std::max(rowBytes, 1), 2, 64), forThreads));
         const int64_t strips =
             (int64_t(h) + int64_t(std::max(intervals - 1, 0)) * reach) / height + 1;
         auto firstInterval = [&](int64_t strip) {  // the first m at which its rows enter the image

@@ -23,12 +23,17 @@ struct TilePlan {
     int tileWidth = 64, tileHeight = 32;
     int threads = 2;  // "blocks"; tile t belongs to thread t mod threads, as to a resident block
     bool exchangeHalos = true;  // a deliberate bug when false: every halo stays at B ≡ 1
+    // As the CUDA kernel does: a tile whose occlusion window says interval m changes nothing it
+    // writes, or nothing anyone reads (intervalSkips), neither waits nor computes, and only moves
+    // its counter on (so its lead over a tile that waits for it can exceed one interval).
+    bool skipByWindows = false;
 };
 
 struct TileReplay {
     Image image;
     int tiles = 0;
     int largestLead = 0;  // how far a tile read from was ahead when a tile started an interval
+    int skipped = 0;      // tile-intervals skipped by their windows
 };
 
 TileReplay replayPersistent(const Scene& scene, int width, int height, const TilePlan& plan) {
@@ -60,12 +65,20 @@ TileReplay replayPersistent(const Scene& scene, int width, int height, const Til
         memory[t].next.assign(window, 1.0f);
         memory[t].accumulators.assign(static_cast<std::size_t>(rectArea(tile)), Float4{0, 0, 0, 0});
     }
+    const std::vector<IntervalRange> windows =
+        tileOcclusionWindows(tileActivityOnHost(f, plan.tileWidth, plan.tileHeight), grid.tilesX,
+                             grid.tilesY, plan.tileWidth, plan.tileHeight, reach);
     std::vector<std::atomic<int>> done(static_cast<std::size_t>(grid.count()));
     for (auto& d : done) d.store(0);
-    std::atomic<int> largestLead{0};
+    std::atomic<int> largestLead{0}, skipped{0};
     auto block = [&](int b) {
         for (int m = 0; m < f.intervals; ++m)
             for (int t = b; t < grid.count(); t += plan.threads) {
+                if (plan.skipByWindows && intervalSkips(windows[static_cast<std::size_t>(t)], m)) {
+                    done[static_cast<std::size_t>(t)].store(m + 1, std::memory_order_release);
+                    ++skipped;
+                    continue;
+                }
                 const PixelRect around = grid.touching(f, t, reach);
                 for (int ty = around.y0; ty < around.y1; ++ty)
                     for (int tx = around.x0; tx < around.x1; ++tx) {
@@ -96,6 +109,7 @@ TileReplay replayPersistent(const Scene& scene, int width, int height, const Til
     TileReplay out;
     out.tiles = grid.count();
     out.largestLead = largestLead.load();
+    out.skipped = skipped.load();
     out.image.resize(width, height);
     for (int t = 0; t < grid.count(); ++t) {
         const PixelRect tile = grid.tile(f, t);
@@ -138,13 +152,19 @@ TEST(PersistentTiles, ReplayGivesTheCpuImageBitForBit) {
         const Image reference = cpuImage(fx.scene, width, height);
         reachAboveOne += tapReachPixels(prepareFrame(fx.scene, width, height).constants) > 1;
         for (const TilePlan plan :
-             {TilePlan{64, 32, 1}, TilePlan{64, 32, 2}, TilePlan{16, 8, 3}, TilePlan{5, 3, 7}}) {
+             {TilePlan{64, 32, 1}, TilePlan{64, 32, 2}, TilePlan{16, 8, 3}, TilePlan{5, 3, 7},
+              TilePlan{128, 32, 2, true, true}, TilePlan{16, 8, 3, true, true},
+              TilePlan{5, 3, 7, true, true}}) {
             const TileReplay replay = replayPersistent(fx.scene, width, height, plan);
             EXPECT_EQ(differingPixels(replay.image, reference), 0u)
                 << "view az " << c.azimuth << " el " << c.elevation << " db " << c.interval
                 << ", tiles " << plan.tileWidth << "x" << plan.tileHeight << ", threads "
-                << plan.threads;
-            EXPECT_LE(replay.largestLead, 1) << "tiles drifted apart";
+                << plan.threads << (plan.skipByWindows ? ", skipping by windows" : "");
+            if (plan.skipByWindows) {
+                EXPECT_GT(replay.skipped, 0) << "nothing was skipped";
+            } else {
+                EXPECT_LE(replay.largestLead, 1) << "tiles drifted apart";
+            }
         }
     }
     EXPECT_GT(reachAboveOne, 0);

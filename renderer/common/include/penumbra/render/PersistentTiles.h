@@ -2,10 +2,11 @@
 
 // The persistent-tile schedule of the occlusion intervals, the design for the CUDA backend's next
 // schedule (docs/gpu.md), shared by the host replay that checks it (renderer/cpu/tests/
-// test_persistent_tiles.cpp) and, once written, the kernel.
+// test_persistent_tiles.cpp) and the Tiles peer of the benchmark (tests/gpu/SchedulePeers.cu).
 //
 // Each tile of the image keeps B_m on its own pixels, plus a halo R = tapReachPixels wide, in its
-// own memory (a block's shared memory) for the whole frame, and its rays' accumulators with it.
+// own memory (a block's shared memory) for the whole frame, and its rays' accumulators, tile-major
+// (in global memory on the device at full size, where they do not fit on chip).
 // Between intervals it exchanges only the ring of its pixels within R of its edges: it writes
 // that ring of B_{m+1} into an image-sized exchange buffer (two of them, by interval parity),
 // publishes a progress counter (release), and before interval m + 1 waits for its 8 neighbours'
