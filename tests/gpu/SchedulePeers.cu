@@ -161,6 +161,7 @@ __global__ void __launch_bounds__(TileTiling::threads, 4)
     const BlockTeam team;
     team.forEach(rectArea(window), [&](int i) { local[i] = localNext[i] = 1.0f; });
     team.forEach(tilePixels, [&](int i) { accumulators[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f); });
+    team.sync();  // the halo's first fill may land on entries another thread set to 1 here
     const PixelRect around = grid.touching(f, t, reach);
     const int2 w = windows[t];
     volatile int* counters = progress;
