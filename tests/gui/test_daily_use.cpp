@@ -27,6 +27,7 @@
 #include <QtTest>
 
 #include "QtTestSupport.h"
+#include "WorkspaceTestSupport.h"
 #include "dialogs/ImportWizard.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
@@ -80,30 +81,19 @@ class DailyUseTest : public QObject {
     Q_OBJECT
   private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
-        QCoreApplication::setApplicationName(QStringLiteral("daily-use"));
-        QSettings().clear();
+        test::startWorkspaceTests(QStringLiteral("daily-use"));
         dataset_ =
             test::makeSyntheticDataset(test::qtScratchDir("daily-use") / "synth", 40, 36, 48);
     }
 
     void init() {
-        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
-        window_->setPromptHandler(
-            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
-        window_->resize(1366, 700);  // a laptop screen less a taskbar and a title bar
-        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        // A laptop screen less a taskbar and a title bar.
+        test::openWorkspace(window_, dataset_, {1366, 700});
+        if (QTest::currentTestFailed()) return;
         QVERIFY(QTest::qWaitForWindowActive(window_.get()));
     }
 
-    void cleanup() {
-        window_->close();
-        window_.reset();
-        QSettings().clear();
-    }
+    void cleanup() { test::closeWorkspace(window_); }
 
     // Defect 1: the wheel over the horizons dock changed its Event combo (Peak → "Zero crossing
     // + → −") without a word. No combo or spin box of any dock takes the wheel without focus;

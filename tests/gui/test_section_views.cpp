@@ -13,6 +13,7 @@
 #include <QtTest>
 
 #include "QtTestSupport.h"
+#include "WorkspaceTestSupport.h"
 #include "docks/Docks.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
@@ -46,29 +47,17 @@ class SectionViewsTest : public QObject {
     Q_OBJECT
   private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
-        QCoreApplication::setApplicationName(QStringLiteral("section-views"));
-        QSettings().clear();
+        test::startWorkspaceTests(QStringLiteral("section-views"));
         dataset_ =
             test::makeSyntheticDataset(test::qtScratchDir("section-views") / "synth", 40, 36, 48);
     }
 
     void init() {
-        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
-        window_->setPromptHandler(
-            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
-        window_->resize(1600, 1000);
-        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        test::openWorkspace(window_, dataset_, {1600, 1000});
+        if (QTest::currentTestFailed()) return;
     }
 
-    void cleanup() {
-        window_->close();
-        window_.reset();
-        QSettings().clear();
-    }
+    void cleanup() { test::closeWorkspace(window_); }
 
     // Each tick's label is the line number (or Z) of the trace (or sample) under it, the plot's
     // edges are the first and last traces, and zooming keeps it so.

@@ -12,6 +12,7 @@
 #include <QtTest>
 
 #include "QtTestSupport.h"
+#include "WorkspaceTestSupport.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
 #include "docks/SectionDisplayDock.h"
@@ -92,30 +93,18 @@ class ViewControlsTest : public QObject {
     Q_OBJECT
   private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
-        QCoreApplication::setApplicationName(QStringLiteral("view-controls"));
-        QSettings().clear();
+        test::startWorkspaceTests(QStringLiteral("view-controls"));
         // More samples than traces: a tall column at Z scale 1.
         dataset_ =
             test::makeSyntheticDataset(test::qtScratchDir("view-controls") / "synth", 30, 24, 90);
     }
 
     void init() {
-        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
-        window_->setPromptHandler(
-            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
-        window_->resize(1400, 900);
-        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        test::openWorkspace(window_, dataset_, {1400, 900});
+        if (QTest::currentTestFailed()) return;
     }
 
-    void cleanup() {
-        window_->close();
-        window_.reset();
-        QSettings().clear();
-    }
+    void cleanup() { test::closeWorkspace(window_); }
 
     // The survey opens with its box no taller than wide; the dock's Z scale changes the box, the
     // render step follows it below 1, and it survives save and reopen.

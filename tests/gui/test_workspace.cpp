@@ -21,6 +21,7 @@
 #include <QtTest>
 
 #include "QtTestSupport.h"
+#include "WorkspaceTestSupport.h"
 #include "dialogs/ImportWizard.h"
 #include "docks/Docks.h"
 #include "docks/SliceDock.h"
@@ -55,31 +56,18 @@ class WorkspaceTest : public QObject {
     Q_OBJECT
   private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("PenumbraTests"));
-        QCoreApplication::setApplicationName(QStringLiteral("workspace"));
-        QSettings().clear();
+        test::startWorkspaceTests(QStringLiteral("workspace"));
         dataset_ =
             test::makeSyntheticDataset(test::qtScratchDir("workspace") / "synth", 40, 36, 48);
     }
 
     void init() {
-        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
-        // Closing with changes would ask: these tests discard them.
-        window_->setPromptHandler(
-            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
-        window_->resize(1100, 760);
-        QVERIFY(window_->openPath(QString::fromStdString(dataset_.string())));
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        test::openWorkspace(window_, dataset_, {1100, 760});
+        if (QTest::currentTestFailed()) return;
         QVERIFY(test::waitForFinalFrame(window_->view3D(), 0));
     }
 
-    void cleanup() {
-        window_->close();
-        window_.reset();
-        QSettings().clear();
-    }
+    void cleanup() { test::closeWorkspace(window_); }
 
     // A 1366×768 laptop screen holds the whole workspace, with slice and 3D views still usable:
     // the form-like docks scroll instead of adding their heights up (1199 px before, 2026-12-16).
