@@ -46,6 +46,17 @@ struct HostRayOps {
     }
 };
 
+// The host's ray operations on a prepared frame of a scene's uint8 volume (the frame must outlive
+// them: they refer to its constants and table).
+inline HostRayOps hostRayOps(const Scene& scene, const PreparedFrame& prepared, bool summaries) {
+    const VolumeView& v = scene.volume;
+    return {prepared.constants,
+            prepared.table,
+            {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z, v.dims.x,
+             static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
+            summaries};
+}
+
 // The views every schedule is checked on: oblique and steep, orthographic with slice planes,
 // close enough that the taps reach more than one pixel, and Δb = 1 to 4.
 struct ReplayView {

@@ -41,12 +41,7 @@ struct Replay {
 Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan& plan) {
     const PreparedFrame prepared = prepareFrame(scene, width, height);
     const FrameConstants& f = prepared.constants;
-    const VolumeView& v = scene.volume;
-    const HostRayOps ops{f,
-                         prepared.table,
-                         {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
-                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
-                         plan.raySummaries};
+    const HostRayOps ops = hostRayOps(scene, prepared, plan.raySummaries);
     const int fineTilesX = (width + plan.fineX - 1) / plan.fineX,
               fineTilesY = (height + plan.fineY - 1) / plan.fineY;
     const auto activity = tileActivityOnHost(f, plan.fineX, plan.fineY);

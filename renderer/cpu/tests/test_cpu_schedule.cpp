@@ -16,12 +16,7 @@ namespace {
 Image intervalMajor(const Scene& scene, int width, int height) {
     const PreparedFrame prepared = prepareFrame(scene, width, height);
     const FrameConstants& f = prepared.constants;
-    const VolumeView& v = scene.volume;
-    const HostRayOps ops{f,
-                         prepared.table,
-                         {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
-                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
-                         false};
+    const HostRayOps ops = hostRayOps(scene, prepared, false);
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
     std::vector<float> current(pixels, 1.0f), next(pixels, 1.0f);
     std::vector<Float4> accumulators(pixels, Float4{0, 0, 0, 0});

@@ -26,12 +26,7 @@ GraphReplay replayGraph(const Scene& scene, int width, int height, bool raySumma
                         int narrowBy = 0) {
     const PreparedFrame prepared = prepareFrame(scene, width, height);
     const FrameConstants& f = prepared.constants;
-    const VolumeView& v = scene.volume;
-    const HostRayOps ops{f,
-                         prepared.table,
-                         {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
-                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
-                         raySummaries};
+    const HostRayOps ops = hostRayOps(scene, prepared, raySummaries);
     constexpr int tileX = IntervalTiling::tileX, tileY = IntervalTiling::tileY;
     const int tilesX = (width + tileX - 1) / tileX, tilesY = (height + tileY - 1) / tileY;
     auto windows = tileOcclusionWindows(tileActivityOnHost(f, tileX, tileY), tilesX, tilesY, tileX,

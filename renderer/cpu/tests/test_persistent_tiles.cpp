@@ -39,12 +39,7 @@ struct TileReplay {
 TileReplay replayPersistent(const Scene& scene, int width, int height, const TilePlan& plan) {
     const PreparedFrame prepared = prepareFrame(scene, width, height);
     const FrameConstants& f = prepared.constants;
-    const VolumeView& v = scene.volume;
-    const HostRayOps ops{f,
-                         prepared.table,
-                         {static_cast<const uint8_t*>(v.voxels), v.dims.x, v.dims.y, v.dims.z,
-                          v.dims.x, static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y},
-                         true};
+    const HostRayOps ops = hostRayOps(scene, prepared, true);
     const TileGrid grid = tileGrid(f, plan.tileWidth, plan.tileHeight);
     const int reach = tapReachPixels(f);
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
