@@ -118,6 +118,73 @@ std::string loadedOutside(const std::string& prefix) {
     return list;
 }
 
+// For each pixel of the shown frame off the oracle's by more than the outlier threshold (at most
+// 8, the worst first): where it is, both values, the nearest oracle value among its 8 neighbours,
+// and the nearest among oracle images with the camera moved by a tenth of a pixel up, down, left
+// and right. A pixel that a tenth of a pixel's move brings within the tolerance sits on an edge
+// of the scene (a plane's or a surface's rim), where the two backends' rounding of the hit test
+// decides between two colours. Last, the oracle with 8-bit trilinear weights, as the texture
+// unit has them.
+void describeOutliers(const QImage& shown, const std::vector<uint8_t>& oracle8,
+                      const render::Scene& scene) {
+    const int w = shown.width(), h = shown.height();
+    auto channelDiff = [](const uchar* a, const uint8_t* b) {
+        int worst = 0;
+        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int(a[c]) - int(b[c])));
+        return worst;
+    };
+    const int threshold = static_cast<int>(0.03 * 255.0);
+    std::vector<std::pair<int, int>> outliers;  // (difference, pixel index)
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int diff =
+                channelDiff(shown.constScanLine(y) + 4 * x, oracle8.data() + 4 * (y * w + x));
+            if (diff > threshold) outliers.emplace_back(diff, y * w + x);
+        }
+    std::sort(outliers.rbegin(), outliers.rend());
+    if (outliers.size() > 8) outliers.resize(8);
+
+    const float pixelDegrees = scene.camera.fieldOfViewDegrees / static_cast<float>(h);
+    const float moves[4][2] = {{0.1f, 0}, {-0.1f, 0}, {0, 0.1f}, {0, -0.1f}};
+    std::vector<std::vector<uint8_t>> moved;
+    for (const auto& m : moves) {
+        render::Scene s = scene;
+        s.camera.orbit(m[0] * pixelDegrees, m[1] * pixelDegrees);
+        render::Image image;
+        image.resize(w, h);
+        render::CpuRenderer().render(s, image);
+        moved.push_back(image.toRgba8(s.params.background));
+    }
+    // The oracle with the texture unit's 8-bit trilinear weights emulated (gpu_parity's
+    // comparison): near it where the exact oracle is far, the cause is the weights.
+    render::Image fixed8Image;
+    fixed8Image.resize(w, h);
+    render::CpuRenderer(0, render::CpuRenderer::Weights::Fixed8Round).render(scene, fixed8Image);
+    const std::vector<uint8_t> fixed8 = fixed8Image.toRgba8(scene.params.background);
+    for (const auto& [diff, index] : outliers) {
+        const int x = index % w, y = index / w;
+        const uchar* got = shown.constScanLine(y) + 4 * x;
+        const uint8_t* want = oracle8.data() + 4 * index;
+        int nearestNeighbour = 255;
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if ((dx || dy) && nx >= 0 && ny >= 0 && nx < w && ny < h)
+                    nearestNeighbour = std::min(
+                        nearestNeighbour, channelDiff(got, oracle8.data() + 4 * (ny * w + nx)));
+            }
+        int nearestMoved = 255;
+        for (const auto& image : moved)
+            nearestMoved = std::min(nearestMoved, channelDiff(got, image.data() + 4 * index));
+        std::printf(
+            "  outlier (%d, %d): shown %d %d %d %d, oracle %d %d %d %d (off by %d/255); nearest "
+            "neighbour of the oracle off by %d/255; oracle with the camera moved 0.1 px off by "
+            "%d/255; oracle with 8-bit weights off by %d/255\n",
+            x, y, got[0], got[1], got[2], got[3], want[0], want[1], want[2], want[3], diff,
+            nearestNeighbour, nearestMoved, channelDiff(got, fixed8.data() + 4 * index));
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -185,6 +252,13 @@ int main(int argc, char** argv) {
         return 1;
     }
     const render::Scene scene = view.sceneAt(render::Quality::Final);
+    std::printf(
+        "scene: %s, %zu slice planes, %zu horizons (reveal %.2f), camera %s az %.1f el %.1f, "
+        "step %.2f, occlusion interval %d\n",
+        render::toString(scene.params.shading), scene.planes.size(), scene.surfaces.size(),
+        scene.params.surfaceReveal, scene.camera.orthographic ? "orthographic" : "perspective",
+        scene.camera.azimuthDegrees, scene.camera.elevationDegrees, scene.params.step,
+        scene.params.occlusionInterval);
     render::CpuRenderer oracle;
     render::Image expected;
     expected.resize(shown.width(), shown.height());
@@ -202,6 +276,8 @@ int main(int argc, char** argv) {
         d.outlierFraction * shown.width() * shown.height(), shown.width() * shown.height(),
         render::kParityMaxDifference, render::kParityMeanDifference);
     if (!parity) status = 1;
+    if (d.outlierFraction > 0)
+        describeOutliers(shown.convertToFormat(QImage::Format_RGBA8888), oracle8, scene);
 
     // 2. Orbit while dragging: one interactive frame per move, then the final frame.
     QWidget* target = &view;

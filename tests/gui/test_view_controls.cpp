@@ -11,6 +11,10 @@
 #include <QUndoStack>
 #include <QtTest>
 
+#include <memory>
+#include <mutex>
+#include <thread>
+
 #include "QtTestSupport.h"
 #include "WorkspaceTestSupport.h"
 #include "docks/Docks.h"
@@ -86,6 +90,48 @@ render::DeviceBackend timedBackend(double pixelsPerMs) {
                 return std::make_unique<TimedTestRenderer>(pixelsPerMs);
             }};
 }
+
+// The CPU renderer behind a gate the test opens and closes: while it is closed a frame waits,
+// unless it is cancelled, so the test decides which frames are in progress when.
+class GatedTestRenderer final : public render::Renderer {
+  public:
+    struct Gate {
+        std::mutex mutex;
+        bool open = true;
+        int started = 0, cancelled = 0, interactiveRendered = 0;
+    };
+    explicit GatedTestRenderer(std::shared_ptr<Gate> gate) : gate_(std::move(gate)) {}
+    std::string name() const override { return "gated-test"; }
+    render::RenderStats render(const render::Scene& scene, render::Image& image) override {
+        {
+            std::lock_guard lock(gate_->mutex);
+            ++gate_->started;
+        }
+        for (;;) {
+            {
+                std::lock_guard lock(gate_->mutex);
+                if (gate_->open) break;
+            }
+            if (cancelRequested()) {
+                std::lock_guard lock(gate_->mutex);
+                ++gate_->cancelled;
+                render::RenderStats stats;
+                stats.cancelled = true;
+                return stats;
+            }
+            std::this_thread::yield();
+        }
+        render::RenderStats stats = cpu_.render(scene, image);
+        stats.backend = name();
+        std::lock_guard lock(gate_->mutex);
+        if (scene.params.quality == render::Quality::Interactive) ++gate_->interactiveRendered;
+        return stats;
+    }
+
+  private:
+    render::CpuRenderer cpu_{1};
+    std::shared_ptr<Gate> gate_;
+};
 
 }  // namespace
 
@@ -343,6 +389,57 @@ class ViewControlsTest : public QObject {
             qPrintable(
                 QStringLiteral("%1 of %2").arg(fast.interactive.width()).arg(fast.view.width())));
         QCOMPARE(fast.final, fast.view);
+    }
+
+    // A drag whose moves come faster than its frames: each move used to cancel the frame in
+    // progress, so none was shown until the mouse rested. The interactive frame in progress now
+    // finishes and is shown; the next one is of the latest move.
+    void aDragFasterThanItsFramesShowsItsFrames() {
+        auto gate = std::make_shared<GatedTestRenderer::Gate>();
+        const render::DeviceBackend gated{
+            [](std::string* detail) { return *detail = "gated test renderer", true; },
+            [gate]() -> std::unique_ptr<render::Renderer> {
+                return std::make_unique<GatedTestRenderer>(gate);
+            }};
+        auto read = [&](int GatedTestRenderer::Gate::*field) {
+            std::lock_guard lock(gate->mutex);
+            return (*gate).*field;
+        };
+        MainWindow window(render::Backend::Auto, gated);
+        window.resize(1000, 700);
+        QVERIFY(window.openPath(QString::fromStdString(dataset_.string())));
+        window.show();
+        View3D* view = window.view3D();
+        QTRY_VERIFY_WITH_TIMEOUT(
+            view->frameQuality() == render::Quality::Final && !view->frame().isNull(), 30000);
+        int interactiveShown = 0;
+        connect(view, &View3D::frameShown, this, [&](render::Quality q, double, const QString&) {
+            if (q == render::Quality::Interactive) ++interactiveShown;
+        });
+        const int startedBefore = read(&GatedTestRenderer::Gate::started);
+        const int cancelledBefore = read(&GatedTestRenderer::Gate::cancelled);
+        {
+            std::lock_guard lock(gate->mutex);
+            gate->open = false;
+        }
+        auto move = [&] {
+            render::Camera camera = window.session()->camera();
+            camera.orbit(5.0f, 0.0f);
+            window.session()->setCamera(camera);
+        };
+        move();  // its frame starts and waits at the gate
+        QTRY_VERIFY_WITH_TIMEOUT(read(&GatedTestRenderer::Gate::started) > startedBefore, 30000);
+        move();
+        move();  // two moves while the first frame is in progress
+        {
+            std::lock_guard lock(gate->mutex);
+            gate->open = true;
+        }
+        QTRY_VERIFY_WITH_TIMEOUT(interactiveShown >= 2, 30000);
+        QCOMPARE(read(&GatedTestRenderer::Gate::cancelled) - cancelledBefore, 0);
+        // The frame in progress and the latest move's; the move in between was never rendered.
+        QTRY_VERIFY_WITH_TIMEOUT(view->frameQuality() == render::Quality::Final, 30000);
+        QCOMPARE(interactiveShown, 2);
     }
 
   private:

@@ -103,6 +103,28 @@ class JobsTest : public QObject {
         QVERIFY(second);
     }
 
+    // replaceQueued() drops what is queued but lets the running job finish and deliver.
+    void replaceQueuedLetsTheRunningJobFinish() {
+        JobRunner jobs;
+        QSignalSpy cancelled(&jobs, &JobRunner::cancelled);
+        QSignalSpy idle(&jobs, &JobRunner::idle);
+        std::promise<void> started;
+        std::atomic<bool> first{false};
+        jobs.start(spinUntilCancelled(started, &first, 1L << 16));
+        started.get_future().wait();
+        bool dropped = false, last = false;
+        jobs.replaceQueued([&](const ProgressCallback&) -> std::function<void()> {
+            return [&] { dropped = true; };
+        });
+        jobs.replaceQueued(
+            [&](const ProgressCallback&) -> std::function<void()> { return [&] { last = true; }; });
+        QVERIFY(idle.wait(10000));
+        QCOMPARE(cancelled.count(), 0);
+        QVERIFY(first);
+        QVERIFY(!dropped);
+        QVERIFY(last);
+    }
+
     // Quitting with a job running: the runner's destruction cancels it and waits for it, and what
     // the job would have delivered never arrives.
     void destroyingTheRunnerStopsItsJob() {

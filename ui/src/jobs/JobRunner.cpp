@@ -43,6 +43,16 @@ void JobRunner::replace(Work work) {
     wake_.notify_all();
 }
 
+void JobRunner::replaceQueued(Work work) {
+    {
+        std::lock_guard lock(mutex_);
+        queue_.clear();
+        queue_.push_back(std::move(work));
+        busy_ = true;
+    }
+    wake_.notify_all();
+}
+
 void JobRunner::cancel() {
     std::lock_guard lock(mutex_);
     queue_.clear();

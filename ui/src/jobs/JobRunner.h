@@ -33,6 +33,8 @@ class JobRunner : public QObject {
 
     void start(Work work);
     void replace(Work work);
+    // Drops the queued jobs for `work`, but lets the running one finish and deliver.
+    void replaceQueued(Work work);
     // Cancels the running job and drops the queued ones.
     void cancel();
     // Waits until no job runs or is queued (GUI thread: results then arrive with the next events).

@@ -24,9 +24,14 @@ void RenderService::request(const render::Scene& scene, int width, int height,
     ++requests_;
     width = std::max(width, 1);
     height = std::max(height, 1);
-    jobs_->replace([this, scene, width, height,
-                    destination](const ProgressCallback&) -> std::function<void()> {
+    JobRunner::Work work = [this, scene, width, height,
+                            destination](const ProgressCallback&) -> std::function<void()> {
         const render::Quality quality = scene.params.quality;
+        interactiveRunning_ = quality == render::Quality::Interactive;
+        struct Done {
+            std::atomic<bool>& flag;
+            ~Done() { flag = false; }
+        } done{interactiveRunning_};
         render::DeviceImageRendering* device = renderer_->deviceImages();
         render::RenderStats stats;
         if (destination == FrameDestination::Device && device) {
@@ -46,7 +51,11 @@ void RenderService::request(const render::Scene& scene, int width, int height,
                         static_cast<std::size_t>(width) * 4);
         ++delivered_;
         return [this, frame, stats, quality] { emit frameReady(frame, stats, quality); };
-    });
+    };
+    if (interactiveRunning_)
+        jobs_->replaceQueued(std::move(work));
+    else
+        jobs_->replace(std::move(work));
 }
 
 void RenderService::cancelAndWait() {

@@ -21,8 +21,10 @@ using DeviceFrame = std::shared_ptr<const render::DeviceImage>;
 enum class FrameDestination { Host, Device };
 
 // Renders the 3D view off the GUI thread (JobRunner), with the one renderer the application
-// chose and checked. request() replaces any pending request and cancels the frame in progress (a
-// CPU frame stops at its next occlusion interval), so a drag never queues up stale frames.
+// chose and checked. request() replaces any pending request, so a drag never queues up stale
+// frames. A final frame in progress is cancelled (a CPU frame stops at its next occlusion
+// interval); an interactive one is left to finish, because a drag whose moves come faster than
+// its frames would otherwise cancel every frame and show none until the mouse rests.
 // Finished frames arrive on the GUI thread: frameReady for host frames, deviceFrameReady for
 // device frames.
 class RenderService : public QObject {
@@ -61,6 +63,7 @@ class RenderService : public QObject {
     std::unique_ptr<render::Renderer> renderer_;
     std::string backend_;
     std::atomic<uint64_t> requests_{0}, delivered_{0};
+    std::atomic<bool> interactiveRunning_{false};  // set by the render thread
     JobRunner* jobs_;  // a child: destroyed (and its work stopped) before renderer_
 };
 
