@@ -417,15 +417,17 @@ class FrameRenderer {
                         compositePlaneOf(i, current[i]);
             }
         // Pass 2: B_{m+1}(p) while it may differ from 1 and is still needed (computeWindows).
-        int updateFrom = w, updateTo = -1;
-        for (int x = span.xFrom; x <= span.xTo; ++x) {
+        // The first and last pixel that needs its entry, scanned in from either end of the
+        // span (most of a span usually needs it: a whole-span scan was 7 % of a frame).
+        auto needsUpdate = [&](int x) {
             const Window window = windows_[rowStart + x];
-            if (m + 1 >= window.first && m + 1 <= window.needed) {
-                updateFrom = std::min(updateFrom, x);
-                updateTo = x;
-            }
-        }
-        if (updateTo < updateFrom) return samples;
+            return m + 1 >= window.first && m + 1 <= window.needed;
+        };
+        int updateFrom = span.xFrom;
+        while (updateFrom <= span.xTo && !needsUpdate(updateFrom)) ++updateFrom;
+        if (updateFrom > span.xTo) return samples;
+        int updateTo = span.xTo;
+        while (!needsUpdate(updateTo)) --updateTo;
         for (int x = updateFrom; x <= updateTo; ++x)
             scratch.zEye[static_cast<std::size_t>(x)] =
                 rays_.z0[rowStart + x] + rays_.zs[rowStart + x] * zStep;

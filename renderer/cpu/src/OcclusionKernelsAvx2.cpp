@@ -210,175 +210,261 @@ inline void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
 
 }  // namespace
 
+namespace {
+
+// What every group of a march shares: the volume, the table and the constants.
+template <typename Voxel>
+struct MarchContext {
+    const Voxel* voxels;
+    const float* entries;
+    __m256 zero, one, maxX, maxY, maxZ, tfScale, tfOffset, tfMax, ambient, terminationAlpha;
+    __m256i nx, ny, nz, strideY, strideZ, oneI, tfLastPair;
+    int earlyTermination;
+    bool stopWhenTerminated, pairedX;
+};
+
+// One sample of every lane of G groups at step k: samplePosition, VolumeSampler, classify() and
+// composite(), as the scalar code does them. The G groups' operations are independent and
+// written stage by stage, so that the core overlaps one group's gathers with another's
+// arithmetic: a single group's step is one long chain of dependent latencies.
+template <typename Voxel, int G>
+inline void marchStep(const MarchContext<Voxel>& c, int k, const __m256i* first,
+                      const __m256i* last, const __m256i* hasSteps, const __m256* ox,
+                      const __m256* oy, const __m256* oz, const __m256* sx, const __m256* sy,
+                      const __m256* sz, const __m256* visibility, __m256* r, __m256* g, __m256* b,
+                      __m256* a, __m256i* terminated, __m256* transmittance, uint64_t& samples) {
+    const __m256i kv = _mm256_set1_epi32(k);
+    const __m256 kf = _mm256_set1_ps(static_cast<float>(k));
+    __m256i active[G], p[G], dx[G], dy[G], dz[G];
+    __m256 fx[G], fy[G], fz[G];
+    for (int u = 0; u < G; ++u) {
+        active[u] = _mm256_andnot_si256(
+            _mm256_or_si256(_mm256_cmpgt_epi32(first[u], kv), _mm256_cmpgt_epi32(kv, last[u])),
+            hasSteps[u]);
+        // samplePosition, then VolumeSampler (clamp to edge, trilinear in this order).
+        const __m256 ux = _mm256_add_ps(ox[u], _mm256_mul_ps(sx[u], kf));
+        const __m256 uy = _mm256_add_ps(oy[u], _mm256_mul_ps(sy[u], kf));
+        const __m256 uz = _mm256_add_ps(oz[u], _mm256_mul_ps(sz[u], kf));
+        const __m256 x = _mm256_min_ps(_mm256_max_ps(ux, c.zero), c.maxX);
+        const __m256 y = _mm256_min_ps(_mm256_max_ps(uy, c.zero), c.maxY);
+        const __m256 z = _mm256_min_ps(_mm256_max_ps(uz, c.zero), c.maxZ);
+        const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
+                      z0 = _mm256_cvttps_epi32(z);
+        dx[u] = _mm256_and_si256(_mm256_cmpgt_epi32(c.nx, _mm256_add_epi32(x0, c.oneI)), c.oneI);
+        dy[u] = _mm256_and_si256(_mm256_cmpgt_epi32(c.ny, _mm256_add_epi32(y0, c.oneI)), c.strideY);
+        dz[u] = _mm256_and_si256(_mm256_cmpgt_epi32(c.nz, _mm256_add_epi32(z0, c.oneI)), c.strideZ);
+        fx[u] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
+        fy[u] = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
+        fz[u] = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
+        p[u] = _mm256_add_epi32(_mm256_add_epi32(x0, _mm256_mullo_epi32(y0, c.strideY)),
+                                _mm256_mullo_epi32(z0, c.strideZ));
+    }
+    __m256 sample[G];
+    for (int u = 0; u < G; ++u) {
+        const __m256i pdy = _mm256_add_epi32(p[u], dy[u]), pdz = _mm256_add_epi32(p[u], dz[u]),
+                      pdzy = _mm256_add_epi32(pdz, dy[u]);
+        __m256 c00 = c.zero, c10 = c.zero, c01 = c.zero, c11 = c.zero;
+        if constexpr (std::is_same_v<Voxel, float>) {
+            if (c.pairedX) {
+                __m256 a0, a1;
+                loadFloatPairs(c.voxels, p[u], dx[u], a0, a1);
+                c00 = lerp8(a0, a1, fx[u]);
+                loadFloatPairs(c.voxels, pdy, dx[u], a0, a1);
+                c10 = lerp8(a0, a1, fx[u]);
+                loadFloatPairs(c.voxels, pdz, dx[u], a0, a1);
+                c01 = lerp8(a0, a1, fx[u]);
+                loadFloatPairs(c.voxels, pdzy, dx[u], a0, a1);
+                c11 = lerp8(a0, a1, fx[u]);
+            }
+        }
+        if (!c.pairedX) {
+            const Voxel* v = c.voxels;
+            c00 = lerp8(loadVoxels(v, p[u]), loadVoxels(v, _mm256_add_epi32(p[u], dx[u])), fx[u]);
+            c10 = lerp8(loadVoxels(v, pdy), loadVoxels(v, _mm256_add_epi32(pdy, dx[u])), fx[u]);
+            c01 = lerp8(loadVoxels(v, pdz), loadVoxels(v, _mm256_add_epi32(pdz, dx[u])), fx[u]);
+            c11 = lerp8(loadVoxels(v, pdzy), loadVoxels(v, _mm256_add_epi32(pdzy, dx[u])), fx[u]);
+        }
+        sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
+    }
+    for (int u = 0; u < G; ++u) {
+        // classify()
+        __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample[u], c.tfScale), c.tfOffset);
+        tx = _mm256_min_ps(_mm256_max_ps(tx, c.zero), c.tfMax);
+        const __m256i ti = _mm256_min_epi32(_mm256_cvttps_epi32(tx), c.tfLastPair);
+        const __m256 t = _mm256_sub_ps(tx, _mm256_cvtepi32_ps(ti));
+        __m256 entry[8];
+        loadTablePairs(c.entries, _mm256_slli_epi32(ti, 2), entry);
+        const __m256 sr = lerp8(entry[0], entry[4], t);
+        const __m256 sg = lerp8(entry[1], entry[5], t);
+        const __m256 sb = lerp8(entry[2], entry[6], t);
+        const __m256 sa = lerp8(entry[3], entry[7], t);
+        // composite() for active lanes that have not terminated.
+        const __m256 compositing =
+            _mm256_castsi256_ps(_mm256_andnot_si256(terminated[u], active[u]));
+        samples +=
+            static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(
+                c.stopWhenTerminated ? compositing : _mm256_castsi256_ps(active[u])))));
+        const __m256 w = _mm256_mul_ps(_mm256_sub_ps(c.one, a[u]), sa);
+        const __m256 light = _mm256_mul_ps(_mm256_mul_ps(w, c.ambient), visibility[u]);
+        r[u] = _mm256_blendv_ps(r[u], _mm256_add_ps(r[u], _mm256_mul_ps(sr, light)), compositing);
+        g[u] = _mm256_blendv_ps(g[u], _mm256_add_ps(g[u], _mm256_mul_ps(sg, light)), compositing);
+        b[u] = _mm256_blendv_ps(b[u], _mm256_add_ps(b[u], _mm256_mul_ps(sb, light)), compositing);
+        a[u] = _mm256_blendv_ps(a[u], _mm256_add_ps(a[u], w), compositing);
+        if (c.earlyTermination) {
+            const __m256i reached =
+                _mm256_castps_si256(_mm256_cmp_ps(a[u], c.terminationAlpha, _CMP_GE_OQ));
+            terminated[u] = _mm256_or_si256(
+                terminated[u], _mm256_and_si256(reached, _mm256_castps_si256(compositing)));
+        }
+        transmittance[u] = _mm256_blendv_ps(
+            transmittance[u], _mm256_mul_ps(transmittance[u], _mm256_sub_ps(c.one, sa)),
+            _mm256_castsi256_ps(active[u]));
+    }
+}
+
+// G consecutive groups of 8 pixels from ray i (lanes at or past `count` masked out), marched
+// over the union of their steps within [kA, kB].
+template <typename Voxel, int G>
+inline uint64_t marchGroups(const MarchContext<Voxel>& c, RayStates& rays, std::size_t i, int count,
+                            __m256i kAv, __m256i kBv, const float* visibilityIn,
+                            float* transmittanceOut) {
+    const __m256i laneIndex = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    __m256i valid[G], first[G], last[G], hasSteps[G];
+    int stepping = 0;
+    for (int u = 0; u < G; ++u) {
+        const std::size_t j = i + 8 * u;
+        // Lanes beyond the range belong to someone else: masked out of every step and store.
+        valid[u] = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - 8 * u), laneIndex);
+        first[u] = _mm256_max_epi32(
+            kAv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rays.kBegin.data() + j)));
+        last[u] = _mm256_min_epi32(
+            kBv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rays.kEnd.data() + j)));
+        hasSteps[u] = _mm256_and_si256(
+            valid[u],
+            _mm256_andnot_si256(_mm256_cmpgt_epi32(first[u], last[u]), _mm256_set1_epi32(-1)));
+        stepping |= _mm256_movemask_ps(_mm256_castsi256_ps(hasSteps[u])) << (8 * u);
+    }
+    if (!stepping) return 0;
+    // The union of the groups' steps: the lanes' earliest first and latest last step.
+    const __m256i none = _mm256_set1_epi32(std::numeric_limits<int>::max());
+    __m256i lowest = none, highest = _mm256_set1_epi32(std::numeric_limits<int>::min());
+    for (int u = 0; u < G; ++u) {
+        lowest = _mm256_min_epi32(lowest, _mm256_blendv_epi8(none, first[u], hasSteps[u]));
+        highest = _mm256_max_epi32(
+            highest, _mm256_blendv_epi8(_mm256_set1_epi32(std::numeric_limits<int>::min()), last[u],
+                                        hasSteps[u]));
+    }
+    __m128i low =
+        _mm_min_epi32(_mm256_castsi256_si128(lowest), _mm256_extracti128_si256(lowest, 1));
+    low = _mm_min_epi32(low, _mm_shuffle_epi32(low, _MM_SHUFFLE(1, 0, 3, 2)));
+    low = _mm_min_epi32(low, _mm_shuffle_epi32(low, _MM_SHUFFLE(2, 3, 0, 1)));
+    __m128i high =
+        _mm_max_epi32(_mm256_castsi256_si128(highest), _mm256_extracti128_si256(highest, 1));
+    high = _mm_max_epi32(high, _mm_shuffle_epi32(high, _MM_SHUFFLE(1, 0, 3, 2)));
+    high = _mm_max_epi32(high, _mm_shuffle_epi32(high, _MM_SHUFFLE(2, 3, 0, 1)));
+    const int kMin = _mm_cvtsi128_si32(low), kMax = _mm_cvtsi128_si32(high);
+
+    __m256 ox[G], oy[G], oz[G], sx[G], sy[G], sz[G], r[G], g[G], b[G], a[G], visibility[G],
+        transmittance[G];
+    __m256i terminated[G];
+    for (int u = 0; u < G; ++u) {
+        const std::size_t j = i + 8 * u;
+        ox[u] = _mm256_loadu_ps(rays.ox.data() + j), oy[u] = _mm256_loadu_ps(rays.oy.data() + j),
+        oz[u] = _mm256_loadu_ps(rays.oz.data() + j);
+        sx[u] = _mm256_loadu_ps(rays.sx.data() + j), sy[u] = _mm256_loadu_ps(rays.sy.data() + j),
+        sz[u] = _mm256_loadu_ps(rays.sz.data() + j);
+        r[u] = _mm256_loadu_ps(rays.r.data() + j), g[u] = _mm256_loadu_ps(rays.g.data() + j),
+        b[u] = _mm256_loadu_ps(rays.b.data() + j), a[u] = _mm256_loadu_ps(rays.a.data() + j);
+        terminated[u] = _mm256_cmpgt_epi32(
+            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rays.terminated.data() + j)),
+            _mm256_setzero_si256());
+        visibility[u] = visibilityIn ? _mm256_loadu_ps(visibilityIn + 8 * u) : c.one;
+        transmittance[u] = c.one;
+    }
+    uint64_t samples = 0;
+    for (int k = kMin; k <= kMax; ++k) {
+        marchStep<Voxel, G>(c, k, first, last, hasSteps, ox, oy, oz, sx, sy, sz, visibility, r, g,
+                            b, a, terminated, transmittance, samples);
+        // EA: the groups are done once each lane has terminated or passed its last step.
+        if (c.stopWhenTerminated && (k & 7) == 7) {
+            const __m256i kv = _mm256_set1_epi32(k);
+            __m256i pending = _mm256_setzero_si256();
+            for (int u = 0; u < G; ++u)
+                pending = _mm256_or_si256(
+                    pending, _mm256_and_si256(_mm256_andnot_si256(terminated[u],
+                                                                  _mm256_cmpgt_epi32(last[u], kv)),
+                                              hasSteps[u]));
+            if (_mm256_testz_si256(pending, pending)) break;
+        }
+    }
+    for (int u = 0; u < G; ++u) {
+        const std::size_t j = i + 8 * u;
+        const __m256i terminatedOut = _mm256_and_si256(terminated[u], c.oneI);
+        if (count - 8 * u >= 8) {
+            // A whole group: plain stores (masked stores cost many times more on some CPUs).
+            _mm256_storeu_ps(rays.r.data() + j, r[u]);
+            _mm256_storeu_ps(rays.g.data() + j, g[u]);
+            _mm256_storeu_ps(rays.b.data() + j, b[u]);
+            _mm256_storeu_ps(rays.a.data() + j, a[u]);
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(rays.terminated.data() + j),
+                                terminatedOut);
+            if (transmittanceOut) _mm256_storeu_ps(transmittanceOut + 8 * u, transmittance[u]);
+        } else {
+            _mm256_maskstore_ps(rays.r.data() + j, valid[u], r[u]);
+            _mm256_maskstore_ps(rays.g.data() + j, valid[u], g[u]);
+            _mm256_maskstore_ps(rays.b.data() + j, valid[u], b[u]);
+            _mm256_maskstore_ps(rays.a.data() + j, valid[u], a[u]);
+            _mm256_maskstore_epi32(rays.terminated.data() + j, valid[u], terminatedOut);
+            if (transmittanceOut)
+                _mm256_maskstore_ps(transmittanceOut + 8 * u, valid[u], transmittance[u]);
+        }
+    }
+    return samples;
+}
+
+}  // namespace
+
 template <typename Voxel>
 uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,
                         int earlyTermination, bool stopWhenTerminated, RayStates& rays,
                         std::size_t begin, int count, int kA, int kB, const float* visibilityIn,
                         float* transmittanceOut) {
-    const Voxel* voxels = static_cast<const Voxel*>(volume.voxels);
-    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
-    const __m256 maxX = _mm256_set1_ps(static_cast<float>(volume.nx - 1));
-    const __m256 maxY = _mm256_set1_ps(static_cast<float>(volume.ny - 1));
-    const __m256 maxZ = _mm256_set1_ps(static_cast<float>(volume.nz - 1));
-    const __m256i nx = _mm256_set1_epi32(volume.nx), ny = _mm256_set1_epi32(volume.ny),
-                  nz = _mm256_set1_epi32(volume.nz);
-    const __m256i strideY = _mm256_set1_epi32(volume.strideY),
-                  strideZ = _mm256_set1_epi32(volume.strideZ);
-    const __m256i oneI = _mm256_set1_epi32(1);
-    const __m256 tfScale = _mm256_set1_ps(table.scale), tfOffset = _mm256_set1_ps(table.offset);
-    const __m256 tfMax = _mm256_set1_ps(static_cast<float>(table.count - 1));
-    const __m256i tfLastPair = _mm256_set1_epi32(table.count - 2);
-    const __m256 ambientV = _mm256_set1_ps(ambient);
-    const __m256 terminationAlpha = _mm256_set1_ps(kTerminationAlpha);
-    const __m256i laneIndex = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i kAv = _mm256_set1_epi32(kA), kBv = _mm256_set1_epi32(kB);
-    // The ray arrays, loaded once: through `rays` the compiler would reload every vector's data
-    // pointer around each store.
-    const int* __restrict kBeginOf = rays.kBegin.data();
-    const int* __restrict kEndOf = rays.kEnd.data();
-    const float* __restrict oxOf = rays.ox.data();
-    const float* __restrict oyOf = rays.oy.data();
-    const float* __restrict ozOf = rays.oz.data();
-    const float* __restrict sxOf = rays.sx.data();
-    const float* __restrict syOf = rays.sy.data();
-    const float* __restrict szOf = rays.sz.data();
-    float* __restrict rOf = rays.r.data();
-    float* __restrict gOf = rays.g.data();
-    float* __restrict bOf = rays.b.data();
-    float* __restrict aOf = rays.a.data();
-    int* __restrict terminatedOf = rays.terminated.data();
+    MarchContext<Voxel> c;
+    c.voxels = static_cast<const Voxel*>(volume.voxels);
+    c.entries = table.entries;
+    c.zero = _mm256_setzero_ps(), c.one = _mm256_set1_ps(1.0f);
+    c.maxX = _mm256_set1_ps(static_cast<float>(volume.nx - 1));
+    c.maxY = _mm256_set1_ps(static_cast<float>(volume.ny - 1));
+    c.maxZ = _mm256_set1_ps(static_cast<float>(volume.nz - 1));
+    c.nx = _mm256_set1_epi32(volume.nx), c.ny = _mm256_set1_epi32(volume.ny),
+    c.nz = _mm256_set1_epi32(volume.nz);
+    c.strideY = _mm256_set1_epi32(volume.strideY), c.strideZ = _mm256_set1_epi32(volume.strideZ);
+    c.oneI = _mm256_set1_epi32(1);
+    c.tfScale = _mm256_set1_ps(table.scale), c.tfOffset = _mm256_set1_ps(table.offset);
+    c.tfMax = _mm256_set1_ps(static_cast<float>(table.count - 1));
+    c.tfLastPair = _mm256_set1_epi32(table.count - 2);
+    c.ambient = _mm256_set1_ps(ambient);
+    c.terminationAlpha = _mm256_set1_ps(kTerminationAlpha);
+    c.earlyTermination = earlyTermination;
+    c.stopWhenTerminated = stopWhenTerminated;
     // Float voxels are read in x-pairs (loadFloatPairs), which needs a second x column.
-    const bool pairedX = std::is_same_v<Voxel, float> && volume.nx >= 2;
+    c.pairedX = std::is_same_v<Voxel, float> && volume.nx >= 2;
+    const __m256i kAv = _mm256_set1_epi32(kA), kBv = _mm256_set1_epi32(kB);
+    auto visibility = [&](int group) { return visibilityIn ? visibilityIn + group : nullptr; };
+    auto transmittance = [&](int group) {
+        return transmittanceOut ? transmittanceOut + group : nullptr;
+    };
     uint64_t samples = 0;
-    for (int group = 0; group < count; group += 8) {
-        const std::size_t i = begin + static_cast<std::size_t>(group);
-        // Lanes beyond the range belong to someone else: masked out of every step and store.
-        const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - group), laneIndex);
-        const __m256i first = _mm256_max_epi32(
-            kAv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kBeginOf + i)));
-        const __m256i last =
-            _mm256_min_epi32(kBv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kEndOf + i)));
-        const __m256i hasSteps = _mm256_and_si256(
-            valid, _mm256_andnot_si256(_mm256_cmpgt_epi32(first, last), _mm256_set1_epi32(-1)));
-        const int stepping = _mm256_movemask_ps(_mm256_castsi256_ps(hasSteps));
-        if (!stepping) continue;
-        int kMin = std::numeric_limits<int>::max(), kMax = std::numeric_limits<int>::min();
-        alignas(32) int firsts[8], lasts[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(firsts), first);
-        _mm256_store_si256(reinterpret_cast<__m256i*>(lasts), last);
-        for (int l = 0; l < 8; ++l)
-            if (stepping & (1 << l))
-                kMin = std::min(kMin, firsts[l]), kMax = std::max(kMax, lasts[l]);
-        const __m256 ox = _mm256_loadu_ps(oxOf + i), oy = _mm256_loadu_ps(oyOf + i),
-                     oz = _mm256_loadu_ps(ozOf + i);
-        const __m256 sx = _mm256_loadu_ps(sxOf + i), sy = _mm256_loadu_ps(syOf + i),
-                     sz = _mm256_loadu_ps(szOf + i);
-        __m256 r = _mm256_loadu_ps(rOf + i), g = _mm256_loadu_ps(gOf + i),
-               b = _mm256_loadu_ps(bOf + i);
-        __m256 a = _mm256_loadu_ps(aOf + i);
-        __m256i terminated = _mm256_cmpgt_epi32(
-            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(terminatedOf + i)),
-            _mm256_setzero_si256());
-        const __m256 visibility = visibilityIn ? _mm256_loadu_ps(visibilityIn + group) : one;
-        __m256 transmittance = one;
-        for (int k = kMin; k <= kMax; ++k) {
-            const __m256i kv = _mm256_set1_epi32(k);
-            const __m256i active = _mm256_andnot_si256(
-                _mm256_or_si256(_mm256_cmpgt_epi32(first, kv), _mm256_cmpgt_epi32(kv, last)),
-                hasSteps);
-            const __m256 kf = _mm256_set1_ps(static_cast<float>(k));
-            // samplePosition, then VolumeSampler (clamp to edge, trilinear in this order).
-            const __m256 ux = _mm256_add_ps(ox, _mm256_mul_ps(sx, kf));
-            const __m256 uy = _mm256_add_ps(oy, _mm256_mul_ps(sy, kf));
-            const __m256 uz = _mm256_add_ps(oz, _mm256_mul_ps(sz, kf));
-            const __m256 x = _mm256_min_ps(_mm256_max_ps(ux, zero), maxX);
-            const __m256 y = _mm256_min_ps(_mm256_max_ps(uy, zero), maxY);
-            const __m256 z = _mm256_min_ps(_mm256_max_ps(uz, zero), maxZ);
-            const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
-                          z0 = _mm256_cvttps_epi32(z);
-            const __m256i dx =
-                _mm256_and_si256(_mm256_cmpgt_epi32(nx, _mm256_add_epi32(x0, oneI)), oneI);
-            const __m256i dy =
-                _mm256_and_si256(_mm256_cmpgt_epi32(ny, _mm256_add_epi32(y0, oneI)), strideY);
-            const __m256i dz =
-                _mm256_and_si256(_mm256_cmpgt_epi32(nz, _mm256_add_epi32(z0, oneI)), strideZ);
-            const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
-            const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
-            const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
-            const __m256i p =
-                _mm256_add_epi32(_mm256_add_epi32(x0, _mm256_mullo_epi32(y0, strideY)),
-                                 _mm256_mullo_epi32(z0, strideZ));
-            const __m256i pdy = _mm256_add_epi32(p, dy), pdz = _mm256_add_epi32(p, dz),
-                          pdzy = _mm256_add_epi32(pdz, dy);
-            __m256 c00 = zero, c10 = zero, c01 = zero, c11 = zero;
-            if constexpr (std::is_same_v<Voxel, float>) {
-                if (pairedX) {
-                    __m256 a0, a1;
-                    loadFloatPairs(voxels, p, dx, a0, a1);
-                    c00 = lerp8(a0, a1, fx);
-                    loadFloatPairs(voxels, pdy, dx, a0, a1);
-                    c10 = lerp8(a0, a1, fx);
-                    loadFloatPairs(voxels, pdz, dx, a0, a1);
-                    c01 = lerp8(a0, a1, fx);
-                    loadFloatPairs(voxels, pdzy, dx, a0, a1);
-                    c11 = lerp8(a0, a1, fx);
-                }
-            }
-            if (!pairedX) {
-                c00 = lerp8(loadVoxels(voxels, p), loadVoxels(voxels, _mm256_add_epi32(p, dx)), fx);
-                c10 = lerp8(loadVoxels(voxels, pdy), loadVoxels(voxels, _mm256_add_epi32(pdy, dx)),
-                            fx);
-                c01 = lerp8(loadVoxels(voxels, pdz), loadVoxels(voxels, _mm256_add_epi32(pdz, dx)),
-                            fx);
-                c11 = lerp8(loadVoxels(voxels, pdzy),
-                            loadVoxels(voxels, _mm256_add_epi32(pdzy, dx)), fx);
-            }
-            const __m256 sample = lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
-            // classify()
-            __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample, tfScale), tfOffset);
-            tx = _mm256_min_ps(_mm256_max_ps(tx, zero), tfMax);
-            const __m256i ti = _mm256_min_epi32(_mm256_cvttps_epi32(tx), tfLastPair);
-            const __m256 t = _mm256_sub_ps(tx, _mm256_cvtepi32_ps(ti));
-            __m256 entry[8];
-            loadTablePairs(table.entries, _mm256_slli_epi32(ti, 2), entry);
-            const __m256 sr = lerp8(entry[0], entry[4], t);
-            const __m256 sg = lerp8(entry[1], entry[5], t);
-            const __m256 sb = lerp8(entry[2], entry[6], t);
-            const __m256 sa = lerp8(entry[3], entry[7], t);
-            // composite() for active lanes that have not terminated.
-            const __m256 compositing = _mm256_castsi256_ps(_mm256_andnot_si256(terminated, active));
-            samples +=
-                static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(
-                    stopWhenTerminated ? compositing : _mm256_castsi256_ps(active)))));
-            const __m256 w = _mm256_mul_ps(_mm256_sub_ps(one, a), sa);
-            const __m256 light = _mm256_mul_ps(_mm256_mul_ps(w, ambientV), visibility);
-            r = _mm256_blendv_ps(r, _mm256_add_ps(r, _mm256_mul_ps(sr, light)), compositing);
-            g = _mm256_blendv_ps(g, _mm256_add_ps(g, _mm256_mul_ps(sg, light)), compositing);
-            b = _mm256_blendv_ps(b, _mm256_add_ps(b, _mm256_mul_ps(sb, light)), compositing);
-            a = _mm256_blendv_ps(a, _mm256_add_ps(a, w), compositing);
-            if (earlyTermination) {
-                const __m256i reached =
-                    _mm256_castps_si256(_mm256_cmp_ps(a, terminationAlpha, _CMP_GE_OQ));
-                terminated = _mm256_or_si256(
-                    terminated, _mm256_and_si256(reached, _mm256_castps_si256(compositing)));
-            }
-            transmittance = _mm256_blendv_ps(transmittance,
-                                             _mm256_mul_ps(transmittance, _mm256_sub_ps(one, sa)),
-                                             _mm256_castsi256_ps(active));
-            // EA: a group is done once each lane has terminated or passed its last step.
-            if (stopWhenTerminated && (k & 7) == 7) {
-                const __m256i pending = _mm256_and_si256(
-                    _mm256_andnot_si256(terminated, _mm256_cmpgt_epi32(last, kv)), hasSteps);
-                if (_mm256_testz_si256(pending, pending)) break;
-            }
-        }
-        _mm256_maskstore_ps(rOf + i, valid, r);
-        _mm256_maskstore_ps(gOf + i, valid, g);
-        _mm256_maskstore_ps(bOf + i, valid, b);
-        _mm256_maskstore_ps(aOf + i, valid, a);
-        _mm256_maskstore_epi32(terminatedOf + i, valid, _mm256_and_si256(terminated, oneI));
-        if (transmittanceOut) _mm256_maskstore_ps(transmittanceOut + group, valid, transmittance);
-    }
+    int group = 0;
+    // Two groups at a time while both are whole, then one at a time.
+    for (; group + 16 <= count; group += 16)
+        samples +=
+            marchGroups<Voxel, 2>(c, rays, begin + static_cast<std::size_t>(group), count - group,
+                                  kAv, kBv, visibility(group), transmittance(group));
+    for (; group < count; group += 8)
+        samples +=
+            marchGroups<Voxel, 1>(c, rays, begin + static_cast<std::size_t>(group), count - group,
+                                  kAv, kBv, visibility(group), transmittance(group));
     return samples;
 }
 
