@@ -70,25 +70,30 @@ int main(int argc, char** argv) {
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
     };
-    // The peer, same run: the interactive frame at the fixed half size (before the budget).
-    std::vector<double> halfSize;
+    // The peers, same run: the interactive frame at the fixed half size (before the budget), and
+    // the same sampling the full volume instead of the coarse level.
+    std::vector<double> halfSize, halfSizeFull;
     {
         const render::Scene scene = window.view3D()->sceneAt(render::Quality::Interactive);
-        render::CpuRenderer cpu(2);
+        render::CpuRenderer cpu(2), full(2);
+        full.setInteractiveCoarseLevel(false);
         render::Image image;
         image.resize(viewSize.width() / 2, viewSize.height() / 2);
-        for (int i = 0; i < 5; ++i) halfSize.push_back(cpu.render(scene, image).milliseconds);
+        for (int i = 0; i < 5; ++i) {
+            halfSize.push_back(cpu.render(scene, image).milliseconds);
+            halfSizeFull.push_back(full.render(scene, image).milliseconds);
+        }
     }
     std::printf(
         "| demo | window | 3D view | first interactive frame (ms from start) | first final frame "
         "(ms from start) | interactive frame (ms) | its size (last) | peer: interactive at half "
-        "size "
-        "(ms) | final frame (ms) |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
-    std::printf("| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %d×%d | %.0f | %.0f |\n",
-                edge, viewSize.width(), viewSize.height(), firstInteractive, firstFinal,
-                median(interactive), interactiveSize.width(), interactiveSize.height(),
-                median(halfSize), median(final));
+        "size (ms) | peer: the same on the full volume (ms) | final frame (ms) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %d×%d | %.0f | %.0f | %.0f |\n",
+        edge, viewSize.width(), viewSize.height(), firstInteractive, firstFinal,
+        median(interactive), interactiveSize.width(), interactiveSize.height(), median(halfSize),
+        median(halfSizeFull), median(final));
     window.close();
 
     // Slice dock on a 1024 × 1024 slice: 8 inlines of 1024 crosslines × 1024 samples.

@@ -12,6 +12,7 @@
 
 #include "OcclusionKernels.h"
 #include "VolumeSampler.h"
+#include "penumbra/render/Downsample.h"  // DownsampledVolume
 #include "penumbra/render/RayMath.h"
 
 namespace penumbra::render {
@@ -32,9 +33,11 @@ SurfaceSet surfaceSet(const Scene& scene) {
 template <typename Voxel, CpuRenderer::Weights Mode>
 class FrameRenderer {
   public:
-    FrameRenderer(const PreparedFrame& prepared, const Scene& scene, int threads, bool vectorised,
-                  Image& image, std::vector<float>& a, std::vector<float>& b,
-                  std::function<bool()> cancelled)
+    // `coarse`, if not null, is the volume reduced 2× per axis (downsampleVolume) that the rays
+    // sample instead of the scene's: their voxel-space origin and step are mapped onto it.
+    FrameRenderer(const PreparedFrame& prepared, const Scene& scene, const VolumeView* coarse,
+                  int threads, bool vectorised, Image& image, std::vector<float>& a,
+                  std::vector<float>& b, std::function<bool()> cancelled)
         : cancelled_(std::move(cancelled)),
           f_(prepared.constants),
           table_(prepared.table),
@@ -43,7 +46,12 @@ class FrameRenderer {
           vectorised_(vectorised && cpu::haveAvx2()),
           current_(&a),
           next_(&b) {
-        const VolumeView& volume = scene.volume;
+        const VolumeView& volume = coarse ? *coarse : scene.volume;
+        if (coarse) {
+            // Coarse voxel (x, j, k) is voxel (x, 2j, 2k).
+            coarseScale_ = {1.0f, 0.5f, 0.5f};
+            coarse_ = true;
+        }
         surfaces_ = surfaceSet(scene);
         sampler_ = {static_cast<const Voxel*>(volume.voxels),
                     volume.dims.x,
@@ -110,17 +118,29 @@ class FrameRenderer {
     void setUpRay(int x, int y) {
         const std::size_t i = static_cast<std::size_t>(y) * f_.width + x;
         if (surfaces_.count == 0) {
-            rays_.set(i, setupRay(f_, x, y));
+            rays_.set(i, onSampledVolume(setupRay(f_, x, y)));
             return;
         }
         const SurfaceHit hit = intersectSurfaces(f_, surfaces_, x, y);
-        const RaySetup ray = setupRay(f_, x, y, hit.t);
+        const RaySetup ray = onSampledVolume(setupRay(f_, x, y, hit.t));
         rays_.set(i, ray);
         if (ray.hitSurface) {
             rays_.surfaceR[i] = hit.colour.x;
             rays_.surfaceG[i] = hit.colour.y;
             rays_.surfaceB[i] = hit.colour.z;
         }
+    }
+
+    // The ray with its sample positions in the coordinates of the volume sampled: the coarse
+    // level's where there is one (its steps, hits and depths stay those of the scene's volume).
+    RaySetup onSampledVolume(RaySetup ray) const {
+        if (!coarse_) return ray;
+        const Float3 o = ray.originVoxel, s = ray.stepVoxel;
+        ray.originVoxel = {o.x * coarseScale_.x + coarseOffset_.x,
+                           o.y * coarseScale_.y + coarseOffset_.y,
+                           o.z * coarseScale_.z + coarseOffset_.z};
+        ray.stepVoxel = {s.x * coarseScale_.x, s.y * coarseScale_.y, s.z * coarseScale_.z};
+        return ray;
     }
 
     // The slice plane or surface of ray i (at its step slot kHit): an opaque sample with
@@ -482,6 +502,8 @@ class FrameRenderer {
     cpu::VolumeAccess volumeAccess_{};
     cpu::TableAccess tableAccess_{};
     VolumeSampler<Voxel, Mode> sampler_{};
+    bool coarse_ = false;
+    Float3 coarseScale_{1.0f, 1.0f, 1.0f}, coarseOffset_{0.0f, 0.0f, 0.0f};
     SurfaceSet surfaces_{};
     cpu::RayStates rays_;
     std::vector<uint64_t> samples_;
@@ -504,11 +526,12 @@ CpuRenderer::CpuRenderer(int threads, Weights weights)
 namespace {
 
 template <typename Voxel, CpuRenderer::Weights Mode>
-std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene, int threads,
-                               bool vectorised, Image& image, std::vector<float>& a,
-                               std::vector<float>& b, RenderStats& stats,
+std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene,
+                               const VolumeView* coarse, int threads, bool vectorised, Image& image,
+                               std::vector<float>& a, std::vector<float>& b, RenderStats& stats,
                                const std::function<bool()>& cancelled) {
-    FrameRenderer<Voxel, Mode> frame(prepared, scene, threads, vectorised, image, a, b, cancelled);
+    FrameRenderer<Voxel, Mode> frame(prepared, scene, coarse, threads, vectorised, image, a, b,
+                                     cancelled);
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
     stats.cancelled = frame.wasCancelled();
@@ -517,23 +540,90 @@ std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene
 
 template <typename Voxel>
 std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const PreparedFrame& prepared,
-                                      const Scene& scene, int threads, bool vectorised,
-                                      Image& image, std::vector<float>& a, std::vector<float>& b,
-                                      RenderStats& stats, const std::function<bool()>& cancelled) {
+                                      const Scene& scene, const VolumeView* coarse, int threads,
+                                      bool vectorised, Image& image, std::vector<float>& a,
+                                      std::vector<float>& b, RenderStats& stats,
+                                      const std::function<bool()>& cancelled) {
     switch (weights) {
         case CpuRenderer::Weights::Fixed8Truncate:
             return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(
-                prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
+                prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
         case CpuRenderer::Weights::Fixed8Round:
             return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(
-                prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
+                prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
         default:
             return renderWith<Voxel, CpuRenderer::Weights::Exact>(
-                prepared, scene, threads, vectorised, image, a, b, stats, cancelled);
+                prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
     }
 }
 
 }  // namespace
+
+namespace {
+
+// Every other voxel along storage axes 1 and 2, every voxel along axis 0: voxel (x, j, k) of the
+// copy is voxel (x, 2j, 2k). Neither a box filter nor a decimation along axis 0: seismic
+// reflectors are a few samples thick, and averaging or dropping samples shifted the preview's
+// colours against the final frame (the transfer function is set on the amplitudes).
+template <typename Voxel>
+void copyEveryOtherTrace(const Voxel* in, glm::ivec3 dims, Voxel* out, glm::ivec3 outDims) {
+    for (int z = 0; z < outDims.z; ++z)
+        for (int y = 0; y < outDims.y; ++y) {
+            const Voxel* row = in + (static_cast<std::size_t>(2 * z) * dims.y + 2 * y) * dims.x;
+            Voxel* to = out + (static_cast<std::size_t>(z) * outDims.y + y) * outDims.x;
+            std::copy(row, row + outDims.x, to);
+        }
+}
+
+DownsampledVolume everyOtherTrace(const VolumeView& volume) {
+    const glm::ivec3 outDims{volume.dims.x, (volume.dims.y + 1) / 2, (volume.dims.z + 1) / 2};
+    DownsampledVolume d;
+    d.view = volume;
+    d.view.dims = outDims;
+    const std::size_t n = static_cast<std::size_t>(outDims.x) * outDims.y * outDims.z;
+    if (volume.format == VoxelFormat::UInt8) {
+        d.u8.resize(n);
+        copyEveryOtherTrace(static_cast<const uint8_t*>(volume.voxels), volume.dims, d.u8.data(),
+                            outDims);
+        d.view.voxels = d.u8.data();
+    } else {
+        d.f32.resize(n);
+        copyEveryOtherTrace(static_cast<const float*>(volume.voxels), volume.dims, d.f32.data(),
+                            outDims);
+        d.view.voxels = d.f32.data();
+    }
+    return d;
+}
+
+}  // namespace
+
+struct CpuRenderer::CoarseLevel {
+    const void* source = nullptr;
+    uint64_t revision = 0;
+    glm::ivec3 dims{0};
+    VoxelFormat format = VoxelFormat::UInt8;
+    DownsampledVolume level;
+};
+
+const VolumeView* CpuRenderer::coarseLevelFor(const Scene& scene) {
+    const VolumeView& v = scene.volume;
+    if (!coarseLevelOn_ || scene.params.quality != Quality::Interactive || !v.voxels ||
+        std::min(v.dims.y, v.dims.z) < kCoarseLevelMinEdge ||
+        v.voxelCount() > kCoarseLevelMaxVoxels)
+        return nullptr;
+    if (!coarse_ || coarse_->source != v.voxels || coarse_->revision != v.revision ||
+        coarse_->dims != v.dims || coarse_->format != v.format) {
+        coarse_.reset();  // the old level goes before the new one is built
+        auto level = std::make_shared<CoarseLevel>();
+        level->source = v.voxels;
+        level->revision = v.revision;
+        level->dims = v.dims;
+        level->format = v.format;
+        level->level = everyOtherTrace(v);
+        coarse_ = std::move(level);
+    }
+    return &coarse_->level.view;
+}
 
 RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     const auto start = std::chrono::steady_clock::now();
@@ -546,12 +636,15 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     stats.width = image.width;
     stats.height = image.height;
     const std::function<bool()> cancelled = [this] { return cancelRequested(); };
+    const VolumeView* coarse = coarseLevelFor(scene);
     if (scene.volume.format == VoxelFormat::UInt8)
-        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, threads_, vectorised_,
-                                              image, bufferA_, bufferB_, stats, cancelled);
+        current_ =
+            renderWithWeights<uint8_t>(weights_, prepared, scene, coarse, threads_, vectorised_,
+                                       image, bufferA_, bufferB_, stats, cancelled);
     else
-        current_ = renderWithWeights<float>(weights_, prepared, scene, threads_, vectorised_, image,
-                                            bufferA_, bufferB_, stats, cancelled);
+        current_ =
+            renderWithWeights<float>(weights_, prepared, scene, coarse, threads_, vectorised_,
+                                     image, bufferA_, bufferB_, stats, cancelled);
     stats.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return stats;

@@ -184,3 +184,68 @@ TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
 }
 INSTANTIATE_TEST_SUITE_P(Properties, VectorisedRenderer,
                          testing::Values(VoxelFormat::UInt8, VoxelFormat::Float32));
+
+// Interactive frames of a volume wide enough laterally sample the copy with every other trace
+// (CpuRenderer::setInteractiveCoarseLevel); final frames and narrow volumes never do.
+namespace {
+
+struct WideFixture : OcclusionFixture {
+    // Storage axis 0 is the sample axis; axes 1 and 2 are wide enough for the coarse level.
+    explicit WideFixture(glm::ivec3 wide = {56, 72, 70}) {
+        dims = wide;
+        voxels = layeredVolume(dims, 5);
+        scene.volume = {voxels.data(), VoxelFormat::UInt8, dims,
+                        centredVoxelToWorld(dims, glm::vec3(1.0f))};
+        view(35.0f, 25.0f, false);
+    }
+    Image render(Quality quality, bool coarseLevel, int threads = 2) {
+        CpuRenderer renderer(threads);
+        renderer.setInteractiveCoarseLevel(coarseLevel);
+        scene.params.quality = quality;
+        Image image;
+        image.resize(64, 48);
+        renderer.render(scene, image);
+        return image;
+    }
+};
+
+double meanColourDifference(const Image& a, const Image& b) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+        sum += std::abs(a.pixels[i].r - b.pixels[i].r) + std::abs(a.pixels[i].g - b.pixels[i].g) +
+               std::abs(a.pixels[i].b - b.pixels[i].b);
+    return sum / (3.0 * static_cast<double>(a.pixels.size()));
+}
+
+}  // namespace
+
+// The preview keeps the look of the full-resolution preview: the layers run along the kept axis,
+// and the traces dropped are the lateral neighbours of those kept. Measured: a mean difference of
+// 0.0035 here and 0.0034 on the demo survey; sampling the copy at the full volume's coordinates
+// (no mapping) gives 0.034. The bound, 0.01, is 2.5 steps of an 8-bit channel.
+TEST(CoarseLevel, InteractiveFramesSampleItAndKeepTheLook) {
+    WideFixture fx;
+    const Image coarse = fx.render(Quality::Interactive, true);
+    const Image full = fx.render(Quality::Interactive, false);
+    const double mean = meanColourDifference(coarse, full);
+    EXPECT_GT(mean, 1e-5) << "the coarse level was not used";
+    EXPECT_LT(mean, 0.01);
+}
+
+TEST(CoarseLevel, FinalFramesNeverUseIt) {
+    WideFixture fx;
+    EXPECT_EQ(fx.render(Quality::Final, true).pixels, fx.render(Quality::Final, false).pixels);
+}
+
+TEST(CoarseLevel, NarrowVolumesHaveNone) {
+    WideFixture fx({56, 72, CpuRenderer::kCoarseLevelMinEdge - 1});
+    EXPECT_EQ(fx.render(Quality::Interactive, true).pixels,
+              fx.render(Quality::Interactive, false).pixels);
+}
+
+TEST(CoarseLevel, ResultsAreIndependentOfTheThreadCount) {
+    WideFixture fx;
+    const Image one = fx.render(Quality::Interactive, true, 1);
+    EXPECT_EQ(one.pixels, fx.render(Quality::Interactive, true, 3).pixels);
+    EXPECT_EQ(one.pixels, fx.render(Quality::Interactive, true, 7).pixels);
+}

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <cstddef>
+#include <memory>
+
 #include <vector>
 
 #include "penumbra/render/Renderer.h"
@@ -32,12 +35,26 @@ class CpuRenderer final : public Renderer {
     // Occlusion updates whose taps lie within one pixel read them as a 3×3 stencil (RayMath.h;
     // on by default) or, off, as 8 bilinear lookups: the same value up to float rounding.
     void setOcclusionStencil(bool on) { occlusionStencil_ = on; }
+    // Interactive frames of a volume at least kCoarseLevelMinEdge voxels wide along storage axes 1
+    // and 2 (inline and crossline; at most kCoarseLevelMaxVoxels in all) sample a copy that keeps
+    // every other voxel along those two axes and every sample along axis 0 (time or depth, where
+    // seismic reflectors are a few samples thick). It is built on the first such frame and kept
+    // for the volume's identity and revision. A small frame's rays are sparse against the voxels
+    // and miss the cache at nearly every sample; the copy is a quarter of the size. Final frames
+    // always sample the volume itself. Off: interactive frames do too.
+    void setInteractiveCoarseLevel(bool on) { coarseLevelOn_ = on; }
+    static constexpr int kCoarseLevelMinEdge = 64;
+    static constexpr std::size_t kCoarseLevelMaxVoxels = std::size_t{1} << 28;
 
   private:
+    struct CoarseLevel;
+    const VolumeView* coarseLevelFor(const Scene& scene);
     int threads_;
     Weights weights_;
     bool vectorised_ = true;
     bool occlusionStencil_ = true;
+    bool coarseLevelOn_ = true;
+    std::shared_ptr<CoarseLevel> coarse_;
     std::vector<float> bufferA_, bufferB_;
     std::vector<float>* current_ = &bufferA_;
 };
