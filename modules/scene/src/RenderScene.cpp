@@ -21,6 +21,7 @@ render::VolumeView volumeView(const Volume& volume, float verticalScale) {
     v.dims = {static_cast<int>(s.samples), static_cast<int>(s.crosslines),
               static_cast<int>(s.inlines)};
     v.voxelToWorld = surveyVoxelToWorld(s, verticalScale);
+    v.revision = volume.storageIdentity();
     return v;
 }
 

@@ -1,10 +1,17 @@
 #include "penumbra/volume/Volume.h"
 
+#include <atomic>
 #include <cstring>
 
 #include "penumbra/core/Error.h"
 
 namespace penumbra {
+
+VoxelStorage::VoxelStorage() {
+    static std::atomic<uint64_t> next{1};
+    identity_ = next.fetch_add(1);
+}
+
 namespace {
 
 class HeapStorage final : public VoxelStorage {

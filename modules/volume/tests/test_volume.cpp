@@ -76,3 +76,22 @@ TEST(Volume, OutOfRangeSliceThrows) {
 TEST(Volume, RejectsEmptyShape) {
     EXPECT_THROW(Volume::allocate({0, 4, 5}, VoxelType::Float32), Error);
 }
+
+// The renderers cache what they derive from a volume by its storage's identity: two storages
+// never share one, even when the second lands at the first one's address; copies of a Volume
+// share their storage's.
+TEST(Volume, EachStorageHasItsOwnIdentity) {
+    const VolumeShape shape{4, 5, 6};
+    const Volume a = Volume::allocate(shape, VoxelType::Float32);
+    const Volume copy = a;
+    const Volume b = Volume::allocate(shape, VoxelType::Float32);
+    EXPECT_NE(a.storageIdentity(), 0u);
+    EXPECT_EQ(a.storageIdentity(), copy.storageIdentity());
+    EXPECT_NE(a.storageIdentity(), b.storageIdentity());
+    uint64_t first = 0;
+    {
+        const Volume gone = Volume::allocate(shape, VoxelType::UInt8);
+        first = gone.storageIdentity();
+    }
+    EXPECT_NE(Volume::allocate(shape, VoxelType::UInt8).storageIdentity(), first);
+}

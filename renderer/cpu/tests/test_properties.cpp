@@ -1,6 +1,7 @@
 // Properties that hold for any scene.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "SceneBuilders.h"
@@ -248,4 +249,24 @@ TEST(CoarseLevel, ResultsAreIndependentOfTheThreadCount) {
     const Image one = fx.render(Quality::Interactive, true, 1);
     EXPECT_EQ(one.pixels, fx.render(Quality::Interactive, true, 3).pixels);
     EXPECT_EQ(one.pixels, fx.render(Quality::Interactive, true, 7).pixels);
+}
+
+// Another volume at the same address (the voxels rewritten in place, as a new mapping would
+// be): a new revision gives a new coarse level.
+TEST(CoarseLevel, FollowsTheVolumesRevision) {
+    WideFixture fx;
+    CpuRenderer renderer(2);
+    fx.scene.params.quality = Quality::Interactive;
+    Image before, after, fresh;
+    before.resize(64, 48);
+    after.resize(64, 48);
+    fresh.resize(64, 48);
+    renderer.render(fx.scene, before);
+    const std::vector<uint8_t> other = layeredVolume(fx.dims, 9);
+    std::copy(other.begin(), other.end(), fx.voxels.begin());  // the same buffer, other voxels
+    fx.scene.volume.revision += 1;
+    renderer.render(fx.scene, after);
+    CpuRenderer(2).render(fx.scene, fresh);
+    EXPECT_NE(after.pixels, before.pixels);
+    EXPECT_EQ(after.pixels, fresh.pixels);
 }

@@ -46,10 +46,18 @@ struct Slice2D {
 // Backing store of a volume's voxels: heap memory or a read-only file mapping.
 class VoxelStorage {
   public:
+    VoxelStorage();
     virtual ~VoxelStorage() = default;
     virtual const std::byte* data() const = 0;
     virtual std::byte* mutableData() { return nullptr; }  // null for read-only mappings
     virtual std::size_t size() const = 0;
+    // Unique to this storage within the process, never reused: the renderers cache copies of a
+    // volume (on the device, a coarse level) by it, since a later volume may be mapped at the
+    // address of one that is gone.
+    uint64_t identity() const { return identity_; }
+
+  private:
+    uint64_t identity_;
 };
 
 // A regular-grid seismic volume of uint8 or float32 voxels. Copies share the voxels.
@@ -72,6 +80,7 @@ class Volume {
     }
 
     const std::byte* data() const { return storage_ ? storage_->data() : nullptr; }
+    uint64_t storageIdentity() const { return storage_ ? storage_->identity() : 0; }
     std::byte* mutableData();  // throws for read-only (mapped) volumes
     const uint8_t* u8() const { return reinterpret_cast<const uint8_t*>(data()); }
     const float* f32() const { return reinterpret_cast<const float*>(data()); }

@@ -21,8 +21,10 @@ struct VolumeView {
     VoxelFormat format = VoxelFormat::UInt8;
     glm::ivec3 dims{0, 0, 0};
     glm::mat4 voxelToWorld{1.0f};
-    // Bump when the voxels behind `voxels` change, so that a backend holding a device copy
-    // uploads them again.
+    // Bump when the voxels behind `voxels` change, so that a backend holding a copy (the CUDA
+    // array, the CPU's coarse level) makes it again. The application sets it to the storage's
+    // identity (VoxelStorage::identity), unique to each volume it opens: a volume opened later
+    // may be mapped at the address of one closed before.
     uint64_t revision = 0;
 
     std::size_t voxelCount() const {
