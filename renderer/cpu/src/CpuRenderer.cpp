@@ -389,6 +389,20 @@ class FrameRenderer {
                 span.xTo = std::max(span.xTo, x);
             }
         }
+        // Blocks of kWindowBlock pixels: the union of their windows, so that the update range
+        // is found block by block (one window of the block at least contains the interval, or
+        // none does).
+        const int blocks = (w + kWindowBlock - 1) / kWindowBlock;
+        blockWindows_.assign(static_cast<std::size_t>(h) * blocks,
+                             {std::numeric_limits<int>::max(), std::numeric_limits<int>::min()});
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const Window& wdw = windows_[static_cast<std::size_t>(y) * w + x];
+                Window& block =
+                    blockWindows_[static_cast<std::size_t>(y) * blocks + x / kWindowBlock];
+                block.first = std::min(block.first, wdw.first);
+                block.needed = std::max(block.needed, wdw.needed);
+            }
     }
 
     // One row for interval m, in two passes: march the rays in the row's span, then update the
@@ -438,16 +452,34 @@ class FrameRenderer {
             }
         // Pass 2: B_{m+1}(p) while it may differ from 1 and is still needed (computeWindows).
         // The first and last pixel that needs its entry, scanned in from either end of the
-        // span (most of a span usually needs it: a whole-span scan was 7 % of a frame).
+        // span, skipping blocks whose windows' union leaves out the interval (a whole-span scan
+        // was 7 % of a frame).
+        const int j = m + 1;
         auto needsUpdate = [&](int x) {
             const Window window = windows_[rowStart + x];
-            return m + 1 >= window.first && m + 1 <= window.needed;
+            return j >= window.first && j <= window.needed;
+        };
+        const int blocks = (w + kWindowBlock - 1) / kWindowBlock;
+        const Window* block = blockWindows_.data() + static_cast<std::size_t>(y) * blocks;
+        auto blockMayNeed = [&](int x) {
+            const Window& b = block[x / kWindowBlock];
+            return j >= b.first && j <= b.needed;
         };
         int updateFrom = span.xFrom;
-        while (updateFrom <= span.xTo && !needsUpdate(updateFrom)) ++updateFrom;
+        while (updateFrom <= span.xTo && !needsUpdate(updateFrom)) {
+            if (!blockMayNeed(updateFrom))
+                updateFrom = (updateFrom / kWindowBlock + 1) * kWindowBlock;  // next block
+            else
+                ++updateFrom;
+        }
         if (updateFrom > span.xTo) return samples;
         int updateTo = span.xTo;
-        while (!needsUpdate(updateTo)) --updateTo;
+        while (!needsUpdate(updateTo)) {
+            if (!blockMayNeed(updateTo))
+                updateTo = updateTo / kWindowBlock * kWindowBlock - 1;  // previous block
+            else
+                --updateTo;
+        }
         for (int x = updateFrom; x <= updateTo; ++x)
             scratch.zEye[static_cast<std::size_t>(x)] =
                 rays_.z0[rowStart + x] + rays_.zs[rowStart + x] * zStep;
@@ -510,6 +542,8 @@ class FrameRenderer {
     std::vector<float>* current_;
     std::vector<float>* next_;
     std::vector<Window> windows_;
+    static constexpr int kWindowBlock = 32;
+    std::vector<Window> blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan> rowSpans_;
     std::vector<RowScratch> scratch_;
     int reach_ = 1;
