@@ -33,8 +33,8 @@ SurfaceSet surfaceSet(const Scene& scene) {
 template <typename Voxel, CpuRenderer::Weights Mode>
 class FrameRenderer {
   public:
-    // `coarse`, if not null, is the volume reduced 2× per axis (downsampleVolume) that the rays
-    // sample instead of the scene's: their voxel-space origin and step are mapped onto it.
+    // `coarse`, if not null, is the copy with every other trace (everyOtherTrace) that the rays
+    // sample instead of the scene's volume: their voxel-space origin and step are mapped onto it.
     FrameRenderer(const PreparedFrame& prepared, const Scene& scene, const VolumeView* coarse,
                   int threads, bool vectorised, Image& image, std::vector<float>& a,
                   std::vector<float>& b, std::function<bool()> cancelled)
@@ -47,11 +47,7 @@ class FrameRenderer {
           current_(&a),
           next_(&b) {
         const VolumeView& volume = coarse ? *coarse : scene.volume;
-        if (coarse) {
-            // Coarse voxel (x, j, k) is voxel (x, 2j, 2k).
-            coarseScale_ = {1.0f, 0.5f, 0.5f};
-            coarse_ = true;
-        }
+        coarse_ = coarse != nullptr;
         surfaces_ = surfaceSet(scene);
         sampler_ = {static_cast<const Voxel*>(volume.voxels),
                     volume.dims.x,
@@ -135,11 +131,10 @@ class FrameRenderer {
     // level's where there is one (its steps, hits and depths stay those of the scene's volume).
     RaySetup onSampledVolume(RaySetup ray) const {
         if (!coarse_) return ray;
+        // Coarse voxel (x, j, k) is voxel (x, 2j, 2k).
         const Float3 o = ray.originVoxel, s = ray.stepVoxel;
-        ray.originVoxel = {o.x * coarseScale_.x + coarseOffset_.x,
-                           o.y * coarseScale_.y + coarseOffset_.y,
-                           o.z * coarseScale_.z + coarseOffset_.z};
-        ray.stepVoxel = {s.x * coarseScale_.x, s.y * coarseScale_.y, s.z * coarseScale_.z};
+        ray.originVoxel = {o.x, 0.5f * o.y, 0.5f * o.z};
+        ray.stepVoxel = {s.x, 0.5f * s.y, 0.5f * s.z};
         return ray;
     }
 
@@ -535,7 +530,6 @@ class FrameRenderer {
     cpu::TableAccess tableAccess_{};
     VolumeSampler<Voxel, Mode> sampler_{};
     bool coarse_ = false;
-    Float3 coarseScale_{1.0f, 1.0f, 1.0f}, coarseOffset_{0.0f, 0.0f, 0.0f};
     SurfaceSet surfaces_{};
     cpu::RayStates rays_;
     std::vector<uint64_t> samples_;
@@ -590,10 +584,6 @@ std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const Prepar
                 prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
     }
 }
-
-}  // namespace
-
-namespace {
 
 // Every other voxel along storage axes 1 and 2, every voxel along axis 0: voxel (x, j, k) of the
 // copy is voxel (x, 2j, 2k). Neither a box filter nor a decimation along axis 0: seismic
