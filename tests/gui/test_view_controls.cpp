@@ -28,6 +28,7 @@
 
 using namespace penumbra;
 using namespace penumbra::ui;
+using render::CpuRenderer;
 
 namespace {
 
@@ -440,6 +441,25 @@ class ViewControlsTest : public QObject {
         // The frame in progress and the latest move's; the move in between was never rendered.
         QTRY_VERIFY_WITH_TIMEOUT(view->frameQuality() == render::Quality::Final, 30000);
         QCOMPARE(interactiveShown, 2);
+    }
+
+    // The CPU renderer's coarse level of a survey goes with the survey: opening another one
+    // releases it, also when the new survey is too narrow to have one of its own.
+    void openingAnotherSurveyReleasesTheCoarseLevel() {
+        const auto scratch = test::qtScratchDir("view-controls-coarse");
+        const auto wide =
+            test::makeSyntheticDataset(scratch / "wide", CpuRenderer::kCoarseLevelMinEdge + 8,
+                                       CpuRenderer::kCoarseLevelMinEdge + 6, 40);
+        auto* cpu = dynamic_cast<render::CpuRenderer*>(&window_->renderService()->renderer());
+        QVERIFY(cpu);
+        View3D* view = window_->view3D();
+        QVERIFY(window_->openPath(QString::fromStdString(wide.string())));
+        QVERIFY(test::waitForFinalFrame(view, view->framesShown()));
+        QVERIFY(cpu->holdsCoarseLevel());  // the interactive frame before the final one made it
+        const auto narrow = test::makeSyntheticDataset(scratch / "narrow", 30, 24, 40);
+        QVERIFY(window_->openPath(QString::fromStdString(narrow.string())));
+        QVERIFY(test::waitForFinalFrame(view, view->framesShown()));
+        QVERIFY(!cpu->holdsCoarseLevel());
     }
 
   private:

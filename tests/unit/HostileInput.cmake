@@ -82,19 +82,24 @@ else()
 endif()
 
 # Two new-project runs to one file, 30 times: each time exactly one writes it, and its manifest
-# names only files that exist.
+# names only files that exist. execute_process runs its commands as a pipeline, so each one's
+# standard output goes to /dev/null: piped into the other, the winner's "wrote …" line met a
+# closed pipe whenever the loser had already exited, and SIGPIPE ended the winner (after it had
+# written the project).
+set(quiet sh -c "exec \"$0\" \"$@\" > /dev/null")
 foreach(round RANGE 1 30)
   set(out "${WORK}/race-${round}/p.penumbra")
   execute_process(
-    COMMAND ${P} new-project --volume "${DATASET}" --horizon "${DATASET}/horizon_1.txt" --out "${out}"
-    COMMAND ${P} new-project --volume "${DATASET}" --horizon "${DATASET}/horizon_2.txt" --out "${out}"
+    COMMAND ${quiet} ${P} new-project --volume "${DATASET}" --horizon "${DATASET}/horizon_1.txt" --out "${out}"
+    COMMAND ${quiet} ${P} new-project --volume "${DATASET}" --horizon "${DATASET}/horizon_2.txt" --out "${out}"
     RESULTS_VARIABLE codes OUTPUT_QUIET ERROR_VARIABLE err TIMEOUT 60)
+  set(statuses "${codes}")
   list(FILTER codes INCLUDE REGEX "^0$")
   list(LENGTH codes winners)
   file(READ "${out}" json)
   string(JSON gridFile GET "${json}" horizons 0 grid file)
   if(NOT winners EQUAL 1 OR NOT EXISTS "${WORK}/race-${round}/${gridFile}")
-    message(SEND_ERROR "new-project race ${round}: ${winners} runs succeeded (expected 1); grid ${gridFile}\n${err}")
+    message(SEND_ERROR "new-project race ${round}: ${winners} runs succeeded (expected 1; exit statuses ${statuses}); grid ${gridFile}\n${err}")
   endif()
 endforeach()
 message(STATUS "ok  new-project-race (30 rounds)")

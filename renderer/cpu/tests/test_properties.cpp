@@ -270,3 +270,15 @@ TEST(CoarseLevel, FollowsTheVolumesRevision) {
     EXPECT_NE(after.pixels, before.pixels);
     EXPECT_EQ(after.pixels, fresh.pixels);
 }
+
+TEST(CoarseLevel, IsReleasedOnRequest) {
+    WideFixture fx;
+    CpuRenderer renderer(2);
+    fx.scene.params.quality = Quality::Interactive;
+    Image image;
+    image.resize(32, 24);
+    renderer.render(fx.scene, image);
+    EXPECT_TRUE(renderer.holdsCoarseLevel());
+    renderer.releaseVolumeCopies();
+    EXPECT_FALSE(renderer.holdsCoarseLevel());
+}

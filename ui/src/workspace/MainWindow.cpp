@@ -374,6 +374,7 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     handViewsTo(nullptr);
     undo_->clear();
     service_->cancelAndWait();
+    service_->releaseVolumeCopies();
     session_ = std::move(session);
     const Survey& s = session_->survey();
     setWindowTitle(QStringLiteral("%1 — Penumbra").arg(QString::fromStdString(s.name)));

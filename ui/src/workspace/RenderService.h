@@ -46,6 +46,8 @@ class RenderService : public QObject {
     // Drops any pending request, cancels the frame in progress and waits until the renderer no
     // longer touches the scene's voxels (call before the volume goes away).
     void cancelAndWait();
+    // After cancelAndWait, when the volume goes for good: the renderer drops its copies of it.
+    void releaseVolumeCopies() { renderer_->releaseVolumeCopies(); }
     // Frames requested so far (tests wait on it).
     uint64_t requestsMade() const { return requests_; }
     uint64_t framesDelivered() const { return delivered_; }

@@ -33,6 +33,10 @@ class Renderer {
     // a copy through the host (DeviceImages.h); null for renderers without it (the CPU's).
     virtual DeviceImageRendering* deviceImages() { return nullptr; }
 
+    // Drops what the renderer derived from the volumes it rendered (the CPU's coarse level), so
+    // that a closed survey's copies do not outlive it. Call with no frame in progress.
+    virtual void releaseVolumeCopies() {}
+
     // A flag the caller may raise to abandon the frame in progress (checked between occlusion
     // intervals); the render then returns with stats.cancelled set.
     void setCancelFlag(const std::atomic<bool>* flag) { cancel_ = flag; }

@@ -43,6 +43,8 @@ class CpuRenderer final : public Renderer {
     // and miss the cache at nearly every sample; the copy is a quarter of the size. Final frames
     // always sample the volume itself. Off: interactive frames do too.
     void setInteractiveCoarseLevel(bool on) { coarseLevelOn_ = on; }
+    bool holdsCoarseLevel() const { return coarse_ != nullptr; }
+    void releaseVolumeCopies() override { coarse_.reset(); }
     static constexpr int kCoarseLevelMinEdge = 64;
     static constexpr std::size_t kCoarseLevelMaxVoxels = std::size_t{1} << 28;
 
