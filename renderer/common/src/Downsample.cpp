@@ -38,27 +38,49 @@ void reduce(const Voxel* in, glm::ivec3 dims, int factor, Voxel* out, glm::ivec3
     for (auto& t : pool) t.join();
 }
 
-}  // namespace
-
-DownsampledVolume downsampleVolume(const VolumeView& volume, int factor) {
-    if (factor < 1) throw RenderError("downsample factor must be at least 1");
-    if (!volume.voxels) throw RenderError("downsample: no volume");
-    const glm::ivec3 outDims = (volume.dims + factor - 1) / factor;
+// A copy of `volume` of outDims voxels, filled by fill(in, out) for its voxel type; the view
+// otherwise as the volume's.
+template <typename Fill>
+DownsampledVolume reducedCopy(const VolumeView& volume, glm::ivec3 outDims, Fill fill) {
     DownsampledVolume d;
     d.view = volume;
     d.view.dims = outDims;
     const std::size_t n = static_cast<std::size_t>(outDims.x) * outDims.y * outDims.z;
     if (volume.format == VoxelFormat::UInt8) {
         d.u8.resize(n);
-        reduce(static_cast<const uint8_t*>(volume.voxels), volume.dims, factor, d.u8.data(),
-               outDims);
+        fill(static_cast<const uint8_t*>(volume.voxels), d.u8.data());
         d.view.voxels = d.u8.data();
     } else {
         d.f32.resize(n);
-        reduce(static_cast<const float*>(volume.voxels), volume.dims, factor, d.f32.data(),
-               outDims);
+        fill(static_cast<const float*>(volume.voxels), d.f32.data());
         d.view.voxels = d.f32.data();
     }
+    return d;
+}
+
+}  // namespace
+
+DownsampledVolume everyOtherTrace(const VolumeView& volume) {
+    if (!volume.voxels) throw RenderError("everyOtherTrace: no volume");
+    const glm::ivec3 dims = volume.dims;
+    const glm::ivec3 outDims{dims.x, (dims.y + 1) / 2, (dims.z + 1) / 2};
+    return reducedCopy(volume, outDims, [&](const auto* in, auto* out) {
+        for (int z = 0; z < outDims.z; ++z)
+            for (int y = 0; y < outDims.y; ++y) {
+                const auto* row = in + (static_cast<std::size_t>(2 * z) * dims.y + 2 * y) * dims.x;
+                std::copy(row, row + dims.x,
+                          out + (static_cast<std::size_t>(z) * outDims.y + y) * outDims.x);
+            }
+    });
+}
+
+DownsampledVolume downsampleVolume(const VolumeView& volume, int factor) {
+    if (factor < 1) throw RenderError("downsample factor must be at least 1");
+    if (!volume.voxels) throw RenderError("downsample: no volume");
+    const glm::ivec3 outDims = (volume.dims + factor - 1) / factor;
+    DownsampledVolume d = reducedCopy(volume, outDims, [&](const auto* in, auto* out) {
+        reduce(in, volume.dims, factor, out, outDims);
+    });
     // Keep the world box: the new voxel i covers old voxels [i·f, (i+1)·f), centred at
     // i·f + (f − 1)/2 (partial blocks at the far end are stretched slightly; the box edges hold).
     const glm::vec3 scale = (glm::vec3(volume.dims)) / glm::vec3(outDims);

@@ -12,7 +12,7 @@
 
 #include "OcclusionKernels.h"
 #include "VolumeSampler.h"
-#include "penumbra/render/Downsample.h"  // DownsampledVolume
+#include "penumbra/render/Downsample.h"
 #include "penumbra/render/RayMath.h"
 
 namespace penumbra::render {
@@ -583,40 +583,6 @@ std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const Prepar
             return renderWith<Voxel, CpuRenderer::Weights::Exact>(
                 prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
     }
-}
-
-// Every other voxel along storage axes 1 and 2, every voxel along axis 0: voxel (x, j, k) of the
-// copy is voxel (x, 2j, 2k). Neither a box filter nor a decimation along axis 0: seismic
-// reflectors are a few samples thick, and averaging or dropping samples shifted the preview's
-// colours against the final frame (the transfer function is set on the amplitudes).
-template <typename Voxel>
-void copyEveryOtherTrace(const Voxel* in, glm::ivec3 dims, Voxel* out, glm::ivec3 outDims) {
-    for (int z = 0; z < outDims.z; ++z)
-        for (int y = 0; y < outDims.y; ++y) {
-            const Voxel* row = in + (static_cast<std::size_t>(2 * z) * dims.y + 2 * y) * dims.x;
-            Voxel* to = out + (static_cast<std::size_t>(z) * outDims.y + y) * outDims.x;
-            std::copy(row, row + outDims.x, to);
-        }
-}
-
-DownsampledVolume everyOtherTrace(const VolumeView& volume) {
-    const glm::ivec3 outDims{volume.dims.x, (volume.dims.y + 1) / 2, (volume.dims.z + 1) / 2};
-    DownsampledVolume d;
-    d.view = volume;
-    d.view.dims = outDims;
-    const std::size_t n = static_cast<std::size_t>(outDims.x) * outDims.y * outDims.z;
-    if (volume.format == VoxelFormat::UInt8) {
-        d.u8.resize(n);
-        copyEveryOtherTrace(static_cast<const uint8_t*>(volume.voxels), volume.dims, d.u8.data(),
-                            outDims);
-        d.view.voxels = d.u8.data();
-    } else {
-        d.f32.resize(n);
-        copyEveryOtherTrace(static_cast<const float*>(volume.voxels), volume.dims, d.f32.data(),
-                            outDims);
-        d.view.voxels = d.f32.data();
-    }
-    return d;
 }
 
 }  // namespace

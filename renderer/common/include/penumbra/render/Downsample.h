@@ -18,4 +18,12 @@ struct DownsampledVolume {
 
 DownsampledVolume downsampleVolume(const VolumeView& volume, int factor);
 
+// Every other voxel along storage axes 1 and 2 and every voxel along axis 0: voxel (x, j, k) of
+// the copy is voxel (x, 2j, 2k) (the CPU renderer's coarse level for interactive frames). Not a
+// box filter, and nothing dropped along axis 0: seismic reflectors are a few samples thick, and
+// averaging or dropping samples shifted the preview's colours against the final frame (the
+// transfer function is set on the amplitudes). The view keeps the volume's voxelToWorld: the
+// caller maps coordinates.
+DownsampledVolume everyOtherTrace(const VolumeView& volume);
+
 }  // namespace penumbra::render
