@@ -21,7 +21,6 @@ function(penumbra_target_defaults target)
     target_compile_options(${target} PRIVATE
       $<$<COMPILE_LANGUAGE:CXX,C>:-fsanitize=${_sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=all>)
     target_link_options(${target} PRIVATE -fsanitize=${_sanitizers})
-    target_compile_definitions(${target} PRIVATE PENUMBRA_SANITIZED=1)
   endif()
 endfunction()
 

@@ -55,12 +55,10 @@ class FrameRenderer {
                     volume.dims.z,
                     volume.dims.x,
                     static_cast<std::ptrdiff_t>(volume.dims.x) * volume.dims.y};
-        // The vector march indexes voxels in 32 bits and computes exact trilinear weights.
+        // The vector march indexes voxels in 32 bits, reads them in x-pairs and computes exact
+        // trilinear weights.
         vectorMarch_ = vectorised_ && Mode == CpuRenderer::Weights::Exact &&
-                       volume.voxelCount() < (std::size_t{1} << 31);
-#if PENUMBRA_SANITIZED
-        vectorMarch_ = false;  // its aligned-word reads of uint8 voxels look out of bounds to ASan
-#endif
+                       volume.voxelCount() < (std::size_t{1} << 31) && volume.dims.x >= 2;
         volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y,
                          volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
         tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale,
@@ -79,22 +77,14 @@ class FrameRenderer {
         return total;
     }
 
-    std::vector<float>* finalBuffer() const {
-        return current_;
-    }
-    int intervalsRun() const {
-        return intervalsRun_;
-    }
-    bool wasCancelled() const {
-        return wasCancelled_;
-    }
+    std::vector<float>* finalBuffer() const { return current_; }
+    int intervalsRun() const { return intervalsRun_; }
+    bool wasCancelled() const { return wasCancelled_; }
 
   private:
     std::function<bool()> cancelled_;
 
-    float tableCoordinate(float sample) const {
-        return sample * f_.tfScale + f_.tfOffset;
-    }
+    float tableCoordinate(float sample) const { return sample * f_.tfScale + f_.tfOffset; }
 
     void writePixel(int px, int py, const RayAccumulator& acc) {
         image_.at(px, py) = glm::vec4(acc.r, acc.g, acc.b, acc.a);

@@ -77,8 +77,8 @@ struct TableAccess {
 // does, with V = visibility[i − begin] (1 when null). Multiplies each pixel's Π(1 − α) into
 // transmittance[i − begin] (if not null, which must hold 1 initially). With stopWhenTerminated
 // (emission-absorption) a ray stops at termination; otherwise (DO) terminated rays keep sampling
-// for their transmittance. Returns the samples taken. uint8 voxels are read as aligned 32-bit
-// words (never across a page).
+// for their transmittance. Returns the samples taken. The volume needs nx ≥ 2 (voxels are read in
+// x-pairs).
 template <typename Voxel>
 uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,
                         int earlyTermination, bool stopWhenTerminated, RayStates& rays,

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -137,41 +138,23 @@ inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
     return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
 }
 
-template <typename Voxel>
-inline __m256 loadVoxels(const Voxel* base, __m256i index) {
-    if constexpr (std::is_same_v<Voxel, float>) {
-        return _mm256_i32gather_ps(base, index, 4);
-    } else {
-        // The aligned 32-bit word holding each byte, then the byte: (word >> 8·(address & 3)) &
-        // 0xff.
-        const auto address = reinterpret_cast<std::uintptr_t>(base);
-        const __m256i misalignment = _mm256_set1_epi32(static_cast<int>(address & 3u));
-        const __m256i byteOffset = _mm256_add_epi32(index, misalignment);
-        const __m256i wordIndex = _mm256_srli_epi32(byteOffset, 2);
-        const auto* words = reinterpret_cast<const int*>(address & ~std::uintptr_t{3});
-        const __m256i word = _mm256_i32gather_epi32(words, wordIndex, 4);
-        const __m256i shift =
-            _mm256_slli_epi32(_mm256_and_si256(byteOffset, _mm256_set1_epi32(3)), 3);
-        const __m256i code =
-            _mm256_and_si256(_mm256_srlv_epi32(word, shift), _mm256_set1_epi32(0xff));
-        return _mm256_mul_ps(_mm256_cvtepi32_ps(code), _mm256_set1_ps(1.0f / 255.0f));
-    }
-}
-
 // The x-neighbour pairs of float voxels: for each lane, the corner at index q and the one dx
-// further on (dx = 1, or 0 at the volume's last x), as two 64-bit gathers of four lanes instead of
-// two 32-bit gathers of eight. A pair is read at q + dx − 1, so that it never leaves the volume
+// further on (dx = 1, or 0 at the volume's last x), as eight 64-bit loads instead of two 32-bit
+// gathers of eight (an 8-lane gather costs more than eight loads on the CPUs measured,
+// docs/performance.md). A pair is read at q + dx − 1, so that it never leaves the volume
 // (nx ≥ 2): (q, q + 1) where dx = 1, (q − 1, q) where dx = 0, whose high half is then both
-// corners. Same values as loadVoxels at q and q + dx.
+// corners. Same values as the voxels at q and q + dx.
 inline void loadFloatPairs(const float* base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
     const __m256i at = _mm256_sub_epi32(_mm256_add_epi32(q, dx), _mm256_set1_epi32(1));
-    const auto* pairs = reinterpret_cast<const double*>(base);
-    // (The masked form, with a defined source: GCC warns about the plain one's undefined source.)
-    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi32(-1)), none = _mm256_setzero_pd();
-    const __m256 low =
-        _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(at), all, 4));
-    const __m256 high = _mm256_castpd_ps(
-        _mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(at, 1), all, 4));
+    alignas(32) int index[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(index), at);
+    auto two = [&](int lane) {  // the pairs of lanes `lane` and `lane` + 1
+        const __m128d first =
+            _mm_castsi128_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + index[lane])));
+        return _mm_loadh_pd(first, reinterpret_cast<const double*>(base + index[lane + 1]));
+    };
+    const __m256 low = _mm256_castpd_ps(_mm256_set_m128d(two(2), two(0)));
+    const __m256 high = _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4)));
     // low = (p0, p1 | p2, p3), high = (p4, p5 | p6, p7), each pair (first, second).
     const __m256 firsts = _mm256_castpd_ps(_mm256_permute4x64_pd(
         _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
@@ -181,6 +164,40 @@ inline void loadFloatPairs(const float* base, __m256i q, __m256i dx, __m256& c0,
         _MM_SHUFFLE(3, 1, 2, 0)));
     c0 = _mm256_blendv_ps(c1, firsts,
                           _mm256_castsi256_ps(_mm256_cmpeq_epi32(dx, _mm256_set1_epi32(1))));
+}
+
+// The x-neighbour pairs of uint8 voxels, read as in loadFloatPairs (a pair at q + dx − 1, so that
+// it never leaves the volume) but with eight 16-bit scalar loads inserted into one vector: on the
+// CPUs measured (docs/performance.md) an 8-lane gather costs more than eight loads, and one load
+// here brings two corners. Same values as the voxels at q and q + dx.
+inline void loadBytePairs(const uint8_t* base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
+    alignas(32) int at[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(at),
+                       _mm256_sub_epi32(_mm256_add_epi32(q, dx), _mm256_set1_epi32(1)));
+    auto pair = [&](int lane) {
+        uint16_t v;
+        std::memcpy(&v, base + at[lane], sizeof v);
+        return static_cast<int>(v);
+    };
+    __m128i words = _mm_cvtsi32_si128(pair(0));
+    words = _mm_insert_epi16(words, pair(1), 1);
+    words = _mm_insert_epi16(words, pair(2), 2);
+    words = _mm_insert_epi16(words, pair(3), 3);
+    words = _mm_insert_epi16(words, pair(4), 4);
+    words = _mm_insert_epi16(words, pair(5), 5);
+    words = _mm_insert_epi16(words, pair(6), 6);
+    words = _mm_insert_epi16(words, pair(7), 7);
+    // Each word is (first, second) in memory order: the firsts to the low 8 bytes, the seconds
+    // to the high 8.
+    const __m128i split = _mm_shuffle_epi8(
+        words, _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
+    const __m256i firsts = _mm256_cvtepu8_epi32(split);
+    const __m256i seconds = _mm256_cvtepu8_epi32(_mm_unpackhi_epi64(split, split));
+    const __m256i lower =
+        _mm256_blendv_epi8(seconds, firsts, _mm256_cmpeq_epi32(dx, _mm256_set1_epi32(1)));
+    const __m256 scale = _mm256_set1_ps(1.0f / 255.0f);
+    c0 = _mm256_mul_ps(_mm256_cvtepi32_ps(lower), scale);
+    c1 = _mm256_mul_ps(_mm256_cvtepi32_ps(seconds), scale);
 }
 
 // Entries ti and ti + 1 of the RGBA table for each lane (8 consecutive floats from 4·ti), with 8
@@ -220,7 +237,7 @@ struct MarchContext {
     __m256 zero, one, maxX, maxY, maxZ, tfScale, tfOffset, tfMax, ambient, terminationAlpha;
     __m256i nx, ny, nz, strideY, strideZ, oneI, tfLastPair;
     int earlyTermination;
-    bool stopWhenTerminated, pairedX;
+    bool stopWhenTerminated;
 };
 
 // One sample of every lane of G groups at step k: samplePosition, VolumeSampler, classify() and
@@ -263,27 +280,21 @@ inline void marchStep(const MarchContext<Voxel>& c, int k, const __m256i* first,
     for (int u = 0; u < G; ++u) {
         const __m256i pdy = _mm256_add_epi32(p[u], dy[u]), pdz = _mm256_add_epi32(p[u], dz[u]),
                       pdzy = _mm256_add_epi32(pdz, dy[u]);
-        __m256 c00 = c.zero, c10 = c.zero, c01 = c.zero, c11 = c.zero;
-        if constexpr (std::is_same_v<Voxel, float>) {
-            if (c.pairedX) {
-                __m256 a0, a1;
-                loadFloatPairs(c.voxels, p[u], dx[u], a0, a1);
-                c00 = lerp8(a0, a1, fx[u]);
-                loadFloatPairs(c.voxels, pdy, dx[u], a0, a1);
-                c10 = lerp8(a0, a1, fx[u]);
-                loadFloatPairs(c.voxels, pdz, dx[u], a0, a1);
-                c01 = lerp8(a0, a1, fx[u]);
-                loadFloatPairs(c.voxels, pdzy, dx[u], a0, a1);
-                c11 = lerp8(a0, a1, fx[u]);
-            }
-        }
-        if (!c.pairedX) {
-            const Voxel* v = c.voxels;
-            c00 = lerp8(loadVoxels(v, p[u]), loadVoxels(v, _mm256_add_epi32(p[u], dx[u])), fx[u]);
-            c10 = lerp8(loadVoxels(v, pdy), loadVoxels(v, _mm256_add_epi32(pdy, dx[u])), fx[u]);
-            c01 = lerp8(loadVoxels(v, pdz), loadVoxels(v, _mm256_add_epi32(pdz, dx[u])), fx[u]);
-            c11 = lerp8(loadVoxels(v, pdzy), loadVoxels(v, _mm256_add_epi32(pdzy, dx[u])), fx[u]);
-        }
+        auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
+            if constexpr (std::is_same_v<Voxel, float>)
+                loadFloatPairs(c.voxels, q, dx[u], a0, a1);
+            else
+                loadBytePairs(c.voxels, q, dx[u], a0, a1);
+        };
+        __m256 a0, a1;
+        pairs(p[u], a0, a1);
+        const __m256 c00 = lerp8(a0, a1, fx[u]);
+        pairs(pdy, a0, a1);
+        const __m256 c10 = lerp8(a0, a1, fx[u]);
+        pairs(pdz, a0, a1);
+        const __m256 c01 = lerp8(a0, a1, fx[u]);
+        pairs(pdzy, a0, a1);
+        const __m256 c11 = lerp8(a0, a1, fx[u]);
         sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
     }
     for (int u = 0; u < G; ++u) {
@@ -447,8 +458,6 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
     c.terminationAlpha = _mm256_set1_ps(kTerminationAlpha);
     c.earlyTermination = earlyTermination;
     c.stopWhenTerminated = stopWhenTerminated;
-    // Float voxels are read in x-pairs (loadFloatPairs), which needs a second x column.
-    c.pairedX = std::is_same_v<Voxel, float> && volume.nx >= 2;
     const __m256i kAv = _mm256_set1_epi32(kA), kBv = _mm256_set1_epi32(kB);
     auto visibility = [&](int group) { return visibilityIn ? visibilityIn + group : nullptr; };
     auto transmittance = [&](int group) {

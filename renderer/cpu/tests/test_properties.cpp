@@ -145,8 +145,8 @@ TEST(Properties, WiderConesSmoothAndDarkenLongerIntervalsBrighten) {
     }
 }
 
-// The AVX2 march and occlusion update against the scalar code, on uint8 voxels (read as aligned
-// words) and on float32 voxels (read in x-pairs, the volume's last x column included).
+// The AVX2 march and occlusion update against the scalar code, on uint8 and float32 voxels (both
+// read in x-pairs, the volume's last x column included).
 class VectorisedRenderer : public testing::TestWithParam<VoxelFormat> {};
 
 TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
