@@ -3,9 +3,10 @@
 // Δb = 1 with the occlusion taps read one by one instead of as a 3×3 stencil); with,
 // side by side in the same run, VTK's vtkFixedPointVolumeRayCastMapper (multi-threaded CPU
 // ray casting, no occlusion) rendering the same volume offscreen at the same size, sample
-// distance, transfer function and opacity unit distance, on the same number of threads.
+// distance, transfer function and opacity unit distance, on the same number of threads, its
+// renders alternating with those of DO Δb = 1. Each figure is the median of --repeats renders.
 //
-//   bench_render [--threads N] [--sizes 512,1024] [--volumes 256,512] [--quick]
+//   bench_render [--threads N] [--sizes 512,1024] [--volumes 256,512] [--repeats N] [--quick]
 //
 // Prints a Markdown table (for docs/performance.md).
 #include <vtkCamera.h>
@@ -62,92 +63,98 @@ std::vector<int> parseList(const char* text) {
     return out;
 }
 
-// VTK: the same volume, TF, camera and sample distance; the time of one Render() of the window
-// (ray casting on `threads` threads plus drawing the image).
-double vtkMilliseconds(const Volume& volume, const TransferFunction& tf, const render::Scene& scene,
-                       int size, int threads, int repeats) {
-    const VolumeShape s = volume.shape();
-    vtkNew<vtkImageData> image;
-    // VTK's x varies fastest: samples, then crosslines, then inlines, as in Penumbra's storage.
-    image->SetDimensions(static_cast<int>(s.samples), static_cast<int>(s.crosslines),
-                         static_cast<int>(s.inlines));
-    image->SetSpacing(1, 1, 1);
-    image->SetOrigin(0, 0, 0);
-    const vtkIdType n = static_cast<vtkIdType>(s.voxelCount());
-    if (volume.type() == VoxelType::UInt8) {
-        vtkNew<vtkUnsignedCharArray> scalars;
-        scalars->SetArray(const_cast<uint8_t*>(volume.u8()), n, 1);
-        image->GetPointData()->SetScalars(scalars);
-    } else {
-        vtkNew<vtkFloatArray> scalars;
-        scalars->SetArray(const_cast<float*>(volume.f32()), n, 1);
-        image->GetPointData()->SetScalars(scalars);
+// VTK: the same volume, TF, camera and sample distance. renderMilliseconds() times one Render()
+// of the window (ray casting on `threads` threads plus drawing the image).
+class VtkPeer {
+  public:
+    VtkPeer(const Volume& volume, const TransferFunction& tf, const render::Scene& scene, int size,
+            int threads) {
+        const VolumeShape s = volume.shape();
+        // VTK's x varies fastest: samples, then crosslines, then inlines, as in Penumbra's
+        // storage.
+        image_->SetDimensions(static_cast<int>(s.samples), static_cast<int>(s.crosslines),
+                              static_cast<int>(s.inlines));
+        image_->SetSpacing(1, 1, 1);
+        image_->SetOrigin(0, 0, 0);
+        const vtkIdType n = static_cast<vtkIdType>(s.voxelCount());
+        if (volume.type() == VoxelType::UInt8) {
+            vtkNew<vtkUnsignedCharArray> scalars;
+            scalars->SetArray(const_cast<uint8_t*>(volume.u8()), n, 1);
+            image_->GetPointData()->SetScalars(scalars);
+        } else {
+            vtkNew<vtkFloatArray> scalars;
+            scalars->SetArray(const_cast<float*>(volume.f32()), n, 1);
+            image_->GetPointData()->SetScalars(scalars);
+        }
+        // Transfer function in the scalars' own units: codes for uint8, amplitudes for float32.
+        const int entries = 256;
+        for (int i = 0; i < entries; ++i) {
+            const double scalar =
+                volume.type() == VoxelType::UInt8
+                    ? i
+                    : tf.valueMin + (tf.valueMax - tf.valueMin) * i / (entries - 1);
+            const double amplitude = volume.type() == VoxelType::UInt8
+                                         ? volume.mapping().offset + volume.mapping().scale * i
+                                         : scalar;
+            const Rgba c = tf.evaluate(amplitude);
+            colour_->AddRGBPoint(scalar, c[0], c[1], c[2]);
+            opacity_->AddPoint(scalar, c[3]);
+        }
+        property_->SetColor(colour_);
+        property_->SetScalarOpacity(opacity_);
+        property_->SetInterpolationTypeToLinear();
+        property_->ShadeOff();
+        property_->SetScalarOpacityUnitDistance(scene.params.referenceStep);  // same α correction
+        mapper_->SetInputData(image_);
+        mapper_->SetNumberOfThreads(threads);
+        mapper_->SetSampleDistance(scene.params.step);
+        mapper_->SetInteractiveSampleDistance(scene.params.step);
+        mapper_->AutoAdjustSampleDistancesOff();
+        mapper_->SetImageSampleDistance(1.0);
+        mapper_->SetMinimumImageSampleDistance(1.0);
+        mapper_->SetMaximumImageSampleDistance(1.0);
+        mapper_->LockSampleDistanceToInputSpacingOff();
+        actor_->SetMapper(mapper_);
+        actor_->SetProperty(property_);
+        // Place VTK's volume where Penumbra's is: apply the same voxel → world matrix.
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) matrix_->SetElement(r, c, scene.volume.voxelToWorld[c][r]);
+        actor_->SetUserMatrix(matrix_);
+        renderer_->AddVolume(actor_);
+        renderer_->SetBackground(0, 0, 0);
+        window_->SetOffScreenRendering(1);
+        window_->SetSize(size, size);
+        window_->AddRenderer(renderer_);
+        vtkCamera* camera = renderer_->GetActiveCamera();
+        const glm::vec3 eye = scene.camera.eye(), target = scene.camera.target,
+                        up = scene.camera.up();
+        camera->SetPosition(eye.x, eye.y, eye.z);
+        camera->SetFocalPoint(target.x, target.y, target.z);
+        camera->SetViewUp(up.x, up.y, up.z);
+        camera->SetViewAngle(scene.camera.fieldOfViewDegrees);
+        camera->SetClippingRange(scene.camera.nearPlane, scene.camera.farPlane);
+        window_->Render();  // warm-up: builds the min/max volume for space leaping
     }
-    // Transfer function in the scalars' own units: codes for uint8, amplitudes for float32.
-    vtkNew<vtkColorTransferFunction> colour;
-    vtkNew<vtkPiecewiseFunction> opacity;
-    const int entries = 256;
-    for (int i = 0; i < entries; ++i) {
-        const double scalar = volume.type() == VoxelType::UInt8
-                                  ? i
-                                  : tf.valueMin + (tf.valueMax - tf.valueMin) * i / (entries - 1);
-        const double amplitude = volume.type() == VoxelType::UInt8
-                                     ? volume.mapping().offset + volume.mapping().scale * i
-                                     : scalar;
-        const Rgba c = tf.evaluate(amplitude);
-        colour->AddRGBPoint(scalar, c[0], c[1], c[2]);
-        opacity->AddPoint(scalar, c[3]);
-    }
-    vtkNew<vtkVolumeProperty> property;
-    property->SetColor(colour);
-    property->SetScalarOpacity(opacity);
-    property->SetInterpolationTypeToLinear();
-    property->ShadeOff();
-    property->SetScalarOpacityUnitDistance(scene.params.referenceStep);  // same α correction
-    vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
-    mapper->SetInputData(image);
-    mapper->SetNumberOfThreads(threads);
-    mapper->SetSampleDistance(scene.params.step);
-    mapper->SetInteractiveSampleDistance(scene.params.step);
-    mapper->AutoAdjustSampleDistancesOff();
-    mapper->SetImageSampleDistance(1.0);
-    mapper->SetMinimumImageSampleDistance(1.0);
-    mapper->SetMaximumImageSampleDistance(1.0);
-    mapper->LockSampleDistanceToInputSpacingOff();
-    vtkNew<vtkVolume> actor;
-    actor->SetMapper(mapper);
-    actor->SetProperty(property);
-    // Place VTK's volume where Penumbra's is: apply the same voxel → world matrix.
-    vtkNew<vtkMatrix4x4> matrix;
-    for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) matrix->SetElement(r, c, scene.volume.voxelToWorld[c][r]);
-    actor->SetUserMatrix(matrix);
-    vtkNew<vtkRenderer> renderer;
-    renderer->AddVolume(actor);
-    renderer->SetBackground(0, 0, 0);
-    vtkNew<vtkRenderWindow> window;
-    window->SetOffScreenRendering(1);
-    window->SetSize(size, size);
-    window->AddRenderer(renderer);
-    vtkCamera* camera = renderer->GetActiveCamera();
-    const glm::vec3 eye = scene.camera.eye(), target = scene.camera.target, up = scene.camera.up();
-    camera->SetPosition(eye.x, eye.y, eye.z);
-    camera->SetFocalPoint(target.x, target.y, target.z);
-    camera->SetViewUp(up.x, up.y, up.z);
-    camera->SetViewAngle(scene.camera.fieldOfViewDegrees);
-    camera->SetClippingRange(scene.camera.nearPlane, scene.camera.farPlane);
-    window->Render();  // warm-up: builds the min/max volume for space leaping
-    std::vector<double> ms;
-    for (int i = 0; i < repeats; ++i) {
-        camera->Modified();
+
+    double renderMilliseconds() {
+        renderer_->GetActiveCamera()->Modified();
         const auto t0 = std::chrono::steady_clock::now();
-        window->Render();
-        ms.push_back(
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count());
+        window_->Render();
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+            .count();
     }
-    return median(ms);
-}
+
+  private:
+    vtkNew<vtkImageData> image_;
+    vtkNew<vtkColorTransferFunction> colour_;
+    vtkNew<vtkPiecewiseFunction> opacity_;
+    vtkNew<vtkVolumeProperty> property_;
+    vtkNew<vtkFixedPointVolumeRayCastMapper> mapper_;
+    vtkNew<vtkVolume> actor_;
+    vtkNew<vtkMatrix4x4> matrix_;
+    vtkNew<vtkRenderer> renderer_;
+    vtkNew<vtkRenderWindow> window_;
+};
 
 }  // namespace
 
@@ -204,16 +211,26 @@ int main(int argc, char** argv) {
                     return median(ms);
                 };
                 const double ea = time(render::Shading::EmissionAbsorption, 1, nullptr);
+                // DO Δb = 1 and VTK, the pair the goal compares, in alternating renders, so that
+                // the VM's speed drifting over the minutes of a case moves both alike.
+                VtkPeer vtkPeer(*volume, tf, scene, size, options.threads);
+                scene.params.shading = render::Shading::DirectionalOcclusion;
+                scene.params.occlusionInterval = 1;
+                std::vector<double> do1Ms, vtkMs;
                 uint64_t samples = 0;
-                const double do1 = time(render::Shading::DirectionalOcclusion, 1, &samples);
+                for (int r = 0; r < options.repeats; ++r) {
+                    const render::RenderStats st = cpu.render(scene, image);
+                    do1Ms.push_back(st.milliseconds);
+                    samples = st.samples;
+                    vtkMs.push_back(vtkPeer.renderMilliseconds());
+                }
+                const double do1 = median(do1Ms), vtk = median(vtkMs);
                 const double do2 = time(render::Shading::DirectionalOcclusion, 2, nullptr);
                 const double do4 = time(render::Shading::DirectionalOcclusion, 4, nullptr);
                 // The peer of the 3×3 occlusion stencil: the 8 bilinear taps it replaces.
                 cpu.setOcclusionStencil(false);
                 const double do1Taps = time(render::Shading::DirectionalOcclusion, 1, nullptr);
                 cpu.setOcclusionStencil(true);
-                const double vtk =
-                    vtkMilliseconds(*volume, tf, scene, size, options.threads, options.repeats);
                 std::printf(
                     "| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f |\n",
                     edge, toString(volume->type()), size, ea, do1, do2, do4, do1Taps,

@@ -486,12 +486,22 @@ class FrameRenderer {
             // entry gets either exactly 1 (its occlusion front has not arrived: every tap reads 1
             // and its transmittance is 1) or a value nobody reads again, so the whole group can
             // be computed.
-            const int groupsEnd = x + std::max(0, std::min(updateTo + 1, interiorTo) - x) / 8 * 8;
+            const int vectorEnd = std::min(updateTo + 1, interiorTo);
+            const int groupsEnd = x + std::max(0, vectorEnd - x) / 8 * 8;
             if (groupsEnd > x) {
                 cpu::interiorOcclusionRowAvx2(f_, current, next, y, x, groupsEnd - x,
                                               scratch.zEye.data() + x,
                                               scratch.transmittance.data() + x);
-                x = groupsEnd;
+                // The last few pixels as one more group ending at vectorEnd, overlapping the
+                // previous one (whose pixels it computes again, from the same inputs, to the
+                // same values) rather than one by one in scalar code.
+                if (groupsEnd < vectorEnd) {
+                    const int last = vectorEnd - 8;
+                    cpu::interiorOcclusionRowAvx2(f_, current, next, y, last, 8,
+                                                  scratch.zEye.data() + last,
+                                                  scratch.transmittance.data() + last);
+                }
+                x = vectorEnd;
             }
         }
         for (; x <= updateTo; ++x) scalarUpdate(x);
