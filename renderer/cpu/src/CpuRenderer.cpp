@@ -263,13 +263,22 @@ class FrameRenderer {
                 std::atomic<int>& mine = finished[static_cast<std::size_t>(s)];
                 const std::atomic<int>* above =
                     s > 0 ? &finished[static_cast<std::size_t>(s - 1)] : nullptr;
-                for (int m = firstInterval(s), last = lastInterval(s); m <= last; ++m) {
-                    while (above && above->load(std::memory_order_acquire) < m)
+                for (int m = firstInterval(s), last = lastInterval(s); m <= last;) {
+                    const bool pair = m + 1 <= last;
+                    // A pair (m, m + 1) reads B_{m+1} that strip s − 1 writes in interval m.
+                    const int ready = pair ? m + 1 : m;
+                    while (above && above->load(std::memory_order_acquire) < ready)
                         if (wasCancelled_)
                             return;
                         else
                             std::this_thread::yield();
                     const int64_t top = s * height - int64_t(m) * reach;
+                    if (pair) {
+                        samples += processIntervalPair(m, top, height, worker, buffers);
+                        mine.store(m + 2, std::memory_order_release);
+                        m += 2;
+                        continue;
+                    }
                     const int yFrom = int(std::max<int64_t>(0, top));
                     const int yTo = int(std::min<int64_t>(h, top + height));
                     const float* current = buffers[m % 2]->data();
@@ -277,6 +286,7 @@ class FrameRenderer {
                     for (int y = yFrom; y < yTo; ++y)
                         samples += processRow(m, y, worker, current, next);
                     mine.store(m + 1, std::memory_order_release);
+                    ++m;
                 }
                 mine.store(intervals, std::memory_order_release);
             }
@@ -390,52 +400,103 @@ class FrameRenderer {
             }
     }
 
-    // One row for interval m, in two passes: march the rays in the row's span, then update the
-    // row's occlusion entries (8 pixels at a time with AVX2 where the CPU has it).
+    // Intervals m and m + 1 of the strip whose rows in interval m are [top, top + height),
+    // interleaved row by row, so that a row's second march finds its rays and the voxels they
+    // read still in the cache from its first: row y marches interval m and updates B_{m+1}(y),
+    // then marches interval m + 1 (V = B_{m+1}(y), which depends on B_m and the row's own
+    // transmittance only); B_{m+2}(y) waits until B_{m+1} is known R rows below, i.e. R rows
+    // later. The strip's rows in interval m + 1 are R rows higher: [top − R, top + height − R).
+    // Every row-interval runs exactly as in processRow; only the order changes, and B_m(y − R)
+    // is overwritten with B_{m+2}(y − R) only once rows up to y have read it.
+    uint64_t processIntervalPair(int m, int64_t top, int height, int worker,
+                                 std::vector<float>* const buffers[2]) {
+        const int h = f_.height, w = f_.width, reach = reach_;
+        const int aFrom = int(std::max<int64_t>(0, top)),
+                  aTo = int(std::min<int64_t>(h, top + height));
+        const int bFrom = int(std::max<int64_t>(0, top - reach)),
+                  bTo = int(std::min<int64_t>(h, top + height - reach));
+        const float* bufferM = buffers[m % 2]->data();   // B_m, then B_{m+2}
+        float* bufferM1 = buffers[(m + 1) % 2]->data();  // B_{m+1}
+        float* bufferM2 = buffers[m % 2]->data();
+        RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
+        scratch.transmittanceRow(reach + 1, w);  // slots 0 … R + 1, allocated once
+        float* first = scratch.transmittanceRow(reach + 1, w);
+        auto second = [&](int y) { return scratch.transmittanceRow(y % (reach + 1), w); };
+        uint64_t samples = 0;
+        for (int y = std::min(aFrom, bFrom); y < std::max(aTo, bTo); ++y) {
+            if (y >= aFrom && y < aTo) {
+                samples += marchRow(m, y, bufferM, first);
+                updateRow(m, y, worker, bufferM, bufferM1, first);
+            }
+            if (y >= bFrom && y < bTo) samples += marchRow(m + 1, y, bufferM1, second(y));
+            const int ready = y - reach;
+            if (ready >= bFrom && ready < bTo)
+                updateRow(m + 1, ready, worker, bufferM1, bufferM2, second(ready));
+        }
+        for (int y = std::max(bFrom, std::max(aTo, bTo) - reach); y < bTo; ++y)
+            updateRow(m + 1, y, worker, bufferM1, bufferM2, second(y));
+        return samples;
+    }
+
+    // One row for interval m: its march, then its occlusion update.
     uint64_t processRow(int m, int y, int worker, const float* current, float* nextImage) {
+        RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
+        float* transmittance = scratch.transmittanceRow(0, f_.width);
+        const uint64_t samples = marchRow(m, y, current, transmittance);
+        updateRow(m, y, worker, current, nextImage, transmittance);
+        return samples;
+    }
+
+    // Pass 1 of a row in interval m: the rays with steps in this interval composite them with
+    // V = B_m(pixel), then the slice planes and surfaces whose step slot falls in it. Writes each
+    // span pixel's Π(1 − α) over the interval to transmittance[x].
+    uint64_t marchRow(int m, int y, const float* current, float* transmittance) {
         const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
         if (m < span.first || m > span.last) return 0;
         const int w = f_.width;
         const int kA = f_.kFirst + m * f_.occlusionInterval;
         const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
-        float* next = nextImage + static_cast<std::size_t>(y) * w;
-        const float zStep = static_cast<float>(intervalLastStep(f_, m));
-        RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
-        scratch.transmittance.resize(static_cast<std::size_t>(w) + 8);
-        scratch.zEye.resize(static_cast<std::size_t>(w) + 8);
         // Only the span is marched and updated (and a vector group may reach 7 past its end):
         // resetting the whole row cost a 4 KiB fill per row and interval at 1024 pixels.
-        std::fill(scratch.transmittance.begin() + span.xFrom,
-                  scratch.transmittance.begin() + std::min(span.xTo + 9, w + 8), 1.0f);
+        std::fill(transmittance + span.xFrom, transmittance + std::min(span.xTo + 9, w + 8), 1.0f);
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
-        // Pass 1: the rays with steps in this interval composite them with V = B_m(pixel). (Any
-        // ray with steps here lies in the span; rays without steps keep transmittance 1.)
+        // (Any ray with steps here lies in the span; rays without steps keep transmittance 1.)
         uint64_t samples = 0;
         const int spanLength = span.xTo - span.xFrom + 1;
         if (vectorMarch_) {
             samples += cpu::marchRangeAvx2<Voxel>(
                 volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, false, rays_,
                 rowStart + span.xFrom, spanLength, kA, kB, current + rowStart + span.xFrom,
-                scratch.transmittance.data() + span.xFrom);
+                transmittance + span.xFrom);
         } else {
             for (int x = span.xFrom; x <= span.xTo; ++x) {
                 const std::size_t i = rowStart + x;
                 const int first = std::max(kA, rays_.kBegin[i]), last = std::min(kB, rays_.kEnd[i]);
                 if (first <= last)
-                    scratch.transmittance[static_cast<std::size_t>(x)] =
-                        marchScalar(i, first, last, current[i], false, samples);
+                    transmittance[x] = marchScalar(i, first, last, current[i], false, samples);
             }
         }
-        // Slice planes and surfaces whose step slot falls in this interval: after its samples.
         if (f_.planeCount > 0 || f_.surfaceCount > 0)
             for (int x = span.xFrom; x <= span.xTo; ++x) {
                 const std::size_t i = rowStart + x;
                 const int kHit = rays_.kHit[i];
-                if (kHit >= kA && kHit <= kB)
-                    scratch.transmittance[static_cast<std::size_t>(x)] *=
-                        compositePlaneOf(i, current[i]);
+                if (kHit >= kA && kHit <= kB) transmittance[x] *= compositePlaneOf(i, current[i]);
             }
-        // Pass 2: B_{m+1}(p) while it may differ from 1 and is still needed (computeWindows).
+        return samples;
+    }
+
+    // Pass 2 of a row in interval m, after marchRow(m, y) gave `transmittance`: B_{m+1}(p) while
+    // it may differ from 1 and is still needed (computeWindows), from B_m = `current`.
+    void updateRow(int m, int y, int worker, const float* current, float* nextImage,
+                   const float* transmittance) {
+        const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
+        if (m < span.first || m > span.last) return;
+        const int w = f_.width;
+        float* next = nextImage + static_cast<std::size_t>(y) * w;
+        const float zStep = static_cast<float>(intervalLastStep(f_, m));
+        RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
+        scratch.zEye.resize(static_cast<std::size_t>(w) + 8);
+        const std::size_t rowStart = static_cast<std::size_t>(y) * w;
         // The first and last pixel that needs its entry, scanned in from either end of the
         // span, skipping blocks whose windows' union leaves out the interval (a whole-span scan
         // was 7 % of a frame).
@@ -457,7 +518,7 @@ class FrameRenderer {
             else
                 ++updateFrom;
         }
-        if (updateFrom > span.xTo) return samples;
+        if (updateFrom > span.xTo) return;
         int updateTo = span.xTo;
         while (!needsUpdate(updateTo)) {
             if (!blockMayNeed(updateTo))
@@ -474,7 +535,7 @@ class FrameRenderer {
             const Window window = windows_[rowStart + px];
             if (m + 1 < window.first || m + 1 > window.needed) return;
             const float zEye = scratch.zEye[static_cast<std::size_t>(px)];
-            const float t = scratch.transmittance[static_cast<std::size_t>(px)];
+            const float t = transmittance[px];
             next[px] = interiorRow && px >= interiorFrom && px < interiorTo
                            ? interiorOcclusionUpdate(f_, ImageBuffer{current, w}, px, y, zEye, t)
                            : occlusionUpdate(f_, current, px, y, zEye, t);
@@ -490,22 +551,19 @@ class FrameRenderer {
             const int groupsEnd = x + std::max(0, vectorEnd - x) / 8 * 8;
             if (groupsEnd > x) {
                 cpu::interiorOcclusionRowAvx2(f_, current, next, y, x, groupsEnd - x,
-                                              scratch.zEye.data() + x,
-                                              scratch.transmittance.data() + x);
+                                              scratch.zEye.data() + x, transmittance + x);
                 // The last few pixels as one more group ending at vectorEnd, overlapping the
                 // previous one (whose pixels it computes again, from the same inputs, to the
                 // same values) rather than one by one in scalar code.
                 if (groupsEnd < vectorEnd) {
                     const int last = vectorEnd - 8;
                     cpu::interiorOcclusionRowAvx2(f_, current, next, y, last, 8,
-                                                  scratch.zEye.data() + last,
-                                                  scratch.transmittance.data() + last);
+                                                  scratch.zEye.data() + last, transmittance + last);
                 }
                 x = vectorEnd;
             }
         }
         for (; x <= updateTo; ++x) scalarUpdate(x);
-        return samples;
     }
 
     struct Window {
@@ -518,6 +576,13 @@ class FrameRenderer {
     };
     struct RowScratch {
         std::vector<float> transmittance, zEye;
+        // Row `slot` of the transmittance rows (padded by 8), growing the storage on first use.
+        float* transmittanceRow(int slot, int width) {
+            const std::size_t stride = static_cast<std::size_t>(width) + 8;
+            if (transmittance.size() < stride * (slot + 1))
+                transmittance.resize(stride * (slot + 1));
+            return transmittance.data() + stride * slot;
+        }
     };
 
     const FrameConstants& f_;
