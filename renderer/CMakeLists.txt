@@ -82,7 +82,14 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_cpu_schedule.cpp
     cpu/tests/test_stencil.cpp
     common/tests/test_selfcheck.cpp
+    common/tests/test_fused_multiply_add.cpp
+    common/tests/FusedRaySetup.cpp
     LABEL render LIBS Penumbra::renderer)
+  # The ray setup as a compiler that fuses multiply-adds builds it (nvcc's default), on x86-64.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    set_source_files_properties(common/tests/FusedRaySetup.cpp
+      PROPERTIES COMPILE_OPTIONS "-mfma;-ffp-contract=fast")
+  endif()
   # The host replays of the CUDA schedules (the product's graph, the batched peer, the
   # persistent-tile design) sample the volume as the CPU backend does (and render gpu_bench's
   # scene, SeismicScene.h, scaled down).

@@ -23,15 +23,15 @@ struct RaySetup {
 inline constexpr int kNoHit = 0x7fffffff;
 inline constexpr float kNoSurface = 3.0e38f;  // "no surface on this ray" as a ray parameter
 
+// (Rounded products: these feed the ray setup, see roundedProduct.)
 PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 affinePoint(const float* m, Float3 p) {
-    return {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3],
-            m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
-            m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]};
+    return {roundedDot({m[0], m[1], m[2]}, p) + m[3], roundedDot({m[4], m[5], m[6]}, p) + m[7],
+            roundedDot({m[8], m[9], m[10]}, p) + m[11]};
 }
 
 PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 affineVector(const float* m, Float3 v) {
-    return {m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
-            m[8] * v.x + m[9] * v.y + m[10] * v.z};
+    return {roundedDot({m[0], m[1], m[2]}, v), roundedDot({m[4], m[5], m[6]}, v),
+            roundedDot({m[8], m[9], m[10]}, v)};
 }
 
 // The ray of pixel (px, py) in world space: r(t) = n + t·d, d = (f − n)/|f − n|, and its part
@@ -45,11 +45,14 @@ struct RayGeometry {
 
 PENUMBRA_HD PENUMBRA_FORCEINLINE RayGeometry rayGeometry(const FrameConstants& f, int px, int py) {
     const float x = static_cast<float>(px), y = static_cast<float>(py);
-    const Float3 n = f.nearOrigin + f.nearPerPixelX * x + f.nearPerPixelY * y;
-    const Float3 far = f.farOrigin + f.farPerPixelX * x + f.farPerPixelY * y;
+    // Every product rounded on its own (roundedProduct): t0, t1 and tPlane decide step indices.
+    const Float3 n =
+        f.nearOrigin + roundedScale(f.nearPerPixelX, x) + roundedScale(f.nearPerPixelY, y);
+    const Float3 far =
+        f.farOrigin + roundedScale(f.farPerPixelX, x) + roundedScale(f.farPerPixelY, y);
     Float3 d = far - n;
-    const float length = sqrtf(dot(d, d));
-    d = d * (1.0f / length);
+    const float length = sqrtf(roundedDot(d, d));
+    d = roundedScale(d, 1.0f / length);
     RayGeometry g;
     g.near = n;
     g.direction = d;
@@ -68,7 +71,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE RayGeometry rayGeometry(const FrameConstants& f
             continue;
         }
         const float inv = 1.0f / dir[a];
-        float ta = (lo[a] - o[a]) * inv, tb = (hi[a] - o[a]) * inv;
+        float ta = roundedProduct(lo[a] - o[a], inv), tb = roundedProduct(hi[a] - o[a], inv);
         if (ta > tb) {
             const float s = ta;
             ta = tb;
@@ -101,9 +104,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE RaySetup setupRay(const FrameConstants& f, int 
     const Float3 n = g.near, d = g.direction;
     RaySetup r;
     r.originVoxel = g.originVoxel;
-    r.stepVoxel = g.directionVoxel * f.step;
-    r.zEye0 = f.viewZ[0] * n.x + f.viewZ[1] * n.y + f.viewZ[2] * n.z + f.viewZ[3];
-    r.zEyeStep = (f.viewZ[0] * d.x + f.viewZ[1] * d.y + f.viewZ[2] * d.z) * f.step;
+    r.stepVoxel = roundedScale(g.directionVoxel, f.step);
+    r.zEye0 = roundedDot({f.viewZ[0], f.viewZ[1], f.viewZ[2]}, n) + f.viewZ[3];
+    r.zEyeStep = roundedProduct(roundedDot({f.viewZ[0], f.viewZ[1], f.viewZ[2]}, d), f.step);
     r.kHit = kNoHit;
     r.hitStep = 0.0f;
     r.hitSurface = 0;

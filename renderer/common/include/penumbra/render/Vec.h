@@ -31,6 +31,31 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float dot(Float3 a, Float3 b) {
     return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
+// a·b rounded to float on its own, never fused with a following addition into one FMA (which
+// nvcc does by default, and a host compiler may where the CPU has FMA). The ray setup uses it:
+// its results decide whole step indices (a ray's first and last sample, its plane's step), and a
+// product fused on one backend and not on the other moved a ray's first sample by one step in
+// about one pixel in a million (docs/gpu.md).
+PENUMBRA_HD PENUMBRA_FORCEINLINE float roundedProduct(float a, float b) {
+#if defined(__CUDA_ARCH__)
+    return __fmul_rn(a, b);
+#else
+    float p = a * b;
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    __asm__("" : "+x"(p));  // the product exists as a rounded float before any addition
+#elif defined(__GNUC__) && defined(__aarch64__)
+    __asm__("" : "+w"(p));
+#endif
+    return p;
+#endif
+}
+PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 roundedScale(Float3 a, float s) {
+    return {roundedProduct(a.x, s), roundedProduct(a.y, s), roundedProduct(a.z, s)};
+}
+PENUMBRA_HD PENUMBRA_FORCEINLINE float roundedDot(Float3 a, Float3 b) {
+    return roundedProduct(a.x, b.x) + roundedProduct(a.y, b.y) + roundedProduct(a.z, b.z);
+}
+
 // a + t·(b − a): exact when a == b, which keeps an all-ones occlusion buffer exactly one.
 PENUMBRA_HD PENUMBRA_FORCEINLINE float lerp(float a, float b, float t) {
     return a + t * (b - a);

@@ -1,0 +1,63 @@
+// The ray setup decides whole step indices (a ray's first and last sample, its slice plane's
+// step) from products and sums, so the two backends must round them alike. nvcc fuses a·b + c
+// into one FMA by default; with the products fused, a ray's first sample moved by one step in 3
+// of 2 073 600 pixels of the 3D view (up to 0.115 in a colour channel: the parity failure of
+// gpu_view3d on the H100). Here the setup compiled with FMA allowed must equal the oracle's bit
+// for bit in every pixel of that view's geometry.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "../../cpu/tests/SceneBuilders.h"
+#include "FusedRaySetup.h"
+#include "penumbra/render/Frame.h"
+
+namespace penumbra::render::test {
+namespace {
+
+bool sameBits(float a, float b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+bool sameSetup(const RaySetup& a, const RaySetup& b) {
+    return a.kBegin == b.kBegin && a.kEnd == b.kEnd && a.kHit == b.kHit &&
+           a.hitSurface == b.hitSurface && sameBits(a.hitStep, b.hitStep) &&
+           sameBits(a.originVoxel.x, b.originVoxel.x) &&
+           sameBits(a.originVoxel.y, b.originVoxel.y) &&
+           sameBits(a.originVoxel.z, b.originVoxel.z) && sameBits(a.stepVoxel.x, b.stepVoxel.x) &&
+           sameBits(a.stepVoxel.y, b.stepVoxel.y) && sameBits(a.stepVoxel.z, b.stepVoxel.z) &&
+           sameBits(a.zEye0, b.zEye0) && sameBits(a.zEyeStep, b.zEyeStep);
+}
+
+}  // namespace
+
+TEST(FusedMultiplyAdd, RaySetupRoundsAsTheOracleDoes) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    if (!__builtin_cpu_supports("fma")) GTEST_SKIP() << "this CPU has no FMA";
+#endif
+    if (!fusedSetupCompiledWithFma()) GTEST_SKIP() << "built without FMA instructions";
+    // gpu_view3d's view: a 256³ survey, perspective, azimuth 120°, elevation 40°, three slice
+    // planes, 1920 × 1080.
+    OcclusionFixture fx;
+    fx.dims = {256, 256, 256};
+    fx.voxels.assign(static_cast<std::size_t>(256) * 256 * 256, 0);
+    fx.scene.volume = {fx.voxels.data(), VoxelFormat::UInt8, fx.dims,
+                       centredVoxelToWorld(fx.dims, glm::vec3(1.0f))};
+    fx.view(120.0f, 40.0f, false);
+    fx.scene.planes = {{0, 127.5f}, {1, 101.0f}, {2, 140.25f}};
+    const int width = 1920, height = 1080;
+    const PreparedFrame prepared = prepareFrame(fx.scene, width, height);
+    int64_t differing = 0, firstStepMoved = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const RaySetup oracle = setupRay(prepared.constants, x, y);
+            const RaySetup fused = setupRayWithFusedMultiplyAdd(prepared.constants, x, y);
+            if (!sameSetup(oracle, fused)) ++differing;
+            if (oracle.kBegin <= oracle.kEnd && oracle.kBegin != fused.kBegin) ++firstStepMoved;
+        }
+    EXPECT_EQ(differing, 0) << firstStepMoved << " rays with their first sample moved";
+}
+
+}  // namespace penumbra::render::test
