@@ -10,8 +10,13 @@ bool fusedSetupCompiledWithFma() {
 #endif
 }
 
-RaySetup setupRayWithFusedMultiplyAdd(const FrameConstants& f, int px, int py) {
-    return setupRay(f, px, py);
+RaySetup setupRayWithFusedMultiplyAdd(const FrameConstants& f, int px, int py, float surfaceT) {
+    return setupRay(f, px, py, surfaceT);
+}
+
+SurfaceHit intersectSurfacesWithFusedMultiplyAdd(const FrameConstants& f, const SurfaceSet& set,
+                                                 int px, int py) {
+    return intersectSurfaces(f, set, px, py);
 }
 
 }  // namespace penumbra::render::test

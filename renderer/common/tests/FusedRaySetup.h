@@ -9,6 +9,9 @@ namespace penumbra::render::test {
 
 // Whether FusedRaySetup.cpp was compiled with FMA instructions allowed.
 bool fusedSetupCompiledWithFma();
-RaySetup setupRayWithFusedMultiplyAdd(const FrameConstants& f, int px, int py);
+RaySetup setupRayWithFusedMultiplyAdd(const FrameConstants& f, int px, int py,
+                                      float surfaceT = kNoSurface);
+SurfaceHit intersectSurfacesWithFusedMultiplyAdd(const FrameConstants& f, const SurfaceSet& set,
+                                                 int px, int py);
 
 }  // namespace penumbra::render::test

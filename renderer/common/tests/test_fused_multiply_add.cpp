@@ -60,4 +60,50 @@ TEST(FusedMultiplyAdd, RaySetupRoundsAsTheOracleDoes) {
     EXPECT_EQ(differing, 0) << firstStepMoved << " rays with their first sample moved";
 }
 
+// The same for horizons: the crossing of a ray with a height field decides the step at which the
+// ray stops (kHit), and the cell whose colour it shows.
+TEST(FusedMultiplyAdd, HorizonCrossingsRoundAsTheOracleDoes) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    if (!__builtin_cpu_supports("fma")) GTEST_SKIP() << "this CPU has no FMA";
+#endif
+    if (!fusedSetupCompiledWithFma()) GTEST_SKIP() << "built without FMA instructions";
+    OcclusionFixture fx;
+    fx.dims = {128, 160, 144};
+    fx.voxels.assign(static_cast<std::size_t>(fx.dims.x) * fx.dims.y * fx.dims.z, 0);
+    fx.scene.volume = {fx.voxels.data(), VoxelFormat::UInt8, fx.dims,
+                       centredVoxelToWorld(fx.dims, glm::vec3(1.0f))};
+    fx.view(120.0f, 40.0f, false);
+    // A folded horizon over the whole survey, heights along axis 0.
+    std::vector<float> heights(static_cast<std::size_t>(fx.dims.y) * fx.dims.z);
+    std::vector<uint8_t> colours(heights.size() * 3);
+    for (int v = 0; v < fx.dims.z; ++v)
+        for (int u = 0; u < fx.dims.y; ++u) {
+            const std::size_t i = static_cast<std::size_t>(v) * fx.dims.y + u;
+            heights[i] = 64.0f + 20.0f * std::sin(0.07f * u) * std::cos(0.05f * v);
+            colours[3 * i] = static_cast<uint8_t>(u), colours[3 * i + 1] = static_cast<uint8_t>(v);
+            colours[3 * i + 2] = 200;
+        }
+    fx.scene.surfaces = {HeightFieldSurface{heights.data(), colours.data(), 44.0f, 84.0f, 1}};
+    fx.scene.params.step = 0.7f;  // a step whose multiples are inexact, as the crossing search's
+    const int width = 480, height = 270;
+    const PreparedFrame prepared = prepareFrame(fx.scene, width, height);
+    SurfaceSet set{};
+    set.count = 1;
+    set.surface[0] = {heights.data(), colours.data(), fx.dims.y, fx.dims.z, 44.0f, 84.0f};
+    int64_t hits = 0, differing = 0, stepMoved = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const SurfaceHit oracle = intersectSurfaces(prepared.constants, set, x, y);
+            const SurfaceHit fused =
+                intersectSurfacesWithFusedMultiplyAdd(prepared.constants, set, x, y);
+            hits += oracle.t != kNoSurface;
+            const RaySetup a = setupRay(prepared.constants, x, y, oracle.t);
+            const RaySetup b = setupRayWithFusedMultiplyAdd(prepared.constants, x, y, fused.t);
+            if (!sameBits(oracle.t, fused.t) || !sameSetup(a, b)) ++differing;
+            if (a.kHit != b.kHit) ++stepMoved;
+        }
+    EXPECT_GT(hits, width * height / 10);  // the horizon is in view
+    EXPECT_EQ(differing, 0) << stepMoved << " rays stopping at another step";
+}
+
 }  // namespace penumbra::render::test

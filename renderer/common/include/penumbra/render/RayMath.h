@@ -159,7 +159,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float surfaceHeight(const SurfaceView& s, float
     const float* row0 = s.heights + static_cast<long long>(v0) * s.width;
     const float* row1 = s.heights + static_cast<long long>(v1) * s.width;
     const float a = row0[u0], b = row0[u1], c = row1[u0], e = row1[u1];
-    return lerp(lerp(a, b, fu), lerp(c, e, fu), fv);  // NaN if any corner is NaN
+    // NaN if any corner is NaN. (Rounded products: the crossing search below decides a ray's
+    // stopping step from these.)
+    return roundedLerp(roundedLerp(a, b, fu), roundedLerp(c, e, fu), fv);
 }
 
 // Height-field crossing of one surface over ray parameters [ta, tb]: the ray is sampled every
@@ -182,12 +184,13 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float crossSurface(const SurfaceView& s, Float3
     }
     if (tb < ta) return kNoSurface;
     auto g = [&](float t) {
-        return o.x + dv.x * t - surfaceHeight(s, o.y + dv.y * t, o.z + dv.z * t);
+        return o.x + roundedProduct(dv.x, t) -
+               surfaceHeight(s, o.y + roundedProduct(dv.y, t), o.z + roundedProduct(dv.z, t));
     };
     float tPrev = ta, gPrev = g(ta);
     const int steps = static_cast<int>(ceilf((tb - ta) / delta));
     for (int i = 1; i <= steps && i <= (1 << 20); ++i) {
-        const float t = i == steps ? tb : ta + delta * static_cast<float>(i);
+        const float t = i == steps ? tb : ta + roundedProduct(delta, static_cast<float>(i));
         const float gt = g(t);
         if (gPrev == gPrev && gt == gt &&
             (gPrev <= 0.0f) != (gt <= 0.0f)) {  // both defined, sign change
@@ -235,7 +238,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE SurfaceHit intersectSurfaces(const FrameConstan
     }
     if (which < 0) return hit;
     const SurfaceView& s = set.surface[which];
-    const Float3 p = g.originVoxel + g.directionVoxel * hit.t;
+    const Float3 p = g.originVoxel + roundedScale(g.directionVoxel, hit.t);
     // Nearest cell's colour (clamped: the hit lies within the grid).
     int cu = static_cast<int>(p.y + 0.5f), cv = static_cast<int>(p.z + 0.5f);
     cu = cu < 0 ? 0 : (cu > s.width - 1 ? s.width - 1 : cu);
@@ -248,11 +251,12 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE SurfaceHit intersectSurfaces(const FrameConstan
     if (hu != hu) hu = 0.0f;
     if (hv != hv) hv = 0.0f;
     const float* w = f.worldToVoxel;
-    const Float3 nw = {w[0] - w[4] * hu - w[8] * hv, w[1] - w[5] * hu - w[9] * hv,
-                       w[2] - w[6] * hu - w[10] * hv};
-    const float nl = sqrtf(dot(nw, nw));
-    const float facing = nl > 0.0f ? fabsf(dot(nw, g.direction)) / nl : 1.0f;
-    const float shade = 0.35f + 0.65f * facing;
+    const Float3 nw = {w[0] - roundedProduct(w[4], hu) - roundedProduct(w[8], hv),
+                       w[1] - roundedProduct(w[5], hu) - roundedProduct(w[9], hv),
+                       w[2] - roundedProduct(w[6], hu) - roundedProduct(w[10], hv)};
+    const float nl = sqrtf(roundedDot(nw, nw));
+    const float facing = nl > 0.0f ? fabsf(roundedDot(nw, g.direction)) / nl : 1.0f;
+    const float shade = 0.35f + roundedProduct(0.65f, facing);
     hit.colour = {c[0] * (shade / 255.0f), c[1] * (shade / 255.0f), c[2] * (shade / 255.0f)};
     return hit;
 }

@@ -55,6 +55,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 roundedScale(Float3 a, float s) {
 PENUMBRA_HD PENUMBRA_FORCEINLINE float roundedDot(Float3 a, Float3 b) {
     return roundedProduct(a.x, b.x) + roundedProduct(a.y, b.y) + roundedProduct(a.z, b.z);
 }
+PENUMBRA_HD PENUMBRA_FORCEINLINE float roundedLerp(float a, float b, float t) {
+    return a + roundedProduct(t, b - a);
+}
 
 // a + t·(b − a): exact when a == b, which keeps an all-ones occlusion buffer exactly one.
 PENUMBRA_HD PENUMBRA_FORCEINLINE float lerp(float a, float b, float t) {
