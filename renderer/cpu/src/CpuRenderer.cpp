@@ -419,7 +419,8 @@ class FrameRenderer {
         float* bufferM1 = buffers[(m + 1) % 2]->data();  // B_{m+1}
         float* bufferM2 = buffers[m % 2]->data();
         RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
-        scratch.transmittanceRow(reach + 1, w);  // slots 0 … R + 1, allocated once
+        // Interval m's transmittance in slot R + 1 (whose request allocates slots 0 … R too);
+        // interval m + 1's of row y in slot y mod (R + 1), read R rows later.
         float* first = scratch.transmittanceRow(reach + 1, w);
         auto second = [&](int y) { return scratch.transmittanceRow(y % (reach + 1), w); };
         uint64_t samples = 0;
