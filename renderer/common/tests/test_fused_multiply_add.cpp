@@ -31,21 +31,32 @@ bool sameSetup(const RaySetup& a, const RaySetup& b) {
            sameBits(a.zEye0, b.zEye0) && sameBits(a.zEyeStep, b.zEyeStep);
 }
 
-}  // namespace
-
-TEST(FusedMultiplyAdd, RaySetupRoundsAsTheOracleDoes) {
+// Why the fused build cannot run here, or null.
+const char* withoutFma() {
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-    if (!__builtin_cpu_supports("fma")) GTEST_SKIP() << "this CPU has no FMA";
+    if (!__builtin_cpu_supports("fma")) return "this CPU has no FMA";
 #endif
-    if (!fusedSetupCompiledWithFma()) GTEST_SKIP() << "built without FMA instructions";
-    // gpu_view3d's view: a 256³ survey, perspective, azimuth 120°, elevation 40°, three slice
-    // planes, 1920 × 1080.
+    return fusedSetupCompiledWithFma() ? nullptr : "built without FMA instructions";
+}
+
+// A blank volume of `dims` (only its geometry matters here), seen as gpu_view3d sees the demo:
+// perspective, azimuth 120°, elevation 40°.
+OcclusionFixture viewedVolume(glm::ivec3 dims) {
     OcclusionFixture fx;
-    fx.dims = {256, 256, 256};
-    fx.voxels.assign(static_cast<std::size_t>(256) * 256 * 256, 0);
+    fx.dims = dims;
+    fx.voxels.assign(static_cast<std::size_t>(dims.x) * dims.y * dims.z, 0);
     fx.scene.volume = {fx.voxels.data(), VoxelFormat::UInt8, fx.dims,
                        centredVoxelToWorld(fx.dims, glm::vec3(1.0f))};
     fx.view(120.0f, 40.0f, false);
+    return fx;
+}
+
+}  // namespace
+
+TEST(FusedMultiplyAdd, RaySetupRoundsAsTheOracleDoes) {
+    if (const char* reason = withoutFma()) GTEST_SKIP() << reason;
+    // gpu_view3d's view: a 256³ survey, three slice planes, 1920 × 1080.
+    OcclusionFixture fx = viewedVolume({256, 256, 256});
     fx.scene.planes = {{0, 127.5f}, {1, 101.0f}, {2, 140.25f}};
     const int width = 1920, height = 1080;
     const PreparedFrame prepared = prepareFrame(fx.scene, width, height);
@@ -63,16 +74,8 @@ TEST(FusedMultiplyAdd, RaySetupRoundsAsTheOracleDoes) {
 // The same for horizons: the crossing of a ray with a height field decides the step at which the
 // ray stops (kHit), and the cell whose colour it shows.
 TEST(FusedMultiplyAdd, HorizonCrossingsRoundAsTheOracleDoes) {
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-    if (!__builtin_cpu_supports("fma")) GTEST_SKIP() << "this CPU has no FMA";
-#endif
-    if (!fusedSetupCompiledWithFma()) GTEST_SKIP() << "built without FMA instructions";
-    OcclusionFixture fx;
-    fx.dims = {128, 160, 144};
-    fx.voxels.assign(static_cast<std::size_t>(fx.dims.x) * fx.dims.y * fx.dims.z, 0);
-    fx.scene.volume = {fx.voxels.data(), VoxelFormat::UInt8, fx.dims,
-                       centredVoxelToWorld(fx.dims, glm::vec3(1.0f))};
-    fx.view(120.0f, 40.0f, false);
+    if (const char* reason = withoutFma()) GTEST_SKIP() << reason;
+    OcclusionFixture fx = viewedVolume({128, 160, 144});
     // A folded horizon over the whole survey, heights along axis 0.
     std::vector<float> heights(static_cast<std::size_t>(fx.dims.y) * fx.dims.z);
     std::vector<uint8_t> colours(heights.size() * 3);

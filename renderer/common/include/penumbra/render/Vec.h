@@ -33,10 +33,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float dot(Float3 a, Float3 b) {
 
 // a·b rounded to float on its own, never fused with a following addition into one FMA (which
 // nvcc does by default, and a host compiler may where the CPU has FMA). The ray setup and the
-// horizon crossing search use it:
-// its results decide whole step indices (a ray's first and last sample, its plane's step), and a
-// product fused on one backend and not on the other moved a ray's first sample by one step in
-// about one pixel in a million (docs/gpu.md).
+// horizon crossing search use it: their results decide whole step indices (a ray's first and
+// last sample, where it stops), and a product fused on one backend and not on the other moved a
+// ray's first sample by one step in about one pixel in a million (docs/gpu.md).
 PENUMBRA_HD PENUMBRA_FORCEINLINE float roundedProduct(float a, float b) {
 #if defined(__CUDA_ARCH__)
     return __fmul_rn(a, b);
