@@ -66,6 +66,13 @@ add_library(Penumbra::OpenImageIO INTERFACE IMPORTED)
 target_include_directories(Penumbra::OpenImageIO INTERFACE ${OIIO_INCLUDE_DIR})
 target_link_libraries(Penumbra::OpenImageIO INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY})
 
+# Debian's serial HDF5 (libhdf5-dev), through CMake's FindHDF5; only the C library is used.
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_library(Penumbra::HDF5 INTERFACE IMPORTED)
+target_include_directories(Penumbra::HDF5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(Penumbra::HDF5 INTERFACE ${HDF5_C_LIBRARIES})
+target_compile_definitions(Penumbra::HDF5 INTERFACE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
+
 if(NOT TARGET Penumbra::GeographicLib)
   add_library(Penumbra::GeographicLib INTERFACE IMPORTED)
   target_include_directories(Penumbra::GeographicLib INTERFACE ${GeographicLib_INCLUDE_DIRS})

@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(volume)
 add_subdirectory(survey)
+add_subdirectory(store)
 add_subdirectory(seismic)
 add_subdirectory(horizons)
 add_subdirectory(synthetic)

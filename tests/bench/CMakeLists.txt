@@ -47,3 +47,10 @@ target_include_directories(bench_occlusion_work PRIVATE ${PROJECT_SOURCE_DIR}/te
 penumbra_target_defaults(bench_occlusion_work)
 add_test(NAME bench_occlusion_work COMMAND bench_occlusion_work)
 set_tests_properties(bench_occlusion_work PROPERTIES LABELS bench TIMEOUT 600)
+
+add_executable(bench_store bench_store.cpp)
+target_link_libraries(bench_store PRIVATE Penumbra::store Penumbra::volume)
+penumbra_target_defaults(bench_store)
+add_test(NAME bench_store COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_store.sh $<TARGET_FILE:penumbra>
+                                   $<TARGET_FILE:bench_store> ${PENUMBRA_TEST_SCRATCH_DIR}/bench-store)
+set_tests_properties(bench_store PROPERTIES LABELS bench TIMEOUT 3600)

@@ -51,6 +51,14 @@ add_test(NAME cli_synth COMMAND penumbra synth --size 40x36x64 --format float32 
                                 --out ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --force)
 set_tests_properties(cli_synth PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "3 true horizons")
 
+# The HDF5 store as a reader without Penumbra sees it (h5py from Debian's python3-h5py).
+find_program(PENUMBRA_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME cli_import_store_reads_with_h5py
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DPYTHON=${PENUMBRA_SYSTEM_PYTHON}
+          -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/read_store_with_h5py.py
+          -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/store-h5py -P ${CMAKE_CURRENT_SOURCE_DIR}/StoreWithH5py.cmake)
+set_tests_properties(cli_import_store_reads_with_h5py PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIP: ")
+
 # penumbra_expect_exit(<test name> <exit code> <stderr regex> <command...>): the command must exit
 # with exactly that code and print one matching line on stderr.
 function(penumbra_expect_exit name code pattern)

@@ -9,7 +9,7 @@ file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
 # Options whose value is no number.
-set(textOptions crs endian out format segy segy-endian segy-sorting volume tf shading quality
+set(textOptions crs endian out format type compression segy segy-endian segy-sorting volume tf shading quality
     backend event horizon horizon-z screenshot)
 
 # command|option|value (@ is the hostile value)|the other arguments the command needs (spaced)
@@ -24,6 +24,7 @@ foreach(option iline-byte xline-byte cdpx-byte cdpy-byte scalar-byte)
   list(APPEND cases "import|${option}|@|${WORK}/none.sgy --out ${WORK}/imported")
 endforeach()
 list(APPEND cases "import|clip-percentile|@|${WORK}/none.sgy --out ${WORK}/imported")
+list(APPEND cases "import|brick-size|@|${WORK}/none.sgy --out ${WORK}/imported --format hdf5")
 foreach(option demo-size width height step occlusion-interval cone-angle absorption ambient
                vertical-scale downsample repeat)
   list(APPEND cases "render|${option}|@|--demo --out ${WORK}/r.png")

@@ -210,16 +210,20 @@ int runSurveyInfo(const QStringList& arguments) {
 int runImport(const QStringList& arguments) {
     QCommandLineParser parser;
     parser.setApplicationDescription(
-        QStringLiteral("Imports a post-stack 3D SEG-Y file into a dataset folder (volume.pvol + "
-                       "survey.json), float32 as stored "
-                       "or quantised to uint8."));
+        QStringLiteral("Imports a post-stack 3D SEG-Y file into a dataset folder (survey.json and "
+                       "volume.pvol, or volume.h5: the bricked multi-resolution HDF5 store, "
+                       "written streaming), float32 as stored or quantised to uint8."));
     parser.addHelpOption();
     parser.addPositionalArgument("file", "The SEG-Y file.");
     addSegyOptions(parser);
     parser.addOptions({
         {"out", "Output dataset folder.", "DIR"},
         {"force", "Replace the dataset that DIR already holds."},
-        {"format", "float32 (as stored) or uint8 (quantised).", "format", "float32"},
+        {"format", "pvol (memory-mapped) or hdf5 (bricked store with levels of detail).", "format",
+         "pvol"},
+        {"type", "float32 (as stored) or uint8 (quantised).", "type", "float32"},
+        {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
+        {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
         {"clip-percentile", "uint8: symmetric clip at this percentile (and 100 − it).", "P", "0.5"},
         {"quiet", "No progress output."},
     });
@@ -231,11 +235,29 @@ int runImport(const QStringList& arguments) {
         ImportOptions options;
         options.read = readOptions(parser);
         options.epsg = crsOption(parser);
-        const QString format = parser.value("format");
+        // --format float32|uint8 is the older spelling of --type (for a .pvol).
+        const QString formatValue = parser.value("format");
+        const bool formatIsType = formatValue == "float32" || formatValue == "uint8";
+        if (formatValue == "hdf5")
+            options.format = VolumeFormat::Hdf5;
+        else if (formatValue != "pvol" && !formatIsType)
+            throw Error("--format must be pvol or hdf5");
+        if (formatIsType && parser.isSet("type"))
+            throw Error("--format " + formatValue.toStdString() + " and --type: give --type only");
+        const QString format = formatIsType ? formatValue : parser.value("type");
         if (format == "uint8")
             options.output = VoxelType::UInt8;
         else if (format != "float32")
-            throw Error("--format must be uint8 or float32");
+            throw Error("--type must be uint8 or float32");
+        const QString compression = parser.value("compression");
+        if (compression == "deflate")
+            options.store.compression = StoreCompression::Deflate;
+        else if (compression != "none")
+            throw Error("--compression must be none or deflate");
+        options.store.brickSize = integerOption(parser, "brick-size", 8, 512);
+        if (options.format != VolumeFormat::Hdf5 &&
+            (parser.isSet("compression") || parser.isSet("brick-size")))
+            throw Error("--compression and --brick-size apply to --format hdf5 only");
         options.quantize.percentile = numberOption(parser, "clip-percentile", 0, 49.99);
         options.existing =
             parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
@@ -261,7 +283,8 @@ int runImport(const QStringList& arguments) {
                       .arg(s.crosslines.last)
                       .arg(s.z.count)
                       .arg(QString::fromStdString(describe(result.info.format)),
-                           parser.value("out"), format));
+                           parser.value("out"),
+                           format + (options.format == VolumeFormat::Hdf5 ? ", HDF5 store" : "")));
         if (result.info.missingTraces > 0)
             printLine(QStringLiteral("filled %1 missing traces with zeros")
                           .arg(result.info.missingTraces));

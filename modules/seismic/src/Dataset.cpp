@@ -7,6 +7,7 @@
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/core/FileChecks.h"
+#include "penumbra/store/Hdf5Store.h"
 #include "penumbra/survey/SurveyJson.h"
 
 namespace penumbra {
@@ -20,8 +21,8 @@ constexpr int kManifestVersion = 1;
 // The files a dataset folder may hold: those Penumbra writes into it, and the hidden temporary
 // files of interrupted writes. Anything else belongs to the user.
 bool isDatasetFile(const std::string& name) {
-    if (name == kVolumeFileName || name == kSurveyFileName || name == kDatasetManifestName ||
-        name == "synthetic.json")
+    if (name == kVolumeFileName || name == kStoreFileName || name == kSurveyFileName ||
+        name == kDatasetManifestName || name == "synthetic.json")
         return true;
     if (name.rfind("horizon_", 0) == 0 && name.size() > 12 &&
         name.compare(name.size() - 4, 4, ".txt") == 0)
@@ -64,12 +65,13 @@ void checkManifest(const fs::path& folder) {
                                            " bytes where the dataset manifest lists " +
                                            std::to_string(f["bytes"].get<uint64_t>()) +
                                            ": the dataset was changed or damaged");
-        hasVolume |= name == kVolumeFileName;
+        hasVolume |= name == kVolumeFileName || name == kStoreFileName;
         hasSurvey |= name == kSurveyFileName;
     }
     if (!hasVolume || !hasSurvey)
         throw Error(manifest.string(),
-                    std::string("lists no ") + (hasVolume ? kSurveyFileName : kVolumeFileName));
+                    std::string("lists no ") +
+                        (hasVolume ? kSurveyFileName : "volume (volume.pvol or volume.h5)"));
 }
 
 }  // namespace
@@ -89,13 +91,19 @@ Dataset openDataset(const fs::path& folderOrVolume) {
     std::error_code ec;
     // Interrupted writes may have left a folder aside (put back) or staging folders (removed).
     cleanUpStagedFolders(folderOrVolume);
-    if (folderOrVolume.extension() == kVolumeFileExtension)
-        cleanUpStagedFolders(folderOrVolume.parent_path());
+    const bool isVolumeFile = folderOrVolume.extension() == kVolumeFileExtension ||
+                              folderOrVolume.extension() == kStoreFileExtension;
+    if (isVolumeFile) cleanUpStagedFolders(folderOrVolume.parent_path());
     if (!fs::exists(folderOrVolume, ec)) throw Error(folderOrVolume.string(), "file not found");
     const bool isFolder = fs::is_directory(folderOrVolume, ec);
     d.folder = isFolder ? folderOrVolume : folderOrVolume.parent_path();
     if (d.folder.empty()) d.folder = ".";
-    d.volumePath = isFolder ? folderOrVolume / kVolumeFileName : folderOrVolume;
+    // A folder's volume is its volume.pvol, or its store where it has one instead.
+    d.volumePath = !isFolder ? folderOrVolume
+                   : notARegularFile(folderOrVolume / kVolumeFileName) &&
+                           !notARegularFile(folderOrVolume / kStoreFileName)
+                       ? folderOrVolume / kStoreFileName
+                       : folderOrVolume / kVolumeFileName;
     // A volume beside a survey definition belongs to a dataset, which must then be complete.
     const bool inDataset = isFolder || !notARegularFile(d.folder / kDatasetManifestName) ||
                            !notARegularFile(d.folder / kSurveyFileName);
@@ -107,7 +115,13 @@ Dataset openDataset(const fs::path& folderOrVolume) {
                         std::string("not a Penumbra dataset folder: no ") + kVolumeFileName);
         checkManifest(d.folder);
     }
-    d.volume = openVolume(d.volumePath, &d.info);
+    if (d.volumePath.extension() == kStoreFileExtension) {
+        d.store = openHdf5Store(d.volumePath);
+        d.volume = d.store->readLevel(0);
+        d.info = {d.volume.shape(), d.volume.type(), d.volume.mapping(), d.store->statistics(), 0};
+    } else {
+        d.volume = openVolume(d.volumePath, &d.info);
+    }
     const auto surveyPath = d.folder / kSurveyFileName;
     if (inDataset) {
         d.survey = loadSurvey(surveyPath);
@@ -121,6 +135,8 @@ Dataset openDataset(const fs::path& folderOrVolume) {
                             std::to_string(shape.inlines) + " × " +
                             std::to_string(shape.crosslines) + " × " +
                             std::to_string(shape.samples) + ")");
+    } else if (d.store) {
+        d.survey = d.store->survey();  // a lone store carries its survey
     } else {
         d.survey = defaultSurveyFor(d.volume.shape());
         d.survey.name = d.volumePath.stem().string();

@@ -1,6 +1,7 @@
 #include "penumbra/seismic/Import.h"
 
 #include <cstring>
+#include <functional>
 
 #include "penumbra/core/Error.h"
 #include "penumbra/survey/Geodesy.h"
@@ -10,7 +11,10 @@ namespace penumbra {
 namespace detail {
 void readSegyInto(const SegyInfo& info, const SegyReadOptions& options, Volume& volume,
                   const ProgressCallback& progress);
-}
+void readSegyByInline(const SegyInfo& info, const SegyReadOptions& options,
+                      const std::function<void(const float*)>& deliver,
+                      const ProgressCallback& progress);
+}  // namespace detail
 
 namespace {
 
@@ -20,12 +24,99 @@ ProgressCallback subRange(const ProgressCallback& progress, double from, double 
     return [=](double f) { return progress(from + (to - from) * f); };
 }
 
+const std::byte* bytesOf(const void* p) {
+    return static_cast<const std::byte*>(p);
+}
+
+// The second statistics pass over a finished store's level 0, a brick layer at a time.
+// `amplitudes(raw, n)` gives the n voxels' amplitudes.
+template <typename Amplitudes>
+void histogramPass(const Hdf5StoreWriter& store, const VolumeShape& shape, VoxelType type,
+                   int64_t step, StatisticsBuilder& builder, Amplitudes&& amplitudes) {
+    builder.startHistogram();
+    std::vector<std::byte> raw(static_cast<std::size_t>(step * shape.crosslines * shape.samples) *
+                               voxelBytes(type));
+    for (int64_t il = 0; il < shape.inlines; il += step) {
+        const int64_t count = std::min(step, shape.inlines - il);
+        store.readInlines(il, count, raw.data());
+        builder.addToHistogram(amplitudes(
+            raw.data(), static_cast<std::size_t>(count * shape.crosslines * shape.samples)));
+    }
+}
+
+// The HDF5 store, streamed: SEG-Y inline → store, with the statistics' first pass on the way and
+// their second from the store. uint8 first streams float32 into a hidden level-0-only store
+// (quantisation needs the distribution), then quantises it slab by slab into the real one.
+void writeStore(const Survey& s, const std::filesystem::path& path, const ImportOptions& options,
+                const SegyInfo& info, const std::filesystem::path& stagingFolder,
+                const ProgressCallback& progress, VolumeStatistics& statistics) {
+    const VolumeShape shape{s.inlines.count(), s.crosslines.count(), s.z.count};
+    const auto inlineVoxels = static_cast<std::size_t>(shape.crosslines * shape.samples);
+    const int64_t step = options.store.brickSize;
+    auto floatsOf = [](const std::byte* raw, std::size_t n) {
+        return std::span<const float>(reinterpret_cast<const float*>(raw), n);
+    };
+    const bool quantise = options.output == VoxelType::UInt8;
+    StoreWriteOptions floatOptions = options.store;
+    if (quantise) floatOptions = {.brickSize = options.store.brickSize, .coarseLevels = false};
+    Hdf5StoreWriter floats(quantise ? stagingFolder / ".staging-float32.h5" : path, shape,
+                           VoxelType::Float32, {}, floatOptions);
+    StatisticsBuilder floatStats;
+    detail::readSegyByInline(
+        info, options.read,
+        [&](const float* line) {
+            floatStats.addToRange({line, inlineVoxels});
+            floats.appendInlines(bytesOf(line), 1);
+        },
+        subRange(progress, 0.1, quantise ? 0.6 : 0.9));
+    floats.finish();
+    histogramPass(floats, shape, VoxelType::Float32, step, floatStats, floatsOf);
+    if (!quantise) {
+        statistics = floatStats.result();
+        floats.commit(s, statistics);
+        return;
+    }
+    if (!reportProgress(progress, 0.7)) throw Cancelled();
+    const auto [lo, hi] = quantizeRange(floatStats.result(), options.quantize);
+    const ValueMapping mapping{lo, (hi - lo) / 255.0};
+    const double toCode = 255.0 / (hi - lo);
+    Volume table = Volume::allocate({1, 1, 1}, VoxelType::UInt8, mapping);
+    const std::array<float, 256> amplitudeOf = table.codeAmplitudes();
+    std::vector<float> amplitudes(static_cast<std::size_t>(step) * inlineVoxels);
+    auto codesToAmplitudes = [&](const std::byte* raw, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i)
+            amplitudes[i] = amplitudeOf[static_cast<uint8_t>(raw[i])];
+        return std::span<const float>(amplitudes.data(), n);
+    };
+    Hdf5StoreWriter codes(path, shape, VoxelType::UInt8, mapping, options.store);
+    StatisticsBuilder codeStats;
+    std::vector<float> slab(static_cast<std::size_t>(step) * inlineVoxels);
+    std::vector<uint8_t> quantised(slab.size());
+    for (int64_t il = 0; il < shape.inlines; il += step) {
+        const int64_t count = std::min(step, shape.inlines - il);
+        const std::size_t n = static_cast<std::size_t>(count) * inlineVoxels;
+        floats.readInlines(il, count, reinterpret_cast<std::byte*>(slab.data()));
+        for (std::size_t i = 0; i < n; ++i) quantised[i] = quantizedCode(slab[i], lo, toCode);
+        codeStats.addToRange(codesToAmplitudes(bytesOf(quantised.data()), n));
+        codes.appendInlines(bytesOf(quantised.data()), count);
+        if (!reportProgress(progress, 0.7 + 0.2 * double(il + count) / double(shape.inlines)))
+            throw Cancelled();
+    }
+    codes.finish();
+    histogramPass(codes, shape, VoxelType::UInt8, step, codeStats, codesToAmplitudes);
+    statistics = codeStats.result();
+    codes.commit(s, statistics);
+}
+
 // Writes the volume, the survey and the manifest into the staging folder and swaps it in.
 void writeDataset(ImportResult& result, DatasetWriter& dataset, const ImportOptions& options,
                   const std::filesystem::path& segyPath, const ProgressCallback& progress) {
     const Survey& s = result.info.survey;
     const VolumeShape shape{s.inlines.count(), s.crosslines.count(), s.z.count};
-    if (options.output == VoxelType::Float32) {
+    if (options.format == VolumeFormat::Hdf5) {
+        writeStore(s, dataset.storePath(), options, result.info, dataset.folder(), progress,
+                   result.statistics);
+    } else if (options.output == VoxelType::Float32) {
         VolumeFileWriter writer(dataset.volumePath(), shape, VoxelType::Float32);
         detail::readSegyInto(result.info, options.read, writer.volume(),
                              subRange(progress, 0.1, 0.9));
@@ -46,7 +137,8 @@ void writeDataset(ImportResult& result, DatasetWriter& dataset, const ImportOpti
         std::memcpy(writer.volume().mutableData(), quantised.data(), quantised.byteSize());
         writer.commit(subRange(progress, 0.9, 0.99));
     }
-    result.statistics = readVolumeInfo(dataset.volumePath()).statistics;
+    if (options.format == VolumeFormat::Native)
+        result.statistics = readVolumeInfo(dataset.volumePath()).statistics;
     saveSurvey(dataset.surveyPath(), s);
     if (!reportProgress(progress, 0.995)) throw Cancelled();
     dataset.commit("penumbra import " + segyPath.filename().string(), options.commitObserver);
@@ -68,7 +160,8 @@ ImportResult importSegy(const std::filesystem::path& segyPath,
 
     DatasetWriter dataset(outputFolder, options.existing);
     dataset.write([&] { writeDataset(result, dataset, options, segyPath, progress); });
-    result.volumePath = dataset.target() / kVolumeFileName;
+    result.volumePath = dataset.target() /
+                        (options.format == VolumeFormat::Hdf5 ? kStoreFileName : kVolumeFileName);
     result.surveyPath = dataset.target() / kSurveyFileName;
     reportProgress(progress, 1.0);
     return result;

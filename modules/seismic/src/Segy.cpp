@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -716,6 +717,46 @@ void readSegyInto(const SegyInfo& info, const SegyReadOptions& options, Volume& 
             throw Cancelled();
     }
     reportProgress(progress, 1.0);
+}
+
+void readSegyByInline(const SegyInfo& info, const SegyReadOptions& options,
+                      const std::function<void(const float*)>& deliver,
+                      const ProgressCallback& progress) {
+    SegyReader reader(info.path, info.endianness);
+    reader.enableMapping();
+    const Layout& layout = reader.layout();
+    const Survey& s = info.survey;
+    if (layout.samples != s.z.count || layout.traces != info.traceCount)
+        throw Error(info.path, "file changed since it was scanned");
+    const int64_t crosslines = s.crosslines.count(), samples = s.z.count;
+    // Which trace fills each bin (-1: none; a later trace for the same bin wins, as in
+    // readSegyInto): 4 bytes per bin, so the traces can be visited inline by inline whatever the
+    // file's sorting.
+    std::vector<int32_t> traceOfBin(static_cast<std::size_t>(s.inlines.count() * crosslines), -1);
+    for (int t = 0; t < layout.traces; ++t) {
+        const TraceHeaderValues h = reader.traceHeader(t, options.headerBytes);
+        if (!s.inlines.contains(h.il) || !s.crosslines.contains(h.xl))
+            throw Error(info.path, "trace " + std::to_string(t) +
+                                       " has inline/crossline outside the scanned geometry");
+        const auto il = static_cast<int64_t>(s.inlines.indexOf(h.il));
+        const auto xl = static_cast<int64_t>(s.crosslines.indexOf(h.xl));
+        traceOfBin[static_cast<std::size_t>(il * crosslines + xl)] = t;
+        if (t % 4096 == 0 && !reportProgress(progress, 0.1 * t / layout.traces)) throw Cancelled();
+    }
+    std::vector<float> line(static_cast<std::size_t>(crosslines * samples));
+    for (int64_t il = 0; il < s.inlines.count(); ++il) {
+        for (int64_t xl = 0; xl < crosslines; ++xl) {
+            float* trace = line.data() + xl * samples;
+            const int32_t t = traceOfBin[static_cast<std::size_t>(il * crosslines + xl)];
+            if (t >= 0)
+                reader.readTrace(t, trace);
+            else
+                std::fill(trace, trace + samples, 0.0f);  // a missing trace, as readSegyInto
+        }
+        deliver(line.data());
+        if (!reportProgress(progress, 0.1 + 0.9 * double(il + 1) / double(s.inlines.count())))
+            throw Cancelled();
+    }
 }
 
 }  // namespace detail

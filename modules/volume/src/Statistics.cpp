@@ -141,6 +141,53 @@ VolumeStatistics computeStatistics(const Volume& volume, int bins) {
     return stats;
 }
 
+StatisticsBuilder::StatisticsBuilder(int bins) {
+    stats_.histogram.assign(static_cast<std::size_t>(std::max(bins, 1)), 0);
+    stats_.min = std::numeric_limits<double>::infinity();
+    stats_.max = -stats_.min;
+}
+
+void StatisticsBuilder::addToRange(std::span<const float> values) {
+    if (histogramStarted_) throw Error("statistics: a value was added to the range too late");
+    for (const float value : values) {
+        const double v = value;
+        if (!std::isfinite(v)) continue;
+        stats_.min = std::min(stats_.min, v);
+        stats_.max = std::max(stats_.max, v);
+        sum_ += v;
+        sumSquares_ += v * v;
+    }
+}
+
+void StatisticsBuilder::startHistogram() {
+    if (!std::isfinite(stats_.min)) stats_.min = stats_.max = 0.0;
+    const double bins = static_cast<double>(stats_.histogram.size());
+    scale_ = stats_.max > stats_.min ? bins / (stats_.max - stats_.min) : 0.0;
+    histogramStarted_ = true;
+}
+
+void StatisticsBuilder::addToHistogram(std::span<const float> values) {
+    if (!histogramStarted_) throw Error("statistics: the histogram was not started");
+    const auto last = static_cast<int64_t>(stats_.histogram.size()) - 1;
+    for (const float value : values) {
+        const double v = value;
+        if (!std::isfinite(v)) continue;
+        const auto b = std::min<int64_t>(static_cast<int64_t>((v - stats_.min) * scale_), last);
+        ++stats_.histogram[static_cast<std::size_t>(b)];
+        ++stats_.count;
+    }
+}
+
+VolumeStatistics StatisticsBuilder::result() const {
+    VolumeStatistics out = stats_;
+    if (!histogramStarted_) throw Error("statistics: the histogram was not started");
+    if (out.count > 0) {
+        out.mean = sum_ / static_cast<double>(out.count);
+        out.rms = std::sqrt(sumSquares_ / static_cast<double>(out.count));
+    }
+    return out;
+}
+
 double exactPercentile(std::span<const float> values, double p) {
     if (values.empty()) return 0.0;
     std::vector<float> sorted(values.begin(), values.end());
@@ -193,11 +240,8 @@ Volume quantizeToUInt8(const Volume& volume, const VolumeStatistics& stats,
     const int64_t traces = volume.shape().traceCount();
     const int64_t samples = volume.shape().samples;
     parallelFor(0, traces, [&](int64_t t) {
-        for (int64_t i = t * samples; i < (t + 1) * samples; ++i) {
-            const double v = in[i];
-            const double code = std::isfinite(v) ? std::round((v - lo) * toCode) : 127.0;
-            codes[i] = static_cast<uint8_t>(std::clamp(code, 0.0, 255.0));
-        }
+        for (int64_t i = t * samples; i < (t + 1) * samples; ++i)
+            codes[i] = quantizedCode(in[i], lo, toCode);
     });
     return out;
 }

@@ -5,6 +5,7 @@
 
 #include "penumbra/core/Error.h"
 #include "penumbra/core/StagedFolder.h"
+#include "penumbra/store/VolumeStore.h"
 #include "penumbra/survey/Survey.h"
 #include "penumbra/volume/VolumeFile.h"
 
@@ -16,6 +17,7 @@ namespace penumbra {
 // manifest is never opened as a dataset.
 inline constexpr const char* kSurveyFileName = "survey.json";
 inline constexpr const char* kVolumeFileName = "volume.pvol";
+inline constexpr const char* kStoreFileName = "volume.h5";  // the HDF5 store, in place of the .pvol
 inline constexpr const char* kDatasetManifestName = "dataset.json";
 
 struct Dataset {
@@ -24,10 +26,15 @@ struct Dataset {
     Survey survey;
     Volume volume;
     VolumeFileInfo info;  // shape, type, mapping and statistics from the header
+    // The HDF5 store the volume came from (null for a .pvol). Its level 0 is read into `volume`
+    // when the dataset opens; the coarser levels stay on disk.
+    std::shared_ptr<const VolumeStore> store;
 };
 
-// Opens a dataset folder, or a .pvol file. A .pvol inside a dataset folder (one with a manifest or
-// a survey.json) opens that dataset; a lone .pvol gets a survey of unit bins numbered from 1.
+// Opens a dataset folder, a .pvol file or an HDF5 store (.h5). A volume file inside a dataset
+// folder (one with a manifest or a survey.json) opens that dataset; a lone .pvol gets a survey of
+// unit bins numbered from 1, a lone store the survey its attributes hold. A folder holds
+// volume.pvol or volume.h5.
 // Checks that survey and volume agree, and first removes what interrupted writes of this
 // folder left behind. Throws penumbra::Error naming the file and the problem.
 Dataset openDataset(const std::filesystem::path& folderOrVolume);
@@ -61,6 +68,7 @@ class DatasetWriter {
     const std::filesystem::path& folder() const { return staging_.path(); }
     const std::filesystem::path& target() const { return staging_.target(); }
     std::filesystem::path volumePath() const { return folder() / kVolumeFileName; }
+    std::filesystem::path storePath() const { return folder() / kStoreFileName; }
     std::filesystem::path surveyPath() const { return folder() / kSurveyFileName; }
 
     // `writtenBy` names the command, for the record ("penumbra import f3.sgy").

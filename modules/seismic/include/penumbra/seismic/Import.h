@@ -5,12 +5,19 @@
 
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/seismic/Segy.h"
+#include "penumbra/store/Hdf5Store.h"
 
 namespace penumbra {
 
+// The volume file an import writes: Penumbra's memory-mapped .pvol (volume.pvol), or the
+// bricked multi-resolution HDF5 store (volume.h5), which is written streaming.
+enum class VolumeFormat { Native, Hdf5 };
+
 struct ImportOptions {
     SegyReadOptions read;
-    VoxelType output = VoxelType::Float32;               // float32 as stored, or quantised to uint8
+    VoxelType output = VoxelType::Float32;  // float32 as stored, or quantised to uint8
+    VolumeFormat format = VolumeFormat::Native;
+    StoreWriteOptions store;                             // for VolumeFormat::Hdf5
     QuantizeOptions quantize;                            // for uint8 output
     std::optional<int> epsg;                             // CRS of the CDP coordinates
     ExistingDataset existing = ExistingDataset::Refuse;  // an output folder holding a dataset
@@ -30,6 +37,8 @@ struct ImportResult {
 // dataset there is replaced only with ExistingDataset::Replace. Progress runs 0 → 1 over the
 // header scan, the trace read and the statistics; returning false cancels. A file whose CDP X/Y
 // cannot georeference the survey is imported with line-number geometry (SegyInfo says why).
+// VolumeFormat::Hdf5 streams the file inline by inline and never holds the cube: its memory is
+// one brick layer per level (Hdf5StoreWriter) plus 4 bytes per bin.
 ImportResult importSegy(const std::filesystem::path& segyPath,
                         const std::filesystem::path& outputFolder,
                         const ImportOptions& options = {}, const ProgressCallback& progress = {});

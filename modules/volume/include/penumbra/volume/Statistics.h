@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -29,6 +31,25 @@ struct VolumeStatistics {
 
 VolumeStatistics computeStatistics(const Volume& volume, int bins = 4096);
 
+// The same statistics, gathered from a volume that arrives in pieces (an import that never holds
+// the whole cube): every value once through addToRange(), then every value once more through
+// addToHistogram(). min, max, count and the histogram equal computeStatistics()'s exactly; mean
+// and rms differ only by the order of the sums (relative 1e-12 for 1e9 values).
+class StatisticsBuilder {
+  public:
+    explicit StatisticsBuilder(int bins = 4096);
+    void addToRange(std::span<const float> values);
+    // Ends the first pass: the histogram's bins span the range found.
+    void startHistogram();
+    void addToHistogram(std::span<const float> values);
+    VolumeStatistics result() const;
+
+  private:
+    VolumeStatistics stats_;
+    double sum_ = 0.0, sumSquares_ = 0.0, scale_ = 0.0;
+    bool histogramStarted_ = false;
+};
+
 // Exact percentile of a small set of values (sorts a copy); the reference for tests.
 double exactPercentile(std::span<const float> values, double p);
 
@@ -47,6 +68,13 @@ struct QuantizeOptions {
 // The amplitude range [lo, hi] the options select on these statistics.
 std::pair<double, double> quantizeRange(const VolumeStatistics& stats,
                                         const QuantizeOptions& options);
+
+// One amplitude's uint8 code for the range [lo, hi], toCode = 255 / (hi − lo); NaN and infinity
+// map to the middle code.
+inline uint8_t quantizedCode(double value, double lo, double toCode) {
+    const double code = std::isfinite(value) ? std::round((value - lo) * toCode) : 127.0;
+    return static_cast<uint8_t>(std::clamp(code, 0.0, 255.0));
+}
 
 // float32 → uint8: code = round((v − lo) / (hi − lo) · 255), clipped to [0, 255]. The returned
 // volume's mapping() turns codes back into amplitudes (offset lo, scale (hi − lo)/255).

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "penumbra/core/Progress.h"
+#include "penumbra/survey/Survey.h"
+#include "penumbra/volume/Statistics.h"
+#include "penumbra/volume/Volume.h"
+
+namespace penumbra {
+
+// A bricked multi-resolution volume store: the survey's voxels at full resolution (level 0) and
+// at each coarser level of detail, each level 2× coarser per axis than the one before, read by
+// boxes so that nothing needs the whole cube in memory. HDF5 on a local disk is the one
+// implementation (Hdf5Store.h); docs/architecture.md sketches how a cloud store plugs in.
+
+inline constexpr int kDefaultBrickSize = 64;
+// Levels are added until no axis exceeds this many voxels.
+inline constexpr int64_t kCoarsestLevelEdge = 128;
+
+enum class StoreCompression { None, Deflate };
+const char* toString(StoreCompression compression);
+
+// The shapes of a volume's levels: level 0 is `shape`; each next level has ceil(n / 2) voxels
+// along each axis of the one before, until no axis exceeds kCoarsestLevelEdge.
+std::vector<VolumeShape> levelShapes(const VolumeShape& shape);
+
+// One coarse inline of the next level from two consecutive inlines of a level (`second` null for
+// a last, unpaired inline): each coarse voxel is the mean of the 2 × 2 × 2 voxels it covers, or of
+// those that exist at an odd edge. float32 sums in double and rounds once; uint8 rounds the mean
+// of the codes half up. `crosslines` × `samples` is the fine inline's shape.
+void downsampleInlines(VoxelType type, const std::byte* first, const std::byte* second,
+                       int64_t crosslines, int64_t samples, std::byte* coarse);
+
+// A box of voxels of one level, in survey order: [begin, begin + size) along inline, crossline
+// and sample.
+struct VoxelBox {
+    std::array<int64_t, 3> begin{};
+    std::array<int64_t, 3> size{};
+    int64_t voxelCount() const { return size[0] * size[1] * size[2]; }
+};
+
+// What a store holds, from its attributes.
+struct StoreLayout {
+    VoxelType type = VoxelType::Float32;
+    ValueMapping mapping;
+    int brickSize = kDefaultBrickSize;
+    StoreCompression compression = StoreCompression::None;
+    std::vector<VolumeShape> levels;  // levels[0] is the full resolution
+    VolumeShape shape() const { return levels.empty() ? VolumeShape{} : levels.front(); }
+};
+
+// The read side of a store. Implementations are safe to read from several threads at once.
+class VolumeStore {
+  public:
+    virtual ~VolumeStore() = default;
+    virtual const std::filesystem::path& path() const = 0;
+    virtual const StoreLayout& layout() const = 0;
+    virtual const VolumeStatistics& statistics() const = 0;
+    virtual const Survey& survey() const = 0;
+    // Reads a box of a level into `out` (box.voxelCount() voxels of the store's type, survey
+    // order within the box). Throws penumbra::Error naming the file for a box outside the level
+    // or data that cannot be read (a damaged or truncated file).
+    virtual void read(int level, const VoxelBox& box, std::byte* out) const = 0;
+
+    // A whole level as a volume in memory (with the store's value mapping).
+    Volume readLevel(int level, const ProgressCallback& progress = {}) const;
+    // Slices of a level by 0-based index, as Volume's (amplitudes, mapping applied).
+    Slice2D inlineSlice(int level, int64_t il) const;
+    Slice2D crosslineSlice(int level, int64_t xl) const;
+    Slice2D timeSlice(int level, int64_t z) const;
+};
+
+// Statistics of a store's level 0, from two passes of inline slabs one brick thick.
+VolumeStatistics computeStatistics(const VolumeStore& store, int bins = 4096);
+
+}  // namespace penumbra

@@ -1,0 +1,180 @@
+#include "penumbra/store/VolumeStore.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "penumbra/core/Error.h"
+
+namespace penumbra {
+
+const char* toString(StoreCompression compression) {
+    return compression == StoreCompression::Deflate ? "deflate" : "none";
+}
+
+std::vector<VolumeShape> levelShapes(const VolumeShape& shape) {
+    std::vector<VolumeShape> levels{shape};
+    auto half = [](int64_t n) { return (n + 1) / 2; };
+    while (std::max({levels.back().inlines, levels.back().crosslines, levels.back().samples}) >
+           kCoarsestLevelEdge) {
+        const VolumeShape& s = levels.back();
+        levels.push_back({half(s.inlines), half(s.crosslines), half(s.samples)});
+    }
+    return levels;
+}
+
+namespace {
+
+template <typename T>
+void downsample(const T* first, const T* second, int64_t crosslines, int64_t samples, T* coarse) {
+    const int64_t coarseXl = (crosslines + 1) / 2, coarseZ = (samples + 1) / 2;
+    const int inlineCount = second ? 2 : 1;
+    for (int64_t j = 0; j < coarseXl; ++j) {
+        const int64_t xl0 = 2 * j, xlCount = std::min<int64_t>(2, crosslines - xl0);
+        for (int64_t k = 0; k < coarseZ; ++k) {
+            const int64_t z0 = 2 * k, zCount = std::min<int64_t>(2, samples - z0);
+            using Sum = std::conditional_t<std::is_same_v<T, float>, double, uint32_t>;
+            Sum sum = 0;
+            for (int i = 0; i < inlineCount; ++i) {
+                const T* line = i == 0 ? first : second;
+                for (int64_t x = xl0; x < xl0 + xlCount; ++x)
+                    for (int64_t z = z0; z < z0 + zCount; ++z) sum += line[x * samples + z];
+            }
+            const auto count = static_cast<uint32_t>(inlineCount * xlCount * zCount);
+            if constexpr (std::is_same_v<T, float>)
+                coarse[j * coarseZ + k] = static_cast<float>(sum / count);
+            else
+                coarse[j * coarseZ + k] = static_cast<uint8_t>((sum + count / 2) / count);
+        }
+    }
+}
+
+}  // namespace
+
+void downsampleInlines(VoxelType type, const std::byte* first, const std::byte* second,
+                       int64_t crosslines, int64_t samples, std::byte* coarse) {
+    if (type == VoxelType::Float32)
+        downsample(reinterpret_cast<const float*>(first), reinterpret_cast<const float*>(second),
+                   crosslines, samples, reinterpret_cast<float*>(coarse));
+    else
+        downsample(reinterpret_cast<const uint8_t*>(first),
+                   reinterpret_cast<const uint8_t*>(second), crosslines, samples,
+                   reinterpret_cast<uint8_t*>(coarse));
+}
+
+Volume VolumeStore::readLevel(int level, const ProgressCallback& progress) const {
+    const StoreLayout& l = layout();
+    if (level < 0 || level >= static_cast<int>(l.levels.size()))
+        throw Error(path().string(), "has no level " + std::to_string(level));
+    const VolumeShape shape = l.levels[static_cast<std::size_t>(level)];
+    Volume volume = Volume::allocate(shape, l.type, l.mapping);
+    const int64_t step = l.brickSize;
+    const std::size_t inlineBytes =
+        static_cast<std::size_t>(shape.crosslines * shape.samples) * voxelBytes(l.type);
+    for (int64_t il = 0; il < shape.inlines; il += step) {
+        const int64_t count = std::min(step, shape.inlines - il);
+        read(level, {{il, 0, 0}, {count, shape.crosslines, shape.samples}},
+             volume.mutableData() + static_cast<std::size_t>(il) * inlineBytes);
+        if (!reportProgress(progress, double(il + count) / double(shape.inlines)))
+            throw Cancelled();
+    }
+    return volume;
+}
+
+namespace {
+
+Slice2D sliceOf(const VolumeStore& store, int level, const VoxelBox& box, int64_t width,
+                int64_t height, bool transpose) {
+    const StoreLayout& l = store.layout();
+    std::vector<std::byte> raw(static_cast<std::size_t>(box.voxelCount()) * voxelBytes(l.type));
+    store.read(level, box, raw.data());
+    Slice2D slice{width, height, std::vector<float>(static_cast<std::size_t>(width * height))};
+    for (int64_t i = 0; i < width * height; ++i) {
+        float v;
+        if (l.type == VoxelType::Float32)
+            std::memcpy(&v, raw.data() + i * 4, 4);
+        else
+            v = static_cast<float>(l.mapping.offset +
+                                   l.mapping.scale * static_cast<double>(uint8_t(raw[i])));
+        // The box is read with the slice's columns slowest; transpose puts rows first.
+        const int64_t column = transpose ? i / height : i % width;
+        const int64_t row = transpose ? i % height : i / width;
+        slice.values[static_cast<std::size_t>(row * width + column)] = v;
+    }
+    return slice;
+}
+
+void checkIndex(const VolumeStore& store, int level, int64_t index, int64_t limit,
+                const char* axis) {
+    if (index < 0 || index >= limit)
+        throw Error(store.path().string(), std::string(axis) + " index " + std::to_string(index) +
+                                               " outside level " + std::to_string(level));
+}
+
+VolumeShape levelShape(const VolumeStore& store, int level) {
+    const auto& levels = store.layout().levels;
+    if (level < 0 || level >= static_cast<int>(levels.size()))
+        throw Error(store.path().string(), "has no level " + std::to_string(level));
+    return levels[static_cast<std::size_t>(level)];
+}
+
+}  // namespace
+
+// Slice layouts follow Volume's: inline (width crosslines, height samples), crossline (width
+// inlines, height samples), time slice (width crosslines, height inlines).
+Slice2D VolumeStore::inlineSlice(int level, int64_t il) const {
+    const VolumeShape s = levelShape(*this, level);
+    checkIndex(*this, level, il, s.inlines, "inline");
+    return sliceOf(*this, level, {{il, 0, 0}, {1, s.crosslines, s.samples}}, s.crosslines,
+                   s.samples, true);
+}
+
+Slice2D VolumeStore::crosslineSlice(int level, int64_t xl) const {
+    const VolumeShape s = levelShape(*this, level);
+    checkIndex(*this, level, xl, s.crosslines, "crossline");
+    return sliceOf(*this, level, {{0, xl, 0}, {s.inlines, 1, s.samples}}, s.inlines, s.samples,
+                   true);
+}
+
+Slice2D VolumeStore::timeSlice(int level, int64_t z) const {
+    const VolumeShape s = levelShape(*this, level);
+    checkIndex(*this, level, z, s.samples, "sample");
+    return sliceOf(*this, level, {{0, 0, z}, {s.inlines, s.crosslines, 1}}, s.crosslines, s.inlines,
+                   false);
+}
+
+VolumeStatistics computeStatistics(const VolumeStore& store, int bins) {
+    const StoreLayout& l = store.layout();
+    const VolumeShape shape = l.shape();
+    if (shape.voxelCount() == 0) throw Error(store.path().string(), "holds no voxels");
+    StatisticsBuilder builder(bins);
+    const int64_t step = l.brickSize;
+    const std::size_t slabVoxels =
+        static_cast<std::size_t>(step * shape.crosslines * shape.samples);
+    std::vector<std::byte> raw(slabVoxels * voxelBytes(l.type));
+    std::vector<float> amplitudes(slabVoxels);
+    std::array<float, 256> table{};
+    for (int code = 0; code < 256; ++code)
+        table[static_cast<std::size_t>(code)] =
+            static_cast<float>(l.mapping.offset + l.mapping.scale * code);
+    for (int pass = 0; pass < 2; ++pass) {
+        for (int64_t il = 0; il < shape.inlines; il += step) {
+            const int64_t count = std::min(step, shape.inlines - il);
+            store.read(0, {{il, 0, 0}, {count, shape.crosslines, shape.samples}}, raw.data());
+            const auto n = static_cast<std::size_t>(count * shape.crosslines * shape.samples);
+            if (l.type == VoxelType::Float32)
+                std::memcpy(amplitudes.data(), raw.data(), n * 4);
+            else
+                for (std::size_t i = 0; i < n; ++i)
+                    amplitudes[i] = table[static_cast<std::size_t>(raw[i])];
+            const std::span<const float> values(amplitudes.data(), n);
+            if (pass == 0)
+                builder.addToRange(values);
+            else
+                builder.addToHistogram(values);
+        }
+        if (pass == 0) builder.startHistogram();
+    }
+    return builder.result();
+}
+
+}  // namespace penumbra

@@ -1,0 +1,281 @@
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include "TestSupport.h"
+#include "penumbra/core/Error.h"
+#include "penumbra/store/Hdf5Store.h"
+#include "penumbra/volume/Statistics.h"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Amplitudes that differ at every voxel and along every axis, so that a transposed or shifted
+// read cannot pass.
+Volume makeVolume(VolumeShape shape, VoxelType type) {
+    Volume v = Volume::allocate(
+        shape, type, type == VoxelType::UInt8 ? ValueMapping{-2.0, 0.0157} : ValueMapping{});
+    for (int64_t il = 0; il < shape.inlines; ++il)
+        for (int64_t xl = 0; xl < shape.crosslines; ++xl)
+            for (int64_t z = 0; z < shape.samples; ++z) {
+                const double a = std::sin(0.37 * il + 0.11 * xl * xl) * std::cos(0.05 * z) +
+                                 0.01 * double((il * 31 + xl * 7 + z * 3) % 17);
+                if (type == VoxelType::Float32)
+                    v.mutableF32()[v.index(il, xl, z)] = static_cast<float>(100.0 * a);
+                else
+                    v.mutableU8()[v.index(il, xl, z)] =
+                        static_cast<uint8_t>(std::clamp(std::lround(127.5 + 120.0 * a), 0L, 255L));
+            }
+    return v;
+}
+
+Survey surveyFor(VolumeShape shape) {
+    Survey s;
+    s.name = "store test";
+    s.inlines = {100, 100 + 2 * int(shape.inlines - 1), 2};
+    s.crosslines = {300, 300 + int(shape.crosslines) - 1, 1};
+    s.z = {ZDomain::Time, ZUnit::Milliseconds, 400.0, 4.0, int(shape.samples)};
+    s.transform = {605000.0, 25.0, 0.5, 6070000.0, -0.5, 25.0};
+    s.epsg = 23031;
+    return s;
+}
+
+// Writes `volume` through the writer, in uneven slabs (the writer must not care).
+fs::path writeStore(const fs::path& path, const Volume& volume, StoreWriteOptions options = {}) {
+    Hdf5StoreWriter writer(path, volume.shape(), volume.type(), volume.mapping(), options);
+    const VolumeShape s = volume.shape();
+    const std::size_t inlineBytes =
+        std::size_t(s.crosslines * s.samples) * voxelBytes(volume.type());
+    for (int64_t il = 0; il < s.inlines;) {
+        const int64_t count = std::min<int64_t>(il % 3 + 1, s.inlines - il);
+        writer.appendInlines(volume.data() + std::size_t(il) * inlineBytes, count);
+        il += count;
+    }
+    writer.commit(surveyFor(s), computeStatistics(volume));
+    return path;
+}
+
+// The mean of level 0 over the 2^L box a voxel of level L covers (for shapes divisible by 2^L).
+double directBoxMean(const Volume& fine, int level, int64_t il, int64_t xl, int64_t z) {
+    const int64_t n = int64_t(1) << level;
+    double sum = 0.0;
+    for (int64_t a = 0; a < n; ++a)
+        for (int64_t b = 0; b < n; ++b)
+            for (int64_t c = 0; c < n; ++c) {
+                const int64_t i = fine.index(il * n + a, xl * n + b, z * n + c);
+                sum += fine.type() == VoxelType::Float32 ? fine.f32()[i] : fine.u8()[i];
+            }
+    return sum / double(n * n * n);
+}
+
+void expectRefused(const fs::path& path, const std::string& fragment) {
+    try {
+        openHdf5Store(path);
+        FAIL() << "expected an error for " << path;
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+
+TEST(VolumeStore, LevelShapesHalveUntilNoAxisExceeds128) {
+    const auto levels = levelShapes({1000, 300, 129});
+    ASSERT_EQ(levels.size(), 4u);
+    EXPECT_EQ(levels[1], (VolumeShape{500, 150, 65}));
+    EXPECT_EQ(levels[2], (VolumeShape{250, 75, 33}));
+    EXPECT_EQ(levels[3], (VolumeShape{125, 38, 17}));
+    EXPECT_EQ(levelShapes({128, 128, 128}).size(), 1u);
+}
+
+TEST(VolumeStore, RoundTripKeepsEveryVoxelTheSurveyAndTheStatistics) {
+    const fs::path dir = test::scratchDir();
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8})
+        for (StoreCompression compression : {StoreCompression::None, StoreCompression::Deflate}) {
+            SCOPED_TRACE(std::string(toString(type)) + " " + toString(compression));
+            const Volume volume = makeVolume({37, 21, 150}, type);  // nothing a multiple of 16
+            const fs::path path =
+                dir / (std::string(toString(type)) + toString(compression) + ".h5");
+            writeStore(path, volume, {.brickSize = 16, .compression = compression});
+            const auto store = openHdf5Store(path);
+            EXPECT_EQ(store->layout().type, type);
+            EXPECT_EQ(store->layout().mapping, volume.mapping());
+            EXPECT_EQ(store->layout().compression, compression);
+            EXPECT_EQ(store->layout().levels, levelShapes(volume.shape()));
+            EXPECT_EQ(store->survey(), surveyFor(volume.shape()));
+            const Volume back = store->readLevel(0);
+            ASSERT_EQ(back.shape(), volume.shape());
+            EXPECT_EQ(std::memcmp(back.data(), volume.data(), volume.byteSize()), 0);
+            const VolumeStatistics expected = computeStatistics(volume);
+            EXPECT_EQ(store->statistics().histogram, expected.histogram);
+            EXPECT_EQ(store->statistics().min, expected.min);
+            EXPECT_EQ(store->statistics().mean, expected.mean);
+            // A box across brick boundaries reads what the volume holds there.
+            const VoxelBox box{{13, 5, 30}, {20, 12, 40}};
+            std::vector<std::byte> raw(std::size_t(box.voxelCount()) * voxelBytes(type));
+            store->read(0, box, raw.data());
+            const std::size_t bytes = voxelBytes(type);
+            for (int64_t i = 0; i < box.size[0]; ++i)
+                for (int64_t j = 0; j < box.size[1]; ++j)
+                    for (int64_t k = 0; k < box.size[2]; ++k)
+                        ASSERT_EQ(
+                            std::memcmp(
+                                raw.data() +
+                                    std::size_t((i * box.size[1] + j) * box.size[2] + k) * bytes,
+                                volume.data() +
+                                    std::size_t(volume.index(13 + i, 5 + j, 30 + k)) * bytes,
+                                bytes),
+                            0);
+        }
+}
+
+TEST(VolumeStore, SlicesEqualTheVolumesSlices) {
+    const fs::path dir = test::scratchDir();
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
+        const Volume volume = makeVolume({19, 23, 29}, type);
+        const auto store = openHdf5Store(writeStore(dir / "slices.h5", volume, {.brickSize = 8}));
+        for (int64_t i : {0, 7, 18})
+            EXPECT_EQ(store->inlineSlice(0, i).values, volume.inlineSlice(i).values);
+        for (int64_t i : {0, 8, 22})
+            EXPECT_EQ(store->crosslineSlice(0, i).values, volume.crosslineSlice(i).values);
+        for (int64_t i : {0, 9, 28})
+            EXPECT_EQ(store->timeSlice(0, i).values, volume.timeSlice(i).values);
+        EXPECT_THROW(store->inlineSlice(0, 19), Error);
+        fs::remove(dir / "slices.h5");
+    }
+}
+
+// Three levels (512 → 256 → 128 samples); level 2 is the iterated 2× mean, compared with one
+// direct 4 × 4 × 4 box mean of level 0. float32: each level rounds its double mean to float once,
+// so two levels differ from the direct mean by at most 2 float roundings, < 2.5e-7 of the largest
+// |amplitude| (100). uint8: each level rounds half up (≤ 0.5 code), the direct mean is rounded
+// too (≤ 0.5): integers at most 1 code apart.
+TEST(VolumeStore, CoarseLevelsAreTheBoxFilterOfLevelZero) {
+    const fs::path dir = test::scratchDir();
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
+        SCOPED_TRACE(toString(type));
+        const Volume volume = makeVolume({24, 16, 512}, type);
+        const auto store = openHdf5Store(writeStore(dir / "levels.h5", volume, {.brickSize = 16}));
+        ASSERT_EQ(store->layout().levels.size(), 3u);
+        for (int level : {1, 2}) {
+            const Volume coarse = store->readLevel(level);
+            double worst = 0.0;
+            for (int64_t il = 0; il < coarse.shape().inlines; ++il)
+                for (int64_t xl = 0; xl < coarse.shape().crosslines; ++xl)
+                    for (int64_t z = 0; z < coarse.shape().samples; ++z) {
+                        const double direct = directBoxMean(volume, level, il, xl, z);
+                        const int64_t i = coarse.index(il, xl, z);
+                        const double got =
+                            type == VoxelType::Float32 ? coarse.f32()[i] : coarse.u8()[i];
+                        worst = std::max(worst, type == VoxelType::Float32
+                                                    ? std::abs(got - direct)
+                                                    : std::abs(got - std::floor(direct + 0.5)));
+                    }
+            EXPECT_LE(worst, type == VoxelType::Float32 ? 100.0 * 2.5e-7 : 1.0)
+                << "level " << level;
+        }
+        fs::remove(dir / "levels.h5");
+    }
+}
+
+// At an odd edge a coarse voxel averages only the voxels that exist.
+TEST(VolumeStore, OddEdgesAverageTheVoxelsThatExist) {
+    const float first[] = {1, 2, 3, 4, 5, 6};  // 2 crosslines × 3 samples
+    const float second[] = {7, 8, 9, 10, 11, 12};
+    float coarse[2] = {};
+    downsampleInlines(VoxelType::Float32, reinterpret_cast<const std::byte*>(first),
+                      reinterpret_cast<const std::byte*>(second), 2, 3,
+                      reinterpret_cast<std::byte*>(coarse));
+    EXPECT_EQ(coarse[0], (1 + 2 + 4 + 5 + 7 + 8 + 10 + 11) / 8.0f);
+    EXPECT_EQ(coarse[1], (3 + 6 + 9 + 12) / 4.0f);
+    downsampleInlines(VoxelType::Float32, reinterpret_cast<const std::byte*>(first), nullptr, 2, 3,
+                      reinterpret_cast<std::byte*>(coarse));
+    EXPECT_EQ(coarse[1], (3 + 6) / 2.0f);
+    const uint8_t codes[] = {1, 2, 2, 2};  // mean 1.75 → 2; {1, 2} → 1.5 → 2 (half up)
+    uint8_t code = 0;
+    downsampleInlines(VoxelType::UInt8, reinterpret_cast<const std::byte*>(codes), nullptr, 2, 2,
+                      reinterpret_cast<std::byte*>(&code));
+    EXPECT_EQ(code, 2);
+}
+
+TEST(VolumeStore, StreamedStatisticsEqualTheInMemoryOnes) {
+    const fs::path dir = test::scratchDir();
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
+        const Volume volume = makeVolume({33, 17, 40}, type);
+        const auto store = openHdf5Store(writeStore(dir / "stats.h5", volume, {.brickSize = 8}));
+        const VolumeStatistics expected = computeStatistics(volume),
+                               got = computeStatistics(*store);
+        EXPECT_EQ(got.min, expected.min);
+        EXPECT_EQ(got.max, expected.max);
+        EXPECT_EQ(got.count, expected.count);
+        EXPECT_EQ(got.histogram, expected.histogram);
+        // Sums in another order: 1e-12 relative is far above double rounding over 22 440 values.
+        EXPECT_NEAR(got.mean, expected.mean, 1e-12 * std::max(1.0, std::abs(expected.rms)));
+        EXPECT_NEAR(got.rms, expected.rms, 1e-12 * expected.rms);
+        EXPECT_EQ(got.percentile(0.5), expected.percentile(0.5));
+        fs::remove(dir / "stats.h5");
+    }
+}
+
+TEST(VolumeStore, NothingAppearsUntilCommitAndAnAbandonedWriteLeavesNothing) {
+    const fs::path dir = test::scratchDir() / "abandoned";
+    fs::create_directories(dir);
+    const Volume volume = makeVolume({10, 4, 5}, VoxelType::Float32);
+    {
+        Hdf5StoreWriter writer(dir / "v.h5", volume.shape(), volume.type());
+        writer.appendInlines(volume.data(), 4);
+        EXPECT_FALSE(fs::exists(dir / "v.h5"));
+        EXPECT_THROW(writer.commit(surveyFor(volume.shape()), {}), Error);  // 4 of 10 inlines
+    }
+    EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(VolumeStore, DamagedOrForeignFilesAreRefusedWithTheFileNamed) {
+    const fs::path dir = test::scratchDir() / "damaged";
+    fs::create_directories(dir);
+    const Volume volume = makeVolume({40, 30, 50}, VoxelType::Float32);
+    const fs::path good = writeStore(dir / "good.h5", volume, {.brickSize = 16});
+
+    std::ofstream(dir / "text.h5") << "not an HDF5 file at all\n";
+    expectRefused(dir / "text.h5", "not an HDF5 file");
+    expectRefused(dir / "missing.h5", "not found");
+    ASSERT_EQ(::mkfifo((dir / "fifo.h5").c_str(), 0600), 0);
+    expectRefused(dir / "fifo.h5", "FIFO");
+
+    // Truncated: the voxels' chunks (written before the attributes and the index) are cut off.
+    const auto size = fs::file_size(good);
+    for (const double keep : {0.5, 0.95}) {
+        const fs::path cut = dir / ("cut" + std::to_string(int(keep * 100)) + ".h5");
+        fs::copy_file(good, cut, fs::copy_options::overwrite_existing);
+        fs::resize_file(cut, static_cast<uintmax_t>(double(size) * keep));
+        try {
+            const auto store = openHdf5Store(cut);
+            store->readLevel(0);
+            FAIL() << "a truncated store read without an error";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(cut.string()), std::string::npos) << e.what();
+        }
+    }
+
+    // Bytes overwritten inside the voxels of a compressed store: deflate's checks catch it.
+    const fs::path packed = writeStore(dir / "packed.h5", volume,
+                                       {.brickSize = 16, .compression = StoreCompression::Deflate});
+    {
+        std::fstream f(packed, std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(static_cast<std::streamoff>(fs::file_size(packed) / 3));
+        const std::string junk(4096, '\x5a');
+        f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+    }
+    try {
+        openHdf5Store(packed)->readLevel(0);
+        FAIL() << "a damaged compressed store read without an error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(packed.string()), std::string::npos) << e.what();
+    }
+}

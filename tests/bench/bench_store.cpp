@@ -1,0 +1,108 @@
+// Volume store read benchmark: for each file given (a .pvol or an HDF5 store, .h5), the time to
+// open it and read the middle inline, crossline and time slice of full resolution (and, for a
+// store, of its coarsest level), with the file dropped from the page cache first (posix_fadvise
+// DONTNEED: "cold") and again once cached ("warm"); then the whole full-resolution cube, cold.
+//   bench_store FILE...
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+
+#include "penumbra/store/Hdf5Store.h"
+#include "penumbra/volume/VolumeFile.h"
+
+using namespace penumbra;
+
+namespace {
+
+double ms(const std::function<void()>& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void dropFromPageCache(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) return;
+    ::fdatasync(fd);
+    ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+    ::close(fd);
+}
+
+struct Slices {
+    double open, inlineMs, crosslineMs, timeMs;
+};
+
+// One line of the table: open + each slice, timed separately; `coarse` reads the store's
+// coarsest level.
+Slices timeSlices(const std::filesystem::path& path, bool coarse) {
+    Slices t{};
+    float sink = 0;
+    if (path.extension() == kStoreFileExtension) {
+        std::unique_ptr<VolumeStore> store;
+        t.open = ms([&] { store = openHdf5Store(path); });
+        const int level = coarse ? int(store->layout().levels.size()) - 1 : 0;
+        const VolumeShape s = store->layout().levels[std::size_t(level)];
+        t.inlineMs = ms([&] { sink += store->inlineSlice(level, s.inlines / 2).values[0]; });
+        t.crosslineMs =
+            ms([&] { sink += store->crosslineSlice(level, s.crosslines / 2).values[0]; });
+        t.timeMs = ms([&] { sink += store->timeSlice(level, s.samples / 2).values[0]; });
+    } else {
+        Volume v;
+        t.open = ms([&] { v = openVolume(path); });
+        const VolumeShape s = v.shape();
+        t.inlineMs = ms([&] { sink += v.inlineSlice(s.inlines / 2).values[0]; });
+        t.crosslineMs = ms([&] { sink += v.crosslineSlice(s.crosslines / 2).values[0]; });
+        t.timeMs = ms([&] { sink += v.timeSlice(s.samples / 2).values[0]; });
+    }
+    if (sink == 12345.678f) std::printf(" ");
+    return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        std::fprintf(stderr, "usage: bench_store FILE...\n");
+        return 2;
+    }
+    std::printf(
+        "| file | MB | level | cache | open ms | inline ms | crossline ms | time slice ms |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    for (int i = 1; i < argc; ++i) {
+        const std::filesystem::path path = argv[i];
+        const double mb = double(std::filesystem::file_size(path)) / 1e6;
+        const bool isStore = path.extension() == kStoreFileExtension;
+        for (const bool coarse : {false, true}) {
+            if (coarse && !isStore) continue;
+            for (const char* cache : {"cold", "warm"}) {
+                if (cache[0] == 'c') dropFromPageCache(path);
+                const Slices t = timeSlices(path, coarse);
+                std::printf("| %s | %.0f | %s | %s | %.1f | %.1f | %.1f | %.1f |\n",
+                            path.filename().c_str(), mb, coarse ? "coarsest" : "0", cache, t.open,
+                            t.inlineMs, t.crosslineMs, t.timeMs);
+            }
+        }
+    }
+    std::printf("\n| file | whole cube, cold: ms | MB/s of voxels |\n|---|---|---|\n");
+    for (int i = 1; i < argc; ++i) {
+        const std::filesystem::path path = argv[i];
+        dropFromPageCache(path);
+        double bytes = 0;
+        const double t = ms([&] {
+            if (path.extension() == kStoreFileExtension) {
+                bytes = double(openHdf5Store(path)->readLevel(0).byteSize());
+            } else {
+                const Volume v = openVolume(path);
+                volatile uint64_t sum = 0;  // touch every page of the mapping
+                for (std::size_t b = 0; b < v.byteSize(); b += 4096) sum += uint8_t(v.data()[b]);
+                bytes = double(v.byteSize());
+            }
+        });
+        std::printf("| %s | %.0f | %.0f |\n", path.filename().c_str(), t, bytes / 1e6 / (t / 1e3));
+    }
+    return 0;
+}
