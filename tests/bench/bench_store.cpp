@@ -32,6 +32,11 @@ void dropFromPageCache(const std::filesystem::path& path) {
     ::close(fd);
 }
 
+// "dataset/volume.h5": the folder tells the stores apart.
+std::string label(const std::filesystem::path& path) {
+    return (path.parent_path().filename() / path.filename()).string();
+}
+
 struct Slices {
     double open, inlineMs, crosslineMs, timeMs;
 };
@@ -82,7 +87,7 @@ int main(int argc, char** argv) {
                 if (cache[0] == 'c') dropFromPageCache(path);
                 const Slices t = timeSlices(path, coarse);
                 std::printf("| %s | %.0f | %s | %s | %.1f | %.1f | %.1f | %.1f |\n",
-                            path.filename().c_str(), mb, coarse ? "coarsest" : "0", cache, t.open,
+                            label(path).c_str(), mb, coarse ? "coarsest" : "0", cache, t.open,
                             t.inlineMs, t.crosslineMs, t.timeMs);
             }
         }
@@ -102,7 +107,7 @@ int main(int argc, char** argv) {
                 bytes = double(v.byteSize());
             }
         });
-        std::printf("| %s | %.0f | %.0f |\n", path.filename().c_str(), t, bytes / 1e6 / (t / 1e3));
+        std::printf("| %s | %.0f | %.0f |\n", label(path).c_str(), t, bytes / 1e6 / (t / 1e3));
     }
     return 0;
 }

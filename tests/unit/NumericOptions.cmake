@@ -25,6 +25,7 @@ foreach(option iline-byte xline-byte cdpx-byte cdpy-byte scalar-byte)
 endforeach()
 list(APPEND cases "import|clip-percentile|@|${WORK}/none.sgy --out ${WORK}/imported")
 list(APPEND cases "import|brick-size|@|${WORK}/none.sgy --out ${WORK}/imported --format hdf5")
+list(APPEND cases "convert|brick-size|@|${DATASET} --out ${WORK}/converted")
 foreach(option demo-size width height step occlusion-interval cone-angle absorption ambient
                vertical-scale downsample repeat)
   list(APPEND cases "render|${option}|@|--demo --out ${WORK}/r.png")
@@ -49,7 +50,7 @@ if(NOT DEFINED ENV{DISPLAY})
 endif()
 
 # Completeness: each command's value options are numeric cases or text options.
-foreach(command synth survey-info import render track new-project gui)
+foreach(command synth survey-info import convert render track new-project gui)
   if(command STREQUAL "gui")
     execute_process(COMMAND "${PENUMBRA}" --help OUTPUT_VARIABLE help)
   else()

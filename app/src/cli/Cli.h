@@ -17,6 +17,7 @@ int runSynth(const QStringList& arguments);
 int runRender(const QStringList& arguments);
 int runSurveyInfo(const QStringList& arguments);
 int runImport(const QStringList& arguments);
+int runConvert(const QStringList& arguments);
 int runTrack(const QStringList& arguments);
 int runNewProject(const QStringList& arguments);
 

@@ -14,6 +14,7 @@ const Subcommand kSubcommands[] = {
     {"synth", "generate the synthetic survey (volume, SEG-Y, true horizons)", runSynth},
     {"survey-info", "print the geometry of a SEG-Y file (JSON with --json)", runSurveyInfo},
     {"import", "import a SEG-Y file into a dataset folder", runImport},
+    {"convert", "write a dataset again as the HDF5 store (or back to .pvol)", runConvert},
     {"render", "render a volume headlessly (directional occlusion or emission-absorption)",
      runRender},
     {"track", "auto-track a horizon from seeds and write it as ASCII (IL XL Z)", runTrack},

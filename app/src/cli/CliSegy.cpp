@@ -307,4 +307,72 @@ int runImport(const QStringList& arguments) {
     }
 }
 
+int runConvert(const QStringList& arguments) {
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Writes a dataset again with its volume in another format: a .pvol "
+                       "dataset as the bricked HDF5 store (volume.h5), or back. The voxels, "
+                       "survey and horizons are kept as they are."));
+    parser.addHelpOption();
+    parser.addPositionalArgument("dataset", "The dataset folder, .pvol or .h5.");
+    parser.addOptions({
+        {"out", "Output dataset folder.", "DIR"},
+        {"force", "Replace the dataset that DIR already holds."},
+        {"format", "hdf5 (bricked store with levels of detail) or pvol.", "format", "hdf5"},
+        {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
+        {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
+        {"quiet", "No progress output."},
+    });
+    parser.process(arguments);
+    bool progressShown = false;
+    try {
+        const QStringList positional = parser.positionalArguments();
+        if (positional.size() != 1) throw Error("convert: give exactly one dataset");
+        if (!parser.isSet("out")) throw Error("--out DIR is required");
+        ConvertOptions options;
+        const QString format = parser.value("format");
+        if (format == "pvol")
+            options.format = VolumeFormat::Native;
+        else if (format != "hdf5")
+            throw Error("--format must be hdf5 or pvol");
+        const QString compression = parser.value("compression");
+        if (compression == "deflate")
+            options.store.compression = StoreCompression::Deflate;
+        else if (compression != "none")
+            throw Error("--compression must be none or deflate");
+        options.store.brickSize = integerOption(parser, "brick-size", 8, 512);
+        if (options.format != VolumeFormat::Hdf5 &&
+            (parser.isSet("compression") || parser.isSet("brick-size")))
+            throw Error("--compression and --brick-size apply to --format hdf5 only");
+        options.existing =
+            parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
+        const bool quiet = parser.isSet("quiet");
+        int lastPercent = -1;
+        const auto written = convertDataset(
+            positional.front().toStdString(), parser.value("out").toStdString(), options,
+            [&](double f) {
+                const int percent = static_cast<int>(f * 100);
+                if (!quiet && percent != lastPercent) {
+                    std::fprintf(stderr, "\rconvert: %3d %%", percent), std::fflush(stderr);
+                    progressShown = true;
+                }
+                lastPercent = percent;
+                return true;
+            });
+        if (progressShown) std::fprintf(stderr, "\n");
+        printLine(QStringLiteral("converted %1 → %2")
+                      .arg(positional.front(), QString::fromStdString(written.string())));
+        return 0;
+    } catch (const DatasetExistsError& e) {
+        if (progressShown) std::fprintf(stderr, "\n");
+        printError(QStringLiteral("convert: %1 (use --force to replace it)")
+                       .arg(QString::fromStdString(e.what())));
+        return 1;
+    } catch (const std::exception& e) {
+        if (progressShown) std::fprintf(stderr, "\n");
+        printError(QStringLiteral("convert: %1").arg(QString::fromStdString(e.what())));
+        return 1;
+    }
+}
+
 }  // namespace penumbra::cli

@@ -1,9 +1,14 @@
 #include "penumbra/seismic/Import.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
 #include <functional>
+#include <optional>
 
 #include "penumbra/core/Error.h"
+#include "penumbra/core/FileChecks.h"
 #include "penumbra/survey/Geodesy.h"
 #include "penumbra/survey/SurveyJson.h"
 
@@ -165,6 +170,108 @@ ImportResult importSegy(const std::filesystem::path& segyPath,
     result.surveyPath = dataset.target() / kSurveyFileName;
     reportProgress(progress, 1.0);
     return result;
+}
+
+namespace {
+
+// Reads whole inlines of a .pvol with pread, so that nothing of it is mapped (mapped pages would
+// count as resident memory).
+class PvolInlineReader {
+  public:
+    explicit PvolInlineReader(const std::filesystem::path& path)
+        : path_(path), info_(readVolumeInfo(path)), fd_(openRegularFileForReading(path)) {}
+    ~PvolInlineReader() { ::close(fd_); }
+    PvolInlineReader(const PvolInlineReader&) = delete;
+    PvolInlineReader& operator=(const PvolInlineReader&) = delete;
+
+    const VolumeFileInfo& info() const { return info_; }
+    void read(int64_t first, int64_t count, std::byte* out) const {
+        const std::size_t inlineBytes =
+            static_cast<std::size_t>(info_.shape.crosslines * info_.shape.samples) *
+            voxelBytes(info_.type);
+        std::size_t left = inlineBytes * static_cast<std::size_t>(count);
+        auto offset = static_cast<off_t>(info_.dataOffset + inlineBytes * std::size_t(first));
+        while (left > 0) {
+            const ssize_t n = ::pread(fd_, out, left, offset);
+            if (n <= 0)
+                throw Error(path_.string(),
+                            n == 0 ? "ends before its voxels do (truncated)"
+                                   : std::string("cannot read: ") + std::strerror(errno));
+            out += n;
+            offset += n;
+            left -= static_cast<std::size_t>(n);
+        }
+    }
+
+  private:
+    std::filesystem::path path_;
+    VolumeFileInfo info_;
+    int fd_;
+};
+
+}  // namespace
+
+std::filesystem::path convertDataset(const std::filesystem::path& source,
+                                     const std::filesystem::path& outputFolder,
+                                     const ConvertOptions& options,
+                                     const ProgressCallback& progress) {
+    namespace fs = std::filesystem;
+    checkDatasetTarget(outputFolder, options.existing);
+    // Opening checks the manifest, the survey against the volume, and (for a store) reads its
+    // level 0; a .pvol is only mapped, and read below by pread.
+    const Dataset dataset = openDataset(source);
+    const VolumeShape shape = dataset.volume.shape();
+    const VoxelType type = dataset.volume.type();
+    std::error_code ec;
+    if (fs::exists(outputFolder, ec) && fs::equivalent(outputFolder, dataset.folder, ec))
+        throw Error(outputFolder.string(), "is the dataset being converted; choose a new folder");
+    DatasetWriter writer(outputFolder, options.existing);
+    fs::path written;
+    writer.write([&] {
+        if (options.format == VolumeFormat::Hdf5) {
+            Hdf5StoreWriter store(writer.storePath(), shape, type, dataset.volume.mapping(),
+                                  options.store);
+            const int64_t step = options.store.brickSize;
+            const std::size_t inlineBytes =
+                static_cast<std::size_t>(shape.crosslines * shape.samples) * voxelBytes(type);
+            std::optional<PvolInlineReader> pvol;
+            if (!dataset.store) pvol.emplace(dataset.volumePath);
+            std::vector<std::byte> slab(pvol ? inlineBytes * std::size_t(step) : 0);
+            for (int64_t il = 0; il < shape.inlines; il += step) {
+                const int64_t count = std::min(step, shape.inlines - il);
+                if (pvol) {
+                    pvol->read(il, count, slab.data());
+                    store.appendInlines(slab.data(), count);
+                } else {
+                    store.appendInlines(dataset.volume.data() + inlineBytes * std::size_t(il),
+                                        count);
+                }
+                if (!reportProgress(progress, 0.95 * double(il + count) / double(shape.inlines)))
+                    throw Cancelled();
+            }
+            store.commit(dataset.survey, dataset.info.statistics);
+            written = kStoreFileName;
+        } else {
+            writeVolume(writer.volumePath(), dataset.volume, &dataset.info.statistics);
+            written = kVolumeFileName;
+        }
+        saveSurvey(writer.surveyPath(), dataset.survey);
+        // The dataset's other files: horizons and the synthetic model, as they are.
+        if (!notARegularFile(dataset.folder / kDatasetManifestName))
+            for (const auto& entry : fs::directory_iterator(dataset.folder)) {
+                const std::string name = entry.path().filename().string();
+                if (name.empty() || name[0] == '.' || !entry.is_regular_file() ||
+                    name == kVolumeFileName || name == kStoreFileName || name == kSurveyFileName ||
+                    name == kDatasetManifestName)
+                    continue;
+                if (name.rfind("horizon_", 0) == 0 || name == "synthetic.json")
+                    fs::copy_file(entry.path(), writer.folder() / name);
+            }
+        if (!reportProgress(progress, 0.99)) throw Cancelled();
+        writer.commit("penumbra convert " + source.filename().string());
+    });
+    reportProgress(progress, 1.0);
+    return writer.target() / written;
 }
 
 }  // namespace penumbra

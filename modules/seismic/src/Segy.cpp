@@ -228,6 +228,10 @@ struct Layout {
     int traces;
 };
 
+// Files up to this size are memory-mapped for reading (SegyReader::enableMappingIfSmall): 1.5 GiB
+// keeps a streaming import of a mapped file within 2 GB of resident memory.
+constexpr std::uintmax_t kMappedSegyBytes = std::uintmax_t(3) << 29;
+
 class SegyReader {
   public:
     SegyReader(const std::filesystem::path& path, std::optional<SegyEndianness> endianness)
@@ -306,6 +310,14 @@ class SegyReader {
     }
 
     void enableMapping() { mapped_ = segy_mmap(segy_.get()) == SEGY_OK; }
+    // Maps only a file of at most kMappedSegyBytes: the pages of a mapped file count as the
+    // process's resident memory until it is unmapped, so a mapped 40 GB file makes a scan or a
+    // streaming import 40 GB "resident". A larger file is read through stdio, which halves the
+    // header scan's speed from the page cache (1M traces: 5.5 s mapped, 10.7 s not) but keeps
+    // the import's memory bounded.
+    void enableMappingIfSmall() {
+        if (fileBytes_ <= kMappedSegyBytes) enableMapping();
+    }
 
   private:
     void detectLayout(std::optional<SegyEndianness> requested) {
@@ -522,7 +534,7 @@ SegyHeaders readSegyHeaders(const std::filesystem::path& path) {
 SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& options,
                   bool readAmplitudes, const ProgressCallback& progress) {
     SegyReader reader(path, options.endianness);
-    reader.enableMapping();
+    reader.enableMappingIfSmall();
     const Layout& layout = reader.layout();
     const std::string name = path.string();
     SegyInfo info;
@@ -723,7 +735,7 @@ void readSegyByInline(const SegyInfo& info, const SegyReadOptions& options,
                       const std::function<void(const float*)>& deliver,
                       const ProgressCallback& progress) {
     SegyReader reader(info.path, info.endianness);
-    reader.enableMapping();
+    reader.enableMappingIfSmall();
     const Layout& layout = reader.layout();
     const Survey& s = info.survey;
     if (layout.samples != s.z.count || layout.traces != info.traceCount)

@@ -13,6 +13,7 @@
 #include "SegyTestFiles.h"
 #include "TestSupport.h"
 #include "penumbra/seismic/Import.h"
+#include "penumbra/synthetic/Synthetic.h"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -26,6 +27,11 @@ ImportOptions storeOptions(VoxelType type, StoreCompression compression = StoreC
     options.store.compression = compression;
     options.store.brickSize = 16;  // several brick layers and partial bricks in small files
     return options;
+}
+
+std::string fileText(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void expectSameDataset(const Dataset& store, const Dataset& native) {
@@ -172,4 +178,44 @@ TEST(StoreImport, LoneStoresOpenWithTheirSurveyAndDamagedOnesAreRefused) {
             EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
         }
     }
+}
+
+// `penumbra convert`: a synthetic dataset (volume, survey, horizons, model) to the store and back
+// keeps every voxel, the statistics and the other files byte for byte.
+TEST(StoreImport, ConvertingToTheStoreAndBackKeepsEverything) {
+    const fs::path dir = test::scratchDir();
+    SyntheticSpec spec;
+    spec.shape = {70, 24, 150};  // several 16-inline layers, a partial one, two levels
+    spec.seed = 9;
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
+        SCOPED_TRACE(toString(type));
+        const std::string tag = toString(type);
+        writeSyntheticDataset(SyntheticModel(spec), dir / (tag + "-pvol"), {.format = type});
+        ConvertOptions toStore;
+        toStore.store.brickSize = 16;
+        const fs::path store = convertDataset(dir / (tag + "-pvol"), dir / (tag + "-h5"), toStore);
+        EXPECT_EQ(store, dir / (tag + "-h5") / kStoreFileName);
+        ConvertOptions toPvol;
+        toPvol.format = VolumeFormat::Native;
+        convertDataset(dir / (tag + "-h5"), dir / (tag + "-back"), toPvol);
+        const Dataset original = openDataset(dir / (tag + "-pvol"));
+        expectSameDataset(openDataset(dir / (tag + "-h5")), original);
+        const Dataset back = openDataset(dir / (tag + "-back"));
+        EXPECT_FALSE(back.store);
+        EXPECT_EQ(
+            std::memcmp(back.volume.data(), original.volume.data(), original.volume.byteSize()), 0);
+        EXPECT_EQ(back.info.statistics.histogram, original.info.statistics.histogram);
+        for (const char* name : {"horizon_1.txt", "synthetic.json"}) {
+            EXPECT_EQ(fileText(dir / (tag + "-h5") / name), fileText(dir / (tag + "-pvol") / name))
+                << name;
+            EXPECT_EQ(fileText(dir / (tag + "-back") / name),
+                      fileText(dir / (tag + "-pvol") / name))
+                << name;
+        }
+    }
+    // Converting into the source folder, or over a dataset without --force, is refused.
+    EXPECT_THROW(convertDataset(dir / "float32-pvol", dir / "float32-pvol",
+                                {.existing = ExistingDataset::Replace}),
+                 Error);
+    EXPECT_THROW(convertDataset(dir / "float32-pvol", dir / "float32-h5"), DatasetExistsError);
 }

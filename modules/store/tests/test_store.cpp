@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <thread>
 
 #include "TestSupport.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/store/BrickCache.h"
 #include "penumbra/store/Hdf5Store.h"
 #include "penumbra/volume/Statistics.h"
 
@@ -278,4 +281,66 @@ TEST(VolumeStore, DamagedOrForeignFilesAreRefusedWithTheFileNamed) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find(packed.string()), std::string::npos) << e.what();
     }
+}
+
+// The brick cache reads what the store holds, for any box, from several threads at once.
+TEST(BrickCache, ReadsEqualTheStoreFromSeveralThreads) {
+    const fs::path dir = test::scratchDir();
+    const Volume volume = makeVolume({45, 33, 150}, VoxelType::Float32);
+    std::shared_ptr<const VolumeStore> store =
+        openHdf5Store(writeStore(dir / "cache.h5", volume, {.brickSize = 16}));
+    const BrickCache cache(store, 64 * 16 * 16 * 16 * 4);  // 64 of the level's 3·3·10 bricks
+    std::vector<std::thread> threads;
+    std::atomic<int> mismatches{0};
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            for (int n = 0; n < 40; ++n) {
+                const int64_t a = (n * 7 + t * 13) % 40, b = (n * 5 + t) % 30,
+                              c = (n * 11 + t * 3) % 140;
+                const VoxelBox box{{a, b, c},
+                                   {45 - a, std::min<int64_t>(33 - b, 1 + n % 20), 150 - c}};
+                std::vector<std::byte> viaCache(std::size_t(box.voxelCount()) * 4),
+                    direct(viaCache.size());
+                cache.read(0, box, viaCache.data());
+                store->read(0, box, direct.data());
+                if (viaCache != direct) ++mismatches;
+            }
+        });
+    for (auto& thread : threads) thread.join();
+    EXPECT_EQ(mismatches.load(), 0);
+    EXPECT_LE(cache.counters().residentBytes, cache.budget());
+    EXPECT_EQ(cache.inlineSlice(1, 7).values, store->inlineSlice(1, 7).values);
+}
+
+// Under a budget of two bricks, the least recently used one goes first, and a brick larger than
+// the budget is returned but never kept.
+TEST(BrickCache, EvictsTheLeastRecentlyUsedBrickUnderATinyBudget) {
+    const fs::path dir = test::scratchDir();
+    const Volume volume = makeVolume({32, 16, 16}, VoxelType::UInt8);
+    std::shared_ptr<const VolumeStore> store = openHdf5Store(
+        writeStore(dir / "tiny.h5", volume, {.brickSize = 8}));  // 4·2·2 bricks of 512 B
+    const BrickCache cache(store, 2 * 512);
+    const BrickKey a{0, {0, 0, 0}}, b{0, {1, 0, 0}}, c{0, {2, 0, 0}};
+    cache.brick(a);
+    cache.brick(b);
+    cache.brick(a);  // a is now the most recent
+    EXPECT_EQ(cache.counters().hits, 1u);
+    cache.brick(c);  // evicts b, the least recently used
+    EXPECT_TRUE(cache.resident(a));
+    EXPECT_FALSE(cache.resident(b));
+    EXPECT_TRUE(cache.resident(c));
+    const auto counters = cache.counters();
+    EXPECT_EQ(counters.misses, 3u);
+    EXPECT_EQ(counters.evictions, 1u);
+    EXPECT_EQ(counters.residentBytes, 2u * 512u);
+    // The evicted brick comes back from the store, equal to the voxels.
+    const auto again = cache.brick(b);
+    EXPECT_EQ(std::memcmp(again->voxels.data(), volume.data() + volume.index(8, 0, 0), 8), 0);
+
+    const BrickCache none(store, 100);  // smaller than one brick
+    const auto kept = none.brick(a);
+    EXPECT_EQ(kept->voxels.size(), 512u);
+    EXPECT_FALSE(none.resident(a));
+    EXPECT_EQ(none.counters().residentBytes, 0u);
+    EXPECT_THROW(none.brick({0, {4, 0, 0}}), Error);
 }

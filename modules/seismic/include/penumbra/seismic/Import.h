@@ -43,4 +43,20 @@ ImportResult importSegy(const std::filesystem::path& segyPath,
                         const std::filesystem::path& outputFolder,
                         const ImportOptions& options = {}, const ProgressCallback& progress = {});
 
+struct ConvertOptions {
+    VolumeFormat format = VolumeFormat::Hdf5;
+    StoreWriteOptions store;  // for VolumeFormat::Hdf5
+    ExistingDataset existing = ExistingDataset::Refuse;
+};
+
+// Writes a dataset (a folder, a .pvol or a store) again with its volume in another format: the
+// same voxels, mapping, statistics and survey, and the dataset's other files (horizons, the
+// synthetic model) copied, swapped in whole like an import. A .pvol is read in slabs of whole
+// inlines (pread, never mapped), so converting to the store holds one brick layer per level
+// whatever the survey's size. Returns the new volume file's path.
+std::filesystem::path convertDataset(const std::filesystem::path& source,
+                                     const std::filesystem::path& outputFolder,
+                                     const ConvertOptions& options = {},
+                                     const ProgressCallback& progress = {});
+
 }  // namespace penumbra
