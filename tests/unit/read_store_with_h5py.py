@@ -118,3 +118,26 @@ with h5py.File(store_dir + "/volume.h5", "r") as f:
     if a["crs"] != (survey.get("crs") or ""):
         fail("crs %r" % a["crs"])
 print("read_store_with_h5py: %s: %s %r, %d levels: as documented" % (store_dir, level0.dtype, shape, len(levels)))
+
+# The XDMF sidecar (for ParaView): every level a uniform grid whose data item names this store's
+# dataset with its shape and type, spaced 2^k so that the levels overlay.
+import xml.etree.ElementTree as ET
+root = ET.parse(store_dir + "/volume.xdmf").getroot()
+grids = root.findall("./Domain/Grid")
+with h5py.File(store_dir + "/volume.h5", "r") as f:
+    if len(grids) != len(f["levels"]):
+        fail("volume.xdmf has %d grids for %d levels" % (len(grids), len(f["levels"])))
+    for k, grid in enumerate(grids):
+        dims = tuple(int(n) for n in grid.find("Topology").get("Dimensions").split())
+        item = grid.find("Attribute/DataItem")
+        file_name, dataset = item.text.strip().split(":")
+        d = f[dataset]
+        if file_name != "volume.h5" or dataset != "/levels/%d" % k or dims != d.shape:
+            fail("volume.xdmf grid %d: %s %r against %r" % (k, item.text, dims, d.shape))
+        precision = int(item.get("Precision"))
+        if precision != d.dtype.itemsize or (item.get("NumberType") == "Float") != (d.dtype == np.float32):
+            fail("volume.xdmf grid %d: type %s/%d against %s" % (k, item.get("NumberType"), precision, d.dtype))
+        spacing = [float(v) for v in grid.findall("Geometry/DataItem")[1].text.split()]
+        if spacing != [2.0 ** k] * 3:
+            fail("volume.xdmf grid %d spacing %r" % (k, spacing))
+print("read_store_with_h5py: volume.xdmf: %d grids, as documented" % len(grids))

@@ -21,8 +21,8 @@ constexpr int kManifestVersion = 1;
 // The files a dataset folder may hold: those Penumbra writes into it, and the hidden temporary
 // files of interrupted writes. Anything else belongs to the user.
 bool isDatasetFile(const std::string& name) {
-    if (name == kVolumeFileName || name == kStoreFileName || name == kSurveyFileName ||
-        name == kDatasetManifestName || name == "synthetic.json")
+    if (name == kVolumeFileName || name == kStoreFileName || name == kXdmfFileName ||
+        name == kSurveyFileName || name == kDatasetManifestName || name == "synthetic.json")
         return true;
     if (name.rfind("horizon_", 0) == 0 && name.size() > 12 &&
         name.compare(name.size() - 4, 4, ".txt") == 0)

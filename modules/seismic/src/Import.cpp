@@ -121,6 +121,7 @@ void writeDataset(ImportResult& result, DatasetWriter& dataset, const ImportOpti
     if (options.format == VolumeFormat::Hdf5) {
         writeStore(s, dataset.storePath(), options, result.info, dataset.folder(), progress,
                    result.statistics);
+        writeXdmfSidecar(*openHdf5Store(dataset.storePath()), dataset.folder() / kXdmfFileName);
     } else if (options.output == VoxelType::Float32) {
         VolumeFileWriter writer(dataset.volumePath(), shape, VoxelType::Float32);
         detail::readSegyInto(result.info, options.read, writer.volume(),
@@ -250,6 +251,7 @@ std::filesystem::path convertDataset(const std::filesystem::path& source,
                     throw Cancelled();
             }
             store.commit(dataset.survey, dataset.info.statistics);
+            writeXdmfSidecar(*openHdf5Store(writer.storePath()), writer.folder() / kXdmfFileName);
             written = kStoreFileName;
         } else {
             writeVolume(writer.volumePath(), dataset.volume, &dataset.info.statistics);
@@ -261,8 +263,8 @@ std::filesystem::path convertDataset(const std::filesystem::path& source,
             for (const auto& entry : fs::directory_iterator(dataset.folder)) {
                 const std::string name = entry.path().filename().string();
                 if (name.empty() || name[0] == '.' || !entry.is_regular_file() ||
-                    name == kVolumeFileName || name == kStoreFileName || name == kSurveyFileName ||
-                    name == kDatasetManifestName)
+                    name == kVolumeFileName || name == kStoreFileName || name == kXdmfFileName ||
+                    name == kSurveyFileName || name == kDatasetManifestName)
                     continue;
                 if (name.rfind("horizon_", 0) == 0 || name == "synthetic.json")
                     fs::copy_file(entry.path(), writer.folder() / name);

@@ -615,4 +615,53 @@ void Hdf5StoreWriter::commit(const Survey& survey, const VolumeStatistics& stati
     m.committed = true;
 }
 
+void writeXdmfSidecar(const VolumeStore& store, const fs::path& sidecar) {
+    const StoreLayout& layout = store.layout();
+    const bool isFloat = layout.type == VoxelType::Float32;
+    std::string xml =
+        "<?xml version=\"1.0\" ?>\n"
+        "<!-- Written by Penumbra: the levels of detail of " +
+        store.path().filename().string() +
+        " (docs/formats.md), in voxel-index coordinates: inline, crossline, sample. -->\n"
+        "<Xdmf Version=\"3.0\">\n  <Domain>\n";
+    if (!isFloat) {
+        char mapping[160];
+        std::snprintf(mapping, sizeof mapping, "amplitude = %.17g + %.17g * code",
+                      layout.mapping.offset, layout.mapping.scale);
+        xml += "    <Information Name=\"value_mapping\" Value=\"" + std::string(mapping) + "\"/>\n";
+    }
+    for (std::size_t level = 0; level < layout.levels.size(); ++level) {
+        const VolumeShape& s = layout.levels[level];
+        const std::string dims = std::to_string(s.inlines) + " " + std::to_string(s.crosslines) +
+                                 " " + std::to_string(s.samples);
+        const double spacing = double(int64_t(1) << level);
+        const double origin = (spacing - 1.0) / 2.0;  // a coarse voxel's centre in level 0
+        char geometry[256];
+        std::snprintf(geometry, sizeof geometry,
+                      "        <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
+                      "Format=\"XML\">%g %g %g</DataItem>\n"
+                      "        <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
+                      "Format=\"XML\">%g %g %g</DataItem>\n",
+                      origin, origin, origin, spacing, spacing, spacing);
+        xml += "    <Grid Name=\"level " + std::to_string(level) +
+               "\" GridType=\"Uniform\">\n"
+               "      <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" +
+               dims +
+               "\"/>\n"
+               "      <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n" +
+               geometry +
+               "      </Geometry>\n"
+               "      <Attribute Name=\"" +
+               (isFloat ? "amplitude" : "code") +
+               "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+               "        <DataItem Dimensions=\"" +
+               dims + "\" NumberType=\"" + (isFloat ? "Float" : "UChar") + "\" Precision=\"" +
+               (isFloat ? "4" : "1") + "\" Format=\"HDF\">" + store.path().filename().string() +
+               ":/levels/" + std::to_string(level) +
+               "</DataItem>\n      </Attribute>\n    </Grid>\n";
+    }
+    xml += "  </Domain>\n</Xdmf>\n";
+    writeFileAtomically(sidecar, xml);
+}
+
 }  // namespace penumbra

@@ -18,6 +18,7 @@ namespace penumbra {
 inline constexpr const char* kSurveyFileName = "survey.json";
 inline constexpr const char* kVolumeFileName = "volume.pvol";
 inline constexpr const char* kStoreFileName = "volume.h5";  // the HDF5 store, in place of the .pvol
+inline constexpr const char* kXdmfFileName = "volume.xdmf";  // the store's sidecar for ParaView
 inline constexpr const char* kDatasetManifestName = "dataset.json";
 
 struct Dataset {

@@ -52,4 +52,10 @@ class Hdf5StoreWriter {
     std::unique_ptr<Impl> impl_;
 };
 
+// Writes the XDMF 3 sidecar of a store (`volume.xdmf` beside `volume.h5`), through which ParaView
+// and other XDMF readers open every level as a uniform grid in voxel-index coordinates (level k
+// spaced 2^k, so that the levels overlay), its voxels read from the store. Written atomically.
+inline constexpr const char* kXdmfSidecarExtension = ".xdmf";
+void writeXdmfSidecar(const VolumeStore& store, const std::filesystem::path& sidecar);
+
 }  // namespace penumbra
