@@ -18,7 +18,8 @@ set(cases
   "synth|seed|@|--out ${WORK}/synth"
   "synth|snr|@|--out ${WORK}/synth"
   "synth|frequency|@|--out ${WORK}/synth"
-  "synth|segy-format|@|--out ${WORK}/synth --segy ${WORK}/s.sgy")
+  "synth|segy-format|@|--out ${WORK}/synth --segy ${WORK}/s.sgy"
+  "synth|brick-size|@|--out ${WORK}/synth --format hdf5")
 foreach(option iline-byte xline-byte cdpx-byte cdpy-byte scalar-byte)
   list(APPEND cases "survey-info|${option}|@|${WORK}/none.sgy")
   list(APPEND cases "import|${option}|@|${WORK}/none.sgy --out ${WORK}/imported")

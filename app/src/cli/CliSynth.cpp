@@ -35,11 +35,16 @@ int runSynth(const QStringList& arguments) {
         "of known "
         "throw, a channel, a Ricker wavelet and noise, georeferenced at F3 (EPSG:23031). Writes "
         "survey.json, "
-        "volume.pvol, horizon_<k>.txt (IL XL Z, Z in samples) and synthetic.json into DIR."));
+        "volume.pvol (or volume.h5 with --format hdf5, written streaming for surveys larger "
+        "than memory), horizon_<k>.txt (IL XL Z, Z in samples) and synthetic.json into DIR."));
     parser.addHelpOption();
     parser.addOptions({
         {"size", "Cube edge N, or NILxNXLxNZ.", "N", "128"},
-        {"format", "Voxel format of the volume: uint8 or float32.", "format", "float32"},
+        {"format", "pvol (memory-mapped) or hdf5 (bricked store with levels of detail).", "format",
+         "pvol"},
+        {"type", "Voxel type of the volume: float32 or uint8.", "type", "float32"},
+        {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
+        {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
         {"seed", "Random seed (the survey is a deterministic function of it).", "N", "1"},
         {"snr", "Signal-to-noise ratio (RMS); 0 for no noise.", "X", "8"},
         {"frequency", "Ricker peak frequency in Hz (25–40).", "Hz", "30"},
@@ -64,11 +69,28 @@ int runSynth(const QStringList& arguments) {
         spec.snr = numberOption(parser, "snr", 0, 1e6);
         spec.peakFrequencyHz = numberOption(parser, "frequency", 5, 120);
         SyntheticOutput output;
-        const QString format = parser.value("format");
+        // --format float32|uint8 is the older spelling of --type (for a .pvol), as for import.
+        const QString formatValue = parser.value("format");
+        const bool formatIsType = formatValue == "float32" || formatValue == "uint8";
+        if (formatValue == "hdf5")
+            output.store = true;
+        else if (formatValue != "pvol" && !formatIsType)
+            throw Error("--format must be pvol or hdf5");
+        if (formatIsType && parser.isSet("type"))
+            throw Error("--format " + formatValue.toStdString() + " and --type: give --type only");
+        const QString format = formatIsType ? formatValue : parser.value("type");
         if (format == "uint8")
             output.format = VoxelType::UInt8;
         else if (format != "float32")
-            throw Error("--format must be uint8 or float32");
+            throw Error("--type must be uint8 or float32");
+        const QString compression = parser.value("compression");
+        if (compression == "deflate")
+            output.storeOptions.compression = StoreCompression::Deflate;
+        else if (compression != "none")
+            throw Error("--compression must be none or deflate");
+        output.storeOptions.brickSize = integerOption(parser, "brick-size", 8, 512);
+        if (!output.store && (parser.isSet("compression") || parser.isSet("brick-size")))
+            throw Error("--compression and --brick-size apply to --format hdf5 only");
         output.existing =
             parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
         // The SEG-Y options too are checked before any work.
@@ -97,11 +119,13 @@ int runSynth(const QStringList& arguments) {
         });
         std::fprintf(stderr, "\n");
         if (parser.isSet("segy")) {
-            // SEG-Y holds the float32 amplitudes (not the uint8 codes).
-            Volume amplitudes = Volume::allocate(spec.shape, VoxelType::Float32);
-            model.fill(amplitudes);
-            const double gain =
-                writeSegy(parser.value("segy").toStdString(), amplitudes, model.survey(), segy);
+            // SEG-Y holds the float32 amplitudes (not the uint8 codes), made trace by trace
+            // (fill()'s voxels, bit for bit) so that the cube is never in memory.
+            const double sigma = model.noiseSigma();
+            const double gain = writeSegy(
+                parser.value("segy").toStdString(), spec.shape,
+                [&](int64_t il, int64_t xl, float* out) { model.trace(il, xl, sigma, out); },
+                model.survey(), segy);
             printLine(QStringLiteral("wrote SEG-Y %1 (%2, %3-endian, %4-sorted, integer gain %5)")
                           .arg(parser.value("segy"), QString::fromStdString(describe(segy.format)),
                                endian, sorting)

@@ -49,40 +49,45 @@ void histogramPass(const Hdf5StoreWriter& store, const VolumeShape& shape, Voxel
     }
 }
 
-// The HDF5 store, streamed: SEG-Y inline → store, with the statistics' first pass on the way and
-// their second from the store. uint8 first streams float32 into a hidden level-0-only store
-// (quantisation needs the distribution), then quantises it slab by slab into the real one.
-void writeStore(const Survey& s, const std::filesystem::path& path, const ImportOptions& options,
-                const SegyInfo& info, const std::filesystem::path& stagingFolder,
-                const ProgressCallback& progress, VolumeStatistics& statistics) {
+}  // namespace
+
+// The statistics' first pass runs on the way in, their second reads the store back.
+VolumeStatistics writeStoreFromInlines(const Survey& s, const std::filesystem::path& path,
+                                       VoxelType type, const QuantizeOptions& quantize,
+                                       const StoreWriteOptions& storeOptions,
+                                       const std::filesystem::path& stagingFolder,
+                                       const InlineProducer& produce,
+                                       const ProgressCallback& progress) {
+    VolumeStatistics statistics;
     const VolumeShape shape{s.inlines.count(), s.crosslines.count(), s.z.count};
     const auto inlineVoxels = static_cast<std::size_t>(shape.crosslines * shape.samples);
-    const int64_t step = options.store.brickSize;
+    const int64_t step = storeOptions.brickSize;
     auto floatsOf = [](const std::byte* raw, std::size_t n) {
         return std::span<const float>(reinterpret_cast<const float*>(raw), n);
     };
-    const bool quantise = options.output == VoxelType::UInt8;
-    StoreWriteOptions floatOptions = options.store;
-    if (quantise) floatOptions = {.brickSize = options.store.brickSize, .coarseLevels = false};
+    const bool quantise = type == VoxelType::UInt8;
+    StoreWriteOptions floatOptions = storeOptions;
+    if (quantise) floatOptions = {.brickSize = storeOptions.brickSize, .coarseLevels = false};
     Hdf5StoreWriter floats(quantise ? stagingFolder / ".staging-float32.h5" : path, shape,
                            VoxelType::Float32, {}, floatOptions);
     StatisticsBuilder floatStats;
-    detail::readSegyByInline(
-        info, options.read,
+    produce(
         [&](const float* line) {
             floatStats.addToRange({line, inlineVoxels});
             floats.appendInlines(bytesOf(line), 1);
         },
-        subRange(progress, 0.1, quantise ? 0.6 : 0.9));
+        subRange(progress, 0.0, quantise ? 0.55 : 0.9));
     floats.finish();
     histogramPass(floats, shape, VoxelType::Float32, step, floatStats, floatsOf);
     if (!quantise) {
         statistics = floatStats.result();
         floats.commit(s, statistics);
-        return;
+        writeXdmfSidecar(*openHdf5Store(path),
+                         std::filesystem::path(path).replace_extension(kXdmfSidecarExtension));
+        return statistics;
     }
-    if (!reportProgress(progress, 0.7)) throw Cancelled();
-    const auto [lo, hi] = quantizeRange(floatStats.result(), options.quantize);
+    if (!reportProgress(progress, 0.65)) throw Cancelled();
+    const auto [lo, hi] = quantizeRange(floatStats.result(), quantize);
     const ValueMapping mapping{lo, (hi - lo) / 255.0};
     const double toCode = 255.0 / (hi - lo);
     Volume table = Volume::allocate({1, 1, 1}, VoxelType::UInt8, mapping);
@@ -93,7 +98,7 @@ void writeStore(const Survey& s, const std::filesystem::path& path, const Import
             amplitudes[i] = amplitudeOf[static_cast<uint8_t>(raw[i])];
         return std::span<const float>(amplitudes.data(), n);
     };
-    Hdf5StoreWriter codes(path, shape, VoxelType::UInt8, mapping, options.store);
+    Hdf5StoreWriter codes(path, shape, VoxelType::UInt8, mapping, storeOptions);
     StatisticsBuilder codeStats;
     std::vector<float> slab(static_cast<std::size_t>(step) * inlineVoxels);
     std::vector<uint8_t> quantised(slab.size());
@@ -104,14 +109,19 @@ void writeStore(const Survey& s, const std::filesystem::path& path, const Import
         for (std::size_t i = 0; i < n; ++i) quantised[i] = quantizedCode(slab[i], lo, toCode);
         codeStats.addToRange(codesToAmplitudes(bytesOf(quantised.data()), n));
         codes.appendInlines(bytesOf(quantised.data()), count);
-        if (!reportProgress(progress, 0.7 + 0.2 * double(il + count) / double(shape.inlines)))
+        if (!reportProgress(progress, 0.65 + 0.3 * double(il + count) / double(shape.inlines)))
             throw Cancelled();
     }
     codes.finish();
     histogramPass(codes, shape, VoxelType::UInt8, step, codeStats, codesToAmplitudes);
     statistics = codeStats.result();
     codes.commit(s, statistics);
+    writeXdmfSidecar(*openHdf5Store(path),
+                     std::filesystem::path(path).replace_extension(kXdmfSidecarExtension));
+    return statistics;
 }
+
+namespace {
 
 // Writes the volume, the survey and the manifest into the staging folder and swaps it in.
 void writeDataset(ImportResult& result, DatasetWriter& dataset, const ImportOptions& options,
@@ -119,9 +129,14 @@ void writeDataset(ImportResult& result, DatasetWriter& dataset, const ImportOpti
     const Survey& s = result.info.survey;
     const VolumeShape shape{s.inlines.count(), s.crosslines.count(), s.z.count};
     if (options.format == VolumeFormat::Hdf5) {
-        writeStore(s, dataset.storePath(), options, result.info, dataset.folder(), progress,
-                   result.statistics);
-        writeXdmfSidecar(*openHdf5Store(dataset.storePath()), dataset.folder() / kXdmfFileName);
+        result.statistics = writeStoreFromInlines(
+            s, dataset.storePath(), options.output, options.quantize, options.store,
+            dataset.folder(),
+            [&](const std::function<void(const float*)>& deliver,
+                const ProgressCallback& inlineProgress) {
+                detail::readSegyByInline(result.info, options.read, deliver, inlineProgress);
+            },
+            subRange(progress, 0.1, 0.99));
     } else if (options.output == VoxelType::Float32) {
         VolumeFileWriter writer(dataset.volumePath(), shape, VoxelType::Float32);
         detail::readSegyInto(result.info, options.read, writer.volume(),

@@ -784,8 +784,16 @@ Volume readSegyVolume(const SegyInfo& info, const SegyReadOptions& options,
 
 double writeSegy(const std::filesystem::path& path, const Volume& volume, const Survey& survey,
                  const SegyWriteOptions& options, const ProgressCallback& progress) {
+    return writeSegy(
+        path, volume.shape(),
+        [&](int64_t il, int64_t xl, float* out) { volume.readTrace(il, xl, out); }, survey, options,
+        progress);
+}
+
+double writeSegy(const std::filesystem::path& path, const VolumeShape& shape,
+                 const SegyTraceSource& traces, const Survey& survey,
+                 const SegyWriteOptions& options, const ProgressCallback& progress) {
     const std::string name = path.string();
-    const VolumeShape shape = volume.shape();
     if (shape.inlines != survey.inlines.count() || shape.crosslines != survey.crosslines.count() ||
         shape.samples != survey.z.count)
         throw Error(name, "volume shape does not match the survey geometry");
@@ -797,9 +805,15 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
                          options.format == SegySampleFormat::Int8;
     if (integer) {
         gain = options.integerGain;
-        if (gain <= 0.0) {
-            const VolumeStatistics stats = computeStatistics(volume, 16);
-            const double peak = std::max(std::abs(stats.min), std::abs(stats.max));
+        if (gain <= 0.0) {  // a first pass over the traces for the largest |amplitude|
+            double peak = 0.0;
+            std::vector<float> trace(static_cast<std::size_t>(shape.samples));
+            for (int64_t il = 0; il < shape.inlines; ++il)
+                for (int64_t xl = 0; xl < shape.crosslines; ++xl) {
+                    traces(il, xl, trace.data());
+                    for (const float v : trace)
+                        if (std::isfinite(v)) peak = std::max(peak, std::abs(double(v)));
+                }
             const double range = options.format == SegySampleFormat::Int16  ? 32767.0
                                  : options.format == SegySampleFormat::Int8 ? 127.0
                                                                             : 2147483647.0;
@@ -911,7 +925,7 @@ double writeSegy(const std::filesystem::path& path, const Volume& volume, const 
             segy.check(segy_write_traceheader(segy.get(), traceNumber, header, trace0, traceBytes),
                        "writing a trace header");
 
-            volume.readTrace(il, xl, amplitudes.data());
+            traces(il, xl, amplitudes.data());
             for (int64_t k = 0; k < shape.samples; ++k) {
                 const double v = amplitudes[static_cast<std::size_t>(k)];
                 char* slot = buffer.data() + k * bytes;

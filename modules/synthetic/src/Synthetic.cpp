@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -17,6 +18,7 @@
 #include "penumbra/core/Parallel.h"
 #include "penumbra/horizons/HorizonIO.h"
 #include "penumbra/seismic/Dataset.h"
+#include "penumbra/seismic/Import.h"
 #include "penumbra/survey/SurveyJson.h"
 #include "penumbra/volume/VolumeFile.h"
 
@@ -275,6 +277,42 @@ void SyntheticModel::fill(Volume& volume, const ProgressCallback& progress) cons
     reportProgress(progress, 0.9);
 }
 
+double SyntheticModel::noiseSigma(const ProgressCallback& progress) const {
+    if (spec_.snr <= 0.0) return 0.0;
+    const VolumeShape s = spec_.shape;
+    const int64_t traces = s.traceCount();
+    // The chunks, their order and their sums are fill()'s, so that sigma is the same double.
+    const int64_t chunks = std::min<int64_t>(traces, 512);
+    const int64_t batch = 32;
+    std::vector<double> sumSquares(static_cast<std::size_t>(chunks), 0.0);
+    for (int64_t first = 0; first < chunks; first += batch) {
+        parallelFor(first, std::min(chunks, first + batch), [&](int64_t c) {
+            std::vector<float> trace(static_cast<std::size_t>(s.samples));
+            double sum = 0.0;
+            for (int64_t t = traces * c / chunks; t < traces * (c + 1) / chunks; ++t) {
+                cleanTrace(t / s.crosslines, t % s.crosslines, trace.data());
+                for (int64_t k = 0; k < s.samples; ++k) sum += double(trace[k]) * trace[k];
+            }
+            sumSquares[static_cast<std::size_t>(c)] = sum;
+        });
+        if (!reportProgress(progress, double(std::min(chunks, first + batch)) / double(chunks)))
+            throw Cancelled();
+    }
+    double total = 0.0;
+    for (double v : sumSquares) total += v;
+    return std::sqrt(total / static_cast<double>(s.voxelCount())) / spec_.snr;
+}
+
+void SyntheticModel::trace(int64_t il, int64_t xl, double sigma, float* out) const {
+    const VolumeShape s = spec_.shape;
+    cleanTrace(il, xl, out);
+    if (spec_.snr <= 0.0) return;
+    const int64_t t = il * s.crosslines + xl;
+    SplitMix64 rng{(spec_.seed + 0x51ED27u) * 0x9E3779B97F4A7C15ull ^
+                   static_cast<uint64_t>(t + 1) * 0xD1B54A32D192ED03ull};
+    for (int64_t k = 0; k < s.samples; ++k) out[k] += static_cast<float>(sigma * rng.gaussian());
+}
+
 std::vector<TrueHorizon> SyntheticModel::trueHorizons() const {
     const VolumeShape s = spec_.shape;
     std::vector<TrueHorizon> horizons;
@@ -352,7 +390,28 @@ void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::p
             if (!progress) return {};
             return [=](double f) { return progress(from + (to - from) * f); };
         };
-        if (output.format == VoxelType::Float32) {
+        if (output.store) {
+            // Inline by inline, never the cube: sigma first, then each inline's traces.
+            const double sigma = model.noiseSigma(scaled(0.0, 0.3));
+            const int64_t crosslines = spec.shape.crosslines, samples = spec.shape.samples;
+            std::vector<float> line(static_cast<std::size_t>(crosslines * samples));
+            writeStoreFromInlines(
+                survey, dataset.storePath(), output.format, output.quantize, output.storeOptions,
+                folder,
+                [&](const std::function<void(const float*)>& deliver,
+                    const ProgressCallback& inlineProgress) {
+                    for (int64_t il = 0; il < spec.shape.inlines; ++il) {
+                        parallelFor(0, crosslines, [&](int64_t xl) {
+                            model.trace(il, xl, sigma, line.data() + xl * samples);
+                        });
+                        deliver(line.data());
+                        if (!reportProgress(inlineProgress,
+                                            double(il + 1) / double(spec.shape.inlines)))
+                            throw Cancelled();
+                    }
+                },
+                scaled(0.3, 0.95));
+        } else if (output.format == VoxelType::Float32) {
             VolumeFileWriter writer(dataset.volumePath(), spec.shape, VoxelType::Float32);
             model.fill(writer.volume(), scaled(0.0, 0.85));
             writer.commit(scaled(0.85, 0.95));
@@ -378,6 +437,7 @@ void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::p
         meta["peak_frequency_hz"] = spec.peakFrequencyHz;
         meta["sample_interval_ms"] = spec.sampleIntervalMs;
         meta["format"] = toString(output.format);
+        if (output.store) meta["volume"] = kStoreFileName;
         for (const auto& f : model.faults())
             meta["faults"].push_back({{"normal_il", f.normalIl},
                                       {"normal_xl", f.normalXl},

@@ -206,3 +206,50 @@ TEST(Synthetic, UInt8DatasetIsQuantised) {
     for (const auto& e : std::filesystem::directory_iterator(dir))
         EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
 }
+
+// Trace by trace (for surveys larger than memory), the model makes fill()'s voxels bit for bit.
+TEST(Synthetic, TracesMadeOneByOneEqualTheFilledVolume) {
+    for (double snr : {0.0, 3.0}) {
+        SyntheticSpec spec;
+        spec.shape = {19, 23, 64};
+        spec.seed = 12;
+        spec.snr = snr;
+        const SyntheticModel model(spec);
+        Volume volume = Volume::allocate(spec.shape, VoxelType::Float32);
+        model.fill(volume);
+        const double sigma = model.noiseSigma();
+        EXPECT_EQ(sigma > 0.0, snr > 0.0);
+        std::vector<float> trace(64);
+        int differing = 0;
+        for (int64_t il = 0; il < 19; ++il)
+            for (int64_t xl = 0; xl < 23; ++xl) {
+                model.trace(il, xl, sigma, trace.data());
+                differing += std::memcmp(trace.data(), volume.f32() + volume.index(il, xl, 0),
+                                         64 * sizeof(float)) != 0;
+            }
+        EXPECT_EQ(differing, 0) << "snr " << snr;
+    }
+}
+
+// `penumbra synth --format hdf5` streams the same survey into the store as the .pvol holds.
+TEST(Synthetic, StreamedStoreHoldsThePvolsVoxels) {
+    const auto dir = test::scratchDir();
+    SyntheticSpec spec;
+    spec.shape = {70, 20, 140};
+    spec.seed = 4;
+    const SyntheticModel model(spec);
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
+        const std::string tag = toString(type);
+        writeSyntheticDataset(model, dir / (tag + "-pvol"), {.format = type});
+        writeSyntheticDataset(model, dir / (tag + "-h5"),
+                              {.format = type, .store = true, .storeOptions = {.brickSize = 16}});
+        const Dataset pvol = openDataset(dir / (tag + "-pvol")),
+                      store = openDataset(dir / (tag + "-h5"));
+        ASSERT_TRUE(store.store);
+        EXPECT_EQ(store.volume.mapping(), pvol.volume.mapping()) << tag;
+        EXPECT_EQ(std::memcmp(store.volume.data(), pvol.volume.data(), pvol.volume.byteSize()), 0)
+            << tag;
+        EXPECT_EQ(store.info.statistics.histogram, pvol.info.statistics.histogram) << tag;
+        EXPECT_TRUE(std::filesystem::exists(dir / (tag + "-h5") / "horizon_1.txt"));
+    }
+}

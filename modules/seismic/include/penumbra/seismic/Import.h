@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "penumbra/seismic/Dataset.h"
@@ -42,6 +43,20 @@ struct ImportResult {
 ImportResult importSegy(const std::filesystem::path& segyPath,
                         const std::filesystem::path& outputFolder,
                         const ImportOptions& options = {}, const ProgressCallback& progress = {});
+
+// Writes an HDF5 store (and its XDMF sidecar) from a source of float32 inlines, streaming:
+// `produce(deliver, progress)` calls deliver() once per inline, in order, with crosslines ×
+// samples amplitudes. uint8 streams float32 into a hidden level-0-only store in
+// `stagingFolder` first (quantisation needs the distribution), then quantises it slab by slab.
+// Returns the statistics written (of the codes' amplitudes for uint8, as a .pvol's).
+using InlineProducer = std::function<void(const std::function<void(const float*)>& deliver,
+                                          const ProgressCallback& progress)>;
+VolumeStatistics writeStoreFromInlines(const Survey& survey, const std::filesystem::path& path,
+                                       VoxelType type, const QuantizeOptions& quantize,
+                                       const StoreWriteOptions& options,
+                                       const std::filesystem::path& stagingFolder,
+                                       const InlineProducer& produce,
+                                       const ProgressCallback& progress = {});
 
 struct ConvertOptions {
     VolumeFormat format = VolumeFormat::Hdf5;

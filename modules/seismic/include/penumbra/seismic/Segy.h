@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -98,6 +99,14 @@ struct SegyWriteOptions {
 // Writes a post-stack 3D SEG-Y of the volume's amplitudes with the survey's geometry.
 // Returns the integer gain used (1 for float formats).
 double writeSegy(const std::filesystem::path& path, const Volume& volume, const Survey& survey,
+                 const SegyWriteOptions& options = {}, const ProgressCallback& progress = {});
+
+// The same from a source of traces, which never needs the cube in memory: `traces(il, xl, out)`
+// fills out[0..samples) with the trace at 0-based (il, xl). An integer format without a gain
+// asks for every trace twice (a first pass finds the largest |amplitude|).
+using SegyTraceSource = std::function<void(int64_t il, int64_t xl, float* out)>;
+double writeSegy(const std::filesystem::path& path, const VolumeShape& shape,
+                 const SegyTraceSource& traces, const Survey& survey,
                  const SegyWriteOptions& options = {}, const ProgressCallback& progress = {});
 
 }  // namespace penumbra

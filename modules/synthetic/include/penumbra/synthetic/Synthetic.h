@@ -9,6 +9,7 @@
 #include "penumbra/horizons/Horizon.h"
 #include "penumbra/horizons/Tracker.h"
 #include "penumbra/seismic/Dataset.h"
+#include "penumbra/store/Hdf5Store.h"
 #include "penumbra/survey/Survey.h"
 #include "penumbra/volume/Statistics.h"
 #include "penumbra/volume/Volume.h"
@@ -68,6 +69,11 @@ class SyntheticModel {
 
     // Fills a float32 volume of spec().shape: clean signal, then noise at the chosen SNR.
     void fill(Volume& volume, const ProgressCallback& progress = {}) const;
+    // The same voxels without the cube in memory, for surveys larger than it: noiseSigma() makes
+    // every clean trace once for the signal's RMS (summed as fill() sums it), then trace() makes
+    // any trace as fill() does, bit for bit.
+    double noiseSigma(const ProgressCallback& progress = {}) const;
+    void trace(int64_t il, int64_t xl, double sigma, float* out) const;
     std::vector<TrueHorizon> trueHorizons() const;
 
   private:
@@ -102,6 +108,10 @@ class SyntheticModel {
 // at all (DatasetWriter); one that holds a dataset is replaced only with ExistingDataset::Replace.
 struct SyntheticOutput {
     VoxelType format = VoxelType::Float32;
+    // The HDF5 store is written streaming (the cube is never in memory); the .pvol is filled in
+    // place through its mapping.
+    bool store = false;
+    StoreWriteOptions storeOptions;
     QuantizeOptions quantize;
     ExistingDataset existing = ExistingDataset::Refuse;
 };
