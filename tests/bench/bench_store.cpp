@@ -93,8 +93,15 @@ int main(int argc, char** argv) {
         }
     }
     std::printf("\n| file | whole cube, cold: ms | MB/s of voxels |\n|---|---|---|\n");
+    const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
     for (int i = 1; i < argc; ++i) {
         const std::filesystem::path path = argv[i];
+        // A cube larger than half the memory is not read whole (that is the point of the store).
+        if (double(std::filesystem::file_size(path)) > 0.5 * memory) {
+            std::printf("| %s | (larger than half the memory: not read whole) | |\n",
+                        label(path).c_str());
+            continue;
+        }
         dropFromPageCache(path);
         double bytes = 0;
         const double t = ms([&] {
