@@ -1,6 +1,10 @@
 #include "penumbra/seismic/Dataset.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <new>
 
 #include <nlohmann/json.hpp>
 
@@ -74,6 +78,33 @@ void checkManifest(const fs::path& folder) {
                         (hasVolume ? kSurveyFileName : "volume (volume.pvol or volume.h5)"));
 }
 
+std::string gigabytes(double bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+    return text;
+}
+
+// A store's level 0, read into memory (until the renderers stream bricks): refused with the
+// sizes when it cannot fit, rather than failing inside the read or being killed for memory.
+Volume readLevelZero(const VolumeStore& store) {
+    const StoreLayout& layout = store.layout();
+    const double bytes = double(layout.shape().voxelCount()) * double(voxelBytes(layout.type));
+    const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+    const std::string why =
+        " to open it: Penumbra reads a store's full resolution into memory until its renderers "
+        "stream bricks (docs/formats.md)";
+    if (bytes > memory)
+        throw Error(store.path().string(), "its full resolution is " + gigabytes(bytes) +
+                                               ", more than this machine's " + gigabytes(memory) +
+                                               " of memory" + why);
+    try {
+        return store.readLevel(0);
+    } catch (const std::bad_alloc&) {
+        throw Error(store.path().string(), "not enough free memory for its full resolution (" +
+                                               gigabytes(bytes) + ")" + why);
+    }
+}
+
 }  // namespace
 
 Survey defaultSurveyFor(const VolumeShape& shape) {
@@ -117,7 +148,7 @@ Dataset openDataset(const fs::path& folderOrVolume) {
     }
     if (d.volumePath.extension() == kStoreFileExtension) {
         d.store = openHdf5Store(d.volumePath);
-        d.volume = d.store->readLevel(0);
+        d.volume = readLevelZero(*d.store);
         d.info = {d.volume.shape(), d.volume.type(), d.volume.mapping(), d.store->statistics(), 0};
     } else {
         d.volume = openVolume(d.volumePath, &d.info);

@@ -219,3 +219,47 @@ TEST(StoreImport, ConvertingToTheStoreAndBackKeepsEverything) {
                  Error);
     EXPECT_THROW(convertDataset(dir / "float32-pvol", dir / "float32-h5"), DatasetExistsError);
 }
+
+// A store whose full resolution does not fit in the memory left is refused with the file and the
+// size named, not a crash (a child process under an address-space limit).
+TEST(StoreImport, AStoreTooLargeForMemoryIsRefusedWithItsSize) {
+    const fs::path dir = test::scratchDir();
+    SyntheticSpec spec;
+    spec.shape = {256, 256, 512};  // 128 MiB of float32
+    spec.snr = 0;
+    writeSyntheticDataset(SyntheticModel(spec), dir / "ds", {.store = true});
+    int pipeFds[2];
+    ASSERT_EQ(::pipe(pipeFds), 0);
+    const pid_t child = ::fork();
+    if (child == 0) {
+        ::close(pipeFds[0]);
+        std::string message = "no error";
+        try {
+            // Room for what the process already maps and for HDF5, not for 128 MiB more.
+            std::ifstream statm("/proc/self/statm");
+            std::size_t pages = 0;
+            statm >> pages;
+            const rlim_t limit = pages * std::size_t(::sysconf(_SC_PAGE_SIZE)) + (64u << 20);
+            const rlimit rl{limit, limit};
+            ::setrlimit(RLIMIT_AS, &rl);
+            openDataset(dir / "ds");
+        } catch (const Error& e) {
+            message = e.what();
+        } catch (const std::exception& e) {
+            message = std::string("not a penumbra::Error: ") + e.what();
+        }
+        ::write(pipeFds[1], message.data(), message.size());
+        ::_exit(0);
+    }
+    ::close(pipeFds[1]);
+    std::string message;
+    char buffer[512];
+    for (ssize_t n; (n = ::read(pipeFds[0], buffer, sizeof buffer)) > 0;) message.append(buffer, n);
+    ::close(pipeFds[0]);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    EXPECT_NE(message.find((dir / "ds" / kStoreFileName).string()), std::string::npos) << message;
+    EXPECT_NE(message.find("not enough free memory for its full resolution (0.1 GB)"),
+              std::string::npos)
+        << message;
+}
