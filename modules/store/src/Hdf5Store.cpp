@@ -542,6 +542,13 @@ int64_t Hdf5StoreWriter::inlinesWritten() const {
     return impl_->appended;
 }
 
+std::size_t Hdf5StoreWriter::bufferedBytes() const {
+    std::size_t bytes = 0;
+    for (const auto& l : impl_->state)
+        bytes += l.layer.capacity() + l.unpaired.capacity() + l.coarse.capacity();
+    return bytes;
+}
+
 void Hdf5StoreWriter::finish() {
     Impl& m = *impl_;
     if (m.finished) return;
@@ -562,10 +569,12 @@ void Hdf5StoreWriter::finish() {
     for (std::size_t level = 0; level < m.state.size(); ++level)
         if (m.state[level].written != m.levels[level].inlines)
             throw Error(m.path.string(), "level " + std::to_string(level) + " incomplete");
-    for (auto& l : m.state) {  // the buffers are no longer needed
-        l.layer = {};
-        l.unpaired = {};
-        l.coarse = {};
+    // The buffers are no longer needed. (Assigning {} would keep their capacity: the statistics'
+    // second pass then held a second brick layer.)
+    for (auto& l : m.state) {
+        std::vector<std::byte>().swap(l.layer);
+        std::vector<std::byte>().swap(l.unpaired);
+        std::vector<std::byte>().swap(l.coarse);
     }
     m.finished = true;
 }

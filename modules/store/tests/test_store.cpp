@@ -344,3 +344,22 @@ TEST(BrickCache, EvictsTheLeastRecentlyUsedBrickUnderATinyBudget) {
     EXPECT_EQ(none.counters().residentBytes, 0u);
     EXPECT_THROW(none.brick({0, {4, 0, 0}}), Error);
 }
+
+// The writer holds one brick layer per level (brickSize inlines of each), and nothing once
+// finished: the statistics' second pass then has the memory to itself. (finish() used to keep
+// the layers' capacity, so an import held two level-0 layers at its peak.)
+TEST(VolumeStore, TheWriterHoldsOneBrickLayerPerLevelAndNothingOnceFinished) {
+    const fs::path dir = test::scratchDir();
+    const Volume volume = makeVolume({40, 30, 300}, VoxelType::Float32);  // levels of 300, 150, 75
+    Hdf5StoreWriter writer(dir / "v.h5", volume.shape(), volume.type(), {}, {.brickSize = 16});
+    const std::size_t inline0 = 30 * 300 * 4, inline1 = 15 * 150 * 4, inline2 = 8 * 75 * 4;
+    // Layers of 16 inlines per level, plus one unpaired inline and one coarse inline per level
+    // that has a next one.
+    const std::size_t expected =
+        16 * (inline0 + inline1 + inline2) + (inline0 + inline1) + (inline1 + inline2);
+    EXPECT_EQ(writer.bufferedBytes(), expected);
+    writer.appendInlines(volume.data(), 40);
+    writer.finish();
+    EXPECT_EQ(writer.bufferedBytes(), 0u);
+    writer.commit(surveyFor(volume.shape()), computeStatistics(volume));
+}

@@ -44,6 +44,9 @@ class Hdf5StoreWriter {
     // voxels can then be read back (readInlines), e.g. for the statistics' second pass.
     void finish();
     void readInlines(int64_t first, int64_t count, std::byte* out) const;
+    // The memory its buffers hold (their capacity): the import's peak memory is this plus what
+    // its caller holds, and it drops to 0 at finish().
+    std::size_t bufferedBytes() const;
     // Writes the attributes, flushes, fsyncs and renames the file into place.
     void commit(const Survey& survey, const VolumeStatistics& statistics);
 
