@@ -23,7 +23,8 @@ run_import() {  # name, then import options
   rss=$( { /usr/bin/time -f "%M" "$penumbra" import "$sgy" --out "$work/$name" --quiet "$@" > /dev/null; } 2>&1 | tail -1)
   t1=$(date +%s.%N)
   local file
-  file=$(ls "$work/$name"/volume.*)
+  file="$work/$name/volume.pvol"
+  [ -f "$file" ] || file="$work/$name/volume.h5"
   python3 -c "
 import os
 s = $t1 - $t0
