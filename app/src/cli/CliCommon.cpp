@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "Cli.h"
+#include "CliVolumeOutput.h"
 #include "penumbra/core/Error.h"
 
 namespace penumbra::cli {
@@ -58,6 +59,46 @@ double numberOption(const QCommandLineParser& parser, const char* name, double l
         throw Error(std::string("--") + name + " must be a number in " + rangeText(lo, hi) +
                     ", not '" + parser.value(name).toStdString() + "'");
     return value;
+}
+
+QList<QCommandLineOption> volumeOutputOptions(bool withType, const QString& defaultFormat) {
+    QList<QCommandLineOption> options{
+        {"format", "pvol (memory-mapped) or hdf5 (bricked store with levels of detail).", "format",
+         defaultFormat},
+        {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
+        {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
+    };
+    if (withType)
+        options.insert(1, {"type", "float32 (as stored) or uint8 (quantised).", "type", "float32"});
+    return options;
+}
+
+VolumeOutput volumeOutput(const QCommandLineParser& parser, bool withType) {
+    VolumeOutput out;
+    const QString formatValue = parser.value("format");
+    const bool formatIsType = withType && (formatValue == "float32" || formatValue == "uint8");
+    if (formatValue == "hdf5")
+        out.store = true;
+    else if (formatValue != "pvol" && !formatIsType)
+        throw Error("--format must be pvol or hdf5");
+    if (withType) {
+        if (formatIsType && parser.isSet("type"))
+            throw Error("--format " + formatValue.toStdString() + " and --type: give --type only");
+        const QString type = formatIsType ? formatValue : parser.value("type");
+        if (type == "uint8")
+            out.type = VoxelType::UInt8;
+        else if (type != "float32")
+            throw Error("--type must be uint8 or float32");
+    }
+    const QString compression = parser.value("compression");
+    if (compression == "deflate")
+        out.storeOptions.compression = StoreCompression::Deflate;
+    else if (compression != "none")
+        throw Error("--compression must be none or deflate");
+    out.storeOptions.brickSize = integerOption(parser, "brick-size", 8, 512);
+    if (!out.store && (parser.isSet("compression") || parser.isSet("brick-size")))
+        throw Error("--compression and --brick-size apply to --format hdf5 only");
+    return out;
 }
 
 int integerOption(const QCommandLineParser& parser, const char* name, int lo, int hi) {

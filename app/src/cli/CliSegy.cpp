@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Cli.h"
+#include "CliVolumeOutput.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/seismic/Import.h"
 #include "penumbra/survey/Geodesy.h"
@@ -219,14 +220,10 @@ int runImport(const QStringList& arguments) {
     parser.addOptions({
         {"out", "Output dataset folder.", "DIR"},
         {"force", "Replace the dataset that DIR already holds."},
-        {"format", "pvol (memory-mapped) or hdf5 (bricked store with levels of detail).", "format",
-         "pvol"},
-        {"type", "float32 (as stored) or uint8 (quantised).", "type", "float32"},
-        {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
-        {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
         {"clip-percentile", "uint8: symmetric clip at this percentile (and 100 − it).", "P", "0.5"},
         {"quiet", "No progress output."},
     });
+    parser.addOptions(volumeOutputOptions(true, "pvol"));
     parser.process(arguments);
     bool progressShown = false;
     try {
@@ -235,29 +232,11 @@ int runImport(const QStringList& arguments) {
         ImportOptions options;
         options.read = readOptions(parser);
         options.epsg = crsOption(parser);
-        // --format float32|uint8 is the older spelling of --type (for a .pvol).
-        const QString formatValue = parser.value("format");
-        const bool formatIsType = formatValue == "float32" || formatValue == "uint8";
-        if (formatValue == "hdf5")
-            options.format = VolumeFormat::Hdf5;
-        else if (formatValue != "pvol" && !formatIsType)
-            throw Error("--format must be pvol or hdf5");
-        if (formatIsType && parser.isSet("type"))
-            throw Error("--format " + formatValue.toStdString() + " and --type: give --type only");
-        const QString format = formatIsType ? formatValue : parser.value("type");
-        if (format == "uint8")
-            options.output = VoxelType::UInt8;
-        else if (format != "float32")
-            throw Error("--type must be uint8 or float32");
-        const QString compression = parser.value("compression");
-        if (compression == "deflate")
-            options.store.compression = StoreCompression::Deflate;
-        else if (compression != "none")
-            throw Error("--compression must be none or deflate");
-        options.store.brickSize = integerOption(parser, "brick-size", 8, 512);
-        if (options.format != VolumeFormat::Hdf5 &&
-            (parser.isSet("compression") || parser.isSet("brick-size")))
-            throw Error("--compression and --brick-size apply to --format hdf5 only");
+        const VolumeOutput volume = volumeOutput(parser, true);
+        options.format = volume.store ? VolumeFormat::Hdf5 : VolumeFormat::Native;
+        options.output = volume.type;
+        options.store = volume.storeOptions;
+        const QString format = toString(volume.type);
         options.quantize.percentile = numberOption(parser, "clip-percentile", 0, 49.99);
         options.existing =
             parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
@@ -318,11 +297,9 @@ int runConvert(const QStringList& arguments) {
     parser.addOptions({
         {"out", "Output dataset folder.", "DIR"},
         {"force", "Replace the dataset that DIR already holds."},
-        {"format", "hdf5 (bricked store with levels of detail) or pvol.", "format", "hdf5"},
-        {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
-        {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
         {"quiet", "No progress output."},
     });
+    parser.addOptions(volumeOutputOptions(false, "hdf5"));
     parser.process(arguments);
     bool progressShown = false;
     try {
@@ -330,20 +307,9 @@ int runConvert(const QStringList& arguments) {
         if (positional.size() != 1) throw Error("convert: give exactly one dataset");
         if (!parser.isSet("out")) throw Error("--out DIR is required");
         ConvertOptions options;
-        const QString format = parser.value("format");
-        if (format == "pvol")
-            options.format = VolumeFormat::Native;
-        else if (format != "hdf5")
-            throw Error("--format must be hdf5 or pvol");
-        const QString compression = parser.value("compression");
-        if (compression == "deflate")
-            options.store.compression = StoreCompression::Deflate;
-        else if (compression != "none")
-            throw Error("--compression must be none or deflate");
-        options.store.brickSize = integerOption(parser, "brick-size", 8, 512);
-        if (options.format != VolumeFormat::Hdf5 &&
-            (parser.isSet("compression") || parser.isSet("brick-size")))
-            throw Error("--compression and --brick-size apply to --format hdf5 only");
+        const VolumeOutput volume = volumeOutput(parser, false);
+        options.format = volume.store ? VolumeFormat::Hdf5 : VolumeFormat::Native;
+        options.store = volume.storeOptions;
         options.existing =
             parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
         const bool quiet = parser.isSet("quiet");

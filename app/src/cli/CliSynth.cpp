@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "Cli.h"
+#include "CliVolumeOutput.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/seismic/Segy.h"
 #include "penumbra/synthetic/Synthetic.h"
@@ -40,11 +41,6 @@ int runSynth(const QStringList& arguments) {
     parser.addHelpOption();
     parser.addOptions({
         {"size", "Cube edge N, or NILxNXLxNZ.", "N", "128"},
-        {"format", "pvol (memory-mapped) or hdf5 (bricked store with levels of detail).", "format",
-         "pvol"},
-        {"type", "Voxel type of the volume: float32 or uint8.", "type", "float32"},
-        {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
-        {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
         {"seed", "Random seed (the survey is a deterministic function of it).", "N", "1"},
         {"snr", "Signal-to-noise ratio (RMS); 0 for no noise.", "X", "8"},
         {"frequency", "Ricker peak frequency in Hz (25–40).", "Hz", "30"},
@@ -55,6 +51,7 @@ int runSynth(const QStringList& arguments) {
         {"segy-endian", "SEG-Y byte order: big or little.", "order", "big"},
         {"segy-sorting", "SEG-Y trace order: inline or crossline.", "sorting", "inline"},
     });
+    parser.addOptions(volumeOutputOptions(true, "pvol"));
     parser.process(arguments);
     if (!parser.isSet("out")) {
         printError(QStringLiteral("synth: --out DIR is required"));
@@ -69,28 +66,11 @@ int runSynth(const QStringList& arguments) {
         spec.snr = numberOption(parser, "snr", 0, 1e6);
         spec.peakFrequencyHz = numberOption(parser, "frequency", 5, 120);
         SyntheticOutput output;
-        // --format float32|uint8 is the older spelling of --type (for a .pvol), as for import.
-        const QString formatValue = parser.value("format");
-        const bool formatIsType = formatValue == "float32" || formatValue == "uint8";
-        if (formatValue == "hdf5")
-            output.store = true;
-        else if (formatValue != "pvol" && !formatIsType)
-            throw Error("--format must be pvol or hdf5");
-        if (formatIsType && parser.isSet("type"))
-            throw Error("--format " + formatValue.toStdString() + " and --type: give --type only");
-        const QString format = formatIsType ? formatValue : parser.value("type");
-        if (format == "uint8")
-            output.format = VoxelType::UInt8;
-        else if (format != "float32")
-            throw Error("--type must be uint8 or float32");
-        const QString compression = parser.value("compression");
-        if (compression == "deflate")
-            output.storeOptions.compression = StoreCompression::Deflate;
-        else if (compression != "none")
-            throw Error("--compression must be none or deflate");
-        output.storeOptions.brickSize = integerOption(parser, "brick-size", 8, 512);
-        if (!output.store && (parser.isSet("compression") || parser.isSet("brick-size")))
-            throw Error("--compression and --brick-size apply to --format hdf5 only");
+        const VolumeOutput volume = volumeOutput(parser, true);
+        output.store = volume.store;
+        output.format = volume.type;
+        output.storeOptions = volume.storeOptions;
+        const QString format = toString(volume.type);
         output.existing =
             parser.isSet("force") ? ExistingDataset::Replace : ExistingDataset::Refuse;
         // The SEG-Y options too are checked before any work.

@@ -1,0 +1,22 @@
+#pragma once
+
+#include <QCommandLineOption>
+#include <QCommandLineParser>
+#include <QList>
+
+#include "penumbra/store/Hdf5Store.h"
+
+namespace penumbra::cli {
+
+// The volume output options that import, convert and synth share: --format pvol|hdf5 (where
+// float32|uint8 is the older spelling of --type), --type (withType), --compression and
+// --brick-size (HDF5 only). volumeOutput() checks them before any work.
+struct VolumeOutput {
+    bool store = false;  // the HDF5 store rather than a .pvol
+    VoxelType type = VoxelType::Float32;
+    StoreWriteOptions storeOptions;
+};
+QList<QCommandLineOption> volumeOutputOptions(bool withType, const QString& defaultFormat);
+VolumeOutput volumeOutput(const QCommandLineParser& parser, bool withType);
+
+}  // namespace penumbra::cli
