@@ -12,6 +12,7 @@
 #include <optional>
 #include <random>
 
+#include "ChildProcess.h"
 #include "KillAtSyscall.h"
 #include "SegyTestFiles.h"
 #include "TestSupport.h"
@@ -110,30 +111,12 @@ TEST(Dataset, FullDiskKeepsTheOldDataset) {
     const auto files = twoSurveys(dir, {64, 64, 128});
     importSegy(files.older, dir / "ds");
     const Fingerprint old = fingerprint(openDataset(dir / "ds"));
-    int pipeFds[2];
-    ASSERT_EQ(::pipe(pipeFds), 0);
-    const pid_t child = ::fork();
-    if (child == 0) {
-        ::close(pipeFds[0]);
+    const std::string message = test::errorInChild([&] {
         ::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG
         const rlimit limit{512 * 1024, 512 * 1024};
         ::setrlimit(RLIMIT_FSIZE, &limit);
-        std::string message = "no error";
-        try {
-            importSegy(files.newer, dir / "ds", replacing());
-        } catch (const Error& e) {
-            message = e.what();
-        }
-        ::write(pipeFds[1], message.data(), message.size());
-        ::_exit(0);
-    }
-    ::close(pipeFds[1]);
-    std::string message;
-    char buffer[512];
-    for (ssize_t n; (n = ::read(pipeFds[0], buffer, sizeof buffer)) > 0;) message.append(buffer, n);
-    ::close(pipeFds[0]);
-    int status = 0;
-    ::waitpid(child, &status, 0);
+        importSegy(files.newer, dir / "ds", replacing());
+    });
     EXPECT_NE(message.find("File too large"), std::string::npos) << message;
     EXPECT_NE(message.find("volume.pvol"), std::string::npos) << message;
     EXPECT_EQ(fingerprint(openDataset(dir / "ds")), old);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "ChildProcess.h"
 #include "SegyTestFiles.h"
 #include "TestSupport.h"
 #include "penumbra/seismic/Import.h"
@@ -130,32 +131,14 @@ TEST(StoreImport, FullDiskNamesTheStoreAndKeepsTheOldDataset) {
     writeSegy(dir / "older.sgy", older.volume, older.survey);
     writeSegy(dir / "newer.sgy", newer.volume, newer.survey);
     importSegy(dir / "older.sgy", dir / "ds", storeOptions(VoxelType::Float32));
-    int pipeFds[2];
-    ASSERT_EQ(::pipe(pipeFds), 0);
-    const pid_t child = ::fork();
-    if (child == 0) {
-        ::close(pipeFds[0]);
+    const std::string message = test::errorInChild([&] {
         ::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG
         const rlimit limit{512 * 1024, 512 * 1024};
         ::setrlimit(RLIMIT_FSIZE, &limit);
-        std::string message = "no error";
-        try {
-            ImportOptions options = storeOptions(VoxelType::Float32);
-            options.existing = ExistingDataset::Replace;
-            importSegy(dir / "newer.sgy", dir / "ds", options);
-        } catch (const Error& e) {
-            message = e.what();
-        }
-        ::write(pipeFds[1], message.data(), message.size());
-        ::_exit(0);
-    }
-    ::close(pipeFds[1]);
-    std::string message;
-    char buffer[512];
-    for (ssize_t n; (n = ::read(pipeFds[0], buffer, sizeof buffer)) > 0;) message.append(buffer, n);
-    ::close(pipeFds[0]);
-    int status = 0;
-    ::waitpid(child, &status, 0);
+        ImportOptions options = storeOptions(VoxelType::Float32);
+        options.existing = ExistingDataset::Replace;
+        importSegy(dir / "newer.sgy", dir / "ds", options);
+    });
     EXPECT_NE(message.find((dir / "ds" / kStoreFileName).string()), std::string::npos) << message;
     EXPECT_EQ(openDataset(dir / "ds").volume.shape(), (VolumeShape{12, 10, 40}));
 }
@@ -228,36 +211,16 @@ TEST(StoreImport, AStoreTooLargeForMemoryIsRefusedWithItsSize) {
     spec.shape = {256, 256, 512};  // 128 MiB of float32
     spec.snr = 0;
     writeSyntheticDataset(SyntheticModel(spec), dir / "ds", {.store = true});
-    int pipeFds[2];
-    ASSERT_EQ(::pipe(pipeFds), 0);
-    const pid_t child = ::fork();
-    if (child == 0) {
-        ::close(pipeFds[0]);
-        std::string message = "no error";
-        try {
-            // Room for what the process already maps and for HDF5, not for 128 MiB more.
-            std::ifstream statm("/proc/self/statm");
-            std::size_t pages = 0;
-            statm >> pages;
-            const rlim_t limit = pages * std::size_t(::sysconf(_SC_PAGE_SIZE)) + (64u << 20);
-            const rlimit rl{limit, limit};
-            ::setrlimit(RLIMIT_AS, &rl);
-            openDataset(dir / "ds");
-        } catch (const Error& e) {
-            message = e.what();
-        } catch (const std::exception& e) {
-            message = std::string("not a penumbra::Error: ") + e.what();
-        }
-        ::write(pipeFds[1], message.data(), message.size());
-        ::_exit(0);
-    }
-    ::close(pipeFds[1]);
-    std::string message;
-    char buffer[512];
-    for (ssize_t n; (n = ::read(pipeFds[0], buffer, sizeof buffer)) > 0;) message.append(buffer, n);
-    ::close(pipeFds[0]);
-    int status = 0;
-    ::waitpid(child, &status, 0);
+    const std::string message = test::errorInChild([&] {
+        // Room for what the process already maps and for HDF5, not for 128 MiB more.
+        std::ifstream statm("/proc/self/statm");
+        std::size_t pages = 0;
+        statm >> pages;
+        const rlim_t limit = pages * std::size_t(::sysconf(_SC_PAGE_SIZE)) + (64u << 20);
+        const rlimit rl{limit, limit};
+        ::setrlimit(RLIMIT_AS, &rl);
+        openDataset(dir / "ds");
+    });
     EXPECT_NE(message.find((dir / "ds" / kStoreFileName).string()), std::string::npos) << message;
     EXPECT_NE(message.find("not enough free memory for its full resolution (0.1 GB)"),
               std::string::npos)
