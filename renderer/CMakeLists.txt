@@ -26,6 +26,7 @@ if(NOT TARGET glm::glm)
 endif()
 
 add_library(penumbra_renderer_common STATIC
+  common/src/BrickedVolume.cpp
   common/src/Camera.cpp
   common/src/Downsample.cpp
   common/src/Frame.cpp
@@ -81,6 +82,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_persistent_tiles.cpp
     cpu/tests/test_cpu_schedule.cpp
     cpu/tests/test_stencil.cpp
+    cpu/tests/test_streamed.cpp
     common/tests/test_selfcheck.cpp
     common/tests/test_fused_multiply_add.cpp
     common/tests/FusedRaySetup.cpp

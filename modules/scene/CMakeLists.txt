@@ -7,10 +7,14 @@ add_library(penumbra_scene STATIC
   src/RenderScene.cpp
   src/DemoSurvey.cpp
   src/ImageFiles.cpp
-  src/ProjectScene.cpp)
+  src/ProjectScene.cpp
+  src/StreamedVolume.cpp)
 add_library(Penumbra::scene ALIAS penumbra_scene)
 target_include_directories(penumbra_scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(penumbra_scene
-  PUBLIC Penumbra::seismic Penumbra::tf Penumbra::project Penumbra::renderer_common
+  PUBLIC Penumbra::seismic Penumbra::store Penumbra::tf Penumbra::project Penumbra::renderer_common
   PRIVATE Penumbra::synthetic Penumbra::OpenImageIO Qt6::Core)
 penumbra_target_defaults(penumbra_scene)
+
+penumbra_add_unit_test(scene_tests tests/test_streamed_volume.cpp
+  LIBS Penumbra::scene Penumbra::synthetic Penumbra::renderer)

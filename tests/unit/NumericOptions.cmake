@@ -28,7 +28,7 @@ list(APPEND cases "import|clip-percentile|@|${WORK}/none.sgy --out ${WORK}/impor
 list(APPEND cases "import|brick-size|@|${WORK}/none.sgy --out ${WORK}/imported --format hdf5")
 list(APPEND cases "convert|brick-size|@|${DATASET} --out ${WORK}/converted")
 foreach(option demo-size width height step occlusion-interval cone-angle absorption ambient
-               vertical-scale downsample repeat)
+               vertical-scale downsample repeat brick-budget)
   list(APPEND cases "render|${option}|@|--demo --out ${WORK}/r.png")
 endforeach()
 foreach(value "@,40,1" "120,@,1" "120,40,@")

@@ -1,7 +1,10 @@
 #include <QCommandLineParser>
 #include <QStringList>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -14,6 +17,7 @@
 #include "penumbra/scene/DemoSurvey.h"
 #include "penumbra/scene/ImageFiles.h"
 #include "penumbra/scene/RenderScene.h"
+#include "penumbra/scene/StreamedVolume.h"
 #include "penumbra/seismic/Dataset.h"
 
 namespace penumbra::cli {
@@ -57,6 +61,13 @@ int runRender(const QStringList& arguments) {
          "fit in GPU memory).",
          "N", "1"},
         {"repeat", "Render N times and report the median time.", "N", "1"},
+        {"stream",
+         "Stream the volume's bricks from its HDF5 store (volume.h5) instead of reading it into "
+         "memory: the first frame from the coarsest level, then frames with the bricks each asked "
+         "for, until none is missing (CPU backend)."},
+        {"brick-budget",
+         "With --stream: the memory for bricks, in MiB (0: a quarter of this machine's memory).",
+         "MiB", "0"},
         {"stats", "Print JSON with samples taken, ms per frame and the backend."},
     });
     parser.process(arguments);
@@ -94,12 +105,40 @@ int runRender(const QStringList& arguments) {
         params.background = {0.08f, 0.09f, 0.11f};
         int factor = integerOption(parser, "downsample", 1, 64);
         const int repeat = integerOption(parser, "repeat", 1, 1000);
-        const render::Backend backend = render::parseBackend(parser.value("backend").toStdString());
+        render::Backend backend = render::parseBackend(parser.value("backend").toStdString());
+        const bool stream = parser.isSet("stream");
+        const int budgetMiB = integerOption(parser, "brick-budget", 0, 1 << 30);
+        if (stream) {
+            if (backend == render::Backend::Cuda)
+                throw Error("--stream renders on the CPU backend only (--backend cpu or auto)");
+            if (factor > 1) throw Error("--stream and --downsample exclude each other");
+            if (parser.isSet("demo"))
+                throw Error("--stream needs --volume: a dataset stored as HDF5");
+            backend = render::Backend::Cpu;
+        }
 
         const std::filesystem::path source =
             parser.isSet("demo") ? ensureDemoSurvey(demoSize)
                                  : std::filesystem::path(parser.value("volume").toStdString());
-        const Dataset dataset = openDataset(source);
+        const Dataset dataset =
+            openDataset(source, stream ? StoreAccess::Streamed : StoreAccess::InMemory);
+        std::unique_ptr<StreamedVolume> streamed;
+        double openMilliseconds = 0;
+        if (stream) {
+            if (!dataset.store)
+                throw Error(dataset.volumePath.string(),
+                            "is not an HDF5 store, which --stream needs (penumbra convert "
+                            "DATASET --out DIR --format hdf5 makes one)");
+            const auto start = std::chrono::steady_clock::now();
+            const double memory =
+                double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+            const std::size_t budget =
+                budgetMiB > 0 ? std::size_t(budgetMiB) << 20 : static_cast<std::size_t>(memory / 4);
+            streamed = std::make_unique<StreamedVolume>(dataset.store, budget);
+            openMilliseconds =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+        }
 
         const std::string tfName = parser.value("tf").toStdString();
         const double clip = symmetricClip(dataset.info.statistics);
@@ -112,8 +151,9 @@ int runRender(const QStringList& arguments) {
             tf = loadTransferFunction(tfName);
 
         render::Scene scene;
-        scene.volume = volumeView(dataset.volume, static_cast<float>(verticalScale));
-        scene.transfer = transferTable(tf, dataset.volume);
+        scene.volume = streamed ? streamed->view(static_cast<float>(verticalScale))
+                                : volumeView(dataset.volume, static_cast<float>(verticalScale));
+        scene.transfer = transferTable(tf, dataset.info.type, dataset.info.mapping);
         scene.camera = framingCamera(scene.volume, static_cast<float>(camera[0]),
                                      static_cast<float>(std::clamp(camera[1], -89.0, 89.0)),
                                      static_cast<float>(camera[2]));
@@ -133,6 +173,12 @@ int runRender(const QStringList& arguments) {
         image.resize(w, h);
         std::vector<double> times;
         render::RenderStats stats;
+        StreamedRenderReport streaming;
+        if (streamed) {
+            // The frames until convergence; --repeat then times the converged frame.
+            streaming = renderStreamed(*renderer, scene, *streamed, image);
+            stats = streaming.last;
+        }
         for (int i = 0; i < repeat; ++i) {
             try {
                 stats = renderer->render(scene, image);
@@ -172,6 +218,21 @@ int runRender(const QStringList& arguments) {
             j["frames"] = repeat;
             j["downsample"] = factor;
             j["volume"] = {scene.volume.dims.z, scene.volume.dims.y, scene.volume.dims.x};
+            if (streamed) {
+                j["stream"] = {
+                    {"open_ms", openMilliseconds},
+                    {"first_frame_ms", streaming.first.milliseconds},
+                    {"frames_to_converge", streaming.frames},
+                    {"bricks_loaded", streaming.bricksLoaded},
+                    {"bytes_loaded", streaming.bytesLoaded},
+                    {"load_ms", streaming.loadMilliseconds},
+                    {"bricks_left_out", streaming.bricksSkipped},
+                    {"bricks_missing", stats.bricks.missing.size()},
+                    {"bricks_used", stats.bricks.used.size()},
+                    {"coarser_samples", stats.bricks.coarserSamples},
+                    {"budget_bytes", streamed->budget()},
+                };
+            }
             printLine(QString::fromStdString(j.dump()));
         }
         return 0;

@@ -26,12 +26,17 @@ render::VolumeView volumeView(const Volume& volume, float verticalScale) {
 }
 
 render::TransferTable transferTable(const TransferFunction& tf, const Volume& volume) {
+    return transferTable(tf, volume.type(), volume.mapping());
+}
+
+render::TransferTable transferTable(const TransferFunction& tf, VoxelType type,
+                                    const ValueMapping& mapping) {
     render::TransferTable t;
     const auto fill = [&](const std::vector<Rgba>& entries) {
         t.entries.assign(entries.begin(), entries.end());
     };
-    if (volume.type() == VoxelType::UInt8) {
-        fill(tf.tableForCodes(volume.mapping().offset, volume.mapping().scale));
+    if (type == VoxelType::UInt8) {
+        fill(tf.tableForCodes(mapping.offset, mapping.scale));
     } else {
         fill(tf.table(1024));
         t.valueMin = static_cast<float>(tf.valueMin);

@@ -117,7 +117,7 @@ Survey defaultSurveyFor(const VolumeShape& shape) {
     return s;
 }
 
-Dataset openDataset(const fs::path& folderOrVolume) {
+Dataset openDataset(const fs::path& folderOrVolume, StoreAccess access) {
     Dataset d;
     std::error_code ec;
     // Interrupted writes may have left a folder aside (put back) or staging folders (removed).
@@ -148,15 +148,16 @@ Dataset openDataset(const fs::path& folderOrVolume) {
     }
     if (d.volumePath.extension() == kStoreFileExtension) {
         d.store = openHdf5Store(d.volumePath);
-        d.volume = readLevelZero(*d.store);
-        d.info = {d.volume.shape(), d.volume.type(), d.volume.mapping(), d.store->statistics(), 0};
+        const StoreLayout& layout = d.store->layout();
+        if (access == StoreAccess::InMemory) d.volume = readLevelZero(*d.store);
+        d.info = {layout.shape(), layout.type, layout.mapping, d.store->statistics(), 0};
     } else {
         d.volume = openVolume(d.volumePath, &d.info);
     }
     const auto surveyPath = d.folder / kSurveyFileName;
     if (inDataset) {
         d.survey = loadSurvey(surveyPath);
-        const VolumeShape shape = d.volume.shape();
+        const VolumeShape shape = d.info.shape;
         if (d.survey.inlines.count() != shape.inlines ||
             d.survey.crosslines.count() != shape.crosslines || d.survey.z.count != shape.samples)
             throw Error(surveyPath.string(),
@@ -169,7 +170,7 @@ Dataset openDataset(const fs::path& folderOrVolume) {
     } else if (d.store) {
         d.survey = d.store->survey();  // a lone store carries its survey
     } else {
-        d.survey = defaultSurveyFor(d.volume.shape());
+        d.survey = defaultSurveyFor(d.info.shape);
         d.survey.name = d.volumePath.stem().string();
     }
     return d;

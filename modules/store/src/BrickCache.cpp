@@ -171,6 +171,13 @@ void BrickCache::read(int level, const VoxelBox& box, std::byte* out) const {
             }
 }
 
+void BrickCache::forEachResident(
+    const std::function<void(const BrickKey&, const std::shared_ptr<const Brick>&)>& visit) const {
+    std::lock_guard lock(state_->mutex);
+    for (const auto& [key, entry] : state_->entries)
+        if (entry.brick) visit(key, entry.brick);
+}
+
 BrickCache::Counters BrickCache::counters() const {
     std::lock_guard lock(state_->mutex);
     return state_->counters;

@@ -171,8 +171,10 @@ std::vector<IntervalRange> grownTileActivity(const std::vector<IntervalRange>& f
 
 PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     const VolumeView& volume = scene.volume;
-    if (!volume.voxels || volume.dims.x <= 0 || volume.dims.y <= 0 || volume.dims.z <= 0)
+    if ((!volume.voxels && !scene.bricks) || volume.dims.x <= 0 || volume.dims.y <= 0 ||
+        volume.dims.z <= 0)
         throw RenderError("render: the scene has no volume");
+    if (scene.bricks) validateBricks(*scene.bricks, volume.dims);
     if (width <= 0 || height <= 0) throw RenderError("render: image size must be positive");
     const RenderParams p = scene.params.atQuality(scene.params.quality);
     if (!(p.step > 0.0f) || !(p.referenceStep > 0.0f))

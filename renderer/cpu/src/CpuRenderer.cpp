@@ -8,8 +8,10 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <thread>
 
+#include "BrickedSampler.h"
 #include "OcclusionKernels.h"
 #include "VolumeSampler.h"
 #include "penumbra/render/Downsample.h"
@@ -48,6 +50,8 @@ class FrameRenderer {
           next_(&b) {
         const VolumeView& volume = coarse ? *coarse : scene.volume;
         coarse_ = coarse != nullptr;
+        // A streamed volume is sampled brick by brick, in scalar code only.
+        if (scene.bricks) bricked_ = std::make_unique<Bricked>(*scene.bricks);
         surfaces_ = surfaceSet(scene);
         sampler_ = {static_cast<const Voxel*>(volume.voxels),
                     volume.dims.x,
@@ -57,7 +61,7 @@ class FrameRenderer {
                     static_cast<std::ptrdiff_t>(volume.dims.x) * volume.dims.y};
         // The vector march indexes voxels in 32 bits, reads them in x-pairs and computes exact
         // trilinear weights.
-        vectorMarch_ = vectorised_ && Mode == CpuRenderer::Weights::Exact &&
+        vectorMarch_ = vectorised_ && !bricked_ && Mode == CpuRenderer::Weights::Exact &&
                        volume.voxelCount() < (std::size_t{1} << 31) && volume.dims.x >= 2;
         volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y,
                          volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
@@ -67,6 +71,11 @@ class FrameRenderer {
 
     uint64_t run() {
         rays_.resize(static_cast<std::size_t>(f_.width) * f_.height);
+        if (bricked_) {
+            cursors_.assign(static_cast<std::size_t>(threads_), WorkerCursor{});
+            footprintAt_.assign(static_cast<std::size_t>(f_.width) * f_.height, 0.0f);
+            footprintPerStep_.assign(footprintAt_.size(), 0.0f);
+        }
         samples_.assign(static_cast<std::size_t>(threads_), 0);
         if (f_.directionalOcclusion)
             runDirectionalOcclusion();
@@ -78,6 +87,12 @@ class FrameRenderer {
     }
 
     std::vector<float>* finalBuffer() const { return current_; }
+    BrickUse brickUse() const {
+        if (!bricked_) return {};
+        BrickUse use = bricked_->use();
+        for (const auto& c : cursors_) use.coarserSamples += c.cursor.coarser;
+        return use;
+    }
     int intervalsRun() const { return intervalsRun_; }
     bool wasCancelled() const { return wasCancelled_; }
 
@@ -104,17 +119,47 @@ class FrameRenderer {
     void setUpRay(int x, int y) {
         const std::size_t i = static_cast<std::size_t>(y) * f_.width + x;
         if (surfaces_.count == 0) {
-            rays_.set(i, onSampledVolume(setupRay(f_, x, y)));
+            const RaySetup ray = onSampledVolume(setupRay(f_, x, y));
+            rays_.set(i, ray);
+            if (bricked_) setUpFootprint(i, x, y, ray);
             return;
         }
         const SurfaceHit hit = intersectSurfaces(f_, surfaces_, x, y);
         const RaySetup ray = onSampledVolume(setupRay(f_, x, y, hit.t));
         rays_.set(i, ray);
+        if (bricked_) setUpFootprint(i, x, y, ray);
         if (ray.hitSurface) {
             rays_.surfaceR[i] = hit.colour.x;
             rays_.surfaceG[i] = hit.colour.y;
             rays_.surfaceB[i] = hit.colour.z;
         }
+    }
+
+    // A streamed volume's level of detail along ray i: its pixel footprint in level-0 voxels at
+    // step k is footprintAt_[i] + footprintPerStep_[i] · k, from the offsets to the rays of the
+    // pixels to the right and below at the ray's first and last step (linear in between: exact
+    // for orthographic views, and nearly so for perspective ones).
+    void setUpFootprint(std::size_t i, int x, int y, const RaySetup& ray) {
+        if (!bricked_->levelOfDetail()) return;
+        const RayGeometry g = rayGeometry(f_, x, y), right = rayGeometry(f_, x + 1, y),
+                          below = rayGeometry(f_, x, y + 1);
+        auto footprint = [&](float k) {
+            const float t = k * f_.step;
+            auto offset = [&](const RayGeometry& n) {
+                const Float3 d =
+                    (n.originVoxel - g.originVoxel) + (n.directionVoxel - g.directionVoxel) * t;
+                return std::sqrt(dot(d, d));
+            };
+            return std::max(offset(right), offset(below));
+        };
+        const float kA = static_cast<float>(ray.kBegin);
+        const float kB = std::max(static_cast<float>(ray.kEnd), kA + 1.0f);
+        const float a = footprint(kA), b = footprint(kB);
+        footprintPerStep_[i] = (b - a) / (kB - kA);
+        footprintAt_[i] = a - footprintPerStep_[i] * kA;
+    }
+    int levelAt(std::size_t i, float k) const {
+        return bricked_->levelFor(footprintAt_[i] + footprintPerStep_[i] * k);
     }
 
     // The ray with its sample positions in the coordinates of the volume sampled: the coarse
@@ -130,7 +175,7 @@ class FrameRenderer {
 
     // The slice plane or surface of ray i (at its step slot kHit): an opaque sample with
     // V = visibility. Returns the factor it applies to the ray's transmittance (0).
-    float compositePlaneOf(std::size_t i, float visibility) {
+    float compositePlaneOf(std::size_t i, float visibility, int worker) {
         const RaySetup ray = rays_.setup(i);
         RayAccumulator acc = rays_.accumulator(i);
         float factor;
@@ -139,7 +184,13 @@ class FrameRenderer {
                 compositeSurface(acc, {rays_.surfaceR[i], rays_.surfaceG[i], rays_.surfaceB[i]},
                                  f_.ambient, visibility, f_.surfaceReveal);
         } else {
-            const float value = sampler_(positionAtStep(ray, ray.hitStep));
+            float value;
+            if (bricked_) {
+                value = (*bricked_)(positionAtStep(ray, ray.hitStep), levelAt(i, ray.hitStep),
+                                    cursors_[static_cast<std::size_t>(worker)].cursor);
+            } else {
+                value = sampler_(positionAtStep(ray, ray.hitStep));
+            }
             factor = compositePlane(acc, table_.data() + f_.planeTableOffset, f_.tfCount,
                                     tableCoordinate(value), f_.ambient, visibility);
         }
@@ -149,10 +200,26 @@ class FrameRenderer {
 
     // Scalar march of one ray over steps [first, last]: returns its transmittance.
     float marchScalar(std::size_t i, int first, int last, float visibility, bool stopWhenTerminated,
-                      uint64_t& samples) {
+                      uint64_t& samples, int worker) {
         const RaySetup ray = rays_.setup(i);
         RayAccumulator acc = rays_.accumulator(i);
         float transmittance = 1.0f;
+        if (bricked_) {
+            // The worker's cursor: the rays it marches in turn are neighbours, mostly in the same
+            // brick.
+            typename Bricked::Cursor& cursor = cursors_[static_cast<std::size_t>(worker)].cursor;
+            for (int k = first; k <= last; ++k) {
+                if (stopWhenTerminated && acc.terminated) break;
+                const float value =
+                    (*bricked_)(samplePosition(ray, k), levelAt(i, static_cast<float>(k)), cursor);
+                const Float4 s = classify(table_.data(), f_.tfCount, tableCoordinate(value));
+                composite(acc, s, f_.ambient, visibility, f_.earlyTermination);
+                transmittance *= 1.0f - s.w;
+                ++samples;
+            }
+            rays_.setAccumulator(i, acc);
+            return transmittance;
+        }
         for (int k = first; k <= last; ++k) {
             if (stopWhenTerminated && acc.terminated) break;
             const Float4 s = classify(table_.data(), f_.tfCount,
@@ -185,10 +252,11 @@ class FrameRenderer {
                 } else {
                     for (int x = 0; x < f_.width; ++x)
                         marchScalar(rowStart + x, rays_.kBegin[rowStart + x],
-                                    rays_.kEnd[rowStart + x], 1.0f, true, samples);
+                                    rays_.kEnd[rowStart + x], 1.0f, true, samples, worker);
                 }
                 for (int x = 0; x < f_.width; ++x) {
-                    if (rays_.kHit[rowStart + x] != kNoHit) compositePlaneOf(rowStart + x, 1.0f);
+                    if (rays_.kHit[rowStart + x] != kNoHit)
+                        compositePlaneOf(rowStart + x, 1.0f, worker);
                     writePixel(x, y, rays_.accumulator(rowStart + x));
                 }
             }
@@ -426,10 +494,10 @@ class FrameRenderer {
         uint64_t samples = 0;
         for (int y = std::min(aFrom, bFrom); y < std::max(aTo, bTo); ++y) {
             if (y >= aFrom && y < aTo) {
-                samples += marchRow(m, y, bufferM, first);
+                samples += marchRow(m, y, worker, bufferM, first);
                 updateRow(m, y, worker, bufferM, bufferM1, first);
             }
-            if (y >= bFrom && y < bTo) samples += marchRow(m + 1, y, bufferM1, second(y));
+            if (y >= bFrom && y < bTo) samples += marchRow(m + 1, y, worker, bufferM1, second(y));
             const int ready = y - reach;
             if (ready >= bFrom && ready < bTo)
                 updateRow(m + 1, ready, worker, bufferM1, bufferM2, second(ready));
@@ -443,7 +511,7 @@ class FrameRenderer {
     uint64_t processRow(int m, int y, int worker, const float* current, float* nextImage) {
         RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
         float* transmittance = scratch.transmittanceRow(0, f_.width);
-        const uint64_t samples = marchRow(m, y, current, transmittance);
+        const uint64_t samples = marchRow(m, y, worker, current, transmittance);
         updateRow(m, y, worker, current, nextImage, transmittance);
         return samples;
     }
@@ -451,7 +519,7 @@ class FrameRenderer {
     // Pass 1 of a row in interval m: the rays with steps in this interval composite them with
     // V = B_m(pixel), then the slice planes and surfaces whose step slot falls in it. Writes each
     // span pixel's Π(1 − α) over the interval to transmittance[x].
-    uint64_t marchRow(int m, int y, const float* current, float* transmittance) {
+    uint64_t marchRow(int m, int y, int worker, const float* current, float* transmittance) {
         const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
         if (m < span.first || m > span.last) return 0;
         const int w = f_.width;
@@ -474,14 +542,16 @@ class FrameRenderer {
                 const std::size_t i = rowStart + x;
                 const int first = std::max(kA, rays_.kBegin[i]), last = std::min(kB, rays_.kEnd[i]);
                 if (first <= last)
-                    transmittance[x] = marchScalar(i, first, last, current[i], false, samples);
+                    transmittance[x] =
+                        marchScalar(i, first, last, current[i], false, samples, worker);
             }
         }
         if (f_.planeCount > 0 || f_.surfaceCount > 0)
             for (int x = span.xFrom; x <= span.xTo; ++x) {
                 const std::size_t i = rowStart + x;
                 const int kHit = rays_.kHit[i];
-                if (kHit >= kA && kHit <= kB) transmittance[x] *= compositePlaneOf(i, current[i]);
+                if (kHit >= kA && kHit <= kB)
+                    transmittance[x] *= compositePlaneOf(i, current[i], worker);
             }
         return samples;
     }
@@ -595,6 +665,13 @@ class FrameRenderer {
     cpu::VolumeAccess volumeAccess_{};
     cpu::TableAccess tableAccess_{};
     VolumeSampler<Voxel, Mode> sampler_{};
+    using Bricked = BrickedSampler<Voxel, Mode>;
+    std::unique_ptr<Bricked> bricked_;  // a streamed volume's sampler (Scene::bricks)
+    std::vector<float> footprintAt_, footprintPerStep_;
+    struct alignas(64) WorkerCursor {  // a cache line each: no false sharing
+        typename Bricked::Cursor cursor;
+    };
+    std::vector<WorkerCursor> cursors_;
     bool coarse_ = false;
     SurfaceSet surfaces_{};
     cpu::RayStates rays_;
@@ -629,6 +706,7 @@ std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
     stats.cancelled = frame.wasCancelled();
+    stats.bricks = frame.brickUse();
     return frame.finalBuffer();
 }
 
@@ -664,7 +742,7 @@ struct CpuRenderer::CoarseLevel {
 const VolumeView* CpuRenderer::coarseLevelFor(const Scene& scene) {
     const VolumeView& v = scene.volume;
     if (!coarseLevelOn_ || scene.params.quality != Quality::Interactive || !v.voxels ||
-        std::min(v.dims.y, v.dims.z) < kCoarseLevelMinEdge ||
+        scene.bricks || std::min(v.dims.y, v.dims.z) < kCoarseLevelMinEdge ||
         v.voxelCount() > kCoarseLevelMaxVoxels)
         return nullptr;
     if (!coarse_ || coarse_->source != v.voxels || coarse_->revision != v.revision ||
@@ -713,13 +791,19 @@ std::optional<glm::vec3> pickWith(const PreparedFrame& prepared, const Scene& sc
                                   float alpha) {
     const FrameConstants& f = prepared.constants;
     const VolumeView& v = scene.volume;
-    const VolumeSampler<Voxel, CpuRenderer::Weights::Exact> sampler{
+    const VolumeSampler<Voxel, CpuRenderer::Weights::Exact> inCore{
         static_cast<const Voxel*>(v.voxels),
         v.dims.x,
         v.dims.y,
         v.dims.z,
         v.dims.x,
         static_cast<std::ptrdiff_t>(v.dims.x) * v.dims.y};
+    // A streamed volume: the finest resident level at each sample.
+    using Bricked = BrickedSampler<Voxel, CpuRenderer::Weights::Exact>;
+    std::unique_ptr<Bricked> bricked;
+    if (scene.bricks) bricked = std::make_unique<Bricked>(*scene.bricks);
+    typename Bricked::Cursor cursor;
+    auto sampler = [&](Float3 u) { return bricked ? (*bricked)(u, 0, cursor) : inCore(u); };
     const SurfaceSet surfaces = surfaceSet(scene);
     const RaySetup ray =
         setupRay(f, px, py, surfaces.count ? intersectSurfaces(f, surfaces, px, py).t : kNoSurface);

@@ -23,6 +23,9 @@ render::VolumeView volumeView(const Volume& volume, float verticalScale = 1.0f);
 // uint8: the 256 entries are the TF at each code's amplitude; float32: 1024 entries across the
 // TF's value range (interpolated at float precision by the renderer).
 render::TransferTable transferTable(const TransferFunction& tf, const Volume& volume);
+// The same for voxels of `type` and `mapping` that are not in memory (a streamed store).
+render::TransferTable transferTable(const TransferFunction& tf, VoxelType type,
+                                    const ValueMapping& mapping);
 
 // The 3D slice planes' colours on `table`'s value axis (Scene::planeColours): the 2D views'
 // colour map from −clip to +clip (reversed: +clip to −clip), so that a plane in the 3D view looks

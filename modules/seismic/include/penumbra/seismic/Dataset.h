@@ -28,7 +28,7 @@ struct Dataset {
     Volume volume;
     VolumeFileInfo info;  // shape, type, mapping and statistics from the header
     // The HDF5 store the volume came from (null for a .pvol). Its level 0 is read into `volume`
-    // when the dataset opens; the coarser levels stay on disk.
+    // when the dataset opens (unless opened for streaming); the coarser levels stay on disk.
     std::shared_ptr<const VolumeStore> store;
 };
 
@@ -38,7 +38,11 @@ struct Dataset {
 // volume.pvol or volume.h5.
 // Checks that survey and volume agree, and first removes what interrupted writes of this
 // folder left behind. Throws penumbra::Error naming the file and the problem.
-Dataset openDataset(const std::filesystem::path& folderOrVolume);
+// With StoreAccess::Streamed a store's level 0 is not read: `volume` stays empty and the caller
+// reads bricks from `store` (the streaming renderer, StreamedVolume.h); `info` still describes it.
+enum class StoreAccess { InMemory, Streamed };
+Dataset openDataset(const std::filesystem::path& folderOrVolume,
+                    StoreAccess access = StoreAccess::InMemory);
 
 // A survey for a volume that has no definition of its own: lines numbered from 1, unit bins,
 // 4 ms samples, no CRS.

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 
@@ -45,6 +46,11 @@ class BrickCache final : public VolumeStore {
     std::shared_ptr<const Brick> brick(const BrickKey& key) const;
     // The brick if it is resident, else null (never reads the store).
     std::shared_ptr<const Brick> resident(const BrickKey& key) const;
+    // Calls visit(key, brick) for every resident brick, under the cache's lock (keep it short),
+    // without counting as a use: the recency order is left as it is.
+    void forEachResident(
+        const std::function<void(const BrickKey&, const std::shared_ptr<const Brick>&)>& visit)
+        const;
     // The bricks along each axis of a level.
     std::array<int64_t, 3> brickCounts(int level) const;
 

@@ -18,6 +18,7 @@ struct RenderStats {
     double milliseconds = 0.0;  // wall time of the render call
     int width = 0, height = 0;
     bool cancelled = false;  // stopped early through the cancel flag: the image is partial
+    BrickUse bricks;         // streamed volumes (Scene::bricks) only
 };
 
 class DeviceImageRendering;

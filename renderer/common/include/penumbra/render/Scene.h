@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include "penumbra/render/BrickedVolume.h"
 #include "penumbra/render/Camera.h"
 
 namespace penumbra::render {
@@ -100,7 +101,11 @@ struct HeightFieldSurface {
 };
 
 struct Scene {
+    // The volume's format, dims, placement and identity. Its voxels are either in memory
+    // (volume.voxels) or streamed: then volume.voxels is null and `bricks` holds what is resident
+    // (levels[0].dims == volume.dims); only the CPU backend samples bricks.
     VolumeView volume;
+    std::shared_ptr<const BrickedVolume> bricks;
     std::vector<SlicePlane> planes;  // at most 3
     // The slice planes' colours on the transfer table's value axis (as many entries as
     // transfer.entries), so that the 3D planes can use the 2D views' colour map and clip; empty:

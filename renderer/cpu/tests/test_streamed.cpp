@@ -1,0 +1,297 @@
+// The CPU backend on a streamed volume (Scene::bricks): bit for bit the in-core renderer once
+// level 0 is resident, coarser levels where bricks are missing or the footprint asks for them,
+// the bricks a frame reports, and convergence as the missing bricks arrive.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <type_traits>
+
+#include "SceneBuilders.h"
+#include "penumbra/render/CpuRenderer.h"
+#include "penumbra/render/Renderer.h"
+
+using namespace penumbra::render;
+using namespace penumbra::render::test;
+
+namespace {
+
+// A volume's level-of-detail pyramid cut into bricks, as a store holds it: each coarser voxel
+// the mean of the (up to) 2 × 2 × 2 voxels it covers.
+template <typename Voxel>
+struct BrickPyramid {
+    BrickedVolume layout;
+    std::vector<std::vector<std::vector<Voxel>>> bricks;  // [level][brick]
+
+    BrickPyramid(const std::vector<Voxel>& voxels, glm::ivec3 dims, int brickSize)
+        : layout(BrickedVolume::layout(dims, brickSize, 16)) {
+        std::vector<Voxel> level = voxels;
+        for (std::size_t k = 0; k < layout.levels.size(); ++k) {
+            const auto& L = layout.levels[k];
+            if (k > 0) level = halve(level, layout.levels[k - 1].dims, L.dims);
+            auto& out = bricks.emplace_back(L.pages.size());
+            for (int bz = 0; bz < L.bricks.z; ++bz)
+                for (int by = 0; by < L.bricks.y; ++by)
+                    for (int bx = 0; bx < L.bricks.x; ++bx) {
+                        const glm::ivec3 o = glm::ivec3(bx, by, bz) * brickSize;
+                        const glm::ivec3 e = glm::min(glm::ivec3(brickSize), L.dims - o);
+                        auto& brick =
+                            out[static_cast<std::size_t>((bz * L.bricks.y + by) * L.bricks.x + bx)];
+                        for (int z = 0; z < e.z; ++z)
+                            for (int y = 0; y < e.y; ++y)
+                                for (int x = 0; x < e.x; ++x)
+                                    brick.push_back(level[index(L.dims, o + glm::ivec3(x, y, z))]);
+                    }
+        }
+    }
+
+    static std::size_t index(glm::ivec3 d, glm::ivec3 p) {
+        return (static_cast<std::size_t>(p.z) * d.y + p.y) * d.x + p.x;
+    }
+    static std::vector<Voxel> halve(const std::vector<Voxel>& fine, glm::ivec3 fd, glm::ivec3 cd) {
+        std::vector<Voxel> coarse(static_cast<std::size_t>(cd.x) * cd.y * cd.z);
+        for (int z = 0; z < cd.z; ++z)
+            for (int y = 0; y < cd.y; ++y)
+                for (int x = 0; x < cd.x; ++x) {
+                    double sum = 0;
+                    int n = 0;
+                    for (int c = 0; c < 8; ++c) {
+                        const glm::ivec3 p(2 * x + (c & 1), 2 * y + (c >> 1 & 1), 2 * z + (c >> 2));
+                        if (p.x < fd.x && p.y < fd.y && p.z < fd.z) sum += fine[index(fd, p)], ++n;
+                    }
+                    if constexpr (std::is_same_v<Voxel, uint8_t>)
+                        coarse[index(cd, {x, y, z})] = static_cast<uint8_t>(sum / n + 0.5);
+                    else
+                        coarse[index(cd, {x, y, z})] = static_cast<float>(sum / n);
+                }
+        return coarse;
+    }
+
+    // A residency snapshot: the bricks for which resident(id) holds, and the coarsest level.
+    std::shared_ptr<BrickedVolume> snapshot(const std::function<bool(const BrickId&)>& resident,
+                                            bool levelOfDetail = false) const {
+        auto v = std::make_shared<BrickedVolume>(layout);
+        v->levelOfDetail = levelOfDetail;
+        const int coarsest = static_cast<int>(v->levels.size()) - 1;
+        for (int k = 0; k <= coarsest; ++k) {
+            auto& L = v->levels[static_cast<std::size_t>(k)];
+            for (int bz = 0, i = 0; bz < L.bricks.z; ++bz)
+                for (int by = 0; by < L.bricks.y; ++by)
+                    for (int bx = 0; bx < L.bricks.x; ++bx, ++i)
+                        if (k == coarsest || resident({k, {bx, by, bz}}))
+                            L.pages[static_cast<std::size_t>(i)] =
+                                bricks[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)]
+                                    .data();
+        }
+        return v;
+    }
+};
+
+bool everything(const BrickId&) {
+    return true;
+}
+bool levelZero(const BrickId& id) {
+    return id.level == 0;
+}
+
+struct Case {
+    bool floats;
+    Shading shading;
+    int brickSize;
+};
+
+// The occlusion fixture with slice planes, as uint8 codes or as floats (code − 127.5) / 127.5.
+struct StreamedFixture {
+    OcclusionFixture base;
+    std::vector<float> floats;
+    explicit StreamedFixture(const Case& c) {
+        base.view(35.0f, 25.0f, false);
+        base.scene.params.shading = c.shading;
+        base.scene.planes = {{0, 20.5f}, {1, 13.25f}};
+        if (c.floats) {
+            for (uint8_t v : base.voxels) floats.push_back((v - 127.5f) / 127.5f);
+            base.scene.volume.voxels = floats.data();
+            base.scene.volume.format = VoxelFormat::Float32;
+            base.scene.transfer.valueMin = -1.0f;
+            base.scene.transfer.valueMax = 1.0f;
+        }
+    }
+    Scene& scene() { return base.scene; }
+};
+
+Image render(const Scene& scene, int size, RenderStats* stats = nullptr, int threads = 2) {
+    CpuRenderer renderer(threads);
+    Image image;
+    image.resize(size, size);
+    const RenderStats s = renderer.render(scene, image);
+    if (stats) *stats = s;
+    return image;
+}
+
+// The streamed scene of a fixture: its voxels replaced by the snapshot.
+Scene streamed(const Scene& inCore, std::shared_ptr<const BrickedVolume> bricks) {
+    Scene s = inCore;
+    s.volume.voxels = nullptr;
+    s.bricks = std::move(bricks);
+    return s;
+}
+
+template <typename Voxel>
+BrickPyramid<Voxel> pyramidOf(StreamedFixture& f, int brickSize) {
+    if constexpr (std::is_same_v<Voxel, float>)
+        return BrickPyramid<float>(f.floats, f.base.dims, brickSize);
+    else
+        return BrickPyramid<uint8_t>(f.base.voxels, f.base.dims, brickSize);
+}
+
+template <typename Voxel>
+void residentIsInCore(const Case& c) {
+    StreamedFixture f(c);
+    const auto pyramid = pyramidOf<Voxel>(f, c.brickSize);
+    RenderStats stats;
+    const Image expected = render(f.scene(), 64);
+    const Image actual = render(streamed(f.scene(), pyramid.snapshot(everything)), 64, &stats);
+    ASSERT_EQ(actual.pixels.size(), expected.pixels.size());
+    int differing = 0;
+    for (std::size_t i = 0; i < expected.pixels.size(); ++i)
+        differing += actual.pixels[i] != expected.pixels[i];
+    EXPECT_EQ(differing, 0) << "pixels not bit for bit the in-core renderer's";
+    EXPECT_TRUE(stats.bricks.missing.empty());
+    EXPECT_EQ(stats.bricks.coarserSamples, 0u);
+    ASSERT_FALSE(stats.bricks.used.empty());
+    for (const BrickId& id : stats.bricks.used) EXPECT_EQ(id.level, 0);
+}
+
+void residentIsInCore(const Case& c) {
+    if (c.floats)
+        residentIsInCore<float>(c);
+    else
+        residentIsInCore<uint8_t>(c);
+}
+
+constexpr Shading DO = Shading::DirectionalOcclusion, EA = Shading::EmissionAbsorption;
+
+}  // namespace
+
+// Power-of-two bricks (shift lookup) and 12-voxel bricks (division, and edge bricks of 4, 12
+// and 0 remainder); every pixel bit for bit the in-core image, slice planes included.
+TEST(StreamedRender, ResidentUInt8DO) {
+    residentIsInCore({false, DO, 8});
+}
+TEST(StreamedRender, ResidentUInt8EA) {
+    residentIsInCore({false, EA, 12});
+}
+TEST(StreamedRender, ResidentFloatDO) {
+    residentIsInCore({true, DO, 12});
+}
+TEST(StreamedRender, ResidentFloatEA) {
+    residentIsInCore({true, EA, 16});
+}
+
+// With the level of detail from the footprint, a frame whose pixels are smaller than a voxel
+// still reads level 0 only (and equals the in-core frame); one whose pixels cover 4+ voxels reads
+// coarser levels, and comes close to the in-core frame.
+TEST(StreamedRender, LevelFollowsThePixelFootprint) {
+    StreamedFixture f({false, DO, 8});
+    const auto pyramid = pyramidOf<uint8_t>(f, 8);
+    const auto all = pyramid.snapshot(everything, true);
+    RenderStats stats;
+    const Image fine = render(streamed(f.scene(), all), 160, &stats);
+    EXPECT_EQ(fine.pixels, render(f.scene(), 160).pixels);
+    for (const BrickId& id : stats.bricks.used) EXPECT_EQ(id.level, 0);
+
+    const Image coarse = render(streamed(f.scene(), all), 12, &stats);
+    const auto coarser = std::count_if(stats.bricks.used.begin(), stats.bricks.used.end(),
+                                       [](const BrickId& id) { return id.level > 0; });
+    EXPECT_GT(coarser, 0);
+    EXPECT_EQ(stats.bricks.coarserSamples, 0u);  // wanted levels, all resident
+    const Image inCore = render(f.scene(), 12);
+    EXPECT_NE(coarse.pixels, inCore.pixels);
+    // Mean absolute difference per channel: the 2× and 4× means smooth the noise of the layered
+    // volume (±15 codes) that the in-core rays see; the layers themselves (110 codes) remain.
+    double difference = 0;
+    for (std::size_t i = 0; i < coarse.pixels.size(); ++i)
+        difference += std::abs(coarse.pixels[i].r - inCore.pixels[i].r) +
+                      std::abs(coarse.pixels[i].g - inCore.pixels[i].g) +
+                      std::abs(coarse.pixels[i].b - inCore.pixels[i].b);
+    EXPECT_LT(difference / (3.0 * coarse.pixels.size()), 0.05);
+}
+
+// Only the coarsest level resident: the frame samples it everywhere, reports the level-0 bricks
+// it wanted, and once they are resident the next frame is the in-core one.
+TEST(StreamedRender, MissingBricksFallBackThenConverge) {
+    StreamedFixture f({true, DO, 8});
+    const auto pyramid = pyramidOf<float>(f, 8);
+    RenderStats stats;
+    const Image first = render(
+        streamed(f.scene(), pyramid.snapshot([](const BrickId&) { return false; })), 48, &stats);
+    EXPECT_GT(stats.bricks.coarserSamples, 0u);
+    ASSERT_FALSE(stats.bricks.missing.empty());
+    const int coarsest = static_cast<int>(pyramid.layout.levels.size()) - 1;
+    for (const BrickId& id : stats.bricks.used) EXPECT_EQ(id.level, coarsest);
+    for (const BrickId& id : stats.bricks.missing) EXPECT_EQ(id.level, 0);
+    const Image expected = render(f.scene(), 48);
+    EXPECT_NE(first.pixels, expected.pixels);
+
+    const std::vector<BrickId> wanted = stats.bricks.missing;
+    auto requested = [&](const BrickId& id) {
+        return std::find(wanted.begin(), wanted.end(), id) != wanted.end();
+    };
+    const Image second = render(streamed(f.scene(), pyramid.snapshot(requested)), 48, &stats);
+    EXPECT_TRUE(stats.bricks.missing.empty());
+    EXPECT_EQ(stats.bricks.coarserSamples, 0u);
+    EXPECT_EQ(second.pixels, expected.pixels);
+    // Exactly the bricks it asked for are the ones it read: none wanted was left out.
+    EXPECT_EQ(stats.bricks.used, wanted);
+}
+
+// Half the level-0 bricks resident (a chequerboard): the image, the samples that fell back and
+// the bricks reported do not depend on the thread count.
+TEST(StreamedRender, PartialResidencyIndependentOfThreads) {
+    StreamedFixture f({false, DO, 8});
+    const auto pyramid = pyramidOf<uint8_t>(f, 8);
+    const auto half = pyramid.snapshot([](const BrickId& id) {
+        return id.level == 0 && (id.index.x + id.index.y + id.index.z) % 2 == 0;
+    });
+    RenderStats one, three;
+    const Image a = render(streamed(f.scene(), half), 48, &one, 1);
+    const Image b = render(streamed(f.scene(), half), 48, &three, 3);
+    EXPECT_EQ(a.pixels, b.pixels);
+    EXPECT_EQ(one.bricks.coarserSamples, three.bricks.coarserSamples);
+    EXPECT_GT(one.bricks.coarserSamples, 0u);
+    EXPECT_EQ(one.bricks.missing, three.bricks.missing);
+    EXPECT_EQ(one.bricks.used, three.bricks.used);
+}
+
+// Picking on a streamed volume finds what it finds in memory.
+TEST(StreamedRender, PickMatchesInCore) {
+    StreamedFixture f({false, EA, 8});
+    f.scene().planes.clear();
+    const auto pyramid = pyramidOf<uint8_t>(f, 8);
+    const Scene s = streamed(f.scene(), pyramid.snapshot(levelZero));
+    int hits = 0;
+    for (int y = 4; y < 64; y += 9)
+        for (int x = 4; x < 64; x += 9) {
+            const auto expected = pickSurface(f.scene(), 64, 64, x, y);
+            const auto actual = pickSurface(s, 64, 64, x, y);
+            ASSERT_EQ(actual.has_value(), expected.has_value());
+            if (expected) {
+                EXPECT_EQ(*actual, *expected);
+                ++hits;
+            }
+        }
+    EXPECT_GT(hits, 10);
+}
+
+TEST(StreamedRender, RejectsAnInconsistentPyramid) {
+    StreamedFixture f({false, DO, 8});
+    const auto pyramid = pyramidOf<uint8_t>(f, 8);
+    auto noCoarsest = pyramid.snapshot(everything);
+    noCoarsest->levels.back().pages.front() = nullptr;
+    EXPECT_THROW(render(streamed(f.scene(), noCoarsest), 16), RenderError);
+    auto wrongShape = pyramid.snapshot(everything);
+    wrongShape->levels[1].dims.x += 1;
+    EXPECT_THROW(render(streamed(f.scene(), wrongShape), 16), RenderError);
+}
