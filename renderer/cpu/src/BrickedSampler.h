@@ -10,6 +10,7 @@
 #include <cstring>
 #include <vector>
 
+#include "OcclusionKernels.h"
 #include "VolumeSampler.h"
 #include "penumbra/render/BrickedVolume.h"
 
@@ -49,6 +50,7 @@ class BrickedSampler {
         std::size_t offset = 0;
         float scale = 1.0f;
         for (const auto& level : volume.levels) {
+            allPages_.insert(allPages_.end(), level.pages.begin(), level.pages.end());
             levels_.push_back({level.dims.x, level.dims.y, level.dims.z, level.bricks.x,
                                level.bricks.y, level.pages.data(), flags_.data() + offset, scale,
                                level.bricks.z});
@@ -60,6 +62,26 @@ class BrickedSampler {
     }
 
     int maxLevel() const { return maxLevel_; }
+
+    // The bricks as the vector march reads them; false where it cannot (bricks not a power of
+    // two wide, more than kMaxVectorLevels levels). footprints and fallback are the caller's.
+    bool describe(cpu::BrickAccess& a) const {
+        if (shift_ < 0 || maxLevel_ + 1 > cpu::kMaxVectorLevels) return false;
+        a.pages = allPages_.data();
+        a.usedFlags = const_cast<std::atomic<uint8_t>*>(flags_.data());
+        a.levels = maxLevel_ + 1;
+        a.brickShift = shift_;
+        std::size_t offset = 0;
+        for (int k = 0; k <= maxLevel_; ++k) {
+            const LevelData& d = levels_[static_cast<std::size_t>(k)];
+            a.dims[k][0] = d.nx, a.dims[k][1] = d.ny, a.dims[k][2] = d.nz;
+            a.bricks[k][0] = d.bx, a.bricks[k][1] = d.by, a.bricks[k][2] = d.bz;
+            a.pageOffset[k] = static_cast<int>(offset);
+            a.scale[k] = d.scale;
+            offset += static_cast<std::size_t>(d.bx) * d.by * d.bz;
+        }
+        return offset < (std::size_t{1} << 31);
+    }
     bool levelOfDetail() const { return levelOfDetail_; }
 
     // The level a sample whose pixel footprint is `footprint` level-0 voxels wants: ⌊log₂⌋.
@@ -222,7 +244,8 @@ class BrickedSampler {
     int shift_ = -1;
     int maxLevel_ = 0;
     bool levelOfDetail_ = true;
-    std::vector<std::atomic<uint8_t>> flags_;
+    mutable std::vector<std::atomic<uint8_t>> flags_;
+    std::vector<const void*> allPages_;
     std::vector<LevelData> levels_;
 };
 

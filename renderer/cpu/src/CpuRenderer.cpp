@@ -73,8 +73,23 @@ class FrameRenderer {
         rays_.resize(static_cast<std::size_t>(f_.width) * f_.height);
         if (bricked_) {
             cursors_.assign(static_cast<std::size_t>(threads_), WorkerCursor{});
+            cpu::BrickAccess access{};
+            vectorBricks_ =
+                vectorised_ && Mode == CpuRenderer::Weights::Exact && bricked_->describe(access);
+            for (WorkerCursor& w : cursors_) {
+                w.access = access;
+                w.access.fallback = &brickedFallback;
+                w.access.context = &w;
+                w.frame = this;
+            }
             footprintAt_.assign(static_cast<std::size_t>(f_.width) * f_.height, 0.0f);
-            footprintPerStep_.assign(footprintAt_.size(), 0.0f);
+            footprintPerStep_.assign(footprintAt_.size() + 8, 0.0f);  // vector loads: padded
+            footprintAt_.resize(footprintPerStep_.size(), 0.0f);
+            if (bricked_->levelOfDetail())
+                for (WorkerCursor& w : cursors_) {
+                    w.access.footprintAt = footprintAt_.data();
+                    w.access.footprintPerStep = footprintPerStep_.data();
+                }
         }
         samples_.assign(static_cast<std::size_t>(threads_), 0);
         if (f_.directionalOcclusion)
@@ -249,6 +264,12 @@ class FrameRenderer {
                         volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, true, rays_,
                         rowStart, f_.width, std::numeric_limits<int>::min(),
                         std::numeric_limits<int>::max(), nullptr, nullptr);
+                } else if (vectorBricks_) {
+                    samples += cpu::marchBrickedRangeAvx2<Voxel>(
+                        cursors_[static_cast<std::size_t>(worker)].access, tableAccess_, f_.ambient,
+                        f_.earlyTermination, true, rays_, rowStart, f_.width,
+                        std::numeric_limits<int>::min(), std::numeric_limits<int>::max(), nullptr,
+                        nullptr);
                 } else {
                     for (int x = 0; x < f_.width; ++x)
                         marchScalar(rowStart + x, rays_.kBegin[rowStart + x],
@@ -537,6 +558,11 @@ class FrameRenderer {
                 volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, false, rays_,
                 rowStart + span.xFrom, spanLength, kA, kB, current + rowStart + span.xFrom,
                 transmittance + span.xFrom);
+        } else if (vectorBricks_) {
+            samples += cpu::marchBrickedRangeAvx2<Voxel>(
+                cursors_[static_cast<std::size_t>(worker)].access, tableAccess_, f_.ambient,
+                f_.earlyTermination, false, rays_, rowStart + span.xFrom, spanLength, kA, kB,
+                current + rowStart + span.xFrom, transmittance + span.xFrom);
         } else {
             for (int x = span.xFrom; x <= span.xTo; ++x) {
                 const std::size_t i = rowStart + x;
@@ -670,7 +696,17 @@ class FrameRenderer {
     std::vector<float> footprintAt_, footprintPerStep_;
     struct alignas(64) WorkerCursor {  // a cache line each: no false sharing
         typename Bricked::Cursor cursor;
+        cpu::BrickAccess access;  // the vector march's view of the bricks, with this as context
+        FrameRenderer* frame;
     };
+    bool vectorBricks_ = false;
+    // The scalar sample of ray i at step k, for the lanes the vector march leaves out.
+    static float brickedFallback(void* context, std::size_t i, int k) {
+        WorkerCursor& w = *static_cast<WorkerCursor*>(context);
+        const FrameRenderer& f = *w.frame;
+        return (*f.bricked_)(samplePosition(f.rays_.setup(i), k),
+                             f.levelAt(i, static_cast<float>(k)), w.cursor);
+    }
     std::vector<WorkerCursor> cursors_;
     bool coarse_ = false;
     SurfaceSet surfaces_{};

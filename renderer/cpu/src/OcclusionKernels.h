@@ -3,6 +3,7 @@
 // Vectorised inner loops of the CPU backend (AVX2, chosen at run time). Each computes exactly
 // what the scalar code of RayMath.h computes, operation for operation, so the results are bit for
 // bit the same (the tests check it); there is no FMA, which would round differently.
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -84,6 +85,34 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
                         int earlyTermination, bool stopWhenTerminated, RayStates& rays,
                         std::size_t begin, int count, int kA, int kB, const float* visibility,
                         float* transmittance);
+
+// A streamed volume's bricks as the vector march reads them (BrickedSampler.h describes them):
+// every level's pages one level after another, a flag per page, and each level's shape. The
+// vector code takes a lane's sample from one brick when its 8 corners lie in a resident one at
+// the wanted level and leaves every other lane (corners straddling bricks, a missing brick) to
+// `fallback`, the scalar sampler, so that each value is what the scalar code computes.
+inline constexpr int kMaxVectorLevels = 8;
+struct BrickAccess {
+    const void* const* pages;
+    std::atomic<uint8_t>* usedFlags;  // set to 1 (from 0) for each page a lane reads
+    int levels;                       // ≤ kMaxVectorLevels
+    int brickShift;                   // log2 of the brick size
+    int dims[kMaxVectorLevels][3];
+    int bricks[kMaxVectorLevels][3];
+    int pageOffset[kMaxVectorLevels];
+    float scale[kMaxVectorLevels];  // 2^−k
+    const float* footprintAt;       // per ray (null: level 0 everywhere)
+    const float* footprintPerStep;
+    float (*fallback)(void* context, std::size_t ray, int k);
+    void* context;
+};
+
+// marchRangeAvx2 for a streamed volume.
+template <typename Voxel>
+uint64_t marchBrickedRangeAvx2(const BrickAccess& bricks, const TableAccess& table, float ambient,
+                               int earlyTermination, bool stopWhenTerminated, RayStates& rays,
+                               std::size_t begin, int count, int kA, int kB,
+                               const float* visibility, float* transmittance);
 
 // next[x] for x in [x0, x0 + count), count a multiple of 8, row y: RayMath's occlusionUpdate()
 // for pixels whose taps lie strictly inside the buffer, at depth zEye[x − x0], times

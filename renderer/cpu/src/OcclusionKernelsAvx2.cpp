@@ -144,14 +144,17 @@ inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
 // docs/performance.md). A pair is read at q + dx − 1, so that it never leaves the volume
 // (nx ≥ 2): (q, q + 1) where dx = 1, (q − 1, q) where dx = 0, whose high half is then both
 // corners. Same values as the voxels at q and q + dx.
-inline void loadFloatPairs(const float* base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
+// Each lane reads from base(lane): one volume, or each lane's brick.
+template <typename Base>
+inline void loadFloatPairs(const Base& base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
     const __m256i at = _mm256_sub_epi32(_mm256_add_epi32(q, dx), _mm256_set1_epi32(1));
     alignas(32) int index[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(index), at);
     auto two = [&](int lane) {  // the pairs of lanes `lane` and `lane` + 1
-        const __m128d first =
-            _mm_castsi128_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + index[lane])));
-        return _mm_loadh_pd(first, reinterpret_cast<const double*>(base + index[lane + 1]));
+        const __m128d first = _mm_castsi128_pd(
+            _mm_loadl_epi64(reinterpret_cast<const __m128i*>(base(lane) + index[lane])));
+        return _mm_loadh_pd(first,
+                            reinterpret_cast<const double*>(base(lane + 1) + index[lane + 1]));
     };
     const __m256 low = _mm256_castpd_ps(_mm256_set_m128d(two(2), two(0)));
     const __m256 high = _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4)));
@@ -170,13 +173,14 @@ inline void loadFloatPairs(const float* base, __m256i q, __m256i dx, __m256& c0,
 // it never leaves the volume) but with eight 16-bit scalar loads inserted into one vector: on the
 // CPUs measured (docs/performance.md) an 8-lane gather costs more than eight loads, and one load
 // here brings two corners. Same values as the voxels at q and q + dx.
-inline void loadBytePairs(const uint8_t* base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
+template <typename Base>
+inline void loadBytePairs(const Base& base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at),
                        _mm256_sub_epi32(_mm256_add_epi32(q, dx), _mm256_set1_epi32(1)));
     auto pair = [&](int lane) {
         uint16_t v;
-        std::memcpy(&v, base + at[lane], sizeof v);
+        std::memcpy(&v, base(lane) + at[lane], sizeof v);
         return static_cast<int>(v);
     };
     __m128i words = _mm_cvtsi32_si128(pair(0));
@@ -240,63 +244,90 @@ struct MarchContext {
     bool stopWhenTerminated;
 };
 
-// One sample of every lane of G groups at step k: samplePosition, VolumeSampler, classify() and
-// composite(), as the scalar code does them. The G groups' operations are independent and
-// written stage by stage, so that the core overlaps one group's gathers with another's
-// arithmetic: a single group's step is one long chain of dependent latencies.
-template <typename Voxel, int G>
-inline void marchStep(const MarchContext<Voxel>& c, int k, const __m256i* first,
-                      const __m256i* last, const __m256i* hasSteps, const __m256* ox,
-                      const __m256* oy, const __m256* oz, const __m256* sx, const __m256* sy,
-                      const __m256* sz, const __m256* visibility, __m256* r, __m256* g, __m256* b,
-                      __m256* a, __m256i* terminated, __m256* transmittance, uint64_t& samples) {
+// VolumeSampler on a volume in memory, for G groups at their sample positions.
+template <typename Voxel>
+struct InCoreVectorSampler {
+    template <int G>
+    void sample(const MarchContext<Voxel>& c, std::size_t, int, const __m256*, const __m256* uxs,
+                const __m256* uys, const __m256* uzs, const __m256i*, __m256* sample) const {
+        __m256i p[G], dx[G], dy[G], dz[G];
+        __m256 fx[G], fy[G], fz[G];
+        for (int u = 0; u < G; ++u) {
+            const __m256 ux = uxs[u], uy = uys[u], uz = uzs[u];
+            const __m256 x = _mm256_min_ps(_mm256_max_ps(ux, c.zero), c.maxX);
+            const __m256 y = _mm256_min_ps(_mm256_max_ps(uy, c.zero), c.maxY);
+            const __m256 z = _mm256_min_ps(_mm256_max_ps(uz, c.zero), c.maxZ);
+            const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
+                          z0 = _mm256_cvttps_epi32(z);
+            dx[u] =
+                _mm256_and_si256(_mm256_cmpgt_epi32(c.nx, _mm256_add_epi32(x0, c.oneI)), c.oneI);
+            dy[u] =
+                _mm256_and_si256(_mm256_cmpgt_epi32(c.ny, _mm256_add_epi32(y0, c.oneI)), c.strideY);
+            dz[u] =
+                _mm256_and_si256(_mm256_cmpgt_epi32(c.nz, _mm256_add_epi32(z0, c.oneI)), c.strideZ);
+            fx[u] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
+            fy[u] = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
+            fz[u] = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
+            p[u] = _mm256_add_epi32(_mm256_add_epi32(x0, _mm256_mullo_epi32(y0, c.strideY)),
+                                    _mm256_mullo_epi32(z0, c.strideZ));
+        }
+        for (int u = 0; u < G; ++u) {
+            const __m256i pdy = _mm256_add_epi32(p[u], dy[u]), pdz = _mm256_add_epi32(p[u], dz[u]),
+                          pdzy = _mm256_add_epi32(pdz, dy[u]);
+            const auto base = [&](int) { return c.voxels; };
+            auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
+                if constexpr (std::is_same_v<Voxel, float>)
+                    loadFloatPairs(base, q, dx[u], a0, a1);
+                else
+                    loadBytePairs(base, q, dx[u], a0, a1);
+            };
+            __m256 a0, a1;
+            pairs(p[u], a0, a1);
+            const __m256 c00 = lerp8(a0, a1, fx[u]);
+            pairs(pdy, a0, a1);
+            const __m256 c10 = lerp8(a0, a1, fx[u]);
+            pairs(pdz, a0, a1);
+            const __m256 c01 = lerp8(a0, a1, fx[u]);
+            pairs(pdzy, a0, a1);
+            const __m256 c11 = lerp8(a0, a1, fx[u]);
+            sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
+        }
+    }
+};
+
+// One sample of every lane of G groups at step k: samplePosition, the sampler (VolumeSampler or
+// BrickedSampler), classify() and composite(), as the scalar code does them. The G groups'
+// operations are independent and written stage by stage, so that the core overlaps one group's
+// gathers with another's arithmetic: a single group's step is one long chain of dependent
+// latencies.
+template <typename Voxel, int G, typename Sampler>
+inline void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler, std::size_t i, int k,
+                      const __m256i* first, const __m256i* last, const __m256i* hasSteps,
+                      const __m256* ox, const __m256* oy, const __m256* oz, const __m256* sx,
+                      const __m256* sy, const __m256* sz, const __m256* visibility, __m256* r,
+                      __m256* g, __m256* b, __m256* a, __m256i* terminated, __m256* transmittance,
+                      uint64_t& samples) {
     const __m256i kv = _mm256_set1_epi32(k);
     const __m256 kf = _mm256_set1_ps(static_cast<float>(k));
-    __m256i active[G], p[G], dx[G], dy[G], dz[G];
-    __m256 fx[G], fy[G], fz[G];
+    __m256i active[G];
+    __m256 ux[G], uy[G], uz[G];
     for (int u = 0; u < G; ++u) {
         active[u] = _mm256_andnot_si256(
             _mm256_or_si256(_mm256_cmpgt_epi32(first[u], kv), _mm256_cmpgt_epi32(kv, last[u])),
             hasSteps[u]);
-        // samplePosition, then VolumeSampler (clamp to edge, trilinear in this order).
-        const __m256 ux = _mm256_add_ps(ox[u], _mm256_mul_ps(sx[u], kf));
-        const __m256 uy = _mm256_add_ps(oy[u], _mm256_mul_ps(sy[u], kf));
-        const __m256 uz = _mm256_add_ps(oz[u], _mm256_mul_ps(sz[u], kf));
-        const __m256 x = _mm256_min_ps(_mm256_max_ps(ux, c.zero), c.maxX);
-        const __m256 y = _mm256_min_ps(_mm256_max_ps(uy, c.zero), c.maxY);
-        const __m256 z = _mm256_min_ps(_mm256_max_ps(uz, c.zero), c.maxZ);
-        const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
-                      z0 = _mm256_cvttps_epi32(z);
-        dx[u] = _mm256_and_si256(_mm256_cmpgt_epi32(c.nx, _mm256_add_epi32(x0, c.oneI)), c.oneI);
-        dy[u] = _mm256_and_si256(_mm256_cmpgt_epi32(c.ny, _mm256_add_epi32(y0, c.oneI)), c.strideY);
-        dz[u] = _mm256_and_si256(_mm256_cmpgt_epi32(c.nz, _mm256_add_epi32(z0, c.oneI)), c.strideZ);
-        fx[u] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
-        fy[u] = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
-        fz[u] = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
-        p[u] = _mm256_add_epi32(_mm256_add_epi32(x0, _mm256_mullo_epi32(y0, c.strideY)),
-                                _mm256_mullo_epi32(z0, c.strideZ));
+        // samplePosition
+        ux[u] = _mm256_add_ps(ox[u], _mm256_mul_ps(sx[u], kf));
+        uy[u] = _mm256_add_ps(oy[u], _mm256_mul_ps(sy[u], kf));
+        uz[u] = _mm256_add_ps(oz[u], _mm256_mul_ps(sz[u], kf));
     }
+    // The lanes whose sample is used: in emission-absorption a terminated ray has stopped (the
+    // scalar loop breaks there), so a bricked sampler must neither read nor report for it.
+    __m256i sampled[G];
+    for (int u = 0; u < G; ++u)
+        sampled[u] =
+            c.stopWhenTerminated ? _mm256_andnot_si256(terminated[u], active[u]) : active[u];
     __m256 sample[G];
-    for (int u = 0; u < G; ++u) {
-        const __m256i pdy = _mm256_add_epi32(p[u], dy[u]), pdz = _mm256_add_epi32(p[u], dz[u]),
-                      pdzy = _mm256_add_epi32(pdz, dy[u]);
-        auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
-            if constexpr (std::is_same_v<Voxel, float>)
-                loadFloatPairs(c.voxels, q, dx[u], a0, a1);
-            else
-                loadBytePairs(c.voxels, q, dx[u], a0, a1);
-        };
-        __m256 a0, a1;
-        pairs(p[u], a0, a1);
-        const __m256 c00 = lerp8(a0, a1, fx[u]);
-        pairs(pdy, a0, a1);
-        const __m256 c10 = lerp8(a0, a1, fx[u]);
-        pairs(pdz, a0, a1);
-        const __m256 c01 = lerp8(a0, a1, fx[u]);
-        pairs(pdzy, a0, a1);
-        const __m256 c11 = lerp8(a0, a1, fx[u]);
-        sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
-    }
+    sampler.template sample<G>(c, i, k, &kf, ux, uy, uz, sampled, sample);
     for (int u = 0; u < G; ++u) {
         // classify()
         __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample[u], c.tfScale), c.tfOffset);
@@ -335,10 +366,10 @@ inline void marchStep(const MarchContext<Voxel>& c, int k, const __m256i* first,
 
 // G consecutive groups of 8 pixels from ray i (lanes at or past `count` masked out), marched
 // over the union of their steps within [kA, kB].
-template <typename Voxel, int G>
-inline uint64_t marchGroups(const MarchContext<Voxel>& c, RayStates& rays, std::size_t i, int count,
-                            __m256i kAv, __m256i kBv, const float* visibilityIn,
-                            float* transmittanceOut) {
+template <typename Voxel, int G, typename Sampler>
+inline uint64_t marchGroups(const MarchContext<Voxel>& c, const Sampler& sampler, RayStates& rays,
+                            std::size_t i, int count, __m256i kAv, __m256i kBv,
+                            const float* visibilityIn, float* transmittanceOut) {
     const __m256i laneIndex = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     __m256i valid[G], first[G], last[G], hasSteps[G];
     int stepping = 0;
@@ -394,8 +425,8 @@ inline uint64_t marchGroups(const MarchContext<Voxel>& c, RayStates& rays, std::
     }
     uint64_t samples = 0;
     for (int k = kMin; k <= kMax; ++k) {
-        marchStep<Voxel, G>(c, k, first, last, hasSteps, ox, oy, oz, sx, sy, sz, visibility, r, g,
-                            b, a, terminated, transmittance, samples);
+        marchStep<Voxel, G>(c, sampler, i, k, first, last, hasSteps, ox, oy, oz, sx, sy, sz,
+                            visibility, r, g, b, a, terminated, transmittance, samples);
         // EA: the groups are done once each lane has terminated or passed its last step.
         if (c.stopWhenTerminated && (k & 7) == 7) {
             const __m256i kv = _mm256_set1_epi32(k);
@@ -433,13 +464,186 @@ inline uint64_t marchGroups(const MarchContext<Voxel>& c, RayStates& rays, std::
     return samples;
 }
 
-}  // namespace
+// BrickedSampler for G groups: per lane, the wanted level from the pixel footprint, the level's
+// coordinates, clamp to edge and trilinear weights as the scalar code computes them, and the 8
+// corners from the brick that holds them. Lanes whose corners straddle bricks, whose brick is
+// missing, or whose x-pair read would start before its brick (a brick one voxel wide at the
+// level's far edge) take the scalar sampler's value instead.
+template <typename Voxel>
+class BrickedVectorSampler {
+  public:
+    explicit BrickedVectorSampler(const BrickAccess& b) : b_(b) {
+        alignas(32) int nx[8] = {}, ny[8] = {}, nz[8] = {}, bx[8] = {}, by[8] = {}, offset[8] = {};
+        alignas(32) float mx[8] = {}, my[8] = {}, mz[8] = {}, scale[8] = {};
+        for (int k = 0; k < b.levels; ++k) {
+            nx[k] = b.dims[k][0], ny[k] = b.dims[k][1], nz[k] = b.dims[k][2];
+            mx[k] = static_cast<float>(nx[k] - 1), my[k] = static_cast<float>(ny[k] - 1),
+            mz[k] = static_cast<float>(nz[k] - 1);
+            bx[k] = b.bricks[k][0], by[k] = b.bricks[k][1], offset[k] = b.pageOffset[k];
+            scale[k] = b.scale[k];
+        }
+        auto ints = [](const int* v) {
+            return _mm256_load_si256(reinterpret_cast<const __m256i*>(v));
+        };
+        nx_ = ints(nx), ny_ = ints(ny), nz_ = ints(nz), bricksX_ = ints(bx), bricksY_ = ints(by);
+        offset_ = ints(offset);
+        maxX_ = _mm256_load_ps(mx), maxY_ = _mm256_load_ps(my), maxZ_ = _mm256_load_ps(mz);
+        scale_ = _mm256_load_ps(scale);
+        maxLevel_ = _mm256_set1_epi32(b.levels - 1);
+        shift_ = _mm_cvtsi32_si128(b.brickShift);
+        brickSize_ = _mm256_set1_epi32(1 << b.brickShift);
+    }
+
+    template <int G>
+    void sample(const MarchContext<Voxel>& c, std::size_t i, int k, const __m256* kf,
+                const __m256* uxs, const __m256* uys, const __m256* uzs, const __m256i* active,
+                __m256* sample) const {
+        static const Voxel kDummy[8] = {};  // what left-out lanes read (and then discard)
+        const __m256 half = _mm256_set1_ps(0.5f);
+        for (int u = 0; u < G; ++u) {
+            const std::size_t j = i + 8 * static_cast<std::size_t>(u);
+            // levelFor(footprintAt + footprintPerStep · k)
+            __m256i level = _mm256_setzero_si256();
+            if (b_.footprintAt) {
+                const __m256 footprint =
+                    _mm256_add_ps(_mm256_loadu_ps(b_.footprintAt + j),
+                                  _mm256_mul_ps(_mm256_loadu_ps(b_.footprintPerStep + j), *kf));
+                const __m256i exponent = _mm256_sub_epi32(
+                    _mm256_srli_epi32(_mm256_castps_si256(footprint), 23), _mm256_set1_epi32(127));
+                const __m256 coarse = _mm256_cmp_ps(footprint, _mm256_set1_ps(2.0f), _CMP_GE_OQ);
+                level = _mm256_and_si256(_mm256_min_epi32(exponent, maxLevel_),
+                                         _mm256_castps_si256(coarse));
+            }
+            const __m256 coarser =
+                _mm256_castsi256_ps(_mm256_cmpgt_epi32(level, _mm256_setzero_si256()));
+            const __m256 scale = _mm256_permutevar8x32_ps(scale_, level);
+            auto toLevel = [&](__m256 v) {
+                return _mm256_blendv_ps(
+                    v, _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(v, half), scale), half), coarser);
+            };
+            const __m256 x = _mm256_min_ps(_mm256_max_ps(toLevel(uxs[u]), c.zero),
+                                           _mm256_permutevar8x32_ps(maxX_, level));
+            const __m256 y = _mm256_min_ps(_mm256_max_ps(toLevel(uys[u]), c.zero),
+                                           _mm256_permutevar8x32_ps(maxY_, level));
+            const __m256 z = _mm256_min_ps(_mm256_max_ps(toLevel(uzs[u]), c.zero),
+                                           _mm256_permutevar8x32_ps(maxZ_, level));
+            const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
+                          z0 = _mm256_cvttps_epi32(z);
+            const __m256i nx = _mm256_permutevar8x32_epi32(nx_, level),
+                          ny = _mm256_permutevar8x32_epi32(ny_, level),
+                          nz = _mm256_permutevar8x32_epi32(nz_, level);
+            const __m256i hasX = _mm256_cmpgt_epi32(nx, _mm256_add_epi32(x0, c.oneI)),
+                          hasY = _mm256_cmpgt_epi32(ny, _mm256_add_epi32(y0, c.oneI)),
+                          hasZ = _mm256_cmpgt_epi32(nz, _mm256_add_epi32(z0, c.oneI));
+            const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
+            const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
+            const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
+            // The brick of corner (x0, y0, z0), and whether the far corners share it.
+            const __m256i bx = _mm256_srl_epi32(x0, shift_), by = _mm256_srl_epi32(y0, shift_),
+                          bz = _mm256_srl_epi32(z0, shift_);
+            const __m256i sx = _mm256_and_si256(hasX, c.oneI), sy = _mm256_and_si256(hasY, c.oneI),
+                          sz = _mm256_and_si256(hasZ, c.oneI);
+            const __m256i sameBrick = _mm256_and_si256(
+                _mm256_and_si256(
+                    _mm256_cmpeq_epi32(bx, _mm256_srl_epi32(_mm256_add_epi32(x0, sx), shift_)),
+                    _mm256_cmpeq_epi32(by, _mm256_srl_epi32(_mm256_add_epi32(y0, sy), shift_))),
+                _mm256_cmpeq_epi32(bz, _mm256_srl_epi32(_mm256_add_epi32(z0, sz), shift_)));
+            const __m256i page = _mm256_add_epi32(
+                _mm256_permutevar8x32_epi32(offset_, level),
+                _mm256_add_epi32(
+                    _mm256_mullo_epi32(
+                        _mm256_add_epi32(
+                            _mm256_mullo_epi32(bz, _mm256_permutevar8x32_epi32(bricksY_, level)),
+                            by),
+                        _mm256_permutevar8x32_epi32(bricksX_, level)),
+                    bx));
+            // Local coordinates and the brick's extent (smaller at the level's far edges).
+            const __m256i lx = _mm256_sub_epi32(x0, _mm256_sll_epi32(bx, shift_)),
+                          ly = _mm256_sub_epi32(y0, _mm256_sll_epi32(by, shift_)),
+                          lz = _mm256_sub_epi32(z0, _mm256_sll_epi32(bz, shift_));
+            const __m256i ex =
+                _mm256_min_epi32(brickSize_, _mm256_sub_epi32(nx, _mm256_sll_epi32(bx, shift_)));
+            const __m256i ey =
+                _mm256_min_epi32(brickSize_, _mm256_sub_epi32(ny, _mm256_sll_epi32(by, shift_)));
+            const __m256i strideY = ex, strideZ = _mm256_mullo_epi32(ex, ey);
+            // A pair is read at q + dx − 1: before the brick where dx = 0 and lx = 0.
+            const __m256i safePair =
+                _mm256_or_si256(hasX, _mm256_cmpgt_epi32(lx, _mm256_setzero_si256()));
+            const __m256i vectorLanes =
+                _mm256_and_si256(_mm256_and_si256(sameBrick, safePair), active[u]);
+            alignas(32) int pageIndex[8];
+            _mm256_store_si256(reinterpret_cast<__m256i*>(pageIndex), page);
+            int vectorMask = _mm256_movemask_ps(_mm256_castsi256_ps(vectorLanes));
+            const Voxel* base[8];
+            for (int lane = 0; lane < 8; ++lane) {
+                base[lane] = kDummy;
+                if (!(vectorMask >> lane & 1)) continue;
+                const void* p = b_.pages[pageIndex[lane]];
+                if (!p) {
+                    vectorMask &= ~(1 << lane);  // missing: the scalar sampler falls back
+                    continue;
+                }
+                base[lane] = static_cast<const Voxel*>(p);
+                std::atomic<uint8_t>& used = b_.usedFlags[pageIndex[lane]];
+                if (used.load(std::memory_order_relaxed) == 0)
+                    used.store(1, std::memory_order_relaxed);
+            }
+            const __m256i read =
+                _mm256_cmpgt_epi32(_mm256_and_si256(_mm256_set1_epi32(vectorMask),
+                                                    _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
+                                   _mm256_setzero_si256());
+            // Left-out lanes read kDummy[0 … 1].
+            const __m256i p = _mm256_blendv_epi8(
+                c.oneI,
+                _mm256_add_epi32(_mm256_add_epi32(lx, _mm256_mullo_epi32(ly, strideY)),
+                                 _mm256_mullo_epi32(lz, strideZ)),
+                read);
+            const __m256i dx = _mm256_blendv_epi8(c.oneI, sx, read);
+            const __m256i dy = _mm256_and_si256(_mm256_and_si256(hasY, strideY), read);
+            const __m256i dz = _mm256_and_si256(_mm256_and_si256(hasZ, strideZ), read);
+            const auto laneBase = [&](int lane) { return base[lane]; };
+            auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
+                if constexpr (std::is_same_v<Voxel, float>)
+                    loadFloatPairs(laneBase, q, dx, a0, a1);
+                else
+                    loadBytePairs(laneBase, q, dx, a0, a1);
+            };
+            const __m256i pdy = _mm256_add_epi32(p, dy), pdz = _mm256_add_epi32(p, dz),
+                          pdzy = _mm256_add_epi32(pdz, dy);
+            __m256 a0, a1;
+            pairs(p, a0, a1);
+            const __m256 c00 = lerp8(a0, a1, fx);
+            pairs(pdy, a0, a1);
+            const __m256 c10 = lerp8(a0, a1, fx);
+            pairs(pdz, a0, a1);
+            const __m256 c01 = lerp8(a0, a1, fx);
+            pairs(pdzy, a0, a1);
+            const __m256 c11 = lerp8(a0, a1, fx);
+            sample[u] = lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
+            // The active lanes left out: the scalar sampler.
+            const int scalarMask = _mm256_movemask_ps(_mm256_castsi256_ps(active[u])) & ~vectorMask;
+            if (scalarMask) {
+                alignas(32) float values[8];
+                _mm256_store_ps(values, sample[u]);
+                for (int lane = 0; lane < 8; ++lane)
+                    if (scalarMask >> lane & 1)
+                        values[lane] =
+                            b_.fallback(b_.context, j + static_cast<std::size_t>(lane), k);
+                sample[u] = _mm256_load_ps(values);
+            }
+        }
+    }
+
+  private:
+    const BrickAccess& b_;
+    __m256i nx_, ny_, nz_, bricksX_, bricksY_, offset_, maxLevel_, brickSize_;
+    __m256 maxX_, maxY_, maxZ_, scale_;
+    __m128i shift_;
+};
 
 template <typename Voxel>
-uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,
-                        int earlyTermination, bool stopWhenTerminated, RayStates& rays,
-                        std::size_t begin, int count, int kA, int kB, const float* visibilityIn,
-                        float* transmittanceOut) {
+MarchContext<Voxel> marchContext(const VolumeAccess& volume, const TableAccess& table,
+                                 float ambient, int earlyTermination, bool stopWhenTerminated) {
     MarchContext<Voxel> c;
     c.voxels = static_cast<const Voxel*>(volume.voxels);
     c.entries = table.entries;
@@ -458,6 +662,14 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
     c.terminationAlpha = _mm256_set1_ps(kTerminationAlpha);
     c.earlyTermination = earlyTermination;
     c.stopWhenTerminated = stopWhenTerminated;
+    return c;
+}
+
+// The groups of pixels [begin, begin + count): two at a time while both are whole, then one.
+template <typename Voxel, typename Sampler>
+uint64_t marchRange(const MarchContext<Voxel>& c, const Sampler& sampler, RayStates& rays,
+                    std::size_t begin, int count, int kA, int kB, const float* visibilityIn,
+                    float* transmittanceOut) {
     const __m256i kAv = _mm256_set1_epi32(kA), kBv = _mm256_set1_epi32(kB);
     auto visibility = [&](int group) { return visibilityIn ? visibilityIn + group : nullptr; };
     auto transmittance = [&](int group) {
@@ -465,18 +677,48 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
     };
     uint64_t samples = 0;
     int group = 0;
-    // Two groups at a time while both are whole, then one at a time.
     for (; group + 16 <= count; group += 16)
         samples +=
-            marchGroups<Voxel, 2>(c, rays, begin + static_cast<std::size_t>(group), count - group,
-                                  kAv, kBv, visibility(group), transmittance(group));
+            marchGroups<Voxel, 2>(c, sampler, rays, begin + static_cast<std::size_t>(group),
+                                  count - group, kAv, kBv, visibility(group), transmittance(group));
     for (; group < count; group += 8)
         samples +=
-            marchGroups<Voxel, 1>(c, rays, begin + static_cast<std::size_t>(group), count - group,
-                                  kAv, kBv, visibility(group), transmittance(group));
+            marchGroups<Voxel, 1>(c, sampler, rays, begin + static_cast<std::size_t>(group),
+                                  count - group, kAv, kBv, visibility(group), transmittance(group));
     return samples;
 }
 
+}  // namespace
+
+template <typename Voxel>
+uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,
+                        int earlyTermination, bool stopWhenTerminated, RayStates& rays,
+                        std::size_t begin, int count, int kA, int kB, const float* visibilityIn,
+                        float* transmittanceOut) {
+    const MarchContext<Voxel> c =
+        marchContext<Voxel>(volume, table, ambient, earlyTermination, stopWhenTerminated);
+    return marchRange(c, InCoreVectorSampler<Voxel>{}, rays, begin, count, kA, kB, visibilityIn,
+                      transmittanceOut);
+}
+
+template <typename Voxel>
+uint64_t marchBrickedRangeAvx2(const BrickAccess& bricks, const TableAccess& table, float ambient,
+                               int earlyTermination, bool stopWhenTerminated, RayStates& rays,
+                               std::size_t begin, int count, int kA, int kB,
+                               const float* visibilityIn, float* transmittanceOut) {
+    const VolumeAccess none{nullptr, 2, 2, 2, 2, 4};
+    const MarchContext<Voxel> c =
+        marchContext<Voxel>(none, table, ambient, earlyTermination, stopWhenTerminated);
+    return marchRange(c, BrickedVectorSampler<Voxel>(bricks), rays, begin, count, kA, kB,
+                      visibilityIn, transmittanceOut);
+}
+
+template uint64_t marchBrickedRangeAvx2<uint8_t>(const BrickAccess&, const TableAccess&, float, int,
+                                                 bool, RayStates&, std::size_t, int, int, int,
+                                                 const float*, float*);
+template uint64_t marchBrickedRangeAvx2<float>(const BrickAccess&, const TableAccess&, float, int,
+                                               bool, RayStates&, std::size_t, int, int, int,
+                                               const float*, float*);
 template uint64_t marchRangeAvx2<uint8_t>(const VolumeAccess&, const TableAccess&, float, int, bool,
                                           RayStates&, std::size_t, int, int, int, const float*,
                                           float*);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <type_traits>
 
 #include "SceneBuilders.h"
@@ -121,6 +122,14 @@ struct StreamedFixture {
     Scene& scene() { return base.scene; }
 };
 
+// Pixels that are not bit for bit equal (a count rather than gtest's dump of two images).
+int differingPixels(const Image& a, const Image& b) {
+    if (a.pixels.size() != b.pixels.size()) return -1;
+    int n = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
+    return n;
+}
+
 Image render(const Scene& scene, int size, RenderStats* stats = nullptr, int threads = 2) {
     CpuRenderer renderer(threads);
     Image image;
@@ -153,11 +162,7 @@ void residentIsInCore(const Case& c) {
     RenderStats stats;
     const Image expected = render(f.scene(), 64);
     const Image actual = render(streamed(f.scene(), pyramid.snapshot(everything)), 64, &stats);
-    ASSERT_EQ(actual.pixels.size(), expected.pixels.size());
-    int differing = 0;
-    for (std::size_t i = 0; i < expected.pixels.size(); ++i)
-        differing += actual.pixels[i] != expected.pixels[i];
-    EXPECT_EQ(differing, 0) << "pixels not bit for bit the in-core renderer's";
+    EXPECT_EQ(differingPixels(actual, expected), 0) << "pixels not the in-core renderer's";
     EXPECT_TRUE(stats.bricks.missing.empty());
     EXPECT_EQ(stats.bricks.coarserSamples, 0u);
     ASSERT_FALSE(stats.bricks.used.empty());
@@ -199,7 +204,7 @@ TEST(StreamedRender, LevelFollowsThePixelFootprint) {
     const auto all = pyramid.snapshot(everything, true);
     RenderStats stats;
     const Image fine = render(streamed(f.scene(), all), 160, &stats);
-    EXPECT_EQ(fine.pixels, render(f.scene(), 160).pixels);
+    EXPECT_EQ(differingPixels(fine, render(f.scene(), 160)), 0);
     for (const BrickId& id : stats.bricks.used) EXPECT_EQ(id.level, 0);
 
     const Image coarse = render(streamed(f.scene(), all), 12, &stats);
@@ -208,7 +213,7 @@ TEST(StreamedRender, LevelFollowsThePixelFootprint) {
     EXPECT_GT(coarser, 0);
     EXPECT_EQ(stats.bricks.coarserSamples, 0u);  // wanted levels, all resident
     const Image inCore = render(f.scene(), 12);
-    EXPECT_NE(coarse.pixels, inCore.pixels);
+    EXPECT_GT(differingPixels(coarse, inCore), 0);
     // Mean absolute difference per channel: the 2× and 4× means smooth the noise of the layered
     // volume (±15 codes) that the in-core rays see; the layers themselves (110 codes) remain.
     double difference = 0;
@@ -233,7 +238,7 @@ TEST(StreamedRender, MissingBricksFallBackThenConverge) {
     for (const BrickId& id : stats.bricks.used) EXPECT_EQ(id.level, coarsest);
     for (const BrickId& id : stats.bricks.missing) EXPECT_EQ(id.level, 0);
     const Image expected = render(f.scene(), 48);
-    EXPECT_NE(first.pixels, expected.pixels);
+    EXPECT_GT(differingPixels(first, expected), 0);
 
     const std::vector<BrickId> wanted = stats.bricks.missing;
     auto requested = [&](const BrickId& id) {
@@ -242,7 +247,7 @@ TEST(StreamedRender, MissingBricksFallBackThenConverge) {
     const Image second = render(streamed(f.scene(), pyramid.snapshot(requested)), 48, &stats);
     EXPECT_TRUE(stats.bricks.missing.empty());
     EXPECT_EQ(stats.bricks.coarserSamples, 0u);
-    EXPECT_EQ(second.pixels, expected.pixels);
+    EXPECT_EQ(differingPixels(second, expected), 0);
     // Exactly the bricks it asked for are the ones it read: none wanted was left out.
     EXPECT_EQ(stats.bricks.used, wanted);
 }
@@ -258,11 +263,48 @@ TEST(StreamedRender, PartialResidencyIndependentOfThreads) {
     RenderStats one, three;
     const Image a = render(streamed(f.scene(), half), 48, &one, 1);
     const Image b = render(streamed(f.scene(), half), 48, &three, 3);
-    EXPECT_EQ(a.pixels, b.pixels);
+    EXPECT_EQ(differingPixels(a, b), 0);
     EXPECT_EQ(one.bricks.coarserSamples, three.bricks.coarserSamples);
     EXPECT_GT(one.bricks.coarserSamples, 0u);
     EXPECT_EQ(one.bricks.missing, three.bricks.missing);
     EXPECT_EQ(one.bricks.used, three.bricks.used);
+}
+
+// The vector march of bricks (8 rays a step, lanes straddling bricks or missing theirs left to
+// the scalar sampler) is the scalar march bit for bit, bricks reported included, for uint8 and
+// float voxels, with the level of detail from the footprint and half the bricks resident.
+TEST(StreamedRender, VectorMarchIsTheScalarMarch) {
+    for (bool floats : {false, true})
+        for (Shading shading : {DO, EA}) {
+            StreamedFixture f({floats, shading, 8});
+            auto half = [](const BrickId& id) {
+                return (id.index.x + id.index.y + id.index.z + id.level) % 2 == 0;
+            };
+            // (The pyramid owns the bricks that the snapshot points to.)
+            std::optional<BrickPyramid<float>> floatPyramid;
+            std::optional<BrickPyramid<uint8_t>> codePyramid;
+            if (floats)
+                floatPyramid.emplace(pyramidOf<float>(f, 8));
+            else
+                codePyramid.emplace(pyramidOf<uint8_t>(f, 8));
+            const auto bricks =
+                floats ? floatPyramid->snapshot(half, true) : codePyramid->snapshot(half, true);
+            const Scene s = streamed(f.scene(), bricks);
+            RenderStats vectorStats, scalarStats;
+            CpuRenderer vector(2), scalar(2);
+            scalar.setVectorised(false);
+            Image a, b;
+            a.resize(40, 40);
+            b.resize(40, 40);
+            vectorStats = vector.render(s, a);
+            scalarStats = scalar.render(s, b);
+            EXPECT_EQ(differingPixels(a, b), 0) << floats << toString(shading);
+            EXPECT_GT(vectorStats.bricks.coarserSamples, 0u);
+            EXPECT_EQ(vectorStats.bricks.coarserSamples, scalarStats.bricks.coarserSamples);
+            EXPECT_EQ(vectorStats.bricks.used, scalarStats.bricks.used);
+            EXPECT_EQ(vectorStats.bricks.missing, scalarStats.bricks.missing);
+            EXPECT_EQ(vectorStats.samples, scalarStats.samples);
+        }
 }
 
 // Picking on a streamed volume finds what it finds in memory.
