@@ -54,3 +54,6 @@ penumbra_target_defaults(bench_store)
 add_test(NAME bench_store COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_store.sh $<TARGET_FILE:penumbra>
                                    $<TARGET_FILE:bench_store> ${PENUMBRA_TEST_SCRATCH_DIR}/bench-store)
 set_tests_properties(bench_store PROPERTIES LABELS bench TIMEOUT 3600)
+add_test(NAME bench_stream COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_stream.sh $<TARGET_FILE:penumbra>
+                                    $<TARGET_FILE:bench_store> ${PENUMBRA_TEST_SCRATCH_DIR}/bench-stream)
+set_tests_properties(bench_stream PROPERTIES LABELS bench TIMEOUT 7200)

@@ -91,8 +91,8 @@ Volume readLevelZero(const VolumeStore& store) {
     const double bytes = double(layout.shape().voxelCount()) * double(voxelBytes(layout.type));
     const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
     const std::string why =
-        " to open it: Penumbra reads a store's full resolution into memory until its renderers "
-        "stream bricks (docs/formats.md)";
+        " to open it: the workspace reads a store's full resolution into memory (penumbra "
+        "render --stream renders it brick by brick, docs/formats.md)";
     if (bytes > memory)
         throw Error(store.path().string(), "its full resolution is " + gigabytes(bytes) +
                                                ", more than this machine's " + gigabytes(memory) +

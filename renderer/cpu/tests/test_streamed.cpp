@@ -277,6 +277,7 @@ TEST(StreamedRender, VectorMarchIsTheScalarMarch) {
     for (bool floats : {false, true})
         for (Shading shading : {DO, EA}) {
             StreamedFixture f({floats, shading, 8});
+            f.scene().params.absorption = 4.0f;  // rays terminate inside the volume
             auto half = [](const BrickId& id) {
                 return (id.index.x + id.index.y + id.index.z + id.level) % 2 == 0;
             };
