@@ -68,7 +68,8 @@ class BrickedSampler {
     bool describe(cpu::BrickAccess& a) const {
         if (shift_ < 0 || maxLevel_ + 1 > cpu::kMaxVectorLevels) return false;
         a.pages = allPages_.data();
-        a.usedFlags = const_cast<std::atomic<uint8_t>*>(flags_.data());
+        a.usedFlags = flags_.data();
+        a.missingFlags = flags_.data();
         a.levels = maxLevel_ + 1;
         a.brickShift = shift_;
         std::size_t offset = 0;
@@ -100,6 +101,15 @@ class BrickedSampler {
         if (sampleLevel(u, wanted, true, cursor, value)) return value;
         ++cursor.coarser;
         for (int level = wanted + 1; level < maxLevel_; ++level)
+            if (sampleLevel(u, level, false, cursor, value)) return value;
+        sampleLevel(u, maxLevel_, false, cursor, value);
+        return value;
+    }
+
+    // From `level` on without flagging or counting: the levels after a missed wanted one.
+    float fromLevel(Float3 u, int level, Cursor& cursor) const {
+        float value = 0.0f;
+        for (; level < maxLevel_; ++level)
             if (sampleLevel(u, level, false, cursor, value)) return value;
         sampleLevel(u, maxLevel_, false, cursor, value);
         return value;

@@ -80,6 +80,7 @@ class FrameRenderer {
                 w.access = access;
                 w.access.fallback = &brickedFallback;
                 w.access.context = &w;
+                w.access.coarserSamples = &w.cursor.coarser;
                 w.frame = this;
             }
             footprintAt_.assign(static_cast<std::size_t>(f_.width) * f_.height, 0.0f);
@@ -701,11 +702,12 @@ class FrameRenderer {
     };
     bool vectorBricks_ = false;
     // The scalar sample of ray i at step k, for the lanes the vector march leaves out.
-    static float brickedFallback(void* context, std::size_t i, int k) {
+    static float brickedFallback(void* context, std::size_t i, int k, int level, bool wanted) {
         WorkerCursor& w = *static_cast<WorkerCursor*>(context);
         const FrameRenderer& f = *w.frame;
-        return (*f.bricked_)(samplePosition(f.rays_.setup(i), k),
-                             f.levelAt(i, static_cast<float>(k)), w.cursor);
+        const Float3 u = samplePosition(f.rays_.setup(i), k);
+        return wanted ? (*f.bricked_)(u, level, w.cursor)
+                      : f.bricked_->fromLevel(u, level, w.cursor);
     }
     std::vector<WorkerCursor> cursors_;
     bool coarse_ = false;

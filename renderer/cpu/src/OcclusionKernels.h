@@ -88,22 +88,28 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
 
 // A streamed volume's bricks as the vector march reads them (BrickedSampler.h describes them):
 // every level's pages one level after another, a flag per page, and each level's shape. The
-// vector code takes a lane's sample from one brick when its 8 corners lie in a resident one at
-// the wanted level and leaves every other lane (corners straddling bricks, a missing brick) to
-// `fallback`, the scalar sampler, so that each value is what the scalar code computes.
+// vector code takes a lane's sample from one brick when its 8 corners lie in a resident one,
+// retries one level coarser where that brick is missing, and leaves lanes whose corners
+// straddle bricks to `fallback`, the scalar sampler, so that each value is what the scalar code
+// computes.
 inline constexpr int kMaxVectorLevels = 8;
 struct BrickAccess {
     const void* const* pages;
-    std::atomic<uint8_t>* usedFlags;  // set to 1 (from 0) for each page a lane reads
-    int levels;                       // ≤ kMaxVectorLevels
-    int brickShift;                   // log2 of the brick size
+    std::atomic<uint8_t>* usedFlags;     // set to 1 (from 0) for each page a lane reads
+    std::atomic<uint8_t>* missingFlags;  // the same flags: 2 for a wanted page not resident
+    uint64_t* coarserSamples;            // incremented per sample that misses its wanted brick
+    int levels;                          // ≤ kMaxVectorLevels
+    int brickShift;                      // log2 of the brick size
     int dims[kMaxVectorLevels][3];
     int bricks[kMaxVectorLevels][3];
     int pageOffset[kMaxVectorLevels];
     float scale[kMaxVectorLevels];  // 2^−k
     const float* footprintAt;       // per ray (null: level 0 everywhere)
     const float* footprintPerStep;
-    float (*fallback)(void* context, std::size_t ray, int k);
+    // The scalar sample of ray `ray` at step k from `level` on (coarser where it must be):
+    // wanted, it also flags the missing bricks and counts the sample as coarser, as the scalar
+    // march does.
+    float (*fallback)(void* context, std::size_t ray, int k, int level, bool wanted);
     void* context;
 };
 

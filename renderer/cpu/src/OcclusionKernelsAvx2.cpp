@@ -466,9 +466,10 @@ inline uint64_t marchGroups(const MarchContext<Voxel>& c, const Sampler& sampler
 
 // BrickedSampler for G groups: per lane, the wanted level from the pixel footprint, the level's
 // coordinates, clamp to edge and trilinear weights as the scalar code computes them, and the 8
-// corners from the brick that holds them. Lanes whose corners straddle bricks, whose brick is
-// missing, or whose x-pair read would start before its brick (a brick one voxel wide at the
-// level's far edge) take the scalar sampler's value instead.
+// corners from the brick that holds them. A lane whose brick is missing is flagged and tried
+// again one level coarser, as the scalar sampler does; a lane whose corners straddle bricks, or
+// whose x-pair read would start before its brick (a brick one voxel wide at the level's far
+// edge), takes the scalar sampler's value from that level on.
 template <typename Voxel>
 class BrickedVectorSampler {
   public:
@@ -498,8 +499,6 @@ class BrickedVectorSampler {
     void sample(const MarchContext<Voxel>& c, std::size_t i, int k, const __m256* kf,
                 const __m256* uxs, const __m256* uys, const __m256* uzs, const __m256i* active,
                 __m256* sample) const {
-        static const Voxel kDummy[8] = {};  // what left-out lanes read (and then discard)
-        const __m256 half = _mm256_set1_ps(0.5f);
         for (int u = 0; u < G; ++u) {
             const std::size_t j = i + 8 * static_cast<std::size_t>(u);
             // levelFor(footprintAt + footprintPerStep · k)
@@ -514,127 +513,165 @@ class BrickedVectorSampler {
                 level = _mm256_and_si256(_mm256_min_epi32(exponent, maxLevel_),
                                          _mm256_castps_si256(coarse));
             }
-            const __m256 coarser =
-                _mm256_castsi256_ps(_mm256_cmpgt_epi32(level, _mm256_setzero_si256()));
-            const __m256 scale = _mm256_permutevar8x32_ps(scale_, level);
-            auto toLevel = [&](__m256 v) {
-                return _mm256_blendv_ps(
-                    v, _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(v, half), scale), half), coarser);
-            };
-            const __m256 x = _mm256_min_ps(_mm256_max_ps(toLevel(uxs[u]), c.zero),
-                                           _mm256_permutevar8x32_ps(maxX_, level));
-            const __m256 y = _mm256_min_ps(_mm256_max_ps(toLevel(uys[u]), c.zero),
-                                           _mm256_permutevar8x32_ps(maxY_, level));
-            const __m256 z = _mm256_min_ps(_mm256_max_ps(toLevel(uzs[u]), c.zero),
-                                           _mm256_permutevar8x32_ps(maxZ_, level));
-            const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
-                          z0 = _mm256_cvttps_epi32(z);
-            const __m256i nx = _mm256_permutevar8x32_epi32(nx_, level),
-                          ny = _mm256_permutevar8x32_epi32(ny_, level),
-                          nz = _mm256_permutevar8x32_epi32(nz_, level);
-            const __m256i hasX = _mm256_cmpgt_epi32(nx, _mm256_add_epi32(x0, c.oneI)),
-                          hasY = _mm256_cmpgt_epi32(ny, _mm256_add_epi32(y0, c.oneI)),
-                          hasZ = _mm256_cmpgt_epi32(nz, _mm256_add_epi32(z0, c.oneI));
-            const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
-            const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
-            const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
-            // The brick of corner (x0, y0, z0), and whether the far corners share it.
-            const __m256i bx = _mm256_srl_epi32(x0, shift_), by = _mm256_srl_epi32(y0, shift_),
-                          bz = _mm256_srl_epi32(z0, shift_);
-            const __m256i sx = _mm256_and_si256(hasX, c.oneI), sy = _mm256_and_si256(hasY, c.oneI),
-                          sz = _mm256_and_si256(hasZ, c.oneI);
-            const __m256i sameBrick = _mm256_and_si256(
-                _mm256_and_si256(
-                    _mm256_cmpeq_epi32(bx, _mm256_srl_epi32(_mm256_add_epi32(x0, sx), shift_)),
-                    _mm256_cmpeq_epi32(by, _mm256_srl_epi32(_mm256_add_epi32(y0, sy), shift_))),
-                _mm256_cmpeq_epi32(bz, _mm256_srl_epi32(_mm256_add_epi32(z0, sz), shift_)));
-            const __m256i page = _mm256_add_epi32(
-                _mm256_permutevar8x32_epi32(offset_, level),
-                _mm256_add_epi32(
-                    _mm256_mullo_epi32(
-                        _mm256_add_epi32(
-                            _mm256_mullo_epi32(bz, _mm256_permutevar8x32_epi32(bricksY_, level)),
-                            by),
-                        _mm256_permutevar8x32_epi32(bricksX_, level)),
-                    bx));
-            // Local coordinates and the brick's extent (smaller at the level's far edges).
-            const __m256i lx = _mm256_sub_epi32(x0, _mm256_sll_epi32(bx, shift_)),
-                          ly = _mm256_sub_epi32(y0, _mm256_sll_epi32(by, shift_)),
-                          lz = _mm256_sub_epi32(z0, _mm256_sll_epi32(bz, shift_));
-            const __m256i ex =
-                _mm256_min_epi32(brickSize_, _mm256_sub_epi32(nx, _mm256_sll_epi32(bx, shift_)));
-            const __m256i ey =
-                _mm256_min_epi32(brickSize_, _mm256_sub_epi32(ny, _mm256_sll_epi32(by, shift_)));
-            const __m256i strideY = ex, strideZ = _mm256_mullo_epi32(ex, ey);
-            // A pair is read at q + dx − 1: before the brick where dx = 0 and lx = 0.
-            const __m256i safePair =
-                _mm256_or_si256(hasX, _mm256_cmpgt_epi32(lx, _mm256_setzero_si256()));
-            const __m256i vectorLanes =
-                _mm256_and_si256(_mm256_and_si256(sameBrick, safePair), active[u]);
-            alignas(32) int pageIndex[8];
-            _mm256_store_si256(reinterpret_cast<__m256i*>(pageIndex), page);
-            int vectorMask = _mm256_movemask_ps(_mm256_castsi256_ps(vectorLanes));
-            const Voxel* base[8];
-            for (int lane = 0; lane < 8; ++lane) {
-                base[lane] = kDummy;
-                if (!(vectorMask >> lane & 1)) continue;
-                const void* p = b_.pages[pageIndex[lane]];
-                if (!p) {
-                    vectorMask &= ~(1 << lane);  // missing: the scalar sampler falls back
-                    continue;
+            alignas(32) float values[8] = {};
+            int pending = _mm256_movemask_ps(_mm256_castsi256_ps(active[u]));
+            for (bool wanted = true; pending; wanted = false) {
+                const Lookup at = lookup(c, uxs[u], uys[u], uzs[u], level);
+                alignas(32) int pageIndex[8];
+                _mm256_store_si256(reinterpret_cast<__m256i*>(pageIndex), at.page);
+                const int good = _mm256_movemask_ps(_mm256_castsi256_ps(at.good));
+                alignas(32) int levels[8];
+                _mm256_store_si256(reinterpret_cast<__m256i*>(levels), level);
+                int vectorMask = 0, missing = 0;
+                const Voxel* base[8];
+                for (int lane = 0; lane < 8; ++lane) {
+                    base[lane] = kDummy;
+                    if (!(pending >> lane & 1)) continue;
+                    if (!(good >> lane & 1)) {  // corners in several bricks: the scalar code
+                        values[lane] = b_.fallback(b_.context, j + static_cast<std::size_t>(lane),
+                                                   k, levels[lane], wanted);
+                        continue;
+                    }
+                    const void* p = b_.pages[pageIndex[lane]];
+                    if (!p) {
+                        if (wanted) {
+                            std::atomic<uint8_t>& flag = b_.missingFlags[pageIndex[lane]];
+                            if (flag.load(std::memory_order_relaxed) == 0)
+                                flag.store(2, std::memory_order_relaxed);
+                            ++*b_.coarserSamples;
+                        }
+                        missing |= 1 << lane;
+                        continue;
+                    }
+                    base[lane] = static_cast<const Voxel*>(p);
+                    vectorMask |= 1 << lane;
+                    std::atomic<uint8_t>& used = b_.usedFlags[pageIndex[lane]];
+                    if (used.load(std::memory_order_relaxed) == 0)
+                        used.store(1, std::memory_order_relaxed);
                 }
-                base[lane] = static_cast<const Voxel*>(p);
-                std::atomic<uint8_t>& used = b_.usedFlags[pageIndex[lane]];
-                if (used.load(std::memory_order_relaxed) == 0)
-                    used.store(1, std::memory_order_relaxed);
+                if (vectorMask) {
+                    const __m256 v = trilinear(c, at, vectorMask, base);
+                    const __m256 chosen = _mm256_castsi256_ps(laneMask(vectorMask));
+                    _mm256_store_ps(values, _mm256_blendv_ps(_mm256_load_ps(values), v, chosen));
+                }
+                pending = missing;  // one level coarser (the coarsest is resident whole)
+                level = _mm256_min_epi32(_mm256_add_epi32(level, c.oneI), maxLevel_);
             }
-            const __m256i read =
-                _mm256_cmpgt_epi32(_mm256_and_si256(_mm256_set1_epi32(vectorMask),
-                                                    _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
-                                   _mm256_setzero_si256());
-            // Left-out lanes read kDummy[0 … 1].
-            const __m256i p = _mm256_blendv_epi8(
-                c.oneI,
-                _mm256_add_epi32(_mm256_add_epi32(lx, _mm256_mullo_epi32(ly, strideY)),
-                                 _mm256_mullo_epi32(lz, strideZ)),
-                read);
-            const __m256i dx = _mm256_blendv_epi8(c.oneI, sx, read);
-            const __m256i dy = _mm256_and_si256(_mm256_and_si256(hasY, strideY), read);
-            const __m256i dz = _mm256_and_si256(_mm256_and_si256(hasZ, strideZ), read);
-            const auto laneBase = [&](int lane) { return base[lane]; };
-            auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
-                if constexpr (std::is_same_v<Voxel, float>)
-                    loadFloatPairs(laneBase, q, dx, a0, a1);
-                else
-                    loadBytePairs(laneBase, q, dx, a0, a1);
-            };
-            const __m256i pdy = _mm256_add_epi32(p, dy), pdz = _mm256_add_epi32(p, dz),
-                          pdzy = _mm256_add_epi32(pdz, dy);
-            __m256 a0, a1;
-            pairs(p, a0, a1);
-            const __m256 c00 = lerp8(a0, a1, fx);
-            pairs(pdy, a0, a1);
-            const __m256 c10 = lerp8(a0, a1, fx);
-            pairs(pdz, a0, a1);
-            const __m256 c01 = lerp8(a0, a1, fx);
-            pairs(pdzy, a0, a1);
-            const __m256 c11 = lerp8(a0, a1, fx);
-            sample[u] = lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
-            // The active lanes left out: the scalar sampler.
-            const int scalarMask = _mm256_movemask_ps(_mm256_castsi256_ps(active[u])) & ~vectorMask;
-            if (scalarMask) {
-                alignas(32) float values[8];
-                _mm256_store_ps(values, sample[u]);
-                for (int lane = 0; lane < 8; ++lane)
-                    if (scalarMask >> lane & 1)
-                        values[lane] =
-                            b_.fallback(b_.context, j + static_cast<std::size_t>(lane), k);
-                sample[u] = _mm256_load_ps(values);
-            }
+            sample[u] = _mm256_load_ps(values);
         }
     }
 
   private:
+    static inline const Voxel kDummy[8] = {};  // what lanes left out read (and then discard)
+
+    static __m256i laneMask(int mask) {
+        return _mm256_cmpgt_epi32(_mm256_and_si256(_mm256_set1_epi32(mask),
+                                                   _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
+                                  _mm256_setzero_si256());
+    }
+
+    // Where each lane's sample lies at its level: weights, the brick's page and local offset,
+    // and whether one brick holds all 8 corners (with a safe x-pair read).
+    struct Lookup {
+        __m256 fx, fy, fz;
+        __m256i page, offset, sx, dy, dz, good;
+    };
+
+    Lookup lookup(const MarchContext<Voxel>& c, __m256 ux, __m256 uy, __m256 uz,
+                  __m256i level) const {
+        const __m256 half = _mm256_set1_ps(0.5f);
+        const __m256 coarser =
+            _mm256_castsi256_ps(_mm256_cmpgt_epi32(level, _mm256_setzero_si256()));
+        const __m256 scale = _mm256_permutevar8x32_ps(scale_, level);
+        auto toLevel = [&](__m256 v) {
+            return _mm256_blendv_ps(
+                v, _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(v, half), scale), half), coarser);
+        };
+        const __m256 x = _mm256_min_ps(_mm256_max_ps(toLevel(ux), c.zero),
+                                       _mm256_permutevar8x32_ps(maxX_, level));
+        const __m256 y = _mm256_min_ps(_mm256_max_ps(toLevel(uy), c.zero),
+                                       _mm256_permutevar8x32_ps(maxY_, level));
+        const __m256 z = _mm256_min_ps(_mm256_max_ps(toLevel(uz), c.zero),
+                                       _mm256_permutevar8x32_ps(maxZ_, level));
+        const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
+                      z0 = _mm256_cvttps_epi32(z);
+        const __m256i nx = _mm256_permutevar8x32_epi32(nx_, level),
+                      ny = _mm256_permutevar8x32_epi32(ny_, level),
+                      nz = _mm256_permutevar8x32_epi32(nz_, level);
+        const __m256i hasX = _mm256_cmpgt_epi32(nx, _mm256_add_epi32(x0, c.oneI)),
+                      hasY = _mm256_cmpgt_epi32(ny, _mm256_add_epi32(y0, c.oneI)),
+                      hasZ = _mm256_cmpgt_epi32(nz, _mm256_add_epi32(z0, c.oneI));
+        Lookup at;
+        at.fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
+        at.fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
+        at.fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
+        // The brick of corner (x0, y0, z0), and whether the far corners share it.
+        const __m256i bx = _mm256_srl_epi32(x0, shift_), by = _mm256_srl_epi32(y0, shift_),
+                      bz = _mm256_srl_epi32(z0, shift_);
+        at.sx = _mm256_and_si256(hasX, c.oneI);
+        const __m256i sy = _mm256_and_si256(hasY, c.oneI), sz = _mm256_and_si256(hasZ, c.oneI);
+        const __m256i sameBrick = _mm256_and_si256(
+            _mm256_and_si256(
+                _mm256_cmpeq_epi32(bx, _mm256_srl_epi32(_mm256_add_epi32(x0, at.sx), shift_)),
+                _mm256_cmpeq_epi32(by, _mm256_srl_epi32(_mm256_add_epi32(y0, sy), shift_))),
+            _mm256_cmpeq_epi32(bz, _mm256_srl_epi32(_mm256_add_epi32(z0, sz), shift_)));
+        at.page = _mm256_add_epi32(
+            _mm256_permutevar8x32_epi32(offset_, level),
+            _mm256_add_epi32(
+                _mm256_mullo_epi32(
+                    _mm256_add_epi32(
+                        _mm256_mullo_epi32(bz, _mm256_permutevar8x32_epi32(bricksY_, level)), by),
+                    _mm256_permutevar8x32_epi32(bricksX_, level)),
+                bx));
+        // Local coordinates and the brick's extent (smaller at the level's far edges).
+        const __m256i lx = _mm256_sub_epi32(x0, _mm256_sll_epi32(bx, shift_)),
+                      ly = _mm256_sub_epi32(y0, _mm256_sll_epi32(by, shift_)),
+                      lz = _mm256_sub_epi32(z0, _mm256_sll_epi32(bz, shift_));
+        const __m256i ex =
+            _mm256_min_epi32(brickSize_, _mm256_sub_epi32(nx, _mm256_sll_epi32(bx, shift_)));
+        const __m256i ey =
+            _mm256_min_epi32(brickSize_, _mm256_sub_epi32(ny, _mm256_sll_epi32(by, shift_)));
+        const __m256i strideY = ex, strideZ = _mm256_mullo_epi32(ex, ey);
+        at.offset = _mm256_add_epi32(_mm256_add_epi32(lx, _mm256_mullo_epi32(ly, strideY)),
+                                     _mm256_mullo_epi32(lz, strideZ));
+        at.dy = _mm256_and_si256(hasY, strideY);
+        at.dz = _mm256_and_si256(hasZ, strideZ);
+        // A pair is read at q + dx − 1: before the brick where dx = 0 and lx = 0.
+        const __m256i safePair =
+            _mm256_or_si256(hasX, _mm256_cmpgt_epi32(lx, _mm256_setzero_si256()));
+        at.good = _mm256_and_si256(sameBrick, safePair);
+        return at;
+    }
+
+    // The trilinear value of the lanes in `mask` from their bricks `base`; the other lanes read
+    // kDummy.
+    __m256 trilinear(const MarchContext<Voxel>& c, const Lookup& at, int mask,
+                     const Voxel* const* base) const {
+        const __m256i read = laneMask(mask);
+        const __m256i p = _mm256_blendv_epi8(c.oneI, at.offset, read);
+        const __m256i dx = _mm256_blendv_epi8(c.oneI, at.sx, read);
+        const __m256i dy = _mm256_and_si256(at.dy, read), dz = _mm256_and_si256(at.dz, read);
+        const auto laneBase = [&](int lane) { return base[lane]; };
+        auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
+            if constexpr (std::is_same_v<Voxel, float>)
+                loadFloatPairs(laneBase, q, dx, a0, a1);
+            else
+                loadBytePairs(laneBase, q, dx, a0, a1);
+        };
+        const __m256i pdy = _mm256_add_epi32(p, dy), pdz = _mm256_add_epi32(p, dz),
+                      pdzy = _mm256_add_epi32(pdz, dy);
+        __m256 a0, a1;
+        pairs(p, a0, a1);
+        const __m256 c00 = lerp8(a0, a1, at.fx);
+        pairs(pdy, a0, a1);
+        const __m256 c10 = lerp8(a0, a1, at.fx);
+        pairs(pdz, a0, a1);
+        const __m256 c01 = lerp8(a0, a1, at.fx);
+        pairs(pdzy, a0, a1);
+        const __m256 c11 = lerp8(a0, a1, at.fx);
+        return lerp8(lerp8(c00, c10, at.fy), lerp8(c01, c11, at.fy), at.fz);
+    }
+
     const BrickAccess& b_;
     __m256i nx_, ny_, nz_, bricksX_, bricksY_, offset_, maxLevel_, brickSize_;
     __m256 maxX_, maxY_, maxZ_, scale_;
