@@ -59,6 +59,12 @@ add_test(NAME cli_import_store_reads_with_h5py
           -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/store-h5py -P ${CMAKE_CURRENT_SOURCE_DIR}/StoreWithH5py.cmake)
 set_tests_properties(cli_import_store_reads_with_h5py PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIP: ")
 
+# render --stream: convergence and the brick budget, from the command's JSON.
+add_test(NAME cli_render_stream
+  COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/render-stream
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/RenderStreamCli.cmake)
+set_tests_properties(cli_render_stream PROPERTIES LABELS unit TIMEOUT 300)
+
 # penumbra_expect_exit(<test name> <exit code> <stderr regex> <command...>): the command must exit
 # with exactly that code and print one matching line on stderr.
 function(penumbra_expect_exit name code pattern)
@@ -99,6 +105,9 @@ add_test(NAME cli_track_matches_truth
   COMMAND ${CMAKE_COMMAND} -DPENUMBRA=$<TARGET_FILE:penumbra> -DWORK=${PENUMBRA_TEST_SCRATCH_DIR}/cli-track
           -P ${CMAKE_CURRENT_SOURCE_DIR}/TrackCli.cmake)
 set_tests_properties(cli_track_matches_truth PROPERTIES LABELS unit TIMEOUT 300)
+penumbra_expect_exit(cli_render_stream_needs_a_store 1 "^penumbra: render: .*cli-synth.*volume.pvol: is not an HDF5 store"
+  $<TARGET_FILE:penumbra> render --volume ${PENUMBRA_TEST_SCRATCH_DIR}/cli-synth --stream
+  --out ${PENUMBRA_TEST_SCRATCH_DIR}/stream-pvol.png)
 penumbra_expect_exit(cli_track_missing_volume 1 "^penumbra: track: .*nowhere"
   $<TARGET_FILE:penumbra> track --volume ${PENUMBRA_TEST_SCRATCH_DIR}/nowhere --seed 1,1,10 --out ${PENUMBRA_TEST_SCRATCH_DIR}/t.txt)
 penumbra_expect_exit(cli_track_bad_seed 1 "^penumbra: track: --seed takes IL,XL,Z"
@@ -127,4 +136,5 @@ add_test(NAME cli_numeric_options_refuse_nan
 set_tests_properties(cli_numeric_options_refuse_nan PROPERTIES LABELS unit TIMEOUT 600)
 set_tests_properties(cli_synth PROPERTIES FIXTURES_SETUP small_synth_dataset)
 set_tests_properties(cli_track_bad_seed cli_track_bad_event cli_new_project cli_new_project_bad_z_unit
+  cli_render_stream_needs_a_store
   cli_hostile_input cli_numeric_options_refuse_nan PROPERTIES FIXTURES_REQUIRED small_synth_dataset)
