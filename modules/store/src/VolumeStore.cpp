@@ -142,6 +142,38 @@ Slice2D VolumeStore::timeSlice(int level, int64_t z) const {
                    false);
 }
 
+Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,
+                     const VolumeShape& full) {
+    const std::array<int64_t, 3> dims{full.inlines, full.crosslines, full.samples};
+    if (axis < 0 || axis > 2 || index < 0 || index >= dims[static_cast<std::size_t>(axis)])
+        throw Error("preview slice", "index " + std::to_string(index) + " outside the volume");
+    const VolumeShape c = coarse.shape();
+    const std::array<int64_t, 3> coarseDims{c.inlines, c.crosslines, c.samples};
+    // Level-0 index → the covering coarse index, clamped for a level whose last voxel covers
+    // fewer than 2^L fine ones.
+    auto down = [&](int a, int64_t i) {
+        return std::min(i >> level, coarseDims[static_cast<std::size_t>(a)] - 1);
+    };
+    const int64_t fixed = down(axis, index);
+    // Columns and rows as Volume lays them out: inline → (crossline, sample), crossline →
+    // (inline, sample), time → (crossline, inline).
+    const int columnAxis = axis == 1 ? 0 : 1;
+    const int rowAxis = axis == 2 ? 0 : 2;
+    Slice2D slice{
+        dims[static_cast<std::size_t>(columnAxis)], dims[static_cast<std::size_t>(rowAxis)], {}};
+    slice.values.resize(static_cast<std::size_t>(slice.width * slice.height));
+    for (int64_t row = 0; row < slice.height; ++row)
+        for (int64_t column = 0; column < slice.width; ++column) {
+            std::array<int64_t, 3> at{};
+            at[static_cast<std::size_t>(axis)] = fixed;
+            at[static_cast<std::size_t>(columnAxis)] = down(columnAxis, column);
+            at[static_cast<std::size_t>(rowAxis)] = down(rowAxis, row);
+            slice.values[static_cast<std::size_t>(row * slice.width + column)] =
+                coarse.amplitude(at[0], at[1], at[2]);
+        }
+    return slice;
+}
+
 VolumeStatistics computeStatistics(const VolumeStore& store, int bins) {
     const StoreLayout& l = store.layout();
     const VolumeShape shape = l.shape();

@@ -154,6 +154,85 @@ TEST(VolumeStore, SlicesEqualTheVolumesSlices) {
     }
 }
 
+// An uncompressed store's reads locate its chunks through HDF5 and read them itself; a
+// compressed one's go through H5Dread. Both must give the same voxels for boxes of every
+// alignment, inside one chunk, across chunks and at a level's ragged far edges.
+TEST(VolumeStore, DirectChunkReadsEqualHdf5sOwnReadsForEveryBox) {
+    const fs::path dir = test::scratchDir();
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
+        SCOPED_TRACE(toString(type));
+        const Volume volume = makeVolume({45, 38, 70}, type);
+        const auto plain = openHdf5Store(writeStore(dir / "plain.h5", volume, {.brickSize = 16}));
+        const auto packed =
+            openHdf5Store(writeStore(dir / "packed.h5", volume,
+                                     {.brickSize = 16, .compression = StoreCompression::Deflate}));
+        const std::size_t bytes = voxelBytes(type);
+        for (int level = 0; level < int(plain->layout().levels.size()); ++level) {
+            const VolumeShape s = plain->layout().levels[std::size_t(level)];
+            const std::array<int64_t, 3> dims{s.inlines, s.crosslines, s.samples};
+            for (int pattern = 0; pattern < 12; ++pattern) {
+                VoxelBox box;
+                for (std::size_t a = 0; a < 3; ++a) {
+                    // Begins on, before and after chunk edges; sizes of one voxel to the end.
+                    box.begin[a] =
+                        std::min<int64_t>((pattern * 7 + int64_t(a) * 5) % 19, dims[a] - 1);
+                    const int64_t room = dims[a] - box.begin[a];
+                    box.size[a] = pattern % 4 == 0   ? 1
+                                  : pattern % 4 == 1 ? room
+                                                     : 1 + (pattern * 11 + int64_t(a)) % room;
+                }
+                SCOPED_TRACE("level " + std::to_string(level) + " pattern " +
+                             std::to_string(pattern));
+                std::vector<std::byte> direct(std::size_t(box.voxelCount()) * bytes),
+                    viaHdf5(direct.size());
+                plain->read(level, box, direct.data());
+                packed->read(level, box, viaHdf5.data());
+                ASSERT_EQ(std::memcmp(direct.data(), viaHdf5.data(), direct.size()), 0);
+            }
+        }
+        fs::remove(dir / "plain.h5");
+        fs::remove(dir / "packed.h5");
+    }
+}
+
+// The preview of a slice from a coarse level: every cell is the coarse voxel covering it, and
+// from level 0 itself the preview is the slice.
+TEST(VolumeStore, PreviewSlicesTakeTheCoarseVoxelCoveringEachCell) {
+    const fs::path dir = test::scratchDir();
+    const Volume volume = makeVolume({300, 140, 133}, VoxelType::Float32);
+    const auto store = openHdf5Store(writeStore(dir / "preview.h5", volume, {.brickSize = 32}));
+    ASSERT_EQ(store->layout().levels.size(), 3u);  // 300 → 150 → 75 inlines
+    const VolumeShape full = volume.shape();
+    EXPECT_EQ(previewSlice(volume, 0, 0, 17, full).values, volume.inlineSlice(17).values);
+    EXPECT_EQ(previewSlice(volume, 0, 1, 139, full).values, volume.crosslineSlice(139).values);
+    EXPECT_EQ(previewSlice(volume, 0, 2, 132, full).values, volume.timeSlice(132).values);
+    const Volume coarse = store->readLevel(2);  // 75 × 35 × 34: the last sample covers 1 of 4
+    const struct {
+        int axis;
+        int64_t index;
+    } cases[] = {{0, 0}, {0, 299}, {1, 77}, {2, 132}, {2, 5}};
+    for (const auto& c : cases) {
+        SCOPED_TRACE("axis " + std::to_string(c.axis) + " index " + std::to_string(c.index));
+        const Slice2D p = previewSlice(coarse, 2, c.axis, c.index, full);
+        const Slice2D exact = c.axis == 0   ? volume.inlineSlice(c.index)
+                              : c.axis == 1 ? volume.crosslineSlice(c.index)
+                                            : volume.timeSlice(c.index);
+        ASSERT_EQ(p.width, exact.width);
+        ASSERT_EQ(p.height, exact.height);
+        for (int64_t row = 0; row < p.height; ++row)
+            for (int64_t column = 0; column < p.width; ++column) {
+                std::array<int64_t, 3> at{};
+                at[std::size_t(c.axis)] = c.index / 4;
+                at[c.axis == 1 ? 0 : 1] = column / 4;
+                at[c.axis == 2 ? 0 : 2] = row / 4;
+                ASSERT_EQ(p.at(column, row), coarse.amplitude(at[0], at[1], at[2]))
+                    << column << ", " << row;
+            }
+    }
+    EXPECT_THROW(previewSlice(coarse, 2, 1, 140, full), Error);
+    EXPECT_THROW(previewSlice(coarse, 2, 3, 0, full), Error);
+}
+
 // Three levels (512 → 256 → 128 samples); level 2 is the iterated 2× mean, compared with one
 // direct 4 × 4 × 4 box mean of level 0. float32: each level rounds its double mean to float once,
 // so two levels differ from the direct mean by at most 2 float roundings, < 2.5e-7 of the largest

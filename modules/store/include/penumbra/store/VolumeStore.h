@@ -77,6 +77,13 @@ class VolumeStore {
     Slice2D timeSlice(int level, int64_t z) const;
 };
 
+// A slice with level 0's geometry (the inline, crossline or sample `index` of `full`, axis 0, 1
+// or 2, laid out as Volume's slices) taken from `coarse`, the store's level `level` in memory:
+// each cell takes the coarse voxel that covers it (voxel i of level L covers level-0 voxels
+// [2^L·i, 2^L·(i + 1))). What the slice views show while level 0's bricks are read.
+Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,
+                     const VolumeShape& full);
+
 // Statistics of a store's level 0, from two passes of inline slabs one brick thick.
 VolumeStatistics computeStatistics(const VolumeStore& store, int bins = 4096);
 
