@@ -5,6 +5,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QGroupBox>
 #include <QLabel>
 #include <QScrollBar>
 #include <QSettings>
@@ -15,10 +16,12 @@
 #include "QtTestSupport.h"
 #include "WorkspaceTestSupport.h"
 #include "docks/Docks.h"
+#include "docks/HorizonsDock.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "penumbra/tf/Colormaps.h"
 #include "penumbra/ui/MainWindow.h"
+#include "views/View3D.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;
@@ -312,6 +315,52 @@ class SectionViewsTest : public QObject {
         QCOMPARE(dock->modeBox()->currentIndex(), 2);
         QCOMPARE(dock->scaleBox()->currentIndex(), 1);
         QVERIFY(!window_->sliceDock(SliceAxis::Time)->view()->mapOriented());
+    }
+
+    // A survey streamed from its store, as one larger than memory opens: each view shows the
+    // coarsest level at once, labelled as a preview, then the full resolution; the 3D view
+    // refines until its bricks are in; picking is off, with the reason in the horizons dock.
+    void aStreamedSurveyShowsPreviewsThenFullResolution() {
+        const auto folder = test::qtScratchDir("section-views-streamed") / "store";
+        SyntheticSpec spec;
+        spec.shape = {150, 36, 48};  // two levels: 150 → 75 inlines
+        SyntheticOutput output;
+        output.store = true;
+        output.storeOptions.brickSize = 16;
+        writeSyntheticDataset(SyntheticModel(spec), folder, output);
+        test::closeWorkspace(window_);
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        window_->setPromptHandler(
+            [](MainWindow::Prompt, const QString&) { return QMessageBox::Discard; });
+        window_->projectController()->setStoreAccess(StoreAccess::Streamed);
+        window_->resize(1600, 1000);
+        QVERIFY(window_->openPath(QString::fromStdString(folder.string())));
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        SurveySession* session = window_->session();
+        QVERIFY(session->streamed());
+        for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline, SliceAxis::Time}) {
+            SliceView* view = window_->sliceDock(axis)->view();
+            QTRY_COMPARE(view->shownLevel(), 0);
+            // The next slice: at once the level-1 preview, the size of the slice it becomes but
+            // not the same picture.
+            session->setIndex(axis, session->index(axis) + 1);
+            QCOMPARE(view->shownLevel(), 1);
+            const QImage preview = view->image();
+            QTRY_COMPARE(view->shownLevel(), 0);
+            QCOMPARE(view->image().size(), preview.size());
+            QVERIFY(view->image() != preview);
+        }
+        QVERIFY(test::waitForFinalFrame(window_->view3D(), 0));
+        QTRY_VERIFY_WITH_TIMEOUT(!window_->view3D()->refining() &&
+                                     window_->view3D()->frameQuality() == render::Quality::Final,
+                                 60000);
+        auto* picking = window_->horizonsDock()->findChild<QGroupBox*>();
+        QVERIFY(picking && !picking->isEnabled());
+        QVERIFY(window_->horizonsDock()
+                    ->findChild<QLabel*>(QStringLiteral("trackStatus"))
+                    ->text()
+                    .contains(QStringLiteral("streamed")));
     }
 
   private:

@@ -10,7 +10,9 @@
 #include "commands/Commands.h"
 #include "models/HorizonListModel.h"
 #include "models/OpacityPointsModel.h"
+#include "penumbra/render/CpuRenderer.h"
 #include "penumbra/seismic/Dataset.h"
+#include "penumbra/store/Hdf5Store.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;
@@ -110,6 +112,73 @@ class ModelsTest : public QObject {
         QCOMPARE(session.renderParams().coneAngleDegrees, 33.0f);
         stack.undo();
         QCOMPARE(session.renderParams().coneAngleDegrees, start);
+    }
+
+    // A survey streamed from its store: each slice shows the coarsest level's preview at once,
+    // then the full resolution once read (and only the newest position of a quick browse); the
+    // readout gives amplitudes only from full-resolution slices; horizons cannot be tracked;
+    // the 3D scene samples bricks, and converges on the in-memory survey's image.
+    void streamedSurveyPreviewsThenReadsFullSlices() {
+        const auto folder = test::qtScratchDir("models-streamed") / "store";
+        SyntheticSpec spec;
+        spec.shape = {160, 40, 48};  // levels: 160 → 80 inlines
+        spec.seed = 11;
+        SyntheticOutput output;
+        output.store = true;
+        output.storeOptions.brickSize = 16;
+        writeSyntheticDataset(SyntheticModel(spec), folder, output);
+        const Dataset inMemory = openDataset(folder);
+        QVERIFY(!isStreamed(inMemory));
+        SurveySession session(openDataset(folder, StoreAccess::Streamed));
+        QVERIFY(session.streamed());
+        QVERIFY(session.volume().empty());
+        QCOMPARE(session.count(SliceAxis::Inline), 160);
+        QCOMPARE(session.count(SliceAxis::Time), 48);
+        std::vector<SliceAxis> loaded;
+        connect(&session, &SurveySession::sliceLoaded, this,
+                [&](SliceAxis axis) { loaded.push_back(axis); });
+
+        session.setIndex(SliceAxis::Inline, 37);
+        const Volume coarse = inMemory.store->readLevel(1);
+        const auto preview = session.slice(SliceAxis::Inline);
+        QCOMPARE(preview.level, 1);
+        QVERIFY(preview.slice.values == previewSlice(coarse, 1, 0, 37, inMemory.info.shape).values);
+        QVERIFY(!session.readout({37, 5, 10}).amplitude);  // not from a preview
+        session.waitForSlices();
+        QTRY_COMPARE(loaded.size(), std::size_t(1));
+        QCOMPARE(loaded.front(), SliceAxis::Inline);
+        const auto full = session.slice(SliceAxis::Inline);
+        QCOMPARE(full.level, 0);
+        QVERIFY(full.slice.values == inMemory.volume.inlineSlice(37).values);
+        QCOMPARE(*session.readout({37, 5, 10}).amplitude, inMemory.volume.amplitude(37, 5, 10));
+        QVERIFY(!session.readout({36, 5, 10}).amplitude);  // another inline: not read
+
+        // Browsing past a position before its read arrives: the newest is the one shown.
+        loaded.clear();
+        for (int z : {3, 9, 20}) {
+            session.setIndex(SliceAxis::Time, z);
+            QCOMPARE(session.slice(SliceAxis::Time).level, 1);
+        }
+        session.waitForSlices();
+        QTRY_VERIFY(!loaded.empty());
+        QCOMPARE(loaded.back(), SliceAxis::Time);
+        QCOMPARE(session.slice(SliceAxis::Time).level, 0);
+        QVERIFY(session.slice(SliceAxis::Time).slice.values ==
+                inMemory.volume.timeSlice(20).values);
+
+        // The 3D scene: bricks, no voxels; rendered to convergence it is the in-memory image.
+        SurveySession resident(openDataset(folder));
+        resident.setIndex(SliceAxis::Inline, 37);  // the same slice planes
+        resident.setIndex(SliceAxis::Time, 20);
+        render::Scene scene = session.scene();
+        QVERIFY(scene.bricks && !scene.volume.voxels);
+        render::CpuRenderer renderer;
+        render::Image streamedImage, residentImage;
+        streamedImage.resize(96, 80);
+        residentImage.resize(96, 80);
+        renderStreamed(renderer, scene, *session.streamedVolume(), streamedImage, false);
+        renderer.render(resident.scene(), residentImage);
+        QVERIFY(streamedImage.pixels == residentImage.pixels);
     }
 
   private:

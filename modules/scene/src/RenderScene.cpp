@@ -48,14 +48,23 @@ render::TransferTable transferTable(const TransferFunction& tf, VoxelType type,
 std::vector<std::array<float, 3>> planeColourTable(const render::TransferTable& table,
                                                    const Volume& volume, SeismicColormap map,
                                                    double clip, bool reversed) {
+    return planeColourTable(table, volume.type(), volume.mapping(), map, clip, reversed);
+}
+
+std::vector<std::array<float, 3>> planeColourTable(const render::TransferTable& table,
+                                                   VoxelType type, const ValueMapping& mapping,
+                                                   SeismicColormap map, double clip,
+                                                   bool reversed) {
     const std::size_t n = table.entries.size();
     std::vector<std::array<float, 3>> colours(n);
-    const std::array<float, 256> codes =
-        volume.type() == VoxelType::UInt8 ? volume.codeAmplitudes() : std::array<float, 256>{};
+    std::array<float, 256> codes{};
+    for (int code = 0; code < 256; ++code)
+        codes[static_cast<std::size_t>(code)] =
+            static_cast<float>(mapping.offset + mapping.scale * code);  // as Volume::codeAmplitudes
     const double span = clip > 0.0 ? clip : 1.0;
     for (std::size_t i = 0; i < n; ++i) {
         const double amplitude =
-            volume.type() == VoxelType::UInt8 && n == 256
+            type == VoxelType::UInt8 && n == 256
                 ? codes[i]
                 : table.valueMin + (table.valueMax - table.valueMin) * static_cast<double>(i) /
                                        static_cast<double>(std::max<std::size_t>(n - 1, 1));

@@ -84,12 +84,16 @@ std::string gigabytes(double bytes) {
     return text;
 }
 
+double physicalMemoryBytes() {
+    return double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+}
+
 // A store's level 0, read into memory (until the renderers stream bricks): refused with the
 // sizes when it cannot fit, rather than failing inside the read or being killed for memory.
 Volume readLevelZero(const VolumeStore& store) {
     const StoreLayout& layout = store.layout();
     const double bytes = double(layout.shape().voxelCount()) * double(voxelBytes(layout.type));
-    const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+    const double memory = physicalMemoryBytes();
     const std::string why =
         " to open it: the workspace reads a store's full resolution into memory (penumbra "
         "render --stream renders it brick by brick, docs/formats.md)";
@@ -149,6 +153,12 @@ Dataset openDataset(const fs::path& folderOrVolume, StoreAccess access) {
     if (d.volumePath.extension() == kStoreFileExtension) {
         d.store = openHdf5Store(d.volumePath);
         const StoreLayout& layout = d.store->layout();
+        if (access == StoreAccess::Automatic) {
+            const double bytes =
+                double(layout.shape().voxelCount()) * double(voxelBytes(layout.type));
+            access = bytes <= kInMemoryShare * physicalMemoryBytes() ? StoreAccess::InMemory
+                                                                     : StoreAccess::Streamed;
+        }
         if (access == StoreAccess::InMemory) d.volume = readLevelZero(*d.store);
         d.info = {layout.shape(), layout.type, layout.mapping, d.store->statistics(), 0};
     } else {

@@ -189,6 +189,16 @@ void HorizonsDock::setSession(SurveySession* session) {
     status_->setObjectName(QStringLiteral("trackStatus"));
     status_->setWordWrap(true);
     form->addRow(status_);
+    if (session_->streamed()) {
+        // Snapping picks and tracking read traces anywhere in the volume; horizons are still
+        // shown, imported and exported.
+        const QString why =
+            tr("This survey is streamed from its store (too large for memory): "
+               "picking and tracking need it in memory.");
+        picking->setEnabled(false);
+        picking->setToolTip(why);
+        status_->setText(why);
+    }
     auto* fillRow = new QHBoxLayout;
     fillDistance_ = new QDoubleSpinBox(tracking);
     fillDistance_->setObjectName(QStringLiteral("fillDistance"));
@@ -304,7 +314,7 @@ void HorizonsDock::syncFromActive() {
     for (QWidget* w :
          std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
                                          maxAmplitudeChange_, stages_, diagonal_, track_})
-        w->setEnabled(any && !trackingNow_);
+        w->setEnabled(any && !trackingNow_ && !session_->streamed());
     lineWidth_->setEnabled(any);
     lineStyle_->setEnabled(any);
     const HorizonLine line = any ? session_->horizonEntry(index).line : HorizonLine{};
@@ -382,7 +392,7 @@ QString HorizonsDock::trackStopReason(const TrackStop& stop, const TrackerParams
 
 void HorizonsDock::track() {
     const int index = session_->activeHorizon();
-    if (index < 0 || job_.busy()) return;
+    if (index < 0 || job_.busy() || session_->streamed()) return;
     const Horizon& h = session_->horizon(index);
     if (h.seeds.empty()) {
         status_->setText(

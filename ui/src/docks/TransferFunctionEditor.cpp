@@ -336,7 +336,7 @@ void TransferFunctionDock::setSession(SurveySession* session) {
     rangeMin_->setObjectName(QStringLiteral("transferFunctionMin"));
     rangeMax_->setObjectName(QStringLiteral("transferFunctionMax"));
     kind_ = new QLabel(body);
-    kind_->setText(session->volume().type() == VoxelType::UInt8
+    kind_->setText(session->voxelType() == VoxelType::UInt8
                        ? tr("uint8: 256 RGBA entries, one per code")
                        : tr("float32: value range at float precision"));
     range->addWidget(new QLabel(tr("Range"), body));

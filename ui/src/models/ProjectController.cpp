@@ -53,7 +53,7 @@ void ProjectController::close() {
 bool ProjectController::openDataset(const fs::path& path) {
     if (!maybeSave()) return false;
     try {
-        auto session = std::make_unique<SurveySession>(penumbra::openDataset(path));
+        auto session = std::make_unique<SurveySession>(penumbra::openDataset(path, storeAccess_));
         release();
         workspace_.openSession(std::move(session));
     } catch (const Error& e) {
@@ -94,12 +94,12 @@ bool ProjectController::openLoadedState(const LoadedProject& loaded, const fs::p
     }
     Dataset dataset;
     try {
-        dataset = penumbra::openDataset(volume);
+        dataset = penumbra::openDataset(volume, storeAccess_);
     } catch (const Error& e) {
         workspace_.showError(tr("Cannot open project"), QString::fromStdString(e.what()));
         return false;
     }
-    const VolumeShape shape = dataset.volume.shape();
+    const VolumeShape shape = dataset.info.shape;
     if (shape.inlines != state.survey.inlines.count() ||
         shape.crosslines != state.survey.crosslines.count() ||
         shape.samples != state.survey.z.count) {

@@ -60,6 +60,11 @@ class ProjectController : public QObject {
     // What is on screen, as a project state.
     ProjectState capture() const;
 
+    // How datasets held in an HDF5 store open: Automatic (the default) streams those too large
+    // for memory; Streamed streams every store (penumbra --stream).
+    void setStoreAccess(StoreAccess access) { storeAccess_ = access; }
+    StoreAccess storeAccess() const { return storeAccess_; }
+
     // Opens a dataset folder or .pvol as an untitled workspace, after maybeSave().
     bool openDataset(const std::filesystem::path& path);
     bool openProject(const std::filesystem::path& manifest);
@@ -102,6 +107,7 @@ class ProjectController : public QObject {
     std::filesystem::path manifest_;
     ProjectLock lock_;
     bool readOnly_ = false;
+    StoreAccess storeAccess_ = StoreAccess::Automatic;
     ProjectState baseline_;
     std::chrono::milliseconds interval_{std::chrono::minutes(5)};
     Clock clock_ = [] { return std::chrono::steady_clock::now(); };

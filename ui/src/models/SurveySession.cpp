@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include <unistd.h>
+
+#include "jobs/JobRunner.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/render/Frame.h"
 #include "penumbra/scene/RenderScene.h"
@@ -25,7 +28,20 @@ const char* axisName(SliceAxis axis) {
 
 SurveySession::SurveySession(Dataset dataset, QObject* parent)
     : QObject(parent), dataset_(std::move(dataset)) {
-    const VolumeShape s = dataset_.volume.shape();
+    const VolumeShape s = shape();
+    if (isStreamed(dataset_)) {
+        // The brick cache's budget: a quarter of the machine's memory, as `penumbra render
+        // --stream` (the slices read whole outside it).
+        const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+        streamed_ =
+            std::make_shared<StreamedVolume>(dataset_.store, static_cast<std::size_t>(memory / 4));
+        coarsestLevel_ = static_cast<int>(dataset_.store->layout().levels.size()) - 1;
+        coarsest_ = dataset_.store->readLevel(coarsestLevel_);
+        for (auto& runner : sliceReads_) {
+            runner = new JobRunner(this);
+            connect(runner, &JobRunner::failed, this, &SurveySession::sliceFailed);
+        }
+    }
     position_[0] = static_cast<int>(s.inlines / 2);
     position_[1] = static_cast<int>(s.crosslines / 2);
     position_[2] = static_cast<int>(s.samples / 2);
@@ -39,15 +55,21 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
     }
     transfer_ = defaultTransferFunction(dataset_.info.statistics);
     verticalScale_ = defaultVerticalScale();
-    view_ = penumbra::volumeView(dataset_.volume, static_cast<float>(verticalScale_));
+    view_ = streamed_ ? streamed_->view(static_cast<float>(verticalScale_))
+                      : penumbra::volumeView(dataset_.volume, static_cast<float>(verticalScale_));
     camera_ = framingCamera(view_, 120.0f, 40.0f);
     params_.surfaceReveal = 0.5f;  // horizons show through the default (dense) volume
 }
 
-SurveySession::~SurveySession() = default;
+SurveySession::~SurveySession() {
+    for (JobRunner*& runner : sliceReads_) {
+        delete runner;  // waits for a read under way; nothing more is delivered
+        runner = nullptr;
+    }
+}
 
 int SurveySession::count(SliceAxis axis) const {
-    const VolumeShape s = dataset_.volume.shape();
+    const VolumeShape s = shape();
     switch (axis) {
         case SliceAxis::Inline:
             return static_cast<int>(s.inlines);
@@ -89,7 +111,7 @@ double SurveySession::sectionClip() const {
 }
 
 double SurveySession::defaultVerticalScale() const {
-    return penumbra::defaultVerticalScale(dataset_.volume.shape());
+    return penumbra::defaultVerticalScale(shape());
 }
 
 void SurveySession::setVerticalScale(double scale) {
@@ -99,7 +121,8 @@ void SurveySession::setVerticalScale(double scale) {
     // The camera keeps looking at the same sample: its target's height scales with the box.
     camera_.target.y *= static_cast<float>(scale / verticalScale_);
     verticalScale_ = scale;
-    view_ = penumbra::volumeView(dataset_.volume, static_cast<float>(scale));
+    view_ = streamed_ ? streamed_->view(static_cast<float>(scale))
+                      : penumbra::volumeView(dataset_.volume, static_cast<float>(scale));
     emit verticalScaleChanged();
     emit cameraChanged();
 }
@@ -117,6 +140,18 @@ PointReadout SurveySession::readout(const SurveyPoint& p) const {
     r.crosslineNumber = std::llround(s.crosslines.lineAt(static_cast<double>(xl)));
     r.z = s.z.valueAt(static_cast<double>(z));
     if (dataset_.volume.contains(il, xl, z)) r.amplitude = dataset_.volume.amplitude(il, xl, z);
+    if (streamed_ && il >= 0 && xl >= 0 && z >= 0 && il < shape().inlines &&
+        xl < shape().crosslines && z < shape().samples) {
+        // Streamed: the amplitude where the point lies on a full-resolution slice read already
+        // (a 2D view's cursor always does); a preview's coarse value would mislead.
+        const int64_t at[3] = {il, xl, z};
+        for (int a = 0; a < 3 && !r.amplitude; ++a) {
+            const FullSlice& f = fullSlices_[static_cast<std::size_t>(a)];
+            if (f.index < 0 || f.index != at[a]) continue;
+            const int64_t column = a == 1 ? il : xl, row = a == 2 ? il : z;
+            r.amplitude = f.slice.at(column, row);
+        }
+    }
     r.xy = s.transform.toXY(s.inlines.lineAt(p.il), s.crosslines.lineAt(p.xl));
     if (geo_) {
         try {
@@ -149,7 +184,8 @@ void SurveySession::setCamera(const render::Camera& camera) {
 render::Scene SurveySession::scene() const {
     render::Scene scene;
     scene.volume = view_;
-    scene.transfer = transferTable(transfer_, dataset_.volume);
+    scene.transfer = transferTable(transfer_, dataset_.info.type, dataset_.info.mapping);
+    if (streamed_) scene.bricks = streamed_->snapshot();
     scene.camera = camera_;
     scene.params = params_;
     // One step per sample at most, wherever the Z scale squeezes the samples below a world unit.
@@ -162,8 +198,9 @@ render::Scene SurveySession::scene() const {
                         render::SlicePlane{1, static_cast<float>(position_[1])},
                         render::SlicePlane{0, static_cast<float>(position_[2])}};
     if (slicePlanesShown_)
-        scene.planeColours = planeColourTable(scene.transfer, dataset_.volume, sections_.colormap,
-                                              sectionClip(), sections_.polarityReversed);
+        scene.planeColours =
+            planeColourTable(scene.transfer, dataset_.info.type, dataset_.info.mapping,
+                             sections_.colormap, sectionClip(), sections_.polarityReversed);
     // Visible horizons as surfaces, the active one first (the renderer takes at most four).
     std::vector<int> order;
     if (activeHorizon_ >= 0 && activeHorizon_ < horizonCount()) order.push_back(activeHorizon_);
@@ -183,6 +220,45 @@ render::Scene SurveySession::scene() const {
     return scene;
 }
 
+SurveySession::ShownSlice SurveySession::slice(SliceAxis axis) {
+    const int a = static_cast<int>(axis);
+    const int index = position_[a];
+    if (!streamed_) {
+        const Volume& v = dataset_.volume;
+        return {axis == SliceAxis::Inline      ? v.inlineSlice(index)
+                : axis == SliceAxis::Crossline ? v.crosslineSlice(index)
+                                               : v.timeSlice(index),
+                0};
+    }
+    FullSlice& full = fullSlices_[static_cast<std::size_t>(a)];
+    if (full.index == index) return {full.slice, 0};
+    if (full.reading != index) {
+        // A newer position replaces a read not begun; one under way finishes and is dropped.
+        full.reading = index;
+        std::shared_ptr<const VolumeStore> store = dataset_.store;
+        sliceReads_[static_cast<std::size_t>(a)]->replace(
+            [this, store, axis, a, index](const ProgressCallback&) -> std::function<void()> {
+                auto slice = std::make_shared<Slice2D>(
+                    axis == SliceAxis::Inline      ? store->inlineSlice(0, index)
+                    : axis == SliceAxis::Crossline ? store->crosslineSlice(0, index)
+                                                   : store->timeSlice(0, index));
+                return [this, axis, a, index, slice] {
+                    FullSlice& f = fullSlices_[static_cast<std::size_t>(a)];
+                    if (f.reading == index) f.reading = -1;
+                    f.index = index;
+                    f.slice = std::move(*slice);
+                    if (position_[a] == index) emit sliceLoaded(axis);
+                };
+            });
+    }
+    return {previewSlice(coarsest_, coarsestLevel_, a, index, shape()), coarsestLevel_};
+}
+
+void SurveySession::waitForSlices() {
+    for (JobRunner* runner : sliceReads_)
+        if (runner) runner->wait();
+}
+
 // --- Horizons ------------------------------------------------------------------------------------
 
 std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
@@ -196,7 +272,9 @@ std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
     data->key = key;
     const HorizonGrid& g = entry.horizon.grid;
     const Volume& volume = dataset_.volume;
-    const VolumeShape shape = volume.shape();
+    const VolumeShape shape = this->shape();
+    // A streamed survey colours horizons by Z: their amplitudes would read bricks all over it.
+    const HorizonColouring colouring = streamed_ ? HorizonColouring::ZValue : colouring_;
     if (g.inlines == shape.inlines && g.crosslines == shape.crosslines) {
         data->heights.assign(static_cast<std::size_t>(g.size()),
                              std::numeric_limits<float>::quiet_NaN());
@@ -217,7 +295,7 @@ std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
             const float z = data->heights[t];
             if (std::isnan(z)) continue;
             std::array<uint8_t, 3> c;
-            if (colouring_ == HorizonColouring::ZValue) {
+            if (colouring == HorizonColouring::ZValue) {
                 c = depthColour(hi > lo ? (z - lo) / (hi - lo) : 0.5);
             } else {
                 // The amplitude along the horizon, interpolated between the two nearest samples.

@@ -79,6 +79,10 @@ SliceView::SliceView(SurveySession* session, SliceAxis axis, QWidget* parent)
     }
     rebuildColormap();
     connect(session_, &SurveySession::positionChanged, this, &SliceView::onPositionChanged);
+    connect(session_, &SurveySession::sliceLoaded, this, [this](SliceAxis axis) {
+        if (axis == axis_) rebuildImage();
+    });
+    connect(session_, &SurveySession::sliceFailed, this, &SliceView::message);
     connect(session_, &SurveySession::sectionDisplayChanged, this, [this] {
         rebuildColormap();
         rebuildImage();
@@ -125,11 +129,9 @@ void SliceView::rebuildColormap() {
 void SliceView::rebuildImage() {
     QElapsedTimer timer;
     timer.start();
-    const Volume& volume = session_->volume();
-    const int index = session_->index(axis_);
-    Slice2D slice = axis_ == SliceAxis::Inline      ? volume.inlineSlice(index)
-                    : axis_ == SliceAxis::Crossline ? volume.crosslineSlice(index)
-                                                    : volume.timeSlice(index);
+    SurveySession::ShownSlice shown = session_->slice(axis_);
+    Slice2D& slice = shown.slice;
+    shownLevel_ = shown.level;
     if (image_.width() != slice.width || image_.height() != slice.height)
         image_ = QImage(static_cast<int>(slice.width), static_cast<int>(slice.height),
                         QImage::Format_RGB32);
@@ -418,6 +420,16 @@ void SliceView::paintEvent(QPaintEvent*) {
         painter.drawEllipse(positionOf(c, r), 4.0, 4.0);
     }
     paintHorizons(painter);
+    if (shownLevel_ > 0) {
+        // A streamed survey's preview: say so until the full resolution arrives.
+        const QString text = tr("Level %1 preview: reading full resolution…").arg(shownLevel_);
+        const QFontMetricsF fm(font());
+        const QRectF box(plot.topLeft() + QPointF(4, 4),
+                         QSizeF(fm.horizontalAdvance(text) + 8, fm.height() + 4));
+        painter.fillRect(box, QColor(255, 255, 255, 200));
+        painter.setPen(QColor(20, 20, 30));
+        painter.drawText(box, Qt::AlignCenter, text);
+    }
     if (mapOriented()) {
         // The corners' line numbers, as on the base map.
         const Survey& s = session_->survey();
@@ -627,7 +639,10 @@ void SliceView::paintHorizons(QPainter& painter) const {
 }
 
 bool SliceView::canPick() const {
-    return session_->pickingEnabled() && axis_ != SliceAxis::Time && session_->activeHorizon() >= 0;
+    // Snapping to an event reads traces anywhere in the volume: a streamed survey has none in
+    // memory (the horizons dock says so).
+    return session_->pickingEnabled() && axis_ != SliceAxis::Time &&
+           session_->activeHorizon() >= 0 && !session_->streamed();
 }
 
 bool SliceView::pickAt(QPointF position, Horizon& horizon, bool quiet) {

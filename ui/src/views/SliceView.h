@@ -53,6 +53,9 @@ class SliceView : public QWidget {
     // Widget position of the cell centre (column, row) of the image (column: the crossline, or
     // the inline on a crossline; row: the sample, or the inline on a time slice).
     QPointF positionOf(double column, double row) const;
+    // The level of detail shown: 0, or a streamed survey's coarser preview until the full
+    // resolution has been read.
+    int shownLevel() const { return shownLevel_; }
     // Milliseconds the last slice extraction and colouring took.
     double lastUpdateMilliseconds() const { return lastUpdateMs_; }
 
@@ -131,6 +134,7 @@ class SliceView : public QWidget {
     QPoint lastMouse_;
     bool panning_ = false;
     double lastUpdateMs_ = 0.0;
+    int shownLevel_ = 0;
     bool painting_ = false;
     int paintPicks_ = 0;
     QPointF lastPaint_;

@@ -104,6 +104,14 @@ View3D::View3D(RenderService* service, QWidget* parent) : QWidget(parent), servi
     idle_.setInterval(250);
     connect(&idle_, &QTimer::timeout, this, [this] { requestQuality(render::Quality::Final); });
     connect(service_, &RenderService::frameReady, this, &View3D::onFrame);
+    connect(service_, &RenderService::bricksLoaded, this,
+            [this](render::Quality quality, std::size_t bricks) {
+                // A streamed survey refines: the final frame again with the bricks it lacked,
+                // until it lacks none the budget can hold (an interactive frame's are in the
+                // cache for the final one that follows it).
+                refining_ = quality == render::Quality::Final && bricks > 0;
+                if (refining_ && !idle_.isActive()) requestQuality(render::Quality::Final);
+            });
     connect(service_, &RenderService::deviceFrameReady, this, &View3D::onDeviceFrame);
     connect(service_, &RenderService::renderFailed, this, [this](const QString& message) {
         qCWarning(lcView3D) << "render failed:" << message;
@@ -123,6 +131,7 @@ void View3D::setSession(SurveySession* session) {
     if (session_) disconnect(session_, nullptr, this, nullptr);
     idle_.stop();
     session_ = session;
+    refining_ = false;
     interactiveScale_ = kMaxInteractiveScale;  // another survey, another cost
     // Nothing of the old survey stays on screen; frames of it still on their way are dropped.
     frame_ = QImage();
@@ -216,7 +225,8 @@ void View3D::requestQuality(render::Quality quality) {
     const int w = std::max(1, static_cast<int>(width() * ratio * scale));
     const int h = std::max(1, static_cast<int>(height() * ratio * scale));
     service_->request(scene, w, h,
-                      deviceFrames_ ? FrameDestination::Device : FrameDestination::Host);
+                      deviceFrames_ ? FrameDestination::Device : FrameDestination::Host,
+                      session_->streamedVolume());
 }
 
 void View3D::adaptInteractiveScale(render::Quality quality, double milliseconds) {

@@ -51,6 +51,8 @@ class View3D : public QWidget {
     const QImage& frame() const { return frame_; }
     const render::RenderStats& frameStats() const { return stats_; }
     render::Quality frameQuality() const { return quality_; }
+    // A streamed survey's final frame is being refined with bricks loaded since it was drawn.
+    bool refining() const { return refining_; }
     QString pathDescription() const { return path_; }
     // The last frame as it reached the GL texture or the painter, without the overlay: for device
     // frames it is read back from the pixel buffer the renderer copied into (slow: for checks
@@ -123,6 +125,7 @@ class View3D : public QWidget {
     QImage frame_;
     render::RenderStats stats_;
     render::Quality quality_ = render::Quality::Final;
+    bool refining_ = false;
     uint64_t framesShown_ = 0;
     float interactiveScale_ = kMaxInteractiveScale;
     QString path_ = QStringLiteral("copy from host memory");

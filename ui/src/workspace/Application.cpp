@@ -34,6 +34,9 @@ void addApplicationOptions(QCommandLineParser& parser) {
         {QStringLiteral("backend"),
          QStringLiteral("3D renderer: cpu, cuda or auto (CUDA when a device is present)."),
          QStringLiteral("name"), QStringLiteral("auto")});
+    parser.addOption({QStringLiteral("stream"),
+                      QStringLiteral("Stream an HDF5 store's survey brick by brick even where it "
+                                     "would fit in memory (larger ones always are).")});
     parser.addOption({QStringLiteral("screenshot"),
                       QStringLiteral("Save a PNG of the whole window once it is shown, then quit."),
                       QStringLiteral("FILE")});
@@ -111,6 +114,8 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
                             .arg(parser.value(QStringLiteral("demo-size"))));
     }
     MainWindow window(backend);
+    if (parser.isSet(QStringLiteral("stream")))
+        window.projectController()->setStoreAccess(StoreAccess::Streamed);
     if (unattended)
         window.setPromptHandler([](MainWindow::Prompt prompt, const QString& text) {
             std::fprintf(stderr, "penumbra: %s\n", text.toLocal8Bit().constData());
@@ -165,8 +170,10 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
             QApplication::exit(saved ? 0 : 1);
         };
         QObject::connect(window.view3D(), &View3D::frameShown, &window,
-                         [take](render::Quality quality, double, const QString&) {
-                             if (quality == render::Quality::Final) QTimer::singleShot(300, take);
+                         [take, &window](render::Quality quality, double, const QString&) {
+                             // A streamed survey's final frame once its bricks are all in.
+                             if (quality == render::Quality::Final && !window.view3D()->refining())
+                                 QTimer::singleShot(300, take);
                          });
         QTimer::singleShot(60000, &window, take);
     }

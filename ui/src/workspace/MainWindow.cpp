@@ -394,16 +394,18 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
         actions_.directionalOcclusion->setChecked(session_->renderParams().shading ==
                                                   render::Shading::DirectionalOcclusion);
     });
-    statusBar()->showMessage(tr("%1: IL %2–%3, XL %4–%5, %6 samples (%7); renderer %8")
-                                 .arg(QString::fromStdString(s.name))
-                                 .arg(s.inlines.first)
-                                 .arg(s.inlines.last)
-                                 .arg(s.crosslines.first)
-                                 .arg(s.crosslines.last)
-                                 .arg(session_->volume().shape().samples)
-                                 .arg(QString::fromLatin1(toString(session_->volume().type())))
-                                 .arg(QString::fromStdString(service_->backendDescription())),
-                             8000);
+    statusBar()->showMessage(
+        tr("%1: IL %2–%3, XL %4–%5, %6 samples (%7); renderer %8")
+            .arg(QString::fromStdString(s.name))
+            .arg(s.inlines.first)
+            .arg(s.inlines.last)
+            .arg(s.crosslines.first)
+            .arg(s.crosslines.last)
+            .arg(session_->shape().samples)
+            .arg(QString::fromLatin1(toString(session_->voxelType())) +
+                 (session_->streamed() ? tr(", streamed from its store") : QString()))
+            .arg(QString::fromStdString(service_->backendDescription())),
+        8000);
 }
 
 void MainWindow::applyDefaultDockSizes() {
@@ -502,7 +504,8 @@ bool MainWindow::newProjectFromSegy(const QString& segy, const QString& manifest
         std::filesystem::absolute(wizard.projectManifest().toStdString());
     std::unique_ptr<SurveySession> session;
     try {
-        session = std::make_unique<SurveySession>(openDataset(*wizard.imported()));
+        session = std::make_unique<SurveySession>(
+            openDataset(*wizard.imported(), controller_->storeAccess()));
     } catch (const Error& e) {
         showError(tr("Cannot open"), QString::fromStdString(e.what()));
         return false;

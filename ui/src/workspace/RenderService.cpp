@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "penumbra/render/Backends.h"
+
 namespace penumbra::ui {
 
 RenderService::RenderService(std::unique_ptr<render::Renderer> renderer,
@@ -19,20 +21,31 @@ RenderService::~RenderService() {
     jobs_ = nullptr;
 }
 
+render::Renderer& RenderService::rendererFor(const render::Scene& scene) {
+    if (!scene.bricks || renderer_->rendersBricks()) return *renderer_;
+    if (!brickRenderer_) {
+        brickRenderer_ = render::createRenderer(render::Backend::Cpu);
+        brickRenderer_->setCancelFlag(jobs_->cancelFlag());
+    }
+    return *brickRenderer_;
+}
+
 void RenderService::request(const render::Scene& scene, int width, int height,
-                            FrameDestination destination) {
+                            FrameDestination destination,
+                            std::shared_ptr<StreamedVolume> streamed) {
     ++requests_;
     width = std::max(width, 1);
     height = std::max(height, 1);
-    JobRunner::Work work = [this, scene, width, height,
-                            destination](const ProgressCallback&) -> std::function<void()> {
+    JobRunner::Work work = [this, scene, width, height, destination,
+                            streamed](const ProgressCallback&) -> std::function<void()> {
         const render::Quality quality = scene.params.quality;
         interactiveRunning_ = quality == render::Quality::Interactive;
         struct Done {
             std::atomic<bool>& flag;
             ~Done() { flag = false; }
         } done{interactiveRunning_};
-        render::DeviceImageRendering* device = renderer_->deviceImages();
+        render::Renderer& renderer = rendererFor(scene);
+        render::DeviceImageRendering* device = renderer.deviceImages();
         render::RenderStats stats;
         if (destination == FrameDestination::Device && device) {
             DeviceFrame frame = device->renderDeviceImage(scene, width, height, stats);
@@ -42,15 +55,20 @@ void RenderService::request(const render::Scene& scene, int width, int height,
         }
         render::Image image;
         image.resize(width, height);
-        stats = renderer_->render(scene, image);
+        stats = renderer.render(scene, image);
         if (stats.cancelled) return {};  // a newer request is waiting, or the volume is going
+        std::size_t loaded = 0;
+        if (streamed && !stats.bricks.missing.empty()) loaded = streamed->load(stats.bricks).bricks;
         const auto rgba = image.toRgba8(scene.params.background);
         QImage frame(width, height, QImage::Format_RGBA8888);
         for (int y = 0; y < height; ++y)
             std::memcpy(frame.scanLine(y), rgba.data() + static_cast<std::size_t>(y) * width * 4,
                         static_cast<std::size_t>(width) * 4);
         ++delivered_;
-        return [this, frame, stats, quality] { emit frameReady(frame, stats, quality); };
+        return [this, frame, stats, quality, loaded, streaming = streamed != nullptr] {
+            if (streaming) emit bricksLoaded(quality, loaded);
+            emit frameReady(frame, stats, quality);
+        };
     };
     if (interactiveRunning_)
         jobs_->replaceQueued(std::move(work));
@@ -69,7 +87,7 @@ render::RenderStats RenderService::renderNow(const render::Scene& scene, render:
     std::exception_ptr failure;
     jobs_->start([&](const ProgressCallback&) -> std::function<void()> {
         try {
-            stats = renderer_->render(scene, image);
+            stats = rendererFor(scene).render(scene, image);
         } catch (...) {
             failure = std::current_exception();
         }

@@ -10,6 +10,7 @@
 #include "jobs/JobRunner.h"
 #include "penumbra/render/DeviceImages.h"
 #include "penumbra/render/Renderer.h"
+#include "penumbra/scene/StreamedVolume.h"
 
 namespace penumbra::ui {
 
@@ -39,15 +40,22 @@ class RenderService : public QObject {
 
     // Asks for a frame of `width` × `height` (already scaled for the quality level). A Device
     // frame from a renderer without the capability is rendered to the host instead.
+    // A streamed scene (Scene::bricks from `streamed`) renders on a renderer that samples bricks
+    // (the CPU's, where the chosen one does not); after the frame, the bricks it found missing
+    // are loaded into `streamed`, and bricksLoaded says that a new frame would show more.
     void request(const render::Scene& scene, int width, int height,
-                 FrameDestination destination = FrameDestination::Host);
+                 FrameDestination destination = FrameDestination::Host,
+                 std::shared_ptr<StreamedVolume> streamed = nullptr);
     // Renders on the render thread and waits for it (e.g. for an export).
     render::RenderStats renderNow(const render::Scene& scene, render::Image& image);
     // Drops any pending request, cancels the frame in progress and waits until the renderer no
     // longer touches the scene's voxels (call before the volume goes away).
     void cancelAndWait();
     // After cancelAndWait, when the volume goes for good: the renderer drops its copies of it.
-    void releaseVolumeCopies() { renderer_->releaseVolumeCopies(); }
+    void releaseVolumeCopies() {
+        renderer_->releaseVolumeCopies();
+        if (brickRenderer_) brickRenderer_->releaseVolumeCopies();
+    }
     // Frames requested so far (tests wait on it).
     uint64_t requestsMade() const { return requests_; }
     uint64_t framesDelivered() const { return delivered_; }
@@ -60,9 +68,18 @@ class RenderService : public QObject {
                           const penumbra::render::RenderStats& stats,
                           penumbra::render::Quality quality);
     void renderFailed(const QString& message);
+    // A streamed frame of `quality` is done and the bricks it found missing are loaded
+    // (`bricks` of them; 0: nothing more to show, or the budget is full). Just before its
+    // frameReady.
+    void bricksLoaded(penumbra::render::Quality quality, std::size_t bricks);
 
   private:
+    // The renderer for a scene: the chosen one, or for a streamed scene it cannot render, a CPU
+    // renderer made on first use (render thread only).
+    render::Renderer& rendererFor(const render::Scene& scene);
+
     std::unique_ptr<render::Renderer> renderer_;
+    std::unique_ptr<render::Renderer> brickRenderer_;
     std::string backend_;
     std::atomic<uint64_t> requests_{0}, delivered_{0};
     std::atomic<bool> interactiveRunning_{false};  // set by the render thread

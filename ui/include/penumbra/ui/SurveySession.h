@@ -2,6 +2,7 @@
 
 #include <QObject>
 
+#include <array>
 #include <map>
 #include <memory>
 #include <optional>
@@ -11,11 +12,14 @@
 #include "penumbra/project/Project.h"
 #include "penumbra/render/Camera.h"
 #include "penumbra/render/Scene.h"
+#include "penumbra/scene/StreamedVolume.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/survey/Geodesy.h"
 #include "penumbra/tf/TransferFunction.h"
 
 namespace penumbra::ui {
+
+class JobRunner;
 
 enum class SliceAxis { Inline = 0, Crossline = 1, Time = 2 };
 const char* axisName(SliceAxis axis);
@@ -49,7 +53,29 @@ class SurveySession : public QObject {
 
     const Dataset& dataset() const { return dataset_; }
     const Survey& survey() const { return dataset_.survey; }
+    // The volume in memory; empty when the survey is streamed.
     const Volume& volume() const { return dataset_.volume; }
+    const VolumeShape& shape() const { return dataset_.info.shape; }
+    VoxelType voxelType() const { return dataset_.info.type; }
+
+    // A survey too large for memory (or opened for streaming) is read brick by brick from its
+    // store: the 3D view renders from a brick cache (StreamedVolume), the 2D views read their
+    // slices from the store, showing the store's coarsest level until the full resolution has
+    // been read. Horizon picking and tracking need the survey in memory.
+    bool streamed() const { return streamed_ != nullptr; }
+    const std::shared_ptr<StreamedVolume>& streamedVolume() const { return streamed_; }
+
+    // The slice of `axis` at its current position, and the level of detail it shows (0: full
+    // resolution). On a streamed survey a position not yet read shows the coarsest level's
+    // preview (at once, from memory) while the full-resolution slice is read in the background;
+    // sliceLoaded(axis) says when it has arrived, sliceFailed when it could not be read.
+    struct ShownSlice {
+        Slice2D slice;
+        int level = 0;
+    };
+    ShownSlice slice(SliceAxis axis);
+    // Waits for the background slice reads (tests; the GUI thread then gets their results).
+    void waitForSlices();
     const VolumeStatistics& statistics() const { return dataset_.info.statistics; }
     // The survey's CRS conversion, or null when it has none (X/Y only).
     const GeoReference* geoReference() const { return geo_.get(); }
@@ -147,9 +173,21 @@ class SurveySession : public QObject {
     void slicePlanesShownChanged(bool shown);
     void sectionDisplayChanged();
     void verticalScaleChanged();
+    void sliceLoaded(penumbra::ui::SliceAxis axis);
+    void sliceFailed(const QString& message);
 
   private:
     Dataset dataset_;
+    std::shared_ptr<StreamedVolume> streamed_;
+    Volume coarsest_;  // a streamed survey's coarsest level, for the slice previews
+    int coarsestLevel_ = 0;
+    struct FullSlice {
+        int index = -1;    // the position `slice` holds; −1: none
+        int reading = -1;  // the position being read; −1: none
+        Slice2D slice;
+    };
+    std::array<FullSlice, 3> fullSlices_;
+    std::array<JobRunner*, 3> sliceReads_{};  // children, one per axis
     std::unique_ptr<GeoReference> geo_;
     std::string crsProblem_;
     int position_[3] = {0, 0, 0};

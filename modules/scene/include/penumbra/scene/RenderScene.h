@@ -33,6 +33,9 @@ render::TransferTable transferTable(const TransferFunction& tf, VoxelType type,
 std::vector<std::array<float, 3>> planeColourTable(const render::TransferTable& table,
                                                    const Volume& volume, SeismicColormap map,
                                                    double clip, bool reversed);
+std::vector<std::array<float, 3>> planeColourTable(const render::TransferTable& table,
+                                                   VoxelType type, const ValueMapping& mapping,
+                                                   SeismicColormap map, double clip, bool reversed);
 
 // The default 3D Z scale (world units per sample; one per trace across): 1, or less for a survey
 // with more samples than traces along its longer side, so that its box is no taller than wide.

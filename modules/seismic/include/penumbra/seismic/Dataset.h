@@ -40,9 +40,18 @@ struct Dataset {
 // folder left behind. Throws penumbra::Error naming the file and the problem.
 // With StoreAccess::Streamed a store's level 0 is not read: `volume` stays empty and the caller
 // reads bricks from `store` (the streaming renderer, StreamedVolume.h); `info` still describes it.
-enum class StoreAccess { InMemory, Streamed };
+// StoreAccess::Automatic reads it into memory where it takes at most half of the machine's
+// memory (kInMemoryShare), and streams it otherwise (the workspace's choice). A .pvol is always
+// memory-mapped.
+enum class StoreAccess { InMemory, Streamed, Automatic };
+inline constexpr double kInMemoryShare = 0.5;
 Dataset openDataset(const std::filesystem::path& folderOrVolume,
                     StoreAccess access = StoreAccess::InMemory);
+// Whether a dataset's volume is read brick by brick from its store (opened Streamed, or
+// Automatic and too large for memory).
+inline bool isStreamed(const Dataset& dataset) {
+    return dataset.store && dataset.volume.empty();
+}
 
 // A survey for a volume that has no definition of its own: lines numbered from 1, unit bins,
 // 4 ms samples, no CRS.

@@ -34,6 +34,9 @@ class Renderer {
     // a copy through the host (DeviceImages.h); null for renderers without it (the CPU's).
     virtual DeviceImageRendering* deviceImages() { return nullptr; }
 
+    // Whether it renders streamed volumes (Scene::bricks); others throw RenderError for them.
+    virtual bool rendersBricks() const { return false; }
+
     // Drops what the renderer derived from the volumes it rendered (the CPU's coarse level), so
     // that a closed survey's copies do not outlive it. Call with no frame in progress.
     virtual void releaseVolumeCopies() {}

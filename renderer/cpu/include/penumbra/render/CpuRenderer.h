@@ -24,6 +24,7 @@ class CpuRenderer final : public Renderer {
                          Weights weights = Weights::Exact);  // 0: all hardware threads
 
     std::string name() const override { return "cpu"; }
+    bool rendersBricks() const override { return true; }
     RenderStats render(const Scene& scene, Image& image) override;
 
     // The occlusion buffer after the last interval of the last DO render (row-major, W×H).
