@@ -115,8 +115,12 @@ class View3DGlTest : public QObject {
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         View3D* view = window.view3D();
         QVERIFY(view->usesOpenGl());
+        // A final frame of the view's size: the window's layout may still resize the view after
+        // a first final frame (a loaded machine shows that one before the resize's).
         QTRY_VERIFY_WITH_TIMEOUT(
-            view->framesShown() > 0 && view->frameQuality() == render::Quality::Final, 60000);
+            view->framesShown() > 0 && view->frameQuality() == render::Quality::Final &&
+                view->frame().size() == view->size() * view->devicePixelRatioF(),
+            60000);
         QVERIFY2(view->pathDescription().startsWith(QStringLiteral("copy from host memory")),
                  qPrintable(view->pathDescription()));
         const auto* status = window.findChild<QLabel*>(QStringLiteral("frameTime"));

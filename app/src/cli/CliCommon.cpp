@@ -63,8 +63,12 @@ double numberOption(const QCommandLineParser& parser, const char* name, double l
 
 QList<QCommandLineOption> volumeOutputOptions(bool withType, const QString& defaultFormat) {
     QList<QCommandLineOption> options{
-        {"format", "pvol (memory-mapped) or hdf5 (bricked store with levels of detail).", "format",
-         defaultFormat},
+        {"format",
+         defaultFormat == "auto"
+             ? "auto (hdf5 for a cube larger than half of this machine's memory, else pvol), "
+               "pvol (memory-mapped) or hdf5 (bricked store with levels of detail)."
+             : "pvol (memory-mapped) or hdf5 (bricked store with levels of detail).",
+         "format", defaultFormat},
         {"compression", "hdf5: none or deflate (lossless).", "method", "none"},
         {"brick-size", "hdf5: brick edge in voxels, 8 to 512.", "N", "64"},
     };
@@ -73,14 +77,17 @@ QList<QCommandLineOption> volumeOutputOptions(bool withType, const QString& defa
     return options;
 }
 
-VolumeOutput volumeOutput(const QCommandLineParser& parser, bool withType) {
+VolumeOutput volumeOutput(const QCommandLineParser& parser, bool withType, bool automaticAllowed) {
     VolumeOutput out;
     const QString formatValue = parser.value("format");
     const bool formatIsType = withType && (formatValue == "float32" || formatValue == "uint8");
     if (formatValue == "hdf5")
         out.store = true;
+    else if (formatValue == "auto" && automaticAllowed)
+        out.automatic = true;
     else if (formatValue != "pvol" && !formatIsType)
-        throw Error("--format must be pvol or hdf5");
+        throw Error(automaticAllowed ? "--format must be auto, pvol or hdf5"
+                                     : "--format must be pvol or hdf5");
     if (withType) {
         if (formatIsType && parser.isSet("type"))
             throw Error("--format " + formatValue.toStdString() + " and --type: give --type only");
@@ -96,7 +103,7 @@ VolumeOutput volumeOutput(const QCommandLineParser& parser, bool withType) {
     else if (compression != "none")
         throw Error("--compression must be none or deflate");
     out.storeOptions.brickSize = integerOption(parser, "brick-size", 8, 512);
-    if (!out.store && (parser.isSet("compression") || parser.isSet("brick-size")))
+    if (!out.store && !out.automatic && (parser.isSet("compression") || parser.isSet("brick-size")))
         throw Error("--compression and --brick-size apply to --format hdf5 only");
     return out;
 }

@@ -223,7 +223,7 @@ int runImport(const QStringList& arguments) {
         {"clip-percentile", "uint8: symmetric clip at this percentile (and 100 − it).", "P", "0.5"},
         {"quiet", "No progress output."},
     });
-    parser.addOptions(volumeOutputOptions(true, "pvol"));
+    parser.addOptions(volumeOutputOptions(true, "auto"));
     parser.process(arguments);
     bool progressShown = false;
     try {
@@ -232,8 +232,10 @@ int runImport(const QStringList& arguments) {
         ImportOptions options;
         options.read = readOptions(parser);
         options.epsg = crsOption(parser);
-        const VolumeOutput volume = volumeOutput(parser, true);
-        options.format = volume.store ? VolumeFormat::Hdf5 : VolumeFormat::Native;
+        const VolumeOutput volume = volumeOutput(parser, true, true);
+        options.format = volume.automatic ? VolumeFormat::Automatic
+                         : volume.store   ? VolumeFormat::Hdf5
+                                          : VolumeFormat::Native;
         options.output = volume.type;
         options.store = volume.storeOptions;
         const QString format = toString(volume.type);
@@ -263,7 +265,7 @@ int runImport(const QStringList& arguments) {
                       .arg(s.z.count)
                       .arg(QString::fromStdString(describe(result.info.format)),
                            parser.value("out"),
-                           format + (options.format == VolumeFormat::Hdf5 ? ", HDF5 store" : "")));
+                           format + (result.format == VolumeFormat::Hdf5 ? ", HDF5 store" : "")));
         if (result.info.missingTraces > 0)
             printLine(QStringLiteral("filled %1 missing traces with zeros")
                           .arg(result.info.missingTraces));

@@ -121,6 +121,15 @@ VolumeStatistics writeStoreFromInlines(const Survey& s, const std::filesystem::p
     return statistics;
 }
 
+VolumeFormat resolveVolumeFormat(VolumeFormat format, const VolumeShape& shape, VoxelType type,
+                                 double memoryBytes) {
+    if (format != VolumeFormat::Automatic) return format;
+    if (memoryBytes <= 0)
+        memoryBytes = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+    const double bytes = double(shape.voxelCount()) * double(voxelBytes(type));
+    return bytes > kInMemoryShare * memoryBytes ? VolumeFormat::Hdf5 : VolumeFormat::Native;
+}
+
 namespace {
 
 // Writes the volume, the survey and the manifest into the staging folder and swaps it in.
@@ -179,10 +188,15 @@ ImportResult importSegy(const std::filesystem::path& segyPath,
     else
         result.crsDropped = options.epsg.has_value();  // line numbers are no CRS's coordinates
 
+    const Survey& s = result.info.survey;
+    ImportOptions resolved = options;
+    resolved.format = resolveVolumeFormat(
+        options.format, {s.inlines.count(), s.crosslines.count(), s.z.count}, options.output);
+    result.format = resolved.format;
     DatasetWriter dataset(outputFolder, options.existing);
-    dataset.write([&] { writeDataset(result, dataset, options, segyPath, progress); });
+    dataset.write([&] { writeDataset(result, dataset, resolved, segyPath, progress); });
     result.volumePath = dataset.target() /
-                        (options.format == VolumeFormat::Hdf5 ? kStoreFileName : kVolumeFileName);
+                        (resolved.format == VolumeFormat::Hdf5 ? kStoreFileName : kVolumeFileName);
     result.surveyPath = dataset.target() / kSurveyFileName;
     reportProgress(progress, 1.0);
     return result;

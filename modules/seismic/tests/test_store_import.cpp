@@ -226,3 +226,29 @@ TEST(StoreImport, AStoreTooLargeForMemoryIsRefusedWithItsSize) {
               std::string::npos)
         << message;
 }
+
+// The import's default: the store for a cube the workspace would stream (over half of memory),
+// the .pvol otherwise; the voxel type counts (uint8 is a quarter of float32). An explicit
+// format stays.
+TEST(StoreImport, TheDefaultFormatIsTheStoreForCubesOverHalfOfMemory) {
+    const VolumeShape cube{1000, 1000, 1000};  // 4 GB of float32, 1 GB of uint8
+    EXPECT_EQ(resolveVolumeFormat(VolumeFormat::Automatic, cube, VoxelType::Float32, 7.9e9),
+              VolumeFormat::Hdf5);
+    EXPECT_EQ(resolveVolumeFormat(VolumeFormat::Automatic, cube, VoxelType::Float32, 8.1e9),
+              VolumeFormat::Native);
+    EXPECT_EQ(resolveVolumeFormat(VolumeFormat::Automatic, cube, VoxelType::UInt8, 2.1e9),
+              VolumeFormat::Native);
+    EXPECT_EQ(resolveVolumeFormat(VolumeFormat::Automatic, cube, VoxelType::UInt8, 1.9e9),
+              VolumeFormat::Hdf5);
+    EXPECT_EQ(resolveVolumeFormat(VolumeFormat::Native, cube, VoxelType::Float32, 1e9),
+              VolumeFormat::Native);
+    EXPECT_EQ(resolveVolumeFormat(VolumeFormat::Hdf5, {10, 10, 10}, VoxelType::Float32, 1e12),
+              VolumeFormat::Hdf5);
+    // This machine: a small file imports as a .pvol, and the result says what was written.
+    const fs::path dir = test::scratchDir();
+    const auto small = test::smallSurvey();
+    writeSegy(dir / "small.sgy", small.volume, small.survey);
+    const ImportResult r = importSegy(dir / "small.sgy", dir / "ds");
+    EXPECT_EQ(r.format, VolumeFormat::Native);
+    EXPECT_EQ(r.volumePath, dir / "ds" / kVolumeFileName);
+}

@@ -11,13 +11,19 @@
 namespace penumbra {
 
 // The volume file an import writes: Penumbra's memory-mapped .pvol (volume.pvol), or the
-// bricked multi-resolution HDF5 store (volume.h5), which is written streaming.
-enum class VolumeFormat { Native, Hdf5 };
+// bricked multi-resolution HDF5 store (volume.h5), which is written streaming. Automatic: the
+// store for a cube larger than half of the machine's memory (the workspace would stream it; a
+// .pvol that size would page at every frame), the .pvol otherwise (resolveVolumeFormat).
+enum class VolumeFormat { Native, Hdf5, Automatic };
+// What Automatic means for a cube of `shape` and `type` on a machine with `memoryBytes`
+// (physical memory when 0); other formats stay as they are.
+VolumeFormat resolveVolumeFormat(VolumeFormat format, const VolumeShape& shape, VoxelType type,
+                                 double memoryBytes = 0);
 
 struct ImportOptions {
     SegyReadOptions read;
     VoxelType output = VoxelType::Float32;  // float32 as stored, or quantised to uint8
-    VolumeFormat format = VolumeFormat::Native;
+    VolumeFormat format = VolumeFormat::Automatic;
     StoreWriteOptions store;                             // for VolumeFormat::Hdf5
     QuantizeOptions quantize;                            // for uint8 output
     std::optional<int> epsg;                             // CRS of the CDP coordinates
@@ -27,6 +33,7 @@ struct ImportOptions {
 
 struct ImportResult {
     SegyInfo info;
+    VolumeFormat format = VolumeFormat::Native;  // what was written (Automatic resolved)
     std::filesystem::path volumePath;
     std::filesystem::path surveyPath;
     VolumeStatistics statistics;
