@@ -5,15 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <cstring>
-#include <exception>
 #include <mutex>
 #include <optional>
-#include <thread>
 #include <utility>
-#include <vector>
 
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/core/Error.h"
@@ -360,7 +355,6 @@ class Hdf5Store final : public VolumeStore {
                             "level " + std::to_string(level) + " does not hold " + typeName);
             levels_.push_back(std::move(data));
         }
-        openForDirectReads(typeName);
         statistics_ = readStatistics(root, path);
         survey_ = surveyFromJson(
             [&] {
@@ -380,20 +374,12 @@ class Hdf5Store final : public VolumeStore {
     const VolumeStatistics& statistics() const override { return statistics_; }
     const Survey& survey() const override { return survey_; }
 
-    ~Hdf5Store() override {
-        if (rawFile_ >= 0) ::close(rawFile_);
-    }
-
     void read(int level, const VoxelBox& box, std::byte* out) const override {
         if (level < 0 || level >= static_cast<int>(levels_.size()))
             throw Error(path_.string(), "has no level " + std::to_string(level));
         const hid_t data = levels_[static_cast<std::size_t>(level)].get();
         Handle fileSpace =
             selectBox(data, box, layout_.levels[static_cast<std::size_t>(level)], path_, level);
-        if (rawFile_ >= 0 && box.voxelCount() > 0) {
-            readChunksDirectly(level, box, out);
-            return;
-        }
         Handle memSpace = memorySpace(box, path_);
         check(H5Dread(data, memoryType(layout_.type), memSpace.get(), fileSpace.get(), H5P_DEFAULT,
                       out),
@@ -401,132 +387,9 @@ class Hdf5Store final : public VolumeStore {
     }
 
   private:
-    // Uncompressed chunks are the bricks' bytes as they are in memory: such a store's reads
-    // locate each chunk through HDF5 (under its library lock, a B-tree lookup) and read it with
-    // pread on several threads at once, which HDF5's lock would serialise (a cold full-resolution
-    // slice reads ~1000 chunks; the disk serves parallel reads 1.6× faster, docs/performance.md).
-    // Only for files whose voxel type is the machine's and whose levels have no filters.
-    void openForDirectReads(const std::string& typeName) {
-        if (layout_.compression != StoreCompression::None) return;
-        const hid_t native = typeName == "uint8" ? H5T_NATIVE_UINT8 : H5T_NATIVE_FLOAT;
-        for (std::size_t level = 0; level < levels_.size(); ++level) {
-            const hid_t data = levels_[level].get();
-            Handle type(H5Dget_type(data), H5Tclose);
-            Handle create(H5Dget_create_plist(data), H5Pclose);
-            if (!type.valid() || !create.valid() || H5Tequal(type.get(), native) <= 0 ||
-                H5Pget_layout(create.get()) != H5D_CHUNKED || H5Pget_nfilters(create.get()) != 0)
-                return;
-            std::array<hsize_t, 3> chunk{};
-            if (H5Pget_chunk(create.get(), 3, chunk.data()) != 3) return;
-            chunks_.push_back(chunk);
-        }
-        rawFile_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
-        if (rawFile_ < 0) chunks_.clear();
-    }
-
-    void readChunksDirectly(int level, const VoxelBox& box, std::byte* out) const {
-        const hid_t data = levels_[static_cast<std::size_t>(level)].get();
-        const std::array<hsize_t, 3>& chunk = chunks_[static_cast<std::size_t>(level)];
-        const std::size_t bytes = voxelBytes(layout_.type);
-        const std::size_t chunkBytes = std::size_t(chunk[0] * chunk[1] * chunk[2]) * bytes;
-        struct Piece {
-            std::array<int64_t, 3> origin;
-            haddr_t address;
-            hsize_t size;
-        };
-        std::vector<Piece> pieces;
-        std::array<int64_t, 3> first{}, last{};
-        for (int a = 0; a < 3; ++a) {
-            first[a] = box.begin[a] / int64_t(chunk[a]);
-            last[a] = (box.begin[a] + box.size[a] - 1) / int64_t(chunk[a]);
-        }
-        for (int64_t i = first[0]; i <= last[0]; ++i)
-            for (int64_t j = first[1]; j <= last[1]; ++j)
-                for (int64_t k = first[2]; k <= last[2]; ++k) {
-                    const std::array<int64_t, 3> origin{
-                        i * int64_t(chunk[0]), j * int64_t(chunk[1]), k * int64_t(chunk[2])};
-                    const hsize_t offset[3] = {hsize_t(origin[0]), hsize_t(origin[1]),
-                                               hsize_t(origin[2])};
-                    unsigned filters = 0;
-                    Piece piece{origin, HADDR_UNDEF, 0};
-                    check(H5Dget_chunk_info_by_coord(data, offset, &filters, &piece.address,
-                                                     &piece.size),
-                          path_, "cannot find a chunk of level " + std::to_string(level));
-                    if (piece.address == HADDR_UNDEF || piece.size != chunkBytes)
-                        throw Error(path_.string(), "level " + std::to_string(level) +
-                                                        " has a chunk that was never written "
-                                                        "or has the wrong size (damaged file?)");
-                    pieces.push_back(piece);
-                }
-        const VolumeShape shape = layout_.levels[static_cast<std::size_t>(level)];
-        std::atomic<std::size_t> next{0};
-        std::exception_ptr failure;
-        std::mutex failureMutex;
-        auto work = [&] {
-            std::vector<std::byte> buffer(chunkBytes);
-            for (std::size_t p; (p = next.fetch_add(1)) < pieces.size();) {
-                const Piece& piece = pieces[p];
-                try {
-                    readFully(buffer.data(), chunkBytes, static_cast<off_t>(piece.address), level);
-                } catch (...) {
-                    std::lock_guard lock(failureMutex);
-                    if (!failure) failure = std::current_exception();
-                    next = pieces.size();
-                    return;
-                }
-                // The overlap of the chunk and the box, one sample run at a time.
-                std::array<int64_t, 3> lo{}, hi{};
-                const std::array<int64_t, 3> dims{shape.inlines, shape.crosslines, shape.samples};
-                for (int a = 0; a < 3; ++a) {
-                    lo[a] = std::max(piece.origin[a], box.begin[a]);
-                    hi[a] = std::min(
-                        {piece.origin[a] + int64_t(chunk[a]), box.begin[a] + box.size[a], dims[a]});
-                }
-                const std::size_t run = std::size_t(hi[2] - lo[2]) * bytes;
-                for (int64_t il = lo[0]; il < hi[0]; ++il)
-                    for (int64_t xl = lo[1]; xl < hi[1]; ++xl) {
-                        const int64_t from =
-                            ((il - piece.origin[0]) * int64_t(chunk[1]) + (xl - piece.origin[1])) *
-                                int64_t(chunk[2]) +
-                            (lo[2] - piece.origin[2]);
-                        const int64_t to =
-                            ((il - box.begin[0]) * box.size[1] + (xl - box.begin[1])) *
-                                box.size[2] +
-                            (lo[2] - box.begin[2]);
-                        std::memcpy(out + std::size_t(to) * bytes,
-                                    buffer.data() + std::size_t(from) * bytes, run);
-                    }
-            }
-        };
-        const std::size_t threads = std::min<std::size_t>(pieces.size() / 4, 8);
-        std::vector<std::thread> pool;
-        for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
-        work();
-        for (auto& t : pool) t.join();
-        if (failure) std::rethrow_exception(failure);
-    }
-
-    void readFully(std::byte* to, std::size_t count, off_t at, int level) const {
-        while (count > 0) {
-            const ssize_t got = ::pread(rawFile_, to, count, at);
-            if (got < 0 && errno == EINTR) continue;
-            if (got <= 0)
-                throw Error(path_.string(),
-                            "cannot read level " + std::to_string(level) + " (" +
-                                (got < 0 ? std::string(std::strerror(errno))
-                                         : std::string("the file ends inside its voxels")) +
-                                ": damaged or truncated file?)");
-            to += got;
-            count -= static_cast<std::size_t>(got);
-            at += got;
-        }
-    }
-
     fs::path path_;
     Handle file_;
     std::vector<Handle> levels_;
-    std::vector<std::array<hsize_t, 3>> chunks_;  // per level, with direct reads
-    int rawFile_ = -1;                            // the file for direct chunk reads; −1: none
     StoreLayout layout_;
     VolumeStatistics statistics_;
     Survey survey_;
@@ -617,9 +480,8 @@ Hdf5StoreWriter::Hdf5StoreWriter(fs::path path, VolumeShape shape, VoxelType typ
     m.options = options;
     m.levels = options.coarseLevels ? levelShapes(shape) : std::vector<VolumeShape>{shape};
     // The HDF5 1.10 file format, whose fixed-size chunked datasets index their chunks with a
-    // fixed array (one address per chunk, contiguous) rather than the 1.8 format's B-tree: a cold
-    // slice then finds its ~1000 chunks in a few reads instead of one walk down the tree each
-    // (docs/performance.md). Readable by HDF5 1.10 and later (h5py, ParaView, xarray today).
+    // fixed array (one entry per chunk: a lookup is an offset, not a walk down the 1.8 format's
+    // B-tree). Readable by HDF5 1.10 and later (h5py, ParaView, xarray today).
     Handle access = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, m.path, "file access");
     check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_V110, H5F_LIBVER_V110), m.path,
           "file format version");

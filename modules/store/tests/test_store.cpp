@@ -154,10 +154,10 @@ TEST(VolumeStore, SlicesEqualTheVolumesSlices) {
     }
 }
 
-// An uncompressed store's reads locate its chunks through HDF5 and read them itself; a
-// compressed one's go through H5Dread. Both must give the same voxels for boxes of every
-// alignment, inside one chunk, across chunks and at a level's ragged far edges.
-TEST(VolumeStore, DirectChunkReadsEqualHdf5sOwnReadsForEveryBox) {
+// An uncompressed store's partial reads (HDF5 reads only the selected bytes of a chunk) and a
+// compressed one's (whole chunks through the filter and the chunk cache) give the same voxels
+// for boxes of every alignment, inside one chunk, across chunks and at a level's far edges.
+TEST(VolumeStore, UncompressedAndCompressedStoresReadEveryBoxAlike) {
     const fs::path dir = test::scratchDir();
     for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
         SCOPED_TRACE(toString(type));
@@ -183,11 +183,11 @@ TEST(VolumeStore, DirectChunkReadsEqualHdf5sOwnReadsForEveryBox) {
                 }
                 SCOPED_TRACE("level " + std::to_string(level) + " pattern " +
                              std::to_string(pattern));
-                std::vector<std::byte> direct(std::size_t(box.voxelCount()) * bytes),
-                    viaHdf5(direct.size());
-                plain->read(level, box, direct.data());
-                packed->read(level, box, viaHdf5.data());
-                ASSERT_EQ(std::memcmp(direct.data(), viaHdf5.data(), direct.size()), 0);
+                std::vector<std::byte> fromPlain(std::size_t(box.voxelCount()) * bytes),
+                    fromPacked(fromPlain.size());
+                plain->read(level, box, fromPlain.data());
+                packed->read(level, box, fromPacked.data());
+                ASSERT_EQ(std::memcmp(fromPlain.data(), fromPacked.data(), fromPlain.size()), 0);
             }
         }
         fs::remove(dir / "plain.h5");
