@@ -293,8 +293,12 @@ class Hdf5Store final : public VolumeStore {
             throw Error(path.string(), "not an HDF5 file (a Penumbra volume store is one)");
         }
         Handle access = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, path, "file access");
-        // Reading is by whole bricks; a cache of 64 MiB per level holds a 64³ float32 slab row.
-        H5Pset_cache(access.get(), 0, 1021, 64u << 20, 1.0);
+        // No chunk cache: reads are of whole bricks (the brick cache keeps them) or of slices,
+        // and a cache would make HDF5 read every chunk a slice crosses whole, 64× the bytes an
+        // inline needs of a 64³ brick, where without it an uncompressed chunk's selected bytes
+        // are read alone (docs/performance.md). A compressed chunk is still decoded once per
+        // read.
+        H5Pset_cache(access.get(), 0, 0, 0, 1.0);
         file_ = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.get()), H5Fclose, path,
                         "cannot open the volume store (damaged or truncated HDF5 file)");
         const hid_t root = file_.get();
@@ -353,6 +357,13 @@ class Hdf5Store final : public VolumeStore {
             if (isFloat != (layout_.type == VoxelType::Float32))
                 throw Error(path.string(),
                             "level " + std::to_string(level) + " does not hold " + typeName);
+            Handle create(H5Dget_create_plist(data.get()), H5Pclose);
+            std::array<hsize_t, 3> chunk{};
+            if (!create.valid() || H5Pget_layout(create.get()) != H5D_CHUNKED ||
+                H5Pget_chunk(create.get(), 3, chunk.data()) != 3 || chunk[0] == 0 ||
+                chunk[1] == 0 || chunk[2] == 0)
+                throw Error(path.string(), "level " + std::to_string(level) + " is not chunked");
+            chunks_.push_back({int64_t(chunk[0]), int64_t(chunk[1]), int64_t(chunk[2])});
             levels_.push_back(std::move(data));
         }
         statistics_ = readStatistics(root, path);
@@ -378,8 +389,19 @@ class Hdf5Store final : public VolumeStore {
         if (level < 0 || level >= static_cast<int>(levels_.size()))
             throw Error(path_.string(), "has no level " + std::to_string(level));
         const hid_t data = levels_[static_cast<std::size_t>(level)].get();
-        Handle fileSpace =
-            selectBox(data, box, layout_.levels[static_cast<std::size_t>(level)], path_, level);
+        const VolumeShape& shape = layout_.levels[static_cast<std::size_t>(level)];
+        Handle fileSpace = selectBox(data, box, shape, path_, level);
+        // Without a chunk cache HDF5 reads a chunk's selected bytes alone, run by run: right for
+        // runs of a page or more (an inline slice: 16 KiB of each 64³ float32 brick), ruinous
+        // for a crossline's 256-byte runs or a time slice's single samples. Those read whole
+        // chunks, one at a time, and copy out what the box holds.
+        const std::array<int64_t, 3>& chunk = chunks_[static_cast<std::size_t>(level)];
+        int64_t run = std::min(box.size[2], chunk[2]);
+        if (box.size[2] >= chunk[2]) run *= std::min(box.size[1], chunk[1]);
+        if (run * int64_t(voxelBytes(layout_.type)) < 4096 && box.voxelCount() > 0) {
+            readByChunks(level, box, out);
+            return;
+        }
         Handle memSpace = memorySpace(box, path_);
         check(H5Dread(data, memoryType(layout_.type), memSpace.get(), fileSpace.get(), H5P_DEFAULT,
                       out),
@@ -387,9 +409,57 @@ class Hdf5Store final : public VolumeStore {
     }
 
   private:
+    void readByChunks(int level, const VoxelBox& box, std::byte* out) const {
+        const VolumeShape& shape = layout_.levels[static_cast<std::size_t>(level)];
+        const std::array<int64_t, 3> dims{shape.inlines, shape.crosslines, shape.samples};
+        const std::array<int64_t, 3>& chunk = chunks_[static_cast<std::size_t>(level)];
+        const std::size_t bytes = voxelBytes(layout_.type);
+        std::vector<std::byte> buffer(std::size_t(chunk[0] * chunk[1] * chunk[2]) * bytes);
+        std::array<int64_t, 3> first{}, last{};
+        for (int a = 0; a < 3; ++a) {
+            first[a] = box.begin[a] / chunk[a];
+            last[a] = (box.begin[a] + box.size[a] - 1) / chunk[a];
+        }
+        for (int64_t i = first[0]; i <= last[0]; ++i)
+            for (int64_t j = first[1]; j <= last[1]; ++j)
+                for (int64_t k = first[2]; k <= last[2]; ++k) {
+                    // The chunk's voxels (clipped at the level's far edges), then the overlap.
+                    VoxelBox whole{{i * chunk[0], j * chunk[1], k * chunk[2]}, {}};
+                    for (int a = 0; a < 3; ++a)
+                        whole.size[a] = std::min(chunk[a], dims[a] - whole.begin[a]);
+                    Handle fileSpace =
+                        selectBox(levels_[std::size_t(level)].get(), whole, shape, path_, level);
+                    Handle memSpace = memorySpace(whole, path_);
+                    check(H5Dread(levels_[std::size_t(level)].get(), memoryType(layout_.type),
+                                  memSpace.get(), fileSpace.get(), H5P_DEFAULT, buffer.data()),
+                          path_, "cannot read level " + std::to_string(level) + " (damaged file?)");
+                    std::array<int64_t, 3> lo{}, hi{};
+                    for (int a = 0; a < 3; ++a) {
+                        lo[a] = std::max(whole.begin[a], box.begin[a]);
+                        hi[a] =
+                            std::min(whole.begin[a] + whole.size[a], box.begin[a] + box.size[a]);
+                    }
+                    const std::size_t runBytes = std::size_t(hi[2] - lo[2]) * bytes;
+                    for (int64_t il = lo[0]; il < hi[0]; ++il)
+                        for (int64_t xl = lo[1]; xl < hi[1]; ++xl) {
+                            const int64_t from =
+                                ((il - whole.begin[0]) * whole.size[1] + (xl - whole.begin[1])) *
+                                    whole.size[2] +
+                                (lo[2] - whole.begin[2]);
+                            const int64_t to =
+                                ((il - box.begin[0]) * box.size[1] + (xl - box.begin[1])) *
+                                    box.size[2] +
+                                (lo[2] - box.begin[2]);
+                            std::memcpy(out + std::size_t(to) * bytes,
+                                        buffer.data() + std::size_t(from) * bytes, runBytes);
+                        }
+                }
+    }
+
     fs::path path_;
     Handle file_;
     std::vector<Handle> levels_;
+    std::vector<std::array<int64_t, 3>> chunks_;  // chunk dims per level
     StoreLayout layout_;
     VolumeStatistics statistics_;
     Survey survey_;
