@@ -391,14 +391,17 @@ class Hdf5Store final : public VolumeStore {
         const hid_t data = levels_[static_cast<std::size_t>(level)].get();
         const VolumeShape& shape = layout_.levels[static_cast<std::size_t>(level)];
         Handle fileSpace = selectBox(data, box, shape, path_, level);
-        // Without a chunk cache HDF5 reads a chunk's selected bytes alone, run by run: right for
-        // runs of a page or more (an inline slice: 16 KiB of each 64³ float32 brick), ruinous
-        // for a crossline's 256-byte runs or a time slice's single samples. Those read whole
-        // chunks, one at a time, and copy out what the box holds.
+        // Without a chunk cache HDF5 reads a chunk's selected bytes alone, one read per run
+        // contiguous in both the file and memory: right for a box a few inlines thin whose runs
+        // in the file are a page or more (an inline slice: 16 KiB of each 64³ float32 brick, a
+        // 64th of it), ruinous for a crossline's 256-byte runs, a time slice's single samples or
+        // a slab of whole bricks (4096 reads a brick). Those read whole chunks, one read each,
+        // and copy out what the box holds.
         const std::array<int64_t, 3>& chunk = chunks_[static_cast<std::size_t>(level)];
         int64_t run = std::min(box.size[2], chunk[2]);
         if (box.size[2] >= chunk[2]) run *= std::min(box.size[1], chunk[1]);
-        if (run * int64_t(voxelBytes(layout_.type)) < 4096 && box.voxelCount() > 0) {
+        const bool thin = box.size[0] * 4 <= chunk[0];
+        if (!(thin && run * int64_t(voxelBytes(layout_.type)) >= 4096) && box.voxelCount() > 0) {
             readByChunks(level, box, out);
             return;
         }
