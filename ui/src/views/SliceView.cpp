@@ -420,16 +420,6 @@ void SliceView::paintEvent(QPaintEvent*) {
         painter.drawEllipse(positionOf(c, r), 4.0, 4.0);
     }
     paintHorizons(painter);
-    if (shownLevel_ > 0) {
-        // A streamed survey's preview: say so until the full resolution arrives.
-        const QString text = tr("Level %1 preview: reading full resolution…").arg(shownLevel_);
-        const QFontMetricsF fm(font());
-        const QRectF box(plot.topLeft() + QPointF(4, 4),
-                         QSizeF(fm.horizontalAdvance(text) + 8, fm.height() + 4));
-        painter.fillRect(box, QColor(255, 255, 255, 200));
-        painter.setPen(QColor(20, 20, 30));
-        painter.drawText(box, Qt::AlignCenter, text);
-    }
     if (mapOriented()) {
         // The corners' line numbers, as on the base map.
         const Survey& s = session_->survey();
@@ -450,6 +440,17 @@ void SliceView::paintEvent(QPaintEvent*) {
             painter.fillRect(box, QColor(255, 255, 255, 170));
             painter.drawText(box, Qt::AlignCenter, text);
         }
+    }
+    if (shownLevel_ > 0) {
+        // A streamed survey's preview: say so until the full resolution arrives. Centred, over
+        // everything else (the corners carry a time slice's line numbers).
+        const QString text = tr("Level %1 preview: loading full resolution…").arg(shownLevel_);
+        const QFontMetricsF fm(font());
+        const QSizeF size(fm.horizontalAdvance(text) + 8, fm.height() + 4);
+        const QRectF box(plot.center() - QPointF(size.width() / 2, size.height() / 2), size);
+        painter.fillRect(box, QColor(255, 255, 255, 220));
+        painter.setPen(QColor(20, 20, 30));
+        painter.drawText(box, Qt::AlignCenter, text);
     }
     painter.restore();
     painter.setPen(QColor(120, 120, 125));
