@@ -130,10 +130,8 @@ int runRender(const QStringList& arguments) {
                             "is not an HDF5 store, which --stream needs (penumbra convert "
                             "DATASET --out DIR --format hdf5 makes one)");
             const auto start = std::chrono::steady_clock::now();
-            const double memory =
-                double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
             const std::size_t budget =
-                budgetMiB > 0 ? std::size_t(budgetMiB) << 20 : static_cast<std::size_t>(memory / 4);
+                budgetMiB > 0 ? std::size_t(budgetMiB) << 20 : StreamedVolume::defaultBudget();
             streamed = std::make_unique<StreamedVolume>(dataset.store, budget);
             openMilliseconds =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

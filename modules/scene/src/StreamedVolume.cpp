@@ -6,6 +6,7 @@
 
 #include "penumbra/core/Error.h"
 #include "penumbra/scene/RenderScene.h"
+#include "penumbra/seismic/Dataset.h"
 
 namespace penumbra {
 
@@ -71,6 +72,10 @@ StreamedVolume::StreamedVolume(std::shared_ptr<const VolumeStore> store, std::si
 }
 
 StreamedVolume::~StreamedVolume() = default;
+
+std::size_t StreamedVolume::defaultBudget() {
+    return static_cast<std::size_t>(physicalMemoryBytes() / 4);
+}
 
 render::VolumeView StreamedVolume::view(float verticalScale) const {
     const StoreLayout& layout = store_->layout();

@@ -84,10 +84,6 @@ std::string gigabytes(double bytes) {
     return text;
 }
 
-double physicalMemoryBytes() {
-    return double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
-}
-
 // A store's level 0, read into memory (until the renderers stream bricks): refused with the
 // sizes when it cannot fit, rather than failing inside the read or being killed for memory.
 Volume readLevelZero(const VolumeStore& store) {
@@ -110,6 +106,10 @@ Volume readLevelZero(const VolumeStore& store) {
 }
 
 }  // namespace
+
+double physicalMemoryBytes() {
+    return double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+}
 
 Survey defaultSurveyFor(const VolumeShape& shape) {
     Survey s;

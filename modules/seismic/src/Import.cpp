@@ -124,8 +124,7 @@ VolumeStatistics writeStoreFromInlines(const Survey& s, const std::filesystem::p
 VolumeFormat resolveVolumeFormat(VolumeFormat format, const VolumeShape& shape, VoxelType type,
                                  double memoryBytes) {
     if (format != VolumeFormat::Automatic) return format;
-    if (memoryBytes <= 0)
-        memoryBytes = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+    if (memoryBytes <= 0) memoryBytes = physicalMemoryBytes();
     const double bytes = double(shape.voxelCount()) * double(voxelBytes(type));
     return bytes > kInMemoryShare * memoryBytes ? VolumeFormat::Hdf5 : VolumeFormat::Native;
 }

@@ -5,8 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include <unistd.h>
-
 #include "jobs/JobRunner.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/render/Frame.h"
@@ -30,11 +28,10 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
     : QObject(parent), dataset_(std::move(dataset)) {
     const VolumeShape s = shape();
     if (isStreamed(dataset_)) {
-        // The brick cache's budget: a quarter of the machine's memory, as `penumbra render
-        // --stream` (the slices read whole outside it).
-        const double memory = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+        // The brick cache's budget as `penumbra render --stream`'s (the slices are read whole,
+        // outside it).
         streamed_ =
-            std::make_shared<StreamedVolume>(dataset_.store, static_cast<std::size_t>(memory / 4));
+            std::make_shared<StreamedVolume>(dataset_.store, StreamedVolume::defaultBudget());
         coarsestLevel_ = static_cast<int>(dataset_.store->layout().levels.size()) - 1;
         coarsest_ = dataset_.store->readLevel(coarsestLevel_);
         for (auto& runner : sliceReads_) {

@@ -16,6 +16,9 @@ namespace penumbra {
 // resident outside the budget, so that the first frame renders at once.
 class StreamedVolume {
   public:
+    // The brick budget where none is given: a quarter of physical memory.
+    static std::size_t defaultBudget();
+
     StreamedVolume(std::shared_ptr<const VolumeStore> store, std::size_t budgetBytes);
     ~StreamedVolume();
 

@@ -45,6 +45,7 @@ struct Dataset {
 // memory-mapped.
 enum class StoreAccess { InMemory, Streamed, Automatic };
 inline constexpr double kInMemoryShare = 0.5;
+double physicalMemoryBytes();  // what the share is of
 Dataset openDataset(const std::filesystem::path& folderOrVolume,
                     StoreAccess access = StoreAccess::InMemory);
 // Whether a dataset's volume is read brick by brick from its store (opened Streamed, or
