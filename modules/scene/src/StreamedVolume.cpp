@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 
 #include "penumbra/core/Error.h"
 #include "penumbra/scene/RenderScene.h"
@@ -48,9 +49,11 @@ StreamedVolume::StreamedVolume(std::shared_ptr<const VolumeStore> store, std::si
         layout.shape().inlines > (int64_t{1} << 30))
         throw Error(store_->path().string(), "too many voxels along an axis to render");
     cache_ = std::make_unique<BrickCache>(store_, budgetBytes);
-    // The coarsest level, read brick by brick from the store itself (not through the cache,
-    // whose budget it must not take from).
+    // The coarsest level, read whole from the store itself (not through the cache, whose budget
+    // it must not take from), then cut into its bricks.
     const int coarsest = static_cast<int>(layout.levels.size()) - 1;
+    coarsestLevel_ = store_->readLevel(coarsest);
+    const std::size_t bytes = voxelBytes(layout.type);
     const auto counts = cache_->brickCounts(coarsest);
     for (int64_t il = 0; il < counts[0]; ++il)
         for (int64_t xl = 0; xl < counts[1]; ++xl)
@@ -64,9 +67,17 @@ StreamedVolume::StreamedVolume(std::shared_ptr<const VolumeStore> store, std::si
                     brick->box.size[a] =
                         std::min<int64_t>(layout.brickSize, dims[a] - brick->box.begin[a]);
                 }
-                brick->voxels.resize(static_cast<std::size_t>(brick->box.voxelCount()) *
-                                     voxelBytes(layout.type));
-                store_->read(coarsest, brick->box, brick->voxels.data());
+                const VoxelBox& b = brick->box;
+                brick->voxels.resize(static_cast<std::size_t>(b.voxelCount()) * bytes);
+                std::byte* to = brick->voxels.data();
+                for (int64_t i = 0; i < b.size[0]; ++i)
+                    for (int64_t j = 0; j < b.size[1]; ++j) {
+                        const int64_t from =
+                            coarsestLevel_.index(b.begin[0] + i, b.begin[1] + j, b.begin[2]);
+                        const std::size_t run = static_cast<std::size_t>(b.size[2]) * bytes;
+                        std::memcpy(to, coarsestLevel_.data() + std::size_t(from) * bytes, run);
+                        to += run;
+                    }
                 coarsest_.push_back(std::move(brick));
             }
 }

@@ -33,7 +33,6 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
         streamed_ =
             std::make_shared<StreamedVolume>(dataset_.store, StreamedVolume::defaultBudget());
         coarsestLevel_ = static_cast<int>(dataset_.store->layout().levels.size()) - 1;
-        coarsest_ = dataset_.store->readLevel(coarsestLevel_);
         for (auto& runner : sliceReads_) {
             runner = new JobRunner(this);
             connect(runner, &JobRunner::failed, this, &SurveySession::sliceFailed);
@@ -248,7 +247,8 @@ SurveySession::ShownSlice SurveySession::slice(SliceAxis axis) {
                 };
             });
     }
-    return {previewSlice(coarsest_, coarsestLevel_, a, index, shape()), coarsestLevel_};
+    return {previewSlice(streamed_->coarsestLevel(), coarsestLevel_, a, index, shape()),
+            coarsestLevel_};
 }
 
 void SurveySession::waitForSlices() {

@@ -179,8 +179,7 @@ class SurveySession : public QObject {
   private:
     Dataset dataset_;
     std::shared_ptr<StreamedVolume> streamed_;
-    Volume coarsest_;  // a streamed survey's coarsest level, for the slice previews
-    int coarsestLevel_ = 0;
+    int coarsestLevel_ = 0;  // a streamed survey's, for the slice previews
     struct FullSlice {
         int index = -1;    // the position `slice` holds; −1: none
         int reading = -1;  // the position being read; −1: none

@@ -25,6 +25,8 @@ class StreamedVolume {
     const VolumeStore& store() const { return *store_; }
     const BrickCache& cache() const { return *cache_; }
     std::size_t budget() const { return cache_->budget(); }
+    // The store's coarsest level, in memory while this volume lives (the slice views' previews).
+    const Volume& coarsestLevel() const { return coarsestLevel_; }
 
     // The volume as the scene holds it: format, dims, placement and identity; no voxels.
     render::VolumeView view(float verticalScale) const;
@@ -43,7 +45,8 @@ class StreamedVolume {
   private:
     std::shared_ptr<const VolumeStore> store_;
     std::unique_ptr<BrickCache> cache_;
-    std::vector<std::shared_ptr<const Brick>> coarsest_;
+    Volume coarsestLevel_;
+    std::vector<std::shared_ptr<const Brick>> coarsest_;  // its bricks, pinned
     uint64_t identity_;
 };
 
