@@ -27,6 +27,7 @@ endif()
 
 add_library(penumbra_renderer_common STATIC
   common/src/BrickedVolume.cpp
+  common/src/BrickPool.cpp
   common/src/Camera.cpp
   common/src/Downsample.cpp
   common/src/Frame.cpp
@@ -83,6 +84,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_cpu_schedule.cpp
     cpu/tests/test_stencil.cpp
     cpu/tests/test_streamed.cpp
+    cpu/tests/test_paged.cpp
     common/tests/test_selfcheck.cpp
     common/tests/test_fused_multiply_add.cpp
     common/tests/FusedRaySetup.cpp

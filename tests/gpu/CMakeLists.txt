@@ -42,6 +42,18 @@ else()
   message(STATUS "gpu_interop: not built (needs GL and EGL headers and libOpenGL)")
 endif()
 
+add_executable(gpu_streamed gpu_streamed.cpp)
+target_link_libraries(gpu_streamed PRIVATE Penumbra::renderer_cpu Penumbra::renderer_cuda)
+penumbra_target_defaults(gpu_streamed)
+add_test(NAME gpu_streamed COMMAND gpu_streamed)
+set_tests_properties(gpu_streamed PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+add_executable(gpu_stream_bench gpu_stream_bench.cpp)
+target_link_libraries(gpu_stream_bench PRIVATE Penumbra::renderer_cuda)
+penumbra_target_defaults(gpu_stream_bench)
+add_test(NAME gpu_stream_bench COMMAND gpu_stream_bench --quick)
+set_tests_properties(gpu_stream_bench PROPERTIES LABELS "gpu;bench" SKIP_RETURN_CODE 77 TIMEOUT 900)
+
 add_executable(gpu_errors gpu_errors.cpp)
 target_link_libraries(gpu_errors PRIVATE Penumbra::renderer_cuda)
 penumbra_target_defaults(gpu_errors)

@@ -520,56 +520,58 @@ RenderStats PeerRenderer::renderRgba8(const Scene& scene, int width, int height,
 RenderStats PeerRenderer::renderInternal(const Scene& scene, int width, int height, void* rgba8,
                                          std::size_t pitch, Image* image) {
     Impl& d = *impl_;
-    return d.renderFrame(scene, width, height, rgba8, pitch, image, 0, nullptr,
-                         [&](const FrameConstants& f, dim3 grid, dim3 block) -> const float* {
-                             lastScheme_ = scheme_;
-                             if (scheme_ == Scheme::Naive) {
-                                 const RayBuffers rays = d.rayBuffers();
-                                 for (int m = 0; m < f.intervals; ++m) {
-                                     const float* current =
-                                         (m % 2 == 0) ? d.bufferA.data : d.bufferB.data;
-                                     float* next = (m % 2 == 0) ? d.bufferB.data : d.bufferA.data;
-                                     const int kA = f.kFirst + m * f.occlusionInterval;
-                                     const int kB = intervalLastStep(f, m);
-                                     for (int k = kA; k <= kB; ++k)
-                                         naiveStepKernel<<<grid, block, 0, d.stream>>>(
-                                             m, k, rays, current, next, k == kB);
-                                 }
-                                 return d.bufferAfter(f.intervals);
-                             }
-                             d.computeTileWindows(f, grid);
-                             d.lastBuffer = d.bufferAfter(f.intervals);
-                             bool ran = true;
-                             switch (scheme_) {
-                                 case Scheme::Graph:
-                                     ran = false;
-                                     break;
-                                 case Scheme::Plain:
-                                     d.launchIntervals(0, f.intervals, grid, block);
-                                     break;
-                                 case Scheme::Persistent:
-                                     ran = d.runPersistent(grid);
-                                     break;
-                                 case Scheme::Resident:
-                                     ran = d.runResident(grid);
-                                     break;
-                                 case Scheme::Batched:
-                                     d.computeBatchWindows(f, grid);
-                                     ran = d.runBatched(f);
-                                     break;
-                                 case Scheme::Tiles:
-                                     ran = d.runTiles(f, grid);
-                                     break;
-                                 case Scheme::Naive:
-                                     break;
-                             }
-                             if (!ran) {
-                                 d.runGraph(f.width, f.height, f.intervals, grid, block);
-                                 lastScheme_ = Scheme::Graph;
-                                 return d.bufferAfter(f.intervals);
-                             }
-                             return d.lastBuffer;  // runBatched sets its own
-                         });
+    if (scene.bricks && scheme_ != Scheme::Graph)
+        throw RenderError("the schedule peers render volumes in memory only");
+    return d.renderFrame(
+        scene, width, height, rgba8, pitch, image, 0, nullptr,
+        [&](const FrameConstants& f, dim3 grid, dim3 block) -> const float* {
+            lastScheme_ = scheme_;
+            if (scheme_ == Scheme::Naive) {
+                const RayBuffers rays = d.rayBuffers();
+                for (int m = 0; m < f.intervals; ++m) {
+                    const float* current = (m % 2 == 0) ? d.bufferA.data : d.bufferB.data;
+                    float* next = (m % 2 == 0) ? d.bufferB.data : d.bufferA.data;
+                    const int kA = f.kFirst + m * f.occlusionInterval;
+                    const int kB = intervalLastStep(f, m);
+                    for (int k = kA; k <= kB; ++k)
+                        naiveStepKernel<<<grid, block, 0, d.stream>>>(m, k, rays, current, next,
+                                                                      k == kB);
+                }
+                return d.bufferAfter(f.intervals);
+            }
+            d.computeTileWindows(f, grid);
+            d.lastBuffer = d.bufferAfter(f.intervals);
+            bool ran = true;
+            switch (scheme_) {
+                case Scheme::Graph:
+                    ran = false;
+                    break;
+                case Scheme::Plain:
+                    d.launchIntervals(0, f.intervals, grid, block, false);
+                    break;
+                case Scheme::Persistent:
+                    ran = d.runPersistent(grid);
+                    break;
+                case Scheme::Resident:
+                    ran = d.runResident(grid);
+                    break;
+                case Scheme::Batched:
+                    d.computeBatchWindows(f, grid);
+                    ran = d.runBatched(f);
+                    break;
+                case Scheme::Tiles:
+                    ran = d.runTiles(f, grid);
+                    break;
+                case Scheme::Naive:
+                    break;
+            }
+            if (!ran) {
+                d.runGraph(f.width, f.height, f.intervals, grid, block, d.framePaged);
+                lastScheme_ = Scheme::Graph;
+                return d.bufferAfter(f.intervals);
+            }
+            return d.lastBuffer;  // runBatched sets its own
+        });
 }
 
 }  // namespace gpu

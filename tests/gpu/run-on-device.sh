@@ -47,13 +47,14 @@ profile_bench() {
   done
 }
 # The lines of the test logs that summarise them.
-results='(device|EGL|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)'
-# --prebuilt: no build at all. The benchmark's 1 GiB uint8 case, then gpu_parity, gpu_errors and
+results='(device|EGL|budget|over the|with a|a pool|[0-9]+ failures|interop|pixel|texture|too large|downsampled|bad scene|errors|[0-9]+ cases|uint8|float32|persistent|resident|batched|SKIP|FAIL)'
+# --prebuilt: no build at all. The benchmark's 1 GiB uint8 case, then gpu_parity, gpu_streamed,
+# gpu_errors, gpu_stream_bench (the 40 GB streamed survey) and
 # (where .gl is carried) gpu_interop, from binaries compiled on the development machine
 # (.gpu-prebuilt/commit names their commit): the least device time that still checks the schemes
 # against Graph and the CPU oracle.
 if [ "${1:-}" = --prebuilt ]; then
-  tests="gpu_parity gpu_errors"
+  tests="gpu_parity gpu_streamed gpu_errors"
   if ls .gl/*.deb > /dev/null 2>&1; then
     unpack_glvnd
     tests="$tests gpu_interop"
@@ -66,6 +67,10 @@ if [ "${1:-}" = --prebuilt ]; then
     .gpu-prebuilt/$t > "$out/$t.log" 2>&1 || { status=1; echo "$t FAILED"; }
     grep -E "^$results" "$out/$t.log" | tail -30
   done
+  if [ -x .gpu-prebuilt/gpu_stream_bench ]; then
+    .gpu-prebuilt/gpu_stream_bench > "$out/gpu-stream-bench.log" 2>&1 || { status=1; echo "gpu_stream_bench FAILED"; }
+    cat "$out/gpu-stream-bench.log"
+  fi
   [ "${2:-}" = --profile ] && profile_bench .gpu-prebuilt/gpu_bench
   exit $status
 fi

@@ -13,6 +13,7 @@
 #include "OcclusionKernels.h"
 #include "VolumeSampler.h"
 #include "penumbra/render/BrickedVolume.h"
+#include "penumbra/render/PagedVolume.h"
 
 namespace penumbra::render {
 
@@ -87,11 +88,7 @@ class BrickedSampler {
 
     // The level a sample whose pixel footprint is `footprint` level-0 voxels wants: ⌊log₂⌋.
     int levelFor(float footprint) const {
-        if (!levelOfDetail_ || !(footprint >= 2.0f)) return 0;
-        uint32_t bits;
-        std::memcpy(&bits, &footprint, sizeof bits);
-        const int level = static_cast<int>(bits >> 23) - 127;  // footprint is finite and ≥ 2
-        return level < maxLevel_ ? level : maxLevel_;
+        return levelForFootprint(footprint, levelOfDetail_, maxLevel_);
     }
 
     // The value at level-0 voxel coordinate u from `wanted` or, where its bricks are missing, the

@@ -152,27 +152,12 @@ class FrameRenderer {
     }
 
     // A streamed volume's level of detail along ray i: its pixel footprint in level-0 voxels at
-    // step k is footprintAt_[i] + footprintPerStep_[i] · k, from the offsets to the rays of the
-    // pixels to the right and below at the ray's first and last step (linear in between: exact
-    // for orthographic views, and nearly so for perspective ones).
+    // step k is footprintAt_[i] + footprintPerStep_[i] · k (rayFootprint, PagedVolume.h).
     void setUpFootprint(std::size_t i, int x, int y, const RaySetup& ray) {
         if (!bricked_->levelOfDetail()) return;
-        const RayGeometry g = rayGeometry(f_, x, y), right = rayGeometry(f_, x + 1, y),
-                          below = rayGeometry(f_, x, y + 1);
-        auto footprint = [&](float k) {
-            const float t = k * f_.step;
-            auto offset = [&](const RayGeometry& n) {
-                const Float3 d =
-                    (n.originVoxel - g.originVoxel) + (n.directionVoxel - g.directionVoxel) * t;
-                return std::sqrt(dot(d, d));
-            };
-            return std::max(offset(right), offset(below));
-        };
-        const float kA = static_cast<float>(ray.kBegin);
-        const float kB = std::max(static_cast<float>(ray.kEnd), kA + 1.0f);
-        const float a = footprint(kA), b = footprint(kB);
-        footprintPerStep_[i] = (b - a) / (kB - kA);
-        footprintAt_[i] = a - footprintPerStep_[i] * kA;
+        const FootprintLine line = rayFootprint(f_, x, y, ray);
+        footprintPerStep_[i] = line.perStep;
+        footprintAt_[i] = line.at;
     }
     int levelAt(std::size_t i, float k) const {
         return bricked_->levelFor(footprintAt_[i] + footprintPerStep_[i] * k);

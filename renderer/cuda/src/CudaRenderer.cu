@@ -138,18 +138,20 @@ const void* CudaRenderer::pixelsOf(const DeviceImage& image) {
     return ours->pixels.data;
 }
 
+void CudaRenderer::releaseVolumeCopies() {
+    std::lock_guard lock(g_frameMutex);
+    impl_->releaseBrickPool();
+    impl_->releaseVolume();
+}
+
 std::vector<float> CudaRenderer::lastOcclusionBuffer() const {
     return impl_->occlusionBufferCopy();
 }
 
 RenderStats CudaRenderer::renderInternal(const Scene& scene, int width, int height, void* rgba8,
                                          std::size_t pitch, Image* image) {
-    // Ray-guided brick streaming on the device (a brick pool and page table) is not built yet.
-    if (scene.bricks)
-        throw RenderError(
-            "render: the CUDA backend renders volumes in memory only; streamed "
-            "volumes render on the CPU backend");
     Impl& d = *impl_;
+    d.brickBudget = brickBudget_;
     return d.renderFrame(scene, width, height, rgba8, pitch, image, memoryLimit_, cancelFlag(),
                          [&](const FrameConstants& f, dim3 grid, dim3 block) {
                              return d.runGraphSchedule(f, grid, block);

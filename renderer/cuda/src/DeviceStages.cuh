@@ -13,6 +13,7 @@
 
 #include "penumbra/render/CudaRenderer.h"
 #include "penumbra/render/OcclusionBatch.h"
+#include "penumbra/render/PagedVolume.h"
 #include "penumbra/render/RayMath.h"
 
 namespace penumbra::render {
@@ -31,12 +32,25 @@ constexpr int kBlockX = IntervalTiling::tileX, kBlockY = IntervalTiling::tileY;
 // camera distance reuse the graph; the extra nodes return at once.
 constexpr int kIntervalPadding = 32;
 
+// A streamed volume's device pool (PagedVolume.h): the page table, the slots, and the flags the
+// rays leave per brick.
+struct PagesOnDevice {
+    const int32_t* table;
+    const void* pool;
+    uint8_t* flags;
+    int slotVoxels;  // brickSize³
+    int codes;       // 1: uint8 codes (read as code / 255), 0: float32
+};
+
 struct FrameOnDevice {
     FrameConstants f;
     cudaTextureObject_t volume;
     cudaTextureObject_t volumePoint;  // unfiltered, for sampleVolumeExact
     cudaTextureObject_t table;
     int raySummaries;  // the interval kernels read the rays' summaries (else: set-up every time)
+    int paged;         // the volume is streamed: sampled from `pages` (else from the textures)
+    PagesOnDevice pages;
+    PagedLayout layout;
 };
 
 // One frame's constants, read by every thread (constant-cache broadcast). Frames of different
@@ -94,6 +108,7 @@ struct RayBuffers {
     float* transmittance;   // naive scheme: Π(1 − α) so far in the current interval
     float* surfaceT;        // ray parameter of the nearest horizon surface (kNoSurface: none)
     float4* surfaceColour;  // its shaded colour
+    float2* footprint;      // streamed volumes: the ray's FootprintLine (at, perStep)
 };
 
 // The pixel's ray, stopped at its horizon surface (from surfaceKernel) when the scene has any.
@@ -162,6 +177,10 @@ __global__ void setupKernel(RayBuffers rays, float* bufferA, float* bufferB,
         rays.summary[i] =
             make_int4(s.first, s.last, __float_as_int(s.zEye0), __float_as_int(s.zEyeStep));
         rays.accum[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
+        if (c_frame.paged) {
+            const FootprintLine line = rayFootprint(f, x, y, r);
+            rays.footprint[i] = make_float2(line.at, line.perStep);
+        }
         bufferA[i] = 1.0f;
         bufferB[i] = 1.0f;  // entries outside the windows are never written: both must start at 1
         const int first = max(r.kBegin, f.kFirst), last = min(r.kEnd, f.kLast);
@@ -214,20 +233,91 @@ struct DeviceRayOps {
     }
 };
 
+// The pool of a streamed volume as PagedVolume.h reads it. The flags are plain stores: every
+// thread that writes one writes the same value (the page table does not change in a frame).
+struct DevicePages {
+    __device__ __forceinline__ int32_t slot(int page) const {
+        return __ldg(c_frame.pages.table + page);
+    }
+    __device__ __forceinline__ float voxel(int32_t slot, int offset) const {
+        const std::size_t i = static_cast<std::size_t>(slot) * c_frame.pages.slotVoxels + offset;
+        if (c_frame.pages.codes)
+            return static_cast<float>(
+                       __ldg(static_cast<const unsigned char*>(c_frame.pages.pool) + i)) *
+                   (1.0f / 255.0f);
+        return __ldg(static_cast<const float*>(c_frame.pages.pool) + i);
+    }
+    __device__ __forceinline__ void used(int page) const {
+        if (c_frame.pages.flags[page] != kBrickUsed) c_frame.pages.flags[page] = kBrickUsed;
+    }
+    __device__ __forceinline__ void wanted(int page) const {
+        if (c_frame.pages.flags[page] != kBrickWanted) c_frame.pages.flags[page] = kBrickWanted;
+    }
+};
+
+// A streamed volume's value at u, from the level the ray's footprint at step k asks for (or a
+// coarser one where the pool lacks it), exactly as the CPU's BrickedSampler computes it.
+__device__ __forceinline__ float pagedValue(FootprintLine footprint, Float3 u, float k,
+                                            unsigned& coarser) {
+    const PagedLayout& l = c_frame.layout;
+    const int level =
+        levelForFootprint(footprint.at + footprint.perStep * k, l.levelOfDetail != 0, l.levels - 1);
+    return pagedSample(l, DevicePages{}, u, level, coarser);
+}
+
+// A pixel's ray on a streamed volume: with its footprint, which sets each sample's level.
+struct PagedRay : RaySetup {
+    FootprintLine footprint;
+};
+
+// DeviceRayOps for a streamed volume: samples from the pool, the footprint from the set-up
+// kernel.
+struct PagedRayOps {
+    RayBuffers rays;
+    __device__ __forceinline__ PagedRay ray(int x, int y) const {
+        const int i = y * c_frame.f.width + x;
+        PagedRay r;
+        static_cast<RaySetup&>(r) = pixelRay(rays, x, y, i);
+        const float2 line = rays.footprint[i];
+        r.footprint = {line.x, line.y};
+        return r;
+    }
+    __device__ __forceinline__ bool summary(int x, int y, RaySummary& s) const {
+        return DeviceRayOps{rays}.summary(x, y, s);
+    }
+    __device__ __forceinline__ Float4 sample(const PagedRay& ray, int k) const {
+        unsigned coarser = 0;
+        return classifySample(
+            pagedValue(ray.footprint, samplePosition(ray, k), static_cast<float>(k), coarser));
+    }
+    __device__ __forceinline__ float hit(RayAccumulator& acc, const PagedRay& ray, int x, int y,
+                                         float visibility) const {
+        const FrameConstants& f = c_frame.f;
+        if (ray.hitSurface) return compositeHit(acc, ray, rays, y * f.width + x, visibility);
+        unsigned coarser = 0;
+        const float value =
+            pagedValue(ray.footprint, positionAtStep(ray, ray.hitStep), ray.hitStep, coarser);
+        return compositePlane(acc, TextureTable{c_frame.table, f.planeTableOffset}, f.tfCount,
+                              value * f.tfScale + f.tfOffset, f.ambient, visibility);
+    }
+};
+
 // One occlusion interval m for pixel (x, y): march the interval's samples with V = current[pixel],
 // then next[pixel] = mean of the 8 taps of current · Π(1 − α).
 // The ray's accumulator lives at `accumSlot`: rays.accum in global memory, or (Resident scheme)
 // shared memory; the arithmetic is the same either way.
+template <typename Ops = DeviceRayOps>
 __device__ __forceinline__ void intervalPixel(int m, int x, int y, const RayBuffers& rays,
                                               const float* __restrict__ current,
                                               float* __restrict__ next, float4* accumSlot) {
     const FrameConstants& f = c_frame.f;
-    next[y * f.width + x] = occlusionIntervalPixel(f, DeviceRayOps{rays}, m, x, y,
-                                                   ImageBuffer{current, f.width}, accumSlot);
+    next[y * f.width + x] =
+        occlusionIntervalPixel(f, Ops{rays}, m, x, y, ImageBuffer{current, f.width}, accumSlot);
 }
 
 // Interval m for every pixel, one thread per pixel, one block per tile. The kernel boundary is the
-// barrier.
+// barrier. Ops: DeviceRayOps (the volume in textures) or PagedRayOps (streamed).
+template <typename Ops>
 __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__ current,
                                float* __restrict__ next, const int2* __restrict__ tileWindows) {
     const FrameConstants& f = c_frame.f;
@@ -238,7 +328,7 @@ __global__ void intervalKernel(int m, RayBuffers rays, const float* __restrict__
     if (intervalSkips({window.x, window.y}, m)) return;
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x >= f.width || y >= f.height) return;
-    intervalPixel(m, x, y, rays, current, next, &rays.accum[y * f.width + x]);
+    intervalPixel<Ops>(m, x, y, rays, current, next, &rays.accum[y * f.width + x]);
 }
 
 // Emission-absorption: no barrier is needed, each ray marches to its end (or termination).
@@ -248,14 +338,26 @@ __global__ void emissionAbsorptionKernel(RayBuffers rays, unsigned long long* sa
     unsigned long long count = 0;
     if (x < f.width && y < f.height) {
         const int i = y * f.width + x;
-        const RaySetup ray = pixelRay(rays, x, y, i);
         RayAccumulator acc;
-        for (int k = ray.kBegin; k <= ray.kEnd && !acc.terminated; ++k) {
-            const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
-            composite(acc, s, f.ambient, 1.0f, f.earlyTermination);
-            ++count;
+        if (c_frame.paged) {
+            PagedRay ray;
+            static_cast<RaySetup&>(ray) = pixelRay(rays, x, y, i);
+            ray.footprint = rayFootprint(f, x, y, ray);
+            const PagedRayOps ops{rays};
+            for (int k = ray.kBegin; k <= ray.kEnd && !acc.terminated; ++k) {
+                composite(acc, ops.sample(ray, k), f.ambient, 1.0f, f.earlyTermination);
+                ++count;
+            }
+            if (ray.kHit != kNoHit) ops.hit(acc, ray, x, y, 1.0f);
+        } else {
+            const RaySetup ray = pixelRay(rays, x, y, i);
+            for (int k = ray.kBegin; k <= ray.kEnd && !acc.terminated; ++k) {
+                const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
+                composite(acc, s, f.ambient, 1.0f, f.earlyTermination);
+                ++count;
+            }
+            if (ray.kHit != kNoHit) compositeHit(acc, ray, rays, i, 1.0f);
         }
-        if (ray.kHit != kNoHit) compositeHit(acc, ray, rays, i, 1.0f);
         rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
     }
     countSamples(samples, count);

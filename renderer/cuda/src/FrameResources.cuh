@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "DeviceStages.cuh"
+#include "penumbra/render/BrickPool.h"
 
 namespace penumbra::render {
 namespace {
@@ -35,9 +36,23 @@ struct FrameResources {
     cudaTextureObject_t tableTexture = 0;
     int tableCapacity = 0;
 
+    // A streamed volume's brick pool (PagedVolume.h), kept across frames of the same volume.
+    struct BrickPool {
+        std::unique_ptr<BrickPoolResidency> residency;
+        uint64_t source = 0;
+        VoxelFormat format = VoxelFormat::UInt8;
+        glm::ivec3 dims{0};
+        int brickSize = 0;
+        DeviceArray<unsigned char> slots;
+        DeviceArray<int32_t> table;
+        DeviceArray<uint8_t> flags;
+        std::vector<uint8_t> hostFlags;
+    } bricks;
+
     DeviceArray<float4> accum, image, surfaceColour;
     DeviceArray<int4> summary;
     DeviceArray<float> transmittance, bufferA, bufferB, surfaceT;
+    DeviceArray<float2> footprint;
 
     // Horizon surfaces, cached by the host data's identity and revision.
     struct SurfaceCopy {
@@ -58,6 +73,7 @@ struct FrameResources {
 
     cudaGraphExec_t graph = nullptr;
     int graphWidth = 0, graphHeight = 0, graphIntervals = 0;
+    bool graphPaged = false;
 
     ~FrameResources() {
         if (graph) cudaGraphExecDestroy(graph);
@@ -137,6 +153,89 @@ struct FrameResources {
         volumeRevision = v.revision;
     }
 
+    // The pool for a streamed volume: `budget` bytes of slots (0: half the device's free memory),
+    // kept while the frames are of the same volume (BrickedVolume::source). The coarsest level is
+    // copied in at once; the page table and cleared flags go before every frame.
+    PagesOnDevice ensureBrickPool(const Scene& scene, std::size_t budget) {
+        const BrickedVolume& v = *scene.bricks;
+        const std::size_t voxelBytes = scene.volume.format == VoxelFormat::UInt8 ? 1 : 4;
+        BrickPool& p = bricks;
+        if (!p.residency || v.source == 0 || p.source != v.source ||
+            p.format != scene.volume.format || p.dims != scene.volume.dims ||
+            p.brickSize != v.brickSize) {
+            releaseBrickPool();
+            releaseVolume();  // an in-core volume's texture is not needed meanwhile
+            const std::size_t n = static_cast<std::size_t>(v.brickSize);
+            const std::size_t slotBytes = n * n * n * voxelBytes;
+            std::size_t freeBytes = 0, totalBytes = 0;
+            PENUMBRA_CUDA(cudaMemGetInfo(&freeBytes, &totalBytes));
+            const std::size_t bytes = budget > 0 ? budget : freeBytes / 2;
+            std::size_t pages = 0;
+            for (const auto& level : v.levels) pages += level.pages.size();
+            const std::size_t slotCount = std::min(bytes / slotBytes, pages);
+            p.residency = std::make_unique<BrickPoolResidency>(v, slotCount, voxelBytes);
+            const cudaError_t status = cudaMalloc(&p.slots.data, slotCount * slotBytes);
+            if (status != cudaSuccess) {
+                cudaGetLastError();
+                p.slots.data = nullptr;
+                p.residency.reset();
+                throw RenderError("the brick pool of " +
+                                  std::to_string((slotCount * slotBytes) >> 20) +
+                                  " MiB does not fit on " + deviceName + " (" +
+                                  cudaGetErrorString(status) + "); set a smaller brick budget");
+            }
+            p.slots.count = slotCount * slotBytes;
+            p.table.ensure(p.residency->pages(), "cudaMalloc (page table)");
+            p.flags.ensure(p.residency->pages(), "cudaMalloc (brick flags)");
+            p.source = v.source;
+            p.format = scene.volume.format;
+            p.dims = scene.volume.dims;
+            p.brickSize = v.brickSize;
+        }
+        copyUploads(p.residency->pinCoarsest(v));
+        const auto& table = p.residency->pageTable();
+        PENUMBRA_CUDA(cudaMemcpyAsync(p.table.data, table.data(), table.size() * sizeof(int32_t),
+                                      cudaMemcpyHostToDevice, stream));
+        PENUMBRA_CUDA(cudaMemsetAsync(p.flags.data, 0, p.residency->pages(), stream));
+        return {p.table.data, p.slots.data, p.flags.data,
+                static_cast<int>(p.residency->slotVoxels()),
+                scene.volume.format == VoxelFormat::UInt8 ? 1 : 0};
+    }
+
+    void releaseBrickPool() {
+        bricks.residency.reset();
+        bricks.slots.release();
+        bricks.table.release();
+        bricks.flags.release();
+        bricks.source = 0;
+    }
+
+    // Bricks into their slots, in stream order before the next frame. The sources are pageable
+    // host memory, so each call returns once its bytes are staged: the caller's snapshot may go.
+    void copyUploads(const std::vector<PoolUpload>& uploads) {
+        const std::size_t slotBytes =
+            bricks.residency->slotVoxels() * (bricks.format == VoxelFormat::UInt8 ? 1 : 4);
+        for (const PoolUpload& u : uploads)
+            PENUMBRA_CUDA(
+                cudaMemcpyAsync(bricks.slots.data + static_cast<std::size_t>(u.slot) * slotBytes,
+                                u.source, u.bytes, cudaMemcpyHostToDevice, stream));
+    }
+
+    // After a streamed frame: what its rays read and wanted, and the uploads they asked for.
+    BrickUse afterStreamedFrame(const BrickedVolume& snapshot) {
+        BrickPool& p = bricks;
+        p.hostFlags.resize(p.residency->pages());
+        PENUMBRA_CUDA(cudaMemcpy(p.hostFlags.data(), p.flags.data, p.hostFlags.size(),
+                                 cudaMemcpyDeviceToHost));
+        BrickPoolResidency::Plan plan = p.residency->afterFrame(p.hostFlags.data(), snapshot);
+        copyUploads(plan.uploads);
+        BrickUse use;
+        use.missing = std::move(plan.hostMissing);
+        use.used = std::move(plan.used);
+        use.uploads = plan.uploads.size();
+        return use;
+    }
+
     void uploadTable(const std::vector<Float4>& entries) {
         const int count = static_cast<int>(entries.size());
         if (count > tableCapacity) {
@@ -166,6 +265,7 @@ struct FrameResources {
         transmittance.ensure(n, "cudaMalloc (ray state)");
         surfaceT.ensure(n, "cudaMalloc (surface hits)");
         surfaceColour.ensure(n, "cudaMalloc (surface hits)");
+        footprint.ensure(n, "cudaMalloc (ray footprints)");
         bufferA.ensure(n, "cudaMalloc (occlusion buffer)");
         bufferB.ensure(n, "cudaMalloc (occlusion buffer)");
         sampleCounter.ensure(1, "cudaMalloc (counter)");
@@ -194,7 +294,8 @@ struct FrameResources {
     }
 
     RayBuffers rayBuffers() const {
-        return {summary.data, accum.data, transmittance.data, surfaceT.data, surfaceColour.data};
+        return {summary.data,  accum.data,         transmittance.data,
+                surfaceT.data, surfaceColour.data, footprint.data};
     }
 
     SurfaceSet uploadSurfaces(const Scene& scene) {
@@ -222,23 +323,29 @@ struct FrameResources {
         return set;
     }
 
-    void launchIntervals(int first, int count, dim3 grid, dim3 block) {
+    void launchIntervals(int first, int count, dim3 grid, dim3 block, bool paged) {
         const RayBuffers rays = rayBuffers();
         for (int m = first; m < first + count; ++m) {
             const float* current = (m % 2 == 0) ? bufferA.data : bufferB.data;
             float* next = (m % 2 == 0) ? bufferB.data : bufferA.data;
-            intervalKernel<<<grid, block, 0, stream>>>(m, rays, current, next, tileWindows.data);
+            if (paged)
+                intervalKernel<PagedRayOps>
+                    <<<grid, block, 0, stream>>>(m, rays, current, next, tileWindows.data);
+            else
+                intervalKernel<DeviceRayOps>
+                    <<<grid, block, 0, stream>>>(m, rays, current, next, tileWindows.data);
         }
     }
 
-    void runGraph(int width, int height, int intervals, dim3 grid, dim3 block) {
+    void runGraph(int width, int height, int intervals, dim3 grid, dim3 block, bool paged) {
         const int padded = (intervals + kIntervalPadding - 1) / kIntervalPadding * kIntervalPadding;
-        if (!graph || graphWidth != width || graphHeight != height || graphIntervals != padded) {
+        if (!graph || graphWidth != width || graphHeight != height || graphIntervals != padded ||
+            graphPaged != paged) {
             if (graph) cudaGraphExecDestroy(graph);
             graph = nullptr;
             cudaGraph_t captured = nullptr;
             PENUMBRA_CUDA(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal));
-            launchIntervals(0, padded, grid, block);
+            launchIntervals(0, padded, grid, block, paged);
             PENUMBRA_CUDA(cudaStreamEndCapture(stream, &captured));
             const cudaError_t status = cudaGraphInstantiate(&graph, captured, 0);
             cudaGraphDestroy(captured);
@@ -246,6 +353,7 @@ struct FrameResources {
             graphWidth = width;
             graphHeight = height;
             graphIntervals = padded;
+            graphPaged = paged;
         }
         PENUMBRA_CUDA(cudaGraphLaunch(graph, stream));
     }
@@ -254,6 +362,8 @@ struct FrameResources {
     // (both on in the product; the benchmark's peers turn them off to measure them).
     bool raySummaries = true, occlusionStencil = true;
     double lastGpuMs = 0.0;
+    std::size_t brickBudget = 0;  // bytes of brick slots for streamed volumes (0: half of free)
+    bool framePaged = false;      // the frame in progress samples the brick pool
 
     // One frame: constants, volume, table, set-up, the occlusion intervals through `intervals`
     // (called with the frame's constants and launch grid; it returns the buffer the last interval
@@ -268,13 +378,26 @@ struct FrameResources {
         PENUMBRA_CUDA(cudaSetDevice(device));
         PreparedFrame prepared = prepareFrame(scene, width, height);
         prepared.constants.occlusionStencil = occlusionStencil ? 1 : 0;
-        ensureVolume(scene.volume, memoryLimit);
+        PagesOnDevice pages{};
+        framePaged = scene.bricks != nullptr;
+        if (scene.bricks) {
+            pages = ensureBrickPool(scene, brickBudget);
+        } else {
+            releaseBrickPool();  // its memory is the in-core volume's now
+            ensureVolume(scene.volume, memoryLimit);
+        }
         ensureImage(width, height);
         if (hostImage)
             image.ensure(static_cast<std::size_t>(width) * height, "cudaMalloc (float image)");
         uploadTable(prepared.table);
-        FrameOnDevice frame{prepared.constants, volumeTexture, volumePointTexture, tableTexture,
-                            raySummaries ? 1 : 0};
+        FrameOnDevice frame{prepared.constants,
+                            scene.bricks ? 0 : volumeTexture,
+                            scene.bricks ? 0 : volumePointTexture,
+                            tableTexture,
+                            raySummaries ? 1 : 0,
+                            scene.bricks ? 1 : 0,
+                            pages,
+                            scene.bricks ? bricks.residency->layout() : PagedLayout{}};
         const FrameConstants& f = prepared.constants;
         const dim3 block(kBlockX, kBlockY);
         const dim3 grid((width + kBlockX - 1) / kBlockX, (height + kBlockY - 1) / kBlockY);
@@ -330,6 +453,7 @@ struct FrameResources {
         PENUMBRA_CUDA(cudaEventElapsedTime(&gpuMs, start, stop));
         lastGpuMs = gpuMs;
         stats.samples = samples;
+        if (scene.bricks) stats.bricks = afterStreamedFrame(*scene.bricks);
         stats.milliseconds =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart)
                 .count();
@@ -345,7 +469,7 @@ struct FrameResources {
     // The product's schedule: one launch per interval, captured once in a CUDA graph.
     const float* runGraphSchedule(const FrameConstants& f, dim3 grid, dim3 block) {
         computeTileWindows(f, grid);
-        runGraph(f.width, f.height, f.intervals, grid, block);
+        runGraph(f.width, f.height, f.intervals, grid, block, framePaged);
         return bufferAfter(f.intervals);
     }
 

@@ -42,6 +42,10 @@ struct BrickedVolume {
     // largest of its offsets to the neighbouring pixels' rays, in level-0 voxels, f ↦ ⌊log₂ f⌋).
     // Off: level 0 everywhere (where resident).
     bool levelOfDetail = true;
+    // Which volume the bricks are of: snapshots of one volume share it, and a renderer that keeps
+    // bricks between frames (a device pool) starts afresh when it changes. 0: not given (such a
+    // renderer keeps nothing from the frame).
+    uint64_t source = 0;
     std::vector<std::shared_ptr<const void>> keepAlive;
 
     // The levels' shapes for a volume of dims: ⌈dims / 2^k⌉ until no axis exceeds coarsestEdge,
@@ -60,6 +64,9 @@ struct BrickUse {
     std::vector<BrickId> missing;
     std::vector<BrickId> used;
     uint64_t coarserSamples = 0;  // samples taken from a coarser level than wanted
+    // Bricks the host has that the renderer began copying into its device pool after the frame:
+    // the next frame reads them (a renderer without a pool: none).
+    std::size_t uploads = 0;
 };
 
 }  // namespace penumbra::render

@@ -102,7 +102,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionIntervalPixel(const FrameConstan
         return nextOcclusion(f, current, x, y,
                              eyeDepthAtStep(summary.zEye0, summary.zEyeStep, kLastOfInterval), 1.0f,
                              interiorReach);
-    const RaySetup ray = ops.ray(x, y);
+    const auto ray = ops.ray(x, y);  // a RaySetup, or one with more of the pixel's state
     const int kA = f.kFirst + m * f.occlusionInterval;
     const int first = maxi(kA, ray.kBegin), last = mini(mini(kLastOfInterval, f.kLast), ray.kEnd);
     float transmittance = 1.0f;

@@ -36,6 +36,9 @@ class Renderer {
 
     // Whether it renders streamed volumes (Scene::bricks); others throw RenderError for them.
     virtual bool rendersBricks() const { return false; }
+    // The device memory a renderer that keeps streamed bricks in a device pool gives them, in
+    // bytes (0: its default); renderers without a pool ignore it.
+    virtual void setBrickBudget(std::size_t) {}
 
     // Drops what the renderer derived from the volumes it rendered (the CPU's coarse level), so
     // that a closed survey's copies do not outlive it. Call with no frame in progress.

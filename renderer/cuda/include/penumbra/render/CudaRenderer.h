@@ -49,6 +49,16 @@ class CudaRenderer final : public Renderer, public DeviceImageRendering {
     // room for other work; a volume over the cap throws VolumeTooLargeError.
     void setDeviceMemoryLimit(std::size_t bytes) { memoryLimit_ = bytes; }
 
+    // Streamed volumes (Scene::bricks) render from a pool of brick slots on the device, filled
+    // by the rays' requests after each frame (ray-guided streaming; BrickUse::uploads counts
+    // what the next frame will read). The pool takes `bytes` (0, the default: half of the
+    // device's free memory when the volume's first frame comes); a new budget applies from the
+    // next volume.
+    bool rendersBricks() const override { return true; }
+    void setBrickBudget(std::size_t bytes) override { brickBudget_ = bytes; }
+    // Frees the device copies: the volume texture and the brick pool.
+    void releaseVolumeCopies() override;
+
     // GPU time of the last frame's kernels (CUDA events), milliseconds.
     double lastGpuMilliseconds() const;
     // The occlusion buffer after the last interval of the last DO render (host copy, for tests).
@@ -64,6 +74,7 @@ class CudaRenderer final : public Renderer, public DeviceImageRendering {
 
     std::unique_ptr<Impl> impl_;
     std::size_t memoryLimit_ = 0;
+    std::size_t brickBudget_ = 0;
 };
 
 std::unique_ptr<Renderer> createCudaRenderer();
