@@ -28,7 +28,7 @@ list(APPEND cases "import|clip-percentile|@|${WORK}/none.sgy --out ${WORK}/impor
 list(APPEND cases "import|brick-size|@|${WORK}/none.sgy --out ${WORK}/imported --format hdf5")
 list(APPEND cases "convert|brick-size|@|${DATASET} --out ${WORK}/converted")
 foreach(option demo-size width height step occlusion-interval cone-angle absorption ambient
-               vertical-scale downsample repeat brick-budget)
+               vertical-scale downsample repeat brick-budget device-brick-budget)
   list(APPEND cases "render|${option}|@|--demo --out ${WORK}/r.png")
 endforeach()
 foreach(value "@,40,1" "120,@,1" "120,40,@")
@@ -46,8 +46,9 @@ foreach(value "@,1,1" "1,@,1" "1,1,@")
 endforeach()
 # The workspace's own option: it needs a display to run (scripts/test has Xvfb).
 list(APPEND cases "gui|demo-size|@|--screenshot ${WORK}/shot.png")
+list(APPEND cases "gui|gpu-brick-budget|@|--screenshot ${WORK}/shot.png")
 if(NOT DEFINED ENV{DISPLAY})
-  message(WARNING "no DISPLAY: the workspace's --demo-size is not tried")
+  message(WARNING "no DISPLAY: the workspace's --demo-size and --gpu-brick-budget are not tried")
 endif()
 
 # Completeness: each command's value options are numeric cases or text options.

@@ -64,9 +64,13 @@ int runRender(const QStringList& arguments) {
         {"stream",
          "Stream the volume's bricks from its HDF5 store (volume.h5) instead of reading it into "
          "memory: the first frame from the coarsest level, then frames with the bricks each asked "
-         "for, until none is missing (CPU backend)."},
+         "for, until none is missing."},
         {"brick-budget",
          "With --stream: the memory for bricks, in MiB (0: a quarter of this machine's memory).",
+         "MiB", "0"},
+        {"device-brick-budget",
+         "With --stream on the CUDA backend: the GPU memory for bricks, in MiB (0: half of the "
+         "device's free memory).",
          "MiB", "0"},
         {"stats", "Print JSON with samples taken, ms per frame and the backend."},
     });
@@ -105,16 +109,14 @@ int runRender(const QStringList& arguments) {
         params.background = {0.08f, 0.09f, 0.11f};
         int factor = integerOption(parser, "downsample", 1, 64);
         const int repeat = integerOption(parser, "repeat", 1, 1000);
-        render::Backend backend = render::parseBackend(parser.value("backend").toStdString());
+        const render::Backend backend = render::parseBackend(parser.value("backend").toStdString());
         const bool stream = parser.isSet("stream");
         const int budgetMiB = integerOption(parser, "brick-budget", 0, 1 << 30);
+        const int deviceBudgetMiB = integerOption(parser, "device-brick-budget", 0, 1 << 30);
         if (stream) {
-            if (backend == render::Backend::Cuda)
-                throw Error("--stream renders on the CPU backend only (--backend cpu or auto)");
             if (factor > 1) throw Error("--stream and --downsample exclude each other");
             if (parser.isSet("demo"))
                 throw Error("--stream needs --volume: a dataset stored as HDF5");
-            backend = render::Backend::Cpu;
         }
 
         const std::filesystem::path source =
@@ -162,6 +164,7 @@ int runRender(const QStringList& arguments) {
 
         std::string chosen;
         auto renderer = render::createRenderer(backend, &chosen);
+        renderer->setBrickBudget(std::size_t(deviceBudgetMiB) << 20);
         render::DownsampledVolume reduced;
         if (factor > 1) {
             reduced = render::downsampleVolume(scene.volume, factor);
@@ -225,6 +228,7 @@ int runRender(const QStringList& arguments) {
                     {"bytes_loaded", streaming.bytesLoaded},
                     {"load_ms", streaming.loadMilliseconds},
                     {"bricks_left_out", streaming.bricksSkipped},
+                    {"device_uploads", streaming.deviceUploads},
                     {"bricks_missing", stats.bricks.missing.size()},
                     {"bricks_used", stats.bricks.used.size()},
                     {"coarser_samples", stats.bricks.coarserSamples},

@@ -106,6 +106,7 @@ std::shared_ptr<const render::BrickedVolume> StreamedVolume::snapshot(bool level
     if (v->levels.size() != layout.levels.size())
         throw Error(store_->path().string(), "its levels are not the halvings of level 0");
     v->levelOfDetail = levelOfDetail;
+    v->source = identity_;
     const int coarsest = static_cast<int>(v->levels.size()) - 1;
     auto pageOf = [&](const BrickKey& key) -> const void*& {
         render::BrickedVolume::Level& level = v->levels[static_cast<std::size_t>(key.level)];
@@ -166,7 +167,8 @@ StreamedRenderReport renderStreamed(render::Renderer& renderer, render::Scene& s
         scene.bricks = volume.snapshot(levelOfDetail);
         report.last = renderer.render(scene, image);
         if (report.frames++ == 0) report.first = report.last;
-        if (report.last.cancelled || report.last.bricks.missing.empty() ||
+        const render::BrickUse& use = report.last.bricks;
+        if (report.last.cancelled || (use.missing.empty() && use.uploads == 0) ||
             report.frames >= maxFrames)
             break;
         const auto start = std::chrono::steady_clock::now();
@@ -177,7 +179,9 @@ StreamedRenderReport renderStreamed(render::Renderer& renderer, render::Scene& s
         report.bricksLoaded += loaded.bricks;
         report.bytesLoaded += loaded.bytes;
         report.bricksSkipped = loaded.skipped;
-        if (loaded.bricks == 0) break;  // the budget is full: this is as good as it gets
+        report.deviceUploads += use.uploads;
+        // Neither the host's budget nor the renderer's device pool took more: as good as it gets.
+        if (loaded.bricks == 0 && use.uploads == 0) break;
     }
     return report;
 }

@@ -127,3 +127,41 @@ TEST(StreamedVolume, SmallViewLoadsCoarserBricks) {
     EXPECT_GT(coarser, 0);
     EXPECT_LT(levelZero, 480);
 }
+
+// A renderer with a device pool (CUDA's) reports the bricks it began copying to the device as
+// uploads, with none missing on the host: the rounds go on while it does, and stop when a frame
+// starts no upload.
+TEST(StreamedVolume, RoundsGoOnWhileTheRendererUploads) {
+    struct PoolingRenderer final : render::Renderer {
+        render::CpuRenderer cpu{2};
+        int frames = 0;
+        std::string name() const override { return "pooling"; }
+        bool rendersBricks() const override { return true; }
+        render::RenderStats render(const render::Scene& scene, render::Image& image) override {
+            render::RenderStats stats = cpu.render(scene, image);
+            ++frames;
+            stats.bricks.missing.clear();  // the host has them all; the device not yet
+            stats.bricks.uploads = frames < 3 ? 5 : 0;
+            return stats;
+        }
+    };
+    StoreFixture f;
+    StreamedVolume volume(f.store, std::size_t{1} << 30);
+    render::Scene scene = f.streamedScene(volume);
+    PoolingRenderer renderer;
+    render::Image image;
+    image.resize(32, 32);
+    const StreamedRenderReport report = renderStreamed(renderer, scene, volume, image);
+    EXPECT_EQ(report.frames, 3);
+    EXPECT_EQ(report.deviceUploads, 10u);
+}
+
+// Snapshots name their volume, so that a device pool is kept for one volume and dropped for
+// another.
+TEST(StreamedVolume, SnapshotsNameTheirVolume) {
+    StoreFixture f;
+    StreamedVolume a(f.store, std::size_t{1} << 30), b(f.store, std::size_t{1} << 30);
+    EXPECT_NE(a.snapshot()->source, 0u);
+    EXPECT_EQ(a.snapshot()->source, a.snapshot()->source);
+    EXPECT_NE(a.snapshot()->source, b.snapshot()->source);
+}

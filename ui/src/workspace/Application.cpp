@@ -23,6 +23,7 @@
 #include "penumbra/synthetic/Synthetic.h"
 #include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/RenderService.h"
 
 namespace penumbra::ui {
 
@@ -37,6 +38,10 @@ void addApplicationOptions(QCommandLineParser& parser) {
     parser.addOption({QStringLiteral("stream"),
                       QStringLiteral("Stream an HDF5 store's survey brick by brick even where it "
                                      "would fit in memory (larger ones always are).")});
+    parser.addOption({QStringLiteral("gpu-brick-budget"),
+                      QStringLiteral("GPU memory for a streamed survey's bricks on the CUDA "
+                                     "renderer, in MiB (default: half of the free memory)."),
+                      QStringLiteral("MiB")});
     parser.addOption({QStringLiteral("screenshot"),
                       QStringLiteral("Save a PNG of the whole window once it is shown, then quit."),
                       QStringLiteral("FILE")});
@@ -113,7 +118,18 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
             return fail(QObject::tr("--demo-size must be a whole number in [32, 2048], not '%1'")
                             .arg(parser.value(QStringLiteral("demo-size"))));
     }
+    std::size_t gpuBrickBudget = 0;
+    if (parser.isSet(QStringLiteral("gpu-brick-budget"))) {
+        bool ok = false;
+        const qlonglong mib = parser.value(QStringLiteral("gpu-brick-budget")).toLongLong(&ok);
+        if (!ok || mib < 1 || mib > (qlonglong(1) << 30))
+            return fail(QObject::tr("--gpu-brick-budget must be a whole number of MiB in [1, "
+                                    "1073741824], not '%1'")
+                            .arg(parser.value(QStringLiteral("gpu-brick-budget"))));
+        gpuBrickBudget = static_cast<std::size_t>(mib) << 20;
+    }
     MainWindow window(backend);
+    window.renderService()->setBrickBudget(gpuBrickBudget);
     if (parser.isSet(QStringLiteral("stream")))
         window.projectController()->setStoreAccess(StoreAccess::Streamed);
     if (unattended)

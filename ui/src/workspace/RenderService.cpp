@@ -47,18 +47,29 @@ void RenderService::request(const render::Scene& scene, int width, int height,
         render::Renderer& renderer = rendererFor(scene);
         render::DeviceImageRendering* device = renderer.deviceImages();
         render::RenderStats stats;
+        // A streamed frame's missing bricks go into the host cache, and the bricks its renderer
+        // began copying to its device pool count too: either way the next frame has more.
+        auto loadBricks = [&streamed](const render::RenderStats& st) -> std::size_t {
+            if (!streamed) return 0;
+            const std::size_t loaded =
+                st.bricks.missing.empty() ? 0 : streamed->load(st.bricks).bricks;
+            return loaded + st.bricks.uploads;
+        };
         if (destination == FrameDestination::Device && device) {
             DeviceFrame frame = device->renderDeviceImage(scene, width, height, stats);
             if (stats.cancelled || !frame) return {};  // a newer request is waiting
+            const std::size_t loaded = loadBricks(stats);
             ++delivered_;
-            return [this, frame, stats, quality] { emit deviceFrameReady(frame, stats, quality); };
+            return [this, frame, stats, quality, loaded, streaming = streamed != nullptr] {
+                if (streaming) emit bricksLoaded(quality, loaded);
+                emit deviceFrameReady(frame, stats, quality);
+            };
         }
         render::Image image;
         image.resize(width, height);
         stats = renderer.render(scene, image);
         if (stats.cancelled) return {};  // a newer request is waiting, or the volume is going
-        std::size_t loaded = 0;
-        if (streamed && !stats.bricks.missing.empty()) loaded = streamed->load(stats.bricks).bricks;
+        const std::size_t loaded = loadBricks(stats);
         const auto rgba = image.toRgba8(scene.params.background);
         QImage frame(width, height, QImage::Format_RGBA8888);
         for (int y = 0; y < height; ++y)

@@ -41,8 +41,9 @@ class RenderService : public QObject {
     // Asks for a frame of `width` × `height` (already scaled for the quality level). A Device
     // frame from a renderer without the capability is rendered to the host instead.
     // A streamed scene (Scene::bricks from `streamed`) renders on a renderer that samples bricks
-    // (the CPU's, where the chosen one does not); after the frame, the bricks it found missing
-    // are loaded into `streamed`, and bricksLoaded says that a new frame would show more.
+    // (the CPU's or the CUDA one's; a CPU renderer where the chosen one does not); after the
+    // frame, the bricks it found missing are loaded into `streamed`, and bricksLoaded says that a
+    // new frame would show more (those, or those the renderer began copying to its device pool).
     void request(const render::Scene& scene, int width, int height,
                  FrameDestination destination = FrameDestination::Host,
                  std::shared_ptr<StreamedVolume> streamed = nullptr);
@@ -52,6 +53,9 @@ class RenderService : public QObject {
     // longer touches the scene's voxels (call before the volume goes away).
     void cancelAndWait();
     // After cancelAndWait, when the volume goes for good: the renderer drops its copies of it.
+    // The device memory for a streamed survey's bricks (Renderer::setBrickBudget; 0: the
+    // renderer's default). Before the first frame.
+    void setBrickBudget(std::size_t bytes) { renderer_->setBrickBudget(bytes); }
     void releaseVolumeCopies() {
         renderer_->releaseVolumeCopies();
         if (brickRenderer_) brickRenderer_->releaseVolumeCopies();
@@ -68,9 +72,9 @@ class RenderService : public QObject {
                           const penumbra::render::RenderStats& stats,
                           penumbra::render::Quality quality);
     void renderFailed(const QString& message);
-    // A streamed frame of `quality` is done and the bricks it found missing are loaded
-    // (`bricks` of them; 0: nothing more to show, or the budget is full). Just before its
-    // frameReady.
+    // A streamed frame of `quality` is done and the bricks it found missing are loaded or on
+    // their way to the renderer's device pool (`bricks` of them; 0: nothing more to show, or the
+    // budgets are full). Just before its frameReady or deviceFrameReady.
     void bricksLoaded(penumbra::render::Quality quality, std::size_t bricks);
 
   private:

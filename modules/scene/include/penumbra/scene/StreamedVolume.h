@@ -57,6 +57,7 @@ struct StreamedRenderReport {
     render::RenderStats last;   // the converged frame
     int frames = 0;
     std::size_t bricksLoaded = 0, bytesLoaded = 0, bricksSkipped = 0;
+    std::size_t deviceUploads = 0;  // bricks the renderer copied into its device pool
     double loadMilliseconds = 0.0;
 };
 StreamedRenderReport renderStreamed(render::Renderer& renderer, render::Scene& scene,
