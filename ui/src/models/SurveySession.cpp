@@ -1,5 +1,7 @@
 #include "penumbra/ui/SurveySession.h"
 
+#include <QElapsedTimer>
+#include <QLoggingCategory>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,6 +13,10 @@
 #include "penumbra/scene/RenderScene.h"
 
 namespace penumbra::ui {
+
+// Debug: how long each streamed slice took from its request to the view (off by default; on with
+// QT_LOGGING_RULES="penumbra.session.debug=true").
+Q_LOGGING_CATEGORY(lcSession, "penumbra.session", QtInfoMsg)
 
 const char* axisName(SliceAxis axis) {
     switch (axis) {
@@ -232,13 +238,18 @@ SurveySession::ShownSlice SurveySession::slice(SliceAxis axis) {
         // A newer position replaces a read not begun; one under way finishes and is dropped.
         full.reading = index;
         std::shared_ptr<const VolumeStore> store = dataset_.store;
+        QElapsedTimer requested;
+        requested.start();
         sliceReads_[static_cast<std::size_t>(a)]->replace(
-            [this, store, axis, a, index](const ProgressCallback&) -> std::function<void()> {
+            [this, store, axis, a, index,
+             requested](const ProgressCallback&) -> std::function<void()> {
                 auto slice = std::make_shared<Slice2D>(
                     axis == SliceAxis::Inline      ? store->inlineSlice(0, index)
                     : axis == SliceAxis::Crossline ? store->crosslineSlice(0, index)
                                                    : store->timeSlice(0, index));
-                return [this, axis, a, index, slice] {
+                return [this, axis, a, index, slice, requested] {
+                    qCDebug(lcSession).noquote() << "full-resolution" << axisName(axis) << "slice"
+                                                 << index << "after" << requested.elapsed() << "ms";
                     FullSlice& f = fullSlices_[static_cast<std::size_t>(a)];
                     if (f.reading == index) f.reading = -1;
                     f.index = index;
