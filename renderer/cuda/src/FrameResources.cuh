@@ -228,11 +228,14 @@ struct FrameResources {
         PENUMBRA_CUDA(cudaMemcpy(p.hostFlags.data(), p.flags.data, p.hostFlags.size(),
                                  cudaMemcpyDeviceToHost));
         BrickPoolResidency::Plan plan = p.residency->afterFrame(p.hostFlags.data(), snapshot);
-        copyUploads(plan.uploads);
+        // A snapshot that names no volume gets a new pool every frame (ensureBrickPool): uploads
+        // for it would be lost, and a caller waiting for them would never see the last.
+        const bool kept = snapshot.source != 0;
+        if (kept) copyUploads(plan.uploads);
         BrickUse use;
         use.missing = std::move(plan.hostMissing);
         use.used = std::move(plan.used);
-        use.uploads = plan.uploads.size();
+        use.uploads = kept ? plan.uploads.size() : 0;
         return use;
     }
 
