@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "SceneBuilders.h"
 #include "penumbra/render/BrickedVolume.h"
 
 namespace penumbra::render::test {
@@ -82,5 +83,41 @@ struct BrickPyramid {
         return v;
     }
 };
+
+// The occlusion fixture with slice planes, as uint8 codes or as floats (code − 127.5) / 127.5.
+struct StreamedFixture {
+    OcclusionFixture base;
+    std::vector<float> floats;
+    StreamedFixture(bool asFloats, Shading shading) {
+        base.view(35.0f, 25.0f, false);
+        base.scene.params.shading = shading;
+        base.scene.planes = {{0, 20.5f}, {1, 13.25f}};
+        if (asFloats) {
+            for (uint8_t v : base.voxels) floats.push_back((v - 127.5f) / 127.5f);
+            base.scene.volume.voxels = floats.data();
+            base.scene.volume.format = VoxelFormat::Float32;
+            base.scene.transfer.valueMin = -1.0f;
+            base.scene.transfer.valueMax = 1.0f;
+        }
+    }
+    Scene& scene() { return base.scene; }
+};
+
+// The fixture's volume as a pyramid of bricks of brickSize.
+template <typename Voxel>
+BrickPyramid<Voxel> pyramidOf(StreamedFixture& f, int brickSize) {
+    if constexpr (std::is_same_v<Voxel, float>)
+        return BrickPyramid<float>(f.floats, f.base.dims, brickSize);
+    else
+        return BrickPyramid<uint8_t>(f.base.voxels, f.base.dims, brickSize);
+}
+
+// The streamed scene of an in-core one: its voxels replaced by the snapshot.
+inline Scene streamedScene(const Scene& inCore, std::shared_ptr<const BrickedVolume> bricks) {
+    Scene s = inCore;
+    s.volume.voxels = nullptr;
+    s.bricks = std::move(bricks);
+    return s;
+}
 
 }  // namespace penumbra::render::test

@@ -137,31 +137,6 @@ Image replayFrame(const Scene& scene, int size, HostPool<Voxel>& pool) {
     return imageOf(accumulators, size, size);
 }
 
-// The scene of the occlusion fixture with slice planes, as uint8 codes or floats.
-struct PagedFixture {
-    OcclusionFixture base;
-    std::vector<float> floats;
-    PagedFixture(bool asFloats, Shading shading) {
-        base.view(35.0f, 25.0f, false);
-        base.scene.params.shading = shading;
-        base.scene.planes = {{0, 20.5f}, {1, 13.25f}};
-        if (asFloats) {
-            for (uint8_t v : base.voxels) floats.push_back((v - 127.5f) / 127.5f);
-            base.scene.volume.voxels = floats.data();
-            base.scene.volume.format = VoxelFormat::Float32;
-            base.scene.transfer.valueMin = -1.0f;
-            base.scene.transfer.valueMax = 1.0f;
-        }
-    }
-};
-
-Scene streamedScene(const Scene& inCore, std::shared_ptr<const BrickedVolume> bricks) {
-    Scene s = inCore;
-    s.volume.voxels = nullptr;
-    s.bricks = std::move(bricks);
-    return s;
-}
-
 // A snapshot of exactly what the pool holds.
 template <typename Voxel>
 std::shared_ptr<BrickedVolume> poolSnapshot(const BrickPyramid<Voxel>& pyramid,
@@ -215,19 +190,11 @@ std::size_t pagesIn(const BrickedVolume& layout) {
     return n;
 }
 
-template <typename Voxel>
-BrickPyramid<Voxel> pyramidOf(PagedFixture& f, int brickSize) {
-    if constexpr (std::is_same_v<Voxel, float>)
-        return BrickPyramid<float>(f.floats, f.base.dims, brickSize);
-    else
-        return BrickPyramid<uint8_t>(f.base.voxels, f.base.dims, brickSize);
-}
-
 // Everything on the host, a pool for every brick: the rounds converge and the last frame is the
 // CPU's streamed frame (and so the in-core one) bit for bit, at full and at coarse footprints.
 template <typename Voxel>
 void fullPoolIsTheCpuImage(Shading shading, int brickSize, bool levelOfDetail, int size) {
-    PagedFixture f(std::is_same_v<Voxel, float>, shading);
+    StreamedFixture f(std::is_same_v<Voxel, float>, shading);
     const auto pyramid = pyramidOf<Voxel>(f, brickSize);
     const Scene scene = streamedScene(
         f.base.scene, pyramid.snapshot([](const BrickId&) { return true; }, levelOfDetail));
@@ -268,7 +235,7 @@ TEST(PagedReplay, FullPoolGivesTheCpuImageAtCoarseFootprints) {
 // rest skipped; that frame is the CPU's frame of a snapshot of what the pool holds, bit for bit,
 // and wants exactly the bricks the CPU finds missing there.
 TEST(PagedReplay, SmallPoolConvergesToTheCpuImageOfItsResidency) {
-    PagedFixture f(false, Shading::DirectionalOcclusion);
+    StreamedFixture f(false, Shading::DirectionalOcclusion);
     const auto pyramid = pyramidOf<uint8_t>(f, 8);
     const Scene scene =
         streamedScene(f.base.scene, pyramid.snapshot([](const BrickId&) { return true; }, true));
@@ -296,7 +263,7 @@ TEST(PagedReplay, SmallPoolConvergesToTheCpuImageOfItsResidency) {
 // Bricks the host has not loaded come back as missing for the caller to load, not as uploads;
 // the frame samples a coarser level there meanwhile.
 TEST(PagedReplay, BricksTheHostLacksAreReportedMissing) {
-    PagedFixture f(true, Shading::DirectionalOcclusion);
+    StreamedFixture f(true, Shading::DirectionalOcclusion);
     const auto pyramid = pyramidOf<float>(f, 8);
     auto chequer = [](const BrickId& id) {
         return id.level > 0 || (id.index.x + id.index.y + id.index.z) % 2 == 0;
@@ -317,7 +284,7 @@ TEST(PagedReplay, BricksTheHostLacksAreReportedMissing) {
 
 // The comparison can fail: a pool whose two slots read each other's voxels.
 TEST(PagedReplay, AWrongSlotIsCaught) {
-    PagedFixture f(false, Shading::DirectionalOcclusion);
+    StreamedFixture f(false, Shading::DirectionalOcclusion);
     const auto pyramid = pyramidOf<uint8_t>(f, 8);
     const Scene scene =
         streamedScene(f.base.scene, pyramid.snapshot([](const BrickId&) { return true; }));

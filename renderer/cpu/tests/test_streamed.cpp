@@ -33,25 +33,6 @@ struct Case {
     int brickSize;
 };
 
-// The occlusion fixture with slice planes, as uint8 codes or as floats (code − 127.5) / 127.5.
-struct StreamedFixture {
-    OcclusionFixture base;
-    std::vector<float> floats;
-    explicit StreamedFixture(const Case& c) {
-        base.view(35.0f, 25.0f, false);
-        base.scene.params.shading = c.shading;
-        base.scene.planes = {{0, 20.5f}, {1, 13.25f}};
-        if (c.floats) {
-            for (uint8_t v : base.voxels) floats.push_back((v - 127.5f) / 127.5f);
-            base.scene.volume.voxels = floats.data();
-            base.scene.volume.format = VoxelFormat::Float32;
-            base.scene.transfer.valueMin = -1.0f;
-            base.scene.transfer.valueMax = 1.0f;
-        }
-    }
-    Scene& scene() { return base.scene; }
-};
-
 // Pixels that are not bit for bit equal (a count rather than gtest's dump of two images).
 int differingPixels(const Image& a, const Image& b) {
     if (a.pixels.size() != b.pixels.size()) return -1;
@@ -69,29 +50,13 @@ Image render(const Scene& scene, int size, RenderStats* stats = nullptr, int thr
     return image;
 }
 
-// The streamed scene of a fixture: its voxels replaced by the snapshot.
-Scene streamed(const Scene& inCore, std::shared_ptr<const BrickedVolume> bricks) {
-    Scene s = inCore;
-    s.volume.voxels = nullptr;
-    s.bricks = std::move(bricks);
-    return s;
-}
-
-template <typename Voxel>
-BrickPyramid<Voxel> pyramidOf(StreamedFixture& f, int brickSize) {
-    if constexpr (std::is_same_v<Voxel, float>)
-        return BrickPyramid<float>(f.floats, f.base.dims, brickSize);
-    else
-        return BrickPyramid<uint8_t>(f.base.voxels, f.base.dims, brickSize);
-}
-
 template <typename Voxel>
 void residentIsInCore(const Case& c) {
-    StreamedFixture f(c);
+    StreamedFixture f(c.floats, c.shading);
     const auto pyramid = pyramidOf<Voxel>(f, c.brickSize);
     RenderStats stats;
     const Image expected = render(f.scene(), 64);
-    const Image actual = render(streamed(f.scene(), pyramid.snapshot(everything)), 64, &stats);
+    const Image actual = render(streamedScene(f.scene(), pyramid.snapshot(everything)), 64, &stats);
     EXPECT_EQ(differingPixels(actual, expected), 0) << "pixels not the in-core renderer's";
     EXPECT_TRUE(stats.bricks.missing.empty());
     EXPECT_EQ(stats.bricks.coarserSamples, 0u);
@@ -129,15 +94,15 @@ TEST(StreamedRender, ResidentFloatEA) {
 // still reads level 0 only (and equals the in-core frame); one whose pixels cover 4+ voxels reads
 // coarser levels, and comes close to the in-core frame.
 TEST(StreamedRender, LevelFollowsThePixelFootprint) {
-    StreamedFixture f({false, DO, 8});
+    StreamedFixture f(false, DO);
     const auto pyramid = pyramidOf<uint8_t>(f, 8);
     const auto all = pyramid.snapshot(everything, true);
     RenderStats stats;
-    const Image fine = render(streamed(f.scene(), all), 160, &stats);
+    const Image fine = render(streamedScene(f.scene(), all), 160, &stats);
     EXPECT_EQ(differingPixels(fine, render(f.scene(), 160)), 0);
     for (const BrickId& id : stats.bricks.used) EXPECT_EQ(id.level, 0);
 
-    const Image coarse = render(streamed(f.scene(), all), 12, &stats);
+    const Image coarse = render(streamedScene(f.scene(), all), 12, &stats);
     const auto coarser = std::count_if(stats.bricks.used.begin(), stats.bricks.used.end(),
                                        [](const BrickId& id) { return id.level > 0; });
     EXPECT_GT(coarser, 0);
@@ -157,11 +122,12 @@ TEST(StreamedRender, LevelFollowsThePixelFootprint) {
 // Only the coarsest level resident: the frame samples it everywhere, reports the level-0 bricks
 // it wanted, and once they are resident the next frame is the in-core one.
 TEST(StreamedRender, MissingBricksFallBackThenConverge) {
-    StreamedFixture f({true, DO, 8});
+    StreamedFixture f(true, DO);
     const auto pyramid = pyramidOf<float>(f, 8);
     RenderStats stats;
-    const Image first = render(
-        streamed(f.scene(), pyramid.snapshot([](const BrickId&) { return false; })), 48, &stats);
+    const Image first =
+        render(streamedScene(f.scene(), pyramid.snapshot([](const BrickId&) { return false; })), 48,
+               &stats);
     EXPECT_GT(stats.bricks.coarserSamples, 0u);
     ASSERT_FALSE(stats.bricks.missing.empty());
     const int coarsest = static_cast<int>(pyramid.layout.levels.size()) - 1;
@@ -174,7 +140,7 @@ TEST(StreamedRender, MissingBricksFallBackThenConverge) {
     auto requested = [&](const BrickId& id) {
         return std::find(wanted.begin(), wanted.end(), id) != wanted.end();
     };
-    const Image second = render(streamed(f.scene(), pyramid.snapshot(requested)), 48, &stats);
+    const Image second = render(streamedScene(f.scene(), pyramid.snapshot(requested)), 48, &stats);
     EXPECT_TRUE(stats.bricks.missing.empty());
     EXPECT_EQ(stats.bricks.coarserSamples, 0u);
     EXPECT_EQ(differingPixels(second, expected), 0);
@@ -185,14 +151,14 @@ TEST(StreamedRender, MissingBricksFallBackThenConverge) {
 // Half the level-0 bricks resident (a chequerboard): the image, the samples that fell back and
 // the bricks reported do not depend on the thread count.
 TEST(StreamedRender, PartialResidencyIndependentOfThreads) {
-    StreamedFixture f({false, DO, 8});
+    StreamedFixture f(false, DO);
     const auto pyramid = pyramidOf<uint8_t>(f, 8);
     const auto half = pyramid.snapshot([](const BrickId& id) {
         return id.level == 0 && (id.index.x + id.index.y + id.index.z) % 2 == 0;
     });
     RenderStats one, three;
-    const Image a = render(streamed(f.scene(), half), 48, &one, 1);
-    const Image b = render(streamed(f.scene(), half), 48, &three, 3);
+    const Image a = render(streamedScene(f.scene(), half), 48, &one, 1);
+    const Image b = render(streamedScene(f.scene(), half), 48, &three, 3);
     EXPECT_EQ(differingPixels(a, b), 0);
     EXPECT_EQ(one.bricks.coarserSamples, three.bricks.coarserSamples);
     EXPECT_GT(one.bricks.coarserSamples, 0u);
@@ -206,7 +172,7 @@ TEST(StreamedRender, PartialResidencyIndependentOfThreads) {
 TEST(StreamedRender, VectorMarchIsTheScalarMarch) {
     for (bool floats : {false, true})
         for (Shading shading : {DO, EA}) {
-            StreamedFixture f({floats, shading, 8});
+            StreamedFixture f(floats, shading);
             f.scene().params.absorption = 4.0f;  // rays terminate inside the volume
             auto half = [](const BrickId& id) {
                 return (id.index.x + id.index.y + id.index.z + id.level) % 2 == 0;
@@ -220,7 +186,7 @@ TEST(StreamedRender, VectorMarchIsTheScalarMarch) {
                 codePyramid.emplace(pyramidOf<uint8_t>(f, 8));
             const auto bricks =
                 floats ? floatPyramid->snapshot(half, true) : codePyramid->snapshot(half, true);
-            const Scene s = streamed(f.scene(), bricks);
+            const Scene s = streamedScene(f.scene(), bricks);
             RenderStats vectorStats, scalarStats;
             CpuRenderer vector(2), scalar(2);
             scalar.setVectorised(false);
@@ -240,10 +206,10 @@ TEST(StreamedRender, VectorMarchIsTheScalarMarch) {
 
 // Picking on a streamed volume finds what it finds in memory.
 TEST(StreamedRender, PickMatchesInCore) {
-    StreamedFixture f({false, EA, 8});
+    StreamedFixture f(false, EA);
     f.scene().planes.clear();
     const auto pyramid = pyramidOf<uint8_t>(f, 8);
-    const Scene s = streamed(f.scene(), pyramid.snapshot(levelZero));
+    const Scene s = streamedScene(f.scene(), pyramid.snapshot(levelZero));
     int hits = 0;
     for (int y = 4; y < 64; y += 9)
         for (int x = 4; x < 64; x += 9) {
@@ -259,12 +225,12 @@ TEST(StreamedRender, PickMatchesInCore) {
 }
 
 TEST(StreamedRender, RejectsAnInconsistentPyramid) {
-    StreamedFixture f({false, DO, 8});
+    StreamedFixture f(false, DO);
     const auto pyramid = pyramidOf<uint8_t>(f, 8);
     auto noCoarsest = pyramid.snapshot(everything);
     noCoarsest->levels.back().pages.front() = nullptr;
-    EXPECT_THROW(render(streamed(f.scene(), noCoarsest), 16), RenderError);
+    EXPECT_THROW(render(streamedScene(f.scene(), noCoarsest), 16), RenderError);
     auto wrongShape = pyramid.snapshot(everything);
     wrongShape->levels[1].dims.x += 1;
-    EXPECT_THROW(render(streamed(f.scene(), wrongShape), 16), RenderError);
+    EXPECT_THROW(render(streamedScene(f.scene(), wrongShape), 16), RenderError);
 }
