@@ -239,11 +239,7 @@ class BrickedSampler {
                 v[corner] = Filter::load(c.page + offset);
             }
         }
-        const float c00 = lerp(v[0], v[1], fx);
-        const float c10 = lerp(v[2], v[3], fx);
-        const float c01 = lerp(v[4], v[5], fx);
-        const float c11 = lerp(v[6], v[7], fx);
-        out = lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+        out = trilinearCorners(v, fx, fy, fz);
         return true;
     }
 

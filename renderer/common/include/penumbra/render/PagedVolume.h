@@ -94,6 +94,18 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE int levelForFootprint(float footprint, bool lev
     return level < maxLevel ? level : maxLevel;
 }
 
+// The trilinear value from a sample's 8 corners (corner (i, j, k) at v[i + 2j + 4k]) and its
+// weights: x first, then y, then z, the order both the CPU's BrickedSampler and the device pool
+// use, so that their values agree bit for bit.
+PENUMBRA_HD PENUMBRA_FORCEINLINE float trilinearCorners(const float v[8], float fx, float fy,
+                                                        float fz) {
+    const float c00 = lerp(v[0], v[1], fx);
+    const float c10 = lerp(v[2], v[3], fx);
+    const float c01 = lerp(v[4], v[5], fx);
+    const float c11 = lerp(v[6], v[7], fx);
+    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+}
+
 // Level `level`'s trilinear value at level-0 voxel coordinate u0, or false where a brick that its
 // 8 corners read is not in the pool (flagged as wanted when `request`). Pages supplies
 //   int32_t slot(int page): the slot holding the page-table entry's brick, or kNotInPool;
@@ -171,11 +183,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE bool pagedSampleLevel(const PagedLayout& l, con
                 slot, (cx - cbx * n) + (cy - cby * n) * cex + (cz - cbz * n) * cex * cey);
         }
     }
-    const float c00 = lerp(v[0], v[1], fx);
-    const float c10 = lerp(v[2], v[3], fx);
-    const float c01 = lerp(v[4], v[5], fx);
-    const float c11 = lerp(v[6], v[7], fx);
-    out = lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+    out = trilinearCorners(v, fx, fy, fz);
     return true;
 }
 
