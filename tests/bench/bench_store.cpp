@@ -1,7 +1,9 @@
 // Volume store read benchmark: for each file given (a .pvol or an HDF5 store, .h5), the time to
 // open it and read the middle inline, crossline and time slice of full resolution (and, for a
-// store, of its coarsest level), with the file dropped from the page cache first (posix_fadvise
-// DONTNEED: "cold") and again once cached ("warm"); then the whole full-resolution cube, cold.
+// store, of its coarsest level and of the level the slice views read between the two, each
+// axis's intermediateSliceLevel within kSlicePreviewBudget: the cell names it), with the file
+// dropped from the page cache first (posix_fadvise DONTNEED: "cold") and again once cached
+// ("warm"); then the whole full-resolution cube, cold.
 //   bench_store FILE...
 #include <fcntl.h>
 #include <unistd.h>
@@ -10,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <string>
 
 #include "penumbra/store/Hdf5Store.h"
 #include "penumbra/volume/VolumeFile.h"
@@ -41,20 +44,39 @@ struct Slices {
     double open, inlineMs, crosslineMs, timeMs;
 };
 
-// One line of the table: open + each slice, timed separately; `coarse` reads the store's
-// coarsest level.
-Slices timeSlices(const std::filesystem::path& path, bool coarse) {
+enum class Level { Full, Intermediate, Coarsest };
+
+// One line of the table: open + each slice, timed separately, at `which` level; a cell of the
+// intermediate line names its level ("—": none, level 0 or the coarsest is read instead).
+Slices timeSlices(const std::filesystem::path& path, Level which, std::string cells[3]) {
     Slices t{};
     float sink = 0;
     if (path.extension() == kStoreFileExtension) {
         std::unique_ptr<VolumeStore> store;
         t.open = ms([&] { store = openHdf5Store(path); });
-        const int level = coarse ? int(store->layout().levels.size()) - 1 : 0;
-        const VolumeShape s = store->layout().levels[std::size_t(level)];
-        t.inlineMs = ms([&] { sink += store->inlineSlice(level, s.inlines / 2).values[0]; });
-        t.crosslineMs =
-            ms([&] { sink += store->crosslineSlice(level, s.crosslines / 2).values[0]; });
-        t.timeMs = ms([&] { sink += store->timeSlice(level, s.samples / 2).values[0]; });
+        const StoreLayout& layout = store->layout();
+        double* times[3] = {&t.inlineMs, &t.crosslineMs, &t.timeMs};
+        for (int axis = 0; axis < 3; ++axis) {
+            const auto step = intermediateSliceLevel(layout, axis, kSlicePreviewBudget);
+            if (which == Level::Intermediate && !step) {
+                cells[axis] = "—";
+                continue;
+            }
+            const int level = which == Level::Full       ? 0
+                              : which == Level::Coarsest ? int(layout.levels.size()) - 1
+                                                         : *step;
+            const VolumeShape s = layout.levels[std::size_t(level)];
+            *times[axis] = ms([&] {
+                sink += axis == 0   ? store->inlineSlice(level, s.inlines / 2).values[0]
+                        : axis == 1 ? store->crosslineSlice(level, s.crosslines / 2).values[0]
+                                    : store->timeSlice(level, s.samples / 2).values[0];
+            });
+            char cell[64];
+            std::snprintf(cell, sizeof cell,
+                          which == Level::Intermediate ? "%.1f (level %d)" : "%.1f", *times[axis],
+                          level);
+            cells[axis] = cell;
+        }
     } else {
         Volume v;
         t.open = ms([&] { v = openVolume(path); });
@@ -62,6 +84,12 @@ Slices timeSlices(const std::filesystem::path& path, bool coarse) {
         t.inlineMs = ms([&] { sink += v.inlineSlice(s.inlines / 2).values[0]; });
         t.crosslineMs = ms([&] { sink += v.crosslineSlice(s.crosslines / 2).values[0]; });
         t.timeMs = ms([&] { sink += v.timeSlice(s.samples / 2).values[0]; });
+        const double values[3] = {t.inlineMs, t.crosslineMs, t.timeMs};
+        for (int axis = 0; axis < 3; ++axis) {
+            char cell[32];
+            std::snprintf(cell, sizeof cell, "%.1f", values[axis]);
+            cells[axis] = cell;
+        }
     }
     if (sink == 12345.678f) std::printf(" ");
     return t;
@@ -81,14 +109,18 @@ int main(int argc, char** argv) {
         const std::filesystem::path path = argv[i];
         const double mb = double(std::filesystem::file_size(path)) / 1e6;
         const bool isStore = path.extension() == kStoreFileExtension;
-        for (const bool coarse : {false, true}) {
-            if (coarse && !isStore) continue;
+        for (const Level which : {Level::Full, Level::Intermediate, Level::Coarsest}) {
+            if (which != Level::Full && !isStore) continue;
             for (const char* cache : {"cold", "warm"}) {
                 if (cache[0] == 'c') dropFromPageCache(path);
-                const Slices t = timeSlices(path, coarse);
-                std::printf("| %s | %.0f | %s | %s | %.1f | %.1f | %.1f | %.1f |\n",
-                            label(path).c_str(), mb, coarse ? "coarsest" : "0", cache, t.open,
-                            t.inlineMs, t.crosslineMs, t.timeMs);
+                std::string cells[3];
+                const Slices t = timeSlices(path, which, cells);
+                std::printf("| %s | %.0f | %s | %s | %.1f | %s | %s | %s |\n", label(path).c_str(),
+                            mb,
+                            which == Level::Full           ? "0"
+                            : which == Level::Intermediate ? "intermediate"
+                                                           : "coarsest",
+                            cache, t.open, cells[0].c_str(), cells[1].c_str(), cells[2].c_str());
             }
         }
     }

@@ -181,6 +181,56 @@ class ModelsTest : public QObject {
         QVERIFY(streamedImage.pixels == residentImage.pixels);
     }
 
+    // Where level 0's slice crosses more bricks than the preview budget, a streamed slice steps
+    // through the finest level within it: the coarsest preview at once, then that level, then
+    // level 0. 320 × 64 × 48 float32 in 16³ bricks (16 KiB): levels 320 → 160 → 80 inlines; a
+    // time slice crosses 20 × 4 bricks at level 0 (1.25 MiB), 10 × 2 at level 1 (320 KiB).
+    void streamedSlicesStepThroughAnIntermediateLevel() {
+        const auto folder = test::qtScratchDir("models-intermediate") / "store";
+        SyntheticSpec spec;
+        spec.shape = {320, 64, 48};
+        spec.seed = 5;
+        SyntheticOutput output;
+        output.store = true;
+        output.storeOptions.brickSize = 16;
+        writeSyntheticDataset(SyntheticModel(spec), folder, output);
+        const Dataset inMemory = openDataset(folder);
+        QCOMPARE(inMemory.store->layout().levels.size(), std::size_t(3));
+        SurveySession session(openDataset(folder, StoreAccess::Streamed));
+        session.setSlicePreviewBudget(512 << 10);
+        std::vector<SurveySession::ShownSlice> shown;  // the time slice at each sliceLoaded
+        connect(&session, &SurveySession::sliceLoaded, this, [&](SliceAxis axis) {
+            if (axis == SliceAxis::Time) shown.push_back(session.slice(axis));
+        });
+        session.setIndex(SliceAxis::Time, 31);
+        QCOMPARE(session.slice(SliceAxis::Time).level, 2);
+        QTRY_COMPARE(shown.size(), std::size_t(2));
+        QCOMPARE(shown[0].level, 1);
+        QVERIFY(shown[0].slice.values ==
+                previewSlice(inMemory.store->readLevel(1), 1, 2, 31, inMemory.info.shape).values);
+        QCOMPARE(shown[1].level, 0);
+        QVERIFY(shown[1].slice.values == inMemory.volume.timeSlice(31).values);
+        // Browsing on before the reads arrive: the newest position steps through the same two.
+        shown.clear();
+        for (int z : {7, 12, 40}) {
+            session.setIndex(SliceAxis::Time, z);
+            QCOMPARE(session.slice(SliceAxis::Time).level, 2);
+        }
+        QTRY_VERIFY(!shown.empty() && shown.back().level == 0);
+        QVERIFY(shown.back().slice.values == inMemory.volume.timeSlice(40).values);
+        // An inline crosses 4 × 3 bricks at level 0 (192 KiB): read at full resolution at once.
+        int inlineLoads = 0;
+        connect(&session, &SurveySession::sliceLoaded, this, [&](SliceAxis axis) {
+            if (axis == SliceAxis::Inline) ++inlineLoads;
+        });
+        session.setIndex(SliceAxis::Inline, 100);
+        QCOMPARE(session.slice(SliceAxis::Inline).level, 2);
+        QTRY_COMPARE(session.slice(SliceAxis::Inline).level, 0);
+        QCOMPARE(inlineLoads, 1);
+        QVERIFY(session.slice(SliceAxis::Inline).slice.values ==
+                inMemory.volume.inlineSlice(100).values);
+    }
+
   private:
     std::filesystem::path dataset_;
 };

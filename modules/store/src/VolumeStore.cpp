@@ -149,12 +149,20 @@ Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,
         throw Error("preview slice", "index " + std::to_string(index) + " outside the volume");
     const VolumeShape c = coarse.shape();
     const std::array<int64_t, 3> coarseDims{c.inlines, c.crosslines, c.samples};
-    // Level-0 index → the covering coarse index, clamped for a level whose last voxel covers
-    // fewer than 2^L fine ones.
-    auto down = [&](int a, int64_t i) {
-        return std::min(i >> level, coarseDims[static_cast<std::size_t>(a)] - 1);
-    };
-    const int64_t fixed = down(axis, index);
+    // The covering coarse index, clamped for a level whose last voxel covers fewer than 2^L fine
+    // ones.
+    const int64_t fixed = std::min(index >> level, coarseDims[static_cast<std::size_t>(axis)] - 1);
+    return upsampledSlice(axis == 0   ? coarse.inlineSlice(fixed)
+                          : axis == 1 ? coarse.crosslineSlice(fixed)
+                                      : coarse.timeSlice(fixed),
+                          level, axis, full);
+}
+
+Slice2D upsampledSlice(const Slice2D& coarse, int level, int axis, const VolumeShape& full) {
+    const std::array<int64_t, 3> dims{full.inlines, full.crosslines, full.samples};
+    if (axis < 0 || axis > 2 || level < 0 || level > 62 || coarse.width < 1 || coarse.height < 1)
+        throw Error("preview slice", "no level-" + std::to_string(level) + " slice of axis " +
+                                         std::to_string(axis) + " to upsample");
     // Columns and rows as Volume lays them out: inline → (crossline, sample), crossline →
     // (inline, sample), time → (crossline, inline).
     const int columnAxis = axis == 1 ? 0 : 1;
@@ -162,16 +170,39 @@ Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,
     Slice2D slice{
         dims[static_cast<std::size_t>(columnAxis)], dims[static_cast<std::size_t>(rowAxis)], {}};
     slice.values.resize(static_cast<std::size_t>(slice.width * slice.height));
-    for (int64_t row = 0; row < slice.height; ++row)
-        for (int64_t column = 0; column < slice.width; ++column) {
-            std::array<int64_t, 3> at{};
-            at[static_cast<std::size_t>(axis)] = fixed;
-            at[static_cast<std::size_t>(columnAxis)] = down(columnAxis, column);
-            at[static_cast<std::size_t>(rowAxis)] = down(rowAxis, row);
-            slice.values[static_cast<std::size_t>(row * slice.width + column)] =
-                coarse.amplitude(at[0], at[1], at[2]);
-        }
+    std::vector<int64_t> columns(static_cast<std::size_t>(slice.width));
+    for (int64_t column = 0; column < slice.width; ++column)
+        columns[static_cast<std::size_t>(column)] = std::min(column >> level, coarse.width - 1);
+    for (int64_t row = 0; row < slice.height; ++row) {
+        const float* from =
+            coarse.values.data() + std::min(row >> level, coarse.height - 1) * coarse.width;
+        float* to = slice.values.data() + row * slice.width;
+        for (int64_t column = 0; column < slice.width; ++column)
+            to[column] = from[columns[static_cast<std::size_t>(column)]];
+    }
     return slice;
+}
+
+uint64_t sliceBrickBytes(const StoreLayout& layout, int level, int axis) {
+    if (level < 0 || level >= static_cast<int>(layout.levels.size()) || axis < 0 || axis > 2)
+        return 0;
+    const VolumeShape& s = layout.levels[static_cast<std::size_t>(level)];
+    const std::array<int64_t, 3> dims{s.inlines, s.crosslines, s.samples};
+    const auto edge = static_cast<uint64_t>(layout.brickSize);
+    uint64_t bricks = 1;
+    for (int a = 0; a < 3; ++a)
+        if (a != axis)
+            bricks *= (static_cast<uint64_t>(dims[static_cast<std::size_t>(a)]) + edge - 1) / edge;
+    return bricks * edge * edge * edge * voxelBytes(layout.type);
+}
+
+std::optional<int> intermediateSliceLevel(const StoreLayout& layout, int axis,
+                                          uint64_t budgetBytes) {
+    const int coarsest = static_cast<int>(layout.levels.size()) - 1;
+    if (sliceBrickBytes(layout, 0, axis) <= budgetBytes) return std::nullopt;
+    for (int level = 1; level < coarsest; ++level)
+        if (sliceBrickBytes(layout, level, axis) <= budgetBytes) return level;
+    return std::nullopt;
 }
 
 VolumeStatistics computeStatistics(const VolumeStore& store, int bins) {

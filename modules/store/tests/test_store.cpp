@@ -233,6 +233,46 @@ TEST(VolumeStore, PreviewSlicesTakeTheCoarseVoxelCoveringEachCell) {
     EXPECT_THROW(previewSlice(coarse, 2, 3, 0, full), Error);
 }
 
+// A slice read at a coarse level, upsampled, is the preview that level's volume gives.
+TEST(VolumeStore, UpsampledSlicesOfALevelAreItsPreview) {
+    const fs::path dir = test::scratchDir();
+    const Volume volume = makeVolume({300, 140, 133}, VoxelType::Float32);
+    const auto store = openHdf5Store(writeStore(dir / "upsampled.h5", volume, {.brickSize = 32}));
+    const Volume coarse = store->readLevel(1);
+    const VolumeShape full = volume.shape();
+    EXPECT_EQ(upsampledSlice(store->inlineSlice(1, 149), 1, 0, full).values,
+              previewSlice(coarse, 1, 0, 299, full).values);
+    EXPECT_EQ(upsampledSlice(store->crosslineSlice(1, 38), 1, 1, full).values,
+              previewSlice(coarse, 1, 1, 77, full).values);
+    EXPECT_EQ(upsampledSlice(store->timeSlice(1, 66), 1, 2, full).values,
+              previewSlice(coarse, 1, 2, 132, full).values);
+    EXPECT_THROW(upsampledSlice(Slice2D{}, 1, 0, full), Error);
+}
+
+// The level read between the coarsest preview and level 0: on a 40 GB survey (2500 × 2000 ×
+// 2000 float32, 64³ bricks of 1 MiB) a time slice crosses 40 × 32 bricks at level 0, 20 × 16 at
+// level 1, 10 × 8 at 2 and 5 × 4 at 3.
+TEST(VolumeStore, IntermediateSliceLevelIsTheFinestWithinTheBudget) {
+    StoreLayout big;
+    big.type = VoxelType::Float32;
+    big.levels = levelShapes({2500, 2000, 2000});
+    ASSERT_EQ(big.levels.size(), 6u);
+    constexpr uint64_t MiB = 1 << 20;
+    EXPECT_EQ(sliceBrickBytes(big, 0, 2), 1280 * MiB);
+    EXPECT_EQ(sliceBrickBytes(big, 3, 2), 20 * MiB);
+    EXPECT_EQ(sliceBrickBytes(big, 0, 0), 32 * 32 * MiB);
+    EXPECT_EQ(intermediateSliceLevel(big, 2, 64 * MiB), 3);
+    EXPECT_EQ(intermediateSliceLevel(big, 1, 64 * MiB), 3);  // 40 × 32 bricks, as the time slice
+    EXPECT_EQ(intermediateSliceLevel(big, 0, 64 * MiB), 2);  // 8 × 8 bricks at level 2
+    EXPECT_EQ(intermediateSliceLevel(big, 2, 80 * MiB), 2);
+    EXPECT_EQ(intermediateSliceLevel(big, 2, 1280 * MiB), std::nullopt);  // level 0 fits
+    EXPECT_EQ(intermediateSliceLevel(big, 2, 5 * MiB), std::nullopt);     // only the coarsest fits
+    StoreLayout small = big;  // uint8: a quarter of the bytes
+    small.type = VoxelType::UInt8;
+    small.levels = levelShapes({400, 300, 200});  // 7 × 5 bricks a time slice: 8.75 MiB
+    EXPECT_EQ(intermediateSliceLevel(small, 2, 64 * MiB), std::nullopt);
+}
+
 // Three levels (512 → 256 → 128 samples); level 2 is the iterated 2× mean, compared with one
 // direct 4 × 4 × 4 box mean of level 0. float32: each level rounds its double mean to float once,
 // so two levels differ from the direct mean by at most 2 float roundings, < 2.5e-7 of the largest

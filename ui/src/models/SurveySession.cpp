@@ -235,31 +235,55 @@ SurveySession::ShownSlice SurveySession::slice(SliceAxis axis) {
     FullSlice& full = fullSlices_[static_cast<std::size_t>(a)];
     if (full.index == index) return {full.slice, 0};
     if (full.reading != index) {
-        // A newer position replaces a read not begun; one under way finishes and is dropped.
+        // A newer position replaces a read not begun; one under way finishes, and what it read
+        // is kept, but it starts nothing more.
         full.reading = index;
-        std::shared_ptr<const VolumeStore> store = dataset_.store;
-        QElapsedTimer requested;
-        requested.start();
-        sliceReads_[static_cast<std::size_t>(a)]->replace(
-            [this, store, axis, a, index,
-             requested](const ProgressCallback&) -> std::function<void()> {
-                auto slice = std::make_shared<Slice2D>(
-                    axis == SliceAxis::Inline      ? store->inlineSlice(0, index)
-                    : axis == SliceAxis::Crossline ? store->crosslineSlice(0, index)
-                                                   : store->timeSlice(0, index));
-                return [this, axis, a, index, slice, requested] {
-                    qCDebug(lcSession).noquote() << "full-resolution" << axisName(axis) << "slice"
-                                                 << index << "after" << requested.elapsed() << "ms";
-                    FullSlice& f = fullSlices_[static_cast<std::size_t>(a)];
-                    if (f.reading == index) f.reading = -1;
-                    f.index = index;
-                    f.slice = std::move(*slice);
-                    if (position_[a] == index) emit sliceLoaded(axis);
-                };
-            });
+        const auto step = intermediateSliceLevel(dataset_.store->layout(), a, slicePreviewBudget_);
+        readSlice(axis, index, step.value_or(0), ++full.readNumber, true);
     }
+    if (full.previewIndex == index) return {full.preview, full.previewLevel};
     return {previewSlice(streamed_->coarsestLevel(), coarsestLevel_, a, index, shape()),
             coarsestLevel_};
+}
+
+void SurveySession::readSlice(SliceAxis axis, int index, int level, uint64_t readNumber,
+                              bool replace) {
+    const int a = static_cast<int>(axis);
+    std::shared_ptr<const VolumeStore> store = dataset_.store;
+    const VolumeShape full = shape();
+    QElapsedTimer requested;
+    requested.start();
+    JobRunner::Work work = [this, store, full, axis, a, index, level, readNumber,
+                            requested](const ProgressCallback&) -> std::function<void()> {
+        const int64_t at = int64_t(index) >> level;
+        auto slice = std::make_shared<Slice2D>(
+            axis == SliceAxis::Inline      ? store->inlineSlice(level, at)
+            : axis == SliceAxis::Crossline ? store->crosslineSlice(level, at)
+                                           : store->timeSlice(level, at));
+        if (level > 0) *slice = upsampledSlice(*slice, level, a, full);
+        return [this, axis, a, index, level, readNumber, slice, requested] {
+            qCDebug(lcSession).noquote() << "level" << level << axisName(axis) << "slice" << index
+                                         << "after" << requested.elapsed() << "ms";
+            FullSlice& f = fullSlices_[static_cast<std::size_t>(a)];
+            const bool current = f.readNumber == readNumber;
+            if (level == 0) {
+                if (current) f.reading = -1;
+                f.index = index;
+                f.slice = std::move(*slice);
+            } else {
+                f.previewIndex = index;
+                f.previewLevel = level;
+                f.preview = std::move(*slice);
+                if (current) readSlice(axis, index, 0, readNumber, false);
+            }
+            if (position_[a] == index) emit sliceLoaded(axis);
+        };
+    };
+    JobRunner* runner = sliceReads_[static_cast<std::size_t>(a)];
+    if (replace)
+        runner->replace(std::move(work));
+    else
+        runner->start(std::move(work));
 }
 
 void SurveySession::waitForSlices() {

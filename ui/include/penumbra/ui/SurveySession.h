@@ -67,13 +67,17 @@ class SurveySession : public QObject {
 
     // The slice of `axis` at its current position, and the level of detail it shows (0: full
     // resolution). On a streamed survey a position not yet read shows the coarsest level's
-    // preview (at once, from memory) while the full-resolution slice is read in the background;
-    // sliceLoaded(axis) says when it has arrived, sliceFailed when it could not be read.
+    // preview (at once, from memory) while the slice is read in the background: first, where
+    // level 0's slice crosses more than the preview budget of bricks, at the finest level within
+    // it (intermediateSliceLevel), then at full resolution. sliceLoaded(axis) says when each has
+    // arrived, sliceFailed when one could not be read.
     struct ShownSlice {
         Slice2D slice;
         int level = 0;
     };
     ShownSlice slice(SliceAxis axis);
+    // The preview budget: kSlicePreviewBudget unless set.
+    void setSlicePreviewBudget(uint64_t bytes) { slicePreviewBudget_ = bytes; }
     // Waits for the background slice reads (tests; the GUI thread then gets their results).
     void waitForSlices();
     const VolumeStatistics& statistics() const { return dataset_.info.statistics; }
@@ -181,10 +185,16 @@ class SurveySession : public QObject {
     std::shared_ptr<StreamedVolume> streamed_;
     int coarsestLevel_ = 0;  // a streamed survey's, for the slice previews
     struct FullSlice {
-        int index = -1;    // the position `slice` holds; −1: none
-        int reading = -1;  // the position being read; −1: none
+        int index = -1;           // the position `slice` holds; −1: none
+        int reading = -1;         // the position being read; −1: none
+        uint64_t readNumber = 0;  // counts the reads begun, so that a stale one starts nothing
         Slice2D slice;
+        int previewIndex = -1;  // the position `preview` holds (at `previewLevel`); −1: none
+        int previewLevel = 0;
+        Slice2D preview;
     };
+    void readSlice(SliceAxis axis, int index, int level, uint64_t readNumber, bool replace);
+    uint64_t slicePreviewBudget_ = kSlicePreviewBudget;
     std::array<FullSlice, 3> fullSlices_;
     std::array<JobRunner*, 3> sliceReads_{};  // children, one per axis
     std::unique_ptr<GeoReference> geo_;

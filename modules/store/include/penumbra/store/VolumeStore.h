@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,20 @@ class VolumeStore {
 // [2^L·i, 2^L·(i + 1))). What the slice views show while level 0's bricks are read.
 Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,
                      const VolumeShape& full);
+// The same from a slice already read at level `level` (its inline, crossline or time slice of the
+// level, Volume's layout): each cell of level 0's slice takes the coarse cell covering it.
+Slice2D upsampledSlice(const Slice2D& coarse, int level, int axis, const VolumeShape& full);
+
+// The bytes of whole bricks that a slice of `axis` (0 inline, 1 crossline, 2 time) crosses at
+// `level`: what a cold read of it costs at most.
+uint64_t sliceBrickBytes(const StoreLayout& layout, int level, int axis);
+// The level a slice view reads between the coarsest level's preview (in memory) and level 0:
+// the finest level coarser than 0 whose slice crosses at most `budgetBytes` of bricks. None when
+// level 0's slice is itself within the budget, or when no level between 0 and the coarsest is.
+// The slice views' budget: 64 MiB, about a quarter of a second from a disk reading 250 MB/s.
+inline constexpr uint64_t kSlicePreviewBudget = uint64_t(64) << 20;
+std::optional<int> intermediateSliceLevel(const StoreLayout& layout, int axis,
+                                          uint64_t budgetBytes);
 
 // Statistics of a store's level 0, from two passes of inline slabs one brick thick.
 VolumeStatistics computeStatistics(const VolumeStore& store, int bins = 4096);
