@@ -82,27 +82,6 @@ Volume VolumeStore::readLevel(int level, const ProgressCallback& progress) const
 
 namespace {
 
-Slice2D sliceOf(const VolumeStore& store, int level, const VoxelBox& box, int64_t width,
-                int64_t height, bool transpose) {
-    const StoreLayout& l = store.layout();
-    std::vector<std::byte> raw(static_cast<std::size_t>(box.voxelCount()) * voxelBytes(l.type));
-    store.read(level, box, raw.data());
-    Slice2D slice{width, height, std::vector<float>(static_cast<std::size_t>(width * height))};
-    for (int64_t i = 0; i < width * height; ++i) {
-        float v;
-        if (l.type == VoxelType::Float32)
-            std::memcpy(&v, raw.data() + i * 4, 4);
-        else
-            v = static_cast<float>(l.mapping.offset +
-                                   l.mapping.scale * static_cast<double>(uint8_t(raw[i])));
-        // The box is read with the slice's columns slowest; transpose puts rows first.
-        const int64_t column = transpose ? i / height : i % width;
-        const int64_t row = transpose ? i % height : i / width;
-        slice.values[static_cast<std::size_t>(row * width + column)] = v;
-    }
-    return slice;
-}
-
 void checkIndex(const VolumeStore& store, int level, int64_t index, int64_t limit,
                 const char* axis) {
     if (index < 0 || index >= limit)
@@ -121,25 +100,77 @@ VolumeShape levelShape(const VolumeStore& store, int level) {
 
 // Slice layouts follow Volume's: inline (width crosslines, height samples), crossline (width
 // inlines, height samples), time slice (width crosslines, height inlines).
-Slice2D VolumeStore::inlineSlice(int level, int64_t il) const {
+Slice2D VolumeStore::slice(int level, int axis, int64_t index,
+                           const ProgressCallback& progress) const {
+    static constexpr const char* kAxisNames[3] = {"inline", "crossline", "sample"};
+    if (axis < 0 || axis > 2)
+        throw Error(path().string(), "has no slice axis " + std::to_string(axis));
     const VolumeShape s = levelShape(*this, level);
-    checkIndex(*this, level, il, s.inlines, "inline");
-    return sliceOf(*this, level, {{il, 0, 0}, {1, s.crosslines, s.samples}}, s.crosslines,
-                   s.samples, true);
+    const std::array<int64_t, 3> dims{s.inlines, s.crosslines, s.samples};
+    checkIndex(*this, level, index, dims[static_cast<std::size_t>(axis)],
+               kAxisNames[static_cast<std::size_t>(axis)]);
+    const StoreLayout& l = layout();
+    const std::size_t bytes = voxelBytes(l.type);
+    const int columnAxis = axis == 1 ? 0 : 1;
+    const int rowAxis = axis == 2 ? 0 : 2;
+    Slice2D slice{
+        dims[static_cast<std::size_t>(columnAxis)], dims[static_cast<std::size_t>(rowAxis)], {}};
+    slice.values.resize(static_cast<std::size_t>(slice.width * slice.height));
+    // Read a brick layer at a time across the slice (crosslines for an inline, inlines for the
+    // others), each a whole number of bricks, so that a newer request can cancel between them.
+    const int split = axis == 0 ? 1 : 0;
+    const int64_t extent = dims[static_cast<std::size_t>(split)];
+    std::vector<std::byte> raw;
+    for (int64_t begin = 0; begin < extent; begin += l.brickSize) {
+        VoxelBox box{{0, 0, 0}, dims};
+        box.begin[static_cast<std::size_t>(axis)] = index;
+        box.size[static_cast<std::size_t>(axis)] = 1;
+        box.begin[static_cast<std::size_t>(split)] = begin;
+        box.size[static_cast<std::size_t>(split)] = std::min<int64_t>(l.brickSize, extent - begin);
+        raw.resize(static_cast<std::size_t>(box.voxelCount()) * bytes);
+        read(level, box, raw.data());
+        // The box's voxels in survey order, samples fastest: along a trace they run down a
+        // column (inline, crossline slices) or are one cell (a time slice).
+        const int64_t rowStride = rowAxis == 2 ? slice.width : 0;
+        auto copy = [&](auto convert) {
+            std::size_t at = 0;
+            for (int64_t il = box.begin[0]; il < box.begin[0] + box.size[0]; ++il)
+                for (int64_t xl = box.begin[1]; xl < box.begin[1] + box.size[1]; ++xl) {
+                    const int64_t column = columnAxis == 0 ? il : xl;
+                    float* to =
+                        slice.values.data() + column + (rowAxis == 0 ? il * slice.width : 0);
+                    for (int64_t k = 0; k < box.size[2]; ++k, ++at) to[k * rowStride] = convert(at);
+                }
+        };
+        if (l.type == VoxelType::Float32)
+            copy([&](std::size_t at) {
+                float value;
+                std::memcpy(&value, raw.data() + at * 4, 4);
+                return value;
+            });
+        else
+            copy([&](std::size_t at) {
+                return static_cast<float>(l.mapping.offset +
+                                          l.mapping.scale * static_cast<double>(uint8_t(raw[at])));
+            });
+        if (!reportProgress(progress, double(box.begin[static_cast<std::size_t>(split)] +
+                                             box.size[static_cast<std::size_t>(split)]) /
+                                          double(extent)))
+            throw Cancelled();
+    }
+    return slice;
+}
+
+Slice2D VolumeStore::inlineSlice(int level, int64_t il) const {
+    return slice(level, 0, il);
 }
 
 Slice2D VolumeStore::crosslineSlice(int level, int64_t xl) const {
-    const VolumeShape s = levelShape(*this, level);
-    checkIndex(*this, level, xl, s.crosslines, "crossline");
-    return sliceOf(*this, level, {{0, xl, 0}, {s.inlines, 1, s.samples}}, s.inlines, s.samples,
-                   true);
+    return slice(level, 1, xl);
 }
 
 Slice2D VolumeStore::timeSlice(int level, int64_t z) const {
-    const VolumeShape s = levelShape(*this, level);
-    checkIndex(*this, level, z, s.samples, "sample");
-    return sliceOf(*this, level, {{0, 0, z}, {s.inlines, s.crosslines, 1}}, s.crosslines, s.inlines,
-                   false);
+    return slice(level, 2, z);
 }
 
 Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
+#include <algorithm>
 
 #include <atomic>
 #include <cmath>
@@ -231,6 +233,36 @@ TEST(VolumeStore, PreviewSlicesTakeTheCoarseVoxelCoveringEachCell) {
     }
     EXPECT_THROW(previewSlice(coarse, 2, 1, 140, full), Error);
     EXPECT_THROW(previewSlice(coarse, 2, 3, 0, full), Error);
+}
+
+// slice() reads a brick layer at a time: the same slice as the axis's own function, the
+// fraction read after each layer, and Cancelled once the callback says so.
+TEST(VolumeStore, SlicesReadByBrickLayersCanBeCancelled) {
+    const fs::path dir = test::scratchDir();
+    const Volume volume = makeVolume({300, 140, 133}, VoxelType::UInt8);
+    const auto store = openHdf5Store(writeStore(dir / "layers.h5", volume, {.brickSize = 32}));
+    for (int axis = 0; axis < 3; ++axis) {
+        SCOPED_TRACE("axis " + std::to_string(axis));
+        std::vector<double> fractions;
+        const Slice2D s = store->slice(0, axis, 77, [&](double f) {
+            fractions.push_back(f);
+            return true;
+        });
+        const Slice2D exact = axis == 0   ? volume.inlineSlice(77)
+                              : axis == 1 ? volume.crosslineSlice(77)
+                                          : volume.timeSlice(77);
+        EXPECT_EQ(s.width, exact.width);
+        EXPECT_EQ(s.values, exact.values);
+        // Layers of 32 across the slice: 140 crosslines for an inline (5), 300 inlines else (10).
+        ASSERT_EQ(fractions.size(), axis == 0 ? 5u : 10u);
+        EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+        EXPECT_EQ(fractions.back(), 1.0);
+        int calls = 0;
+        EXPECT_THROW(store->slice(0, axis, 77, [&](double) { return ++calls < 2; }), Cancelled);
+        EXPECT_EQ(calls, 2);  // stopped after the second layer
+    }
+    EXPECT_THROW(store->slice(0, 3, 0), Error);
+    EXPECT_THROW(store->slice(0, 1, 140), Error);
 }
 
 // A slice read at a coarse level, upsampled, is the preview that level's volume gives.

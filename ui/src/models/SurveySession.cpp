@@ -235,8 +235,9 @@ SurveySession::ShownSlice SurveySession::slice(SliceAxis axis) {
     FullSlice& full = fullSlices_[static_cast<std::size_t>(a)];
     if (full.index == index) return {full.slice, 0};
     if (full.reading != index) {
-        // A newer position replaces a read not begun; one under way finishes, and what it read
-        // is kept, but it starts nothing more.
+        // A newer position replaces the reads of this one: one not begun is dropped, one under
+        // way is cancelled at its next brick layer (and one that finishes first is kept, but
+        // starts nothing more).
         full.reading = index;
         const auto step = intermediateSliceLevel(dataset_.store->layout(), a, slicePreviewBudget_);
         readSlice(axis, index, step.value_or(0), ++full.readNumber, true);
@@ -254,12 +255,10 @@ void SurveySession::readSlice(SliceAxis axis, int index, int level, uint64_t rea
     QElapsedTimer requested;
     requested.start();
     JobRunner::Work work = [this, store, full, axis, a, index, level, readNumber,
-                            requested](const ProgressCallback&) -> std::function<void()> {
-        const int64_t at = int64_t(index) >> level;
-        auto slice = std::make_shared<Slice2D>(
-            axis == SliceAxis::Inline      ? store->inlineSlice(level, at)
-            : axis == SliceAxis::Crossline ? store->crosslineSlice(level, at)
-                                           : store->timeSlice(level, at));
+                            requested](const ProgressCallback& progress) -> std::function<void()> {
+        // Cancellable between brick layers: a newer position need not wait for this read.
+        auto slice =
+            std::make_shared<Slice2D>(store->slice(level, a, int64_t(index) >> level, progress));
         if (level > 0) *slice = upsampledSlice(*slice, level, a, full);
         return [this, axis, a, index, level, readNumber, slice, requested] {
             qCDebug(lcSession).noquote() << "level" << level << axisName(axis) << "slice" << index

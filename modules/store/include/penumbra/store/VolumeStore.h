@@ -73,6 +73,10 @@ class VolumeStore {
     // A whole level as a volume in memory (with the store's value mapping).
     Volume readLevel(int level, const ProgressCallback& progress = {}) const;
     // Slices of a level by 0-based index, as Volume's (amplitudes, mapping applied).
+    // slice() takes the axis (0 inline, 1 crossline, 2 time) and reads a brick layer at a time,
+    // reporting the fraction read after each; it throws penumbra::Cancelled once `progress`
+    // returns false.
+    Slice2D slice(int level, int axis, int64_t index, const ProgressCallback& progress = {}) const;
     Slice2D inlineSlice(int level, int64_t il) const;
     Slice2D crosslineSlice(int level, int64_t xl) const;
     Slice2D timeSlice(int level, int64_t z) const;
