@@ -14,8 +14,57 @@
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/store/Hdf5Store.h"
 
+#include <condition_variable>
+#include <map>
+#include <mutex>
+
 using namespace penumbra;
 using namespace penumbra::ui;
+
+namespace {
+
+// A store whose level-0 time-slice reads wait, a brick layer each, until opened, and count the
+// layers asked for per sample: a slice read under way, held where a test wants it.
+class GatedStore final : public VolumeStore {
+  public:
+    explicit GatedStore(std::shared_ptr<const VolumeStore> inner) : inner_(std::move(inner)) {}
+    const std::filesystem::path& path() const override { return inner_->path(); }
+    const StoreLayout& layout() const override { return inner_->layout(); }
+    const VolumeStatistics& statistics() const override { return inner_->statistics(); }
+    const Survey& survey() const override { return inner_->survey(); }
+    void read(int level, const VoxelBox& box, std::byte* out) const override {
+        if (level == 0 && box.size[2] == 1) {
+            std::unique_lock lock(mutex_);
+            ++layers_[box.begin[2]];
+            changed_.notify_all();
+            changed_.wait(lock, [this] { return open_; });
+        }
+        inner_->read(level, box, out);
+    }
+    void waitForLayer(int64_t sample) const {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return layers_.count(sample) > 0; });
+    }
+    void open() const {
+        std::lock_guard lock(mutex_);
+        open_ = true;
+        changed_.notify_all();
+    }
+    int layers(int64_t sample) const {
+        std::lock_guard lock(mutex_);
+        const auto it = layers_.find(sample);
+        return it == layers_.end() ? 0 : it->second;
+    }
+
+  private:
+    std::shared_ptr<const VolumeStore> inner_;
+    mutable std::mutex mutex_;
+    mutable std::condition_variable changed_;
+    mutable std::map<int64_t, int> layers_;
+    mutable bool open_ = false;
+};
+
+}  // namespace
 
 class ModelsTest : public QObject {
     Q_OBJECT
@@ -229,6 +278,35 @@ class ModelsTest : public QObject {
         QCOMPARE(inlineLoads, 1);
         QVERIFY(session.slice(SliceAxis::Inline).slice.values ==
                 inMemory.volume.inlineSlice(100).values);
+    }
+
+    // A newer position cancels the slice read under way at its next brick layer: the read of
+    // sample 10 (20 layers of 16 inlines) stops after the one it was in, and sample 20 follows.
+    void aNewerPositionCancelsTheSliceReadUnderWay() {
+        const auto folder = test::qtScratchDir("models-cancel") / "store";
+        SyntheticSpec spec;
+        spec.shape = {320, 64, 48};
+        spec.seed = 9;
+        SyntheticOutput output;
+        output.store = true;
+        output.storeOptions.brickSize = 16;
+        writeSyntheticDataset(SyntheticModel(spec), folder, output);
+        const Dataset inMemory = openDataset(folder);
+        Dataset streamed = openDataset(folder, StoreAccess::Streamed);
+        auto gated = std::make_shared<GatedStore>(streamed.store);
+        streamed.store = gated;
+        SurveySession session(std::move(streamed));  // level 0 within the preview budget
+        session.setIndex(SliceAxis::Time, 10);
+        QCOMPARE(session.slice(SliceAxis::Time).level, 2);
+        gated->waitForLayer(10);  // the read of sample 10 is in its first layer
+        session.setIndex(SliceAxis::Time, 20);
+        QCOMPARE(session.slice(SliceAxis::Time).level, 2);
+        gated->open();
+        QTRY_COMPARE(session.slice(SliceAxis::Time).level, 0);
+        QVERIFY(session.slice(SliceAxis::Time).slice.values ==
+                inMemory.volume.timeSlice(20).values);
+        QCOMPARE(gated->layers(10), 1);
+        QCOMPARE(gated->layers(20), 20);
     }
 
   private:
