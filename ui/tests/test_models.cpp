@@ -64,6 +64,19 @@ class GatedStore final : public VolumeStore {
     mutable bool open_ = false;
 };
 
+// A synthetic survey written as a store of 16³ bricks, for the streamed sessions below.
+std::filesystem::path syntheticStore(const char* name, VolumeShape shape, uint64_t seed) {
+    const auto folder = test::qtScratchDir(name) / "store";
+    SyntheticSpec spec;
+    spec.shape = shape;
+    spec.seed = seed;
+    SyntheticOutput output;
+    output.store = true;
+    output.storeOptions.brickSize = 16;
+    writeSyntheticDataset(SyntheticModel(spec), folder, output);
+    return folder;
+}
+
 }  // namespace
 
 class ModelsTest : public QObject {
@@ -168,14 +181,8 @@ class ModelsTest : public QObject {
     // readout gives amplitudes only from full-resolution slices; horizons cannot be tracked;
     // the 3D scene samples bricks, and converges on the in-memory survey's image.
     void streamedSurveyPreviewsThenReadsFullSlices() {
-        const auto folder = test::qtScratchDir("models-streamed") / "store";
-        SyntheticSpec spec;
-        spec.shape = {160, 40, 48};  // levels: 160 → 80 inlines
-        spec.seed = 11;
-        SyntheticOutput output;
-        output.store = true;
-        output.storeOptions.brickSize = 16;
-        writeSyntheticDataset(SyntheticModel(spec), folder, output);
+        const auto folder =
+            syntheticStore("models-streamed", {160, 40, 48}, 11);  // levels: 160 → 80 inlines
         const Dataset inMemory = openDataset(folder);
         QVERIFY(!isStreamed(inMemory));
         SurveySession session(openDataset(folder, StoreAccess::Streamed));
@@ -235,14 +242,7 @@ class ModelsTest : public QObject {
     // level 0. 320 × 64 × 48 float32 in 16³ bricks (16 KiB): levels 320 → 160 → 80 inlines; a
     // time slice crosses 20 × 4 bricks at level 0 (1.25 MiB), 10 × 2 at level 1 (320 KiB).
     void streamedSlicesStepThroughAnIntermediateLevel() {
-        const auto folder = test::qtScratchDir("models-intermediate") / "store";
-        SyntheticSpec spec;
-        spec.shape = {320, 64, 48};
-        spec.seed = 5;
-        SyntheticOutput output;
-        output.store = true;
-        output.storeOptions.brickSize = 16;
-        writeSyntheticDataset(SyntheticModel(spec), folder, output);
+        const auto folder = syntheticStore("models-intermediate", {320, 64, 48}, 5);
         const Dataset inMemory = openDataset(folder);
         QCOMPARE(inMemory.store->layout().levels.size(), std::size_t(3));
         SurveySession session(openDataset(folder, StoreAccess::Streamed));
@@ -283,14 +283,7 @@ class ModelsTest : public QObject {
     // A newer position cancels the slice read under way at its next brick layer: the read of
     // sample 10 (20 layers of 16 inlines) stops after the one it was in, and sample 20 follows.
     void aNewerPositionCancelsTheSliceReadUnderWay() {
-        const auto folder = test::qtScratchDir("models-cancel") / "store";
-        SyntheticSpec spec;
-        spec.shape = {320, 64, 48};
-        spec.seed = 9;
-        SyntheticOutput output;
-        output.store = true;
-        output.storeOptions.brickSize = 16;
-        writeSyntheticDataset(SyntheticModel(spec), folder, output);
+        const auto folder = syntheticStore("models-cancel", {320, 64, 48}, 9);
         const Dataset inMemory = openDataset(folder);
         Dataset streamed = openDataset(folder, StoreAccess::Streamed);
         auto gated = std::make_shared<GatedStore>(streamed.store);
