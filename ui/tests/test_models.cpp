@@ -14,6 +14,7 @@
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/store/Hdf5Store.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -251,9 +252,16 @@ class ModelsTest : public QObject {
         connect(&session, &SurveySession::sliceLoaded, this, [&](SliceAxis axis) {
             if (axis == SliceAxis::Time) shown.push_back(session.slice(axis));
         });
+        std::vector<double> read;  // sliceProgress of the time slice: level 0's layers only
+        connect(&session, &SurveySession::sliceProgress, this, [&](SliceAxis axis, double f) {
+            if (axis == SliceAxis::Time) read.push_back(f);
+        });
         session.setIndex(SliceAxis::Time, 31);
         QCOMPARE(session.slice(SliceAxis::Time).level, 2);
         QTRY_COMPARE(shown.size(), std::size_t(2));
+        QCOMPARE(read.size(), std::size_t(20));  // 320 inlines in layers of 16; level 1's 10 not
+        QVERIFY(std::is_sorted(read.begin(), read.end()));
+        QCOMPARE(read.back(), 1.0);
         QCOMPARE(shown[0].level, 1);
         QVERIFY(shown[0].slice.values ==
                 previewSlice(inMemory.store->readLevel(1), 1, 2, 31, inMemory.info.shape).values);

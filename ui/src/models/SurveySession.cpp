@@ -256,9 +256,20 @@ void SurveySession::readSlice(SliceAxis axis, int index, int level, uint64_t rea
     requested.start();
     JobRunner::Work work = [this, store, full, axis, a, index, level, readNumber,
                             requested](const ProgressCallback& progress) -> std::function<void()> {
-        // Cancellable between brick layers: a newer position need not wait for this read.
+        // Cancellable between brick layers: a newer position need not wait for this read. Level
+        // 0's progress goes to the view, queued to the session (dropped if it is gone by then).
+        const ProgressCallback layers = [this, &progress, axis, a, index, level](double fraction) {
+            if (level == 0)
+                QMetaObject::invokeMethod(
+                    this,
+                    [this, axis, a, index, fraction] {
+                        if (position_[a] == index) emit sliceProgress(axis, fraction);
+                    },
+                    Qt::QueuedConnection);
+            return progress(fraction);
+        };
         auto slice =
-            std::make_shared<Slice2D>(store->slice(level, a, int64_t(index) >> level, progress));
+            std::make_shared<Slice2D>(store->slice(level, a, int64_t(index) >> level, layers));
         if (level > 0) *slice = upsampledSlice(*slice, level, a, full);
         return [this, axis, a, index, level, readNumber, slice, requested] {
             qCDebug(lcSession).noquote() << "level" << level << axisName(axis) << "slice" << index

@@ -82,6 +82,11 @@ SliceView::SliceView(SurveySession* session, SliceAxis axis, QWidget* parent)
     connect(session_, &SurveySession::sliceLoaded, this, [this](SliceAxis axis) {
         if (axis == axis_) rebuildImage();
     });
+    connect(session_, &SurveySession::sliceProgress, this, [this](SliceAxis axis, double f) {
+        if (axis != axis_ || shownLevel_ == 0) return;
+        fullResolutionRead_ = f;
+        update();
+    });
     connect(session_, &SurveySession::sliceFailed, this, &SliceView::message);
     connect(session_, &SurveySession::sectionDisplayChanged, this, [this] {
         rebuildColormap();
@@ -132,6 +137,7 @@ void SliceView::rebuildImage() {
     SurveySession::ShownSlice shown = session_->slice(axis_);
     Slice2D& slice = shown.slice;
     shownLevel_ = shown.level;
+    fullResolutionRead_ = 0.0;  // until the read of this position reports
     if (image_.width() != slice.width || image_.height() != slice.height)
         image_ = QImage(static_cast<int>(slice.width), static_cast<int>(slice.height),
                         QImage::Format_RGB32);
@@ -444,7 +450,12 @@ void SliceView::paintEvent(QPaintEvent*) {
     if (shownLevel_ > 0) {
         // A streamed survey's preview: say so until the full resolution arrives. Centred, over
         // everything else (the corners carry a time slice's line numbers).
-        const QString text = tr("Level %1 preview: loading full resolution…").arg(shownLevel_);
+        const QString text =
+            fullResolutionRead_ > 0.0
+                ? tr("Level %1 preview: loading full resolution… %2 %")
+                      .arg(shownLevel_)
+                      .arg(static_cast<int>(fullResolutionRead_ * 100.0))
+                : tr("Level %1 preview: loading full resolution…").arg(shownLevel_);
         const QFontMetricsF fm(font());
         const QSizeF size(fm.horizontalAdvance(text) + 8, fm.height() + 4);
         const QRectF box(plot.center() - QPointF(size.width() / 2, size.height() / 2), size);

@@ -135,6 +135,7 @@ class SliceView : public QWidget {
     bool panning_ = false;
     double lastUpdateMs_ = 0.0;
     int shownLevel_ = 0;
+    double fullResolutionRead_ = 0.0;  // of a preview's full-resolution slice, from sliceProgress
     bool painting_ = false;
     int paintPicks_ = 0;
     QPointF lastPaint_;

@@ -70,7 +70,7 @@ class SurveySession : public QObject {
     // preview (at once, from memory) while the slice is read in the background: first, where
     // level 0's slice crosses more than the preview budget of bricks, at the finest level within
     // it (intermediateSliceLevel), then at full resolution. sliceLoaded(axis) says when each has
-    // arrived, sliceFailed when one could not be read.
+    // arrived, sliceProgress how far the full resolution is, sliceFailed when a read failed.
     struct ShownSlice {
         Slice2D slice;
         int level = 0;
@@ -178,6 +178,8 @@ class SurveySession : public QObject {
     void sectionDisplayChanged();
     void verticalScaleChanged();
     void sliceLoaded(penumbra::ui::SliceAxis axis);
+    // How much of the full-resolution slice at the axis's current position has been read.
+    void sliceProgress(penumbra::ui::SliceAxis axis, double fraction);
     void sliceFailed(const QString& message);
 
   private:
