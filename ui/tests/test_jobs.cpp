@@ -7,11 +7,6 @@
 #include <QtTest>
 
 #include <future>
-#include <thread>
-
-#ifdef __linux__
-#include <sys/resource.h>
-#endif
 
 #include "jobs/JobRunner.h"
 #include "penumbra/core/Error.h"
@@ -54,32 +49,6 @@ class JobsTest : public QObject {
         QCOMPARE(progress.count(), 11);
         QCOMPARE(progress.last().at(0).toDouble(), 1.0);
         QVERIFY(!jobs.busy());
-    }
-
-    // A background runner's work, and a thread it starts, run 10 nice levels below the GUI
-    // thread (Linux keeps nice per thread); a normal runner's at the GUI thread's.
-    void backgroundWorkYieldsTheCpu() {
-#ifdef __linux__
-        const int gui = ::getpriority(PRIO_PROCESS, 0);
-        for (const auto priority : {JobRunner::Priority::Normal, JobRunner::Priority::Background}) {
-            JobRunner jobs(nullptr, priority);
-            QSignalSpy idle(&jobs, &JobRunner::idle);
-            int worker = -100, started = -100;
-            jobs.start([&](const ProgressCallback&) -> std::function<void()> {
-                worker = ::getpriority(PRIO_PROCESS, 0);
-                std::thread([&] { started = ::getpriority(PRIO_PROCESS, 0); }).join();
-                return {};
-            });
-            QVERIFY(idle.wait(10000));
-            const int expected =
-                priority == JobRunner::Priority::Normal ? gui : std::min(gui + 10, 19);
-            QCOMPARE(worker, expected);
-            QCOMPARE(started, expected);
-        }
-        QCOMPARE(::getpriority(PRIO_PROCESS, 0), gui);  // the GUI thread's own is untouched
-#else
-        QSKIP("thread priorities are checked on Linux");
-#endif
     }
 
     void anErrorIsDeliveredAsAMessage() {

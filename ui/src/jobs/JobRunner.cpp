@@ -2,18 +2,13 @@
 
 #include <QMetaObject>
 
-#include <algorithm>
 #include <exception>
-
-#ifdef __linux__
-#include <sys/resource.h>
-#endif
 
 #include "penumbra/core/Error.h"
 
 namespace penumbra::ui {
 
-JobRunner::JobRunner(QObject* parent, Priority priority) : QObject(parent), priority_(priority) {
+JobRunner::JobRunner(QObject* parent) : QObject(parent) {
     worker_ = std::thread([this] { run(); });
 }
 
@@ -70,11 +65,6 @@ void JobRunner::wait() {
 }
 
 void JobRunner::run() {
-#ifdef __linux__
-    // Linux keeps a nice value per thread (who 0: this one); threads started here inherit it.
-    if (priority_ == Priority::Background)
-        ::setpriority(PRIO_PROCESS, 0, std::min(::getpriority(PRIO_PROCESS, 0) + 10, 19));
-#endif
     for (;;) {
         Work work;
         {

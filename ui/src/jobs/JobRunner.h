@@ -28,11 +28,7 @@ class JobRunner : public QObject {
     // empty). Throws penumbra::Cancelled when cancelled, anything else on failure.
     using Work = std::function<std::function<void()>(const ProgressCallback& progress)>;
 
-    // Background: the worker thread, and the threads it starts, yield the CPU to the others
-    // (a lower scheduling priority: 10 nice levels more on Linux), for work that must not slow the
-    // GUI and the slice reads (the 3D view's frames).
-    enum class Priority { Normal, Background };
-    explicit JobRunner(QObject* parent = nullptr, Priority priority = Priority::Normal);
+    explicit JobRunner(QObject* parent = nullptr);
     ~JobRunner() override;
 
     void start(Work work);
@@ -62,7 +58,6 @@ class JobRunner : public QObject {
     std::deque<Work> queue_;
     std::atomic<bool> cancel_{false}, busy_{false};
     bool stopping_ = false, working_ = false;
-    Priority priority_;
     std::thread worker_;
 };
 

@@ -11,7 +11,7 @@ RenderService::RenderService(std::unique_ptr<render::Renderer> renderer,
     : QObject(parent), renderer_(std::move(renderer)), backend_(std::move(backendDescription)) {
     qRegisterMetaType<penumbra::render::RenderStats>("penumbra::render::RenderStats");
     qRegisterMetaType<penumbra::render::Quality>("penumbra::render::Quality");
-    jobs_ = new JobRunner(this, JobRunner::Priority::Background);
+    jobs_ = new JobRunner(this);
     renderer_->setCancelFlag(jobs_->cancelFlag());
     connect(jobs_, &JobRunner::failed, this, &RenderService::renderFailed);
 }
