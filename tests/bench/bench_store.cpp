@@ -40,56 +40,51 @@ std::string label(const std::filesystem::path& path) {
     return (path.parent_path().filename() / path.filename()).string();
 }
 
+// One line of the table: the open time, and each slice's time, at level 0 or, for a store, at
+// `which` level, as the table's cells; a cell of the intermediate line names its level ("—":
+// none, level 0 or the coarsest is read instead).
 struct Slices {
-    double open, inlineMs, crosslineMs, timeMs;
+    double open = 0;
+    std::string cells[3];
 };
 
 enum class Level { Full, Intermediate, Coarsest };
 
-// One line of the table: open + each slice, timed separately, at `which` level; a cell of the
-// intermediate line names its level ("—": none, level 0 or the coarsest is read instead).
-Slices timeSlices(const std::filesystem::path& path, Level which, std::string cells[3]) {
-    Slices t{};
+Slices timeSlices(const std::filesystem::path& path, Level which) {
+    Slices t;
     float sink = 0;
+    auto cell = [](double ms, int level) {
+        char text[64];
+        std::snprintf(text, sizeof text, level > 0 ? "%.1f (level %d)" : "%.1f", ms, level);
+        return std::string(text);
+    };
     if (path.extension() == kStoreFileExtension) {
         std::unique_ptr<VolumeStore> store;
         t.open = ms([&] { store = openHdf5Store(path); });
         const StoreLayout& layout = store->layout();
-        double* times[3] = {&t.inlineMs, &t.crosslineMs, &t.timeMs};
+        const int coarsest = int(layout.levels.size()) - 1;
         for (int axis = 0; axis < 3; ++axis) {
             const auto step = intermediateSliceLevel(layout, axis, kSlicePreviewBudget);
             if (which == Level::Intermediate && !step) {
-                cells[axis] = "—";
+                t.cells[axis] = "—";
                 continue;
             }
             const int level = which == Level::Full       ? 0
-                              : which == Level::Coarsest ? int(layout.levels.size()) - 1
+                              : which == Level::Coarsest ? coarsest
                                                          : *step;
             const VolumeShape s = layout.levels[std::size_t(level)];
-            *times[axis] = ms([&] {
-                sink += axis == 0   ? store->inlineSlice(level, s.inlines / 2).values[0]
-                        : axis == 1 ? store->crosslineSlice(level, s.crosslines / 2).values[0]
-                                    : store->timeSlice(level, s.samples / 2).values[0];
-            });
-            char cell[64];
-            std::snprintf(cell, sizeof cell,
-                          which == Level::Intermediate ? "%.1f (level %d)" : "%.1f", *times[axis],
-                          level);
-            cells[axis] = cell;
+            const int64_t middle[3] = {s.inlines / 2, s.crosslines / 2, s.samples / 2};
+            const double time =
+                ms([&] { sink += store->slice(level, axis, middle[axis]).values[0]; });
+            t.cells[axis] = cell(time, which == Level::Intermediate ? level : 0);
         }
     } else {
         Volume v;
         t.open = ms([&] { v = openVolume(path); });
         const VolumeShape s = v.shape();
-        t.inlineMs = ms([&] { sink += v.inlineSlice(s.inlines / 2).values[0]; });
-        t.crosslineMs = ms([&] { sink += v.crosslineSlice(s.crosslines / 2).values[0]; });
-        t.timeMs = ms([&] { sink += v.timeSlice(s.samples / 2).values[0]; });
-        const double values[3] = {t.inlineMs, t.crosslineMs, t.timeMs};
-        for (int axis = 0; axis < 3; ++axis) {
-            char cell[32];
-            std::snprintf(cell, sizeof cell, "%.1f", values[axis]);
-            cells[axis] = cell;
-        }
+        t.cells[0] = cell(ms([&] { sink += v.inlineSlice(s.inlines / 2).values[0]; }), 0);
+        t.cells[1] = cell(ms([&] { sink += v.crosslineSlice(s.crosslines / 2).values[0]; }), 0);
+        t.cells[2] = cell(ms([&] { sink += v.timeSlice(s.samples / 2).values[0]; }), 0);
     }
     if (sink == 12345.678f) std::printf(" ");
     return t;
@@ -113,14 +108,13 @@ int main(int argc, char** argv) {
             if (which != Level::Full && !isStore) continue;
             for (const char* cache : {"cold", "warm"}) {
                 if (cache[0] == 'c') dropFromPageCache(path);
-                std::string cells[3];
-                const Slices t = timeSlices(path, which, cells);
-                std::printf("| %s | %.0f | %s | %s | %.1f | %s | %s | %s |\n", label(path).c_str(),
-                            mb,
-                            which == Level::Full           ? "0"
-                            : which == Level::Intermediate ? "intermediate"
-                                                           : "coarsest",
-                            cache, t.open, cells[0].c_str(), cells[1].c_str(), cells[2].c_str());
+                const Slices t = timeSlices(path, which);
+                std::printf(
+                    "| %s | %.0f | %s | %s | %.1f | %s | %s | %s |\n", label(path).c_str(), mb,
+                    which == Level::Full           ? "0"
+                    : which == Level::Intermediate ? "intermediate"
+                                                   : "coarsest",
+                    cache, t.open, t.cells[0].c_str(), t.cells[1].c_str(), t.cells[2].c_str());
             }
         }
     }

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
-#include <algorithm>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
