@@ -20,6 +20,21 @@ namespace penumbra::render::gpu {
 
 using namespace penumbra::render::scenes;
 
+// The procedural seismic volume of `dims` in `format` (its voxels, or null for a streamed or
+// empty scene), placed and classified as every GPU test does, seen from azimuth 30° and
+// elevation 20° in perspective, with directional occlusion.
+inline Scene seismicTestScene(glm::ivec3 dims, VoxelFormat format, const void* voxels = nullptr) {
+    Scene scene;
+    scene.volume.dims = dims;
+    scene.volume.voxelToWorld = seismicPlacement(dims);
+    scene.volume.format = format;
+    scene.volume.voxels = voxels;
+    scene.transfer = format == VoxelFormat::UInt8 ? tableU8() : tableF32();
+    scene.camera = viewing(dims, 30.0f, 20.0f, false);
+    scene.params.shading = Shading::DirectionalOcclusion;
+    return scene;
+}
+
 // A horizon-like surface over axes 1 and 2: a gentle dome with a hole (heights along axis 0).
 struct TestSurface {
     std::vector<float> heights;

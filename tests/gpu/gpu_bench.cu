@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "DeviceToRun.h"
 #include "GpuScenes.h"
 #include "SchedulePeers.h"
 #include "penumbra/render/CpuRenderer.h"
@@ -249,10 +250,7 @@ int main(int argc, char** argv) {
     // Line by line into the log, so that a run cut short still leaves the rows it timed.
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
     std::string device;
-    if (!cudaDeviceUsable(&device)) {
-        std::printf("SKIP: %s\n", device.c_str());
-        return 77;
-    }
+    if (!deviceToRun(&device)) return kSkipped;
     const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
     // --profile: one DO Δb = 1 frame of the 512³ uint8 case with the graph scheme, then one with
     // the batched scheme, and nothing else: a short program for Nsight Compute to profile one
@@ -260,15 +258,8 @@ int main(int argc, char** argv) {
     if (argc > 1 && std::string(argv[1]) == "--profile") {
         const glm::ivec3 dims{512, 512, 512};
         const std::vector<uint8_t> voxels = volumeU8(dims);
-        Scene scene;
-        scene.volume.dims = dims;
-        scene.volume.format = VoxelFormat::UInt8;
-        scene.volume.voxels = voxels.data();
-        scene.volume.voxelToWorld = seismicPlacement(dims);
-        scene.transfer = tableU8();
-        scene.camera = viewing(dims, 30.0f, 20.0f, false);
+        Scene scene = seismicTestScene(dims, VoxelFormat::UInt8, voxels.data());
         scene.params.step = 1.0f;
-        scene.params.shading = Shading::DirectionalOcclusion;
         std::vector<uint8_t> rgba;
         CudaRenderer product;
         RenderStats stats = product.renderRgba8(scene, 1920, 1080, rgba);
@@ -280,7 +271,6 @@ int main(int argc, char** argv) {
                     stats.intervals);
         return 0;
     }
-    std::printf("device: %s\n", device.c_str());
     const double bandwidth = copyBandwidthGBs();
     std::printf("device-to-device copy: %.0f GB/s (read + write)\n", bandwidth);
     int failedVariants = 0;
@@ -312,14 +302,8 @@ int main(int argc, char** argv) {
             f32 = volumeF32(vc.dims);
         std::printf("\n%s: generated in %.1f s\n", vc.name,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        Scene scene;
-        scene.volume.dims = vc.dims;
-        scene.volume.format = vc.u8 ? VoxelFormat::UInt8 : VoxelFormat::Float32;
-        scene.volume.voxels =
-            vc.u8 ? static_cast<const void*>(u8.data()) : static_cast<const void*>(f32.data());
-        scene.volume.voxelToWorld = seismicPlacement(vc.dims);
-        scene.transfer = vc.u8 ? tableU8() : tableF32();
-        scene.camera = viewing(vc.dims, 30.0f, 20.0f, false);
+        Scene scene = vc.u8 ? seismicTestScene(vc.dims, VoxelFormat::UInt8, u8.data())
+                            : seismicTestScene(vc.dims, VoxelFormat::Float32, f32.data());
         scene.params.step = 1.0f;
 
         // Ceiling at the renderer's access pattern.

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string>
 
+#include "DeviceToRun.h"
 #include "GpuScenes.h"
 #include "penumbra/render/CudaRenderer.h"
 #include "penumbra/render/Downsample.h"
@@ -11,18 +12,11 @@ using namespace penumbra::render;
 using namespace penumbra::render::gpu;
 
 int main() {
-    std::string device;
-    if (!cudaDeviceUsable(&device)) {
-        std::printf("SKIP: %s\n", device.c_str());
-        return 77;
-    }
+    if (!deviceToRun()) return kSkipped;
     int failures = 0;
     const glm::ivec3 dims{256, 256, 256};  // 16 MiB of uint8
     const auto voxels = volumeU8(dims);
-    Scene scene;
-    scene.volume = {voxels.data(), VoxelFormat::UInt8, dims, seismicPlacement(dims)};
-    scene.transfer = tableU8();
-    scene.camera = viewing(dims, 30, 20, false);
+    const Scene scene = seismicTestScene(dims, VoxelFormat::UInt8, voxels.data());
     CudaRenderer cuda;
     cuda.setDeviceMemoryLimit(std::size_t{6} << 20);  // pretend only 6 MiB are free
     Image image;

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <vector>
 
+#include "DeviceToRun.h"
 #include "GpuScenes.h"
 #include "penumbra/render/CudaRenderer.h"
 
@@ -71,18 +72,12 @@ int countDifferent(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b)
 }  // namespace
 
 int main() {
-    std::string device;
-    if (!cudaDeviceUsable(&device)) {
-        std::printf("SKIP: %s\n", device.c_str());
-        return 77;
-    }
+    if (!deviceToRun()) return kSkipped;
     if (!makeHeadlessContext()) return 1;
     const int width = 1280, height = 720;
     const glm::ivec3 dims{128, 112, 96};
     const auto voxels = volumeU8(dims);
-    Scene scene;
-    scene.volume = {voxels.data(), VoxelFormat::UInt8, dims, seismicPlacement(dims)};
-    scene.transfer = tableU8();
+    Scene scene = seismicTestScene(dims, VoxelFormat::UInt8, voxels.data());
     scene.camera = viewing(dims, 35, 25, false);
     scene.params.background = {0.1f, 0.12f, 0.15f};
     CudaRenderer cuda;

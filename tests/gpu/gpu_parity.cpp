@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "DeviceToRun.h"
 #include "GpuScenes.h"
 #include "SchedulePeers.h"
 #include "penumbra/render/Backends.h"
@@ -41,12 +42,7 @@ using namespace penumbra::render;
 using namespace penumbra::render::gpu;
 
 int main() {
-    std::string device;
-    if (!cudaDeviceUsable(&device)) {
-        std::printf("SKIP: %s\n", device.c_str());
-        return 77;
-    }
-    std::printf("device: %s\n", device.c_str());
+    if (!deviceToRun()) return kSkipped;
     const glm::ivec3 dims{96, 80, 72};
     const auto u8 = volumeU8(dims);
     const auto f32 = volumeF32(dims);
@@ -95,13 +91,8 @@ int main() {
                           {"persp az60 el35 horizon", 60, 35, false}};
     const TestSurface surface = testSurface(dims);
     for (int format = 0; format < 2; ++format) {
-        Scene scene;
-        scene.volume.dims = dims;
-        scene.volume.voxelToWorld = seismicPlacement(dims);
-        scene.volume.format = format == 0 ? VoxelFormat::UInt8 : VoxelFormat::Float32;
-        scene.volume.voxels = format == 0 ? static_cast<const void*>(u8.data())
-                                          : static_cast<const void*>(f32.data());
-        scene.transfer = format == 0 ? tableU8() : tableF32();
+        Scene scene = format == 0 ? seismicTestScene(dims, VoxelFormat::UInt8, u8.data())
+                                  : seismicTestScene(dims, VoxelFormat::Float32, f32.data());
         for (const View& v : views) {
             scene.camera = viewing(dims, v.az, v.el, v.ortho);
             // The orthographic view also has the 3D view's three slice planes (rays stop there).
@@ -193,14 +184,7 @@ int main() {
     // At 1920×1080 a resident block owns more pixels than its shared memory holds, so the
     // accumulators that spill to global memory are exercised too.
     {
-        Scene scene;
-        scene.volume.dims = dims;
-        scene.volume.voxelToWorld = seismicPlacement(dims);
-        scene.volume.format = VoxelFormat::UInt8;
-        scene.volume.voxels = u8.data();
-        scene.transfer = tableU8();
-        scene.camera = viewing(dims, 30, 20, false);
-        scene.params.shading = Shading::DirectionalOcclusion;
+        Scene scene = seismicTestScene(dims, VoxelFormat::UInt8, u8.data());
         scene.params.occlusionInterval = 1;
         Image graphImage, residentImage, batchedImage, tilesImage;
         for (Image* im : {&graphImage, &residentImage, &batchedImage, &tilesImage})

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "DeviceToRun.h"
 #include "GpuScenes.h"
 #include "penumbra/render/BrickPool.h"
 #include "penumbra/render/CudaRenderer.h"
@@ -122,13 +123,7 @@ struct View {
 };
 
 Scene sceneOf(glm::ivec3 dims, const View& v) {
-    Scene scene;
-    scene.volume.dims = dims;
-    scene.volume.voxelToWorld = seismicPlacement(dims);
-    scene.volume.format = VoxelFormat::Float32;
-    scene.transfer = tableF32();
-    scene.camera = viewing(dims, 30, 20, false);
-    scene.params.shading = Shading::DirectionalOcclusion;
+    Scene scene = seismicTestScene(dims, VoxelFormat::Float32);
     scene.params.quality = v.quality;
     scene.params.occlusionInterval = v.interval;
     return scene;
@@ -189,13 +184,8 @@ double runInCore(CudaRenderer& cuda, const std::vector<float>& voxels, glm::ivec
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string device;
-    if (!cudaDeviceUsable(&device)) {
-        std::printf("SKIP: %s\n", device.c_str());
-        return 77;
-    }
+    if (!deviceToRun()) return kSkipped;
     const bool quick = argc > 1 && !std::strcmp(argv[1], "--quick");
-    std::printf("device: %s\n", device.c_str());
     const int width = 1920, height = 1080;
     const View views[] = {{"DO dragging: 960x540, 2dt, db=2", Quality::Interactive, 1},
                           {"DO db=1, 1920x1080", Quality::Final, 1}};

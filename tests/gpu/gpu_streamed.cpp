@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../../renderer/cpu/tests/BrickPyramid.h"
+#include "DeviceToRun.h"
 #include "GpuScenes.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/CudaRenderer.h"
@@ -60,12 +61,7 @@ bool report(const char* what, const ChannelDifference& d) {
 }  // namespace
 
 int main() {
-    std::string device;
-    if (!cudaDeviceUsable(&device)) {
-        std::printf("SKIP: %s\n", device.c_str());
-        return 77;
-    }
-    std::printf("device: %s\n", device.c_str());
+    if (!deviceToRun()) return kSkipped;
     const glm::ivec3 dims{96, 80, 72};
     const auto u8 = volumeU8(dims);
     const auto f32 = volumeF32(dims);
@@ -77,15 +73,10 @@ int main() {
     for (int format = 0; format < 2; ++format)
         for (Shading shading : {Shading::EmissionAbsorption, Shading::DirectionalOcclusion})
             for (bool levelOfDetail : {false, true}) {
-                Scene inCore;
-                inCore.volume.dims = dims;
-                inCore.volume.voxelToWorld = seismicPlacement(dims);
-                inCore.volume.format = format == 0 ? VoxelFormat::UInt8 : VoxelFormat::Float32;
-                inCore.volume.voxels = format == 0 ? static_cast<const void*>(u8.data())
-                                                   : static_cast<const void*>(f32.data());
-                inCore.transfer = format == 0 ? tableU8() : tableF32();
+                Scene inCore = format == 0
+                                   ? seismicTestScene(dims, VoxelFormat::UInt8, u8.data())
+                                   : seismicTestScene(dims, VoxelFormat::Float32, f32.data());
                 // Far enough that the footprints ask for coarser levels where they may.
-                inCore.camera = viewing(dims, 30, 20, false);
                 if (levelOfDetail) {
                     inCore.camera.distance *= 3.0f;
                     inCore.camera.fitClipPlanes(glm::vec3(0.0f),
@@ -125,13 +116,8 @@ int main() {
     // A few slots over the coarsest level: the rounds end, with the pool full of bricks the view
     // reads.
     {
-        Scene scene;
-        scene.volume.dims = dims;
-        scene.volume.voxelToWorld = seismicPlacement(dims);
-        scene.volume.format = VoxelFormat::Float32;
-        scene.transfer = tableF32();
+        Scene scene = seismicTestScene(dims, VoxelFormat::Float32);
         scene.camera = viewing(dims, 200, -30, false);
-        scene.params.shading = Shading::DirectionalOcclusion;
         scene.bricks = floats.snapshot([](const BrickId&) { return true; });
         const std::size_t coarsest = floats.layout.levels.back().pages.size();
         CudaRenderer cuda;
@@ -149,13 +135,7 @@ int main() {
         BrickedVolume layout = BrickedVolume::layout(huge, 64, 16);
         std::vector<float> coarsest(64 * 64 * 64, 0.5f);
         for (auto& page : layout.levels.back().pages) page = coarsest.data();
-        Scene scene;
-        scene.volume.dims = huge;
-        scene.volume.voxelToWorld = seismicPlacement(huge);
-        scene.volume.format = VoxelFormat::Float32;
-        scene.transfer = tableF32();
-        scene.camera = viewing(huge, 30, 20, false);
-        scene.params.shading = Shading::DirectionalOcclusion;
+        Scene scene = seismicTestScene(huge, VoxelFormat::Float32);
         layout.source = 1;
         scene.bricks = std::make_shared<BrickedVolume>(layout);
         CudaRenderer cuda;
