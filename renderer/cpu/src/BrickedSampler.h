@@ -172,9 +172,8 @@ class BrickedSampler {
     // one round of loading serves a sample that straddles bricks.
     void requestCorners(const LevelData& d, int x0, int y0, int z0, int sx, int sy, int sz) const {
         for (int corner = 0; corner < 8; ++corner) {
-            const int bx = brickOf(x0 + ((corner & 1) ? sx : 0)),
-                      by = brickOf(y0 + ((corner & 2) ? sy : 0)),
-                      bz = brickOf(z0 + ((corner & 4) ? sz : 0));
+            const SampleCorner c = sampleCorner(corner, x0, y0, z0, sx, sy, sz);
+            const int bx = brickOf(c.x), by = brickOf(c.y), bz = brickOf(c.z);
             const int brick = (bz * d.by + by) * d.bx + bx;
             if (!d.pages[brick]) flag(d.flags[brick], kMissing);
         }
@@ -228,8 +227,7 @@ class BrickedSampler {
         } else {
             // The corners straddle bricks: each from its own (a cursor per corner lookup).
             for (int corner = 0; corner < 8; ++corner) {
-                const int cx = x0 + ((corner & 1) ? sx : 0), cy = y0 + ((corner & 2) ? sy : 0),
-                          cz = z0 + ((corner & 4) ? sz : 0);
+                const auto [cx, cy, cz] = sampleCorner(corner, x0, y0, z0, sx, sy, sz);
                 if (!locate(d, level, cx, cy, cz, request, c)) {
                     if (request) requestCorners(d, x0, y0, z0, sx, sy, sz);
                     return false;

@@ -106,6 +106,18 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float trilinearCorners(const float v[8], float 
     return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
 }
 
+// The voxel that corner (i, j, k) (bits 0, 1, 2 of `corner`) of a sample reads: the sample's low
+// corner (x0, y0, z0) plus the steps (sx, sy, sz) to its high corner where the bit is set (a step
+// is 0 at a level's far edge, where clamp to edge reads the last voxel twice).
+struct SampleCorner {
+    int x, y, z;
+};
+PENUMBRA_HD PENUMBRA_FORCEINLINE SampleCorner sampleCorner(int corner, int x0, int y0, int z0,
+                                                           int sx, int sy, int sz) {
+    return {x0 + ((corner & 1) ? sx : 0), y0 + ((corner & 2) ? sy : 0),
+            z0 + ((corner & 4) ? sz : 0)};
+}
+
 // Level `level`'s trilinear value at level-0 voxel coordinate u0, or false where a brick that its
 // 8 corners read is not in the pool (flagged as wanted when `request`). Pages supplies
 //   int32_t slot(int page): the slot holding the page-table entry's brick, or kNotInPool;
@@ -137,9 +149,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE bool pagedSampleLevel(const PagedLayout& l, con
     auto requestCorners = [&]() {
         if (!request) return;
         for (int corner = 0; corner < 8; ++corner) {
-            const int page = pageOf(pagedBrickOf(l, x0 + ((corner & 1) ? sx : 0)),
-                                    pagedBrickOf(l, y0 + ((corner & 2) ? sy : 0)),
-                                    pagedBrickOf(l, z0 + ((corner & 4) ? sz : 0)));
+            const SampleCorner c = sampleCorner(corner, x0, y0, z0, sx, sy, sz);
+            const int page =
+                pageOf(pagedBrickOf(l, c.x), pagedBrickOf(l, c.y), pagedBrickOf(l, c.z));
             if (pages.slot(page) == kNotInPool) pages.wanted(page);
         }
     };
@@ -166,8 +178,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE bool pagedSampleLevel(const PagedLayout& l, con
     } else {
         // The corners straddle bricks: each from its own.
         for (int corner = 0; corner < 8; ++corner) {
-            const int cx = x0 + ((corner & 1) ? sx : 0), cy = y0 + ((corner & 2) ? sy : 0),
-                      cz = z0 + ((corner & 4) ? sz : 0);
+            const auto [cx, cy, cz] = sampleCorner(corner, x0, y0, z0, sx, sy, sz);
             const int cbx = pagedBrickOf(l, cx), cby = pagedBrickOf(l, cy),
                       cbz = pagedBrickOf(l, cz);
             const int page = pageOf(cbx, cby, cbz);
