@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -131,7 +132,7 @@ Scene sceneOf(glm::ivec3 dims, const View& v) {
 
 struct Result {
     double firstMs = 0, convergedGpuMs = 0, convergedWallMs = 0, hostMakeMs = 0;
-    int frames = 0;
+    int frames = 0, stepLevel = 0;
     std::size_t uploads = 0, missing = 0, used = 0;
 };
 
@@ -163,6 +164,7 @@ Result runStreamed(CudaRenderer& cuda, ProceduralBricks& bricks, glm::ivec3 dims
     }
     r.convergedGpuMs = median(gpu);
     r.convergedWallMs = median(wall);
+    r.stepLevel = prepareFrame(scene, w, h).constants.stepLevel;
     return r;
 }
 
@@ -205,9 +207,10 @@ int main(int argc, char** argv) {
                 4.0 * bigDims.x * bigDims.y * static_cast<double>(bigDims.z) / 1e9,
                 big.snapshot()->levels.size(), budget >> 20);
     std::printf(
-        "| survey | view | first frame (coarsest level) ms | frames to converge | uploads | "
-        "bricks made on the host (ms) | converged frame, GPU ms | wall ms | in-core 1024^3 peer, "
-        "GPU ms | streamed / in-core |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        "| survey | view | step, x the view's | first frame (coarsest level) ms | frames to "
+        "converge | uploads | bricks made on the host (ms) | converged frame, GPU ms | wall ms | "
+        "in-core 1024^3 peer, GPU ms | streamed / in-core |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n");
     int failures = 0;
     for (const View& v : views) {
         const double peer = runInCore(inCore, peerVoxels, peerDims, v, width, height);
@@ -222,9 +225,11 @@ int main(int argc, char** argv) {
             cuda.setBrickBudget(budget);
             try {
                 const Result r = runStreamed(cuda, *c.bricks, c.dims, v, width, height);
-                std::printf("| %s | %s | %.2f | %d | %zu | %.0f | %.3f | %.1f | %.3f | %.2f |\n",
-                            c.name, v.name, r.firstMs, r.frames, r.uploads, r.hostMakeMs,
-                            r.convergedGpuMs, r.convergedWallMs, peer, r.convergedGpuMs / peer);
+                std::printf(
+                    "| %s | %s | %g | %.2f | %d | %zu | %.0f | %.3f | %.1f | %.3f | %.2f |\n",
+                    c.name, v.name, std::ldexp(1.0, r.stepLevel), r.firstMs, r.frames, r.uploads,
+                    r.hostMakeMs, r.convergedGpuMs, r.convergedWallMs, peer,
+                    r.convergedGpuMs / peer);
                 failures += r.frames >= 40;
             } catch (const RenderError& e) {
                 std::printf("| %s | %s | FAILED: %s |\n", c.name, v.name, e.what());

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "penumbra/render/PagedVolume.h"
 #include "penumbra/render/RayMath.h"
 #include "penumbra/render/Renderer.h"
 
@@ -169,14 +170,18 @@ std::vector<IntervalRange> grownTileActivity(const std::vector<IntervalRange>& f
     return grown;
 }
 
-PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
+namespace {
+
+// The frame at RenderParams' step × 2^stepLevel.
+PreparedFrame prepareFrameAt(const Scene& scene, int width, int height, int stepLevel) {
     const VolumeView& volume = scene.volume;
     if ((!volume.voxels && !scene.bricks) || volume.dims.x <= 0 || volume.dims.y <= 0 ||
         volume.dims.z <= 0)
         throw RenderError("render: the scene has no volume");
     if (scene.bricks) validateBricks(*scene.bricks, volume.dims);
     if (width <= 0 || height <= 0) throw RenderError("render: image size must be positive");
-    const RenderParams p = scene.params.atQuality(scene.params.quality);
+    RenderParams p = scene.params.atQuality(scene.params.quality);
+    p.step = std::ldexp(p.step, stepLevel);
     if (!(p.step > 0.0f) || !(p.referenceStep > 0.0f))
         throw RenderError("render: the step Δt must be positive");
     if (p.occlusionInterval < 1)
@@ -223,6 +228,7 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
     f.boxMin = {-0.5f, -0.5f, -0.5f};
     f.boxMax = {volume.dims.x - 0.5f, volume.dims.y - 0.5f, volume.dims.z - 0.5f};
     f.step = p.step;
+    f.stepLevel = stepLevel;
     for (int c = 0; c < 4; ++c) {
         f.viewZ[c] = view[c][2];
         f.projRow0[c] = projection[c][0];
@@ -333,6 +339,44 @@ PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
         throw RenderError("render: more than 16 million steps per ray; increase the step Δt");
     f.intervals = static_cast<int>((stepCount + p.occlusionInterval - 1) / p.occlusionInterval);
     return out;
+}
+
+// Rays every this many pixels (and the last row and column) stand for the frame's footprints.
+constexpr int kFootprintGridRays = 128;
+// The smallest footprint among them is taken this much smaller, for the rays between them (a
+// footprint changes by a few per cent over the grid's spacing on a face seen at 10°).
+constexpr float kFootprintGridMargin = 0.9f;
+
+}  // namespace
+
+int finestWantedLevel(const FrameConstants& f, const BrickedVolume& bricks) {
+    const int coarsest = static_cast<int>(bricks.levels.size()) - 1;
+    if (!bricks.levelOfDetail || coarsest <= 0) return 0;
+    const int spacing = std::max(1, std::max(f.width, f.height) / kFootprintGridRays);
+    float smallest = std::numeric_limits<float>::infinity();
+    auto visit = [&](int x, int y) {
+        const RayGeometry g = rayGeometry(f, x, y);
+        if (g.t1 < g.t0) return;
+        const RayGeometry right = rayGeometry(f, x + 1, y), below = rayGeometry(f, x, y + 1);
+        // Linear in t along the ray (nearly, in perspective), so smallest at an end.
+        smallest = std::min({smallest, footprintAt(g, right, below, g.t0),
+                             footprintAt(g, right, below, std::min(g.t1, g.tPlane))});
+    };
+    for (int y = 0;; y = std::min(y + spacing, f.height - 1)) {
+        for (int x = 0;; x = std::min(x + spacing, f.width - 1)) {
+            visit(x, y);
+            if (x == f.width - 1) break;
+        }
+        if (y == f.height - 1) break;
+    }
+    return levelForFootprint(kFootprintGridMargin * smallest, true, coarsest);
+}
+
+PreparedFrame prepareFrame(const Scene& scene, int width, int height) {
+    PreparedFrame frame = prepareFrameAt(scene, width, height, 0);
+    if (!scene.bricks) return frame;
+    const int level = finestWantedLevel(frame.constants, *scene.bricks);
+    return level > 0 ? prepareFrameAt(scene, width, height, level) : frame;
 }
 
 }  // namespace penumbra::render

@@ -8,11 +8,15 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <type_traits>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "BrickPyramid.h"
 #include "SceneBuilders.h"
 #include "penumbra/render/CpuRenderer.h"
+#include "penumbra/render/PagedVolume.h"
 #include "penumbra/render/Renderer.h"
 
 using namespace penumbra::render;
@@ -233,4 +237,115 @@ TEST(StreamedRender, RejectsAnInconsistentPyramid) {
     auto wrongShape = pyramid.snapshot(everything);
     wrongShape->levels[1].dims.x += 1;
     EXPECT_THROW(render(streamedScene(f.scene(), wrongShape), 16), RenderError);
+}
+
+namespace {
+
+// The finest level any sample of the frame wants, from every ray of the image (the frame's own
+// rule reads a grid of rays, and takes their footprint 10 % smaller).
+int finestLevelOfEveryRay(const Scene& scene, int width, int height) {
+    Scene level0 = scene;
+    level0.bricks = nullptr;
+    level0.volume.voxels = &level0;  // any non-null pointer: the frame reads no voxel
+    const FrameConstants f = prepareFrame(level0, width, height).constants;
+    float smallest = INFINITY;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const RayGeometry g = rayGeometry(f, x, y);
+            if (g.t1 < g.t0) continue;
+            const RayGeometry right = rayGeometry(f, x + 1, y), below = rayGeometry(f, x, y + 1);
+            for (float t : {g.t0, std::min(g.t1, g.tPlane)})
+                smallest = std::min(smallest, footprintAt(g, right, below, t));
+        }
+    return levelForFootprint(0.9f * smallest, true,
+                             static_cast<int>(scene.bricks->levels.size()) - 1);
+}
+
+}  // namespace
+
+// A streamed frame steps one voxel of the finest level it wants (2^L level-0 voxels): level 0
+// and the in-core step where pixels are smaller than two voxels or the level of detail is off,
+// and the same level from the grid of rays as from every ray, in perspective and orthographic
+// views near and far, on images larger than the grid.
+TEST(StreamedRender, StepFollowsTheFinestWantedLevel) {
+    StreamedFixture f(false, DO);
+    const auto pyramid = pyramidOf<uint8_t>(f, 8);
+    const Scene lod = streamedScene(f.scene(), pyramid.snapshot(everything, true));
+    const Scene level0 = streamedScene(f.scene(), pyramid.snapshot(everything, false));
+    EXPECT_EQ(prepareFrame(lod, 160, 160).constants.stepLevel, 0);
+    EXPECT_EQ(prepareFrame(level0, 12, 12).constants.stepLevel, 0);
+    EXPECT_EQ(prepareFrame(level0, 12, 12).constants.step, f.scene().params.step);
+    std::set<int> levels;
+    for (bool ortho : {false, true})
+        for (float distance : {1.0f, 2.0f, 4.0f, 8.0f}) {
+            StreamedFixture far(false, DO);
+            far.base.view(35.0f, 25.0f, ortho, distance);
+            far.scene().planes.clear();
+            const Scene s = streamedScene(far.scene(), pyramid.snapshot(everything, true));
+            for (int size : {24, 300}) {
+                const FrameConstants c = prepareFrame(s, size, size * 3 / 4).constants;
+                EXPECT_EQ(c.stepLevel, finestLevelOfEveryRay(s, size, size * 3 / 4))
+                    << ortho << ' ' << distance << ' ' << size;
+                EXPECT_EQ(c.step, std::ldexp(far.scene().params.step, c.stepLevel));
+                levels.insert(c.stepLevel);
+            }
+        }
+    EXPECT_GE(levels.size(), 3u);  // the views cover levels 0, 1 and coarser
+}
+
+// Where every sample wants level 1, the streamed frame is the in-core frame of level 1's voxels
+// placed over the same box, at that level's voxel step (the same samples, the same opacity
+// correction, the same occlusion intervals), up to the rounding of the two voxel mappings.
+TEST(StreamedRender, CoarseLevelFrameIsTheInCoreFrameOfThatLevel) {
+    for (Shading shading : {DO, EA}) {
+        StreamedFixture f(true, shading);
+        f.base.view(35.0f, 25.0f, true);  // orthographic: one footprint over the whole image
+        const auto pyramid = pyramidOf<float>(f, 8);
+        const Scene s = streamedScene(f.scene(), pyramid.snapshot(everything, true));
+        const int size = 24;
+        ASSERT_EQ(prepareFrame(s, size, size).constants.stepLevel, 1);
+        RenderStats stats;
+        const Image streamed = render(s, size, &stats);
+        for (const BrickId& id : stats.bricks.used) ASSERT_EQ(id.level, 1);
+
+        // Level 1 on its own: voxel i centred on level-0 coordinate 2i + ½, the planes moved
+        // to level 1's coordinates, twice the step.
+        const auto& level1 = pyramid.layout.levels[1];
+        std::vector<float> voxels(static_cast<std::size_t>(level1.dims.x) * level1.dims.y *
+                                  level1.dims.z);
+        for (int bz = 0, i = 0; bz < level1.bricks.z; ++bz)
+            for (int by = 0; by < level1.bricks.y; ++by)
+                for (int bx = 0; bx < level1.bricks.x; ++bx, ++i) {
+                    const auto& brick = pyramid.bricks[1][static_cast<std::size_t>(i)];
+                    const glm::ivec3 o = glm::ivec3(bx, by, bz) * 8,
+                                     e = glm::min(glm::ivec3(8), level1.dims - o);
+                    for (int z = 0, j = 0; z < e.z; ++z)
+                        for (int y = 0; y < e.y; ++y)
+                            for (int x = 0; x < e.x; ++x, ++j)
+                                voxels[BrickPyramid<float>::index(level1.dims,
+                                                                  o + glm::ivec3(x, y, z))] =
+                                    brick[static_cast<std::size_t>(j)];
+                }
+        ASSERT_EQ(level1.dims * 2, f.scene().volume.dims);  // even dims: the same box
+        Scene inCore = f.scene();
+        inCore.volume.voxels = voxels.data();
+        inCore.volume.dims = level1.dims;
+        inCore.volume.voxelToWorld = f.scene().volume.voxelToWorld *
+                                     glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) *
+                                     glm::scale(glm::mat4(1.0f), glm::vec3(2.0f));
+        for (SlicePlane& p : inCore.planes) p.position = (p.position + 0.5f) * 0.5f - 0.5f;
+        inCore.params.step *= 2.0f;
+        const Image expected = render(inCore, size);
+        // The two voxel mappings round apart by ulps, which move the trilinear weights (5.4e-7 at
+        // most, measured); at the level-0 step the frame differs by up to 0.12 (mean 0.01).
+        double worst = 0, sum = 0;
+        for (std::size_t i = 0; i < streamed.pixels.size(); ++i)
+            for (int c = 0; c < 4; ++c) {
+                const double d = std::abs(double(streamed.pixels[i][c]) - expected.pixels[i][c]);
+                worst = std::max(worst, d);
+                sum += d;
+            }
+        EXPECT_LT(worst, 1e-5) << toString(shading);
+        EXPECT_LT(sum / (4.0 * streamed.pixels.size()), 1e-6) << toString(shading);
+    }
 }

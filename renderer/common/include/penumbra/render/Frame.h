@@ -23,7 +23,8 @@ struct FrameConstants {
     float worldToVoxel[12];  // row-major 3×4: voxel coordinates (voxel centres at integers)
     Float3 boxMin, boxMax;   // the volume in voxel coordinates: [−0.5, dims − 0.5]
     int dims[3];
-    float step;      // Δt, world units
+    float step;     // Δt, world units
+    int stepLevel;  // step = RenderParams' step × 2^stepLevel (streamed volumes: finestWantedLevel)
     float viewZ[4];  // eye-space z of a world point: dot(viewZ, (w, 1)); negative in front
     float projRow0[4], projRow1[4], projRow3[4];       // rows 0, 1 and 3 of the projection matrix P
     float tapX[kOcclusionTaps], tapY[kOcclusionTaps];  // eye-space disk offsets of the 8 taps
@@ -52,7 +53,14 @@ struct PreparedFrame {
     std::vector<Float4> table;
 };
 
+// A streamed volume's step grows with its level of detail: where the finest level any sample of
+// the frame wants is L, the frame steps 2^L × RenderParams' step (one level-L voxel where level 0
+// takes one), so that no sample reads a level at a finer spacing than its voxels.
 PreparedFrame prepareFrame(const Scene& scene, int width, int height);
+
+// The finest level of detail a frame's samples want (0 without the level of detail): from the
+// footprints (footprintAt, PagedVolume.h) at the ends of a grid of rays, taken 10 % smaller.
+int finestWantedLevel(const FrameConstants& f, const BrickedVolume& bricks);
 
 // Upper bound, in pixels (Chebyshev), of how far one interval's occlusion taps reach, bilinear
 // footprint included (a tap at offset o reads pixels up to ⌊|o|⌋ + 1 away). The nearest samples

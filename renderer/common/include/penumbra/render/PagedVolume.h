@@ -50,9 +50,21 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE int pagedBrickOf(const PagedLayout& l, int voxe
     return l.brickShift >= 0 ? voxel >> l.brickShift : voxel / l.brickSize;
 }
 
-// A ray's pixel footprint in level-0 voxels at step k: at + perStep · k, from the offsets to the
-// rays of the pixels to the right and below at the ray's first and last step (linear in between:
-// exact for orthographic views, and nearly so for perspective ones).
+// A sample's pixel footprint in level-0 voxels: the larger of its distances to the rays of the
+// pixels to the right and below at the same ray parameter t.
+PENUMBRA_HD PENUMBRA_FORCEINLINE float footprintAt(const RayGeometry& ray, const RayGeometry& right,
+                                                   const RayGeometry& below, float t) {
+    auto offset = [&](const RayGeometry& n) {
+        const Float3 d =
+            (n.originVoxel - ray.originVoxel) + (n.directionVoxel - ray.directionVoxel) * t;
+        return sqrtf(dot(d, d));
+    };
+    return maxf(offset(right), offset(below));
+}
+
+// A ray's pixel footprint in level-0 voxels at step k: at + perStep · k, from the footprints at
+// the ray's first and last step (linear in between: exact for orthographic views, and nearly so
+// for perspective ones).
 struct FootprintLine {
     float at = 0.0f, perStep = 0.0f;
 };
@@ -61,18 +73,10 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE FootprintLine rayFootprint(const FrameConstants
                                                             const RaySetup& ray) {
     const RayGeometry g = rayGeometry(f, x, y), right = rayGeometry(f, x + 1, y),
                       below = rayGeometry(f, x, y + 1);
-    auto offset = [&](const RayGeometry& n, float t) {
-        const Float3 d =
-            (n.originVoxel - g.originVoxel) + (n.directionVoxel - g.directionVoxel) * t;
-        return sqrtf(dot(d, d));
-    };
-    auto footprint = [&](float k) {
-        const float t = k * f.step;
-        return maxf(offset(right, t), offset(below, t));
-    };
     const float kA = static_cast<float>(ray.kBegin);
     const float kB = maxf(static_cast<float>(ray.kEnd), kA + 1.0f);
-    const float a = footprint(kA), b = footprint(kB);
+    const float a = footprintAt(g, right, below, kA * f.step),
+                b = footprintAt(g, right, below, kB * f.step);
     FootprintLine line;
     line.perStep = (b - a) / (kB - kA);
     line.at = a - line.perStep * kA;
