@@ -216,6 +216,7 @@ int runRender(const QStringList& arguments) {
             j["samples_per_second"] =
                 stats.milliseconds > 0 ? stats.samples / (stats.milliseconds / 1000.0) : 0.0;
             j["occlusion_intervals"] = stats.intervals;
+            j["step"] = stats.step;
             j["frames"] = repeat;
             j["downsample"] = factor;
             j["volume"] = {scene.volume.dims.z, scene.volume.dims.y, scene.volume.dims.x};

@@ -728,6 +728,7 @@ std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene
                                      cancelled);
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
+    stats.step = prepared.constants.step;
     stats.cancelled = frame.wasCancelled();
     stats.bricks = frame.brickUse();
     return frame.finalBuffer();

@@ -263,7 +263,7 @@ int finestLevelOfEveryRay(const Scene& scene, int width, int height) {
 
 }  // namespace
 
-// A streamed frame steps one voxel of the finest level it wants (2^L level-0 voxels): level 0
+// A streamed frame counts its step in voxels of the finest level it wants (2^L × the step): level 0
 // and the in-core step where pixels are smaller than two voxels or the level of detail is off,
 // and the same level from the grid of rays as from every ray, in perspective and orthographic
 // views near and far, on images larger than the grid.
@@ -307,6 +307,7 @@ TEST(StreamedRender, CoarseLevelFrameIsTheInCoreFrameOfThatLevel) {
         RenderStats stats;
         const Image streamed = render(s, size, &stats);
         for (const BrickId& id : stats.bricks.used) ASSERT_EQ(id.level, 1);
+        EXPECT_EQ(stats.step, 2.0f * f.scene().params.step);
 
         // Level 1 on its own: voxel i centred on level-0 coordinate 2i + ½, the planes moved
         // to level 1's coordinates, twice the step.

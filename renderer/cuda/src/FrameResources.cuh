@@ -408,6 +408,7 @@ struct FrameResources {
         stats.backend = "cuda";
         stats.width = width;
         stats.height = height;
+        stats.step = f.step;
         // A frame already stale when it starts is not begun (the graph itself runs to its end).
         if (cancel && cancel->load(std::memory_order_relaxed)) {
             stats.cancelled = true;

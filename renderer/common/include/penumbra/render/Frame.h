@@ -54,8 +54,8 @@ struct PreparedFrame {
 };
 
 // A streamed volume's step grows with its level of detail: where the finest level any sample of
-// the frame wants is L, the frame steps 2^L × RenderParams' step (one level-L voxel where level 0
-// takes one), so that no sample reads a level at a finer spacing than its voxels.
+// the frame wants is L, the frame steps 2^L × RenderParams' step (the step counted in level-L
+// voxels rather than level-0 ones), so that no level is sampled more finely than its voxels ask.
 PreparedFrame prepareFrame(const Scene& scene, int width, int height);
 
 // The finest level of detail a frame's samples want (0 without the level of detail): from the

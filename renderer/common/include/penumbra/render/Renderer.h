@@ -15,6 +15,7 @@ struct RenderStats {
     std::string backend;
     uint64_t samples = 0;       // volume samples taken (trilinear fetches)
     int intervals = 0;          // occlusion-buffer updates (barriers)
+    float step = 0.0f;          // Δt the frame took, world units (streamed: its level's, Frame.h)
     double milliseconds = 0.0;  // wall time of the render call
     int width = 0, height = 0;
     bool cancelled = false;  // stopped early through the cancel flag: the image is partial
