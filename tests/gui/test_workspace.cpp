@@ -227,6 +227,26 @@ class WorkspaceTest : public QObject {
         QCOMPARE(window_->session()->renderParams().occlusionInterval, 1);
     }
 
+    // The samples per ray follow the step the final frame took: a streamed survey's frame at
+    // level 2 steps 4× the set step, and the dock says so; a frame at the set step reads plainly.
+    void samplesPerRayFollowTheFramesStep() {
+        RenderParamsDock* params = window_->renderParamsDock();
+        const QString plain = params->samplesPerRay()->text();
+        QVERIFY2(plain.startsWith(QStringLiteral("up to ")) && !plain.contains(QStringLiteral("(")),
+                 qPrintable(plain));
+        const int samples = plain.mid(6).toInt();
+        const float step = window_->session()->renderParams().step *
+                           static_cast<float>(std::min(1.0, window_->session()->verticalScale()));
+        params->showFrameTime(render::Quality::Final, 10.0, QStringLiteral("cpu"), 4.0f * step);
+        const QString coarse = params->samplesPerRay()->text();
+        QVERIFY2(coarse == QStringLiteral("up to %1 at level 2 (4× Δt)").arg((samples + 3) / 4),
+                 qPrintable(coarse));
+        params->showFrameTime(render::Quality::Interactive, 10.0, QStringLiteral("cpu"), 8 * step);
+        QCOMPARE(params->samplesPerRay()->text(), coarse);  // interactive frames: not the final
+        params->showFrameTime(render::Quality::Final, 10.0, QStringLiteral("cpu"), step);
+        QCOMPARE(params->samplesPerRay()->text(), plain);
+    }
+
     void cursorReadoutOverAKnownBin() {
         // The synthetic survey's IL 100 / XL 300 is the F3 corner (605835.47, 6073556.40).
         SliceView* inlineView = window_->sliceDock(SliceAxis::Inline)->view();

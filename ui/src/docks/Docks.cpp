@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -35,6 +36,7 @@ void RenderParamsDock::setSession(SurveySession* session) {
     shading_ = nullptr;
     if (!session_) return;
     gestureField_ = 0;
+    finalStepFactor_ = 1;
     auto* body = new QWidget(this);
     auto* form = new QFormLayout(body);
     shading_ = new QComboBox(body);
@@ -168,18 +170,41 @@ void RenderParamsDock::sync() {
     reveal_->setValue(100.0 * p.surfaceReveal);
     zScale_->setValue(session_->verticalScale());
     planes_->setChecked(session_->slicePlanesShown());
-    // Samples along the volume's diagonal (in world units: Z scaled), the longest ray.
+    // Samples along the volume's diagonal (in world units: Z scaled), the longest ray, at the
+    // step the last final frame took.
     const glm::ivec3 d = session_->volumeView().dims;
     const double z = d.x * session_->verticalScale();
     const double diagonal = std::sqrt(z * z + double(d.y) * d.y + double(d.z) * d.z);
-    const double worldStep = p.step * std::min(1.0, session_->verticalScale());
-    samples_->setText(tr("up to %1").arg(static_cast<int>(std::ceil(diagonal / worldStep))));
+    const int samples = static_cast<int>(std::ceil(diagonal / (worldStep() * finalStepFactor_)));
+    samples_->setText(finalStepFactor_ == 1 ? tr("up to %1").arg(samples)
+                                            : tr("up to %1 at level %2 (%3× Δt)")
+                                                  .arg(samples)
+                                                  .arg(std::countr_zero(unsigned(finalStepFactor_)))
+                                                  .arg(finalStepFactor_));
+    samples_->setToolTip(
+        finalStepFactor_ == 1
+            ? QString()
+            : tr("A streamed survey's frame counts the step in voxels of the finest level of "
+                 "detail it reads, so that no level is sampled more finely than its voxels."));
     syncing_ = false;
 }
 
+double RenderParamsDock::worldStep() const {
+    return session_->renderParams().step * std::min(1.0, session_->verticalScale());
+}
+
 void RenderParamsDock::showFrameTime(render::Quality quality, double milliseconds,
-                                     const QString& backend) {
+                                     const QString& backend, float step) {
     if (!timing_ || !session_) return;
+    if (quality == render::Quality::Final && step > 0.0f) {
+        // A power of two: the frame's level of detail.
+        const int factor =
+            1 << std::clamp(static_cast<int>(std::lround(std::log2(step / worldStep()))), 0, 16);
+        if (factor != finalStepFactor_) {
+            finalStepFactor_ = factor;
+            sync();
+        }
+    }
     (quality == render::Quality::Interactive ? interactiveMs_ : finalMs_) = milliseconds;
     timing_->setText(tr("%1 ms final, %2 ms interactive (%3)")
                          .arg(finalMs_, 0, 'f', 0)

@@ -43,10 +43,15 @@ class RenderParamsDock : public QDockWidget {
     QDoubleSpinBox* horizonReveal() const { return reveal_; }
     QDoubleSpinBox* verticalScale() const { return zScale_; }
 
-    void showFrameTime(render::Quality quality, double milliseconds, const QString& backend);
+    // A frame on screen: its time, and the step it took (world units; a streamed survey's final
+    // frame steps 2^L times the set step where its finest wanted level is L).
+    void showFrameTime(render::Quality quality, double milliseconds, const QString& backend,
+                       float step = 0.0f);
+    QLabel* samplesPerRay() const { return samples_; }
 
   private:
     void sync();
+    double worldStep() const;  // the step the renderer is given
     void change(const QString& text, int field,
                 const std::function<void(render::RenderParams&)>& apply);
 
@@ -64,6 +69,7 @@ class RenderParamsDock : public QDockWidget {
     QCheckBox* planes_;
     QLabel* timing_ = nullptr;
     double interactiveMs_ = 0, finalMs_ = 0;
+    int finalStepFactor_ = 1;  // the last final frame's step over the set one (2^level)
     bool syncing_ = false;
     int gesture_ = 0, gestureField_ = 0;  // the render-parameter edit in progress
 };

@@ -338,7 +338,7 @@ void MainWindow::createDocks() {
                     .arg(backend,
                          view3D_->usesDeviceFrames() ? tr("device frames") : tr("host copy")));
             frameLabel_->setToolTip(view3D_->pathDescription());
-            paramsDock_->showFrameTime(quality, ms, backend);
+            paramsDock_->showFrameTime(quality, ms, backend, view3D_->frameStats().step);
         });
     QSettings settings;
     restoreGeometry(settings.value(QStringLiteral("mainWindow/geometry")).toByteArray());
