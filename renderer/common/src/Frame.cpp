@@ -341,7 +341,8 @@ PreparedFrame prepareFrameAt(const Scene& scene, int width, int height, int step
     return out;
 }
 
-// Rays every this many pixels (and the last row and column) stand for the frame's footprints.
+// About this many rays along the image's longer side, and its last row and column, stand for the
+// frame's footprints.
 constexpr int kFootprintGridRays = 128;
 // The smallest footprint among them is taken this much smaller, for the rays between them (a
 // footprint changes by a few per cent over the grid's spacing on a face seen at 10°).
