@@ -342,10 +342,11 @@ PreparedFrame prepareFrameAt(const Scene& scene, int width, int height, int step
 }
 
 // About this many rays along the image's longer side, and its last row and column, stand for the
-// frame's footprints.
-constexpr int kFootprintGridRays = 128;
-// The smallest footprint among them is taken this much smaller, for the rays between them (a
-// footprint changes by a few per cent over the grid's spacing on a face seen at 10°).
+// frame's footprints (1.3 ms a frame for 128 rays, 0.06 ms for 32).
+constexpr int kFootprintGridRays = 32;
+// The smallest footprint among them is taken this much smaller, for the rays between them: every
+// ray's smallest was at most 2.6 % below the grid's over 360 views of three surveys (close,
+// framed and far, perspective and orthographic, 960 and 1920 pixels wide).
 constexpr float kFootprintGridMargin = 0.9f;
 
 }  // namespace

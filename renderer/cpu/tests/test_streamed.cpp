@@ -266,7 +266,7 @@ int finestLevelOfEveryRay(const Scene& scene, int width, int height) {
 // A streamed frame counts its step in voxels of the finest level it wants (2^L × the step): level 0
 // and the in-core step where pixels are smaller than two voxels or the level of detail is off,
 // and the same level from the grid of rays as from every ray, in perspective and orthographic
-// views near and far, on images larger than the grid.
+// views near and far from two sides, on images up to 1000 pixels (grid rays 31 pixels apart).
 TEST(StreamedRender, StepFollowsTheFinestWantedLevel) {
     StreamedFixture f(false, DO);
     const auto pyramid = pyramidOf<uint8_t>(f, 8);
@@ -277,19 +277,20 @@ TEST(StreamedRender, StepFollowsTheFinestWantedLevel) {
     EXPECT_EQ(prepareFrame(level0, 12, 12).constants.step, f.scene().params.step);
     std::set<int> levels;
     for (bool ortho : {false, true})
-        for (float distance : {1.0f, 2.0f, 4.0f, 8.0f}) {
-            StreamedFixture far(false, DO);
-            far.base.view(35.0f, 25.0f, ortho, distance);
-            far.scene().planes.clear();
-            const Scene s = streamedScene(far.scene(), pyramid.snapshot(everything, true));
-            for (int size : {24, 300}) {
-                const FrameConstants c = prepareFrame(s, size, size * 3 / 4).constants;
-                EXPECT_EQ(c.stepLevel, finestLevelOfEveryRay(s, size, size * 3 / 4))
-                    << ortho << ' ' << distance << ' ' << size;
-                EXPECT_EQ(c.step, std::ldexp(far.scene().params.step, c.stepLevel));
-                levels.insert(c.stepLevel);
+        for (float distance : {1.0f, 2.0f, 4.0f, 8.0f})
+            for (glm::vec2 angles : {glm::vec2(35.0f, 25.0f), glm::vec2(120.0f, 60.0f)}) {
+                StreamedFixture far(false, DO);
+                far.base.view(angles.x, angles.y, ortho, distance);
+                far.scene().planes.clear();
+                const Scene s = streamedScene(far.scene(), pyramid.snapshot(everything, true));
+                for (int size : {24, 300, 1000}) {
+                    const FrameConstants c = prepareFrame(s, size, size * 3 / 4).constants;
+                    EXPECT_EQ(c.stepLevel, finestLevelOfEveryRay(s, size, size * 3 / 4))
+                        << ortho << ' ' << distance << ' ' << angles.x << ' ' << size;
+                    EXPECT_EQ(c.step, std::ldexp(far.scene().params.step, c.stepLevel));
+                    levels.insert(c.stepLevel);
+                }
             }
-        }
     EXPECT_GE(levels.size(), 3u);  // the views cover levels 0, 1 and coarser
 }
 
