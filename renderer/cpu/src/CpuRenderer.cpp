@@ -293,9 +293,6 @@ class FrameRenderer {
         std::vector<float>* buffers[2] = {current_, next_};  // B_m is buffers[m % 2]
         scratch_.resize(static_cast<std::size_t>(threads_));
         std::atomic<int> nextRow{0};
-        std::barrier sync(threads_, [&]() noexcept {
-            computeWindows();  // serial: two raster sweeps
-        });
         const int intervals = f_.intervals, reach = std::max(1, render::tapReachPixels(f_));
         // Strips of about 4 MiB of ray state and buffers (~96 bytes a pixel), 2R rows at least:
         // at 1024² that is 40 rows, reused for 40 intervals. Measured (docs/performance.md):
@@ -318,52 +315,86 @@ class FrameRenderer {
         auto lastInterval = [&](int64_t strip) {  // the last m at which it still has rows
             return int(std::min<int64_t>(intervals - 1, ((strip + 1) * height - 1) / reach));
         };
+        // finished[s]: strip s is done with every interval before this one.
         std::vector<std::atomic<int>> finished(static_cast<std::size_t>(strips));
-        for (int64_t s = 0; s < strips; ++s)
-            finished[static_cast<std::size_t>(s)].store(firstInterval(s));
         std::atomic<int64_t> nextStrip{0};
+        // The intervals run in about kEpochs epochs [epochStart, epochEnd). Between two, every
+        // worker waits at the barrier while refreshNeeds() lets the rays that have terminated
+        // stop shading entries nobody will read again.
+        const int epochLength = std::max(kMinEpochIntervals, (intervals + kEpochs - 1) / kEpochs);
+        int epochStart = 0, epochEnd = 0;
+        bool windowsReady = false;
+        // Whether the workers leave the epoch loop: decided here only, while none of them runs
+        // (a worker reading wasCancelled_ after the barrier could see another one's cancellation
+        // of the epoch already begun, leave, and strand the others at the next barrier).
+        bool stop = false;
+        std::barrier sync(threads_, [&]() noexcept {
+            if (!windowsReady) {
+                computeWindows();  // serial: two raster sweeps
+                windowsReady = true;
+            } else if (epochEnd < intervals && !wasCancelled_) {
+                refreshNeeds(epochEnd);
+            }
+            epochStart = epochEnd;
+            epochEnd = std::min(intervals, epochEnd + epochLength);
+            for (int64_t s = 0; s < strips; ++s)
+                finished[static_cast<std::size_t>(s)].store(
+                    lastInterval(s) < epochStart ? intervals
+                                                 : std::max(firstInterval(s), epochStart),
+                    std::memory_order_relaxed);
+            nextStrip.store(0, std::memory_order_relaxed);
+            stop = epochStart >= intervals || wasCancelled_;
+        });
         onWorkers([&](int worker) {
             constexpr int kRowsPerClaim = 2;
             for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
                 for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y)
                     for (int x = 0; x < w; ++x) setUpRay(x, y);
-            sync.arrive_and_wait();  // → computeWindows()
             uint64_t samples = 0;
-            for (int64_t s; (s = nextStrip.fetch_add(1)) < strips;) {
-                if (wasCancelled_) break;
-                if (cancelled_ && cancelled_()) {
-                    wasCancelled_ = true;  // a newer frame is wanted
-                    break;
-                }
-                std::atomic<int>& mine = finished[static_cast<std::size_t>(s)];
-                const std::atomic<int>* above =
-                    s > 0 ? &finished[static_cast<std::size_t>(s - 1)] : nullptr;
-                for (int m = firstInterval(s), last = lastInterval(s); m <= last;) {
-                    const bool pair = m + 1 <= last;
-                    // A pair (m, m + 1) reads B_{m+1} that strip s − 1 writes in interval m.
-                    const int ready = pair ? m + 1 : m;
-                    while (above && above->load(std::memory_order_acquire) < ready)
-                        if (wasCancelled_)
-                            return;
-                        else
-                            std::this_thread::yield();
-                    const int64_t top = s * height - int64_t(m) * reach;
-                    if (pair) {
-                        samples += processIntervalPair(m, top, height, worker, buffers);
-                        mine.store(m + 2, std::memory_order_release);
-                        m += 2;
-                        continue;
+            for (;;) {
+                // → computeWindows() or refreshNeeds(), and the next epoch's bounds.
+                sync.arrive_and_wait();
+                if (stop) break;
+                const int start = epochStart, end = epochEnd;
+                for (int64_t s; (s = nextStrip.fetch_add(1)) < strips;) {
+                    if (wasCancelled_) break;
+                    if (cancelled_ && cancelled_()) {
+                        wasCancelled_ = true;  // a newer frame is wanted
+                        break;
                     }
-                    const int yFrom = int(std::max<int64_t>(0, top));
-                    const int yTo = int(std::min<int64_t>(h, top + height));
-                    const float* current = buffers[m % 2]->data();
-                    float* next = buffers[(m + 1) % 2]->data();
-                    for (int y = yFrom; y < yTo; ++y)
-                        samples += processRow(m, y, worker, current, next);
-                    mine.store(m + 1, std::memory_order_release);
-                    ++m;
+                    std::atomic<int>& mine = finished[static_cast<std::size_t>(s)];
+                    const std::atomic<int>* above =
+                        s > 0 ? &finished[static_cast<std::size_t>(s - 1)] : nullptr;
+                    for (int m = std::max(firstInterval(s), start),
+                             last = std::min(lastInterval(s), end - 1);
+                         m <= last && !wasCancelled_;) {
+                        const bool pair = m + 1 <= last;
+                        // A pair (m, m + 1) reads B_{m+1} that strip s − 1 writes in interval m.
+                        const int ready = pair ? m + 1 : m;
+                        while (above && above->load(std::memory_order_acquire) < ready &&
+                               !wasCancelled_)
+                            std::this_thread::yield();
+                        if (wasCancelled_) break;
+                        const int64_t top = s * height - int64_t(m) * reach;
+                        if (pair) {
+                            samples += processIntervalPair(m, top, height, worker, buffers);
+                            mine.store(m + 2, std::memory_order_release);
+                            m += 2;
+                            continue;
+                        }
+                        const int yFrom = int(std::max<int64_t>(0, top));
+                        const int yTo = int(std::min<int64_t>(h, top + height));
+                        const float* current = buffers[m % 2]->data();
+                        float* next = buffers[(m + 1) % 2]->data();
+                        for (int y = yFrom; y < yTo; ++y)
+                            samples += processRow(m, y, worker, current, next);
+                        mine.store(m + 1, std::memory_order_release);
+                        ++m;
+                    }
+                    // Done for this epoch (or for good): nothing below may wait on it.
+                    mine.store(lastInterval(s) < end ? intervals : std::max(end, firstInterval(s)),
+                               std::memory_order_release);
                 }
-                mine.store(intervals, std::memory_order_release);
             }
             samples_[static_cast<std::size_t>(worker)] = samples;
         });
@@ -381,16 +412,18 @@ class FrameRenderer {
     //  - B_j(p) is exactly 1 while no pixel within j·D of p (D: the per-interval reach) has had a
     //    sample: first(p) = min over q of (firstActive(q) + ⌈|p − q|∞ / D⌉), conservatively
     //    ⌊min(firstActive(q)·D + |p − q|∞) / D⌋;
-    //  - B_j(p) is read again only if some pixel within (j' − j)·D is active in an interval
-    //    j' ≥ j: needed(p) = max over q of (lastActive(q) − ⌈|p − q|∞ / D⌉), conservatively
-    //    ⌈max(lastActive(q)·D − |p − q|∞) / D⌉.
+    //  - B_j(p) is read again only if some pixel within (j' − j)·D reads its own entry in an
+    //    interval j' ≥ j: needed(p) = max over q of (lastReading(q) − ⌈|p − q|∞ / D⌉),
+    //    conservatively ⌈max(lastReading(q)·D − |p − q|∞) / D⌉ (refreshNeeds: lastReading(q) is
+    //    q's last active interval until q terminates, then the interval it terminated in).
     // Both are chessboard distance transforms: two raster sweeps over the 8-neighbourhood.
     void computeWindows() {
         const int w = f_.width, h = f_.height;
         const int reach = render::tapReachPixels(f_);
         reach_ = reach;
-        constexpr int64_t kNone = int64_t{1} << 40;
-        std::vector<int64_t> first(static_cast<std::size_t>(w) * h), last(first.size());
+        std::vector<int64_t> first(static_cast<std::size_t>(w) * h);
+        lastActive_.assign(first.size(), kNoInterval);
+        knownTerminated_.assign(first.size(), 0);
         for (std::size_t i = 0; i < first.size(); ++i) {
             int begin = std::max(rays_.kBegin[i], f_.kFirst),
                 end = std::min(rays_.kEnd[i], f_.kLast);
@@ -401,51 +434,20 @@ class FrameRenderer {
             }
             if (begin <= end) {
                 first[i] = int64_t((begin - f_.kFirst) / f_.occlusionInterval) * reach;
-                last[i] = int64_t((end - f_.kFirst) / f_.occlusionInterval) * reach;
+                lastActive_[i] = (end - f_.kFirst) / f_.occlusionInterval;
             } else {
                 first[i] = kNone;
-                last[i] = -kNone;
             }
         }
-        auto sweep = [&](std::vector<int64_t>& v, bool minimum) {
-            auto relax = [&](int64_t& value, int64_t neighbour) {
-                value = minimum ? std::min(value, neighbour + 1) : std::max(value, neighbour - 1);
-            };
-            for (int y = 0; y < h; ++y)
-                for (int x = 0; x < w; ++x) {
-                    int64_t& value = v[static_cast<std::size_t>(y) * w + x];
-                    if (x > 0) relax(value, v[static_cast<std::size_t>(y) * w + x - 1]);
-                    if (y > 0) {
-                        const std::size_t up = static_cast<std::size_t>(y - 1) * w + x;
-                        relax(value, v[up]);
-                        if (x > 0) relax(value, v[up - 1]);
-                        if (x + 1 < w) relax(value, v[up + 1]);
-                    }
-                }
-            for (int y = h - 1; y >= 0; --y)
-                for (int x = w - 1; x >= 0; --x) {
-                    int64_t& value = v[static_cast<std::size_t>(y) * w + x];
-                    if (x + 1 < w) relax(value, v[static_cast<std::size_t>(y) * w + x + 1]);
-                    if (y + 1 < h) {
-                        const std::size_t down = static_cast<std::size_t>(y + 1) * w + x;
-                        relax(value, v[down]);
-                        if (x + 1 < w) relax(value, v[down + 1]);
-                        if (x > 0) relax(value, v[down - 1]);
-                    }
-                }
-        };
-        sweep(first, true);
-        sweep(last, false);
+        chessboardSweep(first, w, h, true, 1);
         windows_.resize(first.size());
         for (std::size_t i = 0; i < first.size(); ++i) {
             const int64_t lo =
                 first[i] >= kNone / 2 ? std::numeric_limits<int>::max() : first[i] / reach;
-            const int64_t hi = last[i] <= -kNone / 2 ? std::numeric_limits<int>::min()
-                                                     : (last[i] + reach - 1) / reach;
-            windows_[i] = {
-                static_cast<int>(std::min<int64_t>(lo, std::numeric_limits<int>::max())),
-                static_cast<int>(std::max<int64_t>(hi, std::numeric_limits<int>::min()))};
+            windows_[i].first =
+                static_cast<int>(std::min<int64_t>(lo, std::numeric_limits<int>::max()));
         }
+        computeNeeds();
         rowSpans_.assign(static_cast<std::size_t>(h),
                          {std::numeric_limits<int>::max(), std::numeric_limits<int>::min(), w, -1});
         for (int y = 0; y < h; ++y) {
@@ -454,24 +456,174 @@ class FrameRenderer {
                 const Window& wdw = windows_[static_cast<std::size_t>(y) * w + x];
                 if (wdw.first > wdw.needed) continue;
                 span.first = std::min(span.first, wdw.first - 1);
-                span.last = std::max(span.last, wdw.needed);
                 span.xFrom = std::min(span.xFrom, x);
                 span.xTo = std::max(span.xTo, x);
             }
         }
-        // Blocks of kWindowBlock pixels: the union of their windows, so that the update range
-        // is found block by block (one window of the block at least contains the interval, or
-        // none does).
+        summariseNeeds();
+    }
+
+    // needed(p) (computeWindows) from lastActive_, capped for rays known to have terminated.
+    void computeNeeds() {
+        std::vector<int64_t>& last = needScratch_;
+        last.resize(lastActive_.size());
+        for (std::size_t i = 0; i < last.size(); ++i)
+            last[i] = lastActive_[i] == kNoInterval ? -kNone : int64_t(lastActive_[i]) * reach_;
+        chessboardSweep(last, f_.width, f_.height, false, 1);
+        for (std::size_t i = 0; i < last.size(); ++i) {
+            const int64_t hi = last[i] <= -kNone / 2 ? std::numeric_limits<int>::min()
+                                                     : (last[i] + reach_ - 1) / reach_;
+            windows_[i].needed =
+                static_cast<int>(std::max<int64_t>(hi, std::numeric_limits<int>::min()));
+        }
+    }
+
+    // Each row's last interval with anything to do, and each block's union of windows (so that
+    // the update range is found block by block: one window of the block at least contains the
+    // interval, or none does), from windows_.
+    void summariseNeeds() {
+        const int w = f_.width, h = f_.height;
         const int blocks = (w + kWindowBlock - 1) / kWindowBlock;
         blockWindows_.assign(static_cast<std::size_t>(h) * blocks,
                              {std::numeric_limits<int>::max(), std::numeric_limits<int>::min()});
-        for (int y = 0; y < h; ++y)
+        for (int y = 0; y < h; ++y) {
+            RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
+            span.last = std::numeric_limits<int>::min();
             for (int x = 0; x < w; ++x) {
                 const Window& wdw = windows_[static_cast<std::size_t>(y) * w + x];
                 Window& block =
                     blockWindows_[static_cast<std::size_t>(y) * blocks + x / kWindowBlock];
                 block.first = std::min(block.first, wdw.first);
                 block.needed = std::max(block.needed, wdw.needed);
+                if (wdw.first <= wdw.needed) span.last = std::max(span.last, wdw.needed);
+            }
+        }
+    }
+
+    // Between epochs (runDirectionalOcclusion), every worker waiting: a ray that has terminated
+    // composites nothing more, so it reads its own buffer entry no longer, and its neighbours'
+    // entries stop being needed once no live ray within reach can read them. A terminated ray
+    // also stops sampling once its own entry is no longer needed (its kEnd is cut there). Known
+    // terminations only shrink needed(p), and any needed(p) at least the true one leaves the image
+    // the same bit for bit: each entry a live ray reads is computed from entries that were
+    // themselves needed, so computed. `end` is the first interval of the next epoch; a ray seen
+    // terminated now terminated in interval end − 1 or earlier.
+    //
+    // The transform runs on blocks of kNeedBlock² pixels (a full-size one took 9–14 ms at 512²,
+    // a tenth of the frame over its epochs): a block's value is the largest lastReading·D of its
+    // pixels, and pixels of blocks Δ ≥ 1 apart are at least kNeedBlock·(Δ − 1) pixels apart, so
+    // taking the 3×3 blocks' maximum first, then kNeedBlock pixels per block step, never
+    // undercounts needed(p).
+    void refreshNeeds(int end) {
+        const int w = f_.width, h = f_.height;
+        const int bw = (w + kNeedBlock - 1) / kNeedBlock, bh = (h + kNeedBlock - 1) / kNeedBlock;
+        std::vector<int64_t>& blocks = needScratch_;
+        blocks.assign(static_cast<std::size_t>(bw) * bh, -kNone);
+        bool changed = false;
+        // (Only a row's span can hold rays with steps, or entries anyone updates.)
+        for (int y = 0; y < h; ++y) {
+            int64_t* blockRow = blocks.data() + static_cast<std::size_t>(y / kNeedBlock) * bw;
+            const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
+            for (int x = span.xFrom; x <= span.xTo; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * w + x;
+                int last = lastActive_[i];
+                if (last == kNoInterval) continue;
+                if (rays_.terminated[i] && !knownTerminated_[i]) {
+                    knownTerminated_[i] = 1;
+                    const int before = last;
+                    last = std::min(last, end - 1);
+                    // A surface's slot mixes its colour in even behind a terminated ray
+                    // (surfaceReveal).
+                    if (rays_.kHit[i] != kNoHit)
+                        last = std::max(last, (rays_.kHit[i] - f_.kFirst) / f_.occlusionInterval);
+                    if (last < before) lastActive_[i] = last, changed = true;
+                }
+                int64_t& block = blockRow[x / kNeedBlock];
+                block = std::max(block, int64_t(last) * reach_);
+            }
+        }
+        if (!changed) return;
+        // needed per block: the 3×3 blocks' maximum, then the transform.
+        std::vector<int64_t>& near = blockScratch_;
+        near.assign(blocks.size(), -kNone);
+        for (int by = 0; by < bh; ++by)
+            for (int bx = 0; bx < bw; ++bx) {
+                int64_t value = -kNone;
+                for (int dy = std::max(0, by - 1); dy <= std::min(bh - 1, by + 1); ++dy)
+                    for (int dx = std::max(0, bx - 1); dx <= std::min(bw - 1, bx + 1); ++dx)
+                        value = std::max(value, blocks[static_cast<std::size_t>(dy) * bw + dx]);
+                near[static_cast<std::size_t>(by) * bw + bx] = value;
+            }
+        chessboardSweep(near, bw, bh, false, kNeedBlock);
+        std::vector<int>& blockNeeded = blockNeeded_;
+        blockNeeded.resize(near.size());
+        for (std::size_t b = 0; b < near.size(); ++b)
+            blockNeeded[b] = near[b] <= -kNone / 2 ? std::numeric_limits<int>::min()
+                             : reach_ == 1         ? static_cast<int>(near[b])  // (no division)
+                                           : static_cast<int>((near[b] + reach_ - 1) / reach_);
+        // Each pixel's needed, its ray's last step if it has terminated, and the summaries.
+        const int windowBlocks = (w + kWindowBlock - 1) / kWindowBlock;
+        for (int y = 0; y < h; ++y) {
+            const int* neededRow =
+                blockNeeded.data() + static_cast<std::size_t>(y / kNeedBlock) * bw;
+            Window* summary = blockWindows_.data() + static_cast<std::size_t>(y) * windowBlocks;
+            for (int b = 0; b < windowBlocks; ++b)
+                summary[b].needed = std::numeric_limits<int>::min();
+            RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
+            span.last = std::numeric_limits<int>::min();
+            for (int x = span.xFrom; x <= span.xTo; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * w + x;
+                Window& window = windows_[i];
+                window.needed = std::min(window.needed, neededRow[x / kNeedBlock]);
+                Window& block = summary[x / kWindowBlock];
+                block.needed = std::max(block.needed, window.needed);
+                if (window.first <= window.needed) span.last = std::max(span.last, window.needed);
+                if (!knownTerminated_[i]) continue;
+                // Its samples of interval m serve B_{m+1} only.
+                const int64_t lastStep =
+                    int64_t(f_.kFirst) + int64_t(window.needed) * f_.occlusionInterval - 1;
+                if (lastStep < rays_.kEnd[i])
+                    rays_.kEnd[i] = static_cast<int>(
+                        std::max<int64_t>(lastStep, std::numeric_limits<int>::min() / 2));
+            }
+        }
+    }
+
+    static constexpr int64_t kNone = int64_t{1} << 40;
+    // Epochs of a frame: each refreshNeeds() costs two raster sweeps and a barrier, and sooner
+    // refreshes let terminated rays stop sooner (on the benchmark's views, a refresh every 64
+    // intervals skipped 0.73 of what the exact termination intervals would, every interval 0.90).
+    static constexpr int kEpochs = 12, kMinEpochIntervals = 16;
+    static constexpr int kNeedBlock = 4;
+    static constexpr int kNoInterval = std::numeric_limits<int>::min();
+
+    // The chessboard distance transform of the w × h grid v in place: each value becomes the
+    // min (or max) over q of v(q) ± step·|p − q|∞.
+    static void chessboardSweep(std::vector<int64_t>& v, int w, int h, bool minimum, int64_t step) {
+        auto relax = [&](int64_t& value, int64_t neighbour) {
+            value = minimum ? std::min(value, neighbour + step) : std::max(value, neighbour - step);
+        };
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                int64_t& value = v[static_cast<std::size_t>(y) * w + x];
+                if (x > 0) relax(value, v[static_cast<std::size_t>(y) * w + x - 1]);
+                if (y > 0) {
+                    const std::size_t up = static_cast<std::size_t>(y - 1) * w + x;
+                    relax(value, v[up]);
+                    if (x > 0) relax(value, v[up - 1]);
+                    if (x + 1 < w) relax(value, v[up + 1]);
+                }
+            }
+        for (int y = h - 1; y >= 0; --y)
+            for (int x = w - 1; x >= 0; --x) {
+                int64_t& value = v[static_cast<std::size_t>(y) * w + x];
+                if (x + 1 < w) relax(value, v[static_cast<std::size_t>(y) * w + x + 1]);
+                if (y + 1 < h) {
+                    const std::size_t down = static_cast<std::size_t>(y + 1) * w + x;
+                    relax(value, v[down]);
+                    if (x + 1 < w) relax(value, v[down + 1]);
+                    if (x > 0) relax(value, v[down - 1]);
+                }
             }
     }
 
@@ -702,6 +854,10 @@ class FrameRenderer {
     std::vector<float>* current_;
     std::vector<float>* next_;
     std::vector<Window> windows_;
+    std::vector<int> lastActive_;           // per ray: its last interval that reads its own entry
+    std::vector<uint8_t> knownTerminated_;  // rays refreshNeeds has seen terminated
+    std::vector<int64_t> needScratch_, blockScratch_;
+    std::vector<int> blockNeeded_;
     static constexpr int kWindowBlock = 32;
     std::vector<Window> blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan> rowSpans_;

@@ -70,7 +70,11 @@ TEST(Properties, DeterministicAcrossThreadCounts) {
     }
 }
 
-TEST(Properties, EarlyTerminationKeepsTheOcclusionBufferExact) {
+// A terminated ray composites nothing more but still shades the occlusion its neighbours read,
+// for as long as a live ray within reach can read it; after that the renderer stops its samples.
+// Its neighbours' colours are exact (the interval-major image, test_cpu_schedule.cpp); what the
+// terminated ray itself leaves out is at most the 1 % of light it still let through.
+TEST(Properties, EarlyTerminationLeavesOutAtMostTheLastPercent) {
     Fixture fx;
     fx.view(10.0f, 15.0f, false);
     // Opaque enough that many rays terminate.
@@ -82,18 +86,17 @@ TEST(Properties, EarlyTerminationKeepsTheOcclusionBufferExact) {
     full.resize(40, 32);
     fx.scene.params.earlyTermination = true;
     const RenderStats stats = renderer.render(fx.scene, terminated);
-    const std::vector<float> bufferTerminated = renderer.lastOcclusionBuffer();
     fx.scene.params.earlyTermination = false;
-    renderer.render(fx.scene, full);
-    EXPECT_EQ(renderer.lastOcclusionBuffer(), bufferTerminated);  // bit for bit
+    const RenderStats fullStats = renderer.render(fx.scene, full);
     int stopped = 0;
     for (std::size_t i = 0; i < full.pixels.size(); ++i) {
-        // What a terminated ray leaves out is at most the 1 % of light it still let through.
         ASSERT_NEAR(terminated.pixels[i].g, full.pixels[i].g, 0.0101f);
         stopped += terminated.pixels[i].a >= 0.99f;
     }
     EXPECT_GT(stopped, 100);
+    // The terminated rays' samples that no live ray needed were left out.
     EXPECT_GT(stats.samples, 0u);
+    EXPECT_LT(stats.samples, fullStats.samples);
 }
 
 // What θ and Δb are for. A wider cone averages the occlusion over a wider disk, so the buffer is

@@ -27,7 +27,8 @@ class CpuRenderer final : public Renderer {
     bool rendersBricks() const override { return true; }
     RenderStats render(const Scene& scene, Image& image) override;
 
-    // The occlusion buffer after the last interval of the last DO render (row-major, W×H).
+    // The occlusion buffer after the last interval of the last DO render (row-major, W×H). An
+    // entry that no ray read again after some interval keeps the value it had then.
     const std::vector<float>& lastOcclusionBuffer() const { return *current_; }
     int threads() const { return threads_; }
     // The occlusion update runs 8 pixels at a time with AVX2 where the CPU has it, bit for bit
