@@ -54,72 +54,93 @@ int tapReachPixels(const FrameConstants& f) {
     return static_cast<int>(std::floor(reach)) + 1;
 }
 
+namespace {
+
+constexpr int64_t kNoTileValue = int64_t{1} << 40;
+
+// The pixel distance between two different tiles c tiles apart (Chebyshev, in tiles) is at least
+// (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance transform of step
+// cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8 neighbours of H, so
+// G = min(f, 1 + min_neighbours H) is a conservative bound per tile (max and − for `needed`).
+std::vector<int64_t> conservativeTileTransform(const std::vector<int64_t>& f, int tilesX,
+                                               int tilesY, int step, bool minimum) {
+    const std::size_t n = static_cast<std::size_t>(tilesX) * tilesY;
+    auto better = [&](int64_t a, int64_t b) { return minimum ? std::min(a, b) : std::max(a, b); };
+    const int64_t cost = minimum ? step : -step;
+    std::vector<int64_t> h = f;
+    for (int y = 0; y < tilesY; ++y)
+        for (int x = 0; x < tilesX; ++x) {
+            int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
+            if (x > 0) v = better(v, h[static_cast<std::size_t>(y) * tilesX + x - 1] + cost);
+            if (y > 0)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (x + dx >= 0 && x + dx < tilesX)
+                        v = better(v, h[static_cast<std::size_t>(y - 1) * tilesX + x + dx] + cost);
+        }
+    for (int y = tilesY - 1; y >= 0; --y)
+        for (int x = tilesX - 1; x >= 0; --x) {
+            int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
+            if (x + 1 < tilesX)
+                v = better(v, h[static_cast<std::size_t>(y) * tilesX + x + 1] + cost);
+            if (y + 1 < tilesY)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (x + dx >= 0 && x + dx < tilesX)
+                        v = better(v, h[static_cast<std::size_t>(y + 1) * tilesX + x + dx] + cost);
+        }
+    std::vector<int64_t> g(n);
+    for (int y = 0; y < tilesY; ++y)
+        for (int x = 0; x < tilesX; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * tilesX + x;
+            int64_t neighbours = minimum ? kNoTileValue : -kNoTileValue;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    if ((dx == 0 && dy == 0) || x + dx < 0 || y + dy < 0 || x + dx >= tilesX ||
+                        y + dy >= tilesY)
+                        continue;
+                    neighbours =
+                        better(neighbours, h[static_cast<std::size_t>(y + dy) * tilesX + x + dx]);
+                }
+            g[i] = better(f[i], neighbours + (minimum ? 1 : -1));
+        }
+    return g;
+}
+
+}  // namespace
+
+std::vector<int> tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY,
+                                     int tileWidth, int tileHeight, int reach) {
+    std::vector<int64_t> last(lastRead.size());
+    for (std::size_t i = 0; i < last.size(); ++i)
+        last[i] = lastRead[i] == kNoTileActivity ? -kNoTileValue : int64_t(lastRead[i]) * reach;
+    const std::vector<int64_t> h =
+        conservativeTileTransform(last, tilesX, tilesY, std::min(tileWidth, tileHeight), false);
+    std::vector<int> needed(h.size());
+    for (std::size_t i = 0; i < h.size(); ++i)
+        needed[i] =
+            h[i] <= -kNoTileValue / 2 ? -(1 << 30) : static_cast<int>((h[i] + reach - 1) / reach);
+    return needed;
+}
+
 std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity,
                                                 int tilesX, int tilesY, int tileWidth,
                                                 int tileHeight, int reach) {
-    // The pixel distance between two different tiles c tiles apart (Chebyshev, in tiles) is at
-    // least (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance
-    // transform of step cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8
-    // neighbours of H, so G = min(f, 1 + min_neighbours H) is a conservative bound per tile.
-    const int step = std::min(tileWidth, tileHeight);
     const std::size_t n = static_cast<std::size_t>(tilesX) * tilesY;
-    constexpr int64_t kNone = int64_t{1} << 40;
-    auto transform = [&](std::vector<int64_t> f, bool minimum) {
-        auto better = [&](int64_t a, int64_t b) {
-            return minimum ? std::min(a, b) : std::max(a, b);
-        };
-        const int64_t cost = minimum ? step : -step;
-        std::vector<int64_t> h = f;
-        for (int y = 0; y < tilesY; ++y)
-            for (int x = 0; x < tilesX; ++x) {
-                int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
-                if (x > 0) v = better(v, h[static_cast<std::size_t>(y) * tilesX + x - 1] + cost);
-                if (y > 0)
-                    for (int dx = -1; dx <= 1; ++dx)
-                        if (x + dx >= 0 && x + dx < tilesX)
-                            v = better(v,
-                                       h[static_cast<std::size_t>(y - 1) * tilesX + x + dx] + cost);
-            }
-        for (int y = tilesY - 1; y >= 0; --y)
-            for (int x = tilesX - 1; x >= 0; --x) {
-                int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
-                if (x + 1 < tilesX)
-                    v = better(v, h[static_cast<std::size_t>(y) * tilesX + x + 1] + cost);
-                if (y + 1 < tilesY)
-                    for (int dx = -1; dx <= 1; ++dx)
-                        if (x + dx >= 0 && x + dx < tilesX)
-                            v = better(v,
-                                       h[static_cast<std::size_t>(y + 1) * tilesX + x + dx] + cost);
-            }
-        std::vector<int64_t> g(n);
-        for (int y = 0; y < tilesY; ++y)
-            for (int x = 0; x < tilesX; ++x) {
-                const std::size_t i = static_cast<std::size_t>(y) * tilesX + x;
-                int64_t neighbours = minimum ? kNone : -kNone;
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx) {
-                        if ((dx == 0 && dy == 0) || x + dx < 0 || y + dy < 0 || x + dx >= tilesX ||
-                            y + dy >= tilesY)
-                            continue;
-                        neighbours = better(neighbours,
-                                            h[static_cast<std::size_t>(y + dy) * tilesX + x + dx]);
-                    }
-                g[i] = better(f[i], neighbours + (minimum ? 1 : -1));
-            }
-        return g;
-    };
-    std::vector<int64_t> first(n), last(n);
+    std::vector<int64_t> first(n);
+    std::vector<int> last(n);
     for (std::size_t i = 0; i < n; ++i) {
         const bool active = activity[i].first <= activity[i].last;
-        first[i] = active ? int64_t(activity[i].first) * reach : kNone;
-        last[i] = active ? int64_t(activity[i].last) * reach : -kNone;
+        first[i] = active ? int64_t(activity[i].first) * reach : kNoTileValue;
+        last[i] = active ? activity[i].last : kNoTileActivity;
     }
-    const std::vector<int64_t> g = transform(first, true), h = transform(last, false);
+    const std::vector<int64_t> g =
+        conservativeTileTransform(first, tilesX, tilesY, std::min(tileWidth, tileHeight), true);
+    const std::vector<int> needed =
+        tileNeededIntervals(last, tilesX, tilesY, tileWidth, tileHeight, reach);
     std::vector<IntervalRange> windows(n);
     for (std::size_t i = 0; i < n; ++i) {
-        const int64_t lo = g[i] >= kNone / 2 ? int64_t{1} << 30 : (g[i] < 0 ? -1 : g[i] / reach);
-        const int64_t hi = h[i] <= -kNone / 2 ? -(int64_t{1} << 30) : (h[i] + reach - 1) / reach;
-        windows[i] = {static_cast<int>(lo), static_cast<int>(hi)};
+        const int64_t lo =
+            g[i] >= kNoTileValue / 2 ? int64_t{1} << 30 : (g[i] < 0 ? -1 : g[i] / reach);
+        windows[i] = {static_cast<int>(lo), needed[i]};
     }
     return windows;
 }

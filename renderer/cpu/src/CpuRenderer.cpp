@@ -318,9 +318,9 @@ class FrameRenderer {
         // finished[s]: strip s is done with every interval before this one.
         std::vector<std::atomic<int>> finished(static_cast<std::size_t>(strips));
         std::atomic<int64_t> nextStrip{0};
-        // The intervals run in about kEpochs epochs [epochStart, epochEnd). Between two, every
-        // worker waits at the barrier while refreshNeeds() lets the rays that have terminated
-        // stop shading entries nobody will read again.
+        // The intervals run in about kEpochs epochs [epochStart, epochEnd). Between two, the
+        // workers refresh the needs (scanForNeeds, transformNeeds, applyNeeds), so that the rays
+        // that have terminated stop shading entries nobody will read again.
         const int epochLength = std::max(kMinEpochIntervals, (intervals + kEpochs - 1) / kEpochs);
         int epochStart = 0, epochEnd = 0;
         bool windowsReady = false;
@@ -328,22 +328,38 @@ class FrameRenderer {
         // (a worker reading wasCancelled_ after the barrier could see another one's cancellation
         // of the epoch already begun, leave, and strand the others at the next barrier).
         bool stop = false;
+        // Each epoch boundary is three barrier phases: the first waits for every strip of the
+        // epoch (and computes the windows before the first epoch); the workers then scan their
+        // rows for new terminations (scanForNeeds); the second's completion transforms the
+        // blocks; the workers apply the result to their rows (applyNeeds); the third's sets up
+        // the epoch. On one thread a refresh took a tenth of a 1024² frame.
+        int phase = 0;
+        bool refreshing = false, applying = false;
+        std::vector<char> changedBy(static_cast<std::size_t>(threads_), 0);
         std::barrier sync(threads_, [&]() noexcept {
-            if (!windowsReady) {
-                computeWindows();  // serial: two raster sweeps
-                windowsReady = true;
-            } else if (epochEnd < intervals && !wasCancelled_) {
-                refreshNeeds(epochEnd);
+            if (phase == 0) {
+                if (!windowsReady) {
+                    computeWindows();  // serial: two raster sweeps
+                    windowsReady = true;
+                }
+            } else if (phase == 1) {
+                applying = refreshing && !wasCancelled_ &&
+                           std::find(changedBy.begin(), changedBy.end(), 1) != changedBy.end();
+                if (applying) transformNeeds();
+            } else {
+                epochStart = epochEnd;
+                epochEnd = std::min(intervals, epochEnd + epochLength);
+                for (int64_t s = 0; s < strips; ++s)
+                    finished[static_cast<std::size_t>(s)].store(
+                        lastInterval(s) < epochStart ? intervals
+                                                     : std::max(firstInterval(s), epochStart),
+                        std::memory_order_relaxed);
+                nextStrip.store(0, std::memory_order_relaxed);
+                stop = epochStart >= intervals || wasCancelled_;
+                // The end of the epoch about to run is refreshed if another one follows it.
+                refreshing = !stop && epochEnd < intervals;
             }
-            epochStart = epochEnd;
-            epochEnd = std::min(intervals, epochEnd + epochLength);
-            for (int64_t s = 0; s < strips; ++s)
-                finished[static_cast<std::size_t>(s)].store(
-                    lastInterval(s) < epochStart ? intervals
-                                                 : std::max(firstInterval(s), epochStart),
-                    std::memory_order_relaxed);
-            nextStrip.store(0, std::memory_order_relaxed);
-            stop = epochStart >= intervals || wasCancelled_;
+            phase = (phase + 1) % 3;
         });
         onWorkers([&](int worker) {
             constexpr int kRowsPerClaim = 2;
@@ -352,8 +368,15 @@ class FrameRenderer {
                     for (int x = 0; x < w; ++x) setUpRay(x, y);
             uint64_t samples = 0;
             for (;;) {
-                // → computeWindows() or refreshNeeds(), and the next epoch's bounds.
-                sync.arrive_and_wait();
+                // (None of the flags changes while any worker runs: only the completions write
+                // them, and a worker that read wasCancelled_ itself could leave the loop alone
+                // and strand the others at the next barrier.)
+                sync.arrive_and_wait();  // every strip done; → computeWindows() at first
+                if (refreshing)
+                    changedBy[static_cast<std::size_t>(worker)] = scanForNeeds(worker, epochEnd);
+                sync.arrive_and_wait();  // → transformNeeds()
+                if (applying) applyNeeds(worker);
+                sync.arrive_and_wait();  // → the next epoch's bounds
                 if (stop) break;
                 const int start = epochStart, end = epochEnd;
                 for (int64_t s; (s = nextStrip.fetch_add(1)) < strips;) {
@@ -414,7 +437,7 @@ class FrameRenderer {
     //    ⌊min(firstActive(q)·D + |p − q|∞) / D⌋;
     //  - B_j(p) is read again only if some pixel within (j' − j)·D reads its own entry in an
     //    interval j' ≥ j: needed(p) = max over q of (lastReading(q) − ⌈|p − q|∞ / D⌉),
-    //    conservatively ⌈max(lastReading(q)·D − |p − q|∞) / D⌉ (refreshNeeds: lastReading(q) is
+    //    conservatively ⌈max(lastReading(q)·D − |p − q|∞) / D⌉ (scanForNeeds: lastReading(q) is
     //    q's last active interval until q terminates, then the interval it terminated in).
     // Both are chessboard distance transforms: two raster sweeps over the 8-neighbourhood.
     void computeWindows() {
@@ -424,6 +447,9 @@ class FrameRenderer {
         std::vector<int64_t> first(static_cast<std::size_t>(w) * h);
         lastActive_.assign(first.size(), kNoInterval);
         knownTerminated_.assign(first.size(), 0);
+        blockLastRead_.assign(
+            static_cast<std::size_t>(needBlocksX()) * ((h + kNeedBlock - 1) / kNeedBlock),
+            kNoTileActivity);
         for (std::size_t i = 0; i < first.size(); ++i) {
             int begin = std::max(rays_.kBegin[i], f_.kFirst),
                 end = std::min(rays_.kEnd[i], f_.kLast);
@@ -439,7 +465,7 @@ class FrameRenderer {
                 first[i] = kNone;
             }
         }
-        chessboardSweep(first, w, h, true, 1);
+        chessboardSweep(first, true);
         windows_.resize(first.size());
         for (std::size_t i = 0; i < first.size(); ++i) {
             const int64_t lo =
@@ -469,7 +495,7 @@ class FrameRenderer {
         last.resize(lastActive_.size());
         for (std::size_t i = 0; i < last.size(); ++i)
             last[i] = lastActive_[i] == kNoInterval ? -kNone : int64_t(lastActive_[i]) * reach_;
-        chessboardSweep(last, f_.width, f_.height, false, 1);
+        chessboardSweep(last, false);
         for (std::size_t i = 0; i < last.size(); ++i) {
             const int64_t hi = last[i] <= -kNone / 2 ? std::numeric_limits<int>::min()
                                                      : (last[i] + reach_ - 1) / reach_;
@@ -500,29 +526,36 @@ class FrameRenderer {
         }
     }
 
-    // Between epochs (runDirectionalOcclusion), every worker waiting: a ray that has terminated
-    // composites nothing more, so it reads its own buffer entry no longer, and its neighbours'
-    // entries stop being needed once no live ray within reach can read them. A terminated ray
-    // also stops sampling once its own entry is no longer needed (its kEnd is cut there). Known
-    // terminations only shrink needed(p), and any needed(p) at least the true one leaves the image
-    // the same bit for bit: each entry a live ray reads is computed from entries that were
-    // themselves needed, so computed. `end` is the first interval of the next epoch; a ray seen
-    // terminated now terminated in interval end − 1 or earlier.
+    // Between epochs (runDirectionalOcclusion): a ray that has terminated composites nothing
+    // more, so it reads its own buffer entry no longer, and its neighbours' entries stop being
+    // needed once no live ray within reach can read them. A terminated ray also stops sampling
+    // once its own entry is no longer needed (its kEnd is cut there). Known terminations only
+    // shrink needed(p), and any needed(p) at least the true one leaves the image the same bit for
+    // bit: each entry a live ray reads is computed from entries that were themselves needed, so
+    // computed.
     //
-    // The transform runs on blocks of kNeedBlock² pixels (a full-size one took 9–14 ms at 512²,
-    // a tenth of the frame over its epochs): a block's value is the largest lastReading·D of its
-    // pixels, and pixels of blocks Δ ≥ 1 apart are at least kNeedBlock·(Δ − 1) pixels apart, so
-    // taking the 3×3 blocks' maximum first, then kNeedBlock pixels per block step, never
-    // undercounts needed(p).
-    void refreshNeeds(int end) {
-        const int w = f_.width, h = f_.height;
-        const int bw = (w + kNeedBlock - 1) / kNeedBlock, bh = (h + kNeedBlock - 1) / kNeedBlock;
-        std::vector<int64_t>& blocks = needScratch_;
-        blocks.assign(static_cast<std::size_t>(bw) * bh, -kNone);
+    // The transform runs on blocks of kNeedBlock² pixels: tileNeededIntervals (Frame.h), whose
+    // bound never undercounts needed(p), on each block's latest lastReading. The scan and the
+    // apply run on every worker, each on the blocks' rows b ≡ worker (mod threads).
+    template <typename Body>
+    void forWorkerRows(int worker, Body&& body) const {
+        for (int blockRow = worker; blockRow * kNeedBlock < f_.height; blockRow += threads_)
+            for (int y = blockRow * kNeedBlock;
+                 y < std::min(f_.height, (blockRow + 1) * kNeedBlock); ++y)
+                body(y);
+    }
+    int needBlocksX() const { return (f_.width + kNeedBlock - 1) / kNeedBlock; }
+
+    // The worker's rows: records the rays terminated since the last scan (at the latest in
+    // interval end − 1, the last of the epoch that ran) and each block's latest lastReading.
+    // Returns whether any ray's lastReading moved.
+    bool scanForNeeds(int worker, int end) {
+        const int w = f_.width, bw = needBlocksX();  // (blockLastRead_: sized by computeWindows)
         bool changed = false;
-        // (Only a row's span can hold rays with steps, or entries anyone updates.)
-        for (int y = 0; y < h; ++y) {
-            int64_t* blockRow = blocks.data() + static_cast<std::size_t>(y / kNeedBlock) * bw;
+        forWorkerRows(worker, [&](int y) {
+            int* blockRow = blockLastRead_.data() + static_cast<std::size_t>(y / kNeedBlock) * bw;
+            if (y % kNeedBlock == 0) std::fill(blockRow, blockRow + bw, kNoTileActivity);
+            // (Only a row's span can hold rays with steps, or entries anyone updates.)
             const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
             for (int x = span.xFrom; x <= span.xTo; ++x) {
                 const std::size_t i = static_cast<std::size_t>(y) * w + x;
@@ -538,34 +571,27 @@ class FrameRenderer {
                         last = std::max(last, (rays_.kHit[i] - f_.kFirst) / f_.occlusionInterval);
                     if (last < before) lastActive_[i] = last, changed = true;
                 }
-                int64_t& block = blockRow[x / kNeedBlock];
-                block = std::max(block, int64_t(last) * reach_);
+                int& block = blockRow[x / kNeedBlock];
+                block = std::max(block, last);
             }
-        }
-        if (!changed) return;
-        // needed per block: the 3×3 blocks' maximum, then the transform.
-        std::vector<int64_t>& near = blockScratch_;
-        near.assign(blocks.size(), -kNone);
-        for (int by = 0; by < bh; ++by)
-            for (int bx = 0; bx < bw; ++bx) {
-                int64_t value = -kNone;
-                for (int dy = std::max(0, by - 1); dy <= std::min(bh - 1, by + 1); ++dy)
-                    for (int dx = std::max(0, bx - 1); dx <= std::min(bw - 1, bx + 1); ++dx)
-                        value = std::max(value, blocks[static_cast<std::size_t>(dy) * bw + dx]);
-                near[static_cast<std::size_t>(by) * bw + bx] = value;
-            }
-        chessboardSweep(near, bw, bh, false, kNeedBlock);
-        std::vector<int>& blockNeeded = blockNeeded_;
-        blockNeeded.resize(near.size());
-        for (std::size_t b = 0; b < near.size(); ++b)
-            blockNeeded[b] = near[b] <= -kNone / 2 ? std::numeric_limits<int>::min()
-                             : reach_ == 1         ? static_cast<int>(near[b])  // (no division)
-                                           : static_cast<int>((near[b] + reach_ - 1) / reach_);
-        // Each pixel's needed, its ray's last step if it has terminated, and the summaries.
+        });
+        return changed;
+    }
+
+    void transformNeeds() {
+        blockNeeded_ = tileNeededIntervals(blockLastRead_, needBlocksX(),
+                                           (f_.height + kNeedBlock - 1) / kNeedBlock, kNeedBlock,
+                                           kNeedBlock, reach_);
+    }
+
+    // The worker's rows: each pixel's needed, its ray's last step if it has terminated, and the
+    // rows' summaries.
+    void applyNeeds(int worker) {
+        const int w = f_.width, bw = needBlocksX();
         const int windowBlocks = (w + kWindowBlock - 1) / kWindowBlock;
-        for (int y = 0; y < h; ++y) {
+        forWorkerRows(worker, [&](int y) {
             const int* neededRow =
-                blockNeeded.data() + static_cast<std::size_t>(y / kNeedBlock) * bw;
+                blockNeeded_.data() + static_cast<std::size_t>(y / kNeedBlock) * bw;
             Window* summary = blockWindows_.data() + static_cast<std::size_t>(y) * windowBlocks;
             for (int b = 0; b < windowBlocks; ++b)
                 summary[b].needed = std::numeric_limits<int>::min();
@@ -586,22 +612,24 @@ class FrameRenderer {
                     rays_.kEnd[i] = static_cast<int>(
                         std::max<int64_t>(lastStep, std::numeric_limits<int>::min() / 2));
             }
-        }
+        });
     }
 
     static constexpr int64_t kNone = int64_t{1} << 40;
-    // Epochs of a frame: each refreshNeeds() costs two raster sweeps and a barrier, and sooner
-    // refreshes let terminated rays stop sooner (on the benchmark's views, a refresh every 64
-    // intervals skipped 0.73 of what the exact termination intervals would, every interval 0.90).
+    // Epochs of a frame: each refresh costs a pass over the image and two barriers, and sooner
+    // refreshes let terminated rays stop sooner, but not by much: refreshing every interval instead
+    // of every 32 would keep 0.89 of bench_render's samples at 256³ and 512² instead of 0.90 (0.66
+    // instead of 0.69 with an opaque TF; docs/decisions.md).
     static constexpr int kEpochs = 12, kMinEpochIntervals = 16;
     static constexpr int kNeedBlock = 4;
     static constexpr int kNoInterval = std::numeric_limits<int>::min();
 
-    // The chessboard distance transform of the w × h grid v in place: each value becomes the
-    // min (or max) over q of v(q) ± step·|p − q|∞.
-    static void chessboardSweep(std::vector<int64_t>& v, int w, int h, bool minimum, int64_t step) {
+    // The chessboard distance transform of the image-sized v in place: each value becomes the
+    // min (or max) over q of v(q) ± |p − q|∞.
+    void chessboardSweep(std::vector<int64_t>& v, bool minimum) const {
+        const int w = f_.width, h = f_.height;
         auto relax = [&](int64_t& value, int64_t neighbour) {
-            value = minimum ? std::min(value, neighbour + step) : std::max(value, neighbour - step);
+            value = minimum ? std::min(value, neighbour + 1) : std::max(value, neighbour - 1);
         };
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
@@ -855,9 +883,9 @@ class FrameRenderer {
     std::vector<float>* next_;
     std::vector<Window> windows_;
     std::vector<int> lastActive_;           // per ray: its last interval that reads its own entry
-    std::vector<uint8_t> knownTerminated_;  // rays refreshNeeds has seen terminated
-    std::vector<int64_t> needScratch_, blockScratch_;
-    std::vector<int> blockNeeded_;
+    std::vector<uint8_t> knownTerminated_;  // rays scanForNeeds has seen terminated
+    std::vector<int64_t> needScratch_;
+    std::vector<int> blockLastRead_, blockNeeded_;  // per kNeedBlock² block
     static constexpr int kWindowBlock = 32;
     std::vector<Window> blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan> rowSpans_;

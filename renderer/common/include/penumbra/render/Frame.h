@@ -79,6 +79,13 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
                                                 int tilesX, int tilesY, int tileWidth,
                                                 int tileHeight, int reachPixels);
 
+// The `needed` half of tileOcclusionWindows alone, from each tile's last interval in which one
+// of its pixels reads its own entry (kNoTileActivity: none; needed is then −2^30). The CPU
+// backend refreshes it on 4 × 4 blocks as rays terminate.
+inline constexpr int kNoTileActivity = -0x7fffffff;
+std::vector<int> tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY,
+                                     int tileWidth, int tileHeight, int reachPixels);
+
 // Activity per tile of factorX × factorY fine tiles (first = min, last = max over them), for the
 // batched schedule's larger tiles; coarseX and coarseY receive the coarse grid's size.
 std::vector<IntervalRange> coarsenActivity(const std::vector<IntervalRange>& activity, int tilesX,
