@@ -37,9 +37,11 @@ class FrameRenderer {
   public:
     // `coarse`, if not null, is the copy with every other trace (everyOtherTrace) that the rays
     // sample instead of the scene's volume: their voxel-space origin and step are mapped onto it.
+    // `blocked`, if not null, is the blocked copy of the volume sampled (BlockedVolume), which the
+    // vector march reads instead.
     FrameRenderer(const PreparedFrame& prepared, const Scene& scene, const VolumeView* coarse,
-                  int threads, bool vectorised, Image& image, std::vector<float>& a,
-                  std::vector<float>& b, std::function<bool()> cancelled)
+                  const cpu::BlockedVolume* blocked, int threads, bool vectorised, Image& image,
+                  std::vector<float>& a, std::vector<float>& b, std::function<bool()> cancelled)
         : cancelled_(std::move(cancelled)),
           f_(prepared.constants),
           table_(prepared.table),
@@ -65,8 +67,15 @@ class FrameRenderer {
                        volume.voxelCount() < (std::size_t{1} << 31) && volume.dims.x >= 2;
         volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y,
                          volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
-        tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale,
-                        f_.tfOffset};
+        if (blocked && vectorMarch_) {
+            volumeAccess_.blocked = blocked->voxels();
+            volumeAccess_.blocksX = blocked->blocksX;
+            volumeAccess_.blocksY = blocked->blocksY;
+        }
+        alphas_.resize(static_cast<std::size_t>(f_.tfCount));
+        for (int e = 0; e < f_.tfCount; ++e) alphas_[static_cast<std::size_t>(e)] = table_[e].w;
+        tableAccess_ = {reinterpret_cast<const float*>(table_.data()), alphas_.data(), f_.tfCount,
+                        f_.tfScale, f_.tfOffset};
     }
 
     uint64_t run() {
@@ -855,6 +864,7 @@ class FrameRenderer {
     bool vectorised_;
     bool vectorMarch_ = false;
     cpu::VolumeAccess volumeAccess_{};
+    std::vector<float> alphas_;  // the transfer table's alphas, for rays that have terminated
     cpu::TableAccess tableAccess_{};
     VolumeSampler<Voxel, Mode> sampler_{};
     using Bricked = BrickedSampler<Voxel, Mode>;
@@ -905,11 +915,12 @@ namespace {
 
 template <typename Voxel, CpuRenderer::Weights Mode>
 std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene,
-                               const VolumeView* coarse, int threads, bool vectorised, Image& image,
-                               std::vector<float>& a, std::vector<float>& b, RenderStats& stats,
+                               const VolumeView* coarse, const cpu::BlockedVolume* blocked,
+                               int threads, bool vectorised, Image& image, std::vector<float>& a,
+                               std::vector<float>& b, RenderStats& stats,
                                const std::function<bool()>& cancelled) {
-    FrameRenderer<Voxel, Mode> frame(prepared, scene, coarse, threads, vectorised, image, a, b,
-                                     cancelled);
+    FrameRenderer<Voxel, Mode> frame(prepared, scene, coarse, blocked, threads, vectorised, image,
+                                     a, b, cancelled);
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
     stats.step = prepared.constants.step;
@@ -920,20 +931,24 @@ std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene
 
 template <typename Voxel>
 std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const PreparedFrame& prepared,
-                                      const Scene& scene, const VolumeView* coarse, int threads,
+                                      const Scene& scene, const VolumeView* coarse,
+                                      const cpu::BlockedVolume* blocked, int threads,
                                       bool vectorised, Image& image, std::vector<float>& a,
                                       std::vector<float>& b, RenderStats& stats,
                                       const std::function<bool()>& cancelled) {
     switch (weights) {
         case CpuRenderer::Weights::Fixed8Truncate:
             return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(
-                prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
+                prepared, scene, coarse, blocked, threads, vectorised, image, a, b, stats,
+                cancelled);
         case CpuRenderer::Weights::Fixed8Round:
             return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(
-                prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
+                prepared, scene, coarse, blocked, threads, vectorised, image, a, b, stats,
+                cancelled);
         default:
-            return renderWith<Voxel, CpuRenderer::Weights::Exact>(
-                prepared, scene, coarse, threads, vectorised, image, a, b, stats, cancelled);
+            return renderWith<Voxel, CpuRenderer::Weights::Exact>(prepared, scene, coarse, blocked,
+                                                                  threads, vectorised, image, a, b,
+                                                                  stats, cancelled);
     }
 }
 
@@ -967,6 +982,40 @@ const VolumeView* CpuRenderer::coarseLevelFor(const Scene& scene) {
     return &coarse_->level.view;
 }
 
+struct CpuRenderer::BlockedCopy {
+    const void* source = nullptr;
+    uint64_t revision = 0;
+    glm::ivec3 dims{0};
+    VoxelFormat format = VoxelFormat::UInt8;
+    cpu::BlockedVolume blocks;
+};
+
+const cpu::BlockedVolume* CpuRenderer::blockedCopyFor(const VolumeView& v, int slot) {
+    std::shared_ptr<BlockedCopy>& copy = blocked_[slot];
+    // Only the vector march reads it (exact weights, AVX2, 32-bit voxel indices).
+    if (!blockedCopiesOn_ || !vectorised_ || !cpu::haveAvx2() || weights_ != Weights::Exact ||
+        !v.voxels || v.dims.x < 2 || v.voxelCount() >= (std::size_t{1} << 31) ||
+        v.voxelCount() > kBlockedCopyMaxVoxels ||
+        !cpu::blockedCopyFits(v.dims.x, v.dims.y, v.dims.z))
+        return nullptr;
+    if (!copy || copy->source != v.voxels || copy->revision != v.revision || copy->dims != v.dims ||
+        copy->format != v.format) {
+        copy.reset();  // the old copy goes before the new one is built
+        auto made = std::make_shared<BlockedCopy>();
+        made->source = v.voxels;
+        made->revision = v.revision;
+        made->dims = v.dims;
+        made->format = v.format;
+        made->blocks = v.format == VoxelFormat::UInt8
+                           ? cpu::blockVolume(static_cast<const uint8_t*>(v.voxels), v.dims.x,
+                                              v.dims.y, v.dims.z, threads_)
+                           : cpu::blockVolume(static_cast<const float*>(v.voxels), v.dims.x,
+                                              v.dims.y, v.dims.z, threads_);
+        copy = std::move(made);
+    }
+    return &copy->blocks;
+}
+
 RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     const auto start = std::chrono::steady_clock::now();
     if (image.width <= 0 || image.height <= 0)
@@ -979,14 +1028,16 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     stats.height = image.height;
     const std::function<bool()> cancelled = [this] { return cancelRequested(); };
     const VolumeView* coarse = coarseLevelFor(scene);
+    const cpu::BlockedVolume* blocked =
+        scene.bricks ? nullptr : blockedCopyFor(coarse ? *coarse : scene.volume, coarse ? 1 : 0);
     if (scene.volume.format == VoxelFormat::UInt8)
         current_ =
-            renderWithWeights<uint8_t>(weights_, prepared, scene, coarse, threads_, vectorised_,
-                                       image, bufferA_, bufferB_, stats, cancelled);
+            renderWithWeights<uint8_t>(weights_, prepared, scene, coarse, blocked, threads_,
+                                       vectorised_, image, bufferA_, bufferB_, stats, cancelled);
     else
         current_ =
-            renderWithWeights<float>(weights_, prepared, scene, coarse, threads_, vectorised_,
-                                     image, bufferA_, bufferB_, stats, cancelled);
+            renderWithWeights<float>(weights_, prepared, scene, coarse, blocked, threads_,
+                                     vectorised_, image, bufferA_, bufferB_, stats, cancelled);
     stats.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return stats;

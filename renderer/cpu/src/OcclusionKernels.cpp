@@ -1,5 +1,9 @@
 #include "OcclusionKernels.h"
 
+#include <algorithm>
+#include <cstring>
+#include <thread>
+
 namespace penumbra::render::cpu {
 
 bool haveAvx2() {
@@ -15,5 +19,55 @@ void RayStates::resize(std::size_t pixels) {
     for (auto* v : {&kBegin, &kEnd, &terminated, &hitSurface}) v->assign(padded, 0);
     kHit.assign(padded, kNoHit);
 }
+
+bool blockedCopyFits(int nx, int ny, int nz) {
+    auto blocks = [](int n) { return int64_t((n - 1) / kBlockCells + 1); };
+    return nx >= 1 && ny >= 1 && nz >= 1 &&
+           blocks(nx) * blocks(ny) * blocks(nz) * kBlockVoxels < (int64_t{1} << 31);
+}
+
+template <typename Voxel>
+BlockedVolume blockVolume(const Voxel* voxels, int nx, int ny, int nz, int threads) {
+    BlockedVolume b;
+    b.blocksX = (nx - 1) / kBlockCells + 1;
+    b.blocksY = (ny - 1) / kBlockCells + 1;
+    b.blocksZ = (nz - 1) / kBlockCells + 1;
+    const std::size_t blocks = std::size_t(b.blocksX) * b.blocksY * b.blocksZ;
+    b.bytes.reset(new unsigned char[blocks * kBlockVoxels * sizeof(Voxel)]);
+    Voxel* out = reinterpret_cast<Voxel*>(b.bytes.get());
+    // Block slab by slab, each source row once, in order: its 9-voxel pieces go to consecutive
+    // blocks (reading a block's 81 rows in turn instead touched a page per row).
+    auto fillSlabs = [&](int from, int step) {  // block slabs bz = from, from + step, …
+        for (int bz = from; bz < b.blocksZ; bz += step)
+            for (int k = 0; k < kBlockEdge; ++k)
+                for (int by = 0; by < b.blocksY; ++by)
+                    for (int j = 0; j < kBlockEdge; ++j) {
+                        const int z = std::min(bz * kBlockCells + k, nz - 1),
+                                  y = std::min(by * kBlockCells + j, ny - 1);
+                        const Voxel* row = voxels + (std::size_t(z) * ny + y) * nx;
+                        Voxel* to = out +
+                                    (std::size_t(bz) * b.blocksY + by) * b.blocksX * kBlockVoxels +
+                                    (k * kBlockEdge + j) * kBlockEdge;
+                        for (int bx = 0; bx < b.blocksX; ++bx, to += kBlockVoxels) {
+                            const int x0 = bx * kBlockCells;
+                            if (x0 + kBlockEdge <= nx) {
+                                std::memcpy(to, row + x0, kBlockEdge * sizeof(Voxel));
+                            } else {
+                                for (int i = 0; i < kBlockEdge; ++i)
+                                    to[i] = row[std::min(x0 + i, nx - 1)];
+                            }
+                        }
+                    }
+    };
+    const int workers = std::clamp(threads, 1, std::max(1, b.blocksZ));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < workers; ++t) pool.emplace_back(fillSlabs, t, workers);
+    fillSlabs(0, workers);
+    for (auto& t : pool) t.join();
+    return b;
+}
+
+template BlockedVolume blockVolume<uint8_t>(const uint8_t*, int, int, int, int);
+template BlockedVolume blockVolume<float>(const float*, int, int, int, int);
 
 }  // namespace penumbra::render::cpu

@@ -5,6 +5,7 @@
 // bit the same (the tests check it); there is no FMA, which would round differently.
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "penumbra/render/Frame.h"
@@ -61,14 +62,38 @@ struct RayStates {
     }
 };
 
+// A copy of an in-core volume for the vector march, in blocks of kBlockCells³ cells, each
+// stored with its far faces: (kBlockCells + 1)³ voxels, those past the volume's last voxel on an
+// axis repeating it (the clamp to edge of VolumeSampler). A sample's 8 corners then lie in one
+// block, a few cache lines, where in the volume's own order they lie in 4 lines a whole row or
+// slice apart; neighbouring rays and steps share far more of them.
+inline constexpr int kBlockCells = 8, kBlockEdge = kBlockCells + 1,
+                     kBlockVoxels = kBlockEdge * kBlockEdge * kBlockEdge;
+struct BlockedVolume {
+    // Block (bx, by, bz) at ((bz · blocksY + by) · blocksX + bx) · kBlockVoxels voxels. Not
+    // value-initialised: the copy writes every byte once.
+    std::unique_ptr<unsigned char[]> bytes;
+    int blocksX = 0, blocksY = 0, blocksZ = 0;
+    const void* voxels() const { return bytes.get(); }
+};
+// Whether a volume's blocked copy indexes in 32 bits.
+bool blockedCopyFits(int nx, int ny, int nz);
+// The copy of the nx × ny × nz volume `voxels` (x fastest), on `threads` threads.
+template <typename Voxel>
+BlockedVolume blockVolume(const Voxel* voxels, int nx, int ny, int nz, int threads);
+
 struct VolumeAccess {
     const void* voxels;
     int nx, ny, nz;
     int strideY, strideZ;  // in voxels; the whole volume must index in 32 bits
+    // The same volume's blocked copy, which the vector march then reads instead (null: none).
+    const void* blocked = nullptr;
+    int blocksX = 0, blocksY = 0;
 };
 
 struct TableAccess {
     const float* entries;  // RGBA floats, count entries
+    const float* alphas;   // the entries' alphas alone, count floats
     int count;
     float scale, offset;  // table coordinate = sample · scale + offset
 };

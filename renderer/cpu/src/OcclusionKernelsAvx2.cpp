@@ -229,6 +229,25 @@ inline void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
     }
 }
 
+// Alphas ti and ti + 1 for each lane, as eight 64-bit loads (ti ≤ count − 2).
+inline void loadAlphaPairs(const float* alphas, __m256i ti, __m256& a0, __m256& a1) {
+    alignas(32) int index[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(index), ti);
+    auto two = [&](int lane) {
+        const __m128d first = _mm_castsi128_pd(
+            _mm_loadl_epi64(reinterpret_cast<const __m128i*>(alphas + index[lane])));
+        return _mm_loadh_pd(first, reinterpret_cast<const double*>(alphas + index[lane + 1]));
+    };
+    const __m256 low = _mm256_castpd_ps(_mm256_set_m128d(two(2), two(0)));
+    const __m256 high = _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4)));
+    a0 = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+    a1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
 }  // namespace
 
 namespace {
@@ -238,6 +257,7 @@ template <typename Voxel>
 struct MarchContext {
     const Voxel* voxels;
     const float* entries;
+    const float* alphas;
     __m256 zero, one, maxX, maxY, maxZ, tfScale, tfOffset, tfMax, ambient, terminationAlpha;
     __m256i nx, ny, nz, strideY, strideZ, oneI, tfLastPair;
     int earlyTermination;
@@ -289,6 +309,105 @@ struct InCoreVectorSampler {
             pairs(pdz, a0, a1);
             const __m256 c01 = lerp8(a0, a1, fx[u]);
             pairs(pdzy, a0, a1);
+            const __m256 c11 = lerp8(a0, a1, fx[u]);
+            sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
+        }
+    }
+};
+
+// Voxels q and q + 1 of each lane (both inside the blocked copy), as loadFloatPairs and
+// loadBytePairs read them where dx = 1.
+template <typename Voxel>
+inline void loadAdjacentPairs(const Voxel* voxels, __m256i q, __m256& c0, __m256& c1) {
+    alignas(32) int at[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
+    if constexpr (std::is_same_v<Voxel, float>) {
+        auto two = [&](int lane) {
+            const __m128d first = _mm_castsi128_pd(
+                _mm_loadl_epi64(reinterpret_cast<const __m128i*>(voxels + at[lane])));
+            return _mm_loadh_pd(first, reinterpret_cast<const double*>(voxels + at[lane + 1]));
+        };
+        const __m256 low = _mm256_castpd_ps(_mm256_set_m128d(two(2), two(0)));
+        const __m256 high = _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4)));
+        c0 = _mm256_castpd_ps(_mm256_permute4x64_pd(
+            _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
+            _MM_SHUFFLE(3, 1, 2, 0)));
+        c1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
+            _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
+            _MM_SHUFFLE(3, 1, 2, 0)));
+    } else {
+        auto pair = [&](int lane) {
+            uint16_t v;
+            std::memcpy(&v, voxels + at[lane], sizeof v);
+            return static_cast<int>(v);
+        };
+        __m128i words = _mm_cvtsi32_si128(pair(0));
+        words = _mm_insert_epi16(words, pair(1), 1);
+        words = _mm_insert_epi16(words, pair(2), 2);
+        words = _mm_insert_epi16(words, pair(3), 3);
+        words = _mm_insert_epi16(words, pair(4), 4);
+        words = _mm_insert_epi16(words, pair(5), 5);
+        words = _mm_insert_epi16(words, pair(6), 6);
+        words = _mm_insert_epi16(words, pair(7), 7);
+        const __m128i split = _mm_shuffle_epi8(
+            words, _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
+        const __m256 scale = _mm256_set1_ps(1.0f / 255.0f);
+        c0 = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(split)), scale);
+        c1 = _mm256_mul_ps(
+            _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_unpackhi_epi64(split, split))), scale);
+    }
+}
+
+// InCoreVectorSampler on the volume's blocked copy (BlockedVolume): the same clamped position,
+// cell and weights, the corners from the cell's block (which holds the clamp to edge), the same
+// interpolation; so the same values bit for bit.
+template <typename Voxel>
+struct BlockedVectorSampler {
+    const Voxel* blocks;
+    __m256i blocksX, blocksY, cellMask;
+    template <int G>
+    void sample(const MarchContext<Voxel>& c, std::size_t, int, const __m256*, const __m256* uxs,
+                const __m256* uys, const __m256* uzs, const __m256i*, __m256* sample) const {
+        constexpr int shift = 3;
+        static_assert(kBlockCells == 1 << shift);
+        __m256i q[G];
+        __m256 fx[G], fy[G], fz[G];
+        for (int u = 0; u < G; ++u) {
+            const __m256 x = _mm256_min_ps(_mm256_max_ps(uxs[u], c.zero), c.maxX);
+            const __m256 y = _mm256_min_ps(_mm256_max_ps(uys[u], c.zero), c.maxY);
+            const __m256 z = _mm256_min_ps(_mm256_max_ps(uzs[u], c.zero), c.maxZ);
+            const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
+                          z0 = _mm256_cvttps_epi32(z);
+            fx[u] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
+            fy[u] = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
+            fz[u] = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
+            const __m256i block = _mm256_add_epi32(
+                _mm256_mullo_epi32(
+                    _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(z0, shift), blocksY),
+                                     _mm256_srli_epi32(y0, shift)),
+                    blocksX),
+                _mm256_srli_epi32(x0, shift));
+            const __m256i lx = _mm256_and_si256(x0, cellMask), ly = _mm256_and_si256(y0, cellMask),
+                          lz = _mm256_and_si256(z0, cellMask);
+            // lx + 9·ly + 81·lz, 9 = 8 + 1 and 81 = 64 + 16 + 1
+            const __m256i local = _mm256_add_epi32(
+                _mm256_add_epi32(lx, _mm256_add_epi32(_mm256_slli_epi32(ly, 3), ly)),
+                _mm256_add_epi32(
+                    _mm256_add_epi32(_mm256_slli_epi32(lz, 6), _mm256_slli_epi32(lz, 4)), lz));
+            q[u] =
+                _mm256_add_epi32(_mm256_mullo_epi32(block, _mm256_set1_epi32(kBlockVoxels)), local);
+        }
+        const __m256i dy = _mm256_set1_epi32(kBlockEdge),
+                      dz = _mm256_set1_epi32(kBlockEdge * kBlockEdge);
+        for (int u = 0; u < G; ++u) {
+            __m256 a0, a1;
+            loadAdjacentPairs(blocks, q[u], a0, a1);
+            const __m256 c00 = lerp8(a0, a1, fx[u]);
+            loadAdjacentPairs(blocks, _mm256_add_epi32(q[u], dy), a0, a1);
+            const __m256 c10 = lerp8(a0, a1, fx[u]);
+            loadAdjacentPairs(blocks, _mm256_add_epi32(q[u], dz), a0, a1);
+            const __m256 c01 = lerp8(a0, a1, fx[u]);
+            loadAdjacentPairs(blocks, _mm256_add_epi32(_mm256_add_epi32(q[u], dz), dy), a0, a1);
             const __m256 c11 = lerp8(a0, a1, fx[u]);
             sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
         }
@@ -364,6 +483,45 @@ inline void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler, std:
     }
 }
 
+// marchStep for groups whose every lane has terminated (directional occlusion): such a lane
+// composites nothing, so only its alpha is classified, from the table's alphas, for its
+// transmittance. The same transmittance, bit for bit, as marchStep's.
+template <typename Voxel, int G, typename Sampler>
+inline void marchTerminatedStep(const MarchContext<Voxel>& c, const Sampler& sampler, std::size_t i,
+                                int k, const __m256i* first, const __m256i* last,
+                                const __m256i* hasSteps, const __m256* ox, const __m256* oy,
+                                const __m256* oz, const __m256* sx, const __m256* sy,
+                                const __m256* sz, __m256* transmittance, uint64_t& samples) {
+    const __m256i kv = _mm256_set1_epi32(k);
+    const __m256 kf = _mm256_set1_ps(static_cast<float>(k));
+    __m256i active[G];
+    __m256 ux[G], uy[G], uz[G];
+    for (int u = 0; u < G; ++u) {
+        active[u] = _mm256_andnot_si256(
+            _mm256_or_si256(_mm256_cmpgt_epi32(first[u], kv), _mm256_cmpgt_epi32(kv, last[u])),
+            hasSteps[u]);
+        ux[u] = _mm256_add_ps(ox[u], _mm256_mul_ps(sx[u], kf));
+        uy[u] = _mm256_add_ps(oy[u], _mm256_mul_ps(sy[u], kf));
+        uz[u] = _mm256_add_ps(oz[u], _mm256_mul_ps(sz[u], kf));
+    }
+    __m256 sample[G];
+    sampler.template sample<G>(c, i, k, &kf, ux, uy, uz, active, sample);
+    for (int u = 0; u < G; ++u) {
+        __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample[u], c.tfScale), c.tfOffset);
+        tx = _mm256_min_ps(_mm256_max_ps(tx, c.zero), c.tfMax);
+        const __m256i ti = _mm256_min_epi32(_mm256_cvttps_epi32(tx), c.tfLastPair);
+        const __m256 t = _mm256_sub_ps(tx, _mm256_cvtepi32_ps(ti));
+        __m256 a0, a1;
+        loadAlphaPairs(c.alphas, ti, a0, a1);
+        const __m256 sa = lerp8(a0, a1, t);
+        samples += static_cast<uint64_t>(__builtin_popcount(
+            static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(active[u])))));
+        transmittance[u] = _mm256_blendv_ps(
+            transmittance[u], _mm256_mul_ps(transmittance[u], _mm256_sub_ps(c.one, sa)),
+            _mm256_castsi256_ps(active[u]));
+    }
+}
+
 // G consecutive groups of 8 pixels from ray i (lanes at or past `count` masked out), marched
 // over the union of their steps within [kA, kB].
 template <typename Voxel, int G, typename Sampler>
@@ -424,6 +582,26 @@ inline uint64_t marchGroups(const MarchContext<Voxel>& c, const Sampler& sampler
         transmittance[u] = c.one;
     }
     uint64_t samples = 0;
+    // In directional occlusion a terminated ray stays terminated: groups whose every lane has
+    // terminated take the cheaper step throughout.
+    bool allTerminated = !c.stopWhenTerminated;
+    for (int u = 0; u < G && allTerminated; ++u) {
+        const __m256i live = _mm256_andnot_si256(terminated[u], hasSteps[u]);
+        allTerminated = _mm256_testz_si256(live, live);
+    }
+    if (allTerminated) {
+        for (int k = kMin; k <= kMax; ++k)
+            marchTerminatedStep<Voxel, G>(c, sampler, i, k, first, last, hasSteps, ox, oy, oz, sx,
+                                          sy, sz, transmittance, samples);
+        if (transmittanceOut)
+            for (int u = 0; u < G; ++u) {
+                if (count - 8 * u >= 8)
+                    _mm256_storeu_ps(transmittanceOut + 8 * u, transmittance[u]);
+                else
+                    _mm256_maskstore_ps(transmittanceOut + 8 * u, valid[u], transmittance[u]);
+            }
+        return samples;
+    }
     for (int k = kMin; k <= kMax; ++k) {
         marchStep<Voxel, G>(c, sampler, i, k, first, last, hasSteps, ox, oy, oz, sx, sy, sz,
                             visibility, r, g, b, a, terminated, transmittance, samples);
@@ -684,6 +862,7 @@ MarchContext<Voxel> marchContext(const VolumeAccess& volume, const TableAccess& 
     MarchContext<Voxel> c;
     c.voxels = static_cast<const Voxel*>(volume.voxels);
     c.entries = table.entries;
+    c.alphas = table.alphas;
     c.zero = _mm256_setzero_ps(), c.one = _mm256_set1_ps(1.0f);
     c.maxX = _mm256_set1_ps(static_cast<float>(volume.nx - 1));
     c.maxY = _mm256_set1_ps(static_cast<float>(volume.ny - 1));
@@ -734,6 +913,12 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
                         float* transmittanceOut) {
     const MarchContext<Voxel> c =
         marchContext<Voxel>(volume, table, ambient, earlyTermination, stopWhenTerminated);
+    if (volume.blocked) {
+        const BlockedVectorSampler<Voxel> blocked{
+            static_cast<const Voxel*>(volume.blocked), _mm256_set1_epi32(volume.blocksX),
+            _mm256_set1_epi32(volume.blocksY), _mm256_set1_epi32(kBlockCells - 1)};
+        return marchRange(c, blocked, rays, begin, count, kA, kB, visibilityIn, transmittanceOut);
+    }
     return marchRange(c, InCoreVectorSampler<Voxel>{}, rays, begin, count, kA, kB, visibilityIn,
                       transmittanceOut);
 }

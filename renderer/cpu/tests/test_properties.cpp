@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "SceneBuilders.h"
 #include "penumbra/render/CpuRenderer.h"
@@ -149,25 +150,35 @@ TEST(Properties, WiderConesSmoothAndDarkenLongerIntervalsBrighten) {
 }
 
 // The AVX2 march and occlusion update against the scalar code, on uint8 and float32 voxels (both
-// read in x-pairs, the volume's last x column included).
-class VectorisedRenderer : public testing::TestWithParam<VoxelFormat> {};
+// read in x-pairs, the volume's last x column included), with the march reading the volume's
+// blocked copy (CpuRenderer::setBlockedCopies; the fixture's 36 voxels along z end inside a
+// block, its 48 and 40 along x and y on a block's far face) and reading the volume itself. The
+// opaque view has groups of rays that have all terminated, which classify alpha alone.
+class VectorisedRenderer : public testing::TestWithParam<std::tuple<VoxelFormat, bool>> {};
 
 TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
+    const auto [format, blocked] = GetParam();
     Fixture fx;
     std::vector<float> floats(fx.voxels.begin(), fx.voxels.end());
     for (float& v : floats) v = v / 255.0f * 2.0f - 1.0f;
-    if (GetParam() == VoxelFormat::Float32) {
+    const TransferTable seismic = fx.scene.transfer;
+    if (format == VoxelFormat::Float32) {
         fx.scene.volume.voxels = floats.data();
         fx.scene.volume.format = VoxelFormat::Float32;
         fx.scene.transfer.valueMin = -1.0f;
         fx.scene.transfer.valueMax = 1.0f;
     }
     CpuRenderer renderer(2);
-    for (auto [az, el, ortho, interval] : {std::tuple{30.f, 20.f, false, 1},
-                                           {140.f, -30.f, false, 3},
-                                           {60.f, 50.f, true, 2},
-                                           {200.f, 35.f, false, 1}}) {
-        // The last view also has the three slice planes of the 3D view.
+    renderer.setBlockedCopies(blocked);
+    for (auto [az, el, ortho, interval, opaque] : {std::tuple{30.f, 20.f, false, 1, false},
+                                                   {140.f, -30.f, false, 3, false},
+                                                   {60.f, 50.f, true, 2, false},
+                                                   {200.f, 35.f, false, 1, false},
+                                                   {30.f, 20.f, false, 1, true}}) {
+        fx.scene.transfer.entries = seismic.entries;
+        if (opaque)
+            for (auto& e : fx.scene.transfer.entries) e[3] = std::min(1.0f, e[3] * 6.0f);
+        // The fourth view also has the three slice planes of the 3D view.
         fx.scene.planes.clear();
         if (az == 200.f) fx.scene.planes = {{0, 20.5f}, {1, 17.0f}, {2, 11.25f}};
         fx.view(az, el, ortho);
@@ -179,15 +190,39 @@ TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
         scalar.resize(61, 47);
         renderer.setVectorised(true);
         renderer.render(fx.scene, vector);
+        EXPECT_EQ(renderer.holdsBlockedCopy(), blocked && __builtin_cpu_supports("avx2"));
         renderer.setVectorised(false);
         renderer.render(fx.scene, scalar);
         // (The final occlusion buffers may differ, but only in entries nobody reads again: the
         // vector update writes whole groups of 8, see CpuRenderer.cpp.)
-        EXPECT_EQ(vector.pixels, scalar.pixels) << "az " << az;
+        EXPECT_EQ(vector.pixels, scalar.pixels) << "az " << az << (opaque ? ", opaque" : "");
     }
 }
-INSTANTIATE_TEST_SUITE_P(Properties, VectorisedRenderer,
-                         testing::Values(VoxelFormat::UInt8, VoxelFormat::Float32));
+INSTANTIATE_TEST_SUITE_P(
+    Properties, VectorisedRenderer,
+    testing::Combine(testing::Values(VoxelFormat::UInt8, VoxelFormat::Float32), testing::Bool()),
+    [](const auto& info) {
+        return std::string(std::get<0>(info.param) == VoxelFormat::UInt8 ? "UInt8" : "Float32") +
+               (std::get<1>(info.param) ? "Blocked" : "InPlace");
+    });
+
+// The blocked copy is the volume's of the frame: a new revision of the voxels is copied again.
+TEST(BlockedCopy, FollowsTheVolumesRevision) {
+    Fixture fx;
+    fx.view(30.0f, 20.0f, false);
+    CpuRenderer renderer(2);
+    Image before, after, fresh;
+    before.resize(40, 32);
+    after.resize(40, 32);
+    fresh.resize(40, 32);
+    renderer.render(fx.scene, before);
+    for (uint8_t& v : fx.voxels) v = static_cast<uint8_t>(255 - v);
+    ++fx.scene.volume.revision;
+    renderer.render(fx.scene, after);
+    CpuRenderer(2).render(fx.scene, fresh);
+    EXPECT_NE(after.pixels, before.pixels);
+    EXPECT_EQ(after.pixels, fresh.pixels);
+}
 
 // Interactive frames of a volume wide enough laterally sample the copy with every other trace
 // (CpuRenderer::setInteractiveCoarseLevel); final frames and narrow volumes never do.

@@ -9,6 +9,10 @@
 
 namespace penumbra::render {
 
+namespace cpu {
+struct BlockedVolume;
+}
+
 // The CPU backend: the definition of the algorithm, the fallback without CUDA and the oracle the
 // CUDA backend is tested against. All rays advance in lockstep, one occlusion interval at a time,
 // on a pool of threads; a barrier separates the intervals, so each update reads a complete
@@ -46,19 +50,38 @@ class CpuRenderer final : public Renderer {
     // always sample the volume itself. Off: interactive frames do too.
     void setInteractiveCoarseLevel(bool on) { coarseLevelOn_ = on; }
     bool holdsCoarseLevel() const { return coarse_ != nullptr; }
-    void releaseVolumeCopies() override { coarse_.reset(); }
+    // The vector march samples a blocked copy of the volume (and of its coarse level), in blocks
+    // of 8³ cells stored with their far faces so that a sample's corners lie in one block: the
+    // same values bit for bit, with far fewer cache misses. Each copy takes about 1.42× its
+    // volume's memory; it is built on the first frame that samples the volume (at most
+    // kBlockedCopyMaxVoxels voxels; larger volumes are sampled in place) and kept for the
+    // volume's identity and revision. Off: the march samples the volume itself.
+    void setBlockedCopies(bool on) { blockedCopiesOn_ = on; }
+    bool holdsBlockedCopy() const { return blocked_[0] != nullptr || blocked_[1] != nullptr; }
+    void releaseVolumeCopies() override {
+        coarse_.reset();
+        blocked_[0].reset();
+        blocked_[1].reset();
+    }
     static constexpr int kCoarseLevelMinEdge = 64;
     static constexpr std::size_t kCoarseLevelMaxVoxels = std::size_t{1} << 28;
+    static constexpr std::size_t kBlockedCopyMaxVoxels = std::size_t{1} << 28;
 
   private:
     struct CoarseLevel;
+    struct BlockedCopy;
     const VolumeView* coarseLevelFor(const Scene& scene);
+    // The blocked copy of v (slot 0: the scene's volume, 1: its coarse level), built if need be;
+    // null where the vector march cannot read one.
+    const cpu::BlockedVolume* blockedCopyFor(const VolumeView& v, int slot);
     int threads_;
     Weights weights_;
     bool vectorised_ = true;
     bool occlusionStencil_ = true;
     bool coarseLevelOn_ = true;
+    bool blockedCopiesOn_ = true;
     std::shared_ptr<CoarseLevel> coarse_;
+    std::shared_ptr<BlockedCopy> blocked_[2];
     std::vector<float> bufferA_, bufferB_;
     std::vector<float>* current_ = &bufferA_;
 };
