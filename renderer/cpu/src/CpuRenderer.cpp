@@ -72,10 +72,8 @@ class FrameRenderer {
             volumeAccess_.blocksX = blocked->blocksX;
             volumeAccess_.blocksY = blocked->blocksY;
         }
-        alphas_.resize(static_cast<std::size_t>(f_.tfCount));
-        for (int e = 0; e < f_.tfCount; ++e) alphas_[static_cast<std::size_t>(e)] = table_[e].w;
-        tableAccess_ = {reinterpret_cast<const float*>(table_.data()), alphas_.data(), f_.tfCount,
-                        f_.tfScale, f_.tfOffset};
+        tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale,
+                        f_.tfOffset};
     }
 
     uint64_t run() {
@@ -864,7 +862,6 @@ class FrameRenderer {
     bool vectorised_;
     bool vectorMarch_ = false;
     cpu::VolumeAccess volumeAccess_{};
-    std::vector<float> alphas_;  // the transfer table's alphas, for rays that have terminated
     cpu::TableAccess tableAccess_{};
     VolumeSampler<Voxel, Mode> sampler_{};
     using Bricked = BrickedSampler<Voxel, Mode>;

@@ -93,7 +93,6 @@ struct VolumeAccess {
 
 struct TableAccess {
     const float* entries;  // RGBA floats, count entries
-    const float* alphas;   // the entries' alphas alone, count floats
     int count;
     float scale, offset;  // table coordinate = sample · scale + offset
 };

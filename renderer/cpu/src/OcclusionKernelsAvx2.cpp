@@ -229,25 +229,6 @@ inline void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
     }
 }
 
-// Alphas ti and ti + 1 for each lane, as eight 64-bit loads (ti ≤ count − 2).
-inline void loadAlphaPairs(const float* alphas, __m256i ti, __m256& a0, __m256& a1) {
-    alignas(32) int index[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(index), ti);
-    auto two = [&](int lane) {
-        const __m128d first = _mm_castsi128_pd(
-            _mm_loadl_epi64(reinterpret_cast<const __m128i*>(alphas + index[lane])));
-        return _mm_loadh_pd(first, reinterpret_cast<const double*>(alphas + index[lane + 1]));
-    };
-    const __m256 low = _mm256_castpd_ps(_mm256_set_m128d(two(2), two(0)));
-    const __m256 high = _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4)));
-    a0 = _mm256_castpd_ps(_mm256_permute4x64_pd(
-        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
-        _MM_SHUFFLE(3, 1, 2, 0)));
-    a1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
-        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
-        _MM_SHUFFLE(3, 1, 2, 0)));
-}
-
 }  // namespace
 
 namespace {
@@ -257,7 +238,6 @@ template <typename Voxel>
 struct MarchContext {
     const Voxel* voxels;
     const float* entries;
-    const float* alphas;
     __m256 zero, one, maxX, maxY, maxZ, tfScale, tfOffset, tfMax, ambient, terminationAlpha;
     __m256i nx, ny, nz, strideY, strideZ, oneI, tfLastPair;
     int earlyTermination;
@@ -483,45 +463,6 @@ inline void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler, std:
     }
 }
 
-// marchStep for groups whose every lane has terminated (directional occlusion): such a lane
-// composites nothing, so only its alpha is classified, from the table's alphas, for its
-// transmittance. The same transmittance, bit for bit, as marchStep's.
-template <typename Voxel, int G, typename Sampler>
-inline void marchTerminatedStep(const MarchContext<Voxel>& c, const Sampler& sampler, std::size_t i,
-                                int k, const __m256i* first, const __m256i* last,
-                                const __m256i* hasSteps, const __m256* ox, const __m256* oy,
-                                const __m256* oz, const __m256* sx, const __m256* sy,
-                                const __m256* sz, __m256* transmittance, uint64_t& samples) {
-    const __m256i kv = _mm256_set1_epi32(k);
-    const __m256 kf = _mm256_set1_ps(static_cast<float>(k));
-    __m256i active[G];
-    __m256 ux[G], uy[G], uz[G];
-    for (int u = 0; u < G; ++u) {
-        active[u] = _mm256_andnot_si256(
-            _mm256_or_si256(_mm256_cmpgt_epi32(first[u], kv), _mm256_cmpgt_epi32(kv, last[u])),
-            hasSteps[u]);
-        ux[u] = _mm256_add_ps(ox[u], _mm256_mul_ps(sx[u], kf));
-        uy[u] = _mm256_add_ps(oy[u], _mm256_mul_ps(sy[u], kf));
-        uz[u] = _mm256_add_ps(oz[u], _mm256_mul_ps(sz[u], kf));
-    }
-    __m256 sample[G];
-    sampler.template sample<G>(c, i, k, &kf, ux, uy, uz, active, sample);
-    for (int u = 0; u < G; ++u) {
-        __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample[u], c.tfScale), c.tfOffset);
-        tx = _mm256_min_ps(_mm256_max_ps(tx, c.zero), c.tfMax);
-        const __m256i ti = _mm256_min_epi32(_mm256_cvttps_epi32(tx), c.tfLastPair);
-        const __m256 t = _mm256_sub_ps(tx, _mm256_cvtepi32_ps(ti));
-        __m256 a0, a1;
-        loadAlphaPairs(c.alphas, ti, a0, a1);
-        const __m256 sa = lerp8(a0, a1, t);
-        samples += static_cast<uint64_t>(__builtin_popcount(
-            static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(active[u])))));
-        transmittance[u] = _mm256_blendv_ps(
-            transmittance[u], _mm256_mul_ps(transmittance[u], _mm256_sub_ps(c.one, sa)),
-            _mm256_castsi256_ps(active[u]));
-    }
-}
-
 // G consecutive groups of 8 pixels from ray i (lanes at or past `count` masked out), marched
 // over the union of their steps within [kA, kB].
 template <typename Voxel, int G, typename Sampler>
@@ -582,26 +523,6 @@ inline uint64_t marchGroups(const MarchContext<Voxel>& c, const Sampler& sampler
         transmittance[u] = c.one;
     }
     uint64_t samples = 0;
-    // In directional occlusion a terminated ray stays terminated: groups whose every lane has
-    // terminated take the cheaper step throughout.
-    bool allTerminated = !c.stopWhenTerminated;
-    for (int u = 0; u < G && allTerminated; ++u) {
-        const __m256i live = _mm256_andnot_si256(terminated[u], hasSteps[u]);
-        allTerminated = _mm256_testz_si256(live, live);
-    }
-    if (allTerminated) {
-        for (int k = kMin; k <= kMax; ++k)
-            marchTerminatedStep<Voxel, G>(c, sampler, i, k, first, last, hasSteps, ox, oy, oz, sx,
-                                          sy, sz, transmittance, samples);
-        if (transmittanceOut)
-            for (int u = 0; u < G; ++u) {
-                if (count - 8 * u >= 8)
-                    _mm256_storeu_ps(transmittanceOut + 8 * u, transmittance[u]);
-                else
-                    _mm256_maskstore_ps(transmittanceOut + 8 * u, valid[u], transmittance[u]);
-            }
-        return samples;
-    }
     for (int k = kMin; k <= kMax; ++k) {
         marchStep<Voxel, G>(c, sampler, i, k, first, last, hasSteps, ox, oy, oz, sx, sy, sz,
                             visibility, r, g, b, a, terminated, transmittance, samples);
@@ -862,7 +783,6 @@ MarchContext<Voxel> marchContext(const VolumeAccess& volume, const TableAccess& 
     MarchContext<Voxel> c;
     c.voxels = static_cast<const Voxel*>(volume.voxels);
     c.entries = table.entries;
-    c.alphas = table.alphas;
     c.zero = _mm256_setzero_ps(), c.one = _mm256_set1_ps(1.0f);
     c.maxX = _mm256_set1_ps(static_cast<float>(volume.nx - 1));
     c.maxY = _mm256_set1_ps(static_cast<float>(volume.ny - 1));

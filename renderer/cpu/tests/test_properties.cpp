@@ -152,8 +152,8 @@ TEST(Properties, WiderConesSmoothAndDarkenLongerIntervalsBrighten) {
 // The AVX2 march and occlusion update against the scalar code, on uint8 and float32 voxels (both
 // read in x-pairs, the volume's last x column included), with the march reading the volume's
 // blocked copy (CpuRenderer::setBlockedCopies; the fixture's 36 voxels along z end inside a
-// block, its 48 and 40 along x and y on a block's far face) and reading the volume itself. The
-// opaque view has groups of rays that have all terminated, which classify alpha alone.
+// block, its 48 and 40 along x and y on a block's far face) and reading the volume itself. In
+// the opaque view most rays terminate and keep sampling for their buffer entries.
 class VectorisedRenderer : public testing::TestWithParam<std::tuple<VoxelFormat, bool>> {};
 
 TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
