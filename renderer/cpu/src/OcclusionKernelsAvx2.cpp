@@ -103,17 +103,27 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
             const __m256 fx = _mm256_sub_ps(bx, _mm256_cvtepi32_ps(ix));
             const __m256 fy = _mm256_sub_ps(by, _mm256_cvtepi32_ps(iy));
             const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, width), ix);
-            const __m256 a = _mm256_i32gather_ps(current, index, 4);
+            // Where the 8 lanes' taps fall on 8 consecutive entries (as they mostly do: the tap
+            // offset changes slowly along a row), one load reads what the gather would.
+            const __m256i fromFirst = _mm256_sub_epi32(index, lane);
+            const bool consecutive =
+                _mm256_movemask_epi8(_mm256_cmpeq_epi32(
+                    fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) ==
+                -1;
+            const float* row = current + _mm256_cvtsi256_si32(fromFirst);
+            auto at = [&](int offset) {
+                return consecutive ? _mm256_loadu_ps(row + offset)
+                                   : _mm256_i32gather_ps(current + offset, index, 4);
+            };
+            const __m256 a = at(0);
             __m256 value;
             if (f.tapY[j] == 0.0f) {
-                value = lerp(a, _mm256_i32gather_ps(current + 1, index, 4), fx);
+                value = lerp(a, at(1), fx);
             } else if (f.tapX[j] == 0.0f) {
-                value = lerp(a, _mm256_i32gather_ps(current + f.width, index, 4), fy);
+                value = lerp(a, at(f.width), fy);
             } else {
-                const __m256 top = lerp(a, _mm256_i32gather_ps(current + 1, index, 4), fx);
-                const __m256 bottom =
-                    lerp(_mm256_i32gather_ps(current + f.width, index, 4),
-                         _mm256_i32gather_ps(current + f.width + 1, index, 4), fx);
+                const __m256 top = lerp(a, at(1), fx);
+                const __m256 bottom = lerp(at(f.width), at(f.width + 1), fx);
                 value = lerp(top, bottom, fy);
             }
             sum = _mm256_add_ps(sum, value);
