@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <new>
 #include <thread>
 
 #include "BrickedSampler.h"
@@ -1003,11 +1004,15 @@ const cpu::BlockedVolume* CpuRenderer::blockedCopyFor(const VolumeView& v, int s
         made->revision = v.revision;
         made->dims = v.dims;
         made->format = v.format;
-        made->blocks = v.format == VoxelFormat::UInt8
-                           ? cpu::blockVolume(static_cast<const uint8_t*>(v.voxels), v.dims.x,
-                                              v.dims.y, v.dims.z, threads_)
-                           : cpu::blockVolume(static_cast<const float*>(v.voxels), v.dims.x,
-                                              v.dims.y, v.dims.z, threads_);
+        try {
+            made->blocks = v.format == VoxelFormat::UInt8
+                               ? cpu::blockVolume(static_cast<const uint8_t*>(v.voxels), v.dims.x,
+                                                  v.dims.y, v.dims.z, threads_)
+                               : cpu::blockVolume(static_cast<const float*>(v.voxels), v.dims.x,
+                                                  v.dims.y, v.dims.z, threads_);
+        } catch (const std::bad_alloc&) {
+            return nullptr;  // a speed-up only: without the memory, sample the volume in place
+        }
         copy = std::move(made);
     }
     return &copy->blocks;
