@@ -952,11 +952,18 @@ std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const Prepar
 
 }  // namespace
 
-struct CpuRenderer::CoarseLevel {
+// What a copy of a volume was made from: a new identity or revision means new voxels.
+struct CpuRenderer::VolumeKey {
     const void* source = nullptr;
     uint64_t revision = 0;
     glm::ivec3 dims{0};
     VoxelFormat format = VoxelFormat::UInt8;
+    static VolumeKey of(const VolumeView& v) { return {v.voxels, v.revision, v.dims, v.format}; }
+    bool operator==(const VolumeKey&) const = default;
+};
+
+struct CpuRenderer::CoarseLevel {
+    VolumeKey key;
     DownsampledVolume level;
 };
 
@@ -966,14 +973,10 @@ const VolumeView* CpuRenderer::coarseLevelFor(const Scene& scene) {
         scene.bricks || std::min(v.dims.y, v.dims.z) < kCoarseLevelMinEdge ||
         v.voxelCount() > kCoarseLevelMaxVoxels)
         return nullptr;
-    if (!coarse_ || coarse_->source != v.voxels || coarse_->revision != v.revision ||
-        coarse_->dims != v.dims || coarse_->format != v.format) {
+    if (!coarse_ || !(coarse_->key == VolumeKey::of(v))) {
         coarse_.reset();  // the old level goes before the new one is built
         auto level = std::make_shared<CoarseLevel>();
-        level->source = v.voxels;
-        level->revision = v.revision;
-        level->dims = v.dims;
-        level->format = v.format;
+        level->key = VolumeKey::of(v);
         level->level = everyOtherTrace(v);
         coarse_ = std::move(level);
     }
@@ -981,10 +984,7 @@ const VolumeView* CpuRenderer::coarseLevelFor(const Scene& scene) {
 }
 
 struct CpuRenderer::BlockedCopy {
-    const void* source = nullptr;
-    uint64_t revision = 0;
-    glm::ivec3 dims{0};
-    VoxelFormat format = VoxelFormat::UInt8;
+    VolumeKey key;
     cpu::BlockedVolume blocks;
 };
 
@@ -996,14 +996,10 @@ const cpu::BlockedVolume* CpuRenderer::blockedCopyFor(const VolumeView& v, int s
         v.voxelCount() > kBlockedCopyMaxVoxels ||
         !cpu::blockedCopyFits(v.dims.x, v.dims.y, v.dims.z))
         return nullptr;
-    if (!copy || copy->source != v.voxels || copy->revision != v.revision || copy->dims != v.dims ||
-        copy->format != v.format) {
+    if (!copy || !(copy->key == VolumeKey::of(v))) {
         copy.reset();  // the old copy goes before the new one is built
         auto made = std::make_shared<BlockedCopy>();
-        made->source = v.voxels;
-        made->revision = v.revision;
-        made->dims = v.dims;
-        made->format = v.format;
+        made->key = VolumeKey::of(v);
         try {
             made->blocks = v.format == VoxelFormat::UInt8
                                ? cpu::blockVolume(static_cast<const uint8_t*>(v.voxels), v.dims.x,

@@ -305,49 +305,6 @@ struct InCoreVectorSampler {
     }
 };
 
-// Voxels q and q + 1 of each lane (both inside the blocked copy), as loadFloatPairs and
-// loadBytePairs read them where dx = 1.
-template <typename Voxel>
-inline void loadAdjacentPairs(const Voxel* voxels, __m256i q, __m256& c0, __m256& c1) {
-    alignas(32) int at[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
-    if constexpr (std::is_same_v<Voxel, float>) {
-        auto two = [&](int lane) {
-            const __m128d first = _mm_castsi128_pd(
-                _mm_loadl_epi64(reinterpret_cast<const __m128i*>(voxels + at[lane])));
-            return _mm_loadh_pd(first, reinterpret_cast<const double*>(voxels + at[lane + 1]));
-        };
-        const __m256 low = _mm256_castpd_ps(_mm256_set_m128d(two(2), two(0)));
-        const __m256 high = _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4)));
-        c0 = _mm256_castpd_ps(_mm256_permute4x64_pd(
-            _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
-            _MM_SHUFFLE(3, 1, 2, 0)));
-        c1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
-            _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
-            _MM_SHUFFLE(3, 1, 2, 0)));
-    } else {
-        auto pair = [&](int lane) {
-            uint16_t v;
-            std::memcpy(&v, voxels + at[lane], sizeof v);
-            return static_cast<int>(v);
-        };
-        __m128i words = _mm_cvtsi32_si128(pair(0));
-        words = _mm_insert_epi16(words, pair(1), 1);
-        words = _mm_insert_epi16(words, pair(2), 2);
-        words = _mm_insert_epi16(words, pair(3), 3);
-        words = _mm_insert_epi16(words, pair(4), 4);
-        words = _mm_insert_epi16(words, pair(5), 5);
-        words = _mm_insert_epi16(words, pair(6), 6);
-        words = _mm_insert_epi16(words, pair(7), 7);
-        const __m128i split = _mm_shuffle_epi8(
-            words, _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
-        const __m256 scale = _mm256_set1_ps(1.0f / 255.0f);
-        c0 = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(split)), scale);
-        c1 = _mm256_mul_ps(
-            _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_unpackhi_epi64(split, split))), scale);
-    }
-}
-
 // InCoreVectorSampler on the volume's blocked copy (BlockedVolume): the same clamped position,
 // cell and weights, the corners from the cell's block (which holds the clamp to edge), the same
 // interpolation; so the same values bit for bit.
@@ -389,15 +346,24 @@ struct BlockedVectorSampler {
         }
         const __m256i dy = _mm256_set1_epi32(kBlockEdge),
                       dz = _mm256_set1_epi32(kBlockEdge * kBlockEdge);
+        // Every corner pair is (q, q + 1): the block holds the clamp to edge.
+        const __m256i dx = _mm256_set1_epi32(1);
+        const auto base = [&](int) { return blocks; };
+        auto pairs = [&](__m256i at, __m256& a0, __m256& a1) {
+            if constexpr (std::is_same_v<Voxel, float>)
+                loadFloatPairs(base, at, dx, a0, a1);
+            else
+                loadBytePairs(base, at, dx, a0, a1);
+        };
         for (int u = 0; u < G; ++u) {
             __m256 a0, a1;
-            loadAdjacentPairs(blocks, q[u], a0, a1);
+            pairs(q[u], a0, a1);
             const __m256 c00 = lerp8(a0, a1, fx[u]);
-            loadAdjacentPairs(blocks, _mm256_add_epi32(q[u], dy), a0, a1);
+            pairs(_mm256_add_epi32(q[u], dy), a0, a1);
             const __m256 c10 = lerp8(a0, a1, fx[u]);
-            loadAdjacentPairs(blocks, _mm256_add_epi32(q[u], dz), a0, a1);
+            pairs(_mm256_add_epi32(q[u], dz), a0, a1);
             const __m256 c01 = lerp8(a0, a1, fx[u]);
-            loadAdjacentPairs(blocks, _mm256_add_epi32(_mm256_add_epi32(q[u], dz), dy), a0, a1);
+            pairs(_mm256_add_epi32(_mm256_add_epi32(q[u], dz), dy), a0, a1);
             const __m256 c11 = lerp8(a0, a1, fx[u]);
             sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
         }

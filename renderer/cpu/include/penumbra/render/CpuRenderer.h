@@ -68,6 +68,7 @@ class CpuRenderer final : public Renderer {
     static constexpr std::size_t kBlockedCopyMaxVoxels = std::size_t{1} << 28;
 
   private:
+    struct VolumeKey;
     struct CoarseLevel;
     struct BlockedCopy;
     const VolumeView* coarseLevelFor(const Scene& scene);
