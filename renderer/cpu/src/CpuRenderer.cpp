@@ -65,7 +65,7 @@ class FrameRenderer {
         // The vector march indexes voxels in 32 bits, reads them in x-pairs and computes exact
         // trilinear weights.
         vectorMarch_ = vectorised_ && !bricked_ && Mode == CpuRenderer::Weights::Exact &&
-                       volume.voxelCount() < (std::size_t{1} << 31) && volume.dims.x >= 2;
+                       cpu::vectorMarchReads(volume.dims.x, volume.voxelCount());
         volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y,
                          volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
         if (blocked && vectorMarch_) {
@@ -992,7 +992,7 @@ const cpu::BlockedVolume* CpuRenderer::blockedCopyFor(const VolumeView& v, int s
     std::shared_ptr<BlockedCopy>& copy = blocked_[slot];
     // Only the vector march reads it (exact weights, AVX2, 32-bit voxel indices).
     if (!blockedCopiesOn_ || !vectorised_ || !cpu::haveAvx2() || weights_ != Weights::Exact ||
-        !v.voxels || v.dims.x < 2 || v.voxelCount() >= (std::size_t{1} << 31) ||
+        !v.voxels || !cpu::vectorMarchReads(v.dims.x, v.voxelCount()) ||
         v.voxelCount() > kBlockedCopyMaxVoxels ||
         !cpu::blockedCopyFits(v.dims.x, v.dims.y, v.dims.z))
         return nullptr;

@@ -4,6 +4,7 @@
 // what the scalar code of RayMath.h computes, operation for operation, so the results are bit for
 // bit the same (the tests check it); there is no FMA, which would round differently.
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -15,6 +16,12 @@ namespace penumbra::render::cpu {
 
 // Whether the running CPU has AVX2 (checked once).
 bool haveAvx2();
+
+// Whether marchRangeAvx2 can read an in-core volume of this shape: voxels in x-pairs (nx ≥ 2),
+// indices in 32 bits. (Its exact trilinear weights and AVX2 are the caller's to check.)
+inline bool vectorMarchReads(int nx, std::size_t voxelCount) {
+    return nx >= 2 && voxelCount < (std::size_t{1} << 31);
+}
 
 // Every pixel's ray, structure of arrays (so that 8 neighbouring pixels load as one vector).
 // Arrays are padded by 8 entries.

@@ -214,6 +214,31 @@ inline void loadBytePairs(const Base& base, __m256i q, __m256i dx, __m256& c0, _
     c1 = _mm256_mul_ps(_mm256_cvtepi32_ps(seconds), scale);
 }
 
+// The trilinear value from the corner pairs at q, q + dy, q + dz and q + dz + dy, each read
+// with loadFloatPairs or loadBytePairs and dx, interpolated in the scalar sampler's order: the
+// one formulation of every vector sampler (in core, blocked, bricked).
+template <typename Voxel, typename Base>
+inline __m256 trilinearFromPairs(const Base& base, __m256i q, __m256i dx, __m256i dy, __m256i dz,
+                                 __m256 fx, __m256 fy, __m256 fz) {
+    auto pairs = [&](__m256i at, __m256& a0, __m256& a1) {
+        if constexpr (std::is_same_v<Voxel, float>)
+            loadFloatPairs(base, at, dx, a0, a1);
+        else
+            loadBytePairs(base, at, dx, a0, a1);
+    };
+    const __m256i qdz = _mm256_add_epi32(q, dz);
+    __m256 a0, a1;
+    pairs(q, a0, a1);
+    const __m256 c00 = lerp8(a0, a1, fx);
+    pairs(_mm256_add_epi32(q, dy), a0, a1);
+    const __m256 c10 = lerp8(a0, a1, fx);
+    pairs(qdz, a0, a1);
+    const __m256 c01 = lerp8(a0, a1, fx);
+    pairs(_mm256_add_epi32(qdz, dy), a0, a1);
+    const __m256 c11 = lerp8(a0, a1, fx);
+    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
+}
+
 // Entries ti and ti + 1 of the RGBA table for each lane (8 consecutive floats from 4·ti), with 8
 // loads and an 8 × 8 transpose instead of 8 gathers: out[c] holds channel c of entry ti (c < 4)
 // and of entry ti + 1 (c ≥ 4). The same values the gathers would read.
@@ -254,6 +279,20 @@ struct MarchContext {
     bool stopWhenTerminated;
 };
 
+// A sample position clamped to the volume (VolumeSampler's clamp to edge): its cell (x0, y0, z0)
+// and the trilinear weights within it.
+template <typename Voxel>
+inline void clampedCell(const MarchContext<Voxel>& c, __m256 ux, __m256 uy, __m256 uz, __m256i& x0,
+                        __m256i& y0, __m256i& z0, __m256& fx, __m256& fy, __m256& fz) {
+    const __m256 x = _mm256_min_ps(_mm256_max_ps(ux, c.zero), c.maxX);
+    const __m256 y = _mm256_min_ps(_mm256_max_ps(uy, c.zero), c.maxY);
+    const __m256 z = _mm256_min_ps(_mm256_max_ps(uz, c.zero), c.maxZ);
+    x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y), z0 = _mm256_cvttps_epi32(z);
+    fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
+    fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
+    fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
+}
+
 // VolumeSampler on a volume in memory, for G groups at their sample positions.
 template <typename Voxel>
 struct InCoreVectorSampler {
@@ -263,45 +302,21 @@ struct InCoreVectorSampler {
         __m256i p[G], dx[G], dy[G], dz[G];
         __m256 fx[G], fy[G], fz[G];
         for (int u = 0; u < G; ++u) {
-            const __m256 ux = uxs[u], uy = uys[u], uz = uzs[u];
-            const __m256 x = _mm256_min_ps(_mm256_max_ps(ux, c.zero), c.maxX);
-            const __m256 y = _mm256_min_ps(_mm256_max_ps(uy, c.zero), c.maxY);
-            const __m256 z = _mm256_min_ps(_mm256_max_ps(uz, c.zero), c.maxZ);
-            const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
-                          z0 = _mm256_cvttps_epi32(z);
+            __m256i x0, y0, z0;
+            clampedCell(c, uxs[u], uys[u], uzs[u], x0, y0, z0, fx[u], fy[u], fz[u]);
             dx[u] =
                 _mm256_and_si256(_mm256_cmpgt_epi32(c.nx, _mm256_add_epi32(x0, c.oneI)), c.oneI);
             dy[u] =
                 _mm256_and_si256(_mm256_cmpgt_epi32(c.ny, _mm256_add_epi32(y0, c.oneI)), c.strideY);
             dz[u] =
                 _mm256_and_si256(_mm256_cmpgt_epi32(c.nz, _mm256_add_epi32(z0, c.oneI)), c.strideZ);
-            fx[u] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
-            fy[u] = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
-            fz[u] = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
             p[u] = _mm256_add_epi32(_mm256_add_epi32(x0, _mm256_mullo_epi32(y0, c.strideY)),
                                     _mm256_mullo_epi32(z0, c.strideZ));
         }
-        for (int u = 0; u < G; ++u) {
-            const __m256i pdy = _mm256_add_epi32(p[u], dy[u]), pdz = _mm256_add_epi32(p[u], dz[u]),
-                          pdzy = _mm256_add_epi32(pdz, dy[u]);
-            const auto base = [&](int) { return c.voxels; };
-            auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
-                if constexpr (std::is_same_v<Voxel, float>)
-                    loadFloatPairs(base, q, dx[u], a0, a1);
-                else
-                    loadBytePairs(base, q, dx[u], a0, a1);
-            };
-            __m256 a0, a1;
-            pairs(p[u], a0, a1);
-            const __m256 c00 = lerp8(a0, a1, fx[u]);
-            pairs(pdy, a0, a1);
-            const __m256 c10 = lerp8(a0, a1, fx[u]);
-            pairs(pdz, a0, a1);
-            const __m256 c01 = lerp8(a0, a1, fx[u]);
-            pairs(pdzy, a0, a1);
-            const __m256 c11 = lerp8(a0, a1, fx[u]);
-            sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
-        }
+        const auto base = [&](int) { return c.voxels; };
+        for (int u = 0; u < G; ++u)
+            sample[u] =
+                trilinearFromPairs<Voxel>(base, p[u], dx[u], dy[u], dz[u], fx[u], fy[u], fz[u]);
     }
 };
 
@@ -320,14 +335,8 @@ struct BlockedVectorSampler {
         __m256i q[G];
         __m256 fx[G], fy[G], fz[G];
         for (int u = 0; u < G; ++u) {
-            const __m256 x = _mm256_min_ps(_mm256_max_ps(uxs[u], c.zero), c.maxX);
-            const __m256 y = _mm256_min_ps(_mm256_max_ps(uys[u], c.zero), c.maxY);
-            const __m256 z = _mm256_min_ps(_mm256_max_ps(uzs[u], c.zero), c.maxZ);
-            const __m256i x0 = _mm256_cvttps_epi32(x), y0 = _mm256_cvttps_epi32(y),
-                          z0 = _mm256_cvttps_epi32(z);
-            fx[u] = _mm256_sub_ps(x, _mm256_cvtepi32_ps(x0));
-            fy[u] = _mm256_sub_ps(y, _mm256_cvtepi32_ps(y0));
-            fz[u] = _mm256_sub_ps(z, _mm256_cvtepi32_ps(z0));
+            __m256i x0, y0, z0;
+            clampedCell(c, uxs[u], uys[u], uzs[u], x0, y0, z0, fx[u], fy[u], fz[u]);
             const __m256i block = _mm256_add_epi32(
                 _mm256_mullo_epi32(
                     _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(z0, shift), blocksY),
@@ -349,24 +358,8 @@ struct BlockedVectorSampler {
         // Every corner pair is (q, q + 1): the block holds the clamp to edge.
         const __m256i dx = _mm256_set1_epi32(1);
         const auto base = [&](int) { return blocks; };
-        auto pairs = [&](__m256i at, __m256& a0, __m256& a1) {
-            if constexpr (std::is_same_v<Voxel, float>)
-                loadFloatPairs(base, at, dx, a0, a1);
-            else
-                loadBytePairs(base, at, dx, a0, a1);
-        };
-        for (int u = 0; u < G; ++u) {
-            __m256 a0, a1;
-            pairs(q[u], a0, a1);
-            const __m256 c00 = lerp8(a0, a1, fx[u]);
-            pairs(_mm256_add_epi32(q[u], dy), a0, a1);
-            const __m256 c10 = lerp8(a0, a1, fx[u]);
-            pairs(_mm256_add_epi32(q[u], dz), a0, a1);
-            const __m256 c01 = lerp8(a0, a1, fx[u]);
-            pairs(_mm256_add_epi32(_mm256_add_epi32(q[u], dz), dy), a0, a1);
-            const __m256 c11 = lerp8(a0, a1, fx[u]);
-            sample[u] = lerp8(lerp8(c00, c10, fy[u]), lerp8(c01, c11, fy[u]), fz[u]);
-        }
+        for (int u = 0; u < G; ++u)
+            sample[u] = trilinearFromPairs<Voxel>(base, q[u], dx, dy, dz, fx[u], fy[u], fz[u]);
     }
 };
 
@@ -727,24 +720,7 @@ class BrickedVectorSampler {
         const __m256i dx = _mm256_blendv_epi8(c.oneI, at.sx, read);
         const __m256i dy = _mm256_and_si256(at.dy, read), dz = _mm256_and_si256(at.dz, read);
         const auto laneBase = [&](int lane) { return base[lane]; };
-        auto pairs = [&](__m256i q, __m256& a0, __m256& a1) {
-            if constexpr (std::is_same_v<Voxel, float>)
-                loadFloatPairs(laneBase, q, dx, a0, a1);
-            else
-                loadBytePairs(laneBase, q, dx, a0, a1);
-        };
-        const __m256i pdy = _mm256_add_epi32(p, dy), pdz = _mm256_add_epi32(p, dz),
-                      pdzy = _mm256_add_epi32(pdz, dy);
-        __m256 a0, a1;
-        pairs(p, a0, a1);
-        const __m256 c00 = lerp8(a0, a1, at.fx);
-        pairs(pdy, a0, a1);
-        const __m256 c10 = lerp8(a0, a1, at.fx);
-        pairs(pdz, a0, a1);
-        const __m256 c01 = lerp8(a0, a1, at.fx);
-        pairs(pdzy, a0, a1);
-        const __m256 c11 = lerp8(a0, a1, at.fx);
-        return lerp8(lerp8(c00, c10, at.fy), lerp8(c01, c11, at.fy), at.fz);
+        return trilinearFromPairs<Voxel>(laneBase, p, dx, dy, dz, at.fx, at.fy, at.fz);
     }
 
     const BrickAccess& b_;
