@@ -1,5 +1,6 @@
-// The 3D view on a real OpenGL context (Mesa llvmpipe under Xvfb). With the CPU renderer it takes
-// the copy-from-host path, logs it, and shows the rendered frame. With a renderer that keeps its
+// The 3D view on a display with OpenGL (Mesa llvmpipe under Xvfb). With the CPU renderer it makes
+// no GL surface (which would have Qt composite the whole window through GL at every repaint):
+// it paints the rendered frame with QPainter, and says so. With a renderer that keeps its
 // frames on the device (a test renderer standing in for CUDA, given to the window through the
 // device-backend seam) it renders only through that renderer, asks it for device frames, copies
 // them into the pixel buffer it registered with that renderer, and shows them from the texture.
@@ -107,21 +108,22 @@ class View3DGlTest : public QObject {
             test::makeSyntheticDataset(test::qtScratchDir("view3d-gl") / "synth", 32, 32, 40);
     }
 
-    void showsTheFrameThroughOpenGl() {
+    void paintsCpuFramesWithoutOpenGl() {
         MainWindow window(render::Backend::Cpu);
         window.resize(900, 640);
         QVERIFY(window.openPath(QString::fromStdString(dataset_.string())));
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         View3D* view = window.view3D();
-        QVERIFY(view->usesOpenGl());
+        QVERIFY(!view->usesOpenGl());
+        QVERIFY(window.findChildren<QOpenGLWidget*>().isEmpty());
         // A final frame of the view's size: the window's layout may still resize the view after
         // a first final frame (a loaded machine shows that one before the resize's).
         QTRY_VERIFY_WITH_TIMEOUT(
             view->framesShown() > 0 && view->frameQuality() == render::Quality::Final &&
                 view->frame().size() == view->size() * view->devicePixelRatioF(),
             60000);
-        QVERIFY2(view->pathDescription().startsWith(QStringLiteral("copy from host memory")),
+        QVERIFY2(view->pathDescription().startsWith(QStringLiteral("QPainter (frames in host")),
                  qPrintable(view->pathDescription()));
         const auto* status = window.findChild<QLabel*>(QStringLiteral("frameTime"));
         QVERIFY2(status->text().contains(QStringLiteral("cpu, host copy")),
@@ -133,6 +135,14 @@ class View3DGlTest : public QObject {
         for (int y = 0; y < frame.height(); y += 4)
             for (int x = 0; x < frame.width(); x += 4) colours.insert(frame.pixel(x, y));
         QVERIFY2(colours.size() > 200, qPrintable(QString::number(colours.size())));
+        // And on screen: the view's pixels as the display shows them hold it too.
+        const QImage shown = window.screen()
+                                 ->grabWindow(view->winId(), 0, 0, view->width(), view->height())
+                                 .toImage();
+        QSet<QRgb> onScreen;
+        for (int y = 0; y < shown.height(); y += 4)
+            for (int x = 0; x < shown.width(); x += 4) onScreen.insert(shown.pixel(x, y));
+        QVERIFY2(onScreen.size() > 200, qPrintable(QString::number(onScreen.size())));
     }
 
     // The view renders only through the service's renderer, and puts its device frames on screen

@@ -118,7 +118,14 @@ View3D::View3D(RenderService* service, QWidget* parent) : QWidget(parent), servi
         path_ = QStringLiteral("render failed: %1").arg(message);
         refresh();
     });
-    if (openGlAvailable()) {
+    // Only device frames need GL. A QOpenGLWidget makes Qt composite the whole window through GL
+    // at every repaint (its backing store copied and uploaded as a texture): with frames in host
+    // memory that is pure cost, about a core while dragging on a 2-core machine with Mesa
+    // llvmpipe (docs/performance.md), taken from the CPU renderer's threads.
+    if (!service_->renderer().deviceImages()) {
+        path_ = QStringLiteral("QPainter (frames in host memory)");
+        qCInfo(lcView3D).noquote() << "3D view image path:" << path_;
+    } else if (openGlAvailable()) {
         glCanvas_ = new GlCanvas(this);
         glCanvas_->setGeometry(rect());
     } else {

@@ -30,9 +30,10 @@ struct DeviceFramePath;
 // Every frame comes from the render service's renderer, the one the application chose and
 // checked. Where that renderer keeps frames on the device (DeviceImages.h) and can register this
 // view's GL pixel buffer (a CUDA device driving this GL), frames are copied into the buffer and
-// uploaded into the texture on the GPU; otherwise (the CPU renderer, or a software GL such as
-// llvmpipe under Xvfb) the image comes through host memory. The path taken is logged and shown
-// by pathDescription().
+// uploaded into the texture on the GPU; otherwise (a software GL such as llvmpipe under Xvfb,
+// another GPU's context) the image comes through host memory. A renderer without device frames
+// (the CPU renderer) gets no GL surface at all: the view paints its frames with QPainter. The
+// path taken is logged and shown by pathDescription().
 //
 // Mouse: left drag orbits, right or middle drag (or Shift + left) pans, the wheel zooms, a
 // double-click centres the view on the surface under the cursor.
