@@ -1,6 +1,7 @@
 // Workspace benchmark (label bench), offscreen: time from start to the first interactive and the
 // first final 3D frame on the demo survey; the slice dock's update time for a 1024 × 1024 slice
-// (extraction + colouring); the CPU 3D frame times at both quality levels at the window's size.
+// (extraction + colouring); the CPU 3D frame times at both quality levels at the window's size,
+// with their peers outside the workspace (the same scenes on a CpuRenderer of the same threads).
 //   bench_ui [demo edge]
 #include <QApplication>
 #include <QElapsedTimer>
@@ -19,6 +20,23 @@
 
 using namespace penumbra;
 using namespace penumbra::ui;
+
+namespace {
+
+// Runs the event loop until done() or timeoutMs, waiting for events as the application's own
+// loop does. (processEvents with a time limit returns at once when nothing is pending: a loop of
+// those spins a core, one of the two the renderer's threads were measured on.)
+template <typename Done>
+void runEventsUntil(Done done, int timeoutMs) {
+    QElapsedTimer clock;
+    clock.start();
+    QTimer tick;  // wakes the wait, so that the timeout is seen
+    tick.start(50);
+    while (!done() && clock.elapsed() < timeoutMs)
+        QCoreApplication::processEvents(QEventLoop::AllEvents | QEventLoop::WaitForMoreEvents);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     qputenv("QT_QPA_PLATFORM", "offscreen");
@@ -41,8 +59,7 @@ int main(int argc, char** argv) {
                          if (q == render::Quality::Final && firstFinal < 0)
                              firstFinal = clock.elapsed(), finalMs = ms;
                      });
-    while (firstFinal < 0 && clock.elapsed() < 120000)
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    runEventsUntil([&] { return firstFinal >= 0; }, 120000);
     const QSize viewSize = window.view3D()->size();
     // Median frame times over 8 orbit steps (interactive, adapting to its budget from the second
     // on) and their final frames.
@@ -55,15 +72,14 @@ int main(int argc, char** argv) {
                          if (q == render::Quality::Interactive)
                              interactiveSize = window.view3D()->frame().size();
                      });
+    std::vector<render::Scene> finalScenes;
     for (int i = 0; i < 8; ++i) {
         render::Camera camera = window.session()->camera();
         camera.orbit(8.0f, 0.0f);
         window.session()->setCamera(camera);
-        QElapsedTimer wait;
-        wait.start();
         const std::size_t finals = final.size();
-        while (final.size() == finals && wait.elapsed() < 60000)
-            QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+        runEventsUntil([&] { return final.size() > finals; }, 60000);
+        finalScenes.push_back(window.view3D()->sceneAt(render::Quality::Final));
     }
     auto median = [](std::vector<double> v) {
         if (v.empty()) return -1.0;
@@ -84,16 +100,29 @@ int main(int argc, char** argv) {
             halfSizeFull.push_back(full.render(scene, image).milliseconds);
         }
     }
+    // And the final frames' scenes rendered alone, outside the workspace, after a first render
+    // that builds the renderer's copies of the volume.
+    std::vector<double> finalAlone;
+    {
+        render::CpuRenderer cpu(2);
+        render::Image image;
+        image.resize(viewSize.width(), viewSize.height());
+        cpu.render(finalScenes.front(), image);
+        for (const render::Scene& scene : finalScenes)
+            finalAlone.push_back(cpu.render(scene, image).milliseconds);
+    }
     std::printf(
         "| demo | window | 3D view | first interactive frame (ms from start) | first final frame "
         "(ms from start) | interactive frame (ms) | its size (last) | peer: interactive at half "
-        "size (ms) | peer: the same on the full volume (ms) | final frame (ms) |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+        "size (ms) | peer: the same on the full volume (ms) | final frame (ms) | peer: the "
+        "final frames' scenes rendered alone (ms) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::printf(
-        "| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %d×%d | %.0f | %.0f | %.0f |\n",
+        "| %d³ float32 | 1440×900 | %d×%d | %.0f | %.0f | %.0f | %d×%d | %.0f | %.0f | %.0f | %.0f "
+        "|\n",
         edge, viewSize.width(), viewSize.height(), firstInteractive, firstFinal,
         median(interactive), interactiveSize.width(), interactiveSize.height(), median(halfSize),
-        median(halfSizeFull), median(final));
+        median(halfSizeFull), median(final), median(finalAlone));
     window.close();
 
     // Slice dock on a 1024 × 1024 slice: 8 inlines of 1024 crosslines × 1024 samples.
