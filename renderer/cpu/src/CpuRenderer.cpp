@@ -19,6 +19,41 @@
 #include "penumbra/render/RayMath.h"
 
 namespace penumbra::render {
+namespace cpu {
+
+struct Window {
+    int first;   // B_j(p) may differ from 1 only for j ≥ first
+    int needed;  // B_j(p) is read only for j ≤ needed
+};
+struct RowSpan {
+    int first, last;  // intervals in which anything happens in a row
+    int xFrom, xTo;   // the pixels of the row to which anything ever happens
+};
+struct RowScratch {
+    std::vector<float> transmittance, zEye;
+    // Row `slot` of the transmittance rows (padded by 8), growing the storage on first use.
+    float* transmittanceRow(int slot, int width) {
+        const std::size_t stride = static_cast<std::size_t>(width) + 8;
+        if (transmittance.size() < stride * (slot + 1)) transmittance.resize(stride * (slot + 1));
+        return transmittance.data() + stride * slot;
+    }
+};
+
+// A frame's per-pixel state, kept by the renderer from one frame to the next: allocating and
+// clearing it anew each frame (about 100 bytes a pixel) cost 60–80 ms at 1024² on the dev VM, on
+// one thread before the others started, mostly in page faults.
+struct FrameStorage {
+    RayStates rays;
+    std::vector<Window> windows, blockWindows;
+    std::vector<int> lastActive, blockLastRead;
+    std::vector<uint8_t> knownTerminated;
+    std::vector<int64_t> first, needScratch;
+    std::vector<RowSpan> rowSpans;
+    std::vector<RowScratch> scratch;
+};
+
+}  // namespace cpu
+
 namespace {
 
 // The scene's horizon surfaces as the shared ray code reads them.
@@ -42,15 +77,26 @@ class FrameRenderer {
     // vector march reads instead.
     FrameRenderer(const PreparedFrame& prepared, const Scene& scene, const VolumeView* coarse,
                   const cpu::BlockedVolume* blocked, int threads, bool vectorised, Image& image,
-                  std::vector<float>& a, std::vector<float>& b, std::function<bool()> cancelled)
+                  std::vector<float>& a, std::vector<float>& b, cpu::FrameStorage& storage,
+                  std::function<bool()> cancelled)
         : cancelled_(std::move(cancelled)),
           f_(prepared.constants),
           table_(prepared.table),
           image_(image),
           threads_(threads),
           vectorised_(vectorised && cpu::haveAvx2()),
+          rays_(storage.rays),
           current_(&a),
-          next_(&b) {
+          next_(&b),
+          windows_(storage.windows),
+          lastActive_(storage.lastActive),
+          knownTerminated_(storage.knownTerminated),
+          first_(storage.first),
+          needScratch_(storage.needScratch),
+          blockLastRead_(storage.blockLastRead),
+          blockWindows_(storage.blockWindows),
+          rowSpans_(storage.rowSpans),
+          scratch_(storage.scratch) {
         const VolumeView& volume = coarse ? *coarse : scene.volume;
         coarse_ = coarse != nullptr;
         // A streamed volume is sampled brick by brick, in scalar code only.
@@ -452,7 +498,8 @@ class FrameRenderer {
         const int w = f_.width, h = f_.height;
         const int reach = render::tapReachPixels(f_);
         reach_ = reach;
-        std::vector<int64_t> first(static_cast<std::size_t>(w) * h);
+        std::vector<int64_t>& first = first_;
+        first.resize(static_cast<std::size_t>(w) * h);
         lastActive_.assign(first.size(), kNoInterval);
         knownTerminated_.assign(first.size(), 0);
         blockLastRead_.assign(
@@ -837,24 +884,9 @@ class FrameRenderer {
         for (; x <= updateTo; ++x) scalarUpdate(x);
     }
 
-    struct Window {
-        int first;   // B_j(p) may differ from 1 only for j ≥ first
-        int needed;  // B_j(p) is read only for j ≤ needed
-    };
-    struct RowSpan {
-        int first, last;  // intervals in which anything happens in a row
-        int xFrom, xTo;   // the pixels of the row to which anything ever happens
-    };
-    struct RowScratch {
-        std::vector<float> transmittance, zEye;
-        // Row `slot` of the transmittance rows (padded by 8), growing the storage on first use.
-        float* transmittanceRow(int slot, int width) {
-            const std::size_t stride = static_cast<std::size_t>(width) + 8;
-            if (transmittance.size() < stride * (slot + 1))
-                transmittance.resize(stride * (slot + 1));
-            return transmittance.data() + stride * slot;
-        }
-    };
+    using Window = cpu::Window;
+    using RowSpan = cpu::RowSpan;
+    using RowScratch = cpu::RowScratch;
 
     const FrameConstants& f_;
     const std::vector<Float4>& table_;
@@ -885,19 +917,22 @@ class FrameRenderer {
     std::vector<WorkerCursor> cursors_;
     bool coarse_ = false;
     SurfaceSet surfaces_{};
-    cpu::RayStates rays_;
+    // (The per-pixel state lives in the renderer's FrameStorage, reused from frame to frame.)
+    cpu::RayStates& rays_;
     std::vector<uint64_t> samples_;
     std::vector<float>* current_;
     std::vector<float>* next_;
-    std::vector<Window> windows_;
-    std::vector<int> lastActive_;           // per ray: its last interval that reads its own entry
-    std::vector<uint8_t> knownTerminated_;  // rays scanForNeeds has seen terminated
-    std::vector<int64_t> needScratch_;
-    std::vector<int> blockLastRead_, blockNeeded_;  // per kNeedBlock² block
+    std::vector<Window>& windows_;
+    std::vector<int>& lastActive_;           // per ray: its last interval that reads its own entry
+    std::vector<uint8_t>& knownTerminated_;  // rays scanForNeeds has seen terminated
+    std::vector<int64_t>& first_;            // computeWindows' distance transform
+    std::vector<int64_t>& needScratch_;
+    std::vector<int>& blockLastRead_;  // per kNeedBlock² block
+    std::vector<int> blockNeeded_;
     static constexpr int kWindowBlock = 32;
-    std::vector<Window> blockWindows_;  // per row, the union of each block's windows
-    std::vector<RowSpan> rowSpans_;
-    std::vector<RowScratch> scratch_;
+    std::vector<Window>& blockWindows_;  // per row, the union of each block's windows
+    std::vector<RowSpan>& rowSpans_;
+    std::vector<RowScratch>& scratch_;
     int reach_ = 1;
     int intervalsRun_ = 0;
     std::atomic<bool> wasCancelled_{false};
@@ -915,10 +950,10 @@ template <typename Voxel, CpuRenderer::Weights Mode>
 std::vector<float>* renderWith(const PreparedFrame& prepared, const Scene& scene,
                                const VolumeView* coarse, const cpu::BlockedVolume* blocked,
                                int threads, bool vectorised, Image& image, std::vector<float>& a,
-                               std::vector<float>& b, RenderStats& stats,
-                               const std::function<bool()>& cancelled) {
+                               std::vector<float>& b, cpu::FrameStorage& storage,
+                               RenderStats& stats, const std::function<bool()>& cancelled) {
     FrameRenderer<Voxel, Mode> frame(prepared, scene, coarse, blocked, threads, vectorised, image,
-                                     a, b, cancelled);
+                                     a, b, storage, cancelled);
     stats.samples = frame.run();
     stats.intervals = frame.intervalsRun();
     stats.step = prepared.constants.step;
@@ -932,21 +967,21 @@ std::vector<float>* renderWithWeights(CpuRenderer::Weights weights, const Prepar
                                       const Scene& scene, const VolumeView* coarse,
                                       const cpu::BlockedVolume* blocked, int threads,
                                       bool vectorised, Image& image, std::vector<float>& a,
-                                      std::vector<float>& b, RenderStats& stats,
-                                      const std::function<bool()>& cancelled) {
+                                      std::vector<float>& b, cpu::FrameStorage& storage,
+                                      RenderStats& stats, const std::function<bool()>& cancelled) {
     switch (weights) {
         case CpuRenderer::Weights::Fixed8Truncate:
             return renderWith<Voxel, CpuRenderer::Weights::Fixed8Truncate>(
-                prepared, scene, coarse, blocked, threads, vectorised, image, a, b, stats,
+                prepared, scene, coarse, blocked, threads, vectorised, image, a, b, storage, stats,
                 cancelled);
         case CpuRenderer::Weights::Fixed8Round:
             return renderWith<Voxel, CpuRenderer::Weights::Fixed8Round>(
-                prepared, scene, coarse, blocked, threads, vectorised, image, a, b, stats,
+                prepared, scene, coarse, blocked, threads, vectorised, image, a, b, storage, stats,
                 cancelled);
         default:
             return renderWith<Voxel, CpuRenderer::Weights::Exact>(prepared, scene, coarse, blocked,
                                                                   threads, vectorised, image, a, b,
-                                                                  stats, cancelled);
+                                                                  storage, stats, cancelled);
     }
 }
 
@@ -1014,6 +1049,11 @@ const cpu::BlockedVolume* CpuRenderer::blockedCopyFor(const VolumeView& v, int s
     return &copy->blocks;
 }
 
+cpu::FrameStorage& CpuRenderer::frameStorage() {
+    if (!frameStorage_) frameStorage_ = std::make_shared<cpu::FrameStorage>();
+    return *frameStorage_;
+}
+
 RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     const auto start = std::chrono::steady_clock::now();
     if (image.width <= 0 || image.height <= 0)
@@ -1029,13 +1069,13 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     const cpu::BlockedVolume* blocked =
         scene.bricks ? nullptr : blockedCopyFor(coarse ? *coarse : scene.volume, coarse ? 1 : 0);
     if (scene.volume.format == VoxelFormat::UInt8)
-        current_ =
-            renderWithWeights<uint8_t>(weights_, prepared, scene, coarse, blocked, threads_,
-                                       vectorised_, image, bufferA_, bufferB_, stats, cancelled);
+        current_ = renderWithWeights<uint8_t>(weights_, prepared, scene, coarse, blocked, threads_,
+                                              vectorised_, image, bufferA_, bufferB_,
+                                              frameStorage(), stats, cancelled);
     else
-        current_ =
-            renderWithWeights<float>(weights_, prepared, scene, coarse, blocked, threads_,
-                                     vectorised_, image, bufferA_, bufferB_, stats, cancelled);
+        current_ = renderWithWeights<float>(weights_, prepared, scene, coarse, blocked, threads_,
+                                            vectorised_, image, bufferA_, bufferB_, frameStorage(),
+                                            stats, cancelled);
     stats.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return stats;

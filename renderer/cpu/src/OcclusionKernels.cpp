@@ -12,12 +12,20 @@ bool haveAvx2() {
 }
 
 void RayStates::resize(std::size_t pixels) {
+    // The arrays only grow: set() writes every field a ray's code reads (the surface colour where
+    // it hits one) before it is read, so only the 8 entries of padding past the last pixel, which
+    // vector loads read and then mask out, are set here.
     const std::size_t padded = pixels + 8;
+    auto atLeast = [&](auto& v, auto value) {
+        if (v.size() < padded) v.resize(padded, value);
+        std::fill(v.begin() + static_cast<std::ptrdiff_t>(pixels),
+                  v.begin() + static_cast<std::ptrdiff_t>(padded), value);
+    };
     for (auto* v : {&ox, &oy, &oz, &sx, &sy, &sz, &z0, &zs, &hitStep, &r, &g, &b, &a, &surfaceR,
                     &surfaceG, &surfaceB})
-        v->assign(padded, 0.0f);
-    for (auto* v : {&kBegin, &kEnd, &terminated, &hitSurface}) v->assign(padded, 0);
-    kHit.assign(padded, kNoHit);
+        atLeast(*v, 0.0f);
+    for (auto* v : {&kBegin, &kEnd, &terminated, &hitSurface}) atLeast(*v, 0);
+    atLeast(kHit, kNoHit);
 }
 
 bool blockedCopyFits(int nx, int ny, int nz) {

@@ -320,3 +320,42 @@ TEST(CoarseLevel, IsReleasedOnRequest) {
     renderer.releaseVolumeCopies();
     EXPECT_FALSE(renderer.holdsCoarseLevel());
 }
+
+// A renderer keeps its frames' per-pixel state (rays, occlusion windows) for the next frame, of
+// any size: a frame after others, larger and smaller, with and without a horizon or planes, is
+// the frame a new renderer gives, bit for bit.
+TEST(FrameState, KeptFromFrameToFrameChangesNoImage) {
+    Fixture fx;
+    std::vector<float> heights(static_cast<std::size_t>(fx.dims.y) * fx.dims.z);
+    std::vector<uint8_t> colours(heights.size() * 3, 180);
+    for (int v = 0; v < fx.dims.z; ++v)
+        for (int u = 0; u < fx.dims.y; ++u)
+            heights[static_cast<std::size_t>(v) * fx.dims.y + u] = 14.0f + 0.2f * u + 0.1f * v;
+    const HeightFieldSurface horizon{heights.data(), colours.data(), 14.0f, 26.0f, 1};
+    struct Frame {
+        int width, height;
+        Shading shading;
+        bool withHorizon, withPlanes;
+        float azimuth;
+    };
+    CpuRenderer kept(2);
+    for (const Frame& frame : {Frame{64, 48, Shading::DirectionalOcclusion, true, false, 30.0f},
+                               Frame{24, 20, Shading::EmissionAbsorption, false, false, 60.0f},
+                               Frame{40, 32, Shading::DirectionalOcclusion, false, true, 200.0f},
+                               Frame{64, 48, Shading::DirectionalOcclusion, false, false, 30.0f},
+                               Frame{33, 47, Shading::DirectionalOcclusion, true, true, 120.0f}}) {
+        fx.view(frame.azimuth, 25.0f, false);
+        fx.scene.params.shading = frame.shading;
+        fx.scene.surfaces.clear();
+        if (frame.withHorizon) fx.scene.surfaces = {horizon};
+        fx.scene.planes.clear();
+        if (frame.withPlanes) fx.scene.planes = {{1, 20.0f}, {2, 9.5f}};
+        Image afterOthers, fresh;
+        afterOthers.resize(frame.width, frame.height);
+        fresh.resize(frame.width, frame.height);
+        kept.render(fx.scene, afterOthers);
+        CpuRenderer(2).render(fx.scene, fresh);
+        EXPECT_EQ(afterOthers.pixels, fresh.pixels)
+            << frame.width << "×" << frame.height << " at azimuth " << frame.azimuth;
+    }
+}

@@ -11,7 +11,8 @@ namespace penumbra::render {
 
 namespace cpu {
 struct BlockedVolume;
-}
+struct FrameStorage;
+}  // namespace cpu
 
 // The CPU backend: the definition of the algorithm, the fallback without CUDA and the oracle the
 // CUDA backend is tested against. All rays advance in lockstep, one occlusion interval at a time,
@@ -62,6 +63,7 @@ class CpuRenderer final : public Renderer {
         coarse_.reset();
         blocked_[0].reset();
         blocked_[1].reset();
+        frameStorage_.reset();
     }
     static constexpr int kCoarseLevelMinEdge = 64;
     static constexpr std::size_t kCoarseLevelMaxVoxels = std::size_t{1} << 28;
@@ -85,6 +87,9 @@ class CpuRenderer final : public Renderer {
     std::shared_ptr<BlockedCopy> blocked_[2];
     std::vector<float> bufferA_, bufferB_;
     std::vector<float>* current_ = &bufferA_;
+    // The frames' per-pixel state (rays, occlusion windows), kept for the next frame.
+    std::shared_ptr<cpu::FrameStorage> frameStorage_;
+    cpu::FrameStorage& frameStorage();
 };
 
 }  // namespace penumbra::render
