@@ -62,62 +62,86 @@ constexpr int64_t kNoTileValue = int64_t{1} << 40;
 // (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance transform of step
 // cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8 neighbours of H, so
 // G = min(f, 1 + min_neighbours H) is a conservative bound per tile (max and − for `needed`).
-std::vector<int64_t> conservativeTileTransform(const std::vector<int64_t>& f, int tilesX,
-                                               int tilesY, int step, bool minimum) {
-    const std::size_t n = static_cast<std::size_t>(tilesX) * tilesY;
-    auto better = [&](int64_t a, int64_t b) { return minimum ? std::min(a, b) : std::max(a, b); };
-    const int64_t cost = minimum ? step : -step;
-    std::vector<int64_t> h = f;
-    for (int y = 0; y < tilesY; ++y)
-        for (int x = 0; x < tilesX; ++x) {
-            int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
-            if (x > 0) v = better(v, h[static_cast<std::size_t>(y) * tilesX + x - 1] + cost);
-            if (y > 0)
-                for (int dx = -1; dx <= 1; ++dx)
-                    if (x + dx >= 0 && x + dx < tilesX)
-                        v = better(v, h[static_cast<std::size_t>(y - 1) * tilesX + x + dx] + cost);
+//
+// Each raster pass takes a row's three neighbours in the row it follows first (independent
+// across the row, so the loop vectorises), then its neighbour along the row: the same minima as
+// relaxing each tile from its four earlier neighbours in turn. g receives G; h is scratch.
+template <bool Minimum>
+void conservativeTileTransform(const std::vector<int64_t>& f, int tilesX, int tilesY, int step,
+                               std::vector<int64_t>& h, std::vector<int64_t>& g) {
+    auto better = [](int64_t a, int64_t b) { return Minimum ? std::min(a, b) : std::max(a, b); };
+    const int64_t cost = Minimum ? step : -step;
+    const int64_t none = Minimum ? kNoTileValue : -kNoTileValue;
+    const int w = tilesX;
+    h = f;
+    // row[x] from the three tiles of `other` around x.
+    auto fromRow = [&](int64_t* row, const int64_t* other) {
+        if (w == 1) {
+            row[0] = better(row[0], other[0] + cost);
+            return;
         }
-    for (int y = tilesY - 1; y >= 0; --y)
-        for (int x = tilesX - 1; x >= 0; --x) {
-            int64_t& v = h[static_cast<std::size_t>(y) * tilesX + x];
-            if (x + 1 < tilesX)
-                v = better(v, h[static_cast<std::size_t>(y) * tilesX + x + 1] + cost);
-            if (y + 1 < tilesY)
-                for (int dx = -1; dx <= 1; ++dx)
-                    if (x + dx >= 0 && x + dx < tilesX)
-                        v = better(v, h[static_cast<std::size_t>(y + 1) * tilesX + x + dx] + cost);
+        row[0] = better(row[0], better(other[0], other[1]) + cost);
+        for (int x = 1; x + 1 < w; ++x)
+            row[x] = better(row[x], better(better(other[x - 1], other[x]), other[x + 1]) + cost);
+        row[w - 1] = better(row[w - 1], better(other[w - 2], other[w - 1]) + cost);
+    };
+    for (int y = 0; y < tilesY; ++y) {
+        int64_t* row = h.data() + static_cast<std::size_t>(y) * w;
+        if (y > 0) fromRow(row, row - w);
+        for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + cost);
+    }
+    for (int y = tilesY - 1; y >= 0; --y) {
+        int64_t* row = h.data() + static_cast<std::size_t>(y) * w;
+        if (y + 1 < tilesY) fromRow(row, row + w);
+        for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + cost);
+    }
+    // The 8 neighbours: columns x − 1 and x + 1 over three rows, and x above and below.
+    g.resize(f.size());
+    std::vector<int64_t> column(static_cast<std::size_t>(w) + 2, none);
+    for (int y = 0; y < tilesY; ++y) {
+        const int64_t* row = h.data() + static_cast<std::size_t>(y) * w;
+        const int64_t* up = y > 0 ? row - w : nullptr;
+        const int64_t* down = y + 1 < tilesY ? row + w : nullptr;
+        for (int x = 0; x < w; ++x) {
+            int64_t c = row[x];
+            if (up) c = better(c, up[x]);
+            if (down) c = better(c, down[x]);
+            column[static_cast<std::size_t>(x) + 1] = c;
         }
-    std::vector<int64_t> g(n);
-    for (int y = 0; y < tilesY; ++y)
-        for (int x = 0; x < tilesX; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * tilesX + x;
-            int64_t neighbours = minimum ? kNoTileValue : -kNoTileValue;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    if ((dx == 0 && dy == 0) || x + dx < 0 || y + dy < 0 || x + dx >= tilesX ||
-                        y + dy >= tilesY)
-                        continue;
-                    neighbours =
-                        better(neighbours, h[static_cast<std::size_t>(y + dy) * tilesX + x + dx]);
-                }
-            g[i] = better(f[i], neighbours + (minimum ? 1 : -1));
+        const std::size_t at = static_cast<std::size_t>(y) * w;
+        for (int x = 0; x < w; ++x) {
+            int64_t neighbours = better(column[static_cast<std::size_t>(x)],
+                                        column[static_cast<std::size_t>(x) + 2]);
+            if (up) neighbours = better(neighbours, up[x]);
+            if (down) neighbours = better(neighbours, down[x]);
+            g[at + x] = better(f[at + x], neighbours + (Minimum ? 1 : -1));
         }
-    return g;
+    }
 }
 
 }  // namespace
 
-std::vector<int> tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY,
-                                     int tileWidth, int tileHeight, int reach) {
-    std::vector<int64_t> last(lastRead.size());
+void tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY, int tileWidth,
+                         int tileHeight, int reach, std::vector<int>& needed,
+                         TileTransformScratch& scratch) {
+    std::vector<int64_t>& last = scratch.values;
+    last.resize(lastRead.size());
     for (std::size_t i = 0; i < last.size(); ++i)
         last[i] = lastRead[i] == kNoTileActivity ? -kNoTileValue : int64_t(lastRead[i]) * reach;
-    const std::vector<int64_t> h =
-        conservativeTileTransform(last, tilesX, tilesY, std::min(tileWidth, tileHeight), false);
-    std::vector<int> needed(h.size());
+    conservativeTileTransform<false>(last, tilesX, tilesY, std::min(tileWidth, tileHeight),
+                                     scratch.transform, scratch.bound);
+    const std::vector<int64_t>& h = scratch.bound;
+    needed.resize(h.size());
     for (std::size_t i = 0; i < h.size(); ++i)
         needed[i] =
             h[i] <= -kNoTileValue / 2 ? -(1 << 30) : static_cast<int>((h[i] + reach - 1) / reach);
+}
+
+std::vector<int> tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY,
+                                     int tileWidth, int tileHeight, int reach) {
+    std::vector<int> needed;
+    TileTransformScratch scratch;
+    tileNeededIntervals(lastRead, tilesX, tilesY, tileWidth, tileHeight, reach, needed, scratch);
     return needed;
 }
 
@@ -132,8 +156,8 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
         first[i] = active ? int64_t(activity[i].first) * reach : kNoTileValue;
         last[i] = active ? activity[i].last : kNoTileActivity;
     }
-    const std::vector<int64_t> g =
-        conservativeTileTransform(first, tilesX, tilesY, std::min(tileWidth, tileHeight), true);
+    std::vector<int64_t> h, g;
+    conservativeTileTransform<true>(first, tilesX, tilesY, std::min(tileWidth, tileHeight), h, g);
     const std::vector<int> needed =
         tileNeededIntervals(last, tilesX, tilesY, tileWidth, tileHeight, reach);
     std::vector<IntervalRange> windows(n);

@@ -45,7 +45,8 @@ struct RowScratch {
 struct FrameStorage {
     RayStates rays;
     std::vector<Window> windows, blockWindows;
-    std::vector<int> lastActive, blockLastRead;
+    std::vector<int> lastActive, blockLastRead, blockNeeded;
+    TileTransformScratch transformScratch;
     std::vector<uint8_t> knownTerminated;
     std::vector<int64_t> first, needScratch;
     std::vector<RowSpan> rowSpans;
@@ -94,6 +95,8 @@ class FrameRenderer {
           first_(storage.first),
           needScratch_(storage.needScratch),
           blockLastRead_(storage.blockLastRead),
+          blockNeeded_(storage.blockNeeded),
+          transformScratch_(storage.transformScratch),
           blockWindows_(storage.blockWindows),
           rowSpans_(storage.rowSpans),
           scratch_(storage.scratch) {
@@ -634,9 +637,9 @@ class FrameRenderer {
     }
 
     void transformNeeds() {
-        blockNeeded_ = tileNeededIntervals(blockLastRead_, needBlocksX(),
-                                           (f_.height + kNeedBlock - 1) / kNeedBlock, kNeedBlock,
-                                           kNeedBlock, reach_);
+        tileNeededIntervals(blockLastRead_, needBlocksX(),
+                            (f_.height + kNeedBlock - 1) / kNeedBlock, kNeedBlock, kNeedBlock,
+                            reach_, blockNeeded_, transformScratch_);
     }
 
     // The worker's rows: each pixel's needed, its ray's last step if it has terminated, and the
@@ -680,34 +683,43 @@ class FrameRenderer {
     static constexpr int kNoInterval = std::numeric_limits<int>::min();
 
     // The chessboard distance transform of the image-sized v in place: each value becomes the
-    // min (or max) over q of v(q) ± |p − q|∞.
+    // min (or max) over q of v(q) ± |p − q|∞. Two raster sweeps; each row takes its three
+    // neighbours in the row swept before first (independent across the row: the loop
+    // vectorises), then its neighbour along the row, which gives the same extrema as relaxing each
+    // pixel from its four earlier neighbours in turn.
     void chessboardSweep(std::vector<int64_t>& v, bool minimum) const {
+        if (minimum)
+            chessboardSweep<true>(v);
+        else
+            chessboardSweep<false>(v);
+    }
+    template <bool Minimum>
+    void chessboardSweep(std::vector<int64_t>& v) const {
         const int w = f_.width, h = f_.height;
-        auto relax = [&](int64_t& value, int64_t neighbour) {
-            value = minimum ? std::min(value, neighbour + 1) : std::max(value, neighbour - 1);
+        auto better = [](int64_t a, int64_t b) {
+            return Minimum ? std::min(a, b) : std::max(a, b);
         };
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                int64_t& value = v[static_cast<std::size_t>(y) * w + x];
-                if (x > 0) relax(value, v[static_cast<std::size_t>(y) * w + x - 1]);
-                if (y > 0) {
-                    const std::size_t up = static_cast<std::size_t>(y - 1) * w + x;
-                    relax(value, v[up]);
-                    if (x > 0) relax(value, v[up - 1]);
-                    if (x + 1 < w) relax(value, v[up + 1]);
-                }
+        constexpr int64_t one = Minimum ? 1 : -1;
+        auto fromRow = [&](int64_t* row, const int64_t* other) {
+            if (w == 1) {
+                row[0] = better(row[0], other[0] + one);
+                return;
             }
-        for (int y = h - 1; y >= 0; --y)
-            for (int x = w - 1; x >= 0; --x) {
-                int64_t& value = v[static_cast<std::size_t>(y) * w + x];
-                if (x + 1 < w) relax(value, v[static_cast<std::size_t>(y) * w + x + 1]);
-                if (y + 1 < h) {
-                    const std::size_t down = static_cast<std::size_t>(y + 1) * w + x;
-                    relax(value, v[down]);
-                    if (x + 1 < w) relax(value, v[down + 1]);
-                    if (x > 0) relax(value, v[down - 1]);
-                }
-            }
+            row[0] = better(row[0], better(other[0], other[1]) + one);
+            for (int x = 1; x + 1 < w; ++x)
+                row[x] = better(row[x], better(better(other[x - 1], other[x]), other[x + 1]) + one);
+            row[w - 1] = better(row[w - 1], better(other[w - 2], other[w - 1]) + one);
+        };
+        for (int y = 0; y < h; ++y) {
+            int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
+            if (y > 0) fromRow(row, row - w);
+            for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + one);
+        }
+        for (int y = h - 1; y >= 0; --y) {
+            int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
+            if (y + 1 < h) fromRow(row, row + w);
+            for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + one);
+        }
     }
 
     // Intervals m and m + 1 of the strip whose rows in interval m are [top, top + height),
@@ -928,7 +940,8 @@ class FrameRenderer {
     std::vector<int64_t>& first_;            // computeWindows' distance transform
     std::vector<int64_t>& needScratch_;
     std::vector<int>& blockLastRead_;  // per kNeedBlock² block
-    std::vector<int> blockNeeded_;
+    std::vector<int>& blockNeeded_;
+    TileTransformScratch& transformScratch_;
     static constexpr int kWindowBlock = 32;
     std::vector<Window>& blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan>& rowSpans_;

@@ -10,13 +10,15 @@ using namespace penumbra::render;
 
 TEST(TileWindows, ConservativeAgainstBruteForce) {
     std::mt19937 rng(5);
-    for (int trial = 0; trial < 20; ++trial) {
-        const int tilesX = 3 + static_cast<int>(rng() % 9),
-                  tilesY = 2 + static_cast<int>(rng() % 7);
+    for (int trial = 0; trial < 40; ++trial) {  // single rows and columns of tiles too
+        const int tilesX = 1 + static_cast<int>(rng() % 11),
+                  tilesY = 1 + static_cast<int>(rng() % 8);
         const int tileW = 16, tileH = 8, reach = 1 + static_cast<int>(rng() % 3);
         std::vector<IntervalRange> activity(static_cast<std::size_t>(tilesX) * tilesY);
+        // Half the trials sparse, so that windows come from tiles several tiles away.
+        const unsigned idleOneIn = trial % 2 ? 3 : 1;
         for (auto& a : activity) {
-            if (rng() % 3 == 0) {
+            if (idleOneIn == 1 ? rng() % 6 != 0 : rng() % idleOneIn == 0) {
                 a = {1, 0};  // never active
             } else {
                 a.first = static_cast<int>(rng() % 40);

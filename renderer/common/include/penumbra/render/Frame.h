@@ -1,6 +1,7 @@
 #pragma once
 
 // Everything one frame needs, as plain data shared by the CPU backend and the CUDA kernels.
+#include <cstdint>
 #include <vector>
 
 #include "penumbra/render/Scene.h"
@@ -85,6 +86,13 @@ std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>
 inline constexpr int kNoTileActivity = -0x7fffffff;
 std::vector<int> tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY,
                                      int tileWidth, int tileHeight, int reachPixels);
+// The same into `needed`, with scratch kept by the caller (no allocation once they have grown).
+struct TileTransformScratch {
+    std::vector<int64_t> values, transform, bound;
+};
+void tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY, int tileWidth,
+                         int tileHeight, int reachPixels, std::vector<int>& needed,
+                         TileTransformScratch& scratch);
 
 // Activity per tile of factorX × factorY fine tiles (first = min, last = max over them), for the
 // batched schedule's larger tiles; coarseX and coarseY receive the coarse grid's size.
