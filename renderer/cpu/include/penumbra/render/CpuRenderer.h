@@ -15,9 +15,10 @@ struct FrameStorage;
 }  // namespace cpu
 
 // The CPU backend: the definition of the algorithm, the fallback without CUDA and the oracle the
-// CUDA backend is tested against. All rays advance in lockstep, one occlusion interval at a time,
-// on a pool of threads; a barrier separates the intervals, so each update reads a complete
-// previous buffer. Results do not depend on the number of threads.
+// CUDA backend is tested against. The rows are swept in skewed strips on a pool of threads, each
+// strip waiting only for the one above it, so that every update still reads a complete previous
+// buffer where it reads it (docs/renderer.md). Results do not depend on the number of threads.
+// A renderer keeps its last frame's per-pixel state for the next one; one frame at a time.
 class CpuRenderer final : public Renderer {
   public:
     // How trilinear weights are computed. Exact: float. The emulations quantise each weight to
