@@ -674,11 +674,12 @@ class FrameRenderer {
     }
 
     static constexpr int64_t kNone = int64_t{1} << 40;
-    // Epochs of a frame: each refresh costs a pass over the image and two barriers, and sooner
-    // refreshes let terminated rays stop sooner, but not by much: refreshing every interval instead
-    // of every 32 would keep 0.89 of bench_render's samples at 256³ and 512² instead of 0.90 (0.66
-    // instead of 0.69 with an opaque TF; docs/decisions.md).
-    static constexpr int kEpochs = 12, kMinEpochIntervals = 16;
+    // Epochs of a frame: each refresh costs a pass over the image and two barriers, and each
+    // epoch refills the strips' pipeline (a wait of about one interval pair per strip); sooner
+    // refreshes let terminated rays stop sooner, but not by much: 6 epochs instead of 12 took
+    // 0.2 % more samples on bench_render's scene and 2 % more with an opaque TF, and 4 % less
+    // time at 1024² (3 epochs: 20 % more samples with the opaque TF; docs/performance.md).
+    static constexpr int kEpochs = 6, kMinEpochIntervals = 16;
     static constexpr int kNeedBlock = 4;
     static constexpr int kNoInterval = std::numeric_limits<int>::min();
 
