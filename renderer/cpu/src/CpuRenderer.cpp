@@ -30,7 +30,7 @@ struct RowSpan {
     int xFrom, xTo;   // the pixels of the row to which anything ever happens
 };
 struct RowScratch {
-    std::vector<float> transmittance, zEye;
+    std::vector<float> transmittance;
     // Row `slot` of the transmittance rows (padded by 8), growing the storage on first use.
     float* transmittanceRow(int slot, int width) {
         const std::size_t stride = static_cast<std::size_t>(width) + 8;
@@ -750,15 +750,15 @@ class FrameRenderer {
         for (int y = std::min(aFrom, bFrom); y < std::max(aTo, bTo); ++y) {
             if (y >= aFrom && y < aTo) {
                 samples += marchRow(m, y, worker, bufferM, first);
-                updateRow(m, y, worker, bufferM, bufferM1, first);
+                updateRow(m, y, bufferM, bufferM1, first);
             }
             if (y >= bFrom && y < bTo) samples += marchRow(m + 1, y, worker, bufferM1, second(y));
             const int ready = y - reach;
             if (ready >= bFrom && ready < bTo)
-                updateRow(m + 1, ready, worker, bufferM1, bufferM2, second(ready));
+                updateRow(m + 1, ready, bufferM1, bufferM2, second(ready));
         }
         for (int y = std::max(bFrom, std::max(aTo, bTo) - reach); y < bTo; ++y)
-            updateRow(m + 1, y, worker, bufferM1, bufferM2, second(y));
+            updateRow(m + 1, y, bufferM1, bufferM2, second(y));
         return samples;
     }
 
@@ -767,7 +767,7 @@ class FrameRenderer {
         RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
         float* transmittance = scratch.transmittanceRow(0, f_.width);
         const uint64_t samples = marchRow(m, y, worker, current, transmittance);
-        updateRow(m, y, worker, current, nextImage, transmittance);
+        updateRow(m, y, current, nextImage, transmittance);
         return samples;
     }
 
@@ -818,15 +818,13 @@ class FrameRenderer {
 
     // Pass 2 of a row in interval m, after marchRow(m, y) gave `transmittance`: B_{m+1}(p) while
     // it may differ from 1 and is still needed (computeWindows), from B_m = `current`.
-    void updateRow(int m, int y, int worker, const float* current, float* nextImage,
+    void updateRow(int m, int y, const float* current, float* nextImage,
                    const float* transmittance) {
         const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
         if (m < span.first || m > span.last) return;
         const int w = f_.width;
         float* next = nextImage + static_cast<std::size_t>(y) * w;
         const float zStep = static_cast<float>(intervalLastStep(f_, m));
-        RowScratch& scratch = scratch_[static_cast<std::size_t>(worker)];
-        scratch.zEye.resize(static_cast<std::size_t>(w) + 8);
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
         // The first and last pixel that needs its entry, scanned in from either end of the
         // span, skipping blocks whose windows' union leaves out the interval (a whole-span scan
@@ -857,15 +855,12 @@ class FrameRenderer {
             else
                 --updateTo;
         }
-        for (int x = updateFrom; x <= updateTo; ++x)
-            scratch.zEye[static_cast<std::size_t>(x)] =
-                rays_.z0[rowStart + x] + rays_.zs[rowStart + x] * zStep;
         const bool interiorRow = y >= reach_ && y < f_.height - 1 - reach_;
         const int interiorFrom = reach_, interiorTo = w - 1 - reach_;  // [from, to)
         auto scalarUpdate = [&](int px) {
             const Window window = windows_[rowStart + px];
             if (m + 1 < window.first || m + 1 > window.needed) return;
-            const float zEye = scratch.zEye[static_cast<std::size_t>(px)];
+            const float zEye = rays_.z0[rowStart + px] + rays_.zs[rowStart + px] * zStep;
             const float t = transmittance[px];
             next[px] = interiorRow && px >= interiorFrom && px < interiorTo
                            ? interiorOcclusionUpdate(f_, ImageBuffer{current, w}, px, y, zEye, t)
@@ -881,15 +876,17 @@ class FrameRenderer {
             const int vectorEnd = std::min(updateTo + 1, interiorTo);
             const int groupsEnd = x + std::max(0, vectorEnd - x) / 8 * 8;
             if (groupsEnd > x) {
-                cpu::interiorOcclusionRowAvx2(f_, current, next, y, x, groupsEnd - x,
-                                              scratch.zEye.data() + x, transmittance + x);
+                cpu::interiorOcclusionRowAvx2(
+                    f_, current, next, y, x, groupsEnd - x, rays_.z0.data() + rowStart + x,
+                    rays_.zs.data() + rowStart + x, zStep, transmittance + x);
                 // The last few pixels as one more group ending at vectorEnd, overlapping the
                 // previous one (whose pixels it computes again, from the same inputs, to the
                 // same values) rather than one by one in scalar code.
                 if (groupsEnd < vectorEnd) {
                     const int last = vectorEnd - 8;
-                    cpu::interiorOcclusionRowAvx2(f_, current, next, y, last, 8,
-                                                  scratch.zEye.data() + last, transmittance + last);
+                    cpu::interiorOcclusionRowAvx2(
+                        f_, current, next, y, last, 8, rays_.z0.data() + rowStart + last,
+                        rays_.zs.data() + rowStart + last, zStep, transmittance + last);
                 }
                 x = vectorEnd;
             }

@@ -152,9 +152,10 @@ uint64_t marchBrickedRangeAvx2(const BrickAccess& bricks, const TableAccess& tab
                                const float* visibility, float* transmittance);
 
 // next[x] for x in [x0, x0 + count), count a multiple of 8, row y: RayMath's occlusionUpdate()
-// for pixels whose taps lie strictly inside the buffer, at depth zEye[x − x0], times
-// transmittance[x − x0].
+// for pixels whose taps lie strictly inside the buffer, at eye depth z0[i] + zs[i] · zStep
+// (i = x − x0), times transmittance[i].
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
-                              int x0, int count, const float* zEye, const float* transmittance);
+                              int x0, int count, const float* z0, const float* zs, float zStep,
+                              const float* transmittance);
 
 }  // namespace penumbra::render::cpu

@@ -14,7 +14,8 @@
 namespace penumbra::render::cpu {
 
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
-                              int x0, int count, const float* zEye, const float* transmittance) {
+                              int x0, int count, const float* z0, const float* zs, float zStep,
+                              const float* transmittance) {
     // The same operations, in the same order, as tapScale() and occlusionUpdate() (stencil
     // included).
     const __m256 row0Constant = _mm256_set1_ps(f.projRow0[0] + f.projRow0[1]);
@@ -31,6 +32,7 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
     const __m256 tapAxisX = _mm256_set1_ps(f.tapX[0]), tapAxisY = _mm256_set1_ps(f.tapY[2]);
     const __m256 tapDiagonalX = _mm256_set1_ps(f.tapX[1]), tapDiagonalY = _mm256_set1_ps(f.tapY[1]);
     const __m256 py = _mm256_set1_ps(static_cast<float>(y));
+    const __m256 step = _mm256_set1_ps(zStep);
     const __m256i width = _mm256_set1_epi32(f.width);
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     auto lerp = [](__m256 a, __m256 b, __m256 t) {
@@ -38,7 +40,9 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
     };
     for (int group = 0; group < count; group += 8) {
         const int x = x0 + group;
-        const __m256 z = _mm256_loadu_ps(zEye + group);
+        // The pixels' eye depth at the interval's last step, as the scalar code computes it.
+        const __m256 z = _mm256_add_ps(_mm256_loadu_ps(z0 + group),
+                                       _mm256_mul_ps(_mm256_loadu_ps(zs + group), step));
         const __m256 xd =
             _mm256_add_ps(_mm256_add_ps(row0Constant, _mm256_mul_ps(row0z, z)), row0w);
         const __m256 yd =

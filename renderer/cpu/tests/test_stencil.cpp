@@ -125,10 +125,15 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
     float sx1, sy1;
     tapScale(f, -1.0f, sx1, sy1);
     const float offsetAtOne = std::fabs(sx1 * f.tapX[0]);
-    std::vector<float> zEye(count), transmittance(count), next(width, -1.0f);
+    // Each depth as the renderer passes it: an eye depth at step 0 and one per step, at zStep.
+    const float zStep = 37.0f;
+    std::vector<float> zEye(count), z0(count), zs(count), transmittance(count), next(width, -1.0f);
     int stencilLanes = 0, mixedGroups = 0;
     for (int i = 0; i < count; ++i) {
-        zEye[i] = -offsetAtOne / 3.0f * std::pow(10.0f, static_cast<float>(i) / (count - 1));
+        zs[i] = -0.01f * static_cast<float>(i % 5);
+        z0[i] = -offsetAtOne / 3.0f * std::pow(10.0f, static_cast<float>(i) / (count - 1)) -
+                zs[i] * zStep;
+        zEye[i] = z0[i] + zs[i] * zStep;
         transmittance[i] = 1.0f - 0.01f * static_cast<float>(i % 7);
         float sx, sy;
         tapScale(f, zEye[i], sx, sy);
@@ -150,8 +155,8 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
     ASSERT_GE(mixedGroups, 1);
     for (int stencil : {1, 0}) {
         f.occlusionStencil = stencil;
-        cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, zEye.data(),
-                                      transmittance.data());
+        cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(),
+                                      zs.data(), zStep, transmittance.data());
         for (int i = 0; i < count; ++i)
             ASSERT_EQ(next[x0 + i], interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width},
                                                             x0 + i, y, zEye[i], transmittance[i]))
