@@ -56,26 +56,14 @@ int tapReachPixels(const FrameConstants& f) {
 
 namespace {
 
-constexpr int64_t kNoTileValue = int64_t{1} << 40;
-
-// The pixel distance between two different tiles c tiles apart (Chebyshev, in tiles) is at least
-// (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance transform of step
-// cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8 neighbours of H, so
-// G = min(f, 1 + min_neighbours H) is a conservative bound per tile (max and − for `needed`).
-//
 // Each raster pass takes a row's three neighbours in the row it follows first (independent
-// across the row, so the loop vectorises), then its neighbour along the row: the same minima as
-// relaxing each tile from its four earlier neighbours in turn. g receives G; h is scratch.
+// across the row, so the loop vectorises), then its neighbour along the row: the same extrema as
+// relaxing each entry from its four earlier neighbours in turn.
 template <bool Minimum>
-void conservativeTileTransform(const std::vector<int64_t>& f, int tilesX, int tilesY, int step,
-                               std::vector<int64_t>& h, std::vector<int64_t>& g) {
+void chessboardPasses(std::vector<int64_t>& v, int w, int h, int64_t stepCost) {
     auto better = [](int64_t a, int64_t b) { return Minimum ? std::min(a, b) : std::max(a, b); };
-    const int64_t cost = Minimum ? step : -step;
-    const int64_t none = Minimum ? kNoTileValue : -kNoTileValue;
-    const int w = tilesX;
-    h = f;
-    // row[x] from the three tiles of `other` around x.
-    auto fromRow = [&](int64_t* row, const int64_t* other) {
+    const int64_t cost = Minimum ? stepCost : -stepCost;
+    auto fromRow = [&](int64_t* row, const int64_t* other) {  // row[x] from other[x − 1 … x + 1]
         if (w == 1) {
             row[0] = better(row[0], other[0] + cost);
             return;
@@ -85,16 +73,46 @@ void conservativeTileTransform(const std::vector<int64_t>& f, int tilesX, int ti
             row[x] = better(row[x], better(better(other[x - 1], other[x]), other[x + 1]) + cost);
         row[w - 1] = better(row[w - 1], better(other[w - 2], other[w - 1]) + cost);
     };
-    for (int y = 0; y < tilesY; ++y) {
-        int64_t* row = h.data() + static_cast<std::size_t>(y) * w;
+    for (int y = 0; y < h; ++y) {
+        int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
         if (y > 0) fromRow(row, row - w);
         for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + cost);
     }
-    for (int y = tilesY - 1; y >= 0; --y) {
-        int64_t* row = h.data() + static_cast<std::size_t>(y) * w;
-        if (y + 1 < tilesY) fromRow(row, row + w);
+    for (int y = h - 1; y >= 0; --y) {
+        int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
+        if (y + 1 < h) fromRow(row, row + w);
         for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + cost);
     }
+}
+
+}  // namespace
+
+void chessboardTransform(std::vector<int64_t>& v, int width, int height, int64_t stepCost,
+                         bool minimum) {
+    if (minimum)
+        chessboardPasses<true>(v, width, height, stepCost);
+    else
+        chessboardPasses<false>(v, width, height, stepCost);
+}
+
+namespace {
+
+constexpr int64_t kNoTileValue = int64_t{1} << 40;
+
+// The pixel distance between two different tiles c tiles apart (Chebyshev, in tiles) is at least
+// (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance transform of step
+// cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8 neighbours of H, so
+// G = min(f, 1 + min_neighbours H) is a conservative bound per tile (max and − for `needed`).
+//
+// g receives G; h is scratch.
+template <bool Minimum>
+void conservativeTileTransform(const std::vector<int64_t>& f, int tilesX, int tilesY, int step,
+                               std::vector<int64_t>& h, std::vector<int64_t>& g) {
+    auto better = [](int64_t a, int64_t b) { return Minimum ? std::min(a, b) : std::max(a, b); };
+    const int64_t none = Minimum ? kNoTileValue : -kNoTileValue;
+    const int w = tilesX;
+    h = f;
+    chessboardTransform(h, tilesX, tilesY, step, Minimum);
     // The 8 neighbours: columns x − 1 and x + 1 over three rows, and x above and below.
     g.resize(f.size());
     std::vector<int64_t> column(static_cast<std::size_t>(w) + 2, none);

@@ -683,44 +683,10 @@ class FrameRenderer {
     static constexpr int kNeedBlock = 4;
     static constexpr int kNoInterval = std::numeric_limits<int>::min();
 
-    // The chessboard distance transform of the image-sized v in place: each value becomes the
-    // min (or max) over q of v(q) ± |p − q|∞. Two raster sweeps; each row takes its three
-    // neighbours in the row swept before first (independent across the row: the loop
-    // vectorises), then its neighbour along the row, which gives the same extrema as relaxing each
-    // pixel from its four earlier neighbours in turn.
+    // The chessboard distance transform of the image-sized v in place (Frame.h): each value
+    // becomes the min (or max) over q of v(q) ± |p − q|∞.
     void chessboardSweep(std::vector<int64_t>& v, bool minimum) const {
-        if (minimum)
-            chessboardSweep<true>(v);
-        else
-            chessboardSweep<false>(v);
-    }
-    template <bool Minimum>
-    void chessboardSweep(std::vector<int64_t>& v) const {
-        const int w = f_.width, h = f_.height;
-        auto better = [](int64_t a, int64_t b) {
-            return Minimum ? std::min(a, b) : std::max(a, b);
-        };
-        constexpr int64_t one = Minimum ? 1 : -1;
-        auto fromRow = [&](int64_t* row, const int64_t* other) {
-            if (w == 1) {
-                row[0] = better(row[0], other[0] + one);
-                return;
-            }
-            row[0] = better(row[0], better(other[0], other[1]) + one);
-            for (int x = 1; x + 1 < w; ++x)
-                row[x] = better(row[x], better(better(other[x - 1], other[x]), other[x + 1]) + one);
-            row[w - 1] = better(row[w - 1], better(other[w - 2], other[w - 1]) + one);
-        };
-        for (int y = 0; y < h; ++y) {
-            int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
-            if (y > 0) fromRow(row, row - w);
-            for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + one);
-        }
-        for (int y = h - 1; y >= 0; --y) {
-            int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
-            if (y + 1 < h) fromRow(row, row + w);
-            for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + one);
-        }
+        chessboardTransform(v, f_.width, f_.height, 1, minimum);
     }
 
     // Intervals m and m + 1 of the strip whose rows in interval m are [top, top + height),

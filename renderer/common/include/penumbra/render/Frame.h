@@ -68,6 +68,12 @@ int finestWantedLevel(const FrameConstants& f, const BrickedVolume& bricks);
 // (at kFirst, on the most oblique ray) have the largest footprint on screen.
 int tapReachPixels(const FrameConstants& f);
 
+// The chessboard distance transform of the width × height grid v (row-major) in place: each
+// value becomes the min (minimum) or the max over q of v(q) ± stepCost · |p − q|∞, in two
+// raster sweeps. The occlusion windows' bounds, per pixel (CPU) and per tile.
+void chessboardTransform(std::vector<int64_t>& v, int width, int height, int64_t stepCost,
+                         bool minimum);
+
 // Occlusion windows per tile of tileWidth × tileHeight pixels (the CUDA backend's thread blocks):
 // from each tile's first and last active interval (first > last: never active), the first
 // interval whose buffer entries in the tile may differ from 1 and the last in which they are still
