@@ -41,8 +41,9 @@ class Renderer {
     // bytes (0: its default); renderers without a pool ignore it.
     virtual void setBrickBudget(std::size_t) {}
 
-    // Drops what the renderer derived from the volumes it rendered (the CPU's coarse level), so
-    // that a closed survey's copies do not outlive it. Call with no frame in progress.
+    // Drops what the renderer derived from the volumes it rendered (the CPU's coarse level and
+    // blocked copies, and its last frame's per-pixel state), so that a closed survey's copies do
+    // not outlive it. Call with no frame in progress.
     virtual void releaseVolumeCopies() {}
 
     // A flag the caller may raise to abandon the frame in progress (checked between occlusion
