@@ -40,7 +40,7 @@ struct RowScratch {
 };
 
 // A frame's per-pixel state, kept by the renderer from one frame to the next: allocating and
-// clearing it anew each frame (about 100 bytes a pixel) cost 60–80 ms at 1024² on the dev VM, on
+// clearing it anew each frame (about 110 bytes a pixel) cost 60–80 ms at 1024² on the dev VM, on
 // one thread before the others started, mostly in page faults.
 struct FrameStorage {
     RayStates rays;
