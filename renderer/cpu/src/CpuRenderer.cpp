@@ -124,6 +124,7 @@ class FrameRenderer {
         }
         tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale,
                         f_.tfOffset};
+        cpu::transparentPairs(tableAccess_);
     }
 
     uint64_t run() {
@@ -714,17 +715,61 @@ class FrameRenderer {
         auto second = [&](int y) { return scratch.transmittanceRow(y % (reach + 1), w); };
         uint64_t samples = 0;
         for (int y = std::min(aFrom, bFrom); y < std::max(aTo, bTo); ++y) {
-            if (y >= aFrom && y < aTo) {
-                samples += marchRow(m, y, worker, bufferM, first);
-                updateRow(m, y, bufferM, bufferM1, first);
+            const bool inA = y >= aFrom && y < aTo, inB = y >= bFrom && y < bTo;
+            if (inA && inB) {
+                samples += processRowPair(m, y, worker, bufferM, bufferM1, first, second(y));
+            } else {
+                if (inA) {
+                    samples += marchRow(m, y, worker, bufferM, first);
+                    updateRow(m, y, bufferM, bufferM1, first);
+                }
+                if (inB) samples += marchRow(m + 1, y, worker, bufferM1, second(y));
             }
-            if (y >= bFrom && y < bTo) samples += marchRow(m + 1, y, worker, bufferM1, second(y));
             const int ready = y - reach;
             if (ready >= bFrom && ready < bTo)
                 updateRow(m + 1, ready, bufferM1, bufferM2, second(ready));
         }
         for (int y = std::max(bFrom, std::max(aTo, bTo) - reach); y < bTo; ++y)
             updateRow(m + 1, y, bufferM1, bufferM2, second(y));
+        return samples;
+    }
+
+    // Row y's intervals m and m + 1, both within its span: the pixels that need B_{m+1} and whose
+    // taps lie inside the buffer in one visit each (marchPairAvx2), the rest as marchRow and
+    // updateRow do them, in the same order for each pixel (march m, update, march m + 1), so with
+    // the same results.
+    uint64_t processRowPair(int m, int y, int worker, const float* bufferM, float* bufferM1,
+                            float* first, float* second) {
+        const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
+        const int w = f_.width, h = f_.height, reach = reach_;
+        int updateFrom = 0, updateTo = -1;
+        const bool both = m >= span.first && m + 1 <= span.last;
+        const bool updates = both && updateRange(m, y, updateFrom, updateTo);
+        // The pixels [a, b) that the visit takes: those needing B_{m+1} whose taps are interior.
+        const int a = std::max(updateFrom, reach), b = std::min(updateTo + 1, w - 1 - reach);
+        if (!updates || !vectorMarch_ || f_.planeCount > 0 || f_.surfaceCount > 0 || y < reach ||
+            y >= h - 1 - reach || a >= b) {
+            uint64_t samples = marchRow(m, y, worker, bufferM, first);
+            updateRow(m, y, bufferM, bufferM1, first);
+            return samples + marchRow(m + 1, y, worker, bufferM1, second);
+        }
+        resetTransmittance(span, first);
+        resetTransmittance(span, second);
+        uint64_t samples = marchPixels(m, y, worker, bufferM, first, span.xFrom, a) +
+                           marchPixels(m, y, worker, bufferM, first, b, span.xTo + 1);
+        updatePixels(m, y, bufferM, bufferM1, first, updateFrom, a - 1);
+        updatePixels(m, y, bufferM, bufferM1, first, b, updateTo);
+        const cpu::PairUpdate update{&f_, bufferM, bufferM1, y,
+                                     static_cast<float>(intervalLastStep(f_, m))};
+        const int kA = f_.kFirst + m * f_.occlusionInterval;
+        const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
+        const int kA2 = f_.kFirst + (m + 1) * f_.occlusionInterval;
+        const int kB2 = std::min(intervalLastStep(f_, m + 1), f_.kLast);
+        samples += cpu::marchPairAvx2<Voxel>(
+            volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, rays_,
+            static_cast<std::size_t>(y) * w + a, b - a, kA, kB, kA2, kB2, update, a, second + a);
+        samples += marchPixels(m + 1, y, worker, bufferM1, second, span.xFrom, a) +
+                   marchPixels(m + 1, y, worker, bufferM1, second, b, span.xTo + 1);
         return samples;
     }
 
@@ -743,28 +788,39 @@ class FrameRenderer {
     uint64_t marchRow(int m, int y, int worker, const float* current, float* transmittance) {
         const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
         if (m < span.first || m > span.last) return 0;
+        resetTransmittance(span, transmittance);
+        // (Any ray with steps here lies in the span; rays without steps keep transmittance 1.)
+        return marchPixels(m, y, worker, current, transmittance, span.xFrom, span.xTo + 1);
+    }
+
+    // Only the span is marched and updated (and a vector group may reach 7 past its end):
+    // resetting the whole row cost a 4 KiB fill per row and interval at 1024 pixels.
+    void resetTransmittance(const cpu::RowSpan& span, float* transmittance) const {
+        std::fill(transmittance + span.xFrom, transmittance + std::min(span.xTo + 9, f_.width + 8),
+                  1.0f);
+    }
+
+    // marchRow on pixels [from, to) of row y, their transmittance already reset.
+    uint64_t marchPixels(int m, int y, int worker, const float* current, float* transmittance,
+                         int from, int to) {
+        if (from >= to) return 0;
         const int w = f_.width;
         const int kA = f_.kFirst + m * f_.occlusionInterval;
         const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
-        // Only the span is marched and updated (and a vector group may reach 7 past its end):
-        // resetting the whole row cost a 4 KiB fill per row and interval at 1024 pixels.
-        std::fill(transmittance + span.xFrom, transmittance + std::min(span.xTo + 9, w + 8), 1.0f);
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
-        // (Any ray with steps here lies in the span; rays without steps keep transmittance 1.)
         uint64_t samples = 0;
-        const int spanLength = span.xTo - span.xFrom + 1;
+        const int length = to - from;
         if (vectorMarch_) {
             samples += cpu::marchRangeAvx2<Voxel>(
                 volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, false, rays_,
-                rowStart + span.xFrom, spanLength, kA, kB, current + rowStart + span.xFrom,
-                transmittance + span.xFrom);
+                rowStart + from, length, kA, kB, current + rowStart + from, transmittance + from);
         } else if (vectorBricks_) {
             samples += cpu::marchBrickedRangeAvx2<Voxel>(
                 cursors_[static_cast<std::size_t>(worker)].access, tableAccess_, f_.ambient,
-                f_.earlyTermination, false, rays_, rowStart + span.xFrom, spanLength, kA, kB,
-                current + rowStart + span.xFrom, transmittance + span.xFrom);
+                f_.earlyTermination, false, rays_, rowStart + from, length, kA, kB,
+                current + rowStart + from, transmittance + from);
         } else {
-            for (int x = span.xFrom; x <= span.xTo; ++x) {
+            for (int x = from; x < to; ++x) {
                 const std::size_t i = rowStart + x;
                 const int first = std::max(kA, rays_.kBegin[i]), last = std::min(kB, rays_.kEnd[i]);
                 if (first <= last)
@@ -773,7 +829,7 @@ class FrameRenderer {
             }
         }
         if (f_.planeCount > 0 || f_.surfaceCount > 0)
-            for (int x = span.xFrom; x <= span.xTo; ++x) {
+            for (int x = from; x < to; ++x) {
                 const std::size_t i = rowStart + x;
                 const int kHit = rays_.kHit[i];
                 if (kHit >= kA && kHit <= kB)
@@ -786,11 +842,17 @@ class FrameRenderer {
     // it may differ from 1 and is still needed (computeWindows), from B_m = `current`.
     void updateRow(int m, int y, const float* current, float* nextImage,
                    const float* transmittance) {
+        int from, to;
+        if (updateRange(m, y, from, to))
+            updatePixels(m, y, current, nextImage, transmittance, from, to);
+    }
+
+    // The first and last pixel of row y whose B_{m+1} entry is needed and may differ from 1
+    // (false: none).
+    bool updateRange(int m, int y, int& updateFrom, int& updateTo) const {
         const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
-        if (m < span.first || m > span.last) return;
+        if (m < span.first || m > span.last) return false;
         const int w = f_.width;
-        float* next = nextImage + static_cast<std::size_t>(y) * w;
-        const float zStep = static_cast<float>(intervalLastStep(f_, m));
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
         // The first and last pixel that needs its entry, scanned in from either end of the
         // span, skipping blocks whose windows' union leaves out the interval (a whole-span scan
@@ -806,21 +868,32 @@ class FrameRenderer {
             const Window& b = block[x / kWindowBlock];
             return j >= b.first && j <= b.needed;
         };
-        int updateFrom = span.xFrom;
+        updateFrom = span.xFrom;
         while (updateFrom <= span.xTo && !needsUpdate(updateFrom)) {
             if (!blockMayNeed(updateFrom))
                 updateFrom = (updateFrom / kWindowBlock + 1) * kWindowBlock;  // next block
             else
                 ++updateFrom;
         }
-        if (updateFrom > span.xTo) return;
-        int updateTo = span.xTo;
+        if (updateFrom > span.xTo) return false;
+        updateTo = span.xTo;
         while (!needsUpdate(updateTo)) {
             if (!blockMayNeed(updateTo))
                 updateTo = updateTo / kWindowBlock * kWindowBlock - 1;  // previous block
             else
                 --updateTo;
         }
+        return true;
+    }
+
+    // updateRow's work on pixels [updateFrom, updateTo] of row y.
+    void updatePixels(int m, int y, const float* current, float* nextImage,
+                      const float* transmittance, int updateFrom, int updateTo) {
+        if (updateFrom > updateTo) return;
+        const int w = f_.width;
+        float* next = nextImage + static_cast<std::size_t>(y) * w;
+        const float zStep = static_cast<float>(intervalLastStep(f_, m));
+        const std::size_t rowStart = static_cast<std::size_t>(y) * w;
         const bool interiorRow = y >= reach_ && y < f_.height - 1 - reach_;
         const int interiorFrom = reach_, interiorTo = w - 1 - reach_;  // [from, to)
         auto scalarUpdate = [&](int px) {

@@ -28,6 +28,20 @@ void RayStates::resize(std::size_t pixels) {
     atLeast(kHit, kNoHit);
 }
 
+void transparentPairs(TableAccess& table) {
+    table.clearFrom = 1, table.clearTo = 0;
+    auto clear = [&](int e) { return table.entries[4 * e + 3] == 0.0f; };
+    for (int ti = 0, runFrom = -1; ti <= table.count - 2; ++ti) {
+        if (!(clear(ti) && clear(ti + 1))) {
+            runFrom = -1;
+            continue;
+        }
+        if (runFrom < 0) runFrom = ti;
+        if (ti - runFrom > table.clearTo - table.clearFrom)
+            table.clearFrom = runFrom, table.clearTo = ti;
+    }
+}
+
 bool blockedCopyFits(int nx, int ny, int nz) {
     auto blocks = [](int n) { return int64_t((n - 1) / kBlockCells + 1); };
     return nx >= 1 && ny >= 1 && nz >= 1 &&

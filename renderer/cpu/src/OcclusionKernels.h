@@ -102,7 +102,14 @@ struct TableAccess {
     const float* entries;  // RGBA floats, count entries
     int count;
     float scale, offset;  // table coordinate = sample · scale + offset
+    // The longest run of entry pairs (ti, ti + 1), ti in [clearFrom, clearTo], whose opacities
+    // are both 0 (clearFrom > clearTo: none; transparentPairs). A sample that reads such a pair
+    // has α = 0 exactly: its composite adds 0 to every channel and its (1 − α) is 1.
+    int clearFrom = 1, clearTo = 0;
 };
+// The longest run of ti in [0, count − 2] with entries ti and ti + 1 both of opacity 0 (RGBA
+// floats), into table.clearFrom and table.clearTo.
+void transparentPairs(TableAccess& table);
 
 // Marches pixels [begin, begin + count) over their steps within [kA, kB] (clipped to each ray's
 // [kBegin, kEnd]) as the scalar loop over classify(sampler(samplePosition(…))) and composite()
@@ -150,6 +157,29 @@ uint64_t marchBrickedRangeAvx2(const BrickAccess& bricks, const TableAccess& tab
                                int earlyTermination, bool stopWhenTerminated, RayStates& rays,
                                std::size_t begin, int count, int kA, int kB,
                                const float* visibility, float* transmittance);
+
+// The occlusion update between the two intervals of marchPairAvx2: row y of B_m (`current`, the
+// whole image) and of B_{m+1} (`next`), interval m's last step (the update's depth).
+struct PairUpdate {
+    const FrameConstants* frame;
+    const float* current;
+    float* next;
+    int y;
+    float zStep;
+};
+
+// Intervals m (steps [kA, kB]) and m + 1 (steps [kA2, kB2]) of pixels [begin, begin + count)
+// (x0, … of row update.y) in one visit of each group of 8, for DO: marchRangeAvx2 for interval m
+// with V = B_m, B_{m+1} = interiorOcclusionRowAvx2 of these pixels from that march's
+// transmittance (written to update.next, for every pixel of the range: each must be one whose
+// taps lie strictly inside the buffer, and whose entry either is needed or may be written),
+// then marchRangeAvx2 for interval m + 1 with V = B_{m+1}, its transmittance written to
+// transmittance[x − x0]. The same results as those three calls, bit for bit.
+template <typename Voxel>
+uint64_t marchPairAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,
+                       int earlyTermination, RayStates& rays, std::size_t begin, int count, int kA,
+                       int kB, int kA2, int kB2, const PairUpdate& update, int x0,
+                       float* transmittance);
 
 // next[x] for x in [x0, x0 + count), count a multiple of 8, row y: RayMath's occlusionUpdate()
 // for pixels whose taps lie strictly inside the buffer, at eye depth z0[i] + zs[i] · zStep

@@ -13,133 +13,152 @@
 
 namespace penumbra::render::cpu {
 
+namespace {
+
+// What occlusionUpdate() needs of the frame, broadcast for 8 lanes: built once per row (or
+// visit), so that the group function below is only the per-pixel work.
+struct OcclusionConstants {
+    __m256 row0Constant, row1Constant, row3Constant, row0z, row1z, row3z, row0w, row1w, row3w;
+    __m256 halfWidth, halfHeight, signFlip, eighth, one, two;
+    __m256 tapAxisX, tapAxisY, tapDiagonalX, tapDiagonalY, py;
+    __m256i width, lane;
+    OcclusionConstants(const FrameConstants& f, int y) {
+        row0Constant = _mm256_set1_ps(f.projRow0[0] + f.projRow0[1]);
+        row1Constant = _mm256_set1_ps(f.projRow1[0] + f.projRow1[1]);
+        row3Constant = _mm256_set1_ps(f.projRow3[0] + f.projRow3[1]);
+        row0z = _mm256_set1_ps(f.projRow0[2]), row1z = _mm256_set1_ps(f.projRow1[2]),
+        row3z = _mm256_set1_ps(f.projRow3[2]);
+        row0w = _mm256_set1_ps(f.projRow0[3]), row1w = _mm256_set1_ps(f.projRow1[3]),
+        row3w = _mm256_set1_ps(f.projRow3[3]);
+        halfWidth = _mm256_set1_ps(f.halfWidth), halfHeight = _mm256_set1_ps(f.halfHeight);
+        signFlip = _mm256_set1_ps(-0.0f);
+        eighth = _mm256_set1_ps(1.0f / kOcclusionTaps);
+        one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f);
+        tapAxisX = _mm256_set1_ps(f.tapX[0]), tapAxisY = _mm256_set1_ps(f.tapY[2]);
+        tapDiagonalX = _mm256_set1_ps(f.tapX[1]), tapDiagonalY = _mm256_set1_ps(f.tapY[1]);
+        py = _mm256_set1_ps(static_cast<float>(y));
+        width = _mm256_set1_epi32(f.width);
+        lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    }
+};
+
+inline __m256 lerpOcclusion(__m256 a, __m256 b, __m256 t) {
+    return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
+}
+
+// occlusionUpdate() of pixels x … x + 7 of row c.py, whose taps lie strictly inside the buffer,
+// at eye depth z, times transmittance t: the same operations, in the same order, as tapScale()
+// and occlusionUpdate() (stencil included).
+inline __m256 interiorOcclusionGroup(const FrameConstants& f, const OcclusionConstants& c,
+                                     const float* current, int y, int x, __m256 z, __m256 t) {
+    const __m256 xd =
+        _mm256_add_ps(_mm256_add_ps(c.row0Constant, _mm256_mul_ps(c.row0z, z)), c.row0w);
+    const __m256 yd =
+        _mm256_add_ps(_mm256_add_ps(c.row1Constant, _mm256_mul_ps(c.row1z, z)), c.row1w);
+    const __m256 wd =
+        _mm256_add_ps(_mm256_add_ps(c.row3Constant, _mm256_mul_ps(c.row3z, z)), c.row3w);
+    const __m256 sx = _mm256_mul_ps(_mm256_div_ps(xd, wd), c.halfWidth);
+    const __m256 sy = _mm256_mul_ps(_mm256_xor_ps(_mm256_div_ps(yd, wd), c.signFlip), c.halfHeight);
+    // occlusionStencil() and applyOcclusionStencil(), lane by lane; the 8 taps below for the
+    // lanes (if any) whose taps reach a pixel or more.
+    int stencilLanes = 0;
+    __m256 stencilValue = _mm256_setzero_ps();
+    if (f.occlusionStencil) {
+        const __m256 a = _mm256_andnot_ps(c.signFlip, _mm256_mul_ps(sx, c.tapAxisX));
+        const __m256 b = _mm256_andnot_ps(c.signFlip, _mm256_mul_ps(sy, c.tapAxisY));
+        const __m256 cx = _mm256_andnot_ps(c.signFlip, _mm256_mul_ps(sx, c.tapDiagonalX));
+        const __m256 d = _mm256_andnot_ps(c.signFlip, _mm256_mul_ps(sy, c.tapDiagonalY));
+        const __m256 within = _mm256_and_ps(
+            _mm256_and_ps(_mm256_cmp_ps(a, c.one, _CMP_LT_OQ), _mm256_cmp_ps(b, c.one, _CMP_LT_OQ)),
+            _mm256_and_ps(_mm256_cmp_ps(cx, c.one, _CMP_LT_OQ),
+                          _mm256_cmp_ps(d, c.one, _CMP_LT_OQ)));
+        stencilLanes = _mm256_movemask_ps(within);
+        if (stencilLanes) {
+            const __m256 horizontal = _mm256_mul_ps(
+                _mm256_add_ps(a, _mm256_mul_ps(_mm256_mul_ps(cx, _mm256_sub_ps(c.one, d)), c.two)),
+                c.eighth);
+            const __m256 vertical = _mm256_mul_ps(
+                _mm256_add_ps(b, _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(c.one, cx), d), c.two)),
+                c.eighth);
+            const __m256 corner = _mm256_mul_ps(_mm256_mul_ps(cx, d), c.eighth);
+            const float* above = current + static_cast<std::ptrdiff_t>(y - 1) * f.width + x;
+            const float* here = above + f.width;
+            const float* below = here + f.width;
+            const __m256 centre = _mm256_loadu_ps(here);
+            auto from = [&](const float* p) { return _mm256_sub_ps(_mm256_loadu_ps(p), centre); };
+            const __m256 sides = _mm256_add_ps(from(here - 1), from(here + 1));
+            const __m256 ends = _mm256_add_ps(from(above), from(below));
+            const __m256 corners = _mm256_add_ps(_mm256_add_ps(from(above - 1), from(above + 1)),
+                                                 _mm256_add_ps(from(below - 1), from(below + 1)));
+            const __m256 sum =
+                _mm256_add_ps(centre, _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(horizontal, sides),
+                                                                  _mm256_mul_ps(vertical, ends)),
+                                                    _mm256_mul_ps(corner, corners)));
+            stencilValue = _mm256_mul_ps(sum, t);
+            if (stencilLanes == 0xff) return stencilValue;
+        }
+    }
+    const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), c.lane);
+    const __m256 px = _mm256_cvtepi32_ps(xs);
+    __m256 sum = _mm256_setzero_ps();
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const __m256 bx = _mm256_add_ps(px, _mm256_mul_ps(sx, _mm256_set1_ps(f.tapX[j])));
+        const __m256 by = _mm256_add_ps(c.py, _mm256_mul_ps(sy, _mm256_set1_ps(f.tapY[j])));
+        const __m256i ix = _mm256_cvttps_epi32(bx), iy = _mm256_cvttps_epi32(by);
+        const __m256 fx = _mm256_sub_ps(bx, _mm256_cvtepi32_ps(ix));
+        const __m256 fy = _mm256_sub_ps(by, _mm256_cvtepi32_ps(iy));
+        const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix);
+        // Where the 8 lanes' taps fall on 8 consecutive entries (as they mostly do: the tap
+        // offset changes slowly along a row), one load reads what the gather would.
+        const __m256i fromFirst = _mm256_sub_epi32(index, c.lane);
+        const bool consecutive =
+            _mm256_movemask_epi8(_mm256_cmpeq_epi32(
+                fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) == -1;
+        const float* row = current + _mm256_cvtsi256_si32(fromFirst);
+        auto at = [&](int offset) {
+            return consecutive ? _mm256_loadu_ps(row + offset)
+                               : _mm256_i32gather_ps(current + offset, index, 4);
+        };
+        const __m256 a = at(0);
+        __m256 value;
+        if (f.tapY[j] == 0.0f) {
+            value = lerpOcclusion(a, at(1), fx);
+        } else if (f.tapX[j] == 0.0f) {
+            value = lerpOcclusion(a, at(f.width), fy);
+        } else {
+            const __m256 top = lerpOcclusion(a, at(1), fx);
+            const __m256 bottom = lerpOcclusion(at(f.width), at(f.width + 1), fx);
+            value = lerpOcclusion(top, bottom, fy);
+        }
+        sum = _mm256_add_ps(sum, value);
+    }
+    __m256 result = _mm256_mul_ps(_mm256_mul_ps(sum, c.eighth), t);
+    if (stencilLanes) {
+        const __m256i laneBit = _mm256_sllv_epi32(_mm256_set1_epi32(1), c.lane);
+        const __m256i chosen =
+            _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(stencilLanes), laneBit), laneBit);
+        result = _mm256_blendv_ps(result, stencilValue, _mm256_castsi256_ps(chosen));
+    }
+    return result;
+}
+
+// The pixels' eye depth at the interval's last step, as the scalar code computes it.
+inline __m256 depthAtStep(const float* z0, const float* zs, __m256 step) {
+    return _mm256_add_ps(_mm256_loadu_ps(z0), _mm256_mul_ps(_mm256_loadu_ps(zs), step));
+}
+
+}  // namespace
+
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
                               int x0, int count, const float* z0, const float* zs, float zStep,
                               const float* transmittance) {
-    // The same operations, in the same order, as tapScale() and occlusionUpdate() (stencil
-    // included).
-    const __m256 row0Constant = _mm256_set1_ps(f.projRow0[0] + f.projRow0[1]);
-    const __m256 row1Constant = _mm256_set1_ps(f.projRow1[0] + f.projRow1[1]);
-    const __m256 row3Constant = _mm256_set1_ps(f.projRow3[0] + f.projRow3[1]);
-    const __m256 row0z = _mm256_set1_ps(f.projRow0[2]), row1z = _mm256_set1_ps(f.projRow1[2]),
-                 row3z = _mm256_set1_ps(f.projRow3[2]);
-    const __m256 row0w = _mm256_set1_ps(f.projRow0[3]), row1w = _mm256_set1_ps(f.projRow1[3]),
-                 row3w = _mm256_set1_ps(f.projRow3[3]);
-    const __m256 halfWidth = _mm256_set1_ps(f.halfWidth), halfHeight = _mm256_set1_ps(f.halfHeight);
-    const __m256 signFlip = _mm256_set1_ps(-0.0f);
-    const __m256 eighth = _mm256_set1_ps(1.0f / kOcclusionTaps);
-    const __m256 one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f);
-    const __m256 tapAxisX = _mm256_set1_ps(f.tapX[0]), tapAxisY = _mm256_set1_ps(f.tapY[2]);
-    const __m256 tapDiagonalX = _mm256_set1_ps(f.tapX[1]), tapDiagonalY = _mm256_set1_ps(f.tapY[1]);
-    const __m256 py = _mm256_set1_ps(static_cast<float>(y));
+    const OcclusionConstants c(f, y);
     const __m256 step = _mm256_set1_ps(zStep);
-    const __m256i width = _mm256_set1_epi32(f.width);
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    auto lerp = [](__m256 a, __m256 b, __m256 t) {
-        return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
-    };
     for (int group = 0; group < count; group += 8) {
-        const int x = x0 + group;
-        // The pixels' eye depth at the interval's last step, as the scalar code computes it.
-        const __m256 z = _mm256_add_ps(_mm256_loadu_ps(z0 + group),
-                                       _mm256_mul_ps(_mm256_loadu_ps(zs + group), step));
-        const __m256 xd =
-            _mm256_add_ps(_mm256_add_ps(row0Constant, _mm256_mul_ps(row0z, z)), row0w);
-        const __m256 yd =
-            _mm256_add_ps(_mm256_add_ps(row1Constant, _mm256_mul_ps(row1z, z)), row1w);
-        const __m256 wd =
-            _mm256_add_ps(_mm256_add_ps(row3Constant, _mm256_mul_ps(row3z, z)), row3w);
-        const __m256 sx = _mm256_mul_ps(_mm256_div_ps(xd, wd), halfWidth);
-        const __m256 sy = _mm256_mul_ps(_mm256_xor_ps(_mm256_div_ps(yd, wd), signFlip), halfHeight);
-        const __m256 t = _mm256_loadu_ps(transmittance + group);
-        // occlusionStencil() and applyOcclusionStencil(), lane by lane; the 8 taps below for the
-        // lanes (if any) whose taps reach a pixel or more.
-        int stencilLanes = 0;
-        __m256 stencilValue = _mm256_setzero_ps();
-        if (f.occlusionStencil) {
-            const __m256 a = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sx, tapAxisX));
-            const __m256 b = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sy, tapAxisY));
-            const __m256 c = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sx, tapDiagonalX));
-            const __m256 d = _mm256_andnot_ps(signFlip, _mm256_mul_ps(sy, tapDiagonalY));
-            const __m256 within = _mm256_and_ps(
-                _mm256_and_ps(_mm256_cmp_ps(a, one, _CMP_LT_OQ), _mm256_cmp_ps(b, one, _CMP_LT_OQ)),
-                _mm256_and_ps(_mm256_cmp_ps(c, one, _CMP_LT_OQ),
-                              _mm256_cmp_ps(d, one, _CMP_LT_OQ)));
-            stencilLanes = _mm256_movemask_ps(within);
-            if (stencilLanes) {
-                const __m256 horizontal = _mm256_mul_ps(
-                    _mm256_add_ps(a, _mm256_mul_ps(_mm256_mul_ps(c, _mm256_sub_ps(one, d)), two)),
-                    eighth);
-                const __m256 vertical = _mm256_mul_ps(
-                    _mm256_add_ps(b, _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(one, c), d), two)),
-                    eighth);
-                const __m256 corner = _mm256_mul_ps(_mm256_mul_ps(c, d), eighth);
-                const float* above = current + static_cast<std::ptrdiff_t>(y - 1) * f.width + x;
-                const float* here = above + f.width;
-                const float* below = here + f.width;
-                const __m256 centre = _mm256_loadu_ps(here);
-                auto from = [&](const float* p) {
-                    return _mm256_sub_ps(_mm256_loadu_ps(p), centre);
-                };
-                const __m256 sides = _mm256_add_ps(from(here - 1), from(here + 1));
-                const __m256 ends = _mm256_add_ps(from(above), from(below));
-                const __m256 corners =
-                    _mm256_add_ps(_mm256_add_ps(from(above - 1), from(above + 1)),
-                                  _mm256_add_ps(from(below - 1), from(below + 1)));
-                const __m256 sum = _mm256_add_ps(
-                    centre, _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(horizontal, sides),
-                                                        _mm256_mul_ps(vertical, ends)),
-                                          _mm256_mul_ps(corner, corners)));
-                stencilValue = _mm256_mul_ps(sum, t);
-                if (stencilLanes == 0xff) {
-                    _mm256_storeu_ps(next + x, stencilValue);
-                    continue;
-                }
-            }
-        }
-        const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), lane);
-        const __m256 px = _mm256_cvtepi32_ps(xs);
-        __m256 sum = _mm256_setzero_ps();
-        for (int j = 0; j < kOcclusionTaps; ++j) {
-            const __m256 bx = _mm256_add_ps(px, _mm256_mul_ps(sx, _mm256_set1_ps(f.tapX[j])));
-            const __m256 by = _mm256_add_ps(py, _mm256_mul_ps(sy, _mm256_set1_ps(f.tapY[j])));
-            const __m256i ix = _mm256_cvttps_epi32(bx), iy = _mm256_cvttps_epi32(by);
-            const __m256 fx = _mm256_sub_ps(bx, _mm256_cvtepi32_ps(ix));
-            const __m256 fy = _mm256_sub_ps(by, _mm256_cvtepi32_ps(iy));
-            const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, width), ix);
-            // Where the 8 lanes' taps fall on 8 consecutive entries (as they mostly do: the tap
-            // offset changes slowly along a row), one load reads what the gather would.
-            const __m256i fromFirst = _mm256_sub_epi32(index, lane);
-            const bool consecutive =
-                _mm256_movemask_epi8(_mm256_cmpeq_epi32(
-                    fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) ==
-                -1;
-            const float* row = current + _mm256_cvtsi256_si32(fromFirst);
-            auto at = [&](int offset) {
-                return consecutive ? _mm256_loadu_ps(row + offset)
-                                   : _mm256_i32gather_ps(current + offset, index, 4);
-            };
-            const __m256 a = at(0);
-            __m256 value;
-            if (f.tapY[j] == 0.0f) {
-                value = lerp(a, at(1), fx);
-            } else if (f.tapX[j] == 0.0f) {
-                value = lerp(a, at(f.width), fy);
-            } else {
-                const __m256 top = lerp(a, at(1), fx);
-                const __m256 bottom = lerp(at(f.width), at(f.width + 1), fx);
-                value = lerp(top, bottom, fy);
-            }
-            sum = _mm256_add_ps(sum, value);
-        }
-        __m256 result = _mm256_mul_ps(_mm256_mul_ps(sum, eighth), t);
-        if (stencilLanes) {
-            const __m256i laneBit = _mm256_sllv_epi32(_mm256_set1_epi32(1), lane);
-            const __m256i chosen = _mm256_cmpeq_epi32(
-                _mm256_and_si256(_mm256_set1_epi32(stencilLanes), laneBit), laneBit);
-            result = _mm256_blendv_ps(result, stencilValue, _mm256_castsi256_ps(chosen));
-        }
-        _mm256_storeu_ps(next + x, result);
+        const __m256 z = depthAtStep(z0 + group, zs + group, step);
+        _mm256_storeu_ps(next + x0 + group,
+                         interiorOcclusionGroup(f, c, current, y, x0 + group, z,
+                                                _mm256_loadu_ps(transmittance + group)));
     }
 }
 
@@ -279,6 +298,7 @@ struct MarchContext {
     const float* entries;
     __m256 zero, one, maxX, maxY, maxZ, tfScale, tfOffset, tfMax, ambient, terminationAlpha;
     __m256i nx, ny, nz, strideY, strideZ, oneI, tfLastPair;
+    __m256i clearFrom, clearTo;  // TableAccess's run of transparent entry pairs
     int earlyTermination;
     bool stopWhenTerminated;
 };
@@ -405,6 +425,21 @@ inline void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler, std:
         __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample[u], c.tfScale), c.tfOffset);
         tx = _mm256_min_ps(_mm256_max_ps(tx, c.zero), c.tfMax);
         const __m256i ti = _mm256_min_epi32(_mm256_cvttps_epi32(tx), c.tfLastPair);
+        // composite() for active lanes that have not terminated.
+        const __m256 compositing =
+            _mm256_castsi256_ps(_mm256_andnot_si256(terminated[u], active[u]));
+        samples +=
+            static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(
+                c.stopWhenTerminated ? compositing : _mm256_castsi256_ps(active[u])))));
+        // Where every active lane reads a transparent pair (TableAccess), α = 0 exactly: the
+        // composite adds 0 to each channel and (1 − α) is 1, so the table is not read. About half
+        // of the groups' samples on bench_render's scene (docs/performance.md).
+        const __m256i clear = _mm256_andnot_si256(
+            _mm256_or_si256(_mm256_cmpgt_epi32(c.clearFrom, ti), _mm256_cmpgt_epi32(ti, c.clearTo)),
+            active[u]);
+        if (_mm256_movemask_ps(_mm256_castsi256_ps(clear)) ==
+            _mm256_movemask_ps(_mm256_castsi256_ps(active[u])))
+            continue;
         const __m256 t = _mm256_sub_ps(tx, _mm256_cvtepi32_ps(ti));
         __m256 entry[8];
         loadTablePairs(c.entries, _mm256_slli_epi32(ti, 2), entry);
@@ -412,12 +447,6 @@ inline void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler, std:
         const __m256 sg = lerp8(entry[1], entry[5], t);
         const __m256 sb = lerp8(entry[2], entry[6], t);
         const __m256 sa = lerp8(entry[3], entry[7], t);
-        // composite() for active lanes that have not terminated.
-        const __m256 compositing =
-            _mm256_castsi256_ps(_mm256_andnot_si256(terminated[u], active[u]));
-        samples +=
-            static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(
-                c.stopWhenTerminated ? compositing : _mm256_castsi256_ps(active[u])))));
         const __m256 w = _mm256_mul_ps(_mm256_sub_ps(c.one, a[u]), sa);
         const __m256 light = _mm256_mul_ps(_mm256_mul_ps(w, c.ambient), visibility[u]);
         r[u] = _mm256_blendv_ps(r[u], _mm256_add_ps(r[u], _mm256_mul_ps(sr, light)), compositing);
@@ -436,37 +465,39 @@ inline void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler, std:
     }
 }
 
-// G consecutive groups of 8 pixels from ray i (lanes at or past `count` masked out), marched
-// over the union of their steps within [kA, kB].
-template <typename Voxel, int G, typename Sampler>
-inline uint64_t marchGroups(const MarchContext<Voxel>& c, const Sampler& sampler, RayStates& rays,
-                            std::size_t i, int count, __m256i kAv, __m256i kBv,
-                            const float* visibilityIn, float* transmittanceOut) {
-    const __m256i laneIndex = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    __m256i valid[G], first[G], last[G], hasSteps[G];
+// Which lanes of G consecutive groups of 8 pixels from ray i (lanes at or past `count` masked
+// out) have steps within [kA, kB], and the union of those steps.
+template <int G>
+struct IntervalLanes {
+    __m256i first[G], last[G], hasSteps[G];
+    int kMin = 0, kMax = -1;
+    bool stepping = false;
+};
+template <int G>
+inline void intervalLanes(const RayStates& rays, std::size_t i, const __m256i* valid, __m256i kAv,
+                          __m256i kBv, IntervalLanes<G>& l) {
     int stepping = 0;
     for (int u = 0; u < G; ++u) {
         const std::size_t j = i + 8 * u;
-        // Lanes beyond the range belong to someone else: masked out of every step and store.
-        valid[u] = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - 8 * u), laneIndex);
-        first[u] = _mm256_max_epi32(
+        l.first[u] = _mm256_max_epi32(
             kAv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rays.kBegin.data() + j)));
-        last[u] = _mm256_min_epi32(
+        l.last[u] = _mm256_min_epi32(
             kBv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rays.kEnd.data() + j)));
-        hasSteps[u] = _mm256_and_si256(
+        l.hasSteps[u] = _mm256_and_si256(
             valid[u],
-            _mm256_andnot_si256(_mm256_cmpgt_epi32(first[u], last[u]), _mm256_set1_epi32(-1)));
-        stepping |= _mm256_movemask_ps(_mm256_castsi256_ps(hasSteps[u])) << (8 * u);
+            _mm256_andnot_si256(_mm256_cmpgt_epi32(l.first[u], l.last[u]), _mm256_set1_epi32(-1)));
+        stepping |= _mm256_movemask_ps(_mm256_castsi256_ps(l.hasSteps[u])) << (8 * u);
     }
-    if (!stepping) return 0;
+    l.stepping = stepping != 0;
+    if (!l.stepping) return;
     // The union of the groups' steps: the lanes' earliest first and latest last step.
     const __m256i none = _mm256_set1_epi32(std::numeric_limits<int>::max());
     __m256i lowest = none, highest = _mm256_set1_epi32(std::numeric_limits<int>::min());
     for (int u = 0; u < G; ++u) {
-        lowest = _mm256_min_epi32(lowest, _mm256_blendv_epi8(none, first[u], hasSteps[u]));
+        lowest = _mm256_min_epi32(lowest, _mm256_blendv_epi8(none, l.first[u], l.hasSteps[u]));
         highest = _mm256_max_epi32(
-            highest, _mm256_blendv_epi8(_mm256_set1_epi32(std::numeric_limits<int>::min()), last[u],
-                                        hasSteps[u]));
+            highest, _mm256_blendv_epi8(_mm256_set1_epi32(std::numeric_limits<int>::min()),
+                                        l.last[u], l.hasSteps[u]));
     }
     __m128i low =
         _mm_min_epi32(_mm256_castsi256_si128(lowest), _mm256_extracti128_si256(lowest, 1));
@@ -476,62 +507,166 @@ inline uint64_t marchGroups(const MarchContext<Voxel>& c, const Sampler& sampler
         _mm_max_epi32(_mm256_castsi256_si128(highest), _mm256_extracti128_si256(highest, 1));
     high = _mm_max_epi32(high, _mm_shuffle_epi32(high, _MM_SHUFFLE(1, 0, 3, 2)));
     high = _mm_max_epi32(high, _mm_shuffle_epi32(high, _MM_SHUFFLE(2, 3, 0, 1)));
-    const int kMin = _mm_cvtsi128_si32(low), kMax = _mm_cvtsi128_si32(high);
+    l.kMin = _mm_cvtsi128_si32(low), l.kMax = _mm_cvtsi128_si32(high);
+}
 
-    __m256 ox[G], oy[G], oz[G], sx[G], sy[G], sz[G], r[G], g[G], b[G], a[G], visibility[G],
-        transmittance[G];
+// The rays of G consecutive groups: what a march reads and composites, in registers.
+template <int G>
+struct GroupRays {
+    __m256 ox[G], oy[G], oz[G], sx[G], sy[G], sz[G], r[G], g[G], b[G], a[G];
     __m256i terminated[G];
+};
+template <int G>
+inline void loadRays(const RayStates& rays, std::size_t i, GroupRays<G>& s) {
     for (int u = 0; u < G; ++u) {
         const std::size_t j = i + 8 * u;
-        ox[u] = _mm256_loadu_ps(rays.ox.data() + j), oy[u] = _mm256_loadu_ps(rays.oy.data() + j),
-        oz[u] = _mm256_loadu_ps(rays.oz.data() + j);
-        sx[u] = _mm256_loadu_ps(rays.sx.data() + j), sy[u] = _mm256_loadu_ps(rays.sy.data() + j),
-        sz[u] = _mm256_loadu_ps(rays.sz.data() + j);
-        r[u] = _mm256_loadu_ps(rays.r.data() + j), g[u] = _mm256_loadu_ps(rays.g.data() + j),
-        b[u] = _mm256_loadu_ps(rays.b.data() + j), a[u] = _mm256_loadu_ps(rays.a.data() + j);
-        terminated[u] = _mm256_cmpgt_epi32(
+        s.ox[u] = _mm256_loadu_ps(rays.ox.data() + j),
+        s.oy[u] = _mm256_loadu_ps(rays.oy.data() + j),
+        s.oz[u] = _mm256_loadu_ps(rays.oz.data() + j);
+        s.sx[u] = _mm256_loadu_ps(rays.sx.data() + j),
+        s.sy[u] = _mm256_loadu_ps(rays.sy.data() + j),
+        s.sz[u] = _mm256_loadu_ps(rays.sz.data() + j);
+        s.r[u] = _mm256_loadu_ps(rays.r.data() + j), s.g[u] = _mm256_loadu_ps(rays.g.data() + j),
+        s.b[u] = _mm256_loadu_ps(rays.b.data() + j), s.a[u] = _mm256_loadu_ps(rays.a.data() + j);
+        s.terminated[u] = _mm256_cmpgt_epi32(
             _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rays.terminated.data() + j)),
             _mm256_setzero_si256());
-        visibility[u] = visibilityIn ? _mm256_loadu_ps(visibilityIn + 8 * u) : c.one;
-        transmittance[u] = c.one;
     }
+}
+// Stores the accumulators of group u (whole: plain stores, which cost many times less than
+// masked ones on some CPUs; else the valid lanes only), and `out`, if not null, from `values`.
+template <int G>
+inline void storeGroup(RayStates& rays, std::size_t i, int u, bool whole, __m256i valid,
+                       const GroupRays<G>& s, float* out, __m256 values) {
+    const std::size_t j = i + 8 * u;
+    const __m256i terminatedOut = _mm256_and_si256(s.terminated[u], _mm256_set1_epi32(1));
+    if (whole) {
+        _mm256_storeu_ps(rays.r.data() + j, s.r[u]);
+        _mm256_storeu_ps(rays.g.data() + j, s.g[u]);
+        _mm256_storeu_ps(rays.b.data() + j, s.b[u]);
+        _mm256_storeu_ps(rays.a.data() + j, s.a[u]);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(rays.terminated.data() + j), terminatedOut);
+        if (out) _mm256_storeu_ps(out, values);
+    } else {
+        _mm256_maskstore_ps(rays.r.data() + j, valid, s.r[u]);
+        _mm256_maskstore_ps(rays.g.data() + j, valid, s.g[u]);
+        _mm256_maskstore_ps(rays.b.data() + j, valid, s.b[u]);
+        _mm256_maskstore_ps(rays.a.data() + j, valid, s.a[u]);
+        _mm256_maskstore_epi32(rays.terminated.data() + j, valid, terminatedOut);
+        if (out) _mm256_maskstore_ps(out, valid, values);
+    }
+}
+
+// The steps of l (one interval's) for G groups whose rays are in s, with V = visibility;
+// multiplies each lane's Π(1 − α) into transmittance.
+template <typename Voxel, int G, typename Sampler>
+inline uint64_t marchLanes(const MarchContext<Voxel>& c, const Sampler& sampler, std::size_t i,
+                           const IntervalLanes<G>& l, GroupRays<G>& s, const __m256* visibility,
+                           __m256* transmittance) {
     uint64_t samples = 0;
-    for (int k = kMin; k <= kMax; ++k) {
-        marchStep<Voxel, G>(c, sampler, i, k, first, last, hasSteps, ox, oy, oz, sx, sy, sz,
-                            visibility, r, g, b, a, terminated, transmittance, samples);
+    for (int k = l.kMin; k <= l.kMax; ++k) {
+        marchStep<Voxel, G>(c, sampler, i, k, l.first, l.last, l.hasSteps, s.ox, s.oy, s.oz, s.sx,
+                            s.sy, s.sz, visibility, s.r, s.g, s.b, s.a, s.terminated, transmittance,
+                            samples);
         // EA: the groups are done once each lane has terminated or passed its last step.
         if (c.stopWhenTerminated && (k & 7) == 7) {
             const __m256i kv = _mm256_set1_epi32(k);
             __m256i pending = _mm256_setzero_si256();
             for (int u = 0; u < G; ++u)
                 pending = _mm256_or_si256(
-                    pending, _mm256_and_si256(_mm256_andnot_si256(terminated[u],
-                                                                  _mm256_cmpgt_epi32(last[u], kv)),
-                                              hasSteps[u]));
+                    pending,
+                    _mm256_and_si256(
+                        _mm256_andnot_si256(s.terminated[u], _mm256_cmpgt_epi32(l.last[u], kv)),
+                        l.hasSteps[u]));
             if (_mm256_testz_si256(pending, pending)) break;
         }
     }
+    return samples;
+}
+
+template <int G>
+inline void validLanes(int count, __m256i* valid) {
+    const __m256i laneIndex = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    // Lanes beyond the range belong to someone else: masked out of every step and store.
+    for (int u = 0; u < G; ++u)
+        valid[u] = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - 8 * u), laneIndex);
+}
+
+// G consecutive groups of 8 pixels from ray i (lanes at or past `count` masked out), marched
+// over the union of their steps within [kA, kB].
+template <typename Voxel, int G, typename Sampler>
+inline uint64_t marchGroups(const MarchContext<Voxel>& c, const Sampler& sampler, RayStates& rays,
+                            std::size_t i, int count, __m256i kAv, __m256i kBv,
+                            const float* visibilityIn, float* transmittanceOut) {
+    __m256i valid[G];
+    validLanes<G>(count, valid);
+    IntervalLanes<G> lanes;
+    intervalLanes<G>(rays, i, valid, kAv, kBv, lanes);
+    if (!lanes.stepping) return 0;
+    GroupRays<G> s;
+    loadRays<G>(rays, i, s);
+    __m256 visibility[G], transmittance[G];
     for (int u = 0; u < G; ++u) {
-        const std::size_t j = i + 8 * u;
-        const __m256i terminatedOut = _mm256_and_si256(terminated[u], c.oneI);
-        if (count - 8 * u >= 8) {
-            // A whole group: plain stores (masked stores cost many times more on some CPUs).
-            _mm256_storeu_ps(rays.r.data() + j, r[u]);
-            _mm256_storeu_ps(rays.g.data() + j, g[u]);
-            _mm256_storeu_ps(rays.b.data() + j, b[u]);
-            _mm256_storeu_ps(rays.a.data() + j, a[u]);
-            _mm256_storeu_si256(reinterpret_cast<__m256i*>(rays.terminated.data() + j),
-                                terminatedOut);
-            if (transmittanceOut) _mm256_storeu_ps(transmittanceOut + 8 * u, transmittance[u]);
-        } else {
-            _mm256_maskstore_ps(rays.r.data() + j, valid[u], r[u]);
-            _mm256_maskstore_ps(rays.g.data() + j, valid[u], g[u]);
-            _mm256_maskstore_ps(rays.b.data() + j, valid[u], b[u]);
-            _mm256_maskstore_ps(rays.a.data() + j, valid[u], a[u]);
-            _mm256_maskstore_epi32(rays.terminated.data() + j, valid[u], terminatedOut);
-            if (transmittanceOut)
-                _mm256_maskstore_ps(transmittanceOut + 8 * u, valid[u], transmittance[u]);
-        }
+        visibility[u] = visibilityIn ? _mm256_loadu_ps(visibilityIn + 8 * u) : c.one;
+        transmittance[u] = c.one;
+    }
+    const uint64_t samples =
+        marchLanes<Voxel, G>(c, sampler, i, lanes, s, visibility, transmittance);
+    for (int u = 0; u < G; ++u)
+        storeGroup<G>(rays, i, u, count - 8 * u >= 8, valid[u], s,
+                      transmittanceOut ? transmittanceOut + 8 * u : nullptr, transmittance[u]);
+    return samples;
+}
+
+// Intervals m and m + 1 of G consecutive groups of 8 pixels from ray i (x, row y) in one visit:
+// the march of interval m (steps [kA, kB], V = B_m), the occlusion update B_{m+1} of these pixels
+// from B_m and that march's transmittance, written to B_{m+1}, and the march of interval m + 1
+// (steps [kA2, kB2]) with V = the entries just computed. Writes interval m + 1's transmittance.
+template <typename Voxel, int G, typename Sampler>
+inline uint64_t marchPairGroups(const MarchContext<Voxel>& c, const Sampler& sampler,
+                                RayStates& rays, std::size_t i, int count, __m256i kAv, __m256i kBv,
+                                __m256i kA2v, __m256i kB2v, const PairUpdate& p,
+                                const OcclusionConstants& oc, __m256 zStep, int x,
+                                float* transmittanceOut) {
+    __m256i valid[G];
+    validLanes<G>(count, valid);
+    IntervalLanes<G> lanesM, lanesM1;
+    intervalLanes<G>(rays, i, valid, kAv, kBv, lanesM);
+    intervalLanes<G>(rays, i, valid, kA2v, kB2v, lanesM1);
+    GroupRays<G> s;
+    const bool marching = lanesM.stepping || lanesM1.stepping;
+    if (marching) loadRays<G>(rays, i, s);
+    const std::size_t row = static_cast<std::size_t>(p.y) * p.frame->width;
+    __m256 visibility[G], transmittance[G];
+    for (int u = 0; u < G; ++u) {
+        visibility[u] = _mm256_loadu_ps(p.current + row + x + 8 * u);
+        transmittance[u] = c.one;
+    }
+    uint64_t samples = 0;
+    if (lanesM.stepping)
+        samples += marchLanes<Voxel, G>(c, sampler, i, lanesM, s, visibility, transmittance);
+    for (int u = 0; u < G; ++u) {
+        const __m256 z = depthAtStep(rays.z0.data() + i + 8 * u, rays.zs.data() + i + 8 * u, zStep);
+        visibility[u] =
+            interiorOcclusionGroup(*p.frame, oc, p.current, p.y, x + 8 * u, z, transmittance[u]);
+        float* out = p.next + row + x + 8 * u;
+        if (count - 8 * u >= 8)
+            _mm256_storeu_ps(out, visibility[u]);
+        else
+            _mm256_maskstore_ps(out, valid[u], visibility[u]);
+        transmittance[u] = c.one;
+    }
+    if (lanesM1.stepping)
+        samples += marchLanes<Voxel, G>(c, sampler, i, lanesM1, s, visibility, transmittance);
+    for (int u = 0; u < G; ++u) {
+        const bool whole = count - 8 * u >= 8;
+        if (marching)
+            storeGroup<G>(rays, i, u, whole, valid[u], s, transmittanceOut + 8 * u,
+                          transmittance[u]);
+        else if (whole)
+            _mm256_storeu_ps(transmittanceOut + 8 * u, transmittance[u]);
+        else
+            _mm256_maskstore_ps(transmittanceOut + 8 * u, valid[u], transmittance[u]);
     }
     return samples;
 }
@@ -750,6 +885,7 @@ MarchContext<Voxel> marchContext(const VolumeAccess& volume, const TableAccess& 
     c.tfScale = _mm256_set1_ps(table.scale), c.tfOffset = _mm256_set1_ps(table.offset);
     c.tfMax = _mm256_set1_ps(static_cast<float>(table.count - 1));
     c.tfLastPair = _mm256_set1_epi32(table.count - 2);
+    c.clearFrom = _mm256_set1_epi32(table.clearFrom), c.clearTo = _mm256_set1_epi32(table.clearTo);
     c.ambient = _mm256_set1_ps(ambient);
     c.terminationAlpha = _mm256_set1_ps(kTerminationAlpha);
     c.earlyTermination = earlyTermination;
@@ -780,7 +916,54 @@ uint64_t marchRange(const MarchContext<Voxel>& c, const Sampler& sampler, RaySta
     return samples;
 }
 
+// marchPairGroups over pixels [begin, begin + count) (x from x0): two groups at a time while both
+// are whole, then one.
+template <typename Voxel, typename Sampler>
+uint64_t marchPairRange(const MarchContext<Voxel>& c, const Sampler& sampler, RayStates& rays,
+                        std::size_t begin, int count, int kA, int kB, int kA2, int kB2,
+                        const PairUpdate& p, int x0, float* transmittanceOut) {
+    const __m256i kAv = _mm256_set1_epi32(kA), kBv = _mm256_set1_epi32(kB),
+                  kA2v = _mm256_set1_epi32(kA2), kB2v = _mm256_set1_epi32(kB2);
+    const OcclusionConstants oc(*p.frame, p.y);
+    const __m256 zStep = _mm256_set1_ps(p.zStep);
+    uint64_t samples = 0;
+    int group = 0;
+    for (; group + 16 <= count; group += 16)
+        samples += marchPairGroups<Voxel, 2>(c, sampler, rays, begin + group, count - group, kAv,
+                                             kBv, kA2v, kB2v, p, oc, zStep, x0 + group,
+                                             transmittanceOut + group);
+    for (; group < count; group += 8)
+        samples += marchPairGroups<Voxel, 1>(c, sampler, rays, begin + group, count - group, kAv,
+                                             kBv, kA2v, kB2v, p, oc, zStep, x0 + group,
+                                             transmittanceOut + group);
+    return samples;
+}
+
 }  // namespace
+
+template <typename Voxel>
+uint64_t marchPairAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,
+                       int earlyTermination, RayStates& rays, std::size_t begin, int count, int kA,
+                       int kB, int kA2, int kB2, const PairUpdate& update, int x0,
+                       float* transmittance) {
+    const MarchContext<Voxel> c =
+        marchContext<Voxel>(volume, table, ambient, earlyTermination, false);
+    if (volume.blocked) {
+        const BlockedVectorSampler<Voxel> blocked{
+            static_cast<const Voxel*>(volume.blocked), _mm256_set1_epi32(volume.blocksX),
+            _mm256_set1_epi32(volume.blocksY), _mm256_set1_epi32(kBlockCells - 1)};
+        return marchPairRange(c, blocked, rays, begin, count, kA, kB, kA2, kB2, update, x0,
+                              transmittance);
+    }
+    return marchPairRange(c, InCoreVectorSampler<Voxel>{}, rays, begin, count, kA, kB, kA2, kB2,
+                          update, x0, transmittance);
+}
+template uint64_t marchPairAvx2<uint8_t>(const VolumeAccess&, const TableAccess&, float, int,
+                                         RayStates&, std::size_t, int, int, int, int, int,
+                                         const PairUpdate&, int, float*);
+template uint64_t marchPairAvx2<float>(const VolumeAccess&, const TableAccess&, float, int,
+                                       RayStates&, std::size_t, int, int, int, int, int,
+                                       const PairUpdate&, int, float*);
 
 template <typename Voxel>
 uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, float ambient,

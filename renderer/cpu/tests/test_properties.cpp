@@ -170,14 +170,22 @@ TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
     }
     CpuRenderer renderer(2);
     renderer.setBlockedCopies(blocked);
-    for (auto [az, el, ortho, interval, opaque] : {std::tuple{30.f, 20.f, false, 1, false},
-                                                   {140.f, -30.f, false, 3, false},
-                                                   {60.f, 50.f, true, 2, false},
-                                                   {200.f, 35.f, false, 1, false},
-                                                   {30.f, 20.f, false, 1, true}}) {
+    // The last view's table is transparent over its middle fifth, as seismic-hide-zero is
+    // around zero: there whole groups skip the table (TableAccess's transparent pairs).
+    for (auto [az, el, ortho, interval, opaque, clearBand] :
+         {std::tuple{30.f, 20.f, false, 1, false, false},
+          {140.f, -30.f, false, 3, false, false},
+          {60.f, 50.f, true, 2, false, false},
+          {200.f, 35.f, false, 1, false, false},
+          {30.f, 20.f, false, 1, true, false},
+          {30.f, 20.f, false, 1, false, true}}) {
         fx.scene.transfer.entries = seismic.entries;
         if (opaque)
             for (auto& e : fx.scene.transfer.entries) e[3] = std::min(1.0f, e[3] * 6.0f);
+        const std::size_t entries = fx.scene.transfer.entries.size();
+        if (clearBand)
+            for (std::size_t e = entries * 2 / 5; e < entries * 3 / 5; ++e)
+                fx.scene.transfer.entries[e][3] = 0.0f;
         // The fourth view also has the three slice planes of the 3D view.
         fx.scene.planes.clear();
         if (az == 200.f) fx.scene.planes = {{0, 20.5f}, {1, 17.0f}, {2, 11.25f}};
@@ -195,7 +203,8 @@ TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
         renderer.render(fx.scene, scalar);
         // (The final occlusion buffers may differ, but only in entries nobody reads again: the
         // vector update writes whole groups of 8, see CpuRenderer.cpp.)
-        EXPECT_EQ(vector.pixels, scalar.pixels) << "az " << az << (opaque ? ", opaque" : "");
+        EXPECT_EQ(vector.pixels, scalar.pixels)
+            << "az " << az << (opaque ? ", opaque" : "") << (clearBand ? ", clear band" : "");
     }
 }
 INSTANTIATE_TEST_SUITE_P(

@@ -195,3 +195,20 @@ TEST(OcclusionStencil, RendersAsTheEightTapsUpToRounding) {
     EXPECT_GE(stencilViews, 1);
     renderer.setOcclusionStencil(true);
 }
+
+// The run of transparent entry pairs that lets the vector march skip the table: the longest run
+// of ti with entries ti and ti + 1 both of opacity 0, none where no two neighbours are clear.
+TEST(TransparentPairs, AreTheLongestRunOfClearNeighbours) {
+    auto run = [](std::vector<int> clearEntries, int count) {
+        std::vector<float> rgba(static_cast<std::size_t>(count) * 4, 0.5f);
+        for (int e : clearEntries) rgba[static_cast<std::size_t>(e) * 4 + 3] = 0.0f;
+        cpu::TableAccess table{rgba.data(), count, 1.0f, 0.0f};
+        cpu::transparentPairs(table);
+        return std::pair{table.clearFrom, table.clearTo};
+    };
+    EXPECT_EQ(run({3, 4, 5, 6, 7, 10, 11}, 16), std::pair(3, 6));
+    EXPECT_EQ(run({0, 1, 2, 9, 10, 11, 12, 13, 14, 15}, 16), std::pair(9, 14));  // up to count − 2
+    EXPECT_GT(run({}, 16).first, run({}, 16).second);
+    EXPECT_GT(run({2, 4, 6, 8}, 16).first, run({2, 4, 6, 8}, 16).second);  // no clear neighbours
+    EXPECT_EQ(run({5, 6}, 16), std::pair(5, 5));
+}
