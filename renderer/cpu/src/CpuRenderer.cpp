@@ -51,6 +51,11 @@ struct FrameStorage {
     std::vector<int64_t> first, needScratch;
     std::vector<RowSpan> rowSpans;
     std::vector<RowScratch> scratch;
+    // Which blocks of the blocked copy are transparent under the frame's table (clearBlocks),
+    // and what they were found for.
+    std::vector<uint8_t> clearBlocks;
+    uint64_t clearBlocksOf = 0;  // BlockedVolume::serial
+    TableAccess clearBlocksFor{};
 };
 
 }  // namespace cpu
@@ -99,7 +104,8 @@ class FrameRenderer {
           transformScratch_(storage.transformScratch),
           blockWindows_(storage.blockWindows),
           rowSpans_(storage.rowSpans),
-          scratch_(storage.scratch) {
+          scratch_(storage.scratch),
+          storage_(storage) {
         const VolumeView& volume = coarse ? *coarse : scene.volume;
         coarse_ = coarse != nullptr;
         // A streamed volume is sampled brick by brick, in scalar code only.
@@ -125,6 +131,7 @@ class FrameRenderer {
         tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale,
                         f_.tfOffset};
         cpu::transparentPairs(tableAccess_);
+        if (volumeAccess_.blocked) findClearBlocks(*blocked);
     }
 
     uint64_t run() {
@@ -188,18 +195,61 @@ class FrameRenderer {
         for (auto& t : pool) t.join();
     }
 
+    // The blocks of the blocked copy in which every sample has α = 0 under this frame's table,
+    // kept from frame to frame while the copy and the table's transparent run stay the same.
+    void findClearBlocks(const cpu::BlockedVolume& blocked) {
+        const cpu::TableAccess& was = storage_.clearBlocksFor;
+        if (storage_.clearBlocksOf != blocked.serial || was.count != tableAccess_.count ||
+            was.scale != tableAccess_.scale || was.offset != tableAccess_.offset ||
+            was.clearFrom != tableAccess_.clearFrom || was.clearTo != tableAccess_.clearTo) {
+            cpu::clearBlocks(blocked, tableAccess_, storage_.clearBlocks);
+            storage_.clearBlocksOf = blocked.serial;
+            storage_.clearBlocksFor = tableAccess_;
+        }
+        clearBlocked_ = &blocked;
+    }
+
+    // The ray's steps without its leading and trailing samples in transparent blocks: each would
+    // add 0 to every channel and multiply its transmittance by 1, so leaving them out changes no
+    // value; and the occlusion windows, computed from the steps, shrink with them.
+    void trimClearEnds(RaySetup& ray) const {
+        if (!clearBlocked_ || ray.kBegin > ray.kEnd) return;
+        const cpu::BlockedVolume& blocked = *clearBlocked_;
+        const float maxX = static_cast<float>(sampler_.nx - 1),
+                    maxY = static_cast<float>(sampler_.ny - 1),
+                    maxZ = static_cast<float>(sampler_.nz - 1);
+        auto clearAt = [&](int k) {  // the sample's cell as the vector march finds it
+            const Float3 u = samplePosition(ray, k);
+            const int x0 = static_cast<int>(std::min(std::max(u.x, 0.0f), maxX)),
+                      y0 = static_cast<int>(std::min(std::max(u.y, 0.0f), maxY)),
+                      z0 = static_cast<int>(std::min(std::max(u.z, 0.0f), maxZ));
+            return storage_.clearBlocks[blocked.blockOf(x0, y0, z0)] != 0;
+        };
+        int first = ray.kBegin;
+        while (first <= ray.kEnd && clearAt(first)) ++first;
+        if (first > ray.kEnd) {
+            ray.kBegin = ray.kEnd + 1;  // no sample left
+            return;
+        }
+        int last = ray.kEnd;
+        while (clearAt(last)) --last;  // stops at `first` at the latest
+        ray.kBegin = first, ray.kEnd = last;
+    }
+
     // The ray of pixel (x, y), stopped at the nearest horizon surface, if any (its shaded colour
     // is kept for compositing).
     void setUpRay(int x, int y) {
         const std::size_t i = static_cast<std::size_t>(y) * f_.width + x;
         if (surfaces_.count == 0) {
-            const RaySetup ray = onSampledVolume(setupRay(f_, x, y));
+            RaySetup ray = onSampledVolume(setupRay(f_, x, y));
+            trimClearEnds(ray);
             rays_.set(i, ray);
             if (bricked_) setUpFootprint(i, x, y, ray);
             return;
         }
         const SurfaceHit hit = intersectSurfaces(f_, surfaces_, x, y);
-        const RaySetup ray = onSampledVolume(setupRay(f_, x, y, hit.t));
+        RaySetup ray = onSampledVolume(setupRay(f_, x, y, hit.t));
+        trimClearEnds(ray);
         rays_.set(i, ray);
         if (bricked_) setUpFootprint(i, x, y, ray);
         if (ray.hitSurface) {
@@ -983,6 +1033,8 @@ class FrameRenderer {
     std::vector<Window>& blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan>& rowSpans_;
     std::vector<RowScratch>& scratch_;
+    cpu::FrameStorage& storage_;
+    const cpu::BlockedVolume* clearBlocked_ = nullptr;  // with storage_.clearBlocks, if any
     int reach_ = 1;
     int intervalsRun_ = 0;
     std::atomic<bool> wasCancelled_{false};

@@ -1,7 +1,12 @@
 #include "OcclusionKernels.h"
 
+#include "VolumeSampler.h"
+
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <thread>
 
 namespace penumbra::render::cpu {
@@ -50,7 +55,9 @@ bool blockedCopyFits(int nx, int ny, int nz) {
 
 template <typename Voxel>
 BlockedVolume blockVolume(const Voxel* voxels, int nx, int ny, int nz, int threads) {
+    static std::atomic<uint64_t> copiesMade{0};
     BlockedVolume b;
+    b.serial = ++copiesMade;
     b.blocksX = (nx - 1) / kBlockCells + 1;
     b.blocksY = (ny - 1) / kBlockCells + 1;
     b.blocksZ = (nz - 1) / kBlockCells + 1;
@@ -81,12 +88,56 @@ BlockedVolume blockVolume(const Voxel* voxels, int nx, int ny, int nz, int threa
                         }
                     }
     };
+    b.lowest.resize(blocks);
+    b.highest.resize(blocks);
+    auto rangesOf = [&](int from, int step) {  // the same slabs' blocks, once written
+        for (std::size_t block = std::size_t(from) * b.blocksY * b.blocksX; block < blocks;
+             block += std::size_t(step) * b.blocksY * b.blocksX)
+            for (std::size_t i = block;
+                 i < std::min(blocks, block + std::size_t(b.blocksY) * b.blocksX); ++i) {
+                const Voxel* v = out + i * kBlockVoxels;
+                float lowest = VolumeSampler<Voxel, CpuRenderer::Weights::Exact>::load(v),
+                      highest = lowest;
+                bool nan = false;
+                for (int j = 0; j < kBlockVoxels; ++j) {
+                    const float value =
+                        VolumeSampler<Voxel, CpuRenderer::Weights::Exact>::load(v + j);
+                    nan |= value != value;
+                    lowest = std::min(lowest, value);
+                    highest = std::max(highest, value);
+                }
+                b.lowest[i] = nan ? -std::numeric_limits<float>::infinity() : lowest;
+                b.highest[i] = nan ? std::numeric_limits<float>::infinity() : highest;
+            }
+    };
     const int workers = std::clamp(threads, 1, std::max(1, b.blocksZ));
     std::vector<std::thread> pool;
-    for (int t = 1; t < workers; ++t) pool.emplace_back(fillSlabs, t, workers);
+    for (int t = 1; t < workers; ++t)
+        pool.emplace_back([&, t] {
+            fillSlabs(t, workers);
+            rangesOf(t, workers);
+        });
     fillSlabs(0, workers);
+    rangesOf(0, workers);
     for (auto& t : pool) t.join();
     return b;
+}
+
+void clearBlocks(const BlockedVolume& volume, const TableAccess& table, std::vector<uint8_t>& out) {
+    out.assign(volume.lowest.size(), 0);
+    if (table.clearFrom > table.clearTo) return;
+    // The pair a sample reads, as classify() and the vector march compute it: monotonic in the
+    // sample for either sign of the scale.
+    auto pairOf = [&](float sample) {
+        float tx = sample * table.scale + table.offset;
+        tx = std::min(std::max(tx, 0.0f), static_cast<float>(table.count - 1));
+        return std::min(static_cast<int>(tx), table.count - 2);
+    };
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        if (!(std::isfinite(volume.lowest[i]) && std::isfinite(volume.highest[i]))) continue;
+        const int a = pairOf(volume.lowest[i]), b = pairOf(volume.highest[i]);
+        out[i] = std::min(a, b) - 1 >= table.clearFrom && std::max(a, b) + 1 <= table.clearTo;
+    }
 }
 
 template BlockedVolume blockVolume<uint8_t>(const uint8_t*, int, int, int, int);

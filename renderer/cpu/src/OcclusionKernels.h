@@ -81,7 +81,16 @@ struct BlockedVolume {
     // value-initialised: the copy writes every byte once.
     std::unique_ptr<unsigned char[]> bytes;
     int blocksX = 0, blocksY = 0, blocksZ = 0;
+    // Per block, the least and greatest of its voxels as the sampler reads them (uint8 as
+    // v / 255; a block holding a NaN: −∞ and +∞), so every sample whose cell lies in the block
+    // lies in [lowest, highest] up to the rounding of its interpolation.
+    std::vector<float> lowest, highest;
+    uint64_t serial = 0;  // a number no other copy made by this process has
     const void* voxels() const { return bytes.get(); }
+    std::size_t blockOf(int x0, int y0, int z0) const {
+        return (std::size_t(z0 / kBlockCells) * blocksY + std::size_t(y0 / kBlockCells)) * blocksX +
+               std::size_t(x0 / kBlockCells);
+    }
 };
 // Whether a volume's blocked copy indexes in 32 bits.
 bool blockedCopyFits(int nx, int ny, int nz);
@@ -110,6 +119,9 @@ struct TableAccess {
 // The longest run of ti in [0, count − 2] with entries ti and ti + 1 both of opacity 0 (RGBA
 // floats), into table.clearFrom and table.clearTo.
 void transparentPairs(TableAccess& table);
+// Per block of `volume`, whether every sample in it reads a pair of that run (with a margin of
+// one entry each side for the interpolation's rounding), so has α = 0 exactly: 1, else 0.
+void clearBlocks(const BlockedVolume& volume, const TableAccess& table, std::vector<uint8_t>& out);
 
 // Marches pixels [begin, begin + count) over their steps within [kA, kB] (clipped to each ray's
 // [kBegin, kEnd]) as the scalar loop over classify(sampler(samplePosition(…))) and composite()

@@ -159,11 +159,20 @@ class VectorisedRenderer : public testing::TestWithParam<std::tuple<VoxelFormat,
 TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
     const auto [format, blocked] = GetParam();
     Fixture fx;
-    std::vector<float> floats(fx.voxels.begin(), fx.voxels.end());
-    for (float& v : floats) v = v / 255.0f * 2.0f - 1.0f;
+    // The clear-band view's volume is also quiet (mid-range) in its first and last 12 slices
+    // along z, where whole blocks are then transparent.
+    std::vector<uint8_t> quiet = fx.voxels;
+    const std::size_t slice = static_cast<std::size_t>(fx.dims.x) * fx.dims.y;
+    for (std::size_t i = 0; i < quiet.size(); ++i)
+        if (i / slice < 12 || i / slice >= static_cast<std::size_t>(fx.dims.z) - 12) quiet[i] = 128;
+    auto toFloats = [](const std::vector<uint8_t>& bytes) {
+        std::vector<float> floats(bytes.begin(), bytes.end());
+        for (float& v : floats) v = v / 255.0f * 2.0f - 1.0f;
+        return floats;
+    };
+    const std::vector<float> floats = toFloats(fx.voxels), quietFloats = toFloats(quiet);
     const TransferTable seismic = fx.scene.transfer;
     if (format == VoxelFormat::Float32) {
-        fx.scene.volume.voxels = floats.data();
         fx.scene.volume.format = VoxelFormat::Float32;
         fx.scene.transfer.valueMin = -1.0f;
         fx.scene.transfer.valueMax = 1.0f;
@@ -182,6 +191,10 @@ TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
         fx.scene.transfer.entries = seismic.entries;
         if (opaque)
             for (auto& e : fx.scene.transfer.entries) e[3] = std::min(1.0f, e[3] * 6.0f);
+        const bool floatVoxels = format == VoxelFormat::Float32;
+        fx.scene.volume.voxels =
+            clearBand ? (floatVoxels ? static_cast<const void*>(quietFloats.data()) : quiet.data())
+                      : (floatVoxels ? static_cast<const void*>(floats.data()) : fx.voxels.data());
         const std::size_t entries = fx.scene.transfer.entries.size();
         if (clearBand)
             for (std::size_t e = entries * 2 / 5; e < entries * 3 / 5; ++e)
@@ -197,10 +210,15 @@ TEST_P(VectorisedRenderer, IsBitIdenticalToScalar) {
         vector.resize(61, 47);
         scalar.resize(61, 47);
         renderer.setVectorised(true);
-        renderer.render(fx.scene, vector);
+        const RenderStats vectorStats = renderer.render(fx.scene, vector);
         EXPECT_EQ(renderer.holdsBlockedCopy(), blocked && __builtin_cpu_supports("avx2"));
         renderer.setVectorised(false);
-        renderer.render(fx.scene, scalar);
+        const RenderStats scalarStats = renderer.render(fx.scene, scalar);
+        // With the blocked copy the rays leave out their leading and trailing samples in blocks
+        // where every sample is transparent (CpuRenderer.cpp, trimClearEnds).
+        if (clearBand && renderer.holdsBlockedCopy()) {
+            EXPECT_LT(vectorStats.samples, scalarStats.samples);
+        }
         // (The final occlusion buffers may differ, but only in entries nobody reads again: the
         // vector update writes whole groups of 8, see CpuRenderer.cpp.)
         EXPECT_EQ(vector.pixels, scalar.pixels)

@@ -212,3 +212,36 @@ TEST(TransparentPairs, AreTheLongestRunOfClearNeighbours) {
     EXPECT_GT(run({2, 4, 6, 8}, 16).first, run({2, 4, 6, 8}, 16).second);  // no clear neighbours
     EXPECT_EQ(run({5, 6}, 16), std::pair(5, 5));
 }
+
+// The blocks of the blocked copy in which every sample reads a transparent pair: a block's
+// voxels (its far faces included, shared with the next block) must all map inside the run, one
+// entry clear of either end; a NaN leaves its block out.
+TEST(ClearBlocks, AreTheBlocksWhoseSamplesAllReadTheTransparentRun) {
+    std::vector<float> rgba(256 * 4, 0.5f);
+    for (int e = 100; e <= 160; ++e) rgba[static_cast<std::size_t>(e) * 4 + 3] = 0.0f;
+    cpu::TableAccess table{rgba.data(), 256, 255.0f, 0.0f};
+    cpu::transparentPairs(table);
+    ASSERT_EQ(std::pair(table.clearFrom, table.clearTo), std::pair(100, 159));
+    const int nx = 24, ny = 8, nz = 8;  // three blocks along x: cells 0–7, 8–15, 16–22
+    auto flags = [&](auto voxels) {
+        const cpu::BlockedVolume blocked = cpu::blockVolume(voxels.data(), nx, ny, nz, 2);
+        std::vector<uint8_t> clear;
+        cpu::clearBlocks(blocked, table, clear);
+        return clear;
+    };
+    std::vector<uint8_t> bytes(static_cast<std::size_t>(nx) * ny * nz, 128);
+    EXPECT_EQ(flags(bytes), (std::vector<uint8_t>{1, 1, 1}));
+    bytes[16] = 200;  // x = 16: the far face of the second block, the first voxel of the third
+    EXPECT_EQ(flags(bytes), (std::vector<uint8_t>{1, 0, 0}));
+    bytes[16] = 100;  // pair 100 lies in the run, but without a margin of one entry
+    EXPECT_EQ(flags(bytes), (std::vector<uint8_t>{1, 0, 0}));
+    bytes[16] = 101;
+    EXPECT_EQ(flags(bytes), (std::vector<uint8_t>{1, 1, 1}));
+    bytes[16] = 159;  // and at the other end
+    EXPECT_EQ(flags(bytes), (std::vector<uint8_t>{1, 0, 0}));
+    bytes[16] = 158;
+    EXPECT_EQ(flags(bytes), (std::vector<uint8_t>{1, 1, 1}));
+    std::vector<float> floats(bytes.size(), 128.0f / 255.0f);
+    floats[3] = std::nanf("");
+    EXPECT_EQ(flags(floats), (std::vector<uint8_t>{0, 1, 1}));
+}
