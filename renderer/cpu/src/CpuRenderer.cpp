@@ -787,7 +787,8 @@ class FrameRenderer {
     // Row y's intervals m and m + 1, both within its span: the pixels that need B_{m+1} and whose
     // taps lie inside the buffer in one visit each (marchPairAvx2), the rest as marchRow and
     // updateRow do them, in the same order for each pixel (march m, update, march m + 1), so with
-    // the same results.
+    // the same results. The rest: the row's ends, and the pixels whose slice plane or surface
+    // slot falls in either interval (their compositing is scalar, between march and update).
     uint64_t processRowPair(int m, int y, int worker, const float* bufferM, float* bufferM1,
                             float* first, float* second) {
         const RowSpan& span = rowSpans_[static_cast<std::size_t>(y)];
@@ -795,31 +796,57 @@ class FrameRenderer {
         int updateFrom = 0, updateTo = -1;
         const bool both = m >= span.first && m + 1 <= span.last;
         const bool updates = both && updateRange(m, y, updateFrom, updateTo);
-        // The pixels [a, b) that the visit takes: those needing B_{m+1} whose taps are interior.
+        // The pixels [a, b) that the visit may take: those needing B_{m+1} whose taps are interior.
         const int a = std::max(updateFrom, reach), b = std::min(updateTo + 1, w - 1 - reach);
-        if (!updates || !vectorMarch_ || f_.planeCount > 0 || f_.surfaceCount > 0 || y < reach ||
-            y >= h - 1 - reach || a >= b) {
+        if (!updates || !vectorMarch_ || y < reach || y >= h - 1 - reach || a >= b) {
             uint64_t samples = marchRow(m, y, worker, bufferM, first);
             updateRow(m, y, bufferM, bufferM1, first);
             return samples + marchRow(m + 1, y, worker, bufferM1, second);
         }
         resetTransmittance(span, first);
         resetTransmittance(span, second);
-        uint64_t samples = marchPixels(m, y, worker, bufferM, first, span.xFrom, a) +
-                           marchPixels(m, y, worker, bufferM, first, b, span.xTo + 1);
-        updatePixels(m, y, bufferM, bufferM1, first, updateFrom, a - 1);
-        updatePixels(m, y, bufferM, bufferM1, first, b, updateTo);
-        const cpu::PairUpdate update{&f_, bufferM, bufferM1, y,
-                                     static_cast<float>(intervalLastStep(f_, m))};
         const int kA = f_.kFirst + m * f_.occlusionInterval;
         const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
         const int kA2 = f_.kFirst + (m + 1) * f_.occlusionInterval;
         const int kB2 = std::min(intervalLastStep(f_, m + 1), f_.kLast);
-        samples += cpu::marchPairAvx2<Voxel>(
-            volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, rays_,
-            static_cast<std::size_t>(y) * w + a, b - a, kA, kB, kA2, kB2, update, a, second + a);
-        samples += marchPixels(m + 1, y, worker, bufferM1, second, span.xFrom, a) +
-                   marchPixels(m + 1, y, worker, bufferM1, second, b, span.xTo + 1);
+        const std::size_t rowStart = static_cast<std::size_t>(y) * w;
+        uint64_t samples = 0;
+        auto threePasses = [&](int from, int to) {  // pixels [from, to)
+            samples += marchPixels(m, y, worker, bufferM, first, from, to);
+            updatePixels(m, y, bufferM, bufferM1, first, std::max(from, updateFrom),
+                         std::min(to - 1, updateTo));
+            samples += marchPixels(m + 1, y, worker, bufferM1, second, from, to);
+        };
+        const cpu::PairUpdate update{&f_, bufferM, bufferM1, y,
+                                     static_cast<float>(intervalLastStep(f_, m))};
+        auto oneVisit = [&](int from, int to) {
+            if (from < to)
+                samples += cpu::marchPairAvx2<Voxel>(
+                    volumeAccess_, tableAccess_, f_.ambient, f_.earlyTermination, rays_,
+                    rowStart + from, to - from, kA, kB, kA2, kB2, update, from, second + from);
+        };
+        threePasses(span.xFrom, a);
+        if (f_.planeCount > 0 || f_.surfaceCount > 0) {
+            // Runs of such pixels less than two groups apart share their three passes.
+            int visitFrom = a;
+            for (int x = a; x < b; ++x) {
+                const int kHit = rays_.kHit[rowStart + x];
+                if (kHit < kA || kHit > kB2) continue;
+                int to = x + 1;
+                for (int next = x + 1; next < std::min(b, to + 16); ++next) {
+                    const int k = rays_.kHit[rowStart + next];
+                    if (k >= kA && k <= kB2) to = next + 1;
+                }
+                oneVisit(visitFrom, x);
+                threePasses(x, to);
+                visitFrom = to;
+                x = to - 1;
+            }
+            oneVisit(visitFrom, b);
+        } else {
+            oneVisit(a, b);
+        }
+        threePasses(b, span.xTo + 1);
         return samples;
     }
 
