@@ -939,6 +939,17 @@ uint64_t marchPairRange(const MarchContext<Voxel>& c, const Sampler& sampler, Ra
     return samples;
 }
 
+// march(sampler) with the vector sampler of an in-core volume: its blocked copy's where it has
+// one, else the volume's own.
+template <typename Voxel, typename March>
+uint64_t withInCoreSampler(const VolumeAccess& volume, March&& march) {
+    if (volume.blocked)
+        return march(BlockedVectorSampler<Voxel>{
+            static_cast<const Voxel*>(volume.blocked), _mm256_set1_epi32(volume.blocksX),
+            _mm256_set1_epi32(volume.blocksY), _mm256_set1_epi32(kBlockCells - 1)});
+    return march(InCoreVectorSampler<Voxel>{});
+}
+
 }  // namespace
 
 template <typename Voxel>
@@ -948,15 +959,10 @@ uint64_t marchPairAvx2(const VolumeAccess& volume, const TableAccess& table, flo
                        float* transmittance) {
     const MarchContext<Voxel> c =
         marchContext<Voxel>(volume, table, ambient, earlyTermination, false);
-    if (volume.blocked) {
-        const BlockedVectorSampler<Voxel> blocked{
-            static_cast<const Voxel*>(volume.blocked), _mm256_set1_epi32(volume.blocksX),
-            _mm256_set1_epi32(volume.blocksY), _mm256_set1_epi32(kBlockCells - 1)};
-        return marchPairRange(c, blocked, rays, begin, count, kA, kB, kA2, kB2, update, x0,
+    return withInCoreSampler<Voxel>(volume, [&](const auto& sampler) {
+        return marchPairRange(c, sampler, rays, begin, count, kA, kB, kA2, kB2, update, x0,
                               transmittance);
-    }
-    return marchPairRange(c, InCoreVectorSampler<Voxel>{}, rays, begin, count, kA, kB, kA2, kB2,
-                          update, x0, transmittance);
+    });
 }
 template uint64_t marchPairAvx2<uint8_t>(const VolumeAccess&, const TableAccess&, float, int,
                                          RayStates&, std::size_t, int, int, int, int, int,
@@ -972,14 +978,9 @@ uint64_t marchRangeAvx2(const VolumeAccess& volume, const TableAccess& table, fl
                         float* transmittanceOut) {
     const MarchContext<Voxel> c =
         marchContext<Voxel>(volume, table, ambient, earlyTermination, stopWhenTerminated);
-    if (volume.blocked) {
-        const BlockedVectorSampler<Voxel> blocked{
-            static_cast<const Voxel*>(volume.blocked), _mm256_set1_epi32(volume.blocksX),
-            _mm256_set1_epi32(volume.blocksY), _mm256_set1_epi32(kBlockCells - 1)};
-        return marchRange(c, blocked, rays, begin, count, kA, kB, visibilityIn, transmittanceOut);
-    }
-    return marchRange(c, InCoreVectorSampler<Voxel>{}, rays, begin, count, kA, kB, visibilityIn,
-                      transmittanceOut);
+    return withInCoreSampler<Voxel>(volume, [&](const auto& sampler) {
+        return marchRange(c, sampler, rays, begin, count, kA, kB, visibilityIn, transmittanceOut);
+    });
 }
 
 template <typename Voxel>
