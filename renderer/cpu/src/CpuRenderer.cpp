@@ -218,11 +218,13 @@ class FrameRenderer {
         const float maxX = static_cast<float>(sampler_.nx - 1),
                     maxY = static_cast<float>(sampler_.ny - 1),
                     maxZ = static_cast<float>(sampler_.nz - 1);
-        auto clearAt = [&](int k) {  // the sample's cell as the vector march finds it
+        // The sample's cell as the vector march finds it (whose max takes 0 for a NaN, as
+        // std::max(0, NaN) does).
+        auto clearAt = [&](int k) {
             const Float3 u = samplePosition(ray, k);
-            const int x0 = static_cast<int>(std::min(std::max(u.x, 0.0f), maxX)),
-                      y0 = static_cast<int>(std::min(std::max(u.y, 0.0f), maxY)),
-                      z0 = static_cast<int>(std::min(std::max(u.z, 0.0f), maxZ));
+            const int x0 = static_cast<int>(std::min(std::max(0.0f, u.x), maxX)),
+                      y0 = static_cast<int>(std::min(std::max(0.0f, u.y), maxY)),
+                      z0 = static_cast<int>(std::min(std::max(0.0f, u.z), maxZ));
             return storage_.clearBlocks[blocked.blockOf(x0, y0, z0)] != 0;
         };
         int first = ray.kBegin;
