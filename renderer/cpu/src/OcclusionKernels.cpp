@@ -66,59 +66,57 @@ BlockedVolume blockVolume(const Voxel* voxels, int nx, int ny, int nz, int threa
     Voxel* out = reinterpret_cast<Voxel*>(b.bytes.get());
     // Block slab by slab, each source row once, in order: its 9-voxel pieces go to consecutive
     // blocks (reading a block's 81 rows in turn instead touched a page per row).
-    auto fillSlabs = [&](int from, int step) {  // block slabs bz = from, from + step, …
-        for (int bz = from; bz < b.blocksZ; bz += step)
-            for (int k = 0; k < kBlockEdge; ++k)
-                for (int by = 0; by < b.blocksY; ++by)
-                    for (int j = 0; j < kBlockEdge; ++j) {
-                        const int z = std::min(bz * kBlockCells + k, nz - 1),
-                                  y = std::min(by * kBlockCells + j, ny - 1);
-                        const Voxel* row = voxels + (std::size_t(z) * ny + y) * nx;
-                        Voxel* to = out +
-                                    (std::size_t(bz) * b.blocksY + by) * b.blocksX * kBlockVoxels +
-                                    (k * kBlockEdge + j) * kBlockEdge;
-                        for (int bx = 0; bx < b.blocksX; ++bx, to += kBlockVoxels) {
-                            const int x0 = bx * kBlockCells;
-                            if (x0 + kBlockEdge <= nx) {
-                                std::memcpy(to, row + x0, kBlockEdge * sizeof(Voxel));
-                            } else {
-                                for (int i = 0; i < kBlockEdge; ++i)
-                                    to[i] = row[std::min(x0 + i, nx - 1)];
-                            }
+    auto fillSlab = [&](int bz) {
+        for (int k = 0; k < kBlockEdge; ++k)
+            for (int by = 0; by < b.blocksY; ++by)
+                for (int j = 0; j < kBlockEdge; ++j) {
+                    const int z = std::min(bz * kBlockCells + k, nz - 1),
+                              y = std::min(by * kBlockCells + j, ny - 1);
+                    const Voxel* row = voxels + (std::size_t(z) * ny + y) * nx;
+                    Voxel* to = out +
+                                (std::size_t(bz) * b.blocksY + by) * b.blocksX * kBlockVoxels +
+                                (k * kBlockEdge + j) * kBlockEdge;
+                    for (int bx = 0; bx < b.blocksX; ++bx, to += kBlockVoxels) {
+                        const int x0 = bx * kBlockCells;
+                        if (x0 + kBlockEdge <= nx) {
+                            std::memcpy(to, row + x0, kBlockEdge * sizeof(Voxel));
+                        } else {
+                            for (int i = 0; i < kBlockEdge; ++i)
+                                to[i] = row[std::min(x0 + i, nx - 1)];
                         }
                     }
+                }
     };
     b.lowest.resize(blocks);
     b.highest.resize(blocks);
-    auto rangesOf = [&](int from, int step) {  // the same slabs' blocks, once written
-        for (std::size_t block = std::size_t(from) * b.blocksY * b.blocksX; block < blocks;
-             block += std::size_t(step) * b.blocksY * b.blocksX)
-            for (std::size_t i = block;
-                 i < std::min(blocks, block + std::size_t(b.blocksY) * b.blocksX); ++i) {
-                const Voxel* v = out + i * kBlockVoxels;
-                float lowest = VolumeSampler<Voxel, CpuRenderer::Weights::Exact>::load(v),
-                      highest = lowest;
-                bool nan = false;
-                for (int j = 0; j < kBlockVoxels; ++j) {
-                    const float value =
-                        VolumeSampler<Voxel, CpuRenderer::Weights::Exact>::load(v + j);
-                    nan |= value != value;
-                    lowest = std::min(lowest, value);
-                    highest = std::max(highest, value);
-                }
-                b.lowest[i] = nan ? -std::numeric_limits<float>::infinity() : lowest;
-                b.highest[i] = nan ? std::numeric_limits<float>::infinity() : highest;
+    // The slab's block ranges right after it is written, while its blocks are still in the cache.
+    auto rangesOf = [&](int bz) {
+        const std::size_t slab = std::size_t(b.blocksY) * b.blocksX;
+        for (std::size_t i = std::size_t(bz) * slab; i < std::size_t(bz + 1) * slab; ++i) {
+            const Voxel* v = out + i * kBlockVoxels;
+            float lowest = VolumeSampler<Voxel, CpuRenderer::Weights::Exact>::load(v),
+                  highest = lowest;
+            bool nan = false;
+            for (int j = 0; j < kBlockVoxels; ++j) {
+                const float value = VolumeSampler<Voxel, CpuRenderer::Weights::Exact>::load(v + j);
+                nan |= value != value;
+                lowest = std::min(lowest, value);
+                highest = std::max(highest, value);
             }
+            b.lowest[i] = nan ? -std::numeric_limits<float>::infinity() : lowest;
+            b.highest[i] = nan ? std::numeric_limits<float>::infinity() : highest;
+        }
+    };
+    auto fillSlabs = [&](int from, int step) {  // block slabs bz = from, from + step, …
+        for (int bz = from; bz < b.blocksZ; bz += step) {
+            fillSlab(bz);
+            rangesOf(bz);
+        }
     };
     const int workers = std::clamp(threads, 1, std::max(1, b.blocksZ));
     std::vector<std::thread> pool;
-    for (int t = 1; t < workers; ++t)
-        pool.emplace_back([&, t] {
-            fillSlabs(t, workers);
-            rangesOf(t, workers);
-        });
+    for (int t = 1; t < workers; ++t) pool.emplace_back(fillSlabs, t, workers);
     fillSlabs(0, workers);
-    rangesOf(0, workers);
     for (auto& t : pool) t.join();
     return b;
 }
