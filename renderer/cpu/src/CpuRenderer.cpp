@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -92,6 +93,7 @@ class FrameRenderer {
           threads_(threads),
           vectorised_(vectorised && cpu::haveAvx2()),
           rays_(storage.rays),
+          ones_(static_cast<std::size_t>(prepared.constants.width) + 8, 1.0f),
           current_(&a),
           next_(&b),
           windows_(storage.windows),
@@ -400,6 +402,7 @@ class FrameRenderer {
         // Padded by 8: vector loads of a row's last pixels may read past the end (never used).
         current_->assign(static_cast<std::size_t>(w) * h + 8, 1.0f);
         next_->assign(static_cast<std::size_t>(w) * h + 8, 1.0f);
+        bufferExtents_.assign(2 * static_cast<std::size_t>(h), cpu::PixelRange{});
         std::vector<float>* buffers[2] = {current_, next_};  // B_m is buffers[m % 2]
         scratch_.resize(static_cast<std::size_t>(threads_));
         std::atomic<int> nextRow{0};
@@ -807,6 +810,7 @@ class FrameRenderer {
         }
         resetTransmittance(span, first);
         resetTransmittance(span, second);
+        writtenRange(m, y) = {};
         const int kA = f_.kFirst + m * f_.occlusionInterval;
         const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
         const int kA2 = f_.kFirst + (m + 1) * f_.occlusionInterval;
@@ -819,8 +823,12 @@ class FrameRenderer {
                          std::min(to - 1, updateTo));
             samples += marchPixels(m + 1, y, worker, bufferM1, second, from, to);
         };
-        const cpu::PairUpdate update{&f_, bufferM, bufferM1, y,
-                                     static_cast<float>(intervalLastStep(f_, m))};
+        const cpu::PairUpdate update{&f_,
+                                     bufferM,
+                                     bufferM1,
+                                     y,
+                                     static_cast<float>(intervalLastStep(f_, m)),
+                                     updateExtents(m, y)};
         auto oneVisit = [&](int from, int to) {
             if (from < to)
                 samples += cpu::marchPairAvx2<Voxel>(
@@ -873,10 +881,14 @@ class FrameRenderer {
     }
 
     // Only the span is marched and updated (and a vector group may reach 7 past its end):
-    // resetting the whole row cost a 4 KiB fill per row and interval at 1024 pixels.
+    // resetting the whole row cost a 4 KiB fill per row and interval at 1024 pixels. Copied from
+    // a row of ones, which memcpy does a vector at a time (GCC's -O2 fills one float a store:
+    // 3 % of a frame's instructions).
     void resetTransmittance(const cpu::RowSpan& span, float* transmittance) const {
-        std::fill(transmittance + span.xFrom, transmittance + std::min(span.xTo + 9, f_.width + 8),
-                  1.0f);
+        const int end = std::min(span.xTo + 9, f_.width + 8);
+        if (end > span.xFrom)
+            std::memcpy(transmittance + span.xFrom, ones_.data(),
+                        static_cast<std::size_t>(end - span.xFrom) * sizeof(float));
     }
 
     // marchRow on pixels [from, to) of row y, their transmittance already reset.
@@ -922,8 +934,10 @@ class FrameRenderer {
     void updateRow(int m, int y, const float* current, float* nextImage,
                    const float* transmittance) {
         int from, to;
-        if (updateRange(m, y, from, to))
+        if (updateRange(m, y, from, to)) {
+            writtenRange(m, y) = {};
             updatePixels(m, y, current, nextImage, transmittance, from, to);
+        }
     }
 
     // The first and last pixel of row y whose B_{m+1} entry is needed and may differ from 1
@@ -965,6 +979,25 @@ class FrameRenderer {
         return true;
     }
 
+    // The extent of row y's entries of B_{m+1} other than 1, as the update of interval m writes
+    // them (reset before it): per row and buffer, like the entries themselves, so written and
+    // read under the same waits.
+    cpu::PixelRange& writtenRange(int m, int y) {
+        return bufferExtents_[static_cast<std::size_t>((m + 1) % 2) * f_.height + y];
+    }
+    // UpdateExtents for row y in interval m: the extents of B_m's rows within reach, widened by
+    // the reach. (An entry a needed update reads is itself needed, so it was computed, and
+    // counted if other than 1, or it is still the 1 it started as.)
+    cpu::UpdateExtents updateExtents(int m, int y) {
+        const int reach = std::max(1, reach_);
+        const cpu::PixelRange* rows =
+            bufferExtents_.data() + static_cast<std::size_t>(m % 2) * f_.height;
+        cpu::PixelRange inputs;
+        for (int r = std::max(0, y - reach); r <= std::min(f_.height - 1, y + reach); ++r)
+            if (!rows[r].empty()) inputs.add(rows[r].from - reach, rows[r].to + reach);
+        return {inputs, &writtenRange(m, y)};
+    }
+
     // updateRow's work on pixels [updateFrom, updateTo] of row y.
     void updatePixels(int m, int y, const float* current, float* nextImage,
                       const float* transmittance, int updateFrom, int updateTo) {
@@ -980,10 +1013,14 @@ class FrameRenderer {
             if (m + 1 < window.first || m + 1 > window.needed) return;
             const float zEye = rays_.z0[rowStart + px] + rays_.zs[rowStart + px] * zStep;
             const float t = transmittance[px];
-            next[px] = interiorRow && px >= interiorFrom && px < interiorTo
-                           ? interiorOcclusionUpdate(f_, ImageBuffer{current, w}, px, y, zEye, t)
-                           : occlusionUpdate(f_, current, px, y, zEye, t);
+            const float value =
+                interiorRow && px >= interiorFrom && px < interiorTo
+                    ? interiorOcclusionUpdate(f_, ImageBuffer{current, w}, px, y, zEye, t)
+                    : occlusionUpdate(f_, current, px, y, zEye, t);
+            next[px] = value;
+            if (!(value == 1.0f)) writtenRange(m, y).add(px, px);  // NaN included
         };
+        const cpu::UpdateExtents extents = updateExtents(m, y);
         int x = updateFrom;
         if (interiorRow && vectorised_) {
             for (; x <= updateTo && x < interiorFrom; ++x) scalarUpdate(x);
@@ -996,7 +1033,7 @@ class FrameRenderer {
             if (groupsEnd > x) {
                 cpu::interiorOcclusionRowAvx2(
                     f_, current, next, y, x, groupsEnd - x, rays_.z0.data() + rowStart + x,
-                    rays_.zs.data() + rowStart + x, zStep, transmittance + x);
+                    rays_.zs.data() + rowStart + x, zStep, transmittance + x, extents);
                 // The last few pixels as one more group ending at vectorEnd, overlapping the
                 // previous one (whose pixels it computes again, from the same inputs, to the
                 // same values) rather than one by one in scalar code.
@@ -1004,7 +1041,7 @@ class FrameRenderer {
                     const int last = vectorEnd - 8;
                     cpu::interiorOcclusionRowAvx2(
                         f_, current, next, y, last, 8, rays_.z0.data() + rowStart + last,
-                        rays_.zs.data() + rowStart + last, zStep, transmittance + last);
+                        rays_.zs.data() + rowStart + last, zStep, transmittance + last, extents);
                 }
                 x = vectorEnd;
             }
@@ -1047,6 +1084,9 @@ class FrameRenderer {
     SurfaceSet surfaces_{};
     // (The per-pixel state lives in the renderer's FrameStorage, reused from frame to frame.)
     cpu::RayStates& rays_;
+    std::vector<float> ones_;  // a row of transmittance 1, padded by 8 (resetTransmittance)
+    // Per buffer and row, the extent of the entries other than 1 (writtenRange).
+    std::vector<cpu::PixelRange> bufferExtents_;
     std::vector<uint64_t> samples_;
     std::vector<float>* current_;
     std::vector<float>* next_;

@@ -3,9 +3,11 @@
 // Vectorised inner loops of the CPU backend (AVX2, chosen at run time). Each computes exactly
 // what the scalar code of RayMath.h computes, operation for operation, so the results are bit for
 // bit the same (the tests check it); there is no FMA, which would round differently.
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -170,6 +172,25 @@ uint64_t marchBrickedRangeAvx2(const BrickAccess& bricks, const TableAccess& tab
                                std::size_t begin, int count, int kA, int kB,
                                const float* visibility, float* transmittance);
 
+// Pixels [from, to] of a row; from > to: none.
+struct PixelRange {
+    int from = std::numeric_limits<int>::max(), to = std::numeric_limits<int>::min();
+    bool empty() const { return from > to; }
+    void add(int a, int b) { from = std::min(from, a), to = std::max(to, b); }
+};
+
+// Where an occlusion update may skip its arithmetic. If every entry of B_m within the taps'
+// reach of a pixel is exactly 1 and its transmittance is 1, its B_{m+1} is exactly 1 (each tap
+// reads 1 + w·0, as the occlusion windows assume too). `inputs`: the pixels of the row outside
+// which every entry within reach is 1 (the extent of B_m's entries other than 1 in the rows
+// within reach, widened by the reach). A group of 8 outside it whose transmittance is 1 in every
+// lane is written as ones; every entry other than 1 that the update writes is added to
+// `written`, the row's extent for the next update.
+struct UpdateExtents {
+    PixelRange inputs;
+    PixelRange* written;
+};
+
 // The occlusion update between the two intervals of marchPairAvx2: row y of B_m (`current`, the
 // whole image) and of B_{m+1} (`next`), interval m's last step (the update's depth).
 struct PairUpdate {
@@ -178,6 +199,7 @@ struct PairUpdate {
     float* next;
     int y;
     float zStep;
+    UpdateExtents extents;
 };
 
 // Intervals m (steps [kA, kB]) and m + 1 (steps [kA2, kB2]) of pixels [begin, begin + count)
@@ -196,8 +218,9 @@ uint64_t marchPairAvx2(const VolumeAccess& volume, const TableAccess& table, flo
 // next[x] for x in [x0, x0 + count), count a multiple of 8, row y: RayMath's occlusionUpdate()
 // for pixels whose taps lie strictly inside the buffer, at eye depth z0[i] + zs[i] · zStep
 // (i = x − x0), times transmittance[i].
+// Groups that UpdateExtents leaves out are written as ones.
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
                               int x0, int count, const float* z0, const float* zs, float zStep,
-                              const float* transmittance);
+                              const float* transmittance, const UpdateExtents& extents);
 
 }  // namespace penumbra::render::cpu

@@ -147,18 +147,36 @@ inline __m256 depthAtStep(const float* z0, const float* zs, __m256 step) {
     return _mm256_add_ps(_mm256_loadu_ps(z0), _mm256_mul_ps(_mm256_loadu_ps(zs), step));
 }
 
+// Whether the group of pixels x … x + 7 is exactly 1 without computing it (UpdateExtents).
+inline bool onesGroup(const UpdateExtents& e, int x, __m256 t, __m256 one) {
+    return (x + 7 < e.inputs.from || x > e.inputs.to) &&
+           _mm256_movemask_ps(_mm256_cmp_ps(t, one, _CMP_NEQ_UQ)) == 0;
+}
+
+// Adds the lanes of `value` (among `lanes`) other than 1, NaN included, to e.written.
+inline void noteWritten(const UpdateExtents& e, int x, __m256 value, __m256 one, int lanes) {
+    const int differ = _mm256_movemask_ps(_mm256_cmp_ps(value, one, _CMP_NEQ_UQ)) & lanes;
+    if (differ) e.written->add(x + __builtin_ctz(differ), x + 31 - __builtin_clz(differ));
+}
+
 }  // namespace
 
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
                               int x0, int count, const float* z0, const float* zs, float zStep,
-                              const float* transmittance) {
+                              const float* transmittance, const UpdateExtents& extents) {
     const OcclusionConstants c(f, y);
     const __m256 step = _mm256_set1_ps(zStep);
     for (int group = 0; group < count; group += 8) {
+        const __m256 t = _mm256_loadu_ps(transmittance + group);
+        const int x = x0 + group;
+        if (onesGroup(extents, x, t, c.one)) {
+            _mm256_storeu_ps(next + x, c.one);
+            continue;
+        }
         const __m256 z = depthAtStep(z0 + group, zs + group, step);
-        _mm256_storeu_ps(next + x0 + group,
-                         interiorOcclusionGroup(f, c, current, y, x0 + group, z,
-                                                _mm256_loadu_ps(transmittance + group)));
+        const __m256 value = interiorOcclusionGroup(f, c, current, y, x, z, t);
+        _mm256_storeu_ps(next + x, value);
+        noteWritten(extents, x, value, c.one, 0xff);
     }
 }
 
@@ -166,6 +184,8 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
 
 namespace penumbra::render::cpu {
 namespace {
+
+#define PENUMBRA_ALWAYS_INLINE __attribute__((always_inline)) inline
 
 inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
     return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
@@ -237,6 +257,59 @@ inline void loadBytePairs(const Base& base, __m256i q, __m256i dx, __m256& c0, _
     c1 = _mm256_mul_ps(_mm256_cvtepi32_ps(seconds), scale);
 }
 
+// Eight lanes' x-neighbour pairs of uint8 voxels as two vectors of floats (first, second), from
+// 8 words (first, second) in memory order: as loadBytePairs where dx = 1.
+inline void bytePairsFromWords(__m128i words, __m256& c0, __m256& c1) {
+    const __m128i split = _mm_shuffle_epi8(
+        words, _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
+    const __m256 scale = _mm256_set1_ps(1.0f / 255.0f);
+    c0 = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(split)), scale);
+    c1 = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_unpackhi_epi64(split, split))),
+                       scale);
+}
+
+// trilinearFromPairs on uint8 voxels of a blocked copy (dx = 1, dy = kBlockEdge, dz =
+// kBlockEdge²): each lane's four pairs, at q, q + 9, q + 81 and q + 90, are read from one
+// address, with the same values and interpolation.
+inline __m256 blockedByteTrilinear(const uint8_t* blocks, __m256i q, __m256 fx, __m256 fy,
+                                   __m256 fz) {
+    constexpr int dy = kBlockEdge, dz = kBlockEdge * kBlockEdge;
+    alignas(32) int at[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
+    auto word = [](const uint8_t* p) {
+        uint16_t v;
+        std::memcpy(&v, p, sizeof v);
+        return static_cast<int>(v);
+    };
+    const uint8_t* p = blocks + at[0];
+    __m128i w00 = _mm_cvtsi32_si128(word(p)), w10 = _mm_cvtsi32_si128(word(p + dy)),
+            w01 = _mm_cvtsi32_si128(word(p + dz)), w11 = _mm_cvtsi32_si128(word(p + dz + dy));
+    auto insert = [&]<int lane>(std::integral_constant<int, lane>) {
+        const uint8_t* l = blocks + at[lane];
+        w00 = _mm_insert_epi16(w00, word(l), lane);
+        w10 = _mm_insert_epi16(w10, word(l + dy), lane);
+        w01 = _mm_insert_epi16(w01, word(l + dz), lane);
+        w11 = _mm_insert_epi16(w11, word(l + dz + dy), lane);
+    };
+    insert(std::integral_constant<int, 1>{});
+    insert(std::integral_constant<int, 2>{});
+    insert(std::integral_constant<int, 3>{});
+    insert(std::integral_constant<int, 4>{});
+    insert(std::integral_constant<int, 5>{});
+    insert(std::integral_constant<int, 6>{});
+    insert(std::integral_constant<int, 7>{});
+    __m256 a0, a1;
+    bytePairsFromWords(w00, a0, a1);
+    const __m256 c00 = lerp8(a0, a1, fx);
+    bytePairsFromWords(w10, a0, a1);
+    const __m256 c10 = lerp8(a0, a1, fx);
+    bytePairsFromWords(w01, a0, a1);
+    const __m256 c01 = lerp8(a0, a1, fx);
+    bytePairsFromWords(w11, a0, a1);
+    const __m256 c11 = lerp8(a0, a1, fx);
+    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
+}
+
 // The trilinear value from the corner pairs at q, q + dy, q + dz and q + dz + dy, each read
 // with loadFloatPairs or loadBytePairs and dx, interpolated in the scalar sampler's order: the
 // one formulation of every vector sampler (in core, blocked, bricked).
@@ -264,8 +337,9 @@ inline __m256 trilinearFromPairs(const Base& base, __m256i q, __m256i dx, __m256
 
 // Entries ti and ti + 1 of the RGBA table for each lane (8 consecutive floats from 4·ti), with 8
 // loads and an 8 × 8 transpose instead of 8 gathers: out[c] holds channel c of entry ti (c < 4)
-// and of entry ti + 1 (c ≥ 4). The same values the gathers would read.
-inline void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
+// and of entry ti + 1 (c ≥ 4). The same values the gathers would read. Inlined (as marchStep
+// is) so that its loads and shuffles interleave with the other group's work.
+PENUMBRA_ALWAYS_INLINE void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
     alignas(32) int index[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(index), base);
     __m256 row[8];
@@ -383,7 +457,10 @@ struct BlockedVectorSampler {
         const __m256i dx = _mm256_set1_epi32(1);
         const auto base = [&](int) { return blocks; };
         for (int u = 0; u < G; ++u)
-            sample[u] = trilinearFromPairs<Voxel>(base, q[u], dx, dy, dz, fx[u], fy[u], fz[u]);
+            if constexpr (std::is_same_v<Voxel, uint8_t>)
+                sample[u] = blockedByteTrilinear(blocks, q[u], fx[u], fy[u], fz[u]);
+            else
+                sample[u] = trilinearFromPairs<Voxel>(base, q[u], dx, dy, dz, fx[u], fy[u], fz[u]);
     }
 };
 
@@ -391,14 +468,18 @@ struct BlockedVectorSampler {
 // BrickedSampler), classify() and composite(), as the scalar code does them. The G groups'
 // operations are independent and written stage by stage, so that the core overlaps one group's
 // gathers with another's arithmetic: a single group's step is one long chain of dependent
-// latencies.
+// latencies. Always inlined into the interval loop, whose rays then stay in registers instead
+// of passing through memory at every step (GCC 12 kept it out of line: 5 % more instructions
+// in a frame at 256³, docs/performance.md).
 template <typename Voxel, int G, typename Sampler>
-inline void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler, std::size_t i, int k,
-                      const __m256i* first, const __m256i* last, const __m256i* hasSteps,
-                      const __m256* ox, const __m256* oy, const __m256* oz, const __m256* sx,
-                      const __m256* sy, const __m256* sz, const __m256* visibility, __m256* r,
-                      __m256* g, __m256* b, __m256* a, __m256i* terminated, __m256* transmittance,
-                      uint64_t& samples) {
+PENUMBRA_ALWAYS_INLINE void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler,
+                                      std::size_t i, int k, const __m256i* first,
+                                      const __m256i* last, const __m256i* hasSteps,
+                                      const __m256* ox, const __m256* oy, const __m256* oz,
+                                      const __m256* sx, const __m256* sy, const __m256* sz,
+                                      const __m256* visibility, __m256* r, __m256* g, __m256* b,
+                                      __m256* a, __m256i* terminated, __m256* transmittance,
+                                      uint64_t& samples) {
     const __m256i kv = _mm256_set1_epi32(k);
     const __m256 kf = _mm256_set1_ps(static_cast<float>(k));
     __m256i active[G];
@@ -646,10 +727,18 @@ inline uint64_t marchPairGroups(const MarchContext<Voxel>& c, const Sampler& sam
     if (lanesM.stepping)
         samples += marchLanes<Voxel, G>(c, sampler, i, lanesM, s, visibility, transmittance);
     for (int u = 0; u < G; ++u) {
-        const __m256 z = depthAtStep(rays.z0.data() + i + 8 * u, rays.zs.data() + i + 8 * u, zStep);
-        visibility[u] =
-            interiorOcclusionGroup(*p.frame, oc, p.current, p.y, x + 8 * u, z, transmittance[u]);
-        float* out = p.next + row + x + 8 * u;
+        const int gx = x + 8 * u;
+        if (onesGroup(p.extents, gx, transmittance[u], c.one)) {
+            visibility[u] = c.one;
+        } else {
+            const __m256 z =
+                depthAtStep(rays.z0.data() + i + 8 * u, rays.zs.data() + i + 8 * u, zStep);
+            visibility[u] =
+                interiorOcclusionGroup(*p.frame, oc, p.current, p.y, gx, z, transmittance[u]);
+            noteWritten(p.extents, gx, visibility[u], c.one,
+                        _mm256_movemask_ps(_mm256_castsi256_ps(valid[u])));
+        }
+        float* out = p.next + row + gx;
         if (count - 8 * u >= 8)
             _mm256_storeu_ps(out, visibility[u]);
         else

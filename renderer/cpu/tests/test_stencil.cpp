@@ -155,12 +155,63 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
     ASSERT_GE(mixedGroups, 1);
     for (int stencil : {1, 0}) {
         f.occlusionStencil = stencil;
+        cpu::PixelRange written;
+        // Every input within reach may differ from 1: every group is computed.
         cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(),
-                                      zs.data(), zStep, transmittance.data());
+                                      zs.data(), zStep, transmittance.data(),
+                                      {{0, width - 1}, &written});
         for (int i = 0; i < count; ++i)
             ASSERT_EQ(next[x0 + i], interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width},
                                                             x0 + i, y, zEye[i], transmittance[i]))
                 << "lane " << i << ", stencil " << stencil;
+        EXPECT_EQ(written.from, x0) << "stencil " << stencil;
+        EXPECT_EQ(written.to, x0 + count - 1) << "stencil " << stencil;
+    }
+}
+
+// UpdateExtents: a group outside the input extent whose transmittance is 1 in every lane is
+// written as ones without being computed (so a buffer that is not 1 there shows which groups
+// were left out), every other group is computed, and `written` is the extent of the entries
+// other than 1 that were computed.
+TEST(OcclusionStencil, VectorRowLeavesOutTheGroupsOutsideTheExtents) {
+    if (!cpu::haveAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+    Fixture fx;
+    fx.view(40, 25, false, 0.6f);
+    const int x0 = 8, count = 80, y = 8;
+    const int width = x0 + count + 8, height = 17;
+    const FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+    const std::vector<float> buffer = randomBuffer(width, height);  // nowhere 1
+    const float zStep = 37.0f;
+    std::vector<float> z0(count, -40.0f), zs(count, -0.01f), transmittance(count, 1.0f);
+    transmittance[44] = 0.5f;  // the group of pixels 48 … 55: computed although outside
+    const cpu::PixelRange inputs{x0 + 16, x0 + 23};  // pixels 24 … 31: the group 24 … 31
+    std::vector<float> next(width, -1.0f);
+    cpu::PixelRange written;
+    cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(), zs.data(),
+                                  zStep, transmittance.data(), {inputs, &written});
+    for (int i = 0; i < count; ++i) {
+        const int x = x0 + i;
+        const bool computed = (x >= 24 && x <= 31) || (x >= 48 && x <= 55);
+        const float expected =
+            computed ? interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x, y,
+                                               z0[i] + zs[i] * zStep, transmittance[i])
+                     : 1.0f;
+        ASSERT_EQ(next[x], expected) << "pixel " << x;
+        if (computed) {
+            ASSERT_NE(expected, 1.0f) << "pixel " << x;  // told apart from a skip
+        }
+    }
+    EXPECT_EQ(written.from, 24);
+    EXPECT_EQ(written.to, 55);
+    // An input extent that touches a group by one pixel at either end computes it.
+    for (const cpu::PixelRange touching : {cpu::PixelRange{31, 40}, cpu::PixelRange{10, 24}}) {
+        std::fill(transmittance.begin(), transmittance.end(), 1.0f);
+        std::fill(next.begin(), next.end(), -1.0f);
+        written = {};
+        cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(),
+                                      zs.data(), zStep, transmittance.data(), {touching, &written});
+        EXPECT_EQ(written.from, touching.from == 31 ? 24 : 8);
+        EXPECT_EQ(written.to, touching.from == 31 ? 47 : 31);
     }
 }
 
