@@ -310,6 +310,45 @@ inline __m256 blockedByteTrilinear(const uint8_t* blocks, __m256i q, __m256 fx, 
     return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
 }
 
+// Eight lanes' x-neighbour pairs of float voxels as two vectors (first, second), from the pairs
+// of lanes 0–3 in `low` and of lanes 4–7 in `high`, as (p0, p1 | p2, p3): loadFloatPairs'
+// shuffles where dx = 1.
+inline void floatPairsFromHalves(__m256 low, __m256 high, __m256& c0, __m256& c1) {
+    c0 = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+    c1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
+// trilinearFromPairs on float voxels of a blocked copy, as blockedByteTrilinear: each lane's four
+// pairs read with 64-bit loads from one address.
+inline __m256 blockedFloatTrilinear(const float* blocks, __m256i q, __m256 fx, __m256 fy,
+                                    __m256 fz) {
+    constexpr int dy = kBlockEdge, dz = kBlockEdge * kBlockEdge;
+    alignas(32) int at[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
+    // Row `offset`'s pairs of lanes l and l + 1.
+    auto two = [&](int l, int offset) {
+        const __m128d first = _mm_castsi128_pd(
+            _mm_loadl_epi64(reinterpret_cast<const __m128i*>(blocks + at[l] + offset)));
+        return _mm_loadh_pd(first, reinterpret_cast<const double*>(blocks + at[l + 1] + offset));
+    };
+    auto row = [&](int offset) {
+        __m256 a0, a1;
+        floatPairsFromHalves(_mm256_castpd_ps(_mm256_set_m128d(two(2, offset), two(0, offset))),
+                             _mm256_castpd_ps(_mm256_set_m128d(two(6, offset), two(4, offset))), a0,
+                             a1);
+        return lerp8(a0, a1, fx);
+    };
+    const __m256 c00 = row(0);
+    const __m256 c10 = row(dy);
+    const __m256 c01 = row(dz);
+    const __m256 c11 = row(dz + dy);
+    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
+}
+
 // The trilinear value from the corner pairs at q, q + dy, q + dz and q + dz + dy, each read
 // with loadFloatPairs or loadBytePairs and dx, interpolated in the scalar sampler's order: the
 // one formulation of every vector sampler (in core, blocked, bricked).
@@ -451,16 +490,12 @@ struct BlockedVectorSampler {
             q[u] =
                 _mm256_add_epi32(_mm256_mullo_epi32(block, _mm256_set1_epi32(kBlockVoxels)), local);
         }
-        const __m256i dy = _mm256_set1_epi32(kBlockEdge),
-                      dz = _mm256_set1_epi32(kBlockEdge * kBlockEdge);
         // Every corner pair is (q, q + 1): the block holds the clamp to edge.
-        const __m256i dx = _mm256_set1_epi32(1);
-        const auto base = [&](int) { return blocks; };
         for (int u = 0; u < G; ++u)
             if constexpr (std::is_same_v<Voxel, uint8_t>)
                 sample[u] = blockedByteTrilinear(blocks, q[u], fx[u], fy[u], fz[u]);
             else
-                sample[u] = trilinearFromPairs<Voxel>(base, q[u], dx, dy, dz, fx[u], fy[u], fz[u]);
+                sample[u] = blockedFloatTrilinear(blocks, q[u], fx[u], fy[u], fz[u]);
     }
 };
 
