@@ -270,9 +270,9 @@ inline void bytePairsFromWords(__m128i words, __m256& c0, __m256& c1) {
 
 // trilinearFromPairs on uint8 voxels of a blocked copy (dx = 1, dy = kBlockEdge, dz =
 // kBlockEdge²): each lane's four pairs, at q, q + 9, q + 81 and q + 90, are read from one
-// address, with the same values and interpolation.
-inline __m256 blockedByteTrilinear(const uint8_t* blocks, __m256i q, __m256 fx, __m256 fy,
-                                   __m256 fz) {
+// address, with the same values and interpolation. Inlined into the step, as marchStep is.
+PENUMBRA_ALWAYS_INLINE __m256 blockedByteTrilinear(const uint8_t* blocks, __m256i q, __m256 fx,
+                                                   __m256 fy, __m256 fz) {
     constexpr int dy = kBlockEdge, dz = kBlockEdge * kBlockEdge;
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
@@ -324,8 +324,8 @@ inline void floatPairsFromHalves(__m256 low, __m256 high, __m256& c0, __m256& c1
 
 // trilinearFromPairs on float voxels of a blocked copy, as blockedByteTrilinear: each lane's four
 // pairs read with 64-bit loads from one address.
-inline __m256 blockedFloatTrilinear(const float* blocks, __m256i q, __m256 fx, __m256 fy,
-                                    __m256 fz) {
+PENUMBRA_ALWAYS_INLINE __m256 blockedFloatTrilinear(const float* blocks, __m256i q, __m256 fx,
+                                                    __m256 fy, __m256 fz) {
     constexpr int dy = kBlockEdge, dz = kBlockEdge * kBlockEdge;
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
