@@ -191,12 +191,42 @@ inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
     return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
 }
 
+// Eight lanes' x-neighbour pairs of float voxels as two vectors (first, second), from the pairs
+// of lanes 0–3 in `low` and of lanes 4–7 in `high`, as (p0, p1 | p2, p3), each pair (first,
+// second) in memory order.
+inline void floatPairsFromHalves(__m256 low, __m256 high, __m256& first, __m256& second) {
+    first = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+    second = _mm256_castpd_ps(_mm256_permute4x64_pd(
+        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
+        _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
+// Eight lanes' x-neighbour pairs of uint8 voxels as two vectors of floats (first, second, each
+// code / 255 as the sampler reads it), from 8 words (first, second) in memory order.
+inline void bytePairsFromWords(__m128i words, __m256& first, __m256& second) {
+    // The firsts to the low 8 bytes, the seconds to the high 8.
+    const __m128i split = _mm_shuffle_epi8(
+        words, _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
+    const __m256 scale = _mm256_set1_ps(1.0f / 255.0f);
+    first = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(split)), scale);
+    second = _mm256_mul_ps(
+        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_unpackhi_epi64(split, split))), scale);
+}
+
+// A pair read at q + dx − 1 (loadFloatPairs, loadBytePairs) is (q, q + 1) where dx = 1 and
+// (q − 1, q) where dx = 0, whose second is then both corners.
+inline __m256 lowerCorner(__m256 first, __m256 second, __m256i dx) {
+    return _mm256_blendv_ps(second, first,
+                            _mm256_castsi256_ps(_mm256_cmpeq_epi32(dx, _mm256_set1_epi32(1))));
+}
+
 // The x-neighbour pairs of float voxels: for each lane, the corner at index q and the one dx
 // further on (dx = 1, or 0 at the volume's last x), as eight 64-bit loads instead of two 32-bit
 // gathers of eight (an 8-lane gather costs more than eight loads on the CPUs measured,
 // docs/performance.md). A pair is read at q + dx − 1, so that it never leaves the volume
-// (nx ≥ 2): (q, q + 1) where dx = 1, (q − 1, q) where dx = 0, whose high half is then both
-// corners. Same values as the voxels at q and q + dx.
+// (nx ≥ 2). Same values as the voxels at q and q + dx.
 // Each lane reads from base(lane): one volume, or each lane's brick.
 template <typename Base>
 inline void loadFloatPairs(const Base& base, __m256i q, __m256i dx, __m256& c0, __m256& c1) {
@@ -209,17 +239,10 @@ inline void loadFloatPairs(const Base& base, __m256i q, __m256i dx, __m256& c0, 
         return _mm_loadh_pd(first,
                             reinterpret_cast<const double*>(base(lane + 1) + index[lane + 1]));
     };
-    const __m256 low = _mm256_castpd_ps(_mm256_set_m128d(two(2), two(0)));
-    const __m256 high = _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4)));
-    // low = (p0, p1 | p2, p3), high = (p4, p5 | p6, p7), each pair (first, second).
-    const __m256 firsts = _mm256_castpd_ps(_mm256_permute4x64_pd(
-        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
-        _MM_SHUFFLE(3, 1, 2, 0)));
-    c1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
-        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
-        _MM_SHUFFLE(3, 1, 2, 0)));
-    c0 = _mm256_blendv_ps(c1, firsts,
-                          _mm256_castsi256_ps(_mm256_cmpeq_epi32(dx, _mm256_set1_epi32(1))));
+    __m256 first;
+    floatPairsFromHalves(_mm256_castpd_ps(_mm256_set_m128d(two(2), two(0))),
+                         _mm256_castpd_ps(_mm256_set_m128d(two(6), two(4))), first, c1);
+    c0 = lowerCorner(first, c1, dx);
 }
 
 // The x-neighbour pairs of uint8 voxels, read as in loadFloatPairs (a pair at q + dx − 1, so that
@@ -244,28 +267,19 @@ inline void loadBytePairs(const Base& base, __m256i q, __m256i dx, __m256& c0, _
     words = _mm_insert_epi16(words, pair(5), 5);
     words = _mm_insert_epi16(words, pair(6), 6);
     words = _mm_insert_epi16(words, pair(7), 7);
-    // Each word is (first, second) in memory order: the firsts to the low 8 bytes, the seconds
-    // to the high 8.
-    const __m128i split = _mm_shuffle_epi8(
-        words, _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
-    const __m256i firsts = _mm256_cvtepu8_epi32(split);
-    const __m256i seconds = _mm256_cvtepu8_epi32(_mm_unpackhi_epi64(split, split));
-    const __m256i lower =
-        _mm256_blendv_epi8(seconds, firsts, _mm256_cmpeq_epi32(dx, _mm256_set1_epi32(1)));
-    const __m256 scale = _mm256_set1_ps(1.0f / 255.0f);
-    c0 = _mm256_mul_ps(_mm256_cvtepi32_ps(lower), scale);
-    c1 = _mm256_mul_ps(_mm256_cvtepi32_ps(seconds), scale);
+    __m256 first;
+    bytePairsFromWords(words, first, c1);
+    c0 = lowerCorner(first, c1, dx);
 }
 
-// Eight lanes' x-neighbour pairs of uint8 voxels as two vectors of floats (first, second), from
-// 8 words (first, second) in memory order: as loadBytePairs where dx = 1.
-inline void bytePairsFromWords(__m128i words, __m256& c0, __m256& c1) {
-    const __m128i split = _mm_shuffle_epi8(
-        words, _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15));
-    const __m256 scale = _mm256_set1_ps(1.0f / 255.0f);
-    c0 = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(split)), scale);
-    c1 = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_unpackhi_epi64(split, split))),
-                       scale);
+// The trilinear value from the x-pairs (first[r], second[r]) of the cell's four rows r = (dy, dz)
+// = (0, 0), (1, 0), (0, 1), (1, 1), interpolated in the scalar sampler's order: the one
+// formulation of every vector sampler (in core, blocked, bricked).
+inline __m256 trilinearFromRows(const __m256 (&first)[4], const __m256 (&second)[4], __m256 fx,
+                                __m256 fy, __m256 fz) {
+    const __m256 c00 = lerp8(first[0], second[0], fx), c10 = lerp8(first[1], second[1], fx);
+    const __m256 c01 = lerp8(first[2], second[2], fx), c11 = lerp8(first[3], second[3], fx);
+    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
 }
 
 // trilinearFromPairs on uint8 voxels of a blocked copy (dx = 1, dy = kBlockEdge, dz =
@@ -298,28 +312,12 @@ PENUMBRA_ALWAYS_INLINE __m256 blockedByteTrilinear(const uint8_t* blocks, __m256
     insert(std::integral_constant<int, 5>{});
     insert(std::integral_constant<int, 6>{});
     insert(std::integral_constant<int, 7>{});
-    __m256 a0, a1;
-    bytePairsFromWords(w00, a0, a1);
-    const __m256 c00 = lerp8(a0, a1, fx);
-    bytePairsFromWords(w10, a0, a1);
-    const __m256 c10 = lerp8(a0, a1, fx);
-    bytePairsFromWords(w01, a0, a1);
-    const __m256 c01 = lerp8(a0, a1, fx);
-    bytePairsFromWords(w11, a0, a1);
-    const __m256 c11 = lerp8(a0, a1, fx);
-    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
-}
-
-// Eight lanes' x-neighbour pairs of float voxels as two vectors (first, second), from the pairs
-// of lanes 0–3 in `low` and of lanes 4–7 in `high`, as (p0, p1 | p2, p3): loadFloatPairs'
-// shuffles where dx = 1.
-inline void floatPairsFromHalves(__m256 low, __m256 high, __m256& c0, __m256& c1) {
-    c0 = _mm256_castpd_ps(_mm256_permute4x64_pd(
-        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0))),
-        _MM_SHUFFLE(3, 1, 2, 0)));
-    c1 = _mm256_castpd_ps(_mm256_permute4x64_pd(
-        _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
-        _MM_SHUFFLE(3, 1, 2, 0)));
+    __m256 first[4], second[4];
+    bytePairsFromWords(w00, first[0], second[0]);
+    bytePairsFromWords(w10, first[1], second[1]);
+    bytePairsFromWords(w01, first[2], second[2]);
+    bytePairsFromWords(w11, first[3], second[3]);
+    return trilinearFromRows(first, second, fx, fy, fz);
 }
 
 // trilinearFromPairs on float voxels of a blocked copy, as blockedByteTrilinear: each lane's four
@@ -335,23 +333,18 @@ PENUMBRA_ALWAYS_INLINE __m256 blockedFloatTrilinear(const float* blocks, __m256i
             _mm_loadl_epi64(reinterpret_cast<const __m128i*>(blocks + at[l] + offset)));
         return _mm_loadh_pd(first, reinterpret_cast<const double*>(blocks + at[l + 1] + offset));
     };
-    auto row = [&](int offset) {
-        __m256 a0, a1;
-        floatPairsFromHalves(_mm256_castpd_ps(_mm256_set_m128d(two(2, offset), two(0, offset))),
-                             _mm256_castpd_ps(_mm256_set_m128d(two(6, offset), two(4, offset))), a0,
-                             a1);
-        return lerp8(a0, a1, fx);
-    };
-    const __m256 c00 = row(0);
-    const __m256 c10 = row(dy);
-    const __m256 c01 = row(dz);
-    const __m256 c11 = row(dz + dy);
-    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
+    __m256 first[4], second[4];
+    constexpr int offsets[4] = {0, dy, dz, dz + dy};
+    for (int r = 0; r < 4; ++r)
+        floatPairsFromHalves(
+            _mm256_castpd_ps(_mm256_set_m128d(two(2, offsets[r]), two(0, offsets[r]))),
+            _mm256_castpd_ps(_mm256_set_m128d(two(6, offsets[r]), two(4, offsets[r]))), first[r],
+            second[r]);
+    return trilinearFromRows(first, second, fx, fy, fz);
 }
 
 // The trilinear value from the corner pairs at q, q + dy, q + dz and q + dz + dy, each read
-// with loadFloatPairs or loadBytePairs and dx, interpolated in the scalar sampler's order: the
-// one formulation of every vector sampler (in core, blocked, bricked).
+// with loadFloatPairs or loadBytePairs and dx (trilinearFromRows).
 template <typename Voxel, typename Base>
 inline __m256 trilinearFromPairs(const Base& base, __m256i q, __m256i dx, __m256i dy, __m256i dz,
                                  __m256 fx, __m256 fy, __m256 fz) {
@@ -362,16 +355,12 @@ inline __m256 trilinearFromPairs(const Base& base, __m256i q, __m256i dx, __m256
             loadBytePairs(base, at, dx, a0, a1);
     };
     const __m256i qdz = _mm256_add_epi32(q, dz);
-    __m256 a0, a1;
-    pairs(q, a0, a1);
-    const __m256 c00 = lerp8(a0, a1, fx);
-    pairs(_mm256_add_epi32(q, dy), a0, a1);
-    const __m256 c10 = lerp8(a0, a1, fx);
-    pairs(qdz, a0, a1);
-    const __m256 c01 = lerp8(a0, a1, fx);
-    pairs(_mm256_add_epi32(qdz, dy), a0, a1);
-    const __m256 c11 = lerp8(a0, a1, fx);
-    return lerp8(lerp8(c00, c10, fy), lerp8(c01, c11, fy), fz);
+    __m256 first[4], second[4];
+    pairs(q, first[0], second[0]);
+    pairs(_mm256_add_epi32(q, dy), first[1], second[1]);
+    pairs(qdz, first[2], second[2]);
+    pairs(_mm256_add_epi32(qdz, dy), first[3], second[3]);
+    return trilinearFromRows(first, second, fx, fy, fz);
 }
 
 // Entries ti and ti + 1 of the RGBA table for each lane (8 consecutive floats from 4·ti), with 8

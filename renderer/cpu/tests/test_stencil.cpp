@@ -110,15 +110,26 @@ TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
     EXPECT_GT(tapPixels, width * height * 4);
 }
 
+// The vector row kernel's test frame: pixels x0 … x0 + count − 1 of row y, every tap inside a
+// buffer of random entries (nowhere exactly 1).
+struct VectorRow {
+    static constexpr int x0 = 8, count = 80, y = 8, width = x0 + count + 8, height = 17;
+    FrameConstants f;
+    std::vector<float> buffer = randomBuffer(width, height);
+    VectorRow() {
+        Fixture fx;
+        fx.view(40, 25, false, 0.6f);
+        f = prepareFrame(fx.scene, width, height).constants;
+    }
+};
+
 TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
     if (!cpu::haveAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
-    Fixture fx;
-    fx.view(40, 25, false, 0.6f);
-    const int x0 = 8, count = 80, y = 8;
-    const int width = x0 + count + 8, height = 17;
-    FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+    VectorRow row;
+    const int x0 = row.x0, count = row.count, y = row.y, width = row.width;
+    FrameConstants& f = row.f;
     occlusionTapOffsets(0.3f, f.tapX, f.tapY);
-    const std::vector<float> buffer = randomBuffer(width, height);
+    const std::vector<float>& buffer = row.buffer;
     // Depths that sweep the axis taps' offset from about 3 pixels down to 0.3 (it scales as
     // 1/|z|), lane by lane, so that groups of 8 mix stencil lanes and 8-tap lanes; every tap stays
     // inside the buffer, as interiorOcclusionRowAvx2 requires.
@@ -175,12 +186,10 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
 // other than 1 that were computed.
 TEST(OcclusionStencil, VectorRowLeavesOutTheGroupsOutsideTheExtents) {
     if (!cpu::haveAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
-    Fixture fx;
-    fx.view(40, 25, false, 0.6f);
-    const int x0 = 8, count = 80, y = 8;
-    const int width = x0 + count + 8, height = 17;
-    const FrameConstants f = prepareFrame(fx.scene, width, height).constants;
-    const std::vector<float> buffer = randomBuffer(width, height);  // nowhere 1
+    const VectorRow row;
+    const int x0 = row.x0, count = row.count, y = row.y, width = row.width;
+    const FrameConstants& f = row.f;
+    const std::vector<float>& buffer = row.buffer;
     const float zStep = 37.0f;
     std::vector<float> z0(count, -40.0f), zs(count, -0.01f), transmittance(count, 1.0f);
     transmittance[44] = 0.5f;  // the group of pixels 48 … 55: computed although outside
