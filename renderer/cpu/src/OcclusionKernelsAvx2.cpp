@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "OcclusionKernels.h"
+#include "penumbra/render/Platform.h"
 
 namespace penumbra::render::cpu {
 
@@ -185,8 +186,6 @@ void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, flo
 namespace penumbra::render::cpu {
 namespace {
 
-#define PENUMBRA_ALWAYS_INLINE __attribute__((always_inline)) inline
-
 inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
     return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
 }
@@ -201,6 +200,13 @@ inline void floatPairsFromHalves(__m256 low, __m256 high, __m256& first, __m256&
     second = _mm256_castpd_ps(_mm256_permute4x64_pd(
         _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))),
         _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
+// The two bytes at p as one word (first, second in memory order), for _mm_insert_epi16.
+inline int bytePair(const uint8_t* p) {
+    uint16_t v;
+    std::memcpy(&v, p, sizeof v);
+    return static_cast<int>(v);
 }
 
 // Eight lanes' x-neighbour pairs of uint8 voxels as two vectors of floats (first, second, each
@@ -254,11 +260,7 @@ inline void loadBytePairs(const Base& base, __m256i q, __m256i dx, __m256& c0, _
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at),
                        _mm256_sub_epi32(_mm256_add_epi32(q, dx), _mm256_set1_epi32(1)));
-    auto pair = [&](int lane) {
-        uint16_t v;
-        std::memcpy(&v, base(lane) + at[lane], sizeof v);
-        return static_cast<int>(v);
-    };
+    auto pair = [&](int lane) { return bytePair(base(lane) + at[lane]); };
     __m128i words = _mm_cvtsi32_si128(pair(0));
     words = _mm_insert_epi16(words, pair(1), 1);
     words = _mm_insert_epi16(words, pair(2), 2);
@@ -285,25 +287,21 @@ inline __m256 trilinearFromRows(const __m256 (&first)[4], const __m256 (&second)
 // trilinearFromPairs on uint8 voxels of a blocked copy (dx = 1, dy = kBlockEdge, dz =
 // kBlockEdge²): each lane's four pairs, at q, q + 9, q + 81 and q + 90, are read from one
 // address, with the same values and interpolation. Inlined into the step, as marchStep is.
-PENUMBRA_ALWAYS_INLINE __m256 blockedByteTrilinear(const uint8_t* blocks, __m256i q, __m256 fx,
-                                                   __m256 fy, __m256 fz) {
+PENUMBRA_FORCEINLINE __m256 blockedByteTrilinear(const uint8_t* blocks, __m256i q, __m256 fx,
+                                                 __m256 fy, __m256 fz) {
     constexpr int dy = kBlockEdge, dz = kBlockEdge * kBlockEdge;
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
-    auto word = [](const uint8_t* p) {
-        uint16_t v;
-        std::memcpy(&v, p, sizeof v);
-        return static_cast<int>(v);
-    };
     const uint8_t* p = blocks + at[0];
-    __m128i w00 = _mm_cvtsi32_si128(word(p)), w10 = _mm_cvtsi32_si128(word(p + dy)),
-            w01 = _mm_cvtsi32_si128(word(p + dz)), w11 = _mm_cvtsi32_si128(word(p + dz + dy));
+    __m128i w00 = _mm_cvtsi32_si128(bytePair(p)), w10 = _mm_cvtsi32_si128(bytePair(p + dy)),
+            w01 = _mm_cvtsi32_si128(bytePair(p + dz)),
+            w11 = _mm_cvtsi32_si128(bytePair(p + dz + dy));
     auto insert = [&]<int lane>(std::integral_constant<int, lane>) {
         const uint8_t* l = blocks + at[lane];
-        w00 = _mm_insert_epi16(w00, word(l), lane);
-        w10 = _mm_insert_epi16(w10, word(l + dy), lane);
-        w01 = _mm_insert_epi16(w01, word(l + dz), lane);
-        w11 = _mm_insert_epi16(w11, word(l + dz + dy), lane);
+        w00 = _mm_insert_epi16(w00, bytePair(l), lane);
+        w10 = _mm_insert_epi16(w10, bytePair(l + dy), lane);
+        w01 = _mm_insert_epi16(w01, bytePair(l + dz), lane);
+        w11 = _mm_insert_epi16(w11, bytePair(l + dz + dy), lane);
     };
     insert(std::integral_constant<int, 1>{});
     insert(std::integral_constant<int, 2>{});
@@ -322,8 +320,8 @@ PENUMBRA_ALWAYS_INLINE __m256 blockedByteTrilinear(const uint8_t* blocks, __m256
 
 // trilinearFromPairs on float voxels of a blocked copy, as blockedByteTrilinear: each lane's four
 // pairs read with 64-bit loads from one address.
-PENUMBRA_ALWAYS_INLINE __m256 blockedFloatTrilinear(const float* blocks, __m256i q, __m256 fx,
-                                                    __m256 fy, __m256 fz) {
+PENUMBRA_FORCEINLINE __m256 blockedFloatTrilinear(const float* blocks, __m256i q, __m256 fx,
+                                                  __m256 fy, __m256 fz) {
     constexpr int dy = kBlockEdge, dz = kBlockEdge * kBlockEdge;
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at), q);
@@ -367,7 +365,7 @@ inline __m256 trilinearFromPairs(const Base& base, __m256i q, __m256i dx, __m256
 // loads and an 8 × 8 transpose instead of 8 gathers: out[c] holds channel c of entry ti (c < 4)
 // and of entry ti + 1 (c ≥ 4). The same values the gathers would read. Inlined (as marchStep
 // is) so that its loads and shuffles interleave with the other group's work.
-PENUMBRA_ALWAYS_INLINE void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
+PENUMBRA_FORCEINLINE void loadTablePairs(const float* entries, __m256i base, __m256 out[8]) {
     alignas(32) int index[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(index), base);
     __m256 row[8];
@@ -496,14 +494,13 @@ struct BlockedVectorSampler {
 // of passing through memory at every step (GCC 12 kept it out of line: 5 % more instructions
 // in a frame at 256³, docs/performance.md).
 template <typename Voxel, int G, typename Sampler>
-PENUMBRA_ALWAYS_INLINE void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler,
-                                      std::size_t i, int k, const __m256i* first,
-                                      const __m256i* last, const __m256i* hasSteps,
-                                      const __m256* ox, const __m256* oy, const __m256* oz,
-                                      const __m256* sx, const __m256* sy, const __m256* sz,
-                                      const __m256* visibility, __m256* r, __m256* g, __m256* b,
-                                      __m256* a, __m256i* terminated, __m256* transmittance,
-                                      uint64_t& samples) {
+PENUMBRA_FORCEINLINE void marchStep(const MarchContext<Voxel>& c, const Sampler& sampler,
+                                    std::size_t i, int k, const __m256i* first, const __m256i* last,
+                                    const __m256i* hasSteps, const __m256* ox, const __m256* oy,
+                                    const __m256* oz, const __m256* sx, const __m256* sy,
+                                    const __m256* sz, const __m256* visibility, __m256* r,
+                                    __m256* g, __m256* b, __m256* a, __m256i* terminated,
+                                    __m256* transmittance, uint64_t& samples) {
     const __m256i kv = _mm256_set1_epi32(k);
     const __m256 kf = _mm256_set1_ps(static_cast<float>(k));
     __m256i active[G];
