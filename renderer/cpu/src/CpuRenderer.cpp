@@ -961,21 +961,28 @@ class FrameRenderer {
             const Window& b = block[x / kWindowBlock];
             return j >= b.first && j <= b.needed;
         };
-        updateFrom = span.xFrom;
-        while (updateFrom <= span.xTo && !needsUpdate(updateFrom)) {
-            if (!blockMayNeed(updateFrom))
-                updateFrom = (updateFrom / kWindowBlock + 1) * kWindowBlock;  // next block
-            else
-                ++updateFrom;
+        // (A block that leaves the interval out is passed over without reading its pixels.)
+        int x = span.xFrom;
+        for (;;) {
+            if (x > span.xTo) return false;
+            const int blockEnd = std::min(span.xTo, (x / kWindowBlock + 1) * kWindowBlock - 1);
+            if (blockMayNeed(x)) {
+                while (x <= blockEnd && !needsUpdate(x)) ++x;
+                if (x <= blockEnd) break;
+            }
+            x = blockEnd + 1;
         }
-        if (updateFrom > span.xTo) return false;
-        updateTo = span.xTo;
-        while (!needsUpdate(updateTo)) {
-            if (!blockMayNeed(updateTo))
-                updateTo = updateTo / kWindowBlock * kWindowBlock - 1;  // previous block
-            else
-                --updateTo;
+        updateFrom = x;
+        x = span.xTo;  // a needed pixel lies at updateFrom ≤ x, so this scan ends there at latest
+        for (;;) {
+            const int blockStart = x / kWindowBlock * kWindowBlock;
+            if (blockMayNeed(x)) {
+                while (x >= blockStart && !needsUpdate(x)) --x;
+                if (x >= blockStart) break;
+            }
+            x = blockStart - 1;
         }
+        updateTo = x;
         return true;
     }
 
