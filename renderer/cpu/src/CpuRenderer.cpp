@@ -22,6 +22,9 @@
 namespace penumbra::render {
 namespace cpu {
 
+struct StepSpan {
+    int first, last;  // the steps of a block of rays: none if first > last
+};
 struct Window {
     int first;   // B_j(p) may differ from 1 only for j ≥ first
     int needed;  // B_j(p) is read only for j ≤ needed
@@ -51,6 +54,7 @@ struct FrameStorage {
     std::vector<uint8_t> knownTerminated;
     std::vector<int64_t> first, needScratch;
     std::vector<RowSpan> rowSpans;
+    std::vector<StepSpan> blockSteps;
     std::vector<RowScratch> scratch;
     // Which blocks of the blocked copy are transparent under the frame's table (clearBlocks),
     // and what they were found for.
@@ -106,6 +110,7 @@ class FrameRenderer {
           transformScratch_(storage.transformScratch),
           blockWindows_(storage.blockWindows),
           rowSpans_(storage.rowSpans),
+          blockSteps_(storage.blockSteps),
           scratch_(storage.scratch),
           storage_(storage) {
         const VolumeView& volume = coarse ? *coarse : scene.volume;
@@ -474,11 +479,14 @@ class FrameRenderer {
             }
             phase = (phase + 1) % 3;
         });
+        blockSteps_.resize(static_cast<std::size_t>(h) * stepBlocksX());
         onWorkers([&](int worker) {
             constexpr int kRowsPerClaim = 2;
             for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
-                for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y)
+                for (int y = y0; y < std::min(h, y0 + kRowsPerClaim); ++y) {
                     for (int x = 0; x < w; ++x) setUpRay(x, y);
+                    summariseSteps(y);
+                }
             uint64_t samples = 0;
             for (;;) {
                 // (None of the flags changes while any worker runs: only the completions write
@@ -894,10 +902,11 @@ class FrameRenderer {
     // marchRow on pixels [from, to) of row y, their transmittance already reset.
     uint64_t marchPixels(int m, int y, int worker, const float* current, float* transmittance,
                          int from, int to) {
-        if (from >= to) return 0;
         const int w = f_.width;
         const int kA = f_.kFirst + m * f_.occlusionInterval;
         const int kB = std::min(intervalLastStep(f_, m), f_.kLast);
+        withSteps(y, kA, kB, from, to);
+        if (from >= to) return 0;
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
         uint64_t samples = 0;
         const int length = to - from;
@@ -927,6 +936,42 @@ class FrameRenderer {
                     transmittance[x] *= compositePlaneOf(i, current[i], worker);
             }
         return samples;
+    }
+
+    // Per block of kStepBlock pixels of row y, the first and last step of its rays (their plane
+    // or surface step included): so that a march passes over the blocks without steps in its
+    // interval without visiting their pixels (a row's span holds many such at its ends).
+    int stepBlocksX() const { return (f_.width + kStepBlock - 1) / kStepBlock; }
+    void summariseSteps(int y) {
+        const int w = f_.width;
+        const std::size_t rowStart = static_cast<std::size_t>(y) * w;
+        cpu::StepSpan* blocks = blockSteps_.data() + static_cast<std::size_t>(y) * stepBlocksX();
+        for (int b = 0; b < stepBlocksX(); ++b) {
+            cpu::StepSpan span{std::numeric_limits<int>::max(), std::numeric_limits<int>::min()};
+            for (int x = b * kStepBlock; x < std::min(w, (b + 1) * kStepBlock); ++x) {
+                const std::size_t i = rowStart + x;
+                if (rays_.kBegin[i] <= rays_.kEnd[i]) {
+                    span.first = std::min(span.first, rays_.kBegin[i]);
+                    span.last = std::max(span.last, rays_.kEnd[i]);
+                }
+                if (rays_.kHit[i] != kNoHit) {
+                    span.first = std::min(span.first, rays_.kHit[i]);
+                    span.last = std::max(span.last, rays_.kHit[i]);
+                }
+            }
+            blocks[b] = span;
+        }
+    }
+    // [from, to) of row y without the blocks at either end that have no step in [kA, kB].
+    void withSteps(int y, int kA, int kB, int& from, int& to) const {
+        const cpu::StepSpan* blocks =
+            blockSteps_.data() + static_cast<std::size_t>(y) * stepBlocksX();
+        auto stepsIn = [&](int x) {
+            const cpu::StepSpan& b = blocks[x / kStepBlock];
+            return b.first <= kB && b.last >= kA;
+        };
+        while (from < to && !stepsIn(from)) from = (from / kStepBlock + 1) * kStepBlock;
+        while (to > from && !stepsIn(to - 1)) to = (to - 1) / kStepBlock * kStepBlock;
     }
 
     // Pass 2 of a row in interval m, after marchRow(m, y) gave `transmittance`: B_{m+1}(p) while
@@ -1108,6 +1153,8 @@ class FrameRenderer {
     static constexpr int kWindowBlock = 32;
     std::vector<Window>& blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan>& rowSpans_;
+    static constexpr int kStepBlock = 32;
+    std::vector<cpu::StepSpan>& blockSteps_;  // per row, each block's steps (summariseSteps)
     std::vector<RowScratch>& scratch_;
     cpu::FrameStorage& storage_;
     const cpu::BlockedVolume* clearBlocked_ = nullptr;  // with storage_.clearBlocks, if any
