@@ -479,7 +479,7 @@ class FrameRenderer {
             }
             phase = (phase + 1) % 3;
         });
-        blockSteps_.resize(static_cast<std::size_t>(h) * stepBlocksX());
+        blockSteps_.resize(static_cast<std::size_t>(h) * rowBlocks());
         onWorkers([&](int worker) {
             constexpr int kRowsPerClaim = 2;
             for (int y0; (y0 = nextRow.fetch_add(kRowsPerClaim)) < h;)
@@ -631,7 +631,7 @@ class FrameRenderer {
     // interval, or none does), from windows_.
     void summariseNeeds() {
         const int w = f_.width, h = f_.height;
-        const int blocks = (w + kWindowBlock - 1) / kWindowBlock;
+        const int blocks = rowBlocks();
         blockWindows_.assign(static_cast<std::size_t>(h) * blocks,
                              {std::numeric_limits<int>::max(), std::numeric_limits<int>::min()});
         for (int y = 0; y < h; ++y) {
@@ -639,8 +639,7 @@ class FrameRenderer {
             span.last = std::numeric_limits<int>::min();
             for (int x = 0; x < w; ++x) {
                 const Window& wdw = windows_[static_cast<std::size_t>(y) * w + x];
-                Window& block =
-                    blockWindows_[static_cast<std::size_t>(y) * blocks + x / kWindowBlock];
+                Window& block = blockWindows_[static_cast<std::size_t>(y) * blocks + x / kRowBlock];
                 block.first = std::min(block.first, wdw.first);
                 block.needed = std::max(block.needed, wdw.needed);
                 if (wdw.first <= wdw.needed) span.last = std::max(span.last, wdw.needed);
@@ -710,7 +709,7 @@ class FrameRenderer {
     // rows' summaries.
     void applyNeeds(int worker) {
         const int w = f_.width, bw = needBlocksX();
-        const int windowBlocks = (w + kWindowBlock - 1) / kWindowBlock;
+        const int windowBlocks = rowBlocks();
         forWorkerRows(worker, [&](int y) {
             const int* neededRow =
                 blockNeeded_.data() + static_cast<std::size_t>(y / kNeedBlock) * bw;
@@ -723,7 +722,7 @@ class FrameRenderer {
                 const std::size_t i = static_cast<std::size_t>(y) * w + x;
                 Window& window = windows_[i];
                 window.needed = std::min(window.needed, neededRow[x / kNeedBlock]);
-                Window& block = summary[x / kWindowBlock];
+                Window& block = summary[x / kRowBlock];
                 block.needed = std::max(block.needed, window.needed);
                 if (window.first <= window.needed) span.last = std::max(span.last, window.needed);
                 if (!knownTerminated_[i]) continue;
@@ -938,17 +937,16 @@ class FrameRenderer {
         return samples;
     }
 
-    // Per block of kStepBlock pixels of row y, the first and last step of its rays (their plane
+    // Per block of kRowBlock pixels of row y, the first and last step of its rays (their plane
     // or surface step included): so that a march passes over the blocks without steps in its
     // interval without visiting their pixels (a row's span holds many such at its ends).
-    int stepBlocksX() const { return (f_.width + kStepBlock - 1) / kStepBlock; }
     void summariseSteps(int y) {
-        const int w = f_.width;
+        const int w = f_.width, count = rowBlocks();
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
-        cpu::StepSpan* blocks = blockSteps_.data() + static_cast<std::size_t>(y) * stepBlocksX();
-        for (int b = 0; b < stepBlocksX(); ++b) {
+        cpu::StepSpan* blocks = blockSteps_.data() + static_cast<std::size_t>(y) * count;
+        for (int b = 0; b < count; ++b) {
             cpu::StepSpan span{std::numeric_limits<int>::max(), std::numeric_limits<int>::min()};
-            for (int x = b * kStepBlock; x < std::min(w, (b + 1) * kStepBlock); ++x) {
+            for (int x = b * kRowBlock; x < std::min(w, (b + 1) * kRowBlock); ++x) {
                 const std::size_t i = rowStart + x;
                 if (rays_.kBegin[i] <= rays_.kEnd[i]) {
                     span.first = std::min(span.first, rays_.kBegin[i]);
@@ -965,13 +963,13 @@ class FrameRenderer {
     // [from, to) of row y without the blocks at either end that have no step in [kA, kB].
     void withSteps(int y, int kA, int kB, int& from, int& to) const {
         const cpu::StepSpan* blocks =
-            blockSteps_.data() + static_cast<std::size_t>(y) * stepBlocksX();
+            blockSteps_.data() + static_cast<std::size_t>(y) * rowBlocks();
         auto stepsIn = [&](int x) {
-            const cpu::StepSpan& b = blocks[x / kStepBlock];
+            const cpu::StepSpan& b = blocks[x / kRowBlock];
             return b.first <= kB && b.last >= kA;
         };
-        while (from < to && !stepsIn(from)) from = (from / kStepBlock + 1) * kStepBlock;
-        while (to > from && !stepsIn(to - 1)) to = (to - 1) / kStepBlock * kStepBlock;
+        while (from < to && !stepsIn(from)) from = (from / kRowBlock + 1) * kRowBlock;
+        while (to > from && !stepsIn(to - 1)) to = (to - 1) / kRowBlock * kRowBlock;
     }
 
     // Pass 2 of a row in interval m, after marchRow(m, y) gave `transmittance`: B_{m+1}(p) while
@@ -1000,17 +998,17 @@ class FrameRenderer {
             const Window window = windows_[rowStart + x];
             return j >= window.first && j <= window.needed;
         };
-        const int blocks = (w + kWindowBlock - 1) / kWindowBlock;
+        const int blocks = rowBlocks();
         const Window* block = blockWindows_.data() + static_cast<std::size_t>(y) * blocks;
         auto blockMayNeed = [&](int x) {
-            const Window& b = block[x / kWindowBlock];
+            const Window& b = block[x / kRowBlock];
             return j >= b.first && j <= b.needed;
         };
         // (A block that leaves the interval out is passed over without reading its pixels.)
         int x = span.xFrom;
         for (;;) {
             if (x > span.xTo) return false;
-            const int blockEnd = std::min(span.xTo, (x / kWindowBlock + 1) * kWindowBlock - 1);
+            const int blockEnd = std::min(span.xTo, (x / kRowBlock + 1) * kRowBlock - 1);
             if (blockMayNeed(x)) {
                 while (x <= blockEnd && !needsUpdate(x)) ++x;
                 if (x <= blockEnd) break;
@@ -1020,7 +1018,7 @@ class FrameRenderer {
         updateFrom = x;
         x = span.xTo;  // a needed pixel lies at updateFrom ≤ x, so this scan ends there at latest
         for (;;) {
-            const int blockStart = x / kWindowBlock * kWindowBlock;
+            const int blockStart = x / kRowBlock * kRowBlock;
             if (blockMayNeed(x)) {
                 while (x >= blockStart && !needsUpdate(x)) --x;
                 if (x >= blockStart) break;
@@ -1150,10 +1148,12 @@ class FrameRenderer {
     std::vector<int>& blockLastRead_;  // per kNeedBlock² block
     std::vector<int>& blockNeeded_;
     TileTransformScratch& transformScratch_;
-    static constexpr int kWindowBlock = 32;
+    // A row's pixels are summarised kRowBlock at a time (its windows' union, its rays' steps), so
+    // that the update and march ranges are found a block at a time.
+    static constexpr int kRowBlock = 32;
+    int rowBlocks() const { return (f_.width + kRowBlock - 1) / kRowBlock; }
     std::vector<Window>& blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan>& rowSpans_;
-    static constexpr int kStepBlock = 32;
     std::vector<cpu::StepSpan>& blockSteps_;  // per row, each block's steps (summariseSteps)
     std::vector<RowScratch>& scratch_;
     cpu::FrameStorage& storage_;
