@@ -22,9 +22,6 @@
 namespace penumbra::render {
 namespace cpu {
 
-struct StepSpan {
-    int first, last;  // the steps of a block of rays: none if first > last
-};
 struct Window {
     int first;   // B_j(p) may differ from 1 only for j ≥ first
     int needed;  // B_j(p) is read only for j ≤ needed
@@ -54,7 +51,7 @@ struct FrameStorage {
     std::vector<uint8_t> knownTerminated;
     std::vector<int64_t> first, needScratch;
     std::vector<RowSpan> rowSpans;
-    std::vector<StepSpan> blockSteps;
+    std::vector<IntervalRange> blockSteps;  // {first, last} step: none if first > last
     std::vector<RowScratch> scratch;
     // Which blocks of the blocked copy are transparent under the frame's table (clearBlocks),
     // and what they were found for.
@@ -943,9 +940,9 @@ class FrameRenderer {
     void summariseSteps(int y) {
         const int w = f_.width, count = rowBlocks();
         const std::size_t rowStart = static_cast<std::size_t>(y) * w;
-        cpu::StepSpan* blocks = blockSteps_.data() + static_cast<std::size_t>(y) * count;
+        IntervalRange* blocks = blockSteps_.data() + static_cast<std::size_t>(y) * count;
         for (int b = 0; b < count; ++b) {
-            cpu::StepSpan span{std::numeric_limits<int>::max(), std::numeric_limits<int>::min()};
+            IntervalRange span{std::numeric_limits<int>::max(), std::numeric_limits<int>::min()};
             for (int x = b * kRowBlock; x < std::min(w, (b + 1) * kRowBlock); ++x) {
                 const std::size_t i = rowStart + x;
                 if (rays_.kBegin[i] <= rays_.kEnd[i]) {
@@ -962,10 +959,10 @@ class FrameRenderer {
     }
     // [from, to) of row y without the blocks at either end that have no step in [kA, kB].
     void withSteps(int y, int kA, int kB, int& from, int& to) const {
-        const cpu::StepSpan* blocks =
+        const IntervalRange* blocks =
             blockSteps_.data() + static_cast<std::size_t>(y) * rowBlocks();
         auto stepsIn = [&](int x) {
-            const cpu::StepSpan& b = blocks[x / kRowBlock];
+            const IntervalRange& b = blocks[x / kRowBlock];
             return b.first <= kB && b.last >= kA;
         };
         while (from < to && !stepsIn(from)) from = (from / kRowBlock + 1) * kRowBlock;
@@ -1154,7 +1151,7 @@ class FrameRenderer {
     int rowBlocks() const { return (f_.width + kRowBlock - 1) / kRowBlock; }
     std::vector<Window>& blockWindows_;  // per row, the union of each block's windows
     std::vector<RowSpan>& rowSpans_;
-    std::vector<cpu::StepSpan>& blockSteps_;  // per row, each block's steps (summariseSteps)
+    std::vector<IntervalRange>& blockSteps_;  // per row, each block's steps (summariseSteps)
     std::vector<RowScratch>& scratch_;
     cpu::FrameStorage& storage_;
     const cpu::BlockedVolume* clearBlocked_ = nullptr;  // with storage_.clearBlocks, if any
