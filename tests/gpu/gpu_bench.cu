@@ -269,6 +269,13 @@ int main(int argc, char** argv) {
         stats = batched.renderRgba8(scene, 1920, 1080, rgba);
         std::printf("batched: %.3f ms, %d intervals\n", batched.lastGpuMilliseconds(),
                     stats.intervals);
+        // The occlusion updates alone on the same frame: the floor kernel that Nsight compares
+        // with the product's interval kernel.
+        scene.params.shading = Shading::DirectionalOcclusion;
+        scene.params.occlusionInterval = 1;
+        const FrameConstants f = prepareFrame(scene, 1920, 1080).constants;
+        const OcclusionFloor floor = occlusionFloor(f);
+        std::printf("occlusion floor: %.3f ms with a launch per interval\n", floor.perIntervalMs);
         return 0;
     }
     const double bandwidth = copyBandwidthGBs();

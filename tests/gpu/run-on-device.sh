@@ -37,7 +37,7 @@ profile_bench() {
     echo "profile: no ncu on this machine"
     return
   fi
-  for k in "intervalKernel 400" "batchKernel 50"; do
+  for k in "intervalKernel 400" "batchKernel 50" "occlusionOnlyIntervalKernel 400"; do
     set -- $k
     timeout 150 "$ncu" -k "regex:$1" --launch-skip "$2" --launch-count 1 --section SpeedOfLight \
       --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis --section Occupancy \
