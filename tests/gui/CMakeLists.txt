@@ -24,3 +24,7 @@ target_include_directories(gui_section_views PRIVATE ${PROJECT_SOURCE_DIR}/ui/sr
 penumbra_add_qt_test(gui_view_controls test_view_controls.cpp TIMEOUT 300
   LIBS Penumbra::ui Penumbra::synthetic)
 target_include_directories(gui_view_controls PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+
+penumbra_add_qt_test(gui_reopen test_reopen.cpp TIMEOUT 300
+  LIBS Penumbra::ui Penumbra::synthetic Penumbra::project)
+target_include_directories(gui_reopen PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)

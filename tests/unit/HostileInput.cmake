@@ -77,6 +77,22 @@ expect(import-old-dataset-kept 0 "\"volume\":\\[12,10,40\\]" ${P} render --volum
 # that nobody closes. It needs a display (ctest runs under xvfb-run in scripts/test).
 if(DEFINED ENV{DISPLAY})
   expect(screenshot-corrupt-project 1 "corrupt.penumbra" ${P} "${WORK}/corrupt.penumbra" --screenshot "${WORK}/shot.png")
+  # A crashed session's recovery file survives a screenshot of its project, byte for byte
+  # (issue "Daily-use defects" 3.1: it was answered No, taken as Discard, and unlinked).
+  run(${P} new-project --volume "${DATASET}" --horizon "${DATASET}/horizon_1.txt" --out "${WORK}/kept/p.penumbra")
+  file(READ "${WORK}/kept/p.penumbra" manifest)
+  string(REPLACE "\"absorption\": 1.0" "\"absorption\": 0.5" recovery "${manifest}")
+  file(WRITE "${WORK}/kept/.p.penumbra.recovery" "${recovery}")
+  file(SHA256 "${WORK}/kept/.p.penumbra.recovery" before)
+  expect(screenshot-keeps-recovery 0 "did not close p.penumbra cleanly" ${P} "${WORK}/kept/p.penumbra" --screenshot "${WORK}/kept.png")
+  if(NOT EXISTS "${WORK}/kept/.p.penumbra.recovery")
+    message(SEND_ERROR "screenshot-keeps-recovery: the recovery file was removed")
+  else()
+    file(SHA256 "${WORK}/kept/.p.penumbra.recovery" after)
+    if(NOT before STREQUAL after)
+      message(SEND_ERROR "screenshot-keeps-recovery: the recovery file changed")
+    endif()
+  endif()
 else()
   message(WARNING "no DISPLAY: the screenshot case did not run")
 endif()

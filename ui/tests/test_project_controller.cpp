@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <deque>
+#include <fstream>
+#include <iterator>
 
 #include "QtTestSupport.h"
 #include "models/ProjectController.h"
@@ -18,6 +20,11 @@ using namespace penumbra::ui;
 namespace fs = std::filesystem;
 
 namespace {
+
+std::string readFile(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 class FakeWorkspace final : public ProjectWorkspace {
   public:
@@ -190,6 +197,40 @@ class ProjectControllerTest : public QObject {
         QVERIFY(loadProject(manifest).state.transferFunctions.front().opacity.front().opacity !=
                 0.375f);
         controller.close();
+    }
+
+    // Issue "Daily-use defects" 3.1: only Discard removes a crashed session's recovery file. Kept
+    // for later, it outlives an autosave, a save and the close of the project it belongs to.
+    void recoveryKeptForLaterIsNeitherOverwrittenNorRemoved() {
+        const fs::path manifest = scratch_ / "p3b" / "k.penumbra";
+        {
+            FakeWorkspace workspace;
+            auto controller = std::make_unique<ProjectController>(workspace);
+            QVERIFY(controller->openDataset(dataset_));
+            QVERIFY(controller->saveAs(manifest));
+            changeTheTransferFunction(*workspace.session(), 0.375f);
+            QVERIFY(controller->autosaveNow());
+        }
+        const std::string crashed = readFile(recoveryPath(manifest));
+        FakeWorkspace workspace;
+        ProjectController controller(workspace);
+        workspace.answers = {ProjectAnswer::Later};
+        QVERIFY(controller.openProject(manifest));
+        QCOMPARE(workspace.asked, std::vector<ProjectPrompt>{ProjectPrompt::Recover});
+        QVERIFY(workspace.session()->transferFunction().opacity.front().opacity != 0.375f);
+        changeTheTransferFunction(*workspace.session(), 0.125f);
+        QVERIFY(!controller.autosaveNow());
+        workspace.answers = {ProjectAnswer::Save};
+        QVERIFY(controller.maybeSave());
+        controller.close();
+        QCOMPARE(readFile(recoveryPath(manifest)), crashed);
+        // The next session can still recover it.
+        FakeWorkspace next;
+        ProjectController again(next);
+        next.answers = {ProjectAnswer::Yes};
+        QVERIFY(again.openProject(manifest));
+        QCOMPARE(next.session()->transferFunction().opacity.front().opacity, 0.375f);
+        again.close();
     }
 
     // Autosave is due once the interval has passed since the last load, save or autosave, and

@@ -5,6 +5,8 @@
 #include <QStandardPaths>
 #include <QStringList>
 
+#include <algorithm>
+
 #include "penumbra/core/Error.h"
 #include "penumbra/ui/ProjectBridge.h"
 
@@ -179,7 +181,8 @@ bool ProjectController::openProject(const fs::path& path) {
             tr("Penumbra did not close %1 cleanly. Recover the unsaved work autosaved at %2?")
                 .arg(QString::fromStdString(manifest.filename().string()),
                      when.toString(Qt::ISODate)),
-            {ProjectAnswer::Yes, ProjectAnswer::No, ProjectAnswer::Cancel});
+            {ProjectAnswer::Yes, ProjectAnswer::Discard, ProjectAnswer::Later,
+             ProjectAnswer::Cancel});
         if (answer == ProjectAnswer::Cancel) return false;
         if (answer == ProjectAnswer::Yes) {
             try {
@@ -187,9 +190,12 @@ bool ProjectController::openProject(const fs::path& path) {
                 recovered = true;
             } catch (const Error& e) {
                 workspace_.showError(tr("Cannot recover"), QString::fromStdString(e.what()));
+                keepRecovery(manifest);  // unreadable now, but it is the user's only copy
             }
-        } else {
+        } else if (answer == ProjectAnswer::Discard) {
             removeRecovery(manifest);
+        } else {
+            keepRecovery(manifest);  // only an explicit Discard removes unsaved work
         }
     }
     if (!openLoadedState(toOpen, manifest)) return false;
@@ -220,9 +226,10 @@ bool ProjectController::offerUntitledRecovery() {
         ProjectPrompt::Recover,
         tr("Penumbra did not close cleanly. Recover the unsaved work autosaved at %1?")
             .arg(when.toString(Qt::ISODate)),
-        {ProjectAnswer::Yes, ProjectAnswer::No});
+        {ProjectAnswer::Yes, ProjectAnswer::Discard, ProjectAnswer::Later});
+    if (answer == ProjectAnswer::Discard) removeRecovery(manifest);
     if (answer != ProjectAnswer::Yes) {
-        removeRecovery(manifest);
+        if (answer != ProjectAnswer::Discard) keepRecovery(manifest);
         return false;
     }
     try {
@@ -293,7 +300,7 @@ bool ProjectController::saveAs(fs::path manifest) {
         workspace_.showError(tr("Cannot save project"), QString::fromStdString(e.what()));
         return false;
     }
-    removeRecovery(recoveryManifest());  // the untitled or the old project's recovery file
+    removeRecoveryUnlessKept(recoveryManifest());  // the untitled or the old project's file
     if (lock.held()) {
         lock_ = std::move(lock);
         readOnly_ = false;
@@ -323,11 +330,29 @@ bool ProjectController::save() {
         return false;
     }
     baseline_ = state;
-    removeRecovery(manifest_);
+    removeRecoveryUnlessKept(manifest_);
     restartAutosaveClock();
     emit projectChanged();
     workspace_.showStatus(tr("Saved %1").arg(QString::fromStdString(manifest_.string())), 5000);
     return true;
+}
+
+bool ProjectController::recoveryKept(const fs::path& manifest) const {
+    return std::find(keptRecoveries_.begin(), keptRecoveries_.end(), manifest) !=
+           keptRecoveries_.end();
+}
+
+void ProjectController::removeRecoveryUnlessKept(const fs::path& manifest) {
+    if (!recoveryKept(manifest)) removeRecovery(manifest);
+}
+
+void ProjectController::keepRecovery(const fs::path& manifest) {
+    if (!recoveryKept(manifest)) keptRecoveries_.push_back(manifest);
+    workspace_.showStatus(
+        tr("The unsaved work of the earlier session is kept in %1; autosave is off for this "
+           "project until it is recovered or discarded")
+            .arg(QString::fromStdString(recoveryPath(manifest).string())),
+        10000);
 }
 
 void ProjectController::tick() {
@@ -338,7 +363,7 @@ void ProjectController::tick() {
 
 bool ProjectController::autosaveNow() {
     SurveySession* session = workspace_.session();
-    if (!session || readOnly_) return false;
+    if (!session || readOnly_ || recoveryKept(recoveryManifest())) return false;
     const ProjectState state = capture();
     if (!interpretationDiffers(state, baseline_) && state.view == baseline_.view) return false;
     try {
@@ -380,7 +405,7 @@ bool ProjectController::maybeSave() {
             // the interpretation is saved; a lost camera position is not worth a dialog here
         }
     }
-    if (!readOnly_) removeRecovery(recoveryManifest());
+    if (!readOnly_) removeRecoveryUnlessKept(recoveryManifest());
     return true;
 }
 

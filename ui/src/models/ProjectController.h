@@ -21,7 +21,8 @@
 namespace penumbra::ui {
 
 enum class ProjectPrompt { Recover, LockedElsewhere, UnsavedChanges, MissingVolume, Warnings };
-enum class ProjectAnswer { Yes, No, Cancel, Save, Discard, Open, Ok };
+// Later: keep a recovery file for another time (neither recover nor discard it).
+enum class ProjectAnswer { Yes, No, Cancel, Save, Discard, Open, Ok, Later };
 
 class ProjectWorkspace {
   public:
@@ -102,6 +103,10 @@ class ProjectController : public QObject {
     void release();
     std::filesystem::path recoveryManifest() const;
     void restartAutosaveClock() { lastAutosave_ = clock_(); }
+    // The recovery file the user kept for later: this process neither overwrites nor removes it.
+    bool recoveryKept(const std::filesystem::path& manifest) const;
+    void removeRecoveryUnlessKept(const std::filesystem::path& manifest);
+    void keepRecovery(const std::filesystem::path& manifest);
 
     ProjectWorkspace& workspace_;
     std::filesystem::path manifest_;
@@ -112,6 +117,7 @@ class ProjectController : public QObject {
     std::chrono::milliseconds interval_{std::chrono::minutes(5)};
     Clock clock_ = [] { return std::chrono::steady_clock::now(); };
     std::chrono::steady_clock::time_point lastAutosave_;
+    std::vector<std::filesystem::path> keptRecoveries_;
 };
 
 }  // namespace penumbra::ui

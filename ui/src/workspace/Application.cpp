@@ -139,7 +139,7 @@ int runApplication(QApplication& app, const QCommandLineParser& parser) {
                 case MainWindow::Prompt::LockedElsewhere:
                     return QMessageBox::Open;  // read-only: a screenshot changes nothing
                 case MainWindow::Prompt::Recover:
-                    return QMessageBox::No;  // keep the recovery file for the user
+                    return QMessageBox::Ignore;  // keep the recovery file for the user
                 case MainWindow::Prompt::Warnings:
                     return QMessageBox::Ok;
                 default:

@@ -19,12 +19,15 @@
 #include <QMimeData>
 #include <QScreen>
 #include <QSettings>
+#include <QShowEvent>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
+
+#include <utility>
 
 #include <GeographicLib/Config.h>
 #include <OpenImageIO/oiioversion.h>
@@ -340,16 +343,50 @@ void MainWindow::createDocks() {
             frameLabel_->setToolTip(view3D_->pathDescription());
             paramsDock_->showFrameTime(quality, ms, backend, view3D_->frameStats().step);
         });
+    // The layout docks fall back to when a saved one cannot be restored.
+    defaultDockState_ = saveState();
     QSettings settings;
     restoreGeometry(settings.value(QStringLiteral("mainWindow/geometry")).toByteArray());
-    // Without a saved layout, the docks get their first-run sizes once the window is laid out
-    // (QMainWindow::resizeDocks has no effect before that); a project's layout replaces both.
-    defaultDockSizesPending_ =
-        !restoreState(settings.value(QStringLiteral("mainWindow/state")).toByteArray());
-    if (defaultDockSizesPending_)
+    // The dock layout waits for the window to be shown (a project's layout replaces this one).
+    pendingDockState_ = settings.value(QStringLiteral("mainWindow/state")).toByteArray();
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+    QMainWindow::showEvent(event);
+    // Once the window is mapped and has its size: QMainWindow::restoreState on a hidden window
+    // that is to be maximised keeps a copy of the layout to apply later, and a second restore
+    // before the window is shown frees the items that copy points to (Qt 6.4 then crashes in
+    // the first layout). So a layout is restored once, and only on a visible window.
+    if (pendingDockState_)
         QTimer::singleShot(0, this, [this] {
-            if (defaultDockSizesPending_) applyDefaultDockSizes();
+            if (isVisible()) applyPendingDockState();
         });
+}
+
+void MainWindow::applyPendingDockState() {
+    if (!pendingDockState_) return;
+    const QByteArray state = *std::exchange(pendingDockState_, std::nullopt);
+    if (state.isEmpty()) {
+        // No saved layout: the first-run sizes (QMainWindow::resizeDocks needs a laid-out window).
+        applyDefaultDockSizes();
+        return;
+    }
+    // A layout that does not restore, or that leaves the 3D view too small to use (saved on a far
+    // larger screen), is dropped for the default one.
+    const QSize minimum3d(240, 180);
+    const bool restored = restoreState(state);
+    const QSize central = centralWidget()->size();
+    if (restored && central.width() >= minimum3d.width() && central.height() >= minimum3d.height())
+        return;
+    restoreState(defaultDockState_);
+    applyDefaultDockSizes();
+    statusBar()->showMessage(
+        restored ? tr("The saved dock layout leaves the 3D view %1 × %2 pixels in this window: "
+                      "using the default layout")
+                       .arg(central.width())
+                       .arg(central.height())
+                 : tr("The saved dock layout could not be read: using the default layout"),
+        10000);
 }
 
 std::vector<QDockWidget*> MainWindow::docks() const {
@@ -409,7 +446,6 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
 }
 
 void MainWindow::applyDefaultDockSizes() {
-    defaultDockSizesPending_ = false;
     // The slice views a third of the height (the dock layout would otherwise leave them their
     // minimum and give the rest to the 3D view), the transfer-function curve half of the
     // right-hand column, the base map half of the left-hand one.
@@ -443,7 +479,7 @@ QMessageBox::StandardButton MainWindow::ask(Prompt prompt, const QString& text,
         box.button(QMessageBox::Open)->setText(tr("Open Read-Only"));
     if (prompt == Prompt::Recover) {
         box.button(QMessageBox::Yes)->setText(tr("Recover"));
-        box.button(QMessageBox::No)->setText(tr("Discard"));
+        box.button(QMessageBox::Ignore)->setText(tr("Keep for Later"));
     }
     return static_cast<QMessageBox::StandardButton>(box.exec());
 }
@@ -540,12 +576,17 @@ QByteArray MainWindow::layoutGeometry() const {
 }
 
 QByteArray MainWindow::layoutState() const {
+    // A layout not restored yet (the window not shown since) is still the one to keep.
+    if (pendingDockState_ && !pendingDockState_->isEmpty()) return *pendingDockState_;
     return saveState();
 }
 
 void MainWindow::restoreLayout(const QByteArray& geometry, const QByteArray& state) {
-    restoreGeometry(geometry);
-    if (restoreState(state)) defaultDockSizesPending_ = false;
+    if (!geometry.isEmpty() && !restoreGeometry(geometry))
+        statusBar()->showMessage(tr("The project's saved window size could not be read"), 8000);
+    if (state.isEmpty()) return;  // a project saved without a layout keeps the current one
+    pendingDockState_ = state;
+    if (isVisible()) applyPendingDockState();
 }
 
 ProjectAnswer MainWindow::ask(ProjectPrompt prompt, const QString& text,
@@ -557,7 +598,8 @@ ProjectAnswer MainWindow::ask(ProjectPrompt prompt, const QString& text,
         {ProjectAnswer::Save, QMessageBox::Save},
         {ProjectAnswer::Discard, QMessageBox::Discard},
         {ProjectAnswer::Open, QMessageBox::Open},
-        {ProjectAnswer::Ok, QMessageBox::Ok}};
+        {ProjectAnswer::Ok, QMessageBox::Ok},
+        {ProjectAnswer::Later, QMessageBox::Ignore}};
     auto buttonOf = [](ProjectAnswer a) {
         for (const auto& [answer, button] : kButtons)
             if (answer == a) return button;
@@ -766,7 +808,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     }
     QSettings settings;
     settings.setValue(QStringLiteral("mainWindow/geometry"), saveGeometry());
-    settings.setValue(QStringLiteral("mainWindow/state"), saveState());
+    settings.setValue(QStringLiteral("mainWindow/state"), layoutState());
     autosave_.stop();
     controller_->close();
     event->accept();

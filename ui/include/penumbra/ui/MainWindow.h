@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include <vector>
 
@@ -126,6 +127,7 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     bool exportView(const QString& view, const QString& path, int width = 0, int height = 0);
 
   protected:
+    void showEvent(QShowEvent* event) override;
     void closeEvent(QCloseEvent* event) override;
     void dragEnterEvent(QDragEnterEvent* event) override;
     void dropEvent(QDropEvent* event) override;
@@ -171,7 +173,11 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     QMenu* viewMenu_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QToolBar* toolBar_ = nullptr;
-    bool defaultDockSizesPending_ = false;
+    // The dock layout to restore once the window is shown (empty: the first-run sizes), and the
+    // default layout a saved one that cannot be restored falls back to.
+    std::optional<QByteArray> pendingDockState_;
+    QByteArray defaultDockState_;
+    void applyPendingDockState();
     QDialog* shortcutsDialog_ = nullptr;  // made on first use, then shown again
     QLabel* cursorLabel_ = nullptr;
     QLabel* frameLabel_ = nullptr;
