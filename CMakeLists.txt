@@ -67,7 +67,9 @@ target_include_directories(Penumbra::OpenImageIO INTERFACE ${OIIO_INCLUDE_DIR})
 target_link_libraries(Penumbra::OpenImageIO INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY})
 
 # Debian's serial HDF5 (libhdf5-dev), through CMake's FindHDF5; only the C library is used.
+# zlib decodes the store's deflated chunks (the reader checks their sizes itself).
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)
 add_library(Penumbra::HDF5 INTERFACE IMPORTED)
 target_include_directories(Penumbra::HDF5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(Penumbra::HDF5 INTERFACE ${HDF5_C_LIBRARIES})

@@ -1,5 +1,7 @@
 #include "penumbra/core/AtomicFile.h"
 
+#include <sys/stat.h>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -130,9 +132,15 @@ void writeFileAtomically(const std::filesystem::path& target, std::string_view c
     writer.commit();
 }
 
-std::string readTextFile(const std::filesystem::path& path) {
+std::string readTextFile(const std::filesystem::path& path, std::size_t limit) {
     // Never blocks: a FIFO or a folder is refused before anything is read.
     const int fd = openRegularFileForReading(path);
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && static_cast<uintmax_t>(st.st_size) > limit) {
+        ::close(fd);
+        throw Error(path.string(), "is " + std::to_string(st.st_size) + " bytes, larger than the " +
+                                       std::to_string(limit) + " bytes allowed for it");
+    }
     std::string contents;
     char buffer[65536];
     for (;;) {
@@ -144,10 +152,22 @@ std::string readTextFile(const std::filesystem::path& path) {
             throw Error(path.string(), problem);
         }
         if (n == 0) break;
+        if (contents.size() + static_cast<std::size_t>(n) > limit) {  // grew while being read
+            ::close(fd);
+            throw Error(path.string(), "grew past the " + std::to_string(limit) +
+                                           " bytes allowed for it while being read");
+        }
         contents.append(buffer, static_cast<std::size_t>(n));
     }
     ::close(fd);
     return contents;
+}
+
+std::string readTextDocument(const std::filesystem::path& path, std::size_t limit) {
+    std::string text = readTextFile(path, limit);
+    if (text.find('\0') != std::string::npos)
+        throw Error(path.string(), "holds NUL bytes: not a text file (damaged?)");
+    return text;
 }
 
 void syncDirectory(const std::filesystem::path& folder) {

@@ -122,6 +122,43 @@ HorizonGrid decodeGrid(const std::string& bytes, const std::string& file) {
     return g;
 }
 
+// The bytes of a grid file of this survey's size (encodeGrid), the most a grid file is read for.
+std::size_t gridFileBytes(const Survey& survey) {
+    const auto n = static_cast<std::size_t>(std::max(0, survey.inlines.count())) *
+                   static_cast<std::size_t>(std::max(0, survey.crosslines.count()));
+    return 32 + 5 * n + 8;
+}
+
+// A grid file the manifest names, as a path inside the project's horizons folder: a relative
+// path below it, with no ".." and no link out (issue "Daily-use defects" 3.2). Refused before
+// the file is touched, with the same words whether or not it exists.
+fs::path confinedGridFile(const fs::path& manifest, const std::string& named) {
+    const fs::path given(named);
+    const auto outside = [&](const std::string& why) {
+        return Error(manifest.string(), "horizon grid '" + named + "' " + why +
+                                            ": a project reads grids only from its own " +
+                                            kHorizonFolder + " folder");
+    };
+    if (named.empty() || given.is_absolute()) throw outside("is an absolute path");
+    for (const fs::path& part : given)
+        if (part == "..") throw outside("leaves its folder");
+    const fs::path normal = given.lexically_normal();
+    if (normal.empty() || *normal.begin() != kHorizonFolder ||
+        std::distance(normal.begin(), normal.end()) != 2)
+        throw outside("is not a file in the horizons folder");
+    const fs::path folder = projectFolder(manifest) / kHorizonFolder;
+    const fs::path file = projectFolder(manifest) / normal;
+    std::error_code ec;
+    if (fs::is_symlink(folder, ec) || fs::is_symlink(file, ec))
+        throw outside("is reached through a symbolic link");
+    return file;
+}
+
+// A manifest's text: at most 64 MiB (a project of 20 000 horizons writes about 10 MiB).
+std::string readManifestText(const fs::path& file) {
+    return readTextDocument(file, std::size_t(64) << 20);
+}
+
 // --- Typed access with messages that name the manifest ------------------------------------------
 
 struct Reader {
@@ -587,10 +624,11 @@ LoadedProject parseWithReader(const std::string& text, const fs::path& manifest,
                             {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
                     }
                 ph.tracker = trackerFromJson(hj.contains("tracker") ? hj["tracker"] : json(), r);
-                const fs::path gridFile =
-                    projectFolder(manifest) / r.text(r.field(hj, "grid"), "file");
+                const std::string named = r.text(r.field(hj, "grid"), "file");
                 try {
-                    h.grid = decodeGrid(readTextFile(gridFile), gridFile.string());
+                    const fs::path gridFile = confinedGridFile(manifest, named);
+                    h.grid = decodeGrid(readTextFile(gridFile, gridFileBytes(s.survey)),
+                                        gridFile.string());
                     checkGridMatchesSurvey(h.grid, s.survey, gridFile.string());
                     s.horizons.push_back(std::move(ph));
                 } catch (const Error& e) {
@@ -682,12 +720,12 @@ LoadedProject parseProject(const std::string& text, const fs::path& manifest) {
 LoadedProject loadProject(const fs::path& manifest) {
     std::error_code ec;
     if (!fs::exists(manifest, ec)) throw Error(manifest.string(), "project file not found");
-    return parseWithReader(readTextFile(manifest), manifest, Reader{manifest.string()});
+    return parseWithReader(readManifestText(manifest), manifest, Reader{manifest.string()});
 }
 
 LoadedProject loadRecovery(const fs::path& manifest) {
     const fs::path file = recoveryPath(manifest);
-    return parseWithReader(readTextFile(file), manifest, Reader{file.string()});
+    return parseWithReader(readManifestText(file), manifest, Reader{file.string()});
 }
 
 }  // namespace penumbra

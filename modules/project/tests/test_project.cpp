@@ -309,5 +309,82 @@ TEST(Project, FullDiskGivesAClearErrorAndKeepsTheOldProject) {
     EXPECT_EQ(loaded.state, old);
 }
 
+// Issue "Daily-use defects" 3.2: the grid files a manifest names stay inside the project's
+// horizons folder. Each way out is refused before the file is opened, with the same words
+// whether the target exists or not, and the horizon's entry is kept aside (not loaded, not lost).
+TEST(Project, GridPathsOutsideTheProjectFolderAreRefused) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p" / "p.penumbra";
+    saveProject(manifest, test::richProjectState(manifest, 3));
+    const auto original = nlohmann::json::parse(readTextFile(manifest));
+    const std::string good = original["horizons"][0]["grid"]["file"].get<std::string>();
+    // A real grid outside the project, and a link to it inside the horizons folder.
+    fs::create_directories(dir / "x");
+    fs::copy_file(manifest.parent_path() / good, dir / "x" / "secret.phz");
+    fs::create_symlink(dir / "x" / "secret.phz", manifest.parent_path() / "horizons" / "link.phz");
+    struct Case {
+        std::string file, message;
+    };
+    const Case cases[] = {
+        {"../x/secret.phz", "leaves its folder"},
+        {"horizons/../../x/secret.phz", "leaves its folder"},
+        {"horizons/../" + good, "leaves its folder"},
+        {"horizons/sub/../../../x/secret.phz", "leaves its folder"},
+        {"p.penumbra", "is not a file in the horizons folder"},
+        {"horizons/sub/" + fs::path(good).filename().string(),
+         "is not a file in the horizons folder"},
+        {fs::absolute(dir / "x" / "secret.phz").string(), "is an absolute path"},
+        {"/etc/passwd", "is an absolute path"},
+        {"/etc/no-such-file", "is an absolute path"},
+        {"horizons/link.phz", "is reached through a symbolic link"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        auto j = original;
+        j["horizons"][0]["grid"]["file"] = c.file;
+        writeFileAtomically(manifest, j.dump(2));
+        const LoadedProject loaded = loadProject(manifest);
+        ASSERT_EQ(loaded.warnings.size(), 1u);
+        EXPECT_EQ(loaded.warnings[0].kind, ProjectWarning::Kind::BadHorizon);
+        EXPECT_NE(loaded.warnings[0].message.find(c.message), std::string::npos)
+            << loaded.warnings[0].message;
+        EXPECT_EQ(loaded.state.horizons.size(), 1u);  // the other horizon loads
+        EXPECT_EQ(loaded.state.unloadedHorizons.size(), 1u);
+    }
+    // A grid folder that is itself a link out of the project.
+    auto j = original;
+    writeFileAtomically(manifest, j.dump(2));
+    fs::rename(manifest.parent_path() / "horizons", dir / "x" / "horizons");
+    fs::create_directory_symlink(dir / "x" / "horizons", manifest.parent_path() / "horizons");
+    const LoadedProject linked = loadProject(manifest);
+    ASSERT_EQ(linked.warnings.size(), 2u);
+    EXPECT_NE(linked.warnings[0].message.find("symbolic link"), std::string::npos)
+        << linked.warnings[0].message;
+}
+
+// Issue "Daily-use defects" 3.6: sizes are checked before reading. A sparse 10 GB grid file, and
+// a manifest padded with gigabytes of NUL bytes, are refused at once, without reading them.
+TEST(Project, HugeGridsAndPaddedManifestsAreRefusedBeforeReading) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    saveProject(manifest, test::richProjectState(manifest, 4));
+    const auto j = nlohmann::json::parse(readTextFile(manifest));
+    const fs::path grid = dir / j["horizons"][0]["grid"]["file"].get<std::string>();
+    fs::resize_file(grid, uintmax_t(10) << 30);  // sparse: no disk, no time
+    const LoadedProject loaded = loadProject(manifest);
+    ASSERT_EQ(loaded.warnings.size(), 1u);
+    EXPECT_NE(loaded.warnings[0].message.find("larger than the"), std::string::npos)
+        << loaded.warnings[0].message;
+
+    const fs::path padded = dir / "padded.penumbra";
+    fs::copy_file(manifest, padded);
+    fs::resize_file(padded, fs::file_size(padded) + 4096);
+    EXPECT_NE(errorOf([&] { loadProject(padded); }).find("holds NUL bytes: not a text file"),
+              std::string::npos);
+    fs::resize_file(padded, uintmax_t(10) << 30);
+    EXPECT_NE(errorOf([&] { loadProject(padded); }).find("larger than the 67108864 bytes"),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace penumbra

@@ -44,7 +44,7 @@ void checkManifest(const fs::path& folder) {
                     std::string("not a complete Penumbra dataset: no ") + kDatasetManifestName +
                         " (the write that made it was interrupted, or it predates dataset "
                         "manifests); import or generate it again");
-    const std::string text = readTextFile(manifest);
+    const std::string text = readTextDocument(manifest, std::size_t(16) << 20);
     const auto j = nlohmann::json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.is_object() || j.value("format", "") != kManifestFormat ||
         !j.contains("files") || !j["files"].is_array())

@@ -185,6 +185,14 @@ TEST(Dataset, IncompleteFoldersAreNeverOpened) {
     expectRefused(dir / "no-manifest", "not a complete Penumbra dataset");
     expectRefused(dir / "no-manifest" / kVolumeFileName, "not a complete Penumbra dataset");
     EXPECT_NO_THROW(openDataset(dir / "ds" / kVolumeFileName));
+    // Issue "Daily-use defects" 3.6: a manifest followed by NUL bytes, a few or 10 GB of them
+    // (sparse), is refused at once, without reading the padding.
+    fs::copy(dir / "ds", dir / "padded", fs::copy_options::recursive);
+    const fs::path manifest = dir / "padded" / kDatasetManifestName;
+    fs::resize_file(manifest, fs::file_size(manifest) + 64);
+    expectRefused(dir / "padded", "holds NUL bytes");
+    fs::resize_file(manifest, uintmax_t(10) << 30);
+    expectRefused(dir / "padded", "larger than the 16777216 bytes allowed");
 }
 
 // Kills during an import over an existing dataset, at every step of the folder swap and at every

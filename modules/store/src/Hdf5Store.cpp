@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstring>
@@ -230,8 +231,34 @@ void writeStatistics(hid_t file, const VolumeStatistics& st, const fs::path& pat
           path, "writing the histogram");
 }
 
+// A store holds its own data only. Each step of `name` must be a hard link, checked before
+// anything follows it: an external link reads another file (or blocks forever opening a FIFO),
+// and a soft link can point anywhere in the file.
+void requireOwnObject(hid_t root, const std::string& name, const fs::path& path) {
+    std::string prefix;
+    for (std::size_t begin = 0; begin <= name.size();) {
+        std::size_t end = name.find('/', begin);
+        if (end == std::string::npos) end = name.size();
+        prefix += (prefix.empty() ? "" : "/") + name.substr(begin, end - begin);
+        begin = end + 1;
+        if (H5Lexists(root, prefix.c_str(), H5P_DEFAULT) <= 0) {
+            H5Eclear2(H5E_DEFAULT);
+            throw Error(path.string(), "'" + prefix + "' is missing");
+        }
+        H5L_info_t info{};
+        if (H5Lget_info(root, prefix.c_str(), &info, H5P_DEFAULT) < 0)
+            throw Error(path.string(), "cannot read the link '" + prefix + "': " + hdf5Message());
+        if (info.type != H5L_TYPE_HARD)
+            throw Error(path.string(),
+                        "'" + prefix + "' is " +
+                            (info.type == H5L_TYPE_EXTERNAL ? "an external link to another file"
+                                                            : "a soft link") +
+                            ": a volume store must hold its own data, so it is refused");
+    }
+}
+
 VolumeStatistics readStatistics(hid_t file, const fs::path& path) {
-    if (H5Lexists(file, "statistics", H5P_DEFAULT) <= 0) badAttribute(path, "statistics");
+    requireOwnObject(file, "statistics/histogram", path);
     Handle group(H5Gopen2(file, "statistics", H5P_DEFAULT), H5Gclose);
     if (!group.valid()) badAttribute(path, "statistics");
     VolumeStatistics st;
@@ -240,11 +267,14 @@ VolumeStatistics readStatistics(hid_t file, const fs::path& path) {
     st.mean = readDouble(group.get(), "mean", path);
     st.rms = readDouble(group.get(), "rms", path);
     st.count = static_cast<uint64_t>(readInteger(group.get(), "count", path));
-    Handle data(H5Lexists(group.get(), "histogram", H5P_DEFAULT) > 0
-                    ? H5Dopen2(group.get(), "histogram", H5P_DEFAULT)
-                    : H5I_INVALID_HID,
-                H5Dclose);
+    Handle data(H5Dopen2(group.get(), "histogram", H5P_DEFAULT), H5Dclose);
     if (!data.valid()) badAttribute(path, "statistics/histogram");
+    {
+        // Read whole as stored: a filtered or chunked histogram is not one this writer makes.
+        Handle create(H5Dget_create_plist(data.get()), H5Pclose);
+        if (!create.valid() || H5Pget_layout(create.get()) != H5D_CONTIGUOUS)
+            badAttribute(path, "statistics/histogram");
+    }
     Handle space(H5Dget_space(data.get()), H5Sclose);
     const hssize_t bins = H5Sget_simple_extent_npoints(space.get());
     if (H5Sget_simple_extent_ndims(space.get()) != 1 || bins < 1 || bins > (1 << 20))
@@ -337,9 +367,14 @@ class Hdf5Store final : public VolumeStore {
         layout_.levels.assign(expected.begin(), expected.begin() + levelCount);
         for (int level = 0; level < levelCount; ++level) {
             const std::string name = levelName(level);
-            if (H5Lexists(root, "levels", H5P_DEFAULT) <= 0 ||
-                H5Lexists(root, name.c_str(), H5P_DEFAULT) <= 0)
+            try {
+                requireOwnObject(root, name, path);
+            } catch (const Error& e) {
+                if (H5Lexists(root, "levels", H5P_DEFAULT) > 0 &&
+                    std::string(e.what()).find("is missing") == std::string::npos)
+                    throw;
                 throw Error(path.string(), "level " + std::to_string(level) + " is missing");
+            }
             Handle data = checked(H5Dopen2(root, name.c_str(), H5P_DEFAULT), H5Dclose, path,
                                   "cannot open level " + std::to_string(level));
             Handle space(H5Dget_space(data.get()), H5Sclose);
@@ -364,6 +399,7 @@ class Hdf5Store final : public VolumeStore {
                 chunk[1] == 0 || chunk[2] == 0)
                 throw Error(path.string(), "level " + std::to_string(level) + " is not chunked");
             chunks_.push_back({int64_t(chunk[0]), int64_t(chunk[1]), int64_t(chunk[2])});
+            filters_.push_back(levelFilters(create.get(), level));
             levels_.push_back(std::move(data));
         }
         statistics_ = readStatistics(root, path);
@@ -401,10 +437,16 @@ class Hdf5Store final : public VolumeStore {
         int64_t run = std::min(box.size[2], chunk[2]);
         if (box.size[2] >= chunk[2]) run *= std::min(box.size[1], chunk[1]);
         const bool thin = box.size[0] * 4 <= chunk[0];
-        if (!(thin && run * int64_t(voxelBytes(layout_.type)) >= 4096) && box.voxelCount() > 0) {
+        // A filtered chunk is decoded here, never by HDF5, whose decoding trusts a chunk's
+        // decoded size (issue "Daily-use defects" 3.4): so filtered levels read by whole chunks.
+        if (filters_[std::size_t(level)].any() ||
+            (!(thin && run * int64_t(voxelBytes(layout_.type)) >= 4096) && box.voxelCount() > 0)) {
             readByChunks(level, box, out);
             return;
         }
+        forEachChunk(level, box, [&](const std::array<int64_t, 3>& index) {
+            storedChunk(level, index);  // checks that it holds a whole chunk
+        });
         Handle memSpace = memorySpace(box, path_);
         check(H5Dread(data, memoryType(layout_.type), memSpace.get(), fileSpace.get(), H5P_DEFAULT,
                       out),
@@ -412,12 +454,36 @@ class Hdf5Store final : public VolumeStore {
     }
 
   private:
-    void readByChunks(int level, const VoxelBox& box, std::byte* out) const {
-        const VolumeShape& shape = layout_.levels[static_cast<std::size_t>(level)];
-        const std::array<int64_t, 3> dims{shape.inlines, shape.crosslines, shape.samples};
+    // The filters a level's chunks went through: none, deflate, or shuffle then deflate (what
+    // the writer makes); any other pipeline is refused at open.
+    struct Filters {
+        int shuffle = -1, deflate = -1;  // index in the pipeline, or -1
+        bool any() const { return shuffle >= 0 || deflate >= 0; }
+    };
+
+    Filters levelFilters(hid_t create, int level) const {
+        Filters f;
+        const int count = H5Pget_nfilters(create);
+        for (int i = 0; i < count; ++i) {
+            unsigned flags = 0, config = 0;
+            std::size_t values = 0;
+            char name[64] = {};
+            const H5Z_filter_t id = H5Pget_filter2(create, unsigned(i), &flags, &values, nullptr,
+                                                   sizeof name, name, &config);
+            if (id == H5Z_FILTER_SHUFFLE && i == 0 && count == 2)
+                f.shuffle = i;
+            else if (id == H5Z_FILTER_DEFLATE && i == count - 1)
+                f.deflate = i;
+            else
+                throw Error(path_.string(), "level " + std::to_string(level) +
+                                                " uses an HDF5 filter this reader does not know");
+        }
+        return f;
+    }
+
+    template <typename Visit>
+    void forEachChunk(int level, const VoxelBox& box, Visit&& visit) const {
         const std::array<int64_t, 3>& chunk = chunks_[static_cast<std::size_t>(level)];
-        const std::size_t bytes = voxelBytes(layout_.type);
-        std::vector<std::byte> buffer(std::size_t(chunk[0] * chunk[1] * chunk[2]) * bytes);
         std::array<int64_t, 3> first{}, last{};
         for (int a = 0; a < 3; ++a) {
             first[a] = box.begin[a] / chunk[a];
@@ -425,44 +491,142 @@ class Hdf5Store final : public VolumeStore {
         }
         for (int64_t i = first[0]; i <= last[0]; ++i)
             for (int64_t j = first[1]; j <= last[1]; ++j)
-                for (int64_t k = first[2]; k <= last[2]; ++k) {
-                    // The chunk's voxels (clipped at the level's far edges), then the overlap.
-                    VoxelBox whole{{i * chunk[0], j * chunk[1], k * chunk[2]}, {}};
-                    for (int a = 0; a < 3; ++a)
-                        whole.size[a] = std::min(chunk[a], dims[a] - whole.begin[a]);
-                    Handle fileSpace =
-                        selectBox(levels_[std::size_t(level)].get(), whole, shape, path_, level);
-                    Handle memSpace = memorySpace(whole, path_);
-                    check(H5Dread(levels_[std::size_t(level)].get(), memoryType(layout_.type),
-                                  memSpace.get(), fileSpace.get(), H5P_DEFAULT, buffer.data()),
-                          path_, "cannot read level " + std::to_string(level) + " (damaged file?)");
-                    std::array<int64_t, 3> lo{}, hi{};
-                    for (int a = 0; a < 3; ++a) {
-                        lo[a] = std::max(whole.begin[a], box.begin[a]);
-                        hi[a] =
-                            std::min(whole.begin[a] + whole.size[a], box.begin[a] + box.size[a]);
-                    }
-                    const std::size_t runBytes = std::size_t(hi[2] - lo[2]) * bytes;
-                    for (int64_t il = lo[0]; il < hi[0]; ++il)
-                        for (int64_t xl = lo[1]; xl < hi[1]; ++xl) {
-                            const int64_t from =
-                                ((il - whole.begin[0]) * whole.size[1] + (xl - whole.begin[1])) *
-                                    whole.size[2] +
-                                (lo[2] - whole.begin[2]);
-                            const int64_t to =
-                                ((il - box.begin[0]) * box.size[1] + (xl - box.begin[1])) *
-                                    box.size[2] +
-                                (lo[2] - box.begin[2]);
-                            std::memcpy(out + std::size_t(to) * bytes,
-                                        buffer.data() + std::size_t(from) * bytes, runBytes);
-                        }
+                for (int64_t k = first[2]; k <= last[2]; ++k) visit({i, j, k});
+    }
+
+    std::string chunkName(int level, const std::array<int64_t, 3>& index) const {
+        return "brick (" + std::to_string(index[0]) + ", " + std::to_string(index[1]) + ", " +
+               std::to_string(index[2]) + ") of level " + std::to_string(level);
+    }
+
+    std::size_t chunkBytes(int level) const {
+        const std::array<int64_t, 3>& c = chunks_[static_cast<std::size_t>(level)];
+        return std::size_t(c[0] * c[1] * c[2]) * voxelBytes(layout_.type);
+    }
+
+    // A chunk's stored size and filter mask, checked against what a chunk of this level can
+    // be: exactly a chunk unfiltered, at most deflate's bound for a chunk compressed.
+    struct Stored {
+        unsigned mask = 0;
+        std::size_t bytes = 0;
+    };
+    Stored storedChunk(int level, const std::array<int64_t, 3>& index) const {
+        const std::array<int64_t, 3>& c = chunks_[static_cast<std::size_t>(level)];
+        const hsize_t offset[3] = {hsize_t(index[0] * c[0]), hsize_t(index[1] * c[1]),
+                                   hsize_t(index[2] * c[2])};
+        unsigned mask = 0;
+        haddr_t address = HADDR_UNDEF;
+        hsize_t size = 0;
+        if (H5Dget_chunk_info_by_coord(levels_[std::size_t(level)].get(), offset, &mask, &address,
+                                       &size) < 0)
+            throw Error(path_.string(),
+                        "cannot find " + chunkName(level, index) + ": " + hdf5Message());
+        if (address == HADDR_UNDEF || size == 0)
+            throw Error(path_.string(), chunkName(level, index) + " is missing (damaged file)");
+        const Filters& f = filters_[std::size_t(level)];
+        const bool deflated = f.deflate >= 0 && !(mask & (1u << f.deflate));
+        const std::size_t whole = chunkBytes(level);
+        if (deflated ? size > compressBound(uLong(whole)) : size != whole)
+            throw Error(path_.string(),
+                        chunkName(level, index) + " is stored in " + std::to_string(size) +
+                            " bytes, where a brick of " + std::to_string(whole) + " bytes " +
+                            (deflated ? "compresses to at most " +
+                                            std::to_string(compressBound(uLong(whole)))
+                                      : std::string("needs exactly that")) +
+                            " (damaged file)");
+        return {mask, std::size_t(size)};
+    }
+
+    // One whole chunk into `out` (chunkBytes(level)), decoded here: the stored bytes read raw,
+    // inflated into exactly a chunk (a stream that ends short of it, or holds more, is damage,
+    // not a smaller or larger brick), then un-shuffled.
+    void readChunk(int level, const std::array<int64_t, 3>& index, std::byte* out,
+                   std::vector<std::byte>& raw, std::vector<std::byte>& inflated) const {
+        const Stored stored = storedChunk(level, index);
+        const Filters& f = filters_[std::size_t(level)];
+        const std::array<int64_t, 3>& c = chunks_[static_cast<std::size_t>(level)];
+        const hsize_t offset[3] = {hsize_t(index[0] * c[0]), hsize_t(index[1] * c[1]),
+                                   hsize_t(index[2] * c[2])};
+        const bool deflated = f.deflate >= 0 && !(stored.mask & (1u << f.deflate));
+        const bool shuffled = f.shuffle >= 0 && !(stored.mask & (1u << f.shuffle));
+        const std::size_t whole = chunkBytes(level);
+        raw.resize(stored.bytes);
+        uint32_t mask = 0;
+        check(H5Dread_chunk(levels_[std::size_t(level)].get(), H5P_DEFAULT, offset, &mask,
+                            raw.data()),
+              path_, "cannot read " + chunkName(level, index) + " (damaged file?)");
+        std::byte* decoded = shuffled ? (inflated.resize(whole), inflated.data()) : out;
+        if (deflated) {
+            z_stream z{};
+            if (inflateInit(&z) != Z_OK) throw Error(path_.string(), "cannot start inflate");
+            z.next_in = reinterpret_cast<Bytef*>(raw.data());
+            z.avail_in = uInt(raw.size());
+            z.next_out = reinterpret_cast<Bytef*>(decoded);
+            z.avail_out = uInt(whole);
+            const int result = inflate(&z, Z_FINISH);
+            const std::size_t produced = z.total_out;
+            inflateEnd(&z);
+            if (result != Z_STREAM_END || produced != whole)
+                throw Error(path_.string(),
+                            chunkName(level, index) +
+                                (result == Z_STREAM_END
+                                     ? " decodes to " + std::to_string(produced) + " bytes"
+                                 : result == Z_BUF_ERROR && produced == whole
+                                     ? " decodes to more than a brick"
+                                     : std::string(" does not decode (damaged deflate "
+                                                   "stream)")) +
+                                ", where a brick holds " + std::to_string(whole) +
+                                " (damaged file)");
+        } else {
+            std::memcpy(decoded, raw.data(), whole);  // storedChunk checked the size
+        }
+        if (shuffled) {
+            // HDF5's shuffle stores byte b of every element together: undo it.
+            const std::size_t size = voxelBytes(layout_.type), n = whole / size;
+            for (std::size_t b = 0; b < size; ++b)
+                for (std::size_t e = 0; e < n; ++e) out[e * size + b] = decoded[b * n + e];
+        }
+    }
+
+    void readByChunks(int level, const VoxelBox& box, std::byte* out) const {
+        const VolumeShape& shape = layout_.levels[static_cast<std::size_t>(level)];
+        const std::array<int64_t, 3> dims{shape.inlines, shape.crosslines, shape.samples};
+        const std::array<int64_t, 3>& chunk = chunks_[static_cast<std::size_t>(level)];
+        const std::size_t bytes = voxelBytes(layout_.type);
+        std::vector<std::byte> buffer(chunkBytes(level)), raw, inflated;
+        forEachChunk(level, box, [&](const std::array<int64_t, 3>& index) {
+            const int64_t i = index[0], j = index[1], k = index[2];
+            // The whole chunk as stored (edge chunks too: HDF5 stores them whole), then
+            // the overlap with the box.
+            readChunk(level, index, buffer.data(), raw, inflated);
+            VoxelBox whole{{i * chunk[0], j * chunk[1], k * chunk[2]}, {}};
+            for (int a = 0; a < 3; ++a)
+                whole.size[a] = std::min(chunk[a], dims[a] - whole.begin[a]);
+            std::array<int64_t, 3> lo{}, hi{};
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::max(whole.begin[a], box.begin[a]);
+                hi[a] = std::min(whole.begin[a] + whole.size[a], box.begin[a] + box.size[a]);
+            }
+            const std::size_t runBytes = std::size_t(hi[2] - lo[2]) * bytes;
+            for (int64_t il = lo[0]; il < hi[0]; ++il)
+                for (int64_t xl = lo[1]; xl < hi[1]; ++xl) {
+                    const int64_t from =
+                        ((il - whole.begin[0]) * chunk[1] + (xl - whole.begin[1])) * chunk[2] +
+                        (lo[2] - whole.begin[2]);
+                    const int64_t to =
+                        ((il - box.begin[0]) * box.size[1] + (xl - box.begin[1])) * box.size[2] +
+                        (lo[2] - box.begin[2]);
+                    std::memcpy(out + std::size_t(to) * bytes,
+                                buffer.data() + std::size_t(from) * bytes, runBytes);
                 }
+        });
     }
 
     fs::path path_;
     Handle file_;
     std::vector<Handle> levels_;
     std::vector<std::array<int64_t, 3>> chunks_;  // chunk dims per level
+    std::vector<Filters> filters_;                // per level
     StoreLayout layout_;
     VolumeStatistics statistics_;
     Survey survey_;

@@ -1,12 +1,14 @@
 #include <gtest/gtest.h>
-
+#include <hdf5.h>
 #include <sys/stat.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "TestSupport.h"
@@ -513,4 +515,127 @@ TEST(VolumeStore, TheWriterHoldsOneBrickLayerPerLevelAndNothingOnceFinished) {
     writer.finish();
     EXPECT_EQ(writer.bufferedBytes(), 0u);
     writer.commit(surveyFor(volume.shape()), computeStatistics(volume));
+}
+
+// Issue "Daily-use defects" 3.2, 3.4, 3.5, 3.6: a store that names data outside itself, or whose
+// chunks are not what a brick can be, is refused with the file named, before HDF5 follows a link
+// (an external link to a FIFO blocked forever) or decodes a chunk (a short chunk was over-read,
+// a zip bomb decoded to a gigabyte). One case a row.
+namespace {
+
+// An HDF5 identifier closed when it goes out of scope.
+class Handle {
+  public:
+    Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    ~Handle() {
+        if (id_ >= 0) close_(id_);
+    }
+    hid_t get() const { return id_; }
+    bool valid() const { return id_ >= 0; }
+
+  private:
+    hid_t id_;
+    herr_t (*close_)(hid_t);
+};
+
+using Tamper = std::function<void(hid_t file, const fs::path& dir)>;
+
+void replaceLevel0WithExternalLink(hid_t file, const fs::path& dir) {
+    ASSERT_GE(H5Ldelete(file, "levels/0", H5P_DEFAULT), 0);
+    ASSERT_GE(H5Lcreate_external((dir / "other.h5").c_str(), "/levels/0", file, "levels/0",
+                                 H5P_DEFAULT, H5P_DEFAULT),
+              0);
+}
+
+void replaceLevelsWithLinkToAFifo(hid_t file, const fs::path& dir) {
+    ASSERT_GE(H5Ldelete(file, "levels", H5P_DEFAULT), 0);
+    ASSERT_GE(H5Lcreate_external((dir / "pipe.h5").c_str(), "/levels", file, "levels", H5P_DEFAULT,
+                                 H5P_DEFAULT),
+              0);
+}
+
+void replaceLevel0WithSoftLink(hid_t file, const fs::path&) {
+    ASSERT_GE(H5Lmove(file, "levels/0", file, "moved", H5P_DEFAULT, H5P_DEFAULT), 0);
+    ASSERT_GE(H5Lcreate_soft("/moved", file, "levels/0", H5P_DEFAULT, H5P_DEFAULT), 0);
+}
+
+void replaceHistogramWithExternalLink(hid_t file, const fs::path& dir) {
+    ASSERT_GE(H5Ldelete(file, "statistics/histogram", H5P_DEFAULT), 0);
+    ASSERT_GE(H5Lcreate_external((dir / "other.h5").c_str(), "/statistics/histogram", file,
+                                 "statistics/histogram", H5P_DEFAULT, H5P_DEFAULT),
+              0);
+}
+
+// Chunk (0, 0, 0) of level 0 replaced by a deflate stream of `decodedBytes` bytes, written as
+// stored (HDF5 keeps an unfiltered chunk at its full size whatever is written, so only filtered
+// chunks can be short or long).
+Tamper writeChunk0(std::size_t decodedBytes) {
+    return [=](hid_t file, const fs::path&) {
+        const Handle data(H5Dopen2(file, "levels/0", H5P_DEFAULT), H5Dclose);
+        const std::vector<unsigned char> plain(decodedBytes, 7);
+        uLongf size = compressBound(uLong(plain.size()));
+        std::vector<unsigned char> stored(size);
+        ASSERT_EQ(compress2(stored.data(), &size, plain.data(), uLong(plain.size()), 9), Z_OK);
+        stored.resize(size);
+        const hsize_t offset[3] = {0, 0, 0};
+        ASSERT_GE(H5Dwrite_chunk(data.get(), H5P_DEFAULT, 0, offset, stored.size(), stored.data()),
+                  0);
+    };
+}
+
+}  // namespace
+
+TEST(VolumeStore, StoresNamingOtherFilesOrHoldingImpossibleChunksAreRefused) {
+    const fs::path dir = test::scratchDir() / "hostile-store";
+    fs::create_directories(dir);
+    const Volume volume = makeVolume({40, 30, 50}, VoxelType::Float32);
+    const std::size_t brick = 16 * 16 * 16 * 4;  // bytes of a 16³ float32 chunk
+    writeStore(dir / "other.h5", makeVolume({40, 30, 50}, VoxelType::Float32), {.brickSize = 16});
+    ASSERT_EQ(::mkfifo((dir / "pipe.h5").c_str(), 0600), 0);
+    struct Case {
+        const char* name;
+        StoreCompression compression;
+        Tamper tamper;
+        const char* message;
+    };
+    const Case cases[] = {
+        {"external link for a level", StoreCompression::None, replaceLevel0WithExternalLink,
+         "'levels/0' is an external link to another file"},
+        {"external link to a FIFO", StoreCompression::None, replaceLevelsWithLinkToAFifo,
+         "'levels' is an external link to another file"},
+        {"soft link for a level", StoreCompression::None, replaceLevel0WithSoftLink,
+         "'levels/0' is a soft link"},
+        {"external link for the histogram", StoreCompression::None,
+         replaceHistogramWithExternalLink, "'statistics/histogram' is an external link"},
+        {"short chunk, deflated", StoreCompression::Deflate, writeChunk0(100),
+         "brick (0, 0, 0) of level 0 decodes to 100 bytes, where a brick holds 16384"},
+        {"zip bomb chunk", StoreCompression::Deflate, writeChunk0(64 << 20),
+         "brick (0, 0, 0) of level 0 is stored in"},
+        {"chunk deflating to more than a brick", StoreCompression::Deflate, writeChunk0(2 * brick),
+         "decodes to more than a brick"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const fs::path path = dir / (std::string(c.name) + ".h5");
+        writeStore(path, volume, {.brickSize = 16, .compression = c.compression});
+        {
+            const Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+            ASSERT_TRUE(file.valid());
+            c.tamper(file.get(), dir);
+        }
+        // Opening, reading a brick and reading a thin slab (HDF5's own partial read) all refuse.
+        try {
+            const auto store = openHdf5Store(path);
+            std::vector<std::byte> out(brick);
+            store->read(0, {{0, 0, 0}, {16, 16, 16}}, out.data());
+            std::vector<std::byte> slab(std::size_t(30 * 50 * 4));
+            store->read(0, {{0, 0, 0}, {1, 30, 50}}, slab.data());
+            FAIL() << "read without an error";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+        }
+    }
 }

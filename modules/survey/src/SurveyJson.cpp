@@ -145,7 +145,7 @@ void saveSurvey(const std::filesystem::path& path, const Survey& survey) {
 }
 
 Survey loadSurvey(const std::filesystem::path& path) {
-    const std::string text = readTextFile(path);
+    const std::string text = readTextDocument(path, std::size_t(16) << 20);
     json j = json::parse(text, nullptr, false);
     if (j.is_discarded()) throw Error(path.string(), "not valid JSON");
     return surveyFromJson(j, path.string());

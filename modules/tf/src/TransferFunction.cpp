@@ -195,7 +195,7 @@ void saveTransferFunction(const std::filesystem::path& path, const TransferFunct
 }
 
 TransferFunction loadTransferFunction(const std::filesystem::path& path) {
-    const auto j = nlohmann::json::parse(readTextFile(path), nullptr, false);
+    const auto j = nlohmann::json::parse(readTextDocument(path, std::size_t(16) << 20), nullptr, false);
     if (j.is_discarded()) throw Error(path.string(), "not valid JSON");
     return transferFunctionFromJson(j, path.string());
 }

@@ -37,8 +37,13 @@ class AtomicFileWriter {
 // Convenience: atomically replaces `target` with `contents`.
 void writeFileAtomically(const std::filesystem::path& target, std::string_view contents);
 
-// Reads a whole (small) file; throws penumbra::Error naming the file when it cannot.
-std::string readTextFile(const std::filesystem::path& path);
+// Reads a whole (small) file; throws penumbra::Error naming the file when it cannot, or when it
+// holds more than `limit` bytes (checked before reading: a sparse 10 GB file costs nothing).
+std::string readTextFile(const std::filesystem::path& path, std::size_t limit = std::size_t(-1));
+
+// A text document (a manifest, JSON): readTextFile with `limit`, and refused when it holds a
+// NUL byte, which is damage (or padding), never text.
+std::string readTextDocument(const std::filesystem::path& path, std::size_t limit);
 
 // fsyncs a folder so that a rename inside it is durable.
 void syncDirectory(const std::filesystem::path& folder);
