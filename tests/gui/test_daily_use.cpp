@@ -1,6 +1,8 @@
 // What kept an interpreter from using the workspace daily (issue "Interpretation-grade 2D views",
 // part 2): each defect found driving the real app, as a test through the real widgets.
+#include <cmath>
 #include <fstream>
+#include <limits>
 
 #include <QAbstractSpinBox>
 #include <QComboBox>
@@ -34,10 +36,12 @@
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionEditor.h"
+#include "penumbra/seismic/Dataset.h"
 #include "penumbra/seismic/Import.h"
 #include "penumbra/seismic/Segy.h"
 #include "penumbra/ui/Application.h"
 #include "penumbra/ui/MainWindow.h"
+#include "views/SliceView.h"
 #include "views/View3D.h"
 
 using namespace penumbra;
@@ -94,6 +98,41 @@ class DailyUseTest : public QObject {
     }
 
     void cleanup() { test::closeWorkspace(window_); }
+
+    // Issue "Daily-use defects" 3.3: float32 samples that are NaN or infinite, and statistics
+    // that are NaN (a damaged header), crashed the workspace: the planes classified a NaN, the
+    // sections indexed their colour table with a NaN clip. Now the sections show those samples in
+    // the no-data colour, the rest as before, and the 3D view renders its final frame.
+    void nonFiniteSamplesAndStatisticsShowAsNoData() {
+        Dataset dataset = openDataset(dataset_);
+        QCOMPARE(dataset.volume.type(), VoxelType::Float32);
+        const VolumeShape shape = dataset.volume.shape();
+        Volume salted = Volume::allocate(shape, VoxelType::Float32, dataset.volume.mapping());
+        std::copy_n(dataset.volume.f32(), shape.voxelCount(), salted.mutableF32());
+        const int64_t il = shape.inlines / 2, xl = shape.crosslines / 3;
+        for (int64_t z = 10; z < 20; ++z)
+            salted.mutableF32()[salted.index(il, xl, z)] = std::nanf("");
+        salted.mutableF32()[salted.index(il, xl, 25)] = std::numeric_limits<float>::infinity();
+        salted.mutableF32()[salted.index(il, xl, 26)] = -std::numeric_limits<float>::infinity();
+        dataset.volume = std::move(salted);
+        for (double* v : {&dataset.info.statistics.min, &dataset.info.statistics.max,
+                          &dataset.info.statistics.mean, &dataset.info.statistics.rms})
+            *v = std::nan("");
+        auto session = std::make_unique<SurveySession>(std::move(dataset));
+        SurveySession* s = session.get();
+        window_->openSession(std::move(session));
+        s->setIndex(SliceAxis::Inline, static_cast<int>(il));
+        QCOMPARE(s->sectionClip(), 1.0);  // NaN statistics: a clip of 1, never NaN
+        SliceView* view = window_->sliceDock(SliceAxis::Inline)->view();
+        QTRY_COMPARE(view->image().size(),
+                     QSize(static_cast<int>(shape.crosslines), static_cast<int>(shape.samples)));
+        const QRgb noData = view->image().pixel(static_cast<int>(xl), 12);
+        for (int z : {10, 15, 19, 25, 26})
+            QCOMPARE(view->image().pixel(static_cast<int>(xl), z), noData);
+        QCOMPARE(noData, qRgb(70, 70, 74));
+        for (int z : {5, 22, 30}) QVERIFY(view->image().pixel(static_cast<int>(xl), z) != noData);
+        QVERIFY(test::waitForFinalFrame(window_->view3D(), window_->view3D()->framesShown()));
+    }
 
     // Defect 1: the wheel over the horizons dock changed its Event combo (Peak → "Zero crossing
     // + → −") without a word. No combo or spin box of any dock takes the wheel without focus;

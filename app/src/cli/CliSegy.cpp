@@ -269,6 +269,11 @@ int runImport(const QStringList& arguments) {
         if (result.info.missingTraces > 0)
             printLine(QStringLiteral("filled %1 missing traces with zeros")
                           .arg(result.info.missingTraces));
+        if (const uint64_t noData = result.noDataSamples())
+            printLine(QStringLiteral("note: %1 samples are NaN or infinite: kept as no data "
+                                     "(transparent in 3D, grey in the sections, left out of the "
+                                     "statistics)")
+                          .arg(noData));
         if (!result.info.hasCoordinates)
             printLine(QStringLiteral("note: %1: %2; imported with line-number geometry (X = "
                                      "crossline, Y = inline), not georeferenced%3")

@@ -84,7 +84,13 @@ double defaultVerticalScale(const VolumeShape& shape) {
 double symmetricClip(const VolumeStatistics& stats, double percentile) {
     const double clip = std::max(std::abs(stats.percentile(percentile)),
                                  std::abs(stats.percentile(100.0 - percentile)));
-    return clip > 0.0 ? clip : std::max({std::abs(stats.min), std::abs(stats.max), 1e-6});
+    if (std::isfinite(clip) && clip > 0.0) return std::min(clip, 1e38);
+    // Statistics that give no percentile: the largest magnitude, or 1 where even that is not
+    // finite (a volume without data, a damaged header). Never NaN: every colour table and
+    // transfer function is built on this clip.
+    if (std::isfinite(stats.min) && std::isfinite(stats.max))
+        return std::min(std::max({std::abs(stats.min), std::abs(stats.max), 1e-6}), 1e38);
+    return 1.0;
 }
 
 TransferFunction defaultTransferFunction(const VolumeStatistics& stats) {

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <tuple>
 
 #include "SegyTestFiles.h"
 #include "TestSupport.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/seismic/Dataset.h"
 #include "penumbra/seismic/Import.h"
 
 using namespace penumbra;
@@ -200,4 +202,35 @@ TEST(Segy, CancelledImportLeavesNothingBehind) {
         importSegy(dir / "in.sgy", dir / "existing", {}, [&](double f) { return f < 0.5; }),
         Cancelled);
     EXPECT_TRUE(std::filesystem::is_empty(dir / "existing"));
+}
+
+// Issue "Daily-use defects" 3.3: NaN and infinite IEEE samples import as they are (no data),
+// counted, and kept out of the statistics, which stay finite.
+TEST(SegyImport, NonFiniteSamplesAreKeptCountedAndLeftOutOfTheStatistics) {
+    const auto survey = test::smallSurvey();
+    const auto dir = test::scratchDir();
+    Volume salted =
+        Volume::allocate(survey.volume.shape(), VoxelType::Float32, survey.volume.mapping());
+    const VolumeShape shape = survey.volume.shape();
+    for (int64_t il = 0; il < shape.inlines; ++il)
+        for (int64_t xl = 0; xl < shape.crosslines; ++xl)
+            for (int64_t z = 0; z < shape.samples; ++z)
+                salted.mutableF32()[salted.index(il, xl, z)] =
+                    static_cast<float>(survey.volume.amplitude(il, xl, z));
+    uint64_t bad = 0;
+    for (int64_t il = 0; il < shape.inlines; il += 2)
+        for (int64_t z = 3; z < 8; ++z, ++bad)
+            salted.mutableF32()[salted.index(il, 1, z)] =
+                z == 7 ? -std::numeric_limits<float>::infinity() : std::nanf("");
+    const auto file = dir / "nan.sgy";
+    writeSegy(file, salted, survey.survey, {});
+    const ImportResult result = importSegy(file, dir / "ds");
+    EXPECT_EQ(result.noDataSamples(), bad);
+    EXPECT_EQ(result.statistics.count, uint64_t(shape.voxelCount()) - bad);
+    EXPECT_TRUE(std::isfinite(result.statistics.min) && std::isfinite(result.statistics.max) &&
+                std::isfinite(result.statistics.mean) && std::isfinite(result.statistics.rms));
+    const Dataset imported = openDataset(dir / "ds");
+    EXPECT_TRUE(std::isnan(imported.volume.f32()[imported.volume.index(0, 1, 3)]));
+    EXPECT_EQ(imported.volume.f32()[imported.volume.index(0, 1, 7)],
+              -std::numeric_limits<float>::infinity());
 }

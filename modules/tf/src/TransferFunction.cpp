@@ -162,6 +162,15 @@ TransferFunction transferFunctionFromJson(const nlohmann::json& j, const std::st
     tf.valueMin = range[0].get<double>();
     tf.valueMax = range[1].get<double>();
     if (!(tf.valueMax > tf.valueMin)) return fail("value_range must have max > min");
+    // The renderers map amplitudes in float32: a range beyond it (±1e39) or narrower than its
+    // precision there would give them no table at all.
+    constexpr double kFloatMax = 3.4028234663852886e38;
+    if (!(std::abs(tf.valueMin) <= kFloatMax && std::abs(tf.valueMax) <= kFloatMax &&
+          float(tf.valueMax) > float(tf.valueMin) &&
+          std::isfinite(1.0f / (float(tf.valueMax) - float(tf.valueMin)))))
+        return fail(
+            "value_range must lie within ±3.4e38 and be wider than float32's precision "
+            "there");
     auto number = [&](const nlohmann::json& v) {
         if (!v.is_number()) fail("control point values must be numbers");
         return v.get<double>();
@@ -195,7 +204,8 @@ void saveTransferFunction(const std::filesystem::path& path, const TransferFunct
 }
 
 TransferFunction loadTransferFunction(const std::filesystem::path& path) {
-    const auto j = nlohmann::json::parse(readTextDocument(path, std::size_t(16) << 20), nullptr, false);
+    const auto j =
+        nlohmann::json::parse(readTextDocument(path, std::size_t(16) << 20), nullptr, false);
     if (j.is_discarded()) throw Error(path.string(), "not valid JSON");
     return transferFunctionFromJson(j, path.string());
 }

@@ -259,6 +259,10 @@ PreparedFrame prepareFrameAt(const Scene& scene, int width, int height, int step
     if (volume.format == VoxelFormat::Float32 &&
         !(scene.transfer.valueMax > scene.transfer.valueMin))
         throw RenderError("render: the transfer function's value range is empty");
+    if (volume.format == VoxelFormat::Float32 &&
+        !std::isfinite(static_cast<float>(entries.size() - 1) /
+                       (scene.transfer.valueMax - scene.transfer.valueMin)))
+        throw RenderError("render: the transfer function's value range is not finite in float32");
 
     PreparedFrame out;
     FrameConstants& f = out.constants;

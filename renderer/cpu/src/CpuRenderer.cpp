@@ -127,10 +127,12 @@ class FrameRenderer {
                        cpu::vectorMarchReads(volume.dims.x, volume.voxelCount());
         volumeAccess_ = {volume.voxels, volume.dims.x, volume.dims.y,
                          volume.dims.z, volume.dims.x, volume.dims.x * volume.dims.y};
+        volumeAccess_.allFinite = volume.format == VoxelFormat::UInt8;
         if (blocked && vectorMarch_) {
             volumeAccess_.blocked = blocked->voxels();
             volumeAccess_.blocksX = blocked->blocksX;
             volumeAccess_.blocksY = blocked->blocksY;
+            volumeAccess_.allFinite = volumeAccess_.allFinite || blocked->allFinite;
         }
         tableAccess_ = {reinterpret_cast<const float*>(table_.data()), f_.tfCount, f_.tfScale,
                         f_.tfOffset};

@@ -118,6 +118,8 @@ BlockedVolume blockVolume(const Voxel* voxels, int nx, int ny, int nz, int threa
     for (int t = 1; t < workers; ++t) pool.emplace_back(fillSlabs, t, workers);
     fillSlabs(0, workers);
     for (auto& t : pool) t.join();
+    for (std::size_t i = 0; i < b.lowest.size() && b.allFinite; ++i)
+        b.allFinite = std::isfinite(b.lowest[i]) && std::isfinite(b.highest[i]);
     return b;
 }
 

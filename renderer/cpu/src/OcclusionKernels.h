@@ -87,7 +87,8 @@ struct BlockedVolume {
     // v / 255; a block holding a NaN: −∞ and +∞), so every sample whose cell lies in the block
     // lies in [lowest, highest] up to the rounding of its interpolation.
     std::vector<float> lowest, highest;
-    uint64_t serial = 0;  // a number no other copy made by this process has
+    bool allFinite = true;  // no voxel is NaN or infinite
+    uint64_t serial = 0;    // a number no other copy made by this process has
     const void* voxels() const { return bytes.get(); }
     std::size_t blockOf(int x0, int y0, int z0) const {
         return (std::size_t(z0 / kBlockCells) * blocksY + std::size_t(y0 / kBlockCells)) * blocksX +
@@ -107,6 +108,9 @@ struct VolumeAccess {
     // The same volume's blocked copy, which the vector march then reads instead (null: none).
     const void* blocked = nullptr;
     int blocksX = 0, blocksY = 0;
+    // Every voxel is finite (uint8, or a float32 volume whose blocked copy found no NaN or
+    // infinity): the march then skips its no-data test.
+    bool allFinite = false;
 };
 
 struct TableAccess {

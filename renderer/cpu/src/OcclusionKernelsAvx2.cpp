@@ -401,6 +401,10 @@ struct MarchContext {
     __m256i clearFrom, clearTo;  // TableAccess's run of transparent entry pairs
     int earlyTermination;
     bool stopWhenTerminated;
+    // Samples may lack data (a float32 volume not known to be finite): those lanes are
+    // transparent, as classify() makes them.
+    bool noData;
+    __m256 magnitude, largest;  // |x| mask, and the largest finite float
 };
 
 // A sample position clamped to the volume (VolumeSampler's clamp to edge): its cell (x0, y0, z0)
@@ -525,6 +529,11 @@ PENUMBRA_FORCEINLINE void marchStep(const MarchContext<Voxel>& c, const Sampler&
     for (int u = 0; u < G; ++u) {
         // classify()
         __m256 tx = _mm256_add_ps(_mm256_mul_ps(sample[u], c.tfScale), c.tfOffset);
+        __m256 lacking = c.zero;  // lanes whose sample has no data (hasData)
+        if (c.noData) {
+            lacking = _mm256_cmp_ps(_mm256_and_ps(tx, c.magnitude), c.largest, _CMP_NLE_UQ);
+            tx = _mm256_andnot_ps(lacking, tx);
+        }
         tx = _mm256_min_ps(_mm256_max_ps(tx, c.zero), c.tfMax);
         const __m256i ti = _mm256_min_epi32(_mm256_cvttps_epi32(tx), c.tfLastPair);
         // composite() for active lanes that have not terminated.
@@ -548,7 +557,7 @@ PENUMBRA_FORCEINLINE void marchStep(const MarchContext<Voxel>& c, const Sampler&
         const __m256 sr = lerp8(entry[0], entry[4], t);
         const __m256 sg = lerp8(entry[1], entry[5], t);
         const __m256 sb = lerp8(entry[2], entry[6], t);
-        const __m256 sa = lerp8(entry[3], entry[7], t);
+        const __m256 sa = _mm256_andnot_ps(lacking, lerp8(entry[3], entry[7], t));
         const __m256 w = _mm256_mul_ps(_mm256_sub_ps(c.one, a[u]), sa);
         const __m256 light = _mm256_mul_ps(_mm256_mul_ps(w, c.ambient), visibility[u]);
         r[u] = _mm256_blendv_ps(r[u], _mm256_add_ps(r[u], _mm256_mul_ps(sr, light)), compositing);
@@ -1000,6 +1009,9 @@ MarchContext<Voxel> marchContext(const VolumeAccess& volume, const TableAccess& 
     c.terminationAlpha = _mm256_set1_ps(kTerminationAlpha);
     c.earlyTermination = earlyTermination;
     c.stopWhenTerminated = stopWhenTerminated;
+    c.noData = std::is_same_v<Voxel, float> && !volume.allFinite;
+    c.magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    c.largest = _mm256_set1_ps(std::numeric_limits<float>::max());
     return c;
 }
 

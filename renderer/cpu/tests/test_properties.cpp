@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "SceneBuilders.h"
@@ -232,6 +233,97 @@ INSTANTIATE_TEST_SUITE_P(
         return std::string(std::get<0>(info.param) == VoxelFormat::UInt8 ? "UInt8" : "Float32") +
                (std::get<1>(info.param) ? "Blocked" : "InPlace");
     });
+
+// Issue "Daily-use defects" 3.3: samples without data (NaN, ±infinity) are transparent in the
+// volume and grey on the slice planes. A float32 volume salted with them renders, on the scalar
+// and the vector march, in place and from the blocked copy, in EA and DO, with finite pixels and
+// equal to the clean volume's image wherever no pixel depends on the salted voxels at all (the
+// pixels that change when those voxels take other, finite values).
+TEST(Properties, NonFiniteSamplesAreTransparentAndTouchNothingElse) {
+    Fixture fx;
+    std::vector<float> clean(fx.voxels.begin(), fx.voxels.end());
+    for (float& v : clean) v = v / 255.0f * 2.0f - 1.0f;
+    // A 3×3×3 clump of NaN, a column of +inf and one -inf voxel, all inside the volume.
+    std::vector<std::size_t> salted;
+    auto at = [&](int x, int y, int z) { return (std::size_t(z) * fx.dims.y + y) * fx.dims.x + x; };
+    for (int z = 16; z < 19; ++z)
+        for (int y = 18; y < 21; ++y)
+            for (int x = 20; x < 23; ++x) salted.push_back(at(x, y, z));
+    const std::size_t nanCount = salted.size();
+    for (int z = 5; z < 30; ++z) salted.push_back(at(35, 10, z));
+    salted.push_back(at(10, 30, 20));
+    auto withSalt = [&](float nanValue, float infValue, float minusInfValue) {
+        std::vector<float> v = clean;
+        for (std::size_t i = 0; i < salted.size(); ++i)
+            v[salted[i]] = i < nanCount             ? nanValue
+                           : i + 1 == salted.size() ? minusInfValue
+                                                    : infValue;
+        return v;
+    };
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> bad = withSalt(std::nanf(""), inf, -inf);
+    const std::vector<std::vector<float>> marked = {withSalt(1.0f, 1.0f, 1.0f),
+                                                    withSalt(-0.3f, 0.6f, 0.2f)};
+    fx.scene.volume.format = VoxelFormat::Float32;
+    fx.scene.transfer.valueMin = -1.0f;
+    fx.scene.transfer.valueMax = 1.0f;
+    CpuRenderer renderer(2);
+    for (const bool blocked : {false, true})
+        for (const bool vectorised : {false, true})
+            for (const Shading shading :
+                 {Shading::EmissionAbsorption, Shading::DirectionalOcclusion})
+                for (const bool planes : {false, true}) {
+                    SCOPED_TRACE(::testing::Message()
+                                 << (blocked ? "blocked" : "in place") << ", "
+                                 << (vectorised ? "vector" : "scalar") << ", " << toString(shading)
+                                 << (planes ? ", planes" : ""));
+                    renderer.setBlockedCopies(blocked);
+                    renderer.setVectorised(vectorised);
+                    fx.scene.params.shading = shading;
+                    fx.scene.planes.clear();
+                    if (planes) fx.scene.planes = {{0, 21.0f}, {2, 17.0f}};  // through the NaN
+                    fx.view(35.0f, 25.0f, false);
+                    auto render = [&](const std::vector<float>& voxels) {
+                        fx.scene.volume.voxels = voxels.data();
+                        fx.scene.volume.revision += 1;  // a new blocked copy for new voxels
+                        Image image;
+                        image.resize(61, 47);
+                        renderer.render(fx.scene, image);
+                        return image;
+                    };
+                    const Image reference = render(clean), salty = render(bad);
+                    std::vector<bool> depends(reference.pixels.size(), false);
+                    for (const auto& m : marked) {
+                        const Image other = render(m);
+                        for (std::size_t i = 0; i < depends.size(); ++i)
+                            depends[i] = depends[i] || !(other.pixels[i] == reference.pixels[i]);
+                    }
+                    std::size_t dependent = 0, changed = 0;
+                    double alpha = 0.0;
+                    for (std::size_t i = 0; i < salty.pixels.size(); ++i) {
+                        const auto& p = salty.pixels[i];
+                        ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) &&
+                                    std::isfinite(p.b) && std::isfinite(p.a))
+                            << "pixel " << i;
+                        alpha += p.a;
+                        dependent += depends[i];
+                        // EA is exact per ray. In DO a pixel may depend on the salted voxels
+                        // below float rounding for both markings yet round differently for the
+                        // salt: 1e-6 (8 ulp at 1) is far below a visible step (1/255).
+                        if (!depends[i]) {
+                            const float tolerance =
+                                shading == Shading::EmissionAbsorption ? 0.0f : 1e-6f;
+                            for (int c = 0; c < 4; ++c)
+                                EXPECT_NEAR(p[c], reference.pixels[i][c], tolerance)
+                                    << "pixel " << i;
+                        }
+                        changed += !(p == reference.pixels[i]);
+                    }
+                    EXPECT_GT(alpha, 0.25 * double(salty.pixels.size()));  // not a blank image
+                    EXPECT_GT(dependent, 0u);                              // the salt is in view
+                    EXPECT_GT(changed, 0u);  // and its samples are not the clean ones
+                }
+}
 
 // The blocked copy is the volume's of the frame: a new revision of the voxels is copied again.
 TEST(BlockedCopy, FollowsTheVolumesRevision) {

@@ -18,7 +18,10 @@
 namespace penumbra::ui {
 namespace {
 
-constexpr double kBarExtent = 12.0;    // scroll bars and the colour bar, pixels
+constexpr double kBarExtent = 12.0;  // scroll bars and the colour bar, pixels
+// Where a slice has no data (a NaN or infinite sample) and around it: the plot's background, as
+// the 3D planes show it (render::kNoDataGrey).
+constexpr QRgb kNoDataColour = 0xff46464a;
 constexpr double kWiggleClip = 1.5;    // a wiggle swings at most this many trace spacings
 constexpr double kMinWiggleGap = 3.0;  // pixels between drawn wiggles (others are skipped)
 
@@ -148,10 +151,9 @@ void SliceView::rebuildImage() {
         const float* values = slice.values.data() + row * slice.width;
         for (int64_t col = 0; col < slice.width; ++col) {
             const float v = values[col];
-            const int i = std::isfinite(v)
-                              ? static_cast<int>(std::clamp(v * toIndex + 127.5f, 0.0f, 255.0f))
-                              : 127;
-            line[col] = lut_[static_cast<std::size_t>(i)];
+            line[col] = std::isfinite(v) ? lut_[static_cast<std::size_t>(static_cast<int>(
+                                               std::clamp(v * toIndex + 127.5f, 0.0f, 255.0f)))]
+                                         : kNoDataColour;
         }
     }
     values_ = std::move(slice.values);
@@ -387,7 +389,7 @@ void SliceView::paintEvent(QPaintEvent*) {
     const bool density = !sections || d.mode != SectionMode::Wiggle;
     painter.save();
     painter.setClipRect(plot);
-    painter.fillRect(plot, density ? QColor(70, 70, 74) : QColor(Qt::white));
+    painter.fillRect(plot, density ? QColor(kNoDataColour) : QColor(Qt::white));
     if (density) {
         painter.save();
         painter.setTransform(QTransform::fromTranslate(-0.5, -0.5) * indexToWidget(), true);

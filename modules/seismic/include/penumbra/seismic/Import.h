@@ -38,6 +38,14 @@ struct ImportResult {
     std::filesystem::path surveyPath;
     VolumeStatistics statistics;
     bool crsDropped = false;  // a CRS was given, but the file has no usable coordinates
+    // Samples that are NaN or infinite: kept as they are, "no data" (transparent in 3D, the
+    // no-data colour in 2D) and left out of the statistics, which count only the others.
+    uint64_t noDataSamples() const {
+        const Survey& s = info.survey;
+        const uint64_t all =
+            uint64_t(s.inlines.count()) * uint64_t(s.crosslines.count()) * uint64_t(s.z.count);
+        return all > statistics.count ? all - statistics.count : 0;
+    }
 };
 
 // Imports a SEG-Y file into a dataset folder, written whole beside it and swapped in at the end

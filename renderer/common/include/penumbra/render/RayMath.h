@@ -267,10 +267,18 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 samplePosition(const RaySetup& r, int k)
             r.originVoxel.z + r.stepVoxel.z * kf};
 }
 
-// Transfer-table lookup at table coordinate x, linear between entries, clamped at the ends.
-// `table[i]` yields entry i (a pointer on the CPU, a 1D texture fetch on the GPU).
+// Whether a table coordinate comes from a sample with data: NaN and ±infinity (a non-finite
+// voxel, or a trilinear sample with one among its corners) are "no data" (docs/renderer.md).
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool hasData(float x) {
+    return x >= -3.402823466e38f && x <= 3.402823466e38f;
+}
+
+// Transfer-table lookup at table coordinate x, linear between entries, clamped at the ends; a
+// sample without data is transparent. `table[i]` yields entry i (a pointer on the CPU, a 1D
+// texture fetch on the GPU).
 template <typename Table>
 PENUMBRA_HD PENUMBRA_FORCEINLINE Float4 classify(const Table& table, int count, float x) {
+    if (!hasData(x)) return {0.0f, 0.0f, 0.0f, 0.0f};
     x = clampf(x, 0.0f, static_cast<float>(count - 1));
     int i = static_cast<int>(x);
     if (i > count - 2) i = count - 2;
@@ -300,14 +308,20 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void composite(RayAccumulator& acc, Float4 s, f
     if (earlyTermination && acc.a >= kTerminationAlpha) acc.terminated = true;
 }
 
+// The grey of a slice plane where the volume has no data: the 2D views' no-data colour,
+// RGB (70, 70, 74), as one grey.
+constexpr float kNoDataGrey = 71.0f / 255.0f;
+
 // The slice plane a ray stops at, composited as one fully opaque sample with the colour the
-// transfer function gives the volume's value there. Returns the factor (0) it applies to the
-// ray's transmittance. `value` is the volume sampled at samplePosition(ray, hitStep).
+// transfer function gives the volume's value there (grey without data). Returns the factor (0)
+// it applies to the ray's transmittance. `value` is the volume sampled at
+// samplePosition(ray, hitStep).
 template <typename Table>
 PENUMBRA_HD PENUMBRA_FORCEINLINE float compositePlane(RayAccumulator& acc, const Table& table,
                                                       int count, float tableX, float ambient,
                                                       float visibility) {
-    Float4 s = classify(table, count, tableX);
+    Float4 s = hasData(tableX) ? classify(table, count, tableX)
+                               : Float4{kNoDataGrey, kNoDataGrey, kNoDataGrey, 1.0f};
     s.w = 1.0f;
     composite(acc, s, ambient, visibility, 0);
     acc.terminated = true;
