@@ -333,6 +333,40 @@ class DailyUseTest : public QObject {
                      qPrintable(colouring->itemText(i)));
     }
 
+    // Issue "Daily-use defects" 2.1: "3D and map colour by: Amplitude along it" recoloured the
+    // horizon in 3D but the base map kept its time colours and its time legend. The map now draws
+    // the 3D view's colours, and its legend the transfer function's amplitude range.
+    void baseMapFollowsTheHorizonColouring() {
+        SurveySession* session = window_->session();
+        session->insertHorizon(session->newHorizonEntry(QStringLiteral("Flat")));
+        Horizon h = session->horizon(0);
+        for (int64_t il = 0; il < h.grid.inlines; ++il)
+            for (int64_t xl = 0; xl < h.grid.crosslines; ++xl)
+                h.grid.set(il, xl, float(session->survey().z.valueAt(10.0 + 0.2 * double(il))),
+                           HorizonCell::Tracked);
+        session->setHorizon(0, h);
+        session->setActiveHorizon(0);
+        auto* map = window_->baseMapDock()->findChild<BaseMapView*>(QStringLiteral("baseMapView"));
+        QVERIFY(map);
+        const QImage byTime = map->horizonImage();
+        QVERIFY(!byTime.isNull());
+        QVERIFY(map->legendEnds().first.endsWith(QStringLiteral(" ms")));
+        auto* colouring =
+            window_->horizonsDock()->findChild<QComboBox*>(QStringLiteral("horizonColouring"));
+        colouring->setCurrentIndex(1);
+        QCOMPARE(session->horizonColouring(), SurveySession::HorizonColouring::Amplitude);
+        const QImage byAmplitude = map->horizonImage();
+        QVERIFY(byAmplitude != byTime);
+        const auto data = session->surfaceData(session->horizonEntry(0));
+        for (const auto [il, xl] : {std::pair{0, 0}, {5, 7}, {20, 30}}) {
+            const uint8_t* c = data->colours.data() + 3 * h.grid.index(il, xl);
+            QCOMPARE(byAmplitude.pixel(xl, il), qRgba(c[0], c[1], c[2], 230));
+        }
+        const TransferFunction& tf = session->transferFunction();
+        QCOMPARE(map->legendEnds(), std::pair(QString::number(tf.valueMin, 'g', 4),
+                                              QString::number(tf.valueMax, 'g', 4)));
+    }
+
     // Defect 13: the readout showed fractional crosslines (884.37). It shows the nearest trace's
     // line numbers, and the X/Y of the point itself.
     void readoutShowsTheNearestTraceAndTheExactPosition() {

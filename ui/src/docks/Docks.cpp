@@ -226,21 +226,21 @@ BaseMapView::BaseMapView(SurveySession* session, QWidget* parent)
     connect(session_, &SurveySession::horizonsChanged, this, qOverload<>(&QWidget::update));
     connect(session_, &SurveySession::horizonChanged, this, qOverload<>(&QWidget::update));
     connect(session_, &SurveySession::activeHorizonChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::horizonDisplayChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::transferFunctionChanged, this, qOverload<>(&QWidget::update));
 }
 
 const QImage& BaseMapView::horizonImage() const {
+    // The colours the 3D view gives the active horizon (by Z or by the amplitude along it), so
+    // that the map and its legend follow "3D and map colour by".
     const int index = session_->activeHorizon();
-    const uint64_t key = index < 0 ? 0 : session_->horizonEntry(index).revision * 2 + 1;
-    if (key == horizonImageKey_) return horizonImage_;
-    horizonImageKey_ = key;
+    std::shared_ptr<const SurveySession::SurfaceData> data =
+        index < 0 ? nullptr : session_->surfaceData(session_->horizonEntry(index));
+    if (data == horizonData_) return horizonImage_;
+    horizonData_ = data;
     horizonImage_ = QImage();
-    if (index < 0) return horizonImage_;
+    if (!data || data->empty) return horizonImage_;
     const HorizonGrid& g = session_->horizon(index).grid;
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (std::size_t t = 0; t < g.z.size(); ++t)
-        if (g.cells[t] != HorizonCell::Undefined)
-            lo = std::min(lo, g.z[t]), hi = std::max(hi, g.z[t]);
-    if (!(lo <= hi)) return horizonImage_;
     horizonImage_ =
         QImage(static_cast<int>(g.crosslines), static_cast<int>(g.inlines), QImage::Format_ARGB32);
     horizonImage_.fill(Qt::transparent);
@@ -248,12 +248,11 @@ const QImage& BaseMapView::horizonImage() const {
         auto* line = reinterpret_cast<QRgb*>(horizonImage_.scanLine(static_cast<int>(il)));
         for (int64_t xl = 0; xl < g.crosslines; ++xl) {
             if (!g.defined(il, xl)) continue;
-            const auto c = depthColour(hi > lo ? (g.at(il, xl) - lo) / (hi - lo) : 0.5);
+            const uint8_t* c = data->colours.data() + 3 * g.index(il, xl);
             line[xl] = qRgba(c[0], c[1], c[2],
                              g.cells[g.index(il, xl)] == HorizonCell::Interpolated ? 150 : 230);
         }
     }
-    horizonImage_.setText(QStringLiteral("range"), QStringLiteral("%1 %2").arg(lo).arg(hi));
     return horizonImage_;
 }
 
@@ -470,9 +469,9 @@ double BaseMapView::legendHeight(const QFontMetricsF& text) const {
 }
 
 void BaseMapView::paintLegend(QPainter& painter, const QRectF& r) const {
-    const Survey& s = session_->survey();
-    const QStringList range = horizonImage().text(QStringLiteral("range")).split(QLatin1Char(' '));
     const Horizon& h = session_->horizon(session_->activeHorizon());
+    const bool amplitude =
+        horizonData_ && horizonData_->colouring == SurveySession::HorizonColouring::Amplitude;
     const double coverage =
         100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
     const QFontMetricsF text(font());
@@ -483,15 +482,20 @@ void BaseMapView::paintLegend(QPainter& painter, const QRectF& r) const {
     painter.setPen(QColor(30, 30, 40));
     painter.drawText(
         QRectF(r.left(), r.top(), r.width(), text.height()), Qt::AlignLeft | Qt::AlignVCenter,
-        text.elidedText(
-            tr("%1, %2 % covered").arg(QString::fromStdString(h.name)).arg(coverage, 0, 'f', 1),
-            Qt::ElideRight, r.width()));
-    // The colour scale: shallow to deep, the range's ends under it.
+        text.elidedText((amplitude ? tr("%1 amplitude, %2 % covered") : tr("%1, %2 % covered"))
+                            .arg(QString::fromStdString(h.name))
+                            .arg(coverage, 0, 'f', 1),
+                        Qt::ElideRight, r.width()));
+    // The colour scale: shallow to deep in Z, or the transfer function's colours over its range,
+    // the range's ends under it.
     const QRectF bar(r.left(), r.top() + text.height() + 2, r.width(), 6);
     QLinearGradient gradient(bar.topLeft(), bar.topRight());
-    for (int i = 0; i <= 8; ++i) {
-        const auto c = depthColour(i / 8.0);
-        gradient.setColorAt(i / 8.0, QColor(c[0], c[1], c[2]));
+    const TransferFunction& tf = session_->transferFunction();
+    for (int i = 0; i <= 16; ++i) {
+        const double t = i / 16.0;
+        const auto c =
+            amplitude ? tf.color8(tf.valueMin + t * (tf.valueMax - tf.valueMin)) : depthColour(t);
+        gradient.setColorAt(t, QColor(c[0], c[1], c[2]));
     }
     painter.setPen(Qt::NoPen);
     painter.setBrush(gradient);
@@ -499,12 +503,23 @@ void BaseMapView::paintLegend(QPainter& painter, const QRectF& r) const {
     painter.setPen(QColor(30, 30, 40));
     painter.setFont(labelFont());
     const QRectF under(r.left(), bar.bottom() + 1, r.width(), r.bottom() - bar.bottom() - 1);
-    const QString unit = QString::fromLatin1(toString(s.z.unit));
-    painter.drawText(under, Qt::AlignLeft | Qt::AlignVCenter,
-                     QStringLiteral("%1 %2").arg(range.value(0).toDouble(), 0, 'f', 0).arg(unit));
-    painter.drawText(under, Qt::AlignRight | Qt::AlignVCenter,
-                     QStringLiteral("%1 %2").arg(range.value(1).toDouble(), 0, 'f', 0).arg(unit));
+    const auto [low, high] = legendEnds();
+    painter.drawText(under, Qt::AlignLeft | Qt::AlignVCenter, low);
+    painter.drawText(under, Qt::AlignRight | Qt::AlignVCenter, high);
     painter.restore();
+}
+
+std::pair<QString, QString> BaseMapView::legendEnds() const {
+    if (horizonImage().isNull()) return {};
+    if (horizonData_->colouring == SurveySession::HorizonColouring::Amplitude) {
+        const TransferFunction& tf = session_->transferFunction();
+        return {QString::number(tf.valueMin, 'g', 4), QString::number(tf.valueMax, 'g', 4)};
+    }
+    const ZAxis& z = session_->survey().z;
+    const QString unit = QString::fromLatin1(toString(z.unit));
+    const double lo = z.valueAt(horizonData_->minHeight), hi = z.valueAt(horizonData_->maxHeight);
+    return {QStringLiteral("%1 %2").arg(std::min(lo, hi), 0, 'f', 0).arg(unit),
+            QStringLiteral("%1 %2").arg(std::max(lo, hi), 0, 'f', 0).arg(unit)};
 }
 
 void BaseMapView::mouseMoveEvent(QMouseEvent* event) {

@@ -104,6 +104,10 @@ class BaseMapView : public QWidget {
         QRectF scaleBar, northArrow, legend;  // legend: empty without a horizon map
     };
     Layout layout() const;
+    // The active horizon as the map draws it (null without one), coloured as in 3D, and the
+    // texts at the ends of its legend's colour scale (Z range with unit, or the amplitudes).
+    const QImage& horizonImage() const;
+    std::pair<QString, QString> legendEnds() const;
 
   protected:
     void paintEvent(QPaintEvent* event) override;
@@ -116,7 +120,6 @@ class BaseMapView : public QWidget {
         QRectF plot;
     };
     Frame frame() const;
-    const QImage& horizonImage() const;
     // The map coordinates at the plot's edges.
     struct MapRect {
         double x0, x1, y0, y1;
@@ -127,7 +130,7 @@ class BaseMapView : public QWidget {
     void paintLegend(QPainter& painter, const QRectF& rect) const;
     SurveySession* session_;
     mutable QImage horizonImage_;
-    mutable uint64_t horizonImageKey_ = 0;
+    mutable std::shared_ptr<const SurveySession::SurfaceData> horizonData_;  // horizonImage_'s
 };
 
 class BaseMapDock : public QDockWidget {

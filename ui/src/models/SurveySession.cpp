@@ -317,6 +317,7 @@ std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
     const VolumeShape shape = this->shape();
     // A streamed survey colours horizons by Z: their amplitudes would read bricks all over it.
     const HorizonColouring colouring = streamed_ ? HorizonColouring::ZValue : colouring_;
+    data->colouring = colouring;
     if (g.inlines == shape.inlines && g.crosslines == shape.crosslines) {
         data->heights.assign(static_cast<std::size_t>(g.size()),
                              std::numeric_limits<float>::quiet_NaN());

@@ -160,6 +160,18 @@ class SurveySession : public QObject {
     void setPickingEnabled(bool enabled);
     HorizonColouring horizonColouring() const { return colouring_; }
     void setHorizonColouring(HorizonColouring colouring);
+    // One horizon as the 3D view and the base map colour it: heights in samples and a colour per
+    // cell (RGB), by the colouring in effect (a streamed survey colours by Z). Cached: the same
+    // object until the horizon, the colouring or (for amplitudes) the transfer function changes.
+    struct SurfaceData {
+        std::vector<float> heights;
+        std::vector<uint8_t> colours;
+        float minHeight = 0.0f, maxHeight = 0.0f;
+        bool empty = true;
+        HorizonColouring colouring = HorizonColouring::ZValue;
+        uint64_t key = 0;
+    };
+    std::shared_ptr<const SurfaceData> surfaceData(const HorizonEntry& entry) const;
     // Z of a horizon cell in samples (NaN where undefined).
     double horizonSample(int index, int64_t il, int64_t xl) const;
 
@@ -212,15 +224,6 @@ class SurveySession : public QObject {
     bool slicePlanesShown_ = true;
     SectionDisplay sections_;
 
-    // What the renderer needs of one horizon: heights in samples and a colour per cell.
-    struct SurfaceData {
-        std::vector<float> heights;
-        std::vector<uint8_t> colours;
-        float minHeight = 0.0f, maxHeight = 0.0f;
-        bool empty = true;
-        uint64_t key = 0;
-    };
-    std::shared_ptr<const SurfaceData> surfaceData(const HorizonEntry& entry) const;
     uint64_t nextRevision() { return ++revisionCounter_; }
 
     std::vector<HorizonEntry> horizons_;
