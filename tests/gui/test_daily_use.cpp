@@ -367,6 +367,34 @@ class DailyUseTest : public QObject {
                                               QString::number(tf.valueMax, 'g', 4)));
     }
 
+    // Issue "Daily-use defects" 2.2: face-on to the inlines (Ctrl+1), which run north here, the
+    // compass pointed east (right), and a small orbit flipped it west: it was north projected on
+    // the screen, which the view looks along. The compass is now horizontal and turns with the
+    // view's azimuth alone: straight ahead (up) there, as in the top view of the same azimuth,
+    // steady under a small orbit, and a quarter turn away in the crossline view.
+    void compassPointsAheadInTheInlineView() {
+        View3D* view = window_->view3D();
+        const auto& a = window_->actions();
+        a.viewTop->trigger();
+        const QPointF top = view->northArrow().value();
+        QVERIFY2(top.y() < -0.95, qPrintable(QStringLiteral("top view: %1, %2")
+                                                 .arg(top.x())
+                                                 .arg(top.y())));  // inlines run north: up
+        a.viewInline->trigger();
+        const QPointF faceOn = view->northArrow().value();
+        QVERIFY2(QPointF::dotProduct(faceOn, top) > 0.999,
+                 qPrintable(QStringLiteral("inline view: %1, %2").arg(faceOn.x()).arg(faceOn.y())));
+        render::Camera camera = window_->session()->camera();
+        for (const float degrees : {-4.0f, 4.0f}) {
+            render::Camera turned = camera;
+            turned.orbit(degrees, 2.0f);
+            window_->session()->setCamera(turned);
+            QVERIFY(QPointF::dotProduct(view->northArrow().value(), faceOn) > 0.99);
+        }
+        a.viewCrossline->trigger();
+        QVERIFY(std::abs(QPointF::dotProduct(view->northArrow().value(), faceOn)) < 0.05);
+    }
+
     // Defect 13: the readout showed fractional crosslines (884.37). It shows the nearest trace's
     // line numbers, and the X/Y of the point itself.
     void readoutShowsTheNearestTraceAndTheExactPosition() {

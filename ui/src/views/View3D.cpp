@@ -508,18 +508,9 @@ void View3D::drawOverlay(QPainter& painter) {
             painter.drawLine(q + QPointF(0, -6), q + QPointF(0, 6));
         }
     }
-    // North arrow: grid north (increasing Y) in the survey's IL/XL frame, seen from the camera.
-    const AffineTransform& t = s.transform;
-    const double det = t.determinant();
-    if (det != 0.0) {
-        // (dil, dxl) per unit of Y at constant X: the inverse Jacobian's second column.
-        const double dil = -t.xPerCrossline / det, dxl = t.xPerInline / det;
-        const glm::vec3 northVoxel(0.0f, static_cast<float>(dxl / s.crosslines.step),
-                                   static_cast<float>(dil / s.inlines.step));
-        const glm::vec3 northWorld = glm::mat3(scene.volume.voxelToWorld) * northVoxel;
-        const glm::vec3 onScreen = glm::mat3(scene.camera.view()) * glm::normalize(northWorld);
+    if (const auto north = northArrow(scene)) {
         const QPointF base(42, height() - 42);
-        const QPointF dir(onScreen.x, -onScreen.y);
+        const QPointF dir = *north;
         const double length = std::hypot(dir.x(), dir.y());
         painter.setPen(QPen(QColor(235, 235, 240), 2.0));
         painter.setBrush(Qt::NoBrush);
@@ -538,6 +529,35 @@ void View3D::drawOverlay(QPainter& painter) {
         painter.setPen(QColor(180, 180, 190));
         painter.drawText(QPointF(8, 16), tr("interactive"));
     }
+}
+
+std::optional<QPointF> View3D::northArrow(const render::Scene& scene) const {
+    // Grid north (increasing Y) in the survey's IL/XL frame.
+    const Survey& s = session_->survey();
+    const AffineTransform& t = s.transform;
+    const double det = t.determinant();
+    if (det == 0.0) return std::nullopt;
+    // (dil, dxl) per unit of Y at constant X: the inverse Jacobian's second column.
+    const double dil = -t.xPerCrossline / det, dxl = t.xPerInline / det;
+    const glm::vec3 northVoxel(0.0f, static_cast<float>(dxl / s.crosslines.step),
+                               static_cast<float>(dil / s.inlines.step));
+    glm::vec3 north = glm::mat3(scene.volume.voxelToWorld) * northVoxel;
+    // A compass in the horizontal plane (world Y is up), turned with the view: up is straight
+    // ahead, right is the camera's right. Projecting north onto the screen instead degenerates
+    // when the view looks along it (face-on to an inline running east-west), where its sign
+    // followed the perspective and flipped with a small orbit.
+    north.y = 0.0f;
+    const glm::vec3 right = scene.camera.right();
+    const glm::vec3 ahead = glm::normalize(glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), right));
+    const QPointF dir(glm::dot(north, right), -glm::dot(north, ahead));
+    const double length = std::hypot(dir.x(), dir.y());
+    if (!(length > 1e-6)) return std::nullopt;
+    return dir / length;
+}
+
+std::optional<QPointF> View3D::northArrow() const {
+    if (!session_) return std::nullopt;
+    return northArrow(sceneAt(render::Quality::Final));
 }
 
 void View3D::mousePressEvent(QMouseEvent* event) {

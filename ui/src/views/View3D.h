@@ -7,6 +7,8 @@
 #include <QTimer>
 #include <QWidget>
 
+#include <optional>
+
 #include <memory>
 
 #include "penumbra/ui/SurveySession.h"
@@ -63,6 +65,10 @@ class View3D : public QWidget {
     render::Scene sceneAt(render::Quality quality) const;
     // Frames shown so far.
     uint64_t framesShown() const { return framesShown_; }
+    // The compass's needle, a unit vector in widget coordinates (y down): grid north in the
+    // horizontal plane as seen from the camera, up for straight ahead. None without a survey
+    // transform.
+    std::optional<QPointF> northArrow() const;
     // The interactive frames' size as a fraction of the view's, in [kMinInteractiveScale,
     // kMaxInteractiveScale]: adapted to the render times of the last ones.
     static constexpr double kInteractiveBudgetMs = 1000.0 / 30.0;
@@ -108,6 +114,7 @@ class View3D : public QWidget {
     void leaveEvent(QEvent* event) override;
 
   private:
+    std::optional<QPointF> northArrow(const render::Scene& scene) const;
     friend class GlCanvas;
     void initializeGl(QOpenGLFunctions* gl, const QString& glRenderer);
     void paintGl(QOpenGLFunctions* gl);
