@@ -597,6 +597,38 @@ class DailyUseTest : public QObject {
         QVERIFY(wizard.button(QWizard::NextButton)->isEnabled());
     }
 
+    // Issue "Daily-use defects" 2.3: a text file and a 50 kB truncated SEG-Y said "Cannot
+    // import…" on page 1 while Next stayed enabled (only a file under 3600 bytes disabled it).
+    // 2.4: Import proposed writing the dataset into the SEG-Y's own folder.
+    void importWizardStopsAtAFileItCannotImport() {
+        const auto dir = test::qtScratchDir("daily-use-wizard-stop");
+        const auto segy = writeSmallSegy(dir / "small.sgy");
+        const auto truncated = dir / "truncated.sgy";
+        std::filesystem::copy_file(segy, truncated);
+        std::filesystem::resize_file(truncated, std::filesystem::file_size(segy) - 100);
+        const auto text = dir / "notes.txt";
+        {
+            std::ofstream out(text);
+            for (int i = 0; i < 2000; ++i) out << "Well tops for F3, line " << i << ", by hand.\n";
+        }
+        QVERIFY(std::filesystem::file_size(text) > 50000);
+        for (const auto& bad : {truncated, text}) {
+            ImportWizard wizard(window_.get(), QString::fromStdString(bad.string()));
+            wizard.show();
+            QVERIFY2(wizard.fileProblem()->isVisible() &&
+                         wizard.fileProblem()->text().startsWith(QStringLiteral("Cannot import")),
+                     bad.c_str());
+            QVERIFY2(!wizard.button(QWizard::NextButton)->isEnabled(), bad.c_str());
+        }
+        ImportWizard wizard(window_.get(), QString::fromStdString(segy.string()));
+        wizard.show();
+        QVERIFY(wizard.button(QWizard::NextButton)->isEnabled());
+        const QString proposed = wizard.outputEdit()->text();
+        QVERIFY2(proposed.startsWith(ImportWizard::defaultProjectsFolder() + QLatin1Char('/')) &&
+                     !proposed.startsWith(QString::fromStdString(dir.string())),
+                 qPrintable(proposed));
+    }
+
     // Defect 7: Return in the path field skipped page 1; "Cannot use these settings" left Next
     // enabled on the geometry page.
     void importWizardPagesWaitForTheirInput() {
@@ -636,7 +668,7 @@ class DailyUseTest : public QObject {
         wizard.fileEdit()->setText(QString::fromStdString(segy.string()));
         QTest::keyClick(wizard.fileEdit(), Qt::Key_Return);
         QCOMPARE(wizard.outputEdit()->text(),
-                 QString::fromStdString((dir / "small-dataset").string()));
+                 ImportWizard::defaultProjectsFolder() + QStringLiteral("/small-dataset"));
         const QString placeholder = wizard.crsEdit()->placeholderText();
         QVERIFY2(!QRegularExpression(QStringLiteral("^EPSG:\\d+$")).match(placeholder).hasMatch() &&
                      placeholder.contains(QStringLiteral("none")),

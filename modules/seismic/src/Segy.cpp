@@ -531,6 +531,10 @@ SegyHeaders readSegyHeaders(const std::filesystem::path& path) {
     return h;
 }
 
+void checkSegyTraces(const std::filesystem::path& path, std::optional<SegyEndianness> endianness) {
+    SegyReader reader(path, endianness);  // its constructor checks the trace layout
+}
+
 SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& options,
                   bool readAmplitudes, const ProgressCallback& progress) {
     SegyReader reader(path, options.endianness);

@@ -68,7 +68,7 @@ ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath, Purpose pur
     resize(820, 620);
 
     // Page 1: the file and its headers; Next once the headers could be read.
-    filePage_ = new CheckedPage(this, [this] { return headersRead_; });
+    filePage_ = new CheckedPage(this, [this] { return headersRead_ && tracesReadable_; });
     filePage_->setTitle(tr("SEG-Y file"));
     filePage_->setSubTitle(tr("The textual and binary headers of the file."));
     auto* fileLayout = new QVBoxLayout(filePage_);
@@ -241,6 +241,7 @@ void ImportWizard::loadFile() {
     textHeader_->clear();
     binaryHeader_->setRowCount(0);
     headersRead_ = false;
+    tracesReadable_ = false;
     QString problem;
     if (!path.isEmpty()) {
         try {
@@ -253,6 +254,10 @@ void ImportWizard::loadFile() {
                 binaryHeader_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(name)));
                 binaryHeader_->setItem(row, 1, new QTableWidgetItem(QString::number(value)));
             }
+            // The headers are shown even when the traces cannot be read (truncated, not SEG-Y);
+            // then no header byte chosen on the next page could help, and Next stays off.
+            checkSegyTraces(path.toStdString(), headers.endianness);
+            tracesReadable_ = true;
         } catch (const Error& e) {
             problem = QString::fromStdString(e.what());
         }
@@ -269,8 +274,8 @@ void ImportWizard::loadFile() {
 }
 
 void ImportWizard::proposeOutput() {
-    // A dataset folder named after the file, beside it when that folder can be written, in the
-    // projects folder otherwise; a new project in the projects folder. Only for a real file, and
+    // A dataset folder or a new project named after the file, in the projects folder: the
+    // SEG-Y's own folder may be read-only or shared (a delivery area). Only for a real file, and
     // never over what the user typed.
     const QFileInfo info(file_->text().trimmed());
     if (!info.isFile() || info.completeBaseName().isEmpty()) return;
@@ -282,9 +287,8 @@ void ImportWizard::proposeOutput() {
         return;
     }
     if (outputEdited_) return;
-    const QString beside =
-        QFileInfo(info.absolutePath()).isWritable() ? info.absolutePath() : defaultProjectsFolder();
-    output_->setText(beside + QLatin1Char('/') + name + QStringLiteral("-dataset"));
+    output_->setText(defaultProjectsFolder() + QLatin1Char('/') + name +
+                     QStringLiteral("-dataset"));
 }
 
 void ImportWizard::rescan() {

@@ -84,7 +84,8 @@ class ImportWizard : public QWizard {
     QLabel* fileProblem_ = nullptr;
     QLineEdit* project_ = nullptr;
     bool headersRead_ = false;
-    bool outputEdited_ = false;  // the user typed a folder: no more proposals
+    bool tracesReadable_ = false;  // checkSegyTraces passed
+    bool outputEdited_ = false;    // the user typed a folder: no more proposals
     QString loadedFile_;
 
     QLineEdit* file_;

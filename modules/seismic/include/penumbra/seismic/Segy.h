@@ -70,6 +70,13 @@ struct SegyHeaders {
 };
 SegyHeaders readSegyHeaders(const std::filesystem::path& path);
 
+// Whether the file's traces can be read at all, whatever header bytes hold the geometry: a
+// supported sample format, a sample count, and a size of the headers plus whole traces. Throws
+// penumbra::Error naming the file and the problem (truncated, not SEG-Y, ...). Reads the binary
+// header only.
+void checkSegyTraces(const std::filesystem::path& path,
+                     std::optional<SegyEndianness> endianness = std::nullopt);
+
 // Reads the headers of every trace and works out the geometry. Throws penumbra::Error with the
 // path and the problem for anything Penumbra cannot import (prestack, 2D, irregular without
 // fillMissingTraces, bad format code, truncated file, ...). With readAmplitudes, also reads every
