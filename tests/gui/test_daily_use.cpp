@@ -241,6 +241,31 @@ class DailyUseTest : public QObject {
         QVERIFY2(button->text().contains(QStringLiteral("3D")), qPrintable(button->text()));
     }
 
+    // Issue "Daily-use defects" 2.6: the F3 crossline view showed a horizontal scroll bar at
+    // 100 % that scrolled nothing. At 100 % (fit) no view shows a bar, at any window size.
+    void noScrollBarsAtTheFittedZoom() {
+        const auto f3 = test::qtDataDir() / "f3.sgy";
+        PENUMBRA_QT_REQUIRE_DATA(f3);
+        const auto out = test::qtScratchDir("daily-use-f3-bars") / "f3-dataset";
+        ImportOptions options;
+        options.epsg = 23031;
+        importSegy(f3, out, options);
+        QVERIFY(window_->openPath(QString::fromStdString(out.string())));
+        for (int width = 1100; width <= 1900; width += 23) {
+            window_->resize(width, 700 + (width % 200));
+            QCoreApplication::processEvents();
+            for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline, SliceAxis::Time}) {
+                SliceView* view = window_->sliceDock(axis)->view();
+                QVERIFY2(!view->scrollBarsShown(),
+                         qPrintable(QStringLiteral("%1 view %2 × %3 in a %4 px window")
+                                        .arg(QString::fromLatin1(axisName(axis)))
+                                        .arg(view->width())
+                                        .arg(view->height())
+                                        .arg(width)));
+            }
+        }
+    }
+
     // Defect 5: after importing F3 the crossline dock was so narrow that its slider collapsed to
     // a bare handle. Every slice dock keeps a usable slider and its go-to box.
     void sliceDocksKeepTheirSlidersAfterImportingF3() {

@@ -246,8 +246,10 @@ void SliceView::syncScrollBars() {
         QRectF(plot.left(), plot.bottom() + 2, plot.width(), kBarExtent).toAlignedRect());
     verticalBar_->setGeometry(
         QRectF(plot.right() + 2, plot.top(), kBarExtent, plot.height()).toAlignedRect());
-    const int overX = static_cast<int>(std::ceil(content.width() - plot.width()));
-    const int overY = static_cast<int>(std::ceil(content.height() - plot.height()));
+    // Less than a hundredth of a pixel over is the rounding of a fitted section (cells of
+    // plot / columns summed back), nothing to scroll.
+    const int overX = static_cast<int>(std::ceil(content.width() - plot.width() - 0.01));
+    const int overY = static_cast<int>(std::ceil(content.height() - plot.height() - 0.01));
     horizontalBar_->setVisible(overX > 0);
     verticalBar_->setVisible(overY > 0);
     horizontalBar_->setRange(0, std::max(0, overX));
@@ -257,6 +259,10 @@ void SliceView::syncScrollBars() {
     horizontalBar_->setValue(static_cast<int>(std::lround(-pan_.x())));
     verticalBar_->setValue(static_cast<int>(std::lround(-pan_.y())));
     syncingBars_ = false;
+}
+
+bool SliceView::scrollBarsShown() const {
+    return !horizontalBar_->isHidden() || !verticalBar_->isHidden();
 }
 
 QPointF SliceView::positionOf(double column, double row) const {

@@ -41,6 +41,8 @@ class SliceView : public QWidget {
     SliceAxis axis() const { return axis_; }
     // The slice as currently coloured, one pixel per sample (for tests and screenshots).
     const QImage& image() const { return image_; }
+    // Whether a scroll bar is shown (only when the zoomed section is larger than the plot).
+    bool scrollBarsShown() const;
     QSize sizeHint() const override { return {420, 320}; }
 
     double zoom() const { return zoom_; }
