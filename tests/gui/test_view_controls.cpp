@@ -181,6 +181,36 @@ class ViewControlsTest : public QObject {
         QCOMPARE(window_->renderParamsDock()->verticalScale()->value(), 0.5);
     }
 
+    // Issue "Daily-use defects" 2.7: a larger Z scale left the camera where it was, and the
+    // taller box left the view until Ctrl+0. Each change refits the camera from the same
+    // direction: every corner of the box stays on screen.
+    void zScaleRefitsTheCamera() {
+        SurveySession* session = window_->session();
+        View3D* view = window_->view3D();
+        auto cornersOnScreen = [&] {
+            const render::Camera& c = session->camera();
+            const glm::mat4 m = c.projection(float(view->width()) / float(view->height())) *
+                                c.view() * session->volumeView().voxelToWorld;
+            const glm::ivec3 d = session->volumeView().dims;
+            for (int k = 0; k < 8; ++k) {
+                const glm::vec4 q =
+                    m * glm::vec4((k & 1) ? d.x - 0.5f : -0.5f, (k & 2) ? d.y - 0.5f : -0.5f,
+                                  (k & 4) ? d.z - 0.5f : -0.5f, 1.0f);
+                if (!(q.w > 0.0f && std::abs(q.x / q.w) <= 1.0f && std::abs(q.y / q.w) <= 1.0f))
+                    return false;
+            }
+            return true;
+        };
+        QVERIFY(cornersOnScreen());
+        const float azimuth = session->camera().azimuthDegrees;
+        for (const double scale : {4.0, 12.0, 0.05, 1.0}) {
+            window_->renderParamsDock()->verticalScale()->setValue(scale);
+            QCOMPARE(session->verticalScale(), scale);
+            QVERIFY2(cornersOnScreen(), qPrintable(QStringLiteral("Z scale %1").arg(scale)));
+            QCOMPARE(session->camera().azimuthDegrees, azimuth);
+        }
+    }
+
     // Inline, crossline and top presets look along the survey's axes: the box's tick labels run
     // the way an interpreter reads them (line numbers to the right, Z down, inlines up on top).
     void viewPresetsAndBoxTicksFollowTheSurveyAxes() {

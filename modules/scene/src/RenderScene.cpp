@@ -97,8 +97,10 @@ TransferFunction defaultTransferFunction(const VolumeStatistics& stats) {
     return TransferFunction::seismicHideZero(symmetricClip(stats));
 }
 
-render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation,
-                             float distanceFactor) {
+namespace {
+
+// The centre and the bounding radius of the volume's box in world space.
+std::pair<glm::vec3, float> boundingSphere(const render::VolumeView& view) {
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (int c = 0; c < 8; ++c) {
         const glm::vec3 v((c & 1) ? view.dims.x - 0.5f : -0.5f,
@@ -108,14 +110,28 @@ render::Camera framingCamera(const render::VolumeView& view, float azimuth, floa
         lo = glm::min(lo, w);
         hi = glm::max(hi, w);
     }
-    const glm::vec3 centre = 0.5f * (lo + hi);
-    const float radius = 0.5f * glm::length(hi - lo);
+    return {0.5f * (lo + hi), 0.5f * glm::length(hi - lo)};
+}
+
+}  // namespace
+
+render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation,
+                             float distanceFactor) {
+    const auto [centre, radius] = boundingSphere(view);
     render::Camera camera;
     camera.azimuthDegrees = azimuth;
     camera.elevationDegrees = elevation;
     camera.frame(centre, radius);
     camera.distance *= std::max(distanceFactor, 0.05f);
     camera.orthographicHeight *= std::max(distanceFactor, 0.05f);
+    camera.fitClipPlanes(centre, radius);
+    return camera;
+}
+
+render::Camera framingCamera(const render::VolumeView& view, const render::Camera& like) {
+    const auto [centre, radius] = boundingSphere(view);
+    render::Camera camera = like;
+    camera.frame(centre, radius);
     camera.fitClipPlanes(centre, radius);
     return camera;
 }

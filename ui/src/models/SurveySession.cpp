@@ -120,11 +120,12 @@ void SurveySession::setVerticalScale(double scale) {
     if (!std::isfinite(scale) || scale <= 0.0) scale = defaultVerticalScale();
     scale = std::clamp(scale, 0.01, 100.0);
     if (scale == verticalScale_) return;
-    // The camera keeps looking at the same sample: its target's height scales with the box.
-    camera_.target.y *= static_cast<float>(scale / verticalScale_);
     verticalScale_ = scale;
     view_ = streamed_ ? streamed_->view(static_cast<float>(scale))
                       : penumbra::volumeView(dataset_.volume, static_cast<float>(scale));
+    // The camera frames the taller or flatter box from the same direction: kept where it was,
+    // the volume left the view until Ctrl+0.
+    camera_ = framingCamera(view_, camera_);
     emit verticalScaleChanged();
     emit cameraChanged();
 }

@@ -54,5 +54,8 @@ std::array<uint8_t, 3> depthColour(double t);
 
 render::Camera framingCamera(const render::VolumeView& view, float azimuth, float elevation,
                              float distanceFactor = 1.0f);
+// The same framing from the direction, field of view and projection of `like` (the view kept as
+// the box changes shape, e.g. with the vertical scale).
+render::Camera framingCamera(const render::VolumeView& view, const render::Camera& like);
 
 }  // namespace penumbra
