@@ -258,6 +258,31 @@ class SectionViewsTest : public QObject {
         QVERIFY(scrolls);
     }
 
+    // Issue "Daily-use defects" 2.8: in fixed-scale mode each axis showed one tick label and the
+    // zoom label stayed "100 %". Every axis labels at least its two ends' neighbourhood, and the
+    // zoom label says the scale in traces and ms per cm.
+    void fixedScaleLabelsItsAxesAndSaysItsScale() {
+        SectionDisplayDock* dock = window_->sectionDisplayDock();
+        dock->scaleBox()->setCurrentIndex(1);
+        dock->tracesPerCmBox()->setValue(10.0);
+        dock->zPerCmBox()->setValue(100.0);
+        for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline}) {
+            SliceDock* slice = window_->sliceDock(axis);
+            SliceView* view = slice->view();
+            QCoreApplication::processEvents();
+            // 36 traces at 10 per cm, 192 ms at 100 per cm: short axes, but room for both ends.
+            for (const auto& ticks : {view->topTicks(), view->sideTicks()}) {
+                QVERIFY2(ticks.size() >= 2, qPrintable(QString::number(ticks.size())));
+                QVERIFY(ticks.back().position - ticks.front().position > 60.0);
+            }
+            const QString zoom = slice
+                                     ->findChild<QLabel*>(QString::fromLatin1(axisName(axis)) +
+                                                          QStringLiteral("Zoom"))
+                                     ->text();
+            QVERIFY2(zoom.contains(QStringLiteral("/cm")), qPrintable(zoom));
+        }
+    }
+
     // Zoom and pan stay while the interpreter browses slices.
     void zoomSurvivesASliceChange() {
         SliceDock* dock = window_->sliceDock(SliceAxis::Inline);

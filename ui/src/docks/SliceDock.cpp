@@ -109,8 +109,8 @@ void SliceDock::setSession(SurveySession* session) {
                                                    session_->horizon(index), text));
             });
     connect(fit, &QToolButton::clicked, view_, &SliceView::fit);
-    connect(view_, &SliceView::zoomChanged, this,
-            [this](double zoom) { zoom_->setText(tr("%1 %").arg(std::lround(zoom * 100))); });
+    connect(view_, &SliceView::zoomChanged, this, &SliceDock::updateZoom);
+    connect(session_, &SurveySession::sectionDisplayChanged, this, &SliceDock::updateZoom);
     connect(session_, &SurveySession::positionChanged, this, [this](SliceAxis changed, int index) {
         if (changed != axis_) return;
         if (slider_->value() != index) slider_->setValue(index);
@@ -121,6 +121,20 @@ void SliceDock::setSession(SurveySession* session) {
 
 void SliceDock::moveTo(int index) {
     session_->setIndex(axis_, std::clamp(index, 0, session_->count(axis_) - 1));
+}
+
+void SliceDock::updateZoom() {
+    // At a fixed scale, the scale itself (the wheel zooms it too); else the zoom over the fit.
+    const double zoom = view_->zoom();
+    const SectionDisplay& d = session_->sectionDisplay();
+    if (d.fixedScale && axis_ != SliceAxis::Time) {
+        zoom_->setText(tr("%1 tr/cm, %2 %3/cm")
+                           .arg(d.tracesPerCm / zoom, 0, 'g', 3)
+                           .arg(d.zPerCm / zoom, 0, 'g', 3)
+                           .arg(QString::fromLatin1(toString(session_->survey().z.unit))));
+        return;
+    }
+    zoom_->setText(tr("%1 %").arg(std::lround(zoom * 100)));
 }
 
 void SliceDock::updateLabel() {

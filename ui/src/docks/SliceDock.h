@@ -34,6 +34,7 @@ class SliceDock : public QDockWidget {
   private:
     void moveTo(int index);
     void updateLabel();
+    void updateZoom();
 
     SurveySession* session_ = nullptr;
     SliceAxis axis_;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -64,6 +65,15 @@ inline std::vector<double> axisTicks(double first, double step, int count, doubl
     if (!onAxis(start)) start = lo;  // no round multiple is a value here: count from the first
     for (double v = start; v <= hi + 1e-9 * tickStep; v += tickStep)
         if (onAxis(v)) ticks.push_back(v);
+    // The axis's ends too, where they clear the other labels: a short axis (a fixed scale, a
+    // small survey) otherwise labelled a single round value.
+    const double perValue = pixels / std::max(span, 1e-12);
+    for (const double end : {lo, hi}) {
+        bool clear = true;
+        for (double v : ticks) clear = clear && std::abs(v - end) * perValue >= spacing;
+        if (clear) ticks.push_back(end);
+    }
+    std::sort(ticks.begin(), ticks.end());
     return ticks;
 }
 
