@@ -547,6 +547,36 @@ class DailyUseTest : public QObject {
         }
     }
 
+    // Issue "Daily-use defects" 2.9: a colour map or clip change did not mark the project as
+    // modified, yet Quit wrote it silently. Display changes are edits: the title marks them,
+    // Quit asks, and Discard leaves the project file as it was saved.
+    void displayChangesAreEditsThatCloseAsksAbout() {
+        const auto manifest = test::qtScratchDir("daily-use-display-edit") / "display.penumbra";
+        QVERIFY(window_->saveProjectAs(QString::fromStdString(manifest.string())));
+        const std::string saved = [&] {
+            std::ifstream in(manifest);
+            return std::string(std::istreambuf_iterator<char>(in), {});
+        }();
+        QVERIFY(!window_->isProjectModified());
+        SectionDisplayDock* dock = window_->sectionDisplayDock();
+        dock->colormapBox()->setCurrentIndex(dock->colormapBox()->findText(QStringLiteral("Grey")));
+        QVERIFY(window_->isProjectModified());
+        QVERIFY(window_->isWindowModified());  // the title's [*]
+        dock->colormapBox()->setCurrentIndex(0);
+        dock->clipBox()->setValue(dock->clipBox()->value() + 1.0);
+        QVERIFY(window_->isProjectModified());
+        QStringList asked;
+        window_->setPromptHandler([&](MainWindow::Prompt prompt, const QString&) {
+            asked << QString::number(static_cast<int>(prompt));
+            return QMessageBox::Discard;
+        });
+        QVERIFY(window_->close());
+        QCOMPARE(asked, QStringList{
+                            QString::number(static_cast<int>(MainWindow::Prompt::UnsavedChanges))});
+        std::ifstream in(manifest);
+        QCOMPARE(std::string(std::istreambuf_iterator<char>(in), {}), saved);
+    }
+
     // Defect 11: a corrupt project or a missing dataset on the command line showed an error and
     // then the app exited; cancelling "Locate volume" exited silently. The error is shown, and
     // the demo survey opens in its place with a line that says so.

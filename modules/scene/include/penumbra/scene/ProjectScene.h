@@ -13,7 +13,9 @@ ProjectCamera fromCamera(const render::Camera& c);
 render::RenderParams toRenderParams(const ProjectRender& p, const render::RenderParams& base);
 ProjectRender fromRenderParams(const render::RenderParams& p);
 
-// Whether two states differ in interpretation (everything but the view), or in the view only.
+// Whether two states differ in what a save must keep and a close asks about: the
+// interpretation, and how the data is displayed (section display, render parameters). The rest
+// of the view (camera, slices, Z scale, layout) is kept on close without asking.
 bool interpretationDiffers(const ProjectState& a, const ProjectState& b);
 
 }  // namespace penumbra
