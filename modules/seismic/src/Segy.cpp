@@ -421,8 +421,9 @@ class SegyReader {
 
 // Why the traces' CDP X/Y cannot georeference the survey, or "" when they can: all the same point,
 // or all on one line (an affine map of rank 1, which nothing can invert).
-std::string degenerateCoordinates(const std::vector<ControlPoint>& points,
-                                  const AffineTransform& t) {
+std::string degenerateCoordinates(const std::vector<ControlPoint>& points, const AffineFit& fit,
+                                  int64_t inlineStep, int64_t crosslineStep) {
+    const AffineTransform& t = fit.transform;
     const ControlPoint& first = points.front();
     const bool samePoint = std::all_of(points.begin(), points.end(), [&](const ControlPoint& p) {
         return p.x == first.x && p.y == first.y;
@@ -438,6 +439,17 @@ std::string degenerateCoordinates(const std::vector<ControlPoint>& points,
     const double v = std::hypot(t.xPerCrossline, t.yPerCrossline);
     if (!(std::abs(t.determinant()) > 1e-3 * u * v))
         return "the CDP X/Y of all traces lie on one line";
+    // Traces farther from the fitted grid than half a bin, on average, have no place on it: the
+    // coordinates are not the bins' (random, swapped, or in other header bytes).
+    const double bin =
+        std::min(u * double(std::abs(inlineStep)), v * double(std::abs(crosslineStep)));
+    if (!(fit.rmsResidual <= 0.5 * bin)) {
+        std::ostringstream text;
+        text.precision(3);
+        text << "the CDP X/Y do not fit a regular grid: their RMS misfit of " << fit.rmsResidual
+             << " is more than half the fitted bin of " << bin;
+        return text.str();
+    }
     return {};
 }
 
@@ -677,7 +689,8 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
             throw Error(name,
                         std::string("CDP coordinates cannot georeference the survey: ") + e.what());
         }
-        info.coordinateProblem = degenerateCoordinates(points, info.fit.transform);
+        info.coordinateProblem =
+            degenerateCoordinates(points, info.fit, ilRange.step, xlRange.step);
         info.hasCoordinates = info.coordinateProblem.empty();
     } else {
         info.coordinateProblem = "every trace's CDP X/Y is zero";

@@ -264,7 +264,16 @@ TEST(DamagedSegy, DegenerateCoordinatesGiveLineNumberGeometry) {
                                [](int il, int xl) {
                                    return std::pair{1000 * (il + xl), 500 * (il + xl)};
                                },
-                               "lie on one line"}}) {
+                               "lie on one line"},
+                          // Issue "Daily-use defects" 3.8: random coordinates (fit RMS of
+                          // 88 km) imported georeferenced, with no note.
+                          Case{"random",
+                               [](int il, int xl) {
+                                   const uint32_t h = uint32_t(il) * 2654435761u ^
+                                                      uint32_t(xl) * 40503u * 2246822519u;
+                                   return std::pair{int(h % 90000000u), int((h >> 7) % 90000000u)};
+                               },
+                               "do not fit a regular grid"}}) {
         const auto file = dir / (std::string(c.name) + ".sgy");
         std::filesystem::copy_file(good, file);
         test::patchTraceHeaders(file, SegyEndianness::Big, [&](int, char* h) {
@@ -293,6 +302,24 @@ TEST(DamagedSegy, DegenerateCoordinatesGiveLineNumberGeometry) {
         EXPECT_FALSE(d.survey.epsg.has_value());
         EXPECT_EQ(d.volume.shape().inlines, info.survey.inlines.count());
     }
+}
+
+// Coordinates a few centimetres off the grid (rounding, survey noise) still georeference it: the
+// misfit limit is half a bin.
+TEST(DamagedSegy, CoordinatesWithSmallNoiseStillGeoreference) {
+    const auto dir = test::scratchDir();
+    const auto file = dir / "noisy.sgy";
+    std::filesystem::copy_file(goodFile(dir), file);
+    test::patchTraceHeaders(file, SegyEndianness::Big, [&](int trace, char* h) {
+        int x = 0, y = 0;
+        segy_get_field(h, SEGY_TR_CDP_X, &x);
+        segy_get_field(h, SEGY_TR_CDP_Y, &y);
+        segy_set_field(h, SEGY_TR_CDP_X, x + (trace % 7) * 30 - 90);  // ±0.9 m (centimetres)
+        segy_set_field(h, SEGY_TR_CDP_Y, y - (trace % 5) * 40 + 80);
+    });
+    const SegyInfo info = scanSegy(file);
+    EXPECT_TRUE(info.hasCoordinates) << info.coordinateProblem;
+    EXPECT_GT(info.fit.rmsResidual, 0.1);
 }
 
 // A file whose traces are truncated still shows its headers (an import dialog shows them with
