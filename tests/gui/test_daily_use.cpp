@@ -8,6 +8,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QFormLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
@@ -464,6 +465,13 @@ class DailyUseTest : public QObject {
             auto* label = scroll->widget()->findChild<QLabel*>(
                 QStringLiteral("readout%1").arg(QString::fromLatin1(name)));
             QVERIFY2(label, name);
+            // Issue "Daily-use defects" 2.10: latitude and longitude name their datum.
+            if (QByteArray(name).startsWith('L')) {
+                auto* form = qobject_cast<QFormLayout*>(label->parentWidget()->layout());
+                QVERIFY(form);
+                auto* title = qobject_cast<QLabel*>(form->labelForField(label));
+                QVERIFY(title && title->text().endsWith(QStringLiteral("(WGS84)")));
+            }
             const QRect inScroll(label->mapTo(scroll, QPoint(0, 0)), label->size());
             const int needed = label->fontMetrics().horizontalAdvance(label->text());
             QVERIFY2(
@@ -501,6 +509,8 @@ class DailyUseTest : public QObject {
         }
         for (const char* gesture : {"PgUp", "Double-click", "Wheel"})
             QVERIFY2(text.contains(QLatin1String(gesture)), gesture);
+        // Issue "Daily-use defects" 2.10: Ctrl+E is listed by its menu path, as the menu says it.
+        QVERIFY2(text.contains(QStringLiteral("Export Image ▸ 3D View")), qPrintable(text));
         shortcuts->trigger();  // the same dialog again, not a second one
         QCOMPARE(window_->findChildren<QWidget*>(QStringLiteral("keyboardShortcuts")).size(), 1);
         // Each slice dock shows its zoom and has a Fit button that says the double-click does it.
@@ -682,6 +692,28 @@ class DailyUseTest : public QObject {
         QVERIFY2(proposed.startsWith(ImportWizard::defaultProjectsFolder() + QLatin1Char('/')) &&
                      !proposed.startsWith(QString::fromStdString(dir.string())),
                  qPrintable(proposed));
+    }
+
+    // Issue "Daily-use defects" 2.10: the CRS message grew to two lines while typing and moved
+    // the row below it under the mouse. Its two lines are reserved from the start.
+    void importWizardCrsMessageKeepsTheRowsBelowInPlace() {
+        const auto segy = writeSmallSegy(test::qtScratchDir("daily-use-wizard-crs") / "small.sgy");
+        ImportWizard wizard(window_.get(), QString::fromStdString(segy.string()));
+        wizard.show();
+        wizard.next();
+        wizard.next();
+        QTRY_VERIFY(wizard.outputEdit()->isVisible());
+        wizard.crsEdit()->setText(QString());
+        QCoreApplication::processEvents();
+        const int below = wizard.outputEdit()->mapTo(&wizard, QPoint(0, 0)).y();
+        const int oneLine = wizard.crsPreview()->height();
+        wizard.crsEdit()->setText(QStringLiteral("EPSG:4326"));  // geographic: a long refusal
+        QCoreApplication::processEvents();
+        QVERIFY2(wizard.crsPreview()->heightForWidth(wizard.crsPreview()->width()) >
+                     wizard.crsPreview()->fontMetrics().lineSpacing(),
+                 qPrintable(wizard.crsPreview()->text()));  // the message does take two lines
+        QCOMPARE(wizard.crsPreview()->height(), oneLine);
+        QCOMPARE(wizard.outputEdit()->mapTo(&wizard, QPoint(0, 0)).y(), below);
     }
 
     // Defect 7: Return in the path field skipped page 1; "Cannot use these settings" left Next

@@ -165,6 +165,10 @@ ImportWizard::ImportWizard(QWidget* parent, const QString& segyPath, Purpose pur
     crsPreview_ = new QLabel(outputPage);
     crsPreview_->setObjectName(QStringLiteral("crsPreview"));
     crsPreview_->setWordWrap(true);
+    // Two lines reserved from the start: a message that grows to a second line while typing
+    // would move the rows below it under the mouse.
+    crsPreview_->setMinimumHeight(2 * crsPreview_->fontMetrics().lineSpacing());
+    crsPreview_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     output_ = new QLineEdit(outputPage);
     output_->setObjectName(QStringLiteral("outputFolder"));
     connect(output_, &QLineEdit::textEdited, this, [this] { outputEdited_ = true; });

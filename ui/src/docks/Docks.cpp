@@ -626,6 +626,10 @@ void SurveyInfoDock::setSession(SurveySession* session) {
         const QString title = tr(name);
         fact(title, QStringLiteral("–"));
         QLabel* value = fields_[title];
+        // Geographic coordinates name their datum (the readout converts to WGS84).
+        if (title == tr("Latitude") || title == tr("Longitude"))
+            if (auto* row = qobject_cast<QLabel*>(form->labelForField(value)))
+                row->setText(tr("%1 (WGS84)").arg(title));
         value->setObjectName(
             QStringLiteral("readout%1").arg(QString::fromLatin1(name).remove(QLatin1Char(' '))));
         value->setMinimumWidth(value->fontMetrics().horizontalAdvance(widest) + 2);

@@ -737,16 +737,18 @@ void MainWindow::showKeyboardShortcuts() {
         };
         // Every action with a shortcut, in menu order, so that the list cannot fall behind.
         section(tr("Menus"));
-        std::function<void(const QMenu*)> list = [&](const QMenu* menu) {
+        // An action in a submenu is named by its path there, as the menus show it ("Export
+        // Image ▸ 3D View"), not by its text alone.
+        auto plain = [](QString text) { return text.remove(QLatin1Char('&')).remove(u'…'); };
+        std::function<void(const QMenu*, const QString&)> list = [&](const QMenu* menu,
+                                                                     const QString& path) {
             for (QAction* a : menu->actions()) {
-                if (a->menu()) list(a->menu());
-                if (!a->shortcut().isEmpty())
-                    row(a->text().remove(QLatin1Char('&')).remove(QStringLiteral("…")),
-                        keys(a->shortcut()));
+                if (a->menu()) list(a->menu(), path + plain(a->text()) + QStringLiteral(" ▸ "));
+                if (!a->shortcut().isEmpty()) row(path + plain(a->text()), keys(a->shortcut()));
             }
         };
         for (QAction* menu : menuBar()->actions())
-            if (menu->menu()) list(menu->menu());
+            if (menu->menu()) list(menu->menu(), QString());
         section(tr("Inline, crossline and time-slice views (click one first)"));
         row(tr("Next / previous slice"),
             key(Qt::Key_Up) + QStringLiteral(" ") + key(Qt::Key_Down) + QStringLiteral(", + −"));
