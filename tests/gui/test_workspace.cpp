@@ -373,6 +373,27 @@ class WorkspaceTest : public QObject {
         QVERIFY(window_->exportView(QStringLiteral("inline"),
                                     QString::fromStdString((dir / "inline.tif").string())));
         QVERIFY(std::filesystem::file_size(dir / "inline.tif") > 1000);
+        // Issue "Daily-use defects" 2.10: sections exported at a size of their own (not the
+        // screen's), the view's aspect kept, under a title naming the survey and the line.
+        SliceView* section = window_->sliceDock(SliceAxis::Inline)->view();
+        const QString title = window_->exportTitle(QStringLiteral("inline"));
+        const int line = window_->session()->survey().inlines.first +
+                         window_->session()->index(SliceAxis::Inline) *
+                             window_->session()->survey().inlines.step;
+        QVERIFY2(title.contains(QStringLiteral("inline %1").arg(line)), qPrintable(title));
+        const QString big = QString::fromStdString((dir / "inline-big.png").string());
+        QVERIFY(window_->exportView(QStringLiteral("inline"), big, 2400));
+        const QImage exported(big);
+        QCOMPARE(exported.width(), 2400);
+        const double aspect = double(section->height()) / section->width();
+        QVERIFY2(
+            exported.height() > int(2400 * aspect) + 20,  // the section, and the title above
+            qPrintable(QStringLiteral("%1 × %2").arg(exported.width()).arg(exported.height())));
+        QVERIFY(exported.height() < int(2400 * aspect) + 200);
+        const QString untitled = QString::fromStdString((dir / "inline-untitled.png").string());
+        QVERIFY(window_->exportView(QStringLiteral("inline"), untitled, 2400, 0, QString()));
+        QCOMPARE(QImage(untitled).height(),
+                 int(std::lround(section->height() * 2400.0 / section->width())));
         QVERIFY(window_->exportView(QStringLiteral("3d"),
                                     QString::fromStdString((dir / "view3d.exr").string()), 64, 48));
         QVERIFY(std::filesystem::exists(dir / "view3d.exr"));

@@ -17,6 +17,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QPainter>
 #include <QScreen>
 #include <QSettings>
 #include <QShowEvent>
@@ -41,6 +42,7 @@
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionEditor.h"
+#include "models/AxisTicks.h"
 #include "models/ProjectController.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/scene/ImageFiles.h"
@@ -655,7 +657,29 @@ void MainWindow::updateRecentMenu() {
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
-bool MainWindow::exportView(const QString& view, const QString& path, int width, int height) {
+QString MainWindow::exportTitle(const QString& view) const {
+    if (!session_) return {};
+    const Survey& s = session_->survey();
+    const QString survey = QString::fromStdString(s.name);
+    const AxisValues il = axisValues(s, SliceAxis::Inline),
+                     xl = axisValues(s, SliceAxis::Crossline);
+    if (view == QLatin1String("inline"))
+        return tr("%1: inline %2").arg(survey).arg(il.numberAt(session_->index(SliceAxis::Inline)));
+    if (view == QLatin1String("crossline"))
+        return tr("%1: crossline %2")
+            .arg(survey)
+            .arg(xl.numberAt(session_->index(SliceAxis::Crossline)));
+    if (view == QLatin1String("time"))
+        return tr("%1: %2 slice at %3 %4")
+            .arg(survey, s.z.domain == ZDomain::Time ? tr("time") : tr("depth"))
+            .arg(s.z.valueAt(session_->index(SliceAxis::Time)), 0, 'g', 8)
+            .arg(QString::fromLatin1(toString(s.z.unit)));
+    if (view == QLatin1String("basemap")) return tr("%1: base map").arg(survey);
+    return survey;
+}
+
+bool MainWindow::exportView(const QString& view, const QString& path, int width, int height,
+                            const std::optional<QString>& title) {
     if (!session_) return false;
     try {
         if (view == QLatin1String("3d")) {
@@ -680,9 +704,36 @@ bool MainWindow::exportView(const QString& view, const QString& path, int width,
         if (view == QLatin1String("time")) widget = sliceDocks_[2]->view();
         if (view == QLatin1String("basemap")) widget = baseMapDock_->view();
         if (!widget) return false;
-        QImage image = widget->grab().toImage();
-        if (width > 0 && height > 0)
-            image = image.scaled(width, height, Qt::IgnoreAspectRatio, Qt::SmoothTransformation);
+        // The view painted again at the size asked for (its text, lines and section drawn at
+        // that resolution, not a screenshot enlarged), the width given and the view's aspect
+        // kept, under a band with the title.
+        const QSize shown = widget->size();
+        const double scale =
+            width > 0 ? double(width) / std::max(1, shown.width())
+                      : (height > 0 ? double(height) / std::max(1, shown.height()) : 1.0);
+        const QSize body(std::max(1, int(std::lround(shown.width() * scale))),
+                         std::max(1, int(std::lround(shown.height() * scale))));
+        const QString heading = title ? *title : exportTitle(view);
+        QFont titleFont = widget->font();
+        titleFont.setPointSizeF(titleFont.pointSizeF() * 1.3 * scale);
+        titleFont.setBold(true);
+        const int band =
+            heading.isEmpty() ? 0 : int(std::ceil(QFontMetricsF(titleFont).height() * 1.6));
+        QImage image(body.width(), body.height() + band, QImage::Format_ARGB32);
+        image.fill(widget->palette().window().color());
+        {
+            QPainter painter(&image);
+            painter.setRenderHint(QPainter::Antialiasing);
+            painter.setRenderHint(QPainter::SmoothPixmapTransform);
+            if (band > 0) {
+                painter.setFont(titleFont);
+                painter.setPen(widget->palette().windowText().color());
+                painter.drawText(QRect(0, 0, body.width(), band), Qt::AlignCenter, heading);
+            }
+            painter.translate(0, band);
+            painter.scale(scale, scale);
+            widget->render(&painter, QPoint(), QRegion(), QWidget::DrawChildren);
+        }
         writeImageRgba8(path.toStdString(), image.width(), image.height(), rgbaOf(image));
         return true;
     } catch (const std::exception& e) {
@@ -715,10 +766,33 @@ void MainWindow::exportDialog(const QString& view) {
         width = w->value();
         height = h->value();
     }
+    std::optional<QString> title;
+    if (view != QLatin1String("3d")) {
+        // A section for a report: its size (the view's aspect kept) and a title over it.
+        QDialog dialog(this);
+        dialog.setObjectName(QStringLiteral("exportSectionDialog"));
+        dialog.setWindowTitle(tr("Export Image"));
+        auto* form = new QFormLayout(&dialog);
+        auto* w = new QSpinBox(&dialog);
+        w->setRange(64, 16384);
+        w->setValue(2400);
+        w->setSuffix(tr(" px wide"));
+        auto* heading = new QLineEdit(exportTitle(view), &dialog);
+        form->addRow(tr("Width"), w);
+        form->addRow(tr("Title"), heading);
+        auto* buttons =
+            new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+        connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+        connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+        form->addRow(buttons);
+        if (dialog.exec() != QDialog::Accepted) return;
+        width = w->value();
+        title = heading->text();
+    }
     const QString path =
         QFileDialog::getSaveFileName(this, tr("Export Image"), QStringLiteral("%1.png").arg(view),
                                      tr("Images (*.png *.tif *.tiff *.exr)"));
-    if (!path.isEmpty()) exportView(view, path, width, height);
+    if (!path.isEmpty()) exportView(view, path, width, height, title);
 }
 
 void MainWindow::showKeyboardShortcuts() {

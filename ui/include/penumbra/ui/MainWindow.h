@@ -124,7 +124,12 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     // Writes a view as an image through OpenImageIO (.png, .tif, .exr): `view` is one of
     // "3d", "inline", "crossline", "time", "basemap". The 3D view may be rendered at any size
     // (final quality); 0 keeps its on-screen size.
-    bool exportView(const QString& view, const QString& path, int width = 0, int height = 0);
+    // A 2D view is painted again at `width` (or `height`) pixels, its aspect kept, under
+    // `title` (none: exportTitle; empty: no title band).
+    bool exportView(const QString& view, const QString& path, int width = 0, int height = 0,
+                    const std::optional<QString>& title = std::nullopt);
+    // What a 2D view's export is titled by default: the survey and the line, slice or map.
+    QString exportTitle(const QString& view) const;
 
   protected:
     void showEvent(QShowEvent* event) override;
