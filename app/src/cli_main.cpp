@@ -30,10 +30,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     try {
-        QStringList arguments = all;
-        arguments[0] = arguments[0] + QStringLiteral(" ") + arguments[1];
-        arguments.removeAt(1);
-        return command->run(arguments);
+        return penumbra::cli::runSubcommand(*command, all);
     } catch (const std::exception& e) {
         penumbra::cli::printError(QString::fromLocal8Bit(e.what()));
         return 1;

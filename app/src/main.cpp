@@ -54,10 +54,7 @@ int main(int argc, char** argv) {
                     penumbra::cli::findSubcommand(QString::fromLocal8Bit(argv[1]))) {
                 QCoreApplication app(argc, argv);
                 penumbra::cli::describeApplication(app);
-                QStringList arguments = app.arguments();
-                arguments[0] = arguments[0] + QStringLiteral(" ") + arguments[1];
-                arguments.removeAt(1);
-                return command->run(arguments);
+                return penumbra::cli::runSubcommand(*command, app.arguments());
             }
         }
         if (wantsOnlyHelpOrVersion(argc, argv)) {

@@ -73,6 +73,12 @@ expect(render-old-image-kept 0 "" ${CMAKE_COMMAND} -E compare_files "${WORK}/goo
 expect(import-file-size-limit 1 "File too large" sh -c "ulimit -f 200 && exec \"$0\" import \"$1\" --out \"$2\" --force --quiet" ${P} "${WORK}/long.sgy" "${WORK}/small")
 expect(import-old-dataset-kept 0 "\"volume\":\\[12,10,40\\]" ${P} render --volume "${WORK}/small" --out "${WORK}/again.png" --width 64 --height 48 --stats)
 
+# Issue "Daily-use defects" 3.9: output that cannot be written fails the command, and an unknown
+# option names its command, once.
+expect(survey-info-dev-full 1 "survey-info: cannot write standard output: No space left on device" sh -c "exec \"$0\" survey-info --json \"$1\" > /dev/full" ${P} "${WORK}/small.sgy")
+expect(unknown-option-names-its-command 1 "^penumbra import: Unknown option 'bogus'" ${P} import --bogus)
+expect(no-doubled-command 1 "^penumbra: import: give exactly one SEG-Y file" ${P} import)
+
 # Screenshot mode is unattended: a corrupt project is an error on stderr and exit 1, not a dialog
 # that nobody closes. It needs a display (ctest runs under xvfb-run in scripts/test).
 if(DEFINED ENV{DISPLAY})

@@ -28,6 +28,9 @@ struct Subcommand {
 };
 
 const Subcommand* findSubcommand(const QString& name);
+// Runs `command` on the program's arguments (the program, the command's name, its arguments),
+// and fails (status 1) when standard output could not be written: a full disk, /dev/full.
+int runSubcommand(const Subcommand& command, const QStringList& programArguments);
 // Name, organisation (for the data folders) and version of the application.
 void describeApplication(QCoreApplication& app);
 QString subcommandSummary();
@@ -41,6 +44,9 @@ std::vector<double> finiteNumbers(const QString& text, int count);
 
 // Prints "penumbra: <message>" on stderr.
 void printError(const QString& message);
+// QCommandLineParser::process, but a bad option is reported with the command named
+// ("penumbra import: Unknown option 'x'.") and exit status 1; --help as process.
+void processArguments(QCommandLineParser& parser, const QStringList& arguments);
 void printLine(const QString& line);  // stdout
 
 }  // namespace penumbra::cli

@@ -1,8 +1,11 @@
 #include <QCommandLineParser>
 #include <QCoreApplication>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 #include "Cli.h"
 #include "CliVolumeOutput.h"
@@ -28,6 +31,27 @@ const Subcommand* findSubcommand(const QString& name) {
     for (const auto& s : kSubcommands)
         if (name == QLatin1String(s.name)) return &s;
     return nullptr;
+}
+
+namespace {
+int stdoutError = 0;  // the errno of the first failed write to standard output
+}  // namespace
+
+int runSubcommand(const Subcommand& command, const QStringList& programArguments) {
+    // Its parser sees "<program> <command>" as the program, then the command's arguments.
+    QStringList arguments = programArguments;
+    arguments[0] = arguments[0] + QStringLiteral(" ") + arguments[1];
+    arguments.removeAt(1);
+    const int status = command.run(arguments);
+    // Output that never arrived is a failure, not a success with nothing written.
+    if ((std::fflush(stdout) != 0 && stdoutError == 0) || std::ferror(stdout)) {
+        if (stdoutError == 0) stdoutError = errno ? errno : EIO;
+        printError(QStringLiteral("%1: cannot write standard output: %2")
+                       .arg(QLatin1String(command.name),
+                            QString::fromLocal8Bit(std::strerror(stdoutError))));
+        return status == 0 ? 1 : status;
+    }
+    return status;
 }
 
 void describeApplication(QCoreApplication& app) {
@@ -135,9 +159,20 @@ void printError(const QString& message) {
     std::fflush(stderr);
 }
 
+void processArguments(QCommandLineParser& parser, const QStringList& arguments) {
+    if (!parser.parse(arguments)) {
+        // arguments[0] is "<program> <command>" (main.cpp): the command's own name, as typed.
+        const QString command = arguments.value(0).section(QLatin1Char('/'), -1);
+        std::fprintf(stderr, "%s: %s\n", command.toLocal8Bit().constData(),
+                     parser.errorText().toLocal8Bit().constData());
+        std::exit(1);
+    }
+    if (parser.isSet(QStringLiteral("help"))) parser.showHelp(0);
+}
+
 void printLine(const QString& line) {
     std::fprintf(stdout, "%s\n", line.toLocal8Bit().constData());
-    std::fflush(stdout);
+    if (std::fflush(stdout) != 0 && stdoutError == 0) stdoutError = errno;
 }
 
 }  // namespace penumbra::cli

@@ -36,7 +36,7 @@ int runNewProject(const QStringList& arguments) {
          "survey's unit).",
          "IL,XL,Z"},
     });
-    parser.process(arguments);
+    processArguments(parser, arguments);
     if (!parser.isSet("volume") || !parser.isSet("out")) {
         printError(
             QStringLiteral("new-project: --volume DIR and --out FILE.penumbra are required"));

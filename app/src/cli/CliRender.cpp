@@ -74,7 +74,7 @@ int runRender(const QStringList& arguments) {
          "MiB", "0"},
         {"stats", "Print JSON with samples taken, ms per frame and the backend."},
     });
-    parser.process(arguments);
+    processArguments(parser, arguments);
     try {
         if (!parser.isSet("out")) throw Error("--out FILE is required");
         if (parser.isSet("volume") == parser.isSet("demo"))

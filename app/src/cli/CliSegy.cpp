@@ -61,9 +61,9 @@ std::optional<int> crsOption(const QCommandLineParser& parser) {
     return epsg;
 }
 
-std::string singleArgument(const QCommandLineParser& parser, const char* command) {
-    if (parser.positionalArguments().size() != 1)
-        throw Error(std::string(command) + ": give exactly one SEG-Y file");
+std::string singleArgument(const QCommandLineParser& parser) {
+    // The caller's error line names the command ("penumbra import: …").
+    if (parser.positionalArguments().size() != 1) throw Error("give exactly one SEG-Y file");
     return parser.positionalArguments().first().toStdString();
 }
 
@@ -136,9 +136,9 @@ int runSurveyInfo(const QStringList& arguments) {
     addSegyOptions(parser);
     parser.addOptions(
         {{"json", "Print JSON."}, {"headers", "Include the textual and binary headers."}});
-    parser.process(arguments);
+    processArguments(parser, arguments);
     try {
-        const std::string file = singleArgument(parser, "survey-info");
+        const std::string file = singleArgument(parser);
         const auto epsg = crsOption(parser);
         const SegyInfo info = scanSegy(file, readOptions(parser), true);
         nlohmann::json j = geometryJson(info, epsg);
@@ -224,10 +224,10 @@ int runImport(const QStringList& arguments) {
         {"quiet", "No progress output."},
     });
     parser.addOptions(volumeOutputOptions(true, "auto"));
-    parser.process(arguments);
+    processArguments(parser, arguments);
     bool progressShown = false;
     try {
-        const std::string file = singleArgument(parser, "import");
+        const std::string file = singleArgument(parser);
         if (!parser.isSet("out")) throw Error("--out DIR is required");
         ImportOptions options;
         options.read = readOptions(parser);
@@ -307,11 +307,11 @@ int runConvert(const QStringList& arguments) {
         {"quiet", "No progress output."},
     });
     parser.addOptions(volumeOutputOptions(false, "hdf5"));
-    parser.process(arguments);
+    processArguments(parser, arguments);
     bool progressShown = false;
     try {
         const QStringList positional = parser.positionalArguments();
-        if (positional.size() != 1) throw Error("convert: give exactly one dataset");
+        if (positional.size() != 1) throw Error("give exactly one dataset");
         if (!parser.isSet("out")) throw Error("--out DIR is required");
         ConvertOptions options;
         const VolumeOutput volume = volumeOutput(parser, false);

@@ -52,7 +52,7 @@ int runSynth(const QStringList& arguments) {
         {"segy-sorting", "SEG-Y trace order: inline or crossline.", "sorting", "inline"},
     });
     parser.addOptions(volumeOutputOptions(true, "pvol"));
-    parser.process(arguments);
+    processArguments(parser, arguments);
     if (!parser.isSet("out")) {
         printError(QStringLiteral("synth: --out DIR is required"));
         return 1;

@@ -48,7 +48,7 @@ int runTrack(const QStringList& arguments) {
         {"out", "Output horizon file.", "FILE"},
         {"json", "Print a JSON summary on stdout."},
     });
-    parser.process(arguments);
+    processArguments(parser, arguments);
     if (!parser.isSet("volume") || !parser.isSet("seed") || !parser.isSet("out")) {
         printError(QStringLiteral(
             "track: --volume DIR, at least one --seed IL,XL,Z and --out FILE are required"));

@@ -593,6 +593,15 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
     inlines.erase(std::unique(inlines.begin(), inlines.end()), inlines.end());
     std::sort(crosslines.begin(), crosslines.end());
     crosslines.erase(std::unique(crosslines.begin(), crosslines.end()), crosslines.end());
+    if (inlines.size() == 1 && crosslines.size() == 1)
+        throw Error(name, "all " + std::to_string(layout.traces) +
+                              " traces lie in one bin (inline " + std::to_string(inlines[0]) +
+                              ", crossline " + std::to_string(crosslines[0]) +
+                              "): this is a prestack gather (or wrong inline/crossline header "
+                              "bytes " +
+                              std::to_string(options.headerBytes.inlineNumber) + "/" +
+                              std::to_string(options.headerBytes.crosslineNumber) +
+                              "); Penumbra imports post-stack 3D only");
     if (inlines.size() == 1 || crosslines.size() == 1)
         throw Error(name, "all " + std::to_string(layout.traces) + " traces lie on " +
                               (inlines.size() == 1 ? "inline " + std::to_string(inlines[0])

@@ -140,6 +140,14 @@ TEST(DamagedSegy, PrestackAndTwoDimensionalAreRefused) {
     test::patchTraceHeaders(line, SegyEndianness::Big,
                             [](int, char* h) { segy_set_field(h, SEGY_TR_INLINE, 7); });
     expectError(line, "2D line");
+    // Issue "Daily-use defects" 3.9: every trace in one bin is a gather, not a 2D line.
+    const auto gather = dir / "gather.sgy";
+    std::filesystem::copy_file(good, gather);
+    test::patchTraceHeaders(gather, SegyEndianness::Big, [](int, char* h) {
+        segy_set_field(h, SEGY_TR_INLINE, 7);
+        segy_set_field(h, SEGY_TR_CROSSLINE, 9);
+    });
+    expectError(gather, "lie in one bin (inline 7, crossline 9): this is a prestack gather");
 }
 
 namespace {
