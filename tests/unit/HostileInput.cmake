@@ -76,6 +76,11 @@ expect(import-old-dataset-kept 0 "\"volume\":\\[12,10,40\\]" ${P} render --volum
 # Issue "Daily-use defects" 3.9: output that cannot be written fails the command, and an unknown
 # option names its command, once.
 expect(survey-info-dev-full 1 "survey-info: cannot write standard output: No space left on device" sh -c "exec \"$0\" survey-info --json \"$1\" > /dev/full" ${P} "${WORK}/small.sgy")
+file(COPY_FILE "${WORK}/small.sgy" "${WORK}/cut.sgy")
+file(SIZE "${WORK}/small.sgy" smallBytes)
+math(EXPR cutBytes "${smallBytes} - 100")
+run(truncate -s ${cutBytes} "${WORK}/cut.sgy")
+expect(survey-info-headers-of-a-damaged-file 1 "\"error\": \".*truncated.*\"text_header\"|\"binary_header\".*\"error\"" ${P} survey-info --json --headers "${WORK}/cut.sgy")
 expect(unknown-option-names-its-command 1 "^penumbra import: Unknown option 'bogus'" ${P} import --bogus)
 expect(no-doubled-command 1 "^penumbra: import: give exactly one SEG-Y file" ${P} import)
 

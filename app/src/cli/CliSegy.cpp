@@ -203,6 +203,30 @@ int runSurveyInfo(const QStringList& arguments) {
                 "  CRS         none given: X/Y only (use --crs EPSG:N for latitude/longitude)"));
         return 0;
     } catch (const std::exception& e) {
+        // A scan that fails is when the headers are needed most (to choose the header bytes):
+        // they are printed whenever they can be read, then the error.
+        if (parser.isSet("headers") && parser.positionalArguments().size() == 1) {
+            try {
+                const SegyHeaders h =
+                    readSegyHeaders(parser.positionalArguments().first().toStdString());
+                nlohmann::json j;
+                j["text_header"] = h.textHeader;
+                j["text_header_encoding"] = h.textHeaderEbcdic ? "EBCDIC" : "ASCII";
+                for (const auto& [name, value] : h.binaryHeader) j["binary_header"][name] = value;
+                j["error"] = e.what();
+                if (parser.isSet("json")) {
+                    printLine(QString::fromStdString(j.dump(2)));
+                } else {
+                    printLine(QString::fromStdString(h.textHeader));
+                    for (const auto& [name, value] : h.binaryHeader)
+                        printLine(QStringLiteral("  %1 %2")
+                                      .arg(QString::fromStdString(name), -28)
+                                      .arg(value));
+                }
+            } catch (const std::exception&) {
+                // not even the headers: the scan's error below says why
+            }
+        }
         printError(QStringLiteral("survey-info: %1").arg(QString::fromStdString(e.what())));
         return 1;
     }
