@@ -359,6 +359,28 @@ class DailyUseTest : public QObject {
                      qPrintable(colouring->itemText(i)));
     }
 
+    // Issue "Daily-use defects" 3.7: a frame that could not be rendered (a damaged brick of a
+    // streamed survey) left the view saying "interactive" and refining for ever. The view and
+    // the status bar say why, until a frame succeeds.
+    void aFailedRenderIsSaidOnTheViewAndInTheStatusBar() {
+        View3D* view = window_->view3D();
+        QVERIFY(test::waitForFinalFrame(view, 0));
+        SurveySession* session = window_->session();
+        const render::RenderParams good = session->renderParams();
+        render::RenderParams bad = good;
+        bad.coneAngleDegrees = 95.0f;  // refused by the renderer: a frame that fails
+        session->setRenderParams(bad);
+        QTRY_VERIFY(!view->renderFailure().isEmpty());
+        QVERIFY2(view->renderFailure().contains(QStringLiteral("cone angle")),
+                 qPrintable(view->renderFailure()));
+        QVERIFY(!view->refining());
+        QTRY_VERIFY(
+            window_->statusBar()->currentMessage().contains(QStringLiteral("cannot render")));
+        session->setRenderParams(good);
+        QVERIFY(test::waitForFinalFrame(view, view->framesShown()));
+        QVERIFY(view->renderFailure().isEmpty());
+    }
+
     // Issue "Daily-use defects" 2.1: "3D and map colour by: Amplitude along it" recoloured the
     // horizon in 3D but the base map kept its time colours and its time legend. The map now draws
     // the 3D view's colours, and its legend the transfer function's amplitude range.

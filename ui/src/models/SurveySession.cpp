@@ -39,9 +39,18 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
         streamed_ =
             std::make_shared<StreamedVolume>(dataset_.store, StreamedVolume::defaultBudget());
         coarsestLevel_ = static_cast<int>(dataset_.store->layout().levels.size()) - 1;
-        for (auto& runner : sliceReads_) {
-            runner = new JobRunner(this);
-            connect(runner, &JobRunner::failed, this, &SurveySession::sliceFailed);
+        for (std::size_t a = 0; a < sliceReads_.size(); ++a) {
+            sliceReads_[a] = new JobRunner(this);
+            // A read that fails (a damaged brick) ends the wait for it: the view says why instead
+            // of "loading" for ever.
+            connect(sliceReads_[a], &JobRunner::failed, this, [this, a](const QString& message) {
+                FullSlice& f = fullSlices_[a];
+                f.failedIndex = f.reading >= 0 ? f.reading : position_[a];
+                f.failure = message;
+                f.reading = -1;
+                emit sliceFailed(message);
+                emit sliceLoaded(static_cast<SliceAxis>(a));
+            });
         }
     }
     position_[0] = static_cast<int>(s.inlines / 2);
@@ -235,7 +244,8 @@ SurveySession::ShownSlice SurveySession::slice(SliceAxis axis) {
     }
     FullSlice& full = fullSlices_[static_cast<std::size_t>(a)];
     if (full.index == index) return {full.slice, 0};
-    if (full.reading != index) {
+    // A position whose read failed is not read again (the view says why): its file is damaged.
+    if (full.reading != index && full.failedIndex != index) {
         // A newer position replaces the reads of this one: one not begun is dropped, one under
         // way is cancelled at its next brick layer (and one that finishes first is kept, but
         // starts nothing more).
@@ -295,6 +305,11 @@ void SurveySession::readSlice(SliceAxis axis, int index, int level, uint64_t rea
         runner->replace(std::move(work));
     else
         runner->start(std::move(work));
+}
+
+QString SurveySession::sliceFailure(SliceAxis axis) const {
+    const FullSlice& f = fullSlices_[static_cast<std::size_t>(axis)];
+    return f.failedIndex == index(axis) ? f.failure : QString();
 }
 
 void SurveySession::waitForSlices() {

@@ -458,8 +458,12 @@ void SliceView::paintEvent(QPaintEvent*) {
     if (shownLevel_ > 0) {
         // A streamed survey's preview: say so until the full resolution arrives. Centred, over
         // everything else (the corners carry a time slice's line numbers).
+        const QString failure = session_->sliceFailure(axis_);
         const QString text =
-            fullResolutionRead_ > 0.0
+            !failure.isEmpty() ? tr("Level %1 preview: the full resolution could not be read: %2")
+                                     .arg(shownLevel_)
+                                     .arg(failure)
+            : fullResolutionRead_ > 0.0
                 ? tr("Level %1 preview: loading full resolution… %2 %")
                       .arg(shownLevel_)
                       .arg(static_cast<int>(fullResolutionRead_ * 100.0))

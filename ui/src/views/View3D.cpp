@@ -116,6 +116,11 @@ View3D::View3D(RenderService* service, QWidget* parent) : QWidget(parent), servi
     connect(service_, &RenderService::renderFailed, this, [this](const QString& message) {
         qCWarning(lcView3D) << "render failed:" << message;
         path_ = QStringLiteral("render failed: %1").arg(message);
+        // Said on the view until a frame succeeds: no "interactive" label, no refining, for a
+        // frame that will not come (a damaged brick of a streamed survey).
+        failure_ = message;
+        refining_ = false;
+        emit renderFailed(message);
         refresh();
     });
     // Only device frames need GL. A QOpenGLWidget makes Qt composite the whole window through GL
@@ -252,6 +257,7 @@ void View3D::adaptInteractiveScale(render::Quality quality, double milliseconds)
 void View3D::onFrame(const QImage& image, const render::RenderStats& stats,
                      render::Quality quality) {
     adaptInteractiveScale(quality, stats.milliseconds);
+    failure_.clear();
     frame_ = image;
     stats_ = stats;
     quality_ = quality;
@@ -265,6 +271,7 @@ void View3D::onDeviceFrame(const DeviceFrame& frame, const render::RenderStats& 
                            render::Quality quality) {
     if (!deviceFrames_ || !glCanvas_ || !frame) return;
     adaptInteractiveScale(quality, stats.milliseconds);
+    failure_.clear();
     glCanvas_->makeCurrent();
     QOpenGLFunctions* gl = glCanvas_->context()->functions();
     const int w = frame->width(), h = frame->height();
@@ -525,7 +532,15 @@ void View3D::drawOverlay(QPainter& painter) {
             painter.drawText(tip + dir / length * 10.0 + QPointF(-4, 5), QStringLiteral("N"));
         }
     }
-    if (quality_ == render::Quality::Interactive) {
+    if (!failure_.isEmpty()) {
+        const QRectF box = QRectF(rect()).adjusted(12, 12, -12, -12);
+        const QString text = tr("The 3D view cannot render: %1").arg(failure_);
+        const QRectF needed =
+            painter.boundingRect(box, Qt::AlignTop | Qt::AlignLeft | Qt::TextWordWrap, text);
+        painter.fillRect(needed.adjusted(-6, -4, 6, 4), QColor(60, 10, 10, 220));
+        painter.setPen(QColor(255, 225, 225));
+        painter.drawText(box, Qt::AlignTop | Qt::AlignLeft | Qt::TextWordWrap, text);
+    } else if (quality_ == render::Quality::Interactive) {
         painter.setPen(QColor(180, 180, 190));
         painter.drawText(QPointF(8, 16), tr("interactive"));
     }

@@ -69,6 +69,8 @@ class View3D : public QWidget {
     // horizontal plane as seen from the camera, up for straight ahead. None without a survey
     // transform.
     std::optional<QPointF> northArrow() const;
+    // Why the last frame could not be rendered (shown on the view until one succeeds), or empty.
+    QString renderFailure() const { return failure_; }
     // The interactive frames' size as a fraction of the view's, in [kMinInteractiveScale,
     // kMaxInteractiveScale]: adapted to the render times of the last ones.
     static constexpr double kInteractiveBudgetMs = 1000.0 / 30.0;
@@ -102,6 +104,8 @@ class View3D : public QWidget {
   signals:
     // One frame on screen: its quality and how long it took to render.
     void frameShown(penumbra::render::Quality quality, double milliseconds, const QString& backend);
+    // A frame could not be rendered (the status bar says so too).
+    void renderFailed(const QString& message);
 
   protected:
     void resizeEvent(QResizeEvent* event) override;
@@ -135,6 +139,7 @@ class View3D : public QWidget {
     render::Quality quality_ = render::Quality::Final;
     bool refining_ = false;
     uint64_t framesShown_ = 0;
+    QString failure_;
     float interactiveScale_ = kMaxInteractiveScale;
     QString path_ = QStringLiteral("copy from host memory");
     QTimer idle_;

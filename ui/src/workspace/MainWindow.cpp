@@ -345,6 +345,10 @@ void MainWindow::createDocks() {
             frameLabel_->setToolTip(view3D_->pathDescription());
             paramsDock_->showFrameTime(quality, ms, backend, view3D_->frameStats().step);
         });
+    connect(view3D_, &View3D::renderFailed, this, [this](const QString& message) {
+        frameLabel_->setText(tr("3D view: render failed"));
+        statusBar()->showMessage(tr("The 3D view cannot render: %1").arg(message), 15000);
+    });
     // The layout docks fall back to when a saved one cannot be restored.
     defaultDockState_ = saveState();
     QSettings settings;

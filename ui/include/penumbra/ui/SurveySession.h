@@ -86,6 +86,9 @@ class SurveySession : public QObject {
     const std::string& crsProblem() const { return crsProblem_; }
 
     int index(SliceAxis axis) const { return position_[static_cast<int>(axis)]; }
+    // Why the full resolution of the slice at the axis's current position could not be read
+    // (a damaged brick of a streamed survey), or empty.
+    QString sliceFailure(SliceAxis axis) const;
     int count(SliceAxis axis) const;
     void setIndex(SliceAxis axis, int index);
 
@@ -206,6 +209,8 @@ class SurveySession : public QObject {
         int previewIndex = -1;  // the position `preview` holds (at `previewLevel`); −1: none
         int previewLevel = 0;
         Slice2D preview;
+        int failedIndex = -1;  // the position whose full-resolution read failed, and why
+        QString failure;
     };
     void readSlice(SliceAxis axis, int index, int level, uint64_t readNumber, bool replace);
     uint64_t slicePreviewBudget_ = kSlicePreviewBudget;
