@@ -123,12 +123,15 @@ TEST(Segy, NonStandardHeaderBytesAreConfigurable) {
     write.headerBytes = {9, 21, 73, 77,
                          69};  // field record, CDP ensemble, source X/Y, elevation scalar
     writeSegy(file, survey.volume, survey.survey, write);
-    // With the defaults, inline/crossline (189/193) are all zero: one "line", refused as 2D.
+    // With the defaults, inline/crossline (189/193) are all zero: every trace in one bin, refused
+    // as a gather, with a hint at the header bytes.
     try {
         scanSegy(file);
         FAIL() << "default header bytes should not find a 3D geometry";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("2D line"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("wrong inline/crossline header bytes 189/193"),
+                  std::string::npos)
+            << e.what();
     }
     SegyReadOptions read;
     read.headerBytes = write.headerBytes;
