@@ -71,6 +71,9 @@ file(COPY_FILE "${WORK}/good.png" "${WORK}/good-before.png")
 expect(render-file-size-limit 1 "good.png: .*File too large" sh -c "ulimit -f 4 && exec \"$0\" render --volume \"$1\" --out \"$2\" --width 1200 --height 900" ${P} "${WORK}/small" "${WORK}/good.png")
 expect(render-old-image-kept 0 "" ${CMAKE_COMMAND} -E compare_files "${WORK}/good.png" "${WORK}/good-before.png")
 expect(import-file-size-limit 1 "File too large" sh -c "ulimit -f 200 && exec \"$0\" import \"$1\" --out \"$2\" --force --quiet" ${P} "${WORK}/long.sgy" "${WORK}/small")
+# Issue "Daily-use defects" 3.9: an uncompressed HDF5 store reserves its space before computing
+# a voxel, so a full disk (here a file-size limit) is said at once, with the size it needs.
+expect(synth-hdf5-reserves-first 1 "cannot reserve the [0-9]+ MiB its voxels need: File too large" sh -c "ulimit -f 2000 && exec \"$0\" synth --size 160 --format hdf5 --out \"$1\"" ${P} "${WORK}/reserved")
 expect(import-old-dataset-kept 0 "\"volume\":\\[12,10,40\\]" ${P} render --volume "${WORK}/small" --out "${WORK}/again.png" --width 64 --height 48 --stats)
 
 # Issue "Daily-use defects" 3.9: output that cannot be written fails the command, and an unknown

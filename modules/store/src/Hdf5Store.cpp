@@ -6,6 +6,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <mutex>
 #include <optional>
@@ -758,6 +759,27 @@ Hdf5StoreWriter::Hdf5StoreWriter(fs::path path, VolumeShape shape, VoxelType typ
             l.coarse.resize(m.inlineBytes(int(level + 1)));
         }
         m.state.push_back(std::move(l));
+    }
+    // An uncompressed store's size is known now: its disk space is reserved before any voxel
+    // is computed, so that a full disk says so at once instead of after minutes of work. (HDF5
+    // truncates the file to what it holds when it closes it; a compressed store's size is
+    // unknown, and a full disk stops it at the write that does not fit.)
+    if (options.compression == StoreCompression::None) {
+        uintmax_t bytes = 1 << 20;  // headers, attributes, chunk index
+        for (const VolumeShape& s : m.levels) {
+            const int64_t b = options.brickSize;
+            auto bricks = [b](int64_t n) { return uintmax_t((n + b - 1) / b); };
+            const auto chunk = [&](int64_t n) { return uintmax_t(std::min(b, n)); };
+            bytes += bricks(s.inlines) * bricks(s.crosslines) * bricks(s.samples) *
+                     chunk(s.inlines) * chunk(s.crosslines) * chunk(s.samples) * voxelBytes(type);
+        }
+        const int fd = ::open(m.temporary.c_str(), O_WRONLY | O_CLOEXEC);
+        const int rc = fd < 0 ? errno : ::posix_fallocate(fd, 0, off_t(bytes));
+        if (fd >= 0) ::close(fd);
+        // Some file systems cannot allocate ahead; the writes then report a full disk instead.
+        if (rc != 0 && rc != EOPNOTSUPP && rc != EINVAL)
+            throw Error(m.path.string(), "cannot reserve the " + std::to_string(bytes >> 20) +
+                                             " MiB its voxels need: " + std::strerror(rc));
     }
 }
 

@@ -391,8 +391,8 @@ void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::p
             return [=](double f) { return progress(from + (to - from) * f); };
         };
         if (output.store) {
-            // Inline by inline, never the cube: sigma first, then each inline's traces.
-            const double sigma = model.noiseSigma(scaled(0.0, 0.3));
+            // Inline by inline, never the cube: sigma first, then each inline's traces. Both
+            // once the store exists, so that its space is reserved before anything is computed.
             const int64_t crosslines = spec.shape.crosslines, samples = spec.shape.samples;
             std::vector<float> line(static_cast<std::size_t>(crosslines * samples));
             writeStoreFromInlines(
@@ -400,6 +400,7 @@ void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::p
                 folder,
                 [&](const std::function<void(const float*)>& deliver,
                     const ProgressCallback& inlineProgress) {
+                    const double sigma = model.noiseSigma(scaled(0.0, 0.3));
                     for (int64_t il = 0; il < spec.shape.inlines; ++il) {
                         parallelFor(0, crosslines, [&](int64_t xl) {
                             model.trace(il, xl, sigma, line.data() + xl * samples);
