@@ -101,7 +101,11 @@ void SurveySession::setIndex(SliceAxis axis, int index) {
 }
 
 double SurveySession::clipAtPercentile(double percentile) const {
-    return symmetricClip(dataset_.info.statistics, percentile);
+    // Asked at every layout of a slice view (its colour bar's labels): the histogram walk is
+    // done once per percentile, not per call (it was 41 % of opening a project of 1000 horizons).
+    if (!(clipCache_.first == percentile))
+        clipCache_ = {percentile, symmetricClip(dataset_.info.statistics, percentile)};
+    return clipCache_.second;
 }
 
 void SurveySession::setSectionDisplay(const SectionDisplay& display) {

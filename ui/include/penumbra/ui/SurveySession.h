@@ -2,6 +2,8 @@
 
 #include <QObject>
 
+#include <cmath>
+
 #include <array>
 #include <map>
 #include <memory>
@@ -220,6 +222,7 @@ class SurveySession : public QObject {
     std::string crsProblem_;
     int position_[3] = {0, 0, 0};
     double displayClip_ = 1.0;
+    mutable std::pair<double, double> clipCache_{std::nan(""), 1.0};  // percentile, its clip
     std::optional<SurveyPoint> cursor_;
     TransferFunction transfer_;
     render::RenderParams params_;
