@@ -406,7 +406,7 @@ class DailyUseTest : public QObject {
         const QImage byAmplitude = map->horizonImage();
         QVERIFY(byAmplitude != byTime);
         const auto data = session->surfaceData(session->horizonEntry(0));
-        for (const auto [il, xl] : {std::pair{0, 0}, {5, 7}, {20, 30}}) {
+        for (const auto& [il, xl] : {std::pair{0, 0}, {5, 7}, {20, 30}}) {
             const uint8_t* c = data->colours.data() + 3 * h.grid.index(il, xl);
             QCOMPARE(byAmplitude.pixel(xl, il), qRgba(c[0], c[1], c[2], 230));
         }

@@ -478,3 +478,39 @@ TEST(FrameState, KeptFromFrameToFrameChangesNoImage) {
             << frame.width << "×" << frame.height << " at azimuth " << frame.azimuth;
     }
 }
+
+// Issue "Daily-use defects" 2.5: DO drew grey streaks on opaque slice planes where the volume
+// in front is empty (F3's muted zone): a plane occluded itself through the occlusion buffer. In
+// an empty volume nothing occludes, so DO equals EA on every plane pixel, for one plane and for
+// three crossing ones (scalar and vector march, Δb 1 and 3).
+TEST(Properties, SlicePlanesInAnEmptyVolumeAreNotDarkened) {
+    Fixture fx;
+    for (auto& e : fx.scene.transfer.entries) e[3] = 0.0f;  // the volume is empty
+    CpuRenderer renderer(2);
+    for (const bool vectorised : {false, true})
+        for (const int interval : {1, 3})
+            for (const auto& planes :
+                 {std::vector<SlicePlane>{{0, 17.0f}}, std::vector<SlicePlane>{{1, 17.0f}},
+                  std::vector<SlicePlane>{{0, 20.5f}, {1, 17.0f}, {2, 11.25f}}}) {
+                SCOPED_TRACE(::testing::Message() << planes.size() << " planes, Δb " << interval
+                                                  << (vectorised ? ", vector" : ", scalar"));
+                renderer.setVectorised(vectorised);
+                fx.scene.planes = planes;
+                fx.scene.params.occlusionInterval = interval;
+                fx.view(30.0f, 20.0f, false);
+                Image ea, dOcc;
+                ea.resize(80, 64);
+                dOcc.resize(80, 64);
+                fx.scene.params.shading = Shading::EmissionAbsorption;
+                renderer.render(fx.scene, ea);
+                fx.scene.params.shading = Shading::DirectionalOcclusion;
+                renderer.render(fx.scene, dOcc);
+                double covered = 0.0;
+                for (std::size_t i = 0; i < ea.pixels.size(); ++i) {
+                    covered += ea.pixels[i].a;
+                    for (int c = 0; c < 4; ++c)
+                        ASSERT_NEAR(dOcc.pixels[i][c], ea.pixels[i][c], 1e-6f) << "pixel " << i;
+                }
+                EXPECT_GT(covered, 200.0);  // the planes are in view
+            }
+}

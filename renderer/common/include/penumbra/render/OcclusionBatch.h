@@ -122,7 +122,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionIntervalPixel(const FrameConstan
             *accumulator = Slot{acc.r, acc.g, acc.b, acc.a};
         } else {
             for (int k = first; k <= last; ++k) transmittance *= 1.0f - ops.sample(ray, k).w;
-            if (plane) transmittance *= 0.0f;  // what compositing the opaque hit returns
+            if (plane) transmittance *= hitTransmittance(ray);  // what compositing it returns
         }
     }
     return nextOcclusion(f, current, x, y, eyeDepthAtStep(ray.zEye0, ray.zEyeStep, kLastOfInterval),

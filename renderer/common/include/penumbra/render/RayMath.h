@@ -308,14 +308,24 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE void composite(RayAccumulator& acc, Float4 s, f
     if (earlyTermination && acc.a >= kTerminationAlpha) acc.terminated = true;
 }
 
+// The factor a ray's hit applies to its transmittance in the occlusion buffer: a horizon
+// surface casts occlusion (0), a slice plane only receives it (1: see compositePlane).
+inline constexpr float kPlaneTransmittance = 1.0f, kSurfaceTransmittance = 0.0f;
+PENUMBRA_HD PENUMBRA_FORCEINLINE float hitTransmittance(const RaySetup& ray) {
+    return ray.hitSurface ? kSurfaceTransmittance : kPlaneTransmittance;
+}
+
 // The grey of a slice plane where the volume has no data: the 2D views' no-data colour,
 // RGB (70, 70, 74), as one grey.
 constexpr float kNoDataGrey = 71.0f / 255.0f;
 
 // The slice plane a ray stops at, composited as one fully opaque sample with the colour the
-// transfer function gives the volume's value there (grey without data). Returns the factor (0)
-// it applies to the ray's transmittance. `value` is the volume sampled at
-// samplePosition(ray, hitStep).
+// transfer function gives the volume's value there (grey without data), under the visibility
+// the volume in front leaves it. Returns the factor (1) it applies to the ray's transmittance in
+// the occlusion buffer: a plane receives occlusion but casts none. As a caster it shadowed
+// itself: neighbouring rays that reach a receding plane an interval earlier wrote their zero
+// into the buffer that the later ones read, grey streaks along the interval boundaries of an
+// opaque plane in an empty region (issue "Daily-use defects" 2.5).
 template <typename Table>
 PENUMBRA_HD PENUMBRA_FORCEINLINE float compositePlane(RayAccumulator& acc, const Table& table,
                                                       int count, float tableX, float ambient,
@@ -325,7 +335,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float compositePlane(RayAccumulator& acc, const
     s.w = 1.0f;
     composite(acc, s, ambient, visibility, 0);
     acc.terminated = true;
-    return 0.0f;
+    return kPlaneTransmittance;
 }
 
 // The surface a ray stops at, composited as one fully opaque sample of its (shaded) colour, then
@@ -344,7 +354,7 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float compositeSurface(RayAccumulator& acc, Flo
         acc.a = acc.a * keep + reveal;
     }
     acc.terminated = true;
-    return 0.0f;
+    return kSurfaceTransmittance;
 }
 
 PENUMBRA_HD PENUMBRA_FORCEINLINE Float3 positionAtStep(const RaySetup& r, float step) {
