@@ -170,16 +170,8 @@ class ProjectControllerTest : public QObject {
 
     void unsavedWorkIsRecoveredAfterACrash() {
         const fs::path manifest = scratch_ / "p3" / "c.penumbra";
-        {
-            FakeWorkspace workspace;
-            auto controller = std::make_unique<ProjectController>(workspace);
-            QVERIFY(controller->openDataset(dataset_));
-            QVERIFY(controller->saveAs(manifest));
-            changeTheTransferFunction(*workspace.session(), 0.375f);
-            QVERIFY(controller->autosaveNow());
-            QVERIFY(hasRecovery(manifest));
-            // The crash: no close, no save; the controller (and its lock) just goes away.
-        }
+        crashWithUnsavedWork(manifest, 0.375f);
+        if (QTest::currentTestFailed()) return;
         FakeWorkspace workspace;
         ProjectController controller(workspace);
         workspace.answers = {ProjectAnswer::Yes};
@@ -203,14 +195,8 @@ class ProjectControllerTest : public QObject {
     // for later, it outlives an autosave, a save and the close of the project it belongs to.
     void recoveryKeptForLaterIsNeitherOverwrittenNorRemoved() {
         const fs::path manifest = scratch_ / "p3b" / "k.penumbra";
-        {
-            FakeWorkspace workspace;
-            auto controller = std::make_unique<ProjectController>(workspace);
-            QVERIFY(controller->openDataset(dataset_));
-            QVERIFY(controller->saveAs(manifest));
-            changeTheTransferFunction(*workspace.session(), 0.375f);
-            QVERIFY(controller->autosaveNow());
-        }
+        crashWithUnsavedWork(manifest, 0.375f);
+        if (QTest::currentTestFailed()) return;
         const std::string crashed = readFile(recoveryPath(manifest));
         FakeWorkspace workspace;
         ProjectController controller(workspace);
@@ -286,6 +272,18 @@ class ProjectControllerTest : public QObject {
     }
 
   private:
+    // A project saved from the dataset, then changed (first opacity `opacity`) and autosaved, and
+    // the session gone without close or save, as in a crash: the recovery file holds the change.
+    void crashWithUnsavedWork(const fs::path& manifest, float opacity) {
+        FakeWorkspace workspace;
+        auto controller = std::make_unique<ProjectController>(workspace);
+        QVERIFY(controller->openDataset(dataset_));
+        QVERIFY(controller->saveAs(manifest));
+        changeTheTransferFunction(*workspace.session(), opacity);
+        QVERIFY(controller->autosaveNow());
+        QVERIFY(hasRecovery(manifest));
+    }
+
     fs::path scratch_, dataset_;
 };
 

@@ -748,55 +748,43 @@ bool MainWindow::exportView(const QString& view, const QString& path, int width,
 
 void MainWindow::exportDialog(const QString& view) {
     if (!session_) return;
-    int width = 0, height = 0;
-    if (view == QLatin1String("3d")) {
-        QDialog dialog(this);
-        dialog.setWindowTitle(tr("Export 3D View"));
-        auto* form = new QFormLayout(&dialog);
-        auto* w = new QSpinBox(&dialog);
-        auto* h = new QSpinBox(&dialog);
-        w->setRange(16, 16384);
+    // The 3D view renders at any width and height; a 2D view is painted again at a width, its
+    // aspect kept, under a title for a report.
+    const bool is3d = view == QLatin1String("3d");
+    QDialog dialog(this);
+    dialog.setObjectName(is3d ? QStringLiteral("export3dDialog")
+                              : QStringLiteral("exportSectionDialog"));
+    dialog.setWindowTitle(is3d ? tr("Export 3D View") : tr("Export Image"));
+    auto* form = new QFormLayout(&dialog);
+    auto* w = new QSpinBox(&dialog);
+    w->setRange(is3d ? 16 : 64, 16384);
+    w->setValue(is3d ? 1920 : 2400);
+    form->addRow(tr("Width"), w);
+    auto* h = new QSpinBox(&dialog);
+    auto* heading = new QLineEdit(exportTitle(view), &dialog);
+    if (is3d) {
         h->setRange(16, 16384);
-        w->setValue(1920);
         h->setValue(1080);
-        form->addRow(tr("Width"), w);
         form->addRow(tr("Height"), h);
-        auto* buttons =
-            new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
-        connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-        connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-        form->addRow(buttons);
-        if (dialog.exec() != QDialog::Accepted) return;
-        width = w->value();
-        height = h->value();
-    }
-    std::optional<QString> title;
-    if (view != QLatin1String("3d")) {
-        // A section for a report: its size (the view's aspect kept) and a title over it.
-        QDialog dialog(this);
-        dialog.setObjectName(QStringLiteral("exportSectionDialog"));
-        dialog.setWindowTitle(tr("Export Image"));
-        auto* form = new QFormLayout(&dialog);
-        auto* w = new QSpinBox(&dialog);
-        w->setRange(64, 16384);
-        w->setValue(2400);
+        heading->hide();
+    } else {
         w->setSuffix(tr(" px wide"));
-        auto* heading = new QLineEdit(exportTitle(view), &dialog);
-        form->addRow(tr("Width"), w);
         form->addRow(tr("Title"), heading);
-        auto* buttons =
-            new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
-        connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-        connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-        form->addRow(buttons);
-        if (dialog.exec() != QDialog::Accepted) return;
-        width = w->value();
-        title = heading->text();
+        h->hide();
     }
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+    connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    form->addRow(buttons);
+    if (dialog.exec() != QDialog::Accepted) return;
     const QString path =
         QFileDialog::getSaveFileName(this, tr("Export Image"), QStringLiteral("%1.png").arg(view),
                                      tr("Images (*.png *.tif *.tiff *.exr)"));
-    if (!path.isEmpty()) exportView(view, path, width, height, title);
+    if (path.isEmpty()) return;
+    if (is3d)
+        exportView(view, path, w->value(), h->value());
+    else
+        exportView(view, path, w->value(), 0, heading->text());
 }
 
 void MainWindow::showKeyboardShortcuts() {
