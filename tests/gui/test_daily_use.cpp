@@ -247,11 +247,7 @@ class DailyUseTest : public QObject {
     void noScrollBarsAtTheFittedZoom() {
         const auto f3 = test::qtDataDir() / "f3.sgy";
         PENUMBRA_QT_REQUIRE_DATA(f3);
-        const auto out = test::qtScratchDir("daily-use-f3-bars") / "f3-dataset";
-        ImportOptions options;
-        options.epsg = 23031;
-        importSegy(f3, out, options);
-        QVERIFY(window_->openPath(QString::fromStdString(out.string())));
+        QVERIFY(openImported(f3, "daily-use-f3-bars"));
         for (int width = 1100; width <= 1900; width += 23) {
             window_->resize(width, 700 + (width % 200));
             QCoreApplication::processEvents();
@@ -272,11 +268,7 @@ class DailyUseTest : public QObject {
     void sliceDocksKeepTheirSlidersAfterImportingF3() {
         const auto f3 = test::qtDataDir() / "f3.sgy";
         PENUMBRA_QT_REQUIRE_DATA(f3);
-        const auto out = test::qtScratchDir("daily-use-f3") / "f3-dataset";
-        ImportOptions options;
-        options.epsg = 23031;
-        importSegy(f3, out, options);
-        QVERIFY(window_->openPath(QString::fromStdString(out.string())));
+        QVERIFY(openImported(f3, "daily-use-f3"));
         QCoreApplication::processEvents();
         for (SliceAxis axis : {SliceAxis::Inline, SliceAxis::Crossline, SliceAxis::Time}) {
             SliceDock* dock = window_->sliceDock(axis);
@@ -819,6 +811,15 @@ class DailyUseTest : public QObject {
     }
 
   private:
+    // Imports an F3-georeferenced SEG-Y into a scratch folder of its own and opens it.
+    bool openImported(const std::filesystem::path& segy, const char* scratch) {
+        const auto out = test::qtScratchDir(scratch) / "f3-dataset";
+        ImportOptions options;
+        options.epsg = 23031;
+        importSegy(segy, out, options);
+        return window_->openPath(QString::fromStdString(out.string()));
+    }
+
     static std::filesystem::path writeSmallSegy(const std::filesystem::path& file) {
         SyntheticSpec spec;
         spec.shape = {12, 10, 40};

@@ -436,9 +436,9 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     connect(session_.get(), &SurveySession::renderParamsChanged, this, [this] {
         actions_.directionalOcclusion->setChecked(session_->renderParams().shading ==
                                                   render::Shading::DirectionalOcclusion);
-        updateTitle();
     });
     // Display changes are edits too (ProjectScene.h, interpretationDiffers): the title marks them.
+    // (Render parameter edits go through the undo stack, whose index change already updates it.)
     connect(session_.get(), &SurveySession::sectionDisplayChanged, this, &MainWindow::updateTitle);
     statusBar()->showMessage(
         tr("%1: IL %2–%3, XL %4–%5, %6 samples (%7); renderer %8")
