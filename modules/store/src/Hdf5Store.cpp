@@ -234,8 +234,9 @@ void writeStatistics(hid_t file, const VolumeStatistics& st, const fs::path& pat
 
 // A store holds its own data only. Each step of `name` must be a hard link, checked before
 // anything follows it: an external link reads another file (or blocks forever opening a FIFO),
-// and a soft link can point anywhere in the file.
-void requireOwnObject(hid_t root, const std::string& name, const fs::path& path) {
+// and a soft link can point anywhere in the file. Throws for such a link; false when a step is
+// missing (the caller says what is missing).
+bool ownObjectExists(hid_t root, const std::string& name, const fs::path& path) {
     std::string prefix;
     for (std::size_t begin = 0; begin <= name.size();) {
         std::size_t end = name.find('/', begin);
@@ -244,7 +245,7 @@ void requireOwnObject(hid_t root, const std::string& name, const fs::path& path)
         begin = end + 1;
         if (H5Lexists(root, prefix.c_str(), H5P_DEFAULT) <= 0) {
             H5Eclear2(H5E_DEFAULT);
-            throw Error(path.string(), "'" + prefix + "' is missing");
+            return false;
         }
         H5L_info_t info{};
         if (H5Lget_info(root, prefix.c_str(), &info, H5P_DEFAULT) < 0)
@@ -256,10 +257,12 @@ void requireOwnObject(hid_t root, const std::string& name, const fs::path& path)
                                                             : "a soft link") +
                             ": a volume store must hold its own data, so it is refused");
     }
+    return true;
 }
 
 VolumeStatistics readStatistics(hid_t file, const fs::path& path) {
-    requireOwnObject(file, "statistics/histogram", path);
+    if (!ownObjectExists(file, "statistics/histogram", path))
+        badAttribute(path, "statistics/histogram");
     Handle group(H5Gopen2(file, "statistics", H5P_DEFAULT), H5Gclose);
     if (!group.valid()) badAttribute(path, "statistics");
     VolumeStatistics st;
@@ -368,14 +371,8 @@ class Hdf5Store final : public VolumeStore {
         layout_.levels.assign(expected.begin(), expected.begin() + levelCount);
         for (int level = 0; level < levelCount; ++level) {
             const std::string name = levelName(level);
-            try {
-                requireOwnObject(root, name, path);
-            } catch (const Error& e) {
-                if (H5Lexists(root, "levels", H5P_DEFAULT) > 0 &&
-                    std::string(e.what()).find("is missing") == std::string::npos)
-                    throw;
+            if (!ownObjectExists(root, name, path))
                 throw Error(path.string(), "level " + std::to_string(level) + " is missing");
-            }
             Handle data = checked(H5Dopen2(root, name.c_str(), H5P_DEFAULT), H5Dclose, path,
                                   "cannot open level " + std::to_string(level));
             Handle space(H5Dget_space(data.get()), H5Sclose);
