@@ -10,3 +10,5 @@ penumbra_add_unit_test(seismic_tests
   tests/test_segy_real.cpp tests/test_segy_roundtrip.cpp tests/test_segy_damaged.cpp
   tests/test_dataset.cpp tests/test_store_import.cpp
   LIBS Penumbra::seismic Penumbra::synthetic Penumbra::segyio Penumbra::GeographicLib)
+penumbra_add_unit_test(segy_scan_memory_tests tests/test_segy_scan_memory.cpp
+  LIBS Penumbra::seismic Penumbra::synthetic Penumbra::segyio)

@@ -27,6 +27,10 @@ add_test(NAME bench_import COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_import.sh $
                                     $<TARGET_FILE:bench_segy_read> ${PENUMBRA_TEST_SCRATCH_DIR}/bench-import)
 set_tests_properties(bench_import PROPERTIES LABELS bench TIMEOUT 3600)
 
+add_test(NAME bench_open_horizons COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_open_horizons.sh
+                                           $<TARGET_FILE:penumbra> ${PENUMBRA_TEST_SCRATCH_DIR}/bench-open-horizons)
+set_tests_properties(bench_open_horizons PROPERTIES LABELS bench TIMEOUT 1800)
+
 add_executable(bench_ui bench_ui.cpp)
 target_link_libraries(bench_ui PRIVATE Penumbra::ui Penumbra::synthetic)
 target_include_directories(bench_ui PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)

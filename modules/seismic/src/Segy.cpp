@@ -419,20 +419,10 @@ class SegyReader {
     bool mapped_ = false;
 };
 
-// Why the traces' CDP X/Y cannot georeference the survey, or "" when they can: all the same point,
-// or all on one line (an affine map of rank 1, which nothing can invert).
-std::string degenerateCoordinates(const std::vector<ControlPoint>& points, const AffineFit& fit,
-                                  int64_t inlineStep, int64_t crosslineStep) {
+// Why fitted CDP X/Y cannot georeference the survey, or "" when they can: all on one line (an
+// affine map of rank 1, which nothing can invert), or too far from any regular grid.
+std::string degenerateCoordinates(const AffineFit& fit, int64_t inlineStep, int64_t crosslineStep) {
     const AffineTransform& t = fit.transform;
-    const ControlPoint& first = points.front();
-    const bool samePoint = std::all_of(points.begin(), points.end(), [&](const ControlPoint& p) {
-        return p.x == first.x && p.y == first.y;
-    });
-    if (samePoint) {
-        std::ostringstream text;
-        text << "every trace has the same CDP X/Y (" << first.x << ", " << first.y << ")";
-        return text.str();
-    }
     // |det| = |u||v|·sin(angle between the inline and crossline directions): below 0.06° apart,
     // the grid has collapsed onto a line.
     const double u = std::hypot(t.xPerInline, t.yPerInline);
@@ -451,15 +441,6 @@ std::string degenerateCoordinates(const std::vector<ControlPoint>& points, const
         return text.str();
     }
     return {};
-}
-
-// Greatest common step between sorted, distinct line numbers, in 64 bits (header values are
-// arbitrary 32-bit integers, whose differences overflow int).
-int64_t lineStep(const std::vector<int>& sortedUnique) {
-    int64_t step = 0;
-    for (std::size_t i = 1; i < sortedUnique.size(); ++i)
-        step = std::gcd(step, int64_t(sortedUnique[i]) - int64_t(sortedUnique[i - 1]));
-    return std::max<int64_t>(step, 1);
 }
 
 }  // namespace
@@ -574,89 +555,123 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
     info.sampleIntervalUs = static_cast<int>(std::lround(interval));
     info.firstSampleMs = reader.traceField(0, SEGY_TR_DELAY_REC_TIME);
 
-    // Every trace header: line numbers and coordinates.
-    std::vector<TraceHeaderValues> headers(static_cast<std::size_t>(layout.traces));
+    // Two passes over the trace headers, none of them kept: memory in proportion to the grid's
+    // bins (one bit each), not to the traces (a survey of 10⁸ traces). The first finds the line
+    // ranges and steps and the coordinate fit's sums; the second, which bin each trace fills and
+    // how far each lies from the fitted grid.
     const double headerShare = readAmplitudes ? 0.3 : 1.0;
+    struct LineNumbers {
+        int first = 0, lo = 0, hi = 0;
+        int64_t step = 0;  // greatest common divisor of the differences to the first
+        void add(int v, bool isFirst) {
+            if (isFirst) first = lo = hi = v;
+            lo = std::min(lo, v), hi = std::max(hi, v);
+            step = std::gcd(step, std::abs(int64_t(v) - int64_t(first)));
+        }
+    } inlineNumbers, crosslineNumbers;
+    TraceHeaderValues firstHeader{}, secondHeader{}, lastHeader{};
+    const auto controlPoint = [](const TraceHeaderValues& h) {
+        return ControlPoint{double(h.il), double(h.xl), applyScalar(h.x, h.scalar),
+                            applyScalar(h.y, h.scalar)};
+    };
+    AffineFitter fitter;
+    ControlPoint firstPoint;
+    bool samePoint = true;
+    info.hasCoordinates = false;
     for (int t = 0; t < layout.traces; ++t) {
-        headers[static_cast<std::size_t>(t)] = reader.traceHeader(t, options.headerBytes);
-        if (t % 4096 == 0 && !reportProgress(progress, headerShare * t / layout.traces))
+        const TraceHeaderValues h = reader.traceHeader(t, options.headerBytes);
+        inlineNumbers.add(h.il, t == 0);
+        crosslineNumbers.add(h.xl, t == 0);
+        if (t == 0) firstHeader = h;
+        if (t == 1) secondHeader = h;
+        lastHeader = h;
+        if (h.x != 0 || h.y != 0) info.hasCoordinates = true;
+        const ControlPoint p = controlPoint(h);
+        if (t == 0) firstPoint = p;
+        samePoint = samePoint && p.x == firstPoint.x && p.y == firstPoint.y;
+        fitter.add(p);
+        if (t % 4096 == 0 && !reportProgress(progress, 0.5 * headerShare * t / layout.traces))
             throw Cancelled();
     }
-    std::vector<int> inlines, crosslines;
-    inlines.reserve(headers.size());
-    crosslines.reserve(headers.size());
-    for (const auto& h : headers) {
-        inlines.push_back(h.il);
-        crosslines.push_back(h.xl);
-    }
-    std::sort(inlines.begin(), inlines.end());
-    inlines.erase(std::unique(inlines.begin(), inlines.end()), inlines.end());
-    std::sort(crosslines.begin(), crosslines.end());
-    crosslines.erase(std::unique(crosslines.begin(), crosslines.end()), crosslines.end());
-    if (inlines.size() == 1 && crosslines.size() == 1)
+    const bool oneInline = inlineNumbers.lo == inlineNumbers.hi;
+    const bool oneCrossline = crosslineNumbers.lo == crosslineNumbers.hi;
+    if (oneInline && oneCrossline)
         throw Error(name, "all " + std::to_string(layout.traces) +
-                              " traces lie in one bin (inline " + std::to_string(inlines[0]) +
-                              ", crossline " + std::to_string(crosslines[0]) +
+                              " traces lie in one bin (inline " + std::to_string(inlineNumbers.lo) +
+                              ", crossline " + std::to_string(crosslineNumbers.lo) +
                               "): this is a prestack gather (or wrong inline/crossline header "
                               "bytes " +
                               std::to_string(options.headerBytes.inlineNumber) + "/" +
                               std::to_string(options.headerBytes.crosslineNumber) +
                               "); Penumbra imports post-stack 3D only");
-    if (inlines.size() == 1 || crosslines.size() == 1)
+    if (oneInline || oneCrossline)
         throw Error(name, "all " + std::to_string(layout.traces) + " traces lie on " +
-                              (inlines.size() == 1 ? "inline " + std::to_string(inlines[0])
-                                                   : "crossline " + std::to_string(crosslines[0])) +
+                              (oneInline ? "inline " + std::to_string(inlineNumbers.lo)
+                                         : "crossline " + std::to_string(crosslineNumbers.lo)) +
                               ": this is a 2D line (or wrong inline/crossline header bytes " +
                               std::to_string(options.headerBytes.inlineNumber) + "/" +
                               std::to_string(options.headerBytes.crosslineNumber) +
                               "); Penumbra imports post-stack 3D only");
-    const int64_t ilStep = lineStep(inlines), xlStep = lineStep(crosslines);
-    const int64_t ilCount = (int64_t(inlines.back()) - inlines.front()) / ilStep + 1;
-    const int64_t xlCount = (int64_t(crosslines.back()) - crosslines.front()) / xlStep + 1;
+    const int64_t ilStep = std::max<int64_t>(inlineNumbers.step, 1);
+    const int64_t xlStep = std::max<int64_t>(crosslineNumbers.step, 1);
+    const int64_t ilCount = (int64_t(inlineNumbers.hi) - inlineNumbers.lo) / ilStep + 1;
+    const int64_t xlCount = (int64_t(crosslineNumbers.hi) - crosslineNumbers.lo) / xlStep + 1;
     constexpr int64_t kMaxBins = int64_t{1} << 31;
     if (ilCount > kMaxBins || xlCount > kMaxBins || ilCount * xlCount > kMaxBins ||
         ilStep > std::numeric_limits<int>::max() || xlStep > std::numeric_limits<int>::max())
-        throw Error(name, "inline/crossline numbers span " + std::to_string(inlines.front()) + "–" +
-                              std::to_string(inlines.back()) + " × " +
-                              std::to_string(crosslines.front()) + "–" +
-                              std::to_string(crosslines.back()) +
+        throw Error(name, "inline/crossline numbers span " + std::to_string(inlineNumbers.lo) +
+                              "–" + std::to_string(inlineNumbers.hi) + " × " +
+                              std::to_string(crosslineNumbers.lo) + "–" +
+                              std::to_string(crosslineNumbers.hi) +
                               ": wrong inline/crossline header bytes?");
-    const LineRange ilRange{inlines.front(), inlines.back(), static_cast<int>(ilStep)};
-    const LineRange xlRange{crosslines.front(), crosslines.back(), static_cast<int>(xlStep)};
+    const LineRange ilRange{inlineNumbers.lo, inlineNumbers.hi, static_cast<int>(ilStep)};
+    const LineRange xlRange{crosslineNumbers.lo, crosslineNumbers.hi, static_cast<int>(xlStep)};
     const int64_t bins = ilCount * xlCount;
-    if (bins > int64_t{1} << 31)
-        throw Error(name, "inline/crossline numbers span " + std::to_string(bins) +
-                              " bins: wrong inline/crossline header bytes?");
-    // Duplicates and holes from the traces' bins, sorted: memory in proportion to the traces,
-    // not to the grid (a damaged header can claim billions of bins).
-    std::vector<int64_t> binOf(headers.size());
-    for (std::size_t t = 0; t < headers.size(); ++t)
-        binOf[t] = int64_t(ilRange.indexOf(headers[t].il)) * xlRange.count() +
-                   int64_t(xlRange.indexOf(headers[t].xl));
-    std::vector<int64_t> sortedBins = binOf;
-    std::sort(sortedBins.begin(), sortedBins.end());
-    for (std::size_t k = 1; k < sortedBins.size(); ++k) {
-        if (sortedBins[k] != sortedBins[k - 1]) continue;
-        const int64_t bin = sortedBins[k];
-        const int il = static_cast<int>(ilRange.lineAt(double(bin / xlRange.count())));
-        const int xl = static_cast<int>(xlRange.lineAt(double(bin % xlRange.count())));
-        const auto sameBin = std::count(sortedBins.begin(), sortedBins.end(), bin);
-        throw Error(name, "inline " + std::to_string(il) + " crossline " + std::to_string(xl) +
-                              " holds " + std::to_string(sameBin) +
-                              " traces: prestack data (or wrong header bytes); "
-                              "Penumbra imports post-stack 3D only");
+    const auto binOf = [&](const TraceHeaderValues& h) {
+        return int64_t(ilRange.indexOf(h.il)) * xlRange.count() + int64_t(xlRange.indexOf(h.xl));
+    };
+    const auto binName = [&](int64_t bin) {
+        return "inline " + std::to_string(int(ilRange.lineAt(double(bin / xlRange.count())))) +
+               " crossline " + std::to_string(int(xlRange.lineAt(double(bin % xlRange.count()))));
+    };
+    const bool fitCoordinates = info.hasCoordinates && !samePoint;
+    if (fitCoordinates) {
+        try {
+            fitter.solve();
+        } catch (const Error& e) {
+            throw Error(name,
+                        std::string("CDP coordinates cannot georeference the survey: ") + e.what());
+        }
+    }
+    // At most 2³¹ bits (256 MiB), whatever the trace count.
+    std::vector<uint64_t> filled(static_cast<std::size_t>((bins + 63) / 64), 0);
+    for (int t = 0; t < layout.traces; ++t) {
+        const TraceHeaderValues h = reader.traceHeader(t, options.headerBytes);
+        const int64_t bin = binOf(h);
+        uint64_t& word = filled[static_cast<std::size_t>(bin / 64)];
+        const uint64_t bit = uint64_t{1} << (bin % 64);
+        if (word & bit) {
+            // Only on this error: how many traces the bin holds.
+            int64_t sameBin = 0;
+            for (int u = 0; u < layout.traces; ++u)
+                sameBin += binOf(reader.traceHeader(u, options.headerBytes)) == bin;
+            throw Error(name, binName(bin) + " holds " + std::to_string(sameBin) +
+                                  " traces: prestack data (or wrong header bytes); "
+                                  "Penumbra imports post-stack 3D only");
+        }
+        word |= bit;
+        if (fitCoordinates) fitter.measure(controlPoint(h));
+        if (t % 4096 == 0 &&
+            !reportProgress(progress, headerShare * (0.5 + 0.5 * t / layout.traces)))
+            throw Cancelled();
     }
     info.missingTraces = static_cast<int>(bins - layout.traces);
     if (info.missingTraces > 0) {
         int64_t firstMissing = 0;
-        while (firstMissing < static_cast<int64_t>(sortedBins.size()) &&
-               sortedBins[static_cast<std::size_t>(firstMissing)] == firstMissing)
+        while (filled[static_cast<std::size_t>(firstMissing / 64)] &
+               (uint64_t{1} << (firstMissing % 64)))
             ++firstMissing;
-        const std::string where =
-            " (first: inline " +
-            std::to_string(int(ilRange.lineAt(double(firstMissing / xlRange.count())))) +
-            " crossline " +
-            std::to_string(int(xlRange.lineAt(double(firstMissing % xlRange.count())))) + ")";
+        const std::string where = " (first: " + binName(firstMissing) + ")";
         if (!options.fillMissingTraces)
             throw Error(name, "irregular geometry: " + std::to_string(info.missingTraces) + " of " +
                                   std::to_string(bins) + " inline/crossline bins have no trace" +
@@ -668,22 +683,13 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
                                   " inline/crossline bins: too sparse to fill (wrong "
                                   "inline/crossline header bytes?)");
     }
-    if (layout.traces >= 2) {
-        const auto& a = headers[0];
-        const auto& b = headers[1];
-        info.sorting = a.il == b.il ? SegySorting::Inline : SegySorting::Crossline;
-    }
-    info.inlinesDecreasing = headers.front().il > headers.back().il;
-    info.crosslinesDecreasing = headers.front().xl > headers.back().xl;
+    filled = {};
+    if (layout.traces >= 2)
+        info.sorting =
+            firstHeader.il == secondHeader.il ? SegySorting::Inline : SegySorting::Crossline;
+    info.inlinesDecreasing = firstHeader.il > lastHeader.il;
+    info.crosslinesDecreasing = firstHeader.xl > lastHeader.xl;
 
-    std::vector<ControlPoint> points;
-    points.reserve(headers.size());
-    info.hasCoordinates = false;
-    for (const auto& h : headers) {
-        if (h.x != 0 || h.y != 0) info.hasCoordinates = true;
-        points.push_back(
-            {double(h.il), double(h.xl), applyScalar(h.x, h.scalar), applyScalar(h.y, h.scalar)});
-    }
     Survey& survey = info.survey;
     survey.name = path.stem().string();
     survey.inlines = ilRange;
@@ -691,24 +697,23 @@ SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& opti
     survey.z = {ZDomain::Time, ZUnit::Milliseconds, info.firstSampleMs,
                 info.sampleIntervalUs / 1000.0, layout.samples};
     survey.headerBytes = options.headerBytes;
-    if (info.hasCoordinates) {
-        try {
-            info.fit = fitAffine(points);
-        } catch (const Error& e) {
-            throw Error(name,
-                        std::string("CDP coordinates cannot georeference the survey: ") + e.what());
-        }
-        info.coordinateProblem =
-            degenerateCoordinates(points, info.fit, ilRange.step, xlRange.step);
-        info.hasCoordinates = info.coordinateProblem.empty();
-    } else {
+    if (!info.hasCoordinates) {
         info.coordinateProblem = "every trace's CDP X/Y is zero";
+    } else if (samePoint) {
+        std::ostringstream text;
+        text << "every trace has the same CDP X/Y (" << firstPoint.x << ", " << firstPoint.y << ")";
+        info.coordinateProblem = text.str();
+        info.hasCoordinates = false;
+    } else {
+        info.fit = fitter.fit();
+        info.coordinateProblem = degenerateCoordinates(info.fit, ilRange.step, xlRange.step);
+        info.hasCoordinates = info.coordinateProblem.empty();
     }
     if (!info.hasCoordinates) {
         // No usable coordinates: X = crossline, Y = inline number (unit bins).
         info.fit = AffineFit{};
         info.fit.transform = {0.0, 0.0, 1.0, 0.0, 1.0, 0.0};
-        info.fit.points = points.size();
+        info.fit.points = static_cast<std::size_t>(layout.traces);
     }
     survey.transform = info.fit.transform;
     survey.fitRms = info.fit.rmsResidual;

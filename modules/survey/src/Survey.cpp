@@ -71,48 +71,54 @@ double rmsResidual(const AffineTransform& transform, std::span<const ControlPoin
 }
 
 AffineFit fitAffine(std::span<const ControlPoint> points) {
-    if (points.size() < 3)
-        throw Error("at least three traces are needed to fit the survey transform");
-    // Centre everything first: survey coordinates are ~1e6 and line numbers ~1e3, and the normal
-    // equations would otherwise lose most of their digits.
-    double mil = 0, mxl = 0, mx = 0, my = 0;
-    for (const auto& p : points) {
-        mil += p.il;
-        mxl += p.xl;
-        mx += p.x;
-        my += p.y;
-    }
-    const auto n = static_cast<double>(points.size());
-    mil /= n, mxl /= n, mx /= n, my /= n;
-    double sii = 0, sij = 0, sjj = 0, six = 0, sjx = 0, siy = 0, sjy = 0;
-    for (const auto& p : points) {
-        const double i = p.il - mil, j = p.xl - mxl, x = p.x - mx, y = p.y - my;
-        sii += i * i, sij += i * j, sjj += j * j;
-        six += i * x, sjx += j * x, siy += i * y, sjy += j * y;
-    }
+    AffineFitter fitter;
+    for (const auto& p : points) fitter.add(p);
+    fitter.solve();
+    for (const auto& p : points) fitter.measure(p);
+    return fitter.fit();
+}
+
+void AffineFitter::add(const ControlPoint& p) {
+    if (n_ == 0) origin_ = p;
+    const double i = p.il - origin_.il, j = p.xl - origin_.xl, x = p.x - origin_.x,
+                 y = p.y - origin_.y;
+    n_ += 1;
+    si_ += i, sj_ += j, sx_ += x, sy_ += y;
+    sii_ += i * i, sij_ += i * j, sjj_ += j * j;
+    six_ += i * x, sjx_ += j * x, siy_ += i * y, sjy_ += j * y;
+}
+
+void AffineFitter::solve() {
+    if (n_ < 3) throw Error("at least three traces are needed to fit the survey transform");
+    // Centred sums: coordinates are ~1e6 and line numbers ~1e3; taken from the first point, the
+    // means are within the survey's extent and the subtraction loses few digits.
+    const double mi = si_ / n_, mj = sj_ / n_, mx = sx_ / n_, my = sy_ / n_;
+    const double sii = sii_ - n_ * mi * mi, sij = sij_ - n_ * mi * mj, sjj = sjj_ - n_ * mj * mj;
+    const double six = six_ - n_ * mi * mx, sjx = sjx_ - n_ * mj * mx;
+    const double siy = siy_ - n_ * mi * my, sjy = sjy_ - n_ * mj * my;
     const double det = sii * sjj - sij * sij;
     if (!(det > 1e-9 * std::max(sii * sjj, 1.0)))
         throw Error(
             "all traces lie on one line: the survey transform cannot be fitted (is this a 2D "
             "line?)");
-    AffineFit fit;
-    AffineTransform& t = fit.transform;
+    AffineTransform& t = fit_.transform;
     t.xPerInline = (six * sjj - sjx * sij) / det;
     t.xPerCrossline = (sjx * sii - six * sij) / det;
     t.yPerInline = (siy * sjj - sjy * sij) / det;
     t.yPerCrossline = (sjy * sii - siy * sij) / det;
-    t.x0 = mx - t.xPerInline * mil - t.xPerCrossline * mxl;
-    t.y0 = my - t.yPerInline * mil - t.yPerCrossline * mxl;
-    fit.points = points.size();
-    double sum = 0.0;
-    for (const auto& p : points) {
-        const XY q = t.toXY(p.il, p.xl);
-        const double d2 = (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
-        sum += d2;
-        fit.maxResidual = std::max(fit.maxResidual, std::sqrt(d2));
-    }
-    fit.rmsResidual = std::sqrt(sum / n);
-    return fit;
+    const double mil = origin_.il + mi, mxl = origin_.xl + mj;
+    t.x0 = origin_.x + mx - t.xPerInline * mil - t.xPerCrossline * mxl;
+    t.y0 = origin_.y + my - t.yPerInline * mil - t.yPerCrossline * mxl;
+    fit_.points = static_cast<std::size_t>(n_);
+}
+
+void AffineFitter::measure(const ControlPoint& p) {
+    const XY q = fit_.transform.toXY(p.il, p.xl);
+    const double d2 = (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
+    squaredResiduals_ += d2;
+    measured_ += 1;
+    fit_.maxResidual = std::max(fit_.maxResidual, std::sqrt(d2));
+    fit_.rmsResidual = std::sqrt(squaredResiduals_ / measured_);
 }
 
 double Survey::rotationDegrees() const {

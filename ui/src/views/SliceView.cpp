@@ -171,27 +171,34 @@ void SliceView::onPositionChanged(SliceAxis axis, int) {
 // --- Geometry -------------------------------------------------------------------------------
 
 QRectF SliceView::plotRect() const {
-    const QFontMetricsF fm(font());
-    // Side labels: as wide as the widest the axis can show, with its title along the edge.
-    double sideLabel = 0;
-    if (mapOriented()) {
+    // The margins fit the labels' text, and measuring text is slow (it is shaped): they are
+    // measured again only when what the labels show changes, not for every point a paint maps
+    // (a horizon's line maps each trace; 2000 horizons took seconds a slice).
+    MarginKey key{font(), mapOriented(), 0.0, 0.0, session_->sectionClip()};
+    if (key.mapOriented) {
         const MapAffine m = mapAffine(session_->survey());
-        sideLabel = fm.horizontalAdvance(numberText(std::max(std::abs(m.minY), std::abs(m.maxY))) +
-                                         QStringLiteral("0"));
+        key.first = std::max(std::abs(m.minY), std::abs(m.maxY));
     } else {
         const AxisValues v = axisValues(session_->survey(), verticalAxis());
-        for (double end : {v.first, v.first + v.step * (v.count - 1)})
-            sideLabel = std::max(sideLabel, fm.horizontalAdvance(numberText(end)));
+        key.first = v.first;
+        key.last = v.first + v.step * (v.count - 1);
     }
-    const double left = fm.height() + 4 + sideLabel + 6;
-    const double top = fm.height() + 6;
-    const double clip = session_->sectionClip();
-    const double barLabel = std::max(fm.horizontalAdvance(amplitudeText(-clip)),
-                                     fm.horizontalAdvance(amplitudeText(clip)));
-    const double right = kBarExtent + 6 + kBarExtent + 4 + barLabel + 2;
-    const double bottom = kBarExtent + 2;
-    return QRectF(left, top, std::max(1.0, width() - left - right),
-                  std::max(1.0, height() - top - bottom));
+    if (marginKey_ != key) {
+        const QFontMetricsF fm(font());
+        // Side labels: as wide as the widest the axis can show, with its title along the edge.
+        const double sideLabel =
+            key.mapOriented ? fm.horizontalAdvance(numberText(key.first) + QStringLiteral("0"))
+                            : std::max(fm.horizontalAdvance(numberText(key.first)),
+                                       fm.horizontalAdvance(numberText(key.last)));
+        const double barLabel = std::max(fm.horizontalAdvance(amplitudeText(-key.clip)),
+                                         fm.horizontalAdvance(amplitudeText(key.clip)));
+        margins_ = QMarginsF(fm.height() + 4 + sideLabel + 6, fm.height() + 6,
+                             kBarExtent + 6 + kBarExtent + 4 + barLabel + 2, kBarExtent + 2);
+        marginKey_ = key;
+    }
+    return QRectF(margins_.left(), margins_.top(),
+                  std::max(1.0, width() - margins_.left() - margins_.right()),
+                  std::max(1.0, height() - margins_.top() - margins_.bottom()));
 }
 
 QTransform SliceView::indexToContent() const {
@@ -584,6 +591,11 @@ void SliceView::paintWiggles(QPainter& painter) const {
 void SliceView::paintHorizons(QPainter& painter) const {
     painter.setRenderHint(QPainter::Antialiasing);
     const int here = session_->index(axis_);
+    // One mapping for every point of every horizon (each positionOf works it out again).
+    const QTransform toWidget = indexToWidget();
+    const auto positionOf = [&](double column, double row) {
+        return toWidget.map(QPointF(column, row));
+    };
     for (int h = 0; h < session_->horizonCount(); ++h) {
         const auto& entry = session_->horizonEntry(h);
         if (!entry.visible) continue;
@@ -595,7 +607,7 @@ void SliceView::paintHorizons(QPainter& painter) const {
             // drawn in index space (the view may be rotated north up).
             painter.save();
             painter.setRenderHint(QPainter::Antialiasing, false);
-            painter.setTransform(indexToWidget(), true);
+            painter.setTransform(toWidget, true);
             painter.setPen(Qt::NoPen);
             painter.setBrush(colour);
             for (int64_t il = 0; il < horizon.grid.inlines; ++il)

@@ -1,10 +1,13 @@
 #pragma once
 
+#include <QFont>
 #include <QImage>
+#include <QMarginsF>
 #include <QTransform>
 #include <QWidget>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "penumbra/ui/SurveySession.h"
@@ -100,6 +103,15 @@ class SliceView : public QWidget {
     void leaveEvent(QEvent* event) override;
 
   private:
+    // What plotRect's margins were measured for.
+    struct MarginKey {
+        QFont font;
+        bool mapOriented = false;
+        double first = 0.0, last = 0.0, clip = 0.0;
+        bool operator==(const MarginKey&) const = default;
+    };
+    mutable std::optional<MarginKey> marginKey_;
+    mutable QMarginsF margins_;
     void rebuildImage();
     void rebuildColormap();
     void onPositionChanged(SliceAxis axis, int index);

@@ -94,6 +94,25 @@ struct AffineFit {
 // least three points not all on one line.
 AffineFit fitAffine(std::span<const ControlPoint> points);
 
+// The same fit in two passes over points that are not kept (a survey of 10⁸ traces): add() each
+// point, solve(), then measure() each point again for the residuals. Sums are taken from the
+// first point, so the normal equations keep their digits for coordinates of ~1e6.
+class AffineFitter {
+  public:
+    void add(const ControlPoint& p);
+    // Throws penumbra::Error for fewer than three points, or all on one line.
+    void solve();
+    void measure(const ControlPoint& p);
+    const AffineFit& fit() const { return fit_; }  // rmsResidual over the points measured
+
+  private:
+    ControlPoint origin_;
+    double n_ = 0, si_ = 0, sj_ = 0, sx_ = 0, sy_ = 0;
+    double sii_ = 0, sij_ = 0, sjj_ = 0, six_ = 0, sjx_ = 0, siy_ = 0, sjy_ = 0;
+    double squaredResiduals_ = 0, measured_ = 0;
+    AffineFit fit_;
+};
+
 // Root-mean-square distance between the transform's prediction and the points' X/Y.
 double rmsResidual(const AffineTransform& transform, std::span<const ControlPoint> points);
 
