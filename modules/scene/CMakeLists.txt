@@ -8,7 +8,8 @@ add_library(penumbra_scene STATIC
   src/DemoSurvey.cpp
   src/ImageFiles.cpp
   src/ProjectScene.cpp
-  src/StreamedVolume.cpp)
+  src/StreamedVolume.cpp
+  src/SceneBuilder.cpp)
 add_library(Penumbra::scene ALIAS penumbra_scene)
 target_include_directories(penumbra_scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(penumbra_scene

@@ -28,3 +28,9 @@ target_include_directories(gui_view_controls PRIVATE ${PROJECT_SOURCE_DIR}/ui/sr
 penumbra_add_qt_test(gui_reopen test_reopen.cpp TIMEOUT 300
   LIBS Penumbra::ui Penumbra::synthetic Penumbra::project)
 target_include_directories(gui_reopen PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+
+penumbra_add_qt_test(gui_render_project test_render_project.cpp TIMEOUT 300
+  LIBS Penumbra::ui Penumbra::synthetic)
+target_include_directories(gui_render_project PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+target_compile_definitions(gui_render_project PRIVATE PENUMBRA_CLI_PATH="$<TARGET_FILE:penumbra-cli>")
+add_dependencies(gui_render_project penumbra-cli)

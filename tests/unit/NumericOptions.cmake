@@ -9,7 +9,7 @@ file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
 # Options whose value is no number.
-set(textOptions crs endian out format type compression segy segy-endian segy-sorting volume tf shading quality
+set(textOptions crs endian out format type compression segy segy-endian segy-sorting volume project tf shading quality
     backend event horizon horizon-z screenshot)
 
 # command|option|value (@ is the hostile value)|the other arguments the command needs (spaced)

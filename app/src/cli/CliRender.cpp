@@ -16,7 +16,9 @@
 #include "penumbra/render/Downsample.h"
 #include "penumbra/scene/DemoSurvey.h"
 #include "penumbra/scene/ImageFiles.h"
+#include "penumbra/scene/ProjectScene.h"
 #include "penumbra/scene/RenderScene.h"
+#include "penumbra/scene/SceneBuilder.h"
 #include "penumbra/scene/StreamedVolume.h"
 #include "penumbra/seismic/Dataset.h"
 
@@ -31,6 +33,10 @@ int runRender(const QStringList& arguments) {
     parser.addHelpOption();
     parser.addOptions({
         {"volume", "Dataset folder or .pvol volume to render.", "DIR|FILE"},
+        {"project",
+         "Render a project's saved 3D view (its volume, transfer function, horizons, slice "
+         "planes, camera and render parameters) as the workspace shows it.",
+         "FILE.penumbra"},
         {"demo", "Render the built-in demo survey."},
         {"demo-size", "Edge of the demo survey cube, 32–2048 (0: the default, 256).", "N", "0"},
         {"out", "Output image (.png, .tif, .exr).", "FILE"},
@@ -77,8 +83,18 @@ int runRender(const QStringList& arguments) {
     processArguments(parser, arguments);
     try {
         if (!parser.isSet("out")) throw Error("--out FILE is required");
-        if (parser.isSet("volume") == parser.isSet("demo"))
-            throw Error("give exactly one of --volume DIR|FILE and --demo");
+        const bool project = parser.isSet("project");
+        if (int(parser.isSet("volume")) + int(parser.isSet("demo")) + int(project) != 1)
+            throw Error("give exactly one of --volume DIR|FILE, --demo and --project FILE");
+        // A project's view is the project's: options that would change it are refused.
+        if (project)
+            for (const char* name :
+                 {"tf", "shading", "step", "occlusion-interval", "cone-angle", "absorption",
+                  "ambient", "camera", "ortho", "vertical-scale", "downsample", "demo-size"})
+                if (parser.isSet(name))
+                    throw Error(std::string("--") + name +
+                                " cannot be given with --project: the project's saved view "
+                                "decides it");
         // Every option is checked before any work (a demo survey may take seconds to generate).
         const int width = integerOption(parser, "width", 1, 16384);
         const int height = integerOption(parser, "height", 1, 16384);
@@ -119,46 +135,70 @@ int runRender(const QStringList& arguments) {
                 throw Error("--stream needs --volume: a dataset stored as HDF5");
         }
 
-        const std::filesystem::path source =
-            parser.isSet("demo") ? ensureDemoSurvey(demoSize)
-                                 : std::filesystem::path(parser.value("volume").toStdString());
-        const Dataset dataset =
-            openDataset(source, stream ? StoreAccess::Streamed : StoreAccess::InMemory);
-        std::unique_ptr<StreamedVolume> streamed;
+        // What is rendered: a project's saved view, or a dataset (or the demo) seen from the
+        // options' camera with no planes or horizons. Both through the one scene builder.
+        ProjectSceneSource opened;
+        render::Scene scene;
+        std::shared_ptr<StreamedVolume> streamed;
         double openMilliseconds = 0;
-        if (stream) {
-            if (!dataset.store)
-                throw Error(dataset.volumePath.string(),
-                            "is not an HDF5 store, which --stream needs (penumbra convert "
-                            "DATASET --out DIR --format hdf5 makes one)");
+        if (project) {
             const auto start = std::chrono::steady_clock::now();
-            const std::size_t budget =
-                budgetMiB > 0 ? std::size_t(budgetMiB) << 20 : StreamedVolume::defaultBudget();
-            streamed = std::make_unique<StreamedVolume>(dataset.store, budget);
+            opened = openProjectScene(parser.value("project").toStdString(),
+                                      stream ? StoreAccess::Streamed : StoreAccess::Automatic);
+            streamed = opened.streamed;
             openMilliseconds =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();
+            for (const ProjectWarning& w : opened.project.warnings)
+                std::fprintf(stderr, "penumbra: render: %s\n", w.message.c_str());
+            // The workspace's session starts from these parameters; the project sets the rest.
+            render::RenderParams base;
+            base.quality = params.quality;
+            scene = buildScene(opened.source(), opened.project.state.view, base, params.quality);
+        } else {
+            const std::filesystem::path sourcePath =
+                parser.isSet("demo") ? ensureDemoSurvey(demoSize)
+                                     : std::filesystem::path(parser.value("volume").toStdString());
+            opened.dataset =
+                openDataset(sourcePath, stream ? StoreAccess::Streamed : StoreAccess::InMemory);
+            const Dataset& dataset = opened.dataset;
+            if (stream) {
+                if (!dataset.store)
+                    throw Error(dataset.volumePath.string(),
+                                "is not an HDF5 store, which --stream needs (penumbra convert "
+                                "DATASET --out DIR --format hdf5 makes one)");
+                const auto start = std::chrono::steady_clock::now();
+                const std::size_t budget =
+                    budgetMiB > 0 ? std::size_t(budgetMiB) << 20 : StreamedVolume::defaultBudget();
+                streamed = std::make_shared<StreamedVolume>(dataset.store, budget);
+                opened.streamed = streamed;
+                openMilliseconds = std::chrono::duration<double, std::milli>(
+                                       std::chrono::steady_clock::now() - start)
+                                       .count();
+            }
+            const std::string tfName = parser.value("tf").toStdString();
+            const double clip = symmetricClip(dataset.info.statistics);
+            const auto presets = TransferFunction::presetNames();
+            if (std::find(presets.begin(), presets.end(), tfName) != presets.end() ||
+                tfName == "opacity-ramp")
+                opened.transfer = TransferFunction::preset(tfName, clip);
+            else
+                opened.transfer = loadTransferFunction(tfName);
+            ViewState view;
+            view.slicePlanesShown = false;
+            view.verticalScale = verticalScale;
+            view.render = fromRenderParams(params);
+            const SceneSource source = opened.source();
+            render::Camera framing = framingCamera(
+                sceneVolume(source, resolvedVerticalScale(dataset.info.shape, verticalScale)),
+                static_cast<float>(camera[0]),
+                static_cast<float>(std::clamp(camera[1], -89.0, 89.0)),
+                static_cast<float>(camera[2]));
+            framing.orthographic = parser.isSet("ortho");
+            view.camera = fromCamera(framing);
+            scene = buildScene(source, view, params, params.quality);
         }
-
-        const std::string tfName = parser.value("tf").toStdString();
-        const double clip = symmetricClip(dataset.info.statistics);
-        TransferFunction tf;
-        const auto presets = TransferFunction::presetNames();
-        if (std::find(presets.begin(), presets.end(), tfName) != presets.end() ||
-            tfName == "opacity-ramp")
-            tf = TransferFunction::preset(tfName, clip);
-        else
-            tf = loadTransferFunction(tfName);
-
-        render::Scene scene;
-        scene.volume = streamed ? streamed->view(static_cast<float>(verticalScale))
-                                : volumeView(dataset.volume, static_cast<float>(verticalScale));
-        scene.transfer = transferTable(tf, dataset.info.type, dataset.info.mapping);
-        scene.camera = framingCamera(scene.volume, static_cast<float>(camera[0]),
-                                     static_cast<float>(std::clamp(camera[1], -89.0, 89.0)),
-                                     static_cast<float>(camera[2]));
-        scene.camera.orthographic = parser.isSet("ortho");
-        scene.params = params;
+        const Dataset& dataset = opened.dataset;
         const int w = std::max(1, static_cast<int>(width * scene.params.resolutionScale()));
         const int h = std::max(1, static_cast<int>(height * scene.params.resolutionScale()));
 

@@ -42,6 +42,10 @@ const char* toString(TimeSliceOrientation orientation) {
     return orientation == TimeSliceOrientation::Map ? "map" : "lines";
 }
 
+const char* toString(HorizonColouring colouring) {
+    return colouring == HorizonColouring::Amplitude ? "amplitude" : "z";
+}
+
 const char* toString(LineStyle style) {
     switch (style) {
         case LineStyle::Solid:
@@ -332,6 +336,7 @@ json viewJson(const ProjectView& v) {
           {"horizon_reveal", p.horizonReveal}}},
         {"active_transfer_function", v.activeTransferFunction},
         {"active_horizon", v.activeHorizon},
+        {"horizon_colouring", toString(v.horizonColouring)},
         {"window_geometry", v.windowGeometry},
         {"dock_state", v.dockState},
     };
@@ -388,6 +393,11 @@ ProjectView viewFromJson(const json& j, const Reader& r) {
     }
     v.activeTransferFunction = r.integer(j, "active_transfer_function", 0);
     v.activeHorizon = r.integer(j, "active_horizon", -1);
+    const std::string colouring = r.text(j, "horizon_colouring", "z");
+    if (colouring != "z" && colouring != "amplitude")
+        r.fail("view horizon_colouring must be \"z\" or \"amplitude\"");
+    v.horizonColouring =
+        colouring == "amplitude" ? HorizonColouring::Amplitude : HorizonColouring::ZValue;
     v.windowGeometry = r.text(j, "window_geometry", "");
     v.dockState = r.text(j, "dock_state", "");
     return v;

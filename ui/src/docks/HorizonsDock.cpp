@@ -19,6 +19,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QToolButton>
 #include <QUndoStack>
@@ -224,6 +225,14 @@ void HorizonsDock::setSession(SurveySession* session) {
     // Its Z: "Time" on a time survey, "Depth" on a depth one.
     colouring_->addItems({session_->survey().z.domain == ZDomain::Time ? tr("Time") : tr("Depth"),
                           tr("Amplitude along it")});
+    // As the session has it (a project restores it), and as it changes.
+    const auto showColouring = [this] {
+        const QSignalBlocker block(colouring_);
+        colouring_->setCurrentIndex(
+            session_->horizonColouring() == SurveySession::HorizonColouring::Amplitude ? 1 : 0);
+    };
+    showColouring();
+    connect(session_, &SurveySession::horizonDisplayChanged, colouring_, showColouring);
     displayForm->addRow(tr("3D and map colour by"), colouring_);
     // The active horizon's line on the inline and crossline views.
     lineWidth_ = new QDoubleSpinBox(display);

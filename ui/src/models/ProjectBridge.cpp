@@ -33,6 +33,7 @@ ProjectState captureProject(const ProjectState& base, const std::filesystem::pat
     s.view.camera = fromCamera(session.camera());
     s.view.render = fromRenderParams(session.renderParams());
     s.view.activeHorizon = session.activeHorizon();
+    s.view.horizonColouring = session.horizonColouring();
     s.view.windowGeometry = geometry.toBase64().toStdString();
     s.view.dockState = dockState.toBase64().toStdString();
     return s;
@@ -62,6 +63,7 @@ void applyProject(const ProjectState& state, SurveySession& session) {
         session.insertHorizon(std::move(entry));
     }
     session.setActiveHorizon(state.view.activeHorizon);
+    session.setHorizonColouring(state.view.horizonColouring);
 }
 
 }  // namespace penumbra::ui

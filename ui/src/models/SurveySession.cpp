@@ -9,7 +9,7 @@
 
 #include "jobs/JobRunner.h"
 #include "penumbra/core/Error.h"
-#include "penumbra/render/Frame.h"
+#include "penumbra/scene/ProjectScene.h"
 #include "penumbra/scene/RenderScene.h"
 
 namespace penumbra::ui {
@@ -197,43 +197,28 @@ void SurveySession::setCamera(const render::Camera& camera) {
     emit cameraChanged();
 }
 
-render::Scene SurveySession::scene() const {
-    render::Scene scene;
-    scene.volume = view_;
-    scene.transfer = transferTable(transfer_, dataset_.info.type, dataset_.info.mapping);
-    if (streamed_) scene.bricks = streamed_->snapshot();
-    scene.camera = camera_;
-    scene.params = params_;
-    // One step per sample at most, wherever the Z scale squeezes the samples below a world unit.
-    const auto stepScale = static_cast<float>(std::min(1.0, verticalScale_));
-    scene.params.step *= stepScale;
-    scene.params.referenceStep *= stepScale;
-    // Storage axis 0 is the sample, 1 the crossline, 2 the inline.
-    if (slicePlanesShown_)
-        scene.planes = {render::SlicePlane{2, static_cast<float>(position_[0])},
-                        render::SlicePlane{1, static_cast<float>(position_[1])},
-                        render::SlicePlane{0, static_cast<float>(position_[2])}};
-    if (slicePlanesShown_)
-        scene.planeColours =
-            planeColourTable(scene.transfer, dataset_.info.type, dataset_.info.mapping,
-                             sections_.colormap, sectionClip(), sections_.polarityReversed);
-    // Visible horizons as surfaces, the active one first (the renderer takes at most four).
-    std::vector<int> order;
-    if (activeHorizon_ >= 0 && activeHorizon_ < horizonCount()) order.push_back(activeHorizon_);
-    for (int i = 0; i < horizonCount(); ++i)
-        if (i != activeHorizon_) order.push_back(i);
-    for (int i : order) {
-        const HorizonEntry& entry = horizons_[static_cast<std::size_t>(i)];
-        if (!entry.visible ||
-            scene.surfaces.size() >= static_cast<std::size_t>(render::kMaxSurfaces))
-            continue;
-        const auto data = surfaceData(entry);
-        if (data->empty) continue;
-        scene.surfaces.push_back({data->heights.data(), data->colours.data(), data->minHeight,
-                                  data->maxHeight, data->key});
-        scene.keepAlive.push_back(data);
-    }
-    return scene;
+ViewState SurveySession::viewState() const {
+    ViewState v;
+    v.sections = sections_;
+    v.slices = {position_[0], position_[1], position_[2]};
+    v.slicePlanesShown = slicePlanesShown_;
+    v.verticalScale = verticalScale_;
+    v.camera = fromCamera(camera_);
+    v.render = fromRenderParams(params_);
+    v.activeHorizon = activeHorizon_;
+    v.horizonColouring = colouring_;
+    return v;
+}
+
+render::Scene SurveySession::scene(render::Quality quality) const {
+    SceneSource source;
+    source.dataset = &dataset_;
+    source.streamed = streamed_.get();
+    source.transfer = &transfer_;
+    for (const HorizonEntry& entry : horizons_)
+        source.horizons.push_back({&entry.horizon, entry.visible});
+    source.surface = [this](int i) { return surfaceData(horizons_[static_cast<std::size_t>(i)]); };
+    return buildScene(source, viewState(), params_, quality);
 }
 
 SurveySession::ShownSlice SurveySession::slice(SliceAxis axis) {
@@ -330,53 +315,8 @@ std::shared_ptr<const SurveySession::SurfaceData> SurveySession::surfaceData(
         (colouring_ == HorizonColouring::Amplitude ? transferRevision_ * 1000003ull : 0);
     const auto it = surfaceCache_.find(entry.id);
     if (it != surfaceCache_.end() && it->second->key == key) return it->second;
-    auto data = std::make_shared<SurfaceData>();
-    data->key = key;
-    const HorizonGrid& g = entry.horizon.grid;
-    const Volume& volume = dataset_.volume;
-    const VolumeShape shape = this->shape();
-    // A streamed survey colours horizons by Z: their amplitudes would read bricks all over it.
-    const HorizonColouring colouring = streamed_ ? HorizonColouring::ZValue : colouring_;
-    data->colouring = colouring;
-    if (g.inlines == shape.inlines && g.crosslines == shape.crosslines) {
-        data->heights.assign(static_cast<std::size_t>(g.size()),
-                             std::numeric_limits<float>::quiet_NaN());
-        data->colours.assign(static_cast<std::size_t>(g.size()) * 3, 0);
-        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-        for (std::size_t t = 0; t < data->heights.size(); ++t) {
-            if (g.cells[t] == HorizonCell::Undefined) continue;
-            const auto z = static_cast<float>(dataset_.survey.z.indexOf(g.z[t]));
-            data->heights[t] = z;
-            lo = std::min(lo, z);
-            hi = std::max(hi, z);
-        }
-        data->empty = !(lo <= hi);
-        data->minHeight = data->empty ? 0.0f : lo;
-        data->maxHeight = data->empty ? 0.0f : hi;
-        std::vector<float> trace(static_cast<std::size_t>(shape.samples));
-        for (std::size_t t = 0; t < data->heights.size(); ++t) {
-            const float z = data->heights[t];
-            if (std::isnan(z)) continue;
-            std::array<uint8_t, 3> c;
-            if (colouring == HorizonColouring::ZValue) {
-                c = depthColour(hi > lo ? (z - lo) / (hi - lo) : 0.5);
-            } else {
-                // The amplitude along the horizon, interpolated between the two nearest samples.
-                const int64_t il = static_cast<int64_t>(t) / shape.crosslines,
-                              xl = static_cast<int64_t>(t) % shape.crosslines;
-                const int64_t k =
-                    std::clamp<int64_t>(static_cast<int64_t>(std::floor(z)), 0, shape.samples - 1);
-                const int64_t k1 = std::min(k + 1, shape.samples - 1);
-                const double f =
-                    std::clamp(static_cast<double>(z) - static_cast<double>(k), 0.0, 1.0);
-                const double a =
-                    volume.amplitude(il, xl, k) * (1.0 - f) + volume.amplitude(il, xl, k1) * f;
-                c = transfer_.color8(a);
-            }
-            std::copy(c.begin(), c.end(),
-                      data->colours.begin() + static_cast<std::ptrdiff_t>(3 * t));
-        }
-    }
+    auto data = makeHorizonSurface(entry.horizon.grid, dataset_, streamed_ != nullptr, colouring_,
+                                   transfer_, key);
     surfaceCache_[entry.id] = data;
     return data;
 }

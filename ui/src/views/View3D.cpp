@@ -212,16 +212,7 @@ void View3D::resizeEvent(QResizeEvent*) {
 }
 
 render::Scene View3D::sceneAt(render::Quality quality) const {
-    render::Scene scene = session_->scene();
-    scene.params.quality = quality;
-    // The volume is centred on the world origin (centredVoxelToWorld): keep near/far tight around
-    // it.
-    glm::vec3 extent(0.0f);
-    for (int a = 0; a < 3; ++a)
-        extent += glm::abs(glm::vec3(scene.volume.voxelToWorld[a])) *
-                  static_cast<float>(scene.volume.dims[a]);
-    scene.camera.fitClipPlanes(glm::vec3(0.0f), 0.5f * glm::length(extent));
-    return scene;
+    return session_->scene(quality);
 }
 
 void View3D::requestRender() {

@@ -14,6 +14,7 @@
 #include "penumbra/project/Project.h"
 #include "penumbra/render/Camera.h"
 #include "penumbra/render/Scene.h"
+#include "penumbra/scene/SceneBuilder.h"
 #include "penumbra/scene/StreamedVolume.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/survey/Geodesy.h"
@@ -121,7 +122,9 @@ class SurveySession : public QObject {
 
     // The scene the 3D view renders: volume, transfer table, camera, parameters and (when
     // shown) the three slice planes at the current positions.
-    render::Scene scene() const;
+    // The session's view as the scene builder takes it (buildScene), and the scene it makes.
+    ViewState viewState() const;
+    render::Scene scene(render::Quality quality = render::Quality::Final) const;
     bool slicePlanesShown() const { return slicePlanesShown_; }
     void setSlicePlanesShown(bool shown);
     const render::VolumeView& volumeView() const { return view_; }
@@ -142,7 +145,7 @@ class SurveySession : public QObject {
         uint64_t id = 0;        // stable identity across insertions and removals
         uint64_t revision = 0;  // bumped on every change of the horizon's grid or colour
     };
-    enum class HorizonColouring { ZValue, Amplitude };  // ZValue: time or depth, by the survey
+    using HorizonColouring = penumbra::HorizonColouring;  // ZValue: time or depth, by the survey
 
     int horizonCount() const { return static_cast<int>(horizons_.size()); }
     const HorizonEntry& horizonEntry(int index) const {
@@ -168,14 +171,7 @@ class SurveySession : public QObject {
     // One horizon as the 3D view and the base map colour it: heights in samples and a colour per
     // cell (RGB), by the colouring in effect (a streamed survey colours by Z). Cached: the same
     // object until the horizon, the colouring or (for amplitudes) the transfer function changes.
-    struct SurfaceData {
-        std::vector<float> heights;
-        std::vector<uint8_t> colours;
-        float minHeight = 0.0f, maxHeight = 0.0f;
-        bool empty = true;
-        HorizonColouring colouring = HorizonColouring::ZValue;
-        uint64_t key = 0;
-    };
+    using SurfaceData = HorizonSurface;
     std::shared_ptr<const SurfaceData> surfaceData(const HorizonEntry& entry) const;
     // Z of a horizon cell in samples (NaN where undefined).
     double horizonSample(int index, int64_t il, int64_t xl) const;

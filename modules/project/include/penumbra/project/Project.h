@@ -95,8 +95,15 @@ struct SectionDisplay {
     bool operator==(const SectionDisplay&) const = default;
 };
 
-// Everything about how the survey is looked at.
-struct ProjectView {
+// How horizons are coloured in the 3D view and on the base map: by their Z (time or depth), or
+// by the amplitude along them through the transfer function.
+enum class HorizonColouring { ZValue, Amplitude };
+const char* toString(HorizonColouring colouring);
+
+// How the survey is looked at, as the scene builder (modules/scene, buildScene) turns it into a
+// frame: the workspace's 3D view, `penumbra render --project` and a host's DoView alike. Plain
+// data, no Qt; the project file stores it under "view".
+struct ViewState {
     SectionDisplay sections;
     std::array<int, 3> slices{0, 0, 0};  // 0-based inline, crossline and sample indices
     bool slicePlanesShown = true;
@@ -106,6 +113,12 @@ struct ProjectView {
     ProjectRender render;
     int activeTransferFunction = 0;
     int activeHorizon = -1;
+    HorizonColouring horizonColouring = HorizonColouring::ZValue;
+    bool operator==(const ViewState&) const = default;
+};
+
+// The view state and the host window's layout around it.
+struct ProjectView : ViewState {
     std::string windowGeometry;  // QMainWindow::saveGeometry, base64
     std::string dockState;       // QMainWindow::saveState, base64
     bool operator==(const ProjectView&) const = default;

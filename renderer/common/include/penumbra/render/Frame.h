@@ -11,8 +11,6 @@ namespace penumbra::render {
 
 inline constexpr int kOcclusionTaps = 8;
 inline constexpr float kTerminationAlpha = 0.99f;
-inline constexpr int kMaxSlicePlanes = 3;
-inline constexpr int kMaxSurfaces = 4;
 
 // Trivial (no member initialisers), so that it can live in CUDA __constant__ memory.
 struct FrameConstants {

@@ -57,6 +57,10 @@ const char* toString(Shading shading);
 // footprint per unit depth, tan θ, is unchanged). Final: as set.
 enum class Quality { Interactive, Final };
 
+// What a scene may hold: three slice planes and four horizon surfaces.
+inline constexpr int kMaxSlicePlanes = 3;
+inline constexpr int kMaxSurfaces = 4;
+
 struct RenderParams {
     Shading shading = Shading::DirectionalOcclusion;
     float step = 1.0f;           // Δt, world units (1 = one voxel of unit spacing)
