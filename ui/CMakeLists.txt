@@ -54,6 +54,7 @@ add_library(penumbra_ui STATIC
   src/views/SliceView.h
   src/views/SliceView.cpp
   src/docks/DockBody.h
+  src/docks/SessionDock.h
   src/docks/DockWheelGuard.h
   src/docks/DockWheelGuard.cpp
   src/docks/Docks.h

@@ -8,7 +8,10 @@
 #include <QSlider>
 #include <QtTest>
 
+#include <map>
+
 #include "QtTestSupport.h"
+#include "docks/SessionDock.h"
 #include "docks/SliceDock.h"
 #include "penumbra/ui/MainWindow.h"
 
@@ -81,9 +84,21 @@ class MainWindowTest : public QObject {
         MainWindow window;
         const QList<QDockWidget*> before = window.findChildren<QDockWidget*>();
         QCOMPARE(before.size(), 9);
+        // Every dock keeps the one contract (SessionDock) and builds a body for each session.
+        for (QDockWidget* dock : before)
+            QVERIFY2(qobject_cast<SessionDock*>(dock), qPrintable(dock->objectName()));
         QVERIFY(window.openPath(QString::fromStdString(dataset_.string())));
+        std::map<QDockWidget*, QWidget*> firstBodies;
+        for (QDockWidget* dock : before) {
+            QVERIFY2(dock->widget(), qPrintable(dock->objectName()));
+            firstBodies[dock] = dock->widget();
+        }
         QVERIFY(window.openPath(QString::fromStdString(other.string())));
         QCOMPARE(window.findChildren<QDockWidget*>(), before);
+        for (QDockWidget* dock : before) {
+            QVERIFY2(dock->widget() && dock->widget() != firstBodies[dock],
+                     qPrintable(dock->objectName()));
+        }
         QCOMPARE(window.sliceDock(SliceAxis::Inline)->slider()->maximum(), 29);
         QCOMPARE(window.sliceDock(SliceAxis::Inline)->view()->image().width(), 26);
         for (QDockWidget* dock : before) {

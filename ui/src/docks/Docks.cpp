@@ -27,7 +27,7 @@ namespace penumbra::ui {
 // --- Render parameters ------------------------------------------------------------------------
 
 RenderParamsDock::RenderParamsDock(QUndoStack* undo, QWidget* parent)
-    : QDockWidget(tr("Render parameters"), parent), undo_(undo) {
+    : SessionDock(tr("Render parameters"), parent), undo_(undo) {
     setObjectName(QStringLiteral("renderParamsDock"));
 }
 
@@ -541,7 +541,7 @@ void BaseMapView::leaveEvent(QEvent*) {
     session_->setCursor(std::nullopt, this);
 }
 
-BaseMapDock::BaseMapDock(QWidget* parent) : QDockWidget(tr("Base map"), parent) {
+BaseMapDock::BaseMapDock(QWidget* parent) : SessionDock(tr("Base map"), parent) {
     setObjectName(QStringLiteral("baseMapDock"));
 }
 
@@ -572,7 +572,7 @@ QString readoutLine(const SurveySession& session, const SurveyPoint& point) {
     return line;
 }
 
-SurveyInfoDock::SurveyInfoDock(QWidget* parent) : QDockWidget(tr("Survey"), parent) {
+SurveyInfoDock::SurveyInfoDock(QWidget* parent) : SessionDock(tr("Survey"), parent) {
     setObjectName(QStringLiteral("surveyInfoDock"));
 }
 

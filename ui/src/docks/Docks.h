@@ -4,6 +4,7 @@
 #include <QDockWidget>
 #include <QImage>
 #include <QWidget>
+#include "docks/SessionDock.h"
 
 #include <functional>
 #include <map>
@@ -27,12 +28,12 @@ namespace penumbra::ui {
 // angle θ, absorption and ambient intensity; every change is an undoable command and re-renders
 // at interactive quality at once. The frame times of the last interactive and final frames show
 // each change's cost.
-class RenderParamsDock : public QDockWidget {
+class RenderParamsDock : public SessionDock {
     Q_OBJECT
   public:
     // Made once; its body is made for each session (setSession; none: empty).
     RenderParamsDock(QUndoStack* undo, QWidget* parent = nullptr);
-    void setSession(SurveySession* session);
+    void setSession(SurveySession* session) override;
 
     QComboBox* shading() const { return shading_; }
     QDoubleSpinBox* step() const { return step_; }
@@ -133,11 +134,11 @@ class BaseMapView : public QWidget {
     mutable std::shared_ptr<const SurveySession::SurfaceData> horizonData_;  // horizonImage_'s
 };
 
-class BaseMapDock : public QDockWidget {
+class BaseMapDock : public SessionDock {
     Q_OBJECT
   public:
     explicit BaseMapDock(QWidget* parent = nullptr);
-    void setSession(SurveySession* session);
+    void setSession(SurveySession* session) override;
     BaseMapView* view() const { return view_; }
 
   private:
@@ -147,11 +148,11 @@ class BaseMapDock : public QDockWidget {
 
 // The survey's facts (name, CRS, ranges, bin size, rotation) and the readout of the point under
 // the mouse in any view: IL, XL, Z, amplitude, X/Y, latitude/longitude and MGRS.
-class SurveyInfoDock : public QDockWidget {
+class SurveyInfoDock : public SessionDock {
     Q_OBJECT
   public:
     explicit SurveyInfoDock(QWidget* parent = nullptr);
-    void setSession(SurveySession* session);
+    void setSession(SurveySession* session) override;
     // The readout's text, field by field (for tests): "IL", "XL", "Z", "Amplitude", "X", "Y",
     // "Latitude", "Longitude", "MGRS".
     QString field(const QString& name) const;

@@ -56,7 +56,7 @@ QString eventTitle(HorizonEvent event) {
 // --- Dock ----------------------------------------------------------------------------------------
 
 HorizonsDock::HorizonsDock(QUndoStack* undo, QAction* pickAction, QWidget* parent)
-    : QDockWidget(tr("Horizons"), parent), undo_(undo), pickAction_(pickAction) {
+    : SessionDock(tr("Horizons"), parent), undo_(undo), pickAction_(pickAction) {
     setObjectName(QStringLiteral("horizonsDock"));
 }
 

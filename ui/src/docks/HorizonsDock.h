@@ -4,6 +4,7 @@
 // auto-tracker's parameters and its background run, hole filling, ASCII/.vtp import and export,
 // and how surfaces are coloured in the 3D view.
 #include <QDockWidget>
+#include "docks/SessionDock.h"
 
 #include <functional>
 
@@ -25,12 +26,12 @@ class QUndoStack;
 
 namespace penumbra::ui {
 
-class HorizonsDock : public QDockWidget {
+class HorizonsDock : public SessionDock {
     Q_OBJECT
   public:
     // Made once; its body is made for each session (setSession; none: empty).
     HorizonsDock(QUndoStack* undo, QAction* pickAction, QWidget* parent = nullptr);
-    void setSession(SurveySession* session);
+    void setSession(SurveySession* session) override;
     ~HorizonsDock() override;
 
     HorizonListModel* model() const { return model_; }

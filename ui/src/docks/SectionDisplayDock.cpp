@@ -16,7 +16,7 @@
 namespace penumbra::ui {
 
 SectionDisplayDock::SectionDisplayDock(QWidget* parent)
-    : QDockWidget(tr("Section display"), parent) {
+    : SessionDock(tr("Section display"), parent) {
     setObjectName(QStringLiteral("sectionDisplayDock"));
 }
 

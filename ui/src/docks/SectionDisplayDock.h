@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QDockWidget>
+#include "docks/SessionDock.h"
 
 class QCheckBox;
 class QComboBox;
@@ -16,11 +17,11 @@ class SurveySession;
 // sections' scale (fit to the view, or traces and Z units per cm). One
 // setting for the volume (the session's SectionDisplay), saved with the project's view; not an
 // undoable edit, like the slice positions.
-class SectionDisplayDock : public QDockWidget {
+class SectionDisplayDock : public SessionDock {
     Q_OBJECT
   public:
     explicit SectionDisplayDock(QWidget* parent = nullptr);
-    void setSession(SurveySession* session);
+    void setSession(SurveySession* session) override;
 
     QComboBox* colormapBox() const { return colormap_; }
     QComboBox* clipModeBox() const { return clipMode_; }

@@ -33,7 +33,7 @@ QString dockTitle(SliceAxis axis) {
 }  // namespace
 
 SliceDock::SliceDock(SliceAxis axis, QUndoStack* undo, QWidget* parent)
-    : QDockWidget(dockTitle(axis), parent), axis_(axis), undo_(undo) {
+    : SessionDock(dockTitle(axis), parent), axis_(axis), undo_(undo) {
     setObjectName(QStringLiteral("%1Dock").arg(axisName(axis)));
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QDockWidget>
+#include "docks/SessionDock.h"
 
 #include "views/SliceView.h"
 
@@ -19,12 +20,12 @@ namespace penumbra::ui {
 // Moving the slice is navigation: it changes the session's position and never the undo history,
 // which holds edits only (4 steps of browsing once took 5 Ctrl+Z to reach a transfer-function
 // edit). Positions are still saved with the project's view.
-class SliceDock : public QDockWidget {
+class SliceDock : public SessionDock {
     Q_OBJECT
   public:
     // Made once; its body is made for each session (setSession; none: empty).
     SliceDock(SliceAxis axis, QUndoStack* undo, QWidget* parent = nullptr);
-    void setSession(SurveySession* session);
+    void setSession(SurveySession* session) override;
 
     SliceView* view() const { return view_; }
     QSlider* slider() const { return slider_; }

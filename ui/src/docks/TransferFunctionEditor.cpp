@@ -271,7 +271,7 @@ void TransferFunctionEditor::mouseDoubleClickEvent(QMouseEvent* event) {
 // --- TransferFunctionDock -----------------------------------------------------------------------
 
 TransferFunctionDock::TransferFunctionDock(QUndoStack* undo, QWidget* parent)
-    : QDockWidget(tr("Transfer function"), parent), undo_(undo) {
+    : SessionDock(tr("Transfer function"), parent), undo_(undo) {
     setObjectName(QStringLiteral("transferFunctionDock"));
 }
 

@@ -2,6 +2,7 @@
 
 #include <QDockWidget>
 #include <QWidget>
+#include "docks/SessionDock.h"
 
 #include <functional>
 #include <optional>
@@ -66,12 +67,12 @@ class TransferFunctionEditor : public QWidget {
 };
 
 // The transfer-function dock: editor, presets, value range, save/load and the points table.
-class TransferFunctionDock : public QDockWidget {
+class TransferFunctionDock : public SessionDock {
     Q_OBJECT
   public:
     // Made once; its body is made for each session (setSession; none: empty).
     TransferFunctionDock(QUndoStack* undo, QWidget* parent = nullptr);
-    void setSession(SurveySession* session);
+    void setSession(SurveySession* session) override;
 
     TransferFunctionEditor* editor() const { return editor_; }
     OpacityPointsModel* model() const { return model_; }

@@ -314,17 +314,38 @@ void MainWindow::createDocks() {
     infoDock_ = new SurveyInfoDock(this);
     horizonsDock_ = new HorizonsDock(undo_, actions_.pickMode, this);
     sectionDock_ = new SectionDisplayDock(this);
-    addDockWidget(Qt::BottomDockWidgetArea, sliceDocks_[0]);
-    splitDockWidget(sliceDocks_[0], sliceDocks_[1], Qt::Horizontal);
-    splitDockWidget(sliceDocks_[1], sliceDocks_[2], Qt::Horizontal);
-    addDockWidget(Qt::RightDockWidgetArea, tfDock_);
-    addDockWidget(Qt::RightDockWidgetArea, paramsDock_);
-    addDockWidget(Qt::LeftDockWidgetArea, baseMapDock_);
-    addDockWidget(Qt::LeftDockWidgetArea, infoDock_);
-    addDockWidget(Qt::RightDockWidgetArea, horizonsDock_);
-    addDockWidget(Qt::RightDockWidgetArea, sectionDock_);
-    tabifyDockWidget(paramsDock_, horizonsDock_);
-    tabifyDockWidget(horizonsDock_, sectionDock_);
+    // Every dock, once, with its default place: beside the previous one of its area (the slice
+    // views side by side along the bottom), or tabbed with the dock named. The View menu, the
+    // session hand-over and the layout checks all go through this list (docks()).
+    struct Place {
+        SessionDock* dock;
+        Qt::DockWidgetArea area;
+        SessionDock* tabbedWith = nullptr;
+    };
+    const Place places[] = {
+        {sliceDocks_[0], Qt::BottomDockWidgetArea},
+        {sliceDocks_[1], Qt::BottomDockWidgetArea},
+        {sliceDocks_[2], Qt::BottomDockWidgetArea},
+        {tfDock_, Qt::RightDockWidgetArea},
+        {paramsDock_, Qt::RightDockWidgetArea},
+        {horizonsDock_, Qt::RightDockWidgetArea, paramsDock_},
+        {sectionDock_, Qt::RightDockWidgetArea, horizonsDock_},
+        {baseMapDock_, Qt::LeftDockWidgetArea},
+        {infoDock_, Qt::LeftDockWidgetArea},
+    };
+    SessionDock* previousBottom = nullptr;
+    for (const Place& p : places) {
+        docks_.push_back(p.dock);
+        if (p.tabbedWith) {
+            addDockWidget(p.area, p.dock);
+            tabifyDockWidget(p.tabbedWith, p.dock);
+        } else if (p.area == Qt::BottomDockWidgetArea && previousBottom) {
+            splitDockWidget(previousBottom, p.dock, Qt::Horizontal);
+        } else {
+            addDockWidget(p.area, p.dock);
+        }
+        if (p.area == Qt::BottomDockWidgetArea) previousBottom = p.dock;
+    }
     paramsDock_->raise();
     // The dock toggles go above the toolbar's, after the view actions.
     QAction* toolbarToggle = toolBar_->toggleViewAction();
@@ -396,19 +417,12 @@ void MainWindow::applyPendingDockState() {
 }
 
 std::vector<QDockWidget*> MainWindow::docks() const {
-    return {sliceDocks_[0], sliceDocks_[1], sliceDocks_[2], tfDock_,  paramsDock_,
-            horizonsDock_,  sectionDock_,   baseMapDock_,   infoDock_};
+    return {docks_.begin(), docks_.end()};
 }
 
 void MainWindow::handViewsTo(SurveySession* session) {
     view3D_->setSession(session);
-    for (SliceDock* dock : sliceDocks_) dock->setSession(session);
-    tfDock_->setSession(session);
-    paramsDock_->setSession(session);
-    baseMapDock_->setSession(session);
-    infoDock_->setSession(session);
-    horizonsDock_->setSession(session);
-    sectionDock_->setSession(session);
+    for (SessionDock* dock : docks_) dock->setSession(session);
 }
 
 void MainWindow::openSession(std::unique_ptr<SurveySession> session) {

@@ -32,6 +32,7 @@ class HorizonsDock;
 class RenderParamsDock;
 class RenderService;
 class SectionDisplayDock;
+class SessionDock;
 class SliceDock;
 class SurveyInfoDock;
 class TransferFunctionDock;
@@ -170,6 +171,7 @@ class MainWindow : public QMainWindow, private ProjectWorkspace {
     QUndoStack* undo_;
     View3D* view3D_ = nullptr;
     SliceDock* sliceDocks_[3] = {nullptr, nullptr, nullptr};
+    std::vector<SessionDock*> docks_;  // all of them, in the order createDocks places them
     TransferFunctionDock* tfDock_ = nullptr;
     RenderParamsDock* paramsDock_ = nullptr;
     BaseMapDock* baseMapDock_ = nullptr;
