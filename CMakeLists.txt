@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 
 project(Penumbra
-  VERSION 0.1.0
+  VERSION 0.2.0
   DESCRIPTION "Seismic interpretation with directional-occlusion volume rendering"
   HOMEPAGE_URL "https://penumbra.example.org"
   LANGUAGES C CXX)
@@ -87,6 +87,10 @@ if(PENUMBRA_BUILD_TESTS)
 endif()
 
 # --- Targets ---------------------------------------------------------------------------------------
+set(PENUMBRA_SDK_VERSION ${PROJECT_VERSION})
+# What the .debs hold (packaging/): the application and its shared libraries in `penumbra`
+# (component runtime, the default), headers and the CMake package in `penumbra-dev`.
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 add_subdirectory(renderer)
 add_subdirectory(modules)
 add_subdirectory(resources)

@@ -14,6 +14,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(Threads REQUIRED)
   enable_testing()
 endif()
+include(GNUInstallDirs)
 
 # GLM: the system package, or a carried copy of its headers (-DGLM_INCLUDE_DIR=...).
 if(NOT TARGET glm::glm)
@@ -35,7 +36,13 @@ add_library(penumbra_renderer_common STATIC
   common/src/ImageDifference.cpp
   common/src/Scene.cpp)
 add_library(Penumbra::renderer_common ALIAS penumbra_renderer_common)
-target_include_directories(penumbra_renderer_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>)
+# include/: the SDK's public headers (installed); internal/: the stages' shared math and frame
+# data, for the backends and their tests only (never installed, never included by ui/ or app/:
+# test sdk_public_headers). Export.h is generated (GenerateExportHeader, below).
+target_include_directories(penumbra_renderer_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/internal>)
 target_link_libraries(penumbra_renderer_common PUBLIC glm::glm)
 # GLM's experimental extensions (quaternions etc.) and a defined depth convention.
 target_compile_definitions(penumbra_renderer_common PUBLIC GLM_ENABLE_EXPERIMENTAL)
@@ -68,6 +75,53 @@ if(PENUMBRA_HAVE_CUDA)
   target_compile_definitions(penumbra_renderer PRIVATE PENUMBRA_HAVE_CUDA=1)
 endif()
 penumbra_target_defaults(penumbra_renderer)
+
+# Penumbra::Render, the SDK's renderer (docs/sdk.md): the libraries above as one shared object
+# with only the public API (PENUMBRA_RENDER_EXPORT) visible, and no Qt. The application links the
+# static libraries; hosts link this.
+foreach(lib penumbra_renderer_common penumbra_renderer_cpu penumbra_renderer)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endforeach()
+if(TARGET penumbra_renderer_cuda)
+  set_target_properties(penumbra_renderer_cuda PROPERTIES POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden CUDA_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endif()
+add_library(penumbra_render SHARED common/src/RenderLibrary.cpp)
+add_library(Penumbra::Render ALIAS penumbra_render)
+# Whole archives, so that every exported function is in it, not only what the backends reach.
+target_link_options(penumbra_render PRIVATE "LINKER:--whole-archive"
+  $<TARGET_FILE:penumbra_renderer_common> $<TARGET_FILE:penumbra_renderer_cpu>
+  $<TARGET_FILE:penumbra_renderer> "LINKER:--no-whole-archive")
+add_dependencies(penumbra_render penumbra_renderer_common penumbra_renderer_cpu penumbra_renderer)
+target_link_libraries(penumbra_render PUBLIC glm::glm PRIVATE Threads::Threads)
+if(TARGET penumbra_renderer_cuda)
+  target_link_libraries(penumbra_render PRIVATE penumbra_renderer_cuda)
+endif()
+target_include_directories(penumbra_render PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(penumbra_render PUBLIC GLM_ENABLE_EXPERIMENTAL)
+if(NOT DEFINED PENUMBRA_SDK_VERSION)
+  set(PENUMBRA_SDK_VERSION 0.2.0)
+endif()
+string(REGEX MATCH "^[0-9]+\\.[0-9]+" PENUMBRA_SDK_SOVERSION "${PENUMBRA_SDK_VERSION}")
+set_target_properties(penumbra_render PROPERTIES OUTPUT_NAME penumbra-render EXPORT_NAME Render
+  VERSION ${PENUMBRA_SDK_VERSION} SOVERSION ${PENUMBRA_SDK_SOVERSION}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(penumbra_render PRIVATE PENUMBRA_RENDER_VERSION="${PENUMBRA_SDK_VERSION}")
+include(GenerateExportHeader)
+generate_export_header(penumbra_render BASE_NAME PENUMBRA_RENDER
+  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra/render/Export.h)
+# Installed: the shared object with the application (component runtime), its public headers and
+# CMake targets with the development files (penumbra-dev). Nothing from common/internal.
+install(TARGETS penumbra_render EXPORT PenumbraRenderTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT development)
+install(DIRECTORY common/include/penumbra ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT development)
+install(EXPORT PenumbraRenderTargets NAMESPACE Penumbra:: COMPONENT development
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Penumbra)
 
 if(PENUMBRA_RENDERER_STANDALONE)
   add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../tests/gpu ${CMAKE_BINARY_DIR}/tests-gpu)

@@ -16,8 +16,8 @@
 #include <cstring>
 
 #include "models/AxisTicks.h"
-#include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/DeviceImages.h"
+#include "penumbra/render/Picking.h"
 
 Q_LOGGING_CATEGORY(lcView3D, "penumbra.view3d")
 

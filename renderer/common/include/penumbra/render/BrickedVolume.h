@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <vector>
+#include "penumbra/render/Export.h"
 
 #include <glm/glm.hpp>
 
@@ -10,7 +11,7 @@ namespace penumbra::render {
 
 // One brick of a streamed volume: its level of detail and its position in bricks along the
 // renderer's storage axes 0, 1, 2.
-struct BrickId {
+struct PENUMBRA_RENDER_EXPORT BrickId {
     int level = 0;
     glm::ivec3 index{0};
     bool operator==(const BrickId& other) const {
@@ -27,7 +28,7 @@ struct BrickId {
 // centred on level-0 voxel coordinate 2^k · i + (2^k − 1) / 2: the mean of the 2^k-wide block it
 // stands for. Brick b of a level holds the voxels [b · brickSize, min((b + 1) · brickSize, dims))
 // along each axis, axis 0 fastest, in the scene volume's voxel format.
-struct BrickedVolume {
+struct PENUMBRA_RENDER_EXPORT BrickedVolume {
     struct Level {
         glm::ivec3 dims{0};
         glm::ivec3 bricks{0};            // ⌈dims / brickSize⌉
@@ -55,12 +56,12 @@ struct BrickedVolume {
 
 // Throws RenderError unless `bricks` is a consistent pyramid for a volume of `dims`: the level
 // shapes above, a page per brick, and the coarsest level resident whole.
-void validateBricks(const BrickedVolume& bricks, glm::ivec3 dims);
+PENUMBRA_RENDER_EXPORT void validateBricks(const BrickedVolume& bricks, glm::ivec3 dims);
 
 // What a frame of a streamed volume did with the bricks: those it wanted and found missing (it
 // sampled a coarser level there instead) and the resident ones it read, each once, in level and
 // index order.
-struct BrickUse {
+struct PENUMBRA_RENDER_EXPORT BrickUse {
     std::vector<BrickId> missing;
     std::vector<BrickId> used;
     uint64_t coarserSamples = 0;  // samples taken from a coarser level than wanted

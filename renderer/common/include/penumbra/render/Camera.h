@@ -1,12 +1,13 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include "penumbra/render/Export.h"
 
 namespace penumbra::render {
 
 // An orbit camera around a target: azimuth and elevation in degrees, distance in world units,
 // perspective (vertical field of view) or orthographic (visible height). World +Y is up.
-class Camera {
+class PENUMBRA_RENDER_EXPORT Camera {
   public:
     glm::vec3 target{0.0f};
     float azimuthDegrees = 30.0f;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "penumbra/render/Export.h"
 // An optional capability of a renderer whose frames can stay in device memory (the CUDA
 // renderer): it renders into a device image on the render thread, and copies that image into a
 // registered GL pixel buffer on the thread where the buffer's GL context is current, so that the
@@ -12,7 +13,7 @@
 namespace penumbra::render {
 
 // A finished frame in device memory: RGBA8 composited over params.background, rows top-down.
-class DeviceImage {
+class PENUMBRA_RENDER_EXPORT DeviceImage {
   public:
     virtual ~DeviceImage() = default;
     virtual int width() const = 0;
@@ -20,14 +21,14 @@ class DeviceImage {
 };
 
 // A GL pixel buffer object registered for copies from device images.
-class PixelBufferTarget {
+class PENUMBRA_RENDER_EXPORT PixelBufferTarget {
   public:
     virtual ~PixelBufferTarget() = default;
     virtual int width() const = 0;
     virtual int height() const = 0;
 };
 
-class DeviceImageRendering {
+class PENUMBRA_RENDER_EXPORT DeviceImageRendering {
   public:
     virtual ~DeviceImageRendering() = default;
     // Renders the frame and keeps it on the device (any thread; honours the cancel flag: a

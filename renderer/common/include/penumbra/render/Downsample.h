@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <vector>
+#include "penumbra/render/Export.h"
 
 #include "penumbra/render/Scene.h"
 
@@ -10,13 +11,13 @@ namespace penumbra::render {
 // A copy of a volume reduced by `factor` along every axis (box filter: the mean of each
 // factor³ block, partial blocks at the far edges averaged over what they hold), placed so that it
 // covers the same world box. For volumes that do not fit in device memory.
-struct DownsampledVolume {
+struct PENUMBRA_RENDER_EXPORT DownsampledVolume {
     std::vector<uint8_t> u8;
     std::vector<float> f32;
     VolumeView view;
 };
 
-DownsampledVolume downsampleVolume(const VolumeView& volume, int factor);
+PENUMBRA_RENDER_EXPORT DownsampledVolume downsampleVolume(const VolumeView& volume, int factor);
 
 // Every other voxel along storage axes 1 and 2 and every voxel along axis 0: voxel (x, j, k) of
 // the copy is voxel (x, 2j, 2k) (the CPU renderer's coarse level for interactive frames). Not a
@@ -24,6 +25,6 @@ DownsampledVolume downsampleVolume(const VolumeView& volume, int factor);
 // averaging or dropping samples shifted the preview's colours against the final frame (the
 // transfer function is set on the amplitudes). The view keeps the volume's voxelToWorld: the
 // caller maps coordinates.
-DownsampledVolume everyOtherTrace(const VolumeView& volume);
+PENUMBRA_RENDER_EXPORT DownsampledVolume everyOtherTrace(const VolumeView& volume);
 
 }  // namespace penumbra::render

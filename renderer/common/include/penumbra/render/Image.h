@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <vector>
+#include "penumbra/render/Export.h"
 
 #include <glm/glm.hpp>
 
@@ -9,7 +10,7 @@ namespace penumbra::render {
 
 // The renderer's output: accumulated colour (premultiplied) and alpha per pixel, float, row 0 at
 // the top. toRgba8 composites it over a background.
-struct Image {
+struct PENUMBRA_RENDER_EXPORT Image {
     int width = 0;
     int height = 0;
     std::vector<glm::vec4> pixels;
@@ -29,6 +30,6 @@ struct Image {
 };
 
 // One 8-bit channel value as every backend writes it: round(clamp(v, 0, 1) · 255).
-uint8_t toByte(float v);
+PENUMBRA_RENDER_EXPORT uint8_t toByte(float v);
 
 }  // namespace penumbra::render

@@ -5,13 +5,14 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include "penumbra/render/Export.h"
 
 #include "penumbra/render/Image.h"
 #include "penumbra/render/Scene.h"
 
 namespace penumbra::render {
 
-struct RenderStats {
+struct PENUMBRA_RENDER_EXPORT RenderStats {
     std::string backend;
     uint64_t samples = 0;       // volume samples taken (trilinear fetches)
     int intervals = 0;          // occlusion-buffer updates (barriers)
@@ -25,7 +26,7 @@ struct RenderStats {
 class DeviceImageRendering;
 
 // Renders a scene into an image of the image's current size (resize it first).
-class Renderer {
+class PENUMBRA_RENDER_EXPORT Renderer {
   public:
     virtual ~Renderer() = default;
     virtual std::string name() const = 0;
@@ -59,7 +60,7 @@ class Renderer {
 };
 
 // Thrown for anything that prevents a render (bad scene, device failure), with a readable message.
-class RenderError : public std::runtime_error {
+class PENUMBRA_RENDER_EXPORT RenderError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
 };
@@ -67,7 +68,7 @@ class RenderError : public std::runtime_error {
 // The volume does not fit in a device renderer's memory. suggestedDownsample is the smallest
 // integer factor per axis whose downsampled copy would fit. (Declared here, with no device type,
 // so that callers catch it whatever backends were built.)
-class VolumeTooLargeError : public RenderError {
+class PENUMBRA_RENDER_EXPORT VolumeTooLargeError : public RenderError {
   public:
     VolumeTooLargeError(const std::string& message, int suggestedDownsample)
         : RenderError(message), suggestedDownsample(suggestedDownsample) {}

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include "penumbra/render/Export.h"
 
 #include <glm/glm.hpp>
 
@@ -17,7 +18,7 @@ enum class VoxelFormat { UInt8, Float32 };
 
 // A view of the voxels the renderer samples: not owned. Axis 0 varies fastest in memory.
 // voxelToWorld places voxel centres in world space (object space of the ray caster).
-struct VolumeView {
+struct PENUMBRA_RENDER_EXPORT VolumeView {
     const void* voxels = nullptr;
     VoxelFormat format = VoxelFormat::UInt8;
     glm::ivec3 dims{0, 0, 0};
@@ -38,20 +39,21 @@ struct VolumeView {
 // Voxel → world for a volume of `dims`, centred on the origin, with `spacing` world units
 // between voxel centres along each storage axis, and the axes permuted/flipped by `axes`
 // (columns: the world direction of storage axes 0, 1, 2).
-glm::mat4 centredVoxelToWorld(glm::ivec3 dims, glm::vec3 spacing, glm::mat3 axes = glm::mat3(1.0f));
+PENUMBRA_RENDER_EXPORT glm::mat4 centredVoxelToWorld(glm::ivec3 dims, glm::vec3 spacing,
+                                                     glm::mat3 axes = glm::mat3(1.0f));
 
 // The transfer function as the renderer consumes it: `entries` RGBA values (colour not
 // premultiplied, alpha in [0, 1]) interpolated linearly. For uint8 volumes there are 256 entries,
 // one per code. For float32 volumes the value range [valueMin, valueMax] maps onto the entries at
 // float precision (no 8-bit quantisation of the data).
-struct TransferTable {
+struct PENUMBRA_RENDER_EXPORT TransferTable {
     std::vector<std::array<float, 4>> entries;
     float valueMin = 0.0f;  // float32 volumes only
     float valueMax = 1.0f;
 };
 
 enum class Shading { EmissionAbsorption, DirectionalOcclusion };
-const char* toString(Shading shading);
+PENUMBRA_RENDER_EXPORT const char* toString(Shading shading);
 
 // Interactive: half resolution, twice the step and twice the occlusion interval (so the cone
 // footprint per unit depth, tan θ, is unchanged). Final: as set.
@@ -61,7 +63,7 @@ enum class Quality { Interactive, Final };
 inline constexpr int kMaxSlicePlanes = 3;
 inline constexpr int kMaxSurfaces = 4;
 
-struct RenderParams {
+struct PENUMBRA_RENDER_EXPORT RenderParams {
     Shading shading = Shading::DirectionalOcclusion;
     float step = 1.0f;           // Δt, world units (1 = one voxel of unit spacing)
     float referenceStep = 1.0f;  // Δt₀ of the opacity correction α' = 1 − (1 − α)^(Δt/Δt₀)
@@ -86,7 +88,7 @@ struct RenderParams {
 // coordinate: the current inline, crossline and time slice of the 3D view. Rays stop at the
 // first plane they meet; it shows the volume's value there through the transfer function's
 // colour, shaded by the occlusion like any sample, and occludes what lies behind it.
-struct SlicePlane {
+struct PENUMBRA_RENDER_EXPORT SlicePlane {
     int axis = 0;
     float position = 0.0f;
 };
@@ -97,14 +99,14 @@ struct SlicePlane {
 // Between cell centres the height is bilinear; cells with an undefined corner are holes. Rays stop
 // at the first surface they meet, like at a slice plane: it is composited with V like any sample
 // (so the volume in front shades it) and occludes what lies behind it. Not owned.
-struct HeightFieldSurface {
+struct PENUMBRA_RENDER_EXPORT HeightFieldSurface {
     const float* heights = nullptr;
     const uint8_t* colours = nullptr;
     float minHeight = 0.0f, maxHeight = 0.0f;  // range of the defined heights
     uint64_t revision = 0;  // bump when the data behind the pointers changes (device copies)
 };
 
-struct Scene {
+struct PENUMBRA_RENDER_EXPORT Scene {
     // The volume's format, dims, placement and identity. Its voxels are either in memory
     // (volume.voxels) or streamed: then volume.voxels is null and `bricks` holds what is resident
     // (levels[0].dims == volume.dims); only the CPU backend samples bricks.

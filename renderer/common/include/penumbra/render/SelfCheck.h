@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include "penumbra/render/Export.h"
 
 #include "penumbra/render/Renderer.h"
 
@@ -14,13 +15,13 @@ namespace penumbra::render {
 // - at Δb = 1 on the same volume in float32.
 // Each is compared per channel with the CPU renderer's image within the parity tolerance
 // (ImageDifference.h). A few milliseconds on either backend.
-struct SelfCheckResult {
+struct PENUMBRA_RENDER_EXPORT SelfCheckResult {
     bool passed = false;
     // What was compared and the largest difference, or the first scene outside the tolerance
     // (or the render's error) and by how much.
     std::string summary;
 };
 
-SelfCheckResult checkAgainstCpu(Renderer& candidate);
+PENUMBRA_RENDER_EXPORT SelfCheckResult checkAgainstCpu(Renderer& candidate);
 
 }  // namespace penumbra::render

@@ -95,14 +95,4 @@ class CpuRenderer final : public Renderer {
 
 }  // namespace penumbra::render
 
-#include <optional>
-
-namespace penumbra::render {
-
-// Where the ray through pixel (px, py) of a width × height view first becomes opaque: the first
-// slice plane it meets, or the first point where its accumulated α (emission-absorption, exact
-// trilinear sampling) reaches `alpha`. World coordinates; none if it never does.
-std::optional<glm::vec3> pickSurface(const Scene& scene, int width, int height, int px, int py,
-                                     float alpha = 0.5f);
-
-}  // namespace penumbra::render
+#include "penumbra/render/Picking.h"
