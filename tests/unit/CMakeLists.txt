@@ -30,6 +30,11 @@ if(CLANG_FORMAT_14)
   set_tests_properties(source_format PROPERTIES LABELS unit)
 endif()
 
+# Every decision in docs/decisions.md says whether it is current or superseded.
+add_test(NAME docs_decision_status
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/DecisionStatus.cmake)
+set_tests_properties(docs_decision_status PROPERTIES LABELS unit)
+
 # docs/architecture.md keeps up with the module folders.
 add_test(NAME docs_architecture_lists_modules
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/ArchitectureListsModules.cmake)
