@@ -38,7 +38,9 @@ add_library(penumbra_ui_view3d STATIC
   src/workspace/RenderService.h
   src/workspace/RenderService.cpp
   src/views/View3D.h
-  src/views/View3D.cpp)
+  src/views/View3D.cpp
+  include/penumbra/ui/DoView.h
+  src/views/DoView.cpp)
 add_library(Penumbra::ui_view3d ALIAS penumbra_ui_view3d)
 set_target_properties(penumbra_ui_view3d PROPERTIES AUTOMOC ON)
 target_include_directories(penumbra_ui_view3d PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)

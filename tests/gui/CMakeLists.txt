@@ -34,3 +34,6 @@ penumbra_add_qt_test(gui_render_project test_render_project.cpp TIMEOUT 300
 target_include_directories(gui_render_project PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
 target_compile_definitions(gui_render_project PRIVATE PENUMBRA_CLI_PATH="$<TARGET_FILE:penumbra-cli>")
 add_dependencies(gui_render_project penumbra-cli)
+
+penumbra_add_qt_test(gui_do_view test_do_view.cpp TIMEOUT 300
+  LIBS Penumbra::ui Penumbra::synthetic)
