@@ -14,6 +14,8 @@ add_library(penumbra_ui_models STATIC
   src/models/HorizonListModel.cpp
   src/models/OpacityPointsModel.h
   src/models/OpacityPointsModel.cpp
+  src/models/HorizonPicking.h
+  src/models/HorizonPicking.cpp
   src/models/ProjectController.h
   src/models/ProjectController.cpp
   src/commands/Commands.h

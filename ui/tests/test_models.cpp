@@ -9,7 +9,9 @@
 #include "QtTestSupport.h"
 #include "commands/Commands.h"
 #include "models/HorizonListModel.h"
+#include "models/HorizonPicking.h"
 #include "models/OpacityPointsModel.h"
+#include "penumbra/horizons/Tracker.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/store/Hdf5Store.h"
@@ -123,6 +125,54 @@ class ModelsTest : public QObject {
         session.takeHorizon(1);
         QCOMPARE(model.rowCount(), 2);
         QCOMPARE(model.data(model.index(1), Qt::DisplayRole).toString(), QStringLiteral("H2"));
+    }
+
+    // The pick rules, without a view: a pick snaps to the horizon's event on the nearest trace,
+    // a trace keeps one seed, a point off the survey or without an event nearby picks nothing,
+    // and removal takes the nearest seed on the slice within the radius.
+    void picksSnapKeepOneSeedPerTraceAndRemoveTheNearest() {
+        SurveySession session(openDataset(dataset_));
+        const Volume& v = session.volume();
+        Horizon h = makeHorizon(session.survey(), "picked", HorizonEvent::Peak);
+        // A peak within ±3 samples of sample 20 on trace (5, 7): where the snap must land.
+        const auto event = snapToEvent(v, 5, 7, 20.0, HorizonEvent::Peak, 3);
+        QVERIFY(event);
+        QCOMPARE(pickSeed(session, h, {5.2, 6.8, 20.0}, 3), PickOutcome::Picked);
+        QCOMPARE(h.seeds.size(), std::size_t(1));
+        QCOMPARE(h.seeds[0].z, session.survey().z.valueAt(event->z));
+        QCOMPARE(h.grid.cells[h.grid.index(5, 7)], HorizonCell::Seed);
+        // The same trace again (another sample): still one seed, the new one.
+        QCOMPARE(pickSeed(session, h, {4.9, 7.1, 30.0}, 3), PickOutcome::Picked);
+        QCOMPARE(h.seeds.size(), std::size_t(1));
+        QCOMPARE(pickSeed(session, h, {5.0, 8.0, 20.0}, 3), PickOutcome::Picked);
+        QCOMPARE(h.seeds.size(), std::size_t(2));
+        // Off the survey, in Z or across.
+        QCOMPARE(pickSeed(session, h, {5.0, 7.0, -1.0}, 3), PickOutcome::Outside);
+        QCOMPARE(pickSeed(session, h, {5.0, 7.0, 40.0}, 3), PickOutcome::Outside);
+        QCOMPARE(pickSeed(session, h, {24.0, 7.0, 20.0}, 3), PickOutcome::Outside);
+        QCOMPARE(pickSeed(session, h, {5.0, 7.0, std::nan("")}, 3), PickOutcome::Outside);
+        QCOMPARE(h.seeds.size(), std::size_t(2));
+        // Where no peak lies within a window of 0 samples (off the event), nothing is picked.
+        double offPeak = -1;
+        for (int k = 1; k < 39 && offPeak < 0; ++k)
+            if (!snapToEvent(v, 3, 3, k, HorizonEvent::Peak, 0)) offPeak = k;
+        QVERIFY(offPeak > 0);
+        QCOMPARE(pickSeed(session, h, {3.0, 3.0, offPeak}, 0), PickOutcome::NoEvent);
+        QCOMPARE(h.seeds.size(), std::size_t(2));
+        // Removal on inline 5, the view's pixels 10 per crossline and sample.
+        const auto toWidget = [](double column, double row) {
+            return QPointF(10.0 * column, 10.0 * row);
+        };
+        const double seedRow = session.survey().z.indexOf(h.seeds[1].z);
+        QVERIFY(!removeSeedNear(session, h, SliceAxis::Inline, 5, QPointF(80.0, 10.0 * seedRow + 9),
+                                toWidget));  // 9 px away: outside the 8 px radius
+        QVERIFY(!removeSeedNear(session, h, SliceAxis::Inline, 6, QPointF(80.0, 10.0 * seedRow),
+                                toWidget));  // another inline
+        QVERIFY(removeSeedNear(session, h, SliceAxis::Inline, 5, QPointF(81.0, 10.0 * seedRow + 2),
+                               toWidget));
+        QCOMPARE(h.seeds.size(), std::size_t(1));
+        QCOMPARE(h.grid.cells[h.grid.index(5, 8)], HorizonCell::Undefined);
+        QCOMPARE(h.grid.cells[h.grid.index(5, 7)], HorizonCell::Seed);
     }
 
     void opacityPointsFollowTheTransferFunction() {

@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "models/AxisTicks.h"
+#include "models/HorizonPicking.h"
 #include "penumbra/horizons/Tracker.h"
 #include "penumbra/tf/Colormaps.h"
 
@@ -682,59 +683,20 @@ bool SliceView::canPick() const {
 }
 
 bool SliceView::pickAt(QPointF position, Horizon& horizon, bool quiet) {
-    const SurveyPoint p = pointAt(position);
-    const auto il = static_cast<int64_t>(std::lround(p.il)),
-               xl = static_cast<int64_t>(std::lround(p.xl));
-    if (!horizon.grid.contains(il, xl) || p.z < 0 || p.z > session_->count(SliceAxis::Time) - 1)
-        return false;
     const int window = session_->horizonEntry(session_->activeHorizon()).tracker.searchWindow;
-    const auto event = snapToEvent(session_->volume(), il, xl, p.z, horizon.event, window);
-    if (!event) {
-        if (!quiet)
-            emit message(tr("No %1 within ±%2 samples here: no pick")
-                             .arg(QString::fromLatin1(toString(horizon.event)))
-                             .arg(window));
-        return false;
-    }
-    const Survey& s = session_->survey();
-    const double z = s.z.valueAt(event->z);
-    const InlineCrossline lines = s.linesAt(double(il), double(xl));
-    // One seed per trace: a new pick on a trace replaces the old one.
-    std::erase_if(horizon.seeds, [&](const HorizonPick& q) {
-        return std::lround(s.inlines.indexOf(q.il)) == il &&
-               std::lround(s.crosslines.indexOf(q.xl)) == xl;
-    });
-    horizon.seeds.push_back({lines.il, lines.xl, z});
-    horizon.grid.set(il, xl, static_cast<float>(z), HorizonCell::Seed);
-    return true;
+    const PickOutcome outcome = pickSeed(*session_, horizon, pointAt(position), window);
+    if (outcome == PickOutcome::NoEvent && !quiet)
+        emit message(tr("No %1 within ±%2 samples here: no pick")
+                         .arg(QString::fromLatin1(toString(horizon.event)))
+                         .arg(window));
+    return outcome == PickOutcome::Picked;
 }
 
 bool SliceView::removePickNear(QPointF position, Horizon& horizon) const {
-    const Survey& s = session_->survey();
-    const int here = session_->index(axis_);
-    int best = -1;
-    double bestDistance = 8.0;  // pixels
-    for (std::size_t i = 0; i < horizon.seeds.size(); ++i) {
-        const HorizonPick& p = horizon.seeds[i];
-        const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl),
-                     z = s.z.indexOf(p.z);
-        if (std::abs((axis_ == SliceAxis::Inline ? il : xl) - here) > 0.5) continue;
-        const QPointF q = positionOf(axis_ == SliceAxis::Inline ? xl : il, z);
-        const double d = std::hypot(q.x() - position.x(), q.y() - position.y());
-        if (d < bestDistance) {
-            bestDistance = d;
-            best = static_cast<int>(i);
-        }
-    }
-    if (best < 0) return false;
-    const HorizonPick p = horizon.seeds[static_cast<std::size_t>(best)];
-    horizon.seeds.erase(horizon.seeds.begin() + best);
-    const auto il = std::lround(s.inlines.indexOf(p.il)),
-               xl = std::lround(s.crosslines.indexOf(p.xl));
-    if (horizon.grid.contains(il, xl) &&
-        horizon.grid.cells[horizon.grid.index(il, xl)] == HorizonCell::Seed)
-        horizon.grid.clear(il, xl);
-    return true;
+    const QTransform toWidget = indexToWidget();
+    return removeSeedNear(
+        *session_, horizon, axis_, session_->index(axis_), position,
+        [&](double column, double row) { return toWidget.map(QPointF(column, row)); });
 }
 
 void SliceView::wheelEvent(QWheelEvent* event) {

@@ -1,0 +1,59 @@
+#include "models/HorizonPicking.h"
+
+#include <cmath>
+
+#include "penumbra/horizons/Tracker.h"
+
+namespace penumbra::ui {
+
+PickOutcome pickSeed(const SurveySession& session, Horizon& horizon, SurveyPoint at,
+                     int searchWindow) {
+    const auto il = static_cast<int64_t>(std::lround(at.il)),
+               xl = static_cast<int64_t>(std::lround(at.xl));
+    if (!horizon.grid.contains(il, xl) || !(at.z >= 0) || at.z > session.count(SliceAxis::Time) - 1)
+        return PickOutcome::Outside;
+    const auto event = snapToEvent(session.volume(), il, xl, at.z, horizon.event, searchWindow);
+    if (!event) return PickOutcome::NoEvent;
+    const Survey& s = session.survey();
+    const double z = s.z.valueAt(event->z);
+    const InlineCrossline lines = s.linesAt(double(il), double(xl));
+    // One seed per trace: a new pick on a trace replaces the old one.
+    std::erase_if(horizon.seeds, [&](const HorizonPick& q) {
+        return std::lround(s.inlines.indexOf(q.il)) == il &&
+               std::lround(s.crosslines.indexOf(q.xl)) == xl;
+    });
+    horizon.seeds.push_back({lines.il, lines.xl, z});
+    horizon.grid.set(il, xl, static_cast<float>(z), HorizonCell::Seed);
+    return PickOutcome::Picked;
+}
+
+bool removeSeedNear(const SurveySession& session, Horizon& horizon, SliceAxis axis, int here,
+                    QPointF position, const std::function<QPointF(double, double)>& toWidget,
+                    double radius) {
+    const Survey& s = session.survey();
+    int best = -1;
+    double bestDistance = radius;
+    for (std::size_t i = 0; i < horizon.seeds.size(); ++i) {
+        const HorizonPick& p = horizon.seeds[i];
+        const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl),
+                     z = s.z.indexOf(p.z);
+        if (std::abs((axis == SliceAxis::Inline ? il : xl) - here) > 0.5) continue;
+        const QPointF q = toWidget(axis == SliceAxis::Inline ? xl : il, z);
+        const double d = std::hypot(q.x() - position.x(), q.y() - position.y());
+        if (d < bestDistance) {
+            bestDistance = d;
+            best = static_cast<int>(i);
+        }
+    }
+    if (best < 0) return false;
+    const HorizonPick p = horizon.seeds[static_cast<std::size_t>(best)];
+    horizon.seeds.erase(horizon.seeds.begin() + best);
+    const auto il = std::lround(s.inlines.indexOf(p.il)),
+               xl = std::lround(s.crosslines.indexOf(p.xl));
+    if (horizon.grid.contains(il, xl) &&
+        horizon.grid.cells[horizon.grid.index(il, xl)] == HorizonCell::Seed)
+        horizon.grid.clear(il, xl);
+    return true;
+}
+
+}  // namespace penumbra::ui

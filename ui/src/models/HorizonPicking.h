@@ -1,0 +1,35 @@
+#pragma once
+
+// The pick rules of the inline and crossline views, without widgets (tested in ui_models): where
+// a click becomes a seed and which seed a Ctrl+click removes. The views map pixels to survey
+// points and back; these decide.
+#include <functional>
+#include <optional>
+
+#include <QPointF>
+
+#include "penumbra/horizons/Horizon.h"
+#include "penumbra/ui/SurveySession.h"
+
+namespace penumbra::ui {
+
+enum class PickOutcome {
+    Picked,   // a seed at the event; a seed on the same trace before is replaced
+    Outside,  // the point is off the survey's traces or samples
+    NoEvent,  // no event of the horizon's kind within the search window
+};
+
+// A pick at fractional survey indices `at` on `horizon` (the session's active one, or a copy
+// being edited): snapped to the nearest event of the horizon's kind within ±`searchWindow`
+// samples of the nearest trace; one seed per trace. Needs the survey in memory (not streamed).
+PickOutcome pickSeed(const SurveySession& session, Horizon& horizon, SurveyPoint at,
+                     int searchWindow);
+
+// Removes the seed on slice `here` of `axis` (Inline or Crossline) nearest to `position` within
+// `radius` pixels, where `toWidget(column, row)` places a seed's trace and sample on the view;
+// its grid cell is cleared too if it was that seed's. False if none is that near.
+bool removeSeedNear(const SurveySession& session, Horizon& horizon, SliceAxis axis, int here,
+                    QPointF position, const std::function<QPointF(double, double)>& toWidget,
+                    double radius = 8.0);
+
+}  // namespace penumbra::ui
