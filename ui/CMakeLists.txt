@@ -15,6 +15,8 @@ add_library(penumbra_ui_models STATIC
   src/models/OpacityPointsModel.h
   src/models/OpacityPointsModel.cpp
   src/models/HorizonPicking.h
+  src/models/HorizonTracking.h
+  src/models/HorizonTracking.cpp
   src/models/HorizonPicking.cpp
   src/models/ProjectController.h
   src/models/ProjectController.cpp

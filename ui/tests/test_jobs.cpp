@@ -85,6 +85,26 @@ class JobsTest : public QObject {
         QVERIFY(!delivered);
     }
 
+    // A job cancelled right after it was started, whether or not the worker took it yet, ends
+    // with cancelled (or its result) and idle, never busy for ever (a job dropped before it began
+    // used to say nothing).
+    void cancellingAJustStartedJobAlwaysEnds() {
+        JobRunner jobs;
+        QSignalSpy cancelled(&jobs, &JobRunner::cancelled);
+        QSignalSpy idle(&jobs, &JobRunner::idle);
+        int delivered = 0;
+        for (int round = 1; round <= 300; ++round) {
+            jobs.start([&](const ProgressCallback&) -> std::function<void()> {
+                return [&] { ++delivered; };
+            });
+            jobs.cancel();
+            QVERIFY2(QTest::qWaitFor([&] { return !jobs.busy(); }, 5000),
+                     qPrintable(QStringLiteral("busy after round %1").arg(round)));
+            QCOMPARE(idle.count(), round);
+            QCOMPARE(cancelled.count() + delivered, round);
+        }
+    }
+
     void replaceMakesTheRunningJobStale() {
         JobRunner jobs;
         QSignalSpy cancelled(&jobs, &JobRunner::cancelled);

@@ -3,6 +3,7 @@
 // broken model invariant) while the session they show changes under them; and the undo commands.
 #include <QAbstractItemModelTester>
 #include <QColor>
+#include <QSignalSpy>
 #include <QUndoStack>
 #include <QtTest>
 
@@ -10,6 +11,7 @@
 #include "commands/Commands.h"
 #include "models/HorizonListModel.h"
 #include "models/HorizonPicking.h"
+#include "models/HorizonTracking.h"
 #include "models/OpacityPointsModel.h"
 #include "penumbra/horizons/Tracker.h"
 #include "penumbra/render/CpuRenderer.h"
@@ -173,6 +175,62 @@ class ModelsTest : public QObject {
         QCOMPARE(h.seeds.size(), std::size_t(1));
         QCOMPARE(h.grid.cells[h.grid.index(5, 8)], HorizonCell::Undefined);
         QCOMPARE(h.grid.cells[h.grid.index(5, 7)], HorizonCell::Seed);
+    }
+
+    // Tracking without a dock: it refuses to start without seeds or while running, reports a
+    // summary, leaves one undo entry (undone: the seeds alone again), and a cancelled track
+    // changes nothing.
+    void trackingRulesAndOneUndoEntryPerTrack() {
+        SurveySession session(openDataset(dataset_));
+        QUndoStack undo;
+        HorizonTracking tracking(&undo);
+        tracking.setSession(&session);
+        QString why;
+        QVERIFY(!tracking.start(0, &why));
+        QVERIFY2(why.contains(QStringLiteral("No horizon")), qPrintable(why));
+        SurveySession::HorizonEntry entry;
+        entry.horizon = makeHorizon(session.survey(), "tracked", HorizonEvent::Peak);
+        session.insertHorizon(std::move(entry));
+        QVERIFY(!tracking.start(0, &why));
+        QVERIFY2(why.contains(QStringLiteral("seed")), qPrintable(why));
+        Horizon seeded = session.horizon(0);
+        QCOMPARE(pickSeed(session, seeded, {12.0, 10.0, 20.0}, 10), PickOutcome::Picked);
+        session.setHorizon(0, seeded);
+        const int64_t seedsOnly = session.horizon(0).grid.definedCount();
+
+        QSignalSpy finished(&tracking, &HorizonTracking::finished);
+        QSignalSpy stopped(&tracking, &HorizonTracking::stopped);
+        QVERIFY(tracking.start(0, &why));
+        QVERIFY(tracking.running());
+        QCOMPARE(tracking.trackedIndex(), 0);
+        QVERIFY(!tracking.start(0, &why));  // one track at a time
+        QVERIFY(finished.wait(30000) || finished.count() == 1);
+        QCOMPARE(stopped.count(), 0);
+        QVERIFY(!tracking.running());
+        const QString summary = finished.at(0).at(0).toString();
+        QVERIFY2(summary.startsWith(QStringLiteral("Tracked ")), qPrintable(summary));
+        const int64_t tracked = session.horizon(0).grid.definedCount();
+        QVERIFY2(tracked > seedsOnly * 10, qPrintable(summary));
+        QCOMPARE(undo.count(), 1);
+        QCOMPARE(undo.text(0), QStringLiteral("Track horizon"));
+        undo.undo();
+        QCOMPARE(session.horizon(0).grid.definedCount(), seedsOnly);
+        undo.redo();
+        QCOMPARE(session.horizon(0).grid.definedCount(), tracked);
+
+        // Cancelled at once: stopped, the horizon as it was, nothing on the stack.
+        undo.clear();
+        session.setHorizon(0, seeded);
+        QVERIFY(tracking.start(0, &why));
+        tracking.cancel();
+        QVERIFY(QTest::qWaitFor([&] { return !tracking.running(); }, 30000));
+        if (stopped.count() == 1) {
+            QCOMPARE(stopped.at(0).at(0).toString(), QStringLiteral("cancelled"));
+            QCOMPARE(session.horizon(0).grid.definedCount(), seedsOnly);
+            QCOMPARE(undo.count(), 0);
+        } else {
+            QCOMPARE(finished.count(), 2);  // it finished before the cancel reached it
+        }
     }
 
     void opacityPointsFollowTheTransferFunction() {

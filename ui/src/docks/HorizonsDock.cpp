@@ -56,16 +56,17 @@ QString eventTitle(HorizonEvent event) {
 // --- Dock ----------------------------------------------------------------------------------------
 
 HorizonsDock::HorizonsDock(QUndoStack* undo, QAction* pickAction, QWidget* parent)
-    : SessionDock(tr("Horizons"), parent), undo_(undo), pickAction_(pickAction) {
+    : SessionDock(tr("Horizons"), parent),
+      undo_(undo),
+      pickAction_(pickAction),
+      tracking_(new HorizonTracking(undo, this)) {
     setObjectName(QStringLiteral("horizonsDock"));
 }
 
 void HorizonsDock::setSession(SurveySession* session) {
-    // A track of the old session's horizon must neither finish into the new one nor outlive it.
-    job_.cancel();
-    job_.wait();
-    trackedIndex_ = -1;
-    if (session_) QObject::disconnect(&job_, nullptr, this, nullptr);
+    // A track of the old session's horizon neither finishes into the new one nor outlives it.
+    tracking_->setSession(session);
+    QObject::disconnect(tracking_, nullptr, this, nullptr);
     clearSessionBody(this, session_, session);
     delete model_;  // the model is the dock's, not the body's
     model_ = nullptr;
@@ -297,20 +298,27 @@ void HorizonsDock::setSession(SurveySession* session) {
     connect(session_, &SurveySession::horizonChanged, this, [this](int index) {
         if (index == session_->activeHorizon()) syncFromActive();
     });
-    connect(&job_, &JobRunner::progress, this,
+    connect(tracking_, &HorizonTracking::progress, this,
             [this](double f) { progress_->setValue(static_cast<int>(f * 100)); });
-    auto stopped = [this](const QString& why) {
-        trackingNow_ = false;
+    const auto ended = [this] {
         syncFromActive();
         track_->setEnabled(true);
         cancel_->setEnabled(false);
+    };
+    connect(tracking_, &HorizonTracking::stopped, this, [this, ended](const QString& why) {
+        ended();
         progress_->setValue(0);
         status_->setText(tr("Tracking stopped: %1").arg(why));
         emit message(status_->text());
         emit trackingFinished(false);
-    };
-    connect(&job_, &JobRunner::failed, this, stopped);
-    connect(&job_, &JobRunner::cancelled, this, [stopped, this] { stopped(tr("cancelled")); });
+    });
+    connect(tracking_, &HorizonTracking::finished, this, [this, ended](const QString& summary) {
+        ended();
+        progress_->setValue(100);
+        status_->setText(summary);
+        emit message(summary);
+        emit trackingFinished(true);
+    });
     selectActive();
 }
 
@@ -323,7 +331,7 @@ void HorizonsDock::syncFromActive() {
     for (QWidget* w :
          std::initializer_list<QWidget*>{event_, searchWindow_, correlationWindow_, minCorrelation_,
                                          maxAmplitudeChange_, stages_, diagonal_, track_})
-        w->setEnabled(any && !trackingNow_ && !session_->streamed());
+        w->setEnabled(any && !tracking_->running() && !session_->streamed());
     lineWidth_->setEnabled(any);
     lineStyle_->setEnabled(any);
     const HorizonLine line = any ? session_->horizonEntry(index).line : HorizonLine{};
@@ -365,106 +373,31 @@ void HorizonsDock::newHorizon() {
 
 void HorizonsDock::deleteHorizon() {
     const int index = session_->activeHorizon();
-    if (index < 0 || job_.busy()) return;
+    if (index < 0 || tracking_->running()) return;
     undo_->push(new AddHorizonCommand(session_, session_->horizonEntry(index), index,
                                       tr("Delete horizon"), true));
 }
 
-QString HorizonsDock::trackStopReason(const TrackStop& stop, const TrackerParams& params) {
-    if (stop.total() == 0) return {};
-    QStringList parts;
-    if (stop.lowCorrelation > 0)
-        parts << tr("%1 with neighbour correlation below %2 (best %3)")
-                     .arg(stop.lowCorrelation)
-                     .arg(params.minCorrelation, 0, 'f', 2)
-                     .arg(stop.bestRejectedCorrelation, 0, 'f', 2);
-    if (stop.amplitudeChange > 0)
-        parts << tr("%1 with an amplitude change above %2 %")
-                     .arg(stop.amplitudeChange)
-                     .arg(100.0 * params.maxAmplitudeChange, 0, 'f', 0);
-    if (stop.noEvent > 0)
-        parts << tr("%1 without a %2 within ±%3 samples")
-                     .arg(stop.noEvent)
-                     .arg(eventTitle(params.event).toLower())
-                     .arg(params.searchWindow);
-    // The advice follows the most common reason.
-    const int64_t most = std::max({stop.lowCorrelation, stop.amplitudeChange, stop.noEvent});
-    const QString advice = most == stop.lowCorrelation ? tr("try a lower minimum correlation")
-                           : most == stop.amplitudeChange
-                               ? tr("try a larger maximum amplitude change")
-                               : tr("try a wider search window");
-    return tr(". Stopped at %1 neighbouring trace(s): %2; %3")
-        .arg(stop.total())
-        .arg(parts.join(QStringLiteral(", ")))
-        .arg(advice);
-}
-
 void HorizonsDock::track() {
     const int index = session_->activeHorizon();
-    if (index < 0 || job_.busy() || session_->streamed()) return;
-    const Horizon& h = session_->horizon(index);
-    if (h.seeds.empty()) {
-        status_->setText(
-            tr("Pick at least one seed on an inline or crossline first (turn on picking)."));
-        emit message(status_->text());
+    if (tracking_->running()) return;
+    storeTrackerParams();
+    QString why;
+    if (!tracking_->start(index, &why)) {
+        status_->setText(why);
+        emit message(why);
         return;
     }
-    storeTrackerParams();
-    trackedIndex_ = index;
-    // The runner stays busy until its result is delivered, so the dock keeps its own state:
-    // the parameters are locked while tracking and free again the moment it ends.
-    trackingNow_ = true;
+    // The parameters are locked while tracking and free again the moment it ends.
     syncFromActive();
-    beforeTrack_ = h;
     track_->setEnabled(false);
     cancel_->setEnabled(true);
     progress_->setValue(0);
-    status_->setText(tr("Tracking %1…").arg(QString::fromStdString(h.name)));
-    const TrackerParams params = session_->horizonEntry(index).tracker;
-    job_.start([this, horizon = h, volume = session_->volume(), survey = session_->survey(),
-                params](const ProgressCallback& progress) mutable -> std::function<void()> {
-        const auto start = std::chrono::steady_clock::now();
-        const TrackResult r = trackHorizon(horizon, volume, survey, params, progress);
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const int64_t defined = horizon.grid.definedCount();
-        QString summary =
-            tr("Tracked %1 of %2 traces (%3 %) from %4 seed(s) in %5 s")
-                .arg(defined)
-                .arg(horizon.grid.size())
-                .arg(100.0 * double(defined) / double(std::max<int64_t>(1, horizon.grid.size())), 0,
-                     'f', 1)
-                .arg(r.seedsUsed)
-                .arg(seconds, 0, 'f', 2);
-        if (!r.rejectedSeeds.empty())
-            summary += tr("; %1 seed(s) had no %2 within ±%3 samples")
-                           .arg(r.rejectedSeeds.size())
-                           .arg(toString(params.event))
-                           .arg(params.searchWindow);
-        summary += trackStopReason(r.stop, params);
-        return [this, grid = horizon.grid, summary] { trackingDone(grid, summary); };
-    });
+    status_->setText(tr("Tracking %1…").arg(QString::fromStdString(session_->horizon(index).name)));
 }
 
 void HorizonsDock::cancelTracking() {
-    job_.cancel();
-}
-
-void HorizonsDock::trackingDone(const HorizonGrid& tracked, const QString& summary) {
-    trackingNow_ = false;
-    syncFromActive();
-    track_->setEnabled(true);
-    cancel_->setEnabled(false);
-    progress_->setValue(100);
-    status_->setText(summary);
-    emit message(summary);
-    if (session_ && trackedIndex_ >= 0 && trackedIndex_ < session_->horizonCount()) {
-        Horizon after = session_->horizon(trackedIndex_);
-        after.grid = tracked;
-        undo_->push(new EditHorizonCommand(session_, trackedIndex_, beforeTrack_, after,
-                                           tr("Track horizon")));
-    }
-    emit trackingFinished(true);
+    tracking_->cancel();
 }
 
 void HorizonsDock::fillHoles() {

@@ -5,6 +5,7 @@
 // and how surfaces are coloured in the 3D view.
 #include <QDockWidget>
 #include "docks/SessionDock.h"
+#include "models/HorizonTracking.h"
 
 #include <functional>
 
@@ -38,7 +39,7 @@ class HorizonsDock : public SessionDock {
     QListView* list() const { return list_; }
     // Starts tracking the active horizon from its seeds (in the background).
     void track();
-    bool tracking() const { return job_.busy(); }
+    bool tracking() const { return tracking_->running(); }
     void cancelTracking();
     void fillHoles();
     void clearTracked();
@@ -49,16 +50,11 @@ class HorizonsDock : public SessionDock {
     bool importText(const QString& path, HorizonZ zOfHeaderless = HorizonZ::Samples);
     bool exportFile(const QString& path, int index, const HorizonTextOptions& options = {});
 
-    // Why tracking stopped short ("" when the horizon covers the survey), with advice: appended
-    // to the summary shown after tracking.
-    static QString trackStopReason(const TrackStop& stop, const TrackerParams& params);
-
   signals:
     void message(const QString& text);
     void trackingFinished(bool ok);
 
   private:
-    void trackingDone(const HorizonGrid& tracked, const QString& summary);
     void syncFromActive();
     void storeTrackerParams();
     void edit(int index, Horizon after, const QString& text);
@@ -83,12 +79,9 @@ class HorizonsDock : public SessionDock {
     QLabel* status_;
     QDoubleSpinBox* fillDistance_;
     QComboBox* colouring_;
-    bool trackingNow_ = false;
     QDoubleSpinBox* lineWidth_;
     QComboBox* lineStyle_;
-    JobRunner job_;  // the tracker runs here
-    int trackedIndex_ = -1;
-    Horizon beforeTrack_;
+    HorizonTracking* tracking_;  // the tracker, its rules and its undo entries
     bool syncing_ = false;
 };
 

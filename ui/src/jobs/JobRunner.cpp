@@ -54,9 +54,28 @@ void JobRunner::replaceQueued(Work work) {
 }
 
 void JobRunner::cancel() {
-    std::lock_guard lock(mutex_);
-    queue_.clear();
-    cancel_ = true;
+    bool droppedUnstarted = false;
+    {
+        std::lock_guard lock(mutex_);
+        // The worker takes a job under the lock: with none working, what is queued never began.
+        droppedUnstarted = !queue_.empty() && !working_;
+        queue_.clear();
+        cancel_ = true;
+    }
+    // A job dropped before it began would otherwise never say so, nor end busy().
+    if (droppedUnstarted)
+        QMetaObject::invokeMethod(
+            this,
+            [this] {
+                emit cancelled();
+                {
+                    std::lock_guard lock(mutex_);
+                    if (!queue_.empty() || working_) return;
+                    busy_ = false;
+                }
+                emit idle();
+            },
+            Qt::QueuedConnection);
 }
 
 void JobRunner::wait() {
