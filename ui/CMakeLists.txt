@@ -56,7 +56,11 @@ add_library(penumbra_ui STATIC
   include/penumbra/ui/Application.h
   include/penumbra/ui/MainWindow.h
   src/workspace/Application.cpp
-  src/workspace/MainWindow.cpp
+  src/workspace/Workspace.h
+  src/workspace/Workspace.cpp
+  include/penumbra/ui/SuiteModule.h
+  include/penumbra/ui/PenumbraModule.h
+  src/workspace/PenumbraModule.cpp
   src/views/SliceView.h
   src/views/SliceView.cpp
   src/docks/DockBody.h
@@ -99,3 +103,16 @@ penumbra_add_qt_test(ui_models tests/test_models.cpp LIBS Penumbra::ui_models Pe
 penumbra_add_qt_test(ui_project_controller tests/test_project_controller.cpp LIBS Penumbra::ui_models Penumbra::synthetic)
 # The job runner: delivery on the GUI thread, errors, cancel, replace, quitting mid-job.
 penumbra_add_qt_test(ui_jobs tests/test_jobs.cpp LIBS Penumbra::ui_models)
+
+# The suite module as a Qt plugin (SuiteModule.h): the workspace's libraries linked in, loaded by
+# a host with QPluginLoader. In lib/penumbra/plugins/ of the install tree.
+add_library(penumbra_suite_plugin MODULE plugin/PenumbraPlugin.cpp)
+set_target_properties(penumbra_suite_plugin PROPERTIES AUTOMOC ON OUTPUT_NAME penumbra-suite
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/penumbra/plugins)
+target_link_libraries(penumbra_suite_plugin PRIVATE Penumbra::ui)
+penumbra_target_defaults(penumbra_suite_plugin)
+install(TARGETS penumbra_suite_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/penumbra/plugins)
+# Its interface, header only (Qt and the renderer's Backends.h), for hosts that load it.
+install(FILES include/penumbra/ui/SuiteModule.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra/ui
+  COMPONENT development)
+

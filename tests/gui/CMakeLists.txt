@@ -37,3 +37,12 @@ add_dependencies(gui_render_project penumbra-cli)
 
 penumbra_add_qt_test(gui_do_view test_do_view.cpp TIMEOUT 300
   LIBS Penumbra::ui Penumbra::synthetic)
+
+# The suite module loaded as a plugin by a host of the test's own (it links the session's
+# models only, to read the survey position).
+penumbra_add_qt_test(gui_suite_module test_suite_module.cpp TIMEOUT 300
+  LIBS Penumbra::ui_models Penumbra::synthetic Qt6::Widgets)
+target_compile_definitions(gui_suite_module PRIVATE
+  PENUMBRA_CLI_PATH="$<TARGET_FILE:penumbra-cli>"
+  PENUMBRA_SUITE_PLUGIN_PATH="$<TARGET_FILE:penumbra_suite_plugin>")
+add_dependencies(gui_suite_module penumbra-cli penumbra_suite_plugin)

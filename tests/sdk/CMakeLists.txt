@@ -13,5 +13,19 @@ find_package(Penumbra 0.2 REQUIRED COMPONENTS Render)
 add_executable(render_only render_only.cpp)
 target_link_libraries(render_only PRIVATE Penumbra::Render)
 
+# A Qt host that loads the installed suite module plugin: Qt and SuiteModule.h, nothing else.
+find_package(Qt6 REQUIRED COMPONENTS Widgets Test)
+get_filename_component(PENUMBRA_PREFIX "${Penumbra_DIR}/../../.." ABSOLUTE)
+add_executable(plugin_host plugin_host.cpp)
+target_include_directories(plugin_host PRIVATE ${PENUMBRA_PREFIX}/include)
+# SuiteModule.h includes the renderer's Backends.h (header only for this host: no link).
+target_include_directories(plugin_host PRIVATE $<TARGET_PROPERTY:Penumbra::Render,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(plugin_host PRIVATE GLM_ENABLE_EXPERIMENTAL)
+target_link_libraries(plugin_host PRIVATE Qt6::Widgets Qt6::Test)
+
 enable_testing()
 add_test(NAME render_only COMMAND render_only)
+set(PENUMBRA_SDK_PROJECT "" CACHE FILEPATH "A project for plugin_host to open")
+add_test(NAME plugin_host COMMAND plugin_host
+  ${PENUMBRA_PREFIX}/lib/penumbra/plugins/libpenumbra-suite.so ${PENUMBRA_SDK_PROJECT})
+set_tests_properties(plugin_host PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

@@ -32,8 +32,18 @@ endforeach()
 list(LENGTH installed count)
 message(STATUS "${count} public renderer headers installed: ${installed}")
 
+# A project for the plugin host, made by the installed command line.
+execute_process(COMMAND "${stage}/bin/penumbra-cli" synth --size 40 --out "${WORK}/dataset"
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+execute_process(COMMAND "${stage}/bin/penumbra-cli" new-project --volume "${WORK}/dataset"
+                        --horizon "${WORK}/dataset/horizon_1.txt" --out "${WORK}/project/p.penumbra"
+                RESULT_VARIABLE rc2 OUTPUT_QUIET)
+if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0)
+  message(FATAL_ERROR "the installed penumbra-cli could not make a project (${rc}, ${rc2})")
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE}/tests/sdk" -B "${WORK}/build" -G Ninja
                         -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${stage}"
+                        "-DPENUMBRA_SDK_PROJECT=${WORK}/project/p.penumbra"
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configuring tests/sdk against ${stage} failed (${rc})")

@@ -1,4 +1,8 @@
+#include "workspace/Workspace.h"
+
 #include "penumbra/ui/MainWindow.h"
+
+#include <QMainWindow>
 
 #include <QAbstractButton>
 #include <QAction>
@@ -70,32 +74,26 @@ std::vector<uint8_t> rgbaOf(const QImage& image) {
 
 }  // namespace
 
-MainWindow::MainWindow(render::Backend backend, QWidget* parent)
-    : MainWindow(backend, render::cudaDeviceBackend(), parent) {}
-
-MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& device,
-                       QWidget* parent)
-    : QMainWindow(parent), backend_(backend) {
-    setObjectName(QStringLiteral("penumbraMainWindow"));
-    setWindowTitle(QStringLiteral("Penumbra"));
-    setDockNestingEnabled(true);
-    setAcceptDrops(true);
-    // The first-run size, within the screen (a saved geometry replaces it).
-    resize(QSize(1440, 900).boundedTo(screen()->availableGeometry().size()));
+Workspace::Workspace(QMainWindow& host, render::Backend backend,
+                     const render::DeviceBackend& device)
+    : QObject(&host), host_(host), backend_(backend) {
+    host_.setDockNestingEnabled(true);
+    host_.setAcceptDrops(true);
+    host_.installEventFilter(this);
     undo_ = new QUndoStack(this);
     controller_ = new ProjectController(*this, this);
     std::string chosen;
     service_ = std::make_unique<RenderService>(render::createRenderer(backend_, &chosen, 0, device),
                                                chosen);
-    cursorLabel_ = new QLabel(this);
+    cursorLabel_ = new QLabel(&host_);
     cursorLabel_->setObjectName(QStringLiteral("cursorReadout"));
-    frameLabel_ = new QLabel(this);
+    frameLabel_ = new QLabel(&host_);
     frameLabel_->setObjectName(QStringLiteral("frameTime"));
-    statusBar()->addWidget(cursorLabel_, 1);
-    statusBar()->addPermanentWidget(frameLabel_);
+    host_.statusBar()->addWidget(cursorLabel_, 1);
+    host_.statusBar()->addPermanentWidget(frameLabel_);
     createActions();
     createDocks();
-    new DockWheelGuard(this);
+    new DockWheelGuard(&host_);
     const int minutes =
         std::max(1, QSettings().value(QStringLiteral("autosaveMinutes"), 5).toInt());
     controller_->setAutosaveInterval(std::chrono::minutes(minutes));
@@ -103,21 +101,59 @@ MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& dev
     autosave_.setInterval(10 * 1000);
     connect(&autosave_, &QTimer::timeout, controller_, &ProjectController::tick);
     autosave_.start();
-    connect(controller_, &ProjectController::projectChanged, this, &MainWindow::updateTitle);
-    connect(controller_, &ProjectController::fileUsed, this, &MainWindow::rememberRecent);
-    connect(undo_, &QUndoStack::indexChanged, this, &MainWindow::updateTitle);
+    connect(controller_, &ProjectController::projectChanged, this, &Workspace::updateTitle);
+    connect(controller_, &ProjectController::fileUsed, this, &Workspace::rememberRecent);
+    connect(undo_, &QUndoStack::indexChanged, this, &Workspace::updateTitle);
 }
 
-MainWindow::~MainWindow() {
+Workspace::~Workspace() {
     autosave_.stop();
+    host_.removeEventFilter(this);
     disconnect(undo_, nullptr, this,
                nullptr);  // its destruction clears the stack: no title updates
     // The views let go of the session and the render service stops before either goes.
     handViewsTo(nullptr);
     service_->cancelAndWait();
+    // Everything it added to the host goes with it: docks, the 3D view, menus, the toolbar and
+    // the status bar's labels (uninstall).
+    for (SessionDock* dock : docks_) {
+        host_.removeDockWidget(dock);
+        delete dock;
+    }
+    if (host_.centralWidget() == view3D_) host_.takeCentralWidget();
+    delete view3D_;
+    if (view3dDock_) host_.removeDockWidget(view3dDock_);
+    delete view3dDock_;
+    for (QMenu* menu : menus_) delete menu;
+    host_.removeToolBar(toolBar_);
+    delete toolBar_;
+    delete cursorLabel_;
+    delete frameLabel_;
+    delete shortcutsDialog_;
 }
 
-void MainWindow::createActions() {
+bool Workspace::eventFilter(QObject* watched, QEvent* event) {
+    if (watched != &host_) return QObject::eventFilter(watched, event);
+    switch (event->type()) {
+        case QEvent::Show:
+            showEvent(static_cast<QShowEvent*>(event));
+            break;
+        case QEvent::Close:
+            closeEvent(static_cast<QCloseEvent*>(event));
+            return !event->isAccepted();  // an ignored close stays ignored
+        case QEvent::DragEnter:
+            dragEnterEvent(static_cast<QDragEnterEvent*>(event));
+            return event->isAccepted();
+        case QEvent::Drop:
+            dropEvent(static_cast<QDropEvent*>(event));
+            return event->isAccepted();
+        default:
+            break;
+    }
+    return QObject::eventFilter(watched, event);
+}
+
+void Workspace::createActions() {
     // Each action is made once, kept by member, and shared by the menus and the toolbar.
     auto make = [this](const QString& name, const QString& text, const QKeySequence& shortcut,
                        auto&& slot) {
@@ -131,7 +167,7 @@ void MainWindow::createActions() {
     a.newProject = make(QStringLiteral("new-project"), tr("&New Project from SEG-Y…"),
                         QKeySequence::New, [this] {
                             const QString segy = QFileDialog::getOpenFileName(
-                                this, tr("SEG-Y File for the New Project"), QString(),
+                                &host_, tr("SEG-Y File for the New Project"), QString(),
                                 tr("SEG-Y (*.sgy *.segy *.SGY *.SEGY);;All files (*)"));
                             // Where the project goes is asked on the wizard's last page, once the
                             // import is set up, in the projects folder (the SEG-Y's own folder may
@@ -141,21 +177,21 @@ void MainWindow::createActions() {
     a.openProject =
         make(QStringLiteral("open-project"), tr("&Open Project…"), QKeySequence::Open, [this] {
             const QString manifest = QFileDialog::getOpenFileName(
-                this, tr("Open Project"), QString(), tr("Penumbra projects (*.penumbra)"));
+                &host_, tr("Open Project"), QString(), tr("Penumbra projects (*.penumbra)"));
             if (!manifest.isEmpty()) openProject(manifest);
         });
-    a.openDataset = make(QStringLiteral("open"), tr("Open &Dataset…"),
-                         QKeySequence(tr("Ctrl+Shift+O")), [this] {
-                             const QString folder =
-                                 QFileDialog::getExistingDirectory(this, tr("Open Dataset Folder"));
-                             if (!folder.isEmpty()) openPath(folder);
-                         });
+    a.openDataset = make(
+        QStringLiteral("open"), tr("Open &Dataset…"), QKeySequence(tr("Ctrl+Shift+O")), [this] {
+            const QString folder =
+                QFileDialog::getExistingDirectory(&host_, tr("Open Dataset Folder"));
+            if (!folder.isEmpty()) openPath(folder);
+        });
     a.save = make(QStringLiteral("save"), tr("&Save Project"), QKeySequence::Save,
                   [this] { saveProject(); });
     a.saveAs =
         make(QStringLiteral("save-as"), tr("Save Project &As…"), QKeySequence::SaveAs, [this] {
             const QString manifest = QFileDialog::getSaveFileName(
-                this, tr("Save Project As"), QString(), tr("Penumbra projects (*.penumbra)"));
+                &host_, tr("Save Project As"), QString(), tr("Penumbra projects (*.penumbra)"));
             if (!manifest.isEmpty()) saveProjectAs(manifest);
         });
     a.importSegy = make(QStringLiteral("import"), tr("&Import SEG-Y as Dataset…"),
@@ -182,7 +218,8 @@ void MainWindow::createActions() {
         QStringLiteral("autosave-interval"), tr("Autosave &Interval…"), QKeySequence(), [this] {
             bool ok = false;
             const int minutes = QInputDialog::getInt(
-                this, tr("Autosave"), tr("Write a recovery file of unsaved work every (minutes):"),
+                &host_, tr("Autosave"),
+                tr("Write a recovery file of unsaved work every (minutes):"),
                 static_cast<int>(std::chrono::duration_cast<std::chrono::minutes>(
                                      controller_->autosaveInterval())
                                      .count()),
@@ -191,15 +228,16 @@ void MainWindow::createActions() {
             QSettings().setValue(QStringLiteral("autosaveMinutes"), minutes);
             controller_->setAutosaveInterval(std::chrono::minutes(minutes));
         });
-    a.quit = make(QStringLiteral("quit"), tr("&Quit"), QKeySequence::Quit, [this] { close(); });
+    a.quit =
+        make(QStringLiteral("quit"), tr("&Quit"), QKeySequence::Quit, [this] { host_.close(); });
     // The menu says what Undo and Redo would do ("Undo Paint 412 picks"); the toolbar's labels
     // stay "Undo" and "Redo" (an explicit icon text) so that no button moves as the text
     // changes, and their tooltips say it instead.
-    a.undo = undo_->createUndoAction(this, tr("&Undo"));
+    a.undo = undo_->createUndoAction(&host_, tr("&Undo"));
     a.undo->setShortcut(QKeySequence::Undo);
     a.undo->setObjectName(QStringLiteral("undo"));
     a.undo->setIconText(tr("Undo"));
-    a.redo = undo_->createRedoAction(this, tr("&Redo"));
+    a.redo = undo_->createRedoAction(&host_, tr("&Redo"));
     a.redo->setShortcut(QKeySequence::Redo);
     a.redo->setObjectName(QStringLiteral("redo"));
     a.redo->setIconText(tr("Redo"));
@@ -264,7 +302,8 @@ void MainWindow::createActions() {
     a.about = make(QStringLiteral("about"), tr("&About Penumbra"), QKeySequence(),
                    [this] { showAbout(); });
 
-    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QMenu* file = host_.menuBar()->addMenu(tr("&File"));
+    menus_.push_back(file);
     file->addActions({a.newProject, a.openProject, a.openDataset});
     recentMenu_ = file->addMenu(tr("Open &Recent"));
     file->addActions({a.save, a.saveAs});
@@ -277,18 +316,22 @@ void MainWindow::createActions() {
     file->addAction(a.autosaveInterval);
     file->addSeparator();
     file->addAction(a.quit);
-    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QMenu* edit = host_.menuBar()->addMenu(tr("&Edit"));
+    menus_.push_back(edit);
     edit->addActions({a.undo, a.redo});
-    viewMenu_ = menuBar()->addMenu(tr("&View"));
+    viewMenu_ = host_.menuBar()->addMenu(tr("&View"));
+    menus_.push_back(viewMenu_);
     viewMenu_->addActions(
         {a.directionalOcclusion, a.resetCamera, a.viewInline, a.viewCrossline, a.viewTop});
     viewMenu_->addSeparator();
-    QMenu* horizons = menuBar()->addMenu(tr("&Horizons"));
+    QMenu* horizons = host_.menuBar()->addMenu(tr("&Horizons"));
+    menus_.push_back(horizons);
     horizons->addActions({a.newHorizon, a.pickMode, a.track, a.fillHoles});
-    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    QMenu* help = host_.menuBar()->addMenu(tr("&Help"));
+    menus_.push_back(help);
     help->addActions({a.keyboardShortcuts, a.about});
 
-    toolBar_ = addToolBar(tr("Main"));
+    toolBar_ = host_.addToolBar(tr("Main"));
     toolBar_->setObjectName(QStringLiteral("mainToolBar"));
     toolBar_->addActions({a.openProject, a.save, a.undo, a.redo, a.directionalOcclusion,
                           a.resetCamera, a.pickMode, a.track, a.export3d});
@@ -296,24 +339,33 @@ void MainWindow::createActions() {
     updateRecentMenu();
 }
 
-SliceDock* MainWindow::sliceDock(SliceAxis axis) const {
+SliceDock* Workspace::sliceDock(SliceAxis axis) const {
     return sliceDocks_[static_cast<int>(axis)];
 }
 
-void MainWindow::createDocks() {
+void Workspace::createDocks() {
     // Made once for the window's lifetime; each survey's session is handed to them
     // (openSession), so that their places, their View-menu actions and the layout stay.
-    view3D_ = new View3D(service_.get(), this);
-    setCentralWidget(view3D_);
-    sliceDocks_[0] = new SliceDock(SliceAxis::Inline, undo_, this);
-    sliceDocks_[1] = new SliceDock(SliceAxis::Crossline, undo_, this);
-    sliceDocks_[2] = new SliceDock(SliceAxis::Time, undo_, this);
-    tfDock_ = new TransferFunctionDock(undo_, this);
-    paramsDock_ = new RenderParamsDock(undo_, this);
-    baseMapDock_ = new BaseMapDock(this);
-    infoDock_ = new SurveyInfoDock(this);
-    horizonsDock_ = new HorizonsDock(undo_, actions_.pickMode, this);
-    sectionDock_ = new SectionDisplayDock(this);
+    view3D_ = new View3D(service_.get(), &host_);
+    view3D_->setObjectName(QStringLiteral("view3D"));
+    // The 3D view is the host's centre, unless the host has one of its own: then it is a dock.
+    if (host_.centralWidget()) {
+        view3dDock_ = new QDockWidget(tr("3D view"), &host_);
+        view3dDock_->setObjectName(QStringLiteral("view3dDock"));
+        view3dDock_->setWidget(view3D_);
+        host_.addDockWidget(Qt::RightDockWidgetArea, view3dDock_);
+    } else {
+        host_.setCentralWidget(view3D_);
+    }
+    sliceDocks_[0] = new SliceDock(SliceAxis::Inline, undo_, &host_);
+    sliceDocks_[1] = new SliceDock(SliceAxis::Crossline, undo_, &host_);
+    sliceDocks_[2] = new SliceDock(SliceAxis::Time, undo_, &host_);
+    tfDock_ = new TransferFunctionDock(undo_, &host_);
+    paramsDock_ = new RenderParamsDock(undo_, &host_);
+    baseMapDock_ = new BaseMapDock(&host_);
+    infoDock_ = new SurveyInfoDock(&host_);
+    horizonsDock_ = new HorizonsDock(undo_, actions_.pickMode, &host_);
+    sectionDock_ = new SectionDisplayDock(&host_);
     // Every dock, once, with its default place: beside the previous one of its area (the slice
     // views side by side along the bottom), or tabbed with the dock named. The View menu, the
     // session hand-over and the layout checks all go through this list (docks()).
@@ -337,12 +389,12 @@ void MainWindow::createDocks() {
     for (const Place& p : places) {
         docks_.push_back(p.dock);
         if (p.tabbedWith) {
-            addDockWidget(p.area, p.dock);
-            tabifyDockWidget(p.tabbedWith, p.dock);
+            host_.addDockWidget(p.area, p.dock);
+            host_.tabifyDockWidget(p.tabbedWith, p.dock);
         } else if (p.area == Qt::BottomDockWidgetArea && previousBottom) {
-            splitDockWidget(previousBottom, p.dock, Qt::Horizontal);
+            host_.splitDockWidget(previousBottom, p.dock, Qt::Horizontal);
         } else {
-            addDockWidget(p.area, p.dock);
+            host_.addDockWidget(p.area, p.dock);
         }
         if (p.area == Qt::BottomDockWidgetArea) previousBottom = p.dock;
     }
@@ -351,7 +403,7 @@ void MainWindow::createDocks() {
     QAction* toolbarToggle = toolBar_->toggleViewAction();
     for (QDockWidget* dock : docks())
         viewMenu_->insertAction(toolbarToggle, dock->toggleViewAction());
-    auto showMessage = [this](const QString& text) { statusBar()->showMessage(text, 6000); };
+    auto showMessage = [this](const QString& text) { host_.statusBar()->showMessage(text, 6000); };
     connect(horizonsDock_, &HorizonsDock::message, this, showMessage);
     connect(
         view3D_, &View3D::frameShown, this,
@@ -368,29 +420,28 @@ void MainWindow::createDocks() {
         });
     connect(view3D_, &View3D::renderFailed, this, [this](const QString& message) {
         frameLabel_->setText(tr("3D view: render failed"));
-        statusBar()->showMessage(tr("The 3D view cannot render: %1").arg(message), 15000);
+        host_.statusBar()->showMessage(tr("The 3D view cannot render: %1").arg(message), 15000);
     });
     // The layout docks fall back to when a saved one cannot be restored.
-    defaultDockState_ = saveState();
+    defaultDockState_ = host_.saveState();
     QSettings settings;
-    restoreGeometry(settings.value(QStringLiteral("mainWindow/geometry")).toByteArray());
+    host_.restoreGeometry(settings.value(QStringLiteral("mainWindow/geometry")).toByteArray());
     // The dock layout waits for the window to be shown (a project's layout replaces this one).
     pendingDockState_ = settings.value(QStringLiteral("mainWindow/state")).toByteArray();
 }
 
-void MainWindow::showEvent(QShowEvent* event) {
-    QMainWindow::showEvent(event);
+void Workspace::showEvent(QShowEvent* event) {
     // Once the window is mapped and has its size: QMainWindow::restoreState on a hidden window
     // that is to be maximised keeps a copy of the layout to apply later, and a second restore
     // before the window is shown frees the items that copy points to (Qt 6.4 then crashes in
     // the first layout). So a layout is restored once, and only on a visible window.
     if (pendingDockState_)
         QTimer::singleShot(0, this, [this] {
-            if (isVisible()) applyPendingDockState();
+            if (host_.isVisible()) applyPendingDockState();
         });
 }
 
-void MainWindow::applyPendingDockState() {
+void Workspace::applyPendingDockState() {
     if (!pendingDockState_) return;
     const QByteArray state = *std::exchange(pendingDockState_, std::nullopt);
     if (state.isEmpty()) {
@@ -401,13 +452,13 @@ void MainWindow::applyPendingDockState() {
     // A layout that does not restore, or that leaves the 3D view too small to use (saved on a far
     // larger screen), is dropped for the default one.
     const QSize minimum3d(240, 180);
-    const bool restored = restoreState(state);
-    const QSize central = centralWidget()->size();
+    const bool restored = host_.restoreState(state);
+    const QSize central = view3D_->size();
     if (restored && central.width() >= minimum3d.width() && central.height() >= minimum3d.height())
         return;
-    restoreState(defaultDockState_);
+    host_.restoreState(defaultDockState_);
     applyDefaultDockSizes();
-    statusBar()->showMessage(
+    host_.statusBar()->showMessage(
         restored ? tr("The saved dock layout leaves the 3D view %1 × %2 pixels in this window: "
                       "using the default layout")
                        .arg(central.width())
@@ -416,16 +467,16 @@ void MainWindow::applyPendingDockState() {
         10000);
 }
 
-std::vector<QDockWidget*> MainWindow::docks() const {
+std::vector<QDockWidget*> Workspace::docks() const {
     return {docks_.begin(), docks_.end()};
 }
 
-void MainWindow::handViewsTo(SurveySession* session) {
+void Workspace::handViewsTo(SurveySession* session) {
     view3D_->setSession(session);
     for (SessionDock* dock : docks_) dock->setSession(session);
 }
 
-void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
+void Workspace::openSession(std::unique_ptr<SurveySession> session) {
     // Nothing may still point into the old session when it goes: the views let go of it first,
     // and no frame may still read its volume.
     handViewsTo(nullptr);
@@ -434,10 +485,12 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     service_->releaseVolumeCopies();
     session_ = std::move(session);
     const Survey& s = session_->survey();
-    setWindowTitle(QStringLiteral("%1 — Penumbra").arg(QString::fromStdString(s.name)));
+    emit titleChanged(QStringLiteral("%1 — Penumbra").arg(QString::fromStdString(s.name)), false);
     handViewsTo(session_.get());
     for (SliceDock* dock : sliceDocks_) {
-        auto showMessage = [this](const QString& text) { statusBar()->showMessage(text, 6000); };
+        auto showMessage = [this](const QString& text) {
+            host_.statusBar()->showMessage(text, 6000);
+        };
         connect(dock->view(), &SliceView::message, this, showMessage);
     }
     actions_.pickMode->setChecked(false);
@@ -453,8 +506,8 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
     });
     // Display changes are edits too (ProjectScene.h, interpretationDiffers): the title marks them.
     // (Render parameter edits go through the undo stack, whose index change already updates it.)
-    connect(session_.get(), &SurveySession::sectionDisplayChanged, this, &MainWindow::updateTitle);
-    statusBar()->showMessage(
+    connect(session_.get(), &SurveySession::sectionDisplayChanged, this, &Workspace::updateTitle);
+    host_.statusBar()->showMessage(
         tr("%1: IL %2–%3, XL %4–%5, %6 samples (%7); renderer %8")
             .arg(QString::fromStdString(s.name))
             .arg(s.inlines.first)
@@ -468,35 +521,35 @@ void MainWindow::openSession(std::unique_ptr<SurveySession> session) {
         8000);
 }
 
-void MainWindow::applyDefaultDockSizes() {
+void Workspace::applyDefaultDockSizes() {
     // The slice views a third of the height (the dock layout would otherwise leave them their
     // minimum and give the rest to the 3D view), the transfer-function curve half of the
     // right-hand column, the base map half of the left-hand one.
-    const int h = height();
-    resizeDocks({sliceDocks_[0]}, {h / 3}, Qt::Vertical);
-    resizeDocks({tfDock_, paramsDock_}, {h / 3, h / 3}, Qt::Vertical);
-    resizeDocks({baseMapDock_, infoDock_}, {h / 3, h / 3}, Qt::Vertical);
+    const int h = host_.height();
+    host_.resizeDocks({sliceDocks_[0]}, {h / 3}, Qt::Vertical);
+    host_.resizeDocks({tfDock_, paramsDock_}, {h / 3, h / 3}, Qt::Vertical);
+    host_.resizeDocks({baseMapDock_, infoDock_}, {h / 3, h / 3}, Qt::Vertical);
 }
 
-bool MainWindow::openPath(const QString& path) {
+bool Workspace::openPath(const QString& path) {
     if (QFileInfo(path).suffix() == QLatin1String("penumbra")) return openProject(path);
     return controller_->openDataset(path.toStdString());
 }
 
-void MainWindow::importSegy(const QString& path) {
-    ImportWizard wizard(this, path);
+void Workspace::importSegy(const QString& path) {
+    ImportWizard wizard(&host_, path);
     if (wizard.exec() == QDialog::Accepted && wizard.imported())
         openPath(QString::fromStdString(wizard.imported()->string()));
 }
 
 // --- Projects ------------------------------------------------------------------------------------
 
-QMessageBox::StandardButton MainWindow::ask(Prompt prompt, const QString& text,
-                                            QMessageBox::StandardButtons buttons,
-                                            QMessageBox::StandardButton fallback) {
+QMessageBox::StandardButton Workspace::ask(Prompt prompt, const QString& text,
+                                           QMessageBox::StandardButtons buttons,
+                                           QMessageBox::StandardButton fallback) {
     if (prompt_) return prompt_(prompt, text);
     QMessageBox box(prompt == Prompt::Warnings ? QMessageBox::Warning : QMessageBox::Question,
-                    tr("Penumbra"), text, buttons, this);
+                    tr("Penumbra"), text, buttons, &host_);
     box.setDefaultButton(fallback);
     if (prompt == Prompt::LockedElsewhere)
         box.button(QMessageBox::Open)->setText(tr("Open Read-Only"));
@@ -507,53 +560,53 @@ QMessageBox::StandardButton MainWindow::ask(Prompt prompt, const QString& text,
     return static_cast<QMessageBox::StandardButton>(box.exec());
 }
 
-void MainWindow::showError(const QString& title, const QString& text) {
+void Workspace::showError(const QString& title, const QString& text) {
     if (prompt_) {
         prompt_(Prompt::Error, title + QStringLiteral(": ") + text);
         return;
     }
-    QMessageBox::warning(this, title, text);
+    QMessageBox::warning(&host_, title, text);
 }
 
-std::filesystem::path MainWindow::untitledRecoveryManifest() {
+std::filesystem::path Workspace::untitledRecoveryManifest() {
     return ProjectController::untitledRecoveryManifest();
 }
 
-bool MainWindow::isProjectModified() const {
+bool Workspace::isProjectModified() const {
     return controller_->modified();
 }
 
-QString MainWindow::projectPath() const {
+QString Workspace::projectPath() const {
     return QString::fromStdString(controller_->manifest().string());
 }
 
-bool MainWindow::isReadOnly() const {
+bool Workspace::isReadOnly() const {
     return controller_->readOnly();
 }
 
-void MainWindow::updateTitle() {
+void Workspace::updateTitle() {
     if (!session_) return;
     const std::filesystem::path& manifest = controller_->manifest();
     const QString name = manifest.empty() ? QString::fromStdString(session_->survey().name)
                                           : QString::fromStdString(manifest.stem().string());
-    setWindowTitle(QStringLiteral("%1[*]%2 — Penumbra")
-                       .arg(name, controller_->readOnly() ? tr(" (read-only)") : QString()));
-    setWindowModified(isProjectModified());
+    emit titleChanged(QStringLiteral("%1[*]%2 — Penumbra")
+                          .arg(name, controller_->readOnly() ? tr(" (read-only)") : QString()),
+                      isProjectModified());
     actions_.save->setEnabled(!controller_->readOnly());
 }
 
-bool MainWindow::openProject(const QString& path) {
+bool Workspace::openProject(const QString& path) {
     return controller_->openProject(path.toStdString());
 }
 
-bool MainWindow::offerUntitledRecovery() {
+bool Workspace::offerUntitledRecovery() {
     return controller_->offerUntitledRecovery();
 }
 
-bool MainWindow::newProjectFromSegy(const QString& segy, const QString& manifestPath,
-                                    bool interactive) {
+bool Workspace::newProjectFromSegy(const QString& segy, const QString& manifestPath,
+                                   bool interactive) {
     if (!maybeSave()) return false;
-    ImportWizard wizard(this, segy, ImportWizard::Purpose::NewProject);
+    ImportWizard wizard(&host_, segy, ImportWizard::Purpose::NewProject);
     if (!manifestPath.isEmpty()) wizard.projectEdit()->setText(manifestPath);
     const bool imported = interactive
                               ? wizard.exec() == QDialog::Accepted && wizard.imported().has_value()
@@ -572,48 +625,49 @@ bool MainWindow::newProjectFromSegy(const QString& segy, const QString& manifest
     return controller_->startNewProject(std::move(session), manifest, segy.toStdString());
 }
 
-bool MainWindow::saveProjectAs(const QString& manifestPath) {
+bool Workspace::saveProjectAs(const QString& manifestPath) {
     return controller_->saveAs(manifestPath.toStdString());
 }
 
-bool MainWindow::saveProject() {
+bool Workspace::saveProject() {
     return controller_->save();
 }
 
-void MainWindow::autosaveNow() {
+void Workspace::autosaveNow() {
     controller_->autosaveNow();
 }
 
-bool MainWindow::maybeSave() {
+bool Workspace::maybeSave() {
     return controller_->maybeSave();
 }
 
 // --- What the project controller asks of the window (ProjectWorkspace) ---------------------------
 
-SurveySession* MainWindow::session() const {
+SurveySession* Workspace::session() const {
     return session_.get();
 }
 
-QByteArray MainWindow::layoutGeometry() const {
-    return saveGeometry();
+QByteArray Workspace::layoutGeometry() const {
+    return host_.saveGeometry();
 }
 
-QByteArray MainWindow::layoutState() const {
+QByteArray Workspace::layoutState() const {
     // A layout not restored yet (the window not shown since) is still the one to keep.
     if (pendingDockState_ && !pendingDockState_->isEmpty()) return *pendingDockState_;
-    return saveState();
+    return host_.saveState();
 }
 
-void MainWindow::restoreLayout(const QByteArray& geometry, const QByteArray& state) {
-    if (!geometry.isEmpty() && !restoreGeometry(geometry))
-        statusBar()->showMessage(tr("The project's saved window size could not be read"), 8000);
+void Workspace::restoreLayout(const QByteArray& geometry, const QByteArray& state) {
+    if (!geometry.isEmpty() && !host_.restoreGeometry(geometry))
+        host_.statusBar()->showMessage(tr("The project's saved window size could not be read"),
+                                       8000);
     if (state.isEmpty()) return;  // a project saved without a layout keeps the current one
     pendingDockState_ = state;
-    if (isVisible()) applyPendingDockState();
+    if (host_.isVisible()) applyPendingDockState();
 }
 
-ProjectAnswer MainWindow::ask(ProjectPrompt prompt, const QString& text,
-                              const std::vector<ProjectAnswer>& answers) {
+ProjectAnswer Workspace::ask(ProjectPrompt prompt, const QString& text,
+                             const std::vector<ProjectAnswer>& answers) {
     static const std::pair<ProjectAnswer, QMessageBox::StandardButton> kButtons[] = {
         {ProjectAnswer::Yes, QMessageBox::Yes},
         {ProjectAnswer::No, QMessageBox::No},
@@ -638,27 +692,27 @@ ProjectAnswer MainWindow::ask(ProjectPrompt prompt, const QString& text,
     return ProjectAnswer::Cancel;
 }
 
-QString MainWindow::locateVolume(const QString& missing) {
+QString Workspace::locateVolume(const QString& missing) {
     return locate_ ? locate_(missing)
                    : QFileDialog::getOpenFileName(
-                         this, tr("Locate %1").arg(QFileInfo(missing).fileName()), QString(),
+                         &host_, tr("Locate %1").arg(QFileInfo(missing).fileName()), QString(),
                          tr("Penumbra volumes (*.pvol)"));
 }
 
-QString MainWindow::chooseProjectFile() {
-    return QFileDialog::getSaveFileName(this, tr("Save Project As"), QString(),
+QString Workspace::chooseProjectFile() {
+    return QFileDialog::getSaveFileName(&host_, tr("Save Project As"), QString(),
                                         tr("Penumbra projects (*.penumbra)"));
 }
 
-void MainWindow::showStatus(const QString& text, int milliseconds) {
-    statusBar()->showMessage(text, milliseconds);
+void Workspace::showStatus(const QString& text, int milliseconds) {
+    host_.statusBar()->showMessage(text, milliseconds);
 }
 
-QStringList MainWindow::recentFiles() const {
+QStringList Workspace::recentFiles() const {
     return QSettings().value(QStringLiteral("recentFiles")).toStringList();
 }
 
-void MainWindow::rememberRecent(const QString& path) {
+void Workspace::rememberRecent(const QString& path) {
     QStringList recent = recentFiles();
     recent.removeAll(path);
     recent.prepend(path);
@@ -667,7 +721,7 @@ void MainWindow::rememberRecent(const QString& path) {
     updateRecentMenu();
 }
 
-void MainWindow::updateRecentMenu() {
+void Workspace::updateRecentMenu() {
     recentMenu_->clear();
     const QStringList recent = recentFiles();
     for (const QString& path : recent)
@@ -675,7 +729,7 @@ void MainWindow::updateRecentMenu() {
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
-QString MainWindow::exportTitle(const QString& view) const {
+QString Workspace::exportTitle(const QString& view) const {
     if (!session_) return {};
     const Survey& s = session_->survey();
     const QString survey = QString::fromStdString(s.name);
@@ -696,8 +750,8 @@ QString MainWindow::exportTitle(const QString& view) const {
     return survey;
 }
 
-bool MainWindow::exportView(const QString& view, const QString& path, int width, int height,
-                            const std::optional<QString>& title) {
+bool Workspace::exportView(const QString& view, const QString& path, int width, int height,
+                           const std::optional<QString>& title) {
     if (!session_) return false;
     try {
         if (view == QLatin1String("3d")) {
@@ -760,12 +814,12 @@ bool MainWindow::exportView(const QString& view, const QString& path, int width,
     }
 }
 
-void MainWindow::exportDialog(const QString& view) {
+void Workspace::exportDialog(const QString& view) {
     if (!session_) return;
     // The 3D view renders at any width and height; a 2D view is painted again at a width, its
     // aspect kept, under a title for a report.
     const bool is3d = view == QLatin1String("3d");
-    QDialog dialog(this);
+    QDialog dialog(&host_);
     dialog.setObjectName(is3d ? QStringLiteral("export3dDialog")
                               : QStringLiteral("exportSectionDialog"));
     dialog.setWindowTitle(is3d ? tr("Export 3D View") : tr("Export Image"));
@@ -792,7 +846,7 @@ void MainWindow::exportDialog(const QString& view) {
     form->addRow(buttons);
     if (dialog.exec() != QDialog::Accepted) return;
     const QString path =
-        QFileDialog::getSaveFileName(this, tr("Export Image"), QStringLiteral("%1.png").arg(view),
+        QFileDialog::getSaveFileName(&host_, tr("Export Image"), QStringLiteral("%1.png").arg(view),
                                      tr("Images (*.png *.tif *.tiff *.exr)"));
     if (path.isEmpty()) return;
     if (is3d)
@@ -801,7 +855,7 @@ void MainWindow::exportDialog(const QString& view) {
         exportView(view, path, w->value(), 0, heading->text());
 }
 
-void MainWindow::showKeyboardShortcuts() {
+void Workspace::showKeyboardShortcuts() {
     if (!shortcutsDialog_) {
         auto keys = [](const QKeySequence& k) {
             return k.toString(QKeySequence::NativeText).toHtmlEscaped();
@@ -827,7 +881,7 @@ void MainWindow::showKeyboardShortcuts() {
                 if (!a->shortcut().isEmpty()) row(path + plain(a->text()), keys(a->shortcut()));
             }
         };
-        for (QAction* menu : menuBar()->actions())
+        for (QAction* menu : host_.menuBar()->actions())
             if (menu->menu()) list(menu->menu(), QString());
         section(tr("Inline, crossline and time-slice views (click one first)"));
         row(tr("Next / previous slice"),
@@ -848,7 +902,7 @@ void MainWindow::showKeyboardShortcuts() {
         section(tr("Docks"));
         row(tr("Change a combo box or spin box"), tr("Click it, then Wheel or arrow keys"));
         html += QStringLiteral("</table>");
-        shortcutsDialog_ = new QDialog(this);
+        shortcutsDialog_ = new QDialog(&host_);
         shortcutsDialog_->setObjectName(QStringLiteral("keyboardShortcuts"));
         shortcutsDialog_->setWindowTitle(tr("Keyboard and Mouse Shortcuts"));
         auto* layout = new QVBoxLayout(shortcutsDialog_);
@@ -863,9 +917,9 @@ void MainWindow::showKeyboardShortcuts() {
     shortcutsDialog_->raise();
 }
 
-void MainWindow::showAbout() {
+void Workspace::showAbout() {
     QMessageBox::about(
-        this, tr("About Penumbra"),
+        &host_, tr("About Penumbra"),
         tr("<h3>Penumbra %1</h3><p>Seismic interpretation with directional-occlusion volume "
            "rendering.</p>"
            "<p>Qt %2<br>VTK %3<br>GLM %4.%5.%6<br>OpenImageIO %7<br>GeographicLib %8<br>PROJ "
@@ -885,21 +939,21 @@ void MainWindow::showAbout() {
                  QString::fromStdString(render::cudaVersions())));
 }
 
-void MainWindow::closeEvent(QCloseEvent* event) {
+void Workspace::closeEvent(QCloseEvent* event) {
     if (horizonsDock_ && horizonsDock_->tracking()) horizonsDock_->cancelTracking();
     if (!maybeSave()) {
         event->ignore();
         return;
     }
     QSettings settings;
-    settings.setValue(QStringLiteral("mainWindow/geometry"), saveGeometry());
+    settings.setValue(QStringLiteral("mainWindow/geometry"), host_.saveGeometry());
     settings.setValue(QStringLiteral("mainWindow/state"), layoutState());
     autosave_.stop();
     controller_->close();
     event->accept();
 }
 
-void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+void Workspace::dragEnterEvent(QDragEnterEvent* event) {
     for (const QUrl& url : event->mimeData()->urls())
         if (url.isLocalFile() &&
             (isSegy(url.toLocalFile()) || QFileInfo(url.toLocalFile()).isDir() ||
@@ -909,7 +963,7 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
         }
 }
 
-void MainWindow::dropEvent(QDropEvent* event) {
+void Workspace::dropEvent(QDropEvent* event) {
     for (const QUrl& url : event->mimeData()->urls()) {
         if (!url.isLocalFile()) continue;
         const QString path = url.toLocalFile();
@@ -920,6 +974,30 @@ void MainWindow::dropEvent(QDropEvent* event) {
             openPath(path);
         return;
     }
+}
+
+// --- The application's host window -----------------------------------------------------------
+
+MainWindow::MainWindow(render::Backend backend, QWidget* parent)
+    : MainWindow(backend, render::cudaDeviceBackend(), parent) {}
+
+MainWindow::MainWindow(render::Backend backend, const render::DeviceBackend& device,
+                       QWidget* parent)
+    : QMainWindow(parent) {
+    setObjectName(QStringLiteral("penumbraMainWindow"));
+    setWindowTitle(QStringLiteral("Penumbra"));
+    // The first-run size, within the screen (a saved geometry replaces it).
+    resize(QSize(1440, 900).boundedTo(screen()->availableGeometry().size()));
+    workspace_ = new Workspace(*this, backend, device);
+    connect(workspace_, &Workspace::titleChanged, this,
+            [this](const QString& title, bool modified) {
+                setWindowTitle(title);
+                setWindowModified(modified);
+            });
+}
+
+MainWindow::~MainWindow() {
+    delete workspace_;  // before the window's own teardown: it removes what it added
 }
 
 }  // namespace penumbra::ui
