@@ -35,24 +35,6 @@
 
 namespace penumbra::ui {
 
-namespace {
-
-QString eventTitle(HorizonEvent event) {
-    switch (event) {
-        case HorizonEvent::Peak:
-            return HorizonsDock::tr("Peak");
-        case HorizonEvent::Trough:
-            return HorizonsDock::tr("Trough");
-        case HorizonEvent::ZeroCrossingUp:
-            return HorizonsDock::tr("Zero crossing − → +");
-        case HorizonEvent::ZeroCrossingDown:
-            return HorizonsDock::tr("Zero crossing + → −");
-    }
-    return {};
-}
-
-}  // namespace
-
 // --- Dock ----------------------------------------------------------------------------------------
 
 HorizonsDock::HorizonsDock(QUndoStack* undo, QAction* pickAction, QWidget* parent)
@@ -128,9 +110,10 @@ void HorizonsDock::setSession(SurveySession* session) {
     pick->setToolButtonStyle(Qt::ToolButtonTextOnly);
     event_ = new QComboBox(picking);
     event_->setObjectName(QStringLiteral("horizonEvent"));
-    event_->addItems({eventTitle(HorizonEvent::Peak), eventTitle(HorizonEvent::Trough),
-                      eventTitle(HorizonEvent::ZeroCrossingUp),
-                      eventTitle(HorizonEvent::ZeroCrossingDown)});
+    event_->addItems({HorizonTracking::eventTitle(HorizonEvent::Peak),
+                      HorizonTracking::eventTitle(HorizonEvent::Trough),
+                      HorizonTracking::eventTitle(HorizonEvent::ZeroCrossingUp),
+                      HorizonTracking::eventTitle(HorizonEvent::ZeroCrossingDown)});
     pickForm->addRow(pick, new QLabel(tr("click: seed, Ctrl+click: remove, drag: paint"), picking));
     pickForm->addRow(tr("Event"), event_);
     layout->addWidget(picking);

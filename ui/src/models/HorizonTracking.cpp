@@ -10,23 +10,19 @@
 #include "penumbra/ui/SurveySession.h"
 
 namespace penumbra::ui {
-namespace {
-
-QString eventName(HorizonEvent event) {
+QString HorizonTracking::eventTitle(HorizonEvent event) {
     switch (event) {
         case HorizonEvent::Peak:
-            return HorizonTracking::tr("peak");
+            return tr("Peak");
         case HorizonEvent::Trough:
-            return HorizonTracking::tr("trough");
+            return tr("Trough");
         case HorizonEvent::ZeroCrossingUp:
-            return HorizonTracking::tr("zero crossing − → +");
+            return tr("Zero crossing − → +");
         case HorizonEvent::ZeroCrossingDown:
-            return HorizonTracking::tr("zero crossing + → −");
+            return tr("Zero crossing + → −");
     }
     return {};
 }
-
-}  // namespace
 
 HorizonTracking::HorizonTracking(QUndoStack* undo, QObject* parent) : QObject(parent), undo_(undo) {
     connect(&job_, &JobRunner::progress, this, &HorizonTracking::progress);
@@ -129,7 +125,7 @@ QString HorizonTracking::stopReason(const TrackStop& stop, const TrackerParams& 
     if (stop.noEvent > 0)
         parts << tr("%1 without a %2 within ±%3 samples")
                      .arg(stop.noEvent)
-                     .arg(eventName(params.event))
+                     .arg(eventTitle(params.event).toLower())
                      .arg(params.searchWindow);
     // The advice follows the most common reason.
     const int64_t most = std::max({stop.lowCorrelation, stop.amplitudeChange, stop.noEvent});

@@ -36,6 +36,8 @@ class HorizonTracking : public QObject {
     bool running() const { return running_; }
     int trackedIndex() const { return running_ ? index_ : -1; }
 
+    // An event's name in the workspace ("Peak", "Zero crossing − → +").
+    static QString eventTitle(HorizonEvent event);
     // Why tracking stopped short ("" when the horizon covers the survey), with advice.
     static QString stopReason(const TrackStop& stop, const TrackerParams& params);
 
