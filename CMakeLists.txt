@@ -88,6 +88,7 @@ endif()
 
 # --- Targets ---------------------------------------------------------------------------------------
 set(PENUMBRA_SDK_VERSION ${PROJECT_VERSION})
+string(REGEX MATCH "^[0-9]+\\.[0-9]+" PENUMBRA_SDK_SOVERSION "${PENUMBRA_SDK_VERSION}")
 # What the .debs hold (packaging/): the application and its shared libraries in `penumbra`
 # (component runtime, the default), headers and the CMake package in `penumbra-dev`.
 set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)

@@ -9,3 +9,49 @@ add_subdirectory(synthetic)
 add_subdirectory(tf)
 add_subdirectory(project)
 add_subdirectory(scene)
+
+# Penumbra::Data, the SDK's data library (docs/sdk.md): survey, volumes and the store, SEG-Y,
+# horizons and tracking, transfer functions, projects and the scene builder, as one shared
+# object with only the public API (PENUMBRA_DATA_EXPORT) visible. The libraries above, linked
+# whole; the application links them as static libraries.
+set(_data_libs penumbra_core penumbra_volume penumbra_survey penumbra_store penumbra_seismic
+  penumbra_horizons penumbra_synthetic penumbra_tf penumbra_project penumbra_scene)
+foreach(lib IN LISTS _data_libs)
+  set_target_properties(${lib} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endforeach()
+add_library(penumbra_data SHARED data/DataLibrary.cpp)
+add_library(Penumbra::Data ALIAS penumbra_data)
+set(_whole "")
+foreach(lib IN LISTS _data_libs)
+  list(APPEND _whole $<TARGET_FILE:${lib}>)
+endforeach()
+target_link_options(penumbra_data PRIVATE "LINKER:--whole-archive" ${_whole} "LINKER:--no-whole-archive")
+add_dependencies(penumbra_data ${_data_libs})
+# Again as plain archives, for what they link in turn (HDF5, segyio, PROJ, GeographicLib, zlib,
+# OpenImageIO, Qt Core for the demo survey's folder).
+target_link_libraries(penumbra_data PUBLIC Penumbra::Render glm::glm nlohmann_json::nlohmann_json
+  PRIVATE ${_data_libs})
+set(_data_includes "")
+foreach(module core volume survey store seismic horizons synthetic tf project scene)
+  list(APPEND _data_includes $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${module}/include>)
+endforeach()
+target_include_directories(penumbra_data PUBLIC ${_data_includes}
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(penumbra_data PROPERTIES OUTPUT_NAME penumbra-data EXPORT_NAME Data
+  VERSION ${PENUMBRA_SDK_VERSION} SOVERSION ${PENUMBRA_SDK_SOVERSION}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+penumbra_target_defaults(penumbra_data)
+include(GenerateExportHeader)
+generate_export_header(penumbra_data BASE_NAME PENUMBRA_DATA
+  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra/data/Export.h)
+install(TARGETS penumbra_data EXPORT PenumbraDataTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT development)
+foreach(module core volume survey store seismic horizons synthetic tf project scene)
+  install(DIRECTORY ${module}/include/penumbra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    COMPONENT development)
+endforeach()
+install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  COMPONENT development)
+install(EXPORT PenumbraDataTargets NAMESPACE Penumbra:: COMPONENT development
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Penumbra)
+target_compile_definitions(penumbra_data PRIVATE PENUMBRA_DATA_VERSION="${PENUMBRA_SDK_VERSION}")

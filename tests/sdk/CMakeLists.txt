@@ -7,11 +7,15 @@ project(PenumbraSdkHost LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(Penumbra 0.2 REQUIRED COMPONENTS Render)
+find_package(Penumbra 0.2 REQUIRED COMPONENTS Render Data)
 
 # Penumbra::Render alone: no Qt on this program's link line.
 add_executable(render_only render_only.cpp)
 target_link_libraries(render_only PRIVATE Penumbra::Render)
+
+# Penumbra::Data and Render: a project's scene, rendered as the CLI renders it.
+add_executable(data_host data_host.cpp)
+target_link_libraries(data_host PRIVATE Penumbra::Data)
 
 # A Qt host that loads the installed suite module plugin: Qt and SuiteModule.h, nothing else.
 find_package(Qt6 REQUIRED COMPONENTS Widgets Test)
@@ -26,6 +30,9 @@ target_link_libraries(plugin_host PRIVATE Qt6::Widgets Qt6::Test)
 enable_testing()
 add_test(NAME render_only COMMAND render_only)
 set(PENUMBRA_SDK_PROJECT "" CACHE FILEPATH "A project for plugin_host to open")
+set(PENUMBRA_SDK_PLUGIN_PROJECT "" CACHE FILEPATH "A copy of it for plugin_host, which moves a slice")
 add_test(NAME plugin_host COMMAND plugin_host
-  ${PENUMBRA_PREFIX}/lib/penumbra/plugins/libpenumbra-suite.so ${PENUMBRA_SDK_PROJECT})
+  ${PENUMBRA_PREFIX}/lib/penumbra/plugins/libpenumbra-suite.so ${PENUMBRA_SDK_PLUGIN_PROJECT})
 set_tests_properties(plugin_host PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+set(PENUMBRA_SDK_PROJECT_IMAGE "" CACHE FILEPATH "penumbra-cli render --project's image of it, 320 × 240")
+add_test(NAME data_host COMMAND data_host ${PENUMBRA_SDK_PROJECT} ${PENUMBRA_SDK_PROJECT_IMAGE} 320 240)

@@ -38,12 +38,19 @@ execute_process(COMMAND "${stage}/bin/penumbra-cli" synth --size 40 --out "${WOR
 execute_process(COMMAND "${stage}/bin/penumbra-cli" new-project --volume "${WORK}/dataset"
                         --horizon "${WORK}/dataset/horizon_1.txt" --out "${WORK}/project/p.penumbra"
                 RESULT_VARIABLE rc2 OUTPUT_QUIET)
-if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0)
-  message(FATAL_ERROR "the installed penumbra-cli could not make a project (${rc}, ${rc2})")
+execute_process(COMMAND "${stage}/bin/penumbra-cli" render --project "${WORK}/project/p.penumbra"
+                        --backend cpu --width 320 --height 240 --out "${WORK}/project.png"
+                RESULT_VARIABLE rc3 OUTPUT_QUIET)
+# The plugin host gets a copy: closing its workspace keeps the slice it stepped to (view state).
+file(COPY "${WORK}/project/" DESTINATION "${WORK}/plugin-project")
+if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0 OR NOT rc3 EQUAL 0)
+  message(FATAL_ERROR "the installed penumbra-cli could not make and render a project (${rc}, ${rc2}, ${rc3})")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE}/tests/sdk" -B "${WORK}/build" -G Ninja
                         -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${stage}"
                         "-DPENUMBRA_SDK_PROJECT=${WORK}/project/p.penumbra"
+                        "-DPENUMBRA_SDK_PROJECT_IMAGE=${WORK}/project.png"
+                        "-DPENUMBRA_SDK_PLUGIN_PROJECT=${WORK}/plugin-project/p.penumbra"
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configuring tests/sdk against ${stage} failed (${rc})")

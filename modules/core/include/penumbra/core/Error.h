@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -7,7 +9,7 @@ namespace penumbra {
 
 // An error a user can act on. When a file is involved the message names it first:
 // "<path>: <problem>", so that CLI and UI can show one readable line.
-class Error : public std::runtime_error {
+class PENUMBRA_DATA_EXPORT Error : public std::runtime_error {
   public:
     explicit Error(const std::string& problem) : std::runtime_error(problem), problem_(problem) {}
     Error(const std::string& path, const std::string& problem)
@@ -24,7 +26,7 @@ class Error : public std::runtime_error {
 };
 
 // Thrown when a long operation was cancelled through its progress callback.
-class Cancelled : public Error {
+class PENUMBRA_DATA_EXPORT Cancelled : public Error {
   public:
     Cancelled() : Error("cancelled") {}
 };

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <filesystem>
 #include <functional>
 
@@ -12,7 +14,7 @@ namespace penumbra {
 // RENAME_NOREPLACE when there is no target yet), then removes the old folder. On file systems
 // without renameat2 flags it renames the old folder aside first; cleanUpStagedFolders() puts it
 // back if a kill fell between the two renames.
-class StagedFolder {
+class PENUMBRA_DATA_EXPORT StagedFolder {
   public:
     // The steps of commit(), reported to an optional observer (the kill test stops at each).
     enum class Step { Synced, Swapped, OldRemoved };
@@ -41,6 +43,6 @@ class StagedFolder {
 // of this host that no longer run. A replaced folder whose target is missing is the old folder of
 // a fallback swap killed half-way, and is renamed back instead. Best effort: errors (read-only
 // media) are ignored.
-void cleanUpStagedFolders(const std::filesystem::path& target);
+PENUMBRA_DATA_EXPORT void cleanUpStagedFolders(const std::filesystem::path& target);
 
 }  // namespace penumbra

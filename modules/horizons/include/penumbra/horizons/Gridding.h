@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <array>
 #include <cstdint>
 
@@ -7,7 +9,7 @@
 
 namespace penumbra {
 
-struct GriddingParams {
+struct PENUMBRA_DATA_EXPORT GriddingParams {
     double maxDistance = 100.0;  // in CRS units (metres): cells farther from data stay undefined
     std::array<double, 2> binSize{25.0, 25.0};  // distance between inlines and between crosslines
     double power = 2.0;                         // inverse-distance weighting exponent
@@ -18,9 +20,9 @@ struct GriddingParams {
 // inverse-distance weighting. Filled cells are marked HorizonCell::Interpolated; existing
 // interpolated cells are recomputed, so gridding twice gives the same result. Returns the number
 // of cells filled.
-int64_t fillHoles(HorizonGrid& grid, const GriddingParams& params);
+PENUMBRA_DATA_EXPORT int64_t fillHoles(HorizonGrid& grid, const GriddingParams& params);
 
 // Removes every interpolated cell again.
-void clearInterpolated(HorizonGrid& grid);
+PENUMBRA_DATA_EXPORT void clearInterpolated(HorizonGrid& grid);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -13,15 +15,16 @@ namespace penumbra {
 // increasing time: zc+ goes from negative to positive amplitude, zc- from positive to negative.
 enum class HorizonEvent { Peak, Trough, ZeroCrossingUp, ZeroCrossingDown };
 
-const char* toString(HorizonEvent event);                 // "peak", "trough", "zc+", "zc-"
-HorizonEvent parseHorizonEvent(const std::string& text);  // also accepts the display names; throws
+PENUMBRA_DATA_EXPORT const char* toString(HorizonEvent event);  // "peak", "trough", "zc+", "zc-"
+PENUMBRA_DATA_EXPORT HorizonEvent
+parseHorizonEvent(const std::string& text);  // also accepts the display names; throws
 
 // Where a grid cell's value came from. Interpolated cells are never mistaken for tracked ones.
 enum class HorizonCell : uint8_t { Undefined = 0, Seed = 1, Tracked = 2, Interpolated = 3 };
 
 // A value per trace of the survey's IL/XL grid: cell (il, xl) at il * crosslines + xl, with
 // il and xl 0-based volume indices. Z is in the survey's Z unit; NaN where undefined.
-struct HorizonGrid {
+struct PENUMBRA_DATA_EXPORT HorizonGrid {
     int64_t inlines = 0;
     int64_t crosslines = 0;
     std::vector<float> z;
@@ -59,20 +62,20 @@ struct HorizonGrid {
 };
 
 // A hand-placed seed: line numbers and Z in the survey's Z unit.
-struct HorizonPick {
+struct PENUMBRA_DATA_EXPORT HorizonPick {
     double il = 0.0;
     double xl = 0.0;
     double z = 0.0;
     bool operator==(const HorizonPick&) const = default;
 };
 
-struct Rgb8 {
+struct PENUMBRA_DATA_EXPORT Rgb8 {
     uint8_t r = 255, g = 200, b = 0;
     bool operator==(const Rgb8&) const = default;
 };
 
 // One interpreted surface of a survey.
-struct Horizon {
+struct PENUMBRA_DATA_EXPORT Horizon {
     std::string name;
     Rgb8 colour;
     HorizonEvent event = HorizonEvent::Peak;
@@ -83,13 +86,14 @@ struct Horizon {
 };
 
 // An empty horizon sized to the survey's grid.
-Horizon makeHorizon(const Survey& survey, std::string name,
-                    HorizonEvent event = HorizonEvent::Peak);
+PENUMBRA_DATA_EXPORT Horizon makeHorizon(const Survey& survey, std::string name,
+                                         HorizonEvent event = HorizonEvent::Peak);
 
 // A pleasant, distinct colour for the n-th horizon of a survey.
-Rgb8 horizonPalette(int n);
+PENUMBRA_DATA_EXPORT Rgb8 horizonPalette(int n);
 
 // Throws penumbra::Error (naming `what`) when the grid does not match the survey's IL/XL grid.
-void checkGridMatchesSurvey(const HorizonGrid& grid, const Survey& survey, const std::string& what);
+PENUMBRA_DATA_EXPORT void checkGridMatchesSurvey(const HorizonGrid& grid, const Survey& survey,
+                                                 const std::string& what);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -14,12 +16,12 @@ namespace penumbra {
 // One acceptance level of the tracker. A neighbour is accepted when the waveform correlation with
 // the trace it was reached from is at least minCorrelation and its event amplitude differs from
 // its seed's by at most maxAmplitudeChange (relative).
-struct TrackerStage {
+struct PENUMBRA_DATA_EXPORT TrackerStage {
     double minCorrelation = 0.8;
     double maxAmplitudeChange = 0.5;
 };
 
-struct TrackerParams {
+struct PENUMBRA_DATA_EXPORT TrackerParams {
     HorizonEvent event = HorizonEvent::Peak;
     int searchWindow = 3;             // ±N samples around the neighbour's time
     int correlationWindow = 7;        // ±W samples compared between the two traces
@@ -36,7 +38,7 @@ struct TrackerParams {
 };
 
 // A seed in volume indices: 0-based inline and crossline, Z as a (fractional) sample index.
-struct TrackSeed {
+struct PENUMBRA_DATA_EXPORT TrackSeed {
     int64_t il = 0;
     int64_t xl = 0;
     double z = 0.0;
@@ -44,7 +46,7 @@ struct TrackSeed {
 
 // An event found on one trace: its refined time (sample index) and strength (the amplitude at a
 // peak or trough, the slope across a zero crossing, both positive for the chosen event).
-struct TraceEvent {
+struct PENUMBRA_DATA_EXPORT TraceEvent {
     double z = 0.0;
     double strength = 0.0;
 };
@@ -52,12 +54,13 @@ struct TraceEvent {
 // The chosen event nearest to z within ±window samples on one trace, refined to sub-sample
 // accuracy (a parabola through the three samples around a peak or trough; linear interpolation
 // across a zero crossing). None if the window holds no such event.
-std::optional<TraceEvent> snapToEvent(const Volume& volume, int64_t il, int64_t xl, double z,
-                                      HorizonEvent event, int window);
+PENUMBRA_DATA_EXPORT std::optional<TraceEvent> snapToEvent(const Volume& volume, int64_t il,
+                                                           int64_t xl, double z, HorizonEvent event,
+                                                           int window);
 
 // Why the growth stopped: the untracked neighbours of the tracked traces in the last round, by
 // the furthest test each reached (all zero when the horizon covers the whole survey).
-struct TrackStop {
+struct PENUMBRA_DATA_EXPORT TrackStop {
     int64_t noEvent = 0;          // no event of the kind within the search window
     int64_t amplitudeChange = 0;  // events, but their amplitude differs too much from the seed's
     int64_t lowCorrelation = 0;   // amplitude ok, waveform correlation below the minimum
@@ -65,7 +68,7 @@ struct TrackStop {
     int64_t total() const { return noEvent + amplitudeChange + lowCorrelation; }
 };
 
-struct TrackResult {
+struct PENUMBRA_DATA_EXPORT TrackResult {
     std::vector<float> z;  // per trace, sample index; NaN where not tracked
     std::vector<HorizonCell> cells;
     std::vector<int64_t> acceptedPerStage;
@@ -78,14 +81,17 @@ struct TrackResult {
 // round accepts the untracked neighbours of the previous round's traces, each from the best of its
 // tracked neighbours). The result does not depend on the thread count. Throws penumbra::Cancelled
 // when progress returns false.
-TrackResult trackHorizon(const Volume& volume, std::span<const TrackSeed> seeds,
-                         const TrackerParams& params, const ProgressCallback& progress = {},
-                         int threads = 0);
+PENUMBRA_DATA_EXPORT TrackResult trackHorizon(const Volume& volume,
+                                              std::span<const TrackSeed> seeds,
+                                              const TrackerParams& params,
+                                              const ProgressCallback& progress = {},
+                                              int threads = 0);
 
 // Survey-level convenience: tracks from the horizon's seeds (line numbers, survey Z) and replaces
 // its grid (Z in survey units). Cells the tracker did not reach become undefined.
-TrackResult trackHorizon(Horizon& horizon, const Volume& volume, const Survey& survey,
-                         const TrackerParams& params, const ProgressCallback& progress = {},
-                         int threads = 0);
+PENUMBRA_DATA_EXPORT TrackResult trackHorizon(Horizon& horizon, const Volume& volume,
+                                              const Survey& survey, const TrackerParams& params,
+                                              const ProgressCallback& progress = {},
+                                              int threads = 0);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -23,7 +25,7 @@ inline constexpr const char* kProjectExtension = ".penumbra";
 
 // A volume of the project. The path is stored relative to the project folder when the file lies
 // inside it (so that the folder can be moved or copied), absolute otherwise.
-struct ProjectVolume {
+struct PENUMBRA_DATA_EXPORT ProjectVolume {
     std::string name;
     std::filesystem::path path;  // as written in the manifest
     std::string sourceSegy;      // the SEG-Y it was imported from, for the record
@@ -32,14 +34,14 @@ struct ProjectVolume {
 
 // How a horizon's line is drawn on the inline and crossline views.
 enum class LineStyle { Solid, Dashed, Dotted };
-const char* toString(LineStyle style);
-struct HorizonLine {
+PENUMBRA_DATA_EXPORT const char* toString(LineStyle style);
+struct PENUMBRA_DATA_EXPORT HorizonLine {
     double width = 2.0;  // pixels, [0.5, 8]; the active horizon's is 1 pixel wider
     LineStyle style = LineStyle::Solid;
     bool operator==(const HorizonLine&) const = default;
 };
 
-struct ProjectHorizon {
+struct PENUMBRA_DATA_EXPORT ProjectHorizon {
     Horizon horizon;
     bool visible = true;
     TrackerParams tracker;  // what it was last tracked with
@@ -49,7 +51,7 @@ struct ProjectHorizon {
 
 // The 3D view's camera and the directional-occlusion parameters, in the renderer's terms but
 // without depending on it (modules do not see the renderer).
-struct ProjectCamera {
+struct PENUMBRA_DATA_EXPORT ProjectCamera {
     std::array<double, 3> target{0.0, 0.0, 0.0};
     double azimuthDegrees = 30.0, elevationDegrees = 25.0, distance = 3.0,
            fieldOfViewDegrees = 35.0;
@@ -58,7 +60,7 @@ struct ProjectCamera {
     bool operator==(const ProjectCamera&) const = default;
 };
 
-struct ProjectRender {
+struct PENUMBRA_DATA_EXPORT ProjectRender {
     std::string shading = "do";  // "do" (directional occlusion) or "ea" (emission-absorption)
     double step = 1.0;
     int occlusionInterval = 1;
@@ -74,11 +76,11 @@ struct ProjectRender {
 enum class ClipMode { Percentile, Amplitude };
 enum class SectionMode { Density, Wiggle, WiggleDensity };  // inline and crossline views
 enum class TimeSliceOrientation { Map, Lines };  // north up like the base map, or IL down
-const char* toString(ClipMode mode);
-const char* toString(SectionMode mode);
-const char* toString(TimeSliceOrientation orientation);
+PENUMBRA_DATA_EXPORT const char* toString(ClipMode mode);
+PENUMBRA_DATA_EXPORT const char* toString(SectionMode mode);
+PENUMBRA_DATA_EXPORT const char* toString(TimeSliceOrientation orientation);
 
-struct SectionDisplay {
+struct PENUMBRA_DATA_EXPORT SectionDisplay {
     SeismicColormap colormap = SeismicColormap::RedWhiteBlue;
     ClipMode clipMode = ClipMode::Percentile;
     double clipPercentile = 0.5;  // symmetric clip at this percentile (and 100 − it), in [0, 49]
@@ -98,12 +100,12 @@ struct SectionDisplay {
 // How horizons are coloured in the 3D view and on the base map: by their Z (time or depth), or
 // by the amplitude along them through the transfer function.
 enum class HorizonColouring { ZValue, Amplitude };
-const char* toString(HorizonColouring colouring);
+PENUMBRA_DATA_EXPORT const char* toString(HorizonColouring colouring);
 
 // How the survey is looked at, as the scene builder (modules/scene, buildScene) turns it into a
 // frame: the workspace's 3D view, `penumbra render --project` and a host's DoView alike. Plain
 // data, no Qt; the project file stores it under "view".
-struct ViewState {
+struct PENUMBRA_DATA_EXPORT ViewState {
     SectionDisplay sections;
     std::array<int, 3> slices{0, 0, 0};  // 0-based inline, crossline and sample indices
     bool slicePlanesShown = true;
@@ -118,13 +120,13 @@ struct ViewState {
 };
 
 // The view state and the host window's layout around it.
-struct ProjectView : ViewState {
+struct PENUMBRA_DATA_EXPORT ProjectView : ViewState {
     std::string windowGeometry;  // QMainWindow::saveGeometry, base64
     std::string dockState;       // QMainWindow::saveState, base64
     bool operator==(const ProjectView&) const = default;
 };
 
-struct ProjectState {
+struct PENUMBRA_DATA_EXPORT ProjectState {
     std::string name;
     Survey survey;
     std::vector<ProjectVolume> volumes;
@@ -139,18 +141,18 @@ struct ProjectState {
 };
 
 // Where the files of a project live: <folder>/<name>.penumbra with volumes/ and horizons/ beside.
-std::filesystem::path projectFolder(const std::filesystem::path& manifest);
-std::filesystem::path recoveryPath(
+PENUMBRA_DATA_EXPORT std::filesystem::path projectFolder(const std::filesystem::path& manifest);
+PENUMBRA_DATA_EXPORT std::filesystem::path recoveryPath(
     const std::filesystem::path& manifest);  // <folder>/.<name>.penumbra.recovery
-std::filesystem::path lockPath(
+PENUMBRA_DATA_EXPORT std::filesystem::path lockPath(
     const std::filesystem::path& manifest);  // <folder>/.<name>.penumbra.lock
 
 // The absolute location of a project volume.
-std::filesystem::path resolveVolumePath(const std::filesystem::path& manifest,
-                                        const ProjectVolume& volume);
+PENUMBRA_DATA_EXPORT std::filesystem::path resolveVolumePath(const std::filesystem::path& manifest,
+                                                             const ProjectVolume& volume);
 // The manifest form of a path: relative to the project folder when inside it.
-std::filesystem::path manifestVolumePath(const std::filesystem::path& manifest,
-                                         const std::filesystem::path& file);
+PENUMBRA_DATA_EXPORT std::filesystem::path manifestVolumePath(const std::filesystem::path& manifest,
+                                                              const std::filesystem::path& file);
 
 // Steps of a save, reported to an optional observer (the crash-safety test kills saves at each).
 enum class SavePhase { HorizonData, Manifest, Cleanup, Done };
@@ -161,24 +163,25 @@ using SaveObserver = std::function<void(SavePhase)>;
 // recovery file) are removed. A save interrupted anywhere leaves the old project or the new one.
 // Throws penumbra::Error naming the file (e.g. "No space left on device"); the old project is
 // then intact.
-void saveProject(const std::filesystem::path& manifest, const ProjectState& state,
-                 const SaveObserver& observer = {});
+PENUMBRA_DATA_EXPORT void saveProject(const std::filesystem::path& manifest,
+                                      const ProjectState& state, const SaveObserver& observer = {});
 
 // Writes the recovery file (same format as the manifest, horizon data beside it).
-void saveRecovery(const std::filesystem::path& manifest, const ProjectState& state);
-void removeRecovery(const std::filesystem::path& manifest);
+PENUMBRA_DATA_EXPORT void saveRecovery(const std::filesystem::path& manifest,
+                                       const ProjectState& state);
+PENUMBRA_DATA_EXPORT void removeRecovery(const std::filesystem::path& manifest);
 // A recovery file newer than the manifest: the work of a session that did not end cleanly.
-bool hasRecovery(const std::filesystem::path& manifest);
+PENUMBRA_DATA_EXPORT bool hasRecovery(const std::filesystem::path& manifest);
 
 // Problems that do not stop a project from loading.
-struct ProjectWarning {
+struct PENUMBRA_DATA_EXPORT ProjectWarning {
     enum class Kind { MissingVolume, BadHorizon, BadTransferFunction, Other };
     Kind kind = Kind::Other;
     std::string message;  // names the file and the problem
     int index = -1;       // the volume, horizon or TF concerned
 };
 
-struct LoadedProject {
+struct PENUMBRA_DATA_EXPORT LoadedProject {
     ProjectState state;
     std::vector<ProjectWarning> warnings;
     int migratedFrom = kProjectSchemaVersion;  // the schema version found on disk
@@ -189,11 +192,12 @@ struct LoadedProject {
 // penumbra::Error naming the file for a missing, corrupt or truncated manifest, or one of a newer
 // schema. A missing volume, a damaged horizon grid or one that does not match the survey is a
 // warning: the rest loads.
-LoadedProject loadProject(const std::filesystem::path& manifest);
-LoadedProject loadRecovery(const std::filesystem::path& manifest);
+PENUMBRA_DATA_EXPORT LoadedProject loadProject(const std::filesystem::path& manifest);
+PENUMBRA_DATA_EXPORT LoadedProject loadRecovery(const std::filesystem::path& manifest);
 
 // Parses manifest text (for tests and the fuzzer); files it references are looked up beside
 // `manifest`.
-LoadedProject parseProject(const std::string& text, const std::filesystem::path& manifest);
+PENUMBRA_DATA_EXPORT LoadedProject parseProject(const std::string& text,
+                                                const std::filesystem::path& manifest);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -9,7 +11,7 @@
 namespace penumbra {
 
 // Who holds a project's lock, as the holder wrote it into the lock file.
-struct LockOwner {
+struct PENUMBRA_DATA_EXPORT LockOwner {
     std::string host;
     std::string user;
     int64_t pid = 0;
@@ -22,7 +24,8 @@ struct LockOwner {
 };
 
 // Reads the lock of a project; none when there is no lock file.
-std::optional<LockOwner> readProjectLock(const std::filesystem::path& manifest);
+PENUMBRA_DATA_EXPORT std::optional<LockOwner> readProjectLock(
+    const std::filesystem::path& manifest);
 
 // Holds a project's lock while alive. The lock is the operating system's: an open-file-description
 // lock (fcntl F_OFD_SETLK) on <folder>/.<name>.penumbra.lock, into which the holder writes who it
@@ -30,7 +33,7 @@ std::optional<LockOwner> readProjectLock(const std::filesystem::path& manifest);
 // stale lock to break and no race in taking one over. Locks of one process are shared: a second
 // acquire() of a project this process holds succeeds and keeps the lock until both are released.
 // The lock file is removed with the last release.
-class ProjectLock {
+class PENUMBRA_DATA_EXPORT ProjectLock {
   public:
     ProjectLock() = default;
     ~ProjectLock() = default;
@@ -55,6 +58,6 @@ class ProjectLock {
 };
 
 // This process as a lock owner.
-LockOwner currentProcessOwner();
+PENUMBRA_DATA_EXPORT LockOwner currentProcessOwner();
 
 }  // namespace penumbra

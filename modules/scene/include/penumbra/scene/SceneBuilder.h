@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 // The one scene builder: what a frame of the 3D view shows, from a survey's data and a view
 // state. The workspace's 3D view, `penumbra render` (of a dataset, or of a project's saved view
 // with --project) and a host's DoView all render what buildScene makes, so that the same view
@@ -21,7 +23,7 @@ class StreamedVolume;
 
 // A horizon as the renderer's height field (render::HeightFieldSurface points into it): each
 // trace's Z in samples (NaN where undefined) and its colour, by Z or by the amplitude along it.
-struct HorizonSurface {
+struct PENUMBRA_DATA_EXPORT HorizonSurface {
     std::vector<float> heights;    // inline-major, one per trace
     std::vector<uint8_t> colours;  // RGB per trace
     float minHeight = 0.0f, maxHeight = 0.0f;
@@ -32,13 +34,13 @@ struct HorizonSurface {
 
 // A streamed survey's horizons are coloured by Z whatever is asked: their amplitudes would read
 // bricks all over it.
-std::shared_ptr<HorizonSurface> makeHorizonSurface(const HorizonGrid& grid, const Dataset& dataset,
-                                                   bool streamed, HorizonColouring colouring,
-                                                   const TransferFunction& transfer, uint64_t key);
+PENUMBRA_DATA_EXPORT std::shared_ptr<HorizonSurface> makeHorizonSurface(
+    const HorizonGrid& grid, const Dataset& dataset, bool streamed, HorizonColouring colouring,
+    const TransferFunction& transfer, uint64_t key);
 
 // Everything a frame shows besides the view state. Nothing is owned; all must outlive the call
 // (the scene keeps the horizon surfaces alive itself).
-struct SceneSource {
+struct PENUMBRA_DATA_EXPORT SceneSource {
     const Dataset* dataset = nullptr;            // required
     const StreamedVolume* streamed = nullptr;    // the dataset's store, streamed; or in memory
     const TransferFunction* transfer = nullptr;  // required
@@ -53,24 +55,27 @@ struct SceneSource {
 
 // The Z scale a view state asks for: its own in [0.01, 100], or the survey's default for 0
 // (and anything not a number).
-double resolvedVerticalScale(const VolumeShape& shape, double verticalScale);
+PENUMBRA_DATA_EXPORT double resolvedVerticalScale(const VolumeShape& shape, double verticalScale);
 // The sections' symmetric clip (and the 3D planes'): the amplitude chosen, or the percentile
 // clip of the statistics.
-double sectionClip(const SectionDisplay& display, const VolumeStatistics& statistics);
+PENUMBRA_DATA_EXPORT double sectionClip(const SectionDisplay& display,
+                                        const VolumeStatistics& statistics);
 // The survey volume placed in the 3D world at a Z scale (in memory or streamed).
-render::VolumeView sceneVolume(const SceneSource& source, double verticalScale);
+PENUMBRA_DATA_EXPORT render::VolumeView sceneVolume(const SceneSource& source,
+                                                    double verticalScale);
 // The render parameters of a view state; `base` gives what the project does not store (quality,
 // background).
-render::RenderParams sceneParams(const ViewState& view, const render::RenderParams& base);
+PENUMBRA_DATA_EXPORT render::RenderParams sceneParams(const ViewState& view,
+                                                      const render::RenderParams& base);
 
 // The scene of a view state: the volume at its Z scale (the step scaled with it where it squeezes
 // samples below a world unit), the transfer function, the slice planes in the sections' colours,
 // the visible horizons as surfaces (the active one first, at most the renderer's four), the
 // camera with its clip planes fitted around the volume, and the parameters at `quality`.
 // Throws penumbra::Error where the source lacks its dataset or transfer function.
-render::Scene buildScene(const SceneSource& source, const ViewState& view,
-                         const render::RenderParams& base = {},
-                         render::Quality quality = render::Quality::Final);
+PENUMBRA_DATA_EXPORT render::Scene buildScene(const SceneSource& source, const ViewState& view,
+                                              const render::RenderParams& base = {},
+                                              render::Quality quality = render::Quality::Final);
 
 }  // namespace penumbra
 
@@ -79,7 +84,7 @@ namespace penumbra {
 // A project opened headless for its saved view: the active volume (checked against the project's
 // survey, whose definition it takes), its transfer function and its horizons. What the workspace
 // opens for the same project, without asking anything: a missing volume is an error.
-struct ProjectSceneSource {
+struct PENUMBRA_DATA_EXPORT ProjectSceneSource {
     LoadedProject project;
     Dataset dataset;
     std::shared_ptr<StreamedVolume> streamed;  // when the dataset is streamed
@@ -87,7 +92,7 @@ struct ProjectSceneSource {
     SceneSource source() const;
 };
 // Throws penumbra::Error naming the manifest or the volume and the problem.
-ProjectSceneSource openProjectScene(const std::filesystem::path& manifest,
-                                    StoreAccess access = StoreAccess::Automatic);
+PENUMBRA_DATA_EXPORT ProjectSceneSource openProjectScene(
+    const std::filesystem::path& manifest, StoreAccess access = StoreAccess::Automatic);
 
 }  // namespace penumbra

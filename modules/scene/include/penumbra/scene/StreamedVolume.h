@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -14,7 +16,7 @@ namespace penumbra {
 // cache within a budget, snapshots of what is resident as page tables, and the loading of the
 // bricks that a frame found missing. The coarsest level is read whole when it opens and stays
 // resident outside the budget, so that the first frame renders at once.
-class StreamedVolume {
+class PENUMBRA_DATA_EXPORT StreamedVolume {
   public:
     // The brick budget where none is given: a quarter of physical memory.
     static std::size_t defaultBudget();
@@ -52,7 +54,7 @@ class StreamedVolume {
 
 // A frame of a streamed volume rendered to convergence: rendered, its missing bricks loaded, and
 // rendered again, until nothing is missing or the budget stops the loading.
-struct StreamedRenderReport {
+struct PENUMBRA_DATA_EXPORT StreamedRenderReport {
     render::RenderStats first;  // the frame from what was resident at the start
     render::RenderStats last;   // the converged frame
     int frames = 0;
@@ -60,8 +62,8 @@ struct StreamedRenderReport {
     std::size_t deviceUploads = 0;  // bricks the renderer copied into its device pool
     double loadMilliseconds = 0.0;
 };
-StreamedRenderReport renderStreamed(render::Renderer& renderer, render::Scene& scene,
-                                    StreamedVolume& volume, render::Image& image,
-                                    bool levelOfDetail = true, int maxFrames = 32);
+PENUMBRA_DATA_EXPORT StreamedRenderReport
+renderStreamed(render::Renderer& renderer, render::Scene& scene, StreamedVolume& volume,
+               render::Image& image, bool levelOfDetail = true, int maxFrames = 32);
 
 }  // namespace penumbra

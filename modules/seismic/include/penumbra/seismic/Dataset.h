@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <filesystem>
 #include <string>
 
@@ -21,7 +23,7 @@ inline constexpr const char* kStoreFileName = "volume.h5";  // the HDF5 store, i
 inline constexpr const char* kXdmfFileName = "volume.xdmf";  // the store's sidecar for ParaView
 inline constexpr const char* kDatasetManifestName = "dataset.json";
 
-struct Dataset {
+struct PENUMBRA_DATA_EXPORT Dataset {
     std::filesystem::path folder;
     std::filesystem::path volumePath;
     Survey survey;
@@ -45,9 +47,9 @@ struct Dataset {
 // memory-mapped.
 enum class StoreAccess { InMemory, Streamed, Automatic };
 inline constexpr double kInMemoryShare = 0.5;
-double physicalMemoryBytes();  // what the share is of
-Dataset openDataset(const std::filesystem::path& folderOrVolume,
-                    StoreAccess access = StoreAccess::InMemory);
+PENUMBRA_DATA_EXPORT double physicalMemoryBytes();  // what the share is of
+PENUMBRA_DATA_EXPORT Dataset openDataset(const std::filesystem::path& folderOrVolume,
+                                         StoreAccess access = StoreAccess::InMemory);
 // Whether a dataset's volume is read brick by brick from its store (opened Streamed, or
 // Automatic and too large for memory).
 inline bool isStreamed(const Dataset& dataset) {
@@ -56,13 +58,13 @@ inline bool isStreamed(const Dataset& dataset) {
 
 // A survey for a volume that has no definition of its own: lines numbered from 1, unit bins,
 // 4 ms samples, no CRS.
-Survey defaultSurveyFor(const VolumeShape& shape);
+PENUMBRA_DATA_EXPORT Survey defaultSurveyFor(const VolumeShape& shape);
 
 // What to do when the output folder of a write already holds a dataset.
 enum class ExistingDataset { Refuse, Replace };
 
 // The output folder holds a dataset and replacing it was not asked for.
-class DatasetExistsError : public Error {
+class PENUMBRA_DATA_EXPORT DatasetExistsError : public Error {
   public:
     using Error::Error;
 };
@@ -70,13 +72,14 @@ class DatasetExistsError : public Error {
 // Checks an output folder before any work: it may be new, empty, or hold a dataset (replaced
 // only with ExistingDataset::Replace). A folder holding anything else is refused, since replacing
 // it would delete those files. Throws DatasetExistsError or penumbra::Error naming the folder.
-void checkDatasetTarget(const std::filesystem::path& target, ExistingDataset existing);
+PENUMBRA_DATA_EXPORT void checkDatasetTarget(const std::filesystem::path& target,
+                                             ExistingDataset existing);
 
 // Writes a dataset folder as a whole or not at all: the files go into a hidden sibling folder
 // (folder()), and commit() writes the manifest there, then swaps the folder in for the target
 // in one rename (StagedFolder). Destroying the writer before commit() removes everything it
 // wrote; the old dataset, if any, is untouched until the swap and complete after it.
-class DatasetWriter {
+class PENUMBRA_DATA_EXPORT DatasetWriter {
   public:
     DatasetWriter(const std::filesystem::path& target, ExistingDataset existing);
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -17,10 +19,10 @@ namespace penumbra {
 enum class VolumeFormat { Native, Hdf5, Automatic };
 // What Automatic means for a cube of `shape` and `type` on a machine with `memoryBytes`
 // (physical memory when 0); other formats stay as they are.
-VolumeFormat resolveVolumeFormat(VolumeFormat format, const VolumeShape& shape, VoxelType type,
-                                 double memoryBytes = 0);
+PENUMBRA_DATA_EXPORT VolumeFormat resolveVolumeFormat(VolumeFormat format, const VolumeShape& shape,
+                                                      VoxelType type, double memoryBytes = 0);
 
-struct ImportOptions {
+struct PENUMBRA_DATA_EXPORT ImportOptions {
     SegyReadOptions read;
     VoxelType output = VoxelType::Float32;  // float32 as stored, or quantised to uint8
     VolumeFormat format = VolumeFormat::Automatic;
@@ -31,7 +33,7 @@ struct ImportOptions {
     StagedFolder::Observer commitObserver;               // the folder swap's steps (kill tests)
 };
 
-struct ImportResult {
+struct PENUMBRA_DATA_EXPORT ImportResult {
     SegyInfo info;
     VolumeFormat format = VolumeFormat::Native;  // what was written (Automatic resolved)
     std::filesystem::path volumePath;
@@ -55,9 +57,10 @@ struct ImportResult {
 // cannot georeference the survey is imported with line-number geometry (SegyInfo says why).
 // VolumeFormat::Hdf5 streams the file inline by inline and never holds the cube: its memory is
 // one brick layer per level (Hdf5StoreWriter) plus 4 bytes per bin.
-ImportResult importSegy(const std::filesystem::path& segyPath,
-                        const std::filesystem::path& outputFolder,
-                        const ImportOptions& options = {}, const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT ImportResult importSegy(const std::filesystem::path& segyPath,
+                                             const std::filesystem::path& outputFolder,
+                                             const ImportOptions& options = {},
+                                             const ProgressCallback& progress = {});
 
 // Writes an HDF5 store (and its XDMF sidecar) from a source of float32 inlines, streaming:
 // `produce(deliver, progress)` calls deliver() once per inline, in order, with crosslines ×
@@ -66,14 +69,13 @@ ImportResult importSegy(const std::filesystem::path& segyPath,
 // Returns the statistics written (of the codes' amplitudes for uint8, as a .pvol's).
 using InlineProducer = std::function<void(const std::function<void(const float*)>& deliver,
                                           const ProgressCallback& progress)>;
-VolumeStatistics writeStoreFromInlines(const Survey& survey, const std::filesystem::path& path,
-                                       VoxelType type, const QuantizeOptions& quantize,
-                                       const StoreWriteOptions& options,
-                                       const std::filesystem::path& stagingFolder,
-                                       const InlineProducer& produce,
-                                       const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT VolumeStatistics
+writeStoreFromInlines(const Survey& survey, const std::filesystem::path& path, VoxelType type,
+                      const QuantizeOptions& quantize, const StoreWriteOptions& options,
+                      const std::filesystem::path& stagingFolder, const InlineProducer& produce,
+                      const ProgressCallback& progress = {});
 
-struct ConvertOptions {
+struct PENUMBRA_DATA_EXPORT ConvertOptions {
     VolumeFormat format = VolumeFormat::Hdf5;
     StoreWriteOptions store;  // for VolumeFormat::Hdf5
     ExistingDataset existing = ExistingDataset::Refuse;
@@ -84,9 +86,9 @@ struct ConvertOptions {
 // synthetic model) copied, swapped in whole like an import. A .pvol is read in slabs of whole
 // inlines (pread, never mapped), so converting to the store holds one brick layer per level
 // whatever the survey's size. Returns the new volume file's path.
-std::filesystem::path convertDataset(const std::filesystem::path& source,
-                                     const std::filesystem::path& outputFolder,
-                                     const ConvertOptions& options = {},
-                                     const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT std::filesystem::path convertDataset(const std::filesystem::path& source,
+                                                          const std::filesystem::path& outputFolder,
+                                                          const ConvertOptions& options = {},
+                                                          const ProgressCallback& progress = {});
 
 }  // namespace penumbra

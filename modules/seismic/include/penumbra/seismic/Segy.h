@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -22,20 +24,20 @@ enum class SegySorting { Inline, Crossline };
 // The sample formats Penumbra reads and writes (SEG-Y binary header, bytes 3225–3226).
 enum class SegySampleFormat : int { IbmFloat = 1, Int32 = 2, Int16 = 3, IeeeFloat = 5, Int8 = 8 };
 
-const char* toString(SegyEndianness endianness);
-const char* toString(SegySorting sorting);
-std::string describe(SegySampleFormat format);
+PENUMBRA_DATA_EXPORT const char* toString(SegyEndianness endianness);
+PENUMBRA_DATA_EXPORT const char* toString(SegySorting sorting);
+PENUMBRA_DATA_EXPORT std::string describe(SegySampleFormat format);
 // Throws penumbra::Error for any code not in the list above.
-SegySampleFormat sampleFormatFromCode(int code, const std::string& path = {});
+PENUMBRA_DATA_EXPORT SegySampleFormat sampleFormatFromCode(int code, const std::string& path = {});
 
-struct SegyReadOptions {
+struct PENUMBRA_DATA_EXPORT SegyReadOptions {
     HeaderBytes headerBytes;                   // where inline, crossline, CDP X/Y, scalar live
     std::optional<SegyEndianness> endianness;  // none: detect from the binary header
     bool fillMissingTraces = false;            // irregular geometry: fill empty bins with zeros
 };
 
 // What a scan of a SEG-Y file finds: headers, geometry and (optionally) the amplitude range.
-struct SegyInfo {
+struct PENUMBRA_DATA_EXPORT SegyInfo {
     std::string path;
     std::string textHeader;  // 40 lines of 80 characters, as ASCII
     bool textHeaderEbcdic = true;
@@ -62,34 +64,37 @@ struct SegyInfo {
 // The file's textual and binary headers alone, which a file whose traces are damaged or
 // truncated still shows: what an import dialog displays before (and whatever) the scan finds.
 // Throws penumbra::Error naming the file when it is not a regular file or too small for them.
-struct SegyHeaders {
+struct PENUMBRA_DATA_EXPORT SegyHeaders {
     std::string textHeader;
     bool textHeaderEbcdic = true;
     std::vector<std::pair<std::string, int>> binaryHeader;  // standard fields that are set
     SegyEndianness endianness = SegyEndianness::Big;  // the byte order its format code reads in
 };
-SegyHeaders readSegyHeaders(const std::filesystem::path& path);
+PENUMBRA_DATA_EXPORT SegyHeaders readSegyHeaders(const std::filesystem::path& path);
 
 // Whether the file's traces can be read at all, whatever header bytes hold the geometry: a
 // supported sample format, a sample count, and a size of the headers plus whole traces. Throws
 // penumbra::Error naming the file and the problem (truncated, not SEG-Y, ...). Reads the binary
 // header only.
-void checkSegyTraces(const std::filesystem::path& path,
-                     std::optional<SegyEndianness> endianness = std::nullopt);
+PENUMBRA_DATA_EXPORT void checkSegyTraces(const std::filesystem::path& path,
+                                          std::optional<SegyEndianness> endianness = std::nullopt);
 
 // Reads the headers of every trace and works out the geometry. Throws penumbra::Error with the
 // path and the problem for anything Penumbra cannot import (prestack, 2D, irregular without
 // fillMissingTraces, bad format code, truncated file, ...). With readAmplitudes, also reads every
 // sample for the amplitude range.
-SegyInfo scanSegy(const std::filesystem::path& path, const SegyReadOptions& options = {},
-                  bool readAmplitudes = false, const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT SegyInfo scanSegy(const std::filesystem::path& path,
+                                       const SegyReadOptions& options = {},
+                                       bool readAmplitudes = false,
+                                       const ProgressCallback& progress = {});
 
 // Reads all traces into a float32 volume in survey order (inline, crossline, sample; lines
 // increasing), using a scan's geometry.
-Volume readSegyVolume(const SegyInfo& info, const SegyReadOptions& options = {},
-                      const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT Volume readSegyVolume(const SegyInfo& info,
+                                           const SegyReadOptions& options = {},
+                                           const ProgressCallback& progress = {});
 
-struct SegyWriteOptions {
+struct PENUMBRA_DATA_EXPORT SegyWriteOptions {
     SegySampleFormat format = SegySampleFormat::IeeeFloat;
     SegyEndianness endianness = SegyEndianness::Big;
     SegySorting sorting = SegySorting::Inline;
@@ -105,15 +110,17 @@ struct SegyWriteOptions {
 
 // Writes a post-stack 3D SEG-Y of the volume's amplitudes with the survey's geometry.
 // Returns the integer gain used (1 for float formats).
-double writeSegy(const std::filesystem::path& path, const Volume& volume, const Survey& survey,
-                 const SegyWriteOptions& options = {}, const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT double writeSegy(const std::filesystem::path& path, const Volume& volume,
+                                      const Survey& survey, const SegyWriteOptions& options = {},
+                                      const ProgressCallback& progress = {});
 
 // The same from a source of traces, which never needs the cube in memory: `traces(il, xl, out)`
 // fills out[0..samples) with the trace at 0-based (il, xl). An integer format without a gain
 // asks for every trace twice (a first pass finds the largest |amplitude|).
 using SegyTraceSource = std::function<void(int64_t il, int64_t xl, float* out)>;
-double writeSegy(const std::filesystem::path& path, const VolumeShape& shape,
-                 const SegyTraceSource& traces, const Survey& survey,
-                 const SegyWriteOptions& options = {}, const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT double writeSegy(const std::filesystem::path& path, const VolumeShape& shape,
+                                      const SegyTraceSource& traces, const Survey& survey,
+                                      const SegyWriteOptions& options = {},
+                                      const ProgressCallback& progress = {});
 
 }  // namespace penumbra

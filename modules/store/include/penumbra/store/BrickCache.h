@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -11,7 +13,7 @@
 namespace penumbra {
 
 // Which brick: its level and its position in bricks along inline, crossline and sample.
-struct BrickKey {
+struct PENUMBRA_DATA_EXPORT BrickKey {
     int level = 0;
     std::array<int64_t, 3> index{};
     bool operator==(const BrickKey&) const = default;
@@ -19,7 +21,7 @@ struct BrickKey {
 
 // One brick's voxels (survey order within `box`, the store's voxel type). Bricks at the far edge
 // of a level are smaller than brickSize³.
-struct Brick {
+struct PENUMBRA_DATA_EXPORT Brick {
     VoxelBox box;
     std::vector<std::byte> voxels;
 };
@@ -30,7 +32,7 @@ struct Brick {
 // holds stays valid (it is shared), so memory exceeds the budget by at most the bricks in use.
 // Reads are safe from several threads; a brick is read from the store once however many threads
 // ask for it at the same time.
-class BrickCache final : public VolumeStore {
+class PENUMBRA_DATA_EXPORT BrickCache final : public VolumeStore {
   public:
     BrickCache(std::shared_ptr<const VolumeStore> store, std::size_t budgetBytes);
     ~BrickCache() override;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <filesystem>
 #include <memory>
 
@@ -16,9 +18,9 @@ inline constexpr const char* kStoreFileExtension = ".h5";
 // Opens a store read-only. Throws penumbra::Error naming the file and the problem: not a
 // regular file (a FIFO is refused without blocking), not HDF5, not a Penumbra store, a newer
 // version, levels that do not match the shape.
-std::unique_ptr<VolumeStore> openHdf5Store(const std::filesystem::path& path);
+PENUMBRA_DATA_EXPORT std::unique_ptr<VolumeStore> openHdf5Store(const std::filesystem::path& path);
 
-struct StoreWriteOptions {
+struct PENUMBRA_DATA_EXPORT StoreWriteOptions {
     int brickSize = kDefaultBrickSize;
     StoreCompression compression = StoreCompression::None;
     int deflateLevel = 4;
@@ -29,7 +31,7 @@ struct StoreWriteOptions {
 // bricks per level (brickSize inlines of that level), about 1.15 × brickSize inlines of level 0,
 // whatever the survey's size. Nothing appears at `path` until commit(): the file is written
 // beside it under a hidden temporary name, which destroying the writer before commit() removes.
-class Hdf5StoreWriter {
+class PENUMBRA_DATA_EXPORT Hdf5StoreWriter {
   public:
     Hdf5StoreWriter(std::filesystem::path path, VolumeShape shape, VoxelType type,
                     ValueMapping mapping = {}, StoreWriteOptions options = {});
@@ -59,6 +61,7 @@ class Hdf5StoreWriter {
 // and other XDMF readers open every level as a uniform grid in voxel-index coordinates (level k
 // spaced 2^k, so that the levels overlay), its voxels read from the store. Written atomically.
 inline constexpr const char* kXdmfSidecarExtension = ".xdmf";
-void writeXdmfSidecar(const VolumeStore& store, const std::filesystem::path& sidecar);
+PENUMBRA_DATA_EXPORT void writeXdmfSidecar(const VolumeStore& store,
+                                           const std::filesystem::path& sidecar);
 
 }  // namespace penumbra

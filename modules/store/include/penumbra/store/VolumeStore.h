@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -26,29 +28,30 @@ inline constexpr int kDefaultBrickSize = 64;
 inline constexpr int64_t kCoarsestLevelEdge = 128;
 
 enum class StoreCompression { None, Deflate };
-const char* toString(StoreCompression compression);
+PENUMBRA_DATA_EXPORT const char* toString(StoreCompression compression);
 
 // The shapes of a volume's levels: level 0 is `shape`; each next level has ceil(n / 2) voxels
 // along each axis of the one before, until no axis exceeds kCoarsestLevelEdge.
-std::vector<VolumeShape> levelShapes(const VolumeShape& shape);
+PENUMBRA_DATA_EXPORT std::vector<VolumeShape> levelShapes(const VolumeShape& shape);
 
 // One coarse inline of the next level from two consecutive inlines of a level (`second` null for
 // a last, unpaired inline): each coarse voxel is the mean of the 2 × 2 × 2 voxels it covers, or of
 // those that exist at an odd edge. float32 sums in double and rounds once; uint8 rounds the mean
 // of the codes half up. `crosslines` × `samples` is the fine inline's shape.
-void downsampleInlines(VoxelType type, const std::byte* first, const std::byte* second,
-                       int64_t crosslines, int64_t samples, std::byte* coarse);
+PENUMBRA_DATA_EXPORT void downsampleInlines(VoxelType type, const std::byte* first,
+                                            const std::byte* second, int64_t crosslines,
+                                            int64_t samples, std::byte* coarse);
 
 // A box of voxels of one level, in survey order: [begin, begin + size) along inline, crossline
 // and sample.
-struct VoxelBox {
+struct PENUMBRA_DATA_EXPORT VoxelBox {
     std::array<int64_t, 3> begin{};
     std::array<int64_t, 3> size{};
     int64_t voxelCount() const { return size[0] * size[1] * size[2]; }
 };
 
 // What a store holds, from its attributes.
-struct StoreLayout {
+struct PENUMBRA_DATA_EXPORT StoreLayout {
     VoxelType type = VoxelType::Float32;
     ValueMapping mapping;
     int brickSize = kDefaultBrickSize;
@@ -58,7 +61,7 @@ struct StoreLayout {
 };
 
 // The read side of a store. Implementations are safe to read from several threads at once.
-class VolumeStore {
+class PENUMBRA_DATA_EXPORT VolumeStore {
   public:
     virtual ~VolumeStore() = default;
     virtual const std::filesystem::path& path() const = 0;
@@ -86,24 +89,25 @@ class VolumeStore {
 // or 2, laid out as Volume's slices) taken from `coarse`, the store's level `level` in memory:
 // each cell takes the coarse voxel that covers it (voxel i of level L covers level-0 voxels
 // [2^L·i, 2^L·(i + 1))). What the slice views show while level 0's bricks are read.
-Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,
-                     const VolumeShape& full);
+PENUMBRA_DATA_EXPORT Slice2D previewSlice(const Volume& coarse, int level, int axis, int64_t index,
+                                          const VolumeShape& full);
 // The same from a slice already read at level `level` (its inline, crossline or time slice of the
 // level, Volume's layout): each cell of level 0's slice takes the coarse cell covering it.
-Slice2D upsampledSlice(const Slice2D& coarse, int level, int axis, const VolumeShape& full);
+PENUMBRA_DATA_EXPORT Slice2D upsampledSlice(const Slice2D& coarse, int level, int axis,
+                                            const VolumeShape& full);
 
 // The bytes of whole bricks that a slice of `axis` (0 inline, 1 crossline, 2 time) crosses at
 // `level`: what a cold read of it costs at most.
-uint64_t sliceBrickBytes(const StoreLayout& layout, int level, int axis);
+PENUMBRA_DATA_EXPORT uint64_t sliceBrickBytes(const StoreLayout& layout, int level, int axis);
 // The level a slice view reads between the coarsest level's preview (in memory) and level 0:
 // the finest level coarser than 0 whose slice crosses at most `budgetBytes` of bricks. None when
 // level 0's slice is itself within the budget, or when no level between 0 and the coarsest is.
 // The slice views' budget: 64 MiB, about a quarter of a second from a disk reading 250 MB/s.
 inline constexpr uint64_t kSlicePreviewBudget = uint64_t(64) << 20;
-std::optional<int> intermediateSliceLevel(const StoreLayout& layout, int axis,
-                                          uint64_t budgetBytes);
+PENUMBRA_DATA_EXPORT std::optional<int> intermediateSliceLevel(const StoreLayout& layout, int axis,
+                                                               uint64_t budgetBytes);
 
 // Statistics of a store's level 0, from two passes of inline slabs one brick thick.
-VolumeStatistics computeStatistics(const VolumeStore& store, int bins = 4096);
+PENUMBRA_DATA_EXPORT VolumeStatistics computeStatistics(const VolumeStore& store, int bins = 4096);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <memory>
 #include <string>
 
@@ -7,7 +9,7 @@
 
 namespace penumbra {
 
-struct LatLon {
+struct PENUMBRA_DATA_EXPORT LatLon {
     double lat = 0.0;  // degrees, WGS84
     double lon = 0.0;
 };
@@ -15,7 +17,7 @@ struct LatLon {
 // Converts projected X/Y of an EPSG CRS to WGS84 latitude/longitude and back. PROJ does the work,
 // including the datum shift (GeographicLib does no datum shifts): e.g. ED50 / UTM 31N
 // (EPSG:23031) lands 118–231 m off in the North Sea when the shift is left out.
-class GeoReference {
+class PENUMBRA_DATA_EXPORT GeoReference {
   public:
     // Throws penumbra::Error when the code is unknown to PROJ or not a projected CRS.
     explicit GeoReference(int epsg);
@@ -40,20 +42,20 @@ class GeoReference {
 };
 
 // Parses "EPSG:23031" or "23031". Throws penumbra::Error on anything else.
-int parseEpsg(const std::string& text);
+PENUMBRA_DATA_EXPORT int parseEpsg(const std::string& text);
 
 // GeographicLib: MGRS reference of a WGS84 position, at 1 m precision by default.
-std::string toMgrs(LatLon ll, int precision = 5);
+PENUMBRA_DATA_EXPORT std::string toMgrs(LatLon ll, int precision = 5);
 
 // GeographicLib: the UTM zone (or UPS) a WGS84 position falls in, e.g. "31N" or "UPS N".
-std::string utmZoneName(LatLon ll);
+PENUMBRA_DATA_EXPORT std::string utmZoneName(LatLon ll);
 
 // GeographicLib: WGS84 geodesic between two points.
-struct Geodesic {
+struct PENUMBRA_DATA_EXPORT Geodesic {
     double distance = 0.0;  // metres
     double azimuth1 = 0.0;  // degrees clockwise from north at the first point
     double azimuth2 = 0.0;
 };
-Geodesic geodesicInverse(LatLon a, LatLon b);
+PENUMBRA_DATA_EXPORT Geodesic geodesicInverse(LatLon a, LatLon b);
 
 }  // namespace penumbra

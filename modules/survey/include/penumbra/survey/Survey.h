@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -10,7 +12,7 @@ namespace penumbra {
 
 // A range of line numbers first, first + step, ..., last with step > 0. Volumes are always stored
 // with increasing line numbers; importers reorder files whose lines decrease.
-struct LineRange {
+struct PENUMBRA_DATA_EXPORT LineRange {
     int first = 1;
     int last = 1;
     int step = 1;
@@ -29,11 +31,11 @@ struct LineRange {
 enum class ZDomain { Time, Depth };
 enum class ZUnit { Milliseconds, Metres, Feet };
 
-const char* toString(ZDomain domain);
-const char* toString(ZUnit unit);
+PENUMBRA_DATA_EXPORT const char* toString(ZDomain domain);
+PENUMBRA_DATA_EXPORT const char* toString(ZUnit unit);
 
 // The vertical axis: sample k sits at start + k · step, in `unit`.
-struct ZAxis {
+struct PENUMBRA_DATA_EXPORT ZAxis {
     ZDomain domain = ZDomain::Time;
     ZUnit unit = ZUnit::Milliseconds;
     double start = 0.0;
@@ -46,19 +48,19 @@ struct ZAxis {
     bool operator==(const ZAxis&) const = default;
 };
 
-struct XY {
+struct PENUMBRA_DATA_EXPORT XY {
     double x = 0.0;
     double y = 0.0;
 };
 
 // Fractional inline / crossline numbers.
-struct InlineCrossline {
+struct PENUMBRA_DATA_EXPORT InlineCrossline {
     double il = 0.0;
     double xl = 0.0;
 };
 
 // One bin whose map position is known: inline, crossline (line numbers) and projected X/Y.
-struct ControlPoint {
+struct PENUMBRA_DATA_EXPORT ControlPoint {
     double il = 0.0;
     double xl = 0.0;
     double x = 0.0;
@@ -66,7 +68,7 @@ struct ControlPoint {
 };
 
 // x = x0 + xPerInline · il + xPerCrossline · xl, and likewise y, with il/xl as line numbers.
-struct AffineTransform {
+struct PENUMBRA_DATA_EXPORT AffineTransform {
     double x0 = 0.0, xPerInline = 0.0, xPerCrossline = 1.0;
     double y0 = 0.0, yPerInline = 1.0, yPerCrossline = 0.0;
 
@@ -83,7 +85,7 @@ struct AffineTransform {
     bool operator==(const AffineTransform&) const = default;
 };
 
-struct AffineFit {
+struct PENUMBRA_DATA_EXPORT AffineFit {
     AffineTransform transform;
     double rmsResidual = 0.0;  // in CRS units (metres for UTM), over all points
     double maxResidual = 0.0;
@@ -92,12 +94,12 @@ struct AffineFit {
 
 // Least-squares fit of the affine transform to many bins (e.g. every trace header). Needs at
 // least three points not all on one line.
-AffineFit fitAffine(std::span<const ControlPoint> points);
+PENUMBRA_DATA_EXPORT AffineFit fitAffine(std::span<const ControlPoint> points);
 
 // The same fit in two passes over points that are not kept (a survey of 10⁸ traces): add() each
 // point, solve(), then measure() each point again for the residuals. Sums are taken from the
 // first point, so the normal equations keep their digits for coordinates of ~1e6.
-class AffineFitter {
+class PENUMBRA_DATA_EXPORT AffineFitter {
   public:
     void add(const ControlPoint& p);
     // Throws penumbra::Error for fewer than three points, or all on one line.
@@ -114,10 +116,11 @@ class AffineFitter {
 };
 
 // Root-mean-square distance between the transform's prediction and the points' X/Y.
-double rmsResidual(const AffineTransform& transform, std::span<const ControlPoint> points);
+PENUMBRA_DATA_EXPORT double rmsResidual(const AffineTransform& transform,
+                                        std::span<const ControlPoint> points);
 
 // Trace-header byte positions (1-based, as in the SEG-Y standard).
-struct HeaderBytes {
+struct PENUMBRA_DATA_EXPORT HeaderBytes {
     int inlineNumber = 189;
     int crosslineNumber = 193;
     int cdpX = 181;
@@ -126,14 +129,14 @@ struct HeaderBytes {
     bool operator==(const HeaderBytes&) const = default;
 };
 
-struct SurveyCorner {
+struct PENUMBRA_DATA_EXPORT SurveyCorner {
     int il = 0;
     int xl = 0;
     XY xy;
 };
 
 // The geometry of a 3D post-stack survey.
-struct Survey {
+struct PENUMBRA_DATA_EXPORT Survey {
     std::string name;
     LineRange inlines;
     LineRange crosslines;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <filesystem>
 #include <string>
 
@@ -9,11 +11,12 @@
 
 namespace penumbra {
 
-nlohmann::json toJson(const Survey& survey);
+PENUMBRA_DATA_EXPORT nlohmann::json toJson(const Survey& survey);
 // Throws penumbra::Error (with `source` as the file name) on missing or ill-typed fields.
-Survey surveyFromJson(const nlohmann::json& json, const std::string& source = "survey");
+PENUMBRA_DATA_EXPORT Survey surveyFromJson(const nlohmann::json& json,
+                                           const std::string& source = "survey");
 
-void saveSurvey(const std::filesystem::path& path, const Survey& survey);
-Survey loadSurvey(const std::filesystem::path& path);
+PENUMBRA_DATA_EXPORT void saveSurvey(const std::filesystem::path& path, const Survey& survey);
+PENUMBRA_DATA_EXPORT Survey loadSurvey(const std::filesystem::path& path);
 
 }  // namespace penumbra

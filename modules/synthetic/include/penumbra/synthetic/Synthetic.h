@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -17,7 +19,7 @@
 namespace penumbra {
 
 // Parameters of the synthetic survey. Everything is a deterministic function of these.
-struct SyntheticSpec {
+struct PENUMBRA_DATA_EXPORT SyntheticSpec {
     VolumeShape shape{128, 128, 128};
     uint64_t seed = 1;
     double snr = 8.0;               // RMS signal / RMS noise; <= 0 means no noise
@@ -29,7 +31,7 @@ struct SyntheticSpec {
 
 // A normal fault: a plane dipping towards +normal in map view. Points on the hanging-wall side
 // (normal · (i, j) − offset > dipTracesPerSample · z) are displaced down by throwSamples.
-struct SyntheticFault {
+struct PENUMBRA_DATA_EXPORT SyntheticFault {
     double normalIl = 1.0, normalXl = 0.0;  // unit normal in (inline index, crossline index)
     double offset = 0.0;                    // signed distance of the plane at z = 0, in traces
     double dipTracesPerSample = 0.12;       // horizontal drift of the plane per sample of depth
@@ -42,13 +44,13 @@ struct SyntheticFault {
 
 // The true position of a reflector, per trace (index il · crosslines + xl), in samples
 // (fractional); NaN where the reflector is absent (in a fault gap).
-struct TrueHorizon {
+struct PENUMBRA_DATA_EXPORT TrueHorizon {
     std::string name;
     std::vector<float> depth;
     std::vector<uint8_t> block;  // fault block of each trace: bit f set on fault f's hanging wall
 };
 
-class SyntheticModel {
+class PENUMBRA_DATA_EXPORT SyntheticModel {
   public:
     explicit SyntheticModel(const SyntheticSpec& spec);
 
@@ -106,7 +108,7 @@ class SyntheticModel {
 // "IL XL Z" line per defined trace, Z in samples, fractional)
 // and synthetic.json (the model: faults, throws, seed, SNR). The folder is written whole or not
 // at all (DatasetWriter); one that holds a dataset is replaced only with ExistingDataset::Replace.
-struct SyntheticOutput {
+struct PENUMBRA_DATA_EXPORT SyntheticOutput {
     VoxelType format = VoxelType::Float32;
     // The HDF5 store is written streaming (the cube is never in memory); the .pvol is filled in
     // place through its mapping.
@@ -115,17 +117,19 @@ struct SyntheticOutput {
     QuantizeOptions quantize;
     ExistingDataset existing = ExistingDataset::Refuse;
 };
-void writeSyntheticDataset(const SyntheticModel& model, const std::filesystem::path& folder,
-                           const SyntheticOutput& output = {},
-                           const ProgressCallback& progress = {});
+PENUMBRA_DATA_EXPORT void writeSyntheticDataset(const SyntheticModel& model,
+                                                const std::filesystem::path& folder,
+                                                const SyntheticOutput& output = {},
+                                                const ProgressCallback& progress = {});
 
 // One tracker seed per fault block of a true horizon (blocks of fewer than 100 traces, slivers at
 // the survey edge, are skipped): at the block's trace nearest the block's centroid, `offset`
 // samples off the truth (rounded), so that a tracker has to snap it.
-std::vector<TrackSeed> seedsPerFaultBlock(const TrueHorizon& truth, int64_t crosslines,
-                                          double offset = 0.0);
+PENUMBRA_DATA_EXPORT std::vector<TrackSeed> seedsPerFaultBlock(const TrueHorizon& truth,
+                                                               int64_t crosslines,
+                                                               double offset = 0.0);
 
 // A true horizon as a Horizon of the survey (Z in the survey's unit, every defined trace tracked).
-Horizon toHorizon(const TrueHorizon& truth, const Survey& survey);
+PENUMBRA_DATA_EXPORT Horizon toHorizon(const TrueHorizon& truth, const Survey& survey);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -23,15 +25,15 @@ enum class SeismicColormap {
     PurpleOrange,   // ColorBrewer PuOr: diverging and safe for red-green colour blindness
 };
 
-std::span<const SeismicColormap> allColormaps();
+PENUMBRA_DATA_EXPORT std::span<const SeismicColormap> allColormaps();
 // The key written in projects ("red-white-blue") and the name shown ("Red–white–blue").
-const char* colormapKey(SeismicColormap map);
-const char* colormapTitle(SeismicColormap map);
-std::optional<SeismicColormap> colormapFromKey(std::string_view key);
+PENUMBRA_DATA_EXPORT const char* colormapKey(SeismicColormap map);
+PENUMBRA_DATA_EXPORT const char* colormapTitle(SeismicColormap map);
+PENUMBRA_DATA_EXPORT std::optional<SeismicColormap> colormapFromKey(std::string_view key);
 
 // The map's control points (position in [0, 1], sRGB in [0, 1]), linear between them.
-const std::vector<ColorPoint>& colormapPoints(SeismicColormap map);
+PENUMBRA_DATA_EXPORT const std::vector<ColorPoint>& colormapPoints(SeismicColormap map);
 // The colour at t in [0, 1] (clamped), 8-bit sRGB.
-std::array<uint8_t, 3> colormapColour(SeismicColormap map, double t);
+PENUMBRA_DATA_EXPORT std::array<uint8_t, 3> colormapColour(SeismicColormap map, double t);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <array>
 #include <filesystem>
 #include <string>
@@ -11,13 +13,13 @@ namespace penumbra {
 
 using Rgba = std::array<float, 4>;  // non-premultiplied, each in [0, 1]
 
-struct ColorPoint {
+struct PENUMBRA_DATA_EXPORT ColorPoint {
     double position = 0.0;  // in [0, 1] across the value range
     float r = 0, g = 0, b = 0;
     bool operator==(const ColorPoint&) const = default;
 };
 
-struct OpacityPoint {
+struct PENUMBRA_DATA_EXPORT OpacityPoint {
     double position = 0.0;  // in [0, 1] across the value range
     float opacity = 0.0f;
     bool operator==(const OpacityPoint&) const = default;
@@ -27,7 +29,7 @@ struct OpacityPoint {
 // linear over [valueMin, valueMax] (amplitudes). Outside the range the end values hold.
 // For uint8 volumes it is baked into the renderer's 256 RGBA entries (one per code); for float32
 // volumes into a finer table over the same range, interpolated at float precision.
-class TransferFunction {
+class PENUMBRA_DATA_EXPORT TransferFunction {
   public:
     std::string name = "custom";
     double valueMin = -1.0;
@@ -54,11 +56,12 @@ class TransferFunction {
     static std::vector<std::string> presetNames();
 };
 
-nlohmann::json toJson(const TransferFunction& tf);
+PENUMBRA_DATA_EXPORT nlohmann::json toJson(const TransferFunction& tf);
 // Throws penumbra::Error naming `source` on malformed input.
-TransferFunction transferFunctionFromJson(const nlohmann::json& json,
-                                          const std::string& source = "transfer function");
-void saveTransferFunction(const std::filesystem::path& path, const TransferFunction& tf);
-TransferFunction loadTransferFunction(const std::filesystem::path& path);
+PENUMBRA_DATA_EXPORT TransferFunction transferFunctionFromJson(
+    const nlohmann::json& json, const std::string& source = "transfer function");
+PENUMBRA_DATA_EXPORT void saveTransferFunction(const std::filesystem::path& path,
+                                               const TransferFunction& tf);
+PENUMBRA_DATA_EXPORT TransferFunction loadTransferFunction(const std::filesystem::path& path);
 
 }  // namespace penumbra

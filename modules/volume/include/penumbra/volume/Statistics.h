@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -13,7 +15,7 @@ namespace penumbra {
 // Amplitude statistics of a volume. Percentiles come from a fine histogram (default 4096 bins), so
 // their error is at most one bin width, (max − min) / bins; that keeps them exact enough for
 // display clipping while costing one pass over the data.
-struct VolumeStatistics {
+struct PENUMBRA_DATA_EXPORT VolumeStatistics {
     double min = 0.0;
     double max = 0.0;
     double mean = 0.0;
@@ -29,13 +31,13 @@ struct VolumeStatistics {
     std::vector<double> rebinned(int bins, double lo, double hi) const;
 };
 
-VolumeStatistics computeStatistics(const Volume& volume, int bins = 4096);
+PENUMBRA_DATA_EXPORT VolumeStatistics computeStatistics(const Volume& volume, int bins = 4096);
 
 // The same statistics, gathered from a volume that arrives in pieces (an import that never holds
 // the whole cube): every value once through addToRange(), then every value once more through
 // addToHistogram(). min, max, count and the histogram equal computeStatistics()'s exactly; mean
 // and rms differ only by the order of the sums (relative 1e-12 for 1e9 values).
-class StatisticsBuilder {
+class PENUMBRA_DATA_EXPORT StatisticsBuilder {
   public:
     explicit StatisticsBuilder(int bins = 4096);
     void addToRange(std::span<const float> values);
@@ -51,10 +53,10 @@ class StatisticsBuilder {
 };
 
 // Exact percentile of a small set of values (sorts a copy); the reference for tests.
-double exactPercentile(std::span<const float> values, double p);
+PENUMBRA_DATA_EXPORT double exactPercentile(std::span<const float> values, double p);
 
 // How float32 amplitudes are clipped before quantisation to uint8.
-struct QuantizeOptions {
+struct PENUMBRA_DATA_EXPORT QuantizeOptions {
     enum class Clip {
         Percentile,           // [P(p), P(100 − p)]
         SymmetricPercentile,  // ±max(|P(p)|, |P(100 − p)|): zero stays at the middle code
@@ -66,8 +68,8 @@ struct QuantizeOptions {
 };
 
 // The amplitude range [lo, hi] the options select on these statistics.
-std::pair<double, double> quantizeRange(const VolumeStatistics& stats,
-                                        const QuantizeOptions& options);
+PENUMBRA_DATA_EXPORT std::pair<double, double> quantizeRange(const VolumeStatistics& stats,
+                                                             const QuantizeOptions& options);
 
 // One amplitude's uint8 code for the range [lo, hi], toCode = 255 / (hi − lo); NaN and infinity
 // map to the middle code.
@@ -78,8 +80,8 @@ inline uint8_t quantizedCode(double value, double lo, double toCode) {
 
 // float32 → uint8: code = round((v − lo) / (hi − lo) · 255), clipped to [0, 255]. The returned
 // volume's mapping() turns codes back into amplitudes (offset lo, scale (hi − lo)/255).
-Volume quantizeToUInt8(const Volume& volume, const VolumeStatistics& stats,
-                       const QuantizeOptions& options);
-Volume quantizeToUInt8(const Volume& volume, const QuantizeOptions& options);
+PENUMBRA_DATA_EXPORT Volume quantizeToUInt8(const Volume& volume, const VolumeStatistics& stats,
+                                            const QuantizeOptions& options);
+PENUMBRA_DATA_EXPORT Volume quantizeToUInt8(const Volume& volume, const QuantizeOptions& options);
 
 }  // namespace penumbra

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -11,12 +13,12 @@ namespace penumbra {
 
 enum class VoxelType : uint32_t { UInt8 = 1, Float32 = 2 };
 
-std::size_t voxelBytes(VoxelType type);
-const char* toString(VoxelType type);
+PENUMBRA_DATA_EXPORT std::size_t voxelBytes(VoxelType type);
+PENUMBRA_DATA_EXPORT const char* toString(VoxelType type);
 
 // Grid shape in survey order: inlines × crosslines × samples. Samples vary fastest, then
 // crosslines, then inlines, so one trace and one inline are contiguous in memory.
-struct VolumeShape {
+struct PENUMBRA_DATA_EXPORT VolumeShape {
     int64_t inlines = 0;
     int64_t crosslines = 0;
     int64_t samples = 0;
@@ -28,14 +30,14 @@ struct VolumeShape {
 
 // How a stored uint8 code maps back to amplitude: amplitude = offset + scale * code.
 // Float32 volumes use the identity.
-struct ValueMapping {
+struct PENUMBRA_DATA_EXPORT ValueMapping {
     double offset = 0.0;
     double scale = 1.0;
     bool operator==(const ValueMapping&) const = default;
 };
 
 // A 2D array of amplitudes, row-major: values[row * width + column].
-struct Slice2D {
+struct PENUMBRA_DATA_EXPORT Slice2D {
     int64_t width = 0;
     int64_t height = 0;
     std::vector<float> values;
@@ -44,7 +46,7 @@ struct Slice2D {
 };
 
 // Backing store of a volume's voxels: heap memory or a read-only file mapping.
-class VoxelStorage {
+class PENUMBRA_DATA_EXPORT VoxelStorage {
   public:
     VoxelStorage();
     virtual ~VoxelStorage() = default;
@@ -61,7 +63,7 @@ class VoxelStorage {
 };
 
 // A regular-grid seismic volume of uint8 or float32 voxels. Copies share the voxels.
-class Volume {
+class PENUMBRA_DATA_EXPORT Volume {
   public:
     Volume() = default;
     Volume(VolumeShape shape, VoxelType type, std::shared_ptr<VoxelStorage> storage,

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "penumbra/data/Export.h"
+
 #include <filesystem>
 #include <memory>
 
@@ -14,7 +16,7 @@ namespace penumbra {
 // page-aligned so that the voxels can be memory-mapped. See docs/formats.md.
 inline constexpr const char* kVolumeFileExtension = ".pvol";
 
-struct VolumeFileInfo {
+struct PENUMBRA_DATA_EXPORT VolumeFileInfo {
     VolumeShape shape;
     VoxelType type = VoxelType::Float32;
     ValueMapping mapping;
@@ -24,22 +26,23 @@ struct VolumeFileInfo {
 
 // Reads and validates the header only. Throws penumbra::Error naming the file and the problem
 // (not a Penumbra volume, truncated, corrupt header, unsupported version...).
-VolumeFileInfo readVolumeInfo(const std::filesystem::path& path);
+PENUMBRA_DATA_EXPORT VolumeFileInfo readVolumeInfo(const std::filesystem::path& path);
 
 // Opens a volume by memory-mapping it read-only: no voxel is read until a slice or a render
 // touches it, so opening takes the same time for 1 MB and 4 GB.
-Volume openVolume(const std::filesystem::path& path, VolumeFileInfo* info = nullptr);
+PENUMBRA_DATA_EXPORT Volume openVolume(const std::filesystem::path& path,
+                                       VolumeFileInfo* info = nullptr);
 
 // Writes a volume file atomically (temporary file, fsync, rename). Computes the statistics when
 // none are given.
-void writeVolume(const std::filesystem::path& path, const Volume& volume,
-                 const VolumeStatistics* statistics = nullptr);
+PENUMBRA_DATA_EXPORT void writeVolume(const std::filesystem::path& path, const Volume& volume,
+                                      const VolumeStatistics* statistics = nullptr);
 
 // Creates a volume file of a known shape whose voxels are filled in place through a writable
 // mapping (for imports and large synthetic surveys that would not fit in memory twice).
 // Nothing appears at `path` until commit(); destroying the writer before that removes the
 // temporary file, so a cancelled or failed import leaves no half-written volume behind.
-class VolumeFileWriter {
+class PENUMBRA_DATA_EXPORT VolumeFileWriter {
   public:
     VolumeFileWriter(std::filesystem::path path, VolumeShape shape, VoxelType type,
                      ValueMapping mapping = {});
