@@ -59,14 +59,15 @@ std::shared_ptr<HorizonSurface> makeHorizonSurface(const HorizonGrid& g, const D
 }
 
 double resolvedVerticalScale(const VolumeShape& shape, double verticalScale) {
-    if (!std::isfinite(verticalScale) || verticalScale <= 0.0) return defaultVerticalScale(shape);
+    if (!std::isfinite(verticalScale) || verticalScale <= 0.0)
+        verticalScale = defaultVerticalScale(shape);
     return std::clamp(verticalScale, 0.01, 100.0);
 }
 
-double sectionClip(const SectionDisplay& display, const VolumeStatistics& statistics) {
+double sectionClip(const SectionDisplay& display, double percentileClip) {
     if (display.clipMode == ClipMode::Amplitude && display.clipAmplitude > 0.0)
         return display.clipAmplitude;
-    return std::max(symmetricClip(statistics, display.clipPercentile), 1e-12);
+    return std::max(percentileClip, 1e-12);
 }
 
 render::VolumeView sceneVolume(const SceneSource& source, double verticalScale) {
@@ -108,9 +109,10 @@ render::Scene buildScene(const SceneSource& source, const ViewState& view,
                         render::SlicePlane{1, at(1, shape.crosslines)},
                         render::SlicePlane{0, at(2, shape.samples)}};
         const SectionDisplay& d = view.sections;
-        scene.planeColours =
-            planeColourTable(scene.transfer, dataset.info.type, dataset.info.mapping, d.colormap,
-                             sectionClip(d, dataset.info.statistics), d.polarityReversed);
+        scene.planeColours = planeColourTable(
+            scene.transfer, dataset.info.type, dataset.info.mapping, d.colormap,
+            sectionClip(d, symmetricClip(dataset.info.statistics, d.clipPercentile)),
+            d.polarityReversed);
     }
     // Visible horizons as surfaces, the active one first.
     const int count = static_cast<int>(source.horizons.size());

@@ -120,9 +120,7 @@ void SurveySession::setSectionDisplay(const SectionDisplay& display) {
 }
 
 double SurveySession::sectionClip() const {
-    if (sections_.clipMode == ClipMode::Amplitude && sections_.clipAmplitude > 0.0)
-        return sections_.clipAmplitude;
-    return std::max(clipAtPercentile(sections_.clipPercentile), 1e-12);
+    return penumbra::sectionClip(sections_, clipAtPercentile(sections_.clipPercentile));
 }
 
 double SurveySession::defaultVerticalScale() const {
@@ -130,8 +128,7 @@ double SurveySession::defaultVerticalScale() const {
 }
 
 void SurveySession::setVerticalScale(double scale) {
-    if (!std::isfinite(scale) || scale <= 0.0) scale = defaultVerticalScale();
-    scale = std::clamp(scale, 0.01, 100.0);
+    scale = resolvedVerticalScale(shape(), scale);  // the scene builder's rule
     if (scale == verticalScale_) return;
     verticalScale_ = scale;
     view_ = streamed_ ? streamed_->view(static_cast<float>(scale))

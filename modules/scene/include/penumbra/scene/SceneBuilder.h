@@ -56,10 +56,9 @@ struct PENUMBRA_DATA_EXPORT SceneSource {
 // The Z scale a view state asks for: its own in [0.01, 100], or the survey's default for 0
 // (and anything not a number).
 PENUMBRA_DATA_EXPORT double resolvedVerticalScale(const VolumeShape& shape, double verticalScale);
-// The sections' symmetric clip (and the 3D planes'): the amplitude chosen, or the percentile
-// clip of the statistics.
-PENUMBRA_DATA_EXPORT double sectionClip(const SectionDisplay& display,
-                                        const VolumeStatistics& statistics);
+// The sections' symmetric clip (and the 3D planes'): the amplitude chosen, or `percentileClip`,
+// the statistics' clip at the display's percentile (symmetricClip; the workspace caches it).
+PENUMBRA_DATA_EXPORT double sectionClip(const SectionDisplay& display, double percentileClip);
 // The survey volume placed in the 3D world at a Z scale (in memory or streamed).
 PENUMBRA_DATA_EXPORT render::VolumeView sceneVolume(const SceneSource& source,
                                                     double verticalScale);
