@@ -447,6 +447,9 @@ class ViewControlsTest : public QObject {
         connect(view, &View3D::frameShown, this, [&](render::Quality q, double, const QString&) {
             if (q == render::Quality::Interactive) ++interactiveShown;
         });
+        // No final frame while the moves come, however slowly this machine runs them: one would
+        // cancel the interactive frame at the gate (it did, under a parallel test run).
+        view->setFinalFrameDelay(3600 * 1000);
         const int startedBefore = read(&GatedTestRenderer::Gate::started);
         const int cancelledBefore = read(&GatedTestRenderer::Gate::cancelled);
         {
@@ -469,6 +472,7 @@ class ViewControlsTest : public QObject {
         QTRY_VERIFY_WITH_TIMEOUT(interactiveShown >= 2, 30000);
         QCOMPARE(read(&GatedTestRenderer::Gate::cancelled) - cancelledBefore, 0);
         // The frame in progress and the latest move's; the move in between was never rendered.
+        view->setFinalFrameDelay(0);  // the rest's wait, running since the last move, ends now
         QTRY_VERIFY_WITH_TIMEOUT(view->frameQuality() == render::Quality::Final, 30000);
         QCOMPARE(interactiveShown, 2);
     }

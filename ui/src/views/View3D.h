@@ -92,6 +92,9 @@ class View3D : public QWidget {
 
     // Asks for a new frame: interactive now, final when idle.
     void requestRender();
+    // How long the view rests before its final frame (250 ms; a wait already running restarts
+    // with the new one). Tests that must decide which frames are rendered set it.
+    void setFinalFrameDelay(int milliseconds) { idle_.setInterval(milliseconds); }
     QSize sizeHint() const override { return {800, 600}; }
 
     // Whether the display gives an OpenGL context (checked once); without one the view paints its
