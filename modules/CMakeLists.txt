@@ -37,9 +37,10 @@ foreach(module core volume survey store seismic horizons synthetic tf project sc
 endforeach()
 target_include_directories(penumbra_data PUBLIC ${_data_includes}
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# INSTALL_RPATH: libpenumbra-render.so beside it, also when a plugin loads it (dlopen).
 set_target_properties(penumbra_data PROPERTIES OUTPUT_NAME penumbra-data EXPORT_NAME Data
   VERSION ${PENUMBRA_SDK_VERSION} SOVERSION ${PENUMBRA_SDK_SOVERSION}
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON INSTALL_RPATH "$ORIGIN")
 penumbra_target_defaults(penumbra_data)
 include(GenerateExportHeader)
 generate_export_header(penumbra_data BASE_NAME PENUMBRA_DATA

@@ -4,7 +4,7 @@ install(FILES ${PENUMBRA_ICON_SVG} DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hi
 install(FILES penumbra-mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages RENAME penumbra.xml)
 install(FILES org.penumbra.Penumbra.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 
-# The SDK's CMake package: find_package(Penumbra 0.2 REQUIRED COMPONENTS Render) (docs/sdk.md).
+# The SDK's CMake package: find_package(Penumbra 0.2 REQUIRED COMPONENTS Widgets) (docs/sdk.md).
 include(CMakePackageConfigHelpers)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/scripts/cmake/PenumbraConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/PenumbraConfig.cmake

@@ -3,7 +3,18 @@
 #     (open, save, recover, lock, autosave), the item models, the undo commands and the job runner
 #     (background work). Qt Core and Gui only, no widgets: tested headless.
 #   penumbra_ui: the widgets: main window, 3D and slice views, docks, dialogs, the render service.
-# src/ is split by role: models/, commands/, jobs/, views/, docks/, dialogs/, workspace/.
+#   penumbra_widgets (Penumbra::Widgets, the SDK's widget library, docs/sdk.md): the three above
+#     as one shared object with only include/penumbra/ui's API (PENUMBRA_WIDGETS_EXPORT) visible.
+#     The application and the tests link the static libraries; hosts and the plugin link this.
+# src/ is split by role: models/, commands/, jobs/, views/, docks/, dialogs/, workspace/, and
+# widgets/ (the SDK's SectionView, TransferFunctionEditor and HorizonTools).
+# include/penumbra/ui holds the installed headers and nothing else.
+add_library(penumbra_widgets SHARED src/widgets/WidgetsLibrary.cpp)
+add_library(Penumbra::Widgets ALIAS penumbra_widgets)
+include(GenerateExportHeader)
+generate_export_header(penumbra_widgets BASE_NAME PENUMBRA_WIDGETS
+  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra/ui/Export.h)
+
 add_library(penumbra_ui_models STATIC
   include/penumbra/ui/ProjectBridge.h
   include/penumbra/ui/SurveySession.h
@@ -28,6 +39,7 @@ add_library(Penumbra::ui_models ALIAS penumbra_ui_models)
 set_target_properties(penumbra_ui_models PROPERTIES AUTOMOC ON)
 target_include_directories(penumbra_ui_models
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(penumbra_ui_models
   PUBLIC Penumbra::scene Penumbra::seismic Penumbra::tf Penumbra::horizons Penumbra::project
@@ -53,8 +65,8 @@ target_link_libraries(penumbra_ui_view3d
 penumbra_target_defaults(penumbra_ui_view3d)
 
 add_library(penumbra_ui STATIC
-  include/penumbra/ui/Application.h
-  include/penumbra/ui/MainWindow.h
+  src/workspace/Application.h
+  src/workspace/MainWindow.h
   src/workspace/Application.cpp
   src/workspace/Workspace.h
   src/workspace/Workspace.cpp
@@ -75,10 +87,17 @@ add_library(penumbra_ui STATIC
   src/docks/SectionDisplayDock.cpp
   src/docks/SliceDock.h
   src/docks/SliceDock.cpp
-  src/docks/TransferFunctionEditor.h
-  src/docks/TransferFunctionEditor.cpp
+  src/docks/TransferFunctionDock.h
+  src/docks/TransferFunctionDock.cpp
   src/dialogs/ImportWizard.h
-  src/dialogs/ImportWizard.cpp)
+  src/dialogs/ImportWizard.cpp
+  include/penumbra/ui/SectionView.h
+  include/penumbra/ui/TransferFunctionEditor.h
+  include/penumbra/ui/HorizonTools.h
+  src/widgets/EmbeddedDock.h
+  src/widgets/SectionView.cpp
+  src/widgets/TransferFunctionEditor.cpp
+  src/widgets/HorizonTools.cpp)
 add_library(Penumbra::ui ALIAS penumbra_ui)
 set_target_properties(penumbra_ui PROPERTIES AUTOMOC ON)
 target_include_directories(penumbra_ui
@@ -104,15 +123,42 @@ penumbra_add_qt_test(ui_project_controller tests/test_project_controller.cpp LIB
 # The job runner: delivery on the GUI thread, errors, cancel, replace, quitting mid-job.
 penumbra_add_qt_test(ui_jobs tests/test_jobs.cpp LIBS Penumbra::ui_models)
 
-# The suite module as a Qt plugin (SuiteModule.h): the workspace's libraries linked in, loaded by
-# a host with QPluginLoader. In lib/penumbra/plugins/ of the install tree.
+# Penumbra::Widgets: the static libraries above linked whole into the shared object, hidden but
+# for the exported API. What they link in turn (the modules, the renderer, VTK, PROJ) comes as
+# plain archives; Penumbra::Data and Render are its public dependencies.
+set(_widgets_libs penumbra_ui_models penumbra_ui_view3d penumbra_ui)
+foreach(lib IN LISTS _widgets_libs)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+endforeach()
+set(_whole "")
+foreach(lib IN LISTS _widgets_libs)
+  list(APPEND _whole $<TARGET_FILE:${lib}>)
+endforeach()
+target_link_options(penumbra_widgets PRIVATE "LINKER:--whole-archive" ${_whole} "LINKER:--no-whole-archive")
+add_dependencies(penumbra_widgets ${_widgets_libs})
+target_link_libraries(penumbra_widgets PUBLIC Penumbra::Data Qt6::Widgets Qt6::OpenGLWidgets
+  PRIVATE ${_widgets_libs})
+target_include_directories(penumbra_widgets PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(penumbra_widgets PROPERTIES OUTPUT_NAME penumbra-widgets EXPORT_NAME Widgets
+  VERSION ${PENUMBRA_SDK_VERSION} SOVERSION ${PENUMBRA_SDK_SOVERSION}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON INSTALL_RPATH "$ORIGIN")
+target_compile_definitions(penumbra_widgets PRIVATE PENUMBRA_WIDGETS_VERSION="${PENUMBRA_SDK_VERSION}")
+penumbra_target_defaults(penumbra_widgets)
+install(TARGETS penumbra_widgets EXPORT PenumbraWidgetsTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT development)
+install(DIRECTORY include/penumbra ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT development)
+install(EXPORT PenumbraWidgetsTargets NAMESPACE Penumbra:: COMPONENT development
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Penumbra)
+
+# The suite module as a Qt plugin (SuiteModule.h): a PenumbraModule of the shared Penumbra::Widgets,
+# loaded by a host with QPluginLoader. In lib/penumbra/plugins/ of the install tree.
 add_library(penumbra_suite_plugin MODULE plugin/PenumbraPlugin.cpp)
 set_target_properties(penumbra_suite_plugin PROPERTIES AUTOMOC ON OUTPUT_NAME penumbra-suite
-  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/penumbra/plugins)
-target_link_libraries(penumbra_suite_plugin PRIVATE Penumbra::ui)
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/penumbra/plugins INSTALL_RPATH "$ORIGIN/../..")
+target_link_libraries(penumbra_suite_plugin PRIVATE Penumbra::Widgets)
 penumbra_target_defaults(penumbra_suite_plugin)
 install(TARGETS penumbra_suite_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/penumbra/plugins)
-# Its interface, header only (Qt and the renderer's Backends.h), for hosts that load it.
-install(FILES include/penumbra/ui/SuiteModule.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra/ui
-  COMPONENT development)
-

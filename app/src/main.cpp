@@ -13,7 +13,7 @@
 
 #include "cli/Cli.h"
 #include "penumbra/core/Error.h"
-#include "penumbra/ui/Application.h"
+#include "workspace/Application.h"
 
 namespace {
 

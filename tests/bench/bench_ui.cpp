@@ -15,8 +15,8 @@
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/scene/DemoSurvey.h"
 #include "penumbra/synthetic/Synthetic.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

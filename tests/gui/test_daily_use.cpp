@@ -36,14 +36,14 @@
 #include "docks/HorizonsDock.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
-#include "docks/TransferFunctionEditor.h"
+#include "docks/TransferFunctionDock.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/seismic/Import.h"
 #include "penumbra/seismic/Segy.h"
-#include "penumbra/ui/Application.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/SliceView.h"
 #include "views/View3D.h"
+#include "workspace/Application.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;
@@ -287,7 +287,7 @@ class DailyUseTest : public QObject {
     // Defect 6: the curve editor's minimum label hid its minus sign under the first control
     // point (both ends read "6049"). The scale sits under the colour strip, clear of every point.
     void transferFunctionScaleShowsItsSignClearOfThePoints() {
-        TransferFunctionEditor* editor = window_->transferFunctionDock()->editor();
+        TransferFunctionCurve* editor = window_->transferFunctionDock()->editor();
         const TransferFunction& tf = window_->session()->transferFunction();
         QVERIFY(tf.valueMin < 0 && tf.valueMax > 0);
         const auto labels = editor->valueLabels();

@@ -23,9 +23,9 @@
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/project/Project.h"
 #include "penumbra/project/ProjectLock.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/SliceView.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -13,7 +13,7 @@
 #include "QtTestSupport.h"
 #include "docks/SessionDock.h"
 #include "docks/SliceDock.h"
-#include "penumbra/ui/MainWindow.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -13,9 +13,9 @@
 
 #include "QtTestSupport.h"
 #include "WorkspaceTestSupport.h"
-#include "penumbra/ui/MainWindow.h"
 #include "penumbra/ui/SurveySession.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -17,8 +17,8 @@
 #include "QtTestSupport.h"
 #include "WorkspaceTestSupport.h"
 #include "penumbra/project/Project.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -20,8 +20,8 @@
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "penumbra/tf/Colormaps.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -17,8 +17,8 @@
 #include "penumbra/render/Backends.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/DeviceImages.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -23,8 +23,8 @@
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/scene/RenderScene.h"
 #include "penumbra/tf/Colormaps.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 
 using namespace penumbra;
 using namespace penumbra::ui;

@@ -25,11 +25,11 @@
 #include "dialogs/ImportWizard.h"
 #include "docks/Docks.h"
 #include "docks/SliceDock.h"
-#include "docks/TransferFunctionEditor.h"
+#include "docks/TransferFunctionDock.h"
 #include "penumbra/seismic/Segy.h"
 #include "penumbra/survey/Geodesy.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 #include "workspace/RenderService.h"
 
 using namespace penumbra;
@@ -167,7 +167,7 @@ class WorkspaceTest : public QObject {
 
     void draggingATransferFunctionPointChangesTheModelAndRerendersAndUndoRestoresIt() {
         TransferFunctionDock* dock = window_->transferFunctionDock();
-        TransferFunctionEditor* editor = dock->editor();
+        TransferFunctionCurve* editor = dock->editor();
         QAbstractItemModelTester tester(dock->model(),
                                         QAbstractItemModelTester::FailureReportingMode::QtTest);
         const TransferFunction original = window_->session()->transferFunction();

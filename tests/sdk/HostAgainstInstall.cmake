@@ -32,6 +32,22 @@ endforeach()
 list(LENGTH installed count)
 message(STATUS "${count} public renderer headers installed: ${installed}")
 
+# The widget library's headers: exactly ui/include's (and the generated Export.h); nothing of
+# the workspace's own (MainWindow.h, Workspace.h, the docks and views in ui/src).
+file(GLOB installed_ui RELATIVE "${stage}/include/penumbra/ui" "${stage}/include/penumbra/ui/*")
+file(GLOB public_ui RELATIVE "${SOURCE}/ui/include/penumbra/ui" "${SOURCE}/ui/include/penumbra/ui/*.h")
+list(APPEND public_ui Export.h)
+list(SORT installed_ui)
+list(SORT public_ui)
+if(NOT installed_ui STREQUAL public_ui)
+  message(FATAL_ERROR "installed include/penumbra/ui is ${installed_ui}, not the public ${public_ui}")
+endif()
+foreach(lib penumbra-render penumbra-data penumbra-widgets)
+  if(NOT EXISTS "${stage}/lib/lib${lib}.so.0.2")
+    message(FATAL_ERROR "lib${lib}.so.0.2 not installed")
+  endif()
+endforeach()
+
 # A project for the plugin host, made by the installed command line.
 execute_process(COMMAND "${stage}/bin/penumbra-cli" synth --size 40 --out "${WORK}/dataset"
                 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)

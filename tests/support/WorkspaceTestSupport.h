@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "penumbra/ui/MainWindow.h"
+#include "workspace/MainWindow.h"
 
 namespace penumbra::test {
 

@@ -66,4 +66,17 @@ void applyProject(const ProjectState& state, SurveySession& session) {
     session.setHorizonColouring(state.view.horizonColouring);
 }
 
+std::unique_ptr<SurveySession> openProjectSession(const std::filesystem::path& manifest,
+                                                  StoreAccess access) {
+    ProjectSceneSource opened = openProjectScene(manifest, access);
+    auto session = std::make_unique<SurveySession>(std::move(opened.dataset));
+    applyProject(opened.project.state, *session);
+    return session;
+}
+
+std::unique_ptr<SurveySession> openDatasetSession(const std::filesystem::path& path,
+                                                  StoreAccess access) {
+    return std::make_unique<SurveySession>(openDataset(path, access));
+}
+
 }  // namespace penumbra::ui

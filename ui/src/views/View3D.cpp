@@ -439,13 +439,15 @@ std::vector<View3D::BoxTick> View3D::boxTicks() const {
 
 void View3D::drawOverlay(QPainter& painter) {
     if (!session_) return;
-    const render::Scene scene = session_->scene();
+    // The box, ticks, cursor and compass need only where the volume is and the camera: not the
+    // frame's scene, whose transfer and plane tables and horizon surfaces each paint once built.
+    const render::VolumeView& volume = session_->volumeView();
+    const render::Camera& camera = session_->camera();
     const glm::mat4 vp =
-        scene.camera.projection(static_cast<float>(width()) / std::max(1, height())) *
-        scene.camera.view();
-    const glm::ivec3 dims = scene.volume.dims;
+        camera.projection(static_cast<float>(width()) / std::max(1, height())) * camera.view();
+    const glm::ivec3 dims = volume.dims;
     auto project = [&](glm::vec3 voxel, QPointF& out) {
-        const glm::vec4 w = scene.volume.voxelToWorld * glm::vec4(voxel, 1.0f);
+        const glm::vec4 w = volume.voxelToWorld * glm::vec4(voxel, 1.0f);
         const glm::vec4 clip = vp * w;
         if (clip.w <= 1e-6f) return false;
         out = QPointF((clip.x / clip.w * 0.5f + 0.5f) * width(),
@@ -506,7 +508,7 @@ void View3D::drawOverlay(QPainter& painter) {
             painter.drawLine(q + QPointF(0, -6), q + QPointF(0, 6));
         }
     }
-    if (const auto north = northArrow(scene)) {
+    if (const auto north = northArrow(volume, camera)) {
         const QPointF base(42, height() - 42);
         const QPointF dir = *north;
         const double length = std::hypot(dir.x(), dir.y());
@@ -537,7 +539,8 @@ void View3D::drawOverlay(QPainter& painter) {
     }
 }
 
-std::optional<QPointF> View3D::northArrow(const render::Scene& scene) const {
+std::optional<QPointF> View3D::northArrow(const render::VolumeView& volume,
+                                          const render::Camera& camera) const {
     // Grid north (increasing Y) in the survey's IL/XL frame.
     const Survey& s = session_->survey();
     const AffineTransform& t = s.transform;
@@ -547,13 +550,13 @@ std::optional<QPointF> View3D::northArrow(const render::Scene& scene) const {
     const double dil = -t.xPerCrossline / det, dxl = t.xPerInline / det;
     const glm::vec3 northVoxel(0.0f, static_cast<float>(dxl / s.crosslines.step),
                                static_cast<float>(dil / s.inlines.step));
-    glm::vec3 north = glm::mat3(scene.volume.voxelToWorld) * northVoxel;
+    glm::vec3 north = glm::mat3(volume.voxelToWorld) * northVoxel;
     // A compass in the horizontal plane (world Y is up), turned with the view: up is straight
     // ahead, right is the camera's right. Projecting north onto the screen instead degenerates
     // when the view looks along it (face-on to an inline running east-west), where its sign
     // followed the perspective and flipped with a small orbit.
     north.y = 0.0f;
-    const glm::vec3 right = scene.camera.right();
+    const glm::vec3 right = camera.right();
     const glm::vec3 ahead = glm::normalize(glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), right));
     const QPointF dir(glm::dot(north, right), -glm::dot(north, ahead));
     const double length = std::hypot(dir.x(), dir.y());
@@ -563,7 +566,7 @@ std::optional<QPointF> View3D::northArrow(const render::Scene& scene) const {
 
 std::optional<QPointF> View3D::northArrow() const {
     if (!session_) return std::nullopt;
-    return northArrow(sceneAt(render::Quality::Final));
+    return northArrow(session_->volumeView(), session_->camera());
 }
 
 void View3D::mousePressEvent(QMouseEvent* event) {

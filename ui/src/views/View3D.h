@@ -121,7 +121,8 @@ class View3D : public QWidget {
     void leaveEvent(QEvent* event) override;
 
   private:
-    std::optional<QPointF> northArrow(const render::Scene& scene) const;
+    std::optional<QPointF> northArrow(const render::VolumeView& volume,
+                                      const render::Camera& camera) const;
     friend class GlCanvas;
     void initializeGl(QOpenGLFunctions* gl, const QString& glRenderer);
     void paintGl(QOpenGLFunctions* gl);

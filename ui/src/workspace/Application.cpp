@@ -1,4 +1,4 @@
-#include "penumbra/ui/Application.h"
+#include "workspace/Application.h"
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -21,8 +21,8 @@
 #include "penumbra/scene/DemoSurvey.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/synthetic/Synthetic.h"
-#include "penumbra/ui/MainWindow.h"
 #include "views/View3D.h"
+#include "workspace/MainWindow.h"
 #include "workspace/RenderService.h"
 
 namespace penumbra::ui {

@@ -1,6 +1,6 @@
 #include "workspace/Workspace.h"
 
-#include "penumbra/ui/MainWindow.h"
+#include "workspace/MainWindow.h"
 
 #include <QMainWindow>
 
@@ -45,7 +45,7 @@
 #include "docks/HorizonsDock.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
-#include "docks/TransferFunctionEditor.h"
+#include "docks/TransferFunctionDock.h"
 #include "models/AxisTicks.h"
 #include "models/ProjectController.h"
 #include "penumbra/core/Error.h"

@@ -11,12 +11,13 @@
 #include <memory>
 
 #include "penumbra/render/Backends.h"
+#include "penumbra/ui/Export.h"
 
 namespace penumbra::ui {
 
 class SurveySession;
 
-class DoView : public QWidget {
+class PENUMBRA_WIDGETS_EXPORT DoView : public QWidget {
     Q_OBJECT
   public:
     // Chooses its renderer now (createRenderer: Auto tries the device first). Throws

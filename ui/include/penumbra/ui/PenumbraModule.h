@@ -1,18 +1,20 @@
 #pragma once
 
 // The suite module's implementation (SuiteModule.h): the workspace installed into a host window.
-// A host that links Penumbra makes one of these; the Qt plugin (ui/plugin) is one too.
+// A host that links Penumbra makes one of these; the Qt plugin (ui/plugin) is one too. What each
+// method throws is said in SuiteModule.h (install alone throws); workspace() throws nothing.
 #include <QObject>
 
 #include <memory>
 
+#include "penumbra/ui/Export.h"
 #include "penumbra/ui/SuiteModule.h"
 
 namespace penumbra::ui {
 
 class Workspace;
 
-class PenumbraModule : public QObject, public SuiteModule {
+class PENUMBRA_WIDGETS_EXPORT PenumbraModule : public QObject, public SuiteModule {
     Q_OBJECT
     Q_INTERFACES(penumbra::ui::SuiteModule)
   public:

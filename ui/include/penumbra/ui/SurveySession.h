@@ -19,13 +19,14 @@
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/survey/Geodesy.h"
 #include "penumbra/tf/TransferFunction.h"
+#include "penumbra/ui/Export.h"
 
 namespace penumbra::ui {
 
 class JobRunner;
 
 enum class SliceAxis { Inline = 0, Crossline = 1, Time = 2 };
-const char* axisName(SliceAxis axis);
+PENUMBRA_WIDGETS_EXPORT const char* axisName(SliceAxis axis);
 
 // A position in the survey in 0-based fractional indices (inline, crossline, sample).
 struct SurveyPoint {
@@ -48,7 +49,12 @@ struct PointReadout {
 // crossline and sample indices), the point under the mouse in any view (OpendTect's mouse-cursor
 // exchange), the transfer function and the render parameters. Every view observes this one object,
 // so that they stay in step; every change goes through a setter that emits a signal.
-class SurveySession : public QObject {
+///
+/// Throws: no method throws penumbra::Error, the constructor and setters included. What can fail
+/// later (a streamed survey's slice read, a damaged brick) is reported by a signal
+/// (sliceFailed) and sliceFailure(), not thrown; out-of-range positions and indices are clamped
+/// or ignored, as each comment says. Only std::bad_alloc can leave a method.
+class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     Q_OBJECT
   public:
     explicit SurveySession(Dataset dataset, QObject* parent = nullptr);

@@ -1,4 +1,4 @@
-#include "docks/TransferFunctionEditor.h"
+#include "docks/TransferFunctionDock.h"
 
 #include <QColorDialog>
 #include <QComboBox>
@@ -27,9 +27,9 @@
 
 namespace penumbra::ui {
 
-// --- TransferFunctionEditor ---------------------------------------------------------------------
+// --- TransferFunctionCurve ---------------------------------------------------------------------
 
-TransferFunctionEditor::TransferFunctionEditor(SurveySession* session, QWidget* parent)
+TransferFunctionCurve::TransferFunctionCurve(SurveySession* session, QWidget* parent)
     : QWidget(parent), session_(session) {
     setObjectName(QStringLiteral("transferFunctionEditor"));
     setMinimumSize(240, 150);
@@ -38,14 +38,14 @@ TransferFunctionEditor::TransferFunctionEditor(SurveySession* session, QWidget* 
 }
 
 // From the top: the curve, the colour strip (its markers sit just above it), the value scale.
-QRectF TransferFunctionEditor::curveArea() const {
+QRectF TransferFunctionCurve::curveArea() const {
     return QRectF(8, 6, width() - 16, height() - 56);
 }
-QRectF TransferFunctionEditor::stripArea() const {
+QRectF TransferFunctionCurve::stripArea() const {
     return QRectF(8, height() - 42, width() - 16, 18);
 }
 
-std::vector<TransferFunctionEditor::ValueLabel> TransferFunctionEditor::valueLabels() const {
+std::vector<TransferFunctionCurve::ValueLabel> TransferFunctionCurve::valueLabels() const {
     const TransferFunction& tf = session_->transferFunction();
     const QRectF s = stripArea();
     const QFontMetricsF metrics(font());
@@ -70,37 +70,37 @@ std::vector<TransferFunctionEditor::ValueLabel> TransferFunctionEditor::valueLab
     return labels;
 }
 
-double TransferFunctionEditor::positionAt(double x) const {
+double TransferFunctionCurve::positionAt(double x) const {
     const QRectF a = curveArea();
     return std::clamp((x - a.left()) / a.width(), 0.0, 1.0);
 }
 
-double TransferFunctionEditor::opacityAt(double y) const {
+double TransferFunctionCurve::opacityAt(double y) const {
     const QRectF a = curveArea();
     return std::clamp((a.bottom() - y) / a.height(), 0.0, 1.0);
 }
 
-QPointF TransferFunctionEditor::opacityPointPosition(int index) const {
+QPointF TransferFunctionCurve::opacityPointPosition(int index) const {
     const QRectF a = curveArea();
     const OpacityPoint& p =
         session_->transferFunction().opacity.at(static_cast<std::size_t>(index));
     return {a.left() + p.position * a.width(), a.bottom() - p.opacity * a.height()};
 }
 
-QPointF TransferFunctionEditor::colorPointPosition(int index) const {
+QPointF TransferFunctionCurve::colorPointPosition(int index) const {
     const QRectF s = stripArea();
     const ColorPoint& p = session_->transferFunction().colors.at(static_cast<std::size_t>(index));
     return {s.left() + p.position * s.width(), s.center().y()};
 }
 
-std::optional<int> TransferFunctionEditor::opacityPointNear(QPointF p) const {
+std::optional<int> TransferFunctionCurve::opacityPointNear(QPointF p) const {
     const auto& points = session_->transferFunction().opacity;
     for (int i = 0; i < static_cast<int>(points.size()); ++i)
         if (QLineF(opacityPointPosition(i), p).length() <= 7.0) return i;
     return std::nullopt;
 }
 
-std::optional<int> TransferFunctionEditor::colorPointNear(QPointF p) const {
+std::optional<int> TransferFunctionCurve::colorPointNear(QPointF p) const {
     const auto& points = session_->transferFunction().colors;
     for (int i = 0; i < static_cast<int>(points.size()); ++i)
         if (std::abs(colorPointPosition(i).x() - p.x()) <= 6.0 &&
@@ -109,13 +109,13 @@ std::optional<int> TransferFunctionEditor::colorPointNear(QPointF p) const {
     return std::nullopt;
 }
 
-void TransferFunctionEditor::commit(TransferFunction tf, const QString& text) {
+void TransferFunctionCurve::commit(TransferFunction tf, const QString& text) {
     tf.sortPoints();
     tf.name = "custom";
     if (edit) edit(tf, text, gesture_);
 }
 
-void TransferFunctionEditor::paintEvent(QPaintEvent*) {
+void TransferFunctionCurve::paintEvent(QPaintEvent*) {
     QPainter painter(this);
     painter.setRenderHint(QPainter::Antialiasing);
     painter.fillRect(rect(), QColor(32, 34, 40));
@@ -173,7 +173,7 @@ void TransferFunctionEditor::paintEvent(QPaintEvent*) {
         painter.drawText(label.rect, Qt::AlignCenter, label.text);
 }
 
-void TransferFunctionEditor::mousePressEvent(QMouseEvent* event) {
+void TransferFunctionCurve::mousePressEvent(QMouseEvent* event) {
     ++gesture_;
     const QPointF p = event->position();
     TransferFunction tf = session_->transferFunction();
@@ -218,7 +218,7 @@ void TransferFunctionEditor::mousePressEvent(QMouseEvent* event) {
     }
 }
 
-void TransferFunctionEditor::mouseMoveEvent(QMouseEvent* event) {
+void TransferFunctionCurve::mouseMoveEvent(QMouseEvent* event) {
     if (drag_ == Drag::None) return;
     TransferFunction tf = session_->transferFunction();
     const QPointF p = event->position();
@@ -248,12 +248,12 @@ void TransferFunctionEditor::mouseMoveEvent(QMouseEvent* event) {
     }
 }
 
-void TransferFunctionEditor::mouseReleaseEvent(QMouseEvent*) {
+void TransferFunctionCurve::mouseReleaseEvent(QMouseEvent*) {
     drag_ = Drag::None;
     dragIndex_ = -1;
 }
 
-void TransferFunctionEditor::mouseDoubleClickEvent(QMouseEvent* event) {
+void TransferFunctionCurve::mouseDoubleClickEvent(QMouseEvent* event) {
     const auto c = colorPointNear(event->position());
     if (!c) return;
     TransferFunction tf = session_->transferFunction();
@@ -285,7 +285,7 @@ void TransferFunctionDock::setSession(SurveySession* session) {
     auto* body = new QWidget(this);
     auto* layout = new QVBoxLayout(body);
     layout->setContentsMargins(4, 4, 4, 4);
-    editor_ = new TransferFunctionEditor(session_in, body);
+    editor_ = new TransferFunctionCurve(session_in, body);
     editor_->edit = [this](const TransferFunction& tf, const QString& text, int gesture) {
         push(tf, text, gesture);
     };

@@ -23,10 +23,10 @@ namespace penumbra::ui {
 // beneath it. Left press on a point and drag to move it; press on an empty spot to add a point
 // there (opacity above, colour in the strip); right-click (or Delete over it) removes a point;
 // double-click a colour point to pick its colour.
-class TransferFunctionEditor : public QWidget {
+class TransferFunctionCurve : public QWidget {
     Q_OBJECT
   public:
-    explicit TransferFunctionEditor(SurveySession* session, QWidget* parent = nullptr);
+    explicit TransferFunctionCurve(SurveySession* session, QWidget* parent = nullptr);
 
     // Widget position of an opacity point / colour point (for tests).
     QPointF opacityPointPosition(int index) const;
@@ -74,7 +74,7 @@ class TransferFunctionDock : public SessionDock {
     TransferFunctionDock(QUndoStack* undo, QWidget* parent = nullptr);
     void setSession(SurveySession* session) override;
 
-    TransferFunctionEditor* editor() const { return editor_; }
+    TransferFunctionCurve* editor() const { return editor_; }
     OpacityPointsModel* model() const { return model_; }
     QComboBox* presets() const { return presets_; }
     void saveTo(const QString& path);
@@ -86,7 +86,7 @@ class TransferFunctionDock : public SessionDock {
 
     SurveySession* session_ = nullptr;
     QUndoStack* undo_;
-    TransferFunctionEditor* editor_ = nullptr;
+    TransferFunctionCurve* editor_ = nullptr;
     OpacityPointsModel* model_ = nullptr;
     QComboBox* presets_;
     QDoubleSpinBox* rangeMin_;
