@@ -137,6 +137,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_persistent_tiles.cpp
     cpu/tests/test_cpu_schedule.cpp
     cpu/tests/test_stencil.cpp
+    cpu/tests/test_light.cpp
     cpu/tests/test_streamed.cpp
     cpu/tests/test_paged.cpp
     common/tests/test_selfcheck.cpp

@@ -80,6 +80,8 @@ add_library(penumbra_ui STATIC
   src/docks/DockWheelGuard.h
   src/docks/DockWheelGuard.cpp
   src/docks/Docks.h
+  src/docks/LightDial.h
+  src/docks/LightDial.cpp
   src/docks/Docks.cpp
   src/docks/HorizonsDock.h
   src/docks/HorizonsDock.cpp

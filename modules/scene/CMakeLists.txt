@@ -17,5 +17,5 @@ target_link_libraries(penumbra_scene
   PRIVATE Penumbra::synthetic Penumbra::OpenImageIO Qt6::Core)
 penumbra_target_defaults(penumbra_scene)
 
-penumbra_add_unit_test(scene_tests tests/test_streamed_volume.cpp
+penumbra_add_unit_test(scene_tests tests/test_streamed_volume.cpp tests/test_light_direction.cpp
   LIBS Penumbra::scene Penumbra::synthetic Penumbra::renderer)

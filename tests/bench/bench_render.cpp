@@ -1,6 +1,7 @@
 // CPU renderer benchmark (label bench): samples per second and ms per frame at 512² and 1024², on
 // 256³ and 512³ synthetic volumes in uint8 and float32, for EA and DO with Δb ∈ {1, 2, 4} (and DO
-// Δb = 1 with the occlusion taps read one by one instead of as a 3×3 stencil); with,
+// Δb = 1 with the occlusion taps read one by one instead of as a 3×3 stencil, and DO Δb = 1 and 4
+// under a light tilted 35° from the view, issue "Light from any direction"); with,
 // side by side in the same run, VTK's vtkFixedPointVolumeRayCastMapper (multi-threaded CPU
 // ray casting, no occlusion) rendering the same volume offscreen at the same size, sample
 // distance, transfer function and opacity unit distance, on the same number of threads, its
@@ -175,8 +176,9 @@ int main(int argc, char** argv) {
     vtkMultiThreader::SetGlobalMaximumNumberOfThreads(options.threads);
     std::printf(
         "| volume | format | image | Penumbra EA ms | DO Δb=1 ms | DO Δb=2 ms | DO Δb=4 ms | DO "
-        "Δb=1, 8 taps ms | DO Δb=1 Msamples/s | VTK EA ms | VTK EA / Penumbra DO Δb=1 |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "Δb=1, 8 taps ms | DO Δb=1 Msamples/s | VTK EA ms | VTK EA / Penumbra DO Δb=1 | tilted "
+        "light Δb=1 ms | tilted Δb=4 ms | tilted / headlight Δb=1 | Δb=4 |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     render::CpuRenderer cpu(options.threads);
     for (int edge : options.volumes) {
         SyntheticSpec spec;
@@ -231,10 +233,17 @@ int main(int argc, char** argv) {
                 cpu.setOcclusionStencil(false);
                 const double do1Taps = time(render::Shading::DirectionalOcclusion, 1, nullptr);
                 cpu.setOcclusionStencil(true);
+                // A light from the upper left, 35° off the view axis (its 8 taps on the ellipse).
+                scene.params.light = glm::vec3(-0.4056f, 0.4056f, 0.8192f);
+                const double tilted1 = time(render::Shading::DirectionalOcclusion, 1, nullptr);
+                const double tilted4 = time(render::Shading::DirectionalOcclusion, 4, nullptr);
+                scene.params.light = glm::vec3(0.0f, 0.0f, 1.0f);
                 std::printf(
-                    "| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f |\n",
+                    "| %d³ | %s | %d² | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.2f | "
+                    "%.0f | %.0f | %.2f | %.2f |\n",
                     edge, toString(volume->type()), size, ea, do1, do2, do4, do1Taps,
-                    samples / do1 / 1e3, vtk, vtk / do1);
+                    samples / do1 / 1e3, vtk, vtk / do1, tilted1, tilted4, tilted1 / do1,
+                    tilted4 / do4);
                 std::fflush(stdout);
             }
         }

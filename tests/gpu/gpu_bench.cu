@@ -498,6 +498,15 @@ int main(int argc, char** argv) {
                 failedVariants += differing != 0;
             }
         }
+        // Issue "Light from any direction": the product under a light 35° off the view axis (the
+        // ellipse's 8 taps), against the headlight rows above; goal ≤ 1.25× at Δb = 1 and 4.
+        scene.params.light = glm::vec3(-0.4056f, 0.4056f, 0.8192f);
+        for (int interval : {1, 4}) {
+            const std::string name = "DO db=" + std::to_string(interval) + " (graph, tilted light)";
+            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
+                     PeerRenderer::Scheme::Graph, 7);
+        }
+        scene.params.light = glm::vec3(0.0f, 0.0f, 1.0f);
         // What the view shows while the user drags: half the size, 2Δt, 2Δb.
         timeCuda("DO dragging: 960x540, 2dt, db=2 (graph)", Shading::DirectionalOcclusion, 1,
                  PeerRenderer::Scheme::Graph, 7, Quality::Interactive);

@@ -177,6 +177,55 @@ int main() {
                 }
             }
         }
+        // Issue "Light from any direction": three tilted lights (upper left at 35°, right at 30°,
+        // and one behind the volume that both backends must tilt to the same limit), DO at
+        // Δb = 1 and 4, against the CPU and, bit for bit, across the schedules.
+        const struct {
+            const char* name;
+            glm::vec3 light;
+        } lights[] = {{"light upper-left 35", {-0.4056f, 0.4056f, 0.8192f}},
+                      {"light right 30", {0.5f, 0.0f, 0.8660f}},
+                      {"light behind", {0.6f, -0.3f, -0.74f}}};
+        scene.camera = viewing(dims, 30, 20, false);
+        scene.planes.clear();
+        scene.surfaces.clear();
+        scene.params.shading = Shading::DirectionalOcclusion;
+        for (const auto& l : lights)
+            for (int interval : {1, 4}) {
+                scene.params.light = l.light;
+                scene.params.occlusionInterval = interval;
+                Image gpu, cpu;
+                gpu.resize(192, 144);
+                cpu.resize(192, 144);
+                cuda.render(scene, gpu);
+                exact.render(scene, cpu);
+                for (const OtherScheme& o : otherSchemes) {
+                    Image other;
+                    other.resize(192, 144);
+                    try {
+                        o.renderer->render(scene, other);
+                    } catch (const RenderError& e) {
+                        std::printf("%s scheme failed: %s\n", o.name, e.what());
+                    }
+                    ++schemeChecks;
+                    if (other.pixels != gpu.pixels) {
+                        ++schemeMismatches;
+                        std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name,
+                                    format == 0 ? "uint8" : "float32", interval, l.name);
+                    }
+                }
+                const ChannelDifference d = compareImages(gpu.pixels, cpu.pixels);
+                const bool ok = withinParityTolerance(d);
+                failures += !ok;
+                ++cases;
+                worstMax = std::max({worstMax, d.max[0], d.max[1], d.max[2], d.max[3]});
+                const double meanRgb = (d.mean[0] + d.mean[1] + d.mean[2]) / 3.0;
+                worstMean = std::max(worstMean, meanRgb);
+                std::printf("%-7s %-3s %-2d %-22s | %.5f %.5f %.5f %.5f | %.6f   |%s\n",
+                            format == 0 ? "uint8" : "float32", "do", interval, l.name, d.max[0],
+                            d.max[1], d.max[2], d.max[3], meanRgb, ok ? "" : "  <-- FAIL");
+            }
+        scene.params.light = glm::vec3(0.0f, 0.0f, 1.0f);
     }
     std::printf(
         "%d cases, %d outside tolerance (max %.3f, mean %.4f); worst max %.5f, worst mean %.6f\n",

@@ -4,6 +4,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -19,6 +20,7 @@
 #include "WorkspaceTestSupport.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
+#include "docks/LightDial.h"
 #include "docks/SectionDisplayDock.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/scene/RenderScene.h"
@@ -152,6 +154,64 @@ class ViewControlsTest : public QObject {
     }
 
     void cleanup() { test::closeWorkspace(window_); }
+
+    // Issue "Light from any direction", §4: dragging the sun on the dial is one undo entry that
+    // changes the frame and is saved with the project; undo brings the headlight's frame back,
+    // bit for bit; a light behind the volume is said, on the dock and in the view.
+    void draggingTheSunChangesTheImageAndIsSavedAndUndone() {
+        SurveySession* session = window_->session();
+        View3D* view = window_->view3D();
+        RenderParamsDock* dock = window_->renderParamsDock();
+        QVERIFY(session->light().headlight());
+        QVERIFY(test::waitForFinalFrame(view, 0));
+        const QImage headlit = view->frame();
+        LightDial* dial = dock->lightDial();
+        dock->show();
+        dock->raise();
+        QVERIFY(QTest::qWaitForWindowExposed(dial->window()));
+        const int entries = window_->undoStack()->count();
+        // From the centre (the headlight) up and to the left, in three moves.
+        const QPoint centre = dial->toWidget(ProjectLight{}).toPoint();
+        QTest::mousePress(dial, Qt::LeftButton, {}, centre);
+        for (int i = 1; i <= 3; ++i) QTest::mouseMove(dial, centre + QPoint(-6 * i, -5 * i));
+        QTest::mouseRelease(dial, Qt::LeftButton, {}, centre + QPoint(-18, -15));
+        const ProjectLight dragged = session->light();
+        QCOMPARE(dragged.frame, LightFrame::View);
+        QVERIFY2(dragged.azimuthDegrees < -5.0 && dragged.elevationDegrees > 5.0,
+                 qPrintable(QStringLiteral("%1° / %2°")
+                                .arg(dragged.azimuthDegrees)
+                                .arg(dragged.elevationDegrees)));
+        QCOMPARE(window_->undoStack()->count(), entries + 1);  // one entry for the drag
+        QCOMPARE(dock->lightAzimuth()->value(), dragged.azimuthDegrees);
+        const uint64_t shown = view->framesShown();
+        QVERIFY(test::waitForFinalFrame(view, shown));
+        const QImage lit = view->frame();
+        QVERIFY(lit != headlit);
+        QVERIFY(std::abs(session->scene().params.light.x) > 0.05f);
+
+        const auto manifest = test::qtScratchDir("view-controls-light") / "light.penumbra";
+        QVERIFY(window_->saveProjectAs(QString::fromStdString(manifest.string())));
+        QCOMPARE(loadProject(manifest).state.view.light, dragged);
+
+        window_->undoStack()->undo();
+        QVERIFY(session->light().headlight());
+        QVERIFY(!dock->headlight()->isEnabled());
+        QVERIFY(test::waitForFinalFrame(view, view->framesShown()));
+        QCOMPARE(view->frame(), headlit);
+
+        // A light from behind: the renderer tilts it to the limit and the dock says so.
+        session->setLight({LightFrame::View, 160.0, 0.0});
+        QVERIFY(dock->lightNote()->isVisible());
+        QVERIFY2(dock->lightNote()->text().contains(QStringLiteral("behind the volume")),
+                 qPrintable(dock->lightNote()->text()));
+        QVERIFY(test::waitForFinalFrame(view, view->framesShown()));
+        // Reopened, the saved sun is back.
+        window_->close();
+        window_ = std::make_unique<MainWindow>(render::Backend::Cpu);
+        QVERIFY(window_->openProject(QString::fromStdString(manifest.string())));
+        QCOMPARE(window_->session()->light(), dragged);
+        QCOMPARE(window_->renderParamsDock()->lightElevation()->value(), dragged.elevationDegrees);
+    }
 
     // The survey opens with its box no taller than wide; the dock's Z scale changes the box, the
     // render step follows it below 1, and it survives save and reopen.

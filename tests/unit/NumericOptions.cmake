@@ -10,7 +10,7 @@ file(MAKE_DIRECTORY "${WORK}")
 
 # Options whose value is no number.
 set(textOptions crs endian out format type compression segy segy-endian segy-sorting volume project tf shading quality
-    backend event horizon horizon-z screenshot)
+    backend event horizon horizon-z screenshot light-frame)
 
 # command|option|value (@ is the hostile value)|the other arguments the command needs (spaced)
 set(cases
@@ -31,6 +31,8 @@ foreach(option demo-size width height step occlusion-interval cone-angle absorpt
                vertical-scale downsample repeat brick-budget device-brick-budget)
   list(APPEND cases "render|${option}|@|--demo --out ${WORK}/r.png")
 endforeach()
+list(APPEND cases "render|light-azimuth|@|--demo --out ${WORK}/r.png")
+list(APPEND cases "render|light-elevation|@|--demo --light-azimuth 30 --out ${WORK}/r.png")
 foreach(value "@,40,1" "120,@,1" "120,40,@")
   list(APPEND cases "render|camera|${value}|--demo --out ${WORK}/r.png")
 endforeach()

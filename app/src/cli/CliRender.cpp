@@ -52,6 +52,16 @@ int runRender(const QStringList& arguments) {
         {"cone-angle", "Cone angle θ of the phase function, degrees.", "deg", "30"},
         {"absorption", "Absorption: scales the transfer function's opacity.", "x", "1"},
         {"ambient", "Ambient light intensity.", "x", "1"},
+        {"light-azimuth",
+         "Where the light comes from: degrees clockwise from grid north (--light-frame survey), "
+         "or to the right of the viewer's direction (view). Without it: the headlight.",
+         "deg"},
+        {"light-elevation",
+         "The light's elevation: degrees above the horizontal (survey) or above the viewer's "
+         "direction (view), in [-90, 90].",
+         "deg", "45"},
+        {"light-frame", "survey (fixed to the survey, as a hill-shaded map) or view.",
+         "survey|view", "survey"},
         {"camera",
          "azimuth,elevation,distance: degrees, degrees, and a multiple of the distance that frames "
          "the "
@@ -90,7 +100,8 @@ int runRender(const QStringList& arguments) {
         if (project)
             for (const char* name :
                  {"tf", "shading", "step", "occlusion-interval", "cone-angle", "absorption",
-                  "ambient", "camera", "ortho", "vertical-scale", "downsample", "demo-size"})
+                  "ambient", "camera", "ortho", "vertical-scale", "downsample", "demo-size",
+                  "light-azimuth", "light-elevation", "light-frame"})
                 if (parser.isSet(name))
                     throw Error(std::string("--") + name +
                                 " cannot be given with --project: the project's saved view "
@@ -118,6 +129,22 @@ int runRender(const QStringList& arguments) {
         params.coneAngleDegrees = static_cast<float>(numberOption(parser, "cone-angle", 0, 88.9));
         params.absorption = static_cast<float>(numberOption(parser, "absorption", 0, 1000));
         params.ambient = static_cast<float>(numberOption(parser, "ambient", 0, 100));
+        ProjectLight light;  // the headlight unless asked
+        const QString lightFrame = parser.value("light-frame");
+        if (lightFrame != "survey" && lightFrame != "view")
+            throw Error("--light-frame must be survey or view");
+        if (!parser.isSet("light-azimuth") &&
+            (parser.isSet("light-elevation") || parser.isSet("light-frame")))
+            throw Error("--light-elevation and --light-frame need --light-azimuth");
+        if (parser.isSet("light-azimuth")) {
+            light.frame = lightFrame == "survey" ? LightFrame::Survey : LightFrame::View;
+            light.azimuthDegrees = light.frame == LightFrame::Survey
+                                       ? numberOption(parser, "light-azimuth", 0, 360)
+                                       : numberOption(parser, "light-azimuth", -180, 180);
+            if (light.frame == LightFrame::Survey && light.azimuthDegrees == 360.0)
+                light.azimuthDegrees = 0.0;
+            light.elevationDegrees = numberOption(parser, "light-elevation", -90, 90);
+        }
         const QString quality = parser.value("quality");
         if (quality != "final" && quality != "interactive")
             throw Error("--quality must be final or interactive");
@@ -188,6 +215,7 @@ int runRender(const QStringList& arguments) {
             view.slicePlanesShown = false;
             view.verticalScale = verticalScale;
             view.render = fromRenderParams(params);
+            view.light = light;
             const SceneSource source = opened.source();
             render::Camera framing = framingCamera(
                 sceneVolume(source, resolvedVerticalScale(dataset.info.shape, verticalScale)),
@@ -199,6 +227,15 @@ int runRender(const QStringList& arguments) {
             scene = buildScene(source, view, params, params.quality);
         }
         const Dataset& dataset = opened.dataset;
+        if (const render::EffectiveLight used =
+                render::effectiveLight(scene.params.light, scene.params.coneAngleDegrees);
+            used.limited && scene.params.shading == render::Shading::DirectionalOcclusion)
+            std::fprintf(stderr,
+                         "penumbra: render: the light is %.0f° off the view axis, beyond the %.0f° "
+                         "the occlusion cone allows%s: using %.0f° instead\n",
+                         used.requestedTiltDegrees, used.tiltDegrees,
+                         used.requestedTiltDegrees > 90.0f ? " (behind the volume)" : "",
+                         used.tiltDegrees);
         const int w = std::max(1, static_cast<int>(width * scene.params.resolutionScale()));
         const int h = std::max(1, static_cast<int>(height * scene.params.resolutionScale()));
 

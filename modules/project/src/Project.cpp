@@ -46,6 +46,10 @@ const char* toString(HorizonColouring colouring) {
     return colouring == HorizonColouring::Amplitude ? "amplitude" : "z";
 }
 
+const char* toString(LightFrame frame) {
+    return frame == LightFrame::Survey ? "survey" : "view";
+}
+
 const char* toString(LineStyle style) {
     switch (style) {
         case LineStyle::Solid:
@@ -337,6 +341,10 @@ json viewJson(const ProjectView& v) {
         {"active_transfer_function", v.activeTransferFunction},
         {"active_horizon", v.activeHorizon},
         {"horizon_colouring", toString(v.horizonColouring)},
+        {"light",
+         {{"frame", toString(v.light.frame)},
+          {"azimuth_deg", v.light.azimuthDegrees},
+          {"elevation_deg", v.light.elevationDegrees}}},
         {"window_geometry", v.windowGeometry},
         {"dock_state", v.dockState},
     };
@@ -398,9 +406,34 @@ ProjectView viewFromJson(const json& j, const Reader& r) {
         r.fail("view horizon_colouring must be \"z\" or \"amplitude\"");
     v.horizonColouring =
         colouring == "amplitude" ? HorizonColouring::Amplitude : HorizonColouring::ZValue;
+    if (j.contains("light")) {
+        const json& l = j["light"];
+        if (!l.is_object()) r.fail("view 'light' is not an object");
+        const std::string frame = r.text(l, "frame", "view");
+        if (frame != "view" && frame != "survey")
+            r.fail("view light frame must be \"view\" or \"survey\"");
+        v.light.frame = frame == "survey" ? LightFrame::Survey : LightFrame::View;
+        v.light.azimuthDegrees = r.number(l, "azimuth_deg", 0.0);
+        v.light.elevationDegrees = r.number(l, "elevation_deg", 0.0);
+        const bool survey = v.light.frame == LightFrame::Survey;
+        if (!(survey ? v.light.azimuthDegrees >= 0.0 && v.light.azimuthDegrees < 360.0
+                     : v.light.azimuthDegrees >= -180.0 && v.light.azimuthDegrees <= 180.0))
+            r.fail(survey ? "view light azimuth_deg must be in [0, 360) for the survey frame"
+                          : "view light azimuth_deg must be in [-180, 180] for the view frame");
+        if (!(v.light.elevationDegrees >= -90.0 && v.light.elevationDegrees <= 90.0))
+            r.fail("view light elevation_deg must be in [-90, 90]");
+    }
     v.windowGeometry = r.text(j, "window_geometry", "");
     v.dockState = r.text(j, "dock_state", "");
     return v;
+}
+
+// Schema 2 → 3: the view gains its light, the headlight of every earlier project.
+json migrateFrom2(json v2) {
+    v2["schema_version"] = 3;
+    if (v2.contains("view") && v2["view"].is_object())
+        v2["view"]["light"] = {{"frame", "view"}, {"azimuth_deg", 0.0}, {"elevation_deg", 0.0}};
+    return v2;
 }
 
 // Schema 1 → 2: one volume and one transfer function become lists; view state moves under
@@ -563,6 +596,7 @@ LoadedProject parseWithReader(const std::string& text, const fs::path& manifest,
         if (version < 1) r.fail("schema_version " + std::to_string(version) + " does not exist");
         loaded.migratedFrom = version;
         if (version == 1) j = migrateFrom1(j, r);
+        if (version <= 2) j = migrateFrom2(std::move(j));
 
         ProjectState& s = loaded.state;
         s.name = r.text(j, "name", manifest.stem().string());

@@ -81,6 +81,7 @@ inline ProjectState richProjectState(const std::filesystem::path& manifest, int 
     view.render = {"ea", 0.75, 4, 22.5 + v, 1.8, 0.65, false, 0.375};
     view.verticalScale = 0.25 + 0.125 * variant;
     view.activeTransferFunction = 1;
+    view.light = {LightFrame::Survey, 135.0 + v, 35.0};
     view.activeHorizon = 1;
     view.windowGeometry = "AdnQywADAAAAAAAAAAAAAAAAB38AAAQ3AAAAAAAAAAA=" + std::to_string(variant);
     view.dockState =

@@ -234,6 +234,56 @@ TEST(Project, MigratesSchema1) {
     EXPECT_EQ(again.state, s);
 }
 
+// Schema 2 (as Penumbra 0.2 before the light wrote it): the view gains the headlight, and the
+// rest of the view is as it was.
+TEST(Project, MigratesSchema2) {
+    const fs::path dir = test::scratchDir();
+    fs::copy_file(fs::path(PENUMBRA_PROJECT_FIXTURES) / "schema2.penumbra", dir / "old.penumbra");
+    const LoadedProject loaded = loadProject(dir / "old.penumbra");
+    EXPECT_EQ(loaded.migratedFrom, 2);
+    const ProjectState& s = loaded.state;
+    EXPECT_EQ(s.name, "Synthetic survey (schema 2)");
+    EXPECT_TRUE(s.view.light.headlight());
+    EXPECT_EQ(s.view.light, ProjectLight{});
+    EXPECT_DOUBLE_EQ(s.view.camera.azimuthDegrees, 120.0);
+    EXPECT_EQ(s.view.render.shading, "do");
+    // Saved again, it is schema 3 with its light, and loads to the same state.
+    saveProject(dir / "old.penumbra", s);
+    const auto j = nlohmann::json::parse(readTextFile(dir / "old.penumbra"));
+    EXPECT_EQ(j["schema_version"], 3);
+    EXPECT_EQ(j["view"]["light"]["frame"], "view");
+    const LoadedProject again = loadProject(dir / "old.penumbra");
+    EXPECT_EQ(again.migratedFrom, kProjectSchemaVersion);
+    EXPECT_EQ(again.state, s);
+}
+
+// A light that is not a direction is refused with the field named; none is the headlight.
+TEST(Project, RefusesABadLight) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    saveProject(manifest, test::richProjectState(manifest, 3));
+    const auto j = nlohmann::json::parse(readTextFile(manifest));
+    struct Bad {
+        const char* field;
+        nlohmann::json value;
+        const char* says;
+    };
+    for (const Bad& bad :
+         {Bad{"frame", "sun", "light frame"}, Bad{"azimuth_deg", 360.0, "azimuth_deg"},
+          Bad{"azimuth_deg", "NaN", "azimuth_deg"}, Bad{"elevation_deg", 91.0, "elevation_deg"}}) {
+        auto changed = j;
+        changed["view"]["light"][bad.field] = bad.value;
+        writeFileAtomically(manifest, changed.dump(2));
+        const std::string message = errorOf([&] { loadProject(manifest); });
+        EXPECT_NE(message.find(bad.says), std::string::npos) << bad.field << ": " << message;
+        EXPECT_NE(message.find("p.penumbra"), std::string::npos) << message;
+    }
+    auto none = j;
+    none["view"].erase("light");
+    writeFileAtomically(manifest, none.dump(2));
+    EXPECT_TRUE(loadProject(manifest).state.view.light.headlight());
+}
+
 TEST(Project, RecoveryFileHoldsUnsavedWork) {
     const fs::path dir = test::scratchDir();
     const fs::path manifest = dir / "p.penumbra";

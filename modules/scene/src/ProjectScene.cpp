@@ -52,12 +52,13 @@ ProjectRender fromRenderParams(const render::RenderParams& p) {
 
 bool interpretationDiffers(const ProjectState& a, const ProjectState& b) {
     // How the data is displayed (the sections' colour map, clip and scale; the 3D render
-    // parameters) is an edit like the transfer function; where it is looked at from (camera,
-    // slice positions, Z scale, window layout) is not (docs/projects.md).
+    // parameters and the light) is an edit like the transfer function; where it is looked at from
+    // (camera, slice positions, Z scale, window layout) is not (docs/projects.md).
     ProjectState x = a, y = b;
     x.view = {};
     y.view = {};
-    return !(x == y) || !(a.view.sections == b.view.sections) || !(a.view.render == b.view.render);
+    return !(x == y) || !(a.view.sections == b.view.sections) ||
+           !(a.view.render == b.view.render) || !(a.view.light == b.view.light);
 }
 
 }  // namespace penumbra

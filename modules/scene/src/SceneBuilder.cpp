@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "penumbra/core/Error.h"
 #include "penumbra/scene/ProjectScene.h"
@@ -77,6 +78,37 @@ render::VolumeView sceneVolume(const SceneSource& source, double verticalScale) 
                            : volumeView(source.dataset->volume, scale);
 }
 
+glm::vec3 lightDirection(const ProjectLight& light, const render::Camera& camera,
+                         const render::VolumeView& volume, const Survey& survey) {
+    if (light.headlight()) return glm::vec3(0.0f, 0.0f, 1.0f);
+    const double a = light.azimuthDegrees * std::numbers::pi / 180.0;
+    const double e = light.elevationDegrees * std::numbers::pi / 180.0;
+    if (light.frame == LightFrame::View)
+        return glm::vec3(static_cast<float>(std::sin(a) * std::cos(e)),
+                         static_cast<float>(std::sin(e)),
+                         static_cast<float>(std::cos(a) * std::cos(e)));
+    // Storage axes: 0 the sample (down), 1 the crossline, 2 the inline.
+    const glm::dmat3 toWorld(glm::mat3(volume.voxelToWorld));
+    const glm::dvec3 up = glm::normalize(-toWorld[0]);
+    glm::dvec3 ahead = up;  // a degenerate transform: a light from straight up
+    const AffineTransform& t = survey.transform;
+    const double det = t.determinant();
+    if (det != 0.0 && survey.inlines.step != 0 && survey.crosslines.step != 0) {
+        // The map direction (sin a, cos a) (east, north) in inline and crossline numbers, J⁻¹·d.
+        const double dx = std::sin(a), dy = std::cos(a);
+        const double dil = (t.yPerCrossline * dx - t.xPerCrossline * dy) / det;
+        const double dxl = (-t.yPerInline * dx + t.xPerInline * dy) / det;
+        glm::dvec3 horizontal =
+            toWorld * glm::dvec3(0.0, dxl / static_cast<double>(survey.crosslines.step),
+                                 dil / static_cast<double>(survey.inlines.step));
+        horizontal -= glm::dot(horizontal, up) * up;
+        if (glm::length(horizontal) > 0.0)
+            ahead = std::cos(e) * glm::normalize(horizontal) + std::sin(e) * up;
+    }
+    const glm::dvec3 eye = glm::dmat3(glm::mat3(camera.view())) * ahead;
+    return glm::vec3(glm::normalize(eye));
+}
+
 render::RenderParams sceneParams(const ViewState& view, const render::RenderParams& base) {
     return toRenderParams(view.render, base);
 }
@@ -95,6 +127,7 @@ render::Scene buildScene(const SceneSource& source, const ViewState& view,
     scene.camera = toCamera(view.camera, framingCamera(scene.volume, 120.0f, 40.0f));
     scene.params = sceneParams(view, base);
     scene.params.quality = quality;
+    scene.params.light = lightDirection(view.light, scene.camera, scene.volume, dataset.survey);
     // One step per sample at most, wherever the Z scale squeezes the samples below a world unit.
     const auto stepScale = static_cast<float>(std::min(1.0, verticalScale));
     scene.params.step *= stepScale;

@@ -38,6 +38,27 @@ void occlusionTapOffsets(float radius, float* tapX, float* tapY) {
     }
 }
 
+void tiltedOcclusionTapOffsets(float radius, float intervalLength, const glm::vec3& light,
+                               float* tapX, float* tapY) {
+    // The headlight's ring mapped by the affine map that projects the cone's cross-section
+    // (perpendicular to ℓ, radius r/ℓ_z where the axis meets the next slice) along ℓ onto the
+    // slice: 1/ℓ_z² along the tilt, 1/ℓ_z across it, about the axis point
+    // intervalLength · (ℓ_x, ℓ_y)/ℓ_z. Computed in double, rounded once per tap.
+    const double lx = light.x, ly = light.y, lz = light.z;
+    const double lateral = std::hypot(lx, ly);
+    const double tx = lx / lateral, ty = ly / lateral;  // towards the light on the slice
+    const double along = 1.0 / (lz * lz), across = 1.0 / lz;
+    const double cx = intervalLength * lx / lz, cy = intervalLength * ly / lz;
+    const double ring = static_cast<double>(radius) * std::numbers::sqrt2 / 2.0;
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const double angle = j * std::numbers::pi / 4.0;
+        const double qx = ring * std::cos(angle), qy = ring * std::sin(angle);
+        const double qt = qx * tx + qy * ty, qn = -qx * ty + qy * tx;
+        tapX[j] = static_cast<float>(cx + along * qt * tx - across * qn * ty);
+        tapY[j] = static_cast<float>(cy + along * qt * ty + across * qn * tx);
+    }
+}
+
 int tapReachPixels(const FrameConstants& f) {
     float zNearest = 0.0f;
     for (int i = 0; i < 4; ++i) {
@@ -305,10 +326,17 @@ PreparedFrame prepareFrameAt(const Scene& scene, int width, int height, int step
     const float radius =
         static_cast<float>(p.occlusionInterval) * p.step *
         std::tan(p.coneAngleDegrees * static_cast<float>(std::numbers::pi) / 180.0f);
-    occlusionTapOffsets(radius, f.tapX, f.tapY);
+    // The headlight keeps the ring and its 3×3 stencil bit for bit; a tilted light takes the
+    // ellipse's 8 taps (docs/renderer.md, "Light direction").
+    const EffectiveLight light = effectiveLight(p.light, p.coneAngleDegrees);
+    if (light.headlight())
+        occlusionTapOffsets(radius, f.tapX, f.tapY);
+    else
+        tiltedOcclusionTapOffsets(radius, static_cast<float>(p.occlusionInterval) * p.step,
+                                  light.direction, f.tapX, f.tapY);
     f.halfWidth = 0.5f * static_cast<float>(width);
     f.halfHeight = 0.5f * static_cast<float>(height);
-    f.occlusionStencil = 1;
+    f.occlusionStencil = light.headlight() ? 1 : 0;
     f.occlusionInterval = p.occlusionInterval;
     f.directionalOcclusion = p.shading == Shading::DirectionalOcclusion ? 1 : 0;
     f.earlyTermination = p.earlyTermination ? 1 : 0;

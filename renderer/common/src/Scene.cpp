@@ -1,6 +1,10 @@
 #include "penumbra/render/Scene.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "penumbra/render/Renderer.h"
 
 namespace penumbra::render {
 
@@ -28,6 +32,40 @@ RenderParams RenderParams::atQuality(Quality q) const {
         p.occlusionInterval = std::max(1, occlusionInterval * 2);
     }
     return p;
+}
+
+float maxLightTiltDegrees(float coneAngleDegrees) {
+    return std::max(0.0f, 85.0f - coneAngleDegrees);
+}
+
+EffectiveLight effectiveLight(const glm::vec3& light, float coneAngleDegrees) {
+    const double x = light.x, y = light.y, z = light.z;
+    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z)))
+        throw RenderError("render: the light direction is not finite");
+    const double length = std::sqrt(x * x + y * y + z * z);
+    if (!(length > 0.0)) throw RenderError("render: the light direction is zero");
+    constexpr double kDegrees = 180.0 / std::numbers::pi;
+    const double lateral = std::hypot(x, y);
+    EffectiveLight e;
+    e.requestedTiltDegrees = static_cast<float>(std::atan2(lateral, z) * kDegrees);
+    const double maxTilt = maxLightTiltDegrees(coneAngleDegrees);
+    if (lateral == 0.0 && z > 0.0) return e;  // the headlight, exactly (0, 0, 1)
+    if (e.requestedTiltDegrees <= maxTilt) {
+        e.direction = glm::vec3(static_cast<float>(x / length), static_cast<float>(y / length),
+                                static_cast<float>(z / length));
+        e.tiltDegrees = e.requestedTiltDegrees;
+        return e;
+    }
+    // The nearest allowed direction: the same azimuth about the view axis, at the greatest tilt.
+    const double ux = lateral > 0.0 ? x / lateral : 0.0, uy = lateral > 0.0 ? y / lateral : 1.0;
+    const double tilt = maxTilt / kDegrees;
+    e.direction =
+        glm::vec3(static_cast<float>(ux * std::sin(tilt)), static_cast<float>(uy * std::sin(tilt)),
+                  static_cast<float>(std::cos(tilt)));
+    if (maxTilt == 0.0) e.direction = glm::vec3(0.0f, 0.0f, 1.0f);
+    e.tiltDegrees = static_cast<float>(maxTilt);
+    e.limited = true;
+    return e;
 }
 
 }  // namespace penumbra::render

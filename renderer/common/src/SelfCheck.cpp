@@ -38,6 +38,7 @@ SelfCheckResult checkAgainstCpu(Renderer& candidate) {
         int interval;
         Camera camera;
         bool planes;
+        glm::vec3 light{0.0f, 0.0f, 1.0f};
     };
     const Case cases[] = {
         {"emission-absorption, uint8", VoxelFormat::UInt8, Shading::EmissionAbsorption, 1,
@@ -48,6 +49,10 @@ SelfCheckResult checkAgainstCpu(Renderer& candidate) {
          Shading::DirectionalOcclusion, 2, scenes::viewing(kDims, 120, 10, true), false},
         {"directional occlusion, float32, Δb = 1", VoxelFormat::Float32,
          Shading::DirectionalOcclusion, 1, scenes::viewing(kDims, 200, -25, false), false},
+        // A light from the upper left, 35° off the view axis: the tilted footprint's 8 taps.
+        {"directional occlusion, uint8, Δb = 1, tilted light", VoxelFormat::UInt8,
+         Shading::DirectionalOcclusion, 1, scenes::viewing(kDims, 60, 25, false), false,
+         glm::vec3(-0.4055f, 0.4055f, 0.8192f)},
     };
     CpuRenderer oracle(0);
     double largest = 0.0;
@@ -61,6 +66,7 @@ SelfCheckResult checkAgainstCpu(Renderer& candidate) {
         scene.params.shading = c.shading;
         scene.params.occlusionInterval = c.interval;
         scene.params.coneAngleDegrees = 35.0f;
+        scene.params.light = c.light;
         if (c.planes) scene.planes = {{0, 30.0f}, {1, 6.0f}, {2, 5.0f}};
         Image expected, actual;
         expected.resize(64, 48);

@@ -1,7 +1,8 @@
 // The backend self-check (SelfCheck.h) and the backend choice that rests on it (Backends.h). It
 // must accept what a correct device renders, including the texture units' 8-bit trilinear weights,
 // and reject renderers that get the algorithm wrong in ways a GPU-only bug could: occlusion
-// ignored, the interval or the cone angle mixed up, slice planes dropped, a colour off, a failure.
+// ignored, the interval or the cone angle mixed up, the light ignored or mirrored, slice planes
+// dropped, a colour off, a failure.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -58,7 +59,7 @@ TEST(SelfCheck, AcceptsTheCpuRendererWithOtherThreadsExactly) {
     CpuRenderer single(1);
     const SelfCheckResult r = checkAgainstCpu(single);
     EXPECT_TRUE(r.passed) << r.summary;
-    EXPECT_NE(r.summary.find("4 scenes match"), std::string::npos) << r.summary;
+    EXPECT_NE(r.summary.find("5 scenes match"), std::string::npos) << r.summary;
     EXPECT_NE(r.summary.find("largest difference 0.0000"), std::string::npos) << r.summary;
 }
 
@@ -93,6 +94,18 @@ TEST(SelfCheck, RejectsTheWrongConeAngle) {
     AlteredRenderer wider([](Scene& s) { s.params.coneAngleDegrees += 15.0f; });
     const SelfCheckResult r = checkAgainstCpu(wider);
     EXPECT_FALSE(r.passed) << r.summary;
+}
+
+// A device backend that keeps the headlight whatever light the scene asks for, or mirrors it.
+TEST(SelfCheck, RejectsTheLightIgnoredOrMirrored) {
+    AlteredRenderer headlight([](Scene& s) { s.params.light = glm::vec3(0.0f, 0.0f, 1.0f); });
+    SelfCheckResult r = checkAgainstCpu(headlight);
+    EXPECT_FALSE(r.passed);
+    EXPECT_NE(r.summary.find("tilted light"), std::string::npos) << r.summary;
+    AlteredRenderer mirrored([](Scene& s) { s.params.light.x = -s.params.light.x; });
+    r = checkAgainstCpu(mirrored);
+    EXPECT_FALSE(r.passed);
+    EXPECT_NE(r.summary.find("tilted light"), std::string::npos) << r.summary;
 }
 
 TEST(SelfCheck, RejectsSlicePlanesDropped) {
@@ -145,7 +158,7 @@ TEST(BackendChoice, AutoKeepsADeviceThatPasses) {
         Backend::Auto, std::make_unique<AlteredRenderer>(std::function<void(Scene&)>{}), "Test GPU",
         &chosen);
     EXPECT_EQ(renderer->name(), "altered");
-    EXPECT_NE(chosen.find("altered (Test GPU; self-check passed: 4 scenes match"),
+    EXPECT_NE(chosen.find("altered (Test GPU; self-check passed: 5 scenes match"),
               std::string::npos)
         << chosen;
 }

@@ -1283,7 +1283,9 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     if (image.width <= 0 || image.height <= 0)
         throw RenderError("render: resize the image before rendering");
     PreparedFrame prepared = prepareFrame(scene, image.width, image.height);
-    prepared.constants.occlusionStencil = occlusionStencil_ ? 1 : 0;
+    // The stencil where the frame allows it (not for a tilted light) and the peer does not ask
+    // for the 8 taps.
+    prepared.constants.occlusionStencil = occlusionStencil_ && prepared.constants.occlusionStencil;
     RenderStats stats;
     stats.backend = name();
     stats.width = image.width;

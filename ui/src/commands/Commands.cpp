@@ -32,4 +32,17 @@ bool EditRenderParamsCommand::mergeWith(const QUndoCommand* other) {
     return true;
 }
 
+EditLightCommand::EditLightCommand(SurveySession* session, ProjectLight before, ProjectLight after,
+                                   QString text, int gesture)
+    : session_(session), before_(before), after_(after), gesture_(gesture) {
+    setText(text);
+}
+
+bool EditLightCommand::mergeWith(const QUndoCommand* other) {
+    const auto* o = static_cast<const EditLightCommand*>(other);
+    if (gesture_ == 0 || o->gesture_ != gesture_) return false;
+    after_ = o->after_;
+    return true;
+}
+
 }  // namespace penumbra::ui

@@ -9,7 +9,7 @@
 
 namespace penumbra::ui {
 
-enum CommandId { kTransferFunctionEdit = 2, kRenderParamsEdit = 3 };
+enum CommandId { kTransferFunctionEdit = 2, kRenderParamsEdit = 3, kLightEdit = 4 };
 
 // A change of one horizon (picks, a track, hole filling, clearing, renaming): the whole horizon
 // before and after, so that undo restores it exactly.
@@ -78,6 +78,23 @@ class EditRenderParamsCommand : public QUndoCommand {
     SurveySession* session_;
     render::RenderParams before_, after_;
     int field_;
+    int gesture_;  // 0: never merges
+};
+
+// The 3D view's light (SurveySession::setLight): the edits of one gesture (a drag of the sun, the
+// steps of one spin box) merge into one entry.
+class EditLightCommand : public QUndoCommand {
+  public:
+    EditLightCommand(SurveySession* session, ProjectLight before, ProjectLight after, QString text,
+                     int gesture);
+    void undo() override { session_->setLight(before_); }
+    void redo() override { session_->setLight(after_); }
+    int id() const override { return kLightEdit; }
+    bool mergeWith(const QUndoCommand* other) override;
+
+  private:
+    SurveySession* session_;
+    ProjectLight before_, after_;
     int gesture_;  // 0: never merges
 };
 

@@ -7,9 +7,11 @@
 #include <QDoubleSpinBox>
 #include <QFontMetricsF>
 #include <QFormLayout>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPushButton>
 #include <QSpinBox>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -21,6 +23,7 @@
 
 #include "commands/Commands.h"
 #include "docks/DockBody.h"
+#include "docks/LightDial.h"
 
 namespace penumbra::ui {
 
@@ -97,6 +100,42 @@ void RenderParamsDock::setSession(SurveySession* session) {
     form->addRow(tr("Horizons through volume"), reveal_);
     form->addRow(tr("Z scale"), zScale_);
     form->addRow(planes_);
+
+    // The light (docs/renderer.md, "Light direction").
+    lightFrame_ = new QComboBox(body);
+    lightFrame_->setObjectName(QStringLiteral("lightFrame"));
+    lightFrame_->addItems({tr("Follows the view"), tr("Fixed to the survey")});
+    lightFrame_->setToolTip(
+        tr("Follows the view: the light keeps its place relative to the viewer (the centre is "
+           "the headlight). Fixed to the survey: a sun at a map azimuth and elevation, as on a "
+           "hill-shaded map, that stays put as the view turns."));
+    lightAzimuth_ = new QDoubleSpinBox(body);
+    lightAzimuth_->setObjectName(QStringLiteral("lightAzimuth"));
+    lightAzimuth_->setDecimals(1);
+    lightAzimuth_->setSuffix(QStringLiteral("°"));
+    lightAzimuth_->setWrapping(true);
+    lightElevation_ = new QDoubleSpinBox(body);
+    lightElevation_->setObjectName(QStringLiteral("lightElevation"));
+    lightElevation_->setDecimals(1);
+    lightElevation_->setRange(-90.0, 90.0);
+    lightElevation_->setSuffix(QStringLiteral("°"));
+    lightDial_ = new LightDial(body);
+    headlight_ = new QPushButton(tr("Headlight"), body);
+    headlight_->setObjectName(QStringLiteral("headlight"));
+    headlight_->setToolTip(tr("The light from the viewer, as the seed renders it"));
+    lightNote_ = new QLabel(body);
+    lightNote_->setObjectName(QStringLiteral("lightNote"));
+    lightNote_->setWordWrap(true);
+    auto* angles = new QHBoxLayout;
+    angles->addWidget(lightAzimuth_);
+    angles->addWidget(lightElevation_);
+    auto* dialRow = new QHBoxLayout;
+    dialRow->addWidget(lightDial_, 1);
+    dialRow->addWidget(headlight_, 0, Qt::AlignBottom);
+    form->addRow(tr("Light"), lightFrame_);
+    form->addRow(tr("Azimuth, elevation"), angles);
+    form->addRow(dialRow);
+    form->addRow(lightNote_);
     form->addRow(tr("Frame time"), timing_);
     setScrollingBody(this, body);
     for (QAbstractSpinBox* box : std::initializer_list<QAbstractSpinBox*>{
@@ -104,6 +143,36 @@ void RenderParamsDock::setSession(SurveySession* session) {
         box->setKeyboardTracking(false);
         connect(box, &QAbstractSpinBox::editingFinished, this, [this] { gestureField_ = 0; });
     }
+    for (QDoubleSpinBox* box : {lightAzimuth_, lightElevation_}) {
+        box->setKeyboardTracking(false);
+        connect(box, &QAbstractSpinBox::editingFinished, this, [this] { lightGesture_ = 0; });
+        connect(box, &QDoubleSpinBox::valueChanged, this, [this] {
+            if (syncing_) return;
+            if (lightGesture_ == 0) lightGesture_ = ++gesture_;
+            ProjectLight after = session_->light();
+            after.azimuthDegrees = lightAzimuth_->value();
+            after.elevationDegrees = lightElevation_->value();
+            if (after.frame == LightFrame::Survey && after.azimuthDegrees >= 360.0)
+                after.azimuthDegrees = 0.0;
+            changeLight(tr("Move the light"), after, lightGesture_);
+        });
+    }
+    connect(lightFrame_, &QComboBox::currentIndexChanged, this, [this](int index) {
+        // A survey sun starts where hill-shaded maps put it, north-west at 45°; the view's
+        // light starts as the headlight.
+        const ProjectLight after =
+            index == 1 ? ProjectLight{LightFrame::Survey, 315.0, 45.0} : ProjectLight{};
+        changeLight(tr("Change the light's frame"), after, 0);
+    });
+    connect(headlight_, &QPushButton::clicked, this,
+            [this] { changeLight(tr("Reset the light to the headlight"), ProjectLight{}, 0); });
+    connect(lightDial_, &LightDial::pressed, this, [this] { lightGesture_ = ++gesture_; });
+    connect(lightDial_, &LightDial::dragged, this, [this](const ProjectLight& light) {
+        changeLight(tr("Drag the light"), light, lightGesture_);
+    });
+    connect(lightDial_, &LightDial::released, this, [this] { lightGesture_ = 0; });
+    connect(session_, &SurveySession::lightChanged, this, &RenderParamsDock::syncLight);
+    connect(session_, &SurveySession::cameraChanged, this, &RenderParamsDock::syncLight);
 
     connect(shading_, &QComboBox::currentIndexChanged, this, [this](int index) {
         change(tr("Change shading"), 1, [index](render::RenderParams& p) {
@@ -146,6 +215,41 @@ void RenderParamsDock::setSession(SurveySession* session) {
     sync();
 }
 
+void RenderParamsDock::changeLight(const QString& text, const ProjectLight& after, int gesture) {
+    if (syncing_ || after == session_->light()) return;
+    undo_->push(new EditLightCommand(session_, session_->light(), after, text, gesture));
+}
+
+void RenderParamsDock::syncLight() {
+    if (!lightFrame_) return;
+    syncing_ = true;
+    const ProjectLight& l = session_->light();
+    const bool survey = l.frame == LightFrame::Survey;
+    lightFrame_->setCurrentIndex(survey ? 1 : 0);
+    lightAzimuth_->setRange(survey ? 0.0 : -180.0, survey ? 359.9 : 180.0);
+    lightAzimuth_->setToolTip(survey ? tr("Degrees clockwise from grid north")
+                                     : tr("Degrees to the right of the viewer's direction"));
+    lightElevation_->setToolTip(survey ? tr("Degrees above the horizontal")
+                                       : tr("Degrees above the viewer's direction"));
+    lightAzimuth_->setValue(l.azimuthDegrees);
+    lightElevation_->setValue(l.elevationDegrees);
+    lightDial_->setLight(l);
+    const render::RenderParams& p = session_->renderParams();
+    lightDial_->setMaxTiltDegrees(render::maxLightTiltDegrees(p.coneAngleDegrees));
+    headlight_->setEnabled(!l.headlight());
+    const render::EffectiveLight used = session_->effectiveLight();
+    lightNote_->setText(
+        !used.limited ? QString()
+        : used.requestedTiltDegrees > 90.0f
+            ? tr("Light behind the volume: using %1° from the view instead.")
+                  .arg(used.tiltDegrees, 0, 'f', 0)
+            : tr("Light %1° off the view, beyond the %2° the cone allows: using %2° instead.")
+                  .arg(used.requestedTiltDegrees, 0, 'f', 0)
+                  .arg(used.tiltDegrees, 0, 'f', 0));
+    lightNote_->setVisible(used.limited);
+    syncing_ = false;
+}
+
 void RenderParamsDock::change(const QString& text, int field,
                               const std::function<void(render::RenderParams&)>& apply) {
     if (syncing_) return;
@@ -170,6 +274,9 @@ void RenderParamsDock::sync() {
     reveal_->setValue(100.0 * p.surfaceReveal);
     zScale_->setValue(session_->verticalScale());
     planes_->setChecked(session_->slicePlanesShown());
+    syncing_ = false;
+    syncLight();  // the cone angle moves the light's limit
+    syncing_ = true;
     // Samples along the volume's diagonal (in world units: Z scaled), the longest ray, at the
     // step the last final frame took.
     const glm::ivec3 d = session_->volumeView().dims;

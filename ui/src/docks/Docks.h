@@ -14,6 +14,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QPushButton;
 class QDoubleSpinBox;
 class QLabel;
 class QSpinBox;
@@ -23,6 +24,8 @@ class QFontMetricsF;
 class QPainter;
 
 namespace penumbra::ui {
+
+class LightDial;
 
 // Shading (DO or EA), step Δt (and the samples per ray it gives), occlusion interval Δb, cone
 // angle θ, absorption and ambient intensity; every change is an undoable command and re-renders
@@ -43,6 +46,15 @@ class RenderParamsDock : public SessionDock {
     QDoubleSpinBox* ambient() const { return ambient_; }
     QDoubleSpinBox* horizonReveal() const { return reveal_; }
     QDoubleSpinBox* verticalScale() const { return zScale_; }
+    // The light: its frame (0: follows the view, 1: fixed to the survey), azimuth, elevation, the
+    // dial to drag the sun on, the reset to the headlight, and the note when the renderer uses
+    // another direction than the one set.
+    QComboBox* lightFrame() const { return lightFrame_; }
+    QDoubleSpinBox* lightAzimuth() const { return lightAzimuth_; }
+    QDoubleSpinBox* lightElevation() const { return lightElevation_; }
+    LightDial* lightDial() const { return lightDial_; }
+    QPushButton* headlight() const { return headlight_; }
+    QLabel* lightNote() const { return lightNote_; }
 
     // A frame on screen: its time, and the step it took (world units; a streamed survey's final
     // frame steps 2^L times the set step where its finest wanted level is L).
@@ -52,6 +64,8 @@ class RenderParamsDock : public SessionDock {
 
   private:
     void sync();
+    void syncLight();
+    void changeLight(const QString& text, const ProjectLight& after, int gesture);
     double worldStep() const;  // the step the renderer is given
     void change(const QString& text, int field,
                 const std::function<void(render::RenderParams&)>& apply);
@@ -68,6 +82,13 @@ class RenderParamsDock : public SessionDock {
     QDoubleSpinBox* reveal_;
     QDoubleSpinBox* zScale_;
     QCheckBox* planes_;
+    QComboBox* lightFrame_ = nullptr;
+    QDoubleSpinBox* lightAzimuth_ = nullptr;
+    QDoubleSpinBox* lightElevation_ = nullptr;
+    LightDial* lightDial_ = nullptr;
+    QPushButton* headlight_ = nullptr;
+    QLabel* lightNote_ = nullptr;
+    int lightGesture_ = 0;  // the drag or spin-box gesture in progress (0: none)
     QLabel* timing_ = nullptr;
     double interactiveMs_ = 0, finalMs_ = 0;
     int finalStepFactor_ = 1;  // the last final frame's step over the set one (2^level)

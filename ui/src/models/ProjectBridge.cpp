@@ -34,6 +34,7 @@ ProjectState captureProject(const ProjectState& base, const std::filesystem::pat
     s.view.render = fromRenderParams(session.renderParams());
     s.view.activeHorizon = session.activeHorizon();
     s.view.horizonColouring = session.horizonColouring();
+    s.view.light = session.light();
     s.view.windowGeometry = geometry.toBase64().toStdString();
     s.view.dockState = dockState.toBase64().toStdString();
     return s;
@@ -54,6 +55,7 @@ void applyProject(const ProjectState& state, SurveySession& session) {
     session.setIndex(SliceAxis::Time, state.view.slices[2]);
     session.setSlicePlanesShown(state.view.slicePlanesShown);
     session.setSectionDisplay(state.view.sections);
+    session.setLight(state.view.light);
     for (const ProjectHorizon& h : state.horizons) {
         SurveySession::HorizonEntry entry;
         entry.horizon = h.horizon;

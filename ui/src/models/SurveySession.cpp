@@ -204,6 +204,7 @@ ViewState SurveySession::viewState() const {
     v.render = fromRenderParams(params_);
     v.activeHorizon = activeHorizon_;
     v.horizonColouring = colouring_;
+    v.light = light_;
     return v;
 }
 
@@ -398,6 +399,17 @@ void SurveySession::setPickingEnabled(bool enabled) {
     if (picking_ == enabled) return;
     picking_ = enabled;
     emit pickingEnabledChanged(enabled);
+}
+
+void SurveySession::setLight(const ProjectLight& light) {
+    if (light_ == light) return;
+    light_ = light;
+    emit lightChanged();
+}
+
+render::EffectiveLight SurveySession::effectiveLight() const {
+    return render::effectiveLight(lightDirection(light_, camera_, view_, survey()),
+                                  params_.coneAngleDegrees);
 }
 
 void SurveySession::setHorizonColouring(HorizonColouring colouring) {

@@ -155,6 +155,7 @@ void View3D::setSession(SurveySession* session) {
     auto changed = [this] { requestRender(); };
     connect(session_, &SurveySession::transferFunctionChanged, this, changed);
     connect(session_, &SurveySession::renderParamsChanged, this, changed);
+    connect(session_, &SurveySession::lightChanged, this, changed);
     connect(session_, &SurveySession::cameraChanged, this, changed);
     connect(session_, &SurveySession::positionChanged, this, changed);
     connect(session_, &SurveySession::slicePlanesShownChanged, this, changed);
@@ -506,6 +507,22 @@ void View3D::drawOverlay(QPainter& painter) {
             painter.setPen(QPen(QColor(255, 220, 0), 1.5));
             painter.drawLine(q + QPointF(-6, 0), q + QPointF(6, 0));
             painter.drawLine(q + QPointF(0, -6), q + QPointF(0, 6));
+        }
+    }
+    // The renderer uses another light than the one set (docs/renderer.md, "Light direction").
+    if (session_->renderParams().shading == render::Shading::DirectionalOcclusion &&
+        !session_->light().headlight()) {
+        const render::EffectiveLight used = session_->effectiveLight();
+        if (used.limited) {
+            const QString note = used.requestedTiltDegrees > 90.0f
+                                     ? tr("light behind the volume: using %1° instead")
+                                           .arg(used.tiltDegrees, 0, 'f', 0)
+                                     : tr("light %1° off the view: using %2° instead")
+                                           .arg(used.requestedTiltDegrees, 0, 'f', 0)
+                                           .arg(used.tiltDegrees, 0, 'f', 0);
+            painter.setPen(QColor(255, 210, 120));
+            painter.drawText(QRectF(12, height() - 96, width() - 24, 20),
+                             Qt::AlignLeft | Qt::AlignVCenter, note);
         }
     }
     if (const auto north = northArrow(volume, camera)) {

@@ -122,6 +122,12 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
 
     const render::RenderParams& renderParams() const { return params_; }
     void setRenderParams(const render::RenderParams& params);
+    // Where the 3D view's light comes from (ProjectLight: fixed to the survey, or following the
+    // view; the headlight unless set), and the direction a frame uses for it now: the allowed
+    // direction nearest to it (effectiveLight), with its tilt and whether it had to be moved.
+    const ProjectLight& light() const { return light_; }
+    void setLight(const ProjectLight& light);  // emits lightChanged
+    render::EffectiveLight effectiveLight() const;
 
     const render::Camera& camera() const { return camera_; }
     void setCamera(const render::Camera& camera);
@@ -192,6 +198,7 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     void cursorChanged(QObject* source);
     void transferFunctionChanged();
     void renderParamsChanged();
+    void lightChanged();
     void cameraChanged();
     void slicePlanesShownChanged(bool shown);
     void sectionDisplayChanged();
@@ -240,6 +247,7 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     int activeHorizon_ = -1;
     bool picking_ = false;
     HorizonColouring colouring_ = HorizonColouring::ZValue;
+    ProjectLight light_;
     uint64_t revisionCounter_ = 0;
     uint64_t nextId_ = 1;
     uint64_t transferRevision_ = 1;

@@ -20,7 +20,7 @@ namespace penumbra {
 
 // The manifest's schema. Version 1 is the first project format (one volume, one transfer
 // function, no horizons, no layout); loading migrates it step by step to the current version.
-inline constexpr int kProjectSchemaVersion = 2;
+inline constexpr int kProjectSchemaVersion = 3;
 inline constexpr const char* kProjectExtension = ".penumbra";
 
 // A volume of the project. The path is stored relative to the project folder when the file lies
@@ -102,6 +102,22 @@ struct PENUMBRA_DATA_EXPORT SectionDisplay {
 enum class HorizonColouring { ZValue, Amplitude };
 PENUMBRA_DATA_EXPORT const char* toString(HorizonColouring colouring);
 
+// Where the 3D view's light comes from (docs/renderer.md, "Light direction"). Fixed to the
+// survey, as on a hill-shaded map: azimuth in degrees clockwise from grid north, elevation in
+// degrees above the horizontal. Or following the view: azimuth to the right of and elevation
+// above the viewer's direction, (0, 0) being the headlight.
+enum class LightFrame { View, Survey };
+PENUMBRA_DATA_EXPORT const char* toString(LightFrame frame);
+struct PENUMBRA_DATA_EXPORT ProjectLight {
+    LightFrame frame = LightFrame::View;
+    double azimuthDegrees = 0.0;    // survey: [0, 360); view: [−180, 180]
+    double elevationDegrees = 0.0;  // [−90, 90]
+    bool headlight() const {
+        return frame == LightFrame::View && azimuthDegrees == 0.0 && elevationDegrees == 0.0;
+    }
+    bool operator==(const ProjectLight&) const = default;
+};
+
 // How the survey is looked at, as the scene builder (modules/scene, buildScene) turns it into a
 // frame: the workspace's 3D view, `penumbra render --project` and a host's DoView alike. Plain
 // data, no Qt; the project file stores it under "view".
@@ -116,6 +132,7 @@ struct PENUMBRA_DATA_EXPORT ViewState {
     int activeTransferFunction = 0;
     int activeHorizon = -1;
     HorizonColouring horizonColouring = HorizonColouring::ZValue;
+    ProjectLight light;  // the headlight unless set
     bool operator==(const ViewState&) const = default;
 };
 

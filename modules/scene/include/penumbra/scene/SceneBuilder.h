@@ -62,6 +62,16 @@ PENUMBRA_DATA_EXPORT double sectionClip(const SectionDisplay& display, double pe
 // The survey volume placed in the 3D world at a Z scale (in memory or streamed).
 PENUMBRA_DATA_EXPORT render::VolumeView sceneVolume(const SceneSource& source,
                                                     double verticalScale);
+// The eye-space direction towards the light (RenderParams::light) of a view state's light, for
+// `camera` looking at `volume` of `survey`: a survey-fixed light is turned from map azimuth and
+// elevation into the world through the survey's IL/XL ↔ X/Y transform and the volume's placement
+// (so that azimuth 0 is grid north however the survey is rotated, elevation 90° straight up the
+// time axis), then into eye space; a view light is the offset from the viewer's direction. The
+// view's (0, 0) is exactly (0, 0, 1). Throws nothing (a degenerate survey transform: straight up).
+PENUMBRA_DATA_EXPORT glm::vec3 lightDirection(const ProjectLight& light,
+                                              const render::Camera& camera,
+                                              const render::VolumeView& volume,
+                                              const Survey& survey);
 // The render parameters of a view state; `base` gives what the project does not store (quality,
 // background).
 PENUMBRA_DATA_EXPORT render::RenderParams sceneParams(const ViewState& view,

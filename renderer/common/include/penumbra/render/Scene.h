@@ -76,6 +76,12 @@ struct PENUMBRA_RENDER_EXPORT RenderParams {
     // plain composite. A display aid for interpretation, not part of the light transport.
     float surfaceReveal = 0.0f;
     bool earlyTermination = true;  // stop compositing at accumulated α ≥ 0.99
+    // The direction towards the light in eye space (the camera looks along −z): (0, 0, 1) is the
+    // headlight of the seed, any length. The occlusion cone's axis is tilted to it
+    // (docs/renderer.md, "Light direction"); a direction the cone cannot take (behind the volume,
+    // or tilted so far that the cone would reach the slices' plane) is replaced by the nearest
+    // allowed one (effectiveLight). Not finite or zero: the frame is refused.
+    glm::vec3 light{0.0f, 0.0f, 1.0f};
     Quality quality = Quality::Final;
     glm::vec3 background{0.0f, 0.0f, 0.0f};
 
@@ -83,6 +89,22 @@ struct PENUMBRA_RENDER_EXPORT RenderParams {
     RenderParams atQuality(Quality q) const;
     float resolutionScale() const { return quality == Quality::Interactive ? 0.5f : 1.0f; }
 };
+
+// The light direction a frame uses for a requested one: the unit vector itself where the cone
+// (half-angle θ) tilted to it stays in front of the slices, i.e. its tilt from the view axis is
+// at most kMaxLightTilt(θ) = max(0°, 85° − θ); otherwise the allowed direction nearest to it, of
+// the same azimuth about the view axis at that greatest tilt (straight behind the viewer's axis:
+// tilted towards screen up). Throws RenderError where `light` is not finite or is zero.
+struct PENUMBRA_RENDER_EXPORT EffectiveLight {
+    glm::vec3 direction{0.0f, 0.0f, 1.0f};  // unit, eye space
+    float tiltDegrees = 0.0f;               // the angle between direction and the view axis +z
+    float requestedTiltDegrees = 0.0f;      // the same of the light asked for (up to 180°)
+    bool limited = false;                   // direction is not the one asked for
+    bool headlight() const { return direction.x == 0.0f && direction.y == 0.0f; }
+};
+PENUMBRA_RENDER_EXPORT float maxLightTiltDegrees(float coneAngleDegrees);
+PENUMBRA_RENDER_EXPORT EffectiveLight effectiveLight(const glm::vec3& light,
+                                                     float coneAngleDegrees);
 
 // An opaque plane through the volume, perpendicular to a storage axis (0, 1, 2) at a voxel
 // coordinate: the current inline, crossline and time slice of the 3D view. Rays stop at the

@@ -115,5 +115,10 @@ std::vector<IntervalRange> grownTileActivity(const std::vector<IntervalRange>& f
 // Eye-space offsets of the occlusion taps for a disk of radius r: 8 taps at angles k·45°, on the
 // ring of radius r/√2 that halves the disk's area (each tap stands for an equal share of it).
 void occlusionTapOffsets(float radius, float* tapX, float* tapY);
+// The same for a light tilted to the unit eye-space direction `light` (effectiveLight, not the
+// headlight): the ring's taps under the affine map of the ellipse, about the axis point
+// intervalLength · (ℓ_x, ℓ_y)/ℓ_z, with intervalLength = Δb·Δt (docs/renderer.md).
+void tiltedOcclusionTapOffsets(float radius, float intervalLength, const glm::vec3& light,
+                               float* tapX, float* tapY);
 
 }  // namespace penumbra::render
