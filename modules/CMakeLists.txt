@@ -27,6 +27,8 @@ foreach(lib IN LISTS _data_libs)
 endforeach()
 target_link_options(penumbra_data PRIVATE "LINKER:--whole-archive" ${_whole} "LINKER:--no-whole-archive")
 add_dependencies(penumbra_data ${_data_libs})
+# Link options are no dependencies: relink whenever an archive changes.
+set_property(TARGET penumbra_data APPEND PROPERTY LINK_DEPENDS ${_whole})
 # Again as plain archives, for what they link in turn (HDF5, segyio, PROJ, GeographicLib, zlib,
 # OpenImageIO, Qt Core for the demo survey's folder).
 target_link_libraries(penumbra_data PUBLIC Penumbra::Render glm::glm nlohmann_json::nlohmann_json

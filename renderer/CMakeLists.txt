@@ -50,13 +50,20 @@ penumbra_target_defaults(penumbra_renderer_common)
 
 add_library(penumbra_renderer_cpu STATIC
   cpu/src/CpuRenderer.cpp
+  cpu/src/FrameRenderers.cpp
+  cpu/src/frame/FrameRenderer.h
+  cpu/src/frame/RaySetup.h
+  cpu/src/frame/MarchComposite.h
+  cpu/src/frame/OcclusionWindows.h
+  cpu/src/frame/StripScheduler.h
   cpu/src/OcclusionKernels.cpp
   cpu/src/OcclusionKernelsAvx2.cpp)
 # AVX2 for the vectorised occlusion update only, chosen at run time; no FMA (it would change the
 # rounding, and the CPU result must not depend on the machine's instruction set).
 set_source_files_properties(cpu/src/OcclusionKernelsAvx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
 add_library(Penumbra::renderer_cpu ALIAS penumbra_renderer_cpu)
-target_include_directories(penumbra_renderer_cpu PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpu/include>)
+target_include_directories(penumbra_renderer_cpu PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpu/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src)
 target_link_libraries(penumbra_renderer_cpu PUBLIC Penumbra::renderer_common Threads::Threads)
 penumbra_target_defaults(penumbra_renderer_cpu)
 # The hot loops benefit from -O3 (vectorisation) in every build type but Debug.
@@ -94,6 +101,10 @@ target_link_options(penumbra_render PRIVATE "LINKER:--whole-archive"
   $<TARGET_FILE:penumbra_renderer_common> $<TARGET_FILE:penumbra_renderer_cpu>
   $<TARGET_FILE:penumbra_renderer> "LINKER:--no-whole-archive")
 add_dependencies(penumbra_render penumbra_renderer_common penumbra_renderer_cpu penumbra_renderer)
+# Link options are no dependencies: relink whenever an archive changes.
+set_property(TARGET penumbra_render APPEND PROPERTY LINK_DEPENDS
+  $<TARGET_FILE:penumbra_renderer_common> $<TARGET_FILE:penumbra_renderer_cpu>
+  $<TARGET_FILE:penumbra_renderer>)
 target_link_libraries(penumbra_render PUBLIC glm::glm PRIVATE Threads::Threads)
 if(TARGET penumbra_renderer_cuda)
   target_link_libraries(penumbra_render PRIVATE penumbra_renderer_cuda)
@@ -123,6 +134,17 @@ install(DIRECTORY common/include/penumbra ${CMAKE_CURRENT_BINARY_DIR}/generated/
 install(EXPORT PenumbraRenderTargets NAMESPACE Penumbra:: COMPONENT development
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Penumbra)
 
+# The CPU renderer with the GPU's 8-bit trilinear weights, for the tests that explain the CPU–GPU
+# difference only (renderer/cpu/tests/Fixed8Renderer.h): the product carries the exact weights.
+if(PENUMBRA_RENDERER_STANDALONE OR PENUMBRA_BUILD_TESTS)
+  add_library(penumbra_renderer_fixed8 STATIC cpu/tests/Fixed8Renderer.cpp cpu/tests/Fixed8Renderer.h)
+  add_library(Penumbra::renderer_fixed8 ALIAS penumbra_renderer_fixed8)
+  target_include_directories(penumbra_renderer_fixed8 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpu/tests
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpu/src)
+  target_link_libraries(penumbra_renderer_fixed8 PUBLIC Penumbra::renderer_cpu)
+  penumbra_target_defaults(penumbra_renderer_fixed8)
+endif()
+
 if(PENUMBRA_RENDERER_STANDALONE)
   add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../tests/gpu ${CMAKE_BINARY_DIR}/tests-gpu)
 elseif(PENUMBRA_BUILD_TESTS)
@@ -143,7 +165,7 @@ elseif(PENUMBRA_BUILD_TESTS)
     common/tests/test_selfcheck.cpp
     common/tests/test_fused_multiply_add.cpp
     common/tests/FusedRaySetup.cpp
-    LABEL render LIBS Penumbra::renderer)
+    LABEL render LIBS Penumbra::renderer Penumbra::renderer_fixed8)
   # The ray setup as a compiler that fuses multiply-adds builds it (nvcc's default), on x86-64.
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     set_source_files_properties(common/tests/FusedRaySetup.cpp

@@ -139,6 +139,8 @@ foreach(lib IN LISTS _widgets_libs)
 endforeach()
 target_link_options(penumbra_widgets PRIVATE "LINKER:--whole-archive" ${_whole} "LINKER:--no-whole-archive")
 add_dependencies(penumbra_widgets ${_widgets_libs})
+# Link options are no dependencies: relink whenever an archive changes.
+set_property(TARGET penumbra_widgets APPEND PROPERTY LINK_DEPENDS ${_whole})
 target_link_libraries(penumbra_widgets PUBLIC Penumbra::Data Qt6::Widgets Qt6::OpenGLWidgets
   PRIVATE ${_widgets_libs})
 target_include_directories(penumbra_widgets PUBLIC

@@ -14,7 +14,7 @@ target_compile_options(gpu_schedule_peers PRIVATE
 penumbra_target_defaults(gpu_schedule_peers)
 
 add_executable(gpu_parity gpu_parity.cpp)
-target_link_libraries(gpu_parity PRIVATE Penumbra::renderer gpu_schedule_peers)
+target_link_libraries(gpu_parity PRIVATE Penumbra::renderer Penumbra::renderer_fixed8 gpu_schedule_peers)
 penumbra_target_defaults(gpu_parity)
 add_test(NAME gpu_parity COMMAND gpu_parity)
 set_tests_properties(gpu_parity PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOUT 600)
@@ -65,7 +65,8 @@ set_tests_properties(gpu_errors PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 TIMEOU
 # workspace library, so that it needs Qt Widgets, OpenGL and xcb but not VTK.
 if(TARGET Penumbra::ui_view3d)
   add_executable(gpu_view3d gpu_view3d.cpp)
-  target_link_libraries(gpu_view3d PRIVATE Penumbra::ui_view3d Penumbra::scene Penumbra::renderer)
+  target_link_libraries(gpu_view3d PRIVATE Penumbra::ui_view3d Penumbra::scene Penumbra::renderer
+                        Penumbra::renderer_fixed8)
   target_link_options(gpu_view3d PRIVATE LINKER:--as-needed)
   penumbra_target_defaults(gpu_view3d)
   add_test(NAME gpu_view3d COMMAND gpu_view3d)

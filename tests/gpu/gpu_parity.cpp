@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "DeviceToRun.h"
+#include "Fixed8Renderer.h"
 #include "GpuScenes.h"
 #include "SchedulePeers.h"
 #include "penumbra/render/Backends.h"
@@ -73,8 +74,9 @@ int main() {
     double worstStencil = 0.0;
     int batchedRuns = 0, tilesRuns = 0;
     int schemeMismatches = 0, schemeChecks = 0;
-    CpuRenderer exact(0), rounded(0, CpuRenderer::Weights::Fixed8Round),
-        truncated(0, CpuRenderer::Weights::Fixed8Truncate);
+    CpuRenderer exact(0);
+    test::Fixed8Renderer rounded(CpuRenderer::Weights::Fixed8Round),
+        truncated(CpuRenderer::Weights::Fixed8Truncate);
     const double maxTolerance = kParityMaxDifference, meanTolerance = kParityMeanDifference;
     int failures = 0, cases = 0;
     double worstMax = 0.0, worstMean = 0.0;

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "Fixed8Renderer.h"
 #include "penumbra/render/Backends.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/ImageDifference.h"
@@ -159,7 +160,8 @@ void describeOutliers(const QImage& shown, const std::vector<uint8_t>& oracle8,
     // comparison): near it where the exact oracle is far, the cause is the weights.
     render::Image fixed8Image;
     fixed8Image.resize(w, h);
-    render::CpuRenderer(0, render::CpuRenderer::Weights::Fixed8Round).render(scene, fixed8Image);
+    render::test::Fixed8Renderer(render::CpuRenderer::Weights::Fixed8Round)
+        .render(scene, fixed8Image);
     const std::vector<uint8_t> fixed8 = fixed8Image.toRgba8(scene.params.background);
     for (const auto& [diff, index] : outliers) {
         const int x = index % w, y = index / w;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "Fixed8Renderer.h"
 #include "penumbra/render/Backends.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/SelfCheck.h"
@@ -25,12 +26,14 @@ class AlteredRenderer final : public Renderer {
                     CpuRenderer::Weights weights = CpuRenderer::Weights::Exact)
         : alterScene_(std::move(alterScene)),
           alterImage_(std::move(alterImage)),
-          cpu_(1, weights) {}
+          cpu_(weights == CpuRenderer::Weights::Exact
+                   ? std::make_unique<CpuRenderer>(1)
+                   : std::make_unique<test::Fixed8Renderer>(weights, 1)) {}
     std::string name() const override { return "altered"; }
     RenderStats render(const Scene& scene, Image& image) override {
         Scene altered = scene;
         if (alterScene_) alterScene_(altered);
-        RenderStats stats = cpu_.render(altered, image);
+        RenderStats stats = cpu_->render(altered, image);
         if (alterImage_) alterImage_(image);
         return stats;
     }
@@ -38,7 +41,7 @@ class AlteredRenderer final : public Renderer {
   private:
     std::function<void(Scene&)> alterScene_;
     std::function<void(Image&)> alterImage_;
-    CpuRenderer cpu_;
+    std::unique_ptr<CpuRenderer> cpu_;
 };
 
 class FailingRenderer final : public Renderer {

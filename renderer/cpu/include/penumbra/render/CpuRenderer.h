@@ -12,6 +12,7 @@ namespace penumbra::render {
 namespace cpu {
 struct BlockedVolume;
 struct FrameStorage;
+struct FrameJob;
 }  // namespace cpu
 
 // The CPU backend: the definition of the algorithm, the fallback without CUDA and the oracle the
@@ -19,15 +20,15 @@ struct FrameStorage;
 // strip waiting only for the one above it, so that every update still reads a complete previous
 // buffer where it reads it (docs/renderer.md). Results do not depend on the number of threads.
 // A renderer keeps its last frame's per-pixel state for the next one; one frame at a time.
-class CpuRenderer final : public Renderer {
+class CpuRenderer : public Renderer {
   public:
-    // How trilinear weights are computed. Exact: float. The emulations quantise each weight to
-    // 8 fractional bits as CUDA's texture units do (CUDA C++ Programming Guide, "Linear
-    // Filtering"), rounding down or to nearest; they exist to explain the CPU–GPU difference.
+    // How trilinear weights are computed. Exact, in float, is the renderer's. The emulations
+    // quantise each weight to 8 fractional bits as CUDA's texture units do (CUDA C++ Programming
+    // Guide, "Linear Filtering"), rounding down or to nearest; they exist only to explain the
+    // CPU–GPU difference, so they are built with the tests (renderer/cpu/tests/Fixed8Renderer.h).
     enum class Weights { Exact, Fixed8Truncate, Fixed8Round };
 
-    explicit CpuRenderer(int threads = 0,
-                         Weights weights = Weights::Exact);  // 0: all hardware threads
+    explicit CpuRenderer(int threads = 0);  // 0: all hardware threads
 
     std::string name() const override { return "cpu"; }
     bool rendersBricks() const override { return true; }
@@ -70,6 +71,12 @@ class CpuRenderer final : public Renderer {
     static constexpr std::size_t kCoarseLevelMaxVoxels = std::size_t{1} << 28;
     static constexpr std::size_t kBlockedCopyMaxVoxels = std::size_t{1} << 28;
 
+  protected:
+    // One frame by the frame renderer of the scene's voxel type and these weights: the exact ones
+    // here; a test renderer derives the 8-bit ones.
+    virtual Weights weights() const { return Weights::Exact; }
+    virtual std::vector<float>* renderFrame(const cpu::FrameJob& job, bool uint8);
+
   private:
     struct VolumeKey;
     struct CoarseLevel;
@@ -79,7 +86,6 @@ class CpuRenderer final : public Renderer {
     // null where the vector march cannot read one.
     const cpu::BlockedVolume* blockedCopyFor(const VolumeView& v, int slot);
     int threads_;
-    Weights weights_;
     bool vectorised_ = true;
     bool occlusionStencil_ = true;
     bool coarseLevelOn_ = true;
