@@ -16,19 +16,9 @@ add_subdirectory(scene)
 # whole; the application links them as static libraries.
 set(_data_libs penumbra_core penumbra_volume penumbra_survey penumbra_store penumbra_seismic
   penumbra_horizons penumbra_synthetic penumbra_tf penumbra_project penumbra_scene)
-foreach(lib IN LISTS _data_libs)
-  set_target_properties(${lib} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-endforeach()
 add_library(penumbra_data SHARED data/DataLibrary.cpp)
 add_library(Penumbra::Data ALIAS penumbra_data)
-set(_whole "")
-foreach(lib IN LISTS _data_libs)
-  list(APPEND _whole $<TARGET_FILE:${lib}>)
-endforeach()
-target_link_options(penumbra_data PRIVATE "LINKER:--whole-archive" ${_whole} "LINKER:--no-whole-archive")
-add_dependencies(penumbra_data ${_data_libs})
-# Link options are no dependencies: relink whenever an archive changes.
-set_property(TARGET penumbra_data APPEND PROPERTY LINK_DEPENDS ${_whole})
+penumbra_link_archives_whole(penumbra_data ${_data_libs})
 # Again as plain archives, for what they link in turn (HDF5, segyio, PROJ, GeographicLib, zlib,
 # OpenImageIO, Qt Core for the demo survey's folder).
 target_link_libraries(penumbra_data PUBLIC Penumbra::Render glm::glm nlohmann_json::nlohmann_json

@@ -86,25 +86,14 @@ penumbra_target_defaults(penumbra_renderer)
 # Penumbra::Render, the SDK's renderer (docs/sdk.md): the libraries above as one shared object
 # with only the public API (PENUMBRA_RENDER_EXPORT) visible, and no Qt. The application links the
 # static libraries; hosts link this.
-foreach(lib penumbra_renderer_common penumbra_renderer_cpu penumbra_renderer)
-  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-endforeach()
 if(TARGET penumbra_renderer_cuda)
   set_target_properties(penumbra_renderer_cuda PROPERTIES POSITION_INDEPENDENT_CODE ON
     CXX_VISIBILITY_PRESET hidden CUDA_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 endif()
 add_library(penumbra_render SHARED common/src/RenderLibrary.cpp)
 add_library(Penumbra::Render ALIAS penumbra_render)
-# Whole archives, so that every exported function is in it, not only what the backends reach.
-target_link_options(penumbra_render PRIVATE "LINKER:--whole-archive"
-  $<TARGET_FILE:penumbra_renderer_common> $<TARGET_FILE:penumbra_renderer_cpu>
-  $<TARGET_FILE:penumbra_renderer> "LINKER:--no-whole-archive")
-add_dependencies(penumbra_render penumbra_renderer_common penumbra_renderer_cpu penumbra_renderer)
-# Link options are no dependencies: relink whenever an archive changes.
-set_property(TARGET penumbra_render APPEND PROPERTY LINK_DEPENDS
-  $<TARGET_FILE:penumbra_renderer_common> $<TARGET_FILE:penumbra_renderer_cpu>
-  $<TARGET_FILE:penumbra_renderer>)
+penumbra_link_archives_whole(penumbra_render penumbra_renderer_common penumbra_renderer_cpu
+  penumbra_renderer)
 target_link_libraries(penumbra_render PUBLIC glm::glm PRIVATE Threads::Threads)
 if(TARGET penumbra_renderer_cuda)
   target_link_libraries(penumbra_render PRIVATE penumbra_renderer_cuda)

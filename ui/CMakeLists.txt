@@ -129,18 +129,7 @@ penumbra_add_qt_test(ui_jobs tests/test_jobs.cpp LIBS Penumbra::ui_models)
 # for the exported API. What they link in turn (the modules, the renderer, VTK, PROJ) comes as
 # plain archives; Penumbra::Data and Render are its public dependencies.
 set(_widgets_libs penumbra_ui_models penumbra_ui_view3d penumbra_ui)
-foreach(lib IN LISTS _widgets_libs)
-  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON)
-endforeach()
-set(_whole "")
-foreach(lib IN LISTS _widgets_libs)
-  list(APPEND _whole $<TARGET_FILE:${lib}>)
-endforeach()
-target_link_options(penumbra_widgets PRIVATE "LINKER:--whole-archive" ${_whole} "LINKER:--no-whole-archive")
-add_dependencies(penumbra_widgets ${_widgets_libs})
-# Link options are no dependencies: relink whenever an archive changes.
-set_property(TARGET penumbra_widgets APPEND PROPERTY LINK_DEPENDS ${_whole})
+penumbra_link_archives_whole(penumbra_widgets ${_widgets_libs})
 target_link_libraries(penumbra_widgets PUBLIC Penumbra::Data Qt6::Widgets Qt6::OpenGLWidgets
   PRIVATE ${_widgets_libs})
 target_include_directories(penumbra_widgets PUBLIC

@@ -24,6 +24,23 @@ function(penumbra_target_defaults target)
   endif()
 endfunction()
 
+# Links the static libraries `archives` whole into the shared library `target` (the SDK's
+# libraries: every exported function is in it, not only what its own code reaches), after
+# compiling them position-independent with hidden visibility, so that only their
+# PENUMBRA_*_EXPORT API is visible. Link options are no dependencies, so the archives are also
+# LINK_DEPENDS: the library relinks whenever one changes.
+function(penumbra_link_archives_whole target)
+  set(files "")
+  foreach(lib IN LISTS ARGN)
+    set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+      VISIBILITY_INLINES_HIDDEN ON)
+    list(APPEND files $<TARGET_FILE:${lib}>)
+  endforeach()
+  target_link_options(${target} PRIVATE "LINKER:--whole-archive" ${files} "LINKER:--no-whole-archive")
+  add_dependencies(${target} ${ARGN})
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${files})
+endfunction()
+
 # Enables CUDA only where nvcc exists, so that the project also builds on machines without it.
 macro(penumbra_enable_cuda)
   set(PENUMBRA_HAVE_CUDA OFF)

@@ -80,6 +80,29 @@ int main() {
     const double maxTolerance = kParityMaxDifference, meanTolerance = kParityMeanDifference;
     int failures = 0, cases = 0;
     double worstMax = 0.0, worstMean = 0.0;
+    // The other barrier schemes must give the graph scheme's image bit for bit: the per-pixel
+    // code is the same.
+    auto compareSchemes = [&](const Scene& scene, const Image& graph, const char* format,
+                              int interval, const char* view) {
+        for (const OtherScheme& o : otherSchemes) {
+            Image other;
+            other.resize(graph.width, graph.height);
+            try {
+                o.renderer->render(scene, other);
+            } catch (const RenderError& e) {
+                std::printf("%s scheme failed: %s\n", o.name, e.what());
+            }
+            ++schemeChecks;
+            batchedRuns +=
+                o.renderer == &batched && batched.lastScheme() == PeerRenderer::Scheme::Batched;
+            tilesRuns += o.renderer == &tiles && tiles.lastScheme() == PeerRenderer::Scheme::Tiles;
+            if (other.pixels != graph.pixels) {
+                ++schemeMismatches;
+                std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name, format, interval,
+                            view);
+            }
+        }
+    };
     std::printf("%-7s %-3s %-2s %-22s | %-36s | %-10s | %s\n", "volume", "sh", "db", "camera",
                 "max |cuda-cpu| r g b a", "mean(rgb)", "vs fixed8 round/trunc (max rgb)");
     struct View {
@@ -128,27 +151,8 @@ int main() {
                                         largest, format == 0 ? "uint8" : "float32", interval,
                                         v.name);
                         }
-                        // The other barrier schemes must give the graph scheme's image bit for
-                        // bit: the per-pixel code is the same.
-                        for (const OtherScheme& o : otherSchemes) {
-                            Image other;
-                            other.resize(192, 144);
-                            try {
-                                o.renderer->render(scene, other);
-                            } catch (const RenderError& e) {
-                                std::printf("%s scheme failed: %s\n", o.name, e.what());
-                            }
-                            ++schemeChecks;
-                            batchedRuns += o.renderer == &batched &&
-                                           batched.lastScheme() == PeerRenderer::Scheme::Batched;
-                            tilesRuns += o.renderer == &tiles &&
-                                         tiles.lastScheme() == PeerRenderer::Scheme::Tiles;
-                            if (other.pixels != gpu.pixels) {
-                                ++schemeMismatches;
-                                std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name,
-                                            format == 0 ? "uint8" : "float32", interval, v.name);
-                            }
-                        }
+                        compareSchemes(scene, gpu, format == 0 ? "uint8" : "float32", interval,
+                                       v.name);
                     }
                     exact.render(scene, cpu);
                     rounded.render(scene, cpuRound);
@@ -201,21 +205,7 @@ int main() {
                 cpu.resize(192, 144);
                 cuda.render(scene, gpu);
                 exact.render(scene, cpu);
-                for (const OtherScheme& o : otherSchemes) {
-                    Image other;
-                    other.resize(192, 144);
-                    try {
-                        o.renderer->render(scene, other);
-                    } catch (const RenderError& e) {
-                        std::printf("%s scheme failed: %s\n", o.name, e.what());
-                    }
-                    ++schemeChecks;
-                    if (other.pixels != gpu.pixels) {
-                        ++schemeMismatches;
-                        std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name,
-                                    format == 0 ? "uint8" : "float32", interval, l.name);
-                    }
-                }
+                compareSchemes(scene, gpu, format == 0 ? "uint8" : "float32", interval, l.name);
                 const ChannelDifference d = compareImages(gpu.pixels, cpu.pixels);
                 const bool ok = withinParityTolerance(d);
                 failures += !ok;

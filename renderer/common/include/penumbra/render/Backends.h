@@ -17,9 +17,11 @@ PENUMBRA_RENDER_EXPORT Backend parseBackend(const std::string& name);
 // Whether the CUDA backend was built and a CUDA device is usable now. `detail` receives the
 // device's name or why none is usable ("built without CUDA", "no CUDA device", the driver's
 // message...). A missing device is not an error.
+// Throws nothing.
 PENUMBRA_RENDER_EXPORT bool cudaBackendAvailable(std::string* detail = nullptr);
 
-// "CUDA runtime 13.0, driver 13.0" or why there is none (for About boxes and logs).
+// "CUDA runtime 13.0, driver 13.0" or why there is none (for About boxes and logs). Throws
+// nothing.
 PENUMBRA_RENDER_EXPORT std::string cudaVersions();
 
 // A device backend that createRenderer may use: whether it is usable now, and how to make its
@@ -42,7 +44,8 @@ PENUMBRA_RENDER_EXPORT std::unique_ptr<Renderer> createRenderer(
 // Takes a device renderer into use only after checkAgainstCpu. Auto keeps it if it passes and
 // otherwise falls back to the CPU renderer, saying why in `chosen`; Cuda, asked for by name, keeps
 // it either way, with a failure in `chosen` as a warning. createRenderer calls this with the CUDA
-// renderer; the tests call it with deliberately wrong ones.
+// renderer; the tests call it with deliberately wrong ones. Throws nothing (a failing device
+// renderer is reported in `chosen`).
 PENUMBRA_RENDER_EXPORT std::unique_ptr<Renderer> adoptCheckedRenderer(
     Backend requested, std::unique_ptr<Renderer> device, const std::string& deviceDetail,
     std::string* chosen, int cpuThreads = 0);

@@ -6,7 +6,8 @@
 namespace penumbra::render {
 
 // An orbit camera around a target: azimuth and elevation in degrees, distance in world units,
-// perspective (vertical field of view) or orthographic (visible height). World +Y is up.
+// perspective (vertical field of view) or orthographic (visible height). World +Y is up. No
+// method throws.
 class PENUMBRA_RENDER_EXPORT Camera {
   public:
     glm::vec3 target{0.0f};

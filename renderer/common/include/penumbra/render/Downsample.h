@@ -17,6 +17,7 @@ struct PENUMBRA_RENDER_EXPORT DownsampledVolume {
     VolumeView view;
 };
 
+// Throws RenderError for a factor below 1 or a volume without voxels in memory.
 PENUMBRA_RENDER_EXPORT DownsampledVolume downsampleVolume(const VolumeView& volume, int factor);
 
 // Every other voxel along storage axes 1 and 2 and every voxel along axis 0: voxel (x, j, k) of

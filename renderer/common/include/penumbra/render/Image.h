@@ -9,7 +9,7 @@
 namespace penumbra::render {
 
 // The renderer's output: accumulated colour (premultiplied) and alpha per pixel, float, row 0 at
-// the top. toRgba8 composites it over a background.
+// the top. toRgba8 composites it over a background. Nothing here throws (but std::bad_alloc).
 struct PENUMBRA_RENDER_EXPORT Image {
     int width = 0;
     int height = 0;

@@ -26,10 +26,17 @@ struct PENUMBRA_RENDER_EXPORT RenderStats {
 class DeviceImageRendering;
 
 // Renders a scene into an image of the image's current size (resize it first).
+/// Every method but render throws nothing.
 class PENUMBRA_RENDER_EXPORT Renderer {
   public:
     virtual ~Renderer() = default;
     virtual std::string name() const = 0;
+    /// Renders `scene` into `image` (resized first). Throws RenderError for what prevents the
+    /// frame, with a readable message: an image of no size, a scene that breaks the definition
+    /// (no volume, a transfer table of the wrong size, a step, interval, cone angle or light out
+    /// of range or not finite, too many planes or surfaces), streamed bricks for a renderer that
+    /// does not render them, or a device failure; VolumeTooLargeError where the volume does not
+    /// fit in device memory. A cancelled frame is no error (stats.cancelled).
     virtual RenderStats render(const Scene& scene, Image& image) = 0;
 
     // The optional capability of keeping frames in device memory and handing them to GL without
