@@ -199,6 +199,23 @@ class ViewControlsTest : public QObject {
         QVERIFY(test::waitForFinalFrame(view, view->framesShown()));
         QCOMPARE(view->frame(), headlit);
 
+        // On the survey's compass the dial knows which suns this view takes as they are: some,
+        // not all (the view looks down at 40°; a sun low behind the viewer is too far off).
+        int allowed = 0, moved = 0;
+        for (double a = 5.0; a < 360.0; a += 10.0)
+            for (double e = 5.0; e < 90.0; e += 10.0) {
+                const ProjectLight sun{LightFrame::Survey, a, e};
+                const bool takes = dial->allowed(sun);
+                QCOMPARE(takes, !render::effectiveLight(
+                                     lightDirection(sun, session->camera(), session->volumeView(),
+                                                    session->survey()),
+                                     session->renderParams().coneAngleDegrees)
+                                     .limited);
+                (takes ? allowed : moved) += 1;
+            }
+        QVERIFY2(allowed > 0 && moved > 0,
+                 qPrintable(QStringLiteral("%1 / %2").arg(allowed).arg(moved)));
+
         // A light from behind: the renderer tilts it to the limit and the dock says so.
         session->setLight({LightFrame::View, 160.0, 0.0});
         QVERIFY(dock->lightNote()->isVisible());

@@ -120,6 +120,12 @@ void RenderParamsDock::setSession(SurveySession* session) {
     lightElevation_->setRange(-90.0, 90.0);
     lightElevation_->setSuffix(QStringLiteral("°"));
     lightDial_ = new LightDial(body);
+    lightDial_->setAllowed([this](const ProjectLight& light) {
+        return !render::effectiveLight(lightDirection(light, session_->camera(),
+                                                      session_->volumeView(), session_->survey()),
+                                       session_->renderParams().coneAngleDegrees)
+                    .limited;
+    });
     headlight_ = new QPushButton(tr("Headlight"), body);
     headlight_->setObjectName(QStringLiteral("headlight"));
     headlight_->setToolTip(tr("The light from the viewer, as the seed renders it"));
@@ -234,6 +240,7 @@ void RenderParamsDock::syncLight() {
     lightAzimuth_->setValue(l.azimuthDegrees);
     lightElevation_->setValue(l.elevationDegrees);
     lightDial_->setLight(l);
+    lightDial_->update();  // the camera or the cone angle moves the shaded suns
     const render::RenderParams& p = session_->renderParams();
     lightDial_->setMaxTiltDegrees(render::maxLightTiltDegrees(p.coneAngleDegrees));
     headlight_->setEnabled(!l.headlight());

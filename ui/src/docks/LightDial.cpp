@@ -2,6 +2,7 @@
 
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPainterPath>
 
 #include <algorithm>
 #include <cmath>
@@ -31,6 +32,11 @@ void LightDial::setLight(const ProjectLight& light) {
 
 void LightDial::setMaxTiltDegrees(double degrees) {
     maxTilt_ = degrees;
+    update();
+}
+
+void LightDial::setAllowed(std::function<bool(const ProjectLight&)> allowed) {
+    allowed_ = std::move(allowed);
     update();
 }
 
@@ -83,7 +89,30 @@ void LightDial::paintEvent(QPaintEvent*) {
     p.drawEllipse(c, r, r);
     const QFontMetricsF fm(font());
     if (light_.frame == LightFrame::Survey) {
+        // The suns the renderer would move from this view, shaded: cells of 10° of azimuth and
+        // of elevation, tested at their centres.
+        if (allowed_) {
+            p.setPen(Qt::NoPen);
+            QColor shade = palette().color(QPalette::Mid);
+            shade.setAlpha(110);
+            p.setBrush(shade);
+            for (int e = 0; e < 90; e += 10)
+                for (int a = 0; a < 360; a += 10) {
+                    if (allowed({LightFrame::Survey, a + 5.0, e + 5.0})) continue;
+                    QPainterPath cell;
+                    const double outer = r * (90.0 - e) / 90.0, inner = r * (80.0 - e) / 90.0;
+                    const QRectF outerBox(c.x() - outer, c.y() - outer, 2 * outer, 2 * outer);
+                    const QRectF innerBox(c.x() - inner, c.y() - inner, 2 * inner, 2 * inner);
+                    // Qt's angles run counter-clockwise from 3 o'clock; azimuth clockwise from 12.
+                    cell.arcMoveTo(outerBox, 90.0 - a);
+                    cell.arcTo(outerBox, 90.0 - a, -10.0);
+                    cell.arcTo(innerBox, 80.0 - a, 10.0);
+                    cell.closeSubpath();
+                    p.drawPath(cell);
+                }
+        }
         // Elevation rings at 30° and 60°, and the cardinal points.
+        p.setPen(QPen(palette().color(QPalette::Mid), 1.0));
         p.setBrush(Qt::NoBrush);
         for (double e : {30.0, 60.0})
             p.drawEllipse(c, r * (90.0 - e) / 90.0, r * (90.0 - e) / 90.0);

@@ -2,6 +2,8 @@
 
 #include <QWidget>
 
+#include <functional>
+
 #include "penumbra/project/Project.h"
 
 namespace penumbra::ui {
@@ -11,7 +13,8 @@ namespace penumbra::ui {
 // rim is the horizon, the centre straight up), as on a hill-shade dialog. Following the view it
 // is the hemisphere facing the viewer: the centre is the headlight, a point (x, y) of the unit
 // disc the light (x, y, √(1 − x² − y²)) in eye space. The allowed lights (docs/renderer.md,
-// "Light direction") are inside the ring drawn where the view frame's tilt reaches its limit.
+// "Light direction") are inside the ring drawn where the view frame's tilt reaches its limit;
+// on the survey's compass, the suns the renderer cannot take from the current view are shaded.
 class LightDial : public QWidget {
     Q_OBJECT
   public:
@@ -23,6 +26,9 @@ class LightDial : public QWidget {
     const ProjectLight& light() const { return light_; }
     // The greatest tilt from the view axis the renderer allows (the ring of the view frame).
     void setMaxTiltDegrees(double degrees);
+    // Whether the renderer takes a survey-fixed sun as it is from the current view (none: all).
+    void setAllowed(std::function<bool(const ProjectLight&)> allowed);
+    bool allowed(const ProjectLight& light) const { return !allowed_ || allowed_(light); }
     // Widget position of a light, and the light at a widget position (for the mouse and tests).
     QPointF toWidget(const ProjectLight& light) const;
     ProjectLight lightAt(QPointF position) const;
@@ -43,6 +49,7 @@ class LightDial : public QWidget {
     double radius() const;
     ProjectLight light_;
     double maxTilt_ = 55.0;
+    std::function<bool(const ProjectLight&)> allowed_;
     bool dragging_ = false;
 };
 
