@@ -120,12 +120,8 @@ void RenderParamsDock::setSession(SurveySession* session) {
     lightElevation_->setRange(-90.0, 90.0);
     lightElevation_->setSuffix(QStringLiteral("°"));
     lightDial_ = new LightDial(body);
-    lightDial_->setAllowed([this](const ProjectLight& light) {
-        return !render::effectiveLight(lightDirection(light, session_->camera(),
-                                                      session_->volumeView(), session_->survey()),
-                                       session_->renderParams().coneAngleDegrees)
-                    .limited;
-    });
+    lightDial_->setAllowed(
+        [this](const ProjectLight& light) { return !session_->effectiveLight(light).limited; });
     headlight_ = new QPushButton(tr("Headlight"), body);
     headlight_->setObjectName(QStringLiteral("headlight"));
     headlight_->setToolTip(tr("The light from the viewer, as the seed renders it"));

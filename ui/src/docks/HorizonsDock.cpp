@@ -379,6 +379,12 @@ void HorizonsDock::track() {
     status_->setText(tr("Tracking %1…").arg(QString::fromStdString(session_->horizon(index).name)));
 }
 
+void HorizonsDock::setPicking(bool on) {
+    if (!session_) return;
+    session_->setPickingEnabled(on);
+    if (on && session_->activeHorizon() < 0) newHorizon();
+}
+
 void HorizonsDock::cancelTracking() {
     tracking_->cancel();
 }

@@ -45,6 +45,8 @@ class HorizonsDock : public SessionDock {
     void clearTracked();
     void newHorizon();
     void deleteHorizon();
+    // Seed picking on or off (the Pick Seeds action); on without an active horizon makes one.
+    void setPicking(bool on);
     // Import / export without dialogs (the menu actions ask for the file).
     // Z of a file without a "# z:" header line is read as zOfHeaderless.
     bool importText(const QString& path, HorizonZ zOfHeaderless = HorizonZ::Samples);

@@ -299,9 +299,7 @@ void TransferFunctionDock::setSession(SurveySession* session) {
         presets_->addItem(QString::fromStdString(name));
     connect(presets_, &QComboBox::activated, this, [this](int index) {
         if (index <= 0) return;
-        const double clip = session_->displayClip();
-        push(TransferFunction::preset(presets_->itemText(index).toStdString(), clip),
-             tr("Apply preset %1").arg(presets_->itemText(index)), 0);
+        applyPreset(presets_->itemText(index));
         presets_->setCurrentIndex(0);
     });
     auto* save = new QPushButton(tr("Save…"), body);
@@ -309,12 +307,16 @@ void TransferFunctionDock::setSession(SurveySession* session) {
     connect(save, &QPushButton::clicked, this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Save Transfer Function"), {},
                                                           tr("Transfer functions (*.json)"));
-        if (!path.isEmpty()) saveTo(path);
+        if (path.isEmpty()) return;
+        if (const QString why = saveTo(path); !why.isEmpty())
+            QMessageBox::warning(this, tr("Cannot save transfer function"), why);
     });
     connect(load, &QPushButton::clicked, this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, tr("Load Transfer Function"), {},
                                                           tr("Transfer functions (*.json)"));
-        if (!path.isEmpty()) loadFrom(path);
+        if (path.isEmpty()) return;
+        if (const QString why = loadFrom(path); !why.isEmpty())
+            QMessageBox::warning(this, tr("Cannot load transfer function"), why);
     });
     row->addWidget(presets_, 1);
     row->addWidget(save);
@@ -383,21 +385,26 @@ void TransferFunctionDock::push(const TransferFunction& tf, const QString& text,
         new EditTransferFunctionCommand(session_, session_->transferFunction(), tf, text, gesture));
 }
 
-void TransferFunctionDock::saveTo(const QString& path) {
+void TransferFunctionDock::applyPreset(const QString& name) {
+    push(TransferFunction::preset(name.toStdString(), session_->displayClip()),
+         tr("Apply preset %1").arg(name), 0);
+}
+
+QString TransferFunctionDock::saveTo(const QString& path) {
     try {
         saveTransferFunction(path.toStdString(), session_->transferFunction());
+        return {};
     } catch (const Error& e) {
-        QMessageBox::warning(this, tr("Cannot save transfer function"),
-                             QString::fromStdString(e.what()));
+        return QString::fromStdString(e.what());
     }
 }
 
-void TransferFunctionDock::loadFrom(const QString& path) {
+QString TransferFunctionDock::loadFrom(const QString& path) {
     try {
         push(loadTransferFunction(path.toStdString()), tr("Load transfer function"), 0);
+        return {};
     } catch (const Error& e) {
-        QMessageBox::warning(this, tr("Cannot load transfer function"),
-                             QString::fromStdString(e.what()));
+        return QString::fromStdString(e.what());
     }
 }
 

@@ -77,8 +77,12 @@ class TransferFunctionDock : public SessionDock {
     TransferFunctionCurve* editor() const { return editor_; }
     OpacityPointsModel* model() const { return model_; }
     QComboBox* presets() const { return presets_; }
-    void saveTo(const QString& path);
-    void loadFrom(const QString& path);
+    // A preset by name (TransferFunction::presetNames), as one undoable edit; throws
+    // penumbra::Error for another name.
+    void applyPreset(const QString& name);
+    // Save the session's TF to a JSON file / load one as an undoable edit: empty, or why not.
+    QString saveTo(const QString& path);
+    QString loadFrom(const QString& path);
 
   private:
     void push(const TransferFunction& tf, const QString& text, int gesture);

@@ -407,8 +407,8 @@ void SurveySession::setLight(const ProjectLight& light) {
     emit lightChanged();
 }
 
-render::EffectiveLight SurveySession::effectiveLight() const {
-    return render::effectiveLight(lightDirection(light_, camera_, view_, survey()),
+render::EffectiveLight SurveySession::effectiveLight(const ProjectLight& light) const {
+    return render::effectiveLight(lightDirection(light, camera_, view_, survey()),
                                   params_.coneAngleDegrees);
 }
 

@@ -23,11 +23,7 @@ HorizonTools::HorizonTools(QUndoStack* undo, QWidget* parent) : QWidget(parent),
     d_->pick->setCheckable(true);
     d_->pick->setShortcut(QKeySequence(tr("Ctrl+K")));
     d_->pick->setToolTip(tr("Pick seeds of the active horizon on the inline and crossline views"));
-    connect(d_->pick, &QAction::triggered, this, [this](bool on) {
-        if (!d_->session) return;
-        d_->session->setPickingEnabled(on);
-        if (on && d_->session->activeHorizon() < 0) d_->dock->newHorizon();
-    });
+    connect(d_->pick, &QAction::triggered, this, [this](bool on) { d_->dock->setPicking(on); });
     d_->dock = embedDock(this, new HorizonsDock(d_->undo, d_->pick, this));
     connect(d_->dock, &HorizonsDock::message, this, &HorizonTools::message);
     connect(d_->dock, &HorizonsDock::trackingFinished, this, &HorizonTools::trackingFinished);

@@ -3,9 +3,7 @@
 #include <QStringList>
 #include <QUndoStack>
 
-#include "commands/Commands.h"
 #include "docks/TransferFunctionDock.h"
-#include "penumbra/core/Error.h"
 #include "penumbra/ui/SurveySession.h"
 #include "widgets/EmbeddedDock.h"
 
@@ -16,12 +14,6 @@ struct TransferFunctionEditor::Impl {
     TransferFunctionDock* dock = nullptr;
     SurveySession* session = nullptr;
     QString lastError;
-
-    void push(const TransferFunction& tf, const QString& text) {
-        if (tf == session->transferFunction()) return;
-        undo->push(
-            new EditTransferFunctionCommand(session, session->transferFunction(), tf, text, 0));
-    }
 };
 
 TransferFunctionEditor::TransferFunctionEditor(QUndoStack* undo, QWidget* parent)
@@ -56,33 +48,18 @@ QStringList TransferFunctionEditor::presetNames() const {
 
 bool TransferFunctionEditor::applyPreset(const QString& name) {
     if (!d_->session || !presetNames().contains(name)) return false;
-    d_->push(TransferFunction::preset(name.toStdString(), d_->session->displayClip()),
-             tr("Apply preset %1").arg(name));
+    d_->dock->applyPreset(name);
     return true;
 }
 
 bool TransferFunctionEditor::saveTo(const QString& path) {
-    d_->lastError.clear();
-    if (!d_->session) return d_->lastError = tr("No survey is open"), false;
-    try {
-        saveTransferFunction(path.toStdString(), d_->session->transferFunction());
-        return true;
-    } catch (const Error& e) {
-        d_->lastError = QString::fromStdString(e.what());
-        return false;
-    }
+    d_->lastError = d_->session ? d_->dock->saveTo(path) : tr("No survey is open");
+    return d_->lastError.isEmpty();
 }
 
 bool TransferFunctionEditor::loadFrom(const QString& path) {
-    d_->lastError.clear();
-    if (!d_->session) return d_->lastError = tr("No survey is open"), false;
-    try {
-        d_->push(loadTransferFunction(path.toStdString()), tr("Load transfer function"));
-        return true;
-    } catch (const Error& e) {
-        d_->lastError = QString::fromStdString(e.what());
-        return false;
-    }
+    d_->lastError = d_->session ? d_->dock->loadFrom(path) : tr("No survey is open");
+    return d_->lastError.isEmpty();
 }
 
 QString TransferFunctionEditor::lastError() const {

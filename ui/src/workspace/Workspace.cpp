@@ -282,9 +282,7 @@ void Workspace::createActions() {
                         });
     a.pickMode = make(QStringLiteral("pick-mode"), tr("&Pick Seeds"), QKeySequence(tr("Ctrl+K")),
                       [this](bool on) {
-                          if (session_) session_->setPickingEnabled(on);
-                          if (on && session_ && session_->activeHorizon() < 0 && horizonsDock_)
-                              horizonsDock_->newHorizon();
+                          if (horizonsDock_) horizonsDock_->setPicking(on);
                       });
     a.pickMode->setCheckable(true);
     a.pickMode->setToolTip(

@@ -127,7 +127,9 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     // direction nearest to it (effectiveLight), with its tilt and whether it had to be moved.
     const ProjectLight& light() const { return light_; }
     void setLight(const ProjectLight& light);  // emits lightChanged
-    render::EffectiveLight effectiveLight() const;
+    render::EffectiveLight effectiveLight() const { return effectiveLight(light_); }
+    // The same for another light, from the current view (the dial's allowed suns).
+    render::EffectiveLight effectiveLight(const ProjectLight& light) const;
 
     const render::Camera& camera() const { return camera_; }
     void setCamera(const render::Camera& camera);

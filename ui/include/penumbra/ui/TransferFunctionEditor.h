@@ -37,8 +37,8 @@ class PENUMBRA_WIDGETS_EXPORT TransferFunctionEditor : public QWidget {
     QStringList presetNames() const;
     bool applyPreset(const QString& name);
     /// Saves the session's transfer function to a JSON file / loads one as an undoable edit.
-    /// False when there is no session or the file cannot be written or read; the reason is in a
-    /// message box and in lastError(). Throw nothing.
+    /// False when there is no session or the file cannot be written or read, with the reason in
+    /// lastError() (the host decides how to show it). Throw nothing.
     bool saveTo(const QString& path);
     bool loadFrom(const QString& path);
     /// Why the last saveTo or loadFrom failed (empty after a success). Throws nothing.
