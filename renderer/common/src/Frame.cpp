@@ -59,6 +59,28 @@ void tiltedOcclusionTapOffsets(float radius, float intervalLength, const glm::ve
     }
 }
 
+void shiftedStencilSums(FrameConstants& f) {
+    // In double, rounded once per sum: each is a fixed property of the frame, not of the pixel.
+    double side[4] = {}, sideCross[4] = {}, corner[4] = {}, reach[2] = {};
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const double x = f.tapX[j], y = -static_cast<double>(f.tapY[j]);  // y down, as rows grow
+        const double cross = std::fabs(x * y);
+        const int horizontal = x > 0 ? 0 : 1, vertical = y > 0 ? 2 : 3;
+        if (x != 0) side[horizontal] += std::fabs(x), sideCross[horizontal] += cross;
+        if (y != 0) side[vertical] += std::fabs(y), sideCross[vertical] += cross;
+        if (x != 0 && y != 0) corner[(y > 0 ? 2 : 0) + (x > 0 ? 1 : 0)] += cross;
+        reach[0] = std::max(reach[0], std::fabs(x));
+        reach[1] = std::max(reach[1], std::fabs(y));
+    }
+    for (int i = 0; i < 4; ++i) {
+        f.stencilSide[i] = static_cast<float>(side[i] / kOcclusionTaps);
+        f.stencilSideCross[i] = static_cast<float>(sideCross[i] / kOcclusionTaps);
+        f.stencilCorner[i] = static_cast<float>(corner[i] / kOcclusionTaps);
+    }
+    f.stencilReach[0] = static_cast<float>(reach[0]);
+    f.stencilReach[1] = static_cast<float>(reach[1]);
+}
+
 int tapReachPixels(const FrameConstants& f) {
     float zNearest = 0.0f;
     for (int i = 0; i < 4; ++i) {
@@ -336,7 +358,8 @@ PreparedFrame prepareFrameAt(const Scene& scene, int width, int height, int step
                                   light.direction, f.tapX, f.tapY);
     f.halfWidth = 0.5f * static_cast<float>(width);
     f.halfHeight = 0.5f * static_cast<float>(height);
-    f.occlusionStencil = light.headlight() ? 1 : 0;
+    f.occlusionStencil = light.headlight() ? 1 : 2;
+    shiftedStencilSums(f);
     f.occlusionInterval = p.occlusionInterval;
     f.directionalOcclusion = p.shading == Shading::DirectionalOcclusion ? 1 : 0;
     f.earlyTermination = p.earlyTermination ? 1 : 0;

@@ -108,7 +108,7 @@ RenderStats CpuRenderer::render(const Scene& scene, Image& image) {
     PreparedFrame prepared = prepareFrame(scene, image.width, image.height);
     // The stencil where the frame allows it (not for a tilted light) and the peer does not ask
     // for the 8 taps.
-    prepared.constants.occlusionStencil = occlusionStencil_ && prepared.constants.occlusionStencil;
+    if (!occlusionStencil_) prepared.constants.occlusionStencil = 0;
     RenderStats stats;
     stats.backend = name();
     stats.width = image.width;

@@ -22,6 +22,7 @@ struct OcclusionConstants {
     __m256 row0Constant, row1Constant, row3Constant, row0z, row1z, row3z, row0w, row1w, row3w;
     __m256 halfWidth, halfHeight, signFlip, eighth, one, two;
     __m256 tapAxisX, tapAxisY, tapDiagonalX, tapDiagonalY, py;
+    __m256 side[4], sideCross[4], corner[4], reachX, reachY, zero;  // the shifted stencil's
     __m256i width, lane;
     OcclusionConstants(const FrameConstants& f, int y) {
         row0Constant = _mm256_set1_ps(f.projRow0[0] + f.projRow0[1]);
@@ -38,6 +39,13 @@ struct OcclusionConstants {
         tapAxisX = _mm256_set1_ps(f.tapX[0]), tapAxisY = _mm256_set1_ps(f.tapY[2]);
         tapDiagonalX = _mm256_set1_ps(f.tapX[1]), tapDiagonalY = _mm256_set1_ps(f.tapY[1]);
         py = _mm256_set1_ps(static_cast<float>(y));
+        for (int i = 0; i < 4; ++i) {
+            side[i] = _mm256_set1_ps(f.stencilSide[i]);
+            sideCross[i] = _mm256_set1_ps(f.stencilSideCross[i]);
+            corner[i] = _mm256_set1_ps(f.stencilCorner[i]);
+        }
+        reachX = _mm256_set1_ps(f.stencilReach[0]), reachY = _mm256_set1_ps(f.stencilReach[1]);
+        zero = _mm256_setzero_ps();
         width = _mm256_set1_epi32(f.width);
         lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     }
@@ -64,7 +72,43 @@ inline __m256 interiorOcclusionGroup(const FrameConstants& f, const OcclusionCon
     // lanes (if any) whose taps reach a pixel or more.
     int stencilLanes = 0;
     __m256 stencilValue = _mm256_setzero_ps();
-    if (f.occlusionStencil) {
+    if (f.occlusionStencil == 2) {
+        // shiftedOcclusionStencil() and applyShiftedOcclusionStencil().
+        const __m256 a = sx, b = _mm256_xor_ps(sy, c.signFlip);
+        const __m256 within = _mm256_and_ps(
+            _mm256_and_ps(_mm256_cmp_ps(a, c.zero, _CMP_GT_OQ),
+                          _mm256_cmp_ps(b, c.zero, _CMP_GT_OQ)),
+            _mm256_and_ps(_mm256_cmp_ps(_mm256_mul_ps(a, c.reachX), c.one, _CMP_LT_OQ),
+                          _mm256_cmp_ps(_mm256_mul_ps(b, c.reachY), c.one, _CMP_LT_OQ)));
+        stencilLanes = _mm256_movemask_ps(within);
+        if (stencilLanes) {
+            const __m256 ab = _mm256_mul_ps(a, b);
+            auto weight = [&](__m256 scale, int i) {
+                return _mm256_sub_ps(_mm256_mul_ps(scale, c.side[i]),
+                                     _mm256_mul_ps(ab, c.sideCross[i]));
+            };
+            const __m256 right = weight(a, 0), left = weight(a, 1), down = weight(b, 2),
+                         up = weight(b, 3);
+            const float* above = current + static_cast<std::ptrdiff_t>(y - 1) * f.width + x;
+            const float* here = above + f.width;
+            const float* below = here + f.width;
+            const __m256 centre = _mm256_loadu_ps(here);
+            auto term = [&](__m256 w, const float* p) {
+                return _mm256_mul_ps(w, _mm256_sub_ps(_mm256_loadu_ps(p), centre));
+            };
+            const __m256 sides = _mm256_add_ps(term(right, here + 1), term(left, here - 1));
+            const __m256 ends = _mm256_add_ps(term(down, below), term(up, above));
+            const __m256 corners =
+                _mm256_add_ps(_mm256_add_ps(term(_mm256_mul_ps(ab, c.corner[0]), above - 1),
+                                            term(_mm256_mul_ps(ab, c.corner[1]), above + 1)),
+                              _mm256_add_ps(term(_mm256_mul_ps(ab, c.corner[2]), below - 1),
+                                            term(_mm256_mul_ps(ab, c.corner[3]), below + 1)));
+            const __m256 sum =
+                _mm256_add_ps(centre, _mm256_add_ps(_mm256_add_ps(sides, ends), corners));
+            stencilValue = _mm256_mul_ps(sum, t);
+            if (stencilLanes == 0xff) return stencilValue;
+        }
+    } else if (f.occlusionStencil == 1) {
         const __m256 a = _mm256_andnot_ps(c.signFlip, _mm256_mul_ps(sx, c.tapAxisX));
         const __m256 b = _mm256_andnot_ps(c.signFlip, _mm256_mul_ps(sy, c.tapAxisY));
         const __m256 cx = _mm256_andnot_ps(c.signFlip, _mm256_mul_ps(sx, c.tapDiagonalX));

@@ -54,6 +54,21 @@ double meanOfTaps(const std::vector<float>& buffer, int width, int height, const
     return sum / kOcclusionTaps;
 }
 
+// Whether f's stencil (either kind) replaces the taps at tap scale (sx, sy).
+bool stencilApplies(const FrameConstants& f, float sx, float sy) {
+    OcclusionStencil s;
+    ShiftedOcclusionStencil shifted;
+    return f.occlusionStencil == 1
+               ? occlusionStencil(f, sx, sy, s)
+               : f.occlusionStencil == 2 && shiftedOcclusionStencil(f, sx, sy, shifted);
+}
+
+// Lights tilted 35° (the benchmark's), 20° along the screen's x axis and 60° down the y axis:
+// taps on every side, taps with an exact zero component, and a footprint wholly to one side.
+const glm::vec3 kTiltedLights[] = {glm::normalize(glm::vec3(-0.41f, 0.41f, 0.82f)),
+                                   glm::vec3(std::sin(0.349f), 0.0f, std::cos(0.349f)),
+                                   glm::vec3(0.0f, -std::sin(1.047f), std::cos(1.047f))};
+
 }  // namespace
 
 TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
@@ -110,6 +125,72 @@ TEST(OcclusionStencil, IsTheMeanOfTheBilinearTaps) {
     EXPECT_GT(tapPixels, width * height * 4);
 }
 
+// The tilted light's shifted stencil, on every pixel of a buffer: within the same bound of the
+// exact mean of its taps, ones stay one, the clamp-free version gives the same bits, and taps
+// that reach a pixel or more still go through the 8 lookups.
+TEST(OcclusionStencil, TheShiftedStencilIsTheMeanOfTheTiltedTaps) {
+    Fixture fx;
+    fx.view(40, 25, false, 0.6f);
+    const int width = 37, height = 29;
+    FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+    const std::vector<float> buffer = randomBuffer(width, height);
+    const std::vector<float> ones(buffer.size(), 1.0f);
+    // ~25 roundings of at most 2^-24 relative each (weights of ~8 operations, 17 products and
+    // sums of values and differences ≤ 1): within the headlight's 1.5e-6. A weight that takes a
+    // tap to the wrong side is off by ~1e-2.
+    const double tolerance = 1.5e-6;
+    // The 8 lookups round each tap's position x + offset to a float as well: up to half an ulp
+    // of 36 (2^-19), times the buffer's steepest slope (< 1 per pixel).
+    const double tapTolerance = tolerance + std::ldexp(1.0, -19);
+    int stencilPixels = 0, tapPixels = 0;
+    for (const glm::vec3& light : kTiltedLights)
+        for (float radius : {0.0f, 0.3f, 0.9f}) {
+            tiltedOcclusionTapOffsets(radius, 0.6f, light, f.tapX, f.tapY);
+            shiftedStencilSums(f);
+            f.occlusionStencil = 2;
+            for (float zEye : {-2.0f, -6.0f, -20.0f, -60.0f})
+                for (int y = 0; y < height; ++y)
+                    for (int x = 0; x < width; ++x) {
+                        float sx, sy;
+                        tapScale(f, zEye, sx, sy);
+                        const bool stencil = stencilApplies(f, sx, sy);
+                        stencilPixels += stencil;
+                        tapPixels += !stencil;
+                        const double error =
+                            std::fabs(occlusionUpdate(f, buffer.data(), x, y, zEye, 1.0f) -
+                                      meanOfTaps(buffer, width, height, f, x, y, sx, sy));
+                        ASSERT_LE(error, stencil ? tolerance : tapTolerance)
+                            << "stencil " << stencil << " light " << light.x << "," << light.y
+                            << " radius " << radius << " z " << zEye << " pixel " << x << "," << y;
+                        if (stencil && interiorPixel(f, 1, x, y)) {
+                            ASSERT_EQ(interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width},
+                                                              x, y, zEye, 0.75f),
+                                      occlusionUpdate(f, buffer.data(), x, y, zEye, 0.75f))
+                                << "interior, radius " << radius << " pixel " << x << "," << y;
+                        }
+                        ASSERT_EQ(occlusionUpdate(f, ones.data(), x, y, zEye, 1.0f), 1.0f);
+                    }
+        }
+    EXPECT_GT(stencilPixels, width * height * 8);
+    EXPECT_GT(tapPixels, width * height * 8);
+}
+
+// The shifted stencil's orientation: a projection that mirrors the image (sx < 0 or sy > 0)
+// takes the 8 taps rather than weights meant for the other side.
+TEST(OcclusionStencil, TheShiftedStencilRefusesAMirroredScale) {
+    Fixture fx;
+    fx.view(40, 25, false, 0.6f);
+    FrameConstants f = prepareFrame(fx.scene, 37, 29).constants;
+    tiltedOcclusionTapOffsets(0.3f, 0.6f, kTiltedLights[0], f.tapX, f.tapY);
+    shiftedStencilSums(f);
+    f.occlusionStencil = 2;
+    ShiftedOcclusionStencil s;
+    EXPECT_TRUE(shiftedOcclusionStencil(f, 0.5f, -0.5f, s));
+    EXPECT_FALSE(shiftedOcclusionStencil(f, -0.5f, -0.5f, s));
+    EXPECT_FALSE(shiftedOcclusionStencil(f, 0.5f, 0.5f, s));
+    EXPECT_FALSE(shiftedOcclusionStencil(f, std::nanf(""), -0.5f, s));
+}
+
 // The vector row kernel's test frame: pixels x0 … x0 + count − 1 of row y, every tap inside a
 // buffer of random entries (nowhere exactly 1).
 struct VectorRow {
@@ -128,55 +209,66 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
     VectorRow row;
     const int x0 = row.x0, count = row.count, y = row.y, width = row.width;
     FrameConstants& f = row.f;
-    occlusionTapOffsets(0.3f, f.tapX, f.tapY);
     const std::vector<float>& buffer = row.buffer;
-    // Depths that sweep the axis taps' offset from about 3 pixels down to 0.3 (it scales as
-    // 1/|z|), lane by lane, so that groups of 8 mix stencil lanes and 8-tap lanes; every tap stays
-    // inside the buffer, as interiorOcclusionRowAvx2 requires.
-    float sx1, sy1;
-    tapScale(f, -1.0f, sx1, sy1);
-    const float offsetAtOne = std::fabs(sx1 * f.tapX[0]);
-    // Each depth as the renderer passes it: an eye depth at step 0 and one per step, at zStep.
-    const float zStep = 37.0f;
-    std::vector<float> zEye(count), z0(count), zs(count), transmittance(count), next(width, -1.0f);
-    int stencilLanes = 0, mixedGroups = 0;
-    for (int i = 0; i < count; ++i) {
-        zs[i] = -0.01f * static_cast<float>(i % 5);
-        z0[i] = -offsetAtOne / 3.0f * std::pow(10.0f, static_cast<float>(i) / (count - 1)) -
-                zs[i] * zStep;
-        zEye[i] = z0[i] + zs[i] * zStep;
-        transmittance[i] = 1.0f - 0.01f * static_cast<float>(i % 7);
-        float sx, sy;
-        tapScale(f, zEye[i], sx, sy);
-        ASSERT_LT(std::max(std::fabs(sx * f.tapX[0]), std::fabs(sy * f.tapY[2])), 7.0f);
-    }
-    for (int g = 0; g < count; g += 8) {
-        int inGroup = 0;
-        for (int i = g; i < g + 8; ++i) {
+    for (int kind : {1, 2}) {  // the headlight's stencil, the tilted light's
+        if (kind == 1) {
+            occlusionTapOffsets(0.3f, f.tapX, f.tapY);
+        } else {
+            tiltedOcclusionTapOffsets(0.3f, 0.2f, kTiltedLights[0], f.tapX, f.tapY);
+            shiftedStencilSums(f);
+        }
+        f.occlusionStencil = kind;
+        // Depths that sweep the axis taps' offset from about 3 pixels down to 0.3 (it scales as
+        // 1/|z|), lane by lane, so that groups of 8 mix stencil lanes and 8-tap lanes; every tap
+        // stays inside the buffer, as interiorOcclusionRowAvx2 requires.
+        float sx1, sy1;
+        tapScale(f, -1.0f, sx1, sy1);
+        const float offsetAtOne = std::fabs(sx1 * f.tapX[0]);
+        // Each depth as the renderer passes it: an eye depth at step 0 and one per step, at zStep.
+        const float zStep = 37.0f;
+        std::vector<float> zEye(count), z0(count), zs(count), transmittance(count),
+            next(width, -1.0f);
+        int stencilLanes = 0, mixedGroups = 0;
+        const float reach = kind == 1 ? 7.0f : 9.0f;
+        for (int i = 0; i < count; ++i) {
+            zs[i] = -0.01f * static_cast<float>(i % 5);
+            z0[i] = -offsetAtOne / 3.0f * std::pow(10.0f, static_cast<float>(i) / (count - 1)) -
+                    zs[i] * zStep;
+            zEye[i] = z0[i] + zs[i] * zStep;
+            transmittance[i] = 1.0f - 0.01f * static_cast<float>(i % 7);
             float sx, sy;
             tapScale(f, zEye[i], sx, sy);
-            OcclusionStencil s;
-            inGroup += occlusionStencil(f, sx, sy, s);
+            for (int j = 0; j < kOcclusionTaps; ++j)
+                ASSERT_LT(std::max(std::fabs(sx * f.tapX[j]), std::fabs(sy * f.tapY[j])), reach);
         }
-        stencilLanes += inGroup;
-        mixedGroups += inGroup > 0 && inGroup < 8;
-    }
-    ASSERT_GT(stencilLanes, 8);
-    ASSERT_LT(stencilLanes, count - 8);
-    ASSERT_GE(mixedGroups, 1);
-    for (int stencil : {1, 0}) {
-        f.occlusionStencil = stencil;
-        cpu::PixelRange written;
-        // Every input within reach may differ from 1: every group is computed.
-        cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(),
-                                      zs.data(), zStep, transmittance.data(),
-                                      {{0, width - 1}, &written});
-        for (int i = 0; i < count; ++i)
-            ASSERT_EQ(next[x0 + i], interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width},
-                                                            x0 + i, y, zEye[i], transmittance[i]))
-                << "lane " << i << ", stencil " << stencil;
-        EXPECT_EQ(written.from, x0) << "stencil " << stencil;
-        EXPECT_EQ(written.to, x0 + count - 1) << "stencil " << stencil;
+        for (int g = 0; g < count; g += 8) {
+            int inGroup = 0;
+            for (int i = g; i < g + 8; ++i) {
+                float sx, sy;
+                tapScale(f, zEye[i], sx, sy);
+                inGroup += stencilApplies(f, sx, sy);
+            }
+            stencilLanes += inGroup;
+            mixedGroups += inGroup > 0 && inGroup < 8;
+        }
+        ASSERT_GT(stencilLanes, 8);
+        ASSERT_LT(stencilLanes, count - 8);
+        ASSERT_GE(mixedGroups, 1);
+        for (int stencil : {kind, 0}) {
+            f.occlusionStencil = stencil;
+            cpu::PixelRange written;
+            // Every input within reach may differ from 1: every group is computed.
+            cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(),
+                                          zs.data(), zStep, transmittance.data(),
+                                          {{0, width - 1}, &written});
+            for (int i = 0; i < count; ++i)
+                ASSERT_EQ(next[x0 + i],
+                          interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x0 + i, y,
+                                                  zEye[i], transmittance[i]))
+                    << "lane " << i << ", stencil " << stencil;
+            EXPECT_EQ(written.from, x0) << "stencil " << stencil;
+            EXPECT_EQ(written.to, x0 + count - 1) << "stencil " << stencil;
+        }
     }
 }
 
@@ -227,11 +319,15 @@ TEST(OcclusionStencil, VectorRowLeavesOutTheGroupsOutsideTheExtents) {
 TEST(OcclusionStencil, RendersAsTheEightTapsUpToRounding) {
     Fixture fx;
     CpuRenderer renderer(2);
-    int stencilViews = 0;
-    for (auto [az, el, ortho, interval] :
-         {std::tuple{30.f, 20.f, false, 1}, {140.f, -30.f, false, 2}, {60.f, 50.f, true, 1}}) {
+    int stencilViews = 0, tiltedStencilViews = 0;
+    for (auto [az, el, ortho, interval, tilted] : {std::tuple{30.f, 20.f, false, 1, false},
+                                                   {140.f, -30.f, false, 2, false},
+                                                   {60.f, 50.f, true, 1, false},
+                                                   {30.f, 20.f, false, 1, true},
+                                                   {60.f, 50.f, true, 1, true}}) {
         fx.view(az, el, ortho);
         fx.scene.params.occlusionInterval = interval;
+        fx.scene.params.light = tilted ? kTiltedLights[0] : glm::vec3(0.0f, 0.0f, 1.0f);
         Image withStencil, withTaps;
         withStencil.resize(61, 47);
         withTaps.resize(61, 47);
@@ -251,8 +347,10 @@ TEST(OcclusionStencil, RendersAsTheEightTapsUpToRounding) {
                     largest, std::fabs(withStencil.pixels[i][c] - withTaps.pixels[i][c]));
         EXPECT_LE(largest, bound) << "az " << az;
         stencilViews += largest > 0.0;  // the stencil did run (rounding differs somewhere)
+        tiltedStencilViews += tilted && largest > 0.0;
     }
-    EXPECT_GE(stencilViews, 1);
+    EXPECT_GE(stencilViews, 2);
+    EXPECT_GE(tiltedStencilViews, 1);
     renderer.setOcclusionStencil(true);
 }
 

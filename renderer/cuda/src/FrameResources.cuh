@@ -380,8 +380,7 @@ struct FrameResources {
         std::lock_guard lock(g_frameMutex);
         PENUMBRA_CUDA(cudaSetDevice(device));
         PreparedFrame prepared = prepareFrame(scene, width, height);
-        prepared.constants.occlusionStencil =
-            occlusionStencil && prepared.constants.occlusionStencil ? 1 : 0;
+        if (!occlusionStencil) prepared.constants.occlusionStencil = 0;
         PagesOnDevice pages{};
         framePaged = scene.bricks != nullptr;
         if (scene.bricks) {

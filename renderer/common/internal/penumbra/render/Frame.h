@@ -28,8 +28,18 @@ struct FrameConstants {
     float projRow0[4], projRow1[4], projRow3[4];       // rows 0, 1 and 3 of the projection matrix P
     float tapX[kOcclusionTaps], tapY[kOcclusionTaps];  // eye-space disk offsets of the 8 taps
     float halfWidth, halfHeight;                       // NDC → pixel scale
-    int occlusionStencil;   // taps within one pixel read as a 3×3 stencil (RayMath.h); 0: 8 taps
-    int occlusionInterval;  // Δb
+    // Taps within one pixel read as a 3×3 stencil (RayMath.h): 1 the headlight's symmetric one,
+    // 2 the shifted one of a tilted light; 0: always the 8 taps.
+    int occlusionStencil;
+    // The shifted stencil's per-frame sums over the taps (shiftedStencilSums, Frame.cpp), with the
+    // pixel offsets (sx · tapX, sy · tapY) written as (a · x_j, b · y_j), a = sx > 0, b = −sy > 0,
+    // x_j = tapX_j, y_j = −tapY_j (x right, y down), all divided by 8:
+    //   stencilSide       right, left, down, up: Σ |x_j| (right, left) or |y_j| of that side's taps
+    //   stencilSideCross  the same sides: Σ |x_j · y_j| of that side's taps
+    //   stencilCorner     up-left, up-right, down-left, down-right: Σ |x_j · y_j| of its taps
+    //   stencilReach      max |x_j| and max |y_j| (undivided)
+    float stencilSide[4], stencilSideCross[4], stencilCorner[4], stencilReach[2];
+    int occlusionInterval;     // Δb
     int directionalOcclusion;  // 0: emission-absorption (V ≡ 1)
     int earlyTermination;
     float ambient;
@@ -120,5 +130,7 @@ void occlusionTapOffsets(float radius, float* tapX, float* tapY);
 // intervalLength · (ℓ_x, ℓ_y)/ℓ_z, with intervalLength = Δb·Δt (docs/renderer.md).
 void tiltedOcclusionTapOffsets(float radius, float intervalLength, const glm::vec3& light,
                                float* tapX, float* tapY);
+// The shifted stencil's sums (FrameConstants::stencilSide and the rest) for f's taps.
+void shiftedStencilSums(FrameConstants& f);
 
 }  // namespace penumbra::render

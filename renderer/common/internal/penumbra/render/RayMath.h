@@ -469,6 +469,52 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float applyOcclusionStencil(const OcclusionSten
     return sum * transmittance;
 }
 
+// The tilted light's 3×3 stencil (occlusionStencil == 2): the same for taps that are not
+// symmetric about the pixel. Write the taps' pixel offsets (sx · tapX_j, sy · tapY_j) as
+// (a · x_j, b · y_j) with a = sx > 0, b = −sy > 0 (x right, y down: FrameConstants' stencil
+// sums). Where every |a · x_j| and |b · y_j| is below 1, each bilinear lookup spreads its tap over
+// the pixel and the neighbours on the tap's sides, so the mean weighs
+//   the right neighbour     (a Σ|x_j| − ab Σ|x_j y_j|) / 8 over the taps on the right,
+//   the left one, the one below and the one above likewise (b Σ|y_j| for the last two),
+//   each corner             ab Σ|x_j y_j| / 8 over the taps in its quadrant,
+// and the pixel itself what is left of 1, applied as differences from the centre as above.
+struct ShiftedOcclusionStencil {
+    float right, left, down, up, upLeft, upRight, downLeft, downRight;
+};
+
+// The shifted stencil for tap scale (sx, sy), or false where a tap reaches one pixel or more (or
+// the projection is not in the orientation the sums assume).
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool shiftedOcclusionStencil(const FrameConstants& f, float sx,
+                                                              float sy,
+                                                              ShiftedOcclusionStencil& s) {
+    const float a = sx, b = -sy;
+    if (!(a > 0.0f && b > 0.0f && a * f.stencilReach[0] < 1.0f && b * f.stencilReach[1] < 1.0f))
+        return false;  // NaN: not within
+    const float ab = a * b;
+    s.right = a * f.stencilSide[0] - ab * f.stencilSideCross[0];
+    s.left = a * f.stencilSide[1] - ab * f.stencilSideCross[1];
+    s.down = b * f.stencilSide[2] - ab * f.stencilSideCross[2];
+    s.up = b * f.stencilSide[3] - ab * f.stencilSideCross[3];
+    s.upLeft = ab * f.stencilCorner[0];
+    s.upRight = ab * f.stencilCorner[1];
+    s.downLeft = ab * f.stencilCorner[2];
+    s.downRight = ab * f.stencilCorner[3];
+    return true;
+}
+
+template <typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float applyShiftedOcclusionStencil(
+    const ShiftedOcclusionStencil& s, const Buffer& b, int xl, int x, int xr, int yu, int y, int yd,
+    float transmittance) {
+    const float centre = b(x, y);
+    const float sides = s.right * (b(xr, y) - centre) + s.left * (b(xl, y) - centre);
+    const float ends = s.down * (b(x, yd) - centre) + s.up * (b(x, yu) - centre);
+    const float corners = (s.upLeft * (b(xl, yu) - centre) + s.upRight * (b(xr, yu) - centre)) +
+                          (s.downLeft * (b(xl, yd) - centre) + s.downRight * (b(xr, yd) - centre));
+    const float sum = centre + ((sides + ends) + corners);
+    return sum * transmittance;
+}
+
 // The new occlusion value of pixel (px, py): the mean of the 8 taps of the current buffer around
 // it, times the transmittance of the pixel's own samples over the interval.
 template <typename Buffer, typename = std::enable_if_t<!std::is_pointer_v<Buffer>>>
@@ -478,10 +524,15 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
     float sx, sy;
     tapScale(f, zEye, sx, sy);
     OcclusionStencil stencil;
-    if (f.occlusionStencil && occlusionStencil(f, sx, sy, stencil))
+    if (f.occlusionStencil == 1 && occlusionStencil(f, sx, sy, stencil))
         return applyOcclusionStencil(stencil, current, px > 0 ? px - 1 : 0, px,
                                      px + 1 < f.width ? px + 1 : px, py > 0 ? py - 1 : 0, py,
                                      py + 1 < f.height ? py + 1 : py, transmittance);
+    ShiftedOcclusionStencil shifted;
+    if (f.occlusionStencil == 2 && shiftedOcclusionStencil(f, sx, sy, shifted))
+        return applyShiftedOcclusionStencil(shifted, current, px > 0 ? px - 1 : 0, px,
+                                            px + 1 < f.width ? px + 1 : px, py > 0 ? py - 1 : 0, py,
+                                            py + 1 < f.height ? py + 1 : py, transmittance);
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     float sum = 0.0f;
     for (int j = 0; j < kOcclusionTaps; ++j) {
@@ -516,9 +567,13 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float interiorOcclusionUpdate(const FrameConsta
     float sx, sy;
     tapScale(f, zEye, sx, sy);
     OcclusionStencil stencil;
-    if (f.occlusionStencil && occlusionStencil(f, sx, sy, stencil))
+    if (f.occlusionStencil == 1 && occlusionStencil(f, sx, sy, stencil))
         return applyOcclusionStencil(stencil, current, px - 1, px, px + 1, py - 1, py, py + 1,
                                      transmittance);
+    ShiftedOcclusionStencil shifted;
+    if (f.occlusionStencil == 2 && shiftedOcclusionStencil(f, sx, sy, shifted))
+        return applyShiftedOcclusionStencil(shifted, current, px - 1, px, px + 1, py - 1, py,
+                                            py + 1, transmittance);
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     float sum = 0.0f;
     for (int j = 0; j < kOcclusionTaps; ++j) {
