@@ -499,6 +499,44 @@ class ViewControlsTest : public QObject {
         QCOMPARE(fast.final, fast.view);
     }
 
+    // The rest before the final frame follows that frame's cost: the longest until a final frame
+    // of the survey has been timed, then twice its render time within [16, 250] ms, so that a
+    // fast renderer's final frame follows the release at once.
+    void theFinalFramesWaitFollowsItsCost() {
+        // Reported costs of about 0 ms, 10–100 ms (the view's 0.2–2 M pixels at 20 000 a
+        // millisecond) and 200 ms or more.
+        for (double pixelsPerMs : {1e9, 2e4, 1e3}) {
+            MainWindow window(render::Backend::Auto, timedBackend(pixelsPerMs));
+            window.resize(1400, 900);
+            QVERIFY(window.openPath(QString::fromStdString(dataset_.string())));
+            View3D* view = window.view3D();
+            QCOMPARE(view->finalFrameDelay(), View3D::kMaxFinalDelayMs);  // nothing timed yet
+            double finalMs = -1.0;
+            connect(view, &View3D::frameShown, this,
+                    [&](render::Quality q, double ms, const QString&) {
+                        if (q == render::Quality::Final) finalMs = ms;
+                    });
+            window.show();
+            QTRY_VERIFY_WITH_TIMEOUT(finalMs >= 0.0, 30000);
+            const long expected =
+                std::clamp(std::lround(2.0 * finalMs), long(View3D::kMinFinalDelayMs),
+                           long(View3D::kMaxFinalDelayMs));
+            QCOMPARE(long(view->finalFrameDelay()), expected);
+            if (pixelsPerMs == 1e9) QCOMPARE(expected, long(View3D::kMinFinalDelayMs));
+            if (pixelsPerMs == 2e4)
+                QVERIFY2(expected > View3D::kMinFinalDelayMs && expected < View3D::kMaxFinalDelayMs,
+                         qPrintable(QString::number(finalMs)));
+            if (pixelsPerMs == 1e3) QCOMPARE(expected, long(View3D::kMaxFinalDelayMs));
+            // A move and its rest: the final frame comes again, at the same cost.
+            finalMs = -1.0;
+            render::Camera camera = window.session()->camera();
+            camera.orbit(5.0f, 0.0f);
+            window.session()->setCamera(camera);
+            QTRY_VERIFY_WITH_TIMEOUT(finalMs >= 0.0, 30000);
+            QCOMPARE(long(view->finalFrameDelay()), expected);
+        }
+    }
+
     // A drag whose moves come faster than its frames: each move used to cancel the frame in
     // progress, so none was shown until the mouse rested. The interactive frame in progress now
     // finishes and is shown; the next one is of the latest move.

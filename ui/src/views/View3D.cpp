@@ -101,7 +101,7 @@ View3D::View3D(RenderService* service, QWidget* parent) : QWidget(parent), servi
     setFocusPolicy(Qt::StrongFocus);
     setMinimumSize(200, 150);
     idle_.setSingleShot(true);
-    idle_.setInterval(250);
+    idle_.setInterval(kMaxFinalDelayMs);
     connect(&idle_, &QTimer::timeout, this, [this] { requestQuality(render::Quality::Final); });
     connect(service_, &RenderService::frameReady, this, &View3D::onFrame);
     connect(service_, &RenderService::bricksLoaded, this,
@@ -144,6 +144,7 @@ void View3D::setSession(SurveySession* session) {
     idle_.stop();
     session_ = session;
     refining_ = false;
+    lastFinalMs_ = -1.0;                       // another survey, another cost
     interactiveScale_ = kMaxInteractiveScale;  // another survey, another cost
     // Nothing of the old survey stays on screen; frames of it still on their way are dropped.
     frame_ = QImage();
@@ -218,7 +219,18 @@ render::Scene View3D::sceneAt(render::Quality quality) const {
 
 void View3D::requestRender() {
     requestQuality(render::Quality::Interactive);
-    idle_.start();
+    startIdleWait();
+}
+
+int View3D::finalFrameDelay() const {
+    if (fixedFinalDelayMs_ >= 0) return fixedFinalDelayMs_;
+    if (lastFinalMs_ < 0.0) return kMaxFinalDelayMs;
+    return static_cast<int>(std::clamp(std::lround(2.0 * lastFinalMs_), long(kMinFinalDelayMs),
+                                       long(kMaxFinalDelayMs)));
+}
+
+void View3D::startIdleWait() {
+    idle_.start(finalFrameDelay());
 }
 
 void View3D::requestQuality(render::Quality quality) {
@@ -234,6 +246,7 @@ void View3D::requestQuality(render::Quality quality) {
 }
 
 void View3D::adaptInteractiveScale(render::Quality quality, double milliseconds) {
+    if (quality == render::Quality::Final && milliseconds > 0.0) lastFinalMs_ = milliseconds;
     if (quality != render::Quality::Interactive || milliseconds <= 0.0) return;
     // The cost of a frame goes with its pixels, i.e. with the scale squared. Only well outside
     // the budget does the scale move, and then to a little under it, so that it settles.
@@ -623,7 +636,7 @@ void View3D::mouseReleaseEvent(QMouseEvent* event) {
     dragging_ = false;
     dragButton_ = Qt::NoButton;
     event->accept();
-    idle_.start();
+    startIdleWait();
 }
 
 void View3D::mouseDoubleClickEvent(QMouseEvent* event) {

@@ -92,9 +92,18 @@ class View3D : public QWidget {
 
     // Asks for a new frame: interactive now, final when idle.
     void requestRender();
-    // How long the view rests before its final frame (250 ms; a wait already running restarts
-    // with the new one). Tests that must decide which frames are rendered set it.
-    void setFinalFrameDelay(int milliseconds) { idle_.setInterval(milliseconds); }
+    // How long the view rests after the last input before its final frame: twice the last final
+    // frame's render time, within [kMinFinalDelayMs, kMaxFinalDelayMs] (the longest until a final
+    // frame of this survey has been timed), so that a fast renderer's final frame follows the
+    // release at once and a slow one's does not start in every pause of a drag.
+    static constexpr int kMinFinalDelayMs = 16, kMaxFinalDelayMs = 250;
+    int finalFrameDelay() const;
+    // A fixed wait instead (a wait already running restarts with it): tests that must decide
+    // which frames are rendered set it.
+    void setFinalFrameDelay(int milliseconds) {
+        fixedFinalDelayMs_ = milliseconds;
+        idle_.setInterval(milliseconds);
+    }
     QSize sizeHint() const override { return {800, 600}; }
 
     // Whether the display gives an OpenGL context (checked once); without one the view paints its
@@ -147,6 +156,9 @@ class View3D : public QWidget {
     float interactiveScale_ = kMaxInteractiveScale;
     QString path_ = QStringLiteral("copy from host memory");
     QTimer idle_;
+    void startIdleWait();
+    int fixedFinalDelayMs_ = -1;  // setFinalFrameDelay; −1: from the final frame's cost
+    double lastFinalMs_ = -1.0;   // the last final frame's render time (−1: none yet)
     QPoint lastMouse_;
     Qt::MouseButton dragButton_ = Qt::NoButton;
     bool dragging_ = false;
