@@ -58,25 +58,31 @@ inline HostRayOps hostRayOps(const Scene& scene, const PreparedFrame& prepared, 
 }
 
 // The views every schedule is checked on: oblique and steep, orthographic with slice planes,
-// close enough that the taps reach more than one pixel, and Δb = 1 to 4.
+// close enough that the taps reach more than one pixel, Δb = 1 to 4, and a light tilted 35° from
+// the view (its footprint shifted towards the light: the shifted stencil, and 8 taps that reach
+// further on one side).
 struct ReplayView {
     float azimuth, elevation;
     bool ortho;
     float distanceScale;
     int interval;
     bool planes;
+    bool tilted = false;
 };
 inline constexpr ReplayView kReplayViews[] = {
-    {30, 20, false, 1.0f, 1, false},  {200, -35, false, 1.0f, 2, false},
-    {90, 60, true, 1.0f, 1, true},    {60, 35, false, 0.45f, 1, false},
-    {300, 10, false, 0.8f, 4, false}, {120, 25, true, 1.0f, 3, true}};
+    {30, 20, false, 1.0f, 1, false},       {200, -35, false, 1.0f, 2, false},
+    {90, 60, true, 1.0f, 1, true},         {60, 35, false, 0.45f, 1, false},
+    {300, 10, false, 0.8f, 4, false},      {120, 25, true, 1.0f, 3, true},
+    {30, 20, false, 1.0f, 1, false, true}, {300, 10, false, 0.8f, 4, true, true}};
 
-// Sets the fixture's camera, Δb and slice planes to a view.
+// Sets the fixture's camera, Δb, slice planes and light to a view.
 inline void applyView(OcclusionFixture& fx, const ReplayView& v) {
     fx.view(v.azimuth, v.elevation, v.ortho, v.distanceScale);
     fx.scene.params.occlusionInterval = v.interval;
     fx.scene.planes.clear();
     if (v.planes) fx.scene.planes = {{0, 20.5f}, {2, 11.0f}};
+    fx.scene.params.light =
+        v.tilted ? glm::vec3(-0.4056f, 0.4056f, 0.8192f) : glm::vec3(0.0f, 0.0f, 1.0f);
 }
 
 // A replay's accumulators (row-major over the image) as the image.

@@ -6,6 +6,8 @@
 // without a GPU.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -29,6 +31,7 @@ struct BatchPlan {
     bool quietBatches = true;  // batches with no sample in the grown tile may find all ones
     bool forgetBetweenBatches = false;  // a deliberate bug: every batch starts from B ≡ 1
     bool raySummaries = true;  // pixel-intervals outside the ray's activity skip its set-up
+    int haloShortfall = 0;     // a deliberate bug: the halo this many pixels narrower per interval
 };
 
 struct Replay {
@@ -51,6 +54,7 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
     const int tileWidth = plan.fineX * plan.factorX, tileHeight = plan.fineY * plan.factorY;
     const int reach = tapReachPixels(f);
     const auto windows = tileOcclusionWindows(coarse, tilesX, tilesY, tileWidth, tileHeight, reach);
+    const int haloReach = reach - plan.haloShortfall;  // what the batches grow their tiles by
 
     Replay out;
     out.levels = batchLevels(reach, plan.maxMargin, plan.maxLevels);
@@ -61,9 +65,19 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
     const auto regionActivity =
         grownTileActivity(activity, fineTilesX, fineTilesY, plan.fineX, plan.fineY, tileWidth,
                           tileHeight, margin, width, height);
-    std::vector<float> window0(static_cast<std::size_t>(std::min(tileWidth + 2 * margin, width)) *
-                               std::min(tileHeight + 2 * margin, height)),
-        window1(window0.size());
+    // Scratch for the grown tile. A halo narrower than the reach (haloShortfall) reads up to
+    // levels · shortfall pixels outside its window: padded before and after by as many rows, so
+    // that the deliberate bug reads stale entries rather than outside the vectors.
+    const std::size_t windowSize =
+        static_cast<std::size_t>(std::min(tileWidth + 2 * margin, width)) *
+        std::min(tileHeight + 2 * margin, height);
+    const std::size_t pad =
+        static_cast<std::size_t>(out.levels * plan.haloShortfall + 2) *
+        (std::min(tileWidth + 2 * margin, width) + 2 * out.levels * plan.haloShortfall + 2);
+    std::vector<float> paddedWindow0(windowSize + 2 * pad, 1.0f),
+        paddedWindow1(windowSize + 2 * pad, 1.0f);
+    float* window0 = paddedWindow0.data() + pad;
+    float* window1 = paddedWindow1.data() + pad;
     const std::vector<float> ones(pixels, 1.0f);
     std::vector<Float4> tileAccumulators(static_cast<std::size_t>(tileWidth) * tileHeight);
     for (int batch = 0, m0 = 0; m0 < f.intervals; ++batch, m0 += out.levels) {
@@ -91,9 +105,9 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
                     plan.quietBatches &&
                     batchQuiet(regionActivity[static_cast<std::size_t>(ty) * tilesX + tx], m0,
                                count);
-                out.batchesAllOnes += !occlusionBatch(f, SerialTeam{}, ops, tile, m0, count, reach,
-                                                      quiet, from.data(), to.data(), window0.data(),
-                                                      window1.data(), tileAccumulators.data());
+                out.batchesAllOnes += !occlusionBatch(f, SerialTeam{}, ops, tile, m0, count,
+                                                      haloReach, quiet, from.data(), to.data(),
+                                                      window0, window1, tileAccumulators.data());
                 for (int i = 0; i < rectArea(tile); ++i)
                     accumulators[static_cast<std::size_t>(tile.y0 + i / w) * width + tile.x0 +
                                  i % w] = tileAccumulators[static_cast<std::size_t>(i)];
@@ -145,6 +159,7 @@ TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
         reachAboveOne += tapReachPixels(f) > 1;
         for (const BatchPlan plan :
              {BatchPlan{}, BatchPlan{8, 8, 1, 1, 3, 8, true}, BatchPlan{8, 4, 2, 3, 8, 2, true},
+              BatchPlan{5, 3, 1, 1, 32, 32, true}, BatchPlan{8, 8, 2, 2, 32, 16, true},
               BatchPlan{8, 8, 3, 2, 8, 8, false, false},
               BatchPlan{8, 8, 3, 2, 8, 8, true, true, false, false}}) {
             const Replay replay = replayBatched(fx.scene, width, height, plan);
@@ -163,6 +178,63 @@ TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {
     EXPECT_GT(reachAboveOne, 0);
     EXPECT_GT(skippedSomewhere, 0);
     EXPECT_GT(allOnesSomewhere, 0);
+}
+
+// The reach, as tapReachPixels counts it, of the taps of the nearest sample any ray composites:
+// each active ray's first active interval at its depth there. The frame's bound (tapReachPixels,
+// from the nearest step on the image's corner rays) may exceed it on a close perspective view.
+int activeReach(const FrameConstants& f) {
+    int reach = 0;
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            const RaySetup r = setupRay(f, x, y);
+            const IntervalRange a = rayActivity(f, r);
+            if (a.first > a.last) continue;
+            float sx, sy;
+            tapScale(f, eyeDepthAtStep(r.zEye0, r.zEyeStep, intervalLastStep(f, a.first)), sx, sy);
+            float offset = 0.0f;
+            for (int j = 0; j < kOcclusionTaps; ++j)
+                offset = std::max({offset, std::fabs(sx * f.tapX[j]), std::fabs(sy * f.tapY[j])});
+            reach = std::max(reach, static_cast<int>(std::floor(offset)) + 1);
+        }
+    return reach;
+}
+
+// A halo one pixel narrower per interval than the nearest sample's taps reach loses what the
+// tile's edge pixels read from outside it, with 8 and 32 intervals a batch, Δb = 1 to 4 and the
+// tilted light included.
+TEST(BatchedSchedule, AHaloOnePixelTooNarrowIsCaught) {
+    Fixture fx;
+    int caught = 0, views = 0;
+    for (const ReplayView& c : kReplayViews) {
+        applyView(fx, c);
+        const int width = 131, height = 97;
+        const Image reference = cpuImage(fx.scene, width, height);
+        const FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+        const int needed = activeReach(f), bound = tapReachPixels(f);
+        ASSERT_LE(needed, bound);
+        bool caughtHere = true;
+        for (const int levels : {8, 32}) {
+            BatchPlan plan;
+            plan.maxLevels = plan.maxMargin = levels;
+            ASSERT_EQ(
+                differingPixels(replayBatched(fx.scene, width, height, plan).image, reference), 0u);
+            plan.haloShortfall = bound - needed + 1;
+            caughtHere =
+                caughtHere &&
+                differingPixels(replayBatched(fx.scene, width, height, plan).image, reference) > 0;
+        }
+        std::printf("view az %.0f el %.0f db %d%s: reach %d of %d, a halo one pixel narrower %s\n",
+                    c.azimuth, c.elevation, c.interval, c.tilted ? " tilted" : "", needed, bound,
+                    caughtHere ? "caught" : "not caught");
+        // Without a halo (reach 1) every tile edge loses its neighbours: always caught.
+        if (needed == 1) EXPECT_TRUE(caughtHere) << "az " << c.azimuth << " el " << c.elevation;
+        caught += caughtHere;
+        ++views;
+    }
+    // Where the nearest taps reach 2 pixels or more, the pixel that needs the full halo may sit
+    // away from every tile edge, or read ones there; most views still show the loss.
+    EXPECT_GE(caught, views - 1);
 }
 
 TEST(BatchedSchedule, ReplayComparisonIsSharp) {
