@@ -75,6 +75,13 @@ target_include_directories(Penumbra::HDF5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF
 target_link_libraries(Penumbra::HDF5 INTERFACE ${HDF5_C_LIBRARIES})
 target_compile_definitions(Penumbra::HDF5 INTERFACE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 
+# FFTW 3 in double precision (libfftw3-dev): every Fourier transform of the attributes.
+find_path(FFTW_INCLUDE_DIR fftw3.h REQUIRED)
+find_library(FFTW_LIBRARY fftw3 REQUIRED)
+add_library(Penumbra::FFTW INTERFACE IMPORTED)
+target_include_directories(Penumbra::FFTW INTERFACE ${FFTW_INCLUDE_DIR})
+target_link_libraries(Penumbra::FFTW INTERFACE ${FFTW_LIBRARY})
+
 if(NOT TARGET Penumbra::GeographicLib)
   add_library(Penumbra::GeographicLib INTERFACE IMPORTED)
   target_include_directories(Penumbra::GeographicLib INTERFACE ${GeographicLib_INCLUDE_DIRS})

@@ -8,12 +8,13 @@ add_library(penumbra_cli STATIC
   src/cli/CliRender.cpp
   src/cli/CliSegy.cpp
   src/cli/CliTrack.cpp
-  src/cli/CliProject.cpp)
+  src/cli/CliProject.cpp
+  src/cli/CliAttribute.cpp)
 target_compile_definitions(penumbra_cli PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_include_directories(penumbra_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(penumbra_cli
   PUBLIC Qt6::Core
-  PRIVATE Penumbra::scene Penumbra::project Penumbra::horizons Penumbra::synthetic Penumbra::seismic
+  PRIVATE Penumbra::attributes Penumbra::scene Penumbra::project Penumbra::horizons Penumbra::synthetic Penumbra::seismic
           Penumbra::tf Penumbra::renderer Penumbra::survey nlohmann_json::nlohmann_json)
 penumbra_target_defaults(penumbra_cli)
 

@@ -10,7 +10,7 @@ file(MAKE_DIRECTORY "${WORK}")
 
 # Options whose value is no number.
 set(textOptions crs endian out format type compression segy segy-endian segy-sorting volume project tf shading quality
-    backend event horizon horizon-z screenshot light-frame)
+    backend event horizon horizon-z screenshot light-frame kind)
 
 # command|option|value (@ is the hostile value)|the other arguments the command needs (spaced)
 set(cases
@@ -42,6 +42,9 @@ endforeach()
 foreach(value "@,1,3" "1,@,3" "1,1,@")
   list(APPEND cases "track|seed|${value}|--volume ${DATASET} --out ${WORK}/t.txt")
 endforeach()
+foreach(option window threads)
+  list(APPEND cases "attribute|${option}|@|--volume ${DATASET} --kind rms --out ${WORK}/a")
+endforeach()
 list(APPEND cases "new-project|absorption|@|--volume ${DATASET} --out ${WORK}/p/p.penumbra")
 foreach(value "@,1,1" "1,@,1" "1,1,@")
   list(APPEND cases "new-project|slices|${value}|--volume ${DATASET} --out ${WORK}/p/p.penumbra")
@@ -54,7 +57,7 @@ if(NOT DEFINED ENV{DISPLAY})
 endif()
 
 # Completeness: each command's value options are numeric cases or text options.
-foreach(command synth survey-info import convert render track new-project gui)
+foreach(command synth survey-info import convert render track new-project attribute gui)
   if(command STREQUAL "gui")
     execute_process(COMMAND "${PENUMBRA}" --help OUTPUT_VARIABLE help)
   else()

@@ -20,6 +20,7 @@ int runImport(const QStringList& arguments);
 int runConvert(const QStringList& arguments);
 int runTrack(const QStringList& arguments);
 int runNewProject(const QStringList& arguments);
+int runAttribute(const QStringList& arguments);
 
 struct Subcommand {
     const char* name;

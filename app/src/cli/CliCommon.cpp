@@ -21,6 +21,8 @@ const Subcommand kSubcommands[] = {
     {"convert", "write a dataset again as the HDF5 store (or back to .pvol)", runConvert},
     {"render", "render a volume headlessly (directional occlusion or emission-absorption)",
      runRender},
+    {"attribute", "compute a seismic attribute of a dataset (envelope, phase, ..., semblance)",
+     runAttribute},
     {"track", "auto-track a horizon from seeds and write it as ASCII (IL XL Z)", runTrack},
     {"new-project", "create a project for a dataset, with horizons from ASCII files",
      runNewProject},

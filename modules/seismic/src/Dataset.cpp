@@ -26,7 +26,8 @@ constexpr int kManifestVersion = 1;
 // files of interrupted writes. Anything else belongs to the user.
 bool isDatasetFile(const std::string& name) {
     if (name == kVolumeFileName || name == kStoreFileName || name == kXdmfFileName ||
-        name == kSurveyFileName || name == kDatasetManifestName || name == "synthetic.json")
+        name == kSurveyFileName || name == kDatasetManifestName || name == "synthetic.json" ||
+        name == kAttributeFileName)
         return true;
     if (name.rfind("horizon_", 0) == 0 && name.size() > 12 &&
         name.compare(name.size() - 4, 4, ".txt") == 0)

@@ -22,6 +22,8 @@ inline constexpr const char* kVolumeFileName = "volume.pvol";
 inline constexpr const char* kStoreFileName = "volume.h5";  // the HDF5 store, in place of the .pvol
 inline constexpr const char* kXdmfFileName = "volume.xdmf";  // the store's sidecar for ParaView
 inline constexpr const char* kDatasetManifestName = "dataset.json";
+// What an attribute dataset was computed from (penumbra/attributes/Attributes.h).
+inline constexpr const char* kAttributeFileName = "attribute.json";
 
 struct PENUMBRA_DATA_EXPORT Dataset {
     std::filesystem::path folder;
