@@ -9,7 +9,8 @@ add_library(penumbra_cli STATIC
   src/cli/CliSegy.cpp
   src/cli/CliTrack.cpp
   src/cli/CliProject.cpp
-  src/cli/CliAttribute.cpp)
+  src/cli/CliAttribute.cpp
+  src/cli/CliGrid.cpp)
 target_compile_definitions(penumbra_cli PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_include_directories(penumbra_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(penumbra_cli

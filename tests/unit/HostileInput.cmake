@@ -61,6 +61,13 @@ expect(attribute-fifo-volume 1 "volume.pvol: is a FIFO" ${P} attribute --volume 
 expect(attribute-onto-input 1 "is the attribute's input; choose a new folder" ${P} attribute --volume "${DATASET}" --kind rms --out "${DATASET}" --force)
 expect(attribute-existing 1 "already holds a dataset; not replaced \\(use --force to replace it\\)" ${P} attribute --volume "${DATASET}" --kind rms --out "${WORK}/small")
 expect(attribute-semblance 0 "wrote Semblance of" ${P} attribute --volume "${DATASET}" --kind semblance --window 2 --out "${WORK}/semblance" --quiet)
+# grid: ZMAP+/CPS-3 exchange, or a message naming the file.
+file(WRITE "${WORK}/short.zmap" "@G, GRID, 5\n 15, 1.0E+30, , 7, 1\n 2, 2, 0, 1, 0, 1\n 0.0, 0.0, 0.0\n@\n1 2 3\n")
+expect(grid-short 1 "short.zmap: holds 3 grid values; its header says 2 × 2" ${P} grid --volume "${DATASET}" --grid "${WORK}/short.zmap" --out "${WORK}/h.txt")
+expect(grid-fifo 1 "pipe.sgy: is a FIFO" ${P} grid --volume "${DATASET}" --grid "${WORK}/pipe.sgy" --format cps3 --out "${WORK}/h.txt")
+expect(grid-format 1 "give --format zmap or cps3" ${P} grid --volume "${DATASET}" --horizon "${DATASET}/horizon_1.txt" --out "${WORK}/g.txt")
+expect(grid-roundtrip 0 "wrote .*g.zmap \\(zmap" ${P} grid --volume "${DATASET}" --horizon "${DATASET}/horizon_1.txt" --out "${WORK}/g.zmap")
+expect(grid-back 0 "traces defined" ${P} grid --volume "${DATASET}" --grid "${WORK}/g.zmap" --out "${WORK}/back.txt")
 expect(render-project-view-option 1 "--camera cannot be given with --project" ${P} render --project "${WORK}/view/p.penumbra" --camera 1,2,3 --out "${WORK}/x.png")
 expect(render-project-light 1 "--light-azimuth cannot be given with --project" ${P} render --project "${WORK}/view/p.penumbra" --light-azimuth 30 --out "${WORK}/x.png")
 expect(render-light-frame 1 "--light-frame must be survey or view" ${P} render --volume "${DATASET}" --light-azimuth 30 --light-frame sun --out "${WORK}/x.png")

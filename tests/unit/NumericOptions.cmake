@@ -10,7 +10,7 @@ file(MAKE_DIRECTORY "${WORK}")
 
 # Options whose value is no number.
 set(textOptions crs endian out format type compression segy segy-endian segy-sorting volume project tf shading quality
-    backend event horizon horizon-z screenshot light-frame kind)
+    backend event horizon horizon-z screenshot light-frame kind base grid)
 
 # command|option|value (@ is the hostile value)|the other arguments the command needs (spaced)
 set(cases
@@ -42,6 +42,7 @@ endforeach()
 foreach(value "@,1,3" "1,@,3" "1,1,@")
   list(APPEND cases "track|seed|${value}|--volume ${DATASET} --out ${WORK}/t.txt")
 endforeach()
+list(APPEND cases "grid|spacing|@|--volume ${DATASET} --horizon ${DATASET}/horizon_1.txt --out ${WORK}/g.zmap")
 foreach(option window threads)
   list(APPEND cases "attribute|${option}|@|--volume ${DATASET} --kind rms --out ${WORK}/a")
 endforeach()
@@ -57,7 +58,7 @@ if(NOT DEFINED ENV{DISPLAY})
 endif()
 
 # Completeness: each command's value options are numeric cases or text options.
-foreach(command synth survey-info import convert render track new-project attribute gui)
+foreach(command synth survey-info import convert render track new-project attribute grid gui)
   if(command STREQUAL "gui")
     execute_process(COMMAND "${PENUMBRA}" --help OUTPUT_VARIABLE help)
   else()

@@ -21,6 +21,7 @@ int runConvert(const QStringList& arguments);
 int runTrack(const QStringList& arguments);
 int runNewProject(const QStringList& arguments);
 int runAttribute(const QStringList& arguments);
+int runGrid(const QStringList& arguments);
 
 struct Subcommand {
     const char* name;

@@ -23,6 +23,7 @@ const Subcommand kSubcommands[] = {
      runRender},
     {"attribute", "compute a seismic attribute of a dataset (envelope, phase, ..., semblance)",
      runAttribute},
+    {"grid", "exchange horizon maps and isochrons as ZMAP+ or CPS-3 grids", runGrid},
     {"track", "auto-track a horizon from seeds and write it as ASCII (IL XL Z)", runTrack},
     {"new-project", "create a project for a dataset, with horizons from ASCII files",
      runNewProject},
