@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <QAbstractSpinBox>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -337,6 +338,65 @@ class DailyUseTest : public QObject {
                              qPrintable(texts[i].first + QStringLiteral(" on ") + texts[j].first));
             }
         }
+    }
+
+    // Issue "Beyond one volume and one horizon at a time" §4: contours on the base map. The dock's
+    // "Contours" box draws the active horizon's contours at a round interval (or the one typed),
+    // each fifth heavier and labelled inside the map; a dipping plane's contours are straight
+    // lines at the expected traces, drawn where they should be.
+    void baseMapShowsTheActiveHorizonsContours() {
+        SurveySession* session = window_->session();
+        session->insertHorizon(session->newHorizonEntry(QStringLiteral("Dipping")));
+        Horizon h = session->horizon(0);
+        // Z = 100 + 10·il ms: over 40 inlines, 100 … 490 ms.
+        for (int64_t il = 0; il < h.grid.inlines; ++il)
+            for (int64_t xl = 0; xl < h.grid.crosslines; ++xl)
+                h.grid.set(il, xl, float(100.0 + 10.0 * double(il)), HorizonCell::Tracked);
+        session->setHorizon(0, h);
+        session->setActiveHorizon(0);
+        BaseMapDock* dock = window_->baseMapDock();
+        BaseMapView* map = dock->view();
+        auto* shown = dock->findChild<QCheckBox*>(QStringLiteral("contoursShown"));
+        auto* interval = dock->findChild<QDoubleSpinBox*>(QStringLiteral("contourInterval"));
+        QVERIFY(shown && interval);
+        QVERIFY(map->contours().empty());  // off by default
+        shown->click();
+        QVERIFY(map->contoursShown());
+        QCOMPARE(map->contourInterval(), 50.0);            // about ten over 390 ms
+        QCOMPARE(map->contours().size(), std::size_t(8));  // 100, 150, …, 450
+        for (const ContourLevel& level : map->contours())
+            for (const ContourSegment& seg : level.segments)
+                QVERIFY(std::abs(seg.il0 - (level.value - 100.0) / 10.0) < 1e-9);
+        // Labels on the index contours (multiples of 250 ms: 250), inside the plot.
+        const auto labels = map->contourLabels();
+        QVERIFY(!labels.empty());
+        for (const auto& t : labels) {
+            QCOMPARE(t.text, QStringLiteral("250"));
+            QVERIFY(map->layout().plot.contains(t.rect));
+        }
+        // Drawn: the pixel on the 250 ms index contour (inline index 15, away from the current
+        // inline's and crossline's lines and from the labels) is darker than the horizon's colour
+        // between two contours (index 17.5), on a map large enough to tell them apart.
+        const Survey& sv = session->survey();
+        auto pixelAt = [&](double il, double xl) {
+            return map->toWidget(
+                sv.transform.toXY(sv.inlines.lineAt(il), sv.crosslines.lineAt(xl)));
+        };
+        map->resize(900, 800);
+        const QImage shot = map->grab().toImage();
+        const QPoint on = pixelAt(15.0, 4.0).toPoint(), off = pixelAt(17.5, 4.0).toPoint();
+        QVERIFY2((on - off).manhattanLength() >= 8, "the map is too small to tell");
+        QVERIFY2(qGray(shot.pixel(on)) + 40 < qGray(shot.pixel(off)),
+                 qPrintable(QStringLiteral("%1 against %2")
+                                .arg(qGray(shot.pixel(on)))
+                                .arg(qGray(shot.pixel(off)))));
+        // A typed interval: every 100 ms, 100 … 400.
+        interval->setValue(100.0);
+        QCOMPARE(map->contourInterval(), 100.0);
+        QCOMPARE(map->contours().size(), std::size_t(4));
+        // Off again: nothing.
+        shown->click();
+        QVERIFY(map->contours().empty());
     }
 
     // Defect 9: "Colour by: Depth" was offered on a time survey.

@@ -24,6 +24,7 @@
 #include "commands/Commands.h"
 #include "docks/DockBody.h"
 #include "docks/LightDial.h"
+#include "penumbra/core/Error.h"
 
 namespace penumbra::ui {
 
@@ -366,6 +367,79 @@ const QImage& BaseMapView::horizonImage() const {
     return horizonImage_;
 }
 
+void BaseMapView::setContours(bool shown, double interval) {
+    contoursShown_ = shown;
+    contourSetting_ = std::isfinite(interval) && interval > 0.0 ? interval : 0.0;
+    contoursData_ = nullptr;  // computed again at the next paint
+    update();
+}
+
+double BaseMapView::contourInterval() const {
+    if (contourSetting_ > 0.0) return contourSetting_;
+    const int index = session_->activeHorizon();
+    if (index < 0) return 0.0;
+    const HorizonGrid& g = session_->horizon(index).grid;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int64_t i = 0; i < g.size(); ++i)
+        if (g.cells[static_cast<std::size_t>(i)] != HorizonCell::Undefined)
+            lo = std::min<double>(lo, g.z[static_cast<std::size_t>(i)]),
+            hi = std::max<double>(hi, g.z[static_cast<std::size_t>(i)]);
+    return lo < hi ? roundContourInterval(lo, hi, 10) : 0.0;
+}
+
+const std::vector<ContourLevel>& BaseMapView::contours() const {
+    static const std::vector<ContourLevel> none;
+    const int index = session_->activeHorizon();
+    if (!contoursShown_ || index < 0) return none;
+    const auto data = session_->surfaceData(session_->horizonEntry(index));
+    const double interval = contourInterval();
+    if (data != contoursData_ || interval != contoursInterval_) {
+        contoursData_ = data;
+        contoursInterval_ = interval;
+        contours_.clear();
+        if (interval > 0.0) {
+            // An interval too fine for the horizon's range (typed in): none rather than
+            // thousands; the dock's box keeps the typed value so the user sees why.
+            try {
+                contours_ = contourLevels(session_->horizon(index).grid, interval);
+            } catch (const Error&) {
+                contours_.clear();
+            }
+        }
+    }
+    return contours_;
+}
+
+std::vector<BaseMapView::Text> BaseMapView::contourLabels() const {
+    std::vector<Text> labels;
+    const auto& levels = contours();
+    if (levels.empty()) return labels;
+    const Survey& s = session_->survey();
+    const QFontMetricsF metrics(labelFont());
+    const double interval = contourInterval();
+    const QRectF plot = layout().plot;
+    for (const ContourLevel& level : levels) {
+        const long step = std::lround(level.value / interval);
+        if (step % 5 != 0 || level.segments.empty()) continue;  // index contours only
+        // Up to three labels, spread along the level's segments, none on another.
+        const std::size_t n = level.segments.size();
+        for (std::size_t k : {n / 4, n / 2, 3 * n / 4}) {
+            const ContourSegment& seg = level.segments[std::min(k, n - 1)];
+            const QPointF p =
+                toWidget(s.transform.toXY(s.inlines.lineAt((seg.il0 + seg.il1) / 2),
+                                          s.crosslines.lineAt((seg.xl0 + seg.xl1) / 2)));
+            const QString text = QString::number(level.value, 'g', 6);
+            const QSizeF size(metrics.horizontalAdvance(text) + 4, metrics.height());
+            const QRectF rect(p - QPointF(size.width() / 2, size.height() / 2), size);
+            if (!plot.contains(rect)) continue;
+            bool clear = true;
+            for (const Text& t : labels) clear = clear && !t.rect.intersects(rect);
+            if (clear) labels.push_back({text, rect});
+        }
+    }
+    return labels;
+}
+
 QString BaseMapView::cornerText(int corner) const {
     const auto c = session_->survey().corners()[static_cast<std::size_t>(corner)];
     return QStringLiteral("%1/%2").arg(c.il).arg(c.xl);
@@ -531,6 +605,26 @@ void BaseMapView::paintEvent(QPaintEvent*) {
         painter.setTransform(QTransform(u.x(), u.y(), v.x(), v.y(), a.x(), a.y()), true);
         painter.drawImage(QPointF(0, 0), map);
         painter.restore();
+        // Contours over the map: thin lines, each fifth level heavier and labelled.
+        if (const auto& levels = contours(); !levels.empty()) {
+            const double interval = contourInterval();
+            auto atIndex = [&](double il, double xl) {
+                return toWidget(s.transform.toXY(s.inlines.lineAt(il), s.crosslines.lineAt(xl)));
+            };
+            for (const ContourLevel& level : levels) {
+                const bool index = std::lround(level.value / interval) % 5 == 0;
+                painter.setPen(QPen(QColor(30, 30, 30, index ? 220 : 150), index ? 1.4 : 0.8));
+                for (const ContourSegment& seg : level.segments)
+                    painter.drawLine(atIndex(seg.il0, seg.xl0), atIndex(seg.il1, seg.xl1));
+            }
+            painter.setFont(labelFont());
+            for (const Text& t : contourLabels()) {
+                painter.fillRect(t.rect, QColor(250, 250, 248, 220));
+                painter.setPen(QColor(30, 30, 30));
+                painter.drawText(t.rect, Qt::AlignCenter, t.text);
+            }
+            painter.setFont(font());
+        }
         paintLegend(painter, l.legend);
     }
     painter.setPen(QColor(30, 30, 40));
@@ -659,8 +753,41 @@ void BaseMapDock::setSession(SurveySession* session) {
     clearSessionBody(this, session_, session);
     view_ = nullptr;
     if (!session_) return;
-    view_ = new BaseMapView(session_, this);
-    setWidget(view_);
+    auto* body = new QWidget(this);
+    auto* column = new QVBoxLayout(body);
+    column->setContentsMargins(0, 0, 0, 0);
+    column->setSpacing(2);
+    auto* controls = new QHBoxLayout;
+    controls->setContentsMargins(6, 2, 6, 0);
+    auto* shown = new QCheckBox(tr("Contours"), body);
+    shown->setObjectName(QStringLiteral("contoursShown"));
+    shown->setToolTip(tr("Contours of the active horizon on the map"));
+    auto* interval = new QDoubleSpinBox(body);
+    interval->setObjectName(QStringLiteral("contourInterval"));
+    interval->setRange(0.0, 1e6);
+    interval->setDecimals(2);
+    interval->setSpecialValueText(tr("auto"));
+    interval->setSuffix(QStringLiteral(" ") +
+                        QString::fromLatin1(toString(session_->survey().z.unit)));
+    interval->setToolTip(tr("Contour interval (auto: about ten contours over the horizon)"));
+    controls->addWidget(shown);
+    controls->addWidget(new QLabel(tr("every"), body));
+    controls->addWidget(interval);
+    controls->addStretch(1);
+    column->addLayout(controls);
+    view_ = new BaseMapView(session_, body);
+    column->addWidget(view_, 1);
+    shown->setChecked(contoursShown_);
+    interval->setValue(contourInterval_);
+    view_->setContours(contoursShown_, contourInterval_);
+    auto apply = [this, shown, interval] {
+        contoursShown_ = shown->isChecked();
+        contourInterval_ = interval->value();
+        if (view_) view_->setContours(contoursShown_, contourInterval_);
+    };
+    connect(shown, &QCheckBox::toggled, this, apply);
+    connect(interval, &QDoubleSpinBox::valueChanged, this, apply);
+    setWidget(body);
 }
 
 // --- Survey information and readout -----------------------------------------------------------

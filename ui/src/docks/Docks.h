@@ -4,7 +4,9 @@
 #include <QDockWidget>
 #include <QImage>
 #include <QWidget>
+
 #include "docks/SessionDock.h"
+#include "penumbra/horizons/Contours.h"
 
 #include <functional>
 #include <map>
@@ -130,6 +132,16 @@ class BaseMapView : public QWidget {
     // texts at the ends of its legend's colour scale (Z range with unit, or the amplitudes).
     const QImage& horizonImage() const;
     std::pair<QString, QString> legendEnds() const;
+    // Contours of the active horizon over its map, every `interval` in the survey's Z unit (0: a
+    // round interval for about ten levels), each fifth one heavier and labelled.
+    void setContours(bool shown, double interval);
+    bool contoursShown() const { return contoursShown_; }
+    // The interval in use (the automatic one resolved) and the levels as drawn; empty when hidden
+    // or without a horizon.
+    double contourInterval() const;
+    const std::vector<ContourLevel>& contours() const;
+    // Where each contour label is drawn (for tests): its text and rectangle.
+    std::vector<Text> contourLabels() const;
 
   protected:
     void paintEvent(QPaintEvent* event) override;
@@ -150,11 +162,17 @@ class BaseMapView : public QWidget {
     QString cornerText(int corner) const;
     double legendHeight(const QFontMetricsF& text) const;
     void paintLegend(QPainter& painter, const QRectF& rect) const;
+    bool contoursShown_ = false;
+    double contourSetting_ = 0.0;  // 0: automatic
+    mutable std::vector<ContourLevel> contours_;
+    mutable std::shared_ptr<const SurveySession::SurfaceData> contoursData_;  // contours_' horizon
+    mutable double contoursInterval_ = 0.0;
     SurveySession* session_;
     mutable QImage horizonImage_;
     mutable std::shared_ptr<const SurveySession::SurfaceData> horizonData_;  // horizonImage_'s
 };
 
+// The base map with its contour controls ("Contours", the interval): kept from survey to survey.
 class BaseMapDock : public SessionDock {
     Q_OBJECT
   public:
@@ -165,6 +183,8 @@ class BaseMapDock : public SessionDock {
   private:
     SurveySession* session_ = nullptr;
     BaseMapView* view_ = nullptr;
+    bool contoursShown_ = false;
+    double contourInterval_ = 0.0;
 };
 
 // The survey's facts (name, CRS, ranges, bin size, rotation) and the readout of the point under
