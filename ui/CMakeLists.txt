@@ -93,6 +93,8 @@ add_library(penumbra_ui STATIC
   src/docks/TransferFunctionDock.cpp
   src/dialogs/ImportWizard.h
   src/dialogs/ImportWizard.cpp
+  src/dialogs/AttributeDialog.h
+  src/dialogs/AttributeDialog.cpp
   include/penumbra/ui/SectionView.h
   include/penumbra/ui/TransferFunctionEditor.h
   include/penumbra/ui/HorizonTools.h
@@ -107,7 +109,7 @@ target_include_directories(penumbra_ui
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(penumbra_ui
   PUBLIC Penumbra::ui_models Penumbra::ui_view3d Qt6::Widgets Qt6::OpenGLWidgets
-  PRIVATE Penumbra::horizons_vtp Penumbra::synthetic Penumbra::survey Penumbra::GeographicLib PROJ::proj Qt6::OpenGL
+  PRIVATE Penumbra::attributes Penumbra::horizons_vtp Penumbra::synthetic Penumbra::survey Penumbra::GeographicLib PROJ::proj Qt6::OpenGL
           VTK::CommonCore)
 # The About box names segyio's version, which its headers do not carry: ask the package.
 execute_process(COMMAND dpkg-query -W -f=${Version} libsegyio-dev OUTPUT_VARIABLE PENUMBRA_SEGYIO_VERSION

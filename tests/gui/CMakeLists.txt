@@ -14,7 +14,8 @@ penumbra_add_qt_test(gui_interpretation test_interpretation.cpp TIMEOUT 600
   LIBS Penumbra::ui Penumbra::synthetic Penumbra::project nlohmann_json::nlohmann_json)
 target_include_directories(gui_interpretation PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
 
-penumbra_add_qt_test(gui_daily_use test_daily_use.cpp TIMEOUT 300 LIBS Penumbra::ui Penumbra::synthetic)
+penumbra_add_qt_test(gui_daily_use test_daily_use.cpp TIMEOUT 300 LIBS Penumbra::ui Penumbra::synthetic
+  Penumbra::attributes)
 target_include_directories(gui_daily_use PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
 
 penumbra_add_qt_test(gui_section_views test_section_views.cpp TIMEOUT 300

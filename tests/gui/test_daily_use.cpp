@@ -32,12 +32,14 @@
 
 #include "QtTestSupport.h"
 #include "WorkspaceTestSupport.h"
+#include "dialogs/AttributeDialog.h"
 #include "dialogs/ImportWizard.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionDock.h"
+#include "penumbra/core/AtomicFile.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/seismic/Import.h"
 #include "penumbra/seismic/Segy.h"
@@ -397,6 +399,51 @@ class DailyUseTest : public QObject {
         // Off again: nothing.
         shown->click();
         QVERIFY(map->contours().empty());
+    }
+
+    // Issue "Beyond one volume and one horizon at a time" §1: Analysis ▸ Compute Attribute runs
+    // with progress into a new dataset beside the survey; a cancel leaves no half volume, and a
+    // dataset that was there stays as it was.
+    void computingAnAttributeShowsProgressAndCancels() {
+        namespace fs = std::filesystem;
+        QVERIFY(window_->workspace().actions().computeAttribute);
+        AttributeDialog dialog(dataset_, window_.get());
+        // The default folder: beside the survey's, named after it and the attribute.
+        const fs::path beside = dataset_.parent_path() / (dataset_.filename().string() + "-");
+        QCOMPARE(dialog.outputEdit()->text(), QString::fromStdString(beside.string() + "envelope"));
+        QVERIFY(!dialog.windowBox()->isEnabled());
+        dialog.kindBox()->setCurrentIndex(dialog.kindBox()->findText(QStringLiteral("Semblance")));
+        QVERIFY(dialog.windowBox()->isEnabled());
+        QCOMPARE(dialog.outputEdit()->text(),
+                 QString::fromStdString(beside.string() + "semblance"));
+        const fs::path out = test::qtScratchDir("daily-use-attribute") / "semblance";
+        dialog.outputEdit()->setText(QString::fromStdString(out.string()));
+        std::vector<double> steps;
+        connect(&dialog, &AttributeDialog::progressed, this, [&](double f) { steps.push_back(f); });
+        QVERIFY(dialog.runCompute());
+        QVERIFY2(steps.size() >= 5, qPrintable(QString::number(steps.size())));
+        QVERIFY(std::is_sorted(steps.begin(), steps.end()));
+        QCOMPARE(dialog.written(), std::optional<fs::path>(out));
+        const Dataset semblance = openDataset(out);
+        QCOMPARE(semblance.volume.shape(), openDataset(dataset_).volume.shape());
+        for (int64_t i = 0; i < semblance.volume.shape().voxelCount(); i += 97) {
+            const float v = semblance.volume.f32()[i];
+            QVERIFY2(v >= 0.0f && v <= 1.0f + 1e-6f, qPrintable(QString::number(v)));
+        }
+        const auto sizeBefore = fs::file_size(out / kStoreFileName);
+        // Again as the envelope over it, cancelled a tenth of the way: asked first, then nothing.
+        dialog.kindBox()->setCurrentIndex(0);
+        dialog.outputEdit()->setText(QString::fromStdString(out.string()));
+        int asked = 0;
+        dialog.setAskReplace([&](const QString&) { return ++asked, true; });
+        dialog.setProgressObserver([](double f) { return f < 0.1; });
+        QVERIFY(!dialog.runCompute());
+        QCOMPARE(asked, 1);
+        QCOMPARE(fs::file_size(out / kStoreFileName), sizeBefore);
+        QVERIFY(readTextFile(out / kAttributeFileName).find("semblance") != std::string::npos);
+        for (const auto& entry : fs::directory_iterator(out.parent_path()))
+            QCOMPARE(QString::fromStdString(entry.path().filename().string()),
+                     QStringLiteral("semblance"));  // no staging folder left behind
     }
 
     // Defect 9: "Colour by: Depth" was offered on a time survey.

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     check(host.findChildren<QDockWidget*>().size() == 10,
           QStringLiteral("Penumbra's 10 docks are in the host (%1)")
               .arg(host.findChildren<QDockWidget*>().size()));
-    check(host.menuBar()->actions().size() == 6, "the host's menu and Penumbra's five");
+    check(host.menuBar()->actions().size() == 7, "the host's menu and Penumbra's six");
     check(host.findChild<QAction*>(QStringLiteral("save")) != nullptr, "Penumbra's Save action");
 
     check(module->openPath(QString::fromLocal8Bit(argv[2])), "the project opens");

@@ -65,7 +65,7 @@ int runNewProject(const QStringList& arguments) {
         state.name = manifest.stem().string();
         state.survey = dataset.survey;
         state.volumes = {{"seismic", manifestVolumePath(manifest, dataset.volumePath), ""}};
-        state.transferFunctions = {defaultTransferFunction(dataset.info.statistics)};
+        state.transferFunctions = {defaultTransferFunction(dataset)};
         HorizonTextOptions text;
         const QString zUnit = parser.value("horizon-z");
         if (zUnit != "samples" && zUnit != "survey")

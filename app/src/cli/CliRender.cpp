@@ -206,8 +206,10 @@ int runRender(const QStringList& arguments) {
             const std::string tfName = parser.value("tf").toStdString();
             const double clip = symmetricClip(dataset.info.statistics);
             const auto presets = TransferFunction::presetNames();
-            if (std::find(presets.begin(), presets.end(), tfName) != presets.end() ||
-                tfName == "opacity-ramp")
+            if (!parser.isSet("tf"))
+                opened.transfer = defaultTransferFunction(dataset);  // coherence for semblance
+            else if (std::find(presets.begin(), presets.end(), tfName) != presets.end() ||
+                     tfName == "opacity-ramp")
                 opened.transfer = TransferFunction::preset(tfName, clip);
             else
                 opened.transfer = loadTransferFunction(tfName);

@@ -134,10 +134,12 @@ void streamAttribute(const VolumeShape& shape, const AttributeParams& params, in
             std::vector<std::jthread> pool;
             for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
         }
-        for (int64_t k = 0; k < count; ++k)
+        // Progress per inline written, so that a survey of one slab still shows it move.
+        for (int64_t k = 0; k < count; ++k) {
             write(output.data() + static_cast<std::size_t>(k) * inlineValues);
-        if (!reportProgress(progress, double(first + count) / double(shape.inlines)))
-            throw Cancelled();
+            if (!reportProgress(progress, double(first + k + 1) / double(shape.inlines)))
+                throw Cancelled();
+        }
     }
 }
 

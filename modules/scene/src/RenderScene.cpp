@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "penumbra/core/AtomicFile.h"
 
 namespace penumbra {
 
@@ -95,6 +100,29 @@ double symmetricClip(const VolumeStatistics& stats, double percentile) {
 
 TransferFunction defaultTransferFunction(const VolumeStatistics& stats) {
     return TransferFunction::seismicHideZero(symmetricClip(stats));
+}
+
+TransferFunction defaultTransferFunction(const Dataset& dataset) {
+    const std::filesystem::path record = dataset.folder / kAttributeFileName;
+    std::error_code ec;
+    if (!dataset.folder.empty() && std::filesystem::is_regular_file(record, ec)) {
+        std::string kind;
+        try {
+            kind = nlohmann::json::parse(readTextDocument(record, 1 << 16)).value("kind", "");
+        } catch (const std::exception&) {
+            kind.clear();  // an unreadable record: the dataset is still a volume of numbers
+        }
+        if (kind == "semblance") {
+            TransferFunction tf;
+            tf.name = "coherence";
+            tf.valueMin = 0.0;
+            tf.valueMax = 1.0;
+            tf.colors = {{0.0, 0.0f, 0.0f, 0.0f}, {1.0, 1.0f, 1.0f, 1.0f}};
+            tf.opacity = {{0.0, 0.9f}, {0.5, 0.6f}, {0.85, 0.05f}, {1.0, 0.0f}};
+            return tf;
+        }
+    }
+    return defaultTransferFunction(dataset.info.statistics);
 }
 
 namespace {

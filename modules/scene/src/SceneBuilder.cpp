@@ -223,7 +223,7 @@ ProjectSceneSource openProjectScene(const std::filesystem::path& manifest, Store
         p.streamed =
             std::make_shared<StreamedVolume>(p.dataset.store, StreamedVolume::defaultBudget());
     if (state.transferFunctions.empty()) {
-        p.transfer = defaultTransferFunction(p.dataset.info.statistics);
+        p.transfer = defaultTransferFunction(p.dataset);
     } else {
         const auto i = static_cast<std::size_t>(
             std::clamp(state.view.activeTransferFunction, 0,

@@ -64,7 +64,7 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
             crsProblem_ = e.what();  // shown in the readout; X/Y still work
         }
     }
-    transfer_ = defaultTransferFunction(dataset_.info.statistics);
+    transfer_ = defaultTransferFunction(dataset_);
     verticalScale_ = defaultVerticalScale();
     view_ = streamed_ ? streamed_->view(static_cast<float>(verticalScale_))
                       : penumbra::volumeView(dataset_.volume, static_cast<float>(verticalScale_));

@@ -39,6 +39,7 @@
 #include <proj.h>
 #include <vtkVersionMacros.h>
 
+#include "dialogs/AttributeDialog.h"
 #include "dialogs/ImportWizard.h"
 #include "docks/DockWheelGuard.h"
 #include "docks/Docks.h"
@@ -297,6 +298,8 @@ void Workspace::createActions() {
     a.keyboardShortcuts =
         make(QStringLiteral("keyboard-shortcuts"), tr("&Keyboard and Mouse Shortcuts"),
              QKeySequence(QKeySequence::HelpContents), [this] { showKeyboardShortcuts(); });
+    a.computeAttribute = make(QStringLiteral("compute-attribute"), tr("Compute &Attribute…"),
+                              QKeySequence(), [this] { computeAttribute(); });
     a.about = make(QStringLiteral("about"), tr("&About Penumbra"), QKeySequence(),
                    [this] { showAbout(); });
 
@@ -325,6 +328,9 @@ void Workspace::createActions() {
     QMenu* horizons = host_.menuBar()->addMenu(tr("&Horizons"));
     menus_.push_back(horizons);
     horizons->addActions({a.newHorizon, a.pickMode, a.track, a.fillHoles});
+    QMenu* analysis = host_.menuBar()->addMenu(tr("&Analysis"));
+    menus_.push_back(analysis);
+    analysis->addAction(a.computeAttribute);
     QMenu* help = host_.menuBar()->addMenu(tr("&Help"));
     menus_.push_back(help);
     help->addActions({a.keyboardShortcuts, a.about});
@@ -538,6 +544,19 @@ void Workspace::importSegy(const QString& path) {
     ImportWizard wizard(&host_, path);
     if (wizard.exec() == QDialog::Accepted && wizard.imported())
         openPath(QString::fromStdString(wizard.imported()->string()));
+}
+
+void Workspace::computeAttribute() {
+    if (!session_) return;
+    const Dataset& dataset = session_->dataset();
+    AttributeDialog dialog(dataset.folder.empty() ? dataset.volumePath : dataset.folder, &host_);
+    if (dialog.exec() != QDialog::Accepted || !dialog.written()) return;
+    const QString written = QString::fromStdString(dialog.written()->string());
+    if (ask(Prompt::OpenComputed,
+            tr("Computed %1 into %2. Open it now?").arg(dialog.kindBox()->currentText(), written),
+            QMessageBox::Open | QMessageBox::Close, QMessageBox::Open) == QMessageBox::Open &&
+        maybeSave())
+        openPath(written);
 }
 
 // --- Projects ------------------------------------------------------------------------------------

@@ -64,6 +64,9 @@ class Workspace : public QObject, private ProjectWorkspace {
     bool openPath(const QString& path);
     // Starts the SEG-Y import wizard (optionally on a file) and opens what it imports.
     void importSegy(const QString& path = {});
+    // Analysis ▸ Compute Attribute: the dialog on the open survey's dataset, then the offer to
+    // open the new dataset (after the usual question about unsaved work).
+    void computeAttribute();
 
     SurveySession* session() const override;
     SliceDock* sliceDock(SliceAxis axis) const;
@@ -82,7 +85,7 @@ class Workspace : public QObject, private ProjectWorkspace {
                 *directionalOcclusion = nullptr, *resetCamera = nullptr, *viewInline = nullptr,
                 *viewCrossline = nullptr, *viewTop = nullptr, *newHorizon = nullptr,
                 *pickMode = nullptr, *track = nullptr, *fillHoles = nullptr,
-                *keyboardShortcuts = nullptr, *about = nullptr;
+                *computeAttribute = nullptr, *keyboardShortcuts = nullptr, *about = nullptr;
         std::vector<QAction*> exportViews;  // 3D, inline, crossline, time slice, base map
     };
     const Actions& actions() const { return actions_; }
@@ -91,7 +94,15 @@ class Workspace : public QObject, private ProjectWorkspace {
     QStringList recentFiles() const;
 
     // --- Projects ----------------------------------------------------------------------------
-    enum class Prompt { Recover, LockedElsewhere, UnsavedChanges, MissingVolume, Warnings, Error };
+    enum class Prompt {
+        Recover,
+        LockedElsewhere,
+        UnsavedChanges,
+        MissingVolume,
+        Warnings,
+        Error,
+        OpenComputed
+    };
     // Answers questions the window would ask with a message box (tests install their own).
     using PromptHandler =
         std::function<QMessageBox::StandardButton(Prompt prompt, const QString& text)>;

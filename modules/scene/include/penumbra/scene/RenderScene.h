@@ -49,6 +49,10 @@ PENUMBRA_DATA_EXPORT double defaultVerticalScale(const VolumeShape& shape);
 // The TF a survey opens with: red-white-blue, near-zero amplitudes hidden, clipped at the 0.5 %
 // percentiles.
 PENUMBRA_DATA_EXPORT TransferFunction defaultTransferFunction(const VolumeStatistics& stats);
+// The default for a dataset: as above for seismic amplitudes; for a semblance attribute dataset
+// (its attribute.json, docs/attributes.md) "coherence", grey from black (0) to white (1) with the
+// discontinuities opaque and the coherent rest clear, as coherence volumes are shown in 3D.
+PENUMBRA_DATA_EXPORT TransferFunction defaultTransferFunction(const Dataset& dataset);
 PENUMBRA_DATA_EXPORT double symmetricClip(const VolumeStatistics& stats, double percentile = 0.5);
 
 // A camera that frames the whole volume from (azimuth, elevation), `distanceFactor` times the
