@@ -95,6 +95,8 @@ add_library(penumbra_ui STATIC
   src/dialogs/ImportWizard.cpp
   src/dialogs/AttributeDialog.h
   src/dialogs/AttributeDialog.cpp
+  src/dialogs/ModalJob.h
+  src/dialogs/ModalJob.cpp
   include/penumbra/ui/SectionView.h
   include/penumbra/ui/TransferFunctionEditor.h
   include/penumbra/ui/HorizonTools.h

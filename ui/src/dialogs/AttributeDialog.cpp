@@ -2,19 +2,17 @@
 
 #include <QComboBox>
 #include <QDialogButtonBox>
-#include <QEventLoop>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
-#include <QProgressDialog>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
-#include "jobs/JobRunner.h"
+#include "dialogs/ModalJob.h"
 #include "penumbra/core/Error.h"
 
 namespace penumbra::ui {
@@ -31,6 +29,7 @@ AttributeDialog::AttributeDialog(const std::filesystem::path& source, QWidget* p
     : QDialog(parent), source_(source) {
     setWindowTitle(tr("Compute Attribute"));
     setObjectName(QStringLiteral("attributeDialog"));
+    setMinimumWidth(560);  // room for the output folder's path
     auto* form = new QFormLayout;
     kind_ = new QComboBox(this);
     kind_->setObjectName(QStringLiteral("attributeKind"));
@@ -112,39 +111,19 @@ bool AttributeDialog::runCompute() {
         QMessageBox::warning(this, windowTitle(), QString::fromStdString(e.what()));
         return false;
     }
-    // As the import: the job runner's thread does the work, an event loop waits (the window
-    // stays painted and Cancel works).
-    JobRunner jobs;
-    QProgressDialog dialog(tr("Computing %1…").arg(kind_->currentText()), tr("Cancel"), 0, 1000,
-                           this);
-    dialog.setWindowModality(Qt::WindowModal);
-    dialog.setMinimumDuration(200);
-    QEventLoop loop;
-    bool succeeded = false, cancelled = false;
-    QString failure;
-    connect(&jobs, &JobRunner::progress, &dialog, [&](double f) {
-        dialog.setValue(static_cast<int>(f * 1000));
-        emit progressed(f);
-    });
-    connect(&dialog, &QProgressDialog::canceled, &jobs, &JobRunner::cancel);
-    connect(&jobs, &JobRunner::failed, this, [&failure](const QString& m) { failure = m; });
-    connect(&jobs, &JobRunner::cancelled, this, [&cancelled] { cancelled = true; });
-    connect(&jobs, &JobRunner::idle, &loop, &QEventLoop::quit);
-    std::filesystem::path store;
-    jobs.start([&, options, target](const ProgressCallback& progress) {
-        store = computeAttributeDataset(source_, target, options, [&](double f) {
-            return (!progressObserver_ || progressObserver_(f)) && progress(f);
-        });
-        return std::function<void()>([&succeeded] { succeeded = true; });
-    });
-    loop.exec();
-    dialog.reset();
-    if (cancelled) return false;
-    if (!failure.isEmpty()) {
-        QMessageBox::critical(this, windowTitle(), failure);
+    const ModalJobResult run = runModalJob(
+        this, tr("Computing %1…").arg(kind_->currentText()),
+        [this, options, target](const ProgressCallback& progress) {
+            computeAttributeDataset(source_, target, options, [&](double f) {
+                return (!progressObserver_ || progressObserver_(f)) && progress(f);
+            });
+        },
+        [this](double f) { emit progressed(f); });
+    if (run.outcome == ModalJobResult::Outcome::Cancelled) return false;
+    if (run.outcome == ModalJobResult::Outcome::Failed) {
+        QMessageBox::critical(this, windowTitle(), run.failure);
         return false;
     }
-    if (!succeeded) return false;
     written_ = target;
     return true;
 }

@@ -3,7 +3,6 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
-#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontDatabase>
@@ -15,7 +14,6 @@
 #include <QLineEdit>
 #include <QMessageBox>
 #include <QPlainTextEdit>
-#include <QProgressDialog>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStandardPaths>
@@ -24,7 +22,7 @@
 #include <QVBoxLayout>
 #include <QWizardPage>
 
-#include "jobs/JobRunner.h"
+#include "dialogs/ModalJob.h"
 #include "penumbra/core/Error.h"
 #include "penumbra/survey/Geodesy.h"
 
@@ -403,33 +401,16 @@ bool ImportWizard::runImport() {
         QMessageBox::warning(this, tr("Import SEG-Y"), QString::fromStdString(e.what()));
         return false;
     }
-    // The import runs on a job runner's thread; this waits in an event loop (the window stays
-    // painted and Cancel works), not in a polling loop.
-    JobRunner jobs;
-    QProgressDialog dialog(tr("Importing %1…").arg(file_->text()), tr("Cancel"), 0, 1000, this);
-    dialog.setWindowModality(Qt::WindowModal);
-    dialog.setMinimumDuration(200);
-    QEventLoop loop;
-    bool succeeded = false, cancelled = false;
-    QString failure;
-    connect(&jobs, &JobRunner::progress, &dialog,
-            [&dialog](double f) { dialog.setValue(static_cast<int>(f * 1000)); });
-    connect(&dialog, &QProgressDialog::canceled, &jobs, &JobRunner::cancel);
-    connect(&jobs, &JobRunner::failed, this, [&failure](const QString& m) { failure = m; });
-    connect(&jobs, &JobRunner::cancelled, this, [&cancelled] { cancelled = true; });
-    connect(&jobs, &JobRunner::idle, &loop, &QEventLoop::quit);
-    jobs.start([&, source, target, options](const ProgressCallback& progress) {
-        importSegy(source, target, options, progress);
-        return std::function<void()>([&succeeded] { succeeded = true; });
-    });
-    loop.exec();
-    dialog.reset();
-    if (cancelled) return false;
-    if (!failure.isEmpty()) {
-        QMessageBox::critical(this, tr("Import SEG-Y"), failure);
+    const ModalJobResult run =
+        runModalJob(this, tr("Importing %1…").arg(file_->text()),
+                    [source, target, options](const ProgressCallback& progress) {
+                        importSegy(source, target, options, progress);
+                    });
+    if (run.outcome == ModalJobResult::Outcome::Cancelled) return false;
+    if (run.outcome == ModalJobResult::Outcome::Failed) {
+        QMessageBox::critical(this, tr("Import SEG-Y"), run.failure);
         return false;
     }
-    if (!succeeded) return false;
     imported_ = target;
     return true;
 }
