@@ -85,7 +85,8 @@ class SuiteModuleTest : public QObject {
             QCOMPARE(menuTitles(host),
                      QStringList({QStringLiteral("&Host"), QStringLiteral("&File"),
                                   QStringLiteral("&Edit"), QStringLiteral("&View"),
-                                  QStringLiteral("&Horizons"), QStringLiteral("&Help")}));
+                                  QStringLiteral("&Horizons"), QStringLiteral("&Analysis"),
+                                  QStringLiteral("&Help")}));
             auto* save = host.findChild<QAction*>(QStringLiteral("save"));
             QVERIFY(save);
             QCOMPARE(save->shortcut(), QKeySequence(QKeySequence::Save));
