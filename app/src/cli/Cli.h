@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QCommandLineOption>
 #include <QStringList>
 
 #include <string>
@@ -7,6 +8,10 @@
 
 class QCommandLineParser;
 class QCoreApplication;
+
+namespace penumbra {
+enum class HorizonZ;  // penumbra/horizons/HorizonIO.h
+}
 
 namespace penumbra::cli {
 
@@ -43,6 +48,10 @@ double numberOption(const QCommandLineParser& parser, const char* name, double l
 int integerOption(const QCommandLineParser& parser, const char* name, int lo, int hi);
 // "a,b,c": exactly `count` finite numbers, or none when the text is not that.
 std::vector<double> finiteNumbers(const QString& text, int count);
+
+// --horizon-z (new-project, grid): the Z of horizon files without a header, samples or survey.
+QCommandLineOption horizonZOption();
+HorizonZ horizonZ(const QCommandLineParser& parser);
 
 // Prints "penumbra: <message>" on stderr.
 void printError(const QString& message);

@@ -10,6 +10,7 @@
 #include "Cli.h"
 #include "CliVolumeOutput.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/horizons/HorizonIO.h"
 
 namespace penumbra::cli {
 
@@ -155,6 +156,19 @@ std::vector<double> finiteNumbers(const QString& text, int count) {
         values.push_back(v);
     }
     return values;
+}
+
+QCommandLineOption horizonZOption() {
+    return {"horizon-z",
+            "Z of horizon files without a header: samples (as track and synth write) or survey "
+            "(ms/m).",
+            "unit", "samples"};
+}
+
+HorizonZ horizonZ(const QCommandLineParser& parser) {
+    const QString unit = parser.value("horizon-z");
+    if (unit != "samples" && unit != "survey") throw Error("--horizon-z must be samples or survey");
+    return unit == "samples" ? HorizonZ::Samples : HorizonZ::SurveyUnit;
 }
 
 void printError(const QString& message) {

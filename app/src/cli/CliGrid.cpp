@@ -41,10 +41,7 @@ int runGrid(const QStringList& arguments) {
         {"horizon", "A horizon file (IL XL Z) to write as a grid.", "FILE"},
         {"base", "With --horizon: the deeper horizon of an isochron.", "FILE"},
         {"grid", "A grid to read onto the survey's traces.", "FILE"},
-        {"horizon-z",
-         "Z of horizon files without a header: samples (as track and synth write) or survey "
-         "(ms/m).",
-         "unit", "samples"},
+        horizonZOption(),
         {"format", "zmap or cps3 (default: from the grid file's name).", "format"},
         {"spacing", "Grid node spacing in CRS units (0: the smaller bin size).", "S", "0"},
         {"out", "The grid (with --horizon) or horizon file (with --grid) to write.", "FILE"},
@@ -58,11 +55,8 @@ int runGrid(const QStringList& arguments) {
         if (parser.isSet("base") && !parser.isSet("horizon"))
             throw Error("--base needs --horizon (the isochron's top)");
         const double spacing = numberOption(parser, "spacing", 0, 1e7);
-        const QString zUnit = parser.value("horizon-z");
-        if (zUnit != "samples" && zUnit != "survey")
-            throw Error("--horizon-z must be samples or survey");
         HorizonTextOptions text;
-        text.zAs = zUnit == "samples" ? HorizonZ::Samples : HorizonZ::SurveyUnit;
+        text.zAs = horizonZ(parser);
         const Dataset dataset =
             openDataset(parser.value("volume").toStdString(), StoreAccess::Streamed);
         const Survey& survey = dataset.survey;

@@ -24,10 +24,7 @@ int runNewProject(const QStringList& arguments) {
     parser.addOptions({
         {"volume", "Dataset folder or .pvol file.", "DIR"},
         {"horizon", "Horizon ASCII file; repeat for more.", "FILE"},
-        {"horizon-z",
-         "Z of horizon files without a header: samples (as track and synth write) or survey "
-         "(ms/m).",
-         "unit", "samples"},
+        horizonZOption(),
         {"out", "The project manifest to write (…/name.penumbra).", "FILE"},
         {"absorption", "Opacity scale of the 3D view (1: as the transfer function says).", "X",
          "1"},
@@ -67,10 +64,7 @@ int runNewProject(const QStringList& arguments) {
         state.volumes = {{"seismic", manifestVolumePath(manifest, dataset.volumePath), ""}};
         state.transferFunctions = {defaultTransferFunction(dataset)};
         HorizonTextOptions text;
-        const QString zUnit = parser.value("horizon-z");
-        if (zUnit != "samples" && zUnit != "survey")
-            throw Error("--horizon-z must be samples or survey");
-        text.zAs = zUnit == "samples" ? HorizonZ::Samples : HorizonZ::SurveyUnit;
+        text.zAs = horizonZ(parser);
         int n = 0;
         for (const QString& file : parser.values("horizon")) {
             ProjectHorizon h;
