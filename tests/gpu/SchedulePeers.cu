@@ -239,6 +239,55 @@ __global__ void naiveStepKernel(int m, int k, RayBuffers rays, const float* __re
     }
 }
 
+// The graph's interval with its later stages left out, to separate their costs (gpu_bench's
+// stage rows; the images are not the product's). Stages 1: the ray set up (the summary read, and
+// the ray recomputed where it has a sample in the interval); 2: and its samples fetched and
+// classified; 3: and composited into the ray's accumulator. None runs the occlusion update: each
+// writes next = current · the interval's transmittance, so the full interval kernel less stage 3
+// is the update's cost.
+template <int Stages>
+__global__ void stageIntervalKernel(int m, RayBuffers rays, const float* __restrict__ current,
+                                    float* __restrict__ next,
+                                    const int2* __restrict__ tileWindows) {
+    static_assert(Stages >= 1 && Stages <= 3);
+    const FrameConstants& f = c_frame.f;
+    if (m >= f.intervals) return;
+    const int2 window = tileWindows[blockIdx.y * gridDim.x + blockIdx.x];
+    if (intervalSkips({window.x, window.y}, m)) return;
+    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
+    if (x >= f.width || y >= f.height) return;
+    const int i = y * f.width + x;
+    const DeviceRayOps ops{rays};
+    const float visibility = current[i];
+    RaySummary summary;
+    if (ops.summary(x, y, summary) && (m < summary.first || m > summary.last)) {
+        next[i] = visibility;
+        return;
+    }
+    const RaySetup ray = ops.ray(x, y);
+    const int kA = f.kFirst + m * f.occlusionInterval;
+    const int first = maxi(kA, ray.kBegin),
+              last = mini(mini(intervalLastStep(f, m), f.kLast), ray.kEnd);
+    float transmittance = 1.0f;
+    if constexpr (Stages == 1) {
+        // Keeps the set-up live: its result decides the value written.
+        transmittance = first <= last ? 1.0f : 1.0f - 1e-30f * ray.zEyeStep;
+    } else if constexpr (Stages == 2) {
+        for (int k = first; k <= last; ++k) transmittance *= 1.0f - ops.sample(ray, k).w;
+    } else {
+        if (first <= last) {
+            RayAccumulator acc = loadAccumulator(rays.accum, i);
+            for (int k = first; k <= last; ++k) {
+                const Float4 s = ops.sample(ray, k);
+                composite(acc, s, f.ambient, visibility, f.earlyTermination);
+                transmittance *= 1.0f - s.w;
+            }
+            rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
+        }
+    }
+    next[i] = visibility * transmittance;
+}
+
 }  // namespace
 
 struct gpu::PeerRenderer::Impl : FrameResources {
@@ -254,6 +303,7 @@ struct gpu::PeerRenderer::Impl : FrameResources {
     int persistentBlocks = 0;
     int residentThreads = 0, residentSharedBytes = 0, residentBlocks = 0;
     std::size_t residentSharedLimit = 0;
+    int stagesOnly = 0;  // Plain scheme: 1–3 runs stageIntervalKernel<stagesOnly> (0: the full one)
 
     ~Impl() {
         if (batchGraph) cudaGraphExecDestroy(batchGraph);
@@ -493,6 +543,10 @@ void PeerRenderer::setRaySummaries(bool on) {
 void PeerRenderer::setOcclusionStencil(bool on) {
     impl_->occlusionStencil = on;
 }
+void PeerRenderer::setStagesOnly(int stages) {
+    if (stages < 0 || stages > 3) throw RenderError("setStagesOnly: 0 to 3 stages");
+    impl_->stagesOnly = stages;
+}
 void PeerRenderer::setResidentSharedLimit(std::size_t bytes) {
     impl_->residentSharedLimit = bytes;
     impl_->residentBlocks = 0;  // sized again at the next Resident frame
@@ -547,7 +601,25 @@ RenderStats PeerRenderer::renderInternal(const Scene& scene, int width, int heig
                     ran = false;
                     break;
                 case Scheme::Plain:
-                    d.launchIntervals(0, f.intervals, grid, block, false);
+                    if (d.stagesOnly == 0) {
+                        d.launchIntervals(0, f.intervals, grid, block, false);
+                        break;
+                    }
+                    for (int m = 0; m < f.intervals; ++m) {
+                        const RayBuffers rays = d.rayBuffers();
+                        const float* current = m % 2 == 0 ? d.bufferA.data : d.bufferB.data;
+                        float* next = m % 2 == 0 ? d.bufferB.data : d.bufferA.data;
+                        const int2* windows = d.tileWindows.data;
+                        if (d.stagesOnly == 1)
+                            stageIntervalKernel<1>
+                                <<<grid, block, 0, d.stream>>>(m, rays, current, next, windows);
+                        else if (d.stagesOnly == 2)
+                            stageIntervalKernel<2>
+                                <<<grid, block, 0, d.stream>>>(m, rays, current, next, windows);
+                        else
+                            stageIntervalKernel<3>
+                                <<<grid, block, 0, d.stream>>>(m, rays, current, next, windows);
+                    }
                     break;
                 case Scheme::Persistent:
                     ran = d.runPersistent(grid);

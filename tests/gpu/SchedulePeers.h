@@ -51,6 +51,10 @@ class PeerRenderer final : public Renderer {
     // whether occlusion updates within one pixel read the 3×3 stencil (the product does).
     void setRaySummaries(bool on);
     void setOcclusionStencil(bool on);
+    // Plain scheme only, to separate the interval's costs: 1 runs only the rays' set-up, 2 also
+    // fetches and classifies their samples, 3 also composites them; none updates the occlusion
+    // (the image is not the product's). 0, the default: the full interval.
+    void setStagesOnly(int stages);
     // Caps the shared memory a Resident block takes for accumulators (0: all it may opt in to).
     void setResidentSharedLimit(std::size_t bytes);
     double lastGpuMilliseconds() const;

@@ -519,6 +519,36 @@ int main(int argc, char** argv) {
         peers.setResidentSharedLimit(0);
         timeCuda("DO db=1 (plain launches)", Shading::DirectionalOcclusion, 1,
                  PeerRenderer::Scheme::Plain, 5);
+        // The interval's stages one by one (issue 45 §1), each with a launch per interval like
+        // the row above: set-up, + sampling, + compositing; the full interval less the last is
+        // the occlusion update.
+        {
+            const char* stageNames[] = {"set-up only", "set-up + sampling",
+                                        "set-up + sampling + compositing"};
+            double stageMs[4] = {0.0, 0.0, 0.0, 0.0};
+            for (int stages = 1; stages <= 3; ++stages) {
+                peers.setStagesOnly(stages);
+                const std::string name =
+                    std::string("DO db=1 (plain launches, ") + stageNames[stages - 1] + ")";
+                timeCuda(name.c_str(), Shading::DirectionalOcclusion, 1,
+                         PeerRenderer::Scheme::Plain, 5);
+                if (!rows.empty() && rows.back().variant == name) stageMs[stages] = rows.back().ms;
+            }
+            peers.setStagesOnly(0);
+            double fullMs = 0.0;
+            for (const Row& r : rows)
+                if (r.volume == vc.name && r.variant == "DO db=1 (plain launches)") fullMs = r.ms;
+            scene.params.shading = Shading::DirectionalOcclusion;
+            scene.params.occlusionInterval = 1;
+            const int intervals = prepareFrame(scene, width, height).constants.intervals;
+            const char* what[] = {"ray set-up", "sampling", "compositing", "occlusion update"};
+            const double upTo[] = {stageMs[1], stageMs[2], stageMs[3], fullMs};
+            for (int s = 0; s < 4; ++s) {
+                const double ms = upTo[s] - (s == 0 ? 0.0 : upTo[s - 1]);
+                std::printf("stage %-18s %8.3f ms per frame, %6.2f us per interval (%d)\n", what[s],
+                            ms, 1e3 * ms / intervals, intervals);
+            }
+        }
         for (int interval : {1, 2, 4}) {
             const std::string name =
                 "DO db=" + std::to_string(interval) + " (naive: launch per step)";
