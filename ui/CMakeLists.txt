@@ -75,6 +75,10 @@ add_library(penumbra_ui STATIC
   src/workspace/PenumbraModule.cpp
   src/views/SliceView.h
   src/views/SliceView.cpp
+  src/views/SectionPainting.h
+  src/views/SectionPainting.cpp
+  src/views/LineView.h
+  src/views/LineView.cpp
   src/docks/DockBody.h
   src/docks/SessionDock.h
   src/docks/DockWheelGuard.h
@@ -89,6 +93,8 @@ add_library(penumbra_ui STATIC
   src/docks/SectionDisplayDock.cpp
   src/docks/SliceDock.h
   src/docks/SliceDock.cpp
+  src/docks/LineDock.h
+  src/docks/LineDock.cpp
   src/docks/TransferFunctionDock.h
   src/docks/TransferFunctionDock.cpp
   src/dialogs/ImportWizard.h

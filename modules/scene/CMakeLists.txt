@@ -18,5 +18,5 @@ target_link_libraries(penumbra_scene
 penumbra_target_defaults(penumbra_scene)
 
 penumbra_add_unit_test(scene_tests tests/test_streamed_volume.cpp tests/test_light_direction.cpp
-  tests/test_default_transfer.cpp
+  tests/test_default_transfer.cpp tests/test_curtain.cpp
   LIBS Penumbra::scene Penumbra::synthetic Penumbra::renderer)

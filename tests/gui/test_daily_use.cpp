@@ -36,6 +36,7 @@
 #include "dialogs/ImportWizard.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
+#include "docks/LineDock.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionDock.h"
@@ -144,6 +145,7 @@ class DailyUseTest : public QObject {
     void wheelLeavesUnfocusedDockControlsAlone() {
         int checked = 0;
         for (QDockWidget* dock : window_->findChildren<QDockWidget*>()) {
+            dock->show();   // the line dock starts hidden
             dock->raise();  // tabbed docks: the wheel reaches what is on screen
             QTRY_VERIFY(dock->widget() && dock->widget()->isVisible());
             QList<QWidget*> controls;
@@ -399,6 +401,131 @@ class DailyUseTest : public QObject {
         // Off again: nothing.
         shown->click();
         QVERIFY(map->contours().empty());
+    }
+
+    // Issue "Beyond one volume and one horizon at a time" §3: a line drawn on the base map (clicks,
+    // then a double-click) becomes an undoable line, its dock shows the section along it, and
+    // where the line passes through a survey trace the section's trace is that trace.
+    void drawingALineOnTheBaseMapShowsItsSection() {
+        SurveySession* session = window_->session();
+        BaseMapDock* mapDock = window_->baseMapDock();
+        BaseMapView* map = mapDock->view();
+        auto* draw = mapDock->findChild<QToolButton*>(QStringLiteral("drawLine"));
+        QVERIFY(draw);
+        map->resize(700, 600);
+        const Survey& sv = session->survey();
+        auto pixelAt = [&](double il, double xl) {
+            return map->toWidget(sv.transform.toXY(sv.inlines.lineAt(il), sv.crosslines.lineAt(xl)))
+                .toPoint();
+        };
+        draw->click();
+        QVERIFY(map->drawing());
+        QTest::mouseClick(map, Qt::LeftButton, Qt::NoModifier, pixelAt(3, 2));
+        QTest::mouseClick(map, Qt::LeftButton, Qt::NoModifier, pixelAt(30, 20));
+        QCOMPARE(map->drawnNodes().size(), std::size_t(2));
+        QTest::mouseDClick(map, Qt::LeftButton, Qt::NoModifier, pixelAt(12, 33));
+        QVERIFY(!map->drawing());
+        QVERIFY(!draw->isChecked());
+        QCOMPARE(session->lineCount(), 1);
+        QCOMPARE(session->activeLine(), 0);
+        const ArbitraryLine drawn = session->line(0);
+        QCOMPARE(drawn.nodes.size(), std::size_t(3));
+        // Each node where it was clicked, to within the pixel a click is rounded to.
+        const double pixelInLines =
+            1.0 / (map->toWidget(sv.transform.toXY(sv.inlines.lineAt(1), 0)) -
+                   map->toWidget(sv.transform.toXY(sv.inlines.lineAt(0), 0)))
+                      .manhattanLength();
+        QVERIFY(std::abs(sv.inlines.indexOf(drawn.nodes[1].inlineNumber) - 30) < 2 * pixelInLines);
+        QVERIFY(std::abs(sv.crosslines.indexOf(drawn.nodes[1].crosslineNumber) - 20) <
+                2 * pixelInLines);
+        auto* lineDock = window_->workspace().lineDock();
+        QVERIFY(lineDock->isVisible());
+        LineView* view = lineDock->view();
+        QVERIFY(view->section());
+        QCOMPARE(view->image().width(), static_cast<int>(view->section()->path.traces.size()));
+        QCOMPARE(view->image().height(), sv.z.count);
+        QCOMPARE(view->nodeLabels().size(), std::size_t(3));
+        // Undo takes the line away, redo brings it back.
+        window_->workspace().undoStack()->undo();
+        QCOMPARE(session->lineCount(), 0);
+        QVERIFY(!view->section());
+        QVERIFY(!view->emptyReason().isEmpty());
+        window_->workspace().undoStack()->redo();
+        QCOMPARE(session->line(0), drawn);
+
+        // Typed nodes on the survey's traces: the section's trace at a node is the survey's.
+        const QString typed = QStringLiteral("%1 %2\n%3 %4\n")
+                                  .arg(sv.inlines.lineAt(5))
+                                  .arg(sv.crosslines.lineAt(4))
+                                  .arg(sv.inlines.lineAt(25))
+                                  .arg(sv.crosslines.lineAt(30));
+        QCOMPARE(
+            lineDock->addLineFromText(QStringLiteral("Typed"), typed, LineColumns::InlineCrossline),
+            QString());
+        QCOMPARE(session->activeLine(), 1);
+        QCOMPARE(lineDock->lineChoice()->currentText(), QStringLiteral("Typed"));
+        const auto section = view->section();
+        QVERIFY(section);
+        std::vector<float> trace(static_cast<std::size_t>(sv.z.count));
+        for (int node = 0; node < 2; ++node) {
+            const int column = section->path.nodeTraces[static_cast<std::size_t>(node)];
+            session->volume().readTrace(node ? 25 : 5, node ? 30 : 4, trace.data());
+            for (int z = 0; z < sv.z.count; ++z)
+                QCOMPARE(section->section.at(column, z), trace[static_cast<std::size_t>(z)]);
+        }
+        QCOMPARE(view->nodeLabels()[1].text,
+                 QStringLiteral("%1/%2").arg(sv.inlines.lineAt(25)).arg(sv.crosslines.lineAt(30)));
+        // A typing error names the row; nothing is added.
+        const QString problem =
+            lineDock->addLineFromText(QStringLiteral("Bad"), QStringLiteral("100 300\n100 abc\n"),
+                                      LineColumns::InlineCrossline);
+        QVERIFY2(problem.contains(QStringLiteral("row 2")), qPrintable(problem));
+        QCOMPARE(session->lineCount(), 2);
+        // Export and import again: the same nodes.
+        const auto file = test::qtScratchDir("daily-use-lines") / "typed.txt";
+        QCOMPARE(lineDock->exportActiveLine(QString::fromStdString(file.string()),
+                                            LineColumns::InlineCrossline),
+                 QString());
+        QCOMPARE(lineDock->importLine(QString::fromStdString(file.string()),
+                                      LineColumns::InlineCrossline),
+                 QString());
+        QCOMPARE(session->lineCount(), 3);
+        QCOMPARE(session->line(2).nodes, session->line(1).nodes);
+        // The base map draws the active line: a pixel on it (a third of the way along) is its
+        // orange, where the plain map is blue-grey.
+        map->resize(700, 600);
+        session->setActiveLine(1);
+        const QImage shot = map->grab().toImage();
+        const QPoint along = pixelAt(5 + 20.0 / 3, 4 + 26.0 / 3);
+        const QColor c = shot.pixelColor(along);
+        QVERIFY2(c.red() > 180 && c.blue() < 120,
+                 qPrintable(QStringLiteral("%1,%2,%3").arg(c.red()).arg(c.green()).arg(c.blue())));
+    }
+
+    // Lines are saved with the project and come back as they were, the chosen one too.
+    void linesAreSavedAndReopened() {
+        SurveySession* session = window_->session();
+        const Survey& sv = session->survey();
+        session->insertLine({"North-south",
+                             {{sv.inlines.lineAt(2), sv.crosslines.lineAt(3)},
+                              {sv.inlines.lineAt(35.5), sv.crosslines.lineAt(3)}}});
+        session->insertLine({"Dog-leg",
+                             {{sv.inlines.lineAt(1), sv.crosslines.lineAt(1)},
+                              {sv.inlines.lineAt(20), sv.crosslines.lineAt(30)},
+                              {sv.inlines.lineAt(39), sv.crosslines.lineAt(2.25)}}});
+        session->setActiveLine(0);
+        const auto manifest = test::qtScratchDir("daily-use-lines-reopen") / "lines.penumbra";
+        QVERIFY(window_->saveProjectAs(QString::fromStdString(manifest.string())));
+        const std::vector<ArbitraryLine> saved{session->line(0), session->line(1)};
+        test::closeWorkspace(window_);
+        test::openWorkspace(window_, manifest, {1366, 700});
+        SurveySession* reopened = window_->session();
+        QCOMPARE(reopened->lineCount(), 2);
+        QCOMPARE(reopened->line(0), saved[0]);
+        QCOMPARE(reopened->line(1), saved[1]);
+        QCOMPARE(reopened->activeLine(), 0);
+        QVERIFY(window_->workspace().lineDock()->view()->section());
+        QVERIFY(!window_->isProjectModified());
     }
 
     // Issue "Beyond one volume and one horizon at a time" §1: Analysis ▸ Compute Attribute runs

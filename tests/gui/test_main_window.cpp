@@ -83,7 +83,7 @@ class MainWindowTest : public QObject {
             test::qtScratchDir("main_window_other") / "synth", 30, 26, 48, 3);
         MainWindow window;
         const QList<QDockWidget*> before = window.findChildren<QDockWidget*>();
-        QCOMPARE(before.size(), 9);
+        QCOMPARE(before.size(), 10);
         // Every dock keeps the one contract (SessionDock) and builds a body for each session.
         for (QDockWidget* dock : before)
             QVERIFY2(qobject_cast<SessionDock*>(dock), qPrintable(dock->objectName()));

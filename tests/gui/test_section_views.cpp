@@ -213,12 +213,16 @@ class SectionViewsTest : public QObject {
         const Volume& volume = session->volume();
         const int il = session->index(SliceAxis::Inline);
         const double clip = session->sectionClip();
+        // A clear peak or trough: one whose lobe reaches at least 3 pixels from the centre (a
+        // clip swings one trace spacing), so that the pixel 2 to the right is inside it.
+        const double spacing = view->positionOf(1, 0).x() - view->positionOf(0, 0).x();
+        const double clear = std::clamp(3.0 / spacing, 0.3, 0.9) * clip;
         auto darkRightOfCentre = [&](const QImage& image, bool peaks) {
             int dark_ = 0, all = 0;
             for (int c = 0; c < 36; ++c)
                 for (int r = 1; r < 47; ++r) {
                     const float a = volume.amplitude(il, c, r);
-                    if (peaks ? a < 0.3 * clip : a > -0.3 * clip) continue;
+                    if (peaks ? a < clear : a > -clear) continue;
                     ++all;
                     dark_ += dark(image.pixel((view->positionOf(c, r) + QPointF(2, 0)).toPoint()));
                 }

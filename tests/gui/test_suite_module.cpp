@@ -79,7 +79,7 @@ class SuiteModuleTest : public QObject {
             QVERIFY(QTest::qWaitForWindowExposed(&host));
             // Penumbra's docks (the 3D view among them), menus and actions, beside the host's.
             const QList<QDockWidget*> docks = host.findChildren<QDockWidget*>();
-            QCOMPARE(docks.size(), 10);
+            QCOMPARE(docks.size(), 11);
             QVERIFY(host.findChild<QDockWidget*>(QStringLiteral("view3dDock")));
             QCOMPARE(host.centralWidget(), centre);
             QCOMPARE(menuTitles(host),

@@ -64,8 +64,8 @@ int main(int argc, char** argv) {
     module->install(host, services);
     host.show();
     check(QTest::qWaitForWindowExposed(&host), "the host window is shown");
-    check(host.findChildren<QDockWidget*>().size() == 10,
-          QStringLiteral("Penumbra's 10 docks are in the host (%1)")
+    check(host.findChildren<QDockWidget*>().size() == 11,
+          QStringLiteral("Penumbra's 11 docks are in the host (%1)")
               .arg(host.findChildren<QDockWidget*>().size()));
     check(host.menuBar()->actions().size() == 7, "the host's menu and Penumbra's six");
     check(host.findChild<QAction*>(QStringLiteral("save")) != nullptr, "Penumbra's Save action");

@@ -340,6 +340,7 @@ json viewJson(const ProjectView& v) {
           {"horizon_reveal", p.horizonReveal}}},
         {"active_transfer_function", v.activeTransferFunction},
         {"active_horizon", v.activeHorizon},
+        {"active_line", v.activeLine},
         {"horizon_colouring", toString(v.horizonColouring)},
         {"light",
          {{"frame", toString(v.light.frame)},
@@ -401,6 +402,7 @@ ProjectView viewFromJson(const json& j, const Reader& r) {
     }
     v.activeTransferFunction = r.integer(j, "active_transfer_function", 0);
     v.activeHorizon = r.integer(j, "active_horizon", -1);
+    v.activeLine = r.integer(j, "active_line", -1);
     const std::string colouring = r.text(j, "horizon_colouring", "z");
     if (colouring != "z" && colouring != "amplitude")
         r.fail("view horizon_colouring must be \"z\" or \"amplitude\"");
@@ -426,6 +428,13 @@ ProjectView viewFromJson(const json& j, const Reader& r) {
     v.windowGeometry = r.text(j, "window_geometry", "");
     v.dockState = r.text(j, "dock_state", "");
     return v;
+}
+
+// Schema 3 → 4: arbitrary lines appear (none).
+json migrateFrom3(json v3) {
+    v3["schema_version"] = 4;
+    v3["lines"] = json::array();
+    return v3;
 }
 
 // Schema 2 → 3: the view gains its light, the headlight of every earlier project.
@@ -525,6 +534,13 @@ json serialise(const fs::path& manifest, const ProjectState& state, const SaveOb
                                  {"tracker", trackerJson(ph.tracker)}});
     }
     for (const std::string& raw : state.unloadedHorizons) j["horizons"].push_back(json::parse(raw));
+    j["lines"] = json::array();
+    for (const ArbitraryLine& line : state.lines) {
+        checkLine(line, "line '" + line.name + "'");
+        json nodes = json::array();
+        for (const LineNode& n : line.nodes) nodes.push_back({n.inlineNumber, n.crosslineNumber});
+        j["lines"].push_back({{"name", line.name}, {"nodes", nodes}});
+    }
     j["view"] = viewJson(state.view);
     return j;
 }
@@ -597,6 +613,7 @@ LoadedProject parseWithReader(const std::string& text, const fs::path& manifest,
         loaded.migratedFrom = version;
         if (version == 1) j = migrateFrom1(j, r);
         if (version <= 2) j = migrateFrom2(std::move(j));
+        if (version <= 3) j = migrateFrom3(std::move(j));
 
         ProjectState& s = loaded.state;
         s.name = r.text(j, "name", manifest.stem().string());
@@ -685,6 +702,21 @@ LoadedProject parseWithReader(const std::string& text, const fs::path& manifest,
                 ++index;
             }
         }
+        for (const json& lj : r.array(j, "lines")) {
+            ArbitraryLine line;
+            line.name = r.text(lj, "name");
+            for (const json& n : r.array(lj, "nodes")) {
+                if (!n.is_array() || n.size() != 2 || !n[0].is_number() || !n[1].is_number())
+                    r.fail("line '" + line.name + "': a node is not [IL, XL]");
+                line.nodes.push_back({n[0].get<double>(), n[1].get<double>()});
+            }
+            try {
+                checkLine(line, "line '" + line.name + "'");
+            } catch (const Error& e) {
+                r.fail(e.what());
+            }
+            s.lines.push_back(std::move(line));
+        }
         if (j.contains("view")) s.view = viewFromJson(j["view"], r);
         for (int axis = 0; axis < 3; ++axis) {
             const int count = axis == 0   ? s.survey.inlines.count()
@@ -697,6 +729,8 @@ LoadedProject parseWithReader(const std::string& text, const fs::path& manifest,
             s.view.activeTransferFunction >= static_cast<int>(s.transferFunctions.size()))
             s.view.activeTransferFunction = 0;
         if (s.view.activeHorizon >= static_cast<int>(s.horizons.size())) s.view.activeHorizon = -1;
+        if (s.view.activeLine < -1 || s.view.activeLine >= static_cast<int>(s.lines.size()))
+            s.view.activeLine = s.lines.empty() ? -1 : 0;
     } catch (const json::exception& e) {
         r.fail(e.what());
     }

@@ -63,6 +63,9 @@ inline ProjectState richProjectState(const std::filesystem::path& manifest, int 
         ph.tracker.diagonalNeighbours = true;
         s.horizons.push_back(ph);
     }
+    const double il0 = s.survey.inlines.first, xl0 = s.survey.crosslines.first;
+    s.lines = {{"A-" + std::to_string(variant), {{il0 + 1, xl0 + 2}, {il0 + 20.5, xl0 + 30 + v}}},
+               {"B", {{il0, xl0}, {il0 + 5, xl0 + 9.25}, {il0 + 30, xl0 + 1}}}};
     ProjectView& view = s.view;
     view.slices = {static_cast<int>(edge / 2), 5 + variant % 3, 31};
     view.slicePlanesShown = false;
@@ -83,6 +86,7 @@ inline ProjectState richProjectState(const std::filesystem::path& manifest, int 
     view.activeTransferFunction = 1;
     view.light = {LightFrame::Survey, 135.0 + v, 35.0};
     view.activeHorizon = 1;
+    view.activeLine = 1;
     view.windowGeometry = "AdnQywADAAAAAAAAAAAAAAAAB38AAAQ3AAAAAAAAAAA=" + std::to_string(variant);
     view.dockState =
         "AAAA/wAAAAD9AAAAAgAAAAAAAAEqAAAC3/wCAAAAAvsAAAAUAGkAbgBsAGkAbgBlAEQAbwBjAGsBAAAAFQ==" +

@@ -247,14 +247,61 @@ TEST(Project, MigratesSchema2) {
     EXPECT_EQ(s.view.light, ProjectLight{});
     EXPECT_DOUBLE_EQ(s.view.camera.azimuthDegrees, 120.0);
     EXPECT_EQ(s.view.render.shading, "do");
-    // Saved again, it is schema 3 with its light, and loads to the same state.
+    EXPECT_TRUE(s.lines.empty());
+    EXPECT_EQ(s.view.activeLine, -1);
+    // Saved again, it is the current schema with its light, and loads to the same state.
     saveProject(dir / "old.penumbra", s);
     const auto j = nlohmann::json::parse(readTextFile(dir / "old.penumbra"));
-    EXPECT_EQ(j["schema_version"], 3);
+    EXPECT_EQ(j["schema_version"], kProjectSchemaVersion);
     EXPECT_EQ(j["view"]["light"]["frame"], "view");
     const LoadedProject again = loadProject(dir / "old.penumbra");
     EXPECT_EQ(again.migratedFrom, kProjectSchemaVersion);
     EXPECT_EQ(again.state, s);
+}
+
+// Schema 3 (before arbitrary lines): no lines, the light and the rest as they were.
+TEST(Project, MigratesSchema3) {
+    const fs::path dir = test::scratchDir();
+    fs::copy_file(fs::path(PENUMBRA_PROJECT_FIXTURES) / "schema3.penumbra", dir / "old.penumbra");
+    const LoadedProject loaded = loadProject(dir / "old.penumbra");
+    EXPECT_EQ(loaded.migratedFrom, 3);
+    const ProjectState& s = loaded.state;
+    EXPECT_EQ(s.name, "Synthetic survey (schema 3)");
+    EXPECT_TRUE(s.lines.empty());
+    EXPECT_EQ(s.view.activeLine, -1);
+    EXPECT_EQ(s.view.light, (ProjectLight{LightFrame::Survey, 315.0, 40.0}));
+    saveProject(dir / "old.penumbra", s);
+    const auto j = nlohmann::json::parse(readTextFile(dir / "old.penumbra"));
+    EXPECT_EQ(j["schema_version"], kProjectSchemaVersion);
+    EXPECT_TRUE(j["lines"].is_array());
+    const LoadedProject again = loadProject(dir / "old.penumbra");
+    EXPECT_EQ(again.state, s);
+}
+
+// A line that is not one (a node of one number, a single node) is refused, naming the line.
+TEST(Project, RefusesABadLine) {
+    const fs::path dir = test::scratchDir();
+    const fs::path manifest = dir / "p.penumbra";
+    saveProject(manifest, test::richProjectState(manifest, 4));
+    auto j = nlohmann::json::parse(readTextFile(manifest));
+    auto problem = [&](const nlohmann::json& lines) {
+        auto k = j;
+        k["lines"] = lines;
+        writeFileAtomically(manifest, k.dump(2));
+        try {
+            loadProject(manifest);
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    const std::string oneNumber =
+        problem(nlohmann::json::parse(R"([{"name": "L", "nodes": [[100, 300], [101]]}])"));
+    EXPECT_NE(oneNumber.find("line 'L'"), std::string::npos) << oneNumber;
+    EXPECT_NE(oneNumber.find("p.penumbra"), std::string::npos) << oneNumber;
+    const std::string single =
+        problem(nlohmann::json::parse(R"([{"name": "S", "nodes": [[100, 300]]}])"));
+    EXPECT_NE(single.find("at least 2 nodes"), std::string::npos) << single;
 }
 
 // A light that is not a direction is refused with the field named; none is the headlight.

@@ -113,6 +113,20 @@ render::RenderParams sceneParams(const ViewState& view, const render::RenderPara
     return toRenderParams(view.render, base);
 }
 
+std::vector<render::CurtainWall> curtainWalls(const Survey& survey, const ArbitraryLine& line) {
+    std::vector<render::CurtainWall> walls;
+    for (std::size_t i = 1; i < line.nodes.size(); ++i) {
+        const LineNode &a = line.nodes[i - 1], &b = line.nodes[i];
+        if (a == b) continue;
+        if (walls.size() == static_cast<std::size_t>(render::kMaxCurtainWalls)) break;
+        walls.push_back({static_cast<float>(survey.crosslines.indexOf(a.crosslineNumber)),
+                         static_cast<float>(survey.inlines.indexOf(a.inlineNumber)),
+                         static_cast<float>(survey.crosslines.indexOf(b.crosslineNumber)),
+                         static_cast<float>(survey.inlines.indexOf(b.inlineNumber))});
+    }
+    return walls;
+}
+
 render::Scene buildScene(const SceneSource& source, const ViewState& view,
                          const render::RenderParams& base, render::Quality quality) {
     if (!source.dataset || !source.transfer)
@@ -141,6 +155,7 @@ render::Scene buildScene(const SceneSource& source, const ViewState& view,
         scene.planes = {render::SlicePlane{2, at(0, shape.inlines)},
                         render::SlicePlane{1, at(1, shape.crosslines)},
                         render::SlicePlane{0, at(2, shape.samples)}};
+        if (source.line) scene.curtain = curtainWalls(dataset.survey, *source.line);
         const SectionDisplay& d = view.sections;
         scene.planeColours = planeColourTable(
             scene.transfer, dataset.info.type, dataset.info.mapping, d.colormap,
@@ -189,6 +204,9 @@ SceneSource ProjectSceneSource::source() const {
     s.transfer = &transfer;
     for (const ProjectHorizon& h : project.state.horizons)
         s.horizons.push_back({&h.horizon, h.visible});
+    const int line = project.state.view.activeLine;
+    if (line >= 0 && line < static_cast<int>(project.state.lines.size()))
+        s.line = &project.state.lines[static_cast<std::size_t>(line)];
     return s;
 }
 

@@ -377,6 +377,19 @@ PreparedFrame prepareFrameAt(const Scene& scene, int width, int height, int step
         f.planeAxis[i] = plane.axis;
         f.planePosition[i] = plane.position;
     }
+    if (scene.curtain.size() > static_cast<std::size_t>(kMaxCurtainWalls))
+        throw RenderError("render: at most " + std::to_string(kMaxCurtainWalls) + " curtain walls");
+    f.curtainCount = static_cast<int>(scene.curtain.size());
+    for (int i = 0; i < f.curtainCount; ++i) {
+        const CurtainWall& w = scene.curtain[static_cast<std::size_t>(i)];
+        if (!std::isfinite(w.y0) || !std::isfinite(w.z0) || !std::isfinite(w.y1) ||
+            !std::isfinite(w.z1))
+            throw RenderError("render: a curtain wall's ends must be finite");
+        f.curtainWall[i][0] = w.y0;
+        f.curtainWall[i][1] = w.z0;
+        f.curtainWall[i][2] = w.y1;
+        f.curtainWall[i][3] = w.z1;
+    }
     if (scene.surfaces.size() > static_cast<std::size_t>(kMaxSurfaces))
         throw RenderError("render: at most " + std::to_string(kMaxSurfaces) + " horizon surfaces");
     for (const HeightFieldSurface& s : scene.surfaces)

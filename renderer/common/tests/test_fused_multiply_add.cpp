@@ -71,6 +71,27 @@ TEST(FusedMultiplyAdd, RaySetupRoundsAsTheOracleDoes) {
     EXPECT_EQ(differing, 0) << firstStepMoved << " rays with their first sample moved";
 }
 
+// The same for an arbitrary line's curtain: where a ray meets a wall decides its stop step.
+TEST(FusedMultiplyAdd, CurtainCrossingsRoundAsTheOracleDoes) {
+    if (const char* reason = withoutFma()) GTEST_SKIP() << reason;
+    OcclusionFixture fx = viewedVolume({256, 256, 256});
+    fx.scene.curtain = {{10.0f, 20.0f, 200.5f, 90.25f},
+                        {200.5f, 90.25f, 150.0f, 240.0f},
+                        {150.0f, 240.0f, 30.0f, 230.0f}};
+    const int width = 960, height = 540;
+    const PreparedFrame prepared = prepareFrame(fx.scene, width, height);
+    int64_t differing = 0, hits = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const RaySetup oracle = setupRay(prepared.constants, x, y);
+            const RaySetup fused = setupRayWithFusedMultiplyAdd(prepared.constants, x, y);
+            differing += !sameSetup(oracle, fused);
+            hits += oracle.kHit != kNoHit;
+        }
+    EXPECT_GT(hits, width * height / 10);
+    EXPECT_EQ(differing, 0);
+}
+
 // The same for horizons: the crossing of a ray with a height field decides the step at which the
 // ray stops (kHit), and the cell whose colour it shows.
 TEST(FusedMultiplyAdd, HorizonCrossingsRoundAsTheOracleDoes) {

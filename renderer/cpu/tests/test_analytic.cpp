@@ -6,6 +6,7 @@
 #include "SceneBuilders.h"
 #include "penumbra/render/CpuRenderer.h"
 #include "penumbra/render/Frame.h"
+#include "penumbra/render/RayMath.h"
 
 using namespace penumbra::render;
 using namespace penumbra::render::test;
@@ -237,6 +238,59 @@ TEST(Analytic, SlicePlaneStopsRaysWithTheVolumesColour) {
     scene.planes.clear();
     renderer.render(scene, reference);
     EXPECT_EQ(unchanged.pixels, reference.pixels);
+}
+
+// An arbitrary line's curtain (issue "Beyond one volume and one horizon at a time" §3): a wall
+// across the whole box in the plane z = 9.3 is that slice plane; one that ends half-way stops
+// the rays that meet it and lets the others pass, as if it were not there.
+TEST(Analytic, CurtainWallStopsRaysLikeTheSlicePlaneItLiesIn) {
+    std::vector<uint8_t> voxels;
+    Scene scene = uniformSlab(voxels, 0.05f, 1.0f);
+    scene.params.shading = Shading::EmissionAbsorption;
+    CpuRenderer renderer(2);
+    auto render = [&](const Scene& s) {
+        Image image;
+        image.resize(32, 32);
+        renderer.render(s, image);
+        return image;
+    };
+    const Image none = render(scene);
+    scene.planes = {SlicePlane{2, 9.3f}};
+    const Image plane = render(scene);
+    const FrameConstants planeFrame = prepareFrame(scene, 32, 32).constants;
+    scene.planes.clear();
+    scene.curtain = {CurtainWall{-1.0f, 9.3f, 9.0f, 9.3f}};
+    const Image wall = render(scene);
+    ASSERT_NE(plane.pixels, none.pixels);
+    for (std::size_t i = 0; i < plane.pixels.size(); ++i)
+        ASSERT_NEAR(wall.pixels[i].r, plane.pixels[i].r, 1e-6f) << i;
+    // Half a wall: y up to 3.5 (the box is y ∈ [−0.5, 7.5]).
+    scene.curtain = {CurtainWall{-1.0f, 9.3f, 3.5f, 9.3f}};
+    const Image half = render(scene);
+    int stopped = 0, passed = 0;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            const RayGeometry g = rayGeometry(planeFrame, x, y);
+            if (!(g.tPlane <= g.t1)) continue;  // the plane's ray misses the box
+            const float at = g.originVoxel.y + g.tPlane * g.directionVoxel.y;
+            const glm::vec4 got = half.at(x, y);
+            if (at < 3.0f) {
+                ASSERT_NEAR(got.r, plane.at(x, y).r, 1e-6f) << x << "," << y;
+                ++stopped;
+            } else if (at > 4.0f) {
+                ASSERT_EQ(got, none.at(x, y)) << x << "," << y;
+                ++passed;
+            }
+        }
+    EXPECT_GT(stopped, 50);
+    EXPECT_GT(passed, 50);
+    // What is not a wall is an error.
+    scene.curtain = {CurtainWall{std::nanf(""), 0.0f, 1.0f, 1.0f}};
+    Image image;
+    image.resize(8, 8);
+    EXPECT_THROW(renderer.render(scene, image), RenderError);
+    scene.curtain.assign(kMaxCurtainWalls + 1, CurtainWall{0.0f, 0.0f, 1.0f, 1.0f});
+    EXPECT_THROW(renderer.render(scene, image), RenderError);
 }
 
 TEST(Analytic, SlicePlaneShowsItsOwnColourTable) {

@@ -1,8 +1,8 @@
 #pragma once
 
-// Undoable edits: horizons, transfer functions and render parameters. Consecutive edits of one
-// kind from one continuous gesture (dragging a slider or a control point) merge into a single
-// undo step. Moving a slice is navigation, not an edit: it is never on the undo stack.
+// Undoable edits: horizons, arbitrary lines, transfer functions and render parameters. Consecutive
+// edits of one kind from one continuous gesture (dragging a slider or a control point) merge into a
+// single undo step. Moving a slice is navigation, not an edit: it is never on the undo stack.
 #include <QUndoCommand>
 
 #include "penumbra/ui/SurveySession.h"
@@ -47,6 +47,43 @@ class AddHorizonCommand : public QUndoCommand {
     SurveySession::HorizonEntry entry_;
     int index_;
     bool remove_;
+};
+
+// An arbitrary line added to or removed from the survey's list.
+class AddLineCommand : public QUndoCommand {
+  public:
+    AddLineCommand(SurveySession* session, ArbitraryLine line, int index, QString text,
+                   bool remove = false)
+        : session_(session), line_(std::move(line)), index_(index), remove_(remove) {
+        setText(text);
+    }
+    void undo() override { remove_ ? restore() : take(); }
+    void redo() override { remove_ ? take() : restore(); }
+
+  private:
+    void restore() { index_ = session_->insertLine(line_, index_); }
+    void take() { line_ = session_->takeLine(index_); }
+    SurveySession* session_;
+    ArbitraryLine line_;
+    int index_;
+    bool remove_;
+};
+
+// A line renamed or its nodes changed: the whole line before and after.
+class EditLineCommand : public QUndoCommand {
+  public:
+    EditLineCommand(SurveySession* session, int index, ArbitraryLine before, ArbitraryLine after,
+                    QString text)
+        : session_(session), index_(index), before_(std::move(before)), after_(std::move(after)) {
+        setText(text);
+    }
+    void undo() override { session_->setLine(index_, before_); }
+    void redo() override { session_->setLine(index_, after_); }
+
+  private:
+    SurveySession* session_;
+    int index_;
+    ArbitraryLine before_, after_;
 };
 
 class EditTransferFunctionCommand : public QUndoCommand {

@@ -13,6 +13,7 @@
 #include <QPainter>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QToolButton>
 #include <QUndoStack>
 #include <QVBoxLayout>
 
@@ -339,6 +340,8 @@ BaseMapView::BaseMapView(SurveySession* session, QWidget* parent)
     connect(session_, &SurveySession::activeHorizonChanged, this, qOverload<>(&QWidget::update));
     connect(session_, &SurveySession::horizonDisplayChanged, this, qOverload<>(&QWidget::update));
     connect(session_, &SurveySession::transferFunctionChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::linesChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::activeLineChanged, this, qOverload<>(&QWidget::update));
 }
 
 const QImage& BaseMapView::horizonImage() const {
@@ -638,6 +641,7 @@ void BaseMapView::paintEvent(QPaintEvent*) {
     painter.setPen(QPen(QColor(30, 120, 40), 1.5));
     painter.drawLine(toWidget(s.transform.toXY(s.inlines.first, xl)),
                      toWidget(s.transform.toXY(s.inlines.last, xl)));
+    paintLines(painter);
     // Cursor.
     if (const auto& cursor = session_->cursor()) {
         const QPointF q = toWidget(
@@ -666,6 +670,96 @@ void BaseMapView::paintEvent(QPaintEvent*) {
                      Qt::AlignLeft | Qt::AlignTop,
                      barMetres >= 1000 ? QStringLiteral("%1 km").arg(barMetres / 1000.0)
                                        : QStringLiteral("%1 m").arg(barMetres));
+}
+
+void BaseMapView::paintLines(QPainter& painter) const {
+    const Survey& s = session_->survey();
+    auto at = [&](const LineNode& n) {
+        return toWidget(s.transform.toXY(n.inlineNumber, n.crosslineNumber));
+    };
+    painter.save();
+    // The active line last, over any other on the same path.
+    std::vector<int> order;
+    for (int i = 0; i < session_->lineCount(); ++i)
+        if (i != session_->activeLine()) order.push_back(i);
+    if (session_->activeLine() >= 0) order.push_back(session_->activeLine());
+    for (int i : order) {
+        const ArbitraryLine& line = session_->line(i);
+        const bool active = i == session_->activeLine();
+        QPolygonF polyline;
+        for (const LineNode& n : line.nodes) polyline << at(n);
+        painter.setPen(
+            QPen(active ? QColor(235, 120, 0) : QColor(120, 60, 150), active ? 2.5 : 1.5));
+        painter.setBrush(Qt::NoBrush);
+        painter.drawPolyline(polyline);
+        painter.setBrush(painter.pen().color());
+        for (const QPointF& p : polyline) painter.drawEllipse(p, 2.5, 2.5);
+        painter.setPen(QColor(30, 30, 40));
+        painter.drawText(polyline.front() + QPointF(5, -5), QString::fromStdString(line.name));
+    }
+    if (drawing_ && !drawn_.empty()) {
+        QPolygonF polyline;
+        for (const XY& p : drawn_) polyline << toWidget(p);
+        if (rubberBand_) polyline << *rubberBand_;
+        painter.setPen(QPen(QColor(235, 120, 0), 2.0, Qt::DashLine));
+        painter.setBrush(Qt::NoBrush);
+        painter.drawPolyline(polyline);
+    }
+    painter.restore();
+}
+
+XY BaseMapView::toMap(QPointF position) const {
+    const Frame f = frame();
+    return {(position.x() - f.offsetX) / f.scale, (f.offsetY - position.y()) / f.scale};
+}
+
+void BaseMapView::setDrawing(bool on) {
+    if (on == drawing_) return;
+    drawing_ = on;
+    drawn_.clear();
+    rubberBand_.reset();
+    setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
+    if (on) setFocus(Qt::OtherFocusReason);  // Enter and Escape
+    emit drawingChanged(on);
+    update();
+}
+
+void BaseMapView::finishDrawing() {
+    std::vector<XY> nodes = std::move(drawn_);
+    setDrawing(false);
+    if (nodes.size() < 2) return;
+    const Survey& s = session_->survey();
+    ArbitraryLine line;
+    line.name = tr("Line %1").arg(session_->lineCount() + 1).toStdString();
+    for (const XY& p : nodes) {
+        const InlineCrossline lines = s.transform.toInlineCrossline(p.x, p.y);
+        line.nodes.push_back({lines.il, lines.xl});
+    }
+    emit lineDrawn(line);
+}
+
+void BaseMapView::mousePressEvent(QMouseEvent* event) {
+    if (!drawing_) return QWidget::mousePressEvent(event);
+    if (event->button() == Qt::RightButton) return finishDrawing();
+    if (event->button() != Qt::LeftButton) return;
+    const XY p = toMap(event->position());
+    // The second click of a double-click lands on the node the first one added.
+    if (drawn_.empty() || std::hypot(p.x - drawn_.back().x, p.y - drawn_.back().y) > 1e-9)
+        drawn_.push_back(p);
+    update();
+}
+
+void BaseMapView::mouseDoubleClickEvent(QMouseEvent* event) {
+    if (!drawing_) return QWidget::mouseDoubleClickEvent(event);
+    mousePressEvent(event);
+    finishDrawing();
+}
+
+void BaseMapView::keyPressEvent(QKeyEvent* event) {
+    if (drawing_ && (event->key() == Qt::Key_Return || event->key() == Qt::Key_Enter))
+        return finishDrawing();
+    if (drawing_ && event->key() == Qt::Key_Escape) return setDrawing(false);
+    QWidget::keyPressEvent(event);
 }
 
 double BaseMapView::legendHeight(const QFontMetricsF& text) const {
@@ -727,6 +821,10 @@ std::pair<QString, QString> BaseMapView::legendEnds() const {
 }
 
 void BaseMapView::mouseMoveEvent(QMouseEvent* event) {
+    if (drawing_) {
+        rubberBand_ = event->position();
+        update();
+    }
     const Frame f = frame();
     const XY xy{(event->position().x() - f.offsetX) / f.scale,
                 (f.offsetY - event->position().y()) / f.scale};
@@ -745,7 +843,8 @@ void BaseMapView::leaveEvent(QEvent*) {
     session_->setCursor(std::nullopt, this);
 }
 
-BaseMapDock::BaseMapDock(QWidget* parent) : SessionDock(tr("Base map"), parent) {
+BaseMapDock::BaseMapDock(QUndoStack* undo, QWidget* parent)
+    : SessionDock(tr("Base map"), parent), undo_(undo) {
     setObjectName(QStringLiteral("baseMapDock"));
 }
 
@@ -774,8 +873,27 @@ void BaseMapDock::setSession(SurveySession* session) {
     controls->addWidget(new QLabel(tr("every"), body));
     controls->addWidget(interval);
     controls->addStretch(1);
+    auto* draw = new QToolButton(body);
+    draw->setObjectName(QStringLiteral("drawLine"));
+    draw->setText(tr("Draw Line"));
+    draw->setCheckable(true);
+    draw->setToolTip(
+        tr("Draw an arbitrary line: click its nodes on the map, double-click or "
+           "press Enter to end it, Escape to drop it"));
+    controls->addWidget(draw);
     column->addLayout(controls);
     view_ = new BaseMapView(session_, body);
+    connect(draw, &QToolButton::toggled, view_, &BaseMapView::setDrawing);
+    connect(view_, &BaseMapView::drawingChanged, draw, &QToolButton::setChecked);
+    connect(view_, &BaseMapView::lineDrawn, this, [this](const ArbitraryLine& line) {
+        try {
+            undo_->push(new AddLineCommand(
+                session_, line, -1, tr("Draw line %1").arg(QString::fromStdString(line.name))));
+        } catch (const Error&) {
+            return;  // all nodes at one place: nothing to add
+        }
+        emit lineAdded();
+    });
     column->addWidget(view_, 1);
     shown->setChecked(contoursShown_);
     interval->setValue(contourInterval_);

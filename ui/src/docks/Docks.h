@@ -142,10 +142,25 @@ class BaseMapView : public QWidget {
     const std::vector<ContourLevel>& contours() const;
     // Where each contour label is drawn (for tests): its text and rectangle.
     std::vector<Text> contourLabels() const;
+    // The map point at a widget position.
+    XY toMap(QPointF position) const;
+
+    // Drawing an arbitrary line: while on, each click adds a node where it is; a double-click,
+    // Enter or a right click ends the line (lineDrawn, with 2 nodes or more), Escape drops it.
+    void setDrawing(bool on);
+    bool drawing() const { return drawing_; }
+    const std::vector<XY>& drawnNodes() const { return drawn_; }
+
+  signals:
+    void lineDrawn(const penumbra::ArbitraryLine& line);
+    void drawingChanged(bool on);
 
   protected:
     void paintEvent(QPaintEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
     void leaveEvent(QEvent* event) override;
 
   private:
@@ -162,6 +177,11 @@ class BaseMapView : public QWidget {
     QString cornerText(int corner) const;
     double legendHeight(const QFontMetricsF& text) const;
     void paintLegend(QPainter& painter, const QRectF& rect) const;
+    void paintLines(QPainter& painter) const;
+    void finishDrawing();
+    bool drawing_ = false;
+    std::vector<XY> drawn_;
+    std::optional<QPointF> rubberBand_;  // the mouse while drawing
     bool contoursShown_ = false;
     double contourSetting_ = 0.0;  // 0: automatic
     mutable std::vector<ContourLevel> contours_;
@@ -172,15 +192,20 @@ class BaseMapView : public QWidget {
     mutable std::shared_ptr<const SurveySession::SurfaceData> horizonData_;  // horizonImage_'s
 };
 
-// The base map with its contour controls ("Contours", the interval): kept from survey to survey.
+// The base map with its contour controls ("Contours", the interval), kept from survey to survey,
+// and Draw Line, which adds the line drawn on the map as an undoable edit.
 class BaseMapDock : public SessionDock {
     Q_OBJECT
   public:
-    explicit BaseMapDock(QWidget* parent = nullptr);
+    explicit BaseMapDock(QUndoStack* undo, QWidget* parent = nullptr);
     void setSession(SurveySession* session) override;
     BaseMapView* view() const { return view_; }
 
+  signals:
+    void lineAdded();  // a line was drawn and added (the window shows its section)
+
   private:
+    QUndoStack* undo_;
     SurveySession* session_ = nullptr;
     BaseMapView* view_ = nullptr;
     bool contoursShown_ = false;

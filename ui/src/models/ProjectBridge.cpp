@@ -25,6 +25,9 @@ ProjectState captureProject(const ProjectState& base, const std::filesystem::pat
         const auto& e = session.horizonEntry(i);
         s.horizons.push_back({e.horizon, e.visible, e.tracker, e.line});
     }
+    s.lines.clear();
+    for (int i = 0; i < session.lineCount(); ++i) s.lines.push_back(session.line(i));
+    s.view.activeLine = session.activeLine();
     s.view.slices = {session.index(SliceAxis::Inline), session.index(SliceAxis::Crossline),
                      session.index(SliceAxis::Time)};
     s.view.slicePlanesShown = session.slicePlanesShown();
@@ -65,6 +68,8 @@ void applyProject(const ProjectState& state, SurveySession& session) {
         session.insertHorizon(std::move(entry));
     }
     session.setActiveHorizon(state.view.activeHorizon);
+    for (const ArbitraryLine& line : state.lines) session.insertLine(line);
+    session.setActiveLine(state.view.activeLine);
     session.setHorizonColouring(state.view.horizonColouring);
 }
 

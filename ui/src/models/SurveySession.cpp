@@ -203,6 +203,7 @@ ViewState SurveySession::viewState() const {
     v.camera = fromCamera(camera_);
     v.render = fromRenderParams(params_);
     v.activeHorizon = activeHorizon_;
+    v.activeLine = activeLine_;
     v.horizonColouring = colouring_;
     v.light = light_;
     return v;
@@ -216,6 +217,7 @@ render::Scene SurveySession::scene(render::Quality quality) const {
     for (const HorizonEntry& entry : horizons_)
         source.horizons.push_back({&entry.horizon, entry.visible});
     source.surface = [this](int i) { return surfaceData(horizons_[static_cast<std::size_t>(i)]); };
+    if (activeLine_ >= 0) source.line = &lines_[static_cast<std::size_t>(activeLine_)];
     return buildScene(source, viewState(), params_, quality);
 }
 
@@ -393,6 +395,62 @@ void SurveySession::setActiveHorizon(int index) {
     if (index == activeHorizon_) return;
     activeHorizon_ = index;
     emit activeHorizonChanged(index);
+}
+
+int SurveySession::insertLine(ArbitraryLine line, int index) {
+    checkLine(line, "line '" + line.name + "'");
+    if (index < 0 || index > lineCount()) index = lineCount();
+    lines_.insert(lines_.begin() + index, std::move(line));
+    emit linesChanged();
+    activeLine_ = -1;  // the indices moved: always announce the new active one
+    setActiveLine(index);
+    return index;
+}
+
+ArbitraryLine SurveySession::takeLine(int index) {
+    ArbitraryLine line = lines_.at(static_cast<std::size_t>(index));
+    lines_.erase(lines_.begin() + index);
+    if (activeLine_ >= lineCount()) activeLine_ = lineCount() - 1;
+    emit linesChanged();
+    emit activeLineChanged(activeLine_);
+    return line;
+}
+
+void SurveySession::setLine(int index, ArbitraryLine line) {
+    checkLine(line, "line '" + line.name + "'");
+    lines_.at(static_cast<std::size_t>(index)) = std::move(line);
+    emit linesChanged();
+}
+
+void SurveySession::setActiveLine(int index) {
+    if (index < -1 || index >= lineCount()) index = -1;
+    if (index == activeLine_) return;
+    activeLine_ = index;
+    emit activeLineChanged(index);
+}
+
+std::shared_ptr<const SurveySession::LineSection> SurveySession::lineSection(int index,
+                                                                             QString* why) const {
+    if (index < 0 || index >= lineCount()) return nullptr;
+    if (streamed_) {
+        if (why) *why = tr("Arbitrary lines need the survey in memory (open it without streaming)");
+        return nullptr;
+    }
+    const ArbitraryLine& line = lines_[static_cast<std::size_t>(index)];
+    for (const auto& [cached, section] : lineCache_)
+        if (cached == line) return section;
+    auto made = std::make_shared<LineSection>();
+    try {
+        made->path = linePath(dataset_.survey, line);
+    } catch (const Error& e) {
+        if (why) *why = QString::fromStdString(e.what());
+        return nullptr;
+    }
+    made->section = penumbra::lineSection(dataset_.volume, made->path);
+    // A few lines' sections: the interpreter flips between them.
+    if (lineCache_.size() >= 4) lineCache_.erase(lineCache_.begin());
+    lineCache_.emplace_back(line, made);
+    return made;
 }
 
 void SurveySession::setPickingEnabled(bool enabled) {

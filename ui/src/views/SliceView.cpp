@@ -15,20 +15,12 @@
 #include "models/HorizonPicking.h"
 #include "penumbra/horizons/Tracker.h"
 #include "penumbra/tf/Colormaps.h"
+#include "views/SectionPainting.h"
 
 namespace penumbra::ui {
 namespace {
 
 constexpr double kBarExtent = 12.0;  // scroll bars and the colour bar, pixels
-// Where a slice has no data (a NaN or infinite sample) and around it: the plot's background, as
-// the 3D planes show it (render::kNoDataGrey).
-constexpr QRgb kNoDataColour = 0xff46464a;
-constexpr double kWiggleClip = 1.5;    // a wiggle swings at most this many trace spacings
-constexpr double kMinWiggleGap = 3.0;  // pixels between drawn wiggles (others are skipped)
-
-QString amplitudeText(double v) {
-    return QString::number(v, 'g', 4).replace(QLatin1Char('-'), QChar(0x2212));
-}
 
 QString numberText(double v) {
     return QString::number(v, 'f', std::abs(v - std::round(v)) < 1e-6 ? 0 : 2)
@@ -125,14 +117,7 @@ bool SliceView::mapOriented() const {
 }
 
 void SliceView::rebuildColormap() {
-    // Entry 0 is the most negative displayed amplitude (the most positive with polarity
-    // reversed), 255 the most positive.
-    const SectionDisplay& d = session_->sectionDisplay();
-    for (int i = 0; i < 256; ++i) {
-        const double t = i / 255.0;
-        const auto c = colormapColour(d.colormap, d.polarityReversed ? 1.0 - t : t);
-        lut_[static_cast<std::size_t>(i)] = qRgb(c[0], c[1], c[2]);
-    }
+    lut_ = sectionColourTable(session_->sectionDisplay());
 }
 
 void SliceView::rebuildImage() {
@@ -142,21 +127,7 @@ void SliceView::rebuildImage() {
     Slice2D& slice = shown.slice;
     shownLevel_ = shown.level;
     fullResolutionRead_ = 0.0;  // until the read of this position reports
-    if (image_.width() != slice.width || image_.height() != slice.height)
-        image_ = QImage(static_cast<int>(slice.width), static_cast<int>(slice.height),
-                        QImage::Format_RGB32);
-    const float clip = static_cast<float>(session_->sectionClip());
-    const float toIndex = 127.5f / clip;
-    for (int64_t row = 0; row < slice.height; ++row) {
-        auto* line = reinterpret_cast<QRgb*>(image_.scanLine(static_cast<int>(row)));
-        const float* values = slice.values.data() + row * slice.width;
-        for (int64_t col = 0; col < slice.width; ++col) {
-            const float v = values[col];
-            line[col] = std::isfinite(v) ? lut_[static_cast<std::size_t>(static_cast<int>(
-                                               std::clamp(v * toIndex + 127.5f, 0.0f, 255.0f)))]
-                                         : kNoDataColour;
-        }
-    }
+    colourSection(slice, lut_, session_->sectionClip(), image_);
     values_ = std::move(slice.values);
     lastUpdateMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
     update();
@@ -523,70 +494,14 @@ void SliceView::paintAxes(QPainter& painter) const {
 }
 
 void SliceView::paintColourBar(QPainter& painter) const {
-    const ColourBar bar = colourBar();
-    QLinearGradient gradient(bar.bar.topLeft(), bar.bar.bottomLeft());
-    for (int i = 0; i <= 16; ++i)
-        gradient.setColorAt(i / 16.0, QColor(lut_[static_cast<std::size_t>(255 - i * 255 / 16)]));
-    painter.setPen(QColor(120, 120, 125));
-    painter.setBrush(gradient);
-    painter.drawRect(bar.bar);
-    painter.setBrush(Qt::NoBrush);
-    const QFontMetricsF fm(font());
-    painter.setPen(palette().color(QPalette::WindowText));
-    for (const Tick& t : bar.labels) {
-        const double top = std::clamp(t.position - fm.height() / 2, 0.0, height() - fm.height());
-        painter.drawText(
-            QRectF(bar.bar.right() + 4, top, width() - bar.bar.right() - 4, fm.height()),
-            Qt::AlignLeft | Qt::AlignVCenter, t.text);
-    }
+    ::penumbra::ui::paintColourBar(painter, colourBar().bar, lut_, session_->sectionClip(), font(),
+                                   palette().color(QPalette::WindowText), width(), height());
 }
 
 void SliceView::paintWiggles(QPainter& painter) const {
-    // Each shown trace: its amplitude as a line about the trace's centre (one clip swings one
-    // trace spacing, limited to kWiggleClip), the positive lobes filled (negative with reversed
-    // polarity). Traces closer than kMinWiggleGap pixels are thinned to every k-th.
-    const QTransform t = indexToWidget();
-    const double spacing = std::abs(t.map(QPointF(1, 0)).x() - t.map(QPointF(0, 0)).x());
-    if (!(spacing > 0)) return;
-    const int every = std::max(1, static_cast<int>(std::ceil(kMinWiggleGap / spacing)));
-    const double swing = spacing * every / session_->sectionClip();
-    const double sign = session_->sectionDisplay().polarityReversed ? -1.0 : 1.0;
-    const QRectF plot = plotRect();
-    bool invertible = false;
-    const QTransform back = t.inverted(&invertible);
-    const int firstRow = std::max(0, static_cast<int>(std::floor(back.map(plot.topLeft()).y())));
-    const int lastRow =
-        std::min(rows() - 1, static_cast<int>(std::ceil(back.map(plot.bottomLeft()).y())));
-    const int firstColumn =
-        std::max(0, static_cast<int>(std::floor(back.map(plot.topLeft()).x())) - 1);
-    const int lastColumn =
-        std::min(columns() - 1, static_cast<int>(std::ceil(back.map(plot.topRight()).x())) + 1);
-    if (lastRow <= firstRow) return;
-    painter.save();
-    painter.setRenderHint(QPainter::Antialiasing);
-    const QColor ink(10, 10, 10);
-    for (int c = firstColumn - firstColumn % every; c <= lastColumn; c += every) {
-        if (c < 0) continue;
-        const double x0 = t.map(QPointF(c, 0)).x();
-        QPolygonF line;
-        QPainterPath fill;
-        fill.moveTo(x0, t.map(QPointF(c, firstRow)).y());
-        for (int r = firstRow; r <= lastRow; ++r) {
-            const float v = values_[static_cast<std::size_t>(r) * columns() + c];
-            const double a = std::isfinite(v) ? sign * v : 0.0;
-            const double dx = std::clamp(a * swing, -kWiggleClip * spacing * every,
-                                         kWiggleClip * spacing * every);
-            const double y = t.map(QPointF(c, r)).y();
-            line << QPointF(x0 + dx, y);
-            fill.lineTo(x0 + std::max(dx, 0.0), y);
-        }
-        fill.lineTo(x0, t.map(QPointF(c, lastRow)).y());
-        fill.closeSubpath();
-        painter.fillPath(fill, ink);
-        painter.setPen(QPen(ink, 0.8));
-        painter.drawPolyline(line);
-    }
-    painter.restore();
+    ::penumbra::ui::paintWiggles(painter, values_, columns(), rows(), indexToWidget(), plotRect(),
+                                 session_->sectionClip(),
+                                 session_->sectionDisplay().polarityReversed);
 }
 
 void SliceView::paintHorizons(QPainter& painter) const {

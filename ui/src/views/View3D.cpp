@@ -166,6 +166,8 @@ void View3D::setSession(SurveySession* session) {
     connect(session_, &SurveySession::horizonDisplayChanged, this, changed);
     connect(session_, &SurveySession::sectionDisplayChanged, this, changed);  // plane colours
     connect(session_, &SurveySession::verticalScaleChanged, this, changed);
+    connect(session_, &SurveySession::linesChanged, this, changed);  // the active line's curtain
+    connect(session_, &SurveySession::activeLineChanged, this, changed);
     connect(session_, &SurveySession::cursorChanged, this, [this](QObject* source) {
         if (source != this) refresh();  // the cursor marker moved
     });
@@ -487,7 +489,6 @@ void View3D::drawOverlay(QPainter& painter) {
             if (project(p0, q0) && project(p1, q1)) painter.drawLine(q0, q1);
         }
     // Tick labels along the three edges from the first corner (storage axes: Z, XL, IL).
-    const Survey& s = session_->survey();
     QFont font = painter.font();
     font.setPointSizeF(font.pointSizeF() * 0.9);
     painter.setFont(font);

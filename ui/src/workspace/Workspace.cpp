@@ -44,6 +44,7 @@
 #include "docks/DockWheelGuard.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
+#include "docks/LineDock.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionDock.h"
@@ -366,7 +367,8 @@ void Workspace::createDocks() {
     sliceDocks_[2] = new SliceDock(SliceAxis::Time, undo_, &host_);
     tfDock_ = new TransferFunctionDock(undo_, &host_);
     paramsDock_ = new RenderParamsDock(undo_, &host_);
-    baseMapDock_ = new BaseMapDock(&host_);
+    baseMapDock_ = new BaseMapDock(undo_, &host_);
+    lineDock_ = new LineDock(undo_, &host_);
     infoDock_ = new SurveyInfoDock(&host_);
     horizonsDock_ = new HorizonsDock(undo_, actions_.pickMode, &host_);
     sectionDock_ = new SectionDisplayDock(&host_);
@@ -382,6 +384,7 @@ void Workspace::createDocks() {
         {sliceDocks_[0], Qt::BottomDockWidgetArea},
         {sliceDocks_[1], Qt::BottomDockWidgetArea},
         {sliceDocks_[2], Qt::BottomDockWidgetArea},
+        {lineDock_, Qt::BottomDockWidgetArea, sliceDocks_[2]},
         {tfDock_, Qt::RightDockWidgetArea},
         {paramsDock_, Qt::RightDockWidgetArea},
         {horizonsDock_, Qt::RightDockWidgetArea, paramsDock_},
@@ -403,12 +406,20 @@ void Workspace::createDocks() {
         if (p.area == Qt::BottomDockWidgetArea) previousBottom = p.dock;
     }
     paramsDock_->raise();
+    // Hidden until there is a line to show (Draw Line and New show it; View ▸ Arbitrary line):
+    // its tab would take a tab bar's height from the 3D view on a laptop screen.
+    lineDock_->hide();
     // The dock toggles go above the toolbar's, after the view actions.
     QAction* toolbarToggle = toolBar_->toggleViewAction();
     for (QDockWidget* dock : docks())
         viewMenu_->insertAction(toolbarToggle, dock->toggleViewAction());
     auto showMessage = [this](const QString& text) { host_.statusBar()->showMessage(text, 6000); };
     connect(horizonsDock_, &HorizonsDock::message, this, showMessage);
+    connect(lineDock_, &LineDock::message, this, showMessage);
+    connect(baseMapDock_, &BaseMapDock::lineAdded, this, [this] {
+        lineDock_->show();
+        lineDock_->raise();
+    });
     connect(
         view3D_, &View3D::frameShown, this,
         [this](render::Quality quality, double ms, const QString& backend) {
@@ -434,7 +445,7 @@ void Workspace::createDocks() {
     pendingDockState_ = settings.value(QStringLiteral("mainWindow/state")).toByteArray();
 }
 
-void Workspace::showEvent(QShowEvent* event) {
+void Workspace::showEvent(QShowEvent*) {
     // Once the window is mapped and has its size: QMainWindow::restoreState on a hidden window
     // that is to be maximised keeps a copy of the layout to apply later, and a second restore
     // before the window is shown frees the items that copy points to (Qt 6.4 then crashes in

@@ -29,6 +29,7 @@ class QUndoStack;
 namespace penumbra::ui {
 
 class BaseMapDock;
+class LineDock;
 class HorizonsDock;
 class RenderParamsDock;
 class RenderService;
@@ -74,6 +75,7 @@ class Workspace : public QObject, private ProjectWorkspace {
     TransferFunctionDock* transferFunctionDock() const { return tfDock_; }
     RenderParamsDock* renderParamsDock() const { return paramsDock_; }
     BaseMapDock* baseMapDock() const { return baseMapDock_; }
+    LineDock* lineDock() const { return lineDock_; }
     SurveyInfoDock* surveyInfoDock() const { return infoDock_; }
     QUndoStack* undoStack() const { return undo_; }
     RenderService* renderService() const { return service_.get(); }
@@ -196,6 +198,7 @@ class Workspace : public QObject, private ProjectWorkspace {
     TransferFunctionDock* tfDock_ = nullptr;
     RenderParamsDock* paramsDock_ = nullptr;
     BaseMapDock* baseMapDock_ = nullptr;
+    LineDock* lineDock_ = nullptr;
     SurveyInfoDock* infoDock_ = nullptr;
     Actions actions_;
     QMenu* viewMenu_ = nullptr;

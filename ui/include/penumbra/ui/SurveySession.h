@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "penumbra/horizons/ArbitraryLine.h"
 #include "penumbra/horizons/Horizon.h"
 #include "penumbra/horizons/Tracker.h"
 #include "penumbra/project/Project.h"
@@ -190,7 +191,31 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     // Z of a horizon cell in samples (NaN where undefined).
     double horizonSample(int index, int64_t il, int64_t xl) const;
 
+    // --- Arbitrary lines ------------------------------------------------------------------------
+    // The survey's arbitrary lines (docs/lines.md), in the order of the line dock's list.
+    int lineCount() const { return static_cast<int>(lines_.size()); }
+    const ArbitraryLine& line(int index) const {
+        return lines_.at(static_cast<std::size_t>(index));
+    }
+    // Inserts at `index` (−1: at the end) and returns where it went; it becomes the active one.
+    // Throws penumbra::Error for a line checkLine refuses.
+    int insertLine(ArbitraryLine line, int index = -1);
+    ArbitraryLine takeLine(int index);
+    void setLine(int index, ArbitraryLine line);  // nodes or name; throws like insertLine
+    int activeLine() const { return activeLine_; }
+    void setActiveLine(int index);  // −1: none
+    // The section along a line: its traces and amplitudes (lineSection), cached until the line
+    // changes. Null, with the reason in `why`, on a streamed survey (the line needs the survey
+    // in memory, as picking does) or for a line outside the survey.
+    struct LineSection {
+        LinePath path;
+        Slice2D section;
+    };
+    std::shared_ptr<const LineSection> lineSection(int index, QString* why = nullptr) const;
+
   signals:
+    void linesChanged();  // added, removed, renamed or moved
+    void activeLineChanged(int index);
     void horizonsChanged();          // added, removed, renamed, recoloured or shown/hidden
     void horizonChanged(int index);  // its grid or seeds changed
     void activeHorizonChanged(int index);
@@ -254,6 +279,10 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     uint64_t nextId_ = 1;
     uint64_t transferRevision_ = 1;
     mutable std::map<uint64_t, std::shared_ptr<const SurfaceData>> surfaceCache_;
+    std::vector<ArbitraryLine> lines_;
+    int activeLine_ = -1;
+    // Sections by line, with the line they were made for (a changed line makes a new one).
+    mutable std::vector<std::pair<ArbitraryLine, std::shared_ptr<const LineSection>>> lineCache_;
 };
 
 }  // namespace penumbra::ui

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/horizons/ArbitraryLine.h"
 #include "penumbra/horizons/Horizon.h"
 #include "penumbra/horizons/Tracker.h"
 #include "penumbra/survey/Survey.h"
@@ -19,8 +20,10 @@
 namespace penumbra {
 
 // The manifest's schema. Version 1 is the first project format (one volume, one transfer
-// function, no horizons, no layout); loading migrates it step by step to the current version.
-inline constexpr int kProjectSchemaVersion = 3;
+// function, no horizons, no layout); 2 has lists of volumes, transfer functions and horizons and
+// the layout; 3 adds the light; 4 the arbitrary lines. Loading migrates step by step to the
+// current version.
+inline constexpr int kProjectSchemaVersion = 4;
 inline constexpr const char* kProjectExtension = ".penumbra";
 
 // A volume of the project. The path is stored relative to the project folder when the file lies
@@ -131,6 +134,7 @@ struct PENUMBRA_DATA_EXPORT ViewState {
     ProjectRender render;
     int activeTransferFunction = 0;
     int activeHorizon = -1;
+    int activeLine = -1;  // the arbitrary line its dock shows; −1: none
     HorizonColouring horizonColouring = HorizonColouring::ZValue;
     ProjectLight light;  // the headlight unless set
     bool operator==(const ViewState&) const = default;
@@ -150,6 +154,7 @@ struct PENUMBRA_DATA_EXPORT ProjectState {
     int activeVolume = 0;
     std::vector<TransferFunction> transferFunctions;
     std::vector<ProjectHorizon> horizons;
+    std::vector<ArbitraryLine> lines;
     ProjectView view;
     // Horizon entries that could not be loaded (damaged or mismatched grid files), kept verbatim
     // and written back on save so that their files are never deleted.

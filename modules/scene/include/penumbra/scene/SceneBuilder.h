@@ -40,6 +40,11 @@ PENUMBRA_DATA_EXPORT std::shared_ptr<HorizonSurface> makeHorizonSurface(
 
 // Everything a frame shows besides the view state. Nothing is owned; all must outlive the call
 // (the scene keeps the horizon surfaces alive itself).
+// The walls of a line's curtain in the volume's voxel coordinates (crossline, inline indices):
+// one a segment, the first render::kMaxCurtainWalls; none for a repeated node.
+PENUMBRA_DATA_EXPORT std::vector<render::CurtainWall> curtainWalls(const Survey& survey,
+                                                                   const ArbitraryLine& line);
+
 struct PENUMBRA_DATA_EXPORT SceneSource {
     const Dataset* dataset = nullptr;            // required
     const StreamedVolume* streamed = nullptr;    // the dataset's store, streamed; or in memory
@@ -51,6 +56,9 @@ struct PENUMBRA_DATA_EXPORT SceneSource {
     std::vector<Horizon> horizons;  // in the project's order
     // The surface of horizon i (a cache of makeHorizonSurface); empty: made for each scene.
     std::function<std::shared_ptr<const HorizonSurface>(int)> surface;
+    // The arbitrary line shown as a curtain with the slice planes (the view's active line), or
+    // none. Its first render::kMaxCurtainWalls segments are drawn.
+    const ArbitraryLine* line = nullptr;
 };
 
 // The Z scale a view state asks for: its own in [0.01, 100], or the survey's default for 0

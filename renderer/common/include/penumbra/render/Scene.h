@@ -115,6 +115,15 @@ struct PENUMBRA_RENDER_EXPORT SlicePlane {
     float position = 0.0f;
 };
 
+// An arbitrary line's curtain: opaque vertical walls through the volume, each the segment from
+// (y0, z0) to (y1, z1) in voxel coordinates of storage axes 1 and 2 (crossline and inline) over
+// all of axis 0 (the samples). Rays stop at the first wall they meet, as at a slice plane, and it
+// shows the volume's value there in the planes' colours.
+inline constexpr int kMaxCurtainWalls = 32;
+struct PENUMBRA_RENDER_EXPORT CurtainWall {
+    float y0 = 0.0f, z0 = 0.0f, y1 = 0.0f, z1 = 0.0f;
+};
+
 // An opaque interpreted surface (a horizon) as a height field over the volume's storage axes 1
 // and 2: cell (u, v) = (axis-1 index, axis-2 index) at heights[v · dims.y + u] holds the surface's
 // voxel coordinate along axis 0 (NaN: no surface there), and colours[3 · (v · dims.y + u)] its RGB.
@@ -134,7 +143,8 @@ struct PENUMBRA_RENDER_EXPORT Scene {
     // (levels[0].dims == volume.dims); only the CPU backend samples bricks.
     VolumeView volume;
     std::shared_ptr<const BrickedVolume> bricks;
-    std::vector<SlicePlane> planes;  // at most 3
+    std::vector<SlicePlane> planes;    // at most 3
+    std::vector<CurtainWall> curtain;  // at most kMaxCurtainWalls
     // The slice planes' colours on the transfer table's value axis (as many entries as
     // transfer.entries), so that the 3D planes can use the 2D views' colour map and clip; empty:
     // the planes show the transfer function's colour.

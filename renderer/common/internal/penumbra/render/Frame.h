@@ -43,13 +43,15 @@ struct FrameConstants {
     int directionalOcclusion;  // 0: emission-absorption (V ≡ 1)
     int earlyTermination;
     float ambient;
-    float surfaceReveal;                   // RenderParams::surfaceReveal
-    int tfCount;                           // entries in the (opacity-corrected) transfer table
-    int planeTableOffset;                  // where the slice planes' colours start in the table
-    float tfScale, tfOffset;               // table coordinate x = sample · tfScale + tfOffset
-    int planeCount;                        // opaque slice planes the rays stop at
-    int planeAxis[kMaxSlicePlanes];        // voxel axis the plane is perpendicular to
-    float planePosition[kMaxSlicePlanes];  // its voxel coordinate along that axis
+    float surfaceReveal;                     // RenderParams::surfaceReveal
+    int tfCount;                             // entries in the (opacity-corrected) transfer table
+    int planeTableOffset;                    // where the slice planes' colours start in the table
+    float tfScale, tfOffset;                 // table coordinate x = sample · tfScale + tfOffset
+    int planeCount;                          // opaque slice planes the rays stop at
+    int planeAxis[kMaxSlicePlanes];          // voxel axis the plane is perpendicular to
+    float planePosition[kMaxSlicePlanes];    // its voxel coordinate along that axis
+    int curtainCount;                        // walls of an arbitrary line's curtain
+    float curtainWall[kMaxCurtainWalls][4];  // y0, z0, y1, z1 (voxel coordinates, Scene.h)
     int surfaceCount;   // height-field surfaces (their data is passed separately)
     int kFirst, kLast;  // global step range any ray samples (kLast < kFirst: empty)
     int intervals;      // ⌈(kLast − kFirst + 1) / Δb⌉

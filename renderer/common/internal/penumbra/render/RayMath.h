@@ -90,6 +90,19 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE RayGeometry rayGeometry(const FrameConstants& f
             const float t = (f.planePosition[i] - o[a]) / dir[a];
             if (t >= t0 && t <= t1 && t < tHit) tHit = t;
         }
+    // The curtain's walls: where the ray's (y, z) crosses the wall's segment, in 2D cross products
+    // (each product rounded on its own, so that both backends find the same t).
+    if (t1 >= t0)
+        for (int i = 0; i < f.curtainCount; ++i) {
+            const float* w = f.curtainWall[i];
+            const float ey = w[2] - w[0], ez = w[3] - w[1];
+            const float denominator = roundedProduct(dir[1], ez) - roundedProduct(dir[2], ey);
+            if (denominator == 0.0f) continue;  // parallel to the wall
+            const float py = w[0] - o[1], pz = w[1] - o[2];
+            const float t = (roundedProduct(py, ez) - roundedProduct(pz, ey)) / denominator;
+            const float s = (roundedProduct(py, dir[2]) - roundedProduct(pz, dir[1])) / denominator;
+            if (s >= 0.0f && s <= 1.0f && t >= t0 && t <= t1 && t < tHit) tHit = t;
+        }
     g.tPlane = tHit;
     return g;
 }
