@@ -64,6 +64,10 @@ void checkLine(const ArbitraryLine& line, const std::string& what) {
         if (!std::isfinite(line.nodes[i].inlineNumber) ||
             !std::isfinite(line.nodes[i].crosslineNumber))
             throw Error(what, "node " + std::to_string(i + 1) + " is not a finite position");
+        else if (std::abs(line.nodes[i].inlineNumber) > 1e9 ||
+                 std::abs(line.nodes[i].crosslineNumber) > 1e9)
+            throw Error(what, "node " + std::to_string(i + 1) +
+                                  " lies beyond any survey's line numbers (over 10^9)");
     const bool onePlace = std::all_of(line.nodes.begin(), line.nodes.end(),
                                       [&](const LineNode& n) { return n == line.nodes.front(); });
     if (onePlace) throw Error(what, "all the line's nodes are at one place");

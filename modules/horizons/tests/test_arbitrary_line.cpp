@@ -153,6 +153,8 @@ TEST(ArbitraryLine, BadLinesAreRefusedWithTheirProblem) {
     EXPECT_NE(problem({"nan", {nodeAt(1, 1), {std::nan(""), 3.0}}}).find("node 2"),
               std::string::npos);
     EXPECT_NE(problem({"same", {nodeAt(1, 1), nodeAt(1, 1)}}).find("one place"), std::string::npos);
+    EXPECT_NE(problem({"huge", {nodeAt(1, 1), {1e300, 3.0}}}).find("beyond any survey"),
+              std::string::npos);
     EXPECT_NE(problem({"far", {nodeAt(1, 1), nodeAt(1e7, 1)}}).find("traces long"),
               std::string::npos);
     // A repeated node is one trace, not an error.

@@ -54,7 +54,12 @@ void LineView::rebuild() {
 
 QRectF LineView::plotRect() const {
     const QFontMetricsF fm(font());
-    const double side = fm.height() + 4 + fm.horizontalAdvance(QStringLiteral("00000.0")) + 6;
+    // Room for the Z labels, and for the top axes' titles left of the plot.
+    QFont bold = font();
+    bold.setBold(true);
+    const double title = QFontMetricsF(bold).horizontalAdvance(tr("Distance (m)")) + 8;
+    const double side =
+        std::max(fm.height() + 4 + fm.horizontalAdvance(QStringLiteral("00000.0")) + 6, title);
     const double bar = kBarExtent + 6 + kBarExtent + 4 +
                        fm.horizontalAdvance(amplitudeText(-session_->sectionClip())) + 2;
     const double top = 2 * fm.height() + 8;  // distances, then the nodes' labels

@@ -42,8 +42,8 @@ struct PENUMBRA_DATA_EXPORT LinePath {
 // a bin is far beyond it).
 inline constexpr int kMaxLineTraces = 200000;
 
-// Throws penumbra::Error("<what>: <problem>") unless the line has at least 2 nodes, all finite,
-// and not all at one place.
+// Throws penumbra::Error("<what>: <problem>") unless the line has at least 2 nodes, all finite
+// and within ±10^9 (line numbers are 32-bit), and not all at one place.
 PENUMBRA_DATA_EXPORT void checkLine(const ArbitraryLine& line, const std::string& what);
 
 // The section's traces: each segment divided evenly into one step per inline or crossline it
