@@ -29,6 +29,11 @@ target_include_directories(gui_view_controls PRIVATE ${PROJECT_SOURCE_DIR}/ui/sr
 penumbra_add_qt_test(gui_reopen test_reopen.cpp TIMEOUT 300
   LIBS Penumbra::ui Penumbra::synthetic Penumbra::project)
 target_include_directories(gui_reopen PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+# Its own Xvfb and openbox (a window manager maximises after mapping): GL, so not offscreen.
+penumbra_add_qt_test(gui_reopen_wm test_reopen_wm.cpp GL TIMEOUT 300
+  LIBS Penumbra::ui Penumbra::synthetic Penumbra::project)
+target_include_directories(gui_reopen_wm PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+set_tests_properties(gui_reopen_wm PROPERTIES SKIP_RETURN_CODE 77)
 
 penumbra_add_qt_test(gui_render_project test_render_project.cpp TIMEOUT 300
   LIBS Penumbra::ui Penumbra::synthetic)

@@ -140,6 +140,15 @@ bool Workspace::eventFilter(QObject* watched, QEvent* event) {
         case QEvent::Show:
             showEvent(static_cast<QShowEvent*>(event));
             break;
+        case QEvent::Resize:
+            if (waitingForSize_ && windowAtItsSize()) {
+                waitingForSize_ = false;
+                // After the window's own layout has taken the new size.
+                QTimer::singleShot(0, this, [this] {
+                    if (host_.isVisible()) applyPendingDockState();
+                });
+            }
+            break;
         case QEvent::Close:
             closeEvent(static_cast<QCloseEvent*>(event));
             return !event->isAccepted();  // an ignored close stays ignored
@@ -452,8 +461,27 @@ void Workspace::showEvent(QShowEvent*) {
     // the first layout). So a layout is restored once, and only on a visible window.
     if (pendingDockState_)
         QTimer::singleShot(0, this, [this] {
-            if (host_.isVisible()) applyPendingDockState();
+            if (!host_.isVisible()) return;
+            if (windowAtItsSize()) return applyPendingDockState();
+            // Under a window manager a window to be maximised is mapped at its normal size and
+            // maximised a moment later: a layout restored before that is stretched to the new
+            // size, and the docks' saved sizes are lost. It waits for the size (the Resize case
+            // of eventFilter), or a second where the size never comes.
+            waitingForSize_ = true;
+            QTimer::singleShot(1000, this, [this] {
+                if (!std::exchange(waitingForSize_, false)) return;
+                if (host_.isVisible()) applyPendingDockState();
+            });
         });
+}
+
+bool Workspace::windowAtItsSize() const {
+    const Qt::WindowStates state = host_.windowState();
+    const QScreen* screen = host_.screen();
+    if (!screen || !(state & (Qt::WindowMaximized | Qt::WindowFullScreen))) return true;
+    const QSize target = state & Qt::WindowFullScreen ? screen->geometry().size()
+                                                      : screen->availableGeometry().size();
+    return host_.frameGeometry().size() == target;
 }
 
 void Workspace::applyPendingDockState() {

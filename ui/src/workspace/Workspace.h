@@ -207,6 +207,8 @@ class Workspace : public QObject, private ProjectWorkspace {
     // The dock layout to restore once the window is shown (empty: the first-run sizes), and the
     // default layout a saved one that cannot be restored falls back to.
     std::optional<QByteArray> pendingDockState_;
+    bool waitingForSize_ = false;  // the pending layout waits for the window to be maximised
+    bool windowAtItsSize() const;
     QByteArray defaultDockState_;
     void applyPendingDockState();
     QDialog* shortcutsDialog_ = nullptr;  // made on first use, then shown again
