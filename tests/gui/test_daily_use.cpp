@@ -40,6 +40,7 @@
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "docks/TransferFunctionDock.h"
+#include "models/HorizonPicking.h"
 #include "penumbra/core/AtomicFile.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/seismic/Import.h"
@@ -500,6 +501,40 @@ class DailyUseTest : public QObject {
         const QColor c = shot.pixelColor(along);
         QVERIFY2(c.red() > 180 && c.blue() < 120,
                  qPrintable(QStringLiteral("%1,%2,%3").arg(c.red()).arg(c.green()).arg(c.blue())));
+    }
+
+    // With picking on, a click on the line's section adds a seed to the active horizon at the
+    // nearest survey trace, snapped to the event as on the other sections; undo takes it back.
+    void pickingOnAnArbitraryLine() {
+        SurveySession* session = window_->session();
+        const Survey& sv = session->survey();
+        session->insertHorizon(session->newHorizonEntry(QStringLiteral("On the line")));
+        session->insertLine({"Picked",
+                             {{sv.inlines.lineAt(5), sv.crosslines.lineAt(4)},
+                              {sv.inlines.lineAt(25), sv.crosslines.lineAt(30)}}});
+        auto* lineDock = window_->workspace().lineDock();
+        lineDock->show();
+        LineView* view = lineDock->view();
+        view->resize(900, 400);
+        QVERIFY(view->section());
+        session->setPickingEnabled(true);
+        const int column = view->section()->path.nodeTraces[1];
+        const QPoint at = view->positionOf(column, 20).toPoint();
+        const auto point = view->pointAt(at);
+        QVERIFY(point);
+        QVERIFY(std::abs(point->il - 25) < 0.5 && std::abs(point->xl - 30) < 0.5);
+        // What the inline and crossline views' rule gives at that point.
+        Horizon expected = session->horizon(0);
+        QCOMPARE(
+            pickSeed(*session, expected, *point, session->horizonEntry(0).tracker.searchWindow),
+            PickOutcome::Picked);
+        QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, at);
+        const HorizonGrid& grid = session->horizon(0).grid;
+        QVERIFY(grid.defined(25, 30));
+        QCOMPARE(grid.at(25, 30), expected.grid.at(25, 30));
+        QCOMPARE(window_->workspace().undoStack()->undoText(), QStringLiteral("Pick on line"));
+        window_->workspace().undoStack()->undo();
+        QVERIFY(!session->horizon(0).grid.defined(25, 30));
     }
 
     // Lines are saved with the project and come back as they were, the chosen one too.

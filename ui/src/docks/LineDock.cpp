@@ -86,6 +86,12 @@ void LineDock::setSession(SurveySession* session) {
     column->addLayout(row);
     view_ = new LineView(session_, body);
     column->addWidget(view_, 1);
+    connect(view_, &LineView::horizonEdited, this,
+            [this](int index, const Horizon& before, const QString& text) {
+                undo_->push(new EditHorizonCommand(session_, index, before,
+                                                   session_->horizon(index), text));
+            });
+    connect(view_, &LineView::message, this, &LineDock::message);
     setWidget(body);
     connect(add, &QToolButton::clicked, this, &LineDock::newLine);
     connect(import, &QToolButton::clicked, this, &LineDock::importDialog);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "models/AxisTicks.h"
+#include "models/HorizonPicking.h"
 
 namespace penumbra::ui {
 namespace {
@@ -30,6 +31,8 @@ LineView::LineView(SurveySession* session, QWidget* parent) : QWidget(parent), s
     for (auto signal : {&SurveySession::horizonsChanged, &SurveySession::horizonDisplayChanged})
         connect(session_, signal, this, qOverload<>(&QWidget::update));
     connect(session_, &SurveySession::horizonChanged, this, qOverload<>(&QWidget::update));
+    connect(session_, &SurveySession::pickingEnabledChanged, this,
+            [this](bool on) { setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor); });
     rebuild();
 }
 
@@ -223,24 +226,46 @@ void LineView::paintEvent(QPaintEvent*) {
                    width(), height());
 }
 
-void LineView::mouseMoveEvent(QMouseEvent* event) {
-    if (!section_) return;
+std::optional<SurveyPoint> LineView::pointAt(QPointF position) const {
+    if (!section_ || section_->path.traces.empty() || !plotRect().contains(position))
+        return std::nullopt;
     bool invertible = false;
-    const QPointF index = indexToWidget().inverted(&invertible).map(event->position());
+    const QPointF index = indexToWidget().inverted(&invertible).map(position);
     const auto& traces = section_->path.traces;
-    const double column = index.x(), row = index.y();
-    if (!plotRect().contains(event->position()) || traces.empty()) {
-        session_->setCursor(std::nullopt, this);
-        return;
-    }
-    // Between the traces around the column, as the section interpolates them.
-    const double c = std::clamp(column, 0.0, double(traces.size() - 1));
+    const double c = std::clamp(index.x(), 0.0, double(traces.size() - 1));
     const auto i0 = static_cast<std::size_t>(std::floor(c));
     const std::size_t i1 = std::min(i0 + 1, traces.size() - 1);
     const double t = c - static_cast<double>(i0);
-    session_->setCursor(SurveyPoint{traces[i0].il + t * (traces[i1].il - traces[i0].il),
-                                    traces[i0].xl + t * (traces[i1].xl - traces[i0].xl), row},
-                        this);
+    return SurveyPoint{traces[i0].il + t * (traces[i1].il - traces[i0].il),
+                       traces[i0].xl + t * (traces[i1].xl - traces[i0].xl), index.y()};
+}
+
+void LineView::mouseMoveEvent(QMouseEvent* event) {
+    if (!section_) return;
+    session_->setCursor(pointAt(event->position()), this);
+}
+
+void LineView::mousePressEvent(QMouseEvent* event) {
+    const int index = session_->activeHorizon();
+    const auto at = pointAt(event->position());
+    if (event->button() != Qt::LeftButton || !session_->pickingEnabled() || index < 0 || !at)
+        return QWidget::mousePressEvent(event);
+    Horizon horizon = session_->horizon(index);
+    const Horizon before = horizon;
+    const int window = session_->horizonEntry(index).tracker.searchWindow;
+    switch (pickSeed(*session_, horizon, *at, window)) {
+        case PickOutcome::Picked:
+            session_->setHorizon(index, std::move(horizon));
+            emit horizonEdited(index, before, tr("Pick on line"));
+            break;
+        case PickOutcome::NoEvent:
+            emit message(tr("No %1 within ±%2 samples here: no pick")
+                             .arg(QString::fromLatin1(toString(horizon.event)))
+                             .arg(window));
+            break;
+        case PickOutcome::Outside:
+            break;
+    }
 }
 
 void LineView::leaveEvent(QEvent*) {

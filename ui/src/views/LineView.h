@@ -4,6 +4,7 @@
 #include <QWidget>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "penumbra/ui/SurveySession.h"
@@ -15,8 +16,10 @@ namespace penumbra::ui {
 // theirs: the section display's colour map, clip, polarity and mode (density, wiggle or both), a
 // colour bar, Z down the side, the distance along the line across the top, and each node a
 // dashed vertical line labelled with its IL/XL. Visible horizons are drawn where they cross the
-// line (bilinear between their cells, like the traces). The point under the mouse is shared with
-// the other views. Without a line, or on a streamed survey, it says why there is no section.
+// line (bilinear between their cells, like the traces). With picking on, a click adds a seed to
+// the active horizon at the nearest survey trace, snapped to its event as on the inline and
+// crossline views. The point under the mouse is shared with the other views. Without a line, or
+// on a streamed survey, it says why there is no section.
 class LineView : public QWidget {
     Q_OBJECT
   public:
@@ -40,10 +43,19 @@ class LineView : public QWidget {
     std::vector<NodeLabel> nodeLabels() const;
     // A horizon's Z along the line in samples (NaN where undefined), trace by trace.
     std::vector<double> horizonSamples(int horizon) const;
+    // The survey point at a widget position: between the line's traces as the section mixes them
+    // (none outside the plot or without a section).
+    std::optional<SurveyPoint> pointAt(QPointF position) const;
+
+  signals:
+    // A pick of horizon `index` is complete (already applied): the dock makes it undoable.
+    void horizonEdited(int index, const penumbra::Horizon& before, const QString& text);
+    void message(const QString& text);
 
   protected:
     void paintEvent(QPaintEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
     void leaveEvent(QEvent* event) override;
 
   private:
