@@ -113,7 +113,8 @@ int main() {
     const View views[] = {{"persp az30 el20", 30, 20, false},
                           {"persp az200 el-30", 200, -30, false},
                           {"ortho az90 el60", 90, 60, true},
-                          {"persp az60 el35 horizon", 60, 35, false}};
+                          {"persp az60 el35 horizon", 60, 35, false},
+                          {"persp az30 el20 curtain", 30, 20, false}};
     const TestSurface surface = testSurface(dims);
     for (int format = 0; format < 2; ++format) {
         Scene scene = format == 0 ? seismicTestScene(dims, VoxelFormat::UInt8, u8.data())
@@ -123,6 +124,10 @@ int main() {
             // The orthographic view also has the 3D view's three slice planes (rays stop there).
             scene.planes.clear();
             if (v.ortho) scene.planes = {{0, 40.5f}, {1, 33.0f}, {2, 30.25f}};
+            // An arbitrary line's curtain of two walls (rays stop at it like at a plane).
+            scene.curtain.clear();
+            if (std::string(v.name).find("curtain") != std::string::npos)
+                scene.curtain = {{5.5f, 8.25f, 60.0f, 50.5f}, {60.0f, 50.5f, 70.0f, 10.0f}};
             const bool withSurface = std::string(v.name).find("horizon") != std::string::npos;
             scene.surfaces.clear();
             if (withSurface) scene.surfaces = {surface.view()};
@@ -194,6 +199,7 @@ int main() {
                       {"light behind", {0.6f, -0.3f, -0.74f}}};
         scene.camera = viewing(dims, 30, 20, false);
         scene.planes.clear();
+        scene.curtain.clear();
         scene.surfaces.clear();
         scene.params.shading = Shading::DirectionalOcclusion;
         for (const auto& l : lights)
