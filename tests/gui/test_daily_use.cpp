@@ -42,6 +42,8 @@
 #include "docks/TransferFunctionDock.h"
 #include "models/HorizonPicking.h"
 #include "penumbra/core/AtomicFile.h"
+#include "penumbra/horizons/MapGrid.h"
+#include "penumbra/scene/RenderScene.h"
 #include "penumbra/seismic/Dataset.h"
 #include "penumbra/seismic/Import.h"
 #include "penumbra/seismic/Segy.h"
@@ -402,6 +404,71 @@ class DailyUseTest : public QObject {
         // Off again: nothing.
         shown->click();
         QVERIFY(map->contours().empty());
+    }
+
+    // Issue "Beyond one volume and one horizon at a time" §4: the base map shows the isochron from
+    // the active horizon down to another, with its legend and contours, and exports it as a grid
+    // that reads back as the thickness.
+    void baseMapShowsAnIsochronAndExportsIt() {
+        SurveySession* session = window_->session();
+        session->insertHorizon(session->newHorizonEntry(QStringLiteral("Top")));
+        session->insertHorizon(session->newHorizonEntry(QStringLiteral("Base")));
+        Horizon top = session->horizon(0), base = session->horizon(1);
+        // Top flat at 100 ms, base at 100 + 5·il ms: the thickness 5·il, 0 … 195 ms.
+        for (int64_t il = 0; il < top.grid.inlines; ++il)
+            for (int64_t xl = 0; xl < top.grid.crosslines; ++xl) {
+                top.grid.set(il, xl, 100.0f, HorizonCell::Tracked);
+                base.grid.set(il, xl, float(100.0 + 5.0 * double(il)), HorizonCell::Tracked);
+            }
+        session->setHorizon(0, top);
+        session->setHorizon(1, base);
+        session->setActiveHorizon(0);
+        BaseMapDock* dock = window_->baseMapDock();
+        BaseMapView* map = dock->view();
+        auto* choice = dock->findChild<QComboBox*>(QStringLiteral("mapContent"));
+        QVERIFY(choice);
+        QCOMPARE(choice->count(), 3);  // the horizon itself, then an isochron to each
+        QCOMPARE(map->legendEnds().first, QStringLiteral("100 ms"));  // the flat top's Z
+        choice->setCurrentIndex(2);
+        emit choice->activated(2);
+        QCOMPARE(map->isochronBase(), 1);
+        QCOMPARE(map->mapTitle(), QStringLiteral("Isochron Top → Base"));
+        QCOMPARE(map->legendEnds(),
+                 std::make_pair(QStringLiteral("0 ms"), QStringLiteral("195 ms")));
+        QVERIFY(!map->horizonImage().isNull());
+        // Thin in the first depth colour, thick in the last.
+        const QImage& image = map->horizonImage();
+        const auto thin = depthColour(0.0), thick = depthColour(1.0);
+        QCOMPARE(QColor(image.pixel(3, 0)).rgb() & 0xffffff,
+                 qRgb(thin[0], thin[1], thin[2]) & 0xffffff);
+        QCOMPARE(QColor(image.pixel(3, image.height() - 1)).rgb() & 0xffffff,
+                 qRgb(thick[0], thick[1], thick[2]) & 0xffffff);
+        // Contours of the thickness: every 20 ms (auto for 195 ms), along the inlines.
+        dock->findChild<QCheckBox*>(QStringLiteral("contoursShown"))->click();
+        QVERIFY(!map->contours().empty());
+        for (const ContourLevel& level : map->contours())
+            for (const ContourSegment& seg : level.segments)
+                QVERIFY(std::abs(seg.il0 - level.value / 5.0) < 1e-9);
+        // Exported as ZMAP+, read back: the thickness at the grid's nodes.
+        const auto file = test::qtScratchDir("daily-use-isochron") / "isochron.zmap";
+        QCOMPARE(dock->exportMap(QString::fromStdString(file.string())), QString());
+        const MapGrid grid = readMapGrid(file, MapGridFormat::ZmapPlus);
+        QCOMPARE(QString::fromStdString(grid.name), QStringLiteral("Isochron Top → Base"));
+        const HorizonGrid back = horizonFromMapGrid(grid, session->survey());
+        int compared = 0;
+        for (int64_t il = 1; il + 1 < back.inlines; ++il)
+            for (int64_t xl = 1; xl + 1 < back.crosslines; ++xl)
+                if (back.defined(il, xl)) {
+                    // Bilinear twice over a plane: the plane itself, to float rounding.
+                    QVERIFY(std::abs(back.at(il, xl) - 5.0 * double(il)) < 1e-3);
+                    ++compared;
+                }
+        QVERIFY(compared > back.inlines * back.crosslines / 2);
+        // Back to the horizon itself.
+        choice->setCurrentIndex(0);
+        emit choice->activated(0);
+        QCOMPARE(map->mapTitle(), QStringLiteral("Top"));
+        QCOMPARE(map->legendEnds().first, QStringLiteral("100 ms"));
     }
 
     // Issue "Beyond one volume and one horizon at a time" §3: a line drawn on the base map (clicks,

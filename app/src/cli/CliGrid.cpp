@@ -68,13 +68,7 @@ int runGrid(const QStringList& arguments) {
             if (parser.isSet("base")) {
                 const Horizon base =
                     readHorizonText(parser.value("base").toStdString(), survey, text);
-                HorizonGrid thickness(top.grid.inlines, top.grid.crosslines);
-                for (int64_t il = 0; il < thickness.inlines; ++il)
-                    for (int64_t xl = 0; xl < thickness.crosslines; ++xl)
-                        if (top.grid.defined(il, xl) && base.grid.defined(il, xl))
-                            thickness.set(il, xl, base.grid.at(il, xl) - top.grid.at(il, xl),
-                                          HorizonCell::Interpolated);
-                top.grid = std::move(thickness);
+                top.grid = isochronGrid(top.grid, base.grid);
                 name = "isochron " + base.name + " - " + top.name;
             }
             const MapGrid grid = mapGridFromHorizon(top.grid, survey, name, spacing);

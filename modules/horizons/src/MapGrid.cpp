@@ -342,6 +342,17 @@ MapGrid readMapGrid(const std::filesystem::path& path, MapGridFormat format) {
     return format == MapGridFormat::ZmapPlus ? readZmap(path, text) : readCps3(path, text);
 }
 
+HorizonGrid isochronGrid(const HorizonGrid& top, const HorizonGrid& base) {
+    if (top.inlines != base.inlines || top.crosslines != base.crosslines)
+        throw Error("an isochron needs two horizons of one survey (their grids differ in size)");
+    HorizonGrid thickness(top.inlines, top.crosslines);
+    for (int64_t il = 0; il < thickness.inlines; ++il)
+        for (int64_t xl = 0; xl < thickness.crosslines; ++xl)
+            if (top.defined(il, xl) && base.defined(il, xl))
+                thickness.set(il, xl, base.at(il, xl) - top.at(il, xl), HorizonCell::Interpolated);
+    return thickness;
+}
+
 MapGrid mapGridFromHorizon(const HorizonGrid& horizon, const Survey& survey,
                            const std::string& name, double spacing) {
     checkGridMatchesSurvey(horizon, survey, name);

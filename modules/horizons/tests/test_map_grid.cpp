@@ -183,3 +183,22 @@ TEST(MapGrid, DamagedFilesAreRefusedWithTheFileNamed) {
             EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
         }
 }
+
+TEST(MapGrid, TheIsochronIsBaseMinusTopWhereBothAreDefined) {
+    HorizonGrid top(3, 4), base(3, 4);
+    for (int64_t il = 0; il < 3; ++il)
+        for (int64_t xl = 0; xl < 4; ++xl) {
+            top.set(il, xl, float(100 + il), HorizonCell::Tracked);
+            base.set(il, xl, float(150 + 10 * xl), HorizonCell::Seed);
+        }
+    top.clear(1, 1);
+    base.clear(2, 3);
+    const HorizonGrid thickness = isochronGrid(top, base);
+    for (int64_t il = 0; il < 3; ++il)
+        for (int64_t xl = 0; xl < 4; ++xl) {
+            const bool hole = (il == 1 && xl == 1) || (il == 2 && xl == 3);
+            EXPECT_EQ(thickness.defined(il, xl), !hole) << il << "," << xl;
+            if (!hole) EXPECT_FLOAT_EQ(thickness.at(il, xl), float(50 + 10 * xl - il));
+        }
+    EXPECT_THROW(isochronGrid(top, HorizonGrid(3, 5)), Error);
+}

@@ -5,6 +5,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFontMetricsF>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -12,6 +13,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QToolButton>
 #include <QUndoStack>
@@ -26,6 +28,7 @@
 #include "docks/DockBody.h"
 #include "docks/LightDial.h"
 #include "penumbra/core/Error.h"
+#include "penumbra/horizons/MapGrid.h"
 
 namespace penumbra::ui {
 
@@ -344,13 +347,81 @@ BaseMapView::BaseMapView(SurveySession* session, QWidget* parent)
     connect(session_, &SurveySession::activeLineChanged, this, qOverload<>(&QWidget::update));
 }
 
+const HorizonGrid* BaseMapView::isochron() const {
+    const int top = session_->activeHorizon(), base = isochronBase();
+    if (top < 0 || base < 0 || base == top) return nullptr;
+    const std::pair key{session_->horizonEntry(top).revision,
+                        session_->horizonEntry(base).revision};
+    if (key != isochronKey_) {
+        isochron_ = isochronGrid(session_->horizon(top).grid, session_->horizon(base).grid);
+        isochronKey_ = key;
+        isochronLow_ = INFINITY, isochronHigh_ = -INFINITY;
+        for (int64_t i = 0; i < isochron_.size(); ++i)
+            if (isochron_.cells[static_cast<std::size_t>(i)] != HorizonCell::Undefined) {
+                const double v = isochron_.z[static_cast<std::size_t>(i)];
+                isochronLow_ = std::min(isochronLow_, v),
+                isochronHigh_ = std::max(isochronHigh_, v);
+            }
+    }
+    return &isochron_;
+}
+
+void BaseMapView::setIsochronBase(int horizon) {
+    isochronBaseId_ =
+        horizon >= 0 && horizon < session_->horizonCount() ? session_->horizonEntry(horizon).id : 0;
+    update();
+}
+
+int BaseMapView::isochronBase() const {
+    for (int i = 0; i < session_->horizonCount(); ++i)
+        if (isochronBaseId_ != 0 && session_->horizonEntry(i).id == isochronBaseId_) return i;
+    return -1;
+}
+
+const HorizonGrid* BaseMapView::mappedGrid() const {
+    if (const HorizonGrid* g = isochron()) return g;
+    const int index = session_->activeHorizon();
+    return index < 0 ? nullptr : &session_->horizon(index).grid;
+}
+
+QString BaseMapView::mapTitle() const {
+    const int index = session_->activeHorizon();
+    if (index < 0) return {};
+    const QString top = QString::fromStdString(session_->horizon(index).name);
+    if (!isochron()) return top;
+    return tr("Isochron %1 → %2")
+        .arg(top, QString::fromStdString(session_->horizon(isochronBase()).name));
+}
+
 const QImage& BaseMapView::horizonImage() const {
+    // An isochron: thin to thick in the depth colours, over its own range.
+    if (const HorizonGrid* g = isochron()) {
+        if (!imageIsIsochron_ || imageIsochronKey_ != isochronKey_) {
+            imageIsIsochron_ = true;
+            imageIsochronKey_ = isochronKey_;
+            horizonData_ = nullptr;
+            horizonImage_ = QImage(static_cast<int>(g->crosslines), static_cast<int>(g->inlines),
+                                   QImage::Format_ARGB32);
+            horizonImage_.fill(Qt::transparent);
+            const double span = std::max(isochronHigh_ - isochronLow_, 1e-12);
+            for (int64_t il = 0; il < g->inlines; ++il) {
+                auto* line = reinterpret_cast<QRgb*>(horizonImage_.scanLine(static_cast<int>(il)));
+                for (int64_t xl = 0; xl < g->crosslines; ++xl) {
+                    if (!g->defined(il, xl)) continue;
+                    const auto c = depthColour((g->at(il, xl) - isochronLow_) / span);
+                    line[xl] = qRgba(c[0], c[1], c[2], 230);
+                }
+            }
+        }
+        return horizonImage_;
+    }
     // The colours the 3D view gives the active horizon (by Z or by the amplitude along it), so
     // that the map and its legend follow "3D and map colour by".
     const int index = session_->activeHorizon();
     std::shared_ptr<const SurveySession::SurfaceData> data =
         index < 0 ? nullptr : session_->surfaceData(session_->horizonEntry(index));
-    if (data == horizonData_) return horizonImage_;
+    if (data == horizonData_ && !imageIsIsochron_) return horizonImage_;
+    imageIsIsochron_ = false;
     horizonData_ = data;
     horizonImage_ = QImage();
     if (!data || data->empty) return horizonImage_;
@@ -373,15 +444,15 @@ const QImage& BaseMapView::horizonImage() const {
 void BaseMapView::setContours(bool shown, double interval) {
     contoursShown_ = shown;
     contourSetting_ = std::isfinite(interval) && interval > 0.0 ? interval : 0.0;
-    contoursData_ = nullptr;  // computed again at the next paint
+    contoursKey_ = {0, 0};  // computed again at the next paint
     update();
 }
 
 double BaseMapView::contourInterval() const {
     if (contourSetting_ > 0.0) return contourSetting_;
-    const int index = session_->activeHorizon();
-    if (index < 0) return 0.0;
-    const HorizonGrid& g = session_->horizon(index).grid;
+    const HorizonGrid* mapped = mappedGrid();
+    if (!mapped) return 0.0;
+    const HorizonGrid& g = *mapped;
     double lo = INFINITY, hi = -INFINITY;
     for (int64_t i = 0; i < g.size(); ++i)
         if (g.cells[static_cast<std::size_t>(i)] != HorizonCell::Undefined)
@@ -393,18 +464,21 @@ double BaseMapView::contourInterval() const {
 const std::vector<ContourLevel>& BaseMapView::contours() const {
     static const std::vector<ContourLevel> none;
     const int index = session_->activeHorizon();
-    if (!contoursShown_ || index < 0) return none;
-    const auto data = session_->surfaceData(session_->horizonEntry(index));
+    const HorizonGrid* grid = mappedGrid();
+    if (!contoursShown_ || index < 0 || !grid) return none;
+    // The grids' revisions: a horizon's own (and 0), or the isochron's two.
+    const std::pair key =
+        isochron() ? isochronKey_ : std::pair{session_->horizonEntry(index).revision, uint64_t{0}};
     const double interval = contourInterval();
-    if (data != contoursData_ || interval != contoursInterval_) {
-        contoursData_ = data;
+    if (key != contoursKey_ || interval != contoursInterval_) {
+        contoursKey_ = key;
         contoursInterval_ = interval;
         contours_.clear();
         if (interval > 0.0) {
             // An interval too fine for the horizon's range (typed in): none rather than
             // thousands; the dock's box keeps the typed value so the user sees why.
             try {
-                contours_ = contourLevels(session_->horizon(index).grid, interval);
+                contours_ = contourLevels(*grid, interval);
             } catch (const Error&) {
                 contours_.clear();
             }
@@ -767,11 +841,11 @@ double BaseMapView::legendHeight(const QFontMetricsF& text) const {
 }
 
 void BaseMapView::paintLegend(QPainter& painter, const QRectF& r) const {
-    const Horizon& h = session_->horizon(session_->activeHorizon());
-    const bool amplitude =
-        horizonData_ && horizonData_->colouring == SurveySession::HorizonColouring::Amplitude;
+    const HorizonGrid& grid = *mappedGrid();
+    const bool amplitude = !imageIsIsochron_ && horizonData_ &&
+                           horizonData_->colouring == SurveySession::HorizonColouring::Amplitude;
     const double coverage =
-        100.0 * double(h.grid.definedCount()) / double(std::max<int64_t>(1, h.grid.size()));
+        100.0 * double(grid.definedCount()) / double(std::max<int64_t>(1, grid.size()));
     const QFontMetricsF text(font());
     painter.save();
     painter.setPen(Qt::NoPen);
@@ -781,7 +855,7 @@ void BaseMapView::paintLegend(QPainter& painter, const QRectF& r) const {
     painter.drawText(
         QRectF(r.left(), r.top(), r.width(), text.height()), Qt::AlignLeft | Qt::AlignVCenter,
         text.elidedText((amplitude ? tr("%1 amplitude, %2 % covered") : tr("%1, %2 % covered"))
-                            .arg(QString::fromStdString(h.name))
+                            .arg(mapTitle())
                             .arg(coverage, 0, 'f', 1),
                         Qt::ElideRight, r.width()));
     // The colour scale: shallow to deep in Z, or the transfer function's colours over its range,
@@ -809,6 +883,11 @@ void BaseMapView::paintLegend(QPainter& painter, const QRectF& r) const {
 
 std::pair<QString, QString> BaseMapView::legendEnds() const {
     if (horizonImage().isNull()) return {};
+    if (imageIsIsochron_) {
+        const QString unit = QString::fromLatin1(toString(session_->survey().z.unit));
+        return {QStringLiteral("%1 %2").arg(isochronLow_, 0, 'f', 0).arg(unit),
+                QStringLiteral("%1 %2").arg(isochronHigh_, 0, 'f', 0).arg(unit)};
+    }
     if (horizonData_->colouring == SurveySession::HorizonColouring::Amplitude) {
         const TransferFunction& tf = session_->transferFunction();
         return {QString::number(tf.valueMin, 'g', 4), QString::number(tf.valueMax, 'g', 4)};
@@ -882,7 +961,36 @@ void BaseMapDock::setSession(SurveySession* session) {
            "press Enter to end it, Escape to drop it"));
     controls->addWidget(draw);
     column->addLayout(controls);
+    // What the map shows, and its export.
+    auto* mapRow = new QHBoxLayout;
+    mapRow->setContentsMargins(6, 0, 6, 0);
+    mapChoice_ = new QComboBox(body);
+    mapChoice_->setObjectName(QStringLiteral("mapContent"));
+    mapChoice_->setToolTip(
+        tr("The active horizon's Z, or the isochron from it down to another "
+           "horizon"));
+    auto* exportMap = new QToolButton(body);
+    exportMap->setObjectName(QStringLiteral("exportMap"));
+    exportMap->setText(tr("Export Map…"));
+    exportMap->setToolTip(tr("What the map shows as a ZMAP+ or CPS-3 grid"));
+    mapRow->addWidget(new QLabel(tr("Map"), body));
+    mapRow->addWidget(mapChoice_, 1);
+    mapRow->addWidget(exportMap);
+    column->addLayout(mapRow);
     view_ = new BaseMapView(session_, body);
+    connect(mapChoice_, &QComboBox::activated, this, [this](int item) {
+        if (view_) view_->setIsochronBase(mapChoice_->itemData(item).toInt());
+    });
+    connect(session_, &SurveySession::horizonsChanged, this, &BaseMapDock::refillMapChoice);
+    connect(exportMap, &QToolButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(
+            this, tr("Export Map"), QStringLiteral("map.zmap"),
+            tr("ZMAP+ grids (*.zmap *.dat);;CPS-3 grids (*.cps3 *.grd);;All files (*)"));
+        if (path.isEmpty()) return;
+        const QString problem = this->exportMap(path);
+        emit message(problem.isEmpty() ? tr("Exported the map to %1").arg(path) : problem);
+    });
+    refillMapChoice();
     connect(draw, &QToolButton::toggled, view_, &BaseMapView::setDrawing);
     connect(view_, &BaseMapView::drawingChanged, draw, &QToolButton::setChecked);
     connect(view_, &BaseMapView::lineDrawn, this, [this](const ArbitraryLine& line) {
@@ -906,6 +1014,32 @@ void BaseMapDock::setSession(SurveySession* session) {
     connect(shown, &QCheckBox::toggled, this, apply);
     connect(interval, &QDoubleSpinBox::valueChanged, this, apply);
     setWidget(body);
+}
+
+void BaseMapDock::refillMapChoice() {
+    if (!mapChoice_ || !view_) return;
+    const int base = view_->isochronBase();
+    const QSignalBlocker block(mapChoice_);
+    mapChoice_->clear();
+    mapChoice_->addItem(tr("Active horizon (Z)"), -1);
+    for (int i = 0; i < session_->horizonCount(); ++i)
+        mapChoice_->addItem(
+            tr("Isochron down to %1").arg(QString::fromStdString(session_->horizon(i).name)), i);
+    mapChoice_->setCurrentIndex(base + 1);
+}
+
+QString BaseMapDock::exportMap(const QString& path) {
+    const HorizonGrid* grid = view_ ? view_->mappedGrid() : nullptr;
+    if (!grid) return tr("No map to export: choose a horizon");
+    try {
+        const std::filesystem::path file = path.toStdString();
+        const MapGrid map =
+            mapGridFromHorizon(*grid, session_->survey(), view_->mapTitle().toStdString());
+        writeMapGrid(file, map, mapGridFormatOf(file).value_or(MapGridFormat::ZmapPlus));
+    } catch (const Error& e) {
+        return QString::fromStdString(e.what());
+    }
+    return {};
 }
 
 // --- Survey information and readout -----------------------------------------------------------

@@ -145,6 +145,15 @@ class BaseMapView : public QWidget {
     // The map point at a widget position.
     XY toMap(QPointF position) const;
 
+    // What the map shows: the active horizon's Z, or with a base horizon the isochron from the
+    // active horizon down to it (base − active: thickness in time, or isopach in depth), coloured
+    // from thin to thick with its legend and contoured like a horizon. −1: the horizon itself.
+    void setIsochronBase(int horizon);
+    int isochronBase() const;  // its index now, or −1
+    // The grid the map shows and contours (the active horizon's or the isochron); null: none.
+    const HorizonGrid* mappedGrid() const;
+    QString mapTitle() const;  // the horizon's name, or "Isochron <top> → <base>"
+
     // Drawing an arbitrary line: while on, each click adds a node where it is; a double-click,
     // Enter or a right click ends the line (lineDrawn, with 2 nodes or more), Escape drops it.
     void setDrawing(bool on);
@@ -178,6 +187,14 @@ class BaseMapView : public QWidget {
     double legendHeight(const QFontMetricsF& text) const;
     void paintLegend(QPainter& painter, const QRectF& rect) const;
     void paintLines(QPainter& painter) const;
+    const HorizonGrid* isochron() const;  // null unless a base other than the active is chosen
+    uint64_t isochronBaseId_ = 0;         // the base horizon's entry id (0: none)
+    mutable HorizonGrid isochron_;
+    mutable std::pair<uint64_t, uint64_t> isochronKey_{0, 0};  // the two grids' revisions
+    mutable double isochronLow_ = 0.0, isochronHigh_ = 0.0;
+    mutable bool imageIsIsochron_ = false;
+    mutable std::pair<uint64_t, uint64_t> imageIsochronKey_{0, 0};
+    mutable std::pair<uint64_t, uint64_t> contoursKey_{0, 0};  // revisions (isochron) or (0, id)
     void finishDrawing();
     bool drawing_ = false;
     std::vector<XY> drawn_;
@@ -185,7 +202,6 @@ class BaseMapView : public QWidget {
     bool contoursShown_ = false;
     double contourSetting_ = 0.0;  // 0: automatic
     mutable std::vector<ContourLevel> contours_;
-    mutable std::shared_ptr<const SurveySession::SurfaceData> contoursData_;  // contours_' horizon
     mutable double contoursInterval_ = 0.0;
     SurveySession* session_;
     mutable QImage horizonImage_;
@@ -201,13 +217,20 @@ class BaseMapDock : public SessionDock {
     void setSession(SurveySession* session) override;
     BaseMapView* view() const { return view_; }
 
+    // Writes what the map shows (horizon Z or isochron) as a grid, ZMAP+ or CPS-3 by the file's
+    // extension (ZMAP+ for another); an error message, or empty.
+    QString exportMap(const QString& path);
+
   signals:
     void lineAdded();  // a line was drawn and added (the window shows its section)
+    void message(const QString& text);
 
   private:
+    void refillMapChoice();
     QUndoStack* undo_;
     SurveySession* session_ = nullptr;
     BaseMapView* view_ = nullptr;
+    QComboBox* mapChoice_ = nullptr;
     bool contoursShown_ = false;
     double contourInterval_ = 0.0;
 };

@@ -425,6 +425,7 @@ void Workspace::createDocks() {
     auto showMessage = [this](const QString& text) { host_.statusBar()->showMessage(text, 6000); };
     connect(horizonsDock_, &HorizonsDock::message, this, showMessage);
     connect(lineDock_, &LineDock::message, this, showMessage);
+    connect(baseMapDock_, &BaseMapDock::message, this, showMessage);
     connect(baseMapDock_, &BaseMapDock::lineAdded, this, [this] {
         lineDock_->show();
         lineDock_->raise();

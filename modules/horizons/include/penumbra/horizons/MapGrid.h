@@ -50,6 +50,10 @@ PENUMBRA_DATA_EXPORT MapGrid readMapGrid(const std::filesystem::path& path, MapG
 // around it (null outside the survey or next to an undefined trace).
 PENUMBRA_DATA_EXPORT MapGrid mapGridFromHorizon(const HorizonGrid& horizon, const Survey& survey,
                                                 const std::string& name, double spacing = 0.0);
+// The isochron (thickness in time, or isopach in depth) from `top` down to `base`: base − top per
+// trace, defined where both are (HorizonCell::Interpolated). Throws penumbra::Error for grids of
+// different sizes.
+PENUMBRA_DATA_EXPORT HorizonGrid isochronGrid(const HorizonGrid& top, const HorizonGrid& base);
 // The other way: each trace takes the grid at its X/Y (MapGrid::sample), undefined where that is
 // null. Cells of the result are HorizonCell::Interpolated.
 PENUMBRA_DATA_EXPORT HorizonGrid horizonFromMapGrid(const MapGrid& grid, const Survey& survey);
