@@ -602,6 +602,37 @@ class DailyUseTest : public QObject {
         QCOMPARE(window_->workspace().undoStack()->undoText(), QStringLiteral("Pick on line"));
         window_->workspace().undoStack()->undo();
         QVERIFY(!session->horizon(0).grid.defined(25, 30));
+        // A drag paints a pick on each trace it crosses, as one undo step.
+        QUndoStack* undo = window_->workspace().undoStack();
+        const int steps = undo->index();
+        QTest::mousePress(view, Qt::LeftButton, {}, view->positionOf(2, 20).toPoint());
+        for (int c = 3; c <= 14; ++c) QTest::mouseMove(view, view->positionOf(c, 20).toPoint());
+        QTest::mouseRelease(view, Qt::LeftButton, {}, view->positionOf(14, 20).toPoint());
+        QCOMPARE(undo->index(), steps + 1);
+        QVERIFY(undo->undoText().startsWith(QStringLiteral("Paint")));
+        // The seeds the same rule gives at the stroke's points, one per trace.
+        Horizon simulated = session->horizon(0);
+        simulated.seeds.clear();
+        for (int c = 2; c <= 14; ++c)
+            pickSeed(*session, simulated, *view->pointAt(view->positionOf(c, 20).toPoint()),
+                     session->horizonEntry(0).tracker.searchWindow);
+        const std::size_t painted = session->horizon(0).seeds.size();
+        QCOMPARE(painted, simulated.seeds.size());
+        QVERIFY2(painted >= 3, qPrintable(QString::number(painted)));
+        // Ctrl+click on a painted seed removes it (and its cell), nothing else.
+        const HorizonPick seed = session->horizon(0).seeds[painted / 2];
+        const double il = sv.inlines.indexOf(seed.il), xl = sv.crosslines.indexOf(seed.xl);
+        int seedColumn = -1;
+        const auto& traces = view->section()->path.traces;
+        for (std::size_t c = 0; c < traces.size() && seedColumn < 0; ++c)
+            if (std::abs(traces[c].il - il) <= 0.5 && std::abs(traces[c].xl - xl) <= 0.5)
+                seedColumn = static_cast<int>(c);
+        QVERIFY(seedColumn >= 0);
+        QTest::mouseClick(view, Qt::LeftButton, Qt::ControlModifier,
+                          view->positionOf(seedColumn, sv.z.indexOf(seed.z)).toPoint());
+        QCOMPARE(session->horizon(0).seeds.size(), painted - 1);
+        QVERIFY(!session->horizon(0).grid.defined(std::lround(il), std::lround(xl)));
+        QCOMPARE(undo->undoText(), QStringLiteral("Remove pick"));
     }
 
     // Lines are saved with the project and come back as they were, the chosen one too.

@@ -30,16 +30,26 @@ PickOutcome pickSeed(const SurveySession& session, Horizon& horizon, SurveyPoint
 bool removeSeedNear(const SurveySession& session, Horizon& horizon, SliceAxis axis, int here,
                     QPointF position, const std::function<QPointF(double, double)>& toWidget,
                     double radius) {
+    return removeSeedNear(
+        session, horizon, position,
+        [&](double il, double xl, double z) -> std::optional<QPointF> {
+            if (std::abs((axis == SliceAxis::Inline ? il : xl) - here) > 0.5) return std::nullopt;
+            return toWidget(axis == SliceAxis::Inline ? xl : il, z);
+        },
+        radius);
+}
+
+bool removeSeedNear(const SurveySession& session, Horizon& horizon, QPointF position,
+                    const std::function<std::optional<QPointF>(double, double, double)>& place,
+                    double radius) {
     const Survey& s = session.survey();
     int best = -1;
     double bestDistance = radius;
     for (std::size_t i = 0; i < horizon.seeds.size(); ++i) {
         const HorizonPick& p = horizon.seeds[i];
-        const double il = s.inlines.indexOf(p.il), xl = s.crosslines.indexOf(p.xl),
-                     z = s.z.indexOf(p.z);
-        if (std::abs((axis == SliceAxis::Inline ? il : xl) - here) > 0.5) continue;
-        const QPointF q = toWidget(axis == SliceAxis::Inline ? xl : il, z);
-        const double d = std::hypot(q.x() - position.x(), q.y() - position.y());
+        const auto q = place(s.inlines.indexOf(p.il), s.crosslines.indexOf(p.xl), s.z.indexOf(p.z));
+        if (!q) continue;
+        const double d = std::hypot(q->x() - position.x(), q->y() - position.y());
         if (d < bestDistance) {
             bestDistance = d;
             best = static_cast<int>(i);

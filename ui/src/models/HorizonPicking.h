@@ -31,5 +31,10 @@ PickOutcome pickSeed(const SurveySession& session, Horizon& horizon, SurveyPoint
 bool removeSeedNear(const SurveySession& session, Horizon& horizon, SliceAxis axis, int here,
                     QPointF position, const std::function<QPointF(double, double)>& toWidget,
                     double radius = 8.0);
+// The same for any view (an arbitrary line's): `place(il, xl, z)`, in fractional survey indices,
+// gives a seed's widget position, or none where the view does not show its trace.
+bool removeSeedNear(const SurveySession& session, Horizon& horizon, QPointF position,
+                    const std::function<std::optional<QPointF>(double, double, double)>& place,
+                    double radius = 8.0);
 
 }  // namespace penumbra::ui

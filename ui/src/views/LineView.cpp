@@ -240,32 +240,82 @@ std::optional<SurveyPoint> LineView::pointAt(QPointF position) const {
                        traces[i0].xl + t * (traces[i1].xl - traces[i0].xl), index.y()};
 }
 
+bool LineView::pickAt(QPointF position, Horizon& horizon, bool quiet) {
+    const auto at = pointAt(position);
+    if (!at) return false;
+    const int window = session_->horizonEntry(session_->activeHorizon()).tracker.searchWindow;
+    const PickOutcome outcome = pickSeed(*session_, horizon, *at, window);
+    if (outcome == PickOutcome::NoEvent && !quiet)
+        emit message(tr("No %1 within ±%2 samples here: no pick")
+                         .arg(QString::fromLatin1(toString(horizon.event)))
+                         .arg(window));
+    return outcome == PickOutcome::Picked;
+}
+
 void LineView::mouseMoveEvent(QMouseEvent* event) {
     if (!section_) return;
+    if (painting_) {
+        // One pick per line trace crossed since the last position, along the drawn stroke.
+        const QPointF from = lastPaint_, to = event->position();
+        bool invertible = false;
+        const QTransform back = indexToWidget().inverted(&invertible);
+        const double c0 = back.map(from).x(), c1 = back.map(to).x();
+        const auto first = std::lround(c0), last = std::lround(c1);
+        const int index = session_->activeHorizon();
+        Horizon horizon = session_->horizon(index);
+        int added = 0;
+        const long step = last >= first ? 1 : -1;
+        for (long c = first + step; step > 0 ? c <= last : c >= last; c += step) {
+            const double f = c1 == c0 ? 1.0 : (static_cast<double>(c) - c0) / (c1 - c0);
+            added += pickAt(from + (to - from) * std::clamp(f, 0.0, 1.0), horizon, true) ? 1 : 0;
+        }
+        if (added) {
+            paintPicks_ += added;
+            session_->setHorizon(index, std::move(horizon));
+        }
+        lastPaint_ = to;
+    }
     session_->setCursor(pointAt(event->position()), this);
 }
 
 void LineView::mousePressEvent(QMouseEvent* event) {
     const int index = session_->activeHorizon();
-    const auto at = pointAt(event->position());
-    if (event->button() != Qt::LeftButton || !session_->pickingEnabled() || index < 0 || !at)
+    if (event->button() != Qt::LeftButton || !session_->pickingEnabled() || index < 0 ||
+        !pointAt(event->position()))
         return QWidget::mousePressEvent(event);
     Horizon horizon = session_->horizon(index);
     const Horizon before = horizon;
-    const int window = session_->horizonEntry(index).tracker.searchWindow;
-    switch (pickSeed(*session_, horizon, *at, window)) {
-        case PickOutcome::Picked:
+    if (event->modifiers() & Qt::ControlModifier) {
+        // The seed nearest the click among those on the line's traces.
+        const auto& traces = section_->path.traces;
+        const auto place = [&](double il, double xl, double z) -> std::optional<QPointF> {
+            for (std::size_t c = 0; c < traces.size(); ++c)
+                if (std::abs(traces[c].il - il) <= 0.5 && std::abs(traces[c].xl - xl) <= 0.5)
+                    return positionOf(static_cast<double>(c), z);
+            return std::nullopt;
+        };
+        if (removeSeedNear(*session_, horizon, event->position(), place)) {
             session_->setHorizon(index, std::move(horizon));
-            emit horizonEdited(index, before, tr("Pick on line"));
-            break;
-        case PickOutcome::NoEvent:
-            emit message(tr("No %1 within ±%2 samples here: no pick")
-                             .arg(QString::fromLatin1(toString(horizon.event)))
-                             .arg(window));
-            break;
-        case PickOutcome::Outside:
-            break;
+            emit horizonEdited(index, before, tr("Remove pick"));
+        } else {
+            emit message(tr("No pick of this horizon near the mouse"));
+        }
+        return;
     }
+    paintBefore_ = before;
+    painting_ = true;
+    lastPaint_ = event->position();
+    paintPicks_ = pickAt(event->position(), horizon, false) ? 1 : 0;
+    if (paintPicks_) session_->setHorizon(index, std::move(horizon));
+}
+
+void LineView::mouseReleaseEvent(QMouseEvent* event) {
+    if (!painting_) return QWidget::mouseReleaseEvent(event);
+    painting_ = false;
+    if (paintPicks_ > 0)
+        emit horizonEdited(
+            session_->activeHorizon(), paintBefore_,
+            paintPicks_ == 1 ? tr("Pick on line") : tr("Paint %1 picks on line").arg(paintPicks_));
 }
 
 void LineView::leaveEvent(QEvent*) {

@@ -18,8 +18,9 @@ namespace penumbra::ui {
 // dashed vertical line labelled with its IL/XL. Visible horizons are drawn where they cross the
 // line (bilinear between their cells, like the traces). With picking on, a click adds a seed to
 // the active horizon at the nearest survey trace, snapped to its event as on the inline and
-// crossline views. The point under the mouse is shared with the other views. Without a line, or
-// on a streamed survey, it says why there is no section.
+// crossline views; a drag paints a pick on every trace it crosses, Ctrl+click removes the nearest
+// seed on the line; each is one undoable edit. The point under the mouse is shared with the other
+// views. Without a line, or on a streamed survey, it says why there is no section.
 class LineView : public QWidget {
     Q_OBJECT
   public:
@@ -56,11 +57,17 @@ class LineView : public QWidget {
     void paintEvent(QPaintEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
     void leaveEvent(QEvent* event) override;
 
   private:
     void rebuild();
     QTransform indexToWidget() const;
+    bool pickAt(QPointF position, Horizon& horizon, bool quiet);
+    bool painting_ = false;  // a drag of picks in progress
+    int paintPicks_ = 0;
+    QPointF lastPaint_;
+    Horizon paintBefore_;
     SurveySession* session_;
     std::shared_ptr<const SurveySession::LineSection> section_;
     QImage image_;
