@@ -129,6 +129,34 @@ class ModelsTest : public QObject {
         QCOMPARE(model.data(model.index(1), Qt::DisplayRole).toString(), QStringLiteral("H2"));
     }
 
+    // The session's arbitrary lines: an insertion chooses the new line, a removal before the
+    // chosen one keeps it chosen, a line that is not one is refused and changes nothing.
+    void linesKeepTheChosenOneAcrossRemovals() {
+        SurveySession session(openDataset(dataset_));
+        const Survey& s = session.survey();
+        auto line = [&](const char* name, double il) {
+            return ArbitraryLine{name,
+                                 {{s.inlines.lineAt(il), s.crosslines.lineAt(0)},
+                                  {s.inlines.lineAt(il), s.crosslines.lineAt(5)}}};
+        };
+        QSignalSpy chosen(&session, &SurveySession::activeLineChanged);
+        session.insertLine(line("A", 1));
+        session.insertLine(line("B", 2));
+        session.insertLine(line("C", 3));
+        QCOMPARE(session.activeLine(), 2);
+        QCOMPARE(chosen.count(), 3);
+        session.setActiveLine(1);
+        session.takeLine(0);
+        QCOMPARE(session.activeLine(), 0);
+        QCOMPARE(session.line(session.activeLine()).name, std::string("B"));
+        session.takeLine(0);  // the chosen one itself: the next one is chosen
+        QCOMPARE(session.activeLine(), 0);
+        QCOMPARE(session.line(0).name, std::string("C"));
+        QVERIFY_THROWS_EXCEPTION(Error,
+                                 session.insertLine(ArbitraryLine{"one node", {{1.0, 2.0}}}));
+        QCOMPARE(session.lineCount(), 1);
+    }
+
     // The pick rules, without a view: a pick snaps to the horizon's event on the nearest trace,
     // a trace keeps one seed, a point off the survey or without an event nearby picks nothing,
     // and removal takes the nearest seed on the slice within the radius.

@@ -410,6 +410,8 @@ int SurveySession::insertLine(ArbitraryLine line, int index) {
 ArbitraryLine SurveySession::takeLine(int index) {
     ArbitraryLine line = lines_.at(static_cast<std::size_t>(index));
     lines_.erase(lines_.begin() + index);
+    // The chosen line stays chosen when one before it goes.
+    if (index < activeLine_) --activeLine_;
     if (activeLine_ >= lineCount()) activeLine_ = lineCount() - 1;
     emit linesChanged();
     emit activeLineChanged(activeLine_);

@@ -51,7 +51,9 @@ struct PointReadout {
 // exchange), the transfer function and the render parameters. Every view observes this one object,
 // so that they stay in step; every change goes through a setter that emits a signal.
 ///
-/// Throws: no method throws penumbra::Error, the constructor and setters included. What can fail
+/// Throws: no method throws penumbra::Error, the constructor and setters included, but for the
+/// insertions and edits of horizons and lines, which refuse a grid of another survey or a line
+/// that is not one (checkGridMatchesSurvey, checkLine). What can fail
 /// later (a streamed survey's slice read, a damaged brick) is reported by a signal
 /// (sliceFailed) and sliceFailure(), not thrown; out-of-range positions and indices are clamped
 /// or ignored, as each comment says. Only std::bad_alloc can leave a method.
