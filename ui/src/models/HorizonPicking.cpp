@@ -1,5 +1,6 @@
 #include "models/HorizonPicking.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "penumbra/horizons/Tracker.h"
@@ -25,6 +26,17 @@ PickOutcome pickSeed(const SurveySession& session, Horizon& horizon, SurveyPoint
     horizon.seeds.push_back({lines.il, lines.xl, z});
     horizon.grid.set(il, xl, static_cast<float>(z), HorizonCell::Seed);
     return PickOutcome::Picked;
+}
+
+std::vector<QPointF> strokePoints(QPointF from, QPointF to, double c0, double c1) {
+    std::vector<QPointF> points;
+    const auto first = std::lround(c0), last = std::lround(c1);
+    const long step = last >= first ? 1 : -1;
+    for (long c = first + step; step > 0 ? c <= last : c >= last; c += step) {
+        const double f = c1 == c0 ? 1.0 : (static_cast<double>(c) - c0) / (c1 - c0);
+        points.push_back(from + (to - from) * std::clamp(f, 0.0, 1.0));
+    }
+    return points;
 }
 
 bool removeSeedNear(const SurveySession& session, Horizon& horizon, SliceAxis axis, int here,

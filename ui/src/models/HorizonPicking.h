@@ -5,6 +5,7 @@
 // points and back; these decide.
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include <QPointF>
 
@@ -24,6 +25,10 @@ enum class PickOutcome {
 // samples of the nearest trace; one seed per trace. Needs the survey in memory (not streamed).
 PickOutcome pickSeed(const SurveySession& session, Horizon& horizon, SurveyPoint at,
                      int searchWindow);
+
+// Where a drag that moved from `from` (at trace column c0) to `to` (at c1) paints its picks: the
+// stroke's point at each whole column it crossed after c0's, up to c1's, one per trace.
+std::vector<QPointF> strokePoints(QPointF from, QPointF to, double c0, double c1);
 
 // Removes the seed on slice `here` of `axis` (Inline or Crossline) nearest to `position` within
 // `radius` pixels, where `toWidget(column, row)` places a seed's trace and sample on the view;

@@ -260,15 +260,11 @@ void LineView::mouseMoveEvent(QMouseEvent* event) {
         bool invertible = false;
         const QTransform back = indexToWidget().inverted(&invertible);
         const double c0 = back.map(from).x(), c1 = back.map(to).x();
-        const auto first = std::lround(c0), last = std::lround(c1);
         const int index = session_->activeHorizon();
         Horizon horizon = session_->horizon(index);
         int added = 0;
-        const long step = last >= first ? 1 : -1;
-        for (long c = first + step; step > 0 ? c <= last : c >= last; c += step) {
-            const double f = c1 == c0 ? 1.0 : (static_cast<double>(c) - c0) / (c1 - c0);
-            added += pickAt(from + (to - from) * std::clamp(f, 0.0, 1.0), horizon, true) ? 1 : 0;
-        }
+        for (const QPointF& p : strokePoints(from, to, c0, c1))
+            added += pickAt(p, horizon, true) ? 1 : 0;
         if (added) {
             paintPicks_ += added;
             session_->setHorizon(index, std::move(horizon));

@@ -672,15 +672,11 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
         const QPointF from = lastPaint_, to = event->position();
         const double c0 = axis_ == SliceAxis::Inline ? pointAt(from).xl : pointAt(from).il;
         const double c1 = axis_ == SliceAxis::Inline ? pointAt(to).xl : pointAt(to).il;
-        const auto first = std::lround(c0), last = std::lround(c1);
         const int index = session_->activeHorizon();
         Horizon horizon = session_->horizon(index);
         int added = 0;
-        const long step = last >= first ? 1 : -1;
-        for (long c = first + step; step > 0 ? c <= last : c >= last; c += step) {
-            const double f = c1 == c0 ? 1.0 : (static_cast<double>(c) - c0) / (c1 - c0);
-            added += pickAt(from + (to - from) * std::clamp(f, 0.0, 1.0), horizon, true) ? 1 : 0;
-        }
+        for (const QPointF& p : strokePoints(from, to, c0, c1))
+            added += pickAt(p, horizon, true) ? 1 : 0;
         if (added) {
             paintPicks_ += added;
             session_->setHorizon(index, horizon);
