@@ -3,8 +3,8 @@
 // pixel-intervals (one pixel's occlusion update in one interval) that
 //   - exist at all (every pixel in every interval),
 //   - have a sample of their own ray,
-//   - lie in the per-tile occlusion windows of the Graph, Persistent and Resident schemes (16×8
-//     tiles), which skip the rest without changing the image,
+//   - lie in the product's per-tile occlusion windows (16×8 tiles, a reach per side), which
+//     skip the rest without changing the image,
 //   - the Batched scheme computes (its 64×32 tiles' windows, margins included),
 // and the share of pixel-intervals whose update is the 3×3 stencil (all taps within one pixel).
 // Pixel-intervals × the instructions one costs is the floor under the DO frame time; see
@@ -24,6 +24,7 @@ struct View {
     const char* name;
     int size, interval, width, height;
     float step;
+    bool tilted = false;  // gpu_bench's tilted light, 35° off the view axis
 };
 
 void count(const View& v) {
@@ -39,13 +40,16 @@ void count(const View& v) {
     scene.params.step = v.step;
     scene.params.shading = Shading::DirectionalOcclusion;
     scene.params.occlusionInterval = v.interval;
+    if (v.tilted) scene.params.light = glm::vec3(-0.4056f, 0.4056f, 0.8192f);
     const FrameConstants f = prepareFrame(scene, v.width, v.height).constants;
     const int reach = tapReachPixels(f), w = v.width, h = v.height;
     // Activity per 16×8 tile, as the CUDA set-up kernel records it.
     const int tilesX = (w + 15) / 16, tilesY = (h + 7) / 8;
     double withSample = 0.0;
     const auto activity = tileActivityOnHost(f, 16, 8, &withSample);
-    const auto windows = tileOcclusionWindows(activity, tilesX, tilesY, 16, 8, reach);
+    // The product's windows follow the occlusion's reach per side; the batched peer's stay
+    // symmetric.
+    const auto windows = tileOcclusionWindows(activity, tilesX, tilesY, 16, 8, tapReachPerSide(f));
     double windowed = 0.0;
     for (int ty = 0; ty < tilesY; ++ty)
         for (int tx = 0; tx < tilesX; ++tx) {
@@ -88,30 +92,40 @@ void count(const View& v) {
             for (int m = 0; m < f.intervals; ++m) {
                 float sx, sy;
                 tapScale(f, eyeDepthAtStep(r.zEye0, r.zEyeStep, intervalLastStep(f, m)), sx, sy);
-                OcclusionStencil unused;
-                stencil += occlusionStencil(f, sx, sy, unused);
+                OcclusionStencil symmetric;
+                ShiftedOcclusionStencil shifted;
+                stencil += f.occlusionStencil == 1 ? occlusionStencil(f, sx, sy, symmetric)
+                                                   : shiftedOcclusionStencil(f, sx, sy, shifted);
                 probed += 1.0;
             }
         }
     const double all = double(w) * h * f.intervals;
+    const TapReach side = tapReachPerSide(f);
     std::printf(
-        "| %s | %d | %d | %.3g | %.3g (%.1f %%) | %.3g (%.1f %%) | %.3g (%.1f %%) | %.1f %% |\n",
-        v.name, f.intervals, reach, all, withSample, 100.0 * withSample / all, windowed,
-        100.0 * windowed / all, batched, 100.0 * batched / all, 100.0 * stencil / probed);
+        "| %s | %d | %d | %d, %d, %d, %d | %.3g | %.3g (%.1f %%) | %.3g (%.1f %%) | %.3g (%.1f "
+        "%%) | %.1f %% |\n",
+        v.name, f.intervals, reach, side.right, side.left, side.down, side.up, all, withSample,
+        100.0 * withSample / all, windowed, 100.0 * windowed / all, batched, 100.0 * batched / all,
+        100.0 * stencil / probed);
 }
 
 }  // namespace
 
 int main() {
     std::printf(
-        "| view | intervals | reach (px) | all pixel-intervals | with a sample | in 16×8 windows "
-        "| batched (margins included) | taps within one pixel (stencil) |\n"
-        "|---|---|---|---|---|---|---|---|\n");
-    const View views[] = {{"1024³, 1920×1080, Δb=1", 1024, 1, 1920, 1080, 1.0f},
-                          {"1024³, 1920×1080, Δb=2", 1024, 2, 1920, 1080, 1.0f},
-                          {"1024³, 1920×1080, Δb=4", 1024, 4, 1920, 1080, 1.0f},
-                          {"512³, 1920×1080, Δb=1", 512, 1, 1920, 1080, 1.0f},
-                          {"1024³, dragging: 960×540, 2Δt, Δb=2", 1024, 2, 960, 540, 2.0f}};
+        "| view | intervals | reach (px) | reach right, left, down, up | all pixel-intervals | "
+        "with "
+        "a sample | in 16×8 windows | batched (margins included) | taps within one pixel "
+        "(stencil) |\n"
+        "|---|---|---|---|---|---|---|---|---|\n");
+    const View views[] = {
+        {"1024³, 1920×1080, Δb=1", 1024, 1, 1920, 1080, 1.0f},
+        {"1024³, 1920×1080, Δb=2", 1024, 2, 1920, 1080, 1.0f},
+        {"1024³, 1920×1080, Δb=4", 1024, 4, 1920, 1080, 1.0f},
+        {"512³, 1920×1080, Δb=1", 512, 1, 1920, 1080, 1.0f},
+        {"1024³, dragging: 960×540, 2Δt, Δb=2", 1024, 2, 960, 540, 2.0f},
+        {"1024³, 1920×1080, Δb=1, tilted light", 1024, 1, 1920, 1080, 1.0f, true},
+        {"1024³, 1920×1080, Δb=4, tilted light", 1024, 4, 1920, 1080, 1.0f, true}};
     for (const View& v : views) count(v);
     return 0;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 #include "penumbra/render/PagedVolume.h"
 #include "penumbra/render/RayMath.h"
@@ -81,121 +82,199 @@ void shiftedStencilSums(FrameConstants& f) {
     f.stencilReach[1] = static_cast<float>(reach[1]);
 }
 
-int tapReachPixels(const FrameConstants& f) {
-    float zNearest = 0.0f;
+namespace {
+
+// The eye depth of the frame's nearest (largest: eye z is negative) or farthest sample, over the
+// image's corners at kFirst or kLast.
+float cornerDepth(const FrameConstants& f, bool nearest) {
+    float chosen = 0.0f;
     for (int i = 0; i < 4; ++i) {
         const RaySetup corner = setupRay(f, (i & 1) ? f.width - 1 : 0, (i & 2) ? f.height - 1 : 0);
-        const float z = corner.zEye0 + corner.zEyeStep * static_cast<float>(f.kFirst);
-        zNearest = i == 0 ? z : std::max(zNearest, z);  // eye z is negative: the largest is nearest
+        const float z =
+            corner.zEye0 + corner.zEyeStep * static_cast<float>(nearest ? f.kFirst : f.kLast);
+        chosen = i == 0 ? z : nearest ? std::max(chosen, z) : std::min(chosen, z);
     }
-    zNearest = std::min(zNearest, -1e-6f);
+    return std::min(chosen, -1e-6f);
+}
+
+}  // namespace
+
+int tapReachPixels(const FrameConstants& f) {
     float sx, sy;
-    tapScale(f, zNearest, sx, sy);
+    tapScale(f, cornerDepth(f, true), sx, sy);
     float reach = 0.0f;
     for (int j = 0; j < kOcclusionTaps; ++j)
         reach = std::max({reach, std::fabs(sx * f.tapX[j]), std::fabs(sy * f.tapY[j])});
     return static_cast<int>(std::floor(reach)) + 1;
 }
 
+TapReach tapReachPerSide(const FrameConstants& f) {
+    const int reach = tapReachPixels(f);
+    float sx, sy, farX, farY;
+    tapScale(f, cornerDepth(f, true), sx, sy);
+    tapScale(f, cornerDepth(f, false), farX, farY);
+    // The scale keeps its sign between the two ends (it is a ratio of linear functions of the
+    // depth, with no pole in front of the camera), so each side's extreme offset is the nearest
+    // sample's.
+    if (!(sx * farX > 0.0f && sy * farY > 0.0f)) return TapReach::symmetric(reach);
+    float lowX = sx * f.tapX[0], highX = lowX, lowY = sy * f.tapY[0], highY = lowY;
+    for (int j = 1; j < kOcclusionTaps; ++j) {
+        lowX = std::min(lowX, sx * f.tapX[j]), highX = std::max(highX, sx * f.tapX[j]);
+        lowY = std::min(lowY, sy * f.tapY[j]), highY = std::max(highY, sy * f.tapY[j]);
+    }
+    auto side = [reach](float cells) {
+        return std::clamp(static_cast<int>(std::floor(cells)), 0, reach);
+    };
+    return {side(-std::floor(lowX)), side(std::floor(highX) + 1.0f), side(-std::floor(lowY)),
+            side(std::floor(highY) + 1.0f)};
+}
+
+OcclusionMetric occlusionMetric(const TapReach& reach) {
+    OcclusionMetric m{};
+    m.unit = 1;
+    for (int r : {reach.right, reach.left, reach.down, reach.up})
+        if (r > 0) m.unit = std::lcm(m.unit, int64_t{r});
+    auto axis = [&](int r) { return r > 0 ? m.unit / r : kNoOcclusionMove; };
+    const int64_t x[3] = {axis(reach.left), 0, axis(reach.right)};
+    const int64_t y[3] = {axis(reach.up), 0, axis(reach.down)};
+    for (int my = 0; my < 3; ++my)
+        for (int mx = 0; mx < 3; ++mx)
+            // A diagonal where one side cannot move at all is no move either: its targets
+            // beyond the other axis are out of reach, and the axis moves reach the rest.
+            m.move[my][mx] = my == 1                                      ? x[mx]
+                             : mx == 1                                    ? y[my]
+                             : std::max(x[mx], y[my]) >= kNoOcclusionMove ? kNoOcclusionMove
+                                                                          : std::min(x[mx], y[my]);
+    return m;
+}
+
 namespace {
 
-// Each raster pass takes a row's three neighbours in the row it follows first (independent
-// across the row, so the loop vectorises), then its neighbour along the row: the same extrema as
-// relaxing each entry from its four earlier neighbours in turn.
+// A metric's move by (mx, my) for cells scaleX × scaleY pixels large.
+int64_t scaledMove(const OcclusionMetric& m, int mx, int my, int64_t scaleX, int64_t scaleY) {
+    auto scaled = [](int64_t cost, int64_t by) {
+        return cost >= kNoOcclusionMove ? kNoOcclusionMove : cost * by;
+    };
+    const int64_t x = scaled(m.move[1][mx + 1], scaleX), y = scaled(m.move[my + 1][1], scaleY);
+    if (my == 0) return x;
+    if (mx == 0) return y;
+    return std::max(x, y) >= kNoOcclusionMove ? kNoOcclusionMove : std::min(x, y);
+}
+
+// The two raster sweeps: the first takes each entry's three neighbours in the row above, then
+// the one to its left; the second the three below, then the one to its right. take[dy + 1][dx +
+// 1] is what taking the neighbour at (dx, dy) adds (a negative cost for the maximum). A path of
+// moves reordered so that the first sweep's come first is a path of the same cost, and a
+// staircase of one diagonal and one axis move (the bound occlusionMetric relies on) keeps within
+// the rectangle between its ends, so the sweeps find it.
 template <bool Minimum>
-void chessboardPasses(std::vector<int64_t>& v, int w, int h, int64_t stepCost) {
+void metricPasses(std::vector<int64_t>& v, int w, int h, const int64_t (&take)[3][3]) {
     auto better = [](int64_t a, int64_t b) { return Minimum ? std::min(a, b) : std::max(a, b); };
-    const int64_t cost = Minimum ? stepCost : -stepCost;
-    auto fromRow = [&](int64_t* row, const int64_t* other) {  // row[x] from other[x − 1 … x + 1]
+    // (Independent across the row, so that the loop vectorises.)
+    auto fromRow = [&](int64_t* row, const int64_t* other, const int64_t(&t)[3]) {
         if (w == 1) {
-            row[0] = better(row[0], other[0] + cost);
+            row[0] = better(row[0], other[0] + t[1]);
             return;
         }
-        row[0] = better(row[0], better(other[0], other[1]) + cost);
+        row[0] = better(row[0], better(other[0] + t[1], other[1] + t[2]));
         for (int x = 1; x + 1 < w; ++x)
-            row[x] = better(row[x], better(better(other[x - 1], other[x]), other[x + 1]) + cost);
-        row[w - 1] = better(row[w - 1], better(other[w - 2], other[w - 1]) + cost);
+            row[x] = better(
+                row[x], better(better(other[x - 1] + t[0], other[x] + t[1]), other[x + 1] + t[2]));
+        row[w - 1] = better(row[w - 1], better(other[w - 2] + t[0], other[w - 1] + t[1]));
     };
     for (int y = 0; y < h; ++y) {
         int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
-        if (y > 0) fromRow(row, row - w);
-        for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + cost);
+        if (y > 0) fromRow(row, row - w, take[0]);
+        for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + take[1][0]);
     }
     for (int y = h - 1; y >= 0; --y) {
         int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
-        if (y + 1 < h) fromRow(row, row + w);
-        for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + cost);
+        if (y + 1 < h) fromRow(row, row + w, take[2]);
+        for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + take[1][2]);
     }
 }
 
 }  // namespace
 
-void chessboardTransform(std::vector<int64_t>& v, int width, int height, int64_t stepCost,
-                         bool minimum) {
+void occlusionDistanceTransform(std::vector<int64_t>& v, int width, int height,
+                                const OcclusionMetric& metric, bool minimum, int64_t scaleX,
+                                int64_t scaleY) {
+    // Taking the neighbour q = p + (dx, dy): for the minimum, occlusion moved from q to p, a
+    // move by (−dx, −dy); for the maximum, p's entry is read at q, a move by (dx, dy).
+    int64_t take[3][3] = {};
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            if (dx != 0 || dy != 0)
+                take[dy + 1][dx + 1] = minimum ? scaledMove(metric, -dx, -dy, scaleX, scaleY)
+                                               : -scaledMove(metric, dx, dy, scaleX, scaleY);
     if (minimum)
-        chessboardPasses<true>(v, width, height, stepCost);
+        metricPasses<true>(v, width, height, take);
     else
-        chessboardPasses<false>(v, width, height, stepCost);
+        metricPasses<false>(v, width, height, take);
 }
 
 namespace {
 
 constexpr int64_t kNoTileValue = int64_t{1} << 40;
 
-// The pixel distance between two different tiles c tiles apart (Chebyshev, in tiles) is at least
-// (c − 1)·m + 1 with m = min(tile width, height). With H the chessboard distance transform of step
-// cost m, min over other tiles of (f + distance) ≥ 1 + min over the 8 neighbours of H, so
-// G = min(f, 1 + min_neighbours H) is a conservative bound per tile (max and − for `needed`).
+// The pixels of two different tiles c tiles apart across (in tiles) are at least (c − 1)·W + 1
+// pixels apart across, W the tile width (likewise down). So with H the tiles' transform under
+// the metric's moves scaled by the tile size, G = better(f, better over the 8 neighbours N of
+// H(N) ± one pixel's move between N and the tile) is a conservative bound per tile: the
+// staircase path to a neighbour, then one pixel's move into the tile.
 //
 // g receives G; h is scratch.
 template <bool Minimum>
-void conservativeTileTransform(const std::vector<int64_t>& f, int tilesX, int tilesY, int step,
+void conservativeTileTransform(const std::vector<int64_t>& f, int tilesX, int tilesY, int tileWidth,
+                               int tileHeight, const OcclusionMetric& metric,
                                std::vector<int64_t>& h, std::vector<int64_t>& g) {
     auto better = [](int64_t a, int64_t b) { return Minimum ? std::min(a, b) : std::max(a, b); };
-    const int64_t none = Minimum ? kNoTileValue : -kNoTileValue;
     const int w = tilesX;
     h = f;
-    chessboardTransform(h, tilesX, tilesY, step, Minimum);
-    // The 8 neighbours: columns x − 1 and x + 1 over three rows, and x above and below.
+    occlusionDistanceTransform(h, tilesX, tilesY, metric, Minimum, tileWidth, tileHeight);
     g.resize(f.size());
-    std::vector<int64_t> column(static_cast<std::size_t>(w) + 2, none);
-    for (int y = 0; y < tilesY; ++y) {
-        const int64_t* row = h.data() + static_cast<std::size_t>(y) * w;
-        const int64_t* up = y > 0 ? row - w : nullptr;
-        const int64_t* down = y + 1 < tilesY ? row + w : nullptr;
+    for (int y = 0; y < tilesY; ++y)
         for (int x = 0; x < w; ++x) {
-            int64_t c = row[x];
-            if (up) c = better(c, up[x]);
-            if (down) c = better(c, down[x]);
-            column[static_cast<std::size_t>(x) + 1] = c;
+            const std::size_t at = static_cast<std::size_t>(y) * w + x;
+            int64_t value = f[at];
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    if ((dx == 0 && dy == 0) || nx < 0 || nx >= w || ny < 0 || ny >= tilesY)
+                        continue;
+                    const int64_t neighbour = h[static_cast<std::size_t>(ny) * w + nx];
+                    value = better(value, Minimum ? neighbour + metric.move[1 - dy][1 - dx]
+                                                  : neighbour - metric.move[dy + 1][dx + 1]);
+                }
+            g[at] = value;
         }
-        const std::size_t at = static_cast<std::size_t>(y) * w;
-        for (int x = 0; x < w; ++x) {
-            int64_t neighbours = better(column[static_cast<std::size_t>(x)],
-                                        column[static_cast<std::size_t>(x) + 2]);
-            if (up) neighbours = better(neighbours, up[x]);
-            if (down) neighbours = better(neighbours, down[x]);
-            g[at + x] = better(f[at + x], neighbours + (Minimum ? 1 : -1));
-        }
-    }
 }
 
 }  // namespace
 
 void tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY, int tileWidth,
-                         int tileHeight, int reach, std::vector<int>& needed,
+                         int tileHeight, const TapReach& reach, std::vector<int>& needed,
                          TileTransformScratch& scratch) {
+    const OcclusionMetric metric = occlusionMetric(reach);
+    const int64_t unit = metric.unit;
     std::vector<int64_t>& last = scratch.values;
     last.resize(lastRead.size());
     for (std::size_t i = 0; i < last.size(); ++i)
-        last[i] = lastRead[i] == kNoTileActivity ? -kNoTileValue : int64_t(lastRead[i]) * reach;
-    conservativeTileTransform<false>(last, tilesX, tilesY, std::min(tileWidth, tileHeight),
+        last[i] = lastRead[i] == kNoTileActivity ? -kNoTileValue : int64_t(lastRead[i]) * unit;
+    conservativeTileTransform<false>(last, tilesX, tilesY, tileWidth, tileHeight, metric,
                                      scratch.transform, scratch.bound);
     const std::vector<int64_t>& h = scratch.bound;
     needed.resize(h.size());
     for (std::size_t i = 0; i < h.size(); ++i)
         needed[i] =
-            h[i] <= -kNoTileValue / 2 ? -(1 << 30) : static_cast<int>((h[i] + reach - 1) / reach);
+            h[i] <= -kNoTileValue / 2 ? -(1 << 30) : static_cast<int>((h[i] + unit - 1) / unit);
+}
+
+void tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY, int tileWidth,
+                         int tileHeight, int reach, std::vector<int>& needed,
+                         TileTransformScratch& scratch) {
+    tileNeededIntervals(lastRead, tilesX, tilesY, tileWidth, tileHeight, TapReach::symmetric(reach),
+                        needed, scratch);
 }
 
 std::vector<int> tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY,
@@ -208,26 +287,36 @@ std::vector<int> tileNeededIntervals(const std::vector<int>& lastRead, int tiles
 
 std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity,
                                                 int tilesX, int tilesY, int tileWidth,
-                                                int tileHeight, int reach) {
+                                                int tileHeight, const TapReach& reach) {
+    const OcclusionMetric metric = occlusionMetric(reach);
+    const int64_t unit = metric.unit;
     const std::size_t n = static_cast<std::size_t>(tilesX) * tilesY;
     std::vector<int64_t> first(n);
     std::vector<int> last(n);
     for (std::size_t i = 0; i < n; ++i) {
         const bool active = activity[i].first <= activity[i].last;
-        first[i] = active ? int64_t(activity[i].first) * reach : kNoTileValue;
+        first[i] = active ? int64_t(activity[i].first) * unit : kNoTileValue;
         last[i] = active ? activity[i].last : kNoTileActivity;
     }
     std::vector<int64_t> h, g;
-    conservativeTileTransform<true>(first, tilesX, tilesY, std::min(tileWidth, tileHeight), h, g);
-    const std::vector<int> needed =
-        tileNeededIntervals(last, tilesX, tilesY, tileWidth, tileHeight, reach);
+    conservativeTileTransform<true>(first, tilesX, tilesY, tileWidth, tileHeight, metric, h, g);
+    std::vector<int> needed;
+    TileTransformScratch scratch;
+    tileNeededIntervals(last, tilesX, tilesY, tileWidth, tileHeight, reach, needed, scratch);
     std::vector<IntervalRange> windows(n);
     for (std::size_t i = 0; i < n; ++i) {
         const int64_t lo =
-            g[i] >= kNoTileValue / 2 ? int64_t{1} << 30 : (g[i] < 0 ? -1 : g[i] / reach);
+            g[i] >= kNoTileValue / 2 ? int64_t{1} << 30 : (g[i] < 0 ? -1 : g[i] / unit);
         windows[i] = {static_cast<int>(lo), needed[i]};
     }
     return windows;
+}
+
+std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity,
+                                                int tilesX, int tilesY, int tileWidth,
+                                                int tileHeight, int reach) {
+    return tileOcclusionWindows(activity, tilesX, tilesY, tileWidth, tileHeight,
+                                TapReach::symmetric(reach));
 }
 
 std::vector<IntervalRange> coarsenActivity(const std::vector<IntervalRange>& activity, int tilesX,

@@ -7,6 +7,8 @@
 // off-by-one a schedule can have, must not.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "SceneBuilders.h"
 #include "ScheduleReplay.h"
 
@@ -20,18 +22,29 @@ struct GraphReplay {
     int tileIntervalsRun = 0, tileIntervalsSkipped = 0;
 };
 
+// How the replay's tiles skip intervals: by the product's windows (a reach per side), by the
+// symmetric windows of the largest reach, or not at all (every tile in every interval: the
+// definition, which no window may change).
+enum class Windows { PerSide, Symmetric, None };
+
 // `narrowBy` > 0 shrinks every occlusion window by that many intervals at both ends: a deliberate
 // bug, for the sharpness test.
 GraphReplay replayGraph(const Scene& scene, int width, int height, bool raySummaries,
-                        int narrowBy = 0) {
+                        int narrowBy = 0, Windows kind = Windows::PerSide) {
     const PreparedFrame prepared = prepareFrame(scene, width, height);
     const FrameConstants& f = prepared.constants;
     const HostRayOps ops = hostRayOps(scene, prepared, raySummaries);
     constexpr int tileX = IntervalTiling::tileX, tileY = IntervalTiling::tileY;
     const int tilesX = (width + tileX - 1) / tileX, tilesY = (height + tileY - 1) / tileY;
-    auto windows = tileOcclusionWindows(tileActivityOnHost(f, tileX, tileY), tilesX, tilesY, tileX,
-                                        tileY, tapReachPixels(f));
-    for (IntervalRange& w : windows) w.first += narrowBy, w.last -= narrowBy;
+    const auto activity = tileActivityOnHost(f, tileX, tileY);
+    auto windows =
+        kind == Windows::Symmetric
+            ? tileOcclusionWindows(activity, tilesX, tilesY, tileX, tileY, tapReachPixels(f))
+            : tileOcclusionWindows(activity, tilesX, tilesY, tileX, tileY, tapReachPerSide(f));
+    for (IntervalRange& w : windows) {
+        w.first += narrowBy, w.last -= narrowBy;
+        if (kind == Windows::None) w = {0, f.intervals};
+    }
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
     std::vector<float> a(pixels, 1.0f), b(pixels, 1.0f);  // the set-up kernel fills both with 1
     std::vector<Float4> accumulators(pixels, Float4{0.0f, 0.0f, 0.0f, 0.0f});
@@ -80,6 +93,37 @@ TEST(GraphSchedule, ReplayGivesTheCpuImageBitForBit) {
     // The cases exercise what they are meant to: skipped tiles and taps wider than a pixel.
     EXPECT_GT(skippedSomewhere, 0);
     EXPECT_GT(reachAboveOne, 0);
+}
+
+// The windows with a reach per side skip only what changes nothing: on every view, the CPU
+// renderer's image (its per-pixel windows) and the graph's (its tiles' windows) are those of the
+// replay that runs every tile in every interval, bit for bit; and under the tilted light they
+// skip more than the symmetric windows do.
+TEST(GraphSchedule, WindowsPerSideChangeNothing) {
+    OcclusionFixture fx;
+    int tiltedViews = 0;
+    for (const ReplayView& c : kReplayViews) {
+        applyView(fx, c);
+        const int width = 131, height = 97;
+        const GraphReplay everything = replayGraph(fx.scene, width, height, true, 0, Windows::None);
+        EXPECT_EQ(differingPixels(cpuImage(fx.scene, width, height), everything.image), 0u)
+            << "CPU, view az " << c.azimuth << " el " << c.elevation << " db " << c.interval;
+        const GraphReplay perSide = replayGraph(fx.scene, width, height, true);
+        EXPECT_EQ(differingPixels(perSide.image, everything.image), 0u)
+            << "graph, view az " << c.azimuth << " el " << c.elevation << " db " << c.interval;
+        const GraphReplay symmetric =
+            replayGraph(fx.scene, width, height, true, 0, Windows::Symmetric);
+        EXPECT_GE(perSide.tileIntervalsSkipped, symmetric.tileIntervalsSkipped);
+        if (c.tilted) {
+            ++tiltedViews;
+            const TapReach r = tapReachPerSide(prepareFrame(fx.scene, width, height).constants);
+            EXPECT_LT(std::min({r.right, r.left, r.down, r.up}),
+                      std::max({r.right, r.left, r.down, r.up}));
+            EXPECT_GT(perSide.tileIntervalsSkipped, symmetric.tileIntervalsSkipped)
+                << "view az " << c.azimuth << " db " << c.interval;
+        }
+    }
+    EXPECT_GE(tiltedViews, 2);
 }
 
 TEST(GraphSchedule, ReplayComparisonIsSharp) {

@@ -286,10 +286,10 @@ struct FrameResources {
         PENUMBRA_CUDA(cudaMemcpyAsync(hostActivity.data(), tileActivity.data, tiles * sizeof(int2),
                                       cudaMemcpyDeviceToHost, stream));
         PENUMBRA_CUDA(cudaStreamSynchronize(stream));
-        const int reach = tapReachPixels(f);
+        // Per side: a tilted light's occlusion travels mostly away from the light.
         const auto windows =
             tileOcclusionWindows(hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y),
-                                 kBlockX, kBlockY, reach);
+                                 kBlockX, kBlockY, tapReachPerSide(f));
         PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows.data, windows.data(), tiles * sizeof(int2),
                                       cudaMemcpyHostToDevice, stream));
         // The host vector must outlive the copy: wait for it (the frame's kernels follow anyway).

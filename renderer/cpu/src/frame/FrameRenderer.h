@@ -317,9 +317,9 @@ class FrameRenderer {
     static constexpr int kNeedBlock = 4;
     static constexpr int kNoInterval = std::numeric_limits<int>::min();
 
-    // The chessboard distance transform of the image-sized v in place (Frame.h): each value
-    // becomes the min (or max) over q of v(q) ± |p − q|∞.
-    void chessboardSweep(std::vector<int64_t>& v, bool minimum) const;
+    // The windows' distance transform of the image-sized v in place, under the frame's per-side
+    // metric (occlusionDistanceTransform, Frame.h).
+    void windowSweep(std::vector<int64_t>& v, bool minimum) const;
 
     // Intervals m and m + 1 of the strip whose rows in interval m are [top, top + height),
     // interleaved row by row, so that a row's second march finds its rays and the voxels they
@@ -631,6 +631,8 @@ class FrameRenderer {
     cpu::FrameStorage& storage_;
     const cpu::BlockedVolume* clearBlocked_ = nullptr;  // with storage_.clearBlocks, if any
     int reach_ = 1;
+    render::TapReach reachPerSide_{1, 1, 1, 1};  // the windows' (tapReachPerSide)
+    render::OcclusionMetric metric_{};
     int intervalsRun_ = 0;
     std::atomic<bool> wasCancelled_{false};
 };

@@ -9,8 +9,12 @@ namespace penumbra::render::cpu {
 template <typename Voxel, CpuRenderer::Weights Mode>
 void FrameRenderer<Voxel, Mode>::computeWindows() {
     const int w = f_.width, h = f_.height;
-    const int reach = render::tapReachPixels(f_);
-    reach_ = reach;
+    reach_ = render::tapReachPixels(f_);
+    // The windows follow the occlusion's travel per side (a tilted light's goes mostly away
+    // from the light); the interior and the row extents keep the largest reach.
+    reachPerSide_ = render::tapReachPerSide(f_);
+    metric_ = render::occlusionMetric(reachPerSide_);
+    const int64_t unit = metric_.unit;
     std::vector<int64_t>& first = first_;
     first.resize(static_cast<std::size_t>(w) * h);
     lastActive_.assign(first.size(), kNoInterval);
@@ -26,17 +30,17 @@ void FrameRenderer<Voxel, Mode>::computeWindows() {
             end = std::max(end, rays_.kHit[i]);
         }
         if (begin <= end) {
-            first[i] = int64_t((begin - f_.kFirst) / f_.occlusionInterval) * reach;
+            first[i] = int64_t((begin - f_.kFirst) / f_.occlusionInterval) * unit;
             lastActive_[i] = (end - f_.kFirst) / f_.occlusionInterval;
         } else {
             first[i] = kNone;
         }
     }
-    chessboardSweep(first, true);
+    windowSweep(first, true);
     windows_.resize(first.size());
     for (std::size_t i = 0; i < first.size(); ++i) {
         const int64_t lo =
-            first[i] >= kNone / 2 ? std::numeric_limits<int>::max() : first[i] / reach;
+            first[i] >= kNone / 2 ? std::numeric_limits<int>::max() : first[i] / unit;
         windows_[i].first =
             static_cast<int>(std::min<int64_t>(lo, std::numeric_limits<int>::max()));
     }
@@ -59,13 +63,14 @@ void FrameRenderer<Voxel, Mode>::computeWindows() {
 template <typename Voxel, CpuRenderer::Weights Mode>
 void FrameRenderer<Voxel, Mode>::computeNeeds() {
     std::vector<int64_t>& last = needScratch_;
+    const int64_t unit = metric_.unit;
     last.resize(lastActive_.size());
     for (std::size_t i = 0; i < last.size(); ++i)
-        last[i] = lastActive_[i] == kNoInterval ? -kNone : int64_t(lastActive_[i]) * reach_;
-    chessboardSweep(last, false);
+        last[i] = lastActive_[i] == kNoInterval ? -kNone : int64_t(lastActive_[i]) * unit;
+    windowSweep(last, false);
     for (std::size_t i = 0; i < last.size(); ++i) {
-        const int64_t hi = last[i] <= -kNone / 2 ? std::numeric_limits<int>::min()
-                                                 : (last[i] + reach_ - 1) / reach_;
+        const int64_t hi =
+            last[i] <= -kNone / 2 ? std::numeric_limits<int>::min() : (last[i] + unit - 1) / unit;
         windows_[i].needed =
             static_cast<int>(std::max<int64_t>(hi, std::numeric_limits<int>::min()));
     }
@@ -123,7 +128,7 @@ bool FrameRenderer<Voxel, Mode>::scanForNeeds(int worker, int end) {
 template <typename Voxel, CpuRenderer::Weights Mode>
 void FrameRenderer<Voxel, Mode>::transformNeeds() {
     tileNeededIntervals(blockLastRead_, needBlocksX(), (f_.height + kNeedBlock - 1) / kNeedBlock,
-                        kNeedBlock, kNeedBlock, reach_, blockNeeded_, transformScratch_);
+                        kNeedBlock, kNeedBlock, reachPerSide_, blockNeeded_, transformScratch_);
 }
 
 template <typename Voxel, CpuRenderer::Weights Mode>
@@ -155,8 +160,8 @@ void FrameRenderer<Voxel, Mode>::applyNeeds(int worker) {
 }
 
 template <typename Voxel, CpuRenderer::Weights Mode>
-void FrameRenderer<Voxel, Mode>::chessboardSweep(std::vector<int64_t>& v, bool minimum) const {
-    chessboardTransform(v, f_.width, f_.height, 1, minimum);
+void FrameRenderer<Voxel, Mode>::windowSweep(std::vector<int64_t>& v, bool minimum) const {
+    occlusionDistanceTransform(v, f_.width, f_.height, metric_, minimum);
 }
 
 template <typename Voxel, CpuRenderer::Weights Mode>

@@ -78,11 +78,41 @@ int finestWantedLevel(const FrameConstants& f, const BrickedVolume& bricks);
 // (at kFirst, on the most oblique ray) have the largest footprint on screen.
 int tapReachPixels(const FrameConstants& f);
 
-// The chessboard distance transform of the width × height grid v (row-major) in place: each
-// value becomes the min (minimum) or the max over q of v(q) ± stepCost · |p − q|∞, in two
-// raster sweeps. The occlusion windows' bounds, per pixel (CPU) and per tile.
-void chessboardTransform(std::vector<int64_t>& v, int width, int height, int64_t stepCost,
-                         bool minimum);
+// How far one interval's occlusion can travel on screen in each direction, in pixels. Pixel p's
+// taps read the cells p + c with c from ⌊min u⌋ to ⌊max u⌋ + 1 across the screen (u the taps'
+// pixel offsets, their bilinear footprint included; likewise down it), so a value other than 1
+// at a cell reaches, in one interval, the pixels up to −⌊min u⌋ to its right and ⌊max u⌋ + 1 to
+// its left (never less than 0). A tilted light's footprint lies towards the light: its occlusion
+// travels fast away from the light and slowly towards it, and the occlusion windows follow it.
+// From the nearest samples, as tapReachPixels (the largest side is tapReachPixels, or less);
+// where the tap scale changes sign over the frame's depths, every side is tapReachPixels.
+struct TapReach {
+    int right, left, down, up;
+    static TapReach symmetric(int reach) { return {reach, reach, reach, reach}; }
+};
+TapReach tapReachPerSide(const FrameConstants& f);
+
+// The occlusion windows' metric: window values are intervals × unit, and occlusion moving one
+// pixel by (mx, my) costs move[my + 1][mx + 1] of them (x right, y down): unit / reach on an axis
+// (kNoOcclusionMove where that side's reach is 0), and on a diagonal the cheaper of its two axes
+// (none if either has none) — so that a staircase of one diagonal and one axis move never costs
+// more than the gauge max(|dx|, |dy|)/reach of its sides, and the windows stay conservative. With
+// the same reach r on every side it is the chessboard metric, unit r and 1 per move.
+inline constexpr int64_t kNoOcclusionMove = int64_t{1} << 41;
+struct OcclusionMetric {
+    int64_t unit;
+    int64_t move[3][3];
+};
+OcclusionMetric occlusionMetric(const TapReach& reach);
+
+// The distance transform of the width × height grid v (row-major) in place, under a metric's
+// moves: each value becomes the min (minimum) over q of v(q) + the cheapest path of moves from q,
+// or the max (maximum) over q of v(q) − the cheapest path from p to q, in two raster sweeps (a
+// conservative bound of the moves' gauge: see occlusionMetric). `scaleX` and `scaleY` multiply
+// each move's axis costs (tiles of that many pixels; a diagonal takes the cheaper scaled axis).
+void occlusionDistanceTransform(std::vector<int64_t>& v, int width, int height,
+                                const OcclusionMetric& metric, bool minimum, int64_t scaleX = 1,
+                                int64_t scaleY = 1);
 
 // Occlusion windows per tile of tileWidth × tileHeight pixels (the CUDA backend's thread blocks):
 // from each tile's first and last active interval (first > last: never active), the first
@@ -95,6 +125,10 @@ struct IntervalRange {
 std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity,
                                                 int tilesX, int tilesY, int tileWidth,
                                                 int tileHeight, int reachPixels);
+// The same with a reach per side (tapReachPerSide): the product's windows.
+std::vector<IntervalRange> tileOcclusionWindows(const std::vector<IntervalRange>& activity,
+                                                int tilesX, int tilesY, int tileWidth,
+                                                int tileHeight, const TapReach& reach);
 
 // The `needed` half of tileOcclusionWindows alone, from each tile's last interval in which one
 // of its pixels reads its own entry (kNoTileActivity: none; needed is then −2^30). The CPU
@@ -108,6 +142,9 @@ struct TileTransformScratch {
 };
 void tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY, int tileWidth,
                          int tileHeight, int reachPixels, std::vector<int>& needed,
+                         TileTransformScratch& scratch);
+void tileNeededIntervals(const std::vector<int>& lastRead, int tilesX, int tilesY, int tileWidth,
+                         int tileHeight, const TapReach& reach, std::vector<int>& needed,
                          TileTransformScratch& scratch);
 
 // Activity per tile of factorX × factorY fine tiles (first = min, last = max over them), for the
