@@ -148,49 +148,87 @@ OcclusionMetric occlusionMetric(const TapReach& reach) {
     return m;
 }
 
-namespace {
-
-// A metric's move by (mx, my) for cells scaleX × scaleY pixels large.
-int64_t scaledMove(const OcclusionMetric& m, int mx, int my, int64_t scaleX, int64_t scaleY) {
+std::vector<OcclusionMove> occlusionGaugeMoves(const OcclusionMetric& m, int64_t scaleX,
+                                               int64_t scaleY) {
     auto scaled = [](int64_t cost, int64_t by) {
         return cost >= kNoOcclusionMove ? kNoOcclusionMove : cost * by;
     };
-    const int64_t x = scaled(m.move[1][mx + 1], scaleX), y = scaled(m.move[my + 1][1], scaleY);
-    if (my == 0) return x;
-    if (mx == 0) return y;
-    return std::max(x, y) >= kNoOcclusionMove ? kNoOcclusionMove : std::min(x, y);
+    // Per cell along each axis: right, left, down, up.
+    const int64_t right = scaled(m.move[1][2], scaleX), left = scaled(m.move[1][0], scaleX);
+    const int64_t down = scaled(m.move[2][1], scaleY), up = scaled(m.move[0][1], scaleY);
+    std::vector<OcclusionMove> moves;
+    auto add = [&](int dx, int dy) {
+        const int64_t x = dx > 0 ? right * dx : dx < 0 ? left * -dx : 0;
+        const int64_t y = dy > 0 ? down * dy : dy < 0 ? up * -dy : 0;
+        moves.push_back({dx, dy, std::max(x, y)});
+    };
+    if (right < kNoOcclusionMove) add(1, 0);
+    if (left < kNoOcclusionMove) add(-1, 0);
+    if (down < kNoOcclusionMove) add(0, 1);
+    if (up < kNoOcclusionMove) add(0, -1);
+    for (int sy : {-1, 1})
+        for (int sx : {-1, 1}) {
+            const int64_t cx = sx > 0 ? right : left, cy = sy > 0 ? down : up;
+            if (cx >= kNoOcclusionMove || cy >= kNoOcclusionMove) continue;  // axes only
+            // The quadrant's two faces meet on the ray |dx| · cx = |dy| · cy, whose primitive
+            // vector is (a, b); each of the cones [x axis, ray] and [ray, y axis] is generated
+            // by its two edges and the lattice points of its fundamental parallelogram: (⌈k·a/b⌉,
+            // k) for k < b, and (k, ⌈k·b/a⌉) for k < a.
+            const int64_t g = std::gcd(cx, cy);
+            const int64_t a = cy / g, b = cx / g;
+            if (a + b > 32) {  // a long ray: the cheaper axis on the diagonal (a lower bound)
+                moves.push_back({sx, sy, std::min(cx, cy)});
+                continue;
+            }
+            add(static_cast<int>(sx * a), static_cast<int>(sy * b));
+            for (int64_t k = 1; k < b; ++k)
+                add(static_cast<int>(sx * ((k * a + b - 1) / b)), static_cast<int>(sy * k));
+            for (int64_t k = 1; k < a; ++k)
+                add(static_cast<int>(sx * k), static_cast<int>(sy * ((k * b + a - 1) / a)));
+        }
+    return moves;
 }
 
-// The two raster sweeps: the first takes each entry's three neighbours in the row above, then
-// the one to its left; the second the three below, then the one to its right. take[dy + 1][dx +
-// 1] is what taking the neighbour at (dx, dy) adds (a negative cost for the maximum). A path of
-// moves reordered so that the first sweep's come first is a path of the same cost, and a
-// staircase of one diagonal and one axis move (the bound occlusionMetric relies on) keeps within
-// the rectangle between its ends, so the sweeps find it.
+namespace {
+
+// The two raster sweeps over `take`: (dx, dy, cost) adds cost to the value at (x + dx, y + dy)
+// (negative for the maximum). The first sweep takes the entries above and to the left, the
+// second those below and to the right. Every target in a quadrant and a face of the gauge is a
+// sum of that cone's generators, all within the quadrant, and such a path reordered with the
+// first sweep's moves first is a monotone path of the same cost inside the rectangle between its
+// ends: the sweeps find it, so the result is the gauge's exactly (or, for a quadrant that takes
+// the diagonal bound, no more than it).
 template <bool Minimum>
-void metricPasses(std::vector<int64_t>& v, int w, int h, const int64_t (&take)[3][3]) {
+void metricPasses(std::vector<int64_t>& v, int w, int h, const std::vector<OcclusionMove>& take) {
     auto better = [](int64_t a, int64_t b) { return Minimum ? std::min(a, b) : std::max(a, b); };
-    // (Independent across the row, so that the loop vectorises.)
-    auto fromRow = [&](int64_t* row, const int64_t* other, const int64_t(&t)[3]) {
-        if (w == 1) {
-            row[0] = better(row[0], other[0] + t[1]);
-            return;
+    int64_t fromLeft = 0, fromRight = 0;
+    bool haveLeft = false, haveRight = false;
+    for (const OcclusionMove& t : take)
+        if (t.dy == 0)
+            (t.dx < 0 ? fromLeft : fromRight) = t.cost, (t.dx < 0 ? haveLeft : haveRight) = true;
+    // (Each entry independent across the row, so that the loop vectorises.)
+    auto fromRow = [&](int y, bool above) {
+        int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
+        for (const OcclusionMove& t : take) {
+            if (t.dy == 0 || (t.dy < 0) != above) continue;
+            const int from = y + t.dy;
+            if (from < 0 || from >= h) continue;
+            const int64_t* other = v.data() + static_cast<std::size_t>(from) * w + t.dx;
+            const int x0 = std::max(0, -t.dx), x1 = std::min(w, w - t.dx);
+            for (int x = x0; x < x1; ++x) row[x] = better(row[x], other[x] + t.cost);
         }
-        row[0] = better(row[0], better(other[0] + t[1], other[1] + t[2]));
-        for (int x = 1; x + 1 < w; ++x)
-            row[x] = better(
-                row[x], better(better(other[x - 1] + t[0], other[x] + t[1]), other[x + 1] + t[2]));
-        row[w - 1] = better(row[w - 1], better(other[w - 2] + t[0], other[w - 1] + t[1]));
     };
     for (int y = 0; y < h; ++y) {
+        fromRow(y, true);
         int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
-        if (y > 0) fromRow(row, row - w, take[0]);
-        for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + take[1][0]);
+        if (haveLeft)
+            for (int x = 1; x < w; ++x) row[x] = better(row[x], row[x - 1] + fromLeft);
     }
     for (int y = h - 1; y >= 0; --y) {
+        fromRow(y, false);
         int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
-        if (y + 1 < h) fromRow(row, row + w, take[2]);
-        for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + take[1][2]);
+        if (haveRight)
+            for (int x = w - 2; x >= 0; --x) row[x] = better(row[x], row[x + 1] + fromRight);
     }
 }
 
@@ -199,14 +237,12 @@ void metricPasses(std::vector<int64_t>& v, int w, int h, const int64_t (&take)[3
 void occlusionDistanceTransform(std::vector<int64_t>& v, int width, int height,
                                 const OcclusionMetric& metric, bool minimum, int64_t scaleX,
                                 int64_t scaleY) {
-    // Taking the neighbour q = p + (dx, dy): for the minimum, occlusion moved from q to p, a
-    // move by (−dx, −dy); for the maximum, p's entry is read at q, a move by (dx, dy).
-    int64_t take[3][3] = {};
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-            if (dx != 0 || dy != 0)
-                take[dy + 1][dx + 1] = minimum ? scaledMove(metric, -dx, -dy, scaleX, scaleY)
-                                               : -scaledMove(metric, dx, dy, scaleX, scaleY);
+    // Taking the value at p + d: for the minimum, occlusion moved from there to p, a move by −d;
+    // for the maximum, p's entry is read there, a move by d.
+    std::vector<OcclusionMove> take;
+    for (const OcclusionMove& m : occlusionGaugeMoves(metric, scaleX, scaleY))
+        take.push_back(minimum ? OcclusionMove{-m.dx, -m.dy, m.cost}
+                               : OcclusionMove{m.dx, m.dy, -m.cost});
     if (minimum)
         metricPasses<true>(v, width, height, take);
     else

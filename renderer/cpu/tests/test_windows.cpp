@@ -141,15 +141,25 @@ TEST(TileWindows, OcclusionMetricPerSide) {
     EXPECT_EQ(tilted.move[2][2], 3);                 // down-right: the right move's
     EXPECT_EQ(tilted.move[2][0], 4);                 // down-left: the down move's
     EXPECT_EQ(tilted.move[0][0], kNoOcclusionMove);  // up-left: up has none
-    // A grid transform: from one source, the occlusion reaches 4 pixels right per interval and
-    // never up; 2 down takes 8/12 of an interval, bounded below by a zigzag of two diagonals.
+    // A grid transform: from one source, the occlusion reaches 4 pixels right per interval,
+    // 3 down and never up; the gauge exactly.
     std::vector<int64_t> v(9 * 5, int64_t{1} << 40);
     v[2 * 9 + 4] = 0;  // (4, 2)
     occlusionDistanceTransform(v, 9, 5, tilted, true);
     EXPECT_EQ(v[2 * 9 + 8], 12);  // 4 pixels right: 4 · 3 = one interval
     EXPECT_EQ(v[2 * 9 + 0], 48);  // 4 pixels left: 4 intervals
-    EXPECT_EQ(v[4 * 9 + 4], 7);   // 2 down: down-right then down-left, 3 + 4 ≤ 8
-    EXPECT_EQ(v[4 * 9 + 6], 6);   // 2 right and 2 down: two down-right moves, max(6, 8) ≥ 6
+    EXPECT_EQ(v[4 * 9 + 4], 8);   // 2 down: 2 · 4
+    EXPECT_EQ(v[4 * 9 + 6], 8);   // 2 right and 2 down: max(2 · 3, 2 · 4)
+    EXPECT_EQ(v[3 * 9 + 8], 12);  // 4 right and 1 down: max(12, 4)
+    EXPECT_EQ(v[4 * 9 + 1], 36);  // 3 left and 2 down: max(36, 8)
+    // Against the gauge itself on every pixel.
+    for (int y = 0; y < 5; ++y)
+        for (int x = 0; x < 9; ++x) {
+            const int dx = x - 4, dy = y - 2;
+            if (dy < 0) continue;
+            const int64_t gauge = std::max<int64_t>(dx > 0 ? 3 * dx : -12 * dx, 4 * dy);
+            EXPECT_EQ(v[y * 9 + x], gauge) << x << "," << y;
+        }
     for (int x = 0; x < 9; ++x)
         for (int y = 0; y < 2; ++y) EXPECT_GE(v[y * 9 + x], int64_t{1} << 39) << x << "," << y;
     // The maximum (the `needed` half): p's entry is read where the occlusion moves from p.

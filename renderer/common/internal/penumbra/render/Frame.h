@@ -92,12 +92,13 @@ struct TapReach {
 };
 TapReach tapReachPerSide(const FrameConstants& f);
 
-// The occlusion windows' metric: window values are intervals × unit, and occlusion moving one
-// pixel by (mx, my) costs move[my + 1][mx + 1] of them (x right, y down): unit / reach on an axis
-// (kNoOcclusionMove where that side's reach is 0), and on a diagonal the cheaper of its two axes
-// (none if either has none) — so that a staircase of one diagonal and one axis move never costs
-// more than the gauge max(|dx|, |dy|)/reach of its sides, and the windows stay conservative. With
-// the same reach r on every side it is the chessboard metric, unit r and 1 per move.
+// The occlusion windows' metric: window values are intervals × unit, and occlusion moving by
+// (dx, dy) pixels takes max(|dx| · x cost, |dy| · y cost) of them (x right, y down), the gauge of
+// the rectangle one interval reaches: unit / reach per pixel on each side (kNoOcclusionMove where
+// that side's reach is 0). move[my + 1][mx + 1] holds one pixel's moves, a diagonal at the
+// cheaper of its two axes (none if either has none): a lower bound of its gauge for the tiles'
+// first step (tileOcclusionWindows). With the same reach r on every side it is the chessboard
+// metric, unit r and 1 per move.
 inline constexpr int64_t kNoOcclusionMove = int64_t{1} << 41;
 struct OcclusionMetric {
     int64_t unit;
@@ -105,11 +106,20 @@ struct OcclusionMetric {
 };
 OcclusionMetric occlusionMetric(const TapReach& reach);
 
-// The distance transform of the width × height grid v (row-major) in place, under a metric's
-// moves: each value becomes the min (minimum) over q of v(q) + the cheapest path of moves from q,
-// or the max (maximum) over q of v(q) − the cheapest path from p to q, in two raster sweeps (a
-// conservative bound of the moves' gauge: see occlusionMetric). `scaleX` and `scaleY` multiply
-// each move's axis costs (tiles of that many pixels; a diagonal takes the cheaper scaled axis).
+// The moves that generate the gauge on a grid of cells scaleX × scaleY pixels large, each at its
+// gauge's cost: the axes, and in each quadrant the generators of its two faces' cones (a long
+// face ray, over 32 cells, takes the diagonal at the cheaper axis instead: a lower bound).
+struct OcclusionMove {
+    int dx, dy;
+    int64_t cost;
+};
+std::vector<OcclusionMove> occlusionGaugeMoves(const OcclusionMetric& metric, int64_t scaleX,
+                                               int64_t scaleY);
+
+// The distance transform of the width × height grid v (row-major) in place, under the gauge on
+// cells scaleX × scaleY pixels large: each value becomes the min (minimum) over q of v(q) +
+// gauge(p − q), or the max (maximum) over q of v(q) − gauge(q − p), exactly, in two raster
+// sweeps (occlusionGaugeMoves).
 void occlusionDistanceTransform(std::vector<int64_t>& v, int width, int height,
                                 const OcclusionMetric& metric, bool minimum, int64_t scaleX = 1,
                                 int64_t scaleY = 1);
