@@ -205,6 +205,75 @@ class ModelsTest : public QObject {
         QCOMPARE(h.grid.cells[h.grid.index(5, 7)], HorizonCell::Seed);
     }
 
+    // The pick gesture, with a view of inline 5 at 10 pixels per crossline and sample: a press
+    // and a drag across crosslines 6 to 10 are one edit naming the picks it made, from the
+    // horizon before the press; a plain click is "Pick"; Ctrl+click removes the seed nearest
+    // the mouse, or says there is none; a press off the view's traces does nothing.
+    void pickGestureIsOneEditPerPressAndDrag() {
+        SurveySession session(openDataset(dataset_));
+        SurveySession::HorizonEntry entry;
+        entry.horizon = makeHorizon(session.survey(), "painted", HorizonEvent::Peak);
+        session.insertHorizon(std::move(entry));
+        const int window = session.horizonEntry(0).tracker.searchWindow;
+        auto at = [](double xl, double z) { return QPointF(10.0 * xl, 10.0 * z); };
+        PickGesture::View view{
+            [&](QPointF p) -> std::optional<SurveyPoint> {
+                if (p.x() < 0 || p.x() > 10.0 * (session.count(SliceAxis::Crossline) - 1))
+                    return std::nullopt;
+                return SurveyPoint{5.0, p.x() / 10.0, p.y() / 10.0};
+            },
+            [](QPointF p) { return p.x() / 10.0; },
+            [&](Horizon& h, QPointF p) {
+                return removeSeedNear(session, h, SliceAxis::Inline, 5, p,
+                                      [&](double column, double row) { return at(column, row); });
+            }};
+        PickGesture gesture(session, view, QStringLiteral("Pick"), QStringLiteral("Paint %1 picks"));
+        // What the rules alone pick on crosslines 6 … 10 at sample 20.
+        Horizon expected = session.horizon(0);
+        int picks = 0;
+        for (int xl = 6; xl <= 10; ++xl)
+            picks += pickSeed(session, expected, {5.0, double(xl), 20.0}, window) ==
+                     PickOutcome::Picked;
+        QVERIFY(picks >= 2);
+        const PickFeedback pressed = gesture.press(at(6, 20), false);
+        QVERIFY(gesture.painting());
+        QVERIFY(!pressed.edit);
+        gesture.move(at(8, 20));
+        gesture.move(at(10, 20));
+        const auto painted = gesture.release();
+        QVERIFY(!gesture.painting());
+        QVERIFY(painted);
+        QCOMPARE(painted->horizon, 0);
+        QCOMPARE(painted->text, QStringLiteral("Paint %1 picks").arg(picks));
+        QVERIFY(painted->before.seeds.empty());
+        QCOMPARE(session.horizon(0).seeds.size(), expected.seeds.size());
+        QVERIFY(session.horizon(0).grid.cells == expected.grid.cells);
+        // A plain click on a trace already picked: one pick, replacing the seed there.
+        const std::size_t seeds = session.horizon(0).seeds.size();
+        gesture.press(at(6, 20), false);
+        const auto clicked = gesture.release();
+        QVERIFY(clicked);
+        QCOMPARE(clicked->text, QStringLiteral("Pick"));
+        QCOMPARE(session.horizon(0).seeds.size(), seeds);
+        // Ctrl+click: the nearest seed goes, as one edit; nowhere near one, a message.
+        const HorizonPick first = session.horizon(0).seeds.front();
+        const double row = session.survey().z.indexOf(first.z);
+        const double column = session.survey().crosslines.indexOf(first.xl);
+        const PickFeedback removed = gesture.press(at(column, row) + QPointF(2, 2), true);
+        QVERIFY(removed.edit);
+        QCOMPARE(removed.edit->text, QStringLiteral("Remove pick"));
+        QCOMPARE(session.horizon(0).seeds.size(), seeds - 1);
+        QVERIFY(!gesture.painting());
+        const PickFeedback none = gesture.press(at(column, row) + QPointF(0, 300), true);
+        QVERIFY(!none.edit);
+        QVERIFY2(none.message.contains(QStringLiteral("No pick")), qPrintable(none.message));
+        // Off the view's traces: nothing starts, nothing changes.
+        QVERIFY(!gesture.press(QPointF(-50, 200), false).edit);
+        QVERIFY(!gesture.painting());
+        QVERIFY(!gesture.release());
+        QCOMPARE(session.horizon(0).seeds.size(), seeds - 1);
+    }
+
     // Tracking without a dock: it refuses to start without seeds or while running, reports a
     // summary, leaves one undo entry (undone: the seeds alone again), and a cancelled track
     // changes nothing.

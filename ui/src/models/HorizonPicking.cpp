@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include <QCoreApplication>
 
 #include "penumbra/horizons/Tracker.h"
 
@@ -76,6 +79,69 @@ bool removeSeedNear(const SurveySession& session, Horizon& horizon, QPointF posi
         horizon.grid.cells[horizon.grid.index(il, xl)] == HorizonCell::Seed)
         horizon.grid.clear(il, xl);
     return true;
+}
+
+bool PickGesture::pickAt(QPointF position, Horizon& horizon, QString* message) {
+    const auto at = view_.pointAt(position);
+    if (!at) return false;
+    const int window = session_.horizonEntry(session_.activeHorizon()).tracker.searchWindow;
+    const PickOutcome outcome = pickSeed(session_, horizon, *at, window);
+    if (outcome == PickOutcome::NoEvent && message)
+        *message =
+            QCoreApplication::translate("PickGesture", "No %1 within ±%2 samples here: no pick")
+                .arg(QString::fromLatin1(toString(horizon.event)))
+                .arg(window);
+    return outcome == PickOutcome::Picked;
+}
+
+PickFeedback PickGesture::press(QPointF position, bool remove) {
+    PickFeedback feedback;
+    const int index = session_.activeHorizon();
+    if (index < 0 || !view_.pointAt(position)) return feedback;
+    Horizon horizon = session_.horizon(index);
+    const Horizon before = horizon;
+    if (remove) {
+        if (view_.removeNear(horizon, position)) {
+            session_.setHorizon(index, std::move(horizon));
+            feedback.edit =
+                PickEdit{index, before, QCoreApplication::translate("PickGesture", "Remove pick")};
+        } else {
+            feedback.message = QCoreApplication::translate(
+                "PickGesture", "No pick of this horizon near the mouse");
+        }
+        return feedback;
+    }
+    before_ = before;
+    painting_ = true;
+    last_ = position;
+    picks_ = pickAt(position, horizon, &feedback.message) ? 1 : 0;
+    if (picks_) session_.setHorizon(index, std::move(horizon));
+    return feedback;
+}
+
+void PickGesture::move(QPointF position) {
+    if (!painting_) return;
+    const int index = session_.activeHorizon();
+    if (index < 0) return;
+    Horizon horizon = session_.horizon(index);
+    int added = 0;
+    for (const QPointF& p :
+         strokePoints(last_, position, view_.column(last_), view_.column(position)))
+        added += pickAt(p, horizon, nullptr) ? 1 : 0;
+    if (added) {
+        picks_ += added;
+        session_.setHorizon(index, std::move(horizon));
+    }
+    last_ = position;
+}
+
+std::optional<PickEdit> PickGesture::release() {
+    if (!painting_) return std::nullopt;
+    painting_ = false;
+    const int picks = std::exchange(picks_, 0);
+    const int index = session_.activeHorizon();
+    if (picks == 0 || index < 0) return std::nullopt;
+    return PickEdit{index, std::move(before_), picks == 1 ? pickText_ : paintText_.arg(picks)};
 }
 
 }  // namespace penumbra::ui

@@ -1,13 +1,14 @@
 #pragma once
 
-// The pick rules of the inline and crossline views, without widgets (tested in ui_models): where
-// a click becomes a seed and which seed a Ctrl+click removes. The views map pixels to survey
-// points and back; these decide.
+// The pick rules of the section views, without widgets (tested in ui_models): where a click
+// becomes a seed, which seed a Ctrl+click removes, and the gesture that makes a press and a drag
+// one undoable edit. The views map pixels to survey points and back; these decide.
 #include <functional>
 #include <optional>
 #include <vector>
 
 #include <QPointF>
+#include <QString>
 
 #include "penumbra/horizons/Horizon.h"
 #include "penumbra/ui/SurveySession.h"
@@ -41,5 +42,59 @@ bool removeSeedNear(const SurveySession& session, Horizon& horizon, SliceAxis ax
 bool removeSeedNear(const SurveySession& session, Horizon& horizon, QPointF position,
                     const std::function<std::optional<QPointF>(double, double, double)>& place,
                     double radius = 8.0);
+
+// One undoable horizon edit of a gesture: the horizon's index, its state before, the undo text.
+struct PickEdit {
+    int horizon;
+    Horizon before;
+    QString text;
+};
+
+// What a press tells the user and the undo stack: a message for the status bar (none where
+// the press just picked), and for a Ctrl+click that removed a seed, its edit.
+struct PickFeedback {
+    QString message;
+    std::optional<PickEdit> edit;
+};
+
+// The pick gesture of a section view (an inline, a crossline or an arbitrary line), without
+// widgets: a press picks a seed at the mouse, or with Ctrl removes the nearest seed; a drag
+// paints one pick per trace crossed; the release makes the press and the drag's picks one undo
+// entry. Each view supplies only where a widget position lies in the survey, its trace column,
+// and how a seed near a position is removed (which seeds it shows, and where).
+class PickGesture {
+  public:
+    struct View {
+        // The survey point under a widget position, or none off the view's traces.
+        std::function<std::optional<SurveyPoint>(QPointF)> pointAt;
+        // The position's trace column along the view (fractional), for the drag's strokes.
+        std::function<double(QPointF)> column;
+        // Removes the seed of `horizon` the view shows nearest `position` (removeSeedNear).
+        std::function<bool(Horizon& horizon, QPointF position)> removeNear;
+    };
+    // `pickText` and `paintText` ("Paint %1 picks") name the undo entries.
+    PickGesture(SurveySession& session, View view, QString pickText, QString paintText)
+        : session_(session),
+          view_(std::move(view)),
+          pickText_(std::move(pickText)),
+          paintText_(std::move(paintText)) {}
+
+    PickFeedback press(QPointF position, bool remove);
+    void move(QPointF position);
+    // The gesture's edit, if it picked anything.
+    std::optional<PickEdit> release();
+    bool painting() const { return painting_; }
+
+  private:
+    bool pickAt(QPointF position, Horizon& horizon, QString* message);
+
+    SurveySession& session_;
+    View view_;
+    QString pickText_, paintText_;
+    bool painting_ = false;
+    int picks_ = 0;  // the drag's picks so far, the press's included
+    QPointF last_;
+    Horizon before_;
+};
 
 }  // namespace penumbra::ui

@@ -21,7 +21,17 @@ QString zText(double v) {
 
 }  // namespace
 
-LineView::LineView(SurveySession* session, QWidget* parent) : QWidget(parent), session_(session) {
+LineView::LineView(SurveySession* session, QWidget* parent)
+    : QWidget(parent),
+      session_(session),
+      picking_(*session,
+               {[this](QPointF p) { return pointAt(p); },
+                [this](QPointF p) {
+                    bool invertible = false;
+                    return indexToWidget().inverted(&invertible).map(p).x();
+                },
+                [this](Horizon& horizon, QPointF p) { return removePickNear(horizon, p); }},
+               tr("Pick on line"), tr("Paint %1 picks on line")) {
     setObjectName(QStringLiteral("lineView"));
     setMinimumSize(200, 140);
     setMouseTracking(true);
@@ -240,78 +250,40 @@ std::optional<SurveyPoint> LineView::pointAt(QPointF position) const {
                        traces[i0].xl + t * (traces[i1].xl - traces[i0].xl), index.y()};
 }
 
-bool LineView::pickAt(QPointF position, Horizon& horizon, bool quiet) {
-    const auto at = pointAt(position);
-    if (!at) return false;
-    const int window = session_->horizonEntry(session_->activeHorizon()).tracker.searchWindow;
-    const PickOutcome outcome = pickSeed(*session_, horizon, *at, window);
-    if (outcome == PickOutcome::NoEvent && !quiet)
-        emit message(tr("No %1 within ±%2 samples here: no pick")
-                         .arg(QString::fromLatin1(toString(horizon.event)))
-                         .arg(window));
-    return outcome == PickOutcome::Picked;
+bool LineView::removePickNear(Horizon& horizon, QPointF position) const {
+    if (!section_) return false;
+    // The seed nearest the click among those on the line's traces.
+    const auto& traces = section_->path.traces;
+    const auto place = [&](double il, double xl, double z) -> std::optional<QPointF> {
+        for (std::size_t c = 0; c < traces.size(); ++c)
+            if (std::abs(traces[c].il - il) <= 0.5 && std::abs(traces[c].xl - xl) <= 0.5)
+                return positionOf(static_cast<double>(c), z);
+        return std::nullopt;
+    };
+    return removeSeedNear(*session_, horizon, position, place);
 }
 
 void LineView::mouseMoveEvent(QMouseEvent* event) {
     if (!section_) return;
-    if (painting_) {
-        // One pick per line trace crossed since the last position, along the drawn stroke.
-        const QPointF from = lastPaint_, to = event->position();
-        bool invertible = false;
-        const QTransform back = indexToWidget().inverted(&invertible);
-        const double c0 = back.map(from).x(), c1 = back.map(to).x();
-        const int index = session_->activeHorizon();
-        Horizon horizon = session_->horizon(index);
-        int added = 0;
-        for (const QPointF& p : strokePoints(from, to, c0, c1))
-            added += pickAt(p, horizon, true) ? 1 : 0;
-        if (added) {
-            paintPicks_ += added;
-            session_->setHorizon(index, std::move(horizon));
-        }
-        lastPaint_ = to;
-    }
+    picking_.move(event->position());
     session_->setCursor(pointAt(event->position()), this);
 }
 
 void LineView::mousePressEvent(QMouseEvent* event) {
-    const int index = session_->activeHorizon();
-    if (event->button() != Qt::LeftButton || !session_->pickingEnabled() || index < 0 ||
-        !pointAt(event->position()))
+    if (event->button() != Qt::LeftButton || !session_->pickingEnabled() ||
+        session_->activeHorizon() < 0 || !pointAt(event->position()))
         return QWidget::mousePressEvent(event);
-    Horizon horizon = session_->horizon(index);
-    const Horizon before = horizon;
-    if (event->modifiers() & Qt::ControlModifier) {
-        // The seed nearest the click among those on the line's traces.
-        const auto& traces = section_->path.traces;
-        const auto place = [&](double il, double xl, double z) -> std::optional<QPointF> {
-            for (std::size_t c = 0; c < traces.size(); ++c)
-                if (std::abs(traces[c].il - il) <= 0.5 && std::abs(traces[c].xl - xl) <= 0.5)
-                    return positionOf(static_cast<double>(c), z);
-            return std::nullopt;
-        };
-        if (removeSeedNear(*session_, horizon, event->position(), place)) {
-            session_->setHorizon(index, std::move(horizon));
-            emit horizonEdited(index, before, tr("Remove pick"));
-        } else {
-            emit message(tr("No pick of this horizon near the mouse"));
-        }
-        return;
-    }
-    paintBefore_ = before;
-    painting_ = true;
-    lastPaint_ = event->position();
-    paintPicks_ = pickAt(event->position(), horizon, false) ? 1 : 0;
-    if (paintPicks_) session_->setHorizon(index, std::move(horizon));
+    const PickFeedback feedback =
+        picking_.press(event->position(), event->modifiers() & Qt::ControlModifier);
+    if (!feedback.message.isEmpty()) emit message(feedback.message);
+    if (feedback.edit)
+        emit horizonEdited(feedback.edit->horizon, feedback.edit->before, feedback.edit->text);
 }
 
 void LineView::mouseReleaseEvent(QMouseEvent* event) {
-    if (!painting_) return QWidget::mouseReleaseEvent(event);
-    painting_ = false;
-    if (paintPicks_ > 0)
-        emit horizonEdited(
-            session_->activeHorizon(), paintBefore_,
-            paintPicks_ == 1 ? tr("Pick on line") : tr("Paint %1 picks on line").arg(paintPicks_));
+    if (!picking_.painting()) return QWidget::mouseReleaseEvent(event);
+    if (const auto edit = picking_.release())
+        emit horizonEdited(edit->horizon, edit->before, edit->text);
 }
 
 void LineView::leaveEvent(QEvent*) {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "models/HorizonPicking.h"
 #include "penumbra/ui/SurveySession.h"
 #include "views/SectionPainting.h"
 
@@ -63,13 +64,10 @@ class LineView : public QWidget {
   private:
     void rebuild();
     QTransform indexToWidget() const;
-    bool pickAt(QPointF position, Horizon& horizon, bool quiet);
-    bool painting_ = false;  // a drag of picks in progress
-    int paintPicks_ = 0;
-    QPointF lastPaint_;
-    Horizon paintBefore_;
+    bool removePickNear(Horizon& horizon, QPointF position) const;
     SurveySession* session_;
     std::shared_ptr<const SurveySession::LineSection> section_;
+    PickGesture picking_;
     QImage image_;
     QString emptyReason_;
     SectionColourTable table_{};

@@ -57,7 +57,15 @@ MapAffine mapAffine(const Survey& s) {
 }  // namespace
 
 SliceView::SliceView(SurveySession* session, SliceAxis axis, QWidget* parent)
-    : QWidget(parent), session_(session), axis_(axis) {
+    : QWidget(parent),
+      session_(session),
+      axis_(axis),
+      picking_(
+          *session,
+          {[this](QPointF p) { return std::optional<SurveyPoint>(pointAt(p)); },
+           [this](QPointF p) { return axis_ == SliceAxis::Inline ? pointAt(p).xl : pointAt(p).il; },
+           [this](Horizon& horizon, QPointF p) { return removePickNear(p, horizon); }},
+          tr("Pick"), tr("Paint %1 picks")) {
     setObjectName(QStringLiteral("%1SliceView").arg(axisName(axis)));
     setMinimumSize(200, 140);
     setMouseTracking(true);
@@ -597,14 +605,10 @@ bool SliceView::canPick() const {
            session_->activeHorizon() >= 0 && !session_->streamed();
 }
 
-bool SliceView::pickAt(QPointF position, Horizon& horizon, bool quiet) {
-    const int window = session_->horizonEntry(session_->activeHorizon()).tracker.searchWindow;
-    const PickOutcome outcome = pickSeed(*session_, horizon, pointAt(position), window);
-    if (outcome == PickOutcome::NoEvent && !quiet)
-        emit message(tr("No %1 within ±%2 samples here: no pick")
-                         .arg(QString::fromLatin1(toString(horizon.event)))
-                         .arg(window));
-    return outcome == PickOutcome::Picked;
+void SliceView::report(const PickFeedback& feedback) {
+    if (!feedback.message.isEmpty()) emit message(feedback.message);
+    if (feedback.edit)
+        emit horizonEdited(feedback.edit->horizon, feedback.edit->before, feedback.edit->text);
 }
 
 bool SliceView::removePickNear(QPointF position, Horizon& horizon) const {
@@ -641,23 +645,7 @@ void SliceView::fit() {
 void SliceView::mousePressEvent(QMouseEvent* event) {
     setFocus();
     if (event->button() == Qt::LeftButton && canPick()) {
-        const int index = session_->activeHorizon();
-        Horizon horizon = session_->horizon(index);
-        const Horizon before = horizon;
-        if (event->modifiers() & Qt::ControlModifier) {
-            if (removePickNear(event->position(), horizon)) {
-                session_->setHorizon(index, horizon);
-                emit horizonEdited(index, before, tr("Remove pick"));
-            } else {
-                emit message(tr("No pick of this horizon near the mouse"));
-            }
-            return;
-        }
-        paintBefore_ = before;
-        painting_ = true;
-        lastPaint_ = event->position();
-        paintPicks_ = pickAt(event->position(), horizon, false) ? 1 : 0;
-        if (paintPicks_) session_->setHorizon(index, horizon);
+        report(picking_.press(event->position(), event->modifiers() & Qt::ControlModifier));
         return;
     }
     if (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton) {
@@ -667,22 +655,7 @@ void SliceView::mousePressEvent(QMouseEvent* event) {
 }
 
 void SliceView::mouseMoveEvent(QMouseEvent* event) {
-    if (painting_ && canPick()) {
-        // One pick per trace crossed since the last position, along the drawn line.
-        const QPointF from = lastPaint_, to = event->position();
-        const double c0 = axis_ == SliceAxis::Inline ? pointAt(from).xl : pointAt(from).il;
-        const double c1 = axis_ == SliceAxis::Inline ? pointAt(to).xl : pointAt(to).il;
-        const int index = session_->activeHorizon();
-        Horizon horizon = session_->horizon(index);
-        int added = 0;
-        for (const QPointF& p : strokePoints(from, to, c0, c1))
-            added += pickAt(p, horizon, true) ? 1 : 0;
-        if (added) {
-            paintPicks_ += added;
-            session_->setHorizon(index, horizon);
-        }
-        lastPaint_ = to;
-    }
+    if (picking_.painting() && canPick()) picking_.move(event->position());
     if (panning_) {
         pan_ += event->pos() - lastMouse_;
         lastMouse_ = event->pos();
@@ -700,13 +673,8 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
 
 void SliceView::mouseReleaseEvent(QMouseEvent*) {
     panning_ = false;
-    if (!painting_) return;
-    painting_ = false;
-    const int index = session_->activeHorizon();
-    if (paintPicks_ > 0 && index >= 0)
-        emit horizonEdited(index, paintBefore_,
-                           paintPicks_ == 1 ? tr("Pick") : tr("Paint %1 picks").arg(paintPicks_));
-    paintPicks_ = 0;
+    if (const auto edit = picking_.release())
+        emit horizonEdited(edit->horizon, edit->before, edit->text);
 }
 
 void SliceView::mouseDoubleClickEvent(QMouseEvent*) {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "models/HorizonPicking.h"
 #include "penumbra/ui/SurveySession.h"
 
 class QScrollBar;
@@ -132,8 +133,8 @@ class SliceView : public QWidget {
     void paintHorizons(QPainter& painter) const;
     bool canPick() const;
     // Adds a pick at a widget position (snapped); returns false when no event is near.
-    bool pickAt(QPointF position, Horizon& horizon, bool quiet);
     bool removePickNear(QPointF position, Horizon& horizon) const;
+    void report(const PickFeedback& feedback);
 
     SurveySession* session_;
     SliceAxis axis_;
@@ -150,10 +151,7 @@ class SliceView : public QWidget {
     double lastUpdateMs_ = 0.0;
     int shownLevel_ = 0;
     double fullResolutionRead_ = 0.0;  // of a preview's full-resolution slice, from sliceProgress
-    bool painting_ = false;
-    int paintPicks_ = 0;
-    QPointF lastPaint_;
-    Horizon paintBefore_;
+    PickGesture picking_;
 };
 
 }  // namespace penumbra::ui
