@@ -227,13 +227,14 @@ class ModelsTest : public QObject {
                 return removeSeedNear(session, h, SliceAxis::Inline, 5, p,
                                       [&](double column, double row) { return at(column, row); });
             }};
-        PickGesture gesture(session, view, QStringLiteral("Pick"), QStringLiteral("Paint %1 picks"));
+        PickGesture gesture(session, view, QStringLiteral("Pick"),
+                            QStringLiteral("Paint %1 picks"));
         // What the rules alone pick on crosslines 6 … 10 at sample 20.
         Horizon expected = session.horizon(0);
         int picks = 0;
         for (int xl = 6; xl <= 10; ++xl)
-            picks += pickSeed(session, expected, {5.0, double(xl), 20.0}, window) ==
-                     PickOutcome::Picked;
+            picks +=
+                pickSeed(session, expected, {5.0, double(xl), 20.0}, window) == PickOutcome::Picked;
         QVERIFY(picks >= 2);
         const PickFeedback pressed = gesture.press(at(6, 20), false);
         QVERIFY(gesture.painting());
