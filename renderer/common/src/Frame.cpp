@@ -207,10 +207,32 @@ void metricPasses(std::vector<int64_t>& v, int w, int h, const std::vector<Occlu
         if (t.dy == 0)
             (t.dx < 0 ? fromLeft : fromRight) = t.cost, (t.dx < 0 ? haveLeft : haveRight) = true;
     // (Each entry independent across the row, so that the loop vectorises.)
+    // The three neighbours in the next row over (the only moves of a symmetric reach, and most
+    // of any other) in one loop; any longer move in a loop of its own. An absent neighbour takes
+    // a cost that never wins.
+    const int64_t never = Minimum ? 4 * kNoOcclusionMove : -4 * kNoOcclusionMove;
+    int64_t near[2][3] = {{never, never, never}, {never, never, never}};  // above, below
+    for (const OcclusionMove& t : take)
+        if ((t.dy == -1 || t.dy == 1) && t.dx >= -1 && t.dx <= 1) near[t.dy > 0][t.dx + 1] = t.cost;
     auto fromRow = [&](int y, bool above) {
         int64_t* row = v.data() + static_cast<std::size_t>(y) * w;
+        const int next = above ? y - 1 : y + 1;
+        if (next >= 0 && next < h) {
+            const int64_t* other = v.data() + static_cast<std::size_t>(next) * w;
+            const int64_t(&c)[3] = near[above ? 0 : 1];
+            if (w == 1) {
+                row[0] = better(row[0], other[0] + c[1]);
+            } else {
+                row[0] = better(row[0], better(other[0] + c[1], other[1] + c[2]));
+                for (int x = 1; x + 1 < w; ++x)
+                    row[x] = better(row[x], better(better(other[x - 1] + c[0], other[x] + c[1]),
+                                                   other[x + 1] + c[2]));
+                row[w - 1] = better(row[w - 1], better(other[w - 2] + c[0], other[w - 1] + c[1]));
+            }
+        }
         for (const OcclusionMove& t : take) {
             if (t.dy == 0 || (t.dy < 0) != above) continue;
+            if ((t.dy == -1 || t.dy == 1) && t.dx >= -1 && t.dx <= 1) continue;  // done above
             const int from = y + t.dy;
             if (from < 0 || from >= h) continue;
             const int64_t* other = v.data() + static_cast<std::size_t>(from) * w + t.dx;
