@@ -1,5 +1,6 @@
-// GPU benchmark (label bench; run on the device machine). At 1920×1080, Δt = 1 voxel, a camera
-// that sees the whole volume, on 512³ and 1024³ uint8 and 512³ float32 volumes:
+// GPU benchmark (label bench; run on the device machine). At 1920×1080 (and the product's DO
+// Δb = 1 at 3840×2160), Δt = 1 voxel, a camera that sees the whole volume, on 512³ and 1024³
+// uint8 and 512³ float32 volumes, and the product's rows alone on 1024³ float32 (4 GiB):
 //   - the ceiling: hardware trilinear fetches per second along exactly the renderer's rays (one
 //     fetch per step, nothing else), and device-to-device copy bandwidth;
 //   - the product renderer (CudaRenderer): EA, and DO with Δb ∈ {1, 2, 4} (one launch per
@@ -285,17 +286,24 @@ int main(int argc, char** argv) {
         const char* name;
         glm::ivec3 dims;
         bool u8;
+        bool productOnly = false;  // the product's rows only (no peers, no CPU frame)
     };
     std::vector<VolumeCase> cases = {{"512^3 uint8", {512, 512, 512}, true},
                                      {"1024^3 uint8", {1024, 1024, 1024}, true},
-                                     {"512^3 float32", {512, 512, 512}, false}};
+                                     {"512^3 float32", {512, 512, 512}, false},
+                                     {"1024^3 float32", {1024, 1024, 1024}, false, true}};
     if (quick) cases = {{"256^3 uint8", {256, 256, 256}, true}};
-    // --case NAME: only the volume case of that name (e.g. "1024^3 uint8"), for short runs.
-    if (argc > 2 && std::string(argv[1]) == "--case")
-        cases.erase(
-            std::remove_if(cases.begin(), cases.end(),
-                           [&](const VolumeCase& c) { return c.name != std::string(argv[2]); }),
-            cases.end());
+    // --case NAME[,NAME…]: only the volume cases of those names (e.g. "1024^3 uint8"), for short
+    // runs.
+    if (argc > 2 && std::string(argv[1]) == "--case") {
+        const std::string wanted = std::string(",") + argv[2] + ",";
+        cases.erase(std::remove_if(cases.begin(), cases.end(),
+                                   [&](const VolumeCase& c) {
+                                       return wanted.find(std::string(",") + c.name + ",") ==
+                                              std::string::npos;
+                                   }),
+                    cases.end());
+    }
     std::vector<Row> rows;
     CudaRenderer cuda;   // the product: graph rows with the product's settings
     PeerRenderer peers;  // every other row (SchedulePeers.h)
@@ -378,11 +386,12 @@ int main(int argc, char** argv) {
         bool peerSwitchesOff = false;  // ray summaries or the stencil off (peers only)
         auto timeCuda = [&](const char* variant, Shading shading, int interval,
                             PeerRenderer::Scheme scheme, int repeats,
-                            Quality quality = Quality::Final) {
+                            Quality quality = Quality::Final, int atWidth = ::width,
+                            int atHeight = ::height) {
             scene.params.quality = quality;
             // The 3D view renders at resolutionScale() of its size while the user drags.
-            const int width = static_cast<int>(::width * scene.params.resolutionScale()),
-                      height = static_cast<int>(::height * scene.params.resolutionScale());
+            const int width = static_cast<int>(atWidth * scene.params.resolutionScale()),
+                      height = static_cast<int>(atHeight * scene.params.resolutionScale());
             scene.params.shading = shading;
             scene.params.occlusionInterval = interval;
             // The product renderer has the graph schedule with ray summaries and the stencil on;
@@ -421,6 +430,14 @@ int main(int argc, char** argv) {
             const std::string name = "DO db=" + std::to_string(interval) + " (graph)";
             timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
                      PeerRenderer::Scheme::Graph, 7);
+        }
+        // A 4K monitor's frame (issue 45: ≤ 40 ms at Δb = 1 on an H100).
+        timeCuda("DO db=1 (graph, 3840x2160)", Shading::DirectionalOcclusion, 1,
+                 PeerRenderer::Scheme::Graph, 5, Quality::Final, 3840, 2160);
+        if (vc.productOnly) {
+            timeCuda("DO dragging: 960x540, 2dt, db=2 (graph)", Shading::DirectionalOcclusion, 1,
+                     PeerRenderer::Scheme::Graph, 7, Quality::Interactive);
+            continue;
         }
         for (int interval : {1, 2, 4}) {
             const std::string name = "DO db=" + std::to_string(interval) + " (persistent)";

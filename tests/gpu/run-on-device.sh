@@ -61,7 +61,7 @@ if [ "${1:-}" = --prebuilt ]; then
   fi
   echo "prebuilt from $(cat .gpu-prebuilt/commit)$( [ -s .gpu-prebuilt/uncommitted ] && echo ' plus uncommitted changes')"
   status=0
-  .gpu-prebuilt/gpu_bench --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1
+  .gpu-prebuilt/gpu_bench --case "1024^3 uint8,1024^3 float32" > "$out/gpu-bench.log" 2>&1 || status=1
   sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
   for t in $tests; do
     .gpu-prebuilt/$t > "$out/$t.log" 2>&1 || { status=1; echo "$t FAILED"; }
@@ -83,7 +83,7 @@ cmake -S renderer -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_A
 # still times every scheme and compares their frames with the graph scheme's).
 if [ "${1:-}" = --bench-only ]; then
   cmake --build "$build" -j "$(nproc)" --target gpu_bench > "$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
-  "$build/bin/gpu_bench" --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1
+  "$build/bin/gpu_bench" --case "1024^3 uint8,1024^3 float32" > "$out/gpu-bench.log" 2>&1
   status=$?
   sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
   exit $status
@@ -94,7 +94,7 @@ status=0
 # be cut short (the benchmark compares every scheme's frame with the graph scheme's too).
 if [ "${1:-}" = --bench-first ]; then
   shift
-  "$build/bin/gpu_bench" --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1
+  "$build/bin/gpu_bench" --case "1024^3 uint8,1024^3 float32" > "$out/gpu-bench.log" 2>&1 || status=1
   sed -n '/vs graph\|^floor\|^| volume/,$p' "$out/gpu-bench.log"
 fi
 ctest --test-dir "$build" -L gpu -LE bench --output-on-failure -V > "$out/gpu-tests.log" 2>&1 || status=1
@@ -102,7 +102,7 @@ grep -E "^[0-9]+: $results|Test +#|tests passed|tests failed" "$out/gpu-tests.lo
 case "${1:-}" in
   --no-bench) ;;
   --quick-bench) "$build/bin/gpu_bench" --quick > "$out/gpu-bench.log" 2>&1 || status=1 ;;
-  --goal-bench) "$build/bin/gpu_bench" --case "1024^3 uint8" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
+  --goal-bench) "$build/bin/gpu_bench" --case "1024^3 uint8,1024^3 float32" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
   --profile) ;;
   *) "$build/bin/gpu_bench" > "$out/gpu-bench.log" 2>&1 || status=1 ;;
 esac
