@@ -47,8 +47,8 @@ void count(const View& v) {
     const int tilesX = (w + 15) / 16, tilesY = (h + 7) / 8;
     double withSample = 0.0;
     const auto activity = tileActivityOnHost(f, 16, 8, &withSample);
-    // The product's windows follow the occlusion's reach per side; the batched peer's stay
-    // symmetric.
+    // The product's windows follow the occlusion's reach per side, and so do the batched peer's
+    // windows and margins.
     const auto windows = tileOcclusionWindows(activity, tilesX, tilesY, 16, 8, tapReachPerSide(f));
     double windowed = 0.0;
     for (int ty = 0; ty < tilesY; ++ty)
@@ -65,10 +65,11 @@ void count(const View& v) {
     const auto coarse = coarsenActivity(activity, tilesX, tilesY, BatchTiling::tileX / 16,
                                         BatchTiling::tileY / 8, coarseX, coarseY);
     const auto batchWindows = tileOcclusionWindows(coarse, coarseX, coarseY, BatchTiling::tileX,
-                                                   BatchTiling::tileY, reach);
-    const int levels = batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
+                                                   BatchTiling::tileY, tapReachPerSide(f));
+    const TapReach sides = tapReachPerSide(f);  // what the batches grow their tiles by
+    const int levels = batchLevels(sides, BatchTiling::maxMargin, BatchTiling::maxLevels);
     double batched = 0.0;
-    if (reach <= BatchTiling::maxMargin)
+    if (batchFits(sides, BatchTiling::maxMargin))
         for (int m0 = 0; m0 < f.intervals; m0 += levels) {
             const int n = std::min(levels, f.intervals - m0);
             for (int ty = 0; ty < coarseY; ++ty)
@@ -80,7 +81,7 @@ void count(const View& v) {
                                          std::min((tx + 1) * BatchTiling::tileX, w),
                                          std::min((ty + 1) * BatchTiling::tileY, h)};
                     for (int level = 0; level < n; ++level)
-                        batched += rectArea(growClipped(tile, (n - 1 - level) * reach, w, h));
+                        batched += rectArea(growByReads(tile, sides, n - 1 - level, w, h));
                 }
         }
     // The share of pixel-intervals whose taps all lie within one pixel, where the update is the

@@ -91,8 +91,9 @@ constexpr std::size_t kBatchSharedBytes = sizeof(float4) * BatchTiling::tileX * 
                                           2 * sizeof(float) * BatchTiling::windowPixels;
 
 __global__ void __launch_bounds__(BatchTiling::threads, 2)
-    batchKernel(int batch, int levels, int reach, RayBuffers rays, const float* __restrict__ from,
-                float* __restrict__ to, const int2* __restrict__ batchWindows,
+    batchKernel(int batch, int levels, TapReach sides, int reach, RayBuffers rays,
+                const float* __restrict__ from, float* __restrict__ to,
+                const int2* __restrict__ batchWindows,
                 const int2* __restrict__ batchRegionActivity) {
     extern __shared__ float4 s_batch[];
     const FrameConstants& f = c_frame.f;
@@ -116,7 +117,7 @@ __global__ void __launch_bounds__(BatchTiling::threads, 2)
     });
     const int2 region = batchRegionActivity[blockIdx.y * gridDim.x + blockIdx.x];
     const bool quiet = batchQuiet({region.x, region.y}, m0, count);
-    if (!occlusionBatch(f, team, DeviceRayOps{rays}, tile, m0, count, reach, quiet, from, to,
+    if (!occlusionBatch(f, team, DeviceRayOps{rays}, tile, m0, count, sides, reach, quiet, from, to,
                         window0, window1, accumulators))
         return;  // all ones, nothing sampled: the accumulators are unchanged
     // Same thread ↔ pixel mapping as the batch's last level: no barrier needed.
@@ -299,6 +300,10 @@ struct gpu::PeerRenderer::Impl : FrameResources {
     cudaGraphExec_t batchGraph = nullptr;
     int batchGraphWidth = 0, batchGraphHeight = 0, batchGraphBatches = 0, batchGraphLevels = 0,
         batchGraphReach = 0;
+    TapReach batchGraphSides{0, 0, 0, 0};
+    static bool sameSides(TapReach a, TapReach b) {
+        return a.right == b.right && a.left == b.left && a.down == b.down && a.up == b.up;
+    }
     bool batchSharedSet = false;
     int persistentBlocks = 0;
     int residentThreads = 0, residentSharedBytes = 0, residentBlocks = 0;
@@ -319,14 +324,15 @@ struct gpu::PeerRenderer::Impl : FrameResources {
                                             static_cast<int>(grid.y), BatchTiling::tileX / kBlockX,
                                             BatchTiling::tileY / kBlockY, coarseX, coarseY);
         batchWindowsHost = tileOcclusionWindows(coarse, coarseX, coarseY, BatchTiling::tileX,
-                                                BatchTiling::tileY, reach);
+                                                BatchTiling::tileY, tapReachPerSide(f));
         batchWindows.ensure(batchWindowsHost.size(), "cudaMalloc (batch windows)");
         PENUMBRA_CUDA(cudaMemcpyAsync(batchWindows.data, batchWindowsHost.data(),
                                       batchWindowsHost.size() * sizeof(int2),
                                       cudaMemcpyHostToDevice, stream));
         // And the activity of each batch tile's window (the tile grown by the batch's margin).
+        // (The largest side's reach on every side: a bound on the per-side growth.)
         const int margin =
-            reach * batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
+            reach * batchLevels(tapReachPerSide(f), BatchTiling::maxMargin, BatchTiling::maxLevels);
         batchRegionHost = grownTileActivity(
             hostActivity, static_cast<int>(grid.x), static_cast<int>(grid.y), kBlockX, kBlockY,
             BatchTiling::tileX, BatchTiling::tileY, margin, f.width, f.height);
@@ -475,8 +481,9 @@ struct gpu::PeerRenderer::Impl : FrameResources {
     // the interval graph). Returns false where the taps reach too far for the shared window.
     bool runBatched(const FrameConstants& f) {
         const int reach = tapReachPixels(f);
-        if (reach > BatchTiling::maxMargin) return false;
-        const int levels = batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
+        const TapReach sides = tapReachPerSide(f);  // the batches grow their tiles by these
+        if (!batchFits(sides, BatchTiling::maxMargin)) return false;
+        const int levels = batchLevels(sides, BatchTiling::maxMargin, BatchTiling::maxLevels);
         const int batches = (f.intervals + levels - 1) / levels;
         const int padded = (batches + 7) / 8 * 8;
         if (!batchSharedSet) {
@@ -486,7 +493,8 @@ struct gpu::PeerRenderer::Impl : FrameResources {
             batchSharedSet = true;
         }
         if (!batchGraph || batchGraphWidth != f.width || batchGraphHeight != f.height ||
-            batchGraphBatches != padded || batchGraphLevels != levels || batchGraphReach != reach) {
+            batchGraphBatches != padded || batchGraphLevels != levels || batchGraphReach != reach ||
+            !sameSides(batchGraphSides, sides)) {
             if (batchGraph) cudaGraphExecDestroy(batchGraph);
             batchGraph = nullptr;
             const dim3 grid((f.width + BatchTiling::tileX - 1) / BatchTiling::tileX,
@@ -498,7 +506,8 @@ struct gpu::PeerRenderer::Impl : FrameResources {
                 const float* from = b % 2 == 0 ? bufferA.data : bufferB.data;
                 float* to = b % 2 == 0 ? bufferB.data : bufferA.data;
                 batchKernel<<<grid, BatchTiling::threads, kBatchSharedBytes, stream>>>(
-                    b, levels, reach, rays, from, to, batchWindows.data, batchRegionActivity.data);
+                    b, levels, sides, reach, rays, from, to, batchWindows.data,
+                    batchRegionActivity.data);
             }
             PENUMBRA_CUDA(cudaStreamEndCapture(stream, &captured));
             const cudaError_t status = cudaGraphInstantiate(&batchGraph, captured, 0);
@@ -509,6 +518,7 @@ struct gpu::PeerRenderer::Impl : FrameResources {
             batchGraphBatches = padded;
             batchGraphLevels = levels;
             batchGraphReach = reach;
+            batchGraphSides = sides;
         }
         PENUMBRA_CUDA(cudaGraphLaunch(batchGraph, stream));
         // Batch b writes B when b is even, so the last one decides.

@@ -151,7 +151,7 @@ __global__ void occlusionOnlyIntervalKernel(int m, OcclusionOnlyOps ops,
 }
 
 __global__ void __launch_bounds__(BatchTiling::threads, 2)
-    occlusionOnlyBatchKernel(int batch, int levels, int reach, OcclusionOnlyOps ops,
+    occlusionOnlyBatchKernel(int batch, int levels, TapReach sides, int reach, OcclusionOnlyOps ops,
                              const float* __restrict__ from, float* __restrict__ to,
                              Float4* unusedAccumulators) {
     extern __shared__ float s_window[];
@@ -162,8 +162,9 @@ __global__ void __launch_bounds__(BatchTiling::threads, 2)
     const PixelRect tile{x0, y0, min(x0 + BatchTiling::tileX, f.width),
                          min(y0 + BatchTiling::tileY, f.height)};
     // Never "quiet": the floor is the work of every pixel in every interval.
-    occlusionBatch(f, BlockTeam{}, ops, tile, m0, min(levels, f.intervals - m0), reach, false, from,
-                   to, s_window, s_window + BatchTiling::windowPixels, unusedAccumulators);
+    occlusionBatch(f, BlockTeam{}, ops, tile, m0, min(levels, f.intervals - m0), sides, reach,
+                   false, from, to, s_window, s_window + BatchTiling::windowPixels,
+                   unusedAccumulators);
 }
 
 // ms per frame of the occlusion updates alone, for the frame `f` (copied to c_ceilingFrame).
@@ -222,14 +223,15 @@ OcclusionFloor occlusionFloor(const FrameConstants& f) {
                                                                     m % 2 ? a : b);
     });
     const int reach = tapReachPixels(f);
-    const int levels = batchLevels(reach, BatchTiling::maxMargin, BatchTiling::maxLevels);
+    const TapReach sides = tapReachPerSide(f);
+    const int levels = batchLevels(sides, BatchTiling::maxMargin, BatchTiling::maxLevels);
     const dim3 tiles((f.width + BatchTiling::tileX - 1) / BatchTiling::tileX,
                      (f.height + BatchTiling::tileY - 1) / BatchTiling::tileY);
-    out.batchedMs = reach > BatchTiling::maxMargin ? -1.0 : timeGraph([&] {
+    out.batchedMs = !batchFits(sides, BatchTiling::maxMargin) ? -1.0 : timeGraph([&] {
         const int batches = (f.intervals + levels - 1) / levels;
         for (int batch = 0; batch < batches; ++batch)
             occlusionOnlyBatchKernel<<<tiles, BatchTiling::threads, shared, stream>>>(
-                batch, levels, reach, ops, batch % 2 ? b : a, batch % 2 ? a : b, unused);
+                batch, levels, sides, reach, ops, batch % 2 ? b : a, batch % 2 ? a : b, unused);
     });
     cudaStreamDestroy(stream);
     cudaFree(a);

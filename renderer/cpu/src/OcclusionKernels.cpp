@@ -33,6 +33,71 @@ void RayStates::resize(std::size_t pixels) {
     atLeast(kHit, kNoHit);
 }
 
+namespace {
+
+// Floats in their order as integers (−0 and +0 both 0), and back.
+int32_t floatOrder(float s) {
+    int32_t bits;
+    std::memcpy(&bits, &s, 4);
+    return bits >= 0 ? bits : -(bits & 0x7fffffff);
+}
+float orderedFloat(int32_t key) {
+    const uint32_t bits =
+        key >= 0 ? static_cast<uint32_t>(key) : (static_cast<uint32_t>(-key) | 0x80000000u);
+    float s;
+    std::memcpy(&s, &bits, 4);
+    return s;
+}
+
+// One axis of tiltedTapPieces: taps t[j] (8), scales s with |s · t_j| ≤ reach + 1 for all j.
+TapPieces tapPieces(const float* t, int reach, std::ptrdiff_t unit) {
+    float largest = 0.0f;
+    for (int j = 0; j < kOcclusionTaps; ++j) largest = std::max(largest, std::fabs(t[j]));
+    TapPieces pieces;
+    if (!(largest > 0.0f) || !std::isfinite(largest)) return pieces;
+    const float limit = static_cast<float>(reach + 1) / largest;
+    auto floorOf = [&](int j, float s) { return std::floor(s * t[j]); };  // as tiltedTapsMean
+    const int32_t lowest = floatOrder(-limit), highest = floatOrder(limit);
+    std::vector<float> bounds{-limit, limit};
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        if (t[j] == 0.0f) continue;
+        // The floor is monotonic in s (rounding keeps the product's order): find, for each value
+        // it takes after the first, the first float that takes it, by bisection over the floats
+        // (exactly, underflow near s = 0 and taps of nearly zero included).
+        const bool rising = t[j] > 0.0f;
+        const float first = floorOf(j, -limit), last = floorOf(j, limit);
+        for (float value = rising ? first + 1 : first - 1; rising ? value <= last : value >= last;
+             value += rising ? 1.0f : -1.0f) {
+            int64_t below = lowest, at = highest;  // g(below) has not reached value, g(at) has
+            auto reached = [&](int64_t key) {
+                const float g = floorOf(j, orderedFloat(static_cast<int32_t>(key)));
+                return rising ? g >= value : g <= value;
+            };
+            while (at - below > 1) {
+                const int64_t middle = below + (at - below) / 2;
+                (reached(middle) ? at : below) = middle;
+            }
+            bounds.push_back(orderedFloat(static_cast<int32_t>(at)));
+        }
+    }
+    std::sort(bounds.begin(), bounds.end());
+    bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
+    pieces.start = bounds;
+    for (std::size_t i = 0; i + 1 < bounds.size(); ++i)
+        for (int j = 0; j < kOcclusionTaps; ++j) {
+            const float floor = floorOf(j, bounds[i]);
+            pieces.floors.push_back(floor);
+            pieces.offsets.push_back(static_cast<std::ptrdiff_t>(floor) * unit);
+        }
+    return pieces;
+}
+
+}  // namespace
+
+TiltedTapPieces tiltedTapPieces(const FrameConstants& f, int reach) {
+    return {tapPieces(f.tapX, reach, 1), tapPieces(f.tapY, reach, f.width)};
+}
+
 void transparentPairs(TableAccess& table) {
     table.clearFrom = 1, table.clearTo = 0;
     auto clear = [&](int e) { return table.entries[4 * e + 3] == 0.0f; };

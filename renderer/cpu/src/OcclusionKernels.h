@@ -195,6 +195,35 @@ struct UpdateExtents {
     PixelRange* written;
 };
 
+// The tilted light's taps beyond the shifted stencil read cell ⌊fl(s · tap_j)⌋ from the pixel on
+// each axis (RayMath's tiltedTapsMean), s the pixel's tap scale. Those floors change only at a
+// few values of s, so a frame's range of s falls into pieces in which all 8 are constant: a group
+// of 8 pixels whose scales lie in one piece reads each tap at one offset, and the vector code
+// takes the piece's floors instead of computing and comparing them lane by lane.
+struct TapPieces {
+    // Piece i: the floats s in [start[i], start[i + 1]), its floors floors[8i + j], and as
+    // offsets in the buffer (the floors themselves across, times the row length down).
+    std::vector<float> start, floors;
+    std::vector<std::ptrdiff_t> offsets;
+    // The piece that holds every float in [lo, hi] (trying `hint` first), or −1 (NaN: −1).
+    int find(float lo, float hi, int hint) const {
+        const int pieces = static_cast<int>(start.size()) - 1;
+        if (pieces < 1) return -1;
+        if (hint >= 0 && hint < pieces && start[hint] <= lo && hi < start[hint + 1]) return hint;
+        if (!(lo >= start.front() && hi < start.back())) return -1;
+        const int i =
+            static_cast<int>(std::upper_bound(start.begin(), start.end(), lo) - start.begin()) - 1;
+        return hi < start[i + 1] ? i : -1;
+    }
+};
+// Both axes' pieces for the frame's tap table, over the scales whose taps reach at most `reach`
+// pixels (tapReachPixels). The boundaries are the exact floats at which a floor changes, so a lane
+// in a piece has exactly the piece's floors.
+struct TiltedTapPieces {
+    TapPieces x, y;
+};
+TiltedTapPieces tiltedTapPieces(const FrameConstants& f, int reach);
+
 // The occlusion update between the two intervals of marchPairAvx2: row y of B_m (`current`, the
 // whole image) and of B_{m+1} (`next`), interval m's last step (the update's depth).
 struct PairUpdate {
@@ -204,6 +233,7 @@ struct PairUpdate {
     int y;
     float zStep;
     UpdateExtents extents;
+    const TiltedTapPieces* pieces = nullptr;  // the frame's, with a tilted light (else null)
 };
 
 // Intervals m (steps [kA, kB]) and m + 1 (steps [kA2, kB2]) of pixels [begin, begin + count)
@@ -225,6 +255,7 @@ uint64_t marchPairAvx2(const VolumeAccess& volume, const TableAccess& table, flo
 // Groups that UpdateExtents leaves out are written as ones.
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
                               int x0, int count, const float* z0, const float* zs, float zStep,
-                              const float* transmittance, const UpdateExtents& extents);
+                              const float* transmittance, const UpdateExtents& extents,
+                              const TiltedTapPieces* pieces);
 
 }  // namespace penumbra::render::cpu

@@ -24,7 +24,11 @@ struct OcclusionConstants {
     __m256 tapAxisX, tapAxisY, tapDiagonalX, tapDiagonalY, py;
     __m256 side[4], sideCross[4], corner[4], reachX, reachY, zero;  // the shifted stencil's
     __m256i width, lane;
-    OcclusionConstants(const FrameConstants& f, int y) {
+    // The tilted light's pieces (or null), and the pieces the last group took on each axis.
+    const TiltedTapPieces* pieces;
+    mutable int pieceX = -1, pieceY = -1;
+    OcclusionConstants(const FrameConstants& f, int y, const TiltedTapPieces* tapPieces)
+        : pieces(f.occlusionStencil == 2 ? tapPieces : nullptr) {
         row0Constant = _mm256_set1_ps(f.projRow0[0] + f.projRow0[1]);
         row1Constant = _mm256_set1_ps(f.projRow1[0] + f.projRow1[1]);
         row3Constant = _mm256_set1_ps(f.projRow3[0] + f.projRow3[1]);
@@ -53,6 +57,117 @@ struct OcclusionConstants {
 
 inline __m256 lerpOcclusion(__m256 a, __m256 b, __m256 t) {
     return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
+}
+
+// The sum of the 8 bilinear taps of pixels x … x + 7 (lanes xs) at positions x + s ⊗ tap_j, as
+// the 8-tap loop of interiorOcclusionUpdate() computes it.
+inline __m256 tapsSum(const FrameConstants& f, const OcclusionConstants& c, const float* current,
+                      __m256i xs, __m256 sx, __m256 sy) {
+    const __m256 px = _mm256_cvtepi32_ps(xs);
+    __m256 sum = _mm256_setzero_ps();
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const __m256 bx = _mm256_add_ps(px, _mm256_mul_ps(sx, _mm256_set1_ps(f.tapX[j])));
+        const __m256 by = _mm256_add_ps(c.py, _mm256_mul_ps(sy, _mm256_set1_ps(f.tapY[j])));
+        const __m256i ix = _mm256_cvttps_epi32(bx), iy = _mm256_cvttps_epi32(by);
+        const __m256 fx = _mm256_sub_ps(bx, _mm256_cvtepi32_ps(ix));
+        const __m256 fy = _mm256_sub_ps(by, _mm256_cvtepi32_ps(iy));
+        const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix);
+        // Where the 8 lanes' taps fall on 8 consecutive entries (as they mostly do: the tap
+        // offset changes slowly along a row), one load reads what the gather would.
+        const __m256i fromFirst = _mm256_sub_epi32(index, c.lane);
+        const bool consecutive =
+            _mm256_movemask_epi8(_mm256_cmpeq_epi32(
+                fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) == -1;
+        const float* row = current + _mm256_cvtsi256_si32(fromFirst);
+        auto at = [&](int offset) {
+            return consecutive ? _mm256_loadu_ps(row + offset)
+                               : _mm256_i32gather_ps(current + offset, index, 4);
+        };
+        const __m256 a = at(0);
+        __m256 value;
+        if (f.tapY[j] == 0.0f) {
+            value = lerpOcclusion(a, at(1), fx);
+        } else if (f.tapX[j] == 0.0f) {
+            value = lerpOcclusion(a, at(f.width), fy);
+        } else {
+            const __m256 top = lerpOcclusion(a, at(1), fx);
+            const __m256 bottom = lerpOcclusion(at(f.width), at(f.width + 1), fx);
+            value = lerpOcclusion(top, bottom, fy);
+        }
+        sum = _mm256_add_ps(sum, value);
+    }
+    return sum;
+}
+
+// The 8 lanes' minimum and maximum.
+inline float laneMin(__m256 v) {
+    __m128 m = _mm_min_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+    m = _mm_min_ps(m, _mm_movehl_ps(m, m));
+    return _mm_cvtss_f32(_mm_min_ss(m, _mm_shuffle_ps(m, m, 1)));
+}
+inline float laneMax(__m256 v) {
+    __m128 m = _mm_max_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+    m = _mm_max_ps(m, _mm_movehl_ps(m, m));
+    return _mm_cvtss_f32(_mm_max_ss(m, _mm_shuffle_ps(m, m, 1)));
+}
+
+// The sum of a tilted light's 8 taps of pixels x … x + 7 of row y (lanes xs), as tiltedTapsMean()
+// computes it: each tap from the cell ⌊o⌋ at its offset o = s ⊗ tap_j, with the fraction o − ⌊o⌋.
+// Where the lanes' scales lie in one of the frame's pieces (TiltedTapPieces), every lane has the
+// same floors, so each tap is read with plain loads at one offset; otherwise per lane.
+inline __m256 tiltedTapsSum(const FrameConstants& f, const OcclusionConstants& c,
+                            const float* current, int y, int x, __m256i xs, __m256 sx, __m256 sy) {
+    __m256 sum = _mm256_setzero_ps();
+    int pieceX = -1, pieceY = -1;
+    if (c.pieces) {
+        pieceX = c.pieceX = c.pieces->x.find(laneMin(sx), laneMax(sx), c.pieceX);
+        if (pieceX >= 0) pieceY = c.pieceY = c.pieces->y.find(laneMin(sy), laneMax(sy), c.pieceY);
+    }
+    // Every tap as a two-dimensional lookup (a zero component reads the next row or column with
+    // weight 0, which is the one-dimensional value exactly, as tiltedTapsMean() has it).
+    if (pieceX >= 0 && pieceY >= 0) {
+        const float* floorsX = &c.pieces->x.floors[8 * pieceX];
+        const float* floorsY = &c.pieces->y.floors[8 * pieceY];
+        const std::ptrdiff_t* offsetsX = &c.pieces->x.offsets[8 * pieceX];
+        const std::ptrdiff_t* offsetsY = &c.pieces->y.offsets[8 * pieceY];
+        const float* here = current + static_cast<std::ptrdiff_t>(y) * f.width + x;
+#pragma GCC unroll 8
+        for (int j = 0; j < kOcclusionTaps; ++j) {
+            const __m256 fx = _mm256_sub_ps(_mm256_mul_ps(sx, _mm256_set1_ps(f.tapX[j])),
+                                            _mm256_set1_ps(floorsX[j]));
+            const __m256 fy = _mm256_sub_ps(_mm256_mul_ps(sy, _mm256_set1_ps(f.tapY[j])),
+                                            _mm256_set1_ps(floorsY[j]));
+            const float* at = here + offsetsY[j] + offsetsX[j];
+            const __m256 top = lerpOcclusion(_mm256_loadu_ps(at), _mm256_loadu_ps(at + 1), fx);
+            const __m256 bottom =
+                lerpOcclusion(_mm256_loadu_ps(at + f.width), _mm256_loadu_ps(at + f.width + 1), fx);
+            sum = _mm256_add_ps(sum, lerpOcclusion(top, bottom, fy));
+        }
+        return sum;
+    }
+    const __m256i rowIndex = _mm256_set1_epi32(y);
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const __m256 ox = _mm256_mul_ps(sx, _mm256_set1_ps(f.tapX[j]));
+        const __m256 oy = _mm256_mul_ps(sy, _mm256_set1_ps(f.tapY[j]));
+        const __m256 floorX = _mm256_floor_ps(ox), floorY = _mm256_floor_ps(oy);
+        const __m256 fx = _mm256_sub_ps(ox, floorX), fy = _mm256_sub_ps(oy, floorY);
+        const __m256i ix = _mm256_add_epi32(xs, _mm256_cvttps_epi32(floorX));
+        const __m256i iy = _mm256_add_epi32(rowIndex, _mm256_cvttps_epi32(floorY));
+        const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix);
+        const __m256i fromFirst = _mm256_sub_epi32(index, c.lane);
+        const bool consecutive =
+            _mm256_movemask_epi8(_mm256_cmpeq_epi32(
+                fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) == -1;
+        const float* row = current + _mm256_cvtsi256_si32(fromFirst);
+        auto at = [&](int offset) {
+            return consecutive ? _mm256_loadu_ps(row + offset)
+                               : _mm256_i32gather_ps(current + offset, index, 4);
+        };
+        const __m256 top = lerpOcclusion(at(0), at(1), fx);
+        const __m256 bottom = lerpOcclusion(at(f.width), at(f.width + 1), fx);
+        sum = _mm256_add_ps(sum, lerpOcclusion(top, bottom, fy));
+    }
+    return sum;
 }
 
 // occlusionUpdate() of pixels x … x + 7 of row c.py, whose taps lie strictly inside the buffer,
@@ -144,39 +259,11 @@ inline __m256 interiorOcclusionGroup(const FrameConstants& f, const OcclusionCon
         }
     }
     const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), c.lane);
-    const __m256 px = _mm256_cvtepi32_ps(xs);
     __m256 sum = _mm256_setzero_ps();
-    for (int j = 0; j < kOcclusionTaps; ++j) {
-        const __m256 bx = _mm256_add_ps(px, _mm256_mul_ps(sx, _mm256_set1_ps(f.tapX[j])));
-        const __m256 by = _mm256_add_ps(c.py, _mm256_mul_ps(sy, _mm256_set1_ps(f.tapY[j])));
-        const __m256i ix = _mm256_cvttps_epi32(bx), iy = _mm256_cvttps_epi32(by);
-        const __m256 fx = _mm256_sub_ps(bx, _mm256_cvtepi32_ps(ix));
-        const __m256 fy = _mm256_sub_ps(by, _mm256_cvtepi32_ps(iy));
-        const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix);
-        // Where the 8 lanes' taps fall on 8 consecutive entries (as they mostly do: the tap
-        // offset changes slowly along a row), one load reads what the gather would.
-        const __m256i fromFirst = _mm256_sub_epi32(index, c.lane);
-        const bool consecutive =
-            _mm256_movemask_epi8(_mm256_cmpeq_epi32(
-                fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) == -1;
-        const float* row = current + _mm256_cvtsi256_si32(fromFirst);
-        auto at = [&](int offset) {
-            return consecutive ? _mm256_loadu_ps(row + offset)
-                               : _mm256_i32gather_ps(current + offset, index, 4);
-        };
-        const __m256 a = at(0);
-        __m256 value;
-        if (f.tapY[j] == 0.0f) {
-            value = lerpOcclusion(a, at(1), fx);
-        } else if (f.tapX[j] == 0.0f) {
-            value = lerpOcclusion(a, at(f.width), fy);
-        } else {
-            const __m256 top = lerpOcclusion(a, at(1), fx);
-            const __m256 bottom = lerpOcclusion(at(f.width), at(f.width + 1), fx);
-            value = lerpOcclusion(top, bottom, fy);
-        }
-        sum = _mm256_add_ps(sum, value);
-    }
+    if (f.occlusionStencil == 2)
+        sum = tiltedTapsSum(f, c, current, y, x, xs, sx, sy);
+    else
+        sum = tapsSum(f, c, current, xs, sx, sy);
     __m256 result = _mm256_mul_ps(_mm256_mul_ps(sum, c.eighth), t);
     if (stencilLanes) {
         const __m256i laneBit = _mm256_sllv_epi32(_mm256_set1_epi32(1), c.lane);
@@ -208,8 +295,9 @@ inline void noteWritten(const UpdateExtents& e, int x, __m256 value, __m256 one,
 
 void interiorOcclusionRowAvx2(const FrameConstants& f, const float* current, float* next, int y,
                               int x0, int count, const float* z0, const float* zs, float zStep,
-                              const float* transmittance, const UpdateExtents& extents) {
-    const OcclusionConstants c(f, y);
+                              const float* transmittance, const UpdateExtents& extents,
+                              const TiltedTapPieces* pieces) {
+    const OcclusionConstants c(f, y, pieces);
     const __m256 step = _mm256_set1_ps(zStep);
     for (int group = 0; group < count; group += 8) {
         const __m256 t = _mm256_loadu_ps(transmittance + group);
@@ -1090,7 +1178,7 @@ uint64_t marchPairRange(const MarchContext<Voxel>& c, const Sampler& sampler, Ra
                         const PairUpdate& p, int x0, float* transmittanceOut) {
     const __m256i kAv = _mm256_set1_epi32(kA), kBv = _mm256_set1_epi32(kB),
                   kA2v = _mm256_set1_epi32(kA2), kB2v = _mm256_set1_epi32(kB2);
-    const OcclusionConstants oc(*p.frame, p.y);
+    const OcclusionConstants oc(*p.frame, p.y, p.pieces);
     const __m256 zStep = _mm256_set1_ps(p.zStep);
     uint64_t samples = 0;
     int group = 0;

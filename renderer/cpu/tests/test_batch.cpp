@@ -32,11 +32,15 @@ struct BatchPlan {
     bool forgetBetweenBatches = false;  // a deliberate bug: every batch starts from B ≡ 1
     bool raySummaries = true;  // pixel-intervals outside the ray's activity skip its set-up
     int haloShortfall = 0;     // a deliberate bug: the halo this many pixels narrower per interval
+    bool symmetric = false;    // the largest side's reach on every side (as before the per-side)
+    bool swapSides = false;    // a deliberate bug: each side's reach on the opposite side
 };
 
 struct Replay {
     Image image;
     int batchesRun = 0, batchesSkipped = 0, batchesAllOnes = 0, levels = 0;
+    double windowPixels = 0;   // the grown tiles' pixels over the batches run
+    double tileIntervals = 0;  // and the intervals of those batches
 };
 
 // The device pipeline, serially: activity per fine tile, coarsened to the batch tiles, their
@@ -53,11 +57,19 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
                                         plan.factorY, tilesX, tilesY);
     const int tileWidth = plan.fineX * plan.factorX, tileHeight = plan.fineY * plan.factorY;
     const int reach = tapReachPixels(f);
-    const auto windows = tileOcclusionWindows(coarse, tilesX, tilesY, tileWidth, tileHeight, reach);
-    const int haloReach = reach - plan.haloShortfall;  // what the batches grow their tiles by
+    const auto windows =
+        plan.symmetric ? tileOcclusionWindows(coarse, tilesX, tilesY, tileWidth, tileHeight, reach)
+                       : tileOcclusionWindows(coarse, tilesX, tilesY, tileWidth, tileHeight,
+                                              tapReachPerSide(f));
+    // What the batches grow their tiles by, per side.
+    const TapReach reachPerSide = plan.symmetric ? TapReach::symmetric(reach) : tapReachPerSide(f);
+    TapReach sides = reachPerSide;
+    if (plan.swapSides) sides = {sides.left, sides.right, sides.up, sides.down};
+    for (int* side : {&sides.right, &sides.left, &sides.down, &sides.up})
+        *side = std::max(0, *side - plan.haloShortfall);
 
     Replay out;
-    out.levels = batchLevels(reach, plan.maxMargin, plan.maxLevels);
+    out.levels = batchLevels(reachPerSide, plan.maxMargin, plan.maxLevels);
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
     std::vector<float> a(pixels, 1.0f), b(pixels, 1.0f);
     std::vector<Float4> accumulators(pixels, Float4{0.0f, 0.0f, 0.0f, 0.0f});
@@ -105,9 +117,11 @@ Replay replayBatched(const Scene& scene, int width, int height, const BatchPlan&
                     plan.quietBatches &&
                     batchQuiet(regionActivity[static_cast<std::size_t>(ty) * tilesX + tx], m0,
                                count);
-                out.batchesAllOnes += !occlusionBatch(f, SerialTeam{}, ops, tile, m0, count,
-                                                      haloReach, quiet, from.data(), to.data(),
-                                                      window0, window1, tileAccumulators.data());
+                out.windowPixels += rectArea(growByReads(tile, sides, count, width, height));
+                out.tileIntervals += count;
+                out.batchesAllOnes += !occlusionBatch(f, SerialTeam{}, ops, tile, m0, count, sides,
+                                                      reach, quiet, from.data(), to.data(), window0,
+                                                      window1, tileAccumulators.data());
                 for (int i = 0; i < rectArea(tile); ++i)
                     accumulators[static_cast<std::size_t>(tile.y0 + i / w) * width + tile.x0 +
                                  i % w] = tileAccumulators[static_cast<std::size_t>(i)];
@@ -141,10 +155,62 @@ TEST(BatchedSchedule, MarginPixelsCoverOuterMinusInnerOnce) {
 }
 
 TEST(BatchedSchedule, LevelsKeepTheMarginWithinItsBound) {
-    EXPECT_EQ(batchLevels(1, 8, 8), 8);
-    EXPECT_EQ(batchLevels(3, 8, 8), 2);  // 2 · 3 = 6 ≤ 8 < 3 · 3
-    EXPECT_EQ(batchLevels(8, 8, 8), 1);
-    EXPECT_EQ(batchLevels(1, 8, 4), 4);
+    EXPECT_EQ(batchLevels(TapReach::symmetric(1), 8, 8), 8);
+    EXPECT_EQ(batchLevels(TapReach::symmetric(3), 8, 8), 2);  // 2 · 3 = 6 ≤ 8 < 3 · 3
+    EXPECT_EQ(batchLevels(TapReach::symmetric(8), 8, 8), 1);
+    EXPECT_EQ(batchLevels(TapReach::symmetric(1), 8, 4), 4);
+    // A tilted light's reach (4 right and down, 1 left and up): the levels of its largest side.
+    EXPECT_EQ(batchLevels({4, 1, 4, 1}, 8, 8), 2);
+    EXPECT_EQ(batchLevels({1, 0, 1, 3}, 8, 8), 2);
+    EXPECT_TRUE(batchFits({9, 7, 1, 1}, 8));
+    EXPECT_FALSE(batchFits({9, 8, 1, 1}, 8));
+    // growByReads: a pixel reads reach.right to its left, reach.left to its right.
+    const PixelRect grown = growByReads({10, 10, 20, 20}, {4, 1, 3, 2}, 2, 100, 100);
+    EXPECT_EQ(grown.x0, 2);
+    EXPECT_EQ(grown.x1, 22);
+    EXPECT_EQ(grown.y0, 4);
+    EXPECT_EQ(grown.y1, 24);
+}
+
+// The batches grow their tiles by the reach on each side: under the tilted light the grown tiles
+// hold fewer pixels than with the largest side's reach everywhere, the image is the CPU
+// renderer's bit for bit either way, and growing each side by the opposite side's reach is
+// caught.
+TEST(BatchedSchedule, MarginsPerSideFollowTheLight) {
+    Fixture fx;
+    int tiltedViews = 0;
+    for (const ReplayView& c : kReplayViews) {
+        if (!c.tilted) continue;
+        applyView(fx, c);
+        const int width = 131, height = 97;
+        const Image reference = cpuImage(fx.scene, width, height);
+        const FrameConstants f = prepareFrame(fx.scene, width, height).constants;
+        const TapReach sides = tapReachPerSide(f);
+        ASSERT_TRUE(sides.right != sides.left || sides.down != sides.up)
+            << "az " << c.azimuth << ": the view's reach is symmetric";
+        BatchPlan perSide, symmetric, swapped;
+        perSide.skipping = symmetric.skipping = swapped.skipping = false;  // every batch runs
+        symmetric.symmetric = true;
+        swapped.swapSides = true;
+        const Replay a = replayBatched(fx.scene, width, height, perSide);
+        const Replay b = replayBatched(fx.scene, width, height, symmetric);
+        EXPECT_EQ(differingPixels(a.image, reference), 0u) << "az " << c.azimuth;
+        EXPECT_EQ(differingPixels(b.image, reference), 0u) << "az " << c.azimuth;
+        // The grown tile's pixels per interval of a batch: what each interval reads.
+        const double perSidePixels = a.windowPixels / a.tileIntervals,
+                     symmetricPixels = b.windowPixels / b.tileIntervals;
+        EXPECT_LT(perSidePixels, 0.9 * symmetricPixels) << "az " << c.azimuth;
+        EXPECT_GT(differingPixels(replayBatched(fx.scene, width, height, swapped).image, reference),
+                  0u)
+            << "az " << c.azimuth;
+        std::printf(
+            "tilted view az %.0f db %d: reach %d, %d, %d, %d; levels %d (symmetric %d); "
+            "grown tile %.0f pixels per interval of a batch (symmetric %.0f)\n",
+            c.azimuth, c.interval, sides.right, sides.left, sides.down, sides.up, a.levels,
+            b.levels, perSidePixels, symmetricPixels);
+        ++tiltedViews;
+    }
+    EXPECT_GE(tiltedViews, 2);
 }
 
 TEST(BatchedSchedule, ReplayGivesTheCpuImageBitForBit) {

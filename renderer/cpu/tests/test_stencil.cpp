@@ -138,10 +138,11 @@ TEST(OcclusionStencil, TheShiftedStencilIsTheMeanOfTheTiltedTaps) {
     // ~25 roundings of at most 2^-24 relative each (weights of ~8 operations, 17 products and
     // sums of values and differences ≤ 1): within the headlight's 1.5e-6. A weight that takes a
     // tap to the wrong side is off by ~1e-2.
+    // The 8 lookups beyond the stencil read each tap from its offset's floor and fraction
+    // (tiltedTapsMean), so they are held to the same bound: reading it at x + offset instead, as
+    // the headlight's taps do, rounds the position to the ulp of x (up to 2^-19 at x = 36), which
+    // times the buffer's slope exceeds it.
     const double tolerance = 1.5e-6;
-    // The 8 lookups round each tap's position x + offset to a float as well: up to half an ulp
-    // of 36 (2^-19), times the buffer's steepest slope (< 1 per pixel).
-    const double tapTolerance = tolerance + std::ldexp(1.0, -19);
     int stencilPixels = 0, tapPixels = 0;
     for (const glm::vec3& light : kTiltedLights)
         for (float radius : {0.0f, 0.3f, 0.9f}) {
@@ -159,7 +160,7 @@ TEST(OcclusionStencil, TheShiftedStencilIsTheMeanOfTheTiltedTaps) {
                         const double error =
                             std::fabs(occlusionUpdate(f, buffer.data(), x, y, zEye, 1.0f) -
                                       meanOfTaps(buffer, width, height, f, x, y, sx, sy));
-                        ASSERT_LE(error, stencil ? tolerance : tapTolerance)
+                        ASSERT_LE(error, tolerance)
                             << "stencil " << stencil << " light " << light.x << "," << light.y
                             << " radius " << radius << " z " << zEye << " pixel " << x << "," << y;
                         if (stencil && interiorPixel(f, 1, x, y)) {
@@ -254,22 +255,145 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
         ASSERT_GT(stencilLanes, 8);
         ASSERT_LT(stencilLanes, count - 8);
         ASSERT_GE(mixedGroups, 1);
-        for (int stencil : {kind, 0}) {
-            f.occlusionStencil = stencil;
-            cpu::PixelRange written;
-            // Every input within reach may differ from 1: every group is computed.
-            cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(),
-                                          zs.data(), zStep, transmittance.data(),
-                                          {{0, width - 1}, &written});
-            for (int i = 0; i < count; ++i)
-                ASSERT_EQ(next[x0 + i],
-                          interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x0 + i, y,
-                                                  zEye[i], transmittance[i]))
-                    << "lane " << i << ", stencil " << stencil;
-            EXPECT_EQ(written.from, x0) << "stencil " << stencil;
-            EXPECT_EQ(written.to, x0 + count - 1) << "stencil " << stencil;
-        }
+        const cpu::TiltedTapPieces pieces = cpu::tiltedTapPieces(f, static_cast<int>(reach));
+        for (int stencil : {kind, 0})
+            for (const cpu::TiltedTapPieces* tapPieces :
+                 {&pieces, (const cpu::TiltedTapPieces*)0}) {
+                f.occlusionStencil = stencil;
+                cpu::PixelRange written;
+                // Every input within reach may differ from 1: every group is computed.
+                cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count,
+                                              z0.data(), zs.data(), zStep, transmittance.data(),
+                                              {{0, width - 1}, &written}, tapPieces);
+                for (int i = 0; i < count; ++i)
+                    ASSERT_EQ(next[x0 + i],
+                              interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x0 + i,
+                                                      y, zEye[i], transmittance[i]))
+                        << "lane " << i << ", stencil " << stencil << ", pieces " << !!tapPieces;
+                EXPECT_EQ(written.from, x0) << "stencil " << stencil;
+                EXPECT_EQ(written.to, x0 + count - 1) << "stencil " << stencil;
+            }
     }
+}
+
+// A tilted light's taps on a row as the renderer sees it: depths that change by a fraction of a
+// percent from pixel to pixel, so that most groups of 8 lie in one of the frame's pieces
+// (TiltedTapPieces) and take its floors, and a few straddle a boundary. The vector row gives the
+// scalar code's bits either way, and with the pieces or without them.
+TEST(OcclusionStencil, TiltedVectorRowInPiecesIsBitIdenticalToScalar) {
+    if (!cpu::haveAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+    VectorRow row;
+    const int x0 = row.x0, count = row.count, y = row.y, width = row.width;
+    FrameConstants& f = row.f;
+    const std::vector<float>& buffer = row.buffer;
+    const float zStep = 37.0f;
+    int groupsInOnePiece = 0, groupsAcross = 0;
+    for (const glm::vec3& light : kTiltedLights)
+        for (float radius : {0.3f, 0.9f}) {
+            tiltedOcclusionTapOffsets(radius, 0.2f, light, f.tapX, f.tapY);
+            shiftedStencilSums(f);
+            f.occlusionStencil = 2;
+            float sx1, sy1;
+            tapScale(f, -1.0f, sx1, sy1);
+            float tapAtOne = 0.0f;
+            for (int j = 0; j < kOcclusionTaps; ++j)
+                tapAtOne =
+                    std::max({tapAtOne, std::fabs(sx1 * f.tapX[j]), std::fabs(sy1 * f.tapY[j])});
+            const cpu::TiltedTapPieces pieces = cpu::tiltedTapPieces(f, 7);
+            // The largest tap from 1.1 to 6.6 pixels over 12 rows, 0.05 % more per pixel.
+            for (int sweep = 0; sweep < 12; ++sweep) {
+                std::vector<float> zEye(count), z0(count), zs(count, -0.001f),
+                    transmittance(count, 0.9f), next(width, -1.0f);
+                for (int i = 0; i < count; ++i) {
+                    const float largest =
+                        1.1f * std::pow(6.0f, sweep / 11.0f) * (1.0f + 0.0005f * i);
+                    zEye[i] = -tapAtOne / largest;
+                    z0[i] = zEye[i] - zs[i] * zStep;
+                    zEye[i] = z0[i] + zs[i] * zStep;  // as the renderer computes it
+                }
+                for (int g = 0; g < count; g += 8) {
+                    float lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+                    for (int i = g; i < g + 8; ++i) {
+                        float sx, sy;
+                        tapScale(f, zEye[i], sx, sy);
+                        lo[0] = std::min(lo[0], sx), hi[0] = std::max(hi[0], sx);
+                        lo[1] = std::min(lo[1], sy), hi[1] = std::max(hi[1], sy);
+                    }
+                    const bool inOne = pieces.x.find(lo[0], hi[0], -1) >= 0 &&
+                                       pieces.y.find(lo[1], hi[1], -1) >= 0;
+                    groupsInOnePiece += inOne;
+                    groupsAcross += !inOne;
+                }
+                for (const cpu::TiltedTapPieces* tapPieces :
+                     {&pieces, (const cpu::TiltedTapPieces*)0}) {
+                    cpu::PixelRange written;
+                    cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count,
+                                                  z0.data(), zs.data(), zStep, transmittance.data(),
+                                                  {{0, width - 1}, &written}, tapPieces);
+                    for (int i = 0; i < count; ++i)
+                        ASSERT_EQ(next[x0 + i],
+                                  interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width},
+                                                          x0 + i, y, zEye[i], transmittance[i]))
+                            << "lane " << i << ", sweep " << sweep << ", pieces " << !!tapPieces;
+                }
+            }
+        }
+    EXPECT_GT(groupsInOnePiece, 5 * groupsAcross);
+    EXPECT_GT(groupsAcross, 0);
+}
+
+// The pieces hold exactly the floors the scalar code computes, at and next to every boundary
+// (the floats at which some tap's floor changes) and at random scales in between.
+TEST(OcclusionStencil, TapPiecesHoldTheScalarFloors) {
+    FrameConstants f{};
+    f.width = 37;
+    int boundaries = 0;
+    for (const glm::vec3& light : kTiltedLights)
+        for (float radius : {0.3f, 0.9f}) {
+            tiltedOcclusionTapOffsets(radius, 0.6f, light, f.tapX, f.tapY);
+            const cpu::TiltedTapPieces pieces = cpu::tiltedTapPieces(f, 5);
+            for (int axis = 0; axis < 2; ++axis) {
+                const cpu::TapPieces& p = axis == 0 ? pieces.x : pieces.y;
+                const float* taps = axis == 0 ? f.tapX : f.tapY;
+                const std::ptrdiff_t unit = axis == 0 ? 1 : f.width;  // across, or rows down
+                ASSERT_GE(p.start.size(), 2u);
+                ASSERT_EQ(p.floors.size(), 8 * (p.start.size() - 1));
+                auto check = [&](float s) {
+                    const int i = p.find(s, s, -1);
+                    if (i < 0) {
+                        ASSERT_TRUE(s < p.start.front() || s >= p.start.back()) << s;
+                        return;
+                    }
+                    for (int j = 0; j < kOcclusionTaps; ++j) {
+                        ASSERT_EQ(p.floors[8 * i + j], std::floor(s * taps[j]))
+                            << "s " << s << " tap " << j;
+                        ASSERT_EQ(p.offsets[8 * i + j],
+                                  static_cast<std::ptrdiff_t>(std::floor(s * taps[j])) * unit);
+                    }
+                };
+                for (float b : p.start) {
+                    ++boundaries;
+                    float s = b;
+                    for (int u = 0; u < 3; ++u) s = std::nextafter(s, -INFINITY);
+                    for (int u = 0; u < 7; ++u, s = std::nextafter(s, INFINITY)) check(s);
+                }
+                uint32_t state = 7u;
+                for (int k = 0; k < 20000; ++k) {
+                    state = state * 1664525u + 1013904223u;
+                    const float u = static_cast<float>(state >> 8) / static_cast<float>(1u << 24);
+                    check(p.start.front() + u * (p.start.back() - p.start.front()));
+                }
+                // Every taps' reach up to 5 pixels is covered, on both signs of the scale.
+                float largest = 0.0f;
+                for (int j = 0; j < kOcclusionTaps; ++j)
+                    largest = std::max(largest, std::fabs(taps[j]));
+                EXPECT_LE(p.start.front() * largest, -5.0f);
+                EXPECT_GE(p.start.back() * largest, 5.0f);
+                // A range across a boundary is in no piece.
+                EXPECT_EQ(p.find(std::nextafter(p.start[1], -INFINITY), p.start[1], -1), -1);
+            }
+        }
+    EXPECT_GT(boundaries, 100);
 }
 
 // UpdateExtents: a group outside the input extent whose transmittance is 1 in every lane is
@@ -289,7 +413,7 @@ TEST(OcclusionStencil, VectorRowLeavesOutTheGroupsOutsideTheExtents) {
     std::vector<float> next(width, -1.0f);
     cpu::PixelRange written;
     cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(), zs.data(),
-                                  zStep, transmittance.data(), {inputs, &written});
+                                  zStep, transmittance.data(), {inputs, &written}, nullptr);
     for (int i = 0; i < count; ++i) {
         const int x = x0 + i;
         const bool computed = (x >= 24 && x <= 31) || (x >= 48 && x <= 55);
@@ -310,7 +434,8 @@ TEST(OcclusionStencil, VectorRowLeavesOutTheGroupsOutsideTheExtents) {
         std::fill(next.begin(), next.end(), -1.0f);
         written = {};
         cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count, z0.data(),
-                                      zs.data(), zStep, transmittance.data(), {touching, &written});
+                                      zs.data(), zStep, transmittance.data(), {touching, &written},
+                                      nullptr);
         EXPECT_EQ(written.from, touching.from == 31 ? 24 : 8);
         EXPECT_EQ(written.to, touching.from == 31 ? 47 : 31);
     }

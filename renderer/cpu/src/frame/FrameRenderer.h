@@ -145,6 +145,8 @@ class FrameRenderer {
                         f_.tfOffset};
         cpu::transparentPairs(tableAccess_);
         if (volumeAccess_.blocked) findClearBlocks(*blocked);
+        if (vectorised_ && f_.occlusionStencil == 2)
+            tapPieces_ = cpu::tiltedTapPieces(f_, render::tapReachPixels(f_));
     }
 
     uint64_t run();
@@ -404,7 +406,8 @@ class FrameRenderer {
                                      bufferM1,
                                      y,
                                      static_cast<float>(intervalLastStep(f_, m)),
-                                     updateExtents(m, y)};
+                                     updateExtents(m, y),
+                                     &tapPieces_};
         auto oneVisit = [&](int from, int to) {
             if (from < to)
                 samples += cpu::marchPairAvx2<Voxel>(
@@ -555,15 +558,16 @@ class FrameRenderer {
             if (groupsEnd > x) {
                 cpu::interiorOcclusionRowAvx2(
                     f_, current, next, y, x, groupsEnd - x, rays_.z0.data() + rowStart + x,
-                    rays_.zs.data() + rowStart + x, zStep, transmittance + x, extents);
+                    rays_.zs.data() + rowStart + x, zStep, transmittance + x, extents, &tapPieces_);
                 // The last few pixels as one more group ending at vectorEnd, overlapping the
                 // previous one (whose pixels it computes again, from the same inputs, to the
                 // same values) rather than one by one in scalar code.
                 if (groupsEnd < vectorEnd) {
                     const int last = vectorEnd - 8;
-                    cpu::interiorOcclusionRowAvx2(
-                        f_, current, next, y, last, 8, rays_.z0.data() + rowStart + last,
-                        rays_.zs.data() + rowStart + last, zStep, transmittance + last, extents);
+                    cpu::interiorOcclusionRowAvx2(f_, current, next, y, last, 8,
+                                                  rays_.z0.data() + rowStart + last,
+                                                  rays_.zs.data() + rowStart + last, zStep,
+                                                  transmittance + last, extents, &tapPieces_);
                 }
                 x = vectorEnd;
             }
@@ -632,6 +636,7 @@ class FrameRenderer {
     const cpu::BlockedVolume* clearBlocked_ = nullptr;  // with storage_.clearBlocks, if any
     int reach_ = 1;
     render::TapReach reachPerSide_{1, 1, 1, 1};  // the windows' (tapReachPerSide)
+    cpu::TiltedTapPieces tapPieces_;             // a tilted light's (vector code only)
     render::OcclusionMetric metric_{};
     int intervalsRun_ = 0;
     std::atomic<bool> wasCancelled_{false};

@@ -5,12 +5,13 @@
 // renderer.
 //
 // A batch runs L consecutive intervals m0 … m0 + L − 1 of one tile T without any barrier between
-// tiles. B_{m+1}(p) reads B_m only within R pixels of p (R = tapReachPixels, Chebyshev, bilinear
-// footprint and edge clamping included), so B_{m0+L} on T follows from B_{m0} on T grown by L·R:
-// the tile loads that window, computes level h + 1 on T grown by (L − 1 − h)·R from level h, and
-// writes back only T. Every value is computed by the same per-pixel code as in the one-interval-
-// per-launch schedule, so the image is the same bit for bit; the pixels of the margin only march
-// their rays for their transmittance (their colour belongs to the tile that owns them).
+// tiles. B_{m+1}(p) reads B_m only within the taps' reach of p (tapReachPerSide on each side,
+// bilinear footprint and edge clamping included), so B_{m0+L} on T follows from B_{m0} on T grown
+// by L times that reach on each side: the tile loads that window, computes level h + 1 on T grown
+// by (L − 1 − h) reaches from level h, and writes back only T. Every value is computed by the same
+// per-pixel code as in the one-interval- per-launch schedule, so the image is the same bit for bit;
+// the pixels of the margin only march their rays for their transmittance (their colour belongs to
+// the tile that owns them).
 #include <vector>
 
 #include "penumbra/render/RayMath.h"
@@ -145,6 +146,16 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE PixelRect growClipped(PixelRect r, int by, int 
     return {maxi(r.x0 - by, 0), maxi(r.y0 - by, 0), mini(r.x1 + by, w), mini(r.y1 + by, h)};
 }
 
+// r grown by what n intervals of occlusion updates read beyond it, clipped to the w × h image: a
+// pixel reads the cells up to reach.right to its left and reach.left to its right, reach.down
+// above it and reach.up below it (TapReach counts the sides occlusion travels to, so a tilted
+// light's batch grows its tile far only on the side its taps lie).
+PENUMBRA_HD PENUMBRA_FORCEINLINE PixelRect growByReads(PixelRect r, TapReach reach, int n, int w,
+                                                       int h) {
+    return {maxi(r.x0 - n * reach.right, 0), maxi(r.y0 - n * reach.down, 0),
+            mini(r.x1 + n * reach.left, w), mini(r.y1 + n * reach.up, h)};
+}
+
 // Pixel i of `outer` minus `inner` (inner ⊆ outer, both non-empty): the rows above inner, the
 // rows below it, then the left and right parts of the rows beside it.
 PENUMBRA_HD PENUMBRA_FORCEINLINE void marginPixel(PixelRect outer, PixelRect inner, int i, int& x,
@@ -201,9 +212,18 @@ struct BatchTiling {
     static constexpr int windowPixels = (tileX + 2 * maxMargin) * (tileY + 2 * maxMargin);
 };
 
-// How many intervals one batch may run, and the margin that takes: L = ⌊maxMargin / R⌋, at least 1.
-PENUMBRA_HD PENUMBRA_FORCEINLINE int batchLevels(int reach, int maxMargin, int maxLevels) {
-    return maxi(1, mini(maxLevels, maxMargin / maxi(reach, 1)));
+// How many intervals one batch runs: L = ⌊maxMargin / R⌋ for the largest side R, at least 1 and
+// at most maxLevels. The margins per side then only shrink the grown tile (growByReads) from the
+// symmetric one. (More levels would fit where the sides differ, but each level adds its margin's
+// pixels again: on the tilted benchmark view at Δb = 4, 3 levels instead of 2 read 4 % more
+// pixels per interval; which trade is faster is the device's to say.)
+PENUMBRA_HD PENUMBRA_FORCEINLINE int batchLevels(TapReach reach, int maxMargin, int maxLevels) {
+    const int largest = maxi(maxi(reach.right, reach.left), maxi(reach.down, reach.up));
+    return maxi(1, mini(maxLevels, maxMargin / maxi(largest, 1)));
+}
+// Whether a batch of one interval fits the window at all.
+PENUMBRA_HD PENUMBRA_FORCEINLINE bool batchFits(TapReach reach, int maxMargin) {
+    return reach.right + reach.left <= 2 * maxMargin && reach.down + reach.up <= 2 * maxMargin;
 }
 
 // Whether a tile may skip the batch [m0, m0 + levels) altogether, from its occlusion window
@@ -218,18 +238,19 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE bool batchSkips(IntervalRange window, int m0, i
 // threads of `team` (forEach(n, body) spreads body(0 … n − 1) over them, sync() waits for all,
 // all(v) waits for all and tells whether v held on every one).
 // `from` holds B_{m0} and `to` receives B_{m0+levels} on the tile (w × h images); window0 and
-// window1 are scratch for the grown tile, (tile grown by levels · reach) pixels each. The tile's
+// window1 are scratch for the grown tile, growByReads(tile, reach, levels) pixels each.
+// interiorReach: tapReachPixels, for the clamp-free update of occlusionIntervalPixel. The tile's
 // accumulators are accumulators[(y − tile.y0) · width + (x − tile.x0)].
 // `quiet`: no ray of the grown tile has a sample or a plane hit in the batch (batchQuiet). Then,
 // if B_{m0} is exactly 1 all over the grown tile, so is every level (the mean of eight ones is
 // exactly one), and the batch only writes ones: returns false. Otherwise it runs: returns true.
 template <typename Team, typename Ops, typename Slot>
 PENUMBRA_HD bool occlusionBatch(const FrameConstants& f, const Team& team, const Ops& ops,
-                                PixelRect tile, int m0, int levels, int reach, bool quiet,
-                                const float* from, float* to, float* window0, float* window1,
-                                Slot* accumulators) {
+                                PixelRect tile, int m0, int levels, TapReach reach,
+                                int interiorReach, bool quiet, const float* from, float* to,
+                                float* window0, float* window1, Slot* accumulators) {
     const int w = f.width, h = f.height;
-    const PixelRect window = growClipped(tile, levels * reach, w, h);
+    const PixelRect window = growByReads(tile, reach, levels, w, h);
     const int stride = rectWidth(window), tileWidth = rectWidth(tile);
     const int tilePixels = rectArea(tile);
     bool ones = true;  // this thread's share of the window
@@ -248,7 +269,7 @@ PENUMBRA_HD bool occlusionBatch(const FrameConstants& f, const Team& team, const
         const float* current = level % 2 == 0 ? window0 : window1;
         float* next = level % 2 == 0 ? window1 : window0;
         const WindowBuffer buffer{current, window.x0, window.y0, stride};
-        const PixelRect outer = growClipped(tile, (levels - 1 - level) * reach, w, h);
+        const PixelRect outer = growByReads(tile, reach, levels - 1 - level, w, h);
         const int m = m0 + level;
         team.forEach(rectArea(outer), [&](int i) {
             int x, y;
@@ -261,7 +282,7 @@ PENUMBRA_HD bool occlusionBatch(const FrameConstants& f, const Team& team, const
                 marginPixel(outer, tile, i - tilePixels, x, y);
             }
             next[(y - window.y0) * stride + (x - window.x0)] =
-                occlusionIntervalPixel(f, ops, m, x, y, buffer, accumulator, reach);
+                occlusionIntervalPixel(f, ops, m, x, y, buffer, accumulator, interiorReach);
         });
         team.sync();
     }

@@ -528,6 +528,37 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float applyShiftedOcclusionStencil(
     return sum * transmittance;
 }
 
+// A tilted light's taps beyond the shifted stencil (occlusionStencil == 2) are read from their
+// offsets o = s ⊗ tap_j as the cell ⌊o⌋ from the pixel and the fraction o − ⌊o⌋: the position
+// x + o of the headlight's taps, without rounding o to the pixel index's ulp. Eight neighbouring
+// pixels whose floors agree then read each tap at one offset, which the AVX2 code takes from a
+// table of the frame's pieces of s instead of computing it per lane (tiltedTapPieces).
+// `Clamp`: the edge clamps of sampleBuffer, which change nothing for a pixel whose taps lie
+// strictly inside the buffer.
+template <bool Clamp, typename Buffer>
+PENUMBRA_HD PENUMBRA_FORCEINLINE float tiltedTapsMean(const FrameConstants& f,
+                                                      const Buffer& current, int px, int py,
+                                                      float sx, float sy) {
+    auto column = [&](int x) {
+        return Clamp ? (x < 0 ? 0 : x > f.width - 1 ? f.width - 1 : x) : x;
+    };
+    auto row = [&](int y) { return Clamp ? (y < 0 ? 0 : y > f.height - 1 ? f.height - 1 : y) : y; };
+    float sum = 0.0f;
+    for (int j = 0; j < kOcclusionTaps; ++j) {
+        const float ox = sx * f.tapX[j], oy = sy * f.tapY[j];
+        const float floorX = floorf(ox), floorY = floorf(oy);
+        const int x0 = px + static_cast<int>(floorX), y0 = py + static_cast<int>(floorY);
+        const int xa = column(x0), xb = column(x0 + 1), ya = row(y0), yb = row(y0 + 1);
+        const float fx = ox - floorX, fy = oy - floorY;
+        // A tap with a zero component (fraction 0) reads the next row or column too, with weight
+        // 0: lerp(a, b, 0) is exactly a, so it is the one-dimensional lookup's value, and every
+        // tap takes the same operations.
+        sum += lerp(lerp(current(xa, ya), current(xb, ya), fx),
+                    lerp(current(xa, yb), current(xb, yb), fx), fy);
+    }
+    return sum;
+}
+
 // The new occlusion value of pixel (px, py): the mean of the 8 taps of the current buffer around
 // it, times the transmittance of the pixel's own samples over the interval.
 template <typename Buffer, typename = std::enable_if_t<!std::is_pointer_v<Buffer>>>
@@ -546,6 +577,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float occlusionUpdate(const FrameConstants& f,
         return applyShiftedOcclusionStencil(shifted, current, px > 0 ? px - 1 : 0, px,
                                             px + 1 < f.width ? px + 1 : px, py > 0 ? py - 1 : 0, py,
                                             py + 1 < f.height ? py + 1 : py, transmittance);
+    if (f.occlusionStencil == 2)
+        return tiltedTapsMean<true>(f, current, px, py, sx, sy) * (1.0f / kOcclusionTaps) *
+               transmittance;
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     float sum = 0.0f;
     for (int j = 0; j < kOcclusionTaps; ++j) {
@@ -587,6 +621,9 @@ PENUMBRA_HD PENUMBRA_FORCEINLINE float interiorOcclusionUpdate(const FrameConsta
     if (f.occlusionStencil == 2 && shiftedOcclusionStencil(f, sx, sy, shifted))
         return applyShiftedOcclusionStencil(shifted, current, px - 1, px, px + 1, py - 1, py,
                                             py + 1, transmittance);
+    if (f.occlusionStencil == 2)
+        return tiltedTapsMean<false>(f, current, px, py, sx, sy) * (1.0f / kOcclusionTaps) *
+               transmittance;
     const float x = static_cast<float>(px), y = static_cast<float>(py);
     float sum = 0.0f;
     for (int j = 0; j < kOcclusionTaps; ++j) {
