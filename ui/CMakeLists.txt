@@ -44,7 +44,7 @@ target_include_directories(penumbra_ui_models
 target_link_libraries(penumbra_ui_models
   PUBLIC Penumbra::scene Penumbra::seismic Penumbra::tf Penumbra::horizons Penumbra::project
          Penumbra::renderer Qt6::Gui
-  PRIVATE Penumbra::survey)
+  PRIVATE Penumbra::survey Penumbra::store)
 penumbra_target_defaults(penumbra_ui_models)
 
 # The 3D view and its render service alone: Qt Widgets and OpenGL, the models and the renderer,

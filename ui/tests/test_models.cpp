@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <cstring>
 #include <map>
 #include <mutex>
 
@@ -67,6 +68,23 @@ class GatedStore final : public VolumeStore {
     mutable std::condition_variable changed_;
     mutable std::map<int64_t, int> layers_;
     mutable bool open_ = false;
+};
+
+// A store whose level-0 reads fail, as a damaged file's do (its coarser levels read).
+class DamagedStore final : public VolumeStore {
+  public:
+    explicit DamagedStore(std::shared_ptr<const VolumeStore> inner) : inner_(std::move(inner)) {}
+    const std::filesystem::path& path() const override { return inner_->path(); }
+    const StoreLayout& layout() const override { return inner_->layout(); }
+    const VolumeStatistics& statistics() const override { return inner_->statistics(); }
+    const Survey& survey() const override { return inner_->survey(); }
+    void read(int level, const VoxelBox& box, std::byte* out) const override {
+        if (level == 0) throw Error(path().string(), "brick (0, 0, 0) is damaged");
+        inner_->read(level, box, out);
+    }
+
+  private:
+    std::shared_ptr<const VolumeStore> inner_;
 };
 
 // A synthetic survey written as a store of 16³ bricks, for the streamed sessions below.
@@ -381,6 +399,52 @@ class ModelsTest : public QObject {
         QCOMPARE(session.renderParams().coneAngleDegrees, 33.0f);
         stack.undo();
         QCOMPARE(session.renderParams().coneAngleDegrees, start);
+    }
+
+    // An arbitrary line on a streamed survey: its traces are read from the store on a job
+    // thread, the line view being told meanwhile, and the section is the in-memory survey's bit
+    // for bit; a store whose bricks cannot be read gives that line the reason, and no section.
+    void streamedSurveyReadsLineSections() {
+        // Two levels (160 → 80 inlines): the session holds level 1 whole, and reads level 0.
+        const auto folder = syntheticStore("models-streamed-line", {160, 40, 48}, 5);
+        SurveySession resident(openDataset(folder));
+        SurveySession session(openDataset(folder, StoreAccess::Streamed));
+        QVERIFY(session.streamed());
+        const Survey& s = session.survey();
+        const ArbitraryLine line{"L",
+                                 {{s.inlines.lineAt(2.5), s.crosslines.lineAt(1.0)},
+                                  {s.inlines.lineAt(130.0), s.crosslines.lineAt(33.2)},
+                                  {s.inlines.lineAt(7.0), s.crosslines.lineAt(20.0)}}};
+        session.insertLine(line);
+        resident.insertLine(line);
+        QSignalSpy loaded(&session, &SurveySession::lineSectionLoaded);
+        QString why;
+        QVERIFY(!session.lineSection(0, &why));
+        QVERIFY2(why.startsWith(QStringLiteral("Reading the line's")), qPrintable(why));
+        QTRY_VERIFY(session.lineSection(0) != nullptr);
+        QCOMPARE(loaded.count(), 1);
+        const auto streamed = session.lineSection(0), inMemory = resident.lineSection(0);
+        QVERIFY(inMemory);
+        QCOMPARE(streamed->section.width, inMemory->section.width);
+        QCOMPARE(streamed->section.height, inMemory->section.height);
+        QVERIFY(streamed->section.width > 40);
+        QVERIFY(std::memcmp(streamed->section.values.data(), inMemory->section.values.data(),
+                            inMemory->section.values.size() * sizeof(float)) == 0);
+        QCOMPARE(streamed->path.traces.size(), inMemory->path.traces.size());
+
+        Dataset damaged = openDataset(folder, StoreAccess::Streamed);
+        damaged.store = std::make_shared<DamagedStore>(damaged.store);
+        SurveySession broken(std::move(damaged));
+        broken.insertLine(line);
+        QSignalSpy brokenLoaded(&broken, &SurveySession::lineSectionLoaded);
+        QVERIFY(!broken.lineSection(0));
+        QTRY_COMPARE(brokenLoaded.count(), 1);
+        QString reason;
+        QVERIFY(!broken.lineSection(0, &reason));
+        QVERIFY2(reason.contains(QStringLiteral("could not be read")) &&
+                     reason.contains(QStringLiteral("damaged")),
+                 qPrintable(reason));
+        QCOMPARE(brokenLoaded.count(), 1);  // no second read of the same line
     }
 
     // A survey streamed from its store: each slice shows the coarsest level's preview at once,

@@ -118,23 +118,32 @@ LinePath linePath(const Survey& survey, const ArbitraryLine& line) {
 }
 
 Slice2D lineSection(const Volume& volume, const LinePath& path) {
-    const VolumeShape shape = volume.shape();
+    if (volume.empty()) return lineSection(volume.shape(), path, nullptr);
+    return lineSection(volume.shape(), path,
+                       [&](int64_t il, int64_t xl, float* out) { volume.readTrace(il, xl, out); });
+}
+
+Slice2D lineSection(const VolumeShape& shape, const LinePath& path, const TraceReader& readTrace,
+                    const ProgressCallback& progress) {
     Slice2D out;
     out.width = static_cast<int64_t>(path.traces.size());
     out.height = shape.samples;
     out.values.assign(static_cast<std::size_t>(out.width * out.height),
                       std::numeric_limits<float>::quiet_NaN());
-    if (volume.empty()) return out;
+    if (!readTrace) return out;
     std::vector<float> trace(static_cast<std::size_t>(shape.samples));
     std::vector<double> sum(static_cast<std::size_t>(shape.samples));
     for (int64_t c = 0; c < out.width; ++c) {
+        // Every 64 traces, and at the end.
+        if (c % 64 == 0 && !reportProgress(progress, double(c) / double(out.width)))
+            throw Cancelled();
         Neighbours n;
         if (!neighbours(path.traces[static_cast<std::size_t>(c)], shape.inlines, shape.crosslines,
                         n))
             continue;
         std::fill(sum.begin(), sum.end(), 0.0);
         for (int k = 0; k < n.count; ++k) {
-            volume.readTrace(n.il[k], n.xl[k], trace.data());
+            readTrace(n.il[k], n.xl[k], trace.data());
             for (int64_t s = 0; s < shape.samples; ++s)
                 sum[static_cast<std::size_t>(s)] +=
                     n.weight[k] * trace[static_cast<std::size_t>(s)];
@@ -144,6 +153,7 @@ Slice2D lineSection(const Volume& volume, const LinePath& path) {
             out.values[static_cast<std::size_t>(s * out.width + c)] =
                 static_cast<float>(sum[static_cast<std::size_t>(s)]);
     }
+    if (!reportProgress(progress, 1.0)) throw Cancelled();
     return out;
 }
 

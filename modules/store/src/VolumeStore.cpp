@@ -161,6 +161,23 @@ Slice2D VolumeStore::slice(int level, int axis, int64_t index,
     return slice;
 }
 
+void VolumeStore::readTrace(int level, int64_t il, int64_t xl, float* out) const {
+    const VolumeShape s = levelShape(*this, level);
+    checkIndex(*this, level, il, s.inlines, "inline");
+    checkIndex(*this, level, xl, s.crosslines, "crossline");
+    const StoreLayout& l = layout();
+    const VoxelBox box{{il, xl, 0}, {1, 1, s.samples}};
+    if (l.type == VoxelType::Float32) {
+        read(level, box, reinterpret_cast<std::byte*>(out));
+        return;
+    }
+    std::vector<std::byte> codes(static_cast<std::size_t>(s.samples));
+    read(level, box, codes.data());
+    for (int64_t k = 0; k < s.samples; ++k)
+        out[k] = static_cast<float>(l.mapping.offset +
+                                    l.mapping.scale * static_cast<double>(uint8_t(codes[k])));
+}
+
 Slice2D VolumeStore::inlineSlice(int level, int64_t il) const {
     return slice(level, 0, il);
 }

@@ -158,6 +158,34 @@ TEST(VolumeStore, SlicesEqualTheVolumesSlices) {
     }
 }
 
+// A trace read from the store is the volume's trace (uint8 codes mapped back), directly and through
+// a brick cache; an index outside the level is refused with the file named.
+TEST(VolumeStore, TracesEqualTheVolumesTraces) {
+    const fs::path dir = test::scratchDir();
+    for (VoxelType type : {VoxelType::Float32, VoxelType::UInt8}) {
+        const Volume volume = makeVolume({19, 23, 29}, type);
+        const std::shared_ptr<const VolumeStore> store =
+            openHdf5Store(writeStore(dir / "traces.h5", volume, {.brickSize = 8}));
+        const BrickCache cache(store, std::size_t{1} << 20);
+        std::vector<float> expected(29), fromStore(29), fromCache(29);
+        for (auto [il, xl] : {std::pair<int64_t, int64_t>{0, 0}, {7, 8}, {18, 22}, {9, 15}}) {
+            volume.readTrace(il, xl, expected.data());
+            store->readTrace(0, il, xl, fromStore.data());
+            cache.readTrace(0, il, xl, fromCache.data());
+            EXPECT_EQ(fromStore, expected) << il << "," << xl;
+            EXPECT_EQ(fromCache, expected) << il << "," << xl;
+        }
+        try {
+            store->readTrace(0, 19, 0, fromStore.data());
+            ADD_FAILURE() << "inline 19 of 19 read";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("traces.h5"), std::string::npos) << e.what();
+        }
+        EXPECT_THROW(store->readTrace(0, 0, -1, fromStore.data()), Error);
+        fs::remove(dir / "traces.h5");
+    }
+}
+
 // An uncompressed store's partial reads (HDF5 reads only the selected bytes of a chunk) and a
 // compressed one's (whole chunks through the filter and the chunk cache) give the same voxels
 // for boxes of every alignment, inside one chunk, across chunks and at a level's far edges.

@@ -11,6 +11,7 @@
 #include "penumbra/core/Error.h"
 #include "penumbra/scene/ProjectScene.h"
 #include "penumbra/scene/RenderScene.h"
+#include "penumbra/store/BrickCache.h"
 
 namespace penumbra::ui {
 
@@ -53,6 +54,19 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
             });
         }
     }
+    if (streamed_) {
+        lineReads_ = new JobRunner(this);
+        connect(lineReads_, &JobRunner::failed, this, [this](const QString& message) {
+            lineFailed_ = lineReading_;
+            lineFailure_ = message;
+            lineReading_.reset();
+            emit lineSectionLoaded();
+        });
+        connect(lineReads_, &JobRunner::progress, this, [this](double fraction) {
+            lineReadFraction_ = fraction;
+            emit lineSectionProgress(fraction);
+        });
+    }
     position_[0] = static_cast<int>(s.inlines / 2);
     position_[1] = static_cast<int>(s.crosslines / 2);
     position_[2] = static_cast<int>(s.samples / 2);
@@ -73,6 +87,8 @@ SurveySession::SurveySession(Dataset dataset, QObject* parent)
 }
 
 SurveySession::~SurveySession() {
+    delete lineReads_;  // waits for a read under way; nothing more is delivered
+    lineReads_ = nullptr;
     for (JobRunner*& runner : sliceReads_) {
         delete runner;  // waits for a read under way; nothing more is delivered
         runner = nullptr;
@@ -434,25 +450,68 @@ void SurveySession::setActiveLine(int index) {
 std::shared_ptr<const SurveySession::LineSection> SurveySession::lineSection(int index,
                                                                              QString* why) const {
     if (index < 0 || index >= lineCount()) return nullptr;
-    if (streamed_) {
-        if (why) *why = tr("Arbitrary lines need the survey in memory (open it without streaming)");
-        return nullptr;
-    }
     const ArbitraryLine& line = lines_[static_cast<std::size_t>(index)];
     for (const auto& [cached, section] : lineCache_)
         if (cached == line) return section;
-    auto made = std::make_shared<LineSection>();
+    LinePath path;
     try {
-        made->path = linePath(dataset_.survey, line);
+        path = linePath(dataset_.survey, line);
     } catch (const Error& e) {
         if (why) *why = QString::fromStdString(e.what());
         return nullptr;
     }
+    if (streamed_) {
+        if (lineFailed_ == line) {
+            if (why) *why = tr("This line's traces could not be read: %1").arg(lineFailure_);
+            return nullptr;
+        }
+        const auto traces = static_cast<qlonglong>(path.traces.size());
+        if (lineReading_ != line)
+            const_cast<SurveySession*>(this)->readLineSection(line, std::move(path));
+        if (why)
+            *why = tr("Reading the line's %1 traces from %2… %3 %")
+                       .arg(traces)
+                       .arg(QString::fromStdString(dataset_.store->path().filename().string()))
+                       .arg(static_cast<int>(std::lround(100.0 * lineReadFraction_)));
+        return nullptr;
+    }
+    auto made = std::make_shared<LineSection>();
+    made->path = std::move(path);
     made->section = penumbra::lineSection(dataset_.volume, made->path);
+    keepLineSection(line, made);
+    return made;
+}
+
+void SurveySession::keepLineSection(const ArbitraryLine& line,
+                                    std::shared_ptr<const LineSection> section) const {
     // A few lines' sections: the interpreter flips between them.
     if (lineCache_.size() >= 4) lineCache_.erase(lineCache_.begin());
-    lineCache_.emplace_back(line, made);
-    return made;
+    lineCache_.emplace_back(line, std::move(section));
+}
+
+void SurveySession::readLineSection(const ArbitraryLine& line, LinePath path) {
+    lineReading_ = line;
+    lineReadFraction_ = 0.0;
+    std::shared_ptr<const VolumeStore> store = dataset_.store;
+    const VolumeShape shape = this->shape();
+    JobRunner::Work work = [this, store, shape, line, path = std::move(path)](
+                               const ProgressCallback& progress) mutable -> std::function<void()> {
+        // Neighbouring traces of the line share bricks: a cache of its own, so that each brick
+        // is read once and the 3D view's cache is left as it is.
+        const BrickCache bricks(store, std::size_t{256} << 20);
+        auto made = std::make_shared<LineSection>();
+        made->section = penumbra::lineSection(
+            shape, path,
+            [&](int64_t il, int64_t xl, float* out) { bricks.readTrace(0, il, xl, out); },
+            progress);
+        made->path = std::move(path);
+        return [this, line, made] {
+            keepLineSection(line, made);
+            if (lineReading_ == line) lineReading_.reset();
+            emit lineSectionLoaded();
+        };
+    };
+    lineReads_->replace(std::move(work));
 }
 
 void SurveySession::setPickingEnabled(bool enabled) {

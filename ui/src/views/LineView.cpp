@@ -38,6 +38,9 @@ LineView::LineView(SurveySession* session, QWidget* parent)
     connect(session_, &SurveySession::linesChanged, this, &LineView::rebuild);
     connect(session_, &SurveySession::activeLineChanged, this, &LineView::rebuild);
     connect(session_, &SurveySession::sectionDisplayChanged, this, &LineView::rebuild);
+    // A streamed survey's section arrives later; its progress shows in the empty view's text.
+    connect(session_, &SurveySession::lineSectionLoaded, this, &LineView::rebuild);
+    connect(session_, &SurveySession::lineSectionProgress, this, &LineView::rebuild);
     for (auto signal : {&SurveySession::horizonsChanged, &SurveySession::horizonDisplayChanged})
         connect(session_, signal, this, qOverload<>(&QWidget::update));
     connect(session_, &SurveySession::horizonChanged, this, qOverload<>(&QWidget::update));

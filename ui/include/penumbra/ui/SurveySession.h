@@ -207,8 +207,9 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     int activeLine() const { return activeLine_; }
     void setActiveLine(int index);  // −1: none
     // The section along a line: its traces and amplitudes (lineSection), cached until the line
-    // changes. Null, with the reason in `why`, on a streamed survey (the line needs the survey
-    // in memory, as picking does) or for a line outside the survey.
+    // changes. Null, with the reason in `why`, for a line outside the survey. On a streamed
+    // survey the traces are read from the store on a job thread: null ("Reading …") until they
+    // are, then lineSectionLoaded; a read that fails leaves the reason for that line.
     struct LineSection {
         LinePath path;
         Slice2D section;
@@ -236,6 +237,9 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     // How much of the full-resolution slice at the axis's current position has been read.
     void sliceProgress(penumbra::ui::SliceAxis axis, double fraction);
     void sliceFailed(const QString& message);
+    // A streamed survey's line section was read (or failed), or its read moved on.
+    void lineSectionLoaded();
+    void lineSectionProgress(double fraction);
 
   private:
     Dataset dataset_;
@@ -285,6 +289,14 @@ class PENUMBRA_WIDGETS_EXPORT SurveySession : public QObject {
     int activeLine_ = -1;
     // Sections by line, with the line they were made for (a changed line makes a new one).
     mutable std::vector<std::pair<ArbitraryLine, std::shared_ptr<const LineSection>>> lineCache_;
+    // A streamed survey's line reads: one at a time, the newest line's replacing the rest.
+    void readLineSection(const ArbitraryLine& line, LinePath path);
+    void keepLineSection(const ArbitraryLine& line,
+                         std::shared_ptr<const LineSection> section) const;
+    JobRunner* lineReads_ = nullptr;  // a child
+    std::optional<ArbitraryLine> lineReading_, lineFailed_;
+    QString lineFailure_;
+    double lineReadFraction_ = 0.0;
 };
 
 }  // namespace penumbra::ui

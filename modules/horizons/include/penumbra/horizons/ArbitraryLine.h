@@ -4,9 +4,11 @@
 // survey and the vertical section along it, its traces interpolated bilinearly between the
 // survey's (docs/lines.md). Plain data and functions: no Qt.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "penumbra/core/Progress.h"
 #include "penumbra/data/Export.h"
 #include "penumbra/survey/Survey.h"
 #include "penumbra/volume/Volume.h"
@@ -56,6 +58,13 @@ PENUMBRA_DATA_EXPORT LinePath linePath(const Survey& survey, const ArbitraryLine
 // lies on a survey trace, that trace exactly. No data (NaN) where it lies outside the survey's
 // traces or a trace with a weight has no data there.
 PENUMBRA_DATA_EXPORT Slice2D lineSection(const Volume& volume, const LinePath& path);
+// The same from any source of the survey's traces (a streamed survey's store): readTrace(il, xl,
+// out) fills one trace's `shape.samples` amplitudes, and may throw. `progress` sees the fraction
+// of the section's traces done; once it returns false the section stops (penumbra::Cancelled).
+using TraceReader = std::function<void(int64_t il, int64_t xl, float* out)>;
+PENUMBRA_DATA_EXPORT Slice2D lineSection(const VolumeShape& shape, const LinePath& path,
+                                         const TraceReader& readTrace,
+                                         const ProgressCallback& progress = {});
 
 // Z of a horizon grid (cells per inline × crossline index, NaN undefined) along the path, bilinear
 // like the traces; NaN where a cell with a weight is undefined or the trace lies outside.

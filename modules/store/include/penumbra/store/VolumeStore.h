@@ -80,6 +80,9 @@ class PENUMBRA_DATA_EXPORT VolumeStore {
     // reporting the fraction read after each; it throws penumbra::Cancelled once `progress`
     // returns false.
     Slice2D slice(int level, int axis, int64_t index, const ProgressCallback& progress = {}) const;
+    // One trace of a level (0-based inline and crossline indices) into `out` (the level's samples,
+    // amplitudes with the mapping applied, as Volume::readTrace). Throws as read() does.
+    void readTrace(int level, int64_t il, int64_t xl, float* out) const;
     Slice2D inlineSlice(int level, int64_t il) const;
     Slice2D crosslineSlice(int level, int64_t xl) const;
     Slice2D timeSlice(int level, int64_t z) const;
