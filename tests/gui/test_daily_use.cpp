@@ -513,6 +513,24 @@ class DailyUseTest : public QObject {
         QCOMPARE(view->image().width(), static_cast<int>(view->section()->path.traces.size()));
         QCOMPARE(view->image().height(), sv.z.count);
         QCOMPARE(view->nodeLabels().size(), std::size_t(3));
+        // Nodes closer than their labels are wide (the last two here, in a narrow dock): the
+        // labels do not overlap.
+        view->resize(260, 300);
+        const auto labels = view->nodeLabels();
+        QVERIFY(!labels[0].box.isEmpty());
+        // Centred over their traces, as they were drawn before, two of them would overlap.
+        bool centredOverlap = false;
+        for (std::size_t i = 1; i < labels.size(); ++i) {
+            const double w = labels[i].box.isEmpty() ? 0.0 : labels[i].box.width();
+            const double previous = labels[i - 1].box.width();
+            centredOverlap =
+                centredOverlap || std::abs(labels[i].x - labels[i - 1].x) < (w + previous) / 2;
+        }
+        QVERIFY(centredOverlap);
+        for (std::size_t i = 1; i < labels.size(); ++i)
+            for (std::size_t j = 0; j < i; ++j)
+                QVERIFY2(labels[i].box.isEmpty() || !labels[i].box.intersects(labels[j].box),
+                         qPrintable(labels[i].text + QStringLiteral(" over ") + labels[j].text));
         // Undo takes the line away, redo brings it back.
         window_->workspace().undoStack()->undo();
         QCOMPARE(session->lineCount(), 0);

@@ -107,7 +107,20 @@ std::vector<LineView::NodeLabel> LineView::nodeLabels() const {
         };
         labels.push_back(
             {QStringLiteral("%1/%2").arg(number(n.inlineNumber), number(n.crosslineNumber)),
-             positionOf(section_->path.nodeTraces[i], 0).x()});
+             positionOf(section_->path.nodeTraces[i], 0).x(),
+             {}});
+    }
+    const QFontMetricsF fm(font());
+    const QRectF plot = plotRect();
+    double free = plot.left();  // where the next label may start
+    for (NodeLabel& label : labels) {
+        const double w = fm.horizontalAdvance(label.text) + 4;
+        const double left = std::max(
+            std::clamp(label.x - w / 2, plot.left(), std::max(plot.left(), plot.right() - w)),
+            free);
+        if (left + w > width()) continue;  // no room beside the one before
+        label.box = QRectF(left, fm.height() + 3, w, fm.height());
+        free = left + w + 4;
     }
     return labels;
 }
@@ -201,12 +214,9 @@ void LineView::paintEvent(QPaintEvent*) {
             Qt::AlignCenter, text);
     }
     for (const NodeLabel& n : nodeLabels()) {
-        const double w = fm.horizontalAdvance(n.text) + 4;
-        const QRectF box(
-            std::clamp(n.x - w / 2, plot.left(), std::max(plot.left(), plot.right() - w)),
-            fm.height() + 3, w, fm.height());
-        painter.fillRect(box, QColor(255, 255, 255, 200));
-        painter.drawText(box, Qt::AlignCenter, n.text);
+        if (n.box.isEmpty()) continue;
+        painter.fillRect(n.box, QColor(255, 255, 255, 200));
+        painter.drawText(n.box, Qt::AlignCenter, n.text);
     }
     const ZAxis& zAxis = session_->survey().z;
     for (double value :

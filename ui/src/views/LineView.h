@@ -38,9 +38,12 @@ class LineView : public QWidget {
     // and the labels drawn over the nodes.
     QRectF plotRect() const;
     QPointF positionOf(double trace, double sample) const;
+    // A node's label sits over its trace; where nodes lie closer than their labels are wide, a
+    // label moves right of the one before it, and one that then has no room is left out.
     struct NodeLabel {
         QString text;
         double x = 0;  // widget position of the node's trace
+        QRectF box;    // where the label is drawn (empty: left out)
     };
     std::vector<NodeLabel> nodeLabels() const;
     // A horizon's Z along the line in samples (NaN where undefined), trace by trace.
