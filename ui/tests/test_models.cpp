@@ -29,15 +29,27 @@ using namespace penumbra::ui;
 
 namespace {
 
-// A store whose level-0 time-slice reads wait, a brick layer each, until opened, and count the
-// layers asked for per sample: a slice read under way, held where a test wants it.
-class GatedStore final : public VolumeStore {
+// A store that is another's, but for what a test changes of its reads.
+class ForwardingStore : public VolumeStore {
   public:
-    explicit GatedStore(std::shared_ptr<const VolumeStore> inner) : inner_(std::move(inner)) {}
+    explicit ForwardingStore(std::shared_ptr<const VolumeStore> inner) : inner_(std::move(inner)) {}
     const std::filesystem::path& path() const override { return inner_->path(); }
     const StoreLayout& layout() const override { return inner_->layout(); }
     const VolumeStatistics& statistics() const override { return inner_->statistics(); }
     const Survey& survey() const override { return inner_->survey(); }
+    void read(int level, const VoxelBox& box, std::byte* out) const override {
+        inner_->read(level, box, out);
+    }
+
+  protected:
+    std::shared_ptr<const VolumeStore> inner_;
+};
+
+// A store whose level-0 time-slice reads wait, a brick layer each, until opened, and count the
+// layers asked for per sample: a slice read under way, held where a test wants it.
+class GatedStore final : public ForwardingStore {
+  public:
+    using ForwardingStore::ForwardingStore;
     void read(int level, const VoxelBox& box, std::byte* out) const override {
         if (level == 0 && box.size[2] == 1) {
             std::unique_lock lock(mutex_);
@@ -63,7 +75,6 @@ class GatedStore final : public VolumeStore {
     }
 
   private:
-    std::shared_ptr<const VolumeStore> inner_;
     mutable std::mutex mutex_;
     mutable std::condition_variable changed_;
     mutable std::map<int64_t, int> layers_;
@@ -71,20 +82,13 @@ class GatedStore final : public VolumeStore {
 };
 
 // A store whose level-0 reads fail, as a damaged file's do (its coarser levels read).
-class DamagedStore final : public VolumeStore {
+class DamagedStore final : public ForwardingStore {
   public:
-    explicit DamagedStore(std::shared_ptr<const VolumeStore> inner) : inner_(std::move(inner)) {}
-    const std::filesystem::path& path() const override { return inner_->path(); }
-    const StoreLayout& layout() const override { return inner_->layout(); }
-    const VolumeStatistics& statistics() const override { return inner_->statistics(); }
-    const Survey& survey() const override { return inner_->survey(); }
+    using ForwardingStore::ForwardingStore;
     void read(int level, const VoxelBox& box, std::byte* out) const override {
         if (level == 0) throw Error(path().string(), "brick (0, 0, 0) is damaged");
         inner_->read(level, box, out);
     }
-
-  private:
-    std::shared_ptr<const VolumeStore> inner_;
 };
 
 // A synthetic survey written as a store of 16³ bricks, for the streamed sessions below.

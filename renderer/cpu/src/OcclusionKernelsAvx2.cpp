@@ -59,6 +59,28 @@ inline __m256 lerpOcclusion(__m256 a, __m256 b, __m256 t) {
     return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
 }
 
+// One tap's cells for 8 lanes, at buffer entries `index` (plus an offset). Where the lanes' cells
+// are 8 consecutive entries (as they mostly are: the tap offset changes slowly along a row), one
+// load reads what the gather would.
+struct TapCells {
+    const float* buffer;
+    __m256i index;
+    const float* row;
+    bool consecutive;
+    TapCells(const OcclusionConstants& c, const float* current, __m256i at)
+        : buffer(current), index(at) {
+        const __m256i fromFirst = _mm256_sub_epi32(index, c.lane);
+        consecutive =
+            _mm256_movemask_epi8(_mm256_cmpeq_epi32(
+                fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) == -1;
+        row = buffer + _mm256_cvtsi256_si32(fromFirst);
+    }
+    __m256 operator()(int offset) const {
+        return consecutive ? _mm256_loadu_ps(row + offset)
+                           : _mm256_i32gather_ps(buffer + offset, index, 4);
+    }
+};
+
 // The sum of the 8 bilinear taps of pixels x … x + 7 (lanes xs) at positions x + s ⊗ tap_j, as
 // the 8-tap loop of interiorOcclusionUpdate() computes it.
 inline __m256 tapsSum(const FrameConstants& f, const OcclusionConstants& c, const float* current,
@@ -71,18 +93,7 @@ inline __m256 tapsSum(const FrameConstants& f, const OcclusionConstants& c, cons
         const __m256i ix = _mm256_cvttps_epi32(bx), iy = _mm256_cvttps_epi32(by);
         const __m256 fx = _mm256_sub_ps(bx, _mm256_cvtepi32_ps(ix));
         const __m256 fy = _mm256_sub_ps(by, _mm256_cvtepi32_ps(iy));
-        const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix);
-        // Where the 8 lanes' taps fall on 8 consecutive entries (as they mostly do: the tap
-        // offset changes slowly along a row), one load reads what the gather would.
-        const __m256i fromFirst = _mm256_sub_epi32(index, c.lane);
-        const bool consecutive =
-            _mm256_movemask_epi8(_mm256_cmpeq_epi32(
-                fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) == -1;
-        const float* row = current + _mm256_cvtsi256_si32(fromFirst);
-        auto at = [&](int offset) {
-            return consecutive ? _mm256_loadu_ps(row + offset)
-                               : _mm256_i32gather_ps(current + offset, index, 4);
-        };
+        const TapCells at(c, current, _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix));
         const __m256 a = at(0);
         __m256 value;
         if (f.tapY[j] == 0.0f) {
@@ -153,16 +164,7 @@ inline __m256 tiltedTapsSum(const FrameConstants& f, const OcclusionConstants& c
         const __m256 fx = _mm256_sub_ps(ox, floorX), fy = _mm256_sub_ps(oy, floorY);
         const __m256i ix = _mm256_add_epi32(xs, _mm256_cvttps_epi32(floorX));
         const __m256i iy = _mm256_add_epi32(rowIndex, _mm256_cvttps_epi32(floorY));
-        const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix);
-        const __m256i fromFirst = _mm256_sub_epi32(index, c.lane);
-        const bool consecutive =
-            _mm256_movemask_epi8(_mm256_cmpeq_epi32(
-                fromFirst, _mm256_permutevar8x32_epi32(fromFirst, _mm256_setzero_si256()))) == -1;
-        const float* row = current + _mm256_cvtsi256_si32(fromFirst);
-        auto at = [&](int offset) {
-            return consecutive ? _mm256_loadu_ps(row + offset)
-                               : _mm256_i32gather_ps(current + offset, index, 4);
-        };
+        const TapCells at(c, current, _mm256_add_epi32(_mm256_mullo_epi32(iy, c.width), ix));
         const __m256 top = lerpOcclusion(at(0), at(1), fx);
         const __m256 bottom = lerpOcclusion(at(f.width), at(f.width + 1), fx);
         sum = _mm256_add_ps(sum, lerpOcclusion(top, bottom, fy));

@@ -205,12 +205,36 @@ struct VectorRow {
     }
 };
 
+// The vector row over the test frame's pixels, lane by lane against the scalar code; every input
+// within reach may differ from 1, so every group is computed. `written` receives its extent.
+testing::AssertionResult vectorRowIsScalar(const VectorRow& row, const FrameConstants& f,
+                                           const std::vector<float>& z0,
+                                           const std::vector<float>& zs,
+                                           const std::vector<float>& zEye, float zStep,
+                                           const std::vector<float>& transmittance,
+                                           const cpu::TiltedTapPieces* pieces,
+                                           cpu::PixelRange& written) {
+    std::vector<float> next(row.width, -1.0f);
+    written = {};
+    cpu::interiorOcclusionRowAvx2(f, row.buffer.data(), next.data(), row.y, row.x0, row.count,
+                                  z0.data(), zs.data(), zStep, transmittance.data(),
+                                  {{0, row.width - 1}, &written}, pieces);
+    for (int i = 0; i < row.count; ++i) {
+        const float scalar = interiorOcclusionUpdate(f, ImageBuffer{row.buffer.data(), row.width},
+                                                     row.x0 + i, row.y, zEye[i], transmittance[i]);
+        if (next[row.x0 + i] != scalar)
+            return testing::AssertionFailure()
+                   << "lane " << i << ": " << next[row.x0 + i] << " against " << scalar
+                   << (pieces ? ", pieces" : "");
+    }
+    return testing::AssertionSuccess();
+}
+
 TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
     if (!cpu::haveAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
     VectorRow row;
-    const int x0 = row.x0, count = row.count, y = row.y, width = row.width;
+    const int x0 = row.x0, count = row.count, width = row.width;
     FrameConstants& f = row.f;
-    const std::vector<float>& buffer = row.buffer;
     for (int kind : {1, 2}) {  // the headlight's stencil, the tilted light's
         if (kind == 1) {
             occlusionTapOffsets(0.3f, f.tapX, f.tapY);
@@ -261,15 +285,9 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
                  {&pieces, (const cpu::TiltedTapPieces*)0}) {
                 f.occlusionStencil = stencil;
                 cpu::PixelRange written;
-                // Every input within reach may differ from 1: every group is computed.
-                cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count,
-                                              z0.data(), zs.data(), zStep, transmittance.data(),
-                                              {{0, width - 1}, &written}, tapPieces);
-                for (int i = 0; i < count; ++i)
-                    ASSERT_EQ(next[x0 + i],
-                              interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width}, x0 + i,
-                                                      y, zEye[i], transmittance[i]))
-                        << "lane " << i << ", stencil " << stencil << ", pieces " << !!tapPieces;
+                EXPECT_TRUE(vectorRowIsScalar(row, f, z0, zs, zEye, zStep, transmittance, tapPieces,
+                                              written))
+                    << "stencil " << stencil;
                 EXPECT_EQ(written.from, x0) << "stencil " << stencil;
                 EXPECT_EQ(written.to, x0 + count - 1) << "stencil " << stencil;
             }
@@ -283,9 +301,8 @@ TEST(OcclusionStencil, VectorRowIsBitIdenticalToScalar) {
 TEST(OcclusionStencil, TiltedVectorRowInPiecesIsBitIdenticalToScalar) {
     if (!cpu::haveAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
     VectorRow row;
-    const int x0 = row.x0, count = row.count, y = row.y, width = row.width;
+    const int count = row.count, width = row.width;
     FrameConstants& f = row.f;
-    const std::vector<float>& buffer = row.buffer;
     const float zStep = 37.0f;
     int groupsInOnePiece = 0, groupsAcross = 0;
     for (const glm::vec3& light : kTiltedLights)
@@ -327,14 +344,9 @@ TEST(OcclusionStencil, TiltedVectorRowInPiecesIsBitIdenticalToScalar) {
                 for (const cpu::TiltedTapPieces* tapPieces :
                      {&pieces, (const cpu::TiltedTapPieces*)0}) {
                     cpu::PixelRange written;
-                    cpu::interiorOcclusionRowAvx2(f, buffer.data(), next.data(), y, x0, count,
-                                                  z0.data(), zs.data(), zStep, transmittance.data(),
-                                                  {{0, width - 1}, &written}, tapPieces);
-                    for (int i = 0; i < count; ++i)
-                        ASSERT_EQ(next[x0 + i],
-                                  interiorOcclusionUpdate(f, ImageBuffer{buffer.data(), width},
-                                                          x0 + i, y, zEye[i], transmittance[i]))
-                            << "lane " << i << ", sweep " << sweep << ", pieces " << !!tapPieces;
+                    EXPECT_TRUE(vectorRowIsScalar(row, f, z0, zs, zEye, zStep, transmittance,
+                                                  tapPieces, written))
+                        << "sweep " << sweep;
                 }
             }
         }
