@@ -6,10 +6,13 @@
 //   - lie in the product's per-tile occlusion windows (16×8 tiles, a reach per side), which
 //     skip the rest without changing the image,
 //   - the Batched scheme computes (its 64×32 tiles' windows, margins included),
-// and the share of pixel-intervals whose update is the 3×3 stencil (all taps within one pixel).
+// and the share of pixel-intervals whose update is the 3×3 stencil (all taps within one pixel);
+// then, for two views, what blocked schedules of other tile sizes and k would compute.
 // Pixel-intervals × the instructions one costs is the floor under the DO frame time; see
 // docs/performance.md.
 #include <cstdio>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "GpuScenes.h"
@@ -24,8 +27,40 @@ struct View {
     const char* name;
     int size, interval, width, height;
     float step;
-    bool tilted = false;  // gpu_bench's tilted light, 35° off the view axis
+    bool tilted = false;    // gpu_bench's tilted light, 35° off the view axis
+    bool blocking = false;  // also count blocked schedules of several tile sizes and k
 };
+
+// The second table's rows (blocked schedules), printed after the first.
+std::vector<std::string> g_blockedRows;
+
+// The pixel-intervals a schedule of `levels` intervals per launch computes on tileX × tileY tiles
+// (multiples of 16 × 8): each tile's windows from its 16 × 8 activity (coarsened) with the reach
+// per side, and per batch the tile grown by what the remaining levels read (growByReads), as
+// occlusionBatch computes them.
+double blockedPixelIntervals(const FrameConstants& f, const std::vector<IntervalRange>& activity,
+                             int tileX, int tileY, int levels) {
+    const int w = f.width, h = f.height, tilesX = (w + 15) / 16, tilesY = (h + 7) / 8;
+    const TapReach sides = tapReachPerSide(f);
+    int coarseX = 0, coarseY = 0;
+    const auto coarse =
+        coarsenActivity(activity, tilesX, tilesY, tileX / 16, tileY / 8, coarseX, coarseY);
+    const auto windows = tileOcclusionWindows(coarse, coarseX, coarseY, tileX, tileY, sides);
+    double computed = 0.0;
+    for (int m0 = 0; m0 < f.intervals; m0 += levels) {
+        const int n = std::min(levels, f.intervals - m0);
+        for (int ty = 0; ty < coarseY; ++ty)
+            for (int tx = 0; tx < coarseX; ++tx) {
+                if (batchSkips(windows[static_cast<std::size_t>(ty) * coarseX + tx], m0, n))
+                    continue;
+                const PixelRect tile{tx * tileX, ty * tileY, std::min((tx + 1) * tileX, w),
+                                     std::min((ty + 1) * tileY, h)};
+                for (int level = 0; level < n; ++level)
+                    computed += rectArea(growByReads(tile, sides, n - 1 - level, w, h));
+            }
+    }
+    return computed;
+}
 
 void count(const View& v) {
     const glm::ivec3 dims{v.size, v.size, v.size};
@@ -61,29 +96,12 @@ void count(const View& v) {
                 windowed +=
                     double(last - first + 1) * std::min(16, w - tx * 16) * std::min(8, h - ty * 8);
         }
-    int coarseX = 0, coarseY = 0;
-    const auto coarse = coarsenActivity(activity, tilesX, tilesY, BatchTiling::tileX / 16,
-                                        BatchTiling::tileY / 8, coarseX, coarseY);
-    const auto batchWindows = tileOcclusionWindows(coarse, coarseX, coarseY, BatchTiling::tileX,
-                                                   BatchTiling::tileY, tapReachPerSide(f));
     const TapReach sides = tapReachPerSide(f);  // what the batches grow their tiles by
     const int levels = batchLevels(sides, BatchTiling::maxMargin, BatchTiling::maxLevels);
-    double batched = 0.0;
-    if (batchFits(sides, BatchTiling::maxMargin))
-        for (int m0 = 0; m0 < f.intervals; m0 += levels) {
-            const int n = std::min(levels, f.intervals - m0);
-            for (int ty = 0; ty < coarseY; ++ty)
-                for (int tx = 0; tx < coarseX; ++tx) {
-                    if (batchSkips(batchWindows[static_cast<std::size_t>(ty) * coarseX + tx], m0,
-                                   n))
-                        continue;
-                    const PixelRect tile{tx * BatchTiling::tileX, ty * BatchTiling::tileY,
-                                         std::min((tx + 1) * BatchTiling::tileX, w),
-                                         std::min((ty + 1) * BatchTiling::tileY, h)};
-                    for (int level = 0; level < n; ++level)
-                        batched += rectArea(growByReads(tile, sides, n - 1 - level, w, h));
-                }
-        }
+    const double batched =
+        batchFits(sides, BatchTiling::maxMargin)
+            ? blockedPixelIntervals(f, activity, BatchTiling::tileX, BatchTiling::tileY, levels)
+            : 0.0;
     // The share of pixel-intervals whose taps all lie within one pixel, where the update is the
     // 3×3 stencil (RayMath.h): every 4th pixel of every 4th row, every interval.
     double stencil = 0.0, probed = 0.0;
@@ -100,6 +118,15 @@ void count(const View& v) {
                 probed += 1.0;
             }
         }
+    if (v.blocking)
+        for (const auto [tileX, tileY] : {std::pair{64, 32}, std::pair{128, 64}})
+            for (int k : {4, 8, 16}) {
+                const double blocked = blockedPixelIntervals(f, activity, tileX, tileY, k);
+                char row[256];
+                std::snprintf(row, sizeof row, "| %s | %d×%d | %d | %.3g | %.2f |\n", v.name, tileX,
+                              tileY, k, blocked, blocked / windowed);
+                g_blockedRows.push_back(row);
+            }
     const double all = double(w) * h * f.intervals;
     const TapReach side = tapReachPerSide(f);
     std::printf(
@@ -120,13 +147,20 @@ int main() {
         "(stencil) |\n"
         "|---|---|---|---|---|---|---|---|---|\n");
     const View views[] = {
-        {"1024³, 1920×1080, Δb=1", 1024, 1, 1920, 1080, 1.0f},
+        {"1024³, 1920×1080, Δb=1", 1024, 1, 1920, 1080, 1.0f, false, true},
         {"1024³, 1920×1080, Δb=2", 1024, 2, 1920, 1080, 1.0f},
         {"1024³, 1920×1080, Δb=4", 1024, 4, 1920, 1080, 1.0f},
         {"512³, 1920×1080, Δb=1", 512, 1, 1920, 1080, 1.0f},
         {"1024³, dragging: 960×540, 2Δt, Δb=2", 1024, 2, 960, 540, 2.0f},
         {"1024³, 1920×1080, Δb=1, tilted light", 1024, 1, 1920, 1080, 1.0f, true},
-        {"1024³, 1920×1080, Δb=4, tilted light", 1024, 4, 1920, 1080, 1.0f, true}};
+        {"1024³, 1920×1080, Δb=4, tilted light", 1024, 4, 1920, 1080, 1.0f, true, true}};
     for (const View& v : views) count(v);
+    // What a blocked schedule (k intervals per launch from the tile grown by k reaches, as
+    // occlusionBatch) computes, against the product's windows: the redundancy factor of
+    // docs/performance.md with the windows' skipping and the image's edges included.
+    std::printf(
+        "\n| view | tile | k | pixel-intervals computed | against the 16×8 windows |\n"
+        "|---|---|---|---|---|\n");
+    for (const std::string& row : g_blockedRows) std::printf("%s", row.c_str());
     return 0;
 }
