@@ -13,13 +13,17 @@
 #include <QWheelEvent>
 #include <QtTest>
 
+#include <cstring>
+
 #include "QtTestSupport.h"
 #include "WorkspaceTestSupport.h"
 #include "docks/Docks.h"
 #include "docks/HorizonsDock.h"
+#include "docks/LineDock.h"
 #include "docks/SectionDisplayDock.h"
 #include "docks/SliceDock.h"
 #include "penumbra/tf/Colormaps.h"
+#include "views/LineView.h"
 #include "views/View3D.h"
 #include "workspace/MainWindow.h"
 
@@ -384,6 +388,29 @@ class SectionViewsTest : public QObject {
         QTRY_VERIFY_WITH_TIMEOUT(!window_->view3D()->refining() &&
                                      window_->view3D()->frameQuality() == render::Quality::Final,
                                  60000);
+        // An arbitrary line: the line view says its traces are being read, then shows them, the
+        // in-memory survey's section.
+        const Survey& sv = session->survey();
+        LineDock* lineDock = window_->workspace().lineDock();
+        QCOMPARE(lineDock->addLineFromText(QStringLiteral("Across"),
+                                           QStringLiteral("%1 %2\n%3 %4\n")
+                                               .arg(sv.inlines.lineAt(3))
+                                               .arg(sv.crosslines.lineAt(2))
+                                               .arg(sv.inlines.lineAt(140))
+                                               .arg(sv.crosslines.lineAt(33)),
+                                           LineColumns::InlineCrossline),
+                 QString());
+        LineView* lineView = lineDock->view();
+        if (!lineView->section())  // (a fast read may already be in)
+            QVERIFY2(lineView->emptyReason().startsWith(QStringLiteral("Reading the line's")),
+                     qPrintable(lineView->emptyReason()));
+        QTRY_VERIFY(lineView->section() != nullptr);
+        QVERIFY(lineView->emptyReason().isEmpty());
+        const Dataset inMemory = openDataset(folder);
+        const Slice2D expected = lineSection(inMemory.volume, lineView->section()->path);
+        QVERIFY(std::memcmp(lineView->section()->section.values.data(), expected.values.data(),
+                            expected.values.size() * sizeof(float)) == 0);
+        QCOMPARE(lineView->image().width(), static_cast<int>(expected.width));
         auto* picking = window_->horizonsDock()->findChild<QGroupBox*>();
         QVERIFY(picking && !picking->isEnabled());
         QVERIFY(window_->horizonsDock()
