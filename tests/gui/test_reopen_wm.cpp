@@ -173,6 +173,51 @@ class ReopenUnderWindowManagerTest : public QObject {
         QVERIFY(window->close());
     }
 
+    // A dock floated by a double click on its title, in the maximised window, and saved where
+    // it floated to: it comes back there, not in a corner of the screen.
+    void aFloatedDockComesBackWhereItFloated() {
+        const fs::path manifest = scratch_ / "f" / "synth.penumbra";
+        QPoint floatedAt;
+        {
+            auto window = newWindow();
+            QVERIFY(window->openPath(QString::fromStdString(dataset_.string())));
+            window->resize(1280, 800);
+            window->show();
+            QVERIFY(QTest::qWaitForWindowExposed(window.get()));
+            window->showMaximized();
+            QTRY_VERIFY_WITH_TIMEOUT(maximised(*window), 10000);
+            auto* dock = window->findChild<QDockWidget*>(QStringLiteral("crosslineDock"));
+            QVERIFY(dock && !dock->isFloating());
+            const QPoint docked = dock->mapToGlobal(QPoint(0, 0));
+            QTest::mouseDClick(dock, Qt::LeftButton, Qt::NoModifier, QPoint(40, 8));
+            QTRY_VERIFY(dock->isFloating());
+            QVERIFY(QTest::qWaitForWindowExposed(dock));
+            QTest::qWait(500);  // the window manager's frame and placement
+            floatedAt = dock->geometry().topLeft();
+            qInfo("docked at %d,%d, floated at %d,%d", docked.x(), docked.y(), floatedAt.x(),
+                  floatedAt.y());
+            QVERIFY(window->saveProjectAs(QString::fromStdString(manifest.string())));
+            QVERIFY(window->close());
+        }
+        auto window = newWindow();
+        QVERIFY(window->openProject(QString::fromStdString(manifest.string())));
+        window->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window.get()));
+        QTRY_VERIFY_WITH_TIMEOUT(maximised(*window), 10000);
+        auto* dock = window->findChild<QDockWidget*>(QStringLiteral("crosslineDock"));
+        QTRY_VERIFY(dock->isFloating() && dock->isVisible());
+        QTest::qWait(500);
+        const QPoint reopened = dock->geometry().topLeft();
+        qInfo("reopened at %d,%d", reopened.x(), reopened.y());
+        QVERIFY2((reopened - floatedAt).manhattanLength() <= 2,
+                 qPrintable(QStringLiteral("floated at %1,%2, reopened at %3,%4")
+                                .arg(floatedAt.x())
+                                .arg(floatedAt.y())
+                                .arg(reopened.x())
+                                .arg(reopened.y())));
+        QVERIFY(window->close());
+    }
+
   private:
     fs::path scratch_, dataset_;
 };
