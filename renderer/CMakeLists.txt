@@ -145,7 +145,6 @@ elseif(PENUMBRA_BUILD_TESTS)
     cpu/tests/test_windows.cpp
     cpu/tests/test_batch.cpp
     cpu/tests/test_graph_schedule.cpp
-    cpu/tests/test_persistent_tiles.cpp
     cpu/tests/test_cpu_schedule.cpp
     cpu/tests/test_stencil.cpp
     cpu/tests/test_light.cpp

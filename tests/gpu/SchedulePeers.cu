@@ -3,7 +3,6 @@
 
 #include "../../renderer/cuda/src/FrameResources.cuh"
 #include "SchedulePeers.h"
-#include "penumbra/render/PersistentTiles.h"
 
 namespace penumbra::render {
 namespace {
@@ -126,120 +125,6 @@ __global__ void __launch_bounds__(BatchTiling::threads, 2)
     });
 }
 
-// The persistent-tile scheme (PersistentTiles.h, replayed on the host by
-// renderer/cpu/tests/test_persistent_tiles.cpp): block t owns tile t for the whole frame. Its
-// B_m over the tile and a halo of `reach` pixels sits in shared memory; its accumulators in
-// global memory, tile-major (at 1920×1080 they do not fit on chip: docs/performance.md). Between
-// intervals a tile writes only the ring of B_{m+1} that its neighbours read, into the exchange
-// buffer of that parity, and publishes its progress; before interval m it waits until every tile
-// it reads from has finished m − 1. The publish and wait are grid.sync()'s own pattern
-// (__syncthreads, then thread 0's fence and flag; thread 0 polls, fences, __syncthreads). A tile
-// whose window says the interval changes nothing it would write, or nothing anyone reads
-// (intervalSkips), neither waits nor computes: it only moves its counter on. A wait longer than
-// kTileSpinLimit polls sets *failed and ends every block (an error, never a hang).
-struct TileTiling {
-    static constexpr int tileX = 128, tileY = 32, threads = 256, maxReach = 4;
-    static constexpr int windowPixels = (tileX + 2 * maxReach) * (tileY + 2 * maxReach);
-};
-constexpr long long kTileSpinLimit = 1ll << 26;
-
-// 4 blocks an SM: 510 tiles at 1920×1080 on 132 SMs need 3.9 (64 registers a thread at most).
-__global__ void __launch_bounds__(TileTiling::threads, 4)
-    tilesKernel(int reach, RayBuffers rays, float* exchangeA, float* exchangeB,
-                float4* tileAccumulators, int* progress, const int2* __restrict__ windows,
-                int* failed) {
-    extern __shared__ float s_tiles[];
-    const FrameConstants& f = c_frame.f;
-    const TileGrid grid = tileGrid(f, TileTiling::tileX, TileTiling::tileY);
-    const int t = blockIdx.x;
-    const PixelRect tile = grid.tile(f, t);
-    const PixelRect window = growClipped(tile, reach, f.width, f.height);
-    const int tilePixels = rectArea(tile), tileWidth = rectWidth(tile);
-    float* local = s_tiles;
-    float* localNext = s_tiles + TileTiling::windowPixels;
-    float4* accumulators =
-        tileAccumulators + static_cast<std::size_t>(t) * TileTiling::tileX * TileTiling::tileY;
-    const BlockTeam team;
-    team.forEach(rectArea(window), [&](int i) { local[i] = localNext[i] = 1.0f; });
-    team.forEach(tilePixels, [&](int i) { accumulators[i] = make_float4(0.0f, 0.0f, 0.0f, 0.0f); });
-    team.sync();  // the halo's first fill may land on entries another thread set to 1 here
-    const PixelRect around = grid.touching(f, t, reach);
-    const int2 w = windows[t];
-    volatile int* counters = progress;
-    for (int m = 0; m < f.intervals; ++m) {
-        if (intervalSkips({w.x, w.y}, m)) {
-            if (threadIdx.x == 0) counters[t] = m + 1;
-            continue;
-        }
-        if (threadIdx.x == 0) {
-            for (int ty = around.y0; ty < around.y1 && !*failed; ++ty)
-                for (int tx = around.x0; tx < around.x1; ++tx) {
-                    const int u = ty * grid.tilesX + tx;
-                    long long polls = 0;
-                    while (u != t && counters[u] < m) {
-                        if (++polls > kTileSpinLimit || *(volatile int*)failed) {
-                            atomicExch(failed, 1);
-                            break;
-                        }
-                    }
-                }
-            __threadfence();
-        }
-        if (__syncthreads_or(threadIdx.x == 0 && *(volatile int*)failed)) return;
-        persistentTileInterval(f, team, DeviceRayOps{rays}, tile, m, reach,
-                               m % 2 == 0 ? exchangeA : exchangeB,
-                               m % 2 == 0 ? exchangeB : exchangeA, local, localNext,
-                               accumulators);  // ends with __syncthreads
-        float* swap = local;
-        local = localNext;
-        localNext = swap;
-        if (threadIdx.x == 0) {
-            __threadfence();
-            atomicExch(&progress[t], m + 1);
-        }
-    }
-    // The image's accumulators for the resolve, and the tile's last B for the final buffer.
-    team.forEach(tilePixels, [&](int i) {
-        rays.accum[(tile.y0 + i / tileWidth) * f.width + tile.x0 + i % tileWidth] = accumulators[i];
-    });
-    float* last = f.intervals % 2 == 0 ? exchangeA : exchangeB;
-    const int stride = rectWidth(window);
-    team.forEach(tilePixels, [&](int i) {
-        const int x = tile.x0 + i % tileWidth, y = tile.y0 + i / tileWidth;
-        last[y * f.width + x] = local[(y - window.y0) * stride + (x - window.x0)];
-    });
-}
-
-// The naive scheme (benchmark peer): one launch per sample step, the ray set up again from the
-// pixel in every launch, the interval's transmittance kept in memory, no graph.
-__global__ void naiveStepKernel(int m, int k, RayBuffers rays, const float* __restrict__ current,
-                                float* __restrict__ next, bool lastOfInterval) {
-    const FrameConstants& f = c_frame.f;
-    const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
-    if (x >= f.width || y >= f.height) return;
-    const int i = y * f.width + x;
-    const RaySetup ray = pixelRay(rays, x, y, i);
-    const int kA = f.kFirst + m * f.occlusionInterval;
-    float transmittance = k == kA ? 1.0f : rays.transmittance[i];
-    if (k >= ray.kBegin && k <= ray.kEnd) {
-        RayAccumulator acc = loadAccumulator(rays.accum, i);
-        const Float4 s = classifySample(sampleVolume(samplePosition(ray, k)));
-        composite(acc, s, f.ambient, current[i], f.earlyTermination);
-        rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
-        transmittance *= 1.0f - s.w;
-    } else if (k == ray.kHit) {
-        RayAccumulator acc = loadAccumulator(rays.accum, i);
-        transmittance *= compositeHit(acc, ray, rays, i, current[i]);
-        rays.accum[i] = make_float4(acc.r, acc.g, acc.b, acc.a);
-    }
-    if (lastOfInterval) {
-        const float zEye = eyeDepthAtStep(ray.zEye0, ray.zEyeStep, intervalLastStep(f, m));
-        next[i] = occlusionUpdate(f, current, x, y, zEye, transmittance);
-    } else {
-        rays.transmittance[i] = transmittance;
-    }
-}
-
 // The graph's interval with its later stages left out, to separate their costs (gpu_bench's
 // stage rows; the images are not the product's). Stages 1: the ray set up (the summary read, and
 // the ray recomputed where it has a sample in the interval); 2: and its samples fetched and
@@ -292,10 +177,7 @@ __global__ void stageIntervalKernel(int m, RayBuffers rays, const float* __restr
 }  // namespace
 
 struct gpu::PeerRenderer::Impl : FrameResources {
-    DeviceArray<int2> batchWindows, batchRegionActivity, tileWindows128;
-    DeviceArray<float4> tileAccumulators;
-    DeviceArray<int> tileProgress;
-    int tilesPerSm = -1;
+    DeviceArray<int2> batchWindows, batchRegionActivity;
     std::vector<IntervalRange> batchWindowsHost, batchRegionHost;
     cudaGraphExec_t batchGraph = nullptr;
     int batchGraphWidth = 0, batchGraphHeight = 0, batchGraphBatches = 0, batchGraphLevels = 0,
@@ -414,69 +296,6 @@ struct gpu::PeerRenderer::Impl : FrameResources {
         return true;
     }
 
-    // The persistent-tile scheme: one cooperative launch of a block per tile. Returns false where
-    // cooperative launch is missing, the taps reach over TileTiling::maxReach pixels, or the
-    // tiles cannot all be resident at once (which the counters need).
-    bool runTiles(const FrameConstants& f, dim3 fineGrid) {
-        const int reach = tapReachPixels(f);
-        int supported = 0;
-        cudaDeviceGetAttribute(&supported, cudaDevAttrCooperativeLaunch, device);
-        if (!supported || reach > TileTiling::maxReach) return false;
-        const std::size_t shared = 2 * sizeof(float) * TileTiling::windowPixels;
-        if (tilesPerSm < 0) {
-            int sms = 0;
-            PENUMBRA_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
-            PENUMBRA_CUDA(cudaFuncSetAttribute(tilesKernel,
-                                               cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                               static_cast<int>(shared)));
-            int perSm = 0;
-            PENUMBRA_CUDA(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
-                &perSm, tilesKernel, TileTiling::threads, shared));
-            tilesPerSm = perSm * sms;  // resident blocks, all SMs together
-        }
-        const TileGrid grid = tileGrid(f, TileTiling::tileX, TileTiling::tileY);
-        if (grid.count() > tilesPerSm) return false;
-        // The tiles' windows, coarsened from the 16×8 activity (as the batched scheme's are).
-        static_assert(TileTiling::tileX % kBlockX == 0 && TileTiling::tileY % kBlockY == 0);
-        int coarseX = 0, coarseY = 0;
-        const auto coarse = coarsenActivity(
-            hostActivity, static_cast<int>(fineGrid.x), static_cast<int>(fineGrid.y),
-            TileTiling::tileX / kBlockX, TileTiling::tileY / kBlockY, coarseX, coarseY);
-        const auto windowsHost = tileOcclusionWindows(coarse, coarseX, coarseY, TileTiling::tileX,
-                                                      TileTiling::tileY, reach);
-        tileWindows128.ensure(windowsHost.size(), "cudaMalloc (tile windows)");
-        tileAccumulators.ensure(
-            static_cast<std::size_t>(grid.count()) * TileTiling::tileX * TileTiling::tileY,
-            "cudaMalloc (tile accumulators)");
-        tileProgress.ensure(static_cast<std::size_t>(grid.count()) + 1, "cudaMalloc (progress)");
-        PENUMBRA_CUDA(cudaMemcpyAsync(tileWindows128.data, windowsHost.data(),
-                                      windowsHost.size() * sizeof(int2), cudaMemcpyHostToDevice,
-                                      stream));
-        PENUMBRA_CUDA(cudaMemsetAsync(tileProgress.data, 0,
-                                      (static_cast<std::size_t>(grid.count()) + 1) * sizeof(int),
-                                      stream));
-        RayBuffers rays = rayBuffers();
-        int reachArg = reach;
-        float* a = bufferA.data;
-        float* b = bufferB.data;
-        float4* accumulators = tileAccumulators.data;
-        int* progress = tileProgress.data;
-        const int2* windows = tileWindows128.data;
-        int* failed = tileProgress.data + grid.count();
-        void* args[] = {&reachArg, &rays, &a, &b, &accumulators, &progress, &windows, &failed};
-        PENUMBRA_CUDA(cudaLaunchCooperativeKernel(reinterpret_cast<void*>(tilesKernel),
-                                                  dim3(static_cast<unsigned>(grid.count())),
-                                                  dim3(TileTiling::threads), args, shared, stream));
-        int failedHost = 0;
-        PENUMBRA_CUDA(
-            cudaMemcpyAsync(&failedHost, failed, sizeof(int), cudaMemcpyDeviceToHost, stream));
-        PENUMBRA_CUDA(cudaStreamSynchronize(stream));
-        if (failedHost)
-            throw RenderError("tiles scheme: a tile waited over 2^26 polls for a neighbour");
-        lastBuffer = f.intervals % 2 == 0 ? bufferA.data : bufferB.data;
-        return true;
-    }
-
     // The batched scheme: ⌈intervals / L⌉ launches of batchKernel in a CUDA graph (padded like
     // the interval graph). Returns false where the taps reach too far for the shared window.
     bool runBatched(const FrameConstants& f) {
@@ -590,19 +409,6 @@ RenderStats PeerRenderer::renderInternal(const Scene& scene, int width, int heig
         scene, width, height, rgba8, pitch, image, 0, nullptr,
         [&](const FrameConstants& f, dim3 grid, dim3 block) -> const float* {
             lastScheme_ = scheme_;
-            if (scheme_ == Scheme::Naive) {
-                const RayBuffers rays = d.rayBuffers();
-                for (int m = 0; m < f.intervals; ++m) {
-                    const float* current = (m % 2 == 0) ? d.bufferA.data : d.bufferB.data;
-                    float* next = (m % 2 == 0) ? d.bufferB.data : d.bufferA.data;
-                    const int kA = f.kFirst + m * f.occlusionInterval;
-                    const int kB = intervalLastStep(f, m);
-                    for (int k = kA; k <= kB; ++k)
-                        naiveStepKernel<<<grid, block, 0, d.stream>>>(m, k, rays, current, next,
-                                                                      k == kB);
-                }
-                return d.bufferAfter(f.intervals);
-            }
             d.computeTileWindows(f, grid);
             d.lastBuffer = d.bufferAfter(f.intervals);
             bool ran = true;
@@ -640,11 +446,6 @@ RenderStats PeerRenderer::renderInternal(const Scene& scene, int width, int heig
                 case Scheme::Batched:
                     d.computeBatchWindows(f, grid);
                     ran = d.runBatched(f);
-                    break;
-                case Scheme::Tiles:
-                    ran = d.runTiles(f, grid);
-                    break;
-                case Scheme::Naive:
                     break;
             }
             if (!ran) {

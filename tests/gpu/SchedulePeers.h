@@ -17,7 +17,6 @@ class PeerRenderer final : public Renderer {
     enum class Scheme {
         Graph,  // the product's: one launch per interval, captured in a CUDA graph
         Plain,  // one launch per interval, launched one by one
-        Naive,  // one launch per sample step, ray setup recomputed each time, no graph
         // One cooperative launch for all intervals; grid.sync() is the barrier between them.
         // Falls back to Graph where cooperative launch is missing.
         Persistent,
@@ -28,11 +27,6 @@ class PeerRenderer final : public Renderer {
         // accumulators in shared memory, and recomputes the margin rather than waiting for its
         // neighbours (OcclusionBatch.h). Falls back to Graph where the taps reach over 8 pixels.
         Batched,
-        // One cooperative launch, a block per 128×32 tile for the whole frame (PersistentTiles.h):
-        // the tile's B_m and its halo in shared memory, only its ring exchanged with the tiles
-        // around it through per-tile progress counters, no barrier across the image. Falls back
-        // to Graph where the tiles cannot all be resident or the taps reach over 4 pixels.
-        Tiles,
     };
 
     explicit PeerRenderer(Scheme scheme = Scheme::Graph, int device = 0);

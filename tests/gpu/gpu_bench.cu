@@ -6,8 +6,7 @@
 //   - the product renderer (CudaRenderer): EA, and DO with Δb ∈ {1, 2, 4} (one launch per
 //     interval in a CUDA graph): the rows marked (graph);
 //   - peers from the same run (SchedulePeers.h): persistent, resident and batched schedules, the
-//     same DO launched plainly, the naive scheme (one launch per sample step, no graph, ray setup
-//     recomputed each launch), graph without ray summaries or the stencil, and the CPU renderer.
+//     same DO launched plainly, graph without ray summaries or the stencil, and the CPU renderer.
 // Prints a Markdown table; the figures go to docs/performance.md with the card's name.
 #include <cuda_runtime.h>
 
@@ -458,14 +457,6 @@ int main(int argc, char** argv) {
             if (peers.lastScheme() != PeerRenderer::Scheme::Batched)
                 std::printf("  (fell back to graph: the taps reach too far)\n");
         }
-        for (int interval : {1, 2, 4}) {
-            const std::string name = "DO db=" + std::to_string(interval) + " (tiles)";
-            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
-                     PeerRenderer::Scheme::Tiles, 7);
-            if (peers.lastScheme() != PeerRenderer::Scheme::Tiles)
-                std::printf(
-                    "  (fell back to graph: the taps reach too far or the tiles do not fit)\n");
-        }
         // DO Δb = 1 with Graph and with Batched, rows "DO db=1 (graph, <what>)" and "(batched, …)".
         auto timeGraphAndBatched = [&](const std::string& what) {
             for (auto [name, scheme] : {std::pair{"graph", PeerRenderer::Scheme::Graph},
@@ -567,12 +558,6 @@ int main(int argc, char** argv) {
                 std::printf("stage %-18s %8.3f ms per frame, %6.2f us per interval (%d)\n", what[s],
                             ms, 1e3 * ms / intervals, intervals);
             }
-        }
-        for (int interval : {1, 2, 4}) {
-            const std::string name =
-                "DO db=" + std::to_string(interval) + " (naive: launch per step)";
-            timeCuda(name.c_str(), Shading::DirectionalOcclusion, interval,
-                     PeerRenderer::Scheme::Naive, 3);
         }
         peers.setScheme(PeerRenderer::Scheme::Graph);
 

@@ -51,7 +51,6 @@ int main() {
     PeerRenderer persistent(PeerRenderer::Scheme::Persistent);
     PeerRenderer resident(PeerRenderer::Scheme::Resident);
     PeerRenderer batched(PeerRenderer::Scheme::Batched);
-    PeerRenderer tiles(PeerRenderer::Scheme::Tiles);
     // Graph with every ray set up again in every interval: the rays' summaries change no bit.
     PeerRenderer unsummarised(PeerRenderer::Scheme::Graph);
     unsummarised.setRaySummaries(false);
@@ -62,7 +61,6 @@ int main() {
     const OtherScheme otherSchemes[] = {{"persistent", &persistent},
                                         {"resident", &resident},
                                         {"batched", &batched},
-                                        {"tiles", &tiles},
                                         {"graph without ray summaries", &unsummarised}};
     // Graph with the occlusion taps read one by one instead of as the 3×3 stencil (RayMath.h):
     // the same values up to rounding. Each is within 1.5e-6 of the exact mean
@@ -72,7 +70,7 @@ int main() {
     eightTaps.setOcclusionStencil(false);
     int stencilMismatches = 0, stencilChecks = 0;
     double worstStencil = 0.0;
-    int batchedRuns = 0, tilesRuns = 0;
+    int batchedRuns = 0;
     int schemeMismatches = 0, schemeChecks = 0;
     CpuRenderer exact(0);
     test::Fixed8Renderer rounded(CpuRenderer::Weights::Fixed8Round),
@@ -95,7 +93,6 @@ int main() {
             ++schemeChecks;
             batchedRuns +=
                 o.renderer == &batched && batched.lastScheme() == PeerRenderer::Scheme::Batched;
-            tilesRuns += o.renderer == &tiles && tiles.lastScheme() == PeerRenderer::Scheme::Tiles;
             if (other.pixels != graph.pixels) {
                 ++schemeMismatches;
                 std::printf("%s scheme differs from graph: %s db=%d %s\n", o.name, format, interval,
@@ -233,24 +230,13 @@ int main() {
     {
         Scene scene = seismicTestScene(dims, VoxelFormat::UInt8, u8.data());
         scene.params.occlusionInterval = 1;
-        Image graphImage, residentImage, batchedImage, tilesImage;
-        for (Image* im : {&graphImage, &residentImage, &batchedImage, &tilesImage})
-            im->resize(1920, 1080);
+        Image graphImage, residentImage, batchedImage;
+        for (Image* im : {&graphImage, &residentImage, &batchedImage}) im->resize(1920, 1080);
         cuda.render(scene, graphImage);
         resident.render(scene, residentImage);
         batched.render(scene, batchedImage);
         batchedRuns += batched.lastScheme() == PeerRenderer::Scheme::Batched;
-        try {
-            tiles.render(scene, tilesImage);
-        } catch (const RenderError& e) {
-            std::printf("tiles scheme failed at 1920x1080: %s\n", e.what());
-        }
-        tilesRuns += tiles.lastScheme() == PeerRenderer::Scheme::Tiles;
-        if (tilesImage.pixels != graphImage.pixels) {
-            ++schemeMismatches;
-            std::printf("tiles scheme differs from graph at 1920x1080\n");
-        }
-        schemeChecks += 3;
+        schemeChecks += 2;
         if (residentImage.pixels != graphImage.pixels) {
             ++schemeMismatches;
             std::printf("resident scheme differs from graph at 1920x1080\n");
@@ -262,10 +248,9 @@ int main() {
     }
     // Where the batched scheme fell back to graph (taps reaching too far), it proved nothing.
     std::printf("batched scheme ran batched in %d of its renders\n", batchedRuns);
-    std::printf("tiles scheme ran as tiles in %d of its renders\n", tilesRuns);
     std::printf(
-        "persistent, resident, batched, tiles and unsummarised graph vs graph scheme: %d of %d "
-        "images differ\n",
+        "persistent, resident, batched and unsummarised graph vs graph scheme: %d of %d images "
+        "differ\n",
         schemeMismatches, schemeChecks);
     std::printf(
         "8 taps against the stencil: %d of %d DO cases beyond the rounding bound; largest "
@@ -277,8 +262,7 @@ int main() {
     const OtherScheme checked[] = {{"graph", &cuda},
                                    {"persistent", &persistent},
                                    {"resident", &resident},
-                                   {"batched", &batched},
-                                   {"tiles", &tiles}};
+                                   {"batched", &batched}};
     for (const OtherScheme& o : checked) {
         const SelfCheckResult check = checkAgainstCpu(*o.renderer);
         selfCheckFailures += !check.passed;
@@ -289,7 +273,7 @@ int main() {
     const bool autoChoseCuda = createRenderer(Backend::Auto, &chosen)->name() == "cuda";
     std::printf("--backend auto: %s\n", chosen.c_str());
     return failures == 0 && schemeMismatches == 0 && stencilMismatches == 0 && batchedRuns > 0 &&
-                   tilesRuns > 0 && selfCheckFailures == 0 && autoChoseCuda
+                   selfCheckFailures == 0 && autoChoseCuda
                ? 0
                : 1;
 }

@@ -105,7 +105,6 @@ __device__ __forceinline__ Float4 classifySample(float value) {
 struct RayBuffers {
     int4* summary;          // RaySummary: first and last active interval, eye z (float bits)
     float4* accum;          // premultiplied colour, alpha
-    float* transmittance;   // naive scheme: Π(1 − α) so far in the current interval
     float* surfaceT;        // ray parameter of the nearest horizon surface (kNoSurface: none)
     float4* surfaceColour;  // its shaded colour
     float2* footprint;      // streamed volumes: the ray's FootprintLine (at, perStep)

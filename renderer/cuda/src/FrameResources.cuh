@@ -51,7 +51,7 @@ struct FrameResources {
 
     DeviceArray<float4> accum, image, surfaceColour;
     DeviceArray<int4> summary;
-    DeviceArray<float> transmittance, bufferA, bufferB, surfaceT;
+    DeviceArray<float> bufferA, bufferB, surfaceT;
     DeviceArray<float2> footprint;
 
     // Horizon surfaces, cached by the host data's identity and revision.
@@ -265,7 +265,6 @@ struct FrameResources {
         const std::size_t n = static_cast<std::size_t>(width) * height;
         summary.ensure(n, "cudaMalloc (ray state)");
         accum.ensure(n, "cudaMalloc (ray state)");
-        transmittance.ensure(n, "cudaMalloc (ray state)");
         surfaceT.ensure(n, "cudaMalloc (surface hits)");
         surfaceColour.ensure(n, "cudaMalloc (surface hits)");
         footprint.ensure(n, "cudaMalloc (ray footprints)");
@@ -297,8 +296,7 @@ struct FrameResources {
     }
 
     RayBuffers rayBuffers() const {
-        return {summary.data,  accum.data,         transmittance.data,
-                surfaceT.data, surfaceColour.data, footprint.data};
+        return {summary.data, accum.data, surfaceT.data, surfaceColour.data, footprint.data};
     }
 
     SurfaceSet uploadSurfaces(const Scene& scene) {
