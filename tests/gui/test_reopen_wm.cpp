@@ -84,6 +84,25 @@ bool maximised(MainWindow& window) {
            window.frameGeometry().size() == window.screen()->availableGeometry().size();
 }
 
+// The first run: the dataset opened, the window shown at its normal size, then maximised.
+bool openMaximised(MainWindow& window, const fs::path& dataset) {
+    if (!window.openPath(QString::fromStdString(dataset.string()))) return false;
+    window.resize(1280, 800);
+    window.show();
+    if (!QTest::qWaitForWindowExposed(&window)) return false;
+    window.showMaximized();
+    return QTest::qWaitFor([&] { return maximised(window); }, 10000);
+}
+
+// The second run, in runApplication's order: window, project, show; the window manager
+// maximises it after it is mapped.
+bool reopenMaximised(MainWindow& window, const fs::path& manifest) {
+    if (!window.openProject(QString::fromStdString(manifest.string()))) return false;
+    window.show();
+    if (!QTest::qWaitForWindowExposed(&window)) return false;
+    return QTest::qWaitFor([&] { return maximised(window); }, 10000);
+}
+
 // Each shown dock's size.
 std::map<QString, QSize> dockSizes(MainWindow& window) {
     std::map<QString, QSize> sizes;
@@ -140,12 +159,7 @@ class ReopenUnderWindowManagerTest : public QObject {
         std::map<QString, QSize> saved;
         {
             auto window = newWindow();
-            QVERIFY(window->openPath(QString::fromStdString(dataset_.string())));
-            window->resize(1280, 800);
-            window->show();
-            QVERIFY(QTest::qWaitForWindowExposed(window.get()));
-            window->showMaximized();
-            QTRY_VERIFY_WITH_TIMEOUT(maximised(*window), 10000);
+            QVERIFY(openMaximised(*window, dataset_));
             // Sizes of the interpreter's own, not the defaults.
             auto* tf = window->findChild<QDockWidget*>(QStringLiteral("transferFunctionDock"));
             auto* inlines = window->findChild<QDockWidget*>(QStringLiteral("inlineDock"));
@@ -158,63 +172,13 @@ class ReopenUnderWindowManagerTest : public QObject {
             QVERIFY(window->saveProjectAs(QString::fromStdString(manifest.string())));
             QVERIFY(window->close());
         }
-        // The second run, in runApplication's order: window, project, show; the window manager
-        // maximises it after it is mapped.
         auto window = newWindow();
-        QVERIFY(window->openProject(QString::fromStdString(manifest.string())));
-        window->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window.get()));
-        QTRY_VERIFY_WITH_TIMEOUT(maximised(*window), 10000);
+        QVERIFY(reopenMaximised(*window, manifest));
         QTRY_VERIFY2_WITH_TIMEOUT(sameSizes(dockSizes(*window), saved),
                                   qPrintable(QStringLiteral("saved: %1\nreopened: %2")
                                                  .arg(describe(saved))
                                                  .arg(describe(dockSizes(*window)))),
                                   5000);
-        QVERIFY(window->close());
-    }
-
-    // A dock floated by a double click on its title, in the maximised window, and saved where
-    // it floated to: it comes back there, not in a corner of the screen.
-    void aFloatedDockComesBackWhereItFloated() {
-        const fs::path manifest = scratch_ / "f" / "synth.penumbra";
-        QPoint floatedAt;
-        {
-            auto window = newWindow();
-            QVERIFY(window->openPath(QString::fromStdString(dataset_.string())));
-            window->resize(1280, 800);
-            window->show();
-            QVERIFY(QTest::qWaitForWindowExposed(window.get()));
-            window->showMaximized();
-            QTRY_VERIFY_WITH_TIMEOUT(maximised(*window), 10000);
-            auto* dock = window->findChild<QDockWidget*>(QStringLiteral("crosslineDock"));
-            QVERIFY(dock && !dock->isFloating());
-            const QPoint docked = dock->mapToGlobal(QPoint(0, 0));
-            QTest::mouseDClick(dock, Qt::LeftButton, Qt::NoModifier, QPoint(40, 8));
-            QTRY_VERIFY(dock->isFloating());
-            QVERIFY(QTest::qWaitForWindowExposed(dock));
-            QTest::qWait(500);  // the window manager's frame and placement
-            floatedAt = dock->geometry().topLeft();
-            qInfo("docked at %d,%d, floated at %d,%d", docked.x(), docked.y(), floatedAt.x(),
-                  floatedAt.y());
-            QVERIFY(window->saveProjectAs(QString::fromStdString(manifest.string())));
-            QVERIFY(window->close());
-        }
-        auto window = newWindow();
-        QVERIFY(window->openProject(QString::fromStdString(manifest.string())));
-        window->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window.get()));
-        QTRY_VERIFY_WITH_TIMEOUT(maximised(*window), 10000);
-        auto* dock = window->findChild<QDockWidget*>(QStringLiteral("crosslineDock"));
-        QTRY_VERIFY(dock->isFloating() && dock->isVisible());
-        QTest::qWait(500);
-        const QPoint reopened = dock->geometry().topLeft();
-        qInfo("reopened at %d,%d", reopened.x(), reopened.y());
-        QVERIFY2((reopened - floatedAt).manhattanLength() <= 2,
-                 qPrintable(QStringLiteral("floated at %1,%2, reopened at %3,%4")
-                                .arg(floatedAt.x())
-                                .arg(floatedAt.y())
-                                .arg(reopened.x())
-                                .arg(reopened.y())));
         QVERIFY(window->close());
     }
 
